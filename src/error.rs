@@ -1,0 +1,77 @@
+//! The crate's one error type. Every fallible call a user can reach returns it, so the wasm
+//! facades turn it into a thrown JS `Error` with the same message and nothing panics.
+
+use std::fmt;
+
+/// A grid cell as `(row, col)`.
+pub type Cell = (usize, usize);
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Error {
+    /// A configuration value is out of its range (or NaN).
+    InvalidConfig { field: &'static str, reason: String },
+    /// A maze description that cannot be used (empty, ragged, start on a wall, ...).
+    InvalidMaze(String),
+    /// The goal cannot be reached from the start. `bridges` are wall cells whose opening alone
+    /// would connect the two regions.
+    UnreachableGoal { start: Cell, goal: Cell, start_region_cells: usize, goal_region: Vec<Cell>, bridges: Vec<Cell> },
+    /// An action outside the action space.
+    InvalidAction(String),
+    /// A vector, table or network of the wrong size.
+    ShapeMismatch { what: &'static str, expected: String, got: String },
+    /// A saved policy or table that cannot be loaded here (other task, other shape, corrupt).
+    PolicyFile(String),
+    /// `step` called on an episode that already ended, before `reset`.
+    EpisodeOver,
+}
+
+pub type Result<T> = std::result::Result<T, Error>;
+
+impl Error {
+    pub(crate) fn config(field: &'static str, reason: impl Into<String>) -> Self {
+        Error::InvalidConfig { field, reason: reason.into() }
+    }
+}
+
+fn cells(list: &[Cell]) -> String {
+    list.iter().map(|(r, c)| format!("({r},{c})")).collect::<Vec<_>>().join(", ")
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Error::InvalidConfig { field, reason } => write!(f, "invalid config `{field}`: {reason}"),
+            Error::InvalidMaze(why) => write!(f, "invalid maze: {why}"),
+            Error::UnreachableGoal { start, goal, start_region_cells, goal_region, bridges } => {
+                write!(
+                    f,
+                    "goal ({},{}) is not reachable from start ({},{}): the start's region has {} open cells, \
+                     the goal's region is {{{}}}",
+                    goal.0, goal.1, start.0, start.1, start_region_cells, cells(goal_region)
+                )?;
+                if bridges.is_empty() {
+                    write!(f, "; no single wall cell joins them")
+                } else {
+                    write!(f, "; opening any one of the wall cells {} would join them", cells(bridges))
+                }
+            }
+            Error::InvalidAction(why) => write!(f, "invalid action: {why}"),
+            Error::ShapeMismatch { what, expected, got } => write!(f, "wrong shape for {what}: expected {expected}, got {got}"),
+            Error::PolicyFile(why) => write!(f, "cannot load policy file: {why}"),
+            Error::EpisodeOver => write!(f, "the episode has ended: call reset() before step()"),
+        }
+    }
+}
+
+impl std::error::Error for Error {}
+
+/// Checks a rate-like value: finite and inside `[lo, hi]`.
+pub(crate) fn check_range(field: &'static str, value: f64, lo: f64, hi: f64) -> Result<()> {
+    if !value.is_finite() {
+        return Err(Error::config(field, format!("must be a finite number, got {value}")));
+    }
+    if value < lo || value > hi {
+        return Err(Error::config(field, format!("must be in [{lo}, {hi}], got {value}")));
+    }
+    Ok(())
+}

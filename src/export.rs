@@ -1,0 +1,45 @@
+//! A learned table as the paper deploys it: a C array and an `act(state)` function that
+//! compile in an Arduino sketch (plain C99, no Arduino headers needed).
+
+use crate::agent::q_table::QTable;
+
+/// Renders `table` as a C header. `state_doc` explains the state numbering to the reader of the
+/// sketch; `action_labels` name the columns.
+pub fn arduino_header(table: &QTable, task: &str, state_doc: &str, action_labels: &[&str]) -> String {
+    let mut out = String::new();
+    out.push_str(&format!("/* Q-table learned by snakelab for task {task}: {} states x {} actions.\n", table.states, table.actions));
+    for line in state_doc.lines() {
+        out.push_str(&format!(" * {line}\n"));
+    }
+    for (a, label) in action_labels.iter().enumerate() {
+        out.push_str(&format!(" * action {a}: {label}\n"));
+    }
+    out.push_str(" */\n#ifndef SNAKELAB_QTABLE_H\n#define SNAKELAB_QTABLE_H\n\n");
+    out.push_str(&format!("#define SNAKELAB_STATES {}\n#define SNAKELAB_ACTIONS {}\n\n", table.states, table.actions));
+    out.push_str(&format!("static const float Q_TABLE[{}][{}] = {{\n", table.states, table.actions));
+    for s in 0..table.states {
+        let row: Vec<String> = table.row(s).iter().map(|v| c_float(*v)).collect();
+        out.push_str(&format!("  {{{}}}, /* state {s} */\n", row.join(", ")));
+    }
+    out.push_str("};\n\n");
+    out.push_str(
+        "/* The greedy action for a state (first best on ties), or -1 for a state out of range. */\n\
+         static int act(int state) {\n\
+         \x20 if (state < 0 || state >= SNAKELAB_STATES) return -1;\n\
+         \x20 int best = 0;\n\
+         \x20 for (int a = 1; a < SNAKELAB_ACTIONS; ++a) {\n\
+         \x20   if (Q_TABLE[state][a] > Q_TABLE[state][best]) best = a;\n\
+         \x20 }\n\
+         \x20 return best;\n\
+         }\n\n#endif\n",
+    );
+    out
+}
+
+/// A float literal that round-trips through `float` (9 significant digits).
+fn c_float(v: f64) -> String {
+    let v = v as f32;
+    let s = format!("{:.9e}", v);
+    // `1.000000000e2` is valid C; the `f` suffix keeps it a float constant.
+    format!("{s}f")
+}

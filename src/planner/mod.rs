@@ -1,0 +1,3 @@
+//! Search: the exact answers learned policies are measured against.
+
+pub mod maze;

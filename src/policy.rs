@@ -1,0 +1,70 @@
+//! Versioned policy files: JSON that names its format version, task, kind and shape, so that a
+//! file for another task or shape is refused with a message instead of being misread.
+
+use serde::de::DeserializeOwned;
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+
+pub const FORMAT: &str = "snakelab-policy";
+pub const VERSION: u32 = 1;
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PolicyFile<T> {
+    pub format: String,
+    pub version: u32,
+    /// e.g. `maze/sensors`.
+    pub task: String,
+    /// e.g. `q-table`, `mlp`.
+    pub kind: String,
+    pub shape: Vec<usize>,
+    pub data: T,
+}
+
+/// What a loader expects to find.
+pub struct Expect<'a> {
+    pub task: &'a str,
+    pub kind: &'a str,
+    pub shape: &'a [usize],
+}
+
+pub fn to_json<T: Serialize>(task: &str, kind: &str, shape: &[usize], data: &T) -> String {
+    let file = PolicyFile { format: FORMAT.into(), version: VERSION, task: task.into(), kind: kind.into(), shape: shape.to_vec(), data };
+    // Serialising plain numbers and strings cannot fail.
+    serde_json::to_string_pretty(&file).unwrap_or_default()
+}
+
+/// Parses and checks the header before the payload, so the message names the real mismatch.
+pub fn from_json<T: DeserializeOwned>(json: &str, expect: &Expect<'_>) -> Result<T> {
+    #[derive(Deserialize)]
+    struct Header {
+        format: Option<String>,
+        version: Option<u32>,
+        task: Option<String>,
+        kind: Option<String>,
+        shape: Option<Vec<usize>>,
+    }
+    let header: Header = serde_json::from_str(json).map_err(|e| Error::PolicyFile(format!("not a JSON policy object ({e})")))?;
+    if header.format.as_deref() != Some(FORMAT) {
+        return Err(Error::PolicyFile(format!("\"format\" must be \"{FORMAT}\"")));
+    }
+    match header.version {
+        Some(VERSION) => {}
+        Some(v) => return Err(Error::PolicyFile(format!("version {v} is not supported (this build reads version {VERSION})"))),
+        None => return Err(Error::PolicyFile("\"version\" is missing".into())),
+    }
+    let task = header.task.unwrap_or_default();
+    if task != expect.task {
+        return Err(Error::PolicyFile(format!("this file is for task '{task}', not '{}'", expect.task)));
+    }
+    let kind = header.kind.unwrap_or_default();
+    if kind != expect.kind {
+        return Err(Error::PolicyFile(format!("this file holds a '{kind}', not a '{}'", expect.kind)));
+    }
+    let shape = header.shape.unwrap_or_default();
+    if shape != expect.shape {
+        return Err(Error::PolicyFile(format!("this file has shape {shape:?}, expected {:?}", expect.shape)));
+    }
+    let file: PolicyFile<T> = serde_json::from_str(json).map_err(|e| Error::PolicyFile(format!("bad \"data\": {e}")))?;
+    Ok(file.data)
+}
