@@ -6,6 +6,7 @@ pub mod env;
 pub mod error;
 pub mod export;
 pub mod lab;
+pub mod nn;
 pub mod planner;
 pub mod policy;
 pub mod rng;

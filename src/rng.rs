@@ -48,4 +48,23 @@ impl Rng {
             items.swap(i, j);
         }
     }
+
+    /// Fills `out` with standard normal samples (Box-Muller on 53-bit uniforms, `libm` for the
+    /// transcendentals, so every target draws the same numbers).
+    pub fn fill_normal(&mut self, out: &mut [f32]) {
+        for pair in out.chunks_mut(2) {
+            // 1 - u keeps the logarithm's argument in (0, 1].
+            let r = libm::sqrt(-2.0 * libm::log(1.0 - self.unit_f64()));
+            let theta = std::f64::consts::TAU * self.unit_f64();
+            pair[0] = (r * libm::cos(theta)) as f32;
+            if let Some(second) = pair.get_mut(1) {
+                *second = (r * libm::sin(theta)) as f32;
+            }
+        }
+    }
+
+    /// A uniform float in `[lo, hi)`.
+    pub fn uniform_f32(&mut self, lo: f32, hi: f32) -> f32 {
+        lo + (hi - lo) * self.unit_f32()
+    }
 }

@@ -1,0 +1,14 @@
+//! Small dense neural networks in f32, built for reinforcement learning in the browser: exact
+//! (gradient-checked), the same bits on every target, and fast at the sizes RL uses (batches
+//! of 256, layers of 64–256).
+
+pub mod adam;
+pub mod dist;
+pub mod gemm;
+pub mod loss;
+pub mod mlp;
+pub mod nets;
+
+pub use adam::Adam;
+pub use mlp::{Activation, Mlp, Tape, polyak};
+pub use nets::{Actor, Critic, Exploration, QNet};

@@ -1,0 +1,214 @@
+//! The named networks the learners train: SAC's [`Actor`] and [`Critic`], DQN's [`QNet`].
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result, check_range};
+use crate::nn::dist::{Gsde, LOG_STD_MAX, LOG_STD_MIN};
+use crate::nn::mlp::{Activation, Mlp, MlpData, Tape};
+use crate::rng::Rng;
+
+/// How the actor explores.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Exploration {
+    /// Network outputs mean and log σ (SB3's default).
+    Gaussian,
+    /// gSDE: network outputs the mean; log σ is a `latent × actions` parameter matrix.
+    Gsde { log_std_init: f32, clip_mean: f32 },
+}
+
+/// SAC's policy: observations → tanh-squashed Gaussian over actions in `[-1, 1]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Actor {
+    net: Mlp,
+    act_dim: usize,
+    /// gSDE's log σ (`latent × actions`), absent for the plain Gaussian.
+    log_std: Option<Vec<f32>>,
+    clip_mean: f32,
+}
+
+/// An actor as a policy file stores it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ActorData {
+    /// Action dimension; the network's output is `2·actions` (mean, log σ) without gSDE and
+    /// `actions` (mean) with it.
+    pub actions: usize,
+    pub net: MlpData,
+    /// gSDE's log σ, row-major `[latent × actions]`.
+    #[serde(default)]
+    pub log_std: Option<Vec<f32>>,
+    /// gSDE's hard-tanh bound on the mean (0 = none).
+    #[serde(default)]
+    pub clip_mean: f32,
+}
+
+impl Actor {
+    pub fn new(obs_dim: usize, act_dim: usize, hidden: &[usize], exploration: Exploration, rng: &mut Rng) -> Result<Actor> {
+        if hidden.is_empty() {
+            return Err(Error::config("hidden", "the actor needs at least one hidden layer (its features drive gSDE's noise)"));
+        }
+        let gsde = matches!(exploration, Exploration::Gsde { .. });
+        let sizes: Vec<usize> = std::iter::once(obs_dim).chain(hidden.iter().copied()).chain([if gsde { act_dim } else { 2 * act_dim }]).collect();
+        let net = Mlp::new(&sizes, Activation::Relu, rng)?;
+        let (log_std, clip_mean) = match exploration {
+            Exploration::Gaussian => (None, 0.0),
+            Exploration::Gsde { log_std_init, clip_mean } => {
+                check_range("log_std_init", log_std_init as f64, LOG_STD_MIN as f64, LOG_STD_MAX as f64)?;
+                check_range("clip_mean", clip_mean as f64, 0.0, 1e6)?;
+                (Some(vec![log_std_init; hidden[hidden.len() - 1] * act_dim]), clip_mean)
+            }
+        };
+        Ok(Actor { net, act_dim, log_std, clip_mean })
+    }
+
+    pub fn net(&self) -> &Mlp {
+        &self.net
+    }
+
+    pub fn net_mut(&mut self) -> &mut Mlp {
+        &mut self.net
+    }
+
+    pub fn obs_dim(&self) -> usize {
+        self.net.inputs()
+    }
+
+    pub fn act_dim(&self) -> usize {
+        self.act_dim
+    }
+
+    /// Width of the last hidden layer, gSDE's features.
+    pub fn latent_dim(&self) -> usize {
+        self.net.sizes()[self.net.layers() - 1]
+    }
+
+    pub fn log_std(&self) -> Option<&[f32]> {
+        self.log_std.as_deref()
+    }
+
+    pub fn log_std_mut(&mut self) -> Option<&mut [f32]> {
+        self.log_std.as_deref_mut()
+    }
+
+    pub fn clip_mean(&self) -> f32 {
+        self.clip_mean
+    }
+
+    /// The layer sizes a policy file names, `[obs, hidden…, actions]`.
+    pub fn shape(&self) -> Vec<usize> {
+        let sizes = self.net.sizes();
+        sizes[..sizes.len() - 1].iter().copied().chain([self.act_dim]).collect()
+    }
+
+    /// The deterministic action `tanh(mean)` for each of `batch` observations.
+    pub fn deterministic(&self, obs: &[f32], batch: usize, tape: &mut Tape, out: &mut [f32]) {
+        let head = self.net.forward(obs, batch, tape);
+        let width = self.net.outputs();
+        for (row, a) in head.chunks_exact(width).zip(out.chunks_exact_mut(self.act_dim)) {
+            for (a, &m) in a.iter_mut().zip(&row[..self.act_dim]) {
+                *a = libm::tanhf(Gsde::clip(m, self.clip_mean));
+            }
+        }
+    }
+
+    pub fn to_data(&self) -> ActorData {
+        ActorData { actions: self.act_dim, net: self.net.to_data(), log_std: self.log_std.clone(), clip_mean: self.clip_mean }
+    }
+
+    pub fn from_data(data: &ActorData) -> Result<Actor> {
+        let net = Mlp::from_data(&data.net)?;
+        if net.layers() < 2 {
+            return Err(Error::PolicyFile("an actor needs at least one hidden layer".into()));
+        }
+        let latent = net.sizes()[net.layers() - 1];
+        let expected_out = if data.log_std.is_some() { data.actions } else { 2 * data.actions };
+        if data.actions == 0 || net.outputs() != expected_out {
+            return Err(Error::PolicyFile(format!("an actor for {} actions must output {expected_out} numbers, this one outputs {}", data.actions, net.outputs())));
+        }
+        if let Some(ls) = &data.log_std {
+            if ls.len() != latent * data.actions || ls.iter().any(|v| !v.is_finite()) {
+                return Err(Error::PolicyFile(format!("gSDE log_std must hold {} finite numbers", latent * data.actions)));
+            }
+        }
+        if !data.clip_mean.is_finite() || data.clip_mean < 0.0 {
+            return Err(Error::PolicyFile("clip_mean must be a finite number ≥ 0".into()));
+        }
+        Ok(Actor { net, act_dim: data.actions, log_std: data.log_std.clone(), clip_mean: data.clip_mean })
+    }
+}
+
+/// SAC's Q-function: `[observation | action] → Q`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Critic {
+    net: Mlp,
+    obs_dim: usize,
+}
+
+impl Critic {
+    pub fn new(obs_dim: usize, act_dim: usize, hidden: &[usize], rng: &mut Rng) -> Result<Critic> {
+        let sizes: Vec<usize> = std::iter::once(obs_dim + act_dim).chain(hidden.iter().copied()).chain([1]).collect();
+        Ok(Critic { net: Mlp::new(&sizes, Activation::Relu, rng)?, obs_dim })
+    }
+
+    pub fn net(&self) -> &Mlp {
+        &self.net
+    }
+
+    pub fn net_mut(&mut self) -> &mut Mlp {
+        &mut self.net
+    }
+
+    pub fn obs_dim(&self) -> usize {
+        self.obs_dim
+    }
+
+    /// `Q(obs, act)` for `batch` rows, recorded on `tape`.
+    pub fn forward<'t>(&self, obs: &[f32], act: &[f32], batch: usize, tape: &'t mut Tape) -> &'t [f32] {
+        let (o, a) = (self.obs_dim, self.net.inputs() - self.obs_dim);
+        self.net.forward_with(batch, tape, |input| {
+            for ((row, ob), ac) in input.chunks_exact_mut(o + a).zip(obs.chunks_exact(o)).zip(act.chunks_exact(a)) {
+                row[..o].copy_from_slice(ob);
+                row[o..].copy_from_slice(ac);
+            }
+        })
+    }
+}
+
+/// DQN's action-value network: observation → one Q per discrete action.
+#[derive(Clone, Debug, PartialEq)]
+pub struct QNet {
+    net: Mlp,
+}
+
+impl QNet {
+    pub fn new(obs_dim: usize, actions: usize, hidden: &[usize], rng: &mut Rng) -> Result<QNet> {
+        let sizes: Vec<usize> = std::iter::once(obs_dim).chain(hidden.iter().copied()).chain([actions]).collect();
+        Ok(QNet { net: Mlp::new(&sizes, Activation::Relu, rng)? })
+    }
+
+    pub fn from_mlp(net: Mlp) -> QNet {
+        QNet { net }
+    }
+
+    pub fn net(&self) -> &Mlp {
+        &self.net
+    }
+
+    pub fn net_mut(&mut self) -> &mut Mlp {
+        &mut self.net
+    }
+
+    pub fn actions(&self) -> usize {
+        self.net.outputs()
+    }
+
+    /// The first action with the highest Q (as `torch.argmax`).
+    pub fn greedy(&self, obs: &[f32], tape: &mut Tape) -> usize {
+        argmax(self.net.forward(obs, 1, tape))
+    }
+}
+
+/// Index of the first maximum.
+pub fn argmax(xs: &[f32]) -> usize {
+    (0..xs.len()).fold(0, |best, i| if xs[i] > xs[best] { i } else { best })
+}
