@@ -49,16 +49,22 @@ impl Rng {
         }
     }
 
-    /// Fills `out` with standard normal samples (Box-Muller on 53-bit uniforms, `libm` for the
-    /// transcendentals, so every target draws the same numbers).
+    /// Fills `out` with standard normal samples (Marsaglia's polar method on 53-bit uniforms,
+    /// with `libm`'s logarithm, so every target draws the same numbers).
     pub fn fill_normal(&mut self, out: &mut [f32]) {
         for pair in out.chunks_mut(2) {
-            // 1 - u keeps the logarithm's argument in (0, 1].
-            let r = libm::sqrt(-2.0 * libm::log(1.0 - self.unit_f64()));
-            let theta = std::f64::consts::TAU * self.unit_f64();
-            pair[0] = (r * libm::cos(theta)) as f32;
+            let (u, v, s) = loop {
+                let u = 2.0 * self.unit_f64() - 1.0;
+                let v = 2.0 * self.unit_f64() - 1.0;
+                let s = u * u + v * v;
+                if s > 0.0 && s < 1.0 {
+                    break (u, v, s);
+                }
+            };
+            let scale = libm::sqrt(-2.0 * libm::log(s) / s);
+            pair[0] = (u * scale) as f32;
             if let Some(second) = pair.get_mut(1) {
-                *second = (r * libm::sin(theta)) as f32;
+                *second = (v * scale) as f32;
             }
         }
     }

@@ -99,6 +99,22 @@ fn check_mlp(sizes: &[usize], act: Activation, batch: usize, seed: u64) {
 }
 
 #[test]
+fn input_gradient_for_a_column_range_is_that_part_of_the_full_one() {
+    let mut rng = Rng::seed(12);
+    let net = Mlp::new(&[6, 8, 1], Activation::Relu, &mut rng).unwrap();
+    let x = randn(&mut rng, 3 * 6, 1.0);
+    let d_out = randn(&mut rng, 3, 1.0);
+    let mut tape = Tape::default();
+    net.forward(&x, 3, &mut tape);
+    let mut full = vec![0.0; 18];
+    net.backward(&mut tape, &d_out, None, Some(&mut full));
+    let mut part = vec![0.0; 3 * 2];
+    net.backward_cols(&mut tape, &d_out, None, Some((&mut part, 4..6)));
+    let expected: Vec<f32> = full.chunks(6).flat_map(|row| row[4..6].to_vec()).collect();
+    assert_eq!(part, expected);
+}
+
+#[test]
 fn dense_relu_network_gradients_match_finite_differences() {
     check_mlp(&[5, 7, 6, 3], Activation::Relu, 4, 1);
 }
@@ -146,7 +162,9 @@ fn squashed_gaussian_head_gradients_match_finite_differences() {
     // One log σ beyond each clamp: its gradient must be zero there, as the reference's.
     head[a_dim] = LOG_STD_MAX + 0.5;
     head[2 * a_dim + a_dim + 1] = LOG_STD_MIN - 0.5;
-    let eps = randn(&mut rng, batch * a_dim, 1.0);
+    let mut eps = randn(&mut rng, batch * a_dim, 1.0);
+    // σ = e² there: keep u small enough that tanh does not saturate in f32.
+    eps[0] = 0.05;
     let ra = randn(&mut rng, batch * a_dim, 1.0);
     let rl = randn(&mut rng, batch, 1.0);
     let mut actions = vec![0.0; batch * a_dim];

@@ -1,7 +1,10 @@
 //! Learners behind one interface, and the one training loop they all run:
 //! act → step → store → update.
 
+pub mod dqn;
 pub mod q_table;
+pub mod replay;
+pub mod sac;
 
 use serde::{Deserialize, Serialize};
 

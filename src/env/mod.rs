@@ -1,7 +1,9 @@
 //! Environments with Gymnasium's contract: `reset(seed)`, `step(action)` returning
 //! obs/reward/terminated/truncated, and spaces. Time limits are the [`TimeLimit`] wrapper.
 
+pub mod cartpole;
 pub mod maze;
+pub mod pendulum;
 
 use crate::error::{Error, Result};
 use crate::space::Space;

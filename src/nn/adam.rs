@@ -30,11 +30,38 @@ impl Adam {
         let bc2 = 1.0 - libm::pow(self.beta2 as f64, t as f64);
         let step = (self.lr as f64 / bc1) as f32;
         let bc2_sqrt = libm::sqrt(bc2) as f32;
-        let (b1, b2, eps) = (self.beta1, self.beta2, self.eps);
-        for (((p, &g), m), v) in params.iter_mut().zip(grads).zip(&mut self.m).zip(&mut self.v) {
-            *m = b1 * *m + (1.0 - b1) * g;
-            *v = b2 * *v + (1.0 - b2) * g * g;
-            *p -= step * *m / (v.sqrt() / bc2_sqrt + eps);
+        let k = Coefficients { b1: self.beta1, b2: self.beta2, eps: self.eps, step, bc2_sqrt };
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            // SAFETY: the feature was just detected.
+            return unsafe { update_avx512(&k, params, grads, &mut self.m, &mut self.v) };
         }
+        update(&k, params, grads, &mut self.m, &mut self.v);
     }
 }
+
+struct Coefficients {
+    b1: f32,
+    b2: f32,
+    eps: f32,
+    step: f32,
+    bc2_sqrt: f32,
+}
+
+/// The element-wise update; square root and division are exact in IEEE arithmetic, so wider
+/// vectors give the same bits.
+#[inline(always)]
+fn update(k: &Coefficients, params: &mut [f32], grads: &[f32], m: &mut [f32], v: &mut [f32]) {
+    for (((p, &g), m), v) in params.iter_mut().zip(grads).zip(m).zip(v) {
+        *m = k.b1 * *m + (1.0 - k.b1) * g;
+        *v = k.b2 * *v + (1.0 - k.b2) * g * g;
+        *p -= k.step * *m / (v.sqrt() / k.bc2_sqrt + k.eps);
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+unsafe fn update_avx512(k: &Coefficients, params: &mut [f32], grads: &[f32], m: &mut [f32], v: &mut [f32]) {
+    update(k, params, grads, m, v)
+}
+

@@ -9,7 +9,7 @@
 //! stored matrix. B is read in panels of `NR` columns straight from memory when its rows are
 //! contiguous, otherwise packed; A is broadcast one element at a time through its strides.
 
-use std::cell::RefCell;
+use std::cell::{Cell, RefCell};
 
 /// Sums longer than this are split into blocks whose partial sums are added to C in order. The
 /// same on every target, since it fixes the rounding.
@@ -93,6 +93,7 @@ pub fn gemm(m: usize, n: usize, k: usize, a: &[f32], ta: bool, b: &[f32], tb: bo
 #[allow(clippy::too_many_arguments)]
 pub fn gemm_with(kernel: Kernel, m: usize, n: usize, k: usize, a: &[f32], ta: bool, b: &[f32], tb: bool, c: &mut [f32], accumulate: bool) {
     assert!(a.len() >= m * k && b.len() >= k * n && c.len() >= m * n, "gemm: slice shorter than its shape");
+    FLOPS.with(|f| f.set(f.get() + 2 * (m * n * k) as u64));
     if m == 0 || n == 0 {
         return;
     }
@@ -102,11 +103,11 @@ pub fn gemm_with(kernel: Kernel, m: usize, n: usize, k: usize, a: &[f32], ta: bo
         }
         return;
     }
+    let kernel = if kernel.supported() { kernel } else { Kernel::Scalar };
     if n <= DOT_MAX_N && !ta {
-        COLS.with(|cols| dots(m, n, k, a, b, tb, c, accumulate, &mut cols.borrow_mut()));
+        COLS.with(|cols| dots(kernel, m, n, k, a, b, tb, c, accumulate, &mut cols.borrow_mut()));
         return;
     }
-    let kernel = if kernel.supported() { kernel } else { Kernel::Scalar };
     let (rsa, csa) = if ta { (1, m) } else { (k, 1) };
     let (rsb, csb) = if tb { (1, k) } else { (n, 1) };
     let mut p = Problem { m, n, k, a: a.as_ptr(), rsa, csa, b: b.as_ptr(), rsb, csb, c: c.as_mut_ptr(), rsc: n, csc: 1, accumulate };
@@ -115,14 +116,20 @@ pub fn gemm_with(kernel: Kernel, m: usize, n: usize, k: usize, a: &[f32], ta: bo
     if n < kernel.nr() && m > n {
         p = p.transposed();
     }
-    PACK.with(|buf| {
-        let mut buf = buf.borrow_mut();
-        if buf.len() < KC * 32 {
-            buf.resize(KC * 32, 0.0);
+    PACK.with(|bufs| {
+        let mut bufs = bufs.borrow_mut();
+        if bufs.b.len() < KC * MAX_NR {
+            bufs.b.resize(KC * MAX_NR, 0.0);
         }
-        // SAFETY: the assert above bounds every index the problem touches (see `Problem`), and
-        // `kernel` is one this machine supports.
-        unsafe { run(kernel, &p, &mut buf) }
+        // ⌈m/MR⌉·MR < m + MAX_MR rows for every kernel's MR.
+        let a_len = (p.m + MAX_MR) * KC.min(p.k);
+        if bufs.a.len() < a_len {
+            bufs.a.resize(a_len, 0.0);
+        }
+        // SAFETY: the assert above bounds every index the problem touches (see `Problem`),
+        // the buffers hold a packed panel of B and all of A's rows for one block of the sum,
+        // and `kernel` is one this machine supports.
+        unsafe { run(kernel, &p, &mut bufs) }
     });
 }
 
@@ -136,51 +143,201 @@ const DOT_SPLIT: usize = 8;
 
 /// `C (+)= A·op(B)` for a narrow C as `m·n` dot products of A's rows with op(B)'s columns. Each
 /// dot keeps [`DOT_SPLIT`] partial sums (term `kk` goes to sum `kk % DOT_SPLIT`), joined
-/// pairwise; four rows run side by side so their sums overlap in the pipeline.
+/// pairwise. Eight rows advance together so their sums overlap in the pipeline; the wider
+/// instruction sets only change how the partial sums are held, not how they are added.
 #[allow(clippy::too_many_arguments)]
-fn dots(m: usize, n: usize, k: usize, a: &[f32], b: &[f32], tb: bool, c: &mut [f32], accumulate: bool, cols: &mut Vec<f32>) {
+fn dots(kernel: Kernel, m: usize, n: usize, k: usize, a: &[f32], b: &[f32], tb: bool, c: &mut [f32], accumulate: bool, cols: &mut Vec<f32>) {
     let bt: &[f32] = if tb {
         &b[..n * k]
     } else {
-        cols.clear();
-        cols.extend((0..n).flat_map(|j| (0..k).map(move |kk| b[kk * n + j])));
-        cols
-    };
-    const ROWS: usize = 4;
-    let whole = k - k % DOT_SPLIT;
-    let mut i0 = 0;
-    while i0 < m {
-        let rows = ROWS.min(m - i0);
-        for j in 0..n {
-            let col = &bt[j * k..(j + 1) * k];
-            let mut part = [[0f32; DOT_SPLIT]; ROWS];
-            for r in 0..rows {
-                let row = &a[(i0 + r) * k..(i0 + r + 1) * k];
-                for (xs, ys) in row[..whole].chunks_exact(DOT_SPLIT).zip(col[..whole].chunks_exact(DOT_SPLIT)) {
-                    for l in 0..DOT_SPLIT {
-                        part[r][l] += xs[l] * ys[l];
-                    }
-                }
-                for (l, (x, y)) in row[whole..].iter().zip(&col[whole..]).enumerate() {
-                    part[r][l] += x * y;
-                }
-            }
-            for (r, p) in part.iter().enumerate().take(rows) {
-                let s = ((p[0] + p[1]) + (p[2] + p[3])) + ((p[4] + p[5]) + (p[6] + p[7]));
-                let dst = &mut c[(i0 + r) * n + j];
-                *dst = if accumulate { *dst + s } else { s };
+        cols.resize(n * k, 0.0);
+        for (kk, row) in b[..k * n].chunks_exact(n).enumerate() {
+            for (j, &x) in row.iter().enumerate() {
+                cols[j * k + kk] = x;
             }
         }
-        i0 += ROWS;
+        cols
+    };
+    let d = Dots { m, n, k, a: a.as_ptr(), bt: bt.as_ptr(), c: c.as_mut_ptr(), accumulate };
+    // SAFETY: `gemm_with` checked the lengths of `a` and `c`; `bt` holds `n·k` floats; and only
+    // kernels this machine supports reach here.
+    unsafe {
+        match kernel {
+            #[cfg(target_arch = "x86_64")]
+            Kernel::Avx512 | Kernel::Avx => dots_avx(&d),
+            #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+            Kernel::Simd128 => d.run::<Simd128x2>(),
+            _ => d.run::<Scalar8>(),
+        }
     }
 }
 
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+unsafe fn dots_avx(d: &Dots) {
+    unsafe { d.run::<Avx>() }
+}
+
+struct Dots {
+    m: usize,
+    n: usize,
+    k: usize,
+    /// `m × k`, row-major.
+    a: *const f32,
+    /// op(B)'s columns, each contiguous: `n × k`.
+    bt: *const f32,
+    /// `m × n`, row-major.
+    c: *mut f32,
+    accumulate: bool,
+}
+
+impl Dots {
+    /// `S` must have [`DOT_SPLIT`] lanes: lane `l` holds partial sum `l`.
+    #[inline(always)]
+    unsafe fn run<S: Simd>(&self) {
+        debug_assert_eq!(S::LANES, DOT_SPLIT);
+        let mut i0 = 0;
+        while i0 < self.m {
+            unsafe {
+                match (self.m - i0).min(8) {
+                    8 => self.rows::<S, 8>(i0),
+                    7 => self.rows::<S, 7>(i0),
+                    6 => self.rows::<S, 6>(i0),
+                    5 => self.rows::<S, 5>(i0),
+                    4 => self.rows::<S, 4>(i0),
+                    3 => self.rows::<S, 3>(i0),
+                    2 => self.rows::<S, 2>(i0),
+                    _ => self.rows::<S, 1>(i0),
+                }
+            }
+            i0 += 8;
+        }
+    }
+
+    /// Rows `i0..i0 + R` of C, advancing together.
+    #[inline(always)]
+    unsafe fn rows<S: Simd, const R: usize>(&self, i0: usize) {
+        let (n, k) = (self.n, self.k);
+        let whole = k - k % DOT_SPLIT;
+        unsafe {
+            let block = self.a.add(i0 * k);
+            for j in 0..n {
+                let col = self.bt.add(j * k);
+                let mut acc = [S::zero(); R];
+                let mut kk = 0;
+                while kk < whole {
+                    let y = S::load(col.add(kk));
+                    for (r, acc) in acc.iter_mut().enumerate() {
+                        *acc = S::add(*acc, S::mul(S::load(block.add(r * k + kk)), y));
+                    }
+                    kk += DOT_SPLIT;
+                }
+                for (r, acc) in acc.iter().enumerate() {
+                    let mut p = [0f32; DOT_SPLIT];
+                    S::store(p.as_mut_ptr(), *acc);
+                    for (l, kk) in (whole..k).enumerate() {
+                        p[l] += *block.add(r * k + kk) * *col.add(kk);
+                    }
+                    let s = ((p[0] + p[1]) + (p[2] + p[3])) + ((p[4] + p[5]) + (p[6] + p[7]));
+                    let dst = self.c.add((i0 + r) * n + j);
+                    *dst = if self.accumulate { *dst + s } else { s };
+                }
+            }
+        }
+    }
+}
+
+/// Eight scalar lanes, for the portable dot products.
+struct Scalar8;
+
+impl Simd for Scalar8 {
+    type V = [f32; 8];
+    const LANES: usize = 8;
+    #[inline(always)]
+    unsafe fn zero() -> Self::V {
+        [0.0; 8]
+    }
+    #[inline(always)]
+    unsafe fn splat(x: f32) -> Self::V {
+        [x; 8]
+    }
+    #[inline(always)]
+    unsafe fn load(p: *const f32) -> Self::V {
+        unsafe { std::ptr::read_unaligned(p as *const [f32; 8]) }
+    }
+    #[inline(always)]
+    unsafe fn store(p: *mut f32, v: Self::V) {
+        unsafe { std::ptr::write_unaligned(p as *mut [f32; 8], v) }
+    }
+    #[inline(always)]
+    unsafe fn add(a: Self::V, b: Self::V) -> Self::V {
+        std::array::from_fn(|l| a[l] + b[l])
+    }
+    #[inline(always)]
+    unsafe fn mul(a: Self::V, b: Self::V) -> Self::V {
+        std::array::from_fn(|l| a[l] * b[l])
+    }
+}
+
+/// Two simd128 vectors as eight lanes, for the dot products.
+#[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+struct Simd128x2;
+
+#[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+impl Simd for Simd128x2 {
+    type V = [core::arch::wasm32::v128; 2];
+    const LANES: usize = 8;
+    #[inline(always)]
+    unsafe fn zero() -> Self::V {
+        unsafe { [Simd128::zero(), Simd128::zero()] }
+    }
+    #[inline(always)]
+    unsafe fn splat(x: f32) -> Self::V {
+        unsafe { [Simd128::splat(x), Simd128::splat(x)] }
+    }
+    #[inline(always)]
+    unsafe fn load(p: *const f32) -> Self::V {
+        unsafe { [Simd128::load(p), Simd128::load(p.add(4))] }
+    }
+    #[inline(always)]
+    unsafe fn store(p: *mut f32, v: Self::V) {
+        unsafe {
+            Simd128::store(p, v[0]);
+            Simd128::store(p.add(4), v[1]);
+        }
+    }
+    #[inline(always)]
+    unsafe fn add(a: Self::V, b: Self::V) -> Self::V {
+        unsafe { [Simd128::add(a[0], b[0]), Simd128::add(a[1], b[1])] }
+    }
+    #[inline(always)]
+    unsafe fn mul(a: Self::V, b: Self::V) -> Self::V {
+        unsafe { [Simd128::mul(a[0], b[0]), Simd128::mul(a[1], b[1])] }
+    }
+}
+
+/// Floating-point operations (`2·m·n·k` per call) this thread's products have done, so a
+/// benchmark can tell what fraction of the kernel's speed a whole training step reaches.
+pub fn flop_count() -> u64 {
+    FLOPS.with(Cell::get)
+}
+
 thread_local! {
-    /// Packed B panels (at most `KC × 32` floats). One per thread; the crate never shares it.
-    static PACK: RefCell<Vec<f32>> = const { RefCell::new(Vec::new()) };
+    static FLOPS: Cell<u64> = const { Cell::new(0) };
+    /// Packing space. One per thread; the crate never shares it.
+    static PACK: RefCell<Buffers> = const { RefCell::new(Buffers { a: Vec::new(), b: Vec::new() }) };
     /// op(B)'s columns, made contiguous for [`dots`].
     static COLS: RefCell<Vec<f32>> = const { RefCell::new(Vec::new()) };
 }
+
+/// Packed copies of A's rows (`⌈m/MR⌉·MR × KC`) and one panel of B (`KC × NR`).
+struct Buffers {
+    a: Vec<f32>,
+    b: Vec<f32>,
+}
+
+/// Most rows any kernel's tile has.
+const MAX_MR: usize = 8;
 
 /// Element `(i, j)` of A is at `a + i*rsa + j*csa`, and so on; all indices stay below the
 /// lengths `gemm_with` checked.
@@ -221,31 +378,63 @@ impl Problem {
     }
 }
 
-unsafe fn run(kernel: Kernel, p: &Problem, buf: &mut [f32]) {
-    unsafe {
-        match kernel {
-            #[cfg(target_arch = "x86_64")]
-            Kernel::Avx512 => run_avx512(p, buf),
-            #[cfg(target_arch = "x86_64")]
-            Kernel::Avx => run_avx(p, buf),
-            #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
-            Kernel::Simd128 => drive::<Simd128, 4, 2>(p, buf),
-            _ => drive::<Scalar, 4, 8>(p, buf),
+unsafe fn run(kernel: Kernel, p: &Problem, buf: &mut Buffers) {
+    // One row (a batch-1 forward pass) has too few independent sums to hide the adder's latency
+    // in a 2-vector tile: it gets a tile 8 vectors wide when C is wide enough.
+    let shape = match kernel {
+        #[cfg(target_arch = "x86_64")]
+        Kernel::Avx512 if p.m == 1 && p.n >= 128 => &AVX512_ROW,
+        #[cfg(target_arch = "x86_64")]
+        Kernel::Avx512 => &AVX512,
+        #[cfg(target_arch = "x86_64")]
+        Kernel::Avx if p.m == 1 && p.n >= 64 => &AVX_ROW,
+        #[cfg(target_arch = "x86_64")]
+        Kernel::Avx => &AVX,
+        #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+        Kernel::Simd128 if p.m == 1 && p.n >= 32 => &SIMD128_ROW,
+        #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+        Kernel::Simd128 => &SIMD128,
+        _ => &SCALAR,
+    };
+    unsafe { drive(p, buf, shape) }
+}
+
+/// A micro-kernel call on one tile; `TileShape::tiles[r - 1]` does `r` rows.
+type TileFn = unsafe fn(&Tile);
+
+/// One kernel's tile: at most `mr` rows by `nr` columns.
+struct TileShape {
+    mr: usize,
+    nr: usize,
+    tiles: &'static [TileFn],
+}
+
+/// Separate, non-inlined functions per row count, each compiled with its instruction set:
+/// inlined into one loop nest, the eight variants' set-up was hoisted ahead of every call.
+macro_rules! tiles {
+    ($simd:ty, $nv:literal, [$($r:literal),+] $(, $feature:literal)?) => {{
+        $(#[target_feature(enable = $feature)])?
+        #[inline(never)]
+        unsafe fn tile<const R: usize>(t: &Tile) {
+            unsafe { micro::<$simd, R, $nv>(t) }
         }
-    }
+        &[$(tile::<$r> as TileFn),+]
+    }};
 }
 
+static SCALAR: TileShape = TileShape { mr: 4, nr: 8, tiles: tiles!(Scalar, 8, [1, 2, 3, 4]) };
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-unsafe fn run_avx512(p: &Problem, buf: &mut [f32]) {
-    unsafe { drive::<Avx512, 8, 2>(p, buf) }
-}
-
+static AVX: TileShape = TileShape { mr: 6, nr: 16, tiles: tiles!(Avx, 2, [1, 2, 3, 4, 5, 6], "avx") };
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx")]
-unsafe fn run_avx(p: &Problem, buf: &mut [f32]) {
-    unsafe { drive::<Avx, 6, 2>(p, buf) }
-}
+static AVX_ROW: TileShape = TileShape { mr: 1, nr: 64, tiles: tiles!(Avx, 8, [1], "avx") };
+#[cfg(target_arch = "x86_64")]
+static AVX512: TileShape = TileShape { mr: 8, nr: 32, tiles: tiles!(Avx512, 2, [1, 2, 3, 4, 5, 6, 7, 8], "avx512f") };
+#[cfg(target_arch = "x86_64")]
+static AVX512_ROW: TileShape = TileShape { mr: 1, nr: 128, tiles: tiles!(Avx512, 8, [1], "avx512f") };
+#[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+static SIMD128: TileShape = TileShape { mr: 4, nr: 8, tiles: tiles!(Simd128, 2, [1, 2, 3, 4]) };
+#[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+static SIMD128_ROW: TileShape = TileShape { mr: 1, nr: 32, tiles: tiles!(Simd128, 8, [1]) };
 
 /// The few vector operations the micro-kernel needs. `mul` and `add` are separate instructions
 /// on purpose (see the module docs).
@@ -390,33 +579,45 @@ impl Simd for Simd128 {
     }
 }
 
-/// Blocks the problem into `KC`-long sums and `MR×(NV·LANES)` tiles of C.
-#[inline(always)]
-unsafe fn drive<S: Simd, const MR: usize, const NV: usize>(p: &Problem, buf: &mut [f32]) {
-    let nr = NV * S::LANES;
+/// Blocks the problem into `KC`-long sums and tiles of C.
+unsafe fn drive(p: &Problem, bufs: &mut Buffers, shape: &TileShape) {
+    let (mr, nr) = (shape.mr, shape.nr);
+    // A read along a strided sum (a transposed A) touches one cache line per term; when several
+    // panels reuse A, one contiguous copy is cheaper.
+    let pack_a = p.csa != 1 && p.n > nr;
     let mut k0 = 0;
     while k0 < p.k {
         let kc = KC.min(p.k - k0);
         let first = k0 == 0 && !p.accumulate;
+        if pack_a {
+            unsafe { pack_rows(p, k0, kc, mr, &mut bufs.a) };
+        }
         let mut j0 = 0;
         while j0 < p.n {
             let nj = nr.min(p.n - j0);
             let (bp, ldb) = unsafe {
-                if p.csb == 1 && nj == nr {
+                // Reading B in place saves the copy when one row block uses the panel; when
+                // many do, a contiguous copy avoids the cache-set conflicts of B's row stride.
+                if p.csb == 1 && nj == nr && p.m <= mr {
                     (p.b.add(k0 * p.rsb + j0), p.rsb)
                 } else {
-                    pack(p, k0, kc, j0, nj, nr, buf);
-                    (buf.as_ptr(), nr)
+                    pack(p, k0, kc, j0, nj, nr, &mut bufs.b);
+                    (bufs.b.as_ptr(), nr)
                 }
             };
             let mut i0 = 0;
             while i0 < p.m {
-                let mi = MR.min(p.m - i0);
+                let mi = mr.min(p.m - i0);
+                let (a, rsa, csa) = if pack_a {
+                    (unsafe { bufs.a.as_ptr().add(i0 * kc) }, 1, mr)
+                } else {
+                    (unsafe { p.a.add(i0 * p.rsa + k0 * p.csa) }, p.rsa, p.csa)
+                };
                 let t = Tile {
                     kc,
-                    a: unsafe { p.a.add(i0 * p.rsa + k0 * p.csa) },
-                    rsa: p.rsa,
-                    csa: p.csa,
+                    a,
+                    rsa,
+                    csa,
                     b: bp,
                     ldb,
                     c: unsafe { p.c.add(i0 * p.rsc + j0 * p.csc) },
@@ -425,23 +626,34 @@ unsafe fn drive<S: Simd, const MR: usize, const NV: usize>(p: &Problem, buf: &mu
                     nj,
                     first,
                 };
-                unsafe {
-                    match mi {
-                        1 => micro::<S, 1, NV>(&t),
-                        2 => micro::<S, 2, NV>(&t),
-                        3 => micro::<S, 3, NV>(&t),
-                        4 => micro::<S, 4, NV>(&t),
-                        5 => micro::<S, 5, NV>(&t),
-                        6 => micro::<S, 6, NV>(&t),
-                        7 => micro::<S, 7, NV>(&t),
-                        _ => micro::<S, 8, NV>(&t),
-                    }
-                }
-                i0 += MR;
+                unsafe { (shape.tiles[mi - 1])(&t) };
+                i0 += mr;
             }
             j0 += nr;
         }
         k0 += KC;
+    }
+}
+
+/// Copies `A[.., k0..k0+kc]` into blocks of `mr` rows, each stored term by term
+/// (`[kk][r]`), the layout the micro-kernel broadcasts from with `rsa = 1, csa = mr`.
+#[inline(always)]
+unsafe fn pack_rows(p: &Problem, k0: usize, kc: usize, mr: usize, buf: &mut [f32]) {
+    debug_assert!(buf.len() >= p.m.div_ceil(mr) * mr * kc);
+    let dst = buf.as_mut_ptr();
+    unsafe {
+        let mut i0 = 0;
+        while i0 < p.m {
+            let rows = mr.min(p.m - i0);
+            let block = dst.add(i0 * kc);
+            for kk in 0..kc {
+                let src = p.a.add(i0 * p.rsa + (k0 + kk) * p.csa);
+                for r in 0..rows {
+                    *block.add(kk * mr + r) = *src.add(r * p.rsa);
+                }
+            }
+            i0 += mr;
+        }
     }
 }
 
@@ -491,8 +703,8 @@ struct Tile {
     first: bool,
 }
 
-/// Widest tile row any kernel produces (`NV·LANES`).
-const MAX_NR: usize = 32;
+/// Widest tile row any kernel produces (`NV·LANES`; the one-row tiles are the widest).
+const MAX_NR: usize = 128;
 
 #[inline(always)]
 unsafe fn micro<S: Simd, const R: usize, const NV: usize>(t: &Tile) {

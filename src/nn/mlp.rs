@@ -32,11 +32,8 @@ impl Activation {
     /// respect to `x`. ReLU's derivative at 0 is taken as 0, as PyTorch does.
     pub fn backprop(self, y: &[f32], d: &mut [f32]) {
         match self {
-            Activation::Relu => d.iter_mut().zip(y).for_each(|(d, &y)| {
-                if y <= 0.0 {
-                    *d = 0.0
-                }
-            }),
+            // A select rather than a conditional store, so it vectorises.
+            Activation::Relu => d.iter_mut().zip(y).for_each(|(d, &y)| *d = if y > 0.0 { *d } else { 0.0 }),
             Activation::Tanh => d.iter_mut().zip(y).for_each(|(d, &y)| *d *= 1.0 - y * y),
         }
     }
@@ -178,12 +175,14 @@ impl Mlp {
             let (w, b, i, o) = self.layer(l);
             let (before, after) = tape.outs.split_at_mut(l + 1);
             let (x, y) = (&before[l], &mut after[0]);
+            gemm(batch, o, i, x, false, &self.params[w..b], false, y, false);
+            let bias = &self.params[b..b + o];
+            let hidden = l + 1 < self.layers();
             for row in y.chunks_exact_mut(o) {
-                row.copy_from_slice(&self.params[b..b + o]);
-            }
-            gemm(batch, o, i, x, false, &self.params[w..b], false, y, true);
-            if l + 1 < self.layers() {
-                self.activation.apply(y);
+                row.iter_mut().zip(bias).for_each(|(y, b)| *y += b);
+                if hidden {
+                    self.activation.apply(row);
+                }
             }
         }
         tape.output()
@@ -192,12 +191,18 @@ impl Mlp {
     /// Backward pass for the forward pass on `tape`, given `d_out = ∂L/∂output`
     /// (`batch × outputs`). Adds `∂L/∂params` into `grads` when given and writes `∂L/∂input`
     /// into `d_in` when given (skipping the work for whichever is `None`).
-    pub fn backward(&self, tape: &mut Tape, d_out: &[f32], mut grads: Option<&mut [f32]>, d_in: Option<&mut [f32]>) {
+    pub fn backward(&self, tape: &mut Tape, d_out: &[f32], grads: Option<&mut [f32]>, d_in: Option<&mut [f32]>) {
+        let cols = 0..self.inputs();
+        self.backward_cols(tape, d_out, grads, d_in.map(|d| (d, cols)))
+    }
+
+    /// [`Mlp::backward`] computing `∂L/∂input` only for the input columns `cols`, written
+    /// `batch × cols.len()` (a critic's action gradient without its observation part).
+    pub fn backward_cols(&self, tape: &mut Tape, d_out: &[f32], mut grads: Option<&mut [f32]>, mut d_in: Option<(&mut [f32], std::ops::Range<usize>)>) {
         let batch = tape.batch;
         let Tape { outs, delta, delta_prev, .. } = tape;
         delta.clear();
         delta.extend_from_slice(&d_out[..batch * self.outputs()]);
-        let want_input = d_in.is_some();
         for l in (0..self.layers()).rev() {
             let (w, b, i, o) = self.layer(l);
             if l + 1 < self.layers() {
@@ -210,14 +215,14 @@ impl Mlp {
                     gb.iter_mut().zip(row).for_each(|(g, d)| *g += d);
                 }
             }
-            if l > 0 || want_input {
+            if l > 0 {
                 delta_prev.resize(batch * i, 0.0);
                 gemm(batch, i, o, delta, false, &self.params[w..b], true, delta_prev, false);
                 std::mem::swap(delta, delta_prev);
+            } else if let Some((d_in, cols)) = d_in.take() {
+                let rows = &self.params[w + cols.start * o..w + cols.end * o];
+                gemm(batch, cols.len(), o, delta, false, rows, true, d_in, false);
             }
-        }
-        if let Some(d_in) = d_in {
-            d_in[..delta.len()].copy_from_slice(delta);
         }
     }
 }

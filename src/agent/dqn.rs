@@ -1,0 +1,301 @@
+//! Deep Q-learning for discrete actions, as CleanRL's `dqn.py`: an ε-greedy behaviour policy
+//! with ε falling linearly from `start_e` to `end_e` over `exploration_fraction ·
+//! total_timesteps` steps, a replay buffer, a target network refreshed every
+//! `target_network_frequency` steps (blended by τ; τ = 1 copies), and an MSE loss on
+//! `r + γ·(1 − terminated)·max_a Q_target(s', a)` — time-limit truncations still bootstrap.
+//! The global step counts from 0 and training happens on steps `> learning_starts` that are
+//! multiples of `train_frequency`, as in CleanRL.
+
+use serde::{Deserialize, Serialize};
+
+use crate::agent::replay::{Batch, ReplayBuffer};
+use crate::agent::sac::{check_obs, check_size};
+use crate::agent::{Agent, Transition};
+use crate::error::{Error, Result, check_range};
+use crate::nn::mlp::{Mlp, MlpData};
+use crate::nn::nets::argmax;
+use crate::nn::{Adam, QNet, Tape, loss, polyak};
+use crate::rng::Rng;
+use crate::space::Space;
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct DqnConfig {
+    /// Hidden layer sizes. Default `[120, 84]` (CleanRL's).
+    pub hidden: Vec<usize>,
+    /// Adam step size. Default 2.5e-4.
+    pub learning_rate: f64,
+    /// Replay capacity. Default 10,000.
+    pub buffer_size: usize,
+    /// Discount γ. Default 0.99.
+    pub gamma: f64,
+    /// Target blend on each refresh (1 = copy). Default 1.
+    pub tau: f64,
+    /// Steps between target refreshes. Default 500.
+    pub target_network_frequency: usize,
+    /// Minibatch size. Default 128.
+    pub batch_size: usize,
+    /// ε at step 0. Default 1.
+    pub start_e: f64,
+    /// ε after the decay. Default 0.05.
+    pub end_e: f64,
+    /// Fraction of `total_timesteps` over which ε falls. Default 0.5.
+    pub exploration_fraction: f64,
+    /// The run length ε's schedule is laid out over. Default 500,000.
+    pub total_timesteps: usize,
+    /// Steps before training starts. Default 10,000.
+    pub learning_starts: usize,
+    /// Steps between training rounds. Default 10.
+    pub train_frequency: usize,
+    /// Gradient steps per training round. Default 1 (CleanRL's; SB3 allows more).
+    pub gradient_steps: usize,
+}
+
+impl Default for DqnConfig {
+    fn default() -> Self {
+        DqnConfig {
+            hidden: vec![120, 84],
+            learning_rate: 2.5e-4,
+            buffer_size: 10_000,
+            gamma: 0.99,
+            tau: 1.0,
+            target_network_frequency: 500,
+            batch_size: 128,
+            start_e: 1.0,
+            end_e: 0.05,
+            exploration_fraction: 0.5,
+            total_timesteps: 500_000,
+            learning_starts: 10_000,
+            train_frequency: 10,
+            gradient_steps: 1,
+        }
+    }
+}
+
+impl DqnConfig {
+    /// Shorter schedule for CartPole that still reaches CleanRL's returns: training from step
+    /// 1,000, every step, ε decaying over 10,000 steps (of a 50,000-step run).
+    pub fn cartpole() -> Self {
+        DqnConfig { total_timesteps: 50_000, exploration_fraction: 0.2, learning_starts: 1_000, train_frequency: 1, learning_rate: 1e-3, ..Self::default() }
+    }
+
+    /// `cleanrl` (the default) or `cartpole`.
+    pub fn preset(name: &str) -> Result<Self> {
+        match name {
+            "cleanrl" => Ok(Self::default()),
+            "cartpole" => Ok(Self::cartpole()),
+            other => Err(Error::config("preset", format!("unknown DQN preset '{other}' (known: cleanrl, cartpole)"))),
+        }
+    }
+
+    pub fn validate(&self) -> Result<()> {
+        crate::nn::mlp::check_sizes("hidden", &[1].iter().chain(&self.hidden).copied().collect::<Vec<_>>())?;
+        check_range("learning_rate", self.learning_rate, 0.0, 1.0)?;
+        if self.learning_rate == 0.0 {
+            return Err(Error::config("learning_rate", "must be positive"));
+        }
+        check_size("buffer_size", self.buffer_size)?;
+        check_size("batch_size", self.batch_size)?;
+        if self.batch_size > self.buffer_size {
+            return Err(Error::config("batch_size", format!("{} is larger than the replay capacity buffer_size = {}", self.batch_size, self.buffer_size)));
+        }
+        check_range("gamma", self.gamma, 0.0, 1.0)?;
+        check_range("tau", self.tau, 0.0, 1.0)?;
+        check_size("target_network_frequency", self.target_network_frequency)?;
+        check_range("start_e", self.start_e, 0.0, 1.0)?;
+        check_range("end_e", self.end_e, 0.0, 1.0)?;
+        check_range("exploration_fraction", self.exploration_fraction, 0.0, 1.0)?;
+        check_size("total_timesteps", self.total_timesteps)?;
+        check_size("train_frequency", self.train_frequency)?;
+        check_size("gradient_steps", self.gradient_steps)
+    }
+
+    /// CleanRL's `linear_schedule`: ε at global step `t`.
+    pub fn epsilon(&self, t: u64) -> f64 {
+        let duration = self.exploration_fraction * self.total_timesteps as f64;
+        if duration <= 0.0 {
+            return self.end_e;
+        }
+        let slope = (self.end_e - self.start_e) / duration;
+        (slope * t as f64 + self.start_e).max(self.end_e)
+    }
+}
+
+/// What the last gradient step measured.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct DqnStats {
+    pub loss: f32,
+    /// Mean Q of the batch's taken actions.
+    pub mean_q: f32,
+}
+
+#[derive(Clone, Debug, Default)]
+struct Workspace {
+    batch: Batch,
+    actions: Vec<usize>,
+    tape: Tape,
+    tape_target: Tape,
+    tape_act: Tape,
+    y: Vec<f32>,
+    dq: Vec<f32>,
+    grads: Vec<f32>,
+}
+
+#[derive(Clone, Debug)]
+pub struct Dqn {
+    config: DqnConfig,
+    obs_dim: usize,
+    q: QNet,
+    target: QNet,
+    opt: Adam,
+    buffer: ReplayBuffer,
+    /// ε draws and random actions.
+    rng_explore: Rng,
+    rng_replay: Rng,
+    steps: u64,
+    updates: u64,
+    stats: DqnStats,
+    ws: Workspace,
+}
+
+impl Dqn {
+    pub fn new(observation_space: &Space, action_space: &Space, config: DqnConfig, seed: u64) -> Result<Dqn> {
+        config.validate()?;
+        let obs_dim = match observation_space {
+            Space::Box { low, .. } if !low.is_empty() => low.len(),
+            _ => return Err(Error::config("observation_space", "DQN needs a non-empty box of observations")),
+        };
+        let actions = match action_space {
+            Space::Discrete { n } if *n >= 1 => *n,
+            _ => return Err(Error::config("action_space", "DQN needs discrete actions: use SAC for continuous ones")),
+        };
+        let mut rng = Rng::seed(seed);
+        let q = QNet::new(obs_dim, actions, &config.hidden, &mut Rng::seed(rng.next_seed()))?;
+        Ok(Dqn {
+            obs_dim,
+            opt: Adam::new(q.net().params().len(), config.learning_rate as f32),
+            target: q.clone(),
+            q,
+            buffer: ReplayBuffer::new(config.buffer_size, obs_dim, 1)?,
+            rng_explore: Rng::seed(rng.next_seed()),
+            rng_replay: Rng::seed(rng.next_seed()),
+            steps: 0,
+            updates: 0,
+            stats: DqnStats::default(),
+            ws: Workspace::default(),
+            config,
+        })
+    }
+
+    pub fn config(&self) -> &DqnConfig {
+        &self.config
+    }
+
+    pub fn q_net(&self) -> &QNet {
+        &self.q
+    }
+
+    pub fn buffer(&self) -> &ReplayBuffer {
+        &self.buffer
+    }
+
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    pub fn updates(&self) -> u64 {
+        self.updates
+    }
+
+    pub fn stats(&self) -> &DqnStats {
+        &self.stats
+    }
+
+    /// ε for the next action.
+    pub fn epsilon(&self) -> f64 {
+        self.config.epsilon(self.steps)
+    }
+
+    /// Q-values of one observation.
+    pub fn q_values(&mut self, obs: &[f32]) -> Result<Vec<f32>> {
+        check_obs("observation", obs, self.obs_dim)?;
+        Ok(self.q.net().forward(obs, 1, &mut self.ws.tape_act).to_vec())
+    }
+
+    /// Replaces the Q-network (and its target) after loading a policy file; same shape only.
+    pub fn set_q_net(&mut self, data: &MlpData) -> Result<()> {
+        let net = Mlp::from_data(data)?;
+        if net.sizes() != self.q.net().sizes() {
+            return Err(Error::ShapeMismatch { what: "Q-network", expected: format!("{:?}", self.q.net().sizes()), got: format!("{:?}", net.sizes()) });
+        }
+        self.opt = Adam::new(net.params().len(), self.config.learning_rate as f32);
+        self.q = QNet::from_mlp(net);
+        self.target = self.q.clone();
+        Ok(())
+    }
+
+    /// One gradient step on a replay batch.
+    pub fn update(&mut self) -> Result<()> {
+        let b = self.config.batch_size;
+        let ws = &mut self.ws;
+        self.buffer.sample(b, &mut self.rng_replay, &mut ws.batch)?;
+        ws.actions.clear();
+        ws.actions.extend(ws.batch.actions.iter().map(|&a| a as usize));
+        let n = self.q.actions();
+        let next = self.target.net().forward(&ws.batch.next_obs, b, &mut ws.tape_target);
+        let gamma = self.config.gamma as f32;
+        ws.y.clear();
+        ws.y.extend(next.chunks_exact(n).enumerate().map(|(i, row)| {
+            let best = row[argmax(row)];
+            ws.batch.rewards[i] + gamma * best * (1.0 - ws.batch.terminated[i])
+        }));
+        let q = self.q.net().forward(&ws.batch.obs, b, &mut ws.tape);
+        ws.dq.resize(q.len(), 0.0);
+        self.stats.mean_q = ws.actions.iter().enumerate().map(|(i, &a)| q[i * n + a]).sum::<f32>() / b as f32;
+        self.stats.loss = loss::gathered_mse(q, &ws.actions, &ws.y, &mut ws.dq);
+        ws.grads.clear();
+        ws.grads.resize(self.q.net().params().len(), 0.0);
+        self.q.net().backward(&mut ws.tape, &ws.dq, Some(&mut ws.grads), None);
+        self.opt.step(self.q.net_mut().params_mut(), &ws.grads);
+        self.updates += 1;
+        Ok(())
+    }
+}
+
+impl Agent for Dqn {
+    type Obs = Vec<f32>;
+    type Action = usize;
+
+    fn act(&mut self, obs: &Vec<f32>, explore: bool) -> Result<usize> {
+        check_obs("observation", obs, self.obs_dim)?;
+        if explore && self.rng_explore.unit_f64() < self.epsilon() {
+            return Ok(self.rng_explore.below(self.q.actions()));
+        }
+        Ok(self.q.greedy(obs, &mut self.ws.tape_act))
+    }
+
+    fn observe(&mut self, t: &Transition<'_, Vec<f32>, usize>) -> Result<()> {
+        check_obs("observation", t.obs, self.obs_dim)?;
+        check_obs("next observation", t.next_obs, self.obs_dim)?;
+        if *t.action >= self.q.actions() {
+            return Err(Error::InvalidAction(format!("{} is not in 0..{}", t.action, self.q.actions())));
+        }
+        if !t.reward.is_finite() {
+            return Err(Error::InvalidAction(format!("reward must be a finite number, got {}", t.reward)));
+        }
+        self.buffer.push(t.obs, &[*t.action as f32], t.reward as f32, t.next_obs, t.terminated)?;
+        let step = self.steps;
+        self.steps += 1;
+        if step > self.config.learning_starts as u64 {
+            if step % self.config.train_frequency as u64 == 0 {
+                for _ in 0..self.config.gradient_steps {
+                    self.update()?;
+                }
+            }
+            if step % self.config.target_network_frequency as u64 == 0 {
+                polyak(self.target.net_mut().params_mut(), self.q.net().params(), self.config.tau as f32);
+            }
+        }
+        Ok(())
+    }
+}

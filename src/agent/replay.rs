@@ -1,0 +1,137 @@
+//! Experience replay of fixed capacity: a ring that overwrites its oldest transition once full
+//! and never holds more than `capacity` (memory is reserved as it fills, not up front, so a
+//! million-step buffer costs nothing until it is used).
+
+use crate::error::{Error, Result};
+use crate::rng::Rng;
+
+#[derive(Clone, Debug)]
+pub struct ReplayBuffer {
+    capacity: usize,
+    obs_dim: usize,
+    act_dim: usize,
+    len: usize,
+    /// Slot the next transition goes to.
+    next: usize,
+    obs: Vec<f32>,
+    actions: Vec<f32>,
+    rewards: Vec<f32>,
+    next_obs: Vec<f32>,
+    /// 1 where the transition ended the MDP (no bootstrap), 0 otherwise (time limits included).
+    terminated: Vec<f32>,
+}
+
+/// A sampled minibatch, row-major, reused between samples.
+#[derive(Clone, Debug, Default)]
+pub struct Batch {
+    pub size: usize,
+    pub obs: Vec<f32>,
+    pub actions: Vec<f32>,
+    pub rewards: Vec<f32>,
+    pub next_obs: Vec<f32>,
+    pub terminated: Vec<f32>,
+}
+
+/// Grows `v` towards `limit` elements in steps that double, but never past `limit`.
+fn reserve_towards(v: &mut Vec<f32>, extra: usize, limit: usize) {
+    if v.len() + extra > v.capacity() {
+        let target = (v.capacity() * 2).max(v.len() + extra).max(1024).min(limit);
+        v.reserve_exact(target - v.len());
+    }
+}
+
+impl ReplayBuffer {
+    pub fn new(capacity: usize, obs_dim: usize, act_dim: usize) -> Result<ReplayBuffer> {
+        if capacity == 0 {
+            return Err(Error::config("buffer_size", "must be at least 1"));
+        }
+        if obs_dim == 0 || act_dim == 0 {
+            return Err(Error::config("replay", format!("observation and action sizes must be at least 1, got {obs_dim} and {act_dim}")));
+        }
+        Ok(ReplayBuffer {
+            capacity,
+            obs_dim,
+            act_dim,
+            len: 0,
+            next: 0,
+            obs: Vec::new(),
+            actions: Vec::new(),
+            rewards: Vec::new(),
+            next_obs: Vec::new(),
+            terminated: Vec::new(),
+        })
+    }
+
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    pub fn capacity(&self) -> usize {
+        self.capacity
+    }
+
+    pub fn push(&mut self, obs: &[f32], action: &[f32], reward: f32, next_obs: &[f32], terminated: bool) -> Result<()> {
+        let check = |what: &'static str, got: usize, want: usize| {
+            if got == want { Ok(()) } else { Err(Error::ShapeMismatch { what, expected: want.to_string(), got: got.to_string() }) }
+        };
+        check("observation", obs.len(), self.obs_dim)?;
+        check("next observation", next_obs.len(), self.obs_dim)?;
+        check("action", action.len(), self.act_dim)?;
+        let (o, a) = (self.obs_dim, self.act_dim);
+        let done = if terminated { 1.0 } else { 0.0 };
+        if self.len < self.capacity {
+            reserve_towards(&mut self.obs, o, self.capacity * o);
+            reserve_towards(&mut self.next_obs, o, self.capacity * o);
+            reserve_towards(&mut self.actions, a, self.capacity * a);
+            reserve_towards(&mut self.rewards, 1, self.capacity);
+            reserve_towards(&mut self.terminated, 1, self.capacity);
+            self.obs.extend_from_slice(obs);
+            self.next_obs.extend_from_slice(next_obs);
+            self.actions.extend_from_slice(action);
+            self.rewards.push(reward);
+            self.terminated.push(done);
+            self.len += 1;
+        } else {
+            let i = self.next;
+            self.obs[i * o..(i + 1) * o].copy_from_slice(obs);
+            self.next_obs[i * o..(i + 1) * o].copy_from_slice(next_obs);
+            self.actions[i * a..(i + 1) * a].copy_from_slice(action);
+            self.rewards[i] = reward;
+            self.terminated[i] = done;
+        }
+        self.next = (self.next + 1) % self.capacity;
+        Ok(())
+    }
+
+    /// `size` transitions drawn uniformly with replacement (as SB3's `ReplayBuffer.sample`).
+    pub fn sample(&self, size: usize, rng: &mut Rng, out: &mut Batch) -> Result<()> {
+        if self.len == 0 {
+            return Err(Error::config("replay", "cannot sample from an empty replay buffer"));
+        }
+        let (o, a) = (self.obs_dim, self.act_dim);
+        out.size = size;
+        out.obs.clear();
+        out.next_obs.clear();
+        out.actions.clear();
+        out.rewards.clear();
+        out.terminated.clear();
+        for _ in 0..size {
+            let i = rng.below(self.len);
+            out.obs.extend_from_slice(&self.obs[i * o..(i + 1) * o]);
+            out.next_obs.extend_from_slice(&self.next_obs[i * o..(i + 1) * o]);
+            out.actions.extend_from_slice(&self.actions[i * a..(i + 1) * a]);
+            out.rewards.push(self.rewards[i]);
+            out.terminated.push(self.terminated[i]);
+        }
+        Ok(())
+    }
+
+    /// Floats reserved, for tests that check the buffer does not grow past its capacity.
+    pub fn reserved_floats(&self) -> usize {
+        self.obs.capacity() + self.next_obs.capacity() + self.actions.capacity() + self.rewards.capacity() + self.terminated.capacity()
+    }
+}

@@ -1,0 +1,402 @@
+//! The deep learners' lab: a SAC agent on Pendulum or a DQN agent on CartPole, trained step by
+//! step (so a page can draw between calls), with its episode history, greedy evaluation and
+//! policy export/import.
+
+use serde::{Deserialize, Serialize};
+
+use crate::agent::dqn::{Dqn, DqnConfig};
+use crate::agent::sac::{Sac, SacConfig};
+use crate::agent::{Agent, EpisodeStats, Mode, Runner, run_episode};
+use crate::env::cartpole::{self, CartPole};
+use crate::env::pendulum::{self, Pendulum};
+use crate::env::{Env, TimeLimit};
+use crate::error::{Error, Result};
+use crate::nn::mlp::MlpData;
+use crate::nn::nets::ActorData;
+use crate::policy::{self, Expect};
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum DeepTask {
+    /// Gymnasium's `Pendulum-v1` (continuous torque). The default.
+    #[default]
+    Pendulum,
+    /// Gymnasium's `CartPole-v1` (push left or right).
+    Cartpole,
+}
+
+impl DeepTask {
+    pub fn name(self) -> &'static str {
+        match self {
+            DeepTask::Pendulum => "pendulum",
+            DeepTask::Cartpole => "cartpole",
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Algo {
+    Sac,
+    Dqn,
+}
+
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct DeepLabConfig {
+    /// Default [`DeepTask::Pendulum`].
+    pub task: DeepTask,
+    /// The learner; `None` picks the one the task's actions call for (SAC for Pendulum, DQN
+    /// for CartPole). Default `None`.
+    pub algo: Option<Algo>,
+    /// A named preset for the learner (SAC: `sb3`, `paper`, `pendulum`, `browser`; DQN:
+    /// `cleanrl`, `cartpole`), used when `sac`/`dqn` is absent. Default: `browser` for SAC,
+    /// `cartpole` for DQN.
+    pub preset: Option<String>,
+    /// SAC's settings in full (missing fields take SB3's defaults); overrides `preset`.
+    pub sac: Option<SacConfig>,
+    /// DQN's settings in full (missing fields take CleanRL's defaults); overrides `preset`.
+    pub dqn: Option<DqnConfig>,
+    /// Time limit per episode. Default: the task's registered one (200 / 500).
+    pub max_steps: Option<usize>,
+    /// Seeds the learner and the training environment. Default 0.
+    pub seed: u64,
+}
+
+impl DeepLabConfig {
+    pub fn from_json(json: &str) -> Result<Self> {
+        serde_json::from_str(json).map_err(|e| Error::config("config", e.to_string()))
+    }
+}
+
+/// SAC for Pendulum at a size that trains quickly in a browser: RL Zoo's Pendulum settings
+/// (SB3's defaults, lr 1e-3) with (64, 64) networks.
+pub fn browser_sac() -> SacConfig {
+    SacConfig { hidden: vec![64, 64], ..SacConfig::pendulum() }
+}
+
+fn sac_config(config: &DeepLabConfig) -> Result<SacConfig> {
+    match (&config.sac, config.preset.as_deref()) {
+        (Some(sac), _) => Ok(sac.clone()),
+        (None, None | Some("browser")) => Ok(browser_sac()),
+        (None, Some(name)) => SacConfig::preset(name),
+    }
+}
+
+fn dqn_config(config: &DeepLabConfig) -> Result<DqnConfig> {
+    match (&config.dqn, config.preset.as_deref()) {
+        (Some(dqn), _) => Ok(dqn.clone()),
+        (None, None) => Ok(DqnConfig::cartpole()),
+        (None, Some(name)) => DqnConfig::preset(name),
+    }
+}
+
+/// One finished training episode.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DeepEpisode {
+    /// 1-based.
+    pub episode: usize,
+    pub steps: usize,
+    pub total_reward: f64,
+    pub terminated: bool,
+    /// Environment steps taken in training when it ended.
+    pub end_step: u64,
+}
+
+/// The learner's latest training figures, for plots.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct LearnerStats {
+    pub updates: u64,
+    /// SAC's critic loss or DQN's TD loss, at the last gradient step.
+    pub loss: f32,
+    /// SAC's policy loss.
+    pub actor_loss: Option<f32>,
+    /// SAC's temperature.
+    pub alpha: Option<f32>,
+    /// SAC's entropy estimate.
+    pub entropy: Option<f32>,
+    /// DQN's current ε.
+    pub epsilon: Option<f64>,
+    pub mean_q: f32,
+}
+
+/// What one `advance` call did, and where training stands.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct DeepAdvance {
+    pub steps: usize,
+    pub episodes_finished: usize,
+    pub total_steps: u64,
+    /// Steps and return of the running episode.
+    pub episode_steps: usize,
+    pub episode_return: f64,
+    /// Return of the last finished training episode.
+    pub last_return: Option<f64>,
+    /// Mean return of the last (up to) 10 training episodes.
+    pub recent_mean: Option<f64>,
+    /// Set when a greedy (watch) episode ended during the call.
+    pub greedy_episode: Option<EpisodeStats>,
+    pub learner: LearnerStats,
+}
+
+/// The parts every learner shares in the lab.
+trait Learner: Agent<Obs = Vec<f32>> {
+    fn learner_stats(&self) -> LearnerStats;
+    fn export(&self, task: &str) -> String;
+    fn import(&mut self, task: &str, json: &str) -> Result<()>;
+    fn train_updates(&mut self, n: usize) -> Result<()>;
+}
+
+impl Learner for Sac {
+    fn learner_stats(&self) -> LearnerStats {
+        let s = self.stats();
+        LearnerStats {
+            updates: self.updates(),
+            loss: s.critic_loss,
+            actor_loss: Some(s.actor_loss),
+            alpha: Some(self.alpha()),
+            entropy: Some(s.entropy),
+            epsilon: None,
+            mean_q: s.mean_q,
+        }
+    }
+
+    fn export(&self, task: &str) -> String {
+        policy::to_json(task, "sac-actor", &self.actor().shape(), &self.actor().to_data())
+    }
+
+    fn import(&mut self, task: &str, json: &str) -> Result<()> {
+        let shape = self.actor().shape();
+        let data: ActorData = policy::from_json(json, &Expect { task, kind: "sac-actor", shape: &shape })?;
+        self.set_actor(&data)
+    }
+
+    fn train_updates(&mut self, n: usize) -> Result<()> {
+        (0..n).try_for_each(|_| self.update())
+    }
+}
+
+impl Learner for Dqn {
+    fn learner_stats(&self) -> LearnerStats {
+        let s = self.stats();
+        LearnerStats { updates: self.updates(), loss: s.loss, actor_loss: None, alpha: None, entropy: None, epsilon: Some(self.epsilon()), mean_q: s.mean_q }
+    }
+
+    fn export(&self, task: &str) -> String {
+        policy::to_json(task, "dqn-qnet", self.q_net().net().sizes(), &self.q_net().net().to_data())
+    }
+
+    fn import(&mut self, task: &str, json: &str) -> Result<()> {
+        let shape = self.q_net().net().sizes().to_vec();
+        let data: MlpData = policy::from_json(json, &Expect { task, kind: "dqn-qnet", shape: &shape })?;
+        self.set_q_net(&data)
+    }
+
+    fn train_updates(&mut self, n: usize) -> Result<()> {
+        (0..n).try_for_each(|_| self.update())
+    }
+}
+
+/// An environment, its learner, the running episode and the history.
+#[derive(Clone, Debug)]
+struct Trainer<E: Env<Obs = Vec<f32>>, A> {
+    env: E,
+    eval_env: E,
+    agent: A,
+    runner: Runner<Vec<f32>>,
+    mode: Mode,
+    history: Vec<DeepEpisode>,
+    total_steps: u64,
+}
+
+impl<E, A> Trainer<E, A>
+where
+    E: Env<Obs = Vec<f32>> + Clone,
+    A: Learner<Action = E::Action>,
+{
+    fn new(env: E, agent: A) -> Self {
+        Trainer { eval_env: env.clone(), env, agent, runner: Runner::default(), mode: Mode::Train, history: Vec::new(), total_steps: 0 }
+    }
+
+    fn advance(&mut self, steps: usize, mode: Mode) -> Result<DeepAdvance> {
+        if mode != self.mode {
+            self.runner.abandon();
+            self.mode = mode;
+        }
+        let mut done = DeepAdvance::default();
+        for _ in 0..steps {
+            let ended = self.runner.step(&mut self.env, &mut self.agent, mode, None)?;
+            done.steps += 1;
+            if mode == Mode::Train {
+                self.total_steps += 1;
+            }
+            if let Some(stats) = ended {
+                if mode == Mode::Train {
+                    self.history.push(DeepEpisode {
+                        episode: self.history.len() + 1,
+                        steps: stats.steps,
+                        total_reward: stats.total_reward,
+                        terminated: stats.terminated,
+                        end_step: self.total_steps,
+                    });
+                    done.episodes_finished += 1;
+                } else {
+                    done.greedy_episode = Some(stats);
+                    break;
+                }
+            }
+        }
+        done.total_steps = self.total_steps;
+        done.episode_steps = self.runner.current().steps;
+        done.episode_return = self.runner.current().total_reward;
+        done.last_return = self.history.last().map(|e| e.total_reward);
+        let recent = &self.history[self.history.len().saturating_sub(10)..];
+        done.recent_mean = (!recent.is_empty()).then(|| recent.iter().map(|e| e.total_reward).sum::<f64>() / recent.len() as f64);
+        done.learner = self.agent.learner_stats();
+        Ok(done)
+    }
+
+    /// Greedy episodes on a separate environment, seeded `seed, seed + 1, …`; the training
+    /// episode and the learner's random streams are untouched.
+    fn evaluate(&mut self, episodes: usize, seed: u64) -> Result<Vec<f64>> {
+        (0..episodes as u64).map(|i| Ok(run_episode(&mut self.eval_env, &mut self.agent, Mode::Greedy, Some(seed + i))?.total_reward)).collect()
+    }
+}
+
+#[derive(Clone, Debug)]
+enum Session {
+    SacPendulum(Trainer<TimeLimit<Pendulum>, Sac>),
+    DqnCartPole(Trainer<TimeLimit<CartPole>, Dqn>),
+}
+
+/// Runs `$body` with `$t` bound to whichever trainer the session holds.
+macro_rules! with_trainer {
+    ($session:expr, $t:ident => $body:expr) => {
+        match $session {
+            Session::SacPendulum($t) => $body,
+            Session::DqnCartPole($t) => $body,
+        }
+    };
+}
+
+#[derive(Clone, Debug)]
+pub struct DeepLab {
+    config: DeepLabConfig,
+    session: Session,
+}
+
+impl DeepLab {
+    pub fn new(config: DeepLabConfig) -> Result<DeepLab> {
+        let task = config.task;
+        let algo = config.algo.unwrap_or(match task {
+            DeepTask::Pendulum => Algo::Sac,
+            DeepTask::Cartpole => Algo::Dqn,
+        });
+        let mut seeds = crate::rng::Rng::seed(config.seed);
+        let (env_seed, agent_seed) = (seeds.next_seed(), seeds.next_seed());
+        let session = match (task, algo) {
+            (DeepTask::Pendulum, Algo::Sac) => {
+                let env = TimeLimit::new(Pendulum::new(env_seed), config.max_steps.unwrap_or(pendulum::EPISODE_STEPS))?;
+                let agent = Sac::new(&env.observation_space(), &env.action_space(), sac_config(&config)?, agent_seed)?;
+                Session::SacPendulum(Trainer::new(env, agent))
+            }
+            (DeepTask::Cartpole, Algo::Dqn) => {
+                let env = TimeLimit::new(CartPole::new(env_seed), config.max_steps.unwrap_or(cartpole::EPISODE_STEPS))?;
+                let agent = Dqn::new(&env.observation_space(), &env.action_space(), dqn_config(&config)?, agent_seed)?;
+                Session::DqnCartPole(Trainer::new(env, agent))
+            }
+            (DeepTask::Pendulum, Algo::Dqn) => return Err(Error::config("algo", "DQN needs discrete actions; Pendulum's torque is continuous: use SAC")),
+            (DeepTask::Cartpole, Algo::Sac) => return Err(Error::config("algo", "SAC needs continuous actions; CartPole's are discrete: use DQN")),
+        };
+        Ok(DeepLab { config, session })
+    }
+
+    pub fn config(&self) -> &DeepLabConfig {
+        &self.config
+    }
+
+    pub fn task(&self) -> DeepTask {
+        self.config.task
+    }
+
+    pub fn algo(&self) -> Algo {
+        match self.session {
+            Session::SacPendulum(_) => Algo::Sac,
+            Session::DqnCartPole(_) => Algo::Dqn,
+        }
+    }
+
+    /// Runs up to `steps` environment steps: training (`Mode::Train`), or watching the greedy
+    /// policy (`Mode::Greedy`, which learns nothing and stops when its episode ends).
+    /// Switching mode abandons the running episode.
+    pub fn advance(&mut self, steps: usize, mode: Mode) -> Result<DeepAdvance> {
+        with_trainer!(&mut self.session, t => t.advance(steps, mode))
+    }
+
+    /// Runs `n` extra gradient steps on the replay buffer without stepping the environment.
+    pub fn train_updates(&mut self, n: usize) -> Result<()> {
+        with_trainer!(&mut self.session, t => t.agent.train_updates(n))
+    }
+
+    /// Returns of `episodes` greedy episodes on a fresh environment seeded `seed, seed + 1, …`.
+    pub fn evaluate(&mut self, episodes: usize, seed: u64) -> Result<Vec<f64>> {
+        with_trainer!(&mut self.session, t => t.evaluate(episodes, seed))
+    }
+
+    pub fn history(&self) -> &[DeepEpisode] {
+        with_trainer!(&self.session, t => &t.history)
+    }
+
+    pub fn total_steps(&self) -> u64 {
+        with_trainer!(&self.session, t => t.total_steps)
+    }
+
+    pub fn learner_stats(&self) -> LearnerStats {
+        with_trainer!(&self.session, t => t.agent.learner_stats())
+    }
+
+    pub fn current_episode(&self) -> &EpisodeStats {
+        with_trainer!(&self.session, t => t.runner.current())
+    }
+
+    pub fn watching(&self) -> bool {
+        with_trainer!(&self.session, t => t.mode == Mode::Greedy)
+    }
+
+    /// The environment's physical state, for drawing: Pendulum `[θ, θ̇, torque]` (θ = 0
+    /// upright), CartPole `[x, ẋ, θ, θ̇]`.
+    pub fn state(&self) -> Vec<f64> {
+        match &self.session {
+            Session::SacPendulum(t) => {
+                let (th, thdot) = t.env.inner.state();
+                vec![th, thdot, t.env.inner.last_torque()]
+            }
+            Session::DqnCartPole(t) => t.env.inner.state().to_vec(),
+        }
+    }
+
+    /// The greedy action for an observation: Pendulum's torque, or CartPole's action index.
+    pub fn policy_action(&mut self, obs: &[f32]) -> Result<Vec<f32>> {
+        match &mut self.session {
+            Session::SacPendulum(t) => t.agent.greedy_action(obs),
+            Session::DqnCartPole(t) => Ok(vec![t.agent.act(&obs.to_vec(), false)? as f32]),
+        }
+    }
+
+    /// The policy (SAC's actor, DQN's Q-network) as versioned JSON.
+    pub fn export_json(&self) -> String {
+        let task = self.task().name();
+        with_trainer!(&self.session, t => t.agent.export(task))
+    }
+
+    /// Loads a policy saved by [`DeepLab::export_json`]. A file for another task, learner or
+    /// shape is refused and the current policy kept. SAC's critics and the replay buffer are
+    /// kept; the running episode restarts.
+    pub fn import_json(&mut self, json: &str) -> Result<()> {
+        let task = self.task().name();
+        with_trainer!(&mut self.session, t => {
+            t.agent.import(task, json)?;
+            t.runner.abandon();
+            Ok(())
+        })
+    }
+}
