@@ -1,0 +1,77 @@
+//! Bad maze and learner input is refused with a message that says what is wrong.
+
+use snakelab::agent::q_table::QLearningConfig;
+use snakelab::env::maze::{Heading, Maze, MazeSpec};
+use snakelab::lab::maze::{MazeChoice, MazeLab, MazeLabConfig};
+
+fn spec(grid: Vec<Vec<u8>>, start: (usize, usize), goal: (usize, usize)) -> MazeSpec {
+    MazeSpec { grid, start, heading: Heading::Right, goal }
+}
+
+fn maze_error(spec: MazeSpec) -> String {
+    Maze::new(&spec).unwrap_err().to_string()
+}
+
+#[test]
+fn empty_maze_is_refused() {
+    assert_eq!(maze_error(spec(vec![], (0, 0), (0, 1))), "invalid maze: the grid has no rows");
+    assert_eq!(maze_error(spec(vec![vec![]], (0, 0), (0, 1))), "invalid maze: the grid's first row is empty");
+}
+
+#[test]
+fn ragged_rows_are_refused() {
+    let err = maze_error(spec(vec![vec![0, 0, 0], vec![0, 0]], (0, 0), (0, 2)));
+    assert_eq!(err, "invalid maze: ragged rows: row 0 has 3 cells but row 1 has 2");
+}
+
+#[test]
+fn start_or_goal_on_a_wall_or_outside_is_refused() {
+    let grid = vec![vec![1, 0, 0], vec![0, 0, 1]];
+    assert_eq!(maze_error(spec(grid.clone(), (0, 0), (0, 2))), "invalid maze: start (0,0) is on a wall");
+    assert_eq!(maze_error(spec(grid.clone(), (0, 1), (1, 2))), "invalid maze: goal (1,2) is on a wall");
+    assert_eq!(maze_error(spec(grid.clone(), (0, 1), (5, 0))), "invalid maze: goal (5,0) is outside the 2x3 grid");
+    assert_eq!(maze_error(spec(vec![vec![0, 2]], (0, 0), (0, 1))), "invalid maze: cell (0,1) is 2; use 0 for path, 1 for wall");
+}
+
+#[test]
+fn nan_or_negative_rates_are_refused() {
+    let cases = [
+        (QLearningConfig { learning_rate: f64::NAN, ..Default::default() }, "invalid config `learning_rate`: must be a finite number, got NaN"),
+        (QLearningConfig { learning_rate: -0.1, ..Default::default() }, "invalid config `learning_rate`: must be in [0, 1], got -0.1"),
+        (QLearningConfig { discount: 1.5, ..Default::default() }, "invalid config `discount`: must be in [0, 1], got 1.5"),
+    ];
+    for (learning, expected) in cases {
+        let err = MazeLab::new(MazeLabConfig { learning, ..Default::default() }).unwrap_err().to_string();
+        assert_eq!(err, expected);
+    }
+    let mut eps = QLearningConfig::default();
+    eps.epsilon.decay = -1.0;
+    let err = MazeLab::new(MazeLabConfig { learning: eps, ..Default::default() }).unwrap_err().to_string();
+    assert_eq!(err, "invalid config `epsilon.decay`: must be in [0, 1], got -1");
+}
+
+#[test]
+fn wrong_config_json_is_refused_with_the_field() {
+    let err = MazeLabConfig::from_json(r#"{"seed": 1, "learnign": {}}"#).unwrap_err().to_string();
+    assert!(err.contains("unknown field `learnign`"), "{err}");
+    let err = MazeLabConfig::from_json(r#"{"learning": {"learning_rate": "fast"}}"#).unwrap_err().to_string();
+    assert!(err.contains("invalid type: string \"fast\""), "{err}");
+    let err = MazeLabConfig::from_json(r#"{"max_steps": 0}"#).and_then(MazeLab::new).unwrap_err().to_string();
+    assert_eq!(err, "invalid config `max_steps`: must be at least 1");
+    let parsed = MazeLabConfig::from_json(r#"{"seed": 4, "maze": {"generated": {"rows": 7, "cols": 9, "loops": 0.1, "seed": 2}}}"#).unwrap();
+    assert_eq!(parsed.maze, MazeChoice::Generated { rows: 7, cols: 9, loops: 0.1, seed: 2 });
+}
+
+#[test]
+fn an_edit_that_cuts_off_the_goal_is_undone() {
+    let mut lab = MazeLab::new(MazeLabConfig::default()).unwrap();
+    lab.train_episodes(5).unwrap();
+    let before = lab.table().clone();
+    // (13,11) is the repair: walling it again cuts the goal off.
+    let err = lab.toggle_wall((13, 11)).unwrap_err().to_string();
+    assert!(err.starts_with("goal (14,11) is not reachable"), "{err}");
+    assert!(!lab.env().maze().is_wall((13, 11)));
+    assert_eq!(lab.table(), &before);
+    assert_eq!(lab.history().len(), 5);
+    assert!(lab.toggle_wall((14, 11)).unwrap_err().to_string().contains("cannot be walls"));
+}
