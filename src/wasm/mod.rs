@@ -1,18 +1,10 @@
 //! Thin `#[wasm_bindgen]` facades over the core. They convert types and errors and hold large
-//! state behind opaque handles; no logic lives here. Every fallible call returns `JsError`, so a
-//! bad input throws a readable JS `Error` and never panics the instance.
+//! state behind opaque handles; no logic lives here. Every fallible call returns `JsError` (wasm-bindgen converts
+//! our `Error` through its `std::error::Error` impl with `?`), so a bad input throws a readable JS `Error` and never panics the instance.
 
 pub mod maze;
 
 use wasm_bindgen::prelude::*;
-
-use crate::error::Error;
-
-impl From<Error> for JsError {
-    fn from(e: Error) -> JsError {
-        JsError::new(&e.to_string())
-    }
-}
 
 /// Reads a plain JS object (or `undefined` for all defaults) as a serde config.
 pub(crate) fn config_from_js<T: serde::de::DeserializeOwned + Default>(value: &JsValue) -> Result<T, JsError> {
@@ -22,6 +14,12 @@ pub(crate) fn config_from_js<T: serde::de::DeserializeOwned + Default>(value: &J
     let json = js_sys::JSON::stringify(value).map_err(|_| JsError::new("config must be a plain object"))?;
     let text = json.as_string().unwrap_or_default();
     serde_json::from_str(&text).map_err(|e| JsError::new(&format!("invalid config: {e}")))
+}
+
+/// Hands a serde value to JS as a plain object.
+pub(crate) fn to_js<T: serde::Serialize>(value: &T) -> Result<JsValue, JsError> {
+    let json = serde_json::to_string(value).map_err(|e| JsError::new(&e.to_string()))?;
+    js_sys::JSON::parse(&json).map_err(|_| JsError::new("internal: produced invalid JSON"))
 }
 
 /// The crate version, for the page's footer and for bug reports.

@@ -1,0 +1,70 @@
+#!/usr/bin/env bash
+# Builds the npm package into pkg/ (ES module + .d.ts + package.json) and vendors the page's
+# chart library into www/vendor/. Needs scripts/setup.sh first.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+# `cargo rustc --crate-type cdylib` so LTO applies: cargo ignores `lto` for a crate that is
+# both cdylib and rlib (cargo issue 9672). simd128 comes from .cargo/config.toml.
+cargo rustc --quiet --lib --release --target wasm32-unknown-unknown --crate-type cdylib
+rm -rf pkg
+wasm-bindgen --target web --out-dir pkg --out-name snakelab target/wasm32-unknown-unknown/release/snakelab.wasm
+if command -v wasm-opt >/dev/null && [ "${SNAKELAB_WASM_OPT:-0}" = 1 ]; then
+  # Optional (2-5 minutes with npm's binaryen); never Debian's binaryen, which breaks the module.
+  wasm-opt -O3 --enable-simd --enable-bulk-memory --enable-nontrapping-float-to-int -o pkg/snakelab_bg.wasm pkg/snakelab_bg.wasm
+fi
+
+VERSION=$(sed -n 's/^version = "\(.*\)"/\1/p' Cargo.toml | head -1)
+cat > pkg/package.json <<JSON
+{
+  "name": "snakelab",
+  "version": "$VERSION",
+  "description": "Snake-like robots that learn to move by reinforcement learning, in WebAssembly.",
+  "license": "MIT OR Apache-2.0",
+  "type": "module",
+  "module": "./snakelab.js",
+  "types": "./snakelab.d.ts",
+  "exports": {
+    ".": {
+      "types": "./snakelab.d.ts",
+      "node": "./node.js",
+      "default": "./snakelab.js"
+    },
+    "./snakelab_bg.wasm": "./snakelab_bg.wasm"
+  },
+  "files": ["snakelab.js", "snakelab.d.ts", "snakelab_bg.wasm", "snakelab_bg.wasm.d.ts", "node.js", "node.d.ts", "README.md"],
+  "sideEffects": ["./node.js"]
+}
+JSON
+# Node has no fetch for file URLs: instantiate from the bytes, synchronously, at import time.
+# The default export still works, so `await init()` is harmless in both worlds.
+cat > pkg/node.js <<'JS'
+import { readFileSync } from 'node:fs';
+import init, { initSync } from './snakelab.js';
+
+initSync({ module: readFileSync(new URL('./snakelab_bg.wasm', import.meta.url)) });
+
+export * from './snakelab.js';
+export default init;
+JS
+cat > pkg/node.d.ts <<'TS'
+export * from './snakelab.js';
+export { default } from './snakelab.js';
+TS
+cat > pkg/README.md <<'MD'
+# snakelab
+
+Snake-like robots that learn by reinforcement learning, compiled from Rust to WebAssembly.
+
+```js
+import init, { MazeLab } from 'snakelab';
+await init();                      // browsers; in Node the wasm is loaded on import
+const lab = new MazeLab({ seed: 1 });
+lab.advance(5000, false);          // train 5000 steps
+console.log(lab.historySince(0));  // [episode, steps, reward, reached, epsilon, ...]
+```
+MD
+
+mkdir -p www/vendor
+cp node_modules/uplot/dist/uPlot.esm.js node_modules/uplot/dist/uPlot.min.css www/vendor/
+echo "built pkg/ ($(du -k pkg/snakelab_bg.wasm | cut -f1) KiB wasm) and www/vendor/"

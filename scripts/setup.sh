@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Installs what building and testing need on a fresh machine of this kind; each step is skipped
+# when its tool is already there, so running it again costs seconds.
+#   scripts/setup.sh          wasm target, wasm-bindgen CLI, npm packages
+#   scripts/setup.sh browser  ...and Debian's chromium + chromium-driver for the browser tests
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+# The CLI must be the exact version of the wasm-bindgen crate (Cargo.toml pins it with `=`).
+WASM_BINDGEN_VERSION=$(sed -n 's/^wasm-bindgen = "=\(.*\)"/\1/p' Cargo.toml)
+
+if ! rustup target list --installed | grep -qx wasm32-unknown-unknown; then
+  rustup target add wasm32-unknown-unknown
+fi
+
+if [ "$(wasm-bindgen --version 2>/dev/null | awk '{print $2}')" != "$WASM_BINDGEN_VERSION" ]; then
+  # Without --locked: with it, a pinned dependency is missing from the index (BUILD-NOTES).
+  echo "setup: installing wasm-bindgen-cli $WASM_BINDGEN_VERSION (takes 6-11 minutes on 2 cores)"
+  cargo install wasm-bindgen-cli --version "$WASM_BINDGEN_VERSION"
+fi
+
+if [ ! -d node_modules/uplot ] || [ ! -d node_modules/playwright-core ]; then
+  npm ci --no-audit --no-fund
+fi
+
+if [ "${1:-}" = browser ]; then
+  if [ ! -x /usr/bin/chromium ] || [ ! -x /usr/bin/chromedriver ]; then
+    echo "setup: installing Debian chromium and chromium-driver"
+    apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium chromium-driver >/dev/null
+  fi
+fi

@@ -1,0 +1,136 @@
+//! `MazeLab` for JS: the maze robot's lab behind an opaque handle.
+//!
+//! `pose()` layout (Float32Array, 8 numbers): `[row, col, heading (0 up, 1 right, 2 down,
+//! 3 left), steps in the running episode, its reward so far, ε, watching (1 = greedy episode),
+//! training episodes done]`.
+
+use wasm_bindgen::prelude::*;
+
+use crate::agent::Mode;
+use crate::lab::maze::{self as lab, MazeChoice, MazeLabConfig};
+use crate::wasm::{config_from_js, to_js};
+
+#[wasm_bindgen]
+pub struct MazeLab(lab::MazeLab);
+
+#[wasm_bindgen]
+impl MazeLab {
+    /// `config` is a plain object with any of `maze`, `env`, `learning`, `max_steps`, `seed`
+    /// (see the Rust `MazeLabConfig`); omitted fields take the paper's defaults.
+    #[wasm_bindgen(constructor)]
+    pub fn new(config: JsValue) -> Result<MazeLab, JsError> {
+        let config: MazeLabConfig = config_from_js(&config)?;
+        Ok(MazeLab(lab::MazeLab::new(config)?))
+    }
+
+    /// Runs up to `steps` steps, learning, or with `greedy` watching the greedy policy.
+    /// Returns `{steps, episodes_finished, greedy_episode}`.
+    pub fn advance(&mut self, steps: u32, greedy: bool) -> Result<JsValue, JsError> {
+        let mode = if greedy { Mode::Greedy } else { Mode::Train };
+        to_js(&self.0.advance(steps as usize, mode)?)
+    }
+
+    pub fn pose(&self) -> Vec<f32> {
+        let pose = self.0.env().pose();
+        let current = self.0.current_episode();
+        vec![
+            pose.cell.0 as f32,
+            pose.cell.1 as f32,
+            pose.heading.index() as f32,
+            current.steps as f32,
+            current.total_reward as f32,
+            self.0.agent().epsilon() as f32,
+            self.0.watching() as u8 as f32,
+            self.0.history().len() as f32,
+        ]
+    }
+
+    /// Cells of the running episode, as `row * cols + col`, start first.
+    pub fn trail(&self) -> Vec<u16> {
+        let cols = self.0.env().maze().cols();
+        self.0.trail().iter().map(|&(r, c)| (r * cols + c) as u16).collect()
+    }
+
+    /// The Q-table, row-major: `values[state * actions + action]`.
+    #[wasm_bindgen(js_name = qTable)]
+    pub fn q_table(&self) -> Vec<f64> {
+        self.0.table().values.clone()
+    }
+
+    /// `[states, actions]`.
+    #[wasm_bindgen(js_name = tableShape)]
+    pub fn table_shape(&self) -> Vec<u32> {
+        vec![self.0.table().states as u32, self.0.table().actions as u32]
+    }
+
+    /// Training episodes from index `from` on, flat: `[episode, steps, total_reward,
+    /// reached_goal (0/1), epsilon]` per episode.
+    #[wasm_bindgen(js_name = historySince)]
+    pub fn history_since(&self, from: u32) -> Vec<f64> {
+        let history = self.0.history();
+        let from = (from as usize).min(history.len());
+        history[from..]
+            .iter()
+            .flat_map(|r| [r.episode as f64, r.steps as f64, r.total_reward, r.reached_goal as u8 as f64, r.epsilon])
+            .collect()
+    }
+
+    /// `{grid, start, heading, goal}` with `grid[row][col]` 0 = open, 1 = wall.
+    pub fn maze(&self) -> Result<JsValue, JsError> {
+        to_js(&self.0.env().maze().to_spec())
+    }
+
+    /// The current config (with the maze as edited).
+    pub fn config(&self) -> Result<JsValue, JsError> {
+        to_js(self.0.config())
+    }
+
+    /// Toggles a wall; throws (and changes nothing) if that would cut off the goal.
+    #[wasm_bindgen(js_name = toggleWall)]
+    pub fn toggle_wall(&mut self, row: u32, col: u32) -> Result<(), JsError> {
+        Ok(self.0.toggle_wall((row as usize, col as usize))?)
+    }
+
+    /// `choice` is `"paper-repaired"`, `"paper-printed"`, `{generated: {rows, cols, loops, seed}}`
+    /// or `{custom: {grid, start, heading, goal}}`.
+    #[wasm_bindgen(js_name = setMaze)]
+    pub fn set_maze(&mut self, choice: JsValue) -> Result<(), JsError> {
+        let json = js_sys::JSON::stringify(&choice).map_err(|_| JsError::new("maze choice must be a string or an object"))?;
+        let choice: MazeChoice = serde_json::from_str(&json.as_string().unwrap_or_default())
+            .map_err(|e| JsError::new(&format!("invalid maze choice: {e}")))?;
+        Ok(self.0.set_maze(choice)?)
+    }
+
+    /// `{cell_moves, actions}` of the shortest route.
+    pub fn shortest(&self) -> Result<JsValue, JsError> {
+        to_js(&self.0.shortest()?)
+    }
+
+    /// Steps the greedy policy needs from the start, or `undefined` if it never arrives.
+    #[wasm_bindgen(js_name = greedyStepsToGoal)]
+    pub fn greedy_steps_to_goal(&self) -> Result<Option<u32>, JsError> {
+        Ok(self.0.greedy_steps_to_goal()?.map(|s| s as u32))
+    }
+
+    #[wasm_bindgen(js_name = exportJson)]
+    pub fn export_json(&self) -> String {
+        self.0.export_json()
+    }
+
+    #[wasm_bindgen(js_name = exportC)]
+    pub fn export_c(&self) -> String {
+        self.0.export_c()
+    }
+
+    /// Loads a table saved by `exportJson`; throws on another task or shape, keeping the table.
+    #[wasm_bindgen(js_name = importJson)]
+    pub fn import_json(&mut self, json: &str) -> Result<(), JsError> {
+        Ok(self.0.import_json(json)?)
+    }
+
+    /// Action names, in action order.
+    #[wasm_bindgen(js_name = actionLabels)]
+    pub fn action_labels(&self) -> Vec<String> {
+        self.0.moves().labels().iter().map(|s| s.to_string()).collect()
+    }
+}
