@@ -1,16 +1,17 @@
-//! The seeded generator every component owns. ChaCha8 gives the same stream on every target,
+//! The seeded generator every component owns. xoshiro256++ (seeded through SplitMix64) gives
+//! the same stream on every target,
 //! and the helpers below only draw `u32`/`u64` so no sample depends on `usize`'s width
 //! (rand's `usize` ranges differ between 32-bit wasm and 64-bit native).
 
 use rand::{Rng as _, SeedableRng};
-use rand_chacha::ChaCha8Rng;
+use rand_xoshiro::Xoshiro256PlusPlus;
 
 #[derive(Clone, Debug)]
-pub struct Rng(ChaCha8Rng);
+pub struct Rng(Xoshiro256PlusPlus);
 
 impl Rng {
     pub fn seed(seed: u64) -> Self {
-        Rng(ChaCha8Rng::seed_from_u64(seed))
+        Rng(Xoshiro256PlusPlus::seed_from_u64(seed))
     }
 
     /// A uniform integer in `0..n`; `n` must be positive.

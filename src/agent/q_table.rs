@@ -136,6 +136,8 @@ pub struct QLearning {
     table: QTable,
     rng: Rng,
     episodes_done: usize,
+    /// ε for the running episode, cached: `act` runs every step and `pow` is not cheap.
+    epsilon: f64,
     updates: u64,
 }
 
@@ -143,7 +145,8 @@ impl QLearning {
     pub fn new(states: usize, actions: usize, config: QLearningConfig, seed: u64) -> Result<QLearning> {
         config.validate()?;
         let table = QTable::new(states, actions, config.initial_value)?;
-        Ok(QLearning { config, table, rng: Rng::seed(seed), episodes_done: 0, updates: 0 })
+        let epsilon = config.epsilon.at(0);
+        Ok(QLearning { config, table, rng: Rng::seed(seed), episodes_done: 0, epsilon, updates: 0 })
     }
 
     pub fn table(&self) -> &QTable {
@@ -155,7 +158,7 @@ impl QLearning {
     }
 
     pub fn epsilon(&self) -> f64 {
-        self.config.epsilon.at(self.episodes_done)
+        self.epsilon
     }
 
     pub fn episodes_done(&self) -> usize {
@@ -211,7 +214,7 @@ impl Agent for QLearning {
 
     fn act(&mut self, state: &usize, explore: bool) -> Result<usize> {
         self.check_state(*state)?;
-        if explore && self.rng.chance(self.epsilon()) {
+        if explore && self.rng.chance(self.epsilon) {
             return Ok(self.rng.below(self.table.actions));
         }
         Ok(self.greedy_random_ties(*state))
@@ -232,5 +235,6 @@ impl Agent for QLearning {
 
     fn end_episode(&mut self) {
         self.episodes_done += 1;
+        self.epsilon = self.config.epsilon.at(self.episodes_done);
     }
 }

@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Runs every benchmark natively and in wasm (node) in one go and prints one table with ratios.
+# With --peers it also runs the Python peers measured on this machine (a small venv with numpy
+# for the CPython Q-learning peer; not in CI).
+#   scripts/bench.sh [--peers]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/setup.sh
+scripts/build-pkg.sh >/dev/null
+out=$(mktemp)
+for example in examples/bench_*.rs; do
+  name=$(basename "$example" .rs)
+  cargo run --quiet --release --example "$name" | tee -a "$out"
+done
+for script in bench/*.mjs; do
+  [ "$(basename "$script")" = report.mjs ] && continue
+  node "$script" | tee -a "$out"
+done
+if [ "${1:-}" = --peers ]; then
+  venv=${PEERS_QLEARN_VENV:-$HOME/.cache/snakelab-qlearn-venv}
+  [ -x "$venv/bin/python" ] || { python3 -m venv "$venv" && "$venv/bin/pip" install -q numpy; }
+  "$venv/bin/python" bench/peer_qlearn.py | tee -a "$out"
+fi
+echo
+node bench/report.mjs < "$out"

@@ -1,0 +1,7 @@
+#!/usr/bin/env bash
+# Builds the wasm package and serves the demo on http://localhost:${PORT:-8080}/.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/setup.sh
+scripts/build-pkg.sh
+exec node scripts/serve.mjs "${PORT:-8080}"

@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Runs every test: native `cargo test`, the cross-target determinism tests in wasm (node), the
+# npm package in Node 20, and the page end to end in Debian's headless Chromium. Installs what
+# it needs first (scripts/setup.sh), so it works on a fresh machine and again in seconds.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/setup.sh browser
+
+echo "== native: cargo test"
+cargo test --quiet
+
+echo "== wasm: determinism tests under wasm-bindgen-test-runner (node)"
+WASM_BINDGEN_TEST_TIMEOUT=300 cargo test --quiet --target wasm32-unknown-unknown --test determinism
+
+echo "== npm package: build pkg/ and test it from Node"
+scripts/build-pkg.sh
+node --test tests/node/
+
+echo "== browser: the page and the embed example in headless Chromium"
+node --test --test-concurrency=1 tests/e2e/

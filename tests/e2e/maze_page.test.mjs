@@ -1,0 +1,117 @@
+// The demo page works as a user sees it, in Debian's headless Chromium: pressing Train makes
+// the plots, the Q-table and the canvas change, with no console errors; a bad setting shows its
+// message and keeps the lab; and the one-tag embed example trains on its own.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { mkdirSync } from 'node:fs';
+import { chromium } from 'playwright-core';
+import { startServer } from '../../scripts/serve.mjs';
+
+const ARGS = ['--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update',
+  '--no-first-run', '--disable-sync', '--disable-quic'];
+let server;
+let browser;
+let base;
+
+before(async () => {
+  server = await startServer(0);
+  base = `http://127.0.0.1:${server.address().port}`;
+  browser = await chromium.launch({ executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium', args: ARGS, headless: true });
+  mkdirSync('test-results', { recursive: true });
+});
+
+after(async () => {
+  await browser?.close();
+  server?.close();
+});
+
+async function openPage(path) {
+  const page = await browser.newPage({ viewport: { width: 1150, height: 1000 } });
+  const problems = [];
+  page.on('console', (m) => { if (m.type() === 'error') problems.push(`console: ${m.text()}`); });
+  page.on('pageerror', (e) => problems.push(`page error: ${e.message}`));
+  page.on('requestfailed', (r) => problems.push(`request failed: ${r.url()}`));
+  await page.goto(base + path);
+  return { page, problems };
+}
+
+// State of the first lab on the page, read through its shadow root.
+const labState = (page, selector = 'snake-lab') => page.evaluate((sel) => {
+  const lab = document.querySelector(sel);
+  const root = lab.shadowRoot;
+  const canvas = root.querySelector('canvas.maze');
+  return {
+    episodes: lab.view?.lengthChart?.length ?? 0,
+    table: [...root.querySelectorAll('table.qtable td')].map((td) => td.textContent).join('|'),
+    canvas: canvas ? canvas.toDataURL() : '',
+    error: root.querySelector('.error').hidden ? null : root.querySelector('.error').textContent,
+    stats: root.querySelector('.stats')?.textContent ?? '',
+    frames: lab.frameStats(),
+    running: lab.hasAttribute('running'),
+  };
+}, selector);
+
+test('Train changes the plots, the Q-table and the canvas, with no console errors', async () => {
+  const { page, problems } = await openPage('/');
+  await page.waitForFunction(() => document.querySelector('snake-lab')?.shadowRoot?.querySelectorAll('table.qtable td').length === 32);
+  const before = await labState(page);
+  assert.equal(before.episodes, 0);
+  await page.locator('snake-lab').locator('select[data-act=speed]').selectOption({ label: 'as fast as it goes' });
+  await page.locator('snake-lab').getByRole('button', { name: 'Train', exact: true }).click();
+  await page.waitForFunction(() => document.querySelector("snake-lab").view.lengthChart.length >= 20, null, { timeout: 60000 });
+  // Slow down so the trail is visible in the screenshot.
+  await page.locator('snake-lab').locator('select[data-act=speed]').selectOption({ label: '30 steps/s' });
+  await page.waitForTimeout(1500);
+  const afterTrain = await labState(page);
+  assert.ok(afterTrain.episodes >= 20, `episodes plotted: ${afterTrain.episodes}`);
+  assert.notEqual(afterTrain.table, before.table, 'Q-table did not change');
+  assert.notEqual(afterTrain.canvas, before.canvas, 'canvas did not redraw');
+  assert.equal(afterTrain.error, null);
+  assert.ok(afterTrain.frames && afterTrain.frames.frames > 30, 'no animation frames recorded');
+  console.log(`frame intervals while training: ${JSON.stringify(afterTrain.frames)}`);
+  await page.screenshot({ path: 'test-results/maze-page.png', fullPage: true });
+
+  // Pause stops the episode counter.
+  await page.locator('snake-lab').getByRole('button', { name: 'Pause' }).click();
+  await page.waitForTimeout(300);
+  const paused = (await labState(page)).episodes;
+  await page.waitForTimeout(700);
+  assert.equal((await labState(page)).episodes, paused, 'still training after Pause');
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('a bad setting shows its message and the lab keeps what it learned', async () => {
+  const { page, problems } = await openPage('/');
+  await page.waitForFunction(() => document.querySelector('snake-lab')?.shadowRoot?.querySelectorAll('table.qtable td').length === 32);
+  const lab = page.locator('snake-lab');
+  await lab.getByRole('button', { name: 'Step' }).click();
+  await lab.getByRole('button', { name: 'Step' }).click();
+  await page.waitForFunction(() => document.querySelector('snake-lab').shadowRoot.querySelector('.stats').textContent.includes('step 2'));
+  await lab.locator('summary').click();
+  await lab.locator('input[name=learning_rate]').fill('-1');
+  await lab.getByRole('button', { name: 'Apply (restarts learning)' }).click();
+  await page.waitForFunction(() => !document.querySelector('snake-lab').shadowRoot.querySelector('.error').hidden);
+  const state = await labState(page);
+  assert.match(state.error, /learning_rate.*must be in \[0, 1\], got -1/);
+  assert.match(state.stats, /step 2/, 'the old lab was replaced');
+  // The printed maze explains why it cannot be used.
+  await lab.locator('input[name=learning_rate]').fill('0.05');
+  await lab.locator('select[name=maze]').selectOption('paper-printed');
+  await lab.getByRole('button', { name: 'Apply (restarts learning)' }).click();
+  await page.waitForFunction(() => /not reachable/.test(document.querySelector('snake-lab').shadowRoot.querySelector('.error').textContent));
+  assert.match((await labState(page)).error, /opening any one of the wall cells .*\(13,11\)/);
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('the one-tag embed example trains on its own', async () => {
+  const { page, problems } = await openPage('/www/embed-example.html');
+  await page.waitForFunction(() => (document.querySelector('snake-lab')?.view?.lengthChart?.length ?? 0) >= 3, null, { timeout: 60000 });
+  const state = await labState(page);
+  assert.equal(state.running, true);
+  assert.equal(state.error, null);
+  await page.screenshot({ path: 'test-results/embed-example.png', fullPage: true });
+  assert.deepEqual(problems, []);
+  await page.close();
+});

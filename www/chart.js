@@ -1,0 +1,68 @@
+// A live line chart over uPlot: episodes on x, one or more series on y, appended as they come.
+// Past `maxPoints` it merges neighbouring points into their mean, so a run of a million
+// episodes draws as fast as one of a thousand.
+import uPlot from './vendor/uPlot.esm.js';
+
+const COLORS = ['#2f6fdf', '#d9534f', '#3a9b5c', '#a05fd0'];
+
+export class LiveChart {
+  constructor(container, { title, series, width = 380, height = 170, maxPoints = 2000 }) {
+    this.maxPoints = maxPoints;
+    this.binSize = 1;
+    this.pending = null; // the bin being filled: sums and a count
+    this.count = 0;
+    this.data = [[], ...series.map(() => [])];
+    this.plot = new uPlot(
+      {
+        title,
+        width,
+        height,
+        legend: { show: series.length > 1 },
+        scales: { x: { time: false } },
+        axes: [{ label: 'episode', size: 36 }, { size: 60 }],
+        series: [{ label: 'episode' }, ...series.map((label, i) => ({ label, stroke: COLORS[i % COLORS.length], width: 1.5, points: { show: false } }))],
+      },
+      this.data,
+      container,
+    );
+  }
+
+  // `rows` are [x, y1, y2, ...].
+  append(rows) {
+    if (rows.length === 0) return;
+    for (const row of rows) {
+      this.count++;
+      if (!this.pending) this.pending = { sums: row.map(() => 0), n: 0 };
+      row.forEach((v, i) => { this.pending.sums[i] += v; });
+      this.pending.n++;
+      if (this.pending.n === this.binSize) {
+        this.pending.sums.forEach((s, i) => this.data[i].push(s / this.pending.n));
+        this.pending = null;
+        if (this.data[0].length >= this.maxPoints) this.halve();
+      }
+    }
+    this.plot.setData(this.data);
+  }
+
+  halve() {
+    this.data = this.data.map((column) => {
+      const merged = [];
+      for (let i = 0; i + 1 < column.length; i += 2) merged.push((column[i] + column[i + 1]) / 2);
+      return merged;
+    });
+    this.binSize *= 2;
+  }
+
+  clear() {
+    this.data = this.data.map(() => []);
+    this.binSize = 1;
+    this.pending = null;
+    this.count = 0;
+    this.plot.setData(this.data);
+  }
+
+  // Episodes received (not points drawn).
+  get length() {
+    return this.count;
+  }
+}

@@ -1,0 +1,241 @@
+// <snake-lab task="maze" seed="3" speed="300" autoplay></snake-lab>
+//
+// One robot lab: a module Web Worker with its own wasm instance trains; this element owns the
+// clock (requestAnimationFrame), the pause button and the drawing. Works from a plain HTML page
+// with one <script type="module" src=".../www/snake-lab.js">; no build step.
+
+const views = {
+  maze: () => import('./tasks/maze.view.js'),
+};
+
+const SPEEDS = [
+  ['1 step/s', 1], ['3 steps/s', 3], ['10 steps/s', 10], ['30 steps/s', 30], ['100 steps/s', 100],
+  ['300 steps/s', 300], ['1k steps/s', 1000], ['10k steps/s', 10000], ['as fast as it goes', Infinity],
+];
+
+const here = (path) => new URL(path, import.meta.url).href;
+
+class SnakeLab extends HTMLElement {
+  static get observedAttributes() {
+    return ['speed'];
+  }
+
+  constructor() {
+    super();
+    this.shadow = this.attachShadow({ mode: 'open' });
+    this.pending = new Map();
+    this.nextId = 1;
+    this.running = false;
+    this.greedy = false;
+    this.inFlight = false;
+    this.credit = 0;
+    this.lastTick = 0;
+    this.frameTimes = [];
+    this.stepsPerSecond = 0;
+    this.rateWindow = [];
+  }
+
+  async connectedCallback() {
+    if (this.worker) return;
+    const task = this.getAttribute('task') || 'maze';
+    this.shadow.innerHTML = `
+      <link rel="stylesheet" href="${here('./vendor/uPlot.min.css')}">
+      <link rel="stylesheet" href="${here('./style.css')}">
+      <section class="lab">
+        <header><h2 class="title"></h2><span class="status" role="status"></span></header>
+        <div class="controls">
+          <button data-act="train" class="primary">Train</button>
+          <button data-act="pause">Pause</button>
+          <button data-act="step">Step</button>
+          <button data-act="reset">Reset</button>
+          <label><input type="checkbox" data-act="greedy"> watch greedy policy</label>
+          <label>speed <select data-act="speed"></select></label>
+          <span class="rate"></span>
+        </div>
+        <div class="error" hidden></div>
+        <div class="view"></div>
+      </section>`;
+    const $ = (sel) => this.shadow.querySelector(sel);
+    this.statusEl = $('.status');
+    this.rateEl = $('.rate');
+    this.errorEl = $('.error');
+    const speedSelect = $('[data-act=speed]');
+    SPEEDS.forEach(([label, value], i) => speedSelect.add(new Option(label, String(i))));
+    this.setSpeed(this.getAttribute('speed'));
+    speedSelect.value = String(this.speedIndex);
+    speedSelect.onchange = () => { this.speedIndex = Number(speedSelect.value); };
+    $('[data-act=train]').onclick = () => this.play();
+    $('[data-act=pause]').onclick = () => this.pause();
+    $('[data-act=step]').onclick = () => { this.pause(); this.advance(1); };
+    $('[data-act=reset]').onclick = () => this.reset();
+    $('[data-act=greedy]').onchange = (e) => { this.greedy = e.target.checked; };
+
+    const load = views[task];
+    if (!load) {
+      this.showError(`unknown task '${task}' (known: ${Object.keys(views).join(', ')})`);
+      return;
+    }
+    const { View } = await load();
+    $('.title').textContent = View.title;
+    this.view = new View($('.view'), {
+      command: (name, args) => this.command(name, args),
+      reset: () => this.reset(),
+      error: (message) => this.showError(message),
+      status: (text) => { this.statusEl.textContent = text; },
+    });
+    this.worker = new Worker(here('./worker.js'), { type: 'module' });
+    this.worker.onmessage = ({ data }) => this.onMessage(data);
+    this.worker.onerror = (e) => this.showError(`worker failed: ${e.message ?? 'could not load'}`);
+    this.task = task;
+    try {
+      await this.init(this.view.configFromAttributes(this));
+      if (this.hasAttribute('autoplay')) this.play();
+    } catch (err) {
+      this.showError(err.message);
+    }
+  }
+
+  disconnectedCallback() {
+    this.pause();
+    this.worker?.terminate();
+    this.worker = null;
+  }
+
+  attributeChangedCallback(name, _old, value) {
+    if (name === 'speed') this.setSpeed(value);
+  }
+
+  setSpeed(value) {
+    const wanted = value === 'max' ? Infinity : Number(value || 300);
+    const index = SPEEDS.findIndex(([, v]) => v >= wanted);
+    this.speedIndex = index < 0 ? SPEEDS.length - 1 : index;
+    const select = this.shadow.querySelector('[data-act=speed]');
+    if (select) select.value = String(this.speedIndex);
+  }
+
+  request(message) {
+    const id = this.nextId++;
+    return new Promise((resolve, reject) => {
+      this.pending.set(id, { resolve, reject });
+      this.worker.postMessage({ ...message, id });
+    });
+  }
+
+  onMessage(data) {
+    const waiter = this.pending.get(data.id);
+    this.pending.delete(data.id);
+    if (data.type === 'error') {
+      if (waiter) waiter.reject(new Error(data.message));
+      else this.showError(data.message);
+      return;
+    }
+    if (data.info) this.view.onInfo(data.info);
+    if (data.frame) this.view.onFrame(data.frame);
+    waiter?.resolve(data);
+  }
+
+  async init(config) {
+    await this.request({ type: 'init', task: this.task, config });
+    this.clearError();
+  }
+
+  // Rebuilds the lab from the view's form. A bad config is reported and the old lab is kept.
+  async reset() {
+    const wasRunning = this.running;
+    this.pause();
+    let config;
+    try {
+      config = this.view.config();
+      this.view.beforeReset?.();
+      await this.init(config);
+    } catch (err) {
+      this.showError(err.message);
+      return;
+    }
+    if (wasRunning) this.play();
+  }
+
+  async command(name, args) {
+    try {
+      const reply = await this.request({ type: 'command', name, args });
+      this.clearError();
+      return reply.result;
+    } catch (err) {
+      this.showError(err.message);
+      throw err;
+    }
+  }
+
+  play() {
+    if (this.running || !this.worker) return;
+    this.running = true;
+    this.lastTick = performance.now();
+    this.credit = 0;
+    const tick = (now) => {
+      if (!this.running) return;
+      this.frameTimes.push(now - this.lastTick);
+      if (this.frameTimes.length > 600) this.frameTimes.shift();
+      const speed = SPEEDS[this.speedIndex][1];
+      this.credit = Math.min(this.credit + (speed * (now - this.lastTick)) / 1000, Math.max(1, speed / 4));
+      this.lastTick = now;
+      if (!this.inFlight && this.credit >= 1) {
+        const steps = speed === Infinity ? Infinity : Math.floor(this.credit);
+        this.credit -= steps === Infinity ? 0 : steps;
+        this.advance(steps);
+      }
+      this.raf = requestAnimationFrame(tick);
+    };
+    this.raf = requestAnimationFrame(tick);
+    this.toggleAttribute('running', true);
+  }
+
+  pause() {
+    this.running = false;
+    cancelAnimationFrame(this.raf);
+    this.toggleAttribute('running', false);
+  }
+
+  async advance(steps) {
+    if (this.inFlight) return;
+    this.inFlight = true;
+    try {
+      const { frame } = await this.request({ type: 'advance', steps, greedy: this.greedy, budgetMs: 20 });
+      this.countRate(frame.stepsDone);
+    } catch (err) {
+      this.pause();
+      this.showError(err.message);
+    } finally {
+      this.inFlight = false;
+    }
+  }
+
+  // Steps per second of wall clock over the last second or so, as the user experiences it.
+  countRate(steps) {
+    const now = performance.now();
+    this.rateWindow = this.rateWindow.filter(([t]) => now - t < 1000);
+    this.rateWindow.push([now, steps]);
+    const span = Math.max(now - this.rateWindow[0][0], 250);
+    const total = this.rateWindow.reduce((sum, [, n]) => sum + n, 0);
+    this.stepsPerSecond = (total / span) * 1000;
+    this.rateEl.textContent = `${Math.round(this.stepsPerSecond).toLocaleString()} steps/s`;
+  }
+
+  // Frame intervals seen by requestAnimationFrame while training, for the end-to-end test.
+  frameStats() {
+    const t = this.frameTimes.slice(5).sort((a, b) => a - b);
+    if (t.length === 0) return null;
+    const at = (q) => t[Math.min(t.length - 1, Math.floor(q * t.length))];
+    return { frames: t.length, median: at(0.5), p95: at(0.95), max: t[t.length - 1] };
+  }
+
+  showError(message) {
+    this.errorEl.textContent = message;
+    this.errorEl.hidden = false;
+  }
+
+  clearError() {
+    this.errorEl.hidden = true;
+  }
+}
+
+customElements.define('snake-lab', SnakeLab);

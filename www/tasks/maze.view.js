@@ -1,0 +1,329 @@
+// Page side of the maze task: the maze canvas (with editor), the paper's two plots, the Q-table
+// heatmap, the settings form and export/import. It only draws what the worker sends.
+import { LiveChart } from '../chart.js';
+
+const HEADING_ARROWS = ['↑', '→', '↓', '←'];
+const HISTORY_FIELDS = 5;
+
+function el(tag, attrs = {}, ...children) {
+  const node = document.createElement(tag);
+  for (const [k, v] of Object.entries(attrs)) {
+    if (k === 'class') node.className = v;
+    else if (k.startsWith('on')) node.addEventListener(k.slice(2), v);
+    else node.setAttribute(k, v);
+  }
+  node.append(...children);
+  return node;
+}
+
+function download(name, text, type) {
+  const url = URL.createObjectURL(new Blob([text], { type }));
+  const a = el('a', { href: url, download: name });
+  document.body.append(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(url), 1000);
+}
+
+// Diverging colour for a value relative to the table's largest magnitude.
+function heat(v, scale) {
+  const t = scale > 0 ? Math.max(-1, Math.min(1, v / scale)) : 0;
+  const a = Math.abs(t);
+  return t >= 0 ? `rgba(217, 83, 79, ${0.08 + 0.8 * a})` : `rgba(47, 111, 223, ${0.08 + 0.8 * a})`;
+}
+
+export class View {
+  static title = 'Maze robot — three distance sensors, tabular Q-learning (seed 003)';
+
+  constructor(root, lab) {
+    this.lab = lab;
+    this.info = null;
+    this.frame = null;
+    const field = (label, name, value, extra = {}) =>
+      el('label', {}, label, el('input', { name, value: String(value), size: '6', ...extra }));
+    this.form = el('form', { class: 'settings', onsubmit: (e) => { e.preventDefault(); lab.reset(); } },
+      el('fieldset', {}, el('legend', {}, 'Learning'),
+        field('seed', 'seed', 0, { type: 'number', min: '0' }),
+        field('α (learning rate)', 'learning_rate', 0.05),
+        field('γ (discount)', 'discount', 0.9),
+        field('ε start', 'eps_start', 0.1),
+        field('ε decay / episode', 'eps_decay', 0.9),
+        field('ε min', 'eps_min', 0),
+        field('max steps / episode', 'max_steps', 1000, { type: 'number', min: '1' }),
+        el('div', { class: 'presets' }, 'presets: ',
+          el('button', { type: 'button', onclick: () => this.preset(0.1) }, 'paper (ε 0.1)'),
+          el('button', { type: 'button', onclick: () => this.preset(1.0) }, 'paper, explore first (ε 1.0)'))),
+      el('fieldset', {}, el('legend', {}, 'Robot and maze'),
+        el('label', {}, 'state ', el('select', { name: 'encoding' },
+          new Option('3 sensors (paper, 8 states)', 'sensors'), new Option('position + heading', 'position'))),
+        el('label', {}, 'moves ', el('select', { name: 'moves' },
+          new Option('turn left / right / forward (paper)', 'relative'), new Option('up / right / down / left', 'absolute'))),
+        el('label', {}, 'maze ', el('select', { name: 'maze' },
+          new Option('paper, repaired: (13,11) opened', 'paper-repaired'),
+          new Option('paper, as printed (goal unreachable)', 'paper-printed'),
+          new Option('random (seeded)', 'generated'))),
+        field('rows', 'rows', 15, { type: 'number', min: '3', max: '64' }),
+        field('cols', 'cols', 21, { type: 'number', min: '3', max: '64' }),
+        field('maze seed', 'maze_seed', 1, { type: 'number', min: '0' }),
+        field('loops', 'loops', 0.1)),
+      el('button', { type: 'submit', class: 'primary' }, 'Apply (restarts learning)'));
+
+    this.canvas = el('canvas', { class: 'maze', width: '360', height: '450', title: 'tick "edit maze" and click a cell to toggle a wall' });
+    this.canvas.addEventListener('click', (e) => this.onCanvasClick(e));
+    this.editToggle = el('input', { type: 'checkbox' });
+    this.stats = el('div', { class: 'stats' });
+    this.tableEl = el('table', { class: 'qtable' });
+    this.fileInput = el('input', { type: 'file', accept: '.json,application/json', hidden: '' });
+    this.fileInput.onchange = () => this.fileInput.files[0] && this.importFile(this.fileInput.files[0]);
+    const charts = el('div', { class: 'charts' });
+    root.append(
+      el('div', { class: 'columns' },
+        el('div', { class: 'col' }, this.canvas,
+          el('div', { class: 'row' }, el('label', {}, this.editToggle, ' edit maze (click to toggle walls)')),
+          this.stats),
+        el('div', { class: 'col' }, charts,
+          el('h3', {}, 'Q-table ', el('small', {}, '★ = greedy action; red high, blue low')), this.tableEl,
+          el('div', { class: 'row' },
+            el('button', { type: 'button', onclick: () => this.exportJson() }, 'Export JSON'),
+            el('button', { type: 'button', onclick: () => this.exportC() }, 'Export C header (Arduino)'),
+            el('button', { type: 'button', onclick: () => this.fileInput.click() }, 'Import JSON…'),
+            this.fileInput))),
+      el('details', { class: 'settings-box' }, el('summary', {}, 'Settings'), this.form));
+    this.lengthChart = new LiveChart(charts, { title: 'Path length per episode (paper Fig. 5.2)', series: ['steps'] });
+    this.rewardChart = new LiveChart(charts, { title: 'Cumulative reward per episode (paper Fig. 5.3)', series: ['reward'] });
+    root.addEventListener('dragover', (e) => e.preventDefault());
+    root.addEventListener('drop', (e) => {
+      e.preventDefault();
+      const file = e.dataTransfer?.files?.[0];
+      if (file) this.importFile(file);
+    });
+  }
+
+  preset(epsStart) {
+    const f = this.form.elements;
+    f.learning_rate.value = '0.05';
+    f.discount.value = '0.9';
+    f.eps_start.value = String(epsStart);
+    f.eps_decay.value = '0.9';
+    f.eps_min.value = '0';
+  }
+
+  configFromAttributes(host) {
+    const f = this.form.elements;
+    for (const name of ['seed', 'encoding', 'moves', 'maze', 'rows', 'cols', 'max_steps']) {
+      if (host.hasAttribute(name)) f[name].value = host.getAttribute(name);
+    }
+    const aliases = { alpha: 'learning_rate', gamma: 'discount', epsilon: 'eps_start', 'epsilon-decay': 'eps_decay', 'maze-seed': 'maze_seed' };
+    for (const [attr, name] of Object.entries(aliases)) {
+      if (host.hasAttribute(attr)) f[name].value = host.getAttribute(attr);
+    }
+    if (host.getAttribute('preset') === 'paper-explore-first') this.preset(1.0);
+    return this.config();
+  }
+
+  // The form as a MazeLabConfig; non-numbers are passed through so Rust names the bad field.
+  config() {
+    const f = this.form.elements;
+    const num = (name) => (f[name].value.trim() === '' ? NaN : Number(f[name].value));
+    const choice = f.maze.value;
+    const maze = choice === 'generated'
+      ? { generated: { rows: num('rows'), cols: num('cols'), loops: num('loops'), seed: num('maze_seed') } }
+      : choice;
+    return {
+      seed: num('seed'),
+      max_steps: num('max_steps'),
+      maze,
+      env: { encoding: f.encoding.value, moves: f.moves.value },
+      learning: {
+        learning_rate: num('learning_rate'),
+        discount: num('discount'),
+        epsilon: { start: num('eps_start'), decay: num('eps_decay'), min: num('eps_min') },
+      },
+    };
+  }
+
+  beforeReset() {
+    this.lengthChart.clear();
+    this.rewardChart.clear();
+  }
+
+  onInfo(info) {
+    const resized = !this.info || info.maze.grid.length !== this.info.maze.grid.length || info.maze.grid[0].length !== this.info.maze.grid[0].length;
+    this.info = info;
+    if (resized) this.sizeCanvas();
+    this.buildTable();
+  }
+
+  sizeCanvas() {
+    const rows = this.info.maze.grid.length;
+    const cols = this.info.maze.grid[0].length;
+    this.cell = Math.max(8, Math.floor(Math.min(360 / cols, 450 / rows)));
+    this.canvas.width = cols * this.cell;
+    this.canvas.height = rows * this.cell;
+  }
+
+  onFrame(frame) {
+    this.frame = frame;
+    const h = frame.history;
+    if (h.length) {
+      const lengths = [];
+      const rewards = [];
+      for (let i = 0; i < h.length; i += HISTORY_FIELDS) {
+        lengths.push([h[i], h[i + 1]]);
+        rewards.push([h[i], h[i + 2]]);
+      }
+      this.lengthChart.append(lengths);
+      this.rewardChart.append(rewards);
+    }
+    if (!this.info) return;
+    this.drawMaze();
+    this.updateTable();
+    this.updateStats();
+  }
+
+  stateLabels() {
+    const [states] = this.info.shape;
+    if (this.info.config.env.encoding === 'sensors') {
+      return Array.from({ length: states }, (_, s) => ({ state: s, label: `${s.toString(2).padStart(3, '0')}` }));
+    }
+    // Position states: show the four headings of the robot's current cell.
+    const [row, col] = this.frame ? [this.frame.pose[0], this.frame.pose[1]] : this.info.maze.start;
+    const cols = this.info.maze.grid[0].length;
+    return HEADING_ARROWS.map((arrow, h) => ({ state: (row * cols + col) * 4 + h, label: `(${row},${col}) ${arrow}` }));
+  }
+
+  buildTable() {
+    const labels = this.info.actionLabels;
+    this.tableEl.replaceChildren(
+      el('thead', {}, el('tr', {}, el('th', {}, this.info.config.env.encoding === 'sensors' ? 'state LRF' : 'cell, heading'),
+        ...labels.map((l) => el('th', {}, l)))),
+      el('tbody'));
+    this.tableRows = [];
+  }
+
+  updateTable() {
+    const q = this.frame.qTable;
+    const actions = this.info.shape[1];
+    const rows = this.stateLabels();
+    const body = this.tableEl.tBodies[0];
+    while (body.rows.length < rows.length) {
+      const tr = body.insertRow();
+      tr.insertCell().className = 'label';
+      for (let a = 0; a < actions; a++) tr.insertCell();
+    }
+    let scale = 0;
+    for (const v of q) scale = Math.max(scale, Math.abs(v));
+    const current = this.currentState();
+    rows.forEach(({ state, label }, i) => {
+      const tr = body.rows[i];
+      tr.classList.toggle('current', state === current);
+      tr.cells[0].textContent = label;
+      let best = 0;
+      for (let a = 1; a < actions; a++) if (q[state * actions + a] > q[state * actions + best]) best = a;
+      for (let a = 0; a < actions; a++) {
+        const v = q[state * actions + a];
+        const td = tr.cells[a + 1];
+        td.textContent = `${v.toFixed(2)}${a === best ? ' ★' : ''}`;
+        td.style.background = heat(v, scale);
+        td.classList.toggle('best', a === best);
+      }
+    });
+  }
+
+  currentState() {
+    const [row, col, heading] = this.frame.pose;
+    if (this.info.config.env.encoding === 'position') return (row * this.info.maze.grid[0].length + col) * 4 + heading;
+    const open = (r, c) => r >= 0 && c >= 0 && r < this.info.maze.grid.length && c < this.info.maze.grid[0].length && this.info.maze.grid[r][c] === 0;
+    const delta = [[-1, 0], [0, 1], [1, 0], [0, -1]];
+    const blocked = (h) => { const [dr, dc] = delta[(h + 4) % 4]; return open(row + dr, col + dc) ? 0 : 1; };
+    return (blocked(heading - 1) << 2) | (blocked(heading + 1) << 1) | blocked(heading);
+  }
+
+  drawMaze() {
+    const ctx = this.canvas.getContext('2d');
+    const { grid, start, goal } = this.info.maze;
+    const s = this.cell;
+    const cols = grid[0].length;
+    ctx.fillStyle = '#fdfdfb';
+    ctx.fillRect(0, 0, this.canvas.width, this.canvas.height);
+    grid.forEach((row, r) => row.forEach((wall, c) => {
+      if (wall) { ctx.fillStyle = '#34383f'; ctx.fillRect(c * s, r * s, s, s); }
+    }));
+    // The running episode's trail, newest darkest.
+    const trail = this.frame.trail;
+    const n = trail.length;
+    for (let i = Math.max(0, n - 400); i < n; i++) {
+      const r = Math.floor(trail[i] / cols);
+      const c = trail[i] % cols;
+      ctx.fillStyle = `rgba(240, 173, 78, ${0.15 + 0.5 * (i / n)})`;
+      ctx.fillRect(c * s + s * 0.3, r * s + s * 0.3, s * 0.4, s * 0.4);
+    }
+    ctx.fillStyle = 'rgba(58, 155, 92, 0.85)';
+    ctx.fillRect(goal[1] * s + 1, goal[0] * s + 1, s - 2, s - 2);
+    ctx.strokeStyle = '#2f6fdf';
+    ctx.lineWidth = 2;
+    ctx.strokeRect(start[1] * s + 2, start[0] * s + 2, s - 4, s - 4);
+    const [row, col, heading] = this.frame.pose;
+    this.drawRobot(ctx, row, col, heading, s);
+  }
+
+  drawRobot(ctx, row, col, heading, s) {
+    const cx = (col + 0.5) * s;
+    const cy = (row + 0.5) * s;
+    const angle = (heading * Math.PI) / 2; // 0 = up
+    const state = this.currentState();
+    ctx.save();
+    ctx.translate(cx, cy);
+    ctx.rotate(angle);
+    // Sensor rays: left, right, ahead; red when the sensor reads an obstacle.
+    const rays = [[-1, 0, (state >> 2) & 1], [1, 0, (state >> 1) & 1], [0, -1, state & 1]];
+    for (const [dx, dy, hit] of rays) {
+      ctx.strokeStyle = hit ? '#d9534f' : 'rgba(58, 155, 92, 0.9)';
+      ctx.lineWidth = Math.max(1, s / 12);
+      ctx.beginPath();
+      ctx.moveTo(0, 0);
+      ctx.lineTo(dx * s * 0.75, dy * s * 0.75);
+      ctx.stroke();
+    }
+    ctx.fillStyle = this.frame.pose[6] ? '#a05fd0' : '#2f6fdf';
+    ctx.beginPath();
+    ctx.moveTo(0, -s * 0.42);
+    ctx.lineTo(s * 0.32, s * 0.32);
+    ctx.lineTo(-s * 0.32, s * 0.32);
+    ctx.closePath();
+    ctx.fill();
+    ctx.restore();
+  }
+
+  updateStats() {
+    const [, , , steps, reward, eps, watching, episodes] = this.frame.pose;
+    const sh = this.info.shortest;
+    const greedy = this.frame.lastGreedy;
+    this.stats.textContent = [
+      `${watching ? 'watching greedy policy' : 'training'} — episode ${episodes + (watching ? 0 : 1)}, step ${steps}, reward ${reward.toFixed(0)}`,
+      `ε ${eps.toFixed(4)} · shortest route: ${sh.cell_moves} cells, ${sh.actions} actions`,
+      greedy ? `last greedy run: ${greedy.terminated ? `reached the goal in ${greedy.steps} steps` : `stopped after ${greedy.steps} steps without reaching the goal`}` : '',
+    ].filter(Boolean).join('\n');
+    this.lab.status(`episode ${episodes}`);
+  }
+
+  async onCanvasClick(e) {
+    if (!this.editToggle.checked || !this.info) return;
+    const rect = this.canvas.getBoundingClientRect();
+    const col = Math.floor(((e.clientX - rect.left) / rect.width) * this.info.maze.grid[0].length);
+    const row = Math.floor(((e.clientY - rect.top) / rect.height) * this.info.maze.grid.length);
+    await this.lab.command('toggleWall', { row, col }).catch(() => {});
+  }
+
+  async exportJson() {
+    download('maze-q-table.json', await this.lab.command('exportJson'), 'application/json');
+  }
+
+  async exportC() {
+    download('maze_q_table.h', await this.lab.command('exportC'), 'text/x-c');
+  }
+
+  async importFile(file) {
+    await this.lab.command('importJson', { json: await file.text() }).catch(() => {});
+  }
+}

@@ -1,0 +1,78 @@
+// Worker side of the maze task: wraps the wasm MazeLab and shapes its state into frames.
+
+const HISTORY_FIELDS = 5; // [episode, steps, total_reward, reached_goal, epsilon]
+
+export function create(wasm, config) {
+  return new MazeTask(wasm, config);
+}
+
+class MazeTask {
+  constructor(wasm, config) {
+    this.wasm = wasm;
+    this.lab = new wasm.MazeLab(config);
+    this.sentEpisodes = 0;
+    this.lastGreedy = null;
+  }
+
+  info() {
+    const lab = this.lab;
+    return {
+      maze: lab.maze(),
+      config: lab.config(),
+      shape: Array.from(lab.tableShape()),
+      actionLabels: lab.actionLabels(),
+      shortest: lab.shortest(),
+      version: this.wasm.version(),
+    };
+  }
+
+  // Runs `steps` steps (Infinity = as many as fit), stopping early once `budgetMs` is spent so
+  // the page gets a frame at least that often.
+  advance({ steps, greedy, budgetMs = 25 }) {
+    const t0 = performance.now();
+    let done = 0;
+    while (done < steps) {
+      const chunk = Math.min(steps - done, 256);
+      const result = this.lab.advance(chunk, !!greedy);
+      done += result.steps;
+      if (result.greedy_episode) this.lastGreedy = result.greedy_episode;
+      if (performance.now() - t0 >= budgetMs) break;
+    }
+    const frame = this.frame();
+    frame.stepsDone = done;
+    frame.elapsedMs = performance.now() - t0;
+    return frame;
+  }
+
+  frame() {
+    const history = this.lab.historySince(this.sentEpisodes);
+    this.sentEpisodes += history.length / HISTORY_FIELDS;
+    return {
+      pose: this.lab.pose(),
+      trail: this.lab.trail(),
+      qTable: this.lab.qTable(),
+      history,
+      lastGreedy: this.lastGreedy,
+    };
+  }
+
+  command(name, args) {
+    const lab = this.lab;
+    switch (name) {
+      case 'toggleWall':
+        lab.toggleWall(args.row, args.col);
+        return null;
+      case 'exportJson':
+        return lab.exportJson();
+      case 'exportC':
+        return lab.exportC();
+      case 'importJson':
+        lab.importJson(args.json);
+        return null;
+      case 'greedyStepsToGoal':
+        return lab.greedyStepsToGoal() ?? null;
+      default:
+        throw new Error(`unknown maze command '${name}'`);
+    }
+  }
+}
