@@ -9,23 +9,20 @@ const config = (seed) => ({
   seed,
 });
 
+// One seed's 1000 episodes, in calls of 2000 steps (a page frame's worth); the last call may
+// run into episode 1001, and its steps count too, since they were timed.
 function run(seed) {
   const lab = new MazeLab(config(seed));
   const t0 = performance.now();
   let updates = 0;
-  while (lab.historySince(0).length < 1000 * 5) updates += lab.advance(100000, false).steps;
-  const secs = (performance.now() - t0) / 1000;
-  const episodes = lab.historySince(0);
-  // advance() may run past the 1000th episode inside its last call: count only those steps.
-  let counted = 0;
-  for (let i = 0; i < 1000 * 5; i += 5) counted += episodes[i + 1];
-  return (counted / updates) * (updates / secs);
+  while (lab.pose()[7] < 1000) updates += lab.advance(2000, false).steps;
+  return updates / ((performance.now() - t0) / 1000);
 }
 
 // V8 needs a few seconds before its code is at full speed.
 const warmEnd = performance.now() + 3000;
 while (performance.now() < warmEnd) run(0);
 const rates = [];
-for (let round = 0; round < 2; round++) for (const seed of [0, 1, 2]) rates.push(run(seed));
+for (let round = 0; round < 10; round++) for (const seed of [0, 1, 2]) rates.push(run(seed));
 rates.sort((a, b) => a - b);
 console.log(JSON.stringify({ bench: 'maze q-learning updates/s', target: 'wasm-node', value: Math.round(rates[rates.length >> 1]) }));

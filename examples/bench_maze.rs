@@ -13,7 +13,7 @@ use snakelab::lab::maze::{MazeLab, MazeLabConfig};
 
 fn main() -> Result<(), snakelab::Error> {
     let mut rates = Vec::new();
-    for round in 0..3 {
+    for round in 0..11 {
         for seed in 0..3 {
             let config = MazeLabConfig {
                 env: MazeConfig { encoding: Encoding::Position, moves: Moves::Absolute, ..MazeConfig::default() },

@@ -53,7 +53,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     }
     let mut lab = MazeLab::new(config)?;
     for record in lab.train_episodes(episodes)? {
-        println!("{}", serde_json::to_string(record)?);
+        println!("{}", serde_json::to_string(&record)?);
     }
     let shortest = lab.shortest()?;
     eprintln!(

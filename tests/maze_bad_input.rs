@@ -72,6 +72,6 @@ fn an_edit_that_cuts_off_the_goal_is_undone() {
     assert!(err.starts_with("goal (14,11) is not reachable"), "{err}");
     assert!(!lab.env().maze().is_wall((13, 11)));
     assert_eq!(lab.table(), &before);
-    assert_eq!(lab.history().len(), 5);
+    assert_eq!(lab.history().total(), 5);
     assert!(lab.toggle_wall((14, 11)).unwrap_err().to_string().contains("cannot be walls"));
 }

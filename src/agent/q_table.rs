@@ -2,7 +2,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::agent::{Agent, Transition};
+use crate::agent::{Agent, EpisodeStats, Transition};
+use crate::env::tabular::{ModelCursor, TabularModel};
 use crate::error::{Error, Result, check_range};
 use crate::rng::Rng;
 
@@ -84,6 +85,19 @@ impl QLearningConfig {
     }
 }
 
+/// Entries are finite (`QTable::validate`), so plain comparisons do; `f64::max` is a call to
+/// `fmax` in wasm and took a fifth of the training time there.
+#[inline(always)]
+fn row_max(row: &[f64]) -> f64 {
+    let mut best = row[0];
+    for &v in &row[1..] {
+        if v > best {
+            best = v;
+        }
+    }
+    best
+}
+
 /// `values[state * actions + action]`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct QTable {
@@ -105,7 +119,7 @@ impl QTable {
     }
 
     pub fn max(&self, state: usize) -> f64 {
-        self.row(state).iter().copied().fold(f64::NEG_INFINITY, f64::max)
+        row_max(self.row(state))
     }
 
     /// The first action with the highest value (what a deployed table does, ties included).
@@ -190,21 +204,128 @@ impl QLearning {
         Ok(())
     }
 
-    /// Greedy with ties broken at random, so an untrained table explores evenly.
-    fn greedy_random_ties(&mut self, state: usize) -> usize {
-        let best = self.table.max(state);
-        let row = self.table.row(state);
-        let ties = row.iter().filter(|&&v| v == best).count();
-        let mut pick = if ties > 1 { self.rng.below(ties) } else { 0 };
-        for (a, &v) in row.iter().enumerate() {
-            if v == best {
-                if pick == 0 {
-                    return a;
-                }
-                pick -= 1;
+    /// ε-greedy choice; greedy ties are broken at random, so an untrained table explores evenly.
+    /// `state` must be in range (callers check it).
+    /// `A` is the number of actions when known at compile time (0: read it from the table), so
+    /// the compiled-model loop gets straight-line code for the common 3- and 4-action tables.
+    #[inline(always)]
+    fn choose<const A: usize>(&mut self, state: usize, explore: bool) -> usize {
+        let actions = if A == 0 { self.table.actions } else { A };
+        if explore && self.rng.chance(self.epsilon) {
+            return self.rng.below(actions);
+        }
+        let row = &self.table.values[state * actions..(state + 1) * actions];
+        let (mut best, mut best_action, mut ties) = (row[0], 0, 1);
+        for (a, &v) in row.iter().enumerate().skip(1) {
+            if v > best {
+                (best, best_action, ties) = (v, a, 1);
+            } else if v == best {
+                ties += 1;
             }
         }
-        0
+        if ties == 1 {
+            return best_action;
+        }
+        let pick = self.rng.below(ties);
+        row.iter().enumerate().filter(|&(_, &v)| v == best).nth(pick).map_or(best_action, |(a, _)| a)
+    }
+
+    /// The Q-learning update; indices must be in range (callers check them).
+    #[inline(always)]
+    fn learn<const A: usize>(&mut self, state: usize, action: usize, reward: f64, next_state: usize, terminated: bool) {
+        let actions = if A == 0 { self.table.actions } else { A };
+        let target = if terminated {
+            reward
+        } else {
+            let row = &self.table.values[next_state * actions..(next_state + 1) * actions];
+            reward + self.config.discount * row_max(row)
+        };
+        let q = &mut self.table.values[state * actions + action];
+        *q += self.config.learning_rate * (target - *q);
+        self.updates += 1;
+    }
+
+    /// Runs up to `steps` steps on a compiled model from `cursor`, in the same act → step →
+    /// update order (and with the same random draws) as [`crate::agent::Runner`] on the
+    /// environment, truncating at `max_steps`. `learn` false runs the policy without updating
+    /// (`explore` picks ε-greedy or greedy). `trail` gets the hidden states of the running
+    /// episode, start first (a finished episode's stay until the next step). `on_episode` sees
+    /// each finished episode with the ε it ran with. Returns the steps taken; stops early when
+    /// `stop_after_episode` is set and an episode ends.
+    #[allow(clippy::too_many_arguments)]
+    pub fn run_model(
+        &mut self,
+        model: &TabularModel,
+        cursor: &mut ModelCursor,
+        steps: usize,
+        max_steps: usize,
+        learn: bool,
+        explore: bool,
+        stop_after_episode: bool,
+        trail: &mut Vec<u32>,
+        on_episode: impl FnMut(EpisodeStats, f64),
+    ) -> Result<usize> {
+        if model.states() == 0 || model.obs.iter().any(|&o| o as usize >= self.table.states) || model.actions != self.table.actions {
+            return Err(Error::ShapeMismatch {
+                what: "tabular model",
+                expected: format!("observations < {} and {} actions", self.table.states, self.table.actions),
+                got: format!("{} actions", model.actions),
+            });
+        }
+        match model.actions {
+            3 => self.run_model_with::<3>(model, cursor, steps, max_steps, learn, explore, stop_after_episode, trail, on_episode),
+            4 => self.run_model_with::<4>(model, cursor, steps, max_steps, learn, explore, stop_after_episode, trail, on_episode),
+            _ => self.run_model_with::<0>(model, cursor, steps, max_steps, learn, explore, stop_after_episode, trail, on_episode),
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn run_model_with<const A: usize>(
+        &mut self,
+        model: &TabularModel,
+        cursor: &mut ModelCursor,
+        steps: usize,
+        max_steps: usize,
+        learn: bool,
+        explore: bool,
+        stop_after_episode: bool,
+        trail: &mut Vec<u32>,
+        mut on_episode: impl FnMut(EpisodeStats, f64),
+    ) -> Result<usize> {
+        let actions = if A == 0 { model.actions } else { A };
+        for done in 1..=steps {
+            if cursor.steps == 0 {
+                trail.clear();
+                trail.push(model.start);
+            }
+            let state = cursor.state as usize;
+            let obs = model.obs[state] as usize;
+            let action = self.choose::<A>(obs, explore);
+            let next = model.next[state * actions + action];
+            let reward = model.reward[state * actions + action];
+            let terminated = model.terminal[next as usize];
+            cursor.steps += 1;
+            cursor.total_reward += reward;
+            let truncated = !terminated && cursor.steps >= max_steps;
+            if learn {
+                self.learn::<A>(obs, action, reward, model.obs[next as usize] as usize, terminated);
+            }
+            trail.push(next);
+            if terminated || truncated {
+                let stats = EpisodeStats { steps: cursor.steps, total_reward: cursor.total_reward, terminated, truncated };
+                on_episode(stats, self.epsilon);
+                if learn {
+                    self.end_episode();
+                }
+                *cursor = model.cursor();
+                if stop_after_episode {
+                    return Ok(done);
+                }
+            } else {
+                cursor.state = next;
+            }
+        }
+        Ok(steps)
     }
 }
 
@@ -214,10 +335,7 @@ impl Agent for QLearning {
 
     fn act(&mut self, state: &usize, explore: bool) -> Result<usize> {
         self.check_state(*state)?;
-        if explore && self.rng.chance(self.epsilon) {
-            return Ok(self.rng.below(self.table.actions));
-        }
-        Ok(self.greedy_random_ties(*state))
+        Ok(self.choose::<0>(*state, explore))
     }
 
     fn observe(&mut self, t: &Transition<'_, usize, usize>) -> Result<()> {
@@ -226,10 +344,7 @@ impl Agent for QLearning {
         if *t.action >= self.table.actions {
             return Err(Error::InvalidAction(format!("{} is not in 0..{}", t.action, self.table.actions)));
         }
-        let target = if t.terminated { t.reward } else { t.reward + self.config.discount * self.table.max(*t.next_obs) };
-        let q = &mut self.table.values[*t.obs * self.table.actions + *t.action];
-        *q += self.config.learning_rate * (target - *q);
-        self.updates += 1;
+        self.learn::<0>(*t.obs, *t.action, t.reward, *t.next_obs, t.terminated);
         Ok(())
     }
 

@@ -7,6 +7,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::env::tabular::TabularModel;
 use crate::env::{Env, Step};
 use crate::error::{Cell, Error, Result, check_range};
 use crate::planner::maze as search;
@@ -396,6 +397,17 @@ pub struct Pose {
     pub heading: Heading,
 }
 
+/// `(row * cols + col) * 4 + heading`: the position encoding's state and the compiled model's
+/// hidden state.
+pub fn pose_index(maze: &Maze, pose: Pose) -> usize {
+    (pose.cell.0 * maze.cols + pose.cell.1) * 4 + pose.heading.index()
+}
+
+pub fn pose_at(maze: &Maze, index: usize) -> Pose {
+    let cell = index / 4;
+    Pose { cell: (cell / maze.cols, cell % maze.cols), heading: Heading::from_index(index % 4) }
+}
+
 /// Where one action takes the robot, and whether it bumped into a wall.
 pub fn transition(maze: &Maze, moves: Moves, pose: Pose, action: usize) -> (Pose, bool) {
     let forward = |heading: Heading| match maze.open_neighbour(pose.cell, heading) {
@@ -452,11 +464,51 @@ impl MazeEnv {
         format!("maze/{}", self.config.encoding.name())
     }
 
-    fn observe(&self) -> usize {
+    /// The observation (state index) the robot gets in `pose`.
+    pub fn observation_at(&self, pose: Pose) -> usize {
         match self.config.encoding {
-            Encoding::Sensors => self.maze.sensor_state(self.pose.cell, self.pose.heading),
-            Encoding::Position => (self.pose.cell.0 * self.maze.cols + self.pose.cell.1) * 4 + self.pose.heading.index(),
+            Encoding::Sensors => self.maze.sensor_state(pose.cell, pose.heading),
+            Encoding::Position => pose_index(&self.maze, pose),
         }
+    }
+
+    /// Next pose, reward and whether the goal was reached, for `action` (already range-checked).
+    fn outcome(&self, pose: Pose, action: usize) -> (Pose, f64, bool) {
+        let (next, bumped) = transition(&self.maze, self.config.moves, pose, action);
+        let terminated = next.cell == self.maze.goal;
+        let rewards = &self.config.rewards;
+        let reward = if terminated { rewards.goal } else { rewards.step + if bumped { rewards.bump } else { 0.0 } };
+        (next, reward, terminated)
+    }
+
+    /// The maze as lookup tables over poses (hidden state = [`pose_index`]), for fast tabular
+    /// training. Stepping the model gives exactly what [`Env::step`] gives.
+    pub fn compile(&self) -> TabularModel {
+        let poses = self.maze.rows * self.maze.cols * 4;
+        let actions = self.config.moves.count();
+        let mut model = TabularModel {
+            actions,
+            start: pose_index(&self.maze, Pose { cell: self.maze.start, heading: self.maze.start_heading }) as u32,
+            obs: Vec::with_capacity(poses),
+            next: Vec::with_capacity(poses * actions),
+            reward: Vec::with_capacity(poses * actions),
+            terminal: Vec::with_capacity(poses),
+        };
+        for index in 0..poses {
+            let pose = pose_at(&self.maze, index);
+            model.obs.push(self.observation_at(pose) as u32);
+            model.terminal.push(pose.cell == self.maze.goal);
+            for action in 0..actions {
+                let (next, reward, _) = self.outcome(pose, action);
+                model.next.push(pose_index(&self.maze, next) as u32);
+                model.reward.push(reward);
+            }
+        }
+        model
+    }
+
+    fn observe(&self) -> usize {
+        self.observation_at(self.pose)
     }
 }
 
@@ -487,11 +539,8 @@ impl Env for MazeEnv {
         if *action >= n {
             return Err(Error::InvalidAction(format!("{action} is not in 0..{n} ({})", self.config.moves.labels().join(", "))));
         }
-        let (pose, bumped) = transition(&self.maze, self.config.moves, self.pose, *action);
+        let (pose, reward, terminated) = self.outcome(self.pose, *action);
         self.pose = pose;
-        let terminated = pose.cell == self.maze.goal;
-        let rewards = &self.config.rewards;
-        let reward = if terminated { rewards.goal } else { rewards.step + if bumped { rewards.bump } else { 0.0 } };
         self.done = terminated;
         Ok(Step { obs: self.observe(), reward, terminated, truncated: false })
     }

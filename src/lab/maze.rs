@@ -4,11 +4,12 @@
 use serde::{Deserialize, Serialize};
 
 use crate::agent::q_table::{QLearning, QLearningConfig, QTable};
-use crate::agent::{EpisodeStats, Mode, Runner};
-use crate::env::TimeLimit;
-use crate::env::maze::{Encoding, Maze, MazeConfig, MazeEnv, MazeSpec, Moves};
+use crate::agent::{EpisodeStats, Mode};
+use crate::env::maze::{Encoding, Maze, MazeConfig, MazeEnv, MazeSpec, Moves, Pose, pose_at};
+use crate::env::tabular::{ModelCursor, TabularModel};
 use crate::error::{Cell, Error, Result};
 use crate::planner::maze as search;
+use crate::lab::History;
 use crate::policy::{self, Expect};
 
 /// Which maze to load.
@@ -97,23 +98,31 @@ pub struct Shortest {
     pub actions: usize,
 }
 
+/// The lab trains on the maze compiled into lookup tables ([`MazeEnv::compile`]), which gives
+/// the same episodes as stepping the environment at a fraction of the cost.
 #[derive(Clone, Debug)]
 pub struct MazeLab {
     config: MazeLabConfig,
-    env: TimeLimit<MazeEnv>,
+    env: MazeEnv,
+    model: TabularModel,
     agent: QLearning,
-    runner: Runner<usize>,
-    runner_mode: Mode,
-    trail: Vec<Cell>,
-    history: Vec<EpisodeRecord>,
+    cursor: ModelCursor,
+    mode: Mode,
+    /// Hidden states (poses) of the running (or just finished) episode, start first.
+    trail: Vec<u32>,
+    history: History<EpisodeRecord>,
 }
 
 impl MazeLab {
     pub fn new(config: MazeLabConfig) -> Result<MazeLab> {
-        let maze = config.maze.build()?;
-        let env = TimeLimit::new(MazeEnv::new(maze, config.env.clone())?, config.max_steps)?;
-        let agent = QLearning::new(env.inner.state_count(), config.env.moves.count(), config.learning.clone(), config.seed)?;
-        Ok(MazeLab { config, env, agent, runner: Runner::default(), runner_mode: Mode::Train, trail: Vec::new(), history: Vec::new() })
+        if config.max_steps == 0 {
+            return Err(Error::config("max_steps", "must be at least 1"));
+        }
+        let env = MazeEnv::new(config.maze.build()?, config.env.clone())?;
+        let agent = QLearning::new(env.state_count(), config.env.moves.count(), config.learning.clone(), config.seed)?;
+        let model = env.compile();
+        let cursor = model.cursor();
+        Ok(MazeLab { config, env, trail: vec![model.start], model, agent, cursor, mode: Mode::Train, history: History::default() })
     }
 
     pub fn config(&self) -> &MazeLabConfig {
@@ -121,7 +130,7 @@ impl MazeLab {
     }
 
     pub fn env(&self) -> &MazeEnv {
-        &self.env.inner
+        &self.env
     }
 
     pub fn agent(&self) -> &QLearning {
@@ -132,45 +141,59 @@ impl MazeLab {
         self.agent.table()
     }
 
-    pub fn history(&self) -> &[EpisodeRecord] {
+    /// Training episodes so far (the newest [`History::DEFAULT_CAPACITY`] are kept).
+    pub fn history(&self) -> &History<EpisodeRecord> {
         &self.history
     }
 
-    /// Cells visited so far in the running episode, start first.
-    pub fn trail(&self) -> &[Cell] {
-        &self.trail
+    /// The robot's pose in the running episode.
+    pub fn pose(&self) -> Pose {
+        pose_at(self.env.maze(), self.cursor.state as usize)
     }
 
-    pub fn current_episode(&self) -> &EpisodeStats {
-        self.runner.current()
+    /// Cells visited so far in the running episode (`row * cols + col`), start first.
+    pub fn trail_cells(&self) -> impl Iterator<Item = usize> + '_ {
+        self.trail.iter().map(|&pose| pose as usize / 4)
+    }
+
+    pub fn current_episode(&self) -> EpisodeStats {
+        EpisodeStats { steps: self.cursor.steps, total_reward: self.cursor.total_reward, terminated: false, truncated: false }
     }
 
     /// True while the running episode is a greedy (watch) one.
     pub fn watching(&self) -> bool {
-        self.runner_mode == Mode::Greedy
+        self.mode == Mode::Greedy
     }
 
-    /// Runs up to `steps` steps, training (`Mode::Train`) or watching the greedy policy
-    /// (`Mode::Greedy`, which learns nothing). Switching mode abandons the running episode.
+    /// Runs up to `steps` steps: training (`Mode::Train`), watching the greedy policy
+    /// (`Mode::Greedy`, stops after a greedy episode ends) or running the ε-greedy behaviour
+    /// without learning (`Mode::Behave`). Switching mode abandons the running episode.
     pub fn advance(&mut self, steps: usize, mode: Mode) -> Result<Advance> {
-        if mode != self.runner_mode {
-            self.runner.abandon();
-            self.runner_mode = mode;
+        self.run(steps, mode, mode == Mode::Greedy)
+    }
+
+    fn run(&mut self, steps: usize, mode: Mode, stop_after_episode: bool) -> Result<Advance> {
+        if mode != self.mode {
+            self.cursor = self.model.cursor();
+            self.restart_trail();
+            self.mode = mode;
         }
+        let learn = mode == Mode::Train;
         let mut done = Advance::default();
-        for _ in 0..steps {
-            if !self.runner.in_episode() {
-                self.trail.clear();
-                self.trail.push(self.env.inner.maze().start());
-            }
-            let epsilon = self.agent.epsilon();
-            let ended = self.runner.step(&mut self.env, &mut self.agent, mode, None)?;
-            self.trail.push(self.env.inner.pose().cell);
-            done.steps += 1;
-            if let Some(stats) = ended {
-                if mode == Mode::Train {
-                    self.history.push(EpisodeRecord {
-                        episode: self.history.len() + 1,
+        let history = &mut self.history;
+        done.steps = self.agent.run_model(
+            &self.model,
+            &mut self.cursor,
+            steps,
+            self.config.max_steps,
+            learn,
+            mode != Mode::Greedy,
+            stop_after_episode,
+            &mut self.trail,
+            |stats, epsilon| {
+                if learn {
+                    history.push(EpisodeRecord {
+                        episode: history.total() + 1,
                         steps: stats.steps,
                         total_reward: stats.total_reward,
                         reached_goal: stats.terminated,
@@ -179,33 +202,42 @@ impl MazeLab {
                     done.episodes_finished += 1;
                 } else {
                     done.greedy_episode = Some(stats);
-                    break;
                 }
-            }
-        }
+            },
+        )?;
         Ok(done)
     }
 
-    /// Trains until `episodes` more episodes have finished; returns their records.
-    pub fn train_episodes(&mut self, episodes: usize) -> Result<&[EpisodeRecord]> {
-        let first = self.history.len();
-        while self.history.len() < first + episodes {
-            self.advance(self.config.max_steps, Mode::Train)?;
-        }
-        Ok(&self.history[first..first + episodes])
+    fn restart_trail(&mut self) {
+        self.trail.clear();
+        self.trail.push(self.model.start);
     }
 
-    /// Runs the greedy policy on a copy of the env from the start; `Some(steps)` if it reaches
-    /// the goal before the time limit.
+    /// Trains exactly `episodes` more episodes (stopping at the last one's end); returns their
+    /// records.
+    pub fn train_episodes(&mut self, episodes: usize) -> Result<Vec<EpisodeRecord>> {
+        let first = self.history.total();
+        while self.history.total() < first + episodes {
+            self.run(self.config.max_steps, Mode::Train, true)?;
+        }
+        Ok(self.history.since(first).cloned().collect())
+    }
+
+    /// Runs the greedy policy from the start on a copy of the learner; `Some(steps)` if it
+    /// reaches the goal before the time limit.
     pub fn greedy_steps_to_goal(&self) -> Result<Option<usize>> {
-        let mut env = self.env.clone();
         let mut agent = self.agent.clone();
-        let stats = crate::agent::run_episode(&mut env, &mut agent, Mode::Greedy, None)?;
-        Ok(stats.terminated.then_some(stats.steps))
+        let mut cursor = self.model.cursor();
+        let mut result = None;
+        let mut trail = Vec::new();
+        agent.run_model(&self.model, &mut cursor, self.config.max_steps, self.config.max_steps, false, false, true, &mut trail, |stats, _| {
+            result = stats.terminated.then_some(stats.steps);
+        })?;
+        Ok(result)
     }
 
     pub fn shortest(&self) -> Result<Shortest> {
-        let maze = self.env.inner.maze();
+        let maze = self.env.maze();
         let unreachable = || maze.check_reachable().err().unwrap_or(Error::InvalidMaze("goal unreachable".into()));
         let cell_moves = search::shortest_cell_path(maze).ok_or_else(unreachable)?.len() - 1;
         let actions = search::shortest_action_count(maze, self.config.env.moves).ok_or_else(unreachable)?;
@@ -216,7 +248,7 @@ impl MazeLab {
     /// reported; nothing learned is lost. With the sensor encoding the table is kept (it does
     /// not depend on the layout); with the position encoding it is kept unless the shape changes.
     pub fn toggle_wall(&mut self, cell: Cell) -> Result<()> {
-        let mut maze = self.env.inner.maze().clone();
+        let mut maze = self.env.maze().clone();
         maze.toggle(cell)?;
         self.replace_maze(maze)
     }
@@ -231,15 +263,16 @@ impl MazeLab {
     }
 
     fn replace_maze(&mut self, maze: Maze) -> Result<()> {
-        let env = TimeLimit::new(MazeEnv::new(maze.clone(), self.config.env.clone())?, self.config.max_steps)?;
-        if env.inner.state_count() != self.agent.table().states {
-            self.agent = QLearning::new(env.inner.state_count(), self.config.env.moves.count(), self.config.learning.clone(), self.config.seed)?;
+        let env = MazeEnv::new(maze.clone(), self.config.env.clone())?;
+        if env.state_count() != self.agent.table().states {
+            self.agent = QLearning::new(env.state_count(), self.config.env.moves.count(), self.config.learning.clone(), self.config.seed)?;
             self.history.clear();
         }
         self.config.maze = MazeChoice::Custom(maze.to_spec());
+        self.model = env.compile();
         self.env = env;
-        self.runner.abandon();
-        self.trail.clear();
+        self.cursor = self.model.cursor();
+        self.restart_trail();
         Ok(())
     }
 
@@ -249,17 +282,18 @@ impl MazeLab {
 
     /// The table as versioned JSON, named for this task and shape.
     pub fn export_json(&self) -> String {
-        policy::to_json(&self.env.inner.task_name(), "q-table", &self.shape(), self.agent.table())
+        policy::to_json(&self.env.task_name(), "q-table", &self.shape(), self.agent.table())
     }
 
     /// Loads a table saved by [`MazeLab::export_json`]. A file for another task or shape is
     /// refused and the current table is kept.
     pub fn import_json(&mut self, json: &str) -> Result<()> {
-        let task = self.env.inner.task_name();
+        let task = self.env.task_name();
         let shape = self.shape();
         let table: QTable = policy::from_json(json, &Expect { task: &task, kind: "q-table", shape: &shape })?;
         self.agent.set_table(table)?;
-        self.runner.abandon();
+        self.cursor = self.model.cursor();
+        self.restart_trail();
         Ok(())
     }
 
@@ -269,7 +303,7 @@ impl MazeLab {
             Encoding::Sensors => "state = (left << 2) | (right << 1) | ahead; a bit is 1 when an obstacle is within 30 cm",
             Encoding::Position => "state = (row * cols + col) * 4 + heading (0 up, 1 right, 2 down, 3 left)",
         };
-        crate::export::arduino_header(self.agent.table(), &self.env.inner.task_name(), doc, self.config.env.moves.labels())
+        crate::export::arduino_header(self.agent.table(), &self.env.task_name(), doc, self.config.env.moves.labels())
     }
 
     pub fn moves(&self) -> Moves {

@@ -2,3 +2,52 @@
 //! page's worker, the CLI and the tests drive exactly the same code.
 
 pub mod maze;
+
+use std::collections::VecDeque;
+
+/// Episode records, numbered from 0, keeping only the newest `capacity`: a page training at
+/// full speed finishes tens of thousands of episodes a second, and the plots have long since
+/// fetched (and merged) the old ones.
+#[derive(Clone, Debug)]
+pub struct History<T> {
+    records: VecDeque<T>,
+    dropped: usize,
+    capacity: usize,
+}
+
+impl<T> History<T> {
+    pub const DEFAULT_CAPACITY: usize = 100_000;
+
+    pub fn new(capacity: usize) -> Self {
+        History { records: VecDeque::new(), dropped: 0, capacity: capacity.max(1) }
+    }
+
+    /// Episodes recorded since the start, dropped ones included.
+    pub fn total(&self) -> usize {
+        self.dropped + self.records.len()
+    }
+
+    pub fn push(&mut self, record: T) {
+        if self.records.len() == self.capacity {
+            self.records.pop_front();
+            self.dropped += 1;
+        }
+        self.records.push_back(record);
+    }
+
+    /// Records numbered `from` and later that are still kept.
+    pub fn since(&self, from: usize) -> impl Iterator<Item = &T> {
+        self.records.iter().skip(from.saturating_sub(self.dropped))
+    }
+
+    pub fn clear(&mut self) {
+        self.records.clear();
+        self.dropped = 0;
+    }
+}
+
+impl<T> Default for History<T> {
+    fn default() -> Self {
+        History::new(Self::DEFAULT_CAPACITY)
+    }
+}

@@ -31,7 +31,7 @@ impl MazeLab {
     }
 
     pub fn pose(&self) -> Vec<f32> {
-        let pose = self.0.env().pose();
+        let pose = self.0.pose();
         let current = self.0.current_episode();
         vec![
             pose.cell.0 as f32,
@@ -41,14 +41,13 @@ impl MazeLab {
             current.total_reward as f32,
             self.0.agent().epsilon() as f32,
             self.0.watching() as u8 as f32,
-            self.0.history().len() as f32,
+            self.0.history().total() as f32,
         ]
     }
 
     /// Cells of the running episode, as `row * cols + col`, start first.
     pub fn trail(&self) -> Vec<u16> {
-        let cols = self.0.env().maze().cols();
-        self.0.trail().iter().map(|&(r, c)| (r * cols + c) as u16).collect()
+        self.0.trail_cells().map(|cell| cell as u16).collect()
     }
 
     /// The Q-table, row-major: `values[state * actions + action]`.
@@ -63,14 +62,13 @@ impl MazeLab {
         vec![self.0.table().states as u32, self.0.table().actions as u32]
     }
 
-    /// Training episodes from index `from` on, flat: `[episode, steps, total_reward,
-    /// reached_goal (0/1), epsilon]` per episode.
+    /// Training episodes numbered `from` (0-based) and later, flat: `[episode, steps,
+    /// total_reward, reached_goal (0/1), epsilon]` per episode. Only the newest 100,000 are kept.
     #[wasm_bindgen(js_name = historySince)]
     pub fn history_since(&self, from: u32) -> Vec<f64> {
-        let history = self.0.history();
-        let from = (from as usize).min(history.len());
-        history[from..]
-            .iter()
+        self.0
+            .history()
+            .since(from as usize)
             .flat_map(|r| [r.episode as f64, r.steps as f64, r.total_reward, r.reached_goal as u8 as f64, r.epsilon])
             .collect()
     }
