@@ -5,16 +5,19 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh browser
+section() { echo "== [${SECONDS}s] $*"; }
 
-echo "== native: cargo test"
+section "native: cargo test"
 cargo test --quiet
 
-echo "== wasm: determinism tests under wasm-bindgen-test-runner (node)"
-WASM_BINDGEN_TEST_TIMEOUT=300 cargo test --quiet --target wasm32-unknown-unknown --test determinism
+section "wasm: determinism tests under wasm-bindgen-test-runner (node)"
+# (no --quiet here: cargo passes it on to wasm-bindgen-test-runner, which refuses it)
+WASM_BINDGEN_TEST_TIMEOUT=300 cargo test --target wasm32-unknown-unknown --test determinism
 
-echo "== npm package: build pkg/ and test it from Node"
+section "npm package: build pkg/ and test it from Node"
 scripts/build-pkg.sh
 node --test tests/node/
 
-echo "== browser: the page and the embed example in headless Chromium"
+section "browser: the page and the embed example in headless Chromium"
 node --test --test-concurrency=1 tests/e2e/
+section "all tests passed"
