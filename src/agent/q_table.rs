@@ -144,6 +144,21 @@ impl QTable {
     }
 }
 
+/// How [`QLearning::run_model`] runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ModelRun {
+    /// Most steps to take.
+    pub steps: usize,
+    /// Episodes are truncated after this many steps.
+    pub max_steps: usize,
+    /// Update the table (training); false runs the policy as it is.
+    pub learn: bool,
+    /// ε-greedy (true) or greedy (false) actions.
+    pub explore: bool,
+    /// Return as soon as an episode ends.
+    pub stop_after_episode: bool,
+}
+
 #[derive(Clone, Debug)]
 pub struct QLearning {
     config: QLearningConfig,
@@ -245,23 +260,16 @@ impl QLearning {
         self.updates += 1;
     }
 
-    /// Runs up to `steps` steps on a compiled model from `cursor`, in the same act → step →
+    /// Runs up to `run.steps` steps on a compiled model from `cursor`, in the same act → step →
     /// update order (and with the same random draws) as [`crate::agent::Runner`] on the
-    /// environment, truncating at `max_steps`. `learn` false runs the policy without updating
-    /// (`explore` picks ε-greedy or greedy). `trail` gets the hidden states of the running
-    /// episode, start first (a finished episode's stay until the next step). `on_episode` sees
-    /// each finished episode with the ε it ran with. Returns the steps taken; stops early when
-    /// `stop_after_episode` is set and an episode ends.
-    #[allow(clippy::too_many_arguments)]
+    /// environment. `trail` gets the hidden states of the running episode, start first (a
+    /// finished episode's stay until the next step). `on_episode` sees each finished episode
+    /// with the ε it ran with. Returns the steps taken.
     pub fn run_model(
         &mut self,
         model: &TabularModel,
         cursor: &mut ModelCursor,
-        steps: usize,
-        max_steps: usize,
-        learn: bool,
-        explore: bool,
-        stop_after_episode: bool,
+        run: ModelRun,
         trail: &mut Vec<u32>,
         on_episode: impl FnMut(EpisodeStats, f64),
     ) -> Result<usize> {
@@ -272,26 +280,22 @@ impl QLearning {
                 got: format!("{} actions", model.actions),
             });
         }
-        match model.actions {
-            3 => self.run_model_with::<3>(model, cursor, steps, max_steps, learn, explore, stop_after_episode, trail, on_episode),
-            4 => self.run_model_with::<4>(model, cursor, steps, max_steps, learn, explore, stop_after_episode, trail, on_episode),
-            _ => self.run_model_with::<0>(model, cursor, steps, max_steps, learn, explore, stop_after_episode, trail, on_episode),
-        }
+        Ok(match model.actions {
+            3 => self.run_model_with::<3>(model, cursor, run, trail, on_episode),
+            4 => self.run_model_with::<4>(model, cursor, run, trail, on_episode),
+            _ => self.run_model_with::<0>(model, cursor, run, trail, on_episode),
+        })
     }
 
-    #[allow(clippy::too_many_arguments)]
     fn run_model_with<const A: usize>(
         &mut self,
         model: &TabularModel,
         cursor: &mut ModelCursor,
-        steps: usize,
-        max_steps: usize,
-        learn: bool,
-        explore: bool,
-        stop_after_episode: bool,
+        run: ModelRun,
         trail: &mut Vec<u32>,
         mut on_episode: impl FnMut(EpisodeStats, f64),
-    ) -> Result<usize> {
+    ) -> usize {
+        let ModelRun { steps, max_steps, learn, explore, stop_after_episode } = run;
         let actions = if A == 0 { model.actions } else { A };
         for done in 1..=steps {
             if cursor.steps == 0 {
@@ -319,13 +323,13 @@ impl QLearning {
                 }
                 *cursor = model.cursor();
                 if stop_after_episode {
-                    return Ok(done);
+                    return done;
                 }
             } else {
                 cursor.state = next;
             }
         }
-        Ok(steps)
+        steps
     }
 }
 

@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::agent::q_table::{QLearning, QLearningConfig, QTable};
+use crate::agent::q_table::{ModelRun, QLearning, QLearningConfig, QTable};
 use crate::agent::{EpisodeStats, Mode};
 use crate::env::maze::{Encoding, Maze, MazeConfig, MazeEnv, MazeSpec, Moves, Pose, pose_at};
 use crate::env::tabular::{ModelCursor, TabularModel};
@@ -181,14 +181,11 @@ impl MazeLab {
         let learn = mode == Mode::Train;
         let mut done = Advance::default();
         let history = &mut self.history;
+        let run = ModelRun { steps, max_steps: self.config.max_steps, learn, explore: mode != Mode::Greedy, stop_after_episode };
         done.steps = self.agent.run_model(
             &self.model,
             &mut self.cursor,
-            steps,
-            self.config.max_steps,
-            learn,
-            mode != Mode::Greedy,
-            stop_after_episode,
+            run,
             &mut self.trail,
             |stats, epsilon| {
                 if learn {
@@ -230,7 +227,8 @@ impl MazeLab {
         let mut cursor = self.model.cursor();
         let mut result = None;
         let mut trail = Vec::new();
-        agent.run_model(&self.model, &mut cursor, self.config.max_steps, self.config.max_steps, false, false, true, &mut trail, |stats, _| {
+        let run = ModelRun { steps: self.config.max_steps, max_steps: self.config.max_steps, learn: false, explore: false, stop_after_episode: true };
+        agent.run_model(&self.model, &mut cursor, run, &mut trail, |stats, _| {
             result = stats.terminated.then_some(stats.steps);
         })?;
         Ok(result)

@@ -2,7 +2,7 @@
 
 use std::collections::VecDeque;
 
-use crate::env::maze::{Heading, Maze, Moves, Pose, transition};
+use crate::env::maze::{Heading, Maze, Moves, Pose, pose_index, transition};
 use crate::error::{Cell, Error, Result};
 
 /// Steps from `from` to every cell over 4-connected open cells; `None` where unreachable.
@@ -47,9 +47,8 @@ pub fn shortest_cell_path(maze: &Maze) -> Option<Vec<Cell>> {
 
 /// The fewest actions (turns count) that take the robot from its start pose to the goal.
 pub fn shortest_action_count(maze: &Maze, moves: Moves) -> Option<usize> {
-    let cols = maze.cols();
-    let index = |p: Pose| (p.cell.0 * cols + p.cell.1) * 4 + p.heading.index();
-    let mut dist = vec![usize::MAX; maze.rows() * cols * 4];
+    let index = |p: Pose| pose_index(maze, p);
+    let mut dist = vec![usize::MAX; maze.rows() * maze.cols() * 4];
     let start = Pose { cell: maze.start(), heading: maze.start_heading() };
     dist[index(start)] = 0;
     let mut queue = VecDeque::from([start]);

@@ -249,6 +249,7 @@ export class View {
     grid.forEach((row, r) => row.forEach((wall, c) => {
       if (wall) { ctx.fillStyle = '#34383f'; ctx.fillRect(c * s, r * s, s, s); }
     }));
+    if (this.info.config.env.encoding === 'position') this.drawValues(ctx, grid, s);
     // The running episode's trail, newest darkest.
     const trail = this.frame.trail;
     const n = trail.length;
@@ -265,6 +266,31 @@ export class View {
     ctx.strokeRect(start[1] * s + 2, start[0] * s + 2, s - 4, s - 4);
     const [row, col, heading] = this.frame.pose;
     this.drawRobot(ctx, row, col, heading, s);
+  }
+
+  // With position states the table is a value map: shade each open cell by its best Q-value
+  // over headings and actions, so the values can be seen spreading back from the goal.
+  drawValues(ctx, grid, s) {
+    const q = this.frame.qTable;
+    const actions = this.info.shape[1];
+    const cols = grid[0].length;
+    const values = [];
+    let lo = Infinity;
+    let hi = -Infinity;
+    grid.forEach((row, r) => row.forEach((wall, c) => {
+      if (wall) return;
+      let best = -Infinity;
+      const base = (r * cols + c) * 4 * actions;
+      for (let i = 0; i < 4 * actions; i++) best = Math.max(best, q[base + i]);
+      values.push([r, c, best]);
+      lo = Math.min(lo, best);
+      hi = Math.max(hi, best);
+    }));
+    if (!(hi > lo)) return;
+    for (const [r, c, v] of values) {
+      ctx.fillStyle = `rgba(58, 155, 92, ${(0.6 * (v - lo)) / (hi - lo)})`;
+      ctx.fillRect(c * s, r * s, s, s);
+    }
   }
 
   drawRobot(ctx, row, col, heading, s) {
