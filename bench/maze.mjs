@@ -16,7 +16,9 @@ function run(seed) {
   const t0 = performance.now();
   let updates = 0;
   while (lab.pose()[7] < 1000) updates += lab.advance(2000, false).steps;
-  return updates / ((performance.now() - t0) / 1000);
+  const rate = updates / ((performance.now() - t0) / 1000);
+  lab.free(); // release the wasm memory now, not at some later GC
+  return rate;
 }
 
 // V8 needs a few seconds before its code is at full speed.
