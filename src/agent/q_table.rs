@@ -297,38 +297,45 @@ impl QLearning {
     ) -> usize {
         let ModelRun { steps, max_steps, learn, explore, stop_after_episode } = run;
         let actions = if A == 0 { model.actions } else { A };
+        // A local copy keeps the cursor in registers; it is written back on every exit.
+        let mut at = *cursor;
+        let mut obs = model.obs[at.state as usize] as usize;
         for done in 1..=steps {
-            if cursor.steps == 0 {
+            if at.steps == 0 {
                 trail.clear();
                 trail.push(model.start);
             }
-            let state = cursor.state as usize;
-            let obs = model.obs[state] as usize;
+            let state = at.state as usize;
             let action = self.choose::<A>(obs, explore);
             let next = model.next[state * actions + action];
             let reward = model.reward[state * actions + action];
             let terminated = model.terminal[next as usize];
-            cursor.steps += 1;
-            cursor.total_reward += reward;
-            let truncated = !terminated && cursor.steps >= max_steps;
+            let next_obs = model.obs[next as usize] as usize;
+            at.steps += 1;
+            at.total_reward += reward;
+            let truncated = !terminated && at.steps >= max_steps;
             if learn {
-                self.learn::<A>(obs, action, reward, model.obs[next as usize] as usize, terminated);
+                self.learn::<A>(obs, action, reward, next_obs, terminated);
             }
             trail.push(next);
             if terminated || truncated {
-                let stats = EpisodeStats { steps: cursor.steps, total_reward: cursor.total_reward, terminated, truncated };
+                let stats = EpisodeStats { steps: at.steps, total_reward: at.total_reward, terminated, truncated };
                 on_episode(stats, self.epsilon);
                 if learn {
                     self.end_episode();
                 }
-                *cursor = model.cursor();
+                at = model.cursor();
+                obs = model.obs[at.state as usize] as usize;
                 if stop_after_episode {
+                    *cursor = at;
                     return done;
                 }
             } else {
-                cursor.state = next;
+                at.state = next;
+                obs = next_obs;
             }
         }
+        *cursor = at;
         steps
     }
 }
