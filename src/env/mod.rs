@@ -4,6 +4,7 @@
 pub mod cartpole;
 pub mod maze;
 pub mod pendulum;
+pub mod tabular;
 
 use crate::error::{Error, Result};
 use crate::space::Space;
