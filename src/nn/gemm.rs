@@ -70,7 +70,7 @@ impl Kernel {
     /// Columns of C one micro-kernel call produces.
     fn nr(self) -> usize {
         match self {
-            Kernel::Scalar => 8,
+            Kernel::Scalar => 16,
             Kernel::Avx => 16,
             Kernel::Avx512 => 32,
             Kernel::Simd128 => 8,
@@ -412,29 +412,37 @@ struct TileShape {
 /// Separate, non-inlined functions per row count, each compiled with its instruction set:
 /// inlined into one loop nest, the eight variants' set-up was hoisted ahead of every call.
 macro_rules! tiles {
-    ($simd:ty, $nv:literal, [$($r:literal),+] $(, $feature:literal)?) => {{
+    ($simd:ty, [$($r:literal),+] $(, $feature:literal)?) => {{
         $(#[target_feature(enable = $feature)])?
         #[inline(never)]
         unsafe fn tile<const R: usize>(t: &Tile) {
-            unsafe { micro::<$simd, R, $nv>(t) }
+            unsafe { micro::<$simd, R>(t) }
         }
         &[$(tile::<$r> as TileFn),+]
     }};
+    ($simd:ty, row $(, $feature:literal)?) => {{
+        $(#[target_feature(enable = $feature)])?
+        #[inline(never)]
+        unsafe fn tile(t: &Tile) {
+            unsafe { micro_row::<$simd>(t) }
+        }
+        &[tile as TileFn]
+    }};
 }
 
-static SCALAR: TileShape = TileShape { mr: 4, nr: 8, tiles: tiles!(Scalar, 8, [1, 2, 3, 4]) };
+static SCALAR: TileShape = TileShape { mr: 4, nr: 16, tiles: tiles!(Scalar8, [1, 2, 3, 4]) };
 #[cfg(target_arch = "x86_64")]
-static AVX: TileShape = TileShape { mr: 6, nr: 16, tiles: tiles!(Avx, 2, [1, 2, 3, 4, 5, 6], "avx") };
+static AVX: TileShape = TileShape { mr: 6, nr: 16, tiles: tiles!(Avx, [1, 2, 3, 4, 5, 6], "avx") };
 #[cfg(target_arch = "x86_64")]
-static AVX_ROW: TileShape = TileShape { mr: 1, nr: 64, tiles: tiles!(Avx, 8, [1], "avx") };
+static AVX_ROW: TileShape = TileShape { mr: 1, nr: 64, tiles: tiles!(Avx, row, "avx") };
 #[cfg(target_arch = "x86_64")]
-static AVX512: TileShape = TileShape { mr: 8, nr: 32, tiles: tiles!(Avx512, 2, [1, 2, 3, 4, 5, 6, 7, 8], "avx512f") };
+static AVX512: TileShape = TileShape { mr: 8, nr: 32, tiles: tiles!(Avx512, [1, 2, 3, 4, 5, 6, 7, 8], "avx512f") };
 #[cfg(target_arch = "x86_64")]
-static AVX512_ROW: TileShape = TileShape { mr: 1, nr: 128, tiles: tiles!(Avx512, 8, [1], "avx512f") };
+static AVX512_ROW: TileShape = TileShape { mr: 1, nr: 128, tiles: tiles!(Avx512, row, "avx512f") };
 #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
-static SIMD128: TileShape = TileShape { mr: 4, nr: 8, tiles: tiles!(Simd128, 2, [1, 2, 3, 4]) };
+static SIMD128: TileShape = TileShape { mr: 4, nr: 8, tiles: tiles!(Simd128, [1, 2, 3, 4]) };
 #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
-static SIMD128_ROW: TileShape = TileShape { mr: 1, nr: 32, tiles: tiles!(Simd128, 8, [1]) };
+static SIMD128_ROW: TileShape = TileShape { mr: 1, nr: 32, tiles: tiles!(Simd128, row) };
 
 /// The few vector operations the micro-kernel needs. `mul` and `add` are separate instructions
 /// on purpose (see the module docs).
@@ -447,37 +455,6 @@ trait Simd {
     unsafe fn store(p: *mut f32, v: Self::V);
     unsafe fn add(a: Self::V, b: Self::V) -> Self::V;
     unsafe fn mul(a: Self::V, b: Self::V) -> Self::V;
-}
-
-struct Scalar;
-
-impl Simd for Scalar {
-    type V = f32;
-    const LANES: usize = 1;
-    #[inline(always)]
-    unsafe fn zero() -> f32 {
-        0.0
-    }
-    #[inline(always)]
-    unsafe fn splat(x: f32) -> f32 {
-        x
-    }
-    #[inline(always)]
-    unsafe fn load(p: *const f32) -> f32 {
-        unsafe { *p }
-    }
-    #[inline(always)]
-    unsafe fn store(p: *mut f32, v: f32) {
-        unsafe { *p = v }
-    }
-    #[inline(always)]
-    unsafe fn add(a: f32, b: f32) -> f32 {
-        a + b
-    }
-    #[inline(always)]
-    unsafe fn mul(a: f32, b: f32) -> f32 {
-        a * b
-    }
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -706,22 +683,72 @@ struct Tile {
 /// Widest tile row any kernel produces (`NV·LANES`; the one-row tiles are the widest).
 const MAX_NR: usize = 128;
 
+/// `R ≤ 8` rows against a panel two vectors wide. The accumulators are named locals rather
+/// than an array so that even the dev profile (opt-level 1, which does not unroll the loops an
+/// array would need) keeps them in registers.
 #[inline(always)]
-unsafe fn micro<S: Simd, const R: usize, const NV: usize>(t: &Tile) {
+unsafe fn micro<S: Simd, const R: usize>(t: &Tile) {
+    let (kc, a, rsa, csa, b, ldb) = (t.kc, t.a, t.rsa, t.csa, t.b, t.ldb);
     unsafe {
-        let mut acc = [[S::zero(); NV]; R];
-        for kk in 0..t.kc {
-            let mut bv = [S::zero(); NV];
-            for (v, b) in bv.iter_mut().enumerate() {
-                *b = S::load(t.b.add(kk * t.ldb + v * S::LANES));
+        let z = S::zero();
+        let (mut c00, mut c01, mut c10, mut c11, mut c20, mut c21, mut c30, mut c31) = (z, z, z, z, z, z, z, z);
+        let (mut c40, mut c41, mut c50, mut c51, mut c60, mut c61, mut c70, mut c71) = (z, z, z, z, z, z, z, z);
+        for kk in 0..kc {
+            let b0 = S::load(b.add(kk * ldb));
+            let b1 = S::load(b.add(kk * ldb + S::LANES));
+            let ak = a.add(kk * csa);
+            macro_rules! row {
+                ($r:literal, $x0:ident, $x1:ident) => {
+                    if $r < R {
+                        let av = S::splat(*ak.add($r * rsa));
+                        $x0 = S::add($x0, S::mul(av, b0));
+                        $x1 = S::add($x1, S::mul(av, b1));
+                    }
+                };
             }
-            for (r, row) in acc.iter_mut().enumerate() {
-                let av = S::splat(*t.a.add(r * t.rsa + kk * t.csa));
-                for (acc, b) in row.iter_mut().zip(bv) {
-                    *acc = S::add(*acc, S::mul(av, b));
-                }
-            }
+            row!(0, c00, c01);
+            row!(1, c10, c11);
+            row!(2, c20, c21);
+            row!(3, c30, c31);
+            row!(4, c40, c41);
+            row!(5, c50, c51);
+            row!(6, c60, c61);
+            row!(7, c70, c71);
         }
+        let acc = [[c00, c01], [c10, c11], [c20, c21], [c30, c31], [c40, c41], [c50, c51], [c60, c61], [c70, c71]];
+        write_tile::<S, 2>(t, &acc[..R]);
+    }
+}
+
+/// One row against a panel eight vectors wide (see [`run`]).
+#[inline(always)]
+unsafe fn micro_row<S: Simd>(t: &Tile) {
+    let (kc, a, csa, b, ldb) = (t.kc, t.a, t.csa, t.b, t.ldb);
+    let l = S::LANES;
+    unsafe {
+        let z = S::zero();
+        let (mut c0, mut c1, mut c2, mut c3, mut c4, mut c5, mut c6, mut c7) = (z, z, z, z, z, z, z, z);
+        for kk in 0..kc {
+            let av = S::splat(*a.add(kk * csa));
+            let bk = b.add(kk * ldb);
+            c0 = S::add(c0, S::mul(av, S::load(bk)));
+            c1 = S::add(c1, S::mul(av, S::load(bk.add(l))));
+            c2 = S::add(c2, S::mul(av, S::load(bk.add(2 * l))));
+            c3 = S::add(c3, S::mul(av, S::load(bk.add(3 * l))));
+            c4 = S::add(c4, S::mul(av, S::load(bk.add(4 * l))));
+            c5 = S::add(c5, S::mul(av, S::load(bk.add(5 * l))));
+            c6 = S::add(c6, S::mul(av, S::load(bk.add(6 * l))));
+            c7 = S::add(c7, S::mul(av, S::load(bk.add(7 * l))));
+        }
+        write_tile::<S, 8>(t, &[[c0, c1, c2, c3, c4, c5, c6, c7]]);
+    }
+}
+
+/// `C = acc` (first block of the sum) or `C += acc`, straight from the vectors when the tile is
+/// whole and C's rows are contiguous, else through a buffer.
+#[inline(always)]
+unsafe fn write_tile<S: Simd, const NV: usize>(t: &Tile, acc: &[[S::V; NV]]) {
+    unsafe {
         if t.csc == 1 && t.nj == NV * S::LANES {
             for (r, row) in acc.iter().enumerate() {
                 for (v, acc) in row.iter().enumerate() {
