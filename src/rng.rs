@@ -62,7 +62,8 @@ impl Rng {
                     break (u, v, s);
                 }
             };
-            let scale = libm::sqrt(-2.0 * libm::log(s) / s);
+            // Square root is exact in IEEE arithmetic, so std's (one instruction in wasm) is portable.
+            let scale = (-2.0 * libm::log(s) / s).sqrt();
             pair[0] = (u * scale) as f32;
             if let Some(second) = pair.get_mut(1) {
                 *second = (v * scale) as f32;

@@ -456,7 +456,8 @@ impl Sac {
         let q_next1 = self.targets[1].forward(&ws.batch.next_obs, &ws.a_next, b, t1);
         let gamma = self.config.gamma as f32;
         for i in 0..b {
-            let soft = q_next0[i].min(q_next1[i]) - alpha * ws.logp_next[i];
+            let q_min = if q_next0[i] <= q_next1[i] { q_next0[i] } else { q_next1[i] };
+            let soft = q_min - alpha * ws.logp_next[i];
             ws.y[i] = ws.batch.rewards[i] + (1.0 - ws.batch.terminated[i]) * gamma * soft;
         }
 

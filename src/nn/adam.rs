@@ -29,7 +29,7 @@ impl Adam {
         let bc1 = 1.0 - libm::pow(self.beta1 as f64, t as f64);
         let bc2 = 1.0 - libm::pow(self.beta2 as f64, t as f64);
         let step = (self.lr as f64 / bc1) as f32;
-        let bc2_sqrt = libm::sqrt(bc2) as f32;
+        let bc2_sqrt = bc2.sqrt() as f32;
         let k = Coefficients { b1: self.beta1, b2: self.beta2, eps: self.eps, step, bc2_sqrt };
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx512f") {

@@ -23,7 +23,8 @@ pub enum Activation {
 impl Activation {
     pub fn apply(self, x: &mut [f32]) {
         match self {
-            Activation::Relu => x.iter_mut().for_each(|v| *v = v.max(0.0)),
+            // A comparison, not `f32::max`: in wasm that is a call to `fmaxf` per element.
+            Activation::Relu => x.iter_mut().for_each(|v| *v = if *v > 0.0 { *v } else { 0.0 }),
             Activation::Tanh => x.iter_mut().for_each(|v| *v = libm::tanhf(*v)),
         }
     }

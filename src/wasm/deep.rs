@@ -1,0 +1,202 @@
+//! `DeepLab` for JS: SAC on Pendulum or DQN on CartPole, trained step by step in a worker; and
+//! `LearnerBench`, the benchmark workloads of `bench/learners.mjs`.
+
+use wasm_bindgen::prelude::*;
+
+use crate::agent::Mode;
+use crate::agent::dqn::Dqn;
+use crate::agent::sac::Sac;
+use crate::lab::bench::{self, Matmul, MlpStep};
+use crate::lab::deep::{self as lab, Algo, DeepLabConfig};
+use crate::wasm::{config_from_js, to_js};
+
+#[wasm_bindgen]
+pub struct DeepLab(lab::DeepLab);
+
+#[wasm_bindgen]
+impl DeepLab {
+    /// `config` is a plain object with any of `task` (`"pendulum"` | `"cartpole"`), `algo`
+    /// (`"sac"` | `"dqn"`), `preset`, `sac`, `dqn`, `max_steps`, `seed` (see the Rust
+    /// `DeepLabConfig`); omitted fields take their defaults. Throws on a bad config.
+    #[wasm_bindgen(constructor)]
+    pub fn new(config: JsValue) -> Result<DeepLab, JsError> {
+        let config: DeepLabConfig = config_from_js(&config)?;
+        Ok(DeepLab(lab::DeepLab::new(config)?))
+    }
+
+    /// Runs up to `steps` environment steps, training, or with `greedy` watching the
+    /// deterministic policy (stops at the end of its episode). Returns `{steps,
+    /// episodes_finished, total_steps, episode_steps, episode_return, last_return, recent_mean,
+    /// greedy_episode, learner: {updates, loss, actor_loss, alpha, entropy, epsilon, mean_q}}`.
+    pub fn advance(&mut self, steps: u32, greedy: bool) -> Result<JsValue, JsError> {
+        let mode = if greedy { Mode::Greedy } else { Mode::Train };
+        to_js(&self.0.advance(steps as usize, mode)?)
+    }
+
+    /// `n` gradient steps on the replay buffer without stepping the environment.
+    #[wasm_bindgen(js_name = trainUpdates)]
+    pub fn train_updates(&mut self, n: u32) -> Result<(), JsError> {
+        Ok(self.0.train_updates(n as usize)?)
+    }
+
+    /// Returns of `episodes` greedy episodes on a separate environment seeded `seed, seed + 1,
+    /// …` (training is not disturbed).
+    pub fn evaluate(&mut self, episodes: u32, seed: u32) -> Result<Vec<f64>, JsError> {
+        Ok(self.0.evaluate(episodes as usize, seed as u64)?)
+    }
+
+    /// Training episodes from index `from` on, flat: `[episode, steps, total_reward,
+    /// terminated (0/1), end_step]` per episode.
+    #[wasm_bindgen(js_name = historySince)]
+    pub fn history_since(&self, from: u32) -> Vec<f64> {
+        let history = self.0.history();
+        let from = (from as usize).min(history.len());
+        history[from..].iter().flat_map(|e| [e.episode as f64, e.steps as f64, e.total_reward, e.terminated as u8 as f64, e.end_step as f64]).collect()
+    }
+
+    /// For drawing: Pendulum `[θ, θ̇, torque]` (θ = 0 upright, radians), CartPole
+    /// `[x, ẋ, θ, θ̇]`.
+    pub fn state(&self) -> Vec<f64> {
+        self.0.state()
+    }
+
+    /// `[steps, return]` of the running episode and 1 if it is a greedy (watch) one.
+    pub fn episode(&self) -> Vec<f64> {
+        let e = self.0.current_episode();
+        vec![e.steps as f64, e.total_reward, self.0.watching() as u8 as f64]
+    }
+
+    /// The greedy action for one observation (Pendulum `[torque]`, CartPole `[action]`).
+    #[wasm_bindgen(js_name = policyAction)]
+    pub fn policy_action(&mut self, obs: &[f32]) -> Result<Vec<f32>, JsError> {
+        Ok(self.0.policy_action(obs)?)
+    }
+
+    /// The learner's latest figures: `{updates, loss, actor_loss, alpha, entropy, epsilon,
+    /// mean_q}` (fields that do not apply are `null`).
+    pub fn stats(&self) -> Result<JsValue, JsError> {
+        to_js(&self.0.learner_stats())
+    }
+
+    #[wasm_bindgen(js_name = totalSteps)]
+    pub fn total_steps(&self) -> f64 {
+        self.0.total_steps() as f64
+    }
+
+    pub fn task(&self) -> String {
+        self.0.task().name().to_string()
+    }
+
+    pub fn algo(&self) -> String {
+        match self.0.algo() {
+            Algo::Sac => "sac".into(),
+            Algo::Dqn => "dqn".into(),
+        }
+    }
+
+    pub fn config(&self) -> Result<JsValue, JsError> {
+        to_js(self.0.config())
+    }
+
+    /// The policy (SAC's actor or DQN's Q-network) as versioned JSON.
+    #[wasm_bindgen(js_name = exportJson)]
+    pub fn export_json(&self) -> String {
+        self.0.export_json()
+    }
+
+    /// Loads a policy saved by `exportJson`; throws on another task, learner or shape, keeping
+    /// the current policy.
+    #[wasm_bindgen(js_name = importJson)]
+    pub fn import_json(&mut self, json: &str) -> Result<(), JsError> {
+        Ok(self.0.import_json(json)?)
+    }
+}
+
+/// The benchmark workloads (see `snakelab::lab::bench`); JS times the calls.
+#[wasm_bindgen]
+pub struct LearnerBench {
+    sac: Option<Sac>,
+    dqn: Option<Dqn>,
+    mlp: Option<MlpStep>,
+    matmul: Option<Matmul>,
+}
+
+#[wasm_bindgen]
+impl LearnerBench {
+    #[wasm_bindgen(constructor)]
+    pub fn new() -> LearnerBench {
+        LearnerBench { sac: None, dqn: None, mlp: None, matmul: None }
+    }
+
+    /// SAC with hidden sizes `(h1, h2)` on `obs_dim` observations and `act_dim` actions, its
+    /// replay buffer filled with random transitions.
+    #[wasm_bindgen(js_name = setupSac)]
+    pub fn setup_sac(&mut self, obs_dim: u32, act_dim: u32, h1: u32, h2: u32) -> Result<(), JsError> {
+        self.sac = Some(bench::sac(obs_dim as usize, act_dim as usize, &[h1 as usize, h2 as usize], 2)?);
+        Ok(())
+    }
+
+    #[wasm_bindgen(js_name = sacUpdates)]
+    pub fn sac_updates(&mut self, n: u32) -> Result<(), JsError> {
+        let sac = self.sac.as_mut().ok_or_else(|| JsError::new("call setupSac first"))?;
+        (0..n).try_for_each(|_| sac.update())?;
+        Ok(())
+    }
+
+    /// `n` batch-1 greedy actions of the SAC actor on a fixed observation.
+    #[wasm_bindgen(js_name = sacInference)]
+    pub fn sac_inference(&mut self, n: u32) -> Result<f32, JsError> {
+        let sac = self.sac.as_mut().ok_or_else(|| JsError::new("call setupSac first"))?;
+        let obs = vec![0.1; sac.obs_dim()];
+        let mut last = 0.0;
+        for _ in 0..n {
+            last = sac.greedy_action(&obs)?[0];
+        }
+        Ok(last)
+    }
+
+    #[wasm_bindgen(js_name = setupDqn)]
+    pub fn setup_dqn(&mut self, obs_dim: u32, actions: u32) -> Result<(), JsError> {
+        self.dqn = Some(bench::dqn(obs_dim as usize, actions as usize, 3)?);
+        Ok(())
+    }
+
+    #[wasm_bindgen(js_name = dqnUpdates)]
+    pub fn dqn_updates(&mut self, n: u32) -> Result<(), JsError> {
+        let dqn = self.dqn.as_mut().ok_or_else(|| JsError::new("call setupDqn first"))?;
+        (0..n).try_for_each(|_| dqn.update())?;
+        Ok(())
+    }
+
+    #[wasm_bindgen(js_name = mlpSteps)]
+    pub fn mlp_steps(&mut self, n: u32) -> Result<(), JsError> {
+        if self.mlp.is_none() {
+            self.mlp = Some(MlpStep::new(4)?);
+        }
+        if let Some(mlp) = self.mlp.as_mut() {
+            (0..n).for_each(|_| mlp.step());
+        }
+        Ok(())
+    }
+
+    /// `reps` products of fixed `m×k` and `k×n` matrices; returns one element of the result.
+    pub fn matmul(&mut self, m: u32, n: u32, k: u32, reps: u32) -> f32 {
+        let (m, n, k) = (m as usize, n as usize, k as usize);
+        if self.matmul.as_ref().map(Matmul::shape) != Some((m, n, k)) {
+            self.matmul = Some(Matmul::new(m, n, k, 1));
+        }
+        self.matmul.as_mut().map_or(0.0, |mm| mm.run(reps as usize))
+    }
+
+    /// Floating-point operations of the products so far, to compute a SAC update's share.
+    #[wasm_bindgen(js_name = flopCount)]
+    pub fn flop_count(&self) -> f64 {
+        crate::nn::gemm::flop_count() as f64
+    }
+}
+
+impl Default for LearnerBench {
+    fn default() -> Self {
+        Self::new()
+    }
+}
