@@ -42,6 +42,12 @@ impl CartPole {
         self.state
     }
 
+    /// Puts the cart at `[x, ẋ, θ, θ̇]` and starts an episode from there.
+    pub fn set_state(&mut self, state: [f64; 4]) {
+        self.state = state;
+        self.done = false;
+    }
+
     fn obs(&self) -> Vec<f32> {
         self.state.iter().map(|&v| v as f32).collect()
     }

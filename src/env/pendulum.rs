@@ -40,6 +40,12 @@ impl Pendulum {
         (self.theta, self.theta_dot)
     }
 
+    /// Puts the pendulum at `(θ, θ̇)` (a drag on the page, a test's exact start).
+    pub fn set_state(&mut self, theta: f64, theta_dot: f64) {
+        self.theta = theta;
+        self.theta_dot = theta_dot;
+    }
+
     /// The torque the last step applied (after clipping).
     pub fn last_torque(&self) -> f64 {
         self.last_torque

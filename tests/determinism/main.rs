@@ -4,4 +4,5 @@
 //! difference between native and wasm fails one of the two runs.
 
 mod golden;
+mod learners;
 mod maze;

@@ -1,0 +1,45 @@
+//! The replay buffer never holds or reserves more than its capacity, overwrites its oldest
+//! transition once full, and samples only what it holds.
+
+use snakelab::agent::replay::{Batch, ReplayBuffer};
+use snakelab::error::Error;
+use snakelab::rng::Rng;
+
+#[test]
+fn a_full_buffer_overwrites_its_oldest_transitions_and_does_not_grow() {
+    let (capacity, obs_dim, act_dim) = (1_000, 3, 2);
+    let mut buffer = ReplayBuffer::new(capacity, obs_dim, act_dim).unwrap();
+    for i in 0..2_500 {
+        let x = i as f32;
+        buffer.push(&[x; 3], &[x; 2], x, &[x + 1.0; 3], i % 7 == 0).unwrap();
+        assert_eq!(buffer.len(), (i + 1).min(capacity));
+    }
+    let per_transition = 2 * obs_dim + act_dim + 2;
+    assert!(buffer.reserved_floats() <= capacity * per_transition, "reserved {} floats", buffer.reserved_floats());
+    let mut rng = Rng::seed(1);
+    let mut batch = Batch::default();
+    let mut seen = std::collections::HashSet::new();
+    for _ in 0..50 {
+        buffer.sample(256, &mut rng, &mut batch).unwrap();
+        for (r, (&reward, obs)) in batch.rewards.iter().zip(batch.obs.chunks(obs_dim)).enumerate() {
+            assert!((1_500.0..2_500.0).contains(&reward), "transition {reward} should have been overwritten");
+            assert_eq!(obs, [reward; 3]);
+            assert_eq!(batch.next_obs[r * obs_dim], reward + 1.0);
+            assert_eq!(batch.terminated[r], if reward as usize % 7 == 0 { 1.0 } else { 0.0 });
+            seen.insert(reward as usize);
+        }
+    }
+    assert!(seen.len() > 990, "uniform sampling should reach nearly every slot, saw {}", seen.len());
+}
+
+#[test]
+fn wrong_sizes_and_an_empty_buffer_are_errors() {
+    assert!(ReplayBuffer::new(0, 3, 1).is_err());
+    let mut buffer = ReplayBuffer::new(10, 3, 1).unwrap();
+    let mut batch = Batch::default();
+    assert!(buffer.sample(4, &mut Rng::seed(0), &mut batch).is_err());
+    let err = buffer.push(&[0.0; 2], &[0.0], 0.0, &[0.0; 3], false).unwrap_err();
+    assert_eq!(err, Error::ShapeMismatch { what: "observation", expected: "3".into(), got: "2".into() });
+    assert!(buffer.push(&[0.0; 3], &[0.0; 2], 0.0, &[0.0; 3], false).is_err());
+    assert!(buffer.is_empty());
+}
