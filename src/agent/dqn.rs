@@ -73,10 +73,25 @@ impl Default for DqnConfig {
 }
 
 impl DqnConfig {
-    /// Shorter schedule for CartPole that still reaches CleanRL's returns: training from step
-    /// 1,000, every step, ε decaying over 10,000 steps (of a 50,000-step run).
+    /// RL Zoo's tuned CartPole-v1 settings (50,000 steps): (256, 256), lr 2.3e-3, batch 64,
+    /// training every 256 steps with 128 gradient steps, target refreshed every 10 steps, ε
+    /// falling to 0.04 over the first 16%.
     pub fn cartpole() -> Self {
-        DqnConfig { total_timesteps: 50_000, exploration_fraction: 0.2, learning_starts: 1_000, train_frequency: 1, learning_rate: 1e-3, ..Self::default() }
+        DqnConfig {
+            hidden: vec![256, 256],
+            learning_rate: 2.3e-3,
+            batch_size: 64,
+            buffer_size: 100_000,
+            learning_starts: 1_000,
+            gamma: 0.99,
+            target_network_frequency: 10,
+            train_frequency: 256,
+            gradient_steps: 128,
+            exploration_fraction: 0.16,
+            end_e: 0.04,
+            total_timesteps: 50_000,
+            ..Self::default()
+        }
     }
 
     /// `cleanrl` (the default) or `cartpole`.
