@@ -4,7 +4,7 @@
 
 use snakelab::agent::dqn::{Dqn, DqnConfig};
 use snakelab::agent::sac::{Sac, SacConfig};
-use snakelab::agent::{Agent, Mode, Runner};
+use snakelab::agent::{Mode, Runner};
 use snakelab::env::{Env, Step, TimeLimit};
 use snakelab::error::Result;
 use snakelab::space::Space;

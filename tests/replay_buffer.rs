@@ -9,9 +9,9 @@ use snakelab::rng::Rng;
 fn a_full_buffer_overwrites_its_oldest_transitions_and_does_not_grow() {
     let (capacity, obs_dim, act_dim) = (1_000, 3, 2);
     let mut buffer = ReplayBuffer::new(capacity, obs_dim, act_dim).unwrap();
-    for i in 0..2_500 {
+    for i in 0..2_500usize {
         let x = i as f32;
-        buffer.push(&[x; 3], &[x; 2], x, &[x + 1.0; 3], i % 7 == 0).unwrap();
+        buffer.push(&[x; 3], &[x; 2], x, &[x + 1.0; 3], i.is_multiple_of(7)).unwrap();
         assert_eq!(buffer.len(), (i + 1).min(capacity));
     }
     let per_transition = 2 * obs_dim + act_dim + 2;
@@ -25,7 +25,7 @@ fn a_full_buffer_overwrites_its_oldest_transitions_and_does_not_grow() {
             assert!((1_500.0..2_500.0).contains(&reward), "transition {reward} should have been overwritten");
             assert_eq!(obs, [reward; 3]);
             assert_eq!(batch.next_obs[r * obs_dim], reward + 1.0);
-            assert_eq!(batch.terminated[r], if reward as usize % 7 == 0 { 1.0 } else { 0.0 });
+            assert_eq!(batch.terminated[r], if (reward as usize).is_multiple_of(7) { 1.0 } else { 0.0 });
             seen.insert(reward as usize);
         }
     }

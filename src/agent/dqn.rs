@@ -9,7 +9,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::agent::replay::{Batch, ReplayBuffer};
-use crate::agent::sac::{check_obs, check_size};
+use crate::agent::checks::{check_common, check_obs, check_size};
 use crate::agent::{Agent, Transition};
 use crate::error::{Error, Result, check_range};
 use crate::nn::mlp::{Mlp, MlpData};
@@ -104,18 +104,7 @@ impl DqnConfig {
     }
 
     pub fn validate(&self) -> Result<()> {
-        crate::nn::mlp::check_sizes("hidden", &[1].iter().chain(&self.hidden).copied().collect::<Vec<_>>())?;
-        check_range("learning_rate", self.learning_rate, 0.0, 1.0)?;
-        if self.learning_rate == 0.0 {
-            return Err(Error::config("learning_rate", "must be positive"));
-        }
-        check_size("buffer_size", self.buffer_size)?;
-        check_size("batch_size", self.batch_size)?;
-        if self.batch_size > self.buffer_size {
-            return Err(Error::config("batch_size", format!("{} is larger than the replay capacity buffer_size = {}", self.batch_size, self.buffer_size)));
-        }
-        check_range("gamma", self.gamma, 0.0, 1.0)?;
-        check_range("tau", self.tau, 0.0, 1.0)?;
+        check_common(&self.hidden, self.learning_rate, self.buffer_size, self.batch_size, self.gamma, self.tau)?;
         check_size("target_network_frequency", self.target_network_frequency)?;
         check_range("start_e", self.start_e, 0.0, 1.0)?;
         check_range("end_e", self.end_e, 0.0, 1.0)?;
@@ -302,12 +291,12 @@ impl Agent for Dqn {
         let step = self.steps;
         self.steps += 1;
         if step > self.config.learning_starts as u64 {
-            if step % self.config.train_frequency as u64 == 0 {
+            if step.is_multiple_of(self.config.train_frequency as u64) {
                 for _ in 0..self.config.gradient_steps {
                     self.update()?;
                 }
             }
-            if step % self.config.target_network_frequency as u64 == 0 {
+            if step.is_multiple_of(self.config.target_network_frequency as u64) {
                 polyak(self.target.net_mut().params_mut(), self.q.net().params(), self.config.tau as f32);
             }
         }

@@ -1,6 +1,7 @@
 //! Learners behind one interface, and the one training loop they all run:
 //! act → step → store → update.
 
+pub(crate) mod checks;
 pub mod dqn;
 pub mod q_table;
 pub mod replay;

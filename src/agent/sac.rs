@@ -16,6 +16,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::agent::checks::{check_common, check_obs, check_size};
 use crate::agent::replay::{Batch, ReplayBuffer};
 use crate::agent::{Agent, Transition};
 use crate::error::{Error, Result, check_range};
@@ -120,21 +121,7 @@ impl SacConfig {
     }
 
     pub fn validate(&self) -> Result<()> {
-        if self.hidden.is_empty() {
-            return Err(Error::config("hidden", "needs at least one hidden layer"));
-        }
-        crate::nn::mlp::check_sizes("hidden", &[1].iter().chain(&self.hidden).copied().collect::<Vec<_>>())?;
-        check_range("learning_rate", self.learning_rate, 0.0, 1.0)?;
-        if self.learning_rate == 0.0 {
-            return Err(Error::config("learning_rate", "must be positive"));
-        }
-        check_size("buffer_size", self.buffer_size)?;
-        check_size("batch_size", self.batch_size)?;
-        if self.batch_size > self.buffer_size {
-            return Err(Error::config("batch_size", format!("{} is larger than the replay capacity buffer_size = {}", self.batch_size, self.buffer_size)));
-        }
-        check_range("tau", self.tau, 0.0, 1.0)?;
-        check_range("gamma", self.gamma, 0.0, 1.0)?;
+        check_common(&self.hidden, self.learning_rate, self.buffer_size, self.batch_size, self.gamma, self.tau)?;
         check_size("train_freq", self.train_freq)?;
         check_size("gradient_steps", self.gradient_steps)?;
         check_size("target_update_interval", self.target_update_interval)?;
@@ -145,11 +132,6 @@ impl SacConfig {
         check_range("log_std_init", self.log_std_init, -20.0, 2.0)?;
         check_range("clip_mean", self.clip_mean, 0.0, 1e6)
     }
-}
-
-/// A count that must be at least 1.
-pub(crate) fn check_size(field: &'static str, value: usize) -> Result<()> {
-    if value == 0 { Err(Error::config(field, "must be at least 1")) } else { Ok(()) }
 }
 
 /// What the last gradient step measured.
@@ -236,17 +218,6 @@ fn action_box(space: &Space) -> Result<(Vec<f32>, Vec<f32>)> {
         Space::Box { .. } => Err(Error::config("action_space", "SAC needs a non-empty action box with finite bounds, low < high")),
         Space::Discrete { n } => Err(Error::config("action_space", format!("SAC needs continuous actions, this space is discrete ({n} actions): use DQN"))),
     }
-}
-
-/// Checks one observation-like vector: its length and that every entry is finite.
-pub(crate) fn check_obs(what: &'static str, obs: &[f32], dim: usize) -> Result<()> {
-    if obs.len() != dim {
-        return Err(Error::ShapeMismatch { what, expected: format!("{dim} numbers"), got: format!("{} numbers", obs.len()) });
-    }
-    if let Some(i) = obs.iter().position(|v| !v.is_finite()) {
-        return Err(Error::InvalidAction(format!("{what} entry {i} is {}, not a finite number", obs[i])));
-    }
-    Ok(())
 }
 
 impl Sac {
@@ -398,7 +369,7 @@ impl Sac {
                 Some(log_std) => {
                     let resample = self.explore_noise.is_empty()
                         || self.since_train == 0
-                        || (self.config.sde_sample_freq > 0 && self.steps % self.config.sde_sample_freq as u64 == 0);
+                        || (self.config.sde_sample_freq > 0 && self.steps.is_multiple_of(self.config.sde_sample_freq as u64));
                     if resample {
                         ws.eps_mat.resize(log_std.len(), 0.0);
                         self.rng_noise.fill_normal(&mut ws.eps_mat);
@@ -507,7 +478,7 @@ impl Sac {
         self.opt_actor.step(self.actor.net_mut().params_mut(), &ws.g_actor);
 
         self.updates += 1;
-        if self.updates % self.config.target_update_interval as u64 == 0 {
+        if self.updates.is_multiple_of(self.config.target_update_interval as u64) {
             let tau = self.config.tau as f32;
             for c in 0..2 {
                 polyak(self.targets[c].net_mut().params_mut(), self.critics[c].net().params(), tau);

@@ -264,8 +264,8 @@ where
 
 #[derive(Clone, Debug)]
 enum Session {
-    SacPendulum(Trainer<TimeLimit<Pendulum>, Sac>),
-    DqnCartPole(Trainer<TimeLimit<CartPole>, Dqn>),
+    SacPendulum(Box<Trainer<TimeLimit<Pendulum>, Sac>>),
+    DqnCartPole(Box<Trainer<TimeLimit<CartPole>, Dqn>>),
 }
 
 /// Runs `$body` with `$t` bound to whichever trainer the session holds.
@@ -297,12 +297,12 @@ impl DeepLab {
             (DeepTask::Pendulum, Algo::Sac) => {
                 let env = TimeLimit::new(Pendulum::new(env_seed), config.max_steps.unwrap_or(pendulum::EPISODE_STEPS))?;
                 let agent = Sac::new(&env.observation_space(), &env.action_space(), sac_config(&config)?, agent_seed)?;
-                Session::SacPendulum(Trainer::new(env, agent))
+                Session::SacPendulum(Box::new(Trainer::new(env, agent)))
             }
             (DeepTask::Cartpole, Algo::Dqn) => {
                 let env = TimeLimit::new(CartPole::new(env_seed), config.max_steps.unwrap_or(cartpole::EPISODE_STEPS))?;
                 let agent = Dqn::new(&env.observation_space(), &env.action_space(), dqn_config(&config)?, agent_seed)?;
-                Session::DqnCartPole(Trainer::new(env, agent))
+                Session::DqnCartPole(Box::new(Trainer::new(env, agent)))
             }
             (DeepTask::Pendulum, Algo::Dqn) => return Err(Error::config("algo", "DQN needs discrete actions; Pendulum's torque is continuous: use SAC")),
             (DeepTask::Cartpole, Algo::Sac) => return Err(Error::config("algo", "SAC needs continuous actions; CartPole's are discrete: use DQN")),

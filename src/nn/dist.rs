@@ -138,8 +138,7 @@ impl Gsde {
         let (batch, act_dim, latent_dim) = (self.batch, self.act_dim, self.latent_dim);
         self.d_noise.resize(batch * act_dim, 0.0);
         self.d_var.resize(batch * act_dim, 0.0);
-        for row in 0..batch {
-            let dlp = d_logp[row];
+        for (row, &dlp) in d_logp.iter().enumerate().take(batch) {
             for j in 0..act_dim {
                 let i = row * act_dim + j;
                 let a = actions[i];

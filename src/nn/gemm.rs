@@ -457,71 +457,47 @@ trait Simd {
     unsafe fn mul(a: Self::V, b: Self::V) -> Self::V;
 }
 
-#[cfg(target_arch = "x86_64")]
-struct Avx512;
+/// An x86-64 vector type through its intrinsics (only ever called from functions compiled
+/// with the matching `target_feature`).
+macro_rules! x86_simd {
+    ($name:ident, $v:ident, $lanes:literal, $zero:ident, $set1:ident, $load:ident, $store:ident, $add:ident, $mul:ident) => {
+        #[cfg(target_arch = "x86_64")]
+        struct $name;
 
-#[cfg(target_arch = "x86_64")]
-impl Simd for Avx512 {
-    type V = std::arch::x86_64::__m512;
-    const LANES: usize = 16;
-    #[inline(always)]
-    unsafe fn zero() -> Self::V {
-        unsafe { std::arch::x86_64::_mm512_setzero_ps() }
-    }
-    #[inline(always)]
-    unsafe fn splat(x: f32) -> Self::V {
-        unsafe { std::arch::x86_64::_mm512_set1_ps(x) }
-    }
-    #[inline(always)]
-    unsafe fn load(p: *const f32) -> Self::V {
-        unsafe { std::arch::x86_64::_mm512_loadu_ps(p) }
-    }
-    #[inline(always)]
-    unsafe fn store(p: *mut f32, v: Self::V) {
-        unsafe { std::arch::x86_64::_mm512_storeu_ps(p, v) }
-    }
-    #[inline(always)]
-    unsafe fn add(a: Self::V, b: Self::V) -> Self::V {
-        unsafe { std::arch::x86_64::_mm512_add_ps(a, b) }
-    }
-    #[inline(always)]
-    unsafe fn mul(a: Self::V, b: Self::V) -> Self::V {
-        unsafe { std::arch::x86_64::_mm512_mul_ps(a, b) }
-    }
+        #[cfg(target_arch = "x86_64")]
+        impl Simd for $name {
+            type V = std::arch::x86_64::$v;
+            const LANES: usize = $lanes;
+            #[inline(always)]
+            unsafe fn zero() -> Self::V {
+                unsafe { std::arch::x86_64::$zero() }
+            }
+            #[inline(always)]
+            unsafe fn splat(x: f32) -> Self::V {
+                unsafe { std::arch::x86_64::$set1(x) }
+            }
+            #[inline(always)]
+            unsafe fn load(p: *const f32) -> Self::V {
+                unsafe { std::arch::x86_64::$load(p) }
+            }
+            #[inline(always)]
+            unsafe fn store(p: *mut f32, v: Self::V) {
+                unsafe { std::arch::x86_64::$store(p, v) }
+            }
+            #[inline(always)]
+            unsafe fn add(a: Self::V, b: Self::V) -> Self::V {
+                unsafe { std::arch::x86_64::$add(a, b) }
+            }
+            #[inline(always)]
+            unsafe fn mul(a: Self::V, b: Self::V) -> Self::V {
+                unsafe { std::arch::x86_64::$mul(a, b) }
+            }
+        }
+    };
 }
 
-#[cfg(target_arch = "x86_64")]
-struct Avx;
-
-#[cfg(target_arch = "x86_64")]
-impl Simd for Avx {
-    type V = std::arch::x86_64::__m256;
-    const LANES: usize = 8;
-    #[inline(always)]
-    unsafe fn zero() -> Self::V {
-        unsafe { std::arch::x86_64::_mm256_setzero_ps() }
-    }
-    #[inline(always)]
-    unsafe fn splat(x: f32) -> Self::V {
-        unsafe { std::arch::x86_64::_mm256_set1_ps(x) }
-    }
-    #[inline(always)]
-    unsafe fn load(p: *const f32) -> Self::V {
-        unsafe { std::arch::x86_64::_mm256_loadu_ps(p) }
-    }
-    #[inline(always)]
-    unsafe fn store(p: *mut f32, v: Self::V) {
-        unsafe { std::arch::x86_64::_mm256_storeu_ps(p, v) }
-    }
-    #[inline(always)]
-    unsafe fn add(a: Self::V, b: Self::V) -> Self::V {
-        unsafe { std::arch::x86_64::_mm256_add_ps(a, b) }
-    }
-    #[inline(always)]
-    unsafe fn mul(a: Self::V, b: Self::V) -> Self::V {
-        unsafe { std::arch::x86_64::_mm256_mul_ps(a, b) }
-    }
-}
+x86_simd!(Avx512, __m512, 16, _mm512_setzero_ps, _mm512_set1_ps, _mm512_loadu_ps, _mm512_storeu_ps, _mm512_add_ps, _mm512_mul_ps);
+x86_simd!(Avx, __m256, 8, _mm256_setzero_ps, _mm256_set1_ps, _mm256_loadu_ps, _mm256_storeu_ps, _mm256_add_ps, _mm256_mul_ps);
 
 #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
 struct Simd128;

@@ -125,10 +125,10 @@ impl Actor {
         if data.actions == 0 || net.outputs() != expected_out {
             return Err(Error::PolicyFile(format!("an actor for {} actions must output {expected_out} numbers, this one outputs {}", data.actions, net.outputs())));
         }
-        if let Some(ls) = &data.log_std {
-            if ls.len() != latent * data.actions || ls.iter().any(|v| !v.is_finite()) {
-                return Err(Error::PolicyFile(format!("gSDE log_std must hold {} finite numbers", latent * data.actions)));
-            }
+        if let Some(ls) = &data.log_std
+            && (ls.len() != latent * data.actions || ls.iter().any(|v| !v.is_finite()))
+        {
+            return Err(Error::PolicyFile(format!("gSDE log_std must hold {} finite numbers", latent * data.actions)));
         }
         if !data.clip_mean.is_finite() || data.clip_mean < 0.0 {
             return Err(Error::PolicyFile("clip_mean must be a finite number ≥ 0".into()));
