@@ -2,10 +2,11 @@
 // node bench/learners.mjs   (after scripts/build-pkg.sh)
 import { LearnerBench } from '../pkg/node.js';
 
-// Seconds per call of f(reps), best of 5 runs, after V8's warm-up.
+// Seconds per call of f(reps), best of 9 runs (the machine is shared: the fastest run is the
+// least disturbed), after V8's warm-up.
 function bestOf(reps, f) {
   let best = Infinity;
-  for (let i = 0; i < 5; i++) {
+  for (let i = 0; i < 9; i++) {
     const t0 = performance.now();
     f(reps);
     best = Math.min(best, (performance.now() - t0) / 1000 / reps);

@@ -1,6 +1,6 @@
 //! Native benchmark of the deep learners: `cargo run --release --example bench_learners`.
 //! Prints one JSON line per figure (`{bench, target, value}`, as `bench/report.mjs` reads them;
-//! best of 5 timed runs after a warm-up). The workloads are `snakelab::lab::bench`'s, which
+//! best of 9 timed runs after a warm-up). The workloads are `snakelab::lab::bench`'s, which
 //! `bench/learners.mjs` runs through the wasm package. The `peer` lines quote
 //! `shared/peers/README.md` (SB3 and PyTorch on this machine kind, one thread), not this run.
 //!
@@ -12,12 +12,13 @@ use std::time::Instant;
 use snakelab::lab::bench::{self, Matmul, MlpStep};
 use snakelab::nn::gemm::{self, Kernel};
 
-/// Seconds per call of `f`, best of 5 runs of `reps` calls.
+/// Seconds per call of `f`, best of 9 runs of `reps` calls (the machine is shared: the fastest
+/// run is the least disturbed).
 fn best_of(reps: usize, mut f: impl FnMut()) -> f64 {
     for _ in 0..reps.div_ceil(4).max(1) {
         f();
     }
-    (0..5)
+    (0..9)
         .map(|_| {
             let t = Instant::now();
             for _ in 0..reps {

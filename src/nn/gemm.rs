@@ -336,6 +336,11 @@ struct Buffers {
     b: Vec<f32>,
 }
 
+/// Strides (in floats) from which walking a matrix across rows makes its cache lines collide
+/// (512 bytes: at most eight sets of a 4 KiB-way L1 cache); below it, packing costs more than
+/// it saves.
+const CONFLICT_STRIDE: usize = 128;
+
 /// Most rows any kernel's tile has.
 const MAX_MR: usize = 8;
 
@@ -536,8 +541,9 @@ impl Simd for Simd128 {
 unsafe fn drive(p: &Problem, bufs: &mut Buffers, shape: &TileShape) {
     let (mr, nr) = (shape.mr, shape.nr);
     // A read along a strided sum (a transposed A) touches one cache line per term; when several
-    // panels reuse A, one contiguous copy is cheaper.
-    let pack_a = p.csa != 1 && p.n > nr;
+    // panels reuse A and the stride is long enough for those lines to collide in the cache, one
+    // contiguous copy is cheaper.
+    let pack_a = p.csa >= CONFLICT_STRIDE && p.n > nr;
     let mut k0 = 0;
     while k0 < p.k {
         let kc = KC.min(p.k - k0);
@@ -549,9 +555,9 @@ unsafe fn drive(p: &Problem, bufs: &mut Buffers, shape: &TileShape) {
         while j0 < p.n {
             let nj = nr.min(p.n - j0);
             let (bp, ldb) = unsafe {
-                // Reading B in place saves the copy when one row block uses the panel; when
-                // many do, a contiguous copy avoids the cache-set conflicts of B's row stride.
-                if p.csb == 1 && nj == nr && p.m <= mr {
+                // Reading B in place saves the copy; when many row blocks reuse a panel whose
+                // rows lie far apart, a contiguous copy avoids cache-set conflicts.
+                if p.csb == 1 && nj == nr && (p.m <= mr || p.rsb < CONFLICT_STRIDE) {
                     (p.b.add(k0 * p.rsb + j0), p.rsb)
                 } else {
                     pack(p, k0, kc, j0, nj, nr, &mut bufs.b);
