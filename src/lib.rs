@@ -6,9 +6,11 @@ pub mod env;
 pub mod error;
 pub mod export;
 pub mod lab;
+pub mod physics;
 pub mod planner;
 pub mod policy;
 pub mod rng;
+pub mod sensors;
 pub mod space;
 
 #[cfg(target_arch = "wasm32")]

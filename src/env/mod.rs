@@ -1,6 +1,7 @@
 //! Environments with Gymnasium's contract: `reset(seed)`, `step(action)` returning
 //! obs/reward/terminated/truncated, and spaces. Time limits are the [`TimeLimit`] wrapper.
 
+pub mod light_snake;
 pub mod maze;
 
 use crate::error::{Error, Result};

@@ -1,0 +1,144 @@
+//! Rigid-body building blocks on rapier2d, shared by the physical robots: a [`World`] with a fixed
+//! step, [`chain`]s of links and revolute joints, per-link [`ground`] friction for top-view robots,
+//! the two-wire tail pulley ([`wires`]) and pegs as [`obstacles`].
+//!
+//! Conventions: SI units; link 0 is the front of a chain and lies along its local +x; joint `i`
+//! joins link `i` to link `i + 1` and its angle is `φ_i − φ_{i+1}` (positive: the front part turned
+//! counter-clockwise, i.e. to the left when seen from above). Rapier's user forces persist
+//! between steps, so every component that adds forces does so after [`World::clear_forces`].
+//!
+//! rapier2d is built with `enhanced-determinism` and our own transcendental functions go through
+//! `libm`, so the same seed gives bit-identical states natively and in wasm.
+
+pub mod chain;
+pub mod ground;
+pub mod obstacles;
+pub mod wires;
+
+use rapier2d::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Result, check_range};
+
+pub use rapier2d::math::Vector as Vec2;
+
+/// Collision group of robot links: links never collide with each other, only with obstacles.
+pub const ROBOT_GROUP: Group = Group::GROUP_1;
+/// Collision group of obstacles.
+pub const OBSTACLE_GROUP: Group = Group::GROUP_2;
+
+/// Stepping parameters.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct WorldConfig {
+    /// Physics step in seconds. Default 1/200.
+    pub dt: f64,
+    /// Rapier's velocity-solver iterations per step. Default 4 (rapier's default).
+    pub solver_iterations: usize,
+    /// Gravity, m/s² (top-view robots use zero; ground friction carries the weight). Default (0, 0).
+    pub gravity: [f32; 2],
+}
+
+impl Default for WorldConfig {
+    fn default() -> Self {
+        WorldConfig { dt: 1.0 / 200.0, solver_iterations: 4, gravity: [0.0, 0.0] }
+    }
+}
+
+impl WorldConfig {
+    pub fn validate(&self) -> Result<()> {
+        check_range("world.dt", self.dt, 1e-4, 0.05)?;
+        check_range("world.solver_iterations", self.solver_iterations as f64, 1.0, 64.0)?;
+        check_range("world.gravity[0]", self.gravity[0] as f64, -100.0, 100.0)?;
+        check_range("world.gravity[1]", self.gravity[1] as f64, -100.0, 100.0)
+    }
+}
+
+/// A rapier world stepped at a fixed `dt`, with its clock.
+pub struct World {
+    pub rapier: PhysicsWorld,
+    steps: u64,
+}
+
+impl World {
+    pub fn new(config: &WorldConfig) -> Result<World> {
+        config.validate()?;
+        let mut rapier = PhysicsWorld::new();
+        rapier.gravity = Vec2::new(config.gravity[0], config.gravity[1]);
+        rapier.integration_parameters.dt = config.dt as f32;
+        rapier.integration_parameters.num_solver_iterations = config.solver_iterations;
+        Ok(World { rapier, steps: 0 })
+    }
+
+    pub fn dt(&self) -> f32 {
+        self.rapier.integration_parameters.dt
+    }
+
+    /// Simulated seconds since the world was built.
+    pub fn time(&self) -> f64 {
+        self.steps as f64 * self.dt() as f64
+    }
+
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// Drops every user force and torque (rapier keeps them from one step to the next).
+    pub fn clear_forces(&mut self) {
+        for (_, body) in self.rapier.bodies.iter_mut() {
+            if body.is_dynamic() {
+                body.reset_forces(false);
+                body.reset_torques(false);
+            }
+        }
+    }
+
+    pub fn step(&mut self) {
+        self.rapier.step();
+        self.steps += 1;
+    }
+
+    /// The first body whose state is not finite or moves faster than the given limits, as a
+    /// sentence; `None` when every body is sane.
+    pub fn check_sane(&self, max_speed: f32, max_spin: f32) -> Option<String> {
+        for (handle, body) in self.rapier.bodies.iter() {
+            let p = body.translation();
+            let v = body.linvel();
+            let w = body.angvel();
+            let a = body.rotation().angle();
+            if !(p.x.is_finite() && p.y.is_finite() && v.x.is_finite() && v.y.is_finite() && w.is_finite() && a.is_finite()) {
+                return Some(format!("body {} has a non-finite state at t = {:.3} s", handle.into_raw_parts().0, self.time()));
+            }
+            let speed = v.length();
+            if speed > max_speed {
+                return Some(format!("body {} moves at {speed:.3e} m/s (limit {max_speed}) at t = {:.3} s", handle.into_raw_parts().0, self.time()));
+            }
+            if w.abs() > max_spin {
+                return Some(format!("body {} spins at {w:.3e} rad/s (limit {max_spin}) at t = {:.3} s", handle.into_raw_parts().0, self.time()));
+            }
+        }
+        None
+    }
+}
+
+/// `a` wrapped into `(-π, π]`.
+pub fn wrap_angle(a: f32) -> f32 {
+    let two_pi = 2.0 * std::f32::consts::PI;
+    let w = a - two_pi * libm::floorf((a + std::f32::consts::PI) / two_pi);
+    if w <= -std::f32::consts::PI { w + two_pi } else { w }
+}
+
+/// `(cos a, sin a)` through libm, so every target agrees bit for bit.
+pub fn cos_sin(a: f32) -> (f32, f32) {
+    (libm::cosf(a), libm::sinf(a))
+}
+
+/// The collision groups of robot links (they touch obstacles, not each other).
+pub fn robot_groups() -> InteractionGroups {
+    InteractionGroups::new(ROBOT_GROUP, OBSTACLE_GROUP, InteractionTestMode::And)
+}
+
+/// The collision groups of obstacles (they touch robots and each other).
+pub fn obstacle_groups() -> InteractionGroups {
+    InteractionGroups::new(OBSTACLE_GROUP, ROBOT_GROUP | OBSTACLE_GROUP, InteractionTestMode::And)
+}
