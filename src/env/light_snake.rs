@@ -251,7 +251,13 @@ struct Trial {
     last_left: bool,
     ended: Option<TrialEnd>,
     decisions: usize,
+    last_transition: Option<(usize, usize)>,
 }
+
+/// The state-graph node of the out-of-view situation (the 35 states are nodes 0..35).
+pub const OUT_OF_VIEW_NODE: usize = STATES;
+/// Nodes of the state-transition graph: the 35 states and out-of-view.
+pub const GRAPH_NODES: usize = STATES + 1;
 
 /// Flat pose layout: see [`LightSnakeEnv::pose`].
 pub const POSE_HEADER: usize = 15;
@@ -303,7 +309,7 @@ impl LightSnakeEnv {
         };
         let pegs = Pegs::build(&mut world, &placed, &config.peg_physics)?;
         pulley.reset(TAIL_ANGLES_DEG[2].to_radians());
-        let mut trial = Trial { world, chain, pulley, pegs, tail: 2, reading: LightReading { x: None, total: 0.0 }, last_left: false, ended: None, decisions: 0 };
+        let mut trial = Trial { world, chain, pulley, pegs, tail: 2, reading: LightReading { x: None, total: 0.0 }, last_left: false, ended: None, decisions: 0, last_transition: None };
         trial.reading = Self::read_light(sensor, &trial, light);
         if let Some(x) = trial.reading.x {
             trial.last_left = x > 2.5;
@@ -357,6 +363,21 @@ impl LightSnakeEnv {
     /// the side the light was last seen (the trial has ended then, so it is never bootstrapped).
     pub fn observation(&self) -> usize {
         self.state().unwrap_or_else(|| state_index(if self.trial.last_left { LIGHT_STATES - 1 } else { 0 }, self.trial.tail))
+    }
+
+    /// The graph node the robot is in: its state, or [`OUT_OF_VIEW_NODE`].
+    pub fn node(&self) -> usize {
+        self.state().unwrap_or(OUT_OF_VIEW_NODE)
+    }
+
+    /// `(from, to)` graph nodes of the last decision of this trial.
+    pub fn last_transition(&self) -> Option<(usize, usize)> {
+        self.trial.last_transition
+    }
+
+    /// Decisions taken in this trial.
+    pub fn decisions(&self) -> usize {
+        self.trial.decisions
     }
 
     pub fn trial_end(&self) -> Option<&TrialEnd> {
@@ -516,6 +537,7 @@ impl Env for LightSnakeEnv {
         if *action >= ACTIONS {
             return Err(Error::InvalidAction(format!("{action} is not in 0..{ACTIONS}")));
         }
+        let from = self.node();
         let t = &mut self.trial;
         t.tail = (t.tail + *action).saturating_sub(1).min(BODY_STATES - 1);
         t.pulley.set_target(TAIL_ANGLES_DEG[t.tail].to_radians());
@@ -524,6 +546,7 @@ impl Env for LightSnakeEnv {
         for k in 0..self.config.steps_per_decision() {
             if let Some(reason) = self.physics_step() {
                 self.trial.ended = Some(TrialEnd::Diverged(reason));
+                self.trial.last_transition = Some((from, self.node()));
                 return Ok(Step { obs: self.observation(), reward: 0.0, terminated: false, truncated: true });
             }
             if self.record_every > 0 && (k + 1) % self.record_every == 0 {
@@ -542,6 +565,7 @@ impl Env for LightSnakeEnv {
             self.trial.last_left = x > 2.5;
         }
         self.trial.decisions += 1;
+        self.trial.last_transition = Some((from, self.node()));
         let (reward, end) = if reached { (100.0, Some(TrialEnd::ReachedLight)) } else { self.reward(reading) };
         let terminated = end.is_some();
         self.trial.ended = end;

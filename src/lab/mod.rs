@@ -1,4 +1,5 @@
 //! Interactive sessions: an environment, a learner and their history behind one object, so the
 //! page's worker, the CLI and the tests drive exactly the same code.
 
+pub mod light_snake;
 pub mod maze;
