@@ -148,7 +148,8 @@ pub enum TrialEnd {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct LightSnakeConfig {
-    /// Default dt 1/200 s, 4 solver iterations, no gravity.
+    /// Default dt 1/200 s, 2 solver iterations (the trajectory moves by under 1 mm in 40 s
+    /// against 4 iterations, at twice the speed), no gravity.
     pub world: WorldConfig,
     /// Default: six 0.1 m × 0.06 m, 0.15 kg links, a wedge head, ±45° joints with rubber springs
     /// of 0.03 N·m/rad and 0.003 N·m·s/rad.
@@ -186,7 +187,7 @@ impl Default for LightSnakeConfig {
         let free_wheel = LinkGround { model: FrictionModel::Viscous { c_t: 0.3, c_n: 0.3 }, wheel_speed: 0.0 };
         let wheels = LinkGround { wheel_speed: 0.1, ..LinkGround::default() };
         LightSnakeConfig {
-            world: WorldConfig::default(),
+            world: WorldConfig { solver_iterations: 2, ..WorldConfig::default() },
             body: ChainSpec::default(),
             ground: GroundConfig { links: vec![free_wheel, wheels], ..GroundConfig::default() },
             wires: TailPulleyConfig::default(),

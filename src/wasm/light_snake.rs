@@ -1,0 +1,188 @@
+//! `LightSnakeLab` for JS: the light-seeking snake's lab behind an opaque handle.
+//!
+//! `pose()` returns one Float32Array (see the Rust `LightSnakeEnv::pose`):
+//! - header, 15 numbers: `[links N, pegs P, trial time s, light x, light y, sensor x (NaN when
+//!   out of view), state (−1 out of view), tail angle rad, tail target rad, left wire tension N,
+//!   right wire tension N, wire setting r·ψ/b rad, joint-angle sum rad, light bin (−1), tail bin]`;
+//! - then N links front to back, 6 numbers each: `[x, y, angle, length, width, shape (0 box,
+//!   1 wedge pointing along +x)]`;
+//! - then P pegs, 4 numbers each: `[x, y, radius, movable (0/1)]`.
+//! Units are metres and radians; y points up (flip it when drawing on a canvas).
+
+use wasm_bindgen::prelude::*;
+
+use crate::agent::Mode;
+use crate::env::light_snake::{ACTION_LABELS, ArenaKind, GRAPH_NODES, RewardPreset};
+use crate::lab::light_snake::{self as lab, LightSnakeLabConfig};
+use crate::wasm::{config_from_js, to_js};
+
+fn mode(name: &str) -> Result<Mode, JsError> {
+    match name {
+        "train" => Ok(Mode::Train),
+        "greedy" => Ok(Mode::Greedy),
+        "behave" => Ok(Mode::Behave),
+        other => Err(JsError::new(&format!("unknown mode '{other}' (known: train, greedy, behave)"))),
+    }
+}
+
+fn arena(name: &str) -> Result<ArenaKind, JsError> {
+    match name {
+        "empty" => Ok(ArenaKind::Empty),
+        "pegs" => Ok(ArenaKind::Pegs),
+        other => Err(JsError::new(&format!("unknown arena '{other}' (known: empty, pegs)"))),
+    }
+}
+
+#[wasm_bindgen]
+pub struct LightSnakeLab(lab::LightSnakeLab);
+
+#[wasm_bindgen]
+impl LightSnakeLab {
+    /// `config` is a plain object with any of `env`, `learning`, `trial_seconds`, `seed`,
+    /// `frame_every` (see the Rust `LightSnakeLabConfig`); omitted fields take the paper's values.
+    #[wasm_bindgen(constructor)]
+    pub fn new(config: JsValue) -> Result<LightSnakeLab, JsError> {
+        let config: LightSnakeLabConfig = config_from_js(&config)?;
+        Ok(LightSnakeLab(lab::LightSnakeLab::new(config)?))
+    }
+
+    /// Runs `decisions` decisions (2.5 s each) in `mode` (`"train"`, `"greedy"`, `"behave"`).
+    /// Returns `{decisions, simulated_seconds, trials_finished}`.
+    #[wasm_bindgen(js_name = advanceDecisions)]
+    pub fn advance_decisions(&mut self, decisions: u32, mode_name: &str) -> Result<JsValue, JsError> {
+        to_js(&self.0.advance_decisions(decisions as usize, mode(mode_name)?)?)
+    }
+
+    /// Moves the shown moment on by `seconds` of simulated time (poses are played back from the
+    /// decision simulated ahead). Returns the same object as `advanceDecisions`.
+    #[wasm_bindgen(js_name = advanceTime)]
+    pub fn advance_time(&mut self, seconds: f64, mode_name: &str) -> Result<JsValue, JsError> {
+        to_js(&self.0.advance_time(seconds, mode(mode_name)?)?)
+    }
+
+    /// Trains until `trials` more trials have finished. Returns their records.
+    #[wasm_bindgen(js_name = trainTrials)]
+    pub fn train_trials(&mut self, trials: u32) -> Result<JsValue, JsError> {
+        let records = self.0.train_trials(trials as usize)?.to_vec();
+        to_js(&records)
+    }
+
+    /// The shown scene (layout in the module doc).
+    pub fn pose(&self) -> Vec<f32> {
+        self.0.pose()
+    }
+
+    /// Trial records from index `from` on: `[{trial, mode, arena, reward_preset, decisions,
+    /// total_reward, seconds, end, epsilon}]`.
+    #[wasm_bindgen(js_name = historySince)]
+    pub fn history_since(&self, from: u32) -> Result<JsValue, JsError> {
+        let history = self.0.history();
+        let from = (from as usize).min(history.len());
+        to_js(&&history[from..])
+    }
+
+    /// The Q-table, row-major `values[state * 3 + action]`, `state = light_bin * 5 + tail_bin`.
+    #[wasm_bindgen(js_name = qTable)]
+    pub fn q_table(&self) -> Vec<f64> {
+        self.0.table().values.clone()
+    }
+
+    /// `[states, actions]` = `[35, 3]`.
+    #[wasm_bindgen(js_name = tableShape)]
+    pub fn table_shape(&self) -> Vec<u32> {
+        vec![self.0.table().states as u32, self.0.table().actions as u32]
+    }
+
+    /// Visit counts of `arena` (`"empty"` or `"pegs"`) over 36 nodes: the 35 states, then
+    /// out-of-view.
+    pub fn visits(&self, arena_name: &str) -> Result<Vec<f64>, JsError> {
+        Ok(self.0.graph(arena(arena_name)?).visits.iter().map(|&v| v as f64).collect())
+    }
+
+    /// Transition counts of `arena`, row-major `counts[from * 36 + to]`.
+    pub fn transitions(&self, arena_name: &str) -> Result<Vec<f64>, JsError> {
+        Ok(self.0.graph(arena(arena_name)?).transitions.iter().map(|&v| v as f64).collect())
+    }
+
+    /// Nodes of the state graphs (36).
+    #[wasm_bindgen(js_name = graphNodes)]
+    pub fn graph_nodes(&self) -> u32 {
+        GRAPH_NODES as u32
+    }
+
+    /// Total variation distance between the two arenas' visit distributions.
+    #[wasm_bindgen(js_name = graphDistance)]
+    pub fn graph_distance(&self) -> f64 {
+        self.0.graph_distance()
+    }
+
+    #[wasm_bindgen(js_name = clearGraphs)]
+    pub fn clear_graphs(&mut self) {
+        self.0.clear_graphs();
+    }
+
+    /// `"circle-the-light"` or `"approach-the-light"`; the table is kept.
+    #[wasm_bindgen(js_name = setReward)]
+    pub fn set_reward(&mut self, preset: &str) -> Result<(), JsError> {
+        self.0.set_reward(RewardPreset::from_name(preset)?);
+        Ok(())
+    }
+
+    #[wasm_bindgen(js_name = rewardPreset)]
+    pub fn reward_preset(&self) -> String {
+        self.0.reward_preset().name().to_string()
+    }
+
+    /// `"empty"` or `"pegs"`, from the next trial on; the table is kept.
+    #[wasm_bindgen(js_name = setArena)]
+    pub fn set_arena(&mut self, arena_name: &str) -> Result<(), JsError> {
+        self.0.set_arena(arena(arena_name)?);
+        Ok(())
+    }
+
+    pub fn arena(&self) -> String {
+        match self.0.arena() {
+            ArenaKind::Empty => "empty".into(),
+            ArenaKind::Pegs => "pegs".into(),
+        }
+    }
+
+    /// The paper's transfer: next trials among pegs, table unchanged (advance with `"greedy"`).
+    #[wasm_bindgen(js_name = applyInPegs)]
+    pub fn apply_in_pegs(&mut self) {
+        self.0.apply_in_pegs();
+    }
+
+    /// A fresh table, history and graphs.
+    #[wasm_bindgen(js_name = resetLearning)]
+    pub fn reset_learning(&mut self) -> Result<(), JsError> {
+        Ok(self.0.reset_learning()?)
+    }
+
+    /// Changes link `link`'s velocity by `(dvx, dvy)` m/s: a poke.
+    pub fn kick(&mut self, link: u32, dvx: f32, dvy: f32) -> Result<(), JsError> {
+        Ok(self.0.kick(link as usize, dvx, dvy)?)
+    }
+
+    #[wasm_bindgen(js_name = exportJson)]
+    pub fn export_json(&self) -> String {
+        self.0.export_json()
+    }
+
+    /// Loads a table saved by `exportJson`; throws on another task or shape, keeping the table.
+    #[wasm_bindgen(js_name = importJson)]
+    pub fn import_json(&mut self, json: &str) -> Result<(), JsError> {
+        Ok(self.0.import_json(json)?)
+    }
+
+    /// The current config.
+    pub fn config(&self) -> Result<JsValue, JsError> {
+        to_js(self.0.config())
+    }
+
+    /// Action names, in action order.
+    #[wasm_bindgen(js_name = actionLabels)]
+    pub fn action_labels(&self) -> Vec<String> {
+        ACTION_LABELS.iter().map(|s| s.to_string()).collect()
+    }
+}
