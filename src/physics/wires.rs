@@ -6,7 +6,7 @@
 //! pays out `r ψ` of the right one. Both wires are taut when `b Σθ = r ψ`, so the wires fix the
 //! SUM of the joint angles, `Σθ = r ψ / b`, and leave its distribution to the rubbers and to
 //! whatever pushes the body. A wire stretched by `δ` pulls with `T = T₀ + k δ + c δ̇` (never
-//! below 0: a wire cannot push), and the internal moment at every joint is the same,
+//! below 0: a wire cannot push, and never above what the tail motor can hold), and the internal moment at every joint is the same,
 //! `b (T_left − T_right)`: equal torques at every joint.
 //!
 //! The torques are explicit forces. The sum mode's stiffness is `K = 2 k b²` (both wires taut) and
@@ -36,11 +36,14 @@ pub struct TailPulleyConfig {
     pub pretension: f32,
     /// Tail motor speed, rad/s. Default 100°/s (1.745 rad/s).
     pub motor_speed: f32,
+    /// Most tension the tail motor can hold in a wire, N (its stall torque over r). A body
+    /// pinned by an obstacle then cannot wind a wire up without bound. Default 6.
+    pub max_tension: f32,
 }
 
 impl Default for TailPulleyConfig {
     fn default() -> Self {
-        TailPulleyConfig { pulley_radius: 0.046, wire_offset: 0.02, stiffness: 1875.0, damping: 5.0, pretension: 2.0, motor_speed: 100f32.to_radians() }
+        TailPulleyConfig { pulley_radius: 0.046, wire_offset: 0.02, stiffness: 1875.0, damping: 5.0, pretension: 2.0, motor_speed: 100f32.to_radians(), max_tension: 6.0 }
     }
 }
 
@@ -51,7 +54,8 @@ impl TailPulleyConfig {
         check_range("wires.stiffness", self.stiffness as f64, 0.0, 1e8)?;
         check_range("wires.damping", self.damping as f64, 0.0, 1e6)?;
         check_range("wires.pretension", self.pretension as f64, 0.0, 1e4)?;
-        check_range("wires.motor_speed", self.motor_speed as f64, 1e-3, 1e3)
+        check_range("wires.motor_speed", self.motor_speed as f64, 1e-3, 1e3)?;
+        check_range("wires.max_tension", self.max_tension as f64, self.pretension as f64, 1e5)
     }
 
     /// `r / b`: joint-angle sum per radian of tail angle.
@@ -141,8 +145,8 @@ impl TailPulley {
         let stretch = c.pulley_radius * self.angle - c.wire_offset * sum;
         let stretch_rate = c.pulley_radius * psi_rate - c.wire_offset * sum_rate;
         let pull = c.stiffness * stretch + c.damping * stretch_rate;
-        let left = (c.pretension + pull).max(0.0);
-        let right = (c.pretension - pull).max(0.0);
+        let left = (c.pretension + pull).clamp(0.0, c.max_tension);
+        let right = (c.pretension - pull).clamp(0.0, c.max_tension);
         self.tensions = [left, right];
         chain.add_equal_joint_torques(world, c.wire_offset * (left - right));
     }
