@@ -22,7 +22,7 @@ fn hundred_thousand_random_steps_stay_finite_and_bounded() {
         let stats = run_episode(&mut env, &mut agent, Mode::Greedy, None).unwrap();
         steps += stats.steps as u64 * per_decision;
         trials += 1;
-        let moved = env.inner.pegs().current(env.inner.world()).iter().zip(env.inner.pegs().placed()).filter(|(a, b)| (a.x - b.x).abs() + (a.y - b.y).abs() > 1e-3).count();
+        let moved = env.inner.pegs_moved(1e-3);
         pushes += moved;
         if let Some(TrialEnd::Diverged(why)) = env.inner.trial_end() {
             panic!("trial {trials} diverged after {steps} steps: {why}");

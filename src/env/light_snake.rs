@@ -406,6 +406,12 @@ impl LightSnakeEnv {
         &self.trial.pegs
     }
 
+    /// Movable pegs now farther than `distance` m from where they were placed.
+    pub fn pegs_moved(&self, distance: f32) -> usize {
+        let now = self.trial.pegs.current(&self.trial.world);
+        now.iter().zip(self.trial.pegs.placed()).filter(|(a, b)| (Vec2::new(a.x - b.x, a.y - b.y)).length() > distance).count()
+    }
+
     /// Distance from the head's tip to the light, m.
     pub fn tip_distance(&self) -> f32 {
         (self.trial.chain.tip(&self.trial.world) - self.light()).length()

@@ -391,6 +391,10 @@ pub struct Evaluation {
     pub mean_distance: f32,
     /// Share of decisions that ended with the light in view on the right (x < 2.5).
     pub light_right_fraction: f64,
+    /// Share of decisions that ended with the body touching a peg.
+    pub touching_fraction: f64,
+    /// Movable pegs displaced by more than 1 cm by the end.
+    pub pegs_moved: usize,
     pub graph: StateGraph,
 }
 
@@ -409,7 +413,7 @@ pub fn evaluate(config: &LightSnakeConfig, agent: &QLearning, seconds: f64, seed
     let mut obs = env.reset(None);
     let mut graph = StateGraph::default();
     let (mut min_d, mut max_d, mut sum_d) = (f32::INFINITY, 0.0f32, 0.0f32);
-    let (mut n, mut right) = (0usize, 0usize);
+    let (mut n, mut right, mut touching) = (0usize, 0usize, 0usize);
     loop {
         let action = agent.act(&obs, false)?;
         let step = env.step(&action)?;
@@ -424,6 +428,7 @@ pub fn evaluate(config: &LightSnakeConfig, agent: &QLearning, seconds: f64, seed
         if env.inner.reading().x.is_some_and(|x| x < 2.5) {
             right += 1;
         }
+        touching += env.inner.chain().touching(env.inner.world()) as usize;
         obs = step.obs;
         if step.terminated || step.truncated {
             break;
@@ -437,6 +442,8 @@ pub fn evaluate(config: &LightSnakeConfig, agent: &QLearning, seconds: f64, seed
         max_distance: max_d,
         mean_distance: sum_d / n as f32,
         light_right_fraction: right as f64 / n as f64,
+        touching_fraction: touching as f64 / n as f64,
+        pegs_moved: env.inner.pegs_moved(0.01),
         graph,
     })
 }

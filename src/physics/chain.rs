@@ -290,6 +290,14 @@ impl Chain {
         s.position + Vec2::new(c, si) * (self.spec.links[0].length / 2.0)
     }
 
+    /// True when any link is in contact with something (an obstacle: links never touch each
+    /// other).
+    pub fn touching(&self, world: &World) -> bool {
+        let colliders = &world.rapier.colliders;
+        let is_link = |h| colliders.get(h).and_then(|c| c.parent()).is_some_and(|b| self.links.contains(&b));
+        world.rapier.narrow_phase.contact_pairs().any(|pair| pair.has_any_active_contact() && (is_link(pair.collider1) || is_link(pair.collider2)))
+    }
+
     /// Adds `torque` across joint `i`: +torque on link `i`, −torque on link `i + 1` (a positive
     /// torque opens the joint counter-clockwise). Cleared by [`World::clear_forces`].
     pub fn add_joint_torque(&self, world: &mut World, i: usize, torque: f32) {

@@ -57,6 +57,8 @@ impl WorldConfig {
 /// A rapier world stepped at a fixed `dt`, with its clock.
 pub struct World {
     pub rapier: PhysicsWorld,
+    /// The configured step, kept in f64 so that the clock reads whole numbers of seconds.
+    dt: f64,
     steps: u64,
 }
 
@@ -67,7 +69,7 @@ impl World {
         rapier.gravity = Vec2::new(config.gravity[0], config.gravity[1]);
         rapier.integration_parameters.dt = config.dt as f32;
         rapier.integration_parameters.num_solver_iterations = config.solver_iterations;
-        Ok(World { rapier, steps: 0 })
+        Ok(World { rapier, dt: config.dt, steps: 0 })
     }
 
     pub fn dt(&self) -> f32 {
@@ -76,7 +78,7 @@ impl World {
 
     /// Simulated seconds since the world was built.
     pub fn time(&self) -> f64 {
-        self.steps as f64 * self.dt() as f64
+        self.steps as f64 * self.dt
     }
 
     pub fn steps(&self) -> u64 {
