@@ -36,9 +36,10 @@ fn advancing_by_time_plays_back_poses_and_decides_every_two_and_a_half_seconds()
         last_time = pose[2];
     }
     assert!((2..=3).contains(&decisions), "{decisions} decisions in 5 s");
-    assert!((last_time - 5.0).abs() < 0.1 || lab.history().len() > 0, "shown time {last_time}");
+    // Unless a trial ended (and the clock restarted), the shown moment is 5 s into the trial.
+    assert!(!lab.history().is_empty() || (last_time - 5.0).abs() < 0.05, "shown time {last_time}");
     let tension = lab.pose()[9];
-    assert!(tension >= 0.0 && tension <= 6.0);
+    assert!((0.0..=6.0).contains(&tension), "tension {tension}");
 }
 
 #[test]

@@ -7,6 +7,7 @@
 //! - then N links front to back, 6 numbers each: `[x, y, angle, length, width, shape (0 box,
 //!   1 wedge pointing along +x)]`;
 //! - then P pegs, 4 numbers each: `[x, y, radius, movable (0/1)]`.
+//!
 //! Units are metres and radians; y points up (flip it when drawing on a canvas).
 
 use wasm_bindgen::prelude::*;
