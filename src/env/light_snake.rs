@@ -149,7 +149,7 @@ pub enum TrialEnd {
 #[serde(default, deny_unknown_fields)]
 pub struct LightSnakeConfig {
     /// Default dt 1/200 s, 2 solver iterations (the trajectory moves by under 1 mm in 40 s
-    /// against 4 iterations, at twice the speed), no gravity.
+    /// against 4 iterations, about 1.2× faster), no gravity.
     pub world: WorldConfig,
     /// Default: six 0.1 m × 0.06 m, 0.15 kg links, a wedge head, ±45° joints with rubber springs
     /// of 0.03 N·m/rad and 0.003 N·m·s/rad.
