@@ -7,7 +7,7 @@
 
 use snakelab::agent::q_table::QLearning;
 use snakelab::env::light_snake::{ACTIONS, ArenaKind, LightSnakeConfig, RewardPreset, STATES, TAIL_ANGLES_DEG};
-use snakelab::lab::light_snake::{Evaluation, LightSnakeLab, LightSnakeLabConfig, StateGraph, evaluate, paper_learning};
+use snakelab::lab::light_snake::{LightSnakeLab, LightSnakeLabConfig, StateGraph, evaluate, paper_learning};
 
 fn learn(reward: RewardPreset, seed: u64) -> Result<QLearning, snakelab::Error> {
     let config = LightSnakeLabConfig { env: LightSnakeConfig { reward, ..LightSnakeConfig::default() }, seed, ..LightSnakeLabConfig::default() };
@@ -17,20 +17,6 @@ fn learn(reward: RewardPreset, seed: u64) -> Result<QLearning, snakelab::Error> 
     let full = trials.iter().filter(|t| t.end == "time-limit").count();
     println!("{}: 50 trials, {full} lasted the full 50 s; reward per trial: {}", reward.name(), rewards.join(" "));
     Ok(lab.agent().clone())
-}
-
-fn line(e: &Evaluation) -> String {
-    format!(
-        "{:5.1} s {:<12} tip-to-light {:.2}-{:.2} m (mean {:.2}), light right {:3.0}%, touching pegs {:3.0}%, {} pegs pushed",
-        e.seconds,
-        e.end,
-        e.min_distance,
-        e.max_distance,
-        e.mean_distance,
-        100.0 * e.light_right_fraction,
-        100.0 * e.touching_fraction,
-        e.pegs_moved
-    )
 }
 
 /// The most frequent transitions, as `from -> to (count)` with states as (light bin, tail °).
@@ -55,9 +41,9 @@ fn main() -> Result<(), snakelab::Error> {
         let e = evaluate(&empty, &circle, 120.0, s)?;
         let p = evaluate(&pegs, &circle, 120.0, s)?;
         let u = evaluate(&empty, &untrained, 120.0, s)?;
-        println!("  start {s} empty    {}", line(&e));
-        println!("  start {s} pegs     {}", line(&p));
-        println!("  start {s} untrained{}", line(&u));
+        println!("  start {s} empty    {}", e);
+        println!("  start {s} pegs     {}", p);
+        println!("  start {s} untrained{}", u);
         g_empty.merge(&e.graph);
         g_pegs.merge(&p.graph);
     }

@@ -36,20 +36,6 @@ fn circles(e: &Evaluation) -> bool {
     e.end == "time-limit" && e.min_distance >= BAND.0 && e.max_distance <= BAND.1 && e.light_right_fraction >= 0.95
 }
 
-fn describe(e: &Evaluation) -> String {
-    format!(
-        "{:.1} s ({}), distance {:.2}–{:.2} m (mean {:.2}), light right {:.0}%, touching pegs {:.0}%, {} pegs pushed",
-        e.seconds,
-        e.end,
-        e.min_distance,
-        e.max_distance,
-        e.mean_distance,
-        100.0 * e.light_right_fraction,
-        100.0 * e.touching_fraction,
-        e.pegs_moved
-    )
-}
-
 #[test]
 fn after_fifty_trials_the_greedy_policy_circles_the_light() {
     let config = LightSnakeConfig::default();
@@ -57,7 +43,7 @@ fn after_fifty_trials_the_greedy_policy_circles_the_light() {
     for seed in 100..105 {
         let t = evaluate(&config, circle_table(), 120.0, seed).unwrap();
         let u = evaluate(&config, &untrained(), 120.0, seed).unwrap();
-        println!("seed {seed}: trained {} | untrained {}", describe(&t), describe(&u));
+        println!("seed {seed}: trained {} | untrained {}", t, u);
         trained_ok += circles(&t) as usize;
         untrained_ok += circles(&u) as usize;
     }
@@ -94,7 +80,7 @@ fn the_circling_table_unchanged_keeps_circling_among_pegs() {
         let e = evaluate(&empty, table, 120.0, seed).unwrap();
         let p = evaluate(&pegs, table, 120.0, seed).unwrap();
         let u = evaluate(&empty, &untrained(), 120.0, seed).unwrap();
-        println!("seed {seed}: empty {} | pegs {}", describe(&e), describe(&p));
+        println!("seed {seed}: empty {} | pegs {}", e, p);
         circling += (p.end == "time-limit" && p.light_right_fraction >= 0.9) as usize;
         touched += (p.touching_fraction > 0.0) as usize;
         g_empty.merge(&e.graph);

@@ -404,6 +404,24 @@ impl Evaluation {
     }
 }
 
+/// One line for reports: duration and end, distance band, light side, contact with pegs.
+impl std::fmt::Display for Evaluation {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{:5.1} s {:<12} tip-to-light {:.2}-{:.2} m (mean {:.2}), light right {:3.0}%, touching pegs {:3.0}%, {} pegs pushed",
+            self.seconds,
+            self.end,
+            self.min_distance,
+            self.max_distance,
+            self.mean_distance,
+            100.0 * self.light_right_fraction,
+            100.0 * self.touching_fraction,
+            self.pegs_moved
+        )
+    }
+}
+
 /// Runs `agent`'s greedy policy (ties broken by its generator, so an untrained table acts at
 /// random) for up to `seconds` of one trial of `config`, seeded by `seed`. Learns nothing.
 pub fn evaluate(config: &LightSnakeConfig, agent: &QLearning, seconds: f64, seed: u64) -> Result<Evaluation> {

@@ -7,6 +7,11 @@
 //! counter-clockwise, i.e. to the left when seen from above). Rapier's user forces persist
 //! between steps, so every component that adds forces does so after [`World::clear_forces`].
 //!
+//! Joints are rapier impulse joints: for a 6-link chain they stepped about 3× faster than
+//! multibody joints here (wasm 75–135k vs 28–34k steps/s). The same blocks serve a side-view
+//! robot (gravity in [`WorldConfig`], its own ground collider, velocity motors: a [`chain::MotorSpec`]
+//! with zero stiffness) and torque-controlled joints (no motor, [`chain::Chain::add_joint_torque`]).
+//!
 //! rapier2d is built with `enhanced-determinism` and our own transcendental functions go through
 //! `libm`, so the same seed gives bit-identical states natively and in wasm.
 
