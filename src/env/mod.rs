@@ -3,6 +3,7 @@
 
 pub mod light_snake;
 pub mod maze;
+pub mod tabular;
 
 use crate::error::{Error, Result};
 use crate::space::Space;
