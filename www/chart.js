@@ -1,4 +1,4 @@
-// A live line chart over uPlot: episodes on x, one or more series on y, appended as they come.
+// A live line chart over uPlot: episodes (or trials, `xLabel`) on x, one or more series on y, appended as they come.
 // Past `maxPoints` it merges neighbouring points into their mean, so a run of a million
 // episodes draws as fast as one of a thousand.
 import uPlot from './vendor/uPlot.esm.js';
@@ -6,7 +6,7 @@ import uPlot from './vendor/uPlot.esm.js';
 const COLORS = ['#2f6fdf', '#d9534f', '#3a9b5c', '#a05fd0'];
 
 export class LiveChart {
-  constructor(container, { title, series, width = 380, height = 170, maxPoints = 2000 }) {
+  constructor(container, { title, series, xLabel = 'episode', width = 380, height = 170, maxPoints = 2000 }) {
     this.maxPoints = maxPoints;
     this.binSize = 1;
     this.pending = null; // the bin being filled: sums and a count
@@ -17,26 +17,32 @@ export class LiveChart {
         title,
         width,
         height,
-        legend: { show: series.length > 1 },
+        legend: { show: series.length > 1, live: false },
         scales: { x: { time: false } },
-        axes: [{ label: 'episode', size: 36 }, { size: 60 }],
-        series: [{ label: 'episode' }, ...series.map((label, i) => ({ label, stroke: COLORS[i % COLORS.length], width: 1.5, points: { show: false } }))],
+        // Whole episodes only on the x axis, also while there are just a few.
+        axes: [{ label: xLabel, size: 36, incrs: [1, 2, 5, 10, 20, 50, 100, 200, 500, 1e3, 2e3, 5e3, 1e4, 2e4, 5e4, 1e5, 2e5, 5e5, 1e6] }, { size: 60 }],
+        series: [{ label: xLabel }, ...series.map((label, i) => ({ label, stroke: COLORS[i % COLORS.length], width: 1.5, points: { show: false } }))],
       },
       this.data,
       container,
     );
   }
 
-  // `rows` are [x, y1, y2, ...].
+  // `rows` are [x, y1, y2, ...]; a null y is a gap in that series (a bin's mean skips it).
   append(rows) {
     if (rows.length === 0) return;
     for (const row of rows) {
       this.count++;
-      if (!this.pending) this.pending = { sums: row.map(() => 0), n: 0 };
-      row.forEach((v, i) => { this.pending.sums[i] += v; });
+      if (!this.pending) this.pending = { sums: row.map(() => 0), counts: row.map(() => 0), n: 0 };
+      row.forEach((v, i) => {
+        if (v == null) return;
+        this.pending.sums[i] += v;
+        this.pending.counts[i]++;
+      });
       this.pending.n++;
       if (this.pending.n === this.binSize) {
-        this.pending.sums.forEach((s, i) => this.data[i].push(s / this.pending.n));
+        const { sums, counts } = this.pending;
+        sums.forEach((s, i) => this.data[i].push(counts[i] ? s / counts[i] : null));
         this.pending = null;
         if (this.data[0].length >= this.maxPoints) this.halve();
       }
@@ -45,9 +51,10 @@ export class LiveChart {
   }
 
   halve() {
+    const mean = (a, b) => (a == null ? b : b == null ? a : (a + b) / 2);
     this.data = this.data.map((column) => {
       const merged = [];
-      for (let i = 0; i + 1 < column.length; i += 2) merged.push((column[i] + column[i + 1]) / 2);
+      for (let i = 0; i + 1 < column.length; i += 2) merged.push(mean(column[i], column[i + 1]));
       return merged;
     });
     this.binSize *= 2;

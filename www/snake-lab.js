@@ -6,8 +6,14 @@
 
 const views = {
   maze: () => import('./tasks/maze.view.js'),
+  'light-snake': () => import('./tasks/light-snake.view.js'),
 };
 
+// A view may set `static clock` to pace its task in its own unit (all fields optional):
+//   speeds: [[label, steps per second], ...] (Infinity = as fast as it goes), default SPEEDS;
+//   speedScale: steps per unit of the `speed` attribute, default 1; defaultSpeed: the speed
+//   attribute's value when absent, default 300; stepSize: steps per Step click, default 1;
+//   rate(stepsPerSecond): the text shown next to the speed, default "N steps/s".
 const SPEEDS = [
   ['1 step/s', 1], ['3 steps/s', 3], ['10 steps/s', 10], ['30 steps/s', 30], ['100 steps/s', 100],
   ['300 steps/s', 300], ['1k steps/s', 1000], ['10k steps/s', 10000], ['as fast as it goes', Infinity],
@@ -33,6 +39,11 @@ class SnakeLab extends HTMLElement {
     this.frameTimes = [];
     this.stepsPerSecond = 0;
     this.rateWindow = [];
+    this.clock = {};
+  }
+
+  speeds() {
+    return this.clock.speeds ?? SPEEDS;
   }
 
   async connectedCallback() {
@@ -60,13 +71,10 @@ class SnakeLab extends HTMLElement {
     this.rateEl = $('.rate');
     this.errorEl = $('.error');
     const speedSelect = $('[data-act=speed]');
-    SPEEDS.forEach(([label, value], i) => speedSelect.add(new Option(label, String(i))));
-    this.setSpeed(this.getAttribute('speed'));
-    speedSelect.value = String(this.speedIndex);
     speedSelect.onchange = () => { this.speedIndex = Number(speedSelect.value); };
     $('[data-act=train]').onclick = () => this.play();
     $('[data-act=pause]').onclick = () => this.pause();
-    $('[data-act=step]').onclick = () => { this.pause(); this.advance(1); };
+    $('[data-act=step]').onclick = () => { this.pause(); this.advance(this.clock.stepSize ?? 1); };
     $('[data-act=reset]').onclick = () => this.reset();
     $('[data-act=greedy]').onchange = (e) => { this.greedy = e.target.checked; };
 
@@ -76,10 +84,14 @@ class SnakeLab extends HTMLElement {
       return;
     }
     const { View } = await load();
+    this.clock = View.clock ?? {};
+    this.speeds().forEach(([label], i) => speedSelect.add(new Option(label, String(i))));
+    this.setSpeed(this.getAttribute('speed'));
     $('.title').textContent = View.title;
     this.view = new View($('.view'), {
       command: (name, args) => this.command(name, args),
       reset: () => this.reset(),
+      play: () => this.play(),
       error: (message) => this.showError(message),
       status: (text) => { this.statusEl.textContent = text; },
     });
@@ -106,9 +118,11 @@ class SnakeLab extends HTMLElement {
   }
 
   setSpeed(value) {
-    const wanted = value === 'max' ? Infinity : Number(value || 300);
-    const index = SPEEDS.findIndex(([, v]) => v >= wanted);
-    this.speedIndex = index < 0 ? SPEEDS.length - 1 : index;
+    const { speedScale = 1, defaultSpeed = 300 } = this.clock;
+    const wanted = value === 'max' ? Infinity : Number(value || defaultSpeed) * speedScale;
+    const speeds = this.speeds();
+    const index = speeds.findIndex(([, v]) => v >= wanted);
+    this.speedIndex = index < 0 ? speeds.length - 1 : index;
     const select = this.shadow.querySelector('[data-act=speed]');
     if (select) select.value = String(this.speedIndex);
   }
@@ -175,8 +189,11 @@ class SnakeLab extends HTMLElement {
       if (!this.running) return;
       this.frameTimes.push(now - this.lastTick);
       if (this.frameTimes.length > 600) this.frameTimes.shift();
-      const speed = SPEEDS[this.speedIndex][1];
-      this.credit = Math.min(this.credit + (speed * (now - this.lastTick)) / 1000, Math.max(1, speed / 4));
+      const speed = this.speeds()[this.speedIndex][1];
+      // The first frame's timestamp can precede the click that started the clock, and
+      // Infinity × 0 is NaN: either would leave the credit stuck below 1 for good.
+      const elapsed = Math.max(0, now - this.lastTick);
+      this.credit = speed === Infinity ? Infinity : Math.min(this.credit + (speed * elapsed) / 1000, Math.max(1, speed / 4));
       this.lastTick = now;
       if (!this.inFlight && this.credit >= 1) {
         const steps = speed === Infinity ? Infinity : Math.floor(this.credit);
@@ -207,6 +224,9 @@ class SnakeLab extends HTMLElement {
     } finally {
       this.inFlight = false;
     }
+    // As fast as it goes: ask again at once rather than at the next animation frame, so the
+    // worker is never idle waiting for the page (frames are still drawn as they arrive).
+    if (this.running && steps === Infinity && this.speeds()[this.speedIndex][1] === Infinity) this.advance(Infinity);
   }
 
   // Steps per second of wall clock over the last second or so, as the user experiences it.
@@ -217,7 +237,7 @@ class SnakeLab extends HTMLElement {
     const span = Math.max(now - this.rateWindow[0][0], 250);
     const total = this.rateWindow.reduce((sum, [, n]) => sum + n, 0);
     this.stepsPerSecond = (total / span) * 1000;
-    this.rateEl.textContent = `${Math.round(this.stepsPerSecond).toLocaleString()} steps/s`;
+    this.rateEl.textContent = this.clock.rate?.(this.stepsPerSecond) ?? `${Math.round(this.stepsPerSecond).toLocaleString()} steps/s`;
   }
 
   // Frame intervals seen by requestAnimationFrame while training, for the end-to-end test.

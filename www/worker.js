@@ -10,6 +10,7 @@ import * as wasm from '../pkg/snakelab.js';
 
 const adapters = {
   maze: () => import('./tasks/maze.worker.js'),
+  'light-snake': () => import('./tasks/light-snake.worker.js'),
 };
 
 const ready = init();

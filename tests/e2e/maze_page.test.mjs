@@ -56,11 +56,11 @@ test('Train changes the plots, the Q-table and the canvas, with no console error
   await page.waitForFunction(() => document.querySelector('snake-lab')?.shadowRoot?.querySelectorAll('table.qtable td').length === 32);
   const before = await labState(page);
   assert.equal(before.episodes, 0);
-  await page.locator('snake-lab').locator('select[data-act=speed]').selectOption({ label: 'as fast as it goes' });
-  await page.locator('snake-lab').getByRole('button', { name: 'Train', exact: true }).click();
+  await page.locator('snake-lab[task=maze]').locator('select[data-act=speed]').selectOption({ label: 'as fast as it goes' });
+  await page.locator('snake-lab[task=maze]').getByRole('button', { name: 'Train', exact: true }).click();
   await page.waitForFunction(() => document.querySelector("snake-lab").view.lengthChart.length >= 20, null, { timeout: 60000 });
   // Slow down so the trail is visible in the screenshot.
-  await page.locator('snake-lab').locator('select[data-act=speed]').selectOption({ label: '30 steps/s' });
+  await page.locator('snake-lab[task=maze]').locator('select[data-act=speed]').selectOption({ label: '30 steps/s' });
   await page.waitForTimeout(1500);
   const afterTrain = await labState(page);
   assert.ok(afterTrain.episodes >= 20, `episodes plotted: ${afterTrain.episodes}`);
@@ -72,7 +72,7 @@ test('Train changes the plots, the Q-table and the canvas, with no console error
   await page.screenshot({ path: 'test-results/maze-page.png', fullPage: true });
 
   // Pause stops the episode counter.
-  await page.locator('snake-lab').getByRole('button', { name: 'Pause' }).click();
+  await page.locator('snake-lab[task=maze]').getByRole('button', { name: 'Pause' }).click();
   await page.waitForTimeout(300);
   const paused = (await labState(page)).episodes;
   await page.waitForTimeout(700);
@@ -84,7 +84,7 @@ test('Train changes the plots, the Q-table and the canvas, with no console error
 test('a bad setting shows its message and the lab keeps what it learned', async () => {
   const { page, problems } = await openPage('/');
   await page.waitForFunction(() => document.querySelector('snake-lab')?.shadowRoot?.querySelectorAll('table.qtable td').length === 32);
-  const lab = page.locator('snake-lab');
+  const lab = page.locator('snake-lab[task=maze]');
   await lab.getByRole('button', { name: 'Step' }).click();
   await lab.getByRole('button', { name: 'Step' }).click();
   await page.waitForFunction(() => document.querySelector('snake-lab').shadowRoot.querySelector('.stats').textContent.includes('step 2'));

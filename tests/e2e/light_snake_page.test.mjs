@@ -1,0 +1,164 @@
+// The light-snake lab works as a user sees it, in Debian's headless Chromium: Train changes its
+// learning curve, Q-table and top view with no console errors, a full 50-trial run at full speed
+// finishes (its wall time and frame intervals are printed), "Apply in the peg arena" keeps the
+// table and draws both state-transition graphs, the table exports and imports back, and the
+// embed attributes (seed, reward, arena, speed, autoplay) set the lab up.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { mkdirSync, readFileSync } from 'node:fs';
+import { chromium } from 'playwright-core';
+import { startServer } from '../../scripts/serve.mjs';
+
+const ARGS = ['--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update',
+  '--no-first-run', '--disable-sync', '--disable-quic'];
+const LAB = 'snake-lab[task=light-snake]';
+let server;
+let browser;
+let base;
+
+before(async () => {
+  server = await startServer(0);
+  base = `http://127.0.0.1:${server.address().port}`;
+  browser = await chromium.launch({ executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium', args: ARGS, headless: true });
+  mkdirSync('test-results', { recursive: true });
+});
+
+after(async () => {
+  await browser?.close();
+  server?.close();
+});
+
+async function openPage(path) {
+  const page = await browser.newPage({ viewport: { width: 1150, height: 1000 }, acceptDownloads: true });
+  const problems = [];
+  page.on('console', (m) => { if (m.type() === 'error') problems.push(`console: ${m.text()}`); });
+  page.on('pageerror', (e) => problems.push(`page error: ${e.message}`));
+  page.on('requestfailed', (r) => problems.push(`request failed: ${r.url()}`));
+  await page.goto(base + path);
+  await page.waitForFunction((sel) => document.querySelector(sel)?.shadowRoot?.querySelectorAll('table.qtable td').length === 105
+    && document.querySelector(sel).view.frame, LAB);
+  return { page, problems };
+}
+
+const labState = (page) => page.evaluate((sel) => {
+  const lab = document.querySelector(sel);
+  const root = lab.shadowRoot;
+  const error = root.querySelector('.error');
+  const visits = (arena) => (lab.view.graphs ? lab.view.graphs[arena].visits.reduce((a, b) => a + b, 0) : 0);
+  return {
+    trials: lab.view.trials,
+    plotted: lab.view.rewardChart.length,
+    table: [...root.querySelectorAll('table.qtable td')].map((td) => td.textContent).join('|'),
+    canvas: root.querySelector('canvas.arena').toDataURL(),
+    graphs: [...root.querySelectorAll('canvas.graph')].map((c) => c.toDataURL()),
+    visits: { empty: visits('empty'), pegs: visits('pegs') },
+    pegs: lab.view.frame.pose[1],
+    frozen: lab.view.frame.frozen,
+    arena: lab.view.frame.arena,
+    distance: root.querySelector('p.distance').textContent,
+    stats: root.querySelector('.stats').textContent,
+    error: error.hidden ? null : error.textContent,
+    frames: lab.frameStats(),
+    running: lab.hasAttribute('running'),
+    speed: root.querySelector('select[data-act=speed]').selectedOptions[0].textContent,
+    reward: root.querySelector('input[name=reward]:checked').value,
+  };
+}, LAB);
+
+test('50 trials at full speed change the curve, the table and the view; the peg transfer keeps the table and draws both graphs', { timeout: 120000 }, async () => {
+  const { page, problems } = await openPage('/');
+  const lab = page.locator(LAB);
+  const before = await labState(page);
+  assert.equal(before.trials, 0);
+  assert.equal(before.pegs, 0, 'the learning arena is empty');
+
+  // A full learning run as the user starts it: "as fast as it goes", then Train. Timed in the
+  // page from the click to the 50th trial's record, polled every animation frame.
+  const run = await page.evaluate((sel) => new Promise((resolve) => {
+    const el = document.querySelector(sel);
+    // The worker's own time inside advance(), to tell its idle time from the machine's speed.
+    let busy = 0;
+    const onFrame = el.view.onFrame.bind(el.view);
+    el.view.onFrame = (frame) => { busy += frame.elapsedMs ?? 0; onFrame(frame); };
+    const speed = el.shadowRoot.querySelector('select[data-act=speed]');
+    speed.value = String(speed.options.length - 1);
+    speed.dispatchEvent(new Event('change'));
+    const t0 = performance.now();
+    el.shadowRoot.querySelector('button[data-act=train]').click();
+    const poll = () => (el.view.trials >= 50 ? resolve({ ms: performance.now() - t0, busy }) : requestAnimationFrame(poll));
+    poll();
+  }), LAB);
+  const trained = await labState(page);
+  console.log(`50-trial learning run at full speed in Chromium: ${(run.ms / 1000).toFixed(2)} s wall, worker busy ${(run.busy / 1000).toFixed(2)} s`);
+  console.log(`frame intervals while training (ms): ${JSON.stringify(trained.frames)}`);
+  assert.ok(trained.plotted >= 50, `trials plotted: ${trained.plotted}`);
+  assert.notEqual(trained.table, before.table, 'Q-table did not change');
+  assert.notEqual(trained.canvas, before.canvas, 'top view did not redraw');
+  assert.ok(trained.visits.empty > 0 && trained.visits.pegs === 0, JSON.stringify(trained.visits));
+  assert.ok(trained.frames && trained.frames.frames > 30, 'no animation frames recorded');
+  assert.equal(trained.error, null);
+
+  // Watch it in real time for the screenshot: the poses are played back between decisions.
+  await lab.locator('select[data-act=speed]').selectOption({ label: 'real time' });
+  await page.waitForTimeout(1500);
+  await lab.screenshot({ path: 'test-results/light-snake-trained.png' });
+
+  // One click: the same table among pegs, greedy, learning nothing.
+  await lab.locator('select[data-act=speed]').selectOption({ label: 'as fast as it goes' });
+  await lab.getByRole('button', { name: 'Apply in the peg arena' }).click();
+  await page.waitForFunction((sel) => document.querySelector(sel).view.frame.frozen, LAB);
+  const applied = await labState(page);
+  await page.waitForFunction((sel) => (document.querySelector(sel).view.graphs?.pegs.visits.reduce((a, b) => a + b, 0) ?? 0) >= 100, LAB, { timeout: 30000 });
+  await lab.locator('select[data-act=speed]').selectOption({ label: 'real time' });
+  await page.waitForTimeout(1500);
+  const transfer = await labState(page);
+  assert.equal(transfer.running, true, 'Apply in the peg arena did not start the lab');
+  assert.equal(transfer.arena, 'pegs');
+  assert.ok(transfer.pegs > 0, 'no pegs in the peg arena');
+  assert.equal(transfer.table, applied.table, 'the table changed among pegs');
+  assert.ok(transfer.visits.pegs >= 100 && transfer.visits.empty === applied.visits.empty, JSON.stringify(transfer.visits));
+  assert.notEqual(transfer.graphs[1], before.graphs[1], 'the peg arena graph was not drawn');
+  assert.notEqual(transfer.graphs[0], before.graphs[0], 'the empty arena graph was not drawn');
+  const tv = Number(/: (\d\.\d+) \(/.exec(transfer.distance)?.[1]);
+  assert.ok(tv >= 0 && tv <= 1, transfer.distance);
+  console.log(`total variation distance, empty vs pegs (${transfer.visits.empty} vs ${transfer.visits.pegs} decisions): ${tv}`);
+  await lab.getByRole('button', { name: 'Pause' }).click();
+  await lab.screenshot({ path: 'test-results/light-snake-pegs.png' });
+
+  // Export the table, start afresh, import it back.
+  const [download] = await Promise.all([page.waitForEvent('download'), lab.getByRole('button', { name: 'Export JSON' }).click()]);
+  const json = readFileSync(await download.path(), 'utf8');
+  assert.match(json, /"task":\s*"light-snake"/);
+  await lab.getByRole('button', { name: 'Reset' }).click();
+  // A fresh lab: an all-zero table.
+  await page.waitForFunction((sel) => document.querySelector(sel).view.frame.qTable.every((v) => v === 0), LAB);
+  assert.notEqual((await labState(page)).table, applied.table, 'Reset kept the table');
+  await lab.locator('input[type=file]').setInputFiles({ name: 'table.json', mimeType: 'application/json', buffer: Buffer.from(json) });
+  await page.waitForFunction(([sel, table]) => [...document.querySelector(sel).shadowRoot.querySelectorAll('table.qtable td')]
+    .map((td) => td.textContent).join('|') === table, [LAB, applied.table]);
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('the embed attributes set seed, reward, arena, speed and autoplay; a bad setting is named', { timeout: 60000 }, async () => {
+  const { page, problems } = await openPage('/www/embed-light-snake.html');
+  await page.waitForFunction((sel) => document.querySelector(sel).view.frame.pose[2] > 1, LAB, { timeout: 30000 });
+  const state = await labState(page);
+  assert.equal(state.running, true);
+  assert.equal(state.reward, 'approach-the-light');
+  assert.equal(state.arena, 'pegs');
+  assert.ok(state.pegs > 0);
+  assert.equal(state.speed, '30× real time');
+  assert.equal(await page.locator(LAB).locator('input[name=seed]').inputValue(), '5');
+  assert.equal(state.error, null);
+  await page.screenshot({ path: 'test-results/light-snake-embed.png', fullPage: true });
+
+  const lab = page.locator(LAB);
+  await lab.locator('summary').click();
+  await lab.locator('input[name=learning_rate]').fill('-1');
+  await lab.getByRole('button', { name: 'Apply (restarts learning)' }).click();
+  await page.waitForFunction((sel) => !document.querySelector(sel).shadowRoot.querySelector('.error').hidden, LAB);
+  assert.match((await labState(page)).error, /learning_rate.*-1/);
+  assert.deepEqual(problems, []);
+  await page.close();
+});

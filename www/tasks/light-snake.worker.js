@@ -1,0 +1,118 @@
+// Worker side of the light-seeking snake: wraps the wasm LightSnakeLab and shapes its state into
+// frames. Also imported by the view for the pace constants (this module has no side effects).
+//
+// One step of the page's clock is STEP_SECONDS of simulated time, so 200 steps/s is real time
+// whatever the physics dt. Finite speeds play the simulation back pose by pose (advanceTime);
+// "as fast as it goes" runs whole decisions without recording poses until the time budget is
+// spent (advanceDecisions), so the canvas then shows the robot at decision instants.
+
+export const STEP_SECONDS = 1 / 200;
+
+export function create(wasm, config) {
+  return new LightSnakeTask(wasm, config);
+}
+
+const sum = (values) => values.reduce((a, b) => a + b, 0);
+
+class LightSnakeTask {
+  constructor(wasm, config) {
+    this.wasm = wasm;
+    this.lab = new wasm.LightSnakeLab(config);
+    this.stepsPerDecision = Math.round(this.lab.config().env.decision_seconds / STEP_SECONDS);
+    this.sentTrials = 0;
+    // After "apply in the peg arena" the table is frozen: every trial runs greedy and learns
+    // nothing, whatever the page's "watch greedy" box says, as in the paper's transfer.
+    this.frozen = false;
+    this.sentGraphs = null;
+  }
+
+  info() {
+    const lab = this.lab;
+    return {
+      config: lab.config(),
+      shape: Array.from(lab.tableShape()),
+      actionLabels: lab.actionLabels(),
+      graphNodes: lab.graphNodes(),
+      stepsPerDecision: this.stepsPerDecision,
+      version: this.wasm.version(),
+    };
+  }
+
+  advance({ steps, greedy, budgetMs = 25 }) {
+    const t0 = performance.now();
+    const mode = this.frozen || greedy ? 'greedy' : 'train';
+    let done = 0;
+    if (steps === Infinity) {
+      let seconds = 0;
+      do seconds += this.lab.advanceDecisions(1, mode).simulated_seconds;
+      while (performance.now() - t0 < budgetMs);
+      done = Math.round(seconds / STEP_SECONDS);
+    } else {
+      // At most one decision's worth per call, so a big request still returns within the budget.
+      while (done < steps) {
+        const chunk = Math.min(steps - done, this.stepsPerDecision);
+        this.lab.advanceTime(chunk * STEP_SECONDS, mode);
+        done += chunk;
+        if (performance.now() - t0 >= budgetMs) break;
+      }
+    }
+    const frame = this.frame();
+    frame.stepsDone = done;
+    frame.elapsedMs = performance.now() - t0;
+    return frame;
+  }
+
+  frame() {
+    const lab = this.lab;
+    const history = lab.historySince(this.sentTrials);
+    this.sentTrials += history.length;
+    const frame = {
+      pose: lab.pose(),
+      qTable: lab.qTable(),
+      history,
+      arena: lab.arena(),
+      reward: lab.rewardPreset(),
+      frozen: this.frozen,
+    };
+    // The graphs (two 36×36 count matrices) only when a count changed.
+    const visits = { empty: lab.visits('empty'), pegs: lab.visits('pegs') };
+    const key = `${sum(visits.empty)}/${sum(visits.pegs)}`;
+    if (key !== this.sentGraphs) {
+      this.sentGraphs = key;
+      frame.graphs = {
+        nodes: lab.graphNodes(),
+        empty: { visits: visits.empty, transitions: lab.transitions('empty') },
+        pegs: { visits: visits.pegs, transitions: lab.transitions('pegs') },
+        distance: lab.graphDistance(),
+      };
+    }
+    return frame;
+  }
+
+  command(name, args) {
+    const lab = this.lab;
+    switch (name) {
+      case 'setReward':
+        lab.setReward(args.preset);
+        return lab.rewardPreset();
+      case 'applyInPegs':
+        lab.applyInPegs();
+        this.frozen = true;
+        return null;
+      case 'learnHere':
+        lab.setArena('empty');
+        this.frozen = false;
+        return null;
+      case 'clearGraphs':
+        lab.clearGraphs();
+        return null;
+      case 'exportJson':
+        return lab.exportJson();
+      case 'importJson':
+        lab.importJson(args.json);
+        return null;
+      default:
+        throw new Error(`unknown light-snake command '${name}'`);
+    }
+  }
+}
