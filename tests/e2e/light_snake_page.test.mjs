@@ -3,41 +3,19 @@
 // finishes (its wall time and frame intervals are printed), "Apply in the peg arena" keeps the
 // table and draws both state-transition graphs, the table exports and imports back, and the
 // embed attributes (seed, reward, arena, speed, autoplay) set the lab up.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { mkdirSync, readFileSync } from 'node:fs';
-import { chromium } from 'playwright-core';
-import { startServer } from '../../scripts/serve.mjs';
+import { readFileSync } from 'node:fs';
+import { openPage } from './browser.mjs';
 
-const ARGS = ['--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update',
-  '--no-first-run', '--disable-sync', '--disable-quic'];
 const LAB = 'snake-lab[task=light-snake]';
-let server;
-let browser;
-let base;
 
-before(async () => {
-  server = await startServer(0);
-  base = `http://127.0.0.1:${server.address().port}`;
-  browser = await chromium.launch({ executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium', args: ARGS, headless: true });
-  mkdirSync('test-results', { recursive: true });
-});
-
-after(async () => {
-  await browser?.close();
-  server?.close();
-});
-
-async function openPage(path) {
-  const page = await browser.newPage({ viewport: { width: 1150, height: 1000 }, acceptDownloads: true });
-  const problems = [];
-  page.on('console', (m) => { if (m.type() === 'error') problems.push(`console: ${m.text()}`); });
-  page.on('pageerror', (e) => problems.push(`page error: ${e.message}`));
-  page.on('requestfailed', (r) => problems.push(`request failed: ${r.url()}`));
-  await page.goto(base + path);
-  await page.waitForFunction((sel) => document.querySelector(sel)?.shadowRoot?.querySelectorAll('table.qtable td').length === 105
+// A page with its light-snake lab built and showing its first frame.
+async function openLab(path) {
+  const opened = await openPage(path, { acceptDownloads: true });
+  await opened.page.waitForFunction((sel) => document.querySelector(sel)?.shadowRoot?.querySelectorAll('table.qtable td').length === 105
     && document.querySelector(sel).view.frame, LAB);
-  return { page, problems };
+  return opened;
 }
 
 const labState = (page) => page.evaluate((sel) => {
@@ -66,7 +44,7 @@ const labState = (page) => page.evaluate((sel) => {
 }, LAB);
 
 test('50 trials at full speed change the curve, the table and the view; the peg transfer keeps the table and draws both graphs', { timeout: 120000 }, async () => {
-  const { page, problems } = await openPage('/');
+  const { page, problems } = await openLab('/');
   const lab = page.locator(LAB);
   const before = await labState(page);
   assert.equal(before.trials, 0);
@@ -141,7 +119,7 @@ test('50 trials at full speed change the curve, the table and the view; the peg 
 });
 
 test('the embed attributes set seed, reward, arena, speed and autoplay; a bad setting is named', { timeout: 60000 }, async () => {
-  const { page, problems } = await openPage('/www/embed-light-snake.html');
+  const { page, problems } = await openLab('/www/embed-light-snake.html');
   await page.waitForFunction((sel) => document.querySelector(sel).view.frame.pose[2] > 1, LAB, { timeout: 30000 });
   const state = await labState(page);
   assert.equal(state.running, true);

@@ -1,39 +1,9 @@
 // The demo page works as a user sees it, in Debian's headless Chromium: pressing Train makes
 // the plots, the Q-table and the canvas change, with no console errors; a bad setting shows its
 // message and keeps the lab; and the one-tag embed example trains on its own.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { mkdirSync } from 'node:fs';
-import { chromium } from 'playwright-core';
-import { startServer } from '../../scripts/serve.mjs';
-
-const ARGS = ['--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update',
-  '--no-first-run', '--disable-sync', '--disable-quic'];
-let server;
-let browser;
-let base;
-
-before(async () => {
-  server = await startServer(0);
-  base = `http://127.0.0.1:${server.address().port}`;
-  browser = await chromium.launch({ executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium', args: ARGS, headless: true });
-  mkdirSync('test-results', { recursive: true });
-});
-
-after(async () => {
-  await browser?.close();
-  server?.close();
-});
-
-async function openPage(path) {
-  const page = await browser.newPage({ viewport: { width: 1150, height: 1000 } });
-  const problems = [];
-  page.on('console', (m) => { if (m.type() === 'error') problems.push(`console: ${m.text()}`); });
-  page.on('pageerror', (e) => problems.push(`page error: ${e.message}`));
-  page.on('requestfailed', (r) => problems.push(`request failed: ${r.url()}`));
-  await page.goto(base + path);
-  return { page, problems };
-}
+import { openPage } from './browser.mjs';
 
 // State of the first lab on the page, read through its shadow root.
 const labState = (page, selector = 'snake-lab') => page.evaluate((sel) => {

@@ -11,6 +11,7 @@
 // one decision ahead of the shown moment, so the Q-table and graphs lead the picture by ≤ 2.5 s.
 import { LiveChart } from '../chart.js';
 import { STEP_SECONDS } from './light-snake.worker.js';
+import { download, el, heat } from './ui.js';
 
 const REAL_TIME = 1 / STEP_SECONDS; // clock steps per second
 const HEADER = 15;
@@ -24,32 +25,6 @@ const TAILS = TAIL_DEG.length;
 const OUT_OF_VIEW = LIGHT_BINS.length * TAILS;
 const REWARDS = { circle: 'circle-the-light', approach: 'approach-the-light' };
 
-function el(tag, attrs = {}, ...children) {
-  const node = document.createElement(tag);
-  for (const [k, v] of Object.entries(attrs)) {
-    if (k === 'class') node.className = v;
-    else if (k.startsWith('on')) node.addEventListener(k.slice(2), v);
-    else node.setAttribute(k, v);
-  }
-  node.append(...children);
-  return node;
-}
-
-function download(name, text, type) {
-  const url = URL.createObjectURL(new Blob([text], { type }));
-  const a = el('a', { href: url, download: name });
-  document.body.append(a);
-  a.click();
-  a.remove();
-  setTimeout(() => URL.revokeObjectURL(url), 1000);
-}
-
-function heat(v, scale) {
-  const t = scale > 0 ? Math.max(-1, Math.min(1, v / scale)) : 0;
-  const a = Math.abs(t);
-  return t >= 0 ? `rgba(217, 83, 79, ${0.06 + 0.8 * a})` : `rgba(47, 111, 223, ${0.06 + 0.8 * a})`;
-}
-
 // Slack (0 N) grey and thin, through orange, to the motor's limit red and thick: apart from the
 // blue body it is drawn on.
 function tensionStyle(tension, max) {
@@ -59,6 +34,23 @@ function tensionStyle(tension, max) {
   const u = t < 0.5 ? t * 2 : t * 2 - 1;
   const mix = (i) => Math.round(a[i] + (b[i] - a[i]) * u);
   return { color: `rgb(${mix(0)}, ${mix(1)}, ${mix(2)})`, width: 1 + 3.5 * t };
+}
+
+// A circle, filled and/or outlined with the given styles (the others are left as they are).
+function circle(ctx, x, y, r, { fill, stroke, width, dash } = {}) {
+  ctx.beginPath();
+  ctx.arc(x, y, r, 0, 2 * Math.PI);
+  if (fill) {
+    ctx.fillStyle = fill;
+    ctx.fill();
+  }
+  if (stroke) {
+    ctx.strokeStyle = stroke;
+    if (width) ctx.lineWidth = width;
+    if (dash) ctx.setLineDash(dash);
+    ctx.stroke();
+    if (dash) ctx.setLineDash([]);
+  }
 }
 
 const deg = (rad) => (rad * 180) / Math.PI;
@@ -394,12 +386,7 @@ export class View {
       ctx.beginPath(); ctx.moveTo(0, gy); ctx.lineTo(W, gy); ctx.stroke();
     }
     // The paper's auxiliary circle (Fig. 7), which the robot cannot see: 0.5 m, where trials start.
-    ctx.strokeStyle = '#c9ccd3';
-    ctx.setLineDash([5, 5]);
-    ctx.beginPath();
-    ctx.arc(ox, oy, 0.5 * scale, 0, 2 * Math.PI);
-    ctx.stroke();
-    ctx.setLineDash([]);
+    circle(ctx, ox, oy, 0.5 * scale, { stroke: '#c9ccd3', dash: [5, 5] });
     // Scale bar.
     ctx.fillStyle = '#666';
     ctx.fillRect(12, H - 14, 0.25 * scale, 3);
@@ -412,25 +399,11 @@ export class View {
     const glow = ctx.createRadialGradient(cx, cy, 0, cx, cy, 0.4 * scale);
     glow.addColorStop(0, 'rgba(255, 214, 10, 0.55)');
     glow.addColorStop(1, 'rgba(255, 214, 10, 0)');
-    ctx.fillStyle = glow;
-    ctx.beginPath();
-    ctx.arc(cx, cy, 0.4 * scale, 0, 2 * Math.PI);
-    ctx.fill();
+    circle(ctx, cx, cy, 0.4 * scale, { fill: glow });
     if (this.frame.reward === 'approach-the-light') {
-      ctx.strokeStyle = 'rgba(58, 155, 92, 0.8)';
-      ctx.setLineDash([3, 3]);
-      ctx.beginPath();
-      ctx.arc(cx, cy, this.info.config.env.reach_radius * scale, 0, 2 * Math.PI);
-      ctx.stroke();
-      ctx.setLineDash([]);
+      circle(ctx, cx, cy, this.info.config.env.reach_radius * scale, { stroke: 'rgba(58, 155, 92, 0.8)', width: 1, dash: [3, 3] });
     }
-    ctx.fillStyle = '#ffd60a';
-    ctx.strokeStyle = '#9a7b00';
-    ctx.lineWidth = 1.5;
-    ctx.beginPath();
-    ctx.arc(cx, cy, Math.max(4, 0.03 * scale), 0, 2 * Math.PI);
-    ctx.fill();
-    ctx.stroke();
+    circle(ctx, cx, cy, Math.max(4, 0.03 * scale), { fill: '#ffd60a', stroke: '#9a7b00', width: 1.5 });
   }
 
   drawPegs(ctx, toPx, scale, pegs) {
@@ -441,34 +414,16 @@ export class View {
         // Where a pushed peg started, and the way it went.
         const [ox, oy] = toPx(...this.pegOrigins[i]);
         if (Math.hypot(px - ox, py - oy) > 1.5) {
-          ctx.strokeStyle = 'rgba(200, 120, 20, 0.5)';
-          ctx.setLineDash([2, 2]);
-          ctx.lineWidth = 1;
-          ctx.beginPath();
-          ctx.arc(ox, oy, r, 0, 2 * Math.PI);
-          ctx.stroke();
-          ctx.setLineDash([]);
+          circle(ctx, ox, oy, r, { stroke: 'rgba(200, 120, 20, 0.5)', width: 1, dash: [2, 2] });
           ctx.beginPath();
           ctx.moveTo(ox, oy);
           ctx.lineTo(px, py);
           ctx.stroke();
         }
-        ctx.fillStyle = '#f0b44c';
-        ctx.strokeStyle = '#a8650f';
+        circle(ctx, px, py, r, { fill: '#f0b44c', stroke: '#a8650f', width: 1.5 });
+        circle(ctx, px, py, r * 0.3, { fill: '#a8650f' });
       } else {
-        ctx.fillStyle = '#5b626d';
-        ctx.strokeStyle = '#30353c';
-      }
-      ctx.lineWidth = 1.5;
-      ctx.beginPath();
-      ctx.arc(px, py, r, 0, 2 * Math.PI);
-      ctx.fill();
-      ctx.stroke();
-      if (g.movable) {
-        ctx.fillStyle = '#a8650f';
-        ctx.beginPath();
-        ctx.arc(px, py, r * 0.3, 0, 2 * Math.PI);
-        ctx.fill();
+        circle(ctx, px, py, r, { fill: '#5b626d', stroke: '#30353c', width: 1.5 });
       }
     });
   }
@@ -548,10 +503,7 @@ export class View {
       ctx.restore();
       if (i > 0) {
         const [jx, jy] = toPx(l.x + (Math.cos(l.angle) * l.length) / 2, l.y + (Math.sin(l.angle) * l.length) / 2);
-        ctx.fillStyle = '#1d2127';
-        ctx.beginPath();
-        ctx.arc(jx, jy, 2.2, 0, 2 * Math.PI);
-        ctx.fill();
+        circle(ctx, jx, jy, 2.2, { fill: '#1d2127' });
       }
     });
   }
@@ -561,13 +513,7 @@ export class View {
     const tail = links[links.length - 1];
     const [cx, cy] = toPx(...this.pulleyCentre(tail));
     const r = Math.max(4, this.info.config.env.wires.pulley_radius * scale);
-    ctx.fillStyle = '#fff';
-    ctx.strokeStyle = '#1d2127';
-    ctx.lineWidth = 1.5;
-    ctx.beginPath();
-    ctx.arc(cx, cy, r, 0, 2 * Math.PI);
-    ctx.fill();
-    ctx.stroke();
+    circle(ctx, cx, cy, r, { fill: '#fff', stroke: '#1d2127', width: 1.5 });
     const spoke = (angle, len, color, width) => {
       const a = tail.angle + Math.PI + angle;
       ctx.strokeStyle = color;
@@ -592,7 +538,7 @@ export class View {
     ctx.textAlign = 'right';
     ctx.fillText(`${f.arena === 'pegs' ? 'peg arena' : 'empty arena'} · ${f.reward === 'approach-the-light' ? 'approach' : 'circle'} the light`, W - 10, 18);
     ctx.fillStyle = f.frozen ? '#a05fd0' : '#3a9b5c';
-    ctx.fillText(f.frozen ? 'table unchanged (greedy, learns nothing)' : '', W - 10, 34);
+    ctx.fillText(f.frozen ? 'table unchanged · greedy' : '', W - 10, 34);
     // Wire tension key.
     const wires = this.info.config.env.wires;
     ctx.textAlign = 'right';
@@ -664,10 +610,7 @@ export class View {
     ctx.lineTo(at(62.5), ty);
     ctx.stroke();
     TAIL_DEG.forEach((d, i) => {
-      ctx.fillStyle = i === tailBin ? '#a05fd0' : '#c9ccd3';
-      ctx.beginPath();
-      ctx.arc(at(d), ty, i === tailBin ? 5 : 3.5, 0, 2 * Math.PI);
-      ctx.fill();
+      circle(ctx, at(d), ty, i === tailBin ? 5 : 3.5, { fill: i === tailBin ? '#a05fd0' : '#c9ccd3' });
       ctx.fillStyle = '#777';
       ctx.textAlign = 'center';
       ctx.fillText(`${signed(d)}°`, at(d), ty + 16);
@@ -679,11 +622,7 @@ export class View {
     ctx.moveTo(at(deg(psi)), ty - 8);
     ctx.lineTo(at(deg(psi)), ty + 8);
     ctx.stroke();
-    ctx.strokeStyle = '#a05fd0';
-    ctx.lineWidth = 1.5;
-    ctx.beginPath();
-    ctx.arc(at(deg(target)), ty, 7.5, 0, 2 * Math.PI);
-    ctx.stroke();
+    circle(ctx, at(deg(target)), ty, 7.5, { stroke: '#a05fd0', width: 1.5 });
   }
 
   // --- Q-table --------------------------------------------------------------------------------
@@ -793,15 +732,8 @@ export class View {
     ctx.textAlign = 'center';
     ctx.fillText('tail angle', 0, 0);
     ctx.restore();
-    ctx.strokeStyle = '#e6e8eb';
-    ctx.lineWidth = 1;
     for (const bin of layout.columns) {
-      for (let t = 0; t < TAILS; t++) {
-        const [px, py] = pos(bin * TAILS + t);
-        ctx.beginPath();
-        ctx.arc(px, py, 2, 0, 2 * Math.PI);
-        ctx.stroke();
-      }
+      for (let t = 0; t < TAILS; t++) circle(ctx, ...pos(bin * TAILS + t), 2, { stroke: '#e6e8eb', width: 1 });
     }
 
     const { transitions } = graph;
@@ -836,9 +768,7 @@ export class View {
       if (a === b) {
         const r = radius(a);
         const lr = 7;
-        ctx.beginPath();
-        ctx.arc(ax + r * 0.7, ay - r * 0.7, lr, 0, 2 * Math.PI);
-        ctx.stroke();
+        circle(ctx, ax + r * 0.7, ay - r * 0.7, lr, { stroke: ctx.strokeStyle });
         if (labelled.has(edge)) labels.push([String(c), ax + r * 0.7 + lr + 2, ay - r * 0.7 - lr]);
         continue;
       }
@@ -875,13 +805,11 @@ export class View {
       if (weight[s] === 0) continue;
       const [px, py] = pos(s);
       const kind = stateKind(this.frame.reward, s);
-      ctx.fillStyle = kind === 'reward' ? '#3a9b5c' : kind === 'penalty' ? '#d9534f' : '#2f6fdf';
-      ctx.strokeStyle = s === current ? '#f0ad4e' : '#fff';
-      ctx.lineWidth = s === current ? 3 : 1.5;
-      ctx.beginPath();
-      ctx.arc(px, py, radius(s), 0, 2 * Math.PI);
-      ctx.fill();
-      ctx.stroke();
+      circle(ctx, px, py, radius(s), {
+        fill: kind === 'reward' ? '#3a9b5c' : kind === 'penalty' ? '#d9534f' : '#2f6fdf',
+        stroke: s === current ? '#f0ad4e' : '#fff',
+        width: s === current ? 3 : 1.5,
+      });
     }
     ctx.font = '11px system-ui, sans-serif';
     ctx.textAlign = 'center';

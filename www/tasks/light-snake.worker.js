@@ -6,6 +6,8 @@
 // "as fast as it goes" runs whole decisions without recording poses until the time budget is
 // spent (advanceDecisions), so the canvas then shows the robot at decision instants.
 
+import { advanceWithin } from './budget.js';
+
 export const STEP_SECONDS = 1 / 200;
 
 export function create(wasm, config) {
@@ -38,28 +40,17 @@ class LightSnakeTask {
     };
   }
 
-  advance({ steps, greedy, budgetMs = 25 }) {
-    const t0 = performance.now();
-    const mode = this.frozen || greedy ? 'greedy' : 'train';
-    let done = 0;
-    if (steps === Infinity) {
-      let seconds = 0;
-      do seconds += this.lab.advanceDecisions(1, mode).simulated_seconds;
-      while (performance.now() - t0 < budgetMs);
-      done = Math.round(seconds / STEP_SECONDS);
-    } else {
-      // At most one decision's worth per call, so a big request still returns within the budget.
-      while (done < steps) {
-        const chunk = Math.min(steps - done, this.stepsPerDecision);
-        this.lab.advanceTime(chunk * STEP_SECONDS, mode);
-        done += chunk;
-        if (performance.now() - t0 >= budgetMs) break;
-      }
-    }
-    const frame = this.frame();
-    frame.stepsDone = done;
-    frame.elapsedMs = performance.now() - t0;
-    return frame;
+  advance(request) {
+    const mode = this.frozen || request.greedy ? 'greedy' : 'train';
+    // A whole decision per chunk at full speed; otherwise at most one decision's worth of
+    // playback, so a big request still returns within the budget.
+    const run = request.steps === Infinity
+      ? () => Math.round(this.lab.advanceDecisions(1, mode).simulated_seconds / STEP_SECONDS)
+      : (n) => {
+        this.lab.advanceTime(n * STEP_SECONDS, mode);
+        return n;
+      };
+    return advanceWithin(request, this.stepsPerDecision, run, () => this.frame());
   }
 
   frame() {

@@ -1,36 +1,10 @@
 // Page side of the maze task: the maze canvas (with editor), the paper's two plots, the Q-table
 // heatmap, the settings form and export/import. It only draws what the worker sends.
 import { LiveChart } from '../chart.js';
+import { download, el, heat } from './ui.js';
 
 const HEADING_ARROWS = ['↑', '→', '↓', '←'];
 const HISTORY_FIELDS = 5;
-
-function el(tag, attrs = {}, ...children) {
-  const node = document.createElement(tag);
-  for (const [k, v] of Object.entries(attrs)) {
-    if (k === 'class') node.className = v;
-    else if (k.startsWith('on')) node.addEventListener(k.slice(2), v);
-    else node.setAttribute(k, v);
-  }
-  node.append(...children);
-  return node;
-}
-
-function download(name, text, type) {
-  const url = URL.createObjectURL(new Blob([text], { type }));
-  const a = el('a', { href: url, download: name });
-  document.body.append(a);
-  a.click();
-  a.remove();
-  setTimeout(() => URL.revokeObjectURL(url), 1000);
-}
-
-// Diverging colour for a value relative to the table's largest magnitude.
-function heat(v, scale) {
-  const t = scale > 0 ? Math.max(-1, Math.min(1, v / scale)) : 0;
-  const a = Math.abs(t);
-  return t >= 0 ? `rgba(217, 83, 79, ${0.08 + 0.8 * a})` : `rgba(47, 111, 223, ${0.08 + 0.8 * a})`;
-}
 
 export class View {
   static title = 'Maze robot — three distance sensors, tabular Q-learning (seed 003)';

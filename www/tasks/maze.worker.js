@@ -1,5 +1,7 @@
 // Worker side of the maze task: wraps the wasm MazeLab and shapes its state into frames.
 
+import { advanceWithin } from './budget.js';
+
 const HISTORY_FIELDS = 5; // [episode, steps, total_reward, reached_goal, epsilon]
 
 export function create(wasm, config) {
@@ -26,22 +28,14 @@ class MazeTask {
     };
   }
 
-  // Runs `steps` steps (Infinity = as many as fit), stopping early once `budgetMs` is spent so
-  // the page gets a frame at least that often.
-  advance({ steps, greedy, budgetMs = 25 }) {
-    const t0 = performance.now();
-    let done = 0;
-    while (done < steps) {
-      const chunk = Math.min(steps - done, 256);
-      const result = this.lab.advance(chunk, !!greedy);
-      done += result.steps;
+  // Runs `steps` steps (Infinity = as many as fit) within the time budget.
+  advance(request) {
+    const run = (n) => {
+      const result = this.lab.advance(n, !!request.greedy);
       if (result.greedy_episode) this.lastGreedy = result.greedy_episode;
-      if (performance.now() - t0 >= budgetMs) break;
-    }
-    const frame = this.frame();
-    frame.stepsDone = done;
-    frame.elapsedMs = performance.now() - t0;
-    return frame;
+      return result.steps;
+    };
+    return advanceWithin(request, 256, run, () => this.frame());
   }
 
   frame() {

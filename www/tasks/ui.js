@@ -1,0 +1,28 @@
+// Small helpers the task views share: building DOM, saving a file, the Q-table's colour scale.
+
+export function el(tag, attrs = {}, ...children) {
+  const node = document.createElement(tag);
+  for (const [k, v] of Object.entries(attrs)) {
+    if (k === 'class') node.className = v;
+    else if (k.startsWith('on')) node.addEventListener(k.slice(2), v);
+    else node.setAttribute(k, v);
+  }
+  node.append(...children);
+  return node;
+}
+
+export function download(name, text, type) {
+  const url = URL.createObjectURL(new Blob([text], { type }));
+  const a = el('a', { href: url, download: name });
+  document.body.append(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(url), 1000);
+}
+
+// Diverging colour for a value relative to the table's largest magnitude.
+export function heat(v, scale) {
+  const t = scale > 0 ? Math.max(-1, Math.min(1, v / scale)) : 0;
+  const a = Math.abs(t);
+  return t >= 0 ? `rgba(217, 83, 79, ${0.08 + 0.8 * a})` : `rgba(47, 111, 223, ${0.08 + 0.8 * a})`;
+}
