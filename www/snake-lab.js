@@ -173,15 +173,23 @@ class SnakeLab extends HTMLElement {
     this.credit = 0;
     const tick = (now) => {
       if (!this.running) return;
-      this.frameTimes.push(now - this.lastTick);
+      // rAF's timestamp is the frame's start, which can precede the performance.now() read in
+      // play(): clamp, or the first interval is negative (and Infinity × negative poisons credit).
+      const elapsed = Math.max(0, now - this.lastTick);
+      this.lastTick = now;
+      this.frameTimes.push(elapsed);
       if (this.frameTimes.length > 600) this.frameTimes.shift();
       const speed = SPEEDS[this.speedIndex][1];
-      this.credit = Math.min(this.credit + (speed * (now - this.lastTick)) / 1000, Math.max(1, speed / 4));
-      this.lastTick = now;
-      if (!this.inFlight && this.credit >= 1) {
-        const steps = speed === Infinity ? Infinity : Math.floor(this.credit);
-        this.credit -= steps === Infinity ? 0 : steps;
-        this.advance(steps);
+      if (speed === Infinity) {
+        if (!this.inFlight) this.advance(Infinity);
+      } else {
+        // At most a quarter second of backlog, so a slow frame does not cause a burst.
+        this.credit = Math.min(this.credit + (speed * elapsed) / 1000, Math.max(1, speed / 4));
+        if (!this.inFlight && this.credit >= 1) {
+          const steps = Math.floor(this.credit);
+          this.credit -= steps;
+          this.advance(steps);
+        }
       }
       this.raf = requestAnimationFrame(tick);
     };

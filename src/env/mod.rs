@@ -3,6 +3,7 @@
 
 pub mod light_snake;
 pub mod maze;
+pub mod maze_robot;
 pub mod tabular;
 
 use crate::error::{Error, Result};

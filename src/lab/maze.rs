@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 use crate::agent::q_table::{ModelRun, QLearning, QLearningConfig, QTable};
 use crate::agent::{EpisodeStats, Mode};
 use crate::env::maze::{Encoding, Maze, MazeConfig, MazeEnv, MazeSpec, Moves, Pose, pose_at};
+use crate::env::maze_robot::{Deployment, MazeRobot, MazeRobotConfig};
 use crate::env::tabular::{ModelCursor, TabularModel};
 use crate::error::{Cell, Error, Result};
 use crate::planner::maze as search;
@@ -302,6 +303,16 @@ impl MazeLab {
             Encoding::Position => "state = (row * cols + col) * 4 + heading (0 up, 1 right, 2 down, 3 left)",
         };
         crate::export::arduino_header(self.agent.table(), &self.env.task_name(), doc, self.config.env.moves.labels())
+    }
+
+    /// Drives the physics robot (rapier2d walls, ray-cast sensors; see
+    /// [`crate::env::maze_robot`]) through this maze with the table's greedy actions. Needs the
+    /// paper's sensor states and turn/forward moves, as the real robot has.
+    pub fn deploy_physics(&self, max_actions: usize) -> Result<Deployment> {
+        if self.config.env.encoding != Encoding::Sensors || self.config.env.moves != Moves::Relative {
+            return Err(Error::config("env", "deploying on the physics robot needs the paper's sensor states and turn/forward moves"));
+        }
+        MazeRobot::new(self.env.maze(), MazeRobotConfig::default())?.deploy(self.agent.table(), max_actions)
     }
 
     pub fn moves(&self) -> Moves {

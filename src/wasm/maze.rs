@@ -126,6 +126,15 @@ impl MazeLab {
         Ok(self.0.import_json(json)?)
     }
 
+    /// Drives the rapier2d robot (wall colliders, ray-cast sensors at 30 cm) through the maze with
+    /// the greedy table, at most `max_actions` actions. Returns `{cells, states, actions,
+    /// reached_goal, simulated_seconds, trajectory}`, the trajectory as `[x, y, angle]` every 5
+    /// physics steps (20 per simulated second; metres, y up, cell size 0.5 m).
+    #[wasm_bindgen(js_name = deployPhysics)]
+    pub fn deploy_physics(&self, max_actions: u32) -> Result<JsValue, JsError> {
+        to_js(&self.0.deploy_physics(max_actions as usize)?)
+    }
+
     /// Action names, in action order.
     #[wasm_bindgen(js_name = actionLabels)]
     pub fn action_labels(&self) -> Vec<String> {

@@ -77,6 +77,11 @@ test('Train changes the plots, the Q-table and the canvas, with no console error
   const paused = (await labState(page)).episodes;
   await page.waitForTimeout(700);
   assert.equal((await labState(page)).episodes, paused, 'still training after Pause');
+
+  // The learned table drives the rapier2d robot; the page plays its trajectory back.
+  await page.locator('snake-lab').getByRole('button', { name: 'Deploy on the physics robot' }).click();
+  await page.waitForFunction(() => /physics robot .*: (reached|did not reach) the goal in \d+ actions/.test(
+    document.querySelector('snake-lab').shadowRoot.querySelector('.deploy').textContent));
   assert.deepEqual(problems, []);
   await page.close();
 });

@@ -72,6 +72,7 @@ export class View {
     this.canvas.addEventListener('click', (e) => this.onCanvasClick(e));
     this.editToggle = el('input', { type: 'checkbox' });
     this.stats = el('div', { class: 'stats' });
+    this.deployStats = el('div', { class: 'stats deploy' });
     this.tableEl = el('table', { class: 'qtable' });
     this.fileInput = el('input', { type: 'file', accept: '.json,application/json', hidden: '' });
     this.fileInput.onchange = () => this.fileInput.files[0] && this.importFile(this.fileInput.files[0]);
@@ -79,8 +80,9 @@ export class View {
     root.append(
       el('div', { class: 'columns' },
         el('div', { class: 'col' }, this.canvas,
-          el('div', { class: 'row' }, el('label', {}, this.editToggle, ' edit maze (click to toggle walls)')),
-          this.stats),
+          el('div', { class: 'row' }, el('label', {}, this.editToggle, ' edit maze (click to toggle walls)'),
+            el('button', { type: 'button', title: 'the greedy table drives a rapier2d robot with three ray-cast range sensors (30 cm)', onclick: () => this.deploy() }, 'Deploy on the physics robot')),
+          this.stats, this.deployStats),
         el('div', { class: 'col' }, charts,
           el('h3', {}, 'Q-table ', el('small', {}, '★ = greedy action; red high, blue low')), this.tableEl,
           el('div', { class: 'row' },
@@ -264,8 +266,59 @@ export class View {
     ctx.strokeStyle = '#2f6fdf';
     ctx.lineWidth = 2;
     ctx.strokeRect(start[1] * s + 2, start[0] * s + 2, s - 4, s - 4);
+    if (this.playback) {
+      this.drawPhysicsRobot(ctx, s);
+      return;
+    }
     const [row, col, heading] = this.frame.pose;
     this.drawRobot(ctx, row, col, heading, s);
+  }
+
+  // Plays a physics deployment back at 4× simulated time on the maze canvas.
+  async deploy() {
+    const run = await this.lab.command('deployPhysics', { maxActions: 300 }).catch(() => null);
+    if (!run) return;
+    this.playback = { run, start: performance.now() };
+    const verdict = run.reached_goal ? `reached the goal in ${run.actions.length} actions` : `did not reach the goal in ${run.actions.length} actions`;
+    this.deployStats.textContent = `physics robot (rapier2d, ray-cast sensors at 30 cm): ${verdict}, ${run.simulated_seconds.toFixed(1)} simulated s`;
+    const tick = () => {
+      if (!this.playback) return;
+      this.drawMaze();
+      if (this.playbackIndex() < run.trajectory.length - 1) requestAnimationFrame(tick);
+      else setTimeout(() => { this.playback = null; this.frame && this.drawMaze(); }, 1500);
+    };
+    requestAnimationFrame(tick);
+  }
+
+  playbackIndex() {
+    const samplesPerSecond = 20; // one sample every 5 physics steps of 1/100 s
+    const elapsed = ((performance.now() - this.playback.start) / 1000) * 4;
+    return Math.min(this.playback.run.trajectory.length - 1, Math.floor(elapsed * samplesPerSecond));
+  }
+
+  drawPhysicsRobot(ctx, s) {
+    const traj = this.playback.run.trajectory;
+    if (traj.length === 0) return;
+    const cellMetres = 0.5;
+    const toCanvas = ([x, y]) => [(x / cellMetres) * s, (-y / cellMetres) * s];
+    const upto = this.playbackIndex();
+    ctx.strokeStyle = 'rgba(160, 95, 208, 0.8)';
+    ctx.lineWidth = 2;
+    ctx.beginPath();
+    traj.slice(0, upto + 1).forEach((p, i) => { const [cx, cy] = toCanvas(p); if (i) ctx.lineTo(cx, cy); else ctx.moveTo(cx, cy); });
+    ctx.stroke();
+    const [x, y, angle] = traj[upto];
+    const [cx, cy] = toCanvas([x, y]);
+    const r = (0.12 / cellMetres) * s;
+    ctx.fillStyle = '#a05fd0';
+    ctx.beginPath();
+    ctx.arc(cx, cy, r, 0, 2 * Math.PI);
+    ctx.fill();
+    ctx.strokeStyle = '#fff';
+    ctx.beginPath();
+    ctx.moveTo(cx, cy);
+    ctx.lineTo(cx + r * Math.cos(angle), cy - r * Math.sin(angle));
+    ctx.stroke();
   }
 
   // With position states the table is a value map: shade each open cell by its best Q-value

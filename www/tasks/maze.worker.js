@@ -69,6 +69,8 @@ class MazeTask {
       case 'importJson':
         lab.importJson(args.json);
         return null;
+      case 'deployPhysics':
+        return lab.deployPhysics(args.maxActions ?? 300);
       case 'greedyStepsToGoal':
         return lab.greedyStepsToGoal() ?? null;
       default:
