@@ -27,6 +27,8 @@ const labState = (page) => page.evaluate((sel) => {
     trials: lab.view.trials,
     plotted: lab.view.rewardChart.length,
     table: [...root.querySelectorAll('table.qtable td')].map((td) => td.textContent).join('|'),
+    // The values themselves: the table on screen is redrawn at the next animation frame.
+    q: Array.from(lab.view.frame.qTable).join(','),
     canvas: root.querySelector('canvas.arena').toDataURL(),
     graphs: [...root.querySelectorAll('canvas.graph')].map((c) => c.toDataURL()),
     visits: { empty: visits('empty'), pegs: visits('pegs') },
@@ -93,7 +95,7 @@ test('50 trials at full speed change the curve, the table and the view; the peg 
   assert.equal(transfer.running, true, 'Apply in the peg arena did not start the lab');
   assert.equal(transfer.arena, 'pegs');
   assert.ok(transfer.pegs > 0, 'no pegs in the peg arena');
-  assert.equal(transfer.table, applied.table, 'the table changed among pegs');
+  assert.equal(transfer.q, applied.q, 'the table changed among pegs');
   assert.ok(transfer.visits.pegs >= 100 && transfer.visits.empty === applied.visits.empty, JSON.stringify(transfer.visits));
   assert.notEqual(transfer.graphs[1], before.graphs[1], 'the peg arena graph was not drawn');
   assert.notEqual(transfer.graphs[0], before.graphs[0], 'the empty arena graph was not drawn');
@@ -110,10 +112,10 @@ test('50 trials at full speed change the curve, the table and the view; the peg 
   await lab.getByRole('button', { name: 'Reset' }).click();
   // A fresh lab: an all-zero table.
   await page.waitForFunction((sel) => document.querySelector(sel).view.frame.qTable.every((v) => v === 0), LAB);
-  assert.notEqual((await labState(page)).table, applied.table, 'Reset kept the table');
   await lab.locator('input[type=file]').setInputFiles({ name: 'table.json', mimeType: 'application/json', buffer: Buffer.from(json) });
-  await page.waitForFunction(([sel, table]) => [...document.querySelector(sel).shadowRoot.querySelectorAll('table.qtable td')]
-    .map((td) => td.textContent).join('|') === table, [LAB, applied.table]);
+  await page.waitForFunction(([sel, q]) => Array.from(document.querySelector(sel).view.frame.qTable).join(',') === q, [LAB, applied.q]);
+  await page.waitForTimeout(100);
+  assert.equal((await labState(page)).table, transfer.table, 'the imported table is not the one shown before');
   assert.deepEqual(problems, []);
   await page.close();
 });

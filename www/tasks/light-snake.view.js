@@ -275,18 +275,36 @@ export class View {
     this.tableKey = null;
   }
 
+  // Frames can come faster than the display (at full speed the next request goes out as soon
+  // as a frame is handled): keep the newest and draw it at the next animation frame, so
+  // handling a frame stays short and the worker is not kept waiting on the drawing.
   onFrame(frame) {
     this.frame = frame;
     if (frame.history.length) this.addTrials(frame.history);
-    if (frame.graphs) this.graphs = frame.graphs;
-    if (!this.info) return;
+    if (frame.graphs) {
+      this.graphs = frame.graphs;
+      this.graphsChanged = true;
+    }
+    if (!this.info || this.drawPending) return;
+    this.drawPending = true;
+    requestAnimationFrame(() => {
+      this.drawPending = false;
+      this.draw();
+    });
+  }
+
+  draw() {
+    const frame = this.frame;
     this.setRewardInput(frame.reward);
     this.applyButton.disabled = frame.frozen;
     this.learnButton.disabled = !frame.frozen && frame.arena === 'empty';
     this.drawArena();
     this.updateTable();
     this.updateStats();
-    if (frame.graphs) this.drawGraphs();
+    if (this.graphsChanged) {
+      this.graphsChanged = false;
+      this.drawGraphs();
+    }
   }
 
   addTrials(records) {
