@@ -56,7 +56,8 @@ function circle(ctx, x, y, r, { fill, stroke, width, dash } = {}) {
 const deg = (rad) => (rad * 180) / Math.PI;
 const signed = (v, digits = 0) => `${v > 0 ? '+' : v < 0 ? '−' : ''}${Math.abs(v).toFixed(digits)}`;
 
-// What the current preset pays in each state: 'reward', 'penalty' (the trial ends) or ''.
+// What the current preset pays in each state: 'reward', 'penalty' (the trial ends) or ''; as
+// `LightSnakeEnv::reward` on the Rust side pays it.
 function stateKind(preset, state) {
   if (state === OUT_OF_VIEW) return 'penalty';
   const light = Math.floor(state / TAILS);
@@ -251,7 +252,7 @@ export class View {
 
   buildTable() {
     const head = el('tr', {}, el('th', { title: "Table I: the light direction x's bin" }, 'light'), el('th', { title: 'Table II: the tail angle' }, 'tail'),
-      ...this.info.actionLabels.map((l) => el('th', {}, l.replace(' deg', '°').replace('tail ', ''))));
+      ...this.info.actionLabels.map((l) => el('th', {}, l.replace(' deg', '°').replace('tail ', '').replace('-', '−'))));
     const body = el('tbody');
     this.tableRows = [];
     for (let s = 0; s < OUT_OF_VIEW; s++) {
@@ -847,8 +848,10 @@ export class View {
     const p = this.frame.pose;
     const [, , time, , , x, state, psi, target, tl, tr, setting, sum] = p;
     const f = this.frame;
+    const where = `in the ${f.arena === 'pegs' ? 'peg' : 'empty'} arena`;
     const doing = f.frozen ? 'applying the learned table among pegs (greedy, learns nothing)'
-      : `learning (ε ${this.info.config.learning.epsilon.start}) in the ${f.arena === 'pegs' ? 'peg' : 'empty'} arena`;
+      : f.mode === 'greedy' ? `watching the greedy policy ${where} (learns nothing)`
+        : `learning (ε ${this.info.config.learning.epsilon.start}) ${where}`;
     const last = this.lastTrial;
     this.stats.textContent = [
       `trial ${this.trials + 1}, ${time.toFixed(1)} s — ${doing}`,

@@ -26,6 +26,7 @@ class LightSnakeTask {
     // nothing, whatever the page's "watch greedy" box says, as in the paper's transfer.
     this.frozen = false;
     this.sentGraphs = null;
+    this.mode = 'train';
   }
 
   info() {
@@ -42,6 +43,7 @@ class LightSnakeTask {
 
   advance(request) {
     const mode = this.frozen || request.greedy ? 'greedy' : 'train';
+    this.mode = mode;
     // A whole decision per chunk at full speed; otherwise at most one decision's worth of
     // playback, so a big request still returns within the budget.
     const run = request.steps === Infinity
@@ -64,6 +66,7 @@ class LightSnakeTask {
       arena: lab.arena(),
       reward: lab.rewardPreset(),
       frozen: this.frozen,
+      mode: this.mode,
     };
     // The graphs (two 36×36 count matrices) only when a count changed.
     const visits = { empty: lab.visits('empty'), pegs: lab.visits('pegs') };
