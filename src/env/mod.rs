@@ -2,7 +2,9 @@
 //! obs/reward/terminated/truncated, and spaces. Time limits are the [`TimeLimit`] wrapper.
 
 pub mod cartpole;
+pub mod light_snake;
 pub mod maze;
+pub mod maze_robot;
 pub mod pendulum;
 pub mod tabular;
 

@@ -3,6 +3,7 @@
 
 pub mod bench;
 pub mod deep;
+pub mod light_snake;
 pub mod maze;
 
 use std::collections::VecDeque;

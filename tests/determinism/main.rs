@@ -6,3 +6,4 @@
 mod golden;
 mod learners;
 mod maze;
+mod light_snake;

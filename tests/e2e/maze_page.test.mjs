@@ -1,39 +1,9 @@
 // The demo page works as a user sees it, in Debian's headless Chromium: pressing Train makes
 // the plots, the Q-table and the canvas change, with no console errors; a bad setting shows its
 // message and keeps the lab; and the one-tag embed example trains on its own.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { mkdirSync } from 'node:fs';
-import { chromium } from 'playwright-core';
-import { startServer } from '../../scripts/serve.mjs';
-
-const ARGS = ['--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update',
-  '--no-first-run', '--disable-sync', '--disable-quic'];
-let server;
-let browser;
-let base;
-
-before(async () => {
-  server = await startServer(0);
-  base = `http://127.0.0.1:${server.address().port}`;
-  browser = await chromium.launch({ executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium', args: ARGS, headless: true });
-  mkdirSync('test-results', { recursive: true });
-});
-
-after(async () => {
-  await browser?.close();
-  server?.close();
-});
-
-async function openPage(path) {
-  const page = await browser.newPage({ viewport: { width: 1150, height: 1000 } });
-  const problems = [];
-  page.on('console', (m) => { if (m.type() === 'error') problems.push(`console: ${m.text()}`); });
-  page.on('pageerror', (e) => problems.push(`page error: ${e.message}`));
-  page.on('requestfailed', (r) => problems.push(`request failed: ${r.url()}`));
-  await page.goto(base + path);
-  return { page, problems };
-}
+import { openPage } from './browser.mjs';
 
 // State of the first lab on the page, read through its shadow root.
 const labState = (page, selector = 'snake-lab') => page.evaluate((sel) => {
@@ -56,11 +26,11 @@ test('Train changes the plots, the Q-table and the canvas, with no console error
   await page.waitForFunction(() => document.querySelector('snake-lab')?.shadowRoot?.querySelectorAll('table.qtable td').length === 32);
   const before = await labState(page);
   assert.equal(before.episodes, 0);
-  await page.locator('snake-lab').locator('select[data-act=speed]').selectOption({ label: 'as fast as it goes' });
-  await page.locator('snake-lab').getByRole('button', { name: 'Train', exact: true }).click();
+  await page.locator('snake-lab[task=maze]').locator('select[data-act=speed]').selectOption({ label: 'as fast as it goes' });
+  await page.locator('snake-lab[task=maze]').getByRole('button', { name: 'Train', exact: true }).click();
   await page.waitForFunction(() => document.querySelector("snake-lab").view.lengthChart.length >= 20, null, { timeout: 60000 });
   // Slow down so the trail is visible in the screenshot.
-  await page.locator('snake-lab').locator('select[data-act=speed]').selectOption({ label: '30 steps/s' });
+  await page.locator('snake-lab[task=maze]').locator('select[data-act=speed]').selectOption({ label: '30 steps/s' });
   await page.waitForTimeout(1500);
   const afterTrain = await labState(page);
   assert.ok(afterTrain.episodes >= 20, `episodes plotted: ${afterTrain.episodes}`);
@@ -72,11 +42,16 @@ test('Train changes the plots, the Q-table and the canvas, with no console error
   await page.screenshot({ path: 'test-results/maze-page.png', fullPage: true });
 
   // Pause stops the episode counter.
-  await page.locator('snake-lab').getByRole('button', { name: 'Pause' }).click();
+  await page.locator('snake-lab[task=maze]').getByRole('button', { name: 'Pause' }).click();
   await page.waitForTimeout(300);
   const paused = (await labState(page)).episodes;
   await page.waitForTimeout(700);
   assert.equal((await labState(page)).episodes, paused, 'still training after Pause');
+
+  // The learned table drives the rapier2d robot; the page plays its trajectory back.
+  await page.locator('snake-lab[task=maze]').getByRole('button', { name: 'Deploy on the physics robot' }).click();
+  await page.waitForFunction(() => /physics robot .*: (reached|did not reach) the goal in \d+ actions/.test(
+    document.querySelector('snake-lab').shadowRoot.querySelector('.deploy').textContent));
   assert.deepEqual(problems, []);
   await page.close();
 });
@@ -84,7 +59,7 @@ test('Train changes the plots, the Q-table and the canvas, with no console error
 test('a bad setting shows its message and the lab keeps what it learned', async () => {
   const { page, problems } = await openPage('/');
   await page.waitForFunction(() => document.querySelector('snake-lab')?.shadowRoot?.querySelectorAll('table.qtable td').length === 32);
-  const lab = page.locator('snake-lab');
+  const lab = page.locator('snake-lab[task=maze]');
   await lab.getByRole('button', { name: 'Step' }).click();
   await lab.getByRole('button', { name: 'Step' }).click();
   await page.waitForFunction(() => document.querySelector('snake-lab').shadowRoot.querySelector('.stats').textContent.includes('step 2'));

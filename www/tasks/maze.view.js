@@ -1,36 +1,10 @@
 // Page side of the maze task: the maze canvas (with editor), the paper's two plots, the Q-table
 // heatmap, the settings form and export/import. It only draws what the worker sends.
 import { LiveChart } from '../chart.js';
+import { download, el, heat } from './ui.js';
 
 const HEADING_ARROWS = ['↑', '→', '↓', '←'];
 const HISTORY_FIELDS = 5;
-
-function el(tag, attrs = {}, ...children) {
-  const node = document.createElement(tag);
-  for (const [k, v] of Object.entries(attrs)) {
-    if (k === 'class') node.className = v;
-    else if (k.startsWith('on')) node.addEventListener(k.slice(2), v);
-    else node.setAttribute(k, v);
-  }
-  node.append(...children);
-  return node;
-}
-
-function download(name, text, type) {
-  const url = URL.createObjectURL(new Blob([text], { type }));
-  const a = el('a', { href: url, download: name });
-  document.body.append(a);
-  a.click();
-  a.remove();
-  setTimeout(() => URL.revokeObjectURL(url), 1000);
-}
-
-// Diverging colour for a value relative to the table's largest magnitude.
-function heat(v, scale) {
-  const t = scale > 0 ? Math.max(-1, Math.min(1, v / scale)) : 0;
-  const a = Math.abs(t);
-  return t >= 0 ? `rgba(217, 83, 79, ${0.08 + 0.8 * a})` : `rgba(47, 111, 223, ${0.08 + 0.8 * a})`;
-}
 
 export class View {
   static title = 'Maze robot — three distance sensors, tabular Q-learning (seed 003)';
@@ -72,6 +46,7 @@ export class View {
     this.canvas.addEventListener('click', (e) => this.onCanvasClick(e));
     this.editToggle = el('input', { type: 'checkbox' });
     this.stats = el('div', { class: 'stats' });
+    this.deployStats = el('div', { class: 'stats deploy' });
     this.tableEl = el('table', { class: 'qtable' });
     this.fileInput = el('input', { type: 'file', accept: '.json,application/json', hidden: '' });
     this.fileInput.onchange = () => this.fileInput.files[0] && this.importFile(this.fileInput.files[0]);
@@ -79,8 +54,9 @@ export class View {
     root.append(
       el('div', { class: 'columns' },
         el('div', { class: 'col' }, this.canvas,
-          el('div', { class: 'row' }, el('label', {}, this.editToggle, ' edit maze (click to toggle walls)')),
-          this.stats),
+          el('div', { class: 'row' }, el('label', {}, this.editToggle, ' edit maze (click to toggle walls)'),
+            el('button', { type: 'button', title: 'the greedy table drives a rapier2d robot with three ray-cast range sensors (30 cm)', onclick: () => this.deploy() }, 'Deploy on the physics robot')),
+          this.stats, this.deployStats),
         el('div', { class: 'col' }, charts,
           el('h3', {}, 'Q-table ', el('small', {}, '★ = greedy action; red high, blue low')), this.tableEl,
           el('div', { class: 'row' },
@@ -264,8 +240,59 @@ export class View {
     ctx.strokeStyle = '#2f6fdf';
     ctx.lineWidth = 2;
     ctx.strokeRect(start[1] * s + 2, start[0] * s + 2, s - 4, s - 4);
+    if (this.playback) {
+      this.drawPhysicsRobot(ctx, s);
+      return;
+    }
     const [row, col, heading] = this.frame.pose;
     this.drawRobot(ctx, row, col, heading, s);
+  }
+
+  // Plays a physics deployment back at 4× simulated time on the maze canvas.
+  async deploy() {
+    const run = await this.lab.command('deployPhysics', { maxActions: 300 }).catch(() => null);
+    if (!run) return;
+    this.playback = { run, start: performance.now() };
+    const verdict = run.reached_goal ? `reached the goal in ${run.actions.length} actions` : `did not reach the goal in ${run.actions.length} actions`;
+    this.deployStats.textContent = `physics robot (rapier2d, ray-cast sensors at 30 cm): ${verdict}, ${run.simulated_seconds.toFixed(1)} simulated s`;
+    const tick = () => {
+      if (!this.playback) return;
+      this.drawMaze();
+      if (this.playbackIndex() < run.trajectory.length - 1) requestAnimationFrame(tick);
+      else setTimeout(() => { this.playback = null; this.frame && this.drawMaze(); }, 1500);
+    };
+    requestAnimationFrame(tick);
+  }
+
+  playbackIndex() {
+    const samplesPerSecond = 20; // one sample every 5 physics steps of 1/100 s
+    const elapsed = ((performance.now() - this.playback.start) / 1000) * 4;
+    return Math.min(this.playback.run.trajectory.length - 1, Math.floor(elapsed * samplesPerSecond));
+  }
+
+  drawPhysicsRobot(ctx, s) {
+    const traj = this.playback.run.trajectory;
+    if (traj.length === 0) return;
+    const cellMetres = 0.5;
+    const toCanvas = ([x, y]) => [(x / cellMetres) * s, (-y / cellMetres) * s];
+    const upto = this.playbackIndex();
+    ctx.strokeStyle = 'rgba(160, 95, 208, 0.8)';
+    ctx.lineWidth = 2;
+    ctx.beginPath();
+    traj.slice(0, upto + 1).forEach((p, i) => { const [cx, cy] = toCanvas(p); if (i) ctx.lineTo(cx, cy); else ctx.moveTo(cx, cy); });
+    ctx.stroke();
+    const [x, y, angle] = traj[upto];
+    const [cx, cy] = toCanvas([x, y]);
+    const r = (0.12 / cellMetres) * s;
+    ctx.fillStyle = '#a05fd0';
+    ctx.beginPath();
+    ctx.arc(cx, cy, r, 0, 2 * Math.PI);
+    ctx.fill();
+    ctx.strokeStyle = '#fff';
+    ctx.beginPath();
+    ctx.moveTo(cx, cy);
+    ctx.lineTo(cx + r * Math.cos(angle), cy - r * Math.sin(angle));
+    ctx.stroke();
   }
 
   // With position states the table is a value map: shade each open cell by its best Q-value
