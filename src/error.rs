@@ -17,6 +17,8 @@ pub enum Error {
     UnreachableGoal { start: Cell, goal: Cell, start_region_cells: usize, goal_region: Vec<Cell>, bridges: Vec<Cell> },
     /// An action outside the action space.
     InvalidAction(String),
+    /// An observation (entry `index`) or reward handed to a learner that is NaN or infinite.
+    NotFinite { what: &'static str, index: Option<usize>, value: f64 },
     /// A vector, table or network of the wrong size.
     ShapeMismatch { what: &'static str, expected: String, got: String },
     /// A saved policy or table that cannot be loaded here (other task, other shape, corrupt).
@@ -56,6 +58,8 @@ impl fmt::Display for Error {
                 }
             }
             Error::InvalidAction(why) => write!(f, "invalid action: {why}"),
+            Error::NotFinite { what, index: Some(i), value } => write!(f, "{what} entry {i} is {value}, not a finite number"),
+            Error::NotFinite { what, index: None, value } => write!(f, "{what} is {value}, not a finite number"),
             Error::ShapeMismatch { what, expected, got } => write!(f, "wrong shape for {what}: expected {expected}, got {got}"),
             Error::PolicyFile(why) => write!(f, "cannot load policy file: {why}"),
             Error::EpisodeOver => write!(f, "the episode has ended: call reset() before step()"),

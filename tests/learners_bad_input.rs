@@ -95,7 +95,10 @@ fn wrong_observation_and_action_sizes_are_refused_at_step_time() {
     let mut sac = Sac::new(&obs_space(3), &obs_space(1), SacConfig { hidden: vec![8, 8], ..SacConfig::default() }, 0).unwrap();
     let err = sac.act(&vec![0.0; 4], true).unwrap_err();
     assert_eq!(err, Error::ShapeMismatch { what: "observation", expected: "3 numbers".into(), got: "4 numbers".into() });
-    assert!(sac.act(&vec![0.0, f32::NAN, 0.0], false).unwrap_err().to_string().contains("not a finite number"));
+    assert_eq!(sac.act(&vec![0.0, f32::NAN, 0.0], false).unwrap_err().to_string(), "observation entry 1 is NaN, not a finite number");
+    let (o, a) = (vec![0.0; 3], vec![0.0]);
+    let err = sac.observe(&Transition { obs: &o, action: &a, reward: f64::INFINITY, next_obs: &o, terminated: false, truncated: false }).unwrap_err();
+    assert_eq!(err.to_string(), "reward is inf, not a finite number");
     let (obs, next) = (vec![0.0; 3], vec![0.0; 3]);
     let bad_action = vec![0.0, 0.0];
     let err = sac.observe(&Transition { obs: &obs, action: &bad_action, reward: 0.0, next_obs: &next, terminated: false, truncated: false }).unwrap_err();

@@ -33,7 +33,12 @@ pub(crate) fn check_obs(what: &'static str, obs: &[f32], dim: usize) -> Result<(
         return Err(Error::ShapeMismatch { what, expected: format!("{dim} numbers"), got: format!("{} numbers", obs.len()) });
     }
     if let Some(i) = obs.iter().position(|v| !v.is_finite()) {
-        return Err(Error::InvalidAction(format!("{what} entry {i} is {}, not a finite number", obs[i])));
+        return Err(Error::NotFinite { what, index: Some(i), value: obs[i] as f64 });
     }
     Ok(())
+}
+
+/// A reward must be a finite number.
+pub(crate) fn check_reward(reward: f64) -> Result<()> {
+    if reward.is_finite() { Ok(()) } else { Err(Error::NotFinite { what: "reward", index: None, value: reward }) }
 }

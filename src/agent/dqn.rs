@@ -9,7 +9,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::agent::replay::{Batch, ReplayBuffer};
-use crate::agent::checks::{check_common, check_obs, check_size};
+use crate::agent::checks::{check_common, check_obs, check_reward, check_size};
 use crate::agent::{Agent, Transition};
 use crate::error::{Error, Result, check_range};
 use crate::nn::mlp::{Mlp, MlpData};
@@ -284,9 +284,7 @@ impl Agent for Dqn {
         if *t.action >= self.q.actions() {
             return Err(Error::InvalidAction(format!("{} is not in 0..{}", t.action, self.q.actions())));
         }
-        if !t.reward.is_finite() {
-            return Err(Error::InvalidAction(format!("reward must be a finite number, got {}", t.reward)));
-        }
+        check_reward(t.reward)?;
         self.buffer.push(t.obs, &[*t.action as f32], t.reward as f32, t.next_obs, t.terminated)?;
         let step = self.steps;
         self.steps += 1;

@@ -16,7 +16,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::agent::checks::{check_common, check_obs, check_size};
+use crate::agent::checks::{check_common, check_obs, check_reward, check_size};
 use crate::agent::replay::{Batch, ReplayBuffer};
 use crate::agent::{Agent, Transition};
 use crate::error::{Error, Result, check_range};
@@ -529,9 +529,7 @@ impl Agent for Sac {
         check_obs("observation", t.obs, self.obs_dim)?;
         check_obs("next observation", t.next_obs, self.obs_dim)?;
         check_obs("action", t.action, self.act_dim)?;
-        if !t.reward.is_finite() {
-            return Err(Error::InvalidAction(format!("reward must be a finite number, got {}", t.reward)));
-        }
+        check_reward(t.reward)?;
         let mut unit = std::mem::take(&mut self.ws.one);
         self.unscale(t.action, &mut unit);
         let pushed = self.buffer.push(t.obs, &unit, t.reward as f32, t.next_obs, t.terminated);

@@ -362,13 +362,13 @@ impl DeepLab {
         with_trainer!(&self.session, t => t.mode == Mode::Greedy)
     }
 
-    /// The environment's physical state, for drawing: Pendulum `[θ, θ̇, torque]` (θ = 0
-    /// upright), CartPole `[x, ẋ, θ, θ̇]`.
+    /// The environment's physical state, for drawing: Pendulum `[θ, θ̇, torque]` (θ in
+    /// `[-π, π)`, 0 upright), CartPole `[x, ẋ, θ, θ̇]`.
     pub fn state(&self) -> Vec<f64> {
         match &self.session {
             Session::SacPendulum(t) => {
                 let (th, thdot) = t.env.inner.state();
-                vec![th, thdot, t.env.inner.last_torque()]
+                vec![pendulum::angle_normalize(th), thdot, t.env.inner.last_torque()]
             }
             Session::DqnCartPole(t) => t.env.inner.state().to_vec(),
         }

@@ -54,8 +54,8 @@ impl DeepLab {
         history[from..].iter().flat_map(|e| [e.episode as f64, e.steps as f64, e.total_reward, e.terminated as u8 as f64, e.end_step as f64]).collect()
     }
 
-    /// For drawing: Pendulum `[θ, θ̇, torque]` (θ = 0 upright, radians), CartPole
-    /// `[x, ẋ, θ, θ̇]`.
+    /// For drawing: Pendulum `[θ, θ̇, torque]` (θ in `[-π, π)` radians, 0 upright),
+    /// CartPole `[x, ẋ, θ, θ̇]` (metres, radians).
     pub fn state(&self) -> Vec<f64> {
         self.0.state()
     }
