@@ -5,7 +5,8 @@
 
 use snakelab::agent::Mode;
 use snakelab::agent::dqn::DqnConfig;
-use snakelab::lab::deep::{DeepLab, DeepLabConfig, DeepTask, browser_sac};
+use snakelab::agent::sac::SacConfig;
+use snakelab::lab::deep::{DeepLab, DeepLabConfig, DeepTask};
 
 fn mean(xs: &[f64]) -> f64 {
     xs.iter().sum::<f64>() / xs.len() as f64
@@ -13,7 +14,7 @@ fn mean(xs: &[f64]) -> f64 {
 
 #[test]
 fn sac_learns_to_swing_the_pendulum_up_far_beyond_the_untrained_policy() {
-    let config = DeepLabConfig { task: DeepTask::Pendulum, sac: Some(browser_sac()), seed: 0, ..DeepLabConfig::default() };
+    let config = DeepLabConfig { task: DeepTask::Pendulum, sac: Some(SacConfig::browser()), seed: 0, ..DeepLabConfig::default() };
     let mut lab = DeepLab::new(config).unwrap();
     let untrained = mean(&lab.evaluate(10, 1_000).unwrap());
     lab.advance(4_000, Mode::Train).unwrap();

@@ -110,13 +110,20 @@ impl SacConfig {
         SacConfig { learning_rate: 1e-3, ..Self::default() }
     }
 
-    /// `sb3` (the default), `paper` or `pendulum`.
+    /// [`SacConfig::pendulum`] with (64, 64) networks: learns Pendulum as well in a tenth of
+    /// the time, which is what a page training in a browser tab wants.
+    pub fn browser() -> Self {
+        SacConfig { hidden: vec![64, 64], ..Self::pendulum() }
+    }
+
+    /// `sb3` (the default), `paper`, `pendulum` or `browser`.
     pub fn preset(name: &str) -> Result<Self> {
         match name {
             "sb3" => Ok(Self::default()),
             "paper" => Ok(Self::paper()),
             "pendulum" => Ok(Self::pendulum()),
-            other => Err(Error::config("preset", format!("unknown SAC preset '{other}' (known: sb3, paper, pendulum)"))),
+            "browser" => Ok(Self::browser()),
+            other => Err(Error::config("preset", format!("unknown SAC preset '{other}' (known: sb3, paper, pendulum, browser)"))),
         }
     }
 

@@ -69,16 +69,10 @@ impl DeepLabConfig {
     }
 }
 
-/// SAC for Pendulum at a size that trains quickly in a browser: RL Zoo's Pendulum settings
-/// (SB3's defaults, lr 1e-3) with (64, 64) networks.
-pub fn browser_sac() -> SacConfig {
-    SacConfig { hidden: vec![64, 64], ..SacConfig::pendulum() }
-}
-
 fn sac_config(config: &DeepLabConfig) -> Result<SacConfig> {
     match (&config.sac, config.preset.as_deref()) {
         (Some(sac), _) => Ok(sac.clone()),
-        (None, None | Some("browser")) => Ok(browser_sac()),
+        (None, None) => Ok(SacConfig::browser()),
         (None, Some(name)) => SacConfig::preset(name),
     }
 }
