@@ -1,7 +1,8 @@
 //! DQN on CartPole-v1: trains for `steps` environment steps, printing the 100-episode mean of
 //! the training returns as it goes, then evaluates the greedy policy on 100 episodes.
 //! `cargo run --release --example dqn_cartpole -- [preset] [steps] [seed]`, preset `cartpole`
-//! (the default) or `cleanrl` (CleanRL's `dqn.py` defaults, meant for 500,000 steps).
+//! (RL Zoo's tuned settings, the default), `browser` (the same, training every 4 steps; the
+//! lab's default) or `cleanrl` (CleanRL's `dqn.py` defaults, meant for 500,000 steps).
 
 use std::time::Instant;
 

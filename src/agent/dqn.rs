@@ -94,12 +94,19 @@ impl DqnConfig {
         }
     }
 
-    /// `cleanrl` (the default) or `cartpole`.
+    /// [`DqnConfig::cartpole`] training every 4 steps for 2 gradient steps (the same ratio):
+    /// a page's frame never waits for a burst of 128 steps, and it learns as fast.
+    pub fn browser() -> Self {
+        DqnConfig { train_frequency: 4, gradient_steps: 2, ..Self::cartpole() }
+    }
+
+    /// `cleanrl` (the default), `cartpole` or `browser`.
     pub fn preset(name: &str) -> Result<Self> {
         match name {
             "cleanrl" => Ok(Self::default()),
             "cartpole" => Ok(Self::cartpole()),
-            other => Err(Error::config("preset", format!("unknown DQN preset '{other}' (known: cleanrl, cartpole)"))),
+            "browser" => Ok(Self::browser()),
+            other => Err(Error::config("preset", format!("unknown DQN preset '{other}' (known: cleanrl, cartpole, browser)"))),
         }
     }
 

@@ -50,8 +50,7 @@ pub struct DeepLabConfig {
     /// for CartPole). Default `None`.
     pub algo: Option<Algo>,
     /// A named preset for the learner (SAC: `sb3`, `paper`, `pendulum`, `browser`; DQN:
-    /// `cleanrl`, `cartpole`), used when `sac`/`dqn` is absent. Default: `browser` for SAC,
-    /// `cartpole` for DQN.
+    /// `cleanrl`, `cartpole`, `browser`), used when `sac`/`dqn` is absent. Default: `browser`.
     pub preset: Option<String>,
     /// SAC's settings in full (missing fields take SB3's defaults); overrides `preset`.
     pub sac: Option<SacConfig>,
@@ -80,7 +79,7 @@ fn sac_config(config: &DeepLabConfig) -> Result<SacConfig> {
 fn dqn_config(config: &DeepLabConfig) -> Result<DqnConfig> {
     match (&config.dqn, config.preset.as_deref()) {
         (Some(dqn), _) => Ok(dqn.clone()),
-        (None, None) => Ok(DqnConfig::cartpole()),
+        (None, None) => Ok(DqnConfig::browser()),
         (None, Some(name)) => DqnConfig::preset(name),
     }
 }
