@@ -2,6 +2,7 @@
 //! obs/reward/terminated/truncated, and spaces. Time limits are the [`TimeLimit`] wrapper.
 
 pub mod maze;
+pub mod snake_game;
 
 use crate::error::{Error, Result};
 use crate::space::Space;

@@ -2,3 +2,4 @@
 //! page's worker, the CLI and the tests drive exactly the same code.
 
 pub mod maze;
+pub mod snake_leaderboard;
