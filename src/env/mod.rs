@@ -3,6 +3,7 @@
 
 pub mod maze;
 pub mod snake_game;
+pub mod tabular;
 
 use crate::error::{Error, Result};
 use crate::space::Space;
