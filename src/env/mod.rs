@@ -2,6 +2,8 @@
 //! obs/reward/terminated/truncated, and spaces. Time limits are the [`TimeLimit`] wrapper.
 
 pub mod maze;
+pub mod snake_arena;
+pub mod snake_endless;
 pub mod snake_game;
 pub mod tabular;
 

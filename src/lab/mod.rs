@@ -2,6 +2,7 @@
 //! page's worker, the CLI and the tests drive exactly the same code.
 
 pub mod maze;
+pub mod snake_game;
 pub mod snake_leaderboard;
 
 use std::collections::VecDeque;

@@ -4,17 +4,17 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::env::snake_game::{Death, SnakeConfig, SnakeEnv, StateBits, Status};
-use crate::env::{Env, Step};
+use crate::env::snake_arena::{Arena, End, GameResult, MapConfig};
+use crate::env::snake_game::{Death, SnakeConfig};
 use crate::error::{Error, Result};
 use crate::planner::snake::SnakePolicy;
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct LeaderboardConfig {
-    /// Board and rules. Default: 8×8 (the board of chuyangliu/snake's records), other fields
-    /// as [`SnakeConfig::default`].
-    pub env: SnakeConfig,
+    /// Map and rules. Default: an 8×8 board (the board of chuyangliu/snake's records), other
+    /// fields as [`SnakeConfig::default`].
+    pub map: MapConfig,
     /// Games per entrant. Default 1000.
     pub games: usize,
     /// Game `i` is seeded `seed + i`. Default 0.
@@ -23,13 +23,13 @@ pub struct LeaderboardConfig {
 
 impl Default for LeaderboardConfig {
     fn default() -> Self {
-        LeaderboardConfig { env: SnakeConfig::square(8), games: 1000, seed: 0 }
+        LeaderboardConfig { map: MapConfig::Board(SnakeConfig::square(8)), games: 1000, seed: 0 }
     }
 }
 
 impl LeaderboardConfig {
     pub fn validate(&self) -> Result<()> {
-        self.env.validate()?;
+        self.map.validate()?;
         if self.games == 0 {
             return Err(Error::config("games", "must be at least 1"));
         }
@@ -37,44 +37,7 @@ impl LeaderboardConfig {
     }
 }
 
-/// How a game ended.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum End {
-    /// The body filled the board.
-    Won,
-    Died(Death),
-    /// Went `max_steps_per_food` steps without eating (truncated).
-    Starved,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub struct GameResult {
-    pub length: usize,
-    pub steps: usize,
-    pub end: End,
-}
-
-/// Plays one game from `env.reset(Some(seed))` to its end.
-pub fn play_game(env: &mut SnakeEnv<StateBits>, policy: &mut dyn SnakePolicy, seed: u64) -> Result<GameResult> {
-    env.reset(Some(seed));
-    policy.reset(env.game());
-    loop {
-        let action = policy.act(env.game())?;
-        let Step { terminated, truncated, .. } = env.step(&action)?;
-        if terminated || truncated {
-            let game = env.game();
-            let end = match game.status() {
-                Status::Won => End::Won,
-                Status::Dead(death) => End::Died(death),
-                Status::Playing => End::Starved,
-            };
-            return Ok(GameResult { length: game.len(), steps: game.steps(), end });
-        }
-    }
-}
-
-/// Mean, population standard deviation, min and max.
+/// Mean, population standard deviation, min and max (all 0 for no values).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Spread {
     pub mean: f64,
@@ -85,7 +48,10 @@ pub struct Spread {
 
 impl Spread {
     pub fn of(values: impl Iterator<Item = f64> + Clone) -> Spread {
-        let n = values.clone().count().max(1) as f64;
+        let n = values.clone().count() as f64;
+        if n == 0.0 {
+            return Spread { mean: 0.0, std: 0.0, min: 0.0, max: 0.0 };
+        }
         let mean = values.clone().sum::<f64>() / n;
         let var = values.clone().map(|v| (v - mean) * (v - mean)).sum::<f64>() / n;
         let min = values.clone().fold(f64::INFINITY, f64::min);
@@ -110,6 +76,29 @@ pub struct Standing {
     pub starved: usize,
 }
 
+impl Standing {
+    pub fn of(name: &str, note: &str, results: &[GameResult]) -> Standing {
+        let count = |end: End| results.iter().filter(|r| r.end == end).count();
+        Standing {
+            name: name.into(),
+            note: note.into(),
+            games: results.len(),
+            length: Spread::of(results.iter().map(|r| r.length as f64)),
+            steps: Spread::of(results.iter().map(|r| r.steps as f64)),
+            won: count(End::Won),
+            died_wall: count(End::Died(Death::Wall)),
+            died_obstacle: count(End::Died(Death::Obstacle)),
+            died_body: count(End::Died(Death::Body)),
+            starved: count(End::Starved),
+        }
+    }
+
+    /// By mean length, best first; fewer steps first on ties.
+    pub fn sort(rows: &mut [Standing]) {
+        rows.sort_by(|a, b| b.length.mean.total_cmp(&a.length.mean).then(a.steps.mean.total_cmp(&b.steps.mean)));
+    }
+}
+
 pub struct Entrant {
     pub name: String,
     pub note: String,
@@ -119,15 +108,15 @@ pub struct Entrant {
 
 pub struct Leaderboard {
     config: LeaderboardConfig,
-    env: SnakeEnv<StateBits>,
+    arena: Arena,
     entrants: Vec<Entrant>,
 }
 
 impl Leaderboard {
     pub fn new(config: LeaderboardConfig) -> Result<Leaderboard> {
         config.validate()?;
-        let env = SnakeEnv::new(config.env.clone(), config.seed)?;
-        Ok(Leaderboard { config, env, entrants: Vec::new() })
+        let arena = Arena::new(&config.map, config.seed)?;
+        Ok(Leaderboard { config, arena, entrants: Vec::new() })
     }
 
     pub fn config(&self) -> &LeaderboardConfig {
@@ -157,7 +146,7 @@ impl Leaderboard {
             let first = entrant.results.len();
             let last = (first + games).min(self.config.games);
             for i in first..last {
-                let result = play_game(&mut self.env, entrant.policy.as_mut(), self.config.seed.wrapping_add(i as u64))?;
+                let result = self.arena.play(entrant.policy.as_mut(), self.config.seed.wrapping_add(i as u64))?;
                 entrant.results.push(result);
             }
         }
@@ -171,8 +160,8 @@ impl Leaderboard {
 
     /// Rows by mean length, best first (fewer steps first on ties).
     pub fn standings(&self) -> Vec<Standing> {
-        let mut rows: Vec<Standing> = self.entrants.iter().map(standing).collect();
-        rows.sort_by(|a, b| b.length.mean.total_cmp(&a.length.mean).then(a.steps.mean.total_cmp(&b.steps.mean)));
+        let mut rows: Vec<Standing> = self.entrants.iter().map(|e| Standing::of(&e.name, &e.note, &e.results)).collect();
+        Standing::sort(&mut rows);
         rows
     }
 
@@ -182,34 +171,18 @@ impl Leaderboard {
     }
 }
 
-fn standing(e: &Entrant) -> Standing {
-    let count = |pred: fn(&End) -> bool| e.results.iter().filter(|r| pred(&r.end)).count();
-    Standing {
-        name: e.name.clone(),
-        note: e.note.clone(),
-        games: e.results.len(),
-        length: Spread::of(e.results.iter().map(|r| r.length as f64)),
-        steps: Spread::of(e.results.iter().map(|r| r.steps as f64)),
-        won: count(|e| *e == End::Won),
-        died_wall: count(|e| *e == End::Died(Death::Wall)),
-        died_obstacle: count(|e| *e == End::Died(Death::Obstacle)),
-        died_body: count(|e| *e == End::Died(Death::Body)),
-        starved: count(|e| *e == End::Starved),
-    }
-}
-
 /// Renders standings as a markdown table.
 pub fn markdown(rows: &[Standing], config: &LeaderboardConfig) -> String {
-    let env = &config.env;
+    let rules = match &config.map {
+        MapConfig::Board(c) => format!("start length {}, truncated after {} steps without food", c.initial_length, c.hunger_limit()),
+        MapConfig::Endless(c) => format!("start length {}, truncated after {} steps without charging", c.initial_length, c.max_steps_per_charge),
+    };
     let mut out = format!(
-        "Snake leaderboard: {}x{} board, start length {}, {} games per agent (seeds {}..{}), truncated after {} steps without food.\n\n",
-        env.rows,
-        env.cols,
-        env.initial_length,
+        "Snake leaderboard: {}, {rules}; {} games per agent on seeds {}..{}.\n\n",
+        config.map.name(),
         config.games,
         config.seed,
         config.seed.wrapping_add(config.games as u64),
-        env.hunger_limit()
     );
     out.push_str("| agent | mean length | std | min | max | mean steps | std | min | max | full board | wall | body | starved | notes |\n");
     out.push_str("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n");

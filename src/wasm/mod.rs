@@ -3,6 +3,7 @@
 //! our `Error` through its `std::error::Error` impl with `?`), so a bad input throws a readable JS `Error` and never panics the instance.
 
 pub mod maze;
+pub mod snake_game;
 
 use wasm_bindgen::prelude::*;
 

@@ -1,0 +1,236 @@
+//! Either Snake map behind one environment: the bounded board ([`SnakeEnv`]) or the
+//! never-ending map ([`EndlessEnv`]). Both are observed as the 11-bit state and both show agents a
+//! [`Game`], so learners, planners, the leaderboard and the race run the same code on either.
+//!
+//! Board layout ([`Arena::write_layout`]), `u16`s, for renderers:
+//! - header, [`LAYOUT_HEADER`] = 8 values: `rows, cols, length, heading (0 up, 1 right, 2 down,
+//!   3 left), end (see [`End::code`]), steps % 65536, steps / 65536, steps since food (capped at
+//!   65535)`;
+//! - then `rows × cols` cells, row-major: 0 empty, 1 food (the charger in the endless map,
+//!   projected onto the window's edge when it is beyond), 2 obstacle, `3 + i` the i-th body cell
+//!   from the head (3 is the head, `3 + length − 1` the tail).
+//!
+//! For the endless map the board is the window around the head.
+
+use std::borrow::Cow;
+
+use serde::{Deserialize, Serialize};
+
+use crate::env::snake_endless::{EndlessConfig, EndlessEnv};
+use crate::env::snake_game::{Death, Game, SnakeConfig, SnakeEnv, StateBits, Status};
+use crate::env::{Env, Step};
+use crate::error::Result;
+use crate::space::Space;
+
+/// `u16`s before the cells in a board layout.
+pub const LAYOUT_HEADER: usize = 8;
+
+/// Which map, with its settings.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase", deny_unknown_fields)]
+pub enum MapConfig {
+    Board(SnakeConfig),
+    Endless(EndlessConfig),
+}
+
+impl Default for MapConfig {
+    fn default() -> Self {
+        MapConfig::Board(SnakeConfig::default())
+    }
+}
+
+impl MapConfig {
+    pub fn validate(&self) -> Result<()> {
+        match self {
+            MapConfig::Board(c) => c.validate(),
+            MapConfig::Endless(c) => c.validate(),
+        }
+    }
+
+    /// The size of the board agents see: the board, or the endless map's window. Planners are
+    /// built for it.
+    pub fn view_config(&self) -> SnakeConfig {
+        match self {
+            MapConfig::Board(c) => c.clone(),
+            MapConfig::Endless(c) => SnakeConfig::square(c.side()),
+        }
+    }
+
+    pub fn name(&self) -> String {
+        match self {
+            MapConfig::Board(c) => format!("{}x{} board", c.rows, c.cols),
+            MapConfig::Endless(c) => format!("endless map, {0}x{0} window", c.side()),
+        }
+    }
+}
+
+/// How a game ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum End {
+    /// The body filled the board.
+    Won,
+    Died(Death),
+    /// Went too long without food (truncated).
+    Starved,
+}
+
+impl End {
+    /// In the board layout: 0 still playing, 1 won, 2 hit a wall, 3 hit an obstacle, 4 hit the
+    /// body, 5 starved.
+    pub fn code(end: Option<End>) -> u16 {
+        match end {
+            None => 0,
+            Some(End::Won) => 1,
+            Some(End::Died(Death::Wall)) => 2,
+            Some(End::Died(Death::Obstacle)) => 3,
+            Some(End::Died(Death::Body)) => 4,
+            Some(End::Starved) => 5,
+        }
+    }
+}
+
+/// One finished game.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct GameResult {
+    pub length: usize,
+    pub steps: usize,
+    pub end: End,
+}
+
+#[derive(Clone, Debug)]
+pub enum Arena {
+    Board(SnakeEnv<StateBits>),
+    Endless(EndlessEnv),
+}
+
+impl Arena {
+    pub fn new(map: &MapConfig, seed: u64) -> Result<Arena> {
+        Ok(match map {
+            MapConfig::Board(c) => Arena::Board(SnakeEnv::new(c.clone(), seed)?),
+            MapConfig::Endless(c) => Arena::Endless(EndlessEnv::new(c.clone(), seed)?),
+        })
+    }
+
+    /// What agents see.
+    pub fn view(&self) -> Cow<'_, Game> {
+        match self {
+            Arena::Board(env) => Cow::Borrowed(env.game()),
+            Arena::Endless(env) => Cow::Owned(env.view()),
+        }
+    }
+
+    pub fn length(&self) -> usize {
+        match self {
+            Arena::Board(env) => env.game().len(),
+            Arena::Endless(env) => env.body().len(),
+        }
+    }
+
+    pub fn steps(&self) -> usize {
+        match self {
+            Arena::Board(env) => env.game().steps(),
+            Arena::Endless(env) => env.steps(),
+        }
+    }
+
+    fn steps_since_food(&self) -> usize {
+        match self {
+            Arena::Board(env) => env.game().steps_since_food(),
+            Arena::Endless(env) => env.steps_since_charge(),
+        }
+    }
+
+    /// How the running game ended, if it has; `truncated` is what its last step said.
+    pub fn end(&self, truncated: bool) -> Option<End> {
+        let death = match self {
+            Arena::Board(env) => match env.game().status() {
+                Status::Won => return Some(End::Won),
+                Status::Dead(death) => Some(death),
+                Status::Playing => None,
+            },
+            Arena::Endless(env) => env.death(),
+        };
+        death.map(End::Died).or(truncated.then_some(End::Starved))
+    }
+
+    /// `u16`s one board takes in the layout.
+    pub fn layout_len(&self) -> usize {
+        let view = self.view();
+        LAYOUT_HEADER + view.cells()
+    }
+
+    /// Appends this board's layout (see the module docs); `end` as from [`Arena::end`].
+    pub fn write_layout(&self, end: Option<End>, out: &mut Vec<u16>) {
+        let view = self.view();
+        let steps = self.steps();
+        out.extend_from_slice(&[
+            view.rows() as u16,
+            view.cols() as u16,
+            self.length().min(u16::MAX as usize) as u16,
+            view.heading().index() as u16,
+            End::code(end),
+            (steps % 65536) as u16,
+            (steps / 65536).min(u16::MAX as usize) as u16,
+            self.steps_since_food().min(u16::MAX as usize) as u16,
+        ]);
+        let start = out.len();
+        out.resize(start + view.cells(), 0);
+        let cols = view.cols();
+        for i in 0..view.cells() {
+            if view.is_obstacle((i / cols, i % cols)) {
+                out[start + i] = 2;
+            }
+        }
+        if let Some((r, c)) = view.food() {
+            out[start + r * cols + c] = 1;
+        }
+        for (k, &(r, c)) in view.body().iter().enumerate() {
+            out[start + r * cols + c] = (3 + k).min(u16::MAX as usize) as u16;
+        }
+    }
+
+    /// Plays one game from `reset(Some(seed))` to its end with `policy`.
+    pub fn play(&mut self, policy: &mut dyn crate::planner::snake::SnakePolicy, seed: u64) -> Result<GameResult> {
+        self.reset(Some(seed));
+        policy.reset(&self.view());
+        loop {
+            let action = policy.act(&self.view())?;
+            let Step { terminated, truncated, .. } = self.step(&action)?;
+            if terminated || truncated {
+                let end = self.end(truncated).unwrap_or(End::Starved);
+                return Ok(GameResult { length: self.length(), steps: self.steps(), end });
+            }
+        }
+    }
+}
+
+impl Env for Arena {
+    type Obs = usize;
+    type Action = usize;
+
+    fn observation_space(&self) -> Space {
+        match self {
+            Arena::Board(env) => env.observation_space(),
+            Arena::Endless(env) => env.observation_space(),
+        }
+    }
+
+    fn action_space(&self) -> Space {
+        Space::Discrete { n: 3 }
+    }
+
+    fn reset(&mut self, seed: Option<u64>) -> usize {
+        match self {
+            Arena::Board(env) => env.reset(seed),
+            Arena::Endless(env) => env.reset(seed),
+        }
+    }
+
+    fn step(&mut self, action: &usize) -> Result<Step<usize>> {
+        match self {
+            Arena::Board(env) => env.step(action),
+            Arena::Endless(env) => env.step(action),
+        }
+    }
+}

@@ -1,0 +1,180 @@
+//! `SnakeLab` for JS: the Snake game's lab (training, race, leaderboard) behind an opaque handle.
+//!
+//! `boards()` (Uint16Array): every race board back to back, in racer order, each
+//! `8 + rows·cols` values: `rows, cols, length, heading (0 up, 1 right, 2 down, 3 left), end (0
+//! playing, 1 full board, 2 wall, 3 obstacle, 4 body, 5 starved), steps % 65536, steps / 65536,
+//! steps since food`, then the cells row-major: 0 empty, 1 food (the charger, in the endless
+//! map's window), 2 obstacle, `3 + i` the i-th body cell from the head.
+
+use wasm_bindgen::prelude::*;
+
+use crate::lab::snake_game::{self as lab, SnakeLabConfig};
+use crate::lab::snake_leaderboard::LeaderboardConfig;
+use crate::wasm::{config_from_js, to_js};
+
+#[wasm_bindgen]
+pub struct SnakeLab(lab::SnakeLab);
+
+#[wasm_bindgen]
+impl SnakeLab {
+    /// `config` is a plain object with any of `map` (`{board: {rows, cols, initial_length,
+    /// max_steps_per_food, rewards}}` or `{endless: {view_radius, obstacle_density, ...}}`),
+    /// `learning`, `racers` (names such as `"tabular-q"`, `"hamiltonian"`, `"flood-fill"`,
+    /// `"bfs"`, `"a-star"`, `"dfs"`, `"wall-follower"`, `"random"`), `seed`, `eval_every`,
+    /// `eval_games` (see the Rust `SnakeLabConfig`).
+    #[wasm_bindgen(constructor)]
+    pub fn new(config: JsValue) -> Result<SnakeLab, JsError> {
+        let config: SnakeLabConfig = config_from_js(&config)?;
+        Ok(SnakeLab(lab::SnakeLab::new(config)?))
+    }
+
+    /// The config in effect, defaults filled in.
+    pub fn config(&self) -> Result<JsValue, JsError> {
+        to_js(self.0.config())
+    }
+
+    /// Trains the tabular learner for up to `steps` steps: `{steps, episodes_finished,
+    /// evaluations}`.
+    pub fn train(&mut self, steps: u32) -> Result<JsValue, JsError> {
+        to_js(&self.0.train(steps as usize)?)
+    }
+
+    /// Training episodes numbered `from` (0-based) and later, flat: `[episode, length, steps,
+    /// total_reward, epsilon, end code]` per episode (end codes as in `boards()`). Only the
+    /// newest 100,000 are kept.
+    #[wasm_bindgen(js_name = historySince)]
+    pub fn history_since(&self, from: u32) -> Vec<f64> {
+        self.0
+            .history()
+            .since(from as usize)
+            .flat_map(|r| {
+                let end = crate::env::snake_arena::End::code(Some(r.end)) as f64;
+                [r.episode as f64, r.length as f64, r.steps as f64, r.total_reward, r.epsilon, end]
+            })
+            .collect()
+    }
+
+    /// Training episodes so far.
+    #[wasm_bindgen(js_name = episodes)]
+    pub fn episodes(&self) -> u32 {
+        self.0.history().total() as u32
+    }
+
+    /// Greedy evaluations numbered `from` and later, flat: `[episode, steps_trained, mean
+    /// length, std, min, max, mean steps]` per evaluation.
+    #[wasm_bindgen(js_name = evaluationsSince)]
+    pub fn evaluations_since(&self, from: u32) -> Vec<f64> {
+        self.0
+            .evaluations()
+            .iter()
+            .skip(from as usize)
+            .flat_map(|e| [e.episode as f64, e.steps_trained as f64, e.length.mean, e.length.std, e.length.min, e.length.max, e.steps.mean])
+            .collect()
+    }
+
+    /// Runs one greedy evaluation now; returns `{episode, steps_trained, length, steps}`.
+    pub fn evaluate(&mut self) -> Result<JsValue, JsError> {
+        to_js(self.0.evaluate()?)
+    }
+
+    /// Restarts the race on `seed` (or the running round's seed).
+    #[wasm_bindgen(js_name = raceReset)]
+    pub fn race_reset(&mut self, seed: Option<f64>) {
+        self.0.race_reset(seed.map(|s| s as u64));
+    }
+
+    /// Advances every live race board by up to `ticks` steps: `{ticks, rounds_finished}`.
+    #[wasm_bindgen(js_name = raceStep)]
+    pub fn race_step(&mut self, ticks: u32) -> Result<JsValue, JsError> {
+        to_js(&self.0.race_step(ticks as usize)?)
+    }
+
+    /// Seed of the running round.
+    #[wasm_bindgen(js_name = raceSeed)]
+    pub fn race_seed(&self) -> f64 {
+        self.0.race_seed() as f64
+    }
+
+    /// The boards' layout (see the module docs).
+    pub fn boards(&self) -> Vec<u16> {
+        self.0.boards_layout()
+    }
+
+    /// Racer names, in board order.
+    #[wasm_bindgen(js_name = racerNames)]
+    pub fn racer_names(&self) -> Vec<String> {
+        self.0.racer_names().into_iter().map(String::from).collect()
+    }
+
+    /// The race over finished rounds: `[{name, games, length: {mean, std, min, max}, steps,
+    /// won, died_wall, died_obstacle, died_body, starved}]`, best first.
+    #[wasm_bindgen(js_name = raceStandings)]
+    pub fn race_standings(&self) -> Result<JsValue, JsError> {
+        to_js(&self.0.race_standings())
+    }
+
+    /// `[state, q_straight, q_left, q_right, greedy action]` for the tabular racer's board, or
+    /// empty without a tabular racer.
+    #[wasm_bindgen(js_name = qValues)]
+    pub fn q_values(&self) -> Vec<f64> {
+        self.0.q_view().map_or_else(Vec::new, |q| vec![q.state as f64, q.values[0], q.values[1], q.values[2], q.greedy as f64])
+    }
+
+    /// Starts a leaderboard: `config` has any of `map` (default an 8×8 board), `games` (1000),
+    /// `seed` (0).
+    #[wasm_bindgen(js_name = leaderboardStart)]
+    pub fn leaderboard_start(&mut self, config: JsValue) -> Result<(), JsError> {
+        let config: LeaderboardConfig = config_from_js(&config)?;
+        Ok(self.0.leaderboard_start(config)?)
+    }
+
+    /// Plays up to `games` more games per entrant; true once complete.
+    #[wasm_bindgen(js_name = leaderboardPlay)]
+    pub fn leaderboard_play(&mut self, games: u32) -> Result<bool, JsError> {
+        Ok(self.0.leaderboard_play(games as usize)?)
+    }
+
+    /// `{games_played, standings: [...]}` (rows as in `raceStandings`, plus `note`), or null.
+    pub fn leaderboard(&self) -> Result<JsValue, JsError> {
+        match self.0.leaderboard() {
+            None => Ok(JsValue::NULL),
+            Some(board) => {
+                #[derive(serde::Serialize)]
+                struct View {
+                    games_played: usize,
+                    standings: Vec<crate::lab::snake_leaderboard::Standing>,
+                }
+                to_js(&View { games_played: board.games_played(), standings: board.standings() })
+            }
+        }
+    }
+
+    /// The leaderboard as a markdown table (empty before `leaderboardStart`).
+    #[wasm_bindgen(js_name = leaderboardMarkdown)]
+    pub fn leaderboard_markdown(&self) -> String {
+        self.0.leaderboard().map(|b| b.markdown()).unwrap_or_default()
+    }
+
+    /// The Q-table, row-major `values[state * 3 + action]`.
+    #[wasm_bindgen(js_name = qTable)]
+    pub fn q_table(&self) -> Vec<f64> {
+        self.0.table().values.clone()
+    }
+
+    #[wasm_bindgen(js_name = exportJson)]
+    pub fn export_json(&self) -> String {
+        self.0.export_json()
+    }
+
+    /// Loads a table saved by `exportJson`; throws on another task or shape, keeping the table.
+    #[wasm_bindgen(js_name = importJson)]
+    pub fn import_json(&mut self, json: &str) -> Result<(), JsError> {
+        Ok(self.0.import_json(json)?)
+    }
+
+    /// `["straight", "left", "right"]`.
+    #[wasm_bindgen(js_name = actionLabels)]
+    pub fn action_labels(&self) -> Vec<String> {
+        crate::env::snake_game::ACTION_LABELS.iter().map(|s| s.to_string()).collect()
+    }
+}
