@@ -284,10 +284,10 @@ impl SnakeLab {
         let target = self.history.total() + episodes;
         let mut done = TrainAdvance::default();
         while self.history.total() < target {
-            let slice = self.train(1000)?;
-            done.steps += slice.steps;
-            done.episodes_finished += slice.episodes_finished;
-            done.evaluations += slice.evaluations;
+            let step = self.train(1)?;
+            done.steps += step.steps;
+            done.episodes_finished += step.episodes_finished;
+            done.evaluations += step.evaluations;
         }
         Ok(done)
     }

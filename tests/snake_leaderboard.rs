@@ -1,0 +1,61 @@
+//! The leaderboard plays every entrant on the same seeds and scores them with their spread; on
+//! an 8×8 board over 1000 games our Hamiltonian and greedy-BFS (flood-fill) planners reach at
+//! least chuyangliu/snake's public records for those solvers (63.93 and 60.15 mean length).
+
+use snakelab::env::snake_arena::{Arena, MapConfig};
+use snakelab::env::snake_game::SnakeConfig;
+use snakelab::lab::snake_leaderboard::{Leaderboard, LeaderboardConfig, Spread};
+use snakelab::planner::snake::PlannerKind;
+
+fn board(games: usize, kinds: &[PlannerKind]) -> Leaderboard {
+    let config = LeaderboardConfig { games, ..LeaderboardConfig::default() };
+    let mut board = Leaderboard::new(config).unwrap();
+    for &kind in kinds {
+        board.add(kind.name(), "", kind.build(&SnakeConfig::square(8), 0).unwrap());
+    }
+    board
+}
+
+#[test]
+fn records_on_8x8_over_1000_games_are_met() {
+    let mut board = board(1000, &[PlannerKind::Hamiltonian, PlannerKind::FloodFill]);
+    board.play_all().unwrap();
+    let rows = board.standings();
+    let get = |name: &str| rows.iter().find(|r| r.name == name).unwrap();
+    let (ham, greedy) = (get("hamiltonian"), get("flood-fill"));
+    assert_eq!(ham.games, 1000);
+    assert!(ham.length.mean >= 63.93, "hamiltonian mean length {}", ham.length.mean);
+    assert!(greedy.length.mean >= 60.15, "flood-fill mean length {}", greedy.length.mean);
+    assert!(ham.length.max <= 64.0 && greedy.length.max <= 64.0);
+}
+
+#[test]
+fn every_entrant_plays_the_same_seeds_and_resumes_where_it_stopped() {
+    let mut sliced = board(30, &[PlannerKind::Bfs, PlannerKind::AStar, PlannerKind::Random]);
+    while !sliced.done() {
+        sliced.play(7).unwrap();
+    }
+    let mut whole = board(30, &[PlannerKind::Bfs, PlannerKind::AStar, PlannerKind::Random]);
+    whole.play_all().unwrap();
+    for (a, b) in sliced.entrants().iter().zip(whole.entrants()) {
+        assert_eq!(a.results, b.results, "{}: slices must give the same games", a.name);
+        assert_eq!(a.results.len(), 30);
+    }
+    // Game i is seeded seed + i: the same first move-free state for every entrant.
+    let mut arena = Arena::new(&MapConfig::Board(SnakeConfig::square(8)), 0).unwrap();
+    let mut replay = PlannerKind::Bfs.build(&SnakeConfig::square(8), 0).unwrap();
+    let third = arena.play(replay.as_mut(), 2).unwrap();
+    assert_eq!(third, whole.entrants()[0].results[2]);
+    let md = whole.markdown();
+    assert!(md.contains("| bfs |") && md.contains("| random |") && md.contains("8x8 board"), "{md}");
+    assert!(md.find("| bfs |").unwrap() < md.find("| random |").unwrap(), "sorted best first");
+}
+
+#[test]
+fn spread_is_mean_std_min_max() {
+    let s = Spread::of([2.0, 4.0, 4.0, 4.0, 5.0, 5.0, 7.0, 9.0].into_iter());
+    assert_eq!((s.mean, s.std, s.min, s.max), (5.0, 2.0, 2.0, 9.0));
+    let empty = Spread::of(std::iter::empty());
+    assert_eq!((empty.mean, empty.min, empty.max), (0.0, 0.0, 0.0));
+    assert!(LeaderboardConfig { games: 0, ..LeaderboardConfig::default() }.validate().is_err());
+}

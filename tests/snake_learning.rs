@@ -1,0 +1,55 @@
+//! Tabular Q-learning on the 11-bit state learns Snake: after a small budget its greedy policy
+//! grows longer than an untrained agent on the same seeds, on the board and on the endless map,
+//! and the lab's learning curves record it.
+
+use snakelab::env::snake_arena::{Arena, MapConfig};
+use snakelab::env::snake_endless::EndlessConfig;
+use snakelab::env::snake_game::SnakeConfig;
+use snakelab::lab::snake_game::{AgentKind, EVAL_SEED, LearnerKind, SnakeLab, SnakeLabConfig};
+use snakelab::lab::snake_leaderboard::Spread;
+use snakelab::planner::snake::PlannerKind;
+
+/// Mean final length of the random (untrained) policy on the lab's evaluation seeds.
+fn untrained_mean_length(map: &MapConfig, games: usize) -> f64 {
+    let mut arena = Arena::new(map, EVAL_SEED).unwrap();
+    let mut random = PlannerKind::Random.build(&map.view_config(), 9).unwrap();
+    // Untrained: uniformly random actions, which is what a fresh table does with random ties.
+    let lengths: Vec<f64> = (0..games).map(|g| arena.play(random.as_mut(), EVAL_SEED + g as u64).unwrap().length as f64).collect();
+    Spread::of(lengths.into_iter()).mean
+}
+
+fn lab(map: MapConfig, seed: u64) -> SnakeLab {
+    let racers = vec![AgentKind::Learner(LearnerKind::TabularQ)];
+    SnakeLab::new(SnakeLabConfig { map, seed, racers, eval_every: 100, eval_games: 50, ..SnakeLabConfig::default() }).unwrap()
+}
+
+#[test]
+fn tabular_q_beats_an_untrained_agent_on_the_board() {
+    let map = MapConfig::Board(SnakeConfig::square(8));
+    let baseline = untrained_mean_length(&map, 50);
+    for seed in 0..2 {
+        let mut lab = lab(map.clone(), seed);
+        let before = lab.evaluate().unwrap().length.mean;
+        lab.train_episodes(400).unwrap();
+        let curve: Vec<f64> = lab.evaluations().iter().map(|e| e.length.mean).collect();
+        let after = *curve.last().unwrap();
+        assert_eq!(lab.evaluations().len(), 5, "one before training, then every 100 episodes");
+        assert!(after > baseline + 6.0, "seed {seed}: learned {after} vs random {baseline}");
+        assert!(after > before + 6.0, "seed {seed}: learned {after} vs its own untrained table {before}");
+        let history: Vec<_> = lab.history().since(0).collect();
+        assert_eq!(history.len(), 400);
+        let early: f64 = history[..50].iter().map(|r| r.length as f64).sum::<f64>() / 50.0;
+        let late: f64 = history[350..].iter().map(|r| r.length as f64).sum::<f64>() / 50.0;
+        assert!(late > early, "seed {seed}: training lengths {early} -> {late}");
+    }
+}
+
+#[test]
+fn tabular_q_beats_an_untrained_agent_on_the_endless_map() {
+    let map = MapConfig::Endless(EndlessConfig::default());
+    let baseline = untrained_mean_length(&map, 50);
+    let mut lab = lab(map, 1);
+    lab.train_episodes(600).unwrap();
+    let after = lab.evaluations().last().unwrap().length.mean;
+    assert!(after > baseline + 1.5, "endless: learned {after} vs random {baseline}");
+}
