@@ -5,3 +5,4 @@
 
 mod golden;
 mod maze;
+mod snake_game;
