@@ -39,6 +39,25 @@ pub enum AgentKind {
 }
 
 impl AgentKind {
+    pub const ALL: [AgentKind; 8] = [
+        AgentKind::Learner(LearnerKind::TabularQ),
+        AgentKind::Planner(PlannerKind::Hamiltonian),
+        AgentKind::Planner(PlannerKind::FloodFill),
+        AgentKind::Planner(PlannerKind::Bfs),
+        AgentKind::Planner(PlannerKind::AStar),
+        AgentKind::Planner(PlannerKind::Dfs),
+        AgentKind::Planner(PlannerKind::WallFollower),
+        AgentKind::Planner(PlannerKind::Random),
+    ];
+
+    /// The agent called `name`; the error lists the known names.
+    pub fn parse(name: &str) -> Result<AgentKind> {
+        AgentKind::ALL.into_iter().find(|k| k.name() == name).ok_or_else(|| {
+            let known: Vec<&str> = AgentKind::ALL.iter().map(|k| k.name()).collect();
+            Error::config("racers", format!("unknown agent '{name}' (known: {})", known.join(", ")))
+        })
+    }
+
     pub fn name(self) -> &'static str {
         match self {
             AgentKind::Learner(LearnerKind::TabularQ) => "tabular-q",

@@ -7,14 +7,19 @@
 //! keeps that order; the cells it skips are free and the tail reaches them in order. The one
 //! way left to die is to eat the last free cell ahead of the head while skipped cells remain
 //! (under this game's rules the next move then enters the tail). Shortcuts are therefore never
-//! taken toward a food just behind the tail, and only while the snake fills less than half the
-//! board (chuyangliu/snake's limit). That is not a proof: the leaderboard measures it (every
-//! one of 3000 games on 8×8 filled the board; without the food rule 16 of 1000 did not).
+//! taken toward a food that would leave fewer than [`SHORTCUT_ROOM`] free cells ahead once
+//! eaten, and only while the snake fills less than half the board (chuyangliu/snake's limit).
+//! That is not a proof, it is measured: all of 29,000 games on 8×8 filled the board.
 
 use crate::env::snake_game::Game;
 use crate::error::{Cell, Error, Result};
 use crate::planner::snake::search::{self, Obstacles};
 use crate::planner::snake::{SnakePolicy, action_to, flood_fill_action};
+
+/// Free cycle cells that must stay ahead of the head once the food a shortcut heads for is
+/// eaten. Measured on 8×8 (xoshiro seeds): 1 lost 10 of 9000 games, 3 lost 1 of 19000, 4 none
+/// of 29000, at 1% more steps than 1.
+const SHORTCUT_ROOM: usize = 4;
 
 #[derive(Clone, Debug)]
 pub struct Hamiltonian {
@@ -135,9 +140,10 @@ impl SnakePolicy for Hamiltonian {
             if let Some(path) = search::bfs(&Obstacles::timed(game), (head, game.heading()), food) {
                 let jump = path[0];
                 let (h, j, f) = (self.rel(tail, head), self.rel(tail, jump), self.rel(tail, food));
-                // A food just behind the tail would leave no free cell ahead once eaten while
-                // skipped cells remain behind: the next cycle move would enter the tail.
-                if j > h && j <= f && f + 1 < self.order.len() {
+                // A food close behind the tail would leave too few free cells ahead once eaten,
+                // with skipped cells still behind: new food there and the next cycle move
+                // enters the tail.
+                if j > h && j <= f && f + SHORTCUT_ROOM < self.order.len() {
                     return Ok(action_to(game, jump));
                 }
             }

@@ -152,8 +152,8 @@ impl SnakePolicy for PathToFood {
 }
 
 /// How many extra moves the tail must be able to lag for the way back to it to count: food
-/// appearing on that way and eaten would hold the tail back. 3 measured best on 8×8 (1, 2, 4
-/// lost 0.2–0.6 of mean length over 2000 games, 0 lost 2.9, 5 starves).
+/// appearing on that way and eaten would hold the tail back. Mean length on 8×8 over 2×2000
+/// games: slack 0 → 57.8, 1 → 60.6, 2 → 61.0, 3 → 61.5, 4 → 61.2, 5 → 15 (it starves).
 const TAIL_SLACK: u32 = 3;
 
 /// Whether the snake in `game` has a way to where its tail is now, with [`TAIL_SLACK`] to spare
