@@ -34,7 +34,7 @@ fn emit(bench: &str, value: f64) {
 fn race_rate(side: usize, racer: &str, ticks: usize) -> Result<f64, snakelab::Error> {
     let mut rates = Vec::new();
     for round in 0..6 {
-        let mut lab = lab(side, &racer, round, 0)?;
+        let mut lab = lab(side, racer, round, 0)?;
         let t0 = Instant::now();
         lab.race_step(ticks)?;
         if round > 0 {

@@ -504,6 +504,10 @@ impl Observe for StateBits {
     }
 }
 
+fn unit_box(n: usize) -> Space {
+    Space::Box { low: vec![0.0; n], high: vec![1.0; n] }
+}
+
 /// The 11 bits of [`state_bits`] as floats, bit 0 first (networks).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct StateFeatures;
@@ -512,7 +516,7 @@ impl Observe for StateFeatures {
     type Obs = Vec<f32>;
     const NAME: &'static str = "state-features";
     fn space(_: usize, _: usize) -> Space {
-        Space::Box { low: vec![0.0; 11], high: vec![1.0; 11] }
+        unit_box(11)
     }
     fn observe(game: &Game) -> Vec<f32> {
         let s = state_bits(game);
@@ -533,8 +537,7 @@ impl Observe for GridPlanes {
     type Obs = Vec<f32>;
     const NAME: &'static str = "grid";
     fn space(rows: usize, cols: usize) -> Space {
-        let n = 3 * rows * cols + 4;
-        Space::Box { low: vec![0.0; n], high: vec![1.0; n] }
+        unit_box(3 * rows * cols + 4)
     }
     fn observe(game: &Game) -> Vec<f32> {
         let (cols, plane) = (game.cols(), game.cells());
