@@ -49,4 +49,30 @@ impl Rng {
             items.swap(i, j);
         }
     }
+
+    /// Fills `out` with standard normal samples (Marsaglia's polar method on 53-bit uniforms,
+    /// with `libm`'s logarithm, so every target draws the same numbers).
+    pub fn fill_normal(&mut self, out: &mut [f32]) {
+        for pair in out.chunks_mut(2) {
+            let (u, v, s) = loop {
+                let u = 2.0 * self.unit_f64() - 1.0;
+                let v = 2.0 * self.unit_f64() - 1.0;
+                let s = u * u + v * v;
+                if s > 0.0 && s < 1.0 {
+                    break (u, v, s);
+                }
+            };
+            // Square root is exact in IEEE arithmetic, so std's (one instruction in wasm) is portable.
+            let scale = (-2.0 * libm::log(s) / s).sqrt();
+            pair[0] = (u * scale) as f32;
+            if let Some(second) = pair.get_mut(1) {
+                *second = (v * scale) as f32;
+            }
+        }
+    }
+
+    /// A uniform float in `[lo, hi)`.
+    pub fn uniform_f32(&mut self, lo: f32, hi: f32) -> f32 {
+        lo + (hi - lo) * self.unit_f32()
+    }
 }
