@@ -14,7 +14,7 @@ use std::time::Instant;
 
 use snakelab::env::snake_arena::MapConfig;
 use snakelab::env::snake_game::SnakeConfig;
-use snakelab::lab::snake_game::{AgentKind, SnakeLab, SnakeLabConfig};
+use snakelab::lab::snake_game::{AgentKind, LearnerKind, SnakeLab, SnakeLabConfig};
 
 fn lab(side: usize, racer: &str, seed: u64, eval_every: usize) -> Result<SnakeLab, snakelab::Error> {
     let racers = vec![AgentKind::parse(racer)?];
@@ -54,7 +54,7 @@ fn main() -> Result<(), snakelab::Error> {
     for seed in 0..5 {
         let mut lab = lab(10, "tabular-q", seed, 0)?;
         let t0 = Instant::now();
-        lab.train(2_000_000)?;
+        lab.learner_mut(LearnerKind::TabularQ)?.train(2_000_000)?;
         rates.push(2_000_000.0 / t0.elapsed().as_secs_f64());
     }
     emit("snake tabular-q training steps/s (10x10)", median(rates));
@@ -62,11 +62,12 @@ fn main() -> Result<(), snakelab::Error> {
     for seed in 0..5 {
         let mut lab = lab(10, "tabular-q", seed, 100)?;
         let t0 = Instant::now();
-        while !lab.evaluations().iter().any(|e| e.length.mean >= 20.0) && lab.history().total() < 20_000 {
-            lab.train(10_000)?;
+        let q = lab.learner_mut(LearnerKind::TabularQ)?;
+        while !q.evaluations().iter().any(|e| e.length.mean >= 20.0) && q.history().total() < 20_000 {
+            q.train(10_000)?;
         }
         secs.push(t0.elapsed().as_secs_f64());
-        let reached = lab.evaluations().iter().find(|e| e.length.mean >= 20.0).map_or(f64::NAN, |e| e.episode as f64);
+        let reached = q.evaluations().iter().find(|e| e.length.mean >= 20.0).map_or(f64::NAN, |e| e.episode as f64);
         episodes.push(reached);
     }
     emit("snake tabular-q ms to mean length 20 (10x10)", 1000.0 * median(secs));

@@ -1,19 +1,21 @@
-//! The Snake leaderboard as markdown: the tabular Q-learner, trained first on the same map for a
-//! stated budget, and every planner, on the same seeds.
+//! The Snake leaderboard as markdown: the learners, trained first on the same map for a stated
+//! budget, and every planner, on the same seeds.
 //!
-//! cargo run --release --example snake_leaderboard [-- --games 1000 --episodes 5000 --endless]
+//! cargo run --release --example snake_leaderboard [-- --games 1000 --episodes 5000
+//!     --dqn-steps 100000 --grid --endless]
 //!
 //! Defaults: an 8×8 board (chuyangliu/snake's records: Hamiltonian 63.93, greedy 60.15 mean
-//! length over 1000 games), 1000 games, 5000 training episodes with the lab's defaults.
-//! `--endless` plays the never-ending map instead (no Hamiltonian entrant: its window has an odd
-//! side).
+//! length over 1000 games), 1000 games, tabular Q-learning for 5000 episodes and DQN on the 11
+//! state features for 100,000 steps, both with the lab's defaults. `--grid` gives DQN the whole
+//! board instead; `--endless` plays the never-ending map (no Hamiltonian entrant: its window has
+//! an odd side).
 
 use std::time::Instant;
 
-use snakelab::env::snake_arena::MapConfig;
+use snakelab::env::snake_arena::{Features, MapConfig};
 use snakelab::env::snake_endless::EndlessConfig;
 use snakelab::env::snake_game::SnakeConfig;
-use snakelab::lab::snake_game::{AgentKind, SnakeLab, SnakeLabConfig};
+use snakelab::lab::snake_game::{AgentKind, LearnerKind, SnakeLab, SnakeLabConfig};
 use snakelab::lab::snake_leaderboard::LeaderboardConfig;
 
 fn arg(args: &[String], name: &str, default: usize) -> Result<usize, String> {
@@ -27,13 +29,22 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let games = arg(&args, "--games", 1000)?;
     let episodes = arg(&args, "--episodes", 5000)?;
+    let dqn_steps = arg(&args, "--dqn-steps", 100_000)?;
     let endless = args.iter().any(|a| a == "--endless");
+    let dqn_features = if args.iter().any(|a| a == "--grid") { Features::Grid } else { Features::StateFeatures };
     let map = if endless { MapConfig::Endless(EndlessConfig::default()) } else { MapConfig::Board(SnakeConfig::square(8)) };
     let racers: Vec<AgentKind> = AgentKind::ALL.into_iter().filter(|k| !(endless && k.name() == "hamiltonian")).collect();
-    let mut lab = SnakeLab::new(SnakeLabConfig { map: map.clone(), racers, eval_every: 0, ..SnakeLabConfig::default() })?;
+    let config = SnakeLabConfig { map: map.clone(), racers, dqn_features, eval_every: 0, ..SnakeLabConfig::default() };
+    let mut lab = SnakeLab::new(config)?;
     let t0 = Instant::now();
-    lab.train_episodes(episodes)?;
-    let trained = t0.elapsed();
+    lab.learner_mut(LearnerKind::TabularQ)?.train_episodes(episodes)?;
+    let tabular = t0.elapsed();
+    let t0 = Instant::now();
+    let dqn = lab.learner_mut(LearnerKind::Dqn)?;
+    dqn.train(dqn_steps)?;
+    // Finish the running episode, so the budget is whole episodes.
+    dqn.train_episodes(1)?;
+    let deep = t0.elapsed();
     lab.leaderboard_start(LeaderboardConfig { map, games, seed: 0 })?;
     let t1 = Instant::now();
     lab.leaderboard_play(games)?;
@@ -41,6 +52,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     if let Some(board) = lab.leaderboard() {
         println!("{}", board.markdown());
     }
-    println!("Training took {:.2} s; the leaderboard {:.2} s (release build, this machine).", trained.as_secs_f64(), played.as_secs_f64());
+    println!(
+        "Training took {:.2} s (tabular) and {:.2} s (DQN, {}); the leaderboard {:.2} s (release build, this machine).",
+        tabular.as_secs_f64(),
+        deep.as_secs_f64(),
+        dqn_features.name(),
+        played.as_secs_f64()
+    );
     Ok(())
 }

@@ -4,7 +4,7 @@
 //! refused, the leaderboard plays in slices, and bad configs are refused with a message.
 
 use snakelab::Error;
-use snakelab::env::snake_arena::{LAYOUT_HEADER, MapConfig};
+use snakelab::env::snake_arena::{Features, LAYOUT_HEADER, MapConfig};
 use snakelab::env::snake_endless::EndlessConfig;
 use snakelab::env::snake_game::{SnakeConfig, state_bits};
 use snakelab::lab::snake_game::{AgentKind, LearnerKind, SnakeLab, SnakeLabConfig};
@@ -101,9 +101,9 @@ fn endless_race_shows_obstacles_and_the_window() {
 #[test]
 fn q_values_are_those_of_the_tabular_boards_state() {
     let mut lab = SnakeLab::new(config(MapConfig::Board(SnakeConfig::square(8)), &["bfs", "tabular-q"])).unwrap();
-    lab.train_episodes(50).unwrap();
+    lab.learner_mut(LearnerKind::TabularQ).unwrap().train_episodes(50).unwrap();
     lab.race_step(3).unwrap();
-    let view = lab.q_view().expect("a tabular racer");
+    let view = lab.q_view(LearnerKind::TabularQ).unwrap().expect("a tabular racer");
     let layout = lab.boards_layout();
     let (header, cells) = boards(&layout)[1];
     // Rebuild the game from the layout to recompute its state independently.
@@ -125,31 +125,64 @@ fn q_values_are_those_of_the_tabular_boards_state() {
     assert_eq!(view.state, state_bits(&game));
     assert_eq!(view.values.as_slice(), lab.table().row(view.state));
     assert_eq!(view.greedy, lab.table().argmax(view.state));
-    let no_learner = SnakeLab::new(config(MapConfig::Board(SnakeConfig::square(8)), &["bfs"])).unwrap();
-    assert!(no_learner.q_view().is_none());
+    let mut no_learner = SnakeLab::new(config(MapConfig::Board(SnakeConfig::square(8)), &["bfs"])).unwrap();
+    assert!(no_learner.q_view(LearnerKind::TabularQ).unwrap().is_none());
+    assert!(no_learner.learner(LearnerKind::Dqn).is_err(), "no DQN unless it races");
 }
 
 #[test]
 fn tables_round_trip_and_foreign_files_are_refused() {
     let mut trained = SnakeLab::new(config(MapConfig::Board(SnakeConfig::square(8)), &["tabular-q"])).unwrap();
-    trained.train_episodes(100).unwrap();
-    let json = trained.export_json();
+    trained.learner_mut(LearnerKind::TabularQ).unwrap().train_episodes(100).unwrap();
+    let json = trained.learner(LearnerKind::TabularQ).unwrap().export_json();
     assert!(json.contains("\"snake/state-bits\""));
     let mut fresh = SnakeLab::new(config(MapConfig::Board(SnakeConfig::square(8)), &["tabular-q"])).unwrap();
-    fresh.import_json(&json).unwrap();
+    fresh.learner_mut(LearnerKind::TabularQ).unwrap().import_json(&json).unwrap();
     assert_eq!(fresh.table(), trained.table());
     let before = fresh.table().clone();
     let maze = snakelab::lab::maze::MazeLab::new(Default::default()).unwrap().export_json();
     for bad in [maze.as_str(), "{}", "not json", &json.replace("\"snake/state-bits\"", "\"snake/grid\""), &json.replace("2048", "2047")] {
-        assert!(matches!(fresh.import_json(bad), Err(Error::PolicyFile(_))), "should refuse {:.60}", bad);
+        assert!(matches!(fresh.learner_mut(LearnerKind::TabularQ).unwrap().import_json(bad), Err(Error::PolicyFile(_))), "should refuse {:.60}", bad);
         assert_eq!(fresh.table(), &before, "a refused file leaves the table alone");
     }
 }
 
 #[test]
+fn dqn_networks_round_trip_and_mismatched_ones_are_refused() {
+    let map = MapConfig::Board(SnakeConfig::square(8));
+    let dqn_lab = |features: Features| {
+        let mut c = config(map.clone(), &["dqn", "tabular-q"]);
+        c.dqn_features = features;
+        c.dqn.learning_starts = 50;
+        SnakeLab::new(c).unwrap()
+    };
+    let mut trained = dqn_lab(Features::StateFeatures);
+    trained.learner_mut(LearnerKind::Dqn).unwrap().train(300).unwrap();
+    let json = trained.learner(LearnerKind::Dqn).unwrap().export_json();
+    assert!(json.contains("\"snake/state-features\"") && json.contains("\"dqn-qnet\""));
+    let mut fresh = dqn_lab(Features::StateFeatures);
+    fresh.learner_mut(LearnerKind::Dqn).unwrap().import_json(&json).unwrap();
+    for lab in [&mut fresh, &mut trained] {
+        lab.race_reset(Some(3));
+        lab.race_step(5).unwrap();
+    }
+    assert_eq!(fresh.boards_layout(), trained.boards_layout(), "the imported network races the same moves");
+    let (a, b) = (fresh.q_view(LearnerKind::Dqn).unwrap().unwrap(), trained.q_view(LearnerKind::Dqn).unwrap().unwrap());
+    assert_eq!(a, b, "the imported network gives the same Q-values on the same board");
+    let mut grid = dqn_lab(Features::Grid);
+    assert!(matches!(grid.learner_mut(LearnerKind::Dqn).unwrap().import_json(&json), Err(Error::PolicyFile(_))), "features differ");
+    assert!(matches!(fresh.learner_mut(LearnerKind::TabularQ).unwrap().import_json(&json), Err(Error::PolicyFile(_))), "a network is not a table");
+    let table = fresh.learner(LearnerKind::TabularQ).unwrap().export_json();
+    assert!(matches!(fresh.learner_mut(LearnerKind::Dqn).unwrap().import_json(&table), Err(Error::PolicyFile(_))), "a table is not a network");
+    let grid_json = grid.learner(LearnerKind::Dqn).unwrap().export_json();
+    let mut other_size = SnakeLab::new(SnakeLabConfig { dqn_features: Features::Grid, ..config(MapConfig::Board(SnakeConfig::square(6)), &["dqn"]) }).unwrap();
+    assert!(other_size.learner_mut(LearnerKind::Dqn).unwrap().import_json(&grid_json).is_err(), "a grid net for another board size");
+}
+
+#[test]
 fn leaderboard_plays_in_slices_with_the_learners_budget_noted() {
     let mut lab = SnakeLab::new(config(MapConfig::Board(SnakeConfig::square(8)), &["tabular-q", "hamiltonian", "bfs"])).unwrap();
-    lab.train_episodes(30).unwrap();
+    lab.learner_mut(LearnerKind::TabularQ).unwrap().train_episodes(30).unwrap();
     assert!(lab.leaderboard_play(1).is_err(), "play before start is an error");
     lab.leaderboard_start(LeaderboardConfig { games: 12, ..LeaderboardConfig::default() }).unwrap();
     let mut slices = 0;

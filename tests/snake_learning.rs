@@ -1,6 +1,6 @@
-//! Tabular Q-learning on the 11-bit state learns Snake: after a small budget its greedy policy
-//! grows longer than an untrained agent on the same seeds, on the board and on the endless map,
-//! and the lab's learning curves record it.
+//! The learners learn Snake: after a small budget the greedy policy of tabular Q-learning on the
+//! 11-bit state grows longer than an untrained agent on the same seeds, on the board and on the
+//! endless map, and so does DQN on the 11 state features; the lab's learning curves record it.
 
 use snakelab::env::snake_arena::{Arena, MapConfig};
 use snakelab::env::snake_endless::EndlessConfig;
@@ -29,14 +29,14 @@ fn tabular_q_beats_an_untrained_agent_on_the_board() {
     let baseline = untrained_mean_length(&map, 50);
     for seed in 0..2 {
         let mut lab = lab(map.clone(), seed);
-        let before = lab.evaluate().unwrap().length.mean;
-        lab.train_episodes(400).unwrap();
-        let curve: Vec<f64> = lab.evaluations().iter().map(|e| e.length.mean).collect();
+        let before = lab.learner_mut(LearnerKind::TabularQ).unwrap().evaluate().unwrap().length.mean;
+        lab.learner_mut(LearnerKind::TabularQ).unwrap().train_episodes(400).unwrap();
+        let curve: Vec<f64> = lab.learner(LearnerKind::TabularQ).unwrap().evaluations().iter().map(|e| e.length.mean).collect();
         let after = *curve.last().unwrap();
-        assert_eq!(lab.evaluations().len(), 5, "one before training, then every 100 episodes");
+        assert_eq!(lab.learner(LearnerKind::TabularQ).unwrap().evaluations().len(), 5, "one before training, then every 100 episodes");
         assert!(after > baseline + 6.0, "seed {seed}: learned {after} vs random {baseline}");
         assert!(after > before + 6.0, "seed {seed}: learned {after} vs its own untrained table {before}");
-        let history: Vec<_> = lab.history().since(0).collect();
+        let history: Vec<_> = lab.learner(LearnerKind::TabularQ).unwrap().history().since(0).collect();
         assert_eq!(history.len(), 400);
         let early: f64 = history[..50].iter().map(|r| r.length as f64).sum::<f64>() / 50.0;
         let late: f64 = history[350..].iter().map(|r| r.length as f64).sum::<f64>() / 50.0;
@@ -49,7 +49,21 @@ fn tabular_q_beats_an_untrained_agent_on_the_endless_map() {
     let map = MapConfig::Endless(EndlessConfig::default());
     let baseline = untrained_mean_length(&map, 50);
     let mut lab = lab(map, 1);
-    lab.train_episodes(600).unwrap();
-    let after = lab.evaluations().last().unwrap().length.mean;
+    lab.learner_mut(LearnerKind::TabularQ).unwrap().train_episodes(600).unwrap();
+    let after = lab.learner(LearnerKind::TabularQ).unwrap().evaluations().last().unwrap().length.mean;
     assert!(after > baseline + 1.5, "endless: learned {after} vs random {baseline}");
+}
+
+#[test]
+fn dqn_on_the_state_features_beats_an_untrained_agent_on_the_board() {
+    let map = MapConfig::Board(SnakeConfig::square(8));
+    let baseline = untrained_mean_length(&map, 50);
+    let racers = vec![AgentKind::Learner(LearnerKind::Dqn)];
+    let config = SnakeLabConfig { map, seed: 2, racers, eval_every: 0, eval_games: 50, ..SnakeLabConfig::default() };
+    let mut lab = SnakeLab::new(config).unwrap();
+    let dqn = lab.learner_mut(LearnerKind::Dqn).unwrap();
+    let before = dqn.evaluate().unwrap().length.mean;
+    dqn.train(6000).unwrap();
+    let after = dqn.evaluate().unwrap().length.mean;
+    assert!(after > baseline + 6.0 && after > before + 6.0, "dqn: learned {after} vs random {baseline}, untrained net {before}");
 }

@@ -17,7 +17,7 @@ use std::borrow::Cow;
 use serde::{Deserialize, Serialize};
 
 use crate::env::snake_endless::{EndlessConfig, EndlessEnv};
-use crate::env::snake_game::{Death, Game, SnakeConfig, SnakeEnv, StateBits, Status};
+use crate::env::snake_game::{Death, Game, GridPlanes, Observe, SnakeConfig, SnakeEnv, StateBits, StateFeatures, Status};
 use crate::env::{Env, Step};
 use crate::error::Result;
 use crate::space::Space;
@@ -232,5 +232,70 @@ impl Env for Arena {
             Arena::Board(env) => env.step(action),
             Arena::Endless(env) => env.step(action),
         }
+    }
+}
+
+/// Float observations for networks, from the view agents see.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Features {
+    /// The 11-bit state as 11 floats ([`StateFeatures`]). The default.
+    #[default]
+    StateFeatures,
+    /// The whole board (or window) as planes ([`GridPlanes`]).
+    Grid,
+}
+
+impl Features {
+    pub fn name(self) -> &'static str {
+        match self {
+            Features::StateFeatures => StateFeatures::NAME,
+            Features::Grid => GridPlanes::NAME,
+        }
+    }
+
+    pub fn encode(self, game: &Game) -> Vec<f32> {
+        match self {
+            Features::StateFeatures => StateFeatures::observe(game),
+            Features::Grid => GridPlanes::observe(game),
+        }
+    }
+
+    pub fn space(self, rows: usize, cols: usize) -> Space {
+        match self {
+            Features::StateFeatures => StateFeatures::space(rows, cols),
+            Features::Grid => GridPlanes::space(rows, cols),
+        }
+    }
+}
+
+/// An arena observed as [`Features`].
+#[derive(Clone, Debug)]
+pub struct Featured {
+    pub arena: Arena,
+    pub features: Features,
+}
+
+impl Env for Featured {
+    type Obs = Vec<f32>;
+    type Action = usize;
+
+    fn observation_space(&self) -> Space {
+        let view = self.arena.view();
+        self.features.space(view.rows(), view.cols())
+    }
+
+    fn action_space(&self) -> Space {
+        Space::Discrete { n: 3 }
+    }
+
+    fn reset(&mut self, seed: Option<u64>) -> Vec<f32> {
+        self.arena.reset(seed);
+        self.features.encode(&self.arena.view())
+    }
+
+    fn step(&mut self, action: &usize) -> Result<Step<Vec<f32>>> {
+        let step = self.arena.step(action)?;
+        Ok(Step { obs: self.features.encode(&self.arena.view()), reward: step.reward, terminated: step.terminated, truncated: step.truncated })
     }
 }

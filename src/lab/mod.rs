@@ -6,6 +6,7 @@ pub mod deep;
 pub mod maze;
 pub mod snake_game;
 pub mod snake_leaderboard;
+pub mod snake_learner;
 
 use std::collections::VecDeque;
 

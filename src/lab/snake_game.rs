@@ -1,7 +1,7 @@
-//! The Snake lab the page's worker drives: a tabular Q-learner training on its own arena, with
-//! its learning curves; a race of several boards playing the same seed at once, one per agent;
-//! the leaderboard, played in slices; the tabular agent's Q-values for the state on its race
-//! board; export and import of its table.
+//! The Snake lab the page's worker drives: the learners (tabular Q-learning always, DQN when it
+//! races) training on their own arenas, with their learning curves; a race of several boards
+//! playing the same seed at once, one per agent; the leaderboard, played in slices; a learner's
+//! Q-values for the state on its race board; export and import of its table or network.
 //!
 //! The race: every board is reset with the same seed and steps once per tick; a board whose
 //! game has ended waits, and when all have ended the round is scored and the next round starts
@@ -10,16 +10,17 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::agent::q_table::{EpsilonSchedule, QLearning, QLearningConfig, QTable};
-use crate::agent::{Mode, Runner};
+use crate::agent::dqn::DqnConfig;
+use crate::agent::q_table::{QLearningConfig, QTable};
 use crate::env::Env;
-use crate::env::snake_arena::{Arena, End, GameResult, MapConfig};
-use crate::env::snake_game::{Game, STATE_COUNT, state_bits};
+use crate::env::snake_arena::{Arena, End, Features, GameResult, MapConfig};
+use crate::env::snake_game::state_bits;
 use crate::error::{Error, Result};
-use crate::lab::History;
-use crate::lab::snake_leaderboard::{Leaderboard, LeaderboardConfig, Spread, Standing};
+use crate::lab::snake_leaderboard::{Leaderboard, LeaderboardConfig, Standing};
+use crate::lab::snake_learner::{DqnLearner, LearnerOps, TabularLearner, snake_dqn, snake_learning};
 use crate::planner::snake::{PlannerKind, SnakePolicy};
-use crate::policy::{self, Expect};
+
+pub use crate::lab::snake_learner::{EVAL_SEED, EpisodeRecord, Evaluation, TABLE_TASK, TrainAdvance};
 
 /// Learning agents.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -27,10 +28,30 @@ use crate::policy::{self, Expect};
 pub enum LearnerKind {
     /// Q-learning on the 11-bit state, 2048 × 3 table.
     TabularQ,
+    /// DQN on float features of the view (see `dqn_features`).
+    Dqn,
 }
 
-/// Any agent: a learner or a planner, named as in the configs (`"tabular-q"`, `"hamiltonian"`,
-/// `"flood-fill"`, `"bfs"`, `"a-star"`, `"dfs"`, `"wall-follower"`, `"random"`).
+impl LearnerKind {
+    /// `"tabular-q"` or `"dqn"`.
+    pub fn parse(name: &str) -> Result<LearnerKind> {
+        match AgentKind::parse(name) {
+            Ok(AgentKind::Learner(l)) => Ok(l),
+            _ => Err(Error::config("learner", format!("unknown learner '{name}' (known: tabular-q, dqn)"))),
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            LearnerKind::TabularQ => "tabular-q",
+            LearnerKind::Dqn => "dqn",
+        }
+    }
+}
+
+/// Any agent: a learner or a planner, named as in the configs (`"tabular-q"`, `"dqn"`,
+/// `"hamiltonian"`, `"flood-fill"`, `"bfs"`, `"a-star"`, `"dfs"`, `"wall-follower"`,
+/// `"random"`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(untagged)]
 pub enum AgentKind {
@@ -39,8 +60,9 @@ pub enum AgentKind {
 }
 
 impl AgentKind {
-    pub const ALL: [AgentKind; 8] = [
+    pub const ALL: [AgentKind; 9] = [
         AgentKind::Learner(LearnerKind::TabularQ),
+        AgentKind::Learner(LearnerKind::Dqn),
         AgentKind::Planner(PlannerKind::Hamiltonian),
         AgentKind::Planner(PlannerKind::FloodFill),
         AgentKind::Planner(PlannerKind::Bfs),
@@ -60,26 +82,10 @@ impl AgentKind {
 
     pub fn name(self) -> &'static str {
         match self {
-            AgentKind::Learner(LearnerKind::TabularQ) => "tabular-q",
+            AgentKind::Learner(l) => l.name(),
             AgentKind::Planner(p) => p.name(),
         }
     }
-}
-
-/// A Q-table acting greedily (first best action on ties) on the 11-bit state.
-#[derive(Clone, Debug)]
-pub struct GreedyTable(pub QTable);
-
-impl SnakePolicy for GreedyTable {
-    fn act(&mut self, game: &Game) -> Result<usize> {
-        Ok(self.0.argmax(state_bits(game)))
-    }
-}
-
-/// The lab's learning defaults, tuned on 10×10 (see BENCHMARKS.md): α 0.3, γ 0.9, ε from 1
-/// decaying by 0.995 per episode.
-pub fn snake_learning() -> QLearningConfig {
-    QLearningConfig { learning_rate: 0.3, discount: 0.9, epsilon: EpsilonSchedule { start: 1.0, decay: 0.995, min: 0.0 }, initial_value: 0.0 }
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -89,6 +95,10 @@ pub struct SnakeLabConfig {
     pub map: MapConfig,
     /// The tabular learner. Default [`snake_learning`].
     pub learning: QLearningConfig,
+    /// The DQN learner (built only when `"dqn"` races). Default [`snake_dqn`].
+    pub dqn: DqnConfig,
+    /// What DQN observes. Default the 11 state features.
+    pub dqn_features: Features,
     /// One race board per entry, in this order. Default tabular-q, hamiltonian, flood-fill,
     /// a-star. The Hamiltonian planner needs an even side.
     pub racers: Vec<AgentKind>,
@@ -105,6 +115,8 @@ impl Default for SnakeLabConfig {
         SnakeLabConfig {
             map: MapConfig::default(),
             learning: snake_learning(),
+            dqn: snake_dqn(),
+            dqn_features: Features::default(),
             racers: vec![
                 AgentKind::Learner(LearnerKind::TabularQ),
                 AgentKind::Planner(PlannerKind::Hamiltonian),
@@ -118,13 +130,11 @@ impl Default for SnakeLabConfig {
     }
 }
 
-/// Seeds of the evaluation games: apart from training and race seeds.
-pub const EVAL_SEED: u64 = 1_000_000;
-
 impl SnakeLabConfig {
     pub fn validate(&self) -> Result<()> {
         self.map.validate()?;
         self.learning.validate()?;
+        self.dqn.validate()?;
         if self.racers.is_empty() || self.racers.len() > 16 {
             return Err(Error::config("racers", format!("need 1 to 16 racers, got {}", self.racers.len())));
         }
@@ -135,39 +145,6 @@ impl SnakeLabConfig {
     }
 }
 
-/// One finished training episode.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct EpisodeRecord {
-    /// 1-based.
-    pub episode: usize,
-    /// Final body length.
-    pub length: usize,
-    pub steps: usize,
-    pub total_reward: f64,
-    /// ε the episode was run with.
-    pub epsilon: f64,
-    pub end: End,
-}
-
-/// A greedy evaluation of the learner (the learning curve without exploration).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Evaluation {
-    /// Training episodes done when it ran.
-    pub episode: usize,
-    /// Training steps done when it ran.
-    pub steps_trained: u64,
-    pub length: Spread,
-    pub steps: Spread,
-}
-
-/// What one [`SnakeLab::train`] call did.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct TrainAdvance {
-    pub steps: usize,
-    pub episodes_finished: usize,
-    pub evaluations: usize,
-}
-
 /// What one [`SnakeLab::race_step`] call did.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct RaceAdvance {
@@ -175,10 +152,10 @@ pub struct RaceAdvance {
     pub rounds_finished: usize,
 }
 
-/// The tabular agent's view of its race board's current state.
+/// A learner's view of its race board's current state.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct QView {
-    /// The 11-bit state (see [`state_bits`]).
+    /// The 11-bit state (see [`state_bits`]), whatever the learner observes.
     pub state: usize,
     /// Q(state, straight / left / right).
     pub values: [f64; 3],
@@ -201,12 +178,8 @@ struct Board {
 
 pub struct SnakeLab {
     config: SnakeLabConfig,
-    agent: QLearning,
-    train_arena: Arena,
-    runner: Runner<usize>,
-    steps_trained: u64,
-    history: History<EpisodeRecord>,
-    evaluations: Vec<Evaluation>,
+    tabular: TabularLearner,
+    dqn: Option<DqnLearner>,
     boards: Vec<Board>,
     race_seed: u64,
     rounds: usize,
@@ -216,30 +189,22 @@ pub struct SnakeLab {
 impl SnakeLab {
     pub fn new(config: SnakeLabConfig) -> Result<SnakeLab> {
         config.validate()?;
-        let agent = QLearning::new(STATE_COUNT, 3, config.learning.clone(), config.seed)?;
-        let train_arena = Arena::new(&config.map, config.seed)?;
-        let view = config.map.view_config();
+        let (map, seed) = (&config.map, config.seed);
+        let tabular = TabularLearner::tabular(map, config.learning.clone(), seed, config.eval_every, config.eval_games)?;
+        let dqn = match config.racers.contains(&AgentKind::Learner(LearnerKind::Dqn)) {
+            true => Some(DqnLearner::dqn(map, config.dqn.clone(), config.dqn_features, seed, config.eval_every, config.eval_games)?),
+            false => None,
+        };
+        let view = map.view_config();
         let mut boards = Vec::with_capacity(config.racers.len());
         for (i, &kind) in config.racers.iter().enumerate() {
             let racer = match kind {
-                AgentKind::Planner(p) => Racer::Planner(p.build(&view, config.seed.wrapping_add(i as u64))?),
+                AgentKind::Planner(p) => Racer::Planner(p.build(&view, seed.wrapping_add(i as u64))?),
                 AgentKind::Learner(l) => Racer::Learner(l),
             };
-            boards.push(Board { kind, racer, arena: Arena::new(&config.map, config.seed)?, end: None, results: Vec::new() });
+            boards.push(Board { kind, racer, arena: Arena::new(map, seed)?, end: None, results: Vec::new() });
         }
-        let mut lab = SnakeLab {
-            race_seed: config.seed,
-            config,
-            agent,
-            train_arena,
-            runner: Runner::default(),
-            steps_trained: 0,
-            history: History::default(),
-            evaluations: Vec::new(),
-            boards,
-            rounds: 0,
-            leaderboard: None,
-        };
+        let mut lab = SnakeLab { race_seed: seed, tabular, dqn, boards, rounds: 0, leaderboard: None, config };
         lab.race_reset(None);
         Ok(lab)
     }
@@ -248,86 +213,24 @@ impl SnakeLab {
         &self.config
     }
 
-    pub fn agent(&self) -> &QLearning {
-        &self.agent
-    }
-
+    /// The tabular learner's table.
     pub fn table(&self) -> &QTable {
-        self.agent.table()
+        self.tabular.agent.table()
     }
 
-    pub fn history(&self) -> &History<EpisodeRecord> {
-        &self.history
-    }
-
-    pub fn evaluations(&self) -> &[Evaluation] {
-        &self.evaluations
-    }
-
-    pub fn steps_trained(&self) -> u64 {
-        self.steps_trained
-    }
-
-    /// Trains the learner for up to `steps` steps (episodes run on across calls), running a
-    /// greedy evaluation every `eval_every` finished episodes.
-    pub fn train(&mut self, steps: usize) -> Result<TrainAdvance> {
-        let mut done = TrainAdvance::default();
-        for _ in 0..steps {
-            let epsilon = self.agent.epsilon();
-            let ended = self.runner.step(&mut self.train_arena, &mut self.agent, Mode::Train, None)?;
-            self.steps_trained += 1;
-            done.steps += 1;
-            if let Some(stats) = ended {
-                let end = self.train_arena.end(stats.truncated).unwrap_or(End::Starved);
-                self.history.push(EpisodeRecord {
-                    episode: self.history.total() + 1,
-                    length: self.train_arena.length(),
-                    steps: stats.steps,
-                    total_reward: stats.total_reward,
-                    epsilon,
-                    end,
-                });
-                done.episodes_finished += 1;
-                let every = self.config.eval_every;
-                if every > 0 && self.history.total() % every == 0 {
-                    self.evaluate()?;
-                    done.evaluations += 1;
-                }
-            }
+    /// The learner of that kind; DQN exists only when it races.
+    pub fn learner(&self, kind: LearnerKind) -> Result<&dyn LearnerOps> {
+        match kind {
+            LearnerKind::TabularQ => Ok(&self.tabular),
+            LearnerKind::Dqn => self.dqn.as_ref().map(|d| d as &dyn LearnerOps).ok_or_else(no_dqn),
         }
-        Ok(done)
     }
 
-    /// Trains until `episodes` more episodes have finished.
-    pub fn train_episodes(&mut self, episodes: usize) -> Result<TrainAdvance> {
-        let target = self.history.total() + episodes;
-        let mut done = TrainAdvance::default();
-        while self.history.total() < target {
-            let step = self.train(1)?;
-            done.steps += step.steps;
-            done.episodes_finished += step.episodes_finished;
-            done.evaluations += step.evaluations;
+    pub fn learner_mut(&mut self, kind: LearnerKind) -> Result<&mut dyn LearnerOps> {
+        match kind {
+            LearnerKind::TabularQ => Ok(&mut self.tabular),
+            LearnerKind::Dqn => self.dqn.as_mut().map(|d| d as &mut dyn LearnerOps).ok_or_else(no_dqn),
         }
-        Ok(done)
-    }
-
-    /// Plays `eval_games` greedy games of the current table on the evaluation seeds and records
-    /// their spread.
-    pub fn evaluate(&mut self) -> Result<&Evaluation> {
-        let games = self.config.eval_games.max(1);
-        let mut arena = Arena::new(&self.config.map, EVAL_SEED)?;
-        let mut policy = GreedyTable(self.agent.table().clone());
-        let mut results = Vec::with_capacity(games);
-        for g in 0..games {
-            results.push(arena.play(&mut policy, EVAL_SEED + g as u64)?);
-        }
-        self.evaluations.push(Evaluation {
-            episode: self.history.total(),
-            steps_trained: self.steps_trained,
-            length: Spread::of(results.iter().map(|r| r.length as f64)),
-            steps: Spread::of(results.iter().map(|r| r.steps as f64)),
-        });
-        Ok(&self.evaluations[self.evaluations.len() - 1])
     }
 
     /// Restarts the race: every board on `seed` (default: the current round's seed).
@@ -354,7 +257,11 @@ impl SnakeLab {
                 }
                 let action = match &mut board.racer {
                     Racer::Planner(p) => p.act(&board.arena.view())?,
-                    Racer::Learner(LearnerKind::TabularQ) => self.agent.table().argmax(state_bits(&board.arena.view())),
+                    Racer::Learner(LearnerKind::TabularQ) => self.tabular.agent.table().argmax(state_bits(&board.arena.view())),
+                    Racer::Learner(LearnerKind::Dqn) => {
+                        let dqn = self.dqn.as_mut().ok_or_else(no_dqn)?;
+                        argmax3(dqn.q_values(&board.arena.view())?)
+                    }
                 };
                 let step = board.arena.step(&action)?;
                 if step.terminated || step.truncated {
@@ -403,26 +310,29 @@ impl SnakeLab {
         rows
     }
 
-    /// The tabular agent's Q-values for the state on its (first) race board.
-    pub fn q_view(&self) -> Option<QView> {
-        let board = self.boards.iter().find(|b| matches!(b.racer, Racer::Learner(LearnerKind::TabularQ)))?;
-        let state = state_bits(&board.arena.view());
-        let row = self.agent.table().row(state);
-        Some(QView { state, values: [row[0], row[1], row[2]], greedy: self.agent.table().argmax(state) })
+    /// The learner's Q-values for the state on its (first) race board; `None` when it does not
+    /// race.
+    pub fn q_view(&mut self, kind: LearnerKind) -> Result<Option<QView>> {
+        let Some(board) = self.boards.iter().find(|b| b.kind == AgentKind::Learner(kind)) else {
+            return Ok(None);
+        };
+        let view = board.arena.view().into_owned();
+        let values = self.learner_mut(kind)?.q_values(&view)?;
+        Ok(Some(QView { state: state_bits(&view), values, greedy: argmax3(values) }))
     }
 
-    /// Starts a leaderboard of every racer kind on `config` (learners enter with a copy of their
-    /// current table; the note says how long they trained).
+    /// Starts a leaderboard of every racer kind on `config` (learners enter with a frozen copy
+    /// of their current policy; the note says how long they trained).
     pub fn leaderboard_start(&mut self, config: LeaderboardConfig) -> Result<()> {
         let mut board = Leaderboard::new(config)?;
         let view = board.config().map.view_config();
         for (i, &kind) in self.config.racers.iter().enumerate() {
             let (policy, note): (Box<dyn SnakePolicy>, String) = match kind {
                 AgentKind::Planner(p) => (p.build(&view, self.config.seed.wrapping_add(i as u64))?, String::new()),
-                AgentKind::Learner(LearnerKind::TabularQ) => (
-                    Box::new(GreedyTable(self.agent.table().clone())),
-                    format!("{} training episodes, {} steps", self.history.total(), self.steps_trained),
-                ),
+                AgentKind::Learner(l) => {
+                    let learner = self.learner(l)?;
+                    (learner.greedy_policy(), learner.budget_note())
+                }
             };
             board.add(kind.name(), note, policy);
         }
@@ -440,24 +350,13 @@ impl SnakeLab {
     pub fn leaderboard(&self) -> Option<&Leaderboard> {
         self.leaderboard.as_ref()
     }
-
-    fn shape(&self) -> [usize; 2] {
-        [STATE_COUNT, 3]
-    }
-
-    /// The table as versioned JSON (task `snake/state-bits`: the same table drives both maps).
-    pub fn export_json(&self) -> String {
-        policy::to_json(TASK, "q-table", &self.shape(), self.agent.table())
-    }
-
-    /// Loads a table saved by [`SnakeLab::export_json`]; another task or shape is refused and the
-    /// current table kept.
-    pub fn import_json(&mut self, json: &str) -> Result<()> {
-        let shape = self.shape();
-        let table: QTable = policy::from_json(json, &Expect { task: TASK, kind: "q-table", shape: &shape })?;
-        self.agent.set_table(table)
-    }
 }
 
-/// The task name saved tables carry.
-pub const TASK: &str = "snake/state-bits";
+fn no_dqn() -> Error {
+    Error::config("racers", "this lab has no DQN learner: add \"dqn\" to racers")
+}
+
+/// The first best of three values (as a deployed table or `torch.argmax` picks).
+fn argmax3(v: [f64; 3]) -> usize {
+    (1..3).fold(0, |best, a| if v[a] > v[best] { a } else { best })
+}

@@ -8,20 +8,26 @@
 
 use wasm_bindgen::prelude::*;
 
-use crate::lab::snake_game::{self as lab, SnakeLabConfig};
+use crate::lab::snake_game::{self as lab, LearnerKind, SnakeLabConfig};
 use crate::lab::snake_leaderboard::LeaderboardConfig;
 use crate::wasm::{config_from_js, to_js};
 
 #[wasm_bindgen]
 pub struct SnakeLab(lab::SnakeLab);
 
+/// `learner` is `"tabular-q"` (the default when absent) or `"dqn"`.
+fn kind(learner: Option<String>) -> Result<LearnerKind, JsError> {
+    Ok(learner.as_deref().map(LearnerKind::parse).transpose()?.unwrap_or(LearnerKind::TabularQ))
+}
+
 #[wasm_bindgen]
 impl SnakeLab {
     /// `config` is a plain object with any of `map` (`{board: {rows, cols, initial_length,
     /// max_steps_per_food, rewards}}` or `{endless: {view_radius, obstacle_density, ...}}`),
-    /// `learning`, `racers` (names such as `"tabular-q"`, `"hamiltonian"`, `"flood-fill"`,
-    /// `"bfs"`, `"a-star"`, `"dfs"`, `"wall-follower"`, `"random"`), `seed`, `eval_every`,
-    /// `eval_games` (see the Rust `SnakeLabConfig`).
+    /// `learning` (tabular), `dqn`, `dqn_features` (`"state-features"` or `"grid"`), `racers`
+    /// (names: `"tabular-q"`, `"dqn"`, `"hamiltonian"`, `"flood-fill"`, `"bfs"`, `"a-star"`,
+    /// `"dfs"`, `"wall-follower"`, `"random"`), `seed`, `eval_every`, `eval_games` (see the Rust
+    /// `SnakeLabConfig`). The DQN learner exists only when `"dqn"` races.
     #[wasm_bindgen(constructor)]
     pub fn new(config: JsValue) -> Result<SnakeLab, JsError> {
         let config: SnakeLabConfig = config_from_js(&config)?;
@@ -33,48 +39,53 @@ impl SnakeLab {
         to_js(self.0.config())
     }
 
-    /// Trains the tabular learner for up to `steps` steps: `{steps, episodes_finished,
-    /// evaluations}`.
-    pub fn train(&mut self, steps: u32) -> Result<JsValue, JsError> {
-        to_js(&self.0.train(steps as usize)?)
+    /// Trains a learner for up to `steps` steps: `{steps, episodes_finished, evaluations}`.
+    pub fn train(&mut self, steps: u32, learner: Option<String>) -> Result<JsValue, JsError> {
+        to_js(&self.0.learner_mut(kind(learner)?)?.train(steps as usize)?)
     }
 
-    /// Training episodes numbered `from` (0-based) and later, flat: `[episode, length, steps,
-    /// total_reward, epsilon, end code]` per episode (end codes as in `boards()`). Only the
-    /// newest 100,000 are kept.
+    /// A learner's training episodes numbered `from` (0-based) and later, flat: `[episode,
+    /// length, steps, total_reward, epsilon, end code]` per episode (end codes as in
+    /// `boards()`). Only the newest 100,000 are kept.
     #[wasm_bindgen(js_name = historySince)]
-    pub fn history_since(&self, from: u32) -> Vec<f64> {
-        self.0
-            .history()
+    pub fn history_since(&self, from: u32, learner: Option<String>) -> Result<Vec<f64>, JsError> {
+        let history = self.0.learner(kind(learner)?)?.history();
+        Ok(history
             .since(from as usize)
             .flat_map(|r| {
                 let end = crate::env::snake_arena::End::code(Some(r.end)) as f64;
                 [r.episode as f64, r.length as f64, r.steps as f64, r.total_reward, r.epsilon, end]
             })
-            .collect()
+            .collect())
     }
 
-    /// Training episodes so far.
-    #[wasm_bindgen(js_name = episodes)]
-    pub fn episodes(&self) -> u32 {
-        self.0.history().total() as u32
+    /// A learner's training episodes so far.
+    pub fn episodes(&self, learner: Option<String>) -> Result<u32, JsError> {
+        Ok(self.0.learner(kind(learner)?)?.history().total() as u32)
     }
 
-    /// Greedy evaluations numbered `from` and later, flat: `[episode, steps_trained, mean
-    /// length, std, min, max, mean steps]` per evaluation.
+    /// A learner's current exploration rate.
+    pub fn epsilon(&self, learner: Option<String>) -> Result<f64, JsError> {
+        Ok(self.0.learner(kind(learner)?)?.epsilon())
+    }
+
+    /// A learner's greedy evaluations numbered `from` and later, flat: `[episode,
+    /// steps_trained, mean length, std, min, max, mean steps]` per evaluation.
     #[wasm_bindgen(js_name = evaluationsSince)]
-    pub fn evaluations_since(&self, from: u32) -> Vec<f64> {
-        self.0
+    pub fn evaluations_since(&self, from: u32, learner: Option<String>) -> Result<Vec<f64>, JsError> {
+        Ok(self
+            .0
+            .learner(kind(learner)?)?
             .evaluations()
             .iter()
             .skip(from as usize)
             .flat_map(|e| [e.episode as f64, e.steps_trained as f64, e.length.mean, e.length.std, e.length.min, e.length.max, e.steps.mean])
-            .collect()
+            .collect())
     }
 
     /// Runs one greedy evaluation now; returns `{episode, steps_trained, length, steps}`.
-    pub fn evaluate(&mut self) -> Result<JsValue, JsError> {
-        to_js(self.0.evaluate()?)
+    pub fn evaluate(&mut self, learner: Option<String>) -> Result<JsValue, JsError> {
+        to_js(self.0.learner_mut(kind(learner)?)?.evaluate()?)
     }
 
     /// Restarts the race on `seed` (or the running round's seed).
@@ -113,11 +124,12 @@ impl SnakeLab {
         to_js(&self.0.race_standings())
     }
 
-    /// `[state, q_straight, q_left, q_right, greedy action]` for the tabular racer's board, or
-    /// empty without a tabular racer.
+    /// `[state (the 11 bits), q_straight, q_left, q_right, greedy action]` for the learner's
+    /// race board, or empty when it does not race.
     #[wasm_bindgen(js_name = qValues)]
-    pub fn q_values(&self) -> Vec<f64> {
-        self.0.q_view().map_or_else(Vec::new, |q| vec![q.state as f64, q.values[0], q.values[1], q.values[2], q.greedy as f64])
+    pub fn q_values(&mut self, learner: Option<String>) -> Result<Vec<f64>, JsError> {
+        let view = self.0.q_view(kind(learner)?)?;
+        Ok(view.map_or_else(Vec::new, |q| vec![q.state as f64, q.values[0], q.values[1], q.values[2], q.greedy as f64]))
     }
 
     /// Starts a leaderboard: `config` has any of `map` (default an 8×8 board), `games` (1000),
@@ -155,21 +167,23 @@ impl SnakeLab {
         self.0.leaderboard().map(|b| b.markdown()).unwrap_or_default()
     }
 
-    /// The Q-table, row-major `values[state * 3 + action]`.
+    /// The tabular learner's Q-table, row-major `values[state * 3 + action]`.
     #[wasm_bindgen(js_name = qTable)]
     pub fn q_table(&self) -> Vec<f64> {
         self.0.table().values.clone()
     }
 
+    /// The learner's table (tabular-q) or Q-network (dqn) as versioned JSON.
     #[wasm_bindgen(js_name = exportJson)]
-    pub fn export_json(&self) -> String {
-        self.0.export_json()
+    pub fn export_json(&self, learner: Option<String>) -> Result<String, JsError> {
+        Ok(self.0.learner(kind(learner)?)?.export_json())
     }
 
-    /// Loads a table saved by `exportJson`; throws on another task or shape, keeping the table.
+    /// Loads a file saved by `exportJson` into that learner; throws on another task, kind or
+    /// shape, keeping what it had.
     #[wasm_bindgen(js_name = importJson)]
-    pub fn import_json(&mut self, json: &str) -> Result<(), JsError> {
-        Ok(self.0.import_json(json)?)
+    pub fn import_json(&mut self, json: &str, learner: Option<String>) -> Result<(), JsError> {
+        Ok(self.0.learner_mut(kind(learner)?)?.import_json(json)?)
     }
 
     /// `["straight", "left", "right"]`.

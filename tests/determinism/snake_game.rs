@@ -1,33 +1,49 @@
-//! Same seed, same Snake games natively and in wasm: a seeded lab's training curve and greedy
-//! evaluations, its race (every planner and the learner on one seed), a leaderboard slice, and
-//! the same on the endless map, compared with a golden file.
+//! Same seed, same Snake games natively and in wasm: a seeded lab's training curves and greedy
+//! evaluations (tabular Q and DQN), its race (every planner and the learners on one seed), a
+//! leaderboard slice, and the same on the endless map, compared with a golden file.
 
 use snakelab::env::snake_arena::MapConfig;
 use snakelab::env::snake_endless::EndlessConfig;
 use snakelab::env::snake_game::SnakeConfig;
-use snakelab::lab::snake_game::{SnakeLab, SnakeLabConfig};
+use snakelab::lab::snake_game::{LearnerKind, SnakeLab, SnakeLabConfig};
 use snakelab::lab::snake_leaderboard::LeaderboardConfig;
 
-/// FNV-1a over the table's bits: a difference anywhere changes it.
-fn table_hash(values: &[f64]) -> u64 {
-    values.iter().fold(0xcbf2_9ce4_8422_2325, |h, v| {
-        v.to_bits().to_le_bytes().iter().fold(h, |h, &b| (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3))
-    })
+/// FNV-1a: a difference anywhere changes it.
+fn fnv(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3))
 }
 
-fn run(map: MapConfig, racers: &str, episodes: usize, ticks: usize, out: &mut String) {
+fn table_hash(values: &[f64]) -> u64 {
+    fnv(&values.iter().flat_map(|v| v.to_bits().to_le_bytes()).collect::<Vec<u8>>())
+}
+
+fn learner_lines(lab: &SnakeLab, kind: LearnerKind, out: &mut String) {
+    let learner = lab.learner(kind).expect("learner");
+    for r in learner.history().since(0) {
+        out.push_str(&format!("{} ep {} {} {} {:016x} {:016x} {:?}\n", kind.name(), r.episode, r.length, r.steps, r.total_reward.to_bits(), r.epsilon.to_bits(), r.end));
+    }
+    for e in learner.evaluations() {
+        out.push_str(&format!("{} eval {} {} {:016x} {:016x}\n", kind.name(), e.episode, e.steps_trained, e.length.mean.to_bits(), e.steps.mean.to_bits()));
+    }
+}
+
+fn run(map: MapConfig, racers: &str, episodes: usize, dqn_steps: usize, ticks: usize, out: &mut String) {
     let racers = serde_json::from_str(racers).expect("racers");
     let config = SnakeLabConfig { map: map.clone(), racers, seed: 5, eval_every: 50, eval_games: 20, ..SnakeLabConfig::default() };
     let mut lab = SnakeLab::new(config).expect("lab");
-    lab.train_episodes(episodes).expect("train");
-    for r in lab.history().since(0) {
-        out.push_str(&format!("ep {} {} {} {:016x} {:?}\n", r.episode, r.length, r.steps, r.total_reward.to_bits(), r.end));
-    }
-    for e in lab.evaluations() {
-        out.push_str(&format!("eval {} {} {:016x} {:016x}\n", e.episode, e.steps_trained, e.length.mean.to_bits(), e.steps.mean.to_bits()));
-    }
+    lab.learner_mut(LearnerKind::TabularQ).expect("tabular").train_episodes(episodes).expect("train");
+    learner_lines(&lab, LearnerKind::TabularQ, out);
     out.push_str(&format!("table {:016x}\n", table_hash(&lab.table().values)));
+    lab.learner_mut(LearnerKind::Dqn).expect("dqn").train(dqn_steps).expect("train dqn");
+    learner_lines(&lab, LearnerKind::Dqn, out);
+    // The exported network, shortest round-trip decimals of every f32: equal text, equal bits.
+    let net = lab.learner(LearnerKind::Dqn).expect("dqn").export_json();
+    out.push_str(&format!("net {} {:016x}\n", net.len(), fnv(net.as_bytes())));
     lab.race_step(ticks).expect("race");
+    for kind in [LearnerKind::TabularQ, LearnerKind::Dqn] {
+        let q = lab.q_view(kind).expect("q view").expect("races");
+        out.push_str(&format!("{} q {} {:016x} {:016x} {:016x}\n", kind.name(), q.state, q.values[0].to_bits(), q.values[1].to_bits(), q.values[2].to_bits()));
+    }
     let layout: Vec<String> = lab.boards_layout().iter().map(|v| v.to_string()).collect();
     out.push_str(&format!("race rounds {} seed {}\nboards {}\n", lab.rounds(), lab.race_seed(), layout.join(",")));
     for s in lab.race_standings() {
@@ -44,9 +60,9 @@ fn run(map: MapConfig, racers: &str, episodes: usize, ticks: usize, out: &mut St
 #[cfg_attr(not(target_arch = "wasm32"), test)]
 fn snake_games_match_golden() {
     let mut out = String::new();
-    let all = r#"["tabular-q", "hamiltonian", "flood-fill", "bfs", "a-star", "dfs", "wall-follower", "random"]"#;
-    run(MapConfig::Board(SnakeConfig::square(8)), all, 150, 400, &mut out);
-    let endless = r#"["tabular-q", "flood-fill", "a-star", "wall-follower", "random"]"#;
-    run(MapConfig::Endless(EndlessConfig::default()), endless, 100, 200, &mut out);
+    let all = r#"["tabular-q", "dqn", "hamiltonian", "flood-fill", "bfs", "a-star", "dfs", "wall-follower", "random"]"#;
+    run(MapConfig::Board(SnakeConfig::square(8)), all, 150, 2000, 400, &mut out);
+    let endless = r#"["tabular-q", "dqn", "flood-fill", "a-star", "wall-follower", "random"]"#;
+    run(MapConfig::Endless(EndlessConfig::default()), endless, 100, 1500, 200, &mut out);
     super::golden::check("snake_game_seed5.txt", include_str!("../fixtures/snake_game_seed5.txt"), &out);
 }

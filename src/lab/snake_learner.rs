@@ -1,0 +1,391 @@
+//! The Snake lab's learners behind one interface: tabular Q-learning on the 11-bit state and DQN
+//! on float features (the 11 bits, or the whole board), each training on its own arena with its
+//! episode history and greedy evaluations.
+
+use serde::{Deserialize, Serialize};
+
+use crate::agent::dqn::{Dqn, DqnConfig};
+use crate::agent::q_table::{EpsilonSchedule, QLearning, QLearningConfig, QTable};
+use crate::agent::{Agent, Mode, Runner, Transition};
+use crate::env::Env;
+use crate::env::snake_arena::{Arena, End, Featured, Features, MapConfig};
+use crate::env::snake_game::{Game, STATE_COUNT, state_bits};
+use crate::error::Result;
+use crate::lab::History;
+use crate::lab::snake_leaderboard::Spread;
+use crate::nn::mlp::MlpData;
+use crate::nn::{QNet, Tape};
+use crate::planner::snake::SnakePolicy;
+use crate::policy::{self, Expect};
+
+/// Seeds of the evaluation games: apart from training and race seeds.
+pub const EVAL_SEED: u64 = 1_000_000;
+
+/// The task name saved tables carry (the same table drives both maps).
+pub const TABLE_TASK: &str = "snake/state-bits";
+
+/// The tabular learner's defaults, tuned on 10×10 (see BENCHMARKS.md): α 0.3, γ 0.9, ε from 1
+/// decaying by 0.995 per episode.
+pub fn snake_learning() -> QLearningConfig {
+    QLearningConfig { learning_rate: 0.3, discount: 0.9, epsilon: EpsilonSchedule { start: 1.0, decay: 0.995, min: 0.0 }, initial_value: 0.0 }
+}
+
+/// DQN's defaults for Snake (CleanRL's otherwise): (64, 64) ReLU, Adam 1e-3, γ 0.9, batch 64,
+/// 50,000 replay, training every step from step 1,000, target copy every 500 steps, ε from 1 to
+/// 0.01 over the first 30,000 steps.
+pub fn snake_dqn() -> DqnConfig {
+    DqnConfig {
+        hidden: vec![64, 64],
+        learning_rate: 1e-3,
+        buffer_size: 50_000,
+        gamma: 0.9,
+        target_network_frequency: 500,
+        batch_size: 64,
+        start_e: 1.0,
+        end_e: 0.01,
+        exploration_fraction: 0.3,
+        total_timesteps: 100_000,
+        learning_starts: 1_000,
+        train_frequency: 1,
+        ..DqnConfig::default()
+    }
+}
+
+/// One finished training episode.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EpisodeRecord {
+    /// 1-based.
+    pub episode: usize,
+    /// Final body length.
+    pub length: usize,
+    pub steps: usize,
+    pub total_reward: f64,
+    /// ε the episode started with.
+    pub epsilon: f64,
+    pub end: End,
+}
+
+/// A greedy evaluation (the learning curve without exploration).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Evaluation {
+    /// Training episodes done when it ran.
+    pub episode: usize,
+    /// Training steps done when it ran.
+    pub steps_trained: u64,
+    pub length: Spread,
+    pub steps: Spread,
+}
+
+/// What one training call did.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct TrainAdvance {
+    pub steps: usize,
+    pub episodes_finished: usize,
+    pub evaluations: usize,
+}
+
+/// What the lab needs of a learner besides [`Agent`].
+pub trait SnakeAgent: Agent<Action = usize> {
+    fn epsilon(&self) -> f64;
+    /// Q(state, straight / left / right) for `game` as this learner observes it.
+    fn q_values(&mut self, game: &Game) -> Result<[f64; 3]>;
+    /// A frozen copy acting greedily (first best action on ties).
+    fn greedy_policy(&self) -> Box<dyn SnakePolicy>;
+    fn export_json(&self) -> String;
+    /// Refuses a file for another task or shape, keeping what it has.
+    fn import_json(&mut self, json: &str) -> Result<()>;
+}
+
+/// A Q-table acting greedily (first best action on ties) on the 11-bit state.
+#[derive(Clone, Debug)]
+pub struct GreedyTable(pub QTable);
+
+impl SnakePolicy for GreedyTable {
+    fn act(&mut self, game: &Game) -> Result<usize> {
+        Ok(self.0.argmax(state_bits(game)))
+    }
+}
+
+impl SnakeAgent for QLearning {
+    fn epsilon(&self) -> f64 {
+        QLearning::epsilon(self)
+    }
+
+    fn q_values(&mut self, game: &Game) -> Result<[f64; 3]> {
+        let row = self.table().row(state_bits(game));
+        Ok([row[0], row[1], row[2]])
+    }
+
+    fn greedy_policy(&self) -> Box<dyn SnakePolicy> {
+        Box::new(GreedyTable(self.table().clone()))
+    }
+
+    fn export_json(&self) -> String {
+        policy::to_json(TABLE_TASK, "q-table", &[STATE_COUNT, 3], self.table())
+    }
+
+    fn import_json(&mut self, json: &str) -> Result<()> {
+        let table: QTable = policy::from_json(json, &Expect { task: TABLE_TASK, kind: "q-table", shape: &[STATE_COUNT, 3] })?;
+        self.set_table(table)
+    }
+}
+
+/// A Q-network acting greedily on `features`.
+#[derive(Clone, Debug)]
+pub struct GreedyNet {
+    pub net: QNet,
+    pub features: Features,
+    tape: Tape,
+}
+
+impl GreedyNet {
+    pub fn new(net: QNet, features: Features) -> Self {
+        GreedyNet { net, features, tape: Tape::default() }
+    }
+}
+
+impl SnakePolicy for GreedyNet {
+    fn act(&mut self, game: &Game) -> Result<usize> {
+        Ok(self.net.greedy(&self.features.encode(game), &mut self.tape))
+    }
+}
+
+/// DQN observing [`Features`] of the view.
+#[derive(Clone, Debug)]
+pub struct SnakeDqn {
+    pub dqn: Dqn,
+    pub features: Features,
+}
+
+impl SnakeDqn {
+    fn task(&self) -> String {
+        format!("snake/{}", self.features.name())
+    }
+}
+
+impl Agent for SnakeDqn {
+    type Obs = Vec<f32>;
+    type Action = usize;
+
+    fn act(&mut self, obs: &Vec<f32>, explore: bool) -> Result<usize> {
+        self.dqn.act(obs, explore)
+    }
+
+    fn observe(&mut self, t: &Transition<'_, Vec<f32>, usize>) -> Result<()> {
+        self.dqn.observe(t)
+    }
+
+    fn end_episode(&mut self) {
+        self.dqn.end_episode()
+    }
+}
+
+impl SnakeAgent for SnakeDqn {
+    fn epsilon(&self) -> f64 {
+        self.dqn.epsilon()
+    }
+
+    fn q_values(&mut self, game: &Game) -> Result<[f64; 3]> {
+        let q = self.dqn.q_values(&self.features.encode(game))?;
+        Ok([q[0] as f64, q[1] as f64, q[2] as f64])
+    }
+
+    fn greedy_policy(&self) -> Box<dyn SnakePolicy> {
+        Box::new(GreedyNet::new(self.dqn.q_net().clone(), self.features))
+    }
+
+    fn export_json(&self) -> String {
+        let net = self.dqn.q_net().net();
+        policy::to_json(&self.task(), "dqn-qnet", net.sizes(), &net.to_data())
+    }
+
+    fn import_json(&mut self, json: &str) -> Result<()> {
+        let shape = self.dqn.q_net().net().sizes().to_vec();
+        let data: MlpData = policy::from_json(json, &Expect { task: &self.task(), kind: "dqn-qnet", shape: &shape })?;
+        self.dqn.set_q_net(&data)
+    }
+}
+
+/// Environments that are an arena underneath, so records can read length and ending.
+pub trait ArenaEnv: Env<Action = usize> {
+    fn arena(&self) -> &Arena;
+}
+
+impl ArenaEnv for Arena {
+    fn arena(&self) -> &Arena {
+        self
+    }
+}
+
+impl ArenaEnv for Featured {
+    fn arena(&self) -> &Arena {
+        &self.arena
+    }
+}
+
+/// A learner, its training arena, its history and its evaluations.
+pub struct Learner<A: SnakeAgent, E: ArenaEnv<Obs = A::Obs>> {
+    pub agent: A,
+    env: E,
+    runner: Runner<E::Obs>,
+    map: MapConfig,
+    eval_every: usize,
+    eval_games: usize,
+    steps_trained: u64,
+    history: History<EpisodeRecord>,
+    evaluations: Vec<Evaluation>,
+}
+
+pub type TabularLearner = Learner<QLearning, Arena>;
+pub type DqnLearner = Learner<SnakeDqn, Featured>;
+
+impl TabularLearner {
+    pub fn tabular(map: &MapConfig, config: QLearningConfig, seed: u64, eval_every: usize, eval_games: usize) -> Result<Self> {
+        let agent = QLearning::new(STATE_COUNT, 3, config, seed)?;
+        Learner::new(agent, Arena::new(map, seed)?, map, eval_every, eval_games)
+    }
+}
+
+impl DqnLearner {
+    pub fn dqn(map: &MapConfig, config: DqnConfig, features: Features, seed: u64, eval_every: usize, eval_games: usize) -> Result<Self> {
+        let env = Featured { arena: Arena::new(map, seed)?, features };
+        let dqn = Dqn::new(&env.observation_space(), &env.action_space(), config, seed)?;
+        Learner::new(SnakeDqn { dqn, features }, env, map, eval_every, eval_games)
+    }
+}
+
+/// A learner of either kind, as the lab drives it.
+pub trait LearnerOps {
+    /// Up to `steps` training steps (episodes run on across calls), with a greedy evaluation
+    /// every `eval_every` finished episodes.
+    fn train(&mut self, steps: usize) -> Result<TrainAdvance>;
+    /// Trains until `episodes` more episodes have finished.
+    fn train_episodes(&mut self, episodes: usize) -> Result<TrainAdvance>;
+    /// Plays `eval_games` greedy games on the evaluation seeds and records their spread.
+    fn evaluate(&mut self) -> Result<&Evaluation>;
+    fn history(&self) -> &History<EpisodeRecord>;
+    fn evaluations(&self) -> &[Evaluation];
+    fn steps_trained(&self) -> u64;
+    /// What the leaderboard says of its training.
+    fn budget_note(&self) -> String;
+    fn epsilon(&self) -> f64;
+    fn q_values(&mut self, game: &Game) -> Result<[f64; 3]>;
+    fn greedy_policy(&self) -> Box<dyn SnakePolicy>;
+    fn export_json(&self) -> String;
+    fn import_json(&mut self, json: &str) -> Result<()>;
+}
+
+impl<A: SnakeAgent, E: ArenaEnv<Obs = A::Obs>> Learner<A, E>
+where
+    E::Obs: Clone,
+{
+    fn new(agent: A, env: E, map: &MapConfig, eval_every: usize, eval_games: usize) -> Result<Self> {
+        Ok(Learner {
+            agent,
+            env,
+            runner: Runner::default(),
+            map: map.clone(),
+            eval_every,
+            eval_games: eval_games.max(1),
+            steps_trained: 0,
+            history: History::default(),
+            evaluations: Vec::new(),
+        })
+    }
+
+    fn train_until(&mut self, steps: usize, episodes: usize) -> Result<TrainAdvance> {
+        let mut done = TrainAdvance::default();
+        let mut epsilon = self.agent.epsilon();
+        while done.steps < steps && done.episodes_finished < episodes {
+            if !self.runner.in_episode() {
+                epsilon = self.agent.epsilon();
+            }
+            let ended = self.runner.step(&mut self.env, &mut self.agent, Mode::Train, None)?;
+            self.steps_trained += 1;
+            done.steps += 1;
+            if let Some(stats) = ended {
+                let arena = self.env.arena();
+                let end = arena.end(stats.truncated).unwrap_or(End::Starved);
+                self.history.push(EpisodeRecord {
+                    episode: self.history.total() + 1,
+                    length: arena.length(),
+                    steps: stats.steps,
+                    total_reward: stats.total_reward,
+                    epsilon,
+                    end,
+                });
+                done.episodes_finished += 1;
+                if self.eval_every > 0 && self.history.total() % self.eval_every == 0 {
+                    self.evaluate()?;
+                    done.evaluations += 1;
+                }
+            }
+        }
+        Ok(done)
+    }
+}
+
+impl<A: SnakeAgent, E: ArenaEnv<Obs = A::Obs>> LearnerOps for Learner<A, E>
+where
+    E::Obs: Clone,
+{
+    fn train(&mut self, steps: usize) -> Result<TrainAdvance> {
+        self.train_until(steps, usize::MAX)
+    }
+
+    fn train_episodes(&mut self, episodes: usize) -> Result<TrainAdvance> {
+        self.train_until(usize::MAX, episodes)
+    }
+
+    fn evaluate(&mut self) -> Result<&Evaluation> {
+        let mut arena = Arena::new(&self.map, EVAL_SEED)?;
+        let mut policy = self.agent.greedy_policy();
+        let mut results = Vec::with_capacity(self.eval_games);
+        for g in 0..self.eval_games {
+            results.push(arena.play(policy.as_mut(), EVAL_SEED + g as u64)?);
+        }
+        self.evaluations.push(Evaluation {
+            episode: self.history.total(),
+            steps_trained: self.steps_trained,
+            length: Spread::of(results.iter().map(|r| r.length as f64)),
+            steps: Spread::of(results.iter().map(|r| r.steps as f64)),
+        });
+        Ok(&self.evaluations[self.evaluations.len() - 1])
+    }
+
+    fn history(&self) -> &History<EpisodeRecord> {
+        &self.history
+    }
+
+    fn evaluations(&self) -> &[Evaluation] {
+        &self.evaluations
+    }
+
+    fn steps_trained(&self) -> u64 {
+        self.steps_trained
+    }
+
+    fn budget_note(&self) -> String {
+        format!("{} training episodes, {} steps", self.history.total(), self.steps_trained)
+    }
+
+    fn epsilon(&self) -> f64 {
+        self.agent.epsilon()
+    }
+
+    fn q_values(&mut self, game: &Game) -> Result<[f64; 3]> {
+        self.agent.q_values(game)
+    }
+
+    fn greedy_policy(&self) -> Box<dyn SnakePolicy> {
+        self.agent.greedy_policy()
+    }
+
+    fn export_json(&self) -> String {
+        self.agent.export_json()
+    }
+
+    fn import_json(&mut self, json: &str) -> Result<()> {
+        self.agent.import_json(json)
+    }
+}
