@@ -1,5 +1,5 @@
 // The bench_snake_game workloads through the wasm package under node: game steps/s, planner
-// decisions/s, tabular training steps/s, and the time until the greedy tabular agent's mean
+// decisions/s, tabular and DQN training steps/s, and the time until the greedy tabular agent's mean
 // length reaches 20 on 10×10 (evaluations included).
 // node bench/snake_game.mjs   (after scripts/build-pkg.sh)
 import { SnakeLab } from '../pkg/node.js';
@@ -47,6 +47,19 @@ for (let seed = 0; seed < 5; seed++) {
   l.free();
 }
 emit('snake tabular-q training steps/s (10x10)', median(rates));
+
+for (const features of ['state-features', 'grid']) {
+  const dqnRates = [];
+  for (let seed = 0; seed < 3; seed++) {
+    const l = new SnakeLab({ map: { board: { rows: 8, cols: 8 } }, racers: ['dqn'], seed, eval_every: 0, dqn_features: features });
+    l.train(1000, 'dqn');
+    const t0 = performance.now();
+    for (let done = 0; done < 10000; done += 1000) l.train(1000, 'dqn');
+    dqnRates.push(10000 / ((performance.now() - t0) / 1000));
+    l.free();
+  }
+  emit(`snake dqn (${features}) training steps/s (8x8)`, median(dqnRates));
+}
 
 const ms = [];
 const episodes = [];

@@ -4,6 +4,8 @@
 //!   step; resets included);
 //! - planner decisions/s: a race of one planner on 8×8 (decision and step, as the page runs it);
 //! - tabular Q-learning training steps/s on 10×10 with the lab's defaults;
+//! - DQN training steps/s on 8×8 with the lab's defaults (a gradient step on a batch of 64
+//!   every step after the first 1,000), on the 11 state features and on the grid;
 //! - milliseconds (and training episodes) until the greedy tabular agent's mean length over the
 //!   lab's 100 evaluation games, run every 100 training episodes, first reaches 20 on 10×10;
 //!   evaluation time included; median over seeds 0–4.
@@ -12,7 +14,7 @@
 
 use std::time::Instant;
 
-use snakelab::env::snake_arena::MapConfig;
+use snakelab::env::snake_arena::{Features, MapConfig};
 use snakelab::env::snake_game::SnakeConfig;
 use snakelab::lab::snake_game::{AgentKind, LearnerKind, SnakeLab, SnakeLabConfig};
 
@@ -58,6 +60,20 @@ fn main() -> Result<(), snakelab::Error> {
         rates.push(2_000_000.0 / t0.elapsed().as_secs_f64());
     }
     emit("snake tabular-q training steps/s (10x10)", median(rates));
+    for features in [Features::StateFeatures, Features::Grid] {
+        let mut rates = Vec::new();
+        for seed in 0..3 {
+            let racers = vec![AgentKind::Learner(LearnerKind::Dqn)];
+            let config = SnakeLabConfig { map: MapConfig::Board(SnakeConfig::square(8)), racers, seed, eval_every: 0, dqn_features: features, ..SnakeLabConfig::default() };
+            let mut lab = SnakeLab::new(config)?;
+            let dqn = lab.learner_mut(LearnerKind::Dqn)?;
+            dqn.train(1_000)?;
+            let t0 = Instant::now();
+            dqn.train(10_000)?;
+            rates.push(10_000.0 / t0.elapsed().as_secs_f64());
+        }
+        emit(&format!("snake dqn ({}) training steps/s (8x8)", features.name()), median(rates));
+    }
     let (mut secs, mut episodes) = (Vec::new(), Vec::new());
     for seed in 0..5 {
         let mut lab = lab(10, "tabular-q", seed, 100)?;
