@@ -197,3 +197,16 @@ fn bad_endless_configs_are_refused() {
         assert!(EndlessEnv::new(config.clone(), 0).is_err(), "{config:?}");
     }
 }
+
+#[test]
+fn the_total_step_limit_ends_even_a_good_game() {
+    use snakelab::env::snake_arena::{Arena, End, MapConfig};
+    let config = EndlessConfig { obstacle_density: 0.0, max_steps: 40, ..EndlessConfig::default() };
+    let mut arena = Arena::new(&MapConfig::Endless(config.clone()), 0).unwrap();
+    let mut planner = PlannerKind::AStar.build(&snakelab::env::snake_game::SnakeConfig::square(config.side()), 0).unwrap();
+    for seed in 0..5 {
+        let result = arena.play(planner.as_mut(), seed).unwrap();
+        assert_eq!((result.steps, result.end), (40, End::TimeUp), "seed {seed}: an open map and A* last until the limit");
+        assert!(result.length > 2, "and charge on the way");
+    }
+}

@@ -65,7 +65,7 @@ fn board_layout_matches_the_game() {
         assert_eq!((header[0], header[1]), (6, 9));
         let length = header[2] as usize;
         assert!(header[3] < 4, "heading code");
-        assert!(header[4] <= 5, "end code");
+        assert!(header[4] <= 6, "end code");
         assert_eq!(cells.len(), 54);
         assert_eq!(cells.iter().filter(|&&v| v == 3).count(), 1, "one head");
         let mut body: Vec<u16> = cells.iter().copied().filter(|&v| v >= 3).collect();

@@ -4,8 +4,8 @@
 //!
 //! Board layout ([`Arena::write_layout`]), `u16`s, for renderers:
 //! - header, [`LAYOUT_HEADER`] = 8 values: `rows, cols, length, heading (0 up, 1 right, 2 down,
-//!   3 left), end (see [`End::code`]), steps % 65536, steps / 65536, steps since food (capped at
-//!   65535)`;
+//!   3 left), end (0 playing, 1 full board, 2 wall, 3 obstacle, 4 body, 5 starved, 6 out of time;
+//!   see [`End::code`]), steps % 65536, steps / 65536, steps since food (capped at 65535)`;
 //! - then `rows × cols` cells, row-major: 0 empty, 1 food (the charger in the endless map,
 //!   projected onto the window's edge when it is beyond), 2 obstacle, `3 + i` the i-th body cell
 //!   from the head (3 is the head, `3 + length − 1` the tail).
@@ -73,11 +73,13 @@ pub enum End {
     Died(Death),
     /// Went too long without food (truncated).
     Starved,
+    /// Reached the endless map's total step limit (truncated).
+    TimeUp,
 }
 
 impl End {
     /// In the board layout: 0 still playing, 1 won, 2 hit a wall, 3 hit an obstacle, 4 hit the
-    /// body, 5 starved.
+    /// body, 5 starved, 6 out of time.
     pub fn code(end: Option<End>) -> u16 {
         match end {
             None => 0,
@@ -86,6 +88,7 @@ impl End {
             Some(End::Died(Death::Obstacle)) => 3,
             Some(End::Died(Death::Body)) => 4,
             Some(End::Starved) => 5,
+            Some(End::TimeUp) => 6,
         }
     }
 }
@@ -151,7 +154,11 @@ impl Arena {
             },
             Arena::Endless(env) => env.death(),
         };
-        death.map(End::Died).or(truncated.then_some(End::Starved))
+        let cut = match self {
+            Arena::Endless(env) if env.steps_since_charge() < env.config().max_steps_per_charge => End::TimeUp,
+            _ => End::Starved,
+        };
+        death.map(End::Died).or(truncated.then_some(cut))
     }
 
     /// `u16`s one board takes in the layout.

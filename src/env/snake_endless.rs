@@ -8,7 +8,7 @@
 //! new edge cells in row-major order. A cell, once generated, keeps its state, so coming back
 //! shows the same map. Death on an obstacle or on the body (same rule as [`super::snake_game`]:
 //! the tail does not move out of the way first); going `max_steps_per_charge` steps without
-//! charging truncates.
+//! charging, or `max_steps` steps in all, truncates.
 //!
 //! Agents see the world through [`EndlessEnv::view`], the window as an ordinary [`Game`] with
 //! the head in the middle, so the planners and the 11-bit state work unchanged: obstacles and
@@ -44,6 +44,9 @@ pub struct EndlessConfig {
     pub initial_length: usize,
     /// Steps without charging before the episode is truncated. Default 200.
     pub max_steps_per_charge: usize,
+    /// Steps in all before the episode is truncated, so that a snake that never fails still
+    /// finishes its game. Default 5000 (chuyangliu/snake's benchmark limit).
+    pub max_steps: usize,
     /// `food` is paid for reaching a charger. Default [`SnakeRewards::default`].
     pub rewards: SnakeRewards,
 }
@@ -57,6 +60,7 @@ impl Default for EndlessConfig {
             charger_max_distance: 14,
             initial_length: 2,
             max_steps_per_charge: 200,
+            max_steps: 5000,
             rewards: SnakeRewards::default(),
         }
     }
@@ -79,6 +83,9 @@ impl EndlessConfig {
         }
         if self.max_steps_per_charge == 0 {
             return Err(Error::config("max_steps_per_charge", "must be at least 1"));
+        }
+        if self.max_steps == 0 {
+            return Err(Error::config("max_steps", "must be at least 1"));
         }
         for (field, v) in [("rewards.food", self.rewards.food), ("rewards.death", self.rewards.death), ("rewards.step", self.rewards.step)] {
             check_range(field, v, -1e6, 1e6)?;
@@ -371,7 +378,7 @@ impl Env for EndlessEnv {
             rewards.step
         };
         self.reveal_edge(self.heading);
-        let truncated = self.steps_since_charge >= self.config.max_steps_per_charge;
+        let truncated = self.steps_since_charge >= self.config.max_steps_per_charge || self.steps >= self.config.max_steps;
         self.done = truncated;
         Ok(Step { obs: state_bits(&self.view()), reward, terminated: false, truncated })
     }

@@ -138,8 +138,8 @@ impl SnakeLabConfig {
         if self.racers.is_empty() || self.racers.len() > 16 {
             return Err(Error::config("racers", format!("need 1 to 16 racers, got {}", self.racers.len())));
         }
-        if self.eval_every > 0 && self.eval_games == 0 {
-            return Err(Error::config("eval_games", "must be at least 1 when eval_every is set"));
+        if self.eval_every > 0 && !(1..=10_000).contains(&self.eval_games) {
+            return Err(Error::config("eval_games", format!("must be in 1..=10000 when eval_every is set, got {}", self.eval_games)));
         }
         Ok(())
     }

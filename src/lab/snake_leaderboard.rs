@@ -30,8 +30,8 @@ impl Default for LeaderboardConfig {
 impl LeaderboardConfig {
     pub fn validate(&self) -> Result<()> {
         self.map.validate()?;
-        if self.games == 0 {
-            return Err(Error::config("games", "must be at least 1"));
+        if !(1..=1_000_000).contains(&self.games) {
+            return Err(Error::config("games", format!("must be in 1..=1000000, got {}", self.games)));
         }
         Ok(())
     }
@@ -74,6 +74,8 @@ pub struct Standing {
     pub died_obstacle: usize,
     pub died_body: usize,
     pub starved: usize,
+    /// Hit the endless map's total step limit.
+    pub time_up: usize,
 }
 
 impl Standing {
@@ -90,6 +92,7 @@ impl Standing {
             died_obstacle: count(End::Died(Death::Obstacle)),
             died_body: count(End::Died(Death::Body)),
             starved: count(End::Starved),
+            time_up: count(End::TimeUp),
         }
     }
 
@@ -184,11 +187,11 @@ pub fn markdown(rows: &[Standing], config: &LeaderboardConfig) -> String {
         config.seed,
         config.seed.wrapping_add(config.games as u64),
     );
-    out.push_str("| agent | mean length | std | min | max | mean steps | std | min | max | full board | wall | body | starved | notes |\n");
-    out.push_str("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n");
+    out.push_str("| agent | mean length | std | min | max | mean steps | std | min | max | full board | wall or rock | body | starved | time up | notes |\n");
+    out.push_str("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n");
     for r in rows {
         out.push_str(&format!(
-            "| {} | {:.2} | {:.2} | {} | {} | {:.2} | {:.2} | {} | {} | {} | {} | {} | {} | {} |\n",
+            "| {} | {:.2} | {:.2} | {} | {} | {:.2} | {:.2} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
             r.name,
             r.length.mean,
             r.length.std,
@@ -202,6 +205,7 @@ pub fn markdown(rows: &[Standing], config: &LeaderboardConfig) -> String {
             r.died_wall + r.died_obstacle,
             r.died_body,
             r.starved,
+            r.time_up,
             r.note
         ));
     }

@@ -2,7 +2,7 @@
 //!
 //! `boards()` (Uint16Array): every race board back to back, in racer order, each
 //! `8 + rows·cols` values: `rows, cols, length, heading (0 up, 1 right, 2 down, 3 left), end (0
-//! playing, 1 full board, 2 wall, 3 obstacle, 4 body, 5 starved), steps % 65536, steps / 65536,
+//! playing, 1 full board, 2 wall, 3 obstacle, 4 body, 5 starved, 6 out of time), steps % 65536, steps / 65536,
 //! steps since food`, then the cells row-major: 0 empty, 1 food (the charger, in the endless
 //! map's window), 2 obstacle, `3 + i` the i-th body cell from the head.
 
