@@ -7,9 +7,11 @@ pub mod error;
 pub mod export;
 pub mod lab;
 pub mod nn;
+pub mod physics;
 pub mod planner;
 pub mod policy;
 pub mod rng;
+pub mod sensors;
 pub mod space;
 
 #[cfg(target_arch = "wasm32")]

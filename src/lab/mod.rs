@@ -3,6 +3,7 @@
 
 pub mod bench;
 pub mod deep;
+pub mod light_snake;
 pub mod maze;
 pub mod snake_game;
 pub mod snake_leaderboard;

@@ -5,4 +5,5 @@
 
 mod golden;
 mod maze;
+mod light_snake;
 mod snake_game;
