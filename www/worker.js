@@ -11,6 +11,7 @@ import * as wasm from '../pkg/snakelab.js';
 const adapters = {
   maze: () => import('./tasks/maze.worker.js'),
   'light-snake': () => import('./tasks/light-snake.worker.js'),
+  'snake-game': () => import('./tasks/snake-game.worker.js'),
 };
 
 const ready = init();

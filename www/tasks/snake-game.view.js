@@ -1,0 +1,502 @@
+// Page side of the Snake game (seed 003): the race (one board per agent, all on the same seed,
+// at its own speed), the learners' curves, the tabular agent's Q-values in its race board's
+// current state, the leaderboard (played in the worker in chunks, with progress), settings and
+// export/import of the tabular table. It only draws what the worker sends.
+//
+// Two clocks: the element's Train/Pause/Step/speed train the learners; the race has its own
+// play/pause and speed (ticks per second; one tick = one move on every live board).
+import { LiveChart } from '../chart.js';
+import { download, el, heat } from './ui.js';
+
+const AGENTS = [
+  ['tabular-q', 'tabular Q-learning', 'learns'],
+  ['dqn', 'DQN', 'learns'],
+  ['hamiltonian', 'Hamiltonian cycle + shortcuts', 'plans'],
+  ['flood-fill', 'flood-fill safety (A*, else follow the tail)', 'plans'],
+  ['bfs', 'greedy BFS', 'plans'],
+  ['a-star', 'greedy A*', 'plans'],
+  ['dfs', 'DFS', 'plans'],
+  ['wall-follower', 'wall follower', 'plans'],
+  ['random', 'random (safe moves)', 'plans'],
+];
+const DEFAULT_AGENTS = ['tabular-q', 'hamiltonian', 'flood-fill', 'a-star'];
+const LEARNER_TITLES = { 'tabular-q': 'Tabular Q (11-bit state)', dqn: 'DQN' };
+const ENDS = ['alive', 'won — board full', 'dead: wall', 'dead: obstacle', 'dead: own body', 'starved', 'out of time'];
+const RACE_SPEEDS = [['2 ticks/s', 2], ['5 ticks/s', 5], ['10 ticks/s', 10], ['30 ticks/s', 30], ['100 ticks/s', 100], ['1k ticks/s', 1000]];
+const HEADER = 8;
+const HISTORY_FIELDS = 6;
+const EVAL_FIELDS = 7;
+const HEADING_ARROWS = ['↑', '→', '↓', '←'];
+const DIRS = [[0, -1], [1, 0], [0, 1], [-1, 0]]; // dx, dy per heading
+
+const fmt = (v, d = 1) => (Number.isFinite(v) ? v.toFixed(d) : '–');
+const signed = (v) => `${v < 0 ? '−' : ''}${Math.abs(v).toFixed(2)}`;
+
+export class View {
+  static title = 'Snake game — Q-learning, DQN and path-finding planners racing (seed 003)';
+
+  // Training pace, in learner steps.
+  static clock = {
+    speeds: [['10 steps/s', 10], ['100 steps/s', 100], ['1k steps/s', 1000], ['10k steps/s', 10000], ['100k steps/s', 100000], ['as fast as it goes', Infinity]],
+    defaultSpeed: 10000,
+    stepSize: 1,
+  };
+
+  constructor(root, lab) {
+    this.lab = lab;
+    this.info = null;
+    this.frame = null;
+    this.raceRunning = false;
+    this.raceInFlight = false;
+    this.raceCredit = 0;
+    this.leaderboardRun = null;
+    this.ticks = 0;
+
+    const field = (label, name, value, extra = {}) =>
+      el('label', {}, label, el('input', { name, value: String(value), size: '6', ...extra }));
+    this.agentBoxes = AGENTS.map(([name, label, kind]) =>
+      el('label', { title: kind === 'learns' ? 'learns by trial and error (Train)' : 'a fixed planner' },
+        el('input', { type: 'checkbox', name: `agent-${name}`, value: name }), ` ${label}`));
+    this.form = el('form', { class: 'settings', onsubmit: (e) => { e.preventDefault(); lab.reset(); } },
+      el('fieldset', {}, el('legend', {}, 'Board and race'),
+        field('board side', 'side', 10, { type: 'number', min: '4', max: '32', title: 'Hamiltonian needs an even side' }),
+        field('seed', 'seed', 0, { type: 'number', min: '0' }),
+        field('steps per food (blank: 4 × cells)', 'max_steps_per_food', '', { type: 'number', min: '1' }),
+        el('div', { class: 'agents' }, el('span', {}, 'agents: '), ...this.agentBoxes)),
+      el('fieldset', {}, el('legend', {}, 'Tabular Q-learning'),
+        field('α', 'learning_rate', 0.3),
+        field('γ', 'discount', 0.9),
+        field('ε start', 'eps_start', 1),
+        field('ε decay / episode', 'eps_decay', 0.995),
+        field('ε min', 'eps_min', 0),
+        field('greedy evaluation every (episodes)', 'eval_every', 100, { type: 'number', min: '0' }),
+        field('games per evaluation', 'eval_games', 100, { type: 'number', min: '1' })),
+      el('fieldset', {}, el('legend', {}, 'DQN (when it races)'),
+        field('learning rate', 'dqn_lr', 0.001),
+        field('γ', 'dqn_gamma', 0.9),
+        field('batch', 'dqn_batch', 64, { type: 'number', min: '1' }),
+        field('hidden layers', 'dqn_hidden', '64,64'),
+        el('label', {}, 'observes ', el('select', { name: 'dqn_features' },
+          new Option('11 state features', 'state-features'), new Option('the full grid', 'grid')))),
+      el('button', { type: 'submit', class: 'primary' }, 'Apply (restarts everything)'));
+    this.setAgents(DEFAULT_AGENTS);
+
+    // The race.
+    this.raceButton = el('button', { type: 'button', class: 'primary', onclick: () => (this.raceRunning ? this.pauseRace() : this.playRace()) }, 'Pause race');
+    this.raceSpeed = el('select', { 'aria-label': 'race speed' });
+    RACE_SPEEDS.forEach(([label], i) => this.raceSpeed.add(new Option(label, String(i))));
+    this.raceSpeed.value = '2';
+    this.raceInfo = el('span', { class: 'race-info' });
+    this.boardsEl = el('div', { class: 'boards' });
+
+    // Learning.
+    this.chartsEl = el('div', { class: 'charts snake-charts' });
+    this.qEl = el('div', { class: 'qview' });
+    this.fileInput = el('input', { type: 'file', accept: '.json,application/json', hidden: '' });
+    this.fileInput.onchange = () => this.fileInput.files[0] && this.importFile(this.fileInput.files[0]);
+
+    // Leaderboard.
+    this.gamesInput = el('input', { type: 'number', name: 'games', min: '1', max: '100000', value: '1000', 'aria-label': 'games per agent' });
+    this.lbButton = el('button', { type: 'button', class: 'primary', onclick: () => this.runLeaderboard() }, 'Run leaderboard');
+    this.lbProgress = el('progress', { max: '1', value: '0' });
+    this.lbStatus = el('span', { class: 'lb-status' });
+    this.lbTable = el('table', { class: 'leaderboard' });
+    this.lbCopy = el('button', { type: 'button', hidden: '', onclick: () => navigator.clipboard?.writeText(this.lbMarkdown ?? '') }, 'Copy as markdown');
+
+    root.append(
+      el('h3', {}, 'Race ', el('small', {}, 'every agent plays the same seed at once; a new round (seed + 1) starts when all have ended')),
+      el('div', { class: 'row' }, this.raceButton, el('label', {}, 'race speed ', this.raceSpeed),
+        el('button', { type: 'button', onclick: () => this.restartRace() }, 'Restart round'), this.raceInfo),
+      this.boardsEl,
+      el('div', { class: 'columns' },
+        el('div', { class: 'col learn-col' },
+          el('h3', {}, 'Learning ', el('small', {}, 'Train / Pause / Step above train the learners; their race boards play the greedy policy')),
+          this.chartsEl),
+        el('div', { class: 'col q-col' },
+          el('h3', {}, 'Tabular Q-values now ', el('small', {}, 'in its race board\'s state; ★ greedy')),
+          this.qEl,
+          el('div', { class: 'row' },
+            el('button', { type: 'button', onclick: () => this.exportJson() }, 'Export table JSON'),
+            el('button', { type: 'button', onclick: () => this.fileInput.click() }, 'Import table JSON…'),
+            this.fileInput))),
+      el('h3', {}, 'Leaderboard ', el('small', {}, 'every agent on the same seeds; learners enter with a frozen copy of their current greedy policy')),
+      el('div', { class: 'row' }, el('label', {}, 'games per agent ', this.gamesInput), this.lbButton, this.lbProgress, this.lbStatus, this.lbCopy),
+      this.lbTable,
+      el('details', { class: 'settings-box' }, el('summary', {}, 'Settings'), this.form));
+    root.addEventListener('dragover', (e) => e.preventDefault());
+    root.addEventListener('drop', (e) => {
+      e.preventDefault();
+      const file = e.dataTransfer?.files?.[0];
+      if (file) this.importFile(file);
+    });
+  }
+
+  setAgents(names) {
+    for (const box of this.agentBoxes) {
+      const input = box.querySelector('input');
+      input.checked = names.includes(input.value);
+    }
+  }
+
+  // Embed attributes: board-size, seed, agents (comma list), race-speed (ticks/s), games,
+  // alpha, gamma, epsilon, epsilon-decay; speed and autoplay are the element's.
+  configFromAttributes(host) {
+    const f = this.form.elements;
+    const attr = (name) => host.getAttribute(name);
+    if (host.hasAttribute('board-size')) f.side.value = attr('board-size');
+    if (host.hasAttribute('seed')) f.seed.value = attr('seed');
+    if (host.hasAttribute('agents')) this.setAgents(attr('agents').split(',').map((s) => s.trim()).filter(Boolean));
+    if (host.hasAttribute('games')) this.gamesInput.value = attr('games');
+    const aliases = { alpha: 'learning_rate', gamma: 'discount', epsilon: 'eps_start', 'epsilon-decay': 'eps_decay' };
+    for (const [a, name] of Object.entries(aliases)) if (host.hasAttribute(a)) f[name].value = attr(a);
+    if (host.hasAttribute('race-speed')) {
+      const wanted = Number(attr('race-speed'));
+      const i = RACE_SPEEDS.findIndex(([, v]) => v >= wanted);
+      this.raceSpeed.value = String(i < 0 ? RACE_SPEEDS.length - 1 : i);
+    }
+    // The race plays from the start unless race-speed="0".
+    this.raceAutoplay = attr('race-speed') !== '0';
+    return this.config();
+  }
+
+  // The form as a SnakeLabConfig; non-numbers are passed through so Rust names the bad field.
+  config() {
+    const f = this.form.elements;
+    const num = (name) => (f[name].value.trim() === '' ? NaN : Number(f[name].value));
+    const side = num('side');
+    const racers = this.agentBoxes.map((b) => b.querySelector('input')).filter((i) => i.checked).map((i) => i.value);
+    const board = { rows: side, cols: side };
+    if (f.max_steps_per_food.value.trim() !== '') board.max_steps_per_food = num('max_steps_per_food');
+    const config = {
+      map: { board },
+      racers,
+      seed: num('seed'),
+      eval_every: num('eval_every'),
+      eval_games: num('eval_games'),
+      learning: {
+        learning_rate: num('learning_rate'),
+        discount: num('discount'),
+        epsilon: { start: num('eps_start'), decay: num('eps_decay'), min: num('eps_min') },
+      },
+    };
+    if (racers.includes('dqn')) {
+      config.dqn = {
+        learning_rate: num('dqn_lr'),
+        gamma: num('dqn_gamma'),
+        batch_size: num('dqn_batch'),
+        hidden: f.dqn_hidden.value.split(',').map((s) => Number(s.trim())),
+      };
+      config.dqn_features = f.dqn_features.value;
+    }
+    return config;
+  }
+
+  beforeReset() {
+    this.info = null;
+    this.lastEval = null;
+    this.leaderboardRun = null;
+    this.lbTable.replaceChildren();
+    this.lbProgress.value = 0;
+    this.lbStatus.textContent = '';
+    this.lbCopy.hidden = true;
+    this.lbButton.disabled = false;
+  }
+
+  onInfo(info) {
+    // Every command's reply carries the info too: rebuild only after an init.
+    const fresh = !this.info;
+    this.info = info;
+    if (!fresh) return;
+    this.buildBoards();
+    this.buildCharts();
+    if (this.raceAutoplay !== false && !this.raceStarted) {
+      this.raceStarted = true;
+      this.playRace();
+    }
+  }
+
+  buildBoards() {
+    this.boardViews = this.info.racers.map((name) => {
+      const canvas = el('canvas', { class: 'board', width: '200', height: '200' });
+      const title = el('span', { class: 'name' }, name);
+      const badge = el('span', { class: 'badge' });
+      const length = el('span', { class: 'length' });
+      const record = el('div', { class: 'record' });
+      const card = el('figure', { class: 'board-card' }, canvas,
+        el('figcaption', {}, el('div', { class: 'line' }, title, badge), el('div', { class: 'line' }, length), record));
+      this.boardsEl.append(card);
+      return { canvas, badge, length, record, card };
+    });
+    this.boardsEl.replaceChildren(...this.boardViews.map((b) => b.card));
+  }
+
+  buildCharts() {
+    this.chartsEl.replaceChildren();
+    this.charts = {};
+    for (const learner of this.info.learners) {
+      const box = el('div', {});
+      this.chartsEl.append(box);
+      this.charts[learner] = new LiveChart(box, {
+        title: `${LEARNER_TITLES[learner]}: final length per training game`,
+        series: ['training (ε-greedy)', 'greedy evaluation mean'],
+        width: 520,
+        height: 190,
+      });
+    }
+    this.stats = el('div', { class: 'stats' });
+    this.chartsEl.append(this.stats);
+    // For the end-to-end test and the status line.
+    this.lengthChart = this.charts['tabular-q'];
+  }
+
+  onFrame(frame) {
+    this.frame = frame;
+    if (!this.info) return;
+    for (const [learner, data] of Object.entries(frame.learners)) {
+      const chart = this.charts[learner];
+      if (!chart) continue;
+      const rows = [];
+      const h = data.history;
+      for (let i = 0; i < h.length; i += HISTORY_FIELDS) rows.push([h[i], h[i + 1], null]);
+      const e = data.evals;
+      // An evaluation runs after its episode: put it right after that episode's row.
+      for (let i = 0; i < e.length; i += EVAL_FIELDS) rows.push([e[i] - 0.5, null, e[i + 2]]);
+      rows.sort((a, b) => a[0] - b[0]);
+      chart.append(rows);
+      if (e.length) this.lastEval = { ...this.lastEval, [learner]: e.slice(e.length - EVAL_FIELDS) };
+    }
+    this.drawBoards();
+    this.drawQ();
+    this.updateStats();
+  }
+
+  boards() {
+    const b = this.frame.boards;
+    const out = [];
+    let at = 0;
+    while (at + HEADER <= b.length) {
+      const rows = b[at];
+      const cols = b[at + 1];
+      out.push({
+        rows, cols, length: b[at + 2], heading: b[at + 3], end: b[at + 4],
+        steps: b[at + 5] + b[at + 6] * 65536, hunger: b[at + 7],
+        cells: b.subarray(at + HEADER, at + HEADER + rows * cols),
+      });
+      at += HEADER + rows * cols;
+    }
+    return out;
+  }
+
+  drawBoards() {
+    const boards = this.boards();
+    const standings = Object.fromEntries((this.frame.standings ?? []).map((s) => [s.name, s]));
+    boards.forEach((board, i) => {
+      const view = this.boardViews[i];
+      if (!view) return;
+      this.drawBoard(view.canvas, board);
+      const end = ENDS[board.end] ?? `end ${board.end}`;
+      view.badge.textContent = end;
+      view.badge.className = `badge ${board.end === 0 ? 'alive' : board.end === 1 ? 'won' : 'dead'}`;
+      view.length.textContent = `length ${board.length} · ${board.steps} steps`;
+      const s = standings[this.info.racers[i]];
+      view.record.textContent = s && s.games ? `${s.games} round${s.games > 1 ? 's' : ''}: avg length ${fmt(s.length.mean)}, ${s.won} won` : 'no finished round yet';
+    });
+    this.raceInfo.textContent = `round seed ${this.frame.raceSeed} · ${boards.filter((b) => b.end === 0).length} of ${boards.length} still playing`;
+  }
+
+  drawBoard(canvas, { rows, cols, cells, heading, end, length }) {
+    const size = 200;
+    const s = Math.max(4, Math.floor(size / Math.max(rows, cols)));
+    if (canvas.width !== cols * s || canvas.height !== rows * s) {
+      canvas.width = cols * s;
+      canvas.height = rows * s;
+    }
+    const ctx = canvas.getContext('2d');
+    ctx.fillStyle = '#f7f8f3';
+    ctx.fillRect(0, 0, canvas.width, canvas.height);
+    ctx.strokeStyle = 'rgba(0,0,0,0.05)';
+    ctx.lineWidth = 1;
+    for (let r = 1; r < rows; r++) { ctx.beginPath(); ctx.moveTo(0, r * s + 0.5); ctx.lineTo(cols * s, r * s + 0.5); ctx.stroke(); }
+    for (let c = 1; c < cols; c++) { ctx.beginPath(); ctx.moveTo(c * s + 0.5, 0); ctx.lineTo(c * s + 0.5, rows * s); ctx.stroke(); }
+    const dead = end >= 2;
+    let head = null;
+    for (let r = 0; r < rows; r++) {
+      for (let c = 0; c < cols; c++) {
+        const v = cells[r * cols + c];
+        if (v === 0) continue;
+        if (v === 1) {
+          ctx.fillStyle = '#d9534f';
+          ctx.beginPath();
+          ctx.arc((c + 0.5) * s, (r + 0.5) * s, s * 0.36, 0, 2 * Math.PI);
+          ctx.fill();
+        } else if (v === 2) {
+          ctx.fillStyle = '#5b6068';
+          ctx.fillRect(c * s, r * s, s, s);
+        } else {
+          const i = v - 3;
+          const t = length > 1 ? i / (length - 1) : 0;
+          // Head dark, tail light; grey once dead.
+          ctx.fillStyle = dead ? `hsl(220, 5%, ${40 + 35 * t}%)` : `hsl(${140 - 20 * t}, 55%, ${28 + 40 * t}%)`;
+          const pad = i === 0 ? 0.5 : 1.5;
+          ctx.fillRect(c * s + pad, r * s + pad, s - 2 * pad, s - 2 * pad);
+          if (i === 0) head = [r, c];
+        }
+      }
+    }
+    if (head) {
+      // Eyes looking along the heading.
+      const [dx, dy] = DIRS[heading] ?? [0, -1];
+      const cx = (head[1] + 0.5) * s + dx * s * 0.15;
+      const cy = (head[0] + 0.5) * s + dy * s * 0.15;
+      ctx.fillStyle = '#fff';
+      for (const side of [-1, 1]) {
+        ctx.beginPath();
+        ctx.arc(cx - dy * side * s * 0.2, cy + dx * side * s * 0.2, Math.max(1.5, s * 0.1), 0, 2 * Math.PI);
+        ctx.fill();
+      }
+    }
+    if (end === 1) {
+      ctx.fillStyle = 'rgba(58, 155, 92, 0.15)';
+      ctx.fillRect(0, 0, canvas.width, canvas.height);
+    }
+  }
+
+  // The 11 bits decoded, and Q(s, ·) for straight / left / right.
+  drawQ() {
+    const q = this.frame.learners['tabular-q']?.q;
+    if (!q || q.length < 5) {
+      this.qEl.replaceChildren(el('p', { class: 'hint' }, 'The tabular agent is not racing: add it in Settings to see its Q-values.'));
+      return;
+    }
+    const [state, ...rest] = q;
+    const values = rest.slice(0, 3);
+    const greedy = rest[3];
+    const bit = (i) => (state >> i) & 1;
+    const danger = ['straight', 'left', 'right'].filter((_, i) => bit(i));
+    const heading = [0, 1, 2, 3].find((h) => bit(3 + h));
+    const food = ['left', 'right', 'up', 'down'].filter((_, i) => bit(7 + i));
+    const labels = this.info.actionLabels;
+    const scale = Math.max(...values.map(Math.abs), 1e-9);
+    const table = el('table', { class: 'qtable snake-q' },
+      el('thead', {}, el('tr', {}, ...labels.map((l) => el('th', {}, l)))),
+      el('tbody', {}, el('tr', {}, ...values.map((v, a) => {
+        const td = el('td', {}, `${signed(v)}${a === greedy ? ' ★' : ''}`);
+        td.style.background = heat(v, scale);
+        if (a === greedy) td.className = 'best';
+        return td;
+      }))));
+    const bits = state.toString(2).padStart(11, '0');
+    this.qEl.replaceChildren(table,
+      el('div', { class: 'stats' },
+        `state ${bits} (bits 10…0)\n`
+        + `danger: ${danger.length ? danger.join(', ') : 'none'} · heading ${HEADING_ARROWS[heading] ?? '?'} · food: ${food.length ? food.join(' and ') : '—'}`));
+  }
+
+  updateStats() {
+    const lines = [];
+    for (const [learner, data] of Object.entries(this.frame.learners)) {
+      const ev = this.lastEval?.[learner];
+      lines.push(`${LEARNER_TITLES[learner]}: ${data.episodes.toLocaleString()} training games, ε ${fmt(data.epsilon, 3)}`
+        + (ev ? ` · last greedy evaluation after ${ev[1].toLocaleString()} steps: length ${fmt(ev[2])} ± ${fmt(ev[3])} (min ${ev[4]}, max ${ev[5]})` : ''));
+    }
+    if (this.stats) this.stats.textContent = lines.join('\n');
+    const t = this.frame.learners['tabular-q'];
+    this.lab.status(t ? `tabular Q: ${t.episodes.toLocaleString()} games` : '');
+  }
+
+  // The race's own clock: ticks per second from its menu, at most a quarter second of backlog.
+  playRace() {
+    if (this.raceRunning) return;
+    this.raceRunning = true;
+    this.raceButton.textContent = 'Pause race';
+    let last = performance.now();
+    const tick = (now) => {
+      if (!this.raceRunning) return;
+      const speed = RACE_SPEEDS[Number(this.raceSpeed.value)][1];
+      this.raceCredit = Math.min(this.raceCredit + (speed * Math.max(0, now - last)) / 1000, Math.max(1, speed / 4));
+      last = now;
+      if (!this.raceInFlight && this.raceCredit >= 1) {
+        const ticks = Math.floor(this.raceCredit);
+        this.raceCredit -= ticks;
+        this.raceInFlight = true;
+        this.lab.command('raceStep', { ticks })
+          .then((r) => { this.ticks += r.ticks; })
+          .catch(() => this.pauseRace())
+          .finally(() => { this.raceInFlight = false; });
+      }
+      requestAnimationFrame(tick);
+    };
+    requestAnimationFrame(tick);
+  }
+
+  pauseRace() {
+    this.raceRunning = false;
+    this.raceButton.textContent = 'Play race';
+  }
+
+  async restartRace() {
+    await this.lab.command('raceReset', {}).catch(() => {});
+  }
+
+  async runLeaderboard() {
+    const games = Number(this.gamesInput.value);
+    const run = {};
+    this.leaderboardRun = run;
+    this.lbButton.disabled = true;
+    this.lbCopy.hidden = true;
+    this.lbProgress.max = games;
+    this.lbProgress.value = 0;
+    const t0 = performance.now();
+    const side = Number(this.form.elements.side.value);
+    try {
+      const config = { games, seed: 0, map: this.config().map };
+      let view = await this.lab.command('leaderboardStart', { config });
+      this.lbStatus.textContent = `${side}×${side}, ${games} games each: starting…`;
+      while (!view.done && this.leaderboardRun === run) {
+        view = await this.lab.command('leaderboardPlay', { budgetMs: 40 });
+        this.lbProgress.value = view.games_played;
+        this.lbStatus.textContent = `${view.games_played} / ${games} games per agent`;
+        this.drawLeaderboard(view);
+      }
+      if (this.leaderboardRun !== run) return;
+      this.lbMarkdown = view.markdown;
+      this.lbCopy.hidden = !view.markdown;
+      this.lbStatus.textContent = `done: ${games} games per agent on ${side}×${side} boards (seeds 0…${games - 1}) in ${((performance.now() - t0) / 1000).toFixed(1)} s`;
+      this.lbTable.classList.add('done');
+    } catch {
+      this.lbStatus.textContent = 'failed (see the message above)';
+    } finally {
+      if (this.leaderboardRun === run) {
+        this.lbButton.disabled = false;
+        this.leaderboardRun = null;
+      }
+    }
+  }
+
+  drawLeaderboard(view) {
+    const rows = view.standings ?? [];
+    const header = ['#', 'agent', 'avg final length', 'min–max', 'avg steps', 'won', 'wall', 'body', 'starved', 'note'];
+    const best = Math.max(...rows.map((r) => r.length.mean));
+    this.lbTable.replaceChildren(
+      el('thead', {}, el('tr', {}, ...header.map((h) => el('th', {}, h)))),
+      el('tbody', {}, ...rows.map((r, i) => el('tr', { class: r.length.mean === best ? 'top' : '' },
+        el('td', {}, String(i + 1)),
+        el('td', { class: 'name' }, r.name),
+        el('td', {}, `${fmt(r.length.mean, 2)} ± ${fmt(r.length.std, 2)}`),
+        el('td', {}, `${r.length.min}–${r.length.max}`),
+        el('td', {}, `${fmt(r.steps.mean, 0)} ± ${fmt(r.steps.std, 0)}`),
+        el('td', {}, String(r.won)),
+        el('td', {}, String(r.died_wall + r.died_obstacle)),
+        el('td', {}, String(r.died_body)),
+        el('td', {}, String(r.starved + (r.time_up ?? 0))),
+        el('td', { class: 'note' }, r.note ?? '')))));
+  }
+
+  async exportJson() {
+    download('snake-q-table.json', await this.lab.command('exportJson', { learner: 'tabular-q' }), 'application/json');
+  }
+
+  async importFile(file) {
+    await this.lab.command('importJson', { json: await file.text(), learner: 'tabular-q' }).catch(() => {});
+  }
+}

@@ -1,0 +1,98 @@
+// Worker side of the Snake game: wraps the wasm SnakeLab. The page's clock trains the learners
+// (`advance`); the race and the leaderboard are driven by the view through commands, each
+// answered within a time budget so training, racing and the page stay responsive together.
+
+import { advanceWithin } from './budget.js';
+
+const HISTORY_FIELDS = 6; // [episode, length, steps, total_reward, epsilon, end code]
+const EVAL_FIELDS = 7; // [episode, steps_trained, mean length, std, min, max, mean steps]
+export const LEARNERS = ['tabular-q', 'dqn'];
+
+export function create(wasm, config) {
+  return new SnakeGameTask(wasm, config);
+}
+
+class SnakeGameTask {
+  constructor(wasm, config) {
+    this.wasm = wasm;
+    this.lab = new wasm.SnakeLab(config);
+    const names = this.lab.racerNames();
+    // The tabular learner always exists (it owns the exported table); DQN only when it races.
+    this.learners = LEARNERS.filter((l) => l === 'tabular-q' || names.includes(l));
+    this.sent = Object.fromEntries(this.learners.map((l) => [l, { history: 0, evals: 0 }]));
+  }
+
+  info() {
+    return {
+      config: this.lab.config(),
+      racers: this.lab.racerNames(),
+      learners: this.learners,
+      actionLabels: this.lab.actionLabels(),
+      version: this.wasm.version(),
+    };
+  }
+
+  // `steps` training steps of every learner (Infinity = as many as fit in the budget).
+  advance(request) {
+    const run = (n) => {
+      for (const learner of this.learners) this.lab.train(n, learner);
+      return n;
+    };
+    // DQN does a gradient step per environment step: smaller chunks keep it within the budget.
+    const chunk = this.learners.includes('dqn') ? 16 : 512;
+    return advanceWithin(request, chunk, run, () => this.frame());
+  }
+
+  frame() {
+    const lab = this.lab;
+    const learners = {};
+    for (const l of this.learners) {
+      const sent = this.sent[l];
+      const history = lab.historySince(sent.history, l);
+      const evals = lab.evaluationsSince(sent.evals, l);
+      // The history keeps only the newest 100,000 episodes: count from the first one sent.
+      if (history.length) sent.history = history[history.length - HISTORY_FIELDS] + 1;
+      sent.evals += evals.length / EVAL_FIELDS;
+      learners[l] = { history, evals, episodes: lab.episodes(l), epsilon: lab.epsilon(l), q: lab.qValues(l) };
+    }
+    return {
+      boards: lab.boards(),
+      raceSeed: lab.raceSeed(),
+      standings: lab.raceStandings(),
+      learners,
+    };
+  }
+
+  command(name, args) {
+    const lab = this.lab;
+    switch (name) {
+      case 'raceStep':
+        return lab.raceStep(args.ticks ?? 1);
+      case 'raceReset':
+        lab.raceReset(args.seed ?? undefined);
+        return null;
+      case 'leaderboardStart':
+        lab.leaderboardStart(args.config ?? {});
+        return this.leaderboardView(false);
+      case 'leaderboardPlay': {
+        // One game per entrant at a time until the budget is spent, then report progress.
+        const t0 = performance.now();
+        let done = false;
+        while (!done && performance.now() - t0 < (args.budgetMs ?? 50)) done = lab.leaderboardPlay(1);
+        return this.leaderboardView(done);
+      }
+      case 'exportJson':
+        return lab.exportJson(args.learner ?? 'tabular-q');
+      case 'importJson':
+        lab.importJson(args.json, args.learner ?? 'tabular-q');
+        return null;
+      default:
+        throw new Error(`unknown snake-game command '${name}'`);
+    }
+  }
+
+  leaderboardView(done) {
+    const board = this.lab.leaderboard();
+    return { done, ...board, markdown: done ? this.lab.leaderboardMarkdown() : '' };
+  }
+}
