@@ -97,6 +97,7 @@ export class View {
 
     // Leaderboard.
     this.gamesInput = el('input', { type: 'number', name: 'games', min: '1', max: '100000', value: '1000', 'aria-label': 'games per agent' });
+    this.lbSide = el('input', { type: 'number', name: 'lb_side', min: '4', max: '32', value: '10', 'aria-label': 'leaderboard board side' });
     this.lbButton = el('button', { type: 'button', class: 'primary', onclick: () => this.runLeaderboard() }, 'Run leaderboard');
     this.lbProgress = el('progress', { max: '1', value: '0' });
     this.lbStatus = el('span', { class: 'lb-status' });
@@ -120,7 +121,8 @@ export class View {
             el('button', { type: 'button', onclick: () => this.fileInput.click() }, 'Import table JSON…'),
             this.fileInput))),
       el('h3', {}, 'Leaderboard ', el('small', {}, 'every agent on the same seeds; learners enter with a frozen copy of their current greedy policy')),
-      el('div', { class: 'row' }, el('label', {}, 'games per agent ', this.gamesInput), this.lbButton, this.lbProgress, this.lbStatus, this.lbCopy),
+      el('div', { class: 'row' }, el('label', {}, 'games per agent ', this.gamesInput),
+        el('label', {}, 'on a ', this.lbSide, ' board (the public records are on 8×8)'), this.lbButton, this.lbProgress, this.lbStatus, this.lbCopy),
       this.lbTable,
       el('details', { class: 'settings-box' }, el('summary', {}, 'Settings'), this.form));
     root.addEventListener('dragover', (e) => e.preventDefault());
@@ -131,7 +133,9 @@ export class View {
     });
   }
 
+  // Boards follow `names`' order; agents ticked later go after them.
   setAgents(names) {
+    this.agentOrder = names;
     for (const box of this.agentBoxes) {
       const input = box.querySelector('input');
       input.checked = names.includes(input.value);
@@ -144,6 +148,7 @@ export class View {
     const f = this.form.elements;
     const attr = (name) => host.getAttribute(name);
     if (host.hasAttribute('board-size')) f.side.value = attr('board-size');
+    this.lbSide.value = f.side.value;
     if (host.hasAttribute('seed')) f.seed.value = attr('seed');
     if (host.hasAttribute('agents')) this.setAgents(attr('agents').split(',').map((s) => s.trim()).filter(Boolean));
     if (host.hasAttribute('games')) this.gamesInput.value = attr('games');
@@ -164,7 +169,9 @@ export class View {
     const f = this.form.elements;
     const num = (name) => (f[name].value.trim() === '' ? NaN : Number(f[name].value));
     const side = num('side');
-    const racers = this.agentBoxes.map((b) => b.querySelector('input')).filter((i) => i.checked).map((i) => i.value);
+    const rank = (name) => (this.agentOrder.includes(name) ? this.agentOrder.indexOf(name) : this.agentOrder.length);
+    const racers = this.agentBoxes.map((b) => b.querySelector('input')).filter((i) => i.checked).map((i) => i.value)
+      .sort((a, b) => rank(a) - rank(b));
     const board = { rows: side, cols: side };
     if (f.max_steps_per_food.value.trim() !== '') board.max_steps_per_food = num('max_steps_per_food');
     const config = {
@@ -447,9 +454,10 @@ export class View {
     this.lbProgress.max = games;
     this.lbProgress.value = 0;
     const t0 = performance.now();
-    const side = Number(this.form.elements.side.value);
+    const side = Number(this.lbSide.value);
     try {
-      const config = { games, seed: 0, map: this.config().map };
+      const { map } = this.config();
+      const config = { games, seed: 0, map: { board: { ...map.board, rows: side, cols: side } } };
       let view = await this.lab.command('leaderboardStart', { config });
       this.lbStatus.textContent = `${side}×${side}, ${games} games each: starting…`;
       while (!view.done && this.leaderboardRun === run) {
