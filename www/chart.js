@@ -6,7 +6,9 @@ import uPlot from './vendor/uPlot.esm.js';
 const COLORS = ['#2f6fdf', '#d9534f', '#3a9b5c', '#a05fd0'];
 
 export class LiveChart {
-  constructor(container, { title, series, xLabel = 'episode', width = 380, height = 170, maxPoints = 2000 }) {
+  // `sparse`: indices of series that have a value only now and then (drawn as dots joined
+  // across the gaps, e.g. periodic evaluations).
+  constructor(container, { title, series, xLabel = 'episode', width = 380, height = 170, maxPoints = 2000, sparse = [] }) {
     this.maxPoints = maxPoints;
     this.binSize = 1;
     this.pending = null; // the bin being filled: sums and a count
@@ -21,7 +23,9 @@ export class LiveChart {
         scales: { x: { time: false } },
         // Whole episodes only on the x axis, also while there are just a few.
         axes: [{ label: xLabel, size: 36, incrs: [1, 2, 5, 10, 20, 50, 100, 200, 500, 1e3, 2e3, 5e3, 1e4, 2e4, 5e4, 1e5, 2e5, 5e5, 1e6] }, { size: 60 }],
-        series: [{ label: xLabel }, ...series.map((label, i) => ({ label, stroke: COLORS[i % COLORS.length], width: 1.5, points: { show: false } }))],
+        series: [{ label: xLabel }, ...series.map((label, i) => (sparse.includes(i)
+          ? { label, stroke: COLORS[i % COLORS.length], width: 2, spanGaps: true, points: { show: true, size: 5 } }
+          : { label, stroke: COLORS[i % COLORS.length], width: 1.5, points: { show: false } }))],
       },
       this.data,
       container,

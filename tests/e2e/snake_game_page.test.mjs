@@ -46,6 +46,9 @@ test('the race moves, training changes the curve and the Q-values, a leaderboard
   assert.notEqual(trained.q, first.q, 'Q-values did not change');
   assert.match(trained.q, /★/);
   await lab.getByRole('button', { name: 'Pause', exact: true }).click();
+  // A fresh round shows the trained table racing the planners.
+  await lab.getByRole('button', { name: 'Restart round' }).click();
+  await page.waitForTimeout(1500);
   await page.screenshot({ path: 'test-results/snake-game-page.png', fullPage: true });
 
   // A small leaderboard, computed in the worker in chunks.

@@ -114,7 +114,7 @@ export class View {
           el('h3', {}, 'Learning ', el('small', {}, 'Train / Pause / Step above train the learners; their race boards play the greedy policy')),
           this.chartsEl),
         el('div', { class: 'col q-col' },
-          el('h3', {}, 'Tabular Q-values now ', el('small', {}, 'in its race board\'s state; ★ greedy')),
+          el('h3', {}, 'Tabular Q-values now ', el('small', {}, 'on its race board; ★ greedy')),
           this.qEl,
           el('div', { class: 'row' },
             el('button', { type: 'button', onclick: () => this.exportJson() }, 'Export table JSON'),
@@ -246,8 +246,9 @@ export class View {
       this.charts[learner] = new LiveChart(box, {
         title: `${LEARNER_TITLES[learner]}: final length per training game`,
         series: ['training (ε-greedy)', 'greedy evaluation mean'],
-        width: 520,
-        height: 190,
+        width: 560,
+        height: 200,
+        sparse: [1],
       });
     }
     this.stats = el('div', { class: 'stats' });
@@ -312,7 +313,7 @@ export class View {
   }
 
   drawBoard(canvas, { rows, cols, cells, heading, end, length }) {
-    const size = 200;
+    const size = 176;
     const s = Math.max(4, Math.floor(size / Math.max(rows, cols)));
     if (canvas.width !== cols * s || canvas.height !== rows * s) {
       canvas.width = cols * s;
