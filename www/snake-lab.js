@@ -90,7 +90,7 @@ class SnakeLab extends HTMLElement {
     this.setSpeed(this.getAttribute('speed'));
     $('.title').textContent = View.title;
     this.view = new View($('.view'), {
-      command: (name, args) => this.command(name, args),
+      command: (name, args, options) => this.command(name, args, options),
       reset: () => this.reset(),
       play: () => this.play(),
       error: (message) => this.showError(message),
@@ -170,10 +170,12 @@ class SnakeLab extends HTMLElement {
     if (wasRunning) this.play();
   }
 
-  async command(name, args) {
+  // `keepError`: a periodic command (a view's own clock) whose success says nothing about the
+  // message shown, so it must not hide it.
+  async command(name, args, { keepError = false } = {}) {
     try {
       const reply = await this.request({ type: 'command', name, args });
-      this.clearError();
+      if (!keepError) this.clearError();
       return reply.result;
     } catch (err) {
       this.showError(err.message);

@@ -78,3 +78,37 @@ test('the one-tag Snake embed races and trains on its own', async () => {
   assert.deepEqual(problems, []);
   await page.close();
 });
+
+test('a bad board is named and the lab kept; DQN gets its own curve; the table exports and imports', async () => {
+  const { page, problems } = await openPage('/');
+  await page.waitForFunction((sel) => document.querySelector(sel)?.shadowRoot?.querySelectorAll('canvas.board').length === 5, SELECTOR);
+  const lab = page.locator(SELECTOR);
+  await lab.locator('summary').click();
+  await lab.locator('input[name=side]').fill('7');
+  await lab.getByRole('button', { name: 'Apply (restarts everything)' }).click();
+  await page.waitForFunction((sel) => !document.querySelector(sel).shadowRoot.querySelector('.error').hidden, SELECTOR);
+  const bad = await labState(page);
+  assert.match(bad.error, /hamiltonian|even/i);
+  assert.equal(bad.names.length, 5, 'the old lab was replaced');
+
+  await lab.locator('input[name=side]').fill('8');
+  await lab.locator('input[name=agent-dqn]').check();
+  await lab.getByRole('button', { name: 'Apply (restarts everything)' }).click();
+  await page.waitForFunction((sel) => document.querySelector(sel).shadowRoot.querySelectorAll('canvas.board').length === 6, SELECTOR);
+  assert.equal((await labState(page)).error, null);
+  await lab.locator('select[data-act=speed]').selectOption({ label: 'as fast as it goes' });
+  await lab.getByRole('button', { name: 'Train', exact: true }).click();
+  await page.waitForFunction((sel) => (document.querySelector(sel).view.charts.dqn?.length ?? 0) >= 20, SELECTOR, { timeout: 20000 });
+  await lab.getByRole('button', { name: 'Pause', exact: true }).click();
+  await page.screenshot({ path: 'test-results/snake-game-dqn.png', fullPage: true });
+
+  const [download] = await Promise.all([page.waitForEvent('download'), lab.getByRole('button', { name: 'Export table JSON' }).click()]);
+  const path = await download.path();
+  await lab.locator('input[type=file]').setInputFiles(path);
+  await page.waitForTimeout(300);
+  assert.equal((await labState(page)).error, null);
+  await lab.locator('input[type=file]').setInputFiles({ name: 'bad.json', mimeType: 'application/json', buffer: Buffer.from('{"task":"maze"}') });
+  await page.waitForFunction((sel) => !document.querySelector(sel).shadowRoot.querySelector('.error').hidden, SELECTOR);
+  assert.deepEqual(problems, []);
+  await page.close();
+});

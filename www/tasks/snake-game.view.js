@@ -427,7 +427,7 @@ export class View {
         const ticks = Math.floor(this.raceCredit);
         this.raceCredit -= ticks;
         this.raceInFlight = true;
-        this.lab.command('raceStep', { ticks })
+        this.lab.command('raceStep', { ticks }, { keepError: true })
           .then((r) => { this.ticks += r.ticks; })
           .catch(() => this.pauseRace())
           .finally(() => { this.raceInFlight = false; });
@@ -462,7 +462,7 @@ export class View {
       let view = await this.lab.command('leaderboardStart', { config });
       this.lbStatus.textContent = `${side}×${side}, ${games} games each: starting…`;
       while (!view.done && this.leaderboardRun === run) {
-        view = await this.lab.command('leaderboardPlay', { budgetMs: 40 });
+        view = await this.lab.command('leaderboardPlay', { budgetMs: 40 }, { keepError: true });
         this.lbProgress.value = view.games_played;
         this.lbStatus.textContent = `${view.games_played} / ${games} games per agent`;
         this.drawLeaderboard(view);
