@@ -100,7 +100,7 @@ test('a bad board is named and the lab kept; DQN gets its own curve; the table e
   await lab.getByRole('button', { name: 'Train', exact: true }).click();
   await page.waitForFunction((sel) => (document.querySelector(sel).view.charts.dqn?.length ?? 0) >= 20, SELECTOR, { timeout: 20000 });
   await lab.getByRole('button', { name: 'Pause', exact: true }).click();
-  await page.screenshot({ path: 'test-results/snake-game-dqn.png', fullPage: true });
+  await lab.screenshot({ path: 'test-results/snake-game-dqn.png' });
 
   const [download] = await Promise.all([page.waitForEvent('download'), lab.getByRole('button', { name: 'Export table JSON' }).click()]);
   const path = await download.path();

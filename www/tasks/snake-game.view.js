@@ -223,6 +223,11 @@ export class View {
   }
 
   buildBoards() {
+    // As many boards on one row as fit (card chrome 16 px, gap 12 px), 110 to 200 px each.
+    const n = this.info.racers.length;
+    const width = this.boardsEl.clientWidth || 1000;
+    this.boardPx = Math.max(110, Math.min(200, Math.floor((width - 12 * (n - 1)) / n) - 16));
+    this.boardsEl.style.setProperty('--board', `${this.boardPx}px`);
     this.boardViews = this.info.racers.map((name) => {
       const canvas = el('canvas', { class: 'board', width: '200', height: '200' });
       const title = el('span', { class: 'name' }, name);
@@ -307,13 +312,13 @@ export class View {
       view.badge.className = `badge ${board.end === 0 ? 'alive' : board.end === 1 ? 'won' : 'dead'}`;
       view.length.textContent = `length ${board.length} · ${board.steps} steps`;
       const s = standings[this.info.racers[i]];
-      view.record.textContent = s && s.games ? `${s.games} round${s.games > 1 ? 's' : ''}: avg length ${fmt(s.length.mean)}, ${s.won} won` : 'no finished round yet';
+      view.record.textContent = s && s.games ? `${s.games} round${s.games > 1 ? 's' : ''} · avg ${fmt(s.length.mean)} · ${s.won} won` : 'no finished round yet';
     });
     this.raceInfo.textContent = `round seed ${this.frame.raceSeed} · ${boards.filter((b) => b.end === 0).length} of ${boards.length} still playing`;
   }
 
   drawBoard(canvas, { rows, cols, cells, heading, end, length }) {
-    const size = 176;
+    const size = this.boardPx;
     const s = Math.max(4, Math.floor(size / Math.max(rows, cols)));
     if (canvas.width !== cols * s || canvas.height !== rows * s) {
       canvas.width = cols * s;
