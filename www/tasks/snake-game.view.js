@@ -200,6 +200,7 @@ export class View {
 
   beforeReset() {
     this.info = null;
+    this.lbSide.value = this.form.elements.side.value;
     this.lastEval = null;
     this.leaderboardRun = null;
     this.lbTable.replaceChildren();
