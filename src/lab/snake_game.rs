@@ -53,7 +53,7 @@ impl LearnerKind {
 /// `"hamiltonian"`, `"flood-fill"`, `"bfs"`, `"a-star"`, `"dfs"`, `"wall-follower"`,
 /// `"random"`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(untagged)]
+#[serde(try_from = "String", into = "String")]
 pub enum AgentKind {
     Learner(LearnerKind),
     Planner(PlannerKind),
@@ -150,6 +150,19 @@ impl SnakeLabConfig {
 pub struct RaceAdvance {
     pub ticks: usize,
     pub rounds_finished: usize,
+}
+
+impl TryFrom<String> for AgentKind {
+    type Error = Error;
+    fn try_from(name: String) -> Result<AgentKind> {
+        AgentKind::parse(&name)
+    }
+}
+
+impl From<AgentKind> for String {
+    fn from(kind: AgentKind) -> String {
+        kind.name().to_string()
+    }
 }
 
 /// A learner's view of its race board's current state.

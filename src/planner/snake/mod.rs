@@ -1,8 +1,9 @@
 //! Snake planners (seed 003, section 3.2.4): policies that read the whole game state and search
 //! it, the baselines the learners are measured against on the leaderboard.
 //!
-//! Every planner returns a relative action (0 straight, 1 left, 2 right). None of them ever
-//! picks a move that dies this step while a safe one exists (the tests check it on every move).
+//! Every planner returns a relative action (0 straight, 1 left, 2 right). None of the searching
+//! planners (all but `random`, the floor) ever picks a move that dies this step while a safe one
+//! exists (the tests check it on every move).
 
 mod hamiltonian;
 pub mod search;
