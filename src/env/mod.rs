@@ -1,9 +1,14 @@
 //! Environments with Gymnasium's contract: `reset(seed)`, `step(action)` returning
 //! obs/reward/terminated/truncated, and spaces. Time limits are the [`TimeLimit`] wrapper.
 
+pub mod cartpole;
 pub mod light_snake;
 pub mod maze;
 pub mod maze_robot;
+pub mod pendulum;
+pub mod snake_arena;
+pub mod snake_endless;
+pub mod snake_game;
 pub mod tabular;
 
 use crate::error::{Error, Result};

@@ -1,8 +1,13 @@
 //! Interactive sessions: an environment, a learner and their history behind one object, so the
 //! page's worker, the CLI and the tests drive exactly the same code.
 
+pub mod bench;
+pub mod deep;
 pub mod light_snake;
 pub mod maze;
+pub mod snake_game;
+pub mod snake_leaderboard;
+pub mod snake_learner;
 
 use std::collections::VecDeque;
 

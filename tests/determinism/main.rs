@@ -6,3 +6,4 @@
 mod golden;
 mod maze;
 mod light_snake;
+mod snake_game;

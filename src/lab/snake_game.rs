@@ -1,0 +1,375 @@
+//! The Snake lab the page's worker drives: the learners (tabular Q-learning always, DQN when it
+//! races) training on their own arenas, with their learning curves; a race of several boards
+//! playing the same seed at once, one per agent; the leaderboard, played in slices; a learner's
+//! Q-values for the state on its race board; export and import of its table or network.
+//!
+//! The race: every board is reset with the same seed and steps once per tick; a board whose
+//! game has ended waits, and when all have ended the round is scored and the next round starts
+//! on the next seed. Learners race with their current greedy policy (first best action on
+//! ties, as a deployed table acts); they keep training meanwhile if the page asks.
+
+use serde::{Deserialize, Serialize};
+
+use crate::agent::dqn::DqnConfig;
+use crate::agent::q_table::{QLearningConfig, QTable};
+use crate::env::Env;
+use crate::env::snake_arena::{Arena, End, Features, GameResult, MapConfig};
+use crate::env::snake_game::state_bits;
+use crate::error::{Error, Result};
+use crate::lab::snake_leaderboard::{Leaderboard, LeaderboardConfig, Standing};
+use crate::lab::snake_learner::{DqnLearner, LearnerOps, TabularLearner, snake_dqn, snake_learning};
+use crate::planner::snake::{PlannerKind, SnakePolicy};
+
+pub use crate::lab::snake_learner::{EVAL_SEED, EpisodeRecord, Evaluation, TABLE_TASK, TrainAdvance};
+
+/// Learning agents.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum LearnerKind {
+    /// Q-learning on the 11-bit state, 2048 × 3 table.
+    TabularQ,
+    /// DQN on float features of the view (see `dqn_features`).
+    Dqn,
+}
+
+impl LearnerKind {
+    /// `"tabular-q"` or `"dqn"`.
+    pub fn parse(name: &str) -> Result<LearnerKind> {
+        match AgentKind::parse(name) {
+            Ok(AgentKind::Learner(l)) => Ok(l),
+            _ => Err(Error::config("learner", format!("unknown learner '{name}' (known: tabular-q, dqn)"))),
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            LearnerKind::TabularQ => "tabular-q",
+            LearnerKind::Dqn => "dqn",
+        }
+    }
+}
+
+/// Any agent: a learner or a planner, named as in the configs (`"tabular-q"`, `"dqn"`,
+/// `"hamiltonian"`, `"flood-fill"`, `"bfs"`, `"a-star"`, `"dfs"`, `"wall-follower"`,
+/// `"random"`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(try_from = "String", into = "String")]
+pub enum AgentKind {
+    Learner(LearnerKind),
+    Planner(PlannerKind),
+}
+
+impl AgentKind {
+    pub const ALL: [AgentKind; 9] = [
+        AgentKind::Learner(LearnerKind::TabularQ),
+        AgentKind::Learner(LearnerKind::Dqn),
+        AgentKind::Planner(PlannerKind::Hamiltonian),
+        AgentKind::Planner(PlannerKind::FloodFill),
+        AgentKind::Planner(PlannerKind::Bfs),
+        AgentKind::Planner(PlannerKind::AStar),
+        AgentKind::Planner(PlannerKind::Dfs),
+        AgentKind::Planner(PlannerKind::WallFollower),
+        AgentKind::Planner(PlannerKind::Random),
+    ];
+
+    /// The agent called `name`; the error lists the known names.
+    pub fn parse(name: &str) -> Result<AgentKind> {
+        AgentKind::ALL.into_iter().find(|k| k.name() == name).ok_or_else(|| {
+            let known: Vec<&str> = AgentKind::ALL.iter().map(|k| k.name()).collect();
+            Error::config("racers", format!("unknown agent '{name}' (known: {})", known.join(", ")))
+        })
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            AgentKind::Learner(l) => l.name(),
+            AgentKind::Planner(p) => p.name(),
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SnakeLabConfig {
+    /// The map everyone plays. Default: a 10×10 board (see [`crate::env::snake_game::SnakeConfig`]).
+    pub map: MapConfig,
+    /// The tabular learner. Default [`snake_learning`].
+    pub learning: QLearningConfig,
+    /// The DQN learner (built only when `"dqn"` races). Default [`snake_dqn`].
+    pub dqn: DqnConfig,
+    /// What DQN observes. Default the 11 state features.
+    pub dqn_features: Features,
+    /// One race board per entry, in this order. Default tabular-q, hamiltonian, flood-fill,
+    /// a-star. The Hamiltonian planner needs an even side.
+    pub racers: Vec<AgentKind>,
+    /// Seeds the learner and its training games; the race starts on this seed too. Default 0.
+    pub seed: u64,
+    /// A greedy evaluation every this many training episodes (0: none). Default 100.
+    pub eval_every: usize,
+    /// Games per evaluation, seeded 1_000_000.. (apart from training seeds). Default 100.
+    pub eval_games: usize,
+}
+
+impl Default for SnakeLabConfig {
+    fn default() -> Self {
+        SnakeLabConfig {
+            map: MapConfig::default(),
+            learning: snake_learning(),
+            dqn: snake_dqn(),
+            dqn_features: Features::default(),
+            racers: vec![
+                AgentKind::Learner(LearnerKind::TabularQ),
+                AgentKind::Planner(PlannerKind::Hamiltonian),
+                AgentKind::Planner(PlannerKind::FloodFill),
+                AgentKind::Planner(PlannerKind::AStar),
+            ],
+            seed: 0,
+            eval_every: 100,
+            eval_games: 100,
+        }
+    }
+}
+
+impl SnakeLabConfig {
+    pub fn validate(&self) -> Result<()> {
+        self.map.validate()?;
+        self.learning.validate()?;
+        self.dqn.validate()?;
+        if self.racers.is_empty() || self.racers.len() > 16 {
+            return Err(Error::config("racers", format!("need 1 to 16 racers, got {}", self.racers.len())));
+        }
+        if self.eval_every > 0 && !(1..=10_000).contains(&self.eval_games) {
+            return Err(Error::config("eval_games", format!("must be in 1..=10000 when eval_every is set, got {}", self.eval_games)));
+        }
+        Ok(())
+    }
+}
+
+/// What one [`SnakeLab::race_step`] call did.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct RaceAdvance {
+    pub ticks: usize,
+    pub rounds_finished: usize,
+}
+
+impl TryFrom<String> for AgentKind {
+    type Error = Error;
+    fn try_from(name: String) -> Result<AgentKind> {
+        AgentKind::parse(&name)
+    }
+}
+
+impl From<AgentKind> for String {
+    fn from(kind: AgentKind) -> String {
+        kind.name().to_string()
+    }
+}
+
+/// A learner's view of its race board's current state.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct QView {
+    /// The 11-bit state (see [`state_bits`]), whatever the learner observes.
+    pub state: usize,
+    /// Q(state, straight / left / right).
+    pub values: [f64; 3],
+    /// The action the greedy policy takes.
+    pub greedy: usize,
+}
+
+enum Racer {
+    Planner(Box<dyn SnakePolicy>),
+    Learner(LearnerKind),
+}
+
+struct Board {
+    kind: AgentKind,
+    racer: Racer,
+    arena: Arena,
+    end: Option<End>,
+    results: Vec<GameResult>,
+}
+
+pub struct SnakeLab {
+    config: SnakeLabConfig,
+    tabular: TabularLearner,
+    dqn: Option<DqnLearner>,
+    boards: Vec<Board>,
+    race_seed: u64,
+    rounds: usize,
+    leaderboard: Option<Leaderboard>,
+}
+
+impl SnakeLab {
+    pub fn new(config: SnakeLabConfig) -> Result<SnakeLab> {
+        config.validate()?;
+        let (map, seed) = (&config.map, config.seed);
+        let tabular = TabularLearner::tabular(map, config.learning.clone(), seed, config.eval_every, config.eval_games)?;
+        let dqn = match config.racers.contains(&AgentKind::Learner(LearnerKind::Dqn)) {
+            true => Some(DqnLearner::dqn(map, config.dqn.clone(), config.dqn_features, seed, config.eval_every, config.eval_games)?),
+            false => None,
+        };
+        let view = map.view_config();
+        let mut boards = Vec::with_capacity(config.racers.len());
+        for (i, &kind) in config.racers.iter().enumerate() {
+            let racer = match kind {
+                AgentKind::Planner(p) => Racer::Planner(p.build(&view, seed.wrapping_add(i as u64))?),
+                AgentKind::Learner(l) => Racer::Learner(l),
+            };
+            boards.push(Board { kind, racer, arena: Arena::new(map, seed)?, end: None, results: Vec::new() });
+        }
+        let mut lab = SnakeLab { race_seed: seed, tabular, dqn, boards, rounds: 0, leaderboard: None, config };
+        lab.race_reset(None);
+        Ok(lab)
+    }
+
+    pub fn config(&self) -> &SnakeLabConfig {
+        &self.config
+    }
+
+    /// The tabular learner's table.
+    pub fn table(&self) -> &QTable {
+        self.tabular.agent.table()
+    }
+
+    /// The learner of that kind; DQN exists only when it races.
+    pub fn learner(&self, kind: LearnerKind) -> Result<&dyn LearnerOps> {
+        match kind {
+            LearnerKind::TabularQ => Ok(&self.tabular),
+            LearnerKind::Dqn => self.dqn.as_ref().map(|d| d as &dyn LearnerOps).ok_or_else(no_dqn),
+        }
+    }
+
+    pub fn learner_mut(&mut self, kind: LearnerKind) -> Result<&mut dyn LearnerOps> {
+        match kind {
+            LearnerKind::TabularQ => Ok(&mut self.tabular),
+            LearnerKind::Dqn => self.dqn.as_mut().map(|d| d as &mut dyn LearnerOps).ok_or_else(no_dqn),
+        }
+    }
+
+    /// Restarts the race: every board on `seed` (default: the current round's seed).
+    pub fn race_reset(&mut self, seed: Option<u64>) {
+        if let Some(seed) = seed {
+            self.race_seed = seed;
+        }
+        for board in &mut self.boards {
+            board.arena.reset(Some(self.race_seed));
+            board.end = None;
+            if let Racer::Planner(p) = &mut board.racer {
+                p.reset(&board.arena.view());
+            }
+        }
+    }
+
+    /// Advances the race by up to `ticks` ticks (one step of every live board each).
+    pub fn race_step(&mut self, ticks: usize) -> Result<RaceAdvance> {
+        let mut done = RaceAdvance::default();
+        for _ in 0..ticks {
+            for board in &mut self.boards {
+                if board.end.is_some() {
+                    continue;
+                }
+                let action = match &mut board.racer {
+                    Racer::Planner(p) => p.act(&board.arena.view())?,
+                    Racer::Learner(LearnerKind::TabularQ) => self.tabular.agent.table().argmax(state_bits(&board.arena.view())),
+                    Racer::Learner(LearnerKind::Dqn) => {
+                        let dqn = self.dqn.as_mut().ok_or_else(no_dqn)?;
+                        argmax3(dqn.q_values(&board.arena.view())?)
+                    }
+                };
+                let step = board.arena.step(&action)?;
+                if step.terminated || step.truncated {
+                    let end = board.arena.end(step.truncated).unwrap_or(End::Starved);
+                    board.end = Some(end);
+                    board.results.push(GameResult { length: board.arena.length(), steps: board.arena.steps(), end });
+                }
+            }
+            done.ticks += 1;
+            if self.boards.iter().all(|b| b.end.is_some()) {
+                self.rounds += 1;
+                done.rounds_finished += 1;
+                self.race_reset(Some(self.race_seed.wrapping_add(1)));
+            }
+        }
+        Ok(done)
+    }
+
+    /// The seed the running round plays.
+    pub fn race_seed(&self) -> u64 {
+        self.race_seed
+    }
+
+    pub fn rounds(&self) -> usize {
+        self.rounds
+    }
+
+    pub fn racer_names(&self) -> Vec<&'static str> {
+        self.boards.iter().map(|b| b.kind.name()).collect()
+    }
+
+    /// Every board's layout, back to back in racer order (see [`crate::env::snake_arena`]; all
+    /// boards have the same size).
+    pub fn boards_layout(&self) -> Vec<u16> {
+        let mut out = Vec::with_capacity(self.boards.iter().map(|b| b.arena.layout_len()).sum());
+        for board in &self.boards {
+            board.arena.write_layout(board.end, &mut out);
+        }
+        out
+    }
+
+    /// The race so far, one row per racer (over finished rounds), best first.
+    pub fn race_standings(&self) -> Vec<Standing> {
+        let mut rows: Vec<Standing> = self.boards.iter().map(|b| Standing::of(b.kind.name(), "", &b.results)).collect();
+        Standing::sort(&mut rows);
+        rows
+    }
+
+    /// The learner's Q-values for the state on its (first) race board; `None` when it does not
+    /// race.
+    pub fn q_view(&mut self, kind: LearnerKind) -> Result<Option<QView>> {
+        let Some(board) = self.boards.iter().find(|b| b.kind == AgentKind::Learner(kind)) else {
+            return Ok(None);
+        };
+        let view = board.arena.view().into_owned();
+        let values = self.learner_mut(kind)?.q_values(&view)?;
+        Ok(Some(QView { state: state_bits(&view), values, greedy: argmax3(values) }))
+    }
+
+    /// Starts a leaderboard of every racer kind on `config` (learners enter with a frozen copy
+    /// of their current policy; the note says how long they trained).
+    pub fn leaderboard_start(&mut self, config: LeaderboardConfig) -> Result<()> {
+        let mut board = Leaderboard::new(config)?;
+        let view = board.config().map.view_config();
+        for (i, &kind) in self.config.racers.iter().enumerate() {
+            let (policy, note): (Box<dyn SnakePolicy>, String) = match kind {
+                AgentKind::Planner(p) => (p.build(&view, self.config.seed.wrapping_add(i as u64))?, String::new()),
+                AgentKind::Learner(l) => {
+                    let learner = self.learner(l)?;
+                    (learner.greedy_policy(), learner.budget_note())
+                }
+            };
+            board.add(kind.name(), note, policy);
+        }
+        self.leaderboard = Some(board);
+        Ok(())
+    }
+
+    /// Plays up to `games` more leaderboard games per entrant; returns whether it is complete.
+    pub fn leaderboard_play(&mut self, games: usize) -> Result<bool> {
+        let board = self.leaderboard.as_mut().ok_or_else(|| Error::config("leaderboard", "call leaderboard_start first"))?;
+        board.play(games)?;
+        Ok(board.done())
+    }
+
+    pub fn leaderboard(&self) -> Option<&Leaderboard> {
+        self.leaderboard.as_ref()
+    }
+}
+
+fn no_dqn() -> Error {
+    Error::config("racers", "this lab has no DQN learner: add \"dqn\" to racers")
+}
+
+/// The first best of three values (as a deployed table or `torch.argmax` picks).
+fn argmax3(v: [f64; 3]) -> usize {
+    (1..3).fold(0, |best, a| if v[a] > v[best] { a } else { best })
+}

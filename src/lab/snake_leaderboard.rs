@@ -1,0 +1,213 @@
+//! The Snake leaderboard: every entrant plays the same games (game `i` is seeded `seed + i`),
+//! scored by final length and steps, with their spread. Resumable, so the page's worker can
+//! play it in slices and show it filling up.
+
+use serde::{Deserialize, Serialize};
+
+use crate::env::snake_arena::{Arena, End, GameResult, MapConfig};
+use crate::env::snake_game::{Death, SnakeConfig};
+use crate::error::{Error, Result};
+use crate::planner::snake::SnakePolicy;
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct LeaderboardConfig {
+    /// Map and rules. Default: an 8×8 board (the board of chuyangliu/snake's records), other
+    /// fields as [`SnakeConfig::default`].
+    pub map: MapConfig,
+    /// Games per entrant. Default 1000.
+    pub games: usize,
+    /// Game `i` is seeded `seed + i`. Default 0.
+    pub seed: u64,
+}
+
+impl Default for LeaderboardConfig {
+    fn default() -> Self {
+        LeaderboardConfig { map: MapConfig::Board(SnakeConfig::square(8)), games: 1000, seed: 0 }
+    }
+}
+
+impl LeaderboardConfig {
+    pub fn validate(&self) -> Result<()> {
+        self.map.validate()?;
+        if !(1..=1_000_000).contains(&self.games) {
+            return Err(Error::config("games", format!("must be in 1..=1000000, got {}", self.games)));
+        }
+        Ok(())
+    }
+}
+
+/// Mean, population standard deviation, min and max (all 0 for no values).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Spread {
+    pub mean: f64,
+    pub std: f64,
+    pub min: f64,
+    pub max: f64,
+}
+
+impl Spread {
+    pub fn of(values: impl Iterator<Item = f64> + Clone) -> Spread {
+        let n = values.clone().count() as f64;
+        if n == 0.0 {
+            return Spread { mean: 0.0, std: 0.0, min: 0.0, max: 0.0 };
+        }
+        let mean = values.clone().sum::<f64>() / n;
+        let var = values.clone().map(|v| (v - mean) * (v - mean)).sum::<f64>() / n;
+        let min = values.clone().fold(f64::INFINITY, f64::min);
+        let max = values.fold(f64::NEG_INFINITY, f64::max);
+        Spread { mean, std: libm::sqrt(var), min, max }
+    }
+}
+
+/// One row of the table.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Standing {
+    pub name: String,
+    /// How the entrant got its policy (e.g. a learner's training budget); empty for planners.
+    pub note: String,
+    pub games: usize,
+    pub length: Spread,
+    pub steps: Spread,
+    pub won: usize,
+    pub died_wall: usize,
+    pub died_obstacle: usize,
+    pub died_body: usize,
+    pub starved: usize,
+    /// Hit the endless map's total step limit.
+    pub time_up: usize,
+}
+
+impl Standing {
+    pub fn of(name: &str, note: &str, results: &[GameResult]) -> Standing {
+        let count = |end: End| results.iter().filter(|r| r.end == end).count();
+        Standing {
+            name: name.into(),
+            note: note.into(),
+            games: results.len(),
+            length: Spread::of(results.iter().map(|r| r.length as f64)),
+            steps: Spread::of(results.iter().map(|r| r.steps as f64)),
+            won: count(End::Won),
+            died_wall: count(End::Died(Death::Wall)),
+            died_obstacle: count(End::Died(Death::Obstacle)),
+            died_body: count(End::Died(Death::Body)),
+            starved: count(End::Starved),
+            time_up: count(End::TimeUp),
+        }
+    }
+
+    /// By mean length, best first; fewer steps first on ties.
+    pub fn sort(rows: &mut [Standing]) {
+        rows.sort_by(|a, b| b.length.mean.total_cmp(&a.length.mean).then(a.steps.mean.total_cmp(&b.steps.mean)));
+    }
+}
+
+pub struct Entrant {
+    pub name: String,
+    pub note: String,
+    pub policy: Box<dyn SnakePolicy>,
+    pub results: Vec<GameResult>,
+}
+
+pub struct Leaderboard {
+    config: LeaderboardConfig,
+    arena: Arena,
+    entrants: Vec<Entrant>,
+}
+
+impl Leaderboard {
+    pub fn new(config: LeaderboardConfig) -> Result<Leaderboard> {
+        config.validate()?;
+        let arena = Arena::new(&config.map, config.seed)?;
+        Ok(Leaderboard { config, arena, entrants: Vec::new() })
+    }
+
+    pub fn config(&self) -> &LeaderboardConfig {
+        &self.config
+    }
+
+    pub fn add(&mut self, name: impl Into<String>, note: impl Into<String>, policy: Box<dyn SnakePolicy>) {
+        self.entrants.push(Entrant { name: name.into(), note: note.into(), policy, results: Vec::new() });
+    }
+
+    pub fn entrants(&self) -> &[Entrant] {
+        &self.entrants
+    }
+
+    /// Games finished by every entrant.
+    pub fn games_played(&self) -> usize {
+        self.entrants.iter().map(|e| e.results.len()).min().unwrap_or(0)
+    }
+
+    pub fn done(&self) -> bool {
+        self.games_played() >= self.config.games
+    }
+
+    /// Plays up to `games` more games for every entrant (fewer once the total is reached).
+    pub fn play(&mut self, games: usize) -> Result<()> {
+        for entrant in &mut self.entrants {
+            let first = entrant.results.len();
+            let last = (first + games).min(self.config.games);
+            for i in first..last {
+                let result = self.arena.play(entrant.policy.as_mut(), self.config.seed.wrapping_add(i as u64))?;
+                entrant.results.push(result);
+            }
+        }
+        Ok(())
+    }
+
+    /// Plays until every entrant has played all its games.
+    pub fn play_all(&mut self) -> Result<()> {
+        self.play(self.config.games)
+    }
+
+    /// Rows by mean length, best first (fewer steps first on ties).
+    pub fn standings(&self) -> Vec<Standing> {
+        let mut rows: Vec<Standing> = self.entrants.iter().map(|e| Standing::of(&e.name, &e.note, &e.results)).collect();
+        Standing::sort(&mut rows);
+        rows
+    }
+
+    /// The table as markdown.
+    pub fn markdown(&self) -> String {
+        markdown(&self.standings(), &self.config)
+    }
+}
+
+/// Renders standings as a markdown table.
+pub fn markdown(rows: &[Standing], config: &LeaderboardConfig) -> String {
+    let rules = match &config.map {
+        MapConfig::Board(c) => format!("start length {}, truncated after {} steps without food", c.initial_length, c.hunger_limit()),
+        MapConfig::Endless(c) => format!("start length {}, truncated after {} steps without charging", c.initial_length, c.max_steps_per_charge),
+    };
+    let mut out = format!(
+        "Snake leaderboard: {}, {rules}; {} games per agent on seeds {}..{}.\n\n",
+        config.map.name(),
+        config.games,
+        config.seed,
+        config.seed.wrapping_add(config.games as u64),
+    );
+    out.push_str("| agent | mean length | std | min | max | mean steps | std | min | max | full board | wall or rock | body | starved | time up | notes |\n");
+    out.push_str("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n");
+    for r in rows {
+        out.push_str(&format!(
+            "| {} | {:.2} | {:.2} | {} | {} | {:.2} | {:.2} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+            r.name,
+            r.length.mean,
+            r.length.std,
+            r.length.min,
+            r.length.max,
+            r.steps.mean,
+            r.steps.std,
+            r.steps.min,
+            r.steps.max,
+            r.won,
+            r.died_wall + r.died_obstacle,
+            r.died_body,
+            r.starved,
+            r.time_up,
+            r.note
+        ));
+    }
+    out
+}

@@ -1,0 +1,67 @@
+//! Adam, as PyTorch's `torch.optim.Adam` with its defaults (β = (0.9, 0.999), ε = 1e-8, no
+//! weight decay, bias-corrected).
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Adam {
+    pub lr: f32,
+    pub beta1: f32,
+    pub beta2: f32,
+    pub eps: f32,
+    m: Vec<f32>,
+    v: Vec<f32>,
+    t: u64,
+}
+
+impl Adam {
+    pub fn new(params: usize, lr: f32) -> Adam {
+        Adam { lr, beta1: 0.9, beta2: 0.999, eps: 1e-8, m: vec![0.0; params], v: vec![0.0; params], t: 0 }
+    }
+
+    pub fn steps(&self) -> u64 {
+        self.t
+    }
+
+    /// One update of `params` along `grads`.
+    pub fn step(&mut self, params: &mut [f32], grads: &[f32]) {
+        assert!(params.len() == self.m.len() && grads.len() == self.m.len(), "adam: parameter count changed");
+        self.t += 1;
+        let t = self.t.min(i32::MAX as u64) as i32;
+        let bc1 = 1.0 - libm::pow(self.beta1 as f64, t as f64);
+        let bc2 = 1.0 - libm::pow(self.beta2 as f64, t as f64);
+        let step = (self.lr as f64 / bc1) as f32;
+        let bc2_sqrt = bc2.sqrt() as f32;
+        let k = Coefficients { b1: self.beta1, b2: self.beta2, eps: self.eps, step, bc2_sqrt };
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            // SAFETY: the feature was just detected.
+            return unsafe { update_avx512(&k, params, grads, &mut self.m, &mut self.v) };
+        }
+        update(&k, params, grads, &mut self.m, &mut self.v);
+    }
+}
+
+struct Coefficients {
+    b1: f32,
+    b2: f32,
+    eps: f32,
+    step: f32,
+    bc2_sqrt: f32,
+}
+
+/// The element-wise update; square root and division are exact in IEEE arithmetic, so wider
+/// vectors give the same bits.
+#[inline(always)]
+fn update(k: &Coefficients, params: &mut [f32], grads: &[f32], m: &mut [f32], v: &mut [f32]) {
+    for (((p, &g), m), v) in params.iter_mut().zip(grads).zip(m).zip(v) {
+        *m = k.b1 * *m + (1.0 - k.b1) * g;
+        *v = k.b2 * *v + (1.0 - k.b2) * g * g;
+        *p -= k.step * *m / (v.sqrt() / k.bc2_sqrt + k.eps);
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+unsafe fn update_avx512(k: &Coefficients, params: &mut [f32], grads: &[f32], m: &mut [f32], v: &mut [f32]) {
+    update(k, params, grads, m, v)
+}
+
