@@ -83,6 +83,7 @@ test('a bad board is named and the lab kept; DQN gets its own curve; the table e
   const { page, problems } = await openPage('/');
   await page.waitForFunction((sel) => document.querySelector(sel)?.shadowRoot?.querySelectorAll('canvas.board').length === 5, SELECTOR);
   const lab = page.locator(SELECTOR);
+  await page.evaluate((sel) => { document.querySelector(sel).view.lengthChart.marked = true; }, SELECTOR);
   await lab.locator('summary').click();
   await lab.locator('input[name=side]').fill('7');
   await lab.getByRole('button', { name: 'Apply (restarts everything)' }).click();
@@ -90,6 +91,7 @@ test('a bad board is named and the lab kept; DQN gets its own curve; the table e
   const bad = await labState(page);
   assert.match(bad.error, /hamiltonian|even/i);
   assert.equal(bad.names.length, 5, 'the old lab was replaced');
+  assert.ok(await page.evaluate((sel) => document.querySelector(sel).view.lengthChart.marked, SELECTOR), 'the curves were cleared');
 
   await lab.locator('input[name=side]').fill('8');
   await lab.locator('input[name=agent-dqn]').check();

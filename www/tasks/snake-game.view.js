@@ -50,7 +50,6 @@ export class View {
     this.raceInFlight = false;
     this.raceCredit = 0;
     this.leaderboardRun = null;
-    this.ticks = 0;
 
     const field = (label, name, value, extra = {}) =>
       el('label', {}, label, el('input', { name, value: String(value), size: '6', ...extra }));
@@ -148,7 +147,6 @@ export class View {
     const f = this.form.elements;
     const attr = (name) => host.getAttribute(name);
     if (host.hasAttribute('board-size')) f.side.value = attr('board-size');
-    this.lbSide.value = f.side.value;
     if (host.hasAttribute('seed')) f.seed.value = attr('seed');
     if (host.hasAttribute('agents')) this.setAgents(attr('agents').split(',').map((s) => s.trim()).filter(Boolean));
     if (host.hasAttribute('games')) this.gamesInput.value = attr('games');
@@ -198,9 +196,12 @@ export class View {
     return config;
   }
 
-  beforeReset() {
-    this.info = null;
-    this.lbSide.value = this.form.elements.side.value;
+  // Every command's reply carries the info too; a new lab id means a reset took effect (a
+  // rejected setting keeps the old lab, its boards, curves and leaderboard).
+  onInfo(info) {
+    const fresh = info.id !== this.info?.id;
+    this.info = info;
+    if (!fresh) return;
     this.lastEval = null;
     this.leaderboardRun = null;
     this.lbTable.replaceChildren();
@@ -208,13 +209,8 @@ export class View {
     this.lbStatus.textContent = '';
     this.lbCopy.hidden = true;
     this.lbButton.disabled = false;
-  }
-
-  onInfo(info) {
-    // Every command's reply carries the info too: rebuild only after an init.
-    const fresh = !this.info;
-    this.info = info;
-    if (!fresh) return;
+    const board = info.config.map.board;
+    if (board) this.lbSide.value = String(board.rows);
     this.buildBoards();
     this.buildCharts();
     if (this.raceAutoplay !== false && !this.raceStarted) {
@@ -434,7 +430,6 @@ export class View {
         this.raceCredit -= ticks;
         this.raceInFlight = true;
         this.lab.command('raceStep', { ticks }, { keepError: true })
-          .then((r) => { this.ticks += r.ticks; })
           .catch(() => this.pauseRace())
           .finally(() => { this.raceInFlight = false; });
       }

@@ -6,7 +6,8 @@ import { advanceWithin } from './budget.js';
 
 const HISTORY_FIELDS = 6; // [episode, length, steps, total_reward, epsilon, end code]
 const EVAL_FIELDS = 7; // [episode, steps_trained, mean length, std, min, max, mean steps]
-export const LEARNERS = ['tabular-q', 'dqn'];
+const LEARNERS = ['tabular-q', 'dqn'];
+let created = 0; // labs made by this worker: tells the view a reset took effect
 
 export function create(wasm, config) {
   return new SnakeGameTask(wasm, config);
@@ -16,6 +17,7 @@ class SnakeGameTask {
   constructor(wasm, config) {
     this.wasm = wasm;
     this.lab = new wasm.SnakeLab(config);
+    this.id = ++created;
     const names = this.lab.racerNames();
     // The tabular learner always exists (it owns the exported table); DQN only when it races.
     this.learners = LEARNERS.filter((l) => l === 'tabular-q' || names.includes(l));
@@ -24,6 +26,7 @@ class SnakeGameTask {
 
   info() {
     return {
+      id: this.id,
       config: this.lab.config(),
       racers: this.lab.racerNames(),
       learners: this.learners,
