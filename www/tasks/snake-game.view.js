@@ -124,6 +124,9 @@ export class View {
         el('label', {}, 'on a ', this.lbSide, ' board (the public records are on 8×8)'), this.lbButton, this.lbProgress, this.lbStatus, this.lbCopy),
       this.lbTable,
       el('details', { class: 'settings-box' }, el('summary', {}, 'Settings'), this.form));
+    // The race boards already play the learners' greedy policies: the element's "watch greedy
+    // policy" box has nothing to add here.
+    root.getRootNode().querySelector('[data-act=greedy]')?.closest('label')?.setAttribute('hidden', '');
     root.addEventListener('dragover', (e) => e.preventDefault());
     root.addEventListener('drop', (e) => {
       e.preventDefault();
