@@ -12,12 +12,12 @@ const AGENTS = [
   ['tabular-q', 'tabular Q-learning', 'learns'],
   ['dqn', 'DQN', 'learns'],
   ['hamiltonian', 'Hamiltonian cycle + shortcuts', 'plans'],
-  ['flood-fill', 'flood-fill safety (A*, else follow the tail)', 'plans'],
+  ['flood-fill', 'safe BFS (eat only if the tail stays reachable, else follow it)', 'plans'],
   ['bfs', 'greedy BFS', 'plans'],
   ['a-star', 'greedy A*', 'plans'],
   ['dfs', 'DFS', 'plans'],
-  ['wall-follower', 'wall follower', 'plans'],
-  ['random', 'random (safe moves)', 'plans'],
+  ['wall-follower', 'wall follower (greedy, else obstacle on the right)', 'plans'],
+  ['random', 'random (the floor)', 'plans'],
 ];
 const DEFAULT_AGENTS = ['tabular-q', 'hamiltonian', 'flood-fill', 'a-star'];
 const LEARNER_TITLES = { 'tabular-q': 'Tabular Q (11-bit state)', dqn: 'DQN' };
