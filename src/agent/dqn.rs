@@ -9,7 +9,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::agent::replay::{Batch, ReplayBuffer};
-use crate::agent::sac::{check_obs, check_size};
+use crate::agent::checks::{check_common, check_obs, check_reward, check_size};
 use crate::agent::{Agent, Transition};
 use crate::error::{Error, Result, check_range};
 use crate::nn::mlp::{Mlp, MlpData};
@@ -73,10 +73,25 @@ impl Default for DqnConfig {
 }
 
 impl DqnConfig {
-    /// Shorter schedule for CartPole that still reaches CleanRL's returns: training from step
-    /// 1,000, every step, ε decaying over 10,000 steps (of a 50,000-step run).
+    /// RL Zoo's tuned CartPole-v1 settings (50,000 steps): (256, 256), lr 2.3e-3, batch 64,
+    /// training every 256 steps with 128 gradient steps, target refreshed every 10 steps, ε
+    /// falling to 0.04 over the first 16%.
     pub fn cartpole() -> Self {
-        DqnConfig { total_timesteps: 50_000, exploration_fraction: 0.2, learning_starts: 1_000, train_frequency: 1, learning_rate: 1e-3, ..Self::default() }
+        DqnConfig {
+            hidden: vec![256, 256],
+            learning_rate: 2.3e-3,
+            batch_size: 64,
+            buffer_size: 100_000,
+            learning_starts: 1_000,
+            gamma: 0.99,
+            target_network_frequency: 10,
+            train_frequency: 256,
+            gradient_steps: 128,
+            exploration_fraction: 0.16,
+            end_e: 0.04,
+            total_timesteps: 50_000,
+            ..Self::default()
+        }
     }
 
     /// `cleanrl` (the default) or `cartpole`.
@@ -89,18 +104,7 @@ impl DqnConfig {
     }
 
     pub fn validate(&self) -> Result<()> {
-        crate::nn::mlp::check_sizes("hidden", &[1].iter().chain(&self.hidden).copied().collect::<Vec<_>>())?;
-        check_range("learning_rate", self.learning_rate, 0.0, 1.0)?;
-        if self.learning_rate == 0.0 {
-            return Err(Error::config("learning_rate", "must be positive"));
-        }
-        check_size("buffer_size", self.buffer_size)?;
-        check_size("batch_size", self.batch_size)?;
-        if self.batch_size > self.buffer_size {
-            return Err(Error::config("batch_size", format!("{} is larger than the replay capacity buffer_size = {}", self.batch_size, self.buffer_size)));
-        }
-        check_range("gamma", self.gamma, 0.0, 1.0)?;
-        check_range("tau", self.tau, 0.0, 1.0)?;
+        check_common(&self.hidden, self.learning_rate, self.buffer_size, self.batch_size, self.gamma, self.tau)?;
         check_size("target_network_frequency", self.target_network_frequency)?;
         check_range("start_e", self.start_e, 0.0, 1.0)?;
         check_range("end_e", self.end_e, 0.0, 1.0)?;
@@ -280,19 +284,17 @@ impl Agent for Dqn {
         if *t.action >= self.q.actions() {
             return Err(Error::InvalidAction(format!("{} is not in 0..{}", t.action, self.q.actions())));
         }
-        if !t.reward.is_finite() {
-            return Err(Error::InvalidAction(format!("reward must be a finite number, got {}", t.reward)));
-        }
+        check_reward(t.reward)?;
         self.buffer.push(t.obs, &[*t.action as f32], t.reward as f32, t.next_obs, t.terminated)?;
         let step = self.steps;
         self.steps += 1;
         if step > self.config.learning_starts as u64 {
-            if step % self.config.train_frequency as u64 == 0 {
+            if step.is_multiple_of(self.config.train_frequency as u64) {
                 for _ in 0..self.config.gradient_steps {
                     self.update()?;
                 }
             }
-            if step % self.config.target_network_frequency as u64 == 0 {
+            if step.is_multiple_of(self.config.target_network_frequency as u64) {
                 polyak(self.target.net_mut().params_mut(), self.q.net().params(), self.config.tau as f32);
             }
         }

@@ -336,6 +336,11 @@ struct Buffers {
     b: Vec<f32>,
 }
 
+/// Strides (in floats) from which walking a matrix across rows makes its cache lines collide
+/// (512 bytes: at most eight sets of a 4 KiB-way L1 cache); below it, packing costs more than
+/// it saves.
+const CONFLICT_STRIDE: usize = 128;
+
 /// Most rows any kernel's tile has.
 const MAX_MR: usize = 8;
 
@@ -457,71 +462,47 @@ trait Simd {
     unsafe fn mul(a: Self::V, b: Self::V) -> Self::V;
 }
 
-#[cfg(target_arch = "x86_64")]
-struct Avx512;
+/// An x86-64 vector type through its intrinsics (only ever called from functions compiled
+/// with the matching `target_feature`).
+macro_rules! x86_simd {
+    ($name:ident, $v:ident, $lanes:literal, $zero:ident, $set1:ident, $load:ident, $store:ident, $add:ident, $mul:ident) => {
+        #[cfg(target_arch = "x86_64")]
+        struct $name;
 
-#[cfg(target_arch = "x86_64")]
-impl Simd for Avx512 {
-    type V = std::arch::x86_64::__m512;
-    const LANES: usize = 16;
-    #[inline(always)]
-    unsafe fn zero() -> Self::V {
-        unsafe { std::arch::x86_64::_mm512_setzero_ps() }
-    }
-    #[inline(always)]
-    unsafe fn splat(x: f32) -> Self::V {
-        unsafe { std::arch::x86_64::_mm512_set1_ps(x) }
-    }
-    #[inline(always)]
-    unsafe fn load(p: *const f32) -> Self::V {
-        unsafe { std::arch::x86_64::_mm512_loadu_ps(p) }
-    }
-    #[inline(always)]
-    unsafe fn store(p: *mut f32, v: Self::V) {
-        unsafe { std::arch::x86_64::_mm512_storeu_ps(p, v) }
-    }
-    #[inline(always)]
-    unsafe fn add(a: Self::V, b: Self::V) -> Self::V {
-        unsafe { std::arch::x86_64::_mm512_add_ps(a, b) }
-    }
-    #[inline(always)]
-    unsafe fn mul(a: Self::V, b: Self::V) -> Self::V {
-        unsafe { std::arch::x86_64::_mm512_mul_ps(a, b) }
-    }
+        #[cfg(target_arch = "x86_64")]
+        impl Simd for $name {
+            type V = std::arch::x86_64::$v;
+            const LANES: usize = $lanes;
+            #[inline(always)]
+            unsafe fn zero() -> Self::V {
+                unsafe { std::arch::x86_64::$zero() }
+            }
+            #[inline(always)]
+            unsafe fn splat(x: f32) -> Self::V {
+                unsafe { std::arch::x86_64::$set1(x) }
+            }
+            #[inline(always)]
+            unsafe fn load(p: *const f32) -> Self::V {
+                unsafe { std::arch::x86_64::$load(p) }
+            }
+            #[inline(always)]
+            unsafe fn store(p: *mut f32, v: Self::V) {
+                unsafe { std::arch::x86_64::$store(p, v) }
+            }
+            #[inline(always)]
+            unsafe fn add(a: Self::V, b: Self::V) -> Self::V {
+                unsafe { std::arch::x86_64::$add(a, b) }
+            }
+            #[inline(always)]
+            unsafe fn mul(a: Self::V, b: Self::V) -> Self::V {
+                unsafe { std::arch::x86_64::$mul(a, b) }
+            }
+        }
+    };
 }
 
-#[cfg(target_arch = "x86_64")]
-struct Avx;
-
-#[cfg(target_arch = "x86_64")]
-impl Simd for Avx {
-    type V = std::arch::x86_64::__m256;
-    const LANES: usize = 8;
-    #[inline(always)]
-    unsafe fn zero() -> Self::V {
-        unsafe { std::arch::x86_64::_mm256_setzero_ps() }
-    }
-    #[inline(always)]
-    unsafe fn splat(x: f32) -> Self::V {
-        unsafe { std::arch::x86_64::_mm256_set1_ps(x) }
-    }
-    #[inline(always)]
-    unsafe fn load(p: *const f32) -> Self::V {
-        unsafe { std::arch::x86_64::_mm256_loadu_ps(p) }
-    }
-    #[inline(always)]
-    unsafe fn store(p: *mut f32, v: Self::V) {
-        unsafe { std::arch::x86_64::_mm256_storeu_ps(p, v) }
-    }
-    #[inline(always)]
-    unsafe fn add(a: Self::V, b: Self::V) -> Self::V {
-        unsafe { std::arch::x86_64::_mm256_add_ps(a, b) }
-    }
-    #[inline(always)]
-    unsafe fn mul(a: Self::V, b: Self::V) -> Self::V {
-        unsafe { std::arch::x86_64::_mm256_mul_ps(a, b) }
-    }
-}
+x86_simd!(Avx512, __m512, 16, _mm512_setzero_ps, _mm512_set1_ps, _mm512_loadu_ps, _mm512_storeu_ps, _mm512_add_ps, _mm512_mul_ps);
+x86_simd!(Avx, __m256, 8, _mm256_setzero_ps, _mm256_set1_ps, _mm256_loadu_ps, _mm256_storeu_ps, _mm256_add_ps, _mm256_mul_ps);
 
 #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
 struct Simd128;
@@ -560,8 +541,9 @@ impl Simd for Simd128 {
 unsafe fn drive(p: &Problem, bufs: &mut Buffers, shape: &TileShape) {
     let (mr, nr) = (shape.mr, shape.nr);
     // A read along a strided sum (a transposed A) touches one cache line per term; when several
-    // panels reuse A, one contiguous copy is cheaper.
-    let pack_a = p.csa != 1 && p.n > nr;
+    // panels reuse A and the stride is long enough for those lines to collide in the cache, one
+    // contiguous copy is cheaper.
+    let pack_a = p.csa >= CONFLICT_STRIDE && p.n > nr;
     let mut k0 = 0;
     while k0 < p.k {
         let kc = KC.min(p.k - k0);
@@ -573,9 +555,9 @@ unsafe fn drive(p: &Problem, bufs: &mut Buffers, shape: &TileShape) {
         while j0 < p.n {
             let nj = nr.min(p.n - j0);
             let (bp, ldb) = unsafe {
-                // Reading B in place saves the copy when one row block uses the panel; when
-                // many do, a contiguous copy avoids the cache-set conflicts of B's row stride.
-                if p.csb == 1 && nj == nr && p.m <= mr {
+                // Reading B in place saves the copy; when many row blocks reuse a panel whose
+                // rows lie far apart, a contiguous copy avoids cache-set conflicts.
+                if p.csb == 1 && nj == nr && (p.m <= mr || p.rsb < CONFLICT_STRIDE) {
                     (p.b.add(k0 * p.rsb + j0), p.rsb)
                 } else {
                     pack(p, k0, kc, j0, nj, nr, &mut bufs.b);
