@@ -196,6 +196,9 @@ export class View {
       tr.cells[0].textContent = label;
       let best = 0;
       for (let a = 1; a < actions; a++) if (q[state * actions + a] > q[state * actions + best]) best = a;
+      // An untrained row (all equal) has no greedy action to mark: the agent breaks ties at random.
+      const row = q.subarray(state * actions, (state + 1) * actions);
+      if (row.every((v) => v === row[0])) best = -1;
       for (let a = 0; a < actions; a++) {
         const v = q[state * actions + a];
         const td = tr.cells[a + 1];
