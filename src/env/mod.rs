@@ -6,6 +6,9 @@ pub mod light_snake;
 pub mod maze;
 pub mod maze_robot;
 pub mod pendulum;
+pub mod snake_arena;
+pub mod snake_endless;
+pub mod snake_game;
 pub mod tabular;
 
 use crate::error::{Error, Result};

@@ -5,6 +5,9 @@ pub mod bench;
 pub mod deep;
 pub mod light_snake;
 pub mod maze;
+pub mod snake_game;
+pub mod snake_leaderboard;
+pub mod snake_learner;
 
 use std::collections::VecDeque;
 

@@ -5,6 +5,7 @@
 pub mod deep;
 pub mod light_snake;
 pub mod maze;
+pub mod snake_game;
 
 use wasm_bindgen::prelude::*;
 

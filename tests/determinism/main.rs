@@ -7,3 +7,4 @@ mod golden;
 mod learners;
 mod maze;
 mod light_snake;
+mod snake_game;
