@@ -185,7 +185,7 @@ impl Maze {
         check_range("loops", loops, 0.0, 1.0)?;
         let mut rng = Rng::seed(seed);
         let mut walls = vec![true; rows * cols];
-        let room = |r: usize, c: usize| r % 2 == 0 && c % 2 == 0;
+        let room = |r: usize, c: usize| r.is_multiple_of(2) && c.is_multiple_of(2);
         let mut stack = vec![(0usize, 0usize)];
         walls[0] = false;
         while let Some(&(r, c)) = stack.last() {

@@ -188,7 +188,7 @@ impl MazeRobot {
         body.set_linvel(Vec2::new(forward * libm::cosf(angle), forward * libm::sinf(angle)), true);
         body.set_angvel(spin, true);
         self.world.step();
-        if self.world.steps() % TRAJECTORY_EVERY == 0 {
+        if self.world.steps().is_multiple_of(TRAJECTORY_EVERY) {
             let (x, y, a) = self.position();
             self.trajectory.push([x, y, a]);
         }

@@ -315,7 +315,7 @@ where
                     end,
                 });
                 done.episodes_finished += 1;
-                if self.eval_every > 0 && self.history.total() % self.eval_every == 0 {
+                if self.eval_every > 0 && self.history.total().is_multiple_of(self.eval_every) {
                     self.evaluate()?;
                     done.evaluations += 1;
                 }
