@@ -9,7 +9,7 @@ for await (const line of createInterface({ input: process.stdin })) {
   if (!rows.has(r.bench)) rows.set(r.bench, {});
   rows.get(r.bench)[r.target] = r.value;
 }
-const targets = ['native', 'wasm-node', 'peer'];
+const targets = ['native', 'wasm-node', 'wasm-chromium', 'peer'];
 console.log(`| benchmark | ${targets.join(' | ')} | wasm / peer | wasm / native |`);
 console.log(`|---|${targets.map(() => '---:').join('|')}|---:|---:|`);
 const fmt = (v) => (v === undefined ? '–' : Number(v).toLocaleString('en-US', { maximumFractionDigits: 2 }));
