@@ -14,6 +14,8 @@ for example in examples/bench_*.rs; do
 done
 for script in bench/*.mjs; do
   [ "$(basename "$script")" = report.mjs ] && continue
+  # The browser figures need Debian's chromium (scripts/setup.sh browser installs it).
+  [ "$(basename "$script")" = chromium.mjs ] && [ ! -x /usr/bin/chromium ] && continue
   node "$script" | tee -a "$out"
 done
 if [ "${1:-}" = --peers ]; then
