@@ -11,7 +11,7 @@
 // one decision ahead of the shown moment, so the Q-table and graphs lead the picture by ≤ 2.5 s.
 import { LiveChart } from '../chart.js';
 import { STEP_SECONDS } from './light-snake.worker.js';
-import { download, el, heat } from './ui.js';
+import { download, el, heat, onFileDrop } from './ui.js';
 
 const REAL_TIME = 1 / STEP_SECONDS; // clock steps per second
 const HEADER = 15;
@@ -184,12 +184,7 @@ export class View {
       series: ['learning', 'greedy, empty', 'greedy, pegs'],
     });
     this.lengthChart = new LiveChart(charts, { title: 'Trial length, simulated s', xLabel: 'trial', width: 330, height: 170, series: ['seconds'] });
-    root.addEventListener('dragover', (e) => e.preventDefault());
-    root.addEventListener('drop', (e) => {
-      e.preventDefault();
-      const file = e.dataTransfer?.files?.[0];
-      if (file) this.importFile(file);
-    });
+    onFileDrop(root, (file) => this.importFile(file));
   }
 
   preset() {

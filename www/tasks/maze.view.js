@@ -1,7 +1,7 @@
 // Page side of the maze task: the maze canvas (with editor), the paper's two plots, the Q-table
 // heatmap, the settings form and export/import. It only draws what the worker sends.
 import { LiveChart } from '../chart.js';
-import { download, el, heat } from './ui.js';
+import { download, el, heat, onFileDrop } from './ui.js';
 
 const HEADING_ARROWS = ['↑', '→', '↓', '←'];
 const HISTORY_FIELDS = 5;
@@ -67,12 +67,7 @@ export class View {
       el('details', { class: 'settings-box' }, el('summary', {}, 'Settings'), this.form));
     this.lengthChart = new LiveChart(charts, { title: 'Path length per episode (paper Fig. 5.2)', series: ['steps'] });
     this.rewardChart = new LiveChart(charts, { title: 'Cumulative reward per episode (paper Fig. 5.3)', series: ['reward'] });
-    root.addEventListener('dragover', (e) => e.preventDefault());
-    root.addEventListener('drop', (e) => {
-      e.preventDefault();
-      const file = e.dataTransfer?.files?.[0];
-      if (file) this.importFile(file);
-    });
+    onFileDrop(root, (file) => this.importFile(file));
   }
 
   preset(epsStart) {

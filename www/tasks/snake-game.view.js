@@ -6,7 +6,7 @@
 // Two clocks: the element's Train/Pause/Step/speed train the learners; the race has its own
 // play/pause and speed (ticks per second; one tick = one move on every live board).
 import { LiveChart } from '../chart.js';
-import { download, el, heat } from './ui.js';
+import { download, el, heat, onFileDrop } from './ui.js';
 
 const AGENTS = [
   ['tabular-q', 'tabular Q-learning', 'learns'],
@@ -127,12 +127,7 @@ export class View {
     // The race boards already play the learners' greedy policies: the element's "watch greedy
     // policy" box has nothing to add here.
     root.getRootNode().querySelector('[data-act=greedy]')?.closest('label')?.setAttribute('hidden', '');
-    root.addEventListener('dragover', (e) => e.preventDefault());
-    root.addEventListener('drop', (e) => {
-      e.preventDefault();
-      const file = e.dataTransfer?.files?.[0];
-      if (file) this.importFile(file);
-    });
+    onFileDrop(root, (file) => this.importFile(file));
   }
 
   // Boards follow `names`' order; agents ticked later go after them.

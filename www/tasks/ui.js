@@ -26,3 +26,13 @@ export function heat(v, scale) {
   const a = Math.abs(t);
   return t >= 0 ? `rgba(217, 83, 79, ${0.08 + 0.8 * a})` : `rgba(47, 111, 223, ${0.08 + 0.8 * a})`;
 }
+
+// Calls `onFile` with the first file dropped anywhere on `root` (policy imports by drag and drop).
+export function onFileDrop(root, onFile) {
+  root.addEventListener('dragover', (e) => e.preventDefault());
+  root.addEventListener('drop', (e) => {
+    e.preventDefault();
+    const file = e.dataTransfer?.files?.[0];
+    if (file) onFile(file);
+  });
+}
