@@ -77,3 +77,30 @@ export class LiveChart {
     return this.count;
   }
 }
+
+// A scatter chart over uPlot for whole result sets (not a stream): `setData(x, ys)` replaces
+// everything. Series are drawn as dots; `{ line: true }` draws one as a line without dots
+// (a fitted trend). x must be ascending; a null y leaves that x out of the series.
+export class ScatterChart {
+  constructor(container, { title, xLabel, yLabel, series, width = 380, height = 220 }) {
+    this.plot = new uPlot(
+      {
+        title,
+        width,
+        height,
+        legend: { show: series.length > 1, live: false },
+        scales: { x: { time: false } },
+        axes: [{ label: xLabel, size: 40 }, { label: yLabel, size: 64 }],
+        series: [{ label: xLabel }, ...series.map(({ label, color, line }) => (line
+          ? { label, stroke: color, width: 1.5, dash: [6, 4], points: { show: false } }
+          : { label, stroke: color, fill: color, width: 0, paths: () => null, points: { show: true, size: 7, fill: color } }))],
+      },
+      [[], ...series.map(() => [])],
+      container,
+    );
+  }
+
+  setData(x, ys) {
+    this.plot.setData([x, ...ys]);
+  }
+}

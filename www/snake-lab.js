@@ -8,6 +8,7 @@ const views = {
   maze: () => import('./tasks/maze.view.js'),
   'light-snake': () => import('./tasks/light-snake.view.js'),
   'snake-game': () => import('./tasks/snake-game.view.js'),
+  codesign: () => import('./tasks/codesign.view.js'),
 };
 
 // A view may set `static clock` to pace its task in its own unit (all fields optional):
@@ -15,6 +16,8 @@ const views = {
 //   speedScale: steps per unit of the `speed` attribute, default 1; defaultSpeed: the speed
 //   attribute's value when absent, default 300; stepSize: steps per Step click, default 1;
 //   rate(stepsPerSecond): the text shown next to the speed, default "N steps/s".
+// A view whose task works on its own between frames (the co-design pool) may define
+// `onRunning(running)`: called when Train starts the clock and when Pause (or Reset) stops it.
 const SPEEDS = [
   ['1 step/s', 1], ['3 steps/s', 3], ['10 steps/s', 10], ['30 steps/s', 30], ['100 steps/s', 100],
   ['300 steps/s', 300], ['1k steps/s', 1000], ['10k steps/s', 10000], ['as fast as it goes', Infinity],
@@ -93,6 +96,7 @@ class SnakeLab extends HTMLElement {
       command: (name, args, options) => this.command(name, args, options),
       reset: () => this.reset(),
       play: () => this.play(),
+      pause: () => this.pause(),
       error: (message) => this.showError(message),
       status: (text) => { this.statusEl.textContent = text; },
     });
@@ -212,12 +216,15 @@ class SnakeLab extends HTMLElement {
     };
     this.raf = requestAnimationFrame(tick);
     this.toggleAttribute('running', true);
+    this.view.onRunning?.(true);
   }
 
   pause() {
+    const wasRunning = this.running;
     this.running = false;
     cancelAnimationFrame(this.raf);
     this.toggleAttribute('running', false);
+    if (wasRunning) this.view?.onRunning?.(false);
   }
 
   async advance(steps) {

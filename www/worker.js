@@ -5,6 +5,7 @@
 //      {type:'advance', id, steps, greedy, budgetMs} -> {type:'frame', id, frame}
 //      {type:'command', id, name, args}       -> {type:'result', id, result, frame}
 // any failure                                 -> {type:'error', id, message}
+// A task's create/advance/command may return a promise; the reply waits for it.
 import init from '../pkg/snakelab.js';
 import * as wasm from '../pkg/snakelab.js';
 
@@ -12,6 +13,7 @@ const adapters = {
   maze: () => import('./tasks/maze.worker.js'),
   'light-snake': () => import('./tasks/light-snake.worker.js'),
   'snake-game': () => import('./tasks/snake-game.worker.js'),
+  codesign: () => import('./tasks/codesign.worker.js'),
 };
 
 const ready = init();
@@ -32,17 +34,21 @@ self.onmessage = async ({ data: msg }) => {
       const load = adapters[msg.task];
       if (!load) throw new Error(`unknown task '${msg.task}' (known: ${Object.keys(adapters).join(', ')})`);
       const { create } = await load();
-      task = create(wasm, msg.config);
+      const created = await create(wasm, msg.config);
+      // A task may own resources beyond its wasm objects (the co-design task's job workers);
+      // a bad config throws above and keeps the old task.
+      task?.dispose?.();
+      task = created;
       const frame = task.frame();
       reply({ type: 'ready', id: msg.id, info: task.info(), frame }, transferables(frame));
       return;
     }
     if (!task) throw new Error('the lab is not initialised yet');
     if (msg.type === 'advance') {
-      const frame = task.advance(msg);
+      const frame = await task.advance(msg);
       reply({ type: 'frame', id: msg.id, frame }, transferables(frame));
     } else if (msg.type === 'command') {
-      const result = task.command(msg.name, msg.args ?? {});
+      const result = await task.command(msg.name, msg.args ?? {});
       const frame = task.frame();
       reply({ type: 'result', id: msg.id, result, info: task.info(), frame }, transferables(frame));
     } else {

@@ -1,0 +1,484 @@
+// Page side of the co-design task (seed 002): the designs being trained, drawn to scale and
+// moving; the gallery of finished designs; the paper's Fig. 2 (a) return per design, optimised
+// vs random, (b) total length vs within-design variation with Pearson ρ, (c) the top-10 designs
+// as coloured segment bars; progress with the time left; CSV/JSON export; the settings. It only
+// draws what the coordinator (codesign.worker.js) sends.
+//
+// Train starts or resumes the run, Pause stops it: the job workers are terminated, finished
+// designs stay, and the designs that were in flight are trained again on resume.
+import { ScatterChart } from '../chart.js';
+import { download, el } from './ui.js';
+
+// Segment colours as in the paper's Fig. 2c: head purple … tail red.
+export const SEGMENT_COLORS = ['#6a3d9a', '#2b4fb8', '#55a9e0', '#36a150', '#e6c229', '#f08a24', '#ef7fbf', '#d7261e'];
+const KINDS = [
+  ['optimised', 'optimised (surrogate)', '#2f6fdf'],
+  ['random', 'random', '#e08a1e'],
+  ['initial', 'initial random', '#8a8f98'],
+  ['cmaes', 'CMA-ES', '#3a9b5c'],
+];
+const KIND_COLOR = Object.fromEntries(KINDS.map(([k, , c]) => [k, c]));
+const ARMS = [
+  ['fear', 'FEAR (surrogate PSO, alternating with random)'],
+  ['random', 'random design search'],
+  ['cmaes', 'CMA-ES on simulated return'],
+];
+const GOAL = [2, 2];
+const TOP = 10;
+
+const fmt = (v, d = 1) => (Number.isFinite(v) ? `${v < 0 ? '−' : ''}${Math.abs(v).toFixed(d)}` : '–');
+
+export function mean(values) {
+  return values.reduce((a, b) => a + b, 0) / values.length;
+}
+
+// Population standard deviation: the spread of one design's own segment lengths.
+export function std(values) {
+  const m = mean(values);
+  return Math.sqrt(mean(values.map((v) => (v - m) ** 2)));
+}
+
+export function pearson(xs, ys) {
+  const mx = mean(xs);
+  const my = mean(ys);
+  let sxy = 0;
+  let sxx = 0;
+  let syy = 0;
+  xs.forEach((x, i) => {
+    sxy += (x - mx) * (ys[i] - my);
+    sxx += (x - mx) ** 2;
+    syy += (ys[i] - my) ** 2;
+  });
+  return sxx > 0 && syy > 0 ? sxy / Math.sqrt(sxx * syy) : NaN;
+}
+
+function duration(ms) {
+  const s = Math.round(ms / 1000);
+  if (s < 90) return `${s} s`;
+  const m = Math.round(s / 60);
+  return m < 90 ? `${m} min` : `${Math.floor(m / 60)} h ${m % 60} min`;
+}
+
+export class View {
+  static title = 'Co-designed serpent — body and behaviour learned together, in parallel workers (seed 002)';
+
+  // The coordinator works on its own; the clock only fetches a frame per animation frame.
+  static clock = {
+    speeds: [['live', 60]],
+    defaultSpeed: 60,
+    rate: (stepsPerSecond) => `${Math.round(stepsPerSecond).toLocaleString()} simulated steps/s over all workers`,
+  };
+
+  constructor(root, lab) {
+    this.lab = lab;
+    this.info = null;
+    this.designs = [];
+    this.trails = [];
+    const field = (label, name, extra = {}) => el('label', {}, label, el('input', { name, size: '6', ...extra }));
+    this.workersInput = el('input', { name: 'workers', type: 'number', min: '1', max: '16', size: '3' });
+    this.form = el('form', { class: 'settings', onsubmit: (e) => { e.preventDefault(); lab.reset(); } },
+      el('fieldset', {}, el('legend', {}, 'Outer loop: the designs'),
+        el('label', {}, 'arm ', el('select', { name: 'arm' }, ...ARMS.map(([v, label]) => new Option(label, v)))),
+        field('designs in all', 'designs', { type: 'number', min: '1' }),
+        field('initial random designs', 'initial_designs', { type: 'number', min: '1' }),
+        field('designs per round (batch)', 'batch', { type: 'number', min: '1' }),
+        field('seed', 'seed', { type: 'number', min: '0' })),
+      el('fieldset', {}, el('legend', {}, 'Inner loop: SAC on each design'),
+        field('episodes per design', 'episodes_per_design', { type: 'number', min: '1' }),
+        field('steps per episode', 'episode_steps', { type: 'number', min: '1' })),
+      el('fieldset', {}, el('legend', {}, 'This browser'),
+        el('label', { title: 'each worker is a module Web Worker with its own wasm instance' }, 'job workers ', this.workersInput),
+        el('span', { class: 'hint-inline' })),
+      el('button', { type: 'submit', class: 'primary' }, 'Apply (starts a new run)'));
+
+    this.progressBar = el('progress', { class: 'cd-progress', max: '1', value: '0' });
+    this.progressText = el('span', { class: 'cd-progress-text' });
+    this.liveEl = el('div', { class: 'cd-live' });
+    this.galleryEl = el('div', { class: 'cd-gallery' });
+    this.galleryNote = el('small', {});
+    const figA = el('figure', { class: 'cd-fig' });
+    const figB = el('figure', { class: 'cd-fig' });
+    this.topCanvas = el('canvas', { class: 'cd-top', width: '460', height: '300' });
+    this.rhoEl = el('figcaption', { class: 'cd-rho' });
+    this.figAStats = el('figcaption', {});
+    root.append(
+      el('p', { class: 'hint' }, 'Each design ξ is the 8 segment lengths (0–149 mm each, plus a fixed connector). ',
+        'SAC learns to reach the goal at (2, 2) m on each design; FEAR proposes the next designs from the population ',
+        'critic (particle swarm), alternating with uniformly random ones. ', el('b', {}, 'Train'), ' starts or resumes the run on a pool of workers, ',
+        el('b', {}, 'Pause'), ' stops it: finished designs are kept, the ones in flight are trained again on resume.'),
+      el('div', { class: 'row' }, this.progressBar, this.progressText),
+      el('h3', {}, 'Training now ', el('small', {}, 'one arena per worker; top view, to scale; the head is purple')),
+      this.liveEl,
+      el('h3', {}, 'Finished designs ', this.galleryNote),
+      this.galleryEl,
+      el('div', { class: 'row' },
+        el('button', { type: 'button', onclick: () => this.export('exportCsv', 'codesign-designs.csv', 'text/csv') }, 'Export CSV'),
+        el('button', { type: 'button', onclick: () => this.export('exportJson', 'codesign-designs.json', 'application/json') }, 'Export JSON')),
+      el('h3', {}, 'Results ', el('small', {}, 'as the paper’s Fig. 2')),
+      el('div', { class: 'cd-figs' },
+        figA,
+        figB,
+        el('figure', { class: 'cd-fig' }, this.topCanvas,
+          el('figcaption', {}, '(c) the best 10 designs, best to the left; segments head (purple, top) to tail (red), variable length in mm'))),
+      el('details', { class: 'settings-box' }, el('summary', {}, 'Settings'), this.form));
+    this.returnChart = new ScatterChart(figA, {
+      title: '(a) return per design',
+      xLabel: 'design',
+      yLabel: 'max episode return',
+      series: KINDS.map(([, label, color]) => ({ label, color })),
+      width: 420,
+    });
+    figA.append(this.figAStats);
+    this.spreadChart = new ScatterChart(figB, {
+      title: `(b) top ${TOP}: total length vs variation`,
+      xLabel: 'total length (mm)',
+      yLabel: 'std of lengths (mm)',
+      series: [{ label: 'design', color: '#6a3d9a' }, { label: 'least squares', color: '#888', line: true }],
+      width: 360,
+    });
+    figB.append(this.rhoEl);
+    // Nothing here is stepped or has a greedy mode, and the workers set their own pace.
+    const shell = root.getRootNode();
+    for (const sel of ['[data-act=step]']) shell.querySelector(sel)?.setAttribute('hidden', '');
+    for (const sel of ['[data-act=greedy]', '[data-act=speed]']) shell.querySelector(sel)?.closest('label')?.setAttribute('hidden', '');
+    this.drawTop();
+  }
+
+  configFromAttributes(host) {
+    const f = this.form.elements;
+    const attrs = { arm: 'arm', designs: 'designs', 'initial-designs': 'initial_designs', batch: 'batch', seed: 'seed',
+      episodes: 'episodes_per_design', 'episode-steps': 'episode_steps', workers: 'workers' };
+    for (const [attr, name] of Object.entries(attrs)) {
+      if (host.hasAttribute(attr)) f[name].value = host.getAttribute(attr);
+    }
+    return this.config();
+  }
+
+  // The form as { run: CodesignConfig, workers }; an empty field means the run's default (the
+  // form is filled with the effective config once the run exists), and a non-number is passed
+  // through so Rust names the bad field.
+  config() {
+    const f = this.form.elements;
+    const run = { arm: f.arm.value };
+    for (const name of ['designs', 'initial_designs', 'batch', 'seed', 'episodes_per_design', 'episode_steps']) {
+      const text = f[name].value.trim();
+      if (text !== '') run[name] = Number(text);
+    }
+    const workers = this.workersInput.value.trim();
+    return { run, workers: workers === '' ? null : Number(workers) };
+  }
+
+  beforeReset() {
+    this.designs = [];
+    this.trails = [];
+  }
+
+  // The form shows the effective config, so a blank field never hides what runs.
+  onInfo(info) {
+    this.info = info;
+    const f = this.form.elements;
+    const c = info.config;
+    f.arm.value = c.arm;
+    for (const name of ['designs', 'initial_designs', 'batch', 'seed', 'episodes_per_design', 'episode_steps']) {
+      if (c[name] != null) f[name].value = String(c[name]);
+    }
+    this.workersInput.value = String(info.workers);
+    this.form.querySelector('.hint-inline').textContent = `this browser reports ${info.hardwareConcurrency} logical cores`;
+    this.buildLive(info.workers);
+  }
+
+  onFrame(frame) {
+    this.frame = frame;
+    if (frame.designs) {
+      this.designs = frame.designs;
+      this.drawGallery();
+      this.drawFigures();
+    }
+    frame.slots.forEach((slot, i) => this.drawLive(i, slot));
+    this.updateProgress(frame);
+    if (frame.error) {
+      this.lab.error(frame.error);
+      this.lab.pause();
+    } else if (frame.state === 'done') {
+      this.lab.pause();
+    }
+  }
+
+  onRunning(running) {
+    this.lab.command(running ? 'start' : 'stop').catch(() => {});
+  }
+
+  async export(command, name, type) {
+    download(name, await this.lab.command(command), type);
+  }
+
+  updateProgress(frame) {
+    const { designs_done: done, designs_total: total, round } = frame.progress;
+    const perDesign = this.info?.config.episodes_per_design ?? 0;
+    const liveEpisodes = frame.slots.reduce((n, s) => n + (s?.progress?.episodes_done ?? 0), 0);
+    const doneEpisodes = done * perDesign + liveEpisodes;
+    const totalEpisodes = total * perDesign;
+    this.progressBar.max = String(Math.max(1, totalEpisodes));
+    this.progressBar.value = String(doneEpisodes);
+    const { ms, episodes } = frame.session;
+    const parts = [`${done} / ${total} designs`, `round ${round}`];
+    if (frame.state === 'running') {
+      const n = frame.slots.filter(Boolean).length;
+      parts.push(`${n} of ${frame.slots.length} worker${frame.slots.length > 1 ? 's' : ''} busy`);
+      if (episodes > 0 && ms > 3000) {
+        const left = ((totalEpisodes - doneEpisodes) * ms) / episodes;
+        parts.push(`about ${duration(left)} left`);
+      } else {
+        parts.push('measuring the pace…');
+      }
+    } else if (frame.state === 'stopped') {
+      parts.push('paused — Train resumes; finished designs are kept');
+    } else if (frame.state === 'done') {
+      parts.push(`finished in ${duration(ms)}`);
+    } else {
+      parts.push('press Train to start');
+    }
+    if (ms > 0 && done > 0 && frame.state !== 'idle') parts.push(`${((3600e3 * done) / ms).toFixed(0)} designs/h so far`);
+    this.progressText.textContent = parts.join(' · ');
+    this.lab.status(`${done}/${total} designs`);
+  }
+
+  // One arena per job worker: the design it is training, moving as its episodes run.
+  buildLive(workers) {
+    this.live = Array.from({ length: workers }, (_, i) => {
+      const canvas = el('canvas', { class: 'cd-arena', width: '300', height: '300' });
+      const caption = el('figcaption', {});
+      const bar = el('progress', { max: '1', value: '0' });
+      return { canvas, caption, bar, figure: el('figure', { class: 'cd-slot' }, canvas, bar, caption), worker: i + 1 };
+    });
+    this.liveEl.replaceChildren(...this.live.map((s) => s.figure));
+    this.trails = [];
+  }
+
+  drawLive(i, slot) {
+    const view = this.live?.[i];
+    if (!view) return;
+    const ctx = view.canvas.getContext('2d');
+    const W = view.canvas.width;
+    // World window in metres: the start, the goal and some room around them.
+    const lo = -0.9;
+    const hi = 2.6;
+    const scale = W / (hi - lo);
+    const px = (x) => (x - lo) * scale;
+    const py = (y) => W - (y - lo) * scale;
+    ctx.fillStyle = '#fbfaf6';
+    ctx.fillRect(0, 0, W, W);
+    ctx.strokeStyle = '#ebe8df';
+    ctx.lineWidth = 1;
+    for (let g = -0.5; g <= hi; g += 0.5) {
+      ctx.beginPath();
+      ctx.moveTo(px(g), 0);
+      ctx.lineTo(px(g), W);
+      ctx.moveTo(0, py(g));
+      ctx.lineTo(W, py(g));
+      ctx.stroke();
+    }
+    // The goal, with the distance rings the reward is shaped by.
+    ctx.strokeStyle = 'rgba(58, 155, 92, 0.5)';
+    for (const r of [0.25, 0.5]) {
+      ctx.beginPath();
+      ctx.arc(px(GOAL[0]), py(GOAL[1]), r * scale, 0, 2 * Math.PI);
+      ctx.stroke();
+    }
+    ctx.fillStyle = '#3a9b5c';
+    ctx.beginPath();
+    ctx.arc(px(GOAL[0]), py(GOAL[1]), 5, 0, 2 * Math.PI);
+    ctx.fill();
+    ctx.font = '11px system-ui, sans-serif';
+    ctx.fillText('goal (2, 2) m', px(GOAL[0]) - 70, py(GOAL[1]) - 9);
+    ctx.fillStyle = '#999';
+    ctx.fillText('start', px(0) - 12, py(0) + 26);
+    this.scaleBar(ctx, 10, W - 12, scale, 0.5, '50 cm');
+    if (!slot) {
+      view.caption.textContent = `worker ${view.worker}: idle`;
+      view.bar.value = 0;
+      this.trails[i] = null;
+      return;
+    }
+    const p = slot.progress;
+    const trail = this.trails[i]?.id === slot.id && this.trails[i].episode === p?.episodes_done ? this.trails[i] : { id: slot.id, episode: p?.episodes_done, points: [] };
+    this.trails[i] = trail;
+    if (slot.pose) {
+      trail.points.push([slot.pose[0], slot.pose[1]]);
+      if (trail.points.length > 600) trail.points.shift();
+      ctx.strokeStyle = 'rgba(106, 61, 154, 0.35)';
+      ctx.beginPath();
+      trail.points.forEach(([x, y], k) => (k ? ctx.lineTo(px(x), py(y)) : ctx.moveTo(px(x), py(y))));
+      ctx.stroke();
+      this.drawBody(ctx, slot.pose, slot.lengths, px, py, scale);
+    }
+    view.bar.max = String(slot.episodes);
+    view.bar.value = String(p?.episodes_done ?? 0);
+    view.caption.textContent = `worker ${view.worker}: design ${slot.id + 1} (${slot.kind}) · episode ${Math.min(slot.episodes, (p?.episodes_done ?? 0) + 1)} / ${slot.episodes}`
+      + (p ? ` · last return ${fmt(p.last_return)}` : '');
+  }
+
+  // Segments as capsules at their pose (centre x, y and angle per segment), in metres.
+  drawBody(ctx, pose, lengths, px, py, scale) {
+    const width = Math.max(3, (this.info?.body?.width ?? 0.05) * scale);
+    ctx.lineCap = 'round';
+    ctx.lineWidth = width;
+    for (let s = 0; s < lengths.length; s++) {
+      const [x, y, a] = [pose[3 * s], pose[3 * s + 1], pose[3 * s + 2]];
+      const h = lengths[s] / 2;
+      const dx = Math.cos(a) * h;
+      const dy = Math.sin(a) * h;
+      ctx.strokeStyle = SEGMENT_COLORS[s % SEGMENT_COLORS.length];
+      ctx.beginPath();
+      ctx.moveTo(px(x - dx), py(y - dy));
+      ctx.lineTo(px(x + dx), py(y + dy));
+      ctx.stroke();
+    }
+    ctx.lineCap = 'butt';
+  }
+
+  scaleBar(ctx, x, y, scale, metres, label) {
+    ctx.strokeStyle = '#333';
+    ctx.fillStyle = '#333';
+    ctx.lineWidth = 2;
+    ctx.beginPath();
+    ctx.moveTo(x, y - 4);
+    ctx.lineTo(x, y);
+    ctx.lineTo(x + metres * scale, y);
+    ctx.lineTo(x + metres * scale, y - 4);
+    ctx.stroke();
+    ctx.font = '11px system-ui, sans-serif';
+    ctx.fillText(label, x + 4, y - 6);
+  }
+
+  ranked() {
+    return [...this.designs].sort((a, b) => b.max_return - a.max_return);
+  }
+
+  // Thumbnails to one common scale (the longest possible body fills the width), each with its
+  // episode returns underneath on one common return scale.
+  drawGallery() {
+    const ranks = new Map(this.ranked().slice(0, TOP).map((d, r) => [d.index, r + 1]));
+    const all = this.designs.flatMap((d) => d.returns);
+    const lo = Math.min(...all);
+    const hi = Math.max(...all);
+    const longest = this.info?.body?.max_total_length ?? Math.max(...this.designs.map((d) => d.total_length));
+    const W = 150;
+    const scale = (W - 10) / longest;
+    this.galleryNote.textContent = this.designs.length
+      ? `${this.designs.length} so far, to scale (bar: 10 cm); returns per episode underneath; ★ = top ${TOP}`
+      : '';
+    const cards = this.designs.map((d) => {
+      const canvas = el('canvas', { width: String(W), height: '54' });
+      const ctx = canvas.getContext('2d');
+      ctx.fillStyle = '#fff';
+      ctx.fillRect(0, 0, W, 54);
+      let x = 5;
+      (d.lengths ?? d.lengths_mm.map((v) => v / 1000)).forEach((len, s) => {
+        ctx.fillStyle = SEGMENT_COLORS[s];
+        ctx.fillRect(x, 6, Math.max(1, len * scale - 1), 8);
+        x += len * scale;
+      });
+      ctx.fillStyle = '#333';
+      ctx.fillRect(5, 18, 0.1 * scale, 2);
+      if (d.returns.length > 1 && hi > lo) {
+        ctx.strokeStyle = KIND_COLOR[d.kind] ?? '#555';
+        ctx.lineWidth = 1;
+        ctx.beginPath();
+        d.returns.forEach((r, k) => {
+          const gx = 5 + ((W - 10) * k) / (d.returns.length - 1);
+          const gy = 52 - (28 * (r - lo)) / (hi - lo);
+          if (k) ctx.lineTo(gx, gy); else ctx.moveTo(gx, gy);
+        });
+        ctx.stroke();
+      }
+      const rank = ranks.get(d.index);
+      return el('figure', { class: `cd-card${rank ? ' top' : ''}`, title: `lengths (mm): ${d.lengths_mm.map((v) => v.toFixed(0)).join(', ')}` },
+        canvas,
+        el('figcaption', {},
+          el('span', { class: 'name' }, `#${d.index + 1}${rank ? ` ★${rank}` : ''}`),
+          el('span', { class: 'kind', style: `color: ${KIND_COLOR[d.kind] ?? '#555'}` }, d.kind),
+          el('span', {}, `best ${fmt(d.max_return)}`)));
+    });
+    this.galleryEl.replaceChildren(...cards);
+  }
+
+  drawFigures() {
+    const ds = this.designs;
+    // (a) in design order, one series per kind.
+    const x = ds.map((d) => d.index + 1);
+    this.returnChart.setData(x, KINDS.map(([kind]) => ds.map((d) => (d.kind === kind ? d.max_return : null))));
+    const byKind = (kind) => ds.filter((d) => d.kind === kind).map((d) => d.max_return);
+    this.figAStats.textContent = KINDS.map(([kind, label]) => [label, byKind(kind)])
+      .filter(([, v]) => v.length)
+      .map(([label, v]) => `${label}: mean ${fmt(mean(v))} (n = ${v.length})`).join(' · ');
+    // (b) among the top designs.
+    const top = this.ranked().slice(0, TOP)
+      .map((d) => ({ total: d.lengths_mm.reduce((a, b) => a + b, 0), spread: std(d.lengths_mm) }))
+      .sort((a, b) => a.total - b.total);
+    const totals = top.map((t) => t.total);
+    const spreads = top.map((t) => t.spread);
+    const rho = top.length >= 3 ? pearson(totals, spreads) : NaN;
+    let fit = totals.map(() => null);
+    if (Number.isFinite(rho)) {
+      const slope = (rho * std(spreads)) / std(totals);
+      const icept = mean(spreads) - slope * mean(totals);
+      fit = totals.map((t) => icept + slope * t);
+    }
+    this.spreadChart.setData(totals, [spreads, fit]);
+    this.rhoEl.textContent = Number.isFinite(rho)
+      ? `Pearson ρ = ${fmt(rho, 3)} over the top ${top.length} (the paper: −0.977)`
+      : 'Pearson ρ needs at least 3 designs with different lengths';
+    this.drawTop();
+  }
+
+  // (c) the top-10 as stacked segment bars, best to the left, head at the top.
+  drawTop() {
+    const c = this.topCanvas;
+    const ctx = c.getContext('2d');
+    ctx.fillStyle = '#fff';
+    ctx.fillRect(0, 0, c.width, c.height);
+    const top = this.ranked().slice(0, TOP);
+    ctx.fillStyle = '#555';
+    ctx.font = '12px system-ui, sans-serif';
+    if (top.length === 0) {
+      ctx.fillText('the best designs appear here as they finish', 20, 30);
+      return;
+    }
+    const left = 40;
+    const base = c.height - 34;
+    const maxTotal = 8 * 149;
+    const sy = (base - 10) / maxTotal;
+    const colW = (c.width - left - 10) / TOP;
+    // A length axis (mm) on the left.
+    ctx.strokeStyle = '#ccc';
+    ctx.font = '10px system-ui, sans-serif';
+    for (let mm = 0; mm <= maxTotal; mm += 200) {
+      const y = base - mm * sy;
+      ctx.beginPath();
+      ctx.moveTo(left - 4, y);
+      ctx.lineTo(c.width - 8, y);
+      ctx.stroke();
+      ctx.fillText(String(mm), 6, y + 3);
+    }
+    top.forEach((d, k) => {
+      const x = left + k * colW + 4;
+      const w = colW - 8;
+      let y = base - d.lengths_mm.reduce((a, b) => a + b, 0) * sy;
+      d.lengths_mm.forEach((mm, s) => {
+        const h = mm * sy;
+        ctx.fillStyle = SEGMENT_COLORS[s];
+        ctx.fillRect(x, y, w, Math.max(0.5, h - 0.5));
+        if (h >= 11) {
+          ctx.fillStyle = s === 0 || s === 1 ? '#fff' : '#111';
+          ctx.fillText(mm.toFixed(0), x + 3, y + h / 2 + 3);
+        }
+        y += h;
+      });
+      ctx.fillStyle = '#333';
+      ctx.fillText(`#${d.index + 1}`, x + 2, base + 12);
+      ctx.fillStyle = KIND_COLOR[d.kind] ?? '#333';
+      ctx.fillText(fmt(d.max_return, 0), x + 2, base + 25);
+    });
+  }
+}

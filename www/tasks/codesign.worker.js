@@ -1,0 +1,203 @@
+// Worker side of the co-design task: the coordinator. It owns the wasm CodesignRun (population
+// networks and replay, the design proposer, the finished designs) and a pool of job workers
+// (codesign-job.js), each with its own wasm instance, training one design at a time. It runs in
+// the element's task worker, so its population updates between rounds never block the page.
+//
+// Determinism: the jobs of a round all start from the same population snapshot and the run
+// applies their results in job order once the round is complete, so 1 or N workers give the
+// same designs. Stop terminates the job workers and keeps every finished design (the run is
+// saved and resumed); a design that was in flight is trained again from scratch on resume.
+import { WorkerPool } from './pool.js';
+
+export function create(wasm, config) {
+  return new CodesignTask(wasm, config);
+}
+
+// At most this many job workers, whatever the form says: each holds a wasm instance and a
+// copy of the population networks.
+const MAX_WORKERS = 16;
+
+export function defaultWorkers() {
+  return Math.max(1, Math.min(MAX_WORKERS, self.navigator?.hardwareConcurrency || 1));
+}
+
+class CodesignTask {
+  constructor(wasm, { run = {}, workers } = {}) {
+    this.wasm = wasm;
+    this.workers = workers == null || workers === '' ? defaultWorkers() : Number(workers);
+    if (!Number.isInteger(this.workers) || this.workers < 1 || this.workers > MAX_WORKERS) {
+      throw new Error(`workers must be a whole number in [1, ${MAX_WORKERS}], got ${workers}`);
+    }
+    this.run = new wasm.CodesignRun(run);
+    this.pool = null;
+    this.queue = []; // jobs of the current round not handed out yet
+    this.live = new Map(); // job id -> { slot, job, progress, pose }
+    this.state = 'idle'; // idle | running | stopped | done
+    this.error = null;
+    this.stepsSinceFrame = 0;
+    this.session = { start: 0, ms: 0, episodes: 0 }; // wall time and episodes since Train
+    this.refresh();
+  }
+
+  // Finished designs and progress change only when a result is applied.
+  refresh() {
+    this.progress = this.run.progress();
+    this.designs = this.run.designs();
+    this.designsVersion = (this.designsVersion ?? 0) + 1;
+  }
+
+  info() {
+    return {
+      config: this.run.config(),
+      workers: this.workers,
+      hardwareConcurrency: self.navigator?.hardwareConcurrency ?? 1,
+      version: this.wasm.version(),
+    };
+  }
+
+  advance() {
+    return this.frame();
+  }
+
+  frame() {
+    const slots = new Array(this.workers).fill(null);
+    for (const [id, { slot, job, progress, pose }] of this.live) {
+      slots[slot] = { id, kind: job.kind, design: job.design, lengths: job.lengths, episodes: job.episodes, progress, pose };
+    }
+    const frame = {
+      state: this.state,
+      error: this.error,
+      slots,
+      progress: this.progress,
+      session: { ms: this.sessionMs(), episodes: this.session.episodes + this.liveEpisodes() },
+      stepsDone: this.stepsSinceFrame,
+    };
+    this.stepsSinceFrame = 0;
+    if (this.sentDesigns !== this.designsVersion) {
+      this.sentDesigns = this.designsVersion;
+      frame.designs = this.designs;
+    }
+    return frame;
+  }
+
+  sessionMs() {
+    return this.session.ms + (this.state === 'running' ? performance.now() - this.session.start : 0);
+  }
+
+  liveEpisodes() {
+    let n = 0;
+    for (const { progress } of this.live.values()) n += progress?.episodes_done ?? 0;
+    return n;
+  }
+
+  start() {
+    if (this.state === 'running' || this.state === 'done') return;
+    this.error = null;
+    this.state = 'running';
+    this.session.start = performance.now();
+    this.pool = new WorkerPool(new URL('./codesign-job.js', import.meta.url), this.workers, {
+      onMessage: (slot, data) => this.onJobMessage(slot, data),
+      onError: (_slot, message) => this.fail(`job worker: ${message}`),
+    });
+    this.pump();
+  }
+
+  // Hands the round's jobs to free workers; a new round only once every result of the last one
+  // is in (the run needs them all before it can propose the next designs).
+  pump() {
+    if (this.state !== 'running') return;
+    if (this.queue.length === 0 && this.live.size === 0) {
+      this.queue = Array.from(this.run.nextJobs());
+      if (this.queue.length === 0) {
+        this.finishSession('done');
+        return;
+      }
+    }
+    for (let slot = this.pool.freeSlot(); slot >= 0 && this.queue.length; slot = this.pool.freeSlot()) {
+      const job = this.queue.shift();
+      this.live.set(job.id, { slot, job, progress: null, pose: null });
+      this.pool.post(slot, { type: 'job', job });
+    }
+  }
+
+  onJobMessage(slot, data) {
+    const entry = this.live.get(data.id);
+    if (this.state !== 'running' || !entry) return;
+    try {
+      if (data.type === 'progress') {
+        this.stepsSinceFrame += data.progress.steps_done - (entry.progress?.steps_done ?? 0);
+        entry.progress = data.progress;
+        entry.pose = data.pose;
+      } else if (data.type === 'result') {
+        this.session.episodes += entry.job.episodes;
+        this.live.delete(data.id);
+        this.pool.release(slot);
+        this.run.submit(data.result);
+        this.refresh();
+        this.pump();
+      } else if (data.type === 'error') {
+        this.fail(`design ${data.id}: ${data.message}`);
+      }
+    } catch (err) {
+      this.fail(err?.message ?? String(err));
+    }
+  }
+
+  fail(message) {
+    this.error = message;
+    try {
+      this.stop();
+    } catch (err) {
+      this.error += ` (and saving the run failed: ${err?.message ?? err})`;
+      this.finishSession('stopped');
+    }
+  }
+
+  // Keeps every finished design: the run is saved and resumed, so the jobs in flight are the
+  // ones `nextJobs()` hands out again.
+  stop() {
+    if (this.state !== 'running') return;
+    const state = this.run.saveState();
+    this.run.free();
+    this.run = this.wasm.CodesignRun.resume(state);
+    this.finishSession('stopped');
+  }
+
+  finishSession(state) {
+    this.session.ms += performance.now() - this.session.start;
+    this.state = state;
+    this.pool?.terminate();
+    this.pool = null;
+    this.live.clear();
+    this.queue = [];
+    this.refresh();
+  }
+
+  command(name, args) {
+    switch (name) {
+      case 'start':
+        this.start();
+        return null;
+      case 'stop':
+        this.stop();
+        return null;
+      case 'exportCsv':
+        return this.run.exportCsv();
+      case 'exportJson':
+        return this.run.exportJson();
+      case 'saveState':
+        return this.run.saveState();
+      case 'surrogate':
+        return this.run.surrogate(args.design);
+      default:
+        throw new Error(`unknown codesign command '${name}'`);
+    }
+  }
+
+  dispose() {
+    this.pool?.terminate();
+    this.pool = null;
+    this.state = 'idle';
+    this.run.free();
+  }
+}
