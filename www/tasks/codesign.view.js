@@ -23,6 +23,8 @@ const ARMS = [
   ['random', 'random design search'],
   ['cmaes', 'CMA-ES on simulated return'],
 ];
+// The kinds of design each arm proposes (the first designs of every arm are uniformly random).
+const ARM_KINDS = { fear: ['optimised', 'random', 'initial'], random: ['random', 'initial'], cmaes: ['cmaes', 'initial'] };
 const GOAL = [2, 2];
 const TOP = 10;
 
@@ -98,7 +100,7 @@ export class View {
     this.galleryNote = el('small', {});
     const figA = el('figure', { class: 'cd-fig' });
     const figB = el('figure', { class: 'cd-fig' });
-    this.topCanvas = el('canvas', { class: 'cd-top', width: '460', height: '300' });
+    this.topCanvas = el('canvas', { class: 'cd-top', width: '330', height: '300' });
     this.rhoEl = el('figcaption', { class: 'cd-rho' });
     this.figAStats = el('figcaption', {});
     root.append(
@@ -118,23 +120,17 @@ export class View {
       el('div', { class: 'cd-figs' },
         figA,
         figB,
-        el('figure', { class: 'cd-fig' }, this.topCanvas,
-          el('figcaption', {}, '(c) the best 10 designs, best to the left; segments head (purple, top) to tail (red), variable length in mm'))),
+        el('figure', { class: 'cd-fig' }, el('div', { class: 'cd-fig-title' }, `(c) the best ${TOP} designs`), this.topCanvas,
+          el('figcaption', {}, 'best to the left; segments head (purple, top) to tail (red), variable length in mm; the design number and its best return underneath'))),
       el('details', { class: 'settings-box' }, el('summary', {}, 'Settings'), this.form));
-    this.returnChart = new ScatterChart(figA, {
-      title: '(a) return per design',
-      xLabel: 'design',
-      yLabel: 'max episode return',
-      series: KINDS.map(([, label, color]) => ({ label, color })),
-      width: 420,
-    });
+    this.figA = figA;
     figA.append(this.figAStats);
     this.spreadChart = new ScatterChart(figB, {
       title: `(b) top ${TOP}: total length vs variation`,
       xLabel: 'total length (mm)',
       yLabel: 'std of lengths (mm)',
       series: [{ label: 'design', color: '#6a3d9a' }, { label: 'least squares', color: '#888', line: true }],
-      width: 360,
+      width: 310,
     });
     figB.append(this.rhoEl);
     // Nothing here is stepped or has a greedy mode, and the workers set their own pace.
@@ -246,7 +242,7 @@ export class View {
   // One arena per job worker: the design it is training, moving as its episodes run.
   buildLive(workers) {
     this.live = Array.from({ length: workers }, (_, i) => {
-      const canvas = el('canvas', { class: 'cd-arena', width: '300', height: '300' });
+      const canvas = el('canvas', { class: 'cd-arena', width: '360', height: '300' });
       const caption = el('figcaption', {});
       const bar = el('progress', { max: '1', value: '0' });
       return { canvas, caption, bar, figure: el('figure', { class: 'cd-slot' }, canvas, bar, caption), worker: i + 1 };
@@ -259,26 +255,26 @@ export class View {
     const view = this.live?.[i];
     if (!view) return;
     const ctx = view.canvas.getContext('2d');
-    const W = view.canvas.width;
-    // World window in metres: the start, the goal and some room around them.
-    const lo = -0.9;
-    const hi = 2.6;
-    const scale = W / (hi - lo);
-    const px = (x) => (x - lo) * scale;
-    const py = (y) => W - (y - lo) * scale;
+    const { width: W, height: H } = view.canvas;
+    // The world window, m: the body starts straight with its head tip at the origin pointing
+    // along +x (so it lies over negative x), and the goal is at (2, 2).
+    const [x0, x1, y0] = [-1.75, 2.45, -1.0];
+    const scale = W / (x1 - x0);
+    const px = (x) => (x - x0) * scale;
+    const py = (y) => H - (y - y0) * scale;
     ctx.fillStyle = '#fbfaf6';
-    ctx.fillRect(0, 0, W, W);
+    ctx.fillRect(0, 0, W, H);
     ctx.strokeStyle = '#ebe8df';
     ctx.lineWidth = 1;
-    for (let g = -0.5; g <= hi; g += 0.5) {
+    for (let g = -1.5; g <= x1; g += 0.5) {
       ctx.beginPath();
       ctx.moveTo(px(g), 0);
-      ctx.lineTo(px(g), W);
+      ctx.lineTo(px(g), H);
       ctx.moveTo(0, py(g));
       ctx.lineTo(W, py(g));
       ctx.stroke();
     }
-    // The goal, with the distance rings the reward is shaped by.
+    // The goal, with rings every 25 cm.
     ctx.strokeStyle = 'rgba(58, 155, 92, 0.5)';
     for (const r of [0.25, 0.5]) {
       ctx.beginPath();
@@ -290,10 +286,17 @@ export class View {
     ctx.arc(px(GOAL[0]), py(GOAL[1]), 5, 0, 2 * Math.PI);
     ctx.fill();
     ctx.font = '11px system-ui, sans-serif';
-    ctx.fillText('goal (2, 2) m', px(GOAL[0]) - 70, py(GOAL[1]) - 9);
+    ctx.fillText('goal (2, 2) m', px(GOAL[0]) - 84, py(GOAL[1]) + 4);
+    ctx.strokeStyle = '#999';
+    ctx.beginPath();
+    ctx.moveTo(px(0) - 5, py(0));
+    ctx.lineTo(px(0) + 5, py(0));
+    ctx.moveTo(px(0), py(0) - 5);
+    ctx.lineTo(px(0), py(0) + 5);
+    ctx.stroke();
     ctx.fillStyle = '#999';
-    ctx.fillText('start', px(0) - 12, py(0) + 26);
-    this.scaleBar(ctx, 10, W - 12, scale, 0.5, '50 cm');
+    ctx.fillText('start (0, 0)', px(0) + 6, py(0) + 16);
+    this.scaleBar(ctx, 10, H - 10, scale, 0.5, '50 cm');
     if (!slot) {
       view.caption.textContent = `worker ${view.worker}: idle`;
       view.bar.value = 0;
@@ -315,7 +318,7 @@ export class View {
     view.bar.max = String(slot.episodes);
     view.bar.value = String(p?.episodes_done ?? 0);
     view.caption.textContent = `worker ${view.worker}: design ${slot.id + 1} (${slot.kind}) · episode ${Math.min(slot.episodes, (p?.episodes_done ?? 0) + 1)} / ${slot.episodes}`
-      + (p ? ` · last return ${fmt(p.last_return)}` : '');
+      + (p?.episodes_done ? ` · last return ${fmt(p.last_return)}` : '');
   }
 
   // Segments as capsules at their pose (centre x, y and angle per segment), in metres.
@@ -393,23 +396,39 @@ export class View {
         ctx.stroke();
       }
       const rank = ranks.get(d.index);
-      return el('figure', { class: `cd-card${rank ? ' top' : ''}`, title: `lengths (mm): ${d.lengths_mm.map((v) => v.toFixed(0)).join(', ')}` },
+      return el('figure', { class: `cd-card${rank && this.designs.length > TOP ? ' top' : ''}`, title: `lengths (mm), head to tail: ${d.lengths_mm.map((v) => v.toFixed(0)).join(', ')}` },
         canvas,
         el('figcaption', {},
-          el('span', { class: 'name' }, `#${d.index + 1}${rank ? ` ★${rank}` : ''}`),
-          el('span', { class: 'kind', style: `color: ${KIND_COLOR[d.kind] ?? '#555'}` }, d.kind),
-          el('span', {}, `best ${fmt(d.max_return)}`)));
+          el('div', {}, el('span', { class: 'name' }, `#${d.index + 1} `),
+            el('span', { class: 'kind', style: `color: ${KIND_COLOR[d.kind] ?? '#555'}` }, d.kind),
+            el('span', { class: 'rank' }, rank ? `★${rank}` : '')),
+          el('div', {}, `best ${fmt(d.max_return)} · last ${fmt(d.returns.at(-1))}`)));
     });
     this.galleryEl.replaceChildren(...cards);
   }
 
   drawFigures() {
     const ds = this.designs;
-    // (a) in design order, one series per kind.
+    // (a) in design order, one series per kind the arm proposes.
+    const wanted = new Set([...(ARM_KINDS[this.info?.config.arm] ?? []), ...ds.map((d) => d.kind)]);
+    const kinds = KINDS.filter(([kind]) => wanted.has(kind));
+    const key = kinds.map(([k]) => k).join();
+    if (this.returnKinds !== key) {
+      this.returnKinds = key;
+      this.returnChart?.plot.destroy();
+      this.returnChart = new ScatterChart(this.figA, {
+        title: '(a) return per design',
+        xLabel: 'design',
+        yLabel: 'max episode return',
+        series: kinds.map(([, label, color]) => ({ label, color })),
+        width: 370,
+      });
+      this.figA.append(this.figAStats);
+    }
     const x = ds.map((d) => d.index + 1);
-    this.returnChart.setData(x, KINDS.map(([kind]) => ds.map((d) => (d.kind === kind ? d.max_return : null))));
+    this.returnChart.setData(x, kinds.map(([kind]) => ds.map((d) => (d.kind === kind ? d.max_return : null))));
     const byKind = (kind) => ds.filter((d) => d.kind === kind).map((d) => d.max_return);
-    this.figAStats.textContent = KINDS.map(([kind, label]) => [label, byKind(kind)])
+    this.figAStats.textContent = kinds.map(([kind, label]) => [label, byKind(kind)])
       .filter(([, v]) => v.length)
       .map(([label, v]) => `${label}: mean ${fmt(mean(v))} (n = ${v.length})`).join(' · ');
     // (b) among the top designs.
@@ -475,10 +494,12 @@ export class View {
         }
         y += h;
       });
+      ctx.font = '9px system-ui, sans-serif';
       ctx.fillStyle = '#333';
-      ctx.fillText(`#${d.index + 1}`, x + 2, base + 12);
+      ctx.fillText(`#${d.index + 1}`, x + 1, base + 12);
       ctx.fillStyle = KIND_COLOR[d.kind] ?? '#333';
-      ctx.fillText(fmt(d.max_return, 0), x + 2, base + 25);
+      ctx.fillText(fmt(d.max_return, 0), x + 1, base + 25);
+      ctx.font = '10px system-ui, sans-serif';
     });
   }
 }
