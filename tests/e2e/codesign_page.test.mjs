@@ -1,0 +1,147 @@
+// The co-design page works as a user sees it, in Debian's headless Chromium: a tiny schedule runs
+// to completion on a pool of 2 job workers while the page keeps drawing at its frame rate; the
+// gallery and the three Fig. 2 panels show every design; the CSV and JSON downloads contain every
+// design; Pause keeps the finished designs and Train resumes; and the run is the same design for
+// design, return for return, with 1 worker, with 2, and with a pause in the middle.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { readFile } from 'node:fs/promises';
+import { openPage } from './browser.mjs';
+
+const TINY = { designs: 6, initial_designs: 2, batch: 2, episodes_per_design: 2, episode_steps: 40, seed: 3 };
+
+const view = (page) => page.evaluate(() => {
+  const lab = document.querySelector('snake-lab[task=codesign]');
+  const root = lab.shadowRoot;
+  const v = lab.view;
+  return {
+    state: v.frame?.state ?? null,
+    progress: v.frame?.progress ?? null,
+    designs: v.designs,
+    cards: root.querySelectorAll('.cd-card').length,
+    error: root.querySelector('.error').hidden ? null : root.querySelector('.error').textContent,
+    text: root.querySelector('.cd-progress-text').textContent,
+    rho: root.querySelector('.cd-rho').textContent,
+    returnPoints: v.returnChart.plot.data.slice(1).flat().filter((y) => y != null).length,
+    spreadPoints: v.spreadChart.plot.data[1].filter((y) => y != null).length,
+    frames: lab.frameStats(),
+    arenas: [...root.querySelectorAll('canvas.cd-arena')].map((c) => c.toDataURL()),
+    top: root.querySelector('canvas.cd-top').toDataURL(),
+  };
+});
+
+// Opens the embed page, applies the schedule and worker count from the settings form.
+async function openWith(schedule, workers) {
+  const { page, problems } = await openPage('/www/embed-codesign.html');
+  await page.waitForFunction(() => document.querySelector('snake-lab[task=codesign]')?.view?.info);
+  const lab = page.locator('snake-lab[task=codesign]');
+  await lab.locator('summary').click();
+  for (const [name, value] of Object.entries(schedule)) await lab.locator(`input[name=${name}]`).fill(String(value));
+  await lab.locator('input[name=workers]').fill(String(workers));
+  await lab.getByRole('button', { name: 'Apply (starts a new run)' }).click();
+  await page.waitForFunction(([w, n]) => {
+    const info = document.querySelector('snake-lab[task=codesign]').view.info;
+    return info.workers === w && info.config.designs === n;
+  }, [workers, schedule.designs]);
+  return { page, problems, lab };
+}
+
+const train = (lab) => lab.getByRole('button', { name: 'Train', exact: true }).click();
+const untilDone = (page) => page.waitForFunction(() => document.querySelector('snake-lab[task=codesign]').view.frame?.state === 'done', null, { timeout: 240000 });
+
+async function downloadText(page, lab, name) {
+  const [download] = await Promise.all([page.waitForEvent('download'), lab.getByRole('button', { name }).click()]);
+  return readFile(await download.path(), 'utf8');
+}
+
+let twoWorkerDesigns;
+
+test('a tiny schedule runs to completion on 2 workers, draws Fig. 2 and exports every design, at the page frame rate', async () => {
+  const { page, problems, lab } = await openWith(TINY, 2);
+  const before = await view(page);
+  await train(lab);
+  // Both workers train a design at once, and both arenas draw it (polled every animation frame:
+  // tiny jobs come and go quickly).
+  await page.waitForFunction(() => {
+    const lab = document.querySelector('snake-lab[task=codesign]');
+    const seen = (window.seenBusy ??= new Set());
+    lab.view.frame?.slots.forEach((s, i) => s?.pose && seen.add(i));
+    if (/2 of 2 workers busy/.test(lab.shadowRoot.querySelector('.cd-progress-text').textContent)) seen.add('both');
+    return seen.size === 3;
+  }, null, { polling: 'raf', timeout: 60000 });
+  await untilDone(page);
+  const done = await view(page);
+  assert.equal(done.error, null);
+  assert.equal(done.designs.length, TINY.designs);
+  assert.deepEqual(done.designs.map((d) => d.index), [0, 1, 2, 3, 4, 5]);
+  assert.equal(done.cards, TINY.designs);
+  assert.equal(done.returnPoints, TINY.designs, 'Fig. 2a shows every design');
+  assert.equal(done.spreadPoints, TINY.designs, 'Fig. 2b shows every top design');
+  assert.match(done.rho, /Pearson ρ = −?\d\.\d{3} over the top 6/);
+  assert.ok(done.top !== before.top, 'Fig. 2c did not draw');
+  assert.match(done.text, /6 \/ 6 designs · .*finished in/);
+  const frames = done.frames;
+  console.log(`frame intervals while the pool ran: ${JSON.stringify(frames)}`);
+  assert.ok(frames.frames > 60, `only ${frames.frames} animation frames`);
+  assert.ok(frames.median < 20, `median frame interval ${frames.median} ms`);
+  assert.ok(frames.p95 < 50, `p95 frame interval ${frames.p95} ms`);
+  await page.screenshot({ path: 'test-results/codesign-page.png', fullPage: true });
+
+  const csv = (await downloadText(page, lab, 'Export CSV')).trim().split('\n');
+  assert.equal(csv.length, 1 + TINY.designs, `CSV rows: ${csv.length}`);
+  const json = JSON.parse(await downloadText(page, lab, 'Export JSON'));
+  const exported = Array.isArray(json) ? json : json.designs;
+  assert.deepEqual(exported.map((d) => d.index), [0, 1, 2, 3, 4, 5]);
+  for (const d of exported) assert.equal(d.returns.length, TINY.episodes_per_design);
+  twoWorkerDesigns = done.designs;
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('1 worker gives the same designs and returns as 2', async () => {
+  assert.ok(twoWorkerDesigns, 'needs the 2-worker run above');
+  const { page, problems, lab } = await openWith(TINY, 1);
+  await train(lab);
+  await untilDone(page);
+  const done = await view(page);
+  assert.equal(done.error, null);
+  assert.deepEqual(done.designs, twoWorkerDesigns);
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('Pause keeps the finished designs, Train resumes, and the run ends as if never paused', async () => {
+  assert.ok(twoWorkerDesigns, 'needs the 2-worker run above');
+  const { page, problems, lab } = await openWith(TINY, 2);
+  await train(lab);
+  await page.waitForFunction(() => document.querySelector('snake-lab[task=codesign]').view.designs.length >= 2, null, { timeout: 120000 });
+  await lab.getByRole('button', { name: 'Pause' }).click();
+  await page.waitForFunction(() => document.querySelector('snake-lab[task=codesign]').view.frame?.state === 'stopped');
+  const paused = await view(page);
+  assert.ok(paused.designs.length >= 2 && paused.designs.length < TINY.designs, `designs at pause: ${paused.designs.length}`);
+  assert.match(paused.text, /paused — Train resumes/);
+  await page.waitForTimeout(1000);
+  const still = await view(page);
+  assert.deepEqual(still.designs, paused.designs, 'designs changed while paused');
+  assert.equal(still.progress.designs_done, paused.designs.length);
+  await train(lab);
+  await untilDone(page);
+  const done = await view(page);
+  assert.equal(done.error, null);
+  assert.deepEqual(done.designs.slice(0, paused.designs.length), paused.designs, 'a finished design was lost or changed');
+  assert.deepEqual(done.designs, twoWorkerDesigns);
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('a bad setting names the field and keeps the run', async () => {
+  const { page, problems, lab } = await openWith(TINY, 2);
+  await lab.locator('input[name=batch]').fill('0');
+  await lab.getByRole('button', { name: 'Apply (starts a new run)' }).click();
+  await page.waitForFunction(() => !document.querySelector('snake-lab[task=codesign]').shadowRoot.querySelector('.error').hidden);
+  const state = await view(page);
+  assert.match(state.error, /batch/);
+  assert.equal((await page.evaluate(() => document.querySelector('snake-lab[task=codesign]').view.info.config.batch)), TINY.batch);
+  assert.deepEqual(problems, []);
+  await page.close();
+});
