@@ -3,7 +3,8 @@
 // means terminating it — so it just runs the job in short calls and posts the pose between them.
 //
 // in:  {type:'job', job}   (a job object from CodesignRun.nextJobs())
-// out: {type:'progress', id, progress, pose}  about 30 times a second
+// out: {type:'body', id, lengths, width}      once, at the start (full segment lengths, m)
+//      {type:'progress', id, progress, pose}  about 30 times a second
 //      {type:'result', id, result}             once, when the job is done
 //      {type:'error', id, message}
 import init, { DesignJob } from '../../pkg/snakelab.js';
@@ -21,6 +22,7 @@ self.onmessage = async ({ data: msg }) => {
   try {
     await ready;
     job = new DesignJob(msg.job);
+    self.postMessage({ type: 'body', id, lengths: Array.from(job.lengths()), width: job.width() });
     let chunk = 4;
     let lastPost = -Infinity;
     for (;;) {

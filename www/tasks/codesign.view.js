@@ -18,15 +18,17 @@ const KINDS = [
   ['cmaes', 'CMA-ES', '#3a9b5c'],
 ];
 const KIND_COLOR = Object.fromEntries(KINDS.map(([k, , c]) => [k, c]));
-const ARMS = [
+const PROPOSERS = [
   ['fear', 'FEAR (surrogate PSO, alternating with random)'],
   ['random', 'random design search'],
   ['cmaes', 'CMA-ES on simulated return'],
 ];
-// The kinds of design each arm proposes (the first designs of every arm are uniformly random).
-const ARM_KINDS = { fear: ['optimised', 'random', 'initial'], random: ['random', 'initial'], cmaes: ['cmaes', 'initial'] };
+// The kinds of design each proposer makes (every run starts with uniformly random ones).
+const PROPOSER_KINDS = { fear: ['optimised', 'random', 'initial'], random: ['random', 'initial'], cmaes: ['cmaes', 'initial'] };
 const GOAL = [2, 2];
+const SCHEDULE = ['initial_designs', 'designs', 'batch', 'seed', 'episodes'];
 const TOP = 10;
+const MAX_MM = 149; // the box: every variable length is in [0, 149] mm
 
 const fmt = (v, d = 1) => (Number.isFinite(v) ? `${v < 0 ? '−' : ''}${Math.abs(v).toFixed(d)}` : '–');
 
@@ -38,20 +40,6 @@ export function mean(values) {
 export function std(values) {
   const m = mean(values);
   return Math.sqrt(mean(values.map((v) => (v - m) ** 2)));
-}
-
-export function pearson(xs, ys) {
-  const mx = mean(xs);
-  const my = mean(ys);
-  let sxy = 0;
-  let sxx = 0;
-  let syy = 0;
-  xs.forEach((x, i) => {
-    sxy += (x - mx) * (ys[i] - my);
-    sxx += (x - mx) ** 2;
-    syy += (ys[i] - my) ** 2;
-  });
-  return sxx > 0 && syy > 0 ? sxy / Math.sqrt(sxx * syy) : NaN;
 }
 
 function duration(ms) {
@@ -80,13 +68,13 @@ export class View {
     this.workersInput = el('input', { name: 'workers', type: 'number', min: '1', max: '16', size: '3' });
     this.form = el('form', { class: 'settings', onsubmit: (e) => { e.preventDefault(); lab.reset(); } },
       el('fieldset', {}, el('legend', {}, 'Outer loop: the designs'),
-        el('label', {}, 'arm ', el('select', { name: 'arm' }, ...ARMS.map(([v, label]) => new Option(label, v)))),
-        field('designs in all', 'designs', { type: 'number', min: '1' }),
+        el('label', {}, 'proposer ', el('select', { name: 'proposer' }, ...PROPOSERS.map(([v, label]) => new Option(label, v)))),
         field('initial random designs', 'initial_designs', { type: 'number', min: '1' }),
+        field('then designs', 'designs', { type: 'number', min: '0' }),
         field('designs per round (batch)', 'batch', { type: 'number', min: '1' }),
         field('seed', 'seed', { type: 'number', min: '0' })),
       el('fieldset', {}, el('legend', {}, 'Inner loop: SAC on each design'),
-        field('episodes per design', 'episodes_per_design', { type: 'number', min: '1' }),
+        field('episodes per design', 'episodes', { type: 'number', min: '1' }),
         field('steps per episode', 'episode_steps', { type: 'number', min: '1' })),
       el('fieldset', {}, el('legend', {}, 'This browser'),
         el('label', { title: 'each worker is a module Web Worker with its own wasm instance' }, 'job workers ', this.workersInput),
@@ -142,8 +130,8 @@ export class View {
 
   configFromAttributes(host) {
     const f = this.form.elements;
-    const attrs = { arm: 'arm', designs: 'designs', 'initial-designs': 'initial_designs', batch: 'batch', seed: 'seed',
-      episodes: 'episodes_per_design', 'episode-steps': 'episode_steps', workers: 'workers' };
+    const attrs = { proposer: 'proposer', designs: 'designs', 'initial-designs': 'initial_designs', batch: 'batch', seed: 'seed',
+      episodes: 'episodes', 'episode-steps': 'episode_steps', workers: 'workers' };
     for (const [attr, name] of Object.entries(attrs)) {
       if (host.hasAttribute(attr)) f[name].value = host.getAttribute(attr);
     }
@@ -155,17 +143,21 @@ export class View {
   // through so Rust names the bad field.
   config() {
     const f = this.form.elements;
-    const run = { arm: f.arm.value };
-    for (const name of ['designs', 'initial_designs', 'batch', 'seed', 'episodes_per_design', 'episode_steps']) {
-      const text = f[name].value.trim();
-      if (text !== '') run[name] = Number(text);
+    const number = (name) => (f[name].value.trim() === '' ? undefined : Number(f[name].value));
+    const run = { proposer: f.proposer.value };
+    for (const name of SCHEDULE) {
+      const v = number(name);
+      if (v !== undefined) run[name] = v;
     }
+    const steps = number('episode_steps');
+    if (steps !== undefined) run.env = { episode_steps: steps };
     const workers = this.workersInput.value.trim();
     return { run, workers: workers === '' ? null : Number(workers) };
   }
 
   beforeReset() {
     this.designs = [];
+    this.summary = null;
     this.trails = [];
   }
 
@@ -174,10 +166,9 @@ export class View {
     this.info = info;
     const f = this.form.elements;
     const c = info.config;
-    f.arm.value = c.arm;
-    for (const name of ['designs', 'initial_designs', 'batch', 'seed', 'episodes_per_design', 'episode_steps']) {
-      if (c[name] != null) f[name].value = String(c[name]);
-    }
+    f.proposer.value = c.proposer;
+    for (const name of SCHEDULE) f[name].value = String(c[name]);
+    f.episode_steps.value = String(c.env.episode_steps);
     this.workersInput.value = String(info.workers);
     this.form.querySelector('.hint-inline').textContent = `this browser reports ${info.hardwareConcurrency} logical cores`;
     this.buildLive(info.workers);
@@ -186,7 +177,8 @@ export class View {
   onFrame(frame) {
     this.frame = frame;
     if (frame.designs) {
-      this.designs = frame.designs;
+      this.designs = frame.designs.list;
+      this.summary = frame.designs.summary;
       this.drawGallery();
       this.drawFigures();
     }
@@ -210,7 +202,7 @@ export class View {
 
   updateProgress(frame) {
     const { designs_done: done, designs_total: total, round } = frame.progress;
-    const perDesign = this.info?.config.episodes_per_design ?? 0;
+    const perDesign = this.info?.config.episodes ?? 0;
     const liveEpisodes = frame.slots.reduce((n, s) => n + (s?.progress?.episodes_done ?? 0), 0);
     const doneEpisodes = done * perDesign + liveEpisodes;
     const totalEpisodes = total * perDesign;
@@ -220,7 +212,9 @@ export class View {
     const parts = [`${done} / ${total} designs`, `round ${round}`];
     if (frame.state === 'running') {
       const n = frame.slots.filter(Boolean).length;
-      parts.push(`${n} of ${frame.slots.length} worker${frame.slots.length > 1 ? 's' : ''} busy`);
+      parts.push(n === 0 && frame.progress.pending_updates > 0
+        ? `training the population networks (${frame.progress.pending_updates.toLocaleString()} gradient steps left)`
+        : `${n} of ${frame.slots.length} worker${frame.slots.length > 1 ? 's' : ''} busy`);
       if (episodes > 0 && ms > 3000) {
         const left = ((totalEpisodes - doneEpisodes) * ms) / episodes;
         parts.push(`about ${duration(left)} left`);
@@ -313,17 +307,18 @@ export class View {
       ctx.beginPath();
       trail.points.forEach(([x, y], k) => (k ? ctx.lineTo(px(x), py(y)) : ctx.moveTo(px(x), py(y))));
       ctx.stroke();
-      this.drawBody(ctx, slot.pose, slot.lengths, px, py, scale);
+      if (slot.body) this.drawBody(ctx, slot.pose, slot.body, px, py, scale);
     }
     view.bar.max = String(slot.episodes);
     view.bar.value = String(p?.episodes_done ?? 0);
     view.caption.textContent = `worker ${view.worker}: design ${slot.id + 1} (${slot.kind}) · episode ${Math.min(slot.episodes, (p?.episodes_done ?? 0) + 1)} / ${slot.episodes}`
-      + (p?.episodes_done ? ` · last return ${fmt(p.last_return)}` : '');
+      + (p?.episodes_done ? ` · last return ${fmt(p.last_return)}` : '')
+      + ` · critic’s estimate ${fmt(slot.estimate)}`;
   }
 
   // Segments as capsules at their pose (centre x, y and angle per segment), in metres.
-  drawBody(ctx, pose, lengths, px, py, scale) {
-    const width = Math.max(3, (this.info?.body?.width ?? 0.05) * scale);
+  drawBody(ctx, pose, { lengths, width: metres }, px, py, scale) {
+    const width = Math.max(2, metres * scale);
     ctx.lineCap = 'round';
     ctx.lineWidth = width;
     for (let s = 0; s < lengths.length; s++) {
@@ -354,18 +349,25 @@ export class View {
     ctx.fillText(label, x + 4, y - 6);
   }
 
-  ranked() {
-    return [...this.designs].sort((a, b) => b.max_return - a.max_return);
+  // The best designs, best first (the run's own ranking).
+  top() {
+    return (this.summary?.top ?? []).map((i) => this.designs[i]);
+  }
+
+  // Full segment lengths, m: the variable part plus the connector every segment has.
+  fullLengths(d) {
+    const connector = this.info.config.env.connector_length;
+    return d.design.map((x) => x + connector);
   }
 
   // Thumbnails to one common scale (the longest possible body fills the width), each with its
   // episode returns underneath on one common return scale.
   drawGallery() {
-    const ranks = new Map(this.ranked().slice(0, TOP).map((d, r) => [d.index, r + 1]));
+    const ranks = new Map(this.top().map((d, r) => [d.index, r + 1]));
     const all = this.designs.flatMap((d) => d.returns);
     const lo = Math.min(...all);
     const hi = Math.max(...all);
-    const longest = this.info?.body?.max_total_length ?? Math.max(...this.designs.map((d) => d.total_length));
+    const longest = 8 * (MAX_MM / 1000 + this.info.config.env.connector_length);
     const W = 150;
     const scale = (W - 10) / longest;
     this.galleryNote.textContent = this.designs.length
@@ -377,7 +379,7 @@ export class View {
       ctx.fillStyle = '#fff';
       ctx.fillRect(0, 0, W, 54);
       let x = 5;
-      (d.lengths ?? d.lengths_mm.map((v) => v / 1000)).forEach((len, s) => {
+      this.fullLengths(d).forEach((len, s) => {
         ctx.fillStyle = SEGMENT_COLORS[s];
         ctx.fillRect(x, 6, Math.max(1, len * scale - 1), 8);
         x += len * scale;
@@ -409,8 +411,8 @@ export class View {
 
   drawFigures() {
     const ds = this.designs;
-    // (a) in design order, one series per kind the arm proposes.
-    const wanted = new Set([...(ARM_KINDS[this.info?.config.arm] ?? []), ...ds.map((d) => d.kind)]);
+    // (a) in design order, one series per kind the proposer makes.
+    const wanted = new Set([...(PROPOSER_KINDS[this.info?.config.proposer] ?? []), ...ds.map((d) => d.kind)]);
     const kinds = KINDS.filter(([kind]) => wanted.has(kind));
     const key = kinds.map(([k]) => k).join();
     if (this.returnKinds !== key) {
@@ -432,12 +434,12 @@ export class View {
       .filter(([, v]) => v.length)
       .map(([label, v]) => `${label}: mean ${fmt(mean(v))} (n = ${v.length})`).join(' · ');
     // (b) among the top designs.
-    const top = this.ranked().slice(0, TOP)
-      .map((d) => ({ total: d.lengths_mm.reduce((a, b) => a + b, 0), spread: std(d.lengths_mm) }))
+    const top = this.top()
+      .map((d) => ({ total: d.total_length * 1000, spread: std(d.lengths_mm) }))
       .sort((a, b) => a.total - b.total);
     const totals = top.map((t) => t.total);
     const spreads = top.map((t) => t.spread);
-    const rho = top.length >= 3 ? pearson(totals, spreads) : NaN;
+    const rho = this.summary?.rho ?? NaN;
     let fit = totals.map(() => null);
     if (Number.isFinite(rho)) {
       const slope = (rho * std(spreads)) / std(totals);
@@ -457,7 +459,7 @@ export class View {
     const ctx = c.getContext('2d');
     ctx.fillStyle = '#fff';
     ctx.fillRect(0, 0, c.width, c.height);
-    const top = this.ranked().slice(0, TOP);
+    const top = this.top();
     ctx.fillStyle = '#555';
     ctx.font = '12px system-ui, sans-serif';
     if (top.length === 0) {
@@ -466,7 +468,7 @@ export class View {
     }
     const left = 40;
     const base = c.height - 34;
-    const maxTotal = 8 * 149;
+    const maxTotal = 8 * MAX_MM;
     const sy = (base - 10) / maxTotal;
     const colW = (c.width - left - 10) / TOP;
     // A length axis (mm) on the left.

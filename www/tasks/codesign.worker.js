@@ -5,8 +5,10 @@
 //
 // Determinism: the jobs of a round all start from the same population snapshot and the run
 // applies their results in job order once the round is complete, so 1 or N workers give the
-// same designs. Stop terminates the job workers and keeps every finished design (the run is
-// saved and resumed); a design that was in flight is trained again from scratch on resume.
+// same designs. Stop terminates the job workers and keeps the run with every finished design;
+// `nextJobs()` hands out the round's jobs without a result again, so a design that was in flight
+// is trained again from scratch on resume. Between rounds the population's owed gradient steps
+// run here in slices, so the page still gets its frames.
 import { WorkerPool } from './pool.js';
 
 export function create(wasm, config) {
@@ -32,7 +34,7 @@ class CodesignTask {
     this.pool = null;
     this.queue = []; // jobs of the current round not handed out yet
     this.live = new Map(); // job id -> { slot, job, progress, pose }
-    this.state = 'idle'; // idle | running | stopped | done
+    this.state = this.run.done() ? 'done' : 'idle'; // idle | running | stopped | done
     this.error = null;
     this.stepsSinceFrame = 0;
     this.session = { start: 0, ms: 0, episodes: 0 }; // wall time and episodes since Train
@@ -42,7 +44,7 @@ class CodesignTask {
   // Finished designs and progress change only when a result is applied.
   refresh() {
     this.progress = this.run.progress();
-    this.designs = this.run.designs();
+    this.designs = { list: this.run.designs(), summary: this.run.summary() };
     this.designsVersion = (this.designsVersion ?? 0) + 1;
   }
 
@@ -61,8 +63,8 @@ class CodesignTask {
 
   frame() {
     const slots = new Array(this.workers).fill(null);
-    for (const [id, { slot, job, progress, pose }] of this.live) {
-      slots[slot] = { id, kind: job.kind, design: job.design, lengths: job.lengths, episodes: job.episodes, progress, pose };
+    for (const [id, { slot, job, estimate, body, progress, pose }] of this.live) {
+      slots[slot] = { id, kind: job.kind, design: job.design, estimate, body, episodes: job.episodes, progress, pose };
     }
     const frame = {
       state: this.state,
@@ -107,7 +109,12 @@ class CodesignTask {
   pump() {
     if (this.state !== 'running') return;
     if (this.queue.length === 0 && this.live.size === 0) {
+      if (this.progress.pending_updates > 0) {
+        this.trainPopulation();
+        return;
+      }
       this.queue = Array.from(this.run.nextJobs());
+      this.progress = this.run.progress();
       if (this.queue.length === 0) {
         this.finishSession('done');
         return;
@@ -115,16 +122,29 @@ class CodesignTask {
     }
     for (let slot = this.pool.freeSlot(); slot >= 0 && this.queue.length; slot = this.pool.freeSlot()) {
       const job = this.queue.shift();
-      this.live.set(job.id, { slot, job, progress: null, pose: null });
+      // What the population critic expected of the design when it was proposed.
+      const estimate = this.run.surrogate(job.design);
+      this.live.set(job.id, { slot, job, estimate, body: null, progress: null, pose: null });
       this.pool.post(slot, { type: 'job', job });
     }
+  }
+
+  // The gradient steps a finished round owes the population, about 30 ms at a time.
+  trainPopulation() {
+    const t0 = performance.now();
+    let left = this.progress.pending_updates;
+    while (left > 0 && performance.now() - t0 < 30) left = this.run.train(8);
+    this.progress.pending_updates = left;
+    setTimeout(() => this.pump(), 0);
   }
 
   onJobMessage(slot, data) {
     const entry = this.live.get(data.id);
     if (this.state !== 'running' || !entry) return;
     try {
-      if (data.type === 'progress') {
+      if (data.type === 'body') {
+        entry.body = { lengths: data.lengths, width: data.width };
+      } else if (data.type === 'progress') {
         this.stepsSinceFrame += data.progress.steps_done - (entry.progress?.steps_done ?? 0);
         entry.progress = data.progress;
         entry.pose = data.pose;
@@ -145,22 +165,12 @@ class CodesignTask {
 
   fail(message) {
     this.error = message;
-    try {
-      this.stop();
-    } catch (err) {
-      this.error += ` (and saving the run failed: ${err?.message ?? err})`;
-      this.finishSession('stopped');
-    }
+    this.stop();
   }
 
-  // Keeps every finished design: the run is saved and resumed, so the jobs in flight are the
-  // ones `nextJobs()` hands out again.
+  // The run keeps every finished design; `nextJobs()` hands out the jobs in flight again.
   stop() {
-    if (this.state !== 'running') return;
-    const state = this.run.saveState();
-    this.run.free();
-    this.run = this.wasm.CodesignRun.resume(state);
-    this.finishSession('stopped');
+    if (this.state === 'running') this.finishSession('stopped');
   }
 
   finishSession(state) {
@@ -170,10 +180,9 @@ class CodesignTask {
     this.pool = null;
     this.live.clear();
     this.queue = [];
-    this.refresh();
   }
 
-  command(name, args) {
+  command(name) {
     switch (name) {
       case 'start':
         this.start();
@@ -185,10 +194,6 @@ class CodesignTask {
         return this.run.exportCsv();
       case 'exportJson':
         return this.run.exportJson();
-      case 'saveState':
-        return this.run.saveState();
-      case 'surrogate':
-        return this.run.surrogate(args.design);
       default:
         throw new Error(`unknown codesign command '${name}'`);
     }
