@@ -25,6 +25,10 @@ pub enum Error {
     PolicyFile(String),
     /// `step` called on an episode that already ended, before `reset`.
     EpisodeOver,
+    /// A robot design that cannot be built (wrong number of lengths, NaN, outside its box).
+    InvalidDesign(String),
+    /// A co-design call out of turn or with a result that does not fit (unknown job, wrong size).
+    Codesign(String),
 }
 
 pub type Result<T> = std::result::Result<T, Error>;
@@ -63,6 +67,8 @@ impl fmt::Display for Error {
             Error::ShapeMismatch { what, expected, got } => write!(f, "wrong shape for {what}: expected {expected}, got {got}"),
             Error::PolicyFile(why) => write!(f, "cannot load policy file: {why}"),
             Error::EpisodeOver => write!(f, "the episode has ended: call reset() before step()"),
+            Error::InvalidDesign(why) => write!(f, "invalid design: {why}"),
+            Error::Codesign(why) => write!(f, "co-design: {why}"),
         }
     }
 }

@@ -2,6 +2,7 @@
 //! browser. The core is plain Rust; `wasm` holds the thin `#[wasm_bindgen]` facades.
 
 pub mod agent;
+pub mod codesign;
 pub mod env;
 pub mod error;
 pub mod export;

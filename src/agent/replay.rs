@@ -130,6 +130,45 @@ impl ReplayBuffer {
         Ok(())
     }
 
+    /// Floats per transition in [`ReplayBuffer::to_flat`]'s layout:
+    /// `[obs, action, reward, next_obs, terminated]`.
+    pub fn row_len(&self) -> usize {
+        2 * self.obs_dim + self.act_dim + 2
+    }
+
+    /// Every stored transition, oldest first, one [`ReplayBuffer::row_len`] row each (to hand a
+    /// learner's experience to another learner).
+    pub fn to_flat(&self) -> Vec<f32> {
+        let (o, a) = (self.obs_dim, self.act_dim);
+        let start = if self.len < self.capacity { 0 } else { self.next };
+        let mut out = Vec::with_capacity(self.len * self.row_len());
+        for k in 0..self.len {
+            let i = (start + k) % self.len;
+            out.extend_from_slice(&self.obs[i * o..(i + 1) * o]);
+            out.extend_from_slice(&self.actions[i * a..(i + 1) * a]);
+            out.push(self.rewards[i]);
+            out.extend_from_slice(&self.next_obs[i * o..(i + 1) * o]);
+            out.push(self.terminated[i]);
+        }
+        out
+    }
+
+    /// Appends transitions in [`ReplayBuffer::to_flat`]'s layout; refuses a ragged or
+    /// non-finite list before storing any of it.
+    pub fn extend_flat(&mut self, rows: &[f32]) -> Result<()> {
+        let (o, a, w) = (self.obs_dim, self.act_dim, self.row_len());
+        if !rows.len().is_multiple_of(w) {
+            return Err(Error::ShapeMismatch { what: "transitions", expected: format!("a multiple of {w} numbers"), got: rows.len().to_string() });
+        }
+        if let Some(i) = rows.iter().position(|v| !v.is_finite()) {
+            return Err(Error::NotFinite { what: "transitions", index: Some(i), value: rows[i] as f64 });
+        }
+        for row in rows.chunks_exact(w) {
+            self.push(&row[..o], &row[o..o + a], row[o + a], &row[o + a + 1..2 * o + a + 1], row[w - 1] > 0.5)?;
+        }
+        Ok(())
+    }
+
     /// Floats reserved, for tests that check the buffer does not grow past its capacity.
     pub fn reserved_floats(&self) -> usize {
         self.obs.capacity() + self.next_obs.capacity() + self.actions.capacity() + self.rewards.capacity() + self.terminated.capacity()

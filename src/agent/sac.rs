@@ -21,6 +21,7 @@ use crate::agent::replay::{Batch, ReplayBuffer};
 use crate::agent::{Agent, Transition};
 use crate::error::{Error, Result, check_range};
 use crate::nn::dist::{Gsde, Squashed};
+use crate::nn::mlp::MlpData;
 use crate::nn::nets::ActorData;
 use crate::nn::{Actor, Adam, Critic, Exploration, Tape, loss, polyak};
 use crate::rng::Rng;
@@ -153,6 +154,17 @@ pub struct SacStats {
     pub mean_q: f32,
     /// Mean `−logp` of the policy's actions, an entropy estimate.
     pub entropy: f32,
+}
+
+/// A SAC agent's networks and temperature, to start another agent from them (FEAR's individual
+/// networks begin as copies of the population's).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SacNets {
+    pub actor: ActorData,
+    pub critics: [MlpData; 2],
+    pub targets: [MlpData; 2],
+    pub log_alpha: f32,
 }
 
 /// Buffers reused by every step, so training allocates only on its first step.
@@ -333,6 +345,64 @@ impl Sac {
         self.opt_log_std = Adam::new(actor.log_std().map_or(0, <[f32]>::len), lr);
         self.actor = actor;
         Ok(())
+    }
+
+    pub fn nets(&self) -> SacNets {
+        SacNets {
+            actor: self.actor.to_data(),
+            critics: [self.critics[0].net().to_data(), self.critics[1].net().to_data()],
+            targets: [self.targets[0].net().to_data(), self.targets[1].net().to_data()],
+            log_alpha: self.log_alpha,
+        }
+    }
+
+    /// Takes over another agent's networks and temperature (same shapes); the optimisers
+    /// restart, the replay buffer and counters are kept.
+    pub fn load_nets(&mut self, nets: &SacNets) -> Result<()> {
+        self.set_actor(&nets.actor)?;
+        let mut critics = self.critics.clone();
+        let mut targets = self.targets.clone();
+        for (c, data) in critics.iter_mut().chain(targets.iter_mut()).zip(nets.critics.iter().chain(&nets.targets)) {
+            let net = crate::nn::Mlp::from_data(data)?;
+            if net.sizes() != c.net().sizes() {
+                return Err(Error::ShapeMismatch { what: "critic", expected: format!("{:?}", c.net().sizes()), got: format!("{:?}", net.sizes()) });
+            }
+            *c.net_mut() = net;
+        }
+        if !nets.log_alpha.is_finite() {
+            return Err(Error::PolicyFile(format!("log_alpha is {}, not a finite number", nets.log_alpha)));
+        }
+        self.critics = critics;
+        self.targets = targets;
+        self.log_alpha = nets.log_alpha;
+        let lr = self.config.learning_rate as f32;
+        self.opt_critics = [Adam::new(self.critics[0].net().params().len(), lr), Adam::new(self.critics[1].net().params().len(), lr)];
+        self.opt_alpha = Adam::new(1, lr);
+        Ok(())
+    }
+
+    /// Stores transitions (in [`ReplayBuffer::to_flat`]'s layout, actions in `[-1, 1]`) without
+    /// learning from them.
+    pub fn store_flat(&mut self, rows: &[f32]) -> Result<()> {
+        self.buffer.extend_flat(rows)
+    }
+
+    /// `min(Q₁, Q₂)(s, tanh(mean(s)))` for each of the rows of `obs`: what the critics expect of
+    /// the deterministic policy from those states.
+    pub fn greedy_values(&mut self, obs: &[f32]) -> Result<Vec<f32>> {
+        let o = self.obs_dim;
+        if obs.is_empty() || !obs.len().is_multiple_of(o) {
+            return Err(Error::ShapeMismatch { what: "observations", expected: format!("a positive multiple of {o} numbers"), got: obs.len().to_string() });
+        }
+        check_obs("observations", obs, obs.len())?;
+        let b = obs.len() / o;
+        let ws = &mut self.ws;
+        ws.a_pi.resize(b * self.act_dim, 0.0);
+        self.actor.deterministic(obs, b, &mut ws.tape_act, &mut ws.a_pi);
+        let [t0, t1] = &mut ws.tape_q;
+        let q0 = self.critics[0].forward(obs, &ws.a_pi, b, t0);
+        let q1 = self.critics[1].forward(obs, &ws.a_pi, b, t1);
+        Ok(q0.iter().zip(q1).map(|(&a, &b)| if a <= b { a } else { b }).collect())
     }
 
     fn scale(&self, unit: &[f32]) -> Vec<f32> {

@@ -6,6 +6,7 @@ pub mod light_snake;
 pub mod maze;
 pub mod maze_robot;
 pub mod pendulum;
+pub mod serpent;
 pub mod snake_arena;
 pub mod snake_endless;
 pub mod snake_game;

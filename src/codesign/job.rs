@@ -1,0 +1,140 @@
+//! One design's training: individual SAC networks, copied from the population's snapshot, learn
+//! on the design for its episodes. A job is a pure function of its [`JobSpec`], so it can run on
+//! any thread or in any worker and give the same result.
+
+use serde::{Deserialize, Serialize};
+
+use crate::agent::sac::{Sac, SacConfig, SacNets};
+use crate::agent::{Mode, Runner};
+use crate::codesign::DesignKind;
+use crate::env::serpent::{SerpentConfig, SerpentEnv};
+use crate::env::{Env, TimeLimit};
+use crate::error::{Error, Result};
+
+/// What a worker needs besides the design: the environment and learner settings and the
+/// population networks at the start of the round (serialised once per round as
+/// [`JobSpec::population`]).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PopulationSnapshot {
+    pub env: SerpentConfig,
+    pub sac: SacConfig,
+    pub nets: SacNets,
+}
+
+/// One job as the coordinator issues it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct JobSpec {
+    /// The design's index in the run (0 = the first initial design).
+    pub id: usize,
+    /// Variable lengths, m.
+    pub design: Vec<f64>,
+    pub kind: DesignKind,
+    /// Below 2³² so that it survives a trip through JavaScript.
+    pub seed: u64,
+    pub episodes: usize,
+    /// A [`PopulationSnapshot`] as JSON.
+    pub population: String,
+}
+
+/// What a finished job hands back.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct JobResult {
+    pub id: usize,
+    /// Return of every training episode, in order.
+    pub returns: Vec<f64>,
+    /// Every transition, oldest first, in `ReplayBuffer::to_flat`'s layout.
+    pub transitions: Vec<f32>,
+}
+
+/// Where a job stands, after [`DesignJob::advance`].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct JobProgress {
+    pub steps_done: u64,
+    pub episodes_done: usize,
+    /// The running episode's return so far.
+    pub episode_return: f64,
+    pub last_return: Option<f64>,
+    pub done: bool,
+}
+
+pub struct DesignJob {
+    id: usize,
+    episodes: usize,
+    env: TimeLimit<SerpentEnv>,
+    agent: Sac,
+    runner: Runner<Vec<f32>>,
+    returns: Vec<f64>,
+    steps: u64,
+}
+
+impl DesignJob {
+    pub fn new(spec: &JobSpec) -> Result<DesignJob> {
+        let snapshot: PopulationSnapshot = serde_json::from_str(&spec.population).map_err(|e| Error::Codesign(format!("job {}: unreadable population snapshot: {e}", spec.id)))?;
+        if spec.episodes == 0 {
+            return Err(Error::config("episodes", "a job needs at least one episode"));
+        }
+        let env = SerpentEnv::new(snapshot.env.clone(), &spec.design)?;
+        let steps = snapshot.env.episode_steps;
+        // The individual replay holds the whole job, never overwriting: it is handed back whole.
+        let capacity = (spec.episodes * steps).max(snapshot.sac.batch_size);
+        let sac = SacConfig { buffer_size: capacity, ..snapshot.sac };
+        let mut agent = Sac::new(&env.observation_space(), &env.action_space(), sac, spec.seed)?;
+        agent.load_nets(&snapshot.nets)?;
+        Ok(DesignJob { id: spec.id, episodes: spec.episodes, env: TimeLimit::new(env, steps)?, agent, runner: Runner::default(), returns: Vec::new(), steps: 0 })
+    }
+
+    pub fn id(&self) -> usize {
+        self.id
+    }
+
+    pub fn done(&self) -> bool {
+        self.returns.len() >= self.episodes
+    }
+
+    pub fn env(&self) -> &SerpentEnv {
+        &self.env.inner
+    }
+
+    /// Trains up to `steps` environment steps (fewer when the last episode ends).
+    pub fn advance(&mut self, steps: usize) -> Result<JobProgress> {
+        for _ in 0..steps {
+            if self.done() {
+                break;
+            }
+            self.steps += 1;
+            if let Some(stats) = self.runner.step(&mut self.env, &mut self.agent, Mode::Train, None)? {
+                self.returns.push(stats.total_reward);
+            }
+        }
+        Ok(self.progress())
+    }
+
+    pub fn progress(&self) -> JobProgress {
+        JobProgress {
+            steps_done: self.steps,
+            episodes_done: self.returns.len(),
+            episode_return: self.runner.current().total_reward,
+            last_return: self.returns.last().copied(),
+            done: self.done(),
+        }
+    }
+
+    /// Trains to the end and hands back the result.
+    pub fn run(mut self) -> Result<JobResult> {
+        while !self.done() {
+            self.advance(10_000)?;
+        }
+        self.result()
+    }
+
+    /// The result, once every episode has run.
+    pub fn result(&self) -> Result<JobResult> {
+        if !self.done() {
+            return Err(Error::Codesign(format!("job {} has run {} of its {} episodes", self.id, self.returns.len(), self.episodes)));
+        }
+        Ok(JobResult { id: self.id, returns: self.returns.clone(), transitions: self.agent.buffer().to_flat() })
+    }
+}

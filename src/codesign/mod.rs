@@ -1,0 +1,192 @@
+//! Co-adapting the serpent's body and behaviour (seed 002): FEAR (Luck et al. 2019, "Data-efficient
+//! Co-Adaptation of Morphology and Behaviour with Deep Reinforcement Learning"), batched so that
+//! several designs train at once and the run is still the same whatever the number of workers.
+//!
+//! - The coordinator ([`run::CodesignRun`]) owns the *population* SAC (its networks learn from the
+//!   replay of every design's transitions), proposes the designs of each round and collects the
+//!   finished ones.
+//! - A job ([`job::DesignJob`]) trains *individual* SAC networks, which start as copies of the
+//!   population's, on one design for a number of episodes, and hands back its episode returns
+//!   and transitions. Jobs are independent, so they run on threads or in Web Workers.
+//! - When every job of a round is in, the coordinator applies the results in job-id order: their
+//!   transitions go into the population replay, then the population networks take
+//!   `population_updates × (steps of the round)` gradient steps. Results may arrive in any order.
+//!
+//! Designs: [`CodesignConfig::initial_designs`] uniformly random ones, then
+//! [`CodesignConfig::designs`] more from the proposer: FEAR alternates a design proposed by
+//! particle swarm on the surrogate ([`pso`]) and a uniformly random one; the baselines propose
+//! uniformly random designs only, or run CMA-ES ([`cmaes`]) on each design's simulated return.
+//! All three train the same way (population and individual networks), so they differ in the
+//! design choice alone and share the budget.
+//!
+//! The surrogate value of a design ξ is the population critics' `min(Q₁, Q₂)(s₀(ξ), π(s₀(ξ)))`
+//! at the serpent's start state (every episode starts from the same pose, so `s₀` depends on ξ
+//! alone); the minimum of the twins is SAC's own pessimistic estimate. A design's score, as in
+//! the paper, is its largest episodic return during training.
+
+pub mod cmaes;
+pub mod job;
+pub mod pso;
+pub mod run;
+
+use serde::{Deserialize, Serialize};
+
+use crate::agent::sac::SacConfig;
+use crate::env::serpent::{MAX_VARIABLE_LENGTH, SEGMENTS, SerpentConfig};
+use crate::error::{Error, Result, check_range};
+use crate::rng::Rng;
+
+pub use cmaes::{Cmaes, CmaesConfig};
+pub use pso::PsoConfig;
+
+/// How designs after the initial ones are chosen.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ProposerKind {
+    /// Alternate surrogate-PSO and uniformly random designs. The default.
+    #[default]
+    Fear,
+    /// Uniformly random designs only (the random-search baseline).
+    Random,
+    /// CMA-ES on each design's simulated return (max episodic return).
+    Cmaes,
+}
+
+/// Where a design came from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum DesignKind {
+    Initial,
+    Optimised,
+    Random,
+    Cmaes,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct CodesignConfig {
+    /// Default 0.
+    pub seed: u64,
+    /// Default [`ProposerKind::Fear`].
+    pub proposer: ProposerKind,
+    /// Uniformly random designs first. Default 5 (the paper's).
+    pub initial_designs: usize,
+    /// Designs after the initial ones. Default 15 (the browser schedule; the paper's is 55).
+    pub designs: usize,
+    /// Training episodes per design. Default 40 (the browser schedule; the paper's is 300).
+    pub episodes: usize,
+    /// Designs trained at once (one round). Default 2 (one per core here).
+    pub batch: usize,
+    /// Default [`SerpentConfig::default`] (200 decisions of 0.05 s per episode).
+    pub env: SerpentConfig,
+    /// Individual and population networks. Default [`CodesignConfig::default_sac`].
+    pub sac: SacConfig,
+    /// Population gradient steps per environment step of a round. Default 0.25 (FEAR's code
+    /// takes a quarter as many population as individual steps).
+    pub population_updates: f64,
+    /// Default [`PsoConfig::default`].
+    pub pso: PsoConfig,
+    /// Default [`CmaesConfig::default`].
+    pub cmaes: CmaesConfig,
+}
+
+impl Default for CodesignConfig {
+    fn default() -> Self {
+        CodesignConfig {
+            seed: 0,
+            proposer: ProposerKind::Fear,
+            initial_designs: 5,
+            designs: 15,
+            episodes: 40,
+            batch: 2,
+            env: SerpentConfig::default(),
+            sac: Self::default_sac(),
+            population_updates: 0.25,
+            pso: PsoConfig::default(),
+            cmaes: CmaesConfig::default(),
+        }
+    }
+}
+
+impl CodesignConfig {
+    /// SB3's SAC with (64, 64) networks, lr 1e-3, batch 128, 200 random warm-up steps per design
+    /// (one episode) and a population replay of 500,000 transitions.
+    pub fn default_sac() -> SacConfig {
+        SacConfig { hidden: vec![64, 64], learning_rate: 1e-3, batch_size: 128, learning_starts: 200, buffer_size: 500_000, ..SacConfig::default() }
+    }
+
+    /// The paper's schedule: 5 initial designs, then 55, 300 episodes each; (256, 256) networks
+    /// with batch 256 and a 1M replay (the paper does not give its SAC settings).
+    pub fn paper() -> Self {
+        CodesignConfig {
+            designs: 55,
+            episodes: 300,
+            sac: SacConfig { hidden: vec![256, 256], batch_size: 256, buffer_size: 1_000_000, ..Self::default_sac() },
+            ..Self::default()
+        }
+    }
+
+    pub fn from_json(json: &str) -> Result<Self> {
+        serde_json::from_str(json).map_err(|e| Error::config("config", e.to_string()))
+    }
+
+    pub fn total_designs(&self) -> usize {
+        self.initial_designs + self.designs
+    }
+
+    pub fn validate(&self) -> Result<()> {
+        check_range("seed", self.seed as f64, 0.0, 9_007_199_254_740_991.0)?;
+        check_range("initial_designs", self.initial_designs as f64, 1.0, 10_000.0)?;
+        check_range("designs", self.designs as f64, 0.0, 10_000.0)?;
+        check_range("episodes", self.episodes as f64, 1.0, 1e6)?;
+        check_range("batch", self.batch as f64, 1.0, 256.0)?;
+        check_range("population_updates", self.population_updates, 0.0, 100.0)?;
+        self.env.validate()?;
+        self.sac.validate()?;
+        self.pso.validate()?;
+        self.cmaes.validate()
+    }
+}
+
+/// Streams of the run's seeded choices: every choice takes its generator from `(seed, index,
+/// stream)`, so nothing depends on the order in which workers finish, and a resumed run makes
+/// the same choices.
+#[derive(Clone, Copy)]
+pub(crate) enum Stream {
+    Design = 1,
+    Pso = 2,
+    Job = 3,
+    Cmaes = 4,
+    Population = 5,
+}
+
+pub(crate) fn rng_for(seed: u64, index: u64, stream: Stream) -> Rng {
+    let mut mix = Rng::seed(seed ^ index.wrapping_mul(0x9e37_79b9_7f4a_7c15));
+    let salt = mix.next_seed();
+    Rng::seed(salt ^ (stream as u64).wrapping_mul(0xd1b5_4a32_d192_ed03))
+}
+
+/// A design drawn uniformly from the box.
+pub fn random_design(rng: &mut Rng) -> Vec<f64> {
+    (0..SEGMENTS).map(|_| rng.unit_f64() * MAX_VARIABLE_LENGTH).collect()
+}
+
+/// Pearson's correlation of two equally long lists (NaN when either is constant).
+pub fn pearson(xs: &[f64], ys: &[f64]) -> f64 {
+    let n = xs.len().min(ys.len()) as f64;
+    let (mx, my) = (xs.iter().sum::<f64>() / n, ys.iter().sum::<f64>() / n);
+    let (mut sxy, mut sxx, mut syy) = (0.0, 0.0, 0.0);
+    for (x, y) in xs.iter().zip(ys) {
+        sxy += (x - mx) * (y - my);
+        sxx += (x - mx) * (x - mx);
+        syy += (y - my) * (y - my);
+    }
+    sxy / (sxx * syy).sqrt()
+}
+
+/// Population standard deviation of a design's lengths: its "within-design variation".
+pub fn length_spread(design: &[f64]) -> f64 {
+    let n = design.len() as f64;
+    let m = design.iter().sum::<f64>() / n;
+    (design.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / n).sqrt()
+}

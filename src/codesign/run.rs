@@ -1,0 +1,559 @@
+//! The co-design coordinator: schedule, proposers, population SAC and the finished designs.
+//! See the module docs of [`crate::codesign`] for the algorithm.
+//!
+//! Protocol: [`CodesignRun::next_jobs`] starts a round (or repeats its unfinished jobs);
+//! every job's result goes back through [`CodesignRun::submit`], in any order; once the round is
+//! complete its results are applied in job-id order and the population owes
+//! [`CodesignRun::pending_updates`] gradient steps, which [`CodesignRun::train`] does in slices
+//! (so a page can spread them over frames) and `next_jobs` finishes before it proposes anything.
+//!
+//! Saving keeps the configuration and every job result received; resuming replays them through
+//! the same protocol, which redoes the population's training and the proposers' choices exactly
+//! (the run is a pure function of its seed and results), so a resumed run continues as the
+//! uninterrupted one would.
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+
+use crate::agent::sac::Sac;
+use crate::codesign::job::{JobResult, JobSpec, PopulationSnapshot};
+use crate::codesign::{Cmaes, CodesignConfig, DesignKind, ProposerKind, Stream, length_spread, pearson, pso, random_design, rng_for};
+use crate::env::serpent::{MAX_VARIABLE_LENGTH, OBS_DIM, SEGMENTS, SerpentEnv, check_design};
+use crate::env::Env;
+use crate::error::{Error, Result};
+
+/// A finished design.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DesignRecord {
+    pub index: usize,
+    pub kind: DesignKind,
+    /// Variable lengths, m.
+    pub design: Vec<f64>,
+    pub lengths_mm: Vec<f64>,
+    /// Sum of the variable lengths, m (the body is this plus 8 connectors).
+    pub total_length: f64,
+    /// The design's score: its largest episodic return during training.
+    pub max_return: f64,
+    pub returns: Vec<f64>,
+}
+
+/// A running job, as [`CodesignRun::progress`] lists it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunningJob {
+    pub id: usize,
+    pub kind: DesignKind,
+    pub design: Vec<f64>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Progress {
+    pub designs_done: usize,
+    pub designs_total: usize,
+    /// Rounds started.
+    pub round: usize,
+    /// The current round's jobs whose results are not in yet.
+    pub running: Vec<RunningJob>,
+    /// Population gradient steps still owed by the last complete round.
+    pub pending_updates: usize,
+}
+
+/// The paper's Fig. 2 in numbers.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Summary {
+    /// Max returns by kind, in design order.
+    pub initial: Vec<f64>,
+    pub optimised: Vec<f64>,
+    pub random: Vec<f64>,
+    pub cmaes: Vec<f64>,
+    /// Indices of the (up to) 10 best designs, best first.
+    pub top: Vec<usize>,
+    /// Pearson ρ between total length and within-design length spread among `top`.
+    pub rho: f64,
+}
+
+/// CMA-ES's state between rounds: one generation of points (unit box), which design indices got
+/// them and the returns told so far.
+#[derive(Clone, Debug)]
+struct CmaesState {
+    es: Cmaes,
+    generation: u64,
+    points: Vec<Vec<f64>>,
+    ids: Vec<usize>,
+    values: Vec<Option<f64>>,
+}
+
+pub struct CodesignRun {
+    config: CodesignConfig,
+    population: Sac,
+    records: Vec<DesignRecord>,
+    round: usize,
+    /// The current round's jobs (their population snapshots dropped once issued).
+    issued: Vec<RunningJob>,
+    received: BTreeMap<usize, JobResult>,
+    /// Every applied result, kept for [`CodesignRun::save_state`].
+    log: Vec<SavedResult>,
+    pending_updates: usize,
+    cmaes: Option<CmaesState>,
+    transition_width: usize,
+    episode_steps: usize,
+}
+
+/// A result as a saved state stores it: the transitions as base64 little-endian f32.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SavedResult {
+    id: usize,
+    design: Vec<f64>,
+    returns: Vec<f64>,
+    transitions: String,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SavedRun {
+    task: String,
+    version: u32,
+    config: CodesignConfig,
+    results: Vec<SavedResult>,
+}
+
+const SAVE_TASK: &str = "serpent-codesign";
+const SAVE_VERSION: u32 = 1;
+
+impl CodesignRun {
+    pub fn new(config: CodesignConfig) -> Result<CodesignRun> {
+        config.validate()?;
+        let probe = SerpentEnv::new(config.env.clone(), &[0.0; SEGMENTS])?;
+        let seed = rng_for(config.seed, 0, Stream::Population).next_seed();
+        let population = Sac::new(&probe.observation_space(), &probe.action_space(), config.sac.clone(), seed)?;
+        let transition_width = population.buffer().row_len();
+        Ok(CodesignRun {
+            episode_steps: config.env.episode_steps,
+            config,
+            population,
+            records: Vec::new(),
+            round: 0,
+            issued: Vec::new(),
+            received: BTreeMap::new(),
+            log: Vec::new(),
+            pending_updates: 0,
+            cmaes: None,
+            transition_width,
+        })
+    }
+
+    pub fn config(&self) -> &CodesignConfig {
+        &self.config
+    }
+
+    pub fn designs(&self) -> &[DesignRecord] {
+        &self.records
+    }
+
+    pub fn population(&self) -> &Sac {
+        &self.population
+    }
+
+    pub fn pending_updates(&self) -> usize {
+        self.pending_updates
+    }
+
+    pub fn finished(&self) -> bool {
+        self.records.len() >= self.config.total_designs()
+    }
+
+    /// Takes up to `max` of the population's owed gradient steps; returns how many are left.
+    pub fn train(&mut self, max: usize) -> Result<usize> {
+        let n = max.min(self.pending_updates);
+        for _ in 0..n {
+            self.population.update()?;
+            self.pending_updates -= 1;
+        }
+        Ok(self.pending_updates)
+    }
+
+    /// The jobs of the current round that have no result yet, starting the next round (after
+    /// the population's owed training) when the current one is complete. Empty when every
+    /// design is done.
+    pub fn next_jobs(&mut self) -> Result<Vec<JobSpec>> {
+        if self.issued.is_empty() {
+            self.train(usize::MAX)?;
+            self.start_round()?;
+        }
+        let outstanding: Vec<&RunningJob> = self.issued.iter().filter(|j| !self.received.contains_key(&j.id)).collect();
+        if outstanding.is_empty() {
+            return Ok(Vec::new());
+        }
+        let population = self.snapshot()?;
+        Ok(outstanding
+            .into_iter()
+            .map(|j| JobSpec {
+                id: j.id,
+                design: j.design.clone(),
+                kind: j.kind,
+                seed: rng_for(self.config.seed, j.id as u64, Stream::Job).next_seed() >> 32,
+                episodes: self.config.episodes,
+                population: population.clone(),
+            })
+            .collect())
+    }
+
+    fn snapshot(&self) -> Result<String> {
+        let snapshot = PopulationSnapshot { env: self.config.env.clone(), sac: self.config.sac.clone(), nets: self.population.nets() };
+        serde_json::to_string(&snapshot).map_err(|e| Error::Codesign(format!("cannot serialise the population: {e}")))
+    }
+
+    fn start_round(&mut self) -> Result<()> {
+        let total = self.config.total_designs();
+        let first = self.records.len();
+        if first >= total {
+            return Ok(());
+        }
+        let mut count = self.config.batch.min(total - first);
+        let cmaes_phase = self.config.proposer == ProposerKind::Cmaes && first >= self.config.initial_designs;
+        if cmaes_phase {
+            let state = self.cmaes_state()?;
+            count = count.min(state.points.len() - state.ids.len());
+        }
+        let mut jobs = Vec::with_capacity(count);
+        for index in first..first + count {
+            let (kind, design) = self.propose(index)?;
+            jobs.push(RunningJob { id: index, kind, design });
+        }
+        self.issued = jobs;
+        self.received.clear();
+        self.round += 1;
+        Ok(())
+    }
+
+    /// CMA-ES's current generation, starting the strategy at the best initial design and asking
+    /// a new generation once the last is told.
+    fn cmaes_state(&mut self) -> Result<&mut CmaesState> {
+        if self.cmaes.is_none() {
+            let best = self.records.iter().take(self.config.initial_designs).fold(None::<&DesignRecord>, |b, r| match b {
+                Some(b) if b.max_return >= r.max_return => Some(b),
+                _ => Some(r),
+            });
+            let mean: Vec<f64> = best.map_or(vec![0.5; SEGMENTS], |r| r.design.iter().map(|x| x / MAX_VARIABLE_LENGTH).collect());
+            let es = Cmaes::new(&self.config.cmaes, &mean)?;
+            self.cmaes = Some(CmaesState { es, generation: 0, points: Vec::new(), ids: Vec::new(), values: Vec::new() });
+        }
+        let seed = self.config.seed;
+        let state = self.cmaes.as_mut().ok_or_else(|| Error::Codesign("internal: CMA-ES state missing".into()))?;
+        if state.points.is_empty() {
+            state.points = state.es.ask(&mut rng_for(seed, state.generation, Stream::Cmaes));
+            state.values = vec![None; state.points.len()];
+        }
+        Ok(state)
+    }
+
+    fn propose(&mut self, index: usize) -> Result<(DesignKind, Vec<f64>)> {
+        let seed = self.config.seed;
+        let random = |kind| (kind, random_design(&mut rng_for(seed, index as u64, Stream::Design)));
+        if index < self.config.initial_designs {
+            return Ok(random(DesignKind::Initial));
+        }
+        match self.config.proposer {
+            ProposerKind::Random => Ok(random(DesignKind::Random)),
+            ProposerKind::Fear if (index - self.config.initial_designs) % 2 == 1 => Ok(random(DesignKind::Random)),
+            ProposerKind::Fear => {
+                let low = [0.0; SEGMENTS];
+                let high = [MAX_VARIABLE_LENGTH; SEGMENTS];
+                let mut rng = rng_for(seed, index as u64, Stream::Pso);
+                let pso_config = self.config.pso.clone();
+                let found = pso::maximise(&pso_config, &low, &high, &mut rng, |points| self.surrogate_batch(points))?;
+                Ok((DesignKind::Optimised, found.best))
+            }
+            ProposerKind::Cmaes => {
+                let state = self.cmaes_state()?;
+                let point = state.points[state.ids.len()].clone();
+                state.ids.push(index);
+                Ok((DesignKind::Cmaes, point.iter().map(|u| (u * MAX_VARIABLE_LENGTH).clamp(0.0, MAX_VARIABLE_LENGTH)).collect()))
+            }
+        }
+    }
+
+    /// Surrogate values of designs given as rows of `SEGMENTS` lengths (unchecked: PSO keeps its
+    /// particles in the box).
+    fn surrogate_batch(&mut self, designs: &[f64]) -> Result<Vec<f64>> {
+        let mut obs = Vec::with_capacity(designs.len() / SEGMENTS * OBS_DIM);
+        for d in designs.chunks_exact(SEGMENTS) {
+            let mut design = [0.0; SEGMENTS];
+            design.copy_from_slice(d);
+            obs.extend(SerpentEnv::start_observation(&self.config.env, &design));
+        }
+        Ok(self.population.greedy_values(&obs)?.into_iter().map(f64::from).collect())
+    }
+
+    /// The population's value estimate for a design (see the module docs of
+    /// [`crate::codesign`]).
+    pub fn surrogate(&mut self, design: &[f64]) -> Result<f64> {
+        let design = check_design(design)?;
+        Ok(self.surrogate_batch(&design)?[0])
+    }
+
+    /// Hands in one job's result. Refuses a result for a job not running, a second result for
+    /// the same job, or one of the wrong size; applies the round once it is complete.
+    pub fn submit(&mut self, result: JobResult) -> Result<()> {
+        let Some(job) = self.issued.iter().find(|j| j.id == result.id) else {
+            let running: Vec<usize> = self.issued.iter().map(|j| j.id).collect();
+            return Err(Error::Codesign(format!("result for job {} but the running jobs are {running:?}", result.id)));
+        };
+        if self.received.contains_key(&result.id) {
+            return Err(Error::Codesign(format!("job {} has already been submitted", job.id)));
+        }
+        if result.returns.len() != self.config.episodes || result.returns.iter().any(|r| !r.is_finite()) {
+            return Err(Error::Codesign(format!("job {} must return {} finite episode returns, got {}", job.id, self.config.episodes, result.returns.len())));
+        }
+        let w = self.transition_width;
+        let rows = result.transitions.len() / w;
+        let most = self.config.episodes * self.episode_steps;
+        if !result.transitions.len().is_multiple_of(w) || rows < self.config.episodes || rows > most {
+            return Err(Error::Codesign(format!(
+                "job {}: transitions must be {w} numbers each, between {} and {most} of them; got {} numbers",
+                job.id,
+                self.config.episodes,
+                result.transitions.len()
+            )));
+        }
+        if let Some(i) = result.transitions.iter().position(|v| !v.is_finite()) {
+            return Err(Error::NotFinite { what: "transitions", index: Some(i), value: result.transitions[i] as f64 });
+        }
+        self.received.insert(result.id, result);
+        if self.received.len() == self.issued.len() {
+            self.apply_round()?;
+        }
+        Ok(())
+    }
+
+    fn apply_round(&mut self) -> Result<()> {
+        let mut steps = 0usize;
+        for job in std::mem::take(&mut self.issued) {
+            let Some(result) = self.received.remove(&job.id) else {
+                return Err(Error::Codesign(format!("internal: job {} has no result", job.id)));
+            };
+            self.population.store_flat(&result.transitions)?;
+            steps += result.transitions.len() / self.transition_width;
+            let max_return = result.returns.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            if let Some(state) = self.cmaes.as_mut()
+                && let Some(pos) = state.ids.iter().position(|&i| i == job.id)
+            {
+                state.values[pos] = Some(max_return);
+            }
+            self.log.push(SavedResult { id: job.id, design: job.design.clone(), returns: result.returns.clone(), transitions: encode_f32(&result.transitions) });
+            self.records.push(DesignRecord {
+                index: job.id,
+                kind: job.kind,
+                lengths_mm: job.design.iter().map(|x| x * 1000.0).collect(),
+                total_length: job.design.iter().sum(),
+                design: job.design,
+                max_return,
+                returns: result.returns,
+            });
+        }
+        self.pending_updates += libm::round(self.config.population_updates * steps as f64) as usize;
+        if let Some(state) = self.cmaes.as_mut()
+            && !state.values.is_empty()
+            && state.values.iter().all(Option::is_some)
+        {
+            let values: Vec<f64> = state.values.iter().map(|v| v.unwrap_or(f64::NEG_INFINITY)).collect();
+            state.es.tell(&state.points, &values)?;
+            state.generation += 1;
+            state.points.clear();
+            state.ids.clear();
+            state.values.clear();
+        }
+        Ok(())
+    }
+
+    pub fn progress(&self) -> Progress {
+        Progress {
+            designs_done: self.records.len(),
+            designs_total: self.config.total_designs(),
+            round: self.round,
+            running: self.issued.iter().filter(|j| !self.received.contains_key(&j.id)).cloned().collect(),
+            pending_updates: self.pending_updates,
+        }
+    }
+
+    pub fn summary(&self) -> Summary {
+        let of = |kind| self.records.iter().filter(|r| r.kind == kind).map(|r| r.max_return).collect();
+        let mut order: Vec<&DesignRecord> = self.records.iter().collect();
+        order.sort_by(|a, b| b.max_return.total_cmp(&a.max_return).then(a.index.cmp(&b.index)));
+        order.truncate(10);
+        let totals: Vec<f64> = order.iter().map(|r| r.total_length).collect();
+        let spreads: Vec<f64> = order.iter().map(|r| length_spread(&r.design)).collect();
+        Summary {
+            initial: of(DesignKind::Initial),
+            optimised: of(DesignKind::Optimised),
+            random: of(DesignKind::Random),
+            cmaes: of(DesignKind::Cmaes),
+            top: order.iter().map(|r| r.index).collect(),
+            rho: pearson(&totals, &spreads),
+        }
+    }
+
+    /// Every finished design with its returns, and the configuration, as JSON.
+    pub fn export_json(&self) -> String {
+        #[derive(Serialize)]
+        struct Export<'a> {
+            task: &'a str,
+            config: &'a CodesignConfig,
+            designs: &'a [DesignRecord],
+            summary: Summary,
+        }
+        serde_json::to_string(&Export { task: SAVE_TASK, config: &self.config, designs: &self.records, summary: self.summary() }).unwrap_or_default()
+    }
+
+    /// One row per design and training episode: `index,kind,l0_mm..l7_mm,total_length_m,max_return,episode,return`.
+    pub fn export_csv(&self) -> String {
+        let mut out = String::from("index,kind");
+        for i in 0..SEGMENTS {
+            out.push_str(&format!(",l{i}_mm"));
+        }
+        out.push_str(",total_length_m,max_return,episode,return\n");
+        for r in &self.records {
+            let kind = serde_json::to_string(&r.kind).unwrap_or_default().replace('"', "");
+            let lengths: Vec<String> = r.lengths_mm.iter().map(|l| format!("{l:.3}")).collect();
+            for (e, ret) in r.returns.iter().enumerate() {
+                out.push_str(&format!("{},{kind},{},{:.6},{},{e},{ret}\n", r.index, lengths.join(","), r.total_length, r.max_return));
+            }
+        }
+        out
+    }
+
+    /// Everything needed to continue: the configuration and every result received.
+    pub fn save_state(&self) -> String {
+        let mut results = self.log.clone();
+        for (id, r) in &self.received {
+            let design = self.issued.iter().find(|j| j.id == *id).map(|j| j.design.clone()).unwrap_or_default();
+            results.push(SavedResult { id: *id, design, returns: r.returns.clone(), transitions: encode_f32(&r.transitions) });
+        }
+        serde_json::to_string(&SavedRun { task: SAVE_TASK.into(), version: SAVE_VERSION, config: self.config.clone(), results }).unwrap_or_default()
+    }
+
+    /// Continues a run saved by [`CodesignRun::save_state`]: replays its results, redoing the
+    /// population's training, so the continued run is the one that was interrupted.
+    pub fn resume(json: &str) -> Result<CodesignRun> {
+        let saved: SavedRun = serde_json::from_str(json).map_err(|e| Error::Codesign(format!("unreadable saved run: {e}")))?;
+        if saved.task != SAVE_TASK || saved.version != SAVE_VERSION {
+            return Err(Error::Codesign(format!("this is a saved '{}' v{}, not a '{SAVE_TASK}' v{SAVE_VERSION}", saved.task, saved.version)));
+        }
+        let mut run = CodesignRun::new(saved.config)?;
+        let mut results = saved.results.into_iter().peekable();
+        while results.peek().is_some() {
+            let jobs = run.next_jobs()?;
+            let mut used = 0;
+            while let Some(r) = results.next_if(|r| jobs.iter().any(|j| j.id == r.id)) {
+                let job = jobs.iter().find(|j| j.id == r.id).ok_or_else(|| Error::Codesign("internal: job vanished".into()))?;
+                if job.design != r.design {
+                    return Err(Error::Codesign(format!("saved design {} differs from the one this run proposes: the file was edited or made by another version", r.id)));
+                }
+                run.submit(JobResult { id: r.id, returns: r.returns, transitions: decode_f32(&r.transitions)? })?;
+                used += 1;
+            }
+            if used == 0 {
+                let id = results.peek().map_or(0, |r| r.id);
+                return Err(Error::Codesign(format!("saved result {id} does not belong to any round of this run")));
+            }
+        }
+        Ok(run)
+    }
+
+    /// Runs every remaining round to the end, the jobs of each round on up to `threads` threads.
+    /// The result does not depend on `threads`.
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn run_to_end(&mut self, threads: usize) -> Result<()> {
+        loop {
+            let jobs = self.next_jobs()?;
+            if jobs.is_empty() {
+                return self.train(usize::MAX).map(|_| ());
+            }
+            for result in run_jobs(&jobs, threads)? {
+                self.submit(result)?;
+            }
+        }
+    }
+}
+
+/// Runs `jobs` on up to `threads` scoped threads, each taking the next job when it is free;
+/// results come back in job order.
+#[cfg(not(target_arch = "wasm32"))]
+pub fn run_jobs(jobs: &[JobSpec], threads: usize) -> Result<Vec<JobResult>> {
+    use crate::codesign::job::DesignJob;
+    use std::sync::Mutex;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let next = AtomicUsize::new(0);
+    let slots: Vec<Mutex<Option<Result<JobResult>>>> = jobs.iter().map(|_| Mutex::new(None)).collect();
+    std::thread::scope(|scope| {
+        for _ in 0..threads.clamp(1, jobs.len().max(1)) {
+            scope.spawn(|| {
+                loop {
+                    let i = next.fetch_add(1, Ordering::Relaxed);
+                    let Some(spec) = jobs.get(i) else { break };
+                    let result = DesignJob::new(spec).and_then(DesignJob::run);
+                    if let Ok(mut slot) = slots[i].lock() {
+                        *slot = Some(result);
+                    }
+                }
+            });
+        }
+    });
+    slots
+        .into_iter()
+        .map(|slot| slot.into_inner().ok().flatten().unwrap_or_else(|| Err(Error::Codesign("a worker thread stopped without a result".into()))))
+        .collect()
+}
+
+const B64: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+
+/// f32s as base64 of their little-endian bytes (a saved run holds hundreds of thousands).
+fn encode_f32(values: &[f32]) -> String {
+    let bytes: Vec<u8> = values.iter().flat_map(|v| v.to_le_bytes()).collect();
+    let mut out = String::with_capacity(bytes.len().div_ceil(3) * 4);
+    for chunk in bytes.chunks(3) {
+        let b = [chunk[0], *chunk.get(1).unwrap_or(&0), *chunk.get(2).unwrap_or(&0)];
+        let n = (b[0] as u32) << 16 | (b[1] as u32) << 8 | b[2] as u32;
+        for k in 0..4 {
+            if k <= chunk.len() {
+                out.push(B64[(n >> (18 - 6 * k) & 63) as usize] as char);
+            } else {
+                out.push('=');
+            }
+        }
+    }
+    out
+}
+
+fn decode_f32(text: &str) -> Result<Vec<f32>> {
+    let bad = || Error::Codesign("saved transitions are not valid base64 of f32 values".into());
+    let mut bytes = Vec::with_capacity(text.len() / 4 * 3);
+    for chunk in text.as_bytes().chunks(4) {
+        if chunk.len() != 4 {
+            return Err(bad());
+        }
+        let mut n = 0u32;
+        let mut pad = 0;
+        for &c in chunk {
+            let v = match c {
+                b'A'..=b'Z' => c - b'A',
+                b'a'..=b'z' => c - b'a' + 26,
+                b'0'..=b'9' => c - b'0' + 52,
+                b'+' => 62,
+                b'/' => 63,
+                b'=' => {
+                    pad += 1;
+                    0
+                }
+                _ => return Err(bad()),
+            };
+            n = n << 6 | v as u32;
+        }
+        bytes.extend_from_slice(&[(n >> 16) as u8, (n >> 8) as u8, n as u8][..3 - pad]);
+    }
+    if !bytes.len().is_multiple_of(4) {
+        return Err(bad());
+    }
+    Ok(bytes.chunks_exact(4).map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]])).collect())
+}

@@ -1,0 +1,228 @@
+//! `CodesignRun` and `DesignJob` for JS: the co-design coordinator and one design's training, as
+//! agreed in `notes/codesign-interface.md`. The coordinator lives in one place (page or worker);
+//! each job runs in any worker with its own wasm instance.
+//!
+//! A job object (from `nextJobs()`, into `new DesignJob(job)`) is
+//! `{id, design: number[8] (m), kind: "initial"|"optimised"|"random"|"cmaes", seed, episodes,
+//! population: string}`; a result (from `job.result()`, into `run.submit(result)`) is
+//! `{id, returns: number[], transitions: Float32Array}`. Both are plain objects, so they cross
+//! `postMessage` as they are (a transferable buffer for the transitions).
+
+use js_sys::{Array, Float32Array, Object, Reflect};
+use wasm_bindgen::prelude::*;
+
+use crate::codesign::job::{self, JobResult, JobSpec};
+use crate::codesign::run;
+use crate::codesign::{CodesignConfig, DesignKind};
+use crate::wasm::{config_from_js, to_js};
+
+fn get(obj: &JsValue, key: &str) -> Result<JsValue, JsError> {
+    let v = Reflect::get(obj, &JsValue::from_str(key)).map_err(|_| JsError::new(&format!("expected an object with `{key}`")))?;
+    if v.is_undefined() {
+        return Err(JsError::new(&format!("the object has no `{key}`")));
+    }
+    Ok(v)
+}
+
+fn get_number(obj: &JsValue, key: &str) -> Result<f64, JsError> {
+    get(obj, key)?.as_f64().ok_or_else(|| JsError::new(&format!("`{key}` must be a number")))
+}
+
+fn get_index(obj: &JsValue, key: &str) -> Result<usize, JsError> {
+    let x = get_number(obj, key)?;
+    if x.is_finite() && x >= 0.0 && x.fract() == 0.0 && x <= 9_007_199_254_740_991.0 {
+        Ok(x as usize)
+    } else {
+        Err(JsError::new(&format!("`{key}` must be a whole number ≥ 0, got {x}")))
+    }
+}
+
+fn get_numbers(obj: &JsValue, key: &str) -> Result<Vec<f64>, JsError> {
+    let v = get(obj, key)?;
+    if !Array::is_array(&v) {
+        return Err(JsError::new(&format!("`{key}` must be an array of numbers")));
+    }
+    Array::from(&v).iter().map(|x| x.as_f64().ok_or_else(|| JsError::new(&format!("`{key}` must hold numbers only")))).collect()
+}
+
+fn set(obj: &Object, key: &str, value: &JsValue) -> Result<(), JsError> {
+    Reflect::set(obj, &JsValue::from_str(key), value).map(|_| ()).map_err(|_| JsError::new("internal: cannot build the object"))
+}
+
+fn kind_from(name: &str) -> Result<DesignKind, JsError> {
+    serde_json::from_str(&format!("\"{name}\"")).map_err(|_| JsError::new(&format!("unknown design kind '{name}' (known: initial, optimised, random, cmaes)")))
+}
+
+/// The co-design coordinator: schedule, proposer, population networks, finished designs.
+#[wasm_bindgen]
+pub struct CodesignRun(run::CodesignRun);
+
+#[wasm_bindgen]
+impl CodesignRun {
+    /// `config` is a plain object with any of the Rust `CodesignConfig`'s fields (`seed`,
+    /// `proposer`: "fear" | "random" | "cmaes", `initial_designs`, `designs`, `episodes`, `batch`,
+    /// `env`, `sac`, `population_updates`, `pso`, `cmaes`); omitted fields take the browser
+    /// defaults. `{preset: "paper"}` alone gives the paper's schedule. Throws on a bad config.
+    #[wasm_bindgen(constructor)]
+    pub fn new(config: JsValue) -> Result<CodesignRun, JsError> {
+        let preset = if config.is_object() { Reflect::get(&config, &JsValue::from_str("preset")).ok().and_then(|p| p.as_string()) } else { None };
+        let config: CodesignConfig = match preset.as_deref() {
+            Some("paper") => CodesignConfig::paper(),
+            Some(other) => return Err(JsError::new(&format!("unknown preset '{other}' (known: paper)"))),
+            None => config_from_js(&config)?,
+        };
+        Ok(CodesignRun(run::CodesignRun::new(config)?))
+    }
+
+    /// The jobs of the current round still without a result (starting the next round when the
+    /// current one is complete, after the population's owed training): an array of job objects,
+    /// empty when every design is done. Calling it again before submitting returns the same
+    /// jobs, so after `resume` it re-issues the jobs that were in flight.
+    #[wasm_bindgen(js_name = nextJobs)]
+    pub fn next_jobs(&mut self) -> Result<Array, JsError> {
+        let out = Array::new();
+        for spec in self.0.next_jobs()? {
+            let population = JsValue::from_str(&spec.population);
+            let obj: Object = to_js(&JobSpec { population: String::new(), ..spec })?.into();
+            set(&obj, "population", &population)?;
+            out.push(&obj);
+        }
+        Ok(out)
+    }
+
+    /// Hands in a job's result (`{id, returns, transitions}`), in any order. Throws for a job that
+    /// is not running, a second result for the same job, or a result of the wrong size.
+    pub fn submit(&mut self, result: JsValue) -> Result<(), JsError> {
+        let transitions = get(&result, "transitions")?.dyn_into::<Float32Array>().map_err(|_| JsError::new("`transitions` must be a Float32Array"))?.to_vec();
+        let result = JobResult { id: get_index(&result, "id")?, returns: get_numbers(&result, "returns")?, transitions };
+        Ok(self.0.submit(result)?)
+    }
+
+    /// Takes up to `max` of the population gradient steps a completed round owes (each takes
+    /// about a millisecond); returns how many are left. Optional: `nextJobs()` does the rest.
+    pub fn train(&mut self, max: u32) -> Result<u32, JsError> {
+        Ok(self.0.train(max as usize)? as u32)
+    }
+
+    /// Every finished design: `[{index, kind, design, lengths_mm, total_length, max_return,
+    /// returns}]`, in design order.
+    pub fn designs(&self) -> Result<JsValue, JsError> {
+        to_js(&self.0.designs())
+    }
+
+    /// `{designs_done, designs_total, round, running: [{id, kind, design}], pending_updates}`.
+    pub fn progress(&self) -> Result<JsValue, JsError> {
+        to_js(&self.0.progress())
+    }
+
+    /// The paper's Fig. 2 in numbers: `{initial, optimised, random, cmaes}` (max returns by kind),
+    /// `top` (indices of the 10 best designs, best first) and `rho` (Pearson's ρ between total
+    /// length and within-design length spread among them; `null` when undefined).
+    pub fn summary(&self) -> Result<JsValue, JsError> {
+        to_js(&self.0.summary())
+    }
+
+    pub fn done(&self) -> bool {
+        self.0.finished()
+    }
+
+    /// The population's value estimate for a design (8 lengths, m). Throws on a design outside
+    /// the box.
+    pub fn surrogate(&mut self, design: Vec<f64>) -> Result<f64, JsError> {
+        Ok(self.0.surrogate(&design)?)
+    }
+
+    pub fn config(&self) -> Result<JsValue, JsError> {
+        to_js(self.0.config())
+    }
+
+    #[wasm_bindgen(js_name = exportJson)]
+    pub fn export_json(&self) -> String {
+        self.0.export_json()
+    }
+
+    #[wasm_bindgen(js_name = exportCsv)]
+    pub fn export_csv(&self) -> String {
+        self.0.export_csv()
+    }
+
+    /// Everything needed to continue (configuration and every result received) as JSON.
+    #[wasm_bindgen(js_name = saveState)]
+    pub fn save_state(&self) -> String {
+        self.0.save_state()
+    }
+
+    /// Continues a run from `saveState()`'s JSON, redoing the population's training (a few
+    /// seconds for the default schedule). Throws on a file of another kind or version.
+    pub fn resume(json: &str) -> Result<CodesignRun, JsError> {
+        Ok(CodesignRun(run::CodesignRun::resume(json)?))
+    }
+}
+
+/// One design's training, in a worker.
+#[wasm_bindgen]
+pub struct DesignJob(job::DesignJob);
+
+#[wasm_bindgen]
+impl DesignJob {
+    /// `job` is one object from `CodesignRun.nextJobs()`. Throws on a design outside the box.
+    #[wasm_bindgen(constructor)]
+    pub fn new(job: JsValue) -> Result<DesignJob, JsError> {
+        let kind = get(&job, "kind")?.as_string().ok_or_else(|| JsError::new("`kind` must be a string"))?;
+        let population = get(&job, "population")?.as_string().ok_or_else(|| JsError::new("`population` must be the string nextJobs() gave"))?;
+        let spec = JobSpec {
+            id: get_index(&job, "id")?,
+            design: get_numbers(&job, "design")?,
+            kind: kind_from(&kind)?,
+            seed: get_index(&job, "seed")? as u64,
+            episodes: get_index(&job, "episodes")?,
+            population,
+        };
+        Ok(DesignJob(job::DesignJob::new(&spec)?))
+    }
+
+    pub fn id(&self) -> u32 {
+        self.0.id() as u32
+    }
+
+    /// Trains up to `steps` environment steps (0.05 s each). Returns `{steps_done,
+    /// episodes_done, episode_return, last_return, done}`.
+    pub fn advance(&mut self, steps: u32) -> Result<JsValue, JsError> {
+        to_js(&self.0.advance(steps as usize)?)
+    }
+
+    pub fn done(&self) -> bool {
+        self.0.done()
+    }
+
+    /// `[x0, y0, angle0, x1, y1, angle1, …]`: the 8 segment centres (m) and headings (rad), head
+    /// first; y points up.
+    pub fn pose(&self) -> Vec<f32> {
+        self.0.env().pose()
+    }
+
+    /// Full segment lengths (connector + variable part), m, head first, for drawing to scale.
+    pub fn lengths(&self) -> Vec<f32> {
+        self.0.env().body().links.iter().map(|l| l.length).collect()
+    }
+
+    /// Segment width, m.
+    pub fn width(&self) -> f32 {
+        self.0.env().config().width
+    }
+
+    /// The goal, `[x, y]` m.
+    pub fn goal(&self) -> Vec<f32> {
+        self.0.env().config().goal.to_vec()
+    }
+
+    /// `{id, returns, transitions: Float32Array}` once every episode has run; throws before.
+    pub fn result(&self) -> Result<Object, JsError> {
+        let r = self.0.result()?;
+        let obj = Object::new();
+        set(&obj, "id", &JsValue::from_f64(r.id as f64))?;
+        set(&obj, "returns", &to_js(&r.returns)?)?;
+        set(&obj, "transitions", &Float32Array::from(r.transitions.as_slice()).into())?;
+        Ok(obj)
+    }
+}
