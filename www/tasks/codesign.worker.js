@@ -11,8 +11,14 @@
 // run here in slices, so the page still gets its frames.
 import { WorkerPool } from './pool.js';
 
-export function create(wasm, config) {
-  return new CodesignTask(wasm, config);
+// The job workers' module, compiled once per task worker (and shared by every pool it makes).
+let compiled = null;
+
+export async function create(wasm, config) {
+  const task = new CodesignTask(wasm, config);
+  compiled ??= WebAssembly.compileStreaming(fetch(new URL('../../pkg/snakelab_bg.wasm', import.meta.url)));
+  task.module = await compiled;
+  return task;
 }
 
 // At most this many job workers, whatever the form says: each holds a wasm instance and a
@@ -98,6 +104,7 @@ class CodesignTask {
     this.state = 'running';
     this.session.start = performance.now();
     this.pool = new WorkerPool(new URL('./codesign-job.js', import.meta.url), this.workers, {
+      init: { module: this.module },
       onMessage: (slot, data) => this.onJobMessage(slot, data),
       onError: (_slot, message) => this.fail(`job worker: ${message}`),
     });
