@@ -15,7 +15,7 @@ done
 for script in bench/*.mjs; do
   [ "$(basename "$script")" = report.mjs ] && continue
   # The browser figures need Debian's chromium (scripts/setup.sh browser installs it).
-  [ "$(basename "$script")" = chromium.mjs ] && [ ! -x /usr/bin/chromium ] && continue
+  case "$(basename "$script")" in chromium*.mjs) [ -x /usr/bin/chromium ] || continue ;; esac
   node "$script" | tee -a "$out"
 done
 if [ "${1:-}" = --peers ]; then

@@ -228,7 +228,7 @@ export class View {
     } else {
       parts.push('press Train to start');
     }
-    if (ms > 0 && done > 0 && frame.state !== 'idle') parts.push(`${((3600e3 * done) / ms).toFixed(0)} designs/h so far`);
+    if (ms > 0 && done > 0 && frame.state !== 'idle') parts.push(`${((3600e3 * done) / ms).toFixed(0)} designs/h${frame.state === 'done' ? '' : ' so far'}`);
     this.progressText.textContent = parts.join(' · ');
     this.lab.status(`${done}/${total} designs`);
   }
@@ -292,11 +292,19 @@ export class View {
     ctx.fillText('start (0, 0)', px(0) + 6, py(0) + 16);
     this.scaleBar(ctx, 10, H - 10, scale, 0.5, '50 cm');
     if (!slot) {
-      view.caption.textContent = `worker ${view.worker}: idle`;
+      // Idle (between rounds, paused or finished): the last design this worker had, faded.
+      const last = view.last;
+      if (last?.pose && last.body) {
+        ctx.globalAlpha = 0.35;
+        this.drawBody(ctx, last.pose, last.body, px, py, scale);
+        ctx.globalAlpha = 1;
+      }
+      view.caption.textContent = `worker ${view.worker}: idle${last ? ` (last: design ${last.id + 1})` : ''}`;
       view.bar.value = 0;
       this.trails[i] = null;
       return;
     }
+    view.last = slot;
     const p = slot.progress;
     const trail = this.trails[i]?.id === slot.id && this.trails[i].episode === p?.episodes_done ? this.trails[i] : { id: slot.id, episode: p?.episodes_done, points: [] };
     this.trails[i] = trail;
@@ -482,6 +490,7 @@ export class View {
       ctx.stroke();
       ctx.fillText(String(mm), 6, y + 3);
     }
+    ctx.fillText('mm', 6, 10);
     top.forEach((d, k) => {
       const x = left + k * colW + 4;
       const w = colW - 8;

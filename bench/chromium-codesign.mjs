@@ -1,0 +1,99 @@
+// Browser figures of the co-design run, in Debian's headless Chromium through the page itself
+// (the <snake-lab task="codesign"> element: its coordinator worker and pool of job workers):
+// designs per hour of the native benchmark's workload — the browser default schedule's settings
+// with 2 initial + 4 proposed designs (3 rounds of 2, population training included) — with 1 job
+// worker and with 2, one after the other, and their ratio; the page's animation-frame intervals
+// while the 2 workers run; and the default schedule's time on 2 workers, extrapolated from the
+// 3 measured rounds to its 10 (printed with "extrapolated": true), or measured whole with --full.
+// Prints JSON lines for bench/report.mjs with target "wasm-chromium".
+//   node bench/chromium-codesign.mjs [--full]   (after scripts/build-pkg.sh and scripts/setup.sh browser)
+import { chromium } from 'playwright-core';
+import { startServer } from '../scripts/serve.mjs';
+
+const SHORT = { 'initial-designs': 2, designs: 4 };
+const DEFAULT_DESIGNS = 5 + 15; // CodesignConfig::default(): 5 initial, then 15
+const BATCH = 2;
+
+const server = await startServer(0);
+const base = `http://127.0.0.1:${server.address().port}`;
+const browser = await chromium.launch({
+  executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium', headless: true,
+  args: ['--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update', '--no-first-run'],
+});
+
+// Runs one schedule to the end on a fresh element; returns the run's own wall time (the
+// coordinator's clock from Train to done), its designs and the page's frame intervals.
+async function run(attributes) {
+  const page = await browser.newPage({ viewport: { width: 1150, height: 1000 } });
+  const failures = [];
+  page.on('pageerror', (e) => failures.push(e.message));
+  await page.goto(`${base}/www/embed-codesign.html`);
+  await page.evaluate((attrs) => {
+    document.querySelector('snake-lab')?.remove();
+    const lab = document.createElement('snake-lab');
+    for (const [k, v] of Object.entries({ task: 'codesign', ...attrs })) lab.setAttribute(k, String(v));
+    document.body.append(lab);
+  }, attributes);
+  await page.waitForFunction(() => document.querySelector('snake-lab').view?.info);
+  await page.evaluate(() => {
+    window.intervals = [];
+    let last = performance.now();
+    const tick = (now) => {
+      window.intervals.push(now - last);
+      last = now;
+      if (!window.stopFrames) requestAnimationFrame(tick);
+    };
+    requestAnimationFrame(tick);
+    document.querySelector('snake-lab').play();
+  });
+  await page.waitForFunction(() => {
+    const lab = document.querySelector('snake-lab');
+    return lab.view.frame?.state === 'done' || !lab.shadowRoot.querySelector('.error').hidden;
+  }, null, { timeout: 60 * 60 * 1000, polling: 1000 });
+  const out = await page.evaluate(() => {
+    window.stopFrames = true;
+    const lab = document.querySelector('snake-lab');
+    const t = window.intervals.slice(5).sort((a, b) => a - b);
+    const at = (q) => t[Math.min(t.length - 1, Math.floor(q * t.length))];
+    return {
+      error: lab.shadowRoot.querySelector('.error').hidden ? null : lab.shadowRoot.querySelector('.error').textContent,
+      ms: lab.view.frame.session.ms,
+      designs: lab.view.designs.length,
+      frames: { median: at(0.5), p95: at(0.95) },
+    };
+  });
+  await page.close();
+  if (out.error || failures.length) throw new Error(out.error ?? failures.join('; '));
+  return out;
+}
+
+const line = (bench, value, extra = {}) => console.log(JSON.stringify({ bench, target: 'wasm-chromium', value: Number(value.toFixed(2)), ...extra }));
+
+try {
+  const perHour = [];
+  let frames;
+  let twoWorkerMs;
+  for (const workers of [1, 2]) {
+    const r = await run({ ...SHORT, workers });
+    perHour.push((r.designs / r.ms) * 3600e3);
+    line(`codesign designs/hour default schedule, ${workers} thread(s)`, perHour.at(-1), { workers, designs: r.designs, seconds: Number((r.ms / 1000).toFixed(1)) });
+    if (workers === 2) {
+      frames = r.frames;
+      twoWorkerMs = r.ms;
+    }
+  }
+  line('codesign speed-up 2 threads / 1 thread', perHour[1] / perHour[0]);
+  line('codesign page frame interval ms, median, 2 workers running (lower is better)', frames.median);
+  line('codesign page frame interval ms, p95, 2 workers running (lower is better)', frames.p95);
+  if (process.argv.includes('--full')) {
+    const r = await run({ workers: 2 });
+    line('codesign browser default schedule minutes, 2 workers (lower is better)', r.ms / 60e3, { designs: r.designs, extrapolated: false });
+  } else {
+    const rounds = (SHORT['initial-designs'] + SHORT.designs) / BATCH;
+    const minutes = ((twoWorkerMs / rounds) * (DEFAULT_DESIGNS / BATCH)) / 60e3;
+    line('codesign browser default schedule minutes, 2 workers (lower is better)', minutes, { designs: DEFAULT_DESIGNS, extrapolated: true, from_rounds: rounds });
+  }
+} finally {
+  await browser.close();
+  server.close();
+}
