@@ -1,8 +1,9 @@
 // The co-design page works as a user sees it, in Debian's headless Chromium: a tiny schedule runs
 // to completion on a pool of 2 job workers while the page keeps drawing at its frame rate; the
 // gallery and the three Fig. 2 panels show every design; the CSV and JSON downloads contain every
-// design; Pause keeps the finished designs and Train resumes; and the run is the same design for
-// design, return for return, with 1 worker, with 2, and with a pause in the middle.
+// design; Pause keeps the finished designs and Train resumes, and so does a reload; and the run
+// is the same design for design, return for return, with 1 worker, with 2, and with a pause or a
+// reload in the middle.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFile } from 'node:fs/promises';
@@ -156,6 +157,25 @@ test('Pause keeps the finished designs, Train resumes, and the run ends as if ne
   assert.equal(done.error, null);
   assert.deepEqual(done.designs.slice(0, paused.designs.length), paused.designs, 'a finished design was lost or changed');
   assert.deepEqual(done.designs, twoWorkerDesigns);
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('a reload keeps the finished designs (saved in IndexedDB) and Train continues the same run', async () => {
+  assert.ok(twoWorkerDesigns, 'needs the 2-worker run above');
+  const { page, problems, lab } = await openWith(TINY, 2);
+  await train(lab);
+  await page.waitForFunction(() => document.querySelector('snake-lab[task=codesign]').view.designs.length >= 2, null, { timeout: 120000 });
+  const before = (await view(page)).designs;
+  await page.reload();
+  await page.waitForFunction(() => document.querySelector('snake-lab[task=codesign]')?.view?.frame);
+  const restored = await view(page);
+  assert.ok(restored.designs.length >= before.length, `restored ${restored.designs.length} of ${before.length} designs`);
+  assert.deepEqual(restored.designs.slice(0, before.length), before);
+  assert.match(restored.text, /finished designs? restored from this browser/);
+  await train(page.locator('snake-lab[task=codesign]'));
+  await untilDone(page);
+  assert.deepEqual((await view(page)).designs, twoWorkerDesigns);
   assert.deepEqual(problems, []);
   await page.close();
 });

@@ -129,13 +129,17 @@ export class View {
   }
 
   configFromAttributes(host) {
+    // One saved run per co-design lab of a page, kept in this browser.
+    const index = [...document.querySelectorAll('snake-lab[task=codesign]')].indexOf(host);
+    this.store = `codesign:${location.pathname}:${index}`;
     const f = this.form.elements;
     const attrs = { proposer: 'proposer', designs: 'designs', 'initial-designs': 'initial_designs', batch: 'batch', seed: 'seed',
       episodes: 'episodes', 'episode-steps': 'episode_steps', workers: 'workers' };
     for (const [attr, name] of Object.entries(attrs)) {
       if (host.hasAttribute(attr)) f[name].value = host.getAttribute(attr);
     }
-    return this.config();
+    // Opening the page continues the run saved here, if any; Apply starts a new one.
+    return { ...this.config(), restore: true };
   }
 
   // The form as { run: CodesignConfig, workers }; an empty field means the run's default (the
@@ -152,7 +156,7 @@ export class View {
     const steps = number('episode_steps');
     if (steps !== undefined) run.env = { episode_steps: steps };
     const workers = this.workersInput.value.trim();
-    return { run, workers: workers === '' ? null : Number(workers) };
+    return { run, workers: workers === '' ? null : Number(workers), store: this.store };
   }
 
   beforeReset() {
@@ -172,6 +176,10 @@ export class View {
     this.workersInput.value = String(info.workers);
     this.form.querySelector('.hint-inline').textContent = `this browser reports ${info.hardwareConcurrency} logical cores`;
     this.buildLive(info.workers);
+    this.restoreNote = info.restored
+      ? `${info.restored} finished design${info.restored > 1 ? 's' : ''} restored from this browser — Train continues the run, Apply starts afresh`
+      : '';
+    if (info.restoreError) this.lab.error(`The run saved in this browser could not be continued, so a new one starts: ${info.restoreError}`);
   }
 
   onFrame(frame) {
@@ -224,9 +232,9 @@ export class View {
     } else if (frame.state === 'stopped') {
       parts.push('paused — Train resumes; finished designs are kept');
     } else if (frame.state === 'done') {
-      parts.push(`finished in ${duration(ms)}`);
+      parts.push(ms > 0 ? `finished in ${duration(ms)}` : 'finished');
     } else {
-      parts.push('press Train to start');
+      parts.push(this.restoreNote || 'press Train to start');
     }
     if (ms > 0 && done > 0 && frame.state !== 'idle') parts.push(`${((3600e3 * done) / ms).toFixed(0)} designs/h${frame.state === 'done' ? '' : ' so far'}`);
     this.progressText.textContent = parts.join(' · ');

@@ -9,13 +9,22 @@
 // `nextJobs()` hands out the round's jobs without a result again, so a design that was in flight
 // is trained again from scratch on resume. Between rounds the population's owed gradient steps
 // run here in slices, so the page still gets its frames.
+//
+// With `store` in the config the run is saved (saveState, into IndexedDB) after results, and
+// `restore: true` continues a saved run instead of starting one (resume
+// redoes the population training from the saved results: seconds), so a reload loses nothing
+// but the designs in flight.
 import { WorkerPool } from './pool.js';
+import { forget, load, save } from './store.js';
 
 // The job workers' module, compiled once per task worker (and shared by every pool it makes).
 let compiled = null;
 
 export async function create(wasm, config) {
-  const task = new CodesignTask(wasm, config);
+  const saved = config.store && config.restore ? await load(config.store).catch(() => null) : null;
+  const task = new CodesignTask(wasm, config, saved);
+  // A new run replaces the saved one (only once it exists: a bad config keeps both).
+  if (config.store && !saved) await forget(config.store).catch(() => {});
   compiled ??= WebAssembly.compileStreaming(fetch(new URL('../../pkg/snakelab_bg.wasm', import.meta.url)));
   task.module = await compiled;
   return task;
@@ -30,13 +39,27 @@ export function defaultWorkers() {
 }
 
 class CodesignTask {
-  constructor(wasm, { run = {}, workers } = {}) {
+  constructor(wasm, { run = {}, workers, store = null } = {}, saved = null) {
     this.wasm = wasm;
     this.workers = workers == null || workers === '' ? defaultWorkers() : Number(workers);
     if (!Number.isInteger(this.workers) || this.workers < 1 || this.workers > MAX_WORKERS) {
       throw new Error(`workers must be a whole number in [1, ${MAX_WORKERS}], got ${workers}`);
     }
-    this.run = new wasm.CodesignRun(run);
+    this.store = store;
+    this.saved = { at: -Infinity, ms: 0 };
+    this.unsaved = false;
+    this.restored = 0;
+    this.run = null;
+    if (saved) {
+      try {
+        this.run = wasm.CodesignRun.resume(saved);
+        this.restored = this.run.progress().designs_done;
+      } catch (err) {
+        // A save from another version: start afresh rather than refuse to open the page.
+        this.restoreError = err?.message ?? String(err);
+      }
+    }
+    this.run ??= new wasm.CodesignRun(run);
     this.pool = null;
     this.queue = []; // jobs of the current round not handed out yet
     this.live = new Map(); // job id -> { slot, job, progress, pose }
@@ -58,6 +81,8 @@ class CodesignTask {
     return {
       config: this.run.config(),
       workers: this.workers,
+      restored: this.restored,
+      restoreError: this.restoreError ?? null,
       hardwareConcurrency: self.navigator?.hardwareConcurrency ?? 1,
       version: this.wasm.version(),
     };
@@ -161,6 +186,7 @@ class CodesignTask {
         this.pool.release(slot);
         this.run.submit(data.result);
         this.refresh();
+        this.persist();
         this.pump();
       } else if (data.type === 'error') {
         this.fail(`design ${data.id}: ${data.message}`);
@@ -168,6 +194,21 @@ class CodesignTask {
     } catch (err) {
       this.fail(err?.message ?? String(err));
     }
+  }
+
+  // After a result, unless saving would take more than a tenth of the time: a saved run holds
+  // every transition (about 3 MB a design at the default schedule) and saveState blocks this
+  // worker while it encodes them. Fire and forget: the run goes on while IndexedDB writes, and a
+  // failed save (private mode, quota) only costs the reload.
+  persist(force = false) {
+    if (!this.store) return;
+    const now = performance.now();
+    this.unsaved = true;
+    if (!force && now - this.saved.at < 10 * this.saved.ms) return;
+    const json = this.run.saveState();
+    this.saved = { at: now, ms: performance.now() - now };
+    this.unsaved = false;
+    save(this.store, json).catch(() => {});
   }
 
   fail(message) {
@@ -181,6 +222,7 @@ class CodesignTask {
   }
 
   finishSession(state) {
+    if (this.unsaved) this.persist(true);
     this.session.ms += performance.now() - this.session.start;
     this.state = state;
     this.pool?.terminate();
