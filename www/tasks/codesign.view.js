@@ -85,6 +85,7 @@ export class View {
     this.progressText = el('span', { class: 'cd-progress-text' });
     this.liveEl = el('div', { class: 'cd-live' });
     this.galleryEl = el('div', { class: 'cd-gallery' });
+    this.noResults = el('p', { class: 'hint' }, 'The charts appear when the first round of designs has finished.');
     this.galleryNote = el('small', {});
     const figA = el('figure', { class: 'cd-fig' });
     const figB = el('figure', { class: 'cd-fig' });
@@ -105,7 +106,8 @@ export class View {
         el('button', { type: 'button', onclick: () => this.export('exportCsv', 'codesign-designs.csv', 'text/csv') }, 'Export CSV'),
         el('button', { type: 'button', onclick: () => this.export('exportJson', 'codesign-designs.json', 'application/json') }, 'Export JSON')),
       el('h3', {}, 'Results ', el('small', {}, 'as the paper’s Fig. 2')),
-      el('div', { class: 'cd-figs' },
+      this.noResults,
+      this.figsEl = el('div', { class: 'cd-figs', hidden: '' },
         figA,
         figB,
         el('figure', { class: 'cd-fig' }, el('div', { class: 'cd-fig-title' }, `(c) the best ${TOP} designs`), this.topCanvas,
@@ -187,6 +189,8 @@ export class View {
     if (frame.designs) {
       this.designs = frame.designs.list;
       this.summary = frame.designs.summary;
+      this.figsEl.hidden = this.designs.length === 0;
+      this.noResults.hidden = this.designs.length > 0;
       this.drawGallery();
       this.drawFigures();
     }
@@ -247,7 +251,8 @@ export class View {
       const canvas = el('canvas', { class: 'cd-arena', width: '360', height: '300' });
       const caption = el('figcaption', {});
       const bar = el('progress', { max: '1', value: '0' });
-      return { canvas, caption, bar, figure: el('figure', { class: 'cd-slot' }, canvas, bar, caption), worker: i + 1 };
+      const lengths = el('div', { class: 'cd-lengths' });
+      return { canvas, caption, bar, lengths, figure: el('figure', { class: 'cd-slot' }, canvas, bar, caption, lengths), worker: i + 1 };
     });
     this.liveEl.replaceChildren(...this.live.map((s) => s.figure));
     this.trails = [];
@@ -308,6 +313,8 @@ export class View {
         ctx.globalAlpha = 1;
       }
       view.caption.textContent = `worker ${view.worker}: idle${last ? ` (last: design ${last.id + 1})` : ''}`;
+      view.lengths.replaceChildren();
+      view.lengthsOf = null;
       view.bar.value = 0;
       this.trails[i] = null;
       return;
@@ -330,6 +337,10 @@ export class View {
     view.caption.textContent = `worker ${view.worker}: design ${slot.id + 1} (${slot.kind}) · episode ${Math.min(slot.episodes, (p?.episodes_done ?? 0) + 1)} / ${slot.episodes}`
       + (p?.episodes_done ? ` · last return ${fmt(p.last_return)}` : '')
       + ` · critic’s estimate ${fmt(slot.estimate)}`;
+    if (view.lengthsOf !== slot.id) {
+      view.lengthsOf = slot.id;
+      view.lengths.replaceChildren('variable lengths, head to tail (mm): ', ...slot.design.map((x, s) => el('span', { style: `border-color: ${SEGMENT_COLORS[s]}` }, (x * 1000).toFixed(0))));
+    }
   }
 
   // Segments as capsules at their pose (centre x, y and angle per segment), in metres.
@@ -388,7 +399,7 @@ export class View {
     const scale = (W - 10) / longest;
     this.galleryNote.textContent = this.designs.length
       ? `${this.designs.length} so far, to scale (bar: 10 cm); returns per episode underneath; ★ = top ${TOP}`
-      : '';
+      : 'none yet';
     const cards = this.designs.map((d) => {
       const canvas = el('canvas', { width: String(W), height: '54' });
       const ctx = canvas.getContext('2d');
