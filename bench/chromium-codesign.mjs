@@ -9,6 +9,7 @@
 //   node bench/chromium-codesign.mjs [--full]   (after scripts/build-pkg.sh and scripts/setup.sh browser)
 import { chromium } from 'playwright-core';
 import { startServer } from '../scripts/serve.mjs';
+import { frameStats, recordFrames } from '../tests/e2e/frames.mjs';
 
 const SHORT = { 'initial-designs': 2, designs: 4 };
 const DEFAULT_DESIGNS = 5 + 15; // CodesignConfig::default(): 5 initial, then 15
@@ -35,36 +36,24 @@ async function run(attributes) {
     document.body.append(lab);
   }, attributes);
   await page.waitForFunction(() => document.querySelector('snake-lab').view?.info);
-  await page.evaluate(() => {
-    window.intervals = [];
-    let last = performance.now();
-    const tick = (now) => {
-      window.intervals.push(now - last);
-      last = now;
-      if (!window.stopFrames) requestAnimationFrame(tick);
-    };
-    requestAnimationFrame(tick);
-    document.querySelector('snake-lab').play();
-  });
+  await recordFrames(page);
+  await page.evaluate(() => document.querySelector('snake-lab').play());
   await page.waitForFunction(() => {
     const lab = document.querySelector('snake-lab');
     return lab.view.frame?.state === 'done' || !lab.shadowRoot.querySelector('.error').hidden;
   }, null, { timeout: 60 * 60 * 1000, polling: 1000 });
+  const frames = await frameStats(page);
   const out = await page.evaluate(() => {
-    window.stopFrames = true;
     const lab = document.querySelector('snake-lab');
-    const t = window.intervals.slice(5).sort((a, b) => a - b);
-    const at = (q) => t[Math.min(t.length - 1, Math.floor(q * t.length))];
     return {
       error: lab.shadowRoot.querySelector('.error').hidden ? null : lab.shadowRoot.querySelector('.error').textContent,
       ms: lab.view.frame.session.ms,
       designs: lab.view.designs.length,
-      frames: { median: at(0.5), p95: at(0.95) },
     };
   });
   await page.close();
   if (out.error || failures.length) throw new Error(out.error ?? failures.join('; '));
-  return out;
+  return { ...out, frames };
 }
 
 const line = (bench, value, extra = {}) => console.log(JSON.stringify({ bench, target: 'wasm-chromium', value: Number(value.toFixed(2)), ...extra }));

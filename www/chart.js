@@ -5,6 +5,11 @@ import uPlot from './vendor/uPlot.esm.js';
 
 const COLORS = ['#2f6fdf', '#d9534f', '#3a9b5c', '#a05fd0'];
 
+// What every chart here shares: numbers (not times) on x, a legend only for several series.
+function baseOptions({ title, width, height, series, axes }) {
+  return { title, width, height, legend: { show: series.length > 2, live: false }, scales: { x: { time: false } }, axes, series };
+}
+
 export class LiveChart {
   // `sparse`: indices of series that have a value only now and then (drawn as dots joined
   // across the gaps, e.g. periodic evaluations).
@@ -15,18 +20,16 @@ export class LiveChart {
     this.count = 0;
     this.data = [[], ...series.map(() => [])];
     this.plot = new uPlot(
-      {
+      baseOptions({
         title,
         width,
         height,
-        legend: { show: series.length > 1, live: false },
-        scales: { x: { time: false } },
         // Whole episodes only on the x axis, also while there are just a few.
         axes: [{ label: xLabel, size: 36, incrs: [1, 2, 5, 10, 20, 50, 100, 200, 500, 1e3, 2e3, 5e3, 1e4, 2e4, 5e4, 1e5, 2e5, 5e5, 1e6] }, { size: 60 }],
         series: [{ label: xLabel }, ...series.map((label, i) => (sparse.includes(i)
           ? { label, stroke: COLORS[i % COLORS.length], width: 2, spanGaps: true, points: { show: true, size: 5 } }
           : { label, stroke: COLORS[i % COLORS.length], width: 1.5, points: { show: false } }))],
-      },
+      }),
       this.data,
       container,
     );
@@ -84,17 +87,15 @@ export class LiveChart {
 export class ScatterChart {
   constructor(container, { title, xLabel, yLabel, series, width = 380, height = 220 }) {
     this.plot = new uPlot(
-      {
+      baseOptions({
         title,
         width,
         height,
-        legend: { show: series.length > 1, live: false },
-        scales: { x: { time: false } },
         axes: [{ label: xLabel, size: 40 }, { label: yLabel, size: 64 }],
         series: [{ label: xLabel }, ...series.map(({ label, color, line }) => (line
           ? { label, stroke: color, width: 1.5, dash: [6, 4], points: { show: false } }
           : { label, stroke: color, fill: color, width: 0, paths: () => null, points: { show: true, size: 7, fill: color } }))],
-      },
+      }),
       [[], ...series.map(() => [])],
       container,
     );

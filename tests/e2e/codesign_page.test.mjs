@@ -8,6 +8,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFile } from 'node:fs/promises';
 import { openPage } from './browser.mjs';
+import { frameStats, recordFrames } from './frames.mjs';
 
 // 2 random designs, then 4 proposed ones, 2 per round; 4 episodes of 60 steps each (past SAC's
 // 200 warm-up steps, so every design also trains).
@@ -52,6 +53,15 @@ async function openWith(schedule, workers) {
 }
 
 const train = (lab) => lab.getByRole('button', { name: 'Train', exact: true }).click();
+const untilDesigns = (page, n) => page.waitForFunction((k) => document.querySelector('snake-lab[task=codesign]').view.designs.length >= k, n, { timeout: 120000 });
+
+// A fresh 2-worker run of TINY, trained until its first 2 designs are finished.
+async function twoDesignsIn() {
+  const opened = await openWith(TINY, 2);
+  await train(opened.lab);
+  await untilDesigns(opened.page, 2);
+  return opened;
+}
 const untilDone = (page) => page.waitForFunction(() => document.querySelector('snake-lab[task=codesign]').view.frame?.state === 'done', null, { timeout: 240000 });
 
 async function downloadText(page, lab, name) {
@@ -76,16 +86,7 @@ test('a tiny schedule runs to completion on 2 workers, draws Fig. 2 and exports 
   }, null, { polling: 'raf', timeout: 60000 });
   // Frame intervals from here on, with the pool warmed up (compiling wasm in every worker at
   // the start competes with the page for the cores).
-  await page.evaluate(() => {
-    window.intervals = [];
-    let last = performance.now();
-    const tick = (now) => {
-      window.intervals.push(now - last);
-      last = now;
-      if (!window.stopFrames) requestAnimationFrame(tick);
-    };
-    requestAnimationFrame(tick);
-  });
+  await recordFrames(page);
   await untilDone(page);
   const done = await view(page);
   assert.equal(done.error, null);
@@ -98,12 +99,7 @@ test('a tiny schedule runs to completion on 2 workers, draws Fig. 2 and exports 
   assert.match(done.rho, /Pearson ρ = −?\d\.\d{3} over the top 6/);
   assert.ok(done.top !== before.top, 'Fig. 2c did not draw');
   assert.match(done.text, /6 \/ 6 designs · .*finished in/);
-  const frames = await page.evaluate(() => {
-    window.stopFrames = true;
-    const t = window.intervals.slice(1).sort((a, b) => a - b);
-    const at = (q) => Number(t[Math.min(t.length - 1, Math.floor(q * t.length))].toFixed(1));
-    return { frames: t.length, median: at(0.5), p95: at(0.95), max: at(1) };
-  });
+  const frames = await frameStats(page);
   console.log(`frame intervals while the pool ran (from both workers busy to done): ${JSON.stringify(frames)}; from Train: ${JSON.stringify(done.frames)}`);
   assert.ok(frames.frames > 30, `only ${frames.frames} animation frames`);
   assert.ok(frames.median < 20, `median frame interval ${frames.median} ms`);
@@ -140,9 +136,7 @@ test('1 worker gives the same designs and returns as 2', async () => {
 
 test('Pause keeps the finished designs, Train resumes, and the run ends as if never paused', async () => {
   assert.ok(twoWorkerDesigns, 'needs the 2-worker run above');
-  const { page, problems, lab } = await openWith(TINY, 2);
-  await train(lab);
-  await page.waitForFunction(() => document.querySelector('snake-lab[task=codesign]').view.designs.length >= 2, null, { timeout: 120000 });
+  const { page, problems, lab } = await twoDesignsIn();
   await lab.getByRole('button', { name: 'Pause' }).click();
   await page.waitForFunction(() => document.querySelector('snake-lab[task=codesign]').view.frame?.state === 'stopped');
   const paused = await view(page);
@@ -164,9 +158,7 @@ test('Pause keeps the finished designs, Train resumes, and the run ends as if ne
 
 test('a reload keeps the finished designs (saved in IndexedDB) and Train continues the same run', async () => {
   assert.ok(twoWorkerDesigns, 'needs the 2-worker run above');
-  const { page, problems, lab } = await openWith(TINY, 2);
-  await train(lab);
-  await page.waitForFunction(() => document.querySelector('snake-lab[task=codesign]').view.designs.length >= 2, null, { timeout: 120000 });
+  const { page, problems } = await twoDesignsIn();
   const before = (await view(page)).designs;
   await page.reload();
   await page.waitForFunction(() => document.querySelector('snake-lab[task=codesign]')?.view?.frame);

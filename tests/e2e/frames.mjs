@@ -1,0 +1,27 @@
+// Shared by the co-design browser test and bench/chromium-codesign.mjs (not a test file itself):
+// the page's animation-frame intervals over a stretch of time, as a user would feel them.
+
+// Starts recording every requestAnimationFrame interval in `page`.
+export function recordFrames(page) {
+  return page.evaluate(() => {
+    window.frameIntervals = [];
+    window.stopFrames = false;
+    let last = performance.now();
+    const tick = (now) => {
+      window.frameIntervals.push(now - last);
+      last = now;
+      if (!window.stopFrames) requestAnimationFrame(tick);
+    };
+    requestAnimationFrame(tick);
+  });
+}
+
+// Stops recording; `{frames, median, p95, max}` in ms.
+export function frameStats(page) {
+  return page.evaluate(() => {
+    window.stopFrames = true;
+    const t = window.frameIntervals.slice(1).sort((a, b) => a - b);
+    const at = (q) => Number(t[Math.min(t.length - 1, Math.floor(q * t.length))].toFixed(1));
+    return { frames: t.length, median: at(0.5), p95: at(0.95), max: at(1) };
+  });
+}
