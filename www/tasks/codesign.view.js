@@ -168,8 +168,12 @@ export class View {
   }
 
   // The form shows the effective config, so a blank field never hides what runs.
+  // Every command's reply carries the info; only a new run (Apply, reload) resets the form and
+  // the arenas.
   onInfo(info) {
+    const fresh = info.id !== this.info?.id;
     this.info = info;
+    if (!fresh) return;
     const f = this.form.elements;
     const c = info.config;
     f.proposer.value = c.proposer;

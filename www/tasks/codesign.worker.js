@@ -19,6 +19,7 @@ import { forget, load, save } from './store.js';
 
 // The job workers' module, compiled once per task worker (and shared by every pool it makes).
 let compiled = null;
+let created = 0; // runs made by this worker: tells the view a reset took effect
 
 export async function create(wasm, config) {
   const saved = config.store && config.restore ? await load(config.store).catch(() => null) : null;
@@ -45,6 +46,7 @@ class CodesignTask {
     if (!Number.isInteger(this.workers) || this.workers < 1 || this.workers > MAX_WORKERS) {
       throw new Error(`workers must be a whole number in [1, ${MAX_WORKERS}], got ${workers}`);
     }
+    this.id = ++created;
     this.store = store;
     this.saved = { at: -Infinity, ms: 0 };
     this.unsaved = false;
@@ -79,6 +81,7 @@ class CodesignTask {
 
   info() {
     return {
+      id: this.id,
       config: this.run.config(),
       workers: this.workers,
       restored: this.restored,
@@ -136,10 +139,18 @@ class CodesignTask {
     this.pump();
   }
 
-  // Hands the round's jobs to free workers; a new round only once every result of the last one
-  // is in (the run needs them all before it can propose the next designs).
   pump() {
     if (this.state !== 'running') return;
+    try {
+      this.dispatch();
+    } catch (err) {
+      this.fail(err?.message ?? String(err));
+    }
+  }
+
+  // Hands the round's jobs to free workers; a new round only once every result of the last one
+  // is in and the population has trained on them (the next designs are proposed from it).
+  dispatch() {
     if (this.queue.length === 0 && this.live.size === 0) {
       if (this.progress.pending_updates > 0) {
         this.trainPopulation();
