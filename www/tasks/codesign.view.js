@@ -110,7 +110,7 @@ export class View {
       this.figsEl = el('div', { class: 'cd-figs', hidden: '' },
         figA,
         figB,
-        el('figure', { class: 'cd-fig' }, el('div', { class: 'cd-fig-title' }, `(c) the best ${TOP} designs`), this.topCanvas,
+        el('figure', { class: 'cd-fig' }, el('div', { class: 'cd-fig-title' }, `(c) the best ${TOP} designs, lengths in mm`), this.topCanvas,
           el('figcaption', {}, 'best to the left; segments head (purple, top) to tail (red), variable length in mm; the design number and its best return underneath'))),
       el('details', { class: 'settings-box' }, el('summary', {}, 'Settings'), this.form));
     this.figA = figA;
@@ -120,7 +120,7 @@ export class View {
       xLabel: 'total length (mm)',
       yLabel: 'std of lengths (mm)',
       series: [{ label: 'design', color: '#6a3d9a' }, { label: 'least squares', color: '#888', line: true }],
-      width: 310,
+      width: 300,
     });
     figB.append(this.rhoEl);
     // Nothing here is stepped or has a greedy mode, and the workers set their own pace.
@@ -454,7 +454,7 @@ export class View {
         xLabel: 'design',
         yLabel: 'max episode return',
         series: kinds.map(([, label, color]) => ({ label, color })),
-        width: 370,
+        width: 350,
       });
       this.figA.append(this.figAStats);
     }
@@ -499,7 +499,8 @@ export class View {
     }
     const left = 40;
     const base = c.height - 34;
-    const maxTotal = 8 * MAX_MM;
+    // Scaled to the tallest bar (to a whole 200 mm), the box allowing up to 8 × 149 mm.
+    const maxTotal = Math.min(8 * MAX_MM, 200 * Math.ceil(Math.max(...top.map((d) => d.total_length * 1000)) / 200));
     const sy = (base - 10) / maxTotal;
     const colW = (c.width - left - 10) / TOP;
     // A length axis (mm) on the left.
@@ -513,7 +514,6 @@ export class View {
       ctx.stroke();
       ctx.fillText(String(mm), 6, y + 3);
     }
-    ctx.fillText('mm', 6, 10);
     top.forEach((d, k) => {
       const x = left + k * colW + 4;
       const w = colW - 8;
