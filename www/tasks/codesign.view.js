@@ -10,7 +10,7 @@ import { ScatterChart } from '../chart.js';
 import { download, el } from './ui.js';
 
 // Segment colours as in the paper's Fig. 2c: head purple … tail red.
-export const SEGMENT_COLORS = ['#6a3d9a', '#2b4fb8', '#55a9e0', '#36a150', '#e6c229', '#f08a24', '#ef7fbf', '#d7261e'];
+const SEGMENT_COLORS = ['#6a3d9a', '#2b4fb8', '#55a9e0', '#36a150', '#e6c229', '#f08a24', '#ef7fbf', '#d7261e'];
 const KINDS = [
   ['optimised', 'optimised (surrogate)', '#2f6fdf'],
   ['random', 'random', '#e08a1e'],
@@ -25,19 +25,18 @@ const PROPOSERS = [
 ];
 // The kinds of design each proposer makes (every run starts with uniformly random ones).
 const PROPOSER_KINDS = { fear: ['optimised', 'random', 'initial'], random: ['random', 'initial'], cmaes: ['cmaes', 'initial'] };
-const GOAL = [2, 2];
 const SCHEDULE = ['initial_designs', 'designs', 'batch', 'seed', 'episodes'];
 const TOP = 10;
 const MAX_MM = 149; // the box: every variable length is in [0, 149] mm
 
 const fmt = (v, d = 1) => (Number.isFinite(v) ? `${v < 0 ? '−' : ''}${Math.abs(v).toFixed(d)}` : '–');
 
-export function mean(values) {
+function mean(values) {
   return values.reduce((a, b) => a + b, 0) / values.length;
 }
 
 // Population standard deviation: the spread of one design's own segment lengths.
-export function std(values) {
+function std(values) {
   const m = mean(values);
   return Math.sqrt(mean(values.map((v) => (v - m) ** 2)));
 }
@@ -286,18 +285,19 @@ export class View {
       ctx.stroke();
     }
     // The goal, with rings every 25 cm.
+    const [gx, gy] = this.info.config.env.goal;
     ctx.strokeStyle = 'rgba(58, 155, 92, 0.5)';
     for (const r of [0.25, 0.5]) {
       ctx.beginPath();
-      ctx.arc(px(GOAL[0]), py(GOAL[1]), r * scale, 0, 2 * Math.PI);
+      ctx.arc(px(gx), py(gy), r * scale, 0, 2 * Math.PI);
       ctx.stroke();
     }
     ctx.fillStyle = '#3a9b5c';
     ctx.beginPath();
-    ctx.arc(px(GOAL[0]), py(GOAL[1]), 5, 0, 2 * Math.PI);
+    ctx.arc(px(gx), py(gy), 5, 0, 2 * Math.PI);
     ctx.fill();
     ctx.font = '11px system-ui, sans-serif';
-    ctx.fillText('goal (2, 2) m', px(GOAL[0]) - 84, py(GOAL[1]) + 4);
+    ctx.fillText(`goal (${gx}, ${gy}) m`, px(gx) - 84, py(gy) + 4);
     ctx.strokeStyle = '#999';
     ctx.beginPath();
     ctx.moveTo(px(0) - 5, py(0));

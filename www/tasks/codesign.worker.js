@@ -11,9 +11,8 @@
 // run here in slices, so the page still gets its frames.
 //
 // With `store` in the config the run is saved (saveState, into IndexedDB) after results, and
-// `restore: true` continues a saved run instead of starting one (resume
-// redoes the population training from the saved results: seconds), so a reload loses nothing
-// but the designs in flight.
+// `restore: true` continues a saved run instead of starting one (resume redoes the population
+// training from the saved results: seconds), so a reload loses only the designs in flight.
 import { WorkerPool } from './pool.js';
 import { forget, load, save } from './store.js';
 
@@ -35,7 +34,7 @@ export async function create(wasm, config) {
 // copy of the population networks.
 const MAX_WORKERS = 16;
 
-export function defaultWorkers() {
+function defaultWorkers() {
   return Math.max(1, Math.min(MAX_WORKERS, self.navigator?.hardwareConcurrency || 1));
 }
 
@@ -178,7 +177,7 @@ class CodesignTask {
     let left = this.progress.pending_updates;
     while (left > 0 && performance.now() - t0 < 30) left = this.run.train(8);
     this.progress.pending_updates = left;
-    setTimeout(() => this.pump(), 0);
+    this.trainTimer = setTimeout(() => this.pump(), 0);
   }
 
   onJobMessage(slot, data) {
@@ -236,6 +235,7 @@ class CodesignTask {
     if (this.unsaved) this.persist(true);
     this.session.ms += performance.now() - this.session.start;
     this.state = state;
+    clearTimeout(this.trainTimer);
     this.pool?.terminate();
     this.pool = null;
     this.live.clear();
@@ -260,6 +260,7 @@ class CodesignTask {
   }
 
   dispose() {
+    clearTimeout(this.trainTimer);
     this.pool?.terminate();
     this.pool = null;
     this.state = 'idle';
