@@ -3,6 +3,7 @@
 //! determinism` rewrites them). The same file runs natively and under wasm-bindgen-test, so a
 //! difference between native and wasm fails one of the two runs.
 
+mod codesign;
 mod golden;
 mod learners;
 mod maze;
