@@ -224,7 +224,8 @@ export class View {
     this.progressBar.max = String(Math.max(1, totalEpisodes));
     this.progressBar.value = String(doneEpisodes);
     const { ms, episodes } = frame.session;
-    const parts = [`${done} / ${total} designs`, `round ${round}`];
+    const parts = [`${done} / ${total} designs`];
+    if (round > 0) parts.push(`round ${round}`);
     if (frame.state === 'running') {
       const n = frame.slots.filter(Boolean).length;
       parts.push(n === 0 && frame.progress.pending_updates > 0
