@@ -159,12 +159,13 @@ test('Pause keeps the finished designs, Train resumes, and the run ends as if ne
 test('a reload keeps the finished designs (saved in IndexedDB) and Train continues the same run', async () => {
   assert.ok(twoWorkerDesigns, 'needs the 2-worker run above');
   const { page, problems } = await twoDesignsIn();
-  const before = (await view(page)).designs;
+  // Saving is throttled (it encodes every transition): wait for a completed write.
+  await page.waitForFunction(() => document.querySelector('snake-lab[task=codesign]').view.frame.savedDesigns >= 2, null, { timeout: 60000 });
   await page.reload();
   await page.waitForFunction(() => document.querySelector('snake-lab[task=codesign]')?.view?.frame);
   const restored = await view(page);
-  assert.ok(restored.designs.length >= before.length, `restored ${restored.designs.length} of ${before.length} designs`);
-  assert.deepEqual(restored.designs.slice(0, before.length), before);
+  assert.ok(restored.designs.length >= 2, `restored ${restored.designs.length} designs`);
+  assert.deepEqual(restored.designs, twoWorkerDesigns.slice(0, restored.designs.length));
   assert.match(restored.text, /finished designs? restored from this browser/);
   await train(page.locator('snake-lab[task=codesign]'));
   await untilDone(page);

@@ -244,6 +244,7 @@ export class View {
     } else {
       parts.push(this.restoreNote || 'press Train to start');
     }
+    if (frame.savedDesigns) parts.push(`${frame.savedDesigns} saved in this browser`);
     if (ms > 0 && done > 0 && frame.state !== 'idle') parts.push(`${((3600e3 * done) / ms).toFixed(0)} designs/h${frame.state === 'done' ? '' : ' so far'}`);
     this.progressText.textContent = parts.join(' · ');
     this.lab.status(`${done}/${total} designs`);

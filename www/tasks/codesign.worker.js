@@ -49,12 +49,14 @@ class CodesignTask {
     this.store = store;
     this.saved = { at: -Infinity, ms: 0 };
     this.unsaved = false;
+    this.savedDesigns = 0;
     this.restored = 0;
     this.run = null;
     if (saved) {
       try {
         this.run = wasm.CodesignRun.resume(saved);
         this.restored = this.run.progress().designs_done;
+        this.savedDesigns = this.restored;
       } catch (err) {
         // A save from another version: start afresh rather than refuse to open the page.
         this.restoreError = err?.message ?? String(err);
@@ -106,6 +108,7 @@ class CodesignTask {
       progress: this.progress,
       session: { ms: this.sessionMs(), episodes: this.session.episodes + this.liveEpisodes() },
       stepsDone: this.stepsSinceFrame,
+      savedDesigns: this.store ? this.savedDesigns : null,
     };
     this.stepsSinceFrame = 0;
     if (this.sentDesigns !== this.designsVersion) {
@@ -206,19 +209,26 @@ class CodesignTask {
     }
   }
 
-  // After a result, unless saving would take more than a tenth of the time: a saved run holds
-  // every transition (about 3 MB a design at the default schedule) and saveState blocks this
-  // worker while it encodes them. Fire and forget: the run goes on while IndexedDB writes, and a
-  // failed save (private mode, quota) only costs the reload.
+  // After a result, but no more often than keeps saving under a tenth of the time: a saved run
+  // holds every transition (about 3 MB a design at the default schedule) and saveState blocks
+  // this worker while it encodes them; a result that comes too soon is saved a little later.
+  // The run goes on while IndexedDB writes; a failed save (private mode, quota) only costs the
+  // reload. `savedDesigns` counts the finished designs of the last completed write.
   persist(force = false) {
     if (!this.store) return;
+    clearTimeout(this.saveTimer);
     const now = performance.now();
-    this.unsaved = true;
-    if (!force && now - this.saved.at < 10 * this.saved.ms) return;
+    const wait = this.saved.at + 10 * this.saved.ms - now;
+    if (!force && wait > 0) {
+      this.unsaved = true;
+      this.saveTimer = setTimeout(() => this.persist(), wait);
+      return;
+    }
     const json = this.run.saveState();
+    const designs = this.progress.designs_done;
     this.saved = { at: now, ms: performance.now() - now };
     this.unsaved = false;
-    save(this.store, json).catch(() => {});
+    save(this.store, json).then(() => { this.savedDesigns = Math.max(this.savedDesigns, designs); }, () => {});
   }
 
   fail(message) {
@@ -261,6 +271,7 @@ class CodesignTask {
 
   dispose() {
     clearTimeout(this.trainTimer);
+    clearTimeout(this.saveTimer);
     this.pool?.terminate();
     this.pool = null;
     this.state = 'idle';
