@@ -107,3 +107,22 @@ fn isotropic_friction_cannot_propel_the_serpent_and_anisotropic_does() {
     assert!(aniso > 0.2, "anisotropic friction moved the serpent only {aniso} m");
     assert!(aniso > 8.0 * iso, "isotropic {iso} m vs anisotropic {aniso} m");
 }
+
+#[test]
+fn full_torque_on_every_joint_keeps_the_joints_inside_their_limits() {
+    for design in [[0.0; SEGMENTS], [MAX_VARIABLE_LENGTH; SEGMENTS]] {
+        let config = SerpentConfig::default();
+        let mut env = SerpentEnv::new(config.clone(), &design).expect("env");
+        env.reset(None);
+        let mut worst: f32 = 0.0;
+        for k in 0..200 {
+            // Curl one way and the other, then alternate joints against each other.
+            let s = if (k / 10) % 2 == 0 { 1.0 } else { -1.0 };
+            let action: Vec<f32> = (0..JOINTS).map(|i| if k < 100 || i % 2 == 0 { s } else { -s }).collect();
+            env.step(&action).expect("step");
+            assert!(env.diverged().is_none(), "design {design:?}, step {k}: {:?}", env.diverged());
+            worst = env.chain().joint_angles(env.world()).iter().fold(worst, |w, a| w.max(a.abs()));
+        }
+        assert!(worst < config.joint_limit + 0.1, "design {design:?}: a joint reached {worst} rad (limit {})", config.joint_limit);
+    }
+}

@@ -12,7 +12,12 @@
 //! [`Chain::add_joint_torque`]. A servo's torque falls with speed (its speed-torque line:
 //! 1.4 N·m at rest, zero at the ~6 rad/s no-load speed), modelled as joint damping of
 //! 0.23 N·m·s/rad, implicit through a damping-only rapier motor so it is stable at any step;
-//! joints stop at ±90° (the printed parts meet there).
+//! joints stop at ±90° (the printed parts meet there). Every segment's rotational inertia also
+//! carries the servo's rotor seen through its 258.5:1 gearbox (MuJoCo's "armature"), 2e-3 kg·m²
+//! (a rotor of ~3e-8 kg·m², our estimate): without it a 40 mm, 70 g segment
+//! (2.4e-5 kg·m²) under 1.4 N·m gains ~300 rad/s in one 5 ms step, and full torque on every
+//! joint of the shortest design drove the joints 1 rad past their limits and the head past 5 m/s
+//! within 0.2 s; with it nothing diverges and the limits hold to within 0.06 rad.
 //!
 //! Ground: regularised Coulomb friction (see [`crate::physics::ground`]), μ_t = 0.1 along a
 //! segment, μ_n = 0.8 across it, ε = 0.05 m/s, at dt = 5 ms (`dt·g·μ_n/ε` = 0.78 < 1: stable).
@@ -32,6 +37,7 @@
 //! `[-1, 1]` (`2ξ/0.149 − 1`). A diverged state (non-finite, or faster than `max_speed` /
 //! `max_spin`) truncates the episode and [`SerpentEnv::diverged`] says why.
 
+use rapier2d::prelude::MassProperties;
 use serde::{Deserialize, Serialize};
 
 use crate::env::{Env, Step};
@@ -97,6 +103,9 @@ pub struct SerpentConfig {
     pub joint_damping: f32,
     /// Joint limit ± rad. Default π/2.
     pub joint_limit: f32,
+    /// Rotational inertia added to every segment, kg·m²: the servo's rotor seen through its
+    /// gearbox (MuJoCo calls it armature). Default 2e-3 (see the module docs).
+    pub armature: f32,
     /// Default Coulomb μ_t 0.1, μ_n 0.8, ε 0.05 m/s under every segment, g 9.81.
     pub ground: GroundConfig,
     /// m. Default (2, 2).
@@ -121,6 +130,7 @@ impl Default for SerpentConfig {
             max_torque: 1.4,
             joint_damping: 0.23,
             joint_limit: std::f32::consts::FRAC_PI_2,
+            armature: 2e-3,
             ground: GroundConfig::uniform(LinkGround { model: FrictionModel::Coulomb { mu_t: 0.1, mu_n: 0.8, eps: 0.05 }, wheel_speed: 0.0 }),
             goal: [2.0, 2.0],
             control_period: 0.05,
@@ -146,6 +156,7 @@ impl SerpentConfig {
         check_range("max_torque", self.max_torque as f64, 0.0, 100.0)?;
         check_range("joint_damping", self.joint_damping as f64, 0.0, 100.0)?;
         check_range("joint_limit", self.joint_limit as f64, 0.01, std::f64::consts::PI)?;
+        check_range("armature", self.armature as f64, 0.0, 1.0)?;
         self.ground.validate()?;
         check_range("goal[0]", self.goal[0] as f64, -100.0, 100.0)?;
         check_range("goal[1]", self.goal[1] as f64, -100.0, 100.0)?;
@@ -195,6 +206,12 @@ impl SerpentEnv {
     fn build(config: &SerpentConfig, body: &ChainSpec) -> Result<(World, Chain)> {
         let mut world = World::new(&config.world)?;
         let chain = Chain::build(&mut world, body, Placement { x: 0.0, y: 0.0, heading: 0.0 })?;
+        if config.armature > 0.0 {
+            let extra = MassProperties::new(Vec2::ZERO, 0.0, config.armature);
+            for &h in chain.link_handles() {
+                world.rapier.bodies[h].set_additional_mass_properties(extra, false);
+            }
+        }
         Ok((world, chain))
     }
 
