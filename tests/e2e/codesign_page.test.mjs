@@ -103,9 +103,10 @@ test('a tiny schedule runs to completion on 2 workers, draws Fig. 2 and exports 
   console.log(`frame intervals while the pool ran (from both workers busy to done): ${JSON.stringify(frames)}; from Train: ${JSON.stringify(done.frames)}`);
   assert.ok(frames.frames > 30, `only ${frames.frames} animation frames`);
   assert.ok(frames.median < 20, `median frame interval ${frames.median} ms`);
-  // Loose: two job workers take both cores of the test machine and the page shares them (p95 is
-  // 17-67 ms here, with other builds running); work on the page's thread would show in seconds.
-  assert.ok(frames.p95 < 120, `p95 frame interval ${frames.p95} ms`);
+  // The median is the page's own cadence; p95 is loose, as two job workers take both cores of
+  // the test machine and the page shares them (17-83 ms here with other builds running too).
+  // A coordinator or a job on the page's thread would stall it for whole rounds.
+  assert.ok(frames.p95 < 200, `p95 frame interval ${frames.p95} ms`);
   await page.screenshot({ path: 'test-results/codesign-page.png', fullPage: true });
 
   // CSV: a row per design and episode.
