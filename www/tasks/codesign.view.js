@@ -81,7 +81,9 @@ export class View {
       el('button', { type: 'submit', class: 'primary' }, 'Apply (starts a new run)'));
 
     this.progressBar = el('progress', { class: 'cd-progress', max: '1', value: '0' });
-    this.progressText = el('span', { class: 'cd-progress-text' });
+    // Until the run exists: continuing a saved one retrains the population networks from every
+    // saved result (a minute at the end of the default schedule).
+    this.progressText = el('span', { class: 'cd-progress-text' }, 'loading… (a run saved in this browser takes up to a minute to continue)');
     this.liveEl = el('div', { class: 'cd-live' });
     this.galleryEl = el('div', { class: 'cd-gallery' });
     this.noResults = el('p', { class: 'hint' }, 'The charts appear when the first round of designs has finished.');

@@ -47,7 +47,7 @@ class CodesignTask {
     }
     this.id = ++created;
     this.store = store;
-    this.saved = { at: -Infinity, ms: 0 };
+    this.saved = { at: -Infinity, ms: 0, chars: 0 };
     this.unsaved = false;
     this.savedDesigns = 0;
     this.restored = 0;
@@ -172,6 +172,7 @@ class CodesignTask {
       this.live.set(job.id, { slot, job, estimate, body: null, progress: null, pose: null });
       this.pool.post(slot, { type: 'job', job });
     }
+    this.persist();
   }
 
   // The gradient steps a finished round owes the population, about 30 ms at a time.
@@ -198,9 +199,10 @@ class CodesignTask {
         this.live.delete(data.id);
         this.pool.release(slot);
         this.run.submit(data.result);
+        this.unsaved = true;
         this.refresh();
-        this.persist();
         this.pump();
+        this.persist();
       } else if (data.type === 'error') {
         this.fail(`design ${data.id}: ${data.message}`);
       }
@@ -209,24 +211,26 @@ class CodesignTask {
     }
   }
 
-  // After a result, but no more often than keeps saving under a tenth of the time: a saved run
-  // holds every transition (about 3 MB a design at the default schedule) and saveState blocks
-  // this worker while it encodes them; a result that comes too soon is saved a little later.
-  // The run goes on while IndexedDB writes; a failed save (private mode, quota) only costs the
-  // reload. `savedDesigns` counts the finished designs of the last completed write.
+  // Saves the run while the job workers are busy (this worker has nothing else to do then; between
+  // rounds the save waits for the next round to start, so it never delays one). A saved run holds
+  // every transition (2.8 MB a design at the default schedule, 55 MB at its end) and saveState
+  // blocks this worker while it encodes them (0.1-0.3 s at the end), so saves are spaced to keep
+  // that under a tenth of the time and the writes under 2 MB/s. The run goes on while IndexedDB
+  // writes; a failed save (private mode, quota) only costs the reload. `savedDesigns` counts the
+  // finished designs of the last completed write.
   persist(force = false) {
-    if (!this.store) return;
+    if (!this.store || !this.unsaved) return;
     clearTimeout(this.saveTimer);
+    if (!force && this.live.size === 0) return;
     const now = performance.now();
-    const wait = this.saved.at + 10 * this.saved.ms - now;
+    const wait = this.saved.at + Math.max(10 * this.saved.ms, this.saved.chars / 2000) - now;
     if (!force && wait > 0) {
-      this.unsaved = true;
       this.saveTimer = setTimeout(() => this.persist(), wait);
       return;
     }
     const json = this.run.saveState();
     const designs = this.progress.designs_done;
-    this.saved = { at: now, ms: performance.now() - now };
+    this.saved = { at: now, ms: performance.now() - now, chars: json.length };
     this.unsaved = false;
     save(this.store, json).then(() => { this.savedDesigns = Math.max(this.savedDesigns, designs); }, () => {});
   }
