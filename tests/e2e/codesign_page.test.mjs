@@ -135,7 +135,7 @@ test('1 worker gives the same designs and returns as 2', async () => {
   await page.close();
 });
 
-test('Pause keeps the finished designs, Train resumes, and the run ends as if never paused', async () => {
+test('Pause keeps the finished designs, Train resumes (here on 1 worker), and the run ends as if never paused', async () => {
   assert.ok(twoWorkerDesigns, 'needs the 2-worker run above');
   const { page, problems, lab } = await twoDesignsIn();
   await lab.getByRole('button', { name: 'Pause' }).click();
@@ -147,6 +147,11 @@ test('Pause keeps the finished designs, Train resumes, and the run ends as if ne
   const still = await view(page);
   assert.deepEqual(still.designs, paused.designs, 'designs changed while paused');
   assert.equal(still.progress.designs_done, paused.designs.length);
+  // The rest of the run on one worker: the pool size changes the pace, not the run.
+  await lab.locator('summary').click();
+  await lab.locator('input[name=workers]').fill('1');
+  await lab.locator('input[name=workers]').press('Tab');
+  await page.waitForFunction(() => document.querySelector('snake-lab[task=codesign]').shadowRoot.querySelectorAll('canvas.cd-arena').length === 1);
   await train(lab);
   await untilDone(page);
   const done = await view(page);

@@ -65,6 +65,10 @@ export class View {
     this.trails = [];
     const field = (label, name, extra = {}) => el('label', {}, label, el('input', { name, size: '6', ...extra }));
     this.workersInput = el('input', { name: 'workers', type: 'number', min: '1', max: '16', size: '3' });
+    // The pool size changes the current run's pace, not its results: no need for Apply.
+    this.workersInput.addEventListener('change', () => {
+      if (this.workersInput.checkValidity()) this.lab.command('setWorkers', { workers: this.workersInput.value }).catch(() => {});
+    });
     this.form = el('form', { class: 'settings', onsubmit: (e) => { e.preventDefault(); lab.reset(); } },
       el('fieldset', {}, el('legend', {}, 'Outer loop: the designs'),
         el('label', {}, 'proposer ', el('select', { name: 'proposer' }, ...PROPOSERS.map(([v, label]) => new Option(label, v)))),
@@ -76,7 +80,7 @@ export class View {
         field('episodes per design', 'episodes', { type: 'number', min: '1' }),
         field('steps per episode', 'episode_steps', { type: 'number', min: '1' })),
       el('fieldset', {}, el('legend', {}, 'This browser'),
-        el('label', { title: 'each worker is a module Web Worker with its own wasm instance' }, 'job workers ', this.workersInput),
+        el('label', { title: 'each worker is a module Web Worker with its own wasm instance; a change applies at once, to this run' }, 'job workers ', this.workersInput),
         el('span', { class: 'hint-inline' })),
       el('button', { type: 'submit', class: 'primary' }, 'Apply (starts a new run)'));
 
@@ -174,7 +178,10 @@ export class View {
   onInfo(info) {
     const fresh = info.id !== this.info?.id;
     this.info = info;
-    if (!fresh) return;
+    if (!fresh) {
+      if (info.workers !== this.live?.length) this.buildLive(info.workers);
+      return;
+    }
     const f = this.form.elements;
     const c = info.config;
     f.proposer.value = c.proposer;

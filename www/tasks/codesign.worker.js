@@ -34,17 +34,18 @@ export async function create(wasm, config) {
 // copy of the population networks.
 const MAX_WORKERS = 16;
 
-function defaultWorkers() {
-  return Math.max(1, Math.min(MAX_WORKERS, self.navigator?.hardwareConcurrency || 1));
+// The pool size asked for, or one per logical core when blank.
+function poolSize(workers) {
+  if (workers == null || workers === '') return Math.max(1, Math.min(MAX_WORKERS, self.navigator?.hardwareConcurrency || 1));
+  const n = Number(workers);
+  if (!Number.isInteger(n) || n < 1 || n > MAX_WORKERS) throw new Error(`workers must be a whole number in [1, ${MAX_WORKERS}], got ${workers}`);
+  return n;
 }
 
 class CodesignTask {
   constructor(wasm, { run = {}, workers, store = null } = {}, saved = null) {
     this.wasm = wasm;
-    this.workers = workers == null || workers === '' ? defaultWorkers() : Number(workers);
-    if (!Number.isInteger(this.workers) || this.workers < 1 || this.workers > MAX_WORKERS) {
-      throw new Error(`workers must be a whole number in [1, ${MAX_WORKERS}], got ${workers}`);
-    }
+    this.workers = poolSize(workers);
     this.id = ++created;
     this.store = store;
     this.saved = { at: -Infinity, ms: 0, chars: 0 };
@@ -256,8 +257,22 @@ class CodesignTask {
     this.queue = [];
   }
 
-  command(name) {
+  // A new pool size for the same run (the results do not depend on it); a running pool restarts
+  // at once, so the designs in flight start again.
+  setWorkers(workers) {
+    const n = poolSize(workers);
+    if (n === this.workers) return;
+    const running = this.state === 'running';
+    this.stop();
+    this.workers = n;
+    if (running) this.start();
+  }
+
+  command(name, args) {
     switch (name) {
+      case 'setWorkers':
+        this.setWorkers(args.workers);
+        return null;
       case 'start':
         this.start();
         return null;
