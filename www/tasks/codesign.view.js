@@ -253,7 +253,8 @@ export class View {
     } else {
       parts.push(this.restoreNote || 'press Train to start');
     }
-    if (frame.savedDesigns) parts.push(`${frame.savedDesigns} saved in this browser`);
+    // Stopping saves everything; the count of a write that completes later would be stale here.
+    if (frame.savedDesigns) parts.push(frame.state === 'running' ? `${frame.savedDesigns} saved in this browser` : 'saved in this browser');
     if (ms > 0 && done > 0 && frame.state !== 'idle') parts.push(`${((3600e3 * done) / ms).toFixed(0)} designs/h${frame.state === 'done' ? '' : ' so far'}`);
     this.progressText.textContent = parts.join(' · ');
     this.lab.status(`${done}/${total} designs`);
