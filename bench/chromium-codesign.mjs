@@ -48,6 +48,7 @@ async function run(attributes) {
     return {
       error: lab.shadowRoot.querySelector('.error').hidden ? null : lab.shadowRoot.querySelector('.error').textContent,
       ms: lab.view.frame.session.ms,
+      trainMs: lab.view.frame.session.trainMs,
       designs: lab.view.designs.length,
     };
   });
@@ -65,7 +66,10 @@ try {
   for (const workers of [1, 2]) {
     const r = await run({ ...SHORT, workers });
     perHour.push((r.designs / r.ms) * 3600e3);
-    line(`codesign designs/hour default schedule, ${workers} thread(s)`, perHour.at(-1), { workers, designs: r.designs, seconds: Number((r.ms / 1000).toFixed(1)) });
+    // population_seconds: the population's training between rounds, while the pool idles.
+    line(`codesign designs/hour default schedule, ${workers} thread(s)`, perHour.at(-1), {
+      workers, designs: r.designs, seconds: Number((r.ms / 1000).toFixed(1)), population_seconds: Number((r.trainMs / 1000).toFixed(1)),
+    });
     if (workers === 2) {
       frames = r.frames;
       twoWorkerMs = r.ms;

@@ -70,7 +70,8 @@ class CodesignTask {
     this.state = this.run.done() ? 'done' : 'idle'; // idle | running | stopped | done
     this.error = null;
     this.stepsSinceFrame = 0;
-    this.session = { start: 0, ms: 0, episodes: 0 }; // wall time and episodes since Train
+    // Since Train: wall time, episodes, and the time the population trained (the pool idle).
+    this.session = { start: 0, ms: 0, episodes: 0, trainMs: 0 };
     this.refresh();
   }
 
@@ -107,7 +108,7 @@ class CodesignTask {
       error: this.error,
       slots,
       progress: this.progress,
-      session: { ms: this.sessionMs(), episodes: this.session.episodes + this.liveEpisodes() },
+      session: { ms: this.sessionMs(), episodes: this.session.episodes + this.liveEpisodes(), trainMs: this.session.trainMs },
       stepsDone: this.stepsSinceFrame,
       savedDesigns: this.store ? this.savedDesigns : null,
     };
@@ -181,6 +182,7 @@ class CodesignTask {
     const t0 = performance.now();
     let left = this.progress.pending_updates;
     while (left > 0 && performance.now() - t0 < 30) left = this.run.train(8);
+    this.session.trainMs += performance.now() - t0;
     this.progress.pending_updates = left;
     this.trainTimer = setTimeout(() => this.pump(), 0);
   }
