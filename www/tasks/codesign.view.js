@@ -188,7 +188,8 @@ export class View {
     for (const name of SCHEDULE) f[name].value = String(c[name]);
     f.episode_steps.value = String(c.env.episode_steps);
     this.workersInput.value = String(info.workers);
-    this.form.querySelector('.hint-inline').textContent = `this browser reports ${info.hardwareConcurrency} logical cores`;
+    this.form.querySelector('.hint-inline').textContent = `this browser reports ${info.hardwareConcurrency} logical cores; `
+      + 'a round trains up to "designs per round" at once, so more workers than that wait';
     this.buildLive(info.workers);
     this.restoreNote = info.restored
       ? `${info.restored} finished design${info.restored > 1 ? 's' : ''} restored from this browser — Train continues the run, Apply starts afresh`
