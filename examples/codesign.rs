@@ -1,9 +1,10 @@
 //! The reduced-scale co-design experiment (seed 002's Fig. 2), natively:
-//! `cargo run --release --example codesign -- [SEEDS] [THREADS] [EPISODES]`, e.g. `-- 0,1,2 2 20`.
+//! `cargo run --release --example codesign -- [SEEDS] [THREADS] [EPISODES] [DESIGNS]`, e.g.
+//! `-- 0,1,2 2 40 9`.
 //!
-//! For every seed it runs the browser default schedule (5 initial random designs, then 15, of
-//! 200-step episodes; `CodesignConfig::default()`) with EPISODES episodes per design (default 40,
-//! the browser's) three times: FEAR
+//! For every seed it runs the browser default schedule (`CodesignConfig::default()`: 5 initial
+//! random designs, then 15, 40 episodes of 200 steps each), or with EPISODES episodes per design
+//! and DESIGNS designs after the initial ones, three times: FEAR
 //! (surrogate-PSO alternating with uniformly random designs) and the two baselines on the same
 //! budget, random search and CMA-ES on the simulated return. It prints one line per design, then:
 //! - optimised vs random designs within the FEAR runs (the paper's Fig. 2a): mean max return of
@@ -33,6 +34,7 @@ fn main() -> snakelab::Result<()> {
     let seeds: Vec<u64> = args.get(1).map_or(vec![0, 1, 2], |s| s.split(',').filter_map(|x| x.parse().ok()).collect());
     let threads: usize = args.get(2).and_then(|t| t.parse().ok()).unwrap_or(2);
     let episodes: usize = args.get(3).and_then(|t| t.parse().ok()).unwrap_or(40);
+    let designs: usize = args.get(4).and_then(|t| t.parse().ok()).unwrap_or(15);
     let start = Instant::now();
     let mut fear_records: Vec<(u64, DesignRecord)> = Vec::new();
     let mut best: Vec<(ProposerKind, Vec<f64>)> = Vec::new();
@@ -41,7 +43,7 @@ fn main() -> snakelab::Result<()> {
         let mut bests = Vec::new();
         for &seed in &seeds {
             let t = Instant::now();
-            let mut run = CodesignRun::new(CodesignConfig { seed, proposer, episodes, ..CodesignConfig::default() })?;
+            let mut run = CodesignRun::new(CodesignConfig { seed, proposer, episodes, designs, ..CodesignConfig::default() })?;
             run.run_to_end(threads)?;
             for r in run.designs() {
                 let mm: Vec<String> = r.lengths_mm.iter().map(|l| format!("{l:5.1}")).collect();
@@ -89,7 +91,7 @@ fn main() -> snakelab::Result<()> {
     let all_s: Vec<f64> = fear_records.iter().map(|(_, r)| length_spread(&r.design)).collect();
     println!("the same over all {} FEAR designs: {:.3}", all_t.len(), pearson(&all_t, &all_s));
 
-    println!("\n== best design per run (same budget: 20 designs x {episodes} episodes) ==");
+    println!("\n== best design per run (same budget: 5 + {designs} designs x {episodes} episodes) ==");
     for (proposer, bests) in &best {
         let (m, s) = mean_sd(bests);
         println!("{proposer:?}: {m:.1} ± {s:.1} over seeds {bests:.1?}");

@@ -126,3 +126,13 @@ fn results_that_do_not_fit_the_round_are_refused() {
     assert!(run.surrogate(&[0.1; 8]).expect("surrogate").is_finite());
     assert!(run.surrogate(&[f64::NAN; 8]).is_err());
 }
+
+#[test]
+fn a_partial_sac_config_keeps_the_codesign_defaults() {
+    let config = CodesignConfig::from_json(r#"{"sac": {"hidden": [32, 32]}, "episodes": 3}"#).expect("config");
+    assert_eq!(config.sac.hidden, vec![32, 32]);
+    assert_eq!(config.sac.batch_size, CodesignConfig::default_sac().batch_size);
+    assert_eq!(config.sac.learning_rate, CodesignConfig::default_sac().learning_rate);
+    let err = CodesignConfig::from_json(r#"{"sac": {"hiden": [32]}}"#).unwrap_err().to_string();
+    assert!(err.contains("hiden"), "{err}");
+}

@@ -79,7 +79,9 @@ pub struct CodesignConfig {
     pub batch: usize,
     /// Default [`SerpentConfig::default`] (200 decisions of 0.05 s per episode).
     pub env: SerpentConfig,
-    /// Individual and population networks. Default [`CodesignConfig::default_sac`].
+    /// Individual and population networks. Default [`CodesignConfig::default_sac`]; fields left
+    /// out of a partial `sac` object keep those values (not SB3's).
+    #[serde(deserialize_with = "sac_over_codesign_defaults")]
     pub sac: SacConfig,
     /// Population gradient steps per environment step of a round. Default 0.25 (FEAR's code
     /// takes a quarter as many population as individual steps).
@@ -146,6 +148,20 @@ impl CodesignConfig {
         self.pso.validate()?;
         self.cmaes.validate()
     }
+}
+
+/// Reads a partial `sac` object over [`CodesignConfig::default_sac`].
+fn sac_over_codesign_defaults<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result<SacConfig, D::Error> {
+    use serde::de::Error as _;
+    let given = serde_json::Value::deserialize(d)?;
+    let Some(fields) = given.as_object() else {
+        return Err(D::Error::custom("`sac` must be an object of SAC settings"));
+    };
+    let mut merged = serde_json::to_value(CodesignConfig::default_sac()).map_err(D::Error::custom)?;
+    if let Some(base) = merged.as_object_mut() {
+        base.extend(fields.iter().map(|(k, v)| (k.clone(), v.clone())));
+    }
+    serde_json::from_value(merged).map_err(D::Error::custom)
 }
 
 /// Streams of the run's seeded choices: every choice takes its generator from `(seed, index,
