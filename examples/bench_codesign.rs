@@ -1,7 +1,7 @@
 //! Native benchmark of the co-design run: `cargo run --release --example bench_codesign`.
 //! Prints one JSON line per figure (`{bench, target, value}`, as `bench/report.mjs` reads them):
 //! - the world rebuild for a new design (`SerpentEnv::set_design` + `reset`, µs, best of 9);
-//! - one design job of the browser default schedule (40 episodes of 200 steps, (64, 64) SAC,
+//! - one design job of the browser default schedule (60 episodes of 200 steps, (64, 64) SAC,
 //!   batch 128), seconds;
 //! - designs per hour of the default schedule's first 6 designs (3 rounds of 2: population
 //!   training included) with 1 thread and with 2, measured one after the other, and their ratio.

@@ -1,9 +1,9 @@
 //! The reduced-scale co-design experiment (seed 002's Fig. 2), natively:
 //! `cargo run --release --example codesign -- [SEEDS] [THREADS] [EPISODES] [DESIGNS]`, e.g.
-//! `-- 0,1,2 2 40 9`.
+//! `-- 0,1,2 2 60 9`.
 //!
 //! For every seed it runs the browser default schedule (`CodesignConfig::default()`: 5 initial
-//! random designs, then 15, 40 episodes of 200 steps each), or with EPISODES episodes per design
+//! random designs, then 15, 60 episodes of 200 steps each), or with EPISODES episodes per design
 //! and DESIGNS designs after the initial ones, three times: FEAR
 //! (surrogate-PSO alternating with uniformly random designs) and the two baselines on the same
 //! budget, random search and CMA-ES on the simulated return. It prints one line per design, then:
@@ -33,7 +33,7 @@ fn main() -> snakelab::Result<()> {
     let args: Vec<String> = std::env::args().collect();
     let seeds: Vec<u64> = args.get(1).map_or(vec![0, 1, 2], |s| s.split(',').filter_map(|x| x.parse().ok()).collect());
     let threads: usize = args.get(2).and_then(|t| t.parse().ok()).unwrap_or(2);
-    let episodes: usize = args.get(3).and_then(|t| t.parse().ok()).unwrap_or(40);
+    let episodes: usize = args.get(3).and_then(|t| t.parse().ok()).unwrap_or(60);
     let designs: usize = args.get(4).and_then(|t| t.parse().ok()).unwrap_or(15);
     let start = Instant::now();
     let mut fear_records: Vec<(u64, DesignRecord)> = Vec::new();

@@ -65,6 +65,9 @@ pub struct SacConfig {
     pub sde_sample_freq: usize,
     /// With gSDE, the hard-tanh bound on the mean before squashing (0 = none). Default 2.
     pub clip_mean: f64,
+    /// Factor on every reward before it is stored (the SAC paper's reward scale; the replay
+    /// holds scaled rewards). Default 1.
+    pub reward_scale: f64,
 }
 
 impl Default for SacConfig {
@@ -87,6 +90,7 @@ impl Default for SacConfig {
             log_std_init: -3.0,
             sde_sample_freq: 0,
             clip_mean: 2.0,
+            reward_scale: 1.0,
         }
     }
 }
@@ -138,7 +142,8 @@ impl SacConfig {
             check_range("target_entropy", t, -1e6, 1e6)?;
         }
         check_range("log_std_init", self.log_std_init, -20.0, 2.0)?;
-        check_range("clip_mean", self.clip_mean, 0.0, 1e6)
+        check_range("clip_mean", self.clip_mean, 0.0, 1e6)?;
+        check_range("reward_scale", self.reward_scale, 1e-6, 1e6)
     }
 }
 
@@ -609,7 +614,7 @@ impl Agent for Sac {
         check_reward(t.reward)?;
         let mut unit = std::mem::take(&mut self.ws.one);
         self.unscale(t.action, &mut unit);
-        let pushed = self.buffer.push(t.obs, &unit, t.reward as f32, t.next_obs, t.terminated);
+        let pushed = self.buffer.push(t.obs, &unit, (t.reward * self.config.reward_scale) as f32, t.next_obs, t.terminated);
         self.ws.one = unit;
         pushed?;
         self.steps += 1;

@@ -73,7 +73,7 @@ pub struct CodesignConfig {
     pub initial_designs: usize,
     /// Designs after the initial ones. Default 15 (the browser schedule; the paper's is 55).
     pub designs: usize,
-    /// Training episodes per design. Default 40 (the browser schedule; the paper's is 300).
+    /// Training episodes per design. Default 60 (the browser schedule; the paper's is 300).
     pub episodes: usize,
     /// Designs trained at once (one round). Default 2 (one per core here).
     pub batch: usize,
@@ -99,7 +99,7 @@ impl Default for CodesignConfig {
             proposer: ProposerKind::Fear,
             initial_designs: 5,
             designs: 15,
-            episodes: 40,
+            episodes: 60,
             batch: 2,
             env: SerpentConfig::default(),
             sac: Self::default_sac(),
@@ -112,9 +112,12 @@ impl Default for CodesignConfig {
 
 impl CodesignConfig {
     /// SB3's SAC with (64, 64) networks, lr 1e-3, batch 128, 200 random warm-up steps per design
-    /// (one episode) and a population replay of 500,000 transitions.
+    /// (one episode), a population replay of 500,000 transitions, and rewards scaled by 0.1 for
+    /// learning: the paper's reward is about −8 per step at the start, so unscaled values near
+    /// −800 took the critics the whole budget to fit (one 80-episode design from scratch: mean
+    /// of the last 10 episodes −1,532 unscaled, −741 at 0.1, −1,687 at 0.02).
     pub fn default_sac() -> SacConfig {
-        SacConfig { hidden: vec![64, 64], learning_rate: 1e-3, batch_size: 128, learning_starts: 200, buffer_size: 500_000, ..SacConfig::default() }
+        SacConfig { hidden: vec![64, 64], learning_rate: 1e-3, batch_size: 128, learning_starts: 200, buffer_size: 500_000, reward_scale: 0.1, ..SacConfig::default() }
     }
 
     /// The paper's schedule: 5 initial designs, then 55, 300 episodes each; (256, 256) networks
