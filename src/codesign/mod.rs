@@ -23,6 +23,11 @@
 //! at the serpent's start state (every episode starts from the same pose, so `s₀` depends on ξ
 //! alone); the minimum of the twins is SAC's own pessimistic estimate. A design's score, as in
 //! the paper, is its largest episodic return during training.
+//!
+//! The default configuration is the browser schedule: 5 initial designs, then 15, 60 episodes of
+//! 200 steps (10 s) each, 2 designs per round. In headless Chromium on this 2-core machine with
+//! 2 workers it took 6.7 minutes (BENCHMARKS.md, "Co-design"); [`CodesignConfig::paper`] is the
+//! paper's 5 + 55 × 300 episodes, for native runs.
 
 pub mod cmaes;
 pub mod job;

@@ -126,8 +126,8 @@ impl CodesignRun {
         self.0.finished()
     }
 
-    /// The population's value estimate for a design (8 lengths, m). Throws on a design outside
-    /// the box.
+    /// The population's value estimate for a design (8 lengths, m), in the learner's units
+    /// (rewards times `sac.reward_scale`, discounted). Throws on a design outside the box.
     pub fn surrogate(&mut self, design: Vec<f64>) -> Result<f64, JsError> {
         Ok(self.0.surrogate(&design)?)
     }
