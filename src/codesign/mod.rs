@@ -23,6 +23,11 @@
 //! at the serpent's start state (every episode starts from the same pose, so `s₀` depends on ξ
 //! alone); the minimum of the twins is SAC's own pessimistic estimate. A design's score, as in
 //! the paper, is its largest episodic return during training.
+//!
+//! The default configuration is the browser schedule: 5 initial designs, then 15, 60 episodes of
+//! 200 steps (10 s) each, 2 designs per round. In headless Chromium on this 2-core machine with
+//! 2 workers it took 6.7 minutes (BENCHMARKS.md, "Co-design"); [`CodesignConfig::paper`] is the
+//! paper's 5 + 55 × 300 episodes, for native runs.
 
 pub mod cmaes;
 pub mod job;
@@ -73,13 +78,15 @@ pub struct CodesignConfig {
     pub initial_designs: usize,
     /// Designs after the initial ones. Default 15 (the browser schedule; the paper's is 55).
     pub designs: usize,
-    /// Training episodes per design. Default 40 (the browser schedule; the paper's is 300).
+    /// Training episodes per design. Default 60 (the browser schedule; the paper's is 300).
     pub episodes: usize,
     /// Designs trained at once (one round). Default 2 (one per core here).
     pub batch: usize,
     /// Default [`SerpentConfig::default`] (200 decisions of 0.05 s per episode).
     pub env: SerpentConfig,
-    /// Individual and population networks. Default [`CodesignConfig::default_sac`].
+    /// Individual and population networks. Default [`CodesignConfig::default_sac`]; fields left
+    /// out of a partial `sac` object keep those values (not SB3's).
+    #[serde(deserialize_with = "sac_over_codesign_defaults")]
     pub sac: SacConfig,
     /// Population gradient steps per environment step of a round. Default 0.25 (FEAR's code
     /// takes a quarter as many population as individual steps).
@@ -97,7 +104,7 @@ impl Default for CodesignConfig {
             proposer: ProposerKind::Fear,
             initial_designs: 5,
             designs: 15,
-            episodes: 40,
+            episodes: 60,
             batch: 2,
             env: SerpentConfig::default(),
             sac: Self::default_sac(),
@@ -110,9 +117,12 @@ impl Default for CodesignConfig {
 
 impl CodesignConfig {
     /// SB3's SAC with (64, 64) networks, lr 1e-3, batch 128, 200 random warm-up steps per design
-    /// (one episode) and a population replay of 500,000 transitions.
+    /// (one episode), a population replay of 500,000 transitions, and rewards scaled by 0.1 for
+    /// learning: the paper's reward is about −8 per step at the start, so unscaled values near
+    /// −800 took the critics the whole budget to fit (one 80-episode design from scratch: mean
+    /// of the last 10 episodes −1,532 unscaled, −741 at 0.1, −1,687 at 0.02).
     pub fn default_sac() -> SacConfig {
-        SacConfig { hidden: vec![64, 64], learning_rate: 1e-3, batch_size: 128, learning_starts: 200, buffer_size: 500_000, ..SacConfig::default() }
+        SacConfig { hidden: vec![64, 64], learning_rate: 1e-3, batch_size: 128, learning_starts: 200, buffer_size: 500_000, reward_scale: 0.1, ..SacConfig::default() }
     }
 
     /// The paper's schedule: 5 initial designs, then 55, 300 episodes each; (256, 256) networks
@@ -146,6 +156,20 @@ impl CodesignConfig {
         self.pso.validate()?;
         self.cmaes.validate()
     }
+}
+
+/// Reads a partial `sac` object over [`CodesignConfig::default_sac`].
+fn sac_over_codesign_defaults<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result<SacConfig, D::Error> {
+    use serde::de::Error as _;
+    let given = serde_json::Value::deserialize(d)?;
+    let Some(fields) = given.as_object() else {
+        return Err(D::Error::custom("`sac` must be an object of SAC settings"));
+    };
+    let mut merged = serde_json::to_value(CodesignConfig::default_sac()).map_err(D::Error::custom)?;
+    if let Some(base) = merged.as_object_mut() {
+        base.extend(fields.iter().map(|(k, v)| (k.clone(), v.clone())));
+    }
+    serde_json::from_value(merged).map_err(D::Error::custom)
 }
 
 /// Streams of the run's seeded choices: every choice takes its generator from `(seed, index,
