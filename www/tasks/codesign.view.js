@@ -353,7 +353,8 @@ export class View {
     view.bar.value = String(p?.episodes_done ?? 0);
     view.caption.textContent = `worker ${view.worker}: design ${slot.id + 1} (${slot.kind}) · episode ${Math.min(slot.episodes, (p?.episodes_done ?? 0) + 1)} / ${slot.episodes}`
       + (p?.episodes_done ? ` · last return ${fmt(p.last_return)}` : '')
-      + ` · critic’s estimate ${fmt(slot.estimate)}`;
+      + ` · critic’s value ${fmt(slot.estimate, 2)}`;
+    view.caption.title = 'critic’s value: the population critic’s estimate for this design’s start (discounted, in the learner’s scaled reward units) — what FEAR maximises when it proposes a design';
     if (view.lengthsOf !== slot.id) {
       view.lengthsOf = slot.id;
       view.lengths.replaceChildren('variable lengths, head to tail (mm): ', ...slot.design.map((x, s) => el('span', { style: `border-color: ${SEGMENT_COLORS[s]}` }, (x * 1000).toFixed(0))));
