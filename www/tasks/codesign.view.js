@@ -267,7 +267,7 @@ export class View {
       const canvas = el('canvas', { class: 'cd-arena', width: '360', height: '300' });
       const caption = el('figcaption', {});
       const bar = el('progress', { max: '1', value: '0' });
-      const lengths = el('div', { class: 'cd-lengths' });
+      const lengths = el('div', { class: 'cd-lengths', title: 'the design: variable length of each segment, head to tail, mm (plus the connector)' });
       return { canvas, caption, bar, lengths, figure: el('figure', { class: 'cd-slot' }, canvas, bar, caption, lengths), worker: i + 1 };
     });
     this.liveEl.replaceChildren(...this.live.map((s) => s.figure));
@@ -357,7 +357,7 @@ export class View {
     view.caption.title = 'critic’s value: the population critic’s estimate for this design’s start (discounted, in the learner’s scaled reward units) — what FEAR maximises when it proposes a design';
     if (view.lengthsOf !== slot.id) {
       view.lengthsOf = slot.id;
-      view.lengths.replaceChildren('variable lengths, head to tail (mm): ', ...slot.design.map((x, s) => el('span', { style: `border-color: ${SEGMENT_COLORS[s]}` }, (x * 1000).toFixed(0))));
+      view.lengths.replaceChildren('ξ (mm) ', ...slot.design.map((x, s) => el('span', { style: `border-color: ${SEGMENT_COLORS[s]}` }, (x * 1000).toFixed(0))));
     }
   }
 
