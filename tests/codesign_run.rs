@@ -136,3 +136,28 @@ fn a_partial_sac_config_keeps_the_codesign_defaults() {
     let err = CodesignConfig::from_json(r#"{"sac": {"hiden": [32]}}"#).unwrap_err().to_string();
     assert!(err.contains("hiden"), "{err}");
 }
+
+#[test]
+fn a_sliced_resume_replays_round_by_round_and_ends_as_the_whole_resume() {
+    let config = tiny(ProposerKind::Fear);
+    let mut part = CodesignRun::new(config).expect("run");
+    for _ in 0..2 {
+        for r in run_jobs(&part.next_jobs().expect("jobs"), 2).expect("jobs") {
+            part.submit(r).expect("submit");
+        }
+    }
+    let saved = part.save_state();
+    let whole = CodesignRun::resume(&saved).expect("resume");
+    let mut sliced = CodesignRun::resume_sliced(&saved).expect("resume");
+    assert!(sliced.resuming() && sliced.designs().is_empty());
+    let mut slices = 0;
+    let mut seen = Vec::new();
+    while sliced.train(5).expect("slice") > 0 {
+        slices += 1;
+        seen.push(sliced.designs().len());
+    }
+    assert!(!sliced.resuming());
+    assert!(slices > 2 && seen.contains(&2), "designs reappear round by round: {seen:?}");
+    assert_eq!(fingerprint(&whole), fingerprint(&sliced));
+    assert_eq!(whole.population().nets(), sliced.population().nets());
+}

@@ -93,6 +93,8 @@ pub struct CodesignRun {
     received: BTreeMap<usize, JobResult>,
     /// Every applied result, kept for [`CodesignRun::save_state`].
     log: Vec<SavedResult>,
+    /// Saved results still to be replayed after [`CodesignRun::resume_sliced`], in id order.
+    replay: std::collections::VecDeque<SavedResult>,
     pending_updates: usize,
     cmaes: Option<CmaesState>,
     transition_width: usize,
@@ -137,6 +139,7 @@ impl CodesignRun {
             issued: Vec::new(),
             received: BTreeMap::new(),
             log: Vec::new(),
+            replay: Default::default(),
             pending_updates: 0,
             cmaes: None,
             transition_width,
@@ -163,20 +166,66 @@ impl CodesignRun {
         self.records.len() >= self.config.total_designs()
     }
 
-    /// Takes up to `max` of the population's owed gradient steps; returns how many are left.
+    /// Takes up to `max` of the population's owed gradient steps — and, after
+    /// [`CodesignRun::resume_sliced`], replays the saved rounds as their turn comes — and returns
+    /// how many steps are left (0 when there is nothing left to do before the next round).
     pub fn train(&mut self, max: usize) -> Result<usize> {
-        let n = max.min(self.pending_updates);
-        for _ in 0..n {
-            self.population.update()?;
-            self.pending_updates -= 1;
+        let mut budget = max;
+        loop {
+            let n = budget.min(self.pending_updates);
+            for _ in 0..n {
+                self.population.update()?;
+                self.pending_updates -= 1;
+            }
+            budget -= n;
+            if self.pending_updates > 0 || self.replay.is_empty() {
+                break;
+            }
+            self.replay_round()?;
         }
-        Ok(self.pending_updates)
+        let queued: usize = self.replay.iter().map(|r| (r.transitions.len() * 3 / 4 / 4) / self.transition_width).sum();
+        Ok(self.pending_updates + libm::round(self.config.population_updates * queued as f64) as usize)
+    }
+
+    /// Starts the next round and hands in its saved results.
+    fn replay_round(&mut self) -> Result<()> {
+        if self.issued.is_empty() {
+            self.start_round()?;
+        }
+        let mut used = 0;
+        while let Some(r) = self.replay.pop_front() {
+            let Some(job) = self.issued.iter().find(|j| j.id == r.id && !self.received.contains_key(&j.id)) else {
+                self.replay.push_front(r);
+                break;
+            };
+            if job.design != r.design {
+                self.replay.clear();
+                return Err(Error::Codesign(format!("saved design {} differs from the one this run proposes: the file was edited or made by another version", r.id)));
+            }
+            let transitions = decode_f32(&r.transitions)?;
+            self.submit(JobResult { id: r.id, returns: r.returns, transitions })?;
+            used += 1;
+        }
+        if used == 0 && let Some(r) = self.replay.front() {
+            let id = r.id;
+            self.replay.clear();
+            return Err(Error::Codesign(format!("saved result {id} does not belong to any round of this run")));
+        }
+        Ok(())
+    }
+
+    /// True while saved rounds are still being replayed (see [`CodesignRun::resume_sliced`]).
+    pub fn resuming(&self) -> bool {
+        !self.replay.is_empty()
     }
 
     /// The jobs of the current round that have no result yet, starting the next round (after
     /// the population's owed training) when the current one is complete. Empty when every
     /// design is done.
     pub fn next_jobs(&mut self) -> Result<Vec<JobSpec>> {
+        if !self.replay.is_empty() {
+            self.train(usize::MAX)?;
+        }
         if self.issued.is_empty() {
             self.train(usize::MAX)?;
             self.start_round()?;
@@ -436,28 +485,21 @@ impl CodesignRun {
     /// Continues a run saved by [`CodesignRun::save_state`]: replays its results, redoing the
     /// population's training, so the continued run is the one that was interrupted.
     pub fn resume(json: &str) -> Result<CodesignRun> {
+        let mut run = Self::resume_sliced(json)?;
+        run.train(usize::MAX)?;
+        Ok(run)
+    }
+
+    /// [`CodesignRun::resume`] without the replay: the saved rounds are replayed by
+    /// [`CodesignRun::train`] in slices (their designs reappear round by round), or all at once by
+    /// the next [`CodesignRun::next_jobs`].
+    pub fn resume_sliced(json: &str) -> Result<CodesignRun> {
         let saved: SavedRun = serde_json::from_str(json).map_err(|e| Error::Codesign(format!("unreadable saved run: {e}")))?;
         if saved.task != SAVE_TASK || saved.version != SAVE_VERSION {
             return Err(Error::Codesign(format!("this is a saved '{}' v{}, not a '{SAVE_TASK}' v{SAVE_VERSION}", saved.task, saved.version)));
         }
         let mut run = CodesignRun::new(saved.config)?;
-        let mut results = saved.results.into_iter().peekable();
-        while results.peek().is_some() {
-            let jobs = run.next_jobs()?;
-            let mut used = 0;
-            while let Some(r) = results.next_if(|r| jobs.iter().any(|j| j.id == r.id)) {
-                let job = jobs.iter().find(|j| j.id == r.id).ok_or_else(|| Error::Codesign("internal: job vanished".into()))?;
-                if job.design != r.design {
-                    return Err(Error::Codesign(format!("saved design {} differs from the one this run proposes: the file was edited or made by another version", r.id)));
-                }
-                run.submit(JobResult { id: r.id, returns: r.returns, transitions: decode_f32(&r.transitions)? })?;
-                used += 1;
-            }
-            if used == 0 {
-                let id = results.peek().map_or(0, |r| r.id);
-                return Err(Error::Codesign(format!("saved result {id} does not belong to any round of this run")));
-            }
-        }
+        run.replay = saved.results.into();
         Ok(run)
     }
 

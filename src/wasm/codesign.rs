@@ -99,7 +99,8 @@ impl CodesignRun {
     }
 
     /// Takes up to `max` of the population gradient steps a completed round owes (each takes
-    /// about a millisecond); returns how many are left. Optional: `nextJobs()` does the rest.
+    /// about a millisecond), replaying saved rounds after `resumeSliced` as their turn comes;
+    /// returns how many steps are left. Optional: `nextJobs()` does the rest.
     pub fn train(&mut self, max: u32) -> Result<u32, JsError> {
         Ok(self.0.train(max as usize)? as u32)
     }
@@ -156,6 +157,18 @@ impl CodesignRun {
     /// seconds for the default schedule). Throws on a file of another kind or version.
     pub fn resume(json: &str) -> Result<CodesignRun, JsError> {
         Ok(CodesignRun(run::CodesignRun::resume(json)?))
+    }
+
+    /// `resume` that returns at once: the saved rounds replay inside `train(max)` calls (their
+    /// designs reappear round by round in `designs()`) or all at once in the next `nextJobs()`.
+    #[wasm_bindgen(js_name = resumeSliced)]
+    pub fn resume_sliced(json: &str) -> Result<CodesignRun, JsError> {
+        Ok(CodesignRun(run::CodesignRun::resume_sliced(json)?))
+    }
+
+    /// True while a `resumeSliced` run is still replaying saved rounds.
+    pub fn resuming(&self) -> bool {
+        self.0.resuming()
     }
 }
 
