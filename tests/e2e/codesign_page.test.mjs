@@ -168,11 +168,12 @@ test('a reload keeps the finished designs (saved in IndexedDB) and Train continu
   // Saving is throttled (it encodes every transition): wait for a completed write.
   await page.waitForFunction(() => document.querySelector('snake-lab[task=codesign]').view.frame.savedDesigns >= 2, null, { timeout: 60000 });
   await page.reload();
-  await page.waitForFunction(() => document.querySelector('snake-lab[task=codesign]')?.view?.frame);
+  // The saved rounds replay in slices at once on load, the designs coming back round by round.
+  await page.waitForFunction(() => /finished designs? restored from this browser/.test(
+    document.querySelector('snake-lab[task=codesign]')?.shadowRoot?.querySelector('.cd-progress-text')?.textContent ?? ''));
   const restored = await view(page);
   assert.ok(restored.designs.length >= 2, `restored ${restored.designs.length} designs`);
   assert.deepEqual(restored.designs, twoWorkerDesigns.slice(0, restored.designs.length));
-  assert.match(restored.text, /finished designs? restored from this browser/);
   await train(page.locator('snake-lab[task=codesign]'));
   await untilDone(page);
   assert.deepEqual((await view(page)).designs, twoWorkerDesigns);

@@ -85,9 +85,7 @@ export class View {
       el('button', { type: 'submit', class: 'primary' }, 'Apply (starts a new run)'));
 
     this.progressBar = el('progress', { class: 'cd-progress', max: '1', value: '0' });
-    // Until the run exists: continuing a saved one retrains the population networks from every
-    // saved result (a minute at the end of the default schedule).
-    this.progressText = el('span', { class: 'cd-progress-text' }, 'loading… (a run saved in this browser takes up to a minute to continue)');
+    this.progressText = el('span', { class: 'cd-progress-text' }, 'loading…');
     this.liveEl = el('div', { class: 'cd-live' });
     this.galleryEl = el('div', { class: 'cd-gallery' });
     this.noResults = el('p', { class: 'hint' }, 'The charts appear when the first round of designs has finished.');
@@ -191,9 +189,7 @@ export class View {
     this.form.querySelector('.hint-inline').textContent = `this browser reports ${info.hardwareConcurrency} logical cores; `
       + 'a round trains up to "designs per round" at once, so more workers than that wait';
     this.buildLive(info.workers);
-    this.restoreNote = info.restored
-      ? `${info.restored} finished design${info.restored > 1 ? 's' : ''} restored from this browser — Train continues the run, Apply starts afresh`
-      : '';
+    this.restored = info.restored;
     if (info.restoreError) this.lab.error(`The run saved in this browser could not be continued, so a new one starts: ${info.restoreError}`);
   }
 
@@ -209,6 +205,13 @@ export class View {
     }
     frame.slots.forEach((slot, i) => this.drawLive(i, slot));
     this.updateProgress(frame);
+    // A restore replays on its own before Train, when the clock asks for no frames.
+    if (frame.state === 'idle' && (frame.restoring || frame.trainLeft > 0) && !this.pollTimer) {
+      this.pollTimer = setTimeout(() => {
+        this.pollTimer = null;
+        this.lab.command('poll', {}, { keepError: true }).catch(() => {});
+      }, 200);
+    }
     if (frame.error) {
       this.lab.error(frame.error);
       this.lab.pause();
@@ -238,8 +241,8 @@ export class View {
     if (round > 0) parts.push(`round ${round}`);
     if (frame.state === 'running') {
       const n = frame.slots.filter(Boolean).length;
-      parts.push(n === 0 && frame.progress.pending_updates > 0
-        ? `training the population networks (${frame.progress.pending_updates.toLocaleString()} gradient steps left)`
+      parts.push(n === 0 && frame.trainLeft > 0
+        ? `${frame.restoring ? 'replaying the saved rounds' : 'training the population networks'} (${frame.trainLeft.toLocaleString()} gradient steps left)`
         : `${n} of ${frame.slots.length} worker${frame.slots.length > 1 ? 's' : ''} busy`);
       if (episodes > 0 && ms > 3000) {
         const left = ((totalEpisodes - doneEpisodes) * ms) / episodes;
@@ -251,8 +254,12 @@ export class View {
       parts.push('paused — Train resumes; finished designs are kept');
     } else if (frame.state === 'done') {
       parts.push(ms > 0 ? `finished in ${duration(ms)}` : 'finished');
+    } else if (frame.trainLeft > 0 || frame.restoring) {
+      parts.push(`restoring the run saved in this browser: its population networks retrain (about ${frame.trainLeft.toLocaleString()} gradient steps left); Train carries on from here`);
+    } else if (this.restored && done > 0) {
+      parts.push(`${done} finished design${done > 1 ? 's' : ''} restored from this browser — Train continues the run, Apply starts afresh`);
     } else {
-      parts.push(this.restoreNote || 'press Train to start');
+      parts.push('press Train to start');
     }
     // Stopping saves everything; the count of a write that completes later would be stale here.
     if (frame.savedDesigns) parts.push(frame.state === 'running' ? `${frame.savedDesigns} saved in this browser` : 'saved in this browser');

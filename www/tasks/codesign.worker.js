@@ -11,8 +11,10 @@
 // run here in slices, so the page still gets its frames.
 //
 // With `store` in the config the run is saved (saveState, into IndexedDB) after results, and
-// `restore: true` continues a saved run instead of starting one (resume redoes the population
-// training from the saved results: seconds), so a reload loses only the designs in flight.
+// `restore: true` continues a saved run instead of starting one, so a reload loses only the
+// designs in flight. Restoring replays the saved rounds' population training (a minute at the end
+// of the default schedule) in the same slices, at once on load: the designs reappear round by
+// round, and Train carries on from wherever the replay is.
 import { WorkerPool } from './pool.js';
 import { forget, load, save } from './store.js';
 
@@ -51,13 +53,12 @@ class CodesignTask {
     this.saved = { at: -Infinity, ms: 0, chars: 0 };
     this.unsaved = false;
     this.savedDesigns = 0;
-    this.restored = 0;
+    this.restored = false;
     this.run = null;
     if (saved) {
       try {
-        this.run = wasm.CodesignRun.resume(saved);
-        this.restored = this.run.progress().designs_done;
-        this.savedDesigns = this.restored;
+        this.run = wasm.CodesignRun.resumeSliced(saved);
+        this.restored = true;
       } catch (err) {
         // A save from another version: start afresh rather than refuse to open the page.
         this.restoreError = err?.message ?? String(err);
@@ -67,19 +68,39 @@ class CodesignTask {
     this.pool = null;
     this.queue = []; // jobs of the current round not handed out yet
     this.live = new Map(); // job id -> { slot, job, progress, pose }
-    this.state = this.run.done() ? 'done' : 'idle'; // idle | running | stopped | done
+    this.state = this.run.done() && !this.run.resuming() ? 'done' : 'idle'; // idle | running | stopped | done
+    this.trainLeft = 0; // population steps owed, with the estimate for saved rounds not replayed yet
     this.error = null;
     this.stepsSinceFrame = 0;
     // Since Train: wall time, episodes, and the time the population trained (the pool idle).
     this.session = { start: 0, ms: 0, episodes: 0, trainMs: 0 };
     this.refresh();
+    if (this.restored) this.replay();
   }
 
-  // Finished designs and progress change only when a result is applied.
+  // Finished designs and progress change only when a result is applied (or a saved round
+  // replayed).
   refresh() {
     this.progress = this.run.progress();
+    this.trainLeft = this.progress.pending_updates;
     this.designs = { list: this.run.designs(), summary: this.run.summary() };
     this.designsVersion = (this.designsVersion ?? 0) + 1;
+  }
+
+  // The saved rounds' replay after a reload, until Train takes over (pump then drives it).
+  replay() {
+    if (this.state !== 'idle' || !this.owesTraining()) return;
+    this.trainSlice();
+    if (!this.owesTraining()) {
+      this.savedDesigns = this.progress.designs_done;
+      if (this.run.done()) this.state = 'done';
+      return;
+    }
+    this.trainTimer = setTimeout(() => this.replay(), 0);
+  }
+
+  owesTraining() {
+    return this.trainLeft > 0 || this.run.resuming();
   }
 
   info() {
@@ -109,6 +130,8 @@ class CodesignTask {
       slots,
       progress: this.progress,
       session: { ms: this.sessionMs(), episodes: this.session.episodes + this.liveEpisodes(), trainMs: this.session.trainMs },
+      trainLeft: this.trainLeft,
+      restoring: this.run.resuming(),
       stepsDone: this.stepsSinceFrame,
       savedDesigns: this.store ? this.savedDesigns : null,
     };
@@ -156,8 +179,9 @@ class CodesignTask {
   // is in and the population has trained on them (the next designs are proposed from it).
   dispatch() {
     if (this.queue.length === 0 && this.live.size === 0) {
-      if (this.progress.pending_updates > 0) {
-        this.trainPopulation();
+      if (this.owesTraining()) {
+        this.trainSlice();
+        this.trainTimer = setTimeout(() => this.pump(), 0);
         return;
       }
       this.queue = Array.from(this.run.nextJobs());
@@ -177,14 +201,16 @@ class CodesignTask {
     this.persist();
   }
 
-  // The gradient steps a finished round owes the population, about 30 ms at a time.
-  trainPopulation() {
+  // The gradient steps a finished round owes the population (or a saved round's replay), about
+  // 30 ms at a time.
+  trainSlice() {
     const t0 = performance.now();
-    let left = this.progress.pending_updates;
-    while (left > 0 && performance.now() - t0 < 30) left = this.run.train(8);
-    this.session.trainMs += performance.now() - t0;
-    this.progress.pending_updates = left;
-    this.trainTimer = setTimeout(() => this.pump(), 0);
+    const before = this.run.progress().designs_done;
+    let left;
+    do left = this.run.train(8); while (left > 0 && performance.now() - t0 < 30);
+    if (this.state === 'running') this.session.trainMs += performance.now() - t0;
+    if (this.run.progress().designs_done !== before) this.refresh();
+    this.trainLeft = left;
   }
 
   onJobMessage(slot, data) {
@@ -280,6 +306,8 @@ class CodesignTask {
         return null;
       case 'stop':
         this.stop();
+        return null;
+      case 'poll': // the reply carries a frame: the page asks while a restore replays
         return null;
       case 'exportCsv':
         return this.run.exportCsv();
