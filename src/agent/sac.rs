@@ -116,14 +116,29 @@ impl SacConfig {
         SacConfig { hidden: vec![64, 64], ..Self::pendulum() }
     }
 
-    /// `sb3` (the default), `paper`, `pendulum` or `browser`.
+    /// The crawler's browser default: tuned so a page learns a forward gait within minutes
+    /// (see BENCHMARKS.md, "Crawler").
+    pub fn crawler() -> Self {
+        SacConfig {
+            hidden: vec![64, 64],
+            learning_rate: 1e-3,
+            buffer_size: 100_000,
+            learning_starts: 1000,
+            gamma: 0.98,
+            tau: 0.02,
+            ..Self::default()
+        }
+    }
+
+    /// `sb3` (the default), `paper`, `pendulum`, `browser` or `crawler`.
     pub fn preset(name: &str) -> Result<Self> {
         match name {
             "sb3" => Ok(Self::default()),
             "paper" => Ok(Self::paper()),
             "pendulum" => Ok(Self::pendulum()),
             "browser" => Ok(Self::browser()),
-            other => Err(Error::config("preset", format!("unknown SAC preset '{other}' (known: sb3, paper, pendulum, browser)"))),
+            "crawler" => Ok(Self::crawler()),
+            other => Err(Error::config("preset", format!("unknown SAC preset '{other}' (known: sb3, paper, pendulum, browser, crawler)"))),
         }
     }
 

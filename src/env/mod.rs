@@ -2,6 +2,7 @@
 //! obs/reward/terminated/truncated, and spaces. Time limits are the [`TimeLimit`] wrapper.
 
 pub mod cartpole;
+pub mod crawler;
 pub mod light_snake;
 pub mod maze;
 pub mod maze_robot;

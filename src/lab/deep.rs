@@ -1,6 +1,7 @@
-//! The deep learners' lab: a SAC agent on Pendulum or a DQN agent on CartPole, trained step by
-//! step (so a page can draw between calls), with its episode history, greedy evaluation and
-//! policy export/import.
+//! The deep learners' lab: a SAC agent on Pendulum or on the crawler of seed 001, or a DQN
+//! agent on CartPole, trained step by step (so a page can draw between calls), with its episode
+//! history, greedy evaluation and policy export/import. The crawler adds its pose, the distance
+//! travelled and the paper's Fig. 4 trace of the greedy policy ([`DeepLab::crawler_trace`]).
 
 use serde::{Deserialize, Serialize};
 
@@ -8,6 +9,7 @@ use crate::agent::dqn::{Dqn, DqnConfig};
 use crate::agent::sac::{Sac, SacConfig};
 use crate::agent::{Agent, EpisodeStats, Mode, Runner, run_episode};
 use crate::env::cartpole::{self, CartPole};
+use crate::env::crawler::{self, Crawler, CrawlerConfig, CrawlerReward};
 use crate::env::pendulum::{self, Pendulum};
 use crate::env::{Env, TimeLimit};
 use crate::error::{Error, Result};
@@ -23,6 +25,8 @@ pub enum DeepTask {
     Pendulum,
     /// Gymnasium's `CartPole-v1` (push left or right).
     Cartpole,
+    /// Seed 001's six-module crawler ([`crate::env::crawler`]), with SAC.
+    Crawler,
 }
 
 impl DeepTask {
@@ -30,6 +34,7 @@ impl DeepTask {
         match self {
             DeepTask::Pendulum => "pendulum",
             DeepTask::Cartpole => "cartpole",
+            DeepTask::Crawler => crawler::TASK,
         }
     }
 }
@@ -49,14 +54,18 @@ pub struct DeepLabConfig {
     /// The learner; `None` picks the one the task's actions call for (SAC for Pendulum, DQN
     /// for CartPole). Default `None`.
     pub algo: Option<Algo>,
-    /// A named preset for the learner (SAC: `sb3`, `paper`, `pendulum`, `browser`; DQN:
-    /// `cleanrl`, `cartpole`, `browser`), used when `sac`/`dqn` is absent. Default: `browser`.
+    /// A named preset for the learner (SAC: `sb3`, `paper`, `pendulum`, `browser`, `crawler`;
+    /// DQN: `cleanrl`, `cartpole`, `browser`), used when `sac`/`dqn` is absent. Default: `crawler`
+    /// for the crawler, `browser` otherwise.
     pub preset: Option<String>,
     /// SAC's settings in full (missing fields take SB3's defaults); overrides `preset`.
     pub sac: Option<SacConfig>,
     /// DQN's settings in full (missing fields take CleanRL's defaults); overrides `preset`.
     pub dqn: Option<DqnConfig>,
-    /// Time limit per episode. Default: the task's registered one (200 / 500).
+    /// The crawler's environment (used by the crawler task only). Default
+    /// [`CrawlerConfig::default`].
+    pub crawler: CrawlerConfig,
+    /// Time limit per episode. Default: the task's registered one (200 / 500 / 200).
     pub max_steps: Option<usize>,
     /// Seeds the learner and the training environment. Default 0.
     pub seed: u64,
@@ -71,6 +80,7 @@ impl DeepLabConfig {
 fn sac_config(config: &DeepLabConfig) -> Result<SacConfig> {
     match (&config.sac, config.preset.as_deref()) {
         (Some(sac), _) => Ok(sac.clone()),
+        (None, None) if config.task == DeepTask::Crawler => Ok(SacConfig::crawler()),
         (None, None) => Ok(SacConfig::browser()),
         (None, Some(name)) => SacConfig::preset(name),
     }
@@ -94,6 +104,8 @@ pub struct DeepEpisode {
     pub terminated: bool,
     /// Environment steps taken in training when it ended.
     pub end_step: u64,
+    /// The crawler's forward travel over the episode, m (`None` for other tasks).
+    pub distance: Option<f64>,
 }
 
 /// The learner's latest training figures, for plots.
@@ -189,8 +201,23 @@ impl Learner for Dqn {
     }
 }
 
+/// What a task's environment reports about a finished episode (read before the next reset).
+trait Measured {
+    fn episode_distance(&self) -> Option<f64> {
+        None
+    }
+}
+
+impl Measured for TimeLimit<Pendulum> {}
+impl Measured for TimeLimit<CartPole> {}
+impl Measured for TimeLimit<Crawler> {
+    fn episode_distance(&self) -> Option<f64> {
+        Some(self.inner.distance() as f64)
+    }
+}
+
 /// An environment, its learner, the running episode and the history.
-#[derive(Clone, Debug)]
+#[derive(Debug)]
 struct Trainer<E: Env<Obs = Vec<f32>>, A> {
     env: E,
     eval_env: E,
@@ -203,11 +230,12 @@ struct Trainer<E: Env<Obs = Vec<f32>>, A> {
 
 impl<E, A> Trainer<E, A>
 where
-    E: Env<Obs = Vec<f32>> + Clone,
+    E: Env<Obs = Vec<f32>> + Measured,
     A: Learner<Action = E::Action>,
 {
-    fn new(env: E, agent: A) -> Self {
-        Trainer { eval_env: env.clone(), env, agent, runner: Runner::default(), mode: Mode::Train, history: Vec::new(), total_steps: 0 }
+    /// `eval_env` is a second environment like `env`, for greedy evaluations.
+    fn new(env: E, eval_env: E, agent: A) -> Self {
+        Trainer { eval_env, env, agent, runner: Runner::default(), mode: Mode::Train, history: Vec::new(), total_steps: 0 }
     }
 
     fn advance(&mut self, steps: usize, mode: Mode) -> Result<DeepAdvance> {
@@ -230,6 +258,7 @@ where
                         total_reward: stats.total_reward,
                         terminated: stats.terminated,
                         end_step: self.total_steps,
+                        distance: self.env.episode_distance(),
                     });
                     done.episodes_finished += 1;
                 } else {
@@ -255,10 +284,11 @@ where
     }
 }
 
-#[derive(Clone, Debug)]
+#[derive(Debug)]
 enum Session {
     SacPendulum(Box<Trainer<TimeLimit<Pendulum>, Sac>>),
     DqnCartPole(Box<Trainer<TimeLimit<CartPole>, Dqn>>),
+    SacCrawler(Box<Trainer<TimeLimit<Crawler>, Sac>>),
 }
 
 /// Runs `$body` with `$t` bound to whichever trainer the session holds.
@@ -267,11 +297,32 @@ macro_rules! with_trainer {
         match $session {
             Session::SacPendulum($t) => $body,
             Session::DqnCartPole($t) => $body,
+            Session::SacCrawler($t) => $body,
         }
     };
 }
 
-#[derive(Clone, Debug)]
+/// The paper's Fig. 4: the greedy policy run from the start pose, step by step.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct CrawlerTrace {
+    pub steps: usize,
+    /// Reward of each step.
+    pub rewards: Vec<f64>,
+    /// Commanded joint rates, rad/s, `steps × joints` row by row.
+    pub actions: Vec<f32>,
+    /// Joint angles after each step, rad, `steps × joints`.
+    pub angles: Vec<f32>,
+    /// Centre of the last module (the paper's module 6), `[x, y]` in m, at the start and after
+    /// each step: `(steps + 1) × 2`.
+    pub path: Vec<f32>,
+    /// Poses ([`Crawler::pose`]) at the start and after each step: `(steps + 1) × modules × 3`.
+    pub poses: Vec<f32>,
+    /// Forward travel of the centre of mass at the end, m.
+    pub distance: f64,
+    pub total_reward: f64,
+}
+
+#[derive(Debug)]
 pub struct DeepLab {
     config: DeepLabConfig,
     session: Session,
@@ -283,6 +334,7 @@ impl DeepLab {
         let algo = config.algo.unwrap_or(match task {
             DeepTask::Pendulum => Algo::Sac,
             DeepTask::Cartpole => Algo::Dqn,
+            DeepTask::Crawler => Algo::Sac,
         });
         let mut seeds = crate::rng::Rng::seed(config.seed);
         let (env_seed, agent_seed) = (seeds.next_seed(), seeds.next_seed());
@@ -290,13 +342,21 @@ impl DeepLab {
             (DeepTask::Pendulum, Algo::Sac) => {
                 let env = TimeLimit::new(Pendulum::new(env_seed), config.max_steps.unwrap_or(pendulum::EPISODE_STEPS))?;
                 let agent = Sac::new(&env.observation_space(), &env.action_space(), sac_config(&config)?, agent_seed)?;
-                Session::SacPendulum(Box::new(Trainer::new(env, agent)))
+                Session::SacPendulum(Box::new(Trainer::new(env.clone(), env, agent)))
             }
             (DeepTask::Cartpole, Algo::Dqn) => {
                 let env = TimeLimit::new(CartPole::new(env_seed), config.max_steps.unwrap_or(cartpole::EPISODE_STEPS))?;
                 let agent = Dqn::new(&env.observation_space(), &env.action_space(), dqn_config(&config)?, agent_seed)?;
-                Session::DqnCartPole(Box::new(Trainer::new(env, agent)))
+                Session::DqnCartPole(Box::new(Trainer::new(env.clone(), env, agent)))
             }
+            (DeepTask::Crawler, Algo::Sac) => {
+                let max_steps = config.max_steps.unwrap_or(crawler::EPISODE_STEPS);
+                let env = TimeLimit::new(Crawler::new(config.crawler.clone())?, max_steps)?;
+                let eval_env = TimeLimit::new(Crawler::new(config.crawler.clone())?, max_steps)?;
+                let agent = Sac::new(&env.observation_space(), &env.action_space(), sac_config(&config)?, agent_seed)?;
+                Session::SacCrawler(Box::new(Trainer::new(env, eval_env, agent)))
+            }
+            (DeepTask::Crawler, Algo::Dqn) => return Err(Error::config("algo", "DQN needs discrete actions; the crawler's joint rates are continuous: use SAC")),
             (DeepTask::Pendulum, Algo::Dqn) => return Err(Error::config("algo", "DQN needs discrete actions; Pendulum's torque is continuous: use SAC")),
             (DeepTask::Cartpole, Algo::Sac) => return Err(Error::config("algo", "SAC needs continuous actions; CartPole's are discrete: use DQN")),
         };
@@ -313,7 +373,7 @@ impl DeepLab {
 
     pub fn algo(&self) -> Algo {
         match self.session {
-            Session::SacPendulum(_) => Algo::Sac,
+            Session::SacPendulum(_) | Session::SacCrawler(_) => Algo::Sac,
             Session::DqnCartPole(_) => Algo::Dqn,
         }
     }
@@ -356,7 +416,7 @@ impl DeepLab {
     }
 
     /// The environment's physical state, for drawing: Pendulum `[θ, θ̇, torque]` (θ in
-    /// `[-π, π)`, 0 upright), CartPole `[x, ẋ, θ, θ̇]`.
+    /// `[-π, π)`, 0 upright), CartPole `[x, ẋ, θ, θ̇]`, the crawler's joint angles.
     pub fn state(&self) -> Vec<f64> {
         match &self.session {
             Session::SacPendulum(t) => {
@@ -364,13 +424,86 @@ impl DeepLab {
                 vec![pendulum::angle_normalize(th), thdot, t.env.inner.last_torque()]
             }
             Session::DqnCartPole(t) => t.env.inner.state().to_vec(),
+            Session::SacCrawler(t) => t.env.inner.joint_angles().iter().map(|&a| a as f64).collect(),
         }
+    }
+
+    fn crawler_trainer(&self) -> Result<&Trainer<TimeLimit<Crawler>, Sac>> {
+        match &self.session {
+            Session::SacCrawler(t) => Ok(t),
+            _ => Err(Error::config("task", format!("only the crawler has this; the lab runs {}", self.task().name()))),
+        }
+    }
+
+    fn crawler_trainer_mut(&mut self) -> Result<&mut Trainer<TimeLimit<Crawler>, Sac>> {
+        let task = self.task().name();
+        match &mut self.session {
+            Session::SacCrawler(t) => Ok(t),
+            _ => Err(Error::config("task", format!("only the crawler has this; the lab runs {task}"))),
+        }
+    }
+
+    /// The running episode's crawler pose ([`Crawler::pose`]: `[x, y, angle]` per module, front
+    /// first).
+    pub fn crawler_pose(&self) -> Result<Vec<f32>> {
+        Ok(self.crawler_trainer()?.env.inner.pose())
+    }
+
+    /// The running episode's forward travel so far, m.
+    pub fn crawler_distance(&self) -> Result<f64> {
+        Ok(self.crawler_trainer()?.env.inner.distance() as f64)
+    }
+
+    /// The commanded joint rates of the running step.
+    pub fn crawler_action(&self) -> Result<Vec<f32>> {
+        Ok(self.crawler_trainer()?.env.inner.last_action().to_vec())
+    }
+
+    /// Switches the crawler's reward (training and evaluation) from the next step on; the
+    /// running episode goes on, the replay buffer keeps the old rewards.
+    pub fn set_crawler_reward(&mut self, reward: CrawlerReward) -> Result<()> {
+        let t = self.crawler_trainer_mut()?;
+        t.env.inner.set_reward(reward);
+        t.eval_env.inner.set_reward(reward);
+        self.config.crawler.reward = reward;
+        Ok(())
+    }
+
+    /// Runs the greedy policy for `steps` steps (at most one episode) from the start pose on the
+    /// evaluation environment and records the paper's Fig. 4 (training is not disturbed).
+    pub fn crawler_trace(&mut self, steps: usize) -> Result<CrawlerTrace> {
+        let t = self.crawler_trainer_mut()?;
+        let env = &mut t.eval_env;
+        let joints = env.inner.config().joints();
+        let last = env.inner.config().modules - 1;
+        let mut obs = env.reset(None);
+        let mut trace = CrawlerTrace::default();
+        trace.path.extend(env.inner.module_centre(last));
+        trace.poses.extend(env.inner.pose());
+        for _ in 0..steps.min(env.max_steps()) {
+            let action = t.agent.greedy_action(&obs)?;
+            let step = env.step(&action)?;
+            trace.rewards.push(step.reward);
+            trace.total_reward += step.reward;
+            trace.actions.extend(&action[..joints]);
+            trace.angles.extend(env.inner.joint_angles());
+            trace.path.extend(env.inner.module_centre(last));
+            trace.poses.extend(env.inner.pose());
+            trace.steps += 1;
+            obs = step.obs;
+            if step.terminated || step.truncated {
+                break;
+            }
+        }
+        trace.distance = env.inner.distance() as f64;
+        Ok(trace)
     }
 
     /// The greedy action for an observation: Pendulum's torque, or CartPole's action index.
     pub fn policy_action(&mut self, obs: &[f32]) -> Result<Vec<f32>> {
         match &mut self.session {
             Session::SacPendulum(t) => t.agent.greedy_action(obs),
+            Session::SacCrawler(t) => t.agent.greedy_action(obs),
             Session::DqnCartPole(t) => Ok(vec![t.agent.act(&obs.to_vec(), false)? as f32]),
         }
     }

@@ -21,6 +21,9 @@ pub enum LinkShape {
     /// An acute triangle pointing forward (+x), `width` wide at its back: a head that slides
     /// off obstacles.
     Wedge,
+    /// A stadium `length` long tip to tip and `width` thick (a rectangle with half-discs of
+    /// radius `width / 2` at both ends): a module that can roll over its ends on a floor.
+    Capsule,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -34,11 +37,14 @@ pub struct LinkSpec {
     pub mass: f32,
     /// Default [`LinkShape::Box`].
     pub shape: LinkShape,
+    /// Coulomb coefficient against colliders (rapier combines the two coefficients of a contact
+    /// with its default rule, their average). Default 0.3.
+    pub friction: f32,
 }
 
 impl Default for LinkSpec {
     fn default() -> Self {
-        LinkSpec { length: 0.1, width: 0.06, mass: 0.15, shape: LinkShape::Box }
+        LinkSpec { length: 0.1, width: 0.06, mass: 0.15, shape: LinkShape::Box, friction: 0.3 }
     }
 }
 
@@ -46,7 +52,12 @@ impl LinkSpec {
     pub fn validate(&self) -> Result<()> {
         check_range("link.length", self.length as f64, 1e-3, 10.0)?;
         check_range("link.width", self.width as f64, 1e-3, 10.0)?;
-        check_range("link.mass", self.mass as f64, 1e-4, 1e3)
+        check_range("link.mass", self.mass as f64, 1e-4, 1e3)?;
+        check_range("link.friction", self.friction as f64, 0.0, 10.0)?;
+        if self.shape == LinkShape::Capsule && self.width >= self.length {
+            return Err(Error::config("link.width", format!("a capsule must be longer ({}) than thick ({})", self.length, self.width)));
+        }
+        Ok(())
     }
 
     /// Moment of inertia about the centre of mass, kg·m² (what rapier computes from the shape).
@@ -56,6 +67,19 @@ impl LinkSpec {
             LinkShape::Box => self.mass * (l * l + w * w) / 12.0,
             // Isosceles triangle: I about its centroid = m (l²/18 + w²/24) for base w, height l.
             LinkShape::Wedge => self.mass * (l * l / 18.0 + w * w / 24.0),
+            LinkShape::Capsule => {
+                // A (l − w) × w rectangle plus two half-discs of radius r = w/2, mass by area.
+                let (r, a) = (w / 2.0, l - w);
+                let pi = std::f32::consts::PI;
+                let density = self.mass / (a * w + pi * r * r);
+                let rect = density * a * w * (a * a + w * w) / 12.0;
+                // Half-disc: I about its flat side's centre is m r²/4; its centroid sits 4r/3π from
+                // that side; shift to the centroid, then out to a/2 + 4r/3π from the centre.
+                let half = density * pi * r * r / 2.0;
+                let d = 4.0 * r / (3.0 * pi);
+                let own = half * r * r / 4.0 - half * d * d;
+                rect + 2.0 * (own + half * (a / 2.0 + d) * (a / 2.0 + d))
+            }
         }
     }
 }
@@ -199,13 +223,14 @@ impl Chain {
             let shape = match link.shape {
                 LinkShape::Box => ColliderBuilder::cuboid(hl, hw),
                 LinkShape::Wedge => ColliderBuilder::triangle(Vec2::new(hl, 0.0), Vec2::new(-hl, hw), Vec2::new(-hl, -hw)),
+                LinkShape::Capsule => ColliderBuilder::capsule_x(hl - hw, hw),
             };
             // A wedge's centroid is a third of the way from its base, not at the body origin:
             // give the body the intended mass and inertia directly.
             let collider = shape
                 .mass_properties(MassProperties::new(Vec2::ZERO, link.mass, link.inertia()))
                 .collision_groups(robot_groups())
-                .friction(0.3)
+                .friction(link.friction)
                 .build();
             world.rapier.colliders.insert_with_parent(collider, handle, &mut world.rapier.bodies);
             links.push(handle);
@@ -321,6 +346,14 @@ impl Chain {
         if let Some(joint) = world.rapier.impulse_joints.get_mut(self.joints[i], true) {
             joint.data.set_motor(JointAxis::AngX, angle, velocity, m.stiffness, m.damping);
         }
+    }
+
+    /// The torque joint `i`'s motor applied in the last physics step, N·m (positive opens the
+    /// joint counter-clockwise). Rapier keeps the motor's impulse of the step's last substep,
+    /// which lasts `dt / solver_iterations`; limit (end-stop) impulses are not included.
+    pub fn motor_torque(&self, world: &World, i: usize) -> f32 {
+        let substep = world.dt() / world.rapier.integration_parameters.num_solver_iterations as f32;
+        world.rapier.impulse_joints.get(self.joints[i]).map_or(0.0, |j| j.data.motors[JointAxis::AngX as usize].impulse / substep)
     }
 
     /// Adds a force at link `i`'s centre (cleared by [`World::clear_forces`]).

@@ -145,6 +145,16 @@ pub fn robot_groups() -> InteractionGroups {
     InteractionGroups::new(ROBOT_GROUP, OBSTACLE_GROUP, InteractionTestMode::And)
 }
 
+/// A fixed floor: the half-plane below `y = height` (side view), an obstacle for the robots, with
+/// Coulomb coefficient `friction` (rapier averages it with the other collider's). Returns its
+/// collider.
+pub fn add_floor(world: &mut World, height: f32, friction: f32) -> Result<ColliderHandle> {
+    check_range("floor.height", height as f64, -1e4, 1e4)?;
+    check_range("floor.friction", friction as f64, 0.0, 10.0)?;
+    let floor = ColliderBuilder::new(SharedShape::halfspace(Vec2::Y)).translation(Vec2::new(0.0, height)).friction(friction).collision_groups(obstacle_groups());
+    Ok(world.rapier.insert_collider(floor, None))
+}
+
 /// The collision groups of obstacles (they touch robots and each other).
 pub fn obstacle_groups() -> InteractionGroups {
     InteractionGroups::new(OBSTACLE_GROUP, ROBOT_GROUP | OBSTACLE_GROUP, InteractionTestMode::And)

@@ -1,0 +1,400 @@
+//! The Arm-Z-like modular crawler of seed 001, in a side view: six identical modules in a chain
+//! lying on a floor under gravity, five joints driven by velocity motors, one action every 0.5 s.
+//!
+//! Geometry and physics (SI units, x along the floor, y up):
+//! - A module is a 1 m × 0.3 m capsule (a stadium: rounded ends, so a module can roll over its
+//!   end on the floor as the paper's round modules do) of 1 kg. Joints sit at the modules' tips.
+//!   Modules do not collide with each other (the paper's chain cannot pass through itself
+//!   because its joints are twists; here the joint limit keeps neighbours apart).
+//! - The floor is a fixed half-plane `y < 0`. Friction: 1.0 on the floor and on the modules;
+//!   rapier combines a contact's two coefficients with its default rule, the average, so the
+//!   contact coefficient is 1.0 (the paper's lateral friction 1.0; PyBullet's rolling and
+//!   spinning friction have no planar counterpart).
+//! - Joint `i` (1..=5 in the paper, 0-based here) joins module `i` and `i + 1`, module 0 being
+//!   the front (+x end). Its angle is the front module's heading minus the back one's, 0 when
+//!   straight, limited to ±90°: at that bend the capsules touch only around the joint.
+//! - Each joint has a rapier velocity motor (force-based: stiffness 0, damping 1000 N·m·s/rad as
+//!   the velocity gain, torque capped at 100 N·m). The action sets the five target rates
+//!   (rad/s, each in [−1, 1]); the motors then hold them for 0.5 s of physics. PyBullet's
+//!   velocity control (the paper's engine) is a hard velocity constraint capped at the same
+//!   force; a gain of 1000 tracks to within 0.1 rad/s unless the cap binds.
+//! - Physics step 1/50 s (25 steps per action), 4 solver substeps: the zero-action chain lies
+//!   still to within 1e-4 m and 100,000 random actions stay sane (`tests/crawler_physics.rs`).
+//!
+//! Planar approximation of Arm-Z: the real modules carry a twist joint between slanted faces
+//! (face angle ζ); twisting one module relative to its neighbour by `s` tilts the chain's axis by
+//! an angle that depends on `s` and ζ, in and out of the vertical plane, and `s = π` is straight.
+//! A side view has no out-of-plane motion, so we drive the in-plane bend directly: the joint
+//! angle here plays the paper's `s_i − π` and the action its ω_i.
+//!
+//! Rewards (per step `t`, after the action's 0.5 s; `x_i` is module `i`'s centre):
+//! - [`CrawlerReward::Paper`]: `r_t = Σ_i |x_i(t) − x_i(0)|`, m. The paper pays "the sum of the
+//!   distances of module centres from the centre of the coordinate system", where the robot
+//!   starts; its ground plane projects onto our x line, so the distance is `|x_i − x_i(0)|`. It
+//!   pays motion in either direction and pays it every step, so the return rewards getting far
+//!   early. (It depends on where the robot is, which the joint angles do not say: the critic
+//!   learns its average.)
+//! - [`CrawlerReward::Forward`]: `r_t = x̄(t) − x̄(t − 1)`, m per step, `x̄` the centre of mass;
+//!   the return is the distance travelled forward (+x, the front's side) in the episode.
+//!
+//! Observation: the five joint angles (rad), plus the five joint rates (rad/s) with
+//! `observe_rates`. Episodes are 200 steps through [`crate::env::TimeLimit`]; a diverging state
+//! (non-finite, or faster than `max_speed` / `max_spin`) truncates the episode and is reported.
+
+use rapier2d::prelude::ColliderHandle;
+use serde::{Deserialize, Serialize};
+
+use crate::env::{Env, Step};
+use crate::error::{Error, Result, check_range};
+use crate::physics::chain::{Chain, ChainSpec, JointSpec, LinkShape, LinkSpec, MotorSpec, Placement};
+use crate::physics::{World, WorldConfig, add_floor};
+use crate::space::Space;
+
+/// The task name in policy files.
+pub const TASK: &str = "crawler";
+/// The paper's time horizon.
+pub const EPISODE_STEPS: usize = 200;
+/// Floats per module in [`Crawler::pose`]: centre x, centre y, angle.
+pub const POSE_STRIDE: usize = 3;
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum CrawlerReward {
+    /// Summed distance of the module centres from their start. The default.
+    #[default]
+    Paper,
+    /// Forward progress of the centre of mass.
+    Forward,
+}
+
+impl CrawlerReward {
+    pub fn name(self) -> &'static str {
+        match self {
+            CrawlerReward::Paper => "paper",
+            CrawlerReward::Forward => "forward",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Result<CrawlerReward> {
+        match name {
+            "paper" => Ok(CrawlerReward::Paper),
+            "forward" => Ok(CrawlerReward::Forward),
+            other => Err(Error::config("reward", format!("unknown crawler reward '{other}' (known: paper, forward)"))),
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct CrawlerConfig {
+    /// Default dt 1/50 s, 4 solver iterations, gravity (0, −9.81).
+    pub world: WorldConfig,
+    /// Number of modules. Default 6.
+    pub modules: usize,
+    /// One module. Default a 1 m × 0.3 m capsule of 1 kg, friction 1.0.
+    pub module: LinkSpec,
+    /// Symmetric joint limit, rad. Default π/2.
+    pub joint_limit: f32,
+    /// Velocity gain of the joint motors, N·m·s/rad. Default 1000.
+    pub motor_gain: f32,
+    /// Torque cap of the joint motors, N·m. Default 100.
+    pub max_torque: f32,
+    /// Largest commanded joint rate, rad/s (actions lie in ±this). Default 1.
+    pub max_rate: f32,
+    /// Simulated seconds per action. Default 0.5.
+    pub action_seconds: f64,
+    /// The floor's friction coefficient. Default 1.0.
+    pub ground_friction: f32,
+    /// Default [`CrawlerReward::Paper`].
+    pub reward: CrawlerReward,
+    /// Append the joint rates to the observation. Default false.
+    pub observe_rates: bool,
+    /// Divergence limits: speed in m/s and spin in rad/s. Defaults 50 and 100.
+    pub max_speed: f32,
+    pub max_spin: f32,
+}
+
+impl Default for CrawlerConfig {
+    fn default() -> Self {
+        CrawlerConfig {
+            world: WorldConfig { dt: 1.0 / 50.0, solver_iterations: 8, gravity: [0.0, -9.81] },
+            modules: 6,
+            module: LinkSpec { length: 1.0, width: 0.3, mass: 1.0, shape: LinkShape::Capsule, friction: 1.0 },
+            joint_limit: std::f32::consts::FRAC_PI_2,
+            motor_gain: 1000.0,
+            max_torque: 100.0,
+            max_rate: 1.0,
+            action_seconds: 0.5,
+            ground_friction: 1.0,
+            reward: CrawlerReward::default(),
+            observe_rates: false,
+            max_speed: 50.0,
+            max_spin: 100.0,
+        }
+    }
+}
+
+impl CrawlerConfig {
+    pub fn from_json(json: &str) -> Result<Self> {
+        serde_json::from_str(json).map_err(|e| Error::config("config", e.to_string()))
+    }
+
+    /// Physics steps per action.
+    pub fn steps_per_action(&self) -> usize {
+        libm::round(self.action_seconds / self.world.dt).max(1.0) as usize
+    }
+
+    pub fn joints(&self) -> usize {
+        self.modules.saturating_sub(1)
+    }
+
+    /// What [`Chain::build`] gets: identical modules, limited joints with velocity motors.
+    pub fn chain_spec(&self) -> ChainSpec {
+        let motor = MotorSpec { stiffness: 0.0, damping: self.motor_gain, max_torque: Some(self.max_torque) };
+        ChainSpec::uniform(self.modules, self.module.clone(), JointSpec { limit: Some(self.joint_limit), motor: Some(motor) })
+    }
+
+    pub fn validate(&self) -> Result<()> {
+        self.world.validate()?;
+        if !(2..=16).contains(&self.modules) {
+            return Err(Error::config("modules", format!("needs 2..=16 modules, got {}", self.modules)));
+        }
+        self.chain_spec().validate()?;
+        check_range("joint_limit", self.joint_limit as f64, 0.05, std::f64::consts::PI * 0.9)?;
+        check_range("motor_gain", self.motor_gain as f64, 1e-3, 1e6)?;
+        check_range("max_torque", self.max_torque as f64, 1e-3, 1e5)?;
+        check_range("max_rate", self.max_rate as f64, 1e-3, 100.0)?;
+        check_range("action_seconds", self.action_seconds, self.world.dt, 10.0)?;
+        check_range("ground_friction", self.ground_friction as f64, 0.0, 10.0)?;
+        check_range("max_speed", self.max_speed as f64, 1e-3, 1e6)?;
+        check_range("max_spin", self.max_spin as f64, 1e-3, 1e6)
+    }
+}
+
+/// The crawler environment. Observations and actions are `Vec<f32>`.
+pub struct Crawler {
+    config: CrawlerConfig,
+    world: World,
+    chain: Chain,
+    floor: ColliderHandle,
+    start_x: Vec<f32>,
+    start_com_x: f32,
+    last_com_x: f32,
+    steps: usize,
+    ended: bool,
+    diverged: Option<String>,
+    last_action: Vec<f32>,
+    peak_torque: f32,
+}
+
+impl std::fmt::Debug for Crawler {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Crawler").field("config", &self.config).field("steps", &self.steps).field("pose", &self.pose()).finish_non_exhaustive()
+    }
+}
+
+struct Built {
+    world: World,
+    chain: Chain,
+    floor: ColliderHandle,
+}
+
+impl Crawler {
+    pub fn new(config: CrawlerConfig) -> Result<Crawler> {
+        config.validate()?;
+        let Built { world, chain, floor } = Self::build(&config)?;
+        let joints = config.joints();
+        let mut crawler = Crawler {
+            config,
+            world,
+            chain,
+            floor,
+            start_x: Vec::new(),
+            start_com_x: 0.0,
+            last_com_x: 0.0,
+            steps: 0,
+            ended: false,
+            diverged: None,
+            last_action: vec![0.0; joints],
+            peak_torque: 0.0,
+        };
+        crawler.mark_start();
+        Ok(crawler)
+    }
+
+    /// The chain lying straight on the floor, its centre of mass above x = 0, front towards +x.
+    fn build(config: &CrawlerConfig) -> Result<Built> {
+        let mut world = World::new(&config.world)?;
+        let floor = add_floor(&mut world, 0.0, config.ground_friction)?;
+        let spec = config.chain_spec();
+        let tip = spec.total_length() / 2.0;
+        let chain = Chain::build(&mut world, &spec, Placement { x: tip, y: config.module.width / 2.0, heading: 0.0 })?;
+        Ok(Built { world, chain, floor })
+    }
+
+    fn mark_start(&mut self) {
+        self.start_x = (0..self.chain.link_count()).map(|i| self.chain.link(&self.world, i).position.x).collect();
+        self.start_com_x = self.chain.centre_of_mass(&self.world).x;
+        self.last_com_x = self.start_com_x;
+        self.steps = 0;
+        self.ended = false;
+        self.diverged = None;
+        self.last_action.iter_mut().for_each(|a| *a = 0.0);
+        self.peak_torque = 0.0;
+    }
+
+    pub fn config(&self) -> &CrawlerConfig {
+        &self.config
+    }
+
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    pub fn chain(&self) -> &Chain {
+        &self.chain
+    }
+
+    pub fn floor(&self) -> ColliderHandle {
+        self.floor
+    }
+
+    /// Changes the reward from the next step on (the episode goes on).
+    pub fn set_reward(&mut self, reward: CrawlerReward) {
+        self.config.reward = reward;
+    }
+
+    /// `[x, y, angle]` of every module, front first (see [`POSE_STRIDE`]).
+    pub fn pose(&self) -> Vec<f32> {
+        (0..self.chain.link_count())
+            .flat_map(|i| {
+                let s = self.chain.link(&self.world, i);
+                [s.position.x, s.position.y, s.angle]
+            })
+            .collect()
+    }
+
+    pub fn joint_angles(&self) -> Vec<f32> {
+        self.chain.joint_angles(&self.world)
+    }
+
+    /// Forward travel of the centre of mass since the episode started, m.
+    pub fn distance(&self) -> f32 {
+        self.chain.centre_of_mass(&self.world).x - self.start_com_x
+    }
+
+    /// Centre of module `i` (0 = front).
+    pub fn module_centre(&self, i: usize) -> [f32; 2] {
+        let p = self.chain.link(&self.world, i.min(self.chain.link_count() - 1)).position;
+        [p.x, p.y]
+    }
+
+    /// Steps taken in this episode.
+    pub fn steps(&self) -> usize {
+        self.steps
+    }
+
+    /// The action being executed (zeros at the start).
+    pub fn last_action(&self) -> &[f32] {
+        &self.last_action
+    }
+
+    /// The largest |motor torque| over the physics steps of the last action, N·m.
+    pub fn peak_torque(&self) -> f32 {
+        self.peak_torque
+    }
+
+    /// Why the episode was cut, if the physics diverged.
+    pub fn diverged(&self) -> Option<&str> {
+        self.diverged.as_deref()
+    }
+
+    fn observation(&self) -> Vec<f32> {
+        let mut obs = self.chain.joint_angles(&self.world);
+        if self.config.observe_rates {
+            obs.extend(self.chain.joint_rates(&self.world));
+        }
+        obs
+    }
+
+    fn reward(&self, com_x: f32) -> f64 {
+        match self.config.reward {
+            CrawlerReward::Paper => {
+                (0..self.chain.link_count()).map(|i| (self.chain.link(&self.world, i).position.x - self.start_x[i]).abs() as f64).sum()
+            }
+            CrawlerReward::Forward => (com_x - self.last_com_x) as f64,
+        }
+    }
+
+    fn check_action(&self, action: &[f32]) -> Result<()> {
+        let n = self.config.joints();
+        if action.len() != n {
+            return Err(Error::InvalidAction(format!("the crawler takes {n} joint rates, got {}", action.len())));
+        }
+        let max = self.config.max_rate;
+        if let Some((i, v)) = action.iter().enumerate().find(|(_, v)| !(v.abs() <= max)) {
+            return Err(Error::InvalidAction(format!("joint rate {i} is {v} rad/s, outside [-{max}, {max}]")));
+        }
+        Ok(())
+    }
+}
+
+impl Env for Crawler {
+    type Obs = Vec<f32>;
+    type Action = Vec<f32>;
+
+    fn observation_space(&self) -> Space {
+        let n = self.config.joints();
+        let (mut low, mut high) = (vec![-self.config.joint_limit; n], vec![self.config.joint_limit; n]);
+        if self.config.observe_rates {
+            low.extend(vec![-self.config.max_spin; n]);
+            high.extend(vec![self.config.max_spin; n]);
+        }
+        Space::Box { low, high }
+    }
+
+    fn action_space(&self) -> Space {
+        let n = self.config.joints();
+        Space::Box { low: vec![-self.config.max_rate; n], high: vec![self.config.max_rate; n] }
+    }
+
+    /// Rebuilds the chain lying straight. The crawler has no randomness, so `seed` changes
+    /// nothing.
+    fn reset(&mut self, _seed: Option<u64>) -> Vec<f32> {
+        // The config was validated when the env was built, so building cannot fail; keep the
+        // old world if it somehow does.
+        if let Ok(Built { world, chain, floor }) = Self::build(&self.config) {
+            (self.world, self.chain, self.floor) = (world, chain, floor);
+        }
+        self.mark_start();
+        self.observation()
+    }
+
+    fn step(&mut self, action: &Vec<f32>) -> Result<Step<Vec<f32>>> {
+        if self.ended {
+            return Err(Error::EpisodeOver);
+        }
+        self.check_action(action)?;
+        for (i, &rate) in action.iter().enumerate() {
+            self.chain.set_joint_target(&mut self.world, i, 0.0, rate);
+        }
+        self.last_action.copy_from_slice(action);
+        self.peak_torque = 0.0;
+        for _ in 0..self.config.steps_per_action() {
+            self.world.step();
+            for j in 0..self.chain.joint_count() {
+                self.peak_torque = self.peak_torque.max(self.chain.motor_torque(&self.world, j).abs());
+            }
+        }
+        self.steps += 1;
+        if let Some(reason) = self.world.check_sane(self.config.max_speed, self.config.max_spin) {
+            self.diverged = Some(reason);
+            self.ended = true;
+            return Ok(Step { obs: self.observation().iter().map(|v| if v.is_finite() { *v } else { 0.0 }).collect(), reward: 0.0, terminated: false, truncated: true });
+        }
+        let com_x = self.chain.centre_of_mass(&self.world).x;
+        let reward = self.reward(com_x);
+        self.last_com_x = com_x;
+        Ok(Step { obs: self.observation(), reward, terminated: false, truncated: false })
+    }
+}
