@@ -18,8 +18,12 @@
 //!   (rad/s, each in [−1, 1]); the motors then hold them for 0.5 s of physics. PyBullet's
 //!   velocity control (the paper's engine) is a hard velocity constraint capped at the same
 //!   force; a gain of 1000 tracks to within 0.1 rad/s unless the cap binds.
-//! - Physics step 1/50 s (25 steps per action), 4 solver substeps: the zero-action chain lies
-//!   still to within 1e-4 m and 100,000 random actions stay sane (`tests/crawler_physics.rs`).
+//! - Physics step 1/100 s (50 steps per action) with rapier's 4 solver substeps (2.5 ms each).
+//!   Substeps of 5 ms let a module dropped at 2.7 m/s sink 3–5 cm into the floor before the
+//!   contact catches it (1.8 cm here), and changed a fixed bang-bang gait's joint amplitude by
+//!   25% against 1.25 ms substeps (2.5 ms: 15%); 50 steps per action still run ~3,000 actions/s
+//!   natively. The zero-action chain lies still to within 1e-4 m and 100,000 random actions stay
+//!   sane (`tests/crawler_physics.rs`).
 //!
 //! Planar approximation of Arm-Z: the real modules carry a twist joint between slanted faces
 //! (face angle ζ); twisting one module relative to its neighbour by `s` tilts the chain's axis by
@@ -28,12 +32,16 @@
 //! angle here plays the paper's `s_i − π` and the action its ω_i.
 //!
 //! Rewards (per step `t`, after the action's 0.5 s; `x_i` is module `i`'s centre):
-//! - [`CrawlerReward::Paper`]: `r_t = Σ_i |x_i(t) − x_i(0)|`, m. The paper pays "the sum of the
-//!   distances of module centres from the centre of the coordinate system", where the robot
-//!   starts; its ground plane projects onto our x line, so the distance is `|x_i − x_i(0)|`. It
-//!   pays motion in either direction and pays it every step, so the return rewards getting far
-//!   early. (It depends on where the robot is, which the joint angles do not say: the critic
-//!   learns its average.)
+//! - [`CrawlerReward::Paper`]: `r_t = Σ_i |x_i(t) − x̄₀| − Σ_i |x_i(0) − x̄₀|`, m, `x̄₀` the
+//!   centre of mass at the start. The paper pays "the sum of the distances of module centres
+//!   from the centre of the coordinate system"; its robot starts lying across that centre, and
+//!   its ground plane projects onto our x line, so the distance is `|x_i − x̄₀|`. We subtract the
+//!   start's value (9 m for six 1 m modules) so lying still pays 0: a constant does not change
+//!   which policy is best, and it keeps returns readable. Travelling `d` pays about `6 d − 9`
+//!   per step once the whole chain is past the start; curling up pays less than lying straight
+//!   (the ends come in), so it is no shortcut. The reward pays motion in either direction and
+//!   every step, so the return rewards getting far early. (It depends on where the robot is,
+//!   which the joint angles do not say: the critic learns its average.)
 //! - [`CrawlerReward::Forward`]: `r_t = x̄(t) − x̄(t − 1)`, m per step, `x̄` the centre of mass;
 //!   the return is the distance travelled forward (+x, the front's side) in the episode.
 //!
@@ -60,7 +68,8 @@ pub const POSE_STRIDE: usize = 3;
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum CrawlerReward {
-    /// Summed distance of the module centres from their start. The default.
+    /// Summed distance of the module centres from the start's centre, less its start value.
+    /// The default.
     #[default]
     Paper,
     /// Forward progress of the centre of mass.
@@ -87,7 +96,7 @@ impl CrawlerReward {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct CrawlerConfig {
-    /// Default dt 1/50 s, 4 solver iterations, gravity (0, −9.81).
+    /// Default dt 1/100 s, 4 solver iterations, gravity (0, −9.81).
     pub world: WorldConfig,
     /// Number of modules. Default 6.
     pub modules: usize,
@@ -117,7 +126,7 @@ pub struct CrawlerConfig {
 impl Default for CrawlerConfig {
     fn default() -> Self {
         CrawlerConfig {
-            world: WorldConfig { dt: 1.0 / 50.0, solver_iterations: 8, gravity: [0.0, -9.81] },
+            world: WorldConfig { dt: 1.0 / 100.0, solver_iterations: 4, gravity: [0.0, -9.81] },
             modules: 6,
             module: LinkSpec { length: 1.0, width: 0.3, mass: 1.0, shape: LinkShape::Capsule, friction: 1.0 },
             joint_limit: std::f32::consts::FRAC_PI_2,
@@ -177,7 +186,8 @@ pub struct Crawler {
     world: World,
     chain: Chain,
     floor: ColliderHandle,
-    start_x: Vec<f32>,
+    /// `Σ_i |x_i(0) − x̄₀|`, the paper reward's baseline.
+    start_spread: f32,
     start_com_x: f32,
     last_com_x: f32,
     steps: usize,
@@ -209,7 +219,7 @@ impl Crawler {
             world,
             chain,
             floor,
-            start_x: Vec::new(),
+            start_spread: 0.0,
             start_com_x: 0.0,
             last_com_x: 0.0,
             steps: 0,
@@ -233,8 +243,8 @@ impl Crawler {
     }
 
     fn mark_start(&mut self) {
-        self.start_x = (0..self.chain.link_count()).map(|i| self.chain.link(&self.world, i).position.x).collect();
         self.start_com_x = self.chain.centre_of_mass(&self.world).x;
+        self.start_spread = self.spread();
         self.last_com_x = self.start_com_x;
         self.steps = 0;
         self.ended = false;
@@ -317,11 +327,14 @@ impl Crawler {
         obs
     }
 
+    /// `Σ_i |x_i − x̄₀|`.
+    fn spread(&self) -> f32 {
+        (0..self.chain.link_count()).map(|i| (self.chain.link(&self.world, i).position.x - self.start_com_x).abs()).sum()
+    }
+
     fn reward(&self, com_x: f32) -> f64 {
         match self.config.reward {
-            CrawlerReward::Paper => {
-                (0..self.chain.link_count()).map(|i| (self.chain.link(&self.world, i).position.x - self.start_x[i]).abs() as f64).sum()
-            }
+            CrawlerReward::Paper => (self.spread() - self.start_spread) as f64,
             CrawlerReward::Forward => (com_x - self.last_com_x) as f64,
         }
     }
