@@ -12,13 +12,13 @@ fn fnv(text: &str) -> u64 {
     text.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| (h ^ b as u64).wrapping_mul(0x0100_0000_01b3))
 }
 
-fn bits32(x: f32) -> String {
+pub(super) fn bits32(x: f32) -> String {
     format!("{:08x}", x.to_bits())
 }
 
 /// The run as text: each training episode's return, the learner's last losses, greedy actions
 /// on fixed observations, and a hash of the exported policy.
-fn summarize(lab: &mut DeepLab, probes: &[Vec<f32>]) -> String {
+pub(super) fn summarize(lab: &mut DeepLab, probes: &[Vec<f32>]) -> String {
     let mut out: Vec<String> = lab.history().iter().map(|e| format!("episode {} {} {:016x}", e.episode, e.steps, e.total_reward.to_bits())).collect();
     let s = lab.learner_stats();
     out.push(format!(

@@ -4,6 +4,7 @@
 //! difference between native and wasm fails one of the two runs.
 
 mod golden;
+mod crawler;
 mod learners;
 mod maze;
 mod light_snake;
