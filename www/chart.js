@@ -3,7 +3,7 @@
 // episodes draws as fast as one of a thousand.
 import uPlot from './vendor/uPlot.esm.js';
 
-const COLORS = ['#2f6fdf', '#d9534f', '#3a9b5c', '#a05fd0'];
+const COLORS = ['#2f6fdf', '#d9534f', '#3a9b5c', '#a05fd0', '#e0902b', '#3bb3c4'];
 
 export class LiveChart {
   // `sparse`: indices of series that have a value only now and then (drawn as dots joined

@@ -8,6 +8,7 @@ const views = {
   maze: () => import('./tasks/maze.view.js'),
   'light-snake': () => import('./tasks/light-snake.view.js'),
   'snake-game': () => import('./tasks/snake-game.view.js'),
+  crawler: () => import('./tasks/crawler.view.js'),
 };
 
 // A view may set `static clock` to pace its task in its own unit (all fields optional):

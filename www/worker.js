@@ -12,6 +12,7 @@ const adapters = {
   maze: () => import('./tasks/maze.worker.js'),
   'light-snake': () => import('./tasks/light-snake.worker.js'),
   'snake-game': () => import('./tasks/snake-game.worker.js'),
+  crawler: () => import('./tasks/crawler.worker.js'),
 };
 
 const ready = init();

@@ -122,3 +122,49 @@ impl Matmul {
         (&self.a, &self.b)
     }
 }
+
+/// The crawler stepped with uniformly random joint rates (a new action every step, a reset
+/// every 200), for environment steps per second.
+pub struct CrawlerRandom {
+    env: crate::env::TimeLimit<crate::env::crawler::Crawler>,
+    rng: Rng,
+    action: Vec<f32>,
+}
+
+impl CrawlerRandom {
+    pub fn new(seed: u64) -> Result<CrawlerRandom> {
+        use crate::env::Env;
+        use crate::env::crawler::{Crawler, CrawlerConfig, EPISODE_STEPS};
+        let mut env = crate::env::TimeLimit::new(Crawler::new(CrawlerConfig::default())?, EPISODE_STEPS)?;
+        env.reset(None);
+        Ok(CrawlerRandom { action: vec![0.0; env.inner.config().joints()], env, rng: Rng::seed(seed) })
+    }
+
+    /// `n` environment steps; returns the last reward.
+    pub fn run(&mut self, n: usize) -> Result<f64> {
+        use crate::env::Env;
+        let mut last = 0.0;
+        for _ in 0..n {
+            for a in &mut self.action {
+                *a = self.rng.uniform_f32(-1.0, 1.0);
+            }
+            let step = self.env.step(&self.action)?;
+            last = step.reward;
+            if step.truncated || step.terminated {
+                self.env.reset(None);
+            }
+        }
+        Ok(last)
+    }
+}
+
+/// The crawler lab with SAC's `preset`, trained past its warm-up (`learning_starts` steps), so
+/// that every further step is an environment step plus the preset's share of gradient steps.
+pub fn crawler_lab(preset: &str, seed: u64) -> Result<crate::lab::deep::DeepLab> {
+    use crate::lab::deep::{DeepLab, DeepLabConfig, DeepTask};
+    let sac = SacConfig::preset(preset)?;
+    let warm_up = sac.learning_starts + sac.batch_size;
+    let mut lab = DeepLab::new(DeepLabConfig { task: DeepTask::Crawler, sac: Some(sac), seed, ..DeepLabConfig::default() })?;
+    lab.advance(warm_up, crate::agent::Mode::Train)?;
+    Ok(lab)
+}

@@ -1,5 +1,5 @@
-//! `DeepLab` for JS: SAC on Pendulum or DQN on CartPole, trained step by step in a worker; and
-//! `LearnerBench`, the benchmark workloads of `bench/learners.mjs`.
+//! `DeepLab` for JS: SAC on Pendulum or the crawler (its extras in `wasm::crawler`), or DQN on
+//! CartPole, trained step by step in a worker; and `LearnerBench`, the benchmark workloads of `bench/learners.mjs`.
 
 use wasm_bindgen::prelude::*;
 
@@ -11,12 +11,13 @@ use crate::lab::deep::{self as lab, Algo, DeepLabConfig};
 use crate::wasm::{config_from_js, to_js};
 
 #[wasm_bindgen]
-pub struct DeepLab(lab::DeepLab);
+pub struct DeepLab(pub(crate) lab::DeepLab);
 
 #[wasm_bindgen]
 impl DeepLab {
-    /// `config` is a plain object with any of `task` (`"pendulum"` | `"cartpole"`), `algo`
-    /// (`"sac"` | `"dqn"`), `preset`, `sac`, `dqn`, `max_steps`, `seed` (see the Rust
+    /// `config` is a plain object with any of `task` (`"pendulum"` | `"cartpole"` |
+    /// `"crawler"`), `algo` (`"sac"` | `"dqn"`), `preset`, `sac`, `dqn`, `crawler`, `max_steps`,
+    /// `seed` (see the Rust
     /// `DeepLabConfig`); omitted fields take their defaults. Throws on a bad config.
     #[wasm_bindgen(constructor)]
     pub fn new(config: JsValue) -> Result<DeepLab, JsError> {

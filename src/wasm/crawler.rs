@@ -1,0 +1,88 @@
+//! The crawler's extras on the wasm `DeepLab` (built with `task: "crawler"`): its pose, distance,
+//! Fig. 4 trace and reward switch; and `CrawlerBench`, the workloads of `bench/crawler.mjs`.
+
+use wasm_bindgen::prelude::*;
+
+use crate::env::crawler::CrawlerReward;
+use crate::lab::bench::{self, CrawlerRandom};
+use crate::wasm::deep::DeepLab;
+use crate::wasm::to_js;
+
+#[wasm_bindgen]
+impl DeepLab {
+    /// The crawler's pose, flat: `[x, y, angle]` per module (m, m, rad; x along the floor, y up),
+    /// front module first. Throws on another task.
+    #[wasm_bindgen(js_name = crawlerPose)]
+    pub fn crawler_pose(&self) -> Result<Vec<f32>, JsError> {
+        Ok(self.0.crawler_pose()?)
+    }
+
+    /// Forward travel of the centre of mass in the running episode, m.
+    #[wasm_bindgen(js_name = crawlerDistance)]
+    pub fn crawler_distance(&self) -> Result<f64, JsError> {
+        Ok(self.0.crawler_distance()?)
+    }
+
+    /// The joint rates (rad/s) being executed.
+    #[wasm_bindgen(js_name = crawlerAction)]
+    pub fn crawler_action(&self) -> Result<Vec<f32>, JsError> {
+        Ok(self.0.crawler_action()?)
+    }
+
+    /// `"paper"` or `"forward"`, from the next step on.
+    #[wasm_bindgen(js_name = setCrawlerReward)]
+    pub fn set_crawler_reward(&mut self, name: &str) -> Result<(), JsError> {
+        Ok(self.0.set_crawler_reward(CrawlerReward::from_name(name)?)?)
+    }
+
+    /// The greedy policy's first `steps` steps from the start pose (the paper's Fig. 4):
+    /// `{steps, rewards, actions (steps × joints), angles (steps × joints), path ((steps + 1) ×
+    /// [x, y] of the last module), poses ((steps + 1) × modules × 3), distance, total_reward}`.
+    #[wasm_bindgen(js_name = crawlerTrace)]
+    pub fn crawler_trace(&mut self, steps: u32) -> Result<JsValue, JsError> {
+        to_js(&self.0.crawler_trace(steps as usize)?)
+    }
+
+    /// Each training episode's forward travel from index `from` on (NaN for other tasks).
+    #[wasm_bindgen(js_name = distancesSince)]
+    pub fn distances_since(&self, from: u32) -> Vec<f64> {
+        let history = self.0.history();
+        history[(from as usize).min(history.len())..].iter().map(|e| e.distance.unwrap_or(f64::NAN)).collect()
+    }
+}
+
+/// The crawler's benchmark workloads (see `snakelab::lab::bench`); JS times the calls.
+#[wasm_bindgen]
+pub struct CrawlerBench {
+    random: CrawlerRandom,
+    lab: Option<crate::lab::deep::DeepLab>,
+}
+
+#[wasm_bindgen]
+impl CrawlerBench {
+    #[wasm_bindgen(constructor)]
+    pub fn new(seed: u32) -> Result<CrawlerBench, JsError> {
+        Ok(CrawlerBench { random: CrawlerRandom::new(seed as u64)?, lab: None })
+    }
+
+    /// `n` environment steps with random joint rates; returns the last reward.
+    #[wasm_bindgen(js_name = envSteps)]
+    pub fn env_steps(&mut self, n: u32) -> Result<f64, JsError> {
+        Ok(self.random.run(n as usize)?)
+    }
+
+    /// A crawler lab with SAC's `preset`, past its warm-up.
+    #[wasm_bindgen(js_name = setupTraining)]
+    pub fn setup_training(&mut self, preset: &str) -> Result<(), JsError> {
+        self.lab = Some(bench::crawler_lab(preset, 1)?);
+        Ok(())
+    }
+
+    /// `n` training steps (environment step plus learning).
+    #[wasm_bindgen(js_name = trainSteps)]
+    pub fn train_steps(&mut self, n: u32) -> Result<(), JsError> {
+        let lab = self.lab.as_mut().ok_or_else(|| JsError::new("call setupTraining first"))?;
+        lab.advance(n as usize, crate::agent::Mode::Train)?;
+        Ok(())
+    }
+}

@@ -1,0 +1,98 @@
+// Worker side of the crawler (seed 001): wraps the wasm DeepLab built with task "crawler" and
+// shapes its state into frames. Also imported by the view for the pace constant (this module has
+// no side effects).
+//
+// One step of the page's clock is one action: STEP_SECONDS of simulated time, so 2 steps/s is
+// real time. Training stops at the chosen budget (in steps): past it, the lab only watches the
+// greedy policy, so a page left alone ends up showing the gait it learned.
+
+import { advanceWithin } from './budget.js';
+
+export const STEP_SECONDS = 0.5;
+// Fields per episode in frame.history: [episode, steps, return, distance, end_step].
+export const HISTORY_FIELDS = 5;
+// Fig. 4 shows the first 100 steps.
+export const TRACE_STEPS = 100;
+
+export function create(wasm, config) {
+  return new CrawlerTask(wasm, config);
+}
+
+class CrawlerTask {
+  constructor(wasm, { budget = 20000, ...config } = {}) {
+    this.wasm = wasm;
+    this.lab = new wasm.DeepLab({ ...config, task: 'crawler' });
+    this.budget = budget;
+    this.sentEpisodes = 0;
+    this.mode = 'train';
+  }
+
+  info() {
+    const lab = this.lab;
+    const config = lab.config();
+    return {
+      config,
+      budget: this.budget,
+      modules: config.crawler.modules,
+      joints: config.crawler.modules - 1,
+      stepSeconds: STEP_SECONDS,
+      version: this.wasm.version(),
+    };
+  }
+
+  advance(request) {
+    const greedy = request.greedy || this.lab.totalSteps() >= this.budget;
+    this.mode = greedy ? 'greedy' : 'train';
+    const run = (n) => {
+      // Never train past the budget within one request.
+      const room = greedy ? n : Math.min(n, this.budget - this.lab.totalSteps());
+      return room > 0 ? this.lab.advance(room, greedy).steps : 0;
+    };
+    // A handful of steps per chunk: one step is 50 physics steps plus a gradient step (~3 ms).
+    return advanceWithin(request, 4, run, () => this.frame());
+  }
+
+  frame() {
+    const lab = this.lab;
+    const flat = lab.historySince(this.sentEpisodes);
+    const distances = lab.distancesSince(this.sentEpisodes);
+    const history = new Float64Array(distances.length * HISTORY_FIELDS);
+    distances.forEach((d, i) => {
+      // historySince: [episode, steps, total_reward, terminated, end_step] per episode.
+      history.set([flat[i * 5], flat[i * 5 + 1], flat[i * 5 + 2], d, flat[i * 5 + 4]], i * HISTORY_FIELDS);
+    });
+    this.sentEpisodes += distances.length;
+    const [episodeSteps, episodeReturn, watching] = lab.episode();
+    return {
+      pose: lab.crawlerPose(),
+      action: lab.crawlerAction(),
+      distance: lab.crawlerDistance(),
+      episodeSteps,
+      episodeReturn,
+      watching: watching === 1,
+      totalSteps: lab.totalSteps(),
+      budget: this.budget,
+      mode: this.mode,
+      history,
+      learner: lab.stats(),
+    };
+  }
+
+  command(name, args) {
+    const lab = this.lab;
+    switch (name) {
+      case 'trace':
+        return lab.crawlerTrace(args.steps ?? TRACE_STEPS);
+      case 'setBudget':
+        this.budget = Number(args.budget);
+        return this.budget;
+      case 'exportJson':
+        return lab.exportJson();
+      case 'importJson':
+        lab.importJson(args.json);
+        return null;
+      default:
+        throw new Error(`unknown crawler command '${name}'`);
+    }
+  }
+}
