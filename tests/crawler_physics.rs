@@ -1,7 +1,7 @@
 //! The crawler's physics: with zero action the chain lies still; the motors never apply more than
-//! their 100 N·m (read from rapier's motor impulses); 100,000 random actions keep every state
-//! finite, slow, above the floor and inside the joint limits; bad configs and actions are refused
-//! with a clear error.
+//! their 100 N·m (read from rapier's motor impulses); a chain curled up does not pass through
+//! itself; 100,000 random actions keep every state finite, slow, above the floor and inside the
+//! joint limits; bad configs and actions are refused with a clear error.
 
 use snakelab::env::crawler::{Crawler, CrawlerConfig, CrawlerReward, EPISODE_STEPS, POSE_STRIDE};
 use snakelab::env::{Env, TimeLimit};
@@ -69,6 +69,47 @@ fn motor_cap_follows_the_config() {
         peak = peak.max(env.peak_torque());
     }
     assert!(peak <= 20.0 * (1.0 + 1e-5) && peak > 19.0, "peak {peak} N·m with a 20 N·m cap");
+}
+
+/// The smallest gap between the capsules of two modules that are not neighbours (negative when
+/// they overlap), sampling each capsule's core segment.
+fn closest_non_neighbours(env: &Crawler) -> f32 {
+    let (half_core, width) = ((env.config().module.length - env.config().module.width) / 2.0, env.config().module.width);
+    let core = |m: usize| -> Vec<(f32, f32)> {
+        let s = env.chain().link(env.world(), m);
+        (0..=20).map(|k| {
+            let t = half_core * (k as f32 / 10.0 - 1.0);
+            (s.position.x + t * s.angle.cos(), s.position.y + t * s.angle.sin())
+        }).collect()
+    };
+    let mut gap = f32::MAX;
+    for i in 0..6 {
+        for j in i + 2..6 {
+            for (a, b) in core(i) {
+                for (c, d) in core(j) {
+                    gap = gap.min(((a - c).powi(2) + (b - d).powi(2)).sqrt() - width);
+                }
+            }
+        }
+    }
+    gap
+}
+
+#[test]
+fn a_curled_chain_does_not_pass_through_itself() {
+    let mut env = Crawler::new(CrawlerConfig::default()).unwrap();
+    env.reset(None);
+    let mut gap = f32::MAX;
+    // All joints bending the same way at full rate curl the chain into a loop within 2 s; the
+    // ends then meet.
+    for _ in 0..12 {
+        env.step(&vec![1.0; 5]).unwrap();
+        gap = gap.min(closest_non_neighbours(&env));
+    }
+    let angles = env.joint_angles();
+    println!("curled: joint angles {angles:?}, closest gap between non-neighbours {gap} m");
+    assert!(angles.iter().filter(|a| **a > 1.0).count() >= 3, "the chain did not curl: {angles:?}");
+    assert!(gap > -0.03, "two modules overlap by {} m", -gap);
 }
 
 /// One thread's share of the random run: the largest speed, spin, floor penetration and joint

@@ -4,8 +4,9 @@
 //! Geometry and physics (SI units, x along the floor, y up):
 //! - A module is a 1 m × 0.3 m capsule (a stadium: rounded ends, so a module can roll over its
 //!   end on the floor as the paper's round modules do) of 1 kg. Joints sit at the modules' tips.
-//!   Modules do not collide with each other (the paper's chain cannot pass through itself
-//!   because its joints are twists; here the joint limit keeps neighbours apart).
+//!   Modules that are not neighbours collide with each other, as the real ones do (a curled
+//!   chain cannot pass through itself); neighbours do not (their joint disables the contact), and
+//!   the joint limit keeps them from folding onto each other.
 //! - The floor is a fixed half-plane `y < 0`. Friction: 1.0 on the floor and on the modules;
 //!   rapier combines a contact's two coefficients with its default rule, the average, so the
 //!   contact coefficient is 1.0 (the paper's lateral friction 1.0; PyBullet's rolling and
@@ -160,7 +161,7 @@ impl CrawlerConfig {
     /// What [`Chain::build`] gets: identical modules, limited joints with velocity motors.
     pub fn chain_spec(&self) -> ChainSpec {
         let motor = MotorSpec { stiffness: 0.0, damping: self.motor_gain, max_torque: Some(self.max_torque) };
-        ChainSpec::uniform(self.modules, self.module.clone(), JointSpec { limit: Some(self.joint_limit), motor: Some(motor) })
+        ChainSpec { self_collision: true, ..ChainSpec::uniform(self.modules, self.module.clone(), JointSpec { limit: Some(self.joint_limit), motor: Some(motor) }) }
     }
 
     pub fn validate(&self) -> Result<()> {

@@ -8,7 +8,7 @@
 use rapier2d::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::{Vec2, World, cos_sin, robot_groups, wrap_angle};
+use super::{Vec2, World, cos_sin, robot_groups, self_colliding_groups, wrap_angle};
 use crate::error::{Error, Result, check_range};
 
 /// The outline of one link.
@@ -149,20 +149,23 @@ pub struct ChainSpec {
     pub links: Vec<LinkSpec>,
     /// Default [`JointSpec::default`].
     pub joint: JointSpec,
+    /// Links that are not neighbours collide with each other (neighbours never do: their joint
+    /// disables their contacts). Default false (links touch obstacles only).
+    pub self_collision: bool,
 }
 
 impl Default for ChainSpec {
     fn default() -> Self {
         let mut links = vec![LinkSpec::default(); 6];
         links[0].shape = LinkShape::Wedge;
-        ChainSpec { links, joint: JointSpec::default() }
+        ChainSpec { links, joint: JointSpec::default(), self_collision: false }
     }
 }
 
 impl ChainSpec {
     /// `n` identical box links.
     pub fn uniform(n: usize, link: LinkSpec, joint: JointSpec) -> ChainSpec {
-        ChainSpec { links: vec![link; n], joint }
+        ChainSpec { links: vec![link; n], joint, self_collision: false }
     }
 
     pub fn validate(&self) -> Result<()> {
@@ -229,7 +232,7 @@ impl Chain {
             // give the body the intended mass and inertia directly.
             let collider = shape
                 .mass_properties(MassProperties::new(Vec2::ZERO, link.mass, link.inertia()))
-                .collision_groups(robot_groups())
+                .collision_groups(if spec.self_collision { self_colliding_groups() } else { robot_groups() })
                 .friction(link.friction)
                 .build();
             world.rapier.colliders.insert_with_parent(collider, handle, &mut world.rapier.bodies);

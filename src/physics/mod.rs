@@ -145,6 +145,12 @@ pub fn robot_groups() -> InteractionGroups {
     InteractionGroups::new(ROBOT_GROUP, OBSTACLE_GROUP, InteractionTestMode::And)
 }
 
+/// The collision groups of robot links that also touch each other (a chain whose far-apart
+/// links must not pass through each other).
+pub fn self_colliding_groups() -> InteractionGroups {
+    InteractionGroups::new(ROBOT_GROUP, OBSTACLE_GROUP | ROBOT_GROUP, InteractionTestMode::And)
+}
+
 /// A fixed floor: the half-plane below `y = height` (side view), an obstacle for the robots, with
 /// Coulomb coefficient `friction` (rapier averages it with the other collider's). Returns its
 /// collider.

@@ -1,0 +1,84 @@
+// The crawler lab works as a user sees it, in Debian's headless Chromium: the embed trains at
+// full speed on its own, moving the chain in the side view and filling the learning curves,
+// the Fig. 4 plots and the progress line, while the page keeps drawing (frame intervals are
+// printed); the policy saves, loads back after a reset (also by dropping the file on the lab)
+// and drives the same greedy run; a bad budget is named.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { readFileSync } from 'node:fs';
+import { openPage } from './browser.mjs';
+
+const LAB = 'snake-lab[task=crawler]';
+
+const labState = (page) => page.evaluate((sel) => {
+  const lab = document.querySelector(sel);
+  const root = lab.shadowRoot;
+  const error = root.querySelector('.error');
+  return {
+    steps: lab.view.frame?.totalSteps ?? 0,
+    episodes: lab.view.returnChart.length,
+    traced: lab.view.rewardChart.length,
+    trace: lab.view.trace ? { steps: lab.view.trace.steps, distance: lab.view.trace.distance } : null,
+    canvas: root.querySelector('canvas.side-view').toDataURL(),
+    path: root.querySelector('canvas.path').toDataURL(),
+    progress: root.querySelector('span.progress').textContent,
+    stats: root.querySelector('.stats').textContent,
+    error: error.hidden ? null : error.textContent,
+    frames: lab.frameStats(),
+    running: lab.hasAttribute('running'),
+  };
+}, LAB);
+
+test('the embed trains at full speed, draws the chain, the curves and Fig. 4, and keeps the page drawing', { timeout: 120000 }, async () => {
+  const { page, problems } = await openPage('/www/embed-crawler.html', { acceptDownloads: true });
+  await page.waitForFunction((sel) => document.querySelector(sel)?.view?.frame, LAB);
+  const first = await labState(page);
+  // Two finished episodes (400 steps) and a trace drawn since.
+  await page.waitForFunction((sel) => document.querySelector(sel).view.returnChart.length >= 2, LAB, { timeout: 60000 });
+  await page.waitForFunction((sel) => document.querySelector(sel).view.rewardChart.length === 100, LAB, { timeout: 20000 });
+  await page.waitForTimeout(500);
+  const state = await labState(page);
+  assert.equal(state.running, true, 'autoplay did not start training');
+  assert.ok(state.steps >= 400, `steps ${state.steps}`);
+  assert.notEqual(state.canvas, first.canvas, 'the side view did not redraw');
+  assert.equal(state.trace.steps, 100);
+  assert.match(state.progress, /\/ 12,000 steps · (\d[\d,]* steps\/s · .* left|measuring)/);
+  assert.match(state.stats, /SAC: [\d,]+ updates/);
+  assert.equal(state.error, null);
+  const f = state.frames;
+  console.log(`crawler frame intervals while training at full speed (ms): median ${f.median.toFixed(1)}, p95 ${f.p95.toFixed(1)}, max ${f.max.toFixed(1)} over ${f.frames} frames; ${state.steps} steps`);
+  assert.ok(f.frames > 30 && f.median < 25, `the page stalls while training: ${JSON.stringify(f)}`);
+  await page.locator(LAB).screenshot({ path: 'test-results/crawler-training.png' });
+
+  // Save, reset (a fresh policy), load the file back: the same greedy run.
+  const lab = page.locator(LAB);
+  await lab.getByRole('button', { name: 'Pause' }).click();
+  await page.evaluate((sel) => document.querySelector(sel).view.refreshTrace(), LAB);
+  await page.waitForFunction((sel) => !document.querySelector(sel).view.traceBusy, LAB);
+  const saved = (await labState(page)).trace;
+  const [download] = await Promise.all([page.waitForEvent('download'), lab.getByRole('button', { name: 'Save policy (JSON)' }).click()]);
+  const json = readFileSync(await download.path(), 'utf8');
+  assert.match(json, /"task":\s*"crawler"/);
+  await lab.getByRole('button', { name: 'Reset' }).click();
+  await page.waitForFunction((sel) => document.querySelector(sel).view.frame.totalSteps === 0, LAB);
+  await lab.locator('input[type=file]').setInputFiles({ name: 'policy.json', mimeType: 'application/json', buffer: Buffer.from(json) });
+  await page.waitForFunction(([sel, d]) => document.querySelector(sel).view.trace?.distance === d, [LAB, saved.distance], { timeout: 20000 });
+
+  // Dropping the file on the lab does the same, after another reset.
+  await lab.getByRole('button', { name: 'Reset' }).click();
+  await page.waitForFunction(([sel, d]) => document.querySelector(sel).view.trace && document.querySelector(sel).view.trace.distance !== d, [LAB, saved.distance], { timeout: 20000 });
+  await page.evaluate(([sel, text]) => {
+    const data = new DataTransfer();
+    data.items.add(new File([text], 'policy.json', { type: 'application/json' }));
+    document.querySelector(sel).shadowRoot.querySelector('.view').dispatchEvent(new DragEvent('drop', { dataTransfer: data, bubbles: true, cancelable: true }));
+  }, [LAB, json]);
+  await page.waitForFunction(([sel, d]) => document.querySelector(sel).view.trace?.distance === d, [LAB, saved.distance], { timeout: 20000 });
+
+  // A bad budget is named and the lab kept.
+  await lab.locator('input[name=budget]').fill('-5');
+  await lab.getByRole('button', { name: 'Reset' }).click();
+  await page.waitForFunction((sel) => !document.querySelector(sel).shadowRoot.querySelector('.error').hidden, LAB);
+  assert.match((await labState(page)).error, /budget.*-5/);
+  assert.deepEqual(problems, []);
+  await page.close();
+});
