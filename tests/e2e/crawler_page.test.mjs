@@ -36,7 +36,10 @@ test('the embed trains at full speed, draws the chain, the curves and Fig. 4, an
   // Two finished episodes (400 steps) and a trace drawn since.
   await page.waitForFunction((sel) => document.querySelector(sel).view.returnChart.length >= 2, LAB, { timeout: 60000 });
   await page.waitForFunction((sel) => document.querySelector(sel).view.rewardChart.length === 100, LAB, { timeout: 20000 });
-  await page.waitForTimeout(500);
+  // Frame intervals over 4 s of training at full speed, after start-up (wasm compile, first
+  // episodes) is over.
+  await page.evaluate((sel) => { document.querySelector(sel).frameTimes.length = 0; }, LAB);
+  await page.waitForTimeout(4000);
   const state = await labState(page);
   assert.equal(state.running, true, 'autoplay did not start training');
   assert.ok(state.steps >= 400, `steps ${state.steps}`);
@@ -53,9 +56,9 @@ test('the embed trains at full speed, draws the chain, the curves and Fig. 4, an
   // Save, reset (a fresh policy), load the file back: the same greedy run.
   const lab = page.locator(LAB);
   await lab.getByRole('button', { name: 'Pause' }).click();
-  await page.evaluate((sel) => document.querySelector(sel).view.refreshTrace(), LAB);
-  await page.waitForFunction((sel) => !document.querySelector(sel).view.traceBusy, LAB);
-  const saved = (await labState(page)).trace;
+  await page.waitForTimeout(300);
+  // The greedy run of the policy as saved (asked of the worker after the last training step).
+  const saved = await page.evaluate((sel) => document.querySelector(sel).view.lab.command('trace', { steps: 100 }), LAB);
   const [download] = await Promise.all([page.waitForEvent('download'), lab.getByRole('button', { name: 'Save policy (JSON)' }).click()]);
   const json = readFileSync(await download.path(), 'utf8');
   assert.match(json, /"task":\s*"crawler"/);

@@ -45,6 +45,8 @@ export class View {
     this.frame = null;
     this.episodes = 0;
     this.trace = null;
+    // Fig. 4 of the untrained policy as soon as the lab (re)starts.
+    this.needTrace = true;
     this.traceAt = 0;
     this.traceBusy = false;
     this.camera = null;
@@ -130,14 +132,13 @@ export class View {
     for (const chart of [this.returnChart, this.distanceChart, this.rewardChart, this.actionChart, this.angleChart]) chart.clear();
     this.episodes = 0;
     this.trace = null;
+    this.needTrace = true;
     this.camera = null;
     this.rate = { t: 0, steps: 0, value: 0 };
   }
 
   onInfo(info) {
-    const first = !this.info;
     this.info = info;
-    if (first) this.refreshTrace();
   }
 
   onFrame(frame) {
@@ -154,6 +155,10 @@ export class View {
       this.distanceChart.append(distances);
       this.episodes = h[h.length - HISTORY_FIELDS];
       if (performance.now() - this.traceAt > TRACE_EVERY_MS) this.refreshTrace();
+    }
+    if (this.needTrace && this.info) {
+      this.needTrace = false;
+      this.refreshTrace();
     }
     this.countRate(frame);
     this.drawSideView();
