@@ -14,6 +14,12 @@ export const HISTORY_FIELDS = 5;
 // Fig. 4 shows the first 100 steps.
 export const TRACE_STEPS = 100;
 
+function checkBudget(value) {
+  const budget = Number(value);
+  if (!Number.isFinite(budget) || budget < 0) throw new Error(`budget must be a number of steps >= 0, got '${value}'`);
+  return budget;
+}
+
 export function create(wasm, config) {
   return new CrawlerTask(wasm, config);
 }
@@ -21,8 +27,8 @@ export function create(wasm, config) {
 class CrawlerTask {
   constructor(wasm, { budget = 20000, ...config } = {}) {
     this.wasm = wasm;
+    this.budget = checkBudget(budget);
     this.lab = new wasm.DeepLab({ ...config, task: 'crawler' });
-    this.budget = budget;
     this.sentEpisodes = 0;
     this.mode = 'train';
   }
@@ -84,7 +90,7 @@ class CrawlerTask {
       case 'trace':
         return lab.crawlerTrace(args.steps ?? TRACE_STEPS);
       case 'setBudget':
-        this.budget = Number(args.budget);
+        this.budget = checkBudget(args.budget);
         return this.budget;
       case 'exportJson':
         return lab.exportJson();
