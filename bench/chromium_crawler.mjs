@@ -5,8 +5,16 @@
 // travelling at least GAIT_METRES. Prints JSON lines for bench/report.mjs (target
 // "wasm-chromium") and a summary line with the seeds' runs.
 // node bench/chromium_crawler.mjs [seeds=0,1] [budget=30000]   (after scripts/build-pkg.sh)
+import { existsSync } from 'node:fs';
 import { chromium } from 'playwright-core';
 import { startServer } from '../scripts/serve.mjs';
+
+const executablePath = process.env.CHROMIUM ?? '/usr/bin/chromium';
+if (!existsSync(executablePath)) {
+  // scripts/setup.sh browser installs it; scripts/bench.sh runs every bench/*.mjs.
+  console.error(`skipped: no Chromium at ${executablePath}`);
+  process.exit(0);
+}
 
 const GAIT_METRES = 15;
 const seeds = (process.argv[2] ?? '0,1').split(',').map(Number);
@@ -16,7 +24,7 @@ const median = (v) => [...v].sort((a, b) => a - b)[v.length >> 1];
 const server = await startServer(0);
 const base = `http://127.0.0.1:${server.address().port}`;
 const browser = await chromium.launch({
-  executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium', headless: true,
+  executablePath, headless: true,
   args: ['--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update', '--no-first-run'],
 });
 const runs = [];

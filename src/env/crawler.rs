@@ -346,7 +346,7 @@ impl Crawler {
             return Err(Error::InvalidAction(format!("the crawler takes {n} joint rates, got {}", action.len())));
         }
         let max = self.config.max_rate;
-        if let Some((i, v)) = action.iter().enumerate().find(|(_, v)| !(v.abs() <= max)) {
+        if let Some((i, v)) = action.iter().enumerate().find(|(_, v)| v.is_nan() || v.abs() > max) {
             return Err(Error::InvalidAction(format!("joint rate {i} is {v} rad/s, outside [-{max}, {max}]")));
         }
         Ok(())

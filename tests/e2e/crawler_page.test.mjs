@@ -45,7 +45,7 @@ test('the embed trains at full speed, draws the chain, the curves and Fig. 4, an
   assert.ok(state.steps >= 400, `steps ${state.steps}`);
   assert.notEqual(state.canvas, first.canvas, 'the side view did not redraw');
   assert.equal(state.trace.steps, 100);
-  assert.match(state.progress, /\/ 12,000 steps · (\d[\d,]* steps\/s · .* left|measuring)/);
+  assert.match(state.progress, /\/ 20,000 steps · (\d[\d,]* steps\/s · .* left|measuring)/);
   assert.match(state.stats, /SAC: [\d,]+ updates/);
   assert.equal(state.error, null);
   const f = state.frames;
