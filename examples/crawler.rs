@@ -12,19 +12,20 @@ use snakelab::env::crawler::{CrawlerConfig, CrawlerReward};
 use snakelab::lab::deep::{DeepLab, DeepLabConfig, DeepTask};
 
 fn main() -> snakelab::Result<()> {
+    let bad_json = |e: serde_json::Error| snakelab::Error::InvalidConfig { field: "sac-json", reason: e.to_string() };
     let args: Vec<String> = std::env::args().skip(1).collect();
     let preset = args.first().cloned().unwrap_or_else(|| "crawler".into());
     let reward = CrawlerReward::from_name(args.get(1).map_or("forward", String::as_str))?;
     let steps: u64 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(30_000);
     let seed: u64 = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(0);
-    let mut sac = serde_json::to_value(SacConfig::preset(&preset)?).map_err(|e| snakelab::Error::PolicyFile(e.to_string()))?;
+    let mut sac = serde_json::to_value(SacConfig::preset(&preset)?).map_err(bad_json)?;
     if let Some(json) = args.get(4) {
-        let patch: serde_json::Value = serde_json::from_str(json).map_err(|e| snakelab::Error::PolicyFile(e.to_string()))?;
+        let patch: serde_json::Value = serde_json::from_str(json).map_err(bad_json)?;
         if let (Some(base), Some(patch)) = (sac.as_object_mut(), patch.as_object()) {
             base.extend(patch.clone());
         }
     }
-    let sac: SacConfig = serde_json::from_value(sac).map_err(|e| snakelab::Error::PolicyFile(e.to_string()))?;
+    let sac: SacConfig = serde_json::from_value(sac).map_err(bad_json)?;
     let crawler = CrawlerConfig { reward, ..CrawlerConfig::default() };
     let config = DeepLabConfig { task: DeepTask::Crawler, sac: Some(sac), crawler, seed, ..DeepLabConfig::default() };
     let mut lab = DeepLab::new(config)?;

@@ -50,7 +50,6 @@
 //! `observe_rates`. Episodes are 200 steps through [`crate::env::TimeLimit`]; a diverging state
 //! (non-finite, or faster than `max_speed` / `max_spin`) truncates the episode and is reported.
 
-use rapier2d::prelude::ColliderHandle;
 use serde::{Deserialize, Serialize};
 
 use crate::env::{Env, Step};
@@ -186,7 +185,6 @@ pub struct Crawler {
     config: CrawlerConfig,
     world: World,
     chain: Chain,
-    floor: ColliderHandle,
     /// `Σ_i |x_i(0) − x̄₀|`, the paper reward's baseline.
     start_spread: f32,
     start_com_x: f32,
@@ -204,22 +202,15 @@ impl std::fmt::Debug for Crawler {
     }
 }
 
-struct Built {
-    world: World,
-    chain: Chain,
-    floor: ColliderHandle,
-}
-
 impl Crawler {
     pub fn new(config: CrawlerConfig) -> Result<Crawler> {
         config.validate()?;
-        let Built { world, chain, floor } = Self::build(&config)?;
+        let (world, chain) = Self::build(&config)?;
         let joints = config.joints();
         let mut crawler = Crawler {
             config,
             world,
             chain,
-            floor,
             start_spread: 0.0,
             start_com_x: 0.0,
             last_com_x: 0.0,
@@ -234,13 +225,13 @@ impl Crawler {
     }
 
     /// The chain lying straight on the floor, its centre of mass above x = 0, front towards +x.
-    fn build(config: &CrawlerConfig) -> Result<Built> {
+    fn build(config: &CrawlerConfig) -> Result<(World, Chain)> {
         let mut world = World::new(&config.world)?;
-        let floor = add_floor(&mut world, 0.0, config.ground_friction)?;
+        add_floor(&mut world, 0.0, config.ground_friction)?;
         let spec = config.chain_spec();
         let tip = spec.total_length() / 2.0;
         let chain = Chain::build(&mut world, &spec, Placement { x: tip, y: config.module.width / 2.0, heading: 0.0 })?;
-        Ok(Built { world, chain, floor })
+        Ok((world, chain))
     }
 
     fn mark_start(&mut self) {
@@ -264,10 +255,6 @@ impl Crawler {
 
     pub fn chain(&self) -> &Chain {
         &self.chain
-    }
-
-    pub fn floor(&self) -> ColliderHandle {
-        self.floor
     }
 
     /// Changes the reward from the next step on (the episode goes on).
@@ -377,8 +364,8 @@ impl Env for Crawler {
     fn reset(&mut self, _seed: Option<u64>) -> Vec<f32> {
         // The config was validated when the env was built, so building cannot fail; keep the
         // old world if it somehow does.
-        if let Ok(Built { world, chain, floor }) = Self::build(&self.config) {
-            (self.world, self.chain, self.floor) = (world, chain, floor);
+        if let Ok((world, chain)) = Self::build(&self.config) {
+            (self.world, self.chain) = (world, chain);
         }
         self.mark_start();
         self.observation()
