@@ -5,7 +5,10 @@
 // 100 steps, the path of module 6), preset and reward selectors, and save / load / resume of the
 // policy (also by dropping a file on the lab). It only draws what the worker sends.
 //
-// Pace: one clock step is one action (0.5 s of simulated time), so 2 steps/s is real time.
+// Pace: one clock step is one action (0.5 s of simulated time), so 2 steps/s is real time. The
+// worker sends the pose after each action; when a frame is exactly one step on from the last,
+// the side view glides from the old pose to the new one over the interval between frames (so
+// real time looks like motion, not jumps); bigger leaps are drawn at once.
 import { LiveChart } from '../chart.js';
 import { HISTORY_FIELDS, STEP_SECONDS, TRACE_STEPS } from './crawler.worker.js';
 import { download, el, onFileDrop } from './ui.js';
@@ -50,6 +53,8 @@ export class View {
     this.traceAt = 0;
     this.traceBusy = false;
     this.camera = null;
+    this.glide = null;
+    this.gliding = false;
     this.rate = { t: 0, steps: 0, value: 0 };
 
     const select = (name, options, onchange) => el('select', { name, onchange }, ...options.map(([label, value]) => new Option(label, value)));
@@ -133,6 +138,7 @@ export class View {
     this.episodes = 0;
     this.trace = null;
     this.needTrace = true;
+    this.glide = null;
     this.camera = null;
     this.rate = { t: 0, steps: 0, value: 0 };
   }
@@ -161,8 +167,44 @@ export class View {
       this.refreshTrace();
     }
     this.countRate(frame);
-    this.drawSideView();
+    this.startGlide(frame);
     this.updateStats();
+  }
+
+  startGlide(frame) {
+    const now = performance.now();
+    const prev = this.glide;
+    const oneStep = prev && frame.episodeSteps === prev.steps + 1 && prev.to.length === frame.pose.length;
+    this.glide = {
+      from: oneStep ? this.shownPose(now) : frame.pose,
+      to: frame.pose,
+      t0: now,
+      ms: oneStep ? Math.min(600, Math.max(16, now - prev.t0)) : 0,
+      steps: frame.episodeSteps,
+    };
+    if (!this.gliding) {
+      this.gliding = true;
+      const tick = () => {
+        const t = performance.now();
+        this.drawSideView(this.shownPose(t));
+        if (t - this.glide.t0 < this.glide.ms) requestAnimationFrame(tick);
+        else this.gliding = false;
+      };
+      tick();
+    }
+  }
+
+  // The pose on screen at time `t`: linear in centres and angles between the last two frames.
+  shownPose(t) {
+    const { from, to, t0, ms } = this.glide;
+    const u = ms > 0 ? Math.min(1, (t - t0) / ms) : 1;
+    if (u >= 1) return to;
+    return to.map((v, i) => {
+      let d = v - from[i];
+      // Angles (every third value) the short way round.
+      if (i % 3 === 2) d -= 2 * Math.PI * Math.round(d / (2 * Math.PI));
+      return from[i] + d * u;
+    });
   }
 
   countRate(frame) {
@@ -247,7 +289,7 @@ export class View {
     ctx.fillText(`${this.trace.steps} steps: ${this.trace.distance.toFixed(2)} m, return ${this.trace.total_reward.toFixed(1)}  (● start, ● end)`, pad, c.height - 6);
   }
 
-  drawSideView() {
+  drawSideView(pose) {
     const f = this.frame;
     const info = this.info;
     if (!f || !info) return;
@@ -255,7 +297,6 @@ export class View {
     const ctx = c.getContext('2d');
     const { width: W, height: H } = c;
     const { length, width } = info.config.crawler.module;
-    const pose = f.pose;
     const n = pose.length / 3;
     let com = 0;
     for (let i = 0; i < n; i++) com += pose[3 * i];
