@@ -45,6 +45,14 @@ test('pose, trace and reward switch have the documented shapes', () => {
   lab.free();
 });
 
+test('the paper preset builds the paper\'s SAC ((256, 256), gSDE) and trains', () => {
+  const lab = new DeepLab({ task: 'crawler', preset: 'paper', crawler: { reward: 'paper' }, seed: 2 });
+  assert.equal(lab.config().preset, 'paper');
+  assert.equal(lab.advance(20, false).steps, 20);
+  assert.match(lab.exportJson(), /"kind":\s*"sac-actor"[\s\S]*256/);
+  lab.free();
+});
+
 test('bad configs and crawler calls on another task throw readable errors', () => {
   assert.throws(() => new DeepLab({ task: 'crawler', crawler: { max_torque: -1 } }), /max_torque.*-1/);
   assert.throws(() => new DeepLab({ task: 'crawler', crawler: { legs: 4 } }), /unknown field `legs`/);
