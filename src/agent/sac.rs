@@ -21,6 +21,7 @@ use crate::agent::replay::{Batch, ReplayBuffer};
 use crate::agent::{Agent, Transition};
 use crate::error::{Error, Result, check_range};
 use crate::nn::dist::{Gsde, Squashed};
+use crate::nn::mlp::MlpData;
 use crate::nn::nets::ActorData;
 use crate::nn::{Actor, Adam, Critic, Exploration, Tape, loss, polyak};
 use crate::rng::Rng;
@@ -64,6 +65,9 @@ pub struct SacConfig {
     pub sde_sample_freq: usize,
     /// With gSDE, the hard-tanh bound on the mean before squashing (0 = none). Default 2.
     pub clip_mean: f64,
+    /// Factor on every reward before it is stored (the SAC paper's reward scale; the replay
+    /// holds scaled rewards). Default 1.
+    pub reward_scale: f64,
 }
 
 impl Default for SacConfig {
@@ -86,6 +90,7 @@ impl Default for SacConfig {
             log_std_init: -3.0,
             sde_sample_freq: 0,
             clip_mean: 2.0,
+            reward_scale: 1.0,
         }
     }
 }
@@ -152,7 +157,8 @@ impl SacConfig {
             check_range("target_entropy", t, -1e6, 1e6)?;
         }
         check_range("log_std_init", self.log_std_init, -20.0, 2.0)?;
-        check_range("clip_mean", self.clip_mean, 0.0, 1e6)
+        check_range("clip_mean", self.clip_mean, 0.0, 1e6)?;
+        check_range("reward_scale", self.reward_scale, 1e-6, 1e6)
     }
 }
 
@@ -168,6 +174,17 @@ pub struct SacStats {
     pub mean_q: f32,
     /// Mean `−logp` of the policy's actions, an entropy estimate.
     pub entropy: f32,
+}
+
+/// A SAC agent's networks and temperature, to start another agent from them (FEAR's individual
+/// networks begin as copies of the population's).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SacNets {
+    pub actor: ActorData,
+    pub critics: [MlpData; 2],
+    pub targets: [MlpData; 2],
+    pub log_alpha: f32,
 }
 
 /// Buffers reused by every step, so training allocates only on its first step.
@@ -348,6 +365,64 @@ impl Sac {
         self.opt_log_std = Adam::new(actor.log_std().map_or(0, <[f32]>::len), lr);
         self.actor = actor;
         Ok(())
+    }
+
+    pub fn nets(&self) -> SacNets {
+        SacNets {
+            actor: self.actor.to_data(),
+            critics: [self.critics[0].net().to_data(), self.critics[1].net().to_data()],
+            targets: [self.targets[0].net().to_data(), self.targets[1].net().to_data()],
+            log_alpha: self.log_alpha,
+        }
+    }
+
+    /// Takes over another agent's networks and temperature (same shapes); the optimisers
+    /// restart, the replay buffer and counters are kept.
+    pub fn load_nets(&mut self, nets: &SacNets) -> Result<()> {
+        self.set_actor(&nets.actor)?;
+        let mut critics = self.critics.clone();
+        let mut targets = self.targets.clone();
+        for (c, data) in critics.iter_mut().chain(targets.iter_mut()).zip(nets.critics.iter().chain(&nets.targets)) {
+            let net = crate::nn::Mlp::from_data(data)?;
+            if net.sizes() != c.net().sizes() {
+                return Err(Error::ShapeMismatch { what: "critic", expected: format!("{:?}", c.net().sizes()), got: format!("{:?}", net.sizes()) });
+            }
+            *c.net_mut() = net;
+        }
+        if !nets.log_alpha.is_finite() {
+            return Err(Error::PolicyFile(format!("log_alpha is {}, not a finite number", nets.log_alpha)));
+        }
+        self.critics = critics;
+        self.targets = targets;
+        self.log_alpha = nets.log_alpha;
+        let lr = self.config.learning_rate as f32;
+        self.opt_critics = [Adam::new(self.critics[0].net().params().len(), lr), Adam::new(self.critics[1].net().params().len(), lr)];
+        self.opt_alpha = Adam::new(1, lr);
+        Ok(())
+    }
+
+    /// Stores transitions (in [`ReplayBuffer::to_flat`]'s layout, actions in `[-1, 1]`) without
+    /// learning from them.
+    pub fn store_flat(&mut self, rows: &[f32]) -> Result<()> {
+        self.buffer.extend_flat(rows)
+    }
+
+    /// `min(Q₁, Q₂)(s, tanh(mean(s)))` for each of the rows of `obs`: what the critics expect of
+    /// the deterministic policy from those states.
+    pub fn greedy_values(&mut self, obs: &[f32]) -> Result<Vec<f32>> {
+        let o = self.obs_dim;
+        if obs.is_empty() || !obs.len().is_multiple_of(o) {
+            return Err(Error::ShapeMismatch { what: "observations", expected: format!("a positive multiple of {o} numbers"), got: obs.len().to_string() });
+        }
+        check_obs("observations", obs, obs.len())?;
+        let b = obs.len() / o;
+        let ws = &mut self.ws;
+        ws.a_pi.resize(b * self.act_dim, 0.0);
+        self.actor.deterministic(obs, b, &mut ws.tape_act, &mut ws.a_pi);
+        let [t0, t1] = &mut ws.tape_q;
+        let q0 = self.critics[0].forward(obs, &ws.a_pi, b, t0);
+        let q1 = self.critics[1].forward(obs, &ws.a_pi, b, t1);
+        Ok(q0.iter().zip(q1).map(|(&a, &b)| if a <= b { a } else { b }).collect())
     }
 
     fn scale(&self, unit: &[f32]) -> Vec<f32> {
@@ -554,7 +629,7 @@ impl Agent for Sac {
         check_reward(t.reward)?;
         let mut unit = std::mem::take(&mut self.ws.one);
         self.unscale(t.action, &mut unit);
-        let pushed = self.buffer.push(t.obs, &unit, t.reward as f32, t.next_obs, t.terminated);
+        let pushed = self.buffer.push(t.obs, &unit, (t.reward * self.config.reward_scale) as f32, t.next_obs, t.terminated);
         self.ws.one = unit;
         pushed?;
         self.steps += 1;
