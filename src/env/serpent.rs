@@ -178,10 +178,11 @@ impl SerpentConfig {
                 width: self.width,
                 mass: self.servo_mass + self.density * x as f32,
                 shape: LinkShape::Box,
+                ..LinkSpec::default()
             })
             .collect();
         let motor = (self.joint_damping > 0.0).then_some(MotorSpec { stiffness: 0.0, damping: self.joint_damping, max_torque: None });
-        ChainSpec { links, joint: JointSpec { limit: Some(self.joint_limit), motor } }
+        ChainSpec { links, joint: JointSpec { limit: Some(self.joint_limit), motor }, self_collision: false }
     }
 }
 
