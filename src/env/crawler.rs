@@ -264,12 +264,7 @@ impl Crawler {
 
     /// `[x, y, angle]` of every module, front first (see [`POSE_STRIDE`]).
     pub fn pose(&self) -> Vec<f32> {
-        (0..self.chain.link_count())
-            .flat_map(|i| {
-                let s = self.chain.link(&self.world, i);
-                [s.position.x, s.position.y, s.angle]
-            })
-            .collect()
+        self.chain.pose(&self.world)
     }
 
     pub fn joint_angles(&self) -> Vec<f32> {

@@ -261,12 +261,7 @@ impl SerpentEnv {
 
     /// `[x, y, angle]` of every segment's centre, head first (m, rad).
     pub fn pose(&self) -> Vec<f32> {
-        (0..self.chain.link_count())
-            .flat_map(|i| {
-                let s = self.chain.link(&self.world, i);
-                [s.position.x, s.position.y, s.angle]
-            })
-            .collect()
+        self.chain.pose(&self.world)
     }
 
     /// The observation of the start pose, which is the same for every design but for its last 8

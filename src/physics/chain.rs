@@ -311,6 +311,16 @@ impl Chain {
         sum / mass
     }
 
+    /// `[x, y, angle]` of every link's centre, front first (m, rad): the flat pose the pages draw.
+    pub fn pose(&self, world: &World) -> Vec<f32> {
+        (0..self.link_count())
+            .flat_map(|i| {
+                let s = self.link(world, i);
+                [s.position.x, s.position.y, s.angle]
+            })
+            .collect()
+    }
+
     /// The front link's front tip.
     pub fn tip(&self, world: &World) -> Vec2 {
         let s = self.link(world, 0);
