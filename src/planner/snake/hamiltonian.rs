@@ -136,8 +136,8 @@ impl SnakePolicy for Hamiltonian {
         if game.is_blocked(next) {
             return Ok(flood_fill_action(game));
         }
-        if let Some(food) = game.food().filter(|_| (game.len() as f64) < self.shortcut_below * game.cells() as f64) {
-            if let Some(path) = search::bfs(&Obstacles::timed(game), (head, game.heading()), food) {
+        if let Some(food) = game.food().filter(|_| (game.len() as f64) < self.shortcut_below * game.cells() as f64)
+            && let Some(path) = search::bfs(&Obstacles::timed(game), (head, game.heading()), food) {
                 let jump = path[0];
                 let (h, j, f) = (self.rel(tail, head), self.rel(tail, jump), self.rel(tail, food));
                 // A food close behind the tail would leave too few free cells ahead once eaten,
@@ -147,7 +147,6 @@ impl SnakePolicy for Hamiltonian {
                     return Ok(action_to(game, jump));
                 }
             }
-        }
         Ok(action_to(game, next))
     }
 }
