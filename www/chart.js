@@ -3,7 +3,7 @@
 // episodes draws as fast as one of a thousand.
 import uPlot from './vendor/uPlot.esm.js';
 
-const COLORS = ['#2f6fdf', '#d9534f', '#3a9b5c', '#a05fd0'];
+const COLORS = ['#2f6fdf', '#d9534f', '#3a9b5c', '#a05fd0', '#e0902b', '#3bb3c4'];
 
 // What every chart here shares: numbers (not times) on x, a legend only for several series.
 function baseOptions({ title, width, height, series, axes }) {

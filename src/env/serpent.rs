@@ -178,10 +178,11 @@ impl SerpentConfig {
                 width: self.width,
                 mass: self.servo_mass + self.density * x as f32,
                 shape: LinkShape::Box,
+                ..LinkSpec::default()
             })
             .collect();
         let motor = (self.joint_damping > 0.0).then_some(MotorSpec { stiffness: 0.0, damping: self.joint_damping, max_torque: None });
-        ChainSpec { links, joint: JointSpec { limit: Some(self.joint_limit), motor } }
+        ChainSpec { links, joint: JointSpec { limit: Some(self.joint_limit), motor }, self_collision: false }
     }
 }
 
@@ -260,12 +261,7 @@ impl SerpentEnv {
 
     /// `[x, y, angle]` of every segment's centre, head first (m, rad).
     pub fn pose(&self) -> Vec<f32> {
-        (0..self.chain.link_count())
-            .flat_map(|i| {
-                let s = self.chain.link(&self.world, i);
-                [s.position.x, s.position.y, s.angle]
-            })
-            .collect()
+        self.chain.pose(&self.world)
     }
 
     /// The observation of the start pose, which is the same for every design but for its last 8

@@ -3,6 +3,7 @@
 //! our `Error` through its `std::error::Error` impl with `?`), so a bad input throws a readable JS `Error` and never panics the instance.
 
 pub mod codesign;
+pub mod crawler;
 pub mod deep;
 pub mod light_snake;
 pub mod maze;

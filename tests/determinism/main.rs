@@ -5,6 +5,7 @@
 
 mod codesign;
 mod golden;
+mod crawler;
 mod learners;
 mod maze;
 mod light_snake;
