@@ -1,6 +1,7 @@
 //! The reduced-scale co-design experiment (seed 002's Fig. 2), natively:
-//! `cargo run --release --example codesign -- [SEEDS] [THREADS] [EPISODES] [DESIGNS]`, e.g.
-//! `-- 0,1,2 2 60 9`.
+//! `cargo run --release --example codesign -- [SEEDS] [THREADS] [EPISODES] [DESIGNS] [PROPOSERS] [TRUST_MM]`,
+//! e.g. `-- 0,1,2 2 60 9`, or `-- 0,1,2 2 60 9 fear 30` for FEAR alone with its swarm kept within
+//! ±30 mm of the best finished design (`CodesignConfig::trust_region`).
 //!
 //! For every seed it runs the browser default schedule (`CodesignConfig::default()`: 5 initial
 //! random designs, then 15, 60 episodes of 200 steps each), or with EPISODES episodes per design
@@ -35,15 +36,20 @@ fn main() -> snakelab::Result<()> {
     let threads: usize = args.get(2).and_then(|t| t.parse().ok()).unwrap_or(2);
     let episodes: usize = args.get(3).and_then(|t| t.parse().ok()).unwrap_or(60);
     let designs: usize = args.get(4).and_then(|t| t.parse().ok()).unwrap_or(15);
+    let proposers: Vec<ProposerKind> = match args.get(5) {
+        Some(list) => list.split(',').map(|p| serde_json::from_value(serde_json::Value::String(p.to_string())).map_err(|e| snakelab::Error::InvalidConfig { field: "proposers", reason: e.to_string() })).collect::<Result<_, _>>()?,
+        None => vec![ProposerKind::Fear, ProposerKind::Random, ProposerKind::Cmaes],
+    };
+    let trust_region: Option<f64> = args.get(6).and_then(|t| t.parse::<f64>().ok()).map(|mm| mm / 1000.0);
     let start = Instant::now();
     let mut fear_records: Vec<(u64, DesignRecord)> = Vec::new();
     let mut best: Vec<(ProposerKind, Vec<f64>)> = Vec::new();
     let mut diffs = Vec::new();
-    for proposer in [ProposerKind::Fear, ProposerKind::Random, ProposerKind::Cmaes] {
+    for proposer in proposers {
         let mut bests = Vec::new();
         for &seed in &seeds {
             let t = Instant::now();
-            let mut run = CodesignRun::new(CodesignConfig { seed, proposer, episodes, designs, ..CodesignConfig::default() })?;
+            let mut run = CodesignRun::new(CodesignConfig { seed, proposer, episodes, designs, trust_region, ..CodesignConfig::default() })?;
             run.run_to_end(threads)?;
             for r in run.designs() {
                 let mm: Vec<String> = r.lengths_mm.iter().map(|l| format!("{l:5.1}")).collect();

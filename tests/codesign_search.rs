@@ -1,11 +1,12 @@
 //! The design searches work: particle swarm raises the surrogate above the best of its starting
-//! designs (and finds a toy optimum), and CMA-ES converges on toy functions in the box, including
+//! designs (and finds a toy optimum; with a trust region it stays near the best finished design),
+//! and CMA-ES converges on toy functions in the box, including
 //! an ill-conditioned rotated one that needs its covariance adaptation.
 
 use snakelab::codesign::cmaes::{Cmaes, CmaesConfig};
 use snakelab::codesign::pso::{self, PsoConfig};
 use snakelab::codesign::run::{CodesignRun, run_jobs};
-use snakelab::codesign::{CodesignConfig, ProposerKind};
+use snakelab::codesign::{CodesignConfig, DesignKind, ProposerKind};
 use snakelab::env::serpent::{MAX_VARIABLE_LENGTH, SEGMENTS, SerpentConfig, check_design};
 use snakelab::rng::Rng;
 
@@ -37,6 +38,41 @@ fn pso_raises_the_surrogate_above_its_starting_designs() {
     assert!(found.best_value > found.start_best_value, "PSO did not improve on its starting designs: {found:?}");
     check_design(&found.best).expect("the proposal lies in the box");
     assert_eq!(run.surrogate(&found.best).expect("value"), found.best_value);
+}
+
+/// The optimised proposal of the second round: its largest distance (per segment) from the
+/// best design of the first round.
+fn distance_of_the_swarm_proposal_from_the_best(trust_region: Option<f64>) -> f64 {
+    let mut sac = CodesignConfig::default_sac();
+    sac.hidden = vec![16, 16];
+    sac.batch_size = 16;
+    sac.learning_starts = 10;
+    let config = CodesignConfig {
+        initial_designs: 2,
+        designs: 2,
+        episodes: 2,
+        env: SerpentConfig { episode_steps: 20, ..SerpentConfig::default() },
+        sac,
+        trust_region,
+        ..CodesignConfig::default()
+    };
+    let mut run = CodesignRun::new(config).expect("run");
+    for r in run_jobs(&run.next_jobs().expect("jobs"), 2).expect("jobs") {
+        run.submit(r).expect("submit");
+    }
+    let best = run.designs().iter().max_by(|a, b| a.max_return.total_cmp(&b.max_return)).expect("a design").design.clone();
+    let jobs = run.next_jobs().expect("jobs");
+    let proposal = jobs.iter().find(|j| j.kind == DesignKind::Optimised).expect("an optimised design");
+    proposal.design.iter().zip(&best).map(|(p, b)| (p - b).abs()).fold(0.0, f64::max)
+}
+
+#[test]
+fn trust_region_keeps_the_swarm_near_the_best_design() {
+    let whole_box = distance_of_the_swarm_proposal_from_the_best(None);
+    let near = distance_of_the_swarm_proposal_from_the_best(Some(0.02));
+    println!("largest segment change from the best design: whole box {whole_box:.4} m, trust region 0.02 m {near:.4} m");
+    assert!(near <= 0.02 + 1e-12, "the proposal left the trust region: {near}");
+    assert!(whole_box > 0.02, "without a trust region the swarm should range further (else this test shows nothing): {whole_box}");
 }
 
 #[test]

@@ -95,6 +95,10 @@ pub struct CodesignConfig {
     pub pso: PsoConfig,
     /// Default [`CmaesConfig::default`].
     pub cmaes: CmaesConfig,
+    /// FEAR's particle swarm searches only within ± this many metres of the best finished design
+    /// (per segment, clipped to the box), where the population critic has seen data; `None`
+    /// searches the whole box, as the paper does. Default `None`.
+    pub trust_region: Option<f64>,
 }
 
 impl Default for CodesignConfig {
@@ -111,6 +115,7 @@ impl Default for CodesignConfig {
             population_updates: 0.25,
             pso: PsoConfig::default(),
             cmaes: CmaesConfig::default(),
+            trust_region: None,
         }
     }
 }
@@ -154,6 +159,9 @@ impl CodesignConfig {
         self.env.validate()?;
         self.sac.validate()?;
         self.pso.validate()?;
+        if let Some(r) = self.trust_region {
+            check_range("trust_region", r, 1e-3, MAX_VARIABLE_LENGTH)?;
+        }
         self.cmaes.validate()
     }
 }

@@ -280,10 +280,7 @@ impl CodesignRun {
     /// a new generation once the last is told.
     fn cmaes_state(&mut self) -> Result<&mut CmaesState> {
         if self.cmaes.is_none() {
-            let best = self.records.iter().take(self.config.initial_designs).fold(None::<&DesignRecord>, |b, r| match b {
-                Some(b) if b.max_return >= r.max_return => Some(b),
-                _ => Some(r),
-            });
+            let best = best_design(&self.records[..self.records.len().min(self.config.initial_designs)]);
             let mean: Vec<f64> = best.map_or(vec![0.5; SEGMENTS], |r| r.design.iter().map(|x| x / MAX_VARIABLE_LENGTH).collect());
             let es = Cmaes::new(&self.config.cmaes, &mean)?;
             self.cmaes = Some(CmaesState { es, generation: 0, points: Vec::new(), ids: Vec::new(), values: Vec::new() });
@@ -307,8 +304,12 @@ impl CodesignRun {
             ProposerKind::Random => Ok(random(DesignKind::Random)),
             ProposerKind::Fear if (index - self.config.initial_designs) % 2 == 1 => Ok(random(DesignKind::Random)),
             ProposerKind::Fear => {
-                let low = [0.0; SEGMENTS];
-                let high = [MAX_VARIABLE_LENGTH; SEGMENTS];
+                let (mut low, mut high) = ([0.0; SEGMENTS], [MAX_VARIABLE_LENGTH; SEGMENTS]);
+                if let (Some(radius), Some(best)) = (self.config.trust_region, best_design(&self.records)) {
+                    for (i, &x) in best.design.iter().enumerate() {
+                        (low[i], high[i]) = ((x - radius).max(0.0), (x + radius).min(MAX_VARIABLE_LENGTH));
+                    }
+                }
                 let mut rng = rng_for(seed, index as u64, Stream::Pso);
                 let pso_config = self.config.pso.clone();
                 let found = pso::maximise(&pso_config, &low, &high, &mut rng, |points| self.surrogate_batch(points))?;
@@ -598,4 +599,12 @@ fn decode_f32(text: &str) -> Result<Vec<f32>> {
         return Err(bad());
     }
     Ok(bytes.chunks_exact(4).map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]])).collect())
+}
+
+/// The design with the largest max return (the earliest of equals).
+fn best_design(records: &[DesignRecord]) -> Option<&DesignRecord> {
+    records.iter().fold(None, |b: Option<&DesignRecord>, r| match b {
+        Some(b) if b.max_return >= r.max_return => Some(b),
+        _ => Some(r),
+    })
 }
