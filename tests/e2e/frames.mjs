@@ -1,4 +1,4 @@
-// Shared by the co-design browser test and bench/chromium-codesign.mjs (not a test file itself):
+// Shared by the co-design browser test and bench/chromium_codesign.mjs (not a test file itself):
 // the page's animation-frame intervals over a stretch of time, as a user would feel them.
 
 // Starts recording every requestAnimationFrame interval in `page`.

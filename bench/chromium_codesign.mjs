@@ -6,7 +6,7 @@
 // while the 2 workers run; and the default schedule's time on 2 workers, extrapolated from the
 // 3 measured rounds to its 10 (printed with "extrapolated": true), or measured whole with --full.
 // Prints JSON lines for bench/report.mjs with target "wasm-chromium".
-//   node bench/chromium-codesign.mjs [--full]   (after scripts/build-pkg.sh and scripts/setup.sh browser)
+//   node bench/chromium_codesign.mjs [--full]   (after scripts/build-pkg.sh and scripts/setup.sh browser)
 import { chromium } from 'playwright-core';
 import { startServer } from '../scripts/serve.mjs';
 import { frameStats, recordFrames } from '../tests/e2e/frames.mjs';
