@@ -10,8 +10,9 @@ use snakelab::codesign::{CodesignConfig, DesignKind, ProposerKind};
 use snakelab::env::serpent::{MAX_VARIABLE_LENGTH, SEGMENTS, SerpentConfig, check_design};
 use snakelab::rng::Rng;
 
-#[test]
-fn pso_raises_the_surrogate_above_its_starting_designs() {
+/// A tiny FEAR run (2 initial + 2 designs of 2 episodes of 20 steps) with its first round of
+/// experience submitted, so the population critic has learnt something.
+fn after_the_first_round(trust_region: Option<f64>) -> CodesignRun {
     let mut sac = CodesignConfig::default_sac();
     sac.hidden = vec![16, 16];
     sac.batch_size = 16;
@@ -23,13 +24,19 @@ fn pso_raises_the_surrogate_above_its_starting_designs() {
         episodes: 2,
         env: SerpentConfig { episode_steps: 20, ..SerpentConfig::default() },
         sac,
+        trust_region,
         ..CodesignConfig::default()
     };
     let mut run = CodesignRun::new(config).expect("run");
-    // One round of experience and the population's training, so the critic has learnt something.
     for r in run_jobs(&run.next_jobs().expect("jobs"), 2).expect("jobs") {
         run.submit(r).expect("submit");
     }
+    run
+}
+
+#[test]
+fn pso_raises_the_surrogate_above_its_starting_designs() {
+    let mut run = after_the_first_round(None);
     run.train(usize::MAX).expect("train");
     let (low, high) = ([0.0; SEGMENTS], [MAX_VARIABLE_LENGTH; SEGMENTS]);
     let pso_config = PsoConfig { particles: 16, iterations: 20, ..PsoConfig::default() };
@@ -43,23 +50,7 @@ fn pso_raises_the_surrogate_above_its_starting_designs() {
 /// The optimised proposal of the second round: its largest distance (per segment) from the
 /// best design of the first round.
 fn distance_of_the_swarm_proposal_from_the_best(trust_region: Option<f64>) -> f64 {
-    let mut sac = CodesignConfig::default_sac();
-    sac.hidden = vec![16, 16];
-    sac.batch_size = 16;
-    sac.learning_starts = 10;
-    let config = CodesignConfig {
-        initial_designs: 2,
-        designs: 2,
-        episodes: 2,
-        env: SerpentConfig { episode_steps: 20, ..SerpentConfig::default() },
-        sac,
-        trust_region,
-        ..CodesignConfig::default()
-    };
-    let mut run = CodesignRun::new(config).expect("run");
-    for r in run_jobs(&run.next_jobs().expect("jobs"), 2).expect("jobs") {
-        run.submit(r).expect("submit");
-    }
+    let mut run = after_the_first_round(trust_region);
     let best = run.designs().iter().max_by(|a, b| a.max_return.total_cmp(&b.max_return)).expect("a design").design.clone();
     let jobs = run.next_jobs().expect("jobs");
     let proposal = jobs.iter().find(|j| j.kind == DesignKind::Optimised).expect("an optimised design");
