@@ -22,7 +22,8 @@ fn line(bench: &str, value: f64, extra: &str) {
 
 fn main() -> snakelab::Result<()> {
     let mut env = SerpentEnv::new(SerpentConfig::default(), &[0.07; SEGMENTS])?;
-    let designs = [[0.0; SEGMENTS], [0.149; SEGMENTS], [0.03, 0.1, 0.149, 0.0, 0.07, 0.12, 0.01, 0.09]];
+    let designs =
+        [[0.0; SEGMENTS], [0.149; SEGMENTS], [0.03, 0.1, 0.149, 0.0, 0.07, 0.12, 0.01, 0.09]];
     let rebuild = (0..9)
         .map(|_| {
             let t = Instant::now();
@@ -42,7 +43,11 @@ fn main() -> snakelab::Result<()> {
     let result = DesignJob::new(&job)?.run()?;
     let secs = t.elapsed().as_secs_f64();
     let steps = result.returns.len() * config.env.episode_steps;
-    line("codesign one design job s (default schedule, lower is better)", secs, &format!(",\"env_steps\":{steps}"));
+    line(
+        "codesign one design job s (default schedule, lower is better)",
+        secs,
+        &format!(",\"env_steps\":{steps}"),
+    );
 
     let short = CodesignConfig { initial_designs: 2, designs: 4, ..config };
     let mut per_hour = [0.0; 2];
@@ -51,7 +56,11 @@ fn main() -> snakelab::Result<()> {
         let t = Instant::now();
         run.run_to_end(threads)?;
         per_hour[k] = run.designs().len() as f64 / t.elapsed().as_secs_f64() * 3600.0;
-        line(&format!("codesign designs/hour default schedule, {threads} thread(s)"), per_hour[k], "");
+        line(
+            &format!("codesign designs/hour default schedule, {threads} thread(s)"),
+            per_hour[k],
+            "",
+        );
     }
     line("codesign speed-up 2 threads / 1 thread", per_hour[1] / per_hour[0], "");
     Ok(())

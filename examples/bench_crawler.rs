@@ -25,12 +25,21 @@ fn rate(n: usize, mut run: impl FnMut(usize) -> snakelab::Result<()>) -> snakela
 fn main() -> snakelab::Result<()> {
     let mut env = CrawlerRandom::new(1)?;
     env.run(1000)?;
-    let env_rates: Vec<f64> = (0..5).map(|_| rate(2000, |n| env.run(n).map(|_| ()))).collect::<Result<_, _>>()?;
-    println!("{{\"bench\":\"crawler env steps/s\",\"target\":\"native\",\"value\":{:.0}}}", median(env_rates));
+    let env_rates: Vec<f64> =
+        (0..5).map(|_| rate(2000, |n| env.run(n).map(|_| ()))).collect::<Result<_, _>>()?;
+    println!(
+        "{{\"bench\":\"crawler env steps/s\",\"target\":\"native\",\"value\":{:.0}}}",
+        median(env_rates)
+    );
     for (preset, n) in [("crawler", 2000), ("paper", 400)] {
         let mut lab = crawler_lab(preset, 1)?;
-        let runs: Vec<f64> = (0..3).map(|_| rate(n, |k| lab.advance(k, Mode::Train).map(|_| ()))).collect::<Result<_, _>>()?;
-        println!("{{\"bench\":\"crawler SAC training steps/s ({preset})\",\"target\":\"native\",\"value\":{:.1}}}", median(runs));
+        let runs: Vec<f64> = (0..3)
+            .map(|_| rate(n, |k| lab.advance(k, Mode::Train).map(|_| ())))
+            .collect::<Result<_, _>>()?;
+        println!(
+            "{{\"bench\":\"crawler SAC training steps/s ({preset})\",\"target\":\"native\",\"value\":{:.1}}}",
+            median(runs)
+        );
     }
     Ok(())
 }

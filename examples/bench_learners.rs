@@ -48,13 +48,33 @@ fn main() -> snakelab::Result<()> {
         let mut c = vec![0.0; m * n];
         let theirs = mm.flops()
             / best_of(reps, || unsafe {
-                matrixmultiply::sgemm(m, k, n, 1.0, a.as_ptr(), k as isize, 1, b.as_ptr(), n as isize, 1, 0.0, c.as_mut_ptr(), n as isize, 1)
+                matrixmultiply::sgemm(
+                    m,
+                    k,
+                    n,
+                    1.0,
+                    a.as_ptr(),
+                    k as isize,
+                    1,
+                    b.as_ptr(),
+                    n as isize,
+                    1,
+                    0.0,
+                    c.as_mut_ptr(),
+                    n as isize,
+                    1,
+                )
             })
             / 1e9;
         let same = c.iter().zip(mm.output()).all(|(x, y)| x.to_bits() == y.to_bits());
         peak = peak.max(ours);
         line(&format!("matmul GFLOP/s {m}x{k}·{k}x{n}"), "native", ours, &kernel);
-        line(&format!("matmul GFLOP/s {m}x{k}·{k}x{n} (matrixmultiply crate, FMA)"), "native", theirs, &format!(",\"same_bits_as_ours\":{same}"));
+        line(
+            &format!("matmul GFLOP/s {m}x{k}·{k}x{n} (matrixmultiply crate, FMA)"),
+            "native",
+            theirs,
+            &format!(",\"same_bits_as_ours\":{same}"),
+        );
     }
 
     for (hidden, sb3) in [([64, 64], 107.0), ([256, 256], 40.0)] {
@@ -67,19 +87,38 @@ fn main() -> snakelab::Result<()> {
         let secs = best_of(reps, || sac.update().expect("update"));
         let gflops = flops / secs / 1e9;
         line(&format!("sac updates/s {name} batch 256"), "native", 1.0 / secs, "");
-        line(&format!("sac updates/s {name} batch 256"), "peer", sb3, ",\"peer\":\"SB3 SAC steps/s, quoted\"");
+        line(
+            &format!("sac updates/s {name} batch 256"),
+            "peer",
+            sb3,
+            ",\"peer\":\"SB3 SAC steps/s, quoted\"",
+        );
         line(
             &format!("sac {name} update GFLOP/s"),
             "native",
             gflops,
-            &format!(",\"mflop_per_update\":{:.1},\"fraction_of_matmul_peak\":{:.2}", flops / 1e6, gflops / peak),
+            &format!(
+                ",\"mflop_per_update\":{:.1},\"fraction_of_matmul_peak\":{:.2}",
+                flops / 1e6,
+                gflops / peak
+            ),
         );
         let obs = vec![0.1; 8];
         let latency = best_of(20_000, || {
             std::hint::black_box(sac.greedy_action(std::hint::black_box(&obs)).expect("act"));
         });
-        line(&format!("sac {name} batch-1 inference µs (lower is better)"), "native", latency * 1e6, "");
-        line(&format!("sac {name} batch-1 inference µs (lower is better)"), "peer", 25.0, ",\"peer\":\"PyTorch MLP batch-1, quoted\"");
+        line(
+            &format!("sac {name} batch-1 inference µs (lower is better)"),
+            "native",
+            latency * 1e6,
+            "",
+        );
+        line(
+            &format!("sac {name} batch-1 inference µs (lower is better)"),
+            "peer",
+            25.0,
+            ",\"peer\":\"PyTorch MLP batch-1, quoted\"",
+        );
     }
 
     let mut dqn = bench::dqn(4, 2, 3)?;
@@ -89,6 +128,11 @@ fn main() -> snakelab::Result<()> {
     let mut step = MlpStep::new(4)?;
     let secs = best_of(2_000, || step.step());
     line("mlp 10-64-64-1 fwd+bwd+adam/s batch 256", "native", 1.0 / secs, "");
-    line("mlp 10-64-64-1 fwd+bwd+adam/s batch 256", "peer", 1400.0, ",\"peer\":\"PyTorch, quoted\"");
+    line(
+        "mlp 10-64-64-1 fwd+bwd+adam/s batch 256",
+        "peer",
+        1400.0,
+        ",\"peer\":\"PyTorch, quoted\"",
+    );
     Ok(())
 }

@@ -20,9 +20,14 @@ fn median(mut v: Vec<f64>) -> f64 {
 /// greedily (random ties: random actions) in the approach preset, whose trials end only out of
 /// view, so resets are rare.
 fn physics_rate(arena: ArenaKind, seed: u64) -> Result<f64, snakelab::Error> {
-    let env = LightSnakeConfig { reward: RewardPreset::ApproachTheLight, arena, ..LightSnakeConfig::default() };
+    let env = LightSnakeConfig {
+        reward: RewardPreset::ApproachTheLight,
+        arena,
+        ..LightSnakeConfig::default()
+    };
     let dt = env.world.dt;
-    let mut lab = LightSnakeLab::new(LightSnakeLabConfig { env, seed, ..LightSnakeLabConfig::default() })?;
+    let mut lab =
+        LightSnakeLab::new(LightSnakeLabConfig { env, seed, ..LightSnakeLabConfig::default() })?;
     let t0 = Instant::now();
     let done = lab.advance_decisions(200, Mode::Greedy)?;
     Ok(done.simulated_seconds / dt / t0.elapsed().as_secs_f64())
@@ -30,7 +35,8 @@ fn physics_rate(arena: ArenaKind, seed: u64) -> Result<f64, snakelab::Error> {
 
 /// Seconds for the paper's 50-trial learning run, and trials per second.
 fn learning_run(seed: u64) -> Result<(f64, f64), snakelab::Error> {
-    let mut lab = LightSnakeLab::new(LightSnakeLabConfig { seed, ..LightSnakeLabConfig::default() })?;
+    let mut lab =
+        LightSnakeLab::new(LightSnakeLabConfig { seed, ..LightSnakeLabConfig::default() })?;
     let t0 = Instant::now();
     lab.train_trials(50)?;
     let secs = t0.elapsed().as_secs_f64();
@@ -40,10 +46,19 @@ fn learning_run(seed: u64) -> Result<(f64, f64), snakelab::Error> {
 fn main() -> Result<(), snakelab::Error> {
     for (arena, name) in [(ArenaKind::Empty, "empty"), (ArenaKind::Pegs, "pegs")] {
         let rates: Vec<f64> = (0..5).map(|s| physics_rate(arena, s)).collect::<Result<_, _>>()?;
-        println!("{{\"bench\":\"light-snake physics steps/s ({name})\",\"target\":\"native\",\"value\":{:.0}}}", median(rates));
+        println!(
+            "{{\"bench\":\"light-snake physics steps/s ({name})\",\"target\":\"native\",\"value\":{:.0}}}",
+            median(rates)
+        );
     }
     let runs: Vec<(f64, f64)> = (1..=3).map(learning_run).collect::<Result<_, _>>()?;
-    println!("{{\"bench\":\"light-snake 50-trial learning run, s\",\"target\":\"native\",\"value\":{:.3}}}", median(runs.iter().map(|r| r.0).collect()));
-    println!("{{\"bench\":\"light-snake learning trials/s\",\"target\":\"native\",\"value\":{:.2}}}", median(runs.iter().map(|r| r.1).collect()));
+    println!(
+        "{{\"bench\":\"light-snake 50-trial learning run, s\",\"target\":\"native\",\"value\":{:.3}}}",
+        median(runs.iter().map(|r| r.0).collect())
+    );
+    println!(
+        "{{\"bench\":\"light-snake learning trials/s\",\"target\":\"native\",\"value\":{:.2}}}",
+        median(runs.iter().map(|r| r.1).collect())
+    );
     Ok(())
 }

@@ -16,8 +16,17 @@ fn main() -> Result<(), snakelab::Error> {
     for round in 0..11 {
         for seed in 0..3 {
             let config = MazeLabConfig {
-                env: MazeConfig { encoding: Encoding::Position, moves: Moves::Absolute, ..MazeConfig::default() },
-                learning: QLearningConfig { learning_rate: 0.1, discount: 0.9, epsilon: EpsilonSchedule { start: 0.1, decay: 1.0, min: 0.0 }, initial_value: 0.0 },
+                env: MazeConfig {
+                    encoding: Encoding::Position,
+                    moves: Moves::Absolute,
+                    ..MazeConfig::default()
+                },
+                learning: QLearningConfig {
+                    learning_rate: 0.1,
+                    discount: 0.9,
+                    epsilon: EpsilonSchedule { start: 0.1, decay: 1.0, min: 0.0 },
+                    initial_value: 0.0,
+                },
                 max_steps: 10_000,
                 seed,
                 ..MazeLabConfig::default()
@@ -33,6 +42,8 @@ fn main() -> Result<(), snakelab::Error> {
     }
     rates.sort_by(f64::total_cmp);
     let median = rates[rates.len() / 2];
-    println!("{{\"bench\":\"maze q-learning updates/s\",\"target\":\"native\",\"value\":{median:.0}}}");
+    println!(
+        "{{\"bench\":\"maze q-learning updates/s\",\"target\":\"native\",\"value\":{median:.0}}}"
+    );
     Ok(())
 }

@@ -18,9 +18,21 @@ use snakelab::env::snake_arena::{Features, MapConfig};
 use snakelab::env::snake_game::SnakeConfig;
 use snakelab::lab::snake_game::{AgentKind, LearnerKind, SnakeLab, SnakeLabConfig};
 
-fn lab(side: usize, racer: &str, seed: u64, eval_every: usize) -> Result<SnakeLab, snakelab::Error> {
+fn lab(
+    side: usize,
+    racer: &str,
+    seed: u64,
+    eval_every: usize,
+) -> Result<SnakeLab, snakelab::Error> {
     let racers = vec![AgentKind::parse(racer)?];
-    SnakeLab::new(SnakeLabConfig { map: MapConfig::Board(SnakeConfig::square(side)), racers, seed, eval_every, eval_games: 100, ..SnakeLabConfig::default() })
+    SnakeLab::new(SnakeLabConfig {
+        map: MapConfig::Board(SnakeConfig::square(side)),
+        racers,
+        seed,
+        eval_every,
+        eval_games: 100,
+        ..SnakeLabConfig::default()
+    })
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -64,7 +76,14 @@ fn main() -> Result<(), snakelab::Error> {
         let mut rates = Vec::new();
         for seed in 0..3 {
             let racers = vec![AgentKind::Learner(LearnerKind::Dqn)];
-            let config = SnakeLabConfig { map: MapConfig::Board(SnakeConfig::square(8)), racers, seed, eval_every: 0, dqn_features: features, ..SnakeLabConfig::default() };
+            let config = SnakeLabConfig {
+                map: MapConfig::Board(SnakeConfig::square(8)),
+                racers,
+                seed,
+                eval_every: 0,
+                dqn_features: features,
+                ..SnakeLabConfig::default()
+            };
             let mut lab = SnakeLab::new(config)?;
             let dqn = lab.learner_mut(LearnerKind::Dqn)?;
             dqn.train(1_000)?;
@@ -79,11 +98,16 @@ fn main() -> Result<(), snakelab::Error> {
         let mut lab = lab(10, "tabular-q", seed, 100)?;
         let t0 = Instant::now();
         let q = lab.learner_mut(LearnerKind::TabularQ)?;
-        while !q.evaluations().iter().any(|e| e.length.mean >= 20.0) && q.history().total() < 20_000 {
+        while !q.evaluations().iter().any(|e| e.length.mean >= 20.0) && q.history().total() < 20_000
+        {
             q.train(10_000)?;
         }
         secs.push(t0.elapsed().as_secs_f64());
-        let reached = q.evaluations().iter().find(|e| e.length.mean >= 20.0).map_or(f64::NAN, |e| e.episode as f64);
+        let reached = q
+            .evaluations()
+            .iter()
+            .find(|e| e.length.mean >= 20.0)
+            .map_or(f64::NAN, |e| e.episode as f64);
         episodes.push(reached);
     }
     emit("snake tabular-q ms to mean length 20 (10x10)", 1000.0 * median(secs));

@@ -22,7 +22,11 @@ use snakelab::codesign::{CodesignConfig, DesignKind, ProposerKind, length_spread
 fn mean_sd(xs: &[f64]) -> (f64, f64) {
     let n = xs.len() as f64;
     let m = xs.iter().sum::<f64>() / n;
-    let var = if xs.len() > 1 { xs.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / (n - 1.0) } else { 0.0 };
+    let var = if xs.len() > 1 {
+        xs.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / (n - 1.0)
+    } else {
+        0.0
+    };
     (m, var.sqrt())
 }
 
@@ -32,15 +36,25 @@ fn mean_of(records: &[DesignRecord], kind: DesignKind) -> f64 {
 
 fn main() -> snakelab::Result<()> {
     let args: Vec<String> = std::env::args().collect();
-    let seeds: Vec<u64> = args.get(1).map_or(vec![0, 1, 2], |s| s.split(',').filter_map(|x| x.parse().ok()).collect());
+    let seeds: Vec<u64> = args
+        .get(1)
+        .map_or(vec![0, 1, 2], |s| s.split(',').filter_map(|x| x.parse().ok()).collect());
     let threads: usize = args.get(2).and_then(|t| t.parse().ok()).unwrap_or(2);
     let episodes: usize = args.get(3).and_then(|t| t.parse().ok()).unwrap_or(60);
     let designs: usize = args.get(4).and_then(|t| t.parse().ok()).unwrap_or(15);
     let proposers: Vec<ProposerKind> = match args.get(5) {
-        Some(list) => list.split(',').map(|p| serde_json::from_value(serde_json::Value::String(p.to_string())).map_err(|e| snakelab::Error::InvalidConfig { field: "proposers", reason: e.to_string() })).collect::<Result<_, _>>()?,
+        Some(list) => list
+            .split(',')
+            .map(|p| {
+                serde_json::from_value(serde_json::Value::String(p.to_string())).map_err(|e| {
+                    snakelab::Error::InvalidConfig { field: "proposers", reason: e.to_string() }
+                })
+            })
+            .collect::<Result<_, _>>()?,
         None => vec![ProposerKind::Fear, ProposerKind::Random, ProposerKind::Cmaes],
     };
-    let trust_region: Option<f64> = args.get(6).and_then(|t| t.parse::<f64>().ok()).map(|mm| mm / 1000.0);
+    let trust_region: Option<f64> =
+        args.get(6).and_then(|t| t.parse::<f64>().ok()).map(|mm| mm / 1000.0);
     let start = Instant::now();
     let mut fear_records: Vec<(u64, DesignRecord)> = Vec::new();
     let mut best: Vec<(ProposerKind, Vec<f64>)> = Vec::new();
@@ -49,24 +63,47 @@ fn main() -> snakelab::Result<()> {
         let mut bests = Vec::new();
         for &seed in &seeds {
             let t = Instant::now();
-            let mut run = CodesignRun::new(CodesignConfig { seed, proposer, episodes, designs, trust_region, ..CodesignConfig::default() })?;
+            let mut run = CodesignRun::new(CodesignConfig {
+                seed,
+                proposer,
+                episodes,
+                designs,
+                trust_region,
+                ..CodesignConfig::default()
+            })?;
             run.run_to_end(threads)?;
             for r in run.designs() {
                 let mm: Vec<String> = r.lengths_mm.iter().map(|l| format!("{l:5.1}")).collect();
                 let first = r.returns.first().copied().unwrap_or(f64::NAN);
                 let last = r.returns.last().copied().unwrap_or(f64::NAN);
-                println!("{proposer:?} seed {seed} design {:2} {:9?} [{}] total {:.3} m  max {:8.1}  first {:8.1}  last {:8.1}", r.index, r.kind, mm.join(" "), r.total_length, r.max_return, first, last);
+                println!(
+                    "{proposer:?} seed {seed} design {:2} {:9?} [{}] total {:.3} m  max {:8.1}  first {:8.1}  last {:8.1}",
+                    r.index,
+                    r.kind,
+                    mm.join(" "),
+                    r.total_length,
+                    r.max_return,
+                    first,
+                    last
+                );
             }
             let records = run.designs();
             let top = records.iter().map(|r| r.max_return).fold(f64::NEG_INFINITY, f64::max);
             bests.push(top);
             if proposer == ProposerKind::Fear {
-                let (o, r) = (mean_of(records, DesignKind::Optimised), mean_of(records, DesignKind::Random));
-                println!("FEAR seed {seed}: optimised mean max return {o:.1}, random {r:.1}, difference {:.1}", o - r);
+                let (o, r) =
+                    (mean_of(records, DesignKind::Optimised), mean_of(records, DesignKind::Random));
+                println!(
+                    "FEAR seed {seed}: optimised mean max return {o:.1}, random {r:.1}, difference {:.1}",
+                    o - r
+                );
                 diffs.push((o, r));
                 fear_records.extend(records.iter().cloned().map(|r| (seed, r)));
             }
-            println!("{proposer:?} seed {seed}: best design max return {top:.1} ({:.0} s)", t.elapsed().as_secs_f64());
+            println!(
+                "{proposer:?} seed {seed}: best design max return {top:.1} ({:.0} s)",
+                t.elapsed().as_secs_f64()
+            );
         }
         best.push((proposer, bests));
     }
@@ -76,11 +113,23 @@ fn main() -> snakelab::Result<()> {
     let (dm, ds) = mean_sd(&d);
     let (om, os) = mean_sd(&diffs.iter().map(|x| x.0).collect::<Vec<_>>());
     let (rm, rs) = mean_sd(&diffs.iter().map(|x| x.1).collect::<Vec<_>>());
-    println!("per-seed mean max return: optimised {om:.1} ± {os:.1}, random {rm:.1} ± {rs:.1}; difference {dm:.1} ± {ds:.1} (sd over seeds; per seed {d:.1?})");
-    let pooled = |kind| fear_records.iter().filter(|(_, r)| r.kind == kind).map(|(_, r)| r.max_return).collect::<Vec<_>>();
+    println!(
+        "per-seed mean max return: optimised {om:.1} ± {os:.1}, random {rm:.1} ± {rs:.1}; difference {dm:.1} ± {ds:.1} (sd over seeds; per seed {d:.1?})"
+    );
+    let pooled = |kind| {
+        fear_records
+            .iter()
+            .filter(|(_, r)| r.kind == kind)
+            .map(|(_, r)| r.max_return)
+            .collect::<Vec<_>>()
+    };
     let (po, ps) = mean_sd(&pooled(DesignKind::Optimised));
     let (pr, prs) = mean_sd(&pooled(DesignKind::Random));
-    println!("pooled designs: optimised {po:.1} ± {ps:.1} (n {}), random {pr:.1} ± {prs:.1} (n {})", pooled(DesignKind::Optimised).len(), pooled(DesignKind::Random).len());
+    println!(
+        "pooled designs: optimised {po:.1} ± {ps:.1} (n {}), random {pr:.1} ± {prs:.1} (n {})",
+        pooled(DesignKind::Optimised).len(),
+        pooled(DesignKind::Random).len()
+    );
 
     println!("\n== top-10 designs over the FEAR runs ==");
     let mut top: Vec<&(u64, DesignRecord)> = fear_records.iter().collect();
@@ -88,16 +137,29 @@ fn main() -> snakelab::Result<()> {
     top.truncate(10);
     for (seed, r) in &top {
         let mm: Vec<String> = r.lengths_mm.iter().map(|l| format!("{l:5.1}")).collect();
-        println!("seed {seed} design {:2} {:9?} [{}] total {:.3} m spread {:.4} m max {:.1}", r.index, r.kind, mm.join(" "), r.total_length, length_spread(&r.design), r.max_return);
+        println!(
+            "seed {seed} design {:2} {:9?} [{}] total {:.3} m spread {:.4} m max {:.1}",
+            r.index,
+            r.kind,
+            mm.join(" "),
+            r.total_length,
+            length_spread(&r.design),
+            r.max_return
+        );
     }
     let totals: Vec<f64> = top.iter().map(|(_, r)| r.total_length).collect();
     let spreads: Vec<f64> = top.iter().map(|(_, r)| length_spread(&r.design)).collect();
-    println!("Pearson rho(total length, within-design sd) among the top 10: {:.3} (paper: -0.977)", pearson(&totals, &spreads));
+    println!(
+        "Pearson rho(total length, within-design sd) among the top 10: {:.3} (paper: -0.977)",
+        pearson(&totals, &spreads)
+    );
     let all_t: Vec<f64> = fear_records.iter().map(|(_, r)| r.total_length).collect();
     let all_s: Vec<f64> = fear_records.iter().map(|(_, r)| length_spread(&r.design)).collect();
     println!("the same over all {} FEAR designs: {:.3}", all_t.len(), pearson(&all_t, &all_s));
 
-    println!("\n== best design per run (same budget: 5 + {designs} designs x {episodes} episodes) ==");
+    println!(
+        "\n== best design per run (same budget: 5 + {designs} designs x {episodes} episodes) =="
+    );
     for (proposer, bests) in &best {
         let (m, s) = mean_sd(bests);
         println!("{proposer:?}: {m:.1} ± {s:.1} over seeds {bests:.1?}");

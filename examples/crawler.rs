@@ -12,7 +12,10 @@ use snakelab::env::crawler::{CrawlerConfig, CrawlerReward};
 use snakelab::lab::deep::{DeepLab, DeepLabConfig, DeepTask};
 
 fn main() -> snakelab::Result<()> {
-    let bad_json = |e: serde_json::Error| snakelab::Error::InvalidConfig { field: "sac-json", reason: e.to_string() };
+    let bad_json = |e: serde_json::Error| snakelab::Error::InvalidConfig {
+        field: "sac-json",
+        reason: e.to_string(),
+    };
     let args: Vec<String> = std::env::args().skip(1).collect();
     let preset = args.first().cloned().unwrap_or_else(|| "crawler".into());
     let reward = CrawlerReward::from_name(args.get(1).map_or("forward", String::as_str))?;
@@ -27,10 +30,21 @@ fn main() -> snakelab::Result<()> {
     }
     let sac: SacConfig = serde_json::from_value(sac).map_err(bad_json)?;
     let crawler = CrawlerConfig { reward, ..CrawlerConfig::default() };
-    let config = DeepLabConfig { task: DeepTask::Crawler, sac: Some(sac), crawler, seed, ..DeepLabConfig::default() };
+    let config = DeepLabConfig {
+        task: DeepTask::Crawler,
+        sac: Some(sac),
+        crawler,
+        seed,
+        ..DeepLabConfig::default()
+    };
     let mut lab = DeepLab::new(config)?;
     let untrained = lab.crawler_trace(200)?;
-    println!("{{\"preset\":\"{preset}\",\"reward\":\"{}\",\"seed\":{seed},\"steps\":0,\"greedy_return\":{:.2},\"greedy_distance\":{:.2}}}", reward.name(), untrained.total_reward, untrained.distance);
+    println!(
+        "{{\"preset\":\"{preset}\",\"reward\":\"{}\",\"seed\":{seed},\"steps\":0,\"greedy_return\":{:.2},\"greedy_distance\":{:.2}}}",
+        reward.name(),
+        untrained.total_reward,
+        untrained.distance
+    );
     let start = Instant::now();
     let mut best = (f64::NEG_INFINITY, 0);
     while lab.total_steps() < steps {
@@ -54,7 +68,10 @@ fn main() -> snakelab::Result<()> {
     let joints = trace.actions.len() / trace.steps.max(1);
     println!("gait: joint angles (deg) over the last 8 steps");
     for row in trace.angles.chunks(joints).skip(trace.steps.saturating_sub(8)) {
-        println!("  {}", row.iter().map(|a| format!("{:7.1}", a.to_degrees())).collect::<Vec<_>>().join(" "));
+        println!(
+            "  {}",
+            row.iter().map(|a| format!("{:7.1}", a.to_degrees())).collect::<Vec<_>>().join(" ")
+        );
     }
     println!(
         "{{\"result\":\"crawler\",\"preset\":\"{preset}\",\"reward\":\"{}\",\"seed\":{seed},\"steps\":{},\"untrained_distance\":{:.2},\"final_return\":{:.2},\"final_distance\":{:.2},\"best_distance\":{:.2},\"best_at\":{},\"wall_s\":{:.1}}}",

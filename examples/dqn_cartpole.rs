@@ -14,7 +14,12 @@ fn main() -> snakelab::Result<()> {
     let preset = args.first().cloned().unwrap_or_else(|| "cartpole".into());
     let steps: u64 = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(50_000);
     let seed: u64 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(0);
-    let mut lab = DeepLab::new(DeepLabConfig { task: DeepTask::Cartpole, preset: Some(preset.clone()), seed, ..DeepLabConfig::default() })?;
+    let mut lab = DeepLab::new(DeepLabConfig {
+        task: DeepTask::Cartpole,
+        preset: Some(preset.clone()),
+        seed,
+        ..DeepLabConfig::default()
+    })?;
     let untrained = mean(&lab.evaluate(100, 1_000_000)?);
     let start = Instant::now();
     let mut first_195: Option<(u64, usize)> = None;
@@ -45,7 +50,9 @@ fn main() -> snakelab::Result<()> {
     println!(
         "{{\"result\":\"dqn_cartpole\",\"preset\":\"{preset}\",\"seed\":{seed},\"steps\":{},\"untrained_greedy_mean_100\":{untrained:.1},\"greedy_mean_100\":{greedy:.1},\"best_train_mean_100\":{best_mean100:.1},\"train_mean_100_first_reached_195\":{},\"wall_s\":{:.1}}}",
         lab.total_steps(),
-        first_195.map_or("null".into(), |(step, episode)| format!("{{\"step\":{step},\"episode\":{episode}}}")),
+        first_195.map_or("null".into(), |(step, episode)| format!(
+            "{{\"step\":{step},\"episode\":{episode}}}"
+        )),
         start.elapsed().as_secs_f64()
     );
     Ok(())

@@ -38,14 +38,22 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
             "--eps" => {
                 let v = value()?;
                 let parts: Vec<f64> = v.split(',').map(str::parse).collect::<Result<_, _>>()?;
-                let [start, decay, min] = parts[..] else { return Err("use --eps START,DECAY,MIN".into()) };
-                config.learning.epsilon = snakelab::agent::q_table::EpsilonSchedule { start, decay, min };
+                let [start, decay, min] = parts[..] else {
+                    return Err("use --eps START,DECAY,MIN".into());
+                };
+                config.learning.epsilon =
+                    snakelab::agent::q_table::EpsilonSchedule { start, decay, min };
             }
             "--printed" => config.maze = MazeChoice::PaperPrinted,
             "--generated" => {
                 let v = value()?;
                 let (rows, cols) = v.split_once('x').ok_or("use ROWSxCOLS")?;
-                config.maze = MazeChoice::Generated { rows: rows.parse()?, cols: cols.parse()?, loops: 0.1, seed: config.seed };
+                config.maze = MazeChoice::Generated {
+                    rows: rows.parse()?,
+                    cols: cols.parse()?,
+                    loops: 0.1,
+                    seed: config.seed,
+                };
             }
             "--c-header" => c_header = true,
             other => return Err(format!("unknown flag {other}").into()),

@@ -13,10 +13,17 @@ fn main() -> snakelab::Result<()> {
     let preset = args.first().cloned().unwrap_or_else(|| "pendulum".into());
     let steps: usize = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(15_000);
     let seed: u64 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(0);
-    let config = DeepLabConfig { task: DeepTask::Pendulum, preset: Some(preset.clone()), seed, ..DeepLabConfig::default() };
+    let config = DeepLabConfig {
+        task: DeepTask::Pendulum,
+        preset: Some(preset.clone()),
+        seed,
+        ..DeepLabConfig::default()
+    };
     let mut lab = DeepLab::new(config)?;
     let untrained = mean(&lab.evaluate(10, 1_000_000)?);
-    println!("{{\"preset\":\"{preset}\",\"seed\":{seed},\"steps\":0,\"eval_mean\":{untrained:.1}}}");
+    println!(
+        "{{\"preset\":\"{preset}\",\"seed\":{seed},\"steps\":0,\"eval_mean\":{untrained:.1}}}"
+    );
     let start = Instant::now();
     let mut best = f64::NEG_INFINITY;
     let mut first_pass = None;

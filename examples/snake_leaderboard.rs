@@ -21,7 +21,9 @@ use snakelab::lab::snake_leaderboard::LeaderboardConfig;
 fn arg(args: &[String], name: &str, default: usize) -> Result<usize, String> {
     match args.iter().position(|a| a == name) {
         None => Ok(default),
-        Some(i) => args.get(i + 1).and_then(|v| v.parse().ok()).ok_or(format!("{name} needs a number")),
+        Some(i) => {
+            args.get(i + 1).and_then(|v| v.parse().ok()).ok_or(format!("{name} needs a number"))
+        }
     }
 }
 
@@ -31,10 +33,22 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let episodes = arg(&args, "--episodes", 5000)?;
     let dqn_steps = arg(&args, "--dqn-steps", 100_000)?;
     let endless = args.iter().any(|a| a == "--endless");
-    let dqn_features = if args.iter().any(|a| a == "--grid") { Features::Grid } else { Features::StateFeatures };
-    let map = if endless { MapConfig::Endless(EndlessConfig::default()) } else { MapConfig::Board(SnakeConfig::square(8)) };
-    let racers: Vec<AgentKind> = AgentKind::ALL.into_iter().filter(|k| !(endless && k.name() == "hamiltonian")).collect();
-    let config = SnakeLabConfig { map: map.clone(), racers, dqn_features, eval_every: 0, ..SnakeLabConfig::default() };
+    let dqn_features =
+        if args.iter().any(|a| a == "--grid") { Features::Grid } else { Features::StateFeatures };
+    let map = if endless {
+        MapConfig::Endless(EndlessConfig::default())
+    } else {
+        MapConfig::Board(SnakeConfig::square(8))
+    };
+    let racers: Vec<AgentKind> =
+        AgentKind::ALL.into_iter().filter(|k| !(endless && k.name() == "hamiltonian")).collect();
+    let config = SnakeLabConfig {
+        map: map.clone(),
+        racers,
+        dqn_features,
+        eval_every: 0,
+        ..SnakeLabConfig::default()
+    };
     let mut lab = SnakeLab::new(config)?;
     let t0 = Instant::now();
     lab.learner_mut(LearnerKind::TabularQ)?.train_episodes(episodes)?;

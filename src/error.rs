@@ -14,7 +14,13 @@ pub enum Error {
     InvalidMaze(String),
     /// The goal cannot be reached from the start. `bridges` are wall cells whose opening alone
     /// would connect the two regions.
-    UnreachableGoal { start: Cell, goal: Cell, start_region_cells: usize, goal_region: Vec<Cell>, bridges: Vec<Cell> },
+    UnreachableGoal {
+        start: Cell,
+        goal: Cell,
+        start_region_cells: usize,
+        goal_region: Vec<Cell>,
+        bridges: Vec<Cell>,
+    },
     /// An action outside the action space.
     InvalidAction(String),
     /// An observation (entry `index`) or reward handed to a learner that is NaN or infinite.
@@ -46,25 +52,42 @@ fn cells(list: &[Cell]) -> String {
 impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Error::InvalidConfig { field, reason } => write!(f, "invalid config `{field}`: {reason}"),
+            Error::InvalidConfig { field, reason } => {
+                write!(f, "invalid config `{field}`: {reason}")
+            }
             Error::InvalidMaze(why) => write!(f, "invalid maze: {why}"),
             Error::UnreachableGoal { start, goal, start_region_cells, goal_region, bridges } => {
                 write!(
                     f,
                     "goal ({},{}) is not reachable from start ({},{}): the start's region has {} open cells, \
                      the goal's region is {{{}}}",
-                    goal.0, goal.1, start.0, start.1, start_region_cells, cells(goal_region)
+                    goal.0,
+                    goal.1,
+                    start.0,
+                    start.1,
+                    start_region_cells,
+                    cells(goal_region)
                 )?;
                 if bridges.is_empty() {
                     write!(f, "; no single wall cell joins them")
                 } else {
-                    write!(f, "; opening any one of the wall cells {} would join them", cells(bridges))
+                    write!(
+                        f,
+                        "; opening any one of the wall cells {} would join them",
+                        cells(bridges)
+                    )
                 }
             }
             Error::InvalidAction(why) => write!(f, "invalid action: {why}"),
-            Error::NotFinite { what, index: Some(i), value } => write!(f, "{what} entry {i} is {value}, not a finite number"),
-            Error::NotFinite { what, index: None, value } => write!(f, "{what} is {value}, not a finite number"),
-            Error::ShapeMismatch { what, expected, got } => write!(f, "wrong shape for {what}: expected {expected}, got {got}"),
+            Error::NotFinite { what, index: Some(i), value } => {
+                write!(f, "{what} entry {i} is {value}, not a finite number")
+            }
+            Error::NotFinite { what, index: None, value } => {
+                write!(f, "{what} is {value}, not a finite number")
+            }
+            Error::ShapeMismatch { what, expected, got } => {
+                write!(f, "wrong shape for {what}: expected {expected}, got {got}")
+            }
             Error::PolicyFile(why) => write!(f, "cannot load policy file: {why}"),
             Error::EpisodeOver => write!(f, "the episode has ended: call reset() before step()"),
             Error::InvalidDesign(why) => write!(f, "invalid design: {why}"),

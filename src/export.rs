@@ -5,9 +5,17 @@ use crate::agent::q_table::QTable;
 
 /// Renders `table` as a C header. `state_doc` explains the state numbering to the reader of the
 /// sketch; `action_labels` name the columns.
-pub fn arduino_header(table: &QTable, task: &str, state_doc: &str, action_labels: &[&str]) -> String {
+pub fn arduino_header(
+    table: &QTable,
+    task: &str,
+    state_doc: &str,
+    action_labels: &[&str],
+) -> String {
     let mut out = String::new();
-    out.push_str(&format!("/* Q-table learned by snakelab for task {task}: {} states x {} actions.\n", table.states, table.actions));
+    out.push_str(&format!(
+        "/* Q-table learned by snakelab for task {task}: {} states x {} actions.\n",
+        table.states, table.actions
+    ));
     for line in state_doc.lines() {
         out.push_str(&format!(" * {line}\n"));
     }
@@ -15,8 +23,14 @@ pub fn arduino_header(table: &QTable, task: &str, state_doc: &str, action_labels
         out.push_str(&format!(" * action {a}: {label}\n"));
     }
     out.push_str(" */\n#ifndef SNAKELAB_QTABLE_H\n#define SNAKELAB_QTABLE_H\n\n");
-    out.push_str(&format!("#define SNAKELAB_STATES {}\n#define SNAKELAB_ACTIONS {}\n\n", table.states, table.actions));
-    out.push_str(&format!("static const float Q_TABLE[{}][{}] = {{\n", table.states, table.actions));
+    out.push_str(&format!(
+        "#define SNAKELAB_STATES {}\n#define SNAKELAB_ACTIONS {}\n\n",
+        table.states, table.actions
+    ));
+    out.push_str(&format!(
+        "static const float Q_TABLE[{}][{}] = {{\n",
+        table.states, table.actions
+    ));
     for s in 0..table.states {
         let row: Vec<String> = table.row(s).iter().map(|v| c_float(*v)).collect();
         out.push_str(&format!("  {{{}}}, /* state {s} */\n", row.join(", ")));

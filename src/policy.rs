@@ -29,7 +29,14 @@ pub struct Expect<'a> {
 }
 
 pub fn to_json<T: Serialize>(task: &str, kind: &str, shape: &[usize], data: &T) -> String {
-    let file = PolicyFile { format: FORMAT.into(), version: VERSION, task: task.into(), kind: kind.into(), shape: shape.to_vec(), data };
+    let file = PolicyFile {
+        format: FORMAT.into(),
+        version: VERSION,
+        task: task.into(),
+        kind: kind.into(),
+        shape: shape.to_vec(),
+        data,
+    };
     // Serialising plain numbers and strings cannot fail.
     serde_json::to_string_pretty(&file).unwrap_or_default()
 }
@@ -44,27 +51,42 @@ pub fn from_json<T: DeserializeOwned>(json: &str, expect: &Expect<'_>) -> Result
         kind: Option<String>,
         shape: Option<Vec<usize>>,
     }
-    let header: Header = serde_json::from_str(json).map_err(|e| Error::PolicyFile(format!("not a JSON policy object ({e})")))?;
+    let header: Header = serde_json::from_str(json)
+        .map_err(|e| Error::PolicyFile(format!("not a JSON policy object ({e})")))?;
     if header.format.as_deref() != Some(FORMAT) {
         return Err(Error::PolicyFile(format!("\"format\" must be \"{FORMAT}\"")));
     }
     match header.version {
         Some(VERSION) => {}
-        Some(v) => return Err(Error::PolicyFile(format!("version {v} is not supported (this build reads version {VERSION})"))),
+        Some(v) => {
+            return Err(Error::PolicyFile(format!(
+                "version {v} is not supported (this build reads version {VERSION})"
+            )));
+        }
         None => return Err(Error::PolicyFile("\"version\" is missing".into())),
     }
     let task = header.task.unwrap_or_default();
     if task != expect.task {
-        return Err(Error::PolicyFile(format!("this file is for task '{task}', not '{}'", expect.task)));
+        return Err(Error::PolicyFile(format!(
+            "this file is for task '{task}', not '{}'",
+            expect.task
+        )));
     }
     let kind = header.kind.unwrap_or_default();
     if kind != expect.kind {
-        return Err(Error::PolicyFile(format!("this file holds a '{kind}', not a '{}'", expect.kind)));
+        return Err(Error::PolicyFile(format!(
+            "this file holds a '{kind}', not a '{}'",
+            expect.kind
+        )));
     }
     let shape = header.shape.unwrap_or_default();
     if shape != expect.shape {
-        return Err(Error::PolicyFile(format!("this file has shape {shape:?}, expected {:?}", expect.shape)));
+        return Err(Error::PolicyFile(format!(
+            "this file has shape {shape:?}, expected {:?}",
+            expect.shape
+        )));
     }
-    let file: PolicyFile<T> = serde_json::from_str(json).map_err(|e| Error::PolicyFile(format!("bad \"data\": {e}")))?;
+    let file: PolicyFile<T> =
+        serde_json::from_str(json).map_err(|e| Error::PolicyFile(format!("bad \"data\": {e}")))?;
     Ok(file.data)
 }

@@ -19,7 +19,10 @@ impl Space {
     pub fn contains_vec(&self, x: &[f32]) -> bool {
         match self {
             Space::Box { low, high } => {
-                x.len() == low.len() && x.iter().zip(low.iter().zip(high)).all(|(v, (lo, hi))| *v >= *lo && *v <= *hi)
+                x.len() == low.len()
+                    && x.iter()
+                        .zip(low.iter().zip(high))
+                        .all(|(v, (lo, hi))| *v >= *lo && *v <= *hi)
             }
             Space::Discrete { .. } => false,
         }

@@ -28,7 +28,18 @@ fn tiny(proposer: ProposerKind) -> CodesignConfig {
 }
 
 fn fingerprint(run: &CodesignRun) -> String {
-    run.designs().iter().map(|r| format!("{} {:?} {:?} {:?}\n", r.index, r.kind, r.design.iter().map(|x| x.to_bits()).collect::<Vec<_>>(), r.returns.iter().map(|x| x.to_bits()).collect::<Vec<_>>())).collect()
+    run.designs()
+        .iter()
+        .map(|r| {
+            format!(
+                "{} {:?} {:?} {:?}\n",
+                r.index,
+                r.kind,
+                r.design.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+                r.returns.iter().map(|x| x.to_bits()).collect::<Vec<_>>()
+            )
+        })
+        .collect()
 }
 
 #[test]
@@ -110,7 +121,8 @@ fn results_that_do_not_fit_the_round_are_refused() {
     let result = DesignJob::new(&jobs[0]).and_then(DesignJob::run).expect("job");
     let err = run.submit(JobResult { id: 7, ..result.clone() }).unwrap_err().to_string();
     assert!(err.contains("job 7") && err.contains("running jobs are [0, 1]"), "{err}");
-    let err = run.submit(JobResult { returns: vec![1.0], ..result.clone() }).unwrap_err().to_string();
+    let err =
+        run.submit(JobResult { returns: vec![1.0], ..result.clone() }).unwrap_err().to_string();
     assert!(err.contains("2 finite episode returns"), "{err}");
     let mut short = result.clone();
     short.transitions.pop();
@@ -129,7 +141,8 @@ fn results_that_do_not_fit_the_round_are_refused() {
 
 #[test]
 fn a_partial_sac_config_keeps_the_codesign_defaults() {
-    let config = CodesignConfig::from_json(r#"{"sac": {"hidden": [32, 32]}, "episodes": 3}"#).expect("config");
+    let config = CodesignConfig::from_json(r#"{"sac": {"hidden": [32, 32]}, "episodes": 3}"#)
+        .expect("config");
     assert_eq!(config.sac.hidden, vec![32, 32]);
     assert_eq!(config.sac.batch_size, CodesignConfig::default_sac().batch_size);
     assert_eq!(config.sac.learning_rate, CodesignConfig::default_sac().learning_rate);

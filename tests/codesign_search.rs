@@ -40,9 +40,18 @@ fn pso_raises_the_surrogate_above_its_starting_designs() {
     run.train(usize::MAX).expect("train");
     let (low, high) = ([0.0; SEGMENTS], [MAX_VARIABLE_LENGTH; SEGMENTS]);
     let pso_config = PsoConfig { particles: 16, iterations: 20, ..PsoConfig::default() };
-    let found = pso::maximise(&pso_config, &low, &high, &mut Rng::seed(5), |rows| rows.chunks(SEGMENTS).map(|d| run.surrogate(d)).collect()).expect("pso");
-    println!("surrogate: best start {:.4}, after PSO {:.4}", found.start_best_value, found.best_value);
-    assert!(found.best_value > found.start_best_value, "PSO did not improve on its starting designs: {found:?}");
+    let found = pso::maximise(&pso_config, &low, &high, &mut Rng::seed(5), |rows| {
+        rows.chunks(SEGMENTS).map(|d| run.surrogate(d)).collect()
+    })
+    .expect("pso");
+    println!(
+        "surrogate: best start {:.4}, after PSO {:.4}",
+        found.start_best_value, found.best_value
+    );
+    assert!(
+        found.best_value > found.start_best_value,
+        "PSO did not improve on its starting designs: {found:?}"
+    );
     check_design(&found.best).expect("the proposal lies in the box");
     assert_eq!(run.surrogate(&found.best).expect("value"), found.best_value);
 }
@@ -51,9 +60,16 @@ fn pso_raises_the_surrogate_above_its_starting_designs() {
 /// best design of the first round.
 fn distance_of_the_swarm_proposal_from_the_best(trust_region: Option<f64>) -> f64 {
     let mut run = after_the_first_round(trust_region);
-    let best = run.designs().iter().max_by(|a, b| a.max_return.total_cmp(&b.max_return)).expect("a design").design.clone();
+    let best = run
+        .designs()
+        .iter()
+        .max_by(|a, b| a.max_return.total_cmp(&b.max_return))
+        .expect("a design")
+        .design
+        .clone();
     let jobs = run.next_jobs().expect("jobs");
-    let proposal = jobs.iter().find(|j| j.kind == DesignKind::Optimised).expect("an optimised design");
+    let proposal =
+        jobs.iter().find(|j| j.kind == DesignKind::Optimised).expect("an optimised design");
     proposal.design.iter().zip(&best).map(|(p, b)| (p - b).abs()).fold(0.0, f64::max)
 }
 
@@ -61,22 +77,35 @@ fn distance_of_the_swarm_proposal_from_the_best(trust_region: Option<f64>) -> f6
 fn trust_region_keeps_the_swarm_near_the_best_design() {
     let whole_box = distance_of_the_swarm_proposal_from_the_best(None);
     let near = distance_of_the_swarm_proposal_from_the_best(Some(0.02));
-    println!("largest segment change from the best design: whole box {whole_box:.4} m, trust region 0.02 m {near:.4} m");
+    println!(
+        "largest segment change from the best design: whole box {whole_box:.4} m, trust region 0.02 m {near:.4} m"
+    );
     assert!(near <= 0.02 + 1e-12, "the proposal left the trust region: {near}");
-    assert!(whole_box > 0.02, "without a trust region the swarm should range further (else this test shows nothing): {whole_box}");
+    assert!(
+        whole_box > 0.02,
+        "without a trust region the swarm should range further (else this test shows nothing): {whole_box}"
+    );
 }
 
 #[test]
 fn pso_finds_a_toy_optimum() {
     let target = [0.3, 0.7, 0.1, 0.9];
-    let found = pso::maximise(&PsoConfig::default(), &[0.0; 4], &[1.0; 4], &mut Rng::seed(1), |rows| {
-        Ok(rows.chunks(4).map(|x| -x.iter().zip(&target).map(|(a, b)| (a - b) * (a - b)).sum::<f64>()).collect())
-    })
-    .expect("pso");
+    let found =
+        pso::maximise(&PsoConfig::default(), &[0.0; 4], &[1.0; 4], &mut Rng::seed(1), |rows| {
+            Ok(rows
+                .chunks(4)
+                .map(|x| -x.iter().zip(&target).map(|(a, b)| (a - b) * (a - b)).sum::<f64>())
+                .collect())
+        })
+        .expect("pso");
     for (x, t) in found.best.iter().zip(&target) {
         assert!((x - t).abs() < 1e-3, "{:?}", found.best);
     }
-    let corner = pso::maximise(&PsoConfig::default(), &[0.0; 2], &[1.0; 2], &mut Rng::seed(1), |rows| Ok(rows.chunks(2).map(|x| x[0] + x[1]).collect())).expect("pso");
+    let corner =
+        pso::maximise(&PsoConfig::default(), &[0.0; 2], &[1.0; 2], &mut Rng::seed(1), |rows| {
+            Ok(rows.chunks(2).map(|x| x[0] + x[1]).collect())
+        })
+        .expect("pso");
     assert_eq!(corner.best, vec![1.0, 1.0], "an optimum on the boundary is reached and never left");
 }
 
@@ -86,7 +115,10 @@ fn cmaes_run(n: usize, generations: usize, f: impl Fn(&[f64]) -> f64) -> (Vec<f6
     let mut rng = Rng::seed(3);
     for _ in 0..generations {
         let points = es.ask(&mut rng);
-        assert!(points.iter().flatten().all(|x| (0.0..=1.0).contains(x)), "samples stay in the box");
+        assert!(
+            points.iter().flatten().all(|x| (0.0..=1.0).contains(x)),
+            "samples stay in the box"
+        );
         let values: Vec<f64> = points.iter().map(|p| f(p)).collect();
         es.tell(&points, &values).expect("tell");
     }
@@ -106,7 +138,8 @@ fn cmaes_converges_on_a_sphere_and_a_rotated_ill_conditioned_ellipsoid() {
         let mut sum = 0.0;
         for i in (0..8).step_by(2) {
             let (u, v) = ((d[i] + d[i + 1]) / 2f64.sqrt(), (d[i] - d[i + 1]) / 2f64.sqrt());
-            sum += 10f64.powf(4.0 * i as f64 / 7.0) * u * u + 10f64.powf(4.0 * (i + 1) as f64 / 7.0) * v * v;
+            sum += 10f64.powf(4.0 * i as f64 / 7.0) * u * u
+                + 10f64.powf(4.0 * (i + 1) as f64 / 7.0) * v * v;
         }
         -sum
     };
@@ -114,5 +147,8 @@ fn cmaes_converges_on_a_sphere_and_a_rotated_ill_conditioned_ellipsoid() {
     assert!(-ellipsoid(&mean) < 1e-8, "ellipsoid: f = {} at {mean:?}", -ellipsoid(&mean));
     let bad = CmaesConfig { sigma: 0.0, ..CmaesConfig::default() };
     assert!(Cmaes::new(&bad, &[0.5; 8]).is_err(), "a zero step size is refused");
-    assert!(Cmaes::new(&CmaesConfig::default(), &[1.5; 8]).is_err(), "a mean outside the box is refused");
+    assert!(
+        Cmaes::new(&CmaesConfig::default(), &[1.5; 8]).is_err(),
+        "a mean outside the box is refused"
+    );
 }

@@ -9,9 +9,21 @@ use snakelab::error::Error;
 use snakelab::lab::deep::{DeepLab, DeepLabConfig, DeepTask};
 
 fn small(reward: CrawlerReward, seed: u64) -> DeepLab {
-    let sac = SacConfig { hidden: vec![16, 16], batch_size: 32, learning_starts: 50, ..SacConfig::crawler() };
+    let sac = SacConfig {
+        hidden: vec![16, 16],
+        batch_size: 32,
+        learning_starts: 50,
+        ..SacConfig::crawler()
+    };
     let crawler = CrawlerConfig { reward, ..CrawlerConfig::default() };
-    DeepLab::new(DeepLabConfig { task: DeepTask::Crawler, sac: Some(sac), crawler, seed, ..DeepLabConfig::default() }).unwrap()
+    DeepLab::new(DeepLabConfig {
+        task: DeepTask::Crawler,
+        sac: Some(sac),
+        crawler,
+        seed,
+        ..DeepLabConfig::default()
+    })
+    .unwrap()
 }
 
 #[test]
@@ -28,7 +40,11 @@ fn trace_has_the_fig4_layout_and_does_not_disturb_training() {
     assert!((trace.path[0] + 2.5).abs() < 1e-4, "{:?}", &trace.path[..2]);
     assert!(trace.actions.iter().all(|a| a.abs() <= 1.0));
     let sum: f64 = trace.rewards.iter().sum();
-    assert!((sum - trace.total_reward).abs() < 1e-9 && (trace.total_reward - trace.distance).abs() < 1e-3, "forward reward sums to the distance");
+    assert!(
+        (sum - trace.total_reward).abs() < 1e-9
+            && (trace.total_reward - trace.distance).abs() < 1e-3,
+        "forward reward sums to the distance"
+    );
     assert_eq!(lab.crawler_pose().unwrap(), pose, "the trace runs on its own environment");
     assert_eq!(lab.total_steps(), 120);
     // The same policy traces the same run.
@@ -64,19 +80,37 @@ fn saved_policy_loads_back_and_other_tasks_policies_are_refused() {
     fresh.import_json(&saved).unwrap();
     assert_eq!(fresh.crawler_trace(40).unwrap(), trace, "the loaded policy drives the same run");
 
-    let pendulum = DeepLab::new(DeepLabConfig { task: DeepTask::Pendulum, ..DeepLabConfig::default() }).unwrap();
+    let pendulum =
+        DeepLab::new(DeepLabConfig { task: DeepTask::Pendulum, ..DeepLabConfig::default() })
+            .unwrap();
     match fresh.import_json(&pendulum.export_json()) {
-        Err(Error::PolicyFile(why)) => assert!(why.contains("pendulum") || why.contains("crawler"), "{why}"),
+        Err(Error::PolicyFile(why)) => {
+            assert!(why.contains("pendulum") || why.contains("crawler"), "{why}")
+        }
         other => panic!("a pendulum policy loaded into the crawler: {other:?}"),
     }
 }
 
 #[test]
 fn crawler_calls_on_another_task_say_so() {
-    let mut lab = DeepLab::new(DeepLabConfig { task: DeepTask::Pendulum, ..DeepLabConfig::default() }).unwrap();
-    for err in [lab.crawler_pose().unwrap_err(), lab.crawler_trace(5).unwrap_err(), lab.set_crawler_reward(CrawlerReward::Forward).unwrap_err()] {
-        assert!(err.to_string().contains("only the crawler") && err.to_string().contains("pendulum"), "{err}");
+    let mut lab =
+        DeepLab::new(DeepLabConfig { task: DeepTask::Pendulum, ..DeepLabConfig::default() })
+            .unwrap();
+    for err in [
+        lab.crawler_pose().unwrap_err(),
+        lab.crawler_trace(5).unwrap_err(),
+        lab.set_crawler_reward(CrawlerReward::Forward).unwrap_err(),
+    ] {
+        assert!(
+            err.to_string().contains("only the crawler") && err.to_string().contains("pendulum"),
+            "{err}"
+        );
     }
-    let err = DeepLab::new(DeepLabConfig { task: DeepTask::Crawler, algo: Some(snakelab::lab::deep::Algo::Dqn), ..DeepLabConfig::default() }).unwrap_err();
+    let err = DeepLab::new(DeepLabConfig {
+        task: DeepTask::Crawler,
+        algo: Some(snakelab::lab::deep::Algo::Dqn),
+        ..DeepLabConfig::default()
+    })
+    .unwrap_err();
     assert!(err.to_string().contains("use SAC"), "{err}");
 }

@@ -31,12 +31,21 @@ fn random_return(seed: u64) -> f64 {
 #[test]
 fn sac_learns_to_crawl_forward_far_beyond_random_actions() {
     let seed = 0;
-    let mut lab = DeepLab::new(DeepLabConfig { task: DeepTask::Crawler, crawler: forward(), seed, ..DeepLabConfig::default() }).unwrap();
+    let mut lab = DeepLab::new(DeepLabConfig {
+        task: DeepTask::Crawler,
+        crawler: forward(),
+        seed,
+        ..DeepLabConfig::default()
+    })
+    .unwrap();
     let before = lab.crawler_trace(EPISODE_STEPS).unwrap().distance;
     lab.advance(8_000, Mode::Train).unwrap();
     let trace = lab.crawler_trace(EPISODE_STEPS).unwrap();
     let random: Vec<f64> = (seed..seed + 3).map(random_return).collect();
-    println!("greedy distance untrained {before:.2} m, after 8,000 steps {:.2} m (return {:.2}); random {random:?}", trace.distance, trace.total_reward);
+    println!(
+        "greedy distance untrained {before:.2} m, after 8,000 steps {:.2} m (return {:.2}); random {random:?}",
+        trace.distance, trace.total_reward
+    );
     assert!(random.iter().all(|r| r.abs() < 3.0), "random rates should not get far: {random:?}");
     assert!(trace.distance > 8.0, "SAC's greedy crawler travelled only {:.2} m", trace.distance);
     assert!(trace.total_reward > random.iter().cloned().fold(f64::MIN, f64::max) + 5.0);

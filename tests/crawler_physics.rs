@@ -28,10 +28,17 @@ fn zero_action_leaves_the_chain_lying_still() {
     let drift = pose0.iter().zip(&pose).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
     assert!(drift < 1e-3, "the chain drifted by {drift} (pose {pose:?})");
     for m in 0..6 {
-        let (vx, vy) = (env.chain().link(env.world(), m).velocity.x, env.chain().link(env.world(), m).velocity.y);
+        let (vx, vy) = (
+            env.chain().link(env.world(), m).velocity.x,
+            env.chain().link(env.world(), m).velocity.y,
+        );
         assert!(vx.abs() < 1e-3 && vy.abs() < 1e-3, "module {m} still moves at ({vx}, {vy})");
     }
-    assert!(env.distance().abs() < 1e-3 && paid.abs() < 0.2, "distance {} return {paid}", env.distance());
+    assert!(
+        env.distance().abs() < 1e-3 && paid.abs() < 0.2,
+        "distance {} return {paid}",
+        env.distance()
+    );
 }
 
 #[test]
@@ -74,13 +81,16 @@ fn motor_cap_follows_the_config() {
 /// The smallest gap between the capsules of two modules that are not neighbours (negative when
 /// they overlap), sampling each capsule's core segment.
 fn closest_non_neighbours(env: &Crawler) -> f32 {
-    let (half_core, width) = ((env.config().module.length - env.config().module.width) / 2.0, env.config().module.width);
+    let (half_core, width) =
+        ((env.config().module.length - env.config().module.width) / 2.0, env.config().module.width);
     let core = |m: usize| -> Vec<(f32, f32)> {
         let s = env.chain().link(env.world(), m);
-        (0..=20).map(|k| {
-            let t = half_core * (k as f32 / 10.0 - 1.0);
-            (s.position.x + t * s.angle.cos(), s.position.y + t * s.angle.sin())
-        }).collect()
+        (0..=20)
+            .map(|k| {
+                let t = half_core * (k as f32 / 10.0 - 1.0);
+                (s.position.x + t * s.angle.cos(), s.position.y + t * s.angle.sin())
+            })
+            .collect()
     };
     let mut gap = f32::MAX;
     for i in 0..6 {
@@ -116,7 +126,11 @@ fn a_curled_chain_does_not_pass_through_itself() {
 /// overshoot seen.
 fn random_run(seed: u64, steps: usize) -> [f32; 4] {
     let config = CrawlerConfig { max_speed: 10.0, max_spin: 20.0, ..CrawlerConfig::default() };
-    let (limit, half_width, half_core) = (config.joint_limit, config.module.width / 2.0, (config.module.length - config.module.width) / 2.0);
+    let (limit, half_width, half_core) = (
+        config.joint_limit,
+        config.module.width / 2.0,
+        (config.module.length - config.module.width) / 2.0,
+    );
     let mut env = TimeLimit::new(Crawler::new(config).unwrap(), EPISODE_STEPS).unwrap();
     let mut rng = Rng::seed(seed);
     let mut worst = [0.0f32; 4];
@@ -126,7 +140,10 @@ fn random_run(seed: u64, steps: usize) -> [f32; 4] {
         if let Some(why) = env.inner.diverged() {
             panic!("seed {seed} step {k}: diverged: {why}");
         }
-        assert!(step.obs.iter().all(|v| v.is_finite()) && step.reward.is_finite(), "seed {seed} step {k}: {step:?}");
+        assert!(
+            step.obs.iter().all(|v| v.is_finite()) && step.reward.is_finite(),
+            "seed {seed} step {k}: {step:?}"
+        );
         let world = env.inner.world();
         for m in 0..6 {
             let s = env.inner.chain().link(world, m);
@@ -149,10 +166,16 @@ fn random_run(seed: u64, steps: usize) -> [f32; 4] {
 fn hundred_thousand_random_actions_stay_finite_and_bounded() {
     // Two threads of 50,000 steps (the CI machine has two cores).
     let worst = std::thread::scope(|s| {
-        let runs: Vec<_> = [1u64, 2].into_iter().map(|seed| s.spawn(move || random_run(seed, 50_000))).collect();
-        runs.into_iter().map(|r| r.join().unwrap()).fold([0.0f32; 4], |a, b| std::array::from_fn(|i| a[i].max(b[i])))
+        let runs: Vec<_> =
+            [1u64, 2].into_iter().map(|seed| s.spawn(move || random_run(seed, 50_000))).collect();
+        runs.into_iter()
+            .map(|r| r.join().unwrap())
+            .fold([0.0f32; 4], |a, b| std::array::from_fn(|i| a[i].max(b[i])))
     });
-    println!("over 100,000 random actions: max speed {} m/s, spin {} rad/s, floor penetration {} m, joint overshoot {} rad", worst[0], worst[1], worst[2], worst[3]);
+    println!(
+        "over 100,000 random actions: max speed {} m/s, spin {} rad/s, floor penetration {} m, joint overshoot {} rad",
+        worst[0], worst[1], worst[2], worst[3]
+    );
     assert!(worst[0] < 10.0 && worst[1] < 20.0, "too fast: {worst:?}");
     // Impacts (a lifted part dropped at up to ~3 m/s) sink a module transiently; resting contacts
     // stay within the floor's 1 mm margin (see the zero-action test).
@@ -190,13 +213,21 @@ fn bad_configs_and_actions_are_refused_with_a_reason() {
     }
     let err = CrawlerConfig::from_json(r#"{"modules": 6, "wheels": 2}"#).unwrap_err();
     assert!(err.to_string().contains("wheels"), "{err}");
-    assert!(CrawlerReward::from_name("sideways").unwrap_err().to_string().contains("paper, forward"));
+    assert!(
+        CrawlerReward::from_name("sideways").unwrap_err().to_string().contains("paper, forward")
+    );
 
     let mut env = TimeLimit::new(Crawler::new(CrawlerConfig::default()).unwrap(), 3).unwrap();
     env.reset(None);
-    for (action, says) in [(vec![0.0; 4], "5 joint rates"), (vec![0.0, 0.0, 1.5, 0.0, 0.0], "joint rate 2 is 1.5"), (vec![0.0, f32::NAN, 0.0, 0.0, 0.0], "joint rate 1 is NaN")] {
+    for (action, says) in [
+        (vec![0.0; 4], "5 joint rates"),
+        (vec![0.0, 0.0, 1.5, 0.0, 0.0], "joint rate 2 is 1.5"),
+        (vec![0.0, f32::NAN, 0.0, 0.0, 0.0], "joint rate 1 is NaN"),
+    ] {
         match env.step(&action) {
-            Err(Error::InvalidAction(why)) => assert!(why.contains(says), "'{why}' should say '{says}'"),
+            Err(Error::InvalidAction(why)) => {
+                assert!(why.contains(says), "'{why}' should say '{says}'")
+            }
             other => panic!("{action:?} gave {other:?}"),
         }
     }

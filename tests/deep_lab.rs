@@ -7,13 +7,38 @@ use snakelab::agent::sac::SacConfig;
 use snakelab::lab::deep::{DeepLab, DeepLabConfig, DeepTask};
 
 fn small_sac(seed: u64, use_sde: bool) -> DeepLab {
-    let sac = SacConfig { hidden: vec![16, 16], batch_size: 32, learning_starts: 50, use_sde, ..SacConfig::default() };
-    DeepLab::new(DeepLabConfig { task: DeepTask::Pendulum, sac: Some(sac), seed, ..DeepLabConfig::default() }).unwrap()
+    let sac = SacConfig {
+        hidden: vec![16, 16],
+        batch_size: 32,
+        learning_starts: 50,
+        use_sde,
+        ..SacConfig::default()
+    };
+    DeepLab::new(DeepLabConfig {
+        task: DeepTask::Pendulum,
+        sac: Some(sac),
+        seed,
+        ..DeepLabConfig::default()
+    })
+    .unwrap()
 }
 
 fn small_dqn(seed: u64) -> DeepLab {
-    let dqn = DqnConfig { hidden: vec![16], batch_size: 32, learning_starts: 50, train_frequency: 1, total_timesteps: 2_000, ..DqnConfig::default() };
-    DeepLab::new(DeepLabConfig { task: DeepTask::Cartpole, dqn: Some(dqn), seed, ..DeepLabConfig::default() }).unwrap()
+    let dqn = DqnConfig {
+        hidden: vec![16],
+        batch_size: 32,
+        learning_starts: 50,
+        train_frequency: 1,
+        total_timesteps: 2_000,
+        ..DqnConfig::default()
+    };
+    DeepLab::new(DeepLabConfig {
+        task: DeepTask::Cartpole,
+        dqn: Some(dqn),
+        seed,
+        ..DeepLabConfig::default()
+    })
+    .unwrap()
 }
 
 #[test]
@@ -70,7 +95,11 @@ fn evaluation_does_not_change_the_training_run() {
 
 #[test]
 fn an_exported_policy_acts_the_same_after_import_into_another_lab() {
-    for (mut trained, mut fresh) in [(small_sac(4, false), small_sac(5, false)), (small_sac(4, true), small_sac(5, true)), (small_dqn(4), small_dqn(5))] {
+    for (mut trained, mut fresh) in [
+        (small_sac(4, false), small_sac(5, false)),
+        (small_sac(4, true), small_sac(5, true)),
+        (small_dqn(4), small_dqn(5)),
+    ] {
         trained.advance(400, Mode::Train).unwrap();
         let json = trained.export_json();
         assert!(json.contains("\"format\": \"snakelab-policy\""));

@@ -14,23 +14,45 @@ fn mean(xs: &[f64]) -> f64 {
 
 #[test]
 fn sac_learns_to_swing_the_pendulum_up_far_beyond_the_untrained_policy() {
-    let config = DeepLabConfig { task: DeepTask::Pendulum, sac: Some(SacConfig::browser()), seed: 0, ..DeepLabConfig::default() };
+    let config = DeepLabConfig {
+        task: DeepTask::Pendulum,
+        sac: Some(SacConfig::browser()),
+        seed: 0,
+        ..DeepLabConfig::default()
+    };
     let mut lab = DeepLab::new(config).unwrap();
     let untrained = mean(&lab.evaluate(10, 1_000).unwrap());
     lab.advance(4_000, Mode::Train).unwrap();
     let trained = mean(&lab.evaluate(10, 1_000).unwrap());
     println!("untrained {untrained:.1}, trained {trained:.1}");
-    assert!(trained > untrained + 400.0 && trained > -700.0, "untrained {untrained:.0}, after 4,000 steps {trained:.0}");
+    assert!(
+        trained > untrained + 400.0 && trained > -700.0,
+        "untrained {untrained:.0}, after 4,000 steps {trained:.0}"
+    );
 }
 
 #[test]
 fn dqn_learns_to_balance_the_cart_pole_far_beyond_the_untrained_policy() {
-    let dqn = DqnConfig { hidden: vec![64, 64], total_timesteps: 12_000, train_frequency: 64, gradient_steps: 32, ..DqnConfig::cartpole() };
-    let config = DeepLabConfig { task: DeepTask::Cartpole, dqn: Some(dqn), seed: 0, ..DeepLabConfig::default() };
+    let dqn = DqnConfig {
+        hidden: vec![64, 64],
+        total_timesteps: 12_000,
+        train_frequency: 64,
+        gradient_steps: 32,
+        ..DqnConfig::cartpole()
+    };
+    let config = DeepLabConfig {
+        task: DeepTask::Cartpole,
+        dqn: Some(dqn),
+        seed: 0,
+        ..DeepLabConfig::default()
+    };
     let mut lab = DeepLab::new(config).unwrap();
     let untrained = mean(&lab.evaluate(10, 1_000).unwrap());
     lab.advance(12_000, Mode::Train).unwrap();
     let trained = mean(&lab.evaluate(10, 1_000).unwrap());
     println!("untrained {untrained:.1}, trained {trained:.1}");
-    assert!(trained > 5.0 * untrained && trained > 100.0, "untrained {untrained:.0}, after 12,000 steps {trained:.0}");
+    assert!(
+        trained > 5.0 * untrained && trained > 100.0,
+        "untrained {untrained:.0}, after 12,000 steps {trained:.0}"
+    );
 }

@@ -1,7 +1,7 @@
 //! Every matrix-multiply kernel this machine runs gives the scalar kernel's bits, for every
 //! layout, edge tile and block split, and the products are right (against an f64 sum).
 
-use snakelab::nn::gemm::{gemm_with, Kernel, KC};
+use snakelab::nn::gemm::{KC, Kernel, gemm_with};
 use snakelab::rng::Rng;
 
 fn fill(rng: &mut Rng, n: usize) -> Vec<f32> {
@@ -14,11 +14,13 @@ fn reference(m: usize, n: usize, k: usize, a: &[f32], ta: bool, b: &[f32], tb: b
     let mut c = vec![0.0; m * n];
     for i in 0..m {
         for j in 0..n {
-            c[i * n + j] = (0..k).map(|kk| {
-                let x = if ta { a[kk * m + i] } else { a[i * k + kk] };
-                let y = if tb { b[j * k + kk] } else { b[kk * n + j] };
-                x as f64 * y as f64
-            }).sum();
+            c[i * n + j] = (0..k)
+                .map(|kk| {
+                    let x = if ta { a[kk * m + i] } else { a[i * k + kk] };
+                    let y = if tb { b[j * k + kk] } else { b[kk * n + j] };
+                    x as f64 * y as f64
+                })
+                .sum();
         }
     }
     c
@@ -50,7 +52,9 @@ fn all_kernels_give_the_scalar_kernels_bits() {
         let a = fill(&mut rng, m * k);
         let b = fill(&mut rng, k * n);
         let c0 = fill(&mut rng, m * n);
-        for (ta, tb, acc) in [(false, false, false), (true, false, true), (false, true, false), (true, true, true)] {
+        for (ta, tb, acc) in
+            [(false, false, false), (true, false, true), (false, true, false), (true, true, true)]
+        {
             let run = |kernel| {
                 let mut c = c0.clone();
                 gemm_with(kernel, m, n, k, &a, ta, &b, tb, &mut c, acc);
@@ -60,12 +64,18 @@ fn all_kernels_give_the_scalar_kernels_bits() {
             let exact = reference(m, n, k, &a, ta, &b, tb);
             for (i, (&got, &want)) in scalar.iter().zip(&exact).enumerate() {
                 let want = want + if acc { c0[i] as f64 } else { 0.0 };
-                assert!((got as f64 - want).abs() <= 1e-4 * (k as f64).sqrt() * (1.0 + want.abs()), "{m}x{n}x{k} ta={ta} tb={tb}: {got} vs {want}");
+                assert!(
+                    (got as f64 - want).abs() <= 1e-4 * (k as f64).sqrt() * (1.0 + want.abs()),
+                    "{m}x{n}x{k} ta={ta} tb={tb}: {got} vs {want}"
+                );
             }
             for &kernel in &kernels {
                 let bits: Vec<u32> = run(kernel).iter().map(|x| x.to_bits()).collect();
                 let scalar_bits: Vec<u32> = scalar.iter().map(|x| x.to_bits()).collect();
-                assert!(bits == scalar_bits, "{kernel:?} differs from the scalar kernel on {m}x{n}x{k} ta={ta} tb={tb} acc={acc}");
+                assert!(
+                    bits == scalar_bits,
+                    "{kernel:?} differs from the scalar kernel on {m}x{n}x{k} ta={ta} tb={tb} acc={acc}"
+                );
             }
         }
     }

@@ -24,7 +24,11 @@ impl Env for OneState {
         Space::Box { low: vec![0.0], high: vec![1.0] }
     }
     fn action_space(&self) -> Space {
-        if self.discrete { Space::Discrete { n: 2 } } else { Space::Box { low: vec![-1.0], high: vec![1.0] } }
+        if self.discrete {
+            Space::Discrete { n: 2 }
+        } else {
+            Space::Box { low: vec![-1.0], high: vec![1.0] }
+        }
     }
     fn reset(&mut self, _seed: Option<u64>) -> Vec<f32> {
         vec![0.5]
@@ -77,7 +81,8 @@ fn sac_q(terminal: bool) -> f32 {
 }
 
 fn dqn_q(terminal: bool) -> f32 {
-    let mut env = TimeLimit::new(OneStateDiscrete(OneState { terminal, discrete: true }), 1).unwrap();
+    let mut env =
+        TimeLimit::new(OneStateDiscrete(OneState { terminal, discrete: true }), 1).unwrap();
     let config = DqnConfig {
         hidden: vec![16],
         batch_size: 32,
@@ -113,6 +118,12 @@ fn sac_does_not_bootstrap_through_termination() {
 #[test]
 fn dqn_bootstraps_through_truncation_not_termination() {
     let (truncated, terminated) = (dqn_q(false), dqn_q(true));
-    assert!((truncated - 10.0).abs() < 1.0, "Q after truncated steps is {truncated}, expected about 10");
-    assert!((terminated - 1.0).abs() < 0.2, "Q after terminal steps is {terminated}, expected about 1");
+    assert!(
+        (truncated - 10.0).abs() < 1.0,
+        "Q after truncated steps is {truncated}, expected about 10"
+    );
+    assert!(
+        (terminated - 1.0).abs() < 0.2,
+        "Q after terminal steps is {terminated}, expected about 1"
+    );
 }

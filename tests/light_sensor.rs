@@ -15,7 +15,12 @@ fn straight_body() -> Vec<(Vec2, f32)> {
 fn read_from(from: f32, bearing_deg: f32, distance: f32) -> Option<f32> {
     let sensor = CdsArray::new(CdsConfig::default(), 6).unwrap();
     let b = bearing_deg.to_radians();
-    sensor.read(straight_body(), Vec2::new(from, 0.0) + Vec2::new(libm::cosf(b), libm::sinf(b)) * distance).x
+    sensor
+        .read(
+            straight_body(),
+            Vec2::new(from, 0.0) + Vec2::new(libm::cosf(b), libm::sinf(b)) * distance,
+        )
+        .x
 }
 
 /// Seen from the head.
@@ -48,7 +53,8 @@ fn light_on_the_right_reads_below_and_on_the_left_above() {
     // rewarded bin.
     assert_eq!(light_bin(read_from(MIDDLE, -90.0, 0.5).unwrap()), 1);
     // x falls as the light moves right.
-    let xs: Vec<f32> = [0.0, -30.0, -60.0, -90.0, -120.0].iter().map(|&b| read_at(b, 1.0).unwrap()).collect();
+    let xs: Vec<f32> =
+        [0.0, -30.0, -60.0, -90.0, -120.0].iter().map(|&b| read_at(b, 1.0).unwrap()).collect();
     assert!(xs.windows(2).all(|w| w[1] < w[0]), "{xs:?}");
 }
 
@@ -64,7 +70,20 @@ fn light_behind_or_beyond_range_is_out_of_view() {
 #[test]
 fn table_one_and_two_bins_are_the_papers() {
     assert_eq!(LIGHT_BINS, [1.19, 1.45, 2.05, 2.95, 3.55, 3.80]);
-    let cases = [(0.0, 0), (1.19, 0), (1.2, 1), (1.45, 1), (1.46, 2), (2.5, 3), (2.95, 3), (3.0, 4), (3.6, 5), (3.8, 5), (3.81, 6), (5.0, 6)];
+    let cases = [
+        (0.0, 0),
+        (1.19, 0),
+        (1.2, 1),
+        (1.45, 1),
+        (1.46, 2),
+        (2.5, 3),
+        (2.95, 3),
+        (3.0, 4),
+        (3.6, 5),
+        (3.8, 5),
+        (3.81, 6),
+        (5.0, 6),
+    ];
     for (x, bin) in cases {
         assert_eq!(light_bin(x), bin, "x = {x}");
     }

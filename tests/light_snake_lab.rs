@@ -4,7 +4,9 @@
 //! versioned JSON while files for other tasks are refused.
 
 use snakelab::agent::Mode;
-use snakelab::env::light_snake::{ArenaKind, GRAPH_NODES, POSE_HEADER, POSE_LINK_STRIDE, POSE_PEG_STRIDE, RewardPreset};
+use snakelab::env::light_snake::{
+    ArenaKind, GRAPH_NODES, POSE_HEADER, POSE_LINK_STRIDE, POSE_PEG_STRIDE, RewardPreset,
+};
 use snakelab::lab::light_snake::{LightSnakeLab, LightSnakeLabConfig};
 use snakelab::lab::maze::{MazeLab, MazeLabConfig};
 
@@ -32,7 +34,11 @@ fn advancing_by_time_plays_back_poses_and_decides_every_two_and_a_half_seconds()
         decisions += lab.advance_time(1.0 / 60.0, Mode::Train).unwrap().decisions;
         let pose = lab.pose();
         check_layout(&pose);
-        assert!(pose[2] >= last_time || pose[2] < 0.1, "time went back: {} after {last_time}", pose[2]);
+        assert!(
+            pose[2] >= last_time || pose[2] < 0.1,
+            "time went back: {} after {last_time}",
+            pose[2]
+        );
         last_time = pose[2];
     }
     assert!((2..=3).contains(&decisions), "{decisions} decisions in 5 s");
@@ -62,7 +68,9 @@ fn peg_arena_transfer_keeps_the_table_and_fills_its_own_graph() {
     assert_eq!(g.transitions.iter().sum::<u64>(), 30);
     let d = lab.graph_distance();
     assert!((0.0..=1.0).contains(&d));
-    assert!(lab.history().iter().filter(|t| t.arena == ArenaKind::Pegs).all(|t| t.mode == "greedy"));
+    assert!(
+        lab.history().iter().filter(|t| t.arena == ArenaKind::Pegs).all(|t| t.mode == "greedy")
+    );
 }
 
 #[test]
@@ -100,5 +108,9 @@ fn same_seed_same_trials() {
     let (mut a, mut b) = (lab(8), lab(8));
     assert_eq!(a.train_trials(3).unwrap(), b.train_trials(3).unwrap());
     assert_eq!(a.pose(), b.pose());
-    assert!(LightSnakeLabConfig::from_json(r#"{"trial_seconds": 0}"#).and_then(|c| LightSnakeLab::new(c).map(|_| ())).is_err());
+    assert!(
+        LightSnakeLabConfig::from_json(r#"{"trial_seconds": 0}"#)
+            .and_then(|c| LightSnakeLab::new(c).map(|_| ()))
+            .is_err()
+    );
 }

@@ -2,9 +2,11 @@
 //! than 1 m/s, ten times the wheel speed, none spinning faster than 30 rad/s), and a diverging state truncates the trial
 //! with its reason instead of crashing.
 
-use snakelab::agent::{Mode, run_episode};
 use snakelab::agent::q_table::QLearning;
-use snakelab::env::light_snake::{ACTIONS, ArenaKind, LightSnakeConfig, LightSnakeEnv, RewardPreset, STATES, TrialEnd};
+use snakelab::agent::{Mode, run_episode};
+use snakelab::env::light_snake::{
+    ACTIONS, ArenaKind, LightSnakeConfig, LightSnakeEnv, RewardPreset, STATES, TrialEnd,
+};
 use snakelab::env::{Env, TimeLimit};
 use snakelab::error::Error;
 use snakelab::lab::light_snake::paper_learning;
@@ -12,7 +14,13 @@ use snakelab::lab::light_snake::paper_learning;
 #[test]
 fn hundred_thousand_random_steps_stay_finite_and_bounded() {
     // Divergence limits far below the defaults turn "bounded speeds" into a trial end we check.
-    let config = LightSnakeConfig { arena: ArenaKind::Pegs, reward: RewardPreset::ApproachTheLight, max_speed: 1.0, max_spin: 30.0, ..LightSnakeConfig::default() };
+    let config = LightSnakeConfig {
+        arena: ArenaKind::Pegs,
+        reward: RewardPreset::ApproachTheLight,
+        max_speed: 1.0,
+        max_spin: 30.0,
+        ..LightSnakeConfig::default()
+    };
     let per_decision = config.steps_per_decision() as u64;
     let mut env = TimeLimit::new(LightSnakeEnv::new(config, 11).unwrap(), 20).unwrap();
     // An untrained table breaks its all-zero ties at random: random actions.
@@ -41,7 +49,9 @@ fn diverging_state_truncates_the_trial_with_a_reason() {
         let step = env.step(&1).unwrap();
         assert!(step.truncated && !step.terminated, "{step:?}");
         match env.trial_end() {
-            Some(TrialEnd::Diverged(why)) => assert!(why.contains(word), "reason '{why}' should mention {word}"),
+            Some(TrialEnd::Diverged(why)) => {
+                assert!(why.contains(word), "reason '{why}' should mention {word}")
+            }
             other => panic!("expected a divergence, got {other:?}"),
         }
         assert_eq!(env.step(&1).unwrap_err(), Error::EpisodeOver);
@@ -59,6 +69,8 @@ fn bad_actions_and_configs_are_errors() {
     let stiff = LightSnakeConfig::from_json(r#"{"wires": {"stiffness": 1e6}}"#).unwrap();
     let err = LightSnakeEnv::new(stiff, 0).err().expect("too stiff a wire must be refused");
     assert!(err.to_string().contains("too stiff"), "{err}");
-    assert!(LightSnakeConfig::from_json(r#"{"decision_seconds": -1}"#).unwrap().validate().is_err());
+    assert!(
+        LightSnakeConfig::from_json(r#"{"decision_seconds": -1}"#).unwrap().validate().is_err()
+    );
     assert!(LightSnakeConfig::from_json(r#"{"no_such_field": 1}"#).is_err());
 }

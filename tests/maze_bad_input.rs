@@ -15,7 +15,10 @@ fn maze_error(spec: MazeSpec) -> String {
 #[test]
 fn empty_maze_is_refused() {
     assert_eq!(maze_error(spec(vec![], (0, 0), (0, 1))), "invalid maze: the grid has no rows");
-    assert_eq!(maze_error(spec(vec![vec![]], (0, 0), (0, 1))), "invalid maze: the grid's first row is empty");
+    assert_eq!(
+        maze_error(spec(vec![vec![]], (0, 0), (0, 1))),
+        "invalid maze: the grid's first row is empty"
+    );
 }
 
 #[test]
@@ -27,26 +30,50 @@ fn ragged_rows_are_refused() {
 #[test]
 fn start_or_goal_on_a_wall_or_outside_is_refused() {
     let grid = vec![vec![1, 0, 0], vec![0, 0, 1]];
-    assert_eq!(maze_error(spec(grid.clone(), (0, 0), (0, 2))), "invalid maze: start (0,0) is on a wall");
-    assert_eq!(maze_error(spec(grid.clone(), (0, 1), (1, 2))), "invalid maze: goal (1,2) is on a wall");
-    assert_eq!(maze_error(spec(grid.clone(), (0, 1), (5, 0))), "invalid maze: goal (5,0) is outside the 2x3 grid");
-    assert_eq!(maze_error(spec(vec![vec![0, 2]], (0, 0), (0, 1))), "invalid maze: cell (0,1) is 2; use 0 for path, 1 for wall");
+    assert_eq!(
+        maze_error(spec(grid.clone(), (0, 0), (0, 2))),
+        "invalid maze: start (0,0) is on a wall"
+    );
+    assert_eq!(
+        maze_error(spec(grid.clone(), (0, 1), (1, 2))),
+        "invalid maze: goal (1,2) is on a wall"
+    );
+    assert_eq!(
+        maze_error(spec(grid.clone(), (0, 1), (5, 0))),
+        "invalid maze: goal (5,0) is outside the 2x3 grid"
+    );
+    assert_eq!(
+        maze_error(spec(vec![vec![0, 2]], (0, 0), (0, 1))),
+        "invalid maze: cell (0,1) is 2; use 0 for path, 1 for wall"
+    );
 }
 
 #[test]
 fn nan_or_negative_rates_are_refused() {
     let cases = [
-        (QLearningConfig { learning_rate: f64::NAN, ..Default::default() }, "invalid config `learning_rate`: must be a finite number, got NaN"),
-        (QLearningConfig { learning_rate: -0.1, ..Default::default() }, "invalid config `learning_rate`: must be in [0, 1], got -0.1"),
-        (QLearningConfig { discount: 1.5, ..Default::default() }, "invalid config `discount`: must be in [0, 1], got 1.5"),
+        (
+            QLearningConfig { learning_rate: f64::NAN, ..Default::default() },
+            "invalid config `learning_rate`: must be a finite number, got NaN",
+        ),
+        (
+            QLearningConfig { learning_rate: -0.1, ..Default::default() },
+            "invalid config `learning_rate`: must be in [0, 1], got -0.1",
+        ),
+        (
+            QLearningConfig { discount: 1.5, ..Default::default() },
+            "invalid config `discount`: must be in [0, 1], got 1.5",
+        ),
     ];
     for (learning, expected) in cases {
-        let err = MazeLab::new(MazeLabConfig { learning, ..Default::default() }).unwrap_err().to_string();
+        let err =
+            MazeLab::new(MazeLabConfig { learning, ..Default::default() }).unwrap_err().to_string();
         assert_eq!(err, expected);
     }
     let mut eps = QLearningConfig::default();
     eps.epsilon.decay = -1.0;
-    let err = MazeLab::new(MazeLabConfig { learning: eps, ..Default::default() }).unwrap_err().to_string();
+    let err = MazeLab::new(MazeLabConfig { learning: eps, ..Default::default() })
+        .unwrap_err()
+        .to_string();
     assert_eq!(err, "invalid config `epsilon.decay`: must be in [0, 1], got -1");
 }
 
@@ -54,11 +81,19 @@ fn nan_or_negative_rates_are_refused() {
 fn wrong_config_json_is_refused_with_the_field() {
     let err = MazeLabConfig::from_json(r#"{"seed": 1, "learnign": {}}"#).unwrap_err().to_string();
     assert!(err.contains("unknown field `learnign`"), "{err}");
-    let err = MazeLabConfig::from_json(r#"{"learning": {"learning_rate": "fast"}}"#).unwrap_err().to_string();
+    let err = MazeLabConfig::from_json(r#"{"learning": {"learning_rate": "fast"}}"#)
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("invalid type: string \"fast\""), "{err}");
-    let err = MazeLabConfig::from_json(r#"{"max_steps": 0}"#).and_then(MazeLab::new).unwrap_err().to_string();
+    let err = MazeLabConfig::from_json(r#"{"max_steps": 0}"#)
+        .and_then(MazeLab::new)
+        .unwrap_err()
+        .to_string();
     assert_eq!(err, "invalid config `max_steps`: must be at least 1");
-    let parsed = MazeLabConfig::from_json(r#"{"seed": 4, "maze": {"generated": {"rows": 7, "cols": 9, "loops": 0.1, "seed": 2}}}"#).unwrap();
+    let parsed = MazeLabConfig::from_json(
+        r#"{"seed": 4, "maze": {"generated": {"rows": 7, "cols": 9, "loops": 0.1, "seed": 2}}}"#,
+    )
+    .unwrap();
     assert_eq!(parsed.maze, MazeChoice::Generated { rows: 7, cols: 9, loops: 0.1, seed: 2 });
 }
 

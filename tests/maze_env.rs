@@ -8,10 +8,15 @@ use snakelab::planner::maze::{shortest_action_count, shortest_cell_path};
 use snakelab::rng::Rng;
 
 fn paper_env(config: MazeConfig) -> TimeLimit<MazeEnv> {
-    TimeLimit::new(MazeEnv::new(Maze::paper_repaired(), config).expect("repaired maze"), 200).expect("limit")
+    TimeLimit::new(MazeEnv::new(Maze::paper_repaired(), config).expect("repaired maze"), 200)
+        .expect("limit")
 }
 
-fn random_rollout(env: &mut TimeLimit<MazeEnv>, seed: u64, steps: usize) -> Vec<(usize, f64, bool, bool)> {
+fn random_rollout(
+    env: &mut TimeLimit<MazeEnv>,
+    seed: u64,
+    steps: usize,
+) -> Vec<(usize, f64, bool, bool)> {
     let mut rng = Rng::seed(seed);
     let mut out = Vec::new();
     out.push((env.reset(Some(seed)), 0.0, false, false));
@@ -37,12 +42,17 @@ fn same_seed_gives_the_same_trajectory() {
 
 #[test]
 fn observations_stay_inside_the_observation_space() {
-    for encoding in [snakelab::env::maze::Encoding::Sensors, snakelab::env::maze::Encoding::Position] {
+    for encoding in
+        [snakelab::env::maze::Encoding::Sensors, snakelab::env::maze::Encoding::Position]
+    {
         for moves in [Moves::Relative, Moves::Absolute] {
             let mut env = paper_env(MazeConfig { encoding, moves, ..MazeConfig::default() });
             let space = env.observation_space();
             for (obs, ..) in random_rollout(&mut env, 1, 2000) {
-                assert!(space.contains_index(obs), "{obs} outside {space:?} ({encoding:?}, {moves:?})");
+                assert!(
+                    space.contains_index(obs),
+                    "{obs} outside {space:?} ({encoding:?}, {moves:?})"
+                );
             }
         }
     }
@@ -50,7 +60,9 @@ fn observations_stay_inside_the_observation_space() {
 
 #[test]
 fn time_limit_truncates_and_step_after_the_end_is_refused() {
-    let mut env = TimeLimit::new(MazeEnv::new(Maze::paper_repaired(), MazeConfig::default()).unwrap(), 3).unwrap();
+    let mut env =
+        TimeLimit::new(MazeEnv::new(Maze::paper_repaired(), MazeConfig::default()).unwrap(), 3)
+            .unwrap();
     env.reset(None);
     let turn_left = 0;
     assert!(!env.step(&turn_left).unwrap().truncated);
@@ -81,7 +93,9 @@ fn sensor_bits_follow_the_papers_left_right_ahead_order() {
 #[test]
 fn printed_maze_is_refused_with_the_cells_that_would_join_it() {
     let err = MazeEnv::new(Maze::paper_printed(), MazeConfig::default()).unwrap_err();
-    let Error::UnreachableGoal { goal, goal_region, bridges, .. } = &err else { panic!("wrong error {err:?}") };
+    let Error::UnreachableGoal { goal, goal_region, bridges, .. } = &err else {
+        panic!("wrong error {err:?}")
+    };
     assert_eq!(*goal, (14, 11));
     assert_eq!(goal_region.len(), 5);
     assert!(bridges.contains(&PAPER_REPAIR), "{bridges:?}");

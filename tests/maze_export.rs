@@ -21,13 +21,19 @@ fn json_round_trip_restores_the_table() {
     assert_ne!(fresh.table(), lab.table());
     fresh.import_json(&json).unwrap();
     assert_eq!(fresh.table(), lab.table());
-    assert!(json.contains("\"task\": \"maze/sensors\"") && json.contains("\"version\": 1"), "{json}");
+    assert!(
+        json.contains("\"task\": \"maze/sensors\"") && json.contains("\"version\": 1"),
+        "{json}"
+    );
 }
 
 #[test]
 fn a_table_for_another_task_or_shape_is_refused_and_nothing_is_lost() {
     let sensors = trained(MazeLabConfig::default());
-    let position = trained(MazeLabConfig { env: MazeConfig { encoding: Encoding::Position, ..MazeConfig::default() }, ..MazeLabConfig::default() });
+    let position = trained(MazeLabConfig {
+        env: MazeConfig { encoding: Encoding::Position, ..MazeConfig::default() },
+        ..MazeLabConfig::default()
+    });
     let mut target = sensors.clone();
     let err = target.import_json(&position.export_json()).unwrap_err().to_string();
     assert!(err.contains("for task 'maze/position', not 'maze/sensors'"), "{err}");
@@ -52,10 +58,19 @@ fn corrupt_policy_files_are_refused_with_a_reason() {
     let good = lab.export_json();
     let cases = [
         ("not json at all", "not a JSON policy object"),
-        ("{\"format\": \"something-else\", \"version\": 1}", "\"format\" must be \"snakelab-policy\""),
+        (
+            "{\"format\": \"something-else\", \"version\": 1}",
+            "\"format\" must be \"snakelab-policy\"",
+        ),
         (&good.replace("\"version\": 1", "\"version\": 99"), "version 99 is not supported"),
-        (&good.replace("\"kind\": \"q-table\"", "\"kind\": \"mlp\""), "holds a 'mlp', not a 'q-table'"),
-        (&good.replacen("\"values\": [", "\"values\": [1.0, ", 1), "wrong shape for q-table values"),
+        (
+            &good.replace("\"kind\": \"q-table\"", "\"kind\": \"mlp\""),
+            "holds a 'mlp', not a 'q-table'",
+        ),
+        (
+            &good.replacen("\"values\": [", "\"values\": [1.0, ", 1),
+            "wrong shape for q-table values",
+        ),
         (&good.replacen("\"values\": [", "\"values\": [\"x\", ", 1), "bad \"data\""),
     ];
     for (json, expected) in cases {
@@ -78,10 +93,17 @@ fn c_actions(header: &str, compiler: &str, extra: &[&str], states: usize) -> Opt
     let src = dir.join(format!("main.{ext}"));
     std::fs::write(&src, driver).unwrap();
     let exe = dir.join(format!("act-{ext}"));
-    let status = Command::new(compiler).args(extra).args(["-Wall", "-Werror", "-o"]).arg(&exe).arg(&src).status().ok()?;
+    let status = Command::new(compiler)
+        .args(extra)
+        .args(["-Wall", "-Werror", "-o"])
+        .arg(&exe)
+        .arg(&src)
+        .status()
+        .ok()?;
     assert!(status.success(), "{compiler} failed on the exported header:\n{header}");
     let out = Command::new(&exe).output().unwrap();
-    let printed: Vec<i64> = String::from_utf8(out.stdout).unwrap().lines().map(|l| l.parse().unwrap()).collect();
+    let printed: Vec<i64> =
+        String::from_utf8(out.stdout).unwrap().lines().map(|l| l.parse().unwrap()).collect();
     assert_eq!(printed.first(), Some(&-1), "state -1 must be refused");
     assert_eq!(printed.last(), Some(&-1), "state {states} must be refused");
     Some(printed[1..printed.len() - 1].iter().map(|&a| a as usize).collect())
@@ -93,7 +115,8 @@ fn arduino_header_compiles_and_acts_like_the_table() {
     let header = lab.export_c();
     assert!(header.contains("static const float Q_TABLE[8][3]"), "{header}");
     let expected: Vec<usize> = (0..8).map(|s| lab.table().argmax(s)).collect();
-    let c = c_actions(&header, "cc", &["-std=c99", "-pedantic"], 8).expect("the machine's cc must run");
+    let c =
+        c_actions(&header, "cc", &["-std=c99", "-pedantic"], 8).expect("the machine's cc must run");
     assert_eq!(c, expected);
     if let Some(cpp) = c_actions(&header, "c++", &["-std=c++11"], 8) {
         assert_eq!(cpp, expected);

@@ -10,7 +10,11 @@ fn position_encoding_learns_a_shortest_route() {
     for seed in 0..3 {
         let config = MazeLabConfig {
             env: MazeConfig { encoding: Encoding::Position, ..MazeConfig::default() },
-            learning: QLearningConfig { learning_rate: 0.2, epsilon: EpsilonSchedule { start: 1.0, decay: 0.9, min: 0.0 }, ..QLearningConfig::default() },
+            learning: QLearningConfig {
+                learning_rate: 0.2,
+                epsilon: EpsilonSchedule { start: 1.0, decay: 0.9, min: 0.0 },
+                ..QLearningConfig::default()
+            },
             seed,
             ..MazeLabConfig::default()
         };
@@ -19,8 +23,14 @@ fn position_encoding_learns_a_shortest_route() {
         lab.train_episodes(200).unwrap();
         let shortest = lab.shortest().unwrap().actions;
         let learned = lab.greedy_steps_to_goal().unwrap();
-        assert_eq!(untrained, None, "seed {seed}: an all-zero table should not find the goal greedily");
-        assert!(learned.is_some_and(|steps| steps <= shortest), "seed {seed}: greedy {learned:?} vs shortest {shortest}");
+        assert_eq!(
+            untrained, None,
+            "seed {seed}: an all-zero table should not find the goal greedily"
+        );
+        assert!(
+            learned.is_some_and(|steps| steps <= shortest),
+            "seed {seed}: greedy {learned:?} vs shortest {shortest}"
+        );
     }
 }
 
@@ -50,6 +60,8 @@ fn aliased_sensor_encoding_beats_an_untrained_table_on_the_same_seeds() {
     }
     let n = seeds.len() as f64;
     let (learned, untrained) = (learned_sum / n, untrained_sum / n);
-    eprintln!("sensor encoding, 50 paper episodes: learned {learned:.1} mean steps vs untrained {untrained:.1}");
+    eprintln!(
+        "sensor encoding, 50 paper episodes: learned {learned:.1} mean steps vs untrained {untrained:.1}"
+    );
     assert!(learned < 0.6 * untrained, "learned {learned} vs untrained {untrained}");
 }

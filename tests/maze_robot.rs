@@ -20,7 +20,12 @@ fn ray_cast_sensors_read_the_grid_state_in_every_pose() {
             }
             for heading in Heading::ALL {
                 robot.place(Pose { cell: (r, c), heading });
-                assert_eq!(robot.sensor_state(), maze.sensor_state((r, c), heading), "at ({r},{c}) facing {heading:?}: ranges {:?}", robot.ranges());
+                assert_eq!(
+                    robot.sensor_state(),
+                    maze.sensor_state((r, c), heading),
+                    "at ({r},{c}) facing {heading:?}: ranges {:?}",
+                    robot.ranges()
+                );
                 checked += 1;
             }
         }
@@ -70,6 +75,12 @@ fn a_wrong_sized_table_is_refused() {
     let table = QTable::new(720, 3, 0.0).unwrap();
     let err = robot.deploy(&table, 10).unwrap_err().to_string();
     assert_eq!(err, "wrong shape for deployed table: expected 8x3 (sensor states), got 720x3");
-    let err = MazeRobot::new(&Maze::paper_repaired(), MazeRobotConfig { radius: 0.3, ..MazeRobotConfig::default() }).err().unwrap().to_string();
+    let err = MazeRobot::new(
+        &Maze::paper_repaired(),
+        MazeRobotConfig { radius: 0.3, ..MazeRobotConfig::default() },
+    )
+    .err()
+    .unwrap()
+    .to_string();
     assert!(err.starts_with("invalid config `radius`"), "{err}");
 }

@@ -1,7 +1,7 @@
 //! Every layer and loss's analytic gradient (computed in f32) matches central finite
 //! differences of an independent f64 reference: |g − fd| ≤ 1e-3·max(|fd|, 1e-3·max|fd|).
 
-use snakelab::nn::dist::{Gsde, Squashed, GSDE_EPS, LOG_STD_MAX, LOG_STD_MIN, TANH_EPS};
+use snakelab::nn::dist::{GSDE_EPS, Gsde, LOG_STD_MAX, LOG_STD_MIN, Squashed, TANH_EPS};
 use snakelab::nn::loss;
 use snakelab::nn::{Activation, Mlp, Tape};
 use snakelab::rng::Rng;
@@ -16,7 +16,10 @@ fn assert_close(what: &str, analytic: &[f32], fd: &[f64]) {
     for (i, (&g, &f)) in analytic.iter().zip(fd).enumerate() {
         let err = (g as f64 - f).abs();
         let bound = 1e-3 * f.abs().max(1e-3 * scale);
-        assert!(err <= bound, "{what}[{i}]: analytic {g} vs finite difference {f} (error {err:.3e} > {bound:.3e})");
+        assert!(
+            err <= bound,
+            "{what}[{i}]: analytic {g} vs finite difference {f} (error {err:.3e} > {bound:.3e})"
+        );
     }
 }
 
@@ -86,13 +89,18 @@ fn check_mlp(sizes: &[usize], act: Activation, batch: usize, seed: u64) {
     let out = net.forward(&x, batch, &mut tape).to_vec();
     let reference = mlp_ref(sizes, act, &f64s(net.params()), &f64s(&x), batch);
     for (a, b) in out.iter().zip(&reference) {
-        assert!((*a as f64 - b).abs() < 1e-4 * (1.0 + b.abs()), "forward differs from the reference: {a} vs {b}");
+        assert!(
+            (*a as f64 - b).abs() < 1e-4 * (1.0 + b.abs()),
+            "forward differs from the reference: {a} vs {b}"
+        );
     }
     let mut grads = vec![0.0; net.params().len()];
     let mut d_in = vec![0.0; x.len()];
     net.backward(&mut tape, &upstream, Some(&mut grads), Some(&mut d_in));
     let up = f64s(&upstream);
-    let loss = |p: &[f64], xs: &[f64]| mlp_ref(sizes, act, p, xs, batch).iter().zip(&up).map(|(a, b)| a * b).sum::<f64>();
+    let loss = |p: &[f64], xs: &[f64]| {
+        mlp_ref(sizes, act, p, xs, batch).iter().zip(&up).map(|(a, b)| a * b).sum::<f64>()
+    };
     let (p0, x0) = (f64s(net.params()), f64s(&x));
     assert_close("mlp parameter gradient", &grads, &finite_diff(&p0, |p| loss(p, &x0)));
     assert_close("mlp input gradient", &d_in, &finite_diff(&x0, |xs| loss(&p0, xs)));
@@ -146,7 +154,10 @@ fn squashed_ref(head: &[f64], eps: &[f64], a_dim: usize, ra: &[f64], rl: &[f64])
             let u = h[j] + std * e[j];
             let a = u.tanh();
             let z = (u - h[j]) / std;
-            logp += -0.5 * z * z - ls - 0.5 * (2.0 * std::f64::consts::PI).ln() - (1.0 - a * a + TANH_EPS as f64).ln();
+            logp += -0.5 * z * z
+                - ls
+                - 0.5 * (2.0 * std::f64::consts::PI).ln()
+                - (1.0 - a * a + TANH_EPS as f64).ln();
             total += ra[r * a_dim + j] * a;
         }
         total += rl[r] * logp;
@@ -180,7 +191,16 @@ fn squashed_gaussian_head_gradients_match_finite_differences() {
 
 /// Reference for gSDE: latent detached, mean through a hard tanh at ±clip.
 #[allow(clippy::too_many_arguments)]
-fn gsde_ref(mean_raw: &[f64], log_std: &[f64], latent: &[f64], eps_mat: &[f64], a_dim: usize, clip: f64, ra: &[f64], rl: &[f64]) -> f64 {
+fn gsde_ref(
+    mean_raw: &[f64],
+    log_std: &[f64],
+    latent: &[f64],
+    eps_mat: &[f64],
+    a_dim: usize,
+    clip: f64,
+    ra: &[f64],
+    rl: &[f64],
+) -> f64 {
     let l_dim = log_std.len() / a_dim;
     let batch = mean_raw.len() / a_dim;
     let mut total = 0.0;
@@ -197,7 +217,10 @@ fn gsde_ref(mean_raw: &[f64], log_std: &[f64], latent: &[f64], eps_mat: &[f64], 
             let mean = mean_raw[r * a_dim + j].clamp(-clip, clip);
             let u = mean + noise;
             let a = u.tanh();
-            logp += -(u - mean).powi(2) / (2.0 * var) - 0.5 * var.ln() - 0.5 * (2.0 * std::f64::consts::PI).ln() - (1.0 - a * a + TANH_EPS as f64).ln();
+            logp += -(u - mean).powi(2) / (2.0 * var)
+                - 0.5 * var.ln()
+                - 0.5 * (2.0 * std::f64::consts::PI).ln()
+                - (1.0 - a * a + TANH_EPS as f64).ln();
             total += ra[r * a_dim + j] * a;
         }
         total += rl[r] * logp;
@@ -211,7 +234,8 @@ fn gsde_head_gradients_match_finite_differences() {
     let mut rng = Rng::seed(6);
     let mut mean_raw = randn(&mut rng, batch * a_dim, 1.0);
     mean_raw[1] = 2.6; // beyond the clip: no gradient
-    let latent: Vec<f32> = randn(&mut rng, batch * l_dim, 1.0).iter().map(|x| x.max(0.0) + 0.1).collect();
+    let latent: Vec<f32> =
+        randn(&mut rng, batch * l_dim, 1.0).iter().map(|x| x.max(0.0) + 0.1).collect();
     let log_std = randn(&mut rng, l_dim * a_dim, 0.5).iter().map(|x| x - 1.0).collect::<Vec<_>>();
     let eps_mat = randn(&mut rng, l_dim * a_dim, 1.0);
     let ra = randn(&mut rng, batch * a_dim, 1.0);
@@ -223,9 +247,12 @@ fn gsde_head_gradients_match_finite_differences() {
     let mut d_mean = vec![0.0; mean_raw.len()];
     let mut d_log_std = vec![0.0; log_std.len()];
     gsde.backward(&actions, &ra, &rl, &mut d_mean, &mut d_log_std);
-    let (lat, em, ra64, rl64, ls64, m64) = (f64s(&latent), f64s(&eps_mat), f64s(&ra), f64s(&rl), f64s(&log_std), f64s(&mean_raw));
-    let fd_mean = finite_diff(&m64, |m| gsde_ref(m, &ls64, &lat, &em, a_dim, clip as f64, &ra64, &rl64));
-    let fd_ls = finite_diff(&ls64, |ls| gsde_ref(&m64, ls, &lat, &em, a_dim, clip as f64, &ra64, &rl64));
+    let (lat, em, ra64, rl64, ls64, m64) =
+        (f64s(&latent), f64s(&eps_mat), f64s(&ra), f64s(&rl), f64s(&log_std), f64s(&mean_raw));
+    let fd_mean =
+        finite_diff(&m64, |m| gsde_ref(m, &ls64, &lat, &em, a_dim, clip as f64, &ra64, &rl64));
+    let fd_ls =
+        finite_diff(&ls64, |ls| gsde_ref(&m64, ls, &lat, &em, a_dim, clip as f64, &ra64, &rl64));
     assert_close("gSDE mean gradient", &d_mean, &fd_mean);
     assert_close("gSDE log σ gradient", &d_log_std, &fd_ls);
     assert_eq!(d_mean[1], 0.0);
@@ -239,7 +266,8 @@ fn mse_loss_gradient_matches_finite_differences() {
     let mut d = vec![0.0; 9];
     let value = loss::mse(&pred, &target, &mut d);
     let t = f64s(&target);
-    let f = |p: &[f64]| p.iter().zip(&t).map(|(a, b)| (a - b).powi(2)).sum::<f64>() / p.len() as f64;
+    let f =
+        |p: &[f64]| p.iter().zip(&t).map(|(a, b)| (a - b).powi(2)).sum::<f64>() / p.len() as f64;
     assert!((value as f64 - f(&f64s(&pred))).abs() < 1e-5);
     assert_close("mse gradient", &d, &finite_diff(&f64s(&pred), f));
 }
@@ -254,7 +282,10 @@ fn td_loss_gradient_matches_finite_differences() {
     let mut d = vec![0.0; q.len()];
     loss::gathered_mse(&q, &actions, &target, &mut d);
     let t = f64s(&target);
-    let f = |q: &[f64]| actions.iter().enumerate().map(|(r, &a)| (q[r * n + a] - t[r]).powi(2)).sum::<f64>() / batch as f64;
+    let f = |q: &[f64]| {
+        actions.iter().enumerate().map(|(r, &a)| (q[r * n + a] - t[r]).powi(2)).sum::<f64>()
+            / batch as f64
+    };
     assert_close("td gradient", &d, &finite_diff(&f64s(&q), f));
 }
 
@@ -262,12 +293,15 @@ fn td_loss_gradient_matches_finite_differences() {
 fn soft_actor_loss_gradient_matches_finite_differences() {
     let mut rng = Rng::seed(9);
     let n = 7;
-    let (logp, q1, q2) = (randn(&mut rng, n, 1.0), randn(&mut rng, n, 1.0), randn(&mut rng, n, 1.0));
+    let (logp, q1, q2) =
+        (randn(&mut rng, n, 1.0), randn(&mut rng, n, 1.0), randn(&mut rng, n, 1.0));
     let alpha = 0.3f32;
     let (mut dl, mut d1, mut d2) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     loss::soft_actor(alpha, &logp, &q1, &q2, &mut dl, &mut d1, &mut d2);
     let joined: Vec<f64> = f64s(&logp).into_iter().chain(f64s(&q1)).chain(f64s(&q2)).collect();
-    let f = |x: &[f64]| (0..n).map(|i| alpha as f64 * x[i] - x[n + i].min(x[2 * n + i])).sum::<f64>() / n as f64;
+    let f = |x: &[f64]| {
+        (0..n).map(|i| alpha as f64 * x[i] - x[n + i].min(x[2 * n + i])).sum::<f64>() / n as f64
+    };
     let analytic: Vec<f32> = dl.into_iter().chain(d1).chain(d2).collect();
     assert_close("soft actor loss gradient", &analytic, &finite_diff(&joined, f));
 }

@@ -20,8 +20,18 @@ impl Body {
     fn new(tail_deg: f32) -> Body {
         let config = LightSnakeConfig::default();
         let mut world = World::new(&config.world).unwrap();
-        let chain = Chain::build(&mut world, &config.body, Placement { x: 0.0, y: 0.0, heading: 0.3 }).unwrap();
-        let ground = GroundConfig { links: config.ground.links.iter().map(|l| LinkGround { wheel_speed: 0.0, ..l.clone() }).collect(), ..config.ground };
+        let chain =
+            Chain::build(&mut world, &config.body, Placement { x: 0.0, y: 0.0, heading: 0.3 })
+                .unwrap();
+        let ground = GroundConfig {
+            links: config
+                .ground
+                .links
+                .iter()
+                .map(|l| LinkGround { wheel_speed: 0.0, ..l.clone() })
+                .collect(),
+            ..config.ground
+        };
         let mut pulley = TailPulley::new(config.wires).unwrap();
         pulley.check_stable(world.dt(), &chain).unwrap();
         pulley.reset(tail_deg.to_radians());
@@ -73,11 +83,22 @@ fn pushed_link_bends_its_joints_and_the_others_compensate_so_the_sum_holds() {
         body.run(3.0, Some(push), true);
         let after = body.joints_deg();
         let change: Vec<f32> = after.iter().zip(&before).map(|(a, b)| a - b).collect();
-        println!("tail {tail}°: joint change under the push {change:?} deg, sum error {:.3}° (tensions {:?})", body.sum_error_deg(), body.pulley.tensions());
+        println!(
+            "tail {tail}°: joint change under the push {change:?} deg, sum error {:.3}° (tensions {:?})",
+            body.sum_error_deg(),
+            body.pulley.tensions()
+        );
         let biggest = change.iter().fold(0.0f32, |m, c| m.max(c.abs()));
         assert!(biggest > 5.0, "the push bent no joint noticeably: {change:?}");
-        assert!(change.iter().any(|c| *c > 1.0) && change.iter().any(|c| *c < -1.0), "no joint compensated: {change:?}");
-        assert!(body.sum_error_deg().abs() < SUM_TOLERANCE_DEG, "sum drifted {:.3}° from the wires' setting", body.sum_error_deg());
+        assert!(
+            change.iter().any(|c| *c > 1.0) && change.iter().any(|c| *c < -1.0),
+            "no joint compensated: {change:?}"
+        );
+        assert!(
+            body.sum_error_deg().abs() < SUM_TOLERANCE_DEG,
+            "sum drifted {:.3}° from the wires' setting",
+            body.sum_error_deg()
+        );
     }
 }
 
@@ -87,7 +108,11 @@ fn without_the_wires_the_same_push_changes_the_sum() {
     let push = body.sideways(2, 0.3);
     body.run(3.0, Some(push), false);
     println!("no wires: joints {:?}, sum {:.2}°", body.joints_deg(), body.sum_error_deg());
-    assert!(body.sum_error_deg().abs() > 3.0 * SUM_TOLERANCE_DEG, "the sum held without wires: {:.3}°", body.sum_error_deg());
+    assert!(
+        body.sum_error_deg().abs() > 3.0 * SUM_TOLERANCE_DEG,
+        "the sum held without wires: {:.3}°",
+        body.sum_error_deg()
+    );
 }
 
 #[test]

@@ -43,11 +43,17 @@ fn scattered_pegs_keep_their_gaps_and_avoid_keep_out_zones() {
     for (i, a) in pegs.iter().enumerate() {
         let r = Vec2::new(a.x, a.y).length();
         assert!(r >= config.inner && r <= config.outer);
-        assert!((Vec2::new(a.x, a.y) - keep_out[0].0).length() >= keep_out[0].1 + a.radius + config.gap);
+        assert!(
+            (Vec2::new(a.x, a.y) - keep_out[0].0).length() >= keep_out[0].1 + a.radius + config.gap
+        );
         for b in &pegs[i + 1..] {
             let gap = (Vec2::new(a.x, a.y) - Vec2::new(b.x, b.y)).length() - a.radius - b.radius;
             assert!(gap >= 1.5 * 0.06 - 1e-6, "gap {gap} m below 1.5 body widths");
         }
     }
-    assert_eq!(pegs, config.scatter(Vec2::ZERO, &keep_out, &mut Rng::seed(4)).unwrap(), "same seed, same pegs");
+    assert_eq!(
+        pegs,
+        config.scatter(Vec2::ZERO, &keep_out, &mut Rng::seed(4)).unwrap(),
+        "same seed, same pegs"
+    );
 }

@@ -15,21 +15,35 @@ fn a_full_buffer_overwrites_its_oldest_transitions_and_does_not_grow() {
         assert_eq!(buffer.len(), (i + 1).min(capacity));
     }
     let per_transition = 2 * obs_dim + act_dim + 2;
-    assert!(buffer.reserved_floats() <= capacity * per_transition, "reserved {} floats", buffer.reserved_floats());
+    assert!(
+        buffer.reserved_floats() <= capacity * per_transition,
+        "reserved {} floats",
+        buffer.reserved_floats()
+    );
     let mut rng = Rng::seed(1);
     let mut batch = Batch::default();
     let mut seen = std::collections::HashSet::new();
     for _ in 0..50 {
         buffer.sample(256, &mut rng, &mut batch).unwrap();
         for (r, (&reward, obs)) in batch.rewards.iter().zip(batch.obs.chunks(obs_dim)).enumerate() {
-            assert!((1_500.0..2_500.0).contains(&reward), "transition {reward} should have been overwritten");
+            assert!(
+                (1_500.0..2_500.0).contains(&reward),
+                "transition {reward} should have been overwritten"
+            );
             assert_eq!(obs, [reward; 3]);
             assert_eq!(batch.next_obs[r * obs_dim], reward + 1.0);
-            assert_eq!(batch.terminated[r], if (reward as usize).is_multiple_of(7) { 1.0 } else { 0.0 });
+            assert_eq!(
+                batch.terminated[r],
+                if (reward as usize).is_multiple_of(7) { 1.0 } else { 0.0 }
+            );
             seen.insert(reward as usize);
         }
     }
-    assert!(seen.len() > 990, "uniform sampling should reach nearly every slot, saw {}", seen.len());
+    assert!(
+        seen.len() > 990,
+        "uniform sampling should reach nearly every slot, saw {}",
+        seen.len()
+    );
 }
 
 #[test]
@@ -39,7 +53,10 @@ fn wrong_sizes_and_an_empty_buffer_are_errors() {
     let mut batch = Batch::default();
     assert!(buffer.sample(4, &mut Rng::seed(0), &mut batch).is_err());
     let err = buffer.push(&[0.0; 2], &[0.0], 0.0, &[0.0; 3], false).unwrap_err();
-    assert_eq!(err, Error::ShapeMismatch { what: "observation", expected: "3".into(), got: "2".into() });
+    assert_eq!(
+        err,
+        Error::ShapeMismatch { what: "observation", expected: "3".into(), got: "2".into() }
+    );
     assert!(buffer.push(&[0.0; 3], &[0.0; 2], 0.0, &[0.0; 3], false).is_err());
     assert!(buffer.is_empty());
 }

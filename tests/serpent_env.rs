@@ -2,8 +2,10 @@
 //! the box with a message naming the segment, pays the paper's reward, and moves only on
 //! anisotropic friction.
 
-use snakelab::env::serpent::{JOINTS, MAX_VARIABLE_LENGTH, OBS_DIM, SEGMENTS, SerpentConfig, SerpentEnv};
 use snakelab::env::Env;
+use snakelab::env::serpent::{
+    JOINTS, MAX_VARIABLE_LENGTH, OBS_DIM, SEGMENTS, SerpentConfig, SerpentEnv,
+};
 use snakelab::physics::ground::{FrictionModel, GroundConfig, LinkGround};
 
 const MID: [f64; SEGMENTS] = [0.07; SEGMENTS];
@@ -43,7 +45,11 @@ fn a_new_design_rebuilds_the_body_with_its_lengths_and_masses() {
     for (i, (link, x)) in body.links.iter().zip(design).enumerate() {
         let length = config.connector_length + x as f32;
         let mass = config.servo_mass + config.density * x as f32;
-        assert!((link.length - length).abs() < 1e-6, "segment {i}: length {} != {length}", link.length);
+        assert!(
+            (link.length - length).abs() < 1e-6,
+            "segment {i}: length {} != {length}",
+            link.length
+        );
         assert!((link.mass - mass).abs() < 1e-6, "segment {i}: mass {} != {mass}", link.mass);
     }
     // The built bodies carry those masses, and the chain lies straight with its tip at the origin.
@@ -54,7 +60,11 @@ fn a_new_design_rebuilds_the_body_with_its_lengths_and_masses() {
     let pose = env.pose();
     let total: f32 = body.links.iter().map(|l| l.length).sum();
     let tail_centre = -(total - body.links[7].length / 2.0);
-    assert!((pose[21] - tail_centre).abs() < 1e-5 && pose[22].abs() < 1e-6, "tail at {:?}", &pose[21..24]);
+    assert!(
+        (pose[21] - tail_centre).abs() < 1e-5 && pose[22].abs() < 1e-6,
+        "tail at {:?}",
+        &pose[21..24]
+    );
     let obs = env.reset(None);
     assert_eq!(obs.len(), OBS_DIM);
     assert_eq!(obs[OBS_DIM - SEGMENTS], -1.0);
@@ -75,7 +85,10 @@ fn the_reward_is_the_papers() {
     assert!(env.step(&vec![1.5; JOINTS]).is_err());
     let step = env.step(&vec![0.0; JOINTS]).expect("step");
     let d0 = (2.0f64 * 2.0 + 2.0 * 2.0).sqrt() as f32;
-    assert!((step.reward - SerpentEnv::reward(d0, &[0.0; JOINTS])).abs() < 1e-3, "at rest the reward is the start distance's");
+    assert!(
+        (step.reward - SerpentEnv::reward(d0, &[0.0; JOINTS])).abs() < 1e-3,
+        "at rest the reward is the start distance's"
+    );
 }
 
 /// A travelling wave of joint torques (amplitude 0.2, 1 Hz, a fifth of a period between
@@ -91,7 +104,9 @@ fn crawl(ground: GroundConfig) -> f32 {
             start = env.chain().centre_of_mass(env.world());
         }
         let t = k as f64 * config.control_period;
-        let action: Vec<f32> = (0..JOINTS).map(|i| (2.0 * std::f64::consts::PI * (t - 0.2 * i as f64)).sin() as f32 * 0.2).collect();
+        let action: Vec<f32> = (0..JOINTS)
+            .map(|i| (2.0 * std::f64::consts::PI * (t - 0.2 * i as f64)).sin() as f32 * 0.2)
+            .collect();
         env.step(&action).expect("step");
         assert!(env.diverged().is_none(), "{:?}", env.diverged());
     }
@@ -100,7 +115,12 @@ fn crawl(ground: GroundConfig) -> f32 {
 
 #[test]
 fn isotropic_friction_cannot_propel_the_serpent_and_anisotropic_does() {
-    let coulomb = |mu_t, mu_n| GroundConfig::uniform(LinkGround { model: FrictionModel::Coulomb { mu_t, mu_n, eps: 0.05 }, wheel_speed: 0.0 });
+    let coulomb = |mu_t, mu_n| {
+        GroundConfig::uniform(LinkGround {
+            model: FrictionModel::Coulomb { mu_t, mu_n, eps: 0.05 },
+            wheel_speed: 0.0,
+        })
+    };
     let aniso = crawl(SerpentConfig::default().ground);
     let iso = crawl(coulomb(0.45, 0.45));
     println!("15 s of a torque wave: anisotropic {aniso:.3} m, isotropic {iso:.3} m");
@@ -118,11 +138,16 @@ fn full_torque_on_every_joint_keeps_the_joints_inside_their_limits() {
         for k in 0..200 {
             // Curl one way and the other, then alternate joints against each other.
             let s = if (k / 10) % 2 == 0 { 1.0 } else { -1.0 };
-            let action: Vec<f32> = (0..JOINTS).map(|i| if k < 100 || i % 2 == 0 { s } else { -s }).collect();
+            let action: Vec<f32> =
+                (0..JOINTS).map(|i| if k < 100 || i % 2 == 0 { s } else { -s }).collect();
             env.step(&action).expect("step");
             assert!(env.diverged().is_none(), "design {design:?}, step {k}: {:?}", env.diverged());
             worst = env.chain().joint_angles(env.world()).iter().fold(worst, |w, a| w.max(a.abs()));
         }
-        assert!(worst < config.joint_limit + 0.1, "design {design:?}: a joint reached {worst} rad (limit {})", config.joint_limit);
+        assert!(
+            worst < config.joint_limit + 0.1,
+            "design {design:?}: a joint reached {worst} rad (limit {})",
+            config.joint_limit
+        );
     }
 }

@@ -51,7 +51,11 @@ fn cells_appear_at_the_window_edge_as_the_snake_travels() {
         moves += 1;
         assert!(window_generated(&e), "the whole window is always known");
         assert!(e.generated() - before <= side, "at most one new edge per move");
-        assert_eq!(look(&e), e.generated(), "generated cells are exactly the cells that have been in view");
+        assert_eq!(
+            look(&e),
+            e.generated(),
+            "generated cells are exactly the cells that have been in view"
+        );
         if step.terminated || step.truncated {
             break;
         }
@@ -64,7 +68,9 @@ fn same_seed_same_map_and_game() {
     let run = |seed: u64| {
         let mut e = env(0);
         e.reset(Some(seed));
-        let mut planner = PlannerKind::AStar.build(&snakelab::env::snake_game::SnakeConfig::square(11), 0).unwrap();
+        let mut planner = PlannerKind::AStar
+            .build(&snakelab::env::snake_game::SnakeConfig::square(11), 0)
+            .unwrap();
         let mut trace = Vec::new();
         for _ in 0..300 {
             let a = planner.act(&e.view()).unwrap();
@@ -87,7 +93,9 @@ fn reaching_the_charger_scores_grows_and_places_the_next_within_range() {
     for seed in 0..10 {
         let mut e = EndlessEnv::new(config.clone(), seed).unwrap();
         e.reset(Some(seed));
-        let mut planner = PlannerKind::AStar.build(&snakelab::env::snake_game::SnakeConfig::square(config.side()), 0).unwrap();
+        let mut planner = PlannerKind::AStar
+            .build(&snakelab::env::snake_game::SnakeConfig::square(config.side()), 0)
+            .unwrap();
         for _ in 0..400 {
             let (len, charges) = (e.body().len(), e.charges());
             let a = planner.act(&e.view()).unwrap();
@@ -100,7 +108,11 @@ fn reaching_the_charger_scores_grows_and_places_the_next_within_range() {
                 let (hr, hc) = e.head();
                 let (cr, cc) = e.charger();
                 let d = (hr - cr).unsigned_abs() + (hc - cc).unsigned_abs();
-                assert!((config.charger_min_distance as u64..=config.charger_max_distance as u64).contains(&d), "distance {d}");
+                assert!(
+                    (config.charger_min_distance as u64..=config.charger_max_distance as u64)
+                        .contains(&d),
+                    "distance {d}"
+                );
                 assert_ne!(e.cell(e.charger()), Some(true), "no obstacle under a charger");
             }
             if s.terminated || s.truncated {
@@ -134,7 +146,11 @@ fn obstacles_kill_and_long_hunger_truncates() {
     }
     assert!(died_on_obstacle, "running straight on a 12% map hits a rock");
     // No rocks, no reachable charger within the limit: circling truncates.
-    let config = EndlessConfig { obstacle_density: 0.0, max_steps_per_charge: 9, ..EndlessConfig::default() };
+    let config = EndlessConfig {
+        obstacle_density: 0.0,
+        max_steps_per_charge: 9,
+        ..EndlessConfig::default()
+    };
     let mut e = EndlessEnv::new(config, 0).unwrap();
     e.reset(Some(0));
     let mut last = None;
@@ -190,7 +206,11 @@ fn bad_endless_configs_are_refused() {
         EndlessConfig { view_radius: 0, ..EndlessConfig::default() },
         EndlessConfig { obstacle_density: 0.9, ..EndlessConfig::default() },
         EndlessConfig { obstacle_density: f64::NAN, ..EndlessConfig::default() },
-        EndlessConfig { charger_min_distance: 9, charger_max_distance: 3, ..EndlessConfig::default() },
+        EndlessConfig {
+            charger_min_distance: 9,
+            charger_max_distance: 3,
+            ..EndlessConfig::default()
+        },
         EndlessConfig { initial_length: 20, ..EndlessConfig::default() },
         EndlessConfig { max_steps_per_charge: 0, ..EndlessConfig::default() },
     ] {
@@ -203,10 +223,16 @@ fn the_total_step_limit_ends_even_a_good_game() {
     use snakelab::env::snake_arena::{Arena, End, MapConfig};
     let config = EndlessConfig { obstacle_density: 0.0, max_steps: 40, ..EndlessConfig::default() };
     let mut arena = Arena::new(&MapConfig::Endless(config.clone()), 0).unwrap();
-    let mut planner = PlannerKind::AStar.build(&snakelab::env::snake_game::SnakeConfig::square(config.side()), 0).unwrap();
+    let mut planner = PlannerKind::AStar
+        .build(&snakelab::env::snake_game::SnakeConfig::square(config.side()), 0)
+        .unwrap();
     for seed in 0..5 {
         let result = arena.play(planner.as_mut(), seed).unwrap();
-        assert_eq!((result.steps, result.end), (40, End::TimeUp), "seed {seed}: an open map and A* last until the limit");
+        assert_eq!(
+            (result.steps, result.end),
+            (40, End::TimeUp),
+            "seed {seed}: an open map and A* last until the limit"
+        );
         assert!(result.length > 2, "and charge on the way");
     }
 }

@@ -12,7 +12,10 @@ use snakelab::lab::snake_leaderboard::LeaderboardConfig;
 use snakelab::planner::snake::PlannerKind;
 
 fn config(map: MapConfig, racers: &[&str]) -> SnakeLabConfig {
-    let racers = racers.iter().map(|name| serde_json::from_str(&format!("\"{name}\"")).expect("racer name")).collect();
+    let racers = racers
+        .iter()
+        .map(|name| serde_json::from_str(&format!("\"{name}\"")).expect("racer name"))
+        .collect();
     SnakeLabConfig { map, racers, eval_every: 0, ..SnakeLabConfig::default() }
 }
 
@@ -31,7 +34,11 @@ fn boards(layout: &[u16]) -> Vec<(&[u16], &[u16])> {
 
 #[test]
 fn race_boards_start_on_the_same_seed_and_move_on_together() {
-    let mut lab = SnakeLab::new(config(MapConfig::Board(SnakeConfig::square(8)), &["tabular-q", "hamiltonian", "flood-fill", "random"])).unwrap();
+    let mut lab = SnakeLab::new(config(
+        MapConfig::Board(SnakeConfig::square(8)),
+        &["tabular-q", "hamiltonian", "flood-fill", "random"],
+    ))
+    .unwrap();
     assert_eq!(lab.racer_names(), ["tabular-q", "hamiltonian", "flood-fill", "random"]);
     let start = lab.boards_layout();
     let parts = boards(&start);
@@ -57,7 +64,11 @@ fn race_boards_start_on_the_same_seed_and_move_on_together() {
 
 #[test]
 fn board_layout_matches_the_game() {
-    let mut lab = SnakeLab::new(config(MapConfig::Board(SnakeConfig { rows: 6, cols: 9, ..SnakeConfig::default() }), &["a-star"])).unwrap();
+    let mut lab = SnakeLab::new(config(
+        MapConfig::Board(SnakeConfig { rows: 6, cols: 9, ..SnakeConfig::default() }),
+        &["a-star"],
+    ))
+    .unwrap();
     for _ in 0..40 {
         lab.race_step(1).unwrap();
         let layout = lab.boards_layout();
@@ -70,7 +81,11 @@ fn board_layout_matches_the_game() {
         assert_eq!(cells.iter().filter(|&&v| v == 3).count(), 1, "one head");
         let mut body: Vec<u16> = cells.iter().copied().filter(|&v| v >= 3).collect();
         body.sort();
-        assert_eq!(body, (3..3 + length as u16).collect::<Vec<_>>(), "body cells numbered from the head");
+        assert_eq!(
+            body,
+            (3..3 + length as u16).collect::<Vec<_>>(),
+            "body cells numbered from the head"
+        );
         assert!(cells.iter().filter(|&&v| v == 1).count() <= 1);
         assert_eq!(cells.iter().filter(|&&v| v == 2).count(), 0, "no obstacles on a plain board");
         // Consecutive body numbers sit on neighbouring cells.
@@ -84,23 +99,37 @@ fn board_layout_matches_the_game() {
 
 #[test]
 fn endless_race_shows_obstacles_and_the_window() {
-    let mut lab = SnakeLab::new(config(MapConfig::Endless(EndlessConfig::default()), &["tabular-q", "flood-fill", "a-star"])).unwrap();
+    let mut lab = SnakeLab::new(config(
+        MapConfig::Endless(EndlessConfig::default()),
+        &["tabular-q", "flood-fill", "a-star"],
+    ))
+    .unwrap();
     lab.race_step(50).unwrap();
     for (header, cells) in boards(&lab.boards_layout()) {
         assert_eq!((header[0], header[1]), (11, 11));
         assert!(cells.contains(&2), "the window has rocks");
         if header[4] == 0 {
             assert_eq!(cells[5 * 11 + 5], 3, "a live snake's head is in the middle of its window");
-            assert_eq!(cells.iter().filter(|&&v| v == 1).count(), 1, "the charger or its projection");
+            assert_eq!(
+                cells.iter().filter(|&&v| v == 1).count(),
+                1,
+                "the charger or its projection"
+            );
         }
     }
-    let err = SnakeLab::new(config(MapConfig::Endless(EndlessConfig::default()), &["hamiltonian"])).err();
-    assert!(matches!(err, Some(Error::InvalidConfig { .. })), "no Hamiltonian cycle on an 11x11 window");
+    let err =
+        SnakeLab::new(config(MapConfig::Endless(EndlessConfig::default()), &["hamiltonian"])).err();
+    assert!(
+        matches!(err, Some(Error::InvalidConfig { .. })),
+        "no Hamiltonian cycle on an 11x11 window"
+    );
 }
 
 #[test]
 fn q_values_are_those_of_the_tabular_boards_state() {
-    let mut lab = SnakeLab::new(config(MapConfig::Board(SnakeConfig::square(8)), &["bfs", "tabular-q"])).unwrap();
+    let mut lab =
+        SnakeLab::new(config(MapConfig::Board(SnakeConfig::square(8)), &["bfs", "tabular-q"]))
+            .unwrap();
     lab.learner_mut(LearnerKind::TabularQ).unwrap().train_episodes(50).unwrap();
     lab.race_step(3).unwrap();
     let view = lab.q_view(LearnerKind::TabularQ).unwrap().expect("a tabular racer");
@@ -108,8 +137,12 @@ fn q_values_are_those_of_the_tabular_boards_state() {
     let (header, cells) = boards(&layout)[1];
     // Rebuild the game from the layout to recompute its state independently.
     let cols = header[1] as usize;
-    let mut body: Vec<(u16, (usize, usize))> =
-        cells.iter().enumerate().filter(|(_, v)| **v >= 3).map(|(i, v)| (*v, (i / cols, i % cols))).collect();
+    let mut body: Vec<(u16, (usize, usize))> = cells
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| **v >= 3)
+        .map(|(i, v)| (*v, (i / cols, i % cols)))
+        .collect();
     body.sort();
     let food = cells.iter().position(|&v| v == 1).map(|i| (i / cols, i % cols));
     let heading = snakelab::env::snake_game::Heading::from_index(header[3] as usize);
@@ -125,24 +158,40 @@ fn q_values_are_those_of_the_tabular_boards_state() {
     assert_eq!(view.state, state_bits(&game));
     assert_eq!(view.values.as_slice(), lab.table().row(view.state));
     assert_eq!(view.greedy, lab.table().argmax(view.state));
-    let mut no_learner = SnakeLab::new(config(MapConfig::Board(SnakeConfig::square(8)), &["bfs"])).unwrap();
+    let mut no_learner =
+        SnakeLab::new(config(MapConfig::Board(SnakeConfig::square(8)), &["bfs"])).unwrap();
     assert!(no_learner.q_view(LearnerKind::TabularQ).unwrap().is_none());
     assert!(no_learner.learner(LearnerKind::Dqn).is_err(), "no DQN unless it races");
 }
 
 #[test]
 fn tables_round_trip_and_foreign_files_are_refused() {
-    let mut trained = SnakeLab::new(config(MapConfig::Board(SnakeConfig::square(8)), &["tabular-q"])).unwrap();
+    let mut trained =
+        SnakeLab::new(config(MapConfig::Board(SnakeConfig::square(8)), &["tabular-q"])).unwrap();
     trained.learner_mut(LearnerKind::TabularQ).unwrap().train_episodes(100).unwrap();
     let json = trained.learner(LearnerKind::TabularQ).unwrap().export_json();
     assert!(json.contains("\"snake/state-bits\""));
-    let mut fresh = SnakeLab::new(config(MapConfig::Board(SnakeConfig::square(8)), &["tabular-q"])).unwrap();
+    let mut fresh =
+        SnakeLab::new(config(MapConfig::Board(SnakeConfig::square(8)), &["tabular-q"])).unwrap();
     fresh.learner_mut(LearnerKind::TabularQ).unwrap().import_json(&json).unwrap();
     assert_eq!(fresh.table(), trained.table());
     let before = fresh.table().clone();
     let maze = snakelab::lab::maze::MazeLab::new(Default::default()).unwrap().export_json();
-    for bad in [maze.as_str(), "{}", "not json", &json.replace("\"snake/state-bits\"", "\"snake/grid\""), &json.replace("2048", "2047")] {
-        assert!(matches!(fresh.learner_mut(LearnerKind::TabularQ).unwrap().import_json(bad), Err(Error::PolicyFile(_))), "should refuse {:.60}", bad);
+    for bad in [
+        maze.as_str(),
+        "{}",
+        "not json",
+        &json.replace("\"snake/state-bits\"", "\"snake/grid\""),
+        &json.replace("2048", "2047"),
+    ] {
+        assert!(
+            matches!(
+                fresh.learner_mut(LearnerKind::TabularQ).unwrap().import_json(bad),
+                Err(Error::PolicyFile(_))
+            ),
+            "should refuse {:.60}",
+            bad
+        );
         assert_eq!(fresh.table(), &before, "a refused file leaves the table alone");
     }
 }
@@ -166,22 +215,58 @@ fn dqn_networks_round_trip_and_mismatched_ones_are_refused() {
         lab.race_reset(Some(3));
         lab.race_step(5).unwrap();
     }
-    assert_eq!(fresh.boards_layout(), trained.boards_layout(), "the imported network races the same moves");
-    let (a, b) = (fresh.q_view(LearnerKind::Dqn).unwrap().unwrap(), trained.q_view(LearnerKind::Dqn).unwrap().unwrap());
+    assert_eq!(
+        fresh.boards_layout(),
+        trained.boards_layout(),
+        "the imported network races the same moves"
+    );
+    let (a, b) = (
+        fresh.q_view(LearnerKind::Dqn).unwrap().unwrap(),
+        trained.q_view(LearnerKind::Dqn).unwrap().unwrap(),
+    );
     assert_eq!(a, b, "the imported network gives the same Q-values on the same board");
     let mut grid = dqn_lab(Features::Grid);
-    assert!(matches!(grid.learner_mut(LearnerKind::Dqn).unwrap().import_json(&json), Err(Error::PolicyFile(_))), "features differ");
-    assert!(matches!(fresh.learner_mut(LearnerKind::TabularQ).unwrap().import_json(&json), Err(Error::PolicyFile(_))), "a network is not a table");
+    assert!(
+        matches!(
+            grid.learner_mut(LearnerKind::Dqn).unwrap().import_json(&json),
+            Err(Error::PolicyFile(_))
+        ),
+        "features differ"
+    );
+    assert!(
+        matches!(
+            fresh.learner_mut(LearnerKind::TabularQ).unwrap().import_json(&json),
+            Err(Error::PolicyFile(_))
+        ),
+        "a network is not a table"
+    );
     let table = fresh.learner(LearnerKind::TabularQ).unwrap().export_json();
-    assert!(matches!(fresh.learner_mut(LearnerKind::Dqn).unwrap().import_json(&table), Err(Error::PolicyFile(_))), "a table is not a network");
+    assert!(
+        matches!(
+            fresh.learner_mut(LearnerKind::Dqn).unwrap().import_json(&table),
+            Err(Error::PolicyFile(_))
+        ),
+        "a table is not a network"
+    );
     let grid_json = grid.learner(LearnerKind::Dqn).unwrap().export_json();
-    let mut other_size = SnakeLab::new(SnakeLabConfig { dqn_features: Features::Grid, ..config(MapConfig::Board(SnakeConfig::square(6)), &["dqn"]) }).unwrap();
-    assert!(other_size.learner_mut(LearnerKind::Dqn).unwrap().import_json(&grid_json).is_err(), "a grid net for another board size");
+    let mut other_size = SnakeLab::new(SnakeLabConfig {
+        dqn_features: Features::Grid,
+        ..config(MapConfig::Board(SnakeConfig::square(6)), &["dqn"])
+    })
+    .unwrap();
+    assert!(
+        other_size.learner_mut(LearnerKind::Dqn).unwrap().import_json(&grid_json).is_err(),
+        "a grid net for another board size"
+    );
 }
 
 #[test]
 fn leaderboard_plays_in_slices_with_the_learners_budget_noted() {
-    let mut lab = SnakeLab::new(config(MapConfig::Board(SnakeConfig::square(8)), &["tabular-q", "hamiltonian", "bfs"])).unwrap();
+    let mut lab = SnakeLab::new(config(
+        MapConfig::Board(SnakeConfig::square(8)),
+        &["tabular-q", "hamiltonian", "bfs"],
+    ))
+    .unwrap();
     lab.learner_mut(LearnerKind::TabularQ).unwrap().train_episodes(30).unwrap();
     assert!(lab.leaderboard_play(1).is_err(), "play before start is an error");
     lab.leaderboard_start(LeaderboardConfig { games: 12, ..LeaderboardConfig::default() }).unwrap();
@@ -202,14 +287,29 @@ fn leaderboard_plays_in_slices_with_the_learners_budget_noted() {
 fn bad_lab_configs_are_refused_with_a_message() {
     let board = MapConfig::Board(SnakeConfig::square(7));
     let odd = SnakeLab::new(SnakeLabConfig { map: board.clone(), ..SnakeLabConfig::default() });
-    assert!(matches!(odd, Err(Error::InvalidConfig { .. })), "default racers include the Hamiltonian planner");
+    assert!(
+        matches!(odd, Err(Error::InvalidConfig { .. })),
+        "default racers include the Hamiltonian planner"
+    );
     let none = SnakeLab::new(SnakeLabConfig { racers: vec![], ..SnakeLabConfig::default() });
     assert!(matches!(none, Err(Error::InvalidConfig { field: "racers", .. })));
-    let no_eval = SnakeLab::new(SnakeLabConfig { eval_every: 10, eval_games: 0, ..SnakeLabConfig::default() });
+    let no_eval = SnakeLab::new(SnakeLabConfig {
+        eval_every: 10,
+        eval_games: 0,
+        ..SnakeLabConfig::default()
+    });
     assert!(no_eval.is_err());
     assert!(serde_json::from_str::<SnakeLabConfig>(r#"{"racers": ["teleporter"]}"#).is_err());
-    assert!(serde_json::from_str::<SnakeLabConfig>(r#"{"speed": 3}"#).is_err(), "unknown fields are refused");
-    let parsed: SnakeLabConfig = serde_json::from_str(r#"{"map": {"board": {"rows": 6}}, "racers": ["dfs", "tabular-q"]}"#).unwrap();
-    assert_eq!(parsed.racers, vec![AgentKind::Planner(PlannerKind::Dfs), AgentKind::Learner(LearnerKind::TabularQ)]);
+    assert!(
+        serde_json::from_str::<SnakeLabConfig>(r#"{"speed": 3}"#).is_err(),
+        "unknown fields are refused"
+    );
+    let parsed: SnakeLabConfig =
+        serde_json::from_str(r#"{"map": {"board": {"rows": 6}}, "racers": ["dfs", "tabular-q"]}"#)
+            .unwrap();
+    assert_eq!(
+        parsed.racers,
+        vec![AgentKind::Planner(PlannerKind::Dfs), AgentKind::Learner(LearnerKind::TabularQ)]
+    );
     assert_eq!(parsed.map, MapConfig::Board(SnakeConfig { rows: 6, ..SnakeConfig::default() }));
 }

@@ -47,7 +47,10 @@ fn every_entrant_plays_the_same_seeds_and_resumes_where_it_stopped() {
     let third = arena.play(replay.as_mut(), 2).unwrap();
     assert_eq!(third, whole.entrants()[0].results[2]);
     let md = whole.markdown();
-    assert!(md.contains("| bfs |") && md.contains("| random |") && md.contains("8x8 board"), "{md}");
+    assert!(
+        md.contains("| bfs |") && md.contains("| random |") && md.contains("8x8 board"),
+        "{md}"
+    );
     assert!(md.find("| bfs |").unwrap() < md.find("| random |").unwrap(), "sorted best first");
 }
 

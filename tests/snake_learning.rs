@@ -14,13 +14,23 @@ fn untrained_mean_length(map: &MapConfig, games: usize) -> f64 {
     let mut arena = Arena::new(map, EVAL_SEED).unwrap();
     let mut random = PlannerKind::Random.build(&map.view_config(), 9).unwrap();
     // Untrained: uniformly random actions, which is what a fresh table does with random ties.
-    let lengths: Vec<f64> = (0..games).map(|g| arena.play(random.as_mut(), EVAL_SEED + g as u64).unwrap().length as f64).collect();
+    let lengths: Vec<f64> = (0..games)
+        .map(|g| arena.play(random.as_mut(), EVAL_SEED + g as u64).unwrap().length as f64)
+        .collect();
     Spread::of(lengths.into_iter()).mean
 }
 
 fn lab(map: MapConfig, seed: u64) -> SnakeLab {
     let racers = vec![AgentKind::Learner(LearnerKind::TabularQ)];
-    SnakeLab::new(SnakeLabConfig { map, seed, racers, eval_every: 100, eval_games: 50, ..SnakeLabConfig::default() }).unwrap()
+    SnakeLab::new(SnakeLabConfig {
+        map,
+        seed,
+        racers,
+        eval_every: 100,
+        eval_games: 50,
+        ..SnakeLabConfig::default()
+    })
+    .unwrap()
 }
 
 #[test]
@@ -29,14 +39,29 @@ fn tabular_q_beats_an_untrained_agent_on_the_board() {
     let baseline = untrained_mean_length(&map, 50);
     for seed in 0..2 {
         let mut lab = lab(map.clone(), seed);
-        let before = lab.learner_mut(LearnerKind::TabularQ).unwrap().evaluate().unwrap().length.mean;
+        let before =
+            lab.learner_mut(LearnerKind::TabularQ).unwrap().evaluate().unwrap().length.mean;
         lab.learner_mut(LearnerKind::TabularQ).unwrap().train_episodes(400).unwrap();
-        let curve: Vec<f64> = lab.learner(LearnerKind::TabularQ).unwrap().evaluations().iter().map(|e| e.length.mean).collect();
+        let curve: Vec<f64> = lab
+            .learner(LearnerKind::TabularQ)
+            .unwrap()
+            .evaluations()
+            .iter()
+            .map(|e| e.length.mean)
+            .collect();
         let after = *curve.last().unwrap();
-        assert_eq!(lab.learner(LearnerKind::TabularQ).unwrap().evaluations().len(), 5, "one before training, then every 100 episodes");
+        assert_eq!(
+            lab.learner(LearnerKind::TabularQ).unwrap().evaluations().len(),
+            5,
+            "one before training, then every 100 episodes"
+        );
         assert!(after > baseline + 6.0, "seed {seed}: learned {after} vs random {baseline}");
-        assert!(after > before + 6.0, "seed {seed}: learned {after} vs its own untrained table {before}");
-        let history: Vec<_> = lab.learner(LearnerKind::TabularQ).unwrap().history().since(0).collect();
+        assert!(
+            after > before + 6.0,
+            "seed {seed}: learned {after} vs its own untrained table {before}"
+        );
+        let history: Vec<_> =
+            lab.learner(LearnerKind::TabularQ).unwrap().history().since(0).collect();
         assert_eq!(history.len(), 400);
         let early: f64 = history[..50].iter().map(|r| r.length as f64).sum::<f64>() / 50.0;
         let late: f64 = history[350..].iter().map(|r| r.length as f64).sum::<f64>() / 50.0;
@@ -50,7 +75,8 @@ fn tabular_q_beats_an_untrained_agent_on_the_endless_map() {
     let baseline = untrained_mean_length(&map, 50);
     let mut lab = lab(map, 1);
     lab.learner_mut(LearnerKind::TabularQ).unwrap().train_episodes(600).unwrap();
-    let after = lab.learner(LearnerKind::TabularQ).unwrap().evaluations().last().unwrap().length.mean;
+    let after =
+        lab.learner(LearnerKind::TabularQ).unwrap().evaluations().last().unwrap().length.mean;
     assert!(after > baseline + 1.5, "endless: learned {after} vs random {baseline}");
 }
 
@@ -59,11 +85,21 @@ fn dqn_on_the_state_features_beats_an_untrained_agent_on_the_board() {
     let map = MapConfig::Board(SnakeConfig::square(8));
     let baseline = untrained_mean_length(&map, 50);
     let racers = vec![AgentKind::Learner(LearnerKind::Dqn)];
-    let config = SnakeLabConfig { map, seed: 2, racers, eval_every: 0, eval_games: 50, ..SnakeLabConfig::default() };
+    let config = SnakeLabConfig {
+        map,
+        seed: 2,
+        racers,
+        eval_every: 0,
+        eval_games: 50,
+        ..SnakeLabConfig::default()
+    };
     let mut lab = SnakeLab::new(config).unwrap();
     let dqn = lab.learner_mut(LearnerKind::Dqn).unwrap();
     let before = dqn.evaluate().unwrap().length.mean;
     dqn.train(6000).unwrap();
     let after = dqn.evaluate().unwrap().length.mean;
-    assert!(after > baseline + 6.0 && after > before + 6.0, "dqn: learned {after} vs random {baseline}, untrained net {before}");
+    assert!(
+        after > baseline + 6.0 && after > before + 6.0,
+        "dqn: learned {after} vs random {baseline}, untrained net {before}"
+    );
 }

@@ -2,13 +2,28 @@
 //! heading one-hot, food left/right/up/down) on hand-made boards, its float copy, and the grid
 //! planes (head, body ordered from the neck, food, heading).
 
-use snakelab::env::snake_game::{
-    Game, GameSpec, GridPlanes, Heading, Observe, STATE_COUNT, SnakeConfig, SnakeEnv, StateBits, StateFeatures, state_bits,
-};
 use snakelab::env::Env;
+use snakelab::env::snake_game::{
+    Game, GameSpec, GridPlanes, Heading, Observe, STATE_COUNT, SnakeConfig, SnakeEnv, StateBits,
+    StateFeatures, state_bits,
+};
 
-fn game(rows: usize, cols: usize, body: &[(usize, usize)], heading: Heading, food: (usize, usize), obstacles: &[(usize, usize)]) -> Game {
-    let spec = GameSpec { rows, cols, body: body.to_vec(), heading, food: Some(food), obstacles: obstacles.to_vec() };
+fn game(
+    rows: usize,
+    cols: usize,
+    body: &[(usize, usize)],
+    heading: Heading,
+    food: (usize, usize),
+    obstacles: &[(usize, usize)],
+) -> Game {
+    let spec = GameSpec {
+        rows,
+        cols,
+        body: body.to_vec(),
+        heading,
+        food: Some(food),
+        obstacles: obstacles.to_vec(),
+    };
     Game::from_spec(&spec, 0).expect("valid board")
 }
 
@@ -46,18 +61,28 @@ fn walls_are_danger_relative_to_the_heading() {
     // Same corner facing left: straight (left) and right (up) are walls; left of Left is Down,
     // (1,0), free.
     let g = game(5, 5, &[(0, 0), (0, 1)], Heading::Left, (4, 4), &[]);
-    assert_eq!(state_bits(&g), bits([true, false, true], Heading::Left, [false, true, false, true]));
+    assert_eq!(
+        state_bits(&g),
+        bits([true, false, true], Heading::Left, [false, true, false, true])
+    );
     // Bottom edge facing down.
     let g = game(5, 5, &[(4, 2), (3, 2)], Heading::Down, (0, 2), &[]);
-    assert_eq!(state_bits(&g), bits([true, false, false], Heading::Down, [false, false, true, false]));
+    assert_eq!(
+        state_bits(&g),
+        bits([true, false, false], Heading::Down, [false, false, true, false])
+    );
 }
 
 #[test]
 fn body_and_obstacles_are_danger_too() {
     // Head (2,2) facing right; body curls below it: (3,2) is body, so right of Right (down) is
     // danger; an obstacle straight ahead at (2,3).
-    let g = game(6, 6, &[(2, 2), (2, 1), (3, 1), (3, 2), (3, 3)], Heading::Right, (0, 5), &[(2, 3)]);
-    assert_eq!(state_bits(&g), bits([true, false, true], Heading::Right, [false, true, true, false]));
+    let g =
+        game(6, 6, &[(2, 2), (2, 1), (3, 1), (3, 2), (3, 3)], Heading::Right, (0, 5), &[(2, 3)]);
+    assert_eq!(
+        state_bits(&g),
+        bits([true, false, true], Heading::Right, [false, true, true, false])
+    );
     // The tail counts: it has not moved yet when the head would arrive.
     let g = game(4, 4, &[(1, 1), (2, 1), (2, 2), (1, 2)], Heading::Up, (3, 3), &[]);
     assert_eq!(state_bits(&g) & 0b111, 0b100, "right of up is (1,2), the tail");

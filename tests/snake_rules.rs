@@ -5,11 +5,18 @@
 use snakelab::Error;
 use snakelab::env::Env;
 use snakelab::env::snake_game::{
-    Death, Game, GameSpec, Heading, LEFT, RIGHT, STRAIGHT, SnakeConfig, SnakeEnv, Status, action_towards, turned,
+    Death, Game, GameSpec, Heading, LEFT, RIGHT, STRAIGHT, SnakeConfig, SnakeEnv, Status,
+    action_towards, turned,
 };
 use snakelab::rng::Rng;
 
-fn spec(rows: usize, cols: usize, body: &[(usize, usize)], heading: Heading, food: Option<(usize, usize)>) -> GameSpec {
+fn spec(
+    rows: usize,
+    cols: usize,
+    body: &[(usize, usize)],
+    heading: Heading,
+    food: Option<(usize, usize)>,
+) -> GameSpec {
     GameSpec { rows, cols, body: body.to_vec(), heading, food, obstacles: Vec::new() }
 }
 
@@ -23,7 +30,11 @@ fn eating_grows_the_body_by_one_and_moving_does_not() {
     let outcome = g.step(STRAIGHT).unwrap();
     assert!(outcome.ate && outcome.death.is_none());
     assert_eq!(g.len(), 3);
-    assert_eq!(g.body().iter().copied().collect::<Vec<_>>(), vec![(2, 3), (2, 2), (2, 1)], "the tail stays put when eating");
+    assert_eq!(
+        g.body().iter().copied().collect::<Vec<_>>(),
+        vec![(2, 3), (2, 2), (2, 1)],
+        "the tail stays put when eating"
+    );
     assert_eq!(g.steps_since_food(), 0);
     let food = g.food().expect("a new food");
     assert!(!g.is_body(food));
@@ -49,8 +60,13 @@ fn running_off_the_board_is_a_wall_death() {
 #[test]
 fn running_into_the_body_is_a_body_death() {
     // A hook: turning right twice runs the head into its own side.
-    let mut g = game(spec(5, 5, &[(2, 2), (2, 1), (3, 1), (3, 2), (3, 3)], Heading::Right, Some((0, 0))));
-    assert_eq!(g.step(RIGHT).unwrap().death, Some(Death::Body), "down from (2,2) is (3,2), a body cell");
+    let mut g =
+        game(spec(5, 5, &[(2, 2), (2, 1), (3, 1), (3, 2), (3, 3)], Heading::Right, Some((0, 0))));
+    assert_eq!(
+        g.step(RIGHT).unwrap().death,
+        Some(Death::Body),
+        "down from (2,2) is (3,2), a body cell"
+    );
 }
 
 #[test]
@@ -87,7 +103,8 @@ fn food_never_lands_on_the_body_over_many_random_games() {
 #[test]
 fn eating_the_last_free_cell_wins() {
     // 2×3 board, five cells of body, food on the last one.
-    let mut g = game(spec(2, 3, &[(0, 1), (0, 2), (1, 2), (1, 1), (1, 0)], Heading::Left, Some((0, 0))));
+    let mut g =
+        game(spec(2, 3, &[(0, 1), (0, 2), (1, 2), (1, 1), (1, 0)], Heading::Left, Some((0, 0))));
     let outcome = g.step(STRAIGHT).unwrap();
     assert!(outcome.ate && outcome.won);
     assert_eq!(g.status(), Status::Won);
@@ -101,10 +118,17 @@ fn a_fresh_game_is_straight_with_a_free_cell_ahead_and_food_off_the_body() {
         for (rows, cols, len) in [(8, 8, 2), (3, 5, 2), (10, 4, 3), (2, 2, 1)] {
             let g = Game::new(rows, cols, len, seed).unwrap();
             assert_eq!(g.len(), len);
-            assert!(!g.is_fatal(STRAIGHT), "seed {seed} {rows}x{cols}: straight must be safe at the start");
+            assert!(
+                !g.is_fatal(STRAIGHT),
+                "seed {seed} {rows}x{cols}: straight must be safe at the start"
+            );
             let body: Vec<_> = g.body().iter().copied().collect();
             for w in body.windows(2) {
-                assert_eq!(snakelab::env::snake_game::heading_between(w[1], w[0]), Some(g.heading()), "a straight body behind the head");
+                assert_eq!(
+                    snakelab::env::snake_game::heading_between(w[1], w[0]),
+                    Some(g.heading()),
+                    "a straight body behind the head"
+                );
             }
             assert!(g.food().is_some_and(|f| !g.is_body(f)));
         }
@@ -151,7 +175,10 @@ fn bad_positions_and_configs_are_refused_with_a_reason() {
     assert!(Game::new(65, 8, 2, 0).is_err());
     let zero_hunger = SnakeConfig { max_steps_per_food: Some(0), ..SnakeConfig::default() };
     assert!(SnakeEnv::<snakelab::env::snake_game::StateBits>::new(zero_hunger, 0).is_err());
-    let nan_reward = SnakeConfig { rewards: snakelab::env::snake_game::SnakeRewards { food: f64::NAN, ..Default::default() }, ..SnakeConfig::default() };
+    let nan_reward = SnakeConfig {
+        rewards: snakelab::env::snake_game::SnakeRewards { food: f64::NAN, ..Default::default() },
+        ..SnakeConfig::default()
+    };
     assert!(nan_reward.validate().is_err());
     let mut g = Game::new(5, 5, 2, 0).unwrap();
     assert!(matches!(g.step(3), Err(Error::InvalidAction(_))));
@@ -161,15 +188,25 @@ fn bad_positions_and_configs_are_refused_with_a_reason() {
 fn relative_actions_turn_relative_to_the_heading() {
     // Centre of a 5×5 board with a one-cell body, so every turn is possible.
     for heading in Heading::ALL {
-        for (action, expect) in [(STRAIGHT, heading), (LEFT, heading.turned_left()), (RIGHT, heading.turned_right())] {
+        for (action, expect) in
+            [(STRAIGHT, heading), (LEFT, heading.turned_left()), (RIGHT, heading.turned_right())]
+        {
             let mut g = game(spec(5, 5, &[(2, 2)], heading, Some((0, 0))));
             g.step(action).unwrap();
             let (dr, dc) = expect.delta();
-            assert_eq!(g.head(), ((2 + dr) as usize, (2 + dc) as usize), "{heading:?} + action {action}");
+            assert_eq!(
+                g.head(),
+                ((2 + dr) as usize, (2 + dc) as usize),
+                "{heading:?} + action {action}"
+            );
             assert_eq!(g.heading(), expect);
             assert_eq!(action_towards(heading, expect), Some(action));
         }
-        assert_eq!(action_towards(heading, heading.turned_left().turned_left()), None, "no reverse");
+        assert_eq!(
+            action_towards(heading, heading.turned_left().turned_left()),
+            None,
+            "no reverse"
+        );
     }
     // The concrete compass: facing up, left is left and right is right; facing down, they swap.
     assert_eq!(turned(Heading::Up, LEFT).unwrap(), Heading::Left);
@@ -186,7 +223,8 @@ fn relative_actions_turn_relative_to_the_heading() {
 
 #[test]
 fn env_terminates_on_death_and_truncates_when_starving() {
-    let config = SnakeConfig { rows: 6, cols: 6, max_steps_per_food: Some(7), ..SnakeConfig::default() };
+    let config =
+        SnakeConfig { rows: 6, cols: 6, max_steps_per_food: Some(7), ..SnakeConfig::default() };
     let mut env: SnakeEnv = SnakeEnv::new(config, 3).unwrap();
     // Circling a 2×2 square never reaches the food in the far corner.
     env.reset_to(&spec(6, 6, &[(2, 2)], Heading::Up, Some((5, 5))), 0).unwrap();

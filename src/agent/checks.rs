@@ -9,7 +9,14 @@ pub(crate) fn check_size(field: &'static str, value: usize) -> Result<()> {
 }
 
 /// The fields every replay learner has: network, step size, replay and discounting.
-pub(crate) fn check_common(hidden: &[usize], learning_rate: f64, buffer_size: usize, batch_size: usize, gamma: f64, tau: f64) -> Result<()> {
+pub(crate) fn check_common(
+    hidden: &[usize],
+    learning_rate: f64,
+    buffer_size: usize,
+    batch_size: usize,
+    gamma: f64,
+    tau: f64,
+) -> Result<()> {
     if hidden.is_empty() {
         return Err(Error::config("hidden", "needs at least one hidden layer"));
     }
@@ -21,7 +28,10 @@ pub(crate) fn check_common(hidden: &[usize], learning_rate: f64, buffer_size: us
     check_size("buffer_size", buffer_size)?;
     check_size("batch_size", batch_size)?;
     if batch_size > buffer_size {
-        return Err(Error::config("batch_size", format!("{batch_size} is larger than the replay capacity buffer_size = {buffer_size}")));
+        return Err(Error::config(
+            "batch_size",
+            format!("{batch_size} is larger than the replay capacity buffer_size = {buffer_size}"),
+        ));
     }
     check_range("gamma", gamma, 0.0, 1.0)?;
     check_range("tau", tau, 0.0, 1.0)
@@ -30,7 +40,11 @@ pub(crate) fn check_common(hidden: &[usize], learning_rate: f64, buffer_size: us
 /// Checks one observation-like vector: its length and that every entry is finite.
 pub(crate) fn check_obs(what: &'static str, obs: &[f32], dim: usize) -> Result<()> {
     if obs.len() != dim {
-        return Err(Error::ShapeMismatch { what, expected: format!("{dim} numbers"), got: format!("{} numbers", obs.len()) });
+        return Err(Error::ShapeMismatch {
+            what,
+            expected: format!("{dim} numbers"),
+            got: format!("{} numbers", obs.len()),
+        });
     }
     if let Some(i) = obs.iter().position(|v| !v.is_finite()) {
         return Err(Error::NotFinite { what, index: Some(i), value: obs[i] as f64 });
@@ -40,5 +54,9 @@ pub(crate) fn check_obs(what: &'static str, obs: &[f32], dim: usize) -> Result<(
 
 /// A reward must be a finite number.
 pub(crate) fn check_reward(reward: f64) -> Result<()> {
-    if reward.is_finite() { Ok(()) } else { Err(Error::NotFinite { what: "reward", index: None, value: reward }) }
+    if reward.is_finite() {
+        Ok(())
+    } else {
+        Err(Error::NotFinite { what: "reward", index: None, value: reward })
+    }
 }

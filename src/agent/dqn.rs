@@ -8,8 +8,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::agent::replay::{Batch, ReplayBuffer};
 use crate::agent::checks::{check_common, check_obs, check_reward, check_size};
+use crate::agent::replay::{Batch, ReplayBuffer};
 use crate::agent::{Agent, Transition};
 use crate::error::{Error, Result, check_range};
 use crate::nn::mlp::{Mlp, MlpData};
@@ -106,12 +106,22 @@ impl DqnConfig {
             "cleanrl" => Ok(Self::default()),
             "cartpole" => Ok(Self::cartpole()),
             "browser" => Ok(Self::browser()),
-            other => Err(Error::config("preset", format!("unknown DQN preset '{other}' (known: cleanrl, cartpole, browser)"))),
+            other => Err(Error::config(
+                "preset",
+                format!("unknown DQN preset '{other}' (known: cleanrl, cartpole, browser)"),
+            )),
         }
     }
 
     pub fn validate(&self) -> Result<()> {
-        check_common(&self.hidden, self.learning_rate, self.buffer_size, self.batch_size, self.gamma, self.tau)?;
+        check_common(
+            &self.hidden,
+            self.learning_rate,
+            self.buffer_size,
+            self.batch_size,
+            self.gamma,
+            self.tau,
+        )?;
         check_size("target_network_frequency", self.target_network_frequency)?;
         check_range("start_e", self.start_e, 0.0, 1.0)?;
         check_range("end_e", self.end_e, 0.0, 1.0)?;
@@ -170,15 +180,30 @@ pub struct Dqn {
 }
 
 impl Dqn {
-    pub fn new(observation_space: &Space, action_space: &Space, config: DqnConfig, seed: u64) -> Result<Dqn> {
+    pub fn new(
+        observation_space: &Space,
+        action_space: &Space,
+        config: DqnConfig,
+        seed: u64,
+    ) -> Result<Dqn> {
         config.validate()?;
         let obs_dim = match observation_space {
             Space::Box { low, .. } if !low.is_empty() => low.len(),
-            _ => return Err(Error::config("observation_space", "DQN needs a non-empty box of observations")),
+            _ => {
+                return Err(Error::config(
+                    "observation_space",
+                    "DQN needs a non-empty box of observations",
+                ));
+            }
         };
         let actions = match action_space {
             Space::Discrete { n } if *n >= 1 => *n,
-            _ => return Err(Error::config("action_space", "DQN needs discrete actions: use SAC for continuous ones")),
+            _ => {
+                return Err(Error::config(
+                    "action_space",
+                    "DQN needs discrete actions: use SAC for continuous ones",
+                ));
+            }
         };
         let mut rng = Rng::seed(seed);
         let q = QNet::new(obs_dim, actions, &config.hidden, &mut Rng::seed(rng.next_seed()))?;
@@ -237,7 +262,11 @@ impl Dqn {
     pub fn set_q_net(&mut self, data: &MlpData) -> Result<()> {
         let net = Mlp::from_data(data)?;
         if net.sizes() != self.q.net().sizes() {
-            return Err(Error::ShapeMismatch { what: "Q-network", expected: format!("{:?}", self.q.net().sizes()), got: format!("{:?}", net.sizes()) });
+            return Err(Error::ShapeMismatch {
+                what: "Q-network",
+                expected: format!("{:?}", self.q.net().sizes()),
+                got: format!("{:?}", net.sizes()),
+            });
         }
         self.opt = Adam::new(net.params().len(), self.config.learning_rate as f32);
         self.q = QNet::from_mlp(net);
@@ -262,7 +291,8 @@ impl Dqn {
         }));
         let q = self.q.net().forward(&ws.batch.obs, b, &mut ws.tape);
         ws.dq.resize(q.len(), 0.0);
-        self.stats.mean_q = ws.actions.iter().enumerate().map(|(i, &a)| q[i * n + a]).sum::<f32>() / b as f32;
+        self.stats.mean_q =
+            ws.actions.iter().enumerate().map(|(i, &a)| q[i * n + a]).sum::<f32>() / b as f32;
         self.stats.loss = loss::gathered_mse(q, &ws.actions, &ws.y, &mut ws.dq);
         ws.grads.clear();
         ws.grads.resize(self.q.net().params().len(), 0.0);
@@ -289,7 +319,11 @@ impl Agent for Dqn {
         check_obs("observation", t.obs, self.obs_dim)?;
         check_obs("next observation", t.next_obs, self.obs_dim)?;
         if *t.action >= self.q.actions() {
-            return Err(Error::InvalidAction(format!("{} is not in 0..{}", t.action, self.q.actions())));
+            return Err(Error::InvalidAction(format!(
+                "{} is not in 0..{}",
+                t.action,
+                self.q.actions()
+            )));
         }
         check_reward(t.reward)?;
         self.buffer.push(t.obs, &[*t.action as f32], t.reward as f32, t.next_obs, t.terminated)?;
@@ -302,7 +336,11 @@ impl Agent for Dqn {
                 }
             }
             if step.is_multiple_of(self.config.target_network_frequency as u64) {
-                polyak(self.target.net_mut().params_mut(), self.q.net().params(), self.config.tau as f32);
+                polyak(
+                    self.target.net_mut().params_mut(),
+                    self.q.net().params(),
+                    self.config.tau as f32,
+                );
             }
         }
         Ok(())

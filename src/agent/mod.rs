@@ -97,7 +97,13 @@ impl<O: Clone> Runner<O> {
 
     /// One step of act → step → store → update, resetting first when no episode is running.
     /// Returns the episode's stats when this step ended it.
-    pub fn step<E, A>(&mut self, env: &mut E, agent: &mut A, mode: Mode, seed: Option<u64>) -> Result<Option<EpisodeStats>>
+    pub fn step<E, A>(
+        &mut self,
+        env: &mut E,
+        agent: &mut A,
+        mode: Mode,
+        seed: Option<u64>,
+    ) -> Result<Option<EpisodeStats>>
     where
         E: Env<Obs = O>,
         A: Agent<Obs = O, Action = E::Action>,
@@ -137,7 +143,12 @@ impl<O: Clone> Runner<O> {
 }
 
 /// Runs one whole episode from a fresh reset.
-pub fn run_episode<E, A>(env: &mut E, agent: &mut A, mode: Mode, seed: Option<u64>) -> Result<EpisodeStats>
+pub fn run_episode<E, A>(
+    env: &mut E,
+    agent: &mut A,
+    mode: Mode,
+    seed: Option<u64>,
+) -> Result<EpisodeStats>
 where
     E: Env,
     A: Agent<Obs = E::Obs, Action = E::Action>,

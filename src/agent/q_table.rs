@@ -53,7 +53,12 @@ pub struct QLearningConfig {
 
 impl Default for QLearningConfig {
     fn default() -> Self {
-        QLearningConfig { learning_rate: 0.05, discount: 0.9, epsilon: EpsilonSchedule::default(), initial_value: 0.0 }
+        QLearningConfig {
+            learning_rate: 0.05,
+            discount: 0.9,
+            epsilon: EpsilonSchedule::default(),
+            initial_value: 0.0,
+        }
     }
 }
 
@@ -65,7 +70,10 @@ impl QLearningConfig {
 
     /// The paper's other description: exploration starts at ε = 1 and decays by 0.9.
     pub fn paper_explore_first() -> Self {
-        QLearningConfig { epsilon: EpsilonSchedule { start: 1.0, ..EpsilonSchedule::default() }, ..Self::default() }
+        QLearningConfig {
+            epsilon: EpsilonSchedule { start: 1.0, ..EpsilonSchedule::default() },
+            ..Self::default()
+        }
     }
 
     /// A preset by name: `paper` or `paper-explore-first`.
@@ -73,7 +81,10 @@ impl QLearningConfig {
         match name {
             "paper" => Ok(Self::paper()),
             "paper-explore-first" => Ok(Self::paper_explore_first()),
-            other => Err(Error::config("preset", format!("unknown preset '{other}' (known: paper, paper-explore-first)"))),
+            other => Err(Error::config(
+                "preset",
+                format!("unknown preset '{other}' (known: paper, paper-explore-first)"),
+            )),
         }
     }
 
@@ -109,7 +120,10 @@ pub struct QTable {
 impl QTable {
     pub fn new(states: usize, actions: usize, initial: f64) -> Result<QTable> {
         if states == 0 || actions == 0 {
-            return Err(Error::config("q_table", format!("needs at least one state and one action, got {states}x{actions}")));
+            return Err(Error::config(
+                "q_table",
+                format!("needs at least one state and one action, got {states}x{actions}"),
+            ));
         }
         Ok(QTable { states, actions, values: vec![initial; states * actions] })
     }
@@ -133,7 +147,12 @@ impl QTable {
         if self.values.len() != self.states * self.actions {
             return Err(Error::ShapeMismatch {
                 what: "q-table values",
-                expected: format!("{} = {}x{}", self.states * self.actions, self.states, self.actions),
+                expected: format!(
+                    "{} = {}x{}",
+                    self.states * self.actions,
+                    self.states,
+                    self.actions
+                ),
                 got: self.values.len().to_string(),
             });
         }
@@ -171,7 +190,12 @@ pub struct QLearning {
 }
 
 impl QLearning {
-    pub fn new(states: usize, actions: usize, config: QLearningConfig, seed: u64) -> Result<QLearning> {
+    pub fn new(
+        states: usize,
+        actions: usize,
+        config: QLearningConfig,
+        seed: u64,
+    ) -> Result<QLearning> {
         config.validate()?;
         let table = QTable::new(states, actions, config.initial_value)?;
         let epsilon = config.epsilon.at(0);
@@ -214,7 +238,11 @@ impl QLearning {
 
     fn check_state(&self, state: usize) -> Result<()> {
         if state >= self.table.states {
-            return Err(Error::ShapeMismatch { what: "state", expected: format!("< {}", self.table.states), got: state.to_string() });
+            return Err(Error::ShapeMismatch {
+                what: "state",
+                expected: format!("< {}", self.table.states),
+                got: state.to_string(),
+            });
         }
         Ok(())
     }
@@ -242,12 +270,23 @@ impl QLearning {
             return best_action;
         }
         let pick = self.rng.below(ties);
-        row.iter().enumerate().filter(|&(_, &v)| v == best).nth(pick).map_or(best_action, |(a, _)| a)
+        row.iter()
+            .enumerate()
+            .filter(|&(_, &v)| v == best)
+            .nth(pick)
+            .map_or(best_action, |(a, _)| a)
     }
 
     /// The Q-learning update; indices must be in range (callers check them).
     #[inline(always)]
-    fn learn<const A: usize>(&mut self, state: usize, action: usize, reward: f64, next_state: usize, terminated: bool) {
+    fn learn<const A: usize>(
+        &mut self,
+        state: usize,
+        action: usize,
+        reward: f64,
+        next_state: usize,
+        terminated: bool,
+    ) {
         let actions = if A == 0 { self.table.actions } else { A };
         let target = if terminated {
             reward
@@ -273,10 +312,16 @@ impl QLearning {
         trail: &mut Vec<u32>,
         on_episode: impl FnMut(EpisodeStats, f64),
     ) -> Result<usize> {
-        if model.states() == 0 || model.obs.iter().any(|&o| o as usize >= self.table.states) || model.actions != self.table.actions {
+        if model.states() == 0
+            || model.obs.iter().any(|&o| o as usize >= self.table.states)
+            || model.actions != self.table.actions
+        {
             return Err(Error::ShapeMismatch {
                 what: "tabular model",
-                expected: format!("observations < {} and {} actions", self.table.states, self.table.actions),
+                expected: format!(
+                    "observations < {} and {} actions",
+                    self.table.states, self.table.actions
+                ),
                 got: format!("{} actions", model.actions),
             });
         }
@@ -319,7 +364,12 @@ impl QLearning {
             }
             trail.push(next);
             if terminated || truncated {
-                let stats = EpisodeStats { steps: at.steps, total_reward: at.total_reward, terminated, truncated };
+                let stats = EpisodeStats {
+                    steps: at.steps,
+                    total_reward: at.total_reward,
+                    terminated,
+                    truncated,
+                };
                 on_episode(stats, self.epsilon);
                 if learn {
                     self.end_episode();
@@ -353,7 +403,10 @@ impl Agent for QLearning {
         self.check_state(*t.obs)?;
         self.check_state(*t.next_obs)?;
         if *t.action >= self.table.actions {
-            return Err(Error::InvalidAction(format!("{} is not in 0..{}", t.action, self.table.actions)));
+            return Err(Error::InvalidAction(format!(
+                "{} is not in 0..{}",
+                t.action, self.table.actions
+            )));
         }
         self.learn::<0>(*t.obs, *t.action, t.reward, *t.next_obs, t.terminated);
         Ok(())

@@ -46,7 +46,12 @@ impl ReplayBuffer {
             return Err(Error::config("buffer_size", "must be at least 1"));
         }
         if obs_dim == 0 || act_dim == 0 {
-            return Err(Error::config("replay", format!("observation and action sizes must be at least 1, got {obs_dim} and {act_dim}")));
+            return Err(Error::config(
+                "replay",
+                format!(
+                    "observation and action sizes must be at least 1, got {obs_dim} and {act_dim}"
+                ),
+            ));
         }
         Ok(ReplayBuffer {
             capacity,
@@ -74,9 +79,20 @@ impl ReplayBuffer {
         self.capacity
     }
 
-    pub fn push(&mut self, obs: &[f32], action: &[f32], reward: f32, next_obs: &[f32], terminated: bool) -> Result<()> {
+    pub fn push(
+        &mut self,
+        obs: &[f32],
+        action: &[f32],
+        reward: f32,
+        next_obs: &[f32],
+        terminated: bool,
+    ) -> Result<()> {
         let check = |what: &'static str, got: usize, want: usize| {
-            if got == want { Ok(()) } else { Err(Error::ShapeMismatch { what, expected: want.to_string(), got: got.to_string() }) }
+            if got == want {
+                Ok(())
+            } else {
+                Err(Error::ShapeMismatch { what, expected: want.to_string(), got: got.to_string() })
+            }
         };
         check("observation", obs.len(), self.obs_dim)?;
         check("next observation", next_obs.len(), self.obs_dim)?;
@@ -158,19 +174,37 @@ impl ReplayBuffer {
     pub fn extend_flat(&mut self, rows: &[f32]) -> Result<()> {
         let (o, a, w) = (self.obs_dim, self.act_dim, self.row_len());
         if !rows.len().is_multiple_of(w) {
-            return Err(Error::ShapeMismatch { what: "transitions", expected: format!("a multiple of {w} numbers"), got: rows.len().to_string() });
+            return Err(Error::ShapeMismatch {
+                what: "transitions",
+                expected: format!("a multiple of {w} numbers"),
+                got: rows.len().to_string(),
+            });
         }
         if let Some(i) = rows.iter().position(|v| !v.is_finite()) {
-            return Err(Error::NotFinite { what: "transitions", index: Some(i), value: rows[i] as f64 });
+            return Err(Error::NotFinite {
+                what: "transitions",
+                index: Some(i),
+                value: rows[i] as f64,
+            });
         }
         for row in rows.chunks_exact(w) {
-            self.push(&row[..o], &row[o..o + a], row[o + a], &row[o + a + 1..2 * o + a + 1], row[w - 1] > 0.5)?;
+            self.push(
+                &row[..o],
+                &row[o..o + a],
+                row[o + a],
+                &row[o + a + 1..2 * o + a + 1],
+                row[w - 1] > 0.5,
+            )?;
         }
         Ok(())
     }
 
     /// Floats reserved, for tests that check the buffer does not grow past its capacity.
     pub fn reserved_floats(&self) -> usize {
-        self.obs.capacity() + self.next_obs.capacity() + self.actions.capacity() + self.rewards.capacity() + self.terminated.capacity()
+        self.obs.capacity()
+            + self.next_obs.capacity()
+            + self.actions.capacity()
+            + self.rewards.capacity()
+            + self.terminated.capacity()
     }
 }

@@ -143,12 +143,24 @@ impl SacConfig {
             "pendulum" => Ok(Self::pendulum()),
             "browser" => Ok(Self::browser()),
             "crawler" => Ok(Self::crawler()),
-            other => Err(Error::config("preset", format!("unknown SAC preset '{other}' (known: sb3, paper, pendulum, browser, crawler)"))),
+            other => Err(Error::config(
+                "preset",
+                format!(
+                    "unknown SAC preset '{other}' (known: sb3, paper, pendulum, browser, crawler)"
+                ),
+            )),
         }
     }
 
     pub fn validate(&self) -> Result<()> {
-        check_common(&self.hidden, self.learning_rate, self.buffer_size, self.batch_size, self.gamma, self.tau)?;
+        check_common(
+            &self.hidden,
+            self.learning_rate,
+            self.buffer_size,
+            self.batch_size,
+            self.gamma,
+            self.tau,
+        )?;
         check_size("train_freq", self.train_freq)?;
         check_size("gradient_steps", self.gradient_steps)?;
         check_size("target_update_interval", self.target_update_interval)?;
@@ -251,35 +263,63 @@ pub struct Sac {
 /// The box an action space must be for SAC: finite, with `low < high` everywhere.
 fn action_box(space: &Space) -> Result<(Vec<f32>, Vec<f32>)> {
     match space {
-        Space::Box { low, high } if !low.is_empty() && low.iter().zip(high).all(|(l, h)| l.is_finite() && h.is_finite() && l < h) => {
+        Space::Box { low, high }
+            if !low.is_empty()
+                && low.iter().zip(high).all(|(l, h)| l.is_finite() && h.is_finite() && l < h) =>
+        {
             Ok((low.clone(), high.clone()))
         }
-        Space::Box { .. } => Err(Error::config("action_space", "SAC needs a non-empty action box with finite bounds, low < high")),
-        Space::Discrete { n } => Err(Error::config("action_space", format!("SAC needs continuous actions, this space is discrete ({n} actions): use DQN"))),
+        Space::Box { .. } => Err(Error::config(
+            "action_space",
+            "SAC needs a non-empty action box with finite bounds, low < high",
+        )),
+        Space::Discrete { n } => Err(Error::config(
+            "action_space",
+            format!("SAC needs continuous actions, this space is discrete ({n} actions): use DQN"),
+        )),
     }
 }
 
 impl Sac {
-    pub fn new(observation_space: &Space, action_space: &Space, config: SacConfig, seed: u64) -> Result<Sac> {
+    pub fn new(
+        observation_space: &Space,
+        action_space: &Space,
+        config: SacConfig,
+        seed: u64,
+    ) -> Result<Sac> {
         config.validate()?;
         let obs_dim = match observation_space {
             Space::Box { low, .. } if !low.is_empty() => low.len(),
-            _ => return Err(Error::config("observation_space", "SAC needs a non-empty box of observations")),
+            _ => {
+                return Err(Error::config(
+                    "observation_space",
+                    "SAC needs a non-empty box of observations",
+                ));
+            }
         };
         let (low, high) = action_box(action_space)?;
         let act_dim = low.len();
         let mut rng = Rng::seed(seed);
         let mut init = Rng::seed(rng.next_seed());
         let exploration = if config.use_sde {
-            Exploration::Gsde { log_std_init: config.log_std_init as f32, clip_mean: config.clip_mean as f32 }
+            Exploration::Gsde {
+                log_std_init: config.log_std_init as f32,
+                clip_mean: config.clip_mean as f32,
+            }
         } else {
             Exploration::Gaussian
         };
         let actor = Actor::new(obs_dim, act_dim, &config.hidden, exploration, &mut init)?;
-        let critics = [Critic::new(obs_dim, act_dim, &config.hidden, &mut init)?, Critic::new(obs_dim, act_dim, &config.hidden, &mut init)?];
+        let critics = [
+            Critic::new(obs_dim, act_dim, &config.hidden, &mut init)?,
+            Critic::new(obs_dim, act_dim, &config.hidden, &mut init)?,
+        ];
         let lr = config.learning_rate as f32;
         let log_std_len = actor.log_std().map_or(0, <[f32]>::len);
-        let opt_critics = [Adam::new(critics[0].net().params().len(), lr), Adam::new(critics[1].net().params().len(), lr)];
+        let opt_critics = [
+            Adam::new(critics[0].net().params().len(), lr),
+            Adam::new(critics[1].net().params().len(), lr),
+        ];
         Ok(Sac {
             obs_dim,
             act_dim,
@@ -353,11 +393,21 @@ impl Sac {
     /// match this agent's. Its optimiser state restarts.
     pub fn set_actor(&mut self, data: &ActorData) -> Result<()> {
         let actor = Actor::from_data(data)?;
-        if actor.net().sizes() != self.actor.net().sizes() || actor.log_std().is_some() != self.actor.log_std().is_some() {
+        if actor.net().sizes() != self.actor.net().sizes()
+            || actor.log_std().is_some() != self.actor.log_std().is_some()
+        {
             return Err(Error::ShapeMismatch {
                 what: "actor",
-                expected: format!("{:?}{}", self.actor.shape(), if self.config.use_sde { " with gSDE" } else { "" }),
-                got: format!("{:?}{}", actor.shape(), if actor.log_std().is_some() { " with gSDE" } else { "" }),
+                expected: format!(
+                    "{:?}{}",
+                    self.actor.shape(),
+                    if self.config.use_sde { " with gSDE" } else { "" }
+                ),
+                got: format!(
+                    "{:?}{}",
+                    actor.shape(),
+                    if actor.log_std().is_some() { " with gSDE" } else { "" }
+                ),
             });
         }
         let lr = self.config.learning_rate as f32;
@@ -382,21 +432,35 @@ impl Sac {
         self.set_actor(&nets.actor)?;
         let mut critics = self.critics.clone();
         let mut targets = self.targets.clone();
-        for (c, data) in critics.iter_mut().chain(targets.iter_mut()).zip(nets.critics.iter().chain(&nets.targets)) {
+        for (c, data) in critics
+            .iter_mut()
+            .chain(targets.iter_mut())
+            .zip(nets.critics.iter().chain(&nets.targets))
+        {
             let net = crate::nn::Mlp::from_data(data)?;
             if net.sizes() != c.net().sizes() {
-                return Err(Error::ShapeMismatch { what: "critic", expected: format!("{:?}", c.net().sizes()), got: format!("{:?}", net.sizes()) });
+                return Err(Error::ShapeMismatch {
+                    what: "critic",
+                    expected: format!("{:?}", c.net().sizes()),
+                    got: format!("{:?}", net.sizes()),
+                });
             }
             *c.net_mut() = net;
         }
         if !nets.log_alpha.is_finite() {
-            return Err(Error::PolicyFile(format!("log_alpha is {}, not a finite number", nets.log_alpha)));
+            return Err(Error::PolicyFile(format!(
+                "log_alpha is {}, not a finite number",
+                nets.log_alpha
+            )));
         }
         self.critics = critics;
         self.targets = targets;
         self.log_alpha = nets.log_alpha;
         let lr = self.config.learning_rate as f32;
-        self.opt_critics = [Adam::new(self.critics[0].net().params().len(), lr), Adam::new(self.critics[1].net().params().len(), lr)];
+        self.opt_critics = [
+            Adam::new(self.critics[0].net().params().len(), lr),
+            Adam::new(self.critics[1].net().params().len(), lr),
+        ];
         self.opt_alpha = Adam::new(1, lr);
         Ok(())
     }
@@ -412,7 +476,11 @@ impl Sac {
     pub fn greedy_values(&mut self, obs: &[f32]) -> Result<Vec<f32>> {
         let o = self.obs_dim;
         if obs.is_empty() || !obs.len().is_multiple_of(o) {
-            return Err(Error::ShapeMismatch { what: "observations", expected: format!("a positive multiple of {o} numbers"), got: obs.len().to_string() });
+            return Err(Error::ShapeMismatch {
+                what: "observations",
+                expected: format!("a positive multiple of {o} numbers"),
+                got: obs.len().to_string(),
+            });
         }
         check_obs("observations", obs, obs.len())?;
         let b = obs.len() / o;
@@ -426,13 +494,21 @@ impl Sac {
     }
 
     fn scale(&self, unit: &[f32]) -> Vec<f32> {
-        unit.iter().zip(self.low.iter().zip(&self.high)).map(|(&a, (&lo, &hi))| lo + 0.5 * (a + 1.0) * (hi - lo)).collect()
+        unit.iter()
+            .zip(self.low.iter().zip(&self.high))
+            .map(|(&a, (&lo, &hi))| lo + 0.5 * (a + 1.0) * (hi - lo))
+            .collect()
     }
 
     /// An action back in `[-1, 1]`, for storage (SB3's `scale_action`).
     fn unscale(&self, action: &[f32], out: &mut Vec<f32>) {
         out.clear();
-        out.extend(action.iter().zip(self.low.iter().zip(&self.high)).map(|(&a, (&lo, &hi))| (2.0 * (a - lo) / (hi - lo) - 1.0).clamp(-1.0, 1.0)));
+        out.extend(
+            action
+                .iter()
+                .zip(self.low.iter().zip(&self.high))
+                .map(|(&a, (&lo, &hi))| (2.0 * (a - lo) / (hi - lo) - 1.0).clamp(-1.0, 1.0)),
+        );
     }
 
     /// The deterministic policy `tanh(mean)`, in the action space's units.
@@ -461,12 +537,19 @@ impl Sac {
                     ws.eps.resize(a, 0.0);
                     self.rng_noise.fill_normal(&mut ws.eps[..a]);
                     let mut logp = [0.0];
-                    Squashed::forward(ws.tape_act.output(), &ws.eps[..a], a, &mut ws.one, &mut logp);
+                    Squashed::forward(
+                        ws.tape_act.output(),
+                        &ws.eps[..a],
+                        a,
+                        &mut ws.one,
+                        &mut logp,
+                    );
                 }
                 Some(log_std) => {
                     let resample = self.explore_noise.is_empty()
                         || self.since_train == 0
-                        || (self.config.sde_sample_freq > 0 && self.steps.is_multiple_of(self.config.sde_sample_freq as u64));
+                        || (self.config.sde_sample_freq > 0
+                            && self.steps.is_multiple_of(self.config.sde_sample_freq as u64));
                     if resample {
                         ws.eps_mat.resize(log_std.len(), 0.0);
                         self.rng_noise.fill_normal(&mut ws.eps_mat);
@@ -474,9 +557,20 @@ impl Sac {
                     }
                     let latent_dim = self.actor.latent_dim();
                     ws.noise.resize(a, 0.0);
-                    crate::nn::gemm::gemm(1, a, latent_dim, ws.tape_act.layer_input(self.actor.net().layers() - 1), false, &self.explore_noise, false, &mut ws.noise, false);
+                    crate::nn::gemm::gemm(
+                        1,
+                        a,
+                        latent_dim,
+                        ws.tape_act.layer_input(self.actor.net().layers() - 1),
+                        false,
+                        &self.explore_noise,
+                        false,
+                        &mut ws.noise,
+                        false,
+                    );
                     let clip = self.actor.clip_mean();
-                    for ((x, &m), &n) in ws.one.iter_mut().zip(ws.tape_act.output()).zip(&ws.noise) {
+                    for ((x, &m), &n) in ws.one.iter_mut().zip(ws.tape_act.output()).zip(&ws.noise)
+                    {
                         *x = libm::tanhf(Gsde::clip(m, clip) + n);
                     }
                 }
@@ -506,7 +600,15 @@ impl Sac {
         }
 
         let policy = Policy { actor: &self.actor, eps_mat: &ws.eps_mat, batch: b };
-        policy.sample(&ws.batch.obs, &mut ws.tape_pi, &mut ws.gsde_pi, &mut ws.eps, &mut self.rng_noise, &mut ws.a_pi, &mut ws.logp_pi);
+        policy.sample(
+            &ws.batch.obs,
+            &mut ws.tape_pi,
+            &mut ws.gsde_pi,
+            &mut ws.eps,
+            &mut self.rng_noise,
+            &mut ws.a_pi,
+            &mut ws.logp_pi,
+        );
         let alpha = libm::expf(self.log_alpha);
         self.stats.alpha = alpha;
         self.stats.entropy = -ws.logp_pi.iter().sum::<f32>() / b as f32;
@@ -518,7 +620,15 @@ impl Sac {
             self.stats.alpha_loss = loss;
         }
 
-        policy.sample(&ws.batch.next_obs, &mut ws.tape_next, &mut ws.gsde_next, &mut ws.eps_next, &mut self.rng_noise, &mut ws.a_next, &mut ws.logp_next);
+        policy.sample(
+            &ws.batch.next_obs,
+            &mut ws.tape_next,
+            &mut ws.gsde_next,
+            &mut ws.eps_next,
+            &mut self.rng_noise,
+            &mut ws.a_next,
+            &mut ws.logp_next,
+        );
         let [t0, t1] = &mut ws.tape_target;
         let q_next0 = self.targets[0].forward(&ws.batch.next_obs, &ws.a_next, b, t0);
         let q_next1 = self.targets[1].forward(&ws.batch.next_obs, &ws.a_next, b, t1);
@@ -549,11 +659,17 @@ impl Sac {
         let q0 = self.critics[0].forward(&ws.batch.obs, &ws.a_pi, b, tq0);
         let q1 = self.critics[1].forward(&ws.batch.obs, &ws.a_pi, b, tq1);
         let [dq0, dq1] = &mut ws.dq;
-        self.stats.actor_loss = loss::soft_actor(alpha, &ws.logp_pi, q0, q1, &mut ws.d_logp, dq0, dq1);
+        self.stats.actor_loss =
+            loss::soft_actor(alpha, &ws.logp_pi, q0, q1, &mut ws.d_logp, dq0, dq1);
         ws.d_in.resize(b * a, 0.0);
         for c in 0..2 {
             let d_in = if c == 0 { &mut ws.d_a } else { &mut ws.d_in };
-            self.critics[c].net().backward_cols(&mut ws.tape_q[c], &ws.dq[c], None, Some((d_in, o..o + a)));
+            self.critics[c].net().backward_cols(
+                &mut ws.tape_q[c],
+                &ws.dq[c],
+                None,
+                Some((d_in, o..o + a)),
+            );
         }
         ws.d_a.iter_mut().zip(&ws.d_in).for_each(|(d, &g)| *d += g);
         ws.g_actor.clear();
@@ -561,13 +677,27 @@ impl Sac {
         ws.d_head.resize(b * self.actor.net().outputs(), 0.0);
         match self.actor.log_std_mut() {
             None => {
-                Squashed::backward(ws.tape_pi.output(), &ws.eps, a, &ws.a_pi, &ws.d_a, &ws.d_logp, &mut ws.d_head);
+                Squashed::backward(
+                    ws.tape_pi.output(),
+                    &ws.eps,
+                    a,
+                    &ws.a_pi,
+                    &ws.d_a,
+                    &ws.d_logp,
+                    &mut ws.d_head,
+                );
                 self.actor.net().backward(&mut ws.tape_pi, &ws.d_head, Some(&mut ws.g_actor), None);
             }
             Some(log_std) => {
                 ws.g_log_std.clear();
                 ws.g_log_std.resize(log_std.len(), 0.0);
-                ws.gsde_pi.backward(&ws.a_pi, &ws.d_a, &ws.d_logp, &mut ws.d_head, &mut ws.g_log_std);
+                ws.gsde_pi.backward(
+                    &ws.a_pi,
+                    &ws.d_a,
+                    &ws.d_logp,
+                    &mut ws.d_head,
+                    &mut ws.g_log_std,
+                );
                 self.opt_log_std.step(log_std, &ws.g_log_std);
                 self.actor.net().backward(&mut ws.tape_pi, &ws.d_head, Some(&mut ws.g_actor), None);
             }
@@ -594,7 +724,16 @@ struct Policy<'a> {
 
 impl Policy<'_> {
     #[allow(clippy::too_many_arguments)]
-    fn sample(&self, obs: &[f32], tape: &mut Tape, gsde: &mut Gsde, eps: &mut [f32], rng: &mut Rng, actions: &mut [f32], logp: &mut [f32]) {
+    fn sample(
+        &self,
+        obs: &[f32],
+        tape: &mut Tape,
+        gsde: &mut Gsde,
+        eps: &mut [f32],
+        rng: &mut Rng,
+        actions: &mut [f32],
+        logp: &mut [f32],
+    ) {
         let net = self.actor.net();
         net.forward(obs, self.batch, tape);
         match self.actor.log_std() {
@@ -604,7 +743,16 @@ impl Policy<'_> {
             }
             Some(log_std) => {
                 let latent = tape.layer_input(net.layers() - 1);
-                gsde.forward(tape.output(), latent, log_std, self.eps_mat, self.batch, self.actor.clip_mean(), actions, logp);
+                gsde.forward(
+                    tape.output(),
+                    latent,
+                    log_std,
+                    self.eps_mat,
+                    self.batch,
+                    self.actor.clip_mean(),
+                    actions,
+                    logp,
+                );
             }
         }
     }
@@ -629,7 +777,13 @@ impl Agent for Sac {
         check_reward(t.reward)?;
         let mut unit = std::mem::take(&mut self.ws.one);
         self.unscale(t.action, &mut unit);
-        let pushed = self.buffer.push(t.obs, &unit, (t.reward * self.config.reward_scale) as f32, t.next_obs, t.terminated);
+        let pushed = self.buffer.push(
+            t.obs,
+            &unit,
+            (t.reward * self.config.reward_scale) as f32,
+            t.next_obs,
+            t.terminated,
+        );
         self.ws.one = unit;
         pushed?;
         self.steps += 1;

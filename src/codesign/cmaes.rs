@@ -29,7 +29,10 @@ impl CmaesConfig {
     pub fn validate(&self) -> Result<()> {
         check_range("cmaes.sigma", self.sigma, 1e-6, 10.0)?;
         if self.population == 1 {
-            return Err(Error::config("cmaes.population", "needs at least 2 offspring (or 0 for the default)"));
+            return Err(Error::config(
+                "cmaes.population",
+                "needs at least 2 offspring (or 0 for the default)",
+            ));
         }
         check_range("cmaes.population", self.population as f64, 0.0, 10_000.0)
     }
@@ -64,12 +67,20 @@ impl Cmaes {
         config.validate()?;
         let n = mean.len();
         if n == 0 || mean.iter().any(|m| !(0.0..=1.0).contains(m)) {
-            return Err(Error::config("cmaes mean", "needs at least one coordinate, each in [0, 1]"));
+            return Err(Error::config(
+                "cmaes mean",
+                "needs at least one coordinate, each in [0, 1]",
+            ));
         }
         let nf = n as f64;
-        let lambda = if config.population == 0 { 4 + libm::floor(3.0 * libm::log(nf)) as usize } else { config.population };
+        let lambda = if config.population == 0 {
+            4 + libm::floor(3.0 * libm::log(nf)) as usize
+        } else {
+            config.population
+        };
         let mu = lambda / 2;
-        let raw: Vec<f64> = (0..mu).map(|i| libm::log(mu as f64 + 0.5) - libm::log(i as f64 + 1.0)).collect();
+        let raw: Vec<f64> =
+            (0..mu).map(|i| libm::log(mu as f64 + 0.5) - libm::log(i as f64 + 1.0)).collect();
         let total: f64 = raw.iter().sum();
         let weights: Vec<f64> = raw.iter().map(|w| w / total).collect();
         let mu_eff = 1.0 / weights.iter().map(|w| w * w).sum::<f64>();
@@ -77,7 +88,8 @@ impl Cmaes {
         let d_sigma = 1.0 + 2.0 * (((mu_eff - 1.0) / (nf + 1.0)).sqrt() - 1.0).max(0.0) + c_sigma;
         let c_c = (4.0 + mu_eff / nf) / (nf + 4.0 + 2.0 * mu_eff / nf);
         let c_1 = 2.0 / ((nf + 1.3) * (nf + 1.3) + mu_eff);
-        let c_mu = (1.0 - c_1).min(2.0 * (mu_eff - 2.0 + 1.0 / mu_eff) / ((nf + 2.0) * (nf + 2.0) + mu_eff));
+        let c_mu = (1.0 - c_1)
+            .min(2.0 * (mu_eff - 2.0 + 1.0 / mu_eff) / ((nf + 2.0) * (nf + 2.0) + mu_eff));
         let chi_n = nf.sqrt() * (1.0 - 1.0 / (4.0 * nf) + 1.0 / (21.0 * nf * nf));
         let eye: Vec<f64> = (0..n * n).map(|k| if k / n == k % n { 1.0 } else { 0.0 }).collect();
         Ok(Cmaes {
@@ -128,7 +140,8 @@ impl Cmaes {
                 rng.fill_normal(&mut z);
                 (0..n)
                     .map(|i| {
-                        let y: f64 = (0..n).map(|j| self.b[i * n + j] * self.d[j] * z[j] as f64).sum();
+                        let y: f64 =
+                            (0..n).map(|j| self.b[i * n + j] * self.d[j] * z[j] as f64).sum();
                         reflect(self.mean[i] + self.sigma * y)
                     })
                     .collect()
@@ -139,20 +152,34 @@ impl Cmaes {
     /// Learns from one generation's points and their values (higher is better).
     pub fn tell(&mut self, points: &[Vec<f64>], values: &[f64]) -> Result<()> {
         let n = self.n;
-        if points.len() != self.lambda || values.len() != self.lambda || points.iter().any(|p| p.len() != n) {
-            return Err(Error::ShapeMismatch { what: "CMA-ES generation", expected: format!("{} points of {n}", self.lambda), got: format!("{} points", points.len()) });
+        if points.len() != self.lambda
+            || values.len() != self.lambda
+            || points.iter().any(|p| p.len() != n)
+        {
+            return Err(Error::ShapeMismatch {
+                what: "CMA-ES generation",
+                expected: format!("{} points of {n}", self.lambda),
+                got: format!("{} points", points.len()),
+            });
         }
         let mut order: Vec<usize> = (0..self.lambda).collect();
         let key = |i: usize| if values[i].is_finite() { values[i] } else { f64::NEG_INFINITY };
         order.sort_by(|&a, &b| key(b).total_cmp(&key(a)).then(a.cmp(&b)));
-        let ys: Vec<Vec<f64>> = order[..self.weights.len()].iter().map(|&i| (0..n).map(|k| (points[i][k] - self.mean[k]) / self.sigma).collect()).collect();
-        let y_w: Vec<f64> = (0..n).map(|k| self.weights.iter().zip(&ys).map(|(w, y)| w * y[k]).sum()).collect();
+        let ys: Vec<Vec<f64>> = order[..self.weights.len()]
+            .iter()
+            .map(|&i| (0..n).map(|k| (points[i][k] - self.mean[k]) / self.sigma).collect())
+            .collect();
+        let y_w: Vec<f64> =
+            (0..n).map(|k| self.weights.iter().zip(&ys).map(|(w, y)| w * y[k]).sum()).collect();
         for (m, y) in self.mean.iter_mut().zip(&y_w) {
             *m += self.sigma * y;
         }
         // C^{-1/2} y_w = B D⁻¹ Bᵀ y_w.
-        let bt_y: Vec<f64> = (0..n).map(|j| (0..n).map(|i| self.b[i * n + j] * y_w[i]).sum::<f64>() / self.d[j]).collect();
-        let c_inv_half_y: Vec<f64> = (0..n).map(|i| (0..n).map(|j| self.b[i * n + j] * bt_y[j]).sum()).collect();
+        let bt_y: Vec<f64> = (0..n)
+            .map(|j| (0..n).map(|i| self.b[i * n + j] * y_w[i]).sum::<f64>() / self.d[j])
+            .collect();
+        let c_inv_half_y: Vec<f64> =
+            (0..n).map(|i| (0..n).map(|j| self.b[i * n + j] * bt_y[j]).sum()).collect();
         let ks = (self.c_sigma * (2.0 - self.c_sigma) * self.mu_eff).sqrt();
         for (p, y) in self.p_sigma.iter_mut().zip(&c_inv_half_y) {
             *p = (1.0 - self.c_sigma) * *p + ks * y;
@@ -160,16 +187,23 @@ impl Cmaes {
         self.generation += 1;
         let ps_norm = self.p_sigma.iter().map(|p| p * p).sum::<f64>().sqrt();
         let decay = 1.0 - libm::pow(1.0 - self.c_sigma, 2.0 * self.generation as f64);
-        let h_sigma = if ps_norm / decay.sqrt() < (1.4 + 2.0 / (n as f64 + 1.0)) * self.chi_n { 1.0 } else { 0.0 };
+        let h_sigma = if ps_norm / decay.sqrt() < (1.4 + 2.0 / (n as f64 + 1.0)) * self.chi_n {
+            1.0
+        } else {
+            0.0
+        };
         let kc = (self.c_c * (2.0 - self.c_c) * self.mu_eff).sqrt();
         for (p, y) in self.p_c.iter_mut().zip(&y_w) {
             *p = (1.0 - self.c_c) * *p + h_sigma * kc * y;
         }
-        let keep = 1.0 - self.c_1 - self.c_mu + (1.0 - h_sigma) * self.c_1 * self.c_c * (2.0 - self.c_c);
+        let keep =
+            1.0 - self.c_1 - self.c_mu + (1.0 - h_sigma) * self.c_1 * self.c_c * (2.0 - self.c_c);
         for i in 0..n {
             for j in 0..n {
                 let rank_mu: f64 = self.weights.iter().zip(&ys).map(|(w, y)| w * y[i] * y[j]).sum();
-                self.c[i * n + j] = keep * self.c[i * n + j] + self.c_1 * self.p_c[i] * self.p_c[j] + self.c_mu * rank_mu;
+                self.c[i * n + j] = keep * self.c[i * n + j]
+                    + self.c_1 * self.p_c[i] * self.p_c[j]
+                    + self.c_mu * rank_mu;
             }
         }
         self.sigma *= libm::exp((self.c_sigma / self.d_sigma) * (ps_norm / self.chi_n - 1.0));
@@ -202,7 +236,10 @@ fn jacobi_eigen(matrix: &[f64], n: usize) -> (Vec<f64>, Vec<f64>) {
     }
     let mut v: Vec<f64> = (0..n * n).map(|k| if k / n == k % n { 1.0 } else { 0.0 }).collect();
     for _sweep in 0..100 {
-        let off: f64 = (0..n).flat_map(|i| (0..n).filter(move |&j| j != i).map(move |j| (i, j))).map(|(i, j)| a[i * n + j] * a[i * n + j]).sum();
+        let off: f64 = (0..n)
+            .flat_map(|i| (0..n).filter(move |&j| j != i).map(move |j| (i, j)))
+            .map(|(i, j)| a[i * n + j] * a[i * n + j])
+            .sum();
         let diag: f64 = (0..n).map(|i| a[i * n + i] * a[i * n + i]).sum();
         if off <= 1e-30 * diag.max(1e-300) {
             break;

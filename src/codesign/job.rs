@@ -72,7 +72,9 @@ pub struct DesignJob {
 
 impl DesignJob {
     pub fn new(spec: &JobSpec) -> Result<DesignJob> {
-        let snapshot: PopulationSnapshot = serde_json::from_str(&spec.population).map_err(|e| Error::Codesign(format!("job {}: unreadable population snapshot: {e}", spec.id)))?;
+        let snapshot: PopulationSnapshot = serde_json::from_str(&spec.population).map_err(|e| {
+            Error::Codesign(format!("job {}: unreadable population snapshot: {e}", spec.id))
+        })?;
         if spec.episodes == 0 {
             return Err(Error::config("episodes", "a job needs at least one episode"));
         }
@@ -83,7 +85,15 @@ impl DesignJob {
         let sac = SacConfig { buffer_size: capacity, ..snapshot.sac };
         let mut agent = Sac::new(&env.observation_space(), &env.action_space(), sac, spec.seed)?;
         agent.load_nets(&snapshot.nets)?;
-        Ok(DesignJob { id: spec.id, episodes: spec.episodes, env: TimeLimit::new(env, steps)?, agent, runner: Runner::default(), returns: Vec::new(), steps: 0 })
+        Ok(DesignJob {
+            id: spec.id,
+            episodes: spec.episodes,
+            env: TimeLimit::new(env, steps)?,
+            agent,
+            runner: Runner::default(),
+            returns: Vec::new(),
+            steps: 0,
+        })
     }
 
     pub fn id(&self) -> usize {
@@ -105,7 +115,9 @@ impl DesignJob {
                 break;
             }
             self.steps += 1;
-            if let Some(stats) = self.runner.step(&mut self.env, &mut self.agent, Mode::Train, None)? {
+            if let Some(stats) =
+                self.runner.step(&mut self.env, &mut self.agent, Mode::Train, None)?
+            {
                 self.returns.push(stats.total_reward);
             }
         }
@@ -133,8 +145,17 @@ impl DesignJob {
     /// The result, once every episode has run.
     pub fn result(&self) -> Result<JobResult> {
         if !self.done() {
-            return Err(Error::Codesign(format!("job {} has run {} of its {} episodes", self.id, self.returns.len(), self.episodes)));
+            return Err(Error::Codesign(format!(
+                "job {} has run {} of its {} episodes",
+                self.id,
+                self.returns.len(),
+                self.episodes
+            )));
         }
-        Ok(JobResult { id: self.id, returns: self.returns.clone(), transitions: self.agent.buffer().to_flat() })
+        Ok(JobResult {
+            id: self.id,
+            returns: self.returns.clone(),
+            transitions: self.agent.buffer().to_flat(),
+        })
     }
 }

@@ -127,7 +127,15 @@ impl CodesignConfig {
     /// −800 took the critics the whole budget to fit (one 80-episode design from scratch: mean
     /// of the last 10 episodes −1,532 unscaled, −741 at 0.1, −1,687 at 0.02).
     pub fn default_sac() -> SacConfig {
-        SacConfig { hidden: vec![64, 64], learning_rate: 1e-3, batch_size: 128, learning_starts: 200, buffer_size: 500_000, reward_scale: 0.1, ..SacConfig::default() }
+        SacConfig {
+            hidden: vec![64, 64],
+            learning_rate: 1e-3,
+            batch_size: 128,
+            learning_starts: 200,
+            buffer_size: 500_000,
+            reward_scale: 0.1,
+            ..SacConfig::default()
+        }
     }
 
     /// The paper's schedule: 5 initial designs, then 55, 300 episodes each; (256, 256) networks
@@ -136,7 +144,12 @@ impl CodesignConfig {
         CodesignConfig {
             designs: 55,
             episodes: 300,
-            sac: SacConfig { hidden: vec![256, 256], batch_size: 256, buffer_size: 1_000_000, ..Self::default_sac() },
+            sac: SacConfig {
+                hidden: vec![256, 256],
+                batch_size: 256,
+                buffer_size: 1_000_000,
+                ..Self::default_sac()
+            },
             ..Self::default()
         }
     }
@@ -167,13 +180,16 @@ impl CodesignConfig {
 }
 
 /// Reads a partial `sac` object over [`CodesignConfig::default_sac`].
-fn sac_over_codesign_defaults<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result<SacConfig, D::Error> {
+fn sac_over_codesign_defaults<'de, D: serde::Deserializer<'de>>(
+    d: D,
+) -> std::result::Result<SacConfig, D::Error> {
     use serde::de::Error as _;
     let given = serde_json::Value::deserialize(d)?;
     let Some(fields) = given.as_object() else {
         return Err(D::Error::custom("`sac` must be an object of SAC settings"));
     };
-    let mut merged = serde_json::to_value(CodesignConfig::default_sac()).map_err(D::Error::custom)?;
+    let mut merged =
+        serde_json::to_value(CodesignConfig::default_sac()).map_err(D::Error::custom)?;
     if let Some(base) = merged.as_object_mut() {
         base.extend(fields.iter().map(|(k, v)| (k.clone(), v.clone())));
     }

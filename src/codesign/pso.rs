@@ -27,7 +27,14 @@ pub struct PsoConfig {
 
 impl Default for PsoConfig {
     fn default() -> Self {
-        PsoConfig { particles: 32, iterations: 50, inertia: 0.7298, cognitive: 1.49618, social: 1.49618, max_velocity: 0.2 }
+        PsoConfig {
+            particles: 32,
+            iterations: 50,
+            inertia: 0.7298,
+            cognitive: 1.49618,
+            social: 1.49618,
+            max_velocity: 0.2,
+        }
     }
 }
 
@@ -53,19 +60,34 @@ pub struct PsoResult {
 
 /// Maximises `f` over the box `[low, high]`. `f` gets `n` points as rows of one slice and returns
 /// their `n` values; non-finite values count as worst.
-pub fn maximise(config: &PsoConfig, low: &[f64], high: &[f64], rng: &mut Rng, mut f: impl FnMut(&[f64]) -> Result<Vec<f64>>) -> Result<PsoResult> {
+pub fn maximise(
+    config: &PsoConfig,
+    low: &[f64],
+    high: &[f64],
+    rng: &mut Rng,
+    mut f: impl FnMut(&[f64]) -> Result<Vec<f64>>,
+) -> Result<PsoResult> {
     config.validate()?;
     let d = low.len();
-    if d == 0 || high.len() != d || low.iter().zip(high).any(|(l, h)| l.partial_cmp(h) != Some(std::cmp::Ordering::Less)) {
+    if d == 0
+        || high.len() != d
+        || low.iter().zip(high).any(|(l, h)| l.partial_cmp(h) != Some(std::cmp::Ordering::Less))
+    {
         return Err(Error::config("pso box", "needs low < high in every dimension"));
     }
     let n = config.particles;
     let width: Vec<f64> = low.iter().zip(high).map(|(l, h)| h - l).collect();
     let mut x: Vec<f64> = (0..n * d).map(|k| low[k % d] + width[k % d] * rng.unit_f64()).collect();
-    let mut v: Vec<f64> = (0..n * d).map(|k| width[k % d] * config.max_velocity * (2.0 * rng.unit_f64() - 1.0)).collect();
+    let mut v: Vec<f64> = (0..n * d)
+        .map(|k| width[k % d] * config.max_velocity * (2.0 * rng.unit_f64() - 1.0))
+        .collect();
     let score = |vals: Vec<f64>| -> Result<Vec<f64>> {
         if vals.len() != n {
-            return Err(Error::ShapeMismatch { what: "swarm values", expected: n.to_string(), got: vals.len().to_string() });
+            return Err(Error::ShapeMismatch {
+                what: "swarm values",
+                expected: n.to_string(),
+                got: vals.len().to_string(),
+            });
         }
         Ok(vals.into_iter().map(|y| if y.is_finite() { y } else { f64::NEG_INFINITY }).collect())
     };
@@ -81,7 +103,9 @@ pub fn maximise(config: &PsoConfig, low: &[f64], high: &[f64], rng: &mut Rng, mu
                 let i = p * d + k;
                 let (r1, r2) = (rng.unit_f64(), rng.unit_f64());
                 let vmax = width[k] * config.max_velocity;
-                let vi = config.inertia * v[i] + config.cognitive * r1 * (own_best[i] - x[i]) + config.social * r2 * (best[k] - x[i]);
+                let vi = config.inertia * v[i]
+                    + config.cognitive * r1 * (own_best[i] - x[i])
+                    + config.social * r2 * (best[k] - x[i]);
                 v[i] = vi.clamp(-vmax, vmax);
                 x[i] += v[i];
                 if x[i] < low[k] || x[i] > high[k] {

@@ -18,9 +18,12 @@ use serde::{Deserialize, Serialize};
 
 use crate::agent::sac::Sac;
 use crate::codesign::job::{JobResult, JobSpec, PopulationSnapshot};
-use crate::codesign::{Cmaes, CodesignConfig, DesignKind, ProposerKind, Stream, length_spread, pearson, pso, random_design, rng_for};
-use crate::env::serpent::{MAX_VARIABLE_LENGTH, OBS_DIM, SEGMENTS, SerpentEnv, check_design};
+use crate::codesign::{
+    Cmaes, CodesignConfig, DesignKind, ProposerKind, Stream, length_spread, pearson, pso,
+    random_design, rng_for,
+};
 use crate::env::Env;
+use crate::env::serpent::{MAX_VARIABLE_LENGTH, OBS_DIM, SEGMENTS, SerpentEnv, check_design};
 use crate::error::{Error, Result};
 
 /// A finished design.
@@ -128,7 +131,8 @@ impl CodesignRun {
         config.validate()?;
         let probe = SerpentEnv::new(config.env.clone(), &[0.0; SEGMENTS])?;
         let seed = rng_for(config.seed, 0, Stream::Population).next_seed();
-        let population = Sac::new(&probe.observation_space(), &probe.action_space(), config.sac.clone(), seed)?;
+        let population =
+            Sac::new(&probe.observation_space(), &probe.action_space(), config.sac.clone(), seed)?;
         let transition_width = population.buffer().row_len();
         Ok(CodesignRun {
             episode_steps: config.env.episode_steps,
@@ -183,8 +187,13 @@ impl CodesignRun {
             }
             self.replay_round()?;
         }
-        let queued: usize = self.replay.iter().map(|r| (r.transitions.len() * 3 / 4 / 4) / self.transition_width).sum();
-        Ok(self.pending_updates + libm::round(self.config.population_updates * queued as f64) as usize)
+        let queued: usize = self
+            .replay
+            .iter()
+            .map(|r| (r.transitions.len() * 3 / 4 / 4) / self.transition_width)
+            .sum();
+        Ok(self.pending_updates
+            + libm::round(self.config.population_updates * queued as f64) as usize)
     }
 
     /// Starts the next round and hands in its saved results.
@@ -194,22 +203,31 @@ impl CodesignRun {
         }
         let mut used = 0;
         while let Some(r) = self.replay.pop_front() {
-            let Some(job) = self.issued.iter().find(|j| j.id == r.id && !self.received.contains_key(&j.id)) else {
+            let Some(job) =
+                self.issued.iter().find(|j| j.id == r.id && !self.received.contains_key(&j.id))
+            else {
                 self.replay.push_front(r);
                 break;
             };
             if job.design != r.design {
                 self.replay.clear();
-                return Err(Error::Codesign(format!("saved design {} differs from the one this run proposes: the file was edited or made by another version", r.id)));
+                return Err(Error::Codesign(format!(
+                    "saved design {} differs from the one this run proposes: the file was edited or made by another version",
+                    r.id
+                )));
             }
             let transitions = decode_f32(&r.transitions)?;
             self.submit(JobResult { id: r.id, returns: r.returns, transitions })?;
             used += 1;
         }
-        if used == 0 && let Some(r) = self.replay.front() {
+        if used == 0
+            && let Some(r) = self.replay.front()
+        {
             let id = r.id;
             self.replay.clear();
-            return Err(Error::Codesign(format!("saved result {id} does not belong to any round of this run")));
+            return Err(Error::Codesign(format!(
+                "saved result {id} does not belong to any round of this run"
+            )));
         }
         Ok(())
     }
@@ -230,7 +248,8 @@ impl CodesignRun {
             self.train(usize::MAX)?;
             self.start_round()?;
         }
-        let outstanding: Vec<&RunningJob> = self.issued.iter().filter(|j| !self.received.contains_key(&j.id)).collect();
+        let outstanding: Vec<&RunningJob> =
+            self.issued.iter().filter(|j| !self.received.contains_key(&j.id)).collect();
         if outstanding.is_empty() {
             return Ok(Vec::new());
         }
@@ -249,8 +268,13 @@ impl CodesignRun {
     }
 
     fn snapshot(&self) -> Result<String> {
-        let snapshot = PopulationSnapshot { env: self.config.env.clone(), sac: self.config.sac.clone(), nets: self.population.nets() };
-        serde_json::to_string(&snapshot).map_err(|e| Error::Codesign(format!("cannot serialise the population: {e}")))
+        let snapshot = PopulationSnapshot {
+            env: self.config.env.clone(),
+            sac: self.config.sac.clone(),
+            nets: self.population.nets(),
+        };
+        serde_json::to_string(&snapshot)
+            .map_err(|e| Error::Codesign(format!("cannot serialise the population: {e}")))
     }
 
     fn start_round(&mut self) -> Result<()> {
@@ -260,7 +284,8 @@ impl CodesignRun {
             return Ok(());
         }
         let mut count = self.config.batch.min(total - first);
-        let cmaes_phase = self.config.proposer == ProposerKind::Cmaes && first >= self.config.initial_designs;
+        let cmaes_phase =
+            self.config.proposer == ProposerKind::Cmaes && first >= self.config.initial_designs;
         if cmaes_phase {
             let state = self.cmaes_state()?;
             count = count.min(state.points.len() - state.ids.len());
@@ -280,13 +305,25 @@ impl CodesignRun {
     /// a new generation once the last is told.
     fn cmaes_state(&mut self) -> Result<&mut CmaesState> {
         if self.cmaes.is_none() {
-            let best = best_design(&self.records[..self.records.len().min(self.config.initial_designs)]);
-            let mean: Vec<f64> = best.map_or(vec![0.5; SEGMENTS], |r| r.design.iter().map(|x| x / MAX_VARIABLE_LENGTH).collect());
+            let best =
+                best_design(&self.records[..self.records.len().min(self.config.initial_designs)]);
+            let mean: Vec<f64> = best.map_or(vec![0.5; SEGMENTS], |r| {
+                r.design.iter().map(|x| x / MAX_VARIABLE_LENGTH).collect()
+            });
             let es = Cmaes::new(&self.config.cmaes, &mean)?;
-            self.cmaes = Some(CmaesState { es, generation: 0, points: Vec::new(), ids: Vec::new(), values: Vec::new() });
+            self.cmaes = Some(CmaesState {
+                es,
+                generation: 0,
+                points: Vec::new(),
+                ids: Vec::new(),
+                values: Vec::new(),
+            });
         }
         let seed = self.config.seed;
-        let state = self.cmaes.as_mut().ok_or_else(|| Error::Codesign("internal: CMA-ES state missing".into()))?;
+        let state = self
+            .cmaes
+            .as_mut()
+            .ok_or_else(|| Error::Codesign("internal: CMA-ES state missing".into()))?;
         if state.points.is_empty() {
             state.points = state.es.ask(&mut rng_for(seed, state.generation, Stream::Cmaes));
             state.values = vec![None; state.points.len()];
@@ -302,24 +339,37 @@ impl CodesignRun {
         }
         match self.config.proposer {
             ProposerKind::Random => Ok(random(DesignKind::Random)),
-            ProposerKind::Fear if (index - self.config.initial_designs) % 2 == 1 => Ok(random(DesignKind::Random)),
+            ProposerKind::Fear if (index - self.config.initial_designs) % 2 == 1 => {
+                Ok(random(DesignKind::Random))
+            }
             ProposerKind::Fear => {
                 let (mut low, mut high) = ([0.0; SEGMENTS], [MAX_VARIABLE_LENGTH; SEGMENTS]);
-                if let (Some(radius), Some(best)) = (self.config.trust_region, best_design(&self.records)) {
+                if let (Some(radius), Some(best)) =
+                    (self.config.trust_region, best_design(&self.records))
+                {
                     for (i, &x) in best.design.iter().enumerate() {
-                        (low[i], high[i]) = ((x - radius).max(0.0), (x + radius).min(MAX_VARIABLE_LENGTH));
+                        (low[i], high[i]) =
+                            ((x - radius).max(0.0), (x + radius).min(MAX_VARIABLE_LENGTH));
                     }
                 }
                 let mut rng = rng_for(seed, index as u64, Stream::Pso);
                 let pso_config = self.config.pso.clone();
-                let found = pso::maximise(&pso_config, &low, &high, &mut rng, |points| self.surrogate_batch(points))?;
+                let found = pso::maximise(&pso_config, &low, &high, &mut rng, |points| {
+                    self.surrogate_batch(points)
+                })?;
                 Ok((DesignKind::Optimised, found.best))
             }
             ProposerKind::Cmaes => {
                 let state = self.cmaes_state()?;
                 let point = state.points[state.ids.len()].clone();
                 state.ids.push(index);
-                Ok((DesignKind::Cmaes, point.iter().map(|u| (u * MAX_VARIABLE_LENGTH).clamp(0.0, MAX_VARIABLE_LENGTH)).collect()))
+                Ok((
+                    DesignKind::Cmaes,
+                    point
+                        .iter()
+                        .map(|u| (u * MAX_VARIABLE_LENGTH).clamp(0.0, MAX_VARIABLE_LENGTH))
+                        .collect(),
+                ))
             }
         }
     }
@@ -348,18 +398,29 @@ impl CodesignRun {
     pub fn submit(&mut self, result: JobResult) -> Result<()> {
         let Some(job) = self.issued.iter().find(|j| j.id == result.id) else {
             let running: Vec<usize> = self.issued.iter().map(|j| j.id).collect();
-            return Err(Error::Codesign(format!("result for job {} but the running jobs are {running:?}", result.id)));
+            return Err(Error::Codesign(format!(
+                "result for job {} but the running jobs are {running:?}",
+                result.id
+            )));
         };
         if self.received.contains_key(&result.id) {
             return Err(Error::Codesign(format!("job {} has already been submitted", job.id)));
         }
-        if result.returns.len() != self.config.episodes || result.returns.iter().any(|r| !r.is_finite()) {
-            return Err(Error::Codesign(format!("job {} must return {} finite episode returns, got {}", job.id, self.config.episodes, result.returns.len())));
+        if result.returns.len() != self.config.episodes
+            || result.returns.iter().any(|r| !r.is_finite())
+        {
+            return Err(Error::Codesign(format!(
+                "job {} must return {} finite episode returns, got {}",
+                job.id,
+                self.config.episodes,
+                result.returns.len()
+            )));
         }
         let w = self.transition_width;
         let rows = result.transitions.len() / w;
         let most = self.config.episodes * self.episode_steps;
-        if !result.transitions.len().is_multiple_of(w) || rows < self.config.episodes || rows > most {
+        if !result.transitions.len().is_multiple_of(w) || rows < self.config.episodes || rows > most
+        {
             return Err(Error::Codesign(format!(
                 "job {}: transitions must be {w} numbers each, between {} and {most} of them; got {} numbers",
                 job.id,
@@ -368,7 +429,11 @@ impl CodesignRun {
             )));
         }
         if let Some(i) = result.transitions.iter().position(|v| !v.is_finite()) {
-            return Err(Error::NotFinite { what: "transitions", index: Some(i), value: result.transitions[i] as f64 });
+            return Err(Error::NotFinite {
+                what: "transitions",
+                index: Some(i),
+                value: result.transitions[i] as f64,
+            });
         }
         self.received.insert(result.id, result);
         if self.received.len() == self.issued.len() {
@@ -391,7 +456,12 @@ impl CodesignRun {
             {
                 state.values[pos] = Some(max_return);
             }
-            self.log.push(SavedResult { id: job.id, design: job.design.clone(), returns: result.returns.clone(), transitions: encode_f32(&result.transitions) });
+            self.log.push(SavedResult {
+                id: job.id,
+                design: job.design.clone(),
+                returns: result.returns.clone(),
+                transitions: encode_f32(&result.transitions),
+            });
             self.records.push(DesignRecord {
                 index: job.id,
                 kind: job.kind,
@@ -407,7 +477,8 @@ impl CodesignRun {
             && !state.values.is_empty()
             && state.values.iter().all(Option::is_some)
         {
-            let values: Vec<f64> = state.values.iter().map(|v| v.unwrap_or(f64::NEG_INFINITY)).collect();
+            let values: Vec<f64> =
+                state.values.iter().map(|v| v.unwrap_or(f64::NEG_INFINITY)).collect();
             state.es.tell(&state.points, &values)?;
             state.generation += 1;
             state.points.clear();
@@ -422,13 +493,19 @@ impl CodesignRun {
             designs_done: self.records.len(),
             designs_total: self.config.total_designs(),
             round: self.round,
-            running: self.issued.iter().filter(|j| !self.received.contains_key(&j.id)).cloned().collect(),
+            running: self
+                .issued
+                .iter()
+                .filter(|j| !self.received.contains_key(&j.id))
+                .cloned()
+                .collect(),
             pending_updates: self.pending_updates,
         }
     }
 
     pub fn summary(&self) -> Summary {
-        let of = |kind| self.records.iter().filter(|r| r.kind == kind).map(|r| r.max_return).collect();
+        let of =
+            |kind| self.records.iter().filter(|r| r.kind == kind).map(|r| r.max_return).collect();
         let mut order: Vec<&DesignRecord> = self.records.iter().collect();
         order.sort_by(|a, b| b.max_return.total_cmp(&a.max_return).then(a.index.cmp(&b.index)));
         order.truncate(10);
@@ -453,7 +530,13 @@ impl CodesignRun {
             designs: &'a [DesignRecord],
             summary: Summary,
         }
-        serde_json::to_string(&Export { task: SAVE_TASK, config: &self.config, designs: &self.records, summary: self.summary() }).unwrap_or_default()
+        serde_json::to_string(&Export {
+            task: SAVE_TASK,
+            config: &self.config,
+            designs: &self.records,
+            summary: self.summary(),
+        })
+        .unwrap_or_default()
     }
 
     /// One row per design and training episode: `index,kind,l0_mm..l7_mm,total_length_m,max_return,episode,return`.
@@ -467,7 +550,13 @@ impl CodesignRun {
             let kind = serde_json::to_string(&r.kind).unwrap_or_default().replace('"', "");
             let lengths: Vec<String> = r.lengths_mm.iter().map(|l| format!("{l:.3}")).collect();
             for (e, ret) in r.returns.iter().enumerate() {
-                out.push_str(&format!("{},{kind},{},{:.6},{},{e},{ret}\n", r.index, lengths.join(","), r.total_length, r.max_return));
+                out.push_str(&format!(
+                    "{},{kind},{},{:.6},{},{e},{ret}\n",
+                    r.index,
+                    lengths.join(","),
+                    r.total_length,
+                    r.max_return
+                ));
             }
         }
         out
@@ -477,10 +566,26 @@ impl CodesignRun {
     pub fn save_state(&self) -> String {
         let mut results = self.log.clone();
         for (id, r) in &self.received {
-            let design = self.issued.iter().find(|j| j.id == *id).map(|j| j.design.clone()).unwrap_or_default();
-            results.push(SavedResult { id: *id, design, returns: r.returns.clone(), transitions: encode_f32(&r.transitions) });
+            let design = self
+                .issued
+                .iter()
+                .find(|j| j.id == *id)
+                .map(|j| j.design.clone())
+                .unwrap_or_default();
+            results.push(SavedResult {
+                id: *id,
+                design,
+                returns: r.returns.clone(),
+                transitions: encode_f32(&r.transitions),
+            });
         }
-        serde_json::to_string(&SavedRun { task: SAVE_TASK.into(), version: SAVE_VERSION, config: self.config.clone(), results }).unwrap_or_default()
+        serde_json::to_string(&SavedRun {
+            task: SAVE_TASK.into(),
+            version: SAVE_VERSION,
+            config: self.config.clone(),
+            results,
+        })
+        .unwrap_or_default()
     }
 
     /// Continues a run saved by [`CodesignRun::save_state`]: replays its results, redoing the
@@ -495,9 +600,13 @@ impl CodesignRun {
     /// [`CodesignRun::train`] in slices (their designs reappear round by round), or all at once by
     /// the next [`CodesignRun::next_jobs`].
     pub fn resume_sliced(json: &str) -> Result<CodesignRun> {
-        let saved: SavedRun = serde_json::from_str(json).map_err(|e| Error::Codesign(format!("unreadable saved run: {e}")))?;
+        let saved: SavedRun = serde_json::from_str(json)
+            .map_err(|e| Error::Codesign(format!("unreadable saved run: {e}")))?;
         if saved.task != SAVE_TASK || saved.version != SAVE_VERSION {
-            return Err(Error::Codesign(format!("this is a saved '{}' v{}, not a '{SAVE_TASK}' v{SAVE_VERSION}", saved.task, saved.version)));
+            return Err(Error::Codesign(format!(
+                "this is a saved '{}' v{}, not a '{SAVE_TASK}' v{SAVE_VERSION}",
+                saved.task, saved.version
+            )));
         }
         let mut run = CodesignRun::new(saved.config)?;
         run.replay = saved.results.into();
@@ -528,7 +637,8 @@ pub fn run_jobs(jobs: &[JobSpec], threads: usize) -> Result<Vec<JobResult>> {
     use std::sync::Mutex;
     use std::sync::atomic::{AtomicUsize, Ordering};
     let next = AtomicUsize::new(0);
-    let slots: Vec<Mutex<Option<Result<JobResult>>>> = jobs.iter().map(|_| Mutex::new(None)).collect();
+    let slots: Vec<Mutex<Option<Result<JobResult>>>> =
+        jobs.iter().map(|_| Mutex::new(None)).collect();
     std::thread::scope(|scope| {
         for _ in 0..threads.clamp(1, jobs.len().max(1)) {
             scope.spawn(|| {
@@ -545,7 +655,11 @@ pub fn run_jobs(jobs: &[JobSpec], threads: usize) -> Result<Vec<JobResult>> {
     });
     slots
         .into_iter()
-        .map(|slot| slot.into_inner().ok().flatten().unwrap_or_else(|| Err(Error::Codesign("a worker thread stopped without a result".into()))))
+        .map(|slot| {
+            slot.into_inner().ok().flatten().unwrap_or_else(|| {
+                Err(Error::Codesign("a worker thread stopped without a result".into()))
+            })
+        })
         .collect()
 }
 

@@ -34,7 +34,8 @@ impl CartPole {
 
     /// `CartPole-v1` as registered: with its 500-step time limit.
     pub fn v1(seed: u64) -> TimeLimit<CartPole> {
-        TimeLimit::new(CartPole::new(seed), EPISODE_STEPS).unwrap_or_else(|_| unreachable!("EPISODE_STEPS is positive"))
+        TimeLimit::new(CartPole::new(seed), EPISODE_STEPS)
+            .unwrap_or_else(|_| unreachable!("EPISODE_STEPS is positive"))
     }
 
     /// `[x, ẋ, θ, θ̇]`, θ = 0 upright.
@@ -79,7 +80,9 @@ impl Env for CartPole {
 
     fn step(&mut self, &action: &usize) -> Result<Step<Vec<f32>>> {
         if action > 1 {
-            return Err(Error::InvalidAction(format!("cart-pole actions are 0 (push left) and 1 (push right), got {action}")));
+            return Err(Error::InvalidAction(format!(
+                "cart-pole actions are 0 (push left) and 1 (push right), got {action}"
+            )));
         }
         if self.done {
             return Err(Error::EpisodeOver);
@@ -90,11 +93,18 @@ impl Env for CartPole {
         let total_mass = MASS_CART + MASS_POLE;
         let pole_mass_length = MASS_POLE * HALF_LENGTH;
         let temp = (force + pole_mass_length * theta_dot * theta_dot * sin) / total_mass;
-        let theta_acc = (GRAVITY * sin - cos * temp) / (HALF_LENGTH * (4.0 / 3.0 - MASS_POLE * cos * cos / total_mass));
+        let theta_acc = (GRAVITY * sin - cos * temp)
+            / (HALF_LENGTH * (4.0 / 3.0 - MASS_POLE * cos * cos / total_mass));
         let x_acc = temp - pole_mass_length * theta_acc * cos / total_mass;
-        self.state = [x + TAU * x_dot, x_dot + TAU * x_acc, theta + TAU * theta_dot, theta_dot + TAU * theta_acc];
+        self.state = [
+            x + TAU * x_dot,
+            x_dot + TAU * x_acc,
+            theta + TAU * theta_dot,
+            theta_dot + TAU * theta_acc,
+        ];
         let [x, _, theta, _] = self.state;
-        self.done = !(-X_LIMIT..=X_LIMIT).contains(&x) || !(-THETA_LIMIT..=THETA_LIMIT).contains(&theta);
+        self.done =
+            !(-X_LIMIT..=X_LIMIT).contains(&x) || !(-THETA_LIMIT..=THETA_LIMIT).contains(&theta);
         Ok(Step { obs: self.obs(), reward: 1.0, terminated: self.done, truncated: false })
     }
 }

@@ -54,7 +54,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::env::{Env, Step};
 use crate::error::{Error, Result, check_range};
-use crate::physics::chain::{Chain, ChainSpec, JointSpec, LinkShape, LinkSpec, MotorSpec, Placement};
+use crate::physics::chain::{
+    Chain, ChainSpec, JointSpec, LinkShape, LinkSpec, MotorSpec, Placement,
+};
 use crate::physics::{World, WorldConfig, add_floor};
 use crate::space::Space;
 
@@ -88,7 +90,10 @@ impl CrawlerReward {
         match name {
             "paper" => Ok(CrawlerReward::Paper),
             "forward" => Ok(CrawlerReward::Forward),
-            other => Err(Error::config("reward", format!("unknown crawler reward '{other}' (known: paper, forward)"))),
+            other => Err(Error::config(
+                "reward",
+                format!("unknown crawler reward '{other}' (known: paper, forward)"),
+            )),
         }
     }
 }
@@ -128,7 +133,13 @@ impl Default for CrawlerConfig {
         CrawlerConfig {
             world: WorldConfig { dt: 1.0 / 100.0, solver_iterations: 4, gravity: [0.0, -9.81] },
             modules: 6,
-            module: LinkSpec { length: 1.0, width: 0.3, mass: 1.0, shape: LinkShape::Capsule, friction: 1.0 },
+            module: LinkSpec {
+                length: 1.0,
+                width: 0.3,
+                mass: 1.0,
+                shape: LinkShape::Capsule,
+                friction: 1.0,
+            },
             joint_limit: std::f32::consts::FRAC_PI_2,
             motor_gain: 1000.0,
             max_torque: 100.0,
@@ -159,14 +170,28 @@ impl CrawlerConfig {
 
     /// What [`Chain::build`] gets: identical modules, limited joints with velocity motors.
     pub fn chain_spec(&self) -> ChainSpec {
-        let motor = MotorSpec { stiffness: 0.0, damping: self.motor_gain, max_torque: Some(self.max_torque) };
-        ChainSpec { self_collision: true, ..ChainSpec::uniform(self.modules, self.module.clone(), JointSpec { limit: Some(self.joint_limit), motor: Some(motor) }) }
+        let motor = MotorSpec {
+            stiffness: 0.0,
+            damping: self.motor_gain,
+            max_torque: Some(self.max_torque),
+        };
+        ChainSpec {
+            self_collision: true,
+            ..ChainSpec::uniform(
+                self.modules,
+                self.module.clone(),
+                JointSpec { limit: Some(self.joint_limit), motor: Some(motor) },
+            )
+        }
     }
 
     pub fn validate(&self) -> Result<()> {
         self.world.validate()?;
         if !(2..=16).contains(&self.modules) {
-            return Err(Error::config("modules", format!("needs 2..=16 modules, got {}", self.modules)));
+            return Err(Error::config(
+                "modules",
+                format!("needs 2..=16 modules, got {}", self.modules),
+            ));
         }
         self.chain_spec().validate()?;
         check_range("joint_limit", self.joint_limit as f64, 0.05, std::f64::consts::PI * 0.9)?;
@@ -198,7 +223,11 @@ pub struct Crawler {
 
 impl std::fmt::Debug for Crawler {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Crawler").field("config", &self.config).field("steps", &self.steps).field("pose", &self.pose()).finish_non_exhaustive()
+        f.debug_struct("Crawler")
+            .field("config", &self.config)
+            .field("steps", &self.steps)
+            .field("pose", &self.pose())
+            .finish_non_exhaustive()
     }
 }
 
@@ -230,7 +259,11 @@ impl Crawler {
         add_floor(&mut world, 0.0, config.ground_friction)?;
         let spec = config.chain_spec();
         let tip = spec.total_length() / 2.0;
-        let chain = Chain::build(&mut world, &spec, Placement { x: tip, y: config.module.width / 2.0, heading: 0.0 })?;
+        let chain = Chain::build(
+            &mut world,
+            &spec,
+            Placement { x: tip, y: config.module.width / 2.0, heading: 0.0 },
+        )?;
         Ok((world, chain))
     }
 
@@ -312,7 +345,9 @@ impl Crawler {
 
     /// `Σ_i |x_i − x̄₀|`.
     fn spread(&self) -> f32 {
-        (0..self.chain.link_count()).map(|i| (self.chain.link(&self.world, i).position.x - self.start_com_x).abs()).sum()
+        (0..self.chain.link_count())
+            .map(|i| (self.chain.link(&self.world, i).position.x - self.start_com_x).abs())
+            .sum()
     }
 
     fn reward(&self, com_x: f32) -> f64 {
@@ -325,11 +360,16 @@ impl Crawler {
     fn check_action(&self, action: &[f32]) -> Result<()> {
         let n = self.config.joints();
         if action.len() != n {
-            return Err(Error::InvalidAction(format!("the crawler takes {n} joint rates, got {}", action.len())));
+            return Err(Error::InvalidAction(format!(
+                "the crawler takes {n} joint rates, got {}",
+                action.len()
+            )));
         }
         let max = self.config.max_rate;
         if let Some((i, v)) = action.iter().enumerate().find(|(_, v)| v.is_nan() || v.abs() > max) {
-            return Err(Error::InvalidAction(format!("joint rate {i} is {v} rad/s, outside [-{max}, {max}]")));
+            return Err(Error::InvalidAction(format!(
+                "joint rate {i} is {v} rad/s, outside [-{max}, {max}]"
+            )));
         }
         Ok(())
     }
@@ -341,7 +381,8 @@ impl Env for Crawler {
 
     fn observation_space(&self) -> Space {
         let n = self.config.joints();
-        let (mut low, mut high) = (vec![-self.config.joint_limit; n], vec![self.config.joint_limit; n]);
+        let (mut low, mut high) =
+            (vec![-self.config.joint_limit; n], vec![self.config.joint_limit; n]);
         if self.config.observe_rates {
             low.extend(vec![-self.config.max_spin; n]);
             high.extend(vec![self.config.max_spin; n]);
@@ -379,14 +420,24 @@ impl Env for Crawler {
         for _ in 0..self.config.steps_per_action() {
             self.world.step();
             for j in 0..self.chain.joint_count() {
-                self.peak_torque = self.peak_torque.max(self.chain.motor_torque(&self.world, j).abs());
+                self.peak_torque =
+                    self.peak_torque.max(self.chain.motor_torque(&self.world, j).abs());
             }
         }
         self.steps += 1;
         if let Some(reason) = self.world.check_sane(self.config.max_speed, self.config.max_spin) {
             self.diverged = Some(reason);
             self.ended = true;
-            return Ok(Step { obs: self.observation().iter().map(|v| if v.is_finite() { *v } else { 0.0 }).collect(), reward: 0.0, terminated: false, truncated: true });
+            return Ok(Step {
+                obs: self
+                    .observation()
+                    .iter()
+                    .map(|v| if v.is_finite() { *v } else { 0.0 })
+                    .collect(),
+                reward: 0.0,
+                terminated: false,
+                truncated: true,
+            });
         }
         let com_x = self.chain.centre_of_mass(&self.world).x;
         let reward = self.reward(com_x);

@@ -80,7 +80,10 @@ impl RewardPreset {
         match name {
             "circle-the-light" | "circle" => Ok(RewardPreset::CircleTheLight),
             "approach-the-light" | "approach" => Ok(RewardPreset::ApproachTheLight),
-            other => Err(Error::config("reward", format!("unknown preset '{other}' (known: circle-the-light, approach-the-light)"))),
+            other => Err(Error::config(
+                "reward",
+                format!("unknown preset '{other}' (known: circle-the-light, approach-the-light)"),
+            )),
         }
     }
 
@@ -88,8 +91,12 @@ impl RewardPreset {
     /// heading (negative = right).
     pub fn default_start(self) -> StartConfig {
         match self {
-            RewardPreset::CircleTheLight => StartConfig { distance: [0.45, 0.55], bearing_deg: [-100.0, -80.0] },
-            RewardPreset::ApproachTheLight => StartConfig { distance: [1.0, 1.8], bearing_deg: [-60.0, 60.0] },
+            RewardPreset::CircleTheLight => {
+                StartConfig { distance: [0.45, 0.55], bearing_deg: [-100.0, -80.0] }
+            }
+            RewardPreset::ApproachTheLight => {
+                StartConfig { distance: [1.0, 1.8], bearing_deg: [-60.0, 60.0] }
+            }
         }
     }
 }
@@ -184,7 +191,8 @@ pub struct LightSnakeConfig {
 
 impl Default for LightSnakeConfig {
     fn default() -> Self {
-        let free_wheel = LinkGround { model: FrictionModel::Viscous { c_t: 0.3, c_n: 0.3 }, wheel_speed: 0.0 };
+        let free_wheel =
+            LinkGround { model: FrictionModel::Viscous { c_t: 0.3, c_n: 0.3 }, wheel_speed: 0.0 };
         let wheels = LinkGround { wheel_speed: 0.1, ..LinkGround::default() };
         LightSnakeConfig {
             world: WorldConfig { solver_iterations: 2, ..WorldConfig::default() },
@@ -296,21 +304,41 @@ impl LightSnakeEnv {
         // The light lies at `around + π` seen from the tip; the heading puts it at `bearing`.
         let heading = around + std::f32::consts::PI - bearing;
         let mut world = World::new(&config.world)?;
-        let chain = Chain::build(&mut world, &config.body, Placement { x: tip.x, y: tip.y, heading })?;
+        let chain =
+            Chain::build(&mut world, &config.body, Placement { x: tip.x, y: tip.y, heading })?;
         let mut pulley = TailPulley::new(config.wires.clone())?;
         pulley.check_stable(world.dt(), &chain)?;
         let placed = match config.arena {
             ArenaKind::Empty => Vec::new(),
             ArenaKind::Pegs => {
-                let half_width = config.body.links.iter().map(|l| l.width).fold(0.0, f32::max) / 2.0;
-                let mut keep_out: Vec<(Vec2, f32)> = (0..chain.link_count()).map(|i| (chain.link(&world, i).position, config.body.links[i].length / 2.0 + half_width)).collect();
+                let half_width =
+                    config.body.links.iter().map(|l| l.width).fold(0.0, f32::max) / 2.0;
+                let mut keep_out: Vec<(Vec2, f32)> = (0..chain.link_count())
+                    .map(|i| {
+                        (
+                            chain.link(&world, i).position,
+                            config.body.links[i].length / 2.0 + half_width,
+                        )
+                    })
+                    .collect();
                 keep_out.push((light, config.reach_radius.max(0.1)));
                 config.pegs.scatter(light, &keep_out, rng)?
             }
         };
         let pegs = Pegs::build(&mut world, &placed, &config.peg_physics)?;
         pulley.reset(TAIL_ANGLES_DEG[2].to_radians());
-        let mut trial = Trial { world, chain, pulley, pegs, tail: 2, reading: LightReading { x: None, total: 0.0 }, last_left: false, ended: None, decisions: 0, last_transition: None };
+        let mut trial = Trial {
+            world,
+            chain,
+            pulley,
+            pegs,
+            tail: 2,
+            reading: LightReading { x: None, total: 0.0 },
+            last_left: false,
+            ended: None,
+            decisions: 0,
+            last_transition: None,
+        };
         trial.reading = Self::read_light(sensor, &trial, light);
         if let Some(x) = trial.reading.x {
             trial.last_left = x > 2.5;
@@ -363,7 +391,9 @@ impl LightSnakeEnv {
     /// The observation: [`LightSnakeEnv::state`], or when out of view the outermost light bin on
     /// the side the light was last seen (the trial has ended then, so it is never bootstrapped).
     pub fn observation(&self) -> usize {
-        self.state().unwrap_or_else(|| state_index(if self.trial.last_left { LIGHT_STATES - 1 } else { 0 }, self.trial.tail))
+        self.state().unwrap_or_else(|| {
+            state_index(if self.trial.last_left { LIGHT_STATES - 1 } else { 0 }, self.trial.tail)
+        })
     }
 
     /// The graph node the robot is in: its state, or [`OUT_OF_VIEW_NODE`].
@@ -409,7 +439,10 @@ impl LightSnakeEnv {
     /// Movable pegs now farther than `distance` m from where they were placed.
     pub fn pegs_moved(&self, distance: f32) -> usize {
         let now = self.trial.pegs.current(&self.trial.world);
-        now.iter().zip(self.trial.pegs.placed()).filter(|(a, b)| (Vec2::new(a.x - b.x, a.y - b.y)).length() > distance).count()
+        now.iter()
+            .zip(self.trial.pegs.placed())
+            .filter(|(a, b)| (Vec2::new(a.x - b.x, a.y - b.y)).length() > distance)
+            .count()
     }
 
     /// Distance from the head's tip to the light, m.
@@ -421,7 +454,10 @@ impl LightSnakeEnv {
     /// test's perturbation).
     pub fn kick(&mut self, link: usize, dvx: f32, dvy: f32) -> Result<()> {
         if link >= self.trial.chain.link_count() {
-            return Err(Error::config("link", format!("must be < {}, got {link}", self.trial.chain.link_count())));
+            return Err(Error::config(
+                "link",
+                format!("must be < {}, got {link}", self.trial.chain.link_count()),
+            ));
         }
         self.trial.chain.kick_link(&mut self.trial.world, link, Vec2::new(dvx, dvy));
         Ok(())
@@ -451,7 +487,8 @@ impl LightSnakeEnv {
         let t = &self.trial;
         let n = t.chain.link_count();
         let pegs = t.pegs.current(&t.world);
-        let mut out = Vec::with_capacity(POSE_HEADER + n * POSE_LINK_STRIDE + pegs.len() * POSE_PEG_STRIDE);
+        let mut out =
+            Vec::with_capacity(POSE_HEADER + n * POSE_LINK_STRIDE + pegs.len() * POSE_PEG_STRIDE);
         let light = self.light();
         let (sum, _) = t.chain.bend(&t.world);
         let tensions = t.pulley.tensions();
@@ -476,7 +513,14 @@ impl LightSnakeEnv {
         for (i, spec) in t.chain.spec().links.iter().enumerate() {
             let s = t.chain.link(&t.world, i);
             let shape = if spec.shape == LinkShape::Wedge { 1.0 } else { 0.0 };
-            out.extend_from_slice(&[s.position.x, s.position.y, s.angle, spec.length, spec.width, shape]);
+            out.extend_from_slice(&[
+                s.position.x,
+                s.position.y,
+                s.angle,
+                spec.length,
+                spec.width,
+                shape,
+            ]);
         }
         for p in pegs {
             out.extend_from_slice(&[p.x, p.y, p.radius, if p.movable { 1.0 } else { 0.0 }]);
@@ -554,7 +598,12 @@ impl Env for LightSnakeEnv {
             if let Some(reason) = self.physics_step() {
                 self.trial.ended = Some(TrialEnd::Diverged(reason));
                 self.trial.last_transition = Some((from, self.node()));
-                return Ok(Step { obs: self.observation(), reward: 0.0, terminated: false, truncated: true });
+                return Ok(Step {
+                    obs: self.observation(),
+                    reward: 0.0,
+                    terminated: false,
+                    truncated: true,
+                });
             }
             if self.record_every > 0 && (k + 1) % self.record_every == 0 {
                 self.trial.reading = Self::read_light(&self.sensor, &self.trial, self.light());
@@ -573,7 +622,8 @@ impl Env for LightSnakeEnv {
         }
         self.trial.decisions += 1;
         self.trial.last_transition = Some((from, self.node()));
-        let (reward, end) = if reached { (100.0, Some(TrialEnd::ReachedLight)) } else { self.reward(reading) };
+        let (reward, end) =
+            if reached { (100.0, Some(TrialEnd::ReachedLight)) } else { self.reward(reading) };
         let terminated = end.is_some();
         self.trial.ended = end;
         Ok(Step { obs: self.observation(), reward, terminated, truncated: false })

@@ -124,7 +124,9 @@ impl Maze {
             )));
         }
         if rows > MAX_SIDE || cols > MAX_SIDE {
-            return Err(Error::InvalidMaze(format!("{rows}x{cols} is larger than {MAX_SIDE}x{MAX_SIDE}")));
+            return Err(Error::InvalidMaze(format!(
+                "{rows}x{cols} is larger than {MAX_SIDE}x{MAX_SIDE}"
+            )));
         }
         let mut walls = Vec::with_capacity(rows * cols);
         for (r, row) in spec.grid.iter().enumerate() {
@@ -133,12 +135,21 @@ impl Maze {
                     0 => walls.push(false),
                     1 => walls.push(true),
                     other => {
-                        return Err(Error::InvalidMaze(format!("cell ({r},{c}) is {other}; use 0 for path, 1 for wall")));
+                        return Err(Error::InvalidMaze(format!(
+                            "cell ({r},{c}) is {other}; use 0 for path, 1 for wall"
+                        )));
                     }
                 }
             }
         }
-        let maze = Maze { rows, cols, walls, start: spec.start, start_heading: spec.heading, goal: spec.goal };
+        let maze = Maze {
+            rows,
+            cols,
+            walls,
+            start: spec.start,
+            start_heading: spec.heading,
+            goal: spec.goal,
+        };
         for (name, cell) in [("start", spec.start), ("goal", spec.goal)] {
             if cell.0 >= rows || cell.1 >= cols {
                 return Err(Error::InvalidMaze(format!(
@@ -147,7 +158,10 @@ impl Maze {
                 )));
             }
             if maze.is_wall(cell) {
-                return Err(Error::InvalidMaze(format!("{name} ({},{}) is on a wall", cell.0, cell.1)));
+                return Err(Error::InvalidMaze(format!(
+                    "{name} ({},{}) is on a wall",
+                    cell.0, cell.1
+                )));
             }
         }
         if spec.start == spec.goal {
@@ -180,7 +194,10 @@ impl Maze {
     /// the open cell farthest from it.
     pub fn generate(rows: usize, cols: usize, loops: f64, seed: u64) -> Result<Maze> {
         if !(3..=MAX_SIDE).contains(&rows) || !(3..=MAX_SIDE).contains(&cols) {
-            return Err(Error::config("rows/cols", format!("each side must be in 3..={MAX_SIDE}, got {rows}x{cols}")));
+            return Err(Error::config(
+                "rows/cols",
+                format!("each side must be in 3..={MAX_SIDE}, got {rows}x{cols}"),
+            ));
         }
         check_range("loops", loops, 0.0, 1.0)?;
         let mut rng = Rng::seed(seed);
@@ -193,8 +210,16 @@ impl Maze {
             for h in Heading::ALL {
                 let (dr, dc) = h.delta();
                 let (nr, nc) = (r as isize + 2 * dr, c as isize + 2 * dc);
-                if nr >= 0 && nc >= 0 && (nr as usize) < rows && (nc as usize) < cols && walls[nr as usize * cols + nc as usize] {
-                    options.push(((nr as usize, nc as usize), ((r as isize + dr) as usize, (c as isize + dc) as usize)));
+                if nr >= 0
+                    && nc >= 0
+                    && (nr as usize) < rows
+                    && (nc as usize) < cols
+                    && walls[nr as usize * cols + nc as usize]
+                {
+                    options.push((
+                        (nr as usize, nc as usize),
+                        ((r as isize + dr) as usize, (c as isize + dc) as usize),
+                    ));
                 }
             }
             if options.is_empty() {
@@ -211,7 +236,11 @@ impl Maze {
             .filter(|&(r, c)| !room(r, c) && walls[r * cols + c] && (r % 2 == 0 || c % 2 == 0))
             .filter(|&(r, c)| {
                 let open = |r: isize, c: isize| {
-                    r >= 0 && c >= 0 && (r as usize) < rows && (c as usize) < cols && !walls[r as usize * cols + c as usize]
+                    r >= 0
+                        && c >= 0
+                        && (r as usize) < rows
+                        && (c as usize) < cols
+                        && !walls[r as usize * cols + c as usize]
                 };
                 let (r, c) = (r as isize, c as isize);
                 (open(r - 1, c) && open(r + 1, c)) || (open(r, c - 1) && open(r, c + 1))
@@ -222,7 +251,8 @@ impl Maze {
         for &(r, c) in &candidates[..knock] {
             walls[r * cols + c] = false;
         }
-        let mut maze = Maze { rows, cols, walls, start: (0, 0), start_heading: Heading::Right, goal: (0, 0) };
+        let mut maze =
+            Maze { rows, cols, walls, start: (0, 0), start_heading: Heading::Right, goal: (0, 0) };
         let distances = search::cell_distances(&maze, maze.start);
         maze.goal = (0..rows * cols)
             .filter_map(|i| distances[i].map(|d| (d, i)))
@@ -266,7 +296,10 @@ impl Maze {
     /// Toggles a wall from the editor. Start and goal cannot become walls.
     pub fn toggle(&mut self, cell: Cell) -> Result<()> {
         if cell.0 >= self.rows || cell.1 >= self.cols {
-            return Err(Error::InvalidMaze(format!("cell ({},{}) is outside the {}x{} grid", cell.0, cell.1, self.rows, self.cols)));
+            return Err(Error::InvalidMaze(format!(
+                "cell ({},{}) is outside the {}x{} grid",
+                cell.0, cell.1, self.rows, self.cols
+            )));
         }
         if cell == self.start || cell == self.goal {
             return Err(Error::InvalidMaze("start and goal cells cannot be walls".into()));
@@ -291,7 +324,9 @@ impl Maze {
     /// so state 0b101 is "obstacle left, path right, obstacle ahead".
     pub fn sensor_state(&self, cell: Cell, heading: Heading) -> usize {
         let blocked = |h: Heading| self.open_neighbour(cell, h).is_none() as usize;
-        (blocked(heading.turned_left()) << 2) | (blocked(heading.turned_right()) << 1) | blocked(heading)
+        (blocked(heading.turned_left()) << 2)
+            | (blocked(heading.turned_right()) << 1)
+            | blocked(heading)
     }
 
     /// Errors with the regions and the bridging walls when the goal cannot be reached.
@@ -300,7 +335,9 @@ impl Maze {
     }
 
     pub fn to_spec(&self) -> MazeSpec {
-        let grid = (0..self.rows).map(|r| (0..self.cols).map(|c| self.is_wall((r, c)) as u8).collect()).collect();
+        let grid = (0..self.rows)
+            .map(|r| (0..self.cols).map(|c| self.is_wall((r, c)) as u8).collect())
+            .collect();
         MazeSpec { grid, start: self.start, heading: self.start_heading, goal: self.goal }
     }
 }
@@ -383,7 +420,11 @@ pub struct MazeConfig {
 
 impl MazeConfig {
     pub fn validate(&self) -> Result<()> {
-        for (field, v) in [("rewards.goal", self.rewards.goal), ("rewards.step", self.rewards.step), ("rewards.bump", self.rewards.bump)] {
+        for (field, v) in [
+            ("rewards.goal", self.rewards.goal),
+            ("rewards.step", self.rewards.step),
+            ("rewards.bump", self.rewards.bump),
+        ] {
             check_range(field, v, -1e6, 1e6)?;
         }
         Ok(())
@@ -477,7 +518,11 @@ impl MazeEnv {
         let (next, bumped) = transition(&self.maze, self.config.moves, pose, action);
         let terminated = next.cell == self.maze.goal;
         let rewards = &self.config.rewards;
-        let reward = if terminated { rewards.goal } else { rewards.step + if bumped { rewards.bump } else { 0.0 } };
+        let reward = if terminated {
+            rewards.goal
+        } else {
+            rewards.step + if bumped { rewards.bump } else { 0.0 }
+        };
         (next, reward, terminated)
     }
 
@@ -488,7 +533,10 @@ impl MazeEnv {
         let actions = self.config.moves.count();
         let mut model = TabularModel {
             actions,
-            start: pose_index(&self.maze, Pose { cell: self.maze.start, heading: self.maze.start_heading }) as u32,
+            start: pose_index(
+                &self.maze,
+                Pose { cell: self.maze.start, heading: self.maze.start_heading },
+            ) as u32,
             obs: Vec::with_capacity(poses),
             next: Vec::with_capacity(poses * actions),
             reward: Vec::with_capacity(poses * actions),
@@ -537,7 +585,10 @@ impl Env for MazeEnv {
         }
         let n = self.config.moves.count();
         if *action >= n {
-            return Err(Error::InvalidAction(format!("{action} is not in 0..{n} ({})", self.config.moves.labels().join(", "))));
+            return Err(Error::InvalidAction(format!(
+                "{action} is not in 0..{n} ({})",
+                self.config.moves.labels().join(", ")
+            )));
         }
         let (pose, reward, terminated) = self.outcome(self.pose, *action);
         self.pose = pose;

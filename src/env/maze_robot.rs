@@ -109,19 +109,40 @@ impl MazeRobot {
         let s = config.cell_size;
         let wall = |world: &mut World, r: isize, c: isize| {
             let centre = Vec2::new((c as f32 + 0.5) * s, -(r as f32 + 0.5) * s);
-            world.rapier.insert_collider(ColliderBuilder::cuboid(s / 2.0, s / 2.0).translation(centre).collision_groups(obstacle_groups()), None);
+            world.rapier.insert_collider(
+                ColliderBuilder::cuboid(s / 2.0, s / 2.0)
+                    .translation(centre)
+                    .collision_groups(obstacle_groups()),
+                None,
+            );
         };
         for r in -1..=maze.rows() as isize {
             for c in -1..=maze.cols() as isize {
-                let border = r < 0 || c < 0 || r == maze.rows() as isize || c == maze.cols() as isize;
+                let border =
+                    r < 0 || c < 0 || r == maze.rows() as isize || c == maze.cols() as isize;
                 if border || maze.is_wall((r as usize, c as usize)) {
                     wall(&mut world, r, c);
                 }
             }
         }
-        let body = world.rapier.insert_body(RigidBodyBuilder::dynamic().can_sleep(false).linear_damping(0.0));
-        world.rapier.insert_collider(ColliderBuilder::ball(config.radius).density(100.0).friction(0.0).collision_groups(robot_groups()), Some(body));
-        let mut robot = MazeRobot { world, body, maze: maze.clone(), config, heading: maze.start_heading(), trajectory: Vec::new() };
+        let body = world
+            .rapier
+            .insert_body(RigidBodyBuilder::dynamic().can_sleep(false).linear_damping(0.0));
+        world.rapier.insert_collider(
+            ColliderBuilder::ball(config.radius)
+                .density(100.0)
+                .friction(0.0)
+                .collision_groups(robot_groups()),
+            Some(body),
+        );
+        let mut robot = MazeRobot {
+            world,
+            body,
+            maze: maze.clone(),
+            config,
+            heading: maze.start_heading(),
+            trajectory: Vec::new(),
+        };
         robot.place(Pose { cell: maze.start(), heading: maze.start_heading() });
         Ok(robot)
     }
@@ -130,7 +151,10 @@ impl MazeRobot {
     pub fn place(&mut self, pose: Pose) {
         let s = self.config.cell_size;
         let body = &mut self.world.rapier.bodies[self.body];
-        body.set_translation(Vec2::new((pose.cell.1 as f32 + 0.5) * s, -(pose.cell.0 as f32 + 0.5) * s), true);
+        body.set_translation(
+            Vec2::new((pose.cell.1 as f32 + 0.5) * s, -(pose.cell.0 as f32 + 0.5) * s),
+            true,
+        );
         body.set_rotation(Rotation::from_angle(heading_angle(pose.heading)), true);
         body.set_linvel(Vec2::ZERO, true);
         body.set_angvel(0.0, true);
@@ -164,7 +188,8 @@ impl MazeRobot {
             let ray = Ray::new(Vec2::new(x, y), Vec2::new(libm::cosf(a), libm::sinf(a)));
             let filter = QueryFilter::default().exclude_rigid_body(self.body);
             let far = 10.0 * self.config.cell_size;
-            self.world.rapier.cast_ray(&ray, far, true, filter).map_or(far, |(_, toi)| toi) - self.config.radius
+            self.world.rapier.cast_ray(&ray, far, true, filter).map_or(far, |(_, toi)| toi)
+                - self.config.radius
         };
         use std::f32::consts::FRAC_PI_2;
         [range(FRAC_PI_2), range(-FRAC_PI_2), range(0.0)]
@@ -206,7 +231,11 @@ impl MazeRobot {
         let limit = (self.config.max_action_seconds as f64 / self.config.dt) as usize;
         match action {
             0 | 1 => {
-                self.heading = if action == 0 { self.heading.turned_left() } else { self.heading.turned_right() };
+                self.heading = if action == 0 {
+                    self.heading.turned_left()
+                } else {
+                    self.heading.turned_right()
+                };
                 let target = heading_angle(self.heading);
                 for _ in 0..limit {
                     let (_, _, angle) = self.position();
@@ -220,7 +249,10 @@ impl MazeRobot {
             }
             2 => {
                 let ahead_blocked = self.sensor_state() & 1 == 1;
-                let Some(next) = (!ahead_blocked).then(|| self.maze.open_neighbour(self.cell(), self.heading)).flatten() else {
+                let Some(next) = (!ahead_blocked)
+                    .then(|| self.maze.open_neighbour(self.cell(), self.heading))
+                    .flatten()
+                else {
                     return Ok(());
                 };
                 let s = self.config.cell_size;
@@ -238,16 +270,27 @@ impl MazeRobot {
                     self.drive(6.0 * along, 8.0 * wrap_angle(target - angle) + 20.0 * across);
                 }
             }
-            other => return Err(Error::InvalidAction(format!("{other} is not in 0..3 (turn left, turn right, forward)"))),
+            other => {
+                return Err(Error::InvalidAction(format!(
+                    "{other} is not in 0..3 (turn left, turn right, forward)"
+                )));
+            }
         }
-        Err(Error::InvalidAction(format!("action {action} did not finish within {} s", self.config.max_action_seconds)))
+        Err(Error::InvalidAction(format!(
+            "action {action} did not finish within {} s",
+            self.config.max_action_seconds
+        )))
     }
 
     /// Drives the robot from the start with `table`'s greedy actions (first best on ties, as
     /// the exported C `act()` does) until it reaches the goal or `max_actions` have been taken.
     pub fn deploy(&mut self, table: &QTable, max_actions: usize) -> Result<Deployment> {
         if (table.states, table.actions) != (8, 3) {
-            return Err(Error::ShapeMismatch { what: "deployed table", expected: "8x3 (sensor states)".into(), got: format!("{}x{}", table.states, table.actions) });
+            return Err(Error::ShapeMismatch {
+                what: "deployed table",
+                expected: "8x3 (sensor states)".into(),
+                got: format!("{}x{}", table.states, table.actions),
+            });
         }
         self.place(Pose { cell: self.maze.start(), heading: self.maze.start_heading() });
         self.trajectory.clear();

@@ -27,12 +27,18 @@ pub struct Pendulum {
 
 impl Pendulum {
     pub fn new(seed: u64) -> Pendulum {
-        Pendulum { theta: std::f64::consts::PI, theta_dot: 0.0, last_torque: 0.0, rng: Rng::seed(seed) }
+        Pendulum {
+            theta: std::f64::consts::PI,
+            theta_dot: 0.0,
+            last_torque: 0.0,
+            rng: Rng::seed(seed),
+        }
     }
 
     /// `Pendulum-v1` as registered: with its 200-step time limit.
     pub fn v1(seed: u64) -> TimeLimit<Pendulum> {
-        TimeLimit::new(Pendulum::new(seed), EPISODE_STEPS).unwrap_or_else(|_| unreachable!("EPISODE_STEPS is positive"))
+        TimeLimit::new(Pendulum::new(seed), EPISODE_STEPS)
+            .unwrap_or_else(|_| unreachable!("EPISODE_STEPS is positive"))
     }
 
     /// `(θ, θ̇)`, θ = 0 upright.
@@ -67,7 +73,10 @@ impl Env for Pendulum {
     type Action = Vec<f32>;
 
     fn observation_space(&self) -> Space {
-        Space::Box { low: vec![-1.0, -1.0, -MAX_SPEED as f32], high: vec![1.0, 1.0, MAX_SPEED as f32] }
+        Space::Box {
+            low: vec![-1.0, -1.0, -MAX_SPEED as f32],
+            high: vec![1.0, 1.0, MAX_SPEED as f32],
+        }
     }
 
     fn action_space(&self) -> Space {
@@ -86,15 +95,24 @@ impl Env for Pendulum {
 
     fn step(&mut self, action: &Vec<f32>) -> Result<Step<Vec<f32>>> {
         if action.len() != 1 {
-            return Err(Error::ShapeMismatch { what: "pendulum action", expected: "1 torque".into(), got: format!("{} numbers", action.len()) });
+            return Err(Error::ShapeMismatch {
+                what: "pendulum action",
+                expected: "1 torque".into(),
+                got: format!("{} numbers", action.len()),
+            });
         }
         if !action[0].is_finite() {
-            return Err(Error::InvalidAction(format!("torque must be a finite number, got {}", action[0])));
+            return Err(Error::InvalidAction(format!(
+                "torque must be a finite number, got {}",
+                action[0]
+            )));
         }
         let u = (action[0] as f64).clamp(-MAX_TORQUE, MAX_TORQUE);
         let (th, thdot) = (self.theta, self.theta_dot);
         let cost = angle_normalize(th).powi(2) + 0.1 * thdot * thdot + 0.001 * u * u;
-        let new_thdot = (thdot + (3.0 * G / (2.0 * LENGTH) * libm::sin(th) + 3.0 / (MASS * LENGTH * LENGTH) * u) * DT).clamp(-MAX_SPEED, MAX_SPEED);
+        let new_thdot = (thdot
+            + (3.0 * G / (2.0 * LENGTH) * libm::sin(th) + 3.0 / (MASS * LENGTH * LENGTH) * u) * DT)
+            .clamp(-MAX_SPEED, MAX_SPEED);
         self.theta = th + new_thdot * DT;
         self.theta_dot = new_thdot;
         self.last_torque = u;

@@ -42,7 +42,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::env::{Env, Step};
 use crate::error::{Error, Result, check_range};
-use crate::physics::chain::{Chain, ChainSpec, JointSpec, LinkShape, LinkSpec, MotorSpec, Placement};
+use crate::physics::chain::{
+    Chain, ChainSpec, JointSpec, LinkShape, LinkSpec, MotorSpec, Placement,
+};
 use crate::physics::ground::{FrictionModel, GroundConfig, LinkGround};
 use crate::physics::{Vec2, World, WorldConfig};
 use crate::space::Space;
@@ -62,12 +64,17 @@ pub type Design = [f64; SEGMENTS];
 /// segment and its value.
 pub fn check_design(design: &[f64]) -> Result<Design> {
     if design.len() != SEGMENTS {
-        return Err(Error::InvalidDesign(format!("a design has {SEGMENTS} segment lengths, got {}", design.len())));
+        return Err(Error::InvalidDesign(format!(
+            "a design has {SEGMENTS} segment lengths, got {}",
+            design.len()
+        )));
     }
     let mut out = [0.0; SEGMENTS];
     for (i, (&x, o)) in design.iter().zip(&mut out).enumerate() {
         if !x.is_finite() {
-            return Err(Error::InvalidDesign(format!("segment {i} length is {x}, not a finite number")));
+            return Err(Error::InvalidDesign(format!(
+                "segment {i} length is {x}, not a finite number"
+            )));
         }
         if !(0.0..=MAX_VARIABLE_LENGTH).contains(&x) {
             return Err(Error::InvalidDesign(format!(
@@ -131,7 +138,10 @@ impl Default for SerpentConfig {
             joint_damping: 0.23,
             joint_limit: std::f32::consts::FRAC_PI_2,
             armature: 2e-3,
-            ground: GroundConfig::uniform(LinkGround { model: FrictionModel::Coulomb { mu_t: 0.1, mu_n: 0.8, eps: 0.05 }, wheel_speed: 0.0 }),
+            ground: GroundConfig::uniform(LinkGround {
+                model: FrictionModel::Coulomb { mu_t: 0.1, mu_n: 0.8, eps: 0.05 },
+                wheel_speed: 0.0,
+            }),
             goal: [2.0, 2.0],
             control_period: 0.05,
             episode_steps: 200,
@@ -181,8 +191,16 @@ impl SerpentConfig {
                 ..LinkSpec::default()
             })
             .collect();
-        let motor = (self.joint_damping > 0.0).then_some(MotorSpec { stiffness: 0.0, damping: self.joint_damping, max_torque: None });
-        ChainSpec { links, joint: JointSpec { limit: Some(self.joint_limit), motor }, self_collision: false }
+        let motor = (self.joint_damping > 0.0).then_some(MotorSpec {
+            stiffness: 0.0,
+            damping: self.joint_damping,
+            max_torque: None,
+        });
+        ChainSpec {
+            links,
+            joint: JointSpec { limit: Some(self.joint_limit), motor },
+            self_collision: false,
+        }
     }
 }
 
@@ -221,7 +239,8 @@ impl SerpentEnv {
         let design = check_design(design)?;
         let body = self.config.body(&design);
         let (world, chain) = Self::build(&self.config, &body)?;
-        *self = SerpentEnv { config: self.config.clone(), design, body, world, chain, diverged: None };
+        *self =
+            SerpentEnv { config: self.config.clone(), design, body, world, chain, diverged: None };
         Ok(())
     }
 
@@ -324,9 +343,14 @@ impl Env for SerpentEnv {
 
     fn step(&mut self, action: &Vec<f32>) -> Result<Step<Vec<f32>>> {
         if action.len() != JOINTS {
-            return Err(Error::InvalidAction(format!("the serpent takes {JOINTS} joint torques, got {}", action.len())));
+            return Err(Error::InvalidAction(format!(
+                "the serpent takes {JOINTS} joint torques, got {}",
+                action.len()
+            )));
         }
-        if let Some((i, a)) = action.iter().enumerate().find(|(_, a)| !a.is_finite() || a.abs() > 1.0) {
+        if let Some((i, a)) =
+            action.iter().enumerate().find(|(_, a)| !a.is_finite() || a.abs() > 1.0)
+        {
             return Err(Error::InvalidAction(format!("joint {i} torque {a} is outside [-1, 1]")));
         }
         for _ in 0..self.config.substeps() {

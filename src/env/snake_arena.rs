@@ -17,7 +17,9 @@ use std::borrow::Cow;
 use serde::{Deserialize, Serialize};
 
 use crate::env::snake_endless::{EndlessConfig, EndlessEnv};
-use crate::env::snake_game::{Death, Game, GridPlanes, Observe, SnakeConfig, SnakeEnv, StateBits, StateFeatures, Status};
+use crate::env::snake_game::{
+    Death, Game, GridPlanes, Observe, SnakeConfig, SnakeEnv, StateBits, StateFeatures, Status,
+};
 use crate::env::{Env, Step};
 use crate::error::Result;
 use crate::space::Space;
@@ -155,7 +157,9 @@ impl Arena {
             Arena::Endless(env) => env.death(),
         };
         let cut = match self {
-            Arena::Endless(env) if env.steps_since_charge() < env.config().max_steps_per_charge => End::TimeUp,
+            Arena::Endless(env) if env.steps_since_charge() < env.config().max_steps_per_charge => {
+                End::TimeUp
+            }
             _ => End::Starved,
         };
         death.map(End::Died).or(truncated.then_some(cut))
@@ -198,7 +202,11 @@ impl Arena {
     }
 
     /// Plays one game from `reset(Some(seed))` to its end with `policy`.
-    pub fn play(&mut self, policy: &mut dyn crate::planner::snake::SnakePolicy, seed: u64) -> Result<GameResult> {
+    pub fn play(
+        &mut self,
+        policy: &mut dyn crate::planner::snake::SnakePolicy,
+        seed: u64,
+    ) -> Result<GameResult> {
         self.reset(Some(seed));
         policy.reset(&self.view());
         loop {
@@ -303,6 +311,11 @@ impl Env for Featured {
 
     fn step(&mut self, action: &usize) -> Result<Step<Vec<f32>>> {
         let step = self.arena.step(action)?;
-        Ok(Step { obs: self.features.encode(&self.arena.view()), reward: step.reward, terminated: step.terminated, truncated: step.truncated })
+        Ok(Step {
+            obs: self.features.encode(&self.arena.view()),
+            reward: step.reward,
+            terminated: step.terminated,
+            truncated: step.truncated,
+        })
     }
 }

@@ -20,7 +20,9 @@ use std::collections::{BTreeMap, BTreeSet, VecDeque};
 
 use serde::{Deserialize, Serialize};
 
-use crate::env::snake_game::{Death, Game, GameSpec, Heading, SnakeRewards, STATE_COUNT, state_bits, turned};
+use crate::env::snake_game::{
+    Death, Game, GameSpec, Heading, STATE_COUNT, SnakeRewards, state_bits, turned,
+};
 use crate::env::{Env, Step};
 use crate::error::{Error, Result, check_range};
 use crate::rng::Rng;
@@ -69,17 +71,29 @@ impl Default for EndlessConfig {
 impl EndlessConfig {
     pub fn validate(&self) -> Result<()> {
         if !(1..=31).contains(&self.view_radius) {
-            return Err(Error::config("view_radius", format!("must be in 1..=31, got {}", self.view_radius)));
+            return Err(Error::config(
+                "view_radius",
+                format!("must be in 1..=31, got {}", self.view_radius),
+            ));
         }
         check_range("obstacle_density", self.obstacle_density, 0.0, 0.5)?;
-        if self.charger_min_distance == 0 || self.charger_min_distance > self.charger_max_distance || self.charger_max_distance > 1000 {
+        if self.charger_min_distance == 0
+            || self.charger_min_distance > self.charger_max_distance
+            || self.charger_max_distance > 1000
+        {
             return Err(Error::config(
                 "charger_min_distance/charger_max_distance",
-                format!("need 1 <= min <= max <= 1000, got {}..={}", self.charger_min_distance, self.charger_max_distance),
+                format!(
+                    "need 1 <= min <= max <= 1000, got {}..={}",
+                    self.charger_min_distance, self.charger_max_distance
+                ),
             ));
         }
         if self.initial_length == 0 || self.initial_length > self.view_radius + 1 {
-            return Err(Error::config("initial_length", format!("must be in 1..={} (inside the window)", self.view_radius + 1)));
+            return Err(Error::config(
+                "initial_length",
+                format!("must be in 1..={} (inside the window)", self.view_radius + 1),
+            ));
         }
         if self.max_steps_per_charge == 0 {
             return Err(Error::config("max_steps_per_charge", "must be at least 1"));
@@ -87,7 +101,11 @@ impl EndlessConfig {
         if self.max_steps == 0 {
             return Err(Error::config("max_steps", "must be at least 1"));
         }
-        for (field, v) in [("rewards.food", self.rewards.food), ("rewards.death", self.rewards.death), ("rewards.step", self.rewards.step)] {
+        for (field, v) in [
+            ("rewards.food", self.rewards.food),
+            ("rewards.death", self.rewards.death),
+            ("rewards.step", self.rewards.step),
+        ] {
             check_range(field, v, -1e6, 1e6)?;
         }
         Ok(())
@@ -286,7 +304,8 @@ impl EndlessEnv {
         let head = self.head();
         let to_view = |(wr, wc): WorldCell| -> Option<(usize, usize)> {
             let (vr, vc) = (wr - head.0 + r, wc - head.1 + r);
-            (vr >= 0 && vc >= 0 && vr < side as i64 && vc < side as i64).then_some((vr as usize, vc as usize))
+            (vr >= 0 && vc >= 0 && vr < side as i64 && vc < side as i64)
+                .then_some((vr as usize, vc as usize))
         };
         let mut body = Vec::new();
         for &cell in &self.body {
@@ -319,14 +338,18 @@ impl EndlessEnv {
         } else {
             (0..side * side)
                 .filter(|&i| !blocked[i])
-                .min_by_key(|&i| ((i / side) as i64 - target.0).abs() + ((i % side) as i64 - target.1).abs())
+                .min_by_key(|&i| {
+                    ((i / side) as i64 - target.0).abs() + ((i % side) as i64 - target.1).abs()
+                })
                 .map(|i| (i / side, i % side))
         };
-        let spec = GameSpec { rows: side, cols: side, body, heading: self.heading, food, obstacles };
+        let spec =
+            GameSpec { rows: side, cols: side, body, heading: self.heading, food, obstacles };
         // Valid by construction: the body run is contiguous and starts at the centre, obstacles
         // and stray body cells are off it, and the food is a free cell, or absent only when no
         // cell is free (a full board).
-        Game::from_spec(&spec, 0).unwrap_or_else(|e| unreachable!("endless view is inconsistent: {e}"))
+        Game::from_spec(&spec, 0)
+            .unwrap_or_else(|e| unreachable!("endless view is inconsistent: {e}"))
     }
 }
 
@@ -361,7 +384,12 @@ impl Env for EndlessEnv {
         if let Some(death) = self.blocked(next) {
             self.death = Some(death);
             self.done = true;
-            return Ok(Step { obs: state_bits(&self.view()), reward: rewards.death, terminated: true, truncated: false });
+            return Ok(Step {
+                obs: state_bits(&self.view()),
+                reward: rewards.death,
+                terminated: true,
+                truncated: false,
+            });
         }
         self.body.push_front(next);
         self.occupied.insert(next);
@@ -378,7 +406,8 @@ impl Env for EndlessEnv {
             rewards.step
         };
         self.reveal_edge(self.heading);
-        let truncated = self.steps_since_charge >= self.config.max_steps_per_charge || self.steps >= self.config.max_steps;
+        let truncated = self.steps_since_charge >= self.config.max_steps_per_charge
+            || self.steps >= self.config.max_steps;
         self.done = truncated;
         Ok(Step { obs: state_bits(&self.view()), reward, terminated: false, truncated })
     }

@@ -51,7 +51,9 @@ pub fn turned(heading: Heading, action: usize) -> Result<Heading> {
         STRAIGHT => Ok(heading),
         LEFT => Ok(heading.turned_left()),
         RIGHT => Ok(heading.turned_right()),
-        other => Err(Error::InvalidAction(format!("{other} is not in 0..3 (0 straight, 1 left, 2 right)"))),
+        other => Err(Error::InvalidAction(format!(
+            "{other} is not in 0..3 (0 straight, 1 left, 2 right)"
+        ))),
     }
 }
 
@@ -72,7 +74,8 @@ pub fn action_towards(heading: Heading, to: Heading) -> Option<usize> {
 pub fn neighbour(rows: usize, cols: usize, (r, c): Cell, heading: Heading) -> Option<Cell> {
     let (dr, dc) = heading.delta();
     let (nr, nc) = (r as isize + dr, c as isize + dc);
-    (nr >= 0 && nc >= 0 && (nr as usize) < rows && (nc as usize) < cols).then_some((nr as usize, nc as usize))
+    (nr >= 0 && nc >= 0 && (nr as usize) < rows && (nc as usize) < cols)
+        .then_some((nr as usize, nc as usize))
 }
 
 /// The heading of the step from `from` to the adjacent cell `to`.
@@ -147,7 +150,10 @@ pub struct Game {
 
 fn check_side(rows: usize, cols: usize) -> Result<()> {
     if !(2..=MAX_SIDE).contains(&rows) || !(2..=MAX_SIDE).contains(&cols) {
-        return Err(Error::config("rows/cols", format!("each side must be in 2..={MAX_SIDE}, got {rows}x{cols}")));
+        return Err(Error::config(
+            "rows/cols",
+            format!("each side must be in 2..={MAX_SIDE}, got {rows}x{cols}"),
+        ));
     }
     Ok(())
 }
@@ -159,7 +165,10 @@ impl Game {
         if initial_length == 0 || initial_length + 1 > rows.min(cols) {
             return Err(Error::config(
                 "initial_length",
-                format!("must be in 1..={} on a {rows}x{cols} board (a straight body plus one free cell ahead)", rows.min(cols) - 1),
+                format!(
+                    "must be in 1..={} on a {rows}x{cols} board (a straight body plus one free cell ahead)",
+                    rows.min(cols) - 1
+                ),
             ));
         }
         let mut game = Game {
@@ -212,13 +221,17 @@ impl Game {
                 return bad(format!("body cells {} and {i} are not adjacent", i - 1));
             }
         }
-        if spec.body.len() > 1 && neighbour(rows, cols, spec.body[0], spec.heading) == Some(spec.body[1]) {
+        if spec.body.len() > 1
+            && neighbour(rows, cols, spec.body[0], spec.heading) == Some(spec.body[1])
+        {
             return bad("the heading points into the neck".into());
         }
         let obstacle_count = obstacles.iter().filter(|&&o| o).count();
         let full = spec.body.len() + obstacle_count == rows * cols;
         match spec.food {
-            Some(cell) if outside(cell) => return bad(format!("food ({},{}) is outside the board", cell.0, cell.1)),
+            Some(cell) if outside(cell) => {
+                return bad(format!("food ({},{}) is outside the board", cell.0, cell.1));
+            }
             Some((r, c)) if occupied[r * cols + c] || obstacles[r * cols + c] => {
                 return bad(format!("food ({r},{c}) is on the body or an obstacle"));
             }
@@ -243,8 +256,18 @@ impl Game {
     }
 
     pub fn to_spec(&self) -> GameSpec {
-        let obstacles = (0..self.cells()).filter(|&i| self.obstacles[i]).map(|i| (i / self.cols, i % self.cols)).collect();
-        GameSpec { rows: self.rows, cols: self.cols, body: self.body.iter().copied().collect(), heading: self.heading, food: self.food, obstacles }
+        let obstacles = (0..self.cells())
+            .filter(|&i| self.obstacles[i])
+            .map(|i| (i / self.cols, i % self.cols))
+            .collect();
+        GameSpec {
+            rows: self.rows,
+            cols: self.cols,
+            body: self.body.iter().copied().collect(),
+            heading: self.heading,
+            food: self.food,
+            obstacles,
+        }
     }
 
     /// Reseeds the generator that places the snake and the food.
@@ -294,12 +317,17 @@ impl Game {
     fn placements(&self, heading: Heading) -> Vec<Cell> {
         let (dr, dc) = heading.delta();
         let clear = |r: isize, c: isize| {
-            r >= 0 && c >= 0 && (r as usize) < self.rows && (c as usize) < self.cols && !self.obstacles[r as usize * self.cols + c as usize]
+            r >= 0
+                && c >= 0
+                && (r as usize) < self.rows
+                && (c as usize) < self.cols
+                && !self.obstacles[r as usize * self.cols + c as usize]
         };
         let mut spots = Vec::new();
         for r in 0..self.rows as isize {
             for c in 0..self.cols as isize {
-                let fits = (-1..self.initial_length as isize).all(|k| clear(r - dr * k, c - dc * k));
+                let fits =
+                    (-1..self.initial_length as isize).all(|k| clear(r - dr * k, c - dc * k));
                 if fits {
                     spots.push((r as usize, c as usize));
                 }
@@ -337,8 +365,12 @@ impl Game {
         self.steps += 1;
         let next = match neighbour(self.rows, self.cols, self.head(), heading) {
             None => return Ok(self.die(Death::Wall)),
-            Some(cell) if self.occupied[cell.0 * self.cols + cell.1] => return Ok(self.die(Death::Body)),
-            Some(cell) if self.obstacles[cell.0 * self.cols + cell.1] => return Ok(self.die(Death::Obstacle)),
+            Some(cell) if self.occupied[cell.0 * self.cols + cell.1] => {
+                return Ok(self.die(Death::Body));
+            }
+            Some(cell) if self.obstacles[cell.0 * self.cols + cell.1] => {
+                return Ok(self.die(Death::Obstacle));
+            }
             Some(cell) => cell,
         };
         self.body.push_front(next);
@@ -448,7 +480,9 @@ impl Game {
 
     /// The cell the head would enter with `action`, if it is on the board.
     pub fn cell_after(&self, action: usize) -> Option<Cell> {
-        turned(self.heading, action).ok().and_then(|h| neighbour(self.rows, self.cols, self.head(), h))
+        turned(self.heading, action)
+            .ok()
+            .and_then(|h| neighbour(self.rows, self.cols, self.head(), h))
     }
 
     /// Whether `action` kills the snake this step (wall or body).
@@ -484,7 +518,10 @@ pub fn state_bits(game: &Game) -> usize {
     s |= 1 << (3 + game.heading().index());
     if let Some((fr, fc)) = game.food() {
         let (hr, hc) = game.head();
-        s |= ((fc < hc) as usize) << 7 | ((fc > hc) as usize) << 8 | ((fr < hr) as usize) << 9 | ((fr > hr) as usize) << 10;
+        s |= ((fc < hc) as usize) << 7
+            | ((fc > hc) as usize) << 8
+            | ((fr < hr) as usize) << 9
+            | ((fr > hr) as usize) << 10;
     }
     s
 }
@@ -593,7 +630,13 @@ pub struct SnakeConfig {
 
 impl Default for SnakeConfig {
     fn default() -> Self {
-        SnakeConfig { rows: 10, cols: 10, initial_length: 2, max_steps_per_food: None, rewards: SnakeRewards::default() }
+        SnakeConfig {
+            rows: 10,
+            cols: 10,
+            initial_length: 2,
+            max_steps_per_food: None,
+            rewards: SnakeRewards::default(),
+        }
     }
 }
 
@@ -610,12 +653,19 @@ impl SnakeConfig {
     pub fn validate(&self) -> Result<()> {
         check_side(self.rows, self.cols)?;
         if self.initial_length == 0 || self.initial_length + 1 > self.rows.min(self.cols) {
-            return Err(Error::config("initial_length", format!("must be in 1..={}", self.rows.min(self.cols) - 1)));
+            return Err(Error::config(
+                "initial_length",
+                format!("must be in 1..={}", self.rows.min(self.cols) - 1),
+            ));
         }
         if self.max_steps_per_food == Some(0) {
             return Err(Error::config("max_steps_per_food", "must be at least 1"));
         }
-        for (field, v) in [("rewards.food", self.rewards.food), ("rewards.death", self.rewards.death), ("rewards.step", self.rewards.step)] {
+        for (field, v) in [
+            ("rewards.food", self.rewards.food),
+            ("rewards.death", self.rewards.death),
+            ("rewards.step", self.rewards.step),
+        ] {
             check_range(field, v, -1e6, 1e6)?;
         }
         Ok(())

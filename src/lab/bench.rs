@@ -21,7 +21,12 @@ fn boxed(n: usize, bound: f32) -> Space {
 /// A SAC agent (SB3 defaults with the given hidden sizes, batch 256) whose replay buffer holds
 /// [`REPLAY_FILL`] random transitions, ready for `update()`.
 pub fn sac(obs_dim: usize, act_dim: usize, hidden: &[usize], seed: u64) -> Result<Sac> {
-    let config = SacConfig { hidden: hidden.to_vec(), learning_starts: usize::MAX, buffer_size: 100_000, ..SacConfig::default() };
+    let config = SacConfig {
+        hidden: hidden.to_vec(),
+        learning_starts: usize::MAX,
+        buffer_size: 100_000,
+        ..SacConfig::default()
+    };
     let mut sac = Sac::new(&boxed(obs_dim, 10.0), &boxed(act_dim, 1.0), config, seed)?;
     let mut rng = Rng::seed(seed);
     let (mut obs, mut next, mut act) = (vec![0.0; obs_dim], vec![0.0; obs_dim], vec![0.0; act_dim]);
@@ -30,7 +35,14 @@ pub fn sac(obs_dim: usize, act_dim: usize, hidden: &[usize], seed: u64) -> Resul
         rng.fill_normal(&mut next);
         act.iter_mut().for_each(|a| *a = rng.uniform_f32(-1.0, 1.0));
         let terminated = rng.chance(0.01);
-        sac.observe(&Transition { obs: &obs, action: &act, reward: rng.unit_f64() - 0.5, next_obs: &next, terminated, truncated: false })?;
+        sac.observe(&Transition {
+            obs: &obs,
+            action: &act,
+            reward: rng.unit_f64() - 0.5,
+            next_obs: &next,
+            terminated,
+            truncated: false,
+        })?;
     }
     Ok(sac)
 }
@@ -45,7 +57,14 @@ pub fn dqn(obs_dim: usize, actions: usize, seed: u64) -> Result<Dqn> {
     for i in 0..REPLAY_FILL {
         rng.fill_normal(&mut obs);
         rng.fill_normal(&mut next);
-        dqn.observe(&Transition { obs: &obs, action: &(i % actions), reward: 1.0, next_obs: &next, terminated: i % 50 == 0, truncated: false })?;
+        dqn.observe(&Transition {
+            obs: &obs,
+            action: &(i % actions),
+            reward: 1.0,
+            next_obs: &next,
+            terminated: i % 50 == 0,
+            truncated: false,
+        })?;
     }
     Ok(dqn)
 }
@@ -67,7 +86,14 @@ impl MlpStep {
         let net = Mlp::new(&[10, 64, 64, 1], Activation::Relu, &mut rng)?;
         let mut x = vec![0.0; 256 * 10];
         rng.fill_normal(&mut x);
-        Ok(MlpStep { adam: Adam::new(net.params().len(), 1e-3), grads: vec![0.0; net.params().len()], net, x, d_out: vec![1.0 / 256.0; 256], tape: Tape::default() })
+        Ok(MlpStep {
+            adam: Adam::new(net.params().len(), 1e-3),
+            grads: vec![0.0; net.params().len()],
+            net,
+            x,
+            d_out: vec![1.0 / 256.0; 256],
+            tape: Tape::default(),
+        })
     }
 
     pub fn step(&mut self) {
@@ -135,9 +161,14 @@ impl CrawlerRandom {
     pub fn new(seed: u64) -> Result<CrawlerRandom> {
         use crate::env::Env;
         use crate::env::crawler::{Crawler, CrawlerConfig, EPISODE_STEPS};
-        let mut env = crate::env::TimeLimit::new(Crawler::new(CrawlerConfig::default())?, EPISODE_STEPS)?;
+        let mut env =
+            crate::env::TimeLimit::new(Crawler::new(CrawlerConfig::default())?, EPISODE_STEPS)?;
         env.reset(None);
-        Ok(CrawlerRandom { action: vec![0.0; env.inner.config().joints()], env, rng: Rng::seed(seed) })
+        Ok(CrawlerRandom {
+            action: vec![0.0; env.inner.config().joints()],
+            env,
+            rng: Rng::seed(seed),
+        })
     }
 
     /// `n` environment steps; returns the last reward.
@@ -164,7 +195,12 @@ pub fn crawler_lab(preset: &str, seed: u64) -> Result<crate::lab::deep::DeepLab>
     use crate::lab::deep::{DeepLab, DeepLabConfig, DeepTask};
     let sac = SacConfig::preset(preset)?;
     let warm_up = sac.learning_starts + sac.batch_size;
-    let mut lab = DeepLab::new(DeepLabConfig { task: DeepTask::Crawler, sac: Some(sac), seed, ..DeepLabConfig::default() })?;
+    let mut lab = DeepLab::new(DeepLabConfig {
+        task: DeepTask::Crawler,
+        sac: Some(sac),
+        seed,
+        ..DeepLabConfig::default()
+    })?;
     lab.advance(warm_up, crate::agent::Mode::Train)?;
     Ok(lab)
 }

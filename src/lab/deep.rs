@@ -171,7 +171,8 @@ impl Learner for Sac {
 
     fn import(&mut self, task: &str, json: &str) -> Result<()> {
         let shape = self.actor().shape();
-        let data: ActorData = policy::from_json(json, &Expect { task, kind: "sac-actor", shape: &shape })?;
+        let data: ActorData =
+            policy::from_json(json, &Expect { task, kind: "sac-actor", shape: &shape })?;
         self.set_actor(&data)
     }
 
@@ -183,7 +184,15 @@ impl Learner for Sac {
 impl Learner for Dqn {
     fn learner_stats(&self) -> LearnerStats {
         let s = self.stats();
-        LearnerStats { updates: self.updates(), loss: s.loss, actor_loss: None, alpha: None, entropy: None, epsilon: Some(self.epsilon()), mean_q: s.mean_q }
+        LearnerStats {
+            updates: self.updates(),
+            loss: s.loss,
+            actor_loss: None,
+            alpha: None,
+            entropy: None,
+            epsilon: Some(self.epsilon()),
+            mean_q: s.mean_q,
+        }
     }
 
     fn export(&self, task: &str) -> String {
@@ -192,7 +201,8 @@ impl Learner for Dqn {
 
     fn import(&mut self, task: &str, json: &str) -> Result<()> {
         let shape = self.q_net().net().sizes().to_vec();
-        let data: MlpData = policy::from_json(json, &Expect { task, kind: "dqn-qnet", shape: &shape })?;
+        let data: MlpData =
+            policy::from_json(json, &Expect { task, kind: "dqn-qnet", shape: &shape })?;
         self.set_q_net(&data)
     }
 
@@ -235,7 +245,15 @@ where
 {
     /// `eval_env` is a second environment like `env`, for greedy evaluations.
     fn new(env: E, eval_env: E, agent: A) -> Self {
-        Trainer { eval_env, env, agent, runner: Runner::default(), mode: Mode::Train, history: Vec::new(), total_steps: 0 }
+        Trainer {
+            eval_env,
+            env,
+            agent,
+            runner: Runner::default(),
+            mode: Mode::Train,
+            history: Vec::new(),
+            total_steps: 0,
+        }
     }
 
     fn advance(&mut self, steps: usize, mode: Mode) -> Result<DeepAdvance> {
@@ -272,7 +290,8 @@ where
         done.episode_return = self.runner.current().total_reward;
         done.last_return = self.history.last().map(|e| e.total_reward);
         let recent = &self.history[self.history.len().saturating_sub(10)..];
-        done.recent_mean = (!recent.is_empty()).then(|| recent.iter().map(|e| e.total_reward).sum::<f64>() / recent.len() as f64);
+        done.recent_mean = (!recent.is_empty())
+            .then(|| recent.iter().map(|e| e.total_reward).sum::<f64>() / recent.len() as f64);
         done.learner = self.agent.learner_stats();
         Ok(done)
     }
@@ -280,7 +299,12 @@ where
     /// Greedy episodes on a separate environment, seeded `seed, seed + 1, …`; the training
     /// episode and the learner's random streams are untouched.
     fn evaluate(&mut self, episodes: usize, seed: u64) -> Result<Vec<f64>> {
-        (0..episodes as u64).map(|i| Ok(run_episode(&mut self.eval_env, &mut self.agent, Mode::Greedy, Some(seed + i))?.total_reward)).collect()
+        (0..episodes as u64)
+            .map(|i| {
+                Ok(run_episode(&mut self.eval_env, &mut self.agent, Mode::Greedy, Some(seed + i))?
+                    .total_reward)
+            })
+            .collect()
     }
 }
 
@@ -340,25 +364,61 @@ impl DeepLab {
         let (env_seed, agent_seed) = (seeds.next_seed(), seeds.next_seed());
         let session = match (task, algo) {
             (DeepTask::Pendulum, Algo::Sac) => {
-                let env = TimeLimit::new(Pendulum::new(env_seed), config.max_steps.unwrap_or(pendulum::EPISODE_STEPS))?;
-                let agent = Sac::new(&env.observation_space(), &env.action_space(), sac_config(&config)?, agent_seed)?;
+                let env = TimeLimit::new(
+                    Pendulum::new(env_seed),
+                    config.max_steps.unwrap_or(pendulum::EPISODE_STEPS),
+                )?;
+                let agent = Sac::new(
+                    &env.observation_space(),
+                    &env.action_space(),
+                    sac_config(&config)?,
+                    agent_seed,
+                )?;
                 Session::SacPendulum(Box::new(Trainer::new(env.clone(), env, agent)))
             }
             (DeepTask::Cartpole, Algo::Dqn) => {
-                let env = TimeLimit::new(CartPole::new(env_seed), config.max_steps.unwrap_or(cartpole::EPISODE_STEPS))?;
-                let agent = Dqn::new(&env.observation_space(), &env.action_space(), dqn_config(&config)?, agent_seed)?;
+                let env = TimeLimit::new(
+                    CartPole::new(env_seed),
+                    config.max_steps.unwrap_or(cartpole::EPISODE_STEPS),
+                )?;
+                let agent = Dqn::new(
+                    &env.observation_space(),
+                    &env.action_space(),
+                    dqn_config(&config)?,
+                    agent_seed,
+                )?;
                 Session::DqnCartPole(Box::new(Trainer::new(env.clone(), env, agent)))
             }
             (DeepTask::Crawler, Algo::Sac) => {
                 let max_steps = config.max_steps.unwrap_or(crawler::EPISODE_STEPS);
                 let env = TimeLimit::new(Crawler::new(config.crawler.clone())?, max_steps)?;
                 let eval_env = TimeLimit::new(Crawler::new(config.crawler.clone())?, max_steps)?;
-                let agent = Sac::new(&env.observation_space(), &env.action_space(), sac_config(&config)?, agent_seed)?;
+                let agent = Sac::new(
+                    &env.observation_space(),
+                    &env.action_space(),
+                    sac_config(&config)?,
+                    agent_seed,
+                )?;
                 Session::SacCrawler(Box::new(Trainer::new(env, eval_env, agent)))
             }
-            (DeepTask::Crawler, Algo::Dqn) => return Err(Error::config("algo", "DQN needs discrete actions; the crawler's joint rates are continuous: use SAC")),
-            (DeepTask::Pendulum, Algo::Dqn) => return Err(Error::config("algo", "DQN needs discrete actions; Pendulum's torque is continuous: use SAC")),
-            (DeepTask::Cartpole, Algo::Sac) => return Err(Error::config("algo", "SAC needs continuous actions; CartPole's are discrete: use DQN")),
+            (DeepTask::Crawler, Algo::Dqn) => {
+                return Err(Error::config(
+                    "algo",
+                    "DQN needs discrete actions; the crawler's joint rates are continuous: use SAC",
+                ));
+            }
+            (DeepTask::Pendulum, Algo::Dqn) => {
+                return Err(Error::config(
+                    "algo",
+                    "DQN needs discrete actions; Pendulum's torque is continuous: use SAC",
+                ));
+            }
+            (DeepTask::Cartpole, Algo::Sac) => {
+                return Err(Error::config(
+                    "algo",
+                    "SAC needs continuous actions; CartPole's are discrete: use DQN",
+                ));
+            }
         };
         Ok(DeepLab { config, session })
     }
@@ -424,14 +484,19 @@ impl DeepLab {
                 vec![pendulum::angle_normalize(th), thdot, t.env.inner.last_torque()]
             }
             Session::DqnCartPole(t) => t.env.inner.state().to_vec(),
-            Session::SacCrawler(t) => t.env.inner.joint_angles().iter().map(|&a| a as f64).collect(),
+            Session::SacCrawler(t) => {
+                t.env.inner.joint_angles().iter().map(|&a| a as f64).collect()
+            }
         }
     }
 
     fn crawler_trainer(&self) -> Result<&Trainer<TimeLimit<Crawler>, Sac>> {
         match &self.session {
             Session::SacCrawler(t) => Ok(t),
-            _ => Err(Error::config("task", format!("only the crawler has this; the lab runs {}", self.task().name()))),
+            _ => Err(Error::config(
+                "task",
+                format!("only the crawler has this; the lab runs {}", self.task().name()),
+            )),
         }
     }
 
@@ -439,7 +504,10 @@ impl DeepLab {
         let task = self.task().name();
         match &mut self.session {
             Session::SacCrawler(t) => Ok(t),
-            _ => Err(Error::config("task", format!("only the crawler has this; the lab runs {task}"))),
+            _ => Err(Error::config(
+                "task",
+                format!("only the crawler has this; the lab runs {task}"),
+            )),
         }
     }
 

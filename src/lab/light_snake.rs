@@ -13,14 +13,22 @@ use serde::{Deserialize, Serialize};
 
 use crate::agent::q_table::{EpsilonSchedule, QLearning, QLearningConfig, QTable};
 use crate::agent::{Agent, Mode, Runner};
-use crate::env::light_snake::{ACTIONS, ArenaKind, GRAPH_NODES, LightSnakeConfig, LightSnakeEnv, RewardPreset, STATES, TASK, TrialEnd};
+use crate::env::light_snake::{
+    ACTIONS, ArenaKind, GRAPH_NODES, LightSnakeConfig, LightSnakeEnv, RewardPreset, STATES, TASK,
+    TrialEnd,
+};
 use crate::env::{Env, TimeLimit};
 use crate::error::{Error, Result, check_range};
 use crate::policy::{self, Expect};
 
 /// The paper's learner: α 0.2, γ 0.5, ε-greedy with a constant ε = 0.1.
 pub fn paper_learning() -> QLearningConfig {
-    QLearningConfig { learning_rate: 0.2, discount: 0.5, epsilon: EpsilonSchedule { start: 0.1, decay: 1.0, min: 0.0 }, initial_value: 0.0 }
+    QLearningConfig {
+        learning_rate: 0.2,
+        discount: 0.5,
+        epsilon: EpsilonSchedule { start: 0.1, decay: 1.0, min: 0.0 },
+        initial_value: 0.0,
+    }
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -41,7 +49,13 @@ pub struct LightSnakeLabConfig {
 
 impl Default for LightSnakeLabConfig {
     fn default() -> Self {
-        LightSnakeLabConfig { env: LightSnakeConfig::default(), learning: paper_learning(), trial_seconds: 50.0, seed: 0, frame_every: 4 }
+        LightSnakeLabConfig {
+            env: LightSnakeConfig::default(),
+            learning: paper_learning(),
+            trial_seconds: 50.0,
+            seed: 0,
+            frame_every: 4,
+        }
     }
 }
 
@@ -96,7 +110,12 @@ impl StateGraph {
 
     /// Total variation distance between the two visit distributions, in [0, 1].
     pub fn total_variation(&self, other: &StateGraph) -> f64 {
-        0.5 * self.distribution().iter().zip(other.distribution()).map(|(p, q)| (p - q).abs()).sum::<f64>()
+        0.5 * self
+            .distribution()
+            .iter()
+            .zip(other.distribution())
+            .map(|(p, q)| (p - q).abs())
+            .sum::<f64>()
     }
 
     pub fn merge(&mut self, other: &StateGraph) {
@@ -173,8 +192,16 @@ pub struct LightSnakeLab {
 impl LightSnakeLab {
     pub fn new(config: LightSnakeLabConfig) -> Result<LightSnakeLab> {
         config.validate()?;
-        let env = TimeLimit::new(LightSnakeEnv::new(config.env.clone(), config.seed)?, config.trial_decisions())?;
-        let agent = QLearning::new(STATES, ACTIONS, config.learning.clone(), config.seed ^ 0x9e37_79b9_7f4a_7c15)?;
+        let env = TimeLimit::new(
+            LightSnakeEnv::new(config.env.clone(), config.seed)?,
+            config.trial_decisions(),
+        )?;
+        let agent = QLearning::new(
+            STATES,
+            ACTIONS,
+            config.learning.clone(),
+            config.seed ^ 0x9e37_79b9_7f4a_7c15,
+        )?;
         Ok(LightSnakeLab {
             config,
             env,
@@ -267,7 +294,12 @@ impl LightSnakeLab {
 
     /// A fresh table, history and graphs; the env keeps its reward and arena.
     pub fn reset_learning(&mut self) -> Result<()> {
-        self.agent = QLearning::new(STATES, ACTIONS, self.config.learning.clone(), self.config.seed ^ 0x9e37_79b9_7f4a_7c15)?;
+        self.agent = QLearning::new(
+            STATES,
+            ACTIONS,
+            self.config.learning.clone(),
+            self.config.seed ^ 0x9e37_79b9_7f4a_7c15,
+        )?;
         self.history.clear();
         self.clear_graphs();
         self.abandon();
@@ -371,7 +403,10 @@ impl LightSnakeLab {
     /// Loads a table saved by [`LightSnakeLab::export_json`]; a file for another task or shape
     /// is refused and the current table kept.
     pub fn import_json(&mut self, json: &str) -> Result<()> {
-        let table: QTable = policy::from_json(json, &Expect { task: TASK, kind: "q-table", shape: &Self::shape() })?;
+        let table: QTable = policy::from_json(
+            json,
+            &Expect { task: TASK, kind: "q-table", shape: &Self::shape() },
+        )?;
         self.agent.set_table(table)?;
         self.abandon();
         Ok(())
@@ -424,7 +459,12 @@ impl std::fmt::Display for Evaluation {
 
 /// Runs `agent`'s greedy policy (ties broken by its generator, so an untrained table acts at
 /// random) for up to `seconds` of one trial of `config`, seeded by `seed`. Learns nothing.
-pub fn evaluate(config: &LightSnakeConfig, agent: &QLearning, seconds: f64, seed: u64) -> Result<Evaluation> {
+pub fn evaluate(
+    config: &LightSnakeConfig,
+    agent: &QLearning,
+    seconds: f64,
+    seed: u64,
+) -> Result<Evaluation> {
     let decisions = libm::round(seconds / config.decision_seconds).max(1.0) as usize;
     let mut env = TimeLimit::new(LightSnakeEnv::new(config.clone(), seed)?, decisions)?;
     let mut agent = agent.clone();

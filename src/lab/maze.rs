@@ -9,8 +9,8 @@ use crate::env::maze::{Encoding, Maze, MazeConfig, MazeEnv, MazeSpec, Moves, Pos
 use crate::env::maze_robot::{Deployment, MazeRobot, MazeRobotConfig};
 use crate::env::tabular::{ModelCursor, TabularModel};
 use crate::error::{Cell, Error, Result};
-use crate::planner::maze as search;
 use crate::lab::History;
+use crate::planner::maze as search;
 use crate::policy::{self, Expect};
 
 /// Which maze to load.
@@ -33,7 +33,9 @@ impl MazeChoice {
         match self {
             MazeChoice::PaperRepaired => Ok(Maze::paper_repaired()),
             MazeChoice::PaperPrinted => Ok(Maze::paper_printed()),
-            MazeChoice::Generated { rows, cols, loops, seed } => Maze::generate(*rows, *cols, *loops, *seed),
+            MazeChoice::Generated { rows, cols, loops, seed } => {
+                Maze::generate(*rows, *cols, *loops, *seed)
+            }
             MazeChoice::Custom(spec) => Maze::new(spec),
         }
     }
@@ -56,7 +58,13 @@ pub struct MazeLabConfig {
 
 impl Default for MazeLabConfig {
     fn default() -> Self {
-        MazeLabConfig { maze: MazeChoice::default(), env: MazeConfig::default(), learning: QLearningConfig::default(), max_steps: 1000, seed: 0 }
+        MazeLabConfig {
+            maze: MazeChoice::default(),
+            env: MazeConfig::default(),
+            learning: QLearningConfig::default(),
+            max_steps: 1000,
+            seed: 0,
+        }
     }
 }
 
@@ -120,10 +128,24 @@ impl MazeLab {
             return Err(Error::config("max_steps", "must be at least 1"));
         }
         let env = MazeEnv::new(config.maze.build()?, config.env.clone())?;
-        let agent = QLearning::new(env.state_count(), config.env.moves.count(), config.learning.clone(), config.seed)?;
+        let agent = QLearning::new(
+            env.state_count(),
+            config.env.moves.count(),
+            config.learning.clone(),
+            config.seed,
+        )?;
         let model = env.compile();
         let cursor = model.cursor();
-        Ok(MazeLab { config, env, trail: vec![model.start], model, agent, cursor, mode: Mode::Train, history: History::default() })
+        Ok(MazeLab {
+            config,
+            env,
+            trail: vec![model.start],
+            model,
+            agent,
+            cursor,
+            mode: Mode::Train,
+            history: History::default(),
+        })
     }
 
     pub fn config(&self) -> &MazeLabConfig {
@@ -158,7 +180,12 @@ impl MazeLab {
     }
 
     pub fn current_episode(&self) -> EpisodeStats {
-        EpisodeStats { steps: self.cursor.steps, total_reward: self.cursor.total_reward, terminated: false, truncated: false }
+        EpisodeStats {
+            steps: self.cursor.steps,
+            total_reward: self.cursor.total_reward,
+            terminated: false,
+            truncated: false,
+        }
     }
 
     /// True while the running episode is a greedy (watch) one.
@@ -182,7 +209,13 @@ impl MazeLab {
         let learn = mode == Mode::Train;
         let mut done = Advance::default();
         let history = &mut self.history;
-        let run = ModelRun { steps, max_steps: self.config.max_steps, learn, explore: mode != Mode::Greedy, stop_after_episode };
+        let run = ModelRun {
+            steps,
+            max_steps: self.config.max_steps,
+            learn,
+            explore: mode != Mode::Greedy,
+            stop_after_episode,
+        };
         done.steps = self.agent.run_model(
             &self.model,
             &mut self.cursor,
@@ -228,7 +261,13 @@ impl MazeLab {
         let mut cursor = self.model.cursor();
         let mut result = None;
         let mut trail = Vec::new();
-        let run = ModelRun { steps: self.config.max_steps, max_steps: self.config.max_steps, learn: false, explore: false, stop_after_episode: true };
+        let run = ModelRun {
+            steps: self.config.max_steps,
+            max_steps: self.config.max_steps,
+            learn: false,
+            explore: false,
+            stop_after_episode: true,
+        };
         agent.run_model(&self.model, &mut cursor, run, &mut trail, |stats, _| {
             result = stats.terminated.then_some(stats.steps);
         })?;
@@ -237,9 +276,12 @@ impl MazeLab {
 
     pub fn shortest(&self) -> Result<Shortest> {
         let maze = self.env.maze();
-        let unreachable = || maze.check_reachable().err().unwrap_or(Error::InvalidMaze("goal unreachable".into()));
+        let unreachable = || {
+            maze.check_reachable().err().unwrap_or(Error::InvalidMaze("goal unreachable".into()))
+        };
         let cell_moves = search::shortest_cell_path(maze).ok_or_else(unreachable)?.len() - 1;
-        let actions = search::shortest_action_count(maze, self.config.env.moves).ok_or_else(unreachable)?;
+        let actions =
+            search::shortest_action_count(maze, self.config.env.moves).ok_or_else(unreachable)?;
         Ok(Shortest { cell_moves, actions })
     }
 
@@ -264,7 +306,12 @@ impl MazeLab {
     fn replace_maze(&mut self, maze: Maze) -> Result<()> {
         let env = MazeEnv::new(maze.clone(), self.config.env.clone())?;
         if env.state_count() != self.agent.table().states {
-            self.agent = QLearning::new(env.state_count(), self.config.env.moves.count(), self.config.learning.clone(), self.config.seed)?;
+            self.agent = QLearning::new(
+                env.state_count(),
+                self.config.env.moves.count(),
+                self.config.learning.clone(),
+                self.config.seed,
+            )?;
             self.history.clear();
         }
         self.config.maze = MazeChoice::Custom(maze.to_spec());
@@ -289,7 +336,8 @@ impl MazeLab {
     pub fn import_json(&mut self, json: &str) -> Result<()> {
         let task = self.env.task_name();
         let shape = self.shape();
-        let table: QTable = policy::from_json(json, &Expect { task: &task, kind: "q-table", shape: &shape })?;
+        let table: QTable =
+            policy::from_json(json, &Expect { task: &task, kind: "q-table", shape: &shape })?;
         self.agent.set_table(table)?;
         self.cursor = self.model.cursor();
         self.restart_trail();
@@ -299,20 +347,34 @@ impl MazeLab {
     /// The table as an Arduino-ready C header (the paper's deployment).
     pub fn export_c(&self) -> String {
         let doc = match self.config.env.encoding {
-            Encoding::Sensors => "state = (left << 2) | (right << 1) | ahead; a bit is 1 when an obstacle is within 30 cm",
-            Encoding::Position => "state = (row * cols + col) * 4 + heading (0 up, 1 right, 2 down, 3 left)",
+            Encoding::Sensors => {
+                "state = (left << 2) | (right << 1) | ahead; a bit is 1 when an obstacle is within 30 cm"
+            }
+            Encoding::Position => {
+                "state = (row * cols + col) * 4 + heading (0 up, 1 right, 2 down, 3 left)"
+            }
         };
-        crate::export::arduino_header(self.agent.table(), &self.env.task_name(), doc, self.config.env.moves.labels())
+        crate::export::arduino_header(
+            self.agent.table(),
+            &self.env.task_name(),
+            doc,
+            self.config.env.moves.labels(),
+        )
     }
 
     /// Drives the physics robot (rapier2d walls, ray-cast sensors; see
     /// [`crate::env::maze_robot`]) through this maze with the table's greedy actions. Needs the
     /// paper's sensor states and turn/forward moves, as the real robot has.
     pub fn deploy_physics(&self, max_actions: usize) -> Result<Deployment> {
-        if self.config.env.encoding != Encoding::Sensors || self.config.env.moves != Moves::Relative {
-            return Err(Error::config("env", "deploying on the physics robot needs the paper's sensor states and turn/forward moves"));
+        if self.config.env.encoding != Encoding::Sensors || self.config.env.moves != Moves::Relative
+        {
+            return Err(Error::config(
+                "env",
+                "deploying on the physics robot needs the paper's sensor states and turn/forward moves",
+            ));
         }
-        MazeRobot::new(self.env.maze(), MazeRobotConfig::default())?.deploy(self.agent.table(), max_actions)
+        MazeRobot::new(self.env.maze(), MazeRobotConfig::default())?
+            .deploy(self.agent.table(), max_actions)
     }
 
     pub fn moves(&self) -> Moves {

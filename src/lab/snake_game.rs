@@ -17,10 +17,14 @@ use crate::env::snake_arena::{Arena, End, Features, GameResult, MapConfig};
 use crate::env::snake_game::state_bits;
 use crate::error::{Error, Result};
 use crate::lab::snake_leaderboard::{Leaderboard, LeaderboardConfig, Standing};
-use crate::lab::snake_learner::{DqnLearner, LearnerOps, TabularLearner, snake_dqn, snake_learning};
+use crate::lab::snake_learner::{
+    DqnLearner, LearnerOps, TabularLearner, snake_dqn, snake_learning,
+};
 use crate::planner::snake::{PlannerKind, SnakePolicy};
 
-pub use crate::lab::snake_learner::{EVAL_SEED, EpisodeRecord, Evaluation, TABLE_TASK, TrainAdvance};
+pub use crate::lab::snake_learner::{
+    EVAL_SEED, EpisodeRecord, Evaluation, TABLE_TASK, TrainAdvance,
+};
 
 /// Learning agents.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -37,7 +41,10 @@ impl LearnerKind {
     pub fn parse(name: &str) -> Result<LearnerKind> {
         match AgentKind::parse(name) {
             Ok(AgentKind::Learner(l)) => Ok(l),
-            _ => Err(Error::config("learner", format!("unknown learner '{name}' (known: tabular-q, dqn)"))),
+            _ => Err(Error::config(
+                "learner",
+                format!("unknown learner '{name}' (known: tabular-q, dqn)"),
+            )),
         }
     }
 
@@ -136,10 +143,16 @@ impl SnakeLabConfig {
         self.learning.validate()?;
         self.dqn.validate()?;
         if self.racers.is_empty() || self.racers.len() > 16 {
-            return Err(Error::config("racers", format!("need 1 to 16 racers, got {}", self.racers.len())));
+            return Err(Error::config(
+                "racers",
+                format!("need 1 to 16 racers, got {}", self.racers.len()),
+            ));
         }
         if self.eval_every > 0 && !(1..=10_000).contains(&self.eval_games) {
-            return Err(Error::config("eval_games", format!("must be in 1..=10000 when eval_every is set, got {}", self.eval_games)));
+            return Err(Error::config(
+                "eval_games",
+                format!("must be in 1..=10000 when eval_every is set, got {}", self.eval_games),
+            ));
         }
         Ok(())
     }
@@ -203,21 +216,50 @@ impl SnakeLab {
     pub fn new(config: SnakeLabConfig) -> Result<SnakeLab> {
         config.validate()?;
         let (map, seed) = (&config.map, config.seed);
-        let tabular = TabularLearner::tabular(map, config.learning.clone(), seed, config.eval_every, config.eval_games)?;
+        let tabular = TabularLearner::tabular(
+            map,
+            config.learning.clone(),
+            seed,
+            config.eval_every,
+            config.eval_games,
+        )?;
         let dqn = match config.racers.contains(&AgentKind::Learner(LearnerKind::Dqn)) {
-            true => Some(DqnLearner::dqn(map, config.dqn.clone(), config.dqn_features, seed, config.eval_every, config.eval_games)?),
+            true => Some(DqnLearner::dqn(
+                map,
+                config.dqn.clone(),
+                config.dqn_features,
+                seed,
+                config.eval_every,
+                config.eval_games,
+            )?),
             false => None,
         };
         let view = map.view_config();
         let mut boards = Vec::with_capacity(config.racers.len());
         for (i, &kind) in config.racers.iter().enumerate() {
             let racer = match kind {
-                AgentKind::Planner(p) => Racer::Planner(p.build(&view, seed.wrapping_add(i as u64))?),
+                AgentKind::Planner(p) => {
+                    Racer::Planner(p.build(&view, seed.wrapping_add(i as u64))?)
+                }
                 AgentKind::Learner(l) => Racer::Learner(l),
             };
-            boards.push(Board { kind, racer, arena: Arena::new(map, seed)?, end: None, results: Vec::new() });
+            boards.push(Board {
+                kind,
+                racer,
+                arena: Arena::new(map, seed)?,
+                end: None,
+                results: Vec::new(),
+            });
         }
-        let mut lab = SnakeLab { race_seed: seed, tabular, dqn, boards, rounds: 0, leaderboard: None, config };
+        let mut lab = SnakeLab {
+            race_seed: seed,
+            tabular,
+            dqn,
+            boards,
+            rounds: 0,
+            leaderboard: None,
+            config,
+        };
         lab.race_reset(None);
         Ok(lab)
     }
@@ -242,7 +284,9 @@ impl SnakeLab {
     pub fn learner_mut(&mut self, kind: LearnerKind) -> Result<&mut dyn LearnerOps> {
         match kind {
             LearnerKind::TabularQ => Ok(&mut self.tabular),
-            LearnerKind::Dqn => self.dqn.as_mut().map(|d| d as &mut dyn LearnerOps).ok_or_else(no_dqn),
+            LearnerKind::Dqn => {
+                self.dqn.as_mut().map(|d| d as &mut dyn LearnerOps).ok_or_else(no_dqn)
+            }
         }
     }
 
@@ -270,7 +314,9 @@ impl SnakeLab {
                 }
                 let action = match &mut board.racer {
                     Racer::Planner(p) => p.act(&board.arena.view())?,
-                    Racer::Learner(LearnerKind::TabularQ) => self.tabular.agent.table().argmax(state_bits(&board.arena.view())),
+                    Racer::Learner(LearnerKind::TabularQ) => {
+                        self.tabular.agent.table().argmax(state_bits(&board.arena.view()))
+                    }
                     Racer::Learner(LearnerKind::Dqn) => {
                         let dqn = self.dqn.as_mut().ok_or_else(no_dqn)?;
                         argmax3(dqn.q_values(&board.arena.view())?)
@@ -280,7 +326,11 @@ impl SnakeLab {
                 if step.terminated || step.truncated {
                     let end = board.arena.end(step.truncated).unwrap_or(End::Starved);
                     board.end = Some(end);
-                    board.results.push(GameResult { length: board.arena.length(), steps: board.arena.steps(), end });
+                    board.results.push(GameResult {
+                        length: board.arena.length(),
+                        steps: board.arena.steps(),
+                        end,
+                    });
                 }
             }
             done.ticks += 1;
@@ -318,7 +368,8 @@ impl SnakeLab {
 
     /// The race so far, one row per racer (over finished rounds), best first.
     pub fn race_standings(&self) -> Vec<Standing> {
-        let mut rows: Vec<Standing> = self.boards.iter().map(|b| Standing::of(b.kind.name(), "", &b.results)).collect();
+        let mut rows: Vec<Standing> =
+            self.boards.iter().map(|b| Standing::of(b.kind.name(), "", &b.results)).collect();
         Standing::sort(&mut rows);
         rows
     }
@@ -341,7 +392,9 @@ impl SnakeLab {
         let view = board.config().map.view_config();
         for (i, &kind) in self.config.racers.iter().enumerate() {
             let (policy, note): (Box<dyn SnakePolicy>, String) = match kind {
-                AgentKind::Planner(p) => (p.build(&view, self.config.seed.wrapping_add(i as u64))?, String::new()),
+                AgentKind::Planner(p) => {
+                    (p.build(&view, self.config.seed.wrapping_add(i as u64))?, String::new())
+                }
                 AgentKind::Learner(l) => {
                     let learner = self.learner(l)?;
                     (learner.greedy_policy(), learner.budget_note())
@@ -355,7 +408,10 @@ impl SnakeLab {
 
     /// Plays up to `games` more leaderboard games per entrant; returns whether it is complete.
     pub fn leaderboard_play(&mut self, games: usize) -> Result<bool> {
-        let board = self.leaderboard.as_mut().ok_or_else(|| Error::config("leaderboard", "call leaderboard_start first"))?;
+        let board = self
+            .leaderboard
+            .as_mut()
+            .ok_or_else(|| Error::config("leaderboard", "call leaderboard_start first"))?;
         board.play(games)?;
         Ok(board.done())
     }

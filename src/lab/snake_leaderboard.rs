@@ -31,7 +31,10 @@ impl LeaderboardConfig {
     pub fn validate(&self) -> Result<()> {
         self.map.validate()?;
         if !(1..=1_000_000).contains(&self.games) {
-            return Err(Error::config("games", format!("must be in 1..=1000000, got {}", self.games)));
+            return Err(Error::config(
+                "games",
+                format!("must be in 1..=1000000, got {}", self.games),
+            ));
         }
         Ok(())
     }
@@ -98,7 +101,9 @@ impl Standing {
 
     /// By mean length, best first; fewer steps first on ties.
     pub fn sort(rows: &mut [Standing]) {
-        rows.sort_by(|a, b| b.length.mean.total_cmp(&a.length.mean).then(a.steps.mean.total_cmp(&b.steps.mean)));
+        rows.sort_by(|a, b| {
+            b.length.mean.total_cmp(&a.length.mean).then(a.steps.mean.total_cmp(&b.steps.mean))
+        });
     }
 }
 
@@ -126,8 +131,18 @@ impl Leaderboard {
         &self.config
     }
 
-    pub fn add(&mut self, name: impl Into<String>, note: impl Into<String>, policy: Box<dyn SnakePolicy>) {
-        self.entrants.push(Entrant { name: name.into(), note: note.into(), policy, results: Vec::new() });
+    pub fn add(
+        &mut self,
+        name: impl Into<String>,
+        note: impl Into<String>,
+        policy: Box<dyn SnakePolicy>,
+    ) {
+        self.entrants.push(Entrant {
+            name: name.into(),
+            note: note.into(),
+            policy,
+            results: Vec::new(),
+        });
     }
 
     pub fn entrants(&self) -> &[Entrant] {
@@ -149,7 +164,9 @@ impl Leaderboard {
             let first = entrant.results.len();
             let last = (first + games).min(self.config.games);
             for i in first..last {
-                let result = self.arena.play(entrant.policy.as_mut(), self.config.seed.wrapping_add(i as u64))?;
+                let result = self
+                    .arena
+                    .play(entrant.policy.as_mut(), self.config.seed.wrapping_add(i as u64))?;
                 entrant.results.push(result);
             }
         }
@@ -163,7 +180,8 @@ impl Leaderboard {
 
     /// Rows by mean length, best first (fewer steps first on ties).
     pub fn standings(&self) -> Vec<Standing> {
-        let mut rows: Vec<Standing> = self.entrants.iter().map(|e| Standing::of(&e.name, &e.note, &e.results)).collect();
+        let mut rows: Vec<Standing> =
+            self.entrants.iter().map(|e| Standing::of(&e.name, &e.note, &e.results)).collect();
         Standing::sort(&mut rows);
         rows
     }
@@ -177,8 +195,15 @@ impl Leaderboard {
 /// Renders standings as a markdown table.
 pub fn markdown(rows: &[Standing], config: &LeaderboardConfig) -> String {
     let rules = match &config.map {
-        MapConfig::Board(c) => format!("start length {}, truncated after {} steps without food", c.initial_length, c.hunger_limit()),
-        MapConfig::Endless(c) => format!("start length {}, truncated after {} steps without charging", c.initial_length, c.max_steps_per_charge),
+        MapConfig::Board(c) => format!(
+            "start length {}, truncated after {} steps without food",
+            c.initial_length,
+            c.hunger_limit()
+        ),
+        MapConfig::Endless(c) => format!(
+            "start length {}, truncated after {} steps without charging",
+            c.initial_length, c.max_steps_per_charge
+        ),
     };
     let mut out = format!(
         "Snake leaderboard: {}, {rules}; {} games per agent on seeds {}..{}.\n\n",

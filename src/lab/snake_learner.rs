@@ -27,7 +27,12 @@ pub const TABLE_TASK: &str = "snake/state-bits";
 /// The tabular learner's defaults, tuned on 10×10 (see BENCHMARKS.md): α 0.3, γ 0.9, ε from 1
 /// decaying by 0.995 per episode.
 pub fn snake_learning() -> QLearningConfig {
-    QLearningConfig { learning_rate: 0.3, discount: 0.9, epsilon: EpsilonSchedule { start: 1.0, decay: 0.995, min: 0.0 }, initial_value: 0.0 }
+    QLearningConfig {
+        learning_rate: 0.3,
+        discount: 0.9,
+        epsilon: EpsilonSchedule { start: 1.0, decay: 0.995, min: 0.0 },
+        initial_value: 0.0,
+    }
 }
 
 /// DQN's defaults for Snake (CleanRL's otherwise): (64, 64) ReLU, Adam 1e-3, γ 0.9, batch 64,
@@ -125,7 +130,10 @@ impl SnakeAgent for QLearning {
     }
 
     fn import_json(&mut self, json: &str) -> Result<()> {
-        let table: QTable = policy::from_json(json, &Expect { task: TABLE_TASK, kind: "q-table", shape: &[STATE_COUNT, 3] })?;
+        let table: QTable = policy::from_json(
+            json,
+            &Expect { task: TABLE_TASK, kind: "q-table", shape: &[STATE_COUNT, 3] },
+        )?;
         self.set_table(table)
     }
 }
@@ -201,7 +209,10 @@ impl SnakeAgent for SnakeDqn {
 
     fn import_json(&mut self, json: &str) -> Result<()> {
         let shape = self.dqn.q_net().net().sizes().to_vec();
-        let data: MlpData = policy::from_json(json, &Expect { task: &self.task(), kind: "dqn-qnet", shape: &shape })?;
+        let data: MlpData = policy::from_json(
+            json,
+            &Expect { task: &self.task(), kind: "dqn-qnet", shape: &shape },
+        )?;
         self.dqn.set_q_net(&data)
     }
 }
@@ -240,14 +251,27 @@ pub type TabularLearner = Learner<QLearning, Arena>;
 pub type DqnLearner = Learner<SnakeDqn, Featured>;
 
 impl TabularLearner {
-    pub fn tabular(map: &MapConfig, config: QLearningConfig, seed: u64, eval_every: usize, eval_games: usize) -> Result<Self> {
+    pub fn tabular(
+        map: &MapConfig,
+        config: QLearningConfig,
+        seed: u64,
+        eval_every: usize,
+        eval_games: usize,
+    ) -> Result<Self> {
         let agent = QLearning::new(STATE_COUNT, 3, config, seed)?;
         Learner::new(agent, Arena::new(map, seed)?, map, eval_every, eval_games)
     }
 }
 
 impl DqnLearner {
-    pub fn dqn(map: &MapConfig, config: DqnConfig, features: Features, seed: u64, eval_every: usize, eval_games: usize) -> Result<Self> {
+    pub fn dqn(
+        map: &MapConfig,
+        config: DqnConfig,
+        features: Features,
+        seed: u64,
+        eval_every: usize,
+        eval_games: usize,
+    ) -> Result<Self> {
         let env = Featured { arena: Arena::new(map, seed)?, features };
         let dqn = Dqn::new(&env.observation_space(), &env.action_space(), config, seed)?;
         Learner::new(SnakeDqn { dqn, features }, env, map, eval_every, eval_games)
@@ -279,7 +303,13 @@ impl<A: SnakeAgent, E: ArenaEnv<Obs = A::Obs>> Learner<A, E>
 where
     E::Obs: Clone,
 {
-    fn new(agent: A, env: E, map: &MapConfig, eval_every: usize, eval_games: usize) -> Result<Self> {
+    fn new(
+        agent: A,
+        env: E,
+        map: &MapConfig,
+        eval_every: usize,
+        eval_games: usize,
+    ) -> Result<Self> {
         Ok(Learner {
             agent,
             env,

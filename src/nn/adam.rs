@@ -14,7 +14,15 @@ pub struct Adam {
 
 impl Adam {
     pub fn new(params: usize, lr: f32) -> Adam {
-        Adam { lr, beta1: 0.9, beta2: 0.999, eps: 1e-8, m: vec![0.0; params], v: vec![0.0; params], t: 0 }
+        Adam {
+            lr,
+            beta1: 0.9,
+            beta2: 0.999,
+            eps: 1e-8,
+            m: vec![0.0; params],
+            v: vec![0.0; params],
+            t: 0,
+        }
     }
 
     pub fn steps(&self) -> u64 {
@@ -23,7 +31,10 @@ impl Adam {
 
     /// One update of `params` along `grads`.
     pub fn step(&mut self, params: &mut [f32], grads: &[f32]) {
-        assert!(params.len() == self.m.len() && grads.len() == self.m.len(), "adam: parameter count changed");
+        assert!(
+            params.len() == self.m.len() && grads.len() == self.m.len(),
+            "adam: parameter count changed"
+        );
         self.t += 1;
         let t = self.t.min(i32::MAX as u64) as i32;
         let bc1 = 1.0 - libm::pow(self.beta1 as f64, t as f64);
@@ -61,7 +72,12 @@ fn update(k: &Coefficients, params: &mut [f32], grads: &[f32], m: &mut [f32], v:
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
-unsafe fn update_avx512(k: &Coefficients, params: &mut [f32], grads: &[f32], m: &mut [f32], v: &mut [f32]) {
+unsafe fn update_avx512(
+    k: &Coefficients,
+    params: &mut [f32],
+    grads: &[f32],
+    m: &mut [f32],
+    v: &mut [f32],
+) {
     update(k, params, grads, m, v)
 }
-

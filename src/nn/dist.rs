@@ -29,8 +29,19 @@ pub struct Squashed;
 
 impl Squashed {
     /// `actions = tanh(mean + σ·eps)`, `logp = log N(u; mean, σ) − Σ log(1 − a² + ε)`.
-    pub fn forward(head: &[f32], eps: &[f32], act_dim: usize, actions: &mut [f32], logp: &mut [f32]) {
-        for (((h, e), a), lp) in head.chunks_exact(2 * act_dim).zip(eps.chunks_exact(act_dim)).zip(actions.chunks_exact_mut(act_dim)).zip(logp.iter_mut()) {
+    pub fn forward(
+        head: &[f32],
+        eps: &[f32],
+        act_dim: usize,
+        actions: &mut [f32],
+        logp: &mut [f32],
+    ) {
+        for (((h, e), a), lp) in head
+            .chunks_exact(2 * act_dim)
+            .zip(eps.chunks_exact(act_dim))
+            .zip(actions.chunks_exact_mut(act_dim))
+            .zip(logp.iter_mut())
+        {
             let mut sum = 0.0;
             for j in 0..act_dim {
                 let log_std = h[act_dim + j].clamp(LOG_STD_MIN, LOG_STD_MAX);
@@ -45,16 +56,34 @@ impl Squashed {
     /// Writes `∂L/∂head` from `∂L/∂actions` and `∂L/∂logp`. The Gaussian term's dependence on
     /// the mean cancels (`(u − mean)/σ = eps`), leaving `−1` per log σ.
     #[allow(clippy::too_many_arguments)]
-    pub fn backward(head: &[f32], eps: &[f32], act_dim: usize, actions: &[f32], d_actions: &[f32], d_logp: &[f32], d_head: &mut [f32]) {
-        let rows = head.chunks_exact(2 * act_dim).zip(eps.chunks_exact(act_dim)).zip(actions.chunks_exact(act_dim));
-        for ((((h, e), a), da), (&dlp, dh)) in rows.zip(d_actions.chunks_exact(act_dim)).zip(d_logp.iter().zip(d_head.chunks_exact_mut(2 * act_dim))) {
+    pub fn backward(
+        head: &[f32],
+        eps: &[f32],
+        act_dim: usize,
+        actions: &[f32],
+        d_actions: &[f32],
+        d_logp: &[f32],
+        d_head: &mut [f32],
+    ) {
+        let rows = head
+            .chunks_exact(2 * act_dim)
+            .zip(eps.chunks_exact(act_dim))
+            .zip(actions.chunks_exact(act_dim));
+        for ((((h, e), a), da), (&dlp, dh)) in rows
+            .zip(d_actions.chunks_exact(act_dim))
+            .zip(d_logp.iter().zip(d_head.chunks_exact_mut(2 * act_dim)))
+        {
             for j in 0..act_dim {
                 let raw = h[act_dim + j];
                 let std = libm::expf(raw.clamp(LOG_STD_MIN, LOG_STD_MAX));
                 let du = da[j] * (1.0 - a[j] * a[j]) + dlp * squash_correction(a[j]).1;
                 dh[j] = du;
                 // torch.clamp passes the gradient on the closed interval.
-                dh[act_dim + j] = if (LOG_STD_MIN..=LOG_STD_MAX).contains(&raw) { du * std * e[j] - dlp } else { 0.0 };
+                dh[act_dim + j] = if (LOG_STD_MIN..=LOG_STD_MAX).contains(&raw) {
+                    du * std * e[j] - dlp
+                } else {
+                    0.0
+                };
             }
         }
     }
@@ -99,7 +128,17 @@ impl Gsde {
     /// (`batch × latent_dim`; `log_std` and `eps_mat` are `latent_dim × actions`) and their
     /// log-probabilities under `N(mean, latent²·σ² + ε)` with the tanh correction.
     #[allow(clippy::too_many_arguments)]
-    pub fn forward(&mut self, mean_raw: &[f32], latent: &[f32], log_std: &[f32], eps_mat: &[f32], batch: usize, clip_mean: f32, actions: &mut [f32], logp: &mut [f32]) {
+    pub fn forward(
+        &mut self,
+        mean_raw: &[f32],
+        latent: &[f32],
+        log_std: &[f32],
+        eps_mat: &[f32],
+        batch: usize,
+        clip_mean: f32,
+        actions: &mut [f32],
+        logp: &mut [f32],
+    ) {
         let latent_dim = latent.len() / batch;
         let act_dim = log_std.len() / latent_dim;
         self.batch = batch;
@@ -117,8 +156,28 @@ impl Gsde {
         self.var_mat.extend(log_std.iter().map(|&ls| libm::expf(2.0 * ls)));
         self.noise.resize(batch * act_dim, 0.0);
         self.var.resize(batch * act_dim, 0.0);
-        gemm(batch, act_dim, latent_dim, &self.latent, false, &self.noise_mat, false, &mut self.noise, false);
-        gemm(batch, act_dim, latent_dim, &self.latent_sq, false, &self.var_mat, false, &mut self.var, false);
+        gemm(
+            batch,
+            act_dim,
+            latent_dim,
+            &self.latent,
+            false,
+            &self.noise_mat,
+            false,
+            &mut self.noise,
+            false,
+        );
+        gemm(
+            batch,
+            act_dim,
+            latent_dim,
+            &self.latent_sq,
+            false,
+            &self.var_mat,
+            false,
+            &mut self.var,
+            false,
+        );
         for (row, lp) in logp.iter_mut().enumerate().take(batch) {
             let mut sum = 0.0;
             for j in 0..act_dim {
@@ -126,7 +185,8 @@ impl Gsde {
                 self.var[i] += GSDE_EPS;
                 let (n, v) = (self.noise[i], self.var[i]);
                 actions[i] = libm::tanhf(Self::clip(mean_raw[i], clip_mean) + n);
-                sum += -n * n / (2.0 * v) - 0.5 * libm::logf(v) - HALF_LN_2PI + squash_correction(actions[i]).0;
+                sum += -n * n / (2.0 * v) - 0.5 * libm::logf(v) - HALF_LN_2PI
+                    + squash_correction(actions[i]).0;
             }
             *lp = sum;
         }
@@ -134,7 +194,14 @@ impl Gsde {
 
     /// Writes `∂L/∂mean_raw` and adds `∂L/∂log σ` (no gradient reaches the latent features,
     /// which SB3 detaches).
-    pub fn backward(&mut self, actions: &[f32], d_actions: &[f32], d_logp: &[f32], d_mean_raw: &mut [f32], d_log_std: &mut [f32]) {
+    pub fn backward(
+        &mut self,
+        actions: &[f32],
+        d_actions: &[f32],
+        d_logp: &[f32],
+        d_mean_raw: &mut [f32],
+        d_log_std: &mut [f32],
+    ) {
         let (batch, act_dim, latent_dim) = (self.batch, self.act_dim, self.latent_dim);
         self.d_noise.resize(batch * act_dim, 0.0);
         self.d_var.resize(batch * act_dim, 0.0);
@@ -145,7 +212,8 @@ impl Gsde {
                 let du = d_actions[i] * (1.0 - a * a) + dlp * squash_correction(a).1;
                 let raw = self.mean_raw[i];
                 // Hardtanh passes the gradient strictly inside its range, as PyTorch's does.
-                let inside = self.clip_mean <= 0.0 || (raw > -self.clip_mean && raw < self.clip_mean);
+                let inside =
+                    self.clip_mean <= 0.0 || (raw > -self.clip_mean && raw < self.clip_mean);
                 d_mean_raw[i] = if inside { du } else { 0.0 };
                 let (n, v) = (self.noise[i], self.var[i]);
                 self.d_noise[i] = du - dlp * n / v;
@@ -153,11 +221,31 @@ impl Gsde {
             }
         }
         self.scratch.resize(latent_dim * act_dim, 0.0);
-        gemm(latent_dim, act_dim, batch, &self.latent, true, &self.d_noise, false, &mut self.scratch, false);
+        gemm(
+            latent_dim,
+            act_dim,
+            batch,
+            &self.latent,
+            true,
+            &self.d_noise,
+            false,
+            &mut self.scratch,
+            false,
+        );
         for ((d, &s), &e) in d_log_std.iter_mut().zip(&self.scratch).zip(&self.noise_mat) {
             *d += s * e;
         }
-        gemm(latent_dim, act_dim, batch, &self.latent_sq, true, &self.d_var, false, &mut self.scratch, false);
+        gemm(
+            latent_dim,
+            act_dim,
+            batch,
+            &self.latent_sq,
+            true,
+            &self.d_var,
+            false,
+            &mut self.scratch,
+            false,
+        );
         for ((d, &s), &v) in d_log_std.iter_mut().zip(&self.scratch).zip(&self.var_mat) {
             *d += 2.0 * s * v;
         }

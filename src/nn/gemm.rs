@@ -50,7 +50,10 @@ impl Kernel {
 
     /// Every kernel this machine can run, for tests that compare them.
     pub fn available() -> Vec<Kernel> {
-        [Kernel::Scalar, Kernel::Avx, Kernel::Avx512, Kernel::Simd128].into_iter().filter(|k| k.supported()).collect()
+        [Kernel::Scalar, Kernel::Avx, Kernel::Avx512, Kernel::Simd128]
+            .into_iter()
+            .filter(|k| k.supported())
+            .collect()
     }
 
     pub fn supported(self) -> bool {
@@ -85,14 +88,38 @@ impl Kernel {
 /// # Panics
 /// If a slice is shorter than its shape says (a caller's bug, never a user's input).
 #[allow(clippy::too_many_arguments)]
-pub fn gemm(m: usize, n: usize, k: usize, a: &[f32], ta: bool, b: &[f32], tb: bool, c: &mut [f32], accumulate: bool) {
+pub fn gemm(
+    m: usize,
+    n: usize,
+    k: usize,
+    a: &[f32],
+    ta: bool,
+    b: &[f32],
+    tb: bool,
+    c: &mut [f32],
+    accumulate: bool,
+) {
     gemm_with(Kernel::best(), m, n, k, a, ta, b, tb, c, accumulate)
 }
 
 /// [`gemm`] with a chosen kernel. A kernel this machine cannot run falls back to the scalar one.
 #[allow(clippy::too_many_arguments)]
-pub fn gemm_with(kernel: Kernel, m: usize, n: usize, k: usize, a: &[f32], ta: bool, b: &[f32], tb: bool, c: &mut [f32], accumulate: bool) {
-    assert!(a.len() >= m * k && b.len() >= k * n && c.len() >= m * n, "gemm: slice shorter than its shape");
+pub fn gemm_with(
+    kernel: Kernel,
+    m: usize,
+    n: usize,
+    k: usize,
+    a: &[f32],
+    ta: bool,
+    b: &[f32],
+    tb: bool,
+    c: &mut [f32],
+    accumulate: bool,
+) {
+    assert!(
+        a.len() >= m * k && b.len() >= k * n && c.len() >= m * n,
+        "gemm: slice shorter than its shape"
+    );
     FLOPS.with(|f| f.set(f.get() + 2 * (m * n * k) as u64));
     if m == 0 || n == 0 {
         return;
@@ -110,7 +137,21 @@ pub fn gemm_with(kernel: Kernel, m: usize, n: usize, k: usize, a: &[f32], ta: bo
     }
     let (rsa, csa) = if ta { (1, m) } else { (k, 1) };
     let (rsb, csb) = if tb { (1, k) } else { (n, 1) };
-    let mut p = Problem { m, n, k, a: a.as_ptr(), rsa, csa, b: b.as_ptr(), rsb, csb, c: c.as_mut_ptr(), rsc: n, csc: 1, accumulate };
+    let mut p = Problem {
+        m,
+        n,
+        k,
+        a: a.as_ptr(),
+        rsa,
+        csa,
+        b: b.as_ptr(),
+        rsb,
+        csb,
+        c: c.as_mut_ptr(),
+        rsc: n,
+        csc: 1,
+        accumulate,
+    };
     // A narrow C wastes most of each NR-wide panel; C^T = B^T·A^T is the same sums, element by
     // element, with the long side along the vectors.
     if n < kernel.nr() && m > n {
@@ -146,7 +187,18 @@ const DOT_SPLIT: usize = 8;
 /// pairwise. Eight rows advance together so their sums overlap in the pipeline; the wider
 /// instruction sets only change how the partial sums are held, not how they are added.
 #[allow(clippy::too_many_arguments)]
-fn dots(kernel: Kernel, m: usize, n: usize, k: usize, a: &[f32], b: &[f32], tb: bool, c: &mut [f32], accumulate: bool, cols: &mut Vec<f32>) {
+fn dots(
+    kernel: Kernel,
+    m: usize,
+    n: usize,
+    k: usize,
+    a: &[f32],
+    b: &[f32],
+    tb: bool,
+    c: &mut [f32],
+    accumulate: bool,
+    cols: &mut Vec<f32>,
+) {
     let bt: &[f32] = if tb {
         &b[..n * k]
     } else {
@@ -441,7 +493,8 @@ static AVX: TileShape = TileShape { mr: 6, nr: 16, tiles: tiles!(Avx, [1, 2, 3, 
 #[cfg(target_arch = "x86_64")]
 static AVX_ROW: TileShape = TileShape { mr: 1, nr: 64, tiles: tiles!(Avx, row, "avx") };
 #[cfg(target_arch = "x86_64")]
-static AVX512: TileShape = TileShape { mr: 8, nr: 32, tiles: tiles!(Avx512, [1, 2, 3, 4, 5, 6, 7, 8], "avx512f") };
+static AVX512: TileShape =
+    TileShape { mr: 8, nr: 32, tiles: tiles!(Avx512, [1, 2, 3, 4, 5, 6, 7, 8], "avx512f") };
 #[cfg(target_arch = "x86_64")]
 static AVX512_ROW: TileShape = TileShape { mr: 1, nr: 128, tiles: tiles!(Avx512, row, "avx512f") };
 #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
@@ -501,8 +554,28 @@ macro_rules! x86_simd {
     };
 }
 
-x86_simd!(Avx512, __m512, 16, _mm512_setzero_ps, _mm512_set1_ps, _mm512_loadu_ps, _mm512_storeu_ps, _mm512_add_ps, _mm512_mul_ps);
-x86_simd!(Avx, __m256, 8, _mm256_setzero_ps, _mm256_set1_ps, _mm256_loadu_ps, _mm256_storeu_ps, _mm256_add_ps, _mm256_mul_ps);
+x86_simd!(
+    Avx512,
+    __m512,
+    16,
+    _mm512_setzero_ps,
+    _mm512_set1_ps,
+    _mm512_loadu_ps,
+    _mm512_storeu_ps,
+    _mm512_add_ps,
+    _mm512_mul_ps
+);
+x86_simd!(
+    Avx,
+    __m256,
+    8,
+    _mm256_setzero_ps,
+    _mm256_set1_ps,
+    _mm256_loadu_ps,
+    _mm256_storeu_ps,
+    _mm256_add_ps,
+    _mm256_mul_ps
+);
 
 #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
 struct Simd128;
@@ -619,7 +692,15 @@ unsafe fn pack_rows(p: &Problem, k0: usize, kc: usize, mr: usize, buf: &mut [f32
 /// Copies `B[k0.., j0..j0+nj]` into `kc` rows of `nr` floats, zero-padded, walking B along
 /// whichever of its axes is contiguous.
 #[inline(always)]
-unsafe fn pack(p: &Problem, k0: usize, kc: usize, j0: usize, nj: usize, nr: usize, buf: &mut [f32]) {
+unsafe fn pack(
+    p: &Problem,
+    k0: usize,
+    kc: usize,
+    j0: usize,
+    nj: usize,
+    nr: usize,
+    buf: &mut [f32],
+) {
     debug_assert!(buf.len() >= kc * nr);
     let dst = buf.as_mut_ptr();
     unsafe {
@@ -673,8 +754,10 @@ unsafe fn micro<S: Simd, const R: usize>(t: &Tile) {
     let (kc, a, rsa, csa, b, ldb) = (t.kc, t.a, t.rsa, t.csa, t.b, t.ldb);
     unsafe {
         let z = S::zero();
-        let (mut c00, mut c01, mut c10, mut c11, mut c20, mut c21, mut c30, mut c31) = (z, z, z, z, z, z, z, z);
-        let (mut c40, mut c41, mut c50, mut c51, mut c60, mut c61, mut c70, mut c71) = (z, z, z, z, z, z, z, z);
+        let (mut c00, mut c01, mut c10, mut c11, mut c20, mut c21, mut c30, mut c31) =
+            (z, z, z, z, z, z, z, z);
+        let (mut c40, mut c41, mut c50, mut c51, mut c60, mut c61, mut c70, mut c71) =
+            (z, z, z, z, z, z, z, z);
         for kk in 0..kc {
             let b0 = S::load(b.add(kk * ldb));
             let b1 = S::load(b.add(kk * ldb + S::LANES));
@@ -697,7 +780,16 @@ unsafe fn micro<S: Simd, const R: usize>(t: &Tile) {
             row!(6, c60, c61);
             row!(7, c70, c71);
         }
-        let acc = [[c00, c01], [c10, c11], [c20, c21], [c30, c31], [c40, c41], [c50, c51], [c60, c61], [c70, c71]];
+        let acc = [
+            [c00, c01],
+            [c10, c11],
+            [c20, c21],
+            [c30, c31],
+            [c40, c41],
+            [c50, c51],
+            [c60, c61],
+            [c70, c71],
+        ];
         write_tile::<S, 2>(t, &acc[..R]);
     }
 }
@@ -709,7 +801,8 @@ unsafe fn micro_row<S: Simd>(t: &Tile) {
     let l = S::LANES;
     unsafe {
         let z = S::zero();
-        let (mut c0, mut c1, mut c2, mut c3, mut c4, mut c5, mut c6, mut c7) = (z, z, z, z, z, z, z, z);
+        let (mut c0, mut c1, mut c2, mut c3, mut c4, mut c5, mut c6, mut c7) =
+            (z, z, z, z, z, z, z, z);
         for kk in 0..kc {
             let av = S::splat(*a.add(kk * csa));
             let bk = b.add(kk * ldb);

@@ -31,7 +31,15 @@ pub fn gathered_mse(q: &[f32], actions: &[usize], target: &[f32], d_q: &mut [f32
 
 /// SAC's policy loss `mean(α·logp − min(q1, q2))`; writes `∂/∂logp` and `∂/∂q1`, `∂/∂q2`
 /// (the gradient goes to the smaller Q, to `q1` on ties, as `torch.min` over a stack).
-pub fn soft_actor(alpha: f32, logp: &[f32], q1: &[f32], q2: &[f32], d_logp: &mut [f32], d_q1: &mut [f32], d_q2: &mut [f32]) -> f32 {
+pub fn soft_actor(
+    alpha: f32,
+    logp: &[f32],
+    q1: &[f32],
+    q2: &[f32],
+    d_logp: &mut [f32],
+    d_q1: &mut [f32],
+    d_q2: &mut [f32],
+) -> f32 {
     let n = logp.len() as f32;
     let mut sum = 0.0;
     for i in 0..logp.len() {

@@ -34,7 +34,9 @@ impl Activation {
     pub fn backprop(self, y: &[f32], d: &mut [f32]) {
         match self {
             // A select rather than a conditional store, so it vectorises.
-            Activation::Relu => d.iter_mut().zip(y).for_each(|(d, &y)| *d = if y > 0.0 { *d } else { 0.0 }),
+            Activation::Relu => {
+                d.iter_mut().zip(y).for_each(|(d, &y)| *d = if y > 0.0 { *d } else { 0.0 })
+            }
             Activation::Tanh => d.iter_mut().zip(y).for_each(|(d, &y)| *d *= 1.0 - y * y),
         }
     }
@@ -81,10 +83,16 @@ impl Tape {
 /// Checks layer sizes: at least an input and an output, each in `1..=MAX_WIDTH`.
 pub fn check_sizes(field: &'static str, sizes: &[usize]) -> Result<()> {
     if sizes.len() < 2 {
-        return Err(Error::config(field, format!("a network needs an input and an output size, got {sizes:?}")));
+        return Err(Error::config(
+            field,
+            format!("a network needs an input and an output size, got {sizes:?}"),
+        ));
     }
     if let Some(&bad) = sizes.iter().find(|&&s| s == 0 || s > MAX_WIDTH) {
-        return Err(Error::config(field, format!("every layer size must be in 1..={MAX_WIDTH}, got {bad} in {sizes:?}")));
+        return Err(Error::config(
+            field,
+            format!("every layer size must be in 1..={MAX_WIDTH}, got {bad} in {sizes:?}"),
+        ));
     }
     Ok(())
 }
@@ -106,7 +114,11 @@ impl Mlp {
         check_sizes("layer sizes", sizes)?;
         let expected = Self::count(sizes);
         if params.len() != expected {
-            return Err(Error::ShapeMismatch { what: "network parameters", expected: expected.to_string(), got: params.len().to_string() });
+            return Err(Error::ShapeMismatch {
+                what: "network parameters",
+                expected: expected.to_string(),
+                got: params.len().to_string(),
+            });
         }
         if let Some(i) = params.iter().position(|p| !p.is_finite()) {
             return Err(Error::PolicyFile(format!("network parameter {i} is not a finite number")));
@@ -165,7 +177,12 @@ impl Mlp {
 
     /// Forward pass whose input `fill` writes straight into the tape (saves a copy when the
     /// input is assembled from parts, as a critic's `[obs | action]` is).
-    pub fn forward_with<'t>(&self, batch: usize, tape: &'t mut Tape, fill: impl FnOnce(&mut [f32])) -> &'t [f32] {
+    pub fn forward_with<'t>(
+        &self,
+        batch: usize,
+        tape: &'t mut Tape,
+        fill: impl FnOnce(&mut [f32]),
+    ) -> &'t [f32] {
         tape.batch = batch;
         tape.outs.resize_with(self.sizes.len(), Vec::new);
         for (out, &size) in tape.outs.iter_mut().zip(&self.sizes) {
@@ -192,14 +209,26 @@ impl Mlp {
     /// Backward pass for the forward pass on `tape`, given `d_out = ∂L/∂output`
     /// (`batch × outputs`). Adds `∂L/∂params` into `grads` when given and writes `∂L/∂input`
     /// into `d_in` when given (skipping the work for whichever is `None`).
-    pub fn backward(&self, tape: &mut Tape, d_out: &[f32], grads: Option<&mut [f32]>, d_in: Option<&mut [f32]>) {
+    pub fn backward(
+        &self,
+        tape: &mut Tape,
+        d_out: &[f32],
+        grads: Option<&mut [f32]>,
+        d_in: Option<&mut [f32]>,
+    ) {
         let cols = 0..self.inputs();
         self.backward_cols(tape, d_out, grads, d_in.map(|d| (d, cols)))
     }
 
     /// [`Mlp::backward`] computing `∂L/∂input` only for the input columns `cols`, written
     /// `batch × cols.len()` (a critic's action gradient without its observation part).
-    pub fn backward_cols(&self, tape: &mut Tape, d_out: &[f32], mut grads: Option<&mut [f32]>, mut d_in: Option<(&mut [f32], std::ops::Range<usize>)>) {
+    pub fn backward_cols(
+        &self,
+        tape: &mut Tape,
+        d_out: &[f32],
+        mut grads: Option<&mut [f32]>,
+        mut d_in: Option<(&mut [f32], std::ops::Range<usize>)>,
+    ) {
         let batch = tape.batch;
         let Tape { outs, delta, delta_prev, .. } = tape;
         delta.clear();
@@ -258,7 +287,12 @@ impl Mlp {
         let layers = (0..self.layers())
             .map(|l| {
                 let (w, b, i, o) = self.layer(l);
-                LayerData { inputs: i, outputs: o, weight: self.params[w..b].to_vec(), bias: self.params[b..b + o].to_vec() }
+                LayerData {
+                    inputs: i,
+                    outputs: o,
+                    weight: self.params[w..b].to_vec(),
+                    bias: self.params[b..b + o].to_vec(),
+                }
             })
             .collect();
         MlpData { activation: self.activation, layers }
@@ -274,9 +308,14 @@ impl Mlp {
         let mut params = Vec::new();
         for (l, layer) in data.layers.iter().enumerate() {
             if layer.inputs != sizes[l] {
-                return Err(Error::PolicyFile(format!("layer {l} takes {} inputs but the layer before gives {}", layer.inputs, sizes[l])));
+                return Err(Error::PolicyFile(format!(
+                    "layer {l} takes {} inputs but the layer before gives {}",
+                    layer.inputs, sizes[l]
+                )));
             }
-            if layer.weight.len() != layer.inputs * layer.outputs || layer.bias.len() != layer.outputs {
+            if layer.weight.len() != layer.inputs * layer.outputs
+                || layer.bias.len() != layer.outputs
+            {
                 return Err(Error::PolicyFile(format!(
                     "layer {l} ({}x{}) has {} weights and {} biases",
                     layer.inputs,

@@ -43,17 +43,34 @@ pub struct ActorData {
 }
 
 impl Actor {
-    pub fn new(obs_dim: usize, act_dim: usize, hidden: &[usize], exploration: Exploration, rng: &mut Rng) -> Result<Actor> {
+    pub fn new(
+        obs_dim: usize,
+        act_dim: usize,
+        hidden: &[usize],
+        exploration: Exploration,
+        rng: &mut Rng,
+    ) -> Result<Actor> {
         if hidden.is_empty() {
-            return Err(Error::config("hidden", "the actor needs at least one hidden layer (its features drive gSDE's noise)"));
+            return Err(Error::config(
+                "hidden",
+                "the actor needs at least one hidden layer (its features drive gSDE's noise)",
+            ));
         }
         let gsde = matches!(exploration, Exploration::Gsde { .. });
-        let sizes: Vec<usize> = std::iter::once(obs_dim).chain(hidden.iter().copied()).chain([if gsde { act_dim } else { 2 * act_dim }]).collect();
+        let sizes: Vec<usize> = std::iter::once(obs_dim)
+            .chain(hidden.iter().copied())
+            .chain([if gsde { act_dim } else { 2 * act_dim }])
+            .collect();
         let net = Mlp::new(&sizes, Activation::Relu, rng)?;
         let (log_std, clip_mean) = match exploration {
             Exploration::Gaussian => (None, 0.0),
             Exploration::Gsde { log_std_init, clip_mean } => {
-                check_range("log_std_init", log_std_init as f64, LOG_STD_MIN as f64, LOG_STD_MAX as f64)?;
+                check_range(
+                    "log_std_init",
+                    log_std_init as f64,
+                    LOG_STD_MIN as f64,
+                    LOG_STD_MAX as f64,
+                )?;
                 check_range("clip_mean", clip_mean as f64, 0.0, 1e6)?;
                 (Some(vec![log_std_init; hidden[hidden.len() - 1] * act_dim]), clip_mean)
             }
@@ -112,7 +129,12 @@ impl Actor {
     }
 
     pub fn to_data(&self) -> ActorData {
-        ActorData { actions: self.act_dim, net: self.net.to_data(), log_std: self.log_std.clone(), clip_mean: self.clip_mean }
+        ActorData {
+            actions: self.act_dim,
+            net: self.net.to_data(),
+            log_std: self.log_std.clone(),
+            clip_mean: self.clip_mean,
+        }
     }
 
     pub fn from_data(data: &ActorData) -> Result<Actor> {
@@ -123,17 +145,29 @@ impl Actor {
         let latent = net.sizes()[net.layers() - 1];
         let expected_out = if data.log_std.is_some() { data.actions } else { 2 * data.actions };
         if data.actions == 0 || net.outputs() != expected_out {
-            return Err(Error::PolicyFile(format!("an actor for {} actions must output {expected_out} numbers, this one outputs {}", data.actions, net.outputs())));
+            return Err(Error::PolicyFile(format!(
+                "an actor for {} actions must output {expected_out} numbers, this one outputs {}",
+                data.actions,
+                net.outputs()
+            )));
         }
         if let Some(ls) = &data.log_std
             && (ls.len() != latent * data.actions || ls.iter().any(|v| !v.is_finite()))
         {
-            return Err(Error::PolicyFile(format!("gSDE log_std must hold {} finite numbers", latent * data.actions)));
+            return Err(Error::PolicyFile(format!(
+                "gSDE log_std must hold {} finite numbers",
+                latent * data.actions
+            )));
         }
         if !data.clip_mean.is_finite() || data.clip_mean < 0.0 {
             return Err(Error::PolicyFile("clip_mean must be a finite number ≥ 0".into()));
         }
-        Ok(Actor { net, act_dim: data.actions, log_std: data.log_std.clone(), clip_mean: data.clip_mean })
+        Ok(Actor {
+            net,
+            act_dim: data.actions,
+            log_std: data.log_std.clone(),
+            clip_mean: data.clip_mean,
+        })
     }
 }
 
@@ -146,7 +180,8 @@ pub struct Critic {
 
 impl Critic {
     pub fn new(obs_dim: usize, act_dim: usize, hidden: &[usize], rng: &mut Rng) -> Result<Critic> {
-        let sizes: Vec<usize> = std::iter::once(obs_dim + act_dim).chain(hidden.iter().copied()).chain([1]).collect();
+        let sizes: Vec<usize> =
+            std::iter::once(obs_dim + act_dim).chain(hidden.iter().copied()).chain([1]).collect();
         Ok(Critic { net: Mlp::new(&sizes, Activation::Relu, rng)?, obs_dim })
     }
 
@@ -163,10 +198,18 @@ impl Critic {
     }
 
     /// `Q(obs, act)` for `batch` rows, recorded on `tape`.
-    pub fn forward<'t>(&self, obs: &[f32], act: &[f32], batch: usize, tape: &'t mut Tape) -> &'t [f32] {
+    pub fn forward<'t>(
+        &self,
+        obs: &[f32],
+        act: &[f32],
+        batch: usize,
+        tape: &'t mut Tape,
+    ) -> &'t [f32] {
         let (o, a) = (self.obs_dim, self.net.inputs() - self.obs_dim);
         self.net.forward_with(batch, tape, |input| {
-            for ((row, ob), ac) in input.chunks_exact_mut(o + a).zip(obs.chunks_exact(o)).zip(act.chunks_exact(a)) {
+            for ((row, ob), ac) in
+                input.chunks_exact_mut(o + a).zip(obs.chunks_exact(o)).zip(act.chunks_exact(a))
+            {
                 row[..o].copy_from_slice(ob);
                 row[o..].copy_from_slice(ac);
             }
@@ -182,7 +225,8 @@ pub struct QNet {
 
 impl QNet {
     pub fn new(obs_dim: usize, actions: usize, hidden: &[usize], rng: &mut Rng) -> Result<QNet> {
-        let sizes: Vec<usize> = std::iter::once(obs_dim).chain(hidden.iter().copied()).chain([actions]).collect();
+        let sizes: Vec<usize> =
+            std::iter::once(obs_dim).chain(hidden.iter().copied()).chain([actions]).collect();
         Ok(QNet { net: Mlp::new(&sizes, Activation::Relu, rng)? })
     }
 

@@ -55,7 +55,10 @@ impl LinkSpec {
         check_range("link.mass", self.mass as f64, 1e-4, 1e3)?;
         check_range("link.friction", self.friction as f64, 0.0, 10.0)?;
         if self.shape == LinkShape::Capsule && self.width >= self.length {
-            return Err(Error::config("link.width", format!("a capsule must be longer ({}) than thick ({})", self.length, self.width)));
+            return Err(Error::config(
+                "link.width",
+                format!("a capsule must be longer ({}) than thick ({})", self.length, self.width),
+            ));
         }
         Ok(())
     }
@@ -170,7 +173,10 @@ impl ChainSpec {
 
     pub fn validate(&self) -> Result<()> {
         if self.links.len() < 2 || self.links.len() > 64 {
-            return Err(Error::config("chain.links", format!("needs 2..=64 links, got {}", self.links.len())));
+            return Err(Error::config(
+                "chain.links",
+                format!("needs 2..=64 links, got {}", self.links.len()),
+            ));
         }
         for l in &self.links {
             l.validate()?;
@@ -220,19 +226,31 @@ impl Chain {
         for link in &spec.links {
             let centre = Vec2::new(at.x, at.y) - dir * (along + link.length / 2.0);
             along += link.length;
-            let body = RigidBodyBuilder::dynamic().translation(centre).rotation(at.heading).can_sleep(false).build();
+            let body = RigidBodyBuilder::dynamic()
+                .translation(centre)
+                .rotation(at.heading)
+                .can_sleep(false)
+                .build();
             let handle = world.rapier.bodies.insert(body);
             let (hl, hw) = (link.length / 2.0, link.width / 2.0);
             let shape = match link.shape {
                 LinkShape::Box => ColliderBuilder::cuboid(hl, hw),
-                LinkShape::Wedge => ColliderBuilder::triangle(Vec2::new(hl, 0.0), Vec2::new(-hl, hw), Vec2::new(-hl, -hw)),
+                LinkShape::Wedge => ColliderBuilder::triangle(
+                    Vec2::new(hl, 0.0),
+                    Vec2::new(-hl, hw),
+                    Vec2::new(-hl, -hw),
+                ),
                 LinkShape::Capsule => ColliderBuilder::capsule_x(hl - hw, hw),
             };
             // A wedge's centroid is a third of the way from its base, not at the body origin:
             // give the body the intended mass and inertia directly.
             let collider = shape
                 .mass_properties(MassProperties::new(Vec2::ZERO, link.mass, link.inertia()))
-                .collision_groups(if spec.self_collision { self_colliding_groups() } else { robot_groups() })
+                .collision_groups(if spec.self_collision {
+                    self_colliding_groups()
+                } else {
+                    robot_groups()
+                })
                 .friction(link.friction)
                 .build();
             world.rapier.colliders.insert_with_parent(collider, handle, &mut world.rapier.bodies);
@@ -250,7 +268,11 @@ impl Chain {
                 joint = joint.limits([-limit, limit]);
             }
             if let Some(m) = &spec.joint.motor {
-                joint = joint.motor_model(MotorModel::ForceBased).motor_position(0.0, m.stiffness, m.damping);
+                joint = joint.motor_model(MotorModel::ForceBased).motor_position(
+                    0.0,
+                    m.stiffness,
+                    m.damping,
+                );
                 if let Some(t) = m.max_torque {
                     joint = joint.motor_max_force(t);
                 }
@@ -278,12 +300,18 @@ impl Chain {
 
     pub fn link(&self, world: &World, i: usize) -> LinkState {
         let b = &world.rapier.bodies[self.links[i]];
-        LinkState { position: b.translation(), angle: b.rotation().angle(), velocity: b.linvel(), spin: b.angvel() }
+        LinkState {
+            position: b.translation(),
+            angle: b.rotation().angle(),
+            velocity: b.linvel(),
+            spin: b.angvel(),
+        }
     }
 
     /// Joint angles `φ_i − φ_{i+1}`, each wrapped into (−π, π].
     pub fn joint_angles(&self, world: &World) -> Vec<f32> {
-        let angles: Vec<f32> = self.links.iter().map(|&h| world.rapier.bodies[h].rotation().angle()).collect();
+        let angles: Vec<f32> =
+            self.links.iter().map(|&h| world.rapier.bodies[h].rotation().angle()).collect();
         angles.windows(2).map(|w| wrap_angle(w[0] - w[1])).collect()
     }
 
@@ -296,7 +324,8 @@ impl Chain {
     /// Sum of the joint angles (the front link's heading relative to the back link's) and its rate.
     pub fn bend(&self, world: &World) -> (f32, f32) {
         let n = self.links.len();
-        let rate = world.rapier.bodies[self.links[0]].angvel() - world.rapier.bodies[self.links[n - 1]].angvel();
+        let rate = world.rapier.bodies[self.links[0]].angvel()
+            - world.rapier.bodies[self.links[n - 1]].angvel();
         (self.joint_angles(world).iter().sum(), rate)
     }
 
@@ -332,8 +361,11 @@ impl Chain {
     /// other).
     pub fn touching(&self, world: &World) -> bool {
         let colliders = &world.rapier.colliders;
-        let is_link = |h| colliders.get(h).and_then(|c| c.parent()).is_some_and(|b| self.links.contains(&b));
-        world.rapier.narrow_phase.contact_pairs().any(|pair| pair.has_any_active_contact() && (is_link(pair.collider1) || is_link(pair.collider2)))
+        let is_link =
+            |h| colliders.get(h).and_then(|c| c.parent()).is_some_and(|b| self.links.contains(&b));
+        world.rapier.narrow_phase.contact_pairs().any(|pair| {
+            pair.has_any_active_contact() && (is_link(pair.collider1) || is_link(pair.collider2))
+        })
     }
 
     /// Adds `torque` across joint `i`: +torque on link `i`, −torque on link `i + 1` (a positive
@@ -366,7 +398,11 @@ impl Chain {
     /// which lasts `dt / solver_iterations`; limit (end-stop) impulses are not included.
     pub fn motor_torque(&self, world: &World, i: usize) -> f32 {
         let substep = world.dt() / world.rapier.integration_parameters.num_solver_iterations as f32;
-        world.rapier.impulse_joints.get(self.joints[i]).map_or(0.0, |j| j.data.motors[JointAxis::AngX as usize].impulse / substep)
+        world
+            .rapier
+            .impulse_joints
+            .get(self.joints[i])
+            .map_or(0.0, |j| j.data.motors[JointAxis::AngX as usize].impulse / substep)
     }
 
     /// Adds a force at link `i`'s centre (cleared by [`World::clear_forces`]).

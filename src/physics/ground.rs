@@ -112,7 +112,9 @@ impl GroundConfig {
             if gain > 1.0 {
                 return Err(Error::config(
                     "ground",
-                    format!("link {i}: dt·(friction slope)/m = {gain:.3} > 1 makes the explicit friction unstable; lower the friction or dt"),
+                    format!(
+                        "link {i}: dt·(friction slope)/m = {gain:.3} > 1 makes the explicit friction unstable; lower the friction or dt"
+                    ),
                 ));
             }
         }
@@ -127,16 +129,29 @@ fn soft_sign(x: f32, eps: f32) -> f32 {
 
 /// The ground force and torque on one body moving with `v` and spin `w`, its +x along `t`
 /// (a unit vector).
-pub fn friction(ground: &LinkGround, g: f32, mass: f32, length: f32, t: Vec2, v: Vec2, w: f32) -> (Vec2, f32) {
+pub fn friction(
+    ground: &LinkGround,
+    g: f32,
+    mass: f32,
+    length: f32,
+    t: Vec2,
+    v: Vec2,
+    w: f32,
+) -> (Vec2, f32) {
     let (c, s) = (t.x, t.y);
     let n = Vec2::new(-s, c);
     let (vt, vn) = (v.dot(t) - ground.wheel_speed, v.dot(n));
     let ell = length * (1.0 / 12f32.sqrt());
     match ground.model {
-        FrictionModel::Viscous { c_t, c_n } => (-(t * (c_t * vt) + n * (c_n * vn)), -c_n * ell * ell * w),
+        FrictionModel::Viscous { c_t, c_n } => {
+            (-(t * (c_t * vt) + n * (c_n * vn)), -c_n * ell * ell * w)
+        }
         FrictionModel::Coulomb { mu_t, mu_n, eps } => {
             let load = mass * g;
-            (-(t * (load * mu_t * soft_sign(vt, eps)) + n * (load * mu_n * soft_sign(vn, eps))), -load * mu_n * ell * soft_sign(ell * w, eps))
+            (
+                -(t * (load * mu_t * soft_sign(vt, eps)) + n * (load * mu_n * soft_sign(vn, eps))),
+                -load * mu_n * ell * soft_sign(ell * w, eps),
+            )
         }
     }
 }
@@ -146,7 +161,15 @@ impl GroundConfig {
     pub fn apply(&self, world: &mut World, chain: &super::chain::Chain) {
         for (i, (&h, spec)) in chain.link_handles().iter().zip(&chain.spec().links).enumerate() {
             let body = &mut world.rapier.bodies[h];
-            let (f, tau) = friction(self.for_link(i), self.g, spec.mass, spec.length, Vec2::new(body.rotation().cos(), body.rotation().sin()), body.linvel(), body.angvel());
+            let (f, tau) = friction(
+                self.for_link(i),
+                self.g,
+                spec.mass,
+                spec.length,
+                Vec2::new(body.rotation().cos(), body.rotation().sin()),
+                body.linvel(),
+                body.angvel(),
+            );
             body.add_force(f, false);
             body.add_torque(tau, false);
         }

@@ -113,15 +113,33 @@ impl World {
             let v = body.linvel();
             let w = body.angvel();
             let a = body.rotation().angle();
-            if !(p.x.is_finite() && p.y.is_finite() && v.x.is_finite() && v.y.is_finite() && w.is_finite() && a.is_finite()) {
-                return Some(format!("body {} has a non-finite state at t = {:.3} s", handle.into_raw_parts().0, self.time()));
+            if !(p.x.is_finite()
+                && p.y.is_finite()
+                && v.x.is_finite()
+                && v.y.is_finite()
+                && w.is_finite()
+                && a.is_finite())
+            {
+                return Some(format!(
+                    "body {} has a non-finite state at t = {:.3} s",
+                    handle.into_raw_parts().0,
+                    self.time()
+                ));
             }
             let speed = v.length();
             if speed > max_speed {
-                return Some(format!("body {} moves at {speed:.3e} m/s (limit {max_speed}) at t = {:.3} s", handle.into_raw_parts().0, self.time()));
+                return Some(format!(
+                    "body {} moves at {speed:.3e} m/s (limit {max_speed}) at t = {:.3} s",
+                    handle.into_raw_parts().0,
+                    self.time()
+                ));
             }
             if w.abs() > max_spin {
-                return Some(format!("body {} spins at {w:.3e} rad/s (limit {max_spin}) at t = {:.3} s", handle.into_raw_parts().0, self.time()));
+                return Some(format!(
+                    "body {} spins at {w:.3e} rad/s (limit {max_spin}) at t = {:.3} s",
+                    handle.into_raw_parts().0,
+                    self.time()
+                ));
             }
         }
         None
@@ -157,7 +175,10 @@ pub fn self_colliding_groups() -> InteractionGroups {
 pub fn add_floor(world: &mut World, height: f32, friction: f32) -> Result<ColliderHandle> {
     check_range("floor.height", height as f64, -1e4, 1e4)?;
     check_range("floor.friction", friction as f64, 0.0, 10.0)?;
-    let floor = ColliderBuilder::new(SharedShape::halfspace(Vec2::Y)).translation(Vec2::new(0.0, height)).friction(friction).collision_groups(obstacle_groups());
+    let floor = ColliderBuilder::new(SharedShape::halfspace(Vec2::Y))
+        .translation(Vec2::new(0.0, height))
+        .friction(friction)
+        .collision_groups(obstacle_groups());
     Ok(world.rapier.insert_collider(floor, None))
 }
 

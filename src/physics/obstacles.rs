@@ -71,7 +71,14 @@ pub struct ScatterConfig {
 
 impl Default for ScatterConfig {
     fn default() -> Self {
-        ScatterConfig { count: 30, radius: 0.025, gap: 0.09, movable_fraction: 0.3, inner: 0.25, outer: 1.1 }
+        ScatterConfig {
+            count: 30,
+            radius: 0.025,
+            gap: 0.09,
+            movable_fraction: 0.3,
+            inner: 0.25,
+            outer: 1.1,
+        }
     }
 }
 
@@ -84,14 +91,22 @@ impl ScatterConfig {
         check_range("pegs.inner", self.inner as f64, 0.0, 100.0)?;
         check_range("pegs.outer", self.outer as f64, 0.0, 100.0)?;
         if self.outer <= self.inner {
-            return Err(Error::config("pegs.outer", format!("must be larger than inner ({} m), got {} m", self.inner, self.outer)));
+            return Err(Error::config(
+                "pegs.outer",
+                format!("must be larger than inner ({} m), got {} m", self.inner, self.outer),
+            ));
         }
         Ok(())
     }
 
     /// Dart throwing: uniform candidates in the ring, kept when they clear the other pegs by
     /// `gap` and every keep-out disc `(centre, radius)` by `gap`.
-    pub fn scatter(&self, centre: Vec2, keep_out: &[(Vec2, f32)], rng: &mut Rng) -> Result<Vec<Peg>> {
+    pub fn scatter(
+        &self,
+        centre: Vec2,
+        keep_out: &[(Vec2, f32)],
+        rng: &mut Rng,
+    ) -> Result<Vec<Peg>> {
         self.validate()?;
         let mut pegs: Vec<Peg> = Vec::with_capacity(self.count);
         let spacing = 2.0 * self.radius + self.gap;
@@ -105,7 +120,8 @@ impl ScatterConfig {
             let (c, s) = cos_sin(2.0 * std::f32::consts::PI * rng.unit_f32());
             let p = centre + Vec2::new(c, s) * r;
             let clear_pegs = pegs.iter().all(|q| (Vec2::new(q.x, q.y) - p).length() >= spacing);
-            let clear_zones = keep_out.iter().all(|(z, zr)| (*z - p).length() >= zr + self.radius + self.gap);
+            let clear_zones =
+                keep_out.iter().all(|(z, zr)| (*z - p).length() >= zr + self.radius + self.gap);
             if clear_pegs && clear_zones {
                 pegs.push(Peg { x: p.x, y: p.y, radius: self.radius, movable: false });
             }
@@ -131,18 +147,28 @@ impl Pegs {
         let mut bodies = Vec::with_capacity(pegs.len());
         for peg in pegs {
             let at = Vec2::new(peg.x, peg.y);
-            let body = if peg.movable { RigidBodyBuilder::dynamic() } else { RigidBodyBuilder::fixed() };
+            let body =
+                if peg.movable { RigidBodyBuilder::dynamic() } else { RigidBodyBuilder::fixed() };
             let handle = world.rapier.bodies.insert(body.translation(at).build());
-            let collider = ColliderBuilder::ball(peg.radius).mass(physics.mass).collision_groups(obstacle_groups()).friction(0.3).build();
+            let collider = ColliderBuilder::ball(peg.radius)
+                .mass(physics.mass)
+                .collision_groups(obstacle_groups())
+                .friction(0.3)
+                .build();
             world.rapier.colliders.insert_with_parent(collider, handle, &mut world.rapier.bodies);
             if peg.movable {
                 let cap = physics.breakaway_force();
                 // Damping far above m/dt makes each motor stop the peg within one step when it can.
                 let damping = 1e3 * physics.mass / world.dt();
-                let mut joint = GenericJointBuilder::new(JointAxesMask::empty()).local_anchor1(at).contacts_enabled(false);
+                let mut joint = GenericJointBuilder::new(JointAxesMask::empty())
+                    .local_anchor1(at)
+                    .contacts_enabled(false);
                 for axis in [JointAxis::LinX, JointAxis::LinY, JointAxis::AngX] {
                     let axis_cap = if axis == JointAxis::AngX { cap * peg.radius } else { cap };
-                    joint = joint.motor_model(axis, MotorModel::ForceBased).motor_velocity(axis, 0.0, damping).motor_max_force(axis, axis_cap);
+                    joint = joint
+                        .motor_model(axis, MotorModel::ForceBased)
+                        .motor_velocity(axis, 0.0, damping)
+                        .motor_max_force(axis, axis_cap);
                 }
                 world.rapier.impulse_joints.insert(ground, handle, joint.build(), true);
             }

@@ -43,7 +43,15 @@ pub struct TailPulleyConfig {
 
 impl Default for TailPulleyConfig {
     fn default() -> Self {
-        TailPulleyConfig { pulley_radius: 0.046, wire_offset: 0.02, stiffness: 1875.0, damping: 5.0, pretension: 2.0, motor_speed: 100f32.to_radians(), max_tension: 6.0 }
+        TailPulleyConfig {
+            pulley_radius: 0.046,
+            wire_offset: 0.02,
+            stiffness: 1875.0,
+            damping: 5.0,
+            pretension: 2.0,
+            motor_speed: 100f32.to_radians(),
+            max_tension: 6.0,
+        }
     }
 }
 
@@ -94,7 +102,9 @@ impl TailPulley {
         if stiff > 1.5 || damp > 1.0 {
             return Err(Error::config(
                 "wires",
-                format!("K·dt²·(1/I) = {stiff:.3} (max 1.5) and D·dt·(1/I) = {damp:.3} (max 1): the wire is too stiff for dt = {dt}; lower stiffness/damping or dt"),
+                format!(
+                    "K·dt²·(1/I) = {stiff:.3} (max 1.5) and D·dt·(1/I) = {damp:.3} (max 1): the wire is too stiff for dt = {dt}; lower stiffness/damping or dt"
+                ),
             ));
         }
         Ok(())

@@ -83,12 +83,18 @@ pub fn check_reachable(maze: &Maze) -> Result<()> {
         Heading::ALL.iter().any(|&h| {
             let (dr, dc) = h.delta();
             let (r, c) = (cell.0 as isize + dr, cell.1 as isize + dc);
-            r >= 0 && c >= 0 && (r as usize) < maze.rows() && (c as usize) < cols && dist[r as usize * cols + c as usize].is_some()
+            r >= 0
+                && c >= 0
+                && (r as usize) < maze.rows()
+                && (c as usize) < cols
+                && dist[r as usize * cols + c as usize].is_some()
         })
     };
     let bridges = (0..maze.rows() * cols)
         .map(|i| (i / cols, i % cols))
-        .filter(|&cell| maze.is_wall(cell) && touches(cell, &from_start) && touches(cell, &from_goal))
+        .filter(|&cell| {
+            maze.is_wall(cell) && touches(cell, &from_start) && touches(cell, &from_goal)
+        })
         .collect();
     Err(Error::UnreachableGoal {
         start: maze.start(),

@@ -38,14 +38,23 @@ pub struct CdsConfig {
 
 impl Default for CdsConfig {
     fn default() -> Self {
-        CdsConfig { cell_axes_deg: vec![-75.0, -45.0, -15.0, 15.0, 45.0, 75.0], lobe_power: 1.0, field_of_view_deg: 135.0, lamp_height: 0.2, range: 3.0 }
+        CdsConfig {
+            cell_axes_deg: vec![-75.0, -45.0, -15.0, 15.0, 45.0, 75.0],
+            lobe_power: 1.0,
+            field_of_view_deg: 135.0,
+            lamp_height: 0.2,
+            range: 3.0,
+        }
     }
 }
 
 impl CdsConfig {
     pub fn validate(&self) -> Result<()> {
         if self.cell_axes_deg.len() < 2 || self.cell_axes_deg.len() > 64 {
-            return Err(Error::config("sensor.cell_axes_deg", format!("needs 2..=64 cells, got {}", self.cell_axes_deg.len())));
+            return Err(Error::config(
+                "sensor.cell_axes_deg",
+                format!("needs 2..=64 cells, got {}", self.cell_axes_deg.len()),
+            ));
         }
         for a in &self.cell_axes_deg {
             check_range("sensor.cell_axes_deg", *a as f64, -180.0, 180.0)?;
@@ -101,7 +110,11 @@ impl CdsArray {
     }
 
     /// Reads the light from modules at `(position, heading)`.
-    pub fn read(&self, modules: impl IntoIterator<Item = (Vec2, f32)>, light: Vec2) -> LightReading {
+    pub fn read(
+        &self,
+        modules: impl IntoIterator<Item = (Vec2, f32)>,
+        light: Vec2,
+    ) -> LightReading {
         let fov = self.config.field_of_view_deg.to_radians();
         let k = self.axes.len();
         let (mut total, mut moment) = (0.0f32, 0.0f32);

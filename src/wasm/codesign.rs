@@ -17,7 +17,8 @@ use crate::codesign::{CodesignConfig, DesignKind};
 use crate::wasm::{config_from_js, to_js};
 
 fn get(obj: &JsValue, key: &str) -> Result<JsValue, JsError> {
-    let v = Reflect::get(obj, &JsValue::from_str(key)).map_err(|_| JsError::new(&format!("expected an object with `{key}`")))?;
+    let v = Reflect::get(obj, &JsValue::from_str(key))
+        .map_err(|_| JsError::new(&format!("expected an object with `{key}`")))?;
     if v.is_undefined() {
         return Err(JsError::new(&format!("the object has no `{key}`")));
     }
@@ -42,15 +43,24 @@ fn get_numbers(obj: &JsValue, key: &str) -> Result<Vec<f64>, JsError> {
     if !Array::is_array(&v) {
         return Err(JsError::new(&format!("`{key}` must be an array of numbers")));
     }
-    Array::from(&v).iter().map(|x| x.as_f64().ok_or_else(|| JsError::new(&format!("`{key}` must hold numbers only")))).collect()
+    Array::from(&v)
+        .iter()
+        .map(|x| x.as_f64().ok_or_else(|| JsError::new(&format!("`{key}` must hold numbers only"))))
+        .collect()
 }
 
 fn set(obj: &Object, key: &str, value: &JsValue) -> Result<(), JsError> {
-    Reflect::set(obj, &JsValue::from_str(key), value).map(|_| ()).map_err(|_| JsError::new("internal: cannot build the object"))
+    Reflect::set(obj, &JsValue::from_str(key), value)
+        .map(|_| ())
+        .map_err(|_| JsError::new("internal: cannot build the object"))
 }
 
 fn kind_from(name: &str) -> Result<DesignKind, JsError> {
-    serde_json::from_str(&format!("\"{name}\"")).map_err(|_| JsError::new(&format!("unknown design kind '{name}' (known: initial, optimised, random, cmaes)")))
+    serde_json::from_str(&format!("\"{name}\"")).map_err(|_| {
+        JsError::new(&format!(
+            "unknown design kind '{name}' (known: initial, optimised, random, cmaes)"
+        ))
+    })
 }
 
 /// The co-design coordinator: schedule, proposer, population networks, finished designs.
@@ -65,10 +75,16 @@ impl CodesignRun {
     /// defaults. `{preset: "paper"}` alone gives the paper's schedule. Throws on a bad config.
     #[wasm_bindgen(constructor)]
     pub fn new(config: JsValue) -> Result<CodesignRun, JsError> {
-        let preset = if config.is_object() { Reflect::get(&config, &JsValue::from_str("preset")).ok().and_then(|p| p.as_string()) } else { None };
+        let preset = if config.is_object() {
+            Reflect::get(&config, &JsValue::from_str("preset")).ok().and_then(|p| p.as_string())
+        } else {
+            None
+        };
         let config: CodesignConfig = match preset.as_deref() {
             Some("paper") => CodesignConfig::paper(),
-            Some(other) => return Err(JsError::new(&format!("unknown preset '{other}' (known: paper)"))),
+            Some(other) => {
+                return Err(JsError::new(&format!("unknown preset '{other}' (known: paper)")));
+            }
             None => config_from_js(&config)?,
         };
         Ok(CodesignRun(run::CodesignRun::new(config)?))
@@ -93,8 +109,15 @@ impl CodesignRun {
     /// Hands in a job's result (`{id, returns, transitions}`), in any order. Throws for a job that
     /// is not running, a second result for the same job, or a result of the wrong size.
     pub fn submit(&mut self, result: JsValue) -> Result<(), JsError> {
-        let transitions = get(&result, "transitions")?.dyn_into::<Float32Array>().map_err(|_| JsError::new("`transitions` must be a Float32Array"))?.to_vec();
-        let result = JobResult { id: get_index(&result, "id")?, returns: get_numbers(&result, "returns")?, transitions };
+        let transitions = get(&result, "transitions")?
+            .dyn_into::<Float32Array>()
+            .map_err(|_| JsError::new("`transitions` must be a Float32Array"))?
+            .to_vec();
+        let result = JobResult {
+            id: get_index(&result, "id")?,
+            returns: get_numbers(&result, "returns")?,
+            transitions,
+        };
         Ok(self.0.submit(result)?)
     }
 
@@ -181,8 +204,12 @@ impl DesignJob {
     /// `job` is one object from `CodesignRun.nextJobs()`. Throws on a design outside the box.
     #[wasm_bindgen(constructor)]
     pub fn new(job: JsValue) -> Result<DesignJob, JsError> {
-        let kind = get(&job, "kind")?.as_string().ok_or_else(|| JsError::new("`kind` must be a string"))?;
-        let population = get(&job, "population")?.as_string().ok_or_else(|| JsError::new("`population` must be the string nextJobs() gave"))?;
+        let kind = get(&job, "kind")?
+            .as_string()
+            .ok_or_else(|| JsError::new("`kind` must be a string"))?;
+        let population = get(&job, "population")?
+            .as_string()
+            .ok_or_else(|| JsError::new("`population` must be the string nextJobs() gave"))?;
         let spec = JobSpec {
             id: get_index(&job, "id")?,
             design: get_numbers(&job, "design")?,

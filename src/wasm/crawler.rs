@@ -47,7 +47,10 @@ impl DeepLab {
     #[wasm_bindgen(js_name = distancesSince)]
     pub fn distances_since(&self, from: u32) -> Vec<f64> {
         let history = self.0.history();
-        history[(from as usize).min(history.len())..].iter().map(|e| e.distance.unwrap_or(f64::NAN)).collect()
+        history[(from as usize).min(history.len())..]
+            .iter()
+            .map(|e| e.distance.unwrap_or(f64::NAN))
+            .collect()
     }
 }
 

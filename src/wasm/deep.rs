@@ -52,7 +52,18 @@ impl DeepLab {
     pub fn history_since(&self, from: u32) -> Vec<f64> {
         let history = self.0.history();
         let from = (from as usize).min(history.len());
-        history[from..].iter().flat_map(|e| [e.episode as f64, e.steps as f64, e.total_reward, e.terminated as u8 as f64, e.end_step as f64]).collect()
+        history[from..]
+            .iter()
+            .flat_map(|e| {
+                [
+                    e.episode as f64,
+                    e.steps as f64,
+                    e.total_reward,
+                    e.terminated as u8 as f64,
+                    e.end_step as f64,
+                ]
+            })
+            .collect()
     }
 
     /// For drawing: Pendulum `[θ, θ̇, torque]` (θ in `[-π, π)` radians, 0 upright),
@@ -132,8 +143,15 @@ impl LearnerBench {
     /// SAC with hidden sizes `(h1, h2)` on `obs_dim` observations and `act_dim` actions, its
     /// replay buffer filled with random transitions.
     #[wasm_bindgen(js_name = setupSac)]
-    pub fn setup_sac(&mut self, obs_dim: u32, act_dim: u32, h1: u32, h2: u32) -> Result<(), JsError> {
-        self.sac = Some(bench::sac(obs_dim as usize, act_dim as usize, &[h1 as usize, h2 as usize], 2)?);
+    pub fn setup_sac(
+        &mut self,
+        obs_dim: u32,
+        act_dim: u32,
+        h1: u32,
+        h2: u32,
+    ) -> Result<(), JsError> {
+        self.sac =
+            Some(bench::sac(obs_dim as usize, act_dim as usize, &[h1 as usize, h2 as usize], 2)?);
         Ok(())
     }
 

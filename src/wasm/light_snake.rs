@@ -22,7 +22,9 @@ fn mode(name: &str) -> Result<Mode, JsError> {
         "train" => Ok(Mode::Train),
         "greedy" => Ok(Mode::Greedy),
         "behave" => Ok(Mode::Behave),
-        other => Err(JsError::new(&format!("unknown mode '{other}' (known: train, greedy, behave)"))),
+        other => {
+            Err(JsError::new(&format!("unknown mode '{other}' (known: train, greedy, behave)")))
+        }
     }
 }
 
@@ -50,7 +52,11 @@ impl LightSnakeLab {
     /// Runs `decisions` decisions (2.5 s each) in `mode` (`"train"`, `"greedy"`, `"behave"`).
     /// Returns `{decisions, simulated_seconds, trials_finished}`.
     #[wasm_bindgen(js_name = advanceDecisions)]
-    pub fn advance_decisions(&mut self, decisions: u32, mode_name: &str) -> Result<JsValue, JsError> {
+    pub fn advance_decisions(
+        &mut self,
+        decisions: u32,
+        mode_name: &str,
+    ) -> Result<JsValue, JsError> {
         to_js(&self.0.advance_decisions(decisions as usize, mode(mode_name)?)?)
     }
 

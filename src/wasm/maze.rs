@@ -69,7 +69,15 @@ impl MazeLab {
         self.0
             .history()
             .since(from as usize)
-            .flat_map(|r| [r.episode as f64, r.steps as f64, r.total_reward, r.reached_goal as u8 as f64, r.epsilon])
+            .flat_map(|r| {
+                [
+                    r.episode as f64,
+                    r.steps as f64,
+                    r.total_reward,
+                    r.reached_goal as u8 as f64,
+                    r.epsilon,
+                ]
+            })
             .collect()
     }
 
@@ -93,7 +101,8 @@ impl MazeLab {
     /// or `{custom: {grid, start, heading, goal}}`.
     #[wasm_bindgen(js_name = setMaze)]
     pub fn set_maze(&mut self, choice: JsValue) -> Result<(), JsError> {
-        let json = js_sys::JSON::stringify(&choice).map_err(|_| JsError::new("maze choice must be a string or an object"))?;
+        let json = js_sys::JSON::stringify(&choice)
+            .map_err(|_| JsError::new("maze choice must be a string or an object"))?;
         let choice: MazeChoice = serde_json::from_str(&json.as_string().unwrap_or_default())
             .map_err(|e| JsError::new(&format!("invalid maze choice: {e}")))?;
         Ok(self.0.set_maze(choice)?)

@@ -12,11 +12,14 @@ pub mod snake_game;
 use wasm_bindgen::prelude::*;
 
 /// Reads a plain JS object (or `undefined` for all defaults) as a serde config.
-pub(crate) fn config_from_js<T: serde::de::DeserializeOwned + Default>(value: &JsValue) -> Result<T, JsError> {
+pub(crate) fn config_from_js<T: serde::de::DeserializeOwned + Default>(
+    value: &JsValue,
+) -> Result<T, JsError> {
     if value.is_undefined() || value.is_null() {
         return Ok(T::default());
     }
-    let json = js_sys::JSON::stringify(value).map_err(|_| JsError::new("config must be a plain object"))?;
+    let json = js_sys::JSON::stringify(value)
+        .map_err(|_| JsError::new("config must be a plain object"))?;
     let text = json.as_string().unwrap_or_default();
     serde_json::from_str(&text).map_err(|e| JsError::new(&format!("invalid config: {e}")))
 }

@@ -72,14 +72,28 @@ impl SnakeLab {
     /// A learner's greedy evaluations numbered `from` and later, flat: `[episode,
     /// steps_trained, mean length, std, min, max, mean steps]` per evaluation.
     #[wasm_bindgen(js_name = evaluationsSince)]
-    pub fn evaluations_since(&self, from: u32, learner: Option<String>) -> Result<Vec<f64>, JsError> {
+    pub fn evaluations_since(
+        &self,
+        from: u32,
+        learner: Option<String>,
+    ) -> Result<Vec<f64>, JsError> {
         Ok(self
             .0
             .learner(kind(learner)?)?
             .evaluations()
             .iter()
             .skip(from as usize)
-            .flat_map(|e| [e.episode as f64, e.steps_trained as f64, e.length.mean, e.length.std, e.length.min, e.length.max, e.steps.mean])
+            .flat_map(|e| {
+                [
+                    e.episode as f64,
+                    e.steps_trained as f64,
+                    e.length.mean,
+                    e.length.std,
+                    e.length.min,
+                    e.length.max,
+                    e.steps.mean,
+                ]
+            })
             .collect())
     }
 
@@ -129,7 +143,9 @@ impl SnakeLab {
     #[wasm_bindgen(js_name = qValues)]
     pub fn q_values(&mut self, learner: Option<String>) -> Result<Vec<f64>, JsError> {
         let view = self.0.q_view(kind(learner)?)?;
-        Ok(view.map_or_else(Vec::new, |q| vec![q.state as f64, q.values[0], q.values[1], q.values[2], q.greedy as f64]))
+        Ok(view.map_or_else(Vec::new, |q| {
+            vec![q.state as f64, q.values[0], q.values[1], q.values[2], q.greedy as f64]
+        }))
     }
 
     /// Starts a leaderboard: `config` has any of `map` (default an 8×8 board), `games` (1000),

@@ -36,16 +36,25 @@ fn tiny_run(proposer: ProposerKind) -> String {
             break;
         }
         for spec in &jobs {
-            run.submit(DesignJob::new(spec).and_then(DesignJob::run).expect("job")).expect("submit");
+            run.submit(DesignJob::new(spec).and_then(DesignJob::run).expect("job"))
+                .expect("submit");
         }
     }
     let mut out: Vec<String> = run
         .designs()
         .iter()
         .map(|r| {
-            let design: Vec<String> = r.design.iter().map(|x| format!("{:016x}", x.to_bits())).collect();
-            let returns: Vec<String> = r.returns.iter().map(|x| format!("{:016x}", x.to_bits())).collect();
-            format!("design {} {:?} {} returns {}", r.index, r.kind, design.join(" "), returns.join(" "))
+            let design: Vec<String> =
+                r.design.iter().map(|x| format!("{:016x}", x.to_bits())).collect();
+            let returns: Vec<String> =
+                r.returns.iter().map(|x| format!("{:016x}", x.to_bits())).collect();
+            format!(
+                "design {} {:?} {} returns {}",
+                r.index,
+                r.kind,
+                design.join(" "),
+                returns.join(" ")
+            )
         })
         .collect();
     let nets = serde_json::to_string(&run.population().nets()).expect("nets");
@@ -57,11 +66,19 @@ fn tiny_run(proposer: ProposerKind) -> String {
 #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
 #[cfg_attr(not(target_arch = "wasm32"), test)]
 fn codesign_fear_run_matches_golden() {
-    super::golden::check("codesign_fear_seed4.txt", include_str!("../fixtures/codesign_fear_seed4.txt"), &tiny_run(ProposerKind::Fear));
+    super::golden::check(
+        "codesign_fear_seed4.txt",
+        include_str!("../fixtures/codesign_fear_seed4.txt"),
+        &tiny_run(ProposerKind::Fear),
+    );
 }
 
 #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
 #[cfg_attr(not(target_arch = "wasm32"), test)]
 fn codesign_cmaes_run_matches_golden() {
-    super::golden::check("codesign_cmaes_seed4.txt", include_str!("../fixtures/codesign_cmaes_seed4.txt"), &tiny_run(ProposerKind::Cmaes));
+    super::golden::check(
+        "codesign_cmaes_seed4.txt",
+        include_str!("../fixtures/codesign_cmaes_seed4.txt"),
+        &tiny_run(ProposerKind::Cmaes),
+    );
 }

@@ -12,18 +12,43 @@ use super::learners::{bits32, summarize};
 #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
 #[cfg_attr(not(target_arch = "wasm32"), test)]
 fn crawler_sac_run_matches_golden() {
-    let sac = SacConfig { hidden: vec![32, 32], batch_size: 64, learning_starts: 200, ..SacConfig::crawler() };
+    let sac = SacConfig {
+        hidden: vec![32, 32],
+        batch_size: 64,
+        learning_starts: 200,
+        ..SacConfig::crawler()
+    };
     let crawler = CrawlerConfig { reward: CrawlerReward::Forward, ..CrawlerConfig::default() };
-    let mut lab = DeepLab::new(DeepLabConfig { task: DeepTask::Crawler, sac: Some(sac), crawler, seed: 9, ..DeepLabConfig::default() }).expect("lab");
+    let mut lab = DeepLab::new(DeepLabConfig {
+        task: DeepTask::Crawler,
+        sac: Some(sac),
+        crawler,
+        seed: 9,
+        ..DeepLabConfig::default()
+    })
+    .expect("lab");
     lab.advance(600, Mode::Train).expect("train");
     let mut text = summarize(&mut lab, &[vec![0.0; 5], vec![0.5, -0.5, 1.0, -1.0, 0.2]]);
     for e in lab.history() {
-        text += &format!("distance {} {:016x}\n", e.episode, e.distance.unwrap_or(f64::NAN).to_bits());
+        text +=
+            &format!("distance {} {:016x}\n", e.episode, e.distance.unwrap_or(f64::NAN).to_bits());
     }
     let pose = lab.crawler_pose().expect("pose");
     text += &format!("pose {}\n", pose.iter().map(|&v| bits32(v)).collect::<Vec<_>>().join(" "));
     let trace = lab.crawler_trace(20).expect("trace");
-    text += &format!("trace {} {:016x} {:016x}\n", trace.steps, trace.total_reward.to_bits(), trace.distance.to_bits());
-    text += &format!("trace path {}\n", trace.path.iter().map(|&v| bits32(v)).collect::<Vec<_>>().join(" "));
-    super::golden::check("crawler_sac_seed9.txt", include_str!("../fixtures/crawler_sac_seed9.txt"), &text);
+    text += &format!(
+        "trace {} {:016x} {:016x}\n",
+        trace.steps,
+        trace.total_reward.to_bits(),
+        trace.distance.to_bits()
+    );
+    text += &format!(
+        "trace path {}\n",
+        trace.path.iter().map(|&v| bits32(v)).collect::<Vec<_>>().join(" ")
+    );
+    super::golden::check(
+        "crawler_sac_seed9.txt",
+        include_str!("../fixtures/crawler_sac_seed9.txt"),
+        &text,
+    );
 }

@@ -5,7 +5,8 @@
 pub fn check(name: &str, expected: &str, actual: &str) {
     #[cfg(not(target_arch = "wasm32"))]
     if std::env::var_os("SNAKELAB_BLESS").is_some() {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures").join(name);
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures").join(name);
         std::fs::write(&path, actual).expect("write golden file");
         return;
     }

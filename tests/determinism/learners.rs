@@ -19,7 +19,11 @@ pub(super) fn bits32(x: f32) -> String {
 /// The run as text: each training episode's return, the learner's last losses, greedy actions
 /// on fixed observations, and a hash of the exported policy.
 pub(super) fn summarize(lab: &mut DeepLab, probes: &[Vec<f32>]) -> String {
-    let mut out: Vec<String> = lab.history().iter().map(|e| format!("episode {} {} {:016x}", e.episode, e.steps, e.total_reward.to_bits())).collect();
+    let mut out: Vec<String> = lab
+        .history()
+        .iter()
+        .map(|e| format!("episode {} {} {:016x}", e.episode, e.steps, e.total_reward.to_bits()))
+        .collect();
     let s = lab.learner_stats();
     out.push(format!(
         "updates {} loss {} actor_loss {} alpha {} mean_q {}",
@@ -31,7 +35,10 @@ pub(super) fn summarize(lab: &mut DeepLab, probes: &[Vec<f32>]) -> String {
     ));
     for obs in probes {
         let action = lab.policy_action(obs).expect("action");
-        out.push(format!("action {}", action.iter().map(|&a| bits32(a)).collect::<Vec<_>>().join(" ")));
+        out.push(format!(
+            "action {}",
+            action.iter().map(|&a| bits32(a)).collect::<Vec<_>>().join(" ")
+        ));
     }
     let policy = lab.export_json();
     out.push(format!("policy {} bytes fnv {:016x}", policy.len(), fnv(&policy)));
@@ -39,8 +46,21 @@ pub(super) fn summarize(lab: &mut DeepLab, probes: &[Vec<f32>]) -> String {
 }
 
 fn sac_run(use_sde: bool, steps: usize) -> String {
-    let sac = SacConfig { hidden: vec![64, 64], batch_size: 64, learning_starts: 100, learning_rate: 1e-3, use_sde, ..SacConfig::default() };
-    let mut lab = DeepLab::new(DeepLabConfig { task: DeepTask::Pendulum, sac: Some(sac), seed: 3, ..DeepLabConfig::default() }).expect("lab");
+    let sac = SacConfig {
+        hidden: vec![64, 64],
+        batch_size: 64,
+        learning_starts: 100,
+        learning_rate: 1e-3,
+        use_sde,
+        ..SacConfig::default()
+    };
+    let mut lab = DeepLab::new(DeepLabConfig {
+        task: DeepTask::Pendulum,
+        sac: Some(sac),
+        seed: 3,
+        ..DeepLabConfig::default()
+    })
+    .expect("lab");
     lab.advance(steps, Mode::Train).expect("train");
     summarize(&mut lab, &[vec![1.0, 0.0, 0.0], vec![-1.0, 0.0, 1.5], vec![0.6, 0.8, -4.0]])
 }
@@ -48,13 +68,21 @@ fn sac_run(use_sde: bool, steps: usize) -> String {
 #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
 #[cfg_attr(not(target_arch = "wasm32"), test)]
 fn sac_pendulum_run_matches_golden() {
-    super::golden::check("sac_pendulum_seed3.txt", include_str!("../fixtures/sac_pendulum_seed3.txt"), &sac_run(false, 800));
+    super::golden::check(
+        "sac_pendulum_seed3.txt",
+        include_str!("../fixtures/sac_pendulum_seed3.txt"),
+        &sac_run(false, 800),
+    );
 }
 
 #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
 #[cfg_attr(not(target_arch = "wasm32"), test)]
 fn sac_gsde_pendulum_run_matches_golden() {
-    super::golden::check("sac_gsde_pendulum_seed3.txt", include_str!("../fixtures/sac_gsde_pendulum_seed3.txt"), &sac_run(true, 400));
+    super::golden::check(
+        "sac_gsde_pendulum_seed3.txt",
+        include_str!("../fixtures/sac_gsde_pendulum_seed3.txt"),
+        &sac_run(true, 400),
+    );
 }
 
 #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
@@ -71,8 +99,21 @@ fn dqn_cartpole_run_matches_golden() {
         learning_rate: 1e-3,
         ..DqnConfig::default()
     };
-    let mut lab = DeepLab::new(DeepLabConfig { task: DeepTask::Cartpole, dqn: Some(dqn), seed: 3, ..DeepLabConfig::default() }).expect("lab");
+    let mut lab = DeepLab::new(DeepLabConfig {
+        task: DeepTask::Cartpole,
+        dqn: Some(dqn),
+        seed: 3,
+        ..DeepLabConfig::default()
+    })
+    .expect("lab");
     lab.advance(3_000, Mode::Train).expect("train");
-    let actual = summarize(&mut lab, &[vec![0.0, 0.0, 0.0, 0.0], vec![0.1, -0.3, 0.05, 0.4], vec![-1.0, 0.5, -0.1, -0.8]]);
-    super::golden::check("dqn_cartpole_seed3.txt", include_str!("../fixtures/dqn_cartpole_seed3.txt"), &actual);
+    let actual = summarize(
+        &mut lab,
+        &[vec![0.0, 0.0, 0.0, 0.0], vec![0.1, -0.3, 0.05, 0.4], vec![-1.0, 0.5, -0.1, -0.8]],
+    );
+    super::golden::check(
+        "dqn_cartpole_seed3.txt",
+        include_str!("../fixtures/dqn_cartpole_seed3.txt"),
+        &actual,
+    );
 }

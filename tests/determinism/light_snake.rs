@@ -17,7 +17,9 @@ fn hash(h: &mut u64, pose: &[f32]) {
 #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
 #[cfg_attr(not(target_arch = "wasm32"), test)]
 fn light_snake_trajectory_matches_golden() {
-    let mut lab = LightSnakeLab::new(LightSnakeLabConfig { seed: 21, ..LightSnakeLabConfig::default() }).expect("lab");
+    let mut lab =
+        LightSnakeLab::new(LightSnakeLabConfig { seed: 21, ..LightSnakeLabConfig::default() })
+            .expect("lab");
     let mut h = 0xcbf2_9ce4_8422_2325u64;
     let mut lines = Vec::new();
     while lab.history().len() < 3 {
@@ -30,10 +32,28 @@ fn light_snake_trajectory_matches_golden() {
         hash(&mut h, &lab.pose());
     }
     for t in lab.history() {
-        lines.push(format!("{} {} {} {} {:016x} {}", t.trial, t.mode, t.decisions, t.total_reward, t.seconds.to_bits(), t.end));
+        lines.push(format!(
+            "{} {} {} {} {:016x} {}",
+            t.trial,
+            t.mode,
+            t.decisions,
+            t.total_reward,
+            t.seconds.to_bits(),
+            t.end
+        ));
     }
     let pose: Vec<String> = lab.pose().iter().map(|v| format!("{:08x}", v.to_bits())).collect();
-    let table: Vec<String> = lab.table().values.iter().map(|v| format!("{:016x}", v.to_bits())).collect();
-    let actual = format!("{}\nhash {h:016x}\npose {}\ntable {}\n", lines.join("\n"), pose.join(" "), table.join(" "));
-    super::golden::check("light_snake_seed21.txt", include_str!("../fixtures/light_snake_seed21.txt"), &actual);
+    let table: Vec<String> =
+        lab.table().values.iter().map(|v| format!("{:016x}", v.to_bits())).collect();
+    let actual = format!(
+        "{}\nhash {h:016x}\npose {}\ntable {}\n",
+        lines.join("\n"),
+        pose.join(" "),
+        table.join(" ")
+    );
+    super::golden::check(
+        "light_snake_seed21.txt",
+        include_str!("../fixtures/light_snake_seed21.txt"),
+        &actual,
+    );
 }

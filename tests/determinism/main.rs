@@ -4,9 +4,9 @@
 //! difference between native and wasm fails one of the two runs.
 
 mod codesign;
-mod golden;
 mod crawler;
+mod golden;
 mod learners;
-mod maze;
 mod light_snake;
+mod maze;
 mod snake_game;

@@ -8,8 +8,16 @@ use snakelab::lab::maze::{MazeLab, MazeLabConfig};
 fn maze_learning_curve_matches_golden() {
     let mut lab = MazeLab::new(MazeLabConfig { seed: 7, ..MazeLabConfig::default() }).expect("lab");
     let curve = lab.train_episodes(40).expect("train");
-    let lines: Vec<String> = curve.iter().map(|r| format!("{} {} {:?} {}", r.episode, r.steps, r.total_reward, r.reached_goal)).collect();
-    let table: Vec<String> = lab.table().values.iter().map(|v| format!("{:016x}", v.to_bits())).collect();
+    let lines: Vec<String> = curve
+        .iter()
+        .map(|r| format!("{} {} {:?} {}", r.episode, r.steps, r.total_reward, r.reached_goal))
+        .collect();
+    let table: Vec<String> =
+        lab.table().values.iter().map(|v| format!("{:016x}", v.to_bits())).collect();
     let actual = format!("{}\ntable {}\n", lines.join("\n"), table.join(" "));
-    super::golden::check("maze_curve_seed7.txt", include_str!("../fixtures/maze_curve_seed7.txt"), &actual);
+    super::golden::check(
+        "maze_curve_seed7.txt",
+        include_str!("../fixtures/maze_curve_seed7.txt"),
+        &actual,
+    );
 }

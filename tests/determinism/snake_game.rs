@@ -10,7 +10,9 @@ use snakelab::lab::snake_leaderboard::LeaderboardConfig;
 
 /// FNV-1a: a difference anywhere changes it.
 fn fnv(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3))
+    bytes
+        .iter()
+        .fold(0xcbf2_9ce4_8422_2325, |h, &b| (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3))
 }
 
 fn table_hash(values: &[f64]) -> u64 {
@@ -20,18 +22,51 @@ fn table_hash(values: &[f64]) -> u64 {
 fn learner_lines(lab: &SnakeLab, kind: LearnerKind, out: &mut String) {
     let learner = lab.learner(kind).expect("learner");
     for r in learner.history().since(0) {
-        out.push_str(&format!("{} ep {} {} {} {:016x} {:016x} {:?}\n", kind.name(), r.episode, r.length, r.steps, r.total_reward.to_bits(), r.epsilon.to_bits(), r.end));
+        out.push_str(&format!(
+            "{} ep {} {} {} {:016x} {:016x} {:?}\n",
+            kind.name(),
+            r.episode,
+            r.length,
+            r.steps,
+            r.total_reward.to_bits(),
+            r.epsilon.to_bits(),
+            r.end
+        ));
     }
     for e in learner.evaluations() {
-        out.push_str(&format!("{} eval {} {} {:016x} {:016x}\n", kind.name(), e.episode, e.steps_trained, e.length.mean.to_bits(), e.steps.mean.to_bits()));
+        out.push_str(&format!(
+            "{} eval {} {} {:016x} {:016x}\n",
+            kind.name(),
+            e.episode,
+            e.steps_trained,
+            e.length.mean.to_bits(),
+            e.steps.mean.to_bits()
+        ));
     }
 }
 
-fn run(map: MapConfig, racers: &str, episodes: usize, dqn_steps: usize, ticks: usize, out: &mut String) {
+fn run(
+    map: MapConfig,
+    racers: &str,
+    episodes: usize,
+    dqn_steps: usize,
+    ticks: usize,
+    out: &mut String,
+) {
     let racers = serde_json::from_str(racers).expect("racers");
-    let config = SnakeLabConfig { map: map.clone(), racers, seed: 5, eval_every: 50, eval_games: 20, ..SnakeLabConfig::default() };
+    let config = SnakeLabConfig {
+        map: map.clone(),
+        racers,
+        seed: 5,
+        eval_every: 50,
+        eval_games: 20,
+        ..SnakeLabConfig::default()
+    };
     let mut lab = SnakeLab::new(config).expect("lab");
-    lab.learner_mut(LearnerKind::TabularQ).expect("tabular").train_episodes(episodes).expect("train");
+    lab.learner_mut(LearnerKind::TabularQ)
+        .expect("tabular")
+        .train_episodes(episodes)
+        .expect("train");
     learner_lines(&lab, LearnerKind::TabularQ, out);
     out.push_str(&format!("table {:016x}\n", table_hash(&lab.table().values)));
     lab.learner_mut(LearnerKind::Dqn).expect("dqn").train(dqn_steps).expect("train dqn");
@@ -42,17 +77,41 @@ fn run(map: MapConfig, racers: &str, episodes: usize, dqn_steps: usize, ticks: u
     lab.race_step(ticks).expect("race");
     for kind in [LearnerKind::TabularQ, LearnerKind::Dqn] {
         let q = lab.q_view(kind).expect("q view").expect("races");
-        out.push_str(&format!("{} q {} {:016x} {:016x} {:016x}\n", kind.name(), q.state, q.values[0].to_bits(), q.values[1].to_bits(), q.values[2].to_bits()));
+        out.push_str(&format!(
+            "{} q {} {:016x} {:016x} {:016x}\n",
+            kind.name(),
+            q.state,
+            q.values[0].to_bits(),
+            q.values[1].to_bits(),
+            q.values[2].to_bits()
+        ));
     }
     let layout: Vec<String> = lab.boards_layout().iter().map(|v| v.to_string()).collect();
-    out.push_str(&format!("race rounds {} seed {}\nboards {}\n", lab.rounds(), lab.race_seed(), layout.join(",")));
+    out.push_str(&format!(
+        "race rounds {} seed {}\nboards {}\n",
+        lab.rounds(),
+        lab.race_seed(),
+        layout.join(",")
+    ));
     for s in lab.race_standings() {
-        out.push_str(&format!("racer {} {} {:016x} {:016x}\n", s.name, s.games, s.length.mean.to_bits(), s.steps.mean.to_bits()));
+        out.push_str(&format!(
+            "racer {} {} {:016x} {:016x}\n",
+            s.name,
+            s.games,
+            s.length.mean.to_bits(),
+            s.steps.mean.to_bits()
+        ));
     }
     lab.leaderboard_start(LeaderboardConfig { map, games: 8, seed: 100 }).expect("leaderboard");
     lab.leaderboard_play(8).expect("play");
     for s in lab.leaderboard().expect("started").standings() {
-        out.push_str(&format!("board {} {:016x} {:016x} {}\n", s.name, s.length.mean.to_bits(), s.steps.mean.to_bits(), s.won));
+        out.push_str(&format!(
+            "board {} {:016x} {:016x} {}\n",
+            s.name,
+            s.length.mean.to_bits(),
+            s.steps.mean.to_bits(),
+            s.won
+        ));
     }
 }
 
@@ -64,5 +123,9 @@ fn snake_games_match_golden() {
     run(MapConfig::Board(SnakeConfig::square(8)), all, 150, 2000, 400, &mut out);
     let endless = r#"["tabular-q", "dqn", "flood-fill", "a-star", "wall-follower", "random"]"#;
     run(MapConfig::Endless(EndlessConfig::default()), endless, 100, 1500, 200, &mut out);
-    super::golden::check("snake_game_seed5.txt", include_str!("../fixtures/snake_game_seed5.txt"), &out);
+    super::golden::check(
+        "snake_game_seed5.txt",
+        include_str!("../fixtures/snake_game_seed5.txt"),
+        &out,
+    );
 }

@@ -40,7 +40,10 @@ impl Hamiltonian {
     /// while the snake fills less than half the board, as chuyangliu/snake does.
     pub fn new(rows: usize, cols: usize) -> Result<Hamiltonian> {
         if rows % 2 == 1 && cols % 2 == 1 {
-            return Err(Error::config("planner", format!("a Hamiltonian cycle needs an even side; {rows}x{cols} has none")));
+            return Err(Error::config(
+                "planner",
+                format!("a Hamiltonian cycle needs an even side; {rows}x{cols} has none"),
+            ));
         }
         let transpose = rows % 2 == 1;
         let (lanes, width) = if transpose { (cols, rows) } else { (rows, cols) };
@@ -53,7 +56,10 @@ impl Hamiltonian {
             }
         }
         cells.extend((1..lanes).rev().map(|lane| (lane, 0)));
-        let order: Vec<usize> = cells.iter().map(|&(a, b)| if transpose { b * cols + a } else { a * cols + b }).collect();
+        let order: Vec<usize> = cells
+            .iter()
+            .map(|&(a, b)| if transpose { b * cols + a } else { a * cols + b })
+            .collect();
         let mut position = vec![0; rows * cols];
         for (k, &cell) in order.iter().enumerate() {
             position[cell] = k;
@@ -69,7 +75,8 @@ impl Hamiltonian {
 
     /// The cycle's cells in the order this game runs them.
     pub fn cycle(&self) -> Vec<Cell> {
-        let mut cells: Vec<Cell> = self.order.iter().map(|&i| (i / self.cols, i % self.cols)).collect();
+        let mut cells: Vec<Cell> =
+            self.order.iter().map(|&i| (i / self.cols, i % self.cols)).collect();
         if self.reversed {
             cells.reverse();
         }
@@ -136,17 +143,19 @@ impl SnakePolicy for Hamiltonian {
         if game.is_blocked(next) {
             return Ok(flood_fill_action(game));
         }
-        if let Some(food) = game.food().filter(|_| (game.len() as f64) < self.shortcut_below * game.cells() as f64)
-            && let Some(path) = search::bfs(&Obstacles::timed(game), (head, game.heading()), food) {
-                let jump = path[0];
-                let (h, j, f) = (self.rel(tail, head), self.rel(tail, jump), self.rel(tail, food));
-                // A food close behind the tail would leave too few free cells ahead once eaten,
-                // with skipped cells still behind: new food there and the next cycle move
-                // enters the tail.
-                if j > h && j <= f && f + SHORTCUT_ROOM < self.order.len() {
-                    return Ok(action_to(game, jump));
-                }
+        if let Some(food) =
+            game.food().filter(|_| (game.len() as f64) < self.shortcut_below * game.cells() as f64)
+            && let Some(path) = search::bfs(&Obstacles::timed(game), (head, game.heading()), food)
+        {
+            let jump = path[0];
+            let (h, j, f) = (self.rel(tail, head), self.rel(tail, jump), self.rel(tail, food));
+            // A food close behind the tail would leave too few free cells ahead once eaten,
+            // with skipped cells still behind: new food there and the next cycle move
+            // enters the tail.
+            if j > h && j <= f && f + SHORTCUT_ROOM < self.order.len() {
+                return Ok(action_to(game, jump));
             }
+        }
         Ok(action_to(game, next))
     }
 }

@@ -10,7 +10,9 @@ pub mod search;
 
 use serde::{Deserialize, Serialize};
 
-use crate::env::snake_game::{Game, LEFT, RIGHT, STRAIGHT, SnakeConfig, action_towards, heading_between};
+use crate::env::snake_game::{
+    Game, LEFT, RIGHT, STRAIGHT, SnakeConfig, action_towards, heading_between,
+};
 use crate::error::{Cell, Result};
 use crate::rng::Rng;
 
@@ -88,7 +90,9 @@ impl PlannerKind {
 /// The action that moves the head onto the adjacent `cell` (straight if it is not adjacent or
 /// behind, which no caller asks for).
 pub fn action_to(game: &Game, cell: Cell) -> usize {
-    heading_between(game.head(), cell).and_then(|h| action_towards(game.heading(), h)).unwrap_or(STRAIGHT)
+    heading_between(game.head(), cell)
+        .and_then(|h| action_towards(game.heading(), h))
+        .unwrap_or(STRAIGHT)
 }
 
 const ACTIONS: [usize; 3] = [STRAIGHT, LEFT, RIGHT];
@@ -115,7 +119,8 @@ pub fn roomiest(game: &Game) -> usize {
     best.0
 }
 
-type PathSearch = fn(&Obstacles, (Cell, crate::env::snake_game::Heading), Cell) -> Option<Vec<Cell>>;
+type PathSearch =
+    fn(&Obstacles, (Cell, crate::env::snake_game::Heading), Cell) -> Option<Vec<Cell>>;
 
 /// Follows a path to the food, planned when there is none to follow (the food moved, or the
 /// next cell is blocked); with no path, the roomiest move. Keeping the plan matters for DFS,
@@ -139,10 +144,17 @@ impl SnakePolicy for PathToFood {
 
     fn act(&mut self, game: &Game) -> Result<usize> {
         let stale = self.target != game.food()
-            || self.plan.last().is_none_or(|&next| heading_between(game.head(), next).is_none() || game.is_blocked(next));
+            || self.plan.last().is_none_or(|&next| {
+                heading_between(game.head(), next).is_none() || game.is_blocked(next)
+            });
         if stale {
             self.target = game.food();
-            self.plan = game.food().and_then(|food| (self.search)(&Obstacles::timed(game), (game.head(), game.heading()), food)).unwrap_or_default();
+            self.plan = game
+                .food()
+                .and_then(|food| {
+                    (self.search)(&Obstacles::timed(game), (game.head(), game.heading()), food)
+                })
+                .unwrap_or_default();
             self.plan.reverse();
         }
         Ok(match self.plan.pop() {
@@ -160,7 +172,13 @@ const TAIL_SLACK: u32 = 3;
 /// Whether the snake in `game` has a way to where its tail is now, with [`TAIL_SLACK`] to spare
 /// (the timed obstacles already keep the head out of the tail's cell on the first move).
 fn can_reach_tail(game: &Game) -> bool {
-    game.len() > 1 && search::bfs(&Obstacles::delayed(game, TAIL_SLACK), (game.head(), game.heading()), game.tail()).is_some()
+    game.len() > 1
+        && search::bfs(
+            &Obstacles::delayed(game, TAIL_SLACK),
+            (game.head(), game.heading()),
+            game.tail(),
+        )
+        .is_some()
 }
 
 /// The first step toward the tail: along the longest path over the body as it stands, if
@@ -188,7 +206,10 @@ impl SnakePolicy for FloodFill {
 
 /// The flood-fill planner's decision (the Hamiltonian planner falls back on it too).
 pub(crate) fn flood_fill_action(game: &Game) -> usize {
-    if let Some(path) = game.food().and_then(|food| search::bfs(&Obstacles::timed(game), (game.head(), game.heading()), food)) {
+    if let Some(path) = game
+        .food()
+        .and_then(|food| search::bfs(&Obstacles::timed(game), (game.head(), game.heading()), food))
+    {
         let mut ahead = game.clone();
         let mut alive = true;
         for &cell in &path {
@@ -212,7 +233,8 @@ impl SnakePolicy for WallFollower {
         let head = game.head();
         let closer = |action: usize| match (game.cell_after(action), game.food()) {
             (Some(cell), Some(food)) => {
-                cell.0.abs_diff(food.0) + cell.1.abs_diff(food.1) < head.0.abs_diff(food.0) + head.1.abs_diff(food.1)
+                cell.0.abs_diff(food.0) + cell.1.abs_diff(food.1)
+                    < head.0.abs_diff(food.0) + head.1.abs_diff(food.1)
             }
             _ => false,
         };

@@ -51,7 +51,9 @@ impl Obstacles {
 
     fn walls_only(game: &Game) -> Obstacles {
         let (rows, cols) = (game.rows(), game.cols());
-        let free_at = (0..rows * cols).map(|i| if game.is_obstacle((i / cols, i % cols)) { NEVER } else { 0 }).collect();
+        let free_at = (0..rows * cols)
+            .map(|i| if game.is_obstacle((i / cols, i % cols)) { NEVER } else { 0 })
+            .collect();
         Obstacles { rows, cols, free_at }
     }
 
@@ -151,7 +153,13 @@ pub fn astar(obs: &Obstacles, (start, heading): Start, goal: Cell) -> Option<Vec
             best[i] = g + 1;
             parent[i] = obs.index(cell);
             pushed += 1;
-            heap.push(Reverse((g + 1 + manhattan(next, goal), Reverse(g + 1), pushed, next, nh.index())));
+            heap.push(Reverse((
+                g + 1 + manhattan(next, goal),
+                Reverse(g + 1),
+                pushed,
+                next,
+                nh.index(),
+            )));
         }
     }
     None
@@ -193,7 +201,8 @@ pub fn longest(obs: &Obstacles, start: Start, goal: Cell) -> Option<Vec<Cell>> {
     for &cell in &path {
         used[obs.index(cell)] = true;
     }
-    let usable = |cell: Cell, used: &[bool]| !used[obs.index(cell)] && obs.free_at[obs.index(cell)] == 0;
+    let usable =
+        |cell: Cell, used: &[bool]| !used[obs.index(cell)] && obs.free_at[obs.index(cell)] == 0;
     let mut i = 0;
     while i + 1 < path.len() {
         let (a, b) = (path[i], path[i + 1]);
