@@ -7,14 +7,14 @@ import { chromium } from 'playwright-core';
 import { startServer } from '../scripts/serve.mjs';
 
 const workerSource = `
-import init, { SnakeLab, MazeLab } from 'BASE/pkg/snakelab.js';
+import init, { SnakeGameLab, MazeLab } from 'BASE/pkg/snakelab.js';
 await init();
 const median = (v) => v.sort((a, b) => a - b)[v.length >> 1];
 const warmEnd = performance.now() + 3000;
 while (performance.now() < warmEnd) { const l = new MazeLab({ seed: 0 }); l.advance(20000, false); l.free(); }
 const ms = [];
 for (let seed = 0; seed < 5; seed++) {
-  const l = new SnakeLab({ map: { board: { rows: 10, cols: 10 } }, racers: ['tabular-q'], seed, eval_every: 100, eval_games: 100 });
+  const l = new SnakeGameLab({ map: { board: { rows: 10, cols: 10 } }, racers: ['tabular-q'], seed, eval_every: 100, eval_games: 100 });
   const t0 = performance.now();
   const reached = () => { const r = l.evaluationsSince(0); for (let i = 0; i < r.length; i += 7) if (r[i + 2] >= 20) return true; return false; };
   while (!reached() && l.episodes() < 20000) l.train(10000);

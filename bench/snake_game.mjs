@@ -2,10 +2,10 @@
 // decisions/s, tabular and DQN training steps/s, and the time until the greedy tabular agent's mean
 // length reaches 20 on 10×10 (evaluations included).
 // node bench/snake_game.mjs   (after scripts/build-pkg.sh)
-import { SnakeLab } from '../pkg/node.js';
+import { SnakeGameLab } from '../pkg/node.js';
 
 const lab = (side, racer, seed, evalEvery) =>
-  new SnakeLab({ map: { board: { rows: side, cols: side } }, racers: [racer], seed, eval_every: evalEvery, eval_games: 100 });
+  new SnakeGameLab({ map: { board: { rows: side, cols: side } }, racers: [racer], seed, eval_every: evalEvery, eval_games: 100 });
 
 const median = (v) => v.sort((a, b) => a - b)[v.length >> 1];
 const emit = (bench, value) => console.log(JSON.stringify({ bench, target: 'wasm-node', value: Number(value.toFixed(2)) }));
@@ -51,7 +51,7 @@ emit('snake tabular-q training steps/s (10x10)', median(rates));
 for (const features of ['state-features', 'grid']) {
   const dqnRates = [];
   for (let seed = 0; seed < 3; seed++) {
-    const l = new SnakeLab({ map: { board: { rows: 8, cols: 8 } }, racers: ['dqn'], seed, eval_every: 0, dqn_features: features });
+    const l = new SnakeGameLab({ map: { board: { rows: 8, cols: 8 } }, racers: ['dqn'], seed, eval_every: 0, dqn_features: features });
     l.train(1000, 'dqn');
     const t0 = performance.now();
     for (let done = 0; done < 10000; done += 1000) l.train(1000, 'dqn');

@@ -14,24 +14,24 @@
 
 use std::time::Instant;
 
-use snakelab::env::snake_arena::{Features, MapConfig};
-use snakelab::env::snake_game::SnakeConfig;
-use snakelab::lab::snake_game::{AgentKind, LearnerKind, SnakeLab, SnakeLabConfig};
+use snakelab::env::snake::SnakeConfig;
+use snakelab::env::snake::{Features, MapConfig};
+use snakelab::lab::snake_game::{AgentKind, LearnerKind, SnakeGameLab, SnakeGameLabConfig};
 
 fn lab(
     side: usize,
     racer: &str,
     seed: u64,
     eval_every: usize,
-) -> Result<SnakeLab, snakelab::Error> {
+) -> Result<SnakeGameLab, snakelab::Error> {
     let racers = vec![AgentKind::parse(racer)?];
-    SnakeLab::new(SnakeLabConfig {
+    SnakeGameLab::new(SnakeGameLabConfig {
         map: MapConfig::Board(SnakeConfig::square(side)),
         racers,
         seed,
         eval_every,
         eval_games: 100,
-        ..SnakeLabConfig::default()
+        ..SnakeGameLabConfig::default()
     })
 }
 
@@ -76,15 +76,15 @@ fn main() -> Result<(), snakelab::Error> {
         let mut rates = Vec::new();
         for seed in 0..3 {
             let racers = vec![AgentKind::Learner(LearnerKind::Dqn)];
-            let config = SnakeLabConfig {
+            let config = SnakeGameLabConfig {
                 map: MapConfig::Board(SnakeConfig::square(8)),
                 racers,
                 seed,
                 eval_every: 0,
                 dqn_features: features,
-                ..SnakeLabConfig::default()
+                ..SnakeGameLabConfig::default()
             };
-            let mut lab = SnakeLab::new(config)?;
+            let mut lab = SnakeGameLab::new(config)?;
             let dqn = lab.learner_mut(LearnerKind::Dqn)?;
             dqn.train(1_000)?;
             let t0 = Instant::now();

@@ -1,4 +1,4 @@
-//! The reduced-scale co-design experiment (seed 002's Fig. 2), natively:
+//! The reduced-scale co-design experiment ([3], Fig. 2), natively:
 //! `cargo run --release --example codesign -- [SEEDS] [THREADS] [EPISODES] [DESIGNS] [PROPOSERS] [TRUST_MM]`,
 //! e.g. `-- 0,1,2 2 60 9`, or `-- 0,1,2 2 60 9 fear 30` for FEAR alone with its swarm kept within
 //! ±30 mm of the best finished design (`CodesignConfig::trust_region`).

@@ -1,4 +1,4 @@
-//! SAC on the crawler of seed 001, printing the greedy policy's 200-step run (return, distance
+//! SAC on the crawler of [2], printing the greedy policy's 200-step run (return, distance
 //! travelled) every 2,000 training steps, and at the end its gait (joint angles over the last
 //! steps). `cargo run --release --example crawler -- [preset] [reward] [steps] [seed] [sac-json]`:
 //! preset `crawler` (the page's default; the default) or `paper`, reward `forward` (the default) or

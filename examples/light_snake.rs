@@ -1,4 +1,4 @@
-//! Seed 000 end to end: learn "circle the light" for 50 trials in the empty arena, run the
+//! The light-seeking snake of [1] end to end: learn "circle the light" for 50 trials in the empty arena, run the
 //! greedy table for 120 s, apply it unchanged among pegs and compare the two arenas' state
 //! visits; then learn "approach the light" and count how often it reaches the light. Untrained
 //! tables run on the same seeds for comparison.

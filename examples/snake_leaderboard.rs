@@ -12,10 +12,10 @@
 
 use std::time::Instant;
 
-use snakelab::env::snake_arena::{Features, MapConfig};
-use snakelab::env::snake_endless::EndlessConfig;
-use snakelab::env::snake_game::SnakeConfig;
-use snakelab::lab::snake_game::{AgentKind, LearnerKind, SnakeLab, SnakeLabConfig};
+use snakelab::env::snake::EndlessConfig;
+use snakelab::env::snake::SnakeConfig;
+use snakelab::env::snake::{Features, MapConfig};
+use snakelab::lab::snake_game::{AgentKind, LearnerKind, SnakeGameLab, SnakeGameLabConfig};
 use snakelab::lab::snake_leaderboard::LeaderboardConfig;
 
 fn arg(args: &[String], name: &str, default: usize) -> Result<usize, String> {
@@ -42,14 +42,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     let racers: Vec<AgentKind> =
         AgentKind::ALL.into_iter().filter(|k| !(endless && k.name() == "hamiltonian")).collect();
-    let config = SnakeLabConfig {
+    let config = SnakeGameLabConfig {
         map: map.clone(),
         racers,
         dqn_features,
         eval_every: 0,
-        ..SnakeLabConfig::default()
+        ..SnakeGameLabConfig::default()
     };
-    let mut lab = SnakeLab::new(config)?;
+    let mut lab = SnakeGameLab::new(config)?;
     let t0 = Instant::now();
     lab.learner_mut(LearnerKind::TabularQ)?.train_episodes(episodes)?;
     let tabular = t0.elapsed();

@@ -3,8 +3,7 @@
 
 use std::fmt;
 
-/// A grid cell as `(row, col)`.
-pub type Cell = (usize, usize);
+use crate::grid::Cell;
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum Error {

@@ -1,7 +1,8 @@
 //! Bad maze and learner input is refused with a message that says what is wrong.
 
 use snakelab::agent::q_table::QLearningConfig;
-use snakelab::env::maze::{Heading, Maze, MazeSpec};
+use snakelab::env::maze::{Maze, MazeSpec};
+use snakelab::grid::Heading;
 use snakelab::lab::maze::{MazeChoice, MazeLab, MazeLabConfig};
 
 fn spec(grid: Vec<Vec<u8>>, start: (usize, usize), goal: (usize, usize)) -> MazeSpec {

@@ -2,8 +2,9 @@
 //! and its search agrees with the paper's geometry once the goal is joined.
 
 use snakelab::Error;
-use snakelab::env::maze::{Heading, Maze, MazeConfig, MazeEnv, MazeSpec, Moves, PAPER_REPAIR};
+use snakelab::env::maze::{Maze, MazeConfig, MazeEnv, MazeSpec, Moves, PAPER_REPAIR};
 use snakelab::env::{Env, TimeLimit};
+use snakelab::grid::Heading;
 use snakelab::planner::maze::{shortest_action_count, shortest_cell_path};
 use snakelab::rng::Rng;
 

@@ -4,9 +4,9 @@
 
 use snakelab::agent::q_table::QTable;
 use snakelab::env::Env;
-use snakelab::env::maze::{Heading, Maze, MazeConfig, MazeEnv, Pose};
-use snakelab::env::maze_robot::{MazeRobot, MazeRobotConfig};
-use snakelab::lab::maze::{MazeLab, MazeLabConfig};
+use snakelab::env::maze::{Maze, MazeConfig, MazeEnv, MazeRobot, MazeRobotConfig, Pose};
+use snakelab::grid::Heading;
+use snakelab::lab::maze::{MazeLab, MazeLabConfig, deploy_table};
 
 #[test]
 fn ray_cast_sensors_read_the_grid_state_in_every_pose() {
@@ -61,7 +61,7 @@ fn the_grid_table_drives_the_physical_robot_along_the_grid_route() {
             continue; // an aliased table that loops on the grid loops in physics too; nothing to compare
         }
         let mut robot = MazeRobot::new(&maze, MazeRobotConfig::default()).unwrap();
-        let run = robot.deploy(lab.table(), 60).unwrap();
+        let run = deploy_table(&mut robot, lab.table(), 60).unwrap();
         assert!(run.reached_goal, "seed {seed}: the robot did not arrive; cells {:?}", run.cells);
         assert_eq!(run.cells, route, "seed {seed}");
         deployed += 1;
@@ -73,7 +73,7 @@ fn the_grid_table_drives_the_physical_robot_along_the_grid_route() {
 fn a_wrong_sized_table_is_refused() {
     let mut robot = MazeRobot::new(&Maze::paper_repaired(), MazeRobotConfig::default()).unwrap();
     let table = QTable::new(720, 3, 0.0).unwrap();
-    let err = robot.deploy(&table, 10).unwrap_err().to_string();
+    let err = deploy_table(&mut robot, &table, 10).unwrap_err().to_string();
     assert_eq!(err, "wrong shape for deployed table: expected 8x3 (sensor states), got 720x3");
     let err = MazeRobot::new(
         &Maze::paper_repaired(),

@@ -4,8 +4,9 @@
 //! kill; the window view agents see matches the world.
 
 use snakelab::env::Env;
-use snakelab::env::snake_endless::{EndlessConfig, EndlessEnv};
-use snakelab::env::snake_game::{Death, STRAIGHT};
+use snakelab::env::snake::{Death, STRAIGHT};
+use snakelab::env::snake::{EndlessConfig, EndlessEnv};
+use snakelab::lab::snake_rollout::play;
 use snakelab::planner::snake::PlannerKind;
 use snakelab::rng::Rng;
 
@@ -68,9 +69,8 @@ fn same_seed_same_map_and_game() {
     let run = |seed: u64| {
         let mut e = env(0);
         e.reset(Some(seed));
-        let mut planner = PlannerKind::AStar
-            .build(&snakelab::env::snake_game::SnakeConfig::square(11), 0)
-            .unwrap();
+        let mut planner =
+            PlannerKind::AStar.build(&snakelab::env::snake::SnakeConfig::square(11), 0).unwrap();
         let mut trace = Vec::new();
         for _ in 0..300 {
             let a = planner.act(&e.view()).unwrap();
@@ -94,7 +94,7 @@ fn reaching_the_charger_scores_grows_and_places_the_next_within_range() {
         let mut e = EndlessEnv::new(config.clone(), seed).unwrap();
         e.reset(Some(seed));
         let mut planner = PlannerKind::AStar
-            .build(&snakelab::env::snake_game::SnakeConfig::square(config.side()), 0)
+            .build(&snakelab::env::snake::SnakeConfig::square(config.side()), 0)
             .unwrap();
         for _ in 0..400 {
             let (len, charges) = (e.body().len(), e.charges());
@@ -155,7 +155,7 @@ fn obstacles_kill_and_long_hunger_truncates() {
     e.reset(Some(0));
     let mut last = None;
     for _ in 0..9 {
-        last = Some(e.step(&snakelab::env::snake_game::LEFT).unwrap());
+        last = Some(e.step(&snakelab::env::snake::LEFT).unwrap());
     }
     let last = last.unwrap();
     assert!(last.truncated && !last.terminated);
@@ -220,14 +220,14 @@ fn bad_endless_configs_are_refused() {
 
 #[test]
 fn the_total_step_limit_ends_even_a_good_game() {
-    use snakelab::env::snake_arena::{Arena, End, MapConfig};
+    use snakelab::env::snake::{Arena, End, MapConfig};
     let config = EndlessConfig { obstacle_density: 0.0, max_steps: 40, ..EndlessConfig::default() };
     let mut arena = Arena::new(&MapConfig::Endless(config.clone()), 0).unwrap();
     let mut planner = PlannerKind::AStar
-        .build(&snakelab::env::snake_game::SnakeConfig::square(config.side()), 0)
+        .build(&snakelab::env::snake::SnakeConfig::square(config.side()), 0)
         .unwrap();
     for seed in 0..5 {
-        let result = arena.play(planner.as_mut(), seed).unwrap();
+        let result = play(&mut arena, planner.as_mut(), seed).unwrap();
         assert_eq!(
             (result.steps, result.end),
             (40, End::TimeUp),

@@ -4,19 +4,19 @@
 //! refused, the leaderboard plays in slices, and bad configs are refused with a message.
 
 use snakelab::Error;
-use snakelab::env::snake_arena::{Features, LAYOUT_HEADER, MapConfig};
-use snakelab::env::snake_endless::EndlessConfig;
-use snakelab::env::snake_game::{SnakeConfig, state_bits};
-use snakelab::lab::snake_game::{AgentKind, LearnerKind, SnakeLab, SnakeLabConfig};
+use snakelab::env::snake::EndlessConfig;
+use snakelab::env::snake::{Features, LAYOUT_HEADER, MapConfig};
+use snakelab::env::snake::{SnakeConfig, state_bits};
+use snakelab::lab::snake_game::{AgentKind, LearnerKind, SnakeGameLab, SnakeGameLabConfig};
 use snakelab::lab::snake_leaderboard::LeaderboardConfig;
 use snakelab::planner::snake::PlannerKind;
 
-fn config(map: MapConfig, racers: &[&str]) -> SnakeLabConfig {
+fn config(map: MapConfig, racers: &[&str]) -> SnakeGameLabConfig {
     let racers = racers
         .iter()
         .map(|name| serde_json::from_str(&format!("\"{name}\"")).expect("racer name"))
         .collect();
-    SnakeLabConfig { map, racers, eval_every: 0, ..SnakeLabConfig::default() }
+    SnakeGameLabConfig { map, racers, eval_every: 0, ..SnakeGameLabConfig::default() }
 }
 
 /// Splits the layout into boards: (header, cells).
@@ -34,7 +34,7 @@ fn boards(layout: &[u16]) -> Vec<(&[u16], &[u16])> {
 
 #[test]
 fn race_boards_start_on_the_same_seed_and_move_on_together() {
-    let mut lab = SnakeLab::new(config(
+    let mut lab = SnakeGameLab::new(config(
         MapConfig::Board(SnakeConfig::square(8)),
         &["tabular-q", "hamiltonian", "flood-fill", "random"],
     ))
@@ -64,7 +64,7 @@ fn race_boards_start_on_the_same_seed_and_move_on_together() {
 
 #[test]
 fn board_layout_matches_the_game() {
-    let mut lab = SnakeLab::new(config(
+    let mut lab = SnakeGameLab::new(config(
         MapConfig::Board(SnakeConfig { rows: 6, cols: 9, ..SnakeConfig::default() }),
         &["a-star"],
     ))
@@ -99,7 +99,7 @@ fn board_layout_matches_the_game() {
 
 #[test]
 fn endless_race_shows_obstacles_and_the_window() {
-    let mut lab = SnakeLab::new(config(
+    let mut lab = SnakeGameLab::new(config(
         MapConfig::Endless(EndlessConfig::default()),
         &["tabular-q", "flood-fill", "a-star"],
     ))
@@ -118,7 +118,8 @@ fn endless_race_shows_obstacles_and_the_window() {
         }
     }
     let err =
-        SnakeLab::new(config(MapConfig::Endless(EndlessConfig::default()), &["hamiltonian"])).err();
+        SnakeGameLab::new(config(MapConfig::Endless(EndlessConfig::default()), &["hamiltonian"]))
+            .err();
     assert!(
         matches!(err, Some(Error::InvalidConfig { .. })),
         "no Hamiltonian cycle on an 11x11 window"
@@ -128,7 +129,7 @@ fn endless_race_shows_obstacles_and_the_window() {
 #[test]
 fn q_values_are_those_of_the_tabular_boards_state() {
     let mut lab =
-        SnakeLab::new(config(MapConfig::Board(SnakeConfig::square(8)), &["bfs", "tabular-q"]))
+        SnakeGameLab::new(config(MapConfig::Board(SnakeConfig::square(8)), &["bfs", "tabular-q"]))
             .unwrap();
     lab.learner_mut(LearnerKind::TabularQ).unwrap().train_episodes(50).unwrap();
     lab.race_step(3).unwrap();
@@ -145,8 +146,8 @@ fn q_values_are_those_of_the_tabular_boards_state() {
         .collect();
     body.sort();
     let food = cells.iter().position(|&v| v == 1).map(|i| (i / cols, i % cols));
-    let heading = snakelab::env::snake_game::Heading::from_index(header[3] as usize);
-    let spec = snakelab::env::snake_game::GameSpec {
+    let heading = snakelab::grid::Heading::from_index(header[3] as usize);
+    let spec = snakelab::env::snake::GameSpec {
         rows: header[0] as usize,
         cols,
         body: body.into_iter().map(|(_, c)| c).collect(),
@@ -154,12 +155,12 @@ fn q_values_are_those_of_the_tabular_boards_state() {
         food,
         obstacles: Vec::new(),
     };
-    let game = snakelab::env::snake_game::Game::from_spec(&spec, 0).unwrap();
+    let game = snakelab::env::snake::Game::from_spec(&spec, 0).unwrap();
     assert_eq!(view.state, state_bits(&game));
     assert_eq!(view.values.as_slice(), lab.table().row(view.state));
     assert_eq!(view.greedy, lab.table().argmax(view.state));
     let mut no_learner =
-        SnakeLab::new(config(MapConfig::Board(SnakeConfig::square(8)), &["bfs"])).unwrap();
+        SnakeGameLab::new(config(MapConfig::Board(SnakeConfig::square(8)), &["bfs"])).unwrap();
     assert!(no_learner.q_view(LearnerKind::TabularQ).unwrap().is_none());
     assert!(no_learner.learner(LearnerKind::Dqn).is_err(), "no DQN unless it races");
 }
@@ -167,12 +168,14 @@ fn q_values_are_those_of_the_tabular_boards_state() {
 #[test]
 fn tables_round_trip_and_foreign_files_are_refused() {
     let mut trained =
-        SnakeLab::new(config(MapConfig::Board(SnakeConfig::square(8)), &["tabular-q"])).unwrap();
+        SnakeGameLab::new(config(MapConfig::Board(SnakeConfig::square(8)), &["tabular-q"]))
+            .unwrap();
     trained.learner_mut(LearnerKind::TabularQ).unwrap().train_episodes(100).unwrap();
     let json = trained.learner(LearnerKind::TabularQ).unwrap().export_json();
     assert!(json.contains("\"snake/state-bits\""));
     let mut fresh =
-        SnakeLab::new(config(MapConfig::Board(SnakeConfig::square(8)), &["tabular-q"])).unwrap();
+        SnakeGameLab::new(config(MapConfig::Board(SnakeConfig::square(8)), &["tabular-q"]))
+            .unwrap();
     fresh.learner_mut(LearnerKind::TabularQ).unwrap().import_json(&json).unwrap();
     assert_eq!(fresh.table(), trained.table());
     let before = fresh.table().clone();
@@ -203,7 +206,7 @@ fn dqn_networks_round_trip_and_mismatched_ones_are_refused() {
         let mut c = config(map.clone(), &["dqn", "tabular-q"]);
         c.dqn_features = features;
         c.dqn.learning_starts = 50;
-        SnakeLab::new(c).unwrap()
+        SnakeGameLab::new(c).unwrap()
     };
     let mut trained = dqn_lab(Features::StateFeatures);
     trained.learner_mut(LearnerKind::Dqn).unwrap().train(300).unwrap();
@@ -249,7 +252,7 @@ fn dqn_networks_round_trip_and_mismatched_ones_are_refused() {
         "a table is not a network"
     );
     let grid_json = grid.learner(LearnerKind::Dqn).unwrap().export_json();
-    let mut other_size = SnakeLab::new(SnakeLabConfig {
+    let mut other_size = SnakeGameLab::new(SnakeGameLabConfig {
         dqn_features: Features::Grid,
         ..config(MapConfig::Board(SnakeConfig::square(6)), &["dqn"])
     })
@@ -262,7 +265,7 @@ fn dqn_networks_round_trip_and_mismatched_ones_are_refused() {
 
 #[test]
 fn leaderboard_plays_in_slices_with_the_learners_budget_noted() {
-    let mut lab = SnakeLab::new(config(
+    let mut lab = SnakeGameLab::new(config(
         MapConfig::Board(SnakeConfig::square(8)),
         &["tabular-q", "hamiltonian", "bfs"],
     ))
@@ -286,25 +289,29 @@ fn leaderboard_plays_in_slices_with_the_learners_budget_noted() {
 #[test]
 fn bad_lab_configs_are_refused_with_a_message() {
     let board = MapConfig::Board(SnakeConfig::square(7));
-    let odd = SnakeLab::new(SnakeLabConfig { map: board.clone(), ..SnakeLabConfig::default() });
+    let odd = SnakeGameLab::new(SnakeGameLabConfig {
+        map: board.clone(),
+        ..SnakeGameLabConfig::default()
+    });
     assert!(
         matches!(odd, Err(Error::InvalidConfig { .. })),
         "default racers include the Hamiltonian planner"
     );
-    let none = SnakeLab::new(SnakeLabConfig { racers: vec![], ..SnakeLabConfig::default() });
+    let none =
+        SnakeGameLab::new(SnakeGameLabConfig { racers: vec![], ..SnakeGameLabConfig::default() });
     assert!(matches!(none, Err(Error::InvalidConfig { field: "racers", .. })));
-    let no_eval = SnakeLab::new(SnakeLabConfig {
+    let no_eval = SnakeGameLab::new(SnakeGameLabConfig {
         eval_every: 10,
         eval_games: 0,
-        ..SnakeLabConfig::default()
+        ..SnakeGameLabConfig::default()
     });
     assert!(no_eval.is_err());
-    assert!(serde_json::from_str::<SnakeLabConfig>(r#"{"racers": ["teleporter"]}"#).is_err());
+    assert!(serde_json::from_str::<SnakeGameLabConfig>(r#"{"racers": ["teleporter"]}"#).is_err());
     assert!(
-        serde_json::from_str::<SnakeLabConfig>(r#"{"speed": 3}"#).is_err(),
+        serde_json::from_str::<SnakeGameLabConfig>(r#"{"speed": 3}"#).is_err(),
         "unknown fields are refused"
     );
-    let parsed: SnakeLabConfig =
+    let parsed: SnakeGameLabConfig =
         serde_json::from_str(r#"{"map": {"board": {"rows": 6}}, "racers": ["dfs", "tabular-q"]}"#)
             .unwrap();
     assert_eq!(

@@ -2,9 +2,10 @@
 //! an 8×8 board over 1000 games our Hamiltonian and greedy-BFS (flood-fill) planners reach at
 //! least chuyangliu/snake's public records for those solvers (63.93 and 60.15 mean length).
 
-use snakelab::env::snake_arena::{Arena, MapConfig};
-use snakelab::env::snake_game::SnakeConfig;
+use snakelab::env::snake::SnakeConfig;
+use snakelab::env::snake::{Arena, MapConfig};
 use snakelab::lab::snake_leaderboard::{Leaderboard, LeaderboardConfig, Spread};
+use snakelab::lab::snake_rollout::play;
 use snakelab::planner::snake::PlannerKind;
 
 fn board(games: usize, kinds: &[PlannerKind]) -> Leaderboard {
@@ -44,7 +45,7 @@ fn every_entrant_plays_the_same_seeds_and_resumes_where_it_stopped() {
     // Game i is seeded seed + i: the same first move-free state for every entrant.
     let mut arena = Arena::new(&MapConfig::Board(SnakeConfig::square(8)), 0).unwrap();
     let mut replay = PlannerKind::Bfs.build(&SnakeConfig::square(8), 0).unwrap();
-    let third = arena.play(replay.as_mut(), 2).unwrap();
+    let third = play(&mut arena, replay.as_mut(), 2).unwrap();
     assert_eq!(third, whole.entrants()[0].results[2]);
     let md = whole.markdown();
     assert!(

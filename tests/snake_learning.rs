@@ -2,11 +2,14 @@
 //! 11-bit state grows longer than an untrained agent on the same seeds, on the board and on the
 //! endless map, and so does DQN on the 11 state features; the lab's learning curves record it.
 
-use snakelab::env::snake_arena::{Arena, MapConfig};
-use snakelab::env::snake_endless::EndlessConfig;
-use snakelab::env::snake_game::SnakeConfig;
-use snakelab::lab::snake_game::{AgentKind, EVAL_SEED, LearnerKind, SnakeLab, SnakeLabConfig};
+use snakelab::env::snake::EndlessConfig;
+use snakelab::env::snake::SnakeConfig;
+use snakelab::env::snake::{Arena, MapConfig};
+use snakelab::lab::snake_game::{
+    AgentKind, EVAL_SEED, LearnerKind, SnakeGameLab, SnakeGameLabConfig,
+};
 use snakelab::lab::snake_leaderboard::Spread;
+use snakelab::lab::snake_rollout::play;
 use snakelab::planner::snake::PlannerKind;
 
 /// Mean final length of the random (untrained) policy on the lab's evaluation seeds.
@@ -15,20 +18,20 @@ fn untrained_mean_length(map: &MapConfig, games: usize) -> f64 {
     let mut random = PlannerKind::Random.build(&map.view_config(), 9).unwrap();
     // Untrained: uniformly random actions, which is what a fresh table does with random ties.
     let lengths: Vec<f64> = (0..games)
-        .map(|g| arena.play(random.as_mut(), EVAL_SEED + g as u64).unwrap().length as f64)
+        .map(|g| play(&mut arena, random.as_mut(), EVAL_SEED + g as u64).unwrap().length as f64)
         .collect();
     Spread::of(lengths.into_iter()).mean
 }
 
-fn lab(map: MapConfig, seed: u64) -> SnakeLab {
+fn lab(map: MapConfig, seed: u64) -> SnakeGameLab {
     let racers = vec![AgentKind::Learner(LearnerKind::TabularQ)];
-    SnakeLab::new(SnakeLabConfig {
+    SnakeGameLab::new(SnakeGameLabConfig {
         map,
         seed,
         racers,
         eval_every: 100,
         eval_games: 50,
-        ..SnakeLabConfig::default()
+        ..SnakeGameLabConfig::default()
     })
     .unwrap()
 }
@@ -85,15 +88,15 @@ fn dqn_on_the_state_features_beats_an_untrained_agent_on_the_board() {
     let map = MapConfig::Board(SnakeConfig::square(8));
     let baseline = untrained_mean_length(&map, 50);
     let racers = vec![AgentKind::Learner(LearnerKind::Dqn)];
-    let config = SnakeLabConfig {
+    let config = SnakeGameLabConfig {
         map,
         seed: 2,
         racers,
         eval_every: 0,
         eval_games: 50,
-        ..SnakeLabConfig::default()
+        ..SnakeGameLabConfig::default()
     };
-    let mut lab = SnakeLab::new(config).unwrap();
+    let mut lab = SnakeGameLab::new(config).unwrap();
     let dqn = lab.learner_mut(LearnerKind::Dqn).unwrap();
     let before = dqn.evaluate().unwrap().length.mean;
     dqn.train(6000).unwrap();

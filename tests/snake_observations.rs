@@ -3,10 +3,11 @@
 //! planes (head, body ordered from the neck, food, heading).
 
 use snakelab::env::Env;
-use snakelab::env::snake_game::{
-    Game, GameSpec, GridPlanes, Heading, Observe, STATE_COUNT, SnakeConfig, SnakeEnv, StateBits,
+use snakelab::env::snake::{
+    Game, GameSpec, GridPlanes, Observe, STATE_COUNT, SnakeConfig, SnakeEnv, StateBits,
     StateFeatures, state_bits,
 };
+use snakelab::grid::Heading;
 
 fn game(
     rows: usize,

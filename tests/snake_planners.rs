@@ -2,7 +2,8 @@
 //! wall) on open boards, odd boards and boards with obstacles; the Hamiltonian planner fills an
 //! 8×8 board on every seed tried and refuses boards with no Hamiltonian cycle.
 
-use snakelab::env::snake_game::{Game, GameSpec, Heading, SnakeConfig, Status};
+use snakelab::env::snake::{Game, GameSpec, SnakeConfig, Status};
+use snakelab::grid::Heading;
 use snakelab::planner::snake::{Hamiltonian, PlannerKind, SnakePolicy};
 
 /// Plays `game` to its end (or `cap` moves) checking every decision; returns the final game.

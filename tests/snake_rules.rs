@@ -4,10 +4,11 @@
 
 use snakelab::Error;
 use snakelab::env::Env;
-use snakelab::env::snake_game::{
-    Death, Game, GameSpec, Heading, LEFT, RIGHT, STRAIGHT, SnakeConfig, SnakeEnv, Status,
-    action_towards, turned,
+use snakelab::env::snake::{
+    Death, Game, GameSpec, LEFT, RIGHT, STRAIGHT, SnakeConfig, SnakeEnv, Status, action_towards,
+    turned,
 };
+use snakelab::grid::Heading;
 use snakelab::rng::Rng;
 
 fn spec(
@@ -125,7 +126,7 @@ fn a_fresh_game_is_straight_with_a_free_cell_ahead_and_food_off_the_body() {
             let body: Vec<_> = g.body().iter().copied().collect();
             for w in body.windows(2) {
                 assert_eq!(
-                    snakelab::env::snake_game::heading_between(w[1], w[0]),
+                    snakelab::grid::heading_between(w[1], w[0]),
                     Some(g.heading()),
                     "a straight body behind the head"
                 );
@@ -174,9 +175,9 @@ fn bad_positions_and_configs_are_refused_with_a_reason() {
     assert!(Game::new(8, 8, 8, 0).is_err(), "a start length that leaves no cell ahead");
     assert!(Game::new(65, 8, 2, 0).is_err());
     let zero_hunger = SnakeConfig { max_steps_per_food: Some(0), ..SnakeConfig::default() };
-    assert!(SnakeEnv::<snakelab::env::snake_game::StateBits>::new(zero_hunger, 0).is_err());
+    assert!(SnakeEnv::<snakelab::env::snake::StateBits>::new(zero_hunger, 0).is_err());
     let nan_reward = SnakeConfig {
-        rewards: snakelab::env::snake_game::SnakeRewards { food: f64::NAN, ..Default::default() },
+        rewards: snakelab::env::snake::SnakeRewards { food: f64::NAN, ..Default::default() },
         ..SnakeConfig::default()
     };
     assert!(nan_reward.validate().is_err());

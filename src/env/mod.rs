@@ -5,21 +5,31 @@ pub mod cartpole;
 pub mod crawler;
 pub mod light_snake;
 pub mod maze;
-pub mod maze_robot;
 pub mod pendulum;
 pub mod serpent;
-pub mod snake_arena;
-pub mod snake_endless;
-pub mod snake_game;
+pub mod snake;
 pub mod tabular;
 
 use crate::error::{Error, Result};
 use crate::space::Space;
 
 /// What one `step` returns.
+///
+/// ```
+/// use snakelab::{CartPole, Env, Step};
+///
+/// let mut env = CartPole::new(0);
+/// env.reset(Some(1));
+/// let Step { obs, reward, terminated, truncated } = env.step(&1)?;
+/// assert_eq!((obs.len(), reward), (4, 1.0));
+/// assert!(!terminated && !truncated);
+/// # Ok::<(), snakelab::Error>(())
+/// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct Step<O> {
+    /// The observation after the step.
     pub obs: O,
+    /// The reward for the step.
     pub reward: f64,
     /// The task ended inside the MDP (goal reached, robot died): do not bootstrap.
     pub terminated: bool,
@@ -27,20 +37,58 @@ pub struct Step<O> {
     pub truncated: bool,
 }
 
+/// An environment with Gymnasium's contract. Learners ([`crate::agent::Runner`]) and labs drive
+/// every robot through it.
+///
+/// ```
+/// use snakelab::{Env, Space, SnakeConfig, SnakeEnv};
+///
+/// let mut env: SnakeEnv = SnakeEnv::new(SnakeConfig::square(8), 7)?;
+/// assert_eq!(env.action_space(), Space::Discrete { n: 3 });
+/// let mut state = env.reset(None);
+/// for _ in 0..1000 {
+///     let step = env.step(&0)?; // straight on until the wall
+///     state = step.obs;
+///     if step.terminated || step.truncated {
+///         break;
+///     }
+/// }
+/// assert!(env.game().is_over());
+/// # let _ = state;
+/// # Ok::<(), snakelab::Error>(())
+/// ```
 pub trait Env {
+    /// What the agent observes.
     type Obs: Clone;
+    /// What the agent does.
     type Action: Clone;
 
+    /// The set observations come from.
     fn observation_space(&self) -> Space;
+    /// The set actions must come from.
     fn action_space(&self) -> Space;
     /// Starts an episode. `Some(seed)` reseeds the environment's own generator first.
     fn reset(&mut self, seed: Option<u64>) -> Self::Obs;
+    /// Advances one step. Errors on an action outside the action space, or after the episode
+    /// ended ([`Error::EpisodeOver`]) until the next `reset`.
     fn step(&mut self, action: &Self::Action) -> Result<Step<Self::Obs>>;
 }
 
 /// Truncates episodes after `max_steps` steps, as Gymnasium's `TimeLimit` wrapper does.
+///
+/// ```
+/// use snakelab::{Env, Pendulum, TimeLimit};
+///
+/// let mut env = TimeLimit::new(Pendulum::new(0), 3)?;
+/// env.reset(Some(0));
+/// let last = (0..3).map(|_| env.step(&vec![0.0])).last().unwrap()?;
+/// assert!(last.truncated && !last.terminated);
+/// assert!(env.step(&vec![0.0]).is_err()); // ended: reset first
+/// # Ok::<(), snakelab::Error>(())
+/// ```
 #[derive(Clone, Debug)]
 pub struct TimeLimit<E> {
+    /// The wrapped environment.
     pub inner: E,
     max_steps: usize,
     elapsed: usize,
@@ -48,6 +96,7 @@ pub struct TimeLimit<E> {
 }
 
 impl<E: Env> TimeLimit<E> {
+    /// Wraps `inner`; `max_steps` must be at least 1.
     pub fn new(inner: E, max_steps: usize) -> Result<Self> {
         if max_steps == 0 {
             return Err(Error::config("max_steps", "must be at least 1"));
@@ -55,10 +104,12 @@ impl<E: Env> TimeLimit<E> {
         Ok(TimeLimit { inner, max_steps, elapsed: 0, ended: true })
     }
 
+    /// Steps after which an episode is truncated.
     pub fn max_steps(&self) -> usize {
         self.max_steps
     }
 
+    /// Steps taken in the current episode.
     pub fn elapsed(&self) -> usize {
         self.elapsed
     }

@@ -1,4 +1,4 @@
-//! The deep learners' lab: a SAC agent on Pendulum or on the crawler of seed 001, or a DQN
+//! The deep learners' lab: a SAC agent on Pendulum or on the crawler of [2], or a DQN
 //! agent on CartPole, trained step by step (so a page can draw between calls), with its episode
 //! history, greedy evaluation and policy export/import. The crawler adds its pose, the distance
 //! travelled and the paper's Fig. 4 trace of the greedy policy ([`DeepLab::crawler_trace`]).
@@ -13,9 +13,9 @@ use crate::env::crawler::{self, Crawler, CrawlerConfig, CrawlerReward};
 use crate::env::pendulum::{self, Pendulum};
 use crate::env::{Env, TimeLimit};
 use crate::error::{Error, Result};
+use crate::export::policy_file::{self, Expect};
 use crate::nn::mlp::MlpData;
 use crate::nn::nets::ActorData;
-use crate::policy::{self, Expect};
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -25,7 +25,7 @@ pub enum DeepTask {
     Pendulum,
     /// Gymnasium's `CartPole-v1` (push left or right).
     Cartpole,
-    /// Seed 001's six-module crawler ([`crate::env::crawler`]), with SAC.
+    /// The six-module crawler of [2] ([`crate::env::crawler`]), with SAC.
     Crawler,
 }
 
@@ -166,13 +166,13 @@ impl Learner for Sac {
     }
 
     fn export(&self, task: &str) -> String {
-        policy::to_json(task, "sac-actor", &self.actor().shape(), &self.actor().to_data())
+        policy_file::to_json(task, "sac-actor", &self.actor().shape(), &self.actor().to_data())
     }
 
     fn import(&mut self, task: &str, json: &str) -> Result<()> {
         let shape = self.actor().shape();
         let data: ActorData =
-            policy::from_json(json, &Expect { task, kind: "sac-actor", shape: &shape })?;
+            policy_file::from_json(json, &Expect { task, kind: "sac-actor", shape: &shape })?;
         self.set_actor(&data)
     }
 
@@ -196,13 +196,18 @@ impl Learner for Dqn {
     }
 
     fn export(&self, task: &str) -> String {
-        policy::to_json(task, "dqn-qnet", self.q_net().net().sizes(), &self.q_net().net().to_data())
+        policy_file::to_json(
+            task,
+            "dqn-qnet",
+            self.q_net().net().sizes(),
+            &self.q_net().net().to_data(),
+        )
     }
 
     fn import(&mut self, task: &str, json: &str) -> Result<()> {
         let shape = self.q_net().net().sizes().to_vec();
         let data: MlpData =
-            policy::from_json(json, &Expect { task, kind: "dqn-qnet", shape: &shape })?;
+            policy_file::from_json(json, &Expect { task, kind: "dqn-qnet", shape: &shape })?;
         self.set_q_net(&data)
     }
 

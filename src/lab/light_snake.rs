@@ -19,7 +19,7 @@ use crate::env::light_snake::{
 };
 use crate::env::{Env, TimeLimit};
 use crate::error::{Error, Result, check_range};
-use crate::policy::{self, Expect};
+use crate::export::policy_file::{self, Expect};
 
 /// The paper's learner: α 0.2, γ 0.5, ε-greedy with a constant ε = 0.1.
 pub fn paper_learning() -> QLearningConfig {
@@ -397,13 +397,13 @@ impl LightSnakeLab {
 
     /// The table as versioned JSON, named for this task and shape.
     pub fn export_json(&self) -> String {
-        policy::to_json(TASK, "q-table", &Self::shape(), self.agent.table())
+        policy_file::to_json(TASK, "q-table", &Self::shape(), self.agent.table())
     }
 
     /// Loads a table saved by [`LightSnakeLab::export_json`]; a file for another task or shape
     /// is refused and the current table kept.
     pub fn import_json(&mut self, json: &str) -> Result<()> {
-        let table: QTable = policy::from_json(
+        let table: QTable = policy_file::from_json(
             json,
             &Expect { task: TASK, kind: "q-table", shape: &Self::shape() },
         )?;

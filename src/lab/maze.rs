@@ -5,13 +5,17 @@ use serde::{Deserialize, Serialize};
 
 use crate::agent::q_table::{ModelRun, QLearning, QLearningConfig, QTable};
 use crate::agent::{EpisodeStats, Mode};
-use crate::env::maze::{Encoding, Maze, MazeConfig, MazeEnv, MazeSpec, Moves, Pose, pose_at};
-use crate::env::maze_robot::{Deployment, MazeRobot, MazeRobotConfig};
+use crate::env::maze::{
+    Deployment, Encoding, Maze, MazeConfig, MazeEnv, MazeRobot, MazeRobotConfig, MazeSpec, Moves,
+    Pose, pose_at,
+};
 use crate::env::tabular::{ModelCursor, TabularModel};
-use crate::error::{Cell, Error, Result};
+use crate::error::{Error, Result};
+use crate::export::c_header;
+use crate::export::policy_file::{self, Expect};
+use crate::grid::Cell;
 use crate::lab::History;
 use crate::planner::maze as search;
-use crate::policy::{self, Expect};
 
 /// Which maze to load.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -107,8 +111,23 @@ pub struct Shortest {
     pub actions: usize,
 }
 
-/// The lab trains on the maze compiled into lookup tables ([`MazeEnv::compile`]), which gives
-/// the same episodes as stepping the environment at a fraction of the cost.
+/// The maze robot's session: a maze, the tabular Q-learner and its episode history. The lab
+/// trains on the maze compiled into lookup tables ([`MazeEnv::compile`]), which gives the same
+/// episodes as stepping the environment at a fraction of the cost.
+///
+/// ```
+/// use snakelab::{MazeLab, MazeLabConfig};
+///
+/// let mut lab = MazeLab::new(MazeLabConfig { seed: 3, ..MazeLabConfig::default() })?;
+/// let episodes = lab.train_episodes(20)?;
+/// assert_eq!((episodes.len(), lab.history().total()), (20, 20));
+/// assert_eq!(lab.table().states, 8); // the paper's three sensor bits
+/// let saved = lab.export_json();
+/// let mut copy = MazeLab::new(MazeLabConfig::default())?;
+/// copy.import_json(&saved)?;
+/// assert_eq!(copy.table(), lab.table());
+/// # Ok::<(), snakelab::Error>(())
+/// ```
 #[derive(Clone, Debug)]
 pub struct MazeLab {
     config: MazeLabConfig,
@@ -328,7 +347,7 @@ impl MazeLab {
 
     /// The table as versioned JSON, named for this task and shape.
     pub fn export_json(&self) -> String {
-        policy::to_json(&self.env.task_name(), "q-table", &self.shape(), self.agent.table())
+        policy_file::to_json(&self.env.task_name(), "q-table", &self.shape(), self.agent.table())
     }
 
     /// Loads a table saved by [`MazeLab::export_json`]. A file for another task or shape is
@@ -337,7 +356,7 @@ impl MazeLab {
         let task = self.env.task_name();
         let shape = self.shape();
         let table: QTable =
-            policy::from_json(json, &Expect { task: &task, kind: "q-table", shape: &shape })?;
+            policy_file::from_json(json, &Expect { task: &task, kind: "q-table", shape: &shape })?;
         self.agent.set_table(table)?;
         self.cursor = self.model.cursor();
         self.restart_trail();
@@ -354,7 +373,7 @@ impl MazeLab {
                 "state = (row * cols + col) * 4 + heading (0 up, 1 right, 2 down, 3 left)"
             }
         };
-        crate::export::arduino_header(
+        c_header::arduino_header(
             self.agent.table(),
             &self.env.task_name(),
             doc,
@@ -363,7 +382,7 @@ impl MazeLab {
     }
 
     /// Drives the physics robot (rapier2d walls, ray-cast sensors; see
-    /// [`crate::env::maze_robot`]) through this maze with the table's greedy actions. Needs the
+    /// [`MazeRobot`]) through this maze with the table's greedy actions. Needs the
     /// paper's sensor states and turn/forward moves, as the real robot has.
     pub fn deploy_physics(&self, max_actions: usize) -> Result<Deployment> {
         if self.config.env.encoding != Encoding::Sensors || self.config.env.moves != Moves::Relative
@@ -373,11 +392,28 @@ impl MazeLab {
                 "deploying on the physics robot needs the paper's sensor states and turn/forward moves",
             ));
         }
-        MazeRobot::new(self.env.maze(), MazeRobotConfig::default())?
-            .deploy(self.agent.table(), max_actions)
+        let mut robot = MazeRobot::new(self.env.maze(), MazeRobotConfig::default())?;
+        deploy_table(&mut robot, self.agent.table(), max_actions)
     }
 
     pub fn moves(&self) -> Moves {
         self.config.env.moves
     }
+}
+
+/// Drives `robot` from its maze's start with `table`'s greedy actions (first best on ties, as
+/// the exported C `act()` does). The table must be the paper's: 8 sensor states × 3 moves.
+pub fn deploy_table(
+    robot: &mut MazeRobot,
+    table: &QTable,
+    max_actions: usize,
+) -> Result<Deployment> {
+    if (table.states, table.actions) != (8, 3) {
+        return Err(Error::ShapeMismatch {
+            what: "deployed table",
+            expected: "8x3 (sensor states)".into(),
+            got: format!("{}x{}", table.states, table.actions),
+        });
+    }
+    robot.deploy(|state| table.argmax(state), max_actions)
 }

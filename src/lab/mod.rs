@@ -8,6 +8,7 @@ pub mod maze;
 pub mod snake_game;
 pub mod snake_leaderboard;
 pub mod snake_learner;
+pub mod snake_rollout;
 
 use std::collections::VecDeque;
 

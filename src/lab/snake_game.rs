@@ -13,8 +13,8 @@ use serde::{Deserialize, Serialize};
 use crate::agent::dqn::DqnConfig;
 use crate::agent::q_table::{QLearningConfig, QTable};
 use crate::env::Env;
-use crate::env::snake_arena::{Arena, End, Features, GameResult, MapConfig};
-use crate::env::snake_game::state_bits;
+use crate::env::snake::state_bits;
+use crate::env::snake::{Arena, End, Features, GameResult, MapConfig};
 use crate::error::{Error, Result};
 use crate::lab::snake_leaderboard::{Leaderboard, LeaderboardConfig, Standing};
 use crate::lab::snake_learner::{
@@ -97,8 +97,8 @@ impl AgentKind {
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
-pub struct SnakeLabConfig {
-    /// The map everyone plays. Default: a 10×10 board (see [`crate::env::snake_game::SnakeConfig`]).
+pub struct SnakeGameLabConfig {
+    /// The map everyone plays. Default: a 10×10 board (see [`crate::env::snake::SnakeConfig`]).
     pub map: MapConfig,
     /// The tabular learner. Default [`snake_learning`].
     pub learning: QLearningConfig,
@@ -117,9 +117,9 @@ pub struct SnakeLabConfig {
     pub eval_games: usize,
 }
 
-impl Default for SnakeLabConfig {
+impl Default for SnakeGameLabConfig {
     fn default() -> Self {
-        SnakeLabConfig {
+        SnakeGameLabConfig {
             map: MapConfig::default(),
             learning: snake_learning(),
             dqn: snake_dqn(),
@@ -137,7 +137,7 @@ impl Default for SnakeLabConfig {
     }
 }
 
-impl SnakeLabConfig {
+impl SnakeGameLabConfig {
     pub fn validate(&self) -> Result<()> {
         self.map.validate()?;
         self.learning.validate()?;
@@ -158,7 +158,7 @@ impl SnakeLabConfig {
     }
 }
 
-/// What one [`SnakeLab::race_step`] call did.
+/// What one [`SnakeGameLab::race_step`] call did.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct RaceAdvance {
     pub ticks: usize,
@@ -202,8 +202,8 @@ struct Board {
     results: Vec<GameResult>,
 }
 
-pub struct SnakeLab {
-    config: SnakeLabConfig,
+pub struct SnakeGameLab {
+    config: SnakeGameLabConfig,
     tabular: TabularLearner,
     dqn: Option<DqnLearner>,
     boards: Vec<Board>,
@@ -212,8 +212,8 @@ pub struct SnakeLab {
     leaderboard: Option<Leaderboard>,
 }
 
-impl SnakeLab {
-    pub fn new(config: SnakeLabConfig) -> Result<SnakeLab> {
+impl SnakeGameLab {
+    pub fn new(config: SnakeGameLabConfig) -> Result<SnakeGameLab> {
         config.validate()?;
         let (map, seed) = (&config.map, config.seed);
         let tabular = TabularLearner::tabular(
@@ -251,7 +251,7 @@ impl SnakeLab {
                 results: Vec::new(),
             });
         }
-        let mut lab = SnakeLab {
+        let mut lab = SnakeGameLab {
             race_seed: seed,
             tabular,
             dqn,
@@ -264,7 +264,7 @@ impl SnakeLab {
         Ok(lab)
     }
 
-    pub fn config(&self) -> &SnakeLabConfig {
+    pub fn config(&self) -> &SnakeGameLabConfig {
         &self.config
     }
 
@@ -356,7 +356,7 @@ impl SnakeLab {
         self.boards.iter().map(|b| b.kind.name()).collect()
     }
 
-    /// Every board's layout, back to back in racer order (see [`crate::env::snake_arena`]; all
+    /// Every board's layout, back to back in racer order (see [`crate::env::snake`]; all
     /// boards have the same size).
     pub fn boards_layout(&self) -> Vec<u16> {
         let mut out = Vec::with_capacity(self.boards.iter().map(|b| b.arena.layout_len()).sum());

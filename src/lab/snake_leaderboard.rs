@@ -4,9 +4,10 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::env::snake_arena::{Arena, End, GameResult, MapConfig};
-use crate::env::snake_game::{Death, SnakeConfig};
+use crate::env::snake::{Arena, End, GameResult, MapConfig};
+use crate::env::snake::{Death, SnakeConfig};
 use crate::error::{Error, Result};
+use crate::lab::snake_rollout as rollout;
 use crate::planner::snake::SnakePolicy;
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -164,9 +165,8 @@ impl Leaderboard {
             let first = entrant.results.len();
             let last = (first + games).min(self.config.games);
             for i in first..last {
-                let result = self
-                    .arena
-                    .play(entrant.policy.as_mut(), self.config.seed.wrapping_add(i as u64))?;
+                let seed = self.config.seed.wrapping_add(i as u64);
+                let result = rollout::play(&mut self.arena, entrant.policy.as_mut(), seed)?;
                 entrant.results.push(result);
             }
         }

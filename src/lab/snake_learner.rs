@@ -8,15 +8,16 @@ use crate::agent::dqn::{Dqn, DqnConfig};
 use crate::agent::q_table::{EpsilonSchedule, QLearning, QLearningConfig, QTable};
 use crate::agent::{Agent, Mode, Runner, Transition};
 use crate::env::Env;
-use crate::env::snake_arena::{Arena, End, Featured, Features, MapConfig};
-use crate::env::snake_game::{Game, STATE_COUNT, state_bits};
+use crate::env::snake::{Arena, End, Featured, Features, MapConfig};
+use crate::env::snake::{Game, STATE_COUNT, state_bits};
 use crate::error::Result;
+use crate::export::policy_file::{self, Expect};
 use crate::lab::History;
 use crate::lab::snake_leaderboard::Spread;
+use crate::lab::snake_rollout::play;
 use crate::nn::mlp::MlpData;
 use crate::nn::{QNet, Tape};
 use crate::planner::snake::SnakePolicy;
-use crate::policy::{self, Expect};
 
 /// Seeds of the evaluation games: apart from training and race seeds.
 pub const EVAL_SEED: u64 = 1_000_000;
@@ -126,11 +127,11 @@ impl SnakeAgent for QLearning {
     }
 
     fn export_json(&self) -> String {
-        policy::to_json(TABLE_TASK, "q-table", &[STATE_COUNT, 3], self.table())
+        policy_file::to_json(TABLE_TASK, "q-table", &[STATE_COUNT, 3], self.table())
     }
 
     fn import_json(&mut self, json: &str) -> Result<()> {
-        let table: QTable = policy::from_json(
+        let table: QTable = policy_file::from_json(
             json,
             &Expect { task: TABLE_TASK, kind: "q-table", shape: &[STATE_COUNT, 3] },
         )?;
@@ -204,12 +205,12 @@ impl SnakeAgent for SnakeDqn {
 
     fn export_json(&self) -> String {
         let net = self.dqn.q_net().net();
-        policy::to_json(&self.task(), "dqn-qnet", net.sizes(), &net.to_data())
+        policy_file::to_json(&self.task(), "dqn-qnet", net.sizes(), &net.to_data())
     }
 
     fn import_json(&mut self, json: &str) -> Result<()> {
         let shape = self.dqn.q_net().net().sizes().to_vec();
-        let data: MlpData = policy::from_json(
+        let data: MlpData = policy_file::from_json(
             json,
             &Expect { task: &self.task(), kind: "dqn-qnet", shape: &shape },
         )?;
@@ -372,7 +373,7 @@ where
         let mut policy = self.agent.greedy_policy();
         let mut results = Vec::with_capacity(self.eval_games);
         for g in 0..self.eval_games {
-            results.push(arena.play(policy.as_mut(), EVAL_SEED + g as u64)?);
+            results.push(play(&mut arena, policy.as_mut(), EVAL_SEED + g as u64)?);
         }
         self.evaluations.push(Evaluation {
             episode: self.history.total(),

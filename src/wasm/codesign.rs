@@ -1,6 +1,6 @@
-//! `CodesignRun` and `DesignJob` for JS: the co-design coordinator and one design's training, as
-//! agreed in `notes/codesign-interface.md`. The coordinator lives in one place (page or worker);
-//! each job runs in any worker with its own wasm instance.
+//! `CodesignRun` and `DesignJob` for JS: the co-design coordinator and one design's training.
+//! The coordinator lives in one place (page or worker); each job runs in any worker with its own
+//! wasm instance.
 //!
 //! A job object (from `nextJobs()`, into `new DesignJob(job)`) is
 //! `{id, design: number[8] (m), kind: "initial"|"optimised"|"random"|"cmaes", seed, episodes,

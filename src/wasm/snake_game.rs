@@ -1,4 +1,4 @@
-//! `SnakeLab` for JS: the Snake game's lab (training, race, leaderboard) behind an opaque handle.
+//! `SnakeGameLab` for JS: the Snake game's lab (training, race, leaderboard) behind an opaque handle.
 //!
 //! `boards()` (Uint16Array): every race board back to back, in racer order, each
 //! `8 + rows·cols` values: `rows, cols, length, heading (0 up, 1 right, 2 down, 3 left), end (0
@@ -8,12 +8,12 @@
 
 use wasm_bindgen::prelude::*;
 
-use crate::lab::snake_game::{self as lab, LearnerKind, SnakeLabConfig};
+use crate::lab::snake_game::{self as lab, LearnerKind, SnakeGameLabConfig};
 use crate::lab::snake_leaderboard::LeaderboardConfig;
 use crate::wasm::{config_from_js, to_js};
 
 #[wasm_bindgen]
-pub struct SnakeLab(lab::SnakeLab);
+pub struct SnakeGameLab(lab::SnakeGameLab);
 
 /// `learner` is `"tabular-q"` (the default when absent) or `"dqn"`.
 fn kind(learner: Option<String>) -> Result<LearnerKind, JsError> {
@@ -21,17 +21,17 @@ fn kind(learner: Option<String>) -> Result<LearnerKind, JsError> {
 }
 
 #[wasm_bindgen]
-impl SnakeLab {
+impl SnakeGameLab {
     /// `config` is a plain object with any of `map` (`{board: {rows, cols, initial_length,
     /// max_steps_per_food, rewards}}` or `{endless: {view_radius, obstacle_density, ...}}`),
     /// `learning` (tabular), `dqn`, `dqn_features` (`"state-features"` or `"grid"`), `racers`
     /// (names: `"tabular-q"`, `"dqn"`, `"hamiltonian"`, `"flood-fill"`, `"bfs"`, `"a-star"`,
     /// `"dfs"`, `"wall-follower"`, `"random"`), `seed`, `eval_every`, `eval_games` (see the Rust
-    /// `SnakeLabConfig`). The DQN learner exists only when `"dqn"` races.
+    /// `SnakeGameLabConfig`). The DQN learner exists only when `"dqn"` races.
     #[wasm_bindgen(constructor)]
-    pub fn new(config: JsValue) -> Result<SnakeLab, JsError> {
-        let config: SnakeLabConfig = config_from_js(&config)?;
-        Ok(SnakeLab(lab::SnakeLab::new(config)?))
+    pub fn new(config: JsValue) -> Result<SnakeGameLab, JsError> {
+        let config: SnakeGameLabConfig = config_from_js(&config)?;
+        Ok(SnakeGameLab(lab::SnakeGameLab::new(config)?))
     }
 
     /// The config in effect, defaults filled in.
@@ -53,7 +53,7 @@ impl SnakeLab {
         Ok(history
             .since(from as usize)
             .flat_map(|r| {
-                let end = crate::env::snake_arena::End::code(Some(r.end)) as f64;
+                let end = crate::env::snake::End::code(Some(r.end)) as f64;
                 [r.episode as f64, r.length as f64, r.steps as f64, r.total_reward, r.epsilon, end]
             })
             .collect())
@@ -205,6 +205,6 @@ impl SnakeLab {
     /// `["straight", "left", "right"]`.
     #[wasm_bindgen(js_name = actionLabels)]
     pub fn action_labels(&self) -> Vec<String> {
-        crate::env::snake_game::ACTION_LABELS.iter().map(|s| s.to_string()).collect()
+        crate::env::snake::ACTION_LABELS.iter().map(|s| s.to_string()).collect()
     }
 }

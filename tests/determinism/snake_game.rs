@@ -2,10 +2,10 @@
 //! evaluations (tabular Q and DQN), its race (every planner and the learners on one seed), a
 //! leaderboard slice, and the same on the endless map, compared with a golden file.
 
-use snakelab::env::snake_arena::MapConfig;
-use snakelab::env::snake_endless::EndlessConfig;
-use snakelab::env::snake_game::SnakeConfig;
-use snakelab::lab::snake_game::{LearnerKind, SnakeLab, SnakeLabConfig};
+use snakelab::env::snake::EndlessConfig;
+use snakelab::env::snake::MapConfig;
+use snakelab::env::snake::SnakeConfig;
+use snakelab::lab::snake_game::{LearnerKind, SnakeGameLab, SnakeGameLabConfig};
 use snakelab::lab::snake_leaderboard::LeaderboardConfig;
 
 /// FNV-1a: a difference anywhere changes it.
@@ -19,7 +19,7 @@ fn table_hash(values: &[f64]) -> u64 {
     fnv(&values.iter().flat_map(|v| v.to_bits().to_le_bytes()).collect::<Vec<u8>>())
 }
 
-fn learner_lines(lab: &SnakeLab, kind: LearnerKind, out: &mut String) {
+fn learner_lines(lab: &SnakeGameLab, kind: LearnerKind, out: &mut String) {
     let learner = lab.learner(kind).expect("learner");
     for r in learner.history().since(0) {
         out.push_str(&format!(
@@ -54,15 +54,15 @@ fn run(
     out: &mut String,
 ) {
     let racers = serde_json::from_str(racers).expect("racers");
-    let config = SnakeLabConfig {
+    let config = SnakeGameLabConfig {
         map: map.clone(),
         racers,
         seed: 5,
         eval_every: 50,
         eval_games: 20,
-        ..SnakeLabConfig::default()
+        ..SnakeGameLabConfig::default()
     };
-    let mut lab = SnakeLab::new(config).expect("lab");
+    let mut lab = SnakeGameLab::new(config).expect("lab");
     lab.learner_mut(LearnerKind::TabularQ)
         .expect("tabular")
         .train_episodes(episodes)

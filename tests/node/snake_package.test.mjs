@@ -4,7 +4,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
-import { SnakeLab } from '../../pkg/node.js';
+import { SnakeGameLab } from '../../pkg/node.js';
 
 const HEADER = 8;
 
@@ -19,7 +19,7 @@ function boards(layout) {
 }
 
 test('race boards start alike and the layout is as documented', () => {
-  const lab = new SnakeLab({ map: { board: { rows: 8, cols: 8 } }, racers: ['tabular-q', 'hamiltonian', 'a-star'] });
+  const lab = new SnakeGameLab({ map: { board: { rows: 8, cols: 8 } }, racers: ['tabular-q', 'hamiltonian', 'a-star'] });
   assert.deepEqual(lab.racerNames(), ['tabular-q', 'hamiltonian', 'a-star']);
   const start = boards(lab.boards());
   assert.equal(start.length, 3);
@@ -41,19 +41,19 @@ test('race boards start alike and the layout is as documented', () => {
 test('training in wasm reproduces the native golden run for seed 5', () => {
   const golden = readFileSync(new URL('../fixtures/snake_game_seed5.txt', import.meta.url), 'utf8')
     .split('\n').filter((l) => l.startsWith('tabular-q ep ')).slice(0, 150);
-  const lab = new SnakeLab({ map: { board: { rows: 8, cols: 8 } }, racers: ['tabular-q'], seed: 5, eval_every: 50, eval_games: 20 });
+  const lab = new SnakeGameLab({ map: { board: { rows: 8, cols: 8 } }, racers: ['tabular-q'], seed: 5, eval_every: 50, eval_games: 20 });
   while (lab.episodes() < 150) lab.train(1);
   const flat = lab.historySince(0);
   const lengths = [];
   for (let i = 0; i < 150 * 6; i += 6) lengths.push(`${flat[i]} ${flat[i + 1]} ${flat[i + 2]}`);
   assert.deepEqual(lengths, golden.map((l) => l.split(' ').slice(2, 5).join(' ')));
-  const q = new SnakeLab({ racers: ['tabular-q'] }).qValues();
+  const q = new SnakeGameLab({ racers: ['tabular-q'] }).qValues();
   assert.equal(q.length, 5, '[state, q straight, q left, q right, greedy]');
   lab.free();
 });
 
 test('the leaderboard plays in slices and the learners carry their budget', () => {
-  const lab = new SnakeLab({ map: { board: { rows: 8, cols: 8 } }, racers: ['tabular-q', 'dqn', 'flood-fill'] });
+  const lab = new SnakeGameLab({ map: { board: { rows: 8, cols: 8 } }, racers: ['tabular-q', 'dqn', 'flood-fill'] });
   lab.train(20000);
   lab.train(2000, 'dqn');
   lab.leaderboardStart({ games: 6 });
@@ -67,11 +67,11 @@ test('the leaderboard plays in slices and the learners carry their budget', () =
 });
 
 test('tables and networks round-trip; bad input throws and keeps what was learned', () => {
-  const lab = new SnakeLab({ racers: ['tabular-q', 'dqn'] });
+  const lab = new SnakeGameLab({ racers: ['tabular-q', 'dqn'] });
   lab.train(30000);
   const table = lab.exportJson();
   const net = lab.exportJson('dqn');
-  const copy = new SnakeLab({ racers: ['tabular-q', 'dqn'] });
+  const copy = new SnakeGameLab({ racers: ['tabular-q', 'dqn'] });
   copy.importJson(table);
   copy.importJson(net, 'dqn');
   assert.deepEqual(Array.from(copy.qTable()), Array.from(lab.qTable()));
@@ -79,9 +79,9 @@ test('tables and networks round-trip; bad input throws and keeps what was learne
   assert.throws(() => copy.importJson('{', 'dqn'), /policy/);
   assert.deepEqual(Array.from(copy.qTable()), Array.from(lab.qTable()), 'a refused file changes nothing');
   assert.throws(() => copy.train(10, 'sarsa'), /unknown learner/);
-  assert.throws(() => new SnakeLab({ racers: ['teleporter'] }), /invalid config/);
-  assert.throws(() => new SnakeLab({ map: { board: { rows: 7, cols: 7 } } }), /Hamiltonian/);
-  assert.throws(() => new SnakeLab({ racers: ['bfs'] }).train(10, 'dqn'), /no DQN/);
+  assert.throws(() => new SnakeGameLab({ racers: ['teleporter'] }), /invalid config/);
+  assert.throws(() => new SnakeGameLab({ map: { board: { rows: 7, cols: 7 } } }), /Hamiltonian/);
+  assert.throws(() => new SnakeGameLab({ racers: ['bfs'] }).train(10, 'dqn'), /no DQN/);
   lab.free();
   copy.free();
 });

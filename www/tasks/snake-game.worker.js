@@ -1,4 +1,4 @@
-// Worker side of the Snake game: wraps the wasm SnakeLab. The page's clock trains the learners
+// Worker side of the Snake game: wraps the wasm SnakeGameLab. The page's clock trains the learners
 // (`advance`); the race and the leaderboard are driven by the view through commands, each
 // answered within a time budget so training, racing and the page stay responsive together.
 
@@ -16,7 +16,7 @@ export function create(wasm, config) {
 class SnakeGameTask {
   constructor(wasm, config) {
     this.wasm = wasm;
-    this.lab = new wasm.SnakeLab(config);
+    this.lab = new wasm.SnakeGameLab(config);
     this.id = ++created;
     const names = this.lab.racerNames();
     // The tabular learner always exists (it owns the exported table); DQN only when it races.

@@ -11,8 +11,9 @@
 //! eaten, and only while the snake fills less than half the board (chuyangliu/snake's limit).
 //! That is not a proof, it is measured: all of 29,000 games on 8×8 filled the board.
 
-use crate::env::snake_game::Game;
-use crate::error::{Cell, Error, Result};
+use crate::env::snake::Game;
+use crate::error::{Error, Result};
+use crate::grid::Cell;
 use crate::planner::snake::search::{self, Obstacles};
 use crate::planner::snake::{SnakePolicy, action_to, flood_fill_action};
 

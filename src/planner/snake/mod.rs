@@ -1,4 +1,4 @@
-//! Snake planners (seed 003, section 3.2.4): policies that read the whole game state and search
+//! Snake planners ([4], section 3.2.4): policies that read the whole game state and search
 //! it, the baselines the learners are measured against on the leaderboard.
 //!
 //! Every planner returns a relative action (0 straight, 1 left, 2 right). None of the searching
@@ -10,10 +10,9 @@ pub mod search;
 
 use serde::{Deserialize, Serialize};
 
-use crate::env::snake_game::{
-    Game, LEFT, RIGHT, STRAIGHT, SnakeConfig, action_towards, heading_between,
-};
-use crate::error::{Cell, Result};
+use crate::env::snake::{Game, LEFT, RIGHT, STRAIGHT, SnakeConfig, action_towards};
+use crate::error::Result;
+use crate::grid::{Cell, Heading, heading_between};
 use crate::rng::Rng;
 
 pub use hamiltonian::Hamiltonian;
@@ -119,8 +118,7 @@ pub fn roomiest(game: &Game) -> usize {
     best.0
 }
 
-type PathSearch =
-    fn(&Obstacles, (Cell, crate::env::snake_game::Heading), Cell) -> Option<Vec<Cell>>;
+type PathSearch = fn(&Obstacles, (Cell, Heading), Cell) -> Option<Vec<Cell>>;
 
 /// Follows a path to the food, planned when there is none to follow (the food moved, or the
 /// next cell is blocked); with no path, the roomiest move. Keeping the plan matters for DFS,

@@ -8,8 +8,8 @@
 use std::cmp::Reverse;
 use std::collections::{BinaryHeap, VecDeque};
 
-use crate::env::snake_game::{Game, Heading, heading_between, neighbour};
-use crate::error::Cell;
+use crate::env::snake::Game;
+use crate::grid::{Cell, Heading, heading_between, neighbour};
 
 /// For every cell, the first move (1-based, counted from now) at which the head may enter it.
 #[derive(Clone, Debug)]

@@ -16,10 +16,10 @@ use std::borrow::Cow;
 
 use serde::{Deserialize, Serialize};
 
-use crate::env::snake_endless::{EndlessConfig, EndlessEnv};
-use crate::env::snake_game::{
+use super::{
     Death, Game, GridPlanes, Observe, SnakeConfig, SnakeEnv, StateBits, StateFeatures, Status,
 };
+use super::{EndlessConfig, EndlessEnv};
 use crate::env::{Env, Step};
 use crate::error::Result;
 use crate::space::Space;
@@ -198,24 +198,6 @@ impl Arena {
         }
         for (k, &(r, c)) in view.body().iter().enumerate() {
             out[start + r * cols + c] = (3 + k).min(u16::MAX as usize) as u16;
-        }
-    }
-
-    /// Plays one game from `reset(Some(seed))` to its end with `policy`.
-    pub fn play(
-        &mut self,
-        policy: &mut dyn crate::planner::snake::SnakePolicy,
-        seed: u64,
-    ) -> Result<GameResult> {
-        self.reset(Some(seed));
-        policy.reset(&self.view());
-        loop {
-            let action = policy.act(&self.view())?;
-            let Step { terminated, truncated, .. } = self.step(&action)?;
-            if terminated || truncated {
-                let end = self.end(truncated).unwrap_or(End::Starved);
-                return Ok(GameResult { length: self.length(), steps: self.steps(), end });
-            }
         }
     }
 }

@@ -1,37 +1,13 @@
-//! Classic Snake (seed 003, section 4.3): a grid board, one food at a time placed by the game's
-//! seeded generator on a free cell, a body that grows by one per food, death on the walls and on
-//! the body.
-//!
-//! Rules, exactly:
-//! - The head moves one cell per step in its heading, after the action has turned it.
-//! - A head that would leave the board dies ([`Death::Wall`]), one that would enter an obstacle
-//!   cell dies ([`Death::Obstacle`]; boards have none unless given, the endless mode has many);
-//!   a head that would enter a cell the body occupies *before* the move, the tail included, dies
-//!   ([`Death::Body`]). The tail does not
-//!   get out of the way first: this is the rule of chuyangliu/snake, whose 8×8 records the
-//!   leaderboard is compared with, and of the common Pygame versions.
-//! - On food the body grows (the tail stays); a new food is drawn uniformly over the free cells.
-//!   When no free cell is left the board is full: the game is won.
-//! - A dead snake is left where it was before the fatal move.
-//!
-//! Actions are relative to the heading: [`STRAIGHT`] = 0, [`LEFT`] = 1, [`RIGHT`] = 2. There is no
-//! reverse (it would always run into the neck).
-//!
-//! [`SnakeEnv`] wraps a [`Game`] in the Gymnasium contract. Dying terminates; going
-//! `max_steps_per_food` steps without eating truncates (the snake is not dead, it only wasted its
-//! budget, so learners bootstrap from there).
+//! The game itself: the board, the body, the food, and what one relative move does (see the
+//! rules in the [module docs](super)).
 
 use std::collections::VecDeque;
-use std::marker::PhantomData;
 
 use serde::{Deserialize, Serialize};
 
-use crate::env::{Env, Step};
-use crate::error::{Cell, Error, Result, check_range};
+use crate::error::{Error, Result};
+use crate::grid::{Cell, Heading, heading_between, neighbour};
 use crate::rng::Rng;
-use crate::space::Space;
-
-pub use crate::env::maze::Heading;
 
 /// Keep the heading.
 pub const STRAIGHT: usize = 0;
@@ -68,22 +44,6 @@ pub fn action_towards(heading: Heading, to: Heading) -> Option<usize> {
     } else {
         None
     }
-}
-
-/// The cell one step from `cell` towards `heading`, if it is on a `rows`×`cols` board.
-pub fn neighbour(rows: usize, cols: usize, (r, c): Cell, heading: Heading) -> Option<Cell> {
-    let (dr, dc) = heading.delta();
-    let (nr, nc) = (r as isize + dr, c as isize + dc);
-    (nr >= 0 && nc >= 0 && (nr as usize) < rows && (nc as usize) < cols)
-        .then_some((nr as usize, nc as usize))
-}
-
-/// The heading of the step from `from` to the adjacent cell `to`.
-pub fn heading_between(from: Cell, to: Cell) -> Option<Heading> {
-    Heading::ALL.into_iter().find(|h| {
-        let (dr, dc) = h.delta();
-        from.0 as isize + dr == to.0 as isize && from.1 as isize + dc == to.1 as isize
-    })
 }
 
 /// What killed the snake.
@@ -148,7 +108,7 @@ pub struct Game {
     rng: Rng,
 }
 
-fn check_side(rows: usize, cols: usize) -> Result<()> {
+pub(super) fn check_side(rows: usize, cols: usize) -> Result<()> {
     if !(2..=MAX_SIDE).contains(&rows) || !(2..=MAX_SIDE).contains(&cols) {
         return Err(Error::config(
             "rows/cols",
@@ -488,270 +448,5 @@ impl Game {
     /// Whether `action` kills the snake this step (wall or body).
     pub fn is_fatal(&self, action: usize) -> bool {
         self.cell_after(action).is_none_or(|cell| self.is_blocked(cell))
-    }
-}
-
-/// How observations are encoded.
-pub trait Observe {
-    type Obs: Clone;
-    /// Names the encoding in saved policies: `snake/<name>`.
-    const NAME: &'static str;
-    fn space(rows: usize, cols: usize) -> Space;
-    fn observe(game: &Game) -> Self::Obs;
-}
-
-/// Number of distinct 11-bit states.
-pub const STATE_COUNT: usize = 1 << 11;
-
-/// The usual 11-bit state, as one integer `Σ bit_i << i`:
-/// - bit 0, 1, 2: danger straight, left, right (that action kills the snake this step: wall,
-///   obstacle or body);
-/// - bits 3–6: heading up, right, down, left (one-hot);
-/// - bits 7–10: food left (smaller column), right, up (smaller row), down of the head.
-///
-/// The food bits are all 0 once the board is full.
-pub fn state_bits(game: &Game) -> usize {
-    let mut s = 0;
-    for (bit, action) in [STRAIGHT, LEFT, RIGHT].into_iter().enumerate() {
-        s |= (game.is_fatal(action) as usize) << bit;
-    }
-    s |= 1 << (3 + game.heading().index());
-    if let Some((fr, fc)) = game.food() {
-        let (hr, hc) = game.head();
-        s |= ((fc < hc) as usize) << 7
-            | ((fc > hc) as usize) << 8
-            | ((fr < hr) as usize) << 9
-            | ((fr > hr) as usize) << 10;
-    }
-    s
-}
-
-/// The 11-bit state as a discrete observation (tabular learners).
-#[derive(Clone, Copy, Debug, Default)]
-pub struct StateBits;
-
-impl Observe for StateBits {
-    type Obs = usize;
-    const NAME: &'static str = "state-bits";
-    fn space(_: usize, _: usize) -> Space {
-        Space::Discrete { n: STATE_COUNT }
-    }
-    fn observe(game: &Game) -> usize {
-        state_bits(game)
-    }
-}
-
-fn unit_box(n: usize) -> Space {
-    Space::Box { low: vec![0.0; n], high: vec![1.0; n] }
-}
-
-/// The 11 bits of [`state_bits`] as floats, bit 0 first (networks).
-#[derive(Clone, Copy, Debug, Default)]
-pub struct StateFeatures;
-
-impl Observe for StateFeatures {
-    type Obs = Vec<f32>;
-    const NAME: &'static str = "state-features";
-    fn space(_: usize, _: usize) -> Space {
-        unit_box(11)
-    }
-    fn observe(game: &Game) -> Vec<f32> {
-        let s = state_bits(game);
-        (0..11).map(|i| ((s >> i) & 1) as f32).collect()
-    }
-}
-
-/// The whole board for a network: three `rows × cols` planes, row-major, one after the other,
-/// then the heading one-hot (up, right, down, left): length `3·rows·cols + 4`.
-/// - plane 0: 1 at the head;
-/// - plane 1: the body without the head, `1 − i / len` for the i-th cell from the head, so the
-///   neck is brightest and the order of the body can be read;
-/// - plane 2: 1 at the food.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct GridPlanes;
-
-impl Observe for GridPlanes {
-    type Obs = Vec<f32>;
-    const NAME: &'static str = "grid";
-    fn space(rows: usize, cols: usize) -> Space {
-        unit_box(3 * rows * cols + 4)
-    }
-    fn observe(game: &Game) -> Vec<f32> {
-        let (cols, plane) = (game.cols(), game.cells());
-        let mut obs = vec![0.0; 3 * plane + 4];
-        let len = game.len() as f32;
-        for (i, &(r, c)) in game.body().iter().enumerate() {
-            if i == 0 {
-                obs[r * cols + c] = 1.0;
-            } else {
-                obs[plane + r * cols + c] = 1.0 - i as f32 / len;
-            }
-        }
-        if let Some((r, c)) = game.food() {
-            obs[2 * plane + r * cols + c] = 1.0;
-        }
-        obs[3 * plane + game.heading().index()] = 1.0;
-        obs
-    }
-}
-
-/// Rewards (the usual ones of the Pygame versions).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct SnakeRewards {
-    /// For the step that eats. Default 10.
-    pub food: f64,
-    /// For the fatal step. Default −10.
-    pub death: f64,
-    /// For every other step. Default 0.
-    pub step: f64,
-}
-
-impl Default for SnakeRewards {
-    fn default() -> Self {
-        SnakeRewards { food: 10.0, death: -10.0, step: 0.0 }
-    }
-}
-
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct SnakeConfig {
-    /// Board height. Default 10.
-    pub rows: usize,
-    /// Board width. Default 10.
-    pub cols: usize,
-    /// Body length at the start. Default 2 (as chuyangliu/snake).
-    pub initial_length: usize,
-    /// Steps without food before the episode is truncated. Default `None`: 4 × rows × cols.
-    pub max_steps_per_food: Option<usize>,
-    /// Default [`SnakeRewards::default`].
-    pub rewards: SnakeRewards,
-}
-
-impl Default for SnakeConfig {
-    fn default() -> Self {
-        SnakeConfig {
-            rows: 10,
-            cols: 10,
-            initial_length: 2,
-            max_steps_per_food: None,
-            rewards: SnakeRewards::default(),
-        }
-    }
-}
-
-impl SnakeConfig {
-    /// A square board of side `n`, other fields default.
-    pub fn square(n: usize) -> Self {
-        SnakeConfig { rows: n, cols: n, ..Self::default() }
-    }
-
-    pub fn hunger_limit(&self) -> usize {
-        self.max_steps_per_food.unwrap_or(4 * self.rows * self.cols)
-    }
-
-    pub fn validate(&self) -> Result<()> {
-        check_side(self.rows, self.cols)?;
-        if self.initial_length == 0 || self.initial_length + 1 > self.rows.min(self.cols) {
-            return Err(Error::config(
-                "initial_length",
-                format!("must be in 1..={}", self.rows.min(self.cols) - 1),
-            ));
-        }
-        if self.max_steps_per_food == Some(0) {
-            return Err(Error::config("max_steps_per_food", "must be at least 1"));
-        }
-        for (field, v) in [
-            ("rewards.food", self.rewards.food),
-            ("rewards.death", self.rewards.death),
-            ("rewards.step", self.rewards.step),
-        ] {
-            check_range(field, v, -1e6, 1e6)?;
-        }
-        Ok(())
-    }
-
-    /// A fresh game with these rules.
-    pub fn game(&self, seed: u64) -> Result<Game> {
-        self.validate()?;
-        Game::new(self.rows, self.cols, self.initial_length, seed)
-    }
-}
-
-/// Snake with Gymnasium's contract, observed through `O`.
-#[derive(Clone, Debug)]
-pub struct SnakeEnv<O: Observe = StateBits> {
-    config: SnakeConfig,
-    game: Game,
-    done: bool,
-    observe: PhantomData<O>,
-}
-
-impl<O: Observe> SnakeEnv<O> {
-    /// `seed` seeds the game's generator; `reset(None)` continues its stream.
-    pub fn new(config: SnakeConfig, seed: u64) -> Result<Self> {
-        let game = config.game(seed)?;
-        Ok(SnakeEnv { config, game, done: true, observe: PhantomData })
-    }
-
-    pub fn config(&self) -> &SnakeConfig {
-        &self.config
-    }
-
-    pub fn game(&self) -> &Game {
-        &self.game
-    }
-
-    /// The task name saved policies carry, e.g. `snake/state-bits`.
-    pub fn task_name(&self) -> String {
-        format!("snake/{}", O::NAME)
-    }
-
-    /// Starts from a given position (tests, the editor); the next foods come from `seed`.
-    pub fn reset_to(&mut self, spec: &GameSpec, seed: u64) -> Result<O::Obs> {
-        self.game = Game::from_spec(spec, seed)?;
-        self.done = self.game.is_over();
-        Ok(O::observe(&self.game))
-    }
-}
-
-impl<O: Observe> Env for SnakeEnv<O> {
-    type Obs = O::Obs;
-    type Action = usize;
-
-    fn observation_space(&self) -> Space {
-        O::space(self.config.rows, self.config.cols)
-    }
-
-    fn action_space(&self) -> Space {
-        Space::Discrete { n: 3 }
-    }
-
-    fn reset(&mut self, seed: Option<u64>) -> O::Obs {
-        if let Some(seed) = seed {
-            self.game.reseed(seed);
-        }
-        self.game.restart();
-        self.done = false;
-        O::observe(&self.game)
-    }
-
-    fn step(&mut self, action: &usize) -> Result<Step<O::Obs>> {
-        if self.done {
-            return Err(Error::EpisodeOver);
-        }
-        let outcome = self.game.step(*action)?;
-        let rewards = &self.config.rewards;
-        let reward = if outcome.death.is_some() {
-            rewards.death
-        } else if outcome.ate {
-            rewards.food
-        } else {
-            rewards.step
-        };
-        let terminated = self.game.is_over();
-        let truncated = !terminated && self.game.steps_since_food() >= self.config.hunger_limit();
-        self.done = terminated || truncated;
-        Ok(Step { obs: O::observe(&self.game), reward, terminated, truncated })
     }
 }

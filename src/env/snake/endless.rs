@@ -1,4 +1,4 @@
-//! The seed's never-ending Snake map (seed 003, section 4.4.1): an unbounded world whose cells
+//! The never-ending Snake map of [4] (section 4.4.1): an unbounded world whose cells
 //! are generated only when they first come into the observation window around the head, so new
 //! obstacles appear at the window's edges as the snake travels. The target is a charging point
 //! placed some distance away (often beyond the window, where GPS would say where it is); reaching
@@ -6,7 +6,7 @@
 //!
 //! Generation is seeded and order-fixed: the first window row by row, then after each move the
 //! new edge cells in row-major order. A cell, once generated, keeps its state, so coming back
-//! shows the same map. Death on an obstacle or on the body (same rule as [`super::snake_game`]:
+//! shows the same map. Death on an obstacle or on the body (same rule as [`super`]:
 //! the tail does not move out of the way first); going `max_steps_per_charge` steps without
 //! charging, or `max_steps` steps in all, truncates.
 //!
@@ -20,11 +20,10 @@ use std::collections::{BTreeMap, BTreeSet, VecDeque};
 
 use serde::{Deserialize, Serialize};
 
-use crate::env::snake_game::{
-    Death, Game, GameSpec, Heading, STATE_COUNT, SnakeRewards, state_bits, turned,
-};
+use super::{Death, Game, GameSpec, STATE_COUNT, SnakeRewards, state_bits, turned};
 use crate::env::{Env, Step};
 use crate::error::{Error, Result, check_range};
+use crate::grid::Heading;
 use crate::rng::Rng;
 use crate::space::Space;
 
@@ -101,14 +100,7 @@ impl EndlessConfig {
         if self.max_steps == 0 {
             return Err(Error::config("max_steps", "must be at least 1"));
         }
-        for (field, v) in [
-            ("rewards.food", self.rewards.food),
-            ("rewards.death", self.rewards.death),
-            ("rewards.step", self.rewards.step),
-        ] {
-            check_range(field, v, -1e6, 1e6)?;
-        }
-        Ok(())
+        self.rewards.validate()
     }
 
     pub fn side(&self) -> usize {

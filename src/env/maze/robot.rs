@@ -11,9 +11,9 @@
 use rapier2d::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::agent::q_table::QTable;
-use crate::env::maze::{Heading, Maze, Pose};
-use crate::error::{Cell, Error, Result, check_range};
+use super::{Maze, Pose};
+use crate::error::{Error, Result, check_range};
+use crate::grid::{Cell, Heading};
 use crate::physics::{Vec2, World, WorldConfig, obstacle_groups, robot_groups, wrap_angle};
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -282,16 +282,14 @@ impl MazeRobot {
         )))
     }
 
-    /// Drives the robot from the start with `table`'s greedy actions (first best on ties, as
-    /// the exported C `act()` does) until it reaches the goal or `max_actions` have been taken.
-    pub fn deploy(&mut self, table: &QTable, max_actions: usize) -> Result<Deployment> {
-        if (table.states, table.actions) != (8, 3) {
-            return Err(Error::ShapeMismatch {
-                what: "deployed table",
-                expected: "8x3 (sensor states)".into(),
-                got: format!("{}x{}", table.states, table.actions),
-            });
-        }
+    /// Drives the robot from the start with `policy` (sensor state 0..8 → action 0..3) until it
+    /// reaches the goal or `max_actions` have been taken. The lab hands it a learned table's
+    /// greedy action, as the exported C `act()` does.
+    pub fn deploy(
+        &mut self,
+        mut policy: impl FnMut(usize) -> usize,
+        max_actions: usize,
+    ) -> Result<Deployment> {
         self.place(Pose { cell: self.maze.start(), heading: self.maze.start_heading() });
         self.trajectory.clear();
         let started = self.simulated_seconds();
@@ -305,7 +303,7 @@ impl MazeRobot {
         };
         for _ in 0..max_actions {
             let state = self.sensor_state();
-            let action = table.argmax(state);
+            let action = policy(state);
             self.execute(action)?;
             run.states.push(state);
             run.actions.push(action);
