@@ -5,27 +5,52 @@ use std::fmt;
 
 use crate::grid::Cell;
 
+/// What went wrong, with enough detail to fix the input.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Error {
     /// A configuration value is out of its range (or NaN).
-    InvalidConfig { field: &'static str, reason: String },
+    InvalidConfig {
+        /// The field, as configs spell it (e.g. `rewards.goal`).
+        field: &'static str,
+        /// What is wrong with its value.
+        reason: String,
+    },
     /// A maze description that cannot be used (empty, ragged, start on a wall, ...).
     InvalidMaze(String),
     /// The goal cannot be reached from the start. `bridges` are wall cells whose opening alone
     /// would connect the two regions.
     UnreachableGoal {
+        /// The start cell.
         start: Cell,
+        /// The goal cell.
         goal: Cell,
+        /// Open cells reachable from the start.
         start_region_cells: usize,
+        /// Open cells reachable from the goal.
         goal_region: Vec<Cell>,
+        /// Wall cells that touch both regions.
         bridges: Vec<Cell>,
     },
     /// An action outside the action space.
     InvalidAction(String),
     /// An observation (entry `index`) or reward handed to a learner that is NaN or infinite.
-    NotFinite { what: &'static str, index: Option<usize>, value: f64 },
+    NotFinite {
+        /// What the value is (e.g. `observation`).
+        what: &'static str,
+        /// Its entry, for a vector.
+        index: Option<usize>,
+        /// The value itself.
+        value: f64,
+    },
     /// A vector, table or network of the wrong size.
-    ShapeMismatch { what: &'static str, expected: String, got: String },
+    ShapeMismatch {
+        /// What has the wrong shape.
+        what: &'static str,
+        /// The shape it should have.
+        expected: String,
+        /// The shape it has.
+        got: String,
+    },
     /// A saved policy or table that cannot be loaded here (other task, other shape, corrupt).
     PolicyFile(String),
     /// `step` called on an episode that already ended, before `reset`.
@@ -36,6 +61,7 @@ pub enum Error {
     Codesign(String),
 }
 
+/// The crate's result type.
 pub type Result<T> = std::result::Result<T, Error>;
 
 impl Error {

@@ -8,18 +8,26 @@ use crate::error::{Error, Result};
 use crate::rng::Rng;
 use crate::space::Space;
 
+/// Gravity, m/s².
 pub const GRAVITY: f64 = 9.8;
+/// Mass of the cart, kg.
 pub const MASS_CART: f64 = 1.0;
+/// Mass of the pole, kg.
 pub const MASS_POLE: f64 = 0.1;
 /// Half the pole's length, as Gymnasium's `length`.
 pub const HALF_LENGTH: f64 = 0.5;
+/// Magnitude of the push either action applies, N.
 pub const FORCE: f64 = 10.0;
+/// Seconds per step (Euler integration).
 pub const TAU: f64 = 0.02;
+/// Pole angle beyond which the episode terminates, rad (12°).
 pub const THETA_LIMIT: f64 = 12.0 * 2.0 * std::f64::consts::PI / 360.0;
+/// Cart position beyond which the episode terminates, m.
 pub const X_LIMIT: f64 = 2.4;
 /// Gymnasium's registered `max_episode_steps` for v1.
 pub const EPISODE_STEPS: usize = 500;
 
+/// Gymnasium's `CartPole-v1`: push the cart left (0) or right (1) to keep the pole up; +1 per step.
 #[derive(Clone, Debug)]
 pub struct CartPole {
     state: [f64; 4],
@@ -28,6 +36,7 @@ pub struct CartPole {
 }
 
 impl CartPole {
+    /// A cart-pole whose generator (for the start state) is seeded with `seed`.
     pub fn new(seed: u64) -> CartPole {
         CartPole { state: [0.0; 4], done: true, rng: Rng::seed(seed) }
     }

@@ -67,6 +67,7 @@ pub const EPISODE_STEPS: usize = 200;
 /// Floats per module in [`Crawler::pose`]: centre x, centre y, angle.
 pub const POSE_STRIDE: usize = 3;
 
+/// What the crawler is paid for.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum CrawlerReward {
@@ -79,6 +80,7 @@ pub enum CrawlerReward {
 }
 
 impl CrawlerReward {
+    /// The name configs and the page use.
     pub fn name(self) -> &'static str {
         match self {
             CrawlerReward::Paper => "paper",
@@ -86,6 +88,7 @@ impl CrawlerReward {
         }
     }
 
+    /// The reward called `name`; an error names the known ones.
     pub fn from_name(name: &str) -> Result<CrawlerReward> {
         match name {
             "paper" => Ok(CrawlerReward::Paper),
@@ -98,6 +101,7 @@ impl CrawlerReward {
     }
 }
 
+/// The crawler: its modules, joints, ground, rewards and limits.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct CrawlerConfig {
@@ -125,6 +129,7 @@ pub struct CrawlerConfig {
     pub observe_rates: bool,
     /// Divergence limits: speed in m/s and spin in rad/s. Defaults 50 and 100.
     pub max_speed: f32,
+    /// See `max_speed`.
     pub max_spin: f32,
 }
 
@@ -155,6 +160,7 @@ impl Default for CrawlerConfig {
 }
 
 impl CrawlerConfig {
+    /// Reads a config from JSON; missing fields take their defaults.
     pub fn from_json(json: &str) -> Result<Self> {
         serde_json::from_str(json).map_err(|e| Error::config("config", e.to_string()))
     }
@@ -164,6 +170,7 @@ impl CrawlerConfig {
         libm::round(self.action_seconds / self.world.dt).max(1.0) as usize
     }
 
+    /// Joints between the modules (one fewer than the modules).
     pub fn joints(&self) -> usize {
         self.modules.saturating_sub(1)
     }
@@ -185,6 +192,7 @@ impl CrawlerConfig {
         }
     }
 
+    /// Checks every field, and that the ground friction is stable at this step size.
     pub fn validate(&self) -> Result<()> {
         self.world.validate()?;
         if !(2..=16).contains(&self.modules) {
@@ -232,6 +240,7 @@ impl std::fmt::Debug for Crawler {
 }
 
 impl Crawler {
+    /// Builds the world: the floor and the chain at rest in its start pose.
     pub fn new(config: CrawlerConfig) -> Result<Crawler> {
         config.validate()?;
         let (world, chain) = Self::build(&config)?;
@@ -278,14 +287,17 @@ impl Crawler {
         self.peak_torque = 0.0;
     }
 
+    /// The settings it was built with.
     pub fn config(&self) -> &CrawlerConfig {
         &self.config
     }
 
+    /// The physics world.
     pub fn world(&self) -> &World {
         &self.world
     }
 
+    /// The modules and their joints.
     pub fn chain(&self) -> &Chain {
         &self.chain
     }
@@ -300,6 +312,7 @@ impl Crawler {
         self.chain.pose(&self.world)
     }
 
+    /// Joint angles, rad, from the head.
     pub fn joint_angles(&self) -> Vec<f32> {
         self.chain.joint_angles(&self.world)
     }

@@ -8,15 +8,22 @@ use crate::error::{Error, Result};
 use crate::rng::Rng;
 use crate::space::Space;
 
+/// Largest angular speed, rad/s (clipped).
 pub const MAX_SPEED: f64 = 8.0;
+/// Largest torque, N·m (actions are clipped to it).
 pub const MAX_TORQUE: f64 = 2.0;
+/// Seconds per step.
 pub const DT: f64 = 0.05;
+/// Gravity, m/s².
 pub const G: f64 = 10.0;
+/// Mass of the bob, kg.
 pub const MASS: f64 = 1.0;
+/// Length of the rod, m.
 pub const LENGTH: f64 = 1.0;
 /// Gymnasium's registered `max_episode_steps`.
 pub const EPISODE_STEPS: usize = 200;
 
+/// Gymnasium's `Pendulum-v1`: swing a pendulum up and hold it with a torque in ±[`MAX_TORQUE`].
 #[derive(Clone, Debug)]
 pub struct Pendulum {
     theta: f64,
@@ -26,6 +33,7 @@ pub struct Pendulum {
 }
 
 impl Pendulum {
+    /// A pendulum whose generator (for the start state) is seeded with `seed`.
     pub fn new(seed: u64) -> Pendulum {
         Pendulum {
             theta: std::f64::consts::PI,

@@ -49,10 +49,13 @@ use crate::physics::ground::{FrictionModel, GroundConfig, LinkGround};
 use crate::physics::{Vec2, World, WorldConfig};
 use crate::space::Space;
 
+/// Segments of the serpent.
 pub const SEGMENTS: usize = 8;
+/// Torque-controlled joints between them.
 pub const JOINTS: usize = SEGMENTS - 1;
 /// Largest variable length of a segment, m (the paper's 149 mm).
 pub const MAX_VARIABLE_LENGTH: f64 = 0.149;
+/// Length of an observation: joint angles and rates, head pose and goal, segment lengths.
 pub const OBS_DIM: usize = 2 * JOINTS + 6 + SEGMENTS;
 /// The task name in files.
 pub const TASK: &str = "serpent";
@@ -91,6 +94,7 @@ pub fn normalised(design: &Design) -> [f32; SEGMENTS] {
     design.map(|x| (2.0 * x / MAX_VARIABLE_LENGTH - 1.0) as f32)
 }
 
+/// The serpent's world, ground, goal, rewards and limits (the body comes from the design).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SerpentConfig {
@@ -123,6 +127,7 @@ pub struct SerpentConfig {
     pub episode_steps: usize,
     /// Divergence limits, m/s and rad/s. Defaults 5 and 200.
     pub max_speed: f32,
+    /// See `max_speed`.
     pub max_spin: f32,
 }
 
@@ -157,6 +162,7 @@ impl SerpentConfig {
         libm::round(self.control_period / self.world.dt).max(1.0) as usize
     }
 
+    /// Checks every field, and that the ground friction is stable at this step size.
     pub fn validate(&self) -> Result<()> {
         self.world.validate()?;
         check_range("connector_length", self.connector_length as f64, 1e-3, 1.0)?;
@@ -204,6 +210,7 @@ impl SerpentConfig {
     }
 }
 
+/// The co-designed serpent behind Gymnasium's contract, built for one design.
 pub struct SerpentEnv {
     config: SerpentConfig,
     design: Design,
@@ -214,6 +221,8 @@ pub struct SerpentEnv {
 }
 
 impl SerpentEnv {
+    /// Builds the serpent for `design` (one variable length per segment, m); errors on a design
+    /// outside its box.
     pub fn new(config: SerpentConfig, design: &[f64]) -> Result<SerpentEnv> {
         config.validate()?;
         let design = check_design(design)?;
@@ -244,10 +253,12 @@ impl SerpentEnv {
         Ok(())
     }
 
+    /// The settings it was built with.
     pub fn config(&self) -> &SerpentConfig {
         &self.config
     }
 
+    /// The design it was built for.
     pub fn design(&self) -> &Design {
         &self.design
     }
@@ -257,10 +268,12 @@ impl SerpentEnv {
         self.chain.spec()
     }
 
+    /// The physics world.
     pub fn world(&self) -> &World {
         &self.world
     }
 
+    /// The segments and their joints.
     pub fn chain(&self) -> &Chain {
         &self.chain
     }
@@ -270,10 +283,12 @@ impl SerpentEnv {
         self.diverged.as_deref()
     }
 
+    /// The front tip of the head, m.
     pub fn head_tip(&self) -> Vec2 {
         self.chain.tip(&self.world)
     }
 
+    /// Distance from the head's tip to the goal, m.
     pub fn goal_distance(&self) -> f32 {
         (Vec2::new(self.config.goal[0], self.config.goal[1]) - self.head_tip()).length()
     }

@@ -3,8 +3,11 @@
 //! one shows, and for every (state, action) the next state and reward. Stepping it gives exactly
 //! what stepping the environment gives (`tests/maze_model.rs` checks this).
 
+/// An environment compiled into lookup tables over hidden states (e.g. maze poses): stepping it
+/// gives exactly what the environment's `step` gives.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TabularModel {
+    /// Actions per state.
     pub actions: usize,
     /// Hidden state every episode starts in.
     pub start: u32,
@@ -21,16 +24,21 @@ pub struct TabularModel {
 /// Where a model episode stands.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ModelCursor {
+    /// The hidden state.
     pub state: u32,
+    /// Steps taken this episode.
     pub steps: usize,
+    /// Reward summed this episode.
     pub total_reward: f64,
 }
 
 impl TabularModel {
+    /// Number of hidden states.
     pub fn states(&self) -> usize {
         self.obs.len()
     }
 
+    /// A cursor at the start of an episode.
     pub fn cursor(&self) -> ModelCursor {
         ModelCursor { state: self.start, steps: 0, total_reward: 0.0 }
     }

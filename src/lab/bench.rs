@@ -81,6 +81,7 @@ pub struct MlpStep {
 }
 
 impl MlpStep {
+    /// The network and a batch of inputs, drawn from `seed`.
     pub fn new(seed: u64) -> Result<MlpStep> {
         let mut rng = Rng::seed(seed);
         let net = Mlp::new(&[10, 64, 64, 1], Activation::Relu, &mut rng)?;
@@ -96,6 +97,7 @@ impl MlpStep {
         })
     }
 
+    /// One forward and backward pass over the batch.
     pub fn step(&mut self) {
         self.net.forward(&self.x, 256, &mut self.tape);
         self.grads.fill(0.0);
@@ -115,6 +117,7 @@ pub struct Matmul {
 }
 
 impl Matmul {
+    /// Random `m×k` and `k×n` inputs drawn from `seed`.
     pub fn new(m: usize, n: usize, k: usize, seed: u64) -> Matmul {
         let mut rng = Rng::seed(seed);
         let (mut a, mut b) = (vec![0.0; m * k], vec![0.0; k * n]);
@@ -123,10 +126,12 @@ impl Matmul {
         Matmul { m, n, k, a, b, c: vec![0.0; m * n] }
     }
 
+    /// `(m, n, k)`.
     pub fn shape(&self) -> (usize, usize, usize) {
         (self.m, self.n, self.k)
     }
 
+    /// Floating-point operations one product takes (`2·m·n·k`).
     pub fn flops(&self) -> f64 {
         2.0 * (self.m * self.n * self.k) as f64
     }
@@ -139,6 +144,7 @@ impl Matmul {
         self.c[0]
     }
 
+    /// The last product, `m×n` row-major.
     pub fn output(&self) -> &[f32] {
         &self.c
     }
@@ -158,6 +164,7 @@ pub struct CrawlerRandom {
 }
 
 impl CrawlerRandom {
+    /// The crawler with its time limit, and a generator for the actions, seeded with `seed`.
     pub fn new(seed: u64) -> Result<CrawlerRandom> {
         use crate::env::Env;
         use crate::env::crawler::{Crawler, CrawlerConfig, EPISODE_STEPS};

@@ -31,6 +31,7 @@ pub fn paper_learning() -> QLearningConfig {
     }
 }
 
+/// The light snake's environment, learning settings and seed.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct LightSnakeLabConfig {
@@ -60,6 +61,7 @@ impl Default for LightSnakeLabConfig {
 }
 
 impl LightSnakeLabConfig {
+    /// Reads a config from JSON; missing fields take their defaults.
     pub fn from_json(json: &str) -> Result<Self> {
         serde_json::from_str(json).map_err(|e| Error::config("config", e.to_string()))
     }
@@ -69,6 +71,7 @@ impl LightSnakeLabConfig {
         libm::round(self.trial_seconds / self.env.decision_seconds).max(1.0) as usize
     }
 
+    /// Checks the environment and the learning settings.
     pub fn validate(&self) -> Result<()> {
         self.env.validate()?;
         self.learning.validate()?;
@@ -93,11 +96,13 @@ impl Default for StateGraph {
 }
 
 impl StateGraph {
+    /// Counts one transition from state node `from` to `to`.
     pub fn record(&mut self, from: usize, to: usize) {
         self.visits[from] += 1;
         self.transitions[from * GRAPH_NODES + to] += 1;
     }
 
+    /// Transitions counted.
     pub fn total(&self) -> u64 {
         self.visits.iter().sum()
     }
@@ -118,6 +123,7 @@ impl StateGraph {
             .sum::<f64>()
     }
 
+    /// Adds `other`'s counts to these.
     pub fn merge(&mut self, other: &StateGraph) {
         for (a, b) in self.visits.iter_mut().zip(&other.visits) {
             *a += b;
@@ -135,9 +141,13 @@ pub struct TrialRecord {
     pub trial: usize,
     /// `train`, `greedy` or `behave`.
     pub mode: String,
+    /// The arena it ran in.
     pub arena: ArenaKind,
+    /// The reward preset it ran with.
     pub reward_preset: RewardPreset,
+    /// Decisions taken.
     pub decisions: usize,
+    /// Reward summed.
     pub total_reward: f64,
     /// Simulated seconds.
     pub seconds: f64,
@@ -150,6 +160,7 @@ pub struct TrialRecord {
 /// What one `advance` call did.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Advance {
+    /// Decisions taken in the call.
     pub decisions: usize,
     /// Physics seconds simulated.
     pub simulated_seconds: f64,
@@ -175,6 +186,7 @@ fn end_name(end: Option<&TrialEnd>) -> String {
     }
 }
 
+/// The light snake's session: the environment, the tabular learner, trial history and state graphs.
 pub struct LightSnakeLab {
     config: LightSnakeLabConfig,
     env: TimeLimit<LightSnakeEnv>,
@@ -190,6 +202,7 @@ pub struct LightSnakeLab {
 }
 
 impl LightSnakeLab {
+    /// Builds the environment and the learner, with a first trial set up.
     pub fn new(config: LightSnakeLabConfig) -> Result<LightSnakeLab> {
         config.validate()?;
         let env = TimeLimit::new(
@@ -216,30 +229,37 @@ impl LightSnakeLab {
         })
     }
 
+    /// The settings it was built with.
     pub fn config(&self) -> &LightSnakeLabConfig {
         &self.config
     }
 
+    /// The environment.
     pub fn env(&self) -> &LightSnakeEnv {
         &self.env.inner
     }
 
+    /// The learner.
     pub fn agent(&self) -> &QLearning {
         &self.agent
     }
 
+    /// The learned table.
     pub fn table(&self) -> &QTable {
         self.agent.table()
     }
 
+    /// Finished trials, oldest first.
     pub fn history(&self) -> &[TrialRecord] {
         &self.history
     }
 
+    /// Where trials run.
     pub fn arena(&self) -> ArenaKind {
         self.env.inner.config().arena
     }
 
+    /// The reward preset in use.
     pub fn reward_preset(&self) -> RewardPreset {
         self.env.inner.config().reward
     }
@@ -249,6 +269,7 @@ impl LightSnakeLab {
         &self.graphs[arena.index()]
     }
 
+    /// Forgets the counted state transitions.
     pub fn clear_graphs(&mut self) {
         self.graphs = [StateGraph::default(), StateGraph::default()];
     }
@@ -416,13 +437,17 @@ impl LightSnakeLab {
 /// What a greedy run of a table did, decision by decision.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Evaluation {
+    /// Decisions taken.
     pub decisions: usize,
+    /// Physics time, s.
     pub seconds: f64,
     /// `time-limit` when it ran to the end.
     pub end: String,
     /// Tip-to-light distance after each decision: min, max, mean, m.
     pub min_distance: f32,
+    /// See `min_distance`.
     pub max_distance: f32,
+    /// See `min_distance`.
     pub mean_distance: f32,
     /// Share of decisions that ended with the light in view on the right (x < 2.5).
     pub light_right_fraction: f64,
@@ -430,10 +455,12 @@ pub struct Evaluation {
     pub touching_fraction: f64,
     /// Movable pegs displaced by more than 1 cm by the end.
     pub pegs_moved: usize,
+    /// State transitions counted during the run.
     pub graph: StateGraph,
 }
 
 impl Evaluation {
+    /// Whether the run ended with the head at the light.
     pub fn reached_light(&self) -> bool {
         self.end == "reached-light"
     }

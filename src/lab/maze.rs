@@ -27,12 +27,22 @@ pub enum MazeChoice {
     /// The paper's maze as printed; refused, since its goal is unreachable.
     PaperPrinted,
     /// A seeded random maze (see [`Maze::generate`]).
-    Generated { rows: usize, cols: usize, loops: f64, seed: u64 },
+    Generated {
+        /// Rows, 3..=64.
+        rows: usize,
+        /// Columns, 3..=64.
+        cols: usize,
+        /// Share (0..=1) of the inner walls between corridors knocked out.
+        loops: f64,
+        /// Seeds the generator.
+        seed: u64,
+    },
     /// A maze given cell by cell.
     Custom(MazeSpec),
 }
 
 impl MazeChoice {
+    /// The maze this choice names.
     pub fn build(&self) -> Result<Maze> {
         match self {
             MazeChoice::PaperRepaired => Ok(Maze::paper_repaired()),
@@ -45,6 +55,7 @@ impl MazeChoice {
     }
 }
 
+/// The maze, the task, the learning settings and the seed.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct MazeLabConfig {
@@ -73,6 +84,7 @@ impl Default for MazeLabConfig {
 }
 
 impl MazeLabConfig {
+    /// Reads a config from JSON; missing fields take their defaults.
     pub fn from_json(json: &str) -> Result<Self> {
         serde_json::from_str(json).map_err(|e| Error::config("config", e.to_string()))
     }
@@ -87,6 +99,7 @@ pub struct EpisodeRecord {
     pub steps: usize,
     /// Cumulative reward.
     pub total_reward: f64,
+    /// Whether it ended at the goal.
     pub reached_goal: bool,
     /// ε the episode was run with.
     pub epsilon: f64,
@@ -95,6 +108,7 @@ pub struct EpisodeRecord {
 /// What one `advance` call did.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Advance {
+    /// Steps taken in the call.
     pub steps: usize,
     /// Training episodes finished during the call (their records are in the history).
     pub episodes_finished: usize,
@@ -142,6 +156,7 @@ pub struct MazeLab {
 }
 
 impl MazeLab {
+    /// Builds the maze, its compiled model and the learner; refuses an unreachable goal.
     pub fn new(config: MazeLabConfig) -> Result<MazeLab> {
         if config.max_steps == 0 {
             return Err(Error::config("max_steps", "must be at least 1"));
@@ -167,18 +182,22 @@ impl MazeLab {
         })
     }
 
+    /// The settings it was built with.
     pub fn config(&self) -> &MazeLabConfig {
         &self.config
     }
 
+    /// The environment (maze and task).
     pub fn env(&self) -> &MazeEnv {
         &self.env
     }
 
+    /// The learner.
     pub fn agent(&self) -> &QLearning {
         &self.agent
     }
 
+    /// The learned table.
     pub fn table(&self) -> &QTable {
         self.agent.table()
     }
@@ -198,6 +217,7 @@ impl MazeLab {
         self.trail.iter().map(|&pose| pose as usize / 4)
     }
 
+    /// The running episode so far.
     pub fn current_episode(&self) -> EpisodeStats {
         EpisodeStats {
             steps: self.cursor.steps,
@@ -293,6 +313,7 @@ impl MazeLab {
         Ok(result)
     }
 
+    /// Shortest routes on this maze, for comparison with the learned one.
     pub fn shortest(&self) -> Result<Shortest> {
         let maze = self.env.maze();
         let unreachable = || {
@@ -396,6 +417,7 @@ impl MazeLab {
         deploy_table(&mut robot, self.agent.table(), max_actions)
     }
 
+    /// The action set in use.
     pub fn moves(&self) -> Moves {
         self.config.env.moves
     }

@@ -23,8 +23,10 @@ pub struct History<T> {
 }
 
 impl<T> History<T> {
+    /// Records kept by default.
     pub const DEFAULT_CAPACITY: usize = 100_000;
 
+    /// An empty history keeping at most `capacity` records (at least 1).
     pub fn new(capacity: usize) -> Self {
         History { records: VecDeque::new(), dropped: 0, capacity: capacity.max(1) }
     }
@@ -34,6 +36,7 @@ impl<T> History<T> {
         self.dropped + self.records.len()
     }
 
+    /// Adds a record, dropping the oldest when full.
     pub fn push(&mut self, record: T) {
         if self.records.len() == self.capacity {
             self.records.pop_front();
@@ -47,6 +50,7 @@ impl<T> History<T> {
         self.records.iter().skip(from.saturating_sub(self.dropped))
     }
 
+    /// Forgets every record and restarts the numbering.
     pub fn clear(&mut self) {
         self.records.clear();
         self.dropped = 0;

@@ -48,6 +48,7 @@ impl LearnerKind {
         }
     }
 
+    /// The name configs and the page use.
     pub fn name(self) -> &'static str {
         match self {
             LearnerKind::TabularQ => "tabular-q",
@@ -62,11 +63,14 @@ impl LearnerKind {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(try_from = "String", into = "String")]
 pub enum AgentKind {
+    /// A learner the lab trains.
     Learner(LearnerKind),
+    /// A planner.
     Planner(PlannerKind),
 }
 
 impl AgentKind {
+    /// Every agent, in the order the page lists them.
     pub const ALL: [AgentKind; 9] = [
         AgentKind::Learner(LearnerKind::TabularQ),
         AgentKind::Learner(LearnerKind::Dqn),
@@ -87,6 +91,7 @@ impl AgentKind {
         })
     }
 
+    /// The name configs and the page use.
     pub fn name(self) -> &'static str {
         match self {
             AgentKind::Learner(l) => l.name(),
@@ -95,6 +100,7 @@ impl AgentKind {
     }
 }
 
+/// The map, the racers, the learners' settings, evaluation and the seed.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SnakeGameLabConfig {
@@ -138,6 +144,8 @@ impl Default for SnakeGameLabConfig {
 }
 
 impl SnakeGameLabConfig {
+    /// Checks the map, the racers (known, distinct, and fit for the map) and the learners'
+    /// settings.
     pub fn validate(&self) -> Result<()> {
         self.map.validate()?;
         self.learning.validate()?;
@@ -161,7 +169,9 @@ impl SnakeGameLabConfig {
 /// What one [`SnakeGameLab::race_step`] call did.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct RaceAdvance {
+    /// Moves made on every board in the call.
     pub ticks: usize,
+    /// Rounds (every board's game over) finished in the call.
     pub rounds_finished: usize,
 }
 
@@ -202,6 +212,8 @@ struct Board {
     results: Vec<GameResult>,
 }
 
+/// The Snake game's session: its learners, the race of every agent on the same seed, and the
+/// leaderboard.
 pub struct SnakeGameLab {
     config: SnakeGameLabConfig,
     tabular: TabularLearner,
@@ -213,6 +225,7 @@ pub struct SnakeGameLab {
 }
 
 impl SnakeGameLab {
+    /// Builds the learners and the race boards; errors on a config that does not fit.
     pub fn new(config: SnakeGameLabConfig) -> Result<SnakeGameLab> {
         config.validate()?;
         let (map, seed) = (&config.map, config.seed);
@@ -264,6 +277,7 @@ impl SnakeGameLab {
         Ok(lab)
     }
 
+    /// The settings it was built with.
     pub fn config(&self) -> &SnakeGameLabConfig {
         &self.config
     }
@@ -281,6 +295,7 @@ impl SnakeGameLab {
         }
     }
 
+    /// The learner `kind`, if it races; an error otherwise.
     pub fn learner_mut(&mut self, kind: LearnerKind) -> Result<&mut dyn LearnerOps> {
         match kind {
             LearnerKind::TabularQ => Ok(&mut self.tabular),
@@ -348,10 +363,12 @@ impl SnakeGameLab {
         self.race_seed
     }
 
+    /// Race rounds finished.
     pub fn rounds(&self) -> usize {
         self.rounds
     }
 
+    /// The racers' names, in board order.
     pub fn racer_names(&self) -> Vec<&'static str> {
         self.boards.iter().map(|b| b.kind.name()).collect()
     }
@@ -416,6 +433,7 @@ impl SnakeGameLab {
         Ok(board.done())
     }
 
+    /// The leaderboard, once one has been started.
     pub fn leaderboard(&self) -> Option<&Leaderboard> {
         self.leaderboard.as_ref()
     }

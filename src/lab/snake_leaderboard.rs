@@ -10,6 +10,7 @@ use crate::error::{Error, Result};
 use crate::lab::snake_rollout as rollout;
 use crate::planner::snake::SnakePolicy;
 
+/// What the leaderboard plays: the map, the number of games and the seed of the first.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct LeaderboardConfig {
@@ -29,6 +30,7 @@ impl Default for LeaderboardConfig {
 }
 
 impl LeaderboardConfig {
+    /// Checks the map and that at least one game is played.
     pub fn validate(&self) -> Result<()> {
         self.map.validate()?;
         if !(1..=1_000_000).contains(&self.games) {
@@ -44,13 +46,18 @@ impl LeaderboardConfig {
 /// Mean, population standard deviation, min and max (all 0 for no values).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Spread {
+    /// Mean.
     pub mean: f64,
+    /// Standard deviation (population).
     pub std: f64,
+    /// Smallest value.
     pub min: f64,
+    /// Largest value.
     pub max: f64,
 }
 
 impl Spread {
+    /// The spread of `values` (all zero when there are none).
     pub fn of(values: impl Iterator<Item = f64> + Clone) -> Spread {
         let n = values.clone().count() as f64;
         if n == 0.0 {
@@ -67,22 +74,32 @@ impl Spread {
 /// One row of the table.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Standing {
+    /// The entrant's name.
     pub name: String,
     /// How the entrant got its policy (e.g. a learner's training budget); empty for planners.
     pub note: String,
+    /// Games played.
     pub games: usize,
+    /// Final body length.
     pub length: Spread,
+    /// Moves made.
     pub steps: Spread,
+    /// Games that filled the board.
     pub won: usize,
+    /// Games lost to a wall.
     pub died_wall: usize,
+    /// Games lost to an obstacle.
     pub died_obstacle: usize,
+    /// Games lost to the body.
     pub died_body: usize,
+    /// Games cut for going too long without food.
     pub starved: usize,
     /// Hit the endless map's total step limit.
     pub time_up: usize,
 }
 
 impl Standing {
+    /// The standing of one entrant from its results.
     pub fn of(name: &str, note: &str, results: &[GameResult]) -> Standing {
         let count = |end: End| results.iter().filter(|r| r.end == end).count();
         Standing {
@@ -108,13 +125,19 @@ impl Standing {
     }
 }
 
+/// One entrant: its policy and the games it has played.
 pub struct Entrant {
+    /// The entrant's name.
     pub name: String,
+    /// How it got its policy; empty for planners.
     pub note: String,
+    /// What it plays with.
     pub policy: Box<dyn SnakePolicy>,
+    /// Its finished games, in seed order.
     pub results: Vec<GameResult>,
 }
 
+/// Every entrant playing the same seeded games, and their standings.
 pub struct Leaderboard {
     config: LeaderboardConfig,
     arena: Arena,
@@ -122,16 +145,19 @@ pub struct Leaderboard {
 }
 
 impl Leaderboard {
+    /// An empty leaderboard.
     pub fn new(config: LeaderboardConfig) -> Result<Leaderboard> {
         config.validate()?;
         let arena = Arena::new(&config.map, config.seed)?;
         Ok(Leaderboard { config, arena, entrants: Vec::new() })
     }
 
+    /// The settings it was built with.
     pub fn config(&self) -> &LeaderboardConfig {
         &self.config
     }
 
+    /// Adds an entrant.
     pub fn add(
         &mut self,
         name: impl Into<String>,
@@ -146,6 +172,7 @@ impl Leaderboard {
         });
     }
 
+    /// The entrants, in the order they were added.
     pub fn entrants(&self) -> &[Entrant] {
         &self.entrants
     }
@@ -155,6 +182,7 @@ impl Leaderboard {
         self.entrants.iter().map(|e| e.results.len()).min().unwrap_or(0)
     }
 
+    /// Whether every entrant has played every game.
     pub fn done(&self) -> bool {
         self.games_played() >= self.config.games
     }

@@ -64,10 +64,13 @@ pub struct EpisodeRecord {
     pub episode: usize,
     /// Final body length.
     pub length: usize,
+    /// Moves made.
     pub steps: usize,
+    /// Reward summed.
     pub total_reward: f64,
     /// ε the episode started with.
     pub epsilon: f64,
+    /// How it ended.
     pub end: End,
 }
 
@@ -78,25 +81,32 @@ pub struct Evaluation {
     pub episode: usize,
     /// Training steps done when it ran.
     pub steps_trained: u64,
+    /// Final body length over the games.
     pub length: Spread,
+    /// Moves made over the games.
     pub steps: Spread,
 }
 
 /// What one training call did.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct TrainAdvance {
+    /// Environment steps taken in the call.
     pub steps: usize,
+    /// Training episodes that ended during the call.
     pub episodes_finished: usize,
+    /// Evaluations run during the call.
     pub evaluations: usize,
 }
 
 /// What the lab needs of a learner besides [`Agent`].
 pub trait SnakeAgent: Agent<Action = usize> {
+    /// Current exploration rate ε.
     fn epsilon(&self) -> f64;
     /// Q(state, straight / left / right) for `game` as this learner observes it.
     fn q_values(&mut self, game: &Game) -> Result<[f64; 3]>;
     /// A frozen copy acting greedily (first best action on ties).
     fn greedy_policy(&self) -> Box<dyn SnakePolicy>;
+    /// The learned policy as a versioned JSON policy file.
     fn export_json(&self) -> String;
     /// Refuses a file for another task or shape, keeping what it has.
     fn import_json(&mut self, json: &str) -> Result<()>;
@@ -142,12 +152,15 @@ impl SnakeAgent for QLearning {
 /// A Q-network acting greedily on `features`.
 #[derive(Clone, Debug)]
 pub struct GreedyNet {
+    /// The Q-network.
     pub net: QNet,
+    /// How it observes the game.
     pub features: Features,
     tape: Tape,
 }
 
 impl GreedyNet {
+    /// A greedy policy over `net`, observing through `features`.
     pub fn new(net: QNet, features: Features) -> Self {
         GreedyNet { net, features, tape: Tape::default() }
     }
@@ -162,7 +175,9 @@ impl SnakePolicy for GreedyNet {
 /// DQN observing [`Features`] of the view.
 #[derive(Clone, Debug)]
 pub struct SnakeDqn {
+    /// The DQN learner.
     pub dqn: Dqn,
+    /// How it observes the game.
     pub features: Features,
 }
 
@@ -220,6 +235,7 @@ impl SnakeAgent for SnakeDqn {
 
 /// Environments that are an arena underneath, so records can read length and ending.
 pub trait ArenaEnv: Env<Action = usize> {
+    /// The arena underneath.
     fn arena(&self) -> &Arena;
 }
 
@@ -237,6 +253,7 @@ impl ArenaEnv for Featured {
 
 /// A learner, its training arena, its history and its evaluations.
 pub struct Learner<A: SnakeAgent, E: ArenaEnv<Obs = A::Obs>> {
+    /// The learner.
     pub agent: A,
     env: E,
     runner: Runner<E::Obs>,
@@ -248,10 +265,13 @@ pub struct Learner<A: SnakeAgent, E: ArenaEnv<Obs = A::Obs>> {
     evaluations: Vec<Evaluation>,
 }
 
+/// Tabular Q-learning on the 11-bit state.
 pub type TabularLearner = Learner<QLearning, Arena>;
+/// DQN on float features.
 pub type DqnLearner = Learner<SnakeDqn, Featured>;
 
 impl TabularLearner {
+    /// A tabular learner on `map`, seeded with `seed`.
     pub fn tabular(
         map: &MapConfig,
         config: QLearningConfig,
@@ -265,6 +285,7 @@ impl TabularLearner {
 }
 
 impl DqnLearner {
+    /// A DQN learner on `map`, seeded with `seed`.
     pub fn dqn(
         map: &MapConfig,
         config: DqnConfig,
@@ -288,15 +309,23 @@ pub trait LearnerOps {
     fn train_episodes(&mut self, episodes: usize) -> Result<TrainAdvance>;
     /// Plays `eval_games` greedy games on the evaluation seeds and records their spread.
     fn evaluate(&mut self) -> Result<&Evaluation>;
+    /// Finished training episodes.
     fn history(&self) -> &History<EpisodeRecord>;
+    /// Evaluations so far, oldest first.
     fn evaluations(&self) -> &[Evaluation];
+    /// Environment steps trained.
     fn steps_trained(&self) -> u64;
     /// What the leaderboard says of its training.
     fn budget_note(&self) -> String;
+    /// Current exploration rate ε.
     fn epsilon(&self) -> f64;
+    /// Q(state, straight / left / right) for `game`.
     fn q_values(&mut self, game: &Game) -> Result<[f64; 3]>;
+    /// A frozen copy acting greedily (first best action on ties).
     fn greedy_policy(&self) -> Box<dyn SnakePolicy>;
+    /// The learned policy as a versioned JSON policy file.
     fn export_json(&self) -> String;
+    /// Loads a policy file; refuses one for another task or shape, keeping what it has.
     fn import_json(&mut self, json: &str) -> Result<()>;
 }
 

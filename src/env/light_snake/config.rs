@@ -11,16 +11,19 @@ use crate::physics::obstacles::{PegPhysics, ScatterConfig};
 use crate::physics::wires::TailPulleyConfig;
 use crate::sensors::light::CdsConfig;
 
+/// Which task the reward sets (the same robot and states; only the reward changes).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum RewardPreset {
     /// The paper's task. The default.
     #[default]
     CircleTheLight,
+    /// Head for the light ([1]'s earlier task).
     ApproachTheLight,
 }
 
 impl RewardPreset {
+    /// The name configs and the page use.
     pub fn name(self) -> &'static str {
         match self {
             RewardPreset::CircleTheLight => "circle-the-light",
@@ -28,6 +31,7 @@ impl RewardPreset {
         }
     }
 
+    /// The preset called `name`; an error names the known ones.
     pub fn from_name(name: &str) -> Result<RewardPreset> {
         match name {
             "circle-the-light" | "circle" => Ok(RewardPreset::CircleTheLight),
@@ -53,6 +57,7 @@ impl RewardPreset {
     }
 }
 
+/// Where trials run.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum ArenaKind {
@@ -64,6 +69,7 @@ pub enum ArenaKind {
 }
 
 impl ArenaKind {
+    /// 0 for the empty arena, 1 for the pegs (the page indexes per-arena data by it).
     pub fn index(self) -> usize {
         self as usize
     }
@@ -73,11 +79,14 @@ impl ArenaKind {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct StartConfig {
+    /// Tip-to-light distance range `[lo, hi]`, m.
     pub distance: [f32; 2],
+    /// Bearing range of the light from the head `[lo, hi]`, degrees.
     pub bearing_deg: [f32; 2],
 }
 
 impl StartConfig {
+    /// Checks that the ranges are finite and ordered.
     pub fn validate(&self) -> Result<()> {
         for d in self.distance {
             check_range("start.distance", d as f64, 0.0, 100.0)?;
@@ -98,12 +107,15 @@ impl StartConfig {
 pub enum TrialEnd {
     /// A penalised light state (circle preset: light ahead or on the left).
     Penalty,
+    /// The light left the sensors' field of view.
     OutOfView,
+    /// The head's tip came within `reach_radius` of the light (approach preset).
     ReachedLight,
     /// The physics state diverged; the sentence says which body and how.
     Diverged(String),
 }
 
+/// The light-seeking snake: body, wires, ground, sensors, light, reward, arena and limits.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct LightSnakeConfig {
@@ -138,6 +150,7 @@ pub struct LightSnakeConfig {
     pub reach_radius: f32,
     /// Divergence limits: speed in m/s and spin in rad/s. Defaults 5 and 200.
     pub max_speed: f32,
+    /// See `max_speed`.
     pub max_spin: f32,
 }
 
@@ -167,10 +180,12 @@ impl Default for LightSnakeConfig {
 }
 
 impl LightSnakeConfig {
+    /// Reads a config from JSON; missing fields take their defaults.
     pub fn from_json(json: &str) -> Result<Self> {
         serde_json::from_str(json).map_err(|e| Error::config("config", e.to_string()))
     }
 
+    /// The start distribution: the configured one, or the reward preset's default.
     pub fn start(&self) -> StartConfig {
         self.start.clone().unwrap_or_else(|| self.reward.default_start())
     }
@@ -180,6 +195,7 @@ impl LightSnakeConfig {
         libm::round(self.decision_seconds / self.world.dt).max(1.0) as usize
     }
 
+    /// Checks every field, and that the ground friction is stable at this step size.
     pub fn validate(&self) -> Result<()> {
         self.world.validate()?;
         self.body.validate()?;

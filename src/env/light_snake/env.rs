@@ -35,9 +35,12 @@ pub const GRAPH_NODES: usize = STATES + 1;
 
 /// Flat pose layout: see [`LightSnakeEnv::pose`].
 pub const POSE_HEADER: usize = 15;
+/// Values per link in the pose layout.
 pub const POSE_LINK_STRIDE: usize = 6;
+/// Values per peg in the pose layout.
 pub const POSE_PEG_STRIDE: usize = 4;
 
+/// The light-seeking snake behind Gymnasium's contract: one step is one decision of the tail motor.
 pub struct LightSnakeEnv {
     config: LightSnakeConfig,
     sensor: CdsArray,
@@ -122,10 +125,12 @@ impl LightSnakeEnv {
         )
     }
 
+    /// The settings it was built with.
     pub fn config(&self) -> &LightSnakeConfig {
         &self.config
     }
 
+    /// Where the light stands, m.
     pub fn light(&self) -> Vec2 {
         Vec2::new(self.config.light[0], self.config.light[1])
     }
@@ -140,10 +145,12 @@ impl LightSnakeEnv {
         self.config.arena = arena;
     }
 
+    /// The CdS cells' last reading.
     pub fn reading(&self) -> LightReading {
         self.trial.reading
     }
 
+    /// The tail state (Table II bin, 0..5).
     pub fn tail_bin(&self) -> usize {
         self.trial.tail
     }
@@ -176,6 +183,7 @@ impl LightSnakeEnv {
         self.trial.decisions
     }
 
+    /// Why the running trial ended, if it has.
     pub fn trial_end(&self) -> Option<&TrialEnd> {
         self.trial.ended.as_ref()
     }
@@ -185,18 +193,22 @@ impl LightSnakeEnv {
         self.trial.world.time()
     }
 
+    /// The physics world of the running trial.
     pub fn world(&self) -> &World {
         &self.trial.world
     }
 
+    /// The links and their joints.
     pub fn chain(&self) -> &Chain {
         &self.trial.chain
     }
 
+    /// The two-wire tail pulley.
     pub fn pulley(&self) -> &TailPulley {
         &self.trial.pulley
     }
 
+    /// The pegs of the arena (none in the empty one).
     pub fn pegs(&self) -> &Pegs {
         &self.trial.pegs
     }

@@ -34,13 +34,17 @@ pub use env::{
 
 /// Table I: upper bounds of light states 0..=5 (state 6 is (3.80, 5]).
 pub const LIGHT_BINS: [f32; 6] = [1.19, 1.45, 2.05, 2.95, 3.55, 3.80];
+/// Light states (Table I): seven bins of the direction x.
 pub const LIGHT_STATES: usize = 7;
 /// Table II: tail angles of body states 0..=4, degrees.
 pub const TAIL_ANGLES_DEG: [f32; 5] = [-50.0, -25.0, 0.0, 25.0, 50.0];
+/// Body states (Table II): five tail angles.
 pub const BODY_STATES: usize = 5;
+/// States in all: light state × tail state.
 pub const STATES: usize = LIGHT_STATES * BODY_STATES;
 /// Table III: turn the tail −25°, hold, +25°.
 pub const ACTIONS: usize = 3;
+/// Names of the actions, by number.
 pub const ACTION_LABELS: [&str; ACTIONS] = ["tail -25 deg", "hold", "tail +25 deg"];
 /// The task name in policy files.
 pub const TASK: &str = "light-snake";
@@ -50,6 +54,7 @@ pub fn light_bin(x: f32) -> usize {
     LIGHT_BINS.iter().filter(|&&b| x > b).count()
 }
 
+/// The state number of a light bin and a tail bin: `light · 5 + tail`.
 pub fn state_index(light: usize, tail: usize) -> usize {
     light * BODY_STATES + tail
 }

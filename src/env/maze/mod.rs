@@ -63,10 +63,14 @@ pub struct Maze {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MazeSpec {
+    /// `grid[row][col]`: 0 open, 1 wall; every row the same length.
     pub grid: Vec<Vec<u8>>,
+    /// Where the robot starts.
     pub start: Cell,
+    /// The way it faces at the start. Default right.
     #[serde(default = "default_heading")]
     pub heading: Heading,
+    /// The cell to reach.
     pub goal: Cell,
 }
 
@@ -75,6 +79,8 @@ fn default_heading() -> Heading {
 }
 
 impl Maze {
+    /// Validates the grid (non-empty, rectangular, at most [`MAX_SIDE`], only 0/1) and that start
+    /// and goal are distinct open cells. Reachability is not checked here.
     pub fn new(spec: &MazeSpec) -> Result<Maze> {
         let rows = spec.grid.len();
         if rows == 0 {
@@ -225,30 +231,37 @@ impl Maze {
         Ok(maze)
     }
 
+    /// Rows of the grid.
     pub fn rows(&self) -> usize {
         self.rows
     }
 
+    /// Columns of the grid.
     pub fn cols(&self) -> usize {
         self.cols
     }
 
+    /// The start cell.
     pub fn start(&self) -> Cell {
         self.start
     }
 
+    /// The way the robot faces at the start.
     pub fn start_heading(&self) -> Heading {
         self.start_heading
     }
 
+    /// The goal cell.
     pub fn goal(&self) -> Cell {
         self.goal
     }
 
+    /// Whether `cell` (inside the grid) is a wall.
     pub fn is_wall(&self, (r, c): Cell) -> bool {
         self.walls[r * self.cols + c]
     }
 
+    /// Makes `cell` (inside the grid) a wall or open.
     pub fn set_wall(&mut self, cell: Cell, wall: bool) {
         self.walls[cell.0 * self.cols + cell.1] = wall;
     }
@@ -283,6 +296,7 @@ impl Maze {
             | blocked(heading)
     }
 
+    /// The maze as plain data.
     pub fn to_spec(&self) -> MazeSpec {
         let grid = (0..self.rows)
             .map(|r| (0..self.cols).map(|c| self.is_wall((r, c)) as u8).collect())

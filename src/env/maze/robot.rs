@@ -16,6 +16,7 @@ use crate::error::{Error, Result, check_range};
 use crate::grid::{Cell, Heading};
 use crate::physics::{Vec2, World, WorldConfig, obstacle_groups, robot_groups, wrap_angle};
 
+/// The physical robot and its sensors.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct MazeRobotConfig {
@@ -51,6 +52,7 @@ impl Default for MazeRobotConfig {
 }
 
 impl MazeRobotConfig {
+    /// Checks every field, and that the disc fits through a corridor.
     pub fn validate(&self) -> Result<()> {
         check_range("cell_size", self.cell_size as f64, 0.1, 10.0)?;
         check_range("radius", self.radius as f64, 0.01, self.cell_size as f64 * 0.45)?;
@@ -73,6 +75,7 @@ fn heading_angle(h: Heading) -> f32 {
     }
 }
 
+/// The robot in a rapier2d world built from the maze's walls.
 pub struct MazeRobot {
     world: World,
     body: RigidBodyHandle,
@@ -90,8 +93,11 @@ pub struct Deployment {
     pub cells: Vec<Cell>,
     /// Sensor state read before each action.
     pub states: Vec<usize>,
+    /// Action taken in each state.
     pub actions: Vec<usize>,
+    /// Whether the goal cell was reached within the allowed actions.
     pub reached_goal: bool,
+    /// Physics time the run took, s.
     pub simulated_seconds: f64,
     /// `[x, y, angle]` of the robot every [`TRAJECTORY_EVERY`] physics steps, for playback.
     pub trajectory: Vec<[f32; 3]>,
@@ -176,6 +182,7 @@ impl MazeRobot {
         ((-y / s).max(0.0) as usize, (x / s).max(0.0) as usize)
     }
 
+    /// Physics time simulated since the robot was built, s.
     pub fn simulated_seconds(&self) -> f64 {
         self.world.time()
     }

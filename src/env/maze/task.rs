@@ -22,6 +22,7 @@ pub enum Moves {
 }
 
 impl Moves {
+    /// Number of actions.
     pub fn count(self) -> usize {
         match self {
             Moves::Relative => 3,
@@ -29,6 +30,7 @@ impl Moves {
         }
     }
 
+    /// Names of the actions, by number.
     pub fn labels(self) -> &'static [&'static str] {
         match self {
             Moves::Relative => &["turn left", "turn right", "forward"],
@@ -49,6 +51,7 @@ pub enum Encoding {
 }
 
 impl Encoding {
+    /// The name saved tables carry (`maze/<name>`).
     pub fn name(self) -> &'static str {
         match self {
             Encoding::Sensors => "sensors",
@@ -75,6 +78,7 @@ impl Default for MazeRewards {
     }
 }
 
+/// The task on a maze: state encoding, moves and rewards.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct MazeConfig {
@@ -87,6 +91,7 @@ pub struct MazeConfig {
 }
 
 impl MazeConfig {
+    /// Checks that the rewards are finite and within ±10⁶.
     pub fn validate(&self) -> Result<()> {
         for (field, v) in [
             ("rewards.goal", self.rewards.goal),
@@ -102,7 +107,9 @@ impl MazeConfig {
 /// The robot's pose.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct Pose {
+    /// The cell it stands on.
     pub cell: Cell,
+    /// The way it faces.
     pub heading: Heading,
 }
 
@@ -112,6 +119,7 @@ pub fn pose_index(maze: &Maze, pose: Pose) -> usize {
     (pose.cell.0 * maze.cols + pose.cell.1) * 4 + pose.heading.index()
 }
 
+/// The pose numbered `index` by [`pose_index`].
 pub fn pose_at(maze: &Maze, index: usize) -> Pose {
     let cell = index / 4;
     Pose { cell: (cell / maze.cols, cell % maze.cols), heading: Heading::from_index(index % 4) }
@@ -131,6 +139,7 @@ pub fn transition(maze: &Maze, moves: Moves, pose: Pose, action: usize) -> (Pose
     }
 }
 
+/// The maze robot behind Gymnasium's contract: discrete states (per [`Encoding`]) and moves.
 #[derive(Clone, Debug)]
 pub struct MazeEnv {
     maze: Maze,
@@ -149,18 +158,22 @@ impl MazeEnv {
         Ok(MazeEnv { maze, config, pose, done: true })
     }
 
+    /// The maze.
     pub fn maze(&self) -> &Maze {
         &self.maze
     }
 
+    /// The task settings.
     pub fn config(&self) -> &MazeConfig {
         &self.config
     }
 
+    /// Where the robot is.
     pub fn pose(&self) -> Pose {
         self.pose
     }
 
+    /// Number of states the encoding has (8 for the sensors).
     pub fn state_count(&self) -> usize {
         match self.config.encoding {
             Encoding::Sensors => 8,

@@ -31,7 +31,9 @@ pub const LAYOUT_HEADER: usize = 8;
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase", deny_unknown_fields)]
 pub enum MapConfig {
+    /// A bounded board.
     Board(SnakeConfig),
+    /// The never-ending map.
     Endless(EndlessConfig),
 }
 
@@ -42,6 +44,7 @@ impl Default for MapConfig {
 }
 
 impl MapConfig {
+    /// Checks the chosen map's settings.
     pub fn validate(&self) -> Result<()> {
         match self {
             MapConfig::Board(c) => c.validate(),
@@ -58,6 +61,7 @@ impl MapConfig {
         }
     }
 
+    /// A short human name, e.g. `10x10 board`.
     pub fn name(&self) -> String {
         match self {
             MapConfig::Board(c) => format!("{}x{} board", c.rows, c.cols),
@@ -72,6 +76,7 @@ impl MapConfig {
 pub enum End {
     /// The body filled the board.
     Won,
+    /// Hit a wall, an obstacle or the body.
     Died(Death),
     /// Went too long without food (truncated).
     Starved,
@@ -98,18 +103,25 @@ impl End {
 /// One finished game.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct GameResult {
+    /// Final body length.
     pub length: usize,
+    /// Moves made.
     pub steps: usize,
+    /// How it ended.
     pub end: End,
 }
 
+/// A Snake map observed as the 11-bit state: the board or the endless map.
 #[derive(Clone, Debug)]
 pub enum Arena {
+    /// A bounded board.
     Board(SnakeEnv<StateBits>),
+    /// The never-ending map.
     Endless(EndlessEnv),
 }
 
 impl Arena {
+    /// The arena for `map`, its generator seeded with `seed`.
     pub fn new(map: &MapConfig, seed: u64) -> Result<Arena> {
         Ok(match map {
             MapConfig::Board(c) => Arena::Board(SnakeEnv::new(c.clone(), seed)?),
@@ -125,6 +137,7 @@ impl Arena {
         }
     }
 
+    /// Body length.
     pub fn length(&self) -> usize {
         match self {
             Arena::Board(env) => env.game().len(),
@@ -132,6 +145,7 @@ impl Arena {
         }
     }
 
+    /// Moves made in the running game.
     pub fn steps(&self) -> usize {
         match self {
             Arena::Board(env) => env.game().steps(),
@@ -244,6 +258,7 @@ pub enum Features {
 }
 
 impl Features {
+    /// The name saved policies carry.
     pub fn name(self) -> &'static str {
         match self {
             Features::StateFeatures => StateFeatures::NAME,
@@ -251,6 +266,7 @@ impl Features {
         }
     }
 
+    /// The features of `game`.
     pub fn encode(self, game: &Game) -> Vec<f32> {
         match self {
             Features::StateFeatures => StateFeatures::observe(game),
@@ -258,6 +274,7 @@ impl Features {
         }
     }
 
+    /// The observation space on a `rows`×`cols` view.
     pub fn space(self, rows: usize, cols: usize) -> Space {
         match self {
             Features::StateFeatures => StateFeatures::space(rows, cols),
@@ -269,7 +286,9 @@ impl Features {
 /// An arena observed as [`Features`].
 #[derive(Clone, Debug)]
 pub struct Featured {
+    /// The map underneath.
     pub arena: Arena,
+    /// How its view is encoded.
     pub features: Features,
 }
 

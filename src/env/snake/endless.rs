@@ -30,6 +30,7 @@ use crate::space::Space;
 /// A world cell `(row, col)`; rows grow downwards.
 pub type WorldCell = (i64, i64);
 
+/// The endless map: window, obstacles, chargers, limits and rewards.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct EndlessConfig {
@@ -68,6 +69,8 @@ impl Default for EndlessConfig {
 }
 
 impl EndlessConfig {
+    /// Checks every field (radius 1..=31, density ≤ 0.5, charger distances ordered, limits ≥ 1,
+    /// finite rewards).
     pub fn validate(&self) -> Result<()> {
         if !(1..=31).contains(&self.view_radius) {
             return Err(Error::config(
@@ -103,6 +106,7 @@ impl EndlessConfig {
         self.rewards.validate()
     }
 
+    /// Side of the square window, cells.
     pub fn side(&self) -> usize {
         2 * self.view_radius + 1
     }
@@ -132,6 +136,7 @@ fn offset(cell: WorldCell, heading: Heading, k: i64) -> WorldCell {
 }
 
 impl EndlessEnv {
+    /// A new world, its generator seeded with `seed`; `reset` starts the first game.
     pub fn new(config: EndlessConfig, seed: u64) -> Result<EndlessEnv> {
         config.validate()?;
         let mut env = EndlessEnv {
@@ -152,10 +157,12 @@ impl EndlessEnv {
         Ok(env)
     }
 
+    /// The settings it was built with.
     pub fn config(&self) -> &EndlessConfig {
         &self.config
     }
 
+    /// The head's world cell.
     pub fn head(&self) -> WorldCell {
         self.body[0]
     }
@@ -165,10 +172,12 @@ impl EndlessEnv {
         &self.body
     }
 
+    /// The way the head faces.
     pub fn heading(&self) -> Heading {
         self.heading
     }
 
+    /// The current charging point's world cell.
     pub fn charger(&self) -> WorldCell {
         self.charger
     }
@@ -178,14 +187,17 @@ impl EndlessEnv {
         self.charges
     }
 
+    /// Moves made in the running game.
     pub fn steps(&self) -> usize {
         self.steps
     }
 
+    /// Moves since the last charge.
     pub fn steps_since_charge(&self) -> usize {
         self.steps_since_charge
     }
 
+    /// What killed the snake, if it died.
     pub fn death(&self) -> Option<Death> {
         self.death
     }

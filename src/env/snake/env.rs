@@ -43,6 +43,7 @@ impl SnakeRewards {
     }
 }
 
+/// The board and the rules of one Snake environment.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SnakeConfig {
@@ -76,10 +77,12 @@ impl SnakeConfig {
         SnakeConfig { rows: n, cols: n, ..Self::default() }
     }
 
+    /// Steps without food after which an episode is truncated.
     pub fn hunger_limit(&self) -> usize {
         self.max_steps_per_food.unwrap_or(4 * self.rows * self.cols)
     }
 
+    /// Checks the board size, the initial length, the hunger limit and the rewards.
     pub fn validate(&self) -> Result<()> {
         check_side(self.rows, self.cols)?;
         if self.initial_length == 0 || self.initial_length + 1 > self.rows.min(self.cols) {
@@ -117,10 +120,12 @@ impl<O: Observe> SnakeEnv<O> {
         Ok(SnakeEnv { config, game, done: true, observe: PhantomData })
     }
 
+    /// The settings it was built with.
     pub fn config(&self) -> &SnakeConfig {
         &self.config
     }
 
+    /// The running game.
     pub fn game(&self) -> &Game {
         &self.game
     }

@@ -6,10 +6,13 @@ use crate::space::Space;
 
 /// How observations are encoded.
 pub trait Observe {
+    /// What the encoding produces.
     type Obs: Clone;
     /// Names the encoding in saved policies: `snake/<name>`.
     const NAME: &'static str;
+    /// The observation space on a `rows`×`cols` board.
     fn space(rows: usize, cols: usize) -> Space;
+    /// The observation of `game`.
     fn observe(game: &Game) -> Self::Obs;
 }
 

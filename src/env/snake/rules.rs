@@ -50,8 +50,11 @@ pub fn action_towards(heading: Heading, to: Heading) -> Option<usize> {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Death {
+    /// Left the board.
     Wall,
+    /// Entered an obstacle cell.
     Obstacle,
+    /// Entered a cell of its own body.
     Body,
 }
 
@@ -59,7 +62,9 @@ pub enum Death {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Status {
+    /// The snake is alive and the board has room.
     Playing,
+    /// The snake died.
     Dead(Death),
     /// The body fills the board.
     Won,
@@ -68,8 +73,11 @@ pub enum Status {
 /// What one move did.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Outcome {
+    /// The head entered the food.
     pub ate: bool,
+    /// What killed the snake, if the move was fatal.
     pub death: Option<Death>,
+    /// The body now fills the board.
     pub won: bool,
 }
 
@@ -77,10 +85,13 @@ pub struct Outcome {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GameSpec {
+    /// Board height.
     pub rows: usize,
+    /// Board width.
     pub cols: usize,
     /// Head first, tail last; consecutive cells must be adjacent.
     pub body: Vec<Cell>,
+    /// The way the head faces.
     pub heading: Heading,
     /// `None` only when the body fills the board.
     pub food: Option<Cell>,
@@ -215,6 +226,7 @@ impl Game {
         })
     }
 
+    /// The position as plain data.
     pub fn to_spec(&self) -> GameSpec {
         let obstacles = (0..self.cells())
             .filter(|&i| self.obstacles[i])
@@ -352,26 +364,32 @@ impl Game {
         Outcome { ate: false, death: Some(death), won: false }
     }
 
+    /// Board height.
     pub fn rows(&self) -> usize {
         self.rows
     }
 
+    /// Board width.
     pub fn cols(&self) -> usize {
         self.cols
     }
 
+    /// Cells on the board.
     pub fn cells(&self) -> usize {
         self.rows * self.cols
     }
 
+    /// Body length every new game starts with.
     pub fn initial_length(&self) -> usize {
         self.initial_length
     }
 
+    /// The head's cell.
     pub fn head(&self) -> Cell {
         self.body[0]
     }
 
+    /// The tail's cell.
     pub fn tail(&self) -> Cell {
         self.body[self.body.len() - 1]
     }
@@ -381,26 +399,32 @@ impl Game {
         &self.body
     }
 
+    /// Body length.
     pub fn len(&self) -> usize {
         self.body.len()
     }
 
+    /// Always false: a game has at least its head.
     pub fn is_empty(&self) -> bool {
         self.body.is_empty()
     }
 
+    /// The way the head faces.
     pub fn heading(&self) -> Heading {
         self.heading
     }
 
+    /// The food's cell; `None` once the board is full.
     pub fn food(&self) -> Option<Cell> {
         self.food
     }
 
+    /// Where the game stands.
     pub fn status(&self) -> Status {
         self.status
     }
 
+    /// Whether the snake died or won.
     pub fn is_over(&self) -> bool {
         self.status != Status::Playing
     }
@@ -410,6 +434,7 @@ impl Game {
         self.steps
     }
 
+    /// Moves since the last food.
     pub fn steps_since_food(&self) -> usize {
         self.steps_since_food
     }
@@ -419,10 +444,12 @@ impl Game {
         &self.occupied
     }
 
+    /// Whether the body occupies `cell`.
     pub fn is_body(&self, (r, c): Cell) -> bool {
         self.occupied[r * self.cols + c]
     }
 
+    /// Whether `cell` is an obstacle.
     pub fn is_obstacle(&self, (r, c): Cell) -> bool {
         self.obstacles[r * self.cols + c]
     }

@@ -22,6 +22,8 @@ use crate::planner::snake::{SnakePolicy, action_to, flood_fill_action};
 /// of 29000, at 1% more steps than 1.
 const SHORTCUT_ROOM: usize = 4;
 
+/// Follows a Hamiltonian cycle of the board (every cell once), taking shortcuts to the food while
+/// the snake is short enough for them to be safe.
 #[derive(Clone, Debug)]
 pub struct Hamiltonian {
     rows: usize,

@@ -6,7 +6,7 @@
 //! exists (the tests check it on every move).
 
 mod hamiltonian;
-pub mod search;
+mod search;
 
 use serde::{Deserialize, Serialize};
 
@@ -49,6 +49,7 @@ pub enum PlannerKind {
 }
 
 impl PlannerKind {
+    /// Every planner, in the order the page lists them.
     pub const ALL: [PlannerKind; 7] = [
         PlannerKind::Hamiltonian,
         PlannerKind::FloodFill,
@@ -59,6 +60,7 @@ impl PlannerKind {
         PlannerKind::Random,
     ];
 
+    /// The name configs and the page use.
     pub fn name(self) -> &'static str {
         match self {
             PlannerKind::Bfs => "bfs",

@@ -3,20 +3,21 @@
 //! history, greedy evaluation and policy export/import. The crawler adds its pose, the distance
 //! travelled and the paper's Fig. 4 trace of the greedy policy ([`DeepLab::crawler_trace`]).
 
+mod trainer;
+
 use serde::{Deserialize, Serialize};
 
 use crate::agent::dqn::{Dqn, DqnConfig};
 use crate::agent::sac::{Sac, SacConfig};
-use crate::agent::{Agent, EpisodeStats, Mode, Runner, run_episode};
+use crate::agent::{Agent, EpisodeStats, Mode};
 use crate::env::cartpole::{self, CartPole};
 use crate::env::crawler::{self, Crawler, CrawlerConfig, CrawlerReward};
 use crate::env::pendulum::{self, Pendulum};
 use crate::env::{Env, TimeLimit};
 use crate::error::{Error, Result};
-use crate::export::policy_file::{self, Expect};
-use crate::nn::mlp::MlpData;
-use crate::nn::nets::ActorData;
+use trainer::{Learner, Trainer};
 
+/// Which environment the lab trains on.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum DeepTask {
@@ -30,6 +31,7 @@ pub enum DeepTask {
 }
 
 impl DeepTask {
+    /// The name configs and the page use.
     pub fn name(self) -> &'static str {
         match self {
             DeepTask::Pendulum => "pendulum",
@@ -39,13 +41,17 @@ impl DeepTask {
     }
 }
 
+/// Which learner.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Algo {
+    /// Soft Actor-Critic (continuous actions).
     Sac,
+    /// Deep Q-network (discrete actions).
     Dqn,
 }
 
+/// The task, the learners' settings and the seed.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct DeepLabConfig {
@@ -72,6 +78,7 @@ pub struct DeepLabConfig {
 }
 
 impl DeepLabConfig {
+    /// Reads a config from JSON; missing fields take their defaults.
     pub fn from_json(json: &str) -> Result<Self> {
         serde_json::from_str(json).map_err(|e| Error::config("config", e.to_string()))
     }
@@ -99,8 +106,11 @@ fn dqn_config(config: &DeepLabConfig) -> Result<DqnConfig> {
 pub struct DeepEpisode {
     /// 1-based.
     pub episode: usize,
+    /// Steps it took.
     pub steps: usize,
+    /// Reward summed over it.
     pub total_reward: f64,
+    /// Whether it ended inside the task (not by the time limit).
     pub terminated: bool,
     /// Environment steps taken in training when it ended.
     pub end_step: u64,
@@ -111,6 +121,7 @@ pub struct DeepEpisode {
 /// The learner's latest training figures, for plots.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct LearnerStats {
+    /// Gradient steps so far.
     pub updates: u64,
     /// SAC's critic loss or DQN's TD loss, at the last gradient step.
     pub loss: f32,
@@ -122,17 +133,22 @@ pub struct LearnerStats {
     pub entropy: Option<f32>,
     /// DQN's current ε.
     pub epsilon: Option<f64>,
+    /// Mean Q of the last batch.
     pub mean_q: f32,
 }
 
 /// What one `advance` call did, and where training stands.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct DeepAdvance {
+    /// Environment steps taken in the call.
     pub steps: usize,
+    /// Episodes that ended during the call.
     pub episodes_finished: usize,
+    /// Environment steps taken in all.
     pub total_steps: u64,
     /// Steps and return of the running episode.
     pub episode_steps: usize,
+    /// See `episode_steps`.
     pub episode_return: f64,
     /// Return of the last finished training episode.
     pub last_return: Option<f64>,
@@ -140,177 +156,8 @@ pub struct DeepAdvance {
     pub recent_mean: Option<f64>,
     /// Set when a greedy (watch) episode ended during the call.
     pub greedy_episode: Option<EpisodeStats>,
+    /// The learner's latest figures.
     pub learner: LearnerStats,
-}
-
-/// The parts every learner shares in the lab.
-trait Learner: Agent<Obs = Vec<f32>> {
-    fn learner_stats(&self) -> LearnerStats;
-    fn export(&self, task: &str) -> String;
-    fn import(&mut self, task: &str, json: &str) -> Result<()>;
-    fn train_updates(&mut self, n: usize) -> Result<()>;
-}
-
-impl Learner for Sac {
-    fn learner_stats(&self) -> LearnerStats {
-        let s = self.stats();
-        LearnerStats {
-            updates: self.updates(),
-            loss: s.critic_loss,
-            actor_loss: Some(s.actor_loss),
-            alpha: Some(self.alpha()),
-            entropy: Some(s.entropy),
-            epsilon: None,
-            mean_q: s.mean_q,
-        }
-    }
-
-    fn export(&self, task: &str) -> String {
-        policy_file::to_json(task, "sac-actor", &self.actor().shape(), &self.actor().to_data())
-    }
-
-    fn import(&mut self, task: &str, json: &str) -> Result<()> {
-        let shape = self.actor().shape();
-        let data: ActorData =
-            policy_file::from_json(json, &Expect { task, kind: "sac-actor", shape: &shape })?;
-        self.set_actor(&data)
-    }
-
-    fn train_updates(&mut self, n: usize) -> Result<()> {
-        (0..n).try_for_each(|_| self.update())
-    }
-}
-
-impl Learner for Dqn {
-    fn learner_stats(&self) -> LearnerStats {
-        let s = self.stats();
-        LearnerStats {
-            updates: self.updates(),
-            loss: s.loss,
-            actor_loss: None,
-            alpha: None,
-            entropy: None,
-            epsilon: Some(self.epsilon()),
-            mean_q: s.mean_q,
-        }
-    }
-
-    fn export(&self, task: &str) -> String {
-        policy_file::to_json(
-            task,
-            "dqn-qnet",
-            self.q_net().net().sizes(),
-            &self.q_net().net().to_data(),
-        )
-    }
-
-    fn import(&mut self, task: &str, json: &str) -> Result<()> {
-        let shape = self.q_net().net().sizes().to_vec();
-        let data: MlpData =
-            policy_file::from_json(json, &Expect { task, kind: "dqn-qnet", shape: &shape })?;
-        self.set_q_net(&data)
-    }
-
-    fn train_updates(&mut self, n: usize) -> Result<()> {
-        (0..n).try_for_each(|_| self.update())
-    }
-}
-
-/// What a task's environment reports about a finished episode (read before the next reset).
-trait Measured {
-    fn episode_distance(&self) -> Option<f64> {
-        None
-    }
-}
-
-impl Measured for TimeLimit<Pendulum> {}
-impl Measured for TimeLimit<CartPole> {}
-impl Measured for TimeLimit<Crawler> {
-    fn episode_distance(&self) -> Option<f64> {
-        Some(self.inner.distance() as f64)
-    }
-}
-
-/// An environment, its learner, the running episode and the history.
-#[derive(Debug)]
-struct Trainer<E: Env<Obs = Vec<f32>>, A> {
-    env: E,
-    eval_env: E,
-    agent: A,
-    runner: Runner<Vec<f32>>,
-    mode: Mode,
-    history: Vec<DeepEpisode>,
-    total_steps: u64,
-}
-
-impl<E, A> Trainer<E, A>
-where
-    E: Env<Obs = Vec<f32>> + Measured,
-    A: Learner<Action = E::Action>,
-{
-    /// `eval_env` is a second environment like `env`, for greedy evaluations.
-    fn new(env: E, eval_env: E, agent: A) -> Self {
-        Trainer {
-            eval_env,
-            env,
-            agent,
-            runner: Runner::default(),
-            mode: Mode::Train,
-            history: Vec::new(),
-            total_steps: 0,
-        }
-    }
-
-    fn advance(&mut self, steps: usize, mode: Mode) -> Result<DeepAdvance> {
-        if mode != self.mode {
-            self.runner.abandon();
-            self.mode = mode;
-        }
-        let mut done = DeepAdvance::default();
-        for _ in 0..steps {
-            let ended = self.runner.step(&mut self.env, &mut self.agent, mode, None)?;
-            done.steps += 1;
-            if mode == Mode::Train {
-                self.total_steps += 1;
-            }
-            if let Some(stats) = ended {
-                if mode == Mode::Train {
-                    self.history.push(DeepEpisode {
-                        episode: self.history.len() + 1,
-                        steps: stats.steps,
-                        total_reward: stats.total_reward,
-                        terminated: stats.terminated,
-                        end_step: self.total_steps,
-                        distance: self.env.episode_distance(),
-                    });
-                    done.episodes_finished += 1;
-                } else {
-                    done.greedy_episode = Some(stats);
-                    break;
-                }
-            }
-        }
-        done.total_steps = self.total_steps;
-        done.episode_steps = self.runner.current().steps;
-        done.episode_return = self.runner.current().total_reward;
-        done.last_return = self.history.last().map(|e| e.total_reward);
-        let recent = &self.history[self.history.len().saturating_sub(10)..];
-        done.recent_mean = (!recent.is_empty())
-            .then(|| recent.iter().map(|e| e.total_reward).sum::<f64>() / recent.len() as f64);
-        done.learner = self.agent.learner_stats();
-        Ok(done)
-    }
-
-    /// Greedy episodes on a separate environment, seeded `seed, seed + 1, …`; the training
-    /// episode and the learner's random streams are untouched.
-    fn evaluate(&mut self, episodes: usize, seed: u64) -> Result<Vec<f64>> {
-        (0..episodes as u64)
-            .map(|i| {
-                Ok(run_episode(&mut self.eval_env, &mut self.agent, Mode::Greedy, Some(seed + i))?
-                    .total_reward)
-            })
-            .collect()
-    }
 }
 
 #[derive(Debug)]
@@ -334,6 +181,7 @@ macro_rules! with_trainer {
 /// The paper's Fig. 4: the greedy policy run from the start pose, step by step.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct CrawlerTrace {
+    /// Steps run.
     pub steps: usize,
     /// Reward of each step.
     pub rewards: Vec<f64>,
@@ -348,9 +196,11 @@ pub struct CrawlerTrace {
     pub poses: Vec<f32>,
     /// Forward travel of the centre of mass at the end, m.
     pub distance: f64,
+    /// Reward summed over the run.
     pub total_reward: f64,
 }
 
+/// The deep learners' session: SAC or DQN on one task, its history and its greedy runs.
 #[derive(Debug)]
 pub struct DeepLab {
     config: DeepLabConfig,
@@ -358,6 +208,8 @@ pub struct DeepLab {
 }
 
 impl DeepLab {
+    /// Builds the task and its learner; errors on a config that does not fit (e.g. DQN on a
+    /// continuous task).
     pub fn new(config: DeepLabConfig) -> Result<DeepLab> {
         let task = config.task;
         let algo = config.algo.unwrap_or(match task {
@@ -428,14 +280,17 @@ impl DeepLab {
         Ok(DeepLab { config, session })
     }
 
+    /// The settings it was built with.
     pub fn config(&self) -> &DeepLabConfig {
         &self.config
     }
 
+    /// The task it trains on.
     pub fn task(&self) -> DeepTask {
         self.config.task
     }
 
+    /// The learner it trains.
     pub fn algo(&self) -> Algo {
         match self.session {
             Session::SacPendulum(_) | Session::SacCrawler(_) => Algo::Sac,
@@ -460,22 +315,27 @@ impl DeepLab {
         with_trainer!(&mut self.session, t => t.evaluate(episodes, seed))
     }
 
+    /// Finished training episodes, oldest first.
     pub fn history(&self) -> &[DeepEpisode] {
         with_trainer!(&self.session, t => &t.history)
     }
 
+    /// Environment steps taken in training.
     pub fn total_steps(&self) -> u64 {
         with_trainer!(&self.session, t => t.total_steps)
     }
 
+    /// The learner's latest figures.
     pub fn learner_stats(&self) -> LearnerStats {
         with_trainer!(&self.session, t => t.agent.learner_stats())
     }
 
+    /// The running episode so far.
     pub fn current_episode(&self) -> &EpisodeStats {
         with_trainer!(&self.session, t => t.runner.current())
     }
 
+    /// Whether the running episode is a greedy (watch) one.
     pub fn watching(&self) -> bool {
         with_trainer!(&self.session, t => t.mode == Mode::Greedy)
     }

@@ -1,0 +1,186 @@
+//! The machinery behind [`DeepLab`](super::DeepLab): what SAC and DQN share in the lab (stats,
+//! policy files, updates), and the trainer that steps one environment with one learner and keeps
+//! the episode history.
+
+use super::{DeepAdvance, DeepEpisode, LearnerStats};
+use crate::agent::dqn::Dqn;
+use crate::agent::sac::Sac;
+use crate::agent::{Agent, Mode, Runner, run_episode};
+use crate::env::cartpole::CartPole;
+use crate::env::crawler::Crawler;
+use crate::env::pendulum::Pendulum;
+use crate::env::{Env, TimeLimit};
+use crate::error::Result;
+use crate::export::policy_file::{self, Expect};
+use crate::nn::mlp::MlpData;
+use crate::nn::nets::ActorData;
+
+/// The parts every learner shares in the lab.
+pub(super) trait Learner: Agent<Obs = Vec<f32>> {
+    fn learner_stats(&self) -> LearnerStats;
+    fn export(&self, task: &str) -> String;
+    fn import(&mut self, task: &str, json: &str) -> Result<()>;
+    fn train_updates(&mut self, n: usize) -> Result<()>;
+}
+
+impl Learner for Sac {
+    fn learner_stats(&self) -> LearnerStats {
+        let s = self.stats();
+        LearnerStats {
+            updates: self.updates(),
+            loss: s.critic_loss,
+            actor_loss: Some(s.actor_loss),
+            alpha: Some(self.alpha()),
+            entropy: Some(s.entropy),
+            epsilon: None,
+            mean_q: s.mean_q,
+        }
+    }
+
+    fn export(&self, task: &str) -> String {
+        policy_file::to_json(task, "sac-actor", &self.actor().shape(), &self.actor().to_data())
+    }
+
+    fn import(&mut self, task: &str, json: &str) -> Result<()> {
+        let shape = self.actor().shape();
+        let data: ActorData =
+            policy_file::from_json(json, &Expect { task, kind: "sac-actor", shape: &shape })?;
+        self.set_actor(&data)
+    }
+
+    fn train_updates(&mut self, n: usize) -> Result<()> {
+        (0..n).try_for_each(|_| self.update())
+    }
+}
+
+impl Learner for Dqn {
+    fn learner_stats(&self) -> LearnerStats {
+        let s = self.stats();
+        LearnerStats {
+            updates: self.updates(),
+            loss: s.loss,
+            actor_loss: None,
+            alpha: None,
+            entropy: None,
+            epsilon: Some(self.epsilon()),
+            mean_q: s.mean_q,
+        }
+    }
+
+    fn export(&self, task: &str) -> String {
+        policy_file::to_json(
+            task,
+            "dqn-qnet",
+            self.q_net().net().sizes(),
+            &self.q_net().net().to_data(),
+        )
+    }
+
+    fn import(&mut self, task: &str, json: &str) -> Result<()> {
+        let shape = self.q_net().net().sizes().to_vec();
+        let data: MlpData =
+            policy_file::from_json(json, &Expect { task, kind: "dqn-qnet", shape: &shape })?;
+        self.set_q_net(&data)
+    }
+
+    fn train_updates(&mut self, n: usize) -> Result<()> {
+        (0..n).try_for_each(|_| self.update())
+    }
+}
+
+/// What a task's environment reports about a finished episode (read before the next reset).
+pub(super) trait Measured {
+    fn episode_distance(&self) -> Option<f64> {
+        None
+    }
+}
+
+impl Measured for TimeLimit<Pendulum> {}
+impl Measured for TimeLimit<CartPole> {}
+impl Measured for TimeLimit<Crawler> {
+    fn episode_distance(&self) -> Option<f64> {
+        Some(self.inner.distance() as f64)
+    }
+}
+
+/// An environment, its learner, the running episode and the history.
+#[derive(Debug)]
+pub(super) struct Trainer<E: Env<Obs = Vec<f32>>, A> {
+    pub(super) env: E,
+    pub(super) eval_env: E,
+    pub(super) agent: A,
+    pub(super) runner: Runner<Vec<f32>>,
+    pub(super) mode: Mode,
+    pub(super) history: Vec<DeepEpisode>,
+    pub(super) total_steps: u64,
+}
+
+impl<E, A> Trainer<E, A>
+where
+    E: Env<Obs = Vec<f32>> + Measured,
+    A: Learner<Action = E::Action>,
+{
+    /// `eval_env` is a second environment like `env`, for greedy evaluations.
+    pub(super) fn new(env: E, eval_env: E, agent: A) -> Self {
+        Trainer {
+            eval_env,
+            env,
+            agent,
+            runner: Runner::default(),
+            mode: Mode::Train,
+            history: Vec::new(),
+            total_steps: 0,
+        }
+    }
+
+    pub(super) fn advance(&mut self, steps: usize, mode: Mode) -> Result<DeepAdvance> {
+        if mode != self.mode {
+            self.runner.abandon();
+            self.mode = mode;
+        }
+        let mut done = DeepAdvance::default();
+        for _ in 0..steps {
+            let ended = self.runner.step(&mut self.env, &mut self.agent, mode, None)?;
+            done.steps += 1;
+            if mode == Mode::Train {
+                self.total_steps += 1;
+            }
+            if let Some(stats) = ended {
+                if mode == Mode::Train {
+                    self.history.push(DeepEpisode {
+                        episode: self.history.len() + 1,
+                        steps: stats.steps,
+                        total_reward: stats.total_reward,
+                        terminated: stats.terminated,
+                        end_step: self.total_steps,
+                        distance: self.env.episode_distance(),
+                    });
+                    done.episodes_finished += 1;
+                } else {
+                    done.greedy_episode = Some(stats);
+                    break;
+                }
+            }
+        }
+        done.total_steps = self.total_steps;
+        done.episode_steps = self.runner.current().steps;
+        done.episode_return = self.runner.current().total_reward;
+        done.last_return = self.history.last().map(|e| e.total_reward);
+        let recent = &self.history[self.history.len().saturating_sub(10)..];
+        done.recent_mean = (!recent.is_empty())
+            .then(|| recent.iter().map(|e| e.total_reward).sum::<f64>() / recent.len() as f64);
+        done.learner = self.agent.learner_stats();
+        Ok(done)
+    }
+
+    /// Greedy episodes on a separate environment, seeded `seed, seed + 1, …`; the training
+    /// episode and the learner's random streams are untouched.
+    pub(super) fn evaluate(&mut self, episodes: usize, seed: u64) -> Result<Vec<f64>> {
+        (0..episodes as u64)
+            .map(|i| {
+                Ok(run_episode(&mut self.eval_env, &mut self.agent, Mode::Greedy, Some(seed + i))?
+                    .total_reward)
+            })
+            .collect()
+    }
+}
