@@ -3,26 +3,20 @@
 // One robot lab: a module Web Worker with its own wasm instance trains; this element owns the
 // clock (requestAnimationFrame), the pause button and the drawing. Works from a plain HTML page
 // with one <script type="module" src=".../www/snake-lab.js">; no build step.
+//
+// The element loads the task's view from tasks/registry.js; the worker loads the task's worker
+// side from the same registry. The messages and the View contract (`static title`, `clock`,
+// `controls`, the methods called here) are written down in protocol.js.
+import { taskModules } from './tasks/registry.js';
 
-const views = {
-  maze: () => import('./tasks/maze.view.js'),
-  'light-snake': () => import('./tasks/light-snake.view.js'),
-  'snake-game': () => import('./tasks/snake-game.view.js'),
-  crawler: () => import('./tasks/crawler.view.js'),
-  codesign: () => import('./tasks/codesign.view.js'),
-};
-
-// A view may set `static clock` to pace its task in its own unit (all fields optional):
-//   speeds: [[label, steps per second], ...] (Infinity = as fast as it goes), default SPEEDS;
-//   speedScale: steps per unit of the `speed` attribute, default 1; defaultSpeed: the speed
-//   attribute's value when absent, default 300; stepSize: steps per Step click, default 1;
-//   rate(stepsPerSecond): the text shown next to the speed, default "N steps/s".
-// A view whose task works on its own between frames (the co-design pool) may define
-// `onRunning(running)`: called when Train starts the clock and when Pause (or Reset) stops it.
+// The clock's speeds when a view's `static clock` names none.
 const SPEEDS = [
   ['1 step/s', 1], ['3 steps/s', 3], ['10 steps/s', 10], ['30 steps/s', 30], ['100 steps/s', 100],
   ['300 steps/s', 300], ['1k steps/s', 1000], ['10k steps/s', 10000], ['as fast as it goes', Infinity],
 ];
+
+// The host controls, by `data-act`; a view's `static controls` names the ones it uses.
+const CONTROLS = ['train', 'pause', 'step', 'reset', 'greedy', 'speed'];
 
 const here = (path) => new URL(path, import.meta.url).href;
 
@@ -83,13 +77,16 @@ class SnakeLab extends HTMLElement {
     $('[data-act=reset]').onclick = () => this.reset();
     $('[data-act=greedy]').onchange = (e) => { this.greedy = e.target.checked; };
 
-    const load = views[task];
-    if (!load) {
-      this.showError(`unknown task '${task}' (known: ${Object.keys(views).join(', ')})`);
+    let modules;
+    try {
+      modules = taskModules(task);
+    } catch (err) {
+      this.showError(err.message);
       return;
     }
-    const { View } = await load();
+    const { View } = await modules.view();
     this.clock = View.clock ?? {};
+    this.hideUnusedControls(View.controls ?? CONTROLS);
     this.speeds().forEach(([label], i) => speedSelect.add(new Option(label, String(i))));
     this.setSpeed(this.getAttribute('speed'));
     $('.title').textContent = View.title;
@@ -110,6 +107,14 @@ class SnakeLab extends HTMLElement {
       if (this.hasAttribute('autoplay')) this.play();
     } catch (err) {
       this.showError(err.message);
+    }
+  }
+
+  // A control the view does not use is hidden with its label (greedy's checkbox, the speed menu).
+  hideUnusedControls(used) {
+    for (const name of CONTROLS.filter((c) => !used.includes(c))) {
+      const control = this.shadow.querySelector(`[data-act=${name}]`);
+      (control.closest('label') ?? control).hidden = true;
     }
   }
 

@@ -1,25 +1,20 @@
 // The training worker: one wasm instance per <snake-lab> element. It owns the lab and answers
 // the page's messages with plain data; the page owns the clock and only draws.
 //
-// in:  {type:'init', task, config}            -> {type:'ready', info, frame}
+// in:  {type:'init', id, task, config}             -> {type:'ready', id, info, frame}
 //      {type:'advance', id, steps, greedy, budgetMs} -> {type:'frame', id, frame}
-//      {type:'command', id, name, args}       -> {type:'result', id, result, frame}
-// any failure                                 -> {type:'error', id, message}
-// A task's create/advance/command may return a promise; the reply waits for it.
+//      {type:'command', id, name, args}           -> {type:'result', id, result, info, frame}
+// any failure                                     -> {type:'error', id, message}
+// Every field is described in protocol.js. A task's create/advance/command may return a
+// promise; the reply waits for it.
 import init from '../pkg/snakelab.js';
 import * as wasm from '../pkg/snakelab.js';
-
-const adapters = {
-  maze: () => import('./tasks/maze.worker.js'),
-  'light-snake': () => import('./tasks/light-snake.worker.js'),
-  'snake-game': () => import('./tasks/snake-game.worker.js'),
-  crawler: () => import('./tasks/crawler.worker.js'),
-  codesign: () => import('./tasks/codesign.worker.js'),
-};
+import { taskModules } from './tasks/registry.js';
 
 const ready = init();
 let task = null;
 
+/** @param {import('./protocol.js').Reply} message */
 function reply(message, transfer = []) {
   self.postMessage(message, transfer);
 }
@@ -28,13 +23,12 @@ function transferables(frame) {
   return Object.values(frame).filter((v) => ArrayBuffer.isView(v)).map((v) => v.buffer);
 }
 
+/** @param {{data: import('./protocol.js').Request}} event */
 self.onmessage = async ({ data: msg }) => {
   try {
     if (msg.type === 'init') {
       await ready;
-      const load = adapters[msg.task];
-      if (!load) throw new Error(`unknown task '${msg.task}' (known: ${Object.keys(adapters).join(', ')})`);
-      const { create } = await load();
+      const { create } = await taskModules(msg.task).worker();
       const created = await create(wasm, msg.config);
       // A task may own resources beyond its wasm objects (the co-design task's job workers);
       // a bad config throws above and keeps the old task.

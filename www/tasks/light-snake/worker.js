@@ -6,7 +6,7 @@
 // "as fast as it goes" runs whole decisions without recording poses until the time budget is
 // spent (advanceDecisions), so the canvas then shows the robot at decision instants.
 
-import { advanceWithin } from './budget.js';
+import { advanceWithin } from '../budget.js';
 
 export const STEP_SECONDS = 1 / 200;
 

@@ -15,8 +15,8 @@
 // designs in flight. Restoring replays the saved rounds' population training (a minute at the end
 // of the default schedule) in the same slices, at once on load: the designs reappear round by
 // round, and Train carries on from wherever the replay is.
-import { WorkerPool } from './pool.js';
-import { forget, load, save } from './store.js';
+import { WorkerPool } from '../pool.js';
+import { forget, load, save } from '../store.js';
 
 // The job workers' module, compiled once per task worker (and shared by every pool it makes).
 let compiled = null;
@@ -27,7 +27,7 @@ export async function create(wasm, config) {
   const task = new CodesignTask(wasm, config, saved);
   // A new run replaces the saved one (only once it exists: a bad config keeps both).
   if (config.store && !saved) await forget(config.store).catch(() => {});
-  compiled ??= WebAssembly.compileStreaming(fetch(new URL('../../pkg/snakelab_bg.wasm', import.meta.url)));
+  compiled ??= WebAssembly.compileStreaming(fetch(new URL('../../../pkg/snakelab_bg.wasm', import.meta.url)));
   task.module = await compiled;
   return task;
 }
@@ -158,7 +158,7 @@ class CodesignTask {
     this.error = null;
     this.state = 'running';
     this.session.start = performance.now();
-    this.pool = new WorkerPool(new URL('./codesign-job.js', import.meta.url), this.workers, {
+    this.pool = new WorkerPool(new URL('./job.js', import.meta.url), this.workers, {
       init: { module: this.module },
       onMessage: (slot, data) => this.onJobMessage(slot, data),
       onError: (_slot, message) => this.fail(`job worker: ${message}`),

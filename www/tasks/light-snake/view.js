@@ -9,9 +9,9 @@
 // whole 2.5 s decisions without recording poses, so the top view then jumps from decision to
 // decision. Step moves on by one decision (2.5 s). At finite speeds the simulation runs up to
 // one decision ahead of the shown moment, so the Q-table and graphs lead the picture by ≤ 2.5 s.
-import { LiveChart } from '../chart.js';
-import { STEP_SECONDS } from './light-snake.worker.js';
-import { download, el, heat, onFileDrop } from './ui.js';
+import { LiveChart } from '../../chart.js';
+import { STEP_SECONDS } from './worker.js';
+import { download, el, heat, onFileDrop } from '../ui.js';
 
 const REAL_TIME = 1 / STEP_SECONDS; // clock steps per second
 const HEADER = 15;

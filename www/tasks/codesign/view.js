@@ -6,8 +6,8 @@
 //
 // Train starts or resumes the run, Pause stops it: the job workers are terminated, finished
 // designs stay, and the designs that were in flight are trained again on resume.
-import { ScatterChart } from '../chart.js';
-import { download, el } from './ui.js';
+import { ScatterChart } from '../../chart.js';
+import { download, el } from '../ui.js';
 
 // Segment colours as in the paper's Fig. 2c: head purple … tail red.
 const SEGMENT_COLORS = ['#6a3d9a', '#2b4fb8', '#55a9e0', '#36a150', '#e6c229', '#f08a24', '#ef7fbf', '#d7261e'];
@@ -50,6 +50,10 @@ function duration(ms) {
 
 export class View {
   static title = 'Co-designed serpent — body and behaviour learned together, in parallel workers (seed 002)';
+
+  // Nothing here is stepped or has a greedy mode, and the workers set their own pace: no Step,
+  // greedy box or speed menu.
+  static controls = ['train', 'pause', 'reset'];
 
   // The coordinator works on its own; the clock only fetches a frame per animation frame.
   static clock = {
@@ -126,10 +130,6 @@ export class View {
       width: 300,
     });
     figB.append(this.rhoEl);
-    // Nothing here is stepped or has a greedy mode, and the workers set their own pace.
-    const shell = root.getRootNode();
-    for (const sel of ['[data-act=step]']) shell.querySelector(sel)?.setAttribute('hidden', '');
-    for (const sel of ['[data-act=greedy]', '[data-act=speed]']) shell.querySelector(sel)?.closest('label')?.setAttribute('hidden', '');
     this.drawTop();
   }
 

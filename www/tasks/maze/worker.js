@@ -1,6 +1,6 @@
 // Worker side of the maze task: wraps the wasm MazeLab and shapes its state into frames.
 
-import { advanceWithin } from './budget.js';
+import { advanceWithin } from '../budget.js';
 
 const HISTORY_FIELDS = 5; // [episode, steps, total_reward, reached_goal, epsilon]
 

@@ -5,8 +5,8 @@
 //
 // Two clocks: the element's Train/Pause/Step/speed train the learners; the race has its own
 // play/pause and speed (ticks per second; one tick = one move on every live board).
-import { LiveChart } from '../chart.js';
-import { download, el, heat, onFileDrop } from './ui.js';
+import { LiveChart } from '../../chart.js';
+import { download, el, heat, onFileDrop } from '../ui.js';
 
 const AGENTS = [
   ['tabular-q', 'tabular Q-learning', 'learns'],

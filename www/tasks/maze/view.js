@@ -1,7 +1,7 @@
 // Page side of the maze task: the maze canvas (with editor), the paper's two plots, the Q-table
 // heatmap, the settings form and export/import. It only draws what the worker sends.
-import { LiveChart } from '../chart.js';
-import { download, el, heat, onFileDrop } from './ui.js';
+import { LiveChart } from '../../chart.js';
+import { download, el, heat, onFileDrop } from '../ui.js';
 
 const HEADING_ARROWS = ['↑', '→', '↓', '←'];
 const HISTORY_FIELDS = 5;

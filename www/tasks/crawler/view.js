@@ -9,9 +9,9 @@
 // worker sends the pose after each action; when a frame is exactly one step on from the last,
 // the side view glides from the old pose to the new one over the interval between frames (so
 // real time looks like motion, not jumps); bigger leaps are drawn at once.
-import { LiveChart } from '../chart.js';
-import { HISTORY_FIELDS, STEP_SECONDS, TRACE_STEPS } from './crawler.worker.js';
-import { download, el, onFileDrop } from './ui.js';
+import { LiveChart } from '../../chart.js';
+import { HISTORY_FIELDS, STEP_SECONDS, TRACE_STEPS } from './worker.js';
+import { download, el, onFileDrop } from '../ui.js';
 
 const REAL_TIME = 1 / STEP_SECONDS;
 const MODULE_COLORS = ['#e0902b', '#3b6fb6'];

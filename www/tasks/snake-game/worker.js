@@ -2,7 +2,7 @@
 // (`advance`); the race and the leaderboard are driven by the view through commands, each
 // answered within a time budget so training, racing and the page stay responsive together.
 
-import { advanceWithin } from './budget.js';
+import { advanceWithin } from '../budget.js';
 
 const HISTORY_FIELDS = 6; // [episode, length, steps, total_reward, epsilon, end code]
 const EVAL_FIELDS = 7; // [episode, steps_trained, mean length, std, min, max, mean steps]

@@ -6,7 +6,7 @@
 // real time. Training stops at the chosen budget (in steps): past it, the lab only watches the
 // greedy policy, so a page left alone ends up showing the gait it learned.
 
-import { advanceWithin } from './budget.js';
+import { advanceWithin } from '../budget.js';
 
 export const STEP_SECONDS = 0.5;
 // Fields per episode in frame.history: [episode, steps, return, distance, end_step].

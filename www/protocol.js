@@ -1,0 +1,163 @@
+// The contracts between the page's three parts, written down once: the messages between a
+// <snake-lab> element (snake-lab.js) and its worker (worker.js), the Task each task's worker
+// module makes (tasks/<task>/worker.js) and the View each task's page module exports
+// (tasks/<task>/view.js). Types only: importing this module does nothing at run time.
+//
+// Who owns what: the worker owns the lab (the wasm object) and answers with plain data; the
+// element owns the clock (requestAnimationFrame), the host controls and the error line; the view
+// owns its part of the page and only draws what arrives.
+
+// ---- Messages, element → worker -------------------------------------------------------------
+
+/**
+ * Builds the task's lab from `config` (the view's `configFromAttributes()` or `config()`). A bad
+ * config is answered with an `error` and the old lab is kept. Answered with `ready`.
+ * @typedef {object} InitMessage
+ * @property {'init'} type
+ * @property {number} id request id, echoed in the reply
+ * @property {string} task a name in tasks/registry.js
+ * @property {object} config the task's own config object, passed to its `create`
+ */
+
+/**
+ * Runs up to `steps` steps (Infinity = as many as fit in `budgetMs`). Answered with `frame`.
+ * @typedef {object} AdvanceMessage
+ * @property {'advance'} type
+ * @property {number} id
+ * @property {number} steps
+ * @property {boolean} greedy watch the greedy policy instead of learning
+ * @property {number} budgetMs wall-clock budget of this request
+ */
+
+/**
+ * Runs one of the task's named commands (see each task's `command`). Answered with `result`.
+ * @typedef {object} CommandMessage
+ * @property {'command'} type
+ * @property {number} id
+ * @property {string} name
+ * @property {object} args
+ */
+
+/** @typedef {InitMessage | AdvanceMessage | CommandMessage} Request */
+
+// ---- Messages, worker → element -------------------------------------------------------------
+
+/**
+ * @typedef {object} ReadyMessage
+ * @property {'ready'} type
+ * @property {number} id
+ * @property {object} info the new task's `info()`
+ * @property {Frame} frame its first frame
+ */
+
+/**
+ * @typedef {object} FrameMessage
+ * @property {'frame'} type
+ * @property {number} id
+ * @property {Frame} frame
+ */
+
+/**
+ * @typedef {object} ResultMessage
+ * @property {'result'} type
+ * @property {number} id
+ * @property {*} result what the command returned (plain data)
+ * @property {object} info the task's `info()` after the command
+ * @property {Frame} frame the task's frame after the command
+ */
+
+/**
+ * Any failure of a request; `message` is the Rust `Error`'s text for bad input.
+ * @typedef {object} ErrorMessage
+ * @property {'error'} type
+ * @property {number} id the failed request's id
+ * @property {string} message
+ */
+
+/** @typedef {ReadyMessage | FrameMessage | ResultMessage | ErrorMessage} Reply */
+
+/**
+ * What the view draws: a plain object of the task's choosing. Its typed-array values are
+ * transferred, not copied. A frame answering `advance` also carries `stepsDone` (steps run) and
+ * may carry `elapsedMs`; the element's steps/s display counts `stepsDone`.
+ * @typedef {object & {stepsDone?: number, elapsedMs?: number}} Frame
+ */
+
+// ---- The worker side of a task (tasks/<task>/worker.js) -------------------------------------
+
+/**
+ * A task's worker module exports `create(wasm, config)`, returning a Task or a promise of one;
+ * it throws (with Rust's message) on a bad config.
+ * @callback CreateTask
+ * @param {object} wasm the wasm package's exports (the lab classes, `version()`)
+ * @param {object} config
+ * @returns {Task | Promise<Task>}
+ */
+
+/**
+ * @typedef {object} Task
+ * @property {() => object} info what does not change between frames: the effective config (so
+ *   the view fills its form from it), the lab's `layout()` (so the view reads named fields),
+ *   labels, shapes, `version`
+ * @property {() => Frame} frame the state to draw now
+ * @property {(request: AdvanceMessage) => Frame | Promise<Frame>} advance runs steps within the
+ *   request's budget (tasks/budget.js) and returns the frame after them
+ * @property {(name: string, args: object) => *} command a named command; throws on an unknown one
+ * @property {() => void} [dispose] frees what the task owns beyond its wasm objects (workers)
+ */
+
+// ---- The page side of a task (tasks/<task>/view.js) -----------------------------------------
+
+/**
+ * The host controls a view may use, by their `data-act` name. The element hides those a view
+ * does not list in `static controls`.
+ * @typedef {'train' | 'pause' | 'step' | 'reset' | 'greedy' | 'speed'} HostControl
+ */
+
+/**
+ * How a view paces its task in its own unit (every field optional).
+ * @typedef {object} Clock
+ * @property {Array<[string, number]>} [speeds] [label, steps per second] (Infinity = as fast as it
+ *   goes)
+ * @property {number} [speedScale] steps per unit of the `speed` attribute (default 1)
+ * @property {number} [defaultSpeed] the `speed` attribute's value when absent (default 300)
+ * @property {number} [stepSize] steps per Step click (default 1)
+ * @property {(stepsPerSecond: number) => string} [rate] the text shown next to the speed
+ */
+
+/**
+ * What the element hands its view.
+ * @typedef {object} LabHost
+ * @property {(name: string, args?: object, options?: {keepError?: boolean}) => Promise<*>} command
+ *   runs a task command; shows (and rethrows) its error; `keepError` leaves a shown error up
+ * @property {() => Promise<void>} reset rebuilds the lab from the view's `config()`
+ * @property {() => void} play starts the clock
+ * @property {() => void} pause stops it
+ * @property {(message: string) => void} error shows a message on the error line
+ * @property {(text: string) => void} status sets the header's status text
+ */
+
+/**
+ * A task's view module exports `View`, a class with these statics and methods:
+ * - `static title` (string): the lab's heading, naming the paper the task follows;
+ * - `static clock` ({@link Clock}, optional);
+ * - `static controls` ({@link HostControl}[], optional, default all): the host controls it uses;
+ * - `constructor(root, host)`: builds its part of the page under `root`, a {@link LabHost};
+ * - `configFromAttributes(element)`: the first config, from the element's attributes;
+ * - `config()`: the config from the view's form (Reset, Apply);
+ * - `beforeReset()` (optional): clears what a new lab makes stale;
+ * - `onInfo(info)`: a task's `info()` (on ready and after every command);
+ * - `onFrame(frame)`: a {@link Frame} to draw;
+ * - `onRunning(running)` (optional): the clock started or stopped, for a task that works on its
+ *   own between frames.
+ * @typedef {object} ViewClass
+ */
+
+/**
+ * One line of tasks/registry.js: how to load a task's two modules.
+ * @typedef {object} TaskModules
+ * @property {() => Promise<{create: CreateTask}>} worker loads the worker side (in the worker)
+ * @property {() => Promise<{View: ViewClass}>} view loads the page side (in the page)
+ */
+
+export {};
