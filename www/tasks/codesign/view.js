@@ -1,4 +1,4 @@
-// Page side of the co-design task (seed 002): the designs being trained, drawn to scale and
+// Page side of the co-design task (after the snake-robot co-adaptation paper): the designs being trained, drawn to scale and
 // moving; the gallery of finished designs; the paper's Fig. 2 (a) return per design, optimised
 // vs random, (b) total length vs within-design variation with Pearson ρ, (c) the top-10 designs
 // as coloured segment bars; progress with the time left; CSV/JSON export; the settings. It only
@@ -49,7 +49,7 @@ function duration(ms) {
 }
 
 export class View {
-  static title = 'Co-designed serpent — body and behaviour learned together, in parallel workers (seed 002)';
+  static title = 'Co-designed serpent — body and behaviour learned together, in parallel workers, after the paper on co-adapting a snake robot’s morphology and behaviour';
 
   // Nothing here is stepped or has a greedy mode, and the workers set their own pace: no Step,
   // greedy box or speed menu.

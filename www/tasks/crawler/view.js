@@ -1,4 +1,4 @@
-// Page side of the crawler (seed 001): the side view (modules in alternating colours as in the
+// Page side of the crawler (after Szklarski, Zawidzka and Zawidzki): the side view (modules in alternating colours as in the
 // paper's Fig. 3, the floor with metre marks, a camera that follows the chain), training progress
 // against a budget in steps, the learning curves (return and distance per episode), the paper's
 // Fig. 4 for the current greedy policy from the start pose (reward, actions and joint angles over
@@ -31,7 +31,7 @@ function duration(seconds) {
 }
 
 export class View {
-  static title = 'Modular crawler — six Arm-Z-like modules on a floor, SAC (seed 001)';
+  static title = 'Modular crawler — six Arm-Z-like modules on a floor, SAC, after Szklarski, Zawidzka and Zawidzki';
 
   static clock = {
     speeds: [

@@ -1,4 +1,4 @@
-// Worker side of the crawler (seed 001): wraps the wasm DeepLab built with task "crawler" and
+// Worker side of the crawler (after Szklarski, Zawidzka and Zawidzki): wraps the wasm DeepLab built with task "crawler" and
 // shapes its state into frames. Also imported by the view for the pace constant (this module has
 // no side effects).
 //

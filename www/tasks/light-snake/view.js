@@ -1,4 +1,4 @@
-// Page side of the light-seeking passive snake (seed 000): the top view (links, both wires with
+// Page side of the light-seeking passive snake (after the light-seeking snake-robot paper): the top view (links, both wires with
 // their tension, the light, pegs), the sensor and state, the 35×3 Q-table, the learning curve,
 // the state-transition graphs of the empty and the peg arena side by side (the paper's
 // Figs. 11–12) with their total variation distance, the reward switch, the one-click transfer to
@@ -92,7 +92,7 @@ function setupCanvas(canvas, width, height) {
 }
 
 export class View {
-  static title = 'Light-seeking passive snake — six links, two wires, Q-learning (seed 000)';
+  static title = 'Light-seeking passive snake — six links, two wires, Q-learning, after the paper on a light-seeking snake robot with abstracted state-action spaces';
 
   static clock = {
     speeds: [

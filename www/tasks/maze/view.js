@@ -7,7 +7,7 @@ const HEADING_ARROWS = ['↑', '→', '↓', '←'];
 const HISTORY_FIELDS = 5;
 
 export class View {
-  static title = 'Maze robot — three distance sensors, tabular Q-learning (seed 003)';
+  static title = 'Maze robot — three distance sensors, tabular Q-learning, from the maze-robot project report (Giri, Manandhar, Pokhrel, Nepal)';
 
   constructor(root, lab) {
     this.lab = lab;

@@ -1,4 +1,4 @@
-// Page side of the Snake game (seed 003): the race (one board per agent, all on the same seed,
+// Page side of the Snake game (from the project report of Giri et al.): the race (one board per agent, all on the same seed,
 // at its own speed), the learners' curves, the tabular agent's Q-values in its race board's
 // current state, the leaderboard (played in the worker in chunks, with progress), settings and
 // export/import of the tabular table. It only draws what the worker sends.
@@ -33,7 +33,7 @@ const fmt = (v, d = 1) => (Number.isFinite(v) ? v.toFixed(d) : '–');
 const signed = (v) => `${v < 0 ? '−' : ''}${Math.abs(v).toFixed(2)}`;
 
 export class View {
-  static title = 'Snake game — Q-learning, DQN and path-finding planners racing (seed 003)';
+  static title = 'Snake game — Q-learning, DQN and path-finding planners racing, from the project report “Autonomous Agent Using Reinforcement Learning” (Giri et al.)';
 
   // Training pace, in learner steps.
   static clock = {
