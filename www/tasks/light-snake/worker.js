@@ -7,6 +7,7 @@
 // spent (advanceDecisions), so the canvas then shows the robot at decision instants.
 
 import { advanceWithin } from '../budget.js';
+import { withDefaults } from '../config.js';
 
 export const STEP_SECONDS = 1 / 200;
 
@@ -19,7 +20,8 @@ const sum = (values) => values.reduce((a, b) => a + b, 0);
 class LightSnakeTask {
   constructor(wasm, config) {
     this.wasm = wasm;
-    this.lab = new wasm.LightSnakeLab(config);
+    this.defaults = wasm.LightSnakeLab.defaultConfig();
+    this.lab = new wasm.LightSnakeLab(withDefaults(this.defaults, config));
     this.stepsPerDecision = Math.round(this.lab.config().env.decision_seconds / STEP_SECONDS);
     this.sentTrials = 0;
     // After "apply in the peg arena" the table is frozen: every trial runs greedy and learns
@@ -33,6 +35,8 @@ class LightSnakeTask {
     const lab = this.lab;
     return {
       config: lab.config(),
+      defaults: this.defaults,
+      layout: this.wasm.LightSnakeLab.layout(),
       shape: Array.from(lab.tableShape()),
       actionLabels: lab.actionLabels(),
       graphNodes: lab.graphNodes(),

@@ -1,10 +1,10 @@
 // Page side of the maze task: the maze canvas (with editor), the paper's two plots, the Q-table
 // heatmap, the settings form and export/import. It only draws what the worker sends.
 import { LiveChart } from '../../chart.js';
+import { readRecord, readRecords } from '../layout.js';
 import { download, el, heat, onFileDrop } from '../ui.js';
 
 const HEADING_ARROWS = ['↑', '→', '↓', '←'];
-const HISTORY_FIELDS = 5;
 
 export class View {
   static title = 'Maze robot — three distance sensors, tabular Q-learning, from the maze-robot project report (Giri, Manandhar, Pokhrel, Nepal)';
@@ -13,19 +13,21 @@ export class View {
     this.lab = lab;
     this.info = null;
     this.frame = null;
+    // Fields without a value are filled from the lab's effective config (onInfo); the maze
+    // generator's have the page's suggestions, the generator having no defaults.
     const field = (label, name, value, extra = {}) =>
-      el('label', {}, label, el('input', { name, value: String(value), size: '6', ...extra }));
+      el('label', {}, label, el('input', { name, ...(value === undefined ? {} : { value: String(value) }), size: '6', ...extra }));
     this.form = el('form', { class: 'settings', onsubmit: (e) => { e.preventDefault(); lab.reset(); } },
       el('fieldset', {}, el('legend', {}, 'Learning'),
-        field('seed', 'seed', 0, { type: 'number', min: '0' }),
-        field('α (learning rate)', 'learning_rate', 0.05),
-        field('γ (discount)', 'discount', 0.9),
-        field('ε start', 'eps_start', 0.1),
-        field('ε decay / episode', 'eps_decay', 0.9),
-        field('ε min', 'eps_min', 0),
-        field('max steps / episode', 'max_steps', 1000, { type: 'number', min: '1' }),
+        field('seed', 'seed', undefined, { type: 'number', min: '0' }),
+        field('α (learning rate)', 'learning_rate'),
+        field('γ (discount)', 'discount'),
+        field('ε start', 'eps_start'),
+        field('ε decay / episode', 'eps_decay'),
+        field('ε min', 'eps_min'),
+        field('max steps / episode', 'max_steps', undefined, { type: 'number', min: '1' }),
         el('div', { class: 'presets' }, 'presets: ',
-          el('button', { type: 'button', onclick: () => this.preset(0.1) }, 'paper (ε 0.1)'),
+          el('button', { type: 'button', onclick: () => this.preset() }, 'paper (ε 0.1)'),
           el('button', { type: 'button', onclick: () => this.preset(1.0) }, 'paper, explore first (ε 1.0)'))),
       el('fieldset', {}, el('legend', {}, 'Robot and maze'),
         el('label', {}, 'state ', el('select', { name: 'encoding' },
@@ -70,13 +72,34 @@ export class View {
     onFileDrop(root, (file) => this.importFile(file));
   }
 
+  // The paper's learning settings (the lab's defaults; blank before the first lab, which means
+  // the same), optionally with another ε start.
   preset(epsStart) {
     const f = this.form.elements;
-    f.learning_rate.value = '0.05';
-    f.discount.value = '0.9';
-    f.eps_start.value = String(epsStart);
-    f.eps_decay.value = '0.9';
-    f.eps_min.value = '0';
+    const d = this.info?.defaults.learning;
+    const show = (v) => (v === undefined ? '' : String(v));
+    f.learning_rate.value = show(d?.learning_rate);
+    f.discount.value = show(d?.discount);
+    f.eps_start.value = show(epsStart ?? d?.epsilon.start);
+    f.eps_decay.value = show(d?.epsilon.decay);
+    f.eps_min.value = show(d?.epsilon.min);
+  }
+
+  // The form shows the effective config of each new lab, so a blank field never hides what runs.
+  fillForm(config) {
+    const key = JSON.stringify([config.seed, config.max_steps, config.env, config.learning]);
+    if (key === this.filled) return;
+    this.filled = key;
+    const f = this.form.elements;
+    f.seed.value = String(config.seed);
+    f.max_steps.value = String(config.max_steps);
+    f.encoding.value = config.env.encoding;
+    f.moves.value = config.env.moves;
+    f.learning_rate.value = String(config.learning.learning_rate);
+    f.discount.value = String(config.learning.discount);
+    f.eps_start.value = String(config.learning.epsilon.start);
+    f.eps_decay.value = String(config.learning.epsilon.decay);
+    f.eps_min.value = String(config.learning.epsilon.min);
   }
 
   configFromAttributes(host) {
@@ -92,10 +115,11 @@ export class View {
     return this.config();
   }
 
-  // The form as a MazeLabConfig; non-numbers are passed through so Rust names the bad field.
+  // The form as a MazeLabConfig: a blank field is left out (the lab's default), a non-number is
+  // passed through so Rust names the bad field.
   config() {
     const f = this.form.elements;
-    const num = (name) => (f[name].value.trim() === '' ? NaN : Number(f[name].value));
+    const num = (name) => (f[name].value.trim() === '' ? undefined : Number(f[name].value));
     const choice = f.maze.value;
     const maze = choice === 'generated'
       ? { generated: { rows: num('rows'), cols: num('cols'), loops: num('loops'), seed: num('maze_seed') } }
@@ -121,6 +145,7 @@ export class View {
   onInfo(info) {
     const resized = !this.info || info.maze.grid.length !== this.info.maze.grid.length || info.maze.grid[0].length !== this.info.maze.grid[0].length;
     this.info = info;
+    this.fillForm(info.config);
     if (resized) this.sizeCanvas();
     this.buildTable();
   }
@@ -135,18 +160,13 @@ export class View {
 
   onFrame(frame) {
     this.frame = frame;
-    const h = frame.history;
-    if (h.length) {
-      const lengths = [];
-      const rewards = [];
-      for (let i = 0; i < h.length; i += HISTORY_FIELDS) {
-        lengths.push([h[i], h[i + 1]]);
-        rewards.push([h[i], h[i + 2]]);
-      }
-      this.lengthChart.append(lengths);
-      this.rewardChart.append(rewards);
-    }
     if (!this.info) return;
+    this.pose = readRecord(frame.pose, 0, this.info.layout.pose);
+    const episodes = readRecords(frame.history, this.info.layout.history);
+    if (episodes.length) {
+      this.lengthChart.append(episodes.map((e) => [e.episode, e.steps]));
+      this.rewardChart.append(episodes.map((e) => [e.episode, e.reward]));
+    }
     this.drawMaze();
     this.updateTable();
     this.updateStats();
@@ -158,7 +178,7 @@ export class View {
       return Array.from({ length: states }, (_, s) => ({ state: s, label: `${s.toString(2).padStart(3, '0')}` }));
     }
     // Position states: show the four headings of the robot's current cell.
-    const [row, col] = this.frame ? [this.frame.pose[0], this.frame.pose[1]] : this.info.maze.start;
+    const [row, col] = this.pose ? [this.pose.row, this.pose.col] : this.info.maze.start;
     const cols = this.info.maze.grid[0].length;
     return HEADING_ARROWS.map((arrow, h) => ({ state: (row * cols + col) * 4 + h, label: `(${row},${col}) ${arrow}` }));
   }
@@ -205,7 +225,7 @@ export class View {
   }
 
   currentState() {
-    const [row, col, heading] = this.frame.pose;
+    const { row, col, heading } = this.pose;
     if (this.info.config.env.encoding === 'position') return (row * this.info.maze.grid[0].length + col) * 4 + heading;
     const open = (r, c) => r >= 0 && c >= 0 && r < this.info.maze.grid.length && c < this.info.maze.grid[0].length && this.info.maze.grid[r][c] === 0;
     const delta = [[-1, 0], [0, 1], [1, 0], [0, -1]];
@@ -242,7 +262,7 @@ export class View {
       this.drawPhysicsRobot(ctx, s);
       return;
     }
-    const [row, col, heading] = this.frame.pose;
+    const { row, col, heading } = this.pose;
     this.drawRobot(ctx, row, col, heading, s);
   }
 
@@ -336,7 +356,7 @@ export class View {
       ctx.lineTo(dx * s * 0.75, dy * s * 0.75);
       ctx.stroke();
     }
-    ctx.fillStyle = this.frame.pose[6] ? '#a05fd0' : '#2f6fdf';
+    ctx.fillStyle = this.pose.watching ? '#a05fd0' : '#2f6fdf';
     ctx.beginPath();
     ctx.moveTo(0, -s * 0.42);
     ctx.lineTo(s * 0.32, s * 0.32);
@@ -347,7 +367,7 @@ export class View {
   }
 
   updateStats() {
-    const [, , , steps, reward, eps, watching, episodes] = this.frame.pose;
+    const { steps, reward, epsilon: eps, watching, episodes } = this.pose;
     const sh = this.info.shortest;
     const greedy = this.frame.lastGreedy;
     this.stats.textContent = [

@@ -1,8 +1,7 @@
 // Worker side of the maze task: wraps the wasm MazeLab and shapes its state into frames.
 
 import { advanceWithin } from '../budget.js';
-
-const HISTORY_FIELDS = 5; // [episode, steps, total_reward, reached_goal, epsilon]
+import { withDefaults } from '../config.js';
 
 export function create(wasm, config) {
   return new MazeTask(wasm, config);
@@ -11,7 +10,10 @@ export function create(wasm, config) {
 class MazeTask {
   constructor(wasm, config) {
     this.wasm = wasm;
-    this.lab = new wasm.MazeLab(config);
+    this.defaults = wasm.MazeLab.defaultConfig();
+    this.lab = new wasm.MazeLab(withDefaults(this.defaults, config));
+    // The pose's and history's record layouts, from the lab's class (the one source of their fields).
+    this.layout = wasm.MazeLab.layout();
     this.sentEpisodes = 0;
     this.lastGreedy = null;
   }
@@ -21,6 +23,8 @@ class MazeTask {
     return {
       maze: lab.maze(),
       config: lab.config(),
+      defaults: this.defaults,
+      layout: this.layout,
       shape: Array.from(lab.tableShape()),
       actionLabels: lab.actionLabels(),
       shortest: lab.shortest(),
@@ -40,7 +44,7 @@ class MazeTask {
 
   frame() {
     const history = this.lab.historySince(this.sentEpisodes);
-    this.sentEpisodes += history.length / HISTORY_FIELDS;
+    this.sentEpisodes += history.length / this.layout.history.length;
     return {
       pose: this.lab.pose(),
       trail: this.lab.trail(),

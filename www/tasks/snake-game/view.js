@@ -6,7 +6,9 @@
 // Two clocks: the element's Train/Pause/Step/speed train the learners; the race has its own
 // play/pause and speed (ticks per second; one tick = one move on every live board).
 import { LiveChart } from '../../chart.js';
+import { lastRecord, readRecords } from '../layout.js';
 import { download, el, heat, onFileDrop } from '../ui.js';
+import { drawBoard, readBoards } from './board.js';
 
 const AGENTS = [
   ['tabular-q', 'tabular Q-learning', 'learns'],
@@ -23,11 +25,7 @@ const DEFAULT_AGENTS = ['tabular-q', 'hamiltonian', 'flood-fill', 'a-star'];
 const LEARNER_TITLES = { 'tabular-q': 'Tabular Q (11-bit state)', dqn: 'DQN' };
 const ENDS = ['alive', 'won — board full', 'dead: wall', 'dead: obstacle', 'dead: own body', 'starved', 'out of time'];
 const RACE_SPEEDS = [['2 ticks/s', 2], ['5 ticks/s', 5], ['10 ticks/s', 10], ['30 ticks/s', 30], ['100 ticks/s', 100], ['1k ticks/s', 1000]];
-const HEADER = 8;
-const HISTORY_FIELDS = 6;
-const EVAL_FIELDS = 7;
 const HEADING_ARROWS = ['↑', '→', '↓', '←'];
-const DIRS = [[0, -1], [1, 0], [0, 1], [-1, 0]]; // dx, dy per heading
 
 const fmt = (v, d = 1) => (Number.isFinite(v) ? v.toFixed(d) : '–');
 const signed = (v) => `${v < 0 ? '−' : ''}${Math.abs(v).toFixed(2)}`;
@@ -263,45 +261,27 @@ export class View {
     for (const [learner, data] of Object.entries(frame.learners)) {
       const chart = this.charts[learner];
       if (!chart) continue;
-      const rows = [];
-      const h = data.history;
-      for (let i = 0; i < h.length; i += HISTORY_FIELDS) rows.push([h[i], h[i + 1], null]);
-      const e = data.evals;
+      const { history, evaluation } = this.info.layout;
+      const rows = readRecords(data.history, history).map((r) => [r.episode, r.length, null]);
+      const evals = data.evals;
       // An evaluation runs after its episode: put it right after that episode's row.
-      for (let i = 0; i < e.length; i += EVAL_FIELDS) rows.push([e[i] - 0.5, null, e[i + 2]]);
+      for (const ev of readRecords(evals, evaluation)) rows.push([ev.episode - 0.5, null, ev.length_mean]);
       rows.sort((a, b) => a[0] - b[0]);
       chart.append(rows);
-      if (e.length) this.lastEval = { ...this.lastEval, [learner]: e.slice(e.length - EVAL_FIELDS) };
+      if (evals.length) this.lastEval = { ...this.lastEval, [learner]: lastRecord(evals, evaluation) };
     }
     this.drawBoards();
     this.drawQ();
     this.updateStats();
   }
 
-  boards() {
-    const b = this.frame.boards;
-    const out = [];
-    let at = 0;
-    while (at + HEADER <= b.length) {
-      const rows = b[at];
-      const cols = b[at + 1];
-      out.push({
-        rows, cols, length: b[at + 2], heading: b[at + 3], end: b[at + 4],
-        steps: b[at + 5] + b[at + 6] * 65536, hunger: b[at + 7],
-        cells: b.subarray(at + HEADER, at + HEADER + rows * cols),
-      });
-      at += HEADER + rows * cols;
-    }
-    return out;
-  }
-
   drawBoards() {
-    const boards = this.boards();
+    const boards = readBoards(this.frame.boards, this.info.layout.board);
     const standings = Object.fromEntries((this.frame.standings ?? []).map((s) => [s.name, s]));
     boards.forEach((board, i) => {
       const view = this.boardViews[i];
       if (!view) return;
-      this.drawBoard(view.canvas, board);
+      drawBoard(view.canvas, board, this.boardPx);
       const end = ENDS[board.end] ?? `end ${board.end}`;
       view.badge.textContent = end;
       view.badge.className = `badge ${board.end === 0 ? 'alive' : board.end === 1 ? 'won' : 'dead'}`;
@@ -312,64 +292,6 @@ export class View {
     this.raceInfo.textContent = `round seed ${this.frame.raceSeed} · ${boards.filter((b) => b.end === 0).length} of ${boards.length} still playing`;
   }
 
-  drawBoard(canvas, { rows, cols, cells, heading, end, length }) {
-    const size = this.boardPx;
-    const s = Math.max(4, Math.floor(size / Math.max(rows, cols)));
-    if (canvas.width !== cols * s || canvas.height !== rows * s) {
-      canvas.width = cols * s;
-      canvas.height = rows * s;
-    }
-    const ctx = canvas.getContext('2d');
-    ctx.fillStyle = '#f7f8f3';
-    ctx.fillRect(0, 0, canvas.width, canvas.height);
-    ctx.strokeStyle = 'rgba(0,0,0,0.05)';
-    ctx.lineWidth = 1;
-    for (let r = 1; r < rows; r++) { ctx.beginPath(); ctx.moveTo(0, r * s + 0.5); ctx.lineTo(cols * s, r * s + 0.5); ctx.stroke(); }
-    for (let c = 1; c < cols; c++) { ctx.beginPath(); ctx.moveTo(c * s + 0.5, 0); ctx.lineTo(c * s + 0.5, rows * s); ctx.stroke(); }
-    const dead = end >= 2;
-    let head = null;
-    for (let r = 0; r < rows; r++) {
-      for (let c = 0; c < cols; c++) {
-        const v = cells[r * cols + c];
-        if (v === 0) continue;
-        if (v === 1) {
-          ctx.fillStyle = '#d9534f';
-          ctx.beginPath();
-          ctx.arc((c + 0.5) * s, (r + 0.5) * s, s * 0.36, 0, 2 * Math.PI);
-          ctx.fill();
-        } else if (v === 2) {
-          ctx.fillStyle = '#5b6068';
-          ctx.fillRect(c * s, r * s, s, s);
-        } else {
-          const i = v - 3;
-          const t = length > 1 ? i / (length - 1) : 0;
-          // Head dark, tail light; grey once dead.
-          ctx.fillStyle = dead ? `hsl(220, 5%, ${40 + 35 * t}%)` : `hsl(${140 - 20 * t}, 55%, ${28 + 40 * t}%)`;
-          const pad = i === 0 ? 0.5 : 1.5;
-          ctx.fillRect(c * s + pad, r * s + pad, s - 2 * pad, s - 2 * pad);
-          if (i === 0) head = [r, c];
-        }
-      }
-    }
-    if (head) {
-      // Eyes looking along the heading.
-      const [dx, dy] = DIRS[heading] ?? [0, -1];
-      const cx = (head[1] + 0.5) * s + dx * s * 0.15;
-      const cy = (head[0] + 0.5) * s + dy * s * 0.15;
-      ctx.fillStyle = '#fff';
-      for (const side of [-1, 1]) {
-        ctx.beginPath();
-        ctx.arc(cx - dy * side * s * 0.2, cy + dx * side * s * 0.2, Math.max(1.5, s * 0.1), 0, 2 * Math.PI);
-        ctx.fill();
-      }
-    }
-    if (end === 1) {
-      ctx.fillStyle = 'rgba(58, 155, 92, 0.15)';
-      ctx.fillRect(0, 0, canvas.width, canvas.height);
-    }
-  }
-
-  // The 11 bits decoded, and Q(s, ·) for straight / left / right.
   drawQ() {
     const q = this.frame.learners['tabular-q']?.q;
     if (!q || q.length < 5) {
@@ -405,7 +327,7 @@ export class View {
     for (const [learner, data] of Object.entries(this.frame.learners)) {
       const ev = this.lastEval?.[learner];
       lines.push(`${LEARNER_TITLES[learner]}: ${data.episodes.toLocaleString()} training games, ε ${fmt(data.epsilon, 3)}`
-        + (ev ? ` · last greedy evaluation after ${ev[1].toLocaleString()} steps: length ${fmt(ev[2])} ± ${fmt(ev[3])} (min ${ev[4]}, max ${ev[5]})` : ''));
+        + (ev ? ` · last greedy evaluation after ${ev.steps_trained.toLocaleString()} steps: length ${fmt(ev.length_mean)} ± ${fmt(ev.length_std)} (min ${ev.length_min}, max ${ev.length_max})` : ''));
     }
     if (this.stats) this.stats.textContent = lines.join('\n');
     const t = this.frame.learners['tabular-q'];

@@ -3,9 +3,8 @@
 // answered within a time budget so training, racing and the page stay responsive together.
 
 import { advanceWithin } from '../budget.js';
+import { lastRecord } from '../layout.js';
 
-const HISTORY_FIELDS = 6; // [episode, length, steps, total_reward, epsilon, end code]
-const EVAL_FIELDS = 7; // [episode, steps_trained, mean length, std, min, max, mean steps]
 const LEARNERS = ['tabular-q', 'dqn'];
 let created = 0; // labs made by this worker: tells the view a reset took effect
 
@@ -18,6 +17,8 @@ class SnakeGameTask {
     this.wasm = wasm;
     this.lab = new wasm.SnakeLab(config);
     this.id = ++created;
+    // The flat arrays' record layouts, from the lab's class (the one source of their fields).
+    this.layout = this.lab.constructor.layout();
     const names = this.lab.racerNames();
     // The tabular learner always exists (it owns the exported table); DQN only when it races.
     this.learners = LEARNERS.filter((l) => l === 'tabular-q' || names.includes(l));
@@ -28,6 +29,7 @@ class SnakeGameTask {
     return {
       id: this.id,
       config: this.lab.config(),
+      layout: this.layout,
       racers: this.lab.racerNames(),
       learners: this.learners,
       actionLabels: this.lab.actionLabels(),
@@ -54,8 +56,8 @@ class SnakeGameTask {
       const history = lab.historySince(sent.history, l);
       const evals = lab.evaluationsSince(sent.evals, l);
       // The history keeps only the newest 100,000 episodes: count from the first one sent.
-      if (history.length) sent.history = history[history.length - HISTORY_FIELDS] + 1;
-      sent.evals += evals.length / EVAL_FIELDS;
+      if (history.length) sent.history = lastRecord(history, this.layout.history).episode + 1;
+      sent.evals += evals.length / this.layout.evaluation.length;
       learners[l] = { history, evals, episodes: lab.episodes(l), epsilon: lab.epsilon(l), q: lab.qValues(l) };
     }
     return {
