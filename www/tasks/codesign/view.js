@@ -2,22 +2,16 @@
 // moving; the gallery of finished designs; the paper's Fig. 2 (a) return per design, optimised
 // vs random, (b) total length vs within-design variation with Pearson ρ, (c) the top-10 designs
 // as coloured segment bars; progress with the time left; CSV/JSON export; the settings. It only
-// draws what the coordinator (codesign.worker.js) sends.
+// draws what the coordinator (worker.js) sends.
 //
 // Train starts or resumes the run, Pause stops it: the job workers are terminated, finished
 // designs stay, and the designs that were in flight are trained again on resume.
 import { ScatterChart } from '../../chart.js';
 import { download, el } from '../ui.js';
+import { drawBody, drawWorld } from './arena.js';
+import { KINDS, KIND_COLOR, SEGMENT_COLORS, TOP, fmt } from './style.js';
+import { drawTopDesigns } from './top-designs.js';
 
-// Segment colours as in the paper's Fig. 2c: head purple … tail red.
-const SEGMENT_COLORS = ['#6a3d9a', '#2b4fb8', '#55a9e0', '#36a150', '#e6c229', '#f08a24', '#ef7fbf', '#d7261e'];
-const KINDS = [
-  ['optimised', 'optimised (surrogate)', '#2f6fdf'],
-  ['random', 'random', '#e08a1e'],
-  ['initial', 'initial random', '#8a8f98'],
-  ['cmaes', 'CMA-ES', '#3a9b5c'],
-];
-const KIND_COLOR = Object.fromEntries(KINDS.map(([k, , c]) => [k, c]));
 const PROPOSERS = [
   ['fear', 'FEAR (surrogate PSO, alternating with random)'],
   ['random', 'random design search'],
@@ -26,16 +20,12 @@ const PROPOSERS = [
 // The kinds of design each proposer makes (every run starts with uniformly random ones).
 const PROPOSER_KINDS = { fear: ['optimised', 'random', 'initial'], random: ['random', 'initial'], cmaes: ['cmaes', 'initial'] };
 const SCHEDULE = ['initial_designs', 'designs', 'batch', 'seed', 'episodes'];
-const TOP = 10;
-const MAX_MM = 149; // the box: every variable length is in [0, 149] mm
-
-const fmt = (v, d = 1) => (Number.isFinite(v) ? `${v < 0 ? '−' : ''}${Math.abs(v).toFixed(d)}` : '–');
 
 function mean(values) {
   return values.reduce((a, b) => a + b, 0) / values.length;
 }
 
-// Population standard deviation: the spread of one design's own segment lengths.
+// Population standard deviation, for the least-squares line through figure (b).
 function std(values) {
   const m = mean(values);
   return Math.sqrt(mean(values.map((v) => (v - m) ** 2)));
@@ -130,9 +120,8 @@ export class View {
       width: 300,
     });
     figB.append(this.rhoEl);
-    this.drawTop();
+    drawTopDesigns(this.topCanvas, this.top(), this.info?.layout);
   }
-
   configFromAttributes(host) {
     // One saved run per co-design lab of a page, kept in this browser.
     const index = [...document.querySelectorAll('snake-lab[task=codesign]')].indexOf(host);
@@ -286,54 +275,13 @@ export class View {
     if (!view) return;
     const ctx = view.canvas.getContext('2d');
     const { width: W, height: H } = view.canvas;
-    // The world window, m: the body starts straight with its head tip at the origin pointing
-    // along +x (so it lies over negative x), and the goal is at (2, 2).
-    const [x0, x1, y0] = [-1.75, 2.45, -1.0];
-    const scale = W / (x1 - x0);
-    const px = (x) => (x - x0) * scale;
-    const py = (y) => H - (y - y0) * scale;
-    ctx.fillStyle = '#fbfaf6';
-    ctx.fillRect(0, 0, W, H);
-    ctx.strokeStyle = '#ebe8df';
-    ctx.lineWidth = 1;
-    for (let g = -1.5; g <= x1; g += 0.5) {
-      ctx.beginPath();
-      ctx.moveTo(px(g), 0);
-      ctx.lineTo(px(g), H);
-      ctx.moveTo(0, py(g));
-      ctx.lineTo(W, py(g));
-      ctx.stroke();
-    }
-    // The goal, with rings every 25 cm.
-    const [gx, gy] = this.info.config.env.goal;
-    ctx.strokeStyle = 'rgba(58, 155, 92, 0.5)';
-    for (const r of [0.25, 0.5]) {
-      ctx.beginPath();
-      ctx.arc(px(gx), py(gy), r * scale, 0, 2 * Math.PI);
-      ctx.stroke();
-    }
-    ctx.fillStyle = '#3a9b5c';
-    ctx.beginPath();
-    ctx.arc(px(gx), py(gy), 5, 0, 2 * Math.PI);
-    ctx.fill();
-    ctx.font = '11px system-ui, sans-serif';
-    ctx.fillText(`goal (${gx}, ${gy}) m`, px(gx) - 84, py(gy) + 4);
-    ctx.strokeStyle = '#999';
-    ctx.beginPath();
-    ctx.moveTo(px(0) - 5, py(0));
-    ctx.lineTo(px(0) + 5, py(0));
-    ctx.moveTo(px(0), py(0) - 5);
-    ctx.lineTo(px(0), py(0) + 5);
-    ctx.stroke();
-    ctx.fillStyle = '#999';
-    ctx.fillText('start (0, 0)', px(0) + 6, py(0) + 16);
-    this.scaleBar(ctx, 10, H - 10, scale, 0.5, '50 cm');
+    const { px, py, scale } = drawWorld(ctx, W, H, this.info.config.env.goal);
     if (!slot) {
       // Idle (between rounds, paused or finished): the last design this worker had, faded.
       const last = view.last;
       if (last?.pose && last.body) {
         ctx.globalAlpha = 0.35;
-        this.drawBody(ctx, last.pose, last.body, px, py, scale);
+        drawBody(ctx, last.pose, last.body, px, py, scale, this.info.layout.segment_pose);
         ctx.globalAlpha = 1;
       }
       view.caption.textContent = `worker ${view.worker}: idle${last ? ` (last: design ${last.id + 1})` : ''}`;
@@ -354,7 +302,7 @@ export class View {
       ctx.beginPath();
       trail.points.forEach(([x, y], k) => (k ? ctx.lineTo(px(x), py(y)) : ctx.moveTo(px(x), py(y))));
       ctx.stroke();
-      if (slot.body) this.drawBody(ctx, slot.pose, slot.body, px, py, scale);
+      if (slot.body) drawBody(ctx, slot.pose, slot.body, px, py, scale, this.info.layout.segment_pose);
     }
     view.bar.max = String(slot.episodes);
     view.bar.value = String(p?.episodes_done ?? 0);
@@ -366,39 +314,6 @@ export class View {
       view.lengthsOf = slot.id;
       view.lengths.replaceChildren('ξ (mm) ', ...slot.design.map((x, s) => el('span', { style: `border-color: ${SEGMENT_COLORS[s]}` }, (x * 1000).toFixed(0))));
     }
-  }
-
-  // Segments as capsules at their pose (centre x, y and angle per segment), in metres.
-  drawBody(ctx, pose, { lengths, width: metres }, px, py, scale) {
-    const width = Math.max(2, metres * scale);
-    ctx.lineCap = 'round';
-    ctx.lineWidth = width;
-    for (let s = 0; s < lengths.length; s++) {
-      const [x, y, a] = [pose[3 * s], pose[3 * s + 1], pose[3 * s + 2]];
-      const h = lengths[s] / 2;
-      const dx = Math.cos(a) * h;
-      const dy = Math.sin(a) * h;
-      ctx.strokeStyle = SEGMENT_COLORS[s % SEGMENT_COLORS.length];
-      ctx.beginPath();
-      ctx.moveTo(px(x - dx), py(y - dy));
-      ctx.lineTo(px(x + dx), py(y + dy));
-      ctx.stroke();
-    }
-    ctx.lineCap = 'butt';
-  }
-
-  scaleBar(ctx, x, y, scale, metres, label) {
-    ctx.strokeStyle = '#333';
-    ctx.fillStyle = '#333';
-    ctx.lineWidth = 2;
-    ctx.beginPath();
-    ctx.moveTo(x, y - 4);
-    ctx.lineTo(x, y);
-    ctx.lineTo(x + metres * scale, y);
-    ctx.lineTo(x + metres * scale, y - 4);
-    ctx.stroke();
-    ctx.font = '11px system-ui, sans-serif';
-    ctx.fillText(label, x + 4, y - 6);
   }
 
   // The best designs, best first (the run's own ranking).
@@ -419,7 +334,8 @@ export class View {
     const all = this.designs.flatMap((d) => d.returns);
     const lo = Math.min(...all);
     const hi = Math.max(...all);
-    const longest = 8 * (MAX_MM / 1000 + this.info.config.env.connector_length);
+    const { segments, max_variable_length: maxLength } = this.info.layout;
+    const longest = segments * (maxLength + this.info.config.env.connector_length);
     const W = 150;
     const scale = (W - 10) / longest;
     this.galleryNote.textContent = this.designs.length
@@ -486,8 +402,9 @@ export class View {
       .filter(([, v]) => v.length)
       .map(([label, v]) => `${label}: mean ${fmt(mean(v))} (n = ${v.length})`).join(' · ');
     // (b) among the top designs.
+    const spreadsMm = this.summary?.top_spreads_mm ?? [];
     const top = this.top()
-      .map((d) => ({ total: d.total_length * 1000, spread: std(d.lengths_mm) }))
+      .map((d, k) => ({ total: d.total_length * 1000, spread: spreadsMm[k] }))
       .sort((a, b) => a.total - b.total);
     const totals = top.map((t) => t.total);
     const spreads = top.map((t) => t.spread);
@@ -502,59 +419,7 @@ export class View {
     this.rhoEl.textContent = Number.isFinite(rho)
       ? `Pearson ρ = ${fmt(rho, 3)} over the top ${top.length} (the paper: −0.977)`
       : 'Pearson ρ needs at least 3 designs with different lengths';
-    this.drawTop();
+    drawTopDesigns(this.topCanvas, this.top(), this.info?.layout);
   }
 
-  // (c) the top-10 as stacked segment bars, best to the left, head at the top.
-  drawTop() {
-    const c = this.topCanvas;
-    const ctx = c.getContext('2d');
-    ctx.fillStyle = '#fff';
-    ctx.fillRect(0, 0, c.width, c.height);
-    const top = this.top();
-    ctx.fillStyle = '#555';
-    ctx.font = '12px system-ui, sans-serif';
-    if (top.length === 0) {
-      ctx.fillText('the best designs appear here as they finish', 20, 30);
-      return;
-    }
-    const left = 40;
-    const base = c.height - 34;
-    // Scaled to the tallest bar (to a whole 200 mm), the box allowing up to 8 × 149 mm.
-    const maxTotal = Math.min(8 * MAX_MM, 200 * Math.ceil(Math.max(...top.map((d) => d.total_length * 1000)) / 200));
-    const sy = (base - 10) / maxTotal;
-    const colW = (c.width - left - 10) / TOP;
-    // A length axis (mm) on the left.
-    ctx.strokeStyle = '#ccc';
-    ctx.font = '10px system-ui, sans-serif';
-    for (let mm = 0; mm <= maxTotal; mm += 200) {
-      const y = base - mm * sy;
-      ctx.beginPath();
-      ctx.moveTo(left - 4, y);
-      ctx.lineTo(c.width - 8, y);
-      ctx.stroke();
-      ctx.fillText(String(mm), 6, y + 3);
-    }
-    top.forEach((d, k) => {
-      const x = left + k * colW + 4;
-      const w = colW - 8;
-      let y = base - d.lengths_mm.reduce((a, b) => a + b, 0) * sy;
-      d.lengths_mm.forEach((mm, s) => {
-        const h = mm * sy;
-        ctx.fillStyle = SEGMENT_COLORS[s];
-        ctx.fillRect(x, y, w, Math.max(0.5, h - 0.5));
-        if (h >= 11) {
-          ctx.fillStyle = s === 0 || s === 1 ? '#fff' : '#111';
-          ctx.fillText(mm.toFixed(0), x + 3, y + h / 2 + 3);
-        }
-        y += h;
-      });
-      ctx.font = '9px system-ui, sans-serif';
-      ctx.fillStyle = '#333';
-      ctx.fillText(`#${d.index + 1}`, x + 1, base + 12);
-      ctx.fillStyle = KIND_COLOR[d.kind] ?? '#333';
-      ctx.fillText(fmt(d.max_return, 0), x + 1, base + 25);
-      ctx.font = '10px system-ui, sans-serif';
-    });
-  }
 }

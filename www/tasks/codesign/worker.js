@@ -107,6 +107,7 @@ class CodesignTask {
     return {
       id: this.id,
       config: this.run.config(),
+      layout: this.wasm.CodesignRun.layout(),
       workers: this.workers,
       restored: this.restored,
       restoreError: this.restoreError ?? null,
