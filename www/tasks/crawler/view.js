@@ -10,7 +10,7 @@
 // the side view glides from the old pose to the new one over the interval between frames (so
 // real time looks like motion, not jumps); bigger leaps are drawn at once.
 import { LiveChart } from '../../chart.js';
-import { HISTORY_FIELDS, STEP_SECONDS, TRACE_STEPS } from './worker.js';
+import { STEP_SECONDS, TRACE_STEPS } from './worker.js';
 import { download, el, onFileDrop } from '../ui.js';
 
 const REAL_TIME = 1 / STEP_SECONDS;
@@ -151,15 +151,9 @@ export class View {
     this.frame = frame;
     const h = frame.history;
     if (h.length) {
-      const returns = [];
-      const distances = [];
-      for (let i = 0; i < h.length; i += HISTORY_FIELDS) {
-        returns.push([h[i], h[i + 2]]);
-        distances.push([h[i], h[i + 3]]);
-      }
-      this.returnChart.append(returns);
-      this.distanceChart.append(distances);
-      this.episodes = h[h.length - HISTORY_FIELDS];
+      this.returnChart.append(h.map((e) => [e.episode, e.reward]));
+      this.distanceChart.append(h.map((e) => [e.episode, e.distance]));
+      this.episodes = h.at(-1).episode;
       if (performance.now() - this.traceAt > TRACE_EVERY_MS) this.refreshTrace();
     }
     if (this.needTrace && this.info) {
@@ -297,9 +291,12 @@ export class View {
     const ctx = c.getContext('2d');
     const { width: W, height: H } = c;
     const { length, width } = info.config.crawler.module;
-    const n = pose.length / 3;
+    // Module i's [x, y, angle], by the lab's layout of a pose.
+    const { fields: at, length: stride } = info.layout.crawler_module;
+    const module = (i) => [pose[stride * i + at.x], pose[stride * i + at.y], pose[stride * i + at.angle]];
+    const n = pose.length / stride;
     let com = 0;
-    for (let i = 0; i < n; i++) com += pose[3 * i];
+    for (let i = 0; i < n; i++) com += module(i)[0];
     com /= n;
     // Follow the chain smoothly; jump when it is off screen (a reset).
     const target = com;
@@ -343,7 +340,7 @@ export class View {
     const core = (length - width) / 2;
     ctx.lineCap = 'round';
     for (let i = n - 1; i >= 0; i--) {
-      const [x, y, a] = [pose[3 * i], pose[3 * i + 1], pose[3 * i + 2]];
+      const [x, y, a] = module(i);
       const [ux, uy] = [Math.cos(a) * core, Math.sin(a) * core];
       ctx.strokeStyle = MODULE_COLORS[i % 2];
       ctx.lineWidth = 2 * r * SCALE;
@@ -358,7 +355,7 @@ export class View {
     // Joints at the module tips.
     ctx.fillStyle = '#1d2127';
     for (let i = 0; i + 1 < n; i++) {
-      const [x, y, a] = [pose[3 * i], pose[3 * i + 1], pose[3 * i + 2]];
+      const [x, y, a] = module(i);
       ctx.beginPath();
       ctx.arc(X(x - Math.cos(a) * length / 2), Y(y - Math.sin(a) * length / 2), 3, 0, 2 * Math.PI);
       ctx.fill();
@@ -383,7 +380,7 @@ export class View {
     else if (f.mode === 'train') text += ` · ${rate ? `${fmt(rate)} steps/s · ${duration(left / rate)} left` : 'measuring speed…'}`;
     else text += ' · watching the greedy policy';
     this.progressText.textContent = text;
-    const last = f.history.length ? f.history.subarray(f.history.length - HISTORY_FIELDS) : null;
+    const last = f.history.at(-1) ?? null;
     const l = f.learner;
     this.stats.textContent = [
       `episode ${this.episodes + 1}: step ${f.episodeSteps}, return ${f.episodeReturn.toFixed(2)}, distance ${f.distance.toFixed(2)} m`,
@@ -394,7 +391,7 @@ export class View {
   }
 
   lastEpisode(last) {
-    if (last) this.lastText = `last episode ${last[0]}: return ${last[2].toFixed(2)}, distance ${last[3].toFixed(2)} m in ${last[1]} steps`;
+    if (last) this.lastText = `last episode ${last.episode}: return ${last.reward.toFixed(2)}, distance ${last.distance.toFixed(2)} m in ${last.steps} steps`;
     return this.lastText ?? 'no finished training episode yet';
   }
 

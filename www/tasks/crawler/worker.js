@@ -7,10 +7,9 @@
 // greedy policy, so a page left alone ends up showing the gait it learned.
 
 import { advanceWithin } from '../budget.js';
+import { readRecord, readRecords } from '../layout.js';
 
 export const STEP_SECONDS = 0.5;
-// Fields per episode in frame.history: [episode, steps, return, distance, end_step].
-export const HISTORY_FIELDS = 5;
 // Fig. 4 shows the first 100 steps.
 export const TRACE_STEPS = 100;
 
@@ -29,6 +28,8 @@ class CrawlerTask {
     this.wasm = wasm;
     this.budget = checkBudget(budget);
     this.lab = new wasm.DeepLab({ ...config, task: 'crawler' });
+    // The flat arrays' record layouts, from the lab's class (the one source of their fields).
+    this.layout = wasm.DeepLab.layout();
     this.sentEpisodes = 0;
     this.mode = 'train';
   }
@@ -38,6 +39,7 @@ class CrawlerTask {
     const config = lab.config();
     return {
       config,
+      layout: this.layout,
       budget: this.budget,
       modules: config.crawler.modules,
       joints: config.crawler.modules - 1,
@@ -60,15 +62,12 @@ class CrawlerTask {
 
   frame() {
     const lab = this.lab;
-    const flat = lab.historySince(this.sentEpisodes);
+    // The finished episodes, each `{episode, steps, reward, terminated, end_step, distance}`.
+    const history = readRecords(lab.historySince(this.sentEpisodes), this.layout.history);
     const distances = lab.distancesSince(this.sentEpisodes);
-    const history = new Float64Array(distances.length * HISTORY_FIELDS);
-    distances.forEach((d, i) => {
-      // historySince: [episode, steps, total_reward, terminated, end_step] per episode.
-      history.set([flat[i * 5], flat[i * 5 + 1], flat[i * 5 + 2], d, flat[i * 5 + 4]], i * HISTORY_FIELDS);
-    });
-    this.sentEpisodes += distances.length;
-    const [episodeSteps, episodeReturn, watching] = lab.episode();
+    history.forEach((e, i) => { e.distance = distances[i]; });
+    this.sentEpisodes += history.length;
+    const { steps: episodeSteps, reward: episodeReturn, watching } = readRecord(lab.episode(), 0, this.layout.episode);
     return {
       pose: lab.crawlerPose(),
       action: lab.crawlerAction(),
