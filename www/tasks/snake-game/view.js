@@ -6,7 +6,7 @@
 // Two clocks: the element's Train/Pause/Step/speed train the learners; the race has its own
 // play/pause and speed (ticks per second; one tick = one move on every live board).
 import { LiveChart } from '../../chart.js';
-import { lastRecord, readRecords } from '../layout.js';
+import { lastRecord, readRecord, readRecords } from '../layout.js';
 import { download, el, heat, onFileDrop } from '../ui.js';
 import { drawBoard, readBoards } from './board.js';
 
@@ -294,13 +294,13 @@ export class View {
 
   drawQ() {
     const q = this.frame.learners['tabular-q']?.q;
-    if (!q || q.length < 5) {
+    const layout = this.info.layout.q_view;
+    if (!q || q.length < layout.length) {
       this.qEl.replaceChildren(el('p', { class: 'hint' }, 'The tabular agent is not racing: add it in Settings to see its Q-values.'));
       return;
     }
-    const [state, ...rest] = q;
-    const values = rest.slice(0, 3);
-    const greedy = rest[3];
+    const { state, q_straight: straight, q_left: left, q_right: right, greedy } = readRecord(q, 0, layout);
+    const values = [straight, left, right];
     const bit = (i) => (state >> i) & 1;
     const danger = ['straight', 'left', 'right'].filter((_, i) => bit(i));
     const heading = [0, 1, 2, 3].find((h) => bit(3 + h));
