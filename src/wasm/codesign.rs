@@ -13,8 +13,9 @@ use wasm_bindgen::prelude::*;
 
 use crate::codesign::job::{self, JobResult, JobSpec};
 use crate::codesign::run;
-use crate::codesign::{CodesignConfig, DesignKind};
-use crate::wasm::{config_from_js, to_js};
+use crate::codesign::{CodesignConfig, DesignKind, length_spread};
+use crate::env::serpent::{MAX_VARIABLE_LENGTH, SEGMENTS};
+use crate::wasm::{config_from_js, record_layout, to_js};
 
 fn get(obj: &JsValue, key: &str) -> Result<JsValue, JsError> {
     let v = Reflect::get(obj, &JsValue::from_str(key))
@@ -140,10 +141,32 @@ impl CodesignRun {
     }
 
     /// The paper's Fig. 2 in numbers: `{initial, optimised, random, cmaes}` (max returns by kind),
-    /// `top` (indices of the 10 best designs, best first) and `rho` (Pearson's ρ between total
-    /// length and within-design length spread among them; `null` when undefined).
+    /// `top` (indices of the 10 best designs, best first), `top_spreads_mm` (their within-design
+    /// length spreads, mm, in the same order) and `rho` (Pearson's ρ between total length and
+    /// that spread among them; `null` when undefined).
     pub fn summary(&self) -> Result<JsValue, JsError> {
-        to_js(&self.0.summary())
+        #[derive(serde::Serialize)]
+        struct Figure<'a> {
+            #[serde(flatten)]
+            summary: &'a run::Summary,
+            top_spreads_mm: Vec<f64>,
+        }
+        let summary = self.0.summary();
+        let designs = self.0.designs();
+        let top_spreads_mm =
+            summary.top.iter().map(|&i| length_spread(&designs[i].design) * 1000.0).collect();
+        to_js(&Figure { summary: &summary, top_spreads_mm })
+    }
+
+    /// `{segments, max_variable_length}` (the design box: each of the segments' variable length
+    /// is in `[0, max_variable_length]` m) and `segment_pose` (`{fields: {name: offset}, length}`
+    /// of one segment in `DesignJob.pose()`).
+    pub fn layout() -> Result<JsValue, JsError> {
+        to_js(&serde_json::json!({
+            "segments": SEGMENTS,
+            "max_variable_length": MAX_VARIABLE_LENGTH,
+            "segment_pose": record_layout(&["x", "y", "angle"]),
+        }))
     }
 
     pub fn done(&self) -> bool {

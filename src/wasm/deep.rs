@@ -8,7 +8,13 @@ use crate::agent::dqn::Dqn;
 use crate::agent::sac::Sac;
 use crate::lab::bench::{self, Matmul, MlpStep};
 use crate::lab::deep::{self as lab, Algo, DeepLabConfig};
-use crate::wasm::{config_from_js, to_js};
+use crate::wasm::{config_from_js, record_layout, to_js};
+
+/// Names of one episode's numbers in `historySince()`, in order.
+const HISTORY_FIELDS: [&str; 5] = ["episode", "steps", "reward", "terminated", "end_step"];
+
+/// Names of `episode()`'s numbers, in order.
+const EPISODE_FIELDS: [&str; 3] = ["steps", "reward", "watching"];
 
 #[wasm_bindgen]
 pub struct DeepLab(pub(crate) lab::DeepLab);
@@ -55,13 +61,14 @@ impl DeepLab {
         history[from..]
             .iter()
             .flat_map(|e| {
-                [
+                let values: [f64; HISTORY_FIELDS.len()] = [
                     e.episode as f64,
                     e.steps as f64,
                     e.total_reward,
                     e.terminated as u8 as f64,
                     e.end_step as f64,
-                ]
+                ];
+                values
             })
             .collect()
     }
@@ -75,7 +82,19 @@ impl DeepLab {
     /// `[steps, return]` of the running episode and 1 if it is a greedy (watch) one.
     pub fn episode(&self) -> Vec<f64> {
         let e = self.0.current_episode();
-        vec![e.steps as f64, e.total_reward, self.0.watching() as u8 as f64]
+        let values: [f64; EPISODE_FIELDS.len()] =
+            [e.steps as f64, e.total_reward, self.0.watching() as u8 as f64];
+        values.to_vec()
+    }
+
+    /// `{history, episode, crawler_module}`, each `{fields: {name: offset}, length}`: one episode
+    /// of `historySince()`, `episode()`, and one module of `crawlerPose()`.
+    pub fn layout() -> Result<JsValue, JsError> {
+        to_js(&serde_json::json!({
+            "history": record_layout(&HISTORY_FIELDS),
+            "episode": record_layout(&EPISODE_FIELDS),
+            "crawler_module": record_layout(&["x", "y", "angle"]),
+        }))
     }
 
     /// The greedy action for one observation (Pendulum `[torque]`, CartPole `[action]`).

@@ -13,9 +13,37 @@
 use wasm_bindgen::prelude::*;
 
 use crate::agent::Mode;
-use crate::env::light_snake::{ACTION_LABELS, ArenaKind, GRAPH_NODES, RewardPreset};
+use crate::env::light_snake::{
+    ACTION_LABELS, ArenaKind, GRAPH_NODES, LIGHT_BINS, OUT_OF_VIEW_NODE, POSE_HEADER,
+    POSE_LINK_STRIDE, POSE_PEG_STRIDE, RewardPreset, TAIL_ANGLES_DEG,
+};
 use crate::lab::light_snake::{self as lab, LightSnakeLabConfig};
-use crate::wasm::{config_from_js, to_js};
+use crate::wasm::{config_from_js, record_layout, to_js};
+
+/// Names of the `pose()` header's numbers, in order (the module doc says what each is).
+const HEADER_FIELDS: [&str; POSE_HEADER] = [
+    "links",
+    "pegs",
+    "time",
+    "light_x",
+    "light_y",
+    "sensor_x",
+    "state",
+    "tail_angle",
+    "tail_target",
+    "tension_left",
+    "tension_right",
+    "wire_setting",
+    "joint_sum",
+    "light_bin",
+    "tail_bin",
+];
+
+/// Names of one link's numbers in `pose()`, in order.
+const LINK_FIELDS: [&str; POSE_LINK_STRIDE] = ["x", "y", "angle", "length", "width", "shape"];
+
+/// Names of one peg's numbers in `pose()`, in order.
+const PEG_FIELDS: [&str; POSE_PEG_STRIDE] = ["x", "y", "radius", "movable"];
 
 fn mode(name: &str) -> Result<Mode, JsError> {
     match name {
@@ -72,6 +100,21 @@ impl LightSnakeLab {
     pub fn train_trials(&mut self, trials: u32) -> Result<JsValue, JsError> {
         let records = self.0.train_trials(trials as usize)?.to_vec();
         to_js(&records)
+    }
+
+    /// `{header, link, peg}` (each `{fields: {name: offset}, length}`) for `pose()`, plus the
+    /// state binning the page labels: `light_bins` (the sensor thresholds between the light
+    /// bins), `tail_angles_deg` (one per tail bin; state = light bin × tail bins + tail bin) and
+    /// `out_of_view` (the graph node of "light out of view").
+    pub fn layout() -> Result<JsValue, JsError> {
+        to_js(&serde_json::json!({
+            "header": record_layout(&HEADER_FIELDS),
+            "link": record_layout(&LINK_FIELDS),
+            "peg": record_layout(&PEG_FIELDS),
+            "light_bins": LIGHT_BINS,
+            "tail_angles_deg": TAIL_ANGLES_DEG,
+            "out_of_view": OUT_OF_VIEW_NODE,
+        }))
     }
 
     /// The shown scene (layout in the module doc).
@@ -180,6 +223,12 @@ impl LightSnakeLab {
     #[wasm_bindgen(js_name = importJson)]
     pub fn import_json(&mut self, json: &str) -> Result<(), JsError> {
         Ok(self.0.import_json(json)?)
+    }
+
+    /// The config a lab gets when given none: the page fills its form from it.
+    #[wasm_bindgen(js_name = defaultConfig)]
+    pub fn default_config() -> Result<JsValue, JsError> {
+        to_js(&LightSnakeLabConfig::default())
     }
 
     /// The current config.

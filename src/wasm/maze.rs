@@ -1,14 +1,21 @@
 //! `MazeLab` for JS: the maze robot's lab behind an opaque handle.
 //!
-//! `pose()` layout (Float32Array, 8 numbers): `[row, col, heading (0 up, 1 right, 2 down,
-//! 3 left), steps in the running episode, its reward so far, ε, watching (1 = greedy episode),
-//! training episodes done]`.
+//! `pose()` layout (Float32Array, 8 numbers, named by [`POSE_FIELDS`] and `MazeLab.layout()`):
+//! `[row, col, heading (0 up, 1 right, 2 down, 3 left), steps in the running episode, its reward
+//! so far, ε, watching (1 = greedy episode), training episodes done]`.
 
 use wasm_bindgen::prelude::*;
 
 use crate::agent::Mode;
 use crate::lab::maze::{self as lab, MazeChoice, MazeLabConfig};
-use crate::wasm::{config_from_js, to_js};
+use crate::wasm::{config_from_js, record_layout, to_js};
+
+/// Names of `pose()`'s numbers, in order.
+const POSE_FIELDS: [&str; 8] =
+    ["row", "col", "heading", "steps", "reward", "epsilon", "watching", "episodes"];
+
+/// Names of one episode's numbers in `historySince()`, in order.
+const HISTORY_FIELDS: [&str; 5] = ["episode", "steps", "reward", "reached_goal", "epsilon"];
 
 #[wasm_bindgen]
 pub struct MazeLab(lab::MazeLab);
@@ -30,10 +37,20 @@ impl MazeLab {
         to_js(&self.0.advance(steps as usize, mode)?)
     }
 
+    /// `{pose, history}`: each `{fields: {name: offset}, length}` for `pose()` and one episode
+    /// of `historySince()`.
+    pub fn layout() -> Result<JsValue, JsError> {
+        to_js(&serde_json::json!({
+            "pose": record_layout(&POSE_FIELDS),
+            "history": record_layout(&HISTORY_FIELDS),
+        }))
+    }
+
+    /// The robot and its running episode (layout in the module doc).
     pub fn pose(&self) -> Vec<f32> {
         let pose = self.0.pose();
         let current = self.0.current_episode();
-        vec![
+        let values: [f32; POSE_FIELDS.len()] = [
             pose.cell.0 as f32,
             pose.cell.1 as f32,
             pose.heading.index() as f32,
@@ -42,7 +59,8 @@ impl MazeLab {
             self.0.agent().epsilon() as f32,
             self.0.watching() as u8 as f32,
             self.0.history().total() as f32,
-        ]
+        ];
+        values.to_vec()
     }
 
     /// Cells of the running episode, as `row * cols + col`, start first.
@@ -70,13 +88,14 @@ impl MazeLab {
             .history()
             .since(from as usize)
             .flat_map(|r| {
-                [
+                let values: [f64; HISTORY_FIELDS.len()] = [
                     r.episode as f64,
                     r.steps as f64,
                     r.total_reward,
                     r.reached_goal as u8 as f64,
                     r.epsilon,
-                ]
+                ];
+                values
             })
             .collect()
     }
@@ -84,6 +103,12 @@ impl MazeLab {
     /// `{grid, start, heading, goal}` with `grid[row][col]` 0 = open, 1 = wall.
     pub fn maze(&self) -> Result<JsValue, JsError> {
         to_js(&self.0.env().maze().to_spec())
+    }
+
+    /// The config a lab gets when given none: the page fills its form from it.
+    #[wasm_bindgen(js_name = defaultConfig)]
+    pub fn default_config() -> Result<JsValue, JsError> {
+        to_js(&MazeLabConfig::default())
     }
 
     /// The current config (with the maze as edited).

@@ -30,6 +30,14 @@ pub(crate) fn to_js<T: serde::Serialize>(value: &T) -> Result<JsValue, JsError> 
     js_sys::JSON::parse(&json).map_err(|_| JsError::new("internal: produced invalid JSON"))
 }
 
+/// A flat record's layout for JS: `{fields: {name: offset, ...}, length}`, so the page reads
+/// named fields instead of magic indices and never keeps its own copy of a field count.
+pub(crate) fn record_layout(names: &[&str]) -> serde_json::Value {
+    let fields: serde_json::Map<String, serde_json::Value> =
+        names.iter().enumerate().map(|(i, name)| (name.to_string(), i.into())).collect();
+    serde_json::json!({ "fields": fields, "length": names.len() })
+}
+
 /// The crate version, for the page's footer and for bug reports.
 #[wasm_bindgen]
 pub fn version() -> String {

@@ -10,7 +10,28 @@ use wasm_bindgen::prelude::*;
 
 use crate::lab::snake_game::{self as lab, LearnerKind, SnakeLabConfig};
 use crate::lab::snake_leaderboard::LeaderboardConfig;
-use crate::wasm::{config_from_js, to_js};
+use crate::wasm::{config_from_js, record_layout, to_js};
+
+/// Names of a board's header numbers in `boards()`, in order (the module doc says what each is).
+const BOARD_HEADER_FIELDS: [&str; crate::env::snake_arena::LAYOUT_HEADER] =
+    ["rows", "cols", "length", "heading", "end", "steps_low", "steps_high", "hunger"];
+
+/// Names of one episode's numbers in `historySince()`, in order.
+const HISTORY_FIELDS: [&str; 6] = ["episode", "length", "steps", "reward", "epsilon", "end"];
+
+/// Names of `qValues()`'s numbers, in order.
+const Q_VIEW_FIELDS: [&str; 5] = ["state", "q_straight", "q_left", "q_right", "greedy"];
+
+/// Names of one evaluation's numbers in `evaluationsSince()`, in order.
+const EVALUATION_FIELDS: [&str; 7] = [
+    "episode",
+    "steps_trained",
+    "length_mean",
+    "length_std",
+    "length_min",
+    "length_max",
+    "steps_mean",
+];
 
 #[wasm_bindgen]
 pub struct SnakeLab(lab::SnakeLab);
@@ -54,7 +75,15 @@ impl SnakeLab {
             .since(from as usize)
             .flat_map(|r| {
                 let end = crate::env::snake_arena::End::code(Some(r.end)) as f64;
-                [r.episode as f64, r.length as f64, r.steps as f64, r.total_reward, r.epsilon, end]
+                let values: [f64; HISTORY_FIELDS.len()] = [
+                    r.episode as f64,
+                    r.length as f64,
+                    r.steps as f64,
+                    r.total_reward,
+                    r.epsilon,
+                    end,
+                ];
+                values
             })
             .collect())
     }
@@ -84,7 +113,7 @@ impl SnakeLab {
             .iter()
             .skip(from as usize)
             .flat_map(|e| {
-                [
+                let values: [f64; EVALUATION_FIELDS.len()] = [
                     e.episode as f64,
                     e.steps_trained as f64,
                     e.length.mean,
@@ -92,7 +121,8 @@ impl SnakeLab {
                     e.length.min,
                     e.length.max,
                     e.steps.mean,
-                ]
+                ];
+                values
             })
             .collect())
     }
@@ -144,7 +174,9 @@ impl SnakeLab {
     pub fn q_values(&mut self, learner: Option<String>) -> Result<Vec<f64>, JsError> {
         let view = self.0.q_view(kind(learner)?)?;
         Ok(view.map_or_else(Vec::new, |q| {
-            vec![q.state as f64, q.values[0], q.values[1], q.values[2], q.greedy as f64]
+            let values: [f64; Q_VIEW_FIELDS.len()] =
+                [q.state as f64, q.values[0], q.values[1], q.values[2], q.greedy as f64];
+            values.to_vec()
         }))
     }
 
@@ -206,5 +238,17 @@ impl SnakeLab {
     #[wasm_bindgen(js_name = actionLabels)]
     pub fn action_labels(&self) -> Vec<String> {
         crate::env::snake_game::ACTION_LABELS.iter().map(|s| s.to_string()).collect()
+    }
+
+    /// `{board, history, evaluation, q_view}`, each `{fields: {name: offset}, length}`: a
+    /// board's header in `boards()` (its cells follow), one episode of `historySince()`, one
+    /// evaluation of `evaluationsSince()` and `qValues()`.
+    pub fn layout() -> Result<JsValue, JsError> {
+        to_js(&serde_json::json!({
+            "board": record_layout(&BOARD_HEADER_FIELDS),
+            "history": record_layout(&HISTORY_FIELDS),
+            "evaluation": record_layout(&EVALUATION_FIELDS),
+            "q_view": record_layout(&Q_VIEW_FIELDS),
+        }))
     }
 }
