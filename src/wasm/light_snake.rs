@@ -107,14 +107,25 @@ impl LightSnakeLab {
     /// bins), `tail_angles_deg` (one per tail bin; state = light bin × tail bins + tail bin) and
     /// `out_of_view` (the graph node of "light out of view").
     pub fn layout() -> Result<JsValue, JsError> {
-        to_js(&serde_json::json!({
-            "header": record_layout(&HEADER_FIELDS),
-            "link": record_layout(&LINK_FIELDS),
-            "peg": record_layout(&PEG_FIELDS),
-            "light_bins": LIGHT_BINS,
-            "tail_angles_deg": TAIL_ANGLES_DEG,
-            "out_of_view": OUT_OF_VIEW_NODE,
-        }))
+        // A struct, not `json!`: serialized directly, the f32 thresholds keep their shortest
+        // decimals (1.19, not 1.190000057220459), which the page prints as labels.
+        #[derive(serde::Serialize)]
+        struct Layout {
+            header: serde_json::Value,
+            link: serde_json::Value,
+            peg: serde_json::Value,
+            light_bins: [f32; LIGHT_BINS.len()],
+            tail_angles_deg: [f32; TAIL_ANGLES_DEG.len()],
+            out_of_view: usize,
+        }
+        to_js(&Layout {
+            header: record_layout(&HEADER_FIELDS),
+            link: record_layout(&LINK_FIELDS),
+            peg: record_layout(&PEG_FIELDS),
+            light_bins: LIGHT_BINS,
+            tail_angles_deg: TAIL_ANGLES_DEG,
+            out_of_view: OUT_OF_VIEW_NODE,
+        })
     }
 
     /// The shown scene (layout in the module doc).
