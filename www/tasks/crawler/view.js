@@ -1,9 +1,10 @@
-// Page side of the crawler (after Szklarski, Zawidzka and Zawidzki): the side view (modules in alternating colours as in the
-// paper's Fig. 3, the floor with metre marks, a camera that follows the chain), training progress
-// against a budget in steps, the learning curves (return and distance per episode), the paper's
-// Fig. 4 for the current greedy policy from the start pose (reward, actions and joint angles over
-// 100 steps, the path of module 6), preset and reward selectors, and save / load / resume of the
-// policy (also by dropping a file on the lab). It only draws what the worker sends.
+// Page side of the crawler (after Szklarski, Zawidzka and Zawidzki): the side view (modules in
+// alternating colours as in the paper's Fig. 3, the floor with metre marks, a camera that follows
+// the chain), training progress against a budget in steps, the learning curves (return and distance
+// per episode), the paper's Fig. 4 for the current greedy policy from the start pose (reward,
+// actions and joint angles over 100 steps, the path of module 6), preset and reward selectors, and
+// save / load / resume of the policy (also by dropping a file on the lab). It only draws what the
+// worker sends.
 //
 // Pace: one clock step is one action (0.5 s of simulated time), so 2 steps/s is real time. The
 // worker sends the pose after each action; when a frame is exactly one step on from the last,

@@ -1,6 +1,6 @@
-// Worker side of the crawler (after Szklarski, Zawidzka and Zawidzki): wraps the wasm DeepLab built with task "crawler" and
-// shapes its state into frames. Also imported by the view for the pace constant (this module has
-// no side effects).
+// Worker side of the crawler (after Szklarski, Zawidzka and Zawidzki): wraps the wasm DeepLab built
+// with task "crawler" and shapes its state into frames. Also imported by the view for the pace
+// constant (this module has no side effects).
 //
 // One step of the page's clock is one action: STEP_SECONDS of simulated time, so 2 steps/s is
 // real time. Training stops at the chosen budget (in steps): past it, the lab only watches the

@@ -1,8 +1,9 @@
-// Page side of the light-seeking passive snake (after the light-seeking snake-robot paper): the top view (links, both wires with
-// their tension, the light, pegs), the sensor and state, the 35×3 Q-table, the learning curve,
-// the state-transition graphs of the empty and the peg arena side by side (the paper's
-// Figs. 11–12) with their total variation distance, the reward switch, the one-click transfer to
-// the peg arena, settings and export/import. It only draws what the worker sends.
+// Page side of the light-seeking passive snake (after the light-seeking snake-robot paper): the top
+// view (links, both wires with their tension, the light, pegs), the sensor and state, the 35×3
+// Q-table, the learning curve, the state-transition graphs of the empty and the peg arena side by
+// side (the paper's Figs. 11–12) with their total variation distance, the reward switch, the
+// one-click transfer to the peg arena, settings and export/import. It only draws what the worker
+// sends.
 //
 // Pace: the speed menu counts simulated time against wall time ("real time" = one simulated
 // second per second; the `speed` attribute is that factor, or `max`). "As fast as it goes" runs

@@ -1,7 +1,7 @@
-// Page side of the Snake game (from the project report of Giri et al.): the race (one board per agent, all on the same seed,
-// at its own speed), the learners' curves, the tabular agent's Q-values in its race board's
-// current state, the leaderboard (played in the worker in chunks, with progress), settings and
-// export/import of the tabular table. It only draws what the worker sends.
+// Page side of the Snake game (from the project report of Giri et al.): the race (one board per
+// agent, all on the same seed, at its own speed), the learners' curves, the tabular agent's
+// Q-values in its race board's current state, the leaderboard (played in the worker in chunks, with
+// progress), settings and export/import of the tabular table. It only draws what the worker sends.
 //
 // Two clocks: the element's Train/Pause/Step/speed train the learners; the race has its own
 // play/pause and speed (ticks per second; one tick = one move on every live board).
