@@ -38,6 +38,25 @@ pub trait Env {
     fn step(&mut self, action: &Self::Action) -> Result<Step<Self::Obs>>;
 }
 
+/// The longest episode any lab runs, in steps: long enough for every task's paper settings
+/// (at most thousands), short enough that an episode's trail or a greedy rollout stays a few
+/// megabytes.
+pub const MAX_EPISODE_STEPS: usize = 1_000_000;
+
+/// Refuses an episode length of 0 or above [`MAX_EPISODE_STEPS`] as `max_steps`.
+pub fn check_max_steps(max_steps: usize) -> Result<()> {
+    if max_steps == 0 {
+        return Err(Error::config("max_steps", "must be at least 1"));
+    }
+    if max_steps > MAX_EPISODE_STEPS {
+        return Err(Error::config(
+            "max_steps",
+            format!("must be at most {MAX_EPISODE_STEPS}, got {max_steps}"),
+        ));
+    }
+    Ok(())
+}
+
 /// Truncates episodes after `max_steps` steps, as Gymnasium's `TimeLimit` wrapper does.
 #[derive(Clone, Debug)]
 pub struct TimeLimit<E> {
@@ -48,10 +67,9 @@ pub struct TimeLimit<E> {
 }
 
 impl<E: Env> TimeLimit<E> {
+    /// Refuses `max_steps` of 0 or above [`MAX_EPISODE_STEPS`].
     pub fn new(inner: E, max_steps: usize) -> Result<Self> {
-        if max_steps == 0 {
-            return Err(Error::config("max_steps", "must be at least 1"));
-        }
+        check_max_steps(max_steps)?;
         Ok(TimeLimit { inner, max_steps, elapsed: 0, ended: true })
     }
 

@@ -65,7 +65,8 @@ pub struct DeepLabConfig {
     /// The crawler's environment (used by the crawler task only). Default
     /// [`CrawlerConfig::default`].
     pub crawler: CrawlerConfig,
-    /// Time limit per episode. Default: the task's registered one (200 / 500 / 200).
+    /// Time limit per episode, 1 ..= [`crate::env::MAX_EPISODE_STEPS`]. Default: the task's
+    /// registered one (200 / 500 / 200).
     pub max_steps: Option<usize>,
     /// Seeds the learner and the training environment. Default 0.
     pub seed: u64,

@@ -50,7 +50,8 @@ pub struct MazeLabConfig {
     pub env: MazeConfig,
     /// Default: the paper's α 0.05, γ 0.9, ε 0.1 decaying by 0.9 per episode.
     pub learning: QLearningConfig,
-    /// Steps before an episode is truncated. Default 1000.
+    /// Steps before an episode is truncated, 1 ..= [`crate::env::MAX_EPISODE_STEPS`]. Default
+    /// 1000.
     pub max_steps: usize,
     /// Seeds the learner's generator (exploration and tie-breaking). Default 0.
     pub seed: u64,
@@ -124,9 +125,7 @@ pub struct MazeLab {
 
 impl MazeLab {
     pub fn new(config: MazeLabConfig) -> Result<MazeLab> {
-        if config.max_steps == 0 {
-            return Err(Error::config("max_steps", "must be at least 1"));
-        }
+        crate::env::check_max_steps(config.max_steps)?;
         let env = MazeEnv::new(config.maze.build()?, config.env.clone())?;
         let agent = QLearning::new(
             env.state_count(),

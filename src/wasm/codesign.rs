@@ -14,7 +14,10 @@ use wasm_bindgen::prelude::*;
 use crate::codesign::job::{self, JobResult, JobSpec};
 use crate::codesign::run;
 use crate::codesign::{CodesignConfig, DesignKind};
-use crate::wasm::{config_from_js, to_js};
+use crate::wasm::{
+    MAX_DEEP_STEPS_PER_CALL, MAX_JSON_CHARS, MAX_STEPS_PER_CALL, MAX_VECTOR_LEN, config_from_js,
+    count, numbers, string, to_js,
+};
 
 fn get(obj: &JsValue, key: &str) -> Result<JsValue, JsError> {
     let v = Reflect::get(obj, &JsValue::from_str(key))
@@ -122,10 +125,12 @@ impl CodesignRun {
     }
 
     /// Takes up to `max` of the population gradient steps a completed round owes (each takes
-    /// about a millisecond), replaying saved rounds after `resumeSliced` as their turn comes;
-    /// returns how many steps are left. Optional: `nextJobs()` does the rest.
-    pub fn train(&mut self, max: u32) -> Result<u32, JsError> {
-        Ok(self.0.train(max as usize)? as u32)
+    /// about a millisecond; `max` an integer in [0, 1000000]), replaying saved rounds after
+    /// `resumeSliced` as their turn comes; returns how many steps are left. Optional:
+    /// `nextJobs()` does the rest.
+    pub fn train(&mut self, max: f64) -> Result<u32, JsError> {
+        let max = count("CodesignRun.train", "max", max, MAX_STEPS_PER_CALL)?;
+        Ok(self.0.train(max)? as u32)
     }
 
     /// Every finished design: `[{index, kind, design, lengths_mm, total_length, max_return,
@@ -151,8 +156,13 @@ impl CodesignRun {
     }
 
     /// The population's value estimate for a design (8 lengths, m), in the learner's units
-    /// (rewards times `sac.reward_scale`, discounted). Throws on a design outside the box.
-    pub fn surrogate(&mut self, design: Vec<f64>) -> Result<f64, JsError> {
+    /// (rewards times `sac.reward_scale`, discounted). `design` is an array (or typed array) of
+    /// numbers. Throws on a design outside the box.
+    pub fn surrogate(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "number[] | Float64Array")] design: JsValue,
+    ) -> Result<f64, JsError> {
+        let design = numbers("CodesignRun.surrogate", "design", &design, MAX_VECTOR_LEN)?;
         Ok(self.0.surrogate(&design)?)
     }
 
@@ -177,16 +187,23 @@ impl CodesignRun {
     }
 
     /// Continues a run from `saveState()`'s JSON, redoing the population's training (a few
-    /// seconds for the default schedule). Throws on a file of another kind or version.
-    pub fn resume(json: &str) -> Result<CodesignRun, JsError> {
-        Ok(CodesignRun(run::CodesignRun::resume(json)?))
+    /// seconds for the default schedule). `json` is a string of at most 64 Mi characters.
+    /// Throws on a file of another kind or version.
+    pub fn resume(
+        #[wasm_bindgen(unchecked_param_type = "string")] json: JsValue,
+    ) -> Result<CodesignRun, JsError> {
+        let json = string("CodesignRun.resume", "json", &json, MAX_JSON_CHARS)?;
+        Ok(CodesignRun(run::CodesignRun::resume(&json)?))
     }
 
     /// `resume` that returns at once: the saved rounds replay inside `train(max)` calls (their
     /// designs reappear round by round in `designs()`) or all at once in the next `nextJobs()`.
     #[wasm_bindgen(js_name = resumeSliced)]
-    pub fn resume_sliced(json: &str) -> Result<CodesignRun, JsError> {
-        Ok(CodesignRun(run::CodesignRun::resume_sliced(json)?))
+    pub fn resume_sliced(
+        #[wasm_bindgen(unchecked_param_type = "string")] json: JsValue,
+    ) -> Result<CodesignRun, JsError> {
+        let json = string("CodesignRun.resumeSliced", "json", &json, MAX_JSON_CHARS)?;
+        Ok(CodesignRun(run::CodesignRun::resume_sliced(&json)?))
     }
 
     /// True while a `resumeSliced` run is still replaying saved rounds.
@@ -225,10 +242,11 @@ impl DesignJob {
         self.0.id() as u32
     }
 
-    /// Trains up to `steps` environment steps (0.05 s each). Returns `{steps_done,
-    /// episodes_done, episode_return, last_return, done}`.
-    pub fn advance(&mut self, steps: u32) -> Result<JsValue, JsError> {
-        to_js(&self.0.advance(steps as usize)?)
+    /// Trains up to `steps` environment steps (0.05 s each; an integer in [0, 10000]). Returns
+    /// `{steps_done, episodes_done, episode_return, last_return, done}`.
+    pub fn advance(&mut self, steps: f64) -> Result<JsValue, JsError> {
+        let steps = count("DesignJob.advance", "steps", steps, MAX_DEEP_STEPS_PER_CALL)?;
+        to_js(&self.0.advance(steps)?)
     }
 
     pub fn done(&self) -> bool {

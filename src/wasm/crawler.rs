@@ -6,7 +6,10 @@ use wasm_bindgen::prelude::*;
 use crate::env::crawler::CrawlerReward;
 use crate::lab::bench::{self, CrawlerRandom};
 use crate::wasm::deep::DeepLab;
-use crate::wasm::to_js;
+use crate::wasm::{MAX_INDEX, MAX_NAME_CHARS, count, string, to_js};
+
+/// Most steps one `crawlerTrace` records (its poses take `modules × 3` numbers a step).
+const MAX_TRACE_STEPS: u32 = 10_000;
 
 #[wasm_bindgen]
 impl DeepLab {
@@ -31,26 +34,34 @@ impl DeepLab {
 
     /// `"paper"` or `"forward"`, from the next step on.
     #[wasm_bindgen(js_name = setCrawlerReward)]
-    pub fn set_crawler_reward(&mut self, name: &str) -> Result<(), JsError> {
-        Ok(self.0.set_crawler_reward(CrawlerReward::from_name(name)?)?)
+    pub fn set_crawler_reward(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "string")] name: JsValue,
+    ) -> Result<(), JsError> {
+        let name = string("DeepLab.setCrawlerReward", "name", &name, MAX_NAME_CHARS)?;
+        Ok(self.0.set_crawler_reward(CrawlerReward::from_name(&name)?)?)
     }
 
-    /// The greedy policy's first `steps` steps from the start pose (the paper's Fig. 4):
+    /// The greedy policy's first `steps` steps (an integer in [0, 10000]) from the start pose
+    /// (the paper's Fig. 4):
     /// `{steps, rewards, actions (steps × joints), angles (steps × joints), path ((steps + 1) ×
     /// [x, y] of the last module), poses ((steps + 1) × modules × 3), distance, total_reward}`.
     #[wasm_bindgen(js_name = crawlerTrace)]
-    pub fn crawler_trace(&mut self, steps: u32) -> Result<JsValue, JsError> {
-        to_js(&self.0.crawler_trace(steps as usize)?)
+    pub fn crawler_trace(&mut self, steps: f64) -> Result<JsValue, JsError> {
+        let steps = count("DeepLab.crawlerTrace", "steps", steps, MAX_TRACE_STEPS)?;
+        to_js(&self.0.crawler_trace(steps)?)
     }
 
-    /// Each training episode's forward travel from index `from` on (NaN for other tasks).
+    /// Each training episode's forward travel from index `from` (an integer in [0, 2^32 - 1])
+    /// on (NaN for other tasks).
     #[wasm_bindgen(js_name = distancesSince)]
-    pub fn distances_since(&self, from: u32) -> Vec<f64> {
+    pub fn distances_since(&self, from: f64) -> Result<Vec<f64>, JsError> {
+        let from = count("DeepLab.distancesSince", "from", from, MAX_INDEX)?;
         let history = self.0.history();
-        history[(from as usize).min(history.len())..]
+        Ok(history[from.min(history.len())..]
             .iter()
             .map(|e| e.distance.unwrap_or(f64::NAN))
-            .collect()
+            .collect())
     }
 }
 

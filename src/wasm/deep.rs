@@ -8,7 +8,13 @@ use crate::agent::dqn::Dqn;
 use crate::agent::sac::Sac;
 use crate::lab::bench::{self, Matmul, MlpStep};
 use crate::lab::deep::{self as lab, Algo, DeepLabConfig};
-use crate::wasm::{config_from_js, to_js};
+use crate::wasm::{
+    MAX_DEEP_STEPS_PER_CALL, MAX_INDEX, MAX_JSON_CHARS, MAX_VECTOR_LEN, config_from_js, count,
+    numbers, seed, string, to_js,
+};
+
+/// Most greedy episodes one `evaluate` call runs.
+const MAX_EVALUATE_EPISODES: u32 = 1_000;
 
 #[wasm_bindgen]
 pub struct DeepLab(pub(crate) lab::DeepLab);
@@ -25,34 +31,41 @@ impl DeepLab {
         Ok(DeepLab(lab::DeepLab::new(config)?))
     }
 
-    /// Runs up to `steps` environment steps, training, or with `greedy` watching the
+    /// Runs up to `steps` environment steps (an integer in [0, 10000]), training, or with `greedy` watching the
     /// deterministic policy (stops at the end of its episode). Returns `{steps,
     /// episodes_finished, total_steps, episode_steps, episode_return, last_return, recent_mean,
     /// greedy_episode, learner: {updates, loss, actor_loss, alpha, entropy, epsilon, mean_q}}`.
-    pub fn advance(&mut self, steps: u32, greedy: bool) -> Result<JsValue, JsError> {
+    pub fn advance(&mut self, steps: f64, greedy: bool) -> Result<JsValue, JsError> {
+        let steps = count("DeepLab.advance", "steps", steps, MAX_DEEP_STEPS_PER_CALL)?;
         let mode = if greedy { Mode::Greedy } else { Mode::Train };
-        to_js(&self.0.advance(steps as usize, mode)?)
+        to_js(&self.0.advance(steps, mode)?)
     }
 
-    /// `n` gradient steps on the replay buffer without stepping the environment.
+    /// `n` gradient steps (an integer in [0, 10000]) on the replay buffer without stepping the
+    /// environment.
     #[wasm_bindgen(js_name = trainUpdates)]
-    pub fn train_updates(&mut self, n: u32) -> Result<(), JsError> {
-        Ok(self.0.train_updates(n as usize)?)
+    pub fn train_updates(&mut self, n: f64) -> Result<(), JsError> {
+        let n = count("DeepLab.trainUpdates", "n", n, MAX_DEEP_STEPS_PER_CALL)?;
+        Ok(self.0.train_updates(n)?)
     }
 
-    /// Returns of `episodes` greedy episodes on a separate environment seeded `seed, seed + 1,
-    /// …` (training is not disturbed).
-    pub fn evaluate(&mut self, episodes: u32, seed: u32) -> Result<Vec<f64>, JsError> {
-        Ok(self.0.evaluate(episodes as usize, seed as u64)?)
+    /// Returns of `episodes` (an integer in [0, 1000]) greedy episodes on a separate environment
+    /// seeded `seed, seed + 1, …` (`seed` an integer in [0, 2^53 - 1]; training is not
+    /// disturbed).
+    pub fn evaluate(&mut self, episodes: f64, seed: f64) -> Result<Vec<f64>, JsError> {
+        let episodes = count("DeepLab.evaluate", "episodes", episodes, MAX_EVALUATE_EPISODES)?;
+        let seed = self::seed("DeepLab.evaluate", "seed", seed)?;
+        Ok(self.0.evaluate(episodes, seed)?)
     }
 
-    /// Training episodes from index `from` on, flat: `[episode, steps, total_reward,
-    /// terminated (0/1), end_step]` per episode.
+    /// Training episodes from index `from` (an integer in [0, 2^32 - 1]) on, flat: `[episode,
+    /// steps, total_reward, terminated (0/1), end_step]` per episode.
     #[wasm_bindgen(js_name = historySince)]
-    pub fn history_since(&self, from: u32) -> Vec<f64> {
+    pub fn history_since(&self, from: f64) -> Result<Vec<f64>, JsError> {
+        let from = count("DeepLab.historySince", "from", from, MAX_INDEX)?;
         let history = self.0.history();
-        let from = (from as usize).min(history.len());
-        history[from..]
+        let from = from.min(history.len());
+        Ok(history[from..]
             .iter()
             .flat_map(|e| {
                 [
@@ -63,7 +76,7 @@ impl DeepLab {
                     e.end_step as f64,
                 ]
             })
-            .collect()
+            .collect())
     }
 
     /// For drawing: Pendulum `[θ, θ̇, torque]` (θ in `[-π, π)` radians, 0 upright),
@@ -78,10 +91,16 @@ impl DeepLab {
         vec![e.steps as f64, e.total_reward, self.0.watching() as u8 as f64]
     }
 
-    /// The greedy action for one observation (Pendulum `[torque]`, CartPole `[action]`).
+    /// The greedy action for one observation (a Float32Array, Float64Array or array of at most
+    /// 4096 numbers; Pendulum `[torque]`, CartPole `[action]`).
     #[wasm_bindgen(js_name = policyAction)]
-    pub fn policy_action(&mut self, obs: &[f32]) -> Result<Vec<f32>, JsError> {
-        Ok(self.0.policy_action(obs)?)
+    pub fn policy_action(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "Float32Array | number[]")] obs: JsValue,
+    ) -> Result<Vec<f32>, JsError> {
+        let obs = numbers("DeepLab.policyAction", "obs", &obs, MAX_VECTOR_LEN)?;
+        let obs: Vec<f32> = obs.into_iter().map(|x| x as f32).collect();
+        Ok(self.0.policy_action(&obs)?)
     }
 
     /// The learner's latest figures: `{updates, loss, actor_loss, alpha, entropy, epsilon,
@@ -116,11 +135,15 @@ impl DeepLab {
         self.0.export_json()
     }
 
-    /// Loads a policy saved by `exportJson`; throws on another task, learner or shape, keeping
-    /// the current policy.
+    /// Loads a policy saved by `exportJson` (a string of at most 64 Mi characters); throws on
+    /// another task, learner or shape, keeping the current policy.
     #[wasm_bindgen(js_name = importJson)]
-    pub fn import_json(&mut self, json: &str) -> Result<(), JsError> {
-        Ok(self.0.import_json(json)?)
+    pub fn import_json(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "string")] json: JsValue,
+    ) -> Result<(), JsError> {
+        let json = string("DeepLab.importJson", "json", &json, MAX_JSON_CHARS)?;
+        Ok(self.0.import_json(&json)?)
     }
 }
 

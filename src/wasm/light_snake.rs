@@ -15,10 +15,20 @@ use wasm_bindgen::prelude::*;
 use crate::agent::Mode;
 use crate::env::light_snake::{ACTION_LABELS, ArenaKind, GRAPH_NODES, RewardPreset};
 use crate::lab::light_snake::{self as lab, LightSnakeLabConfig};
-use crate::wasm::{config_from_js, to_js};
+use crate::wasm::{
+    MAX_INDEX, MAX_JSON_CHARS, MAX_NAME_CHARS, config_from_js, count, number, string, to_js,
+};
 
-fn mode(name: &str) -> Result<Mode, JsError> {
-    match name {
+/// Most decisions (2.5 simulated seconds of rapier2d physics each) one call runs.
+const MAX_DECISIONS_PER_CALL: u32 = 10_000;
+/// Most trials one `trainTrials` call runs.
+const MAX_TRIALS_PER_CALL: u32 = 1_000;
+/// Largest velocity change a `kick` applies, m/s: a hard poke, far below what breaks the solver.
+const MAX_KICK_SPEED: f64 = 10.0;
+
+/// `name` (a string argument of `method`) as a mode.
+fn mode(method: &str, name: &JsValue) -> Result<Mode, JsError> {
+    match string(method, "mode", name, MAX_NAME_CHARS)?.as_str() {
         "train" => Ok(Mode::Train),
         "greedy" => Ok(Mode::Greedy),
         "behave" => Ok(Mode::Behave),
@@ -28,8 +38,9 @@ fn mode(name: &str) -> Result<Mode, JsError> {
     }
 }
 
-fn arena(name: &str) -> Result<ArenaKind, JsError> {
-    match name {
+/// `name` (a string argument of `method`) as an arena.
+fn arena(method: &str, name: &JsValue) -> Result<ArenaKind, JsError> {
+    match string(method, "arena", name, MAX_NAME_CHARS)?.as_str() {
         "empty" => Ok(ArenaKind::Empty),
         "pegs" => Ok(ArenaKind::Pegs),
         other => Err(JsError::new(&format!("unknown arena '{other}' (known: empty, pegs)"))),
@@ -49,28 +60,38 @@ impl LightSnakeLab {
         Ok(LightSnakeLab(lab::LightSnakeLab::new(config)?))
     }
 
-    /// Runs `decisions` decisions (2.5 s each) in `mode` (`"train"`, `"greedy"`, `"behave"`).
-    /// Returns `{decisions, simulated_seconds, trials_finished}`.
+    /// Runs `decisions` decisions (2.5 s each; an integer in [0, 10000]) in `mode` (`"train"`,
+    /// `"greedy"`, `"behave"`). Returns `{decisions, simulated_seconds, trials_finished}`.
     #[wasm_bindgen(js_name = advanceDecisions)]
     pub fn advance_decisions(
         &mut self,
-        decisions: u32,
-        mode_name: &str,
+        decisions: f64,
+        #[wasm_bindgen(unchecked_param_type = "string")] mode: JsValue,
     ) -> Result<JsValue, JsError> {
-        to_js(&self.0.advance_decisions(decisions as usize, mode(mode_name)?)?)
+        let method = "LightSnakeLab.advanceDecisions";
+        let decisions = count(method, "decisions", decisions, MAX_DECISIONS_PER_CALL)?;
+        to_js(&self.0.advance_decisions(decisions, self::mode(method, &mode)?)?)
     }
 
-    /// Moves the shown moment on by `seconds` of simulated time (poses are played back from the
-    /// decision simulated ahead). Returns the same object as `advanceDecisions`.
+    /// Moves the shown moment on by `seconds` of simulated time (a number in [0, 3600]; poses are
+    /// played back from the decision simulated ahead). Returns the same object as
+    /// `advanceDecisions`.
     #[wasm_bindgen(js_name = advanceTime)]
-    pub fn advance_time(&mut self, seconds: f64, mode_name: &str) -> Result<JsValue, JsError> {
-        to_js(&self.0.advance_time(seconds, mode(mode_name)?)?)
+    pub fn advance_time(
+        &mut self,
+        seconds: f64,
+        #[wasm_bindgen(unchecked_param_type = "string")] mode: JsValue,
+    ) -> Result<JsValue, JsError> {
+        // The lab checks `seconds` itself (native callers need the bound too).
+        to_js(&self.0.advance_time(seconds, self::mode("LightSnakeLab.advanceTime", &mode)?)?)
     }
 
-    /// Trains until `trials` more trials have finished. Returns their records.
+    /// Trains until `trials` (an integer in [0, 1000]) more trials have finished. Returns their
+    /// records.
     #[wasm_bindgen(js_name = trainTrials)]
-    pub fn train_trials(&mut self, trials: u32) -> Result<JsValue, JsError> {
-        let records = self.0.train_trials(trials as usize)?.to_vec();
+    pub fn train_trials(&mut self, trials: f64) -> Result<JsValue, JsError> {
+        let trials = count("LightSnakeLab.trainTrials", "trials", trials, MAX_TRIALS_PER_CALL)?;
+        let records = self.0.train_trials(trials)?.to_vec();
         to_js(&records)
     }
 
@@ -79,12 +100,13 @@ impl LightSnakeLab {
         self.0.pose()
     }
 
-    /// Trial records from index `from` on: `[{trial, mode, arena, reward_preset, decisions,
-    /// total_reward, seconds, end, epsilon}]`.
+    /// Trial records from index `from` (an integer in [0, 2^32 - 1]) on: `[{trial, mode, arena,
+    /// reward_preset, decisions, total_reward, seconds, end, epsilon}]`.
     #[wasm_bindgen(js_name = historySince)]
-    pub fn history_since(&self, from: u32) -> Result<JsValue, JsError> {
+    pub fn history_since(&self, from: f64) -> Result<JsValue, JsError> {
+        let from = count("LightSnakeLab.historySince", "from", from, MAX_INDEX)?;
         let history = self.0.history();
-        let from = (from as usize).min(history.len());
+        let from = from.min(history.len());
         to_js(&&history[from..])
     }
 
@@ -102,13 +124,31 @@ impl LightSnakeLab {
 
     /// Visit counts of `arena` (`"empty"` or `"pegs"`) over 36 nodes: the 35 states, then
     /// out-of-view.
-    pub fn visits(&self, arena_name: &str) -> Result<Vec<f64>, JsError> {
-        Ok(self.0.graph(arena(arena_name)?).visits.iter().map(|&v| v as f64).collect())
+    pub fn visits(
+        &self,
+        #[wasm_bindgen(unchecked_param_type = "string")] arena: JsValue,
+    ) -> Result<Vec<f64>, JsError> {
+        Ok(self
+            .0
+            .graph(self::arena("LightSnakeLab.visits", &arena)?)
+            .visits
+            .iter()
+            .map(|&v| v as f64)
+            .collect())
     }
 
     /// Transition counts of `arena`, row-major `counts[from * 36 + to]`.
-    pub fn transitions(&self, arena_name: &str) -> Result<Vec<f64>, JsError> {
-        Ok(self.0.graph(arena(arena_name)?).transitions.iter().map(|&v| v as f64).collect())
+    pub fn transitions(
+        &self,
+        #[wasm_bindgen(unchecked_param_type = "string")] arena: JsValue,
+    ) -> Result<Vec<f64>, JsError> {
+        Ok(self
+            .0
+            .graph(self::arena("LightSnakeLab.transitions", &arena)?)
+            .transitions
+            .iter()
+            .map(|&v| v as f64)
+            .collect())
     }
 
     /// Nodes of the state graphs (36).
@@ -130,8 +170,12 @@ impl LightSnakeLab {
 
     /// `"circle-the-light"` or `"approach-the-light"`; the table is kept.
     #[wasm_bindgen(js_name = setReward)]
-    pub fn set_reward(&mut self, preset: &str) -> Result<(), JsError> {
-        self.0.set_reward(RewardPreset::from_name(preset)?);
+    pub fn set_reward(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "string")] preset: JsValue,
+    ) -> Result<(), JsError> {
+        let preset = string("LightSnakeLab.setReward", "preset", &preset, MAX_NAME_CHARS)?;
+        self.0.set_reward(RewardPreset::from_name(&preset)?);
         Ok(())
     }
 
@@ -142,8 +186,11 @@ impl LightSnakeLab {
 
     /// `"empty"` or `"pegs"`, from the next trial on; the table is kept.
     #[wasm_bindgen(js_name = setArena)]
-    pub fn set_arena(&mut self, arena_name: &str) -> Result<(), JsError> {
-        self.0.set_arena(arena(arena_name)?);
+    pub fn set_arena(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "string")] arena: JsValue,
+    ) -> Result<(), JsError> {
+        self.0.set_arena(self::arena("LightSnakeLab.setArena", &arena)?);
         Ok(())
     }
 
@@ -166,9 +213,13 @@ impl LightSnakeLab {
         Ok(self.0.reset_learning()?)
     }
 
-    /// Changes link `link`'s velocity by `(dvx, dvy)` m/s: a poke.
-    pub fn kick(&mut self, link: u32, dvx: f32, dvy: f32) -> Result<(), JsError> {
-        Ok(self.0.kick(link as usize, dvx, dvy)?)
+    /// Changes link `link`'s velocity by `(dvx, dvy)` m/s (each a number in [-10, 10]): a poke.
+    pub fn kick(&mut self, link: f64, dvx: f64, dvy: f64) -> Result<(), JsError> {
+        let method = "LightSnakeLab.kick";
+        let link = count(method, "link", link, MAX_INDEX)?;
+        let dvx = number(method, "dvx", dvx, -MAX_KICK_SPEED, MAX_KICK_SPEED)?;
+        let dvy = number(method, "dvy", dvy, -MAX_KICK_SPEED, MAX_KICK_SPEED)?;
+        Ok(self.0.kick(link, dvx as f32, dvy as f32)?)
     }
 
     #[wasm_bindgen(js_name = exportJson)]
@@ -176,10 +227,15 @@ impl LightSnakeLab {
         self.0.export_json()
     }
 
-    /// Loads a table saved by `exportJson`; throws on another task or shape, keeping the table.
+    /// Loads a table saved by `exportJson` (a string of at most 64 Mi characters); throws on
+    /// another task or shape, keeping the table.
     #[wasm_bindgen(js_name = importJson)]
-    pub fn import_json(&mut self, json: &str) -> Result<(), JsError> {
-        Ok(self.0.import_json(json)?)
+    pub fn import_json(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "string")] json: JsValue,
+    ) -> Result<(), JsError> {
+        let json = string("LightSnakeLab.importJson", "json", &json, MAX_JSON_CHARS)?;
+        Ok(self.0.import_json(&json)?)
     }
 
     /// The current config.

@@ -8,7 +8,12 @@ use wasm_bindgen::prelude::*;
 
 use crate::agent::Mode;
 use crate::lab::maze::{self as lab, MazeChoice, MazeLabConfig};
-use crate::wasm::{config_from_js, to_js};
+use crate::wasm::{
+    MAX_INDEX, MAX_JSON_CHARS, MAX_STEPS_PER_CALL, config_from_js, count, string, to_js,
+};
+
+/// Most actions `deployPhysics` drives: each simulates about a second of rapier2d physics.
+const MAX_DEPLOY_ACTIONS: u32 = 100_000;
 
 #[wasm_bindgen]
 pub struct MazeLab(lab::MazeLab);
@@ -23,11 +28,12 @@ impl MazeLab {
         Ok(MazeLab(lab::MazeLab::new(config)?))
     }
 
-    /// Runs up to `steps` steps, learning, or with `greedy` watching the greedy policy.
-    /// Returns `{steps, episodes_finished, greedy_episode}`.
-    pub fn advance(&mut self, steps: u32, greedy: bool) -> Result<JsValue, JsError> {
+    /// Runs up to `steps` steps (an integer in [0, 1000000]), learning, or with `greedy`
+    /// watching the greedy policy. Returns `{steps, episodes_finished, greedy_episode}`.
+    pub fn advance(&mut self, steps: f64, greedy: bool) -> Result<JsValue, JsError> {
+        let steps = count("MazeLab.advance", "steps", steps, MAX_STEPS_PER_CALL)?;
         let mode = if greedy { Mode::Greedy } else { Mode::Train };
-        to_js(&self.0.advance(steps as usize, mode)?)
+        to_js(&self.0.advance(steps, mode)?)
     }
 
     pub fn pose(&self) -> Vec<f32> {
@@ -64,11 +70,14 @@ impl MazeLab {
 
     /// Training episodes numbered `from` (0-based) and later, flat: `[episode, steps,
     /// total_reward, reached_goal (0/1), epsilon]` per episode. Only the newest 100,000 are kept.
+    /// `from` is an integer in [0, 2^32 - 1].
     #[wasm_bindgen(js_name = historySince)]
-    pub fn history_since(&self, from: u32) -> Vec<f64> {
-        self.0
+    pub fn history_since(&self, from: f64) -> Result<Vec<f64>, JsError> {
+        let from = count("MazeLab.historySince", "from", from, MAX_INDEX)?;
+        Ok(self
+            .0
             .history()
-            .since(from as usize)
+            .since(from)
             .flat_map(|r| {
                 [
                     r.episode as f64,
@@ -78,7 +87,7 @@ impl MazeLab {
                     r.epsilon,
                 ]
             })
-            .collect()
+            .collect())
     }
 
     /// `{grid, start, heading, goal}` with `grid[row][col]` 0 = open, 1 = wall.
@@ -91,10 +100,13 @@ impl MazeLab {
         to_js(self.0.config())
     }
 
-    /// Toggles a wall; throws (and changes nothing) if that would cut off the goal.
+    /// Toggles a wall (`row`, `col` integers inside the grid); throws (and changes nothing) if
+    /// that would cut off the goal.
     #[wasm_bindgen(js_name = toggleWall)]
-    pub fn toggle_wall(&mut self, row: u32, col: u32) -> Result<(), JsError> {
-        Ok(self.0.toggle_wall((row as usize, col as usize))?)
+    pub fn toggle_wall(&mut self, row: f64, col: f64) -> Result<(), JsError> {
+        let row = count("MazeLab.toggleWall", "row", row, MAX_INDEX)?;
+        let col = count("MazeLab.toggleWall", "col", col, MAX_INDEX)?;
+        Ok(self.0.toggle_wall((row, col))?)
     }
 
     /// `choice` is `"paper-repaired"`, `"paper-printed"`, `{generated: {rows, cols, loops, seed}}`
@@ -129,19 +141,26 @@ impl MazeLab {
         self.0.export_c()
     }
 
-    /// Loads a table saved by `exportJson`; throws on another task or shape, keeping the table.
+    /// Loads a table saved by `exportJson` (a string of at most 64 Mi characters); throws on
+    /// another task or shape, keeping the table.
     #[wasm_bindgen(js_name = importJson)]
-    pub fn import_json(&mut self, json: &str) -> Result<(), JsError> {
-        Ok(self.0.import_json(json)?)
+    pub fn import_json(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "string")] json: JsValue,
+    ) -> Result<(), JsError> {
+        let json = string("MazeLab.importJson", "json", &json, MAX_JSON_CHARS)?;
+        Ok(self.0.import_json(&json)?)
     }
 
     /// Drives the rapier2d robot (wall colliders, ray-cast sensors at 30 cm) through the maze with
-    /// the greedy table, at most `max_actions` actions. Returns `{cells, states, actions,
+    /// the greedy table, at most `max_actions` actions (an integer in [0, 100000]). Returns `{cells, states, actions,
     /// reached_goal, simulated_seconds, trajectory}`, the trajectory as `[x, y, angle]` every 5
     /// physics steps (20 per simulated second; metres, y up, cell size 0.5 m).
     #[wasm_bindgen(js_name = deployPhysics)]
-    pub fn deploy_physics(&self, max_actions: u32) -> Result<JsValue, JsError> {
-        to_js(&self.0.deploy_physics(max_actions as usize)?)
+    pub fn deploy_physics(&self, max_actions: f64) -> Result<JsValue, JsError> {
+        let max_actions =
+            count("MazeLab.deployPhysics", "max_actions", max_actions, MAX_DEPLOY_ACTIONS)?;
+        to_js(&self.0.deploy_physics(max_actions)?)
     }
 
     /// Action names, in action order.

@@ -1,6 +1,12 @@
 //! Thin `#[wasm_bindgen]` facades over the core. They convert types and errors and hold large
 //! state behind opaque handles; no logic lives here. Every fallible call returns `JsError` (wasm-bindgen converts
 //! our `Error` through its `std::error::Error` impl with `?`), so a bad input throws a readable JS `Error` and never panics the instance.
+//!
+//! Every argument is checked here before it is used, with the helpers below: numbers cross as
+//! `f64` (a `u32` parameter would wrap -1 to 4,294,967,295, and NaN or `'abc'` to 0), strings and
+//! arrays as `JsValue` (the generated glue would otherwise copy, or trap on, a number or object
+//! before Rust sees it). Each refusal names the method, the argument and its bound:
+//! "MazeLab.advance: `steps` must be an integer in [0, 1000000], got -1".
 
 pub mod codesign;
 pub mod crawler;
@@ -9,7 +15,170 @@ pub mod light_snake;
 pub mod maze;
 pub mod snake_game;
 
+use js_sys::{Array, Float32Array, Float64Array, JsString};
+use wasm_bindgen::JsCast;
 use wasm_bindgen::prelude::*;
+
+/// Most steps (or ticks, updates, games) one call may run: calls come in slices from the page,
+/// so a bound only stops a stray huge count from hanging the worker.
+pub(crate) const MAX_STEPS_PER_CALL: u32 = 1_000_000;
+/// Most steps per call for the learners whose step costs milliseconds (SAC, DQN, the co-design
+/// job): 10,000 steps is seconds to minutes of work.
+pub(crate) const MAX_DEEP_STEPS_PER_CALL: u32 = 10_000;
+/// Largest index (history offsets, cells, links) a call accepts; larger ones are out of range
+/// of anything the labs hold.
+pub(crate) const MAX_INDEX: u32 = u32::MAX;
+/// Seeds are integers JS numbers represent exactly: 0 ..= 2^53 - 1 (`Number.MAX_SAFE_INTEGER`).
+pub(crate) const MAX_SEED: f64 = 9_007_199_254_740_991.0;
+/// Longest JSON text (UTF-16 code units, as `String.length` counts) an import or resume reads:
+/// 64 Mi, well above the largest saved policy or co-design state.
+pub(crate) const MAX_JSON_CHARS: u32 = 64 << 20;
+/// Longest name (mode, arena, reward, learner) a call reads.
+pub(crate) const MAX_NAME_CHARS: u32 = 64;
+/// Longest observation or design array a call reads.
+pub(crate) const MAX_VECTOR_LEN: u32 = 4096;
+
+/// `value` as JS would print it (`Infinity`, not Rust's `inf`), for messages.
+fn shown(value: f64) -> String {
+    if value.is_infinite() {
+        if value > 0.0 { "Infinity".into() } else { "-Infinity".into() }
+    } else {
+        value.to_string()
+    }
+}
+
+/// An integer in `[0, max]` (`bound` is `max` as the message shows it), refused (NaN,
+/// fractions, negatives, above `max`) with a message that names `method`, `name` and the bound.
+fn integer(method: &str, name: &str, value: f64, max: f64, bound: &str) -> Result<f64, JsError> {
+    if value.is_finite() && value >= 0.0 && value.fract() == 0.0 && value <= max {
+        Ok(value)
+    } else {
+        Err(JsError::new(&format!(
+            "{method}: `{name}` must be an integer in [0, {bound}], got {}",
+            shown(value)
+        )))
+    }
+}
+
+/// A count or index: an integer in `[0, max]`.
+pub(crate) fn count(method: &str, name: &str, value: f64, max: u32) -> Result<usize, JsError> {
+    integer(method, name, value, max as f64, &max.to_string()).map(|v| v as usize)
+}
+
+/// A seed: an integer in `[0, 2^53 - 1]`.
+pub(crate) fn seed(method: &str, name: &str, value: f64) -> Result<u64, JsError> {
+    integer(method, name, value, MAX_SEED, "2^53 - 1").map(|v| v as u64)
+}
+
+/// A finite number in `[lo, hi]`.
+pub(crate) fn number(
+    method: &str,
+    name: &str,
+    value: f64,
+    lo: f64,
+    hi: f64,
+) -> Result<f64, JsError> {
+    if value.is_finite() && value >= lo && value <= hi {
+        Ok(value)
+    } else {
+        Err(JsError::new(&format!(
+            "{method}: `{name}` must be a number in [{lo}, {hi}], got {}",
+            shown(value)
+        )))
+    }
+}
+
+/// What `value` is, for messages: `typeof`, with `null` and arrays told apart.
+fn type_name(value: &JsValue) -> String {
+    if value.is_null() {
+        "null".into()
+    } else if Array::is_array(value) {
+        "array".into()
+    } else {
+        value.js_typeof().as_string().unwrap_or_default()
+    }
+}
+
+/// A string of at most `max_chars` UTF-16 units, its length checked before it is copied.
+pub(crate) fn string(
+    method: &str,
+    name: &str,
+    value: &JsValue,
+    max_chars: u32,
+) -> Result<String, JsError> {
+    let text = value.dyn_ref::<JsString>().ok_or_else(|| {
+        JsError::new(&format!("{method}: `{name}` must be a string, got {}", type_name(value)))
+    })?;
+    if text.length() > max_chars {
+        return Err(JsError::new(&format!(
+            "{method}: `{name}` must be at most {max_chars} characters long, got {}",
+            text.length()
+        )));
+    }
+    Ok(String::from(text))
+}
+
+/// An optional string: `undefined` or `null` is `None`.
+pub(crate) fn optional_string(
+    method: &str,
+    name: &str,
+    value: &JsValue,
+    max_chars: u32,
+) -> Result<Option<String>, JsError> {
+    if value.is_undefined() || value.is_null() {
+        return Ok(None);
+    }
+    string(method, name, value, max_chars).map(Some)
+}
+
+/// Numbers from a `Float32Array`, a `Float64Array` or an array of numbers, at most `max_len`.
+pub(crate) fn numbers(
+    method: &str,
+    name: &str,
+    value: &JsValue,
+    max_len: u32,
+) -> Result<Vec<f64>, JsError> {
+    let wrong = || {
+        JsError::new(&format!(
+            "{method}: `{name}` must be a Float32Array, a Float64Array or an array of numbers, \
+             got {}",
+            type_name(value)
+        ))
+    };
+    let too_long = |len: u32| {
+        JsError::new(&format!("{method}: `{name}` must hold at most {max_len} numbers, got {len}"))
+    };
+    if let Some(array) = value.dyn_ref::<Float32Array>() {
+        if array.length() > max_len {
+            return Err(too_long(array.length()));
+        }
+        return Ok(array.to_vec().into_iter().map(f64::from).collect());
+    }
+    if let Some(array) = value.dyn_ref::<Float64Array>() {
+        if array.length() > max_len {
+            return Err(too_long(array.length()));
+        }
+        return Ok(array.to_vec());
+    }
+    if !Array::is_array(value) {
+        return Err(wrong());
+    }
+    let array = Array::from(value);
+    if array.length() > max_len {
+        return Err(too_long(array.length()));
+    }
+    array
+        .iter()
+        .map(|x| {
+            x.as_f64().ok_or_else(|| {
+                JsError::new(&format!(
+                    "{method}: `{name}` must hold numbers only, got {}",
+                    type_name(&x)
+                ))
+            })
+        })
+        .collect()
+}
 
 /// Reads a plain JS object (or `undefined` for all defaults) as a serde config.
 pub(crate) fn config_from_js<T: serde::de::DeserializeOwned + Default>(

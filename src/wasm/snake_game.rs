@@ -10,14 +10,19 @@ use wasm_bindgen::prelude::*;
 
 use crate::lab::snake_game::{self as lab, LearnerKind, SnakeLabConfig};
 use crate::lab::snake_leaderboard::LeaderboardConfig;
-use crate::wasm::{config_from_js, to_js};
+use crate::wasm::{
+    MAX_INDEX, MAX_JSON_CHARS, MAX_NAME_CHARS, MAX_STEPS_PER_CALL, config_from_js, count,
+    optional_string, seed, string, to_js,
+};
 
 #[wasm_bindgen]
 pub struct SnakeLab(lab::SnakeLab);
 
-/// `learner` is `"tabular-q"` (the default when absent) or `"dqn"`.
-fn kind(learner: Option<String>) -> Result<LearnerKind, JsError> {
-    Ok(learner.as_deref().map(LearnerKind::parse).transpose()?.unwrap_or(LearnerKind::TabularQ))
+/// `learner` (an argument of `method`) is `"tabular-q"` (the default when absent) or `"dqn"`.
+fn kind(method: &str, learner: Option<JsValue>) -> Result<LearnerKind, JsError> {
+    let learner = learner.unwrap_or(JsValue::UNDEFINED);
+    let name = optional_string(method, "learner", &learner, MAX_NAME_CHARS)?;
+    Ok(name.as_deref().map(LearnerKind::parse).transpose()?.unwrap_or(LearnerKind::TabularQ))
 }
 
 #[wasm_bindgen]
@@ -39,19 +44,32 @@ impl SnakeLab {
         to_js(self.0.config())
     }
 
-    /// Trains a learner for up to `steps` steps: `{steps, episodes_finished, evaluations}`.
-    pub fn train(&mut self, steps: u32, learner: Option<String>) -> Result<JsValue, JsError> {
-        to_js(&self.0.learner_mut(kind(learner)?)?.train(steps as usize)?)
+    /// Trains a learner for up to `steps` steps (an integer in [0, 1000000]): `{steps,
+    /// episodes_finished, evaluations}`.
+    pub fn train(
+        &mut self,
+        steps: f64,
+        #[wasm_bindgen(unchecked_optional_param_type = "string")] learner: Option<JsValue>,
+    ) -> Result<JsValue, JsError> {
+        let steps = count("SnakeLab.train", "steps", steps, MAX_STEPS_PER_CALL)?;
+        to_js(&self.0.learner_mut(kind("SnakeLab.train", learner)?)?.train(steps)?)
     }
 
-    /// A learner's training episodes numbered `from` (0-based) and later, flat: `[episode,
+    /// A learner's training episodes numbered `from` (0-based, an integer in [0, 2^32 - 1]) and
+    /// later, flat: `[episode,
     /// length, steps, total_reward, epsilon, end code]` per episode (end codes as in
     /// `boards()`). Only the newest 100,000 are kept.
     #[wasm_bindgen(js_name = historySince)]
-    pub fn history_since(&self, from: u32, learner: Option<String>) -> Result<Vec<f64>, JsError> {
-        let history = self.0.learner(kind(learner)?)?.history();
+    pub fn history_since(
+        &self,
+        from: f64,
+        #[wasm_bindgen(unchecked_optional_param_type = "string")] learner: Option<JsValue>,
+    ) -> Result<Vec<f64>, JsError> {
+        let method = "SnakeLab.historySince";
+        let from = count(method, "from", from, MAX_INDEX)?;
+        let history = self.0.learner(kind(method, learner)?)?.history();
         Ok(history
-            .since(from as usize)
+            .since(from)
             .flat_map(|r| {
                 let end = crate::env::snake_arena::End::code(Some(r.end)) as f64;
                 [r.episode as f64, r.length as f64, r.steps as f64, r.total_reward, r.epsilon, end]
@@ -60,29 +78,38 @@ impl SnakeLab {
     }
 
     /// A learner's training episodes so far.
-    pub fn episodes(&self, learner: Option<String>) -> Result<u32, JsError> {
-        Ok(self.0.learner(kind(learner)?)?.history().total() as u32)
+    pub fn episodes(
+        &self,
+        #[wasm_bindgen(unchecked_optional_param_type = "string")] learner: Option<JsValue>,
+    ) -> Result<u32, JsError> {
+        Ok(self.0.learner(kind("SnakeLab.episodes", learner)?)?.history().total() as u32)
     }
 
     /// A learner's current exploration rate.
-    pub fn epsilon(&self, learner: Option<String>) -> Result<f64, JsError> {
-        Ok(self.0.learner(kind(learner)?)?.epsilon())
+    pub fn epsilon(
+        &self,
+        #[wasm_bindgen(unchecked_optional_param_type = "string")] learner: Option<JsValue>,
+    ) -> Result<f64, JsError> {
+        Ok(self.0.learner(kind("SnakeLab.epsilon", learner)?)?.epsilon())
     }
 
-    /// A learner's greedy evaluations numbered `from` and later, flat: `[episode,
+    /// A learner's greedy evaluations numbered `from` (an integer in [0, 2^32 - 1]) and later,
+    /// flat: `[episode,
     /// steps_trained, mean length, std, min, max, mean steps]` per evaluation.
     #[wasm_bindgen(js_name = evaluationsSince)]
     pub fn evaluations_since(
         &self,
-        from: u32,
-        learner: Option<String>,
+        from: f64,
+        #[wasm_bindgen(unchecked_optional_param_type = "string")] learner: Option<JsValue>,
     ) -> Result<Vec<f64>, JsError> {
+        let method = "SnakeLab.evaluationsSince";
+        let from = count(method, "from", from, MAX_INDEX)?;
         Ok(self
             .0
-            .learner(kind(learner)?)?
+            .learner(kind(method, learner)?)?
             .evaluations()
             .iter()
-            .skip(from as usize)
+            .skip(from)
             .flat_map(|e| {
                 [
                     e.episode as f64,
@@ -98,20 +125,28 @@ impl SnakeLab {
     }
 
     /// Runs one greedy evaluation now; returns `{episode, steps_trained, length, steps}`.
-    pub fn evaluate(&mut self, learner: Option<String>) -> Result<JsValue, JsError> {
-        to_js(self.0.learner_mut(kind(learner)?)?.evaluate()?)
+    pub fn evaluate(
+        &mut self,
+        #[wasm_bindgen(unchecked_optional_param_type = "string")] learner: Option<JsValue>,
+    ) -> Result<JsValue, JsError> {
+        to_js(self.0.learner_mut(kind("SnakeLab.evaluate", learner)?)?.evaluate()?)
     }
 
-    /// Restarts the race on `seed` (or the running round's seed).
+    /// Restarts the race on `seed` (an integer in [0, 2^53 - 1]; absent: the running round's
+    /// seed).
     #[wasm_bindgen(js_name = raceReset)]
-    pub fn race_reset(&mut self, seed: Option<f64>) {
-        self.0.race_reset(seed.map(|s| s as u64));
+    pub fn race_reset(&mut self, seed: Option<f64>) -> Result<(), JsError> {
+        let seed = seed.map(|s| self::seed("SnakeLab.raceReset", "seed", s)).transpose()?;
+        self.0.race_reset(seed);
+        Ok(())
     }
 
-    /// Advances every live race board by up to `ticks` steps: `{ticks, rounds_finished}`.
+    /// Advances every live race board by up to `ticks` steps (an integer in [0, 1000000]):
+    /// `{ticks, rounds_finished}`.
     #[wasm_bindgen(js_name = raceStep)]
-    pub fn race_step(&mut self, ticks: u32) -> Result<JsValue, JsError> {
-        to_js(&self.0.race_step(ticks as usize)?)
+    pub fn race_step(&mut self, ticks: f64) -> Result<JsValue, JsError> {
+        let ticks = count("SnakeLab.raceStep", "ticks", ticks, MAX_STEPS_PER_CALL)?;
+        to_js(&self.0.race_step(ticks)?)
     }
 
     /// Seed of the running round.
@@ -141,8 +176,11 @@ impl SnakeLab {
     /// `[state (the 11 bits), q_straight, q_left, q_right, greedy action]` for the learner's
     /// race board, or empty when it does not race.
     #[wasm_bindgen(js_name = qValues)]
-    pub fn q_values(&mut self, learner: Option<String>) -> Result<Vec<f64>, JsError> {
-        let view = self.0.q_view(kind(learner)?)?;
+    pub fn q_values(
+        &mut self,
+        #[wasm_bindgen(unchecked_optional_param_type = "string")] learner: Option<JsValue>,
+    ) -> Result<Vec<f64>, JsError> {
+        let view = self.0.q_view(kind("SnakeLab.qValues", learner)?)?;
         Ok(view.map_or_else(Vec::new, |q| {
             vec![q.state as f64, q.values[0], q.values[1], q.values[2], q.greedy as f64]
         }))
@@ -156,10 +194,12 @@ impl SnakeLab {
         Ok(self.0.leaderboard_start(config)?)
     }
 
-    /// Plays up to `games` more games per entrant; true once complete.
+    /// Plays up to `games` more games per entrant (an integer in [0, 1000000]); true once
+    /// complete.
     #[wasm_bindgen(js_name = leaderboardPlay)]
-    pub fn leaderboard_play(&mut self, games: u32) -> Result<bool, JsError> {
-        Ok(self.0.leaderboard_play(games as usize)?)
+    pub fn leaderboard_play(&mut self, games: f64) -> Result<bool, JsError> {
+        let games = count("SnakeLab.leaderboardPlay", "games", games, MAX_STEPS_PER_CALL)?;
+        Ok(self.0.leaderboard_play(games)?)
     }
 
     /// `{games_played, standings: [...]}` (rows as in `raceStandings`, plus `note`), or null.
@@ -191,15 +231,24 @@ impl SnakeLab {
 
     /// The learner's table (tabular-q) or Q-network (dqn) as versioned JSON.
     #[wasm_bindgen(js_name = exportJson)]
-    pub fn export_json(&self, learner: Option<String>) -> Result<String, JsError> {
-        Ok(self.0.learner(kind(learner)?)?.export_json())
+    pub fn export_json(
+        &self,
+        #[wasm_bindgen(unchecked_optional_param_type = "string")] learner: Option<JsValue>,
+    ) -> Result<String, JsError> {
+        Ok(self.0.learner(kind("SnakeLab.exportJson", learner)?)?.export_json())
     }
 
-    /// Loads a file saved by `exportJson` into that learner; throws on another task, kind or
-    /// shape, keeping what it had.
+    /// Loads a file saved by `exportJson` (a string of at most 64 Mi characters) into that
+    /// learner; throws on another task, kind or shape, keeping what it had.
     #[wasm_bindgen(js_name = importJson)]
-    pub fn import_json(&mut self, json: &str, learner: Option<String>) -> Result<(), JsError> {
-        Ok(self.0.learner_mut(kind(learner)?)?.import_json(json)?)
+    pub fn import_json(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "string")] json: JsValue,
+        #[wasm_bindgen(unchecked_optional_param_type = "string")] learner: Option<JsValue>,
+    ) -> Result<(), JsError> {
+        let method = "SnakeLab.importJson";
+        let json = string(method, "json", &json, MAX_JSON_CHARS)?;
+        Ok(self.0.learner_mut(kind(method, learner)?)?.import_json(&json)?)
     }
 
     /// `["straight", "left", "right"]`.

@@ -1,0 +1,248 @@
+// The cases of bad_input.test.mjs, grouped by exported class: each group makes one instance,
+// every case makes a bad call on it (or on its class) that must throw an Error naming the
+// argument, and `sane` then checks that the SAME instance still works. This module runs inside
+// the worker threads of bad_input.test.mjs (cases that hang or trap take their worker with
+// them, never the suite); it is not a test file itself.
+
+// Counts, indices and seeds: what a u32 parameter wrapped (-1 → 4,294,967,295: a hang), cut
+// (1.5 → 1, 2^32 → 0) or read as 0 (NaN, 'abc', {}, undefined) before the arguments were checked.
+const BAD_INTEGERS = [
+  ['-1', -1],
+  ['-5', -5],
+  ['NaN', NaN],
+  ["'abc'", 'abc'],
+  ['1.5', 1.5],
+  ['Infinity', Infinity],
+  ['-Infinity', -Infinity],
+  ['{}', {}],
+  ['undefined', undefined],
+  ['2^32', 2 ** 32],
+  ['2^53', 2 ** 53],
+];
+// Strings: what the generated glue copied, trapped on or leaked before Rust saw it.
+const NOT_STRINGS = [
+  ['42', 42],
+  ['{}', {}],
+  ['{length: -1}', { length: -1 }],
+  ['{length: 2^29}', { length: 2 ** 29 }],
+  ['[]', []],
+  ['true', true],
+  ['null', null],
+];
+// Velocities and other finite, bounded numbers.
+const BAD_SPEEDS = [
+  ['NaN', NaN],
+  ["'abc'", 'abc'],
+  ['Infinity', Infinity],
+  ['1e30', 1e30],
+  ['3e38', 3e38],
+  ['-11', -11],
+];
+// Arrays of numbers.
+const NOT_ARRAYS = [
+  ['42', 42],
+  ["'abc'", 'abc'],
+  ['{}', {}],
+  ['{length: 2^29}', { length: 2 ** 29 }],
+  ["['a']", ['a']],
+  ['[{}]', [{}]],
+];
+
+// One case per bad value of argument `arg`: `call(target, value, pkg)` must throw naming `arg`.
+function each(category, label, arg, values, call, extra = []) {
+  return [...values, ...extra].map(([shown, value]) => ({
+    name: `${label} with ${arg} = ${shown}`,
+    category,
+    arg,
+    call: (target, pkg) => call(target, value, pkg),
+  }));
+}
+
+// The category a bad count falls in before the fix: negatives hung, the rest were accepted.
+function counts(label, arg, call, bound) {
+  const over = bound === undefined ? [] : [[`${bound} + 1`, bound + 1]];
+  return each('hangs', label, arg, BAD_INTEGERS.slice(0, 2), call).concat(
+    each('silent acceptances', label, arg, BAD_INTEGERS.slice(2), call, over),
+  );
+}
+
+// `optional` arguments take null as absent.
+function strings(label, arg, call, { maxChars, optional = false, category = 'wrong types' } = {}) {
+  const long = maxChars === undefined ? [] : [[`'x' × ${maxChars + 1}`, 'x'.repeat(maxChars + 1)]];
+  const values = NOT_STRINGS.filter(([shown]) => !optional || shown !== 'null');
+  return each(category, label, arg, values, call, long);
+}
+
+const JSON_CHARS = 64 * 1024 * 1024;
+const NAME_CHARS = 64;
+const JSON_ARG = { maxChars: JSON_CHARS, category: 'traps' };
+const NAME_ARG = { maxChars: NAME_CHARS };
+const LEARNER_ARG = { optional: true, category: 'traps' };
+
+function assertSane(condition, what) {
+  if (!condition) throw new Error(`instance not sane: ${what}`);
+}
+
+// A constructor config that must be refused, naming `config` or the field.
+function configs(label, arg, make, values) {
+  return values.map(([shown, value]) => ({
+    name: `${label} with ${shown}`,
+    category: 'silent acceptances',
+    arg,
+    call: (_, pkg) => make(pkg, value),
+  }));
+}
+
+const snakeClass = (pkg) => pkg.SnakeGameLab ?? pkg.SnakeLab;
+
+export const groups = {
+  MazeLab: {
+    make: (pkg) => new pkg.MazeLab({ seed: 1 }),
+    sane: (lab) => {
+      assertSane(lab.advance(10, false).steps === 10, 'advance(10)');
+      assertSane(lab.pose().length === 8, 'pose()');
+      assertSane(lab.tableShape().length === 2, 'tableShape()');
+    },
+    cases: [
+      ...counts('advance', 'steps', (lab, v) => lab.advance(v, false), 1_000_000),
+      ...counts('historySince', 'from', (lab, v) => lab.historySince(v)),
+      ...counts('toggleWall', 'row', (lab, v) => lab.toggleWall(v, 1)),
+      ...counts('toggleWall', 'col', (lab, v) => lab.toggleWall(1, v)),
+      ...counts('deployPhysics', 'max_actions', (lab, v) => lab.deployPhysics(v), 100_000),
+      ...strings('importJson', 'json', (lab, v) => lab.importJson(v), JSON_ARG),
+      ...each('wrong types', 'setMaze', 'maze choice', [['42', 42], ["'nope'", 'nope'], ['{}', {}]], (lab, v) => lab.setMaze(v)),
+      ...configs('new MazeLab', 'max_steps', (pkg, v) => new pkg.MazeLab(v), [
+        ['max_steps: 4294967295', { max_steps: 4294967295 }],
+        ['max_steps: 1000001', { max_steps: 1_000_001 }],
+        ['max_steps: 0', { max_steps: 0 }],
+      ]),
+      ...configs('new MazeLab', 'config', (pkg, v) => new pkg.MazeLab(v), [
+        ['max_steps: -1', { max_steps: -1 }],
+        ["seed: 'abc'", { seed: 'abc' }],
+        ['an unknown field', { nope: 1 }],
+        ['42', 42],
+      ]),
+    ],
+  },
+
+  DeepLab: {
+    make: (pkg) => new pkg.DeepLab({ task: 'pendulum', sac: { hidden: [8, 8], learning_starts: 10, batch_size: 8 }, seed: 1 }),
+    sane: (lab) => {
+      const before = lab.totalSteps();
+      assertSane(lab.advance(1, false).steps === 1, 'advance(1)');
+      assertSane(lab.totalSteps() === before + 1, 'totalSteps()');
+      assertSane(lab.state().length === 3, 'state()');
+    },
+    cases: [
+      ...counts('advance', 'steps', (lab, v) => lab.advance(v, false), 10_000),
+      ...counts('trainUpdates', 'n', (lab, v) => lab.trainUpdates(v), 10_000),
+      ...counts('evaluate', 'episodes', (lab, v) => lab.evaluate(v, 0), 1_000),
+      ...each('silent acceptances', 'evaluate', 'seed', [['-1', -1], ['NaN', NaN], ["'abc'", 'abc'], ['0.5', 0.5], ['2^53', 2 ** 53]], (lab, v) => lab.evaluate(1, v)),
+      ...counts('historySince', 'from', (lab, v) => lab.historySince(v)),
+      ...counts('distancesSince', 'from', (lab, v) => lab.distancesSince(v)),
+      ...each('wrong types', 'policyAction', 'obs', NOT_ARRAYS, (lab, v) => lab.policyAction(v), [['5000 numbers', new Float32Array(5000)]]),
+      ...strings('importJson', 'json', (lab, v) => lab.importJson(v), JSON_ARG),
+      ...strings('setCrawlerReward', 'name', (lab, v) => lab.setCrawlerReward(v), NAME_ARG),
+      ...configs('new DeepLab', 'max_steps', (pkg, v) => new pkg.DeepLab(v), [
+        ['max_steps: 4294967295', { max_steps: 4294967295 }],
+        ['max_steps: 0', { max_steps: 0 }],
+      ]),
+    ],
+  },
+
+  'DeepLab (crawler)': {
+    make: (pkg) => new pkg.DeepLab({ task: 'crawler', sac: { hidden: [8, 8], learning_starts: 10, batch_size: 8 }, seed: 1 }),
+    sane: (lab) => {
+      assertSane(lab.advance(1, false).steps === 1, 'advance(1)');
+      assertSane(lab.crawlerPose().length % 3 === 0, 'crawlerPose()');
+      assertSane(Number.isFinite(lab.crawlerDistance()), 'crawlerDistance()');
+    },
+    cases: [
+      ...counts('crawlerTrace', 'steps', (lab, v) => lab.crawlerTrace(v), 10_000),
+      ...strings('setCrawlerReward', 'name', (lab, v) => lab.setCrawlerReward(v), NAME_ARG),
+      ...each('wrong types', 'setCrawlerReward', 'reward', [["'sideways'", 'sideways']], (lab, v) => lab.setCrawlerReward(v)),
+    ],
+  },
+
+  LightSnakeLab: {
+    make: (pkg) => new pkg.LightSnakeLab({ seed: 1 }),
+    sane: (lab) => {
+      lab.advanceTime(0.1, 'train');
+      assertSane(lab.pose().length > 15, 'pose()');
+      assertSane(lab.tableShape()[0] === 35, 'tableShape()');
+    },
+    cases: [
+      ...counts('advanceDecisions', 'decisions', (lab, v) => lab.advanceDecisions(v, 'train'), 10_000),
+      ...strings('advanceDecisions', 'mode', (lab, v) => lab.advanceDecisions(1, v), NAME_ARG),
+      ...each('wrong types', 'advanceDecisions', 'mode', [["'sprint'", 'sprint']], (lab, v) => lab.advanceDecisions(1, v)),
+      ...each('silent acceptances', 'advanceTime', 'seconds', [['-1', -1], ['NaN', NaN], ["'abc'", 'abc'], ['Infinity', Infinity], ['3601', 3601]], (lab, v) => lab.advanceTime(v, 'train')),
+      ...strings('advanceTime', 'mode', (lab, v) => lab.advanceTime(0.1, v)),
+      ...counts('trainTrials', 'trials', (lab, v) => lab.trainTrials(v), 1_000),
+      ...counts('historySince', 'from', (lab, v) => lab.historySince(v)),
+      ...strings('visits', 'arena', (lab, v) => lab.visits(v), NAME_ARG),
+      ...strings('transitions', 'arena', (lab, v) => lab.transitions(v)),
+      ...strings('setArena', 'arena', (lab, v) => lab.setArena(v)),
+      ...strings('setReward', 'preset', (lab, v) => lab.setReward(v), NAME_ARG),
+      ...counts('kick', 'link', (lab, v) => lab.kick(v, 0, 0)),
+      ...each('silent acceptances', 'kick', 'link', [['99', 99]], (lab, v) => lab.kick(v, 0, 0)),
+      ...each('silent acceptances', 'kick', 'dvx', BAD_SPEEDS, (lab, v) => lab.kick(0, v, 0)),
+      ...each('silent acceptances', 'kick', 'dvy', BAD_SPEEDS, (lab, v) => lab.kick(0, 0, v)),
+      ...strings('importJson', 'json', (lab, v) => lab.importJson(v), JSON_ARG),
+    ],
+  },
+
+  'SnakeLab (Snake game)': {
+    make: (pkg) => new (snakeClass(pkg))({ map: { board: { rows: 8, cols: 8 } }, racers: ['tabular-q', 'bfs'] }),
+    sane: (lab) => {
+      assertSane(lab.train(10).steps === 10, 'train(10)');
+      lab.raceStep(5);
+      assertSane(lab.racerNames().length === 2, 'racerNames()');
+      assertSane(lab.boards().length > 0, 'boards()');
+    },
+    cases: [
+      ...counts('train', 'steps', (lab, v) => lab.train(v), 1_000_000),
+      ...strings('train', 'learner', (lab, v) => lab.train(10, v), { ...LEARNER_ARG, maxChars: NAME_CHARS }),
+      ...each('wrong types', 'train', 'learner', [["'sarsa'", 'sarsa']], (lab, v) => lab.train(10, v)),
+      ...counts('raceStep', 'ticks', (lab, v) => lab.raceStep(v), 1_000_000),
+      ...each('silent acceptances', 'raceReset', 'seed', [['NaN', NaN], ['-5', -5], ["'abc'", 'abc'], ['0.5', 0.5], ['2^53', 2 ** 53], ['Infinity', Infinity]], (lab, v) => lab.raceReset(v)),
+      ...counts('historySince', 'from', (lab, v) => lab.historySince(v)),
+      ...counts('evaluationsSince', 'from', (lab, v) => lab.evaluationsSince(v)),
+      ...counts('leaderboardPlay', 'games', (lab, v) => lab.leaderboardPlay(v), 1_000_000),
+      ...strings('episodes', 'learner', (lab, v) => lab.episodes(v), LEARNER_ARG),
+      ...strings('epsilon', 'learner', (lab, v) => lab.epsilon(v), LEARNER_ARG),
+      ...strings('evaluate', 'learner', (lab, v) => lab.evaluate(v), LEARNER_ARG),
+      ...strings('qValues', 'learner', (lab, v) => lab.qValues(v), LEARNER_ARG),
+      ...strings('exportJson', 'learner', (lab, v) => lab.exportJson(v), LEARNER_ARG),
+      ...strings('importJson', 'json', (lab, v) => lab.importJson(v), JSON_ARG),
+      ...strings('importJson', 'learner', (lab, v) => lab.importJson(lab.exportJson(), v), LEARNER_ARG),
+    ],
+  },
+
+  'CodesignRun and DesignJob': {
+    make: (pkg) => {
+      const run = new pkg.CodesignRun({
+        seed: 4, initial_designs: 2, designs: 4, episodes: 2, env: { episode_steps: 25 },
+        sac: { hidden: [16, 16], batch_size: 16, learning_starts: 10 }, pso: { particles: 8, iterations: 5 },
+      });
+      const job = new pkg.DesignJob(run.nextJobs()[0]);
+      return { run, job };
+    },
+    sane: ({ run, job }) => {
+      assertSane(run.nextJobs().length === 2, 'nextJobs()');
+      assertSane(run.progress().designs_total === 6, 'progress()');
+      assertSane(typeof job.advance(1).done === 'boolean', 'job.advance(1)');
+      assertSane(job.pose().length === 24, 'job.pose()');
+    },
+    cases: [
+      ...counts('CodesignRun.train', 'max', ({ run }, v) => run.train(v), 1_000_000),
+      ...each('wrong types', 'CodesignRun.surrogate', 'design', NOT_ARRAYS, ({ run }, v) => run.surrogate(v)),
+      ...strings('CodesignRun.resume', 'json', (_, v, pkg) => pkg.CodesignRun.resume(v), JSON_ARG),
+      ...strings('CodesignRun.resumeSliced', 'json', (_, v, pkg) => pkg.CodesignRun.resumeSliced(v), { category: 'traps' }),
+      ...each('wrong types', 'CodesignRun.submit', 'transitions', [['no transitions', { id: 0, returns: [] }], ['transitions: [1]', { id: 0, returns: [], transitions: [1] }]], ({ run }, v) => run.submit(v)),
+      ...each('wrong types', 'CodesignRun.submit', 'id', [['id: -1', { id: -1, returns: [], transitions: new Float32Array(0) }], ['id: NaN', { id: NaN, returns: [], transitions: new Float32Array(0) }]], ({ run }, v) => run.submit(v)),
+      ...counts('DesignJob.advance', 'steps', ({ job }, v) => job.advance(v), 10_000),
+      ...each('wrong types', 'new DesignJob', 'seed', [['seed: -1', -1], ['seed: 0.5', 0.5], ["seed: 'abc'", 'abc']], ({ run }, v, pkg) => new pkg.DesignJob({ ...run.nextJobs()[0], seed: v })),
+      ...each('wrong types', 'new DesignJob', 'kind', [['kind: 42', 42]], ({ run }, v, pkg) => new pkg.DesignJob({ ...run.nextJobs()[0], kind: v })),
+    ],
+  },
+};
