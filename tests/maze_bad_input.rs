@@ -110,3 +110,30 @@ fn an_edit_that_cuts_off_the_goal_is_undone() {
     assert_eq!(lab.history().total(), 5);
     assert!(lab.toggle_wall((14, 11)).unwrap_err().to_string().contains("cannot be walls"));
 }
+
+#[test]
+fn episode_lengths_past_the_bound_are_refused() {
+    // A greedy rollout of a policy that loops runs the whole episode: 4,294,967,295 steps grew
+    // its trail to gigabytes in wasm before this bound.
+    for max_steps in [snakelab::env::MAX_EPISODE_STEPS + 1, 4_294_967_295] {
+        let err = MazeLab::new(MazeLabConfig { max_steps, ..Default::default() })
+            .unwrap_err()
+            .to_string();
+        assert_eq!(
+            err,
+            format!("invalid config `max_steps`: must be at most 1000000, got {max_steps}")
+        );
+        let deep =
+            snakelab::lab::deep::DeepLabConfig { max_steps: Some(max_steps), ..Default::default() };
+        let err = snakelab::lab::deep::DeepLab::new(deep).unwrap_err().to_string();
+        assert!(err.contains("`max_steps`: must be at most 1000000"), "{err}");
+    }
+    let lab = MazeLab::new(MazeLabConfig {
+        max_steps: snakelab::env::MAX_EPISODE_STEPS,
+        ..Default::default()
+    })
+    .unwrap();
+    // The longest allowed rollout runs to its end (arriving or not) in bounded memory.
+    let steps = lab.greedy_steps_to_goal().unwrap();
+    assert!(steps.is_none_or(|s| s <= snakelab::env::MAX_EPISODE_STEPS));
+}
