@@ -1,6 +1,7 @@
 //! SAC with the crawler's browser preset, seeded, learns a forward gait within 8,000 steps: its
-//! greedy 200-step run travels over 8 m (the full gait, ~12,000 steps on, does 50–70 m), where random joint rates on the same seeds
-//! wander by a metre or two.
+//! greedy 200-step run travels over 8 m (the full gait, ~12,000 steps on, does 50–70 m), where
+//! the same lab's untrained greedy run and random joint rates on the same seeds wander by a
+//! metre or two.
 
 use snakelab::agent::Mode;
 use snakelab::env::crawler::{Crawler, CrawlerConfig, CrawlerReward, EPISODE_STEPS};
@@ -47,6 +48,12 @@ fn sac_learns_to_crawl_forward_far_beyond_random_actions() {
         trace.distance, trace.total_reward
     );
     assert!(random.iter().all(|r| r.abs() < 3.0), "random rates should not get far: {random:?}");
+    assert!(before.abs() < 3.0, "the untrained greedy crawler should not get far: {before:.2} m");
+    assert!(
+        trace.distance > before + 5.0,
+        "training moved the greedy crawler only from {before:.2} m to {:.2} m",
+        trace.distance
+    );
     assert!(trace.distance > 8.0, "SAC's greedy crawler travelled only {:.2} m", trace.distance);
     assert!(trace.total_reward > random.iter().cloned().fold(f64::MIN, f64::max) + 5.0);
 }

@@ -1,5 +1,7 @@
-//! Every matrix-multiply kernel this machine runs gives the scalar kernel's bits, for every
-//! layout, edge tile and block split, and the products are right (against an f64 sum).
+//! Every vector matrix-multiply kernel this machine runs gives the scalar kernel's bits, for
+//! every layout, edge tile and block split, and the products are right (against an f64 sum); on
+//! x86-64 with AVX the products run through a vector kernel, so the comparison is never the
+//! scalar kernel against itself there.
 
 use snakelab::nn::gemm::{KC, Kernel, gemm_with};
 use snakelab::rng::Rng;
@@ -46,8 +48,12 @@ const SHAPES: &[(usize, usize, usize)] = &[
 #[test]
 fn all_kernels_give_the_scalar_kernels_bits() {
     let mut rng = Rng::seed(11);
-    let kernels = Kernel::available();
-    println!("kernels here: {kernels:?}");
+    let kernels: Vec<Kernel> =
+        Kernel::available().into_iter().filter(|&k| k != Kernel::Scalar).collect();
+    println!("vector kernels here: {kernels:?}; gemm runs {:?}", Kernel::best());
+    if kernels.is_empty() {
+        println!("no vector kernel on this machine: only the scalar kernel's products are checked");
+    }
     for &(m, n, k) in SHAPES {
         let a = fill(&mut rng, m * k);
         let b = fill(&mut rng, k * n);
@@ -79,4 +85,22 @@ fn all_kernels_give_the_scalar_kernels_bits() {
             }
         }
     }
+}
+
+/// `gemm` (through [`Kernel::best`]) takes the widest vector kernel the CPU has, and that kernel
+/// runs rather than falling back to the scalar one.
+#[cfg(target_arch = "x86_64")]
+#[test]
+fn gemm_uses_the_avx_kernels_where_the_cpu_has_them() {
+    let want = if std::arch::is_x86_feature_detected!("avx512f") {
+        Kernel::Avx512
+    } else if std::arch::is_x86_feature_detected!("avx") {
+        Kernel::Avx
+    } else {
+        println!("no AVX on this CPU: gemm runs the scalar kernel");
+        Kernel::Scalar
+    };
+    assert_eq!(Kernel::best(), want);
+    assert!(want.supported(), "{want:?} is chosen but would fall back to the scalar kernel");
+    assert!(Kernel::available().contains(&want));
 }

@@ -98,13 +98,18 @@ fn the_circling_table_unchanged_keeps_circling_among_pegs() {
     let pegs = LightSnakeConfig { arena: ArenaKind::Pegs, ..LightSnakeConfig::default() };
     let (mut g_empty, mut g_pegs, mut g_untrained) =
         (StateGraph::default(), StateGraph::default(), StateGraph::default());
-    let (mut circling, mut touched) = (0, 0);
+    let (mut circling, mut untrained_circling, mut touched) = (0, 0, 0);
     for seed in 300..305 {
         let e = evaluate(&empty, table, 120.0, seed).unwrap();
         let p = evaluate(&pegs, table, 120.0, seed).unwrap();
         let u = evaluate(&empty, &untrained(), 120.0, seed).unwrap();
-        println!("seed {seed}: empty {} | pegs {}", e, p);
-        circling += (p.end == "time-limit" && p.light_right_fraction >= 0.9) as usize;
+        let up = evaluate(&pegs, &untrained(), 120.0, seed).unwrap();
+        println!("seed {seed}: empty {} | pegs {} | untrained among pegs {}", e, p, up);
+        // Circling among pegs, judged the same way for the trained and the untrained table.
+        let circles_among_pegs =
+            |e: &Evaluation| e.end == "time-limit" && e.light_right_fraction >= 0.9;
+        circling += circles_among_pegs(&p) as usize;
+        untrained_circling += circles_among_pegs(&up) as usize;
         touched += (p.touching_fraction > 0.0) as usize;
         g_empty.merge(&e.graph);
         g_pegs.merge(&p.graph);
@@ -113,10 +118,14 @@ fn the_circling_table_unchanged_keeps_circling_among_pegs() {
     let transfer = g_empty.total_variation(&g_pegs);
     let versus_untrained = g_empty.total_variation(&g_untrained);
     println!(
-        "among pegs: circled 120 s in {circling}/5; TV(empty, pegs) = {transfer:.3}, TV(empty, untrained) = {versus_untrained:.3}"
+        "among pegs: circled 120 s in {circling}/5, untrained {untrained_circling}/5; TV(empty, pegs) = {transfer:.3}, TV(empty, untrained) = {versus_untrained:.3}"
     );
     assert_eq!(table.table(), &before, "evaluation changed the table");
     assert!(circling >= 4, "circled among pegs in only {circling}/5 runs");
+    assert!(
+        untrained_circling <= 1,
+        "an untrained table circled among pegs in {untrained_circling}/5 runs: the count cannot tell learning apart"
+    );
     assert!(
         touched >= 4,
         "the body touched pegs in only {touched}/5 runs: the pegs were not in the way"

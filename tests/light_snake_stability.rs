@@ -1,5 +1,6 @@
 //! 100,000 physics steps of random tail actions among pegs stay finite and slow (no link faster
-//! than 1 m/s, ten times the wheel speed, none spinning faster than 30 rad/s), and a diverging state truncates the trial
+//! than 1 m/s, ten times the wheel speed, none spinning faster than 30 rad/s) while the snake
+//! does push pegs (so the contacts are exercised), and a diverging state truncates the trial
 //! with its reason instead of crashing.
 
 use snakelab::agent::q_table::QLearning;
@@ -37,6 +38,7 @@ fn hundred_thousand_random_steps_stay_finite_and_bounded() {
         }
     }
     println!("{steps} physics steps in {trials} trials, {pushes} peg displacements, no divergence");
+    assert!(pushes > 0, "no peg was pushed in {trials} trials: the contacts were never exercised");
 }
 
 #[test]
@@ -65,12 +67,15 @@ fn diverging_state_truncates_the_trial_with_a_reason() {
 fn bad_actions_and_configs_are_errors() {
     let mut env = LightSnakeEnv::new(LightSnakeConfig::default(), 3).unwrap();
     assert!(matches!(env.step(&3), Err(Error::InvalidAction(_))));
-    assert!(env.kick(6, 0.0, 0.0).is_err());
+    let err = env.kick(6, 0.0, 0.0).unwrap_err();
+    assert!(matches!(err, Error::InvalidConfig { field: "link", .. }), "{err}");
     let stiff = LightSnakeConfig::from_json(r#"{"wires": {"stiffness": 1e6}}"#).unwrap();
     let err = LightSnakeEnv::new(stiff, 0).err().expect("too stiff a wire must be refused");
+    assert!(matches!(err, Error::InvalidConfig { field: "wires", .. }), "{err}");
     assert!(err.to_string().contains("too stiff"), "{err}");
-    assert!(
-        LightSnakeConfig::from_json(r#"{"decision_seconds": -1}"#).unwrap().validate().is_err()
-    );
-    assert!(LightSnakeConfig::from_json(r#"{"no_such_field": 1}"#).is_err());
+    let err =
+        LightSnakeConfig::from_json(r#"{"decision_seconds": -1}"#).unwrap().validate().unwrap_err();
+    assert!(matches!(err, Error::InvalidConfig { field: "decision_seconds", .. }), "{err}");
+    let err = LightSnakeConfig::from_json(r#"{"no_such_field": 1}"#).unwrap_err();
+    assert!(err.to_string().contains("unknown field `no_such_field`"), "{err}");
 }

@@ -74,10 +74,13 @@ fn tabular_q_beats_an_untrained_agent_on_the_endless_map() {
     let map = MapConfig::Endless(EndlessConfig::default());
     let baseline = untrained_mean_length(&map, 50);
     let mut lab = lab(map, 1);
+    let before = lab.learner_mut(LearnerKind::TabularQ).unwrap().evaluate().unwrap().length.mean;
     lab.learner_mut(LearnerKind::TabularQ).unwrap().train_episodes(600).unwrap();
     let after =
         lab.learner(LearnerKind::TabularQ).unwrap().evaluations().last().unwrap().length.mean;
+    println!("endless: learned {after}, its own untrained table {before}, random {baseline}");
     assert!(after > baseline + 1.5, "endless: learned {after} vs random {baseline}");
+    assert!(after > before + 1.5, "endless: learned {after} vs its own untrained table {before}");
 }
 
 #[test]

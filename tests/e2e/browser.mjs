@@ -33,3 +33,17 @@ export async function openPage(path, options = {}) {
   await page.goto(base + path);
   return { page, problems };
 }
+
+// Polls `check` (an async function run in Node, e.g. one that asks the page something) until it
+// returns a truthy value, which it returns; fails after `timeout` ms with `what` and the last
+// value seen. For conditions `page.waitForFunction` cannot await, such as a worker's reply.
+export async function waitUntil(what, check, { timeout = 20000, interval = 50 } = {}) {
+  const end = Date.now() + timeout;
+  let last;
+  for (;;) {
+    last = await check();
+    if (last) return last;
+    if (Date.now() > end) throw new Error(`timed out after ${timeout} ms waiting until ${what} (last: ${JSON.stringify(last)})`);
+    await new Promise((resolve) => setTimeout(resolve, interval));
+  }
+}

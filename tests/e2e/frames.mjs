@@ -25,3 +25,13 @@ export function frameStats(page) {
     return { frames: t.length, median: at(0.5), p95: at(0.95), max: at(1) };
   });
 }
+
+// Resolves after the page has drawn `n` more animation frames: a window of time measured by the
+// page's own clock, to check that something did not happen within it.
+export function animationFrames(page, n) {
+  return page.evaluate((count) => new Promise((resolve) => {
+    let seen = 0;
+    const tick = () => (++seen >= count ? resolve() : requestAnimationFrame(tick));
+    requestAnimationFrame(tick);
+  }), n);
+}

@@ -114,7 +114,9 @@ test('50 trials at full speed change the curve, the table and the view; the peg 
   await page.waitForFunction((sel) => document.querySelector(sel).view.frame.qTable.every((v) => v === 0), LAB);
   await lab.locator('input[type=file]').setInputFiles({ name: 'table.json', mimeType: 'application/json', buffer: Buffer.from(json) });
   await page.waitForFunction(([sel, q]) => Array.from(document.querySelector(sel).view.frame.qTable).join(',') === q, [LAB, applied.q]);
-  await page.waitForTimeout(100);
+  // The table on screen is redrawn at the next animation frame.
+  await page.waitForFunction(([sel, shown]) => [...document.querySelector(sel).shadowRoot.querySelectorAll('table.qtable td')].map((td) => td.textContent).join('|') === shown,
+    [LAB, transfer.table], { timeout: 10000 }).catch(() => {});
   assert.equal((await labState(page)).table, transfer.table, 'the imported table is not the one shown before');
   assert.deepEqual(problems, []);
   await page.close();

@@ -4,6 +4,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { openPage } from './browser.mjs';
+import { animationFrames } from './frames.mjs';
 
 // State of the first lab on the page, read through its shadow root.
 const labState = (page, selector = 'snake-lab') => page.evaluate((sel) => {
@@ -20,6 +21,9 @@ const labState = (page, selector = 'snake-lab') => page.evaluate((sel) => {
     running: lab.hasAttribute('running'),
   };
 }, selector);
+
+// The robot's pose and step and episode counters as the worker last sent them.
+const pose = () => Array.from(document.querySelector('snake-lab').view.frame.pose);
 
 test('Train changes the plots, the Q-table and the canvas, with no console errors', async () => {
   const { page, problems } = await openPage('/');
@@ -41,12 +45,13 @@ test('Train changes the plots, the Q-table and the canvas, with no console error
   console.log(`frame intervals while training: ${JSON.stringify(afterTrain.frames)}`);
   await page.screenshot({ path: 'test-results/maze-page.png', fullPage: true });
 
-  // Pause stops the episode counter.
+  // Pause stops training: once no request is in flight, neither the robot nor the episode
+  // counter moves over the next 60 animation frames (about 30 steps at 30 steps/s if it ran on).
   await page.locator('snake-lab[task=maze]').getByRole('button', { name: 'Pause' }).click();
-  await page.waitForTimeout(300);
-  const paused = (await labState(page)).episodes;
-  await page.waitForTimeout(700);
-  assert.equal((await labState(page)).episodes, paused, 'still training after Pause');
+  await page.waitForFunction(() => { const l = document.querySelector('snake-lab'); return !l.hasAttribute('running') && !l.inFlight; });
+  const paused = await page.evaluate(pose);
+  await animationFrames(page, 60);
+  assert.deepEqual(await page.evaluate(pose), paused, 'still training after Pause');
 
   // The learned table drives the rapier2d robot; the page plays its trajectory back.
   await page.locator('snake-lab[task=maze]').getByRole('button', { name: 'Deploy on the physics robot' }).click();

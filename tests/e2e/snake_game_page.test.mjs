@@ -4,7 +4,8 @@
 // console errors; and the one-tag embed example races and trains on its own.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { openPage } from './browser.mjs';
+import { readFileSync } from 'node:fs';
+import { openPage, waitUntil } from './browser.mjs';
 
 const SELECTOR = 'snake-lab[task=snake-game]';
 
@@ -25,6 +26,13 @@ const labState = (page, selector = SELECTOR) => page.evaluate((sel) => {
   };
 }, selector);
 
+// Waits until a race board differs from `boards` (their data URLs): the race's own clock ticked.
+const untilABoardMoves = (page, boards) => page.waitForFunction(([sel, before]) => [...document.querySelector(sel).shadowRoot.querySelectorAll('canvas.board')]
+  .some((c, i) => c.toDataURL() !== before[i]), [SELECTOR, boards], { timeout: 20000 });
+
+// The tabular table as the worker would export it (without touching the error line).
+const exportedTable = (page) => page.evaluate((sel) => document.querySelector(sel).view.lab.command('exportJson', { learner: 'tabular-q' }, { keepError: true }), SELECTOR);
+
 test('the race moves, training changes the curve and the Q-values, a leaderboard completes', async () => {
   const { page, problems } = await openPage('/');
   await page.waitForFunction((sel) => document.querySelector(sel)?.shadowRoot?.querySelectorAll('canvas.board').length === 5, SELECTOR);
@@ -32,9 +40,8 @@ test('the race moves, training changes the curve and the Q-values, a leaderboard
   await lab.scrollIntoViewIfNeeded();
   const first = await labState(page);
   assert.deepEqual(first.names, ['tabular-q', 'hamiltonian', 'flood-fill', 'a-star', 'bfs']);
-  await page.waitForTimeout(1500);
+  await untilABoardMoves(page, first.boards);
   const moved = await labState(page);
-  assert.ok(moved.boards.some((b, i) => b !== first.boards[i]), 'no race board moved');
   assert.ok(moved.lengths.every((t) => /length \d+ · \d+ steps/.test(t)), moved.lengths.join(' | '));
   assert.ok(moved.badges.every((t) => t.length > 0));
 
@@ -47,8 +54,9 @@ test('the race moves, training changes the curve and the Q-values, a leaderboard
   assert.match(trained.q, /★/);
   await lab.getByRole('button', { name: 'Pause', exact: true }).click();
   // A fresh round shows the trained table racing the planners.
+  const beforeRestart = (await labState(page)).boards;
   await lab.getByRole('button', { name: 'Restart round' }).click();
-  await page.waitForTimeout(1500);
+  await untilABoardMoves(page, beforeRestart);
   await page.screenshot({ path: 'test-results/snake-game-page.png', fullPage: true });
 
   // A small leaderboard, computed in the worker in chunks.
@@ -106,8 +114,13 @@ test('a bad board is named and the lab kept; DQN gets its own curve; the table e
 
   const [download] = await Promise.all([page.waitForEvent('download'), lab.getByRole('button', { name: 'Export table JSON' }).click()]);
   const path = await download.path();
+  const saved = readFileSync(path, 'utf8');
+  // Into a fresh lab (same settings, an untrained table), so that an import that did nothing
+  // would show: the table exports as the file once the import has landed.
+  await lab.getByRole('button', { name: 'Apply (restarts everything)' }).click();
+  await waitUntil('the restarted lab has an untrained table', async () => (await exportedTable(page)) !== saved);
   await lab.locator('input[type=file]').setInputFiles(path);
-  await page.waitForTimeout(300);
+  await waitUntil('the imported table is the exported one', async () => (await exportedTable(page)) === saved);
   assert.equal((await labState(page)).error, null);
   await lab.locator('input[type=file]').setInputFiles({ name: 'bad.json', mimeType: 'application/json', buffer: Buffer.from('{"task":"maze"}') });
   await page.waitForFunction((sel) => !document.querySelector(sel).shadowRoot.querySelector('.error').hidden, SELECTOR);
