@@ -2,6 +2,7 @@
 //! order results arrive in, and the same when saved mid-round and resumed; the coordinator
 //! refuses results that do not belong to the running round.
 
+use snakelab::Error;
 use snakelab::codesign::job::{DesignJob, JobResult};
 use snakelab::codesign::run::{CodesignRun, run_jobs};
 use snakelab::codesign::{CodesignConfig, DesignKind, ProposerKind, PsoConfig};
@@ -126,17 +127,20 @@ fn results_that_do_not_fit_the_round_are_refused() {
     assert!(err.contains("2 finite episode returns"), "{err}");
     let mut short = result.clone();
     short.transitions.pop();
-    assert!(run.submit(short).is_err());
+    let err = run.submit(short).unwrap_err();
+    assert!(matches!(&err, Error::Codesign(why) if why.contains("transitions must be")), "{err}");
     run.submit(result.clone()).expect("first submit");
     let err = run.submit(result).unwrap_err().to_string();
     assert!(err.contains("already been submitted"), "{err}");
-    assert!(CodesignRun::resume("{\"task\":\"maze\"}").is_err());
+    let err = CodesignRun::resume("{\"task\":\"maze\"}").err().expect("a maze file is not a run");
+    assert!(matches!(&err, Error::Codesign(why) if why.contains("unreadable saved run")), "{err}");
     let mut bad = jobs[0].clone();
     bad.design[2] = 0.5;
     let err = DesignJob::new(&bad).err().expect("refused").to_string();
     assert!(err.contains("segment 2") && err.contains("outside"), "{err}");
     assert!(run.surrogate(&[0.1; 8]).expect("surrogate").is_finite());
-    assert!(run.surrogate(&[f64::NAN; 8]).is_err());
+    let err = run.surrogate(&[f64::NAN; 8]).unwrap_err();
+    assert!(matches!(&err, Error::InvalidDesign(why) if why.contains("NaN")), "{err}");
 }
 
 #[test]

@@ -3,6 +3,7 @@
 //! and CMA-ES converges on toy functions in the box, including
 //! an ill-conditioned rotated one that needs its covariance adaptation.
 
+use snakelab::Error;
 use snakelab::codesign::cmaes::{Cmaes, CmaesConfig};
 use snakelab::codesign::pso::{self, PsoConfig};
 use snakelab::codesign::run::{CodesignRun, run_jobs};
@@ -146,9 +147,10 @@ fn cmaes_converges_on_a_sphere_and_a_rotated_ill_conditioned_ellipsoid() {
     let (mean, _) = cmaes_run(8, 400, ellipsoid);
     assert!(-ellipsoid(&mean) < 1e-8, "ellipsoid: f = {} at {mean:?}", -ellipsoid(&mean));
     let bad = CmaesConfig { sigma: 0.0, ..CmaesConfig::default() };
-    assert!(Cmaes::new(&bad, &[0.5; 8]).is_err(), "a zero step size is refused");
-    assert!(
-        Cmaes::new(&CmaesConfig::default(), &[1.5; 8]).is_err(),
-        "a mean outside the box is refused"
-    );
+    let err = Cmaes::new(&bad, &[0.5; 8]).err().expect("a zero step size is refused");
+    assert!(matches!(err, Error::InvalidConfig { field: "cmaes.sigma", .. }), "{err}");
+    let err = Cmaes::new(&CmaesConfig::default(), &[1.5; 8])
+        .err()
+        .expect("a mean outside the box is refused");
+    assert!(matches!(err, Error::InvalidConfig { field: "cmaes mean", .. }), "{err}");
 }

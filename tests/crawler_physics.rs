@@ -200,14 +200,17 @@ fn pose_and_observation_have_the_documented_layout() {
 #[test]
 fn bad_configs_and_actions_are_refused_with_a_reason() {
     let bad = [
-        CrawlerConfig { modules: 1, ..CrawlerConfig::default() },
-        CrawlerConfig { max_torque: f32::NAN, ..CrawlerConfig::default() },
-        CrawlerConfig { joint_limit: 4.0, ..CrawlerConfig::default() },
-        CrawlerConfig { action_seconds: 0.0, ..CrawlerConfig::default() },
+        (CrawlerConfig { modules: 1, ..CrawlerConfig::default() }, "modules"),
+        (CrawlerConfig { max_torque: f32::NAN, ..CrawlerConfig::default() }, "motor.max_torque"),
+        (CrawlerConfig { joint_limit: 4.0, ..CrawlerConfig::default() }, "joint.limit"),
+        (CrawlerConfig { action_seconds: 0.0, ..CrawlerConfig::default() }, "action_seconds"),
     ];
-    for config in bad {
+    for (config, expected) in bad {
         match Crawler::new(config.clone()) {
-            Err(Error::InvalidConfig { field, reason }) => assert!(!reason.is_empty(), "{field}"),
+            Err(Error::InvalidConfig { field, reason }) => {
+                assert_eq!(field, expected, "{config:?} refused for another field: {reason}");
+                assert!(!reason.is_empty(), "{field}");
+            }
             other => panic!("{config:?} gave {other:?}"),
         }
     }

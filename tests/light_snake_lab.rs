@@ -3,6 +3,7 @@
 //! arena" leaves the table unchanged, the reward preset switches, and tables round-trip through
 //! versioned JSON while files for other tasks are refused.
 
+use snakelab::Error;
 use snakelab::agent::Mode;
 use snakelab::env::light_snake::{
     ArenaKind, GRAPH_NODES, POSE_HEADER, POSE_LINK_STRIDE, POSE_PEG_STRIDE, RewardPreset,
@@ -100,7 +101,7 @@ fn tables_round_trip_through_json_and_foreign_files_are_refused() {
     let err = b.import_json(&maze).unwrap_err();
     assert!(err.to_string().contains("task"), "{err}");
     assert_eq!(b.table(), &before);
-    assert!(b.import_json("{not json").is_err());
+    assert!(matches!(b.import_json("{not json"), Err(Error::PolicyFile(_))));
 }
 
 #[test]
@@ -108,9 +109,8 @@ fn same_seed_same_trials() {
     let (mut a, mut b) = (lab(8), lab(8));
     assert_eq!(a.train_trials(3).unwrap(), b.train_trials(3).unwrap());
     assert_eq!(a.pose(), b.pose());
-    assert!(
-        LightSnakeLabConfig::from_json(r#"{"trial_seconds": 0}"#)
-            .and_then(|c| LightSnakeLab::new(c).map(|_| ()))
-            .is_err()
-    );
+    let err = LightSnakeLabConfig::from_json(r#"{"trial_seconds": 0}"#)
+        .and_then(|c| LightSnakeLab::new(c).map(|_| ()))
+        .unwrap_err();
+    assert!(matches!(err, Error::InvalidConfig { field: "trial_seconds", .. }), "{err}");
 }

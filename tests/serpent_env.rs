@@ -2,6 +2,7 @@
 //! the box with a message naming the segment, pays the paper's reward, and moves only on
 //! anisotropic friction.
 
+use snakelab::Error;
 use snakelab::env::Env;
 use snakelab::env::serpent::{
     JOINTS, MAX_VARIABLE_LENGTH, OBS_DIM, SEGMENTS, SerpentConfig, SerpentEnv,
@@ -19,7 +20,8 @@ fn a_design_outside_the_box_is_refused_with_a_clear_message() {
     assert!(err.contains("segment 3") && err.contains("0.2") && err.contains("outside"), "{err}");
     let mut negative = MID;
     negative[0] = -0.01;
-    assert!(SerpentEnv::new(config.clone(), &negative).is_err());
+    let err = SerpentEnv::new(config.clone(), &negative).err().expect("refused");
+    assert!(matches!(&err, Error::InvalidDesign(why) if why.contains("segment 0")), "{err}");
     let mut nan = MID;
     nan[7] = f64::NAN;
     let err = SerpentEnv::new(config.clone(), &nan).err().expect("refused").to_string();
@@ -27,7 +29,8 @@ fn a_design_outside_the_box_is_refused_with_a_clear_message() {
     let err = SerpentEnv::new(config.clone(), &[0.05; 7]).err().expect("refused").to_string();
     assert!(err.contains("8 segment lengths") && err.contains("got 7"), "{err}");
     let mut env = SerpentEnv::new(config, &MID).expect("env");
-    assert!(env.set_design(&too_long).is_err());
+    let err = env.set_design(&too_long).unwrap_err();
+    assert!(matches!(&err, Error::InvalidDesign(why) if why.contains("segment 3")), "{err}");
     assert_eq!(env.design(), &MID, "a refused design leaves the old one in place");
     assert!(SerpentEnv::new(SerpentConfig::default(), &[0.0; SEGMENTS]).is_ok());
     assert!(SerpentEnv::new(SerpentConfig::default(), &[MAX_VARIABLE_LENGTH; SEGMENTS]).is_ok());
@@ -81,8 +84,10 @@ fn the_reward_is_the_papers() {
     assert!((r - expected).abs() < 1e-9, "{r} vs {expected}");
     let mut env = SerpentEnv::new(SerpentConfig::default(), &MID).expect("env");
     env.reset(None);
-    assert!(env.step(&vec![0.0; JOINTS - 1]).is_err());
-    assert!(env.step(&vec![1.5; JOINTS]).is_err());
+    let err = env.step(&vec![0.0; JOINTS - 1]).unwrap_err();
+    assert!(matches!(&err, Error::InvalidAction(why) if why.contains("got 6")), "{err}");
+    let err = env.step(&vec![1.5; JOINTS]).unwrap_err();
+    assert!(matches!(&err, Error::InvalidAction(why) if why.contains("torque 1.5")), "{err}");
     let step = env.step(&vec![0.0; JOINTS]).expect("step");
     let d0 = (2.0f64 * 2.0 + 2.0 * 2.0).sqrt() as f32;
     assert!(

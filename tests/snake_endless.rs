@@ -3,6 +3,7 @@
 //! the snake and places the next one within the configured distance); obstacles and the body
 //! kill; the window view agents see matches the world.
 
+use snakelab::Error;
 use snakelab::env::Env;
 use snakelab::env::snake_endless::{EndlessConfig, EndlessEnv};
 use snakelab::env::snake_game::{Death, STRAIGHT};
@@ -136,7 +137,7 @@ fn obstacles_kill_and_long_hunger_truncates() {
                 if e.death() == Some(Death::Obstacle) {
                     died_on_obstacle = true;
                 }
-                assert!(e.step(&STRAIGHT).is_err());
+                assert_eq!(e.step(&STRAIGHT).unwrap_err(), Error::EpisodeOver);
                 break;
             }
         }
@@ -202,19 +203,31 @@ fn the_view_is_the_window_around_the_head() {
 
 #[test]
 fn bad_endless_configs_are_refused() {
-    for config in [
-        EndlessConfig { view_radius: 0, ..EndlessConfig::default() },
-        EndlessConfig { obstacle_density: 0.9, ..EndlessConfig::default() },
-        EndlessConfig { obstacle_density: f64::NAN, ..EndlessConfig::default() },
-        EndlessConfig {
-            charger_min_distance: 9,
-            charger_max_distance: 3,
-            ..EndlessConfig::default()
-        },
-        EndlessConfig { initial_length: 20, ..EndlessConfig::default() },
-        EndlessConfig { max_steps_per_charge: 0, ..EndlessConfig::default() },
+    for (config, expected) in [
+        (EndlessConfig { view_radius: 0, ..EndlessConfig::default() }, "view_radius"),
+        (EndlessConfig { obstacle_density: 0.9, ..EndlessConfig::default() }, "obstacle_density"),
+        (
+            EndlessConfig { obstacle_density: f64::NAN, ..EndlessConfig::default() },
+            "obstacle_density",
+        ),
+        (
+            EndlessConfig {
+                charger_min_distance: 9,
+                charger_max_distance: 3,
+                ..EndlessConfig::default()
+            },
+            "charger_min_distance/charger_max_distance",
+        ),
+        (EndlessConfig { initial_length: 20, ..EndlessConfig::default() }, "initial_length"),
+        (
+            EndlessConfig { max_steps_per_charge: 0, ..EndlessConfig::default() },
+            "max_steps_per_charge",
+        ),
     ] {
-        assert!(EndlessEnv::new(config.clone(), 0).is_err(), "{config:?}");
+        match EndlessEnv::new(config.clone(), 0) {
+            Err(Error::InvalidConfig { field, .. }) => assert_eq!(field, expected, "{config:?}"),
+            other => panic!("{config:?} should be refused for `{expected}`, got {:?}", other.err()),
+        }
     }
 }
 

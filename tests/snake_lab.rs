@@ -161,7 +161,8 @@ fn q_values_are_those_of_the_tabular_boards_state() {
     let mut no_learner =
         SnakeLab::new(config(MapConfig::Board(SnakeConfig::square(8)), &["bfs"])).unwrap();
     assert!(no_learner.q_view(LearnerKind::TabularQ).unwrap().is_none());
-    assert!(no_learner.learner(LearnerKind::Dqn).is_err(), "no DQN unless it races");
+    let err = no_learner.learner(LearnerKind::Dqn).err().expect("no DQN unless it races");
+    assert!(matches!(err, Error::InvalidConfig { field: "racers", .. }), "{err}");
 }
 
 #[test]
@@ -254,9 +255,10 @@ fn dqn_networks_round_trip_and_mismatched_ones_are_refused() {
         ..config(MapConfig::Board(SnakeConfig::square(6)), &["dqn"])
     })
     .unwrap();
+    let err = other_size.learner_mut(LearnerKind::Dqn).unwrap().import_json(&grid_json);
     assert!(
-        other_size.learner_mut(LearnerKind::Dqn).unwrap().import_json(&grid_json).is_err(),
-        "a grid net for another board size"
+        matches!(&err, Err(Error::PolicyFile(why)) if why.contains("shape")),
+        "a grid net for another board size: {err:?}"
     );
 }
 
@@ -268,7 +270,8 @@ fn leaderboard_plays_in_slices_with_the_learners_budget_noted() {
     ))
     .unwrap();
     lab.learner_mut(LearnerKind::TabularQ).unwrap().train_episodes(30).unwrap();
-    assert!(lab.leaderboard_play(1).is_err(), "play before start is an error");
+    let err = lab.leaderboard_play(1).unwrap_err();
+    assert!(matches!(err, Error::InvalidConfig { field: "leaderboard", .. }), "{err}");
     lab.leaderboard_start(LeaderboardConfig { games: 12, ..LeaderboardConfig::default() }).unwrap();
     let mut slices = 0;
     while !lab.leaderboard_play(5).unwrap() {
@@ -298,12 +301,12 @@ fn bad_lab_configs_are_refused_with_a_message() {
         eval_games: 0,
         ..SnakeLabConfig::default()
     });
-    assert!(no_eval.is_err());
-    assert!(serde_json::from_str::<SnakeLabConfig>(r#"{"racers": ["teleporter"]}"#).is_err());
-    assert!(
-        serde_json::from_str::<SnakeLabConfig>(r#"{"speed": 3}"#).is_err(),
-        "unknown fields are refused"
-    );
+    let err = no_eval.err().expect("evaluations of no games are refused");
+    assert!(matches!(err, Error::InvalidConfig { field: "eval_games", .. }), "{err}");
+    let err = serde_json::from_str::<SnakeLabConfig>(r#"{"racers": ["teleporter"]}"#).unwrap_err();
+    assert!(err.to_string().contains("unknown agent 'teleporter'"), "{err}");
+    let err = serde_json::from_str::<SnakeLabConfig>(r#"{"speed": 3}"#).unwrap_err();
+    assert!(err.to_string().contains("unknown field `speed`"), "unknown fields are refused: {err}");
     let parsed: SnakeLabConfig =
         serde_json::from_str(r#"{"map": {"board": {"rows": 6}}, "racers": ["dfs", "tabular-q"]}"#)
             .unwrap();

@@ -2,6 +2,7 @@
 //! an 8×8 board over 1000 games our Hamiltonian and greedy-BFS (flood-fill) planners reach at
 //! least chuyangliu/snake's public records for those solvers (63.93 and 60.15 mean length).
 
+use snakelab::Error;
 use snakelab::env::snake_arena::{Arena, MapConfig};
 use snakelab::env::snake_game::SnakeConfig;
 use snakelab::lab::snake_leaderboard::{Leaderboard, LeaderboardConfig, Spread};
@@ -60,5 +61,7 @@ fn spread_is_mean_std_min_max() {
     assert_eq!((s.mean, s.std, s.min, s.max), (5.0, 2.0, 2.0, 9.0));
     let empty = Spread::of(std::iter::empty());
     assert_eq!((empty.mean, empty.min, empty.max), (0.0, 0.0, 0.0));
-    assert!(LeaderboardConfig { games: 0, ..LeaderboardConfig::default() }.validate().is_err());
+    let err =
+        LeaderboardConfig { games: 0, ..LeaderboardConfig::default() }.validate().unwrap_err();
+    assert!(matches!(err, Error::InvalidConfig { field: "games", .. }), "{err}");
 }

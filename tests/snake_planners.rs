@@ -2,6 +2,7 @@
 //! wall) on open boards, odd boards and boards with obstacles; the Hamiltonian planner fills an
 //! 8×8 board on every seed tried and refuses boards with no Hamiltonian cycle.
 
+use snakelab::Error;
 use snakelab::env::snake_game::{Game, GameSpec, Heading, SnakeConfig, Status};
 use snakelab::planner::snake::{Hamiltonian, PlannerKind, SnakePolicy};
 
@@ -151,5 +152,9 @@ fn hamiltonian_cycle_visits_every_cell_once_through_neighbours() {
             );
         }
     }
-    assert!(Hamiltonian::new(7, 9).is_err(), "odd by odd has no Hamiltonian cycle");
+    let err = Hamiltonian::new(7, 9).err().expect("odd by odd has no Hamiltonian cycle");
+    assert!(
+        matches!(&err, Error::InvalidConfig { field: "planner", reason } if reason.contains("even side")),
+        "{err}"
+    );
 }

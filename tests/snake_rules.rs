@@ -167,19 +167,28 @@ fn bad_positions_and_configs_are_refused_with_a_reason() {
     ];
     for case in cases {
         match Game::from_spec(&case, 0) {
-            Err(Error::InvalidConfig { reason, .. }) => assert!(!reason.is_empty()),
+            Err(Error::InvalidConfig { field, reason }) => assert!(
+                field == if case.rows < 2 { "rows/cols" } else { "board" } && !reason.is_empty(),
+                "{case:?} refused for `{field}`: {reason}"
+            ),
             other => panic!("{case:?} should be refused, got {other:?}"),
         }
     }
-    assert!(Game::new(8, 8, 8, 0).is_err(), "a start length that leaves no cell ahead");
-    assert!(Game::new(65, 8, 2, 0).is_err());
+    let err = Game::new(8, 8, 8, 0).err().expect("a start length that leaves no cell ahead");
+    assert!(matches!(err, Error::InvalidConfig { field: "initial_length", .. }), "{err}");
+    let err = Game::new(65, 8, 2, 0).err().expect("a side over 64");
+    assert!(matches!(err, Error::InvalidConfig { field: "rows/cols", .. }), "{err}");
     let zero_hunger = SnakeConfig { max_steps_per_food: Some(0), ..SnakeConfig::default() };
-    assert!(SnakeEnv::<snakelab::env::snake_game::StateBits>::new(zero_hunger, 0).is_err());
+    let err = SnakeEnv::<snakelab::env::snake_game::StateBits>::new(zero_hunger, 0)
+        .err()
+        .expect("refused");
+    assert!(matches!(err, Error::InvalidConfig { field: "max_steps_per_food", .. }), "{err}");
     let nan_reward = SnakeConfig {
         rewards: snakelab::env::snake_game::SnakeRewards { food: f64::NAN, ..Default::default() },
         ..SnakeConfig::default()
     };
-    assert!(nan_reward.validate().is_err());
+    let err = nan_reward.validate().unwrap_err();
+    assert!(matches!(err, Error::InvalidConfig { field: "rewards.food", .. }), "{err}");
     let mut g = Game::new(5, 5, 2, 0).unwrap();
     assert!(matches!(g.step(3), Err(Error::InvalidAction(_))));
 }
