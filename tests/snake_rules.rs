@@ -156,19 +156,27 @@ fn same_seed_same_game() {
 #[test]
 fn bad_positions_and_configs_are_refused_with_a_reason() {
     let cases = [
-        spec(4, 4, &[], Heading::Up, Some((0, 0))),
-        spec(4, 4, &[(1, 1), (1, 3)], Heading::Up, Some((0, 0))),
-        spec(4, 4, &[(1, 1), (1, 2), (1, 1)], Heading::Up, Some((0, 0))),
-        spec(4, 4, &[(1, 1), (1, 2)], Heading::Right, Some((0, 0))),
-        spec(4, 4, &[(1, 1), (1, 2)], Heading::Up, Some((1, 2))),
-        spec(4, 4, &[(1, 1), (1, 2)], Heading::Up, None),
-        spec(4, 4, &[(5, 1)], Heading::Up, Some((0, 0))),
-        spec(1, 4, &[(0, 1)], Heading::Up, Some((0, 0))),
+        (spec(4, 4, &[], Heading::Up, Some((0, 0))), "board", "the body is empty"),
+        (spec(4, 4, &[(1, 1), (1, 3)], Heading::Up, Some((0, 0))), "board", "not adjacent"),
+        (
+            spec(4, 4, &[(1, 1), (1, 2), (1, 1)], Heading::Up, Some((0, 0))),
+            "board",
+            "occupied twice",
+        ),
+        (
+            spec(4, 4, &[(1, 1), (1, 2)], Heading::Right, Some((0, 0))),
+            "board",
+            "points into the neck",
+        ),
+        (spec(4, 4, &[(1, 1), (1, 2)], Heading::Up, Some((1, 2))), "board", "on the body"),
+        (spec(4, 4, &[(1, 1), (1, 2)], Heading::Up, None), "board", "no food"),
+        (spec(4, 4, &[(5, 1)], Heading::Up, Some((0, 0))), "board", "outside the 4x4 board"),
+        (spec(1, 4, &[(0, 1)], Heading::Up, Some((0, 0))), "rows/cols", "got 1x4"),
     ];
-    for case in cases {
+    for (case, want_field, want_reason) in cases {
         match Game::from_spec(&case, 0) {
             Err(Error::InvalidConfig { field, reason }) => assert!(
-                field == if case.rows < 2 { "rows/cols" } else { "board" } && !reason.is_empty(),
+                field == want_field && reason.contains(want_reason),
                 "{case:?} refused for `{field}`: {reason}"
             ),
             other => panic!("{case:?} should be refused, got {other:?}"),
