@@ -147,10 +147,9 @@ fn cmaes_converges_on_a_sphere_and_a_rotated_ill_conditioned_ellipsoid() {
     let (mean, _) = cmaes_run(8, 400, ellipsoid);
     assert!(-ellipsoid(&mean) < 1e-8, "ellipsoid: f = {} at {mean:?}", -ellipsoid(&mean));
     let bad = CmaesConfig { sigma: 0.0, ..CmaesConfig::default() };
-    let err = Cmaes::new(&bad, &[0.5; 8]).err().expect("a zero step size is refused");
+    let err = Cmaes::new(&bad, &[0.5; 8]).expect_err("a zero step size is refused");
     assert!(matches!(err, Error::InvalidConfig { field: "cmaes.sigma", .. }), "{err}");
     let err = Cmaes::new(&CmaesConfig::default(), &[1.5; 8])
-        .err()
-        .expect("a mean outside the box is refused");
+        .expect_err("a mean outside the box is refused");
     assert!(matches!(err, Error::InvalidConfig { field: "cmaes mean", .. }), "{err}");
 }

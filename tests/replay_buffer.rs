@@ -48,7 +48,7 @@ fn a_full_buffer_overwrites_its_oldest_transitions_and_does_not_grow() {
 
 #[test]
 fn wrong_sizes_and_an_empty_buffer_are_errors() {
-    let err = ReplayBuffer::new(0, 3, 1).err().expect("an empty capacity is refused");
+    let err = ReplayBuffer::new(0, 3, 1).expect_err("an empty capacity is refused");
     assert!(matches!(err, Error::InvalidConfig { field: "buffer_size", .. }), "{err}");
     let mut buffer = ReplayBuffer::new(10, 3, 1).unwrap();
     let mut batch = Batch::default();

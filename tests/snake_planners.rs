@@ -152,7 +152,7 @@ fn hamiltonian_cycle_visits_every_cell_once_through_neighbours() {
             );
         }
     }
-    let err = Hamiltonian::new(7, 9).err().expect("odd by odd has no Hamiltonian cycle");
+    let err = Hamiltonian::new(7, 9).expect_err("odd by odd has no Hamiltonian cycle");
     assert!(
         matches!(&err, Error::InvalidConfig { field: "planner", reason } if reason.contains("even side")),
         "{err}"

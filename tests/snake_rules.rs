@@ -182,14 +182,13 @@ fn bad_positions_and_configs_are_refused_with_a_reason() {
             other => panic!("{case:?} should be refused, got {other:?}"),
         }
     }
-    let err = Game::new(8, 8, 8, 0).err().expect("a start length that leaves no cell ahead");
+    let err = Game::new(8, 8, 8, 0).expect_err("a start length that leaves no cell ahead");
     assert!(matches!(err, Error::InvalidConfig { field: "initial_length", .. }), "{err}");
-    let err = Game::new(65, 8, 2, 0).err().expect("a side over 64");
+    let err = Game::new(65, 8, 2, 0).expect_err("a side over 64");
     assert!(matches!(err, Error::InvalidConfig { field: "rows/cols", .. }), "{err}");
     let zero_hunger = SnakeConfig { max_steps_per_food: Some(0), ..SnakeConfig::default() };
-    let err = SnakeEnv::<snakelab::env::snake_game::StateBits>::new(zero_hunger, 0)
-        .err()
-        .expect("refused");
+    let err =
+        SnakeEnv::<snakelab::env::snake_game::StateBits>::new(zero_hunger, 0).expect_err("refused");
     assert!(matches!(err, Error::InvalidConfig { field: "max_steps_per_food", .. }), "{err}");
     let nan_reward = SnakeConfig {
         rewards: snakelab::env::snake_game::SnakeRewards { food: f64::NAN, ..Default::default() },
