@@ -156,30 +156,46 @@ fn same_seed_same_game() {
 #[test]
 fn bad_positions_and_configs_are_refused_with_a_reason() {
     let cases = [
-        spec(4, 4, &[], Heading::Up, Some((0, 0))),
-        spec(4, 4, &[(1, 1), (1, 3)], Heading::Up, Some((0, 0))),
-        spec(4, 4, &[(1, 1), (1, 2), (1, 1)], Heading::Up, Some((0, 0))),
-        spec(4, 4, &[(1, 1), (1, 2)], Heading::Right, Some((0, 0))),
-        spec(4, 4, &[(1, 1), (1, 2)], Heading::Up, Some((1, 2))),
-        spec(4, 4, &[(1, 1), (1, 2)], Heading::Up, None),
-        spec(4, 4, &[(5, 1)], Heading::Up, Some((0, 0))),
-        spec(1, 4, &[(0, 1)], Heading::Up, Some((0, 0))),
+        (spec(4, 4, &[], Heading::Up, Some((0, 0))), "board", "the body is empty"),
+        (spec(4, 4, &[(1, 1), (1, 3)], Heading::Up, Some((0, 0))), "board", "not adjacent"),
+        (
+            spec(4, 4, &[(1, 1), (1, 2), (1, 1)], Heading::Up, Some((0, 0))),
+            "board",
+            "occupied twice",
+        ),
+        (
+            spec(4, 4, &[(1, 1), (1, 2)], Heading::Right, Some((0, 0))),
+            "board",
+            "points into the neck",
+        ),
+        (spec(4, 4, &[(1, 1), (1, 2)], Heading::Up, Some((1, 2))), "board", "on the body"),
+        (spec(4, 4, &[(1, 1), (1, 2)], Heading::Up, None), "board", "no food"),
+        (spec(4, 4, &[(5, 1)], Heading::Up, Some((0, 0))), "board", "outside the 4x4 board"),
+        (spec(1, 4, &[(0, 1)], Heading::Up, Some((0, 0))), "rows/cols", "got 1x4"),
     ];
-    for case in cases {
+    for (case, want_field, want_reason) in cases {
         match Game::from_spec(&case, 0) {
-            Err(Error::InvalidConfig { reason, .. }) => assert!(!reason.is_empty()),
+            Err(Error::InvalidConfig { field, reason }) => assert!(
+                field == want_field && reason.contains(want_reason),
+                "{case:?} refused for `{field}`: {reason}"
+            ),
             other => panic!("{case:?} should be refused, got {other:?}"),
         }
     }
-    assert!(Game::new(8, 8, 8, 0).is_err(), "a start length that leaves no cell ahead");
-    assert!(Game::new(65, 8, 2, 0).is_err());
+    let err = Game::new(8, 8, 8, 0).expect_err("a start length that leaves no cell ahead");
+    assert!(matches!(err, Error::InvalidConfig { field: "initial_length", .. }), "{err}");
+    let err = Game::new(65, 8, 2, 0).expect_err("a side over 64");
+    assert!(matches!(err, Error::InvalidConfig { field: "rows/cols", .. }), "{err}");
     let zero_hunger = SnakeConfig { max_steps_per_food: Some(0), ..SnakeConfig::default() };
-    assert!(SnakeEnv::<snakelab::env::snake_game::StateBits>::new(zero_hunger, 0).is_err());
+    let err =
+        SnakeEnv::<snakelab::env::snake_game::StateBits>::new(zero_hunger, 0).expect_err("refused");
+    assert!(matches!(err, Error::InvalidConfig { field: "max_steps_per_food", .. }), "{err}");
     let nan_reward = SnakeConfig {
         rewards: snakelab::env::snake_game::SnakeRewards { food: f64::NAN, ..Default::default() },
         ..SnakeConfig::default()
     };
-    assert!(nan_reward.validate().is_err());
+    let err = nan_reward.validate().unwrap_err();
+    assert!(matches!(err, Error::InvalidConfig { field: "rewards.food", .. }), "{err}");
     let mut g = Game::new(5, 5, 2, 0).unwrap();
     assert!(matches!(g.step(3), Err(Error::InvalidAction(_))));
 }
