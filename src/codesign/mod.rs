@@ -31,8 +31,11 @@
 
 pub mod cmaes;
 pub mod job;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod pool;
 pub mod pso;
 pub mod run;
+mod save;
 
 use serde::{Deserialize, Serialize};
 
@@ -61,12 +64,17 @@ pub enum ProposerKind {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum DesignKind {
+    /// One of the uniformly random designs the run starts with.
     Initial,
+    /// FEAR's choice: the surrogate's best found by particle swarm.
     Optimised,
+    /// A uniformly random design after the initial ones.
     Random,
+    /// CMA-ES's choice.
     Cmaes,
 }
 
+/// A co-design run's settings; `Default` is the browser schedule (see the module docs).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct CodesignConfig {
@@ -154,14 +162,17 @@ impl CodesignConfig {
         }
     }
 
+    /// The configuration a JSON object describes (missing fields default).
     pub fn from_json(json: &str) -> Result<Self> {
         serde_json::from_str(json).map_err(|e| Error::config("config", e.to_string()))
     }
 
+    /// Designs the run trains in all: the initial ones and the proposer's.
     pub fn total_designs(&self) -> usize {
         self.initial_designs + self.designs
     }
 
+    /// Refuses settings out of range, naming the field.
     pub fn validate(&self) -> Result<()> {
         check_range("seed", self.seed as f64, 0.0, 9_007_199_254_740_991.0)?;
         check_range("initial_designs", self.initial_designs as f64, 1.0, 10_000.0)?;
@@ -215,7 +226,7 @@ pub(crate) fn rng_for(seed: u64, index: u64, stream: Stream) -> Rng {
 }
 
 /// A design drawn uniformly from the box.
-pub fn random_design(rng: &mut Rng) -> Vec<f64> {
+pub(crate) fn random_design(rng: &mut Rng) -> Vec<f64> {
     (0..SEGMENTS).map(|_| rng.unit_f64() * MAX_VARIABLE_LENGTH).collect()
 }
 

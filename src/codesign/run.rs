@@ -12,12 +12,15 @@
 //! (the run is a pure function of its seed and results), so a resumed run continues as the
 //! uninterrupted one would.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, VecDeque};
 
 use serde::{Deserialize, Serialize};
 
 use crate::agent::sac::Sac;
 use crate::codesign::job::{JobResult, JobSpec, PopulationSnapshot};
+#[cfg(not(target_arch = "wasm32"))]
+pub use crate::codesign::pool::run_jobs;
+use crate::codesign::save::{SAVE_TASK, SavedResult, SavedRun};
 use crate::codesign::{
     Cmaes, CodesignConfig, DesignKind, ProposerKind, Stream, length_spread, pearson, pso,
     random_design, rng_for,
@@ -29,29 +32,39 @@ use crate::error::{Error, Result};
 /// A finished design.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct DesignRecord {
+    /// The design's place in the run (its job's id).
     pub index: usize,
+    /// Which proposer it came from.
     pub kind: DesignKind,
     /// Variable lengths, m.
     pub design: Vec<f64>,
+    /// The same lengths, mm.
     pub lengths_mm: Vec<f64>,
     /// Sum of the variable lengths, m (the body is this plus 8 connectors).
     pub total_length: f64,
     /// The design's score: its largest episodic return during training.
     pub max_return: f64,
+    /// Every training episode's return, in order.
     pub returns: Vec<f64>,
 }
 
 /// A running job, as [`CodesignRun::progress`] lists it.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RunningJob {
+    /// The job's id, which is its design's index.
     pub id: usize,
+    /// Which proposer the design came from.
     pub kind: DesignKind,
+    /// Variable lengths, m.
     pub design: Vec<f64>,
 }
 
+/// Where a run stands, for a progress display.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Progress {
+    /// Designs finished.
     pub designs_done: usize,
+    /// Designs the run will train in all.
     pub designs_total: usize,
     /// Rounds started.
     pub round: usize,
@@ -66,8 +79,11 @@ pub struct Progress {
 pub struct Summary {
     /// Max returns by kind, in design order.
     pub initial: Vec<f64>,
+    /// FEAR's surrogate-optimised designs'.
     pub optimised: Vec<f64>,
+    /// Uniformly random designs' after the initial ones.
     pub random: Vec<f64>,
+    /// CMA-ES's designs'.
     pub cmaes: Vec<f64>,
     /// Indices of the (up to) 10 best designs, best first.
     pub top: Vec<usize>,
@@ -86,6 +102,39 @@ struct CmaesState {
     values: Vec<Option<f64>>,
 }
 
+/// A co-design run's coordinator (see the module docs for its protocol).
+///
+/// ```
+/// use snakelab::codesign::CodesignConfig;
+/// use snakelab::codesign::job::DesignJob;
+/// use snakelab::codesign::run::CodesignRun;
+/// use snakelab::env::serpent::SerpentConfig;
+///
+/// // Two initial designs of one 20-step episode each, with tiny networks.
+/// let mut sac = CodesignConfig::default_sac();
+/// (sac.hidden, sac.batch_size, sac.learning_starts) = (vec![16, 16], 16, 10);
+/// let config = CodesignConfig {
+///     initial_designs: 2,
+///     designs: 0,
+///     episodes: 1,
+///     env: SerpentConfig { episode_steps: 20, ..SerpentConfig::default() },
+///     sac,
+///     ..CodesignConfig::default()
+/// };
+/// let mut run = CodesignRun::new(config)?;
+/// while !run.finished() {
+///     // A page hands each job to a Web Worker; here they run one after the other.
+///     for spec in run.next_jobs()? {
+///         run.submit(DesignJob::new(&spec)?.run()?)?;
+///     }
+/// }
+/// run.train(usize::MAX)?;
+/// assert_eq!(run.designs().len(), 2);
+/// // A saved run resumes where it was.
+/// let resumed = CodesignRun::resume(&run.save_state())?;
+/// assert_eq!(resumed.designs(), run.designs());
+/// # Ok::<(), snakelab::error::Error>(())
+/// ```
 pub struct CodesignRun {
     config: CodesignConfig,
     population: Sac,
@@ -97,36 +146,17 @@ pub struct CodesignRun {
     /// Every applied result, kept for [`CodesignRun::save_state`].
     log: Vec<SavedResult>,
     /// Saved results still to be replayed after [`CodesignRun::resume_sliced`], in id order.
-    replay: std::collections::VecDeque<SavedResult>,
+    replay: VecDeque<SavedResult>,
     pending_updates: usize,
     cmaes: Option<CmaesState>,
+    /// Numbers per stored transition.
     transition_width: usize,
+    /// Steps per episode, bounding a job's transitions.
     episode_steps: usize,
 }
 
-/// A result as a saved state stores it: the transitions as base64 little-endian f32.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct SavedResult {
-    id: usize,
-    design: Vec<f64>,
-    returns: Vec<f64>,
-    transitions: String,
-}
-
-#[derive(Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct SavedRun {
-    task: String,
-    version: u32,
-    config: CodesignConfig,
-    results: Vec<SavedResult>,
-}
-
-const SAVE_TASK: &str = "serpent-codesign";
-const SAVE_VERSION: u32 = 1;
-
 impl CodesignRun {
+    /// A run at its start; refuses an invalid configuration.
     pub fn new(config: CodesignConfig) -> Result<CodesignRun> {
         config.validate()?;
         let probe = SerpentEnv::new(config.env.clone(), &[0.0; SEGMENTS])?;
@@ -150,22 +180,27 @@ impl CodesignRun {
         })
     }
 
+    /// The run's configuration.
     pub fn config(&self) -> &CodesignConfig {
         &self.config
     }
 
+    /// The finished designs, in the order their rounds completed (job-id order within one).
     pub fn designs(&self) -> &[DesignRecord] {
         &self.records
     }
 
+    /// The population SAC, trained on every design's transitions.
     pub fn population(&self) -> &Sac {
         &self.population
     }
 
+    /// Gradient steps the population still owes the last complete round.
     pub fn pending_updates(&self) -> usize {
         self.pending_updates
     }
 
+    /// True once every design of the schedule is done.
     pub fn finished(&self) -> bool {
         self.records.len() >= self.config.total_designs()
     }
@@ -187,11 +222,8 @@ impl CodesignRun {
             }
             self.replay_round()?;
         }
-        let queued: usize = self
-            .replay
-            .iter()
-            .map(|r| (r.transitions.len() * 3 / 4 / 4) / self.transition_width)
-            .sum();
+        let queued: usize =
+            self.replay.iter().map(|r| r.transition_floats() / self.transition_width).sum();
         Ok(self.pending_updates
             + libm::round(self.config.population_updates * queued as f64) as usize)
     }
@@ -216,7 +248,7 @@ impl CodesignRun {
                     r.id
                 )));
             }
-            let transitions = decode_f32(&r.transitions)?;
+            let transitions = r.decode_transitions()?;
             self.submit(JobResult { id: r.id, returns: r.returns, transitions })?;
             used += 1;
         }
@@ -267,6 +299,7 @@ impl CodesignRun {
             .collect())
     }
 
+    /// The population's networks as the JSON a job starts from.
     fn snapshot(&self) -> Result<String> {
         let snapshot = PopulationSnapshot {
             env: self.config.env.clone(),
@@ -277,6 +310,8 @@ impl CodesignRun {
             .map_err(|e| Error::Codesign(format!("cannot serialise the population: {e}")))
     }
 
+    /// Proposes the next round's designs (up to `batch`, fewer at the end or of a CMA-ES
+    /// generation).
     fn start_round(&mut self) -> Result<()> {
         let total = self.config.total_designs();
         let first = self.records.len();
@@ -331,6 +366,7 @@ impl CodesignRun {
         Ok(state)
     }
 
+    /// Design `index`: random while initial, then the proposer's choice.
     fn propose(&mut self, index: usize) -> Result<(DesignKind, Vec<f64>)> {
         let seed = self.config.seed;
         let random = |kind| (kind, random_design(&mut rng_for(seed, index as u64, Stream::Design)));
@@ -442,6 +478,8 @@ impl CodesignRun {
         Ok(())
     }
 
+    /// Applies a complete round in job-id order: transitions into the population's replay,
+    /// records, owed training, and CMA-ES's tell once its generation is in.
     fn apply_round(&mut self) -> Result<()> {
         let mut steps = 0usize;
         for job in std::mem::take(&mut self.issued) {
@@ -456,12 +494,12 @@ impl CodesignRun {
             {
                 state.values[pos] = Some(max_return);
             }
-            self.log.push(SavedResult {
-                id: job.id,
-                design: job.design.clone(),
-                returns: result.returns.clone(),
-                transitions: encode_f32(&result.transitions),
-            });
+            self.log.push(SavedResult::new(
+                job.id,
+                &job.design,
+                &result.returns,
+                &result.transitions,
+            ));
             self.records.push(DesignRecord {
                 index: job.id,
                 kind: job.kind,
@@ -488,6 +526,7 @@ impl CodesignRun {
         Ok(())
     }
 
+    /// Where the run stands.
     pub fn progress(&self) -> Progress {
         Progress {
             designs_done: self.records.len(),
@@ -503,6 +542,7 @@ impl CodesignRun {
         }
     }
 
+    /// The run's results as the paper's Fig. 2 reports them.
     pub fn summary(&self) -> Summary {
         let of =
             |kind| self.records.iter().filter(|r| r.kind == kind).map(|r| r.max_return).collect();
@@ -572,20 +612,9 @@ impl CodesignRun {
                 .find(|j| j.id == *id)
                 .map(|j| j.design.clone())
                 .unwrap_or_default();
-            results.push(SavedResult {
-                id: *id,
-                design,
-                returns: r.returns.clone(),
-                transitions: encode_f32(&r.transitions),
-            });
+            results.push(SavedResult::new(*id, &design, &r.returns, &r.transitions));
         }
-        serde_json::to_string(&SavedRun {
-            task: SAVE_TASK.into(),
-            version: SAVE_VERSION,
-            config: self.config.clone(),
-            results,
-        })
-        .unwrap_or_default()
+        SavedRun::new(self.config.clone(), results).to_json()
     }
 
     /// Continues a run saved by [`CodesignRun::save_state`]: replays its results, redoing the
@@ -600,14 +629,7 @@ impl CodesignRun {
     /// [`CodesignRun::train`] in slices (their designs reappear round by round), or all at once by
     /// the next [`CodesignRun::next_jobs`].
     pub fn resume_sliced(json: &str) -> Result<CodesignRun> {
-        let saved: SavedRun = serde_json::from_str(json)
-            .map_err(|e| Error::Codesign(format!("unreadable saved run: {e}")))?;
-        if saved.task != SAVE_TASK || saved.version != SAVE_VERSION {
-            return Err(Error::Codesign(format!(
-                "this is a saved '{}' v{}, not a '{SAVE_TASK}' v{SAVE_VERSION}",
-                saved.task, saved.version
-            )));
-        }
+        let saved = SavedRun::parse(json)?;
         let mut run = CodesignRun::new(saved.config)?;
         run.replay = saved.results.into();
         Ok(run)
@@ -627,92 +649,6 @@ impl CodesignRun {
             }
         }
     }
-}
-
-/// Runs `jobs` on up to `threads` scoped threads, each taking the next job when it is free;
-/// results come back in job order.
-#[cfg(not(target_arch = "wasm32"))]
-pub fn run_jobs(jobs: &[JobSpec], threads: usize) -> Result<Vec<JobResult>> {
-    use crate::codesign::job::DesignJob;
-    use std::sync::Mutex;
-    use std::sync::atomic::{AtomicUsize, Ordering};
-    let next = AtomicUsize::new(0);
-    let slots: Vec<Mutex<Option<Result<JobResult>>>> =
-        jobs.iter().map(|_| Mutex::new(None)).collect();
-    std::thread::scope(|scope| {
-        for _ in 0..threads.clamp(1, jobs.len().max(1)) {
-            scope.spawn(|| {
-                loop {
-                    let i = next.fetch_add(1, Ordering::Relaxed);
-                    let Some(spec) = jobs.get(i) else { break };
-                    let result = DesignJob::new(spec).and_then(DesignJob::run);
-                    if let Ok(mut slot) = slots[i].lock() {
-                        *slot = Some(result);
-                    }
-                }
-            });
-        }
-    });
-    slots
-        .into_iter()
-        .map(|slot| {
-            slot.into_inner().ok().flatten().unwrap_or_else(|| {
-                Err(Error::Codesign("a worker thread stopped without a result".into()))
-            })
-        })
-        .collect()
-}
-
-const B64: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-
-/// f32s as base64 of their little-endian bytes (a saved run holds hundreds of thousands).
-fn encode_f32(values: &[f32]) -> String {
-    let bytes: Vec<u8> = values.iter().flat_map(|v| v.to_le_bytes()).collect();
-    let mut out = String::with_capacity(bytes.len().div_ceil(3) * 4);
-    for chunk in bytes.chunks(3) {
-        let b = [chunk[0], *chunk.get(1).unwrap_or(&0), *chunk.get(2).unwrap_or(&0)];
-        let n = (b[0] as u32) << 16 | (b[1] as u32) << 8 | b[2] as u32;
-        for k in 0..4 {
-            if k <= chunk.len() {
-                out.push(B64[(n >> (18 - 6 * k) & 63) as usize] as char);
-            } else {
-                out.push('=');
-            }
-        }
-    }
-    out
-}
-
-fn decode_f32(text: &str) -> Result<Vec<f32>> {
-    let bad = || Error::Codesign("saved transitions are not valid base64 of f32 values".into());
-    let mut bytes = Vec::with_capacity(text.len() / 4 * 3);
-    for chunk in text.as_bytes().chunks(4) {
-        if chunk.len() != 4 {
-            return Err(bad());
-        }
-        let mut n = 0u32;
-        let mut pad = 0;
-        for &c in chunk {
-            let v = match c {
-                b'A'..=b'Z' => c - b'A',
-                b'a'..=b'z' => c - b'a' + 26,
-                b'0'..=b'9' => c - b'0' + 52,
-                b'+' => 62,
-                b'/' => 63,
-                b'=' => {
-                    pad += 1;
-                    0
-                }
-                _ => return Err(bad()),
-            };
-            n = n << 6 | v as u32;
-        }
-        bytes.extend_from_slice(&[(n >> 16) as u8, (n >> 8) as u8, n as u8][..3 - pad]);
-    }
-    if !bytes.len().is_multiple_of(4) {
-        return Err(bad());
-    }
-    Ok(bytes.chunks_exact(4).map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]])).collect())
 }
 
 /// The design with the largest max return (the earliest of equals).
