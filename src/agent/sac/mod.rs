@@ -14,173 +14,35 @@
 //! Actions are squashed into `[-1, 1]` and rescaled to the action space's box, which must be
 //! finite. The replay buffer stores them in `[-1, 1]`.
 
+mod config;
+mod update;
+
 use serde::{Deserialize, Serialize};
 
-use crate::agent::checks::{check_common, check_obs, check_reward, check_size};
-use crate::agent::replay::{Batch, ReplayBuffer};
+use crate::agent::checks::{check_obs, check_reward};
+use crate::agent::replay::ReplayBuffer;
 use crate::agent::{Agent, Transition};
-use crate::error::{Error, Result, check_range};
+use crate::error::{Error, Result};
 use crate::nn::dist::{Gsde, Squashed};
 use crate::nn::mlp::MlpData;
 use crate::nn::nets::ActorData;
-use crate::nn::{Actor, Adam, Critic, Exploration, Tape, loss, polyak};
+use crate::nn::{Actor, Adam, Critic, Exploration};
 use crate::rng::Rng;
 use crate::space::Space;
 
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct SacConfig {
-    /// Hidden layer sizes of the actor and of each critic. Default `[256, 256]` (SB3's).
-    pub hidden: Vec<usize>,
-    /// Adam step size for actor, critics and temperature. Default 3e-4.
-    pub learning_rate: f64,
-    /// Replay capacity in transitions. Default 1,000,000.
-    pub buffer_size: usize,
-    /// Steps of uniformly random actions, without training, before learning starts. Default 100.
-    pub learning_starts: usize,
-    /// Minibatch size. Default 256.
-    pub batch_size: usize,
-    /// Polyak rate of the target critics. Default 0.005.
-    pub tau: f64,
-    /// Discount γ. Default 0.99.
-    pub gamma: f64,
-    /// Environment steps between training rounds. Default 1.
-    pub train_freq: usize,
-    /// Gradient steps per training round. Default 1.
-    pub gradient_steps: usize,
-    /// Tune the temperature α to reach `target_entropy`. Default true (SB3's `ent_coef="auto"`).
-    pub auto_entropy: bool,
-    /// α's initial value when tuned, its fixed value otherwise. Default 1.
-    pub ent_coef: f64,
-    /// Entropy target; `None` means `−(action dimension)`. Default `None`.
-    pub target_entropy: Option<f64>,
-    /// Gradient steps between target updates. Default 1.
-    pub target_update_interval: usize,
-    /// Explore with gSDE instead of independent Gaussian noise. Default false.
-    pub use_sde: bool,
-    /// gSDE's initial log σ. Default -3 (SB3's for SAC).
-    pub log_std_init: f64,
-    /// With gSDE, steps between noise-matrix samples; 0 samples once per training round (SB3's
-    /// `sde_sample_freq=-1`). Default 0.
-    pub sde_sample_freq: usize,
-    /// With gSDE, the hard-tanh bound on the mean before squashing (0 = none). Default 2.
-    pub clip_mean: f64,
-    /// Factor on every reward before it is stored (the SAC paper's reward scale; the replay
-    /// holds scaled rewards). Default 1.
-    pub reward_scale: f64,
-}
-
-impl Default for SacConfig {
-    fn default() -> Self {
-        SacConfig {
-            hidden: vec![256, 256],
-            learning_rate: 3e-4,
-            buffer_size: 1_000_000,
-            learning_starts: 100,
-            batch_size: 256,
-            tau: 0.005,
-            gamma: 0.99,
-            train_freq: 1,
-            gradient_steps: 1,
-            auto_entropy: true,
-            ent_coef: 1.0,
-            target_entropy: None,
-            target_update_interval: 1,
-            use_sde: false,
-            log_std_init: -3.0,
-            sde_sample_freq: 0,
-            clip_mean: 2.0,
-            reward_scale: 1.0,
-        }
-    }
-}
-
-impl SacConfig {
-    /// Seed 001's settings (lr 7.3e-4, batch 256, γ 0.98, τ 0.02, train freq 8 with 8 gradient
-    /// steps, (256, 256), gSDE); what the paper leaves unstated keeps SB3's defaults.
-    pub fn paper() -> Self {
-        SacConfig {
-            learning_rate: 7.3e-4,
-            gamma: 0.98,
-            tau: 0.02,
-            train_freq: 8,
-            gradient_steps: 8,
-            use_sde: true,
-            ..Self::default()
-        }
-    }
-
-    /// RL Zoo's tuned `Pendulum-v1` settings: SB3's defaults with lr 1e-3.
-    pub fn pendulum() -> Self {
-        SacConfig { learning_rate: 1e-3, ..Self::default() }
-    }
-
-    /// [`SacConfig::pendulum`] with (64, 64) networks: learns Pendulum as well in a tenth of
-    /// the time, which is what a page training in a browser tab wants.
-    pub fn browser() -> Self {
-        SacConfig { hidden: vec![64, 64], ..Self::pendulum() }
-    }
-
-    /// The crawler's browser default: tuned so a page learns a forward gait within minutes
-    /// (see BENCHMARKS.md, "Crawler").
-    pub fn crawler() -> Self {
-        SacConfig {
-            hidden: vec![64, 64],
-            learning_rate: 1e-3,
-            buffer_size: 100_000,
-            learning_starts: 1000,
-            gamma: 0.98,
-            tau: 0.02,
-            ..Self::default()
-        }
-    }
-
-    /// `sb3` (the default), `paper`, `pendulum`, `browser` or `crawler`.
-    pub fn preset(name: &str) -> Result<Self> {
-        match name {
-            "sb3" => Ok(Self::default()),
-            "paper" => Ok(Self::paper()),
-            "pendulum" => Ok(Self::pendulum()),
-            "browser" => Ok(Self::browser()),
-            "crawler" => Ok(Self::crawler()),
-            other => Err(Error::config(
-                "preset",
-                format!(
-                    "unknown SAC preset '{other}' (known: sb3, paper, pendulum, browser, crawler)"
-                ),
-            )),
-        }
-    }
-
-    pub fn validate(&self) -> Result<()> {
-        check_common(
-            &self.hidden,
-            self.learning_rate,
-            self.buffer_size,
-            self.batch_size,
-            self.gamma,
-            self.tau,
-        )?;
-        check_size("train_freq", self.train_freq)?;
-        check_size("gradient_steps", self.gradient_steps)?;
-        check_size("target_update_interval", self.target_update_interval)?;
-        check_range("ent_coef", self.ent_coef, 1e-8, 1e8)?;
-        if let Some(t) = self.target_entropy {
-            check_range("target_entropy", t, -1e6, 1e6)?;
-        }
-        check_range("log_std_init", self.log_std_init, -20.0, 2.0)?;
-        check_range("clip_mean", self.clip_mean, 0.0, 1e6)?;
-        check_range("reward_scale", self.reward_scale, 1e-6, 1e6)
-    }
-}
+pub use config::SacConfig;
+use update::Workspace;
 
 /// What the last gradient step measured.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct SacStats {
+    /// The two critics' `½·mse(Q, y)`, summed.
     pub critic_loss: f32,
+    /// `mean(α·logp − min Q(s, π(s)))`.
     pub actor_loss: f32,
     /// Temperature used by the last step.
     pub alpha: f32,
+    /// The temperature's loss (0 while it is fixed).
     pub alpha_loss: f32,
     /// Mean Q of the batch's stored actions (first critic).
     pub mean_q: f32,
@@ -193,43 +55,43 @@ pub struct SacStats {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SacNets {
+    /// The policy.
     pub actor: ActorData,
+    /// The twin critics.
     pub critics: [MlpData; 2],
+    /// Their Polyak-averaged targets.
     pub targets: [MlpData; 2],
+    /// `log α`, the temperature's logarithm.
     pub log_alpha: f32,
 }
 
-/// Buffers reused by every step, so training allocates only on its first step.
-#[derive(Clone, Debug, Default)]
-struct Workspace {
-    batch: Batch,
-    tape_pi: Tape,
-    tape_next: Tape,
-    tape_q: [Tape; 2],
-    tape_target: [Tape; 2],
-    tape_act: Tape,
-    gsde_pi: Gsde,
-    gsde_next: Gsde,
-    eps: Vec<f32>,
-    eps_next: Vec<f32>,
-    eps_mat: Vec<f32>,
-    a_pi: Vec<f32>,
-    logp_pi: Vec<f32>,
-    a_next: Vec<f32>,
-    logp_next: Vec<f32>,
-    y: Vec<f32>,
-    dq: [Vec<f32>; 2],
-    g_actor: Vec<f32>,
-    g_log_std: Vec<f32>,
-    g_critic: [Vec<f32>; 2],
-    d_in: Vec<f32>,
-    d_a: Vec<f32>,
-    d_logp: Vec<f32>,
-    d_head: Vec<f32>,
-    one: Vec<f32>,
-    noise: Vec<f32>,
-}
-
+/// A Soft Actor-Critic learner with its replay buffer (see the module docs).
+///
+/// ```
+/// use snakelab::agent::sac::{Sac, SacConfig};
+/// use snakelab::agent::{Agent, Transition};
+/// use snakelab::space::Space;
+///
+/// let observations = Space::Box { low: vec![-1.0; 3], high: vec![1.0; 3] };
+/// let actions = Space::Box { low: vec![-2.0], high: vec![2.0] };
+/// // The browser preset with tiny networks, learning after 8 steps.
+/// let browser = SacConfig::preset("browser")?;
+/// let config = SacConfig { hidden: vec![16, 16], batch_size: 8, learning_starts: 8, ..browser };
+/// let mut sac = Sac::new(&observations, &actions, config, 0)?;
+/// let state = vec![0.1, -0.2, 0.3];
+/// for _ in 0..12 {
+///     let action = sac.act(&state, true)?;
+///     assert!((-2.0..=2.0).contains(&action[0]));
+///     let reward = -f64::from(action[0].abs());
+///     let (obs, next_obs) = (&state, &state);
+///     let (terminated, truncated) = (false, false);
+///     sac.observe(&Transition { obs, action: &action, reward, next_obs, terminated, truncated })?;
+/// }
+/// assert_eq!((sac.steps(), sac.updates()), (12, 4));
+/// let greedy = sac.greedy_action(&state)?;
+/// assert!((-2.0..=2.0).contains(&greedy[0]));
+/// # Ok::<(), snakelab::error::Error>(())
+/// ```
 #[derive(Clone, Debug)]
 pub struct Sac {
     config: SacConfig,
@@ -255,6 +117,7 @@ pub struct Sac {
     explore_noise: Vec<f32>,
     steps: u64,
     updates: u64,
+    /// Environment steps since the last training round.
     since_train: usize,
     stats: SacStats,
     ws: Workspace,
@@ -281,6 +144,8 @@ fn action_box(space: &Space) -> Result<(Vec<f32>, Vec<f32>)> {
 }
 
 impl Sac {
+    /// A fresh agent for these spaces: observations a non-empty box, actions a finite box.
+    /// Every random draw (initial weights, replay indices, noise) follows from `seed`.
     pub fn new(
         observation_space: &Space,
         action_space: &Space,
@@ -347,26 +212,32 @@ impl Sac {
         })
     }
 
+    /// The settings it was made with.
     pub fn config(&self) -> &SacConfig {
         &self.config
     }
 
+    /// The policy network.
     pub fn actor(&self) -> &Actor {
         &self.actor
     }
 
+    /// The twin critics.
     pub fn critics(&self) -> &[Critic; 2] {
         &self.critics
     }
 
+    /// The replay buffer (actions stored in `[-1, 1]`, rewards scaled).
     pub fn buffer(&self) -> &ReplayBuffer {
         &self.buffer
     }
 
+    /// Numbers per observation.
     pub fn obs_dim(&self) -> usize {
         self.obs_dim
     }
 
+    /// Numbers per action.
     pub fn act_dim(&self) -> usize {
         self.act_dim
     }
@@ -381,10 +252,12 @@ impl Sac {
         self.updates
     }
 
+    /// The current temperature α.
     pub fn alpha(&self) -> f32 {
         libm::expf(self.log_alpha)
     }
 
+    /// What the last gradient step measured.
     pub fn stats(&self) -> &SacStats {
         &self.stats
     }
@@ -417,6 +290,7 @@ impl Sac {
         Ok(())
     }
 
+    /// A copy of the networks and temperature, for [`Sac::load_nets`] on another agent.
     pub fn nets(&self) -> SacNets {
         SacNets {
             actor: self.actor.to_data(),
@@ -493,6 +367,7 @@ impl Sac {
         Ok(q0.iter().zip(q1).map(|(&a, &b)| if a <= b { a } else { b }).collect())
     }
 
+    /// An action from `[-1, 1]` into the action space's box.
     fn scale(&self, unit: &[f32]) -> Vec<f32> {
         unit.iter()
             .zip(self.low.iter().zip(&self.high))
@@ -522,6 +397,8 @@ impl Sac {
         Ok(action)
     }
 
+    /// A training-time action: uniform during the warm-up, then the squashed Gaussian or gSDE
+    /// policy's sample, in the action space's units.
     fn explore_action(&mut self, obs: &[f32]) -> Vec<f32> {
         let ws = &mut self.ws;
         let a = self.act_dim;
@@ -580,181 +457,6 @@ impl Sac {
         let action = self.scale(&unit);
         self.ws.one = unit;
         action
-    }
-
-    /// One gradient step on a batch from the replay buffer (see the module docs for the order).
-    pub fn update(&mut self) -> Result<()> {
-        let (b, o, a) = (self.config.batch_size, self.obs_dim, self.act_dim);
-        let ws = &mut self.ws;
-        self.buffer.sample(b, &mut self.rng_replay, &mut ws.batch)?;
-        if let Some(log_std) = self.actor.log_std() {
-            ws.eps_mat.resize(log_std.len(), 0.0);
-            self.rng_noise.fill_normal(&mut ws.eps_mat);
-        }
-        for v in [&mut ws.a_pi, &mut ws.a_next, &mut ws.eps, &mut ws.eps_next, &mut ws.d_a] {
-            v.resize(b * a, 0.0);
-        }
-        let [dq0, dq1] = &mut ws.dq;
-        for v in [&mut ws.logp_pi, &mut ws.logp_next, &mut ws.y, &mut ws.d_logp, dq0, dq1] {
-            v.resize(b, 0.0);
-        }
-
-        let policy = Policy { actor: &self.actor, eps_mat: &ws.eps_mat, batch: b };
-        policy.sample(
-            &ws.batch.obs,
-            &mut ws.tape_pi,
-            &mut ws.gsde_pi,
-            &mut ws.eps,
-            &mut self.rng_noise,
-            &mut ws.a_pi,
-            &mut ws.logp_pi,
-        );
-        let alpha = libm::expf(self.log_alpha);
-        self.stats.alpha = alpha;
-        self.stats.entropy = -ws.logp_pi.iter().sum::<f32>() / b as f32;
-        if self.config.auto_entropy {
-            let (loss, grad) = loss::entropy_coef(self.log_alpha, &ws.logp_pi, self.target_entropy);
-            let mut p = [self.log_alpha];
-            self.opt_alpha.step(&mut p, &[grad]);
-            self.log_alpha = p[0];
-            self.stats.alpha_loss = loss;
-        }
-
-        policy.sample(
-            &ws.batch.next_obs,
-            &mut ws.tape_next,
-            &mut ws.gsde_next,
-            &mut ws.eps_next,
-            &mut self.rng_noise,
-            &mut ws.a_next,
-            &mut ws.logp_next,
-        );
-        let [t0, t1] = &mut ws.tape_target;
-        let q_next0 = self.targets[0].forward(&ws.batch.next_obs, &ws.a_next, b, t0);
-        let q_next1 = self.targets[1].forward(&ws.batch.next_obs, &ws.a_next, b, t1);
-        let gamma = self.config.gamma as f32;
-        for i in 0..b {
-            let q_min = if q_next0[i] <= q_next1[i] { q_next0[i] } else { q_next1[i] };
-            let soft = q_min - alpha * ws.logp_next[i];
-            ws.y[i] = ws.batch.rewards[i] + (1.0 - ws.batch.terminated[i]) * gamma * soft;
-        }
-
-        let mut critic_loss = 0.0;
-        for c in 0..2 {
-            let q = self.critics[c].forward(&ws.batch.obs, &ws.batch.actions, b, &mut ws.tape_q[c]);
-            if c == 0 {
-                self.stats.mean_q = q.iter().sum::<f32>() / b as f32;
-            }
-            critic_loss += 0.5 * loss::mse(q, &ws.y, &mut ws.dq[c]);
-            ws.dq[c].iter_mut().for_each(|d| *d *= 0.5);
-            let g = &mut ws.g_critic[c];
-            g.clear();
-            g.resize(self.critics[c].net().params().len(), 0.0);
-            self.critics[c].net().backward(&mut ws.tape_q[c], &ws.dq[c], Some(g), None);
-            self.opt_critics[c].step(self.critics[c].net_mut().params_mut(), g);
-        }
-        self.stats.critic_loss = critic_loss;
-
-        let [tq0, tq1] = &mut ws.tape_q;
-        let q0 = self.critics[0].forward(&ws.batch.obs, &ws.a_pi, b, tq0);
-        let q1 = self.critics[1].forward(&ws.batch.obs, &ws.a_pi, b, tq1);
-        let [dq0, dq1] = &mut ws.dq;
-        self.stats.actor_loss =
-            loss::soft_actor(alpha, &ws.logp_pi, q0, q1, &mut ws.d_logp, dq0, dq1);
-        ws.d_in.resize(b * a, 0.0);
-        for c in 0..2 {
-            let d_in = if c == 0 { &mut ws.d_a } else { &mut ws.d_in };
-            self.critics[c].net().backward_cols(
-                &mut ws.tape_q[c],
-                &ws.dq[c],
-                None,
-                Some((d_in, o..o + a)),
-            );
-        }
-        ws.d_a.iter_mut().zip(&ws.d_in).for_each(|(d, &g)| *d += g);
-        ws.g_actor.clear();
-        ws.g_actor.resize(self.actor.net().params().len(), 0.0);
-        ws.d_head.resize(b * self.actor.net().outputs(), 0.0);
-        match self.actor.log_std_mut() {
-            None => {
-                Squashed::backward(
-                    ws.tape_pi.output(),
-                    &ws.eps,
-                    a,
-                    &ws.a_pi,
-                    &ws.d_a,
-                    &ws.d_logp,
-                    &mut ws.d_head,
-                );
-                self.actor.net().backward(&mut ws.tape_pi, &ws.d_head, Some(&mut ws.g_actor), None);
-            }
-            Some(log_std) => {
-                ws.g_log_std.clear();
-                ws.g_log_std.resize(log_std.len(), 0.0);
-                ws.gsde_pi.backward(
-                    &ws.a_pi,
-                    &ws.d_a,
-                    &ws.d_logp,
-                    &mut ws.d_head,
-                    &mut ws.g_log_std,
-                );
-                self.opt_log_std.step(log_std, &ws.g_log_std);
-                self.actor.net().backward(&mut ws.tape_pi, &ws.d_head, Some(&mut ws.g_actor), None);
-            }
-        }
-        self.opt_actor.step(self.actor.net_mut().params_mut(), &ws.g_actor);
-
-        self.updates += 1;
-        if self.updates.is_multiple_of(self.config.target_update_interval as u64) {
-            let tau = self.config.tau as f32;
-            for c in 0..2 {
-                polyak(self.targets[c].net_mut().params_mut(), self.critics[c].net().params(), tau);
-            }
-        }
-        Ok(())
-    }
-}
-
-/// Samples the policy on a batch: one forward pass, then the squashed Gaussian or gSDE head.
-struct Policy<'a> {
-    actor: &'a Actor,
-    eps_mat: &'a [f32],
-    batch: usize,
-}
-
-impl Policy<'_> {
-    #[allow(clippy::too_many_arguments)]
-    fn sample(
-        &self,
-        obs: &[f32],
-        tape: &mut Tape,
-        gsde: &mut Gsde,
-        eps: &mut [f32],
-        rng: &mut Rng,
-        actions: &mut [f32],
-        logp: &mut [f32],
-    ) {
-        let net = self.actor.net();
-        net.forward(obs, self.batch, tape);
-        match self.actor.log_std() {
-            None => {
-                rng.fill_normal(eps);
-                Squashed::forward(tape.output(), eps, self.actor.act_dim(), actions, logp);
-            }
-            Some(log_std) => {
-                let latent = tape.layer_input(net.layers() - 1);
-                gsde.forward(
-                    tape.output(),
-                    latent,
-                    log_std,
-                    self.eps_mat,
-                    self.batch,
-                    self.actor.clip_mean(),
-                    actions,
-                    logp,
-                );
-            }
-        }
     }
 }
 
