@@ -1,8 +1,8 @@
 // The bench_crawler workloads through the wasm package under node: crawler environment steps per
 // second (random joint rates, 50 physics steps each) and SAC training steps per second (an
 // environment step plus learning) with the browser preset and the paper's.
-// node bench/crawler.mjs   (after scripts/build-pkg.sh)
-import { CrawlerBench } from '../pkg/node.js';
+// node bench/crawler.mjs   (after SNAKELAB_FEATURES=bench scripts/build-pkg.sh, which builds pkg-bench/)
+import { CrawlerBench } from '../pkg-bench/node.js';
 
 const median = (v) => [...v].sort((a, b) => a - b)[v.length >> 1];
 

@@ -1,6 +1,6 @@
 // The bench_learners workloads through the wasm package under node, one JSON line per figure.
-// node bench/learners.mjs   (after scripts/build-pkg.sh)
-import { LearnerBench } from '../pkg/node.js';
+// node bench/learners.mjs   (after SNAKELAB_FEATURES=bench scripts/build-pkg.sh, which builds pkg-bench/)
+import { LearnerBench } from '../pkg-bench/node.js';
 
 // Seconds per call of f(reps), best of 9 runs (the machine is shared: the fastest run is the
 // least disturbed), after V8's warm-up.

@@ -6,11 +6,13 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
+# pkg/ for the page benchmarks, pkg-bench/ (with the `bench` feature's handles) for the rest.
 scripts/build-pkg.sh >/dev/null
+SNAKELAB_FEATURES=bench scripts/build-pkg.sh >/dev/null
 out=$(mktemp)
 for example in examples/bench_*.rs; do
   name=$(basename "$example" .rs)
-  cargo run --quiet --release --example "$name" | tee -a "$out"
+  cargo run --quiet --release --features bench --example "$name" | tee -a "$out"
 done
 for script in bench/*.mjs; do
   [ "$(basename "$script")" = report.mjs ] && continue

@@ -1,21 +1,26 @@
 #!/usr/bin/env bash
 # Builds the npm package into pkg/ (ES module + .d.ts + package.json) and vendors the page's
 # chart library into www/vendor/. Needs scripts/setup.sh first.
+#   SNAKELAB_FEATURES=bench scripts/build-pkg.sh   builds with those cargo features into
+#   pkg-bench/ instead (features joined by '-'), so pkg/ never carries the benchmark handles.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
+features=${SNAKELAB_FEATURES:-}
+pkg=pkg${features:+-${features//,/-}}
 # `cargo rustc --crate-type cdylib` so LTO applies: cargo ignores `lto` for a crate that is
 # both cdylib and rlib (cargo issue 9672). simd128 comes from .cargo/config.toml.
-cargo rustc --quiet --lib --release --target wasm32-unknown-unknown --crate-type cdylib
-rm -rf pkg
-wasm-bindgen --target web --out-dir pkg --out-name snakelab target/wasm32-unknown-unknown/release/snakelab.wasm
+cargo rustc --quiet --lib --release --target wasm32-unknown-unknown --crate-type cdylib \
+  ${features:+--features "$features"}
+rm -rf "$pkg"
+wasm-bindgen --target web --out-dir "$pkg" --out-name snakelab target/wasm32-unknown-unknown/release/snakelab.wasm
 if command -v wasm-opt >/dev/null && [ "${SNAKELAB_WASM_OPT:-0}" = 1 ]; then
   # Optional (2-5 minutes with npm's binaryen); never Debian's binaryen, which breaks the module.
-  wasm-opt -O3 --enable-simd --enable-bulk-memory --enable-nontrapping-float-to-int -o pkg/snakelab_bg.wasm pkg/snakelab_bg.wasm
+  wasm-opt -O3 --enable-simd --enable-bulk-memory --enable-nontrapping-float-to-int -o "$pkg/snakelab_bg.wasm" "$pkg/snakelab_bg.wasm"
 fi
 
 VERSION=$(sed -n 's/^version = "\(.*\)"/\1/p' Cargo.toml | head -1)
-cat > pkg/package.json <<JSON
+cat > "$pkg"/package.json <<JSON
 {
   "name": "snakelab",
   "version": "$VERSION",
@@ -38,7 +43,7 @@ cat > pkg/package.json <<JSON
 JSON
 # Node has no fetch for file URLs: instantiate from the bytes, synchronously, at import time.
 # The default export still works, so `await init()` is harmless in both worlds.
-cat > pkg/node.js <<'JS'
+cat > "$pkg"/node.js <<'JS'
 import { readFileSync } from 'node:fs';
 import init, { initSync } from './snakelab.js';
 
@@ -47,11 +52,11 @@ initSync({ module: readFileSync(new URL('./snakelab_bg.wasm', import.meta.url)) 
 export * from './snakelab.js';
 export default init;
 JS
-cat > pkg/node.d.ts <<'TS'
+cat > "$pkg"/node.d.ts <<'TS'
 export * from './snakelab.js';
 export { default } from './snakelab.js';
 TS
-cat > pkg/README.md <<'MD'
+cat > "$pkg"/README.md <<'MD'
 # snakelab
 
 Snake-like robots that learn by reinforcement learning, compiled from Rust to WebAssembly.
@@ -67,4 +72,4 @@ MD
 
 mkdir -p www/vendor
 cp node_modules/uplot/dist/uPlot.esm.js node_modules/uplot/dist/uPlot.min.css www/vendor/
-echo "built pkg/ ($(du -k pkg/snakelab_bg.wasm | cut -f1) KiB wasm) and www/vendor/"
+echo "built $pkg/ ($(du -k "$pkg"/snakelab_bg.wasm | cut -f1) KiB wasm) and www/vendor/"

@@ -1,6 +1,6 @@
-//! The benchmark workloads, shared by `examples/bench_learners.rs` (native) and the wasm
-//! package's `LearnerBench` (run by `bench/learners.mjs`), so both time the same code. Each
-//! setup is seeded; only the timing around it differs.
+//! The benchmark workloads (only with the `bench` feature), shared by the bench examples
+//! (native) and the wasm package's `LearnerBench` and `CrawlerBench` (run by `bench/*.mjs`), so
+//! both time the same code. Each setup is seeded; only the timing around it differs.
 
 use crate::agent::dqn::{Dqn, DqnConfig};
 use crate::agent::sac::{Sac, SacConfig};

@@ -1,6 +1,7 @@
 //! Interactive sessions: an environment, a learner and their history behind one object, so the
 //! page's worker, the CLI and the tests drive exactly the same code.
 
+#[cfg(feature = "bench")]
 pub mod bench;
 pub mod deep;
 pub mod light_snake;

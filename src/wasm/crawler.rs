@@ -1,10 +1,9 @@
 //! The crawler's extras on the wasm `DeepLab` (built with `task: "crawler"`): its pose, distance,
-//! Fig. 4 trace and reward switch; and `CrawlerBench`, the workloads of `bench/crawler.mjs`.
+//! Fig. 4 trace and reward switch.
 
 use wasm_bindgen::prelude::*;
 
 use crate::env::crawler::CrawlerReward;
-use crate::lab::bench::{self, CrawlerRandom};
 use crate::wasm::deep::DeepLab;
 use crate::wasm::to_js;
 
@@ -51,41 +50,5 @@ impl DeepLab {
             .iter()
             .map(|e| e.distance.unwrap_or(f64::NAN))
             .collect()
-    }
-}
-
-/// The crawler's benchmark workloads (see `snakelab::lab::bench`); JS times the calls.
-#[wasm_bindgen]
-pub struct CrawlerBench {
-    random: CrawlerRandom,
-    lab: Option<crate::lab::deep::DeepLab>,
-}
-
-#[wasm_bindgen]
-impl CrawlerBench {
-    #[wasm_bindgen(constructor)]
-    pub fn new(seed: u32) -> Result<CrawlerBench, JsError> {
-        Ok(CrawlerBench { random: CrawlerRandom::new(seed as u64)?, lab: None })
-    }
-
-    /// `n` environment steps with random joint rates; returns the last reward.
-    #[wasm_bindgen(js_name = envSteps)]
-    pub fn env_steps(&mut self, n: u32) -> Result<f64, JsError> {
-        Ok(self.random.run(n as usize)?)
-    }
-
-    /// A crawler lab with SAC's `preset`, past its warm-up.
-    #[wasm_bindgen(js_name = setupTraining)]
-    pub fn setup_training(&mut self, preset: &str) -> Result<(), JsError> {
-        self.lab = Some(bench::crawler_lab(preset, 1)?);
-        Ok(())
-    }
-
-    /// `n` training steps (environment step plus learning).
-    #[wasm_bindgen(js_name = trainSteps)]
-    pub fn train_steps(&mut self, n: u32) -> Result<(), JsError> {
-        let lab = self.lab.as_mut().ok_or_else(|| JsError::new("call setupTraining first"))?;
-        lab.advance(n as usize, crate::agent::Mode::Train)?;
-        Ok(())
     }
 }

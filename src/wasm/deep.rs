@@ -1,12 +1,9 @@
 //! `DeepLab` for JS: SAC on Pendulum or the crawler (its extras in `wasm::crawler`), or DQN on
-//! CartPole, trained step by step in a worker; and `LearnerBench`, the benchmark workloads of `bench/learners.mjs`.
+//! CartPole, trained step by step in a worker.
 
 use wasm_bindgen::prelude::*;
 
 use crate::agent::Mode;
-use crate::agent::dqn::Dqn;
-use crate::agent::sac::Sac;
-use crate::lab::bench::{self, Matmul, MlpStep};
 use crate::lab::deep::{self as lab, Algo, DeepLabConfig};
 use crate::wasm::{config_from_js, to_js};
 
@@ -121,101 +118,5 @@ impl DeepLab {
     #[wasm_bindgen(js_name = importJson)]
     pub fn import_json(&mut self, json: &str) -> Result<(), JsError> {
         Ok(self.0.import_json(json)?)
-    }
-}
-
-/// The benchmark workloads (see `snakelab::lab::bench`); JS times the calls.
-#[wasm_bindgen]
-pub struct LearnerBench {
-    sac: Option<Sac>,
-    dqn: Option<Dqn>,
-    mlp: Option<MlpStep>,
-    matmul: Option<Matmul>,
-}
-
-#[wasm_bindgen]
-impl LearnerBench {
-    #[wasm_bindgen(constructor)]
-    pub fn new() -> LearnerBench {
-        LearnerBench { sac: None, dqn: None, mlp: None, matmul: None }
-    }
-
-    /// SAC with hidden sizes `(h1, h2)` on `obs_dim` observations and `act_dim` actions, its
-    /// replay buffer filled with random transitions.
-    #[wasm_bindgen(js_name = setupSac)]
-    pub fn setup_sac(
-        &mut self,
-        obs_dim: u32,
-        act_dim: u32,
-        h1: u32,
-        h2: u32,
-    ) -> Result<(), JsError> {
-        self.sac =
-            Some(bench::sac(obs_dim as usize, act_dim as usize, &[h1 as usize, h2 as usize], 2)?);
-        Ok(())
-    }
-
-    #[wasm_bindgen(js_name = sacUpdates)]
-    pub fn sac_updates(&mut self, n: u32) -> Result<(), JsError> {
-        let sac = self.sac.as_mut().ok_or_else(|| JsError::new("call setupSac first"))?;
-        (0..n).try_for_each(|_| sac.update())?;
-        Ok(())
-    }
-
-    /// `n` batch-1 greedy actions of the SAC actor on a fixed observation.
-    #[wasm_bindgen(js_name = sacInference)]
-    pub fn sac_inference(&mut self, n: u32) -> Result<f32, JsError> {
-        let sac = self.sac.as_mut().ok_or_else(|| JsError::new("call setupSac first"))?;
-        let obs = vec![0.1; sac.obs_dim()];
-        let mut last = 0.0;
-        for _ in 0..n {
-            last = sac.greedy_action(&obs)?[0];
-        }
-        Ok(last)
-    }
-
-    #[wasm_bindgen(js_name = setupDqn)]
-    pub fn setup_dqn(&mut self, obs_dim: u32, actions: u32) -> Result<(), JsError> {
-        self.dqn = Some(bench::dqn(obs_dim as usize, actions as usize, 3)?);
-        Ok(())
-    }
-
-    #[wasm_bindgen(js_name = dqnUpdates)]
-    pub fn dqn_updates(&mut self, n: u32) -> Result<(), JsError> {
-        let dqn = self.dqn.as_mut().ok_or_else(|| JsError::new("call setupDqn first"))?;
-        (0..n).try_for_each(|_| dqn.update())?;
-        Ok(())
-    }
-
-    #[wasm_bindgen(js_name = mlpSteps)]
-    pub fn mlp_steps(&mut self, n: u32) -> Result<(), JsError> {
-        if self.mlp.is_none() {
-            self.mlp = Some(MlpStep::new(4)?);
-        }
-        if let Some(mlp) = self.mlp.as_mut() {
-            (0..n).for_each(|_| mlp.step());
-        }
-        Ok(())
-    }
-
-    /// `reps` products of fixed `m×k` and `k×n` matrices; returns one element of the result.
-    pub fn matmul(&mut self, m: u32, n: u32, k: u32, reps: u32) -> f32 {
-        let (m, n, k) = (m as usize, n as usize, k as usize);
-        if self.matmul.as_ref().map(Matmul::shape) != Some((m, n, k)) {
-            self.matmul = Some(Matmul::new(m, n, k, 1));
-        }
-        self.matmul.as_mut().map_or(0.0, |mm| mm.run(reps as usize))
-    }
-
-    /// Floating-point operations of the products so far, to compute a SAC update's share.
-    #[wasm_bindgen(js_name = flopCount)]
-    pub fn flop_count(&self) -> f64 {
-        crate::nn::gemm::flop_count() as f64
-    }
-}
-
-impl Default for LearnerBench {
-    fn default() -> Self {
-        Self::new()
     }
 }

@@ -2,6 +2,8 @@
 //! state behind opaque handles; no logic lives here. Every fallible call returns `JsError` (wasm-bindgen converts
 //! our `Error` through its `std::error::Error` impl with `?`), so a bad input throws a readable JS `Error` and never panics the instance.
 
+#[cfg(feature = "bench")]
+pub mod bench;
 pub mod codesign;
 pub mod crawler;
 pub mod deep;
