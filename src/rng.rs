@@ -6,10 +6,27 @@
 use rand::{Rng as _, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 
+/// A seeded generator: the same seed gives the same draws on every target.
+///
+/// ```
+/// use snakelab::rng::Rng;
+///
+/// let mut a = Rng::seed(7);
+/// let mut b = Rng::seed(7);
+/// let draws: Vec<usize> = (0..4).map(|_| a.below(10)).collect();
+/// assert!(draws.iter().all(|&d| d < 10));
+/// assert_eq!(draws, (0..4).map(|_| b.below(10)).collect::<Vec<_>>());
+///
+/// // A child component gets its own stream, independent of the parent's later draws.
+/// let mut child = Rng::seed(a.next_seed());
+/// let x = child.unit_f64();
+/// assert!((0.0..1.0).contains(&x));
+/// ```
 #[derive(Clone, Debug)]
 pub struct Rng(Xoshiro256PlusPlus);
 
 impl Rng {
+    /// The generator for `seed`.
     pub fn seed(seed: u64) -> Self {
         Rng(Xoshiro256PlusPlus::seed_from_u64(seed))
     }

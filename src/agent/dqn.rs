@@ -18,6 +18,7 @@ use crate::nn::{Adam, QNet, Tape, loss, polyak};
 use crate::rng::Rng;
 use crate::space::Space;
 
+/// Every DQN hyperparameter. `Default` is CleanRL's `dqn.py`; the presets change a few.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct DqnConfig {
@@ -113,6 +114,7 @@ impl DqnConfig {
         }
     }
 
+    /// Refuses settings out of range, naming the field.
     pub fn validate(&self) -> Result<()> {
         check_common(
             &self.hidden,
@@ -145,11 +147,13 @@ impl DqnConfig {
 /// What the last gradient step measured.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct DqnStats {
+    /// The TD loss, `mse(Q(s, a), y)`.
     pub loss: f32,
     /// Mean Q of the batch's taken actions.
     pub mean_q: f32,
 }
 
+/// Buffers reused by every step and by acting (`b` = batch size).
 #[derive(Clone, Debug, Default)]
 struct Workspace {
     batch: Batch,
@@ -162,6 +166,26 @@ struct Workspace {
     grads: Vec<f32>,
 }
 
+/// A deep Q-network learner with its target network and replay buffer.
+///
+/// ```
+/// use snakelab::agent::dqn::{Dqn, DqnConfig};
+/// use snakelab::agent::{Mode, run_episode};
+/// use snakelab::env::Env;
+/// use snakelab::env::cartpole::CartPole;
+///
+/// let mut env = CartPole::v1(0);
+/// // The browser preset with a tiny network, learning after 32 steps.
+/// let config =
+///     DqnConfig { hidden: vec![16], batch_size: 16, learning_starts: 32, ..DqnConfig::browser() };
+/// let mut dqn = Dqn::new(&env.observation_space(), &env.action_space(), config, 0)?;
+/// let mut steps = 0;
+/// while steps < 64 {
+///     steps += run_episode(&mut env, &mut dqn, Mode::Train, None)?.steps;
+/// }
+/// assert!(dqn.updates() > 0);
+/// # Ok::<(), snakelab::error::Error>(())
+/// ```
 #[derive(Clone, Debug)]
 pub struct Dqn {
     config: DqnConfig,
@@ -180,6 +204,8 @@ pub struct Dqn {
 }
 
 impl Dqn {
+    /// A fresh agent for these spaces: observations a non-empty box, actions discrete. Every
+    /// random draw (initial weights, replay indices, ε) follows from `seed`.
     pub fn new(
         observation_space: &Space,
         action_space: &Space,
@@ -223,26 +249,32 @@ impl Dqn {
         })
     }
 
+    /// The settings it was made with.
     pub fn config(&self) -> &DqnConfig {
         &self.config
     }
 
+    /// The online Q-network.
     pub fn q_net(&self) -> &QNet {
         &self.q
     }
 
+    /// The replay buffer (the action index stored as one number).
     pub fn buffer(&self) -> &ReplayBuffer {
         &self.buffer
     }
 
+    /// Environment steps observed.
     pub fn steps(&self) -> u64 {
         self.steps
     }
 
+    /// Gradient steps taken.
     pub fn updates(&self) -> u64 {
         self.updates
     }
 
+    /// What the last gradient step measured.
     pub fn stats(&self) -> &DqnStats {
         &self.stats
     }

@@ -15,9 +15,13 @@ use crate::error::Result;
 /// One step of experience, as the agent stores it.
 #[derive(Clone, Debug)]
 pub struct Transition<'a, O, A> {
+    /// The observation the action was taken in.
     pub obs: &'a O,
+    /// The action taken.
     pub action: &'a A,
+    /// The reward the step returned.
     pub reward: f64,
+    /// The observation after the step.
     pub next_obs: &'a O,
     /// The MDP ended: the target is the reward alone.
     pub terminated: bool,
@@ -25,8 +29,12 @@ pub struct Transition<'a, O, A> {
     pub truncated: bool,
 }
 
+/// A learner: picks actions and learns from the transitions they led to. [`Runner`] drives
+/// one through an [`Env`] whose observation and action types match (its docs have an example).
 pub trait Agent {
+    /// What the agent observes.
     type Obs;
+    /// What the agent does.
     type Action;
 
     /// Picks an action; `explore` turns the behaviour policy's exploration on.
@@ -44,7 +52,9 @@ pub struct EpisodeStats {
     pub steps: usize,
     /// Sum of rewards (the paper's "cumulative reward").
     pub total_reward: f64,
+    /// The episode ended the MDP (a goal or a failure).
     pub terminated: bool,
+    /// The episode hit its step limit.
     pub truncated: bool,
 }
 
@@ -61,6 +71,52 @@ pub enum Mode {
 
 /// Runs episodes one step at a time, so a page can draw between steps; [`run_episode`] is the
 /// same loop run to the end of one episode.
+///
+/// ```
+/// use snakelab::agent::q_table::{QLearning, QLearningConfig};
+/// use snakelab::agent::{Mode, Runner};
+/// use snakelab::env::{Env, Step};
+/// use snakelab::error::Result;
+/// use snakelab::space::Space;
+///
+/// /// Five cells in a row: action 0 steps right, 1 steps left; the right end pays 1.
+/// struct Corridor(usize);
+///
+/// impl Env for Corridor {
+///     type Obs = usize;
+///     type Action = usize;
+///     fn observation_space(&self) -> Space {
+///         Space::Discrete { n: 5 }
+///     }
+///     fn action_space(&self) -> Space {
+///         Space::Discrete { n: 2 }
+///     }
+///     fn reset(&mut self, _seed: Option<u64>) -> usize {
+///         self.0 = 0;
+///         0
+///     }
+///     fn step(&mut self, action: &usize) -> Result<Step<usize>> {
+///         self.0 = if *action == 0 { self.0 + 1 } else { self.0.saturating_sub(1) };
+///         let end = self.0 == 4;
+///         let reward = if end { 1.0 } else { 0.0 };
+///         Ok(Step { obs: self.0, reward, terminated: end, truncated: false })
+///     }
+/// }
+///
+/// let mut env = Corridor(0);
+/// let mut agent = QLearning::new(5, 2, QLearningConfig::default(), 1)?;
+/// let mut runner = Runner::default();
+/// let mut episodes = 0;
+/// while episodes < 10 {
+///     // One step of act → step → store → update; `Some` when it ended the episode.
+///     if let Some(stats) = runner.step(&mut env, &mut agent, Mode::Train, None)? {
+///         assert!(stats.terminated && stats.total_reward == 1.0);
+///         episodes += 1;
+///     }
+/// }
+/// assert_eq!(agent.episodes_done(), 10);
+/// # Ok::<(), snakelab::error::Error>(())
+/// ```
 #[derive(Clone, Debug)]
 pub struct Runner<O> {
     obs: Option<O>,
@@ -85,6 +141,7 @@ impl<O: Clone> Runner<O> {
         &self.stats
     }
 
+    /// True while an episode is running.
     pub fn in_episode(&self) -> bool {
         self.obs.is_some()
     }

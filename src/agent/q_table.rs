@@ -26,11 +26,13 @@ impl Default for EpsilonSchedule {
 }
 
 impl EpsilonSchedule {
+    /// ε after `episodes_done` finished episodes.
     pub fn at(&self, episodes_done: usize) -> f64 {
         let decayed = self.start * libm::pow(self.decay, episodes_done.min(100_000) as f64);
         decayed.max(self.min)
     }
 
+    /// Refuses values outside `[0, 1]`, naming the field.
     pub fn validate(&self) -> Result<()> {
         check_range("epsilon.start", self.start, 0.0, 1.0)?;
         check_range("epsilon.decay", self.decay, 0.0, 1.0)?;
@@ -38,6 +40,7 @@ impl EpsilonSchedule {
     }
 }
 
+/// Q-learning's settings; `Default` is the paper's.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct QLearningConfig {
@@ -88,6 +91,7 @@ impl QLearningConfig {
         }
     }
 
+    /// Refuses settings out of range, naming the field.
     pub fn validate(&self) -> Result<()> {
         check_range("learning_rate", self.learning_rate, 0.0, 1.0)?;
         check_range("discount", self.discount, 0.0, 1.0)?;
@@ -112,12 +116,16 @@ fn row_max(row: &[f64]) -> f64 {
 /// `values[state * actions + action]`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct QTable {
+    /// Rows: one per state.
     pub states: usize,
+    /// Columns: one per action.
     pub actions: usize,
+    /// `states × actions` values, row-major.
     pub values: Vec<f64>,
 }
 
 impl QTable {
+    /// A `states × actions` table with every entry `initial`; refuses an empty shape.
     pub fn new(states: usize, actions: usize, initial: f64) -> Result<QTable> {
         if states == 0 || actions == 0 {
             return Err(Error::config(
@@ -128,10 +136,15 @@ impl QTable {
         Ok(QTable { states, actions, values: vec![initial; states * actions] })
     }
 
+    /// The values of `state`'s actions.
+    ///
+    /// # Panics
+    /// If `state` is not below `states` (a caller's bug).
     pub fn row(&self, state: usize) -> &[f64] {
         &self.values[state * self.actions..(state + 1) * self.actions]
     }
 
+    /// The highest value in `state`'s row.
     pub fn max(&self, state: usize) -> f64 {
         row_max(self.row(state))
     }
@@ -178,6 +191,24 @@ pub struct ModelRun {
     pub stop_after_episode: bool,
 }
 
+/// Tabular Q-learning: `Q(s, a) += α·(r + γ·max Q(s', ·) − Q(s, a))`, acting ε-greedily.
+///
+/// ```
+/// use snakelab::agent::q_table::{QLearning, QLearningConfig};
+/// use snakelab::agent::{Agent, Transition};
+///
+/// let mut q = QLearning::new(2, 2, QLearningConfig::paper(), 3)?;
+/// // In state 0, action 1 pays 1 and ends the episode.
+/// let (obs, action, next_obs) = (&0, &1, &1);
+/// let t = Transition { obs, action, reward: 1.0, next_obs, terminated: true, truncated: false };
+/// for _ in 0..20 {
+///     q.observe(&t)?;
+/// }
+/// assert_eq!(q.table().argmax(0), 1);
+/// assert_eq!(q.act(&0, false)?, 1);
+/// assert!(q.act(&2, false).is_err(), "there is no state 2");
+/// # Ok::<(), snakelab::error::Error>(())
+/// ```
 #[derive(Clone, Debug)]
 pub struct QLearning {
     config: QLearningConfig,
@@ -190,6 +221,8 @@ pub struct QLearning {
 }
 
 impl QLearning {
+    /// A table of `states × actions` entries at `config.initial_value`; ε's draws follow from
+    /// `seed`.
     pub fn new(
         states: usize,
         actions: usize,
@@ -202,22 +235,27 @@ impl QLearning {
         Ok(QLearning { config, table, rng: Rng::seed(seed), episodes_done: 0, epsilon, updates: 0 })
     }
 
+    /// The learned table.
     pub fn table(&self) -> &QTable {
         &self.table
     }
 
+    /// The settings it was made with.
     pub fn config(&self) -> &QLearningConfig {
         &self.config
     }
 
+    /// ε for the running episode.
     pub fn epsilon(&self) -> f64 {
         self.epsilon
     }
 
+    /// Training episodes finished.
     pub fn episodes_done(&self) -> usize {
         self.episodes_done
     }
 
+    /// Table updates made.
     pub fn updates(&self) -> u64 {
         self.updates
     }

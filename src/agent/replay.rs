@@ -5,6 +5,7 @@
 use crate::error::{Error, Result};
 use crate::rng::Rng;
 
+/// Transitions stored row-major, one array per field, as the deep learners sample them.
 #[derive(Clone, Debug)]
 pub struct ReplayBuffer {
     capacity: usize,
@@ -24,11 +25,17 @@ pub struct ReplayBuffer {
 /// A sampled minibatch, row-major, reused between samples.
 #[derive(Clone, Debug, Default)]
 pub struct Batch {
+    /// Transitions in the batch.
     pub size: usize,
+    /// `size × obs_dim` observations.
     pub obs: Vec<f32>,
+    /// `size × act_dim` actions.
     pub actions: Vec<f32>,
+    /// `size` rewards.
     pub rewards: Vec<f32>,
+    /// `size × obs_dim` next observations.
     pub next_obs: Vec<f32>,
+    /// `size` flags: 1 where the transition ended the MDP.
     pub terminated: Vec<f32>,
 }
 
@@ -41,6 +48,7 @@ fn reserve_towards(v: &mut Vec<f32>, extra: usize, limit: usize) {
 }
 
 impl ReplayBuffer {
+    /// An empty buffer for `capacity` transitions of these sizes; refuses zero sizes.
     pub fn new(capacity: usize, obs_dim: usize, act_dim: usize) -> Result<ReplayBuffer> {
         if capacity == 0 {
             return Err(Error::config("buffer_size", "must be at least 1"));
@@ -67,18 +75,22 @@ impl ReplayBuffer {
         })
     }
 
+    /// Transitions held.
     pub fn len(&self) -> usize {
         self.len
     }
 
+    /// True before the first push.
     pub fn is_empty(&self) -> bool {
         self.len == 0
     }
 
+    /// The most transitions it holds.
     pub fn capacity(&self) -> usize {
         self.capacity
     }
 
+    /// Stores one transition, overwriting the oldest once full; refuses wrong sizes.
     pub fn push(
         &mut self,
         obs: &[f32],

@@ -9,6 +9,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::{Error, Result, check_range};
 use crate::rng::Rng;
 
+/// CMA-ES's settings (the rest are Hansen's defaults for the dimension).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct CmaesConfig {
@@ -26,6 +27,7 @@ impl Default for CmaesConfig {
 }
 
 impl CmaesConfig {
+    /// Refuses settings out of range, naming the field.
     pub fn validate(&self) -> Result<()> {
         check_range("cmaes.sigma", self.sigma, 1e-6, 10.0)?;
         if self.population == 1 {
@@ -38,6 +40,7 @@ impl CmaesConfig {
     }
 }
 
+/// (μ/μ_w, λ)-CMA-ES on the unit box, asked for a generation and told its values.
 #[derive(Clone, Debug)]
 pub struct Cmaes {
     n: usize,
@@ -119,14 +122,17 @@ impl Cmaes {
         self.lambda
     }
 
+    /// The distribution's mean, in the unit box.
     pub fn mean(&self) -> &[f64] {
         &self.mean
     }
 
+    /// The global step size σ.
     pub fn sigma(&self) -> f64 {
         self.sigma
     }
 
+    /// Generations told so far.
     pub fn generation(&self) -> u64 {
         self.generation
     }

@@ -17,8 +17,11 @@ use crate::error::{Error, Result};
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PopulationSnapshot {
+    /// The serpent environment's settings.
     pub env: SerpentConfig,
+    /// The learner's settings.
     pub sac: SacConfig,
+    /// The population's networks, which the job's individual networks start from.
     pub nets: SacNets,
 }
 
@@ -30,9 +33,11 @@ pub struct JobSpec {
     pub id: usize,
     /// Variable lengths, m.
     pub design: Vec<f64>,
+    /// Which proposer the design came from.
     pub kind: DesignKind,
     /// Below 2³² so that it survives a trip through JavaScript.
     pub seed: u64,
+    /// Training episodes the job runs.
     pub episodes: usize,
     /// A [`PopulationSnapshot`] as JSON.
     pub population: String,
@@ -42,6 +47,7 @@ pub struct JobSpec {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct JobResult {
+    /// The job's id, as its [`JobSpec`] gave it.
     pub id: usize,
     /// Return of every training episode, in order.
     pub returns: Vec<f64>,
@@ -52,14 +58,20 @@ pub struct JobResult {
 /// Where a job stands, after [`DesignJob::advance`].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct JobProgress {
+    /// Environment steps taken.
     pub steps_done: u64,
+    /// Episodes finished.
     pub episodes_done: usize,
     /// The running episode's return so far.
     pub episode_return: f64,
+    /// The last finished episode's return.
     pub last_return: Option<f64>,
+    /// True once every episode is done.
     pub done: bool,
 }
 
+/// One design's training: individual SAC networks, started from the population's, on the
+/// serpent with that design, for the spec's episodes.
 pub struct DesignJob {
     id: usize,
     episodes: usize,
@@ -71,6 +83,7 @@ pub struct DesignJob {
 }
 
 impl DesignJob {
+    /// The job a spec describes; refuses an unreadable snapshot, a bad design or no episodes.
     pub fn new(spec: &JobSpec) -> Result<DesignJob> {
         let snapshot: PopulationSnapshot = serde_json::from_str(&spec.population).map_err(|e| {
             Error::Codesign(format!("job {}: unreadable population snapshot: {e}", spec.id))
@@ -96,14 +109,17 @@ impl DesignJob {
         })
     }
 
+    /// The job's id.
     pub fn id(&self) -> usize {
         self.id
     }
 
+    /// True once every episode is done.
     pub fn done(&self) -> bool {
         self.returns.len() >= self.episodes
     }
 
+    /// The serpent it trains on.
     pub fn env(&self) -> &SerpentEnv {
         &self.env.inner
     }
@@ -124,6 +140,7 @@ impl DesignJob {
         Ok(self.progress())
     }
 
+    /// Where the job stands.
     pub fn progress(&self) -> JobProgress {
         JobProgress {
             steps_done: self.steps,

@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::{Error, Result, check_range};
 use crate::rng::Rng;
 
+/// Particle swarm's settings; the defaults are Clerc's constriction coefficients.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct PsoConfig {
@@ -39,6 +40,7 @@ impl Default for PsoConfig {
 }
 
 impl PsoConfig {
+    /// Refuses settings out of range, naming the field.
     pub fn validate(&self) -> Result<()> {
         check_range("pso.particles", self.particles as f64, 1.0, 10_000.0)?;
         check_range("pso.iterations", self.iterations as f64, 0.0, 100_000.0)?;
@@ -52,7 +54,9 @@ impl PsoConfig {
 /// The search's outcome.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PsoResult {
+    /// The best point found.
     pub best: Vec<f64>,
+    /// Its value.
     pub best_value: f64,
     /// The best value among the starting positions.
     pub start_best_value: f64,

@@ -1,11 +1,16 @@
 //! Adam, as PyTorch's `torch.optim.Adam` with its defaults (β = (0.9, 0.999), ε = 1e-8, no
 //! weight decay, bias-corrected).
 
+/// Adam's state for one parameter vector: the moment estimates and the step count.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Adam {
+    /// Step size.
     pub lr: f32,
+    /// Decay of the first-moment (mean) estimate.
     pub beta1: f32,
+    /// Decay of the second-moment estimate.
     pub beta2: f32,
+    /// Added to the second moment's root, so a zero gradient does not divide by zero.
     pub eps: f32,
     m: Vec<f32>,
     v: Vec<f32>,
@@ -13,6 +18,7 @@ pub struct Adam {
 }
 
 impl Adam {
+    /// Fresh state for `params` parameters at step size `lr`, PyTorch's other defaults.
     pub fn new(params: usize, lr: f32) -> Adam {
         Adam {
             lr,
@@ -25,6 +31,7 @@ impl Adam {
         }
     }
 
+    /// Steps taken.
     pub fn steps(&self) -> u64 {
         self.t
     }

@@ -11,6 +11,7 @@ use crate::nn::gemm::gemm;
 
 /// SB3's clamp on the network's log σ.
 pub const LOG_STD_MIN: f32 = -20.0;
+/// SB3's upper clamp on the network's log σ.
 pub const LOG_STD_MAX: f32 = 2.0;
 /// Keeps `log(1 − tanh² + ε)` finite when the action saturates (SB3's `TanhBijector` ε).
 pub const TANH_EPS: f32 = 1e-6;

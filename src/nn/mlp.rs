@@ -15,12 +15,15 @@ pub const MAX_WIDTH: usize = 4096;
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Activation {
+    /// `max(x, 0)`, the default.
     #[default]
     Relu,
+    /// `tanh(x)`.
     Tanh,
 }
 
 impl Activation {
+    /// Applies the nonlinearity in place.
     pub fn apply(self, x: &mut [f32]) {
         match self {
             // A comparison, not `f32::max`: in wasm that is a call to `fmaxf` per element.
@@ -65,6 +68,7 @@ pub struct Tape {
 }
 
 impl Tape {
+    /// Rows of the last pass recorded.
     pub fn batch(&self) -> usize {
         self.batch
     }
@@ -81,7 +85,7 @@ impl Tape {
 }
 
 /// Checks layer sizes: at least an input and an output, each in `1..=MAX_WIDTH`.
-pub fn check_sizes(field: &'static str, sizes: &[usize]) -> Result<()> {
+pub(crate) fn check_sizes(field: &'static str, sizes: &[usize]) -> Result<()> {
     if sizes.len() < 2 {
         return Err(Error::config(
             field,
@@ -130,30 +134,37 @@ impl Mlp {
         sizes.windows(2).map(|p| p[0] * p[1] + p[1]).sum()
     }
 
+    /// Layer widths, input first: `[inputs, hidden…, outputs]`.
     pub fn sizes(&self) -> &[usize] {
         &self.sizes
     }
 
+    /// The hidden layers' nonlinearity.
     pub fn activation(&self) -> Activation {
         self.activation
     }
 
+    /// Numbers per input row.
     pub fn inputs(&self) -> usize {
         self.sizes[0]
     }
 
+    /// Numbers per output row.
     pub fn outputs(&self) -> usize {
         self.sizes[self.sizes.len() - 1]
     }
 
+    /// Dense layers (one fewer than [`Mlp::sizes`]).
     pub fn layers(&self) -> usize {
         self.sizes.len() - 1
     }
 
+    /// Every weight and bias, layer by layer, as one vector.
     pub fn params(&self) -> &[f32] {
         &self.params
     }
 
+    /// The parameters, for an optimiser step.
     pub fn params_mut(&mut self) -> &mut [f32] {
         &mut self.params
     }
@@ -268,9 +279,13 @@ pub fn polyak(target: &mut [f32], source: &[f32], tau: f32) {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LayerData {
+    /// The layer's input width.
     pub inputs: usize,
+    /// The layer's output width.
     pub outputs: usize,
+    /// `inputs × outputs` weights, row-major.
     pub weight: Vec<f32>,
+    /// `outputs` biases.
     pub bias: Vec<f32>,
 }
 
@@ -278,11 +293,14 @@ pub struct LayerData {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MlpData {
+    /// The hidden layers' nonlinearity.
     pub activation: Activation,
+    /// The dense layers, input first.
     pub layers: Vec<LayerData>,
 }
 
 impl Mlp {
+    /// The network as a policy file stores it.
     pub fn to_data(&self) -> MlpData {
         let layers = (0..self.layers())
             .map(|l| {

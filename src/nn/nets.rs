@@ -13,7 +13,12 @@ pub enum Exploration {
     /// Network outputs mean and log σ (SB3's default).
     Gaussian,
     /// gSDE: network outputs the mean; log σ is a `latent × actions` parameter matrix.
-    Gsde { log_std_init: f32, clip_mean: f32 },
+    Gsde {
+        /// Every entry of log σ at the start.
+        log_std_init: f32,
+        /// The hard-tanh bound on the mean before squashing (0 = none).
+        clip_mean: f32,
+    },
 }
 
 /// SAC's policy: observations → tanh-squashed Gaussian over actions in `[-1, 1]`.
@@ -33,6 +38,7 @@ pub struct ActorData {
     /// Action dimension; the network's output is `2·actions` (mean, log σ) without gSDE and
     /// `actions` (mean) with it.
     pub actions: usize,
+    /// The network (its output head as `actions` says).
     pub net: MlpData,
     /// gSDE's log σ, row-major `[latent × actions]`.
     #[serde(default)]
@@ -43,6 +49,8 @@ pub struct ActorData {
 }
 
 impl Actor {
+    /// A fresh actor: `obs_dim` inputs, `hidden` layers (at least one), and the head
+    /// `exploration` needs; initial weights from `rng`.
     pub fn new(
         obs_dim: usize,
         act_dim: usize,
@@ -78,18 +86,22 @@ impl Actor {
         Ok(Actor { net, act_dim, log_std, clip_mean })
     }
 
+    /// The network.
     pub fn net(&self) -> &Mlp {
         &self.net
     }
 
+    /// The network, for an optimiser step.
     pub fn net_mut(&mut self) -> &mut Mlp {
         &mut self.net
     }
 
+    /// Numbers per observation.
     pub fn obs_dim(&self) -> usize {
         self.net.inputs()
     }
 
+    /// Numbers per action.
     pub fn act_dim(&self) -> usize {
         self.act_dim
     }
@@ -99,14 +111,17 @@ impl Actor {
         self.net.sizes()[self.net.layers() - 1]
     }
 
+    /// gSDE's log σ (`latent × actions`), or `None` without gSDE.
     pub fn log_std(&self) -> Option<&[f32]> {
         self.log_std.as_deref()
     }
 
+    /// gSDE's log σ, for an optimiser step.
     pub fn log_std_mut(&mut self) -> Option<&mut [f32]> {
         self.log_std.as_deref_mut()
     }
 
+    /// gSDE's hard-tanh bound on the mean (0 = none).
     pub fn clip_mean(&self) -> f32 {
         self.clip_mean
     }
@@ -128,6 +143,7 @@ impl Actor {
         }
     }
 
+    /// The actor as a policy file stores it.
     pub fn to_data(&self) -> ActorData {
         ActorData {
             actions: self.act_dim,
@@ -137,6 +153,7 @@ impl Actor {
         }
     }
 
+    /// The actor a policy file describes; refuses inconsistent shapes.
     pub fn from_data(data: &ActorData) -> Result<Actor> {
         let net = Mlp::from_data(&data.net)?;
         if net.layers() < 2 {
@@ -179,20 +196,24 @@ pub struct Critic {
 }
 
 impl Critic {
+    /// A fresh critic on `[observation | action]` rows; initial weights from `rng`.
     pub fn new(obs_dim: usize, act_dim: usize, hidden: &[usize], rng: &mut Rng) -> Result<Critic> {
         let sizes: Vec<usize> =
             std::iter::once(obs_dim + act_dim).chain(hidden.iter().copied()).chain([1]).collect();
         Ok(Critic { net: Mlp::new(&sizes, Activation::Relu, rng)?, obs_dim })
     }
 
+    /// The network.
     pub fn net(&self) -> &Mlp {
         &self.net
     }
 
+    /// The network, for an optimiser step.
     pub fn net_mut(&mut self) -> &mut Mlp {
         &mut self.net
     }
 
+    /// Numbers per observation (the first part of each input row).
     pub fn obs_dim(&self) -> usize {
         self.obs_dim
     }
@@ -224,24 +245,29 @@ pub struct QNet {
 }
 
 impl QNet {
+    /// A fresh Q-network with one output per action; initial weights from `rng`.
     pub fn new(obs_dim: usize, actions: usize, hidden: &[usize], rng: &mut Rng) -> Result<QNet> {
         let sizes: Vec<usize> =
             std::iter::once(obs_dim).chain(hidden.iter().copied()).chain([actions]).collect();
         Ok(QNet { net: Mlp::new(&sizes, Activation::Relu, rng)? })
     }
 
+    /// A Q-network from a network read elsewhere (its outputs are the actions).
     pub fn from_mlp(net: Mlp) -> QNet {
         QNet { net }
     }
 
+    /// The network.
     pub fn net(&self) -> &Mlp {
         &self.net
     }
 
+    /// The network, for an optimiser step.
     pub fn net_mut(&mut self) -> &mut Mlp {
         &mut self.net
     }
 
+    /// Discrete actions (the network's outputs).
     pub fn actions(&self) -> usize {
         self.net.outputs()
     }

@@ -26,6 +26,7 @@ pub enum LinkShape {
     Capsule,
 }
 
+/// One link's body: its size, mass, shape and friction.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct LinkSpec {
@@ -49,6 +50,7 @@ impl Default for LinkSpec {
 }
 
 impl LinkSpec {
+    /// Refuses settings out of range, naming the field.
     pub fn validate(&self) -> Result<()> {
         check_range("link.length", self.length as f64, 1e-3, 10.0)?;
         check_range("link.width", self.width as f64, 1e-3, 10.0)?;
@@ -106,6 +108,7 @@ impl Default for MotorSpec {
 }
 
 impl MotorSpec {
+    /// Refuses settings out of range, naming the field.
     pub fn validate(&self) -> Result<()> {
         check_range("motor.stiffness", self.stiffness as f64, 0.0, 1e6)?;
         check_range("motor.damping", self.damping as f64, 0.0, 1e6)?;
@@ -116,6 +119,7 @@ impl MotorSpec {
     }
 }
 
+/// The joints between neighbouring links: their limit and spring.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct JointSpec {
@@ -133,6 +137,7 @@ impl Default for JointSpec {
 }
 
 impl JointSpec {
+    /// Refuses settings out of range, naming the field.
     pub fn validate(&self) -> Result<()> {
         if let Some(l) = self.limit {
             check_range("joint.limit", l as f64, 0.0, std::f64::consts::PI)?;
@@ -171,6 +176,7 @@ impl ChainSpec {
         ChainSpec { links: vec![link; n], joint, self_collision: false }
     }
 
+    /// Refuses settings out of range, naming the field.
     pub fn validate(&self) -> Result<()> {
         if self.links.len() < 2 || self.links.len() > 64 {
             return Err(Error::config(
@@ -184,6 +190,7 @@ impl ChainSpec {
         self.joint.validate()
     }
 
+    /// The links' summed length, m.
     pub fn total_length(&self) -> f32 {
         self.links.iter().map(|l| l.length).sum()
     }
@@ -192,8 +199,11 @@ impl ChainSpec {
 /// Where a chain starts: the front link's front end, and the heading the chain points along.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Placement {
+    /// The front tip's x, m.
     pub x: f32,
+    /// The front tip's y, m.
     pub y: f32,
+    /// The direction the chain points along, rad.
     pub heading: f32,
 }
 
@@ -208,9 +218,13 @@ pub struct Chain {
 /// One link's state, read from the world.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LinkState {
+    /// The link's centre, m.
     pub position: Vec2,
+    /// Its heading, rad.
     pub angle: f32,
+    /// Its centre's velocity, m/s.
     pub velocity: Vec2,
+    /// Its angular velocity, rad/s.
     pub spin: f32,
 }
 
@@ -282,22 +296,27 @@ impl Chain {
         Ok(Chain { spec: spec.clone(), links, joints })
     }
 
+    /// The specification it was built from.
     pub fn spec(&self) -> &ChainSpec {
         &self.spec
     }
 
+    /// Links, front first.
     pub fn link_count(&self) -> usize {
         self.links.len()
     }
 
+    /// Joints (one fewer than links).
     pub fn joint_count(&self) -> usize {
         self.joints.len()
     }
 
+    /// The links' bodies in the world, front first.
     pub fn link_handles(&self) -> &[RigidBodyHandle] {
         &self.links
     }
 
+    /// Link `i`'s state now (`i` below [`Chain::link_count`]).
     pub fn link(&self, world: &World, i: usize) -> LinkState {
         let b = &world.rapier.bodies[self.links[i]];
         LinkState {

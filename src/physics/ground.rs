@@ -18,16 +18,30 @@ use serde::{Deserialize, Serialize};
 use super::{Vec2, World};
 use crate::error::{Error, Result, check_range};
 
+/// How the ground resists a link's motion, along (`_t`) and across (`_n`) it.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
 pub enum FrictionModel {
     /// Coefficients in N·s/m per link.
-    Viscous { c_t: f32, c_n: f32 },
+    Viscous {
+        /// Along the link.
+        c_t: f32,
+        /// Across the link.
+        c_n: f32,
+    },
     /// Friction coefficients and the regularising speed ε, m/s.
-    Coulomb { mu_t: f32, mu_n: f32, eps: f32 },
+    Coulomb {
+        /// Along the link.
+        mu_t: f32,
+        /// Across the link.
+        mu_n: f32,
+        /// The speed over which the force turns smoothly from one sign to the other, m/s.
+        eps: f32,
+    },
 }
 
 impl FrictionModel {
+    /// Refuses settings out of range, naming the field.
     pub fn validate(&self) -> Result<()> {
         match *self {
             FrictionModel::Viscous { c_t, c_n } => {
@@ -90,6 +104,7 @@ impl GroundConfig {
         GroundConfig { links: vec![link], ..GroundConfig::default() }
     }
 
+    /// Refuses settings out of range, naming the field.
     pub fn validate(&self) -> Result<()> {
         if self.links.is_empty() {
             return Err(Error::config("ground.links", "needs at least one entry"));
@@ -101,6 +116,7 @@ impl GroundConfig {
         check_range("ground.g", self.g as f64, 0.0, 100.0)
     }
 
+    /// Link `i`'s contact: its own entry, or the last one for links past the list.
     pub fn for_link(&self, i: usize) -> &LinkGround {
         &self.links[i.min(self.links.len() - 1)]
     }

@@ -28,9 +28,9 @@ use crate::error::{Result, check_range};
 pub use rapier2d::math::Vector as Vec2;
 
 /// Collision group of robot links: links never collide with each other, only with obstacles.
-pub const ROBOT_GROUP: Group = Group::GROUP_1;
+pub(crate) const ROBOT_GROUP: Group = Group::GROUP_1;
 /// Collision group of obstacles.
-pub const OBSTACLE_GROUP: Group = Group::GROUP_2;
+pub(crate) const OBSTACLE_GROUP: Group = Group::GROUP_2;
 
 /// Stepping parameters.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -51,6 +51,7 @@ impl Default for WorldConfig {
 }
 
 impl WorldConfig {
+    /// Refuses settings out of range, naming the field.
     pub fn validate(&self) -> Result<()> {
         check_range("world.dt", self.dt, 1e-4, 0.05)?;
         check_range("world.solver_iterations", self.solver_iterations as f64, 1.0, 64.0)?;
@@ -61,6 +62,7 @@ impl WorldConfig {
 
 /// A rapier world stepped at a fixed `dt`, with its clock.
 pub struct World {
+    /// The rapier world the bodies, colliders and joints live in.
     pub rapier: PhysicsWorld,
     /// The configured step, kept in f64 so that the clock reads whole numbers of seconds.
     dt: f64,
@@ -68,6 +70,7 @@ pub struct World {
 }
 
 impl World {
+    /// An empty world; refuses an invalid config.
     pub fn new(config: &WorldConfig) -> Result<World> {
         config.validate()?;
         let mut rapier = PhysicsWorld::new();
@@ -77,6 +80,7 @@ impl World {
         Ok(World { rapier, dt: config.dt, steps: 0 })
     }
 
+    /// The step, s.
     pub fn dt(&self) -> f32 {
         self.rapier.integration_parameters.dt
     }
@@ -86,6 +90,7 @@ impl World {
         self.steps as f64 * self.dt
     }
 
+    /// Steps taken.
     pub fn steps(&self) -> u64 {
         self.steps
     }
@@ -100,6 +105,7 @@ impl World {
         }
     }
 
+    /// Advances the world one step.
     pub fn step(&mut self) {
         self.rapier.step();
         self.steps += 1;
@@ -107,7 +113,7 @@ impl World {
 
     /// The first body whose state is not finite or moves faster than the given limits, as a
     /// sentence; `None` when every body is sane.
-    pub fn check_sane(&self, max_speed: f32, max_spin: f32) -> Option<String> {
+    pub(crate) fn check_sane(&self, max_speed: f32, max_spin: f32) -> Option<String> {
         for (handle, body) in self.rapier.bodies.iter() {
             let p = body.translation();
             let v = body.linvel();
@@ -147,32 +153,32 @@ impl World {
 }
 
 /// `a` wrapped into `(-π, π]`.
-pub fn wrap_angle(a: f32) -> f32 {
+pub(crate) fn wrap_angle(a: f32) -> f32 {
     let two_pi = 2.0 * std::f32::consts::PI;
     let w = a - two_pi * libm::floorf((a + std::f32::consts::PI) / two_pi);
     if w <= -std::f32::consts::PI { w + two_pi } else { w }
 }
 
 /// `(cos a, sin a)` through libm, so every target agrees bit for bit.
-pub fn cos_sin(a: f32) -> (f32, f32) {
+pub(crate) fn cos_sin(a: f32) -> (f32, f32) {
     (libm::cosf(a), libm::sinf(a))
 }
 
 /// The collision groups of robot links (they touch obstacles, not each other).
-pub fn robot_groups() -> InteractionGroups {
+pub(crate) fn robot_groups() -> InteractionGroups {
     InteractionGroups::new(ROBOT_GROUP, OBSTACLE_GROUP, InteractionTestMode::And)
 }
 
 /// The collision groups of robot links that also touch each other (a chain whose far-apart
 /// links must not pass through each other).
-pub fn self_colliding_groups() -> InteractionGroups {
+pub(crate) fn self_colliding_groups() -> InteractionGroups {
     InteractionGroups::new(ROBOT_GROUP, OBSTACLE_GROUP | ROBOT_GROUP, InteractionTestMode::And)
 }
 
 /// A fixed floor: the half-plane below `y = height` (side view), an obstacle for the robots, with
 /// Coulomb coefficient `friction` (rapier averages it with the other collider's). Returns its
 /// collider.
-pub fn add_floor(world: &mut World, height: f32, friction: f32) -> Result<ColliderHandle> {
+pub(crate) fn add_floor(world: &mut World, height: f32, friction: f32) -> Result<ColliderHandle> {
     check_range("floor.height", height as f64, -1e4, 1e4)?;
     check_range("floor.friction", friction as f64, 0.0, 10.0)?;
     let floor = ColliderBuilder::new(SharedShape::halfspace(Vec2::Y))
@@ -183,6 +189,6 @@ pub fn add_floor(world: &mut World, height: f32, friction: f32) -> Result<Collid
 }
 
 /// The collision groups of obstacles (they touch robots and each other).
-pub fn obstacle_groups() -> InteractionGroups {
+pub(crate) fn obstacle_groups() -> InteractionGroups {
     InteractionGroups::new(OBSTACLE_GROUP, ROBOT_GROUP | OBSTACLE_GROUP, InteractionTestMode::And)
 }

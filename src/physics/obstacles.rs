@@ -13,11 +13,16 @@ use super::{Vec2, World, cos_sin, obstacle_groups};
 use crate::error::{Error, Result, check_range};
 use crate::rng::Rng;
 
+/// A round peg on the floor.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Peg {
+    /// Centre x, m.
     pub x: f32,
+    /// Centre y, m.
     pub y: f32,
+    /// m.
     pub radius: f32,
+    /// Whether a strong enough push moves it (else it is fixed).
     pub movable: bool,
 }
 
@@ -40,6 +45,7 @@ impl Default for PegPhysics {
 }
 
 impl PegPhysics {
+    /// Refuses settings out of range, naming the field.
     pub fn validate(&self) -> Result<()> {
         check_range("pegs.mass", self.mass as f64, 1e-4, 1e3)?;
         check_range("pegs.friction", self.friction as f64, 0.0, 10.0)?;
@@ -66,6 +72,7 @@ pub struct ScatterConfig {
     pub movable_fraction: f64,
     /// Ring around the centre, m. Default 0.25 to 1.1.
     pub inner: f32,
+    /// The ring's outer radius, m.
     pub outer: f32,
 }
 
@@ -83,6 +90,7 @@ impl Default for ScatterConfig {
 }
 
 impl ScatterConfig {
+    /// Refuses settings out of range, naming the field.
     pub fn validate(&self) -> Result<()> {
         check_range("pegs.count", self.count as f64, 0.0, 2000.0)?;
         check_range("pegs.radius", self.radius as f64, 1e-3, 1.0)?;
@@ -141,6 +149,7 @@ pub struct Pegs {
 }
 
 impl Pegs {
+    /// Puts `pegs` into the world, the movable ones held by friction-like motors.
     pub fn build(world: &mut World, pegs: &[Peg], physics: &PegPhysics) -> Result<Pegs> {
         physics.validate()?;
         let ground = world.rapier.bodies.insert(RigidBodyBuilder::fixed().build());
@@ -182,10 +191,12 @@ impl Pegs {
         &self.pegs
     }
 
+    /// Pegs placed.
     pub fn len(&self) -> usize {
         self.pegs.len()
     }
 
+    /// True when there are none.
     pub fn is_empty(&self) -> bool {
         self.pegs.is_empty()
     }
@@ -202,6 +213,7 @@ impl Pegs {
             .collect()
     }
 
+    /// Peg `i`'s body in the world.
     pub fn body(&self, i: usize) -> RigidBodyHandle {
         self.bodies[i]
     }

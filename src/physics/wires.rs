@@ -20,6 +20,7 @@ use super::World;
 use super::chain::Chain;
 use crate::error::{Error, Result, check_range};
 
+/// The tail pulley and its two wires (see the module docs).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct TailPulleyConfig {
@@ -56,6 +57,7 @@ impl Default for TailPulleyConfig {
 }
 
 impl TailPulleyConfig {
+    /// Refuses settings out of range, naming the field.
     pub fn validate(&self) -> Result<()> {
         check_range("wires.pulley_radius", self.pulley_radius as f64, 1e-4, 1.0)?;
         check_range("wires.wire_offset", self.wire_offset as f64, 1e-4, 1.0)?;
@@ -82,12 +84,14 @@ pub struct TailPulley {
 }
 
 impl TailPulley {
+    /// The motor at rest with both wires at the pretension; refuses an invalid config.
     pub fn new(config: TailPulleyConfig) -> Result<TailPulley> {
         config.validate()?;
         let tensions = [config.pretension; 2];
         Ok(TailPulley { config, angle: 0.0, target: 0.0, tensions })
     }
 
+    /// The settings it was made with.
     pub fn config(&self) -> &TailPulleyConfig {
         &self.config
     }
@@ -120,6 +124,7 @@ impl TailPulley {
         self.target
     }
 
+    /// Sets the angle ψ the tail motor turns to, rad.
     pub fn set_target(&mut self, psi: f32) {
         self.target = psi;
     }

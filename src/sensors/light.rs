@@ -20,6 +20,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::{Error, Result, check_range};
 use crate::physics::{Vec2, wrap_angle};
 
+/// The cells' layout and response (see the module docs); `Default` is seed 000's.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct CdsConfig {
@@ -49,6 +50,7 @@ impl Default for CdsConfig {
 }
 
 impl CdsConfig {
+    /// Refuses settings out of range, naming the field.
     pub fn validate(&self) -> Result<()> {
         if self.cell_axes_deg.len() < 2 || self.cell_axes_deg.len() > 64 {
             return Err(Error::config(
@@ -84,6 +86,7 @@ pub struct CdsArray {
 }
 
 impl CdsArray {
+    /// The cells of `config` on each of `modules` links; refuses an invalid config or no modules.
     pub fn new(config: CdsConfig, modules: usize) -> Result<CdsArray> {
         config.validate()?;
         if modules == 0 {
@@ -96,6 +99,7 @@ impl CdsArray {
         Ok(array)
     }
 
+    /// The settings it was made with.
     pub fn config(&self) -> &CdsConfig {
         &self.config
     }
