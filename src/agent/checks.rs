@@ -2,6 +2,19 @@
 //! observations they are handed.
 
 use crate::error::{Error, Result, check_range};
+use crate::space::Space;
+
+/// The dimension of a replay learner's observation space, which must be a non-empty box;
+/// `algo` names the learner in the error.
+pub(crate) fn observation_box_dim(space: &Space, algo: &str) -> Result<usize> {
+    match space {
+        Space::Box { low, .. } if !low.is_empty() => Ok(low.len()),
+        _ => Err(Error::config(
+            "observation_space",
+            format!("{algo} needs a non-empty box of observations"),
+        )),
+    }
+}
 
 /// A count that must be at least 1.
 pub(crate) fn check_size(field: &'static str, value: usize) -> Result<()> {

@@ -8,7 +8,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::agent::checks::{check_common, check_obs, check_reward, check_size};
+use crate::agent::checks::{
+    check_common, check_obs, check_reward, check_size, observation_box_dim,
+};
 use crate::agent::replay::{Batch, ReplayBuffer};
 use crate::agent::{Agent, Transition};
 use crate::error::{Error, Result, check_range};
@@ -213,15 +215,7 @@ impl Dqn {
         seed: u64,
     ) -> Result<Dqn> {
         config.validate()?;
-        let obs_dim = match observation_space {
-            Space::Box { low, .. } if !low.is_empty() => low.len(),
-            _ => {
-                return Err(Error::config(
-                    "observation_space",
-                    "DQN needs a non-empty box of observations",
-                ));
-            }
-        };
+        let obs_dim = observation_box_dim(observation_space, "DQN")?;
         let actions = match action_space {
             Space::Discrete { n } if *n >= 1 => *n,
             _ => {

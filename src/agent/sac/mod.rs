@@ -19,7 +19,7 @@ mod update;
 
 use serde::{Deserialize, Serialize};
 
-use crate::agent::checks::{check_obs, check_reward};
+use crate::agent::checks::{check_obs, check_reward, observation_box_dim};
 use crate::agent::replay::ReplayBuffer;
 use crate::agent::{Agent, Transition};
 use crate::error::{Error, Result};
@@ -153,15 +153,7 @@ impl Sac {
         seed: u64,
     ) -> Result<Sac> {
         config.validate()?;
-        let obs_dim = match observation_space {
-            Space::Box { low, .. } if !low.is_empty() => low.len(),
-            _ => {
-                return Err(Error::config(
-                    "observation_space",
-                    "SAC needs a non-empty box of observations",
-                ));
-            }
-        };
+        let obs_dim = observation_box_dim(observation_space, "SAC")?;
         let (low, high) = action_box(action_space)?;
         let act_dim = low.len();
         let mut rng = Rng::seed(seed);

@@ -9,8 +9,8 @@
 //! stored matrix. B is read in panels of `NR` columns straight from memory when its rows are
 //! contiguous, otherwise packed; A is broadcast one element at a time through its strides.
 //!
-//! The files: this one chooses a path and a kernel; [`narrow`] computes narrow outputs as dot
-//! products; [`tiled`] blocks, packs and tiles everything else; [`lanes`] holds the vector
+//! The files: this one chooses a path and a kernel; `narrow` computes narrow outputs as dot
+//! products; `tiled` blocks, packs and tiles everything else; `lanes` holds the vector
 //! operations both are generic over, with the portable lanes; and one module per instruction
 //! set supplies its lanes and tile shapes. Which of those modules exists is decided here, once.
 
