@@ -8,6 +8,8 @@
 //! before Rust sees it). Each refusal names the method, the argument and its bound:
 //! "MazeLab.advance: `steps` must be an integer in [0, 1000000], got -1".
 
+#[cfg(feature = "bench")]
+pub mod bench;
 pub mod codesign;
 pub mod crawler;
 pub mod deep;
