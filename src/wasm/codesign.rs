@@ -13,7 +13,6 @@ use wasm_bindgen::prelude::*;
 
 use crate::codesign::job::{self, JobResult, JobSpec};
 use crate::codesign::run;
-use crate::codesign::{CodesignConfig, DesignKind};
 use crate::codesign::{CodesignConfig, DesignKind, length_spread};
 use crate::env::serpent::{MAX_VARIABLE_LENGTH, SEGMENTS};
 use crate::wasm::{
