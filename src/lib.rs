@@ -24,6 +24,8 @@
 //! # Ok::<(), snakelab::Error>(())
 //! ```
 
+#![warn(missing_docs)]
+
 pub mod agent;
 pub mod codesign;
 pub mod env;

@@ -174,6 +174,7 @@ impl CodesignRun {
         }))
     }
 
+    /// Whether every design of the schedule has been trained.
     pub fn done(&self) -> bool {
         self.0.finished()
     }
@@ -189,15 +190,19 @@ impl CodesignRun {
         Ok(self.0.surrogate(&design)?)
     }
 
+    /// The run's effective config (every field, defaults filled in).
     pub fn config(&self) -> Result<JsValue, JsError> {
         to_js(self.0.config())
     }
 
+    /// The whole run (config and every finished design) as versioned JSON, for `resume`.
     #[wasm_bindgen(js_name = exportJson)]
     pub fn export_json(&self) -> String {
         self.0.export_json()
     }
 
+    /// One CSV row per training episode of every finished design: its index, kind, lengths (mm),
+    /// total length, best return, and the episode's return.
     #[wasm_bindgen(js_name = exportCsv)]
     pub fn export_csv(&self) -> String {
         self.0.export_csv()
@@ -261,6 +266,7 @@ impl DesignJob {
         Ok(DesignJob(job::DesignJob::new(&spec)?))
     }
 
+    /// The job's id in its run (results are applied in id order).
     pub fn id(&self) -> u32 {
         self.0.id() as u32
     }
@@ -272,6 +278,7 @@ impl DesignJob {
         to_js(&self.0.advance(steps)?)
     }
 
+    /// Whether the job has trained all its episodes and its result can be taken.
     pub fn done(&self) -> bool {
         self.0.done()
     }

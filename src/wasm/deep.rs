@@ -19,6 +19,7 @@ const HISTORY_FIELDS: [&str; 5] = ["episode", "steps", "reward", "terminated", "
 /// Names of `episode()`'s numbers, in order.
 const EPISODE_FIELDS: [&str; 3] = ["steps", "reward", "watching"];
 
+/// A deep learner's lab: SAC on Pendulum or the crawler, or DQN on CartPole, trained step by step.
 #[wasm_bindgen]
 pub struct DeepLab(pub(crate) lab::DeepLab);
 
@@ -125,15 +126,18 @@ impl DeepLab {
         to_js(&self.0.learner_stats())
     }
 
+    /// Environment steps taken in training so far.
     #[wasm_bindgen(js_name = totalSteps)]
     pub fn total_steps(&self) -> f64 {
         self.0.total_steps() as f64
     }
 
+    /// The task's name: `pendulum`, `cartpole` or `crawler`.
     pub fn task(&self) -> String {
         self.0.task().name().to_string()
     }
 
+    /// The learner's name: `sac` or `dqn`.
     pub fn algo(&self) -> String {
         match self.0.algo() {
             Algo::Sac => "sac".into(),
@@ -141,6 +145,7 @@ impl DeepLab {
         }
     }
 
+    /// The lab's effective config (every field, defaults filled in).
     pub fn config(&self) -> Result<JsValue, JsError> {
         to_js(self.0.config())
     }

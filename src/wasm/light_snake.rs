@@ -76,6 +76,7 @@ fn arena(method: &str, name: &JsValue) -> Result<ArenaKind, JsError> {
     }
 }
 
+/// The light-seeking passive snake's lab: the rapier2d robot, its Q-table and trial history.
 #[wasm_bindgen]
 pub struct LightSnakeLab(lab::LightSnakeLab);
 
@@ -218,6 +219,7 @@ impl LightSnakeLab {
         self.0.graph_distance()
     }
 
+    /// Forgets the visit and transition counts behind the state graphs (the table is kept).
     #[wasm_bindgen(js_name = clearGraphs)]
     pub fn clear_graphs(&mut self) {
         self.0.clear_graphs();
@@ -234,6 +236,7 @@ impl LightSnakeLab {
         Ok(())
     }
 
+    /// The reward being learned: `circle` or `approach`.
     #[wasm_bindgen(js_name = rewardPreset)]
     pub fn reward_preset(&self) -> String {
         self.0.reward_preset().name().to_string()
@@ -249,6 +252,7 @@ impl LightSnakeLab {
         Ok(())
     }
 
+    /// Where trials run: `empty` or `pegs`.
     pub fn arena(&self) -> String {
         match self.0.arena() {
             ArenaKind::Empty => "empty".into(),
@@ -277,6 +281,7 @@ impl LightSnakeLab {
         Ok(self.0.kick(link, dvx as f32, dvy as f32)?)
     }
 
+    /// The Q-table as a versioned JSON policy file, for `importJson`.
     #[wasm_bindgen(js_name = exportJson)]
     pub fn export_json(&self) -> String {
         self.0.export_json()

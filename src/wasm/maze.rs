@@ -23,6 +23,7 @@ const POSE_FIELDS: [&str; 8] =
 /// Names of one episode's numbers in `historySince()`, in order.
 const HISTORY_FIELDS: [&str; 5] = ["episode", "steps", "reward", "reached_goal", "epsilon"];
 
+/// The maze robot's lab: a grid maze, the sensor robot, its Q-table and episode history.
 #[wasm_bindgen]
 pub struct MazeLab(lab::MazeLab);
 
@@ -157,11 +158,13 @@ impl MazeLab {
         Ok(self.0.greedy_steps_to_goal()?.map(|s| s as u32))
     }
 
+    /// The Q-table as a versioned JSON policy file, for `importJson`.
     #[wasm_bindgen(js_name = exportJson)]
     pub fn export_json(&self) -> String {
         self.0.export_json()
     }
 
+    /// The 8-state table as a C header with `act(state)`, for an Arduino sketch.
     #[wasm_bindgen(js_name = exportC)]
     pub fn export_c(&self) -> String {
         self.0.export_c()

@@ -36,6 +36,7 @@ const EVALUATION_FIELDS: [&str; 7] = [
     "steps_mean",
 ];
 
+/// The Snake game's lab: its learners (tabular Q, DQN), the planners' race and the leaderboard.
 #[wasm_bindgen]
 pub struct SnakeGameLab(lab::SnakeGameLab);
 
