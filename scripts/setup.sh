@@ -13,6 +13,13 @@ if ! rustup target list --installed | grep -qx wasm32-unknown-unknown; then
   rustup target add wasm32-unknown-unknown
 fi
 
+# rustfmt and clippy come with rustup's default profile; add them where a minimal one left them out.
+for component in rustfmt clippy; do
+  if ! cargo "${component/rustfmt/fmt}" --version >/dev/null 2>&1; then
+    rustup component add "$component"
+  fi
+done
+
 if [ "$(wasm-bindgen --version 2>/dev/null | awk '{print $2}')" != "$WASM_BINDGEN_VERSION" ]; then
   # Without --locked: with it, a pinned dependency is missing from the index (BUILD-NOTES).
   echo "setup: installing wasm-bindgen-cli $WASM_BINDGEN_VERSION (takes 6-11 minutes on 2 cores)"

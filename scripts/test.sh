@@ -7,7 +7,15 @@ cd "$(dirname "$0")/.."
 scripts/setup.sh browser
 section() { echo "== [${SECONDS}s] $*"; }
 
-section "native: cargo test"
+section "habits: rustfmt, clippy (native with the bench feature, and wasm), rustdoc; warnings are errors"
+# missing_docs is on in src/lib.rs, so an undocumented public item fails clippy and rustdoc here.
+cargo fmt --check
+cargo clippy --quiet --all-targets --features bench -- -D warnings
+cargo clippy --quiet --lib --target wasm32-unknown-unknown -- -D warnings
+RUSTDOCFLAGS="-D warnings" cargo doc --quiet --no-deps --features bench
+RUSTDOCFLAGS="-D warnings" cargo doc --quiet --no-deps --target wasm32-unknown-unknown
+
+section "native: cargo test (the layering check is tests/layers.rs)"
 cargo test --quiet
 
 section "wasm: determinism tests under wasm-bindgen-test-runner (node)"

@@ -8,9 +8,9 @@
 //! `error`, `rng`, `space`, `grid` → `nn`, `physics`, `sensors` → `env` → `agent`, `planner` →
 //! `lab`, `codesign`, `export` → `wasm` (`tests/layers.rs` checks that no module reaches up).
 //!
-//! Sources are cited by number as in the README's References: [1] the light-seeking passive
-//! snake, [2] Szklarski, Zawidzka, Zawidzki on the hyper-redundant modular crawler, [3] the
-//! co-adapted snake robot designs, [4] Giri, Manandhar, Pokhrel, Nepal's autonomous agent (the
+//! Sources are cited by number as in the README's References: \[1\] the light-seeking passive
+//! snake, \[2\] Szklarski, Zawidzka, Zawidzki on the hyper-redundant modular crawler, \[3\] the
+//! co-adapted snake robot designs, \[4\] Giri, Manandhar, Pokhrel, Nepal's autonomous agent (the
 //! maze robot and the Snake game).
 //!
 //! ```

@@ -1,4 +1,4 @@
-//! The Arm-Z-like modular crawler of [2], in a side view: six identical modules in a chain
+//! The Arm-Z-like modular crawler of \[2\], in a side view: six identical modules in a chain
 //! lying on a floor under gravity, five joints driven by velocity motors, one action every 0.5 s.
 //!
 //! Geometry and physics (SI units, x along the floor, y up):

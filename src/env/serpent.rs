@@ -1,4 +1,4 @@
-//! The co-designed serpent of [3], seen from above: 8 segments joined by 7 torque-controlled
+//! The co-designed serpent of \[3\], seen from above: 8 segments joined by 7 torque-controlled
 //! servo joints, sliding on anisotropic ground friction, learning to reach the goal (2, 2) m.
 //!
 //! The design ξ is the 8 variable segment lengths, each in `[0, 0.149]` m (the paper's 0–149 mm);

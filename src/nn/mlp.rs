@@ -45,7 +45,7 @@ impl Activation {
     }
 }
 
-/// A dense network `sizes[0] → sizes[1] → … → sizes[last]`. Layer `l` maps `x` to
+/// A dense network `sizes[0] → sizes\[1\] → … → sizes[last]`. Layer `l` maps `x` to
 /// `x·W_l + b_l` with `W_l` stored row-major as `[inputs × outputs]`, followed by the activation
 /// on every layer but the last. Parameters are `W_0, b_0, W_1, b_1, …` in one vector, so the
 /// optimiser and the target-network average see one slice.

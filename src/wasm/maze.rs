@@ -1,6 +1,6 @@
 //! `MazeLab` for JS: the maze robot's lab behind an opaque handle.
 //!
-//! `pose()` layout (Float32Array, 8 numbers, named by [`POSE_FIELDS`] and `MazeLab.layout()`):
+//! `pose()` layout (Float32Array, 8 numbers, named by `POSE_FIELDS` and `MazeLab.layout()`):
 //! `[row, col, heading (0 up, 1 right, 2 down, 3 left), steps in the running episode, its reward
 //! so far, ε, watching (1 = greedy episode), training episodes done]`.
 

@@ -18,7 +18,7 @@ pub enum RewardPreset {
     /// The paper's task. The default.
     #[default]
     CircleTheLight,
-    /// Head for the light ([1]'s earlier task).
+    /// Head for the light (\[1\]'s earlier task).
     ApproachTheLight,
 }
 

@@ -1,4 +1,4 @@
-//! The light-seeking passive snake of [1]: six links on passive joints with rubber springs,
+//! The light-seeking passive snake of \[1\]: six links on passive joints with rubber springs,
 //! two wires to a tail pulley that fix the sum of the joint angles, CdS light cells on every link,
 //! and one decision every 2.5 s: turn the tail motor −25°, hold, or +25°.
 //!
@@ -16,7 +16,7 @@
 //! - [`RewardPreset::CircleTheLight`], the paper's: +100 in light state 1 with tail state 1
 //!   (light a little ahead of abeam on the right, tail at −25°); −100 and the trial ends in light
 //!   states 3–6 or when the light is out of view.
-//! - [`RewardPreset::ApproachTheLight`] ([1]'s earlier task): +100 whenever the light is
+//! - [`RewardPreset::ApproachTheLight`] (\[1\]'s earlier task): +100 whenever the light is
 //!   ahead (light state 3); −100 and the end when it is out of view; reaching it (the head's tip
 //!   within `reach_radius`) ends the trial with +100.
 //!

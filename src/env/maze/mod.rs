@@ -1,4 +1,4 @@
-//! The maze robot of [4]: a grid maze, a heading, three binary distance sensors
+//! The maze robot of \[4\]: a grid maze, a heading, three binary distance sensors
 //! (obstacle left / right / ahead) and the actions turn-left, turn-right, forward.
 //!
 //! The paper leaves rewards unstated; ours are a step cost and a goal bonus (see

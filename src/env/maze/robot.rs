@@ -99,7 +99,7 @@ pub struct Deployment {
     pub reached_goal: bool,
     /// Physics time the run took, s.
     pub simulated_seconds: f64,
-    /// `[x, y, angle]` of the robot every [`TRAJECTORY_EVERY`] physics steps, for playback.
+    /// `[x, y, angle]` of the robot every `TRAJECTORY_EVERY` physics steps, for playback.
     pub trajectory: Vec<[f32; 3]>,
 }
 

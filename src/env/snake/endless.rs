@@ -1,4 +1,4 @@
-//! The never-ending Snake map of [4] (section 4.4.1): an unbounded world whose cells
+//! The never-ending Snake map of \[4\] (section 4.4.1): an unbounded world whose cells
 //! are generated only when they first come into the observation window around the head, so new
 //! obstacles appear at the window's edges as the snake travels. The target is a charging point
 //! placed some distance away (often beyond the window, where GPS would say where it is); reaching

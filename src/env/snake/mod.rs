@@ -1,4 +1,4 @@
-//! Classic Snake ([4], section 4.3): a grid board, one food at a time placed by the game's
+//! Classic Snake (\[4\], section 4.3): a grid board, one food at a time placed by the game's
 //! seeded generator on a free cell, a body that grows by one per food, death on the walls and on
 //! the body.
 //!

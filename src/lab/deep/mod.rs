@@ -1,4 +1,4 @@
-//! The deep learners' lab: a SAC agent on Pendulum or on the crawler of [2], or a DQN
+//! The deep learners' lab: a SAC agent on Pendulum or on the crawler of \[2\], or a DQN
 //! agent on CartPole, trained step by step (so a page can draw between calls), with its episode
 //! history, greedy evaluation and policy export/import. The crawler adds its pose, the distance
 //! travelled and the paper's Fig. 4 trace of the greedy policy ([`DeepLab::crawler_trace`]).
@@ -26,7 +26,7 @@ pub enum DeepTask {
     Pendulum,
     /// Gymnasium's `CartPole-v1` (push left or right).
     Cartpole,
-    /// The six-module crawler of [2] ([`crate::env::crawler`]), with SAC.
+    /// The six-module crawler of \[2\] ([`crate::env::crawler`]), with SAC.
     Crawler,
 }
 

@@ -1,4 +1,4 @@
-//! Snake planners ([4], section 3.2.4): policies that read the whole game state and search
+//! Snake planners (\[4\], section 3.2.4): policies that read the whole game state and search
 //! it, the baselines the learners are measured against on the leaderboard.
 //!
 //! Every planner returns a relative action (0 straight, 1 left, 2 right). None of the searching
