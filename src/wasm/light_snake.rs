@@ -14,8 +14,8 @@ use wasm_bindgen::prelude::*;
 
 use crate::agent::Mode;
 use crate::env::light_snake::{
-    ACTION_LABELS, ArenaKind, GRAPH_NODES, LIGHT_BINS, OUT_OF_VIEW_NODE, POSE_HEADER,
-    POSE_LINK_STRIDE, POSE_PEG_STRIDE, RewardPreset, TAIL_ANGLES_DEG,
+    ACTION_LABELS, ArenaKind, BODY_STATES, GRAPH_NODES, LIGHT_BINS, OUT_OF_VIEW_NODE, POSE_HEADER,
+    POSE_LINK_STRIDE, POSE_PEG_STRIDE, Payoff, RewardPreset, TAIL_ANGLES_DEG,
 };
 use crate::lab::light_snake::{self as lab, LightSnakeLabConfig};
 use crate::wasm::{
@@ -140,7 +140,21 @@ impl LightSnakeLab {
             light_bins: [f32; LIGHT_BINS.len()],
             tail_angles_deg: [f32; TAIL_ANGLES_DEG.len()],
             out_of_view: usize,
+            /// Per reward preset, what ending a decision in each graph node pays.
+            state_payoffs: std::collections::BTreeMap<&'static str, Vec<Payoff>>,
         }
+        let payoffs = |preset: RewardPreset| -> Vec<Payoff> {
+            (0..GRAPH_NODES)
+                .map(|node| {
+                    let light = (node != OUT_OF_VIEW_NODE).then_some(node / BODY_STATES);
+                    preset.payoff(light, node % BODY_STATES)
+                })
+                .collect()
+        };
+        let state_payoffs = [RewardPreset::CircleTheLight, RewardPreset::ApproachTheLight]
+            .into_iter()
+            .map(|preset| (preset.name(), payoffs(preset)))
+            .collect();
         to_js(&Layout {
             header: record_layout(&HEADER_FIELDS),
             link: record_layout(&LINK_FIELDS),
@@ -148,6 +162,7 @@ impl LightSnakeLab {
             light_bins: LIGHT_BINS,
             tail_angles_deg: TAIL_ANGLES_DEG,
             out_of_view: OUT_OF_VIEW_NODE,
+            state_payoffs,
         })
     }
 

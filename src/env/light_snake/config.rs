@@ -22,7 +22,31 @@ pub enum RewardPreset {
     ApproachTheLight,
 }
 
+/// What a reward preset pays for ending a decision in a state.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Payoff {
+    /// +100, the trial goes on.
+    Reward,
+    /// −100 and the trial ends.
+    Penalty,
+    /// 0.
+    Nothing,
+}
+
 impl RewardPreset {
+    /// What this preset pays in the state of light bin `light` (`None`: out of view) and tail bin
+    /// `tail`. The one rule: the environment's reward and the page's state colours both read it.
+    pub fn payoff(self, light: Option<usize>, tail: usize) -> Payoff {
+        let Some(light) = light else { return Payoff::Penalty };
+        match self {
+            RewardPreset::CircleTheLight if light >= 3 => Payoff::Penalty,
+            RewardPreset::CircleTheLight if light == 1 && tail == 1 => Payoff::Reward,
+            RewardPreset::ApproachTheLight if light == 3 => Payoff::Reward,
+            _ => Payoff::Nothing,
+        }
+    }
+
     /// The name configs and the page use.
     pub fn name(self) -> &'static str {
         match self {

@@ -1,7 +1,7 @@
 //! [`LightSnakeEnv`]: one trial simulated in rapier2d, a decision every `decision_seconds`, the
 //! light read through the CdS cells and binned into the paper's states.
 
-use super::config::{ArenaKind, LightSnakeConfig, RewardPreset, TrialEnd};
+use super::config::{ArenaKind, LightSnakeConfig, Payoff, RewardPreset, TrialEnd};
 use super::{ACTIONS, BODY_STATES, LIGHT_STATES, STATES, TAIL_ANGLES_DEG, light_bin, state_index};
 use crate::env::{Env, Step};
 use crate::error::{Error, Result};
@@ -316,19 +316,12 @@ impl LightSnakeEnv {
     }
 
     fn reward(&self, reading: LightReading) -> (f64, Option<TrialEnd>) {
-        let Some(x) = reading.x else { return (-100.0, Some(TrialEnd::OutOfView)) };
-        let bin = light_bin(x);
-        match self.config.reward {
-            RewardPreset::CircleTheLight => {
-                if bin >= 3 {
-                    (-100.0, Some(TrialEnd::Penalty))
-                } else if bin == 1 && self.trial.tail == 1 {
-                    (100.0, None)
-                } else {
-                    (0.0, None)
-                }
-            }
-            RewardPreset::ApproachTheLight => (if bin == 3 { 100.0 } else { 0.0 }, None),
+        let light = reading.x.map(light_bin);
+        match (self.config.reward.payoff(light, self.trial.tail), light) {
+            (Payoff::Penalty, None) => (-100.0, Some(TrialEnd::OutOfView)),
+            (Payoff::Penalty, Some(_)) => (-100.0, Some(TrialEnd::Penalty)),
+            (Payoff::Reward, _) => (100.0, None),
+            (Payoff::Nothing, _) => (0.0, None),
         }
     }
 }

@@ -27,7 +27,7 @@
 mod config;
 mod env;
 
-pub use config::{ArenaKind, LightSnakeConfig, RewardPreset, StartConfig, TrialEnd};
+pub use config::{ArenaKind, LightSnakeConfig, Payoff, RewardPreset, StartConfig, TrialEnd};
 pub use env::{
     GRAPH_NODES, LightSnakeEnv, OUT_OF_VIEW_NODE, POSE_HEADER, POSE_LINK_STRIDE, POSE_PEG_STRIDE,
 };

@@ -36,6 +36,7 @@ export class StateSpace {
     this.tails = this.tailDeg.length;
     this.outOfView = layout.out_of_view;
     this.stateAt = layout.header.fields.state;
+    this.payoffs = layout.state_payoffs;
   }
 
   // The state in a pose (−1 when the light is out of view).
@@ -43,15 +44,11 @@ export class StateSpace {
     return pose[this.stateAt];
   }
 
-  // What the current preset pays in each state: 'reward', 'penalty' (the trial ends) or ''; as
-  // `LightSnakeEnv::reward` on the Rust side pays it.
+  // What the current preset pays in each state: 'reward', 'penalty' (the trial ends) or '';
+  // read from Rust's `RewardPreset::payoff`, the rule the environment pays by.
   kind(preset, state) {
-    if (state === this.outOfView) return 'penalty';
-    const light = Math.floor(state / this.tails);
-    const tail = state % this.tails;
-    if (preset === 'approach-the-light') return light === 3 ? 'reward' : '';
-    if (light >= 3) return 'penalty';
-    return light === 1 && tail === 1 ? 'reward' : '';
+    const payoff = this.payoffs[preset]?.[state];
+    return payoff === 'reward' || payoff === 'penalty' ? payoff : '';
   }
 
   name(state) {

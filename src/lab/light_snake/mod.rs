@@ -12,14 +12,19 @@ use std::collections::VecDeque;
 use serde::{Deserialize, Serialize};
 
 use crate::agent::q_table::{EpsilonSchedule, QLearning, QLearningConfig, QTable};
-use crate::agent::{Agent, Mode, Runner};
+use crate::agent::{Mode, Runner};
+use crate::env::TimeLimit;
 use crate::env::light_snake::{
-    ACTIONS, ArenaKind, GRAPH_NODES, LightSnakeConfig, LightSnakeEnv, RewardPreset, STATES, TASK,
-    TrialEnd,
+    ACTIONS, ArenaKind, LightSnakeConfig, LightSnakeEnv, RewardPreset, STATES, TASK, TrialEnd,
 };
-use crate::env::{Env, TimeLimit};
 use crate::error::{Error, Result, check_range};
 use crate::export::policy_file::{self, Expect};
+
+mod evaluate;
+mod graph;
+
+pub use evaluate::{Evaluation, evaluate};
+pub use graph::StateGraph;
 
 /// The paper's learner: α 0.2, γ 0.5, ε-greedy with a constant ε = 0.1.
 pub fn paper_learning() -> QLearningConfig {
@@ -80,60 +85,6 @@ impl LightSnakeLabConfig {
     }
 }
 
-/// Visit and transition counts over the 36 graph nodes (35 states, then out-of-view).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct StateGraph {
-    /// `visits[node]`: decisions taken from `node`.
-    pub visits: Vec<u64>,
-    /// `transitions[from * 36 + to]`.
-    pub transitions: Vec<u64>,
-}
-
-impl Default for StateGraph {
-    fn default() -> Self {
-        StateGraph { visits: vec![0; GRAPH_NODES], transitions: vec![0; GRAPH_NODES * GRAPH_NODES] }
-    }
-}
-
-impl StateGraph {
-    /// Counts one transition from state node `from` to `to`.
-    pub fn record(&mut self, from: usize, to: usize) {
-        self.visits[from] += 1;
-        self.transitions[from * GRAPH_NODES + to] += 1;
-    }
-
-    /// Transitions counted.
-    pub fn total(&self) -> u64 {
-        self.visits.iter().sum()
-    }
-
-    /// Visits as a probability distribution (all zeros when empty).
-    pub fn distribution(&self) -> Vec<f64> {
-        let total = self.total().max(1) as f64;
-        self.visits.iter().map(|&v| v as f64 / total).collect()
-    }
-
-    /// Total variation distance between the two visit distributions, in [0, 1].
-    pub fn total_variation(&self, other: &StateGraph) -> f64 {
-        0.5 * self
-            .distribution()
-            .iter()
-            .zip(other.distribution())
-            .map(|(p, q)| (p - q).abs())
-            .sum::<f64>()
-    }
-
-    /// Adds `other`'s counts to these.
-    pub fn merge(&mut self, other: &StateGraph) {
-        for (a, b) in self.visits.iter_mut().zip(&other.visits) {
-            *a += b;
-        }
-        for (a, b) in self.transitions.iter_mut().zip(&other.transitions) {
-            *a += b;
-        }
-    }
-}
-
 /// One finished trial.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TrialRecord {
@@ -176,7 +127,7 @@ fn mode_name(mode: Mode) -> &'static str {
     }
 }
 
-fn end_name(end: Option<&TrialEnd>) -> String {
+pub(super) fn end_name(end: Option<&TrialEnd>) -> String {
     match end {
         None => "time-limit".into(),
         Some(TrialEnd::Penalty) => "penalty".into(),
@@ -432,103 +383,4 @@ impl LightSnakeLab {
         self.abandon();
         Ok(())
     }
-}
-
-/// What a greedy run of a table did, decision by decision.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Evaluation {
-    /// Decisions taken.
-    pub decisions: usize,
-    /// Physics time, s.
-    pub seconds: f64,
-    /// `time-limit` when it ran to the end.
-    pub end: String,
-    /// Tip-to-light distance after each decision: min, max, mean, m.
-    pub min_distance: f32,
-    /// See `min_distance`.
-    pub max_distance: f32,
-    /// See `min_distance`.
-    pub mean_distance: f32,
-    /// Share of decisions that ended with the light in view on the right (x < 2.5).
-    pub light_right_fraction: f64,
-    /// Share of decisions that ended with the body touching a peg.
-    pub touching_fraction: f64,
-    /// Movable pegs displaced by more than 1 cm by the end.
-    pub pegs_moved: usize,
-    /// State transitions counted during the run.
-    pub graph: StateGraph,
-}
-
-impl Evaluation {
-    /// Whether the run ended with the head at the light.
-    pub fn reached_light(&self) -> bool {
-        self.end == "reached-light"
-    }
-}
-
-/// One line for reports: duration and end, distance band, light side, contact with pegs.
-impl std::fmt::Display for Evaluation {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(
-            f,
-            "{:5.1} s {:<12} tip-to-light {:.2}-{:.2} m (mean {:.2}), light right {:3.0}%, touching pegs {:3.0}%, {} pegs pushed",
-            self.seconds,
-            self.end,
-            self.min_distance,
-            self.max_distance,
-            self.mean_distance,
-            100.0 * self.light_right_fraction,
-            100.0 * self.touching_fraction,
-            self.pegs_moved
-        )
-    }
-}
-
-/// Runs `agent`'s greedy policy (ties broken by its generator, so an untrained table acts at
-/// random) for up to `seconds` of one trial of `config`, seeded by `seed`. Learns nothing.
-pub fn evaluate(
-    config: &LightSnakeConfig,
-    agent: &QLearning,
-    seconds: f64,
-    seed: u64,
-) -> Result<Evaluation> {
-    let decisions = libm::round(seconds / config.decision_seconds).max(1.0) as usize;
-    let mut env = TimeLimit::new(LightSnakeEnv::new(config.clone(), seed)?, decisions)?;
-    let mut agent = agent.clone();
-    let mut obs = env.reset(None);
-    let mut graph = StateGraph::default();
-    let (mut min_d, mut max_d, mut sum_d) = (f32::INFINITY, 0.0f32, 0.0f32);
-    let (mut n, mut right, mut touching) = (0usize, 0usize, 0usize);
-    loop {
-        let action = agent.act(&obs, false)?;
-        let step = env.step(&action)?;
-        n += 1;
-        if let Some((from, to)) = env.inner.last_transition() {
-            graph.record(from, to);
-        }
-        let d = env.inner.tip_distance();
-        min_d = min_d.min(d);
-        max_d = max_d.max(d);
-        sum_d += d;
-        if env.inner.reading().x.is_some_and(|x| x < 2.5) {
-            right += 1;
-        }
-        touching += env.inner.chain().touching(env.inner.world()) as usize;
-        obs = step.obs;
-        if step.terminated || step.truncated {
-            break;
-        }
-    }
-    Ok(Evaluation {
-        decisions: n,
-        seconds: env.inner.trial_time(),
-        end: end_name(env.inner.trial_end()),
-        min_distance: min_d,
-        max_distance: max_d,
-        mean_distance: sum_d / n as f32,
-        light_right_fraction: right as f64 / n as f64,
-        touching_fraction: touching as f64 / n as f64,
-        pegs_moved: env.inner.pegs_moved(0.01),
-        graph,
-    })
 }
