@@ -85,7 +85,7 @@ impl SnakeConfig {
     /// Checks the board size, the initial length, the hunger limit and the rewards.
     pub fn validate(&self) -> Result<()> {
         check_side(self.rows, self.cols)?;
-        if self.initial_length == 0 || self.initial_length + 1 > self.rows.min(self.cols) {
+        if self.initial_length == 0 || self.initial_length >= self.rows.min(self.cols) {
             return Err(Error::config(
                 "initial_length",
                 format!("must be in 1..={}", self.rows.min(self.cols) - 1),
