@@ -123,7 +123,7 @@ fn codesign_case(text: &str) -> bool {
     let Ok(config) = CodesignConfig::from_json(text) else { return false };
     let Ok(mut run) = CodesignRun::new(config) else { return false };
     let Ok(jobs) = run.next_jobs() else { return false };
-    jobs.first().is_none_or(|spec| job_case(spec))
+    jobs.first().is_none_or(job_case)
 }
 
 fn job_case(spec: &JobSpec) -> bool {
