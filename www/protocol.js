@@ -72,6 +72,9 @@
  * @property {'error'} type
  * @property {number} id the failed request's id
  * @property {string} message
+ * @property {boolean} [fatal] set when wasm trapped (a `WebAssembly.RuntimeError`, e.g. a Rust
+ *   panic's `unreachable`): the instance is unusable, so the element stops the worker and offers
+ *   Restart
  */
 
 /** @typedef {ReadyMessage | FrameMessage | ResultMessage | ErrorMessage} Reply */

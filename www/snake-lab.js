@@ -39,6 +39,8 @@ class SnakeLab extends HTMLElement {
     this.stepsPerSecond = 0;
     this.rateWindow = [];
     this.clock = {};
+    // Steps the clock's advance requests have run, for the pause test.
+    this.stepsDone = 0;
   }
 
   speeds() {
@@ -98,13 +100,54 @@ class SnakeLab extends HTMLElement {
       error: (message) => this.showError(message),
       status: (text) => { this.statusEl.textContent = text; },
     });
-    this.worker = new Worker(here('./worker.js'), { type: 'module' });
-    this.worker.onmessage = ({ data }) => this.onMessage(data);
-    this.worker.onerror = (e) => this.showError(`worker failed: ${e.message ?? 'could not load'}`);
     this.task = task;
+    this.startWorker();
     try {
       await this.init(this.view.configFromAttributes(this));
       if (this.hasAttribute('autoplay')) this.play();
+    } catch (err) {
+      this.showError(err.message);
+    }
+  }
+
+  // A worker that dies (it fails to load, wasm traps, a message cannot be read) takes its lab
+  // with it: the element says so and offers Restart instead of waiting on it.
+  startWorker() {
+    this.stopped = null;
+    this.worker = new Worker(here('./worker.js'), { type: 'module' });
+    this.worker.onmessage = ({ data }) => this.onMessage(data);
+    this.worker.onerror = (e) => {
+      e.preventDefault?.();
+      this.workerStopped(e.message || 'it could not load');
+    };
+    this.worker.onmessageerror = () => this.workerStopped('a message from it could not be read');
+  }
+
+  workerStopped(reason) {
+    if (!this.worker) return;
+    this.pause();
+    this.worker.terminate();
+    this.worker = null;
+    this.stopped = reason;
+    const pending = [...this.pending.values()];
+    this.pending.clear();
+    for (const { reject } of pending) reject(new Error(`the lab's worker stopped: ${reason}`));
+    const restart = document.createElement('button');
+    restart.dataset.act = 'restart';
+    restart.textContent = 'Restart';
+    restart.onclick = () => this.restart();
+    this.errorEl.replaceChildren(`The lab's worker stopped: ${reason}. `, restart);
+    this.errorEl.hidden = false;
+  }
+
+  // A new worker with the config the lab last ran (its settings; the training is lost).
+  async restart() {
+    this.startWorker();
+    this.errorEl.replaceChildren();
+    this.clearError();
+    try {
+      this.view.beforeReset?.();
+      await this.init(this.config ?? this.view.configFromAttributes(this));
     } catch (err) {
       this.showError(err.message);
     }
@@ -139,6 +182,7 @@ class SnakeLab extends HTMLElement {
   }
 
   request(message) {
+    if (!this.worker) return Promise.reject(new Error(`the lab's worker stopped: ${this.stopped}`));
     const id = this.nextId++;
     return new Promise((resolve, reject) => {
       this.pending.set(id, { resolve, reject });
@@ -149,6 +193,11 @@ class SnakeLab extends HTMLElement {
   onMessage(data) {
     const waiter = this.pending.get(data.id);
     this.pending.delete(data.id);
+    if (data.type === 'error' && data.fatal) {
+      waiter?.reject(new Error(data.message));
+      this.workerStopped(data.message);
+      return;
+    }
     if (data.type === 'error') {
       if (waiter) waiter.reject(new Error(data.message));
       else this.showError(data.message);
@@ -161,6 +210,7 @@ class SnakeLab extends HTMLElement {
 
   async init(config) {
     await this.request({ type: 'init', task: this.task, config });
+    this.config = config;
     this.clearError();
   }
 
@@ -238,6 +288,7 @@ class SnakeLab extends HTMLElement {
     this.inFlight = true;
     try {
       const { frame } = await this.request({ type: 'advance', steps, greedy: this.greedy, budgetMs: 20 });
+      this.stepsDone += frame.stepsDone;
       this.countRate(frame.stepsDone);
     } catch (err) {
       this.pause();
@@ -269,12 +320,15 @@ class SnakeLab extends HTMLElement {
     return { frames: t.length, median: at(0.5), p95: at(0.95), max: t[t.length - 1] };
   }
 
+  // A stopped worker's message and Restart button stay until Restart.
   showError(message) {
+    if (this.stopped) return;
     this.errorEl.textContent = message;
     this.errorEl.hidden = false;
   }
 
   clearError() {
+    if (this.stopped) return;
     this.errorEl.hidden = true;
   }
 }

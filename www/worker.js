@@ -50,6 +50,9 @@ self.onmessage = async ({ data: msg }) => {
       throw new Error(`unknown message type '${msg.type}'`);
     }
   } catch (err) {
-    reply({ type: 'error', id: msg.id, message: err?.message ?? String(err) });
+    // A trap leaves the wasm instance in an unknown state: the element replaces this worker.
+    const fatal = err instanceof WebAssembly.RuntimeError;
+    const message = fatal ? `wasm ${err}` : err?.message ?? String(err);
+    reply({ type: 'error', id: msg.id, message, fatal });
   }
 };

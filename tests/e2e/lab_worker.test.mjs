@@ -1,0 +1,84 @@
+// The element survives its worker: a worker that dies (here killed by the test, or reporting a
+// wasm trap) shows what happened and a Restart that brings the lab back with its settings; and
+// Pause stops a lab running as fast as it goes within two animation frames.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { openPage, waitUntil } from './browser.mjs';
+
+const LAB = 'snake-lab[task=maze]';
+
+// The error line's text, or null while it is hidden.
+const errorLine = (page) => page.evaluate((sel) => {
+  const line = document.querySelector(sel).shadowRoot.querySelector('.error');
+  return line.hidden ? null : line.textContent;
+}, LAB);
+
+const stepsDone = (page) => page.evaluate((sel) => document.querySelector(sel).stepsDone, LAB);
+
+async function openLab() {
+  const opened = await openPage('/');
+  await opened.page.waitForFunction((sel) => document.querySelector(sel)?.view?.frame, LAB);
+  await opened.page.locator(LAB).locator('select[data-act=speed]').selectOption({ label: 'as fast as it goes' });
+  return opened;
+}
+
+// Trains until the step counter has moved, and returns it.
+async function trains(page) {
+  const before = await stepsDone(page);
+  await page.locator(LAB).getByRole('button', { name: 'Train', exact: true }).click();
+  return waitUntil('the lab trains', async () => ((await stepsDone(page)) > before + 1000 ? stepsDone(page) : null));
+}
+
+async function restarts(page) {
+  assert.ok(await page.evaluate((sel) => !document.querySelector(sel).hasAttribute('running'), LAB), 'still running');
+  await page.locator(LAB).getByRole('button', { name: 'Restart' }).click();
+  await waitUntil('the restarted lab is ready', async () => (await errorLine(page)) === null
+    && page.evaluate((sel) => document.querySelector(sel).worker !== null, LAB));
+  await trains(page);
+  assert.equal(await errorLine(page), null);
+}
+
+test('a worker that dies shows why and Restart brings the lab back', async () => {
+  const { page, problems } = await openLab();
+  // The settings survive the restart: a seed other than the default, set through the form.
+  await page.locator(LAB).locator('input[name=seed]').fill('7');
+  await page.evaluate((sel) => document.querySelector(sel).reset(), LAB);
+  const seed = () => page.evaluate((sel) => document.querySelector(sel).view.info.config.seed, LAB);
+  assert.equal(await seed(), 7);
+  await trains(page);
+
+  await page.evaluate((sel) => {
+    const lab = document.querySelector(sel);
+    lab.worker.terminate();
+    lab.worker.dispatchEvent(new ErrorEvent('error', { message: 'killed by the test' }));
+  }, LAB);
+  assert.equal(await errorLine(page), "The lab's worker stopped: killed by the test. Restart");
+  await page.evaluate((sel) => { document.querySelector(sel).view.info.config.seed = null; }, LAB);
+  await restarts(page);
+  assert.equal(await seed(), 7);
+
+  // A wasm trap in the worker comes back as a fatal error reply.
+  await page.evaluate((sel) => document.querySelector(sel).onMessage(
+    { type: 'error', id: 0, message: 'wasm RuntimeError: unreachable', fatal: true }), LAB);
+  assert.equal(await errorLine(page), "The lab's worker stopped: wasm RuntimeError: unreachable. Restart");
+  await restarts(page);
+  assert.deepEqual(problems, []);
+});
+
+test('Pause at the fastest speed stops the step counter within two frames', async () => {
+  const { page, problems } = await openLab();
+  await trains(page);
+  const counts = await page.evaluate(async (sel) => {
+    const lab = document.querySelector(sel);
+    lab.shadowRoot.querySelector('[data-act=pause]').click();
+    const seen = [lab.stepsDone];
+    for (let i = 0; i < 30; i++) {
+      await new Promise(requestAnimationFrame);
+      seen.push(lab.stepsDone);
+    }
+    return seen;
+  }, LAB);
+  console.log(`steps after Pause, frame by frame: ${counts.slice(0, 4).join(', ')} ... ${counts.at(-1)}`);
+  assert.equal(counts[2], counts.at(-1), `still stepping after 2 frames: ${counts.join(', ')}`);
+  assert.deepEqual(problems, []);
+});
