@@ -2,7 +2,8 @@
 // linear memory, sampled over a long SAC run on Pendulum (default config) and over 100
 // construct/train/free cycles of every lab class. Flat means the last sample is the first's,
 // give or take the allocator's slack; a leak grows with steps or cycles.
-//   node bench/memory.mjs   (after scripts/build-pkg.sh; MEMORY_SAC_SECONDS=300 by default)
+//   node bench/memory.mjs   (after scripts/build-pkg.sh; MEMORY_SAC_SECONDS=300 by default: the
+//   default config's run, then half as long with a small replay)
 import { readFileSync } from 'node:fs';
 import { initSync, CodesignRun, DeepLab, DesignJob, LightSnakeLab, MazeLab, SnakeGameLab } from '../pkg/node.js';
 
@@ -23,24 +24,31 @@ function report(what, samples, extra) {
   }
 }
 
-// SAC on Pendulum with the default config for as long as the budget allows, sampled every 10 s.
-const seconds = Number(process.env.MEMORY_SAC_SECONDS ?? 300);
-const sac = new DeepLab({ task: 'pendulum' });
-const samples = [sample()];
-let steps = 0;
-const t0 = performance.now();
-let nextSample = t0 + 10000;
-while (performance.now() - t0 < seconds * 1000) {
-  sac.advance(500, false);
-  steps += 500;
-  if (performance.now() >= nextSample) {
-    samples.push(sample());
-    nextSample += 10000;
+// SAC on Pendulum for `seconds`, sampled every 10 s.
+function sacRun(what, config, seconds) {
+  const sac = new DeepLab(config);
+  const samples = [sample()];
+  let steps = 0;
+  const t0 = performance.now();
+  let nextSample = t0 + 10000;
+  while (performance.now() - t0 < seconds * 1000) {
+    sac.advance(500, false);
+    steps += 500;
+    if (performance.now() >= nextSample) {
+      samples.push(sample());
+      nextSample += 10000;
+    }
   }
+  samples.push(sample());
+  sac.free();
+  report(what, samples, { steps, seconds: Math.round((performance.now() - t0) / 1000) });
 }
-samples.push(sample());
-sac.free();
-report('SAC Pendulum default config', samples, { steps, seconds: Math.round((performance.now() - t0) / 1000) });
+
+// The default config's replay holds 1,000,000 transitions, so it grows for the whole run; with
+// a 20,000 one the replay is full after 20,000 steps and anything that grows after is a leak.
+const seconds = Number(process.env.MEMORY_SAC_SECONDS ?? 300);
+sacRun('SAC Pendulum default config', { task: 'pendulum' }, seconds);
+sacRun('SAC Pendulum replay 20,000', { task: 'pendulum', sac: { hidden: [64, 64], buffer_size: 20000 } }, seconds / 2);
 
 // Every lab class built, trained a little and freed, 100 times.
 const codesign = {
@@ -49,7 +57,7 @@ const codesign = {
 };
 const labs = {
   MazeLab: () => { const lab = new MazeLab({ seed: 1 }); lab.advance(2000, false); lab.free(); },
-  LightSnakeLab: () => { const lab = new LightSnakeLab({ seed: 1 }); lab.advanceDecisions(20, false); lab.free(); },
+  LightSnakeLab: () => { const lab = new LightSnakeLab({ seed: 1 }); lab.advanceDecisions(20, 'train'); lab.free(); },
   SnakeGameLab: () => { const lab = new SnakeGameLab({ racers: ['tabular-q', 'a-star'] }); lab.train(2000); lab.free(); },
   'DeepLab SAC Pendulum': () => { const lab = new DeepLab({ task: 'pendulum' }); lab.advance(300, false); lab.free(); },
   'DeepLab DQN CartPole': () => { const lab = new DeepLab({ task: 'cartpole' }); lab.advance(300, false); lab.free(); },
