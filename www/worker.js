@@ -4,7 +4,8 @@
 // in:  {type:'init', id, task, config}             -> {type:'ready', id, info, frame}
 //      {type:'advance', id, steps, greedy, budgetMs} -> {type:'frame', id, frame}
 //      {type:'command', id, name, args}           -> {type:'result', id, result, info, frame}
-// any failure                                     -> {type:'error', id, message}
+// any failure                                     -> {type:'error', id, message, fatal}
+//   (fatal: wasm trapped; the element replaces the worker)
 // Every field is described in protocol.js. A task's create/advance/command may return a
 // promise; the reply waits for it.
 import init from '../pkg/snakelab.js';
