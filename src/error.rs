@@ -15,6 +15,14 @@ pub enum Error {
         /// What is wrong with its value.
         reason: String,
     },
+    /// A config that does not read as its type (wrong type, unknown field, missing variant),
+    /// at the field `path` (e.g. `learning.epsilon`; empty for the whole config).
+    ConfigFormat {
+        /// Where in the config: fields joined by `.`, array entries as `[i]`.
+        path: String,
+        /// What serde expected and got.
+        reason: String,
+    },
     /// A maze description that cannot be used (empty, ragged, start on a wall, ...).
     InvalidMaze(String),
     /// The goal cannot be reached from the start. `bridges` are wall cells whose opening alone
@@ -80,6 +88,12 @@ impl fmt::Display for Error {
             Error::InvalidConfig { field, reason } => {
                 write!(f, "invalid config `{field}`: {reason}")
             }
+            Error::ConfigFormat { path, reason } if path.is_empty() || path == "." => {
+                write!(f, "invalid config: {reason}")
+            }
+            Error::ConfigFormat { path, reason } => {
+                write!(f, "invalid config at `{path}`: {reason}")
+            }
             Error::InvalidMaze(why) => write!(f, "invalid maze: {why}"),
             Error::UnreachableGoal { start, goal, start_region_cells, goal_region, bridges } => {
                 write!(
@@ -122,6 +136,29 @@ impl fmt::Display for Error {
 }
 
 impl std::error::Error for Error {}
+
+/// Reads a config from any serde deserializer (JSON text natively, the JS value itself in
+/// wasm), naming the field path of the first bad value: "invalid config at `learning.epsilon`:
+/// invalid type: integer `1`, expected struct EpsilonSchedule".
+pub fn read_config<'de, T: serde::Deserialize<'de>, D: serde::Deserializer<'de>>(
+    deserializer: D,
+) -> Result<T> {
+    serde_path_to_error::deserialize(deserializer).map_err(|e| Error::ConfigFormat {
+        path: e.path().to_string(),
+        reason: e.into_inner().to_string(),
+    })
+}
+
+/// Reads a config from JSON text, naming the field path of the first bad value (see
+/// [`read_config`]); text after the object is refused.
+pub fn config_from_json<T: serde::de::DeserializeOwned>(json: &str) -> Result<T> {
+    let mut deserializer = serde_json::Deserializer::from_str(json);
+    let config = read_config(&mut deserializer)?;
+    deserializer
+        .end()
+        .map_err(|e| Error::ConfigFormat { path: String::new(), reason: e.to_string() })?;
+    Ok(config)
+}
 
 /// Checks a rate-like value: finite and inside `[lo, hi]`.
 pub(crate) fn check_range(field: &'static str, value: f64, lo: f64, hi: f64) -> Result<()> {

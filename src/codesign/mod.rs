@@ -75,6 +75,10 @@ pub enum DesignKind {
 }
 
 /// A co-design run's settings; `Default` is the browser schedule (see the module docs).
+///
+/// The facade also takes `{preset: "paper"}`: a preset is a whole config and is refused beside
+/// any other field ([`CodesignConfig::preset`]). `pso` and `cmaes` are checked whichever
+/// proposer runs (a config keeps both when only its proposer is switched).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct CodesignConfig {
@@ -162,9 +166,34 @@ impl CodesignConfig {
         }
     }
 
+    /// The config a preset names (`paper`, see [`CodesignConfig::paper`]). A preset is a whole
+    /// config, so `other_fields` given beside it (their names) are refused, never merged or
+    /// ignored: give the preset alone, or the fields without it.
+    pub fn preset(name: &str, other_fields: &[String]) -> Result<Self> {
+        let config = match name {
+            "paper" => Self::paper(),
+            other => {
+                return Err(Error::config(
+                    "preset",
+                    format!("unknown preset '{other}' (known: paper)"),
+                ));
+            }
+        };
+        if let Some(field) = other_fields.first() {
+            return Err(Error::config(
+                "preset",
+                format!(
+                    "`preset` is a whole config: give it alone or the fields without it (got \
+                     `{field}` too)"
+                ),
+            ));
+        }
+        Ok(config)
+    }
+
     /// The configuration a JSON object describes (missing fields default).
     pub fn from_json(json: &str) -> Result<Self> {
-        serde_json::from_str(json).map_err(|e| Error::config("config", e.to_string()))
+        crate::error::config_from_json(json)
     }
 
     /// Designs the run trains in all: the initial ones and the proposer's.

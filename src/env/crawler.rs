@@ -162,7 +162,7 @@ impl Default for CrawlerConfig {
 impl CrawlerConfig {
     /// Reads a config from JSON; missing fields take their defaults.
     pub fn from_json(json: &str) -> Result<Self> {
-        serde_json::from_str(json).map_err(|e| Error::config("config", e.to_string()))
+        crate::error::config_from_json(json)
     }
 
     /// Physics steps per action.

@@ -18,7 +18,7 @@ use crate::env::light_snake::{
     TrialEnd,
 };
 use crate::env::{Env, TimeLimit};
-use crate::error::{Error, Result, check_range};
+use crate::error::{Result, check_range};
 use crate::export::policy_file::{self, Expect};
 
 /// The paper's learner: α 0.2, γ 0.5, ε-greedy with a constant ε = 0.1.
@@ -63,7 +63,7 @@ impl Default for LightSnakeLabConfig {
 impl LightSnakeLabConfig {
     /// Reads a config from JSON; missing fields take their defaults.
     pub fn from_json(json: &str) -> Result<Self> {
-        serde_json::from_str(json).map_err(|e| Error::config("config", e.to_string()))
+        crate::error::config_from_json(json)
     }
 
     /// Decisions per trial: `trial_seconds / decision_seconds`, rounded.

@@ -101,6 +101,10 @@ impl AgentKind {
 }
 
 /// The map, the racers, the learners' settings, evaluation and the seed.
+///
+/// Only the settings the run uses may be given: `dqn` and `dqn_features` are refused (unless
+/// they are the defaults) when `"dqn"` does not race. The tabular learner always exists (it
+/// trains whether or not it races), so `learning` is always used.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SnakeGameLabConfig {
@@ -108,7 +112,8 @@ pub struct SnakeGameLabConfig {
     pub map: MapConfig,
     /// The tabular learner. Default [`snake_learning`].
     pub learning: QLearningConfig,
-    /// The DQN learner (built only when `"dqn"` races). Default [`snake_dqn`].
+    /// The DQN learner (built only when `"dqn"` races; refused otherwise unless default).
+    /// Default [`snake_dqn`].
     pub dqn: DqnConfig,
     /// What DQN observes. Default the 11 state features.
     pub dqn_features: Features,
@@ -149,6 +154,17 @@ impl SnakeGameLabConfig {
     pub fn validate(&self) -> Result<()> {
         self.map.validate()?;
         self.learning.validate()?;
+        if !self.racers.contains(&AgentKind::Learner(LearnerKind::Dqn)) {
+            if self.dqn != snake_dqn() {
+                return Err(Error::config("dqn", "`dqn` is given but \"dqn\" does not race"));
+            }
+            if self.dqn_features != Features::default() {
+                return Err(Error::config(
+                    "dqn_features",
+                    "`dqn_features` is given but \"dqn\" does not race",
+                ));
+            }
+        }
         self.dqn.validate()?;
         if self.racers.is_empty() || self.racers.len() > 16 {
             return Err(Error::config(

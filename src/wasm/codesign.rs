@@ -16,8 +16,8 @@ use crate::codesign::run;
 use crate::codesign::{CodesignConfig, DesignKind, length_spread};
 use crate::env::serpent::{MAX_VARIABLE_LENGTH, SEGMENTS};
 use crate::wasm::{
-    MAX_DEEP_STEPS_PER_CALL, MAX_JSON_CHARS, MAX_STEPS_PER_CALL, MAX_VECTOR_LEN, config_from_js,
-    count, numbers, record_layout, string, to_js,
+    MAX_DEEP_STEPS_PER_CALL, MAX_JSON_CHARS, MAX_NAME_CHARS, MAX_STEPS_PER_CALL, MAX_VECTOR_LEN,
+    config_from_js, count, is_plain_object, numbers, optional_string, record_layout, string, to_js,
 };
 
 fn get(obj: &JsValue, key: &str) -> Result<JsValue, JsError> {
@@ -79,18 +79,24 @@ impl CodesignRun {
     /// defaults. `{preset: "paper"}` alone gives the paper's schedule. Throws on a bad config.
     #[wasm_bindgen(constructor)]
     pub fn new(config: JsValue) -> Result<CodesignRun, JsError> {
-        let preset = if config.is_object() {
-            Reflect::get(&config, &JsValue::from_str("preset")).ok().and_then(|p| p.as_string())
+        let preset = if is_plain_object(&config) {
+            Reflect::get(&config, &JsValue::from_str("preset")).unwrap_or(JsValue::UNDEFINED)
         } else {
-            None
+            JsValue::UNDEFINED
         };
-        let config: CodesignConfig = match preset.as_deref() {
-            Some("paper") => CodesignConfig::paper(),
-            Some(other) => {
-                return Err(JsError::new(&format!("unknown preset '{other}' (known: paper)")));
-            }
-            None => config_from_js(&config)?,
-        };
+        let config: CodesignConfig =
+            match optional_string("new CodesignRun", "preset", &preset, MAX_NAME_CHARS)? {
+                Some(name) => {
+                    let keys = Object::keys(config.unchecked_ref::<Object>());
+                    let others: Vec<String> = keys
+                        .iter()
+                        .filter_map(|k| k.as_string())
+                        .filter(|k| k != "preset")
+                        .collect();
+                    CodesignConfig::preset(&name, &others)?
+                }
+                None => config_from_js(&config)?,
+            };
         Ok(CodesignRun(run::CodesignRun::new(config)?))
     }
 

@@ -17,7 +17,9 @@ pub mod light_snake;
 pub mod maze;
 pub mod snake_game;
 
-use js_sys::{Array, Float32Array, Float64Array, JsString};
+use js_sys::{Array, Float32Array, Float64Array, JsString, Object, Reflect};
+
+use crate::error::{Error, read_config};
 use wasm_bindgen::JsCast;
 use wasm_bindgen::prelude::*;
 
@@ -182,17 +184,92 @@ pub(crate) fn numbers(
         .collect()
 }
 
-/// Reads a plain JS object (or `undefined` for all defaults) as a serde config.
+/// Deepest nesting a config is read to (the deepest real one is 4 levels); it also stops a
+/// cyclic object before it overflows the stack.
+const MAX_CONFIG_DEPTH: usize = 16;
+
+/// What a non-plain value is, for messages: `array`, the class name (`Map`, `Date`) or `typeof`.
+fn kind_name(value: &JsValue) -> String {
+    if Array::is_array(value) || !value.is_object() {
+        return type_name(value);
+    }
+    let constructor = Reflect::get(value, &JsValue::from_str("constructor")).ok();
+    let name = constructor.and_then(|c| Reflect::get(&c, &JsValue::from_str("name")).ok());
+    name.and_then(|n| n.as_string()).filter(|n| !n.is_empty()).unwrap_or_else(|| "object".into())
+}
+
+/// Whether `value` is an object literal (its prototype `Object.prototype` or null).
+pub(crate) fn is_plain_object(value: &JsValue) -> bool {
+    if !value.is_object() || Array::is_array(value) {
+        return false;
+    }
+    let proto = Object::get_prototype_of(value);
+    proto.is_null()
+        || JsValue::from(proto) == JsValue::from(Object::get_prototype_of(&Object::new()))
+}
+
+/// Walks a config before serde reads it: every object in it must be plain (a `Map`, a class
+/// instance or a typed array would be read as something else, or not at all) and every number
+/// finite (NaN and Infinity are never a setting; JSON text used to turn them into `null`, which
+/// meant "the default"). `path` is where `value` sits (empty for the whole config).
+fn check_config_value(value: &JsValue, path: &str, depth: usize) -> Result<(), JsError> {
+    let at = |what: String| JsError::new(&format!("invalid config at `{path}`: {what}"));
+    if depth > MAX_CONFIG_DEPTH {
+        return Err(at(format!("nested deeper than {MAX_CONFIG_DEPTH} levels")));
+    }
+    if let Some(x) = value.as_f64() {
+        return if x.is_finite() {
+            Ok(())
+        } else {
+            Err(at(format!("must be a finite number, got {}", shown(x))))
+        };
+    }
+    if Array::is_array(value) {
+        for (i, item) in Array::from(value).iter().enumerate() {
+            check_config_value(&item, &format!("{path}[{i}]"), depth + 1)?;
+        }
+        return Ok(());
+    }
+    if !value.is_object() {
+        return Ok(());
+    }
+    if !is_plain_object(value) {
+        return Err(at(format!("must be a plain object, got {}", kind_name(value))));
+    }
+    for entry in Object::entries(value.unchecked_ref()).iter() {
+        let entry = Array::from(&entry);
+        let key = entry.get(0).as_string().unwrap_or_default();
+        let inner = if path.is_empty() { key } else { format!("{path}.{key}") };
+        check_config_value(&entry.get(1), &inner, depth + 1)?;
+    }
+    Ok(())
+}
+
+/// Reads a config from the JS value itself: a plain object (or `undefined`/`null` for all
+/// defaults), walked by [`check_config_value`] and then deserialized field by field, so an error
+/// names the field path ("invalid config at `learning.epsilon`: invalid type: integer `1`,
+/// expected struct EpsilonSchedule"). `undefined` and `null` fields are absent.
 pub(crate) fn config_from_js<T: serde::de::DeserializeOwned + Default>(
     value: &JsValue,
 ) -> Result<T, JsError> {
     if value.is_undefined() || value.is_null() {
         return Ok(T::default());
     }
-    let json = js_sys::JSON::stringify(value)
-        .map_err(|_| JsError::new("config must be a plain object"))?;
-    let text = json.as_string().unwrap_or_default();
-    serde_json::from_str(&text).map_err(|e| JsError::new(&format!("invalid config: {e}")))
+    if !is_plain_object(value) {
+        return Err(JsError::new(&format!(
+            "invalid config: config must be a plain object, got {}",
+            kind_name(value)
+        )));
+    }
+    check_config_value(value, "", 0)?;
+    read_config(serde_wasm_bindgen::Deserializer::from(value.clone())).map_err(|e| match e {
+        // serde-wasm-bindgen's errors print as JS `String(error)` does: "Error: invalid type...".
+        Error::ConfigFormat { path, reason } => {
+            let reason = reason.strip_prefix("Error: ").map(str::to_string).unwrap_or(reason);
+            Error::ConfigFormat { path, reason }.into()
+        }
+        other => other.into(),
+    })
 }
 
 /// Hands a serde value to JS as a plain object.

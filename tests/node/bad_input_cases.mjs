@@ -93,6 +93,34 @@ function configs(label, arg, make, values) {
   }));
 }
 
+// Configs that are not plain objects: refused whole, naming `config` (issue 12: JSON text turned
+// a Map into {} and read an array's fields by position).
+class Settings {
+  constructor() {
+    this.seed = 1;
+  }
+}
+const NOT_PLAIN = [
+  ['a Map', new Map([['seed', 1]])],
+  ['an array', [1, 2]],
+  ['a class instance', new Settings()],
+  ['a Date', new Date(0)],
+  ["'seed=1'", 'seed=1'],
+  ['true', true],
+];
+// Each field of `fields` set to NaN and to ±Infinity inside `base`: every one must be refused
+// naming its path (JSON text turned them into null, which meant "the default").
+function nonFinite(label, make, paths) {
+  return paths.flatMap((path) => [NaN, Infinity, -Infinity].map((x) => {
+    const config = {};
+    const keys = path.split('.');
+    let at = config;
+    keys.slice(0, -1).forEach((k) => { at = at[k] = {}; });
+    at[keys.at(-1)] = x;
+    return { name: `${label} with ${path}: ${x}`, category: 'silent acceptances', arg: path, call: (_, pkg) => make(pkg, config) };
+  }));
+}
+
 const snakeClass = (pkg) => pkg.SnakeGameLab;
 
 export const groups = {
@@ -122,6 +150,18 @@ export const groups = {
         ['an unknown field', { nope: 1 }],
         ['42', 42],
       ]),
+      ...configs('new MazeLab', 'config', (pkg, v) => new pkg.MazeLab(v), NOT_PLAIN),
+      ...nonFinite('new MazeLab', (pkg, v) => new pkg.MazeLab(v), ['max_steps', 'seed', 'learning.learning_rate', 'learning.discount', 'learning.epsilon.start', 'env.rewards.goal']),
+      ...configs('new MazeLab', 'learning.epsilon', (pkg, v) => new pkg.MazeLab(v), [
+        ['learning.epsilon: 1', { learning: { epsilon: 1 } }],
+        ['learning.epsilon: a Map', { learning: { epsilon: new Map() } }],
+      ]),
+      ...configs('new MazeLab', 'learning', (pkg, v) => new pkg.MazeLab(v), [
+        ['learning: a Map', { learning: new Map([['discount', 0.5]]) }],
+        ['learning: a class instance', { learning: new Settings() }],
+      ]),
+      ...configs('new MazeLab', 'max_steps', (pkg, v) => new pkg.MazeLab(v), [['max_steps: 1.5', { max_steps: 1.5 }]]),
+      ...configs('new MazeLab', 'nonsense', (pkg, v) => new pkg.MazeLab(v), [['nonsense: true', { nonsense: true }]]),
     ],
   },
 
@@ -147,6 +187,36 @@ export const groups = {
         ['max_steps: 4294967295', { max_steps: 4294967295 }],
         ['max_steps: 0', { max_steps: 0 }],
       ]),
+      ...configs('new DeepLab', 'config', (pkg, v) => new pkg.DeepLab(v), NOT_PLAIN),
+      ...nonFinite('new DeepLab', (pkg, v) => new pkg.DeepLab(v), ['max_steps', 'seed', 'sac.target_entropy', 'sac.learning_rate', 'sac.gamma']),
+      ...configs('new DeepLab', 'dqn', (pkg, v) => new pkg.DeepLab(v), [
+        ['dqn beside SAC', { dqn: { learning_rate: -1, hidden: [] } }],
+        ['dqn: {} beside SAC', { dqn: {} }],
+        ['dqn on the crawler', { task: 'crawler', dqn: { hidden: [8] } }],
+      ]),
+      ...configs('new DeepLab', 'sac', (pkg, v) => new pkg.DeepLab(v), [
+        ['sac beside DQN', { task: 'cartpole', sac: { batch_size: 0 } }],
+        ['sac with algo dqn', { task: 'cartpole', algo: 'dqn', sac: {} }],
+        ['sac: a Map', { sac: new Map([['batch_size', 8]]) }],
+      ]),
+      ...configs('new DeepLab', 'crawler', (pkg, v) => new pkg.DeepLab(v), [
+        ['crawler on Pendulum', { crawler: { modules: 1000 } }],
+        ['crawler on CartPole', { task: 'cartpole', crawler: { reward: 'paper' } }],
+      ]),
+      ...configs('new DeepLab', 'preset', (pkg, v) => new pkg.DeepLab(v), [
+        ['an unknown preset beside sac', { preset: 'fastest', sac: { hidden: [8] } }],
+        ['a known preset beside sac', { preset: 'browser', sac: { hidden: [8] } }],
+        ['a preset beside dqn', { task: 'cartpole', preset: 'cartpole', dqn: { hidden: [8] } }],
+        ['an unknown preset', { preset: 'fastest' }],
+        ['a DQN preset for SAC', { preset: 'cleanrl' }],
+        ['preset: 42', { preset: 42 }],
+      ]),
+      ...configs('new DeepLab', 'sac.hidden', (pkg, v) => new pkg.DeepLab(v), [
+        ['sac.hidden: [8, NaN]', { sac: { hidden: [8, NaN] } }],
+        ["sac.hidden: '64'", { sac: { hidden: '64' } }],
+      ]),
+      ...configs('new DeepLab', 'task', (pkg, v) => new pkg.DeepLab(v), [["task: 'acrobot'", { task: 'acrobot' }]]),
+      ...configs('new DeepLab', 'algo', (pkg, v) => new pkg.DeepLab(v), [["algo: 'ppo'", { algo: 'ppo' }]]),
     ],
   },
 
@@ -161,6 +231,9 @@ export const groups = {
       ...counts('crawlerTrace', 'steps', (lab, v) => lab.crawlerTrace(v), 10_000),
       ...strings('setCrawlerReward', 'name', (lab, v) => lab.setCrawlerReward(v), NAME_ARG),
       ...each('wrong types', 'setCrawlerReward', 'reward', [["'sideways'", 'sideways']], (lab, v) => lab.setCrawlerReward(v)),
+      ...nonFinite('new DeepLab (crawler)', (pkg, v) => new pkg.DeepLab({ task: 'crawler', ...v }), ['crawler.max_torque']),
+      ...configs('new DeepLab (crawler)', 'crawler.reward', (pkg, v) => new pkg.DeepLab(v), [['crawler.reward: 42', { task: 'crawler', crawler: { reward: 42 } }]]),
+      ...configs('new DeepLab (crawler)', 'crawler', (pkg, v) => new pkg.DeepLab(v), [['crawler: a Map', { task: 'crawler', crawler: new Map() }]]),
     ],
   },
 
@@ -188,6 +261,11 @@ export const groups = {
       ...each('silent acceptances', 'kick', 'dvx', BAD_SPEEDS, (lab, v) => lab.kick(0, v, 0)),
       ...each('silent acceptances', 'kick', 'dvy', BAD_SPEEDS, (lab, v) => lab.kick(0, 0, v)),
       ...strings('importJson', 'json', (lab, v) => lab.importJson(v), JSON_ARG),
+      ...configs('new LightSnakeLab', 'config', (pkg, v) => new pkg.LightSnakeLab(v), NOT_PLAIN),
+      ...nonFinite('new LightSnakeLab', (pkg, v) => new pkg.LightSnakeLab(v), ['trial_seconds', 'learning.discount', 'frame_every']),
+      ...configs('new LightSnakeLab', 'learning.epsilon', (pkg, v) => new pkg.LightSnakeLab(v), [['learning.epsilon: 1', { learning: { epsilon: 1 } }]]),
+      ...configs('new LightSnakeLab', 'env', (pkg, v) => new pkg.LightSnakeLab(v), [['env: a Map', { env: new Map() }]]),
+      ...configs('new LightSnakeLab', 'nope', (pkg, v) => new pkg.LightSnakeLab(v), [['env.nope: 1', { env: { nope: 1 } }]]),
     ],
   },
 
@@ -215,6 +293,19 @@ export const groups = {
       ...strings('exportJson', 'learner', (lab, v) => lab.exportJson(v), LEARNER_ARG),
       ...strings('importJson', 'json', (lab, v) => lab.importJson(v), JSON_ARG),
       ...strings('importJson', 'learner', (lab, v) => lab.importJson(lab.exportJson(), v), LEARNER_ARG),
+      ...configs('new SnakeGameLab', 'config', (pkg, v) => new (snakeClass(pkg))(v), NOT_PLAIN),
+      ...nonFinite('new SnakeGameLab', (pkg, v) => new (snakeClass(pkg))(v), ['map.board.max_steps_per_food', 'map.board.rows', 'map.board.rewards.food', 'eval_every', 'learning.learning_rate']),
+      ...configs('new SnakeGameLab', 'dqn', (pkg, v) => new (snakeClass(pkg))(v), [
+        ['dqn while dqn does not race', { racers: ['tabular-q'], dqn: { learning_rate: 0.01 } }],
+        ['a bad dqn while dqn does not race', { dqn: { batch_size: 0 } }],
+        ['dqn_features while dqn does not race', { racers: ['bfs'], dqn_features: 'grid' }],
+      ]),
+      ...configs('new SnakeGameLab', 'racers[1]', (pkg, v) => new (snakeClass(pkg))(v), [["racers: ['tabular-q', 'sarsa']", { racers: ['tabular-q', 'sarsa'] }]]),
+      ...configs('new SnakeGameLab', 'learning.epsilon', (pkg, v) => new (snakeClass(pkg))(v), [['learning.epsilon: 1', { learning: { epsilon: 1 } }]]),
+      ...configs('new SnakeGameLab', 'map', (pkg, v) => new (snakeClass(pkg))(v), [['map: a Map', { map: new Map() }], ["map: {hexagon: {}}", { map: { hexagon: {} } }]]),
+      ...each('silent acceptances', 'leaderboardStart', 'config', NOT_PLAIN, (lab, v) => lab.leaderboardStart(v)),
+      ...each('silent acceptances', 'leaderboardStart', 'games', [['NaN', { games: NaN }], ['Infinity', { games: Infinity }], ['-1', { games: -1 }]], (lab, v) => lab.leaderboardStart(v)),
+      ...each('silent acceptances', 'leaderboardStart', 'map.board.rows', [['Infinity', { map: { board: { rows: Infinity, cols: 8 } } }]], (lab, v) => lab.leaderboardStart(v)),
     ],
   },
 
@@ -243,6 +334,18 @@ export const groups = {
       ...counts('DesignJob.advance', 'steps', ({ job }, v) => job.advance(v), 10_000),
       ...each('wrong types', 'new DesignJob', 'seed', [['seed: -1', -1], ['seed: 0.5', 0.5], ["seed: 'abc'", 'abc']], ({ run }, v, pkg) => new pkg.DesignJob({ ...run.nextJobs()[0], seed: v })),
       ...each('wrong types', 'new DesignJob', 'kind', [['kind: 42', 42]], ({ run }, v, pkg) => new pkg.DesignJob({ ...run.nextJobs()[0], kind: v })),
+      ...configs('new CodesignRun', 'config', (pkg, v) => new pkg.CodesignRun(v), NOT_PLAIN),
+      ...nonFinite('new CodesignRun', (pkg, v) => new pkg.CodesignRun(v), ['trust_region', 'population_updates', 'sac.target_entropy', 'sac.learning_rate', 'env.episode_steps', 'pso.particles']),
+      ...configs('new CodesignRun', 'preset', (pkg, v) => new pkg.CodesignRun(v), [
+        ['the paper preset beside other fields', { preset: 'paper', designs: -1, nonsense: true }],
+        ['the paper preset beside a seed', { preset: 'paper', seed: 3 }],
+        ['an unknown preset', { preset: 'fast' }],
+        ['preset: 42', { preset: 42 }],
+      ]),
+      ...configs('new CodesignRun', 'designs', (pkg, v) => new pkg.CodesignRun(v), [['designs: -1', { designs: -1 }], ['designs: 1.5', { designs: 1.5 }]]),
+      ...configs('new CodesignRun', 'nonsense', (pkg, v) => new pkg.CodesignRun(v), [['nonsense: true', { nonsense: true }]]),
+      ...configs('new CodesignRun', 'proposer', (pkg, v) => new pkg.CodesignRun(v), [["proposer: 'genetic'", { proposer: 'genetic' }]]),
+      ...configs('new CodesignRun', 'sac', (pkg, v) => new pkg.CodesignRun(v), [['sac: a Map', { sac: new Map() }], ['sac: 1', { sac: 1 }]]),
     ],
   },
 };

@@ -182,7 +182,7 @@ impl Default for LightSnakeConfig {
 impl LightSnakeConfig {
     /// Reads a config from JSON; missing fields take their defaults.
     pub fn from_json(json: &str) -> Result<Self> {
-        serde_json::from_str(json).map_err(|e| Error::config("config", e.to_string()))
+        crate::error::config_from_json(json)
     }
 
     /// The start distribution: the configured one, or the reward preset's default.

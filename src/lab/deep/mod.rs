@@ -52,6 +52,10 @@ pub enum Algo {
 }
 
 /// The task, the learners' settings and the seed.
+///
+/// Only the settings the run uses may be given: `dqn` with SAC, `sac` with DQN or `crawler` on
+/// another task is refused. A `preset` stands for the learner's settings in full, so `preset`
+/// and `sac` (or `dqn`) together are refused too, never merged: give a preset, or the settings.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct DeepLabConfig {
@@ -64,11 +68,13 @@ pub struct DeepLabConfig {
     /// DQN: `cleanrl`, `cartpole`, `browser`), used when `sac`/`dqn` is absent. Default: `crawler`
     /// for the crawler, `browser` otherwise.
     pub preset: Option<String>,
-    /// SAC's settings in full (missing fields take SB3's defaults); overrides `preset`.
+    /// SAC's settings in full (missing fields take SB3's defaults); refused beside `preset`.
     pub sac: Option<SacConfig>,
-    /// DQN's settings in full (missing fields take CleanRL's defaults); overrides `preset`.
+    /// DQN's settings in full (missing fields take CleanRL's defaults); refused beside
+    /// `preset`.
     pub dqn: Option<DqnConfig>,
-    /// The crawler's environment (used by the crawler task only). Default
+    /// The crawler's environment (the crawler task only; refused, unless default, on another
+    /// task). Default
     /// [`CrawlerConfig::default`].
     pub crawler: CrawlerConfig,
     /// Time limit per episode, 1 ..= [`crate::env::MAX_EPISODE_STEPS`]. Default: the task's
@@ -81,7 +87,44 @@ pub struct DeepLabConfig {
 impl DeepLabConfig {
     /// Reads a config from JSON; missing fields take their defaults.
     pub fn from_json(json: &str) -> Result<Self> {
-        serde_json::from_str(json).map_err(|e| Error::config("config", e.to_string()))
+        crate::error::config_from_json(json)
+    }
+
+    /// The learner the config runs: `algo`, or the one the task's actions call for.
+    pub fn learner(&self) -> Algo {
+        self.algo.unwrap_or(match self.task {
+            DeepTask::Pendulum | DeepTask::Crawler => Algo::Sac,
+            DeepTask::Cartpole => Algo::Dqn,
+        })
+    }
+
+    /// Refuses settings the chosen task and learner would not use (see the type's docs), so a
+    /// misplaced sub-config is never silently ignored.
+    pub fn validate(&self) -> Result<()> {
+        let algo = self.learner();
+        if algo == Algo::Sac && self.dqn.is_some() {
+            return Err(Error::config("dqn", "`dqn` is given but the learner is SAC"));
+        }
+        if algo == Algo::Dqn && self.sac.is_some() {
+            return Err(Error::config("sac", "`sac` is given but the learner is DQN"));
+        }
+        if self.task != DeepTask::Crawler && self.crawler != CrawlerConfig::default() {
+            return Err(Error::config(
+                "crawler",
+                format!("`crawler` is given but the task is {}", self.task.name()),
+            ));
+        }
+        if self.preset.is_some() && (self.sac.is_some() || self.dqn.is_some()) {
+            let settings = if algo == Algo::Sac { "sac" } else { "dqn" };
+            return Err(Error::config(
+                "preset",
+                format!(
+                    "`preset` and `{settings}` are both given: a preset stands for all of \
+                     `{settings}`, give one or the other"
+                ),
+            ));
+        }
+        Ok(())
     }
 }
 
@@ -212,12 +255,8 @@ impl DeepLab {
     /// Builds the task and its learner; errors on a config that does not fit (e.g. DQN on a
     /// continuous task).
     pub fn new(config: DeepLabConfig) -> Result<DeepLab> {
-        let task = config.task;
-        let algo = config.algo.unwrap_or(match task {
-            DeepTask::Pendulum => Algo::Sac,
-            DeepTask::Cartpole => Algo::Dqn,
-            DeepTask::Crawler => Algo::Sac,
-        });
+        config.validate()?;
+        let (task, algo) = (config.task, config.learner());
         let mut seeds = crate::rng::Rng::seed(config.seed);
         let (env_seed, agent_seed) = (seeds.next_seed(), seeds.next_seed());
         let session = match (task, algo) {
