@@ -76,7 +76,9 @@ impl CodesignRun {
     /// `config` is a plain object with any of the Rust `CodesignConfig`'s fields (`seed`,
     /// `proposer`: "fear" | "random" | "cmaes", `initial_designs`, `designs`, `episodes`, `batch`,
     /// `env`, `sac`, `population_updates`, `pso`, `cmaes`); omitted fields take the browser
-    /// defaults. `{preset: "paper"}` alone gives the paper's schedule. Throws on a bad config.
+    /// defaults. `{preset: "paper"}` gives the paper's schedule; a preset is a whole config,
+    /// so beside any other field (or unknown) it throws. Throws on a bad config, naming the
+    /// field's path.
     #[wasm_bindgen(constructor)]
     pub fn new(config: JsValue) -> Result<CodesignRun, JsError> {
         let preset = if is_plain_object(&config) {

@@ -28,7 +28,9 @@ impl DeepLab {
     /// `config` is a plain object with any of `task` (`"pendulum"` | `"cartpole"` |
     /// `"crawler"`), `algo` (`"sac"` | `"dqn"`), `preset`, `sac`, `dqn`, `crawler`, `max_steps`,
     /// `seed` (see the Rust
-    /// `DeepLabConfig`); omitted fields take their defaults. Throws on a bad config.
+    /// `DeepLabConfig`); omitted fields take their defaults. Throws on a bad config, naming the
+    /// field's path, and on settings the run would not use (`dqn` with SAC, `sac` with DQN,
+    /// `crawler` on another task, `preset` beside `sac`/`dqn`).
     #[wasm_bindgen(constructor)]
     pub fn new(config: JsValue) -> Result<DeepLab, JsError> {
         let config: DeepLabConfig = config_from_js(&config)?;

@@ -19,7 +19,7 @@ pub mod snake_game;
 
 use js_sys::{Array, Float32Array, Float64Array, JsString, Object, Reflect};
 
-use crate::error::{Error, read_config};
+use crate::error::read_config;
 use wasm_bindgen::JsCast;
 use wasm_bindgen::prelude::*;
 
@@ -208,47 +208,70 @@ pub(crate) fn is_plain_object(value: &JsValue) -> bool {
         || JsValue::from(proto) == JsValue::from(Object::get_prototype_of(&Object::new()))
 }
 
-/// Walks a config before serde reads it: every object in it must be plain (a `Map`, a class
-/// instance or a typed array would be read as something else, or not at all) and every number
-/// finite (NaN and Infinity are never a setting; JSON text used to turn them into `null`, which
-/// meant "the default"). `path` is where `value` sits (empty for the whole config).
-fn check_config_value(value: &JsValue, path: &str, depth: usize) -> Result<(), JsError> {
+/// A config value as serde reads it, taken from the JS value itself (not JSON text): every object
+/// in it must be plain (a `Map`, a class instance or a typed array would read as `{}` or by
+/// position), every number finite (NaN and Infinity are never a setting; JSON text turned them
+/// into `null`, which meant "the default"), and `undefined` fields are absent. `path` is where
+/// `value` sits (empty for the whole config), for the message.
+fn config_value(value: &JsValue, path: &str, depth: usize) -> Result<serde_json::Value, JsError> {
+    use serde_json::Value;
     let at = |what: String| JsError::new(&format!("invalid config at `{path}`: {what}"));
     if depth > MAX_CONFIG_DEPTH {
         return Err(at(format!("nested deeper than {MAX_CONFIG_DEPTH} levels")));
     }
+    if value.is_null() || value.is_undefined() {
+        return Ok(Value::Null);
+    }
+    if let Some(b) = value.as_bool() {
+        return Ok(Value::Bool(b));
+    }
+    if let Some(text) = value.as_string() {
+        return Ok(Value::String(text));
+    }
     if let Some(x) = value.as_f64() {
-        return if x.is_finite() {
-            Ok(())
+        if !x.is_finite() {
+            return Err(at(format!("must be a finite number, got {}", shown(x))));
+        }
+        // Integral numbers past 2^53 - 1 stay floats: an integer field refuses them instead of
+        // reading a rounded value.
+        return Ok(if x.fract() == 0.0 && x.abs() <= MAX_SEED {
+            if x >= 0.0 { Value::from(x as u64) } else { Value::from(x as i64) }
         } else {
-            Err(at(format!("must be a finite number, got {}", shown(x))))
-        };
+            Value::from(x)
+        });
     }
     if Array::is_array(value) {
-        for (i, item) in Array::from(value).iter().enumerate() {
-            check_config_value(&item, &format!("{path}[{i}]"), depth + 1)?;
-        }
-        return Ok(());
-    }
-    if !value.is_object() {
-        return Ok(());
+        return Array::from(value)
+            .iter()
+            .enumerate()
+            .map(|(i, item)| config_value(&item, &format!("{path}[{i}]"), depth + 1))
+            .collect::<Result<Vec<_>, _>>()
+            .map(Value::Array);
     }
     if !is_plain_object(value) {
-        return Err(at(format!("must be a plain object, got {}", kind_name(value))));
+        let kind = if value.is_object() { "a plain object" } else { "a number, string or object" };
+        return Err(at(format!("must be {kind}, got {}", kind_name(value))));
     }
+    let mut fields = serde_json::Map::new();
     for entry in Object::entries(value.unchecked_ref()).iter() {
         let entry = Array::from(&entry);
-        let key = entry.get(0).as_string().unwrap_or_default();
-        let inner = if path.is_empty() { key } else { format!("{path}.{key}") };
-        check_config_value(&entry.get(1), &inner, depth + 1)?;
+        let (key, inner) = (entry.get(0).as_string().unwrap_or_default(), entry.get(1));
+        if inner.is_undefined() {
+            continue;
+        }
+        let inner_path = if path.is_empty() { key.clone() } else { format!("{path}.{key}") };
+        fields.insert(key, config_value(&inner, &inner_path, depth + 1)?);
     }
-    Ok(())
+    Ok(Value::Object(fields))
 }
 
 /// Reads a config from the JS value itself: a plain object (or `undefined`/`null` for all
-/// defaults), walked by [`check_config_value`] and then deserialized field by field, so an error
-/// names the field path ("invalid config at `learning.epsilon`: invalid type: integer `1`,
-/// expected struct EpsilonSchedule"). `undefined` and `null` fields are absent.
+/// defaults), converted by [`config_value`] and then read field by field, so an error names the
+/// field path ("invalid config at `learning.epsilon`: invalid type: integer `1`, expected struct
+/// EpsilonSchedule"). `undefined` and `null` optional fields are absent.
+///
+/// Not `serde-wasm-bindgen`: its 0.6 struct reader looks up only the struct's own field names,
+/// so `deny_unknown_fields` never fires and a `Map` or an array reads as all defaults.
 pub(crate) fn config_from_js<T: serde::de::DeserializeOwned + Default>(
     value: &JsValue,
 ) -> Result<T, JsError> {
@@ -261,15 +284,7 @@ pub(crate) fn config_from_js<T: serde::de::DeserializeOwned + Default>(
             kind_name(value)
         )));
     }
-    check_config_value(value, "", 0)?;
-    read_config(serde_wasm_bindgen::Deserializer::from(value.clone())).map_err(|e| match e {
-        // serde-wasm-bindgen's errors print as JS `String(error)` does: "Error: invalid type...".
-        Error::ConfigFormat { path, reason } => {
-            let reason = reason.strip_prefix("Error: ").map(str::to_string).unwrap_or(reason);
-            Error::ConfigFormat { path, reason }.into()
-        }
-        other => other.into(),
-    })
+    Ok(read_config(config_value(value, "", 0)?)?)
 }
 
 /// Hands a serde value to JS as a plain object.

@@ -54,7 +54,8 @@ impl SnakeGameLab {
     /// `learning` (tabular), `dqn`, `dqn_features` (`"state-features"` or `"grid"`), `racers`
     /// (names: `"tabular-q"`, `"dqn"`, `"hamiltonian"`, `"flood-fill"`, `"bfs"`, `"a-star"`,
     /// `"dfs"`, `"wall-follower"`, `"random"`), `seed`, `eval_every`, `eval_games` (see the Rust
-    /// `SnakeGameLabConfig`). The DQN learner exists only when `"dqn"` races.
+    /// `SnakeGameLabConfig`). The DQN learner exists only when `"dqn"` races, and `dqn` or
+    /// `dqn_features` without it throws.
     #[wasm_bindgen(constructor)]
     pub fn new(config: JsValue) -> Result<SnakeGameLab, JsError> {
         let config: SnakeGameLabConfig = config_from_js(&config)?;

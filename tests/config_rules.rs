@@ -1,0 +1,171 @@
+//! Issue 12, item 3: configs name the field path of a bad value, refuse non-finite numbers in
+//! every float field, refuse sub-configs the run does not use, and refuse a preset beside the
+//! settings it stands for. The rules live in the core (these tests); the wasm facade only reads
+//! the JS value (tests/node/bad_input_cases.mjs).
+
+use snakelab::codesign::CodesignConfig;
+use snakelab::error::config_from_json;
+use snakelab::lab::deep::{Algo, DeepTask};
+use snakelab::{
+    DeepLab, DeepLabConfig, DqnConfig, Error, LightSnakeLabConfig, MazeLabConfig, QLearningConfig,
+    SacConfig, SnakeGameLab, SnakeGameLabConfig,
+};
+
+/// The message of the error `result` holds, which must name `expected`.
+fn refused<T: std::fmt::Debug>(result: snakelab::Result<T>, expected: &str) {
+    let err = result.expect_err("refused").to_string();
+    assert!(err.contains(expected), "expected {expected:?} in {err:?}");
+}
+
+#[test]
+fn a_json_config_error_names_the_field_path() {
+    refused(MazeLabConfig::from_json(r#"{"learning": {"epsilon": 1}}"#), "`learning.epsilon`");
+    refused(
+        MazeLabConfig::from_json(r#"{"learning": {"epsilon": 1}}"#),
+        "expected struct EpsilonSchedule",
+    );
+    refused(DeepLabConfig::from_json(r#"{"sac": {"hidden": [8, -1]}}"#), "`sac.hidden[1]`");
+    refused(LightSnakeLabConfig::from_json(r#"{"learning": {"discount": "x"}}"#), "discount");
+    refused(config_from_json::<SnakeGameLabConfig>(r#"{"racers": ["bfs", "sarsa"]}"#), "racers[1]");
+    refused(CodesignConfig::from_json(r#"{"designs": -1}"#), "`designs`");
+    refused(MazeLabConfig::from_json(r#"{"seed": 1} trailing"#), "trailing");
+    let err = MazeLabConfig::from_json(r#"{"nonsense": true}"#).unwrap_err();
+    assert!(matches!(err, Error::ConfigFormat { .. }), "{err:?}");
+    assert!(err.to_string().contains("unknown field `nonsense`"), "{err}");
+}
+
+#[test]
+fn absent_and_null_optional_fields_take_their_defaults() {
+    let config = DeepLabConfig::from_json(r#"{"algo": null, "max_steps": null, "preset": null}"#)
+        .expect("nulls are absent");
+    assert_eq!(config, DeepLabConfig::default());
+}
+
+#[test]
+fn every_float_field_refuses_nan_and_infinity() {
+    for x in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        let sac = |f: fn(&mut SacConfig, f64)| {
+            let mut c = SacConfig::default();
+            f(&mut c, x);
+            c.validate()
+        };
+        refused(sac(|c, x| c.target_entropy = Some(x)), "target_entropy");
+        refused(sac(|c, x| c.learning_rate = x), "learning_rate");
+        refused(sac(|c, x| c.gamma = x), "gamma");
+        refused(sac(|c, x| c.tau = x), "tau");
+        refused(sac(|c, x| c.ent_coef = x), "ent_coef");
+        refused(sac(|c, x| c.reward_scale = x), "reward_scale");
+        let dqn = |f: fn(&mut DqnConfig, f64)| {
+            let mut c = DqnConfig::default();
+            f(&mut c, x);
+            c.validate()
+        };
+        refused(dqn(|c, x| c.learning_rate = x), "learning_rate");
+        refused(dqn(|c, x| c.start_e = x), "start_e");
+        refused(dqn(|c, x| c.exploration_fraction = x), "exploration_fraction");
+        let q = |f: fn(&mut QLearningConfig, f64)| {
+            let mut c = QLearningConfig::default();
+            f(&mut c, x);
+            c.validate()
+        };
+        refused(q(|c, x| c.learning_rate = x), "learning_rate");
+        refused(q(|c, x| c.discount = x), "discount");
+        refused(q(|c, x| c.epsilon.start = x), "epsilon.start");
+        let codesign = |f: fn(&mut CodesignConfig, f64)| {
+            let mut c = CodesignConfig::default();
+            f(&mut c, x);
+            c.validate()
+        };
+        refused(codesign(|c, x| c.trust_region = Some(x)), "trust_region");
+        refused(codesign(|c, x| c.population_updates = x), "population_updates");
+        let mut light = LightSnakeLabConfig { trial_seconds: x, ..LightSnakeLabConfig::default() };
+        refused(light.validate(), "trial_seconds");
+        light.trial_seconds = LightSnakeLabConfig::default().trial_seconds;
+        light.learning.discount = x;
+        refused(light.validate(), "discount");
+    }
+}
+
+#[test]
+fn a_deep_lab_refuses_the_sub_configs_its_run_does_not_use() {
+    let sac_with_dqn = DeepLabConfig {
+        dqn: Some(DqnConfig { learning_rate: -1.0, hidden: vec![], ..DqnConfig::default() }),
+        ..DeepLabConfig::default()
+    };
+    refused(DeepLab::new(sac_with_dqn), "`dqn` is given but the learner is SAC");
+    let dqn_with_sac = DeepLabConfig {
+        task: DeepTask::Cartpole,
+        sac: Some(SacConfig { batch_size: 0, ..SacConfig::default() }),
+        ..DeepLabConfig::default()
+    };
+    refused(DeepLab::new(dqn_with_sac), "`sac` is given but the learner is DQN");
+    let crawler_on_pendulum =
+        DeepLabConfig::from_json(r#"{"crawler": {"modules": 1000}}"#).expect("reads");
+    refused(crawler_on_pendulum.validate(), "`crawler` is given but the task is pendulum");
+    let crawler_on_cartpole =
+        DeepLabConfig::from_json(r#"{"task": "cartpole", "crawler": {"reward": "paper"}}"#)
+            .expect("reads");
+    refused(crawler_on_cartpole.validate(), "the task is cartpole");
+    let explicit =
+        DeepLabConfig { algo: Some(Algo::Dqn), task: DeepTask::Cartpole, ..Default::default() };
+    assert_eq!(explicit.learner(), Algo::Dqn);
+    explicit.validate().expect("nothing unused");
+}
+
+#[test]
+fn a_deep_lab_refuses_a_preset_beside_its_settings_and_unknown_presets() {
+    let both = DeepLabConfig {
+        preset: Some("browser".into()),
+        sac: Some(SacConfig::browser()),
+        ..DeepLabConfig::default()
+    };
+    refused(both.validate(), "`preset` and `sac` are both given");
+    let unknown_beside =
+        DeepLabConfig { preset: Some("fastest".into()), sac: Some(SacConfig::browser()), ..both };
+    refused(DeepLab::new(unknown_beside), "preset");
+    let dqn_both = DeepLabConfig {
+        task: DeepTask::Cartpole,
+        preset: Some("cartpole".into()),
+        dqn: Some(DqnConfig::browser()),
+        ..DeepLabConfig::default()
+    };
+    refused(dqn_both.validate(), "`preset` and `dqn` are both given");
+    let wrong_learner =
+        DeepLabConfig { preset: Some("cleanrl".into()), ..DeepLabConfig::default() };
+    refused(DeepLab::new(wrong_learner), "unknown SAC preset 'cleanrl'");
+    let alone = DeepLabConfig { preset: Some("pendulum".into()), ..DeepLabConfig::default() };
+    DeepLab::new(alone).expect("a preset alone");
+}
+
+#[test]
+fn a_snake_game_lab_refuses_dqn_settings_when_dqn_does_not_race() {
+    let not_racing = SnakeGameLabConfig {
+        dqn: DqnConfig { batch_size: 0, ..snakelab::lab::snake_learner::snake_dqn() },
+        ..SnakeGameLabConfig::default()
+    };
+    refused(SnakeGameLab::new(not_racing), "`dqn` is given but \"dqn\" does not race");
+    let features = config_from_json::<SnakeGameLabConfig>(
+        r#"{"racers": ["tabular-q"], "dqn_features": "grid"}"#,
+    )
+    .expect("reads");
+    refused(features.validate(), "`dqn_features` is given");
+    let racing = config_from_json::<SnakeGameLabConfig>(
+        r#"{"racers": ["dqn", "bfs"], "dqn": {"learning_rate": 0.01}, "dqn_features": "grid"}"#,
+    )
+    .expect("reads");
+    racing.validate().expect("dqn races");
+    let tabular_only = config_from_json::<SnakeGameLabConfig>(
+        r#"{"racers": ["bfs"], "learning": {"discount": 0.5}}"#,
+    )
+    .expect("reads");
+    tabular_only.validate().expect("the tabular learner always exists");
+}
+
+#[test]
+fn a_codesign_preset_is_a_whole_config() {
+    assert_eq!(CodesignConfig::preset("paper", &[]).expect("paper"), CodesignConfig::paper());
+    let beside = ["designs".to_string(), "nonsense".to_string()];
+    refused(CodesignConfig::preset("paper", &beside), "got `designs` too");
+    refused(CodesignConfig::preset("fast", &[]), "unknown preset 'fast' (known: paper)");
+    refused(CodesignConfig::preset("fast", &beside), "unknown preset 'fast'");
+}
