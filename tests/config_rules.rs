@@ -103,7 +103,7 @@ fn a_deep_lab_refuses_the_sub_configs_its_run_does_not_use() {
         DeepLabConfig::from_json(r#"{"crawler": {"modules": 1000}}"#).expect("reads");
     refused(crawler_on_pendulum.validate(), "`crawler` is given but the task is pendulum");
     let crawler_on_cartpole =
-        DeepLabConfig::from_json(r#"{"task": "cartpole", "crawler": {"reward": "paper"}}"#)
+        DeepLabConfig::from_json(r#"{"task": "cartpole", "crawler": {"reward": "forward"}}"#)
             .expect("reads");
     refused(crawler_on_cartpole.validate(), "the task is cartpole");
     let explicit =
@@ -143,7 +143,7 @@ fn a_snake_game_lab_refuses_dqn_settings_when_dqn_does_not_race() {
         dqn: DqnConfig { batch_size: 0, ..snakelab::lab::snake_learner::snake_dqn() },
         ..SnakeGameLabConfig::default()
     };
-    refused(SnakeGameLab::new(not_racing), "`dqn` is given but \"dqn\" does not race");
+    refused(SnakeGameLab::new(not_racing).map(|_| ()), "`dqn` is given but \"dqn\" does not race");
     let features = config_from_json::<SnakeGameLabConfig>(
         r#"{"racers": ["tabular-q"], "dqn_features": "grid"}"#,
     )

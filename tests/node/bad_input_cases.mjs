@@ -201,7 +201,7 @@ export const groups = {
       ]),
       ...configs('new DeepLab', 'crawler', (pkg, v) => new pkg.DeepLab(v), [
         ['crawler on Pendulum', { crawler: { modules: 1000 } }],
-        ['crawler on CartPole', { task: 'cartpole', crawler: { reward: 'paper' } }],
+        ['crawler on CartPole', { task: 'cartpole', crawler: { reward: 'forward' } }],
       ]),
       ...configs('new DeepLab', 'preset', (pkg, v) => new pkg.DeepLab(v), [
         ['an unknown preset beside sac', { preset: 'fastest', sac: { hidden: [8] } }],

@@ -68,3 +68,17 @@ test('bad configs and inputs throw readable errors and keep the policy', () => {
   lab.free();
   cartpole.free();
 });
+
+test('a config is read from the JS value: absent, undefined and null optional fields are defaults', () => {
+  const lab = new DeepLab({ sac: { hidden: [8, 8], target_entropy: null }, max_steps: null, algo: undefined, preset: undefined });
+  assert.equal(lab.config().max_steps, null);
+  assert.equal(lab.advance(5, false).steps, 5);
+  const bare = Object.assign(Object.create(null), { seed: 2, sac: { hidden: [8] } });
+  assert.equal(new DeepLab(bare).config().seed, 2);
+  assert.throws(() => new DeepLab({ max_steps: NaN }), /invalid config at `max_steps`: must be a finite number, got NaN/);
+  assert.throws(() => new DeepLab({ sac: { target_entropy: NaN } }), /`sac.target_entropy`: must be a finite number/);
+  assert.throws(() => new DeepLab(new Map([['seed', 1]])), /config must be a plain object, got Map/);
+  assert.throws(() => new DeepLab({ dqn: { hidden: [8] } }), /`dqn` is given but the learner is SAC/);
+  assert.throws(() => new DeepLab({ sac: { hidden: [8], nope: 1 } }), /invalid config at `sac.nope`: unknown field `nope`/);
+  lab.free();
+});
