@@ -17,6 +17,13 @@ fn refused<T: std::fmt::Debug>(result: snakelab::Result<T>, expected: &str) {
     assert!(err.contains(expected), "expected {expected:?} in {err:?}");
 }
 
+/// A default config with one change.
+fn with<C: Default>(change: impl FnOnce(&mut C)) -> C {
+    let mut config = C::default();
+    change(&mut config);
+    config
+}
+
 #[test]
 fn a_json_config_error_names_the_field_path() {
     refused(MazeLabConfig::from_json(r#"{"learning": {"epsilon": 1}}"#), "`learning.epsilon`");
@@ -44,40 +51,26 @@ fn absent_and_null_optional_fields_take_their_defaults() {
 #[test]
 fn every_float_field_refuses_nan_and_infinity() {
     for x in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
-        let sac = |f: fn(&mut SacConfig, f64)| {
-            let mut c = SacConfig::default();
-            f(&mut c, x);
-            c.validate()
-        };
-        refused(sac(|c, x| c.target_entropy = Some(x)), "target_entropy");
-        refused(sac(|c, x| c.learning_rate = x), "learning_rate");
-        refused(sac(|c, x| c.gamma = x), "gamma");
-        refused(sac(|c, x| c.tau = x), "tau");
-        refused(sac(|c, x| c.ent_coef = x), "ent_coef");
-        refused(sac(|c, x| c.reward_scale = x), "reward_scale");
-        let dqn = |f: fn(&mut DqnConfig, f64)| {
-            let mut c = DqnConfig::default();
-            f(&mut c, x);
-            c.validate()
-        };
-        refused(dqn(|c, x| c.learning_rate = x), "learning_rate");
-        refused(dqn(|c, x| c.start_e = x), "start_e");
-        refused(dqn(|c, x| c.exploration_fraction = x), "exploration_fraction");
-        let q = |f: fn(&mut QLearningConfig, f64)| {
-            let mut c = QLearningConfig::default();
-            f(&mut c, x);
-            c.validate()
-        };
-        refused(q(|c, x| c.learning_rate = x), "learning_rate");
-        refused(q(|c, x| c.discount = x), "discount");
-        refused(q(|c, x| c.epsilon.start = x), "epsilon.start");
-        let codesign = |f: fn(&mut CodesignConfig, f64)| {
-            let mut c = CodesignConfig::default();
-            f(&mut c, x);
-            c.validate()
-        };
-        refused(codesign(|c, x| c.trust_region = Some(x)), "trust_region");
-        refused(codesign(|c, x| c.population_updates = x), "population_updates");
+        refused(with(|c: &mut SacConfig| c.target_entropy = Some(x)).validate(), "target_entropy");
+        refused(with(|c: &mut SacConfig| c.learning_rate = x).validate(), "learning_rate");
+        refused(with(|c: &mut SacConfig| c.gamma = x).validate(), "gamma");
+        refused(with(|c: &mut SacConfig| c.tau = x).validate(), "tau");
+        refused(with(|c: &mut SacConfig| c.ent_coef = x).validate(), "ent_coef");
+        refused(with(|c: &mut SacConfig| c.reward_scale = x).validate(), "reward_scale");
+        refused(with(|c: &mut DqnConfig| c.learning_rate = x).validate(), "learning_rate");
+        refused(with(|c: &mut DqnConfig| c.start_e = x).validate(), "start_e");
+        refused(
+            with(|c: &mut DqnConfig| c.exploration_fraction = x).validate(),
+            "exploration_fraction",
+        );
+        refused(with(|c: &mut QLearningConfig| c.learning_rate = x).validate(), "learning_rate");
+        refused(with(|c: &mut QLearningConfig| c.discount = x).validate(), "discount");
+        refused(with(|c: &mut QLearningConfig| c.epsilon.start = x).validate(), "epsilon.start");
+        refused(with(|c: &mut CodesignConfig| c.trust_region = Some(x)).validate(), "trust_region");
+        refused(
+            with(|c: &mut CodesignConfig| c.population_updates = x).validate(),
+            "population_updates",
+        );
         let mut light = LightSnakeLabConfig { trial_seconds: x, ..LightSnakeLabConfig::default() };
         refused(light.validate(), "trial_seconds");
         light.trial_seconds = LightSnakeLabConfig::default().trial_seconds;
