@@ -17,7 +17,7 @@ use crate::env::TimeLimit;
 use crate::env::light_snake::{
     ACTIONS, ArenaKind, LightSnakeConfig, LightSnakeEnv, RewardPreset, STATES, TASK, TrialEnd,
 };
-use crate::error::{Error, Result, check_range};
+use crate::error::{Result, check_range};
 use crate::export::policy_file::{self, Expect};
 
 mod evaluate;
@@ -68,7 +68,7 @@ impl Default for LightSnakeLabConfig {
 impl LightSnakeLabConfig {
     /// Reads a config from JSON; missing fields take their defaults.
     pub fn from_json(json: &str) -> Result<Self> {
-        serde_json::from_str(json).map_err(|e| Error::config("config", e.to_string()))
+        crate::error::config_from_json(json)
     }
 
     /// Decisions per trial: `trial_seconds / decision_seconds`, rounded.
