@@ -1,5 +1,6 @@
-//! The co-design coordinator: schedule, proposers, population SAC and the finished designs.
-//! See the module docs of [`crate::codesign`] for the algorithm.
+//! The co-design coordinator: the round protocol, the population SAC, saving and resuming. The
+//! proposers that choose each design are in `run/propose.rs`, the finished designs and their
+//! exports in `run/report.rs`. See the module docs of [`crate::codesign`] for the algorithm.
 //!
 //! Protocol: [`CodesignRun::next_jobs`] starts a round (or repeats its unfinished jobs);
 //! every job's result goes back through [`CodesignRun::submit`], in any order; once the round is
@@ -12,6 +13,9 @@
 //! (the run is a pure function of its seed and results), so a resumed run continues as the
 //! uninterrupted one would.
 
+mod propose;
+mod report;
+
 use std::collections::{BTreeMap, VecDeque};
 
 use serde::{Deserialize, Serialize};
@@ -20,33 +24,13 @@ use crate::agent::sac::Sac;
 use crate::codesign::job::{JobResult, JobSpec, PopulationSnapshot};
 #[cfg(not(target_arch = "wasm32"))]
 pub use crate::codesign::pool::run_jobs;
-use crate::codesign::save::{SAVE_TASK, SavedResult, SavedRun};
-use crate::codesign::{
-    Cmaes, CodesignConfig, DesignKind, ProposerKind, Stream, length_spread, pearson, pso,
-    random_design, rng_for,
-};
+use crate::codesign::save::{SavedResult, SavedRun};
+use crate::codesign::{CodesignConfig, DesignKind, ProposerKind, Stream, rng_for};
 use crate::env::Env;
-use crate::env::serpent::{MAX_VARIABLE_LENGTH, OBS_DIM, SEGMENTS, SerpentEnv, check_design};
+use crate::env::serpent::{SEGMENTS, SerpentEnv};
 use crate::error::{Error, Result};
-
-/// A finished design.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct DesignRecord {
-    /// The design's place in the run (its job's id).
-    pub index: usize,
-    /// Which proposer it came from.
-    pub kind: DesignKind,
-    /// Variable lengths, m.
-    pub design: Vec<f64>,
-    /// The same lengths, mm.
-    pub lengths_mm: Vec<f64>,
-    /// Sum of the variable lengths, m (the body is this plus 8 connectors).
-    pub total_length: f64,
-    /// The design's score: its largest episodic return during training.
-    pub max_return: f64,
-    /// Every training episode's return, in order.
-    pub returns: Vec<f64>,
-}
+use propose::CmaesState;
+pub use report::{DesignRecord, Summary};
 
 /// A running job, as [`CodesignRun::progress`] lists it.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -72,34 +56,6 @@ pub struct Progress {
     pub running: Vec<RunningJob>,
     /// Population gradient steps still owed by the last complete round.
     pub pending_updates: usize,
-}
-
-/// The paper's Fig. 2 in numbers.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Summary {
-    /// Max returns by kind, in design order.
-    pub initial: Vec<f64>,
-    /// FEAR's surrogate-optimised designs'.
-    pub optimised: Vec<f64>,
-    /// Uniformly random designs' after the initial ones.
-    pub random: Vec<f64>,
-    /// CMA-ES's designs'.
-    pub cmaes: Vec<f64>,
-    /// Indices of the (up to) 10 best designs, best first.
-    pub top: Vec<usize>,
-    /// Pearson ρ between total length and within-design length spread among `top`.
-    pub rho: f64,
-}
-
-/// CMA-ES's state between rounds: one generation of points (unit box), which design indices got
-/// them and the returns told so far.
-#[derive(Clone, Debug)]
-struct CmaesState {
-    es: Cmaes,
-    generation: u64,
-    points: Vec<Vec<f64>>,
-    ids: Vec<usize>,
-    values: Vec<Option<f64>>,
 }
 
 /// A co-design run's coordinator (see the module docs for its protocol).
@@ -322,8 +278,7 @@ impl CodesignRun {
         let cmaes_phase =
             self.config.proposer == ProposerKind::Cmaes && first >= self.config.initial_designs;
         if cmaes_phase {
-            let state = self.cmaes_state()?;
-            count = count.min(state.points.len() - state.ids.len());
+            count = count.min(self.cmaes_state()?.unassigned());
         }
         let mut jobs = Vec::with_capacity(count);
         for index in first..first + count {
@@ -334,99 +289,6 @@ impl CodesignRun {
         self.received.clear();
         self.round += 1;
         Ok(())
-    }
-
-    /// CMA-ES's current generation, starting the strategy at the best initial design and asking
-    /// a new generation once the last is told.
-    fn cmaes_state(&mut self) -> Result<&mut CmaesState> {
-        if self.cmaes.is_none() {
-            let best =
-                best_design(&self.records[..self.records.len().min(self.config.initial_designs)]);
-            let mean: Vec<f64> = best.map_or(vec![0.5; SEGMENTS], |r| {
-                r.design.iter().map(|x| x / MAX_VARIABLE_LENGTH).collect()
-            });
-            let es = Cmaes::new(&self.config.cmaes, &mean)?;
-            self.cmaes = Some(CmaesState {
-                es,
-                generation: 0,
-                points: Vec::new(),
-                ids: Vec::new(),
-                values: Vec::new(),
-            });
-        }
-        let seed = self.config.seed;
-        let state = self
-            .cmaes
-            .as_mut()
-            .ok_or_else(|| Error::Codesign("internal: CMA-ES state missing".into()))?;
-        if state.points.is_empty() {
-            state.points = state.es.ask(&mut rng_for(seed, state.generation, Stream::Cmaes));
-            state.values = vec![None; state.points.len()];
-        }
-        Ok(state)
-    }
-
-    /// Design `index`: random while initial, then the proposer's choice.
-    fn propose(&mut self, index: usize) -> Result<(DesignKind, Vec<f64>)> {
-        let seed = self.config.seed;
-        let random = |kind| (kind, random_design(&mut rng_for(seed, index as u64, Stream::Design)));
-        if index < self.config.initial_designs {
-            return Ok(random(DesignKind::Initial));
-        }
-        match self.config.proposer {
-            ProposerKind::Random => Ok(random(DesignKind::Random)),
-            ProposerKind::Fear if (index - self.config.initial_designs) % 2 == 1 => {
-                Ok(random(DesignKind::Random))
-            }
-            ProposerKind::Fear => {
-                let (mut low, mut high) = ([0.0; SEGMENTS], [MAX_VARIABLE_LENGTH; SEGMENTS]);
-                if let (Some(radius), Some(best)) =
-                    (self.config.trust_region, best_design(&self.records))
-                {
-                    for (i, &x) in best.design.iter().enumerate() {
-                        (low[i], high[i]) =
-                            ((x - radius).max(0.0), (x + radius).min(MAX_VARIABLE_LENGTH));
-                    }
-                }
-                let mut rng = rng_for(seed, index as u64, Stream::Pso);
-                let pso_config = self.config.pso.clone();
-                let found = pso::maximise(&pso_config, &low, &high, &mut rng, |points| {
-                    self.surrogate_batch(points)
-                })?;
-                Ok((DesignKind::Optimised, found.best))
-            }
-            ProposerKind::Cmaes => {
-                let state = self.cmaes_state()?;
-                let point = state.points[state.ids.len()].clone();
-                state.ids.push(index);
-                Ok((
-                    DesignKind::Cmaes,
-                    point
-                        .iter()
-                        .map(|u| (u * MAX_VARIABLE_LENGTH).clamp(0.0, MAX_VARIABLE_LENGTH))
-                        .collect(),
-                ))
-            }
-        }
-    }
-
-    /// Surrogate values of designs given as rows of `SEGMENTS` lengths (unchecked: PSO keeps its
-    /// particles in the box).
-    fn surrogate_batch(&mut self, designs: &[f64]) -> Result<Vec<f64>> {
-        let mut obs = Vec::with_capacity(designs.len() / SEGMENTS * OBS_DIM);
-        for d in designs.chunks_exact(SEGMENTS) {
-            let mut design = [0.0; SEGMENTS];
-            design.copy_from_slice(d);
-            obs.extend(SerpentEnv::start_observation(&self.config.env, &design));
-        }
-        Ok(self.population.greedy_values(&obs)?.into_iter().map(f64::from).collect())
-    }
-
-    /// The population's value estimate for a design (see the module docs of
-    /// [`crate::codesign`]).
-    pub fn surrogate(&mut self, design: &[f64]) -> Result<f64> {
-        let design = check_design(design)?;
-        Ok(self.surrogate_batch(&design)?[0])
     }
 
     /// Hands in one job's result. Refuses a result for a job not running, a second result for
@@ -489,10 +351,8 @@ impl CodesignRun {
             self.population.store_flat(&result.transitions)?;
             steps += result.transitions.len() / self.transition_width;
             let max_return = result.returns.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-            if let Some(state) = self.cmaes.as_mut()
-                && let Some(pos) = state.ids.iter().position(|&i| i == job.id)
-            {
-                state.values[pos] = Some(max_return);
+            if let Some(state) = self.cmaes.as_mut() {
+                state.record(job.id, max_return);
             }
             self.log.push(SavedResult::new(
                 job.id,
@@ -511,17 +371,8 @@ impl CodesignRun {
             });
         }
         self.pending_updates += libm::round(self.config.population_updates * steps as f64) as usize;
-        if let Some(state) = self.cmaes.as_mut()
-            && !state.values.is_empty()
-            && state.values.iter().all(Option::is_some)
-        {
-            let values: Vec<f64> =
-                state.values.iter().map(|v| v.unwrap_or(f64::NEG_INFINITY)).collect();
-            state.es.tell(&state.points, &values)?;
-            state.generation += 1;
-            state.points.clear();
-            state.ids.clear();
-            state.values.clear();
+        if let Some(state) = self.cmaes.as_mut() {
+            state.tell_if_complete()?;
         }
         Ok(())
     }
@@ -540,66 +391,6 @@ impl CodesignRun {
                 .collect(),
             pending_updates: self.pending_updates,
         }
-    }
-
-    /// The run's results as the paper's Fig. 2 reports them.
-    pub fn summary(&self) -> Summary {
-        let of =
-            |kind| self.records.iter().filter(|r| r.kind == kind).map(|r| r.max_return).collect();
-        let mut order: Vec<&DesignRecord> = self.records.iter().collect();
-        order.sort_by(|a, b| b.max_return.total_cmp(&a.max_return).then(a.index.cmp(&b.index)));
-        order.truncate(10);
-        let totals: Vec<f64> = order.iter().map(|r| r.total_length).collect();
-        let spreads: Vec<f64> = order.iter().map(|r| length_spread(&r.design)).collect();
-        Summary {
-            initial: of(DesignKind::Initial),
-            optimised: of(DesignKind::Optimised),
-            random: of(DesignKind::Random),
-            cmaes: of(DesignKind::Cmaes),
-            top: order.iter().map(|r| r.index).collect(),
-            rho: pearson(&totals, &spreads),
-        }
-    }
-
-    /// Every finished design with its returns, and the configuration, as JSON.
-    pub fn export_json(&self) -> String {
-        #[derive(Serialize)]
-        struct Export<'a> {
-            task: &'a str,
-            config: &'a CodesignConfig,
-            designs: &'a [DesignRecord],
-            summary: Summary,
-        }
-        serde_json::to_string(&Export {
-            task: SAVE_TASK,
-            config: &self.config,
-            designs: &self.records,
-            summary: self.summary(),
-        })
-        .unwrap_or_default()
-    }
-
-    /// One row per design and training episode: `index,kind,l0_mm..l7_mm,total_length_m,max_return,episode,return`.
-    pub fn export_csv(&self) -> String {
-        let mut out = String::from("index,kind");
-        for i in 0..SEGMENTS {
-            out.push_str(&format!(",l{i}_mm"));
-        }
-        out.push_str(",total_length_m,max_return,episode,return\n");
-        for r in &self.records {
-            let kind = serde_json::to_string(&r.kind).unwrap_or_default().replace('"', "");
-            let lengths: Vec<String> = r.lengths_mm.iter().map(|l| format!("{l:.3}")).collect();
-            for (e, ret) in r.returns.iter().enumerate() {
-                out.push_str(&format!(
-                    "{},{kind},{},{:.6},{},{e},{ret}\n",
-                    r.index,
-                    lengths.join(","),
-                    r.total_length,
-                    r.max_return
-                ));
-            }
-        }
-        out
     }
 
     /// Everything needed to continue: the configuration and every result received.
@@ -649,12 +440,4 @@ impl CodesignRun {
             }
         }
     }
-}
-
-/// The design with the largest max return (the earliest of equals).
-fn best_design(records: &[DesignRecord]) -> Option<&DesignRecord> {
-    records.iter().fold(None, |b: Option<&DesignRecord>, r| match b {
-        Some(b) if b.max_return >= r.max_return => Some(b),
-        _ => Some(r),
-    })
 }
