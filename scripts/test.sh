@@ -18,6 +18,10 @@ RUSTDOCFLAGS="-D warnings" cargo doc --quiet --no-deps --target wasm32-unknown-u
 section "native: cargo test (the layering check is tests/layers.rs)"
 cargo test --quiet
 
+section "native, optimised: the co-design learning test (profile learning: release without LTO)"
+# In the dev profile its training runs take many minutes; optimised, about a minute.
+cargo test --quiet --profile learning --test codesign_learning
+
 section "wasm: determinism tests under wasm-bindgen-test-runner (node)"
 # (no --quiet here: cargo passes it on to wasm-bindgen-test-runner, which refuses it)
 WASM_BINDGEN_TEST_TIMEOUT=300 cargo test --target wasm32-unknown-unknown --test determinism
