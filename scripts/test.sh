@@ -19,7 +19,7 @@ section "native: cargo test (the layering check is tests/layers.rs)"
 cargo test --quiet
 
 section "native, optimised: the co-design learning test (profile learning: release without LTO)"
-# In the dev profile its training runs take many minutes; optimised, about a minute.
+# In the dev profile its training runs take many minutes, so it is ignored there; optimised, about a minute.
 cargo test --quiet --profile learning --test codesign_learning
 
 section "wasm: determinism tests under wasm-bindgen-test-runner (node)"

@@ -1,7 +1,8 @@
 //! Co-design's search helps on real return: FEAR (with its ±30 mm trust region) proposes designs
 //! that, actually trained, score higher than the random-search baseline's on the same seed and
-//! budget. Run it optimised: `cargo test --profile learning --test codesign_learning` (in the
-//! dev profile the runs take many minutes).
+//! budget. Run it optimised: `cargo test --profile learning --test codesign_learning`; with debug
+//! assertions on (the dev profile, where its runs take many minutes) it is ignored, so plain
+//! `cargo test` skips it.
 //!
 //! Budget: 3 initial + 6 proposed designs × 60 episodes of 100 decisions, (32, 32) SAC with batch
 //! 64, on seeds 0 and 1. The score is the mean max return of the 6 proposed designs: the 3
@@ -60,6 +61,10 @@ fn proposed_mean(seed: u64, proposer: ProposerKind) -> f64 {
 }
 
 #[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "minutes unoptimised: cargo test --profile learning --test codesign_learning"
+)]
 fn fear_proposes_designs_that_train_better_than_random_search() {
     for seed in [0, 1] {
         let fear = proposed_mean(seed, ProposerKind::Fear);
