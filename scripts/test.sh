@@ -16,7 +16,11 @@ RUSTDOCFLAGS="-D warnings" cargo doc --quiet --no-deps --features bench
 RUSTDOCFLAGS="-D warnings" cargo doc --quiet --no-deps --target wasm32-unknown-unknown
 
 section "native: cargo test (the layering check is tests/layers.rs)"
-cargo test --quiet
+# The fuzz tests run on their own below, uncaptured, so their case counts show.
+cargo test --quiet -- --skip configs_give_a_lab_or_a_typed_error --skip files_load_or_give_a_typed_error
+
+section "native: fuzz configs and saved files (seeded; every case Ok or a typed error, never a panic)"
+cargo test --quiet --test fuzz_inputs -- --nocapture
 
 section "native, optimised: the co-design learning test (profile learning: release without LTO)"
 # In the dev profile its training runs take many minutes, so it is ignored there; optimised, about a minute.
