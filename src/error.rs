@@ -59,6 +59,16 @@ pub enum Error {
     InvalidDesign(String),
     /// A co-design call out of turn or with a result that does not fit (unknown job, wrong size).
     Codesign(String),
+    /// A config whose buffers, networks or batches need more memory than one lab may have
+    /// (see [`crate::budget::MEMORY_BUDGET`]); refused before anything is allocated.
+    TooLarge {
+        /// What needs the memory, with the sizes that make it up.
+        what: String,
+        /// Bytes it needs.
+        bytes: u64,
+        /// Bytes a lab may have on this target.
+        budget: u64,
+    },
 }
 
 /// The crate's result type.
@@ -117,6 +127,12 @@ impl fmt::Display for Error {
             Error::EpisodeOver => write!(f, "the episode has ended: call reset() before step()"),
             Error::InvalidDesign(why) => write!(f, "invalid design: {why}"),
             Error::Codesign(why) => write!(f, "co-design: {why}"),
+            Error::TooLarge { what, bytes, budget } => write!(
+                f,
+                "{what} needs {}, over the {} budget",
+                crate::budget::human(*bytes),
+                crate::budget::human(*budget)
+            ),
         }
     }
 }

@@ -10,6 +10,7 @@ use std::path::{Path, PathBuf};
 /// stands above every layer.
 const LAYERS: &[(&str, usize)] = &[
     ("error", 0),
+    ("budget", 0),
     ("rng", 0),
     ("space", 0),
     ("grid", 0),

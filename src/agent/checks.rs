@@ -1,6 +1,7 @@
 //! Checks shared by the replay learners (SAC, DQN): their common config fields and the
 //! observations they are handed.
 
+use crate::budget::{self, FLOAT_BYTES};
 use crate::error::{Error, Result, check_range};
 use crate::space::Space;
 
@@ -71,5 +72,90 @@ pub(crate) fn check_reward(reward: f64) -> Result<()> {
         Ok(())
     } else {
         Err(Error::NotFinite { what: "reward", index: None, value: reward })
+    }
+}
+
+/// What a replay learner will hold at its largest, checked against the memory budget from its
+/// config before anything is allocated (so a wasm instance never traps halfway through a step).
+pub(crate) struct Footprint<'a> {
+    /// The learner, for the message (`SAC`, `DQN`).
+    pub algo: &'a str,
+    /// Replay capacity, transitions.
+    pub capacity: usize,
+    /// Numbers per observation.
+    pub obs_dim: usize,
+    /// Numbers per stored action.
+    pub act_dim: usize,
+    /// Transitions per gradient step.
+    pub batch: usize,
+    /// The hidden layers, for the message.
+    pub hidden: &'a [usize],
+    /// Every network's layer sizes, input first (targets included).
+    pub nets: &'a [Vec<usize>],
+}
+
+/// Copies of each network's parameters: the weights, their gradients and Adam's two moments.
+const PARAM_COPIES: u64 = 4;
+/// Copies of each layer's activations per batch: the forward tape and the backward gradients.
+const ACTIVATION_COPIES: u64 = 2;
+
+impl Footprint<'_> {
+    /// Refuses, with `Error::TooLarge` (or `InvalidConfig` for a size that overflows), a learner
+    /// whose replay, networks or batch alone, or all three together, exceed the budget.
+    pub(crate) fn check(&self) -> Result<()> {
+        let n = |v: usize| v as u64;
+        let row =
+            budget::sum("buffer_size", &[n(self.obs_dim), n(self.obs_dim), n(self.act_dim), 2])?;
+        let replay = budget::product("buffer_size", &[n(self.capacity), row, FLOAT_BYTES])?;
+        budget::check(
+            || format!("replay buffer of {} × {} observations", self.capacity, self.obs_dim),
+            replay,
+        )?;
+        let mut params = 0u64;
+        let mut widths = 0u64;
+        for sizes in self.nets {
+            for pair in sizes.windows(2) {
+                let layer = budget::sum(
+                    "hidden",
+                    &[budget::product("hidden", &[n(pair[0]), n(pair[1])])?, n(pair[1])],
+                )?;
+                params = budget::sum("hidden", &[params, layer])?;
+            }
+            widths = budget::sum("hidden", &[widths, sizes.iter().map(|&s| n(s)).sum()])?;
+        }
+        let nets = budget::product("hidden", &[params, PARAM_COPIES, FLOAT_BYTES])?;
+        budget::check(
+            || {
+                format!(
+                    "{} {} networks with hidden layers {:?} ({params} parameters each with its gradient and Adam moments)",
+                    self.algo,
+                    self.nets.len(),
+                    self.hidden
+                )
+            },
+            nets,
+        )?;
+        let batch = budget::product(
+            "batch_size",
+            &[
+                n(self.batch),
+                budget::sum(
+                    "batch_size",
+                    &[row, budget::product("hidden", &[widths, ACTIVATION_COPIES])?],
+                )?,
+                FLOAT_BYTES,
+            ],
+        )?;
+        budget::check(
+            || {
+                format!(
+                    "a batch of {} transitions through hidden layers {:?}",
+                    self.batch, self.hidden
+                )
+            },
+            batch,
+        )?;
+        let total = budget::sum("buffer_size", &[replay, nets, batch])?;
+        budget::check(|| format!("{} (replay, networks and batch together)", self.algo), total)
     }
 }

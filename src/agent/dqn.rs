@@ -9,7 +9,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::agent::checks::{
-    check_common, check_obs, check_reward, check_size, observation_box_dim,
+    Footprint, check_common, check_obs, check_reward, check_size, observation_box_dim,
 };
 use crate::agent::replay::{Batch, ReplayBuffer};
 use crate::agent::{Agent, Transition};
@@ -225,6 +225,20 @@ impl Dqn {
                 ));
             }
         };
+        let q_layers: Vec<usize> = std::iter::once(obs_dim)
+            .chain(config.hidden.iter().copied())
+            .chain([actions])
+            .collect();
+        Footprint {
+            algo: "DQN",
+            capacity: config.buffer_size,
+            obs_dim,
+            act_dim: 1,
+            batch: config.batch_size,
+            hidden: &config.hidden,
+            nets: &[q_layers.clone(), q_layers],
+        }
+        .check()?;
         let mut rng = Rng::seed(seed);
         let q = QNet::new(obs_dim, actions, &config.hidden, &mut Rng::seed(rng.next_seed()))?;
         Ok(Dqn {

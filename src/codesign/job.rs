@@ -94,7 +94,16 @@ impl DesignJob {
         let env = SerpentEnv::new(snapshot.env.clone(), &spec.design)?;
         let steps = snapshot.env.episode_steps;
         // The individual replay holds the whole job, never overwriting: it is handed back whole.
-        let capacity = (spec.episodes * steps).max(snapshot.sac.batch_size);
+        let capacity = spec
+            .episodes
+            .checked_mul(steps)
+            .ok_or_else(|| {
+                Error::config(
+                    "episodes",
+                    format!("{} episodes of {steps} steps overflow a replay size", spec.episodes),
+                )
+            })?
+            .max(snapshot.sac.batch_size);
         let sac = SacConfig { buffer_size: capacity, ..snapshot.sac };
         let mut agent = Sac::new(&env.observation_space(), &env.action_space(), sac, spec.seed)?;
         agent.load_nets(&snapshot.nets)?;

@@ -1,0 +1,76 @@
+//! The memory one lab may ask for, checked from its config before anything is allocated.
+//!
+//! A wasm instance that runs out of memory (or whose 32-bit `usize` wraps while a size is
+//! multiplied) traps and loses everything the page has learned, so sizes that scale with a
+//! config are multiplied here in `u64`, with checked arithmetic, and compared to a budget the
+//! target can really give. Under the wasm budget every count also fits a 32-bit `usize`.
+
+use crate::error::{Error, Result};
+
+/// Bytes one lab may reserve: 1 GiB in wasm (a 32-bit address space of 4 GiB shared with the
+/// page's other labs and the allocator's slack), 8 GiB natively.
+pub const MEMORY_BUDGET: u64 = if cfg!(target_arch = "wasm32") { 1 << 30 } else { 8 << 30 };
+
+/// Bytes per stored number (`f32`).
+pub const FLOAT_BYTES: u64 = 4;
+
+/// The product of `factors`, or an `InvalidConfig` naming `field` when it overflows `u64`.
+pub fn product(field: &'static str, factors: &[u64]) -> Result<u64> {
+    factors.iter().try_fold(1u64, |acc, &f| acc.checked_mul(f)).ok_or_else(|| {
+        Error::config(field, format!("the product of {factors:?} overflows a 64-bit size"))
+    })
+}
+
+/// The sum of `terms`, or an `InvalidConfig` naming `field` when it overflows `u64`.
+pub fn sum(field: &'static str, terms: &[u64]) -> Result<u64> {
+    terms.iter().try_fold(0u64, |acc, &t| acc.checked_add(t)).ok_or_else(|| {
+        Error::config(field, format!("the sum of {terms:?} overflows a 64-bit size"))
+    })
+}
+
+/// Refuses `bytes` over [`MEMORY_BUDGET`] with `Error::TooLarge`; `what` says what needs them.
+pub fn check(what: impl FnOnce() -> String, bytes: u64) -> Result<()> {
+    if bytes > MEMORY_BUDGET {
+        Err(Error::TooLarge { what: what(), bytes, budget: MEMORY_BUDGET })
+    } else {
+        Ok(())
+    }
+}
+
+/// `bytes` for people: `36.0 GB`, `512.0 MB`, `1 GiB` for whole binary units.
+pub fn human(bytes: u64) -> String {
+    const GIB: u64 = 1 << 30;
+    if bytes >= GIB && bytes.is_multiple_of(GIB) {
+        return format!("{} GiB", bytes / GIB);
+    }
+    let units = [("GB", 1e9), ("MB", 1e6), ("kB", 1e3)];
+    for (name, size) in units {
+        if bytes as f64 >= size {
+            return format!("{:.1} {name}", bytes as f64 / size);
+        }
+    }
+    format!("{bytes} bytes")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn products_and_sums_refuse_overflow() {
+        assert_eq!(product("x", &[3, 4]), Ok(12));
+        assert!(matches!(
+            product("x", &[u64::MAX, 2]),
+            Err(Error::InvalidConfig { field: "x", .. })
+        ));
+        assert!(matches!(sum("y", &[u64::MAX, 1]), Err(Error::InvalidConfig { field: "y", .. })));
+    }
+
+    #[test]
+    fn sizes_read_as_people_write_them() {
+        assert_eq!(human(36_000_000_000), "36.0 GB");
+        assert_eq!(human(1 << 30), "1 GiB");
+        assert_eq!(human(8 << 30), "8 GiB");
+        assert_eq!(human(512), "512 bytes");
+    }
+}
