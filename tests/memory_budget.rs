@@ -101,3 +101,11 @@ fn a_design_job_of_six_million_episodes_is_refused() {
     spec.episodes = usize::MAX;
     assert!(matches!(DesignJob::new(&spec), Err(Error::InvalidConfig { field: "episodes", .. })));
 }
+
+#[test]
+fn a_q_table_over_the_budget_is_refused() {
+    use snakelab::agent::q_table::QTable;
+    too_large(QTable::new(1 << 40, 4, 0.0));
+    assert!(matches!(QTable::new(usize::MAX, 4, 0.0), Err(Error::InvalidConfig { .. })));
+    assert!(QTable::new(64 * 64, 4, 0.0).is_ok());
+}
