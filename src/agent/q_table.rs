@@ -177,7 +177,10 @@ impl QTable {
             });
         }
         if let Some(i) = self.values.iter().position(|v| !v.is_finite()) {
-            return Err(Error::PolicyFile(format!("q-table entry {i} is not a finite number")));
+            return Err(Error::PolicyFile(format!(
+                "values[{i}] is {}, not a finite number",
+                self.values[i]
+            )));
         }
         Ok(())
     }

@@ -86,7 +86,29 @@ pub fn from_json<T: DeserializeOwned>(json: &str, expect: &Expect<'_>) -> Result
             expect.shape
         )));
     }
-    let file: PolicyFile<T> =
+    let file: serde_json::Value =
         serde_json::from_str(json).map_err(|e| Error::PolicyFile(format!("bad \"data\": {e}")))?;
-    Ok(file.data)
+    let data = file.get("data").cloned().unwrap_or_default();
+    T::deserialize(&data).map_err(|e| match null_entry(&data, "data") {
+        Some(entry) => Error::PolicyFile(format!("{entry} is null, not a number")),
+        None => Error::PolicyFile(format!("bad \"data\": {e}")),
+    })
+}
+
+/// The path (`data.net.layers[0].weight[3]`) of the first `null` in an array under `value`:
+/// what a NaN or infinity becomes when JavaScript or `serde_json` writes it, so the message can
+/// name the entry instead of a column of a line. Nulls outside arrays (an absent option) are
+/// left to the payload's own type.
+fn null_entry(value: &serde_json::Value, path: &str) -> Option<String> {
+    use serde_json::Value;
+    match value {
+        Value::Array(items) => items.iter().enumerate().find_map(|(i, item)| match item {
+            Value::Null => Some(format!("{path}[{i}]")),
+            other => null_entry(other, &format!("{path}[{i}]")),
+        }),
+        Value::Object(fields) => {
+            fields.iter().find_map(|(key, field)| null_entry(field, &format!("{path}.{key}")))
+        }
+        _ => None,
+    }
 }

@@ -331,9 +331,17 @@ impl Mlp {
                     layer.inputs, sizes[l]
                 )));
             }
-            if layer.weight.len() != layer.inputs * layer.outputs
-                || layer.bias.len() != layer.outputs
-            {
+            let weights = layer
+                .inputs
+                .checked_mul(layer.outputs)
+                .filter(|_| layer.inputs <= MAX_WIDTH && layer.outputs <= MAX_WIDTH);
+            let Some(weights) = weights else {
+                return Err(Error::PolicyFile(format!(
+                    "layers[{l}] is {}x{}, wider than {MAX_WIDTH}",
+                    layer.inputs, layer.outputs
+                )));
+            };
+            if layer.weight.len() != weights || layer.bias.len() != layer.outputs {
                 return Err(Error::PolicyFile(format!(
                     "layer {l} ({}x{}) has {} weights and {} biases",
                     layer.inputs,
@@ -341,6 +349,14 @@ impl Mlp {
                     layer.weight.len(),
                     layer.bias.len()
                 )));
+            }
+            for (part, values) in [("weight", &layer.weight), ("bias", &layer.bias)] {
+                if let Some(i) = values.iter().position(|v| !v.is_finite()) {
+                    return Err(Error::PolicyFile(format!(
+                        "layers[{l}].{part}[{i}] is {}, not a finite number",
+                        values[i]
+                    )));
+                }
             }
             sizes.push(layer.outputs);
             params.extend_from_slice(&layer.weight);

@@ -1,0 +1,83 @@
+//! Saved policy files are checked entry by entry before they replace anything: a `null`, an
+//! overflowing number or a wrong length is refused with an error naming the entry, and the lab
+//! that refused it is left exactly as it was.
+
+use serde_json::Value;
+use snakelab::agent::Mode;
+use snakelab::lab::deep::{DeepLab, DeepLabConfig, DeepTask};
+use snakelab::{Error, LightSnakeLab, LightSnakeLabConfig, MazeLab, MazeLabConfig};
+
+/// The file with the value at `pointer` (a JSON pointer) replaced by `with`.
+fn corrupt(json: &str, pointer: &str, with: Value) -> String {
+    let mut file: Value = serde_json::from_str(json).unwrap();
+    *file.pointer_mut(pointer).unwrap_or_else(|| panic!("no {pointer} in the file")) = with;
+    file.to_string()
+}
+
+/// `import` refuses the file with a `PolicyFile` error whose message has `names`, and the lab's
+/// export is the same afterwards.
+fn refused(
+    export: impl Fn() -> String,
+    mut import: impl FnMut(&str) -> Result<(), Error>,
+    bad: &str,
+    names: &str,
+) {
+    let before = export();
+    match import(bad) {
+        Err(e @ Error::PolicyFile(_)) => {
+            let message = e.to_string();
+            assert!(message.contains(names), "message {message:?} does not name {names:?}");
+        }
+        other => panic!("expected a PolicyFile error naming {names}, got {other:?}"),
+    }
+    assert_eq!(export(), before, "a refused import changed the lab");
+}
+
+fn deep(task: DeepTask) -> DeepLab {
+    let mut lab = DeepLab::new(DeepLabConfig { task, ..DeepLabConfig::default() }).unwrap();
+    lab.advance(5, Mode::Train).unwrap();
+    lab
+}
+
+#[test]
+fn a_null_or_overflow_among_the_actors_params_is_refused() {
+    let mut lab = deep(DeepTask::Pendulum);
+    let good = lab.export_json();
+    let cases = [
+        ("/data/net/layers/0/weight/0", Value::Null, "data.net.layers[0].weight[0] is null"),
+        ("/data/net/layers/1/bias/2", Value::Null, "data.net.layers[1].bias[2] is null"),
+        ("/data/net/layers/0/weight/3", serde_json::json!(1e39), "layers[0].weight[3] is inf"),
+        ("/data/net/layers/0/inputs", serde_json::json!(u64::MAX), "layers[0] is"),
+    ];
+    for (pointer, with, names) in cases {
+        let bad = corrupt(&good, pointer, with);
+        let export = lab.export_json();
+        refused(|| export.clone(), |json| lab.import_json(json), &bad, names);
+        assert_eq!(lab.export_json(), good);
+    }
+    lab.import_json(&good).unwrap();
+}
+
+#[test]
+fn a_null_in_the_q_network_is_refused() {
+    let mut lab = deep(DeepTask::Cartpole);
+    let good = lab.export_json();
+    let bad = corrupt(&good, "/data/layers/0/bias/1", Value::Null);
+    refused(|| good.clone(), |json| lab.import_json(json), &bad, "data.layers[0].bias[1] is null");
+    assert_eq!(lab.export_json(), good);
+}
+
+#[test]
+fn a_null_in_a_q_table_is_refused() {
+    let mut maze = MazeLab::new(MazeLabConfig::default()).unwrap();
+    let good = maze.export_json();
+    let bad = corrupt(&good, "/data/values/5", Value::Null);
+    refused(|| good.clone(), |json| maze.import_json(json), &bad, "data.values[5] is null");
+    assert_eq!(maze.export_json(), good);
+
+    let mut light = LightSnakeLab::new(LightSnakeLabConfig::default()).unwrap();
+    let good = light.export_json();
+    let bad = corrupt(&good, "/data/values/0", Value::Null);
+    refused(|| good.clone(), |json| light.import_json(json), &bad, "data.values[0] is null");
+    assert_eq!(light.export_json(), good);
+}
