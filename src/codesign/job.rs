@@ -29,6 +29,9 @@ pub struct PopulationSnapshot {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct JobSpec {
+    /// The issuing run's fingerprint ([`crate::codesign::CodesignConfig::fingerprint`]), handed
+    /// back in the result.
+    pub run: String,
     /// The design's index in the run (0 = the first initial design).
     pub id: usize,
     /// Variable lengths, m.
@@ -47,6 +50,8 @@ pub struct JobSpec {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct JobResult {
+    /// The run's fingerprint, as the job's [`JobSpec`] gave it.
+    pub run: String,
     /// The job's id, as its [`JobSpec`] gave it.
     pub id: usize,
     /// Return of every training episode, in order.
@@ -73,6 +78,7 @@ pub struct JobProgress {
 /// One design's training: individual SAC networks, started from the population's, on the
 /// serpent with that design, for the spec's episodes.
 pub struct DesignJob {
+    run: String,
     id: usize,
     episodes: usize,
     env: TimeLimit<SerpentEnv>,
@@ -108,6 +114,7 @@ impl DesignJob {
         let mut agent = Sac::new(&env.observation_space(), &env.action_space(), sac, spec.seed)?;
         agent.load_nets(&snapshot.nets)?;
         Ok(DesignJob {
+            run: spec.run.clone(),
             id: spec.id,
             episodes: spec.episodes,
             env: TimeLimit::new(env, steps)?,
@@ -179,6 +186,7 @@ impl DesignJob {
             )));
         }
         Ok(JobResult {
+            run: self.run.clone(),
             id: self.id,
             returns: self.returns.clone(),
             transitions: self.agent.buffer().to_flat(),

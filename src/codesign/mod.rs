@@ -30,6 +30,7 @@
 //! paper's 5 + 55 × 300 episodes, for native runs.
 
 pub mod cmaes;
+mod fingerprint;
 pub mod job;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod pool;

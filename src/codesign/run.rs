@@ -153,6 +153,8 @@ pub struct CodesignRun {
     transition_width: usize,
     /// Steps per episode, bounding a job's transitions.
     episode_steps: usize,
+    /// [`CodesignConfig::fingerprint`], which every job spec and result carries.
+    fingerprint: String,
 }
 
 impl CodesignRun {
@@ -166,6 +168,7 @@ impl CodesignRun {
         let transition_width = population.buffer().row_len();
         Ok(CodesignRun {
             episode_steps: config.env.episode_steps,
+            fingerprint: config.fingerprint(),
             config,
             population,
             records: Vec::new(),
@@ -178,6 +181,11 @@ impl CodesignRun {
             cmaes: None,
             transition_width,
         })
+    }
+
+    /// The run's fingerprint, carried by its job specs and results.
+    pub fn fingerprint(&self) -> &str {
+        &self.fingerprint
     }
 
     /// The run's configuration.
@@ -249,7 +257,8 @@ impl CodesignRun {
                 )));
             }
             let transitions = r.decode_transitions()?;
-            self.submit(JobResult { id: r.id, returns: r.returns, transitions })?;
+            let run = self.fingerprint.clone();
+            self.submit(JobResult { run, id: r.id, returns: r.returns, transitions })?;
             used += 1;
         }
         if used == 0
@@ -289,6 +298,7 @@ impl CodesignRun {
         Ok(outstanding
             .into_iter()
             .map(|j| JobSpec {
+                run: self.fingerprint.clone(),
                 id: j.id,
                 design: j.design.clone(),
                 kind: j.kind,
@@ -429,9 +439,16 @@ impl CodesignRun {
         Ok(self.surrogate_batch(&design)?[0])
     }
 
-    /// Hands in one job's result. Refuses a result for a job not running, a second result for
-    /// the same job, or one of the wrong size; applies the round once it is complete.
+    /// Hands in one job's result. Refuses a result from another run (another fingerprint), for
+    /// a job not running in this round, a second result for the same job, or one of the wrong
+    /// size, leaving the run as it was; applies the round once it is complete.
     pub fn submit(&mut self, result: JobResult) -> Result<()> {
+        if result.run != self.fingerprint {
+            return Err(Error::Codesign(format!(
+                "result for job {} comes from another run (fingerprint '{}', this run's is '{}')",
+                result.id, result.run, self.fingerprint
+            )));
+        }
         let Some(job) = self.issued.iter().find(|j| j.id == result.id) else {
             let running: Vec<usize> = self.issued.iter().map(|j| j.id).collect();
             return Err(Error::Codesign(format!(

@@ -110,18 +110,22 @@ impl CodesignRun {
         Ok(out)
     }
 
-    /// Hands in a job's result (`{id, returns, transitions}`), in any order. Throws for a job that
-    /// is not running, a second result for the same job, or a result of the wrong size.
+    /// Hands in a job's result (`{run, id, returns, transitions}`), in any order. Throws for a
+    /// result from another run (`run` is the fingerprint its job carried), a job that is not
+    /// running, a second result for the same job, or a result of the wrong size.
     pub fn submit(&mut self, result: JsValue) -> Result<(), JsError> {
         let transitions = get(&result, "transitions")?
             .dyn_into::<Float32Array>()
             .map_err(|_| JsError::new("`transitions` must be a Float32Array"))?
             .to_vec();
-        let result = JobResult {
-            id: get_index(&result, "id")?,
-            returns: get_numbers(&result, "returns")?,
-            transitions,
-        };
+        let id = get_index(&result, "id")?;
+        let returns = get_numbers(&result, "returns")?;
+        let run = get(&result, "run")?.as_string().ok_or_else(|| {
+            JsError::new(&format!(
+                "result for job {id}: `run` must be the fingerprint string its job carried"
+            ))
+        })?;
+        let result = JobResult { run, id, returns, transitions };
         Ok(self.0.submit(result)?)
     }
 
@@ -255,7 +259,11 @@ impl DesignJob {
         let population = get(&job, "population")?
             .as_string()
             .ok_or_else(|| JsError::new("`population` must be the string nextJobs() gave"))?;
+        let run = get(&job, "run")?
+            .as_string()
+            .ok_or_else(|| JsError::new("`run` must be the fingerprint string nextJobs() gave"))?;
         let spec = JobSpec {
+            run,
             id: get_index(&job, "id")?,
             design: get_numbers(&job, "design")?,
             kind: kind_from(&kind)?,
@@ -304,10 +312,11 @@ impl DesignJob {
         self.0.env().config().goal.to_vec()
     }
 
-    /// `{id, returns, transitions: Float32Array}` once every episode has run; throws before.
+    /// `{run, id, returns, transitions: Float32Array}` once every episode has run; throws before.
     pub fn result(&self) -> Result<Object, JsError> {
         let r = self.0.result()?;
         let obj = Object::new();
+        set(&obj, "run", &JsValue::from_str(&r.run))?;
         set(&obj, "id", &JsValue::from_f64(r.id as f64))?;
         set(&obj, "returns", &to_js(&r.returns)?)?;
         set(&obj, "transitions", &Float32Array::from(r.transitions.as_slice()).into())?;
