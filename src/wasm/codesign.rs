@@ -120,9 +120,11 @@ impl CodesignRun {
             .to_vec();
         let id = get_index(&result, "id")?;
         let returns = get_numbers(&result, "returns")?;
-        let run = get(&result, "run")?.as_string().ok_or_else(|| {
+        let run = Reflect::get(&result, &JsValue::from_str("run")).ok().and_then(|v| v.as_string());
+        let run = run.ok_or_else(|| {
             JsError::new(&format!(
-                "result for job {id}: `run` must be the fingerprint string its job carried"
+                "result for job {id} has no `run` fingerprint, so it may come from another run: \
+                 `run` must be the string its job carried"
             ))
         })?;
         let result = JobResult { run, id, returns, transitions };

@@ -84,10 +84,10 @@ function assertSane(condition, what) {
 }
 
 // A constructor config that must be refused, naming `config` or the field.
-function configs(label, arg, make, values) {
+function configs(label, arg, make, values, category = 'silent acceptances') {
   return values.map(([shown, value]) => ({
     name: `${label} with ${shown}`,
-    category: 'silent acceptances',
+    category,
     arg,
     call: (_, pkg) => make(pkg, value),
   }));
@@ -147,6 +147,24 @@ export const groups = {
         ['max_steps: 4294967295', { max_steps: 4294967295 }],
         ['max_steps: 0', { max_steps: 0 }],
       ]),
+      // Sizes whose product wrapped the 32-bit usize or ran out of memory mid-step: refused
+      // from the config, against the 1 GiB budget, before anything is allocated.
+      ...configs('new DeepLab', 'replay buffer of', (pkg, v) => new pkg.DeepLab(v), [
+        ['Pendulum buffer_size: 1431655766', { task: 'pendulum', sac: { buffer_size: 1_431_655_766 } }],
+        ['CartPole buffer_size: 1073741824', { task: 'cartpole', dqn: { buffer_size: 1_073_741_824 } }],
+        ['buffer_size: 1e9', { task: 'pendulum', sac: { buffer_size: 1e9 } }],
+      ], 'traps'),
+      ...configs('new DeepLab', 'a batch of', (pkg, v) => new pkg.DeepLab(v), [
+        ['batch_size: 1000000', { task: 'pendulum', sac: { buffer_size: 1_000_000, batch_size: 1_000_000 } }],
+      ], 'traps'),
+      ...configs('new DeepLab', 'hidden layers', (pkg, v) => new pkg.DeepLab(v), [
+        ['40 hidden layers of 4096', { task: 'pendulum', sac: { hidden: Array(40).fill(4096) } }],
+      ], 'traps'),
+      ...each('silent acceptances', 'importJson', 'data.net.layers[0].weight[0]', [['a null weight', null]], (lab, v) => {
+        const file = JSON.parse(lab.exportJson());
+        file.data.net.layers[0].weight[0] = v;
+        lab.importJson(JSON.stringify(file));
+      }),
     ],
   },
 
@@ -208,6 +226,9 @@ export const groups = {
       ...counts('historySince', 'from', (lab, v) => lab.historySince(v)),
       ...counts('evaluationsSince', 'from', (lab, v) => lab.evaluationsSince(v)),
       ...counts('leaderboardPlay', 'games', (lab, v) => lab.leaderboardPlay(v), 1_000_000),
+      ...configs('new SnakeGameLab', 'replay buffer of', (pkg, v) => new (snakeClass(pkg))(v), [
+        ['a DQN buffer_size: 1e9', { map: { board: { rows: 8, cols: 8 } }, racers: ['dqn'], dqn: { buffer_size: 1e9 } }],
+      ], 'traps'),
       ...strings('episodes', 'learner', (lab, v) => lab.episodes(v), LEARNER_ARG),
       ...strings('epsilon', 'learner', (lab, v) => lab.epsilon(v), LEARNER_ARG),
       ...strings('evaluate', 'learner', (lab, v) => lab.evaluate(v), LEARNER_ARG),
@@ -243,6 +264,17 @@ export const groups = {
       ...counts('DesignJob.advance', 'steps', ({ job }, v) => job.advance(v), 10_000),
       ...each('wrong types', 'new DesignJob', 'seed', [['seed: -1', -1], ['seed: 0.5', 0.5], ["seed: 'abc'", 'abc']], ({ run }, v, pkg) => new pkg.DesignJob({ ...run.nextJobs()[0], seed: v })),
       ...each('wrong types', 'new DesignJob', 'kind', [['kind: 42', 42]], ({ run }, v, pkg) => new pkg.DesignJob({ ...run.nextJobs()[0], kind: v })),
+      ...each('traps', 'new DesignJob', 'replay buffer of', [['episodes: 6135668', 6_135_668]], ({ run }, v, pkg) => new pkg.DesignJob({ ...run.nextJobs()[0], episodes: v })),
+      ...configs('new CodesignRun', 'replay buffer of', (pkg, v) => new pkg.CodesignRun(v), [
+        ['a population buffer of 153391690', { sac: { buffer_size: 153_391_690 } }],
+      ], 'traps'),
+      ...each('silent acceptances', 'CodesignRun.submit', 'another run', [
+        ["run: 'another'", 'another'],
+        ['no run', undefined],
+      ], ({ run }, v) => {
+        const spec = run.nextJobs()[0];
+        run.submit({ run: v, id: spec.id, returns: [0, 0], transitions: new Float32Array(0) });
+      }),
     ],
   },
 };
