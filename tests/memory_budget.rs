@@ -109,3 +109,13 @@ fn a_q_table_over_the_budget_is_refused() {
     assert!(matches!(QTable::new(usize::MAX, 4, 0.0), Err(Error::InvalidConfig { .. })));
     assert!(QTable::new(64 * 64, 4, 0.0).is_ok());
 }
+
+#[test]
+fn a_run_whose_jobs_would_not_fit_is_refused_at_construction() {
+    let config = CodesignConfig {
+        episodes: 1_000_000,
+        env: SerpentConfig { episode_steps: 1_000_000, ..SerpentConfig::default() },
+        ..CodesignConfig::default()
+    };
+    assert!(too_large(CodesignRun::new(config)).starts_with("replay buffer of 1000000000000 ×"));
+}

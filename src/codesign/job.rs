@@ -88,6 +88,18 @@ pub struct DesignJob {
     steps: u64,
 }
 
+/// A job's learner: the population's settings with a replay that holds the whole job, never
+/// overwriting (it is handed back whole); refuses `episodes × steps` that overflow.
+pub(crate) fn job_sac(sac: &SacConfig, episodes: usize, steps: usize) -> Result<SacConfig> {
+    let capacity = episodes.checked_mul(steps).ok_or_else(|| {
+        Error::config(
+            "episodes",
+            format!("{episodes} episodes of {steps} steps overflow a replay size"),
+        )
+    })?;
+    Ok(SacConfig { buffer_size: capacity.max(sac.batch_size), ..sac.clone() })
+}
+
 impl DesignJob {
     /// The job a spec describes; refuses an unreadable snapshot, a bad design or no episodes.
     pub fn new(spec: &JobSpec) -> Result<DesignJob> {
@@ -99,18 +111,7 @@ impl DesignJob {
         }
         let env = SerpentEnv::new(snapshot.env.clone(), &spec.design)?;
         let steps = snapshot.env.episode_steps;
-        // The individual replay holds the whole job, never overwriting: it is handed back whole.
-        let capacity = spec
-            .episodes
-            .checked_mul(steps)
-            .ok_or_else(|| {
-                Error::config(
-                    "episodes",
-                    format!("{} episodes of {steps} steps overflow a replay size", spec.episodes),
-                )
-            })?
-            .max(snapshot.sac.batch_size);
-        let sac = SacConfig { buffer_size: capacity, ..snapshot.sac };
+        let sac = job_sac(&snapshot.sac, spec.episodes, steps)?;
         let mut agent = Sac::new(&env.observation_space(), &env.action_space(), sac, spec.seed)?;
         agent.load_nets(&snapshot.nets)?;
         Ok(DesignJob {

@@ -17,7 +17,7 @@ use std::collections::{BTreeMap, VecDeque};
 use serde::{Deserialize, Serialize};
 
 use crate::agent::sac::Sac;
-use crate::codesign::job::{JobResult, JobSpec, PopulationSnapshot};
+use crate::codesign::job::{JobResult, JobSpec, PopulationSnapshot, job_sac};
 #[cfg(not(target_arch = "wasm32"))]
 pub use crate::codesign::pool::run_jobs;
 use crate::codesign::save::{SAVE_TASK, SavedResult, SavedRun};
@@ -165,6 +165,9 @@ impl CodesignRun {
         let seed = rng_for(config.seed, 0, Stream::Population).next_seed();
         let population =
             Sac::new(&probe.observation_space(), &probe.action_space(), config.sac.clone(), seed)?;
+        // Every job this run issues must fit too: refuse it now, not at its first job.
+        job_sac(&config.sac, config.episodes, config.env.episode_steps)?
+            .check_memory(population.obs_dim(), population.act_dim())?;
         let transition_width = population.buffer().row_len();
         Ok(CodesignRun {
             episode_steps: config.env.episode_steps,
@@ -471,7 +474,7 @@ impl CodesignRun {
         }
         let w = self.transition_width;
         let rows = result.transitions.len() / w;
-        let most = self.config.episodes * self.episode_steps;
+        let most = self.config.episodes.saturating_mul(self.episode_steps);
         if !result.transitions.len().is_multiple_of(w) || rows < self.config.episodes || rows > most
         {
             return Err(Error::Codesign(format!(

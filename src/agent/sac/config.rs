@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::agent::checks::{check_common, check_size};
+use crate::agent::checks::{Footprint, check_common, check_size};
 use crate::error::{Error, Result, check_range};
 
 /// Every SAC hyperparameter. `Default` is SB3's `SAC` defaults; the presets change a few.
@@ -151,5 +151,32 @@ impl SacConfig {
         check_range("log_std_init", self.log_std_init, -20.0, 2.0)?;
         check_range("clip_mean", self.clip_mean, 0.0, 1e6)?;
         check_range("reward_scale", self.reward_scale, 1e-6, 1e6)
+    }
+
+    /// Refuses, before anything is allocated, a learner of these sizes whose replay, networks
+    /// or batch would not fit the memory budget ([`crate::budget::MEMORY_BUDGET`]). `Sac::new`
+    /// calls it; a co-design run calls it for the jobs it will issue.
+    pub fn check_memory(&self, obs_dim: usize, act_dim: usize) -> Result<()> {
+        let actor_out = if self.use_sde { act_dim } else { 2 * act_dim };
+        let layers = |input: usize, output: usize| -> Vec<usize> {
+            std::iter::once(input).chain(self.hidden.iter().copied()).chain([output]).collect()
+        };
+        let critic = layers(obs_dim + act_dim, 1);
+        Footprint {
+            algo: "SAC",
+            capacity: self.buffer_size,
+            obs_dim,
+            act_dim,
+            batch: self.batch_size,
+            hidden: &self.hidden,
+            nets: &[
+                layers(obs_dim, actor_out),
+                critic.clone(),
+                critic.clone(),
+                critic.clone(),
+                critic,
+            ],
+        }
+        .check()
     }
 }

@@ -19,7 +19,7 @@ mod update;
 
 use serde::{Deserialize, Serialize};
 
-use crate::agent::checks::{Footprint, check_obs, check_reward, observation_box_dim};
+use crate::agent::checks::{check_obs, check_reward, observation_box_dim};
 use crate::agent::replay::ReplayBuffer;
 use crate::agent::{Agent, Transition};
 use crate::error::{Error, Result};
@@ -156,27 +156,7 @@ impl Sac {
         let obs_dim = observation_box_dim(observation_space, "SAC")?;
         let (low, high) = action_box(action_space)?;
         let act_dim = low.len();
-        let actor_out = if config.use_sde { act_dim } else { 2 * act_dim };
-        let layers = |input: usize, output: usize| -> Vec<usize> {
-            std::iter::once(input).chain(config.hidden.iter().copied()).chain([output]).collect()
-        };
-        let critic = layers(obs_dim + act_dim, 1);
-        Footprint {
-            algo: "SAC",
-            capacity: config.buffer_size,
-            obs_dim,
-            act_dim,
-            batch: config.batch_size,
-            hidden: &config.hidden,
-            nets: &[
-                layers(obs_dim, actor_out),
-                critic.clone(),
-                critic.clone(),
-                critic.clone(),
-                critic,
-            ],
-        }
-        .check()?;
+        config.check_memory(obs_dim, act_dim)?;
         let mut rng = Rng::seed(seed);
         let mut init = Rng::seed(rng.next_seed());
         let exploration = if config.use_sde {
