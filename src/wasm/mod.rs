@@ -17,7 +17,9 @@ pub mod light_snake;
 pub mod maze;
 pub mod snake_game;
 
-use js_sys::{Array, Float32Array, Float64Array, JsString};
+use js_sys::{Array, Float32Array, Float64Array, JsString, Object, Reflect};
+
+use crate::error::read_config;
 use wasm_bindgen::JsCast;
 use wasm_bindgen::prelude::*;
 
@@ -182,17 +184,107 @@ pub(crate) fn numbers(
         .collect()
 }
 
-/// Reads a plain JS object (or `undefined` for all defaults) as a serde config.
+/// Deepest nesting a config is read to (the deepest real one is 4 levels); it also stops a
+/// cyclic object before it overflows the stack.
+const MAX_CONFIG_DEPTH: usize = 16;
+
+/// What a non-plain value is, for messages: `array`, the class name (`Map`, `Date`) or `typeof`.
+fn kind_name(value: &JsValue) -> String {
+    if Array::is_array(value) || !value.is_object() {
+        return type_name(value);
+    }
+    let constructor = Reflect::get(value, &JsValue::from_str("constructor")).ok();
+    let name = constructor.and_then(|c| Reflect::get(&c, &JsValue::from_str("name")).ok());
+    name.and_then(|n| n.as_string()).filter(|n| !n.is_empty()).unwrap_or_else(|| "object".into())
+}
+
+/// Whether `value` is an object literal (its prototype `Object.prototype` or null).
+pub(crate) fn is_plain_object(value: &JsValue) -> bool {
+    if !value.is_object() || Array::is_array(value) {
+        return false;
+    }
+    let proto = Object::get_prototype_of(value);
+    proto.is_null()
+        || JsValue::from(proto) == JsValue::from(Object::get_prototype_of(&Object::new()))
+}
+
+/// A config value as serde reads it, taken from the JS value itself (not JSON text): every object
+/// in it must be plain (a `Map`, a class instance or a typed array would read as `{}` or by
+/// position), every number finite (NaN and Infinity are never a setting; JSON text turned them
+/// into `null`, which meant "the default"), and `undefined` fields are absent. `path` is where
+/// `value` sits (empty for the whole config), for the message.
+fn config_value(value: &JsValue, path: &str, depth: usize) -> Result<serde_json::Value, JsError> {
+    use serde_json::Value;
+    let at = |what: String| JsError::new(&format!("invalid config at `{path}`: {what}"));
+    if depth > MAX_CONFIG_DEPTH {
+        return Err(at(format!("nested deeper than {MAX_CONFIG_DEPTH} levels")));
+    }
+    if value.is_null() || value.is_undefined() {
+        return Ok(Value::Null);
+    }
+    if let Some(b) = value.as_bool() {
+        return Ok(Value::Bool(b));
+    }
+    if let Some(text) = value.as_string() {
+        return Ok(Value::String(text));
+    }
+    if let Some(x) = value.as_f64() {
+        if !x.is_finite() {
+            return Err(at(format!("must be a finite number, got {}", shown(x))));
+        }
+        // Integral numbers past 2^53 - 1 stay floats: an integer field refuses them instead of
+        // reading a rounded value.
+        return Ok(if x.fract() == 0.0 && x.abs() <= MAX_SEED {
+            if x >= 0.0 { Value::from(x as u64) } else { Value::from(x as i64) }
+        } else {
+            Value::from(x)
+        });
+    }
+    if Array::is_array(value) {
+        return Array::from(value)
+            .iter()
+            .enumerate()
+            .map(|(i, item)| config_value(&item, &format!("{path}[{i}]"), depth + 1))
+            .collect::<Result<Vec<_>, _>>()
+            .map(Value::Array);
+    }
+    if !is_plain_object(value) {
+        let kind = if value.is_object() { "a plain object" } else { "a number, string or object" };
+        return Err(at(format!("must be {kind}, got {}", kind_name(value))));
+    }
+    let mut fields = serde_json::Map::new();
+    for entry in Object::entries(value.unchecked_ref()).iter() {
+        let entry = Array::from(&entry);
+        let (key, inner) = (entry.get(0).as_string().unwrap_or_default(), entry.get(1));
+        if inner.is_undefined() {
+            continue;
+        }
+        let inner_path = if path.is_empty() { key.clone() } else { format!("{path}.{key}") };
+        fields.insert(key, config_value(&inner, &inner_path, depth + 1)?);
+    }
+    Ok(Value::Object(fields))
+}
+
+/// Reads a config from the JS value itself: a plain object (or `undefined`/`null` for all
+/// defaults), converted by [`config_value`] and then read field by field, so an error names the
+/// field path ("invalid config at `learning.epsilon`: invalid type: integer `1`, expected struct
+/// EpsilonSchedule"). `undefined` and `null` optional fields are absent.
+///
+/// Not `serde-wasm-bindgen`: its 0.6 struct reader looks up only the struct's own field names,
+/// so `deny_unknown_fields` never fires and a `Map` or an array reads as all defaults.
 pub(crate) fn config_from_js<T: serde::de::DeserializeOwned + Default>(
     value: &JsValue,
 ) -> Result<T, JsError> {
     if value.is_undefined() || value.is_null() {
         return Ok(T::default());
     }
-    let json = js_sys::JSON::stringify(value)
-        .map_err(|_| JsError::new("config must be a plain object"))?;
-    let text = json.as_string().unwrap_or_default();
-    serde_json::from_str(&text).map_err(|e| JsError::new(&format!("invalid config: {e}")))
+    if !is_plain_object(value) {
+        return Err(JsError::new(&format!(
+            "invalid config: config must be a plain object, got {}",
+            kind_name(value)
+        )));
+    }
+    Ok(read_config(config_value(value, "", 0)?)?)
 }
 
 /// Hands a serde value to JS as a plain object.
