@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::agent::{Agent, EpisodeStats, Transition};
+use crate::budget;
 use crate::env::tabular::{ModelCursor, TabularModel};
 use crate::error::{Error, Result, check_range};
 use crate::rng::Rng;
@@ -125,7 +126,8 @@ pub struct QTable {
 }
 
 impl QTable {
-    /// A `states × actions` table with every entry `initial`; refuses an empty shape.
+    /// A `states × actions` table with every entry `initial`; refuses an empty shape or one over
+    /// the memory budget.
     pub fn new(states: usize, actions: usize, initial: f64) -> Result<QTable> {
         if states == 0 || actions == 0 {
             return Err(Error::config(
@@ -133,6 +135,11 @@ impl QTable {
                 format!("needs at least one state and one action, got {states}x{actions}"),
             ));
         }
+        let bytes = budget::product(
+            "q_table",
+            &[states as u64, actions as u64, std::mem::size_of::<f64>() as u64],
+        )?;
+        budget::check(|| format!("a Q-table of {states} states × {actions} actions"), bytes)?;
         Ok(QTable { states, actions, values: vec![initial; states * actions] })
     }
 
@@ -157,20 +164,23 @@ impl QTable {
 
     /// Checks shape and finiteness, for tables that come from files.
     pub fn validate(&self) -> Result<()> {
-        if self.values.len() != self.states * self.actions {
+        // A file's sizes are anyone's numbers: their product may overflow `usize`.
+        let cells = self.states.checked_mul(self.actions);
+        if cells != Some(self.values.len()) {
             return Err(Error::ShapeMismatch {
                 what: "q-table values",
-                expected: format!(
-                    "{} = {}x{}",
-                    self.states * self.actions,
-                    self.states,
-                    self.actions
-                ),
+                expected: match cells {
+                    Some(n) => format!("{n} = {}x{}", self.states, self.actions),
+                    None => format!("{}x{} (more than memory holds)", self.states, self.actions),
+                },
                 got: self.values.len().to_string(),
             });
         }
         if let Some(i) = self.values.iter().position(|v| !v.is_finite()) {
-            return Err(Error::PolicyFile(format!("q-table entry {i} is not a finite number")));
+            return Err(Error::PolicyFile(format!(
+                "values[{i}] is {}, not a finite number",
+                self.values[i]
+            )));
         }
         Ok(())
     }

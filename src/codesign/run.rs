@@ -21,7 +21,7 @@ use std::collections::{BTreeMap, VecDeque};
 use serde::{Deserialize, Serialize};
 
 use crate::agent::sac::Sac;
-use crate::codesign::job::{JobResult, JobSpec, PopulationSnapshot};
+use crate::codesign::job::{JobResult, JobSpec, PopulationSnapshot, job_sac};
 #[cfg(not(target_arch = "wasm32"))]
 pub use crate::codesign::pool::run_jobs;
 use crate::codesign::save::{SavedResult, SavedRun};
@@ -109,6 +109,8 @@ pub struct CodesignRun {
     transition_width: usize,
     /// Steps per episode, bounding a job's transitions.
     episode_steps: usize,
+    /// [`CodesignConfig::fingerprint`], which every job spec and result carries.
+    fingerprint: String,
 }
 
 impl CodesignRun {
@@ -119,9 +121,13 @@ impl CodesignRun {
         let seed = rng_for(config.seed, 0, Stream::Population).next_seed();
         let population =
             Sac::new(&probe.observation_space(), &probe.action_space(), config.sac.clone(), seed)?;
+        // Every job this run issues must fit too: refuse it now, not at its first job.
+        job_sac(&config.sac, config.episodes, config.env.episode_steps)?
+            .check_memory(population.obs_dim(), population.act_dim())?;
         let transition_width = population.buffer().row_len();
         Ok(CodesignRun {
             episode_steps: config.env.episode_steps,
+            fingerprint: config.fingerprint(),
             config,
             population,
             records: Vec::new(),
@@ -134,6 +140,11 @@ impl CodesignRun {
             cmaes: None,
             transition_width,
         })
+    }
+
+    /// The run's fingerprint, carried by its job specs and results.
+    pub fn fingerprint(&self) -> &str {
+        &self.fingerprint
     }
 
     /// The run's configuration.
@@ -205,7 +216,8 @@ impl CodesignRun {
                 )));
             }
             let transitions = r.decode_transitions()?;
-            self.submit(JobResult { id: r.id, returns: r.returns, transitions })?;
+            let run = self.fingerprint.clone();
+            self.submit(JobResult { run, id: r.id, returns: r.returns, transitions })?;
             used += 1;
         }
         if used == 0
@@ -245,6 +257,7 @@ impl CodesignRun {
         Ok(outstanding
             .into_iter()
             .map(|j| JobSpec {
+                run: self.fingerprint.clone(),
                 id: j.id,
                 design: j.design.clone(),
                 kind: j.kind,
@@ -291,9 +304,16 @@ impl CodesignRun {
         Ok(())
     }
 
-    /// Hands in one job's result. Refuses a result for a job not running, a second result for
-    /// the same job, or one of the wrong size; applies the round once it is complete.
+    /// Hands in one job's result. Refuses a result from another run (another fingerprint), for
+    /// a job not running in this round, a second result for the same job, or one of the wrong
+    /// size, leaving the run as it was; applies the round once it is complete.
     pub fn submit(&mut self, result: JobResult) -> Result<()> {
+        if result.run != self.fingerprint {
+            return Err(Error::Codesign(format!(
+                "result for job {} comes from another run (fingerprint '{}', this run's is '{}')",
+                result.id, result.run, self.fingerprint
+            )));
+        }
         let Some(job) = self.issued.iter().find(|j| j.id == result.id) else {
             let running: Vec<usize> = self.issued.iter().map(|j| j.id).collect();
             return Err(Error::Codesign(format!(
@@ -316,7 +336,7 @@ impl CodesignRun {
         }
         let w = self.transition_width;
         let rows = result.transitions.len() / w;
-        let most = self.config.episodes * self.episode_steps;
+        let most = self.config.episodes.saturating_mul(self.episode_steps);
         if !result.transitions.len().is_multiple_of(w) || rows < self.config.episodes || rows > most
         {
             return Err(Error::Codesign(format!(

@@ -160,8 +160,13 @@ impl Actor {
             return Err(Error::PolicyFile("an actor needs at least one hidden layer".into()));
         }
         let latent = net.sizes()[net.layers() - 1];
-        let expected_out = if data.log_std.is_some() { data.actions } else { 2 * data.actions };
-        if data.actions == 0 || net.outputs() != expected_out {
+        // Means and log-stds unless the file holds a state-independent log-std; `actions` comes
+        // from the file, so doubling it may overflow (then no network matches).
+        let expected_out =
+            if data.log_std.is_some() { Some(data.actions) } else { data.actions.checked_mul(2) };
+        if data.actions == 0 || expected_out != Some(net.outputs()) {
+            let expected_out =
+                expected_out.map_or("more than memory holds".into(), |n| n.to_string());
             return Err(Error::PolicyFile(format!(
                 "an actor for {} actions must output {expected_out} numbers, this one outputs {}",
                 data.actions,

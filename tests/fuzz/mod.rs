@@ -241,14 +241,7 @@ fn install_hook() {
 /// Panics found by these fuzzers and not yet fixed, by where they panic: counted and printed,
 /// not failed on, so the fuzzers guard everything else meanwhile. Remove an entry with its fix
 /// (the fuzzer then fails if the bug comes back).
-const KNOWN: &[(&str, &str)] = &[
-    // A policy file with `"states": 18446744073709551615` overflows `states * actions`.
-    ("src/agent/q_table.rs:160:", "q-table file: states × actions overflows"),
-    // A SAC actor file with `"actions": 18446744073709551614` overflows `2 * actions`.
-    ("src/nn/nets.rs:163:", "actor file: 2 × actions overflows"),
-    // A job spec with `"episodes": 18446744073709551614` overflows `episodes * episode_steps`.
-    ("src/codesign/job.rs:97:", "job spec: episodes × steps overflows"),
-];
+const KNOWN: &[(&str, &str)] = &[];
 
 /// Counts cases and collects the ones that panicked.
 #[derive(Default)]

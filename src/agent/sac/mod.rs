@@ -156,6 +156,7 @@ impl Sac {
         let obs_dim = observation_box_dim(observation_space, "SAC")?;
         let (low, high) = action_box(action_space)?;
         let act_dim = low.len();
+        config.check_memory(obs_dim, act_dim)?;
         let mut rng = Rng::seed(seed);
         let mut init = Rng::seed(rng.next_seed());
         let exploration = if config.use_sde {
