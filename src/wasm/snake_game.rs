@@ -49,6 +49,13 @@ fn kind(method: &str, learner: Option<JsValue>) -> Result<LearnerKind, JsError> 
 
 #[wasm_bindgen]
 impl SnakeGameLab {
+    /// The config a lab gets when given none: the page fills its form from it and lays what the
+    /// user changed over it.
+    #[wasm_bindgen(js_name = defaultConfig)]
+    pub fn default_config() -> Result<JsValue, JsError> {
+        to_js(&SnakeGameLabConfig::default())
+    }
+
     /// `config` is a plain object with any of `map` (`{board: {rows, cols, initial_length,
     /// max_steps_per_food, rewards}}` or `{endless: {view_radius, obstacle_density, ...}}`),
     /// `learning` (tabular), `dqn`, `dqn_features` (`"state-features"` or `"grid"`), `racers`

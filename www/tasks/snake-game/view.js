@@ -56,23 +56,23 @@ export class View {
         el('input', { type: 'checkbox', name: `agent-${name}`, value: name }), ` ${label}`));
     this.form = el('form', { class: 'settings', onsubmit: (e) => { e.preventDefault(); lab.reset(); } },
       el('fieldset', {}, el('legend', {}, 'Board and race'),
-        field('board side', 'side', 10, { type: 'number', min: '4', max: '32', title: 'Hamiltonian needs an even side' }),
-        field('seed', 'seed', 0, { type: 'number', min: '0' }),
+        field('board side', 'side', '', { type: 'number', min: '4', max: '32', title: 'Hamiltonian needs an even side' }),
+        field('seed', 'seed', '', { type: 'number', min: '0' }),
         field('steps per food (blank: 4 × cells)', 'max_steps_per_food', '', { type: 'number', min: '1' }),
         el('div', { class: 'agents' }, el('span', {}, 'agents: '), ...this.agentBoxes)),
       el('fieldset', {}, el('legend', {}, 'Tabular Q-learning'),
-        field('α', 'learning_rate', 0.3),
-        field('γ', 'discount', 0.9),
-        field('ε start', 'eps_start', 1),
-        field('ε decay / episode', 'eps_decay', 0.995),
-        field('ε min', 'eps_min', 0),
-        field('greedy evaluation every (episodes)', 'eval_every', 100, { type: 'number', min: '0' }),
-        field('games per evaluation', 'eval_games', 100, { type: 'number', min: '1' })),
+        field('α', 'learning_rate', ''),
+        field('γ', 'discount', ''),
+        field('ε start', 'eps_start', ''),
+        field('ε decay / episode', 'eps_decay', ''),
+        field('ε min', 'eps_min', ''),
+        field('greedy evaluation every (episodes)', 'eval_every', '', { type: 'number', min: '0' }),
+        field('games per evaluation', 'eval_games', '', { type: 'number', min: '1' })),
       el('fieldset', {}, el('legend', {}, 'DQN (when it races)'),
-        field('learning rate', 'dqn_lr', 0.001),
-        field('γ', 'dqn_gamma', 0.9),
-        field('batch', 'dqn_batch', 64, { type: 'number', min: '1' }),
-        field('hidden layers', 'dqn_hidden', '64,64'),
+        field('learning rate', 'dqn_lr', ''),
+        field('γ', 'dqn_gamma', ''),
+        field('batch', 'dqn_batch', '', { type: 'number', min: '1' }),
+        field('hidden layers', 'dqn_hidden', ''),
         el('label', {}, 'observes ', el('select', { name: 'dqn_features' },
           new Option('11 state features', 'state-features'), new Option('the full grid', 'grid')))),
       el('button', { type: 'submit', class: 'primary' }, 'Apply (restarts everything)'));
@@ -158,38 +158,53 @@ export class View {
     return this.config();
   }
 
-  // The form as a SnakeLabConfig; non-numbers are passed through so Rust names the bad field.
+  // The form as a partial SnakeGameLabConfig: only the fields that hold something (a blank one
+  // keeps Rust's default, which the worker lays underneath); non-numbers are passed through so
+  // Rust names the bad field.
   config() {
     const f = this.form.elements;
-    const num = (name) => (f[name].value.trim() === '' ? NaN : Number(f[name].value));
-    const side = num('side');
+    const given = (name) => f[name].value.trim() !== '';
+    const num = (name) => Number(f[name].value);
+    // `{key: value}` for each form field that holds something.
+    const pick = (pairs) => Object.fromEntries(pairs.filter(([, name]) => given(name)).map(([key, name]) => [key, num(name)]));
     const rank = (name) => (this.agentOrder.includes(name) ? this.agentOrder.indexOf(name) : this.agentOrder.length);
     const racers = this.agentBoxes.map((b) => b.querySelector('input')).filter((i) => i.checked).map((i) => i.value)
       .sort((a, b) => rank(a) - rank(b));
-    const board = { rows: side, cols: side };
-    if (f.max_steps_per_food.value.trim() !== '') board.max_steps_per_food = num('max_steps_per_food');
-    const config = {
-      map: { board },
-      racers,
-      seed: num('seed'),
-      eval_every: num('eval_every'),
-      eval_games: num('eval_games'),
-      learning: {
-        learning_rate: num('learning_rate'),
-        discount: num('discount'),
-        epsilon: { start: num('eps_start'), decay: num('eps_decay'), min: num('eps_min') },
-      },
-    };
+    const board = pick([['rows', 'side'], ['cols', 'side'], ['max_steps_per_food', 'max_steps_per_food']]);
+    const epsilon = pick([['start', 'eps_start'], ['decay', 'eps_decay'], ['min', 'eps_min']]);
+    const learning = pick([['learning_rate', 'learning_rate'], ['discount', 'discount']]);
+    if (Object.keys(epsilon).length) learning.epsilon = epsilon;
+    const config = { map: { board }, racers, learning, ...pick([['seed', 'seed'], ['eval_every', 'eval_every'], ['eval_games', 'eval_games']]) };
     if (racers.includes('dqn')) {
-      config.dqn = {
-        learning_rate: num('dqn_lr'),
-        gamma: num('dqn_gamma'),
-        batch_size: num('dqn_batch'),
-        hidden: f.dqn_hidden.value.split(',').map((s) => Number(s.trim())),
-      };
+      config.dqn = pick([['learning_rate', 'dqn_lr'], ['gamma', 'dqn_gamma'], ['batch_size', 'dqn_batch']]);
+      if (given('dqn_hidden')) config.dqn.hidden = f.dqn_hidden.value.split(',').map((s) => Number(s.trim()));
       config.dqn_features = f.dqn_features.value;
     }
     return config;
+  }
+
+  // The form shows the settings the lab runs with (Rust's defaults where nothing was set).
+  fillForm(config) {
+    const f = this.form.elements;
+    const set = (name, value) => { if (value !== undefined && value !== null) f[name].value = String(value); };
+    const board = config.map.board;
+    if (board) {
+      set('side', board.rows);
+      set('max_steps_per_food', board.max_steps_per_food);
+    }
+    set('seed', config.seed);
+    set('eval_every', config.eval_every);
+    set('eval_games', config.eval_games);
+    set('learning_rate', config.learning.learning_rate);
+    set('discount', config.learning.discount);
+    set('eps_start', config.learning.epsilon.start);
+    set('eps_decay', config.learning.epsilon.decay);
+    set('eps_min', config.learning.epsilon.min);
+    set('dqn_lr', config.dqn.learning_rate);
+    set('dqn_gamma', config.dqn.gamma);
+    set('dqn_batch', config.dqn.batch_size);
+    set('dqn_hidden', config.dqn.hidden.join(','));
+    set('dqn_features', config.dqn_features);
   }
 
   // Every command's reply carries the info too; a new lab id means a reset took effect (a
@@ -205,6 +220,7 @@ export class View {
     this.lbStatus.textContent = '';
     this.lbCopy.hidden = true;
     this.lbButton.disabled = false;
+    this.fillForm(info.config);
     const board = info.config.map.board;
     if (board) this.lbSide.value = String(board.rows);
     this.buildBoards();

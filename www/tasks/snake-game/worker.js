@@ -3,6 +3,7 @@
 // answered within a time budget so training, racing and the page stay responsive together.
 
 import { advanceWithin } from '../budget.js';
+import { withDefaults } from '../config.js';
 import { lastRecord } from '../layout.js';
 
 const LEARNERS = ['tabular-q', 'dqn'];
@@ -15,7 +16,8 @@ export function create(wasm, config) {
 class SnakeGameTask {
   constructor(wasm, config) {
     this.wasm = wasm;
-    this.lab = new wasm.SnakeGameLab(config);
+    // The page sends what its form and attributes set; every other field keeps Rust's default.
+    this.lab = new wasm.SnakeGameLab(withDefaults(wasm.SnakeGameLab.defaultConfig(), config));
     this.id = ++created;
     // The flat arrays' record layouts, from the lab's class (the one source of their fields).
     this.layout = this.lab.constructor.layout();
