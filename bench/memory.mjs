@@ -44,9 +44,31 @@ function sacRun(what, config, seconds) {
   report(what, samples, { steps, seconds: Math.round((performance.now() - t0) / 1000) });
 }
 
+// SAC on Pendulum for `total` steps, sampled every 50,000.
+function sacSteps(what, config, total) {
+  const sac = new DeepLab(config);
+  const samples = [sample()];
+  const t0 = performance.now();
+  for (let steps = 0; steps < total; steps += 1000) {
+    sac.advance(1000, false);
+    if ((steps + 1000) % 50000 === 0) samples.push(sample());
+  }
+  sac.free();
+  report(what, samples, { steps: total, seconds: Math.round((performance.now() - t0) / 1000) });
+  // The whole series, so "flat after the replay filled" can be read off.
+  console.log(`${what}: every 50,000 steps, wasm MiB ${samples.map((x) => x.wasm.toFixed(1)).join(' ')}; RSS MiB ${samples.map((x) => x.rss.toFixed(1)).join(' ')}`);
+}
+
 // The default config's replay holds 1,000,000 transitions, so it grows for the whole run; with
 // a 20,000 one the replay is full after 20,000 steps and anything that grows after is a leak.
 const seconds = Number(process.env.MEMORY_SAC_SECONDS ?? 300);
+// The full 1,000,000 steps in minutes: a (16, 16) network, batch 16, and a 20,000 replay run
+// every code path of the default (acting, storing, sampling, both critics, actor, temperature,
+// Polyak) at ~13k steps/s.
+sacSteps('SAC Pendulum (16, 16) replay 20,000, 1M steps',
+  { task: 'pendulum', sac: { hidden: [16, 16], batch_size: 16, buffer_size: 20000, learning_starts: 100 } },
+  Number(process.env.MEMORY_SAC_STEPS ?? 1_000_000));
+if (process.env.MEMORY_ONLY_STEPS === '1') process.exit(0);
 sacRun('SAC Pendulum default config', { task: 'pendulum' }, seconds);
 sacRun('SAC Pendulum replay 20,000', { task: 'pendulum', sac: { hidden: [64, 64], buffer_size: 20000 } }, seconds / 2);
 
