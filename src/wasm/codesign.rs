@@ -67,6 +67,37 @@ fn kind_from(name: &str) -> Result<DesignKind, JsError> {
     })
 }
 
+#[wasm_bindgen(typescript_custom_section)]
+const TS: &str = r#"
+/** `{preset: "paper"}`: the paper's whole schedule, with no other field beside it. */
+export interface CodesignPreset {
+  preset: "paper";
+}
+
+/** `CodesignRun.summary()`: the paper's Fig. 2 in numbers. */
+export type CodesignFigure = Summary & {
+  /** The within-design length spreads of `top`, mm, in the same order. */
+  top_spreads_mm: number[];
+};
+
+/** `CodesignRun.layout()`: the design box and one segment of `DesignJob.pose()`. */
+export interface CodesignRunLayout {
+  segments: number;
+  /** Each segment's variable length is in `[0, max_variable_length]` m. */
+  max_variable_length: number;
+  segment_pose: RecordLayout<"x" | "y" | "angle">;
+}
+
+/** `DesignJob.result()`, handed to `CodesignRun.submit()`. */
+export interface DesignJobResult {
+  /** The fingerprint of the run the job came from. */
+  run: string;
+  id: number;
+  returns: number[];
+  transitions: Float32Array;
+}
+"#;
+
 /// The co-design coordinator: schedule, proposer, population networks, finished designs.
 #[wasm_bindgen]
 pub struct CodesignRun(run::CodesignRun);
@@ -80,7 +111,9 @@ impl CodesignRun {
     /// so beside any other field (or unknown) it throws. Throws on a bad config, naming the
     /// field's path.
     #[wasm_bindgen(constructor)]
-    pub fn new(config: JsValue) -> Result<CodesignRun, JsError> {
+    pub fn new(
+        #[wasm_bindgen(unchecked_param_type = "CodesignConfig | CodesignPreset")] config: JsValue,
+    ) -> Result<CodesignRun, JsError> {
         let preset = if is_plain_object(&config) {
             Reflect::get(&config, &JsValue::from_str("preset")).unwrap_or(JsValue::UNDEFINED)
         } else {
@@ -106,7 +139,7 @@ impl CodesignRun {
     /// current one is complete, after the population's owed training): an array of job objects,
     /// empty when every design is done. Calling it again before submitting returns the same
     /// jobs, so after `resume` it re-issues the jobs that were in flight.
-    #[wasm_bindgen(js_name = nextJobs)]
+    #[wasm_bindgen(js_name = nextJobs, unchecked_return_type = "JobSpec[]")]
     pub fn next_jobs(&mut self) -> Result<Array, JsError> {
         let out = Array::new();
         for spec in self.0.next_jobs()? {
@@ -121,7 +154,10 @@ impl CodesignRun {
     /// Hands in a job's result (`{run, id, returns, transitions}`), in any order. Throws for a
     /// result from another run (`run` is the fingerprint its job carried), a job that is not
     /// running, a second result for the same job, or a result of the wrong size.
-    pub fn submit(&mut self, result: JsValue) -> Result<(), JsError> {
+    pub fn submit(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "DesignJobResult")] result: JsValue,
+    ) -> Result<(), JsError> {
         let transitions = get(&result, "transitions")?
             .dyn_into::<Float32Array>()
             .map_err(|_| JsError::new("`transitions` must be a Float32Array"))?
@@ -150,11 +186,13 @@ impl CodesignRun {
 
     /// Every finished design: `[{index, kind, design, lengths_mm, total_length, max_return,
     /// returns}]`, in design order.
+    #[wasm_bindgen(unchecked_return_type = "DesignRecord[]")]
     pub fn designs(&self) -> Result<JsValue, JsError> {
         to_js(&self.0.designs())
     }
 
     /// `{designs_done, designs_total, round, running: [{id, kind, design}], pending_updates}`.
+    #[wasm_bindgen(unchecked_return_type = "Progress")]
     pub fn progress(&self) -> Result<JsValue, JsError> {
         to_js(&self.0.progress())
     }
@@ -163,6 +201,7 @@ impl CodesignRun {
     /// `top` (indices of the 10 best designs, best first), `top_spreads_mm` (their within-design
     /// length spreads, mm, in the same order) and `rho` (Pearson's ρ between total length and
     /// that spread among them; `null` when undefined).
+    #[wasm_bindgen(unchecked_return_type = "CodesignFigure")]
     pub fn summary(&self) -> Result<JsValue, JsError> {
         #[derive(serde::Serialize)]
         struct Figure<'a> {
@@ -180,6 +219,7 @@ impl CodesignRun {
     /// `{segments, max_variable_length}` (the design box: each of the segments' variable length
     /// is in `[0, max_variable_length]` m) and `segment_pose` (`{fields: {name: offset}, length}`
     /// of one segment in `DesignJob.pose()`).
+    #[wasm_bindgen(unchecked_return_type = "CodesignRunLayout")]
     pub fn layout() -> Result<JsValue, JsError> {
         to_js(&serde_json::json!({
             "segments": SEGMENTS,
@@ -205,6 +245,7 @@ impl CodesignRun {
     }
 
     /// The run's effective config (every field, defaults filled in).
+    #[wasm_bindgen(unchecked_return_type = "CodesignConfig")]
     pub fn config(&self) -> Result<JsValue, JsError> {
         to_js(self.0.config())
     }
@@ -262,7 +303,9 @@ pub struct DesignJob(job::DesignJob);
 impl DesignJob {
     /// `job` is one object from `CodesignRun.nextJobs()`. Throws on a design outside the box.
     #[wasm_bindgen(constructor)]
-    pub fn new(job: JsValue) -> Result<DesignJob, JsError> {
+    pub fn new(
+        #[wasm_bindgen(unchecked_param_type = "JobSpec")] job: JsValue,
+    ) -> Result<DesignJob, JsError> {
         let kind = get(&job, "kind")?
             .as_string()
             .ok_or_else(|| JsError::new("`kind` must be a string"))?;
@@ -291,6 +334,7 @@ impl DesignJob {
 
     /// Trains up to `steps` environment steps (0.05 s each; an integer in [0, 10000]). Returns
     /// `{steps_done, episodes_done, episode_return, last_return, done}`.
+    #[wasm_bindgen(unchecked_return_type = "JobProgress")]
     pub fn advance(&mut self, steps: f64) -> Result<JsValue, JsError> {
         let steps = count("DesignJob.advance", "steps", steps, MAX_DEEP_STEPS_PER_CALL)?;
         to_js(&self.0.advance(steps)?)
@@ -323,6 +367,7 @@ impl DesignJob {
     }
 
     /// `{run, id, returns, transitions: Float32Array}` once every episode has run; throws before.
+    #[wasm_bindgen(unchecked_return_type = "DesignJobResult")]
     pub fn result(&self) -> Result<Object, JsError> {
         let r = self.0.result()?;
         let obj = Object::new();

@@ -45,7 +45,7 @@ impl DeepLab {
     /// (the paper's Fig. 4):
     /// `{steps, rewards, actions (steps × joints), angles (steps × joints), path ((steps + 1) ×
     /// [x, y] of the last module), poses ((steps + 1) × modules × 3), distance, total_reward}`.
-    #[wasm_bindgen(js_name = crawlerTrace)]
+    #[wasm_bindgen(js_name = crawlerTrace, unchecked_return_type = "CrawlerTrace")]
     pub fn crawler_trace(&mut self, steps: f64) -> Result<JsValue, JsError> {
         let steps = count("DeepLab.crawlerTrace", "steps", steps, MAX_TRACE_STEPS)?;
         to_js(&self.0.crawler_trace(steps)?)

@@ -19,6 +19,19 @@ const HISTORY_FIELDS: [&str; 5] = ["episode", "steps", "reward", "terminated", "
 /// Names of `episode()`'s numbers, in order.
 const EPISODE_FIELDS: [&str; 3] = ["steps", "reward", "watching"];
 
+#[wasm_bindgen(typescript_custom_section)]
+const LAYOUT_TS: &str = r#"
+/**
+ * `DeepLab.layout()`: one episode of `historySince()`, `episode()`, and one module of
+ * `crawlerPose()`.
+ */
+export interface DeepLabLayout {
+  history: RecordLayout<DeepHistoryField>;
+  episode: RecordLayout<DeepEpisodeField>;
+  crawler_module: RecordLayout<"x" | "y" | "angle">;
+}
+"#;
+
 /// A deep learner's lab: SAC on Pendulum or the crawler, or DQN on CartPole, trained step by step.
 #[wasm_bindgen]
 pub struct DeepLab(pub(crate) lab::DeepLab);
@@ -32,7 +45,9 @@ impl DeepLab {
     /// field's path, and on settings the run would not use (`dqn` with SAC, `sac` with DQN,
     /// `crawler` on another task, `preset` beside `sac`/`dqn`).
     #[wasm_bindgen(constructor)]
-    pub fn new(config: JsValue) -> Result<DeepLab, JsError> {
+    pub fn new(
+        #[wasm_bindgen(unchecked_param_type = "DeepLabConfig")] config: JsValue,
+    ) -> Result<DeepLab, JsError> {
         let config: DeepLabConfig = config_from_js(&config)?;
         Ok(DeepLab(lab::DeepLab::new(config)?))
     }
@@ -41,6 +56,7 @@ impl DeepLab {
     /// deterministic policy (stops at the end of its episode). Returns `{steps,
     /// episodes_finished, total_steps, episode_steps, episode_return, last_return, recent_mean,
     /// greedy_episode, learner: {updates, loss, actor_loss, alpha, entropy, epsilon, mean_q}}`.
+    #[wasm_bindgen(unchecked_return_type = "DeepAdvance")]
     pub fn advance(&mut self, steps: f64, greedy: bool) -> Result<JsValue, JsError> {
         let steps = count("DeepLab.advance", "steps", steps, MAX_DEEP_STEPS_PER_CALL)?;
         let mode = if greedy { Mode::Greedy } else { Mode::Train };
@@ -102,6 +118,7 @@ impl DeepLab {
 
     /// `{history, episode, crawler_module}`, each `{fields: {name: offset}, length}`: one episode
     /// of `historySince()`, `episode()`, and one module of `crawlerPose()`.
+    #[wasm_bindgen(unchecked_return_type = "DeepLabLayout")]
     pub fn layout() -> Result<JsValue, JsError> {
         to_js(&serde_json::json!({
             "history": record_layout(&HISTORY_FIELDS),
@@ -124,6 +141,7 @@ impl DeepLab {
 
     /// The learner's latest figures: `{updates, loss, actor_loss, alpha, entropy, epsilon,
     /// mean_q}` (fields that do not apply are `null`).
+    #[wasm_bindgen(unchecked_return_type = "LearnerStats")]
     pub fn stats(&self) -> Result<JsValue, JsError> {
         to_js(&self.0.learner_stats())
     }
@@ -148,6 +166,7 @@ impl DeepLab {
     }
 
     /// The lab's effective config (every field, defaults filled in).
+    #[wasm_bindgen(unchecked_return_type = "DeepLabConfig")]
     pub fn config(&self) -> Result<JsValue, JsError> {
         to_js(self.0.config())
     }

@@ -76,6 +76,27 @@ fn arena(method: &str, name: &JsValue) -> Result<ArenaKind, JsError> {
     }
 }
 
+#[wasm_bindgen(typescript_custom_section)]
+const LAYOUT_TS: &str = r#"
+/**
+ * `LightSnakeLab.layout()`: the `pose()` header, one link and one peg after it, and the state
+ * binning the page labels.
+ */
+export interface LightSnakeLabLayout {
+  header: RecordLayout<LightSnakeHeaderField>;
+  link: RecordLayout<LightSnakeLinkField>;
+  peg: RecordLayout<LightSnakePegField>;
+  /** The sensor thresholds between the light bins. */
+  light_bins: number[];
+  /** One per tail bin; state = light bin × tail bins + tail bin. */
+  tail_angles_deg: number[];
+  /** The graph node of "light out of view". */
+  out_of_view: number;
+  /** Per reward preset, what ending a decision in each graph node pays. */
+  state_payoffs: Record<string, Payoff[]>;
+}
+"#;
+
 /// The light-seeking passive snake's lab: the rapier2d robot, its Q-table and trial history.
 #[wasm_bindgen]
 pub struct LightSnakeLab(lab::LightSnakeLab);
@@ -85,14 +106,16 @@ impl LightSnakeLab {
     /// `config` is a plain object with any of `env`, `learning`, `trial_seconds`, `seed`,
     /// `frame_every` (see the Rust `LightSnakeLabConfig`); omitted fields take the paper's values.
     #[wasm_bindgen(constructor)]
-    pub fn new(config: JsValue) -> Result<LightSnakeLab, JsError> {
+    pub fn new(
+        #[wasm_bindgen(unchecked_param_type = "LightSnakeLabConfig")] config: JsValue,
+    ) -> Result<LightSnakeLab, JsError> {
         let config: LightSnakeLabConfig = config_from_js(&config)?;
         Ok(LightSnakeLab(lab::LightSnakeLab::new(config)?))
     }
 
     /// Runs `decisions` decisions (2.5 s each; an integer in [0, 10000]) in `mode` (`"train"`,
     /// `"greedy"`, `"behave"`). Returns `{decisions, simulated_seconds, trials_finished}`.
-    #[wasm_bindgen(js_name = advanceDecisions)]
+    #[wasm_bindgen(js_name = advanceDecisions, unchecked_return_type = "LightSnakeAdvance")]
     pub fn advance_decisions(
         &mut self,
         decisions: f64,
@@ -106,7 +129,7 @@ impl LightSnakeLab {
     /// Moves the shown moment on by `seconds` of simulated time (a number in [0, 3600]; poses are
     /// played back from the decision simulated ahead). Returns the same object as
     /// `advanceDecisions`.
-    #[wasm_bindgen(js_name = advanceTime)]
+    #[wasm_bindgen(js_name = advanceTime, unchecked_return_type = "LightSnakeAdvance")]
     pub fn advance_time(
         &mut self,
         seconds: f64,
@@ -118,7 +141,7 @@ impl LightSnakeLab {
 
     /// Trains until `trials` (an integer in [0, 1000]) more trials have finished. Returns their
     /// records.
-    #[wasm_bindgen(js_name = trainTrials)]
+    #[wasm_bindgen(js_name = trainTrials, unchecked_return_type = "TrialRecord[]")]
     pub fn train_trials(&mut self, trials: f64) -> Result<JsValue, JsError> {
         let trials = count("LightSnakeLab.trainTrials", "trials", trials, MAX_TRIALS_PER_CALL)?;
         let records = self.0.train_trials(trials)?.to_vec();
@@ -129,6 +152,7 @@ impl LightSnakeLab {
     /// state binning the page labels: `light_bins` (the sensor thresholds between the light
     /// bins), `tail_angles_deg` (one per tail bin; state = light bin × tail bins + tail bin) and
     /// `out_of_view` (the graph node of "light out of view").
+    #[wasm_bindgen(unchecked_return_type = "LightSnakeLabLayout")]
     pub fn layout() -> Result<JsValue, JsError> {
         // A struct, not `json!`: serialized directly, the f32 thresholds keep their shortest
         // decimals (1.19, not 1.190000057220459), which the page prints as labels.
@@ -173,7 +197,7 @@ impl LightSnakeLab {
 
     /// Trial records from index `from` (an integer in [0, 2^32 - 1]) on: `[{trial, mode, arena,
     /// reward_preset, decisions, total_reward, seconds, end, epsilon}]`.
-    #[wasm_bindgen(js_name = historySince)]
+    #[wasm_bindgen(js_name = historySince, unchecked_return_type = "TrialRecord[]")]
     pub fn history_since(&self, from: f64) -> Result<JsValue, JsError> {
         let from = count("LightSnakeLab.historySince", "from", from, MAX_INDEX)?;
         let history = self.0.history();
@@ -314,12 +338,13 @@ impl LightSnakeLab {
     }
 
     /// The config a lab gets when given none: the page fills its form from it.
-    #[wasm_bindgen(js_name = defaultConfig)]
+    #[wasm_bindgen(js_name = defaultConfig, unchecked_return_type = "LightSnakeLabConfig")]
     pub fn default_config() -> Result<JsValue, JsError> {
         to_js(&LightSnakeLabConfig::default())
     }
 
     /// The current config.
+    #[wasm_bindgen(unchecked_return_type = "LightSnakeLabConfig")]
     pub fn config(&self) -> Result<JsValue, JsError> {
         to_js(self.0.config())
     }

@@ -23,6 +23,15 @@ const POSE_FIELDS: [&str; 8] =
 /// Names of one episode's numbers in `historySince()`, in order.
 const HISTORY_FIELDS: [&str; 5] = ["episode", "steps", "reward", "reached_goal", "epsilon"];
 
+#[wasm_bindgen(typescript_custom_section)]
+const LAYOUT_TS: &str = r#"
+/** `MazeLab.layout()`: one record of `pose()` and one episode of `historySince()`. */
+export interface MazeLabLayout {
+  pose: RecordLayout<MazePoseField>;
+  history: RecordLayout<MazeHistoryField>;
+}
+"#;
+
 /// The maze robot's lab: a grid maze, the sensor robot, its Q-table and episode history.
 #[wasm_bindgen]
 pub struct MazeLab(lab::MazeLab);
@@ -32,13 +41,16 @@ impl MazeLab {
     /// `config` is a plain object with any of `maze`, `env`, `learning`, `max_steps`, `seed`
     /// (see the Rust `MazeLabConfig`); omitted fields take the paper's defaults.
     #[wasm_bindgen(constructor)]
-    pub fn new(config: JsValue) -> Result<MazeLab, JsError> {
+    pub fn new(
+        #[wasm_bindgen(unchecked_param_type = "MazeLabConfig")] config: JsValue,
+    ) -> Result<MazeLab, JsError> {
         let config: MazeLabConfig = config_from_js(&config)?;
         Ok(MazeLab(lab::MazeLab::new(config)?))
     }
 
     /// Runs up to `steps` steps (an integer in [0, 1000000]), learning, or with `greedy`
     /// watching the greedy policy. Returns `{steps, episodes_finished, greedy_episode}`.
+    #[wasm_bindgen(unchecked_return_type = "MazeAdvance")]
     pub fn advance(&mut self, steps: f64, greedy: bool) -> Result<JsValue, JsError> {
         let steps = count("MazeLab.advance", "steps", steps, MAX_STEPS_PER_CALL)?;
         let mode = if greedy { Mode::Greedy } else { Mode::Train };
@@ -47,6 +59,7 @@ impl MazeLab {
 
     /// `{pose, history}`: each `{fields: {name: offset}, length}` for `pose()` and one episode
     /// of `historySince()`.
+    #[wasm_bindgen(unchecked_return_type = "MazeLabLayout")]
     pub fn layout() -> Result<JsValue, JsError> {
         to_js(&serde_json::json!({
             "pose": record_layout(&POSE_FIELDS),
@@ -112,17 +125,19 @@ impl MazeLab {
     }
 
     /// `{grid, start, heading, goal}` with `grid[row][col]` 0 = open, 1 = wall.
+    #[wasm_bindgen(unchecked_return_type = "MazeSpec")]
     pub fn maze(&self) -> Result<JsValue, JsError> {
         to_js(&self.0.env().maze().to_spec())
     }
 
     /// The config a lab gets when given none: the page fills its form from it.
-    #[wasm_bindgen(js_name = defaultConfig)]
+    #[wasm_bindgen(js_name = defaultConfig, unchecked_return_type = "MazeLabConfig")]
     pub fn default_config() -> Result<JsValue, JsError> {
         to_js(&MazeLabConfig::default())
     }
 
     /// The current config (with the maze as edited).
+    #[wasm_bindgen(unchecked_return_type = "MazeLabConfig")]
     pub fn config(&self) -> Result<JsValue, JsError> {
         to_js(self.0.config())
     }
@@ -139,7 +154,10 @@ impl MazeLab {
     /// `choice` is `"paper-repaired"`, `"paper-printed"`, `{generated: {rows, cols, loops, seed}}`
     /// or `{custom: {grid, start, heading, goal}}`.
     #[wasm_bindgen(js_name = setMaze)]
-    pub fn set_maze(&mut self, choice: JsValue) -> Result<(), JsError> {
+    pub fn set_maze(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "MazeChoice")] choice: JsValue,
+    ) -> Result<(), JsError> {
         let json = js_sys::JSON::stringify(&choice)
             .map_err(|_| JsError::new("maze choice must be a string or an object"))?;
         let choice: MazeChoice = serde_json::from_str(&json.as_string().unwrap_or_default())
@@ -148,6 +166,7 @@ impl MazeLab {
     }
 
     /// `{cell_moves, actions}` of the shortest route.
+    #[wasm_bindgen(unchecked_return_type = "Shortest")]
     pub fn shortest(&self) -> Result<JsValue, JsError> {
         to_js(&self.0.shortest()?)
     }
@@ -185,7 +204,7 @@ impl MazeLab {
     /// the greedy table, at most `max_actions` actions (an integer in [0, 100000]). Returns `{cells, states, actions,
     /// reached_goal, simulated_seconds, trajectory}`, the trajectory as `[x, y, angle]` every 5
     /// physics steps (20 per simulated second; metres, y up, cell size 0.5 m).
-    #[wasm_bindgen(js_name = deployPhysics)]
+    #[wasm_bindgen(js_name = deployPhysics, unchecked_return_type = "Deployment")]
     pub fn deploy_physics(&self, max_actions: f64) -> Result<JsValue, JsError> {
         let max_actions =
             count("MazeLab.deployPhysics", "max_actions", max_actions, MAX_DEPLOY_ACTIONS)?;

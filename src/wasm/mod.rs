@@ -16,6 +16,7 @@ pub mod deep;
 pub mod light_snake;
 pub mod maze;
 pub mod snake_game;
+pub mod types;
 
 use js_sys::{Array, Float32Array, Float64Array, JsString, Object, Reflect};
 

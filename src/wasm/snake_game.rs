@@ -36,6 +36,26 @@ const EVALUATION_FIELDS: [&str; 7] = [
     "steps_mean",
 ];
 
+#[wasm_bindgen(typescript_custom_section)]
+const TS: &str = r#"
+/**
+ * `SnakeGameLab.layout()`: a board's header in `boards()` (its cells follow), one episode of
+ * `historySince()`, one evaluation of `evaluationsSince()` and `qValues()`.
+ */
+export interface SnakeGameLabLayout {
+  board: RecordLayout<SnakeGameBoardHeaderField>;
+  history: RecordLayout<SnakeGameHistoryField>;
+  evaluation: RecordLayout<SnakeGameEvaluationField>;
+  q_view: RecordLayout<SnakeGameQViewField>;
+}
+
+/** `SnakeGameLab.leaderboard()`: games played so far and the standings. */
+export interface LeaderboardView {
+  games_played: number;
+  standings: Standing[];
+}
+"#;
+
 /// The Snake game's lab: its learners (tabular Q, DQN), the planners' race and the leaderboard.
 #[wasm_bindgen]
 pub struct SnakeGameLab(lab::SnakeGameLab);
@@ -51,7 +71,7 @@ fn kind(method: &str, learner: Option<JsValue>) -> Result<LearnerKind, JsError> 
 impl SnakeGameLab {
     /// The config a lab gets when given none: the page fills its form from it and lays what the
     /// user changed over it.
-    #[wasm_bindgen(js_name = defaultConfig)]
+    #[wasm_bindgen(js_name = defaultConfig, unchecked_return_type = "SnakeGameLabConfig")]
     pub fn default_config() -> Result<JsValue, JsError> {
         to_js(&SnakeGameLabConfig::default())
     }
@@ -64,18 +84,22 @@ impl SnakeGameLab {
     /// `SnakeGameLabConfig`). The DQN learner exists only when `"dqn"` races, and `dqn` or
     /// `dqn_features` without it throws.
     #[wasm_bindgen(constructor)]
-    pub fn new(config: JsValue) -> Result<SnakeGameLab, JsError> {
+    pub fn new(
+        #[wasm_bindgen(unchecked_param_type = "SnakeGameLabConfig")] config: JsValue,
+    ) -> Result<SnakeGameLab, JsError> {
         let config: SnakeGameLabConfig = config_from_js(&config)?;
         Ok(SnakeGameLab(lab::SnakeGameLab::new(config)?))
     }
 
     /// The config in effect, defaults filled in.
+    #[wasm_bindgen(unchecked_return_type = "SnakeGameLabConfig")]
     pub fn config(&self) -> Result<JsValue, JsError> {
         to_js(self.0.config())
     }
 
     /// Trains a learner for up to `steps` steps (an integer in [0, 1000000]): `{steps,
     /// episodes_finished, evaluations}`.
+    #[wasm_bindgen(unchecked_return_type = "TrainAdvance")]
     pub fn train(
         &mut self,
         steps: f64,
@@ -164,6 +188,7 @@ impl SnakeGameLab {
     }
 
     /// Runs one greedy evaluation now; returns `{episode, steps_trained, length, steps}`.
+    #[wasm_bindgen(unchecked_return_type = "SnakeLearnerEvaluation")]
     pub fn evaluate(
         &mut self,
         #[wasm_bindgen(unchecked_optional_param_type = "string")] learner: Option<JsValue>,
@@ -182,7 +207,7 @@ impl SnakeGameLab {
 
     /// Advances every live race board by up to `ticks` steps (an integer in [0, 1000000]):
     /// `{ticks, rounds_finished}`.
-    #[wasm_bindgen(js_name = raceStep)]
+    #[wasm_bindgen(js_name = raceStep, unchecked_return_type = "RaceAdvance")]
     pub fn race_step(&mut self, ticks: f64) -> Result<JsValue, JsError> {
         let ticks = count("SnakeGameLab.raceStep", "ticks", ticks, MAX_STEPS_PER_CALL)?;
         to_js(&self.0.race_step(ticks)?)
@@ -207,7 +232,7 @@ impl SnakeGameLab {
 
     /// The race over finished rounds: `[{name, games, length: {mean, std, min, max}, steps,
     /// won, died_wall, died_obstacle, died_body, starved}]`, best first.
-    #[wasm_bindgen(js_name = raceStandings)]
+    #[wasm_bindgen(js_name = raceStandings, unchecked_return_type = "Standing[]")]
     pub fn race_standings(&self) -> Result<JsValue, JsError> {
         to_js(&self.0.race_standings())
     }
@@ -230,7 +255,10 @@ impl SnakeGameLab {
     /// Starts a leaderboard: `config` has any of `map` (default an 8×8 board), `games` (1000),
     /// `seed` (0).
     #[wasm_bindgen(js_name = leaderboardStart)]
-    pub fn leaderboard_start(&mut self, config: JsValue) -> Result<(), JsError> {
+    pub fn leaderboard_start(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "LeaderboardConfig")] config: JsValue,
+    ) -> Result<(), JsError> {
         let config: LeaderboardConfig = config_from_js(&config)?;
         Ok(self.0.leaderboard_start(config)?)
     }
@@ -244,6 +272,7 @@ impl SnakeGameLab {
     }
 
     /// `{games_played, standings: [...]}` (rows as in `raceStandings`, plus `note`), or null.
+    #[wasm_bindgen(unchecked_return_type = "LeaderboardView | null")]
     pub fn leaderboard(&self) -> Result<JsValue, JsError> {
         match self.0.leaderboard() {
             None => Ok(JsValue::NULL),
@@ -301,6 +330,7 @@ impl SnakeGameLab {
     /// `{board, history, evaluation, q_view}`, each `{fields: {name: offset}, length}`: a
     /// board's header in `boards()` (its cells follow), one episode of `historySince()`, one
     /// evaluation of `evaluationsSince()` and `qValues()`.
+    #[wasm_bindgen(unchecked_return_type = "SnakeGameLabLayout")]
     pub fn layout() -> Result<JsValue, JsError> {
         to_js(&serde_json::json!({
             "board": record_layout(&BOARD_HEADER_FIELDS),
