@@ -82,8 +82,11 @@
 /**
  * What the view draws: a plain object of the task's choosing. Its typed-array values are
  * transferred, not copied. A frame answering `advance` also carries `stepsDone` (steps run) and
- * may carry `elapsedMs`; the element's steps/s display counts `stepsDone`.
- * @typedef {object & {stepsDone?: number, elapsedMs?: number}} Frame
+ * may carry `elapsedMs`; the element's steps/s display counts `stepsDone`. `events` are what
+ * happened since the last frame (finished episodes, a goal reached, ...), in order: the element
+ * dispatches each as a CustomEvent after the view has drawn the frame (names and details in
+ * events.js; the element adds `task` to every detail).
+ * @typedef {object & {stepsDone?: number, elapsedMs?: number, events?: import('./events.js').LabEvent[]}} Frame
  */
 
 // ---- The worker side of a task (tasks/<task>/worker.js) -------------------------------------
@@ -143,6 +146,8 @@
 /**
  * A task's view module exports `View`, a class with these statics and methods:
  * - `static title` (string): the lab's heading, naming the paper the task follows;
+ * - `static attributes` (string[], optional): the embed attributes `configFromAttributes` reads;
+ *   the element rebuilds the lab when one changes and warns about any other;
  * - `static clock` ({@link Clock}, optional);
  * - `static controls` ({@link HostControl}[], optional, default all): the host controls it uses;
  * - `constructor(root, host)`: builds its part of the page under `root`, a {@link LabHost};

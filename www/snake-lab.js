@@ -6,8 +6,15 @@
 //
 // The element loads the task's view from tasks/registry.js; the worker loads the task's worker
 // side from the same registry. The messages and the View contract (`static title`, `clock`,
-// `controls`, the methods called here) are written down in protocol.js.
+// `controls`, `attributes`, the methods called here) are written down in protocol.js.
+//
+// For a teaching page: the element dispatches `ready`, `episode`, `trial`, `goal`, `budgetdone`,
+// `design` and `error` (bubbling, composed CustomEvents; their details are in events.js), has
+// `play()`, `pause()`, `reset()` and `step()`, and applies an attribute change at once (see
+// `onAttributesChanged`); an attribute it does not read is warned about in the console.
 import { taskModules } from './tasks/registry.js';
+import { dispatch } from './events.js';
+import { ELEMENT_ATTRIBUTES, unknownAttributeWarning } from './attributes.js';
 
 // The clock's speeds when a view's `static clock` names none.
 const SPEEDS = [
@@ -21,10 +28,6 @@ const CONTROLS = ['train', 'pause', 'step', 'reset', 'greedy', 'speed'];
 const here = (path) => new URL(path, import.meta.url).href;
 
 class SnakeLab extends HTMLElement {
-  static get observedAttributes() {
-    return ['speed'];
-  }
-
   constructor() {
     super();
     this.shadow = this.attachShadow({ mode: 'open' });
@@ -39,6 +42,7 @@ class SnakeLab extends HTMLElement {
     this.stepsPerSecond = 0;
     this.rateWindow = [];
     this.clock = {};
+    this.viewAttributes = [];
     // Steps the clock's advance requests have run, for the pause test.
     this.stepsDone = 0;
   }
@@ -50,6 +54,7 @@ class SnakeLab extends HTMLElement {
   async connectedCallback() {
     if (this.worker) return;
     const task = this.getAttribute('task') || 'maze';
+    this.task = task;
     this.shadow.innerHTML = `
       <link rel="stylesheet" href="${here('./vendor/uPlot.min.css')}">
       <link rel="stylesheet" href="${here('./style.css')}">
@@ -75,7 +80,7 @@ class SnakeLab extends HTMLElement {
     speedSelect.onchange = () => { this.speedIndex = Number(speedSelect.value); };
     $('[data-act=train]').onclick = () => this.play();
     $('[data-act=pause]').onclick = () => this.pause();
-    $('[data-act=step]').onclick = () => { this.pause(); this.advance(this.clock.stepSize ?? 1); };
+    $('[data-act=step]').onclick = () => this.step();
     $('[data-act=reset]').onclick = () => this.reset();
     $('[data-act=greedy]').onchange = (e) => { this.greedy = e.target.checked; };
 
@@ -88,9 +93,10 @@ class SnakeLab extends HTMLElement {
     }
     const { View } = await modules.view();
     this.clock = View.clock ?? {};
+    this.viewAttributes = View.attributes ?? [];
+    this.watchAttributes();
     this.hideUnusedControls(View.controls ?? CONTROLS);
     this.speeds().forEach(([label], i) => speedSelect.add(new Option(label, String(i))));
-    this.setSpeed(this.getAttribute('speed'));
     $('.title').textContent = View.title;
     this.view = new View($('.view'), {
       command: (name, args, options) => this.command(name, args, options),
@@ -100,14 +106,17 @@ class SnakeLab extends HTMLElement {
       error: (message) => this.showError(message),
       status: (text) => { this.statusEl.textContent = text; },
     });
-    this.task = task;
     this.startWorker();
+    let built = false;
     try {
       await this.init(this.view.configFromAttributes(this));
-      if (this.hasAttribute('autoplay')) this.play();
+      built = true;
     } catch (err) {
       this.showError(err.message);
     }
+    // After init, whose success clears the error line, so a bad `speed` stays shown.
+    this.setSpeed(this.getAttribute('speed'));
+    if (built && this.hasAttribute('autoplay')) this.play();
   }
 
   // A worker that dies (it fails to load, wasm traps, a message cannot be read) takes its lab
@@ -138,6 +147,7 @@ class SnakeLab extends HTMLElement {
     restart.onclick = () => this.restart();
     this.errorEl.replaceChildren(`The lab's worker stopped: ${reason}. `, restart);
     this.errorEl.hidden = false;
+    dispatch(this, 'error', { task: this.task, message: `The lab's worker stopped: ${reason}.`, fatal: true });
   }
 
   // A new worker with the config the lab last ran (its settings; the training is lost).
@@ -163,17 +173,59 @@ class SnakeLab extends HTMLElement {
 
   disconnectedCallback() {
     this.pause();
+    this.attributeObserver?.disconnect();
+    this.attributeObserver = null;
+    this.speedIndex = undefined;
     this.worker?.terminate();
     this.worker = null;
   }
 
-  attributeChangedCallback(name, _old, value) {
-    if (name === 'speed') this.setSpeed(value);
+  // Warns about the attributes already there, then about every one set later, and applies each
+  // change (a MutationObserver, since the view's attributes are known only once it has loaded).
+  watchAttributes() {
+    for (const name of this.getAttributeNames()) this.warnIfUnknown(name);
+    this.attributeObserver = new MutationObserver((records) => {
+      const changed = records.filter((r) => r.oldValue !== this.getAttribute(r.attributeName));
+      this.onAttributesChanged([...new Set(changed.map((r) => r.attributeName))]);
+    });
+    this.attributeObserver.observe(this, { attributes: true, attributeOldValue: true });
   }
 
+  warnIfUnknown(name) {
+    const warning = unknownAttributeWarning(this.task, name, [...ELEMENT_ATTRIBUTES, ...this.viewAttributes]);
+    if (warning) console.warn(warning);
+  }
+
+  // An attribute change applies at once: `task` builds the other task's lab, `speed` sets the
+  // clock, adding `autoplay` starts it (removing it pauses), and any of the view's attributes
+  // (`seed`, ...) rebuilds the lab from the attributes, as Reset does from the form.
+  onAttributesChanged(names) {
+    if (names.length === 0) return;
+    for (const name of names) this.warnIfUnknown(name);
+    if (names.includes('task')) {
+      this.disconnectedCallback();
+      this.connectedCallback();
+      return;
+    }
+    if (names.includes('speed')) this.setSpeed(this.getAttribute('speed'));
+    if (names.includes('autoplay')) {
+      if (this.hasAttribute('autoplay')) this.play();
+      else this.pause();
+    }
+    if (names.some((n) => this.viewAttributes.includes(n))) this.rebuild(() => this.view.configFromAttributes(this));
+  }
+
+  // A `speed` that is neither a positive number nor `max` is shown as an error; the clock keeps
+  // its speed.
   setSpeed(value) {
     const { speedScale = 1, defaultSpeed = 300 } = this.clock;
-    const wanted = value === 'max' ? Infinity : Number(value || defaultSpeed) * speedScale;
+    let speed = value === 'max' ? Infinity : Number(value || defaultSpeed);
+    if (!(speed > 0)) {
+      this.showError(`speed must be a positive number of steps per second or "max", got '${value}'`);
+      if (this.speedIndex !== undefined) return;
+      speed = defaultSpeed;
+    }
+    const wanted = speed * speedScale;
     const speeds = this.speeds();
     const index = speeds.findIndex(([, v]) => v >= wanted);
     this.speedIndex = index < 0 ? speeds.length - 1 : index;
@@ -204,7 +256,9 @@ class SnakeLab extends HTMLElement {
       return;
     }
     if (data.info) this.view.onInfo(data.info);
+    if (data.type === 'ready') dispatch(this, 'ready', { task: this.task, config: data.info?.config });
     if (data.frame) this.view.onFrame(data.frame);
+    for (const { type, detail } of data.frame?.events ?? []) dispatch(this, type, { task: this.task, ...detail });
     waiter?.resolve(data);
   }
 
@@ -215,12 +269,17 @@ class SnakeLab extends HTMLElement {
   }
 
   // Rebuilds the lab from the view's form. A bad config is reported and the old lab is kept.
-  async reset() {
+  reset() {
+    return this.rebuild(() => this.view.config());
+  }
+
+  // Rebuilds the lab from `configOf()` (the form's or the attributes'), running on if it ran.
+  async rebuild(configOf) {
     const wasRunning = this.running;
     this.pause();
     let config;
     try {
-      config = this.view.config();
+      config = configOf();
       this.view.beforeReset?.();
       await this.init(config);
     } catch (err) {
@@ -275,6 +334,12 @@ class SnakeLab extends HTMLElement {
     this.view.onRunning?.(true);
   }
 
+  // One step of the view's size (a 2.5 s decision for the light snake), paused: the Step button.
+  step() {
+    this.pause();
+    return this.advance(this.clock.stepSize ?? 1);
+  }
+
   pause() {
     const wasRunning = this.running;
     this.running = false;
@@ -325,6 +390,7 @@ class SnakeLab extends HTMLElement {
     if (this.stopped) return;
     this.errorEl.textContent = message;
     this.errorEl.hidden = false;
+    dispatch(this, 'error', { task: this.task, message, fatal: false });
   }
 
   clearError() {

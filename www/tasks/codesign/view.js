@@ -38,7 +38,12 @@ function duration(ms) {
   return m < 90 ? `${m} min` : `${Math.floor(m / 60)} h ${m % 60} min`;
 }
 
+// The embed attributes that set a form field: attribute → field.
+const FORM_ATTRIBUTES = { proposer: 'proposer', designs: 'designs', 'initial-designs': 'initial_designs', batch: 'batch', seed: 'seed',
+  episodes: 'episodes', 'episode-steps': 'episode_steps', workers: 'workers' };
+
 export class View {
+  static attributes = Object.keys(FORM_ATTRIBUTES);
   static title = 'Co-designed serpent — body and behaviour learned together, in parallel workers, after the paper on co-adapting a snake robot’s morphology and behaviour';
 
   // Nothing here is stepped or has a greedy mode, and the workers set their own pace: no Step,
@@ -127,9 +132,7 @@ export class View {
     const index = [...document.querySelectorAll('snake-lab[task=codesign]')].indexOf(host);
     this.store = `codesign:${location.pathname}:${index}`;
     const f = this.form.elements;
-    const attrs = { proposer: 'proposer', designs: 'designs', 'initial-designs': 'initial_designs', batch: 'batch', seed: 'seed',
-      episodes: 'episodes', 'episode-steps': 'episode_steps', workers: 'workers' };
-    for (const [attr, name] of Object.entries(attrs)) {
+    for (const [attr, name] of Object.entries(FORM_ATTRIBUTES)) {
       if (host.hasAttribute(attr)) f[name].value = host.getAttribute(attr);
     }
     // Opening the page continues the run saved here, if any; Apply starts a new one.

@@ -75,6 +75,10 @@ class CodesignTask {
     // Since Train: wall time, episodes, and the time the population trained (the pool idle).
     this.session = { start: 0, ms: 0, episodes: 0, trainMs: 0 };
     this.refresh();
+    // Designs and the finished schedule already reported as events (a restored run's are not
+    // news).
+    this.eventDesigns = this.designs.list.length;
+    this.budgetReported = this.state === 'done';
     if (this.restored) this.replay();
   }
 
@@ -137,11 +141,32 @@ class CodesignTask {
       savedDesigns: this.store ? this.savedDesigns : null,
     };
     this.stepsSinceFrame = 0;
+    frame.events = this.newEvents();
     if (this.sentDesigns !== this.designsVersion) {
       this.sentDesigns = this.designsVersion;
       frame.designs = this.designs;
     }
     return frame;
+  }
+
+  // `design` for each design finished since the last frame, then `budgetdone` once the whole
+  // schedule is.
+  newEvents() {
+    const { list } = this.designs;
+    if (this.run.resuming()) {
+      this.eventDesigns = list.length;
+      return [];
+    }
+    const events = list.slice(this.eventDesigns).map((d) => ({
+      type: 'design',
+      detail: { id: d.index, kind: d.kind, design: d.design, maxReturn: d.max_return, designsDone: list.length },
+    }));
+    this.eventDesigns = list.length;
+    if (!this.budgetReported && this.state === 'done') {
+      this.budgetReported = true;
+      events.push({ type: 'budgetdone', detail: { steps: list.length } });
+    }
+    return events;
   }
 
   sessionMs() {

@@ -31,7 +31,11 @@ function duration(seconds) {
   return `${Math.floor(seconds / 60)} min ${Math.round(seconds % 60)} s`;
 }
 
+// The embed attributes that set a number input (`<name>Input`).
+const NUMBER_ATTRIBUTES = ['budget', 'seed'];
+
 export class View {
+  static attributes = ['preset', 'reward', ...NUMBER_ATTRIBUTES];
   static title = 'Modular crawler — six Arm-Z-like modules on a floor, SAC, after Szklarski, Zawidzka and Zawidzki';
 
   static clock = {
@@ -107,7 +111,7 @@ export class View {
     if (preset) this.presetSelect.value = preset;
     const reward = host.getAttribute('reward');
     if (reward) this.rewardSelect.value = reward;
-    for (const name of ['budget', 'seed']) {
+    for (const name of NUMBER_ATTRIBUTES) {
       if (host.hasAttribute(name)) this[`${name}Input`].value = host.getAttribute(name);
     }
     return this.config();

@@ -32,6 +32,8 @@ class CrawlerTask {
     this.layout = wasm.DeepLab.layout();
     this.sentEpisodes = 0;
     this.mode = 'train';
+    // Whether `budgetdone` was sent for the current budget (raising it arms it again).
+    this.budgetReported = false;
   }
 
   info() {
@@ -67,6 +69,12 @@ class CrawlerTask {
     const distances = lab.distancesSince(this.sentEpisodes);
     history.forEach((e, i) => { e.distance = distances[i]; });
     this.sentEpisodes += history.length;
+    const events = history.map(({ episode, steps, reward, distance }) => ({ type: 'episode', detail: { episode, steps, reward, distance } }));
+    const totalSteps = lab.totalSteps();
+    if (!this.budgetReported && totalSteps >= this.budget) {
+      this.budgetReported = true;
+      events.push({ type: 'budgetdone', detail: { steps: totalSteps } });
+    }
     const { steps: episodeSteps, reward: episodeReturn, watching } = readRecord(lab.episode(), 0, this.layout.episode);
     return {
       pose: lab.crawlerPose(),
@@ -75,11 +83,12 @@ class CrawlerTask {
       episodeSteps,
       episodeReturn,
       watching: watching === 1,
-      totalSteps: lab.totalSteps(),
+      totalSteps,
       budget: this.budget,
       mode: this.mode,
       history,
       learner: lab.stats(),
+      events,
     };
   }
 
@@ -90,6 +99,7 @@ class CrawlerTask {
         return lab.crawlerTrace(args.steps ?? TRACE_STEPS);
       case 'setBudget':
         this.budget = checkBudget(args.budget);
+        this.budgetReported &&= this.lab.totalSteps() >= this.budget;
         return this.budget;
       case 'exportJson':
         return lab.exportJson();

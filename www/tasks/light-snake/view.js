@@ -21,7 +21,11 @@ import { StateGraphs } from './state-graph.js';
 const REAL_TIME = 1 / STEP_SECONDS; // clock steps per second
 const REWARDS = { circle: 'circle-the-light', approach: 'approach-the-light' };
 
+// The embed attributes that set a form field: attribute → field.
+const FORM_ATTRIBUTES = { seed: 'seed', alpha: 'learning_rate', gamma: 'discount', epsilon: 'epsilon', 'trial-seconds': 'trial_seconds', arena: 'arena' };
+
 export class View {
+  static attributes = [...Object.keys(FORM_ATTRIBUTES), 'reward'];
   static title = 'Light-seeking passive snake — six links, two wires, Q-learning, after the paper on a light-seeking snake robot with abstracted state-action spaces';
 
   static clock = {
@@ -147,8 +151,7 @@ export class View {
 
   configFromAttributes(host) {
     const f = this.form.elements;
-    const attrs = { seed: 'seed', alpha: 'learning_rate', gamma: 'discount', epsilon: 'epsilon', 'trial-seconds': 'trial_seconds', arena: 'arena' };
-    for (const [attr, name] of Object.entries(attrs)) {
+    for (const [attr, name] of Object.entries(FORM_ATTRIBUTES)) {
       if (host.hasAttribute(attr)) f[name].value = host.getAttribute(attr);
     }
     if (host.hasAttribute('reward')) {

@@ -71,6 +71,10 @@ class LightSnakeTask {
       reward: lab.rewardPreset(),
       frozen: this.frozen,
       mode: this.mode,
+      events: history.map((t) => ({
+        type: 'trial',
+        detail: { trial: t.trial, mode: t.mode, arena: t.arena, decisions: t.decisions, reward: t.total_reward, seconds: t.seconds, end: t.end },
+      })),
     };
     // The graphs (two 36×36 count matrices) only when a count changed.
     const visits = { empty: lab.visits('empty'), pegs: lab.visits('pegs') };

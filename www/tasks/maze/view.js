@@ -6,7 +6,14 @@ import { download, el, heat, onFileDrop } from '../ui.js';
 
 const HEADING_ARROWS = ['↑', '→', '↓', '←'];
 
+// The embed attributes that set a form field: attribute → field.
+const FORM_ATTRIBUTES = {
+  seed: 'seed', encoding: 'encoding', moves: 'moves', maze: 'maze', rows: 'rows', cols: 'cols', max_steps: 'max_steps',
+  alpha: 'learning_rate', gamma: 'discount', epsilon: 'eps_start', 'epsilon-decay': 'eps_decay', 'maze-seed': 'maze_seed',
+};
+
 export class View {
+  static attributes = [...Object.keys(FORM_ATTRIBUTES), 'preset'];
   static title = 'Maze robot — three distance sensors, tabular Q-learning, from the maze-robot project report (Giri, Manandhar, Pokhrel, Nepal)';
 
   constructor(root, lab) {
@@ -104,11 +111,7 @@ export class View {
 
   configFromAttributes(host) {
     const f = this.form.elements;
-    for (const name of ['seed', 'encoding', 'moves', 'maze', 'rows', 'cols', 'max_steps']) {
-      if (host.hasAttribute(name)) f[name].value = host.getAttribute(name);
-    }
-    const aliases = { alpha: 'learning_rate', gamma: 'discount', epsilon: 'eps_start', 'epsilon-decay': 'eps_decay', 'maze-seed': 'maze_seed' };
-    for (const [attr, name] of Object.entries(aliases)) {
+    for (const [attr, name] of Object.entries(FORM_ATTRIBUTES)) {
       if (host.hasAttribute(attr)) f[name].value = host.getAttribute(attr);
     }
     if (host.getAttribute('preset') === 'paper-explore-first') this.preset(1.0);

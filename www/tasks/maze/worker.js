@@ -2,6 +2,13 @@
 
 import { advanceWithin } from '../budget.js';
 import { withDefaults } from '../config.js';
+import { readRecords } from '../layout.js';
+
+// A finished training episode's events (events.js): `episode`, and `goal` if it reached the exit.
+function episodeEvents({ episode, steps, reward, reached_goal: reached, epsilon }) {
+  const finished = { type: 'episode', detail: { episode, steps, reward, reachedGoal: reached === 1, epsilon } };
+  return reached === 1 ? [finished, { type: 'goal', detail: { episode, steps } }] : [finished];
+}
 
 export function create(wasm, config) {
   return new MazeTask(wasm, config);
@@ -51,6 +58,7 @@ class MazeTask {
       qTable: this.lab.qTable(),
       history,
       lastGreedy: this.lastGreedy,
+      events: readRecords(history, this.layout.history).flatMap(episodeEvents),
     };
   }
 

@@ -30,7 +30,11 @@ const HEADING_ARROWS = ['↑', '→', '↓', '←'];
 const fmt = (v, d = 1) => (Number.isFinite(v) ? v.toFixed(d) : '–');
 const signed = (v) => `${v < 0 ? '−' : ''}${Math.abs(v).toFixed(2)}`;
 
+// The embed attributes that set a learning field: attribute → field.
+const LEARNING_ATTRIBUTES = { alpha: 'learning_rate', gamma: 'discount', epsilon: 'eps_start', 'epsilon-decay': 'eps_decay' };
+
 export class View {
+  static attributes = ['board-size', 'seed', 'agents', 'games', 'race-speed', ...Object.keys(LEARNING_ATTRIBUTES)];
   static title = 'Snake game — Q-learning, DQN and path-finding planners racing, from the project report “Autonomous Agent Using Reinforcement Learning” (Giri et al.)';
 
   // Training pace, in learner steps.
@@ -146,8 +150,7 @@ export class View {
     if (host.hasAttribute('seed')) f.seed.value = attr('seed');
     if (host.hasAttribute('agents')) this.setAgents(attr('agents').split(',').map((s) => s.trim()).filter(Boolean));
     if (host.hasAttribute('games')) this.gamesInput.value = attr('games');
-    const aliases = { alpha: 'learning_rate', gamma: 'discount', epsilon: 'eps_start', 'epsilon-decay': 'eps_decay' };
-    for (const [a, name] of Object.entries(aliases)) if (host.hasAttribute(a)) f[name].value = attr(a);
+    for (const [a, name] of Object.entries(LEARNING_ATTRIBUTES)) if (host.hasAttribute(a)) f[name].value = attr(a);
     if (host.hasAttribute('race-speed')) {
       const wanted = Number(attr('race-speed'));
       const i = RACE_SPEEDS.findIndex(([, v]) => v >= wanted);

@@ -4,7 +4,7 @@
 
 import { advanceWithin } from '../budget.js';
 import { withDefaults } from '../config.js';
-import { lastRecord } from '../layout.js';
+import { lastRecord, readRecords } from '../layout.js';
 
 const LEARNERS = ['tabular-q', 'dqn'];
 let created = 0; // labs made by this worker: tells the view a reset took effect
@@ -53,6 +53,7 @@ class SnakeGameTask {
   frame() {
     const lab = this.lab;
     const learners = {};
+    const events = [];
     for (const l of this.learners) {
       const sent = this.sent[l];
       const history = lab.historySince(sent.history, l);
@@ -60,6 +61,9 @@ class SnakeGameTask {
       // The history keeps only the newest 100,000 episodes: count from the first one sent.
       if (history.length) sent.history = lastRecord(history, this.layout.history).episode + 1;
       sent.evals += evals.length / this.layout.evaluation.length;
+      for (const { episode, length, steps, reward, epsilon } of readRecords(history, this.layout.history)) {
+        events.push({ type: 'episode', detail: { learner: l, episode, length, steps, reward, epsilon } });
+      }
       learners[l] = { history, evals, episodes: lab.episodes(l), epsilon: lab.epsilon(l), q: lab.qValues(l) };
     }
     return {
@@ -67,6 +71,7 @@ class SnakeGameTask {
       raceSeed: lab.raceSeed(),
       standings: lab.raceStandings(),
       learners,
+      events,
     };
   }
 

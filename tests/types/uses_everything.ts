@@ -1,0 +1,128 @@
+// A TypeScript program that uses every class of the npm package and every event of the
+// <snake-lab> element with their generated types. It is only compiled (`tsc --strict --noEmit
+// -p tests/types`, in scripts/test.sh), never run: it fails when a declaration goes missing or
+// turns into `any`-shaped nonsense the program could not have been written against.
+import init, {
+  CodesignRun,
+  DeepLab,
+  DesignJob,
+  LightSnakeLab,
+  MazeLab,
+  SnakeGameLab,
+  version,
+} from '../../pkg/snakelab.js';
+import type {
+  CodesignConfig,
+  DeepLabConfig,
+  DesignJobResult,
+  JobSpec,
+  LightSnakeLabConfig,
+  MazeAdvance,
+  MazeLabConfig,
+  RecordLayout,
+  SnakeGameLabConfig,
+} from '../../pkg/snakelab.js';
+import { EVENT_NAMES, on } from '../../www/events.js';
+import type { SnakeLabEventMap } from '../../www/events.js';
+
+/** One named number of record `index` of a flat array, by its layout. */
+function field<F extends string>(values: ArrayLike<number>, layout: RecordLayout<F>, name: F, index = 0): number {
+  return values[index * layout.length + layout.fields[name]];
+}
+
+export async function maze(): Promise<string> {
+  await init();
+  const config: MazeLabConfig = {
+    seed: 3,
+    maze: { generated: { rows: 9, cols: 9, loops: 0.1, seed: 1 } },
+    env: { encoding: 'sensors', moves: 'relative' },
+    learning: { learning_rate: 0.1, epsilon: { start: 1, decay: 0.95 } },
+  };
+  const lab = new MazeLab(config);
+  const advance: MazeAdvance = lab.advance(1000, false);
+  const greedySteps: number | undefined = advance.greedy_episode?.steps;
+  const layout = MazeLab.layout();
+  const row = field(lab.pose(), layout.pose, 'row');
+  const reached = field(lab.historySince(0), layout.history, 'reached_goal', advance.episodes_finished - 1);
+  const defaults: MazeLabConfig = MazeLab.defaultConfig();
+  lab.setMaze('paper-repaired');
+  lab.setMaze({ custom: lab.maze() });
+  const route = lab.shortest().cell_moves;
+  const robot = lab.deployPhysics(50);
+  return `${version()} ${greedySteps} ${row} ${reached} ${defaults.max_steps} ${route} ${robot.reached_goal} ${robot.cells.length}`;
+}
+
+export function lightSnake(): number {
+  const config: LightSnakeLabConfig = { seed: 5, env: { arena: 'pegs', reward: 'approach-the-light' }, learning: { learning_rate: 0.2 } };
+  const lab = new LightSnakeLab(config);
+  const step = lab.advanceDecisions(4, 'train');
+  const trials = lab.trainTrials(1);
+  const layout = LightSnakeLab.layout();
+  const links = field(lab.pose(), layout.header, 'links');
+  const firstLink = field(lab.pose(), layout.link, 'angle');
+  const payoff = layout.state_payoffs['circle-the-light'];
+  return step.trials_finished + trials[0].total_reward + links + firstLink + lab.historySince(0).length + (payoff?.length ?? 0);
+}
+
+export function snakeGame(): number {
+  const config: SnakeGameLabConfig = { seed: 3, map: { board: { rows: 8, cols: 8 } }, racers: ['tabular-q', 'hamiltonian'] };
+  const lab = new SnakeGameLab(config);
+  const trained = lab.train(500, 'tabular-q');
+  const evaluation = lab.evaluate('tabular-q');
+  const race = lab.raceStep(10);
+  const standings = lab.raceStandings();
+  lab.leaderboardStart({ games: 10 });
+  lab.leaderboardPlay(10);
+  const board = lab.leaderboard();
+  const layout = SnakeGameLab.layout();
+  const length = field(lab.boards(), layout.board, 'length');
+  return trained.episodes_finished + evaluation.length.mean + race.ticks + standings[0].won + (board?.games_played ?? 0) + length;
+}
+
+export function deep(): number {
+  const config: DeepLabConfig = { task: 'crawler', algo: 'sac', seed: 9, sac: { batch_size: 64 } };
+  const lab = new DeepLab(config);
+  const advance = lab.advance(100, false);
+  const stats = lab.stats();
+  const trace = lab.crawlerTrace(20);
+  const layout = DeepLab.layout();
+  const steps = field(lab.episode(), layout.episode, 'steps');
+  return advance.total_steps + (stats.alpha ?? 0) + trace.distance + steps + lab.config().seed!;
+}
+
+export function codesign(): number {
+  const config: CodesignConfig = { seed: 1, proposer: 'cmaes', designs: 3, episodes: 2 };
+  const run = new CodesignRun(config);
+  new CodesignRun({ preset: 'paper' });
+  const jobs: JobSpec[] = run.nextJobs();
+  const job = new DesignJob(jobs[0]);
+  const progress = job.advance(100);
+  const result: DesignJobResult = job.result();
+  run.submit(result);
+  const summary = run.summary();
+  const layout = CodesignRun.layout();
+  return progress.episodes_done + run.progress().designs_done + summary.top_spreads_mm.length + layout.segments + run.designs()[0].max_return;
+}
+
+/** A teaching page's handlers for every event, each reading its own detail's figures. */
+export function listen(element: HTMLElement): string[] {
+  const seen: string[] = [];
+  const handlers: { [K in keyof SnakeLabEventMap]: (event: SnakeLabEventMap[K]) => void } = {
+    ready: (e) => seen.push(`${e.detail.task} ready`),
+    episode: (e) => seen.push(`episode ${e.detail.episode}: ${e.detail.steps} steps, return ${e.detail.reward}`),
+    trial: (e) => seen.push(`trial ${e.detail.trial} in ${e.detail.arena}: ${e.detail.reward}`),
+    goal: (e) => seen.push(`found the exit after ${e.detail.episode} episodes`),
+    budgetdone: (e) => seen.push(`budget done at ${e.detail.steps}`),
+    design: (e) => seen.push(`design ${e.detail.id} (${e.detail.kind}): ${e.detail.maxReturn}`),
+    error: (e) => seen.push(`${e.detail.fatal ? 'stopped' : 'error'}: ${e.detail.message}`),
+  };
+  on(element, 'ready', handlers.ready);
+  on(element, 'episode', handlers.episode);
+  on(element, 'trial', handlers.trial);
+  on(element, 'goal', handlers.goal, { once: true });
+  on(element, 'budgetdone', handlers.budgetdone);
+  on(element, 'design', handlers.design);
+  const stop = on(element, 'error', handlers.error);
+  stop();
+  return [...seen, ...EVENT_NAMES];
+}

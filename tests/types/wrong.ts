@@ -1,0 +1,13 @@
+// Must NOT compile (tests/types/tsc.test.mjs checks tsc's exit code and these errors): a
+// misspelled config field, a result field that does not exist, a wrong field name for a layout
+// and a wrong event detail field.
+import { MazeLab } from '../../pkg/snakelab.js';
+import { on } from '../../www/events.js';
+
+const lab = new MazeLab({ sed: 3 });
+const advance = lab.advance(100, false);
+export const finished: number = advance.episodes_finishd;
+export const offset: number = MazeLab.layout().pose.fields.collumn;
+export function listen(element: HTMLElement): void {
+  on(element, 'goal', (e) => console.log(e.detail.episodes));
+}
