@@ -34,6 +34,10 @@ section "npm package: build pkg/ and test it from Node"
 scripts/build-pkg.sh
 node --test tests/node/
 
+section "types: tsc --strict --noEmit on a program using every class and event; a wrong one must fail"
+node_modules/.bin/tsc --strict --noEmit -p tests/types
+node --test tests/types/
+
 section "browser: the page and the embed example in headless Chromium"
 node --test --test-concurrency=1 tests/e2e/
 section "all tests passed"

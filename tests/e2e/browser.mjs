@@ -24,8 +24,10 @@ after(async () => {
   server?.close();
 });
 
-export async function openPage(path, options = {}) {
+// `initScript`: `[fn, arg]` run in the page before any of its own scripts (page.addInitScript).
+export async function openPage(path, { initScript, ...options } = {}) {
   const page = await browser.newPage({ viewport: { width: 1150, height: 1000 }, ...options });
+  if (initScript) await page.addInitScript(...initScript);
   const problems = [];
   page.on('console', (m) => { if (m.type() === 'error') problems.push(`console: ${m.text()}`); });
   page.on('pageerror', (e) => problems.push(`page error: ${e.message}`));

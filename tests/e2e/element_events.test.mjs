@@ -10,11 +10,7 @@ import { EVENT_NAMES } from '../../www/events.js';
 // Opens `path` with every lab event recorded on `document` (so they must bubble and be composed)
 // from before the page's own scripts run, and every console warning.
 async function openRecorded(path) {
-  const opened = await openPage(path);
-  const { page } = opened;
-  const warnings = [];
-  page.on('console', (m) => { if (m.type() === 'warning') warnings.push(m.text()); });
-  await page.addInitScript((names) => {
+  const record = (names) => {
     window.labEvents = [];
     for (const type of names) {
       document.addEventListener(type, (e) => {
@@ -22,9 +18,10 @@ async function openRecorded(path) {
         window.labEvents.push({ type, detail: e.detail, bubbles: e.bubbles, composed: e.composed, target: e.target.id });
       });
     }
-  }, EVENT_NAMES);
-  // Again, with the recorder in place before the page's scripts.
-  await page.reload();
+  };
+  const opened = await openPage(path, { initScript: [record, EVENT_NAMES] });
+  const warnings = [];
+  opened.page.on('console', (m) => { if (m.type() === 'warning') warnings.push(m.text()); });
   return { ...opened, warnings };
 }
 
