@@ -66,7 +66,7 @@
  * @property {string} kind `initial`, `optimised`, `random` or `cmaes`
  * @property {number[]} design its 8 variable segment lengths, m
  * @property {number} maxReturn the best episode return it reached
- * @property {number} designsDone designs finished so far
+ * @property {number} designsDone designs finished so far, this one included
  */
 
 /**

@@ -157,3 +157,33 @@ test('play(), pause(), step() and reset() drive the lab as its buttons do', asyn
   assert.deepEqual(problems, []);
   await page.close();
 });
+
+test('the crawler reports its budget done once; the co-design run each design, in order, then its budget done', async () => {
+  const { page, problems } = await openRecorded('/www/embed-events.html');
+  await page.evaluate(() => document.body.insertAdjacentHTML('beforeend', `
+    <snake-lab id="crawler" task="crawler" seed="0" budget="120" speed="max" autoplay></snake-lab>
+    <snake-lab id="codesign" task="codesign" seed="3" initial-designs="2" designs="3" batch="2" episodes="2" episode-steps="40" workers="1"></snake-lab>`));
+  await waitUntil('the co-design lab is ready', async () => (await events(page, 'ready')).some((e) => e.target === 'codesign'), { timeout: 60000 });
+  await page.evaluate(() => document.getElementById('codesign').play());
+  const of = async (target) => (await events(page)).filter((e) => e.target === target);
+  await waitUntil('both budgets done', async () => {
+    const done = (await events(page, 'budgetdone')).map((e) => e.target);
+    return done.includes('crawler') && done.includes('codesign');
+  }, { timeout: 240000 });
+
+  const crawler = await of('crawler');
+  assert.deepEqual(crawler.filter((e) => e.type === 'budgetdone').map((e) => e.detail), [{ task: 'crawler', steps: 120 }]);
+  const crawled = crawler.filter((e) => e.type === 'episode').map((e) => e.detail.episode);
+  assert.deepEqual(crawled, crawled.map((_, i) => i + 1));
+
+  const codesign = (await of('codesign')).filter((e) => e.type !== 'ready');
+  const designs = await page.evaluate(() => document.getElementById('codesign').view.designs);
+  assert.equal(designs.length, 5);
+  assert.deepEqual(codesign.map((e) => e.type), [...designs.map(() => 'design'), 'budgetdone']);
+  assert.deepEqual(codesign.slice(0, -1).map((e) => e.detail), designs.map((d, i) => ({
+    task: 'codesign', id: d.index, kind: d.kind, design: d.design, maxReturn: d.max_return, designsDone: i + 1,
+  })));
+  assert.deepEqual(codesign.at(-1).detail, { task: 'codesign', steps: 5 });
+  assert.deepEqual(problems, []);
+  await page.close();
+});

@@ -157,9 +157,9 @@ class CodesignTask {
       this.eventDesigns = list.length;
       return [];
     }
-    const events = list.slice(this.eventDesigns).map((d) => ({
+    const events = list.slice(this.eventDesigns).map((d, i) => ({
       type: 'design',
-      detail: { id: d.index, kind: d.kind, design: d.design, maxReturn: d.max_return, designsDone: list.length },
+      detail: { id: d.index, kind: d.kind, design: d.design, maxReturn: d.max_return, designsDone: this.eventDesigns + i + 1 },
     }));
     this.eventDesigns = list.length;
     if (!this.budgetReported && this.state === 'done') {
