@@ -135,8 +135,11 @@ export class View {
     for (const [attr, name] of Object.entries(FORM_ATTRIBUTES)) {
       if (host.hasAttribute(attr)) f[name].value = host.getAttribute(attr);
     }
-    // Opening the page continues the run saved here, if any; Apply starts a new one.
-    return { ...this.config(), restore: true };
+    // Opening the page continues the run saved here, if any; Apply, or a later attribute change,
+    // starts a new one.
+    const opening = !this.attributesRead;
+    this.attributesRead = true;
+    return { ...this.config(), restore: opening };
   }
 
   // The form as { run: CodesignConfig, workers }; an empty field means the run's default (the
