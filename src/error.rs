@@ -86,6 +86,24 @@ impl Error {
     pub(crate) fn config(field: &'static str, reason: impl Into<String>) -> Self {
         Error::InvalidConfig { field, reason: reason.into() }
     }
+
+    /// The same error seen from the config that holds the checked one under `parent`: a bad
+    /// `batch_size` of the `sac` settings is reported as `sac.batch_size`. Errors that are not
+    /// about a config field pass unchanged.
+    pub(crate) fn within(self, parent: &str) -> Self {
+        match self {
+            Error::InvalidConfig { field, reason } => {
+                Error::ConfigFormat { path: format!("{parent}.{field}"), reason }
+            }
+            Error::ConfigFormat { path, reason } if path.is_empty() || path == "." => {
+                Error::ConfigFormat { path: parent.to_string(), reason }
+            }
+            Error::ConfigFormat { path, reason } => {
+                Error::ConfigFormat { path: format!("{parent}.{path}"), reason }
+            }
+            other => other,
+        }
+    }
 }
 
 fn cells(list: &[Cell]) -> String {

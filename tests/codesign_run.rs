@@ -23,7 +23,11 @@ fn tiny(proposer: ProposerKind) -> CodesignConfig {
         batch: 2,
         env: SerpentConfig { episode_steps: 20, ..SerpentConfig::default() },
         sac,
-        pso: PsoConfig { particles: 8, iterations: 4, ..PsoConfig::default() },
+        pso: if proposer == ProposerKind::Fear {
+            PsoConfig { particles: 8, iterations: 4, ..PsoConfig::default() }
+        } else {
+            PsoConfig::default()
+        },
         ..CodesignConfig::default()
     }
 }
@@ -89,7 +93,9 @@ fn results_in_reverse_order_give_the_same_run() {
 fn a_run_saved_mid_round_and_resumed_continues_as_the_uninterrupted_one() {
     for proposer in [ProposerKind::Fear, ProposerKind::Cmaes] {
         let mut config = tiny(proposer);
-        config.cmaes.population = 4;
+        if proposer == ProposerKind::Cmaes {
+            config.cmaes.population = 4;
+        }
         let mut whole = CodesignRun::new(config.clone()).expect("run");
         whole.run_to_end(2).expect("run");
 

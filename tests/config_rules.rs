@@ -162,3 +162,50 @@ fn a_codesign_preset_is_a_whole_config() {
     refused(CodesignConfig::preset("fast", &[]), "unknown preset 'fast' (known: paper)");
     refused(CodesignConfig::preset("fast", &beside), "unknown preset 'fast'");
 }
+
+#[test]
+fn a_codesign_run_refuses_another_proposers_settings() {
+    let pso = r#""pso": {"particles": 8}"#;
+    let cmaes = r#""cmaes": {"population": 4}"#;
+    let read = |json: &str| CodesignConfig::from_json(json).expect("reads");
+    refused(
+        read(&format!(r#"{{"proposer": "random", {pso}}}"#)).validate(),
+        "`pso` is given but the proposer is random",
+    );
+    refused(
+        read(&format!(r#"{{"proposer": "cmaes", {pso}}}"#)).validate(),
+        "the proposer is cmaes",
+    );
+    refused(
+        read(r#"{"proposer": "cmaes", "trust_region": 0.03}"#).validate(),
+        "`trust_region` is given",
+    );
+    refused(
+        read(&format!(r#"{{"proposer": "fear", {cmaes}}}"#)).validate(),
+        "`cmaes` is given but the proposer is fear",
+    );
+    read(&format!(r#"{{"proposer": "fear", {pso}, "trust_region": 0.03}}"#))
+        .validate()
+        .expect("FEAR's own");
+    read(&format!(r#"{{"proposer": "cmaes", {cmaes}}}"#)).validate().expect("CMA-ES's own");
+    read(r#"{"proposer": "random", "pso": {}, "cmaes": {}}"#)
+        .validate()
+        .expect("defaults are not settings");
+}
+
+#[test]
+fn a_bad_learner_setting_is_named_by_its_path_in_the_lab_config() {
+    let sac = DeepLabConfig::from_json(r#"{"sac": {"batch_size": 0}}"#).expect("reads");
+    refused(DeepLab::new(sac), "`sac.batch_size`");
+    let dqn = DeepLabConfig::from_json(r#"{"task": "cartpole", "dqn": {"learning_rate": -1}}"#)
+        .expect("reads");
+    refused(DeepLab::new(dqn), "`dqn.learning_rate`");
+    let maze = MazeLabConfig::from_json(r#"{"learning": {"discount": 2}}"#).expect("reads");
+    refused(snakelab::MazeLab::new(maze), "`learning.discount`");
+    let snake =
+        config_from_json::<SnakeGameLabConfig>(r#"{"racers": ["dqn"], "dqn": {"batch_size": 0}}"#)
+            .expect("reads");
+    refused(snake.validate(), "`dqn.batch_size`");
+    let codesign = CodesignConfig::from_json(r#"{"sac": {"learning_rate": -1}}"#).expect("reads");
+    refused(codesign.validate(), "`sac.learning_rate`");
+}

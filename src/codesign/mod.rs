@@ -61,6 +61,17 @@ pub enum ProposerKind {
     Cmaes,
 }
 
+impl ProposerKind {
+    /// The name a config gives it (`fear`, `random`, `cmaes`).
+    pub fn name(self) -> &'static str {
+        match self {
+            ProposerKind::Fear => "fear",
+            ProposerKind::Random => "random",
+            ProposerKind::Cmaes => "cmaes",
+        }
+    }
+}
+
 /// Where a design came from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -78,8 +89,9 @@ pub enum DesignKind {
 /// A co-design run's settings; `Default` is the browser schedule (see the module docs).
 ///
 /// The facade also takes `{preset: "paper"}`: a preset is a whole config and is refused beside
-/// any other field ([`CodesignConfig::preset`]). `pso` and `cmaes` are checked whichever
-/// proposer runs (a config keeps both when only its proposer is switched).
+/// any other field ([`CodesignConfig::preset`]). A proposer's own settings are refused, unless
+/// default, beside another proposer (`pso` and `trust_region` are FEAR's, `cmaes` is CMA-ES's),
+/// as every lab refuses a sub-config it would not use.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct CodesignConfig {
@@ -210,13 +222,34 @@ impl CodesignConfig {
         check_range("episodes", self.episodes as f64, 1.0, 1e6)?;
         check_range("batch", self.batch as f64, 1.0, 256.0)?;
         check_range("population_updates", self.population_updates, 0.0, 100.0)?;
-        self.env.validate()?;
-        self.sac.validate()?;
+        self.env.validate().map_err(|e| e.within("env"))?;
+        self.sac.validate().map_err(|e| e.within("sac"))?;
         self.pso.validate()?;
         if let Some(r) = self.trust_region {
             check_range("trust_region", r, 1e-3, MAX_VARIABLE_LENGTH)?;
         }
-        self.cmaes.validate()
+        self.cmaes.validate()?;
+        self.refuse_other_proposers_settings()
+    }
+
+    /// A proposer's settings given beside another proposer would be ignored: refused instead.
+    fn refuse_other_proposers_settings(&self) -> Result<()> {
+        let unused = |field: &'static str| {
+            let proposer = self.proposer.name();
+            Err(Error::config(field, format!("`{field}` is given but the proposer is {proposer}")))
+        };
+        if self.proposer != ProposerKind::Fear {
+            if self.pso != PsoConfig::default() {
+                return unused("pso");
+            }
+            if self.trust_region.is_some() {
+                return unused("trust_region");
+            }
+        }
+        if self.proposer != ProposerKind::Cmaes && self.cmaes != CmaesConfig::default() {
+            return unused("cmaes");
+        }
+        Ok(())
     }
 }
 

@@ -160,6 +160,8 @@ impl MazeLab {
     /// Builds the maze, its compiled model and the learner; refuses an unreachable goal.
     pub fn new(config: MazeLabConfig) -> Result<MazeLab> {
         crate::env::check_max_steps(config.max_steps)?;
+        config.env.validate().map_err(|e| e.within("env"))?;
+        config.learning.validate().map_err(|e| e.within("learning"))?;
         let env = MazeEnv::new(config.maze.build()?, config.env.clone())?;
         let agent = QLearning::new(
             env.state_count(),

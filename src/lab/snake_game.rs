@@ -152,8 +152,8 @@ impl SnakeGameLabConfig {
     /// Checks the map, the racers (known, distinct, and fit for the map) and the learners'
     /// settings.
     pub fn validate(&self) -> Result<()> {
-        self.map.validate()?;
-        self.learning.validate()?;
+        self.map.validate().map_err(|e| e.within("map"))?;
+        self.learning.validate().map_err(|e| e.within("learning"))?;
         if !self.racers.contains(&AgentKind::Learner(LearnerKind::Dqn)) {
             if self.dqn != snake_dqn() {
                 return Err(Error::config("dqn", "`dqn` is given but \"dqn\" does not race"));
@@ -165,7 +165,7 @@ impl SnakeGameLabConfig {
                 ));
             }
         }
-        self.dqn.validate()?;
+        self.dqn.validate().map_err(|e| e.within("dqn"))?;
         if self.racers.is_empty() || self.racers.len() > 16 {
             return Err(Error::config(
                 "racers",

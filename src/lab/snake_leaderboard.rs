@@ -32,7 +32,7 @@ impl Default for LeaderboardConfig {
 impl LeaderboardConfig {
     /// Checks the map and that at least one game is played.
     pub fn validate(&self) -> Result<()> {
-        self.map.validate()?;
+        self.map.validate().map_err(|e| e.within("map"))?;
         if !(1..=1_000_000).contains(&self.games) {
             return Err(Error::config(
                 "games",

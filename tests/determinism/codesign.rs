@@ -4,7 +4,7 @@
 
 use snakelab::codesign::job::DesignJob;
 use snakelab::codesign::run::CodesignRun;
-use snakelab::codesign::{CodesignConfig, ProposerKind, PsoConfig};
+use snakelab::codesign::{CmaesConfig, CodesignConfig, ProposerKind, PsoConfig};
 use snakelab::env::serpent::SerpentConfig;
 
 fn fnv(text: &str) -> u64 {
@@ -24,8 +24,15 @@ fn tiny_run(proposer: ProposerKind) -> String {
         episodes: 2,
         env: SerpentConfig { episode_steps: 25, ..SerpentConfig::default() },
         sac,
-        pso: PsoConfig { particles: 8, iterations: 5, ..PsoConfig::default() },
-        cmaes: snakelab::codesign::CmaesConfig { population: 4, ..Default::default() },
+        // Each proposer gets only its own settings (another's are refused).
+        pso: match proposer {
+            ProposerKind::Fear => PsoConfig { particles: 8, iterations: 5, ..PsoConfig::default() },
+            _ => PsoConfig::default(),
+        },
+        cmaes: match proposer {
+            ProposerKind::Cmaes => CmaesConfig { population: 4, ..CmaesConfig::default() },
+            _ => CmaesConfig::default(),
+        },
         ..CodesignConfig::default()
     };
     let mut run = CodesignRun::new(config).expect("run");

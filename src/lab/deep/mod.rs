@@ -270,7 +270,8 @@ impl DeepLab {
                     &env.action_space(),
                     sac_config(&config)?,
                     agent_seed,
-                )?;
+                )
+                .map_err(|e| e.within("sac"))?;
                 Session::SacPendulum(Box::new(Trainer::new(env.clone(), env, agent)))
             }
             (DeepTask::Cartpole, Algo::Dqn) => {
@@ -283,19 +284,23 @@ impl DeepLab {
                     &env.action_space(),
                     dqn_config(&config)?,
                     agent_seed,
-                )?;
+                )
+                .map_err(|e| e.within("dqn"))?;
                 Session::DqnCartPole(Box::new(Trainer::new(env.clone(), env, agent)))
             }
             (DeepTask::Crawler, Algo::Sac) => {
                 let max_steps = config.max_steps.unwrap_or(crawler::EPISODE_STEPS);
-                let env = TimeLimit::new(Crawler::new(config.crawler.clone())?, max_steps)?;
-                let eval_env = TimeLimit::new(Crawler::new(config.crawler.clone())?, max_steps)?;
+                let crawler =
+                    || Crawler::new(config.crawler.clone()).map_err(|e| e.within("crawler"));
+                let env = TimeLimit::new(crawler()?, max_steps)?;
+                let eval_env = TimeLimit::new(crawler()?, max_steps)?;
                 let agent = Sac::new(
                     &env.observation_space(),
                     &env.action_space(),
                     sac_config(&config)?,
                     agent_seed,
-                )?;
+                )
+                .map_err(|e| e.within("sac"))?;
                 Session::SacCrawler(Box::new(Trainer::new(env, eval_env, agent)))
             }
             (DeepTask::Crawler, Algo::Dqn) => {

@@ -78,8 +78,8 @@ impl LightSnakeLabConfig {
 
     /// Checks the environment and the learning settings.
     pub fn validate(&self) -> Result<()> {
-        self.env.validate()?;
-        self.learning.validate()?;
+        self.env.validate().map_err(|e| e.within("env"))?;
+        self.learning.validate().map_err(|e| e.within("learning"))?;
         check_range("trial_seconds", self.trial_seconds, self.env.decision_seconds, 3600.0)?;
         check_range("frame_every", self.frame_every as f64, 1.0, 1e6)
     }
