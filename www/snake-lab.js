@@ -181,7 +181,14 @@ class SnakeLab extends HTMLElement {
     if (select) select.value = String(this.speedIndex);
   }
 
+  // Every request but `init` waits for the lab being built (at load, Restart or Reset), so a
+  // Train pressed meanwhile runs on the new lab instead of reaching a worker without one.
   request(message) {
+    if (message.type !== 'init' && this.building) return this.building.then(() => this.request(message));
+    return this.send(message);
+  }
+
+  send(message) {
     if (!this.worker) return Promise.reject(new Error(`the lab's worker stopped: ${this.stopped}`));
     const id = this.nextId++;
     return new Promise((resolve, reject) => {
@@ -209,7 +216,14 @@ class SnakeLab extends HTMLElement {
   }
 
   async init(config) {
-    await this.request({ type: 'init', task: this.task, config });
+    const built = this.request({ type: 'init', task: this.task, config });
+    const building = built.then(() => {}, () => {});
+    this.building = building;
+    try {
+      await built;
+    } finally {
+      if (this.building === building) this.building = null;
+    }
     this.config = config;
     this.clearError();
   }

@@ -1,6 +1,7 @@
 // The element survives its worker: a worker that dies (here killed by the test, or reporting a
 // wasm trap) shows what happened and a Restart that brings the lab back with its settings; and
-// Pause stops a lab running as fast as it goes within two animation frames.
+// Pause stops a lab running as fast as it goes within four animation frames; Train pressed before a
+// new worker has its lab waits for it.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { openPage, waitUntil } from './browser.mjs';
@@ -72,6 +73,19 @@ test('a worker that dies shows why and Restart brings the lab back', async () =>
     { type: 'error', id: 0, message: 'wasm RuntimeError: unreachable', fatal: true }), LAB);
   assert.equal(await errorLine(page), "The lab's worker stopped: wasm RuntimeError: unreachable. Restart");
   await restarts(page);
+
+  // Train pressed in the same task as Restart, before the new worker has its lab, trains it.
+  await page.evaluate((sel) => { document.querySelector(sel).pause(); }, LAB);
+  await page.evaluate((sel) => document.querySelector(sel).onMessage(
+    { type: 'error', id: 0, message: 'killed again', fatal: true }), LAB);
+  const before = await stepsDone(page);
+  await page.evaluate((sel) => {
+    const root = document.querySelector(sel).shadowRoot;
+    root.querySelector('[data-act=restart]').click();
+    root.querySelector('[data-act=train]').click();
+  }, LAB);
+  await waitUntil('Train right after Restart trains', async () => ((await stepsDone(page)) > before ? true : null));
+  assert.equal(await errorLine(page), null);
   assert.deepEqual(problems, []);
 });
 
