@@ -19,13 +19,33 @@ if command -v wasm-opt >/dev/null && [ "${SNAKELAB_WASM_OPT:-0}" = 1 ]; then
   wasm-opt -O3 --enable-simd --enable-bulk-memory --enable-nontrapping-float-to-int -o "$pkg/snakelab_bg.wasm" "$pkg/snakelab_bg.wasm"
 fi
 
+# The <snake-lab> element's files (not the demo pages) into the package's www/. There the wasm
+# glue is one folder up, not in ../pkg/: www/wasm.js, the one module that says where it is, is
+# rewritten to match.
+copy_element() {
+  local dest=$1/www
+  mkdir -p "$dest"
+  cp -r www/*.js www/style.css www/tasks www/vendor "$dest"/
+  sed -i "s#'\.\./pkg/#'../#g" "$dest"/wasm.js
+  if grep -q "'\.\./pkg/" "$dest"/wasm.js || ! grep -q "from '\.\./snakelab\.js'" "$dest"/wasm.js; then
+    echo "build-pkg: could not point $dest/wasm.js at the package's snakelab.js" >&2
+    exit 1
+  fi
+}
+
 VERSION=$(sed -n 's/^version = "\(.*\)"/\1/p' Cargo.toml | head -1)
+REPO=$(sed -n 's/^repository = "\(.*\)"/\1/p' Cargo.toml | head -1)
 cat > "$pkg"/package.json <<JSON
 {
   "name": "snakelab",
   "version": "$VERSION",
   "description": "Snake-like robots that learn to move by reinforcement learning, in WebAssembly.",
+  "keywords": ["reinforcement-learning", "robotics", "snake-robot", "q-learning", "dqn", "sac", "webassembly", "wasm", "custom-element", "education"],
   "license": "MIT OR Apache-2.0",
+  "repository": { "type": "git", "url": "git+$REPO.git" },
+  "homepage": "$REPO#readme",
+  "bugs": { "url": "$REPO/issues" },
+  "engines": { "node": ">=20" },
   "type": "module",
   "module": "./snakelab.js",
   "types": "./snakelab.d.ts",
@@ -35,10 +55,19 @@ cat > "$pkg"/package.json <<JSON
       "node": "./node.js",
       "default": "./snakelab.js"
     },
-    "./snakelab_bg.wasm": "./snakelab_bg.wasm"
+    "./element": {
+      "types": "./element.d.ts",
+      "default": "./element.js"
+    },
+    "./snakelab_bg.wasm": {
+      "types": "./snakelab_bg.wasm.d.ts",
+      "default": "./snakelab_bg.wasm"
+    },
+    "./package.json": "./package.json"
   },
-  "files": ["snakelab.js", "snakelab.d.ts", "snakelab_bg.wasm", "snakelab_bg.wasm.d.ts", "node.js", "node.d.ts", "README.md"],
-  "sideEffects": ["./node.js"]
+  "files": ["snakelab.js", "snakelab.d.ts", "snakelab_bg.wasm", "snakelab_bg.wasm.d.ts", "node.js", "node.d.ts",
+            "element.js", "element.d.ts", "www/", "README.md", "LICENSE-MIT", "LICENSE-APACHE"],
+  "sideEffects": ["./node.js", "./element.js", "./www/snake-lab.js"]
 }
 JSON
 # Node has no fetch for file URLs: instantiate from the bytes, synchronously, at import time.
@@ -56,20 +85,9 @@ cat > "$pkg"/node.d.ts <<'TS'
 export * from './snakelab.js';
 export { default } from './snakelab.js';
 TS
-cat > "$pkg"/README.md <<'MD'
-# snakelab
-
-Snake-like robots that learn by reinforcement learning, compiled from Rust to WebAssembly.
-
-```js
-import init, { MazeLab } from 'snakelab';
-await init();                      // browsers; in Node the wasm is loaded on import
-const lab = new MazeLab({ seed: 1 });
-lab.advance(5000, false);          // train 5000 steps
-console.log(lab.historySince(0));  // [episode, steps, reward, reached, epsilon, ...]
-```
-MD
+cp npm/README.md npm/element.js npm/element.d.ts LICENSE-MIT LICENSE-APACHE "$pkg"/
 
 mkdir -p www/vendor
 cp node_modules/uplot/dist/uPlot.esm.js node_modules/uplot/dist/uPlot.min.css www/vendor/
+copy_element "$pkg"
 echo "built $pkg/ ($(du -k "$pkg"/snakelab_bg.wasm | cut -f1) KiB wasm) and www/vendor/"

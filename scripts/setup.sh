@@ -26,7 +26,8 @@ if [ "$(wasm-bindgen --version 2>/dev/null | awk '{print $2}')" != "$WASM_BINDGE
   cargo install wasm-bindgen-cli --version "$WASM_BINDGEN_VERSION"
 fi
 
-if [ ! -d node_modules/uplot ] || [ ! -d node_modules/playwright-core ] || [ ! -d node_modules/esbuild ]; then
+if [ ! -d node_modules/uplot ] || [ ! -d node_modules/playwright-core ] || [ ! -d node_modules/esbuild ] \
+  || [ ! -d node_modules/publint ] || [ ! -d node_modules/@arethetypeswrong/cli ]; then
   npm ci --no-audit --no-fund
 fi
 

@@ -34,6 +34,12 @@ section "npm package: build pkg/ and test it from Node"
 scripts/build-pkg.sh
 node --test tests/node/
 
+section "npm package: publint and arethetypeswrong on pkg/"
+# ESM only ("type": "module", no require entry): attw's esm-only profile leaves out the CommonJS
+# resolutions (node10, node16 from CJS) that such a package cannot serve by design.
+npx --no-install publint --strict pkg
+npx --no-install attw --pack pkg --profile esm-only
+
 section "browser: the page and the embed example in headless Chromium"
 node --test --test-concurrency=1 tests/e2e/
 section "all tests passed"

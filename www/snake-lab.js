@@ -7,6 +7,7 @@
 // The element loads the task's view from tasks/registry.js; the worker loads the task's worker
 // side from the same registry. The messages and the View contract (`static title`, `clock`,
 // `controls`, the methods called here) are written down in protocol.js.
+import { startModuleWorker } from './module-worker.js';
 import { taskModules } from './tasks/registry.js';
 
 // The clock's speeds when a view's `static clock` names none.
@@ -18,9 +19,18 @@ const SPEEDS = [
 // The host controls, by `data-act`; a view's `static controls` names the ones it uses.
 const CONTROLS = ['train', 'pause', 'step', 'reset', 'greedy', 'speed'];
 
-const here = (path) => new URL(path, import.meta.url).href;
+// The element's own files (worker.js, style.css, vendor/): beside this module, unless an app
+// that bundles the element serves them elsewhere and says where in `SnakeLab.assets`.
+const here = (path) => new URL(path, new URL(SnakeLab.assets ?? import.meta.url, document.baseURI)).href;
 
-class SnakeLab extends HTMLElement {
+export class SnakeLab extends HTMLElement {
+  /**
+   * The URL (absolute, or relative to the page) of the folder holding worker.js and style.css,
+   * for an app whose bundler moved this module away from them; null: this module's folder.
+   * @type {string | null}
+   */
+  static assets = null;
+
   static get observedAttributes() {
     return ['speed'];
   }
@@ -49,6 +59,9 @@ class SnakeLab extends HTMLElement {
 
   async connectedCallback() {
     if (this.worker) return;
+    // A lab already in the page is upgraded as this module runs, before a bundled app's next
+    // line can set `SnakeLab.assets`: wait for it (a microtask, before anything is drawn).
+    await null;
     const task = this.getAttribute('task') || 'maze';
     this.shadow.innerHTML = `
       <link rel="stylesheet" href="${here('./vendor/uPlot.min.css')}">
@@ -114,7 +127,7 @@ class SnakeLab extends HTMLElement {
   // with it: the element says so and offers Restart instead of waiting on it.
   startWorker() {
     this.stopped = null;
-    this.worker = new Worker(here('./worker.js'), { type: 'module' });
+    this.worker = startModuleWorker(here('./worker.js'));
     this.worker.onmessage = ({ data }) => this.onMessage(data);
     this.worker.onerror = (e) => {
       e.preventDefault?.();

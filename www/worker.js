@@ -8,8 +8,8 @@
 //   (fatal: wasm trapped; the element replaces the worker)
 // Every field is described in protocol.js. A task's create/advance/command may return a
 // promise; the reply waits for it.
-import init from '../pkg/snakelab.js';
-import * as wasm from '../pkg/snakelab.js';
+import init from './wasm.js';
+import * as wasm from './wasm.js';
 import { taskModules } from './tasks/registry.js';
 
 const ready = init();

@@ -24,13 +24,14 @@ after(async () => {
   server?.close();
 });
 
+// `path` is on the repository's server, or a whole URL (a page on another server).
 export async function openPage(path, options = {}) {
   const page = await browser.newPage({ viewport: { width: 1150, height: 1000 }, ...options });
   const problems = [];
   page.on('console', (m) => { if (m.type() === 'error') problems.push(`console: ${m.text()}`); });
   page.on('pageerror', (e) => problems.push(`page error: ${e.message}`));
   page.on('requestfailed', (r) => problems.push(`request failed: ${r.url()}`));
-  await page.goto(base + path);
+  await page.goto(new URL(path, base).href);
   return { page, problems };
 }
 

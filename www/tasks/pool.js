@@ -5,13 +5,15 @@
 // Every worker gets `init` (e.g. a compiled WebAssembly.Module) as its first message: compiling
 // once for the pool saves each worker its own compile, and V8 shares the optimised code.
 
+import { startModuleWorker } from '../module-worker.js';
+
 export class WorkerPool {
   // `onMessage(slot, data)` gets every message a worker posts; `onError(slot, message)` a worker
   // that failed to load or threw outside its own error handling.
   constructor(url, size, { init, onMessage, onError }) {
     this.busy = new Array(size).fill(false);
     this.workers = this.busy.map((_, slot) => {
-      const worker = new Worker(url, { type: 'module' });
+      const worker = startModuleWorker(url);
       worker.onmessage = ({ data }) => onMessage(slot, data);
       worker.onerror = (e) => {
         e.preventDefault?.();

@@ -8,7 +8,7 @@
 //      {type:'progress', id, progress, pose}  about 30 times a second
 //      {type:'result', id, result}             once, when the job is done
 //      {type:'error', id, message}
-import init, { DesignJob } from '../../../pkg/snakelab.js';
+import init, { DesignJob } from '../../wasm.js';
 
 let ready = null;
 const POSE_EVERY_MS = 33;

@@ -15,6 +15,7 @@
 // designs in flight. Restoring replays the saved rounds' population training (a minute at the end
 // of the default schedule) in the same slices, at once on load: the designs reappear round by
 // round, and Train carries on from wherever the replay is.
+import { compileWasm } from '../../wasm.js';
 import { WorkerPool } from '../pool.js';
 import { forget, load, save } from '../store.js';
 
@@ -27,7 +28,7 @@ export async function create(wasm, config) {
   const task = new CodesignTask(wasm, config, saved);
   // A new run replaces the saved one (only once it exists: a bad config keeps both).
   if (config.store && !saved) await forget(config.store).catch(() => {});
-  compiled ??= WebAssembly.compileStreaming(fetch(new URL('../../../pkg/snakelab_bg.wasm', import.meta.url)));
+  compiled ??= compileWasm();
   task.module = await compiled;
   return task;
 }
