@@ -86,6 +86,7 @@ async function trainsFromTheCdn(path, count) {
       return now.every((l) => l.steps > 0) ? now : null;
     }, { timeout: 90000 });
     console.log(`${path}: ${JSON.stringify(labs)}`);
+    await page.screenshot({ path: `test-results/cross-origin-${path.replace('.html', '')}.png`, fullPage: true });
     assert.deepEqual(problems, []);
     // The element's stylesheet came from the CDN too: Train has style.css's `button.primary` blue.
     const trainColour = await page.evaluate(() => getComputedStyle(document.querySelector('snake-lab').shadowRoot.querySelector('[data-act=train]')).backgroundColor);

@@ -22,9 +22,12 @@ before(async () => {
   execFileSync(join(repo, 'scripts/build-site.sh'), { cwd: repo, stdio: 'inherit' });
   dir = mkdtempSync(join(tmpdir(), 'snakelab-site-'));
   execFileSync('python3', ['-m', 'zipfile', '-e', join(repo, 'site.zip'), join(dir, 'sub')]);
-  python = spawn('python3', ['-u', '-m', 'http.server', '0', '--bind', '127.0.0.1', '--directory', dir], { stdio: ['ignore', 'pipe', 'inherit'] });
+  // Its request log (stderr) is kept quiet unless it fails to start.
+  python = spawn('python3', ['-u', '-m', 'http.server', '0', '--bind', '127.0.0.1', '--directory', dir], { stdio: ['ignore', 'pipe', 'pipe'] });
+  let log = '';
+  python.stderr.on('data', (chunk) => { log = (log + chunk).slice(-2000); });
   const port = await new Promise((resolve, reject) => {
-    python.once('exit', (code) => reject(new Error(`http.server exited with ${code}`)));
+    python.once('exit', (code) => reject(new Error(`http.server exited with ${code}: ${log}`)));
     python.stdout.on('data', (chunk) => {
       const m = /port (\d+)/.exec(String(chunk));
       if (m) resolve(Number(m[1]));
@@ -57,8 +60,9 @@ async function trainsEveryLab(path) {
       const now = await stepsOf(page);
       return now.every((s, i) => s > before[i]) ? now : null;
     }, { timeout: 90000 });
-    console.log(`${path}: ${labs} labs, steps ${JSON.stringify(before)} -> ${JSON.stringify(after)}`);
-    assert.deepEqual(problems, [], `${path} reported problems`);
+    console.log(`${site}${path}: ${labs} labs, steps ${JSON.stringify(before)} -> ${JSON.stringify(after)}`);
+    await page.screenshot({ path: `test-results/site-${path.replace(/\W+/g, '-') || 'index'}.png`, fullPage: true });
+    assert.deepEqual(problems, [], `${site}${path} reported problems`);
   } finally {
     await page.close();
   }
