@@ -34,6 +34,12 @@ section "npm package: build pkg/ and test it from Node"
 scripts/build-pkg.sh
 node --test tests/node/
 
+section "npm package: publint and arethetypeswrong on pkg/"
+# ESM only ("type": "module", no require entry): attw's esm-only profile leaves out the CommonJS
+# resolutions (node10, node16 from CJS) that such a package cannot serve by design.
+npx --no-install publint --strict pkg
+npx --no-install attw --pack pkg --profile esm-only
+
 section "types: tsc --strict --noEmit on a program using every class and event; a wrong one must fail"
 node_modules/.bin/tsc --strict --noEmit -p tests/types
 node --test tests/types/

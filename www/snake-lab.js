@@ -12,6 +12,7 @@
 // `design` and `error` (bubbling, composed CustomEvents; their details are in events.js), has
 // `play()`, `pause()`, `reset()` and `step()`, and applies an attribute change at once (see
 // `onAttributesChanged`); an attribute it does not read is warned about in the console.
+import { startModuleWorker } from './module-worker.js';
 import { taskModules } from './tasks/registry.js';
 import { dispatch } from './events.js';
 import { ELEMENT_ATTRIBUTES, unknownAttributeWarning } from './attributes.js';
@@ -25,9 +26,18 @@ const SPEEDS = [
 // The host controls, by `data-act`; a view's `static controls` names the ones it uses.
 const CONTROLS = ['train', 'pause', 'step', 'reset', 'greedy', 'speed'];
 
-const here = (path) => new URL(path, import.meta.url).href;
+// The element's own files (worker.js, style.css, vendor/): beside this module, unless an app
+// that bundles the element serves them elsewhere and says where in `SnakeLab.assets`.
+const here = (path) => new URL(path, new URL(SnakeLab.assets ?? import.meta.url, document.baseURI)).href;
 
-class SnakeLab extends HTMLElement {
+export class SnakeLab extends HTMLElement {
+  /**
+   * The URL (absolute, or relative to the page) of the folder holding worker.js and style.css,
+   * for an app whose bundler moved this module away from them; null: this module's folder.
+   * @type {string | null}
+   */
+  static assets = null;
+
   constructor() {
     super();
     this.shadow = this.attachShadow({ mode: 'open' });
@@ -53,6 +63,9 @@ class SnakeLab extends HTMLElement {
 
   async connectedCallback() {
     if (this.worker) return;
+    // A lab already in the page is upgraded as this module runs, before a bundled app's next
+    // line can set `SnakeLab.assets`: wait for it (a microtask, before anything is drawn).
+    await null;
     const task = this.getAttribute('task') || 'maze';
     this.task = task;
     this.shadow.innerHTML = `
@@ -97,6 +110,7 @@ class SnakeLab extends HTMLElement {
     this.watchAttributes();
     this.hideUnusedControls(View.controls ?? CONTROLS);
     this.speeds().forEach(([label], i) => speedSelect.add(new Option(label, String(i))));
+    const badSpeed = this.setSpeed(this.getAttribute('speed'));
     $('.title').textContent = View.title;
     this.view = new View($('.view'), {
       command: (name, args, options) => this.command(name, args, options),
@@ -115,7 +129,7 @@ class SnakeLab extends HTMLElement {
       this.showError(err.message);
     }
     // After init, whose success clears the error line, so a bad `speed` stays shown.
-    this.setSpeed(this.getAttribute('speed'));
+    if (badSpeed) this.showError(badSpeed);
     if (built && this.hasAttribute('autoplay')) this.play();
   }
 
@@ -123,7 +137,7 @@ class SnakeLab extends HTMLElement {
   // with it: the element says so and offers Restart instead of waiting on it.
   startWorker() {
     this.stopped = null;
-    this.worker = new Worker(here('./worker.js'), { type: 'module' });
+    this.worker = startModuleWorker(here('./worker.js'));
     this.worker.onmessage = ({ data }) => this.onMessage(data);
     this.worker.onerror = (e) => {
       e.preventDefault?.();
@@ -207,7 +221,8 @@ class SnakeLab extends HTMLElement {
       this.connectedCallback();
       return;
     }
-    if (names.includes('speed')) this.setSpeed(this.getAttribute('speed'));
+    const badSpeed = names.includes('speed') && this.setSpeed(this.getAttribute('speed'));
+    if (badSpeed) this.showError(badSpeed);
     if (names.includes('autoplay')) {
       if (this.hasAttribute('autoplay')) this.play();
       else this.pause();
@@ -215,14 +230,15 @@ class SnakeLab extends HTMLElement {
     if (names.some((n) => this.viewAttributes.includes(n))) this.rebuild(() => this.view.configFromAttributes(this));
   }
 
-  // A `speed` that is neither a positive number nor `max` is shown as an error; the clock keeps
-  // its speed.
+  // Sets the clock from a `speed` attribute. One that is neither a positive number nor `max`
+  // leaves the clock as it was (at its default, the first time) and returns the error to show.
   setSpeed(value) {
     const { speedScale = 1, defaultSpeed = 300 } = this.clock;
     let speed = value === 'max' ? Infinity : Number(value || defaultSpeed);
+    let error = null;
     if (!(speed > 0)) {
-      this.showError(`speed must be a positive number of steps per second or "max", got '${value}'`);
-      if (this.speedIndex !== undefined) return;
+      error = `speed must be a positive number of steps per second or "max", got '${value}'`;
+      if (this.speedIndex !== undefined) return error;
       speed = defaultSpeed;
     }
     const wanted = speed * speedScale;
@@ -231,9 +247,17 @@ class SnakeLab extends HTMLElement {
     this.speedIndex = index < 0 ? speeds.length - 1 : index;
     const select = this.shadow.querySelector('[data-act=speed]');
     if (select) select.value = String(this.speedIndex);
+    return error;
   }
 
+  // Every request but `init` waits for the lab being built (at load, Restart or Reset), so a
+  // Train pressed meanwhile runs on the new lab instead of reaching a worker without one.
   request(message) {
+    if (message.type !== 'init' && this.building) return this.building.then(() => this.request(message));
+    return this.send(message);
+  }
+
+  send(message) {
     if (!this.worker) return Promise.reject(new Error(`the lab's worker stopped: ${this.stopped}`));
     const id = this.nextId++;
     return new Promise((resolve, reject) => {
@@ -263,7 +287,14 @@ class SnakeLab extends HTMLElement {
   }
 
   async init(config) {
-    await this.request({ type: 'init', task: this.task, config });
+    const built = this.request({ type: 'init', task: this.task, config });
+    const building = built.then(() => {}, () => {});
+    this.building = building;
+    try {
+      await built;
+    } finally {
+      if (this.building === building) this.building = null;
+    }
     this.config = config;
     this.clearError();
   }

@@ -24,6 +24,7 @@ after(async () => {
   server?.close();
 });
 
+// `path` is on the repository's server, or a whole URL (a page on another server).
 // `initScript`: `[fn, arg]` run in the page before any of its own scripts (page.addInitScript).
 export async function openPage(path, { initScript, ...options } = {}) {
   const page = await browser.newPage({ viewport: { width: 1150, height: 1000 }, ...options });
@@ -32,7 +33,7 @@ export async function openPage(path, { initScript, ...options } = {}) {
   page.on('console', (m) => { if (m.type() === 'error') problems.push(`console: ${m.text()}`); });
   page.on('pageerror', (e) => problems.push(`page error: ${e.message}`));
   page.on('requestfailed', (r) => problems.push(`request failed: ${r.url()}`));
-  await page.goto(base + path);
+  await page.goto(new URL(path, base).href);
   return { page, problems };
 }
 
