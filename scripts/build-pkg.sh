@@ -90,4 +90,8 @@ cp npm/README.md npm/element.js npm/element.d.ts LICENSE-MIT LICENSE-APACHE "$pk
 mkdir -p www/vendor
 cp node_modules/uplot/dist/uPlot.esm.js node_modules/uplot/dist/uPlot.min.css www/vendor/
 copy_element "$pkg"
+# The events' detail types for element.d.ts, declared from the JSDoc of www/events.js (the one
+# place they are written down).
+node_modules/.bin/tsc --allowJs --declaration --emitDeclarationOnly --skipLibCheck --lib ESNext,DOM \
+  --target ES2022 --module ES2022 --moduleResolution bundler --outDir "$pkg"/www www/events.js
 echo "built $pkg/ ($(du -k "$pkg"/snakelab_bg.wasm | cut -f1) KiB wasm) and www/vendor/"

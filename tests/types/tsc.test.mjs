@@ -1,7 +1,7 @@
 // The package's declarations as a TypeScript user meets them: no `any` in a public signature of
 // pkg/snakelab.d.ts, a program using every class and event compiles under `--strict`, and one
-// with a misspelled config field, a wrong result field, a wrong layout field and a wrong event
-// detail field fails to compile with exactly those four errors.
+// with a misspelled config field, a wrong result field, a wrong layout field and two wrong event
+// detail fields fails to compile with exactly those five errors.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { spawnSync } from 'node:child_process';
@@ -40,10 +40,11 @@ test('a misspelled config field and a wrong result, layout or event field do not
   assert.notEqual(status, 0, 'tsc accepted tests/types/wrong.ts');
   const errors = output.split('\n').filter((line) => /error TS\d+/.test(line));
   const expected = [
-    /wrong\.ts\(7,\d+\): error TS2561: .*'sed' does not exist in type 'MazeLabConfig'\. Did you mean to write 'seed'\?/,
-    /wrong\.ts\(9,\d+\): error TS2551: Property 'episodes_finishd' does not exist on type 'MazeAdvance'\. Did you mean 'episodes_finished'\?/,
-    /wrong\.ts\(10,\d+\): error TS2339: Property 'collumn' does not exist on type 'Record<MazePoseField, number>'/,
-    /wrong\.ts\(12,\d+\): error TS2551: Property 'episodes' does not exist on type 'GoalDetail'\. Did you mean 'episode'\?/,
+    /wrong\.ts\(8,\d+\): error TS2561: .*'sed' does not exist in type 'MazeLabConfig'\. Did you mean to write 'seed'\?/,
+    /wrong\.ts\(10,\d+\): error TS2551: Property 'episodes_finishd' does not exist on type 'MazeAdvance'\. Did you mean 'episodes_finished'\?/,
+    /wrong\.ts\(11,\d+\): error TS2339: Property 'collumn' does not exist on type 'Record<MazePoseField, number>'/,
+    /wrong\.ts\(13,\d+\): error TS2551: Property 'episodes' does not exist on type 'GoalDetail'\. Did you mean 'episode'\?/,
+    /wrong\.ts\(14,\d+\): error TS2551: Property 'stepz' does not exist on type 'EpisodeDetail'\. Did you mean 'steps'\?/,
   ];
   assert.equal(errors.length, expected.length, output);
   expected.forEach((pattern, i) => assert.match(errors[i], pattern, output));

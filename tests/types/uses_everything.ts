@@ -22,6 +22,7 @@ import type {
   RecordLayout,
   SnakeGameLabConfig,
 } from '../../pkg/snakelab.js';
+import type { SnakeLab } from '../../pkg/element.js';
 import { EVENT_NAMES, on } from '../../www/events.js';
 import type { SnakeLabEventMap } from '../../www/events.js';
 
@@ -125,4 +126,17 @@ export function listen(element: HTMLElement): string[] {
   const stop = on(element, 'error', handlers.error);
   stop();
   return [...seen, ...EVENT_NAMES];
+}
+
+/** The element from the package: its methods, and listeners typed by the event's name. */
+export async function element(): Promise<SnakeLab> {
+  const lab = document.createElement('snake-lab');
+  lab.setAttribute('task', 'maze');
+  lab.addEventListener('goal', (e) => console.log(`found the exit after ${e.detail.episode} episodes`), { once: true });
+  lab.addEventListener('design', (e) => console.log(e.detail.designsDone));
+  lab.play();
+  lab.pause();
+  await lab.step();
+  await lab.reset();
+  return lab;
 }

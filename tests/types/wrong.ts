@@ -1,8 +1,9 @@
 // Must NOT compile (tests/types/tsc.test.mjs checks tsc's exit code and these errors): a
 // misspelled config field, a result field that does not exist, a wrong field name for a layout
-// and a wrong event detail field.
+// and a wrong event detail field (through `on` and through the element's own listener).
 import { MazeLab } from '../../pkg/snakelab.js';
 import { on } from '../../www/events.js';
+import '../../pkg/element.js';
 
 const lab = new MazeLab({ sed: 3 });
 const advance = lab.advance(100, false);
@@ -10,4 +11,5 @@ export const finished: number = advance.episodes_finishd;
 export const offset: number = MazeLab.layout().pose.fields.collumn;
 export function listen(element: HTMLElement): void {
   on(element, 'goal', (e) => console.log(e.detail.episodes));
+  document.createElement('snake-lab').addEventListener('episode', (e) => console.log(e.detail.stepz));
 }
