@@ -12,6 +12,8 @@ import { fileURLToPath } from 'node:url';
 const repo = fileURLToPath(new URL('../../', import.meta.url));
 const ROOT_FILES = ['package.json', 'README.md', 'LICENSE-MIT', 'LICENSE-APACHE', 'snakelab.js', 'snakelab.d.ts',
   'snakelab_bg.wasm', 'snakelab_bg.wasm.d.ts', 'node.js', 'node.d.ts', 'element.js', 'element.d.ts'];
+// Built into the package's www/, not in the repository's: the events' types for element.d.ts.
+const DECLARED = ['www/events.d.ts'];
 
 function filesUnder(dir) {
   return readdirSync(dir, { recursive: true, withFileTypes: true })
@@ -24,7 +26,7 @@ test('npm pack publishes exactly the package and the element', () => {
   const packed = pack.files.map((f) => f.path).sort();
   const element = filesUnder(join(repo, 'www')).filter((f) => !f.endsWith('.html'));
   assert.ok(element.includes('www/vendor/uPlot.esm.js'), 'www/vendor/ is missing: run scripts/build-pkg.sh');
-  const expected = [...ROOT_FILES, ...element].sort();
+  const expected = [...ROOT_FILES, ...element, ...DECLARED].sort();
   assert.deepEqual(packed.filter((f) => !expected.includes(f)), [], 'files npm would publish that the package should not hold');
   assert.deepEqual(expected.filter((f) => !packed.includes(f)), [], 'files the package should hold that npm would not publish');
   console.log(`npm pack: ${pack.entryCount} files, ${pack.size} bytes packed, ${pack.unpackedSize} unpacked`);
