@@ -9,4 +9,5 @@ mod golden;
 mod learners;
 mod light_snake;
 mod maze;
+mod py_trajectories;
 mod snake_game;
