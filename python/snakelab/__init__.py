@@ -1,0 +1,25 @@
+"""snakelab from Python: the robots as Gymnasium environments, the learners at native speed and
+co-design sweeps on Ray.
+
+Importing the package registers every environment with Gymnasium::
+
+    import gymnasium as gym
+    import snakelab  # noqa: F401  (registers snakelab/*)
+
+    env = gym.make("snakelab/Serpent-v0", design=[0.07] * 8)
+"""
+
+from ._core import CodesignRun, Learner, env_ids, run_job
+from .envs import SnakelabEnv, SnakelabVecEnv, register_envs
+
+register_envs()
+
+__all__ = [
+    "CodesignRun",
+    "Learner",
+    "SnakelabEnv",
+    "SnakelabVecEnv",
+    "env_ids",
+    "register_envs",
+    "run_job",
+]

@@ -1,0 +1,129 @@
+"""Gymnasium wrappers of the Rust environments (`snakelab._core.RustEnv` / `RustVecEnv`).
+
+The Rust side owns every environment, its defaults and its time limit (`snakelab::lab::gym`);
+these classes only turn its spaces into Gymnasium spaces and its bytes into numpy arrays.
+"""
+
+import json
+
+import gymnasium as gym
+import numpy as np
+from gymnasium.vector import AutoresetMode, VectorEnv
+from gymnasium.vector.utils import batch_space
+
+from ._core import RustEnv, RustVecEnv, env_ids
+
+
+def _space(space):
+    """A Gymnasium space from the Rust side's `(n, None, None)` or `(None, low, high)`."""
+    n, low, high = space
+    if n is not None:
+        return gym.spaces.Discrete(n)
+    return gym.spaces.Box(
+        low=np.array(low, dtype=np.float32), high=np.array(high, dtype=np.float32),
+        dtype=np.float32,
+    )
+
+
+def _options_json(seed, max_steps, config, design):
+    options = {"seed": int(seed)}
+    if max_steps is not None:
+        options["max_steps"] = int(max_steps)
+    if config is not None:
+        options["config"] = config
+    if design is not None:
+        options["design"] = [float(x) for x in design]
+    return json.dumps(options)
+
+
+def _obs(raw, space):
+    """An observation from its bytes: an int for a discrete space, a float32 array for a box."""
+    if isinstance(space, gym.spaces.Discrete):
+        return int(np.frombuffer(raw, dtype=np.int64)[0])
+    return np.frombuffer(raw, dtype=np.float32)
+
+
+def _action_bytes(action, space, count=None):
+    """An action (or a batch of `count`) as the bytes the Rust side reads."""
+    if isinstance(space, gym.spaces.Discrete):
+        return np.asarray(action, dtype=np.int64).tobytes()
+    return np.asarray(action, dtype=np.float32).tobytes()
+
+
+class SnakelabEnv(gym.Env):
+    """One snakelab robot as a Gymnasium environment.
+
+    `config` is the robot's Rust config as a dict (missing fields default), `design` the
+    serpent's eight variable lengths (m), `max_steps` the time limit (default: the lab's).
+    """
+
+    metadata = {"render_modes": []}
+
+    def __init__(self, env_id, config=None, design=None, max_steps=None, seed=0, render_mode=None):
+        if render_mode is not None:
+            raise ValueError(f"render_mode: {env_id} has no render modes, got {render_mode!r}")
+        self.env_id = env_id
+        self._env = RustEnv(env_id, _options_json(seed, max_steps, config, design))
+        self.observation_space = _space(self._env.observation_space())
+        self.action_space = _space(self._env.action_space())
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        return _obs(self._env.reset(seed), self.observation_space), {}
+
+    def step(self, action):
+        raw, reward, terminated, truncated = self._env.step(
+            _action_bytes(action, self.action_space)
+        )
+        return _obs(raw, self.observation_space), reward, terminated, truncated, {}
+
+
+class SnakelabVecEnv(VectorEnv):
+    """`num_envs` copies of one robot stepped together in Rust with the GIL released (copy i
+    built and seeded with seed + i); an ended copy resets on its next step (`NEXT_STEP`)."""
+
+    metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP}
+
+    def __init__(self, env_id, num_envs, config=None, design=None, max_steps=None, seed=0):
+        self.env_id = env_id
+        self.num_envs = num_envs
+        self._env = RustVecEnv(env_id, num_envs, _options_json(seed, max_steps, config, design))
+        self.single_observation_space = _space(self._env.observation_space())
+        self.single_action_space = _space(self._env.action_space())
+        self.observation_space = batch_space(self.single_observation_space, num_envs)
+        self.action_space = batch_space(self.single_action_space, num_envs)
+        self._discrete_obs = isinstance(self.single_observation_space, gym.spaces.Discrete)
+
+    def _batch(self, raw):
+        if self._discrete_obs:
+            return np.frombuffer(raw, dtype=np.int64)
+        return np.frombuffer(raw, dtype=np.float32).reshape(self.num_envs, -1)
+
+    def reset(self, *, seed=None, options=None):
+        return self._batch(self._env.reset(seed)), {}
+
+    def step(self, actions):
+        obs, rewards, terminated, truncated = self._env.step(
+            _action_bytes(actions, self.single_action_space)
+        )
+        return (
+            self._batch(obs),
+            np.frombuffer(rewards, dtype=np.float64),
+            np.frombuffer(terminated, dtype=np.uint8).astype(bool),
+            np.frombuffer(truncated, dtype=np.uint8).astype(bool),
+            {},
+        )
+
+
+def register_envs():
+    """Registers every id (`snakelab/Maze-v0`, ...) with Gymnasium, with a vector entry point."""
+    for env_id in env_ids():
+        if env_id in gym.registry:
+            continue
+        gym.register(
+            id=env_id,
+            entry_point=SnakelabEnv,
+            vector_entry_point=SnakelabVecEnv,
+            kwargs={"env_id": env_id},
+            disable_env_checker=True,
+        )

@@ -1,0 +1,123 @@
+"""Co-design on a local Ray cluster gives exactly the native run: the small schedule of
+tests/determinism/codesign.rs equals its golden, resumed from saved results too, and a run
+whose worker process is killed mid-job (Ray runs the task again) equals `run_to_end`."""
+
+import json
+import os
+import pathlib
+import signal
+import struct
+import threading
+import time
+
+import pytest
+
+ray = pytest.importorskip("ray")
+
+from snakelab import CodesignRun  # noqa: E402
+from snakelab.codesign import TEST_CONFIG, main, run_on_ray  # noqa: E402
+
+GOLDEN = pathlib.Path(__file__).resolve().parents[2] / "tests" / "fixtures" / "codesign_fear_seed4.txt"
+
+
+@pytest.fixture(scope="module", autouse=True)
+def local_cluster():
+    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+    yield
+    ray.shutdown()
+
+
+def fnv(text):
+    h = 0xCBF29CE484222325
+    for b in text.encode():
+        h = ((h ^ b) * 0x100000001B3) & 0xFFFFFFFFFFFFFFFF
+    return h
+
+
+def bits(x):
+    return f"{struct.unpack('<Q', struct.pack('<d', x))[0]:016x}"
+
+
+def golden_text(run):
+    """The run in tests/determinism/codesign.rs's golden format."""
+    lines = []
+    for r in json.loads(run.designs()):
+        design = " ".join(bits(x) for x in r["design"])
+        returns = " ".join(bits(x) for x in r["returns"])
+        lines.append(f"design {r['index']} {r['kind'].capitalize()} {design} returns {returns}")
+    nets = run.population_nets()
+    lines.append(f"population {len(nets.encode())} bytes fnv {fnv(nets):016x}")
+    lines.append(f"surrogate {bits(run.surrogate([0.05] * 8))}")
+    return "\n".join(lines) + "\n"
+
+
+def test_ray_run_equals_native_golden():
+    run = run_on_ray(TEST_CONFIG)
+    assert golden_text(run) == GOLDEN.read_text()
+
+
+def test_native_run_to_end_equals_golden_too():
+    run = CodesignRun(json.dumps(TEST_CONFIG))
+    run.run_to_end(2)
+    assert golden_text(run) == GOLDEN.read_text()
+
+
+def test_resumes_from_saved_results(tmp_path):
+    first = run_on_ray(TEST_CONFIG, tmp_path)
+    saved = sorted((tmp_path / "results").glob("job-*.json.gz"))
+    assert len(saved) == first.total_designs() == 6
+    # An interruption after four results: the last round is missing.
+    for path in saved[4:]:
+        path.unlink()
+    log = []
+    resumed = run_on_ray(TEST_CONFIG, tmp_path, log=log.append)
+    assert len(log) == 2  # only the missing jobs ran
+    assert golden_text(resumed) == GOLDEN.read_text()
+    # A folder of another run is refused, not mixed in.
+    with pytest.raises(ValueError, match="out:"):
+        run_on_ray(dict(TEST_CONFIG, seed=5), tmp_path)
+
+
+def test_command_line_runs_and_resumes(tmp_path, capsys):
+    assert main(["--seeds", "4", "--config", "test", "--out", str(tmp_path)]) == 0
+    report = json.loads((tmp_path / "seed-4" / "report.json").read_text())
+    assert len(report["designs"]) == 6
+    assert main(["--seeds", "4", "--config", "test", "--out", str(tmp_path)]) == 0
+    assert "design" not in capsys.readouterr().out.split("seed 4:")[-1]
+
+
+def design_job_pids():
+    """Ray worker processes running a design job (Ray titles them `ray::run_design_job`)."""
+    pids = []
+    for entry in pathlib.Path("/proc").iterdir():
+        if entry.name.isdigit():
+            try:
+                cmdline = (entry / "cmdline").read_bytes()
+            except OSError:
+                continue
+            if cmdline.startswith(b"ray::run_design_job"):
+                pids.append(int(entry.name))
+    return pids
+
+
+def test_killed_worker_is_retried_and_the_run_is_unchanged():
+    # Jobs long enough (about a second each) to be caught running.
+    config = dict(TEST_CONFIG, episodes=6, env={"episode_steps": 100})
+    native = CodesignRun(json.dumps(config))
+    native.run_to_end(2)
+
+    outcome = {}
+    worker = threading.Thread(target=lambda: outcome.update(run=run_on_ray(config)))
+    worker.start()
+    killed = None
+    deadline = time.time() + 120
+    while killed is None and time.time() < deadline and worker.is_alive():
+        pids = design_job_pids()
+        if pids:
+            killed = pids[0]
+            os.kill(killed, signal.SIGKILL)
+        time.sleep(0.05)
+    worker.join(timeout=600)
+    assert killed is not None, "no design job was caught running"
+    assert "run" in outcome, "the Ray run did not finish"
+    assert golden_text(outcome["run"]) == golden_text(native)
