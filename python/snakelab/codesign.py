@@ -161,7 +161,9 @@ def main(argv=None):
     args = parser.parse_args(argv)
     import ray
 
-    if os.environ.get("RAY_ADDRESS"):
+    if ray.is_initialized():
+        pass  # a caller (a test, a notebook) already chose the cluster
+    elif os.environ.get("RAY_ADDRESS"):
         ray.init()
     else:
         ray.init(num_cpus=args.num_cpus)

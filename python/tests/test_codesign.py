@@ -83,7 +83,9 @@ def test_command_line_runs_and_resumes(tmp_path, capsys):
     report = json.loads((tmp_path / "seed-4" / "report.json").read_text())
     assert len(report["designs"]) == 6
     assert main(["--seeds", "4", "--config", "test", "--out", str(tmp_path)]) == 0
-    assert "design" not in capsys.readouterr().out.split("seed 4:")[-1]
+    out = capsys.readouterr().out
+    assert out.count(" done (") == 6  # the first run's six jobs; the second reused them all
+    assert out.count("seed 4: 6 designs") == 2
 
 
 def design_job_pids():
