@@ -3,6 +3,7 @@
 # when its tool is already there, so running it again costs seconds.
 #   scripts/setup.sh          wasm target, wasm-bindgen CLI, npm packages
 #   scripts/setup.sh browser  ...and Debian's chromium + chromium-driver for the browser tests
+#   scripts/setup.sh python   ...and .venv-py, the Python package's venv (python/requirements.txt)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -36,4 +37,14 @@ if [ "${1:-}" = browser ]; then
     apt-get update -qq
     DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium chromium-driver >/dev/null
   fi
+fi
+
+# The Python package's venv, pinned by python/requirements.txt (maturin, gymnasium, ray, numpy,
+# pytest; about 1 minute with pip's cache, several without). Rebuilt only when the pins change.
+if [[ " $* " == *" python "* ]] && ! cmp -s python/requirements.txt .venv-py/requirements.txt; then
+  echo "setup: creating .venv-py from python/requirements.txt"
+  rm -rf .venv-py
+  python3 -m venv .venv-py
+  .venv-py/bin/pip install --quiet --disable-pip-version-check -r python/requirements.txt
+  cp python/requirements.txt .venv-py/requirements.txt
 fi

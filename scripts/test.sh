@@ -36,4 +36,8 @@ node --test tests/node/
 
 section "browser: the page and the embed example in headless Chromium"
 node --test --test-concurrency=1 tests/e2e/
+section "python: the snakelab package (check_env, golden trajectories, learners, co-design on local Ray)"
+scripts/setup.sh python
+(cd python && VIRTUAL_ENV="$PWD/../.venv-py" ../.venv-py/bin/maturin develop --quiet --profile learning)
+.venv-py/bin/python -m pytest -q python/tests
 section "all tests passed"

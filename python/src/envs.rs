@@ -52,7 +52,7 @@ fn action_at(
         Space::Discrete { .. } => (8, 1),
         Space::Box { low, .. } => (4 * low.len(), low.len()),
     };
-    let expected = width.checked_mul(count).unwrap_or(usize::MAX);
+    let expected = width.saturating_mul(count);
     if data.len() != expected {
         return Err(PyValueError::new_err(format!(
             "{what}: expected {expected} bytes ({count} × {dim} {}), got {}",
