@@ -35,18 +35,11 @@ def reward_bits(reward):
     return struct.unpack("<Q", struct.pack("<d", float(reward)))[0]
 
 
-def test_every_id_is_registered():
-    assert snakelab.env_ids() == [
-        "snakelab/Maze-v0",
-        "snakelab/LightSnake-v0",
-        "snakelab/SnakeGame-v0",
-        "snakelab/Crawler-v0",
-        "snakelab/Serpent-v0",
-        "snakelab/CartPole-v0",
-        "snakelab/Pendulum-v0",
-    ]
-    assert all(env_id in gym.registry for env_id in snakelab.env_ids())
-    assert len(GOLDENS) == len(snakelab.env_ids())
+def test_every_id_is_registered_and_has_a_golden():
+    ids = snakelab.env_ids()
+    assert len(ids) == 7 and all(env_id.startswith("snakelab/") for env_id in ids)
+    assert all(env_id in gym.registry for env_id in ids)
+    assert sorted(json.loads(p.read_text())["id"] for p in GOLDENS) == sorted(ids)
 
 
 @pytest.mark.parametrize("env_id", snakelab.env_ids())
