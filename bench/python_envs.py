@@ -4,6 +4,7 @@ Swimmer-v5 when `mujoco` is installed; and co-design designs per hour on a local
 against native threads, for the same schedule.
 
     scripts/setup.sh python && (cd python && VIRTUAL_ENV=$PWD/../.venv-py ../.venv-py/bin/maturin develop --profile learning)
+    .venv-py/bin/pip install -r python/requirements-bench.txt   # MuJoCo's Swimmer-v5, to compare with
     .venv-py/bin/python bench/python_envs.py [--steps 20000] [--designs-episodes 3]
 """
 
@@ -70,6 +71,7 @@ def main():
     parser.add_argument("--designs-episodes", type=int, default=3,
                         help="episodes per design of the paper-sized co-design schedule measured")
     parser.add_argument("--threads", type=int, default=2)
+    parser.add_argument("--envs-only", action="store_true", help="skip the co-design figures")
     args = parser.parse_args()
 
     rows = []
@@ -79,14 +81,14 @@ def main():
         rows.append((f"{env_id} (vectorised, {VEC_COPIES} copies)",
                      vector_steps_per_second(env_id, args.steps)))
     try:
-        import mujoco  # noqa: F401
-
         rows.append(("Gymnasium MuJoCo Swimmer-v5 (one env)",
                      single_steps_per_second(lambda: gym.make("Swimmer-v5"), args.steps)))
-    except ImportError:
-        rows.append(("Gymnasium MuJoCo Swimmer-v5: mujoco not installed", float("nan")))
+    except ImportError as e:  # python/requirements-bench.txt installs mujoco and imageio
+        rows.append((f"Gymnasium MuJoCo Swimmer-v5: not installed ({e})", float("nan")))
     for name, rate in rows:
         print(f"python env steps/s  {name:55s} {rate:12,.0f}")
+    if args.envs_only:
+        return
 
     # The paper's networks and episode length, 2 + 2 designs of a few episodes each.
     config = dict(config_for("paper", 0), initial_designs=2, designs=2,
