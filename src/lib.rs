@@ -31,7 +31,7 @@ pub mod budget;
 pub mod codesign;
 pub mod env;
 pub mod error;
-pub(crate) mod export;
+pub mod export;
 pub mod grid;
 pub mod lab;
 pub mod nn;

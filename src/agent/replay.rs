@@ -181,6 +181,19 @@ impl ReplayBuffer {
         out
     }
 
+    /// The newest `n` (or fewer) stored observations, oldest first: what the policy really saw,
+    /// for measuring an exported policy on.
+    pub fn recent_observations(&self, n: usize) -> Vec<Vec<f32>> {
+        let o = self.obs_dim;
+        let take = n.min(self.len);
+        (0..take)
+            .map(|k| {
+                let i = (self.next + self.capacity - take + k) % self.capacity;
+                self.obs[i * o..(i + 1) * o].to_vec()
+            })
+            .collect()
+    }
+
     /// Appends transitions in [`ReplayBuffer::to_flat`]'s layout; refuses a ragged or
     /// non-finite list before storing any of it.
     pub fn extend_flat(&mut self, rows: &[f32]) -> Result<()> {

@@ -10,6 +10,8 @@ use crate::codesign::DesignKind;
 use crate::env::serpent::{SerpentConfig, SerpentEnv};
 use crate::env::{Env, TimeLimit};
 use crate::error::{Error, Result};
+use crate::export::int8::MEASURED_OBSERVATIONS;
+use crate::export::neural::NeuralPolicy;
 
 /// What a worker needs besides the design: the environment and learner settings and the
 /// population networks at the start of the round (serialised once per round as
@@ -139,6 +141,16 @@ impl DesignJob {
     /// The serpent it trains on.
     pub fn env(&self) -> &SerpentEnv {
         &self.env.inner
+    }
+
+    /// The design's individual actor as the C and ONNX writers read it.
+    pub fn neural_policy(&self) -> Result<NeuralPolicy> {
+        NeuralPolicy::from_sac(crate::env::serpent::TASK, &self.agent)
+    }
+
+    /// The newest observations of the job's replay (what an int8 export is measured on).
+    pub fn recorded_observations(&self) -> Vec<Vec<f32>> {
+        self.agent.buffer().recent_observations(MEASURED_OBSERVATIONS)
     }
 
     /// Trains up to `steps` environment steps (fewer when the last episode ends).

@@ -4,12 +4,14 @@
 use crate::agent::q_table::QTable;
 
 /// Renders `table` as a C header. `state_doc` explains the state numbering to the reader of the
-/// sketch; `action_labels` name the columns.
+/// sketch; `action_labels` name the columns; `state_code` is C placed after `act`, the functions
+/// that compute the state from the robot's raw readings (empty when the sketch computes it).
 pub fn arduino_header(
     table: &QTable,
     task: &str,
     state_doc: &str,
     action_labels: &[&str],
+    state_code: &str,
 ) -> String {
     let mut out = String::new();
     out.push_str(&format!(
@@ -45,14 +47,16 @@ pub fn arduino_header(
          \x20   if (Q_TABLE[state][a] > Q_TABLE[state][best]) best = a;\n\
          \x20 }\n\
          \x20 return best;\n\
-         }\n\n#endif\n",
+         }\n\n",
     );
+    out.push_str(state_code);
+    out.push_str("#endif\n");
     out
 }
 
 /// A float literal that round-trips through `float` (9 significant digits).
-fn c_float(v: f64) -> String {
-    let v = v as f32;
+pub(crate) fn c_float(v: impl Into<f64>) -> String {
+    let v = v.into() as f32;
     let s = format!("{:.9e}", v);
     // `1.000000000e2` is valid C; the `f` suffix keeps it a float constant.
     format!("{s}f")

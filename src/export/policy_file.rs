@@ -6,28 +6,39 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
 
+/// The `format` every policy file names.
 pub const FORMAT: &str = "snakelab-policy";
+/// The format version this build writes and reads.
 pub const VERSION: u32 = 1;
 
+/// A policy file: the header that identifies the policy, then its `data`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PolicyFile<T> {
+    /// Always [`FORMAT`].
     pub format: String,
+    /// [`VERSION`] when written by this build.
     pub version: u32,
     /// e.g. `maze/sensors`.
     pub task: String,
     /// e.g. `q-table`, `mlp`.
     pub kind: String,
+    /// The policy's dimensions (`[states, actions]`, layer sizes).
     pub shape: Vec<usize>,
+    /// The table or the network.
     pub data: T,
 }
 
 /// What a loader expects to find.
 pub struct Expect<'a> {
+    /// The task the file must be for.
     pub task: &'a str,
+    /// The kind of policy it must hold.
     pub kind: &'a str,
+    /// The shape it must have.
     pub shape: &'a [usize],
 }
 
+/// The policy file for `data` as pretty JSON.
 pub fn to_json<T: Serialize>(task: &str, kind: &str, shape: &[usize], data: &T) -> String {
     let file = PolicyFile {
         format: FORMAT.into(),

@@ -398,6 +398,7 @@ impl MazeLab {
             &self.env.task_name(),
             doc,
             self.config.env.moves.labels(),
+            "",
         )
     }
 

@@ -10,8 +10,12 @@ use crate::agent::{Agent, Mode, Runner, Transition};
 use crate::env::Env;
 use crate::env::snake::{Arena, End, Featured, Features, MapConfig};
 use crate::env::snake::{Game, STATE_COUNT, state_bits};
-use crate::error::Result;
+use crate::error::{Error, Result};
+use crate::export::c_mlp::{self, CChoice};
+use crate::export::int8::MEASURED_OBSERVATIONS;
+use crate::export::neural::NeuralPolicy;
 use crate::export::policy_file::{self, Expect};
+use crate::export::{c_table, onnx};
 use crate::lab::History;
 use crate::lab::snake_leaderboard::Spread;
 use crate::lab::snake_rollout::play;
@@ -110,6 +114,11 @@ pub trait SnakeAgent: Agent<Action = usize> {
     fn export_json(&self) -> String;
     /// Refuses a file for another task or shape, keeping what it has.
     fn import_json(&mut self, json: &str) -> Result<()>;
+    /// The learned policy as a C header a sketch compiles (`choice` is about networks: a table
+    /// has no weights to shrink and no tanh).
+    fn export_c(&self, choice: CChoice) -> Result<String>;
+    /// The learned policy as ONNX; refused for a table, which has no network to write.
+    fn export_onnx(&self) -> Result<Vec<u8>>;
 }
 
 /// A Q-table acting greedily (first best action on ties) on the 11-bit state.
@@ -146,6 +155,14 @@ impl SnakeAgent for QLearning {
             &Expect { task: TABLE_TASK, kind: "q-table", shape: &[STATE_COUNT, 3] },
         )?;
         self.set_table(table)
+    }
+
+    fn export_c(&self, _: CChoice) -> Result<String> {
+        Ok(c_table::snake_game_header(self.table(), TABLE_TASK))
+    }
+
+    fn export_onnx(&self) -> Result<Vec<u8>> {
+        Err(Error::config("learner", "the tabular learner's policy is a table: export it as C"))
     }
 }
 
@@ -184,6 +201,11 @@ pub struct SnakeDqn {
 impl SnakeDqn {
     fn task(&self) -> String {
         format!("snake/{}", self.features.name())
+    }
+
+    /// The Q-network as the C and ONNX writers read it.
+    pub fn neural_policy(&self) -> NeuralPolicy {
+        NeuralPolicy::from_q_net(&self.task(), self.dqn.q_net())
     }
 }
 
@@ -230,6 +252,15 @@ impl SnakeAgent for SnakeDqn {
             &Expect { task: &self.task(), kind: "dqn-qnet", shape: &shape },
         )?;
         self.dqn.set_q_net(&data)
+    }
+
+    fn export_c(&self, choice: CChoice) -> Result<String> {
+        let observations = self.dqn.buffer().recent_observations(MEASURED_OBSERVATIONS);
+        c_mlp::export(&self.neural_policy(), choice, &observations)
+    }
+
+    fn export_onnx(&self) -> Result<Vec<u8>> {
+        Ok(onnx::model(&self.neural_policy()))
     }
 }
 
@@ -327,6 +358,10 @@ pub trait LearnerOps {
     fn export_json(&self) -> String;
     /// Loads a policy file; refuses one for another task or shape, keeping what it has.
     fn import_json(&mut self, json: &str) -> Result<()>;
+    /// The learned policy as a C header (see [`SnakeAgent::export_c`]).
+    fn export_c(&self, choice: CChoice) -> Result<String>;
+    /// The learned policy as ONNX (see [`SnakeAgent::export_onnx`]).
+    fn export_onnx(&self) -> Result<Vec<u8>>;
 }
 
 impl<A: SnakeAgent, E: ArenaEnv<Obs = A::Obs>> Learner<A, E>
@@ -447,5 +482,13 @@ where
 
     fn import_json(&mut self, json: &str) -> Result<()> {
         self.agent.import_json(json)
+    }
+
+    fn export_c(&self, choice: CChoice) -> Result<String> {
+        self.agent.export_c(choice)
+    }
+
+    fn export_onnx(&self) -> Result<Vec<u8>> {
+        self.agent.export_onnx()
     }
 }

@@ -256,7 +256,7 @@ impl CodesignRun {
 
 /// One design's training, in a worker.
 #[wasm_bindgen]
-pub struct DesignJob(job::DesignJob);
+pub struct DesignJob(pub(crate) job::DesignJob);
 
 #[wasm_bindgen]
 impl DesignJob {

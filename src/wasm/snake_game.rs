@@ -38,10 +38,10 @@ const EVALUATION_FIELDS: [&str; 7] = [
 
 /// The Snake game's lab: its learners (tabular Q, DQN), the planners' race and the leaderboard.
 #[wasm_bindgen]
-pub struct SnakeGameLab(lab::SnakeGameLab);
+pub struct SnakeGameLab(pub(crate) lab::SnakeGameLab);
 
 /// `learner` (an argument of `method`) is `"tabular-q"` (the default when absent) or `"dqn"`.
-fn kind(method: &str, learner: Option<JsValue>) -> Result<LearnerKind, JsError> {
+pub(crate) fn kind(method: &str, learner: Option<JsValue>) -> Result<LearnerKind, JsError> {
     let learner = learner.unwrap_or(JsValue::UNDEFINED);
     let name = optional_string(method, "learner", &learner, MAX_NAME_CHARS)?;
     Ok(name.as_deref().map(LearnerKind::parse).transpose()?.unwrap_or(LearnerKind::TabularQ))

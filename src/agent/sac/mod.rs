@@ -210,6 +210,11 @@ impl Sac {
         &self.config
     }
 
+    /// The action space's box `(low, high)`, which the greedy action is scaled into.
+    pub fn action_bounds(&self) -> (&[f32], &[f32]) {
+        (&self.low, &self.high)
+    }
+
     /// The policy network.
     pub fn actor(&self) -> &Actor {
         &self.actor

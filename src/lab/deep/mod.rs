@@ -222,6 +222,9 @@ macro_rules! with_trainer {
     };
 }
 
+// After the macro, which it uses.
+mod deploy;
+
 /// The paper's Fig. 4: the greedy policy run from the start pose, step by step.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct CrawlerTrace {

@@ -18,6 +18,7 @@ use crate::env::light_snake::{
     ACTIONS, ArenaKind, LightSnakeConfig, LightSnakeEnv, RewardPreset, STATES, TASK, TrialEnd,
 };
 use crate::error::{Result, check_range};
+use crate::export::c_table;
 use crate::export::policy_file::{self, Expect};
 
 mod evaluate;
@@ -370,6 +371,12 @@ impl LightSnakeLab {
     /// The table as versioned JSON, named for this task and shape.
     pub fn export_json(&self) -> String {
         policy_file::to_json(TASK, "q-table", &Self::shape(), self.agent.table())
+    }
+
+    /// The table as the robot's Arduino header, with Table I and II's state function from the
+    /// CdS reading and the tail angle, and Table III's tail command.
+    pub fn export_c(&self) -> String {
+        c_table::light_snake_header(self.agent.table())
     }
 
     /// Loads a table saved by [`LightSnakeLab::export_json`]; a file for another task or shape

@@ -1,0 +1,72 @@
+//! The ONNX exports load in onnxruntime and give Rust's outputs within 1e-5 on the 1,000
+//! observations each policy saw last. onnxruntime is Python's (PyPI): scripts/test.sh installs
+//! it into a cached venv and points `SNAKELAB_ONNX_PYTHON` at its interpreter; without that
+//! variable the comparison is skipped, saying so (the models are still written and parsed).
+
+mod export_policies;
+
+use std::process::Command;
+
+use snakelab::export::neural::Head;
+use snakelab::export::onnx;
+
+fn floats(values: impl Iterator<Item = f32>) -> Vec<u8> {
+    values.flat_map(f32::to_le_bytes).collect()
+}
+
+#[test]
+fn onnx_models_run_in_onnxruntime_as_in_rust() {
+    let dir = std::env::temp_dir().join(format!("snakelab-onnx-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut manifest = Vec::new();
+    for case in export_policies::all() {
+        let policy = &case.policy;
+        let model = onnx::model(policy);
+        assert!(model.len() > 4 * policy.parameters(), "{}: the weights must be inside", case.name);
+        // Rust's outputs: the lab's own greedy action where it gives one (SAC), else the network.
+        let outputs: Vec<Vec<f32>> = match (&policy.head, &case.lab_actions) {
+            (Head::Squashed { .. }, Some(actions)) => actions.clone(),
+            (Head::Squashed { .. }, None) => {
+                case.observations.iter().map(|o| policy.act(o).unwrap()).collect()
+            }
+            (Head::Argmax, _) => {
+                case.observations.iter().map(|o| policy.outputs(o).unwrap()).collect()
+            }
+        };
+        std::fs::write(dir.join(format!("{}.onnx", case.name)), &model).unwrap();
+        std::fs::write(
+            dir.join(format!("{}.obs", case.name)),
+            floats(case.observations.iter().flatten().copied()),
+        )
+        .unwrap();
+        std::fs::write(
+            dir.join(format!("{}.out", case.name)),
+            floats(outputs.iter().flatten().copied()),
+        )
+        .unwrap();
+        manifest.push(serde_json::json!({
+            "name": case.name,
+            "count": case.observations.len(),
+            "inputs": policy.inputs(),
+            "outputs": outputs[0].len(),
+            "head": if policy.head == Head::Argmax { "argmax" } else { "squashed" },
+        }));
+    }
+    std::fs::write(dir.join("manifest.json"), serde_json::to_string(&manifest).unwrap()).unwrap();
+    let Ok(python) = std::env::var("SNAKELAB_ONNX_PYTHON") else {
+        eprintln!(
+            "SKIPPED: SNAKELAB_ONNX_PYTHON is not set (scripts/test.sh sets it to a venv with \
+             onnxruntime); the models are in {}",
+            dir.display()
+        );
+        return;
+    };
+    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/scripts/onnx_check.py");
+    let out = Command::new(&python).arg(script).arg(&dir).output().expect("the venv's python");
+    println!("{}", String::from_utf8_lossy(&out.stdout));
+    assert!(
+        out.status.success(),
+        "onnxruntime check failed:\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
