@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs what building and testing need on a fresh machine of this kind; each step is skipped
 # when its tool is already there, so running it again costs seconds.
-#   scripts/setup.sh          wasm target, wasm-bindgen CLI, npm packages
+#   scripts/setup.sh          wasm target, wasm-bindgen CLI, npm packages, onnxruntime venv
 #   scripts/setup.sh browser  ...and Debian's chromium + chromium-driver for the browser tests
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -29,6 +29,9 @@ fi
 if [ ! -d node_modules/uplot ] || [ ! -d node_modules/playwright-core ] || [ ! -d node_modules/esbuild ]; then
   npm ci --no-audit --no-fund
 fi
+
+# onnxruntime in a cached venv, for the ONNX export check in scripts/test.sh.
+scripts/onnx-venv.sh >/dev/null
 
 if [ "${1:-}" = browser ]; then
   if [ ! -x /usr/bin/chromium ] || [ ! -x /usr/bin/chromedriver ]; then

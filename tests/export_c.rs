@@ -238,7 +238,7 @@ fn network_headers_compile_and_act_as_rust_does() {
                 header.len(),
                 fp.flash,
                 fp.ram,
-                if fp.fits_mega() { "fits" } else { "no" }
+                fp.mega_verdict().split(" (").next().unwrap_or_default()
             );
         }
     }

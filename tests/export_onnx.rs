@@ -1,7 +1,7 @@
 //! The ONNX exports load in onnxruntime and give Rust's outputs within 1e-5 on the 1,000
 //! observations each policy saw last. onnxruntime is Python's (PyPI): scripts/test.sh installs
 //! it into a cached venv and points `SNAKELAB_ONNX_PYTHON` at its interpreter; without that
-//! variable the comparison is skipped, saying so (the models are still written and parsed).
+//! variable the test is skipped, saying so (plain `cargo test` then spends no time training).
 
 mod export_policies;
 
@@ -16,6 +16,13 @@ fn floats(values: impl Iterator<Item = f32>) -> Vec<u8> {
 
 #[test]
 fn onnx_models_run_in_onnxruntime_as_in_rust() {
+    let Ok(python) = std::env::var("SNAKELAB_ONNX_PYTHON") else {
+        eprintln!(
+            "SKIPPED: SNAKELAB_ONNX_PYTHON is not set (scripts/test.sh sets it to the python of \
+             a venv with onnxruntime, scripts/onnx-venv.sh)"
+        );
+        return;
+    };
     let dir = std::env::temp_dir().join(format!("snakelab-onnx-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let mut manifest = Vec::new();
@@ -53,14 +60,6 @@ fn onnx_models_run_in_onnxruntime_as_in_rust() {
         }));
     }
     std::fs::write(dir.join("manifest.json"), serde_json::to_string(&manifest).unwrap()).unwrap();
-    let Ok(python) = std::env::var("SNAKELAB_ONNX_PYTHON") else {
-        eprintln!(
-            "SKIPPED: SNAKELAB_ONNX_PYTHON is not set (scripts/test.sh sets it to a venv with \
-             onnxruntime); the models are in {}",
-            dir.display()
-        );
-        return;
-    };
     let script = concat!(env!("CARGO_MANIFEST_DIR"), "/scripts/onnx_check.py");
     let out = Command::new(&python).arg(script).arg(&dir).output().expect("the venv's python");
     println!("{}", String::from_utf8_lossy(&out.stdout));

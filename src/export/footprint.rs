@@ -41,9 +41,4 @@ impl Footprint {
             format!("fits {room}")
         }
     }
-
-    /// Whether it fits a Mega 2560 as the header is written.
-    pub fn fits_mega(&self) -> bool {
-        self.ram <= MEGA_RAM - RAM_RESERVE && self.flash <= NEAR_FLASH - FLASH_RESERVE
-    }
 }

@@ -86,6 +86,9 @@ export class View {
         el('button', { type: 'button', onclick: () => this.exportJson() }, 'Save policy (JSON)'),
         el('button', { type: 'button', onclick: () => this.fileInput.click() }, 'Load policy…'),
         this.fileInput,
+        el('button', { type: 'button', onclick: () => this.exportPolicy('exportC', 'h', {}) }, 'Export C'),
+        el('button', { type: 'button', onclick: () => this.exportPolicy('exportC', 'int8.h', { int8: true }) }, 'Export C (int8)'),
+        el('button', { type: 'button', onclick: () => this.exportPolicy('exportOnnx', 'onnx') }, 'Export ONNX'),
         el('span', { class: 'hint' }, 'or drop a saved policy on the lab; training resumes from it')),
       el('div', { class: 'columns' },
         el('div', { class: 'col crawler-col' }, el('h3', {}, 'Learning curve'), curves),
@@ -402,6 +405,16 @@ export class View {
       download(`crawler-policy-${this.frame?.totalSteps ?? 0}-steps.json`, json, 'application/json');
     } catch {
       // Shown by the lab already.
+    }
+  }
+
+  /** Downloads the actor as a C header (`choice` {own_tanh, int8}) or as ONNX bytes. */
+  async exportPolicy(command, extension, choice) {
+    try {
+      const data = await this.lab.command(command, { choice });
+      download(`crawler_actor.${extension}`, data, extension === 'onnx' ? 'application/octet-stream' : 'text/x-c');
+    } catch {
+      // Shown by the lab already (an int8 export before any training step, for one).
     }
   }
 

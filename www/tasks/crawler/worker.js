@@ -93,6 +93,10 @@ class CrawlerTask {
         return this.budget;
       case 'exportJson':
         return lab.exportJson();
+      case 'exportC':
+        return lab.exportC(args.choice);
+      case 'exportOnnx':
+        return lab.exportOnnx();
       case 'importJson':
         lab.importJson(args.json);
         return null;

@@ -87,6 +87,7 @@ export class View {
           el('div', { class: 'row' }, this.applyButton, this.learnButton),
           el('div', { class: 'row' },
             el('button', { type: 'button', onclick: () => this.exportJson() }, 'Export JSON'),
+            el('button', { type: 'button', onclick: () => this.exportC() }, 'Export C header (Arduino)'),
             el('button', { type: 'button', onclick: () => this.fileInput.click() }, 'Import JSON…'),
             this.fileInput)),
         el('div', { class: 'col charts-col' }, charts),
@@ -337,6 +338,10 @@ export class View {
 
   async exportJson() {
     download('light-snake-q-table.json', await this.lab.command('exportJson'), 'application/json');
+  }
+
+  async exportC() {
+    download('light_snake.h', await this.lab.command('exportC'), 'text/x-c');
   }
 
   async importFile(file) {

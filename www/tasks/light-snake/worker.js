@@ -106,6 +106,8 @@ class LightSnakeTask {
         return null;
       case 'exportJson':
         return lab.exportJson();
+      case 'exportC':
+        return lab.exportC();
       case 'importJson':
         lab.importJson(args.json);
         return null;

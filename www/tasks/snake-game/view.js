@@ -115,6 +115,9 @@ export class View {
           this.qEl,
           el('div', { class: 'row' },
             el('button', { type: 'button', onclick: () => this.exportJson() }, 'Export table JSON'),
+            el('button', { type: 'button', onclick: () => this.exportPolicy('exportC', 'tabular-q', 'snake_q_table.h') }, 'Export table C'),
+            el('button', { type: 'button', onclick: () => this.exportPolicy('exportC', 'dqn', 'snake_dqn.h') }, 'Export DQN C'),
+            el('button', { type: 'button', onclick: () => this.exportPolicy('exportOnnx', 'dqn', 'snake_dqn.onnx') }, 'Export DQN ONNX'),
             el('button', { type: 'button', onclick: () => this.fileInput.click() }, 'Import table JSON…'),
             this.fileInput))),
       el('h3', {}, 'Leaderboard ', el('small', {}, 'every agent on the same seeds; learners enter with a frozen copy of their current greedy policy')),
@@ -440,6 +443,12 @@ export class View {
 
   async exportJson() {
     download('snake-q-table.json', await this.lab.command('exportJson', { learner: 'tabular-q' }), 'application/json');
+  }
+
+  /** Downloads a learner's policy as C or ONNX; the lab shows the error when DQN does not race. */
+  async exportPolicy(command, learner, name) {
+    const data = await this.lab.command(command, { learner }).catch(() => null);
+    if (data !== null) download(name, data, name.endsWith('.onnx') ? 'application/octet-stream' : 'text/x-c');
   }
 
   async importFile(file) {

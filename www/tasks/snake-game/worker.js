@@ -90,6 +90,10 @@ class SnakeGameTask {
       }
       case 'exportJson':
         return lab.exportJson(args.learner ?? 'tabular-q');
+      case 'exportC':
+        return lab.exportC(args.learner ?? 'tabular-q', args.choice);
+      case 'exportOnnx':
+        return lab.exportOnnx(args.learner ?? 'dqn');
       case 'importJson':
         lab.importJson(args.json, args.learner ?? 'tabular-q');
         return null;
