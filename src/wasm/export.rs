@@ -12,7 +12,7 @@ use crate::wasm::deep::DeepLab;
 use crate::wasm::light_snake::LightSnakeLab;
 use crate::wasm::snake_game::{SnakeGameLab, kind};
 
-fn choice(value: Option<JsValue>) -> Result<CChoice, JsError> {
+fn read_choice(value: Option<JsValue>) -> Result<CChoice, JsError> {
     config_from_js(&value.unwrap_or(JsValue::UNDEFINED))
 }
 
@@ -25,9 +25,9 @@ impl DeepLab {
     pub fn export_c(
         &self,
         #[wasm_bindgen(unchecked_optional_param_type = "{own_tanh?: boolean, int8?: boolean}")]
-        choice_: Option<JsValue>,
+        choice: Option<JsValue>,
     ) -> Result<String, JsError> {
-        Ok(self.0.export_c(choice(choice_)?)?)
+        Ok(self.0.export_c(read_choice(choice)?)?)
     }
 
     /// The policy as an ONNX model (opset 17): input `observation`, output `action` (and DQN's
@@ -57,10 +57,10 @@ impl SnakeGameLab {
         &self,
         #[wasm_bindgen(unchecked_optional_param_type = "string")] learner: Option<JsValue>,
         #[wasm_bindgen(unchecked_optional_param_type = "{own_tanh?: boolean, int8?: boolean}")]
-        choice_: Option<JsValue>,
+        choice: Option<JsValue>,
     ) -> Result<String, JsError> {
         let kind = kind("SnakeGameLab.exportC", learner)?;
-        Ok(self.0.learner(kind)?.export_c(choice(choice_)?)?)
+        Ok(self.0.learner(kind)?.export_c(read_choice(choice)?)?)
     }
 
     /// DQN's Q-network as an ONNX model; throws for the tabular learner (a table: use `exportC`).
@@ -81,10 +81,10 @@ impl DesignJob {
     pub fn export_c(
         &self,
         #[wasm_bindgen(unchecked_optional_param_type = "{own_tanh?: boolean, int8?: boolean}")]
-        choice_: Option<JsValue>,
+        choice: Option<JsValue>,
     ) -> Result<String, JsError> {
         let observations = self.0.recorded_observations();
-        Ok(c_mlp::export(&self.0.neural_policy()?, choice(choice_)?, &observations)?)
+        Ok(c_mlp::export(&self.0.neural_policy()?, read_choice(choice)?, &observations)?)
     }
 
     /// This design's individual actor as an ONNX model.
