@@ -210,17 +210,18 @@ fn c_array(ty: &str, name: &str, values: impl Iterator<Item = String>) -> String
     out
 }
 
+/// `weight` (`[inputs × outputs]`, row-major) as the C arrays store it: one row per output, so
+/// the forward pass reads each output's weights in a row (the sum's order stays the inputs').
+fn by_output<T: Copy>(weight: &[T], inputs: usize, outputs: usize) -> impl Iterator<Item = T> + '_ {
+    (0..outputs).flat_map(move |o| (0..inputs).map(move |i| weight[i * outputs + o]))
+}
+
 fn float_layers(out: &mut String, p: &str, net: &Mlp) {
     for (l, layer) in net.to_data().layers.iter().enumerate() {
-        out.push_str(&format!(
-            "/* layer {l}: {} -> {}, weight[i * {1} + o] */\n",
-            layer.inputs, layer.outputs
-        ));
-        out.push_str(&c_array(
-            "float",
-            &format!("{p}_w{l}"),
-            layer.weight.iter().map(|v| c_float(*v)),
-        ));
+        let (n_in, n_out) = (layer.inputs, layer.outputs);
+        out.push_str(&format!("/* layer {l}: {n_in} -> {n_out}, weight[o * {n_in} + i] */\n"));
+        let weights = by_output(&layer.weight, n_in, n_out).map(c_float);
+        out.push_str(&c_array("float", &format!("{p}_w{l}"), weights));
         out.push_str(&c_array(
             "float",
             &format!("{p}_b{l}"),
@@ -231,15 +232,12 @@ fn float_layers(out: &mut String, p: &str, net: &Mlp) {
 
 fn int8_layers(out: &mut String, p: &str, net: &Int8Net) {
     for (l, layer) in net.layers.iter().enumerate() {
+        let (n_in, n_out) = (layer.inputs, layer.outputs);
         out.push_str(&format!(
-            "/* layer {l}: {} -> {}, weight = q[i * {1} + o] * {p}_s{l} */\n",
-            layer.inputs, layer.outputs
+            "/* layer {l}: {n_in} -> {n_out}, weight = q[o * {n_in} + i] * {p}_s{l} */\n"
         ));
-        out.push_str(&c_array(
-            "signed char",
-            &format!("{p}_q{l}"),
-            layer.weight.iter().map(|v| v.to_string()),
-        ));
+        let weights = by_output(&layer.weight, n_in, n_out).map(|q| q.to_string());
+        out.push_str(&c_array("signed char", &format!("{p}_q{l}"), weights));
         out.push_str(&format!("static const float {p}_s{l} = {};\n", c_float(layer.scale)));
         out.push_str(&c_array(
             "float",
@@ -263,11 +261,11 @@ fn forward(p: &str, net: &Mlp, weights: &CWeights) -> String {
         let (n_in, n_out) = (sizes[l], sizes[l + 1]);
         let (term, finish) = match weights {
             CWeights::Float => (
-                format!("x[i] * SNAKELAB_FLOAT(&{p}_w{l}[i * {n_out} + o])"),
+                format!("x[i] * SNAKELAB_FLOAT(&{p}_w{l}[o * {n_in} + i])"),
                 format!("acc + SNAKELAB_FLOAT(&{p}_b{l}[o])"),
             ),
             CWeights::Int8(_) => (
-                format!("x[i] * (float)SNAKELAB_INT8(&{p}_q{l}[i * {n_out} + o])"),
+                format!("x[i] * (float)SNAKELAB_INT8(&{p}_q{l}[o * {n_in} + i])"),
                 format!("acc * {p}_s{l} + SNAKELAB_FLOAT(&{p}_b{l}[o])"),
             ),
         };
