@@ -109,6 +109,11 @@ test('50 trials at full speed change the curve, the table and the view; the peg 
   const [download] = await Promise.all([page.waitForEvent('download'), lab.getByRole('button', { name: 'Export JSON' }).click()]);
   const json = readFileSync(await download.path(), 'utf8');
   assert.match(json, /"task":\s*"light-snake"/);
+  // The same table as the robot's Arduino header, with the paper's state function.
+  const [header] = await Promise.all([page.waitForEvent('download'), lab.getByRole('button', { name: 'Export C header (Arduino)' }).click()]);
+  const c = readFileSync(await header.path(), 'utf8');
+  assert.match(c, /static const float Q_TABLE\[35\]\[3\]/);
+  assert.match(c, /static inline int light_snake_state\(float x, float tail_deg\)/);
   await lab.getByRole('button', { name: 'Reset' }).click();
   // A fresh lab: an all-zero table.
   await page.waitForFunction((sel) => document.querySelector(sel).view.frame.qTable.every((v) => v === 0), LAB);
