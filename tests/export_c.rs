@@ -142,7 +142,7 @@ fn network_headers_compile_and_act_as_rust_does() {
         return;
     }
     println!(
-        "| policy | variant | parameters | header bytes | flash B | RAM B | Mega | C ns/inference | max error |"
+        "| policy | layers | parameters | variant | header bytes | flash B | RAM B | Mega | C µs / inference | max error |"
     );
     for case in export_policies::all() {
         let policy = &case.policy;
@@ -223,7 +223,7 @@ fn network_headers_compile_and_act_as_rust_does() {
                     }
                 }
             }
-            let ns = lines[obs.len()].trim_start_matches("ns ");
+            let ns: f64 = lines[obs.len()].trim_start_matches("ns ").parse().unwrap();
             let fp = c_mlp::footprint(policy, &weights);
             let stated = match &weights {
                 CWeights::Int8(e) => {
@@ -232,13 +232,15 @@ fn network_headers_compile_and_act_as_rust_does() {
                 CWeights::Float => format!("{worst:.1e} vs Rust"),
             };
             println!(
-                "| {} | {variant} | {} | {} | {} | {} | {} | {ns} | {stated} |",
+                "| {} | {:?} | {} | {variant} | {} | {} | {} | {} | {:.1} | {stated} |",
                 case.name,
+                policy.net.sizes(),
                 policy.parameters(),
                 header.len(),
                 fp.flash,
                 fp.ram,
-                fp.mega_verdict().split(" (").next().unwrap_or_default()
+                fp.mega_verdict().split(" (").next().unwrap_or_default(),
+                ns / 1000.0
             );
         }
     }
