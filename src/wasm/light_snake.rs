@@ -99,7 +99,7 @@ export interface LightSnakeLabLayout {
 
 /// The light-seeking passive snake's lab: the rapier2d robot, its Q-table and trial history.
 #[wasm_bindgen]
-pub struct LightSnakeLab(lab::LightSnakeLab);
+pub struct LightSnakeLab(pub(crate) lab::LightSnakeLab);
 
 #[wasm_bindgen]
 impl LightSnakeLab {
