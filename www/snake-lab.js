@@ -8,6 +8,7 @@
 // side from the same registry. The messages and the View contract (`static title`, `clock`,
 // `controls`, the methods called here) are written down in protocol.js.
 import { taskModules } from './tasks/registry.js';
+import { missingFeatures, unsupportedMessage } from './features.js';
 
 // The clock's speeds when a view's `static clock` names none.
 const SPEEDS = [
@@ -101,12 +102,51 @@ class SnakeLab extends HTMLElement {
       status: (text) => { this.statusEl.textContent = text; },
     });
     this.task = task;
-    this.startWorker();
+    this.idle = true;
+    this.started = new Promise((resolve) => { this.onStarted = resolve; });
+    this.startWhenSeen();
+  }
+
+  // A browser without what the labs need is told what is missing, and nothing starts. Otherwise
+  // no worker starts until the lab comes on screen or is used (Train, Step, Reset; a view's own
+  // commands, such as a race clock's, wait for it): a page of five labs below each other starts
+  // one worker at load, not five.
+  startWhenSeen() {
+    const missing = missingFeatures();
+    if (missing.length > 0) {
+      this.showError(unsupportedMessage(missing));
+      this.idle = false;
+      this.stopped = `this browser lacks ${missing.map(({ name }) => name).join(' and ')}`;
+      for (const control of this.shadow.querySelectorAll('.controls [data-act]')) control.disabled = true;
+      return;
+    }
+    this.visibility = new IntersectionObserver((entries) => {
+      if (entries.some((entry) => entry.isIntersecting)) this.start();
+    });
+    this.visibility.observe(this);
+  }
+
+  // Starts the worker and builds the lab from the attributes, once; resolves to whether the lab
+  // was built.
+  start() {
+    if (this.idle) {
+      this.idle = false;
+      this.visibility?.disconnect();
+      this.startWorker();
+      this.startup = this.buildLab();
+      this.onStarted(this.startup);
+    }
+    return this.startup ?? Promise.resolve(false);
+  }
+
+  async buildLab() {
     try {
       await this.init(this.view.configFromAttributes(this));
       if (this.hasAttribute('autoplay')) this.play();
+      return true;
     } catch (err) {
       this.showError(err.message);
+      return false;
     }
   }
 
@@ -162,6 +202,7 @@ class SnakeLab extends HTMLElement {
   }
 
   disconnectedCallback() {
+    this.visibility?.disconnect();
     this.pause();
     this.worker?.terminate();
     this.worker = null;
@@ -182,6 +223,10 @@ class SnakeLab extends HTMLElement {
   }
 
   request(message) {
+    if (this.idle) {
+      const started = message.type === 'command' ? this.started : this.start();
+      return started.then(() => this.request(message));
+    }
     if (!this.worker) return Promise.reject(new Error(`the lab's worker stopped: ${this.stopped}`));
     const id = this.nextId++;
     return new Promise((resolve, reject) => {
@@ -216,6 +261,7 @@ class SnakeLab extends HTMLElement {
 
   // Rebuilds the lab from the view's form. A bad config is reported and the old lab is kept.
   async reset() {
+    if (this.idle) return this.start();
     const wasRunning = this.running;
     this.pause();
     let config;
@@ -244,6 +290,10 @@ class SnakeLab extends HTMLElement {
   }
 
   play() {
+    if (this.idle) {
+      this.start().then((built) => built && this.play());
+      return;
+    }
     if (this.running || !this.worker) return;
     this.running = true;
     this.lastTick = performance.now();

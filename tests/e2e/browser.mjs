@@ -24,14 +24,23 @@ after(async () => {
   server?.close();
 });
 
-export async function openPage(path, options = {}) {
+// `initScript` (optional) runs in the page before any of its own scripts.
+export async function openPage(path, { initScript, ...options } = {}) {
   const page = await browser.newPage({ viewport: { width: 1150, height: 1000 }, ...options });
+  if (initScript) await page.addInitScript(initScript);
   const problems = [];
   page.on('console', (m) => { if (m.type() === 'error') problems.push(`console: ${m.text()}`); });
   page.on('pageerror', (e) => problems.push(`page error: ${e.message}`));
   page.on('requestfailed', (r) => problems.push(`request failed: ${r.url()}`));
   await page.goto(base + path);
   return { page, problems };
+}
+
+// The README's picture of one robot: its lab as a user sees it, into docs/screenshots/<task>.png
+// (committed; every run of the browser tests writes it afresh).
+export async function robotScreenshot(locator, task) {
+  mkdirSync('docs/screenshots', { recursive: true });
+  await locator.screenshot({ path: `docs/screenshots/${task}.png` });
 }
 
 // Polls `check` (an async function run in Node, e.g. one that asks the page something) until it

@@ -8,7 +8,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFile } from 'node:fs/promises';
-import { openPage } from './browser.mjs';
+import { openPage, robotScreenshot } from './browser.mjs';
 import { frameStats, recordFrames } from './frames.mjs';
 
 // 2 random designs, then 4 proposed ones, 2 per round; 4 episodes of 60 steps each (past SAC's
@@ -108,6 +108,7 @@ test('a tiny schedule runs to completion on 2 workers, draws Fig. 2 and exports 
   console.log(`FRAMES codesign page while the pool ran (from both workers busy to done, ms): median ${frames.median}, p95 ${frames.p95}, max ${frames.max} over ${frames.frames} frames; from Train: ${JSON.stringify(done.frames)}`);
   assert.ok(frames.frames > 30, `only ${frames.frames} animation frames`);
   await page.screenshot({ path: 'test-results/codesign-page.png', fullPage: true });
+  await robotScreenshot(page.locator('snake-lab'), 'codesign');
 
   // CSV: a row per design and episode.
   const csv = (await downloadText(page, lab, 'Export CSV')).trim().split('\n');

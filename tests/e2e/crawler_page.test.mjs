@@ -6,7 +6,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
-import { openPage } from './browser.mjs';
+import { openPage, robotScreenshot } from './browser.mjs';
 
 const LAB = 'snake-lab[task=crawler]';
 
@@ -53,6 +53,7 @@ test('the embed trains at full speed, draws the chain, the curves and Fig. 4, an
   console.log(`FRAMES crawler page while training at full speed (ms): median ${f.median.toFixed(1)}, p95 ${f.p95.toFixed(1)}, max ${f.max.toFixed(1)} over ${f.frames} frames; ${state.steps} steps`);
   assert.ok(f.frames > 30, `only ${f.frames} animation frames in 4 s: the page stalls while training`);
   await page.locator(LAB).screenshot({ path: 'test-results/crawler-training.png' });
+  await robotScreenshot(page.locator(LAB), 'crawler');
 
   // Save, reset (a fresh policy), load the file back: the same greedy run.
   const lab = page.locator(LAB);

@@ -6,7 +6,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
-import { openPage } from './browser.mjs';
+import { openPage, robotScreenshot } from './browser.mjs';
 
 const LAB = 'snake-lab[task=light-snake]';
 
@@ -82,6 +82,7 @@ test('50 trials at full speed change the curve, the table and the view; the peg 
   await lab.locator('select[data-act=speed]').selectOption({ label: 'real time' });
   await page.waitForTimeout(1500);
   await lab.screenshot({ path: 'test-results/light-snake-trained.png' });
+  await robotScreenshot(lab, 'light-snake');
 
   // One click: the same table among pegs, greedy, learning nothing.
   await lab.locator('select[data-act=speed]').selectOption({ label: 'as fast as it goes' });

@@ -3,7 +3,7 @@
 // message and keeps the lab; and the one-tag embed example trains on its own.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { openPage } from './browser.mjs';
+import { openPage, robotScreenshot } from './browser.mjs';
 import { animationFrames } from './frames.mjs';
 
 // State of the first lab on the page, read through its shadow root.
@@ -44,6 +44,7 @@ test('Train changes the plots, the Q-table and the canvas, with no console error
   assert.ok(afterTrain.frames && afterTrain.frames.frames > 30, 'no animation frames recorded');
   console.log(`frame intervals while training: ${JSON.stringify(afterTrain.frames)}`);
   await page.screenshot({ path: 'test-results/maze-page.png', fullPage: true });
+  await robotScreenshot(page.locator('snake-lab[task=maze]'), 'maze');
 
   // Pause stops training: once no request is in flight, neither the robot nor the episode
   // counter moves over the next 60 animation frames (about 30 steps at 30 steps/s if it ran on).
@@ -92,6 +93,29 @@ test('the one-tag embed example trains on its own', async () => {
   assert.equal(state.running, true);
   assert.equal(state.error, null);
   await page.screenshot({ path: 'test-results/embed-example.png', fullPage: true });
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('`max-steps` sets the episode limit; the old `max_steps` still does, with a deprecation warning', async () => {
+  const { page, problems } = await openPage('/www/embed-example.html');
+  const warnings = [];
+  page.on('console', (m) => { if (m.type() === 'warning') warnings.push(m.text()); });
+  // The effective episode limit of a new maze lab with these attributes.
+  const maxSteps = (attributes) => page.evaluate(async (attrs) => {
+    const lab = document.createElement('snake-lab');
+    for (const [name, value] of Object.entries(attrs)) lab.setAttribute(name, value);
+    document.body.prepend(lab);
+    while (!lab.view?.info) await new Promise((resolve) => setTimeout(resolve, 50));
+    return lab.view.info.config.max_steps;
+  }, { task: 'maze', ...attributes });
+  const fallback = await maxSteps({});
+  assert.notEqual(fallback, 57);
+  assert.equal(await maxSteps({ 'max-steps': '57' }), 57);
+  assert.deepEqual(warnings, []);
+  assert.equal(await maxSteps({ max_steps: '58' }), 58);
+  assert.deepEqual(warnings, ['<snake-lab task="maze">: the `max_steps` attribute is deprecated; use `max-steps`.']);
+  assert.equal(await maxSteps({ 'max-steps': '59', max_steps: '58' }), 59);
   assert.deepEqual(problems, []);
   await page.close();
 });

@@ -5,7 +5,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
-import { openPage, waitUntil } from './browser.mjs';
+import { openPage, waitUntil, robotScreenshot } from './browser.mjs';
 
 const SELECTOR = 'snake-lab[task=snake-game]';
 
@@ -35,9 +35,10 @@ const exportedTable = (page) => page.evaluate((sel) => document.querySelector(se
 
 test('the race moves, training changes the curve and the Q-values, a leaderboard completes', async () => {
   const { page, problems } = await openPage('/');
-  await page.waitForFunction((sel) => document.querySelector(sel)?.shadowRoot?.querySelectorAll('canvas.board').length === 5, SELECTOR);
+  // The lab is below the fold: its worker starts when it comes on screen.
   const lab = page.locator(SELECTOR);
   await lab.scrollIntoViewIfNeeded();
+  await page.waitForFunction((sel) => document.querySelector(sel)?.shadowRoot?.querySelectorAll('canvas.board').length === 5, SELECTOR);
   const first = await labState(page);
   assert.deepEqual(first.names, ['tabular-q', 'hamiltonian', 'flood-fill', 'a-star', 'bfs']);
   await untilABoardMoves(page, first.boards);
@@ -71,6 +72,7 @@ test('the race moves, training changes the curve and the Q-values, a leaderboard
   assert.equal(board.error, null);
   console.log(`leaderboard: ${board.lbStatus}\n${board.leaderboard.map((r) => r.join(' | ')).join('\n')}`);
   await lab.screenshot({ path: 'test-results/snake-game-lab.png' });
+  await robotScreenshot(lab, 'snake-game');
   assert.deepEqual(problems, []);
   await page.close();
 });
@@ -89,8 +91,9 @@ test('the one-tag Snake embed races and trains on its own', async () => {
 
 test('a bad board is named and the lab kept; DQN gets its own curve; the table exports and imports', async () => {
   const { page, problems } = await openPage('/');
-  await page.waitForFunction((sel) => document.querySelector(sel)?.shadowRoot?.querySelectorAll('canvas.board').length === 5, SELECTOR);
   const lab = page.locator(SELECTOR);
+  await lab.scrollIntoViewIfNeeded();
+  await page.waitForFunction((sel) => document.querySelector(sel)?.shadowRoot?.querySelectorAll('canvas.board').length === 5, SELECTOR);
   await page.evaluate((sel) => { document.querySelector(sel).view.lengthChart.marked = true; }, SELECTOR);
   await lab.locator('summary').click();
   await lab.locator('input[name=side]').fill('7');

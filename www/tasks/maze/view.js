@@ -104,10 +104,18 @@ export class View {
 
   configFromAttributes(host) {
     const f = this.form.elements;
-    for (const name of ['seed', 'encoding', 'moves', 'maze', 'rows', 'cols', 'max_steps']) {
+    for (const name of ['seed', 'encoding', 'moves', 'maze', 'rows', 'cols']) {
       if (host.hasAttribute(name)) f[name].value = host.getAttribute(name);
     }
-    const aliases = { alpha: 'learning_rate', gamma: 'discount', epsilon: 'eps_start', 'epsilon-decay': 'eps_decay', 'maze-seed': 'maze_seed' };
+    // `max_steps` was the one snake_case attribute; it still works, with a warning.
+    if (host.hasAttribute('max_steps')) {
+      console.warn('<snake-lab task="maze">: the `max_steps` attribute is deprecated; use `max-steps`.');
+      if (!host.hasAttribute('max-steps')) f.max_steps.value = host.getAttribute('max_steps');
+    }
+    const aliases = {
+      alpha: 'learning_rate', gamma: 'discount', epsilon: 'eps_start', 'epsilon-decay': 'eps_decay', 'maze-seed': 'maze_seed',
+      'max-steps': 'max_steps',
+    };
     for (const [attr, name] of Object.entries(aliases)) {
       if (host.hasAttribute(attr)) f[name].value = host.getAttribute(attr);
     }
