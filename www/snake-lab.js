@@ -117,7 +117,7 @@ class SnakeLab extends HTMLElement {
       this.showError(unsupportedMessage(missing));
       this.idle = false;
       this.stopped = `this browser lacks ${missing.map(({ name }) => name).join(' and ')}`;
-      for (const control of this.shadow.querySelectorAll('.controls [data-act]')) control.disabled = true;
+      for (const control of this.shadow.querySelectorAll('button, input, select')) control.disabled = true;
       return;
     }
     this.visibility = new IntersectionObserver((entries) => {
