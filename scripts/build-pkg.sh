@@ -13,10 +13,18 @@ pkg=pkg${features:+-${features//,/-}}
 cargo rustc --quiet --lib --release --target wasm32-unknown-unknown --crate-type cdylib \
   ${features:+--features "$features"}
 rm -rf "$pkg"
-wasm-bindgen --target web --out-dir "$pkg" --out-name snakelab target/wasm32-unknown-unknown/release/snakelab.wasm
-if command -v wasm-opt >/dev/null && [ "${SNAKELAB_WASM_OPT:-0}" = 1 ]; then
-  # Optional (2-5 minutes with npm's binaryen); never Debian's binaryen, which breaks the module.
-  wasm-opt -O3 --enable-simd --enable-bulk-memory --enable-nontrapping-float-to-int -o "$pkg/snakelab_bg.wasm" "$pkg/snakelab_bg.wasm"
+# Without the name section (function names for stack traces: 0.2-0.4 MB, BENCHMARKS.md "Package
+# size") and the producers section; a trap still names its kind ("unreachable").
+wasm-bindgen --target web --remove-name-section --remove-producers-section \
+  --out-dir "$pkg" --out-name snakelab target/wasm32-unknown-unknown/release/snakelab.wasm
+wasm_opt=node_modules/.bin/wasm-opt
+if [ "${SNAKELAB_WASM_OPT:-0}" = 1 ] && [ -x "$wasm_opt" ]; then
+  # Optional: npm's binaryen (a devDependency; Debian's 108 does not know the features rustc now
+  # emits and breaks the module) takes 3-15 minutes here and saves about 2% gzipped. No
+  # --fast-math: the floats must keep their bits.
+  "$wasm_opt" -Oz --enable-simd --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext \
+    --enable-mutable-globals --enable-reference-types --enable-multivalue \
+    -o "$pkg/snakelab_bg.wasm" "$pkg/snakelab_bg.wasm"
 fi
 
 VERSION=$(sed -n 's/^version = "\(.*\)"/\1/p' Cargo.toml | head -1)
@@ -72,4 +80,5 @@ MD
 
 mkdir -p www/vendor
 cp node_modules/uplot/dist/uPlot.esm.js node_modules/uplot/dist/uPlot.min.css www/vendor/
-echo "built $pkg/ ($(du -k "$pkg"/snakelab_bg.wasm | cut -f1) KiB wasm) and www/vendor/"
+wasm_bytes=$(wc -c < "$pkg"/snakelab_bg.wasm)
+echo "built $pkg/ (wasm $wasm_bytes bytes, $(gzip -9 < "$pkg"/snakelab_bg.wasm | wc -c) gzipped) and www/vendor/"

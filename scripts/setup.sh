@@ -26,7 +26,9 @@ if [ "$(wasm-bindgen --version 2>/dev/null | awk '{print $2}')" != "$WASM_BINDGE
   cargo install wasm-bindgen-cli --version "$WASM_BINDGEN_VERSION"
 fi
 
-if [ ! -d node_modules/uplot ] || [ ! -d node_modules/playwright-core ] || [ ! -d node_modules/esbuild ]; then
+# binaryen: npm's wasm-opt, for SNAKELAB_WASM_OPT=1 scripts/build-pkg.sh.
+if [ ! -d node_modules/uplot ] || [ ! -d node_modules/playwright-core ] || [ ! -d node_modules/esbuild ] \
+  || [ ! -d node_modules/binaryen ]; then
   npm ci --no-audit --no-fund
 fi
 

@@ -19,6 +19,9 @@ const SPEEDS = [
 // The host controls, by `data-act`; a view's `static controls` names the ones it uses.
 const CONTROLS = ['train', 'pause', 'step', 'reset', 'greedy', 'speed'];
 
+// How long a lab must stay on screen before its worker starts.
+const ON_SCREEN_MS = 200;
+
 const here = (path) => new URL(path, import.meta.url).href;
 
 class SnakeLab extends HTMLElement {
@@ -120,8 +123,11 @@ class SnakeLab extends HTMLElement {
       for (const control of this.shadow.querySelectorAll('button, input, select')) control.disabled = true;
       return;
     }
+    // Only a lab that stays on screen starts: while the labs above it are still loading their
+    // views the page is short, and every lab would be on screen for a moment.
     this.visibility = new IntersectionObserver((entries) => {
-      if (entries.some((entry) => entry.isIntersecting)) this.start();
+      clearTimeout(this.dwell);
+      if (entries.at(-1).isIntersecting) this.dwell = setTimeout(() => this.start(), ON_SCREEN_MS);
     });
     this.visibility.observe(this);
   }
@@ -203,6 +209,7 @@ class SnakeLab extends HTMLElement {
 
   disconnectedCallback() {
     this.visibility?.disconnect();
+    clearTimeout(this.dwell);
     this.pause();
     this.worker?.terminate();
     this.worker = null;
