@@ -27,8 +27,9 @@ if [ "$(wasm-bindgen --version 2>/dev/null | awk '{print $2}')" != "$WASM_BINDGE
   cargo install wasm-bindgen-cli --version "$WASM_BINDGEN_VERSION"
 fi
 
-if [ ! -d node_modules/uplot ] || [ ! -d node_modules/playwright-core ] || [ ! -d node_modules/esbuild ] \
-  || [ ! -d node_modules/publint ] || [ ! -d node_modules/@arethetypeswrong/cli ]; then
+# Every devDependency (binaryen is npm's wasm-opt, for SNAKELAB_WASM_OPT=1 scripts/build-pkg.sh):
+# npm ci again whenever package-lock.json is newer than the install it made.
+if [ ! -f node_modules/.package-lock.json ] || [ package-lock.json -nt node_modules/.package-lock.json ]; then
   npm ci --no-audit --no-fund
 fi
 

@@ -16,6 +16,7 @@ import { startModuleWorker } from './module-worker.js';
 import { taskModules } from './tasks/registry.js';
 import { dispatch } from './events.js';
 import { ELEMENT_ATTRIBUTES, unknownAttributeWarning } from './attributes.js';
+import { missingFeatures, unsupportedMessage } from './features.js';
 
 // The clock's speeds when a view's `static clock` names none.
 const SPEEDS = [
@@ -25,6 +26,9 @@ const SPEEDS = [
 
 // The host controls, by `data-act`; a view's `static controls` names the ones it uses.
 const CONTROLS = ['train', 'pause', 'step', 'reset', 'greedy', 'speed'];
+
+// How long a lab must stay on screen before its worker starts.
+const ON_SCREEN_MS = 200;
 
 // The element's own files (worker.js, style.css, vendor/): beside this module, unless an app
 // that bundles the element serves them elsewhere and says where in `SnakeLab.assets`.
@@ -62,7 +66,7 @@ export class SnakeLab extends HTMLElement {
   }
 
   async connectedCallback() {
-    if (this.worker) return;
+    if (this.worker || this.idle) return;
     // A lab already in the page is upgraded as this module runs, before a bundled app's next
     // line can set `SnakeLab.assets`: wait for it (a microtask, before anything is drawn).
     await null;
@@ -120,7 +124,50 @@ export class SnakeLab extends HTMLElement {
       error: (message) => this.showError(message),
       status: (text) => { this.statusEl.textContent = text; },
     });
-    this.startWorker();
+    // A bad `speed` is shown now and again once the lab is built (a build clears the line).
+    this.badSpeed = badSpeed;
+    if (badSpeed) this.showError(badSpeed);
+    this.idle = true;
+    this.started = new Promise((resolve) => { this.onStarted = resolve; });
+    this.startWhenSeen();
+  }
+
+  // A browser without what the labs need is told what is missing, and nothing starts. Otherwise
+  // no worker starts until the lab comes on screen or is used (Train, Step, Reset; a view's own
+  // commands, such as a race clock's, wait for it): a page of five labs below each other starts
+  // one worker at load, not five.
+  startWhenSeen() {
+    const missing = missingFeatures();
+    if (missing.length > 0) {
+      this.showError(unsupportedMessage(missing));
+      this.idle = false;
+      this.stopped = `this browser lacks ${missing.map(({ name }) => name).join(' and ')}`;
+      for (const control of this.shadow.querySelectorAll('button, input, select')) control.disabled = true;
+      return;
+    }
+    // Only a lab that stays on screen starts: while the labs above it are still loading their
+    // views the page is short, and every lab would be on screen for a moment.
+    this.visibility = new IntersectionObserver((entries) => {
+      clearTimeout(this.dwell);
+      if (entries.at(-1).isIntersecting) this.dwell = setTimeout(() => this.start(), ON_SCREEN_MS);
+    });
+    this.visibility.observe(this);
+  }
+
+  // Starts the worker and builds the lab from the attributes, once; resolves to whether the lab
+  // was built.
+  start() {
+    if (this.idle) {
+      this.idle = false;
+      this.visibility?.disconnect();
+      this.startWorker();
+      this.startup = this.buildLab();
+      this.onStarted(this.startup);
+    }
+    return this.startup ?? Promise.resolve(false);
+  }
+
+  async buildLab() {
     let built = false;
     try {
       await this.init(this.view.configFromAttributes(this));
@@ -129,8 +176,9 @@ export class SnakeLab extends HTMLElement {
       this.showError(err.message);
     }
     // After init, whose success clears the error line, so a bad `speed` stays shown.
-    if (badSpeed) this.showError(badSpeed);
+    if (this.badSpeed) this.showError(this.badSpeed);
     if (built && this.hasAttribute('autoplay')) this.play();
+    return built;
   }
 
   // A worker that dies (it fails to load, wasm traps, a message cannot be read) takes its lab
@@ -186,6 +234,9 @@ export class SnakeLab extends HTMLElement {
   }
 
   disconnectedCallback() {
+    this.visibility?.disconnect();
+    clearTimeout(this.dwell);
+    this.idle = false;
     this.pause();
     this.attributeObserver?.disconnect();
     this.attributeObserver = null;
@@ -253,6 +304,10 @@ export class SnakeLab extends HTMLElement {
   // Every request but `init` waits for the lab being built (at load, Restart or Reset), so a
   // Train pressed meanwhile runs on the new lab instead of reaching a worker without one.
   request(message) {
+    if (this.idle) {
+      const started = message.type === 'command' ? this.started : this.start();
+      return started.then(() => this.request(message));
+    }
     if (message.type !== 'init' && this.building) return this.building.then(() => this.request(message));
     return this.send(message);
   }
@@ -306,6 +361,7 @@ export class SnakeLab extends HTMLElement {
 
   // Rebuilds the lab from `configOf()` (the form's or the attributes'), running on if it ran.
   async rebuild(configOf) {
+    if (this.idle) return this.start();
     const wasRunning = this.running;
     this.pause();
     let config;
@@ -334,6 +390,10 @@ export class SnakeLab extends HTMLElement {
   }
 
   play() {
+    if (this.idle) {
+      this.start().then((built) => built && this.play());
+      return;
+    }
     if (this.running || !this.worker) return;
     this.running = true;
     this.lastTick = performance.now();

@@ -37,6 +37,13 @@ export async function openPage(path, { initScript, ...options } = {}) {
   return { page, problems };
 }
 
+// The README's picture of one robot: its lab as a user sees it, into docs/screenshots/<task>.png
+// (committed; every run of the browser tests writes it afresh).
+export async function robotScreenshot(locator, task) {
+  mkdirSync('docs/screenshots', { recursive: true });
+  await locator.screenshot({ path: `docs/screenshots/${task}.png` });
+}
+
 // Polls `check` (an async function run in Node, e.g. one that asks the page something) until it
 // returns a truthy value, which it returns; fails after `timeout` ms with `what` and the last
 // value seen. For conditions `page.waitForFunction` cannot await, such as a worker's reply.

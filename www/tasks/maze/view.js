@@ -8,12 +8,13 @@ const HEADING_ARROWS = ['↑', '→', '↓', '←'];
 
 // The embed attributes that set a form field: attribute → field.
 const FORM_ATTRIBUTES = {
-  seed: 'seed', encoding: 'encoding', moves: 'moves', maze: 'maze', rows: 'rows', cols: 'cols', max_steps: 'max_steps',
+  seed: 'seed', encoding: 'encoding', moves: 'moves', maze: 'maze', rows: 'rows', cols: 'cols', 'max-steps': 'max_steps',
   alpha: 'learning_rate', gamma: 'discount', epsilon: 'eps_start', 'epsilon-decay': 'eps_decay', 'maze-seed': 'maze_seed',
 };
 
 export class View {
-  static attributes = [...Object.keys(FORM_ATTRIBUTES), 'preset'];
+  // `max_steps`: the deprecated spelling of `max-steps`, known so that it warns only as deprecated.
+  static attributes = [...Object.keys(FORM_ATTRIBUTES), 'max_steps', 'preset'];
   static title = 'Maze robot — three distance sensors, tabular Q-learning, from the maze-robot project report (Giri, Manandhar, Pokhrel, Nepal)';
 
   constructor(root, lab) {
@@ -111,6 +112,11 @@ export class View {
 
   configFromAttributes(host) {
     const f = this.form.elements;
+    // `max_steps` was the one snake_case attribute; it still works, with a warning.
+    if (host.hasAttribute('max_steps')) {
+      console.warn('<snake-lab task="maze">: the `max_steps` attribute is deprecated; use `max-steps`.');
+      if (!host.hasAttribute('max-steps')) f.max_steps.value = host.getAttribute('max_steps');
+    }
     for (const [attr, name] of Object.entries(FORM_ATTRIBUTES)) {
       if (host.hasAttribute(attr)) f[name].value = host.getAttribute(attr);
     }
