@@ -5,6 +5,34 @@ import uPlot from './vendor/uPlot.esm.js';
 
 const COLORS = ['#2f6fdf', '#d9534f', '#3a9b5c', '#a05fd0', '#e0902b', '#3bb3c4'];
 
+// Each chart's uPlot instance by its root element, for the canvases' text alternatives (a11y.js).
+const PLOTS = new WeakMap();
+
+export function plotOf(root) {
+  return PLOTS.get(root);
+}
+
+// Axes in the text colour the chart's container inherits, so a dark theme keeps them readable.
+function themedAxes(container, axes) {
+  const color = getComputedStyle(container).color || '#1d2127';
+  return axes.map((axis) => ({ stroke: color, grid: { stroke: 'rgba(128, 128, 128, 0.25)' }, ticks: { stroke: 'rgba(128, 128, 128, 0.4)' }, ...axis }));
+}
+
+// Builds the uPlot chart at its preferred size, then keeps it at most as wide as its container
+// (a phone's narrow column), following the container as it resizes.
+function fittedPlot(options, data, container) {
+  const plot = new uPlot({ ...options, axes: themedAxes(container, options.axes) }, data, container);
+  PLOTS.set(plot.root, plot);
+  plot.root.setAttribute('part', 'chart');
+  const fit = () => {
+    const room = container.clientWidth;
+    const width = room > 0 ? Math.min(options.width, Math.floor(room)) : options.width;
+    if (width !== plot.width) plot.setSize({ width, height: options.height });
+  };
+  new ResizeObserver(fit).observe(container);
+  return plot;
+}
+
 // What every chart here shares: numbers (not times) on x, a legend only for several series.
 function baseOptions({ title, width, height, series, axes }) {
   return { title, width, height, legend: { show: series.length > 2, live: false }, scales: { x: { time: false } }, axes, series };
@@ -19,7 +47,7 @@ export class LiveChart {
     this.pending = null; // the bin being filled: sums and a count
     this.count = 0;
     this.data = [[], ...series.map(() => [])];
-    this.plot = new uPlot(
+    this.plot = fittedPlot(
       baseOptions({
         title,
         width,
@@ -86,7 +114,7 @@ export class LiveChart {
 // (a fitted trend). x must be ascending; a null y leaves that x out of the series.
 export class ScatterChart {
   constructor(container, { title, xLabel, yLabel, series, width = 380, height = 220 }) {
-    this.plot = new uPlot(
+    this.plot = fittedPlot(
       baseOptions({
         title,
         width,

@@ -7,6 +7,9 @@
 // The element loads the task's view from tasks/registry.js; the worker loads the task's worker
 // side from the same registry. The messages and the View contract (`static title`, `clock`,
 // `controls`, the methods called here) are written down in protocol.js.
+import { Announcer, describeCanvases } from './a11y.js';
+import { mountExportControls, namedCanvases } from './export.js';
+import { configFromAttribute, configFromHash, mountShareControls } from './share.js';
 import { taskModules } from './tasks/registry.js';
 
 // The clock's speeds when a view's `static clock` names none.
@@ -19,6 +22,9 @@ const SPEEDS = [
 const CONTROLS = ['train', 'pause', 'step', 'reset', 'greedy', 'speed'];
 
 const here = (path) => new URL(path, import.meta.url).href;
+
+// How often the canvases' text alternatives are brought up to date while frames arrive.
+const DESCRIBE_MS = 1000;
 
 class SnakeLab extends HTMLElement {
   static get observedAttributes() {
@@ -53,22 +59,25 @@ class SnakeLab extends HTMLElement {
     this.shadow.innerHTML = `
       <link rel="stylesheet" href="${here('./vendor/uPlot.min.css')}">
       <link rel="stylesheet" href="${here('./style.css')}">
-      <section class="lab">
-        <header><h2 class="title"></h2><span class="status" role="status"></span></header>
-        <div class="controls">
-          <button data-act="train" class="primary">Train</button>
-          <button data-act="pause">Pause</button>
-          <button data-act="step">Step</button>
-          <button data-act="reset">Reset</button>
+      <section class="lab" part="lab">
+        <header part="header"><h2 class="title" part="title"></h2><span class="status" part="status"></span></header>
+        <span class="announce" role="status"></span>
+        <div class="controls" part="controls">
+          <button data-act="train" class="primary" part="control train">Train</button>
+          <button data-act="pause" part="control">Pause</button>
+          <button data-act="step" part="control">Step</button>
+          <button data-act="reset" part="control">Reset</button>
           <label><input type="checkbox" data-act="greedy"> watch greedy policy</label>
-          <label>speed <select data-act="speed"></select></label>
+          <label>speed <select data-act="speed" part="control"></select></label>
           <span class="rate"></span>
         </div>
-        <div class="error" hidden></div>
-        <div class="view"></div>
+        <div class="error" role="alert" part="error" hidden></div>
+        <div class="view" part="view"></div>
+        <div class="share" part="share"></div>
       </section>`;
     const $ = (sel) => this.shadow.querySelector(sel);
     this.statusEl = $('.status');
+    this.announcer = new Announcer($('.announce'));
     this.rateEl = $('.rate');
     this.errorEl = $('.error');
     const speedSelect = $('[data-act=speed]');
@@ -98,16 +107,62 @@ class SnakeLab extends HTMLElement {
       play: () => this.play(),
       pause: () => this.pause(),
       error: (message) => this.showError(message),
-      status: (text) => { this.statusEl.textContent = text; },
+      status: (text) => this.status(text),
     });
     this.task = task;
+    this.viewRoot = $('.view');
+    this.mountTools($('.share'));
     this.startWorker();
     try {
-      await this.init(this.view.configFromAttributes(this));
+      await this.init(this.initialConfig());
       if (this.hasAttribute('autoplay')) this.play();
     } catch (err) {
       this.showError(err.message);
     }
+  }
+
+  // The config a shared link carries for this task (in the page's hash), else the embed code's
+  // `config` attribute, else the view's reading of the task's own attributes.
+  initialConfig() {
+    const shared = configFromHash(this.task);
+    if (shared) {
+      this.scrollIntoView?.({ block: 'start' });
+      return shared;
+    }
+    return configFromAttribute(this) ?? this.view.configFromAttributes(this);
+  }
+
+  // Share and export: the copy-link and embed-code buttons, CSV and PNG downloads.
+  mountTools(row) {
+    this.scriptUrl = import.meta.url;
+    mountExportControls(row, this);
+    row.append(mountShareControls(row, this));
+  }
+
+  // The visible status line follows every frame; the live region repeats it now and then.
+  status(text) {
+    this.statusEl.textContent = text;
+    this.announcer.say(text);
+  }
+
+  // The speed as a `speed` attribute would give it.
+  speedAttribute() {
+    const value = this.speeds()[this.speedIndex]?.[1];
+    if (value === undefined) return undefined;
+    return value === Infinity ? 'max' : String(value / (this.clock.speedScale ?? 1));
+  }
+
+  // The canvases' text alternatives and part names, at most every DESCRIBE_MS.
+  describeCanvases() {
+    const now = performance.now();
+    if (now - (this.describedAt ?? -Infinity) < DESCRIBE_MS) return;
+    this.describedAt = now;
+    const canvases = namedCanvases(this.viewRoot);
+    for (const { canvas, name } of canvases) {
+      canvas.dataset.label ??= name;
+      if (!canvas.closest('.uplot')) canvas.setAttribute('part', 'canvas');
+    }
+    describeCanvases(canvases, this.view, this.statusEl.textContent);
   }
 
   // A worker that dies (it fails to load, wasm traps, a message cannot be read) takes its lab
@@ -163,6 +218,7 @@ class SnakeLab extends HTMLElement {
 
   disconnectedCallback() {
     this.pause();
+    this.announcer?.stop();
     this.worker?.terminate();
     this.worker = null;
   }
@@ -203,8 +259,14 @@ class SnakeLab extends HTMLElement {
       else this.showError(data.message);
       return;
     }
-    if (data.info) this.view.onInfo(data.info);
-    if (data.frame) this.view.onFrame(data.frame);
+    if (data.info) {
+      this.effectiveConfig = data.info.config;
+      this.view.onInfo(data.info);
+    }
+    if (data.frame) {
+      this.view.onFrame(data.frame);
+      this.describeCanvases();
+    }
     waiter?.resolve(data);
   }
 

@@ -312,6 +312,8 @@ class CodesignTask {
         return null;
       case 'exportCsv':
         return this.run.exportCsv();
+      case 'historyCsv':
+        return [{ file: 'codesign-designs.csv', csv: this.run.exportCsv() }];
       case 'exportJson':
         return this.run.exportJson();
       default:

@@ -7,6 +7,7 @@
 // greedy policy, so a page left alone ends up showing the gait it learned.
 
 import { advanceWithin } from '../budget.js';
+import { recordsToCsv } from '../csv.js';
 import { readRecord, readRecords } from '../layout.js';
 
 export const STEP_SECONDS = 0.5;
@@ -63,9 +64,7 @@ class CrawlerTask {
   frame() {
     const lab = this.lab;
     // The finished episodes, each `{episode, steps, reward, terminated, end_step, distance}`.
-    const history = readRecords(lab.historySince(this.sentEpisodes), this.layout.history);
-    const distances = lab.distancesSince(this.sentEpisodes);
-    history.forEach((e, i) => { e.distance = distances[i]; });
+    const history = this.episodesSince(this.sentEpisodes);
     this.sentEpisodes += history.length;
     const { steps: episodeSteps, reward: episodeReturn, watching } = readRecord(lab.episode(), 0, this.layout.episode);
     return {
@@ -83,6 +82,14 @@ class CrawlerTask {
     };
   }
 
+  // The finished episodes from `from` on, each `{episode, steps, reward, terminated, end_step, distance}`.
+  episodesSince(from) {
+    const history = readRecords(this.lab.historySince(from), this.layout.history);
+    const distances = this.lab.distancesSince(from);
+    history.forEach((e, i) => { e.distance = distances[i]; });
+    return history;
+  }
+
   command(name, args) {
     const lab = this.lab;
     switch (name) {
@@ -91,6 +98,8 @@ class CrawlerTask {
       case 'setBudget':
         this.budget = checkBudget(args.budget);
         return this.budget;
+      case 'historyCsv':
+        return [{ file: 'crawler-episodes.csv', csv: recordsToCsv(this.episodesSince(0)) }];
       case 'exportJson':
         return lab.exportJson();
       case 'importJson':

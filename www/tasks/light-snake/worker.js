@@ -8,6 +8,7 @@
 
 import { advanceWithin } from '../budget.js';
 import { withDefaults } from '../config.js';
+import { recordsToCsv } from '../csv.js';
 
 export const STEP_SECONDS = 1 / 200;
 
@@ -104,6 +105,8 @@ class LightSnakeTask {
       case 'clearGraphs':
         lab.clearGraphs();
         return null;
+      case 'historyCsv':
+        return [{ file: 'light-snake-trials.csv', csv: recordsToCsv(lab.historySince(0)) }];
       case 'exportJson':
         return lab.exportJson();
       case 'importJson':

@@ -2,6 +2,8 @@
 
 import { advanceWithin } from '../budget.js';
 import { withDefaults } from '../config.js';
+import { recordsToCsv } from '../csv.js';
+import { readRecords } from '../layout.js';
 
 export function create(wasm, config) {
   return new MazeTask(wasm, config);
@@ -69,6 +71,8 @@ class MazeTask {
         return null;
       case 'deployPhysics':
         return lab.deployPhysics(args.maxActions ?? 300);
+      case 'historyCsv':
+        return [{ file: 'maze-episodes.csv', csv: recordsToCsv(readRecords(lab.historySince(0), this.layout.history)) }];
       case 'greedyStepsToGoal':
         return lab.greedyStepsToGoal() ?? null;
       default:

@@ -4,7 +4,8 @@
 
 import { advanceWithin } from '../budget.js';
 import { withDefaults } from '../config.js';
-import { lastRecord } from '../layout.js';
+import { recordsToCsv } from '../csv.js';
+import { lastRecord, readRecords } from '../layout.js';
 
 const LEARNERS = ['tabular-q', 'dqn'];
 let created = 0; // labs made by this worker: tells the view a reset took effect
@@ -88,6 +89,8 @@ class SnakeGameTask {
         while (!done && performance.now() - t0 < (args.budgetMs ?? 50)) done = lab.leaderboardPlay(1);
         return this.leaderboardView(done);
       }
+      case 'historyCsv':
+        return this.historyCsv();
       case 'exportJson':
         return lab.exportJson(args.learner ?? 'tabular-q');
       case 'importJson':
@@ -96,6 +99,14 @@ class SnakeGameTask {
       default:
         throw new Error(`unknown snake-game command '${name}'`);
     }
+  }
+
+  // Each learner's kept episodes (the newest 100,000) and its greedy evaluations.
+  historyCsv() {
+    return this.learners.flatMap((l) => [
+      { file: `snake-${l}-episodes.csv`, csv: recordsToCsv(readRecords(this.lab.historySince(0, l), this.layout.history)) },
+      { file: `snake-${l}-evaluations.csv`, csv: recordsToCsv(readRecords(this.lab.evaluationsSince(0, l), this.layout.evaluation)) },
+    ]);
   }
 
   leaderboardView(done) {

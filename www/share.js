@@ -1,0 +1,99 @@
+// Sharing a run: "Copy link" writes the task and the config the lab was built from into the URL
+// hash (`#maze={"seed":3,...}`, one entry per task, so the index page's labs can share one link),
+// and a page opened at that link builds the same lab: the core is deterministic, so the learning
+// curve is the same bit for bit. "Copy embed code" gives the `<snake-lab>` tag that does the same
+// from a teaching page, through its `config` attribute (JSON, taking the place of the task's own
+// attributes).
+
+// The config a link carries for `task`, or undefined; a hash entry that is not JSON is an Error
+// naming it.
+export function configFromHash(task, hash = location.hash) {
+  const entry = new URLSearchParams(hash.replace(/^#/, '')).get(task);
+  if (entry === null) return undefined;
+  return parseConfig(entry, `the link's "${task}" entry`);
+}
+
+// The element's `config` attribute (JSON), or undefined without one.
+export function configFromAttribute(element) {
+  const text = element.getAttribute('config');
+  return text === null ? undefined : parseConfig(text, 'the config attribute');
+}
+
+function parseConfig(text, what) {
+  let config;
+  try {
+    config = JSON.parse(text);
+  } catch (err) {
+    throw new Error(`${what} is not JSON: ${err.message}`);
+  }
+  if (config === null || typeof config !== 'object' || Array.isArray(config)) throw new Error(`${what} must be a JSON object`);
+  return config;
+}
+
+// The config a link or embed code carries: the one the lab was built from (blank form fields left
+// out, so the lab's defaults fill them again), with the seed the lab ran (its default when none
+// was given), so a link always names it.
+export function sharedConfig(config, effective) {
+  const seed = config?.seed ?? effective?.seed;
+  return seed === undefined ? { ...config } : { ...config, seed };
+}
+
+// This page's address with `task`'s entry in the hash set to `config` (other tasks' entries kept).
+export function shareLink(task, config, href = location.href) {
+  const url = new URL(href);
+  const params = new URLSearchParams(url.hash.replace(/^#/, ''));
+  params.set(task, JSON.stringify(config));
+  url.hash = params.toString();
+  return url.href;
+}
+
+const escapeAttribute = (text) => text.replaceAll('&', '&amp;').replaceAll('"', '&quot;').replaceAll('<', '&lt;');
+
+// The script tag and the element that embed this lab with `config` in another page.
+export function embedCode(task, config, { speed, scriptUrl }) {
+  const speedAttr = speed === undefined ? '' : ` speed="${escapeAttribute(String(speed))}"`;
+  return `<script type="module" src="${escapeAttribute(scriptUrl)}"></script>\n`
+    + `<snake-lab task="${escapeAttribute(task)}"${speedAttr} config="${escapeAttribute(JSON.stringify(config))}"></snake-lab>`;
+}
+
+// Puts `text` on the clipboard; where the page may not (an insecure origin, a denied permission)
+// the caller shows it to copy by hand.
+export async function copyText(text) {
+  try {
+    await navigator.clipboard.writeText(text);
+    return true;
+  } catch {
+    return false;
+  }
+}
+
+// The "Copy link" and "Copy embed code" buttons in `row`, for `lab` (the element): each copies
+// its text and also shows it in a read-only field (to copy by hand where the clipboard is closed).
+export function mountShareControls(row, lab) {
+  const shown = document.createElement('input');
+  shown.readOnly = true;
+  shown.className = 'shared';
+  shown.setAttribute('part', 'shared');
+  shown.setAttribute('aria-label', 'the copied link or embed code');
+  shown.hidden = true;
+  const show = async (text) => {
+    shown.value = text;
+    shown.hidden = false;
+    const copied = await copyText(text);
+    lab.status(copied ? 'copied' : 'select the text to copy it');
+  };
+  const button = (label, act, make) => {
+    const b = document.createElement('button');
+    b.type = 'button';
+    b.dataset.act = act;
+    b.setAttribute('part', 'control');
+    b.textContent = label;
+    b.onclick = () => show(make(sharedConfig(lab.config, lab.effectiveConfig)));
+    return b;
+  };
+  row.append(
+    button('Copy link', 'copy-link', (config) => shareLink(lab.task, config)),
+    button('Copy embed code', 'copy-embed', (config) => embedCode(lab.task, config, { speed: lab.speedAttribute(), scriptUrl: lab.scriptUrl })),
+  );
+  return shown;
+}
