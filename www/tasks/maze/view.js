@@ -5,6 +5,9 @@ import { readRecord, readRecords } from '../layout.js';
 import { download, el, heat, onFileDrop } from '../ui.js';
 
 const HEADING_ARROWS = ['↑', '→', '↓', '←'];
+const HEADING_NAMES = ['up', 'right', 'down', 'left'];
+// The editor cursor's moves by arrow key: [row, col] steps.
+const CURSOR_KEYS = { ArrowUp: [-1, 0], ArrowDown: [1, 0], ArrowLeft: [0, -1], ArrowRight: [0, 1] };
 
 export class View {
   static title = 'Maze robot — three distance sensors, tabular Q-learning, from the maze-robot project report (Giri, Manandhar, Pokhrel, Nepal)';
@@ -44,8 +47,17 @@ export class View {
         field('loops', 'loops', 0.1)),
       el('button', { type: 'submit', class: 'primary' }, 'Apply (restarts learning)'));
 
-    this.canvas = el('canvas', { class: 'maze', width: '360', height: '450', title: 'tick "edit maze" and click a cell to toggle a wall' });
-    this.canvas.addEventListener('click', (e) => this.onCanvasClick(e));
+    this.canvas = el('canvas', {
+      class: 'maze', width: '360', height: '450', tabindex: '0', 'data-label': 'maze and robot',
+      title: 'tick "edit maze", then tap a cell, or move the cursor with the arrow keys and press space, to toggle a wall',
+    });
+    this.canvas.addEventListener('pointerdown', (e) => this.onCanvasPointer(e));
+    this.canvas.addEventListener('keydown', (e) => this.onCanvasKey(e));
+    this.canvas.addEventListener('focus', () => this.frame && this.drawMaze());
+    this.canvas.addEventListener('blur', () => this.frame && this.drawMaze());
+    this.cursor = null;
+    // The cursor's cell, said as it moves (a key press each, so never a stream of updates).
+    this.cursorLive = el('span', { class: 'announce', role: 'status' });
     this.editToggle = el('input', { type: 'checkbox' });
     this.stats = el('div', { class: 'stats' });
     this.deployStats = el('div', { class: 'stats deploy' });
@@ -55,8 +67,8 @@ export class View {
     const charts = el('div', { class: 'charts' });
     root.append(
       el('div', { class: 'columns' },
-        el('div', { class: 'col' }, this.canvas,
-          el('div', { class: 'row' }, el('label', {}, this.editToggle, ' edit maze (click to toggle walls)'),
+        el('div', { class: 'col' }, this.canvas, this.cursorLive,
+          el('div', { class: 'row' }, el('label', {}, this.editToggle, ' edit maze (tap, or arrow keys and space, to toggle walls)'),
             el('button', { type: 'button', title: 'the greedy table drives a rapier2d robot with three ray-cast range sensors (30 cm)', onclick: () => this.deploy() }, 'Deploy on the physics robot')),
           this.stats, this.deployStats),
         el('div', { class: 'col' }, charts,
@@ -264,6 +276,19 @@ export class View {
     }
     const { row, col, heading } = this.pose;
     this.drawRobot(ctx, row, col, heading, s);
+    this.drawCursor(ctx, s);
+  }
+
+  // The keyboard editor's cursor, while the canvas has the focus in edit mode.
+  drawCursor(ctx, s) {
+    if (!this.cursor || !this.editToggle.checked || this.canvas.getRootNode().activeElement !== this.canvas) return;
+    const [row, col] = this.cursor;
+    ctx.save();
+    ctx.strokeStyle = '#e0902b';
+    ctx.lineWidth = Math.max(2, s / 8);
+    ctx.setLineDash([s / 4, s / 8]);
+    ctx.strokeRect(col * s + 1, row * s + 1, s - 2, s - 2);
+    ctx.restore();
   }
 
   // Plays a physics deployment back at 4× simulated time on the maze canvas.
@@ -378,11 +403,50 @@ export class View {
     this.lab.status(`episode ${episodes}`);
   }
 
-  async onCanvasClick(e) {
-    if (!this.editToggle.checked || !this.info) return;
+  // What the maze canvas shows now, for its text alternative.
+  describe() {
+    if (!this.pose || !this.info) return '';
+    const { row, col, heading, steps, episodes, watching } = this.pose;
+    const [goalRow, goalCol] = this.info.maze.goal;
+    return `${watching ? 'watching the greedy policy' : 'training'}, episode ${episodes + (watching ? 0 : 1)}, step ${steps}: `
+      + `the robot is at row ${row}, column ${col}, facing ${HEADING_NAMES[heading]}; the goal is at row ${goalRow}, column ${goalCol}`;
+  }
+
+  // A tap, click or pen touch toggles the wall under it (pointer events cover all three).
+  async onCanvasPointer(e) {
+    if (!this.editToggle.checked || !this.info || !e.isPrimary || e.button !== 0) return;
     const rect = this.canvas.getBoundingClientRect();
     const col = Math.floor(((e.clientX - rect.left) / rect.width) * this.info.maze.grid[0].length);
     const row = Math.floor(((e.clientY - rect.top) / rect.height) * this.info.maze.grid.length);
+    this.cursor = [row, col];
+    await this.toggleWall(row, col);
+  }
+
+  // The keyboard editor: arrow keys move the cursor, space (or Enter) toggles its wall.
+  onCanvasKey(e) {
+    if (!this.editToggle.checked || !this.info) return;
+    const rows = this.info.maze.grid.length;
+    const cols = this.info.maze.grid[0].length;
+    const move = CURSOR_KEYS[e.key];
+    if (move) {
+      e.preventDefault();
+      const [row, col] = this.cursor ?? this.info.maze.start;
+      this.cursor = [Math.min(rows - 1, Math.max(0, row + move[0])), Math.min(cols - 1, Math.max(0, col + move[1]))];
+      this.sayCursor();
+      if (this.frame) this.drawMaze();
+    } else if (e.key === ' ' || e.key === 'Enter') {
+      e.preventDefault();
+      this.cursor ??= [...this.info.maze.start];
+      this.toggleWall(...this.cursor).then(() => this.sayCursor());
+    }
+  }
+
+  sayCursor() {
+    const [row, col] = this.cursor;
+    this.cursorLive.textContent = `cursor at row ${row}, column ${col}: ${this.info.maze.grid[row][col] ? 'wall' : 'open'}`;
+  }
+
+  async toggleWall(row, col) {
     await this.lab.command('toggleWall', { row, col }).catch(() => {});
   }
 
