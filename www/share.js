@@ -47,13 +47,16 @@ export function shareLink(task, config, href = location.href) {
   return url.href;
 }
 
-const escapeAttribute = (text) => text.replaceAll('&', '&amp;').replaceAll('"', '&quot;').replaceAll('<', '&lt;');
+const escapeAttribute = (text) => text.replaceAll('&', '&amp;').replaceAll('"', '&quot;').replaceAll("'", '&#39;').replaceAll('<', '&lt;');
+
+const escapeJsonAttribute = (text) => text.replaceAll('&', '&amp;').replaceAll("'", '&#39;');
 
 // The script tag and the element that embed this lab with `config` in another page.
 export function embedCode(task, config, { speed, scriptUrl }) {
   const speedAttr = speed === undefined ? '' : ` speed="${escapeAttribute(String(speed))}"`;
   return `<script type="module" src="${escapeAttribute(scriptUrl)}"></script>\n`
-    + `<snake-lab task="${escapeAttribute(task)}"${speedAttr} config="${escapeAttribute(JSON.stringify(config))}"></snake-lab>`;
+    // Single quotes around the JSON, so its double quotes stay readable.
+    + `<snake-lab task="${escapeAttribute(task)}"${speedAttr} config='${escapeJsonAttribute(JSON.stringify(config))}'></snake-lab>`;
 }
 
 // Puts `text` on the clipboard; where the page may not (an insecure origin, a denied permission)
@@ -70,8 +73,9 @@ export async function copyText(text) {
 // The "Copy link" and "Copy embed code" buttons in `row`, for `lab` (the element): each copies
 // its text and also shows it in a read-only field (to copy by hand where the clipboard is closed).
 export function mountShareControls(row, lab) {
-  const shown = document.createElement('input');
+  const shown = document.createElement('textarea');
   shown.readOnly = true;
+  shown.rows = 3;
   shown.className = 'shared';
   shown.setAttribute('part', 'shared');
   shown.setAttribute('aria-label', 'the copied link or embed code');

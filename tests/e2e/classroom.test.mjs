@@ -41,7 +41,7 @@ const rows = (csv) => csv.trim().split('\n').map((line) => line.split(','));
 
 async function copied(lab, name) {
   await lab.getByRole('button', { name, exact: true }).click();
-  return lab.locator('input.shared').inputValue();
+  return lab.locator('textarea.shared').inputValue();
 }
 
 async function downloadText(page, click) {
@@ -182,17 +182,37 @@ test('Download CSV gives every history as the charts received it; PNG images giv
     assert.deepEqual(problems, [], task);
     await page.close();
   }
-  // The Snake game: one file per learner's games and its evaluations, matching its chart.
+  // The Snake game: one file per learner's games and its evaluations; its chart draws both
+  // (an evaluation just before the episode it follows), so the two files rebuild the chart's rows.
   const { page, problems } = await openPage(EMBEDS['snake-game']);
   await allReady(page);
-  await page.waitForFunction(() => document.querySelector('snake-lab').view.charts['tabular-q'].length >= 50, null, { timeout: 60000 });
-  await pause(page, page.locator('snake-lab'));
+  // Again from the start, slow enough to pause well below the 2,000 points where the chart
+  // starts to bin (the page autoplays as fast as it goes).
+  const snakeLab = page.locator('snake-lab');
+  await pause(page, snakeLab);
+  await snakeLab.locator('select[data-act=speed]').selectOption({ label: '1k steps/s' });
+  await snakeLab.getByRole('button', { name: 'Reset', exact: true }).click();
+  await page.waitForFunction(() => document.querySelector('snake-lab').view.charts['tabular-q'].length === 0);
+  await snakeLab.getByRole('button', { name: 'Train', exact: true }).click();
+  // Past the first greedy evaluation (every 100 games).
+  await page.waitForFunction(() => document.querySelector('snake-lab').view.lastEval?.['tabular-q'], null, { timeout: 60000 });
+  await pause(page, snakeLab);
   const files = await csvFiles(page);
   assert.deepEqual(Object.keys(files), ['snake-tabular-q-episodes.csv', 'snake-tabular-q-evaluations.csv']);
-  const [header, ...body] = rows(files['snake-tabular-q-episodes.csv']);
-  const plotted = await page.evaluate(() => document.querySelector('snake-lab').view.charts['tabular-q'].plot.data.slice(0, 2));
-  assert.equal(body.length, plotted[0].length);
-  assert.deepEqual(body.map((r) => Number(r[header.indexOf('length')])), plotted[1]);
+  const [header, ...games] = rows(files['snake-tabular-q-episodes.csv']);
+  const [evalHeader, ...evals] = rows(files['snake-tabular-q-evaluations.csv']);
+  const column = (table, head, name) => table.map((r) => Number(r[head.indexOf(name)]));
+  const merged = [
+    ...column(games, header, 'episode').map((x, i) => [x, column(games, header, 'length')[i], null]),
+    ...column(evals, evalHeader, 'episode').map((x, i) => [x - 0.5, null, column(evals, evalHeader, 'length_mean')[i]]),
+  ].sort((a, b) => a[0] - b[0]);
+  const chart = await page.evaluate(() => {
+    const c = document.querySelector('snake-lab').view.charts['tabular-q'];
+    return { binSize: c.binSize, data: c.plot.data };
+  });
+  assert.equal(chart.binSize, 1);
+  assert.ok(evals.length >= 1, 'no evaluation yet');
+  assert.deepEqual(chart.data, [0, 1, 2].map((i) => merged.map((r) => r[i])));
   assert.deepEqual(problems, []);
   await page.close();
 });

@@ -58,8 +58,9 @@ class SnakeGameTask {
       const sent = this.sent[l];
       const history = lab.historySince(sent.history, l);
       const evals = lab.evaluationsSince(sent.evals, l);
-      // The history keeps only the newest 100,000 episodes: count from the first one sent.
-      if (history.length) sent.history = lastRecord(history, this.layout.history).episode + 1;
+      // The history keeps only the newest 100,000 episodes: count from the last one sent, whose
+      // number (episodes count from 1) is the 0-based index of the next.
+      if (history.length) sent.history = lastRecord(history, this.layout.history).episode;
       sent.evals += evals.length / this.layout.evaluation.length;
       learners[l] = { history, evals, episodes: lab.episodes(l), epsilon: lab.epsilon(l), q: lab.qValues(l) };
     }
