@@ -233,6 +233,7 @@ test('every page fits a phone (390 × 844) without sideways scrolling', async ()
 });
 
 test('axe-core finds no serious or critical violation on any page, in light and dark schemes', async () => {
+  const found = [];
   for (const colorScheme of ['light', 'dark']) {
     for (const path of PAGES) {
       const { page } = await openPage(path, { colorScheme });
@@ -241,10 +242,11 @@ test('axe-core finds no serious or critical violation on any page, in light and 
       const violations = await page.evaluate(async () => (await window.axe.run(document, { resultTypes: ['violations'] })).violations
         .filter((v) => v.impact === 'serious' || v.impact === 'critical')
         .map((v) => `${v.id} (${v.impact}): ${v.nodes.slice(0, 3).map((n) => JSON.stringify(n.target)).join(' ')}`));
-      assert.deepEqual(violations, [], `${path} (${colorScheme})`);
+      found.push(...violations.map((v) => `${path} (${colorScheme}): ${v}`));
       await page.close();
     }
   }
+  assert.deepEqual(found, []);
 });
 
 test('the maze is edited from the keyboard alone: arrow keys move the cursor, space toggles a wall', async () => {

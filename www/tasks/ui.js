@@ -20,11 +20,15 @@ export function download(name, text, type) {
   setTimeout(() => URL.revokeObjectURL(url), 1000);
 }
 
-// Diverging colour for a value relative to the table's largest magnitude.
+// Diverging colour for a value relative to the table's largest magnitude: red high, blue low,
+// mixed with white (opaque, so a dark theme does not change it) and never so deep that the
+// cell's dark text falls below WCAG AA contrast.
 export function heat(v, scale) {
   const t = scale > 0 ? Math.max(-1, Math.min(1, v / scale)) : 0;
-  const a = Math.abs(t);
-  return t >= 0 ? `rgba(217, 83, 79, ${0.08 + 0.8 * a})` : `rgba(47, 111, 223, ${0.08 + 0.8 * a})`;
+  const a = 0.08 + 0.52 * Math.abs(t);
+  const [r, g, b] = t >= 0 ? [217, 83, 79] : [47, 111, 223];
+  const mix = (c) => Math.round(255 + (c - 255) * a);
+  return `rgb(${mix(r)}, ${mix(g)}, ${mix(b)})`;
 }
 
 // Calls `onFile` with the first file dropped anywhere on `root` (policy imports by drag and drop).
