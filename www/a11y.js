@@ -37,15 +37,24 @@ export class Announcer {
   }
 }
 
-// A canvas's text alternative: what it shows (its `data-label`, a chart's title) and, when the
-// view can say it, what it shows now (`view.describe(canvas)`), else the lab's status.
+// A canvas's text alternative: what it shows (its `data-label`, a chart's title) and what it
+// shows now: a chart's newest values, else what the view says (`view.describe(canvas)`), else
+// the caption of the figure it sits in (a Snake board, a co-design slot), else the lab's status.
 export function describeCanvases(entries, view, status) {
   for (const { canvas, name, chart } of entries) {
     canvas.setAttribute('role', 'img');
-    const now = chart ? chartSummary(chart) : view.describe?.(canvas) ?? status;
+    const caption = captionText(canvas.closest('figure')?.querySelector('figcaption'));
+    const now = chart ? chartSummary(chart) : view.describe?.(canvas) || caption || status;
     const label = now ? `${name}: ${now}` : name;
     if (canvas.getAttribute('aria-label') !== label) canvas.setAttribute('aria-label', label);
   }
+}
+
+// A figure caption's words, its pieces (name, badge, figures) separated by commas.
+function captionText(caption) {
+  if (!caption) return '';
+  return [...caption.querySelectorAll('*'), caption].filter((e) => e.children.length === 0)
+    .map((e) => e.textContent.trim()).filter(Boolean).join(', ');
 }
 
 // A chart's newest value per series, read from its legend-free uPlot instance's data.

@@ -260,7 +260,7 @@ export class View {
   // One arena per job worker: the design it is training, moving as its episodes run.
   buildLive(workers) {
     this.live = Array.from({ length: workers }, (_, i) => {
-      const canvas = el('canvas', { class: 'cd-arena', width: '360', height: '300' });
+      const canvas = el('canvas', { class: 'cd-arena', width: '360', height: '300', 'data-label': 'a design training on a job worker' });
       const caption = el('figcaption', {});
       const bar = el('progress', { max: '1', value: '0' });
       const lengths = el('div', { class: 'cd-lengths', title: 'the design: variable length of each segment, head to tail, mm (plus the connector)' });

@@ -66,11 +66,11 @@ export class View {
     this.fileInput = el('input', { type: 'file', accept: '.json,application/json', hidden: '' });
     this.fileInput.onchange = () => this.fileInput.files[0] && this.importFile(this.fileInput.files[0]);
 
-    this.canvas = el('canvas', { class: 'side-view', width: '760', height: '250' });
+    this.canvas = el('canvas', { class: 'side-view', width: '760', height: '250', 'data-label': 'side view of the crawler' });
     this.progressBar = el('progress', { class: 'budget', max: '1', value: '0' });
     this.progressText = el('span', { class: 'progress' });
     this.stats = el('div', { class: 'stats' });
-    this.pathCanvas = el('canvas', { class: 'path', width: '380', height: '170' });
+    this.pathCanvas = el('canvas', { class: 'path', width: '380', height: '170', 'data-label': 'path of the last module in the greedy run' });
     const curves = el('div', { class: 'charts' });
     const fig4 = el('div', { class: 'charts' });
     root.append(
@@ -164,6 +164,11 @@ export class View {
     this.countRate(frame);
     this.startGlide(frame);
     this.updateStats();
+  }
+
+  // The side view's text alternative: the stats' first lines (episode, step, distance).
+  describe(canvas) {
+    return canvas === this.canvas ? this.stats.textContent.split('\n').slice(0, 2).join('; ') : '';
   }
 
   startGlide(frame) {

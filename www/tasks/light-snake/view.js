@@ -74,7 +74,7 @@ export class View {
     this.tableEl = el('table', { class: 'qtable compact' });
     this.fileInput = el('input', { type: 'file', accept: '.json,application/json', hidden: '' });
     this.fileInput.onchange = () => this.fileInput.files[0] && this.importFile(this.fileInput.files[0]);
-    this.graphCanvases = ['empty', 'pegs'].map(() => el('canvas', { class: 'graph' }));
+    this.graphCanvases = ['empty', 'pegs'].map(() => el('canvas', { class: 'graph', 'data-label': 'state-transition graph' }));
     const graphCaptions = this.graphCanvases.map(() => el('figcaption'));
     const distanceEl = el('p', { class: 'distance' });
     this.stateGraphs = new StateGraphs(this.graphCanvases, graphCaptions, distanceEl);
@@ -249,6 +249,11 @@ export class View {
       this.graphsChanged = false;
       this.stateGraphs.draw(this);
     }
+  }
+
+  // The arena's text alternative: the stats' first lines (trial, time, what the snake does).
+  describe(canvas) {
+    return canvas === this.canvas ? this.stats.textContent.split('\n').slice(0, 2).join('; ') : '';
   }
 
   addTrials(records) {

@@ -238,7 +238,7 @@ export class View {
     this.boardPx = Math.max(110, Math.min(200, Math.floor((width - 12 * (n - 1)) / n) - 16));
     this.boardsEl.style.setProperty('--board', `${this.boardPx}px`);
     this.boardViews = this.info.racers.map((name) => {
-      const canvas = el('canvas', { class: 'board', width: '200', height: '200' });
+      const canvas = el('canvas', { class: 'board', width: '200', height: '200', 'data-label': `board of ${name}` });
       const title = el('span', { class: 'name' }, name);
       const badge = el('span', { class: 'badge' });
       const length = el('span', { class: 'length' });
