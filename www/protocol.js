@@ -105,7 +105,9 @@
  * @property {() => Frame} frame the state to draw now
  * @property {(request: AdvanceMessage) => Frame | Promise<Frame>} advance runs steps within the
  *   request's budget (tasks/budget.js) and returns the frame after them
- * @property {(name: string, args: object) => *} command a named command; throws on an unknown one
+ * @property {(name: string, args: object) => *} command a named command; throws on an unknown one.
+ *   Every task has `historyCsv`, answering `[{file, csv}]`: each history it keeps (episodes,
+ *   trials, evaluations) as CSV (tasks/csv.js), for the element's Download CSV button
  * @property {() => void} [dispose] frees what the task owns beyond its wasm objects (workers)
  */
 
@@ -152,7 +154,13 @@
  * - `onInfo(info)`: a task's `info()` (on ready and after every command);
  * - `onFrame(frame)`: a {@link Frame} to draw;
  * - `onRunning(running)` (optional): the clock started or stopped, for a task that works on its
- *   own between frames.
+ *   own between frames;
+ * - `describe(canvas)` (optional): what one of its canvases shows now (what the robot is doing),
+ *   for the canvas's text alternative (a11y.js); '' to fall back to the canvas's figure caption
+ *   or the status line.
+ *
+ * The element reads the first config from the page's hash (a shared link, share.js), else from
+ * its `config` attribute (embed code, JSON), and only else calls `configFromAttributes`.
  * @typedef {object} ViewClass
  */
 
