@@ -63,15 +63,21 @@ export function mountExportControls(row, lab) {
   csv.setAttribute('part', 'control');
   csv.textContent = 'Download CSV';
   csv.onclick = () => downloadCsv((name) => lab.command(name)).catch(() => {});
-  const images = document.createElement('details');
-  images.className = 'images';
-  const summary = document.createElement('summary');
-  summary.textContent = 'PNG images';
+  // A disclosure button, not <details>: the views' own <summary> stays the lab's only one.
+  const images = document.createElement('button');
+  images.type = 'button';
+  images.dataset.act = 'png';
+  images.setAttribute('part', 'control');
+  images.setAttribute('aria-expanded', 'false');
+  images.textContent = 'PNG images…';
   const list = document.createElement('div');
   list.className = 'png-list';
-  images.append(summary, list);
-  images.ontoggle = () => {
-    if (!images.open) return;
+  list.hidden = true;
+  images.onclick = () => {
+    const open = list.hidden;
+    list.hidden = !open;
+    images.setAttribute('aria-expanded', String(open));
+    if (!open) return;
     const style = getComputedStyle(lab.viewRoot);
     const colors = { background: style.getPropertyValue('--snakelab-bg').trim() || '#ffffff', color: style.color };
     list.replaceChildren(...namedCanvases(lab.viewRoot).map((entry) => {
@@ -83,5 +89,5 @@ export function mountExportControls(row, lab) {
       return b;
     }));
   };
-  row.append(csv, images);
+  row.append(csv, images, list);
 }

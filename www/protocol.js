@@ -155,6 +155,8 @@
  * - `onFrame(frame)`: a {@link Frame} to draw;
  * - `onRunning(running)` (optional): the clock started or stopped, for a task that works on its
  *   own between frames;
+ * - `sharedConfig(config)` (optional): the config a shared link carries, given the one the lab
+ *   was built from, with what changed since (the maze's edited walls);
  * - `describe(canvas)` (optional): what one of its canvases shows now (what the robot is doing),
  *   for the canvas's text alternative (a11y.js); '' to fall back to the canvas's figure caption
  *   or the status line.

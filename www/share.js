@@ -30,12 +30,15 @@ function parseConfig(text, what) {
   return config;
 }
 
-// The config a link or embed code carries: the one the lab was built from (blank form fields left
-// out, so the lab's defaults fill them again), with the seed the lab ran (its default when none
-// was given), so a link always names it.
-export function sharedConfig(config, effective) {
-  const seed = config?.seed ?? effective?.seed;
-  return seed === undefined ? { ...config } : { ...config, seed };
+// The config a link or embed code carries for `lab` (the element): the one the lab was built
+// from (blank form fields left out, so the lab's defaults fill them again), with the seed the lab
+// ran (its default when none was given), so a link always names it; a view may add what changed
+// since (`view.sharedConfig(config)`: the maze's edited walls).
+export function sharedConfig(lab) {
+  const config = { ...lab.config };
+  const seed = config.seed ?? lab.effectiveConfig?.seed;
+  if (seed !== undefined) config.seed = seed;
+  return lab.view.sharedConfig?.(config) ?? config;
 }
 
 // This page's address with `task`'s entry in the hash set to `config` (other tasks' entries kept).
@@ -92,7 +95,7 @@ export function mountShareControls(row, lab) {
     b.dataset.act = act;
     b.setAttribute('part', 'control');
     b.textContent = label;
-    b.onclick = () => show(make(sharedConfig(lab.config, lab.effectiveConfig)));
+    b.onclick = () => show(make(sharedConfig(lab)));
     return b;
   };
   row.append(

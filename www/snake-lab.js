@@ -132,11 +132,32 @@ class SnakeLab extends HTMLElement {
     return configFromAttribute(this) ?? this.view.configFromAttributes(this);
   }
 
-  // Share and export: the copy-link and embed-code buttons, CSV and PNG downloads.
+  // Share and export: the copy-link and embed-code buttons, CSV and PNG downloads. A link opened
+  // in the same tab changes only the hash: the lab is rebuilt from it as on a fresh load.
   mountTools(row) {
     this.scriptUrl = import.meta.url;
+    this.onHashChange = () => this.followHash();
+    window.addEventListener('hashchange', this.onHashChange);
     mountExportControls(row, this);
     row.append(mountShareControls(row, this));
+  }
+
+  async followHash() {
+    let shared;
+    try {
+      shared = configFromHash(this.task);
+    } catch (err) {
+      this.showError(err.message);
+      return;
+    }
+    if (!shared || JSON.stringify(shared) === JSON.stringify(this.config)) return;
+    this.pause();
+    try {
+      this.view.beforeReset?.();
+      await this.init(shared);
+    } catch (err) {
+      this.showError(err.message);
+    }
   }
 
   // The visible status line follows every frame; the live region repeats it now and then.
@@ -219,6 +240,7 @@ class SnakeLab extends HTMLElement {
   disconnectedCallback() {
     this.pause();
     this.announcer?.stop();
+    window.removeEventListener('hashchange', this.onHashChange);
     this.worker?.terminate();
     this.worker = null;
   }

@@ -171,7 +171,7 @@ test('Download CSV gives every history as the charts received it; PNG images giv
     assert.deepEqual(body.map((r) => Number(r[header.indexOf(x)])), plotted[0], `${task}: ${x}`);
     assert.deepEqual(body.map((r) => Number(r[header.indexOf(y)])), plotted[1], `${task}: ${y}`);
 
-    await lab.locator('summary', { hasText: 'PNG images' }).click();
+    await lab.getByRole('button', { name: 'PNG images…' }).click();
     const buttons = lab.locator('.png-list button');
     const canvases = await page.evaluate(() => [...document.querySelector('snake-lab').shadowRoot.querySelector('.view').querySelectorAll('canvas')]
       .filter((c) => c.width > 0 && c.getClientRects().length).length);
@@ -281,7 +281,17 @@ test('the maze is edited from the keyboard alone: arrow keys move the cursor, sp
   assert.match(await lab.locator('.col .announce').textContent(), new RegExp(`cursor at row ${row}, column ${col}: (wall|open)`));
   // The canvas says what it shows.
   assert.match(await lab.locator('canvas.maze').getAttribute('aria-label'), /^maze and robot: .*the robot is at row \d+, column \d+, facing (up|right|down|left)/);
-  assert.deepEqual(problems, []);
+  // A link copied now carries the edited maze; pasted into this tab, it rebuilds the lab on it.
+  const link = await copied(lab, 'Copy link');
+  const { page: fresh, problems: freshProblems } = await openPage(new URL(link).pathname + new URL(link).hash);
+  await fresh.waitForFunction(() => document.querySelector('snake-lab[task=maze]')?.view?.info);
+  assert.deepEqual(await fresh.evaluate(() => document.querySelector('snake-lab[task=maze]').view.info.maze.grid), after);
+  await fresh.close();
+  await lab.getByRole('button', { name: 'Reset', exact: true }).click();
+  await page.waitForFunction((g) => JSON.stringify(document.querySelector('snake-lab[task=maze]').view.info.maze.grid) === g, JSON.stringify(before));
+  await page.evaluate((hash) => { location.hash = hash; }, new URL(link).hash);
+  await page.waitForFunction((g) => JSON.stringify(document.querySelector('snake-lab[task=maze]').view.info.maze.grid) === g, JSON.stringify(after));
+  assert.deepEqual([...problems, ...freshProblems], []);
   await page.close();
 });
 

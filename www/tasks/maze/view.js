@@ -149,6 +149,12 @@ export class View {
     };
   }
 
+  // A shared link carries the maze as it is now: after an edit, the lab's config holds it cell by
+  // cell (a custom maze), which the form cannot show.
+  sharedConfig(config) {
+    return this.info ? { ...config, maze: this.info.config.maze } : config;
+  }
+
   beforeReset() {
     this.lengthChart.clear();
     this.rewardChart.clear();
