@@ -9,6 +9,7 @@
 // `controls`, the methods called here) are written down in protocol.js.
 import { Announcer, describeCanvases } from './a11y.js';
 import { mountExportControls, namedCanvases } from './export.js';
+import { startModuleWorker } from './module-worker.js';
 import { configFromAttribute, configFromHash, mountShareControls } from './share.js';
 import { taskModules } from './tasks/registry.js';
 
@@ -21,12 +22,21 @@ const SPEEDS = [
 // The host controls, by `data-act`; a view's `static controls` names the ones it uses.
 const CONTROLS = ['train', 'pause', 'step', 'reset', 'greedy', 'speed'];
 
-const here = (path) => new URL(path, import.meta.url).href;
+// The element's own files (worker.js, style.css, vendor/): beside this module, unless an app
+// that bundles the element serves them elsewhere and says where in `SnakeLab.assets`.
+const here = (path) => new URL(path, new URL(SnakeLab.assets ?? import.meta.url, document.baseURI)).href;
 
 // How often the canvases' text alternatives are brought up to date while frames arrive.
 const DESCRIBE_MS = 1000;
 
-class SnakeLab extends HTMLElement {
+export class SnakeLab extends HTMLElement {
+  /**
+   * The URL (absolute, or relative to the page) of the folder holding worker.js and style.css,
+   * for an app whose bundler moved this module away from them; null: this module's folder.
+   * @type {string | null}
+   */
+  static assets = null;
+
   static get observedAttributes() {
     return ['speed'];
   }
@@ -55,6 +65,9 @@ class SnakeLab extends HTMLElement {
 
   async connectedCallback() {
     if (this.worker) return;
+    // A lab already in the page is upgraded as this module runs, before a bundled app's next
+    // line can set `SnakeLab.assets`: wait for it (a microtask, before anything is drawn).
+    await null;
     const task = this.getAttribute('task') || 'maze';
     this.shadow.innerHTML = `
       <link rel="stylesheet" href="${here('./vendor/uPlot.min.css')}">
@@ -135,7 +148,7 @@ class SnakeLab extends HTMLElement {
   // Share and export: the copy-link and embed-code buttons, CSV and PNG downloads. A link opened
   // in the same tab changes only the hash: the lab is rebuilt from it as on a fresh load.
   mountTools(row) {
-    this.scriptUrl = import.meta.url;
+    this.scriptUrl = here('./snake-lab.js');
     this.onHashChange = () => this.followHash();
     window.addEventListener('hashchange', this.onHashChange);
     mountExportControls(row, this);
@@ -190,7 +203,7 @@ class SnakeLab extends HTMLElement {
   // with it: the element says so and offers Restart instead of waiting on it.
   startWorker() {
     this.stopped = null;
-    this.worker = new Worker(here('./worker.js'), { type: 'module' });
+    this.worker = startModuleWorker(here('./worker.js'));
     this.worker.onmessage = ({ data }) => this.onMessage(data);
     this.worker.onerror = (e) => {
       e.preventDefault?.();
@@ -259,7 +272,14 @@ class SnakeLab extends HTMLElement {
     if (select) select.value = String(this.speedIndex);
   }
 
+  // Every request but `init` waits for the lab being built (at load, Restart or Reset), so a
+  // Train pressed meanwhile runs on the new lab instead of reaching a worker without one.
   request(message) {
+    if (message.type !== 'init' && this.building) return this.building.then(() => this.request(message));
+    return this.send(message);
+  }
+
+  send(message) {
     if (!this.worker) return Promise.reject(new Error(`the lab's worker stopped: ${this.stopped}`));
     const id = this.nextId++;
     return new Promise((resolve, reject) => {
@@ -293,7 +313,14 @@ class SnakeLab extends HTMLElement {
   }
 
   async init(config) {
-    await this.request({ type: 'init', task: this.task, config });
+    const built = this.request({ type: 'init', task: this.task, config });
+    const building = built.then(() => {}, () => {});
+    this.building = building;
+    try {
+      await built;
+    } finally {
+      if (this.building === building) this.building = null;
+    }
     this.config = config;
     this.clearError();
   }
