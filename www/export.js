@@ -1,6 +1,6 @@
 // Data out of a lab: every history as CSV (the task's `historyCsv` command, see tasks/csv.js) and
 // a PNG of each chart and robot canvas, for lab reports. The element offers them as buttons.
-import { download } from './tasks/ui.js';
+import { download, el } from './tasks/ui.js';
 
 // The canvases a user sees in `root` (the view), each with the name its PNG button and file get:
 // a chart's title (uPlot's title is page text, not on its canvas) or the canvas's own label.
@@ -57,22 +57,10 @@ export async function downloadCsv(command) {
 // The "Download CSV" button and the "PNG images" list (one button per canvas, listed when opened,
 // so it names the canvases the view shows now) in `row`, for `lab` (the element).
 export function mountExportControls(row, lab) {
-  const csv = document.createElement('button');
-  csv.type = 'button';
-  csv.dataset.act = 'csv';
-  csv.setAttribute('part', 'control');
-  csv.textContent = 'Download CSV';
-  csv.onclick = () => downloadCsv((name) => lab.command(name)).catch(() => {});
+  const csv = el('button', { type: 'button', 'data-act': 'csv', part: 'control', onclick: () => downloadCsv((name) => lab.command(name)).catch(() => {}) }, 'Download CSV');
+  const list = el('div', { class: 'png-list', hidden: '' });
   // A disclosure button, not <details>: the views' own <summary> stays the lab's only one.
-  const images = document.createElement('button');
-  images.type = 'button';
-  images.dataset.act = 'png';
-  images.setAttribute('part', 'control');
-  images.setAttribute('aria-expanded', 'false');
-  images.textContent = 'PNG images…';
-  const list = document.createElement('div');
-  list.className = 'png-list';
-  list.hidden = true;
+  const images = el('button', { type: 'button', 'data-act': 'png', part: 'control', 'aria-expanded': 'false' }, 'PNG images…');
   images.onclick = () => {
     const open = list.hidden;
     list.hidden = !open;
@@ -80,14 +68,9 @@ export function mountExportControls(row, lab) {
     if (!open) return;
     const style = getComputedStyle(lab.viewRoot);
     const colors = { background: style.getPropertyValue('--snakelab-bg').trim() || '#ffffff', color: style.color };
-    list.replaceChildren(...namedCanvases(lab.viewRoot).map((entry) => {
-      const b = document.createElement('button');
-      b.type = 'button';
-      b.setAttribute('part', 'control');
-      b.textContent = entry.name;
-      b.onclick = () => downloadPng(entry, colors).catch((err) => lab.showError(err.message));
-      return b;
-    }));
+    list.replaceChildren(...namedCanvases(lab.viewRoot).map((entry) => el('button', {
+      type: 'button', part: 'control', onclick: () => downloadPng(entry, colors).catch((err) => lab.showError(err.message)),
+    }, entry.name)));
   };
   row.append(csv, images, list);
 }

@@ -4,6 +4,7 @@
 // curve is the same bit for bit. "Copy embed code" gives the `<snake-lab>` tag that does the same
 // from a teaching page, through its `config` attribute (JSON, taking the place of the task's own
 // attributes).
+import { el } from './tasks/ui.js';
 
 // The config a link carries for `task`, or undefined; a hash entry that is not JSON is an Error
 // naming it.
@@ -76,28 +77,13 @@ export async function copyText(text) {
 // The "Copy link" and "Copy embed code" buttons in `row`, for `lab` (the element): each copies
 // its text and also shows it in a read-only field (to copy by hand where the clipboard is closed).
 export function mountShareControls(row, lab) {
-  const shown = document.createElement('textarea');
-  shown.readOnly = true;
-  shown.rows = 3;
-  shown.className = 'shared';
-  shown.setAttribute('part', 'shared');
-  shown.setAttribute('aria-label', 'the copied link or embed code');
-  shown.hidden = true;
+  const shown = el('textarea', { class: 'shared', part: 'shared', readonly: '', rows: '3', 'aria-label': 'the copied link or embed code', hidden: '' });
   const show = async (text) => {
     shown.value = text;
     shown.hidden = false;
-    const copied = await copyText(text);
-    lab.status(copied ? 'copied' : 'select the text to copy it');
+    lab.status((await copyText(text)) ? 'copied' : 'select the text to copy it');
   };
-  const button = (label, act, make) => {
-    const b = document.createElement('button');
-    b.type = 'button';
-    b.dataset.act = act;
-    b.setAttribute('part', 'control');
-    b.textContent = label;
-    b.onclick = () => show(make(sharedConfig(lab)));
-    return b;
-  };
+  const button = (label, act, make) => el('button', { type: 'button', 'data-act': act, part: 'control', onclick: () => show(make(sharedConfig(lab))) }, label);
   row.append(
     button('Copy link', 'copy-link', (config) => shareLink(lab.task, config)),
     button('Copy embed code', 'copy-embed', (config) => embedCode(lab.task, config, { speed: lab.speedAttribute(), scriptUrl: lab.scriptUrl })),
