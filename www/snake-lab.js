@@ -6,12 +6,19 @@
 //
 // The element loads the task's view from tasks/registry.js; the worker loads the task's worker
 // side from the same registry. The messages and the View contract (`static title`, `clock`,
-// `controls`, the methods called here) are written down in protocol.js.
+// `controls`, `attributes`, the methods called here) are written down in protocol.js.
+//
+// For a teaching page: the element dispatches `ready`, `episode`, `trial`, `goal`, `budgetdone`,
+// `design` and `error` (bubbling, composed CustomEvents; their details are in events.js), has
+// `play()`, `pause()`, `reset()` and `step()`, and applies an attribute change at once (see
+// `onAttributesChanged`); an attribute it does not read is warned about in the console.
 import { Announcer, describeCanvases } from './a11y.js';
 import { mountExportControls, namedCanvases } from './export.js';
 import { startModuleWorker } from './module-worker.js';
 import { configFromAttribute, configFromHash, mountShareControls } from './share.js';
 import { taskModules } from './tasks/registry.js';
+import { dispatch } from './events.js';
+import { ELEMENT_ATTRIBUTES, unknownAttributeWarning } from './attributes.js';
 
 // The clock's speeds when a view's `static clock` names none.
 const SPEEDS = [
@@ -37,10 +44,6 @@ export class SnakeLab extends HTMLElement {
    */
   static assets = null;
 
-  static get observedAttributes() {
-    return ['speed'];
-  }
-
   constructor() {
     super();
     this.shadow = this.attachShadow({ mode: 'open' });
@@ -55,6 +58,7 @@ export class SnakeLab extends HTMLElement {
     this.stepsPerSecond = 0;
     this.rateWindow = [];
     this.clock = {};
+    this.viewAttributes = [];
     // Steps the clock's advance requests have run, for the pause test.
     this.stepsDone = 0;
   }
@@ -69,6 +73,7 @@ export class SnakeLab extends HTMLElement {
     // line can set `SnakeLab.assets`: wait for it (a microtask, before anything is drawn).
     await null;
     const task = this.getAttribute('task') || 'maze';
+    this.task = task;
     this.shadow.innerHTML = `
       <link rel="stylesheet" href="${here('./vendor/uPlot.min.css')}">
       <link rel="stylesheet" href="${here('./style.css')}">
@@ -97,7 +102,7 @@ export class SnakeLab extends HTMLElement {
     speedSelect.onchange = () => { this.speedIndex = Number(speedSelect.value); };
     $('[data-act=train]').onclick = () => this.play();
     $('[data-act=pause]').onclick = () => this.pause();
-    $('[data-act=step]').onclick = () => { this.pause(); this.advance(this.clock.stepSize ?? 1); };
+    $('[data-act=step]').onclick = () => this.step();
     $('[data-act=reset]').onclick = () => this.reset();
     $('[data-act=greedy]').onchange = (e) => { this.greedy = e.target.checked; };
 
@@ -110,9 +115,11 @@ export class SnakeLab extends HTMLElement {
     }
     const { View } = await modules.view();
     this.clock = View.clock ?? {};
+    this.viewAttributes = View.attributes ?? [];
+    this.watchAttributes();
     this.hideUnusedControls(View.controls ?? CONTROLS);
     this.speeds().forEach(([label], i) => speedSelect.add(new Option(label, String(i))));
-    this.setSpeed(this.getAttribute('speed'));
+    const badSpeed = this.setSpeed(this.getAttribute('speed'));
     $('.title').textContent = View.title;
     this.view = new View($('.view'), {
       command: (name, args, options) => this.command(name, args, options),
@@ -122,16 +129,19 @@ export class SnakeLab extends HTMLElement {
       error: (message) => this.showError(message),
       status: (text) => this.status(text),
     });
-    this.task = task;
     this.viewRoot = $('.view');
     this.mountTools($('.share'));
     this.startWorker();
+    let built = false;
     try {
       await this.init(this.initialConfig());
-      if (this.hasAttribute('autoplay')) this.play();
+      built = true;
     } catch (err) {
       this.showError(err.message);
     }
+    // After init, whose success clears the error line, so a bad `speed` stays shown.
+    if (badSpeed) this.showError(badSpeed);
+    if (built && this.hasAttribute('autoplay')) this.play();
   }
 
   // The config a shared link carries for this task (in the page's hash), else the embed code's
@@ -155,7 +165,7 @@ export class SnakeLab extends HTMLElement {
     row.append(mountShareControls(row, this));
   }
 
-  async followHash() {
+  followHash() {
     let shared;
     try {
       shared = configFromHash(this.task);
@@ -163,14 +173,7 @@ export class SnakeLab extends HTMLElement {
       this.showError(err.message);
       return;
     }
-    if (!shared || JSON.stringify(shared) === JSON.stringify(this.config)) return;
-    this.pause();
-    try {
-      this.view.beforeReset?.();
-      await this.init(shared);
-    } catch (err) {
-      this.showError(err.message);
-    }
+    if (shared && JSON.stringify(shared) !== JSON.stringify(this.config)) this.rebuild(() => shared);
   }
 
   // The visible status line follows every frame; the live region repeats it now and then.
@@ -227,6 +230,7 @@ export class SnakeLab extends HTMLElement {
     restart.onclick = () => this.restart();
     this.errorEl.replaceChildren(`The lab's worker stopped: ${reason}. `, restart);
     this.errorEl.hidden = false;
+    dispatch(this, 'error', { task: this.task, message: `The lab's worker stopped: ${reason}.`, fatal: true });
   }
 
   // A new worker with the config the lab last ran (its settings; the training is lost).
@@ -254,22 +258,68 @@ export class SnakeLab extends HTMLElement {
     this.pause();
     this.announcer?.stop();
     window.removeEventListener('hashchange', this.onHashChange);
+    this.attributeObserver?.disconnect();
+    this.attributeObserver = null;
+    this.speedIndex = undefined;
     this.worker?.terminate();
     this.worker = null;
   }
 
-  attributeChangedCallback(name, _old, value) {
-    if (name === 'speed') this.setSpeed(value);
+  // Warns about the attributes already there, then about every one set later, and applies each
+  // change (a MutationObserver, since the view's attributes are known only once it has loaded).
+  watchAttributes() {
+    for (const name of this.getAttributeNames()) this.warnIfUnknown(name);
+    this.attributeObserver = new MutationObserver((records) => {
+      const changed = records.filter((r) => r.oldValue !== this.getAttribute(r.attributeName));
+      this.onAttributesChanged([...new Set(changed.map((r) => r.attributeName))]);
+    });
+    this.attributeObserver.observe(this, { attributes: true, attributeOldValue: true });
   }
 
+  warnIfUnknown(name) {
+    const warning = unknownAttributeWarning(this.task, name, [...ELEMENT_ATTRIBUTES, ...this.viewAttributes]);
+    if (warning) console.warn(warning);
+  }
+
+  // An attribute change applies at once: `task` builds the other task's lab, `speed` sets the
+  // clock, adding `autoplay` starts it (removing it pauses), and any of the view's attributes
+  // (`seed`, ...) rebuilds the lab from the attributes, as Reset does from the form.
+  onAttributesChanged(names) {
+    if (names.length === 0) return;
+    for (const name of names) this.warnIfUnknown(name);
+    if (names.includes('task')) {
+      this.disconnectedCallback();
+      this.connectedCallback();
+      return;
+    }
+    const badSpeed = names.includes('speed') && this.setSpeed(this.getAttribute('speed'));
+    if (badSpeed) this.showError(badSpeed);
+    if (names.includes('autoplay')) {
+      if (this.hasAttribute('autoplay')) this.play();
+      else this.pause();
+    }
+    if (names.includes('config')) this.rebuild(() => configFromAttribute(this) ?? this.view.configFromAttributes(this));
+    else if (names.some((n) => this.viewAttributes.includes(n))) this.rebuild(() => this.view.configFromAttributes(this));
+  }
+
+  // Sets the clock from a `speed` attribute. One that is neither a positive number nor `max`
+  // leaves the clock as it was (at its default, the first time) and returns the error to show.
   setSpeed(value) {
     const { speedScale = 1, defaultSpeed = 300 } = this.clock;
-    const wanted = value === 'max' ? Infinity : Number(value || defaultSpeed) * speedScale;
+    let speed = value === 'max' ? Infinity : Number(value || defaultSpeed);
+    let error = null;
+    if (!(speed > 0)) {
+      error = `speed must be a positive number of steps per second or "max", got '${value}'`;
+      if (this.speedIndex !== undefined) return error;
+      speed = defaultSpeed;
+    }
+    const wanted = speed * speedScale;
     const speeds = this.speeds();
     const index = speeds.findIndex(([, v]) => v >= wanted);
     this.speedIndex = index < 0 ? speeds.length - 1 : index;
     const select = this.shadow.querySelector('[data-act=speed]');
     if (select) select.value = String(this.speedIndex);
+    return error;
   }
 
   // Every request but `init` waits for the lab being built (at load, Restart or Reset), so a
@@ -305,10 +355,12 @@ export class SnakeLab extends HTMLElement {
       this.effectiveConfig = data.info.config;
       this.view.onInfo(data.info);
     }
+    if (data.type === 'ready') dispatch(this, 'ready', { task: this.task, config: data.info?.config });
     if (data.frame) {
       this.view.onFrame(data.frame);
       this.describeCanvases();
     }
+    for (const { type, detail } of data.frame?.events ?? []) dispatch(this, type, { task: this.task, ...detail });
     waiter?.resolve(data);
   }
 
@@ -326,12 +378,17 @@ export class SnakeLab extends HTMLElement {
   }
 
   // Rebuilds the lab from the view's form. A bad config is reported and the old lab is kept.
-  async reset() {
+  reset() {
+    return this.rebuild(() => this.view.config());
+  }
+
+  // Rebuilds the lab from `configOf()` (the form's or the attributes'), running on if it ran.
+  async rebuild(configOf) {
     const wasRunning = this.running;
     this.pause();
     let config;
     try {
-      config = this.view.config();
+      config = configOf();
       this.view.beforeReset?.();
       await this.init(config);
     } catch (err) {
@@ -386,6 +443,12 @@ export class SnakeLab extends HTMLElement {
     this.view.onRunning?.(true);
   }
 
+  // One step of the view's size (a 2.5 s decision for the light snake), paused: the Step button.
+  step() {
+    this.pause();
+    return this.advance(this.clock.stepSize ?? 1);
+  }
+
   pause() {
     const wasRunning = this.running;
     this.running = false;
@@ -436,6 +499,7 @@ export class SnakeLab extends HTMLElement {
     if (this.stopped) return;
     this.errorEl.textContent = message;
     this.errorEl.hidden = false;
+    dispatch(this, 'error', { task: this.task, message, fatal: false });
   }
 
   clearError() {

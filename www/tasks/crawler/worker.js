@@ -33,6 +33,8 @@ class CrawlerTask {
     this.layout = wasm.DeepLab.layout();
     this.sentEpisodes = 0;
     this.mode = 'train';
+    // Whether `budgetdone` was sent for the current budget (raising it arms it again).
+    this.budgetReported = false;
   }
 
   info() {
@@ -66,6 +68,12 @@ class CrawlerTask {
     // The finished episodes, each `{episode, steps, reward, terminated, end_step, distance}`.
     const history = this.episodesSince(this.sentEpisodes);
     this.sentEpisodes += history.length;
+    const events = history.map(({ episode, steps, reward, distance }) => ({ type: 'episode', detail: { episode, steps, reward, distance } }));
+    const totalSteps = lab.totalSteps();
+    if (!this.budgetReported && totalSteps >= this.budget) {
+      this.budgetReported = true;
+      events.push({ type: 'budgetdone', detail: { steps: totalSteps } });
+    }
     const { steps: episodeSteps, reward: episodeReturn, watching } = readRecord(lab.episode(), 0, this.layout.episode);
     return {
       pose: lab.crawlerPose(),
@@ -74,11 +82,12 @@ class CrawlerTask {
       episodeSteps,
       episodeReturn,
       watching: watching === 1,
-      totalSteps: lab.totalSteps(),
+      totalSteps,
       budget: this.budget,
       mode: this.mode,
       history,
       learner: lab.stats(),
+      events,
     };
   }
 
@@ -97,6 +106,7 @@ class CrawlerTask {
         return lab.crawlerTrace(args.steps ?? TRACE_STEPS);
       case 'setBudget':
         this.budget = checkBudget(args.budget);
+        this.budgetReported &&= this.lab.totalSteps() >= this.budget;
         return this.budget;
       case 'historyCsv':
         return [{ file: 'crawler-episodes.csv', csv: recordsToCsv(this.episodesSince(0)) }];

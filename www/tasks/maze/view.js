@@ -9,7 +9,14 @@ const HEADING_NAMES = ['up', 'right', 'down', 'left'];
 // The editor cursor's moves by arrow key: [row, col] steps.
 const CURSOR_KEYS = { ArrowUp: [-1, 0], ArrowDown: [1, 0], ArrowLeft: [0, -1], ArrowRight: [0, 1] };
 
+// The embed attributes that set a form field: attribute → field.
+const FORM_ATTRIBUTES = {
+  seed: 'seed', encoding: 'encoding', moves: 'moves', maze: 'maze', rows: 'rows', cols: 'cols', max_steps: 'max_steps',
+  alpha: 'learning_rate', gamma: 'discount', epsilon: 'eps_start', 'epsilon-decay': 'eps_decay', 'maze-seed': 'maze_seed',
+};
+
 export class View {
+  static attributes = [...Object.keys(FORM_ATTRIBUTES), 'preset'];
   static title = 'Maze robot — three distance sensors, tabular Q-learning, from the maze-robot project report (Giri, Manandhar, Pokhrel, Nepal)';
 
   constructor(root, lab) {
@@ -116,11 +123,7 @@ export class View {
 
   configFromAttributes(host) {
     const f = this.form.elements;
-    for (const name of ['seed', 'encoding', 'moves', 'maze', 'rows', 'cols', 'max_steps']) {
-      if (host.hasAttribute(name)) f[name].value = host.getAttribute(name);
-    }
-    const aliases = { alpha: 'learning_rate', gamma: 'discount', epsilon: 'eps_start', 'epsilon-decay': 'eps_decay', 'maze-seed': 'maze_seed' };
-    for (const [attr, name] of Object.entries(aliases)) {
+    for (const [attr, name] of Object.entries(FORM_ATTRIBUTES)) {
       if (host.hasAttribute(attr)) f[name].value = host.getAttribute(attr);
     }
     if (host.getAttribute('preset') === 'paper-explore-first') this.preset(1.0);

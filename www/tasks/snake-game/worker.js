@@ -54,6 +54,7 @@ class SnakeGameTask {
   frame() {
     const lab = this.lab;
     const learners = {};
+    const events = [];
     for (const l of this.learners) {
       const sent = this.sent[l];
       const history = lab.historySince(sent.history, l);
@@ -62,6 +63,9 @@ class SnakeGameTask {
       // number (episodes count from 1) is the 0-based index of the next.
       if (history.length) sent.history = lastRecord(history, this.layout.history).episode;
       sent.evals += evals.length / this.layout.evaluation.length;
+      for (const { episode, length, steps, reward, epsilon } of readRecords(history, this.layout.history)) {
+        events.push({ type: 'episode', detail: { learner: l, episode, length, steps, reward, epsilon } });
+      }
       learners[l] = { history, evals, episodes: lab.episodes(l), epsilon: lab.epsilon(l), q: lab.qValues(l) };
     }
     return {
@@ -69,6 +73,7 @@ class SnakeGameTask {
       raceSeed: lab.raceSeed(),
       standings: lab.raceStandings(),
       learners,
+      events,
     };
   }
 
