@@ -3,7 +3,7 @@
 // instead of being silently ignored.
 
 /** The element's own attributes; each task's view adds its own (`static attributes`). */
-export const ELEMENT_ATTRIBUTES = Object.freeze(['task', 'speed', 'autoplay']);
+export const ELEMENT_ATTRIBUTES = Object.freeze(['task', 'speed', 'autoplay', 'config']);
 
 /** Set by the element itself while the clock runs; never a setting. */
 export const STATE_ATTRIBUTES = Object.freeze(['running']);

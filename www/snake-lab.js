@@ -12,7 +12,10 @@
 // `design` and `error` (bubbling, composed CustomEvents; their details are in events.js), has
 // `play()`, `pause()`, `reset()` and `step()`, and applies an attribute change at once (see
 // `onAttributesChanged`); an attribute it does not read is warned about in the console.
+import { Announcer, describeCanvases } from './a11y.js';
+import { mountExportControls, namedCanvases } from './export.js';
 import { startModuleWorker } from './module-worker.js';
+import { configFromAttribute, configFromHash, mountShareControls } from './share.js';
 import { taskModules } from './tasks/registry.js';
 import { dispatch } from './events.js';
 import { ELEMENT_ATTRIBUTES, unknownAttributeWarning } from './attributes.js';
@@ -33,6 +36,9 @@ const ON_SCREEN_MS = 200;
 // The element's own files (worker.js, style.css, vendor/): beside this module, unless an app
 // that bundles the element serves them elsewhere and says where in `SnakeLab.assets`.
 const here = (path) => new URL(path, new URL(SnakeLab.assets ?? import.meta.url, document.baseURI)).href;
+
+// How often the canvases' text alternatives are brought up to date while frames arrive.
+const DESCRIBE_MS = 1000;
 
 export class SnakeLab extends HTMLElement {
   /**
@@ -75,22 +81,25 @@ export class SnakeLab extends HTMLElement {
     this.shadow.innerHTML = `
       <link rel="stylesheet" href="${here('./vendor/uPlot.min.css')}">
       <link rel="stylesheet" href="${here('./style.css')}">
-      <section class="lab">
-        <header><h2 class="title"></h2><span class="status" role="status"></span></header>
-        <div class="controls">
-          <button data-act="train" class="primary">Train</button>
-          <button data-act="pause">Pause</button>
-          <button data-act="step">Step</button>
-          <button data-act="reset">Reset</button>
+      <section class="lab" part="lab">
+        <header part="header"><h2 class="title" part="title"></h2><span class="status" part="status"></span></header>
+        <span class="announce" role="status"></span>
+        <div class="controls" part="controls">
+          <button data-act="train" class="primary" part="control train">Train</button>
+          <button data-act="pause" part="control">Pause</button>
+          <button data-act="step" part="control">Step</button>
+          <button data-act="reset" part="control">Reset</button>
           <label><input type="checkbox" data-act="greedy"> watch greedy policy</label>
-          <label>speed <select data-act="speed"></select></label>
+          <label>speed <select data-act="speed" part="control"></select></label>
           <span class="rate"></span>
         </div>
-        <div class="error" hidden></div>
-        <div class="view"></div>
+        <div class="error" role="alert" part="error" hidden></div>
+        <div class="view" part="view"></div>
+        <div class="share" part="share"></div>
       </section>`;
     const $ = (sel) => this.shadow.querySelector(sel);
     this.statusEl = $('.status');
+    this.announcer = new Announcer($('.announce'));
     this.rateEl = $('.rate');
     this.errorEl = $('.error');
     const speedSelect = $('[data-act=speed]');
@@ -122,11 +131,13 @@ export class SnakeLab extends HTMLElement {
       play: () => this.play(),
       pause: () => this.pause(),
       error: (message) => this.showError(message),
-      status: (text) => { this.statusEl.textContent = text; },
+      status: (text) => this.status(text),
     });
     // A bad `speed` is shown now and again once the lab is built (a build clears the line).
     this.badSpeed = badSpeed;
     if (badSpeed) this.showError(badSpeed);
+    this.viewRoot = $('.view');
+    this.mountTools($('.share'));
     this.idle = true;
     this.started = new Promise((resolve) => { this.onStarted = resolve; });
     this.startWhenSeen();
@@ -143,6 +154,11 @@ export class SnakeLab extends HTMLElement {
       this.idle = false;
       this.stopped = `this browser lacks ${missing.map(({ name }) => name).join(' and ')}`;
       for (const control of this.shadow.querySelectorAll('button, input, select')) control.disabled = true;
+      return;
+    }
+    // A lab a shared link names starts at once (its build scrolls it into view).
+    if (this.sharedInHash()) {
+      this.start();
       return;
     }
     // Only a lab that stays on screen starts: while the labs above it are still loading their
@@ -170,7 +186,7 @@ export class SnakeLab extends HTMLElement {
   async buildLab() {
     let built = false;
     try {
-      await this.init(this.view.configFromAttributes(this));
+      await this.init(this.initialConfig());
       built = true;
     } catch (err) {
       this.showError(err.message);
@@ -179,6 +195,74 @@ export class SnakeLab extends HTMLElement {
     if (this.badSpeed) this.showError(this.badSpeed);
     if (built && this.hasAttribute('autoplay')) this.play();
     return built;
+  }
+
+  // The config a shared link carries for this task (in the page's hash), else the embed code's
+  // `config` attribute, else the view's reading of the task's own attributes.
+  initialConfig() {
+    const shared = configFromHash(this.task);
+    if (shared) {
+      this.scrollIntoView?.({ block: 'start' });
+      return shared;
+    }
+    return configFromAttribute(this) ?? this.view.configFromAttributes(this);
+  }
+
+  // Whether the page's hash carries a shared config for this task (a bad one is reported by the
+  // build, which reads it again).
+  sharedInHash() {
+    try {
+      return Boolean(configFromHash(this.task));
+    } catch {
+      return true;
+    }
+  }
+
+  // Share and export: the copy-link and embed-code buttons, CSV and PNG downloads. A link opened
+  // in the same tab changes only the hash: the lab is rebuilt from it as on a fresh load.
+  mountTools(row) {
+    this.scriptUrl = here('./snake-lab.js');
+    this.onHashChange = () => this.followHash();
+    window.addEventListener('hashchange', this.onHashChange);
+    mountExportControls(row, this);
+    row.append(mountShareControls(row, this));
+  }
+
+  followHash() {
+    let shared;
+    try {
+      shared = configFromHash(this.task);
+    } catch (err) {
+      this.showError(err.message);
+      return;
+    }
+    if (shared && JSON.stringify(shared) !== JSON.stringify(this.config)) this.rebuild(() => shared);
+  }
+
+  // The visible status line follows every frame; the live region repeats it now and then.
+  status(text) {
+    this.statusEl.textContent = text;
+    this.announcer.say(text);
+  }
+
+  // The speed as a `speed` attribute would give it.
+  speedAttribute() {
+    const value = this.speeds()[this.speedIndex]?.[1];
+    if (value === undefined) return undefined;
+    return value === Infinity ? 'max' : String(value / (this.clock.speedScale ?? 1));
+  }
+
+  // The canvases' text alternatives and part names, at most every DESCRIBE_MS.
+  describeCanvases() {
+    const now = performance.now();
+    if (now - (this.describedAt ?? -Infinity) < DESCRIBE_MS) return;
+    this.describedAt = now;
+    const canvases = namedCanvases(this.viewRoot);
+    for (const { canvas, name } of canvases) {
+      canvas.dataset.label ??= name;
+      if (!canvas.closest('.uplot')) canvas.setAttribute('part', 'canvas');
+    }
+    describeCanvases(canvases, this.view, this.statusEl.textContent);
   }
 
   // A worker that dies (it fails to load, wasm traps, a message cannot be read) takes its lab
@@ -238,6 +322,8 @@ export class SnakeLab extends HTMLElement {
     clearTimeout(this.dwell);
     this.idle = false;
     this.pause();
+    this.announcer?.stop();
+    window.removeEventListener('hashchange', this.onHashChange);
     this.attributeObserver?.disconnect();
     this.attributeObserver = null;
     this.speedIndex = undefined;
@@ -278,7 +364,8 @@ export class SnakeLab extends HTMLElement {
       if (this.hasAttribute('autoplay')) this.play();
       else this.pause();
     }
-    if (names.some((n) => this.viewAttributes.includes(n))) this.rebuild(() => this.view.configFromAttributes(this));
+    if (names.includes('config')) this.rebuild(() => configFromAttribute(this) ?? this.view.configFromAttributes(this));
+    else if (names.some((n) => this.viewAttributes.includes(n))) this.rebuild(() => this.view.configFromAttributes(this));
   }
 
   // Sets the clock from a `speed` attribute. One that is neither a positive number nor `max`
@@ -334,9 +421,15 @@ export class SnakeLab extends HTMLElement {
       else this.showError(data.message);
       return;
     }
-    if (data.info) this.view.onInfo(data.info);
+    if (data.info) {
+      this.effectiveConfig = data.info.config;
+      this.view.onInfo(data.info);
+    }
     if (data.type === 'ready') dispatch(this, 'ready', { task: this.task, config: data.info?.config });
-    if (data.frame) this.view.onFrame(data.frame);
+    if (data.frame) {
+      this.view.onFrame(data.frame);
+      this.describeCanvases();
+    }
     for (const { type, detail } of data.frame?.events ?? []) dispatch(this, type, { task: this.task, ...detail });
     waiter?.resolve(data);
   }

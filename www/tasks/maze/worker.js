@@ -2,6 +2,7 @@
 
 import { advanceWithin } from '../budget.js';
 import { withDefaults } from '../config.js';
+import { recordsToCsv } from '../csv.js';
 import { readRecords } from '../layout.js';
 
 // A finished training episode's events (events.js): `episode`, and `goal` if it reached the exit.
@@ -77,6 +78,8 @@ class MazeTask {
         return null;
       case 'deployPhysics':
         return lab.deployPhysics(args.maxActions ?? 300);
+      case 'historyCsv':
+        return [{ file: 'maze-episodes.csv', csv: recordsToCsv(readRecords(lab.historySince(0), this.layout.history)) }];
       case 'greedyStepsToGoal':
         return lab.greedyStepsToGoal() ?? null;
       default:

@@ -4,6 +4,7 @@
 
 import { advanceWithin } from '../budget.js';
 import { withDefaults } from '../config.js';
+import { recordsToCsv } from '../csv.js';
 import { lastRecord, readRecords } from '../layout.js';
 
 const LEARNERS = ['tabular-q', 'dqn'];
@@ -58,8 +59,9 @@ class SnakeGameTask {
       const sent = this.sent[l];
       const history = lab.historySince(sent.history, l);
       const evals = lab.evaluationsSince(sent.evals, l);
-      // The history keeps only the newest 100,000 episodes: count from the first one sent.
-      if (history.length) sent.history = lastRecord(history, this.layout.history).episode + 1;
+      // The history keeps only the newest 100,000 episodes: count from the last one sent, whose
+      // number (episodes count from 1) is the 0-based index of the next.
+      if (history.length) sent.history = lastRecord(history, this.layout.history).episode;
       sent.evals += evals.length / this.layout.evaluation.length;
       for (const { episode, length, steps, reward, epsilon } of readRecords(history, this.layout.history)) {
         events.push({ type: 'episode', detail: { learner: l, episode, length, steps, reward, epsilon } });
@@ -93,6 +95,8 @@ class SnakeGameTask {
         while (!done && performance.now() - t0 < (args.budgetMs ?? 50)) done = lab.leaderboardPlay(1);
         return this.leaderboardView(done);
       }
+      case 'historyCsv':
+        return this.historyCsv();
       case 'exportJson':
         return lab.exportJson(args.learner ?? 'tabular-q');
       case 'exportC':
@@ -105,6 +109,14 @@ class SnakeGameTask {
       default:
         throw new Error(`unknown snake-game command '${name}'`);
     }
+  }
+
+  // Each learner's kept episodes (the newest 100,000) and its greedy evaluations.
+  historyCsv() {
+    return this.learners.flatMap((l) => [
+      { file: `snake-${l}-episodes.csv`, csv: recordsToCsv(readRecords(this.lab.historySince(0, l), this.layout.history)) },
+      { file: `snake-${l}-evaluations.csv`, csv: recordsToCsv(readRecords(this.lab.evaluationsSince(0, l), this.layout.evaluation)) },
+    ]);
   }
 
   leaderboardView(done) {
