@@ -77,6 +77,9 @@ pub enum Error {
         /// Bytes a lab may have on this target.
         budget: u64,
     },
+    /// A lab snapshot that cannot be restored (not a snapshot, another lab or version, corrupt,
+    /// or taken where a snapshot cannot be: see [`crate::snapshot`]).
+    Snapshot(String),
 }
 
 /// The crate's result type.
@@ -141,6 +144,7 @@ impl fmt::Display for Error {
             Error::EpisodeOver => write!(f, "the episode has ended: call reset() before step()"),
             Error::InvalidDesign(why) => write!(f, "invalid design: {why}"),
             Error::Codesign(why) => write!(f, "co-design: {why}"),
+            Error::Snapshot(why) => write!(f, "snapshot: {why}"),
             Error::TooLarge { what, bytes, budget } => write!(
                 f,
                 "{what} needs {}, over the {} budget",

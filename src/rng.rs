@@ -5,6 +5,7 @@
 
 use rand::{Rng as _, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
+use serde::{Deserialize, Serialize};
 
 /// A seeded generator: the same seed gives the same draws on every target.
 ///
@@ -22,7 +23,8 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 /// let x = child.unit_f64();
 /// assert!((0.0..1.0).contains(&x));
 /// ```
-#[derive(Clone, Debug)]
+/// Its state serializes (as xoshiro's four words), so a lab snapshot resumes the same stream.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Rng(Xoshiro256PlusPlus);
 
 impl Rng {

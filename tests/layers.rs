@@ -14,6 +14,7 @@ const LAYERS: &[(&str, usize)] = &[
     ("rng", 0),
     ("space", 0),
     ("grid", 0),
+    ("snapshot", 0),
     ("nn", 1),
     ("physics", 1),
     ("sensors", 1),

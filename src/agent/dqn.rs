@@ -11,13 +11,14 @@ use serde::{Deserialize, Serialize};
 use crate::agent::checks::{
     Footprint, check_common, check_obs, check_reward, check_size, observation_box_dim,
 };
-use crate::agent::replay::{Batch, ReplayBuffer};
+use crate::agent::replay::{Batch, ReplayBuffer, ReplayState};
 use crate::agent::{Agent, Transition};
 use crate::error::{Error, Result, check_range};
 use crate::nn::mlp::{Mlp, MlpData};
 use crate::nn::nets::argmax;
-use crate::nn::{Adam, QNet, Tape, loss, polyak};
+use crate::nn::{Adam, AdamState, QNet, Tape, loss, polyak};
 use crate::rng::Rng;
+use crate::snapshot::{self, check_finite, copy_into};
 use crate::space::Space;
 
 /// Every DQN hyperparameter. `Default` is CleanRL's `dqn.py`; the presets change a few.
@@ -339,6 +340,64 @@ impl Dqn {
         self.q.net().backward(&mut ws.tape, &ws.dq, Some(&mut ws.grads), None);
         self.opt.step(self.q.net_mut().params_mut(), &ws.grads);
         self.updates += 1;
+        Ok(())
+    }
+}
+
+/// DQN's learning state for a lab snapshot: both networks, the optimiser, the replay buffer,
+/// the generators and the counters (the settings come from the lab's config).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DqnState {
+    #[serde(with = "snapshot::floats")]
+    q: Vec<f32>,
+    #[serde(with = "snapshot::floats")]
+    target: Vec<f32>,
+    opt: AdamState,
+    buffer: ReplayState,
+    rng_explore: Rng,
+    rng_replay: Rng,
+    steps: u64,
+    updates: u64,
+    stats: DqnStats,
+}
+
+impl Dqn {
+    /// The learning state, for a snapshot.
+    pub fn state(&self) -> DqnState {
+        DqnState {
+            q: self.q.net().params().to_vec(),
+            target: self.target.net().params().to_vec(),
+            opt: self.opt.state(),
+            buffer: self.buffer.state(),
+            rng_explore: self.rng_explore.clone(),
+            rng_replay: self.rng_replay.clone(),
+            steps: self.steps,
+            updates: self.updates,
+            stats: self.stats.clone(),
+        }
+    }
+
+    /// Puts back a state [`Dqn::state`] took from an agent built with this one's config and
+    /// spaces: the networks must have this agent's sizes, every number be finite and every
+    /// stored action one of this agent's. On an error the agent may hold part of the state:
+    /// restore into a fresh agent and drop it on failure.
+    pub fn restore(&mut self, state: DqnState) -> Result<()> {
+        check_finite("Q-network", &state.q)?;
+        check_finite("target network", &state.target)?;
+        let n = self.q.actions();
+        if let Some(&a) =
+            state.buffer.actions.iter().find(|&&a| !(a >= 0.0 && a < n as f32 && a.fract() == 0.0))
+        {
+            return Err(Error::InvalidAction(format!("a stored action {a} is not in 0..{n}")));
+        }
+        copy_into("Q-network", self.q.net_mut().params_mut(), &state.q)?;
+        copy_into("target network", self.target.net_mut().params_mut(), &state.target)?;
+        self.opt.restore(&state.opt)?;
+        self.buffer.restore(state.buffer)?;
+        self.rng_explore = state.rng_explore;
+        self.rng_replay = state.rng_replay;
+        (self.steps, self.updates, self.stats) = (state.steps, state.updates, state.stats);
         Ok(())
     }
 }

@@ -2,8 +2,37 @@
 //! and never holds more than `capacity` (memory is reserved as it fills, not up front, so a
 //! million-step buffer costs nothing until it is used).
 
+use serde::{Deserialize, Serialize};
+
 use crate::error::{Error, Result};
 use crate::rng::Rng;
+use crate::snapshot;
+
+/// A buffer's contents as a lab snapshot stores them: its rows in storage order (not oldest
+/// first, so the same draws sample the same transitions after a restore) and the next slot.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReplayState {
+    /// Transitions held.
+    pub len: usize,
+    /// Slot the next transition goes to.
+    pub next: usize,
+    /// `len × obs_dim` observations.
+    #[serde(with = "snapshot::floats")]
+    pub obs: Vec<f32>,
+    /// `len × act_dim` actions.
+    #[serde(with = "snapshot::floats")]
+    pub actions: Vec<f32>,
+    /// `len` rewards.
+    #[serde(with = "snapshot::floats")]
+    pub rewards: Vec<f32>,
+    /// `len × obs_dim` next observations.
+    #[serde(with = "snapshot::floats")]
+    pub next_obs: Vec<f32>,
+    /// `len` flags, 1 where the transition ended the MDP.
+    #[serde(with = "snapshot::floats")]
+    pub terminated: Vec<f32>,
+}
 
 /// Transitions stored row-major, one array per field, as the deep learners sample them.
 #[derive(Clone, Debug)]
@@ -208,6 +237,64 @@ impl ReplayBuffer {
                 row[w - 1] > 0.5,
             )?;
         }
+        Ok(())
+    }
+
+    /// The contents, for a snapshot.
+    pub fn state(&self) -> ReplayState {
+        ReplayState {
+            len: self.len,
+            next: self.next,
+            obs: self.obs.clone(),
+            actions: self.actions.clone(),
+            rewards: self.rewards.clone(),
+            next_obs: self.next_obs.clone(),
+            terminated: self.terminated.clone(),
+        }
+    }
+
+    /// Replaces the contents with what [`ReplayBuffer::state`] took from a buffer of this
+    /// capacity and these sizes; refuses counts and lengths that do not fit, and non-finite rows.
+    pub fn restore(&mut self, state: ReplayState) -> Result<()> {
+        let ReplayState { len, next, obs, actions, rewards, next_obs, terminated } = state;
+        let slots_ok =
+            len <= self.capacity && next < self.capacity && (len == self.capacity || next == len);
+        if !slots_ok {
+            return Err(Error::Snapshot(format!(
+                "replay holds {len} transitions with the next at slot {next}, which does not fit \
+                 a buffer of {} (a buffer not yet full fills slots in order)",
+                self.capacity
+            )));
+        }
+        // `len ≤ capacity`, and `capacity × sizes` was held to the budget when this was built.
+        let lengths = [
+            ("replay observations", obs.len(), len * self.obs_dim),
+            ("replay actions", actions.len(), len * self.act_dim),
+            ("replay rewards", rewards.len(), len),
+            ("replay next observations", next_obs.len(), len * self.obs_dim),
+            ("replay flags", terminated.len(), len),
+        ];
+        for (what, got, want) in lengths {
+            if got != want {
+                return Err(Error::ShapeMismatch {
+                    what,
+                    expected: format!("{want} numbers"),
+                    got: format!("{got} numbers"),
+                });
+            }
+        }
+        for (what, values) in [
+            ("replay observations", &obs),
+            ("replay actions", &actions),
+            ("replay rewards", &rewards),
+            ("replay next observations", &next_obs),
+            ("replay flags", &terminated),
+        ] {
+            snapshot::check_finite(what, values)?;
+        }
+        (self.len, self.next) = (len, next);
+        (self.obs, self.actions, self.rewards) = (obs, actions, rewards);
+        (self.next_obs, self.terminated) = (next_obs, terminated);
         Ok(())
     }
 

@@ -3,8 +3,6 @@
 //! holds hundreds of thousands of them. [`crate::codesign::run::CodesignRun::save_state`] writes
 //! it and `resume` replays it.
 
-use base64::Engine;
-use base64::engine::general_purpose::STANDARD;
 use serde::{Deserialize, Serialize};
 
 use crate::codesign::CodesignConfig;
@@ -32,12 +30,11 @@ pub(crate) struct SavedResult {
 impl SavedResult {
     /// Job `id`'s result on `design`, encoded.
     pub(crate) fn new(id: usize, design: &[f64], returns: &[f64], transitions: &[f32]) -> Self {
-        let bytes: Vec<u8> = transitions.iter().flat_map(|v| v.to_le_bytes()).collect();
         SavedResult {
             id,
             design: design.to_vec(),
             returns: returns.to_vec(),
-            transitions: STANDARD.encode(bytes),
+            transitions: crate::snapshot::encode_floats(transitions),
         }
     }
 
@@ -49,12 +46,9 @@ impl SavedResult {
 
     /// The transitions, decoded.
     pub(crate) fn decode_transitions(&self) -> Result<Vec<f32>> {
-        let bad = || Error::Codesign("saved transitions are not valid base64 of f32 values".into());
-        let bytes = STANDARD.decode(&self.transitions).map_err(|_| bad())?;
-        if !bytes.len().is_multiple_of(4) {
-            return Err(bad());
-        }
-        Ok(bytes.chunks_exact(4).map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]])).collect())
+        crate::snapshot::decode_floats(&self.transitions).ok_or_else(|| {
+            Error::Codesign("saved transitions are not valid base64 of f32 values".into())
+        })
     }
 }
 

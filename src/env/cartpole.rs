@@ -61,6 +61,17 @@ impl CartPole {
     fn obs(&self) -> Vec<f32> {
         self.state.iter().map(|&v| v as f32).collect()
     }
+
+    /// The generator the next unseeded `reset` draws the start state from (a lab snapshot
+    /// stores it, so a resumed run starts the same episodes).
+    pub fn rng(&self) -> &Rng {
+        &self.rng
+    }
+
+    /// Replaces the generator [`CartPole::rng`] returns.
+    pub fn set_rng(&mut self, rng: Rng) {
+        self.rng = rng;
+    }
 }
 
 impl Env for CartPole {

@@ -68,6 +68,17 @@ impl Pendulum {
     fn obs(&self) -> Vec<f32> {
         vec![libm::cos(self.theta) as f32, libm::sin(self.theta) as f32, self.theta_dot as f32]
     }
+
+    /// The generator the next unseeded `reset` draws the start state from (a lab snapshot
+    /// stores it, so a resumed run starts the same episodes).
+    pub fn rng(&self) -> &Rng {
+        &self.rng
+    }
+
+    /// Replaces the generator [`Pendulum::rng`] returns.
+    pub fn set_rng(&mut self, rng: Rng) {
+        self.rng = rng;
+    }
 }
 
 /// Angle wrapped into `[-π, π)`, as Gymnasium's `angle_normalize` (Python's `%` is Euclidean).

@@ -1,6 +1,26 @@
 //! Adam, as PyTorch's `torch.optim.Adam` with its defaults (β = (0.9, 0.999), ε = 1e-8, no
 //! weight decay, bias-corrected).
 
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+use crate::snapshot;
+
+/// Adam's moments and step count, as a lab snapshot stores them (the hyperparameters come from
+/// the lab's config).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AdamState {
+    /// The first-moment estimates.
+    #[serde(with = "snapshot::floats")]
+    pub m: Vec<f32>,
+    /// The second-moment estimates (never negative).
+    #[serde(with = "snapshot::floats")]
+    pub v: Vec<f32>,
+    /// Steps taken.
+    pub t: u64,
+}
+
 /// Adam's state for one parameter vector: the moment estimates and the step count.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Adam {
@@ -34,6 +54,25 @@ impl Adam {
     /// Steps taken.
     pub fn steps(&self) -> u64 {
         self.t
+    }
+
+    /// The moments and step count, for a snapshot.
+    pub fn state(&self) -> AdamState {
+        AdamState { m: self.m.clone(), v: self.v.clone(), t: self.t }
+    }
+
+    /// Puts back what [`Adam::state`] took; the moments must have this optimiser's length and
+    /// be finite, the second ones not negative.
+    pub fn restore(&mut self, state: &AdamState) -> Result<()> {
+        snapshot::check_finite("adam moment", &state.m)?;
+        snapshot::check_finite("adam moment", &state.v)?;
+        if state.v.iter().any(|&v| v < 0.0) {
+            return Err(Error::Snapshot("an adam second moment is negative".into()));
+        }
+        snapshot::copy_into("adam first moments", &mut self.m, &state.m)?;
+        snapshot::copy_into("adam second moments", &mut self.v, &state.v)?;
+        self.t = state.t;
+        Ok(())
     }
 
     /// One update of `params` along `grads`.

@@ -9,6 +9,6 @@ pub mod loss;
 pub mod mlp;
 pub mod nets;
 
-pub use adam::Adam;
+pub use adam::{Adam, AdamState};
 pub use mlp::{Activation, Mlp, Tape, polyak};
 pub use nets::{Actor, Critic, Exploration, QNet};

@@ -15,6 +15,7 @@
 //! finite. The replay buffer stores them in `[-1, 1]`.
 
 mod config;
+mod snapshot;
 mod update;
 
 use serde::{Deserialize, Serialize};
@@ -31,6 +32,7 @@ use crate::rng::Rng;
 use crate::space::Space;
 
 pub use config::SacConfig;
+pub use snapshot::SacState;
 use update::Workspace;
 
 /// What the last gradient step measured.

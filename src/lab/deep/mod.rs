@@ -222,6 +222,9 @@ macro_rules! with_trainer {
     };
 }
 
+// After the macro, which it uses.
+mod snapshot;
+
 /// The paper's Fig. 4: the greedy policy run from the start pose, step by step.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct CrawlerTrace {
@@ -342,7 +345,7 @@ impl DeepLab {
     /// policy (`Mode::Greedy`, which learns nothing and stops when its episode ends).
     /// Switching mode abandons the running episode.
     pub fn advance(&mut self, steps: usize, mode: Mode) -> Result<DeepAdvance> {
-        with_trainer!(&mut self.session, t => t.advance(steps, mode))
+        with_trainer!(&mut self.session, t => t.advance(steps, mode, false))
     }
 
     /// Runs `n` extra gradient steps on the replay buffer without stepping the environment.

@@ -3,8 +3,8 @@
 //! the episode history.
 
 use super::{DeepAdvance, DeepEpisode, LearnerStats};
-use crate::agent::dqn::Dqn;
-use crate::agent::sac::Sac;
+use crate::agent::dqn::{Dqn, DqnState};
+use crate::agent::sac::{Sac, SacState};
 use crate::agent::{Agent, Mode, Runner, run_episode};
 use crate::env::cartpole::CartPole;
 use crate::env::crawler::Crawler;
@@ -14,9 +14,14 @@ use crate::error::Result;
 use crate::export::policy_file::{self, Expect};
 use crate::nn::mlp::MlpData;
 use crate::nn::nets::ActorData;
+use crate::rng::Rng;
 
 /// The parts every learner shares in the lab.
 pub(super) trait Learner: Agent<Obs = Vec<f32>> {
+    /// The learning state a snapshot stores.
+    type State: serde::Serialize + serde::de::DeserializeOwned;
+    fn state(&self) -> Self::State;
+    fn restore(&mut self, state: Self::State) -> Result<()>;
     fn learner_stats(&self) -> LearnerStats;
     fn export(&self, task: &str) -> String;
     fn import(&mut self, task: &str, json: &str) -> Result<()>;
@@ -24,6 +29,16 @@ pub(super) trait Learner: Agent<Obs = Vec<f32>> {
 }
 
 impl Learner for Sac {
+    type State = SacState;
+
+    fn state(&self) -> SacState {
+        Sac::state(self)
+    }
+
+    fn restore(&mut self, state: SacState) -> Result<()> {
+        Sac::restore(self, state)
+    }
+
     fn learner_stats(&self) -> LearnerStats {
         let s = self.stats();
         LearnerStats {
@@ -54,6 +69,16 @@ impl Learner for Sac {
 }
 
 impl Learner for Dqn {
+    type State = DqnState;
+
+    fn state(&self) -> DqnState {
+        Dqn::state(self)
+    }
+
+    fn restore(&mut self, state: DqnState) -> Result<()> {
+        Dqn::restore(self, state)
+    }
+
     fn learner_stats(&self) -> LearnerStats {
         let s = self.stats();
         LearnerStats {
@@ -88,15 +113,37 @@ impl Learner for Dqn {
     }
 }
 
-/// What a task's environment reports about a finished episode (read before the next reset).
+/// What a task's environment reports about a finished episode (read before the next reset),
+/// and the generator its next episode starts from (what a snapshot keeps of it: between
+/// episodes everything else is rebuilt by the reset).
 pub(super) trait Measured {
     fn episode_distance(&self) -> Option<f64> {
         None
     }
+    /// `None` for an environment whose reset draws nothing (the crawler rebuilds its world
+    /// from the config).
+    fn start_rng(&self) -> Option<Rng> {
+        None
+    }
+    fn set_start_rng(&mut self, _rng: Rng) {}
 }
 
-impl Measured for TimeLimit<Pendulum> {}
-impl Measured for TimeLimit<CartPole> {}
+impl Measured for TimeLimit<Pendulum> {
+    fn start_rng(&self) -> Option<Rng> {
+        Some(self.inner.rng().clone())
+    }
+    fn set_start_rng(&mut self, rng: Rng) {
+        self.inner.set_rng(rng);
+    }
+}
+impl Measured for TimeLimit<CartPole> {
+    fn start_rng(&self) -> Option<Rng> {
+        Some(self.inner.rng().clone())
+    }
+    fn set_start_rng(&mut self, rng: Rng) {
+        self.inner.set_rng(rng);
+    }
+}
 impl Measured for TimeLimit<Crawler> {
     fn episode_distance(&self) -> Option<f64> {
         Some(self.inner.distance() as f64)
@@ -133,7 +180,13 @@ where
         }
     }
 
-    pub(super) fn advance(&mut self, steps: usize, mode: Mode) -> Result<DeepAdvance> {
+    /// Up to `steps` steps in `mode`; with `to_episode_end`, stops right after an episode ends.
+    pub(super) fn advance(
+        &mut self,
+        steps: usize,
+        mode: Mode,
+        to_episode_end: bool,
+    ) -> Result<DeepAdvance> {
         if mode != self.mode {
             self.runner.abandon();
             self.mode = mode;
@@ -156,6 +209,9 @@ where
                         distance: self.env.episode_distance(),
                     });
                     done.episodes_finished += 1;
+                    if to_episode_end {
+                        break;
+                    }
                 } else {
                     done.greedy_episode = Some(stats);
                     break;
