@@ -103,6 +103,18 @@ pub fn copy_into(what: &'static str, dst: &mut [f32], src: &[f32]) -> Result<()>
     Ok(())
 }
 
+/// Largest count (steps, updates, episodes) a snapshot may hold: 2^53, past any real run and
+/// far from overflowing when the lab counts on.
+pub const MAX_COUNT: u64 = 1 << 53;
+
+/// Refuses a restored count above [`MAX_COUNT`].
+pub fn check_count(what: &str, value: u64) -> Result<()> {
+    if value > MAX_COUNT {
+        return Err(Error::Snapshot(format!("{what} is {value}, more than a run counts (2^53)")));
+    }
+    Ok(())
+}
+
 /// Refuses a restored value that is NaN or infinite.
 pub fn check_finite(what: &'static str, values: &[f32]) -> Result<()> {
     match values.iter().position(|v| !v.is_finite()) {

@@ -1,6 +1,6 @@
 //! Seeded fuzzing of everything that reads JSON: every lab's constructor, the co-design run and
 //! its job specs, the leaderboard, and every loader (each lab's `import_json`, co-design resume,
-//! job results). Each case is an arbitrary value or a mutation of a real config or file; it must
+//! job results, lab snapshots). Each case is an arbitrary value or a mutation of a real config or file; it must
 //! come back `Ok` or a typed `Err`, never a panic (in wasm a panic aborts the lab), and an `Ok`
 //! lab must survive a few steps. A failure names the seed and the input; rerun with
 //! `FUZZ_TRACE=1` to print every input as it is tried (an abort leaves the last one on screen).
@@ -160,6 +160,34 @@ fn configs_give_a_lab_or_a_typed_error() {
         serde_json::from_str::<JobSpec>(text).is_ok_and(|spec| job_case(&spec))
     });
     harness.finish("configs");
+}
+
+/// Lab snapshots (the deep lab's SAC and DQN sessions, the maze): a mutated snapshot restores
+/// to a lab that runs on, or is a typed error.
+#[test]
+fn snapshots_restore_or_give_a_typed_error() {
+    let mut harness = Harness::new();
+    for (what, base) in
+        deep_bases().into_iter().filter(|(what, _)| what.ends_with("sac") || what.ends_with("dqn"))
+    {
+        let config = DeepLabConfig::from_json(&base.to_string()).expect("base");
+        let mut lab = DeepLab::new(config).expect("the base config builds");
+        lab.advance(10, Mode::Train).expect("training");
+        lab.advance_to_episode_end(1_000).expect("training");
+        let snapshot =
+            parsed(std::str::from_utf8(&lab.snapshot().expect("between episodes")).expect("UTF-8"));
+        fuzz(&mut harness, &format!("{what} snapshot"), &snapshot, CASES / 3, |text| {
+            DeepLab::restore(text.as_bytes())
+                .is_ok_and(|mut lab| lab.advance(3, Mode::Train).is_ok())
+        });
+    }
+    let mut maze = MazeLab::new(MazeLabConfig::default()).expect("the default maze lab");
+    maze.advance(300, Mode::Train).expect("training");
+    let snapshot = parsed(std::str::from_utf8(&maze.snapshot()).expect("UTF-8"));
+    fuzz(&mut harness, "maze snapshot", &snapshot, CASES, |text| {
+        MazeLab::restore(text.as_bytes()).is_ok_and(|mut lab| lab.advance(20, Mode::Train).is_ok())
+    });
+    harness.finish("snapshots");
 }
 
 /// A file as JSON, to mutate.

@@ -385,6 +385,8 @@ impl Dqn {
     pub fn restore(&mut self, state: DqnState) -> Result<()> {
         check_finite("Q-network", &state.q)?;
         check_finite("target network", &state.target)?;
+        snapshot::check_count("DQN steps", state.steps)?;
+        snapshot::check_count("DQN updates", state.updates)?;
         let n = self.q.actions();
         if let Some(&a) =
             state.buffer.actions.iter().find(|&&a| !(a >= 0.0 && a < n as f32 && a.fract() == 0.0))

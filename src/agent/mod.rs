@@ -59,7 +59,8 @@ pub struct EpisodeStats {
 }
 
 /// How an episode is run.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Mode {
     /// Explore and learn.
     Train,

@@ -201,6 +201,17 @@ pub struct ModelRun {
     pub stop_after_episode: bool,
 }
 
+/// A Q-learner's state for a lab snapshot (the settings come from the lab's config).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct QLearningState {
+    table: QTable,
+    rng: Rng,
+    episodes_done: usize,
+    epsilon: f64,
+    updates: u64,
+}
+
 /// Tabular Q-learning: `Q(s, a) += α·(r + γ·max Q(s', ·) − Q(s, a))`, acting ε-greedily.
 ///
 /// ```
@@ -268,6 +279,35 @@ impl QLearning {
     /// Table updates made.
     pub fn updates(&self) -> u64 {
         self.updates
+    }
+
+    /// The table, generator and counters, for a snapshot.
+    pub fn state(&self) -> QLearningState {
+        QLearningState {
+            table: self.table.clone(),
+            rng: self.rng.clone(),
+            episodes_done: self.episodes_done,
+            epsilon: self.epsilon,
+            updates: self.updates,
+        }
+    }
+
+    /// Puts back what [`QLearning::state`] took from a learner of this shape and config; the
+    /// table must fit and ε be the one its episode count gives.
+    pub fn restore(&mut self, state: QLearningState) -> Result<()> {
+        crate::snapshot::check_count("Q-learning updates", state.updates)?;
+        crate::snapshot::check_count("Q-learning episodes", state.episodes_done as u64)?;
+        if state.epsilon != self.config.epsilon.at(state.episodes_done) {
+            return Err(Error::Snapshot(format!(
+                "ε {} is not the one {} episodes give",
+                state.epsilon, state.episodes_done
+            )));
+        }
+        self.set_table(state.table)?;
+        self.rng = state.rng;
+        (self.episodes_done, self.epsilon, self.updates) =
+            (state.episodes_done, state.epsilon, state.updates);
+        Ok(())
     }
 
     /// Replaces the table (after a load); the shape must match.

@@ -22,7 +22,8 @@ pub struct TabularModel {
 }
 
 /// Where a model episode stands.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct ModelCursor {
     /// The hidden state.
     pub state: u32,

@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::agent::q_table::{ModelRun, QLearning, QLearningConfig, QTable};
+use crate::agent::q_table::{ModelRun, QLearning, QLearningConfig, QLearningState, QTable};
 use crate::agent::{EpisodeStats, Mode};
 use crate::env::maze::{
     Deployment, Encoding, Maze, MazeConfig, MazeEnv, MazeRobot, MazeRobotConfig, MazeSpec, Moves,
@@ -14,8 +14,9 @@ use crate::error::{Error, Result};
 use crate::export::c_header;
 use crate::export::policy_file::{self, Expect};
 use crate::grid::Cell;
-use crate::lab::History;
+use crate::lab::{History, HistoryState};
 use crate::planner::maze as search;
+use crate::snapshot;
 
 /// Which maze to load.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -115,6 +116,20 @@ pub struct Advance {
     pub episodes_finished: usize,
     /// Set when a greedy (watch) episode ended during the call.
     pub greedy_episode: Option<EpisodeStats>,
+}
+
+/// The `lab` a maze lab's snapshot names.
+const SNAPSHOT_LAB: &str = "maze";
+
+/// A maze lab's state at any step (the maze and its compiled model follow from the config).
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MazeState {
+    agent: QLearningState,
+    history: HistoryState<EpisodeRecord>,
+    mode: Mode,
+    cursor: ModelCursor,
+    trail: Vec<u32>,
 }
 
 /// The shortest routes search finds, to compare learned paths with.
@@ -359,6 +374,46 @@ impl MazeLab {
         self.cursor = self.model.cursor();
         self.restart_trail();
         Ok(())
+    }
+
+    /// The lab as bytes [`MazeLab::restore`] reads (see [`crate::snapshot`]): the config (the
+    /// maze as edited), the table, the generator, the history and the running episode. A tabular
+    /// episode is a cursor, so any step will do.
+    pub fn snapshot(&self) -> Vec<u8> {
+        let state = MazeState {
+            agent: self.agent.state(),
+            history: self.history.state(),
+            mode: self.mode,
+            cursor: self.cursor,
+            trail: self.trail.clone(),
+        };
+        snapshot::encode(SNAPSHOT_LAB, &self.config, &state)
+    }
+
+    /// The lab a [`MazeLab::snapshot`] was taken of; it runs on exactly as the saved one would
+    /// have. A foreign or corrupt snapshot is refused, saying why.
+    pub fn restore(bytes: &[u8]) -> Result<MazeLab> {
+        let (config, state): (MazeLabConfig, MazeState) = snapshot::decode(SNAPSHOT_LAB, bytes)?;
+        let mut lab = MazeLab::new(config)?;
+        let states = lab.model.states();
+        let fits = (state.cursor.state as usize) < states
+            && state.cursor.total_reward.is_finite()
+            && state.cursor.steps <= lab.config.max_steps
+            && state.trail.len() <= lab.config.max_steps + 1
+            && state.trail.iter().all(|&s| (s as usize) < states);
+        if !fits {
+            return Err(Error::Snapshot(format!(
+                "the running episode (at state {}, a trail of {} states) does not fit this maze's \
+                 {states} states and {}-step episodes",
+                state.cursor.state,
+                state.trail.len(),
+                lab.config.max_steps
+            )));
+        }
+        lab.agent.restore(state.agent)?;
+        lab.history.restore(state.history)?;
+        (lab.mode, lab.cursor, lab.trail) = (state.mode, state.cursor, state.trail);
+        Ok(lab)
     }
 
     fn shape(&self) -> [usize; 2] {

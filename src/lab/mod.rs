@@ -13,6 +13,20 @@ pub mod snake_rollout;
 
 use std::collections::VecDeque;
 
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+
+/// A history as a lab snapshot stores it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HistoryState<T> {
+    /// The records kept, oldest first.
+    pub records: Vec<T>,
+    /// Records dropped before them.
+    pub dropped: usize,
+}
+
 /// Episode records, numbered from 0, keeping only the newest `capacity`: a page training at
 /// full speed finishes tens of thousands of episodes a second, and the plots have long since
 /// fetched (and merged) the old ones.
@@ -49,6 +63,30 @@ impl<T> History<T> {
     /// Records numbered `from` and later that are still kept.
     pub fn since(&self, from: usize) -> impl Iterator<Item = &T> {
         self.records.iter().skip(from.saturating_sub(self.dropped))
+    }
+
+    /// The records kept and the count dropped, for a snapshot.
+    pub fn state(&self) -> HistoryState<T>
+    where
+        T: Clone,
+    {
+        HistoryState { records: self.records.iter().cloned().collect(), dropped: self.dropped }
+    }
+
+    /// Puts back what [`History::state`] took; refuses more records than this history keeps.
+    pub fn restore(&mut self, state: HistoryState<T>) -> Result<()> {
+        crate::snapshot::check_count("dropped history records", state.dropped as u64)?;
+        if state.records.len() > self.capacity {
+            return Err(Error::Snapshot(format!(
+                "a history of {} records (after {} dropped) does not fit one that keeps {}",
+                state.records.len(),
+                state.dropped,
+                self.capacity
+            )));
+        }
+        self.records = state.records.into();
+        self.dropped = state.dropped;
+        Ok(())
     }
 
     /// Forgets every record and restarts the numbering.

@@ -69,6 +69,7 @@ impl Adam {
         if state.v.iter().any(|&v| v < 0.0) {
             return Err(Error::Snapshot("an adam second moment is negative".into()));
         }
+        snapshot::check_count("adam step count", state.t)?;
         snapshot::copy_into("adam first moments", &mut self.m, &state.m)?;
         snapshot::copy_into("adam second moments", &mut self.v, &state.v)?;
         self.t = state.t;

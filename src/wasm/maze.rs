@@ -25,7 +25,7 @@ const HISTORY_FIELDS: [&str; 5] = ["episode", "steps", "reward", "reached_goal",
 
 /// The maze robot's lab: a grid maze, the sensor robot, its Q-table and episode history.
 #[wasm_bindgen]
-pub struct MazeLab(lab::MazeLab);
+pub struct MazeLab(pub(crate) lab::MazeLab);
 
 #[wasm_bindgen]
 impl MazeLab {

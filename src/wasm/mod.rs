@@ -16,8 +16,9 @@ pub mod deep;
 pub mod light_snake;
 pub mod maze;
 pub mod snake_game;
+pub mod snapshot;
 
-use js_sys::{Array, Float32Array, Float64Array, JsString, Object, Reflect};
+use js_sys::{Array, Float32Array, Float64Array, JsString, Object, Reflect, Uint8Array};
 
 use crate::error::read_config;
 use wasm_bindgen::JsCast;
@@ -37,6 +38,9 @@ pub(crate) const MAX_SEED: f64 = 9_007_199_254_740_991.0;
 /// Longest JSON text (UTF-16 code units, as `String.length` counts) an import or resume reads:
 /// 64 Mi, well above the largest saved policy or co-design state.
 pub(crate) const MAX_JSON_CHARS: u32 = 64 << 20;
+/// Largest lab snapshot a restore reads: half the wasm memory budget, far above the largest
+/// lab (the crawler's full 100,000-transition replay is about 30 MB).
+pub(crate) const MAX_SNAPSHOT_BYTES: u32 = 512 << 20;
 /// Longest name (mode, arena, reward, learner) a call reads.
 pub(crate) const MAX_NAME_CHARS: u32 = 64;
 /// Longest observation or design array a call reads.
@@ -182,6 +186,25 @@ pub(crate) fn numbers(
             })
         })
         .collect()
+}
+
+/// Bytes from a `Uint8Array` of at most `max_len`, its length checked before it is copied.
+pub(crate) fn bytes(
+    method: &str,
+    name: &str,
+    value: &JsValue,
+    max_len: u32,
+) -> Result<Vec<u8>, JsError> {
+    let array = value.dyn_ref::<Uint8Array>().ok_or_else(|| {
+        JsError::new(&format!("{method}: `{name}` must be a Uint8Array, got {}", kind_name(value)))
+    })?;
+    if array.length() > max_len {
+        return Err(JsError::new(&format!(
+            "{method}: `{name}` must hold at most {max_len} bytes, got {}",
+            array.length()
+        )));
+    }
+    Ok(array.to_vec())
 }
 
 /// Deepest nesting a config is read to (the deepest real one is 4 levels); it also stops a

@@ -9,9 +9,8 @@ use snakelab::lab::deep::{DeepLab, DeepLabConfig, DeepTask};
 
 use super::learners::{bits32, summarize};
 
-#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
-#[cfg_attr(not(target_arch = "wasm32"), test)]
-fn crawler_sac_run_matches_golden() {
+/// The golden run's lab, untrained.
+pub fn golden_lab() -> DeepLab {
     let sac = SacConfig {
         hidden: vec![32, 32],
         batch_size: 64,
@@ -19,16 +18,22 @@ fn crawler_sac_run_matches_golden() {
         ..SacConfig::crawler()
     };
     let crawler = CrawlerConfig { reward: CrawlerReward::Forward, ..CrawlerConfig::default() };
-    let mut lab = DeepLab::new(DeepLabConfig {
+    DeepLab::new(DeepLabConfig {
         task: DeepTask::Crawler,
         sac: Some(sac),
         crawler,
         seed: 9,
         ..DeepLabConfig::default()
     })
-    .expect("lab");
-    lab.advance(600, Mode::Train).expect("train");
-    let mut text = summarize(&mut lab, &[vec![0.0; 5], vec![0.5, -0.5, 1.0, -1.0, 0.2]]);
+    .expect("lab")
+}
+
+/// Steps the golden run trains.
+pub const GOLDEN_STEPS: usize = 600;
+
+/// Checks the golden run's figures on `lab` after its training.
+pub fn check_golden(lab: &mut DeepLab) {
+    let mut text = summarize(lab, &[vec![0.0; 5], vec![0.5, -0.5, 1.0, -1.0, 0.2]]);
     for e in lab.history() {
         text +=
             &format!("distance {} {:016x}\n", e.episode, e.distance.unwrap_or(f64::NAN).to_bits());
@@ -51,4 +56,12 @@ fn crawler_sac_run_matches_golden() {
         include_str!("../fixtures/crawler_sac_seed9.txt"),
         &text,
     );
+}
+
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn crawler_sac_run_matches_golden() {
+    let mut lab = golden_lab();
+    lab.advance(GOLDEN_STEPS, Mode::Train).expect("train");
+    check_golden(&mut lab);
 }

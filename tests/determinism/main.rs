@@ -10,3 +10,4 @@ mod learners;
 mod light_snake;
 mod maze;
 mod snake_game;
+mod snapshot;

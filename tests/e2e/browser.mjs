@@ -25,13 +25,20 @@ after(async () => {
 });
 
 export async function openPage(path, options = {}) {
+  const { page, problems } = await blankPage(options);
+  await page.goto(base + path);
+  return { page, problems };
+}
+
+// A page that collects problems as openPage's does, before it goes anywhere (so a test can
+// route a page of its own first); `url(path)` is the path's address on the test server.
+export async function blankPage(options = {}) {
   const page = await browser.newPage({ viewport: { width: 1150, height: 1000 }, ...options });
   const problems = [];
   page.on('console', (m) => { if (m.type() === 'error') problems.push(`console: ${m.text()}`); });
   page.on('pageerror', (e) => problems.push(`page error: ${e.message}`));
   page.on('requestfailed', (r) => problems.push(`request failed: ${r.url()}`));
-  await page.goto(base + path);
-  return { page, problems };
+  return { page, problems, url: (path) => base + path };
 }
 
 // Polls `check` (an async function run in Node, e.g. one that asks the page something) until it

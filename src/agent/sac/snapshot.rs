@@ -82,6 +82,14 @@ impl Sac {
         check_finite("gSDE log std", &log_std)?;
         check_finite("gSDE noise", &explore_noise)?;
         check_finite("log alpha", &[log_alpha])?;
+        snapshot::check_count("SAC steps", state.steps)?;
+        snapshot::check_count("SAC updates", state.updates)?;
+        if state.since_train >= self.config.train_freq {
+            return Err(Error::Snapshot(format!(
+                "{} steps since training, but SAC trains every {}",
+                state.since_train, self.config.train_freq
+            )));
+        }
         copy_into("actor", self.actor.net_mut().params_mut(), &actor)?;
         match self.actor.log_std_mut() {
             Some(own) => copy_into("gSDE log std", own, &log_std)?,

@@ -145,6 +145,17 @@ impl LightSnakeEnv {
         self.config.arena = arena;
     }
 
+    /// The generator the next unseeded `reset` draws the trial's start (and pegs) from (a lab
+    /// snapshot stores it, so a resumed run starts the same trials).
+    pub fn rng(&self) -> &Rng {
+        &self.rng
+    }
+
+    /// Replaces the generator [`LightSnakeEnv::rng`] returns.
+    pub fn set_rng(&mut self, rng: Rng) {
+        self.rng = rng;
+    }
+
     /// The CdS cells' last reading.
     pub fn reading(&self) -> LightReading {
         self.trial.reading

@@ -65,6 +65,7 @@ where
     /// Puts a snapshot's state into this freshly built trainer.
     fn restore(&mut self, bytes: &[u8]) -> Result<()> {
         let (_, state): (IgnoredAny, TrainerState<A::State>) = snapshot::decode(LAB, bytes)?;
+        snapshot::check_count("total_steps", state.total_steps)?;
         check_history(&state.history, state.total_steps)?;
         for (what, env, rng) in [
             ("env_rng", &mut self.env, state.env_rng),

@@ -22,6 +22,7 @@ use crate::export::policy_file::{self, Expect};
 
 mod evaluate;
 mod graph;
+mod snapshot;
 
 pub use evaluate::{Evaluation, evaluate};
 pub use graph::StateGraph;

@@ -12,6 +12,7 @@
 // real time looks like motion, not jumps); bigger leaps are drawn at once.
 import { LiveChart } from '../../chart.js';
 import { STEP_SECONDS, TRACE_STEPS } from './worker.js';
+import { SavedRun, storeKey } from '../saved-run.js';
 import { download, el, onFileDrop } from '../ui.js';
 
 const REAL_TIME = 1 / STEP_SECONDS;
@@ -70,6 +71,7 @@ export class View {
     this.progressBar = el('progress', { class: 'budget', max: '1', value: '0' });
     this.progressText = el('span', { class: 'progress' });
     this.stats = el('div', { class: 'stats' });
+    this.savedRun = new SavedRun(lab);
     this.pathCanvas = el('canvas', { class: 'path', width: '380', height: '170' });
     const curves = el('div', { class: 'charts' });
     const fig4 = el('div', { class: 'charts' });
@@ -82,6 +84,7 @@ export class View {
       this.canvas,
       el('div', { class: 'row' }, this.progressBar, this.progressText),
       this.stats,
+      this.savedRun.element,
       el('div', { class: 'row' },
         el('button', { type: 'button', onclick: () => this.exportJson() }, 'Save policy (JSON)'),
         el('button', { type: 'button', onclick: () => this.fileInput.click() }, 'Load policy…'),
@@ -103,6 +106,8 @@ export class View {
   }
 
   configFromAttributes(host) {
+    // One saved lab per crawler of a page, kept in this browser; opening the page continues it.
+    this.store = storeKey(host, 'crawler');
     const preset = host.getAttribute('preset');
     if (preset) this.presetSelect.value = preset;
     const reward = host.getAttribute('reward');
@@ -110,14 +115,14 @@ export class View {
     for (const name of ['budget', 'seed']) {
       if (host.hasAttribute(name)) this[`${name}Input`].value = host.getAttribute(name);
     }
-    return this.config();
+    return { ...this.config(), restore: true };
   }
 
   // Non-numbers are passed through, so Rust names the bad field.
   config() {
     const num = (input) => (input.value.trim() === '' ? NaN : Number(input.value));
     const preset = PRESETS[this.presetSelect.value] ?? this.presetSelect.value;
-    return { seed: num(this.seedInput), preset, crawler: { reward: this.rewardSelect.value }, budget: this.budget() };
+    return { seed: num(this.seedInput), preset, crawler: { reward: this.rewardSelect.value }, budget: this.budget(), store: this.store ?? null };
   }
 
   budget() {
@@ -145,11 +150,25 @@ export class View {
   }
 
   onInfo(info) {
+    const first = !this.info;
     this.info = info;
+    if (!first) return;
+    if (info.restored) this.showRestoredSettings(info);
+    if (info.restoreError) this.lab.error(`The lab saved in this browser could not be continued, so a new one starts: ${info.restoreError}`);
+  }
+
+  // A restored lab runs the settings it was saved with: the form shows them.
+  showRestoredSettings({ config, budget }) {
+    const preset = Object.keys(PRESETS).find((k) => PRESETS[k] === config.preset) ?? config.preset;
+    if ([...this.presetSelect.options].some((o) => o.value === preset)) this.presetSelect.value = preset;
+    this.rewardSelect.value = config.crawler.reward;
+    this.seedInput.value = String(config.seed);
+    this.budgetInput.value = String(budget);
   }
 
   onFrame(frame) {
     this.frame = frame;
+    this.savedRun.update(frame.saved);
     const h = frame.history;
     if (h.length) {
       this.returnChart.append(h.map((e) => [e.episode, e.reward]));

@@ -5,7 +5,13 @@
 // One step of the page's clock is one action: STEP_SECONDS of simulated time, so 2 steps/s is
 // real time. Training stops at the chosen budget (in steps): past it, the lab only watches the
 // greedy policy, so a page left alone ends up showing the gait it learned.
+//
+// With `store` in the config the lab is saved (a DeepLab snapshot: networks, optimisers, replay,
+// generators, history) every few seconds into IndexedDB, between training episodes, where a
+// snapshot is exact; `restore: true` continues the saved lab instead of starting one, so a
+// reload loses at most the episode that was running, and the resumed run is the uninterrupted one.
 
+import { Autosave } from '../autosave.js';
 import { advanceWithin } from '../budget.js';
 import { readRecord, readRecords } from '../layout.js';
 
@@ -19,15 +25,34 @@ function checkBudget(value) {
   return budget;
 }
 
-export function create(wasm, config) {
-  return new CrawlerTask(wasm, config);
+export async function create(wasm, { store = null, restore = false, ...config } = {}) {
+  const saved = restore ? await Autosave.load(store) : null;
+  const task = new CrawlerTask(wasm, config, store, saved);
+  // A new lab replaces the saved one (only once it exists: a bad config keeps both).
+  if (!task.restored) await Autosave.clear(store);
+  return task;
 }
 
 class CrawlerTask {
-  constructor(wasm, { budget = 20000, ...config } = {}) {
+  constructor(wasm, { budget = 20000, ...config } = {}, store = null, saved = null) {
     this.wasm = wasm;
-    this.budget = checkBudget(budget);
-    this.lab = new wasm.DeepLab({ ...config, task: 'crawler' });
+    this.autosave = new Autosave(store, () => this.snapshot());
+    this.restored = false;
+    this.restoreError = null;
+    if (saved?.task === 'crawler') {
+      try {
+        this.lab = wasm.DeepLab.restore(saved.snapshot);
+        this.budget = checkBudget(saved.budget);
+        this.restored = true;
+      } catch (err) {
+        // A save from another version: start afresh rather than refuse to open the page.
+        this.restoreError = err?.message ?? String(err);
+      }
+    }
+    if (!this.restored) {
+      this.budget = checkBudget(budget);
+      this.lab = new wasm.DeepLab({ ...config, task: 'crawler' });
+    }
     // The flat arrays' record layouts, from the lab's class (the one source of their fields).
     this.layout = wasm.DeepLab.layout();
     this.sentEpisodes = 0;
@@ -45,6 +70,8 @@ class CrawlerTask {
       joints: config.crawler.modules - 1,
       stepSeconds: STEP_SECONDS,
       version: this.wasm.version(),
+      restored: this.restored,
+      restoreError: this.restoreError,
     };
   }
 
@@ -54,7 +81,13 @@ class CrawlerTask {
     const run = (n) => {
       // Never train past the budget within one request.
       const room = greedy ? n : Math.min(n, this.budget - this.lab.totalSteps());
-      return room > 0 ? this.lab.advance(room, greedy).steps : 0;
+      if (room <= 0) return 0;
+      if (greedy || !this.autosave.due()) return this.lab.advance(room, greedy).steps;
+      // A save is due: train to the end of the episode (the same steps), then snapshot there.
+      const steps = this.lab.advanceToEpisodeEnd(room).steps;
+      // The write goes on while the lab trains; its status reaches the view with the next frames.
+      if (this.lab.atEpisodeBoundary()) this.autosave.save();
+      return steps;
     };
     // A handful of steps per chunk: one step is 50 physics steps plus a gradient step (~3 ms).
     return advanceWithin(request, 4, run, () => this.frame());
@@ -80,7 +113,14 @@ class CrawlerTask {
       mode: this.mode,
       history,
       learner: lab.stats(),
+      saved: this.autosave.status(),
     };
+  }
+
+  // What the autosave writes (between episodes only: see advance).
+  snapshot() {
+    const totalSteps = this.lab.totalSteps();
+    return { value: { task: 'crawler', budget: this.budget, totalSteps, snapshot: this.lab.snapshot() }, totalSteps };
   }
 
   command(name, args) {
@@ -96,6 +136,8 @@ class CrawlerTask {
       case 'importJson':
         lab.importJson(args.json);
         return null;
+      case 'forgetSaved':
+        return this.autosave.forget().then(() => null);
       default:
         throw new Error(`unknown crawler command '${name}'`);
     }

@@ -2,6 +2,7 @@
 // heatmap, the settings form and export/import. It only draws what the worker sends.
 import { LiveChart } from '../../chart.js';
 import { readRecord, readRecords } from '../layout.js';
+import { SavedRun, storeKey } from '../saved-run.js';
 import { download, el, heat, onFileDrop } from '../ui.js';
 
 const HEADING_ARROWS = ['↑', '→', '↓', '←'];
@@ -48,6 +49,7 @@ export class View {
     this.canvas.addEventListener('click', (e) => this.onCanvasClick(e));
     this.editToggle = el('input', { type: 'checkbox' });
     this.stats = el('div', { class: 'stats' });
+    this.savedRun = new SavedRun(lab);
     this.deployStats = el('div', { class: 'stats deploy' });
     this.tableEl = el('table', { class: 'qtable' });
     this.fileInput = el('input', { type: 'file', accept: '.json,application/json', hidden: '' });
@@ -58,7 +60,7 @@ export class View {
         el('div', { class: 'col' }, this.canvas,
           el('div', { class: 'row' }, el('label', {}, this.editToggle, ' edit maze (click to toggle walls)'),
             el('button', { type: 'button', title: 'the greedy table drives a rapier2d robot with three ray-cast range sensors (30 cm)', onclick: () => this.deploy() }, 'Deploy on the physics robot')),
-          this.stats, this.deployStats),
+          this.stats, this.savedRun.element, this.deployStats),
         el('div', { class: 'col' }, charts,
           el('h3', {}, 'Q-table ', el('small', {}, '★ = greedy action; red high, blue low')), this.tableEl,
           el('div', { class: 'row' },
@@ -103,6 +105,8 @@ export class View {
   }
 
   configFromAttributes(host) {
+    // One saved lab per maze of a page, kept in this browser; opening the page continues it.
+    this.store = storeKey(host, 'maze');
     const f = this.form.elements;
     for (const name of ['seed', 'encoding', 'moves', 'maze', 'rows', 'cols', 'max_steps']) {
       if (host.hasAttribute(name)) f[name].value = host.getAttribute(name);
@@ -112,7 +116,7 @@ export class View {
       if (host.hasAttribute(attr)) f[name].value = host.getAttribute(attr);
     }
     if (host.getAttribute('preset') === 'paper-explore-first') this.preset(1.0);
-    return this.config();
+    return { ...this.config(), restore: true };
   }
 
   // The form as a MazeLabConfig: a blank field is left out (the lab's default), a non-number is
@@ -134,6 +138,7 @@ export class View {
         discount: num('discount'),
         epsilon: { start: num('eps_start'), decay: num('eps_decay'), min: num('eps_min') },
       },
+      store: this.store ?? null,
     };
   }
 
@@ -143,6 +148,7 @@ export class View {
   }
 
   onInfo(info) {
+    if (!this.info && info.restoreError) this.lab.error(`The lab saved in this browser could not be continued, so a new one starts: ${info.restoreError}`);
     const resized = !this.info || info.maze.grid.length !== this.info.maze.grid.length || info.maze.grid[0].length !== this.info.maze.grid[0].length;
     this.info = info;
     this.fillForm(info.config);
@@ -160,6 +166,7 @@ export class View {
 
   onFrame(frame) {
     this.frame = frame;
+    this.savedRun.update(frame.saved);
     if (!this.info) return;
     this.pose = readRecord(frame.pose, 0, this.info.layout.pose);
     const episodes = readRecords(frame.history, this.info.layout.history);

@@ -1,17 +1,38 @@
 // Worker side of the maze task: wraps the wasm MazeLab and shapes its state into frames.
+//
+// With `store` in the config the lab (table, history, the maze as edited, the running episode)
+// is saved into IndexedDB every few seconds while it trains and after an edit or import;
+// `restore: true` continues the saved lab instead of starting one.
 
+import { Autosave } from '../autosave.js';
 import { advanceWithin } from '../budget.js';
 import { withDefaults } from '../config.js';
 
-export function create(wasm, config) {
-  return new MazeTask(wasm, config);
+export async function create(wasm, { store = null, restore = false, ...config } = {}) {
+  const saved = restore ? await Autosave.load(store) : null;
+  const task = new MazeTask(wasm, config, store, saved);
+  // A new lab replaces the saved one (only once it exists: a bad config keeps both).
+  if (!task.restored) await Autosave.clear(store);
+  return task;
 }
 
 class MazeTask {
-  constructor(wasm, config) {
+  constructor(wasm, config, store = null, saved = null) {
     this.wasm = wasm;
     this.defaults = wasm.MazeLab.defaultConfig();
-    this.lab = new wasm.MazeLab(withDefaults(this.defaults, config));
+    this.autosave = new Autosave(store, () => ({ value: { task: 'maze', snapshot: this.lab.snapshot() }, totalSteps: null }));
+    this.restored = false;
+    this.restoreError = null;
+    if (saved?.task === 'maze') {
+      try {
+        this.lab = wasm.MazeLab.restore(saved.snapshot);
+        this.restored = true;
+      } catch (err) {
+        // A save from another version: start afresh rather than refuse to open the page.
+        this.restoreError = err?.message ?? String(err);
+      }
+    }
+    if (!this.restored) this.lab = new wasm.MazeLab(withDefaults(this.defaults, config));
     // The pose's and history's record layouts, from the lab's class (the one source of their fields).
     this.layout = wasm.MazeLab.layout();
     this.sentEpisodes = 0;
@@ -29,6 +50,8 @@ class MazeTask {
       actionLabels: lab.actionLabels(),
       shortest: lab.shortest(),
       version: this.wasm.version(),
+      restored: this.restored,
+      restoreError: this.restoreError,
     };
   }
 
@@ -39,7 +62,10 @@ class MazeTask {
       if (result.greedy_episode) this.lastGreedy = result.greedy_episode;
       return result.steps;
     };
-    return advanceWithin(request, 256, run, () => this.frame());
+    const frame = advanceWithin(request, 256, run, () => this.frame());
+    // A tabular lab can be saved at any step.
+    if (!request.greedy && this.autosave.due()) this.autosave.save();
+    return frame;
   }
 
   frame() {
@@ -51,6 +77,7 @@ class MazeTask {
       qTable: this.lab.qTable(),
       history,
       lastGreedy: this.lastGreedy,
+      saved: this.autosave.status(),
     };
   }
 
@@ -59,6 +86,7 @@ class MazeTask {
     switch (name) {
       case 'toggleWall':
         lab.toggleWall(args.row, args.col);
+        this.autosave.soon();
         return null;
       case 'exportJson':
         return lab.exportJson();
@@ -66,7 +94,10 @@ class MazeTask {
         return lab.exportC();
       case 'importJson':
         lab.importJson(args.json);
+        this.autosave.soon();
         return null;
+      case 'forgetSaved':
+        return this.autosave.forget().then(() => null);
       case 'deployPhysics':
         return lab.deployPhysics(args.maxActions ?? 300);
       case 'greedyStepsToGoal':

@@ -1,0 +1,62 @@
+//! Snapshots of the labs for JS (see `crate::snapshot`): `snapshot()` hands the lab over as a
+//! `Uint8Array` a page keeps in IndexedDB, and the class's static `restore(bytes)` builds the lab
+//! again, refusing a foreign or corrupt snapshot with the reason.
+
+use wasm_bindgen::prelude::*;
+
+use crate::lab::{deep, maze};
+use crate::wasm::deep::DeepLab;
+use crate::wasm::maze::MazeLab;
+use crate::wasm::{MAX_DEEP_STEPS_PER_CALL, MAX_SNAPSHOT_BYTES, bytes, count, to_js};
+
+#[wasm_bindgen]
+impl DeepLab {
+    /// Trains up to `steps` steps (an integer in [0, 10000]) like `advance(steps, false)`, but
+    /// stops right after a training episode ends, so `snapshot()` can be taken. Returns what
+    /// `advance` returns.
+    #[wasm_bindgen(js_name = advanceToEpisodeEnd)]
+    pub fn advance_to_episode_end(&mut self, steps: f64) -> Result<JsValue, JsError> {
+        let steps = count("DeepLab.advanceToEpisodeEnd", "steps", steps, MAX_DEEP_STEPS_PER_CALL)?;
+        to_js(&self.0.advance_to_episode_end(steps)?)
+    }
+
+    /// True between training episodes, where `snapshot()` can be taken.
+    #[wasm_bindgen(js_name = atEpisodeBoundary)]
+    pub fn at_episode_boundary(&self) -> bool {
+        self.0.at_episode_boundary()
+    }
+
+    /// The lab (config, networks with their optimiser state, replay, generators, history) as
+    /// bytes `DeepLab.restore` reads; throws while a training or watch episode runs.
+    pub fn snapshot(&self) -> Result<Vec<u8>, JsError> {
+        Ok(self.0.snapshot()?)
+    }
+
+    /// The lab a `snapshot()` was taken of (`bytes` a Uint8Array of at most 512 MiB); it trains
+    /// on exactly as the saved one would have. Throws, saying why, on a foreign or corrupt
+    /// snapshot.
+    pub fn restore(
+        #[wasm_bindgen(unchecked_param_type = "Uint8Array")] bytes: JsValue,
+    ) -> Result<DeepLab, JsError> {
+        let bytes = self::bytes("DeepLab.restore", "bytes", &bytes, MAX_SNAPSHOT_BYTES)?;
+        Ok(DeepLab(deep::DeepLab::restore(&bytes)?))
+    }
+}
+
+#[wasm_bindgen]
+impl MazeLab {
+    /// The lab (config with the maze as edited, table, generator, history, running episode) as
+    /// bytes `MazeLab.restore` reads; at any step.
+    pub fn snapshot(&self) -> Vec<u8> {
+        self.0.snapshot()
+    }
+
+    /// The lab a `snapshot()` was taken of (`bytes` a Uint8Array of at most 512 MiB); it runs on
+    /// exactly as the saved one would have. Throws, saying why, on a foreign or corrupt snapshot.
+    pub fn restore(
+        #[wasm_bindgen(unchecked_param_type = "Uint8Array")] bytes: JsValue,
+    ) -> Result<MazeLab, JsError> {
+        let bytes = self::bytes("MazeLab.restore", "bytes", &bytes, MAX_SNAPSHOT_BYTES)?;
+        Ok(MazeLab(maze::MazeLab::restore(&bytes)?))
+    }
+}
