@@ -78,7 +78,7 @@ fn arena(method: &str, name: &JsValue) -> Result<ArenaKind, JsError> {
 
 /// The light-seeking passive snake's lab: the rapier2d robot, its Q-table and trial history.
 #[wasm_bindgen]
-pub struct LightSnakeLab(lab::LightSnakeLab);
+pub struct LightSnakeLab(pub(crate) lab::LightSnakeLab);
 
 #[wasm_bindgen]
 impl LightSnakeLab {

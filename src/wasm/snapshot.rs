@@ -4,8 +4,9 @@
 
 use wasm_bindgen::prelude::*;
 
-use crate::lab::{deep, maze};
+use crate::lab::{deep, light_snake, maze};
 use crate::wasm::deep::DeepLab;
+use crate::wasm::light_snake::LightSnakeLab;
 use crate::wasm::maze::MazeLab;
 use crate::wasm::{MAX_DEEP_STEPS_PER_CALL, MAX_SNAPSHOT_BYTES, bytes, count, to_js};
 
@@ -58,5 +59,29 @@ impl MazeLab {
     ) -> Result<MazeLab, JsError> {
         let bytes = self::bytes("MazeLab.restore", "bytes", &bytes, MAX_SNAPSHOT_BYTES)?;
         Ok(MazeLab(maze::MazeLab::restore(&bytes)?))
+    }
+}
+
+#[wasm_bindgen]
+impl LightSnakeLab {
+    /// True between trials, where `snapshot()` can be taken.
+    #[wasm_bindgen(js_name = atTrialBoundary)]
+    pub fn at_trial_boundary(&self) -> bool {
+        self.0.at_trial_boundary()
+    }
+
+    /// The lab (config with the reward and arena in use, table, trial generator, history, state
+    /// graphs) as bytes `LightSnakeLab.restore` reads; throws while a trial runs.
+    pub fn snapshot(&self) -> Result<Vec<u8>, JsError> {
+        Ok(self.0.snapshot()?)
+    }
+
+    /// The lab a `snapshot()` was taken of (`bytes` a Uint8Array of at most 512 MiB); it runs on
+    /// exactly as the saved one would have. Throws, saying why, on a foreign or corrupt snapshot.
+    pub fn restore(
+        #[wasm_bindgen(unchecked_param_type = "Uint8Array")] bytes: JsValue,
+    ) -> Result<LightSnakeLab, JsError> {
+        let bytes = self::bytes("LightSnakeLab.restore", "bytes", &bytes, MAX_SNAPSHOT_BYTES)?;
+        Ok(LightSnakeLab(light_snake::LightSnakeLab::restore(&bytes)?))
     }
 }
