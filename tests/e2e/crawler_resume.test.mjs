@@ -56,6 +56,7 @@ test('a reload mid-training resumes from the last save and ends as an uninterrup
     return s.saved?.savedAt && s.saved.totalSteps >= 600 && s.steps > s.saved.totalSteps ? s : null;
   }, { timeout: 240000, interval: 100 });
   assert.match(before.savedText, /Saved in this browser \d+ s ago at step [\d,]+ \([\d.]+ MB\)/);
+  await page.locator(LAB).screenshot({ path: 'test-results/crawler-saved.png' });
   console.log(`SNAPSHOT crawler (SAC (64, 64), replay of ${before.saved.totalSteps} transitions): ${before.saved.bytes} bytes`);
   await page.reload();
   await page.waitForFunction((sel) => document.querySelector(sel)?.view?.frame, LAB);
@@ -141,6 +142,30 @@ test('a write torn by a kill leaves the previous save loadable, and "Forget save
   const fresh = await state(page);
   assert.equal(fresh.restored, false);
   assert.ok(fresh.steps < back.steps, `a forgotten run came back at step ${fresh.steps}`);
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('a save the quota refuses is reported in the lab, and training goes on', { timeout: 300000 }, async () => {
+  const { page, problems, url } = await blankPage();
+  await page.route(`**${PAGE}`, (route) => route.fulfill({ contentType: 'text/html', body: HTML }));
+  // A 64 kB quota for the test server's origin: the crawler's first snapshot (300 kB) is refused.
+  const cdp = await page.context().newCDPSession(page);
+  await cdp.send('Storage.overrideQuotaForOrigin', { origin: new URL(url('/')).origin, quotaSize: 64 * 1024 });
+  await page.goto(url(PAGE));
+  const refused = await waitUntil('a refused save', async () => {
+    const s = await page.evaluate((sel) => document.querySelector(sel)?.view?.frame ? true : null, LAB) && await state(page);
+    return s?.saved?.error ? s : null;
+  }, { timeout: 120000, interval: 100 });
+  assert.match(refused.saved.error, /QuotaExceededError/);
+  assert.equal(refused.saved.savedAt, null);
+  assert.match(refused.error, /could not be saved in this browser: not saved: the browser's storage for this site is full \(QuotaExceededError\)/);
+  assert.match(refused.savedText, /QuotaExceededError/);
+  await page.locator(LAB).screenshot({ path: 'test-results/crawler-quota.png' });
+  const later = await waitUntil('training on', async () => {
+    const s = await state(page);
+    return s.steps > refused.steps + 200 ? s : null;
+  }, { timeout: 120000, interval: 200 });
   assert.deepEqual(problems, []);
   await page.close();
 });

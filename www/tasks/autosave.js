@@ -132,3 +132,30 @@ export class Autosave {
     return { enabled: Boolean(this.key), savedAt, bytes, totalSteps, error, forgotten };
   }
 }
+
+/**
+ * A task's `create` with saving: reads `store` and `restore` off the config, loads the saved
+ * value if asked to, builds the task with `build(config, store, saved)` and, when the task runs
+ * a new lab (`task.restored` false), forgets the old save, only once the new lab exists (a bad
+ * config keeps both).
+ */
+export async function createSaved({ store = null, restore = false, ...config } = {}, build) {
+  const saved = restore ? await Autosave.load(store) : null;
+  const task = build(config, store, saved);
+  if (!task.restored) await Autosave.clear(store);
+  return task;
+}
+
+/**
+ * The lab `restore(saved)` builds from a saved value of task `task`, or null (nothing saved, or
+ * saved by another task); `error` says why a save could not be continued (another version), so
+ * the task starts afresh rather than refuse to open the page.
+ */
+export function restoreSaved(saved, task, restore) {
+  if (saved?.task !== task) return { lab: null, error: null };
+  try {
+    return { lab: restore(saved), error: null };
+  } catch (err) {
+    return { lab: null, error: err?.message ?? String(err) };
+  }
+}

@@ -45,7 +45,8 @@ export class SavedRun {
       const steps = s.totalSteps == null ? '' : ` at step ${s.totalSteps.toLocaleString('en-US')}`;
       this.text.textContent = `Saved in this browser ${ago} s ago${steps} (${megabytes(s.bytes)}); a reload continues from there. `;
     } else {
-      this.text.textContent = 'Not saved yet: the lab is saved every few seconds while it trains. ';
+      // A refused first save says so in the alert beside this.
+      this.text.textContent = s.error ? '' : 'Not saved yet: the lab is saved every few seconds while it trains. ';
     }
     // A failed save is an alert once, and stays in the line until a save succeeds.
     this.alert.textContent = s.error ?? '';

@@ -11,7 +11,7 @@
 // snapshot is exact; `restore: true` continues the saved lab instead of starting one, so a
 // reload loses at most the episode that was running, and the resumed run is the uninterrupted one.
 
-import { Autosave } from '../autosave.js';
+import { Autosave, createSaved, restoreSaved } from '../autosave.js';
 import { advanceWithin } from '../budget.js';
 import { readRecord, readRecords } from '../layout.js';
 
@@ -25,34 +25,17 @@ function checkBudget(value) {
   return budget;
 }
 
-export async function create(wasm, { store = null, restore = false, ...config } = {}) {
-  const saved = restore ? await Autosave.load(store) : null;
-  const task = new CrawlerTask(wasm, config, store, saved);
-  // A new lab replaces the saved one (only once it exists: a bad config keeps both).
-  if (!task.restored) await Autosave.clear(store);
-  return task;
+export function create(wasm, config) {
+  return createSaved(config, (rest, store, saved) => new CrawlerTask(wasm, rest, store, saved));
 }
 
 class CrawlerTask {
   constructor(wasm, { budget = 20000, ...config } = {}, store = null, saved = null) {
     this.wasm = wasm;
     this.autosave = new Autosave(store, () => this.snapshot());
-    this.restored = false;
-    this.restoreError = null;
-    if (saved?.task === 'crawler') {
-      try {
-        this.lab = wasm.DeepLab.restore(saved.snapshot);
-        this.budget = checkBudget(saved.budget);
-        this.restored = true;
-      } catch (err) {
-        // A save from another version: start afresh rather than refuse to open the page.
-        this.restoreError = err?.message ?? String(err);
-      }
-    }
-    if (!this.restored) {
-      this.budget = checkBudget(budget);
-      this.lab = new wasm.DeepLab({ ...config, task: 'crawler' });
-    }
+    const { lab, error } = restoreSaved(saved, 'crawler', (s) => [wasm.DeepLab.restore(s.snapshot), checkBudget(s.budget)]);
+    [this.restored, this.restoreError] = [lab !== null, error];
+    [this.lab, this.budget] = lab ?? [new wasm.DeepLab({ ...config, task: 'crawler' }), checkBudget(budget)];
     // The flat arrays' record layouts, from the lab's class (the one source of their fields).
     this.layout = wasm.DeepLab.layout();
     this.sentEpisodes = 0;

@@ -12,6 +12,7 @@
 // one decision ahead of the shown moment, so the Q-table and graphs lead the picture by ≤ 2.5 s.
 import { LiveChart } from '../../chart.js';
 import { STEP_SECONDS } from './worker.js';
+import { SavedRun, storeKey } from '../saved-run.js';
 import { download, el, heat, onFileDrop } from '../ui.js';
 import { ArenaView } from './arena.js';
 import { readPose, StateSpace } from './scene.js';
@@ -69,6 +70,7 @@ export class View {
     this.canvas = el('canvas', { class: 'arena', 'aria-label': 'top view of the snake, the light and the pegs' });
     this.arena = new ArenaView(this.canvas);
     this.stats = el('div', { class: 'stats' });
+    this.savedRun = new SavedRun(lab);
     this.applyButton = el('button', { type: 'button', class: 'primary', onclick: () => this.applyInPegs() }, 'Apply in the peg arena');
     this.learnButton = el('button', { type: 'button', onclick: () => this.learnHere() }, 'Back to learning (empty arena)');
     this.tableEl = el('table', { class: 'qtable compact' });
@@ -82,7 +84,7 @@ export class View {
 
     root.append(
       el('div', { class: 'columns' },
-        el('div', { class: 'col arena-col' }, this.canvas, this.stats,
+        el('div', { class: 'col arena-col' }, this.canvas, this.stats, this.savedRun.element,
           el('div', { class: 'row reward-switch' }, 'reward: ', ...this.rewardInputs),
           el('div', { class: 'row' }, this.applyButton, this.learnButton),
           el('div', { class: 'row' },
@@ -146,6 +148,8 @@ export class View {
   }
 
   configFromAttributes(host) {
+    // One saved lab per light snake of a page, kept in this browser; opening the page continues it.
+    this.store = storeKey(host, 'light-snake');
     const f = this.form.elements;
     const attrs = { seed: 'seed', alpha: 'learning_rate', gamma: 'discount', epsilon: 'epsilon', 'trial-seconds': 'trial_seconds', arena: 'arena' };
     for (const [attr, name] of Object.entries(attrs)) {
@@ -156,7 +160,7 @@ export class View {
       this.setRewardInput(REWARDS[wanted] ?? wanted);
       if (this.reward() !== (REWARDS[wanted] ?? wanted)) throw new Error(`unknown reward '${wanted}' (known: circle, approach)`);
     }
-    return this.config();
+    return { ...this.config(), restore: true };
   }
 
   // The form as a LightSnakeLabConfig: a blank field is left out (the lab's default), a
@@ -173,6 +177,7 @@ export class View {
         discount: num('discount'),
         epsilon: { start: num('epsilon') },
       },
+      store: this.store ?? null,
     };
   }
 
@@ -184,6 +189,7 @@ export class View {
   }
 
   onInfo(info) {
+    if (!this.info && info.restoreError) this.lab.error(`The lab saved in this browser could not be continued, so a new one starts: ${info.restoreError}`);
     this.info = info;
     this.states ??= new StateSpace(info.layout);
     this.fillForm(info.config);
@@ -223,6 +229,7 @@ export class View {
   // handling a frame stays short and the worker is not kept waiting on the drawing.
   onFrame(frame) {
     this.frame = frame;
+    this.savedRun.update(frame.saved);
     if (frame.history.length) this.addTrials(frame.history);
     if (frame.graphs) {
       this.graphs = frame.graphs;

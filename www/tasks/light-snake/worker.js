@@ -5,28 +5,37 @@
 // whatever the physics dt. Finite speeds play the simulation back pose by pose (advanceTime);
 // "as fast as it goes" runs whole decisions without recording poses until the time budget is
 // spent (advanceDecisions), so the canvas then shows the robot at decision instants.
+//
+// With `store` in the config the lab (table, history, graphs, the trial generator, the reward
+// and arena in use) is saved into IndexedDB every few seconds, between trials, where a snapshot
+// is exact; `restore: true` continues the saved lab instead of starting one.
 
+import { Autosave, createSaved, restoreSaved } from '../autosave.js';
 import { advanceWithin } from '../budget.js';
 import { withDefaults } from '../config.js';
 
 export const STEP_SECONDS = 1 / 200;
 
 export function create(wasm, config) {
-  return new LightSnakeTask(wasm, config);
+  return createSaved(config, (rest, store, saved) => new LightSnakeTask(wasm, rest, store, saved));
 }
 
 const sum = (values) => values.reduce((a, b) => a + b, 0);
 
 class LightSnakeTask {
-  constructor(wasm, config) {
+  constructor(wasm, config, store = null, saved = null) {
     this.wasm = wasm;
     this.defaults = wasm.LightSnakeLab.defaultConfig();
-    this.lab = new wasm.LightSnakeLab(withDefaults(this.defaults, config));
-    this.stepsPerDecision = Math.round(this.lab.config().env.decision_seconds / STEP_SECONDS);
-    this.sentTrials = 0;
     // After "apply in the peg arena" the table is frozen: every trial runs greedy and learns
     // nothing, whatever the page's "watch greedy" box says, as in the paper's transfer.
     this.frozen = false;
+    this.autosave = new Autosave(store, () => ({ value: { task: 'light-snake', frozen: this.frozen, snapshot: this.lab.snapshot() }, totalSteps: null }));
+    const { lab, error } = restoreSaved(saved, 'light-snake', (s) => wasm.LightSnakeLab.restore(s.snapshot));
+    [this.restored, this.restoreError] = [lab !== null, error];
+    this.lab = lab ?? new wasm.LightSnakeLab(withDefaults(this.defaults, config));
+    if (lab) this.frozen = Boolean(saved.frozen);
+    this.stepsPerDecision = Math.round(this.lab.config().env.decision_seconds / STEP_SECONDS);
+    this.sentTrials = 0;
     this.sentGraphs = null;
     this.mode = 'train';
   }
@@ -42,6 +51,8 @@ class LightSnakeTask {
       graphNodes: lab.graphNodes(),
       stepsPerDecision: this.stepsPerDecision,
       version: this.wasm.version(),
+      restored: this.restored,
+      restoreError: this.restoreError,
     };
   }
 
@@ -50,12 +61,18 @@ class LightSnakeTask {
     this.mode = mode;
     // A whole decision per chunk at full speed; otherwise at most one decision's worth of
     // playback, so a big request still returns within the budget.
-    const run = request.steps === Infinity
+    const simulate = request.steps === Infinity
       ? () => Math.round(this.lab.advanceDecisions(1, mode).simulated_seconds / STEP_SECONDS)
       : (n) => {
         this.lab.advanceTime(n * STEP_SECONDS, mode);
         return n;
       };
+    const run = (n) => {
+      const steps = simulate(n);
+      // Saved between trials (where a snapshot is exact); the write goes on while it runs.
+      if (this.autosave.due() && this.lab.atTrialBoundary()) this.autosave.save();
+      return steps;
+    };
     return advanceWithin(request, this.stepsPerDecision, run, () => this.frame());
   }
 
@@ -71,6 +88,7 @@ class LightSnakeTask {
       reward: lab.rewardPreset(),
       frozen: this.frozen,
       mode: this.mode,
+      saved: this.autosave.status(),
     };
     // The graphs (two 36×36 count matrices) only when a count changed.
     const visits = { empty: lab.visits('empty'), pegs: lab.visits('pegs') };
@@ -109,6 +127,8 @@ class LightSnakeTask {
       case 'importJson':
         lab.importJson(args.json);
         return null;
+      case 'forgetSaved':
+        return this.autosave.forget().then(() => null);
       default:
         throw new Error(`unknown light-snake command '${name}'`);
     }

@@ -4,16 +4,12 @@
 // is saved into IndexedDB every few seconds while it trains and after an edit or import;
 // `restore: true` continues the saved lab instead of starting one.
 
-import { Autosave } from '../autosave.js';
+import { Autosave, createSaved, restoreSaved } from '../autosave.js';
 import { advanceWithin } from '../budget.js';
 import { withDefaults } from '../config.js';
 
-export async function create(wasm, { store = null, restore = false, ...config } = {}) {
-  const saved = restore ? await Autosave.load(store) : null;
-  const task = new MazeTask(wasm, config, store, saved);
-  // A new lab replaces the saved one (only once it exists: a bad config keeps both).
-  if (!task.restored) await Autosave.clear(store);
-  return task;
+export function create(wasm, config) {
+  return createSaved(config, (rest, store, saved) => new MazeTask(wasm, rest, store, saved));
 }
 
 class MazeTask {
@@ -21,18 +17,9 @@ class MazeTask {
     this.wasm = wasm;
     this.defaults = wasm.MazeLab.defaultConfig();
     this.autosave = new Autosave(store, () => ({ value: { task: 'maze', snapshot: this.lab.snapshot() }, totalSteps: null }));
-    this.restored = false;
-    this.restoreError = null;
-    if (saved?.task === 'maze') {
-      try {
-        this.lab = wasm.MazeLab.restore(saved.snapshot);
-        this.restored = true;
-      } catch (err) {
-        // A save from another version: start afresh rather than refuse to open the page.
-        this.restoreError = err?.message ?? String(err);
-      }
-    }
-    if (!this.restored) this.lab = new wasm.MazeLab(withDefaults(this.defaults, config));
+    const { lab, error } = restoreSaved(saved, 'maze', (s) => wasm.MazeLab.restore(s.snapshot));
+    [this.restored, this.restoreError] = [lab !== null, error];
+    this.lab = lab ?? new wasm.MazeLab(withDefaults(this.defaults, config));
     // The pose's and history's record layouts, from the lab's class (the one source of their fields).
     this.layout = wasm.MazeLab.layout();
     this.sentEpisodes = 0;
