@@ -48,6 +48,16 @@ const NOT_ARRAYS = [
   ['[{}]', [{}]],
 ];
 
+// Anything but a Uint8Array, for a snapshot's bytes.
+const NOT_BYTES = [
+  ['42', 42],
+  ["'abc'", 'abc'],
+  ['null', null],
+  ['{}', {}],
+  ['[1, 2]', [1, 2]],
+  ['a Float32Array', new Float32Array(2)],
+];
+
 // One case per bad value of argument `arg`: `call(target, value, pkg)` must throw naming `arg`.
 function each(category, label, arg, values, call, extra = []) {
   return [...values, ...extra].map(([shown, value]) => ({
@@ -138,6 +148,7 @@ export const groups = {
       ...counts('toggleWall', 'col', (lab, v) => lab.toggleWall(1, v)),
       ...counts('deployPhysics', 'max_actions', (lab, v) => lab.deployPhysics(v), 100_000),
       ...strings('importJson', 'json', (lab, v) => lab.importJson(v), JSON_ARG),
+      ...each('wrong types', 'MazeLab.restore', 'bytes', NOT_BYTES, (_lab, v, pkg) => pkg.MazeLab.restore(v)),
       ...each('wrong types', 'setMaze', 'maze choice', [['42', 42], ["'nope'", 'nope'], ['{}', {}]], (lab, v) => lab.setMaze(v)),
       ...configs('new MazeLab', 'max_steps', (pkg, v) => new pkg.MazeLab(v), [
         ['max_steps: 4294967295', { max_steps: 4294967295 }],
@@ -176,6 +187,8 @@ export const groups = {
     cases: [
       ...counts('advance', 'steps', (lab, v) => lab.advance(v, false), 10_000),
       ...counts('trainUpdates', 'n', (lab, v) => lab.trainUpdates(v), 10_000),
+      ...counts('advanceToEpisodeEnd', 'steps', (lab, v) => lab.advanceToEpisodeEnd(v), 10_000),
+      ...each('wrong types', 'DeepLab.restore', 'bytes', NOT_BYTES, (_lab, v, pkg) => pkg.DeepLab.restore(v)),
       ...counts('evaluate', 'episodes', (lab, v) => lab.evaluate(v, 0), 1_000),
       ...each('silent acceptances', 'evaluate', 'seed', [['-1', -1], ['NaN', NaN], ["'abc'", 'abc'], ['0.5', 0.5], ['2^53', 2 ** 53]], (lab, v) => lab.evaluate(1, v)),
       ...counts('historySince', 'from', (lab, v) => lab.historySince(v)),
@@ -279,6 +292,7 @@ export const groups = {
       ...each('silent acceptances', 'kick', 'dvx', BAD_SPEEDS, (lab, v) => lab.kick(0, v, 0)),
       ...each('silent acceptances', 'kick', 'dvy', BAD_SPEEDS, (lab, v) => lab.kick(0, 0, v)),
       ...strings('importJson', 'json', (lab, v) => lab.importJson(v), JSON_ARG),
+      ...each('wrong types', 'LightSnakeLab.restore', 'bytes', NOT_BYTES, (_lab, v, pkg) => pkg.LightSnakeLab.restore(v)),
       ...configs('new LightSnakeLab', 'config', (pkg, v) => new pkg.LightSnakeLab(v), NOT_PLAIN),
       ...nonFinite('new LightSnakeLab', (pkg, v) => new pkg.LightSnakeLab(v), ['trial_seconds', 'learning.discount', 'frame_every']),
       ...configs('new LightSnakeLab', 'learning.epsilon', (pkg, v) => new pkg.LightSnakeLab(v), [['learning.epsilon: 1', { learning: { epsilon: 1 } }]]),
