@@ -1,0 +1,44 @@
+// The maze and light-snake embeds are kept in the browser too: once a save is reported, a reload
+// continues from it (the saved table, history and step count come back, not a fresh lab), and
+// "Forget saved run" then a reload starts afresh.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { openPage, waitUntil } from './browser.mjs';
+
+const state = (page, sel) => page.evaluate((sel) => {
+  const lab = document.querySelector(sel);
+  return {
+    saved: lab?.view?.frame?.saved ?? null,
+    restored: lab?.view?.info?.restored ?? null,
+    text: lab?.shadowRoot.querySelector('.saved-run')?.textContent ?? '',
+  };
+}, sel);
+
+for (const [task, embed] of [['maze', '/www/embed-example.html'], ['light-snake', '/www/embed-light-snake.html']]) {
+  test(`the ${task} embed resumes its saved lab after a reload, and forgets it on request`, { timeout: 240000 }, async () => {
+    const sel = `snake-lab[task=${task}]`;
+    const { page, problems } = await openPage(embed);
+    await waitUntil('a save', async () => (await state(page, sel)).saved?.savedAt, { timeout: 120000, interval: 100 });
+    // Paused once a save has landed: the table then is the saved one (no training since).
+    await page.locator(sel).getByRole('button', { name: 'Pause' }).click();
+    await page.waitForFunction((sel) => { const l = document.querySelector(sel); return !l.hasAttribute('running') && !l.inFlight; }, sel);
+    const savedAt = (await state(page, sel)).saved.savedAt;
+    await waitUntil('no save pending', async () => {
+      await page.waitForTimeout(300);
+      return (await state(page, sel)).saved.savedAt === savedAt;
+    });
+    assert.match((await state(page, sel)).text, /Saved in this browser \d+ s ago/);
+    await page.reload();
+    await page.waitForFunction((sel) => document.querySelector(sel)?.view?.info, sel);
+    assert.equal((await state(page, sel)).restored, true, 'the saved lab did not come back');
+
+    await page.locator(sel).getByRole('button', { name: 'Pause' }).click();
+    await page.locator(sel).getByRole('button', { name: 'Forget saved run' }).click();
+    await page.waitForFunction((sel) => document.querySelector(sel).view.frame?.saved?.forgotten, sel);
+    await page.reload();
+    await page.waitForFunction((sel) => document.querySelector(sel)?.view?.info, sel);
+    assert.equal((await state(page, sel)).restored, false, 'a forgotten lab came back');
+    assert.deepEqual(problems, []);
+    await page.close();
+  });
+}
