@@ -144,13 +144,13 @@ pub mod floats {
 
     /// Writes the vector as base64 of its little-endian bytes.
     pub fn serialize<S: Serializer>(values: &[f32], serializer: S) -> Result<S::Ok, S::Error> {
-        serializer.serialize_str(&super::encode_floats(values))
+        serializer.serialize_str(&crate::snapshot::encode_floats(values))
     }
 
     /// Reads what [`serialize`] wrote.
     pub fn deserialize<'de, D: Deserializer<'de>>(deserializer: D) -> Result<Vec<f32>, D::Error> {
         let text = String::deserialize(deserializer)?;
-        super::decode_floats(&text)
+        crate::snapshot::decode_floats(&text)
             .ok_or_else(|| de::Error::custom("not base64 of little-endian f32 values"))
     }
 }
