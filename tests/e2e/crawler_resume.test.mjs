@@ -9,12 +9,13 @@ import assert from 'node:assert/strict';
 import { blankPage, waitUntil } from './browser.mjs';
 
 const LAB = 'snake-lab[task=crawler]';
-// Eight 200-step episodes; SAC starts its gradient steps at step 1,000.
+// Eight 200-step episodes; SAC starts its gradient steps at step 1,000. At 200 steps/s the
+// budget lasts at least 8 s, so a save (every 5 s) lands while training still runs.
 const BUDGET = 1600;
 const PAGE = '/www/test-crawler-resume.html';
 const HTML = `<!doctype html><html lang="en"><head><meta charset="utf-8"><link rel="icon" href="data:,"><title>resume</title></head>
 <body><script type="module" src="./snake-lab.js"></script>
-<snake-lab task="crawler" seed="4" preset="browser" reward="forward" budget="${BUDGET}" speed="max" autoplay></snake-lab></body></html>`;
+<snake-lab task="crawler" seed="4" preset="browser" reward="forward" budget="${BUDGET}" speed="200" autoplay></snake-lab></body></html>`;
 
 const state = (page) => page.evaluate((sel) => {
   const lab = document.querySelector(sel);
@@ -53,7 +54,7 @@ test('a reload mid-training resumes from the last save and ends as an uninterrup
   // A save after the first episodes, then the reload while an episode is under way.
   const before = await waitUntil('a save past step 600', async () => {
     const s = await state(page);
-    return s.saved?.savedAt && s.saved.totalSteps >= 600 && s.steps > s.saved.totalSteps ? s : null;
+    return s.saved?.savedAt && s.saved.totalSteps >= 600 && s.steps > s.saved.totalSteps && s.steps < BUDGET ? s : null;
   }, { timeout: 240000, interval: 100 });
   assert.match(before.savedText, /Saved in this browser \d+ s ago at step [\d,]+ \([\d.]+ MB\)/);
   await page.locator(LAB).screenshot({ path: 'test-results/crawler-saved.png' });
