@@ -153,7 +153,8 @@
  * - `static clock` ({@link Clock}, optional);
  * - `static controls` ({@link HostControl}[], optional, default all): the host controls it uses;
  * - `constructor(root, host)`: builds its part of the page under `root`, a {@link LabHost};
- * - `configFromAttributes(element)`: the first config, from the element's attributes;
+ * - `configFromAttributes(element, {opening})`: a config from the element's attributes; `opening`
+ *   (the page's first build) asks a view that saves its lab to continue the saved one (`restore`);
  * - `config()`: the config from the view's form (Reset, Apply);
  * - `beforeReset()` (optional): clears what a new lab makes stale;
  * - `onInfo(info)`: a task's `info()` (on ready and after every command);

@@ -205,7 +205,7 @@ export class SnakeLab extends HTMLElement {
       this.scrollIntoView?.({ block: 'start' });
       return shared;
     }
-    return configFromAttribute(this) ?? this.view.configFromAttributes(this);
+    return configFromAttribute(this) ?? this.view.configFromAttributes(this, { opening: true });
   }
 
   // Whether the page's hash carries a shared config for this task (a bad one is reported by the
@@ -303,7 +303,7 @@ export class SnakeLab extends HTMLElement {
     this.clearError();
     try {
       this.view.beforeReset?.();
-      await this.init(this.config ?? this.view.configFromAttributes(this));
+      await this.init(this.config ?? this.view.configFromAttributes(this, { opening: true }));
     } catch (err) {
       this.showError(err.message);
     }

@@ -34,7 +34,7 @@ export interface MazeLabLayout {
 
 /// The maze robot's lab: a grid maze, the sensor robot, its Q-table and episode history.
 #[wasm_bindgen]
-pub struct MazeLab(lab::MazeLab);
+pub struct MazeLab(pub(crate) lab::MazeLab);
 
 #[wasm_bindgen]
 impl MazeLab {

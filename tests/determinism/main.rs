@@ -11,3 +11,4 @@ mod light_snake;
 mod maze;
 mod py_trajectories;
 mod snake_game;
+mod snapshot;

@@ -27,14 +27,21 @@ after(async () => {
 // `path` is on the repository's server, or a whole URL (a page on another server).
 // `initScript`: `[fn, arg]` run in the page before any of its own scripts (page.addInitScript).
 export async function openPage(path, { initScript, ...options } = {}) {
-  const page = await browser.newPage({ viewport: { width: 1150, height: 1000 }, ...options });
+  const { page, problems } = await blankPage(options);
   if (initScript) await page.addInitScript(...initScript);
+  await page.goto(new URL(path, base).href);
+  return { page, problems };
+}
+
+// A page that collects problems as openPage's does, before it goes anywhere (so a test can
+// route a page of its own first); `url(path)` is the path's address on the test server.
+export async function blankPage(options = {}) {
+  const page = await browser.newPage({ viewport: { width: 1150, height: 1000 }, ...options });
   const problems = [];
   page.on('console', (m) => { if (m.type() === 'error') problems.push(`console: ${m.text()}`); });
   page.on('pageerror', (e) => problems.push(`page error: ${e.message}`));
   page.on('requestfailed', (r) => problems.push(`request failed: ${r.url()}`));
-  await page.goto(new URL(path, base).href);
-  return { page, problems };
+  return { page, problems, url: (path) => new URL(path, base).href };
 }
 
 // The README's picture of one robot: its lab as a user sees it, into docs/screenshots/<task>.png

@@ -127,7 +127,7 @@ export class View {
     figB.append(this.rhoEl);
     drawTopDesigns(this.topCanvas, this.top(), this.info?.layout);
   }
-  configFromAttributes(host) {
+  configFromAttributes(host, { opening = false } = {}) {
     // One saved run per co-design lab of a page, kept in this browser.
     const index = [...document.querySelectorAll('snake-lab[task=codesign]')].indexOf(host);
     this.store = `codesign:${location.pathname}:${index}`;
@@ -137,8 +137,6 @@ export class View {
     }
     // Opening the page continues the run saved here, if any; Apply, or a later attribute change,
     // starts a new one.
-    const opening = !this.attributesRead;
-    this.attributesRead = true;
     return { ...this.config(), restore: opening };
   }
 

@@ -5,7 +5,13 @@
 // One step of the page's clock is one action: STEP_SECONDS of simulated time, so 2 steps/s is
 // real time. Training stops at the chosen budget (in steps): past it, the lab only watches the
 // greedy policy, so a page left alone ends up showing the gait it learned.
+//
+// With `store` in the config the lab is saved (a DeepLab snapshot: networks, optimisers, replay,
+// generators, history) every few seconds into IndexedDB, between training episodes, where a
+// snapshot is exact; `restore: true` continues the saved lab instead of starting one, so a
+// reload loses at most the episode that was running, and the resumed run is the uninterrupted one.
 
+import { Autosave, createSaved, restoreSaved } from '../autosave.js';
 import { advanceWithin } from '../budget.js';
 import { recordsToCsv } from '../csv.js';
 import { readRecord, readRecords } from '../layout.js';
@@ -21,14 +27,16 @@ function checkBudget(value) {
 }
 
 export function create(wasm, config) {
-  return new CrawlerTask(wasm, config);
+  return createSaved(config, (rest, store, saved) => new CrawlerTask(wasm, rest, store, saved));
 }
 
 class CrawlerTask {
-  constructor(wasm, { budget = 20000, ...config } = {}) {
+  constructor(wasm, { budget = 20000, ...config } = {}, store = null, saved = null) {
     this.wasm = wasm;
-    this.budget = checkBudget(budget);
-    this.lab = new wasm.DeepLab({ ...config, task: 'crawler' });
+    this.autosave = new Autosave(store, () => this.snapshot());
+    const { lab, error } = restoreSaved(saved, 'crawler', (s) => [wasm.DeepLab.restore(s.snapshot), checkBudget(s.budget)]);
+    [this.restored, this.restoreError] = [lab !== null, error];
+    [this.lab, this.budget] = lab ?? [new wasm.DeepLab({ ...config, task: 'crawler' }), checkBudget(budget)];
     // The flat arrays' record layouts, from the lab's class (the one source of their fields).
     this.layout = wasm.DeepLab.layout();
     this.sentEpisodes = 0;
@@ -48,6 +56,8 @@ class CrawlerTask {
       joints: config.crawler.modules - 1,
       stepSeconds: STEP_SECONDS,
       version: this.wasm.version(),
+      restored: this.restored,
+      restoreError: this.restoreError,
     };
   }
 
@@ -57,7 +67,13 @@ class CrawlerTask {
     const run = (n) => {
       // Never train past the budget within one request.
       const room = greedy ? n : Math.min(n, this.budget - this.lab.totalSteps());
-      return room > 0 ? this.lab.advance(room, greedy).steps : 0;
+      if (room <= 0) return 0;
+      if (greedy || !this.autosave.due()) return this.lab.advance(room, greedy).steps;
+      // A save is due: train to the end of the episode (the same steps), then snapshot there.
+      const steps = this.lab.advanceToEpisodeEnd(room).steps;
+      // The write goes on while the lab trains; its status reaches the view with the next frames.
+      if (this.lab.atEpisodeBoundary()) this.autosave.save();
+      return steps;
     };
     // A handful of steps per chunk: one step is 50 physics steps plus a gradient step (~3 ms).
     return advanceWithin(request, 4, run, () => this.frame());
@@ -88,6 +104,7 @@ class CrawlerTask {
       history,
       learner: lab.stats(),
       events,
+      saved: this.autosave.status(),
     };
   }
 
@@ -97,6 +114,12 @@ class CrawlerTask {
     const distances = this.lab.distancesSince(from);
     history.forEach((e, i) => { e.distance = distances[i]; });
     return history;
+  }
+
+  // What the autosave writes (between episodes only: see advance).
+  snapshot() {
+    const totalSteps = this.lab.totalSteps();
+    return { value: { task: 'crawler', budget: this.budget, totalSteps, snapshot: this.lab.snapshot() }, totalSteps };
   }
 
   command(name, args) {
@@ -119,6 +142,8 @@ class CrawlerTask {
       case 'importJson':
         lab.importJson(args.json);
         return null;
+      case 'forgetSaved':
+        return this.autosave.forget().then(() => null);
       default:
         throw new Error(`unknown crawler command '${name}'`);
     }

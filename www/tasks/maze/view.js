@@ -2,6 +2,7 @@
 // heatmap, the settings form and export/import. It only draws what the worker sends.
 import { LiveChart } from '../../chart.js';
 import { readRecord, readRecords } from '../layout.js';
+import { SavedRun, storeKey } from '../saved-run.js';
 import { download, el, heat, onFileDrop } from '../ui.js';
 
 const HEADING_ARROWS = ['↑', '→', '↓', '←'];
@@ -68,6 +69,7 @@ export class View {
     this.cursorLive = el('span', { class: 'announce', role: 'status' });
     this.editToggle = el('input', { type: 'checkbox' });
     this.stats = el('div', { class: 'stats' });
+    this.savedRun = new SavedRun(lab);
     this.deployStats = el('div', { class: 'stats deploy' });
     this.tableEl = el('table', { class: 'qtable' });
     this.fileInput = el('input', { type: 'file', accept: '.json,application/json', hidden: '' });
@@ -78,7 +80,7 @@ export class View {
         el('div', { class: 'col' }, this.canvas, this.cursorLive,
           el('div', { class: 'row' }, el('label', {}, this.editToggle, ' edit maze (tap, or arrow keys and space, to toggle walls)'),
             el('button', { type: 'button', title: 'the greedy table drives a rapier2d robot with three ray-cast range sensors (30 cm)', onclick: () => this.deploy() }, 'Deploy on the physics robot')),
-          this.stats, this.deployStats),
+          this.stats, this.savedRun.element, this.deployStats),
         el('div', { class: 'col' }, charts,
           el('h3', {}, 'Q-table ', el('small', {}, '★ = greedy action; red high, blue low')), this.tableEl,
           el('div', { class: 'row' },
@@ -122,7 +124,11 @@ export class View {
     f.eps_min.value = String(config.learning.epsilon.min);
   }
 
-  configFromAttributes(host) {
+  // `opening`: the page's first build, which continues the lab saved in this browser, if any;
+  // a later attribute change builds a new one.
+  configFromAttributes(host, { opening = false } = {}) {
+    // One saved lab per maze of a page, kept in this browser; opening the page continues it.
+    this.store = storeKey(host, 'maze');
     const f = this.form.elements;
     // `max_steps` was the one snake_case attribute; it still works, with a warning.
     if (host.hasAttribute('max_steps')) {
@@ -133,7 +139,7 @@ export class View {
       if (host.hasAttribute(attr)) f[name].value = host.getAttribute(attr);
     }
     if (host.getAttribute('preset') === 'paper-explore-first') this.preset(1.0);
-    return this.config();
+    return { ...this.config(), restore: opening };
   }
 
   // The form as a MazeLabConfig: a blank field is left out (the lab's default), a non-number is
@@ -155,6 +161,7 @@ export class View {
         discount: num('discount'),
         epsilon: { start: num('eps_start'), decay: num('eps_decay'), min: num('eps_min') },
       },
+      store: this.store ?? null,
     };
   }
 
@@ -170,6 +177,7 @@ export class View {
   }
 
   onInfo(info) {
+    if (!this.info && info.restoreError) this.lab.error(`The lab saved in this browser could not be continued, so a new one starts: ${info.restoreError}`);
     const resized = !this.info || info.maze.grid.length !== this.info.maze.grid.length || info.maze.grid[0].length !== this.info.maze.grid[0].length;
     this.info = info;
     this.fillForm(info.config);
@@ -187,6 +195,7 @@ export class View {
 
   onFrame(frame) {
     this.frame = frame;
+    this.savedRun.update(frame.saved);
     if (!this.info) return;
     this.pose = readRecord(frame.pose, 0, this.info.layout.pose);
     const episodes = readRecords(frame.history, this.info.layout.history);

@@ -1,5 +1,10 @@
 // Worker side of the maze task: wraps the wasm MazeLab and shapes its state into frames.
+//
+// With `store` in the config the lab (table, history, the maze as edited, the running episode)
+// is saved into IndexedDB every few seconds while it trains and after an edit or import;
+// `restore: true` continues the saved lab instead of starting one.
 
+import { Autosave, createSaved, restoreSaved } from '../autosave.js';
 import { advanceWithin } from '../budget.js';
 import { withDefaults } from '../config.js';
 import { recordsToCsv } from '../csv.js';
@@ -12,14 +17,17 @@ function episodeEvents({ episode, steps, reward, reached_goal: reached, epsilon 
 }
 
 export function create(wasm, config) {
-  return new MazeTask(wasm, config);
+  return createSaved(config, (rest, store, saved) => new MazeTask(wasm, rest, store, saved));
 }
 
 class MazeTask {
-  constructor(wasm, config) {
+  constructor(wasm, config, store = null, saved = null) {
     this.wasm = wasm;
     this.defaults = wasm.MazeLab.defaultConfig();
-    this.lab = new wasm.MazeLab(withDefaults(this.defaults, config));
+    this.autosave = new Autosave(store, () => ({ value: { task: 'maze', snapshot: this.lab.snapshot() }, totalSteps: null }));
+    const { lab, error } = restoreSaved(saved, 'maze', (s) => wasm.MazeLab.restore(s.snapshot));
+    [this.restored, this.restoreError] = [lab !== null, error];
+    this.lab = lab ?? new wasm.MazeLab(withDefaults(this.defaults, config));
     // The pose's and history's record layouts, from the lab's class (the one source of their fields).
     this.layout = wasm.MazeLab.layout();
     this.sentEpisodes = 0;
@@ -37,6 +45,8 @@ class MazeTask {
       actionLabels: lab.actionLabels(),
       shortest: lab.shortest(),
       version: this.wasm.version(),
+      restored: this.restored,
+      restoreError: this.restoreError,
     };
   }
 
@@ -47,7 +57,10 @@ class MazeTask {
       if (result.greedy_episode) this.lastGreedy = result.greedy_episode;
       return result.steps;
     };
-    return advanceWithin(request, 256, run, () => this.frame());
+    const frame = advanceWithin(request, 256, run, () => this.frame());
+    // A tabular lab can be saved at any step.
+    if (!request.greedy && this.autosave.due()) this.autosave.save();
+    return frame;
   }
 
   frame() {
@@ -60,6 +73,7 @@ class MazeTask {
       history,
       lastGreedy: this.lastGreedy,
       events: readRecords(history, this.layout.history).flatMap(episodeEvents),
+      saved: this.autosave.status(),
     };
   }
 
@@ -68,6 +82,7 @@ class MazeTask {
     switch (name) {
       case 'toggleWall':
         lab.toggleWall(args.row, args.col);
+        this.autosave.soon();
         return null;
       case 'exportJson':
         return lab.exportJson();
@@ -75,7 +90,10 @@ class MazeTask {
         return lab.exportC();
       case 'importJson':
         lab.importJson(args.json);
+        this.autosave.soon();
         return null;
+      case 'forgetSaved':
+        return this.autosave.forget().then(() => null);
       case 'deployPhysics':
         return lab.deployPhysics(args.maxActions ?? 300);
       case 'historyCsv':
