@@ -392,13 +392,16 @@ impl Env for Crawler {
     type Obs = Vec<f32>;
     type Action = Vec<f32>;
 
+    /// Angles in `[-π, π]`, where they are wrapped, not `±joint_limit`: the solver holds the
+    /// limit softly and lets a joint pressed against it overshoot (by 3e-5 rad in the env
+    /// goldens). Rates are unbounded: the step that diverges reports whatever it reached.
     fn observation_space(&self) -> Space {
         let n = self.config.joints();
-        let (mut low, mut high) =
-            (vec![-self.config.joint_limit; n], vec![self.config.joint_limit; n]);
+        let pi = std::f32::consts::PI;
+        let (mut low, mut high) = (vec![-pi; n], vec![pi; n]);
         if self.config.observe_rates {
-            low.extend(vec![-self.config.max_spin; n]);
-            high.extend(vec![self.config.max_spin; n]);
+            low.extend(vec![f32::NEG_INFINITY; n]);
+            high.extend(vec![f32::INFINITY; n]);
         }
         Space::Box { low, high }
     }

@@ -1,0 +1,244 @@
+//! The environments by name, each with its config: the settings its lab uses for the robot
+//! (never the learner's), plus `max_steps`, the time limit.
+
+use serde::{Deserialize, Serialize};
+
+use super::{AnyEnv, Convert, Value};
+use crate::env::crawler::{self, Crawler, CrawlerConfig};
+use crate::env::light_snake::{LightSnakeConfig, LightSnakeEnv};
+use crate::env::maze::{MazeConfig, MazeEnv};
+use crate::env::serpent::{SEGMENTS, SerpentConfig, SerpentEnv};
+use crate::env::snake::{Arena, Featured, Features, MapConfig};
+use crate::env::{Env, MAX_EPISODE_STEPS, Step, TimeLimit, cartpole, pendulum};
+use crate::error::{Error, Result, read_config};
+use crate::lab::maze::MazeChoice;
+use crate::space::Space;
+use crate::{CartPole, Pendulum};
+
+/// The names [`make`] knows, in the order the docs list them.
+pub const ENV_NAMES: [&str; 7] =
+    ["maze", "light-snake", "snake", "crawler", "serpent", "cartpole", "pendulum"];
+
+/// `"maze"`: the grid maze with the paper's sensor robot.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct MazeEnvConfig {
+    /// Default the repaired paper maze.
+    pub maze: MazeChoice,
+    /// Encoding, moves and rewards. Default the paper's.
+    pub env: MazeConfig,
+    /// Default 1000, as the maze lab.
+    pub max_steps: usize,
+}
+
+impl Default for MazeEnvConfig {
+    fn default() -> Self {
+        MazeEnvConfig { maze: MazeChoice::default(), env: MazeConfig::default(), max_steps: 1000 }
+    }
+}
+
+/// `"light-snake"`: the wire-driven snake and its light, in the arena `env.arena` names.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct LightSnakeEnvConfig {
+    /// Default the light-snake lab's (circle the light, empty arena).
+    pub env: LightSnakeConfig,
+    /// Decisions per trial. Default 50 s of decisions, as the lab's `trial_seconds`.
+    pub max_steps: Option<usize>,
+}
+
+/// `"snake"`: the Snake game, on a board or the endless map.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SnakeEnvConfig {
+    /// Default a 10×10 board.
+    pub map: MapConfig,
+    /// Float observations for networks; default none: the 11-bit state as one index.
+    pub features: Option<Features>,
+    /// Default 1,000,000: the game's own hunger limit (or the endless map's limits) cuts first.
+    pub max_steps: usize,
+}
+
+impl Default for SnakeEnvConfig {
+    fn default() -> Self {
+        SnakeEnvConfig { map: MapConfig::default(), features: None, max_steps: MAX_EPISODE_STEPS }
+    }
+}
+
+/// `"crawler"`: the modular crawler.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct CrawlerEnvConfig {
+    /// Default six 1 m modules, the paper's reward.
+    pub crawler: CrawlerConfig,
+    /// Default 200, the paper's horizon.
+    pub max_steps: usize,
+}
+
+impl Default for CrawlerEnvConfig {
+    fn default() -> Self {
+        CrawlerEnvConfig { crawler: CrawlerConfig::default(), max_steps: crawler::EPISODE_STEPS }
+    }
+}
+
+/// `"serpent"`: the co-design serpent with one body.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SerpentEnvConfig {
+    /// Default the co-design run's serpent.
+    pub env: SerpentConfig,
+    /// The 8 variable segment lengths, head to tail, m, each in [0, 0.149]. Default all 0.
+    pub design: Option<Vec<f64>>,
+    /// Default `env.episode_steps` (200).
+    pub max_steps: Option<usize>,
+}
+
+/// `"cartpole"` and `"pendulum"`: Gymnasium's classic tasks.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ClassicEnvConfig {
+    /// Default Gymnasium's: 500 for CartPole-v1, 200 for Pendulum-v1.
+    pub max_steps: Option<usize>,
+}
+
+/// Makes the environment called `name` from `config` (an object with the fields of its config
+/// struct above; `null` for all defaults). An unknown name or a bad field is an [`Error`] naming
+/// it.
+pub fn make(name: &str, config: serde_json::Value) -> Result<Box<dyn AnyEnv>> {
+    let config = if config.is_null() { serde_json::json!({}) } else { config };
+    Ok(match name {
+        "maze" => {
+            let c: MazeEnvConfig = read_config(config)?;
+            let env = MazeEnv::new(c.maze.build()?, c.env)?;
+            named("maze", env, c.max_steps, |e| {
+                let pose = e.pose();
+                vec![pose.cell.0 as f32, pose.cell.1 as f32, pose.heading.index() as f32]
+            })?
+        }
+        "light-snake" => {
+            let c: LightSnakeEnvConfig = read_config(config)?;
+            c.env.validate()?;
+            let steps = c.max_steps.unwrap_or_else(|| {
+                crate::lab::light_snake::LightSnakeLabConfig {
+                    env: c.env.clone(),
+                    ..Default::default()
+                }
+                .trial_decisions()
+            });
+            named("light-snake", LightSnakeEnv::new(c.env, 0)?, steps, LightSnakeEnv::pose)?
+        }
+        "snake" => {
+            let c: SnakeEnvConfig = read_config(config)?;
+            let arena = Arena::new(&c.map, 0)?;
+            match c.features {
+                None => named("snake", arena, c.max_steps, board)?,
+                Some(features) => {
+                    named("snake", Featured { arena, features }, c.max_steps, |f| board(&f.arena))?
+                }
+            }
+        }
+        "crawler" => {
+            let c: CrawlerEnvConfig = read_config(config)?;
+            named("crawler", Crawler::new(c.crawler)?, c.max_steps, Crawler::pose)?
+        }
+        "serpent" => {
+            let c: SerpentEnvConfig = read_config(config)?;
+            c.env.validate()?;
+            let steps = c.max_steps.unwrap_or(c.env.episode_steps);
+            let design = c.design.unwrap_or_else(|| vec![0.0; SEGMENTS]);
+            named("serpent", SerpentEnv::new(c.env, &design)?, steps, SerpentEnv::pose)?
+        }
+        "cartpole" => {
+            let c: ClassicEnvConfig = read_config(config)?;
+            let steps = c.max_steps.unwrap_or(cartpole::EPISODE_STEPS);
+            named("cartpole", CartPole::new(0), steps, |e| e.state().map(|x| x as f32).to_vec())?
+        }
+        "pendulum" => {
+            let c: ClassicEnvConfig = read_config(config)?;
+            let steps = c.max_steps.unwrap_or(pendulum::EPISODE_STEPS);
+            named("pendulum", Pendulum::new(0), steps, |e| {
+                let (theta, theta_dot) = e.state();
+                vec![theta as f32, theta_dot as f32, e.last_torque() as f32]
+            })?
+        }
+        other => {
+            return Err(Error::config(
+                "name",
+                format!("unknown environment '{other}' (known: {})", ENV_NAMES.join(", ")),
+            ));
+        }
+    })
+}
+
+/// A Snake board as the race view draws it: the layout `SnakeGameLab.boards()` hands out.
+fn board(arena: &Arena) -> Vec<f32> {
+    let mut out = Vec::with_capacity(arena.layout_len());
+    arena.write_layout(arena.end(false), &mut out);
+    out.into_iter().map(f32::from).collect()
+}
+
+/// An environment under its time limit, with how to render it.
+struct Named<E> {
+    name: &'static str,
+    env: TimeLimit<E>,
+    render: fn(&E) -> Vec<f32>,
+}
+
+fn named<E>(
+    name: &'static str,
+    env: E,
+    max_steps: usize,
+    render: fn(&E) -> Vec<f32>,
+) -> Result<Box<dyn AnyEnv>>
+where
+    E: Env + 'static,
+    E::Obs: Convert,
+    E::Action: Convert,
+{
+    Ok(Box::new(Named { name, env: TimeLimit::new(env, max_steps)?, render }))
+}
+
+impl<E> AnyEnv for Named<E>
+where
+    E: Env,
+    E::Obs: Convert,
+    E::Action: Convert,
+{
+    fn name(&self) -> &'static str {
+        self.name
+    }
+
+    fn observation_space(&self) -> Space {
+        self.env.observation_space()
+    }
+
+    fn action_space(&self) -> Space {
+        self.env.action_space()
+    }
+
+    fn reset(&mut self, seed: Option<u64>) -> Value {
+        self.env.reset(seed).into_value()
+    }
+
+    fn step(&mut self, action: &Value) -> Result<Step<Value>> {
+        let step = self.env.step(&E::Action::from_value(action)?)?;
+        Ok(Step {
+            obs: step.obs.into_value(),
+            reward: step.reward,
+            terminated: step.terminated,
+            truncated: step.truncated,
+        })
+    }
+
+    fn render(&self) -> Vec<f32> {
+        (self.render)(&self.env.inner)
+    }
+
+    fn elapsed(&self) -> usize {
+        self.env.elapsed()
+    }
+
+    fn max_steps(&self) -> usize {
+        self.env.max_steps()
+    }
+}
