@@ -13,6 +13,7 @@ pub mod bench;
 pub mod codesign;
 pub mod crawler;
 pub mod deep;
+pub mod envs;
 pub mod light_snake;
 pub mod maze;
 pub mod snake_game;

@@ -88,6 +88,11 @@ impl EnvBatch {
         self.envs[0].as_ref()
     }
 
+    /// Environment `index`'s [`AnyEnv::render`]; the first one's when `index` is out of range.
+    pub fn render(&self, index: usize) -> Vec<f32> {
+        self.envs.get(index).unwrap_or(&self.envs[0]).render()
+    }
+
     /// Resets every environment, `i` with `seed + i`; the first observations, flat.
     pub fn reset(&mut self, seed: u64) -> Vec<f32> {
         let mut obs = Vec::with_capacity(self.envs.len() * self.obs_len);
