@@ -110,6 +110,8 @@ export class View {
     for (const name of ['budget', 'seed']) {
       if (host.hasAttribute(name)) this[`${name}Input`].value = host.getAttribute(name);
     }
+    // The student's own agent, resolved against the page (the worker would resolve it against itself).
+    this.agent = host.hasAttribute('agent') ? new URL(host.getAttribute('agent'), document.baseURI).href : undefined;
     return this.config();
   }
 
@@ -117,7 +119,7 @@ export class View {
   config() {
     const num = (input) => (input.value.trim() === '' ? NaN : Number(input.value));
     const preset = PRESETS[this.presetSelect.value] ?? this.presetSelect.value;
-    return { seed: num(this.seedInput), preset, crawler: { reward: this.rewardSelect.value }, budget: this.budget() };
+    return { seed: num(this.seedInput), preset, crawler: { reward: this.rewardSelect.value }, budget: this.budget(), agent: this.agent };
   }
 
   budget() {
@@ -387,7 +389,8 @@ export class View {
       `episode ${this.episodes + 1}: step ${f.episodeSteps}, return ${f.episodeReturn.toFixed(2)}, distance ${f.distance.toFixed(2)} m`,
       this.lastEpisode(last),
       `actions ω = [${Array.from(f.action, (v) => v.toFixed(2)).join(', ')}] rad/s`,
-      `SAC: ${fmt(l.updates)} updates, α ${l.alpha?.toFixed(4) ?? '–'}, critic loss ${l.loss.toFixed(3)}, mean Q ${l.mean_q.toFixed(2)}`,
+      this.info?.agent ? `your agent: ${this.info.agent.split('/').pop()}`
+        : `SAC: ${fmt(l.updates)} updates, α ${l.alpha?.toFixed(4) ?? '–'}, critic loss ${l.loss.toFixed(3)}, mean Q ${l.mean_q.toFixed(2)}`,
     ].join('\n');
   }
 

@@ -8,18 +8,21 @@
 
 import { advanceWithin } from '../budget.js';
 import { readRecord, readRecords } from '../layout.js';
+import { createStudentTask } from './student.js';
 
 export const STEP_SECONDS = 0.5;
 // Fig. 4 shows the first 100 steps.
 export const TRACE_STEPS = 100;
 
-function checkBudget(value) {
+export function checkBudget(value) {
   const budget = Number(value);
   if (!Number.isFinite(budget) || budget < 0) throw new Error(`budget must be a number of steps >= 0, got '${value}'`);
   return budget;
 }
 
+// `config.agent` (a module URL) runs the student's own agent instead of the lab's SAC learner.
 export function create(wasm, config) {
+  if (config?.agent) return createStudentTask(wasm, { ...config, budget: checkBudget(config.budget ?? 20000) });
   return new CrawlerTask(wasm, config);
 }
 

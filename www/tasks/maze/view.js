@@ -112,6 +112,8 @@ export class View {
       if (host.hasAttribute(attr)) f[name].value = host.getAttribute(attr);
     }
     if (host.getAttribute('preset') === 'paper-explore-first') this.preset(1.0);
+    // The student's own agent, resolved against the page (the worker would resolve it against itself).
+    this.agent = host.hasAttribute('agent') ? new URL(host.getAttribute('agent'), document.baseURI).href : undefined;
     return this.config();
   }
 
@@ -134,6 +136,7 @@ export class View {
         discount: num('discount'),
         epsilon: { start: num('eps_start'), decay: num('eps_decay'), min: num('eps_min') },
       },
+      agent: this.agent,
     };
   }
 

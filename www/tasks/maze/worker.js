@@ -2,9 +2,11 @@
 
 import { advanceWithin } from '../budget.js';
 import { withDefaults } from '../config.js';
+import { createStudentTask } from './student.js';
 
+// `config.agent` (a module URL) runs the student's own agent instead of the lab's Q-learner.
 export function create(wasm, config) {
-  return new MazeTask(wasm, config);
+  return config?.agent ? createStudentTask(wasm, config) : new MazeTask(wasm, config);
 }
 
 class MazeTask {

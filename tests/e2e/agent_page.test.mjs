@@ -1,0 +1,92 @@
+// Your own agent in the lab (www/embed-agent.html): the 30-line JS Q-learner learns the maze
+// (its greedy route ends far shorter than the untrained one's, same lab and seed), the
+// hand-written crawler gait drives the crawler on the lab's canvas, and a bug in a student's
+// agent shows in the lab with its message and line while the lab lives on.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { openPage } from './browser.mjs';
+
+const lab = (page, id) => page.locator(`snake-lab#${id}`);
+const errorText = (page, id) => page.evaluate((sel) => {
+  const e = document.querySelector(sel).shadowRoot.querySelector('.error');
+  return e.hidden ? null : e.textContent;
+}, `snake-lab#${id}`);
+const greedyRun = (page) => page.evaluate(() => document.querySelector('snake-lab#maze').view.frame?.lastGreedy ?? null);
+
+test('the JS Q-learning agent learns the maze: its greedy route ends far shorter than untrained', async () => {
+  const { page, problems } = await openPage('/www/embed-agent.html');
+  await page.waitForFunction(() => document.querySelector('snake-lab#maze')?.view?.info?.agent);
+  const maze = lab(page, 'maze');
+  await maze.locator('select[data-act=speed]').selectOption({ label: 'as fast as it goes' });
+
+  // Untrained: the greedy policy of an all-zero table.
+  await maze.locator('input[data-act=greedy]').check();
+  await maze.getByRole('button', { name: 'Train', exact: true }).click();
+  await page.waitForFunction(() => document.querySelector('snake-lab#maze').view.frame?.lastGreedy, null, { timeout: 60000 });
+  const untrained = await greedyRun(page);
+  await maze.getByRole('button', { name: 'Pause' }).click();
+
+  // Train, then watch the greedy policy until it reaches the goal.
+  await maze.locator('input[data-act=greedy]').uncheck();
+  await maze.getByRole('button', { name: 'Train', exact: true }).click();
+  await page.waitForFunction(() => document.querySelector('snake-lab#maze').view.lengthChart.length >= 150, null, { timeout: 120000 });
+  await maze.locator('input[data-act=greedy]').check();
+  await page.waitForFunction(() => document.querySelector('snake-lab#maze').view.frame?.lastGreedy?.terminated, null, { timeout: 60000 });
+  const trained = await greedyRun(page);
+  await maze.getByRole('button', { name: 'Pause' }).click();
+  console.log(`greedy route: untrained ${JSON.stringify(untrained)}, trained ${JSON.stringify(trained)}`);
+  assert.ok(!untrained.terminated, 'the untrained greedy policy already reached the goal');
+  assert.ok(trained.steps * 5 <= untrained.steps, `trained route ${trained.steps} steps is not far shorter than untrained ${untrained.steps}`);
+
+  // The lab's own Q-table view shows the agent's table (its values() export).
+  const table = await page.evaluate(() => Array.from(document.querySelector('snake-lab#maze').view.frame.qTable));
+  assert.ok(table.some((v) => v !== 0), 'the Q-table view shows no values');
+  assert.equal(await errorText(page, 'maze'), null);
+  await page.screenshot({ path: 'test-results/agent-page.png', fullPage: true });
+  assert.deepEqual(problems, []);
+});
+
+test('the hand-written crawler gait drives the crawler on the lab canvas', async () => {
+  const { page, problems } = await openPage('/www/embed-agent.html');
+  await page.waitForFunction(() => document.querySelector('snake-lab#crawler')?.view?.info?.agent);
+  const crawler = lab(page, 'crawler');
+  const pose = () => page.evaluate(() => Array.from(document.querySelector('snake-lab#crawler').view.frame.pose));
+  const before = await pose();
+  await crawler.locator('select[data-act=speed]').selectOption({ index: 0 }).catch(() => {});
+  await crawler.getByRole('button', { name: 'Train', exact: true }).click();
+  await page.waitForFunction(() => document.querySelector('snake-lab#crawler').view.frame.totalSteps >= 30, null, { timeout: 60000 });
+  await crawler.getByRole('button', { name: 'Pause' }).click();
+  const after = await pose();
+  assert.notDeepEqual(after, before, 'the crawler did not move');
+  const stats = await page.evaluate(() => document.querySelector('snake-lab#crawler').shadowRoot.querySelector('.stats').textContent);
+  assert.match(stats, /your agent: crawler-gait\.js/);
+  assert.equal(await errorText(page, 'crawler'), null);
+  await page.screenshot({ path: 'test-results/agent-crawler.png', fullPage: true });
+  assert.deepEqual(problems, []);
+});
+
+test("a bug in the student's agent shows in the lab with its message and line, and the lab lives on", async () => {
+  const { page } = await openPage('/www/embed-agent.html');
+  await page.evaluate(() => document.body.insertAdjacentHTML('beforeend',
+    '<snake-lab id="broken" task="maze" agent="../tests/e2e/agents/broken-agent.js"></snake-lab>'
+    + '<snake-lab id="noact" task="maze" agent="../tests/e2e/agents/no-act.js"></snake-lab>'));
+  await page.waitForFunction(() => document.querySelector('snake-lab#broken')?.view?.info?.agent);
+  const broken = lab(page, 'broken');
+  await broken.getByRole('button', { name: 'Train', exact: true }).click();
+  await page.waitForFunction(() => !document.querySelector('snake-lab#broken').shadowRoot.querySelector('.error').hidden, null, { timeout: 30000 });
+  const message = await errorText(page, 'broken');
+  assert.match(message, /your agent's act\(\) threw: .*null.*\(broken-agent\.js line 5, column \d+\)/);
+  // The lab lives on: the same worker, the robot where the bug stopped it, Reset rebuilds it.
+  const steps = await page.evaluate(() => document.querySelector('snake-lab#broken').view.pose.steps);
+  assert.equal(steps, 4);
+  assert.doesNotMatch(message, /worker stopped/);
+  await broken.getByRole('button', { name: 'Reset' }).click();
+  await page.waitForFunction(() => document.querySelector('snake-lab#broken').view.pose?.steps === 0);
+  // A module without act() says so when the lab starts.
+  await page.waitForFunction(() => !document.querySelector('snake-lab#noact').shadowRoot.querySelector('.error').hidden, null, { timeout: 30000 });
+  assert.match(await errorText(page, 'noact'), /no-act\.js must export a function act\(obs, info\)/);
+  // The other labs on the page still train.
+  const maze = lab(page, 'maze');
+  await maze.getByRole('button', { name: 'Train', exact: true }).click();
+  await page.waitForFunction(() => document.querySelector('snake-lab#maze').view.lengthChart.length >= 1, null, { timeout: 60000 });
+});

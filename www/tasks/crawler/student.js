@@ -1,0 +1,143 @@
+// The crawler task with the student's own agent (<snake-lab task="crawler" agent="./gait.js">):
+// the same crawler, from the same effective config as the lab's (a DeepLab, never stepped,
+// resolves it), stepped through the wasm `Env`, in frames the crawler view draws.
+
+import { advanceWithin } from '../budget.js';
+import { loadAgent, StudentRun } from '../student.js';
+import { checkBudget } from './worker.js';
+
+export async function createStudentTask(wasm, { agent: url, budget, ...config }) {
+  const lab = new wasm.DeepLab({ ...config, task: 'crawler' });
+  const effective = lab.config();
+  const envConfig = { crawler: effective.crawler, max_steps: effective.max_steps ?? undefined };
+  const agent = await loadAgent(url);
+  return new StudentCrawlerTask(wasm, effective, envConfig, budget, url, agent);
+}
+
+class StudentCrawlerTask {
+  constructor(wasm, config, envConfig, budget, url, agent) {
+    this.wasm = wasm;
+    this.config = config;
+    this.envConfig = envConfig;
+    this.budget = budget;
+    this.url = url;
+    this.agent = agent;
+    this.env = new wasm.Env('crawler', envConfig);
+    // The DeepLab's layouts name the pose's fields, as for the lab's own learner.
+    this.layout = wasm.DeepLab.layout();
+    this.module = this.layout.crawler_module;
+    this.history = [];
+    this.trained = 0;
+    this.totalSteps = 0;
+    this.mode = 'train';
+    this.action = new Float32Array(config.crawler.modules - 1);
+    this.run = new StudentRun(agent, this.env, config.seed, (e) => this.finished(e));
+    this.startX = null;
+  }
+
+  info() {
+    return {
+      config: { ...this.config, agent: this.url },
+      layout: this.layout,
+      budget: this.budget,
+      modules: this.config.crawler.modules,
+      joints: this.config.crawler.modules - 1,
+      stepSeconds: 0.5,
+      agent: this.url,
+      version: this.wasm.version(),
+    };
+  }
+
+  // Mean module x (the modules weigh the same, so it is the centre of mass's x).
+  centreX(pose = this.env.render()) {
+    const { fields, length } = this.module;
+    let sum = 0;
+    for (let i = fields.x; i < pose.length; i += length) sum += pose[i];
+    return sum / (pose.length / length);
+  }
+
+  distance() {
+    return this.startX === null ? 0 : this.centreX() - this.startX;
+  }
+
+  finished({ steps, reward, terminated, greedy }) {
+    if (!greedy) {
+      this.trained++;
+      this.history.push({ episode: this.trained, steps, reward, terminated: terminated ? 1 : 0, end_step: this.totalSteps, distance: this.distance() });
+    }
+  }
+
+  advance(request) {
+    const greedy = !!request.greedy || this.totalSteps >= this.budget;
+    this.mode = greedy ? 'greedy' : 'train';
+    const run = (n) => {
+      const room = greedy ? n : Math.min(n, this.budget - this.totalSteps);
+      for (let i = 0; i < room; i++) {
+        if (this.run.obs === null || this.run.greedy !== greedy) {
+          this.run.startEpisode(greedy);
+          this.startX = this.centreX();
+        }
+        this.run.run(1, greedy);
+        if (!greedy) this.totalSteps++;
+      }
+      return Math.max(room, 0);
+    };
+    return advanceWithin(request, 4, run, () => this.frame());
+  }
+
+  frame() {
+    const history = this.history;
+    this.history = [];
+    const last = this.run.lastAction;
+    return {
+      pose: this.env.render(),
+      action: last ? Float32Array.from(last) : this.action,
+      distance: this.distance(),
+      episodeSteps: this.run.steps,
+      episodeReturn: this.run.reward,
+      watching: this.mode === 'greedy',
+      totalSteps: this.totalSteps,
+      budget: this.budget,
+      mode: this.mode,
+      history,
+      learner: null, // no lab learner: the view names the agent instead
+    };
+  }
+
+  // The greedy agent's first `steps` steps from the start pose (Fig. 4), on an env of its own.
+  trace(steps) {
+    const env = new this.wasm.Env('crawler', { ...this.envConfig, max_steps: steps });
+    let { obs } = env.reset({ seed: this.config.seed });
+    const out = { steps: 0, rewards: [], actions: [], angles: [], path: [], poses: [], distance: 0, total_reward: 0 };
+    const { fields, length } = this.module;
+    const tail = (pose) => [pose[pose.length - length + fields.x], pose[pose.length - length + fields.y]];
+    const x0 = this.centreX(env.render());
+    out.path.push(...tail(env.render()));
+    for (let k = 0; k < steps; k++) {
+      const action = this.agent.call('act', obs, { step: k, greedy: true });
+      const step = env.step(action);
+      out.steps++;
+      out.rewards.push(step.reward);
+      out.total_reward += step.reward;
+      out.actions.push(...Array.from(action));
+      out.angles.push(...Array.from(step.obs).slice(0, this.action.length));
+      out.path.push(...tail(env.render()));
+      obs = step.obs;
+      if (step.terminated || step.truncated) break;
+    }
+    out.distance = this.centreX(env.render()) - x0;
+    return out;
+  }
+
+  command(name, args) {
+    switch (name) {
+      case 'trace':
+        return this.trace(args.steps ?? 100);
+      case 'setBudget':
+        this.budget = checkBudget(args.budget);
+        return this.budget;
+      default:
+        throw new Error(`'${name}' works on the lab's own learner, not on your agent (${this.url.split('/').pop()})`);
+    }
+  }
+}
