@@ -21,7 +21,7 @@ fn cases() -> Vec<(&'static str, &'static str, serde_json::Value)> {
         ("snake (10x10 board)", "snake", json!({})),
         ("snake (endless)", "snake", json!({ "map": { "endless": {} } })),
         ("crawler", "crawler", json!({})),
-        ("serpent", "serpent", json!({ "design": [0.07; 8] })),
+        ("serpent", "serpent", json!({ "design": vec![0.07; 8] })),
         ("cartpole", "cartpole", json!({})),
         ("pendulum", "pendulum", json!({})),
     ]

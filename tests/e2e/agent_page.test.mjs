@@ -58,6 +58,8 @@ test('the hand-written crawler gait drives the crawler on the lab canvas', async
   await crawler.getByRole('button', { name: 'Pause' }).click();
   const after = await pose();
   assert.notDeepEqual(after, before, 'the crawler did not move');
+  const distance = await page.evaluate(() => document.querySelector('snake-lab#crawler').view.frame.distance);
+  assert.ok(distance > 1, `the gait went ${distance} m, not forward`);
   const stats = await page.evaluate(() => document.querySelector('snake-lab#crawler').shadowRoot.querySelector('.stats').textContent);
   assert.match(stats, /your agent: crawler-gait\.js/);
   assert.equal(await errorText(page, 'crawler'), null);
@@ -76,10 +78,15 @@ test("a bug in the student's agent shows in the lab with its message and line, a
   await page.waitForFunction(() => !document.querySelector('snake-lab#broken').shadowRoot.querySelector('.error').hidden, null, { timeout: 30000 });
   const message = await errorText(page, 'broken');
   assert.match(message, /your agent's act\(\) threw: .*null.*\(broken-agent\.js line 5, column \d+\)/);
-  // The lab lives on: the same worker, the robot where the bug stopped it, Reset rebuilds it.
-  const steps = await page.evaluate(() => document.querySelector('snake-lab#broken').view.pose.steps);
-  assert.equal(steps, 4);
+  // The lab lives on: the same worker (no restart offered), the robot never past the bug, and
+  // Step runs into the same bug again rather than a dead lab.
   assert.doesNotMatch(message, /worker stopped/);
+  const steps = await page.evaluate(() => document.querySelector('snake-lab#broken').view.pose.steps);
+  assert.ok(steps <= 4, `the robot went past the bug: ${steps} steps`);
+  await page.evaluate(() => { document.querySelector('snake-lab#broken').shadowRoot.querySelector('.error').hidden = true; });
+  await broken.getByRole('button', { name: 'Step' }).click();
+  await page.waitForFunction(() => !document.querySelector('snake-lab#broken').shadowRoot.querySelector('.error').hidden);
+  assert.match(await errorText(page, 'broken'), /broken-agent\.js line 5/);
   await broken.getByRole('button', { name: 'Reset' }).click();
   await page.waitForFunction(() => document.querySelector('snake-lab#broken').view.pose?.steps === 0);
   // A module without act() says so when the lab starts.

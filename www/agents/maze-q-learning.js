@@ -3,7 +3,7 @@
 // episode's start; obs is the robot's state (0..7: its three wall sensors), the action
 // 0 turn left, 1 turn right, 2 forward.
 const STATES = 8, ACTIONS = 3;
-const alpha = 0.5, gamma = 0.9;
+const alpha = 0.1, gamma = 0.95;
 const q = new Float64Array(STATES * ACTIONS);
 export let epsilon = 1.0;
 

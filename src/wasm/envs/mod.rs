@@ -119,9 +119,7 @@ pub(crate) fn render_layout(name: &str) -> Result<JsValue, JsError> {
             &[("header", "header"), ("link", "link"), ("peg", "peg")],
         ),
         "snake" => picked(crate::wasm::snake_game::SnakeGameLab::layout(), &[("board", "board")]),
-        "crawler" => {
-            picked(crate::wasm::deep::DeepLab::layout(), &[("module", "crawler_module")])
-        }
+        "crawler" => picked(crate::wasm::deep::DeepLab::layout(), &[("module", "crawler_module")]),
         "serpent" => {
             picked(crate::wasm::codesign::CodesignRun::layout(), &[("segment", "segment_pose")])
         }

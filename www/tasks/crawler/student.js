@@ -91,7 +91,7 @@ class StudentCrawlerTask {
     const last = this.run.lastAction;
     return {
       pose: this.env.render(),
-      action: last ? Float32Array.from(last) : this.action,
+      action: Float32Array.from(last ?? this.action), // a copy: the frame's arrays are transferred
       distance: this.distance(),
       episodeSteps: this.run.steps,
       episodeReturn: this.run.reward,
