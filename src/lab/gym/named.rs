@@ -4,16 +4,17 @@
 use serde::{Deserialize, Serialize};
 
 use super::{AnyEnv, Convert, Value};
+use crate::env::cartpole::{self, CartPole};
 use crate::env::crawler::{self, Crawler, CrawlerConfig};
 use crate::env::light_snake::{LightSnakeConfig, LightSnakeEnv};
 use crate::env::maze::{MazeConfig, MazeEnv};
+use crate::env::pendulum::{self, Pendulum};
 use crate::env::serpent::{SEGMENTS, SerpentConfig, SerpentEnv};
 use crate::env::snake::{Arena, Featured, Features, MapConfig};
-use crate::env::{Env, MAX_EPISODE_STEPS, Step, TimeLimit, cartpole, pendulum};
+use crate::env::{Env, MAX_EPISODE_STEPS, Step, TimeLimit};
 use crate::error::{Error, Result, read_config};
 use crate::lab::maze::MazeChoice;
 use crate::space::Space;
-use crate::{CartPole, Pendulum};
 
 /// The names [`make`] knows, in the order the docs list them.
 pub const ENV_NAMES: [&str; 7] =
