@@ -113,6 +113,14 @@ impl EnvBatch {
                 got: format!("{} numbers", actions.len()),
             });
         }
+        // Every action is read and checked before any environment moves, so a bad one leaves
+        // the whole batch as it was (an environment's own refusal, such as the serpent's for a
+        // torque beyond ±1, still comes from its step).
+        let space = self.envs[0].action_space();
+        let actions = actions
+            .chunks(self.action_len)
+            .map(|action| self.action_value(&space, action))
+            .collect::<Result<Vec<_>>>()?;
         let n = self.envs.len();
         let mut out = BatchStep {
             obs: Vec::with_capacity(n * self.obs_len),
@@ -120,17 +128,8 @@ impl EnvBatch {
             terminated: Vec::with_capacity(n),
             truncated: Vec::with_capacity(n),
         };
-        for (env, action) in self.envs.iter_mut().zip(actions.chunks(self.action_len)) {
-            let action = if self.discrete_actions {
-                let a = action[0];
-                if !(a.is_finite() && a >= 0.0 && a.fract() == 0.0 && a <= u32::MAX as f64) {
-                    return Err(Error::InvalidAction(format!("{a} is not an integer action")));
-                }
-                Value::Index(a as usize)
-            } else {
-                Value::Vector(action.iter().map(|&x| x as f32).collect())
-            };
-            let step = env.step(&action)?;
+        for (env, action) in self.envs.iter_mut().zip(&actions) {
+            let step = env.step(action)?;
             let obs = if step.terminated || step.truncated { env.reset(None) } else { step.obs };
             obs.write(&mut out.obs);
             out.rewards.push(step.reward);
@@ -138,6 +137,25 @@ impl EnvBatch {
             out.truncated.push(step.truncated as u8);
         }
         Ok(out)
+    }
+
+    /// One environment's action from its numbers: an index inside the discrete space, or finite
+    /// floats.
+    fn action_value(&self, space: &Space, action: &[f64]) -> Result<Value> {
+        if self.discrete_actions {
+            let a = action[0];
+            if !(a.is_finite() && a >= 0.0 && a.fract() == 0.0 && a < space.size() as f64) {
+                return Err(Error::InvalidAction(format!(
+                    "{a} is not an integer in 0..{}",
+                    space.size()
+                )));
+            }
+            Ok(Value::Index(a as usize))
+        } else if let Some(bad) = action.iter().find(|x| !x.is_finite()) {
+            Err(Error::InvalidAction(format!("{bad} is not a finite number")))
+        } else {
+            Ok(Value::Vector(action.iter().map(|&x| x as f32).collect()))
+        }
     }
 }
 

@@ -21,12 +21,12 @@ impl JsEnvBatch {
     #[wasm_bindgen(constructor)]
     pub fn new(
         #[wasm_bindgen(unchecked_param_type = "EnvName")] name: JsValue,
-        #[wasm_bindgen(unchecked_param_type = "EnvConfig | undefined")] config: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "EnvConfig")] config: Option<JsValue>,
         n: f64,
     ) -> Result<JsEnvBatch, JsError> {
         let name = env_name("new EnvBatch", &name)?;
         let n = count("new EnvBatch", "n", n, gym::batch::MAX_BATCH as u32)?;
-        Ok(JsEnvBatch(EnvBatch::new(&name, env_config(&config)?, n)?))
+        Ok(JsEnvBatch(EnvBatch::new(&name, env_config(&config.unwrap_or(JsValue::UNDEFINED))?, n)?))
     }
 
     /// Number of environments.

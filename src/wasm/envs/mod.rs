@@ -143,10 +143,10 @@ impl JsEnv {
     #[wasm_bindgen(constructor)]
     pub fn new(
         #[wasm_bindgen(unchecked_param_type = "EnvName")] name: JsValue,
-        #[wasm_bindgen(unchecked_param_type = "EnvConfig | undefined")] config: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "EnvConfig")] config: Option<JsValue>,
     ) -> Result<JsEnv, JsError> {
         let name = env_name("new Env", &name)?;
-        Ok(JsEnv(gym::make(&name, env_config(&config)?)?))
+        Ok(JsEnv(gym::make(&name, env_config(&config.unwrap_or(JsValue::UNDEFINED))?)?))
     }
 
     /// The environment names, in the docs' order.
@@ -184,8 +184,9 @@ impl JsEnv {
     #[wasm_bindgen(unchecked_return_type = "EnvResetResult")]
     pub fn reset(
         &mut self,
-        #[wasm_bindgen(unchecked_param_type = "EnvResetOptions | undefined")] options: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "EnvResetOptions")] options: Option<JsValue>,
     ) -> Result<JsValue, JsError> {
+        let options = options.unwrap_or(JsValue::UNDEFINED);
         let seed_value = if options.is_object() {
             Reflect::get(&options, &JsValue::from_str("seed")).unwrap_or(JsValue::UNDEFINED)
         } else if options.is_undefined() || options.is_null() {
