@@ -380,4 +380,43 @@ export const groups = {
       ...configs('new CodesignRun', 'sac', (pkg, v) => new pkg.CodesignRun(v), [['sac: a Map', { sac: new Map() }], ['sac: 1', { sac: 1 }]]),
     ],
   },
+  // The Gymnasium-style environments (issue 14).
+  'Env (maze: Discrete)': {
+    make: (pkg) => { const env = new pkg.Env('maze', { max_steps: 50 }); env.reset({ seed: 0 }); return env; },
+    sane: (env) => {
+      env.reset({ seed: 1 });
+      assertSane(Number.isInteger(env.step(2).obs), 'step(2)');
+    },
+    cases: [
+      ...each('wrong types', 'Env.step', 'action', BAD_INTEGERS, (env, v) => env.step(v), [['3 (n)', 3]]),
+      ...each('wrong types', 'Env.reset', 'seed', BAD_INTEGERS.filter(([shown]) => shown !== 'undefined'), (env, v) => env.reset({ seed: v })),
+      ...each('wrong types', 'Env.reset', 'options', [['42', 42], ["'abc'", 'abc'], ['true', true]], (env, v) => env.reset(v)),
+      ...strings('new Env', 'name', (_, v, pkg) => new pkg.Env(v), NAME_ARG),
+      ...each('wrong types', 'new Env', 'environment', [["'mase'", 'mase']], (_, v, pkg) => new pkg.Env(v)),
+      ...configs('new Env', 'config', (pkg, v) => new pkg.Env('maze', v), NOT_PLAIN),
+      ...configs('new Env', 'max_step', (pkg, v) => new pkg.Env('maze', v), [['max_step: 3', { max_step: 3 }]]),
+      ...configs('new Env', 'max_steps', (pkg, v) => new pkg.Env('maze', v), [['max_steps: 0', { max_steps: 0 }], ['max_steps: -1', { max_steps: -1 }], ['max_steps: 1.5', { max_steps: 1.5 }]]),
+      ...nonFinite('new Env (crawler)', (pkg, v) => new pkg.Env('crawler', v), ['max_steps', 'crawler.max_torque']),
+    ],
+  },
+
+  'Env (pendulum: Box)': {
+    make: (pkg) => { const env = new pkg.Env('pendulum'); env.reset({ seed: 0 }); return env; },
+    sane: (env) => assertSane(env.step([0.5]).obs.length === 3, 'step([0.5])'),
+    cases: [
+      ...each('wrong types', 'Env.step', 'action', NOT_ARRAYS, (env, v) => env.step(v), [['[NaN]', [NaN]], ['[Infinity]', [Infinity]], ['[1, 2]', [1, 2]], ['[]', []]]),
+    ],
+  },
+
+  EnvBatch: {
+    make: (pkg) => { const batch = new pkg.EnvBatch('cartpole', {}, 2); batch.reset(0); return batch; },
+    sane: (batch) => assertSane(batch.step([1, 0]).rewards.length === 2, 'step([1, 0])'),
+    cases: [
+      ...counts('new EnvBatch', 'n', (_, v, pkg) => new pkg.EnvBatch('cartpole', {}, v), 4096),
+      ...each('silent acceptances', 'new EnvBatch', 'n', [['0', 0]], (_, v, pkg) => new pkg.EnvBatch('cartpole', {}, v)),
+      ...each('wrong types', 'EnvBatch.step', 'actions', NOT_ARRAYS, (batch, v) => batch.step(v), [['[1]', [1]], ['[1, 2]', [1, 2]], ['[1, NaN]', [1, NaN]]]),
+      ...each('wrong types', 'EnvBatch.reset', 'seed', BAD_INTEGERS, (batch, v) => batch.reset(v)),
+      ...counts('EnvBatch.render', 'index', (batch, v) => batch.render(v), 1),
+    ],
+  },
 };

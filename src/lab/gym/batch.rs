@@ -119,7 +119,8 @@ impl EnvBatch {
         let space = self.envs[0].action_space();
         let actions = actions
             .chunks(self.action_len)
-            .map(|action| self.action_value(&space, action))
+            .enumerate()
+            .map(|(i, action)| self.action_value(&space, i, action))
             .collect::<Result<Vec<_>>>()?;
         let n = self.envs.len();
         let mut out = BatchStep {
@@ -139,20 +140,20 @@ impl EnvBatch {
         Ok(out)
     }
 
-    /// One environment's action from its numbers: an index inside the discrete space, or finite
-    /// floats.
-    fn action_value(&self, space: &Space, action: &[f64]) -> Result<Value> {
+    /// Environment `i`'s action from its numbers: an index inside the discrete space, or
+    /// finite floats. A refusal names the first offending number as `actions[k]`.
+    fn action_value(&self, space: &Space, i: usize, action: &[f64]) -> Result<Value> {
+        let at = |k: usize, why: String| {
+            Error::InvalidAction(format!("`actions[{}]`: {why}", i * self.action_len + k))
+        };
         if self.discrete_actions {
             let a = action[0];
             if !(a.is_finite() && a >= 0.0 && a.fract() == 0.0 && a < space.size() as f64) {
-                return Err(Error::InvalidAction(format!(
-                    "{a} is not an integer in 0..{}",
-                    space.size()
-                )));
+                return Err(at(0, format!("{a} is not an integer in 0..{}", space.size())));
             }
             Ok(Value::Index(a as usize))
-        } else if let Some(bad) = action.iter().find(|x| !x.is_finite()) {
-            Err(Error::InvalidAction(format!("{bad} is not a finite number")))
+        } else if let Some(k) = action.iter().position(|x| !x.is_finite()) {
+            Err(at(k, format!("{} is not a finite number", action[k])))
         } else {
             Ok(Value::Vector(action.iter().map(|&x| x as f32).collect()))
         }

@@ -105,3 +105,8 @@ export interface EnvBatchStepResult {
 
 /** A flat record's fields: name → offset, and the record's length. */
 export interface EnvRecordLayout { fields: { [name: string]: number }; length: number }
+
+/** `reset()` without options: the env's generator goes on (merged into the class above). */
+export interface Env {
+  reset(): EnvResetResult;
+}
