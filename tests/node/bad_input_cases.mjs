@@ -122,6 +122,7 @@ function nonFinite(label, make, paths) {
 }
 
 const snakeClass = (pkg) => pkg.SnakeGameLab;
+const BAD_SEEDS = BAD_INTEGERS.filter(([shown]) => shown !== '2^32');
 
 export const groups = {
   MazeLab: {
@@ -380,7 +381,7 @@ export const groups = {
       ...configs('new CodesignRun', 'sac', (pkg, v) => new pkg.CodesignRun(v), [['sac: a Map', { sac: new Map() }], ['sac: 1', { sac: 1 }]]),
     ],
   },
-  // The Gymnasium-style environments (issue 14).
+  // The Gymnasium-style environments (issue 14). Seeds go up to 2^53 - 1, so 2^32 is one.
   'Env (maze: Discrete)': {
     make: (pkg) => { const env = new pkg.Env('maze', { max_steps: 50 }); env.reset({ seed: 0 }); return env; },
     sane: (env) => {
@@ -389,7 +390,7 @@ export const groups = {
     },
     cases: [
       ...each('wrong types', 'Env.step', 'action', BAD_INTEGERS, (env, v) => env.step(v), [['3 (n)', 3]]),
-      ...each('wrong types', 'Env.reset', 'seed', BAD_INTEGERS.filter(([shown]) => shown !== 'undefined'), (env, v) => env.reset({ seed: v })),
+      ...each('wrong types', 'Env.reset', 'seed', BAD_SEEDS.filter(([shown]) => shown !== 'undefined'), (env, v) => env.reset({ seed: v })),
       ...each('wrong types', 'Env.reset', 'options', [['42', 42], ["'abc'", 'abc'], ['true', true]], (env, v) => env.reset(v)),
       ...strings('new Env', 'name', (_, v, pkg) => new pkg.Env(v), NAME_ARG),
       ...each('wrong types', 'new Env', 'environment', [["'mase'", 'mase']], (_, v, pkg) => new pkg.Env(v)),
@@ -415,7 +416,7 @@ export const groups = {
       ...counts('new EnvBatch', 'n', (_, v, pkg) => new pkg.EnvBatch('cartpole', {}, v), 4096),
       ...each('silent acceptances', 'new EnvBatch', 'n', [['0', 0]], (_, v, pkg) => new pkg.EnvBatch('cartpole', {}, v)),
       ...each('wrong types', 'EnvBatch.step', 'actions', NOT_ARRAYS, (batch, v) => batch.step(v), [['[1]', [1]], ['[1, 2]', [1, 2]], ['[1, NaN]', [1, NaN]]]),
-      ...each('wrong types', 'EnvBatch.reset', 'seed', BAD_INTEGERS, (batch, v) => batch.reset(v)),
+      ...each('wrong types', 'EnvBatch.reset', 'seed', BAD_SEEDS, (batch, v) => batch.reset(v)),
       ...counts('EnvBatch.render', 'index', (batch, v) => batch.render(v), 1),
     ],
   },
