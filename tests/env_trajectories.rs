@@ -1,4 +1,4 @@
-//! One golden trajectory per environment of `lab::gym`: seeded random actions, every reset and
+//! One golden trajectory per environment of `lab::envs`: seeded random actions, every reset and
 //! step written to `tests/fixtures/env_trajectories/<case>.json`. The JS package test
 //! (`tests/node/env_trajectories.test.mjs`) replays the same files through the wasm `Env` and
 //! must give the same numbers bit for bit. `SNAKELAB_BLESS=1` (exactly `1`) rewrites the files;
@@ -6,7 +6,7 @@
 
 use serde_json::{Value as Json, json};
 use snakelab::Space;
-use snakelab::lab::gym::{self, Value};
+use snakelab::lab::envs::{self, Value};
 use snakelab::rng::Rng;
 
 /// Each case: file name, env name, config, reset seed, steps to take.
@@ -65,7 +65,7 @@ fn sample(space: &Space, rng: &mut Rng) -> Value {
 /// The case's trajectory: the seeded reset, then `steps` steps; after an episode ends, a reset
 /// without a seed (the generator goes on).
 fn trajectory(name: &str, config: &Json, seed: u64, steps: usize) -> Json {
-    let mut env = gym::make(name, config.clone()).expect("make");
+    let mut env = envs::make(name, config.clone()).expect("make");
     let mut rng = Rng::seed(seed ^ 0xac71);
     let mut records = vec![json!({ "reset": seed, "obs": to_json(&env.reset(Some(seed))) })];
     let space = env.action_space();
@@ -126,7 +126,7 @@ fn every_env_replays_its_golden_trajectory() {
         names.push(name);
     }
     // Every environment has at least one golden.
-    for name in gym::ENV_NAMES {
+    for name in envs::ENV_NAMES {
         assert!(names.contains(&name), "no golden trajectory for {name}");
     }
 }

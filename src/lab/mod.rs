@@ -4,7 +4,7 @@
 #[cfg(feature = "bench")]
 pub mod bench;
 pub mod deep;
-pub mod gym;
+pub mod envs;
 pub mod light_snake;
 pub mod maze;
 pub mod snake_game;

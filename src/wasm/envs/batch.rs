@@ -5,7 +5,7 @@ use js_sys::{Float32Array, Float64Array, Uint8Array};
 use wasm_bindgen::prelude::*;
 
 use super::{env_config, env_name, object, render_layout, space_js};
-use crate::lab::gym::{self, EnvBatch};
+use crate::lab::envs::{self, EnvBatch};
 use crate::wasm::{count, numbers, seed};
 
 /// Most numbers one `step` reads: every environment's action at the largest batch and action.
@@ -25,7 +25,7 @@ impl JsEnvBatch {
         n: f64,
     ) -> Result<JsEnvBatch, JsError> {
         let name = env_name("new EnvBatch", &name)?;
-        let n = count("new EnvBatch", "n", n, gym::batch::MAX_BATCH as u32)?;
+        let n = count("new EnvBatch", "n", n, envs::batch::MAX_BATCH as u32)?;
         Ok(JsEnvBatch(EnvBatch::new(&name, env_config(&config.unwrap_or(JsValue::UNDEFINED))?, n)?))
     }
 

@@ -1,5 +1,5 @@
 //! `Env` and `EnvBatch` for JS: every robot's environment on its own, with Gymnasium's contract,
-//! so a page can bring its own agent. They convert over [`crate::lab::gym`] and nothing more.
+//! so a page can bring its own agent. They convert over [`crate::lab::envs`] and nothing more.
 //! The TypeScript types are hand-written in `envs.d.ts` (included into the package's `.d.ts`).
 //!
 //! Spaces are `{type: "Discrete", n, dtype: "int64"}` or `{type: "Box", shape: [d], low, high,
@@ -13,7 +13,7 @@ use js_sys::{Array, Float32Array, Object, Reflect};
 use wasm_bindgen::prelude::*;
 
 use crate::env::Step;
-use crate::lab::gym::{self, AnyEnv, Value};
+use crate::lab::envs::{self, AnyEnv, Value};
 use crate::space::Space;
 use crate::wasm::{
     MAX_NAME_CHARS, MAX_VECTOR_LEN, config_from_js, count, numbers, record_layout, seed, string,
@@ -146,13 +146,13 @@ impl JsEnv {
         #[wasm_bindgen(unchecked_param_type = "EnvConfig")] config: Option<JsValue>,
     ) -> Result<JsEnv, JsError> {
         let name = env_name("new Env", &name)?;
-        Ok(JsEnv(gym::make(&name, env_config(&config.unwrap_or(JsValue::UNDEFINED))?)?))
+        Ok(JsEnv(envs::make(&name, env_config(&config.unwrap_or(JsValue::UNDEFINED))?)?))
     }
 
     /// The environment names, in the docs' order.
     #[wasm_bindgen(unchecked_return_type = "EnvName[]")]
     pub fn names() -> Vec<String> {
-        gym::ENV_NAMES.iter().map(|s| s.to_string()).collect()
+        envs::ENV_NAMES.iter().map(|s| s.to_string()).collect()
     }
 
     /// The name it was made with.

@@ -5,9 +5,9 @@
 //! and [`AnyEnv::render`] hands out the flat pose the page's views already draw.
 //!
 //! ```
-//! use snakelab::lab::gym::{self, Value};
+//! use snakelab::lab::envs::{self, Value};
 //!
-//! let mut env = gym::make("cartpole", serde_json::json!({ "max_steps": 3 }))?;
+//! let mut env = envs::make("cartpole", serde_json::json!({ "max_steps": 3 }))?;
 //! let first = env.reset(Some(7));
 //! assert!(env.observation_space().contains_vec(first.as_vector().unwrap()));
 //! let last = (0..3).map(|_| env.step(&Value::Index(1))).last().unwrap()?;

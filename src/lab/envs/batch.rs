@@ -28,7 +28,7 @@ pub struct BatchStep {
 /// `n` environments made from one name and config; environment `i` is reset with `seed + i`.
 ///
 /// ```
-/// use snakelab::lab::gym::EnvBatch;
+/// use snakelab::lab::envs::EnvBatch;
 ///
 /// let mut batch = EnvBatch::new("pendulum", serde_json::Value::Null, 4)?;
 /// assert_eq!(batch.reset(9).len(), 4 * 3);
