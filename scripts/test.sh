@@ -34,6 +34,20 @@ section "npm package: build pkg/ and test it from Node"
 scripts/build-pkg.sh
 node --test tests/node/
 
+section "npm package: publint and arethetypeswrong on pkg/"
+# ESM only ("type": "module", no require entry): attw's esm-only profile leaves out the CommonJS
+# resolutions (node10, node16 from CJS) that such a package cannot serve by design.
+npx --no-install publint --strict pkg
+npx --no-install attw --pack pkg --profile esm-only
+
+section "types: tsc --strict --noEmit on a program using every class and event; a wrong one must fail"
+node_modules/.bin/tsc --strict --noEmit -p tests/types
+node --test tests/types/
+
 section "browser: the page and the embed example in headless Chromium"
 node --test --test-concurrency=1 tests/e2e/
+section "python: the snakelab package (check_env, golden trajectories, learners, co-design on local Ray)"
+scripts/setup.sh python
+(cd python && VIRTUAL_ENV="$PWD/../.venv-py" ../.venv-py/bin/maturin develop --quiet --profile learning)
+.venv-py/bin/python -m pytest -q python/tests
 section "all tests passed"

@@ -6,8 +6,16 @@
 //
 // The element loads the task's view from tasks/registry.js; the worker loads the task's worker
 // side from the same registry. The messages and the View contract (`static title`, `clock`,
-// `controls`, the methods called here) are written down in protocol.js.
+// `controls`, `attributes`, the methods called here) are written down in protocol.js.
+//
+// For a teaching page: the element dispatches `ready`, `episode`, `trial`, `goal`, `budgetdone`,
+// `design` and `error` (bubbling, composed CustomEvents; their details are in events.js), has
+// `play()`, `pause()`, `reset()` and `step()`, and applies an attribute change at once (see
+// `onAttributesChanged`); an attribute it does not read is warned about in the console.
+import { startModuleWorker } from './module-worker.js';
 import { taskModules } from './tasks/registry.js';
+import { dispatch } from './events.js';
+import { ELEMENT_ATTRIBUTES, unknownAttributeWarning } from './attributes.js';
 
 // The clock's speeds when a view's `static clock` names none.
 const SPEEDS = [
@@ -18,12 +26,17 @@ const SPEEDS = [
 // The host controls, by `data-act`; a view's `static controls` names the ones it uses.
 const CONTROLS = ['train', 'pause', 'step', 'reset', 'greedy', 'speed'];
 
-const here = (path) => new URL(path, import.meta.url).href;
+// The element's own files (worker.js, style.css, vendor/): beside this module, unless an app
+// that bundles the element serves them elsewhere and says where in `SnakeLab.assets`.
+const here = (path) => new URL(path, new URL(SnakeLab.assets ?? import.meta.url, document.baseURI)).href;
 
-class SnakeLab extends HTMLElement {
-  static get observedAttributes() {
-    return ['speed'];
-  }
+export class SnakeLab extends HTMLElement {
+  /**
+   * The URL (absolute, or relative to the page) of the folder holding worker.js and style.css,
+   * for an app whose bundler moved this module away from them; null: this module's folder.
+   * @type {string | null}
+   */
+  static assets = null;
 
   constructor() {
     super();
@@ -39,6 +52,7 @@ class SnakeLab extends HTMLElement {
     this.stepsPerSecond = 0;
     this.rateWindow = [];
     this.clock = {};
+    this.viewAttributes = [];
     // Steps the clock's advance requests have run, for the pause test.
     this.stepsDone = 0;
   }
@@ -49,7 +63,11 @@ class SnakeLab extends HTMLElement {
 
   async connectedCallback() {
     if (this.worker) return;
+    // A lab already in the page is upgraded as this module runs, before a bundled app's next
+    // line can set `SnakeLab.assets`: wait for it (a microtask, before anything is drawn).
+    await null;
     const task = this.getAttribute('task') || 'maze';
+    this.task = task;
     this.shadow.innerHTML = `
       <link rel="stylesheet" href="${here('./vendor/uPlot.min.css')}">
       <link rel="stylesheet" href="${here('./style.css')}">
@@ -75,7 +93,7 @@ class SnakeLab extends HTMLElement {
     speedSelect.onchange = () => { this.speedIndex = Number(speedSelect.value); };
     $('[data-act=train]').onclick = () => this.play();
     $('[data-act=pause]').onclick = () => this.pause();
-    $('[data-act=step]').onclick = () => { this.pause(); this.advance(this.clock.stepSize ?? 1); };
+    $('[data-act=step]').onclick = () => this.step();
     $('[data-act=reset]').onclick = () => this.reset();
     $('[data-act=greedy]').onchange = (e) => { this.greedy = e.target.checked; };
 
@@ -88,9 +106,11 @@ class SnakeLab extends HTMLElement {
     }
     const { View } = await modules.view();
     this.clock = View.clock ?? {};
+    this.viewAttributes = View.attributes ?? [];
+    this.watchAttributes();
     this.hideUnusedControls(View.controls ?? CONTROLS);
     this.speeds().forEach(([label], i) => speedSelect.add(new Option(label, String(i))));
-    this.setSpeed(this.getAttribute('speed'));
+    const badSpeed = this.setSpeed(this.getAttribute('speed'));
     $('.title').textContent = View.title;
     this.view = new View($('.view'), {
       command: (name, args, options) => this.command(name, args, options),
@@ -100,21 +120,24 @@ class SnakeLab extends HTMLElement {
       error: (message) => this.showError(message),
       status: (text) => { this.statusEl.textContent = text; },
     });
-    this.task = task;
     this.startWorker();
+    let built = false;
     try {
       await this.init(this.view.configFromAttributes(this));
-      if (this.hasAttribute('autoplay')) this.play();
+      built = true;
     } catch (err) {
       this.showError(err.message);
     }
+    // After init, whose success clears the error line, so a bad `speed` stays shown.
+    if (badSpeed) this.showError(badSpeed);
+    if (built && this.hasAttribute('autoplay')) this.play();
   }
 
   // A worker that dies (it fails to load, wasm traps, a message cannot be read) takes its lab
   // with it: the element says so and offers Restart instead of waiting on it.
   startWorker() {
     this.stopped = null;
-    this.worker = new Worker(here('./worker.js'), { type: 'module' });
+    this.worker = startModuleWorker(here('./worker.js'));
     this.worker.onmessage = ({ data }) => this.onMessage(data);
     this.worker.onerror = (e) => {
       e.preventDefault?.();
@@ -138,6 +161,7 @@ class SnakeLab extends HTMLElement {
     restart.onclick = () => this.restart();
     this.errorEl.replaceChildren(`The lab's worker stopped: ${reason}. `, restart);
     this.errorEl.hidden = false;
+    dispatch(this, 'error', { task: this.task, message: `The lab's worker stopped: ${reason}.`, fatal: true });
   }
 
   // A new worker with the config the lab last ran (its settings; the training is lost).
@@ -163,25 +187,77 @@ class SnakeLab extends HTMLElement {
 
   disconnectedCallback() {
     this.pause();
+    this.attributeObserver?.disconnect();
+    this.attributeObserver = null;
+    this.speedIndex = undefined;
     this.worker?.terminate();
     this.worker = null;
   }
 
-  attributeChangedCallback(name, _old, value) {
-    if (name === 'speed') this.setSpeed(value);
+  // Warns about the attributes already there, then about every one set later, and applies each
+  // change (a MutationObserver, since the view's attributes are known only once it has loaded).
+  watchAttributes() {
+    for (const name of this.getAttributeNames()) this.warnIfUnknown(name);
+    this.attributeObserver = new MutationObserver((records) => {
+      const changed = records.filter((r) => r.oldValue !== this.getAttribute(r.attributeName));
+      this.onAttributesChanged([...new Set(changed.map((r) => r.attributeName))]);
+    });
+    this.attributeObserver.observe(this, { attributes: true, attributeOldValue: true });
   }
 
+  warnIfUnknown(name) {
+    const warning = unknownAttributeWarning(this.task, name, [...ELEMENT_ATTRIBUTES, ...this.viewAttributes]);
+    if (warning) console.warn(warning);
+  }
+
+  // An attribute change applies at once: `task` builds the other task's lab, `speed` sets the
+  // clock, adding `autoplay` starts it (removing it pauses), and any of the view's attributes
+  // (`seed`, ...) rebuilds the lab from the attributes, as Reset does from the form.
+  onAttributesChanged(names) {
+    if (names.length === 0) return;
+    for (const name of names) this.warnIfUnknown(name);
+    if (names.includes('task')) {
+      this.disconnectedCallback();
+      this.connectedCallback();
+      return;
+    }
+    const badSpeed = names.includes('speed') && this.setSpeed(this.getAttribute('speed'));
+    if (badSpeed) this.showError(badSpeed);
+    if (names.includes('autoplay')) {
+      if (this.hasAttribute('autoplay')) this.play();
+      else this.pause();
+    }
+    if (names.some((n) => this.viewAttributes.includes(n))) this.rebuild(() => this.view.configFromAttributes(this));
+  }
+
+  // Sets the clock from a `speed` attribute. One that is neither a positive number nor `max`
+  // leaves the clock as it was (at its default, the first time) and returns the error to show.
   setSpeed(value) {
     const { speedScale = 1, defaultSpeed = 300 } = this.clock;
-    const wanted = value === 'max' ? Infinity : Number(value || defaultSpeed) * speedScale;
+    let speed = value === 'max' ? Infinity : Number(value || defaultSpeed);
+    let error = null;
+    if (!(speed > 0)) {
+      error = `speed must be a positive number of steps per second or "max", got '${value}'`;
+      if (this.speedIndex !== undefined) return error;
+      speed = defaultSpeed;
+    }
+    const wanted = speed * speedScale;
     const speeds = this.speeds();
     const index = speeds.findIndex(([, v]) => v >= wanted);
     this.speedIndex = index < 0 ? speeds.length - 1 : index;
     const select = this.shadow.querySelector('[data-act=speed]');
     if (select) select.value = String(this.speedIndex);
+    return error;
   }
 
+  // Every request but `init` waits for the lab being built (at load, Restart or Reset), so a
+  // Train pressed meanwhile runs on the new lab instead of reaching a worker without one.
   request(message) {
+    if (message.type !== 'init' && this.building) return this.building.then(() => this.request(message));
+    return this.send(message);
+  }
+
+  send(message) {
     if (!this.worker) return Promise.reject(new Error(`the lab's worker stopped: ${this.stopped}`));
     const id = this.nextId++;
     return new Promise((resolve, reject) => {
@@ -204,23 +280,37 @@ class SnakeLab extends HTMLElement {
       return;
     }
     if (data.info) this.view.onInfo(data.info);
+    if (data.type === 'ready') dispatch(this, 'ready', { task: this.task, config: data.info?.config });
     if (data.frame) this.view.onFrame(data.frame);
+    for (const { type, detail } of data.frame?.events ?? []) dispatch(this, type, { task: this.task, ...detail });
     waiter?.resolve(data);
   }
 
   async init(config) {
-    await this.request({ type: 'init', task: this.task, config });
+    const built = this.request({ type: 'init', task: this.task, config });
+    const building = built.then(() => {}, () => {});
+    this.building = building;
+    try {
+      await built;
+    } finally {
+      if (this.building === building) this.building = null;
+    }
     this.config = config;
     this.clearError();
   }
 
   // Rebuilds the lab from the view's form. A bad config is reported and the old lab is kept.
-  async reset() {
+  reset() {
+    return this.rebuild(() => this.view.config());
+  }
+
+  // Rebuilds the lab from `configOf()` (the form's or the attributes'), running on if it ran.
+  async rebuild(configOf) {
     const wasRunning = this.running;
     this.pause();
     let config;
     try {
-      config = this.view.config();
+      config = configOf();
       this.view.beforeReset?.();
       await this.init(config);
     } catch (err) {
@@ -275,6 +365,12 @@ class SnakeLab extends HTMLElement {
     this.view.onRunning?.(true);
   }
 
+  // One step of the view's size (a 2.5 s decision for the light snake), paused: the Step button.
+  step() {
+    this.pause();
+    return this.advance(this.clock.stepSize ?? 1);
+  }
+
   pause() {
     const wasRunning = this.running;
     this.running = false;
@@ -325,6 +421,7 @@ class SnakeLab extends HTMLElement {
     if (this.stopped) return;
     this.errorEl.textContent = message;
     this.errorEl.hidden = false;
+    dispatch(this, 'error', { task: this.task, message, fatal: false });
   }
 
   clearError() {

@@ -5,6 +5,7 @@
 pub mod bench;
 pub mod deep;
 pub mod envs;
+pub mod gym;
 pub mod light_snake;
 pub mod maze;
 pub mod snake_game;

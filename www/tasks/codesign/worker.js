@@ -15,6 +15,7 @@
 // designs in flight. Restoring replays the saved rounds' population training (a minute at the end
 // of the default schedule) in the same slices, at once on load: the designs reappear round by
 // round, and Train carries on from wherever the replay is.
+import { compileWasm } from '../../wasm.js';
 import { WorkerPool } from '../pool.js';
 import { forget, load, save } from '../store.js';
 
@@ -27,7 +28,7 @@ export async function create(wasm, config) {
   const task = new CodesignTask(wasm, config, saved);
   // A new run replaces the saved one (only once it exists: a bad config keeps both).
   if (config.store && !saved) await forget(config.store).catch(() => {});
-  compiled ??= WebAssembly.compileStreaming(fetch(new URL('../../../pkg/snakelab_bg.wasm', import.meta.url)));
+  compiled ??= compileWasm();
   task.module = await compiled;
   return task;
 }
@@ -75,6 +76,10 @@ class CodesignTask {
     // Since Train: wall time, episodes, and the time the population trained (the pool idle).
     this.session = { start: 0, ms: 0, episodes: 0, trainMs: 0 };
     this.refresh();
+    // Designs and the finished schedule already reported as events (a restored run's are not
+    // news).
+    this.eventDesigns = this.designs.list.length;
+    this.budgetReported = this.state === 'done';
     if (this.restored) this.replay();
   }
 
@@ -137,11 +142,32 @@ class CodesignTask {
       savedDesigns: this.store ? this.savedDesigns : null,
     };
     this.stepsSinceFrame = 0;
+    frame.events = this.newEvents();
     if (this.sentDesigns !== this.designsVersion) {
       this.sentDesigns = this.designsVersion;
       frame.designs = this.designs;
     }
     return frame;
+  }
+
+  // `design` for each design finished since the last frame, then `budgetdone` once the whole
+  // schedule is.
+  newEvents() {
+    const { list } = this.designs;
+    if (this.run.resuming()) {
+      this.eventDesigns = list.length;
+      return [];
+    }
+    const events = list.slice(this.eventDesigns).map((d, i) => ({
+      type: 'design',
+      detail: { id: d.index, kind: d.kind, design: d.design, maxReturn: d.max_return, designsDone: this.eventDesigns + i + 1 },
+    }));
+    this.eventDesigns = list.length;
+    if (!this.budgetReported && this.state === 'done') {
+      this.budgetReported = true;
+      events.push({ type: 'budgetdone', detail: { steps: list.length } });
+    }
+    return events;
   }
 
   sessionMs() {

@@ -100,6 +100,7 @@ class StudentCrawlerTask {
       budget: this.budget,
       mode: this.mode,
       history,
+      events: history.map(({ episode, steps, reward, distance }) => ({ type: 'episode', detail: { episode, steps, reward, distance } })),
       learner: null, // no lab learner: the view names the agent instead
     };
   }

@@ -4,7 +4,9 @@
 
 import { advanceWithin } from '../budget.js';
 import { withDefaults } from '../config.js';
+import { readRecords } from '../layout.js';
 import { loadAgent, StudentRun } from '../student.js';
+import { episodeEvents } from './worker.js';
 
 export async function createStudentTask(wasm, { agent: url, ...config }) {
   const defaults = wasm.MazeLab.defaultConfig();
@@ -96,7 +98,8 @@ class StudentMazeTask {
     this.episodes = [];
     const [startRow, startCol] = this.maze.start;
     const trail = Uint16Array.from([startRow * this.maze.grid[0].length + startCol, ...this.trail]);
-    return { pose, trail, qTable, history, lastGreedy: this.lastGreedy };
+    const events = readRecords(history, this.layout.history).flatMap(episodeEvents);
+    return { pose, trail, qTable, history, lastGreedy: this.lastGreedy, events };
   }
 
   command(name) {

@@ -3,6 +3,13 @@
 import { advanceWithin } from '../budget.js';
 import { withDefaults } from '../config.js';
 import { createStudentTask } from './student.js';
+import { readRecords } from '../layout.js';
+
+// A finished training episode's events (events.js): `episode`, and `goal` if it reached the exit.
+export function episodeEvents({ episode, steps, reward, reached_goal: reached, epsilon }) {
+  const finished = { type: 'episode', detail: { episode, steps, reward, reachedGoal: reached === 1, epsilon } };
+  return reached === 1 ? [finished, { type: 'goal', detail: { episode, steps } }] : [finished];
+}
 
 // `config.agent` (a module URL) runs the student's own agent instead of the lab's Q-learner.
 export function create(wasm, config) {
@@ -53,6 +60,7 @@ class MazeTask {
       qTable: this.lab.qTable(),
       history,
       lastGreedy: this.lastGreedy,
+      events: readRecords(history, this.layout.history).flatMap(episodeEvents),
     };
   }
 
