@@ -35,7 +35,7 @@ function duration(seconds) {
 const NUMBER_ATTRIBUTES = ['budget', 'seed'];
 
 export class View {
-  static attributes = ['preset', 'reward', ...NUMBER_ATTRIBUTES];
+  static attributes = ['preset', 'reward', 'agent', ...NUMBER_ATTRIBUTES];
   static title = 'Modular crawler — six Arm-Z-like modules on a floor, SAC, after Szklarski, Zawidzka and Zawidzki';
 
   static clock = {

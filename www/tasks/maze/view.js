@@ -13,7 +13,7 @@ const FORM_ATTRIBUTES = {
 };
 
 export class View {
-  static attributes = [...Object.keys(FORM_ATTRIBUTES), 'preset'];
+  static attributes = [...Object.keys(FORM_ATTRIBUTES), 'preset', 'agent'];
   static title = 'Maze robot — three distance sensors, tabular Q-learning, from the maze-robot project report (Giri, Manandhar, Pokhrel, Nepal)';
 
   constructor(root, lab) {
