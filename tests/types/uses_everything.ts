@@ -6,6 +6,8 @@ import init, {
   CodesignRun,
   DeepLab,
   DesignJob,
+  Env,
+  EnvBatch,
   LightSnakeLab,
   MazeLab,
   SnakeGameLab,
@@ -13,6 +15,14 @@ import init, {
 } from '../../pkg/snakelab.js';
 import type {
   CodesignConfig,
+  EnvAction,
+  EnvBatchStepResult,
+  EnvConfigs,
+  EnvObservation,
+  EnvRecordLayout,
+  EnvResetResult,
+  EnvSpace,
+  EnvStepResult,
   DeepLabConfig,
   DesignJobResult,
   JobSpec,
@@ -139,4 +149,27 @@ export async function element(): Promise<SnakeLab> {
   await lab.step();
   await lab.reset();
   return lab;
+}
+
+// The environments on their own (issue 14 part 2): every name, both space kinds, one step and a batch.
+export function envs(): number {
+  let total = 0;
+  for (const name of Env.names()) {
+    const env = new Env(name, { max_steps: 5 });
+    const space: EnvSpace = env.actionSpace;
+    const action: EnvAction = space.type === 'Discrete' ? 0 : new Float32Array(space.shape[0]);
+    const first: EnvResetResult = env.reset({ seed: 1 });
+    env.reset();
+    const step: EnvStepResult = env.step(action);
+    const obs: EnvObservation = step.obs;
+    const layout: Record<string, EnvRecordLayout> = env.renderLayout();
+    const frame: Float32Array = env.render();
+    total += step.reward + first.info.elapsed + (step.terminated || step.truncated ? 1 : 0)
+      + (typeof obs === 'number' ? obs : obs.length) + Object.keys(layout).length + frame.length;
+  }
+  const crawler: EnvConfigs['crawler'] = { crawler: { reward: 'forward' }, max_steps: 200 };
+  const batch = new EnvBatch('crawler', crawler, 4);
+  batch.reset(0);
+  const result: EnvBatchStepResult = batch.step(new Float32Array(batch.numEnvs * batch.actionLength));
+  return total + result.obs.length + result.rewards[0] + result.terminated[0] + result.truncated[0];
 }
