@@ -146,6 +146,11 @@ export async function createSaved({ store = null, restore = false, ...config } =
   return task;
 }
 
+/** The config without the fields only createSaved reads (`store`, `restore`). */
+export function withoutSave({ store: _store, restore: _restore, ...config } = {}) {
+  return config;
+}
+
 /**
  * The lab `restore(saved)` builds from a saved value of task `task`, or null (nothing saved, or
  * saved by another task); `error` says why a save could not be continued (another version), so

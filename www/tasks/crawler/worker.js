@@ -11,22 +11,26 @@
 // snapshot is exact; `restore: true` continues the saved lab instead of starting one, so a
 // reload loses at most the episode that was running, and the resumed run is the uninterrupted one.
 
-import { Autosave, createSaved, restoreSaved } from '../autosave.js';
+import { Autosave, createSaved, restoreSaved, withoutSave } from '../autosave.js';
 import { advanceWithin } from '../budget.js';
 import { recordsToCsv } from '../csv.js';
 import { readRecord, readRecords } from '../layout.js';
+import { createStudentTask } from './student.js';
 
 export const STEP_SECONDS = 0.5;
 // Fig. 4 shows the first 100 steps.
 export const TRACE_STEPS = 100;
 
-function checkBudget(value) {
+export function checkBudget(value) {
   const budget = Number(value);
   if (!Number.isFinite(budget) || budget < 0) throw new Error(`budget must be a number of steps >= 0, got '${value}'`);
   return budget;
 }
 
+// `config.agent` (a module URL) runs the student's own agent instead of the lab's SAC learner.
 export function create(wasm, config) {
+  // A student's agent is not saved: its state lives in its own module.
+  if (config?.agent) return createStudentTask(wasm, { ...withoutSave(config), budget: checkBudget(config.budget ?? 20000) });
   return createSaved(config, (rest, store, saved) => new CrawlerTask(wasm, rest, store, saved));
 }
 

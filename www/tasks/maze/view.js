@@ -18,7 +18,7 @@ const FORM_ATTRIBUTES = {
 
 export class View {
   // `max_steps`: the deprecated spelling of `max-steps`, known so that it warns only as deprecated.
-  static attributes = [...Object.keys(FORM_ATTRIBUTES), 'max_steps', 'preset'];
+  static attributes = [...Object.keys(FORM_ATTRIBUTES), 'max_steps', 'preset', 'agent'];
   static title = 'Maze robot — three distance sensors, tabular Q-learning, from the maze-robot project report (Giri, Manandhar, Pokhrel, Nepal)';
 
   constructor(root, lab) {
@@ -139,6 +139,8 @@ export class View {
       if (host.hasAttribute(attr)) f[name].value = host.getAttribute(attr);
     }
     if (host.getAttribute('preset') === 'paper-explore-first') this.preset(1.0);
+    // The student's own agent, resolved against the page (the worker would resolve it against itself).
+    this.agent = host.hasAttribute('agent') ? new URL(host.getAttribute('agent'), document.baseURI).href : undefined;
     return { ...this.config(), restore: opening };
   }
 
@@ -162,6 +164,7 @@ export class View {
         epsilon: { start: num('eps_start'), decay: num('eps_decay'), min: num('eps_min') },
       },
       store: this.store ?? null,
+      agent: this.agent,
     };
   }
 

@@ -4,19 +4,23 @@
 // is saved into IndexedDB every few seconds while it trains and after an edit or import;
 // `restore: true` continues the saved lab instead of starting one.
 
-import { Autosave, createSaved, restoreSaved } from '../autosave.js';
+import { Autosave, createSaved, restoreSaved, withoutSave } from '../autosave.js';
 import { advanceWithin } from '../budget.js';
 import { withDefaults } from '../config.js';
 import { recordsToCsv } from '../csv.js';
+import { createStudentTask } from './student.js';
 import { readRecords } from '../layout.js';
 
 // A finished training episode's events (events.js): `episode`, and `goal` if it reached the exit.
-function episodeEvents({ episode, steps, reward, reached_goal: reached, epsilon }) {
+export function episodeEvents({ episode, steps, reward, reached_goal: reached, epsilon }) {
   const finished = { type: 'episode', detail: { episode, steps, reward, reachedGoal: reached === 1, epsilon } };
   return reached === 1 ? [finished, { type: 'goal', detail: { episode, steps } }] : [finished];
 }
 
+// `config.agent` (a module URL) runs the student's own agent instead of the lab's Q-learner.
 export function create(wasm, config) {
+  // A student's agent is not saved: its state lives in its own module.
+  if (config?.agent) return createStudentTask(wasm, withoutSave(config));
   return createSaved(config, (rest, store, saved) => new MazeTask(wasm, rest, store, saved));
 }
 
