@@ -1,7 +1,7 @@
 //! Every robot's environment behind one object chosen by name, for callers that pick the robot at
 //! run time: the JS `Env` and `EnvBatch` classes, the env goldens and the benchmarks. It converts
 //! and wraps, never changes what an environment does: observations and actions become
-//! [`Value`]s, episodes are cut by the [`TimeLimit`] wrapper (`truncated`, never `terminated`),
+//! [`Value`]s, episodes are cut by the [`TimeLimit`](crate::env::TimeLimit) wrapper (`truncated`, never `terminated`),
 //! and [`AnyEnv::render`] hands out the flat pose the page's views already draw.
 //!
 //! ```
