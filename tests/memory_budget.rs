@@ -54,7 +54,9 @@ fn replay_sizes_that_wrap_a_32_bit_usize_are_refused() {
     let dqn = DqnConfig { buffer_size: 1_073_741_824, ..DqnConfig::default() };
     assert!(too_large(cartpole(dqn)).starts_with("replay buffer of 1073741824 × 4"));
     let huge = SacConfig { buffer_size: usize::MAX, ..SacConfig::default() };
-    assert!(matches!(pendulum(huge), Err(Error::InvalidConfig { field: "buffer_size", .. })));
+    // The lab names the field by its path in the lab's config.
+    let err = pendulum(huge).err().expect("refused");
+    assert!(matches!(&err, Error::ConfigFormat { path, .. } if path == "sac.buffer_size"), "{err}");
 }
 
 #[test]

@@ -18,8 +18,9 @@ use serde_json::Value;
 const OUTPUT: &str = "src/wasm/generated.d.ts";
 
 /// TypeScript's own names, never generated.
-const BUILTINS: [&str; 9] = [
+const BUILTINS: [&str; 10] = [
     "Float32Array",
+    "Uint8Array",
     "Float64Array",
     "Uint16Array",
     "Uint32Array",
