@@ -55,7 +55,7 @@ fn replay_sizes_that_wrap_a_32_bit_usize_are_refused() {
     assert!(too_large(cartpole(dqn)).starts_with("replay buffer of 1073741824 × 4"));
     let huge = SacConfig { buffer_size: usize::MAX, ..SacConfig::default() };
     // The lab names the field by its path in the lab's config.
-    let err = pendulum(huge).err().expect("refused");
+    let err = pendulum(huge).expect_err("refused");
     assert!(matches!(&err, Error::ConfigFormat { path, .. } if path == "sac.buffer_size"), "{err}");
 }
 
