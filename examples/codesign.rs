@@ -68,7 +68,8 @@ fn main() -> snakelab::Result<()> {
                 proposer,
                 episodes,
                 designs,
-                trust_region,
+                // FEAR's own setting: the baselines refuse it.
+                trust_region: trust_region.filter(|_| proposer == ProposerKind::Fear),
                 ..CodesignConfig::default()
             })?;
             run.run_to_end(threads)?;

@@ -45,7 +45,8 @@ fn config(seed: u64, proposer: ProposerKind) -> CodesignConfig {
         episodes: 60,
         env: SerpentConfig { episode_steps: 100, ..SerpentConfig::default() },
         sac,
-        trust_region: Some(0.03),
+        // FEAR's own setting (another proposer refuses it).
+        trust_region: (proposer == ProposerKind::Fear).then_some(0.03),
         ..CodesignConfig::default()
     }
 }

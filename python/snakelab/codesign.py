@@ -30,7 +30,6 @@ TEST_CONFIG = {
     "env": {"episode_steps": 25},
     "sac": {"hidden": [16, 16], "batch_size": 16, "learning_starts": 10},
     "pso": {"particles": 8, "iterations": 5},
-    "cmaes": {"population": 4},
 }
 
 #: A Ray task that dies with its worker (killed, out of memory, node lost) is run again.
