@@ -1,6 +1,6 @@
 // What `npm pack` would publish from pkg/ is exactly the package: the wasm and its JS and types,
 // the Node entry, the element's entry and every module, stylesheet and vendored file of its
-// www/ (the repository's www/ less the demo pages), the README and both licences; nothing else
+// www/ (the repository's www/ less the demo pages and their example agents, www/agents/), the README and both licences; nothing else
 // (no demo page, no stray build output). Prints the file count and the packed size.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
@@ -24,7 +24,7 @@ function filesUnder(dir) {
 test('npm pack publishes exactly the package and the element', () => {
   const [pack] = JSON.parse(execFileSync('npm', ['pack', '--dry-run', '--json'], { cwd: join(repo, 'pkg'), encoding: 'utf8' }));
   const packed = pack.files.map((f) => f.path).sort();
-  const element = filesUnder(join(repo, 'www')).filter((f) => !f.endsWith('.html'));
+  const element = filesUnder(join(repo, 'www')).filter((f) => !f.endsWith('.html') && !f.startsWith('www/agents/'));
   assert.ok(element.includes('www/vendor/uPlot.esm.js'), 'www/vendor/ is missing: run scripts/build-pkg.sh');
   const expected = [...ROOT_FILES, ...element, ...DECLARED].sort();
   assert.deepEqual(packed.filter((f) => !expected.includes(f)), [], 'files npm would publish that the package should not hold');
