@@ -15,7 +15,7 @@ impl DeepLab {
     /// Trains up to `steps` steps (an integer in [0, 10000]) like `advance(steps, false)`, but
     /// stops right after a training episode ends, so `snapshot()` can be taken. Returns what
     /// `advance` returns.
-    #[wasm_bindgen(js_name = advanceToEpisodeEnd)]
+    #[wasm_bindgen(js_name = advanceToEpisodeEnd, unchecked_return_type = "DeepAdvance")]
     pub fn advance_to_episode_end(&mut self, steps: f64) -> Result<JsValue, JsError> {
         let steps = count("DeepLab.advanceToEpisodeEnd", "steps", steps, MAX_DEEP_STEPS_PER_CALL)?;
         to_js(&self.0.advance_to_episode_end(steps)?)
