@@ -48,6 +48,7 @@ test('the JS Q-learning agent learns the maze: its greedy route ends far shorter
 
 test('the hand-written crawler gait drives the crawler on the lab canvas', async () => {
   const { page, problems } = await openPage('/www/embed-agent.html');
+  await page.locator('snake-lab#crawler').scrollIntoViewIfNeeded();
   await page.waitForFunction(() => document.querySelector('snake-lab#crawler')?.view?.info?.agent);
   const crawler = lab(page, 'crawler');
   const pose = () => page.evaluate(() => Array.from(document.querySelector('snake-lab#crawler').view.frame.pose));
@@ -72,6 +73,7 @@ test("a bug in the student's agent shows in the lab with its message and line, a
   await page.evaluate(() => document.body.insertAdjacentHTML('beforeend',
     '<snake-lab id="broken" task="maze" agent="../tests/e2e/agents/broken-agent.js"></snake-lab>'
     + '<snake-lab id="noact" task="maze" agent="../tests/e2e/agents/no-act.js"></snake-lab>'));
+  await page.locator('snake-lab#broken').scrollIntoViewIfNeeded();
   await page.waitForFunction(() => document.querySelector('snake-lab#broken')?.view?.info?.agent);
   const broken = lab(page, 'broken');
   await broken.getByRole('button', { name: 'Train', exact: true }).click();
@@ -90,6 +92,7 @@ test("a bug in the student's agent shows in the lab with its message and line, a
   await broken.getByRole('button', { name: 'Reset' }).click();
   await page.waitForFunction(() => document.querySelector('snake-lab#broken').view.pose?.steps === 0);
   // A module without act() says so when the lab starts.
+  await page.locator('snake-lab#noact').scrollIntoViewIfNeeded();
   await page.waitForFunction(() => !document.querySelector('snake-lab#noact').shadowRoot.querySelector('.error').hidden, null, { timeout: 30000 });
   assert.match(await errorText(page, 'noact'), /no-act\.js must export a function act\(obs, info\)/);
   // The other labs on the page still train.

@@ -23,9 +23,14 @@ const EMBEDS = {
   codesign: '/www/embed-codesign.html',
 };
 
-// Until every lab on the page has its first `info` (its worker built the lab).
-const allReady = (page) => page.waitForFunction(() => [...document.querySelectorAll('snake-lab')]
-  .every((l) => l.effectiveConfig && l.view?.info), null, { timeout: 60000 });
+// Starts every lab on the page (a lab off screen waits to be seen) and waits until each has its
+// first `info` (its worker built the lab).
+async function allReady(page) {
+  await page.waitForFunction(() => [...document.querySelectorAll('snake-lab')].every((l) => l.view));
+  await page.evaluate(() => { for (const l of document.querySelectorAll('snake-lab')) l.start(); });
+  await page.waitForFunction(() => [...document.querySelectorAll('snake-lab')]
+    .every((l) => l.effectiveConfig && l.view?.info), null, { timeout: 60000 });
+}
 
 // Paused with no request in flight, so what is asked next sees the last step.
 async function pause(page, lab) {
