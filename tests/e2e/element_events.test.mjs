@@ -109,6 +109,7 @@ test('changing the seed attribute re-seeds the lab: a new ready, and episodes fr
 test('a misspelled attribute warns naming the closest known one; an invalid value shows its error', async () => {
   const { page, problems, warnings } = await openRecorded('/www/embed-example.html');
   await page.evaluate(() => document.body.insertAdjacentHTML('beforeend', '<snake-lab id="typo" task="maze" sed="4" epsilon-decy="0.9" class="x" data-note="ok"></snake-lab>'));
+  await page.locator('#typo').scrollIntoViewIfNeeded(); // a lab starts when seen
   await waitUntil('the typo lab is ready', async () => (await events(page, 'ready')).some((e) => e.target === 'typo'));
   await page.evaluate(() => document.getElementById('typo').setAttribute('spede', '30'));
   await waitUntil('three warnings', async () => warnings.length >= 3);
@@ -163,6 +164,9 @@ test('the crawler reports its budget done once; the co-design run each design, i
   await page.evaluate(() => document.body.insertAdjacentHTML('beforeend', `
     <snake-lab id="crawler" task="crawler" seed="0" budget="120" speed="max" autoplay></snake-lab>
     <snake-lab id="codesign" task="codesign" seed="3" initial-designs="2" designs="3" batch="2" episodes="2" episode-steps="40" workers="1"></snake-lab>`));
+  // Below the fold: a lab starts when seen, or when asked.
+  await page.waitForFunction(() => ['crawler', 'codesign'].every((id) => document.getElementById(id).view));
+  await page.evaluate(() => { for (const id of ['crawler', 'codesign']) document.getElementById(id).start(); });
   await waitUntil('the co-design lab is ready', async () => (await events(page, 'ready')).some((e) => e.target === 'codesign'), { timeout: 60000 });
   await page.evaluate(() => document.getElementById('codesign').play());
   const of = async (target) => (await events(page)).filter((e) => e.target === target);
