@@ -32,6 +32,11 @@ for (const [task, embed] of [['maze', '/www/embed-example.html'], ['light-snake'
     await page.waitForFunction((sel) => document.querySelector(sel)?.view?.info, sel);
     assert.equal((await state(page, sel)).restored, true, 'the saved lab did not come back');
 
+    // Forget is offered once the resumed lab reports a save (it goes on training meanwhile).
+    await page.waitForFunction((sel) => {
+      const button = document.querySelector(sel).shadowRoot.querySelector('[data-act=forget-saved]');
+      return button && !button.disabled;
+    }, sel, { timeout: 120000 });
     await page.locator(sel).getByRole('button', { name: 'Pause' }).click();
     await page.locator(sel).getByRole('button', { name: 'Forget saved run' }).click();
     await page.waitForFunction((sel) => document.querySelector(sel).view.frame?.saved?.forgotten, sel);

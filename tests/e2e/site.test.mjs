@@ -49,6 +49,9 @@ async function trainsEveryLab(path) {
   try {
     const labs = await page.locator('snake-lab').count();
     assert.ok(labs > 0, `${path} has no lab`);
+    // A lab below the fold starts when seen; start them all.
+    await page.waitForFunction(() => [...document.querySelectorAll('snake-lab')].every((l) => l.view));
+    await page.evaluate(() => { for (const l of document.querySelectorAll('snake-lab')) l.start(); });
     await waitUntil(`every lab on ${path} is ready`, async () => (await stepsOf(page)).every((s) => s !== null), { timeout: 60000 });
     const before = await stepsOf(page);
     // A lab with autoplay is already training; Train on the others (the co-design lab's
