@@ -53,7 +53,7 @@ def designs_per_hour(config, threads):
     native = snakelab.CodesignRun(json.dumps(config))
     native.run_to_end(threads)
     native_s = time.perf_counter() - started
-    ray.init(num_cpus=threads, include_dashboard=False, log_to_driver=False)
+    ray.init(address="local", num_cpus=threads, include_dashboard=False, log_to_driver=False)
     try:
         started = time.perf_counter()
         on_ray = run_on_ray(config)

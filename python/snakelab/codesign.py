@@ -165,7 +165,8 @@ def main(argv=None):
     elif os.environ.get("RAY_ADDRESS"):
         ray.init()
     else:
-        ray.init(num_cpus=args.num_cpus)
+        # "local": a new cluster of its own, never one a stale address file points to
+        ray.init(address="local", num_cpus=args.num_cpus)
     for seed in [int(s) for s in args.seeds.split(",") if s.strip()]:
         out = pathlib.Path(args.out) / f"seed-{seed}"
         started = time.time()

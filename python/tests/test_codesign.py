@@ -22,7 +22,7 @@ GOLDEN = pathlib.Path(__file__).resolve().parents[2] / "tests" / "fixtures" / "c
 
 @pytest.fixture(scope="module", autouse=True)
 def local_cluster():
-    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+    ray.init(address="local", num_cpus=2, include_dashboard=False, log_to_driver=False)
     yield
     ray.shutdown()
 

@@ -54,3 +54,27 @@ def test_bad_config_names_the_field():
         Learner("deep", json.dumps({"preset": "nope"}))
     with pytest.raises(ValueError, match="lab"):
         Learner("gecko")
+
+
+def test_snake_game_tabular_q_beats_untrained_on_the_same_seed():
+    config = json.dumps({"seed": 4, "map": {"board": {"rows": 8, "cols": 8}}})
+    untrained = Learner("snake_game", config)
+    trained = Learner("snake_game", config)
+    assert trained.train(30_000) > 0
+    assert len(trained.episode_returns()) > 0
+    assert trained.evaluate(50, 1_000_000) > untrained.evaluate(50, 1_000_000) + 8
+
+
+def test_snake_game_dqn_trains_and_its_policy_file_round_trips():
+    config = json.dumps({"seed": 1, "racers": ["dqn"]})
+    dqn = Learner("snake_game", config, learner="dqn")
+    assert dqn.train(1_500) > 0
+    policy = dqn.export_policy()
+    fresh = Learner("snake_game", json.dumps({"seed": 8, "racers": ["dqn"]}), learner="dqn")
+    assert fresh.export_policy() != policy
+    fresh.import_policy(policy)
+    assert fresh.export_policy() == policy
+    with pytest.raises(ValueError, match="dqn"):
+        Learner("snake_game", "{}", learner="dqn")  # DQN is built only when it races
+    with pytest.raises(ValueError, match="learner"):
+        Learner("maze", "{}", learner="dqn")

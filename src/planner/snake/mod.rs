@@ -19,8 +19,9 @@ pub use hamiltonian::Hamiltonian;
 use search::Obstacles;
 
 /// A policy over the full game state. Planners implement it; learned agents are wrapped into it
-/// for the leaderboard and the race (see `lab::snake_game`).
-pub trait SnakePolicy {
+/// for the leaderboard and the race (see `lab::snake_game`). `Send + Sync` so that a lab holding
+/// policies can train on another thread (Python releases the GIL while it trains).
+pub trait SnakePolicy: Send + Sync {
     /// Called before the first move of every game.
     fn reset(&mut self, _game: &Game) {}
     /// The relative action for the current state.
