@@ -20,3 +20,11 @@ export function readRecords(values, layout) {
 export function lastRecord(values, layout) {
   return values.length >= layout.length ? readRecord(values, values.length - layout.length, layout) : null;
 }
+
+// A flat record laid out by `layout` from an object by field name (fields it lacks are 0): the
+// inverse of readRecord, for a task that builds a lab's records itself.
+export function toRecord(values, { fields, length }) {
+  const out = new Array(length).fill(0);
+  for (const [name, at] of Object.entries(fields)) if (values[name] !== undefined) out[at] = Number(values[name]);
+  return out;
+}

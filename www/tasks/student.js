@@ -1,9 +1,29 @@
 // A student's own agent, loaded in the lab's worker: a module exporting `act(obs, info)` and
-// optionally `learn(transition)` and `reset()` (called when each episode starts). Every call
-// into it is guarded: a throw becomes an Error that names the function, the message and the
-// line in the student's file, so the lab shows it and lives on.
+// optionally `learn(transition)` and `reset({greedy})` (called when each episode starts). Every
+// call into it is guarded: a throw becomes an Error that names the function, the message and the
+// line in the student's file, so the lab shows it and lives on. The views import `agentUrl`
+// from here too (this module has no side effects).
 
 let loads = 0;
+
+/**
+ * The element's `agent` attribute as an absolute URL, resolved against the page (the worker
+ * would resolve it against itself), or undefined when the element has none.
+ * @param {Element} host
+ */
+export function agentUrl(host) {
+  return host.hasAttribute('agent') ? new URL(host.getAttribute('agent'), document.baseURI).href : undefined;
+}
+
+/** The error for a lab command (export, import, …) that only the lab's own learner can do. */
+export function ownLearnerOnly(name, url) {
+  return new Error(`'${name}' works on the lab's own learner, not on your agent (${fileName(url)})`);
+}
+
+/** The last part of an agent's URL, `my-agent.js`: how the labs name it. */
+export function agentName(url) {
+  return fileName(url);
+}
 
 /**
  * Imports the module at `url` (absolute; the element resolves it against the page). Each load
@@ -96,7 +116,7 @@ export class StudentRun {
     this.steps = 0;
     this.reward = 0;
     this.greedy = greedy;
-    this.agent.call('reset');
+    this.agent.call('reset', { greedy });
   }
 
   /** Runs up to `n` steps (a new episode starts when the mode changes); returns how many ran. */

@@ -3,7 +3,7 @@
 // resolves it), stepped through the wasm `Env`, in frames the crawler view draws.
 
 import { advanceWithin } from '../budget.js';
-import { loadAgent, StudentRun } from '../student.js';
+import { loadAgent, ownLearnerOnly, StudentRun } from '../student.js';
 import { checkBudget } from './worker.js';
 
 export async function createStudentTask(wasm, { agent: url, budget, ...config }) {
@@ -138,7 +138,7 @@ class StudentCrawlerTask {
         this.budget = checkBudget(args.budget);
         return this.budget;
       default:
-        throw new Error(`'${name}' works on the lab's own learner, not on your agent (${this.url.split('/').pop()})`);
+        throw ownLearnerOnly(name, this.url);
     }
   }
 }

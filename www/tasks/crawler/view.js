@@ -13,6 +13,7 @@
 import { LiveChart } from '../../chart.js';
 import { STEP_SECONDS, TRACE_STEPS } from './worker.js';
 import { SavedRun, storeKey } from '../saved-run.js';
+import { agentUrl } from '../student.js';
 import { download, el, onFileDrop } from '../ui.js';
 
 const REAL_TIME = 1 / STEP_SECONDS;
@@ -124,8 +125,7 @@ export class View {
     for (const name of NUMBER_ATTRIBUTES) {
       if (host.hasAttribute(name)) this[`${name}Input`].value = host.getAttribute(name);
     }
-    // The student's own agent, resolved against the page (the worker would resolve it against itself).
-    this.agent = host.hasAttribute('agent') ? new URL(host.getAttribute('agent'), document.baseURI).href : undefined;
+    this.agent = agentUrl(host); // the student's own agent, if any
     return { ...this.config(), restore: opening };
   }
 

@@ -13,6 +13,7 @@
 import { LiveChart } from '../../chart.js';
 import { STEP_SECONDS } from './worker.js';
 import { SavedRun, storeKey } from '../saved-run.js';
+import { agentName, agentUrl } from '../student.js';
 import { download, el, heat, onFileDrop } from '../ui.js';
 import { ArenaView } from './arena.js';
 import { readPose, StateSpace } from './scene.js';
@@ -26,7 +27,7 @@ const REWARDS = { circle: 'circle-the-light', approach: 'approach-the-light' };
 const FORM_ATTRIBUTES = { seed: 'seed', alpha: 'learning_rate', gamma: 'discount', epsilon: 'epsilon', 'trial-seconds': 'trial_seconds', arena: 'arena' };
 
 export class View {
-  static attributes = [...Object.keys(FORM_ATTRIBUTES), 'reward'];
+  static attributes = [...Object.keys(FORM_ATTRIBUTES), 'reward', 'agent'];
   static title = 'Light-seeking passive snake — six links, two wires, Q-learning, after the paper on a light-seeking snake robot with abstracted state-action spaces';
 
   static clock = {
@@ -157,6 +158,7 @@ export class View {
   configFromAttributes(host, { opening = false } = {}) {
     // One saved lab per light snake of a page, kept in this browser; opening the page continues it.
     this.store = storeKey(host, 'light-snake');
+    this.agent = agentUrl(host); // the student's own agent, if any
     const f = this.form.elements;
     for (const [attr, name] of Object.entries(FORM_ATTRIBUTES)) {
       if (host.hasAttribute(attr)) f[name].value = host.getAttribute(attr);
@@ -184,6 +186,7 @@ export class View {
         epsilon: { start: num('epsilon') },
       },
       store: this.store ?? null,
+      agent: this.agent,
     };
   }
 
@@ -326,9 +329,10 @@ export class View {
     } = this.scene.header;
     const f = this.frame;
     const where = `in the ${f.arena === 'pegs' ? 'peg' : 'empty'} arena`;
-    const doing = f.frozen ? 'applying the learned table among pegs (greedy, learns nothing)'
-      : f.mode === 'greedy' ? `watching the greedy policy ${where} (learns nothing)`
-        : `learning (ε ${this.info.config.learning.epsilon.start}) ${where}`;
+    const doing = this.info.agent ? `your agent: ${agentName(this.info.agent)}, ${f.mode === 'greedy' ? 'greedy' : 'training'}, ${where}`
+      : f.frozen ? 'applying the learned table among pegs (greedy, learns nothing)'
+        : f.mode === 'greedy' ? `watching the greedy policy ${where} (learns nothing)`
+          : `learning (ε ${this.info.config.learning.epsilon.start}) ${where}`;
     const last = this.lastTrial;
     this.stats.textContent = [
       `trial ${this.trials + 1}, ${time.toFixed(1)} s — ${doing}`,

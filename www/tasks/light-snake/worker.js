@@ -10,14 +10,26 @@
 // and arena in use) is saved into IndexedDB every few seconds, between trials, where a snapshot
 // is exact; `restore: true` continues the saved lab instead of starting one.
 
-import { Autosave, createSaved, restoreSaved } from '../autosave.js';
+import { Autosave, createSaved, restoreSaved, withoutSave } from '../autosave.js';
 import { advanceWithin } from '../budget.js';
 import { withDefaults } from '../config.js';
 import { recordsToCsv } from '../csv.js';
+import { createStudentTask } from './student.js';
 
 export const STEP_SECONDS = 1 / 200;
 
+// A finished trial's `trial` event (events.js), from its history record.
+export function trialEvent(t) {
+  return {
+    type: 'trial',
+    detail: { trial: t.trial, mode: t.mode, arena: t.arena, decisions: t.decisions, reward: t.total_reward, seconds: t.seconds, end: t.end },
+  };
+}
+
+// `config.agent` (a module URL) runs the student's own agent instead of the lab's Q-learner; it
+// is not saved (its state lives in its own module).
 export function create(wasm, config) {
+  if (config?.agent) return createStudentTask(wasm, withoutSave(config));
   return createSaved(config, (rest, store, saved) => new LightSnakeTask(wasm, rest, store, saved));
 }
 
@@ -89,10 +101,7 @@ class LightSnakeTask {
       reward: lab.rewardPreset(),
       frozen: this.frozen,
       mode: this.mode,
-      events: history.map((t) => ({
-        type: 'trial',
-        detail: { trial: t.trial, mode: t.mode, arena: t.arena, decisions: t.decisions, reward: t.total_reward, seconds: t.seconds, end: t.end },
-      })),
+      events: history.map(trialEvent),
       saved: this.autosave.status(),
     };
     // The graphs (two 36×36 count matrices) only when a count changed.

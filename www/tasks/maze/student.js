@@ -4,8 +4,8 @@
 
 import { advanceWithin } from '../budget.js';
 import { withDefaults } from '../config.js';
-import { readRecords } from '../layout.js';
-import { loadAgent, StudentRun } from '../student.js';
+import { readRecords, toRecord } from '../layout.js';
+import { loadAgent, ownLearnerOnly, StudentRun } from '../student.js';
 import { episodeEvents } from './worker.js';
 
 export async function createStudentTask(wasm, { agent: url, ...config }) {
@@ -56,14 +56,8 @@ class StudentMazeTask {
       return;
     }
     this.trained++;
-    const record = new Array(this.layout.history.length).fill(0);
-    const f = this.layout.history.fields;
-    record[f.episode] = this.trained;
-    record[f.steps] = steps;
-    record[f.reward] = reward;
-    record[f.reached_goal] = terminated ? 1 : 0;
-    record[f.epsilon] = this.agent.epsilon();
-    this.episodes.push(...record);
+    const record = { episode: this.trained, steps, reward, reached_goal: terminated ? 1 : 0, epsilon: this.agent.epsilon() };
+    this.episodes.push(...toRecord(record, this.layout.history));
   }
 
   advance(request) {
@@ -103,6 +97,6 @@ class StudentMazeTask {
   }
 
   command(name) {
-    throw new Error(`'${name}' works on the lab's own Q-learner, not on your agent (${this.url.split('/').pop()})`);
+    throw ownLearnerOnly(name, this.url);
   }
 }

@@ -3,6 +3,7 @@
 import { LiveChart } from '../../chart.js';
 import { readRecord, readRecords } from '../layout.js';
 import { SavedRun, storeKey } from '../saved-run.js';
+import { agentUrl } from '../student.js';
 import { download, el, heat, onFileDrop } from '../ui.js';
 
 const HEADING_ARROWS = ['↑', '→', '↓', '←'];
@@ -139,8 +140,7 @@ export class View {
       if (host.hasAttribute(attr)) f[name].value = host.getAttribute(attr);
     }
     if (host.getAttribute('preset') === 'paper-explore-first') this.preset(1.0);
-    // The student's own agent, resolved against the page (the worker would resolve it against itself).
-    this.agent = host.hasAttribute('agent') ? new URL(host.getAttribute('agent'), document.baseURI).href : undefined;
+    this.agent = agentUrl(host); // the student's own agent, if any
     return { ...this.config(), restore: opening };
   }
 

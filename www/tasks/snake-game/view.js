@@ -8,6 +8,7 @@
 import { LiveChart } from '../../chart.js';
 import { lastRecord, readRecord, readRecords } from '../layout.js';
 import { download, el, heat, onFileDrop } from '../ui.js';
+import { agentName, agentUrl } from '../student.js';
 import { drawBoard, readBoards } from './board.js';
 
 const AGENTS = [
@@ -23,6 +24,8 @@ const AGENTS = [
 ];
 const DEFAULT_AGENTS = ['tabular-q', 'hamiltonian', 'flood-fill', 'a-star'];
 const LEARNER_TITLES = { 'tabular-q': 'Tabular Q (11-bit state)', dqn: 'DQN' };
+// A learner's title: the lab's own, or the student's agent by its file name.
+const learnerTitle = (learner) => LEARNER_TITLES[learner] ?? `your agent ${learner}`;
 const ENDS = ['alive', 'won — board full', 'dead: wall', 'dead: obstacle', 'dead: own body', 'starved', 'out of time'];
 const RACE_SPEEDS = [['2 ticks/s', 2], ['5 ticks/s', 5], ['10 ticks/s', 10], ['30 ticks/s', 30], ['100 ticks/s', 100], ['1k ticks/s', 1000]];
 const HEADING_ARROWS = ['↑', '→', '↓', '←'];
@@ -34,7 +37,7 @@ const signed = (v) => `${v < 0 ? '−' : ''}${Math.abs(v).toFixed(2)}`;
 const LEARNING_ATTRIBUTES = { alpha: 'learning_rate', gamma: 'discount', epsilon: 'eps_start', 'epsilon-decay': 'eps_decay' };
 
 export class View {
-  static attributes = ['board-size', 'seed', 'agents', 'games', 'race-speed', ...Object.keys(LEARNING_ATTRIBUTES)];
+  static attributes = ['board-size', 'seed', 'agents', 'games', 'race-speed', 'map', 'agent', ...Object.keys(LEARNING_ATTRIBUTES)];
   static title = 'Snake game — Q-learning, DQN and path-finding planners racing, from the project report “Autonomous Agent Using Reinforcement Learning” (Giri et al.)';
 
   // Training pace, in learner steps.
@@ -145,10 +148,14 @@ export class View {
   }
 
   // Embed attributes: board-size, seed, agents (comma list), race-speed (ticks/s), games,
-  // alpha, gamma, epsilon, epsilon-decay; speed and autoplay are the element's.
+  // alpha, gamma, epsilon, epsilon-decay, map (board|endless), agent (the student's own);
+  // speed and autoplay are the element's.
   configFromAttributes(host) {
     const f = this.form.elements;
     const attr = (name) => host.getAttribute(name);
+    this.agent = agentUrl(host);
+    this.endless = host.hasAttribute('map') && attr('map') === 'endless';
+    if (host.hasAttribute('map') && !['board', 'endless'].includes(attr('map'))) throw new Error(`unknown map '${attr('map')}' (known: board, endless)`);
     if (host.hasAttribute('board-size')) f.side.value = attr('board-size');
     if (host.hasAttribute('seed')) f.seed.value = attr('seed');
     if (host.hasAttribute('agents')) this.setAgents(attr('agents').split(',').map((s) => s.trim()).filter(Boolean));
@@ -180,7 +187,8 @@ export class View {
     const epsilon = pick([['start', 'eps_start'], ['decay', 'eps_decay'], ['min', 'eps_min']]);
     const learning = pick([['learning_rate', 'learning_rate'], ['discount', 'discount']]);
     if (Object.keys(epsilon).length) learning.epsilon = epsilon;
-    const config = { map: { board }, racers, learning, ...pick([['seed', 'seed'], ['eval_every', 'eval_every'], ['eval_games', 'eval_games']]) };
+    const map = this.endless ? { endless: {} } : { board };
+    const config = { map, racers, learning, ...pick([['seed', 'seed'], ['eval_every', 'eval_every'], ['eval_games', 'eval_games']]), agent: this.agent };
     if (racers.includes('dqn')) {
       config.dqn = pick([['learning_rate', 'dqn_lr'], ['gamma', 'dqn_gamma'], ['batch_size', 'dqn_batch']]);
       if (given('dqn_hidden')) config.dqn.hidden = f.dqn_hidden.value.split(',').map((s) => Number(s.trim()));
@@ -264,7 +272,7 @@ export class View {
       const box = el('div', {});
       this.chartsEl.append(box);
       this.charts[learner] = new LiveChart(box, {
-        title: `${LEARNER_TITLES[learner]}: final length per training game`,
+        title: `${learnerTitle(learner)}: final length per training game`,
         series: ['training (ε-greedy)', 'greedy evaluation mean'],
         width: 560,
         height: 200,
@@ -274,7 +282,7 @@ export class View {
     this.stats = el('div', { class: 'stats' });
     this.chartsEl.append(this.stats);
     // For the end-to-end test and the status line.
-    this.lengthChart = this.charts['tabular-q'];
+    this.lengthChart = this.charts[this.qLearner()];
   }
 
   onFrame(frame) {
@@ -314,11 +322,17 @@ export class View {
     this.raceInfo.textContent = `round seed ${this.frame.raceSeed} · ${boards.filter((b) => b.end === 0).length} of ${boards.length} still playing`;
   }
 
+  // The learner whose Q-values the table shows: the tabular one, or the student's agent.
+  qLearner() {
+    return this.info.agent ? agentName(this.info.agent) : 'tabular-q';
+  }
+
   drawQ() {
-    const q = this.frame.learners['tabular-q']?.q;
+    const q = this.frame.learners[this.qLearner()]?.q;
     const layout = this.info.layout.q_view;
     if (!q || q.length < layout.length) {
-      this.qEl.replaceChildren(el('p', { class: 'hint' }, 'The tabular agent is not racing: add it in Settings to see its Q-values.'));
+      const hint = this.info.agent ? 'Your agent has no values() export of 2048 × 3 Q-values to show.' : 'The tabular agent is not racing: add it in Settings to see its Q-values.';
+      this.qEl.replaceChildren(el('p', { class: 'hint' }, hint));
       return;
     }
     const { state, q_straight: straight, q_left: left, q_right: right, greedy } = readRecord(q, 0, layout);
@@ -348,12 +362,13 @@ export class View {
     const lines = [];
     for (const [learner, data] of Object.entries(this.frame.learners)) {
       const ev = this.lastEval?.[learner];
-      lines.push(`${LEARNER_TITLES[learner]}: ${data.episodes.toLocaleString()} training games, ε ${fmt(data.epsilon, 3)}`
+      lines.push(`${learnerTitle(learner)}: ${data.episodes.toLocaleString()} training games, ε ${fmt(data.epsilon, 3)}`
         + (ev ? ` · last greedy evaluation after ${ev.steps_trained.toLocaleString()} steps: length ${fmt(ev.length_mean)} ± ${fmt(ev.length_std)} (min ${ev.length_min}, max ${ev.length_max})` : ''));
     }
     if (this.stats) this.stats.textContent = lines.join('\n');
-    const t = this.frame.learners['tabular-q'];
-    this.lab.status(t ? `tabular Q: ${t.episodes.toLocaleString()} games` : '');
+    const t = this.frame.learners[this.qLearner()];
+    const who = this.info.agent ? `your agent ${this.qLearner()}` : 'tabular Q';
+    this.lab.status(t ? `${who}: ${t.episodes.toLocaleString()} games` : '');
   }
 
   // The race's own clock: ticks per second from its menu, at most a quarter second of backlog.

@@ -6,11 +6,14 @@ import { advanceWithin } from '../budget.js';
 import { withDefaults } from '../config.js';
 import { recordsToCsv } from '../csv.js';
 import { lastRecord, readRecords } from '../layout.js';
+import { createStudentTask } from './student.js';
 
 const LEARNERS = ['tabular-q', 'dqn'];
 let created = 0; // labs made by this worker: tells the view a reset took effect
 
+// `config.agent` (a module URL) runs the student's own agent instead of the lab's learners.
 export function create(wasm, config) {
+  if (config?.agent) return createStudentTask(wasm, config, ++created);
   return new SnakeGameTask(wasm, config);
 }
 
