@@ -1,8 +1,6 @@
-// A student's agent with a bug on its fifth step, for tests/e2e/agent_page.test.mjs.
-export function act(obs, info) {
-  if (info.step === 4) {
-    const table = null;
-    return table.best; // line 5: TypeError
-  }
-  return 2;
+// A student's agent with a bug from its fifth call on, for tests/e2e/agent_*.test.mjs.
+let calls = 0;
+export function act() {
+  const table = ++calls >= 5 ? null : { best: 2 };
+  return table.best; // line 5: a TypeError from the fifth call on
 }
