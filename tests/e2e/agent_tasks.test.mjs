@@ -37,6 +37,10 @@ test('the hand-written light follower runs trials in the empty and the peg arena
     assert.ok(chart >= 2, `the reward chart has ${chart} trials`);
     assert.notDeepEqual(await view(page, id, 'Array.from(view.frame.pose)'), before, 'the snake did not move');
     assert.match(stats, /your agent: light-follower\.js/);
+    // The state-transition graph of its arena counts its decisions; the other arena's is empty.
+    const visits = await view(page, id, `[view.graphs.empty.visits, view.graphs.pegs.visits].map((v) => v.reduce((a, b) => a + b, 0))`);
+    assert.deepEqual(visits.map((v) => v > 0), [arena === 'empty', arena === 'pegs'], `graph visits ${visits}`);
+    await lab(page, id).screenshot({ path: `test-results/agent-${id}.png` });
     // The follower circles the light: its trials end by the time limit with reward, not by a penalty.
     assert.ok(last.total_reward > 0, `the follower's trial earned ${last.total_reward}`);
     assert.equal(await errorText(page, id), null);

@@ -40,6 +40,32 @@ class StudentLightSnakeTask {
     this.trialCount = 0;
     this.mode = 'train';
     this.run = new StudentRun(agent, env, this.config.seed, (e) => this.finished(e));
+    this.clearGraphs();
+  }
+
+  // The state graphs' counts, as the lab's: per decision, its from-node's visit and the
+  // (from, to) transition; the agent runs in one arena, so the other's graph stays empty.
+  clearGraphs() {
+    const n = this.static.graphNodes;
+    const empty = () => ({ visits: new Array(n).fill(0), transitions: new Array(n * n).fill(0) });
+    this.graphs = { empty: empty(), pegs: empty() };
+    this.graphsChanged = true;
+  }
+
+  // The graph node the snake is in: its state, or the out-of-view node.
+  node() {
+    const { state } = readRecord(this.env.render(), 0, this.layout.header);
+    return state < 0 ? this.layout.out_of_view : state;
+  }
+
+  decide(greedy) {
+    if (this.run.obs === null || this.run.greedy !== greedy) this.run.startEpisode(greedy);
+    const from = this.node();
+    this.run.run(1, greedy);
+    const graph = this.graphs[this.config.env.arena];
+    graph.visits[from]++;
+    graph.transitions[from * this.static.graphNodes + this.node()]++;
+    this.graphsChanged = true;
   }
 
   info() {
@@ -71,7 +97,7 @@ class StudentLightSnakeTask {
       this.credit += n;
       while (this.credit >= this.stepsPerDecision) {
         this.credit -= this.stepsPerDecision;
-        this.run.run(1, greedy);
+        this.decide(greedy);
       }
       return n;
     };
@@ -83,7 +109,7 @@ class StudentLightSnakeTask {
     const values = this.agent.values();
     const history = this.trials;
     this.trials = [];
-    return {
+    const frame = {
       pose: this.env.render(),
       qTable: values?.length === states * actions ? Float64Array.from(values) : new Float64Array(states * actions),
       history,
@@ -93,9 +119,17 @@ class StudentLightSnakeTask {
       mode: this.mode,
       events: history.map(trialEvent),
     };
+    if (this.graphsChanged) {
+      this.graphsChanged = false;
+      // No distance: it needs decisions in both arenas, and the view says so.
+      frame.graphs = { nodes: this.static.graphNodes, ...structuredClone(this.graphs), distance: NaN };
+    }
+    return frame;
   }
 
   command(name) {
-    throw ownLearnerOnly(name, this.url);
+    if (name !== 'clearGraphs') throw ownLearnerOnly(name, this.url);
+    this.clearGraphs();
+    return null;
   }
 }

@@ -200,6 +200,9 @@ export class View {
   onInfo(info) {
     if (!this.info && info.restoreError) this.lab.error(`The lab saved in this browser could not be continued, so a new one starts: ${info.restoreError}`);
     this.info = info;
+    // The transfer to the peg arena freezes the lab's own table; a student's agent picks its
+    // arena by the `arena` attribute instead.
+    this.applyButton.parentElement.hidden = Boolean(info.agent);
     this.states ??= new StateSpace(info.layout);
     this.fillForm(info.config);
     if (!this.tableRows) this.buildTable();
