@@ -5,6 +5,17 @@
 /** The element's own attributes; each task's view adds its own (`static attributes`). */
 export const ELEMENT_ATTRIBUTES = Object.freeze(['task', 'speed', 'autoplay', 'config']);
 
+/**
+ * `agent="my-agent.js"`: a student's own agent (a module exporting `act(obs, info)` and
+ * optionally `learn(transition)`, `reset({greedy})`, `values()`, `epsilon`), resolved against
+ * the page, runs in place of the lab's learner against the same environment. Read by the maze,
+ * light-snake (either arena), Snake-game (board or endless map) and crawler views. The co-design
+ * lab takes none: it is a search over bodies in which every design is scored by training a fresh
+ * SAC learner in a job worker, so there is no one agent to swap in (drive one serpent yourself
+ * with the package's `new Env('serpent', {design})`).
+ */
+export const AGENT_ATTRIBUTE = 'agent';
+
 /** Set by the element itself while the clock runs; never a setting. */
 export const STATE_ATTRIBUTES = Object.freeze(['running']);
 

@@ -4,6 +4,8 @@
 // line in the student's file, so the lab shows it and lives on. The views import `agentUrl`
 // from here too (this module has no side effects).
 
+import { AGENT_ATTRIBUTE } from '../attributes.js';
+
 let loads = 0;
 
 /**
@@ -12,7 +14,7 @@ let loads = 0;
  * @param {Element} host
  */
 export function agentUrl(host) {
-  return host.hasAttribute('agent') ? new URL(host.getAttribute('agent'), document.baseURI).href : undefined;
+  return host.hasAttribute(AGENT_ATTRIBUTE) ? new URL(host.getAttribute(AGENT_ATTRIBUTE), document.baseURI).href : undefined;
 }
 
 /** The error for a lab command (export, import, …) that only the lab's own learner can do. */

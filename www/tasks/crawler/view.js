@@ -14,6 +14,7 @@ import { LiveChart } from '../../chart.js';
 import { STEP_SECONDS, TRACE_STEPS } from './worker.js';
 import { SavedRun, storeKey } from '../saved-run.js';
 import { agentUrl } from '../student.js';
+import { AGENT_ATTRIBUTE } from '../../attributes.js';
 import { download, el, onFileDrop } from '../ui.js';
 
 const REAL_TIME = 1 / STEP_SECONDS;
@@ -37,7 +38,7 @@ function duration(seconds) {
 const NUMBER_ATTRIBUTES = ['budget', 'seed'];
 
 export class View {
-  static attributes = ['preset', 'reward', 'agent', ...NUMBER_ATTRIBUTES];
+  static attributes = ['preset', 'reward', AGENT_ATTRIBUTE, ...NUMBER_ATTRIBUTES];
   static title = 'Modular crawler — six Arm-Z-like modules on a floor, SAC, after Szklarski, Zawidzka and Zawidzki';
 
   static clock = {

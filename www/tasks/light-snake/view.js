@@ -14,6 +14,7 @@ import { LiveChart } from '../../chart.js';
 import { STEP_SECONDS } from './worker.js';
 import { SavedRun, storeKey } from '../saved-run.js';
 import { agentName, agentUrl } from '../student.js';
+import { AGENT_ATTRIBUTE } from '../../attributes.js';
 import { download, el, heat, onFileDrop } from '../ui.js';
 import { ArenaView } from './arena.js';
 import { readPose, StateSpace } from './scene.js';
@@ -27,7 +28,7 @@ const REWARDS = { circle: 'circle-the-light', approach: 'approach-the-light' };
 const FORM_ATTRIBUTES = { seed: 'seed', alpha: 'learning_rate', gamma: 'discount', epsilon: 'epsilon', 'trial-seconds': 'trial_seconds', arena: 'arena' };
 
 export class View {
-  static attributes = [...Object.keys(FORM_ATTRIBUTES), 'reward', 'agent'];
+  static attributes = [...Object.keys(FORM_ATTRIBUTES), 'reward', AGENT_ATTRIBUTE];
   static title = 'Light-seeking passive snake — six links, two wires, Q-learning, after the paper on a light-seeking snake robot with abstracted state-action spaces';
 
   static clock = {

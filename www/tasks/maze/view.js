@@ -4,6 +4,7 @@ import { LiveChart } from '../../chart.js';
 import { readRecord, readRecords } from '../layout.js';
 import { SavedRun, storeKey } from '../saved-run.js';
 import { agentUrl } from '../student.js';
+import { AGENT_ATTRIBUTE } from '../../attributes.js';
 import { download, el, heat, onFileDrop } from '../ui.js';
 
 const HEADING_ARROWS = ['↑', '→', '↓', '←'];
@@ -19,7 +20,7 @@ const FORM_ATTRIBUTES = {
 
 export class View {
   // `max_steps`: the deprecated spelling of `max-steps`, known so that it warns only as deprecated.
-  static attributes = [...Object.keys(FORM_ATTRIBUTES), 'max_steps', 'preset', 'agent'];
+  static attributes = [...Object.keys(FORM_ATTRIBUTES), 'max_steps', 'preset', AGENT_ATTRIBUTE];
   static title = 'Maze robot — three distance sensors, tabular Q-learning, from the maze-robot project report (Giri, Manandhar, Pokhrel, Nepal)';
 
   constructor(root, lab) {

@@ -9,6 +9,7 @@ import { LiveChart } from '../../chart.js';
 import { lastRecord, readRecord, readRecords } from '../layout.js';
 import { download, el, heat, onFileDrop } from '../ui.js';
 import { agentName, agentUrl } from '../student.js';
+import { AGENT_ATTRIBUTE } from '../../attributes.js';
 import { drawBoard, readBoards } from './board.js';
 
 const AGENTS = [
@@ -37,7 +38,7 @@ const signed = (v) => `${v < 0 ? '−' : ''}${Math.abs(v).toFixed(2)}`;
 const LEARNING_ATTRIBUTES = { alpha: 'learning_rate', gamma: 'discount', epsilon: 'eps_start', 'epsilon-decay': 'eps_decay' };
 
 export class View {
-  static attributes = ['board-size', 'seed', 'agents', 'games', 'race-speed', 'map', 'agent', ...Object.keys(LEARNING_ATTRIBUTES)];
+  static attributes = ['board-size', 'seed', 'agents', 'games', 'race-speed', 'map', AGENT_ATTRIBUTE, ...Object.keys(LEARNING_ATTRIBUTES)];
   static title = 'Snake game — Q-learning, DQN and path-finding planners racing, from the project report “Autonomous Agent Using Reinforcement Learning” (Giri et al.)';
 
   // Training pace, in learner steps.
