@@ -13,6 +13,8 @@
 import { LiveChart } from '../../chart.js';
 import { STEP_SECONDS, TRACE_STEPS } from './worker.js';
 import { SavedRun, storeKey } from '../saved-run.js';
+import { agentUrl } from '../student.js';
+import { AGENT_ATTRIBUTE } from '../../attributes.js';
 import { download, el, onFileDrop } from '../ui.js';
 
 const REAL_TIME = 1 / STEP_SECONDS;
@@ -36,7 +38,7 @@ function duration(seconds) {
 const NUMBER_ATTRIBUTES = ['budget', 'seed'];
 
 export class View {
-  static attributes = ['preset', 'reward', 'agent', ...NUMBER_ATTRIBUTES];
+  static attributes = ['preset', 'reward', AGENT_ATTRIBUTE, ...NUMBER_ATTRIBUTES];
   static title = 'Modular crawler — six Arm-Z-like modules on a floor, SAC, after Szklarski, Zawidzka and Zawidzki';
 
   static clock = {
@@ -124,8 +126,7 @@ export class View {
     for (const name of NUMBER_ATTRIBUTES) {
       if (host.hasAttribute(name)) this[`${name}Input`].value = host.getAttribute(name);
     }
-    // The student's own agent, resolved against the page (the worker would resolve it against itself).
-    this.agent = host.hasAttribute('agent') ? new URL(host.getAttribute('agent'), document.baseURI).href : undefined;
+    this.agent = agentUrl(host); // the student's own agent, if any
     return { ...this.config(), restore: opening };
   }
 
