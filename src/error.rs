@@ -190,12 +190,19 @@ pub fn read_config<'de, T: serde::Deserialize<'de>, D: serde::Deserializer<'de>>
 /// Reads a config from JSON text, naming the field path of the first bad value (see
 /// [`read_config`]); text after the object is refused.
 pub fn config_from_json<T: serde::de::DeserializeOwned>(json: &str) -> Result<T> {
-    let mut deserializer = serde_json::Deserializer::from_str(json);
+    let mut deserializer = serde_json::Deserializer::from_slice(json.as_bytes());
     let config = read_config(&mut deserializer)?;
     deserializer
         .end()
         .map_err(|e| Error::ConfigFormat { path: String::new(), reason: e.to_string() })?;
     Ok(config)
+}
+
+/// `serde_json::from_str`, read as bytes: the same values and errors, but through the one reader
+/// type (`SliceRead`) that snapshots use too, so the wasm holds one copy of serde_json's parser
+/// and of each type's reader instead of one per reader type (BENCHMARKS.md "Package size").
+pub(crate) fn json_from_str<T: serde::de::DeserializeOwned>(json: &str) -> serde_json::Result<T> {
+    serde_json::from_slice(json.as_bytes())
 }
 
 /// Checks a rate-like value: finite and inside `[lo, hi]`.

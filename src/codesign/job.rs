@@ -105,9 +105,10 @@ pub(crate) fn job_sac(sac: &SacConfig, episodes: usize, steps: usize) -> Result<
 impl DesignJob {
     /// The job a spec describes; refuses an unreadable snapshot, a bad design or no episodes.
     pub fn new(spec: &JobSpec) -> Result<DesignJob> {
-        let snapshot: PopulationSnapshot = serde_json::from_str(&spec.population).map_err(|e| {
-            Error::Codesign(format!("job {}: unreadable population snapshot: {e}", spec.id))
-        })?;
+        let snapshot: PopulationSnapshot =
+            crate::error::json_from_str(&spec.population).map_err(|e| {
+                Error::Codesign(format!("job {}: unreadable population snapshot: {e}", spec.id))
+            })?;
         if spec.episodes == 0 {
             return Err(Error::config("episodes", "a job needs at least one episode"));
         }

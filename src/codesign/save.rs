@@ -77,7 +77,7 @@ impl SavedRun {
 
     /// Reads a saved run, refusing another task or version.
     pub(crate) fn parse(json: &str) -> Result<SavedRun> {
-        let saved: SavedRun = serde_json::from_str(json)
+        let saved: SavedRun = crate::error::json_from_str(json)
             .map_err(|e| Error::Codesign(format!("unreadable saved run: {e}")))?;
         if saved.task != SAVE_TASK || saved.version != SAVE_VERSION {
             return Err(Error::Codesign(format!(

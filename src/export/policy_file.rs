@@ -62,7 +62,7 @@ pub fn from_json<T: DeserializeOwned>(json: &str, expect: &Expect<'_>) -> Result
         kind: Option<String>,
         shape: Option<Vec<usize>>,
     }
-    let header: Header = serde_json::from_str(json)
+    let header: Header = crate::error::json_from_str(json)
         .map_err(|e| Error::PolicyFile(format!("not a JSON policy object ({e})")))?;
     if header.format.as_deref() != Some(FORMAT) {
         return Err(Error::PolicyFile(format!("\"format\" must be \"{FORMAT}\"")));
@@ -97,8 +97,8 @@ pub fn from_json<T: DeserializeOwned>(json: &str, expect: &Expect<'_>) -> Result
             expect.shape
         )));
     }
-    let file: serde_json::Value =
-        serde_json::from_str(json).map_err(|e| Error::PolicyFile(format!("bad \"data\": {e}")))?;
+    let file: serde_json::Value = crate::error::json_from_str(json)
+        .map_err(|e| Error::PolicyFile(format!("bad \"data\": {e}")))?;
     let data = file.get("data").cloned().unwrap_or_default();
     T::deserialize(&data).map_err(|e| match null_entry(&data, "data") {
         Some(entry) => Error::PolicyFile(format!("{entry} is null, not a number")),

@@ -60,7 +60,7 @@ fn set(obj: &Object, key: &str, value: &JsValue) -> Result<(), JsError> {
 }
 
 fn kind_from(name: &str) -> Result<DesignKind, JsError> {
-    serde_json::from_str(&format!("\"{name}\"")).map_err(|_| {
+    crate::error::json_from_str(&format!("\"{name}\"")).map_err(|_| {
         JsError::new(&format!(
             "unknown design kind '{name}' (known: initial, optimised, random, cmaes)"
         ))

@@ -160,7 +160,7 @@ impl MazeLab {
     ) -> Result<(), JsError> {
         let json = js_sys::JSON::stringify(&choice)
             .map_err(|_| JsError::new("maze choice must be a string or an object"))?;
-        let choice: MazeChoice = serde_json::from_str(&json.as_string().unwrap_or_default())
+        let choice: MazeChoice = crate::error::json_from_str(&json.as_string().unwrap_or_default())
             .map_err(|e| JsError::new(&format!("invalid maze choice: {e}")))?;
         Ok(self.0.set_maze(choice)?)
     }
