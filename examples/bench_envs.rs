@@ -38,7 +38,7 @@ fn sample(space: &Space, rng: &mut Rng) -> Value {
 
 fn main() -> snakelab::Result<()> {
     for (label, name, config) in cases() {
-        let mut env = envs::make(name, config)?;
+        let mut env = envs::make(name, config, 0)?;
         let space = env.action_space();
         let mut rng = Rng::seed(1);
         env.reset(Some(1));

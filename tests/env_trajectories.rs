@@ -65,7 +65,7 @@ fn sample(space: &Space, rng: &mut Rng) -> Value {
 /// The case's trajectory: the seeded reset, then `steps` steps; after an episode ends, a reset
 /// without a seed (the generator goes on).
 fn trajectory(name: &str, config: &Json, seed: u64, steps: usize) -> Json {
-    let mut env = envs::make(name, config.clone()).expect("make");
+    let mut env = envs::make(name, config.clone(), 0).expect("make");
     let mut rng = Rng::seed(seed ^ 0xac71);
     let mut records = vec![json!({ "reset": seed, "obs": to_json(&env.reset(Some(seed))) })];
     let space = env.action_space();

@@ -1,4 +1,5 @@
-//! Environments for Gymnasium: one (`RustEnv`) or many stepped together (`RustVecEnv`).
+//! Environments for Gymnasium: one (`RustEnv`) or many stepped together (`RustVecEnv`), over
+//! the same named environments as the JS `Env` (`snakelab::lab::envs`, by Gymnasium id).
 //! Observations go out as little-endian bytes (f32 for a box, i64 for a discrete index) that
 //! the Python side views as numpy arrays without a copy per element.
 
@@ -6,14 +7,15 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyByteArray;
 use snakelab::Space;
-use snakelab::lab::gym::{self, Action, AnyEnv, MakeOptions, Obs};
+use snakelab::lab::envs::batch::MAX_BATCH;
+use snakelab::lab::envs::{self, AnyEnv, Autoreset, EnvBatch, GYM_IDS, Value};
 
 use crate::py_err;
 
 /// The registered environment ids.
 #[pyfunction]
 pub fn env_ids() -> Vec<&'static str> {
-    gym::IDS.to_vec()
+    GYM_IDS.iter().map(|(id, _)| *id).collect()
 }
 
 /// A space as `(n, None, None)` for a discrete one or `(None, low, high)` for a box: not JSON,
@@ -27,15 +29,22 @@ fn space_py(space: &Space) -> PySpace {
     }
 }
 
-fn build(id: &str, options: &str) -> PyResult<Box<dyn AnyEnv>> {
-    gym::make(id, &MakeOptions::from_json(options).map_err(py_err)?).map_err(py_err)
+/// The env name `id` stands for and its config read from JSON (`{}` or empty for defaults).
+fn name_and_config(id: &str, config: &str) -> PyResult<(&'static str, serde_json::Value)> {
+    let name = envs::name_of_id(id).map_err(py_err)?;
+    let config = if config.trim().is_empty() {
+        serde_json::Value::Null
+    } else {
+        snakelab::error::config_from_json(config).map_err(py_err)?
+    };
+    Ok((name, config))
 }
 
 /// Appends an observation's bytes: a box's f32s, or a discrete index as one i64.
-fn push_obs(out: &mut Vec<u8>, obs: &Obs) {
+fn push_obs(out: &mut Vec<u8>, obs: &Value) {
     match obs {
-        Obs::Index(i) => out.extend_from_slice(&(*i as i64).to_le_bytes()),
-        Obs::Vector(v) => v.iter().for_each(|x| out.extend_from_slice(&x.to_le_bytes())),
+        Value::Index(i) => out.extend_from_slice(&(*i as i64).to_le_bytes()),
+        Value::Vector(v) => v.iter().for_each(|x| out.extend_from_slice(&x.to_le_bytes())),
     }
 }
 
@@ -47,7 +56,7 @@ fn action_at(
     index: usize,
     count: usize,
     what: &str,
-) -> PyResult<Action> {
+) -> PyResult<Value> {
     let (width, dim) = match space {
         Space::Discrete { .. } => (8, 1),
         Space::Box { low, .. } => (4 * low.len(), low.len()),
@@ -66,9 +75,9 @@ fn action_at(
             let raw = i64::from_le_bytes(chunk.try_into().unwrap_or_default());
             let index = usize::try_from(raw)
                 .map_err(|_| PyValueError::new_err(format!("{what}: negative action {raw}")))?;
-            Action::Index(index)
+            Value::Index(index)
         }
-        Space::Box { .. } => Action::Vector(
+        Space::Box { .. } => Value::Vector(
             chunk.chunks_exact(4).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect(),
         ),
     })
@@ -83,12 +92,14 @@ pub struct RustEnv {
 
 #[pymethods]
 impl RustEnv {
-    /// The environment `id` names; `options` is a JSON object (`seed`, `max_steps`, `config`,
-    /// `design`).
+    /// The environment `id` names; `config` is its config as a JSON object (the fields of the JS
+    /// `Env`'s config for the same robot, `max_steps` and the serpent's `design` among them),
+    /// `seed` seeds its generator.
     #[new]
-    #[pyo3(signature = (id, options = "{}"))]
-    fn new(id: &str, options: &str) -> PyResult<Self> {
-        let env = build(id, options)?;
+    #[pyo3(signature = (id, config = "{}", seed = 0))]
+    fn new(id: &str, config: &str, seed: u64) -> PyResult<Self> {
+        let (name, config) = name_and_config(id, config)?;
+        let env = envs::make(name, config, seed).map_err(py_err)?;
         let action_space = env.action_space();
         Ok(RustEnv { env, action_space })
     }
@@ -124,42 +135,63 @@ impl RustEnv {
         push_obs(&mut out, &step.obs);
         Ok((PyByteArray::new(py, &out), step.reward, step.terminated, step.truncated))
     }
+
+    /// Steps taken in the running episode.
+    fn elapsed(&self) -> usize {
+        self.env.elapsed()
+    }
+
+    /// What the JS view of this robot draws now, flat (the JS `Env.render()`).
+    fn render(&self) -> Vec<f32> {
+        self.env.render()
+    }
+
+    /// What never changes between steps and is drawn behind the robot (the maze's cells).
+    fn scene(&self) -> Vec<f32> {
+        self.env.scene()
+    }
+
+    /// The records of `render()`'s array as JSON, `{record: {fields: {name: offset}, length}}`
+    /// (the JS `Env.renderLayout()`).
+    fn render_layout(&self) -> String {
+        envs::render::render_layout_json(self.env.name()).to_string()
+    }
+
+    /// The env name the id stands for (`maze`, `light-snake`, ...).
+    fn name(&self) -> &'static str {
+        self.env.name()
+    }
 }
 
 /// Many copies of one environment stepped together in Rust with the GIL released, resetting
 /// an ended copy on its next step (Gymnasium's `NEXT_STEP` autoreset).
 #[pyclass(module = "snakelab._core")]
 pub struct RustVecEnv {
-    envs: Vec<Box<dyn AnyEnv>>,
-    ended: Vec<bool>,
+    batch: EnvBatch,
     action_space: Space,
 }
 
 #[pymethods]
 impl RustVecEnv {
-    /// `num_envs` copies; copy `i` is built with `seed + i`.
+    /// `num_envs` copies; copy `i` is made with `seed + i`.
     #[new]
-    #[pyo3(signature = (id, num_envs, options = "{}"))]
-    fn new(id: &str, num_envs: usize, options: &str) -> PyResult<Self> {
-        if num_envs == 0 || num_envs > 65_536 {
+    #[pyo3(signature = (id, num_envs, config = "{}", seed = 0))]
+    fn new(id: &str, num_envs: usize, config: &str, seed: u64) -> PyResult<Self> {
+        if num_envs == 0 || num_envs > MAX_BATCH {
             return Err(PyValueError::new_err(format!(
-                "num_envs: must be in 1..=65536, got {num_envs}"
+                "num_envs: must be in 1..={MAX_BATCH}, got {num_envs}"
             )));
         }
-        let base = MakeOptions::from_json(options).map_err(py_err)?;
-        let envs = (0..num_envs as u64)
-            .map(|i| {
-                let options = MakeOptions { seed: base.seed.wrapping_add(i), ..base.clone() };
-                gym::make(id, &options).map_err(py_err)
-            })
-            .collect::<PyResult<Vec<_>>>()?;
-        let action_space = envs[0].action_space();
-        Ok(RustVecEnv { ended: vec![false; num_envs], envs, action_space })
+        let (name, config) = name_and_config(id, config)?;
+        let batch =
+            EnvBatch::new(name, config, num_envs, seed, Autoreset::NextStep).map_err(py_err)?;
+        let action_space = batch.first().action_space();
+        Ok(RustVecEnv { batch, action_space })
     }
 
     /// One copy's observation space (see `PySpace`).
     fn observation_space(&self) -> PySpace {
-        space_py(&self.envs[0].observation_space())
+        space_py(&self.batch.first().observation_space())
     }
 
     /// One copy's action space (see `PySpace`).
@@ -171,15 +203,12 @@ impl RustVecEnv {
     /// bytes, copy after copy.
     #[pyo3(signature = (seed = None))]
     fn reset<'py>(&mut self, py: Python<'py>, seed: Option<u64>) -> Bound<'py, PyByteArray> {
-        let envs = &mut self.envs;
+        let batch = &mut self.batch;
         let out = py.detach(|| {
             let mut out = Vec::new();
-            for (i, env) in envs.iter_mut().enumerate() {
-                push_obs(&mut out, &env.reset(seed.map(|s| s.wrapping_add(i as u64))));
-            }
+            batch.reset(seed).iter().for_each(|obs| push_obs(&mut out, obs));
             out
         });
-        self.ended.iter_mut().for_each(|e| *e = false);
         PyByteArray::new(py, &out)
     }
 
@@ -196,37 +225,30 @@ impl RustVecEnv {
         Bound<'py, PyByteArray>,
         Bound<'py, PyByteArray>,
     )> {
-        let count = self.envs.len();
+        let count = self.batch.len();
         let parsed = (0..count)
             .map(|i| action_at(&self.action_space, actions, i, count, "actions"))
             .collect::<PyResult<Vec<_>>>()?;
-        let (envs, ended) = (&mut self.envs, &mut self.ended);
-        let (obs, rewards, terminated, truncated) = py
-            .detach(|| {
-                let mut obs = Vec::new();
-                let (mut rewards, mut terminated, mut truncated) =
-                    (Vec::new(), Vec::new(), Vec::new());
-                for ((env, action), ended) in envs.iter_mut().zip(&parsed).zip(ended.iter_mut()) {
-                    let (o, r, te, tr) = if *ended {
-                        (env.reset(None), 0.0, false, false)
-                    } else {
-                        let s = env.step(action)?;
-                        (s.obs, s.reward, s.terminated, s.truncated)
-                    };
-                    *ended = te || tr;
-                    push_obs(&mut obs, &o);
-                    rewards.extend_from_slice(&r.to_le_bytes());
-                    terminated.push(te as u8);
-                    truncated.push(tr as u8);
-                }
-                Ok((obs, rewards, terminated, truncated))
-            })
-            .map_err(py_err)?;
+        let batch = &mut self.batch;
+        let steps = py.detach(|| batch.step(&parsed)).map_err(py_err)?;
+        let mut obs = Vec::new();
+        let mut rewards = Vec::with_capacity(8 * count);
+        for step in &steps {
+            push_obs(&mut obs, &step.obs);
+            rewards.extend_from_slice(&step.reward.to_le_bytes());
+        }
+        let terminated: Vec<u8> = steps.iter().map(|s| s.terminated as u8).collect();
+        let truncated: Vec<u8> = steps.iter().map(|s| s.truncated as u8).collect();
         Ok((
             PyByteArray::new(py, &obs),
             PyByteArray::new(py, &rewards),
             PyByteArray::new(py, &terminated),
             PyByteArray::new(py, &truncated),
         ))
+    }
+
+    /// Copy `index`'s `render()` (copy 0's when `index` is out of range).
+    fn render(&self, index: usize) -> Vec<f32> {
+        self.batch.render(index)
     }
 }

@@ -3,7 +3,7 @@
 //! [`CMath::OwnTanh`], not even that), ending in the deterministic action scaled to the robot's
 //! bounds, or DQN's greedy action. On AVR the arrays go to flash with `PROGMEM`.
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
 use crate::export::c_header::c_float;
@@ -44,7 +44,7 @@ pub struct COptions {
 
 /// What a caller (the page, the CLI) chooses about a C export; the default is float weights
 /// with `<math.h>`.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct CChoice {
     /// Our own `tanh` instead of `<math.h>`'s.

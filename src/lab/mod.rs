@@ -5,7 +5,6 @@
 pub mod bench;
 pub mod deep;
 pub mod envs;
-pub mod gym;
 pub mod light_snake;
 pub mod maze;
 pub mod snake_game;

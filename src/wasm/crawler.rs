@@ -35,7 +35,7 @@ impl DeepLab {
     #[wasm_bindgen(js_name = setCrawlerReward)]
     pub fn set_crawler_reward(
         &mut self,
-        #[wasm_bindgen(unchecked_param_type = "string")] name: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "CrawlerReward")] name: JsValue,
     ) -> Result<(), JsError> {
         let name = string("DeepLab.setCrawlerReward", "name", &name, MAX_NAME_CHARS)?;
         Ok(self.0.set_crawler_reward(CrawlerReward::from_name(&name)?)?)

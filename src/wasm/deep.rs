@@ -5,6 +5,7 @@ use wasm_bindgen::prelude::*;
 
 use crate::agent::Mode;
 use crate::lab::deep::{self as lab, Algo, DeepLabConfig};
+use crate::lab::envs::render::BODY_POSE_FIELDS;
 use crate::wasm::{
     MAX_DEEP_STEPS_PER_CALL, MAX_INDEX, MAX_JSON_CHARS, MAX_VECTOR_LEN, config_from_js, count,
     numbers, record_layout, seed, string, to_js,
@@ -123,7 +124,7 @@ impl DeepLab {
         to_js(&serde_json::json!({
             "history": record_layout(&HISTORY_FIELDS),
             "episode": record_layout(&EPISODE_FIELDS),
-            "crawler_module": record_layout(&["x", "y", "angle"]),
+            "crawler_module": record_layout(&BODY_POSE_FIELDS),
         }))
     }
 
@@ -153,11 +154,13 @@ impl DeepLab {
     }
 
     /// The task's name: `pendulum`, `cartpole` or `crawler`.
+    #[wasm_bindgen(unchecked_return_type = "DeepTask")]
     pub fn task(&self) -> String {
         self.0.task().name().to_string()
     }
 
     /// The learner's name: `sac` or `dqn`.
+    #[wasm_bindgen(unchecked_return_type = "Algo")]
     pub fn algo(&self) -> String {
         match self.0.algo() {
             Algo::Sac => "sac".into(),

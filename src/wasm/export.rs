@@ -24,8 +24,7 @@ impl DeepLab {
     #[wasm_bindgen(js_name = exportC)]
     pub fn export_c(
         &self,
-        #[wasm_bindgen(unchecked_optional_param_type = "{own_tanh?: boolean, int8?: boolean}")]
-        choice: Option<JsValue>,
+        #[wasm_bindgen(unchecked_optional_param_type = "CChoice")] choice: Option<JsValue>,
     ) -> Result<String, JsError> {
         Ok(self.0.export_c(read_choice(choice)?)?)
     }
@@ -55,9 +54,8 @@ impl SnakeGameLab {
     #[wasm_bindgen(js_name = exportC)]
     pub fn export_c(
         &self,
-        #[wasm_bindgen(unchecked_optional_param_type = "string")] learner: Option<JsValue>,
-        #[wasm_bindgen(unchecked_optional_param_type = "{own_tanh?: boolean, int8?: boolean}")]
-        choice: Option<JsValue>,
+        #[wasm_bindgen(unchecked_optional_param_type = "LearnerKind")] learner: Option<JsValue>,
+        #[wasm_bindgen(unchecked_optional_param_type = "CChoice")] choice: Option<JsValue>,
     ) -> Result<String, JsError> {
         let kind = kind("SnakeGameLab.exportC", learner)?;
         Ok(self.0.learner(kind)?.export_c(read_choice(choice)?)?)
@@ -67,7 +65,7 @@ impl SnakeGameLab {
     #[wasm_bindgen(js_name = exportOnnx)]
     pub fn export_onnx(
         &self,
-        #[wasm_bindgen(unchecked_optional_param_type = "string")] learner: Option<JsValue>,
+        #[wasm_bindgen(unchecked_optional_param_type = "LearnerKind")] learner: Option<JsValue>,
     ) -> Result<Vec<u8>, JsError> {
         Ok(self.0.learner(kind("SnakeGameLab.exportOnnx", learner)?)?.export_onnx()?)
     }
@@ -80,8 +78,7 @@ impl DesignJob {
     #[wasm_bindgen(js_name = exportC)]
     pub fn export_c(
         &self,
-        #[wasm_bindgen(unchecked_optional_param_type = "{own_tanh?: boolean, int8?: boolean}")]
-        choice: Option<JsValue>,
+        #[wasm_bindgen(unchecked_optional_param_type = "CChoice")] choice: Option<JsValue>,
     ) -> Result<String, JsError> {
         let observations = self.0.recorded_observations();
         Ok(c_mlp::export(&self.0.neural_policy()?, read_choice(choice)?, &observations)?)

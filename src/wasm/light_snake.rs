@@ -14,39 +14,17 @@ use wasm_bindgen::prelude::*;
 
 use crate::agent::Mode;
 use crate::env::light_snake::{
-    ACTION_LABELS, ArenaKind, BODY_STATES, GRAPH_NODES, LIGHT_BINS, OUT_OF_VIEW_NODE, POSE_HEADER,
-    POSE_LINK_STRIDE, POSE_PEG_STRIDE, Payoff, RewardPreset, TAIL_ANGLES_DEG,
+    ACTION_LABELS, ArenaKind, BODY_STATES, GRAPH_NODES, LIGHT_BINS, OUT_OF_VIEW_NODE, Payoff,
+    RewardPreset, TAIL_ANGLES_DEG,
+};
+use crate::lab::envs::render::{
+    LIGHT_SNAKE_HEADER_FIELDS, LIGHT_SNAKE_LINK_FIELDS, LIGHT_SNAKE_PEG_FIELDS,
 };
 use crate::lab::light_snake::{self as lab, LightSnakeLabConfig};
 use crate::wasm::{
     MAX_INDEX, MAX_JSON_CHARS, MAX_NAME_CHARS, config_from_js, count, number, record_layout,
     string, to_js,
 };
-
-/// Names of the `pose()` header's numbers, in order (the module doc says what each is).
-const HEADER_FIELDS: [&str; POSE_HEADER] = [
-    "links",
-    "pegs",
-    "time",
-    "light_x",
-    "light_y",
-    "sensor_x",
-    "state",
-    "tail_angle",
-    "tail_target",
-    "tension_left",
-    "tension_right",
-    "wire_setting",
-    "joint_sum",
-    "light_bin",
-    "tail_bin",
-];
-
-/// Names of one link's numbers in `pose()`, in order.
-const LINK_FIELDS: [&str; POSE_LINK_STRIDE] = ["x", "y", "angle", "length", "width", "shape"];
-
-/// Names of one peg's numbers in `pose()`, in order.
-const PEG_FIELDS: [&str; POSE_PEG_STRIDE] = ["x", "y", "radius", "movable"];
 
 /// Most decisions (2.5 simulated seconds of rapier2d physics each) one call runs.
 const MAX_DECISIONS_PER_CALL: u32 = 10_000;
@@ -119,7 +97,7 @@ impl LightSnakeLab {
     pub fn advance_decisions(
         &mut self,
         decisions: f64,
-        #[wasm_bindgen(unchecked_param_type = "string")] mode: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "Mode")] mode: JsValue,
     ) -> Result<JsValue, JsError> {
         let method = "LightSnakeLab.advanceDecisions";
         let decisions = count(method, "decisions", decisions, MAX_DECISIONS_PER_CALL)?;
@@ -133,7 +111,7 @@ impl LightSnakeLab {
     pub fn advance_time(
         &mut self,
         seconds: f64,
-        #[wasm_bindgen(unchecked_param_type = "string")] mode: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "Mode")] mode: JsValue,
     ) -> Result<JsValue, JsError> {
         // The lab checks `seconds` itself (native callers need the bound too).
         to_js(&self.0.advance_time(seconds, self::mode("LightSnakeLab.advanceTime", &mode)?)?)
@@ -180,9 +158,9 @@ impl LightSnakeLab {
             .map(|preset| (preset.name(), payoffs(preset)))
             .collect();
         to_js(&Layout {
-            header: record_layout(&HEADER_FIELDS),
-            link: record_layout(&LINK_FIELDS),
-            peg: record_layout(&PEG_FIELDS),
+            header: record_layout(&LIGHT_SNAKE_HEADER_FIELDS),
+            link: record_layout(&LIGHT_SNAKE_LINK_FIELDS),
+            peg: record_layout(&LIGHT_SNAKE_PEG_FIELDS),
             light_bins: LIGHT_BINS,
             tail_angles_deg: TAIL_ANGLES_DEG,
             out_of_view: OUT_OF_VIEW_NODE,
@@ -221,7 +199,7 @@ impl LightSnakeLab {
     /// out-of-view.
     pub fn visits(
         &self,
-        #[wasm_bindgen(unchecked_param_type = "string")] arena: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "ArenaKind")] arena: JsValue,
     ) -> Result<Vec<f64>, JsError> {
         Ok(self
             .0
@@ -235,7 +213,7 @@ impl LightSnakeLab {
     /// Transition counts of `arena`, row-major `counts[from * 36 + to]`.
     pub fn transitions(
         &self,
-        #[wasm_bindgen(unchecked_param_type = "string")] arena: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "ArenaKind")] arena: JsValue,
     ) -> Result<Vec<f64>, JsError> {
         Ok(self
             .0
@@ -268,7 +246,7 @@ impl LightSnakeLab {
     #[wasm_bindgen(js_name = setReward)]
     pub fn set_reward(
         &mut self,
-        #[wasm_bindgen(unchecked_param_type = "string")] preset: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "RewardPreset")] preset: JsValue,
     ) -> Result<(), JsError> {
         let preset = string("LightSnakeLab.setReward", "preset", &preset, MAX_NAME_CHARS)?;
         self.0.set_reward(RewardPreset::from_name(&preset)?);
@@ -285,13 +263,14 @@ impl LightSnakeLab {
     #[wasm_bindgen(js_name = setArena)]
     pub fn set_arena(
         &mut self,
-        #[wasm_bindgen(unchecked_param_type = "string")] arena: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "ArenaKind")] arena: JsValue,
     ) -> Result<(), JsError> {
         self.0.set_arena(self::arena("LightSnakeLab.setArena", &arena)?);
         Ok(())
     }
 
     /// Where trials run: `empty` or `pegs`.
+    #[wasm_bindgen(unchecked_return_type = "ArenaKind")]
     pub fn arena(&self) -> String {
         match self.0.arena() {
             ArenaKind::Empty => "empty".into(),

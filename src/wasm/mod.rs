@@ -322,9 +322,7 @@ pub(crate) fn to_js<T: serde::Serialize>(value: &T) -> Result<JsValue, JsError> 
 /// A flat record's layout for JS: `{fields: {name: offset, ...}, length}`, so the page reads
 /// named fields instead of magic indices and never keeps its own copy of a field count.
 pub(crate) fn record_layout(names: &[&str]) -> serde_json::Value {
-    let fields: serde_json::Map<String, serde_json::Value> =
-        names.iter().enumerate().map(|(i, name)| (name.to_string(), i.into())).collect();
-    serde_json::json!({ "fields": fields, "length": names.len() })
+    crate::lab::envs::render::record_json(names)
 }
 
 /// The crate version, for the page's footer and for bug reports.

@@ -8,16 +8,13 @@
 
 use wasm_bindgen::prelude::*;
 
+use crate::lab::envs::render::SNAKE_GAME_BOARD_HEADER_FIELDS;
 use crate::lab::snake_game::{self as lab, LearnerKind, SnakeGameLabConfig};
 use crate::lab::snake_leaderboard::LeaderboardConfig;
 use crate::wasm::{
     MAX_INDEX, MAX_JSON_CHARS, MAX_NAME_CHARS, MAX_STEPS_PER_CALL, config_from_js, count,
     optional_string, record_layout, seed, string, to_js,
 };
-
-/// Names of a board's header numbers in `boards()`, in order (the module doc says what each is).
-const BOARD_HEADER_FIELDS: [&str; crate::env::snake::LAYOUT_HEADER] =
-    ["rows", "cols", "length", "heading", "end", "steps_low", "steps_high", "hunger"];
 
 /// Names of one episode's numbers in `historySince()`, in order.
 const HISTORY_FIELDS: [&str; 6] = ["episode", "length", "steps", "reward", "epsilon", "end"];
@@ -103,7 +100,7 @@ impl SnakeGameLab {
     pub fn train(
         &mut self,
         steps: f64,
-        #[wasm_bindgen(unchecked_optional_param_type = "string")] learner: Option<JsValue>,
+        #[wasm_bindgen(unchecked_optional_param_type = "LearnerKind")] learner: Option<JsValue>,
     ) -> Result<JsValue, JsError> {
         let steps = count("SnakeGameLab.train", "steps", steps, MAX_STEPS_PER_CALL)?;
         to_js(&self.0.learner_mut(kind("SnakeGameLab.train", learner)?)?.train(steps)?)
@@ -117,7 +114,7 @@ impl SnakeGameLab {
     pub fn history_since(
         &self,
         from: f64,
-        #[wasm_bindgen(unchecked_optional_param_type = "string")] learner: Option<JsValue>,
+        #[wasm_bindgen(unchecked_optional_param_type = "LearnerKind")] learner: Option<JsValue>,
     ) -> Result<Vec<f64>, JsError> {
         let method = "SnakeGameLab.historySince";
         let from = count(method, "from", from, MAX_INDEX)?;
@@ -142,7 +139,7 @@ impl SnakeGameLab {
     /// A learner's training episodes so far.
     pub fn episodes(
         &self,
-        #[wasm_bindgen(unchecked_optional_param_type = "string")] learner: Option<JsValue>,
+        #[wasm_bindgen(unchecked_optional_param_type = "LearnerKind")] learner: Option<JsValue>,
     ) -> Result<u32, JsError> {
         Ok(self.0.learner(kind("SnakeGameLab.episodes", learner)?)?.history().total() as u32)
     }
@@ -150,7 +147,7 @@ impl SnakeGameLab {
     /// A learner's current exploration rate.
     pub fn epsilon(
         &self,
-        #[wasm_bindgen(unchecked_optional_param_type = "string")] learner: Option<JsValue>,
+        #[wasm_bindgen(unchecked_optional_param_type = "LearnerKind")] learner: Option<JsValue>,
     ) -> Result<f64, JsError> {
         Ok(self.0.learner(kind("SnakeGameLab.epsilon", learner)?)?.epsilon())
     }
@@ -162,7 +159,7 @@ impl SnakeGameLab {
     pub fn evaluations_since(
         &self,
         from: f64,
-        #[wasm_bindgen(unchecked_optional_param_type = "string")] learner: Option<JsValue>,
+        #[wasm_bindgen(unchecked_optional_param_type = "LearnerKind")] learner: Option<JsValue>,
     ) -> Result<Vec<f64>, JsError> {
         let method = "SnakeGameLab.evaluationsSince";
         let from = count(method, "from", from, MAX_INDEX)?;
@@ -191,7 +188,7 @@ impl SnakeGameLab {
     #[wasm_bindgen(unchecked_return_type = "SnakeLearnerEvaluation")]
     pub fn evaluate(
         &mut self,
-        #[wasm_bindgen(unchecked_optional_param_type = "string")] learner: Option<JsValue>,
+        #[wasm_bindgen(unchecked_optional_param_type = "LearnerKind")] learner: Option<JsValue>,
     ) -> Result<JsValue, JsError> {
         to_js(self.0.learner_mut(kind("SnakeGameLab.evaluate", learner)?)?.evaluate()?)
     }
@@ -242,7 +239,7 @@ impl SnakeGameLab {
     #[wasm_bindgen(js_name = qValues)]
     pub fn q_values(
         &mut self,
-        #[wasm_bindgen(unchecked_optional_param_type = "string")] learner: Option<JsValue>,
+        #[wasm_bindgen(unchecked_optional_param_type = "LearnerKind")] learner: Option<JsValue>,
     ) -> Result<Vec<f64>, JsError> {
         let view = self.0.q_view(kind("SnakeGameLab.qValues", learner)?)?;
         Ok(view.map_or_else(Vec::new, |q| {
@@ -303,7 +300,7 @@ impl SnakeGameLab {
     #[wasm_bindgen(js_name = exportJson)]
     pub fn export_json(
         &self,
-        #[wasm_bindgen(unchecked_optional_param_type = "string")] learner: Option<JsValue>,
+        #[wasm_bindgen(unchecked_optional_param_type = "LearnerKind")] learner: Option<JsValue>,
     ) -> Result<String, JsError> {
         Ok(self.0.learner(kind("SnakeGameLab.exportJson", learner)?)?.export_json())
     }
@@ -314,7 +311,7 @@ impl SnakeGameLab {
     pub fn import_json(
         &mut self,
         #[wasm_bindgen(unchecked_param_type = "string")] json: JsValue,
-        #[wasm_bindgen(unchecked_optional_param_type = "string")] learner: Option<JsValue>,
+        #[wasm_bindgen(unchecked_optional_param_type = "LearnerKind")] learner: Option<JsValue>,
     ) -> Result<(), JsError> {
         let method = "SnakeGameLab.importJson";
         let json = string(method, "json", &json, MAX_JSON_CHARS)?;
@@ -333,7 +330,7 @@ impl SnakeGameLab {
     #[wasm_bindgen(unchecked_return_type = "SnakeGameLabLayout")]
     pub fn layout() -> Result<JsValue, JsError> {
         to_js(&serde_json::json!({
-            "board": record_layout(&BOARD_HEADER_FIELDS),
+            "board": record_layout(&SNAKE_GAME_BOARD_HEADER_FIELDS),
             "history": record_layout(&HISTORY_FIELDS),
             "evaluation": record_layout(&EVALUATION_FIELDS),
             "q_view": record_layout(&Q_VIEW_FIELDS),

@@ -1,10 +1,10 @@
-//! Each environment of the Python package's registry (`snakelab::lab::gym`), seeded and driven
+//! Each environment of the Python package's registry (`snakelab::lab::envs` by Gymnasium id), seeded and driven
 //! by seeded random actions, gives the same trajectory natively and in wasm; the Python tests
 //! (`python/tests/test_envs.py`) replay the same actions through Gymnasium and compare every
 //! observation and reward bit for bit with these files.
 
 use snakelab::Space;
-use snakelab::lab::gym::{Action, MakeOptions, Obs, make};
+use snakelab::lab::envs::{Value, make, name_of_id};
 use snakelab::rng::Rng;
 
 /// Steps recorded per environment (episodes restart with `reset(None)` when one ends).
@@ -12,29 +12,22 @@ const STEPS: usize = 60;
 /// Seeds the environment at construction and at the first `reset`.
 const SEED: u64 = 11;
 
-fn obs_json(obs: &Obs) -> String {
-    match obs {
-        Obs::Index(i) => i.to_string(),
-        Obs::Vector(v) => {
+fn value_json(value: &Value) -> String {
+    match value {
+        Value::Index(i) => i.to_string(),
+        Value::Vector(v) => {
             let bits: Vec<String> = v.iter().map(|x| x.to_bits().to_string()).collect();
             format!("[{}]", bits.join(","))
         }
     }
 }
 
-fn random_action(space: &Space, rng: &mut Rng) -> Action {
+fn random_action(space: &Space, rng: &mut Rng) -> Value {
     match space {
-        Space::Discrete { n } => Action::Index(rng.below(*n)),
+        Space::Discrete { n } => Value::Index(rng.below(*n)),
         Space::Box { low, high } => {
-            Action::Vector(low.iter().zip(high).map(|(lo, hi)| rng.uniform_f32(*lo, *hi)).collect())
+            Value::Vector(low.iter().zip(high).map(|(lo, hi)| rng.uniform_f32(*lo, *hi)).collect())
         }
-    }
-}
-
-fn action_json(action: &Action) -> String {
-    match action {
-        Action::Index(i) => i.to_string(),
-        Action::Vector(v) => obs_json(&Obs::Vector(v.clone())),
     }
 }
 
@@ -42,8 +35,8 @@ fn action_json(action: &Action) -> String {
 /// patterns (decimal integers), one step a line.
 fn trajectory(id: &str) -> String {
     let options_json = format!("{{\"seed\": {SEED}}}");
-    let options = MakeOptions::from_json(&options_json).expect("options");
-    let mut env = make(id, &options).expect("make");
+    let name = name_of_id(id).expect("a registered id");
+    let mut env = make(name, serde_json::Value::Null, SEED).expect("make");
     let space = env.action_space();
     let mut rng = Rng::seed(SEED);
     let mut lines = Vec::new();
@@ -53,8 +46,8 @@ fn trajectory(id: &str) -> String {
         let step = env.step(&action).expect("step");
         lines.push(format!(
             "{{\"obs\": {}, \"action\": {}, \"reward\": {}, \"terminated\": {}, \"truncated\": {}}}",
-            obs_json(&obs),
-            action_json(&action),
+            value_json(&obs),
+            value_json(&action),
             step.reward.to_bits(),
             step.terminated,
             step.truncated

@@ -1,7 +1,7 @@
 // The package's declarations as a TypeScript user meets them: no `any` in a public signature of
 // pkg/snakelab.d.ts, a program using every class and event compiles under `--strict`, and one
-// with a misspelled config field, a wrong result field, a wrong layout field and two wrong event
-// detail fields fails to compile with exactly those five errors.
+// with a misspelled config field, a wrong result field, a wrong layout field, two wrong event
+// detail fields and a misspelled mode fails to compile with exactly those six errors.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { spawnSync } from 'node:child_process';
@@ -35,7 +35,7 @@ test('a program using every class and event compiles with tsc --strict', () => {
   assert.equal(status, 0, output);
 });
 
-test('a misspelled config field and a wrong result, layout or event field do not compile', () => {
+test('a misspelled config field or mode and a wrong result, layout or event field do not compile', () => {
   const { status, output } = compile('tsconfig.wrong.json');
   assert.notEqual(status, 0, 'tsc accepted tests/types/wrong.ts');
   const errors = output.split('\n').filter((line) => /error TS\d+/.test(line));
@@ -45,6 +45,7 @@ test('a misspelled config field and a wrong result, layout or event field do not
     /wrong\.ts\(11,\d+\): error TS2339: Property 'collumn' does not exist on type 'Record<MazePoseField, number>'/,
     /wrong\.ts\(13,\d+\): error TS2551: Property 'episodes' does not exist on type 'GoalDetail'\. Did you mean 'episode'\?/,
     /wrong\.ts\(14,\d+\): error TS2551: Property 'stepz' does not exist on type 'EpisodeDetail'\. Did you mean 'steps'\?/,
+    /wrong\.ts\(17,\d+\): error TS2345: Argument of type '"greedyy"' is not assignable to parameter of type 'Mode'\./,
   ];
   assert.equal(errors.length, expected.length, output);
   expected.forEach((pattern, i) => assert.match(errors[i], pattern, output));

@@ -39,7 +39,7 @@ fn defaults() -> BTreeMap<&'static str, Value> {
             BTreeMap::from([$(($name, serde_json::to_value(<$ty>::default()).expect("serializes"))),*])
         };
     }
-    use snakelab::{agent, codesign, env, lab, physics, sensors};
+    use snakelab::{agent, codesign, env, export, lab, physics, sensors};
     defaults! {
         "EpsilonSchedule" => agent::q_table::EpsilonSchedule,
         "QLearningConfig" => agent::q_table::QLearningConfig,
@@ -73,6 +73,7 @@ fn defaults() -> BTreeMap<&'static str, Value> {
         "CmaesConfig" => codesign::cmaes::CmaesConfig,
         "PsoConfig" => codesign::pso::PsoConfig,
         "CodesignConfig" => codesign::CodesignConfig,
+        "CChoice" => export::c_mlp::CChoice,
     }
 }
 
@@ -114,8 +115,9 @@ fn field_unions(file_stem: &str, text: &str) -> Vec<(String, String)> {
         let line_start = text[..i].rfind('\n').map_or(0, |n| n + 1);
         let name = text[line_start..i]
             .trim()
-            .trim_start_matches("const ")
-            .trim_start_matches("pub(crate) ");
+            .trim_start_matches("pub ")
+            .trim_start_matches("pub(crate) ")
+            .trim_start_matches("const ");
         let Some(eq) = text[i..].find('=') else { continue };
         let Some(open) = text[i + eq..].find('[') else { continue };
         let list_start = i + eq + open + 1;
@@ -133,8 +135,12 @@ fn field_unions(file_stem: &str, text: &str) -> Vec<(String, String)> {
 }
 
 fn pascal(snake: &str) -> String {
-    snake.split('_').map(|w| w[..1].to_uppercase() + &w[1..]).collect()
+    snake.split('_').filter(|w| !w.is_empty()).map(|w| w[..1].to_uppercase() + &w[1..]).collect()
 }
+
+/// The core file whose `*_FIELDS` consts name the render records the facades share (their
+/// unions are named by the const alone, e.g. `LightSnakeHeaderField`).
+const SHARED_FIELDS: &str = "src/lab/envs/render.rs";
 
 fn generate() -> String {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -144,6 +150,11 @@ fn generate() -> String {
     let mut declared: Vec<String> = BUILTINS.iter().map(|s| s.to_string()).collect();
     let mut wanted = Vec::new();
     let mut unions = Vec::new();
+    let shared = std::fs::read_to_string(root.join(SHARED_FIELDS)).expect(SHARED_FIELDS);
+    for (name, declaration) in field_unions("", &shared) {
+        declared.push(name);
+        unions.push(declaration);
+    }
     let mut facades: Vec<_> = std::fs::read_dir(root.join("src/wasm"))
         .expect("src/wasm")
         .map(|e| e.expect("entry").path())

@@ -1,13 +1,16 @@
-//! Every robot's environment behind one object chosen by name, for callers that pick the robot at
-//! run time: the JS `Env` and `EnvBatch` classes, the env goldens and the benchmarks. It converts
+//! Every robot's environment behind one object chosen by name (or by its Gymnasium id, see
+//! [`GYM_IDS`]), for callers that pick the robot at run time: the JS `Env` and `EnvBatch`
+//! classes, the Python package's Gymnasium environments, the env goldens and the benchmarks. It
+//! converts
 //! and wraps, never changes what an environment does: observations and actions become
 //! [`Value`]s, episodes are cut by the [`TimeLimit`](crate::env::TimeLimit) wrapper (`truncated`, never `terminated`),
-//! and [`AnyEnv::render`] hands out the flat pose the page's views already draw.
+//! and [`AnyEnv::render`] hands out the flat pose the page's views already draw, laid out as
+//! [`render::render_records`] says.
 //!
 //! ```
 //! use snakelab::lab::envs::{self, Value};
 //!
-//! let mut env = envs::make("cartpole", serde_json::json!({ "max_steps": 3 }))?;
+//! let mut env = envs::make("cartpole", serde_json::json!({ "max_steps": 3 }), 0)?;
 //! let first = env.reset(Some(7));
 //! assert!(env.observation_space().contains_vec(first.as_vector().unwrap()));
 //! let last = (0..3).map(|_| env.step(&Value::Index(1))).last().unwrap()?;
@@ -18,9 +21,10 @@
 
 pub mod batch;
 mod named;
+pub mod render;
 
-pub use batch::EnvBatch;
-pub use named::{ENV_NAMES, make};
+pub use batch::{Autoreset, EnvBatch};
+pub use named::{DEFAULT_DESIGN, ENV_NAMES, GYM_IDS, make, name_of_id};
 
 use crate::env::Step;
 use crate::error::{Error, Result};
@@ -93,8 +97,9 @@ impl Convert for Vec<f32> {
 }
 
 /// One environment with Gymnasium's contract, whatever robot it drives. `step` before the first
-/// `reset`, or after an episode ended, is [`Error::EpisodeOver`] until the next `reset`.
-pub trait AnyEnv {
+/// `reset`, or after an episode ended, is [`Error::EpisodeOver`] until the next `reset`. `Send`
+/// and `Sync`, so the Python package can step it with the GIL released.
+pub trait AnyEnv: Send + Sync {
     /// The name it was made with (one of [`ENV_NAMES`]).
     fn name(&self) -> &'static str;
     /// The set observations come from.
@@ -106,8 +111,13 @@ pub trait AnyEnv {
     fn reset(&mut self, seed: Option<u64>) -> Value;
     /// Advances one step.
     fn step(&mut self, action: &Value) -> Result<Step<Value>>;
-    /// What the page's view of this robot draws now, flat (see the JS `renderLayout()`).
+    /// What the page's view of this robot draws now, flat, laid out as
+    /// [`render::render_records`] says for [`AnyEnv::name`].
     fn render(&self) -> Vec<f32>;
+    /// What the view draws behind the robot and never changes between steps, flat: for the
+    /// maze `rows, cols`, then `rows × cols` cells row-major (0 open, 1 wall, 2 goal); empty for
+    /// the others, whose render array holds all they draw.
+    fn scene(&self) -> Vec<f32>;
     /// Steps taken in the running episode.
     fn elapsed(&self) -> usize;
     /// Steps after which the time limit truncates an episode.

@@ -9,16 +9,40 @@ use crate::env::crawler::{self, Crawler, CrawlerConfig};
 use crate::env::light_snake::{LightSnakeConfig, LightSnakeEnv};
 use crate::env::maze::{MazeConfig, MazeEnv};
 use crate::env::pendulum::{self, Pendulum};
-use crate::env::serpent::{SEGMENTS, SerpentConfig, SerpentEnv};
+use crate::env::serpent::{MAX_VARIABLE_LENGTH, SEGMENTS, SerpentConfig, SerpentEnv};
 use crate::env::snake::{Arena, Featured, Features, MapConfig};
 use crate::env::{Env, MAX_EPISODE_STEPS, Step, TimeLimit};
 use crate::error::{Error, Result, read_config};
-use crate::lab::maze::MazeChoice;
+use crate::lab::light_snake::LightSnakeLabConfig;
+use crate::lab::maze::{MazeChoice, MazeLabConfig};
 use crate::space::Space;
 
 /// The names [`make`] knows, in the order the docs list them.
 pub const ENV_NAMES: [&str; 7] =
     ["maze", "light-snake", "snake", "crawler", "serpent", "cartpole", "pendulum"];
+
+/// The Gymnasium id of each name, as the Python package registers them, in [`ENV_NAMES`] order.
+pub const GYM_IDS: [(&str, &str); 7] = [
+    ("snakelab/Maze-v0", "maze"),
+    ("snakelab/LightSnake-v0", "light-snake"),
+    ("snakelab/SnakeGame-v0", "snake"),
+    ("snakelab/Crawler-v0", "crawler"),
+    ("snakelab/Serpent-v0", "serpent"),
+    ("snakelab/CartPole-v0", "cartpole"),
+    ("snakelab/Pendulum-v0", "pendulum"),
+];
+
+/// The serpent's design when none is given: every variable length at half its maximum, the
+/// middle of the design space.
+pub const DEFAULT_DESIGN: [f64; SEGMENTS] = [MAX_VARIABLE_LENGTH / 2.0; SEGMENTS];
+
+/// The name a Gymnasium id (`snakelab/Maze-v0`, ...) stands for; an unknown id is refused.
+pub fn name_of_id(id: &str) -> Result<&'static str> {
+    GYM_IDS.iter().find(|(known, _)| *known == id).map(|(_, name)| *name).ok_or_else(|| {
+        let known: Vec<&str> = GYM_IDS.iter().map(|(id, _)| *id).collect();
+        Error::config("id", format!("unknown environment '{id}' (known: {})", known.join(", ")))
+    })
+}
 
 /// `"maze"`: the grid maze with the paper's sensor robot.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -34,7 +58,8 @@ pub struct MazeEnvConfig {
 
 impl Default for MazeEnvConfig {
     fn default() -> Self {
-        MazeEnvConfig { maze: MazeChoice::default(), env: MazeConfig::default(), max_steps: 1000 }
+        let lab = MazeLabConfig::default();
+        MazeEnvConfig { maze: lab.maze, env: lab.env, max_steps: lab.max_steps }
     }
 }
 
@@ -88,7 +113,8 @@ impl Default for CrawlerEnvConfig {
 pub struct SerpentEnvConfig {
     /// Default the co-design run's serpent.
     pub env: SerpentConfig,
-    /// The 8 variable segment lengths, head to tail, m, each in [0, 0.149]. Default all 0.
+    /// The 8 variable segment lengths, head to tail, m, each in [0, 0.149]. Default all 0.0745
+    /// (half the maximum).
     pub design: Option<Vec<f64>>,
     /// Default `env.episode_steps` (200).
     pub max_steps: Option<usize>,
@@ -103,34 +129,33 @@ pub struct ClassicEnvConfig {
 }
 
 /// Makes the environment called `name` from `config` (an object with the fields of its config
-/// struct above; `null` for all defaults). An unknown name or a bad field is an [`Error`] naming
-/// it.
-pub fn make(name: &str, config: serde_json::Value) -> Result<Box<dyn AnyEnv>> {
+/// struct above; `null` for all defaults), its generator seeded with `seed` (what `reset(None)`
+/// goes on from; `reset(Some(seed))` reseeds it). An unknown name or a bad field is an [`Error`]
+/// naming it.
+pub fn make(name: &str, config: serde_json::Value, seed: u64) -> Result<Box<dyn AnyEnv>> {
     let config = if config.is_null() { serde_json::json!({}) } else { config };
     Ok(match name {
         "maze" => {
             let c: MazeEnvConfig = read_config(config)?;
             let env = MazeEnv::new(c.maze.build()?, c.env)?;
-            named("maze", env, c.max_steps, |e| {
+            let mut maze = Named::new("maze", env, c.max_steps, |e| {
                 let pose = e.pose();
                 vec![pose.cell.0 as f32, pose.cell.1 as f32, pose.heading.index() as f32]
-            })?
+            })?;
+            maze.scene = maze_scene;
+            Box::new(maze)
         }
         "light-snake" => {
             let c: LightSnakeEnvConfig = read_config(config)?;
             c.env.validate()?;
             let steps = c.max_steps.unwrap_or_else(|| {
-                crate::lab::light_snake::LightSnakeLabConfig {
-                    env: c.env.clone(),
-                    ..Default::default()
-                }
-                .trial_decisions()
+                LightSnakeLabConfig { env: c.env.clone(), ..Default::default() }.trial_decisions()
             });
-            named("light-snake", LightSnakeEnv::new(c.env, 0)?, steps, LightSnakeEnv::pose)?
+            named("light-snake", LightSnakeEnv::new(c.env, seed)?, steps, LightSnakeEnv::pose)?
         }
         "snake" => {
             let c: SnakeEnvConfig = read_config(config)?;
-            let arena = Arena::new(&c.map, 0)?;
+            let arena = Arena::new(&c.map, seed)?;
             match c.features {
                 None => named("snake", arena, c.max_steps, board)?,
                 Some(features) => {
@@ -146,18 +171,18 @@ pub fn make(name: &str, config: serde_json::Value) -> Result<Box<dyn AnyEnv>> {
             let c: SerpentEnvConfig = read_config(config)?;
             c.env.validate()?;
             let steps = c.max_steps.unwrap_or(c.env.episode_steps);
-            let design = c.design.unwrap_or_else(|| vec![0.0; SEGMENTS]);
-            named("serpent", SerpentEnv::new(c.env, &design)?, steps, SerpentEnv::pose)?
+            let design = c.design.as_deref().unwrap_or(&DEFAULT_DESIGN);
+            named("serpent", SerpentEnv::new(c.env, design)?, steps, SerpentEnv::pose)?
         }
         "cartpole" => {
             let c: ClassicEnvConfig = read_config(config)?;
             let steps = c.max_steps.unwrap_or(cartpole::EPISODE_STEPS);
-            named("cartpole", CartPole::new(0), steps, |e| e.state().map(|x| x as f32).to_vec())?
+            named("cartpole", CartPole::new(seed), steps, |e| e.state().map(|x| x as f32).to_vec())?
         }
         "pendulum" => {
             let c: ClassicEnvConfig = read_config(config)?;
             let steps = c.max_steps.unwrap_or(pendulum::EPISODE_STEPS);
-            named("pendulum", Pendulum::new(0), steps, |e| {
+            named("pendulum", Pendulum::new(seed), steps, |e| {
                 let (theta, theta_dot) = e.state();
                 vec![theta as f32, theta_dot as f32, e.last_torque() as f32]
             })?
@@ -178,11 +203,37 @@ fn board(arena: &Arena) -> Vec<f32> {
     out.into_iter().map(f32::from).collect()
 }
 
-/// An environment under its time limit, with how to render it.
+/// The maze's [`AnyEnv::scene`]: its size, then every cell.
+fn maze_scene(env: &MazeEnv) -> Vec<f32> {
+    let maze = env.maze();
+    let mut out = vec![maze.rows() as f32, maze.cols() as f32];
+    for r in 0..maze.rows() {
+        for c in 0..maze.cols() {
+            let code = if (r, c) == maze.goal() { 2.0 } else { f32::from(maze.is_wall((r, c))) };
+            out.push(code);
+        }
+    }
+    out
+}
+
+/// An environment under its time limit, with how to render it and its scene.
 struct Named<E> {
     name: &'static str,
     env: TimeLimit<E>,
     render: fn(&E) -> Vec<f32>,
+    scene: fn(&E) -> Vec<f32>,
+}
+
+impl<E: Env> Named<E> {
+    /// An environment with no scene.
+    fn new(
+        name: &'static str,
+        env: E,
+        max_steps: usize,
+        render: fn(&E) -> Vec<f32>,
+    ) -> Result<Named<E>> {
+        Ok(Named { name, env: TimeLimit::new(env, max_steps)?, render, scene: |_| Vec::new() })
+    }
 }
 
 fn named<E>(
@@ -192,16 +243,16 @@ fn named<E>(
     render: fn(&E) -> Vec<f32>,
 ) -> Result<Box<dyn AnyEnv>>
 where
-    E: Env + 'static,
+    E: Env + Send + Sync + 'static,
     E::Obs: Convert,
     E::Action: Convert,
 {
-    Ok(Box::new(Named { name, env: TimeLimit::new(env, max_steps)?, render }))
+    Ok(Box::new(Named::new(name, env, max_steps, render)?))
 }
 
 impl<E> AnyEnv for Named<E>
 where
-    E: Env,
+    E: Env + Send + Sync,
     E::Obs: Convert,
     E::Action: Convert,
 {
@@ -233,6 +284,10 @@ where
 
     fn render(&self) -> Vec<f32> {
         (self.render)(&self.env.inner)
+    }
+
+    fn scene(&self) -> Vec<f32> {
+        (self.scene)(&self.env.inner)
     }
 
     fn elapsed(&self) -> usize {

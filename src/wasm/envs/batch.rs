@@ -5,7 +5,7 @@ use js_sys::{Float32Array, Float64Array, Uint8Array};
 use wasm_bindgen::prelude::*;
 
 use super::{env_config, env_name, object, render_layout, space_js};
-use crate::lab::envs::{self, EnvBatch};
+use crate::lab::envs::{self, Autoreset, EnvBatch};
 use crate::wasm::{count, numbers, seed};
 
 /// Most numbers one `step` reads: every environment's action at the largest batch and action.
@@ -26,7 +26,8 @@ impl JsEnvBatch {
     ) -> Result<JsEnvBatch, JsError> {
         let name = env_name("new EnvBatch", &name)?;
         let n = count("new EnvBatch", "n", n, envs::batch::MAX_BATCH as u32)?;
-        Ok(JsEnvBatch(EnvBatch::new(&name, env_config(&config.unwrap_or(JsValue::UNDEFINED))?, n)?))
+        let config = env_config(&config.unwrap_or(JsValue::UNDEFINED))?;
+        Ok(JsEnvBatch(EnvBatch::new(&name, config, n, 0, Autoreset::SameStep)?))
     }
 
     /// Number of environments.
@@ -62,7 +63,7 @@ impl JsEnvBatch {
     /// Resets environment `i` with `seed + i` (`seed` an integer in [0, 2^53 - 1]); the first
     /// observations, `numEnvs × obsLength` floats.
     pub fn reset(&mut self, seed_value: f64) -> Result<Vec<f32>, JsError> {
-        Ok(self.0.reset(seed("EnvBatch.reset", "seed", seed_value)?))
+        Ok(self.0.reset_flat(seed("EnvBatch.reset", "seed", seed_value)?))
     }
 
     /// Steps every environment: `actions` holds `numEnvs × actionLength` numbers (a
@@ -75,7 +76,7 @@ impl JsEnvBatch {
         actions: JsValue,
     ) -> Result<JsValue, JsError> {
         let actions = numbers("EnvBatch.step", "actions", &actions, MAX_BATCH_ACTIONS)?;
-        let step = self.0.step(&actions)?;
+        let step = self.0.step_flat(&actions)?;
         object(&[
             ("obs", Float32Array::from(step.obs.as_slice()).into()),
             ("rewards", Float64Array::from(step.rewards.as_slice()).into()),

@@ -16,8 +16,7 @@ use crate::env::Step;
 use crate::lab::envs::{self, AnyEnv, Value};
 use crate::space::Space;
 use crate::wasm::{
-    MAX_NAME_CHARS, MAX_VECTOR_LEN, config_from_js, count, numbers, record_layout, seed, string,
-    to_js,
+    MAX_NAME_CHARS, MAX_VECTOR_LEN, config_from_js, count, numbers, seed, string, to_js,
 };
 
 #[wasm_bindgen(typescript_custom_section)]
@@ -97,39 +96,9 @@ fn action(method: &str, space: &Space, value: &JsValue) -> Result<Value, JsError
     }
 }
 
-/// What `renderLayout()` returns for the env called `name`: the lab layouts its views read.
+/// What `renderLayout()` returns for the env called `name`: its render records' layouts.
 pub(crate) fn render_layout(name: &str) -> Result<JsValue, JsError> {
-    let pick = |layout: JsValue, key: &str| Reflect::get(&layout, &JsValue::from_str(key));
-    let picked = |layout: Result<JsValue, JsError>, pairs: &[(&str, &str)]| {
-        let layout = layout?;
-        let fields: Result<Vec<(&str, JsValue)>, JsError> = pairs
-            .iter()
-            .map(|(out, key)| {
-                pick(layout.clone(), key)
-                    .map(|v| (*out, v))
-                    .map_err(|_| JsError::new("internal: missing layout"))
-            })
-            .collect();
-        object(&fields?)
-    };
-    match name {
-        "maze" => to_js(&serde_json::json!({ "pose": record_layout(&["row", "col", "heading"]) })),
-        "light-snake" => picked(
-            crate::wasm::light_snake::LightSnakeLab::layout(),
-            &[("header", "header"), ("link", "link"), ("peg", "peg")],
-        ),
-        "snake" => picked(crate::wasm::snake_game::SnakeGameLab::layout(), &[("board", "board")]),
-        "crawler" => picked(crate::wasm::deep::DeepLab::layout(), &[("module", "crawler_module")]),
-        "serpent" => {
-            picked(crate::wasm::codesign::CodesignRun::layout(), &[("segment", "segment_pose")])
-        }
-        "cartpole" => to_js(&serde_json::json!({
-            "state": record_layout(&["x", "x_dot", "theta", "theta_dot"]),
-        })),
-        _ => to_js(&serde_json::json!({
-            "state": record_layout(&["theta", "theta_dot", "torque"]),
-        })),
-    }
+    to_js(&envs::render::render_layout_json(name))
 }
 
 /// One environment with Gymnasium's contract: `reset({seed})`, `step(action)`, spaces, `render()`.
@@ -146,7 +115,7 @@ impl JsEnv {
         #[wasm_bindgen(unchecked_param_type = "EnvConfig")] config: Option<JsValue>,
     ) -> Result<JsEnv, JsError> {
         let name = env_name("new Env", &name)?;
-        Ok(JsEnv(envs::make(&name, env_config(&config.unwrap_or(JsValue::UNDEFINED))?)?))
+        Ok(JsEnv(envs::make(&name, env_config(&config.unwrap_or(JsValue::UNDEFINED))?, 0)?))
     }
 
     /// The environment names, in the docs' order.
