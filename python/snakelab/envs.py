@@ -1,7 +1,8 @@
 """Gymnasium wrappers of the Rust environments (`snakelab._core.RustEnv` / `RustVecEnv`).
 
-The Rust side owns every environment, its defaults and its time limit (`snakelab::lab::gym`);
-these classes only turn its spaces into Gymnasium spaces and its bytes into numpy arrays.
+The Rust side owns every environment, its defaults and its time limit (`snakelab::lab::envs`,
+the same named environments as the JS `Env`); these classes only turn its spaces into Gymnasium
+spaces, its bytes into numpy arrays and its render data into pictures (`render.py`).
 """
 
 import json
@@ -12,6 +13,10 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from ._core import RustEnv, RustVecEnv, env_ids
+from .render import Renderer
+
+#: Frames per second a recording plays at: about one robot decision a frame.
+RENDER_FPS = 10
 
 
 def _space(space):
@@ -25,15 +30,15 @@ def _space(space):
     )
 
 
-def _options_json(seed, max_steps, config, design):
-    options = {"seed": int(seed)}
+def _config_json(config, max_steps, design):
+    """The robot's config (the JS `Env`'s for the same robot) with the keyword arguments laid
+    over it, as JSON."""
+    config = dict(config or {})
     if max_steps is not None:
-        options["max_steps"] = int(max_steps)
-    if config is not None:
-        options["config"] = config
+        config["max_steps"] = int(max_steps)
     if design is not None:
-        options["design"] = [float(x) for x in design]
-    return json.dumps(options)
+        config["design"] = [float(x) for x in design]
+    return json.dumps(config)
 
 
 def _obs(raw, space):
@@ -53,17 +58,23 @@ def _action_bytes(action, space, count=None):
 class SnakelabEnv(gym.Env):
     """One snakelab robot as a Gymnasium environment.
 
-    `config` is the robot's Rust config as a dict (missing fields default), `design` the
-    serpent's eight variable lengths (m), `max_steps` the time limit (default: the lab's).
+    `config` is the robot's config as a dict, the same fields as the JS `Env`'s for this robot
+    (missing fields default), `design` the serpent's eight variable lengths (m), `max_steps` the
+    time limit (default: the lab's). `render_mode="rgb_array"` makes `render()` return the
+    picture of what the JS view draws, an H x W x 3 uint8 array.
     """
 
-    metadata = {"render_modes": []}
+    metadata = {"render_modes": ["rgb_array"], "render_fps": RENDER_FPS}
 
     def __init__(self, env_id, config=None, design=None, max_steps=None, seed=0, render_mode=None):
-        if render_mode is not None:
-            raise ValueError(f"render_mode: {env_id} has no render modes, got {render_mode!r}")
+        if render_mode not in (None, *self.metadata["render_modes"]):
+            raise ValueError(
+                f"render_mode: must be one of {self.metadata['render_modes']}, got {render_mode!r}"
+            )
         self.env_id = env_id
-        self._env = RustEnv(env_id, _options_json(seed, max_steps, config, design))
+        self.render_mode = render_mode
+        self._env = RustEnv(env_id, _config_json(config, max_steps, design), int(seed))
+        self._renderer = Renderer(self._env)
         self.observation_space = _space(self._env.observation_space())
         self.action_space = _space(self._env.action_space())
 
@@ -77,6 +88,12 @@ class SnakelabEnv(gym.Env):
         )
         return _obs(raw, self.observation_space), reward, terminated, truncated, {}
 
+    def render(self):
+        """The picture of the robot now (`render_mode="rgb_array"`); None without a mode."""
+        if self.render_mode == "rgb_array":
+            return self._renderer.rgb_array()
+        return None
+
 
 class SnakelabVecEnv(VectorEnv):
     """`num_envs` copies of one robot stepped together in Rust with the GIL released (copy i
@@ -87,7 +104,9 @@ class SnakelabVecEnv(VectorEnv):
     def __init__(self, env_id, num_envs, config=None, design=None, max_steps=None, seed=0):
         self.env_id = env_id
         self.num_envs = num_envs
-        self._env = RustVecEnv(env_id, num_envs, _options_json(seed, max_steps, config, design))
+        self._env = RustVecEnv(
+            env_id, num_envs, _config_json(config, max_steps, design), int(seed)
+        )
         self.single_observation_space = _space(self._env.observation_space())
         self.single_action_space = _space(self._env.action_space())
         self.observation_space = batch_space(self.single_observation_space, num_envs)

@@ -46,7 +46,39 @@ def test_every_id_is_registered_and_has_a_golden():
 def test_check_env(env_id):
     # check_env raises on a broken contract; its advice (an infinite bound, an action box
     # other than [-1, 1], as Gymnasium's own Pendulum gets) stays a warning.
-    check_env(gym.make(env_id).unwrapped, skip_render_check=True)
+    check_env(gym.make(env_id, render_mode="rgb_array").unwrapped)
+
+
+def seeded_pictures(env_id, seed, steps):
+    """The picture after a seeded reset and after each of `steps` seeded random actions."""
+    env = gym.make(env_id, render_mode="rgb_array")
+    env.reset(seed=seed)
+    env.action_space.seed(seed)
+    pictures = [env.render()]
+    for _ in range(steps):
+        _, _, terminated, truncated, _ = env.step(env.action_space.sample())
+        pictures.append(env.render())
+        if terminated or truncated:
+            break
+    return pictures
+
+
+@pytest.mark.parametrize("env_id", snakelab.env_ids())
+def test_rgb_array_changes_as_the_robot_moves_and_follows_the_seed(env_id):
+    pictures = seeded_pictures(env_id, seed=4, steps=12)
+    first = pictures[0]
+    assert first.dtype == np.uint8 and first.ndim == 3 and first.shape[2] == 3
+    assert len(np.unique(first.reshape(-1, 3), axis=0)) > 2, "a blank picture"
+    assert any(not np.array_equal(first, p) for p in pictures[1:]), "the picture never changed"
+    again = seeded_pictures(env_id, seed=4, steps=12)
+    assert len(again) == len(pictures)
+    assert all(np.array_equal(a, b) for a, b in zip(pictures, again))
+
+
+def test_render_without_a_mode_is_none_and_a_bad_mode_is_refused():
+    assert gym.make("snakelab/Maze-v0").unwrapped.render() is None
+    with pytest.raises(ValueError, match="render_mode"):
+        snakelab.SnakelabEnv("snakelab/Maze-v0", render_mode="human")
 
 
 @pytest.mark.parametrize("path", GOLDENS, ids=lambda p: p.stem)

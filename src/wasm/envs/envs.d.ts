@@ -46,7 +46,7 @@ export interface EnvConfigs {
   serpent: {
     /** The SerpentConfig. */
     env?: { [field: string]: EnvSetting };
-    /** 8 segment lengths, head to tail, m, each in [0, 0.149]. Default all 0. */
+    /** 8 segment lengths, head to tail, m, each in [0, 0.149]. Default all 0.0745 (half the maximum). */
     design?: number[];
     /** Steps before truncation. Default `env.episode_steps` (200). */
     max_steps?: number;
