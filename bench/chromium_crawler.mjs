@@ -4,7 +4,9 @@
 // after finished episodes, at most every 1.5 s) is polled. "Stable" = three refreshes in a row
 // travelling at least GAIT_METRES. Prints JSON lines for bench/report.mjs (target
 // "wasm-chromium") and a summary line with the seeds' runs.
-// node bench/chromium_crawler.mjs [seeds=0,1] [budget=30000]   (after scripts/build-pkg.sh)
+// node bench/chromium_crawler.mjs [seeds=0,1] [budget=30000] [preset=browser]   (after scripts/build-pkg.sh;
+// `preset` is one of the crawler page's SAC preset options). examples/crawler_gait.rs counts the
+// same gait natively (steps, checked every third episode).
 import { existsSync } from 'node:fs';
 import { chromium } from 'playwright-core';
 import { startServer } from '../scripts/serve.mjs';
@@ -19,6 +21,7 @@ if (!existsSync(executablePath)) {
 const GAIT_METRES = 15;
 const seeds = (process.argv[2] ?? '0,1').split(',').map(Number);
 const budget = Number(process.argv[3] ?? 30000);
+const preset = process.argv[4] ?? 'browser';
 const median = (v) => [...v].sort((a, b) => a - b)[v.length >> 1];
 
 const server = await startServer(0);
@@ -32,8 +35,8 @@ try {
   for (const seed of seeds) {
     const page = await browser.newPage();
     await page.goto(`${base}/www/embed-example.html`);
-    const run = await page.evaluate(async ([seed, budget, gait]) => {
-      document.body.insertAdjacentHTML('beforeend', `<snake-lab task="crawler" seed="${seed}" preset="browser" reward="forward" budget="${budget}" speed="max"></snake-lab>`);
+    const run = await page.evaluate(async ([seed, budget, gait, preset]) => {
+      document.body.insertAdjacentHTML('beforeend', `<snake-lab task="crawler" seed="${seed}" preset="${preset}" reward="forward" budget="${budget}" speed="max"></snake-lab>`);
       const lab = document.querySelector('snake-lab[task=crawler]');
       while (!lab.view?.frame) await new Promise((r) => setTimeout(r, 50));
       const t0 = performance.now();
@@ -53,8 +56,8 @@ try {
         }
       }
       lab.pause();
-      return { seed, found, frames: lab.frameStats(), traces: traces.slice(-5) };
-    }, [seed, budget, GAIT_METRES]);
+      return { seed, preset: lab.view.config().preset, found, frames: lab.frameStats(), traces: traces.slice(-5) };
+    }, [seed, budget, GAIT_METRES, preset]);
     runs.push(run);
     console.error(JSON.stringify(run));
     await page.close();
