@@ -38,6 +38,8 @@ try {
     const run = await page.evaluate(async ([seed, budget, gait, preset]) => {
       document.body.insertAdjacentHTML('beforeend', `<snake-lab task="crawler" seed="${seed}" preset="${preset}" reward="forward" budget="${budget}" speed="max"></snake-lab>`);
       const lab = document.querySelector('snake-lab[task=crawler]');
+      // A lab starts its worker when it first comes on screen (lazy start).
+      lab.scrollIntoView();
       while (!lab.view?.frame) await new Promise((r) => setTimeout(r, 50));
       const t0 = performance.now();
       lab.shadowRoot.querySelector('button[data-act=train]').click();
