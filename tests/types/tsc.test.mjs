@@ -40,11 +40,11 @@ test('a misspelled config field or mode and a wrong result, layout or event fiel
   assert.notEqual(status, 0, 'tsc accepted tests/types/wrong.ts');
   const errors = output.split('\n').filter((line) => /error TS\d+/.test(line));
   const expected = [
-    /wrong\.ts\(8,\d+\): error TS2561: .*'sed' does not exist in type 'MazeLabConfig'\. Did you mean to write 'seed'\?/,
-    /wrong\.ts\(10,\d+\): error TS2551: Property 'episodes_finishd' does not exist on type 'MazeAdvance'\. Did you mean 'episodes_finished'\?/,
-    /wrong\.ts\(11,\d+\): error TS2339: Property 'collumn' does not exist on type 'Record<MazePoseField, number>'/,
-    /wrong\.ts\(13,\d+\): error TS2551: Property 'episodes' does not exist on type 'GoalDetail'\. Did you mean 'episode'\?/,
-    /wrong\.ts\(14,\d+\): error TS2551: Property 'stepz' does not exist on type 'EpisodeDetail'\. Did you mean 'steps'\?/,
+    /wrong\.ts\(9,\d+\): error TS2561: .*'sed' does not exist in type 'MazeLabConfig'\. Did you mean to write 'seed'\?/,
+    /wrong\.ts\(11,\d+\): error TS2551: Property 'episodes_finishd' does not exist on type 'MazeAdvance'\. Did you mean 'episodes_finished'\?/,
+    /wrong\.ts\(12,\d+\): error TS2339: Property 'collumn' does not exist on type 'Record<MazePoseField, number>'/,
+    /wrong\.ts\(14,\d+\): error TS2551: Property 'episodes' does not exist on type 'GoalDetail'\. Did you mean 'episode'\?/,
+    /wrong\.ts\(15,\d+\): error TS2551: Property 'stepz' does not exist on type 'EpisodeDetail'\. Did you mean 'steps'\?/,
     /wrong\.ts\(17,\d+\): error TS2345: Argument of type '"greedyy"' is not assignable to parameter of type 'Mode'\./,
   ];
   assert.equal(errors.length, expected.length, output);
