@@ -12,33 +12,27 @@
 // `design` and `error` (bubbling, composed CustomEvents; their details are in events.js), has
 // `play()`, `pause()`, `reset()` and `step()`, and applies an attribute change at once (see
 // `onAttributesChanged`); an attribute it does not read is warned about in the console.
-import { Announcer, describeCanvases } from './a11y.js';
-import { mountExportControls, namedCanvases } from './export.js';
-import { startModuleWorker } from './module-worker.js';
-import { configFromAttribute, configFromHash, mountShareControls } from './share.js';
-import { taskModules } from './tasks/registry.js';
-import { dispatch } from './events.js';
+//
+// The element is this class (its shadow DOM, controls, attributes and error line) with its other
+// ideas mixed in from their own modules: the clock (lab-clock.js), the worker's lifecycle and lazy
+// start (lab-lifecycle.js), requests, replies and events (lab-messages.js), and the toolbar's
+// share/export tools and text alternatives (lab-tools.js).
+import { Announcer } from './a11y.js';
 import { ELEMENT_ATTRIBUTES, unknownAttributeWarning } from './attributes.js';
-import { missingFeatures, unsupportedMessage } from './features.js';
-
-// The clock's speeds when a view's `static clock` names none.
-const SPEEDS = [
-  ['1 step/s', 1], ['3 steps/s', 3], ['10 steps/s', 10], ['30 steps/s', 30], ['100 steps/s', 100],
-  ['300 steps/s', 300], ['1k steps/s', 1000], ['10k steps/s', 10000], ['as fast as it goes', Infinity],
-];
+import { dispatch } from './events.js';
+import { clockMethods } from './lab-clock.js';
+import { lifecycleMethods } from './lab-lifecycle.js';
+import { messageMethods } from './lab-messages.js';
+import { toolMethods } from './lab-tools.js';
+import { configFromAttribute } from './share.js';
+import { taskModules } from './tasks/registry.js';
 
 // The host controls, by `data-act`; a view's `static controls` names the ones it uses.
 const CONTROLS = ['train', 'pause', 'step', 'reset', 'greedy', 'speed'];
 
-// How long a lab must stay on screen before its worker starts.
-const ON_SCREEN_MS = 200;
-
 // The element's own files (worker.js, style.css, vendor/): beside this module, unless an app
 // that bundles the element serves them elsewhere and says where in `SnakeLab.assets`.
 const here = (path) => new URL(path, new URL(SnakeLab.assets ?? import.meta.url, document.baseURI)).href;
-
-// How often the canvases' text alternatives are brought up to date while frames arrive.
-const DESCRIBE_MS = 1000;
 
 export class SnakeLab extends HTMLElement {
   /**
@@ -67,8 +61,9 @@ export class SnakeLab extends HTMLElement {
     this.stepsDone = 0;
   }
 
-  speeds() {
-    return this.clock.speeds ?? SPEEDS;
+  /** The URL of one of the element's own files (`./worker.js`, ...), as `SnakeLab.assets` says. */
+  asset(path) {
+    return here(path);
   }
 
   async connectedCallback() {
@@ -143,170 +138,10 @@ export class SnakeLab extends HTMLElement {
     this.startWhenSeen();
   }
 
-  // A browser without what the labs need is told what is missing, and nothing starts. Otherwise
-  // no worker starts until the lab comes on screen or is used (Train, Step, Reset; a view's own
-  // commands, such as a race clock's, wait for it): a page of five labs below each other starts
-  // one worker at load, not five.
-  startWhenSeen() {
-    const missing = missingFeatures();
-    if (missing.length > 0) {
-      this.showError(unsupportedMessage(missing));
-      this.idle = false;
-      this.stopped = `this browser lacks ${missing.map(({ name }) => name).join(' and ')}`;
-      for (const control of this.shadow.querySelectorAll('button, input, select')) control.disabled = true;
-      return;
-    }
-    // A lab a shared link names starts at once (its build scrolls it into view).
-    if (this.sharedInHash()) {
-      this.start();
-      return;
-    }
-    // Only a lab that stays on screen starts: while the labs above it are still loading their
-    // views the page is short, and every lab would be on screen for a moment.
-    this.visibility = new IntersectionObserver((entries) => {
-      clearTimeout(this.dwell);
-      if (entries.at(-1).isIntersecting) this.dwell = setTimeout(() => this.start(), ON_SCREEN_MS);
-    });
-    this.visibility.observe(this);
-  }
-
-  // Starts the worker and builds the lab from the attributes, once; resolves to whether the lab
-  // was built.
-  start() {
-    if (this.idle) {
-      this.idle = false;
-      this.visibility?.disconnect();
-      this.startWorker();
-      this.startup = this.buildLab();
-      this.onStarted(this.startup);
-    }
-    return this.startup ?? Promise.resolve(false);
-  }
-
-  async buildLab() {
-    let built = false;
-    try {
-      await this.init(this.initialConfig());
-      built = true;
-    } catch (err) {
-      this.showError(err.message);
-    }
-    // After init, whose success clears the error line, so a bad `speed` stays shown.
-    if (this.badSpeed) this.showError(this.badSpeed);
-    if (built && this.hasAttribute('autoplay')) this.play();
-    return built;
-  }
-
-  // The config a shared link carries for this task (in the page's hash), else the embed code's
-  // `config` attribute, else the view's reading of the task's own attributes.
-  initialConfig() {
-    const shared = configFromHash(this.task);
-    if (shared) {
-      this.scrollIntoView?.({ block: 'start' });
-      return shared;
-    }
-    return configFromAttribute(this) ?? this.view.configFromAttributes(this, { opening: true });
-  }
-
-  // Whether the page's hash carries a shared config for this task (a bad one is reported by the
-  // build, which reads it again).
-  sharedInHash() {
-    try {
-      return Boolean(configFromHash(this.task));
-    } catch {
-      return true;
-    }
-  }
-
-  // Share and export: the copy-link and embed-code buttons, CSV and PNG downloads. A link opened
-  // in the same tab changes only the hash: the lab is rebuilt from it as on a fresh load.
-  mountTools(row) {
-    this.scriptUrl = here('./snake-lab.js');
-    this.onHashChange = () => this.followHash();
-    window.addEventListener('hashchange', this.onHashChange);
-    mountExportControls(row, this);
-    row.append(mountShareControls(row, this));
-  }
-
-  followHash() {
-    let shared;
-    try {
-      shared = configFromHash(this.task);
-    } catch (err) {
-      this.showError(err.message);
-      return;
-    }
-    if (shared && JSON.stringify(shared) !== JSON.stringify(this.config)) this.rebuild(() => shared);
-  }
-
   // The visible status line follows every frame; the live region repeats it now and then.
   status(text) {
     this.statusEl.textContent = text;
     this.announcer.say(text);
-  }
-
-  // The speed as a `speed` attribute would give it.
-  speedAttribute() {
-    const value = this.speeds()[this.speedIndex]?.[1];
-    if (value === undefined) return undefined;
-    return value === Infinity ? 'max' : String(value / (this.clock.speedScale ?? 1));
-  }
-
-  // The canvases' text alternatives and part names, at most every DESCRIBE_MS.
-  describeCanvases() {
-    const now = performance.now();
-    if (now - (this.describedAt ?? -Infinity) < DESCRIBE_MS) return;
-    this.describedAt = now;
-    const canvases = namedCanvases(this.viewRoot);
-    for (const { canvas, name } of canvases) {
-      canvas.dataset.label ??= name;
-      if (!canvas.closest('.uplot')) canvas.setAttribute('part', 'canvas');
-    }
-    describeCanvases(canvases, this.view, this.statusEl.textContent);
-  }
-
-  // A worker that dies (it fails to load, wasm traps, a message cannot be read) takes its lab
-  // with it: the element says so and offers Restart instead of waiting on it.
-  startWorker() {
-    this.stopped = null;
-    this.worker = startModuleWorker(here('./worker.js'));
-    this.worker.onmessage = ({ data }) => this.onMessage(data);
-    this.worker.onerror = (e) => {
-      e.preventDefault?.();
-      this.workerStopped(e.message || 'it could not load');
-    };
-    this.worker.onmessageerror = () => this.workerStopped('a message from it could not be read');
-  }
-
-  workerStopped(reason) {
-    if (!this.worker) return;
-    this.pause();
-    this.worker.terminate();
-    this.worker = null;
-    this.stopped = reason;
-    const pending = [...this.pending.values()];
-    this.pending.clear();
-    for (const { reject } of pending) reject(new Error(`the lab's worker stopped: ${reason}`));
-    const restart = document.createElement('button');
-    restart.dataset.act = 'restart';
-    restart.textContent = 'Restart';
-    restart.onclick = () => this.restart();
-    this.errorEl.replaceChildren(`The lab's worker stopped: ${reason}. `, restart);
-    this.errorEl.hidden = false;
-    dispatch(this, 'error', { task: this.task, message: `The lab's worker stopped: ${reason}.`, fatal: true });
-  }
-
-  // A new worker with the config the lab last ran (its settings; the training is lost).
-  async restart() {
-    this.startWorker();
-    this.errorEl.replaceChildren();
-    this.clearError();
-    try {
-      this.view.beforeReset?.();
-      await this.init(this.config ?? this.view.configFromAttributes(this, { opening: true }));
-    } catch (err) {
-      this.showError(err.message);
-    }
   }
 
   // A control the view does not use is hidden with its label (greedy's checkbox, the speed menu).
@@ -368,207 +203,6 @@ export class SnakeLab extends HTMLElement {
     else if (names.some((n) => this.viewAttributes.includes(n))) this.rebuild(() => this.view.configFromAttributes(this));
   }
 
-  // Sets the clock from a `speed` attribute. One that is neither a positive number nor `max`
-  // leaves the clock as it was (at its default, the first time) and returns the error to show.
-  setSpeed(value) {
-    const { speedScale = 1, defaultSpeed = 300 } = this.clock;
-    let speed = value === 'max' ? Infinity : Number(value || defaultSpeed);
-    let error = null;
-    if (!(speed > 0)) {
-      error = `speed must be a positive number of steps per second or "max", got '${value}'`;
-      if (this.speedIndex !== undefined) return error;
-      speed = defaultSpeed;
-    }
-    const wanted = speed * speedScale;
-    const speeds = this.speeds();
-    const index = speeds.findIndex(([, v]) => v >= wanted);
-    this.speedIndex = index < 0 ? speeds.length - 1 : index;
-    const select = this.shadow.querySelector('[data-act=speed]');
-    if (select) select.value = String(this.speedIndex);
-    return error;
-  }
-
-  // Every request but `init` waits for the lab being built (at load, Restart or Reset), so a
-  // Train pressed meanwhile runs on the new lab instead of reaching a worker without one.
-  request(message) {
-    if (this.idle) {
-      const started = message.type === 'command' ? this.started : this.start();
-      return started.then(() => this.request(message));
-    }
-    if (message.type !== 'init' && this.building) return this.building.then(() => this.request(message));
-    return this.send(message);
-  }
-
-  send(message) {
-    if (!this.worker) return Promise.reject(new Error(`the lab's worker stopped: ${this.stopped}`));
-    const id = this.nextId++;
-    return new Promise((resolve, reject) => {
-      this.pending.set(id, { resolve, reject });
-      this.worker.postMessage({ ...message, id });
-    });
-  }
-
-  onMessage(data) {
-    const waiter = this.pending.get(data.id);
-    this.pending.delete(data.id);
-    if (data.type === 'error' && data.fatal) {
-      waiter?.reject(new Error(data.message));
-      this.workerStopped(data.message);
-      return;
-    }
-    if (data.type === 'error') {
-      if (waiter) waiter.reject(new Error(data.message));
-      else this.showError(data.message);
-      return;
-    }
-    if (data.info) {
-      this.effectiveConfig = data.info.config;
-      this.view.onInfo(data.info);
-    }
-    if (data.type === 'ready') dispatch(this, 'ready', { task: this.task, config: data.info?.config });
-    if (data.frame) {
-      this.view.onFrame(data.frame);
-      this.describeCanvases();
-    }
-    for (const { type, detail } of data.frame?.events ?? []) dispatch(this, type, { task: this.task, ...detail });
-    waiter?.resolve(data);
-  }
-
-  async init(config) {
-    const built = this.request({ type: 'init', task: this.task, config });
-    const building = built.then(() => {}, () => {});
-    this.building = building;
-    try {
-      await built;
-    } finally {
-      if (this.building === building) this.building = null;
-    }
-    this.config = config;
-    this.clearError();
-  }
-
-  // Rebuilds the lab from the view's form. A bad config is reported and the old lab is kept.
-  reset() {
-    return this.rebuild(() => this.view.config());
-  }
-
-  // Rebuilds the lab from `configOf()` (the form's or the attributes'), running on if it ran.
-  async rebuild(configOf) {
-    if (this.idle) return this.start();
-    const wasRunning = this.running;
-    this.pause();
-    let config;
-    try {
-      config = configOf();
-      this.view.beforeReset?.();
-      await this.init(config);
-    } catch (err) {
-      this.showError(err.message);
-      return;
-    }
-    if (wasRunning) this.play();
-  }
-
-  // `keepError`: a periodic command (a view's own clock) whose success says nothing about the
-  // message shown, so it must not hide it.
-  async command(name, args, { keepError = false } = {}) {
-    try {
-      const reply = await this.request({ type: 'command', name, args });
-      if (!keepError) this.clearError();
-      return reply.result;
-    } catch (err) {
-      this.showError(err.message);
-      throw err;
-    }
-  }
-
-  play() {
-    if (this.idle) {
-      this.start().then((built) => built && this.play());
-      return;
-    }
-    if (this.running || !this.worker) return;
-    this.running = true;
-    this.lastTick = performance.now();
-    this.credit = 0;
-    const tick = (now) => {
-      if (!this.running) return;
-      // rAF's timestamp is the frame's start, which can precede the performance.now() read in
-      // play(): clamp, or the first interval is negative (and Infinity × negative poisons credit).
-      const elapsed = Math.max(0, now - this.lastTick);
-      this.lastTick = now;
-      this.frameTimes.push(elapsed);
-      if (this.frameTimes.length > 600) this.frameTimes.shift();
-      const speed = this.speeds()[this.speedIndex][1];
-      if (speed === Infinity) {
-        if (!this.inFlight) this.advance(Infinity);
-      } else {
-        // At most a quarter second of backlog, so a slow frame does not cause a burst.
-        this.credit = Math.min(this.credit + (speed * elapsed) / 1000, Math.max(1, speed / 4));
-        if (!this.inFlight && this.credit >= 1) {
-          const steps = Math.floor(this.credit);
-          this.credit -= steps;
-          this.advance(steps);
-        }
-      }
-      this.raf = requestAnimationFrame(tick);
-    };
-    this.raf = requestAnimationFrame(tick);
-    this.toggleAttribute('running', true);
-    this.view.onRunning?.(true);
-  }
-
-  // One step of the view's size (a 2.5 s decision for the light snake), paused: the Step button.
-  step() {
-    this.pause();
-    return this.advance(this.clock.stepSize ?? 1);
-  }
-
-  pause() {
-    const wasRunning = this.running;
-    this.running = false;
-    cancelAnimationFrame(this.raf);
-    this.toggleAttribute('running', false);
-    if (wasRunning) this.view?.onRunning?.(false);
-  }
-
-  async advance(steps) {
-    if (this.inFlight) return;
-    this.inFlight = true;
-    try {
-      const { frame } = await this.request({ type: 'advance', steps, greedy: this.greedy, budgetMs: 20 });
-      this.stepsDone += frame.stepsDone;
-      this.countRate(frame.stepsDone);
-    } catch (err) {
-      this.pause();
-      this.showError(err.message);
-    } finally {
-      this.inFlight = false;
-    }
-    // As fast as it goes: ask again at once rather than at the next animation frame, so the
-    // worker is never idle waiting for the page (frames are still drawn as they arrive).
-    if (this.running && steps === Infinity && this.speeds()[this.speedIndex][1] === Infinity) this.advance(Infinity);
-  }
-
-  // Steps per second of wall clock over the last second or so, as the user experiences it.
-  countRate(steps) {
-    const now = performance.now();
-    this.rateWindow = this.rateWindow.filter(([t]) => now - t < 1000);
-    this.rateWindow.push([now, steps]);
-    const span = Math.max(now - this.rateWindow[0][0], 250);
-    const total = this.rateWindow.reduce((sum, [, n]) => sum + n, 0);
-    this.stepsPerSecond = (total / span) * 1000;
-    this.rateEl.textContent = this.clock.rate?.(this.stepsPerSecond) ?? `${Math.round(this.stepsPerSecond).toLocaleString()} steps/s`;
-  }
-
-  // Frame intervals seen by requestAnimationFrame while training, for the end-to-end test.
-  frameStats() {
-    const t = this.frameTimes.slice(5).sort((a, b) => a - b);
-    if (t.length === 0) return null;
-    const at = (q) => t[Math.min(t.length - 1, Math.floor(q * t.length))];
-    return { frames: t.length, median: at(0.5), p95: at(0.95), max: t[t.length - 1] };
-  }
-
   // A stopped worker's message and Restart button stay until Restart.
   showError(message) {
     if (this.stopped) return;
@@ -582,5 +216,7 @@ export class SnakeLab extends HTMLElement {
     this.errorEl.hidden = true;
   }
 }
+
+Object.assign(SnakeLab.prototype, clockMethods, lifecycleMethods, messageMethods, toolMethods);
 
 customElements.define('snake-lab', SnakeLab);
