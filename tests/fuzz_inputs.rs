@@ -16,7 +16,7 @@ use snakelab::codesign::{CodesignConfig, PsoConfig};
 use snakelab::env::serpent::SerpentConfig;
 use snakelab::lab::deep::DeepLabConfig;
 use snakelab::lab::maze::MazeChoice;
-use snakelab::lab::snake_game::LearnerKind;
+use snakelab::lab::snake_game::{AgentKind, LearnerKind};
 use snakelab::lab::snake_leaderboard::LeaderboardConfig;
 use snakelab::{
     DeepLab, LightSnakeLab, LightSnakeLabConfig, MazeLab, MazeLabConfig, Mode, SnakeGameLab,
@@ -186,6 +186,25 @@ fn snapshots_restore_or_give_a_typed_error() {
     let snapshot = parsed(std::str::from_utf8(&maze.snapshot()).expect("UTF-8"));
     fuzz(&mut harness, "maze snapshot", &snapshot, CASES, |text| {
         MazeLab::restore(text.as_bytes()).is_ok_and(|mut lab| lab.advance(20, Mode::Train).is_ok())
+    });
+    let mut snake = SnakeGameLab::new(SnakeGameLabConfig {
+        racers: vec![
+            AgentKind::Learner(LearnerKind::TabularQ),
+            AgentKind::Learner(LearnerKind::Dqn),
+        ],
+        ..SnakeGameLabConfig::default()
+    })
+    .expect("a Snake game lab with DQN");
+    for kind in [LearnerKind::TabularQ, LearnerKind::Dqn] {
+        snake.learner_mut(kind).expect("races").train(200).expect("training");
+        snake.train_to_episode_end(kind, 10_000).expect("training");
+    }
+    let snapshot =
+        parsed(std::str::from_utf8(&snake.snapshot().expect("between episodes")).expect("UTF-8"));
+    fuzz(&mut harness, "snake game snapshot", &snapshot, CASES / 3, |text| {
+        SnakeGameLab::restore(text.as_bytes()).is_ok_and(|mut lab| {
+            lab.learner_mut(LearnerKind::TabularQ).is_ok_and(|l| l.train(20).is_ok())
+        })
     });
     harness.finish("snapshots");
 }

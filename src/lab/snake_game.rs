@@ -22,6 +22,8 @@ use crate::lab::snake_learner::{
 };
 use crate::planner::snake::{PlannerKind, SnakePolicy};
 
+mod snapshot;
+
 pub use crate::lab::snake_learner::{
     EVAL_SEED, EpisodeRecord, Evaluation, TABLE_TASK, TrainAdvance,
 };

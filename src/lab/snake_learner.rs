@@ -23,6 +23,9 @@ use crate::nn::mlp::MlpData;
 use crate::nn::{QNet, Tape};
 use crate::planner::snake::SnakePolicy;
 
+mod snapshot;
+pub use snapshot::{LearnerState, Snapshotted};
+
 /// Seeds of the evaluation games: apart from training and race seeds.
 pub const EVAL_SEED: u64 = 1_000_000;
 
@@ -268,10 +271,16 @@ impl SnakeAgent for SnakeDqn {
 pub trait ArenaEnv: Env<Action = usize> {
     /// The arena underneath.
     fn arena(&self) -> &Arena;
+    /// The arena underneath, to put a snapshot's generator back.
+    fn arena_mut(&mut self) -> &mut Arena;
 }
 
 impl ArenaEnv for Arena {
     fn arena(&self) -> &Arena {
+        self
+    }
+
+    fn arena_mut(&mut self) -> &mut Arena {
         self
     }
 }
@@ -279,6 +288,10 @@ impl ArenaEnv for Arena {
 impl ArenaEnv for Featured {
     fn arena(&self) -> &Arena {
         &self.arena
+    }
+
+    fn arena_mut(&mut self) -> &mut Arena {
+        &mut self.arena
     }
 }
 

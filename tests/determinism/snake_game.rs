@@ -45,6 +45,18 @@ fn learner_lines(lab: &SnakeGameLab, kind: LearnerKind, out: &mut String) {
     }
 }
 
+/// The golden runs' lab on `map` with `racers` (a JSON list of names).
+fn golden_config(map: &MapConfig, racers: &str) -> SnakeGameLabConfig {
+    SnakeGameLabConfig {
+        map: map.clone(),
+        racers: serde_json::from_str(racers).expect("racers"),
+        seed: 5,
+        eval_every: 50,
+        eval_games: 20,
+        ..SnakeGameLabConfig::default()
+    }
+}
+
 fn run(
     map: MapConfig,
     racers: &str,
@@ -53,16 +65,7 @@ fn run(
     ticks: usize,
     out: &mut String,
 ) {
-    let racers = serde_json::from_str(racers).expect("racers");
-    let config = SnakeGameLabConfig {
-        map: map.clone(),
-        racers,
-        seed: 5,
-        eval_every: 50,
-        eval_games: 20,
-        ..SnakeGameLabConfig::default()
-    };
-    let mut lab = SnakeGameLab::new(config).expect("lab");
+    let mut lab = SnakeGameLab::new(golden_config(&map, racers)).expect("lab");
     lab.learner_mut(LearnerKind::TabularQ)
         .expect("tabular")
         .train_episodes(episodes)
@@ -115,12 +118,13 @@ fn run(
     }
 }
 
+const ALL: &str = r#"["tabular-q", "dqn", "hamiltonian", "flood-fill", "bfs", "a-star", "dfs", "wall-follower", "random"]"#;
+
 #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
 #[cfg_attr(not(target_arch = "wasm32"), test)]
 fn snake_games_match_golden() {
     let mut out = String::new();
-    let all = r#"["tabular-q", "dqn", "hamiltonian", "flood-fill", "bfs", "a-star", "dfs", "wall-follower", "random"]"#;
-    run(MapConfig::Board(SnakeConfig::square(8)), all, 150, 2000, 400, &mut out);
+    run(MapConfig::Board(SnakeConfig::square(8)), ALL, 150, 2000, 400, &mut out);
     let endless = r#"["tabular-q", "dqn", "flood-fill", "a-star", "wall-follower", "random"]"#;
     run(MapConfig::Endless(EndlessConfig::default()), endless, 100, 1500, 200, &mut out);
     super::golden::check(
@@ -128,4 +132,39 @@ fn snake_games_match_golden() {
         include_str!("../fixtures/snake_game_seed5.txt"),
         &out,
     );
+}
+
+/// A lab snapshotted twice on the way (after 70 tabular episodes, and in DQN's training between
+/// two of its episodes) and restored each time trains the golden board run's curves, table and
+/// network (the golden file's first lines).
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn a_restored_snake_game_trains_the_golden_curves() {
+    let resume = |lab: SnakeGameLab| {
+        SnakeGameLab::restore(&lab.snapshot().expect("snapshot")).expect("restore")
+    };
+    let mut lab = SnakeGameLab::new(golden_config(&MapConfig::Board(SnakeConfig::square(8)), ALL))
+        .expect("lab");
+    let tabular = |lab: &mut SnakeGameLab, n| {
+        lab.learner_mut(LearnerKind::TabularQ).expect("tabular").train_episodes(n).expect("train")
+    };
+    tabular(&mut lab, 70);
+    lab = resume(lab);
+    tabular(&mut lab, 80);
+    let mut out = String::new();
+    learner_lines(&lab, LearnerKind::TabularQ, &mut out);
+    out.push_str(&format!("table {:016x}\n", table_hash(&lab.table().values)));
+    lab.learner_mut(LearnerKind::Dqn).expect("dqn").train(1200).expect("train dqn");
+    let finished = lab.train_to_episode_end(LearnerKind::Dqn, 2000 - 1200).expect("train dqn");
+    lab = resume(lab);
+    lab.learner_mut(LearnerKind::Dqn).expect("dqn").train(800 - finished.steps).expect("train dqn");
+    learner_lines(&lab, LearnerKind::Dqn, &mut out);
+    let net = lab.learner(LearnerKind::Dqn).expect("dqn").export_json();
+    out.push_str(&format!("net {} {:016x}\n", net.len(), fnv(net.as_bytes())));
+    let golden = include_str!("../fixtures/snake_game_seed5.txt");
+    let end = golden
+        .find("\nnet ")
+        .and_then(|at| golden[at + 1..].find('\n').map(|n| at + 2 + n))
+        .expect("a net line");
+    assert_eq!(out, &golden[..end], "the restored lab left the golden run");
 }

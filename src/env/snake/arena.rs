@@ -22,6 +22,7 @@ use super::{
 use super::{EndlessConfig, EndlessEnv};
 use crate::env::{Env, Step};
 use crate::error::Result;
+use crate::rng::Rng;
 use crate::space::Space;
 
 /// `u16`s before the cells in a board layout.
@@ -127,6 +128,22 @@ impl Arena {
             MapConfig::Board(c) => Arena::Board(SnakeEnv::new(c.clone(), seed)?),
             MapConfig::Endless(c) => Arena::Endless(EndlessEnv::new(c.clone(), seed)?),
         })
+    }
+
+    /// The generator the next game starts from, for a lab snapshot between episodes.
+    pub fn rng(&self) -> &Rng {
+        match self {
+            Arena::Board(env) => env.rng(),
+            Arena::Endless(env) => env.rng(),
+        }
+    }
+
+    /// Puts back a generator [`Arena::rng`] gave.
+    pub fn set_rng(&mut self, rng: Rng) {
+        match self {
+            Arena::Board(env) => env.set_rng(rng),
+            Arena::Endless(env) => env.set_rng(rng),
+        }
     }
 
     /// What agents see.

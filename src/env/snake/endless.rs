@@ -202,6 +202,17 @@ impl EndlessEnv {
         self.death
     }
 
+    /// The generator the next game's world is drawn from, for a lab snapshot between episodes
+    /// (a reset clears the world and draws it anew).
+    pub fn rng(&self) -> &Rng {
+        &self.rng
+    }
+
+    /// Puts back a generator [`EndlessEnv::rng`] gave.
+    pub fn set_rng(&mut self, rng: Rng) {
+        self.rng = rng;
+    }
+
     /// Cells generated so far (the map grows as the snake explores).
     pub fn generated(&self) -> usize {
         self.world.len()

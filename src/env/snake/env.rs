@@ -9,6 +9,7 @@ use super::observe::{Observe, StateBits};
 use super::rules::{Game, GameSpec, check_side};
 use crate::env::{Env, Step};
 use crate::error::{Error, Result, check_range};
+use crate::rng::Rng;
 use crate::space::Space;
 
 /// Rewards (the usual ones of the Pygame versions).
@@ -128,6 +129,16 @@ impl<O: Observe> SnakeEnv<O> {
     /// The running game.
     pub fn game(&self) -> &Game {
         &self.game
+    }
+
+    /// The game's generator (see [`Game::rng`]), for a lab snapshot between episodes.
+    pub fn rng(&self) -> &Rng {
+        self.game.rng()
+    }
+
+    /// Puts back a generator [`SnakeEnv::rng`] gave.
+    pub fn set_rng(&mut self, rng: Rng) {
+        self.game.set_rng(rng);
     }
 
     /// The task name saved policies carry, e.g. `snake/state-bits`.

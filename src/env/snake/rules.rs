@@ -247,6 +247,16 @@ impl Game {
         self.rng = Rng::seed(seed);
     }
 
+    /// The generator that places the snake and the food, for a lab snapshot.
+    pub fn rng(&self) -> &Rng {
+        &self.rng
+    }
+
+    /// Puts back a generator [`Game::rng`] gave, so the next games are the saved stream's.
+    pub fn set_rng(&mut self, rng: Rng) {
+        self.rng = rng;
+    }
+
     /// A new game from the generator's current stream: a random heading, then a straight body
     /// of the initial length placed uniformly among the places where it, and one cell ahead of
     /// the head, are on the board and clear of obstacles; then the first food. (Should no place
