@@ -2,6 +2,7 @@
 // Past `maxPoints` it merges neighbouring points into their mean, so a run of a million
 // episodes draws as fast as one of a thousand.
 import uPlot from './vendor/uPlot.esm.js';
+import { canvasTheme } from './theme.js';
 
 const COLORS = ['#2f6fdf', '#d9534f', '#3a9b5c', '#a05fd0', '#e0902b', '#3bb3c4'];
 
@@ -12,9 +13,10 @@ export function plotOf(root) {
   return PLOTS.get(root);
 }
 
-// Axes in the text colour the chart's container inherits, so a dark theme keeps them readable.
+// Axes in the lab's text colour (theme.js), read at each draw, so a dark theme keeps them
+// readable and a scheme change redraws them in the new one.
 function themedAxes(container, axes) {
-  const color = getComputedStyle(container).color || '#1d2127';
+  const color = () => canvasTheme(container).fg ?? '#1d2127';
   return axes.map((axis) => ({ stroke: color, grid: { stroke: 'rgba(128, 128, 128, 0.25)' }, ticks: { stroke: 'rgba(128, 128, 128, 0.4)' }, ...axis }));
 }
 

@@ -8,12 +8,19 @@
 // A task's worker puts the events its frame brings into `frame.events` (`[{type, detail}]`, in
 // the order they happened); the element dispatches them after the view has drawn the frame.
 // `ready` and `error` come from the element itself.
+//
+// After a restore: a lab that continues the run saved in this browser (a reload) sends one
+// `ready` with `restored: true`. Its charts and CSV show the saved history, but no `episode`,
+// `trial`, `goal`, `design` or `budgetdone` of the saved run is sent again: events are for what
+// finishes after the restore (a page that needs the count so far reads it from the history).
 
 /**
  * The lab is built (on load, and again after Reset, Restart or an attribute change).
  * @typedef {object} ReadyDetail
  * @property {string} task the `task` attribute
  * @property {object} config the lab's effective config (the task's `info().config`)
+ * @property {boolean} restored the lab continues a run saved in this browser (see "After a
+ *   restore" above); false for a new lab
  */
 
 /**

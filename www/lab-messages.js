@@ -41,7 +41,7 @@ export const messageMethods = {
       this.effectiveConfig = data.info.config;
       this.view.onInfo(data.info);
     }
-    if (data.type === 'ready') dispatch(this, 'ready', { task: this.task, config: data.info?.config });
+    if (data.type === 'ready') dispatch(this, 'ready', { task: this.task, config: data.info?.config, restored: Boolean(data.info?.restored) });
     if (data.frame) {
       this.view.onFrame(data.frame);
       this.describeCanvases();

@@ -165,7 +165,9 @@
  *   was built from, with what changed since (the maze's edited walls);
  * - `describe(canvas)` (optional): what one of its canvases shows now (what the robot is doing),
  *   for the canvas's text alternative (a11y.js); '' to fall back to the canvas's figure caption
- *   or the status line.
+ *   or the status line;
+ * - `redraw()` (optional): draws its canvases again after a colour-scheme change (theme.js), for
+ *   a paused lab; a view without it is redrawn in the new palette by its next frame.
  *
  * The element reads the first config from the page's hash (a shared link, share.js), else from
  * its `config` attribute (embed code, JSON), and only else calls `configFromAttributes`.

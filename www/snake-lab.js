@@ -25,6 +25,8 @@ import { lifecycleMethods } from './lab-lifecycle.js';
 import { messageMethods } from './lab-messages.js';
 import { toolMethods } from './lab-tools.js';
 import { configFromAttribute } from './share.js';
+import { plotOf } from './chart.js';
+import { onSchemeChange } from './theme.js';
 import { taskModules } from './tasks/registry.js';
 
 // The host controls, by `data-act`; a view's `static controls` names the ones it uses.
@@ -133,6 +135,7 @@ export class SnakeLab extends HTMLElement {
     if (badSpeed) this.showError(badSpeed);
     this.viewRoot = $('.view');
     this.mountTools($('.share'));
+    this.stopSchemeWatch = onSchemeChange(this, () => this.redrawInTheme());
     this.idle = true;
     this.started = new Promise((resolve) => { this.onStarted = resolve; });
     this.startWhenSeen();
@@ -152,7 +155,15 @@ export class SnakeLab extends HTMLElement {
     }
   }
 
+  // After a colour-scheme change: the charts and the view's canvases in the new palette (while
+  // training the next frame would; a paused lab is redrawn here).
+  redrawInTheme() {
+    for (const root of this.shadow.querySelectorAll('.uplot')) plotOf(root)?.redraw();
+    this.view?.redraw?.();
+  }
+
   disconnectedCallback() {
+    this.stopSchemeWatch?.();
     this.visibility?.disconnect();
     clearTimeout(this.dwell);
     this.idle = false;

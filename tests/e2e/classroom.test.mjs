@@ -9,19 +9,12 @@ import assert from 'node:assert/strict';
 import { readFile } from 'node:fs/promises';
 import { createRequire } from 'node:module';
 import { openPage } from './browser.mjs';
+import { EMBEDS } from './pages.mjs';
 import { frameStats, recordFrames } from './frames.mjs';
 
 const AXE = createRequire(import.meta.url).resolve('axe-core/axe.min.js');
 const PAGES = ['/', '/www/embed-example.html', '/www/embed-crawler.html', '/www/embed-light-snake.html',
   '/www/embed-snake-game.html', '/www/embed-codesign.html'];
-// Each task's embed page (the index page holds one lab of every task too).
-const EMBEDS = {
-  maze: '/www/embed-example.html',
-  crawler: '/www/embed-crawler.html',
-  'light-snake': '/www/embed-light-snake.html',
-  'snake-game': '/www/embed-snake-game.html',
-  codesign: '/www/embed-codesign.html',
-};
 
 // Starts every lab on the page (a lab off screen waits to be seen) and waits until each has its
 // first `info` (its worker built the lab).

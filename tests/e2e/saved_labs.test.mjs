@@ -1,9 +1,16 @@
 // The maze and light-snake embeds are kept in the browser too: once a save is reported, a reload
 // continues from it (the saved table, history and step count come back, not a fresh lab), and
-// "Forget saved run" then a reload starts afresh.
+// "Forget saved run" then a reload starts afresh. The restored lab says so in its one `ready`
+// (events.js, "After a restore"; snake_game_resume.test.mjs checks its events).
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { openPage, waitUntil } from './browser.mjs';
+import { EVENT_NAMES } from '../../www/events.js';
+
+const record = (names) => {
+  window.labEvents = [];
+  for (const type of names) document.addEventListener(type, (e) => window.labEvents.push({ type, detail: e.detail }));
+};
 
 const state = (page, sel) => page.evaluate((sel) => {
   const lab = document.querySelector(sel);
@@ -17,7 +24,7 @@ const state = (page, sel) => page.evaluate((sel) => {
 for (const [task, embed] of [['maze', '/www/embed-example.html'], ['light-snake', '/www/embed-light-snake.html']]) {
   test(`the ${task} embed resumes its saved lab after a reload, and forgets it on request`, { timeout: 240000 }, async () => {
     const sel = `snake-lab[task=${task}]`;
-    const { page, problems } = await openPage(embed);
+    const { page, problems } = await openPage(embed, { initScript: [record, EVENT_NAMES] });
     await waitUntil('a save', async () => (await state(page, sel)).saved?.savedAt, { timeout: 120000, interval: 100 });
     // Paused once a save has landed: the table then is the saved one (no training since).
     await page.locator(sel).getByRole('button', { name: 'Pause' }).click();
@@ -38,6 +45,8 @@ for (const [task, embed] of [['maze', '/www/embed-example.html'], ['light-snake'
       return button && !button.disabled;
     }, sel, { timeout: 120000 });
     await page.locator(sel).getByRole('button', { name: 'Pause' }).click();
+    const events = await page.evaluate(() => window.labEvents);
+    assert.deepEqual(events.filter((e) => e.type === 'ready').map((e) => e.detail.restored), [true]);
     await page.locator(sel).getByRole('button', { name: 'Forget saved run' }).click();
     await page.waitForFunction((sel) => document.querySelector(sel).view.frame?.saved?.forgotten, sel);
     await page.reload();

@@ -164,3 +164,16 @@ export function restoreSaved(saved, task, restore) {
     return { lab: null, error: err?.message ?? String(err) };
   }
 }
+
+/**
+ * A restored lab's events are news only for episodes (trials) finished after the restore
+ * (events.js, "After a restore"): drops those numbered `through` or lower (null: nothing was
+ * restored); an event of no episode (`budgetdone`) is the task's to hold back.
+ */
+export function newEvents(events, through) {
+  if (through === null) return events;
+  return events.filter(({ detail }) => {
+    const number = detail.episode ?? detail.trial;
+    return number === undefined || number > through;
+  });
+}

@@ -1,6 +1,7 @@
 // The co-design page's live arenas, top view and to scale: the world window with its grid, the
 // goal with rings every 25 cm and the start; and a body at its pose.
 import { SEGMENT_COLORS } from './style.js';
+import { canvasTheme } from '../../theme.js';
 
 // Draws the world on a W × H canvas; returns the world-to-canvas mapping `{px, py, scale}`.
 export function drawWorld(ctx, W, H, goal) {
@@ -10,9 +11,9 @@ export function drawWorld(ctx, W, H, goal) {
   const scale = W / (x1 - x0);
   const px = (x) => (x - x0) * scale;
   const py = (y) => H - (y - y0) * scale;
-  ctx.fillStyle = '#fbfaf6';
+  ctx.fillStyle = canvasTheme(ctx.canvas).bg ?? '#fbfaf6';
   ctx.fillRect(0, 0, W, H);
-  ctx.strokeStyle = '#ebe8df';
+  ctx.strokeStyle = canvasTheme(ctx.canvas).grid ?? '#ebe8df';
   ctx.lineWidth = 1;
   for (let g = -1.5; g <= x1; g += 0.5) {
     ctx.beginPath();
@@ -36,14 +37,14 @@ export function drawWorld(ctx, W, H, goal) {
   ctx.fill();
   ctx.font = '11px system-ui, sans-serif';
   ctx.fillText(`goal (${gx}, ${gy}) m`, px(gx) - 84, py(gy) + 4);
-  ctx.strokeStyle = '#999';
+  ctx.strokeStyle = canvasTheme(ctx.canvas).muted ?? '#999';
   ctx.beginPath();
   ctx.moveTo(px(0) - 5, py(0));
   ctx.lineTo(px(0) + 5, py(0));
   ctx.moveTo(px(0), py(0) - 5);
   ctx.lineTo(px(0), py(0) + 5);
   ctx.stroke();
-  ctx.fillStyle = '#999';
+  ctx.fillStyle = canvasTheme(ctx.canvas).muted ?? '#999';
   ctx.fillText('start (0, 0)', px(0) + 6, py(0) + 16);
   scaleBar(ctx, 10, H - 10, scale, 0.5, '50 cm');
   return { px, py, scale };
@@ -71,8 +72,8 @@ export function drawBody(ctx, pose, { lengths, width: metres }, px, py, scale, l
 
 // A scale bar `metres` long at (x, y), labelled.
 function scaleBar(ctx, x, y, scale, metres, label) {
-  ctx.strokeStyle = '#333';
-  ctx.fillStyle = '#333';
+  ctx.strokeStyle = canvasTheme(ctx.canvas).ink ?? '#333';
+  ctx.fillStyle = canvasTheme(ctx.canvas).ink ?? '#333';
   ctx.lineWidth = 2;
   ctx.beginPath();
   ctx.moveTo(x, y - 4);

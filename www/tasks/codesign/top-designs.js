@@ -1,13 +1,14 @@
 // The co-design page's figure (c): the best designs' segment lengths as stacked bars.
 import { KIND_COLOR, SEGMENT_COLORS, TOP, fmt } from './style.js';
+import { canvasTheme } from '../../theme.js';
 
 // (c) the top designs as stacked segment bars, best to the left, head at the top; `layout` is
 // the run's `layout()` (the design box), absent before the first run.
 export function drawTopDesigns(c, top, layout) {
   const ctx = c.getContext('2d');
-  ctx.fillStyle = '#fff';
+  ctx.fillStyle = canvasTheme(ctx.canvas).bg ?? '#fff';
   ctx.fillRect(0, 0, c.width, c.height);
-  ctx.fillStyle = '#555';
+  ctx.fillStyle = canvasTheme(ctx.canvas).muted ?? '#555';
   ctx.font = '12px system-ui, sans-serif';
   if (top.length === 0) {
     ctx.fillText('the best designs appear here as they finish', 20, 30);
@@ -20,7 +21,7 @@ export function drawTopDesigns(c, top, layout) {
   const sy = (base - 10) / maxTotal;
   const colW = (c.width - left - 10) / TOP;
   // A length axis (mm) on the left.
-  ctx.strokeStyle = '#ccc';
+  ctx.strokeStyle = canvasTheme(ctx.canvas).grid ?? '#ccc';
   ctx.font = '10px system-ui, sans-serif';
   for (let mm = 0; mm <= maxTotal; mm += 200) {
     const y = base - mm * sy;
@@ -45,7 +46,7 @@ export function drawTopDesigns(c, top, layout) {
       y += h;
     });
     ctx.font = '9px system-ui, sans-serif';
-    ctx.fillStyle = '#333';
+    ctx.fillStyle = canvasTheme(ctx.canvas).ink ?? '#333';
     ctx.fillText(`#${d.index + 1}`, x + 1, base + 12);
     ctx.fillStyle = KIND_COLOR[d.kind] ?? '#333';
     ctx.fillText(fmt(d.max_return, 0), x + 1, base + 25);

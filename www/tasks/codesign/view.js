@@ -11,6 +11,7 @@ import { download, el } from '../ui.js';
 import { drawBody, drawWorld } from './arena.js';
 import { KINDS, KIND_COLOR, SEGMENT_COLORS, TOP, fmt } from './style.js';
 import { drawTopDesigns } from './top-designs.js';
+import { canvasTheme } from '../../theme.js';
 
 const PROPOSERS = [
   ['fear', 'FEAR (surrogate PSO, alternating with random)'],
@@ -348,7 +349,7 @@ export class View {
     const cards = this.designs.map((d) => {
       const canvas = el('canvas', { width: String(W), height: '54' });
       const ctx = canvas.getContext('2d');
-      ctx.fillStyle = '#fff';
+      ctx.fillStyle = canvasTheme(ctx.canvas).bg ?? '#fff';
       ctx.fillRect(0, 0, W, 54);
       let x = 5;
       this.fullLengths(d).forEach((len, s) => {
@@ -356,7 +357,7 @@ export class View {
         ctx.fillRect(x, 6, Math.max(1, len * scale - 1), 8);
         x += len * scale;
       });
-      ctx.fillStyle = '#333';
+      ctx.fillStyle = canvasTheme(ctx.canvas).ink ?? '#333';
       ctx.fillRect(5, 18, 0.1 * scale, 2);
       if (d.returns.length > 1 && hi > lo) {
         ctx.strokeStyle = KIND_COLOR[d.kind] ?? '#555';

@@ -14,6 +14,7 @@ import { LiveChart } from '../../chart.js';
 import { STEP_SECONDS, TRACE_STEPS } from './worker.js';
 import { SavedRun, storeKey } from '../saved-run.js';
 import { download, el, onFileDrop } from '../ui.js';
+import { canvasTheme, fillThemeBackground } from '../../theme.js';
 
 const REAL_TIME = 1 / STEP_SECONDS;
 const MODULE_COLORS = ['#e0902b', '#3b6fb6'];
@@ -282,6 +283,7 @@ export class View {
     const ctx = c.getContext('2d');
     const path = this.trace.path;
     ctx.clearRect(0, 0, c.width, c.height);
+    fillThemeBackground(ctx);
     const xs = [];
     const ys = [];
     for (let i = 0; i < path.length; i += 2) { xs.push(path[i]); ys.push(path[i + 1]); }
@@ -291,13 +293,13 @@ export class View {
     const s = Math.min((c.width - 2 * pad) / Math.max(x1 - x0, 1e-3), (c.height - 2 * pad) / Math.max(y1 - y0, 1e-3));
     const px = (x) => pad + (x - x0) * s;
     const py = (y) => c.height - pad - (y - y0) * s;
-    ctx.strokeStyle = '#888';
+    ctx.strokeStyle = canvasTheme(ctx.canvas).muted ?? '#888';
     ctx.lineWidth = 1;
     ctx.beginPath();
     ctx.moveTo(pad, py(0));
     ctx.lineTo(c.width - pad / 2, py(0));
     ctx.stroke();
-    ctx.fillStyle = '#555';
+    ctx.fillStyle = canvasTheme(ctx.canvas).muted ?? '#555';
     ctx.font = '11px system-ui, sans-serif';
     ctx.fillText(`${x0.toFixed(1)} m`, pad - 8, c.height - pad + 14);
     ctx.fillText(`${x1.toFixed(1)} m`, px(x1) - 22, c.height - pad + 14);
@@ -315,7 +317,7 @@ export class View {
     ctx.beginPath();
     ctx.arc(px(xs[xs.length - 1]), py(ys[ys.length - 1]), 3.5, 0, 2 * Math.PI);
     ctx.fill();
-    ctx.fillStyle = '#333';
+    ctx.fillStyle = canvasTheme(ctx.canvas).ink ?? '#333';
     ctx.fillText(`${this.trace.steps} steps: ${this.trace.distance.toFixed(2)} m, return ${this.trace.total_reward.toFixed(1)}  (● start, ● end)`, pad, c.height - 6);
   }
 
@@ -340,16 +342,17 @@ export class View {
     const X = (x) => W / 2 + (x - this.camera) * SCALE;
     const Y = (y) => H - FLOOR - y * SCALE;
     ctx.clearRect(0, 0, W, H);
-    ctx.fillStyle = '#f4f1ea';
+    fillThemeBackground(ctx);
+    ctx.fillStyle = canvasTheme(ctx.canvas).grid ?? '#f4f1ea';
     ctx.fillRect(0, Y(0), W, FLOOR);
-    ctx.strokeStyle = '#8a8272';
+    ctx.strokeStyle = canvasTheme(ctx.canvas).muted ?? '#8a8272';
     ctx.lineWidth = 2;
     ctx.beginPath();
     ctx.moveTo(0, Y(0));
     ctx.lineTo(W, Y(0));
     ctx.stroke();
     // Metre marks, labelled every 5 m, so motion shows while the camera follows.
-    ctx.fillStyle = '#6b6559';
+    ctx.fillStyle = canvasTheme(ctx.canvas).muted ?? '#6b6559';
     ctx.font = '11px system-ui, sans-serif';
     ctx.lineWidth = 1;
     const first = Math.floor(this.camera - W / 2 / SCALE);
@@ -389,17 +392,17 @@ export class View {
       ctx.fillText(String(i + 1), X(x) - 3, Y(y) + 4);
     }
     // Joints at the module tips.
-    ctx.fillStyle = '#1d2127';
+    ctx.fillStyle = canvasTheme(ctx.canvas).ink ?? '#1d2127';
     for (let i = 0; i + 1 < n; i++) {
       const [x, y, a] = module(i);
       ctx.beginPath();
       ctx.arc(X(x - Math.cos(a) * length / 2), Y(y - Math.sin(a) * length / 2), 3, 0, 2 * Math.PI);
       ctx.fill();
     }
-    ctx.fillStyle = '#1d2127';
+    ctx.fillStyle = canvasTheme(ctx.canvas).ink ?? '#1d2127';
     ctx.font = '13px system-ui, sans-serif';
     ctx.fillText(`distance travelled ${f.distance >= 0 ? '+' : '−'}${Math.abs(f.distance).toFixed(2)} m   step ${f.episodeSteps} / 200 (${(f.episodeSteps * STEP_SECONDS).toFixed(1)} s)`, 10, 18);
-    ctx.fillStyle = '#666';
+    ctx.fillStyle = canvasTheme(ctx.canvas).muted ?? '#666';
     ctx.font = '11px system-ui, sans-serif';
     ctx.fillText(f.mode === 'train' ? 'training (exploring)' : 'greedy policy', 10, 34);
     ctx.fillText('front →', W - 52, 18);

@@ -11,7 +11,7 @@
 // snapshot is exact; `restore: true` continues the saved lab instead of starting one, so a
 // reload loses at most the episode that was running, and the resumed run is the uninterrupted one.
 
-import { Autosave, createSaved, restoreSaved, withoutSave } from '../autosave.js';
+import { Autosave, createSaved, newEvents, restoreSaved, withoutSave } from '../autosave.js';
 import { advanceWithin } from '../budget.js';
 import { recordsToCsv } from '../csv.js';
 import { readRecord, readRecords } from '../layout.js';
@@ -45,8 +45,10 @@ class CrawlerTask {
     this.layout = wasm.DeepLab.layout();
     this.sentEpisodes = 0;
     this.mode = 'train';
-    // Whether `budgetdone` was sent for the current budget (raising it arms it again).
-    this.budgetReported = false;
+    // Whether `budgetdone` was sent for the current budget (raising it arms it again); a
+    // restored lab's saved episodes and spent budget reach the charts but are not news.
+    this.budgetReported = this.restored && this.lab.totalSteps() >= this.budget;
+    this.restoredEpisodes = this.restored ? (this.episodesSince(0).at(-1)?.episode ?? null) : null;
   }
 
   info() {
@@ -88,7 +90,7 @@ class CrawlerTask {
     // The finished episodes, each `{episode, steps, reward, terminated, end_step, distance}`.
     const history = this.episodesSince(this.sentEpisodes);
     this.sentEpisodes += history.length;
-    const events = history.map(({ episode, steps, reward, distance }) => ({ type: 'episode', detail: { episode, steps, reward, distance } }));
+    const events = newEvents(history.map(({ episode, steps, reward, distance }) => ({ type: 'episode', detail: { episode, steps, reward, distance } })), this.restoredEpisodes);
     const totalSteps = lab.totalSteps();
     if (!this.budgetReported && totalSteps >= this.budget) {
       this.budgetReported = true;

@@ -4,6 +4,7 @@
 // handed; its own state is the camera's zoom and the trail.
 import { circle, deg, setupCanvas, signed } from './canvas.js';
 import { SENSOR_RANGE } from './scene.js';
+import { canvasTheme } from '../../theme.js';
 
 // Slack (0 N) grey and thin, through orange, to the motor's limit red and thick: apart from the
 // blue body it is drawn on.
@@ -57,7 +58,7 @@ export class ArenaView {
     const scale = W / 2 / this.extent;
     const toPx = (wx, wy) => [W / 2 + (wx - lightX) * scale, H / 2 - (wy - lightY) * scale];
     ctx.save();
-    ctx.fillStyle = '#fbfbf8';
+    ctx.fillStyle = canvasTheme(ctx.canvas).bg ?? '#fbfbf8';
     ctx.fillRect(0, 0, W, 490);
     ctx.beginPath();
     ctx.rect(0, 0, W, H);
@@ -85,7 +86,7 @@ export class ArenaView {
   }
 
   drawGround(ctx, toPx, scale, W, H) {
-    ctx.strokeStyle = '#ecedf0';
+    ctx.strokeStyle = canvasTheme(ctx.canvas).grid ?? '#ecedf0';
     ctx.lineWidth = 1;
     const grid = 0.25;
     const [ox, oy] = toPx(0, 0);
@@ -98,7 +99,7 @@ export class ArenaView {
     // The paper's auxiliary circle (Fig. 7), which the robot cannot see: 0.5 m, where trials start.
     circle(ctx, ox, oy, 0.5 * scale, { stroke: '#c9ccd3', dash: [5, 5] });
     // Scale bar.
-    ctx.fillStyle = '#666';
+    ctx.fillStyle = canvasTheme(ctx.canvas).muted ?? '#666';
     ctx.fillRect(12, H - 14, 0.25 * scale, 3);
     ctx.font = '11px system-ui, sans-serif';
     ctx.fillText('0.25 m', 12, H - 19);
@@ -240,7 +241,7 @@ export class ArenaView {
   drawHud(ctx, W, H, time) {
     const f = this.frame;
     ctx.font = '12px system-ui, sans-serif';
-    ctx.fillStyle = '#1d2127';
+    ctx.fillStyle = canvasTheme(ctx.canvas).ink ?? '#1d2127';
     ctx.textAlign = 'left';
     ctx.fillText(`trial ${this.trials + 1} · ${time.toFixed(1)} s of ${this.info.config.trial_seconds} s`, 10, 18);
     const { sensor_x: x, state } = this.scene.header;
@@ -252,7 +253,7 @@ export class ArenaView {
     // Wire tension key.
     const wires = this.info.config.env.wires;
     ctx.textAlign = 'right';
-    ctx.fillStyle = '#666';
+    ctx.fillStyle = canvasTheme(ctx.canvas).muted ?? '#666';
     ctx.font = '11px system-ui, sans-serif';
     ctx.fillText(`wire tension 0 … ${wires.max_tension} N`, W - 10, H - 22);
     for (let i = 0; i <= 6; i++) {
@@ -275,7 +276,7 @@ export class ArenaView {
     const width = W - left - 14;
     const top = H + 12;
     ctx.font = '11px system-ui, sans-serif';
-    ctx.fillStyle = '#1d2127';
+    ctx.fillStyle = canvasTheme(ctx.canvas).ink ?? '#1d2127';
     ctx.fillText('light x', 8, top + 11);
     const [, xMax] = SENSOR_RANGE;
     this.states.lightBins.forEach(([lo, hi], bin) => {
@@ -288,7 +289,7 @@ export class ArenaView {
       ctx.fillText(String(bin), left + (((lo + hi) / 2) / xMax) * width, top + 12);
     });
     ctx.textAlign = 'left';
-    ctx.fillStyle = '#777';
+    ctx.fillStyle = canvasTheme(ctx.canvas).muted ?? '#777';
     ctx.fillText('0 · right', left, top + 28);
     ctx.textAlign = 'center';
     ctx.fillText('2.5 ahead', left + width / 2, top + 28);
@@ -300,7 +301,7 @@ export class ArenaView {
       ctx.fillText('out of view', left + width / 2 - 30, top - 2);
     } else {
       const mx = left + (x / xMax) * width;
-      ctx.fillStyle = '#1d2127';
+      ctx.fillStyle = canvasTheme(ctx.canvas).ink ?? '#1d2127';
       ctx.beginPath();
       ctx.moveTo(mx, top + 1);
       ctx.lineTo(mx - 5, top - 8);
@@ -311,10 +312,10 @@ export class ArenaView {
     }
     // Tail: Table II's five angles; the bar shows ψ, the ring the target.
     const ty = top + 44;
-    ctx.fillStyle = '#1d2127';
+    ctx.fillStyle = canvasTheme(ctx.canvas).ink ?? '#1d2127';
     ctx.fillText('tail ψ', 8, ty + 4);
     const at = (degrees) => left + ((degrees + 62.5) / 125) * width;
-    ctx.strokeStyle = '#c9ccd3';
+    ctx.strokeStyle = canvasTheme(ctx.canvas).grid ?? '#c9ccd3';
     ctx.lineWidth = 2;
     ctx.beginPath();
     ctx.moveTo(at(-62.5), ty);
@@ -322,12 +323,12 @@ export class ArenaView {
     ctx.stroke();
     this.states.tailDeg.forEach((d, i) => {
       circle(ctx, at(d), ty, i === tailBin ? 5 : 3.5, { fill: i === tailBin ? '#a05fd0' : '#c9ccd3' });
-      ctx.fillStyle = '#777';
+      ctx.fillStyle = canvasTheme(ctx.canvas).muted ?? '#777';
       ctx.textAlign = 'center';
       ctx.fillText(`${signed(d)}°`, at(d), ty + 16);
     });
     ctx.textAlign = 'left';
-    ctx.strokeStyle = '#1d2127';
+    ctx.strokeStyle = canvasTheme(ctx.canvas).ink ?? '#1d2127';
     ctx.lineWidth = 3;
     ctx.beginPath();
     ctx.moveTo(at(deg(psi)), ty - 8);

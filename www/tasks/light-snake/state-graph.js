@@ -2,6 +2,7 @@
 // Figs. 11–12): nodes are visited states (area ∝ visits), arrows transitions with their counts,
 // both on one layout so a state sits at the same place; and the arenas' total variation distance.
 import { circle, setupCanvas, signed } from './canvas.js';
+import { canvasTheme } from '../../theme.js';
 
 // A node's size: decisions taken from it, or for a state where trials end, arrivals.
 function nodeWeights(graph, nodes) {
@@ -69,11 +70,11 @@ export class StateGraphs {
     const pos = (node) => (node === states.outOfView
       ? [W - right / 2, midY]
       : [left + (column.get(Math.floor(node / tails)) + 0.5) * cw, top + (tails - 1 - (node % tails) + 0.5) * ch]);
-    ctx.fillStyle = '#fff';
+    ctx.fillStyle = canvasTheme(ctx.canvas).bg ?? '#fff';
     ctx.fillRect(0, 0, W, H);
     // Axes: light bin across (Table I), tail angle up (Table II).
     ctx.font = '11px system-ui, sans-serif';
-    ctx.fillStyle = '#777';
+    ctx.fillStyle = canvasTheme(ctx.canvas).muted ?? '#777';
     ctx.textAlign = 'center';
     layout.columns.forEach((bin, i) => {
       const [lo, hi] = states.lightBins[bin];
@@ -84,7 +85,7 @@ export class StateGraphs {
     if (layout.outOfView) {
       ctx.fillText('out of', W - right / 2, midY - 26);
       ctx.fillText('view', W - right / 2, midY - 14);
-      ctx.strokeStyle = '#e1e4e8';
+      ctx.strokeStyle = canvasTheme(ctx.canvas).grid ?? '#e1e4e8';
       ctx.setLineDash([3, 3]);
       ctx.beginPath();
       ctx.moveTo(W - right, top);
@@ -115,7 +116,7 @@ export class StateGraphs {
     const maxWeight = Math.max(1, ...weight);
     const radius = (node) => 4 + 11 * Math.sqrt(weight[node] / maxWeight);
     if (edges.length === 0) {
-      ctx.fillStyle = '#999';
+      ctx.fillStyle = canvasTheme(ctx.canvas).muted ?? '#999';
       ctx.textAlign = 'center';
       ctx.font = '13px system-ui, sans-serif';
       ctx.fillText('no decisions in this arena yet', left + (layout.columns.length * cw) / 2, midY);
@@ -185,7 +186,7 @@ export class StateGraphs {
     ctx.strokeStyle = 'rgba(255, 255, 255, 0.9)';
     for (const [text, lx, ly] of labels) {
       ctx.strokeText(text, lx, ly + 3);
-      ctx.fillStyle = '#1d2127';
+      ctx.fillStyle = canvasTheme(ctx.canvas).ink ?? '#1d2127';
       ctx.fillText(text, lx, ly + 3);
     }
     ctx.textAlign = 'left';

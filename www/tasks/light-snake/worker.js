@@ -10,7 +10,7 @@
 // and arena in use) is saved into IndexedDB every few seconds, between trials, where a snapshot
 // is exact; `restore: true` continues the saved lab instead of starting one.
 
-import { Autosave, createSaved, restoreSaved } from '../autosave.js';
+import { Autosave, createSaved, newEvents, restoreSaved } from '../autosave.js';
 import { advanceWithin } from '../budget.js';
 import { withDefaults } from '../config.js';
 import { recordsToCsv } from '../csv.js';
@@ -37,6 +37,8 @@ class LightSnakeTask {
     if (lab) this.frozen = Boolean(saved.frozen);
     this.stepsPerDecision = Math.round(this.lab.config().env.decision_seconds / STEP_SECONDS);
     this.sentTrials = 0;
+    // The saved trials reach the charts but are not announced again as events.
+    this.restoredTrials = lab ? (lab.historySince(0).at(-1)?.trial ?? null) : null;
     this.sentGraphs = null;
     this.mode = 'train';
   }
@@ -89,10 +91,10 @@ class LightSnakeTask {
       reward: lab.rewardPreset(),
       frozen: this.frozen,
       mode: this.mode,
-      events: history.map((t) => ({
+      events: newEvents(history.map((t) => ({
         type: 'trial',
         detail: { trial: t.trial, mode: t.mode, arena: t.arena, decisions: t.decisions, reward: t.total_reward, seconds: t.seconds, end: t.end },
-      })),
+      })), this.restoredTrials),
       saved: this.autosave.status(),
     };
     // The graphs (two 36×36 count matrices) only when a count changed.

@@ -4,6 +4,7 @@ import { LiveChart } from '../../chart.js';
 import { readRecord, readRecords } from '../layout.js';
 import { SavedRun, storeKey } from '../saved-run.js';
 import { download, el, heat, onFileDrop } from '../ui.js';
+import { canvasTheme } from '../../theme.js';
 
 const HEADING_ARROWS = ['↑', '→', '↓', '←'];
 const HEADING_NAMES = ['up', 'right', 'down', 'left'];
@@ -272,15 +273,20 @@ export class View {
     return (blocked(heading - 1) << 2) | (blocked(heading + 1) << 1) | blocked(heading);
   }
 
+  // The maze again, in the palette of a new colour scheme (the element's redrawInTheme).
+  redraw() {
+    if (this.frame) this.drawMaze();
+  }
+
   drawMaze() {
     const ctx = this.canvas.getContext('2d');
     const { grid, start, goal } = this.info.maze;
     const s = this.cell;
     const cols = grid[0].length;
-    ctx.fillStyle = '#fdfdfb';
+    ctx.fillStyle = canvasTheme(ctx.canvas).bg ?? '#fdfdfb';
     ctx.fillRect(0, 0, this.canvas.width, this.canvas.height);
     grid.forEach((row, r) => row.forEach((wall, c) => {
-      if (wall) { ctx.fillStyle = '#34383f'; ctx.fillRect(c * s, r * s, s, s); }
+      if (wall) { ctx.fillStyle = canvasTheme(ctx.canvas).wall ?? '#34383f'; ctx.fillRect(c * s, r * s, s, s); }
     }));
     if (this.info.config.env.encoding === 'position') this.drawValues(ctx, grid, s);
     // The running episode's trail, newest darkest.

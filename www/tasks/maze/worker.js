@@ -4,12 +4,12 @@
 // is saved into IndexedDB every few seconds while it trains and after an edit or import;
 // `restore: true` continues the saved lab instead of starting one.
 
-import { Autosave, createSaved, restoreSaved, withoutSave } from '../autosave.js';
+import { Autosave, createSaved, newEvents, restoreSaved, withoutSave } from '../autosave.js';
 import { advanceWithin } from '../budget.js';
 import { withDefaults } from '../config.js';
 import { recordsToCsv } from '../csv.js';
 import { createStudentTask } from './student.js';
-import { readRecords } from '../layout.js';
+import { lastRecord, readRecords } from '../layout.js';
 
 // A finished training episode's events (events.js): `episode`, and `goal` if it reached the exit.
 export function episodeEvents({ episode, steps, reward, reached_goal: reached, epsilon }) {
@@ -36,6 +36,8 @@ class MazeTask {
     this.layout = wasm.MazeLab.layout();
     this.sentEpisodes = 0;
     this.lastGreedy = null;
+    // The saved episodes reach the charts but are not announced again as events.
+    this.restoredEpisodes = lastRecord(lab?.historySince(0) ?? [], this.layout.history)?.episode ?? null;
   }
 
   info() {
@@ -76,7 +78,7 @@ class MazeTask {
       qTable: this.lab.qTable(),
       history,
       lastGreedy: this.lastGreedy,
-      events: readRecords(history, this.layout.history).flatMap(episodeEvents),
+      events: newEvents(readRecords(history, this.layout.history).flatMap(episodeEvents), this.restoredEpisodes),
       saved: this.autosave.status(),
     };
   }

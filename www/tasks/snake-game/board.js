@@ -1,6 +1,7 @@
 // The Snake game's race boards: reading `boards()` (every board back to back, each a header then
 // its cells) by the lab's layout, and drawing one board.
 import { readRecord } from '../layout.js';
+import { canvasTheme } from '../../theme.js';
 
 const DIRS = [[0, -1], [1, 0], [0, 1], [-1, 0]]; // dx, dy per heading
 
@@ -30,9 +31,9 @@ export function drawBoard(canvas, { rows, cols, cells, heading, end, length }, s
     canvas.height = rows * s;
   }
   const ctx = canvas.getContext('2d');
-  ctx.fillStyle = '#f7f8f3';
+  ctx.fillStyle = canvasTheme(ctx.canvas).bg ?? '#f7f8f3';
   ctx.fillRect(0, 0, canvas.width, canvas.height);
-  ctx.strokeStyle = 'rgba(0,0,0,0.05)';
+  ctx.strokeStyle = canvasTheme(ctx.canvas).grid ?? 'rgba(0,0,0,0.05)';
   ctx.lineWidth = 1;
   for (let r = 1; r < rows; r++) { ctx.beginPath(); ctx.moveTo(0, r * s + 0.5); ctx.lineTo(cols * s, r * s + 0.5); ctx.stroke(); }
   for (let c = 1; c < cols; c++) { ctx.beginPath(); ctx.moveTo(c * s + 0.5, 0); ctx.lineTo(c * s + 0.5, rows * s); ctx.stroke(); }
@@ -48,7 +49,7 @@ export function drawBoard(canvas, { rows, cols, cells, heading, end, length }, s
         ctx.arc((c + 0.5) * s, (r + 0.5) * s, s * 0.36, 0, 2 * Math.PI);
         ctx.fill();
       } else if (v === 2) {
-        ctx.fillStyle = '#5b6068';
+        ctx.fillStyle = canvasTheme(ctx.canvas).wall ?? '#5b6068';
         ctx.fillRect(c * s, r * s, s, s);
       } else {
         const i = v - 3;

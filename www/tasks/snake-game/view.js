@@ -7,6 +7,7 @@
 // play/pause and speed (ticks per second; one tick = one move on every live board).
 import { LiveChart } from '../../chart.js';
 import { lastRecord, readRecord, readRecords } from '../layout.js';
+import { SavedRun, storeKey } from '../saved-run.js';
 import { download, el, heat, onFileDrop } from '../ui.js';
 import { drawBoard, readBoards } from './board.js';
 
@@ -92,6 +93,7 @@ export class View {
 
     // Learning.
     this.chartsEl = el('div', { class: 'charts snake-charts' });
+    this.savedRun = new SavedRun(lab);
     this.qEl = el('div', { class: 'qview' });
     this.fileInput = el('input', { type: 'file', accept: '.json,application/json', hidden: '' });
     this.fileInput.onchange = () => this.fileInput.files[0] && this.importFile(this.fileInput.files[0]);
@@ -113,7 +115,7 @@ export class View {
       el('div', { class: 'columns' },
         el('div', { class: 'col learn-col' },
           el('h3', {}, 'Learning ', el('small', {}, 'Train / Pause / Step above train the learners; their race boards play the greedy policy')),
-          this.chartsEl),
+          this.chartsEl, this.savedRun.element),
         el('div', { class: 'col q-col' },
           el('h3', {}, 'Tabular Q-values now ', el('small', {}, 'on its race board; ★ greedy')),
           this.qEl,
@@ -146,7 +148,11 @@ export class View {
 
   // Embed attributes: board-size, seed, agents (comma list), race-speed (ticks/s), games,
   // alpha, gamma, epsilon, epsilon-decay; speed and autoplay are the element's.
-  configFromAttributes(host) {
+  // `opening`: the page's first build, which continues the lab saved in this browser, if any;
+  // a later attribute change builds a new one.
+  configFromAttributes(host, { opening = false } = {}) {
+    // One saved lab per Snake game of a page, kept in this browser; opening the page continues it.
+    this.store = storeKey(host, 'snake-game');
     const f = this.form.elements;
     const attr = (name) => host.getAttribute(name);
     if (host.hasAttribute('board-size')) f.side.value = attr('board-size');
@@ -161,7 +167,7 @@ export class View {
     }
     // The race plays from the start unless race-speed="0".
     this.raceAutoplay = attr('race-speed') !== '0';
-    return this.config();
+    return { ...this.config(), restore: opening };
   }
 
   // The form as a partial SnakeGameLabConfig: only the fields that hold something (a blank one
@@ -180,7 +186,7 @@ export class View {
     const epsilon = pick([['start', 'eps_start'], ['decay', 'eps_decay'], ['min', 'eps_min']]);
     const learning = pick([['learning_rate', 'learning_rate'], ['discount', 'discount']]);
     if (Object.keys(epsilon).length) learning.epsilon = epsilon;
-    const config = { map: { board }, racers, learning, ...pick([['seed', 'seed'], ['eval_every', 'eval_every'], ['eval_games', 'eval_games']]) };
+    const config = { map: { board }, racers, learning, ...pick([['seed', 'seed'], ['eval_every', 'eval_every'], ['eval_games', 'eval_games']]), store: this.store ?? null };
     if (racers.includes('dqn')) {
       config.dqn = pick([['learning_rate', 'dqn_lr'], ['gamma', 'dqn_gamma'], ['batch_size', 'dqn_batch']]);
       if (given('dqn_hidden')) config.dqn.hidden = f.dqn_hidden.value.split(',').map((s) => Number(s.trim()));
@@ -219,6 +225,7 @@ export class View {
     const fresh = info.id !== this.info?.id;
     this.info = info;
     if (!fresh) return;
+    if (info.restoreError) this.lab.error(`The lab saved in this browser could not be continued, so a new one starts: ${info.restoreError}`);
     this.lastEval = null;
     this.leaderboardRun = null;
     this.lbTable.replaceChildren();
@@ -279,6 +286,7 @@ export class View {
 
   onFrame(frame) {
     this.frame = frame;
+    this.savedRun.update(frame.saved);
     if (!this.info) return;
     for (const [learner, data] of Object.entries(frame.learners)) {
       const chart = this.charts[learner];
@@ -295,6 +303,11 @@ export class View {
     this.drawBoards();
     this.drawQ();
     this.updateStats();
+  }
+
+  // The boards again, in the palette of a new colour scheme (the element's redrawInTheme).
+  redraw() {
+    if (this.frame && this.info) this.drawBoards();
   }
 
   drawBoards() {

@@ -1,7 +1,13 @@
 // Worker side of the Snake game: wraps the wasm SnakeGameLab. The page's clock trains the learners
 // (`advance`); the race and the leaderboard are driven by the view through commands, each
 // answered within a time budget so training, racing and the page stay responsive together.
+//
+// With `store` in the config the lab (each learner's table or networks, replay, generators,
+// history and evaluations; the race's seed and results) is saved into IndexedDB every few
+// seconds, when every learner is between training episodes, where a snapshot is exact;
+// `restore: true` continues the saved lab instead of starting one (its race round starts over).
 
+import { Autosave, createSaved, restoreSaved } from '../autosave.js';
 import { advanceWithin } from '../budget.js';
 import { withDefaults } from '../config.js';
 import { recordsToCsv } from '../csv.js';
@@ -11,14 +17,17 @@ const LEARNERS = ['tabular-q', 'dqn'];
 let created = 0; // labs made by this worker: tells the view a reset took effect
 
 export function create(wasm, config) {
-  return new SnakeGameTask(wasm, config);
+  return createSaved(config, (rest, store, saved) => new SnakeGameTask(wasm, rest, store, saved));
 }
 
 class SnakeGameTask {
-  constructor(wasm, config) {
+  constructor(wasm, config, store = null, saved = null) {
     this.wasm = wasm;
+    this.autosave = new Autosave(store, () => ({ value: { task: 'snake-game', snapshot: this.lab.snapshot() }, totalSteps: null }));
+    const { lab, error } = restoreSaved(saved, 'snake-game', (s) => wasm.SnakeGameLab.restore(s.snapshot));
+    [this.restored, this.restoreError] = [lab !== null, error];
     // The page sends what its form and attributes set; every other field keeps Rust's default.
-    this.lab = new wasm.SnakeGameLab(withDefaults(wasm.SnakeGameLab.defaultConfig(), config));
+    this.lab = lab ?? new wasm.SnakeGameLab(withDefaults(wasm.SnakeGameLab.defaultConfig(), config));
     this.id = ++created;
     // The flat arrays' record layouts, from the lab's class (the one source of their fields).
     this.layout = this.lab.constructor.layout();
@@ -26,6 +35,9 @@ class SnakeGameTask {
     // The tabular learner always exists (it owns the exported table); DQN only when it races.
     this.learners = LEARNERS.filter((l) => l === 'tabular-q' || names.includes(l));
     this.sent = Object.fromEntries(this.learners.map((l) => [l, { history: 0, evals: 0 }]));
+    // A restored lab's charts get its whole history, but its events are for episodes after the
+    // restore only (see events.js).
+    this.eventsAfter = Object.fromEntries(this.learners.map((l) => [l, this.lab.episodes(l)]));
   }
 
   info() {
@@ -37,14 +49,25 @@ class SnakeGameTask {
       learners: this.learners,
       actionLabels: this.lab.actionLabels(),
       version: this.wasm.version(),
+      restored: this.restored,
+      restoreError: this.restoreError,
     };
   }
 
   // `steps` training steps of every learner (Infinity = as many as fit in the budget).
   advance(request) {
     const run = (n) => {
-      for (const learner of this.learners) this.lab.train(n, learner);
-      return n;
+      if (!this.autosave.due()) {
+        for (const learner of this.learners) this.lab.train(n, learner);
+        return n;
+      }
+      // A save is due: each learner trains on to the end of its running episode (at most the
+      // same steps), and the lab is saved once every learner is between episodes. Each learner's
+      // run depends only on its own steps, so this changes no result.
+      const trained = this.learners.map((learner) => this.lab.trainToEpisodeEnd(n, learner).steps);
+      // The write goes on while the lab trains; its status reaches the view with the next frames.
+      if (this.lab.atEpisodeBoundary()) this.autosave.save();
+      return Math.max(...trained);
     };
     // DQN does a gradient step per environment step: smaller chunks keep it within the budget.
     const chunk = this.learners.includes('dqn') ? 16 : 512;
@@ -64,6 +87,7 @@ class SnakeGameTask {
       if (history.length) sent.history = lastRecord(history, this.layout.history).episode;
       sent.evals += evals.length / this.layout.evaluation.length;
       for (const { episode, length, steps, reward, epsilon } of readRecords(history, this.layout.history)) {
+        if (episode <= this.eventsAfter[l]) continue;
         events.push({ type: 'episode', detail: { learner: l, episode, length, steps, reward, epsilon } });
       }
       learners[l] = { history, evals, episodes: lab.episodes(l), epsilon: lab.epsilon(l), q: lab.qValues(l) };
@@ -74,6 +98,7 @@ class SnakeGameTask {
       standings: lab.raceStandings(),
       learners,
       events,
+      saved: this.autosave.status(),
     };
   }
 
@@ -106,6 +131,8 @@ class SnakeGameTask {
       case 'importJson':
         lab.importJson(args.json, args.learner ?? 'tabular-q');
         return null;
+      case 'forgetSaved':
+        return this.autosave.forget().then(() => null);
       default:
         throw new Error(`unknown snake-game command '${name}'`);
     }
