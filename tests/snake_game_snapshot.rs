@@ -144,3 +144,17 @@ fn a_snapshot_mid_episode_is_refused_and_bad_snapshots_are_typed_errors() {
     let err = edited(&|v| v["state"]["tabular"]["env_rng"] = "seven".into());
     assert!(matches!(err, Error::Snapshot(_)), "{err}");
 }
+
+#[test]
+fn training_in_chunks_records_what_one_call_records() {
+    let mut whole = SnakeGameLab::new(with_dqn(Features::default())).unwrap();
+    let mut chunked = SnakeGameLab::new(with_dqn(Features::default())).unwrap();
+    for kind in learners(&whole) {
+        whole.learner_mut(kind).unwrap().train(1_500).unwrap();
+        // Calls ending mid-episode: the records (ε included) must not show where they ended.
+        for n in [7, 300, 13, 680, 500] {
+            chunked.learner_mut(kind).unwrap().train(n).unwrap();
+        }
+    }
+    assert_eq!(records(&chunked), records(&whole));
+}

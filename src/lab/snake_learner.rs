@@ -305,6 +305,9 @@ pub struct Learner<A: SnakeAgent, E: ArenaEnv<Obs = A::Obs>> {
     eval_every: usize,
     eval_games: usize,
     steps_trained: u64,
+    /// ε the running episode started with (kept across training calls, so the record does not
+    /// depend on where one call ended and the next began).
+    episode_epsilon: f64,
     history: History<EpisodeRecord>,
     evaluations: Vec<Evaluation>,
 }
@@ -396,6 +399,7 @@ where
             eval_every,
             eval_games: eval_games.max(1),
             steps_trained: 0,
+            episode_epsilon: 0.0,
             history: History::default(),
             evaluations: Vec::new(),
         })
@@ -403,10 +407,9 @@ where
 
     fn train_until(&mut self, steps: usize, episodes: usize) -> Result<TrainAdvance> {
         let mut done = TrainAdvance::default();
-        let mut epsilon = self.agent.epsilon();
         while done.steps < steps && done.episodes_finished < episodes {
             if !self.runner.in_episode() {
-                epsilon = self.agent.epsilon();
+                self.episode_epsilon = self.agent.epsilon();
             }
             let ended = self.runner.step(&mut self.env, &mut self.agent, Mode::Train, None)?;
             self.steps_trained += 1;
@@ -419,7 +422,7 @@ where
                     length: arena.length(),
                     steps: stats.steps,
                     total_reward: stats.total_reward,
-                    epsilon,
+                    epsilon: self.episode_epsilon,
                     end,
                 });
                 done.episodes_finished += 1;
