@@ -23,6 +23,9 @@ use crate::nn::mlp::MlpData;
 use crate::nn::{QNet, Tape};
 use crate::planner::snake::SnakePolicy;
 
+mod snapshot;
+pub use snapshot::{LearnerState, Snapshotted};
+
 /// Seeds of the evaluation games: apart from training and race seeds.
 pub const EVAL_SEED: u64 = 1_000_000;
 
@@ -268,10 +271,16 @@ impl SnakeAgent for SnakeDqn {
 pub trait ArenaEnv: Env<Action = usize> {
     /// The arena underneath.
     fn arena(&self) -> &Arena;
+    /// The arena underneath, to put a snapshot's generator back.
+    fn arena_mut(&mut self) -> &mut Arena;
 }
 
 impl ArenaEnv for Arena {
     fn arena(&self) -> &Arena {
+        self
+    }
+
+    fn arena_mut(&mut self) -> &mut Arena {
         self
     }
 }
@@ -279,6 +288,10 @@ impl ArenaEnv for Arena {
 impl ArenaEnv for Featured {
     fn arena(&self) -> &Arena {
         &self.arena
+    }
+
+    fn arena_mut(&mut self) -> &mut Arena {
+        &mut self.arena
     }
 }
 
@@ -292,6 +305,9 @@ pub struct Learner<A: SnakeAgent, E: ArenaEnv<Obs = A::Obs>> {
     eval_every: usize,
     eval_games: usize,
     steps_trained: u64,
+    /// ε the running episode started with (kept across training calls, so the record does not
+    /// depend on where one call ended and the next began).
+    episode_epsilon: f64,
     history: History<EpisodeRecord>,
     evaluations: Vec<Evaluation>,
 }
@@ -383,6 +399,7 @@ where
             eval_every,
             eval_games: eval_games.max(1),
             steps_trained: 0,
+            episode_epsilon: 0.0,
             history: History::default(),
             evaluations: Vec::new(),
         })
@@ -390,10 +407,9 @@ where
 
     fn train_until(&mut self, steps: usize, episodes: usize) -> Result<TrainAdvance> {
         let mut done = TrainAdvance::default();
-        let mut epsilon = self.agent.epsilon();
         while done.steps < steps && done.episodes_finished < episodes {
             if !self.runner.in_episode() {
-                epsilon = self.agent.epsilon();
+                self.episode_epsilon = self.agent.epsilon();
             }
             let ended = self.runner.step(&mut self.env, &mut self.agent, Mode::Train, None)?;
             self.steps_trained += 1;
@@ -406,7 +422,7 @@ where
                     length: arena.length(),
                     steps: stats.steps,
                     total_reward: stats.total_reward,
-                    epsilon,
+                    epsilon: self.episode_epsilon,
                     end,
                 });
                 done.episodes_finished += 1;
