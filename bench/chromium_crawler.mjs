@@ -38,8 +38,9 @@ try {
     const run = await page.evaluate(async ([seed, budget, gait, preset]) => {
       document.body.insertAdjacentHTML('beforeend', `<snake-lab task="crawler" seed="${seed}" preset="${preset}" reward="forward" budget="${budget}" speed="max"></snake-lab>`);
       const lab = document.querySelector('snake-lab[task=crawler]');
-      // A lab starts its worker when it first comes on screen (lazy start).
-      lab.scrollIntoView();
+      // A lab starts its worker when it stays on screen (lazy start); scrolling to it is not
+      // enough while the labs above it still grow, so start it as Train would.
+      await lab.start();
       while (!lab.view?.frame) await new Promise((r) => setTimeout(r, 50));
       const t0 = performance.now();
       lab.shadowRoot.querySelector('button[data-act=train]').click();

@@ -12,6 +12,12 @@ export type * from './www/events.js';
  */
 export declare class SnakeLab extends HTMLElement {
   static assets: string | null;
+  /**
+   * Starts the lab's worker and builds its lab now instead of when it comes on screen (lazy
+   * start); resolves to whether the lab was built. Called right after the element is inserted,
+   * it starts the lab as soon as its view has loaded.
+   */
+  start(): Promise<boolean>;
   /** Starts the clock (the Train button). */
   play(): void;
   /** Stops the clock (the Pause button). */

@@ -21,11 +21,13 @@ export const lifecycleMethods = {
       this.idle = false;
       this.stopped = `this browser lacks ${missing.map(({ name }) => name).join(' and ')}`;
       for (const control of this.shadow.querySelectorAll('button, input, select')) control.disabled = true;
+      this.answerEarlyStart?.(false);
       return;
     }
-    // A lab a shared link names starts at once (its build scrolls it into view).
-    if (this.sharedInHash()) {
-      this.start();
+    // A lab a shared link names starts at once (its build scrolls it into view), as does one
+    // whose start() was called while its view was still loading.
+    if (this.sharedInHash() || this.answerEarlyStart) {
+      this.answerEarlyStart?.(this.start());
       return;
     }
     // Only a lab that stays on screen starts: while the labs above it are still loading their
@@ -38,7 +40,8 @@ export const lifecycleMethods = {
   },
 
   // Starts the worker and builds the lab from the attributes, once; resolves to whether the lab
-  // was built.
+  // was built. Called on a lab just inserted, whose view is still loading, it starts the lab as
+  // soon as the view is there.
   start() {
     if (this.idle) {
       this.idle = false;
@@ -46,6 +49,9 @@ export const lifecycleMethods = {
       this.startWorker();
       this.startup = this.buildLab();
       this.onStarted(this.startup);
+    } else if (this.idle === undefined && !this.startup) {
+      this.earlyStart ??= new Promise((resolve) => { this.answerEarlyStart = resolve; });
+      return this.earlyStart;
     }
     return this.startup ?? Promise.resolve(false);
   },

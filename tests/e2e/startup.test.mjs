@@ -42,6 +42,22 @@ test('the index page starts a worker only for the labs on screen, and one more f
   assert.deepEqual(problems, []);
 });
 
+test('start() on a lab just inserted below the fold builds it once its view has loaded', async () => {
+  const { page, problems } = await openPage('/www/embed-example.html');
+  const result = await page.evaluate(async () => {
+    const spacer = document.createElement('div');
+    spacer.style.height = '3000px';
+    document.body.append(spacer);
+    document.body.insertAdjacentHTML('beforeend', '<snake-lab id="late" task="maze" seed="2"></snake-lab>');
+    const lab = document.getElementById('late');
+    const built = await lab.start(); // called while the element is still loading its view
+    return { built, worker: Boolean(lab.worker), frame: Boolean(lab.view?.info), top: lab.getBoundingClientRect().top };
+  });
+  assert.ok(result.top > 1000, `the lab is below the fold (top ${result.top})`);
+  assert.deepEqual([result.built, result.worker, result.frame], [true, true, true]);
+  assert.deepEqual(problems, []);
+});
+
 // Opens the embed example with `override` run in the page before any of its scripts.
 async function withoutFeature(override) {
   const opened = await openPage('/www/embed-example.html', { initScript: [override] });

@@ -144,7 +144,8 @@ export async function element(): Promise<SnakeLab> {
   lab.setAttribute('task', 'maze');
   lab.addEventListener('goal', (e) => console.log(`found the exit after ${e.detail.episode} episodes`), { once: true });
   lab.addEventListener('design', (e) => console.log(e.detail.designsDone));
-  lab.play();
+  const built: boolean = await lab.start();
+  if (built) lab.play();
   lab.pause();
   await lab.step();
   await lab.reset();
