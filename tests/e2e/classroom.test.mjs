@@ -14,7 +14,7 @@ import { frameStats, recordFrames } from './frames.mjs';
 
 const AXE = createRequire(import.meta.url).resolve('axe-core/axe.min.js');
 const PAGES = ['/', '/www/embed-example.html', '/www/embed-crawler.html', '/www/embed-light-snake.html',
-  '/www/embed-snake-game.html', '/www/embed-codesign.html'];
+  '/www/embed-snake-game.html', '/www/embed-codesign.html', '/www/embed-agent.html', '/www/embed-events.html'];
 
 // Starts every lab on the page (a lab off screen waits to be seen) and waits until each has its
 // first `info` (its worker built the lab).
