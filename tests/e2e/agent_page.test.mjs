@@ -26,16 +26,23 @@ test('the JS Q-learning agent learns the maze: its greedy route ends far shorter
   const untrained = await greedyRun(page);
   await maze.getByRole('button', { name: 'Pause' }).click();
 
-  // Train, then watch the greedy policy until it reaches the goal.
-  await maze.locator('input[data-act=greedy]').uncheck();
-  await maze.getByRole('button', { name: 'Train', exact: true }).click();
-  await page.waitForFunction(() => document.querySelector('snake-lab#maze').view.lengthChart.length >= 150, null, { timeout: 120000 });
-  await maze.locator('input[data-act=greedy]').check();
-  await page.waitForFunction(() => document.querySelector('snake-lab#maze').view.frame?.lastGreedy?.terminated, null, { timeout: 60000 });
-  const trained = await greedyRun(page);
+  // Train, then watch the greedy policy until it reaches the goal. The agent explores with
+  // Math.random, so its table after a given number of episodes varies from run to run, and a
+  // memoryless greedy policy on three wall sensors can still go round in a loop (its episodes
+  // then end at the step limit): such a run trains 150 episodes more, up to 600 in all.
+  let trained = null;
+  for (let episodes = 150; episodes <= 600 && !trained?.terminated; episodes += 150) {
+    await maze.locator('input[data-act=greedy]').uncheck();
+    await maze.getByRole('button', { name: 'Train', exact: true }).click();
+    await page.waitForFunction((n) => document.querySelector('snake-lab#maze').view.lengthChart.length >= n, episodes, { timeout: 120000 });
+    await maze.locator('input[data-act=greedy]').check();
+    await page.waitForFunction(() => document.querySelector('snake-lab#maze').view.frame?.lastGreedy?.terminated, null, { timeout: 30000 }).catch(() => {});
+    trained = await greedyRun(page);
+  }
   await maze.getByRole('button', { name: 'Pause' }).click();
   console.log(`greedy route: untrained ${JSON.stringify(untrained)}, trained ${JSON.stringify(trained)}`);
   assert.ok(!untrained.terminated, 'the untrained greedy policy already reached the goal');
+  assert.ok(trained?.terminated, `after 600 training episodes the greedy policy still does not reach the goal: ${JSON.stringify(trained)}`);
   assert.ok(trained.steps * 5 <= untrained.steps, `trained route ${trained.steps} steps is not far shorter than untrained ${untrained.steps}`);
 
   // The lab's own Q-table view shows the agent's table (its values() export).

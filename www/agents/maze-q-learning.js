@@ -2,10 +2,14 @@
 // The lab calls act(obs, info) each step, learn(transition) after it and reset({greedy}) at
 // each episode's start; obs is the robot's state (0..7: its three wall sensors), the action
 // 0 turn left, 1 turn right, 2 forward.
-const STATES = 8, ACTIONS = 3;
+// Three sensors alone look the same in many places, and a greedy policy on them can go round in
+// a loop for ever; adding the robot's previous action to its state tells most of them apart.
+const SENSED = 8, ACTIONS = 3, STATES = SENSED * ACTIONS;
 const alpha = 0.1, gamma = 0.95;
 const q = new Float64Array(STATES * ACTIONS);
 export let epsilon = 1.0;
+let previous = 2; // the action before this one (forward at the start)
+let state = 0; // the state the last action was taken in
 
 function greedy(s) {
   let best = 0;
@@ -14,21 +18,31 @@ function greedy(s) {
 }
 
 export function act(obs, info) {
-  if (!info.greedy && Math.random() < epsilon) return Math.floor(Math.random() * ACTIONS);
-  return greedy(obs);
+  state = obs * ACTIONS + previous;
+  const explore = !info.greedy && Math.random() < epsilon;
+  previous = explore ? Math.floor(Math.random() * ACTIONS) : greedy(state);
+  return previous;
 }
 
-export function learn({ obs, action, reward, nextObs, terminated }) {
-  const target = terminated ? reward : reward + gamma * q[nextObs * ACTIONS + greedy(nextObs)];
-  q[obs * ACTIONS + action] += alpha * (target - q[obs * ACTIONS + action]);
+export function learn({ action, reward, nextObs, terminated }) {
+  const next = nextObs * ACTIONS + action;
+  const target = terminated ? reward : reward + gamma * q[next * ACTIONS + greedy(next)];
+  q[state * ACTIONS + action] += alpha * (target - q[state * ACTIONS + action]);
 }
 
 // Called as each episode starts; greedy ones (watching the policy) do not count.
 export function reset({ greedy }) {
+  previous = 2;
   if (!greedy) epsilon = Math.max(0.01, epsilon * 0.95); // explore less with every episode
 }
 
-// The table, for the lab's Q-table view.
+// The lab's Q-table view shows one row per sensor state: the best value over previous actions.
 export function values() {
-  return q;
+  const view = new Float64Array(SENSED * ACTIONS);
+  for (let o = 0; o < SENSED; o++) {
+    for (let a = 0; a < ACTIONS; a++) {
+      view[o * ACTIONS + a] = Math.max(...[0, 1, 2].map((p) => q[(o * ACTIONS + p) * ACTIONS + a]));
+    }
+  }
+  return view;
 }
