@@ -39,7 +39,9 @@ try {
       document.body.insertAdjacentHTML('beforeend', `<snake-lab task="crawler" seed="${seed}" preset="${preset}" reward="forward" budget="${budget}" speed="max"></snake-lab>`);
       const lab = document.querySelector('snake-lab[task=crawler]');
       // A lab starts its worker when it stays on screen (lazy start); scrolling to it is not
-      // enough while the labs above it still grow, so start it as Train would.
+      // enough while the labs above it still grow, so start it as Train would, once its view
+      // has loaded.
+      while (!lab.view) await new Promise((r) => setTimeout(r, 20));
       await lab.start();
       while (!lab.view?.frame) await new Promise((r) => setTimeout(r, 50));
       const t0 = performance.now();

@@ -14,8 +14,8 @@ export declare class SnakeLab extends HTMLElement {
   static assets: string | null;
   /**
    * Starts the lab's worker and builds its lab now instead of when it comes on screen (lazy
-   * start); resolves to whether the lab was built. Called right after the element is inserted,
-   * it starts the lab as soon as its view has loaded.
+   * start); resolves to whether the lab was built (false while the element is still loading its
+   * view: wait for `lab.view` after inserting it).
    */
   start(): Promise<boolean>;
   /** Starts the clock (the Train button). */

@@ -21,13 +21,11 @@ export const lifecycleMethods = {
       this.idle = false;
       this.stopped = `this browser lacks ${missing.map(({ name }) => name).join(' and ')}`;
       for (const control of this.shadow.querySelectorAll('button, input, select')) control.disabled = true;
-      this.answerEarlyStart?.(false);
       return;
     }
-    // A lab a shared link names starts at once (its build scrolls it into view), as does one
-    // whose start() was called while its view was still loading.
-    if (this.sharedInHash() || this.answerEarlyStart) {
-      this.answerEarlyStart?.(this.start());
+    // A lab a shared link names starts at once (its build scrolls it into view).
+    if (this.sharedInHash()) {
+      this.start();
       return;
     }
     // Only a lab that stays on screen starts: while the labs above it are still loading their
@@ -40,8 +38,7 @@ export const lifecycleMethods = {
   },
 
   // Starts the worker and builds the lab from the attributes, once; resolves to whether the lab
-  // was built. Called on a lab just inserted, whose view is still loading, it starts the lab as
-  // soon as the view is there.
+  // was built.
   start() {
     if (this.idle) {
       this.idle = false;
@@ -49,9 +46,6 @@ export const lifecycleMethods = {
       this.startWorker();
       this.startup = this.buildLab();
       this.onStarted(this.startup);
-    } else if (this.idle === undefined && !this.startup) {
-      this.earlyStart ??= new Promise((resolve) => { this.answerEarlyStart = resolve; });
-      return this.earlyStart;
     }
     return this.startup ?? Promise.resolve(false);
   },

@@ -112,7 +112,6 @@ export class SnakeLab extends HTMLElement {
       modules = taskModules(task);
     } catch (err) {
       this.showError(err.message);
-      this.answerEarlyStart?.(false);
       return;
     }
     const { View } = await modules.view();

@@ -42,7 +42,7 @@ test('the index page starts a worker only for the labs on screen, and one more f
   assert.deepEqual(problems, []);
 });
 
-test('start() on a lab just inserted below the fold builds it once its view has loaded', async () => {
+test('start() on a lab below the fold, once its view has loaded, builds it without scrolling', async () => {
   const { page, problems } = await openPage('/www/embed-example.html');
   const result = await page.evaluate(async () => {
     const spacer = document.createElement('div');
@@ -50,7 +50,8 @@ test('start() on a lab just inserted below the fold builds it once its view has 
     document.body.append(spacer);
     document.body.insertAdjacentHTML('beforeend', '<snake-lab id="late" task="maze" seed="2"></snake-lab>');
     const lab = document.getElementById('late');
-    const built = await lab.start(); // called while the element is still loading its view
+    while (!lab.view) await new Promise((r) => setTimeout(r, 20));
+    const built = await lab.start();
     return { built, worker: Boolean(lab.worker), frame: Boolean(lab.view?.info), top: lab.getBoundingClientRect().top };
   });
   assert.ok(result.top > 1000, `the lab is below the fold (top ${result.top})`);
