@@ -165,6 +165,12 @@ impl EnvBatch {
         for (i, action) in actions.iter().enumerate() {
             check_action(&space, i, action)?;
         }
+        self.step_checked(actions)
+    }
+
+    /// [`EnvBatch::step`] with actions already checked against the action space, one per
+    /// environment.
+    fn step_checked(&mut self, actions: &[Value]) -> Result<Vec<Step<Value>>> {
         let mut out = Vec::with_capacity(self.envs.len());
         for ((env, action), ended) in self.envs.iter_mut().zip(actions).zip(&mut self.ended) {
             if *ended {
@@ -202,7 +208,8 @@ impl EnvBatch {
             .enumerate()
             .map(|(i, action)| self.action_value(&space, i, action))
             .collect::<Result<Vec<_>>>()?;
-        Ok(BatchStep::flatten(&self.step(&actions)?))
+        // `action_value` checked each one as it read it.
+        Ok(BatchStep::flatten(&self.step_checked(&actions)?))
     }
 
     /// Environment `i`'s action from its numbers: an index inside the discrete space, or
