@@ -7,7 +7,7 @@
 // seconds, when every learner is between training episodes, where a snapshot is exact;
 // `restore: true` continues the saved lab instead of starting one (its race round starts over).
 
-import { Autosave, createSaved, restoreSaved, withoutSave } from '../autosave.js';
+import { Autosave, createSaved, newEvents, restoreSaved, withoutSave } from '../autosave.js';
 import { advanceWithin } from '../budget.js';
 import { withDefaults } from '../config.js';
 import { recordsToCsv } from '../csv.js';
@@ -90,10 +90,9 @@ class SnakeGameTask {
       // number (episodes count from 1) is the 0-based index of the next.
       if (history.length) sent.history = lastRecord(history, this.layout.history).episode;
       sent.evals += evals.length / this.layout.evaluation.length;
-      for (const { episode, length, steps, reward, epsilon } of readRecords(history, this.layout.history)) {
-        if (episode <= this.eventsAfter[l]) continue;
-        events.push({ type: 'episode', detail: { learner: l, episode, length, steps, reward, epsilon } });
-      }
+      const episodes = readRecords(history, this.layout.history).map(({ episode, length, steps, reward, epsilon }) =>
+        ({ type: 'episode', detail: { learner: l, episode, length, steps, reward, epsilon } }));
+      events.push(...newEvents(episodes, this.eventsAfter[l]));
       learners[l] = { history, evals, episodes: lab.episodes(l), epsilon: lab.epsilon(l), q: lab.qValues(l) };
     }
     return {
