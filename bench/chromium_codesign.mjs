@@ -5,8 +5,12 @@
 // worker and with 2, one after the other, and their ratio; the page's animation-frame intervals
 // while the 2 workers run; and the default schedule's time on 2 workers, extrapolated from the
 // 3 measured rounds to its 10 (printed with "extrapolated": true), or measured whole with --full.
-// Prints JSON lines for bench/report.mjs with target "wasm-chromium".
-//   node bench/chromium_codesign.mjs [--full]   (after scripts/build-pkg.sh and scripts/setup.sh browser)
+// Prints JSON lines for bench/report.mjs with target "wasm-chromium"; the whole run's line also
+// gives its best design's max return, to compare schedules. `--full-only` skips the 1- and
+// 2-worker short runs; `--tree DIR` serves another checkout's page and package (its www/ and
+// pkg/), e.g. main's, to measure before and after with the same script.
+//   node bench/chromium_codesign.mjs [--full | --full-only] [--tree DIR]
+//   (after scripts/build-pkg.sh and scripts/setup.sh browser)
 import { chromium } from 'playwright-core';
 import { startServer } from '../scripts/serve.mjs';
 import { frameStats, recordFrames } from '../tests/e2e/frames.mjs';
@@ -15,7 +19,8 @@ const SHORT = { 'initial-designs': 2, designs: 4 };
 const DEFAULT_DESIGNS = 5 + 15; // CodesignConfig::default(): 5 initial, then 15
 const BATCH = 2;
 
-const server = await startServer(0);
+const treeAt = process.argv.indexOf('--tree');
+const server = await startServer(0, treeAt > 0 ? { root: process.argv[treeAt + 1] } : {});
 const base = `http://127.0.0.1:${server.address().port}`;
 const browser = await chromium.launch({
   executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium', headless: true,
@@ -50,6 +55,7 @@ async function run(attributes) {
       ms: lab.view.frame.session.ms,
       trainMs: lab.view.frame.session.trainMs,
       designs: lab.view.designs.length,
+      bestMaxReturn: Math.max(...lab.view.designs.map((d) => d.max_return)),
     };
   });
   await page.close();
@@ -59,7 +65,9 @@ async function run(attributes) {
 
 const line = (bench, value, extra = {}) => console.log(JSON.stringify({ bench, target: 'wasm-chromium', value: Number(value.toFixed(2)), ...extra }));
 
-try {
+// The 1- and 2-worker short runs: designs per hour, speed-up, frame intervals, and the default
+// schedule's time extrapolated from them (printed unless --full runs it whole).
+async function shortRuns() {
   const perHour = [];
   let frames;
   let twoWorkerMs;
@@ -78,9 +86,17 @@ try {
   line('codesign speed-up 2 threads / 1 thread', perHour[1] / perHour[0]);
   line('codesign page frame interval ms, median, 2 workers running (lower is better)', frames.median);
   line('codesign page frame interval ms, p95, 2 workers running (lower is better)', frames.p95);
-  if (process.argv.includes('--full')) {
+  return twoWorkerMs;
+}
+
+try {
+  const fullOnly = process.argv.includes('--full-only');
+  const twoWorkerMs = fullOnly ? null : await shortRuns();
+  if (fullOnly || process.argv.includes('--full')) {
     const r = await run({ workers: 2 });
-    line('codesign browser default schedule minutes, 2 workers (lower is better)', r.ms / 60e3, { designs: r.designs, extrapolated: false });
+    line('codesign browser default schedule minutes, 2 workers (lower is better)', r.ms / 60e3, {
+      designs: r.designs, extrapolated: false, best_max_return: r.bestMaxReturn,
+    });
   } else {
     const rounds = (SHORT['initial-designs'] + SHORT.designs) / BATCH;
     const minutes = ((twoWorkerMs / rounds) * (DEFAULT_DESIGNS / BATCH)) / 60e3;

@@ -3,6 +3,11 @@
 //! e.g. `-- 0,1,2 2 60 9`, or `-- 0,1,2 2 60 9 fear 30` for FEAR alone with its swarm kept within
 //! ±30 mm of the best finished design (`CodesignConfig::trust_region`).
 //!
+//! `CODESIGN_CONFIG` (optional) is a JSON `CodesignConfig` object, read as the page reads one
+//! (fields left out keep their defaults, a partial `sac` keeps [`CodesignConfig::default_sac`]'s),
+//! that replaces the default schedule under the arguments, to screen a cheaper training, e.g.
+//! `CODESIGN_CONFIG='{"sac":{"batch_size":64,"train_freq":2}}'`.
+//!
 //! For every seed it runs the browser default schedule (`CodesignConfig::default()`: 5 initial
 //! random designs, then 15, 60 episodes of 200 steps each), or with EPISODES episodes per design
 //! and DESIGNS designs after the initial ones, three times: FEAR
@@ -40,8 +45,15 @@ fn main() -> snakelab::Result<()> {
         .get(1)
         .map_or(vec![0, 1, 2], |s| s.split(',').filter_map(|x| x.parse().ok()).collect());
     let threads: usize = args.get(2).and_then(|t| t.parse().ok()).unwrap_or(2);
-    let episodes: usize = args.get(3).and_then(|t| t.parse().ok()).unwrap_or(60);
-    let designs: usize = args.get(4).and_then(|t| t.parse().ok()).unwrap_or(15);
+    let base: CodesignConfig = match std::env::var("CODESIGN_CONFIG") {
+        Ok(json) => serde_json::from_str(&json).map_err(|e| snakelab::Error::InvalidConfig {
+            field: "CODESIGN_CONFIG",
+            reason: e.to_string(),
+        })?,
+        Err(_) => CodesignConfig::default(),
+    };
+    let episodes: usize = args.get(3).and_then(|t| t.parse().ok()).unwrap_or(base.episodes);
+    let designs: usize = args.get(4).and_then(|t| t.parse().ok()).unwrap_or(base.designs);
     let proposers: Vec<ProposerKind> = match args.get(5) {
         Some(list) => list
             .split(',')
@@ -55,6 +67,7 @@ fn main() -> snakelab::Result<()> {
     };
     let trust_region: Option<f64> =
         args.get(6).and_then(|t| t.parse::<f64>().ok()).map(|mm| mm / 1000.0);
+    println!("config under the arguments: {}", serde_json::to_string(&base).unwrap_or_default());
     let start = Instant::now();
     let mut fear_records: Vec<(u64, DesignRecord)> = Vec::new();
     let mut best: Vec<(ProposerKind, Vec<f64>)> = Vec::new();
@@ -70,7 +83,7 @@ fn main() -> snakelab::Result<()> {
                 designs,
                 // FEAR's own setting: the baselines refuse it.
                 trust_region: trust_region.filter(|_| proposer == ProposerKind::Fear),
-                ..CodesignConfig::default()
+                ..base.clone()
             })?;
             run.run_to_end(threads)?;
             for r in run.designs() {
