@@ -37,7 +37,6 @@ fn config(seed: u64, proposer: ProposerKind) -> CodesignConfig {
     sac.batch_size = 64;
     // One episode of random warm-up, as the default schedule's 200 for its 200-step episodes.
     sac.learning_starts = 100;
-    sac.train_freq = 1; // the default until issue 17: the same run as before, bit for bit
     CodesignConfig {
         seed,
         proposer,

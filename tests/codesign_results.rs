@@ -14,7 +14,6 @@ fn quick(seed: u64) -> CodesignRun {
     sac.hidden = vec![8];
     sac.batch_size = 8;
     sac.learning_starts = 5;
-    sac.train_freq = 1; // the default until issue 17: the same run as before, bit for bit
     CodesignRun::new(CodesignConfig {
         seed,
         initial_designs: 2,

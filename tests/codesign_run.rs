@@ -14,7 +14,6 @@ fn tiny(proposer: ProposerKind) -> CodesignConfig {
     sac.hidden = vec![16, 16];
     sac.batch_size = 16;
     sac.learning_starts = 10;
-    sac.train_freq = 1; // the default until issue 17: the same run as before, bit for bit
     CodesignConfig {
         seed: 11,
         proposer,
@@ -189,8 +188,7 @@ fn a_sliced_resume_replays_round_by_round_and_ends_as_the_whole_resume() {
 #[test]
 fn the_paper_preset_is_the_config_its_runs_started_with() {
     // The fingerprint a paper-scale run saved on 2026-12-15 (seed 0): a default the preset
-    // inherits may change (issue 17's cheaper browser schedule) but the preset must not, or
-    // those runs could no longer be resumed.
+    // inherits (the browser schedule's) may change, the preset must not, or such a run could
+    // no longer be resumed.
     assert_eq!(CodesignConfig::paper().fingerprint(), "efa12b702c0f1e55");
-    assert_eq!(CodesignConfig::paper().sac.train_freq, 1);
 }

@@ -18,7 +18,6 @@ fn after_the_first_round(trust_region: Option<f64>) -> CodesignRun {
     sac.hidden = vec![16, 16];
     sac.batch_size = 16;
     sac.learning_starts = 10;
-    sac.train_freq = 1; // the default until issue 17: the same run as before, bit for bit
     let config = CodesignConfig {
         proposer: ProposerKind::Fear,
         initial_designs: 2,

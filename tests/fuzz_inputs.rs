@@ -56,7 +56,6 @@ fn tiny_codesign() -> CodesignConfig {
     sac.hidden = vec![8, 8];
     sac.batch_size = 8;
     sac.learning_starts = 5;
-    sac.train_freq = 1; // the default until issue 17: the same run as before, bit for bit
     CodesignConfig {
         initial_designs: 2,
         designs: 2,

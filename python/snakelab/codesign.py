@@ -28,7 +28,7 @@ TEST_CONFIG = {
     "designs": 4,
     "episodes": 2,
     "env": {"episode_steps": 25},
-    "sac": {"hidden": [16, 16], "batch_size": 16, "learning_starts": 10, "train_freq": 1},
+    "sac": {"hidden": [16, 16], "batch_size": 16, "learning_starts": 10},
     "pso": {"particles": 8, "iterations": 5},
 }
 

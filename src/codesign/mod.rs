@@ -25,10 +25,9 @@
 //! the paper, is its largest episodic return during training.
 //!
 //! The default configuration is the browser schedule: 5 initial designs, then 15, 60 episodes of
-//! 200 steps (10 s) each, 2 designs per round, SAC batch 64 with a gradient step every other
-//! environment step ([`CodesignConfig::default_sac`]). In headless Chromium on this 2-core
-//! machine with 2 workers it takes about 3 minutes (BENCHMARKS.md, "Co-design");
-//! [`CodesignConfig::paper`] is the paper's 5 + 55 × 300 episodes, for native runs.
+//! 200 steps (10 s) each, 2 designs per round. In headless Chromium on this 2-core machine with
+//! 2 workers it took 6.7 minutes (BENCHMARKS.md, "Co-design"); [`CodesignConfig::paper`] is the
+//! paper's 5 + 55 × 300 episodes, for native runs.
 
 pub mod cmaes;
 mod fingerprint;
@@ -147,21 +146,16 @@ impl Default for CodesignConfig {
 }
 
 impl CodesignConfig {
-    /// SB3's SAC with (64, 64) networks, lr 1e-3, batch 64, a gradient step every other
-    /// environment step, 200 random warm-up steps per design (one episode), a population replay
-    /// of 500,000 transitions, and rewards scaled by 0.1 for learning: the paper's reward is
-    /// about −8 per step at the start, so unscaled values near −800 took the critics the whole
-    /// budget to fit (one 80-episode design from scratch: mean of the last 10 episodes −1,532
-    /// unscaled, −741 at 0.1, −1,687 at 0.02). Batch 64 and the step every other step (batch 128
-    /// and every step until issue 17) make a design about half the CPU at no loss of return in
-    /// the reduced-scale screen (BENCHMARKS.md, "Co-design"), so the browser schedule fits in 3
-    /// minutes on 2 cores.
+    /// SB3's SAC with (64, 64) networks, lr 1e-3, batch 128, 200 random warm-up steps per design
+    /// (one episode), a population replay of 500,000 transitions, and rewards scaled by 0.1 for
+    /// learning: the paper's reward is about −8 per step at the start, so unscaled values near
+    /// −800 took the critics the whole budget to fit (one 80-episode design from scratch: mean
+    /// of the last 10 episodes −1,532 unscaled, −741 at 0.1, −1,687 at 0.02).
     pub fn default_sac() -> SacConfig {
         SacConfig {
             hidden: vec![64, 64],
             learning_rate: 1e-3,
-            batch_size: 64,
-            train_freq: 2,
+            batch_size: 128,
             learning_starts: 200,
             buffer_size: 500_000,
             reward_scale: 0.1,
@@ -170,8 +164,7 @@ impl CodesignConfig {
     }
 
     /// The paper's schedule: 5 initial designs, then 55, 300 episodes each; (256, 256) networks
-    /// with batch 256, a gradient step every environment step and a 1M replay (the paper does
-    /// not give its SAC settings).
+    /// with batch 256 and a 1M replay (the paper does not give its SAC settings).
     pub fn paper() -> Self {
         CodesignConfig {
             designs: 55,
@@ -179,7 +172,6 @@ impl CodesignConfig {
             sac: SacConfig {
                 hidden: vec![256, 256],
                 batch_size: 256,
-                train_freq: 1,
                 buffer_size: 1_000_000,
                 ..Self::default_sac()
             },

@@ -16,7 +16,6 @@ fn tiny_run(proposer: ProposerKind) -> String {
     sac.hidden = vec![16, 16];
     sac.batch_size = 16;
     sac.learning_starts = 10;
-    sac.train_freq = 1; // the default until issue 17: the same run as before, bit for bit
     let config = CodesignConfig {
         seed: 4,
         proposer,

@@ -63,8 +63,7 @@ fn snake(name: &'static str, features: Features) -> Case {
 
 fn serpent() -> Case {
     let mut config = CodesignConfig::default();
-    // A gradient step every environment step, the default until issue 17: the same policy as before.
-    config.sac = SacConfig { train_freq: 1, ..sac(&[64, 64], config.sac.clone()) };
+    config.sac = sac(&[64, 64], config.sac.clone());
     config.env = SerpentConfig { episode_steps: 100, ..SerpentConfig::default() };
     config.episodes = STEPS.div_ceil(100);
     let mut run = CodesignRun::new(config).expect("run");

@@ -10,7 +10,7 @@ import { CodesignRun, DesignJob } from '../../pkg/node.js';
 const golden = readFileSync(new URL('../fixtures/codesign_fear_seed4.txt', import.meta.url), 'utf8').split('\n').filter((l) => l.startsWith('design'));
 const config = {
   seed: 4, proposer: 'fear', initial_designs: 2, designs: 4, episodes: 2, env: { episode_steps: 25 },
-  sac: { hidden: [16, 16], batch_size: 16, learning_starts: 10, train_freq: 1 }, pso: { particles: 8, iterations: 5 },
+  sac: { hidden: [16, 16], batch_size: 16, learning_starts: 10 }, pso: { particles: 8, iterations: 5 },
 };
 
 function f64Bits(x) {
