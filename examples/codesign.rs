@@ -5,8 +5,9 @@
 //!
 //! `CODESIGN_CONFIG` (optional) is a JSON `CodesignConfig` object, read as the page reads one
 //! (fields left out keep their defaults, a partial `sac` keeps [`CodesignConfig::default_sac`]'s),
-//! that replaces the default schedule under the arguments, to screen a cheaper training, e.g.
-//! `CODESIGN_CONFIG='{"sac":{"batch_size":64,"train_freq":2}}'`.
+//! that replaces the default schedule under the arguments (seed, proposer, episodes, designs and
+//! trust region still come from them), to screen a cheaper training, e.g.
+//! `CODESIGN_CONFIG='{"sac":{"batch_size":64,"train_freq":2}}'` (BENCHMARKS.md, "Co-design").
 //!
 //! For every seed it runs the browser default schedule (`CodesignConfig::default()`: 5 initial
 //! random designs, then 15, 60 episodes of 200 steps each), or with EPISODES episodes per design
@@ -46,10 +47,7 @@ fn main() -> snakelab::Result<()> {
         .map_or(vec![0, 1, 2], |s| s.split(',').filter_map(|x| x.parse().ok()).collect());
     let threads: usize = args.get(2).and_then(|t| t.parse().ok()).unwrap_or(2);
     let base: CodesignConfig = match std::env::var("CODESIGN_CONFIG") {
-        Ok(json) => serde_json::from_str(&json).map_err(|e| snakelab::Error::InvalidConfig {
-            field: "CODESIGN_CONFIG",
-            reason: e.to_string(),
-        })?,
+        Ok(json) => CodesignConfig::from_json(&json)?,
         Err(_) => CodesignConfig::default(),
     };
     let episodes: usize = args.get(3).and_then(|t| t.parse().ok()).unwrap_or(base.episodes);
