@@ -184,3 +184,11 @@ fn a_sliced_resume_replays_round_by_round_and_ends_as_the_whole_resume() {
     assert_eq!(fingerprint(&whole), fingerprint(&sliced));
     assert_eq!(whole.population().nets(), sliced.population().nets());
 }
+
+#[test]
+fn the_paper_preset_is_the_config_its_runs_started_with() {
+    // The fingerprint a paper-scale run saved on 2026-12-15 (seed 0): a default the preset
+    // inherits (the browser schedule's) may change, the preset must not, or such a run could
+    // no longer be resumed.
+    assert_eq!(CodesignConfig::paper().fingerprint(), "efa12b702c0f1e55");
+}
