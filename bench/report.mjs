@@ -10,10 +10,10 @@ for await (const line of createInterface({ input: process.stdin })) {
   rows.get(r.bench)[r.target] = r.value;
 }
 const targets = ['native', 'wasm-node', 'wasm-chromium', 'peer'];
-console.log(`| benchmark | ${targets.join(' | ')} | wasm / peer | wasm / native |`);
-console.log(`|---|${targets.map(() => '---:').join('|')}|---:|---:|`);
+console.log(`| benchmark | ${targets.join(' | ')} | native / peer | wasm / peer | wasm / native |`);
+console.log(`|---|${targets.map(() => '---:').join('|')}|---:|---:|---:|`);
 const fmt = (v) => (v === undefined ? '–' : Number(v).toLocaleString('en-US', { maximumFractionDigits: 2 }));
 const ratio = (a, b) => (a && b ? `${(a / b).toFixed(1)}×` : '–');
 for (const [bench, r] of rows) {
-  console.log(`| ${bench} | ${targets.map((t) => fmt(r[t])).join(' | ')} | ${ratio(r['wasm-node'], r.peer)} | ${ratio(r['wasm-node'], r.native)} |`);
+  console.log(`| ${bench} | ${targets.map((t) => fmt(r[t])).join(' | ')} | ${ratio(r.native, r.peer)} | ${ratio(r['wasm-node'], r.peer)} | ${ratio(r['wasm-node'], r.native)} |`);
 }

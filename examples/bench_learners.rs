@@ -1,8 +1,8 @@
 //! Native benchmark of the deep learners: `cargo run --release --example bench_learners`.
 //! Prints one JSON line per figure (`{bench, target, value}`, as `bench/report.mjs` reads them;
 //! best of 9 timed runs after a warm-up). The workloads are `snakelab::lab::bench`'s, which
-//! `bench/learners.mjs` runs through the wasm package. The `peer` lines quote
-//! `shared/peers/README.md` (SB3 and PyTorch on this machine kind, one thread), not this run.
+//! `bench/learners.mjs` runs through the wasm package. The peers (SB3 SAC, PyTorch) are measured
+//! in the same run by `scripts/bench.sh --peers` (`bench/peer_lines.mjs`), never quoted here.
 //!
 //! SAC is timed on Swimmer-v5's shapes (8 observations, 2 actions), where the SB3 peers were
 //! measured; DQN on CartPole's (4, 2) with CleanRL's (120, 84) network and batch 128.
@@ -77,7 +77,7 @@ fn main() -> snakelab::Result<()> {
         );
     }
 
-    for (hidden, sb3) in [([64, 64], 107.0), ([256, 256], 40.0)] {
+    for hidden in [[64, 64], [256, 256]] {
         let name = format!("({},{})", hidden[0], hidden[1]);
         let mut sac = bench::sac(8, 2, &hidden, 2)?;
         let flops_before = gemm::flop_count();
@@ -87,12 +87,6 @@ fn main() -> snakelab::Result<()> {
         let secs = best_of(reps, || sac.update().expect("update"));
         let gflops = flops / secs / 1e9;
         line(&format!("sac updates/s {name} batch 256"), "native", 1.0 / secs, "");
-        line(
-            &format!("sac updates/s {name} batch 256"),
-            "peer",
-            sb3,
-            ",\"peer\":\"SB3 SAC steps/s, quoted\"",
-        );
         line(
             &format!("sac {name} update GFLOP/s"),
             "native",
@@ -113,12 +107,6 @@ fn main() -> snakelab::Result<()> {
             latency * 1e6,
             "",
         );
-        line(
-            &format!("sac {name} batch-1 inference µs (lower is better)"),
-            "peer",
-            25.0,
-            ",\"peer\":\"PyTorch MLP batch-1, quoted\"",
-        );
     }
 
     let mut dqn = bench::dqn(4, 2, 3)?;
@@ -128,11 +116,5 @@ fn main() -> snakelab::Result<()> {
     let mut step = MlpStep::new(4)?;
     let secs = best_of(2_000, || step.step());
     line("mlp 10-64-64-1 fwd+bwd+adam/s batch 256", "native", 1.0 / secs, "");
-    line(
-        "mlp 10-64-64-1 fwd+bwd+adam/s batch 256",
-        "peer",
-        1400.0,
-        ",\"peer\":\"PyTorch, quoted\"",
-    );
     Ok(())
 }
