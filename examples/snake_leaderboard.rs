@@ -2,12 +2,12 @@
 //! budget, and every planner, on the same seeds.
 //!
 //! cargo run --release --example snake_leaderboard [-- --games 1000 --episodes 5000
-//!     --dqn-steps 100000 --grid --endless]
+//!     --dqn-steps 100000 --grid --features safe-moves --endless]
 //!
 //! Defaults: an 8×8 board (chuyangliu/snake's records: Hamiltonian 63.93, greedy 60.15 mean
 //! length over 1000 games), 1000 games, tabular Q-learning for 5000 episodes and DQN on the 11
 //! state features for 100,000 steps, both with the lab's defaults. `--grid` gives DQN the whole
-//! board instead; `--endless` plays the never-ending map (no Hamiltonian entrant: its window has
+//! board instead, `--features NAME` any of `Features` (`safe-moves`: each move's outlook); `--endless` plays the never-ending map (no Hamiltonian entrant: its window has
 //! an odd side).
 
 use std::time::Instant;
@@ -33,8 +33,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let episodes = arg(&args, "--episodes", 5000)?;
     let dqn_steps = arg(&args, "--dqn-steps", 100_000)?;
     let endless = args.iter().any(|a| a == "--endless");
-    let dqn_features =
-        if args.iter().any(|a| a == "--grid") { Features::Grid } else { Features::StateFeatures };
+    let dqn_features = match args.iter().position(|a| a == "--features") {
+        Some(i) => serde_json::from_value(serde_json::json!(args.get(i + 1)))?,
+        None if args.iter().any(|a| a == "--grid") => Features::Grid,
+        None => Features::StateFeatures,
+    };
     let map = if endless {
         MapConfig::Endless(EndlessConfig::default())
     } else {

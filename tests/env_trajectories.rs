@@ -32,6 +32,7 @@ fn cases() -> Vec<(&'static str, &'static str, Json, u64, usize)> {
         ("snake-board", "snake", json!({}), 5, 300),
         ("snake-endless", "snake", json!({ "map": { "endless": {} } }), 6, 300),
         ("snake-features", "snake", json!({ "features": "state-features" }), 7, 100),
+        ("snake-safe-moves", "snake", json!({ "features": "safe-moves" }), 12, 200),
         ("crawler", "crawler", json!({ "max_steps": 8 }), 8, 20),
         (
             "serpent",

@@ -1,10 +1,11 @@
 //! The learners learn Snake: after a small budget the greedy policy of tabular Q-learning on the
 //! 11-bit state grows longer than an untrained agent on the same seeds, on the board and on the
-//! endless map, and so does DQN on the 11 state features; the lab's learning curves record it.
+//! endless map, and so does DQN on the 11 state features and (longer still) on each move's
+//! outlook; the lab's learning curves record it.
 
 use snakelab::env::snake::EndlessConfig;
 use snakelab::env::snake::SnakeConfig;
-use snakelab::env::snake::{Arena, MapConfig};
+use snakelab::env::snake::{Arena, Features, MapConfig};
 use snakelab::lab::snake_game::{
     AgentKind, EVAL_SEED, LearnerKind, SnakeGameLab, SnakeGameLabConfig,
 };
@@ -108,4 +109,37 @@ fn dqn_on_the_state_features_beats_an_untrained_agent_on_the_board() {
         after > baseline + 6.0 && after > before + 6.0,
         "dqn: learned {after} vs random {baseline}, untrained net {before}"
     );
+}
+
+/// Each move's outlook (`safe-moves`) tells a learner which moves keep its tail in reach: with the
+/// same seed and budget it plays longer games than an untrained net, random play, and DQN on the
+/// 11 state features.
+#[test]
+fn dqn_on_safe_moves_beats_an_untrained_agent_and_the_state_features() {
+    let map = MapConfig::Board(SnakeConfig::square(8));
+    let baseline = untrained_mean_length(&map, 50);
+    let trained = |dqn_features| {
+        let config = SnakeGameLabConfig {
+            map: map.clone(),
+            seed: 2,
+            racers: vec![AgentKind::Learner(LearnerKind::Dqn)],
+            dqn_features,
+            eval_every: 0,
+            eval_games: 50,
+            ..SnakeGameLabConfig::default()
+        };
+        let mut lab = SnakeGameLab::new(config).unwrap();
+        let dqn = lab.learner_mut(LearnerKind::Dqn).unwrap();
+        let before = dqn.evaluate().unwrap().length.mean;
+        dqn.train(8000).unwrap();
+        (before, dqn.evaluate().unwrap().length.mean)
+    };
+    let (before, after) = trained(Features::SafeMoves);
+    let (_, state_features) = trained(Features::StateFeatures);
+    println!(
+        "safe-moves: {after} (untrained {before}), state features {state_features}, random {baseline}"
+    );
+    assert!(after > before + 15.0, "learned {after} vs its untrained net {before}");
+    assert!(after > baseline + 15.0, "learned {after} vs random {baseline}");
+    assert!(after > state_features + 5.0, "safe-moves {after} vs state features {state_features}");
 }

@@ -9,7 +9,7 @@ use crate::agent::q_table::{EpsilonSchedule, QLearning, QLearningConfig, QTable}
 use crate::agent::{Agent, Mode, Runner, Transition};
 use crate::env::Env;
 use crate::env::snake::{Arena, End, Featured, Features, MapConfig};
-use crate::env::snake::{Game, STATE_COUNT, state_bits};
+use crate::env::snake::{Game, Observe, STATE_COUNT, StateBits, state_bits};
 use crate::error::{Error, Result};
 use crate::export::c_mlp::{self, CChoice};
 use crate::export::int8::MEASURED_OBSERVATIONS;
@@ -43,15 +43,17 @@ pub fn snake_learning() -> QLearningConfig {
     }
 }
 
-/// DQN's defaults for Snake (CleanRL's otherwise): (64, 64) ReLU, Adam 1e-3, γ 0.9, batch 64,
+/// DQN's defaults for Snake (CleanRL's otherwise): (64, 64) ReLU, Adam 1e-3, γ 0.99, batch 64,
 /// 50,000 replay, training every step from step 1,000, target copy every 500 steps, ε from 1 to
-/// 0.01 over the first 30,000 steps.
+/// 0.01 over the first 30,000 steps. γ 0.99 rather than 0.9: on 8×8 after 100,000 steps it gave
+/// mean length 47.1 / 47.5 against 32.0 / 30.9 on the `safe-moves` features (seeds 0, 1) and
+/// 19.4 / 18.8 against 17.9 / 18.3 on the 11 state features (`examples/snake_dqn_curve.rs`).
 pub fn snake_dqn() -> DqnConfig {
     DqnConfig {
         hidden: vec![64, 64],
         learning_rate: 1e-3,
         buffer_size: 50_000,
-        gamma: 0.9,
+        gamma: 0.99,
         target_network_frequency: 500,
         batch_size: 64,
         start_e: 1.0,
@@ -122,6 +124,9 @@ pub trait SnakeAgent: Agent<Action = usize> {
     fn export_c(&self, choice: CChoice) -> Result<String>;
     /// The learned policy as ONNX; refused for a table, which has no network to write.
     fn export_onnx(&self) -> Result<Vec<u8>>;
+    /// What it observes, named as its saved policies name it (`state-bits`, or a [`Features`]
+    /// name).
+    fn observes(&self) -> &'static str;
 }
 
 /// A Q-table acting greedily (first best action on ties) on the 11-bit state.
@@ -166,6 +171,10 @@ impl SnakeAgent for QLearning {
 
     fn export_onnx(&self) -> Result<Vec<u8>> {
         Err(Error::config("learner", "the tabular learner's policy is a table: export it as C"))
+    }
+
+    fn observes(&self) -> &'static str {
+        StateBits::NAME
     }
 }
 
@@ -264,6 +273,10 @@ impl SnakeAgent for SnakeDqn {
 
     fn export_onnx(&self) -> Result<Vec<u8>> {
         Ok(onnx::model(&self.neural_policy()))
+    }
+
+    fn observes(&self) -> &'static str {
+        self.features.name()
     }
 }
 
@@ -477,7 +490,12 @@ where
     }
 
     fn budget_note(&self) -> String {
-        format!("{} training episodes, {} steps", self.history.total(), self.steps_trained)
+        format!(
+            "{} training episodes, {} steps, observes {}",
+            self.history.total(),
+            self.steps_trained,
+            self.agent.observes()
+        )
     }
 
     fn epsilon(&self) -> f64 {

@@ -75,7 +75,7 @@ impl SnakeGameLab {
 
     /// `config` is a plain object with any of `map` (`{board: {rows, cols, initial_length,
     /// max_steps_per_food, rewards}}` or `{endless: {view_radius, obstacle_density, ...}}`),
-    /// `learning` (tabular), `dqn`, `dqn_features` (`"state-features"` or `"grid"`), `racers`
+    /// `learning` (tabular), `dqn`, `dqn_features` (one of `dqnFeatures()`), `racers`
     /// (names: `"tabular-q"`, `"dqn"`, `"hamiltonian"`, `"flood-fill"`, `"bfs"`, `"a-star"`,
     /// `"dfs"`, `"wall-follower"`, `"random"`), `seed`, `eval_every`, `eval_games` (see the Rust
     /// `SnakeGameLabConfig`). The DQN learner exists only when `"dqn"` races, and `dqn` or
@@ -316,6 +316,13 @@ impl SnakeGameLab {
         let method = "SnakeGameLab.importJson";
         let json = string(method, "json", &json, MAX_JSON_CHARS)?;
         Ok(self.0.learner_mut(kind(method, learner)?)?.import_json(&json)?)
+    }
+
+    /// The names `dqn_features` accepts, the default first (`"state-features"`, `"grid"`,
+    /// `"safe-moves"`): the page's choice of what DQN observes.
+    #[wasm_bindgen(js_name = dqnFeatures)]
+    pub fn dqn_features() -> Vec<String> {
+        crate::env::snake::Features::ALL.iter().map(|f| f.name().to_string()).collect()
     }
 
     /// `["straight", "left", "right"]`.

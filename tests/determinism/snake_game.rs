@@ -1,8 +1,10 @@
 //! Same seed, same Snake games natively and in wasm: a seeded lab's training curves and greedy
 //! evaluations (tabular Q and DQN), its race (every planner and the learners on one seed), a
-//! leaderboard slice, and the same on the endless map, compared with a golden file.
+//! leaderboard slice, and the same on the endless map, compared with a golden file; and DQN on
+//! the `safe-moves` features.
 
 use snakelab::env::snake::EndlessConfig;
+use snakelab::env::snake::Features;
 use snakelab::env::snake::MapConfig;
 use snakelab::env::snake::SnakeConfig;
 use snakelab::lab::snake_game::{LearnerKind, SnakeGameLab, SnakeGameLabConfig};
@@ -130,6 +132,35 @@ fn snake_games_match_golden() {
     super::golden::check(
         "snake_game_seed5.txt",
         include_str!("../fixtures/snake_game_seed5.txt"),
+        &out,
+    );
+}
+
+/// DQN on each move's outlook (`safe-moves`): its training curve, greedy evaluations, network
+/// and Q-values in the race, compared with a golden file.
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn dqn_on_safe_moves_matches_golden() {
+    let config = SnakeGameLabConfig {
+        dqn_features: Features::SafeMoves,
+        ..golden_config(&MapConfig::Board(SnakeConfig::square(8)), r#"["dqn"]"#)
+    };
+    let mut lab = SnakeGameLab::new(config).expect("lab");
+    lab.learner_mut(LearnerKind::Dqn).expect("dqn").train(2500).expect("train dqn");
+    let mut out = String::new();
+    learner_lines(&lab, LearnerKind::Dqn, &mut out);
+    let net = lab.learner(LearnerKind::Dqn).expect("dqn").export_json();
+    out.push_str(&format!("net {} {:016x}\n", net.len(), fnv(net.as_bytes())));
+    lab.race_step(300).expect("race");
+    let q = lab.q_view(LearnerKind::Dqn).expect("q view").expect("races");
+    let bits: Vec<String> = q.values.iter().map(|v| format!("{:016x}", v.to_bits())).collect();
+    out.push_str(&format!("q {} {}\n", q.state, bits.join(" ")));
+    for s in lab.race_standings() {
+        out.push_str(&format!("racer {} {} {:016x}\n", s.name, s.games, s.length.mean.to_bits()));
+    }
+    super::golden::check(
+        "snake_dqn_safe_moves_seed5.txt",
+        include_str!("../fixtures/snake_dqn_safe_moves_seed5.txt"),
         &out,
     );
 }

@@ -17,7 +17,8 @@ use std::borrow::Cow;
 use serde::{Deserialize, Serialize};
 
 use super::{
-    Death, Game, GridPlanes, Observe, SnakeConfig, SnakeEnv, StateBits, StateFeatures, Status,
+    Death, Game, GridPlanes, Observe, SafeMoves, SnakeConfig, SnakeEnv, StateBits, StateFeatures,
+    Status,
 };
 use super::{EndlessConfig, EndlessEnv};
 use crate::env::{Env, Step};
@@ -272,14 +273,20 @@ pub enum Features {
     StateFeatures,
     /// The whole board (or window) as planes ([`GridPlanes`]).
     Grid,
+    /// Each move's outlook one move ahead, the heading and the food's direction ([`SafeMoves`]).
+    SafeMoves,
 }
 
 impl Features {
+    /// Every feature set, the default first: what a page offers.
+    pub const ALL: [Features; 3] = [Features::StateFeatures, Features::Grid, Features::SafeMoves];
+
     /// The name saved policies carry.
     pub fn name(self) -> &'static str {
         match self {
             Features::StateFeatures => StateFeatures::NAME,
             Features::Grid => GridPlanes::NAME,
+            Features::SafeMoves => SafeMoves::NAME,
         }
     }
 
@@ -288,6 +295,7 @@ impl Features {
         match self {
             Features::StateFeatures => StateFeatures::observe(game),
             Features::Grid => GridPlanes::observe(game),
+            Features::SafeMoves => SafeMoves::observe(game),
         }
     }
 
@@ -296,6 +304,7 @@ impl Features {
         match self {
             Features::StateFeatures => StateFeatures::space(rows, cols),
             Features::Grid => GridPlanes::space(rows, cols),
+            Features::SafeMoves => SafeMoves::space(rows, cols),
         }
     }
 }

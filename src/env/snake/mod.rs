@@ -24,13 +24,17 @@
 mod arena;
 mod endless;
 mod env;
+mod lookahead;
 mod observe;
 mod rules;
 
 pub use arena::{Arena, End, Featured, Features, GameResult, LAYOUT_HEADER, MapConfig};
 pub use endless::{EndlessConfig, EndlessEnv, WorldCell};
 pub use env::{SnakeConfig, SnakeEnv, SnakeRewards};
-pub use observe::{GridPlanes, Observe, STATE_COUNT, StateBits, StateFeatures, state_bits};
+pub use lookahead::{MoveOutlook, outlooks};
+pub use observe::{
+    GridPlanes, Observe, STATE_COUNT, SafeMoves, StateBits, StateFeatures, state_bits,
+};
 pub use rules::{
     ACTION_LABELS, Death, Game, GameSpec, LEFT, MAX_SIDE, Outcome, RIGHT, STRAIGHT, Status,
     action_towards, turned,

@@ -1,6 +1,7 @@
-//! What an agent sees of a [`Game`]: the usual 11-bit state, as an integer or as floats, and the
-//! whole board as planes.
+//! What an agent sees of a [`Game`]: the usual 11-bit state, as an integer or as floats, the
+//! whole board as planes, and each move's outlook one move ahead.
 
+use super::lookahead::outlooks;
 use super::rules::{Game, LEFT, RIGHT, STRAIGHT};
 use crate::space::Space;
 
@@ -107,6 +108,41 @@ impl Observe for GridPlanes {
             obs[2 * plane + r * cols + c] = 1.0;
         }
         obs[3 * plane + game.heading().index()] = 1.0;
+        obs
+    }
+}
+
+/// Floats per action in [`SafeMoves`].
+const OUTLOOK_FLOATS: usize = 3;
+
+/// Bits of [`state_bits`] after the three danger bits: the heading and the food's direction.
+const HEADING_AND_FOOD_BITS: std::ops::Range<usize> = 3..11;
+
+/// Each move's outlook one move ahead (see [`super::lookahead`]), then the heading and the food's
+/// direction: length 17.
+/// - floats 0–8: for straight, left, right in turn: fatal (0/1), trapped (1 when the tail cannot
+///   be reached after the move; 1 for a fatal move), room (free cells the head can reach after
+///   the move, as a fraction of the board's cells);
+/// - floats 9–12: heading up, right, down, left (one-hot), as bits 3–6 of [`state_bits`];
+/// - floats 13–16: food left, right, up, down of the head, as bits 7–10 of [`state_bits`].
+#[derive(Clone, Copy, Debug, Default)]
+pub struct SafeMoves;
+
+impl Observe for SafeMoves {
+    type Obs = Vec<f32>;
+    const NAME: &'static str = "safe-moves";
+    fn space(_: usize, _: usize) -> Space {
+        unit_box(3 * OUTLOOK_FLOATS + HEADING_AND_FOOD_BITS.len())
+    }
+    fn observe(game: &Game) -> Vec<f32> {
+        let cells = game.cells() as f32;
+        let mut obs = Vec::with_capacity(3 * OUTLOOK_FLOATS + HEADING_AND_FOOD_BITS.len());
+        for outlook in outlooks(game) {
+            obs.extend([outlook.fatal as u8 as f32, outlook.trapped as u8 as f32]);
+            obs.push(outlook.room as f32 / cells);
+        }
+        let s = state_bits(game);
+        obs.extend(HEADING_AND_FOOD_BITS.map(|i| ((s >> i) & 1) as f32));
         obs
     }
 }

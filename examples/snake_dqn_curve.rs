@@ -1,0 +1,79 @@
+//! A DQN Snake player's learning curve on the leaderboard's games: after every chunk of training
+//! steps, the greedy mean length over the leaderboard's games (8×8, seeds 0..games) and the wall
+//! time so far.
+//!
+//! cargo run --release --example snake_dqn_curve [-- --features safe-moves --steps 60000
+//!     --every 10000 --games 1000 --seed 0]
+//!
+//! `SNAKE_DQN_CONFIG` (JSON, a `DqnConfig`, unknown keys refused) replaces the lab's default DQN
+//! settings, e.g. `SNAKE_DQN_CONFIG='{"total_timesteps": 60000}'`.
+
+use std::time::Instant;
+
+use snakelab::agent::dqn::DqnConfig;
+use snakelab::env::snake::Arena;
+use snakelab::env::snake::{Features, MapConfig, SnakeConfig};
+use snakelab::lab::snake_game::{AgentKind, LearnerKind, SnakeGameLab, SnakeGameLabConfig};
+use snakelab::lab::snake_leaderboard::Spread;
+use snakelab::lab::snake_learner::snake_dqn;
+use snakelab::lab::snake_rollout::play;
+
+fn value<'a>(args: &'a [String], name: &str) -> Option<&'a str> {
+    let i = args.iter().position(|a| a == name)?;
+    args.get(i + 1).map(String::as_str)
+}
+
+fn number(args: &[String], name: &str, default: usize) -> Result<usize, String> {
+    value(args, name)
+        .map_or(Ok(default), |v| v.parse().map_err(|_| format!("{name} needs a number")))
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let steps = number(&args, "--steps", 60_000)?;
+    let every = number(&args, "--every", 10_000)?.max(1);
+    let games = number(&args, "--games", 1000)?;
+    let seed = number(&args, "--seed", 0)? as u64;
+    let features: Features = serde_json::from_value(serde_json::json!(
+        value(&args, "--features").unwrap_or("safe-moves")
+    ))?;
+    let dqn: DqnConfig = match std::env::var("SNAKE_DQN_CONFIG") {
+        Ok(json) => serde_json::from_str(&json)?,
+        Err(_) => snake_dqn(),
+    };
+    let map = MapConfig::Board(SnakeConfig::square(8));
+    let mut lab = SnakeGameLab::new(SnakeGameLabConfig {
+        map: map.clone(),
+        racers: vec![AgentKind::Learner(LearnerKind::Dqn)],
+        dqn,
+        dqn_features: features,
+        seed,
+        eval_every: 0,
+        ..SnakeGameLabConfig::default()
+    })?;
+    let mut arena = Arena::new(&map, 0)?;
+    let mut train_s = 0.0;
+    let mut trained = 0;
+    println!("features {}, seed {seed}, {games} games per evaluation", features.name());
+    println!("| steps | mean length | min | max | training s |");
+    println!("|---:|---:|---:|---:|---:|");
+    while trained < steps {
+        let chunk = every.min(steps - trained);
+        let learner = lab.learner_mut(LearnerKind::Dqn)?;
+        let t = Instant::now();
+        learner.train(chunk)?;
+        train_s += t.elapsed().as_secs_f64();
+        trained += chunk;
+        let mut policy = learner.greedy_policy();
+        let mut lengths = Vec::with_capacity(games);
+        for g in 0..games {
+            lengths.push(play(&mut arena, policy.as_mut(), g as u64)?.length as f64);
+        }
+        let spread = Spread::of(lengths.iter().copied());
+        println!(
+            "| {trained} | {:.2} | {} | {} | {:.1} |",
+            spread.mean, spread.min, spread.max, train_s
+        );
+    }
+    Ok(())
+}
