@@ -692,10 +692,12 @@ export interface EpsilonSchedule {
  * Float observations for networks, from the view agents see.
  * - `state-features`: The 11-bit state as 11 floats ([`StateFeatures`]). The default.
  * - `grid`: The whole board (or window) as planes ([`GridPlanes`]).
+ * - `safe-moves`: Each move's outlook one move ahead, the heading and the food's direction ([`SafeMoves`]).
  */
 export type Features =
   | "state-features"
-  | "grid";
+  | "grid"
+  | "safe-moves";
 
 /**
  * How the ground resists a link's motion, along (`_t`) and across (`_n`) it.
