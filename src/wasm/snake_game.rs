@@ -318,6 +318,17 @@ impl SnakeGameLab {
         Ok(self.0.learner_mut(kind(method, learner)?)?.import_json(&json)?)
     }
 
+    /// How long a learner has trained and on what, as the leaderboard's note gives it
+    /// (`"2295 training episodes, 100030 steps, observes safe-moves"`): the page shows it under
+    /// the learner's race board.
+    #[wasm_bindgen(js_name = budgetNote)]
+    pub fn budget_note(
+        &self,
+        #[wasm_bindgen(unchecked_optional_param_type = "LearnerKind")] learner: Option<JsValue>,
+    ) -> Result<String, JsError> {
+        Ok(self.0.learner(kind("SnakeGameLab.budgetNote", learner)?)?.budget_note())
+    }
+
     /// The names `dqn_features` accepts, the default first (`"state-features"`, `"grid"`,
     /// `"safe-moves"`): the page's choice of what DQN observes.
     #[wasm_bindgen(js_name = dqnFeatures)]

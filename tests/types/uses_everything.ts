@@ -87,7 +87,12 @@ export function snakeGame(): number {
   const board = lab.leaderboard();
   const layout = SnakeGameLab.layout();
   const length = field(lab.boards(), layout.board, 'length');
-  return trained.episodes_finished + evaluation.length.mean + race.ticks + standings[0].won + (board?.games_played ?? 0) + length;
+  const note: string = lab.budgetNote('tabular-q');
+  // Every name dqnFeatures() gives is a `dqn_features` the config type accepts.
+  const features: string[] = SnakeGameLab.dqnFeatures();
+  const dqn = new SnakeGameLab({ map: { board: { rows: 8, cols: 8 } }, racers: ['dqn'], dqn_features: 'safe-moves' });
+  return trained.episodes_finished + evaluation.length.mean + race.ticks + standings[0].won + (board?.games_played ?? 0) + length
+    + note.length + features.length + dqn.episodes('dqn');
 }
 
 export function deep(): number {

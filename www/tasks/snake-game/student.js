@@ -59,6 +59,7 @@ class StudentSnakeTask {
       racers: [this.name],
       learners: [this.name],
       actionLabels: this.actionLabels,
+      dqnFeatures: this.wasm.SnakeGameLab.dqnFeatures(),
       agent: this.url,
       version: this.wasm.version(),
     };

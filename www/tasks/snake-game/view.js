@@ -31,6 +31,10 @@ const learnerTitle = (learner) => LEARNER_TITLES[learner] ?? `your agent ${learn
 const ENDS = ['alive', 'won — board full', 'dead: wall', 'dead: obstacle', 'dead: own body', 'starved', 'out of time'];
 const RACE_SPEEDS = [['2 ticks/s', 2], ['5 ticks/s', 5], ['10 ticks/s', 10], ['30 ticks/s', 30], ['100 ticks/s', 100], ['1k ticks/s', 1000]];
 const HEADING_ARROWS = ['↑', '→', '↓', '←'];
+// What DQN may observe comes from Rust (`SnakeGameLab.dqnFeatures()`, in the worker's info); these
+// are the labels of the names known here, and a name not in it is shown as it is.
+const FEATURE_LABELS = { 'state-features': '11 state features', grid: 'the full grid', 'safe-moves': 'each move’s outlook (safe moves)' };
+const featureLabel = (name) => FEATURE_LABELS[name] ?? name;
 
 const fmt = (v, d = 1) => (Number.isFinite(v) ? v.toFixed(d) : '–');
 const signed = (v) => `${v < 0 ? '−' : ''}${Math.abs(v).toFixed(2)}`;
@@ -82,8 +86,9 @@ export class View {
         field('γ', 'dqn_gamma', ''),
         field('batch', 'dqn_batch', '', { type: 'number', min: '1' }),
         field('hidden layers', 'dqn_hidden', ''),
-        el('label', {}, 'observes ', el('select', { name: 'dqn_features' },
-          new Option('11 state features', 'state-features'), new Option('the full grid', 'grid')))),
+        // Its options arrive with the lab's info (setFeatureOptions); until then it is blank
+        // and the lab takes Rust's default.
+        el('label', {}, 'observes ', el('select', { name: 'dqn_features' }))),
       el('button', { type: 'submit', class: 'primary' }, 'Apply (restarts everything)'));
     this.setAgents(DEFAULT_AGENTS);
 
@@ -199,7 +204,7 @@ export class View {
     if (racers.includes('dqn')) {
       config.dqn = pick([['learning_rate', 'dqn_lr'], ['gamma', 'dqn_gamma'], ['batch_size', 'dqn_batch']]);
       if (given('dqn_hidden')) config.dqn.hidden = f.dqn_hidden.value.split(',').map((s) => Number(s.trim()));
-      config.dqn_features = f.dqn_features.value;
+      if (given('dqn_features')) config.dqn_features = f.dqn_features.value;
     }
     return config;
   }
@@ -228,6 +233,18 @@ export class View {
     set('dqn_features', config.dqn_features);
   }
 
+  // The DQN "observes" menu: one option per name Rust accepts (`names`, the default first), and
+  // the running lab's own if it is not among them; the choice is kept when the list is the same.
+  setFeatureOptions(names, current) {
+    const select = this.form.elements.dqn_features;
+    const wanted = [...names, ...(current && !names.includes(current) ? [current] : [])];
+    const have = [...select.options].map((o) => o.value);
+    if (have.join('\n') === wanted.join('\n')) return;
+    const chosen = select.value;
+    select.replaceChildren(...wanted.map((name) => new Option(featureLabel(name), name)));
+    if (wanted.includes(chosen)) select.value = chosen;
+  }
+
   // Every command's reply carries the info too; a new lab id means a reset took effect (a
   // rejected setting keeps the old lab, its boards, curves and leaderboard).
   onInfo(info) {
@@ -242,6 +259,7 @@ export class View {
     this.lbStatus.textContent = '';
     this.lbCopy.hidden = true;
     this.lbButton.disabled = false;
+    this.setFeatureOptions(info.dqnFeatures ?? [], info.config.dqn_features);
     this.fillForm(info.config);
     const board = info.config.map.board;
     if (board) this.lbSide.value = String(board.rows);
@@ -265,10 +283,12 @@ export class View {
       const badge = el('span', { class: 'badge' });
       const length = el('span', { class: 'length' });
       const record = el('div', { class: 'record' });
+      // A learner's training so far (its budget note from Rust), as the leaderboard names it.
+      const budget = el('div', { class: 'record budget' });
       const card = el('figure', { class: 'board-card' }, canvas,
-        el('figcaption', {}, el('div', { class: 'line' }, title, badge), el('div', { class: 'line' }, length), record));
+        el('figcaption', {}, el('div', { class: 'line' }, title, badge), el('div', { class: 'line' }, length), record, budget));
       this.boardsEl.append(card);
-      return { canvas, badge, length, record, card };
+      return { canvas, badge, length, record, budget, card };
     });
     this.boardsEl.replaceChildren(...this.boardViews.map((b) => b.card));
   }
@@ -332,6 +352,9 @@ export class View {
       view.length.textContent = `length ${board.length} · ${board.steps} steps`;
       const s = standings[this.info.racers[i]];
       view.record.textContent = s && s.games ? `${s.games} round${s.games > 1 ? 's' : ''} · avg ${fmt(s.length.mean)} · ${s.won} won` : 'no finished round yet';
+      const note = this.frame.learners[this.info.racers[i]]?.note;
+      view.budget.textContent = note ? `trained: ${note}` : '';
+      view.budget.hidden = !note;
     });
     this.raceInfo.textContent = `round seed ${this.frame.raceSeed} · ${boards.filter((b) => b.end === 0).length} of ${boards.length} still playing`;
   }

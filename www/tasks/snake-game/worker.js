@@ -52,6 +52,8 @@ class SnakeGameTask {
       racers: this.lab.racerNames(),
       learners: this.learners,
       actionLabels: this.lab.actionLabels(),
+      // What the settings' DQN menu offers: the names `dqn_features` accepts, from Rust.
+      dqnFeatures: this.wasm.SnakeGameLab.dqnFeatures(),
       version: this.wasm.version(),
       restored: this.restored,
       restoreError: this.restoreError,
@@ -93,7 +95,8 @@ class SnakeGameTask {
       const episodes = readRecords(history, this.layout.history).map(({ episode, length, steps, reward, epsilon }) =>
         ({ type: 'episode', detail: { learner: l, episode, length, steps, reward, epsilon } }));
       events.push(...newEvents(episodes, this.eventsAfter[l]));
-      learners[l] = { history, evals, episodes: lab.episodes(l), epsilon: lab.epsilon(l), q: lab.qValues(l) };
+      // `note`: how long it has trained and on what, as the leaderboard's note says it.
+      learners[l] = { history, evals, episodes: lab.episodes(l), epsilon: lab.epsilon(l), q: lab.qValues(l), note: lab.budgetNote(l) };
     }
     return {
       boards: lab.boards(),
