@@ -48,7 +48,7 @@ for (let seed = 0; seed < 5; seed++) {
 }
 emit('snake tabular-q training steps/s (10x10)', median(rates));
 
-for (const features of ['state-features', 'grid']) {
+for (const features of SnakeGameLab.dqnFeatures()) {
   const dqnRates = [];
   for (let seed = 0; seed < 3; seed++) {
     const l = new SnakeGameLab({ map: { board: { rows: 8, cols: 8 } }, racers: ['dqn'], seed, eval_every: 0, dqn_features: features });

@@ -175,6 +175,8 @@ export function envs(): number {
   }
   const crawler: EnvConfigs['crawler'] = { crawler: { reward: 'forward' }, max_steps: 200 };
   const batch = new EnvBatch('crawler', crawler, 4);
+  const snake: EnvConfigs['snake'] = { features: 'safe-moves', max_steps: 100 };
+  total += new Env('snake', snake).observationSpace.type === 'Box' ? 1 : 0;
   batch.reset(0);
   const result: EnvBatchStepResult = batch.step(new Float32Array(batch.numEnvs * batch.actionLength));
   return total + result.obs.length + result.rewards[0] + result.terminated[0] + result.truncated[0];

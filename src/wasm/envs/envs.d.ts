@@ -30,8 +30,8 @@ export interface EnvConfigs {
   snake: {
     /** `{board: {rows, cols, ...}}` (default 10×10) or `{endless: {...}}`. */
     map?: { board: { [field: string]: EnvSetting } } | { endless: { [field: string]: EnvSetting } };
-    /** Float observations: `'state-features'` (11 floats) or `'grid'`; default none (the 11-bit state index). */
-    features?: 'state-features' | 'grid' | null;
+    /** Float observations, one of `SnakeGameLab.dqnFeatures()` (`'state-features'`: 11 floats, `'grid'`: the board's planes, `'safe-moves'`: each move's outlook, 17 floats); default none (the 11-bit state index). */
+    features?: Features | null;
     /** Steps before truncation. Default 1,000,000 (the game's own limits cut first). */
     max_steps?: number;
   };
