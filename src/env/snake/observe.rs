@@ -118,7 +118,7 @@ const OUTLOOK_FLOATS: usize = 3;
 /// Bits of [`state_bits`] after the three danger bits: the heading and the food's direction.
 const HEADING_AND_FOOD_BITS: std::ops::Range<usize> = 3..11;
 
-/// Each move's outlook one move ahead (see [`super::lookahead`]), then the heading and the food's
+/// Each move's outlook one move ahead (see [`super::outlooks`]), then the heading and the food's
 /// direction: length 17.
 /// - floats 0–8: for straight, left, right in turn: fatal (0/1), trapped (1 when the tail cannot
 ///   be reached after the move; 1 for a fatal move), room (free cells the head can reach after
