@@ -87,15 +87,14 @@ fn tabular_q_beats_an_untrained_agent_on_the_endless_map() {
     assert!(after > before + 1.5, "endless: learned {after} vs its own untrained table {before}");
 }
 
-#[test]
-fn dqn_on_the_state_features_beats_an_untrained_agent_on_the_board() {
-    let map = MapConfig::Board(SnakeConfig::square(8));
-    let baseline = untrained_mean_length(&map, 50);
-    let racers = vec![AgentKind::Learner(LearnerKind::Dqn)];
+/// DQN on `features` on 8×8 (seed 2): the greedy mean length over 50 games of the untrained net,
+/// then after `steps` training steps.
+fn dqn_before_after(features: Features, steps: usize) -> (f64, f64) {
     let config = SnakeGameLabConfig {
-        map,
+        map: MapConfig::Board(SnakeConfig::square(8)),
         seed: 2,
-        racers,
+        racers: vec![AgentKind::Learner(LearnerKind::Dqn)],
+        dqn_features: features,
         eval_every: 0,
         eval_games: 50,
         ..SnakeGameLabConfig::default()
@@ -103,8 +102,14 @@ fn dqn_on_the_state_features_beats_an_untrained_agent_on_the_board() {
     let mut lab = SnakeGameLab::new(config).unwrap();
     let dqn = lab.learner_mut(LearnerKind::Dqn).unwrap();
     let before = dqn.evaluate().unwrap().length.mean;
-    dqn.train(6000).unwrap();
-    let after = dqn.evaluate().unwrap().length.mean;
+    dqn.train(steps).unwrap();
+    (before, dqn.evaluate().unwrap().length.mean)
+}
+
+#[test]
+fn dqn_on_the_state_features_beats_an_untrained_agent_on_the_board() {
+    let baseline = untrained_mean_length(&MapConfig::Board(SnakeConfig::square(8)), 50);
+    let (before, after) = dqn_before_after(Features::StateFeatures, 6000);
     assert!(
         after > baseline + 6.0 && after > before + 6.0,
         "dqn: learned {after} vs random {baseline}, untrained net {before}"
@@ -116,26 +121,9 @@ fn dqn_on_the_state_features_beats_an_untrained_agent_on_the_board() {
 /// 11 state features.
 #[test]
 fn dqn_on_safe_moves_beats_an_untrained_agent_and_the_state_features() {
-    let map = MapConfig::Board(SnakeConfig::square(8));
-    let baseline = untrained_mean_length(&map, 50);
-    let trained = |dqn_features| {
-        let config = SnakeGameLabConfig {
-            map: map.clone(),
-            seed: 2,
-            racers: vec![AgentKind::Learner(LearnerKind::Dqn)],
-            dqn_features,
-            eval_every: 0,
-            eval_games: 50,
-            ..SnakeGameLabConfig::default()
-        };
-        let mut lab = SnakeGameLab::new(config).unwrap();
-        let dqn = lab.learner_mut(LearnerKind::Dqn).unwrap();
-        let before = dqn.evaluate().unwrap().length.mean;
-        dqn.train(8000).unwrap();
-        (before, dqn.evaluate().unwrap().length.mean)
-    };
-    let (before, after) = trained(Features::SafeMoves);
-    let (_, state_features) = trained(Features::StateFeatures);
+    let baseline = untrained_mean_length(&MapConfig::Board(SnakeConfig::square(8)), 50);
+    let (before, after) = dqn_before_after(Features::SafeMoves, 8000);
+    let (_, state_features) = dqn_before_after(Features::StateFeatures, 8000);
     println!(
         "safe-moves: {after} (untrained {before}), state features {state_features}, random {baseline}"
     );
