@@ -14,7 +14,7 @@ const LAB = 'snake-lab[task=light-snake]';
 async function openLab(path) {
   const opened = await openPage(path, { acceptDownloads: true });
   await opened.page.waitForFunction((sel) => document.querySelector(sel)?.shadowRoot?.querySelectorAll('table.qtable td').length === 105
-    && document.querySelector(sel).view.frame, LAB);
+    && document.querySelector(sel).view.frame, LAB, { timeout: 60000 }); // the index page starts five labs' wasm at once: slow on a loaded machine
   return opened;
 }
 
