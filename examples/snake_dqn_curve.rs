@@ -5,8 +5,10 @@
 //! cargo run --release --example snake_dqn_curve [-- --features safe-moves --steps 60000
 //!     --every 10000 --games 1000 --seed 0]
 //!
-//! `SNAKE_DQN_CONFIG` (JSON, a `DqnConfig`, unknown keys refused) replaces the lab's default DQN
-//! settings, e.g. `SNAKE_DQN_CONFIG='{"total_timesteps": 60000}'`.
+//! `SNAKE_DQN_CONFIG` (JSON, a whole `DqnConfig`, unknown keys refused) replaces the lab's DQN
+//! settings ([`snake_dqn`]); fields it leaves out take `DqnConfig::default()`'s (CleanRL's), not
+//! the lab's, so give every field that should stay the lab's, e.g. the lab's settings with
+//! `"gamma": 0.9`.
 
 use std::time::Instant;
 
@@ -16,7 +18,7 @@ use snakelab::env::snake::{Features, MapConfig, SnakeConfig};
 use snakelab::lab::snake_game::{AgentKind, LearnerKind, SnakeGameLab, SnakeGameLabConfig};
 use snakelab::lab::snake_leaderboard::Spread;
 use snakelab::lab::snake_learner::snake_dqn;
-use snakelab::lab::snake_rollout::play;
+use snakelab::lab::snake_rollout::play_games;
 
 fn value<'a>(args: &'a [String], name: &str) -> Option<&'a str> {
     let i = args.iter().position(|a| a == name)?;
@@ -65,11 +67,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         train_s += t.elapsed().as_secs_f64();
         trained += chunk;
         let mut policy = learner.greedy_policy();
-        let mut lengths = Vec::with_capacity(games);
-        for g in 0..games {
-            lengths.push(play(&mut arena, policy.as_mut(), g as u64)?.length as f64);
-        }
-        let spread = Spread::of(lengths.iter().copied());
+        let results = play_games(&mut arena, policy.as_mut(), games, 0)?;
+        let spread = Spread::of(results.iter().map(|r| r.length as f64));
         println!(
             "| {trained} | {:.2} | {} | {} | {:.1} |",
             spread.mean, spread.min, spread.max, train_s

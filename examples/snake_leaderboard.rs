@@ -7,8 +7,8 @@
 //! Defaults: an 8×8 board (chuyangliu/snake's records: Hamiltonian 63.93, greedy 60.15 mean
 //! length over 1000 games), 1000 games, tabular Q-learning for 5000 episodes and DQN on the 11
 //! state features for 100,000 steps, both with the lab's defaults. `--grid` gives DQN the whole
-//! board instead, `--features NAME` any of `Features` (`safe-moves`: each move's outlook); `--endless` plays the never-ending map (no Hamiltonian entrant: its window has
-//! an odd side).
+//! board instead, `--features NAME` any of `Features` (`safe-moves`: each move's outlook);
+//! `--endless` plays the never-ending map (no Hamiltonian entrant: its window has an odd side).
 
 use std::time::Instant;
 

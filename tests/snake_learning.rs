@@ -10,7 +10,7 @@ use snakelab::lab::snake_game::{
     AgentKind, EVAL_SEED, LearnerKind, SnakeGameLab, SnakeGameLabConfig,
 };
 use snakelab::lab::snake_leaderboard::Spread;
-use snakelab::lab::snake_rollout::play;
+use snakelab::lab::snake_rollout::play_games;
 use snakelab::planner::snake::PlannerKind;
 
 /// Mean final length of the random (untrained) policy on the lab's evaluation seeds.
@@ -18,10 +18,8 @@ fn untrained_mean_length(map: &MapConfig, games: usize) -> f64 {
     let mut arena = Arena::new(map, EVAL_SEED).unwrap();
     let mut random = PlannerKind::Random.build(&map.view_config(), 9).unwrap();
     // Untrained: uniformly random actions, which is what a fresh table does with random ties.
-    let lengths: Vec<f64> = (0..games)
-        .map(|g| play(&mut arena, random.as_mut(), EVAL_SEED + g as u64).unwrap().length as f64)
-        .collect();
-    Spread::of(lengths.into_iter()).mean
+    let results = play_games(&mut arena, random.as_mut(), games, EVAL_SEED).unwrap();
+    Spread::of(results.iter().map(|r| r.length as f64)).mean
 }
 
 fn lab(map: MapConfig, seed: u64) -> SnakeGameLab {

@@ -14,7 +14,7 @@ use snakelab::lab::light_snake::LightSnakeLabConfig;
 use snakelab::lab::maze::MazeLabConfig;
 use snakelab::lab::snake_game::{LearnerKind, SnakeGameLabConfig};
 use snakelab::lab::snake_learner::LearnerOps;
-use snakelab::lab::snake_rollout::play;
+use snakelab::lab::snake_rollout::play_games;
 use snakelab::{DeepLab, LightSnakeLab, MazeLab, SnakeGameLab};
 
 use crate::py_err;
@@ -165,7 +165,6 @@ fn snake_lengths(
 ) -> snakelab::error::Result<Vec<f64>> {
     let mut policy = lab.learner(kind)?.greedy_policy();
     let mut arena = Arena::new(&lab.config().map, seed)?;
-    (0..games as u64)
-        .map(|i| Ok(play(&mut arena, policy.as_mut(), seed.wrapping_add(i))?.length as f64))
-        .collect()
+    let results = play_games(&mut arena, policy.as_mut(), games, seed)?;
+    Ok(results.iter().map(|r| r.length as f64).collect())
 }

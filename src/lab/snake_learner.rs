@@ -18,7 +18,7 @@ use crate::export::policy_file::{self, Expect};
 use crate::export::{c_table, onnx};
 use crate::lab::History;
 use crate::lab::snake_leaderboard::Spread;
-use crate::lab::snake_rollout::play;
+use crate::lab::snake_rollout::play_games;
 use crate::nn::mlp::MlpData;
 use crate::nn::{QNet, Tape};
 use crate::planner::snake::SnakePolicy;
@@ -464,10 +464,7 @@ where
     fn evaluate(&mut self) -> Result<&Evaluation> {
         let mut arena = Arena::new(&self.map, EVAL_SEED)?;
         let mut policy = self.agent.greedy_policy();
-        let mut results = Vec::with_capacity(self.eval_games);
-        for g in 0..self.eval_games {
-            results.push(play(&mut arena, policy.as_mut(), EVAL_SEED + g as u64)?);
-        }
+        let results = play_games(&mut arena, policy.as_mut(), self.eval_games, EVAL_SEED)?;
         self.evaluations.push(Evaluation {
             episode: self.history.total(),
             steps_trained: self.steps_trained,

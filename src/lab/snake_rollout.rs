@@ -1,6 +1,6 @@
 //! Rollouts: a [`SnakePolicy`] (a planner, or a learned agent wrapped as one) playing whole games
 //! in an [`Arena`]. The leaderboard, the learners' evaluation and the tests all score policies
-//! with [`play`].
+//! with [`play`]; [`play_games`] plays a run of consecutive seeds.
 
 use crate::env::Env;
 use crate::env::Step;
@@ -20,4 +20,15 @@ pub fn play(arena: &mut Arena, policy: &mut dyn SnakePolicy, seed: u64) -> Resul
             return Ok(GameResult { length: arena.length(), steps: arena.steps(), end });
         }
     }
+}
+
+/// Plays `games` games in `arena` with `policy`, seeded `first_seed`, `first_seed + 1`, …
+/// (wrapping), in that order.
+pub fn play_games(
+    arena: &mut Arena,
+    policy: &mut dyn SnakePolicy,
+    games: usize,
+    first_seed: u64,
+) -> Result<Vec<GameResult>> {
+    (0..games as u64).map(|g| play(arena, policy, first_seed.wrapping_add(g))).collect()
 }
