@@ -13,6 +13,11 @@ const LAB = 'snake-lab[task=light-snake]';
 // A page with its light-snake lab built and showing its first frame.
 async function openLab(path) {
   const opened = await openPage(path, { acceptDownloads: true });
+  // A lab starts when it stays on screen. On the index page it is the second of five, and once
+  // the maze lab above it has drawn its view it can sit below the fold: scroll to it as a user
+  // would, after every lab has its view (a view that loads later would move it again).
+  await opened.page.waitForFunction(() => [...document.querySelectorAll('snake-lab')].every((l) => l.view));
+  await opened.page.locator(LAB).scrollIntoViewIfNeeded();
   await opened.page.waitForFunction((sel) => document.querySelector(sel)?.shadowRoot?.querySelectorAll('table.qtable td').length === 105
     && document.querySelector(sel).view.frame, LAB, { timeout: 60000 }); // the index page starts five labs' wasm at once: slow on a loaded machine
   return opened;
