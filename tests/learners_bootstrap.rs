@@ -1,6 +1,7 @@
 //! SAC and DQN bootstrap through time-limit truncation but not through termination: on a
 //! one-state task paying 1 per step, Q learns 1/(1 − γ) = 10 when every step is truncated, and
-//! 1 when every step terminates.
+//! 1 when every step terminates; with n-step returns over 5-step episodes, each row's own
+//! discount γᵏ keeps Q at 10 (with γ instead it would learn (1 + γ + γ²)/(1 − γ) = 27.1).
 
 use snakelab::agent::dqn::{Dqn, DqnConfig};
 use snakelab::agent::sac::{Sac, SacConfig};
@@ -59,8 +60,8 @@ impl Env for OneStateDiscrete {
     }
 }
 
-fn sac_q(terminal: bool) -> f32 {
-    let mut env = TimeLimit::new(OneState { terminal, discrete: false }, 1).unwrap();
+fn sac_q(terminal: bool, n_step: usize, limit: usize) -> f32 {
+    let mut env = TimeLimit::new(OneState { terminal, discrete: false }, limit).unwrap();
     let config = SacConfig {
         hidden: vec![16, 16],
         batch_size: 32,
@@ -70,6 +71,7 @@ fn sac_q(terminal: bool) -> f32 {
         tau: 0.05,
         auto_entropy: false,
         ent_coef: 1e-4,
+        n_step,
         ..SacConfig::default()
     };
     let mut sac = Sac::new(&env.observation_space(), &env.action_space(), config, 1).unwrap();
@@ -105,14 +107,20 @@ fn dqn_q(terminal: bool) -> f32 {
 
 #[test]
 fn sac_bootstraps_through_truncation() {
-    let q = sac_q(false);
+    let q = sac_q(false, 1, 1);
     assert!((q - 10.0).abs() < 1.0, "Q after truncated steps is {q}, expected about 10");
 }
 
 #[test]
 fn sac_does_not_bootstrap_through_termination() {
-    let q = sac_q(true);
+    let q = sac_q(true, 1, 1);
     assert!((q - 1.0).abs() < 0.2, "Q after terminal steps is {q}, expected about 1");
+}
+
+#[test]
+fn n_step_sac_bootstraps_each_row_with_its_own_horizons_discount() {
+    let q = sac_q(false, 3, 5);
+    assert!((q - 10.0).abs() < 1.0, "Q with 3-step returns is {q}, expected about 10");
 }
 
 #[test]

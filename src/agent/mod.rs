@@ -3,6 +3,7 @@
 
 pub(crate) mod checks;
 pub mod dqn;
+pub mod nstep;
 pub mod q_table;
 pub mod replay;
 pub mod sac;

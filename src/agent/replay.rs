@@ -8,6 +8,15 @@ use crate::error::{Error, Result};
 use crate::rng::Rng;
 use crate::snapshot;
 
+/// The longest return a row may sum (its horizon): far beyond what n-step learning uses, and it
+/// bounds a learner's waiting rows and discount table.
+pub const MAX_HORIZON: usize = 256;
+
+/// Whether `h` is a horizon a row can have: a whole number of steps from 1 to [`MAX_HORIZON`].
+fn whole_horizon(h: f32) -> bool {
+    h.fract() == 0.0 && (1.0..=MAX_HORIZON as f32).contains(&h)
+}
+
 /// A buffer's contents as a lab snapshot stores them: its rows in storage order (not oldest
 /// first, so the same draws sample the same transitions after a restore) and the next slot.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -32,6 +41,10 @@ pub struct ReplayState {
     /// `len` flags, 1 where the transition ended the MDP.
     #[serde(with = "snapshot::floats")]
     pub terminated: Vec<f32>,
+    /// `len` horizons (rewards summed, see [`crate::agent::nstep`]); empty when every row is
+    /// one step (and in snapshots taken before n-step returns).
+    #[serde(default, with = "snapshot::floats", skip_serializing_if = "Vec::is_empty")]
+    pub horizon: Vec<f32>,
 }
 
 /// Transitions stored row-major, one array per field, as the deep learners sample them.
@@ -49,6 +62,10 @@ pub struct ReplayBuffer {
     next_obs: Vec<f32>,
     /// 1 where the transition ended the MDP (no bootstrap), 0 otherwise (time limits included).
     terminated: Vec<f32>,
+    /// Rewards summed in each row's return (1 for a one-step transition; see
+    /// [`crate::agent::nstep`]). Empty while every row is one step, so a one-step learner's
+    /// buffer and snapshot carry no extra column.
+    horizon: Vec<f32>,
 }
 
 /// A sampled minibatch, row-major, reused between samples.
@@ -66,6 +83,8 @@ pub struct Batch {
     pub next_obs: Vec<f32>,
     /// `size` flags: 1 where the transition ended the MDP.
     pub terminated: Vec<f32>,
+    /// `size` horizons: rewards summed in each return (all 1 for one-step transitions).
+    pub horizon: Vec<f32>,
 }
 
 /// Grows `v` towards `limit` elements in steps that double, but never past `limit`.
@@ -101,6 +120,7 @@ impl ReplayBuffer {
             rewards: Vec::new(),
             next_obs: Vec::new(),
             terminated: Vec::new(),
+            horizon: Vec::new(),
         })
     }
 
@@ -128,6 +148,26 @@ impl ReplayBuffer {
         next_obs: &[f32],
         terminated: bool,
     ) -> Result<()> {
+        self.push_n(obs, action, reward, next_obs, terminated, 1)
+    }
+
+    /// Stores a transition whose reward is a return over `horizon` steps (1 to [`MAX_HORIZON`])
+    /// ending at `next_obs`; as [`ReplayBuffer::push`] otherwise.
+    pub fn push_n(
+        &mut self,
+        obs: &[f32],
+        action: &[f32],
+        reward: f32,
+        next_obs: &[f32],
+        terminated: bool,
+        horizon: usize,
+    ) -> Result<()> {
+        if !(1..=MAX_HORIZON).contains(&horizon) {
+            return Err(Error::config(
+                "horizon",
+                format!("must be 1 to {MAX_HORIZON}, got {horizon}"),
+            ));
+        }
         let check = |what: &'static str, got: usize, want: usize| {
             if got == want {
                 Ok(())
@@ -140,6 +180,11 @@ impl ReplayBuffer {
         check("action", action.len(), self.act_dim)?;
         let (o, a) = (self.obs_dim, self.act_dim);
         let done = if terminated { 1.0 } else { 0.0 };
+        // The column starts with the first row of more than one step, the earlier ones all 1.
+        if horizon > 1 && self.horizon.is_empty() {
+            self.horizon = vec![1.0; self.len];
+        }
+        let keep_horizon = horizon > 1 || !self.horizon.is_empty();
         if self.len < self.capacity {
             reserve_towards(&mut self.obs, o, self.capacity * o);
             reserve_towards(&mut self.next_obs, o, self.capacity * o);
@@ -151,6 +196,10 @@ impl ReplayBuffer {
             self.actions.extend_from_slice(action);
             self.rewards.push(reward);
             self.terminated.push(done);
+            if keep_horizon {
+                reserve_towards(&mut self.horizon, 1, self.capacity);
+                self.horizon.push(horizon as f32);
+            }
             self.len += 1;
         } else {
             let i = self.next;
@@ -159,6 +208,9 @@ impl ReplayBuffer {
             self.actions[i * a..(i + 1) * a].copy_from_slice(action);
             self.rewards[i] = reward;
             self.terminated[i] = done;
+            if keep_horizon {
+                self.horizon[i] = horizon as f32;
+            }
         }
         self.next = (self.next + 1) % self.capacity;
         Ok(())
@@ -176,6 +228,7 @@ impl ReplayBuffer {
         out.actions.clear();
         out.rewards.clear();
         out.terminated.clear();
+        out.horizon.clear();
         for _ in 0..size {
             let i = rng.below(self.len);
             out.obs.extend_from_slice(&self.obs[i * o..(i + 1) * o]);
@@ -183,14 +236,15 @@ impl ReplayBuffer {
             out.actions.extend_from_slice(&self.actions[i * a..(i + 1) * a]);
             out.rewards.push(self.rewards[i]);
             out.terminated.push(self.terminated[i]);
+            out.horizon.push(self.horizon.get(i).copied().unwrap_or(1.0));
         }
         Ok(())
     }
 
     /// Floats per transition in [`ReplayBuffer::to_flat`]'s layout:
-    /// `[obs, action, reward, next_obs, terminated]`.
+    /// `[obs, action, reward, next_obs, terminated, horizon]`.
     pub fn row_len(&self) -> usize {
-        2 * self.obs_dim + self.act_dim + 2
+        2 * self.obs_dim + self.act_dim + 3
     }
 
     /// Every stored transition, oldest first, one [`ReplayBuffer::row_len`] row each (to hand a
@@ -206,6 +260,7 @@ impl ReplayBuffer {
             out.push(self.rewards[i]);
             out.extend_from_slice(&self.next_obs[i * o..(i + 1) * o]);
             out.push(self.terminated[i]);
+            out.push(self.horizon.get(i).copied().unwrap_or(1.0));
         }
         out
     }
@@ -241,13 +296,22 @@ impl ReplayBuffer {
                 value: rows[i] as f64,
             });
         }
+        if let Some(h) = rows.chunks_exact(w).map(|row| row[w - 1]).find(|&h| !whole_horizon(h)) {
+            return Err(Error::config(
+                "transitions",
+                format!(
+                    "a horizon must be a whole number of steps from 1 to {MAX_HORIZON}, got {h}"
+                ),
+            ));
+        }
         for row in rows.chunks_exact(w) {
-            self.push(
+            self.push_n(
                 &row[..o],
                 &row[o..o + a],
                 row[o + a],
                 &row[o + a + 1..2 * o + a + 1],
-                row[w - 1] > 0.5,
+                row[w - 2] > 0.5,
+                row[w - 1] as usize,
             )?;
         }
         Ok(())
@@ -263,13 +327,14 @@ impl ReplayBuffer {
             rewards: self.rewards.clone(),
             next_obs: self.next_obs.clone(),
             terminated: self.terminated.clone(),
+            horizon: self.horizon.clone(),
         }
     }
 
     /// Replaces the contents with what [`ReplayBuffer::state`] took from a buffer of this
     /// capacity and these sizes; refuses counts and lengths that do not fit, and non-finite rows.
     pub fn restore(&mut self, state: ReplayState) -> Result<()> {
-        let ReplayState { len, next, obs, actions, rewards, next_obs, terminated } = state;
+        let ReplayState { len, next, obs, actions, rewards, next_obs, terminated, horizon } = state;
         let slots_ok =
             len <= self.capacity && next < self.capacity && (len == self.capacity || next == len);
         if !slots_ok {
@@ -286,6 +351,7 @@ impl ReplayBuffer {
             ("replay rewards", rewards.len(), len),
             ("replay next observations", next_obs.len(), len * self.obs_dim),
             ("replay flags", terminated.len(), len),
+            ("replay horizons", if horizon.is_empty() { len } else { horizon.len() }, len),
         ];
         for (what, got, want) in lengths {
             if got != want {
@@ -305,9 +371,14 @@ impl ReplayBuffer {
         ] {
             snapshot::check_finite(what, values)?;
         }
+        if let Some(&h) = horizon.iter().find(|&&h| !whole_horizon(h)) {
+            return Err(Error::Snapshot(format!(
+                "a replay horizon must be a whole number of steps from 1 to {MAX_HORIZON}, got {h}"
+            )));
+        }
         (self.len, self.next) = (len, next);
         (self.obs, self.actions, self.rewards) = (obs, actions, rewards);
-        (self.next_obs, self.terminated) = (next_obs, terminated);
+        (self.next_obs, self.terminated, self.horizon) = (next_obs, terminated, horizon);
         Ok(())
     }
 
@@ -318,5 +389,6 @@ impl ReplayBuffer {
             + self.actions.capacity()
             + self.rewards.capacity()
             + self.terminated.capacity()
+            + self.horizon.capacity()
     }
 }

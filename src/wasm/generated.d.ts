@@ -1559,6 +1559,13 @@ export interface SacConfig {
    * @default 1.0
    */
   reward_scale?: number;
+  /**
+   * Rewards summed before the critic targets bootstrap (n-step returns, see
+   * [`crate::agent::nstep`]); 1 is SB3's one-step target. Default 1. Left out of the
+   * serialized config at 1, so a one-step config's text (and a co-design run's fingerprint of
+   * it) is what it was before the field.
+   */
+  n_step?: number;
 }
 
 /**

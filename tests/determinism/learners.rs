@@ -45,13 +45,14 @@ pub(super) fn summarize(lab: &mut DeepLab, probes: &[Vec<f32>]) -> String {
     out.join("\n") + "\n"
 }
 
-fn sac_run(use_sde: bool, steps: usize) -> String {
+fn sac_run(use_sde: bool, n_step: usize, steps: usize) -> String {
     let sac = SacConfig {
         hidden: vec![64, 64],
         batch_size: 64,
         learning_starts: 100,
         learning_rate: 1e-3,
         use_sde,
+        n_step,
         ..SacConfig::default()
     };
     let mut lab = DeepLab::new(DeepLabConfig {
@@ -71,7 +72,7 @@ fn sac_pendulum_run_matches_golden() {
     super::golden::check(
         "sac_pendulum_seed3.txt",
         include_str!("../fixtures/sac_pendulum_seed3.txt"),
-        &sac_run(false, 800),
+        &sac_run(false, 1, 800),
     );
 }
 
@@ -81,7 +82,19 @@ fn sac_gsde_pendulum_run_matches_golden() {
     super::golden::check(
         "sac_gsde_pendulum_seed3.txt",
         include_str!("../fixtures/sac_gsde_pendulum_seed3.txt"),
-        &sac_run(true, 400),
+        &sac_run(true, 1, 400),
+    );
+}
+
+/// n-step returns (4 steps; Pendulum's 200-step episodes end by the time limit, so the run
+/// stores the shorter horizons each episode flushes).
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn sac_n_step_pendulum_run_matches_golden() {
+    super::golden::check(
+        "sac_n_step_pendulum_seed3.txt",
+        include_str!("../fixtures/sac_n_step_pendulum_seed3.txt"),
+        &sac_run(false, 4, 800),
     );
 }
 

@@ -21,6 +21,7 @@ mod update;
 use serde::{Deserialize, Serialize};
 
 use crate::agent::checks::{check_obs, check_reward, observation_box_dim};
+use crate::agent::nstep::NStep;
 use crate::agent::replay::ReplayBuffer;
 use crate::agent::{Agent, Transition};
 use crate::error::{Error, Result};
@@ -111,6 +112,8 @@ pub struct Sac {
     opt_critics: [Adam; 2],
     opt_alpha: Adam,
     buffer: ReplayBuffer,
+    /// Transitions waiting for their n-step return before they enter `buffer`.
+    nstep: NStep,
     /// Replay indices.
     rng_replay: Rng,
     /// Policy noise and warm-up actions.
@@ -195,6 +198,7 @@ impl Sac {
             log_alpha: libm::log(config.ent_coef) as f32,
             target_entropy: config.target_entropy.unwrap_or(-(act_dim as f64)) as f32,
             buffer: ReplayBuffer::new(config.buffer_size, obs_dim, act_dim)?,
+            nstep: NStep::new(config.n_step, config.gamma as f32, obs_dim, act_dim)?,
             rng_replay: Rng::seed(rng.next_seed()),
             rng_noise: Rng::seed(rng.next_seed()),
             explore_noise: Vec::new(),
@@ -479,12 +483,14 @@ impl Agent for Sac {
         check_reward(t.reward)?;
         let mut unit = std::mem::take(&mut self.ws.one);
         self.unscale(t.action, &mut unit);
-        let pushed = self.buffer.push(
+        let pushed = self.nstep.push(
+            &mut self.buffer,
             t.obs,
             &unit,
             (t.reward * self.config.reward_scale) as f32,
             t.next_obs,
             t.terminated,
+            t.truncated,
         );
         self.ws.one = unit;
         pushed?;
@@ -492,7 +498,8 @@ impl Agent for Sac {
         self.since_train += 1;
         if self.since_train >= self.config.train_freq {
             self.since_train = 0;
-            if self.steps > self.config.learning_starts as u64 {
+            // An n-step learner's first transitions may still be waiting for their return.
+            if self.steps > self.config.learning_starts as u64 && !self.buffer.is_empty() {
                 for _ in 0..self.config.gradient_steps {
                     self.update()?;
                 }

@@ -5,6 +5,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::{Sac, SacStats};
+use crate::agent::nstep::NStepState;
 use crate::agent::replay::ReplayState;
 use crate::error::{Error, Result};
 use crate::nn::AdamState;
@@ -29,6 +30,10 @@ pub struct SacState {
     opt_critics: [AdamState; 2],
     opt_alpha: AdamState,
     buffer: ReplayState,
+    /// Transitions waiting for their n-step return (left out when none wait, so a one-step
+    /// learner's snapshot is as before).
+    #[serde(default, skip_serializing_if = "NStepState::is_empty")]
+    nstep: NStepState,
     rng_replay: Rng,
     rng_noise: Rng,
     #[serde(with = "snapshot::floats")]
@@ -63,6 +68,7 @@ impl Sac {
             opt_critics: [self.opt_critics[0].state(), self.opt_critics[1].state()],
             opt_alpha: self.opt_alpha.state(),
             buffer: self.buffer.state(),
+            nstep: self.nstep.state(),
             rng_replay: self.rng_replay.clone(),
             rng_noise: self.rng_noise.clone(),
             explore_noise: self.explore_noise.clone(),
@@ -77,7 +83,8 @@ impl Sac {
     /// spaces: every vector must have this agent's lengths and be finite. On an error the agent
     /// may hold part of the state: restore into a fresh agent and drop it on failure.
     pub fn restore(&mut self, state: SacState) -> Result<()> {
-        let SacState { actor, log_std, critics, log_alpha, buffer, explore_noise, .. } = state;
+        let SacState { actor, log_std, critics, log_alpha, buffer, nstep, explore_noise, .. } =
+            state;
         check_finite("actor", &actor)?;
         check_finite("gSDE log std", &log_std)?;
         check_finite("gSDE noise", &explore_noise)?;
@@ -114,6 +121,7 @@ impl Sac {
         }
         self.opt_alpha.restore(&state.opt_alpha)?;
         self.buffer.restore(buffer)?;
+        self.nstep.restore(nstep)?;
         self.log_alpha = log_alpha;
         self.explore_noise = explore_noise;
         self.rng_replay = state.rng_replay;

@@ -113,7 +113,8 @@ impl Sac {
             self.stats.alpha_loss = loss;
         }
 
-        // --- Critic targets: y = r + γ(1 − terminated)(min Q'(s', a') − α·logp'). ---
+        // --- Critic targets: y = r + γᵏ(1 − terminated)(min Q'(s', a') − α·logp'), k the
+        // row's horizon (1 for a one-step learner). ---
         policy.sample(
             &ws.batch.next_obs,
             &mut ws.tape_next,
@@ -126,11 +127,11 @@ impl Sac {
         let [t0, t1] = &mut ws.tape_target;
         let q_next0 = self.targets[0].forward(&ws.batch.next_obs, &ws.a_next, b, t0);
         let q_next1 = self.targets[1].forward(&ws.batch.next_obs, &ws.a_next, b, t1);
-        let gamma = self.config.gamma as f32;
         for i in 0..b {
             let q_min = if q_next0[i] <= q_next1[i] { q_next0[i] } else { q_next1[i] };
             let soft = q_min - alpha * ws.logp_next[i];
-            ws.y[i] = ws.batch.rewards[i] + (1.0 - ws.batch.terminated[i]) * gamma * soft;
+            let discount = self.nstep.discount(ws.batch.horizon[i] as usize);
+            ws.y[i] = ws.batch.rewards[i] + (1.0 - ws.batch.terminated[i]) * discount * soft;
         }
 
         // --- Critic step: each critic on ½·mse(Q(s, a), y). ---
