@@ -168,6 +168,15 @@ impl DeepLab {
         }
     }
 
+    /// A SAC preset's settings (`"sb3"`, `"paper"`, `"pendulum"`, `"browser"` or
+    /// `"crawler"`, the crawler's default; `n_step` is left out at 1), to read or to patch into a
+    /// `sac` config: `{...DeepLab.sacPreset("crawler"), hidden: [32, 32]}`. Throws on an
+    /// unknown name.
+    #[wasm_bindgen(js_name = sacPreset, unchecked_return_type = "SacConfig")]
+    pub fn sac_preset(name: &str) -> Result<JsValue, JsError> {
+        to_js(&crate::agent::sac::SacConfig::preset(name)?)
+    }
+
     /// The lab's effective config (every field, defaults filled in).
     #[wasm_bindgen(unchecked_return_type = "DeepLabConfig")]
     pub fn config(&self) -> Result<JsValue, JsError> {

@@ -17,7 +17,8 @@ function f64Bits(x) {
 test('the seeded crawler run in wasm matches the native golden run', () => {
   const lab = new DeepLab({
     task: 'crawler', seed: 9, crawler: { reward: 'forward' },
-    sac: { hidden: [32, 32], batch_size: 64, learning_starts: 200, learning_rate: 1e-3, buffer_size: 100000, gamma: 0.98, tau: 0.02 },
+    // The golden run's settings: the crawler preset with smaller networks and batches.
+    sac: { ...DeepLab.sacPreset('crawler'), hidden: [32, 32], batch_size: 64, learning_starts: 200 },
   });
   lab.advance(600, false);
   const flat = lab.historySince(0);
@@ -27,6 +28,15 @@ test('the seeded crawler run in wasm matches the native golden run', () => {
   const expected = golden.filter((l) => l.startsWith('episode') || l.startsWith('distance'));
   assert.deepEqual(lines, expected);
   lab.free();
+});
+
+test('sacPreset gives a preset\'s every setting and names an unknown one', () => {
+  const crawler = DeepLab.sacPreset('crawler');
+  assert.deepEqual(crawler.hidden, [64, 64]);
+  assert.equal(crawler.n_step, 4);
+  assert.equal(DeepLab.sacPreset('paper').use_sde, true);
+  assert.equal(DeepLab.sacPreset('sb3').n_step, undefined, 'a one-step preset leaves n_step out (its default, 1)');
+  assert.throws(() => DeepLab.sacPreset('fast'), /unknown SAC preset 'fast'/);
 });
 
 test('pose, trace and reward switch have the documented shapes', () => {

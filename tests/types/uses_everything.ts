@@ -96,7 +96,7 @@ export function snakeGame(): number {
 }
 
 export function deep(): number {
-  const config: DeepLabConfig = { task: 'crawler', algo: 'sac', seed: 9, sac: { batch_size: 64 } };
+  const config: DeepLabConfig = { task: 'crawler', algo: 'sac', seed: 9, sac: { ...DeepLab.sacPreset('crawler'), batch_size: 64 } };
   const lab = new DeepLab(config);
   const advance = lab.advance(100, false);
   const stats = lab.stats();
