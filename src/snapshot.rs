@@ -115,6 +115,18 @@ pub fn check_count(what: &str, value: u64) -> Result<()> {
     Ok(())
 }
 
+/// Refuses the first of `(what, numbers held, numbers expected)` whose counts differ.
+pub fn check_lengths(lengths: &[(&'static str, usize, usize)]) -> Result<()> {
+    match lengths.iter().find(|(_, got, want)| got != want) {
+        Some(&(what, got, want)) => Err(Error::ShapeMismatch {
+            what,
+            expected: format!("{want} numbers"),
+            got: format!("{got} numbers"),
+        }),
+        None => Ok(()),
+    }
+}
+
 /// Refuses a restored value that is NaN or infinite.
 pub fn check_finite(what: &'static str, values: &[f32]) -> Result<()> {
     match values.iter().position(|v| !v.is_finite()) {

@@ -63,3 +63,24 @@ fn wrong_sizes_and_an_empty_buffer_are_errors() {
     assert!(matches!(err, Error::ShapeMismatch { what: "action", .. }), "{err}");
     assert!(buffer.is_empty());
 }
+
+#[test]
+fn a_horizon_column_appears_with_the_first_longer_row_and_restores() {
+    let mut buffer = ReplayBuffer::new(4, 1, 1).unwrap();
+    buffer.push(&[0.0], &[0.0], 0.0, &[1.0], false).unwrap();
+    assert!(buffer.state().horizon.is_empty(), "one-step rows keep no column");
+    buffer.push_n(&[1.0], &[0.0], 0.0, &[4.0], false, 3).unwrap();
+    buffer.push(&[2.0], &[0.0], 0.0, &[3.0], false).unwrap();
+    let state = buffer.state();
+    assert_eq!(state.horizon, [1.0, 3.0, 1.0]);
+    let mut batch = Batch::default();
+    buffer.sample(64, &mut Rng::seed(2), &mut batch).unwrap();
+    for (obs, &h) in batch.obs.iter().zip(&batch.horizon) {
+        assert_eq!(h, if *obs == 1.0 { 3.0 } else { 1.0 }, "row {obs}");
+    }
+    let mut other = ReplayBuffer::new(4, 1, 1).unwrap();
+    other.restore(state.clone()).unwrap();
+    assert_eq!(other.state(), state);
+    let broken = snakelab::agent::replay::ReplayState { horizon: vec![1.0, 0.5, 1.0], ..state };
+    assert!(matches!(other.restore(broken), Err(Error::Snapshot(_))));
+}

@@ -154,18 +154,10 @@ impl NStep {
                 self.n
             )));
         }
-        for (what, got, want) in [
+        snapshot::check_lengths(&[
             ("n-step observations", obs.len(), len * self.obs_dim),
             ("n-step actions", actions.len(), len * self.act_dim),
-        ] {
-            if got != want {
-                return Err(Error::ShapeMismatch {
-                    what,
-                    expected: format!("{want} numbers"),
-                    got: format!("{got} numbers"),
-                });
-            }
-        }
+        ])?;
         for (what, values) in [
             ("n-step observations", &obs),
             ("n-step actions", &actions),

@@ -345,23 +345,14 @@ impl ReplayBuffer {
             )));
         }
         // `len ≤ capacity`, and `capacity × sizes` was held to the budget when this was built.
-        let lengths = [
+        snapshot::check_lengths(&[
             ("replay observations", obs.len(), len * self.obs_dim),
             ("replay actions", actions.len(), len * self.act_dim),
             ("replay rewards", rewards.len(), len),
             ("replay next observations", next_obs.len(), len * self.obs_dim),
             ("replay flags", terminated.len(), len),
             ("replay horizons", if horizon.is_empty() { len } else { horizon.len() }, len),
-        ];
-        for (what, got, want) in lengths {
-            if got != want {
-                return Err(Error::ShapeMismatch {
-                    what,
-                    expected: format!("{want} numbers"),
-                    got: format!("{got} numbers"),
-                });
-            }
-        }
+        ])?;
         for (what, values) in [
             ("replay observations", &obs),
             ("replay actions", &actions),
