@@ -209,3 +209,11 @@ fn a_bad_learner_setting_is_named_by_its_path_in_the_lab_config() {
     let codesign = CodesignConfig::from_json(r#"{"sac": {"learning_rate": -1}}"#).expect("reads");
     refused(codesign.validate(), "`sac.learning_rate`");
 }
+
+#[test]
+fn n_step_outside_one_to_the_longest_horizon_is_refused_by_name() {
+    for n in [0, snakelab::agent::replay::MAX_HORIZON + 1] {
+        refused(with(|c: &mut SacConfig| c.n_step = n).validate(), "n_step");
+    }
+    with(|c: &mut SacConfig| c.n_step = snakelab::agent::replay::MAX_HORIZON).validate().unwrap();
+}

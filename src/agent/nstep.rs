@@ -45,6 +45,15 @@ pub struct NStepState {
     pub rewards: Vec<f32>,
 }
 
+/// Refuses an `n_step` outside 1 to [`MAX_HORIZON`], naming the field.
+pub fn check_n_step(n: usize) -> Result<()> {
+    if (1..=MAX_HORIZON).contains(&n) {
+        Ok(())
+    } else {
+        Err(Error::config("n_step", format!("must be 1 to {MAX_HORIZON}, got {n}")))
+    }
+}
+
 impl NStepState {
     /// True when no transition waits.
     pub fn is_empty(&self) -> bool {
@@ -55,9 +64,7 @@ impl NStepState {
 impl NStep {
     /// Returns over `n` steps (1 to [`MAX_HORIZON`]) with discount `gamma`.
     pub fn new(n: usize, gamma: f32, obs_dim: usize, act_dim: usize) -> Result<NStep> {
-        if !(1..=MAX_HORIZON).contains(&n) {
-            return Err(Error::config("n_step", format!("must be 1 to {MAX_HORIZON}, got {n}")));
-        }
+        check_n_step(n)?;
         let mut powers = vec![1.0f32; n + 1];
         for k in 1..=n {
             powers[k] = powers[k - 1] * gamma;

@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::agent::checks::{Footprint, check_common, check_size};
-use crate::agent::replay::MAX_HORIZON;
+use crate::agent::nstep::check_n_step;
 use crate::error::{Error, Result, check_range};
 
 /// Every SAC hyperparameter. `Default` is SB3's `SAC` defaults; the presets change a few.
@@ -165,13 +165,7 @@ impl SacConfig {
         check_range("log_std_init", self.log_std_init, -20.0, 2.0)?;
         check_range("clip_mean", self.clip_mean, 0.0, 1e6)?;
         check_range("reward_scale", self.reward_scale, 1e-6, 1e6)?;
-        if !(1..=MAX_HORIZON).contains(&self.n_step) {
-            return Err(Error::config(
-                "n_step",
-                format!("must be 1 to {MAX_HORIZON}, got {}", self.n_step),
-            ));
-        }
-        Ok(())
+        check_n_step(self.n_step)
     }
 
     /// Refuses, before anything is allocated, a learner of these sizes whose replay, networks
