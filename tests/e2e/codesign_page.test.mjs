@@ -106,7 +106,11 @@ test('a tiny schedule runs to completion on 2 workers, draws Fig. 2 and exports 
   // much as the page (p95 17-83 ms seen here with other builds running). A coordinator or a job
   // on the page's thread would stall it for whole rounds.
   console.log(`FRAMES codesign page while the pool ran (from both workers busy to done, ms): median ${frames.median}, p95 ${frames.p95}, max ${frames.max} over ${frames.frames} frames; from Train: ${JSON.stringify(done.frames)}`);
-  assert.ok(frames.frames > 30, `only ${frames.frames} animation frames`);
+  // Gated only on the page drawing through the run, at least 10 frames a second on average: a
+  // page whose thread ran a round would draw one frame for the whole stretch. (Not a frame
+  // count: on a fast machine the tiny schedule is done within half a second of both workers
+  // being busy.)
+  assert.ok(frames.frames >= frames.spanMs / 100, `only ${frames.frames} animation frames in ${frames.spanMs} ms`);
   await page.screenshot({ path: 'test-results/codesign-page.png', fullPage: true });
   await robotScreenshot(page.locator('snake-lab'), 'codesign');
 

@@ -6,7 +6,8 @@ export function recordFrames(page) {
   return page.evaluate(() => {
     window.frameIntervals = [];
     window.stopFrames = false;
-    let last = performance.now();
+    window.framesFrom = performance.now();
+    let last = window.framesFrom;
     const tick = (now) => {
       window.frameIntervals.push(now - last);
       last = now;
@@ -16,13 +17,13 @@ export function recordFrames(page) {
   });
 }
 
-// Stops recording; `{frames, median, p95, max}` in ms.
+// Stops recording; `{frames, median, p95, max, spanMs}` in ms (`spanMs`: the recorded stretch).
 export function frameStats(page) {
   return page.evaluate(() => {
     window.stopFrames = true;
     const t = window.frameIntervals.slice(1).sort((a, b) => a - b);
     const at = (q) => Number(t[Math.min(t.length - 1, Math.floor(q * t.length))].toFixed(1));
-    return { frames: t.length, median: at(0.5), p95: at(0.95), max: at(1) };
+    return { frames: t.length, median: at(0.5), p95: at(0.95), max: at(1), spanMs: Math.round(performance.now() - window.framesFrom) };
   });
 }
 
