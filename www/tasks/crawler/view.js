@@ -67,7 +67,7 @@ export class View {
     this.rate = { t: 0, steps: 0, value: 0 };
 
     const select = (name, options, onchange) => el('select', { name, onchange }, ...options.map(([label, value]) => new Option(label, value)));
-    this.presetSelect = select('preset', [['browser default ((64, 64), 1 update/step)', 'browser'], ['paper (lr 7.3e-4, (256, 256), gSDE, 8 × 8)', 'paper']], () => lab.reset());
+    this.presetSelect = select('preset', [['browser default ((64, 64), 4-step returns, 1 update/step)', 'browser'], ['paper (lr 7.3e-4, (256, 256), gSDE, 8 × 8)', 'paper']], () => lab.reset());
     this.rewardSelect = select('reward', [['forward progress of the centre of mass', 'forward'], ['paper: summed distance of module centres', 'paper']], () => lab.reset());
     this.budgetInput = el('input', { name: 'budget', type: 'number', min: '0', step: '1000', value: '20000', size: '7', onchange: () => this.setBudget() });
     this.seedInput = el('input', { name: 'seed', type: 'number', min: '0', value: '0', size: '4', onchange: () => lab.reset() });
