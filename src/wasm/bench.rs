@@ -20,6 +20,7 @@ pub struct LearnerBench {
 
 #[wasm_bindgen]
 impl LearnerBench {
+    /// An empty bench: each `setup…` call builds the learner its timed calls run.
     #[wasm_bindgen(constructor)]
     pub fn new() -> LearnerBench {
         LearnerBench { sac: None, dqn: None, mlp: None, matmul: None }
@@ -40,6 +41,7 @@ impl LearnerBench {
         Ok(())
     }
 
+    /// `n` SAC gradient steps on the filled replay buffer.
     #[wasm_bindgen(js_name = sacUpdates)]
     pub fn sac_updates(&mut self, n: u32) -> Result<(), JsError> {
         let sac = self.sac.as_mut().ok_or_else(|| JsError::new("call setupSac first"))?;
@@ -59,12 +61,15 @@ impl LearnerBench {
         Ok(last)
     }
 
+    /// DQN on `obs_dim` observations and `actions` actions, its replay buffer filled with random
+    /// transitions.
     #[wasm_bindgen(js_name = setupDqn)]
     pub fn setup_dqn(&mut self, obs_dim: u32, actions: u32) -> Result<(), JsError> {
         self.dqn = Some(bench::dqn(obs_dim as usize, actions as usize, 3)?);
         Ok(())
     }
 
+    /// `n` DQN gradient steps on the filled replay buffer.
     #[wasm_bindgen(js_name = dqnUpdates)]
     pub fn dqn_updates(&mut self, n: u32) -> Result<(), JsError> {
         let dqn = self.dqn.as_mut().ok_or_else(|| JsError::new("call setupDqn first"))?;
@@ -72,6 +77,7 @@ impl LearnerBench {
         Ok(())
     }
 
+    /// `n` forward, backward and Adam steps of the 10-64-64-1 MLP on a batch of 256.
     #[wasm_bindgen(js_name = mlpSteps)]
     pub fn mlp_steps(&mut self, n: u32) -> Result<(), JsError> {
         if self.mlp.is_none() {
@@ -114,6 +120,7 @@ pub struct CrawlerBench {
 
 #[wasm_bindgen]
 impl CrawlerBench {
+    /// The random-rates workload with this seed (the training lab comes with `setupTraining`).
     #[wasm_bindgen(constructor)]
     pub fn new(seed: u32) -> Result<CrawlerBench, JsError> {
         Ok(CrawlerBench { random: CrawlerRandom::new(seed as u64)?, lab: None })
