@@ -114,7 +114,7 @@ impl SacConfig {
 
     /// The crawler's browser default: tuned so a page learns a forward gait within seconds
     /// (see BENCHMARKS.md, "Crawler"); with 4-step returns every seed of 0-9 found the gait
-    /// in Chromium, the median in a quarter fewer steps than with one-step targets.
+    /// in Chromium, the median in about a fifth fewer steps than with one-step targets.
     pub fn crawler() -> Self {
         SacConfig {
             hidden: vec![64, 64],
