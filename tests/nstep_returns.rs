@@ -123,8 +123,10 @@ fn waiting_rows_restore_and_a_bad_snapshot_is_refused() {
 #[test]
 fn a_horizon_outside_one_to_the_limit_is_refused() {
     let mut buffer = ReplayBuffer::new(10, OBS, ACT).unwrap();
-    let err = buffer.push_n(&[0.0], &[0.0], 0.0, &[0.0], false, 0).unwrap_err();
-    assert!(matches!(err, Error::InvalidConfig { field: "horizon", .. }), "{err}");
+    for horizon in [0, snakelab::agent::replay::MAX_HORIZON + 1] {
+        let err = buffer.push_n(&[0.0], &[0.0], 0.0, &[0.0], false, horizon).unwrap_err();
+        assert!(matches!(err, Error::InvalidConfig { field: "horizon", .. }), "{err}");
+    }
     let mut row = vec![0.0; buffer.row_len()];
     *row.last_mut().unwrap() = 1.5;
     let err = buffer.extend_flat(&row).unwrap_err();

@@ -81,6 +81,15 @@ fn a_horizon_column_appears_with_the_first_longer_row_and_restores() {
     let mut other = ReplayBuffer::new(4, 1, 1).unwrap();
     other.restore(state.clone()).unwrap();
     assert_eq!(other.state(), state);
-    let broken = snakelab::agent::replay::ReplayState { horizon: vec![1.0, 0.5, 1.0], ..state };
-    assert!(matches!(other.restore(broken), Err(Error::Snapshot(_))));
+    let longest = snakelab::agent::replay::MAX_HORIZON as f32;
+    for bad in [0.5, 0.0, -3.0, longest + 1.0, f32::NAN, f32::INFINITY] {
+        let broken = snakelab::agent::replay::ReplayState {
+            horizon: vec![1.0, bad, longest],
+            ..state.clone()
+        };
+        assert!(matches!(other.restore(broken), Err(Error::Snapshot(_))), "horizon {bad}");
+    }
+    let longest_ok =
+        snakelab::agent::replay::ReplayState { horizon: vec![1.0, longest, 1.0], ..state };
+    other.restore(longest_ok).unwrap();
 }

@@ -9,7 +9,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::agent::replay::{MAX_HORIZON, ReplayBuffer};
+use crate::agent::replay::{ReplayBuffer, check_horizon};
 use crate::error::{Error, Result};
 use crate::snapshot;
 
@@ -45,13 +45,9 @@ pub struct NStepState {
     pub rewards: Vec<f32>,
 }
 
-/// Refuses an `n_step` outside 1 to [`MAX_HORIZON`], naming the field.
+/// Refuses an `n_step` outside 1 to [`MAX_HORIZON`](crate::agent::replay::MAX_HORIZON), naming the field.
 pub fn check_n_step(n: usize) -> Result<()> {
-    if (1..=MAX_HORIZON).contains(&n) {
-        Ok(())
-    } else {
-        Err(Error::config("n_step", format!("must be 1 to {MAX_HORIZON}, got {n}")))
-    }
+    check_horizon("n_step", n)
 }
 
 impl NStepState {
@@ -62,7 +58,7 @@ impl NStepState {
 }
 
 impl NStep {
-    /// Returns over `n` steps (1 to [`MAX_HORIZON`]) with discount `gamma`.
+    /// Returns over `n` steps (1 to [`MAX_HORIZON`](crate::agent::replay::MAX_HORIZON)) with discount `gamma`.
     pub fn new(n: usize, gamma: f32, obs_dim: usize, act_dim: usize) -> Result<NStep> {
         check_n_step(n)?;
         let mut powers = vec![1.0f32; n + 1];

@@ -12,9 +12,20 @@ use crate::snapshot;
 /// bounds a learner's waiting rows and discount table.
 pub const MAX_HORIZON: usize = 256;
 
-/// Whether `h` is a horizon a row can have: a whole number of steps from 1 to [`MAX_HORIZON`].
+/// Refuses a horizon outside 1 to [`MAX_HORIZON`] steps, naming the field it came from (a row's
+/// `horizon`, a learner's `n_step`).
+pub fn check_horizon(field: &'static str, n: usize) -> Result<()> {
+    if (1..=MAX_HORIZON).contains(&n) {
+        Ok(())
+    } else {
+        Err(Error::config(field, format!("must be 1 to {MAX_HORIZON}, got {n}")))
+    }
+}
+
+/// Whether a stored `h` is a horizon a row can have: a whole number of steps that
+/// [`check_horizon`] accepts (`as` sends negative and huge values out of its range).
 fn whole_horizon(h: f32) -> bool {
-    h.fract() == 0.0 && (1.0..=MAX_HORIZON as f32).contains(&h)
+    h.fract() == 0.0 && check_horizon("horizon", h as usize).is_ok()
 }
 
 /// A buffer's contents as a lab snapshot stores them: its rows in storage order (not oldest
@@ -162,12 +173,7 @@ impl ReplayBuffer {
         terminated: bool,
         horizon: usize,
     ) -> Result<()> {
-        if !(1..=MAX_HORIZON).contains(&horizon) {
-            return Err(Error::config(
-                "horizon",
-                format!("must be 1 to {MAX_HORIZON}, got {horizon}"),
-            ));
-        }
+        check_horizon("horizon", horizon)?;
         let check = |what: &'static str, got: usize, want: usize| {
             if got == want {
                 Ok(())
