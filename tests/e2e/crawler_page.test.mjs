@@ -1,7 +1,8 @@
 // The crawler lab works as a user sees it, in Debian's headless Chromium: the embed trains at
 // full speed on its own, moving the chain in the side view and filling the learning curves,
 // the Fig. 4 plots and the progress line, while the page keeps drawing (frame intervals are
-// printed on a line starting FRAMES, not gated on); the policy saves, loads back after a reset (also by dropping the file on the lab)
+// printed on a line starting FRAMES, not gated on); the preset menu's labels come from Rust's
+// presets; the policy saves, loads back after a reset (also by dropping the file on the lab)
 // and drives the same greedy run; a bad budget is named.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
@@ -48,6 +49,12 @@ test('the embed trains at full speed, draws the chain, the curves and Fig. 4, an
   assert.match(state.progress, /\/ 20,000 steps · (\d[\d,]* steps\/s · .* left|measuring)/);
   assert.match(state.stats, /SAC: [\d,]+ updates/);
   assert.equal(state.error, null);
+  // The preset menu describes Rust's presets, not a hand copy of them.
+  const presets = await page.evaluate((sel) => [...document.querySelector(sel).shadowRoot.querySelectorAll('select[name=preset] option')].map((o) => o.text), LAB);
+  assert.deepEqual(presets, [
+    'browser default (lr 1e-3, (64, 64), 4-step returns, 1 update every step)',
+    'paper (lr 7.3e-4, (256, 256), gSDE, 8 updates every 8 steps)',
+  ]);
   const f = state.frames;
   // Reported, not gated on: on a shared machine the interval measures the neighbours' load too.
   console.log(`FRAMES crawler page while training at full speed (ms): median ${f.median.toFixed(1)}, p95 ${f.p95.toFixed(1)}, max ${f.max.toFixed(1)} over ${f.frames} frames; ${state.steps} steps`);

@@ -11,7 +11,7 @@
 // the side view glides from the old pose to the new one over the interval between frames (so
 // real time looks like motion, not jumps); bigger leaps are drawn at once.
 import { LiveChart } from '../../chart.js';
-import { STEP_SECONDS, TRACE_STEPS } from './worker.js';
+import { PRESETS, STEP_SECONDS, TRACE_STEPS } from './worker.js';
 import { SavedRun, storeKey } from '../saved-run.js';
 import { agentUrl } from '../student.js';
 import { AGENT_ATTRIBUTE } from '../../attributes.js';
@@ -25,9 +25,21 @@ const FLOOR = 46; // px from the canvas bottom to the floor
 // The Fig. 4 trace is refreshed after a finished training episode, at most this often (it runs
 // 100 greedy steps in the worker, ~50 ms).
 const TRACE_EVERY_MS = 1500;
-const PRESETS = { browser: 'crawler', paper: 'paper' };
 
 const fmt = (n) => Math.round(n).toLocaleString('en-US');
+
+const PRESET_NAMES = { browser: 'browser default', paper: 'paper' };
+
+const plural = (n, one) => `${n} ${one}${n === 1 ? '' : 's'}`;
+
+// A preset's menu label from its settings (a SacConfig from Rust): what differs between them.
+export function presetLabel(value, sac) {
+  const parts = [`lr ${sac.learning_rate.toExponential()}`, `(${sac.hidden.join(', ')})`];
+  if ((sac.n_step ?? 1) > 1) parts.push(`${sac.n_step}-step returns`);
+  if (sac.use_sde) parts.push('gSDE');
+  parts.push(`${plural(sac.gradient_steps, 'update')} every ${sac.train_freq === 1 ? 'step' : plural(sac.train_freq, 'step')}`);
+  return `${PRESET_NAMES[value]} (${parts.join(', ')})`;
+}
 
 function duration(seconds) {
   if (!Number.isFinite(seconds)) return '–';
@@ -67,7 +79,7 @@ export class View {
     this.rate = { t: 0, steps: 0, value: 0 };
 
     const select = (name, options, onchange) => el('select', { name, onchange }, ...options.map(([label, value]) => new Option(label, value)));
-    this.presetSelect = select('preset', [['browser default ((64, 64), 4-step returns, 1 update/step)', 'browser'], ['paper (lr 7.3e-4, (256, 256), gSDE, 8 × 8)', 'paper']], () => lab.reset());
+    this.presetSelect = select('preset', Object.keys(PRESETS).map((value) => [PRESET_NAMES[value], value]), () => lab.reset());
     this.rewardSelect = select('reward', [['forward progress of the centre of mass', 'forward'], ['paper: summed distance of module centres', 'paper']], () => lab.reset());
     this.budgetInput = el('input', { name: 'budget', type: 'number', min: '0', step: '1000', value: '20000', size: '7', onchange: () => this.setBudget() });
     this.seedInput = el('input', { name: 'seed', type: 'number', min: '0', value: '0', size: '4', onchange: () => lab.reset() });
@@ -166,6 +178,9 @@ export class View {
     const first = !this.info;
     this.info = info;
     if (!first) return;
+    for (const option of this.presetSelect.options) {
+      if (info.presets?.[option.value]) option.text = presetLabel(option.value, info.presets[option.value]);
+    }
     if (info.restored) this.showRestoredSettings(info);
     if (info.restoreError) this.lab.error(`The lab saved in this browser could not be continued, so a new one starts: ${info.restoreError}`);
   }

@@ -18,6 +18,8 @@ import { readRecord, readRecords } from '../layout.js';
 import { createStudentTask } from './student.js';
 
 export const STEP_SECONDS = 0.5;
+// The preset menu's values and the Rust presets they stand for.
+export const PRESETS = { browser: 'crawler', paper: 'paper' };
 // Fig. 4 shows the first 100 steps.
 export const TRACE_STEPS = 100;
 
@@ -61,6 +63,8 @@ class CrawlerTask {
       modules: config.crawler.modules,
       joints: config.crawler.modules - 1,
       stepSeconds: STEP_SECONDS,
+      // The menu's presets as Rust defines them, so the page's labels describe what runs.
+      presets: Object.fromEntries(Object.entries(PRESETS).map(([value, name]) => [value, this.wasm.DeepLab.sacPreset(name)])),
       version: this.wasm.version(),
       restored: this.restored,
       restoreError: this.restoreError,
