@@ -4,6 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
+use crate::nn::elementwise;
 use crate::nn::gemm::gemm;
 use crate::rng::Rng;
 
@@ -23,17 +24,31 @@ pub enum Activation {
 }
 
 impl Activation {
-    /// Applies the nonlinearity in place.
-    pub fn apply(self, x: &mut [f32]) {
+    /// The nonlinearity of one value.
+    #[inline(always)]
+    pub fn of(self, x: f32) -> f32 {
         match self {
             // A comparison, not `f32::max`: in wasm that is a call to `fmaxf` per element.
-            Activation::Relu => x.iter_mut().for_each(|v| *v = if *v > 0.0 { *v } else { 0.0 }),
-            Activation::Tanh => x.iter_mut().for_each(|v| *v = libm::tanhf(*v)),
+            Activation::Relu => {
+                if x > 0.0 {
+                    x
+                } else {
+                    0.0
+                }
+            }
+            Activation::Tanh => libm::tanhf(x),
         }
+    }
+
+    /// Applies the nonlinearity in place.
+    #[inline(always)]
+    pub fn apply(self, x: &mut [f32]) {
+        x.iter_mut().for_each(|v| *v = self.of(*v))
     }
 
     /// Turns `d`, the gradient with respect to the outputs `y = f(x)`, into the gradient with
     /// respect to `x`. ReLU's derivative at 0 is taken as 0, as PyTorch does.
+    #[inline(always)]
     pub fn backprop(self, y: &[f32], d: &mut [f32]) {
         match self {
             // A select rather than a conditional store, so it vectorises.
@@ -205,14 +220,12 @@ impl Mlp {
             let (before, after) = tape.outs.split_at_mut(l + 1);
             let (x, y) = (&before[l], &mut after[0]);
             gemm(batch, o, i, x, false, &self.params[w..b], false, y, false);
-            let bias = &self.params[b..b + o];
             let hidden = l + 1 < self.layers();
-            for row in y.chunks_exact_mut(o) {
-                row.iter_mut().zip(bias).for_each(|(y, b)| *y += b);
-                if hidden {
-                    self.activation.apply(row);
-                }
-            }
+            elementwise::bias_activation(
+                y,
+                &self.params[b..b + o],
+                hidden.then_some(self.activation),
+            );
         }
         tape.output()
     }
@@ -247,14 +260,11 @@ impl Mlp {
         for l in (0..self.layers()).rev() {
             let (w, b, i, o) = self.layer(l);
             if l + 1 < self.layers() {
-                self.activation.backprop(&outs[l + 1], delta);
+                elementwise::backprop(self.activation, &outs[l + 1], delta);
             }
             if let Some(g) = grads.as_deref_mut() {
                 gemm(i, o, batch, &outs[l], true, delta, false, &mut g[w..b], true);
-                let gb = &mut g[b..b + o];
-                for row in delta.chunks_exact(o) {
-                    gb.iter_mut().zip(row).for_each(|(g, d)| *g += d);
-                }
+                elementwise::add_rows(&mut g[b..b + o], delta);
             }
             if l > 0 {
                 delta_prev.resize(batch * i, 0.0);

@@ -4,6 +4,7 @@
 
 pub mod adam;
 pub mod dist;
+mod elementwise;
 pub mod gemm;
 pub mod loss;
 pub mod mlp;
