@@ -7,13 +7,13 @@ cd "$(dirname "$0")/.."
 scripts/setup.sh browser
 section() { echo "== [${SECONDS}s] $*"; }
 
-section "habits: rustfmt, clippy (native with the bench feature, and wasm), rustdoc; warnings are errors"
+section "habits: rustfmt, clippy and rustdoc, native and wasm, with the bench feature (its handles are code too); warnings are errors"
 # missing_docs is on in src/lib.rs, so an undocumented public item fails clippy and rustdoc here.
 cargo fmt --check
 cargo clippy --quiet --all-targets --features bench -- -D warnings
-cargo clippy --quiet --lib --target wasm32-unknown-unknown -- -D warnings
+cargo clippy --quiet --lib --target wasm32-unknown-unknown --features bench -- -D warnings
 RUSTDOCFLAGS="-D warnings" cargo doc --quiet --no-deps --features bench
-RUSTDOCFLAGS="-D warnings" cargo doc --quiet --no-deps --target wasm32-unknown-unknown
+RUSTDOCFLAGS="-D warnings" cargo doc --quiet --no-deps --target wasm32-unknown-unknown --features bench
 
 section "native: cargo test (the layering check is tests/layers.rs)"
 # The fuzz tests run on their own below, uncaptured, so their case counts show.
