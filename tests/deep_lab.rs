@@ -108,3 +108,27 @@ fn an_exported_policy_acts_the_same_after_import_into_another_lab() {
         assert_eq!(fresh.evaluate(3, 9).unwrap(), trained.evaluate(3, 9).unwrap());
     }
 }
+
+#[test]
+fn a_lab_reports_the_learner_and_the_preset_it_runs() {
+    use snakelab::lab::deep::Algo;
+    let lab = |config: DeepLabConfig| DeepLab::new(config).unwrap();
+    let crawler = lab(DeepLabConfig { task: DeepTask::Crawler, ..DeepLabConfig::default() });
+    assert_eq!(crawler.config().algo, Some(Algo::Sac));
+    assert_eq!(crawler.config().preset.as_deref(), Some("crawler"));
+    let cartpole = lab(DeepLabConfig { task: DeepTask::Cartpole, ..DeepLabConfig::default() });
+    assert_eq!(cartpole.config().algo, Some(Algo::Dqn));
+    assert_eq!(cartpole.config().preset.as_deref(), Some("browser"));
+    let named = DeepLabConfig { preset: Some("paper".into()), ..DeepLabConfig::default() };
+    assert_eq!(lab(named).config().preset.as_deref(), Some("paper"));
+    // Settings given in full are not a preset.
+    let given = small_sac(1, false);
+    assert_eq!(given.config().preset, None);
+    assert!(given.config().sac.is_some());
+    // What a lab reports builds the same lab.
+    for original in [crawler, cartpole, given] {
+        let again = lab(original.config().clone());
+        assert_eq!(again.config(), original.config());
+        assert_eq!(again.export_json(), original.export_json());
+    }
+}

@@ -98,6 +98,31 @@ impl DeepLabConfig {
         })
     }
 
+    /// The preset the learner runs when its settings are not given: `preset`, or the task's
+    /// default (`crawler` for the crawler, `browser` otherwise).
+    pub fn preset_or_default(&self) -> &str {
+        match (&self.preset, self.task) {
+            (Some(name), _) => name,
+            (None, DeepTask::Crawler) => "crawler",
+            (None, _) => "browser",
+        }
+    }
+
+    /// This config with what was left to defaults written out: the learner and, when neither a
+    /// preset nor the learner's settings are given, the preset it runs. Builds the same lab.
+    pub fn explicit(mut self) -> Self {
+        let algo = self.learner();
+        let settings = match algo {
+            Algo::Sac => self.sac.is_some(),
+            Algo::Dqn => self.dqn.is_some(),
+        };
+        if !settings {
+            self.preset = Some(self.preset_or_default().to_string());
+        }
+        self.algo = Some(algo);
+        self
+    }
+
     /// Refuses settings the chosen task and learner would not use (see the type's docs), so a
     /// misplaced sub-config is never silently ignored.
     pub fn validate(&self) -> Result<()> {
@@ -129,19 +154,16 @@ impl DeepLabConfig {
 }
 
 fn sac_config(config: &DeepLabConfig) -> Result<SacConfig> {
-    match (&config.sac, config.preset.as_deref()) {
-        (Some(sac), _) => Ok(sac.clone()),
-        (None, None) if config.task == DeepTask::Crawler => Ok(SacConfig::crawler()),
-        (None, None) => Ok(SacConfig::browser()),
-        (None, Some(name)) => SacConfig::preset(name),
+    match &config.sac {
+        Some(sac) => Ok(sac.clone()),
+        None => SacConfig::preset(config.preset_or_default()),
     }
 }
 
 fn dqn_config(config: &DeepLabConfig) -> Result<DqnConfig> {
-    match (&config.dqn, config.preset.as_deref()) {
-        (Some(dqn), _) => Ok(dqn.clone()),
-        (None, None) => Ok(DqnConfig::browser()),
-        (None, Some(name)) => DqnConfig::preset(name),
+    match &config.dqn {
+        Some(dqn) => Ok(dqn.clone()),
+        None => DqnConfig::preset(config.preset_or_default()),
     }
 }
 
@@ -260,6 +282,7 @@ impl DeepLab {
     /// continuous task).
     pub fn new(config: DeepLabConfig) -> Result<DeepLab> {
         config.validate()?;
+        let config = config.explicit();
         let (task, algo) = (config.task, config.learner());
         let mut seeds = crate::rng::Rng::seed(config.seed);
         let (env_seed, agent_seed) = (seeds.next_seed(), seeds.next_seed());
@@ -329,7 +352,8 @@ impl DeepLab {
         Ok(DeepLab { config, session })
     }
 
-    /// The settings it was built with.
+    /// The settings it was built with, with the learner and an implicit preset written out
+    /// ([`DeepLabConfig::explicit`]), so they say which preset runs.
     pub fn config(&self) -> &DeepLabConfig {
         &self.config
     }
