@@ -33,7 +33,7 @@ const PRESET_NAMES = { browser: 'browser default', paper: 'paper' };
 const plural = (n, one) => `${n} ${one}${n === 1 ? '' : 's'}`;
 
 // A preset's menu label from its settings (a SacConfig from Rust): what differs between them.
-export function presetLabel(value, sac) {
+function presetLabel(value, sac) {
   const parts = [`lr ${sac.learning_rate.toExponential()}`, `(${sac.hidden.join(', ')})`];
   if ((sac.n_step ?? 1) > 1) parts.push(`${sac.n_step}-step returns`);
   if (sac.use_sde) parts.push('gSDE');
