@@ -29,9 +29,9 @@ cargo test --quiet --profile learning --test codesign_learning
 section "export: the ONNX policies in onnxruntime (PyPI, cached venv .venv-onnx) match Rust within 1e-5"
 SNAKELAB_ONNX_PYTHON="$(scripts/onnx-venv.sh)" cargo test --quiet --test export_onnx -- --nocapture
 
-section "wasm: determinism tests under wasm-bindgen-test-runner (node)"
+section "wasm: determinism and gemm kernel tests under wasm-bindgen-test-runner (node)"
 # (no --quiet here: cargo passes it on to wasm-bindgen-test-runner, which refuses it)
-WASM_BINDGEN_TEST_TIMEOUT=300 cargo test --target wasm32-unknown-unknown --test determinism
+WASM_BINDGEN_TEST_TIMEOUT=300 cargo test --target wasm32-unknown-unknown --test determinism --test gemm_kernels
 
 section "npm package: build pkg/ and test it from Node"
 scripts/build-pkg.sh

@@ -1,5 +1,6 @@
 //! Every vector matrix-multiply kernel this machine runs gives the scalar kernel's bits, for
-//! every layout, edge tile and block split, and the products are right (against an f64 sum); on
+//! every layout, edge tile and block split, and the products are right (against an f64 sum),
+//! natively and in wasm (where one tile call runs many row blocks); on
 //! x86-64 with AVX the products run through a vector kernel, so the comparison is never the
 //! scalar kernel against itself there.
 
@@ -45,7 +46,8 @@ const SHAPES: &[(usize, usize, usize)] = &[
     (1, 64, 33),
 ];
 
-#[test]
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
 fn all_kernels_give_the_scalar_kernels_bits() {
     let mut rng = Rng::seed(11);
     let kernels: Vec<Kernel> =

@@ -90,6 +90,12 @@ pub(super) unsafe fn run(kernel: Kernel, p: &Problem) {
     });
 }
 
+/// Whether one tile call computes all of a panel's whole row blocks, stepping A and C itself
+/// (wasm), or one block (native). In wasm a call is an indirect one that reads the tile's fields
+/// from memory, about a fifth of a 64-term 4 × 8 tile (55 → 63–66 GFLOP/s in one call); natively a
+/// call is cheap and the tile compiled without a block loop 7% faster.
+const ONE_CALL_PER_PANEL: bool = cfg!(target_arch = "wasm32");
+
 /// A micro-kernel call on one tile; `TileShape::tiles[r - 1]` does `r` rows.
 pub(super) type TileFn = unsafe fn(&Tile);
 
@@ -155,29 +161,39 @@ unsafe fn drive(p: &Problem, bufs: &mut Buffers, shape: &TileShape) {
                     (bufs.b.as_ptr(), nr)
                 }
             };
-            let mut i0 = 0;
-            while i0 < p.m {
-                let mi = mr.min(p.m - i0);
-                let (a, rsa, csa) = if pack_a {
-                    (unsafe { bufs.a.as_ptr().add(i0 * kc) }, 1, mr)
-                } else {
-                    (unsafe { p.a.add(i0 * p.rsa + k0 * p.csa) }, p.rsa, p.csa)
-                };
+            // The whole `mr`-row blocks ([`ONE_CALL_PER_PANEL`]), then the rest.
+            let (a, rsa, csa, a_step) = if pack_a {
+                (bufs.a.as_ptr(), 1, mr, mr * kc)
+            } else {
+                (unsafe { p.a.add(k0 * p.csa) }, p.rsa, p.csa, mr * p.rsa)
+            };
+            let c = unsafe { p.c.add(j0 * p.csc) };
+            let (whole, rest) = (p.m / mr, p.m % mr);
+            let tile = |rows: usize, blocks: usize, skip: usize| {
                 let t = Tile {
                     kc,
-                    a,
+                    a: a.wrapping_add(skip * a_step),
                     rsa,
                     csa,
                     b: bp,
                     ldb,
-                    c: unsafe { p.c.add(i0 * p.rsc + j0 * p.csc) },
+                    c: c.wrapping_add(skip * mr * p.rsc),
                     rsc: p.rsc,
                     csc: p.csc,
                     nj,
                     first,
+                    blocks,
+                    a_step,
+                    c_step: mr * p.rsc,
                 };
-                unsafe { (shape.tiles[mi - 1])(&t) };
-                i0 += mr;
+                unsafe { (shape.tiles[rows - 1])(&t) };
+            };
+            let per_call = if ONE_CALL_PER_PANEL { whole.max(1) } else { 1 };
+            for skip in (0..whole).step_by(per_call) {
+                tile(mr, per_call.min(whole - skip), skip);
+            }
+            if rest > 0 {
+                tile(rest, 1, whole);
             }
             j0 += nr;
         }
@@ -246,7 +262,8 @@ unsafe fn pack(
     }
 }
 
-/// One micro-kernel call: `R` rows of A against one B panel, into `R × nj` elements of C.
+/// One micro-kernel call: `blocks` blocks of `R` rows of A against one B panel, each into
+/// `R × nj` elements of C; block `i` starts `i·a_step` floats into A and `i·c_step` into C.
 pub(super) struct Tile {
     kc: usize,
     a: *const f32,
@@ -259,6 +276,9 @@ pub(super) struct Tile {
     csc: usize,
     nj: usize,
     first: bool,
+    blocks: usize,
+    a_step: usize,
+    c_step: usize,
 }
 
 /// `R ≤ 8` rows against a panel two vectors wide. The accumulators are named locals rather
@@ -266,7 +286,20 @@ pub(super) struct Tile {
 /// array would need) keeps them in registers.
 #[inline(always)]
 pub(super) unsafe fn micro<S: Simd, const R: usize>(t: &Tile) {
-    let (kc, a, rsa, csa, b, ldb) = (t.kc, t.a, t.rsa, t.csa, t.b, t.ldb);
+    debug_assert!(ONE_CALL_PER_PANEL || t.blocks == 1);
+    // A count known at compile time keeps the block loop out of the native tile.
+    let blocks = if ONE_CALL_PER_PANEL { t.blocks } else { 1 };
+    for block in 0..blocks {
+        let (a, c) = (t.a.wrapping_add(block * t.a_step), t.c.wrapping_add(block * t.c_step));
+        // SAFETY: the caller's `Tile` spans `blocks` blocks inside A and C.
+        unsafe { micro_block::<S, R>(t, a, c) }
+    }
+}
+
+/// One block of [`micro`]: `R` rows from `a`, written to `c`.
+#[inline(always)]
+unsafe fn micro_block<S: Simd, const R: usize>(t: &Tile, a: *const f32, c: *mut f32) {
+    let (kc, rsa, csa, b, ldb) = (t.kc, t.rsa, t.csa, t.b, t.ldb);
     unsafe {
         let z = S::zero();
         let (mut c00, mut c01, mut c10, mut c11, mut c20, mut c21, mut c30, mut c31) =
@@ -305,13 +338,15 @@ pub(super) unsafe fn micro<S: Simd, const R: usize>(t: &Tile) {
             [c60, c61],
             [c70, c71],
         ];
-        write_tile::<S, 2>(t, &acc[..R]);
+        write_tile::<S, 2>(t, c, &acc[..R]);
     }
 }
 
 /// One row against a panel eight vectors wide (see [`super::isa::tile_shape`]).
 #[inline(always)]
 pub(super) unsafe fn micro_row<S: Simd>(t: &Tile) {
+    // One row: a single block.
+    debug_assert_eq!(t.blocks, 1);
     let (kc, a, csa, b, ldb) = (t.kc, t.a, t.csa, t.b, t.ldb);
     let l = S::LANES;
     unsafe {
@@ -330,19 +365,19 @@ pub(super) unsafe fn micro_row<S: Simd>(t: &Tile) {
             c6 = S::add(c6, S::mul(av, S::load(bk.add(6 * l))));
             c7 = S::add(c7, S::mul(av, S::load(bk.add(7 * l))));
         }
-        write_tile::<S, 8>(t, &[[c0, c1, c2, c3, c4, c5, c6, c7]]);
+        write_tile::<S, 8>(t, t.c, &[[c0, c1, c2, c3, c4, c5, c6, c7]]);
     }
 }
 
-/// `C = acc` (first block of the sum) or `C += acc`, straight from the vectors when the tile is
-/// whole and C's rows are contiguous, else through a buffer.
+/// `C = acc` at `c` (first block of the sum) or `C += acc`, straight from the vectors when the
+/// tile is whole and C's rows are contiguous, else through a buffer.
 #[inline(always)]
-unsafe fn write_tile<S: Simd, const NV: usize>(t: &Tile, acc: &[[S::V; NV]]) {
+unsafe fn write_tile<S: Simd, const NV: usize>(t: &Tile, c: *mut f32, acc: &[[S::V; NV]]) {
     unsafe {
         if t.csc == 1 && t.nj == NV * S::LANES {
             for (r, row) in acc.iter().enumerate() {
                 for (v, acc) in row.iter().enumerate() {
-                    let dst = t.c.add(r * t.rsc + v * S::LANES);
+                    let dst = c.add(r * t.rsc + v * S::LANES);
                     S::store(dst, if t.first { *acc } else { S::add(S::load(dst), *acc) });
                 }
             }
@@ -353,7 +388,7 @@ unsafe fn write_tile<S: Simd, const NV: usize>(t: &Tile, acc: &[[S::V; NV]]) {
                     S::store(tile.as_mut_ptr().add(v * S::LANES), *acc);
                 }
                 for (j, &x) in tile.iter().enumerate().take(t.nj) {
-                    let dst = t.c.add(r * t.rsc + j * t.csc);
+                    let dst = c.add(r * t.rsc + j * t.csc);
                     *dst = if t.first { x } else { *dst + x };
                 }
             }
