@@ -4,6 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
+use crate::nn::elementwise::widest;
 use crate::snapshot;
 
 /// Adam's moments and step count, as a lab snapshot stores them (the hyperparameters come from
@@ -89,11 +90,6 @@ impl Adam {
         let step = (self.lr as f64 / bc1) as f32;
         let bc2_sqrt = bc2.sqrt() as f32;
         let k = Coefficients { b1: self.beta1, b2: self.beta2, eps: self.eps, step, bc2_sqrt };
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx512f") {
-            // SAFETY: the feature was just detected.
-            return unsafe { update_avx512(&k, params, grads, &mut self.m, &mut self.v) };
-        }
         update(&k, params, grads, &mut self.m, &mut self.v);
     }
 }
@@ -106,25 +102,14 @@ struct Coefficients {
     bc2_sqrt: f32,
 }
 
-/// The element-wise update; square root and division are exact in IEEE arithmetic, so wider
-/// vectors give the same bits.
-#[inline(always)]
-fn update(k: &Coefficients, params: &mut [f32], grads: &[f32], m: &mut [f32], v: &mut [f32]) {
-    for (((p, &g), m), v) in params.iter_mut().zip(grads).zip(m).zip(v) {
-        *m = k.b1 * *m + (1.0 - k.b1) * g;
-        *v = k.b2 * *v + (1.0 - k.b2) * g * g;
-        *p -= k.step * *m / (v.sqrt() / k.bc2_sqrt + k.eps);
+widest! {
+    /// The element-wise update; square root and division are exact in IEEE arithmetic, so wider
+    /// vectors give the same bits.
+    fn update(k: &Coefficients, params: &mut [f32], grads: &[f32], m: &mut [f32], v: &mut [f32]) {
+        for (((p, &g), m), v) in params.iter_mut().zip(grads).zip(m).zip(v) {
+            *m = k.b1 * *m + (1.0 - k.b1) * g;
+            *v = k.b2 * *v + (1.0 - k.b2) * g * g;
+            *p -= k.step * *m / (v.sqrt() / k.bc2_sqrt + k.eps);
+        }
     }
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-unsafe fn update_avx512(
-    k: &Coefficients,
-    params: &mut [f32],
-    grads: &[f32],
-    m: &mut [f32],
-    v: &mut [f32],
-) {
-    update(k, params, grads, m, v)
 }

@@ -8,7 +8,8 @@
 use crate::nn::mlp::Activation;
 
 /// Defines `fn $name` whose body runs compiled with AVX-512F, else AVX, when this x86-64
-/// machine has them, and as plain code elsewhere (wasm's simd128 is a build setting).
+/// machine has them, and as plain code elsewhere (wasm's simd128 is a build setting). For loops
+/// whose bits do not depend on the lanes (also Adam's update).
 macro_rules! widest {
     ($(#[$doc:meta])* $vis:vis fn $name:ident($($arg:ident: $ty:ty),* $(,)?) $body:block) => {
         $(#[$doc])*
@@ -38,6 +39,7 @@ macro_rules! widest {
         }
     };
 }
+pub(crate) use widest;
 
 widest! {
     /// Adds `bias` to every row of `y` (rows `bias.len()` wide), then applies `activation` when
