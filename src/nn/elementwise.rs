@@ -45,12 +45,11 @@ widest! {
     /// Adds `bias` to every row of `y` (rows `bias.len()` wide), then applies `activation` when
     /// given (a hidden layer; the output layer is linear).
     pub(crate) fn bias_activation(y: &mut [f32], bias: &[f32], activation: Option<Activation>) {
-        // One pass per row, the activation chosen outside the element loop so that it vectorises.
+        // One pass per row.
         for row in y.chunks_exact_mut(bias.len()) {
             let pairs = row.iter_mut().zip(bias);
             match activation {
-                Some(Activation::Relu) => pairs.for_each(|(y, b)| *y = Activation::Relu.of(*y + b)),
-                Some(Activation::Tanh) => pairs.for_each(|(y, b)| *y = Activation::Tanh.of(*y + b)),
+                Some(activation) => pairs.for_each(|(y, b)| *y = activation.of(*y + b)),
                 None => pairs.for_each(|(y, b)| *y += b),
             }
         }
