@@ -159,7 +159,14 @@ fn a_codesign_preset_is_a_whole_config() {
     assert_eq!(CodesignConfig::preset("paper", &[]).expect("paper"), CodesignConfig::paper());
     let beside = ["designs".to_string(), "nonsense".to_string()];
     refused(CodesignConfig::preset("paper", &beside), "got `designs` too");
-    refused(CodesignConfig::preset("fast", &[]), "unknown preset 'fast' (known: paper)");
+    assert_eq!(
+        CodesignConfig::preset("paper-schedule", &[]).expect("paper-schedule"),
+        CodesignConfig::paper_schedule()
+    );
+    refused(
+        CodesignConfig::preset("fast", &[]),
+        "unknown preset 'fast' (known: paper, paper-schedule)",
+    );
     refused(CodesignConfig::preset("fast", &beside), "unknown preset 'fast'");
 }
 

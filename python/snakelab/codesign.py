@@ -37,10 +37,11 @@ JOB_RETRIES = 5
 
 
 def config_for(name, seed=None):
-    """The config `name` gives as a dict: `paper` (`CodesignConfig::paper()`), `default` (the
+    """The config `name` gives as a dict: `paper` (`CodesignConfig::paper()`), `paper-schedule`
+    (`CodesignConfig::paper_schedule()`: the paper's schedule with the page's SAC), `default` (the
     browser schedule), `test` (TEST_CONFIG), or a path to a JSON file; `seed` replaces its seed."""
-    if name == "paper":
-        config = json.loads(CodesignRun.preset("paper"))
+    if name in ("paper", "paper-schedule"):
+        config = json.loads(CodesignRun.preset(name))
     elif name == "default":
         config = {}
     elif name == "test":
@@ -153,7 +154,7 @@ def main(argv=None):
         prog="python -m snakelab.codesign", description=__doc__.split("\n\n")[0]
     )
     parser.add_argument("--seeds", default="0", help="comma-separated seeds, e.g. 0,1,2,3,4")
-    parser.add_argument("--config", default="paper", help="paper, default, test or a JSON file")
+    parser.add_argument("--config", default="paper", help="paper, paper-schedule, default, test or a JSON file")
     parser.add_argument("--out", required=True, help="folder for results (resumes from it)")
     parser.add_argument("--num-cpus", type=int, default=None,
                         help="CPUs of a local cluster (ignored with RAY_ADDRESS)")

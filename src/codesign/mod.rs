@@ -88,7 +88,7 @@ pub enum DesignKind {
 
 /// A co-design run's settings; `Default` is the browser schedule (see the module docs).
 ///
-/// The facade also takes `{preset: "paper"}`: a preset is a whole config and is refused beside
+/// The facade also takes `{preset: "paper"}` or `{preset: "paper-schedule"}`: a preset is a whole config and is refused beside
 /// any other field ([`CodesignConfig::preset`]). A proposer's own settings are refused, unless
 /// default, beside another proposer (`pso` and `trust_region` are FEAR's, `cmaes` is CMA-ES's),
 /// as every lab refuses a sub-config it would not use.
@@ -179,16 +179,27 @@ impl CodesignConfig {
         }
     }
 
-    /// The config a preset names (`paper`, see [`CodesignConfig::paper`]). A preset is a whole
+    /// The paper's schedule (5 initial designs, then 55 alternating surrogate-optimised and
+    /// random ones, 300 episodes each) with the browser's (64, 64) SAC
+    /// ([`CodesignConfig::default_sac`]): the paper gives no SAC settings, and these cost about
+    /// a fourteenth of [`CodesignConfig::paper`]'s per update, so five repetitions fit a
+    /// two-core machine in about an hour and a half (`examples/codesign_paper_schedule.rs`).
+    pub fn paper_schedule() -> Self {
+        CodesignConfig { designs: 55, episodes: 300, ..Self::default() }
+    }
+
+    /// The config a preset names (`paper`, see [`CodesignConfig::paper`], or `paper-schedule`,
+    /// see [`CodesignConfig::paper_schedule`]). A preset is a whole
     /// config, so `other_fields` given beside it (their names) are refused, never merged or
     /// ignored: give the preset alone, or the fields without it.
     pub fn preset(name: &str, other_fields: &[String]) -> Result<Self> {
         let config = match name {
             "paper" => Self::paper(),
+            "paper-schedule" => Self::paper_schedule(),
             other => {
                 return Err(Error::config(
                     "preset",
-                    format!("unknown preset '{other}' (known: paper)"),
+                    format!("unknown preset '{other}' (known: paper, paper-schedule)"),
                 ));
             }
         };

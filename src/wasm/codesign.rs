@@ -70,9 +70,10 @@ fn kind_from(name: &str) -> Result<DesignKind, JsError> {
 
 #[wasm_bindgen(typescript_custom_section)]
 const TS: &str = r#"
-/** `{preset: "paper"}`: the paper's whole schedule, with no other field beside it. */
+/** `{preset: "paper"}`: the paper's whole schedule with its (256, 256) SAC; `{preset:
+ * "paper-schedule"}`: the same schedule with the page's (64, 64) SAC. No other field beside it. */
 export interface CodesignPreset {
-  preset: "paper";
+  preset: "paper" | "paper-schedule";
 }
 
 /** `CodesignRun.summary()`: the paper's Fig. 2 in numbers. */
