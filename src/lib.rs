@@ -5,7 +5,7 @@
 //! ([`Env`], [`Step`], [`TimeLimit`]), the learners ([`Agent`], [`Runner`], [`Sac`], [`Dqn`],
 //! [`QLearning`]), the labs (an environment, a learner and their history behind one object, as
 //! the page drives them) and the error type. The modules hold the rest, layered bottom up:
-//! `error`, `rng`, `space`, `grid` → `nn`, `physics`, `sensors` → `env` → `agent`, `planner` →
+//! `error`, `rng`, `space`, `grid`, `stats` → `nn`, `physics`, `sensors` → `env` → `agent`, `planner` →
 //! `lab`, `codesign`, `export` → `wasm` (`tests/layers.rs` checks that no module reaches up).
 //!
 //! Sources are cited by number as in the README's References: \[1\] the light-seeking passive
@@ -41,6 +41,7 @@ pub mod rng;
 pub mod sensors;
 pub mod snapshot;
 pub mod space;
+pub mod stats;
 
 #[cfg(target_arch = "wasm32")]
 pub mod wasm;

@@ -15,6 +15,7 @@ const LAYERS: &[(&str, usize)] = &[
     ("space", 0),
     ("grid", 0),
     ("snapshot", 0),
+    ("stats", 0),
     ("nn", 1),
     ("physics", 1),
     ("sensors", 1),

@@ -304,18 +304,8 @@ pub(crate) fn random_design(rng: &mut Rng) -> Vec<f64> {
     (0..SEGMENTS).map(|_| rng.unit_f64() * MAX_VARIABLE_LENGTH).collect()
 }
 
-/// Pearson's correlation of two equally long lists (NaN when either is constant).
-pub fn pearson(xs: &[f64], ys: &[f64]) -> f64 {
-    let n = xs.len().min(ys.len()) as f64;
-    let (mx, my) = (xs.iter().sum::<f64>() / n, ys.iter().sum::<f64>() / n);
-    let (mut sxy, mut sxx, mut syy) = (0.0, 0.0, 0.0);
-    for (x, y) in xs.iter().zip(ys) {
-        sxy += (x - mx) * (y - my);
-        sxx += (x - mx) * (x - mx);
-        syy += (y - my) * (y - my);
-    }
-    sxy / (sxx * syy).sqrt()
-}
+/// Pearson's correlation, from [`crate::stats`] (where the figures' tests live).
+pub use crate::stats::pearson;
 
 /// Population standard deviation of a design's lengths: its "within-design variation".
 pub fn length_spread(design: &[f64]) -> f64 {

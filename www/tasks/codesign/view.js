@@ -11,6 +11,7 @@ import { download, el } from '../ui.js';
 import { drawBody, drawWorld } from './arena.js';
 import { KINDS, KIND_COLOR, SEGMENT_COLORS, TOP, fmt } from './style.js';
 import { drawTopDesigns } from './top-designs.js';
+import { paperResults } from './paper-results.js';
 import { canvasTheme } from '../../theme.js';
 
 const PROPOSERS = [
@@ -115,6 +116,7 @@ export class View {
         figB,
         el('figure', { class: 'cd-fig' }, el('div', { class: 'cd-fig-title' }, `(c) the best ${TOP} designs, lengths in mm`), this.topCanvas,
           el('figcaption', {}, 'best to the left; segments head (purple, top) to tail (red), variable length in mm; the design number and its best return underneath'))),
+      paperResults(() => this.info?.layout),
       el('details', { class: 'settings-box' }, el('summary', {}, 'Settings'), this.form));
     this.figA = figA;
     figA.append(this.figAStats);
