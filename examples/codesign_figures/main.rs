@@ -127,7 +127,7 @@ struct Figures {
     investigation: Investigation,
 }
 
-fn returns_of<'a>(designs: &'a [Design], kind: &str) -> Vec<f64> {
+fn returns_of(designs: &[Design], kind: &str) -> Vec<f64> {
     designs.iter().filter(|d| d.kind == kind).map(|d| d.max_return).collect()
 }
 
@@ -146,10 +146,8 @@ fn compare(groups: &[(Vec<f64>, Vec<f64>)], rng: &mut Rng) -> Comparison {
         0.95,
         rng,
     );
-    let all = |pick: fn(&(Vec<f64>, Vec<f64>)) -> &Vec<f64>| -> Vec<f64> {
-        groups.iter().flat_map(|g| pick(g).iter().copied()).collect()
-    };
-    let (o, r) = (all(|g| &g.0), all(|g| &g.1));
+    let o: Vec<f64> = groups.iter().flat_map(|g| g.0.iter().copied()).collect();
+    let r: Vec<f64> = groups.iter().flat_map(|g| g.1.iter().copied()).collect();
     Comparison {
         n_optimised: o.len(),
         n_random: r.len(),
@@ -171,7 +169,8 @@ fn investigate(reps: &[Repetition]) -> Investigation {
     let mut proposals = Vec::new();
     let mut optimised_pairs = (Vec::new(), Vec::new());
     for kind in ["optimised", "random"] {
-        let (mut nearest, mut bounds, mut lengths, mut surrogate) = (Vec::new(), 0usize, 0, Vec::new());
+        let (mut nearest, mut bounds, mut lengths, mut surrogate) =
+            (Vec::new(), 0usize, 0, Vec::new());
         for rep in reps {
             for (i, d) in rep.designs.iter().enumerate().filter(|(_, d)| d.kind == kind) {
                 let near = rep.designs[..i]
@@ -183,7 +182,8 @@ fn investigate(reps: &[Repetition]) -> Investigation {
                     optimised_pairs.0.push(near);
                     optimised_pairs.1.push(d.max_return);
                 }
-                bounds += d.lengths_mm.iter().filter(|&&l| l < 0.5 || l > MAX_MM - 0.5).count();
+                bounds +=
+                    d.lengths_mm.iter().filter(|&&l| !(0.5..=MAX_MM - 0.5).contains(&l)).count();
                 lengths += d.lengths_mm.len();
                 surrogate.push(d.surrogate_at_proposal);
             }
