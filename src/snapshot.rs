@@ -2,25 +2,38 @@
 //! replay, generators, history, counters) as bytes a page can keep in IndexedDB and a later
 //! page can resume from, bit for bit.
 //!
-//! A snapshot is UTF-8 JSON: an envelope naming the format, the lab and the version, the lab's
-//! config and its state. Float vectors (weights, moments, replay rows) are stored as base64 of
-//! their little-endian bytes ([`floats`]), a third the size of decimal text and exact. Loading
-//! is checked at every step: a foreign or corrupt snapshot is an [`Error::Snapshot`] naming
-//! what is wrong, and each restored vector must have the length the freshly built lab has
+//! A snapshot is UTF-8 JSON: an envelope naming the format, the lab and the version, a checksum,
+//! the lab's config and its state. Float vectors (weights, moments, replay rows) are stored as
+//! base64 of their little-endian bytes ([`floats`]), a third the size of decimal text and exact.
+//! Loading is checked at every step: a foreign or corrupt snapshot is an [`Error::Snapshot`]
+//! naming what is wrong, and each restored vector must have the length the freshly built lab has
 //! ([`copy_into`]), so a snapshot never builds a lab its config would not.
+//!
+//! The checksum is CRC-32 of the config's and the state's exact text, checked before either is
+//! read: a snapshot changed or damaged after it was taken (one digit of a weight) is refused,
+//! where it would otherwise load and train on as if nothing happened. It guards against
+//! corruption, not forgery (anyone can recompute it). The envelope's own fields need no
+//! checksum: each is compared with what this build expects. Every lab's snapshot, and the
+//! co-design saved run, goes through [`encode`] and [`decode`], so this is the one place the
+//! check is made.
+//!
+//! Version 1 (before the checksum) is refused, naming its version: a page's autosave then falls
+//! back to its previous save or starts afresh, saying why.
 
 use base64::Engine;
 use base64::engine::general_purpose::STANDARD;
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
+use serde_json::value::RawValue;
 
 use crate::error::{Error, Result};
 
 /// The envelope's `format` field: tells a snapshot from any other JSON.
 pub const FORMAT: &str = "snakelab-snapshot";
 
-/// The snapshot layout's version; a snapshot of another version is refused.
-pub const VERSION: u32 = 1;
+/// The snapshot layout's version; a snapshot of another version is refused. Version 2 added the
+/// checksum (otherwise its text is version 1's).
+pub const VERSION: u32 = 2;
 
 /// What identifies a snapshot, read before the rest so a foreign file gets a clear message.
 #[derive(Deserialize)]
@@ -31,38 +44,63 @@ struct Header {
 }
 
 #[derive(Serialize)]
-struct Envelope<'a, C, S> {
+struct Envelope<'a> {
     format: &'static str,
     lab: &'a str,
     version: u32,
-    config: &'a C,
-    state: &'a S,
+    checksum: String,
+    config: &'a RawValue,
+    state: &'a RawValue,
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
-struct Loaded<C, S> {
+struct Sealed<'a> {
     #[allow(dead_code)] // checked through `Header` first
     format: String,
     #[allow(dead_code)]
     lab: String,
     #[allow(dead_code)]
     version: u32,
-    config: C,
-    state: S,
+    checksum: String,
+    #[serde(borrow)]
+    config: &'a RawValue,
+    #[serde(borrow)]
+    state: &'a RawValue,
+}
+
+/// The envelope's `checksum` of a config's and a state's text: `crc32:` and 8 hex digits.
+fn checksum(config: &RawValue, state: &RawValue) -> String {
+    let mut hasher = crc32fast::Hasher::new();
+    hasher.update(config.get().as_bytes());
+    hasher.update(state.get().as_bytes());
+    format!("crc32:{:08x}", hasher.finalize())
 }
 
 /// The snapshot of lab `lab` (its name, e.g. `deep`) with this config and state.
 pub fn encode<C: Serialize, S: Serialize>(lab: &str, config: &C, state: &S) -> Vec<u8> {
-    let envelope = Envelope { format: FORMAT, lab, version: VERSION, config, state };
-    // Serializing plain data to a Vec cannot fail; keep an empty snapshot (which `decode`
-    // refuses) rather than panic if it somehow does.
+    // Serializing plain data cannot fail; keep an empty snapshot (which `decode` refuses)
+    // rather than panic if it somehow does.
+    let (Ok(config), Ok(state)) =
+        (serde_json::value::to_raw_value(config), serde_json::value::to_raw_value(state))
+    else {
+        return Vec::new();
+    };
+    let checksum = checksum(&config, &state);
+    let envelope = Envelope {
+        format: FORMAT,
+        lab,
+        version: VERSION,
+        checksum,
+        config: &config,
+        state: &state,
+    };
     serde_json::to_vec(&envelope).unwrap_or_default()
 }
 
 /// The config and state of a snapshot of lab `lab`; refuses bytes that are not a snapshot, a
-/// snapshot of another lab or version, and any field that does not read as its type (naming
-/// its path).
+/// snapshot of another lab or version, one whose checksum does not match its content, and any
+/// field that does not read as its type (naming its path).
 pub fn decode<C: DeserializeOwned, S: DeserializeOwned>(lab: &str, bytes: &[u8]) -> Result<(C, S)> {
     let header: Header = serde_json::from_slice(bytes)
         .map_err(|e| Error::Snapshot(format!("not a snapshot (not JSON with its fields: {e})")))?;
@@ -75,19 +113,54 @@ pub fn decode<C: DeserializeOwned, S: DeserializeOwned>(lab: &str, bytes: &[u8])
             header.lab.as_deref().unwrap_or("(unnamed)")
         )));
     }
-    if header.version != Some(VERSION) {
+    match header.version {
+        Some(VERSION) => {}
+        Some(1) => {
+            return Err(Error::Snapshot(format!(
+                "snapshot version 1, from before snapshots carried a checksum; this build reads \
+                 only version {VERSION}"
+            )));
+        }
+        Some(v) => {
+            return Err(Error::Snapshot(format!(
+                "snapshot version {v}, this build reads version {VERSION}"
+            )));
+        }
+        None => {
+            return Err(Error::Snapshot(format!(
+                "a snapshot without a `version`, this build reads version {VERSION}"
+            )));
+        }
+    }
+    let sealed: Sealed = read("", bytes)?;
+    let expected = checksum(sealed.config, sealed.state);
+    if sealed.checksum != expected {
         return Err(Error::Snapshot(format!(
-            "snapshot version {:?}, this build reads version {VERSION}",
-            header.version
+            "its content does not match its checksum (it holds `{}`, its content gives `{expected}`): \
+             the snapshot was changed or damaged after it was taken",
+            sealed.checksum
         )));
     }
+    Ok((
+        read("config", sealed.config.get().as_bytes())?,
+        read("state", sealed.state.get().as_bytes())?,
+    ))
+}
+
+/// Reads `bytes` as a `T`, naming the path (under `within`, a top-level field) of a field that
+/// does not read as its type.
+fn read<'de, T: Deserialize<'de>>(within: &str, bytes: &'de [u8]) -> Result<T> {
     let mut deserializer = serde_json::Deserializer::from_slice(bytes);
-    let loaded: Loaded<C, S> =
-        serde_path_to_error::deserialize(&mut deserializer).map_err(|e| {
-            let path = e.path().to_string();
-            Error::Snapshot(format!("at `{path}`: {}", e.into_inner()))
-        })?;
-    Ok((loaded.config, loaded.state))
+    serde_path_to_error::deserialize(&mut deserializer).map_err(|e| {
+        let path = match (within, e.path().to_string()) {
+            ("", path) => path,
+            (within, path) if path == "." => within.to_string(),
+            // An index joins without a dot, as within one path (`state[3].design`).
+            (within, path) if path.starts_with('[') => format!("{within}{path}"),
+            (within, path) => format!("{within}.{path}"),
+        };
+        Error::Snapshot(format!("at `{path}`: {}", e.into_inner()))
+    })
 }
 
 /// Copies a restored vector into the lab's own, which must have its length.
@@ -191,10 +264,100 @@ mod tests {
         assert!(err.contains("not a snapshot"), "{err}");
         let bytes = String::from_utf8(encode("deep", &1u32, &2u32)).unwrap();
         let err =
-            decode::<u32, u32>("deep", bytes.replace("\"version\":1", "\"version\":9").as_bytes())
+            decode::<u32, u32>("deep", bytes.replace("\"version\":2", "\"version\":9").as_bytes())
                 .unwrap_err()
                 .to_string();
-        assert!(err.contains("version Some(9)"), "{err}");
+        assert!(err.contains("snapshot version 9, this build reads version 2"), "{err}");
         assert_eq!(decode::<u32, u32>("deep", encode("deep", &1u32, &2u32).as_slice()), Ok((1, 2)));
+    }
+
+    /// A config and a state with text enough to corrupt: numbers, strings and base64 floats.
+    #[derive(Debug, PartialEq, Serialize, Deserialize)]
+    struct Weights {
+        name: String,
+        steps: u64,
+        #[serde(with = "floats")]
+        values: Vec<f32>,
+        scale: f64,
+    }
+
+    fn weights() -> Weights {
+        Weights { name: "net".into(), steps: 1234, values: vec![0.5, -1.25, 3.0], scale: 0.0625 }
+    }
+
+    #[test]
+    fn a_snapshot_with_any_one_byte_changed_in_its_content_is_refused() {
+        let bytes = encode("deep", &weights(), &weights());
+        assert_eq!(decode("deep", &bytes), Ok((weights(), weights())));
+        let text = String::from_utf8(bytes.clone()).unwrap();
+        let content = text.find("\"config\":").unwrap() + "\"config\":".len();
+        let mut refused = 0;
+        for i in content..bytes.len() - 1 {
+            // A digit becomes another digit, anything else a digit: text that still parses
+            // where it can, as a stray digit would.
+            let mut changed = bytes.clone();
+            changed[i] = if changed[i] == b'7' {
+                b'3'
+            } else if changed[i].is_ascii_digit() {
+                b'7'
+            } else {
+                b'1'
+            };
+            if let Err(Error::Snapshot(why)) = decode::<Weights, Weights>("deep", &changed) {
+                refused += 1;
+                if bytes[i].is_ascii_digit() {
+                    assert!(why.contains("does not match its checksum"), "byte {i}: {why}");
+                }
+            } else {
+                panic!("byte {i} changed ({:?}) and the snapshot still loads", bytes[i] as char);
+            }
+        }
+        assert_eq!(refused, bytes.len() - 1 - content);
+        // The checksum's own digits are checked too.
+        let at = text.find("crc32:").unwrap() + "crc32:".len();
+        let mut changed = bytes.clone();
+        changed[at] = if changed[at] == b'0' { b'1' } else { b'0' };
+        let err = decode::<Weights, Weights>("deep", &changed).unwrap_err().to_string();
+        assert!(err.contains("does not match its checksum"), "{err}");
+    }
+
+    #[test]
+    fn version_two_is_version_one_with_a_checksum() {
+        #[derive(Serialize)]
+        struct VersionOne<'a> {
+            format: &'a str,
+            lab: &'a str,
+            version: u32,
+            config: &'a Weights,
+            state: &'a Weights,
+        }
+        let v1 = VersionOne {
+            format: FORMAT,
+            lab: "deep",
+            version: 1,
+            config: &weights(),
+            state: &weights(),
+        };
+        let v1 = serde_json::to_string(&v1).unwrap();
+        let v2 = String::from_utf8(encode("deep", &weights(), &weights())).unwrap();
+        let checksum = &v2[v2.find(",\"checksum\"").unwrap()..v2.find(",\"config\"").unwrap()];
+        assert_eq!(checksum.len(), ",\"checksum\":\"crc32:12345678\"".len(), "{checksum}");
+        assert_eq!(v2.replacen(checksum, "", 1).replacen("\"version\":2", "\"version\":1", 1), v1);
+        let err = decode::<Weights, Weights>("deep", v1.as_bytes()).unwrap_err().to_string();
+        assert!(
+            err.contains("snapshot version 1, from before snapshots carried a checksum"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn a_field_of_the_wrong_type_is_named_by_its_path() {
+        let wrong = br#"{"name":"n","steps":"x","values":"","scale":1}"#;
+        let err = read::<Weights>("config", wrong).unwrap_err().to_string();
+        assert!(err.contains("at `config.steps`"), "{err}");
+        let err = read::<Vec<Weights>>("state", &[b"[", &wrong[..], b"]"].concat()).unwrap_err();
+        assert!(err.to_string().contains("at `state[0].steps`"), "{err}");
+        let err = read::<Weights>("state", b"7").unwrap_err().to_string();
+        assert!(err.contains("at `state`"), "{err}");
     }
 }

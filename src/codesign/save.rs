@@ -1,17 +1,16 @@
-//! The saved-run format: the configuration and every job result received, with the transitions
-//! as base64 (standard alphabet, padded) of their little-endian f32 bytes, since a saved run
-//! holds hundreds of thousands of them. [`crate::codesign::run::CodesignRun::save_state`] writes
-//! it and `resume` replays it.
+//! The saved-run format: a snapshot ([`crate::snapshot`], so checksummed like every lab's) of the
+//! configuration and every job result received, with the transitions as base64 (standard
+//! alphabet, padded) of their little-endian f32 bytes, since a saved run holds hundreds of
+//! thousands of them. [`crate::codesign::run::CodesignRun::save_state`] writes it and `resume`
+//! replays it.
 
 use serde::{Deserialize, Serialize};
 
 use crate::codesign::CodesignConfig;
 use crate::error::{Error, Result};
 
-/// The `task` a saved run (and an export) names.
+/// The `task` an export names, and the lab a saved run's snapshot names.
 pub(crate) const SAVE_TASK: &str = "serpent-codesign";
-/// The format's version; a saved run of another version is refused.
-const SAVE_VERSION: u32 = 1;
 
 /// A result as a saved run stores it.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -53,11 +52,7 @@ impl SavedResult {
 }
 
 /// A whole saved run.
-#[derive(Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
 pub(crate) struct SavedRun {
-    task: String,
-    version: u32,
     /// The run's configuration.
     pub(crate) config: CodesignConfig,
     /// Every result received, applied ones in the order applied, then the current round's.
@@ -65,26 +60,22 @@ pub(crate) struct SavedRun {
 }
 
 impl SavedRun {
-    /// A run of this format's task and version.
+    /// A run of this configuration with these results.
     pub(crate) fn new(config: CodesignConfig, results: Vec<SavedResult>) -> Self {
-        SavedRun { task: SAVE_TASK.into(), version: SAVE_VERSION, config, results }
+        SavedRun { config, results }
     }
 
-    /// The run as JSON.
+    /// The run as JSON: the snapshot of lab [`SAVE_TASK`], the results as its state.
     pub(crate) fn to_json(&self) -> String {
-        serde_json::to_string(self).unwrap_or_default()
+        // A snapshot is JSON, so UTF-8.
+        String::from_utf8(crate::snapshot::encode(SAVE_TASK, &self.config, &self.results))
+            .unwrap_or_default()
     }
 
-    /// Reads a saved run, refusing another task or version.
+    /// Reads a saved run, refusing anything but an intact one of this format's version.
     pub(crate) fn parse(json: &str) -> Result<SavedRun> {
-        let saved: SavedRun = crate::error::json_from_str(json)
+        let (config, results) = crate::snapshot::decode(SAVE_TASK, json.as_bytes())
             .map_err(|e| Error::Codesign(format!("unreadable saved run: {e}")))?;
-        if saved.task != SAVE_TASK || saved.version != SAVE_VERSION {
-            return Err(Error::Codesign(format!(
-                "this is a saved '{}' v{}, not a '{SAVE_TASK}' v{SAVE_VERSION}",
-                saved.task, saved.version
-            )));
-        }
-        Ok(saved)
+        Ok(SavedRun { config, results })
     }
 }

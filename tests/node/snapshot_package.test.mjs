@@ -54,3 +54,22 @@ test('a maze and a light snake restored from their snapshots run on bit for bit'
   if (!snake.atTrialBoundary()) assert.throws(() => snake.snapshot(), /between trials/);
   console.log(`SNAPSHOT maze (paper maze, ${mazeEpisodes} episodes): ${mazeBytes.length} bytes; light snake (${snakeTrials} trials): ${snakeBytes.length} bytes`);
 });
+
+// One digit changed inside a weight (base64 of its bytes) used to load and train on silently.
+test('a snapshot with one digit changed inside a weight is refused, naming its checksum', () => {
+  const lab = new DeepLab({ task: 'pendulum', seed: 4 });
+  lab.advanceToEpisodeEnd(10000);
+  const bytes = lab.snapshot();
+  const text = new TextDecoder().decode(bytes);
+  const weight = text.indexOf('"weight":"') + '"weight":"'.length;
+  const digit = weight + text.slice(weight).search(/[0-9]/);
+  const changed = bytes.slice();
+  changed[digit] = changed[digit] === 0x37 ? 0x33 : 0x37; // '7', else '3'
+  assert.throws(() => DeepLab.restore(changed), (err) => err instanceof Error
+    && /snapshot: its content does not match its checksum/.test(err.message)
+    && /changed or damaged after it was taken/.test(err.message));
+  assert.equal(DeepLab.restore(bytes).totalSteps(), lab.totalSteps(), 'the intact snapshot still loads');
+  // A snapshot of the version before checksums is refused by its version.
+  const v1 = text.replace('"version":2', '"version":1').replace(/,"checksum":"crc32:[0-9a-f]{8}"/, '');
+  assert.throws(() => DeepLab.restore(new TextEncoder().encode(v1)), /snapshot version 1, from before snapshots carried a checksum/);
+});
