@@ -61,8 +61,9 @@ test('a snapshot with one digit changed inside a weight is refused, naming its c
   lab.advanceToEpisodeEnd(10000);
   const bytes = lab.snapshot();
   const text = new TextDecoder().decode(bytes);
-  const weight = text.indexOf('"weight":"') + '"weight":"'.length;
+  const weight = text.indexOf('"actor":"') + '"actor":"'.length; // the actor's parameters
   const digit = weight + text.slice(weight).search(/[0-9]/);
+  assert.ok(weight > 8 && digit < text.indexOf('"', weight), 'no digit inside the actor\'s parameters');
   const changed = bytes.slice();
   changed[digit] = changed[digit] === 0x37 ? 0x33 : 0x37; // '7', else '3'
   assert.throws(() => DeepLab.restore(changed), (err) => err instanceof Error
