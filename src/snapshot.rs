@@ -45,7 +45,7 @@ struct Header {
 
 #[derive(Serialize)]
 struct Envelope<'a> {
-    format: &'static str,
+    format: &'a str,
     lab: &'a str,
     version: u32,
     checksum: String,
@@ -56,11 +56,8 @@ struct Envelope<'a> {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct Sealed<'a> {
-    #[allow(dead_code)] // checked through `Header` first
     format: String,
-    #[allow(dead_code)]
     lab: String,
-    #[allow(dead_code)]
     version: u32,
     checksum: String,
     #[serde(borrow)]
@@ -145,6 +142,24 @@ pub fn decode<C: DeserializeOwned, S: DeserializeOwned>(lab: &str, bytes: &[u8])
         read("config", sealed.config.get().as_bytes())?,
         read("state", sealed.state.get().as_bytes())?,
     ))
+}
+
+/// The snapshot `bytes` with its checksum recomputed from its content, for a snapshot edited on
+/// purpose: the tests that probe the checks behind the checksum (a wrong length, a missing
+/// generator), or a tool that migrates saved labs. A damaged snapshot resealed loads whatever
+/// the damage left, so nothing that restores a lab calls it. Refuses bytes that are not a
+/// snapshot's envelope.
+pub fn reseal(bytes: &[u8]) -> Result<Vec<u8>> {
+    let sealed: Sealed = read("", bytes)?;
+    let envelope = Envelope {
+        format: &sealed.format,
+        lab: &sealed.lab,
+        version: sealed.version,
+        checksum: checksum(sealed.config, sealed.state),
+        config: sealed.config,
+        state: sealed.state,
+    };
+    serde_json::to_vec(&envelope).map_err(|e| Error::Snapshot(format!("cannot reseal: {e}")))
 }
 
 /// Reads `bytes` as a `T`, naming the path (under `within`, a top-level field) of a field that
@@ -319,6 +334,13 @@ mod tests {
         changed[at] = if changed[at] == b'0' { b'1' } else { b'0' };
         let err = decode::<Weights, Weights>("deep", &changed).unwrap_err().to_string();
         assert!(err.contains("does not match its checksum"), "{err}");
+        // Resealed on purpose, an edit loads (and the intact snapshot reseals to itself).
+        assert_eq!(reseal(&bytes).unwrap(), bytes);
+        let edited = text.replacen("1234", "1235", 1);
+        assert!(decode::<Weights, Weights>("deep", edited.as_bytes()).is_err());
+        let (config, _) =
+            decode::<Weights, Weights>("deep", &reseal(edited.as_bytes()).unwrap()).unwrap();
+        assert_eq!(config.steps, 1235);
     }
 
     #[test]

@@ -8,6 +8,7 @@ use snakelab::agent::sac::SacConfig;
 use snakelab::env::crawler::CrawlerConfig;
 use snakelab::error::Error;
 use snakelab::lab::deep::{DeepLab, DeepLabConfig, DeepTask};
+use snakelab::snapshot;
 
 fn pendulum(use_sde: bool) -> DeepLabConfig {
     let sac = SacConfig {
@@ -126,7 +127,13 @@ fn bad_and_foreign_snapshots_are_typed_errors() {
     let mut lab = DeepLab::new(cartpole()).unwrap();
     lab.advance_to_episode_end(1_000).unwrap();
     let text = String::from_utf8(lab.snapshot().unwrap()).unwrap();
-    let refused = |text: &str| DeepLab::restore(text.as_bytes()).unwrap_err();
+    // An edit is refused by the checksum; resealed on purpose, by the checks behind it.
+    let edited = text.replacen("\"hidden\":[16]", "\"hidden\":[17]", 1);
+    let err = DeepLab::restore(edited.as_bytes()).unwrap_err();
+    assert!(err.to_string().contains("does not match its checksum"), "{err}");
+    let refused = |text: &str| {
+        DeepLab::restore(&snapshot::reseal(text.as_bytes()).unwrap_or(text.into())).unwrap_err()
+    };
 
     assert!(matches!(refused(""), Error::Snapshot(_)));
     assert!(matches!(refused("[1, 2]"), Error::Snapshot(_)));

@@ -6,6 +6,7 @@ use snakelab::agent::Mode;
 use snakelab::env::light_snake::{ArenaKind, RewardPreset};
 use snakelab::error::Error;
 use snakelab::lab::light_snake::{LightSnakeLab, LightSnakeLabConfig};
+use snakelab::snapshot;
 
 /// Decisions one at a time up to the end of the running trial.
 fn finish_trial(lab: &mut LightSnakeLab, mode: Mode) {
@@ -47,7 +48,13 @@ fn bad_and_foreign_snapshots_are_typed_errors() {
     let mut lab = LightSnakeLab::new(LightSnakeLabConfig::default()).unwrap();
     finish_trial(&mut lab, Mode::Train);
     let text = String::from_utf8(lab.snapshot().unwrap()).unwrap();
-    let refused = |text: &str| match LightSnakeLab::restore(text.as_bytes()) {
+    // An edit is refused by the checksum; resealed on purpose, by the checks behind it.
+    let edited = text.replacen("\"trial\":1", "\"trial\":2", 1);
+    let err = LightSnakeLab::restore(edited.as_bytes()).err().expect("refused");
+    assert!(err.to_string().contains("does not match its checksum"), "{err}");
+    let refused = |text: &str| match LightSnakeLab::restore(
+        &snapshot::reseal(text.as_bytes()).unwrap_or(text.into()),
+    ) {
         Ok(_) => panic!("restored: {text}"),
         Err(err) => err,
     };

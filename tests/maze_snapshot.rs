@@ -6,6 +6,7 @@ use snakelab::agent::Mode;
 use snakelab::env::maze::{Encoding, MazeConfig};
 use snakelab::error::Error;
 use snakelab::lab::maze::{MazeLab, MazeLabConfig};
+use snakelab::snapshot;
 
 fn resumes_bit_for_bit(config: MazeLabConfig, edit: bool, n: usize, m: usize) {
     let mut original = MazeLab::new(config).unwrap();
@@ -57,7 +58,13 @@ fn bad_and_foreign_snapshots_are_typed_errors() {
     let mut lab = MazeLab::new(MazeLabConfig::default()).unwrap();
     lab.advance(501, Mode::Train).unwrap();
     let text = String::from_utf8(lab.snapshot()).unwrap();
-    let refused = |text: &str| MazeLab::restore(text.as_bytes()).unwrap_err();
+    // An edit is refused by the checksum; resealed on purpose, by the checks behind it.
+    let edited = text.replacen("\"states\":8", "\"states\":9", 1);
+    let err = MazeLab::restore(edited.as_bytes()).unwrap_err();
+    assert!(err.to_string().contains("does not match its checksum"), "{err}");
+    let refused = |text: &str| {
+        MazeLab::restore(&snapshot::reseal(text.as_bytes()).unwrap_or(text.into())).unwrap_err()
+    };
     assert!(matches!(refused("{}"), Error::Snapshot(_)));
     assert!(
         refused(&text.replacen("\"lab\":\"maze\"", "\"lab\":\"deep\"", 1))

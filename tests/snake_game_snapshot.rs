@@ -7,6 +7,7 @@ use snakelab::env::snake::{EndlessConfig, Features, MapConfig};
 use snakelab::error::Error;
 use snakelab::lab::snake_game::{AgentKind, LearnerKind, SnakeGameLab, SnakeGameLabConfig};
 use snakelab::planner::snake::PlannerKind;
+use snakelab::snapshot;
 
 fn learners(lab: &SnakeGameLab) -> Vec<LearnerKind> {
     [LearnerKind::TabularQ, LearnerKind::Dqn]
@@ -124,7 +125,14 @@ fn a_snapshot_mid_episode_is_refused_and_bad_snapshots_are_typed_errors() {
     assert!(matches!(lab.snapshot(), Err(Error::Snapshot(_))));
     train_then_finish_episodes(&mut lab, 300);
     let text = String::from_utf8(lab.snapshot().unwrap()).unwrap();
-    let refused = |text: &str| SnakeGameLab::restore(text.as_bytes()).err().expect("refused");
+    // An edit is refused by the checksum; resealed on purpose, by the checks behind it.
+    let edited = text.replacen("\"rounds\":", "\"rounds\":1", 1);
+    let err = SnakeGameLab::restore(edited.as_bytes()).err().expect("refused");
+    assert!(err.to_string().contains("does not match its checksum"), "{err}");
+    let refused = |text: &str| {
+        let bytes = snapshot::reseal(text.as_bytes()).unwrap_or(text.into());
+        SnakeGameLab::restore(&bytes).err().expect("refused")
+    };
     assert!(matches!(refused("{}"), Error::Snapshot(_)));
     let foreign = text.replacen("\"lab\":\"snake-game\"", "\"lab\":\"maze\"", 1);
     assert!(refused(&foreign).to_string().contains("maze lab"));
