@@ -102,3 +102,35 @@ fn sizes_in_a_file_whose_product_overflows_are_refused_not_a_panic() {
     refused(|| good.clone(), |json| lab.import_json(json), &bad, "more than memory holds");
     assert_eq!(lab.export_json(), good);
 }
+
+#[test]
+fn a_huge_layer_of_the_wrong_shape_is_refused_before_it_is_read() {
+    // A 40 MB file whose first layer holds 20 million zeros: read whole, its numbers alone were
+    // over a gigabyte as JSON values before the wrong length was noticed.
+    let mut lab = deep(DeepTask::Pendulum);
+    let good = lab.export_json();
+    let weights = format!("[{}0]", "0,".repeat(20_000_000));
+    let start = good.find("\"weight\": [").expect("a weight array") + "\"weight\": ".len();
+    let end = start + good[start..].find(']').unwrap() + 1;
+    let bad = format!("{}{weights}{}", &good[..start], &good[end..]);
+    assert!(bad.len() > 40_000_000);
+    let shape = format!(
+        "{:?}",
+        serde_json::from_str::<Value>(&good).unwrap()["shape"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_u64().unwrap())
+            .collect::<Vec<_>>()
+    );
+    refused(
+        || good.clone(),
+        |json| lab.import_json(json),
+        &bad,
+        &format!("a policy of shape {shape} holds at most"),
+    );
+    let err = lab.import_json(&bad).unwrap_err().to_string();
+    assert!(err.contains("data.net.layers[0].weight["), "{err}");
+    // A file of the right shape still loads.
+    lab.import_json(&good).unwrap();
+}
