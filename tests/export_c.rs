@@ -1,8 +1,9 @@
 //! Every generated C header compiles as strict C99 (`cc -std=c99 -Wall -Wextra -Werror
 //! -pedantic`) and as C++11 (what an Arduino sketch is), and a harness compiled from it runs
 //! 1,000 recorded observations: the float networks give Rust's actions within 1e-5, the int8
-//! ones stay within their stated error, the tables act exactly as Rust does. Skipped, saying
-//! so, only where the machine has no `cc`.
+//! ones stay within their stated error, the tables act exactly as Rust does; and a file that
+//! includes a header without calling it compiles too. Skipped, saying so, only where the machine
+//! has no `cc`.
 
 mod export_policies;
 
@@ -16,7 +17,9 @@ use snakelab::env::snake::{Game, MapConfig, state_bits};
 use snakelab::export::c_mlp::{self, CChoice, CWeights};
 use snakelab::export::int8::Int8Net;
 use snakelab::export::neural::Head;
+use snakelab::lab::deep::{DeepLab, DeepLabConfig, DeepTask};
 use snakelab::lab::light_snake::{LightSnakeLab, LightSnakeLabConfig};
+use snakelab::lab::maze::{MazeLab, MazeLabConfig};
 use snakelab::lab::snake_learner::{LearnerOps, TabularLearner, snake_learning};
 use snakelab::rng::Rng;
 
@@ -351,4 +354,56 @@ fn snake_game_header_computes_the_state_from_the_board() {
     assert_eq!(lines, expected);
     let distinct: std::collections::BTreeSet<&String> = expected.iter().collect();
     assert!(distinct.len() > 20, "the positions must cover many states, {} did", distinct.len());
+}
+
+/// Every kind of header the crate writes (tables and networks, each network variant), briefly
+/// trained: compiling them is the point, not what they act.
+fn every_header() -> Vec<(String, String)> {
+    let mut headers = Vec::new();
+    let maze = MazeLab::new(MazeLabConfig::default()).unwrap();
+    headers.push(("maze table".to_string(), maze.export_c()));
+    let light = LightSnakeLab::new(LightSnakeLabConfig::default()).unwrap();
+    headers.push(("light snake table".to_string(), light.export_c()));
+    let snake = TabularLearner::tabular(&MapConfig::default(), snake_learning(), 4, 0, 1).unwrap();
+    headers.push(("snake game table".to_string(), snake.export_c(CChoice::default()).unwrap()));
+    for task in [DeepTask::Pendulum, DeepTask::Cartpole] {
+        let mut lab = DeepLab::new(DeepLabConfig { task, ..DeepLabConfig::default() }).unwrap();
+        lab.advance(50, Mode::Train).unwrap();
+        for choice in [
+            CChoice::default(),
+            CChoice { own_tanh: true, int8: false },
+            CChoice { own_tanh: false, int8: true },
+        ] {
+            headers.push((format!("{task:?} {choice:?}"), lab.export_c(choice).unwrap()));
+        }
+    }
+    headers
+}
+
+/// A sketch may include a header and call none of its functions (or only some): that compiles
+/// under `-Wall -Wextra -Werror` too, since every function is `static inline` (a plain `static`
+/// one is an unused-function error there).
+#[test]
+fn every_header_included_but_never_called_compiles_without_warnings() {
+    if !have_cc() {
+        return;
+    }
+    for (name, header) in every_header() {
+        let dir =
+            work_dir(&format!("uncalled-{}", name.replace(|c: char| !c.is_alphanumeric(), "")));
+        std::fs::write(dir.join("policy.h"), &header).unwrap();
+        std::fs::write(dir.join("main.c"), "#include \"policy.h\"\nint main(void) { return 0; }\n")
+            .unwrap();
+        let out = Command::new("cc")
+            .args(["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-c", "-o"])
+            .arg(dir.join("main.o"))
+            .arg(dir.join("main.c"))
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{name}: a translation unit that includes the header without calling it fails:\n{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
 }

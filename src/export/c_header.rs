@@ -40,7 +40,7 @@ pub fn arduino_header(
     out.push_str("};\n\n");
     out.push_str(
         "/* The greedy action for a state (first best on ties), or -1 for a state out of range. */\n\
-         static int act(int state) {\n\
+         static inline int act(int state) {\n\
          \x20 if (state < 0 || state >= SNAKELAB_STATES) return -1;\n\
          \x20 int best = 0;\n\
          \x20 for (int a = 1; a < SNAKELAB_ACTIONS; ++a) {\n\

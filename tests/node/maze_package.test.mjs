@@ -40,7 +40,7 @@ test('a trained table beats the untrained one and exports as JSON and C', () => 
   const copy = new MazeLab({ env: { encoding: 'position' } });
   copy.importJson(json);
   assert.deepEqual(copy.qTable(), lab.qTable());
-  assert.match(lab.exportC(), /static int act\(int state\)/);
+  assert.match(lab.exportC(), /static inline int act\(int state\)/);
 });
 
 test('bad input throws an Error with the reason, and the lab keeps working', () => {
