@@ -1,7 +1,7 @@
 //! A co-design run takes only its own results: each job spec and result carries the run's
-//! fingerprint (a hash of its config, seed included) and the job's id, and a result from another
-//! run, a duplicate, an unknown id or one of another round is refused with `Error::Codesign`,
-//! leaving the run exactly as it was.
+//! fingerprint (a hash of its config, seed included), the job's id and the job's own seed, and a
+//! result from another run, another job's result under this job's id, a duplicate, an unknown id
+//! or one of another round is refused with `Error::Codesign`, leaving the run exactly as it was.
 
 use snakelab::codesign::CodesignConfig;
 use snakelab::codesign::job::{DesignJob, JobResult, JobSpec};
@@ -83,6 +83,26 @@ fn duplicates_unknown_ids_and_other_rounds_are_refused() {
     refused(&mut run, results[0].clone(), "job 0");
     run.submit(run_job(&next[0])).unwrap();
     assert_eq!(run.designs().len(), 3);
+}
+
+#[test]
+fn another_jobs_result_under_this_jobs_id_is_refused() {
+    let mut run = quick(1);
+    let first_round = run.next_jobs().unwrap();
+    let results: Vec<JobResult> = first_round.iter().map(run_job).collect();
+    // Same size, same run, a running job's id: only the seed tells it is job 0's result.
+    let swapped = JobResult { id: results[1].id, ..results[0].clone() };
+    refused(&mut run, swapped, "job 0's (job 1's is");
+    refused(
+        &mut run,
+        JobResult { seed: results[0].seed ^ 1, ..results[0].clone() },
+        "no running job's",
+    );
+    run.submit(results[1].clone()).unwrap();
+    // Job 0's result, now that job 1's is in, is still refused under id 1, and taken under its own.
+    refused(&mut run, JobResult { id: 1, ..results[0].clone() }, "another job's result");
+    run.submit(results[0].clone()).unwrap();
+    assert_eq!(run.designs().len(), 2);
 }
 
 #[test]

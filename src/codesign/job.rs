@@ -56,6 +56,9 @@ pub struct JobResult {
     pub run: String,
     /// The job's id, as its [`JobSpec`] gave it.
     pub id: usize,
+    /// The job's seed, as its [`JobSpec`] gave it: each job of a run has its own, so a result
+    /// handed in under another job's id is told apart and refused.
+    pub seed: u64,
     /// Return of every training episode, in order.
     pub returns: Vec<f64>,
     /// Every transition, oldest first, in `ReplayBuffer::to_flat`'s layout.
@@ -82,6 +85,7 @@ pub struct JobProgress {
 pub struct DesignJob {
     run: String,
     id: usize,
+    seed: u64,
     episodes: usize,
     env: TimeLimit<SerpentEnv>,
     agent: Sac,
@@ -120,6 +124,7 @@ impl DesignJob {
         Ok(DesignJob {
             run: spec.run.clone(),
             id: spec.id,
+            seed: spec.seed,
             episodes: spec.episodes,
             env: TimeLimit::new(env, steps)?,
             agent,
@@ -202,6 +207,7 @@ impl DesignJob {
         Ok(JobResult {
             run: self.run.clone(),
             id: self.id,
+            seed: self.seed,
             returns: self.returns.clone(),
             transitions: self.agent.buffer().to_flat(),
         })

@@ -217,7 +217,8 @@ impl CodesignRun {
             }
             let transitions = r.decode_transitions()?;
             let run = self.fingerprint.clone();
-            self.submit(JobResult { run, id: r.id, returns: r.returns, transitions })?;
+            let seed = self.job_seed(r.id);
+            self.submit(JobResult { run, id: r.id, seed, returns: r.returns, transitions })?;
             used += 1;
         }
         if used == 0
@@ -261,11 +262,17 @@ impl CodesignRun {
                 id: j.id,
                 design: j.design.clone(),
                 kind: j.kind,
-                seed: rng_for(self.config.seed, j.id as u64, Stream::Job).next_seed() >> 32,
+                seed: self.job_seed(j.id),
                 episodes: self.config.episodes,
                 population: population.clone(),
             })
             .collect())
+    }
+
+    /// Job `id`'s own seed, below 2³² (see [`JobSpec::seed`]): its result hands it back, which
+    /// tells it from another job's result of the same run.
+    fn job_seed(&self, id: usize) -> u64 {
+        rng_for(self.config.seed, id as u64, Stream::Job).next_seed() >> 32
     }
 
     /// The population's networks as the JSON a job starts from.
@@ -305,8 +312,9 @@ impl CodesignRun {
     }
 
     /// Hands in one job's result. Refuses a result from another run (another fingerprint), for
-    /// a job not running in this round, a second result for the same job, or one of the wrong
-    /// size, leaving the run as it was; applies the round once it is complete.
+    /// a job not running in this round, another job's result handed in under this job's id (its
+    /// seed is the other job's), a second result for the same job, or one of the wrong size,
+    /// leaving the run as it was; applies the round once it is complete.
     pub fn submit(&mut self, result: JobResult) -> Result<()> {
         if result.run != self.fingerprint {
             return Err(Error::Codesign(format!(
@@ -321,6 +329,18 @@ impl CodesignRun {
                 result.id
             )));
         };
+        let seed = self.job_seed(job.id);
+        if result.seed != seed {
+            let whose = match self.issued.iter().find(|j| self.job_seed(j.id) == result.seed) {
+                Some(other) => format!("job {}'s", other.id),
+                None => "no running job's".to_string(),
+            };
+            return Err(Error::Codesign(format!(
+                "result handed in as job {} was trained with seed {}, {whose} (job {}'s is {seed}): \
+                 it is another job's result",
+                job.id, result.seed, job.id
+            )));
+        }
         if self.received.contains_key(&result.id) {
             return Err(Error::Codesign(format!("job {} has already been submitted", job.id)));
         }

@@ -94,6 +94,8 @@ export interface DesignJobResult {
   /** The fingerprint of the run the job came from. */
   run: string;
   id: number;
+  /** The job's own seed, as its `JobSpec` gave it: tells this job's result from another's. */
+  seed: number;
   returns: number[];
   transitions: Float32Array;
 }
@@ -152,9 +154,10 @@ impl CodesignRun {
         Ok(out)
     }
 
-    /// Hands in a job's result (`{run, id, returns, transitions}`), in any order. Throws for a
-    /// result from another run (`run` is the fingerprint its job carried), a job that is not
-    /// running, a second result for the same job, or a result of the wrong size.
+    /// Hands in a job's result (`{run, id, seed, returns, transitions}`), in any order. Throws for
+    /// a result from another run (`run` is the fingerprint its job carried), a job that is not
+    /// running, another job's result under this job's id (`seed` is the one its job carried), a
+    /// second result for the same job, or a result of the wrong size.
     pub fn submit(
         &mut self,
         #[wasm_bindgen(unchecked_param_type = "DesignJobResult")] result: JsValue,
@@ -172,7 +175,8 @@ impl CodesignRun {
                  `run` must be the string its job carried"
             ))
         })?;
-        let result = JobResult { run, id, returns, transitions };
+        let seed = get_index(&result, "seed")? as u64;
+        let result = JobResult { run, id, seed, returns, transitions };
         Ok(self.0.submit(result)?)
     }
 
@@ -367,13 +371,15 @@ impl DesignJob {
         self.0.env().config().goal.to_vec()
     }
 
-    /// `{run, id, returns, transitions: Float32Array}` once every episode has run; throws before.
+    /// `{run, id, seed, returns, transitions: Float32Array}` once every episode has run; throws
+    /// before.
     #[wasm_bindgen(unchecked_return_type = "DesignJobResult")]
     pub fn result(&self) -> Result<Object, JsError> {
         let r = self.0.result()?;
         let obj = Object::new();
         set(&obj, "run", &JsValue::from_str(&r.run))?;
         set(&obj, "id", &JsValue::from_f64(r.id as f64))?;
+        set(&obj, "seed", &JsValue::from_f64(r.seed as f64))?;
         set(&obj, "returns", &to_js(&r.returns)?)?;
         set(&obj, "transitions", &Float32Array::from(r.transitions.as_slice()).into())?;
         Ok(obj)

@@ -383,7 +383,14 @@ export const groups = {
         ['no run', undefined],
       ], ({ run }, v) => {
         const spec = run.nextJobs()[0];
-        run.submit({ run: v, id: spec.id, returns: [0, 0], transitions: new Float32Array(0) });
+        run.submit({ run: v, id: spec.id, seed: spec.seed, returns: [0, 0], transitions: new Float32Array(0) });
+      }),
+      // Job 0's result handed in as job 1 (same run, same size): only its seed tells.
+      ...each('silent acceptances', 'CodesignRun.submit', 'another job', [['job 0\'s result as job 1', null]], ({ run }, _, pkg) => {
+        const [first, second] = run.nextJobs();
+        const job = new pkg.DesignJob(first);
+        while (!job.done()) job.advance(10_000);
+        run.submit({ ...job.result(), id: second.id });
       }),
       ...configs('new CodesignRun', 'config', (pkg, v) => new pkg.CodesignRun(v), NOT_PLAIN),
       ...nonFinite('new CodesignRun', (pkg, v) => new pkg.CodesignRun(v), ['trust_region', 'population_updates', 'sac.target_entropy', 'sac.learning_rate', 'env.episode_steps', 'pso.particles']),
