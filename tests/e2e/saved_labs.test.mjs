@@ -56,3 +56,80 @@ for (const [task, embed] of [['maze', '/www/embed-example.html'], ['light-snake'
     await page.close();
   });
 }
+
+// In the page: reads (or, with `change`, rewrites) IndexedDB's `snakelab/saved` record `key`.
+const idb = (page, key, change = null) => page.evaluate(async ([key, change]) => {
+  const db = await new Promise((resolve, reject) => {
+    const open = indexedDB.open('snakelab', 1);
+    open.onsuccess = () => resolve(open.result);
+    open.onerror = () => reject(open.error);
+  });
+  const run = (mode, act) => new Promise((resolve, reject) => {
+    const tx = db.transaction('saved', mode);
+    const request = act(tx.objectStore('saved'));
+    tx.oncomplete = () => resolve(request.result);
+    tx.onerror = () => reject(tx.error);
+  });
+  const value = await run('readonly', (s) => s.get(key));
+  if (change === 'one digit in the state') {
+    // The first digit past `"state":`, as a stray bit would change it.
+    const bytes = value.snapshot;
+    const at = new TextDecoder().decode(bytes).indexOf('"state":');
+    let i = at + 8;
+    while (bytes[i] < 0x30 || bytes[i] > 0x39) i += 1;
+    bytes[i] = bytes[i] === 0x37 ? 0x33 : 0x37;
+    await run('readwrite', (s) => s.put(value, key));
+  }
+  db.close();
+  return change ? null : value;
+}, [key, change]);
+
+test('a maze whose newest save was damaged continues from the save before it, and says so', { timeout: 240000 }, async () => {
+  const sel = 'snake-lab[task=maze]';
+  const key = 'maze:/www/embed-example.html:0';
+  const { page, problems } = await openPage('/www/embed-example.html');
+  // Two saves, so the previous one is kept beside the newest.
+  const first = await waitUntil('a save', async () => (await state(page, sel)).saved?.savedAt, { timeout: 120000, interval: 100 });
+  await waitUntil('a second save', async () => ((await state(page, sel)).saved?.savedAt ?? first) > first, { timeout: 120000, interval: 100 });
+  await page.locator(sel).getByRole('button', { name: 'Pause' }).click();
+  await page.waitForFunction((sel) => { const l = document.querySelector(sel); return !l.hasAttribute('running') && !l.inFlight; }, sel);
+  await waitUntil('no save pending', async () => {
+    const savedAt = (await state(page, sel)).saved.savedAt;
+    await page.waitForTimeout(300);
+    return (await state(page, sel)).saved.savedAt === savedAt;
+  });
+  const pointer = await idb(page, key);
+  assert.ok(pointer.previous?.record, `no previous save kept beside the newest: ${JSON.stringify(pointer)}`);
+  assert.ok(await idb(page, pointer.previous.record), 'the previous save is not in the store');
+  await idb(page, pointer.record, 'one digit in the state');
+
+  await page.reload();
+  await page.waitForFunction((sel) => document.querySelector(sel)?.view?.frame?.saved, sel);
+  const shown = await page.evaluate((sel) => {
+    const lab = document.querySelector(sel);
+    return {
+      restored: lab.view.info.restored,
+      fallback: lab.view.frame.saved.fallback,
+      line: lab.shadowRoot.querySelector('.saved-fallback').textContent,
+      error: lab.shadowRoot.querySelector('.error').textContent,
+    };
+  }, sel);
+  assert.equal(shown.restored, true, 'the previous save did not come back');
+  assert.equal(shown.fallback?.savedAt, pointer.previous.savedAt, 'not restored from the previous save');
+  assert.match(shown.fallback.refused, /snapshot: its content does not match its checksum/);
+  assert.match(shown.line, /Continued from the save before the newest .*the newest save in this browser was refused \(snapshot: its content does not match its checksum/);
+  assert.match(shown.error, /Continued from the save before the newest/);
+
+  // The next save keeps the one restored from as the previous and drops the damaged one.
+  await waitUntil('a save of the restored lab', async () => (await state(page, sel)).saved?.savedAt, { timeout: 120000, interval: 100 });
+  await page.locator(sel).getByRole('button', { name: 'Pause' }).click();
+  await page.waitForFunction((sel) => { const l = document.querySelector(sel); return !l.hasAttribute('running') && !l.inFlight; }, sel);
+  const after = await waitUntil('the new pointer', async () => {
+    const p = await idb(page, key);
+    return p.record !== pointer.record ? p : null;
+  });
+  assert.equal(after.previous?.record, pointer.previous.record, 'the save restored from was not kept');
+  assert.equal(await idb(page, pointer.record), undefined, 'the damaged save was kept');
+  assert.deepEqual(problems, []);
+  await page.close();
+});

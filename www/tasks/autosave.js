@@ -1,9 +1,10 @@
 // Worker side of "long work is never lost": a lab's snapshot saved every few seconds into
-// IndexedDB (store.js, atomically), and its status for the view ("saved N s ago", a full quota).
+// IndexedDB (store.js, atomically, the previous save kept beside the newest), and its status for
+// the view ("saved N s ago", a full quota, a restore that fell back to the previous save).
 // The task decides when a snapshot can be taken (the deep lab only between episodes) and asks
 // `due()` first; the write runs while the lab trains on.
 
-import { forgetSaved, loadSaved, saveAtomic } from './store.js';
+import { forgetSaved, loadSaves, saveAtomic } from './store.js';
 
 // Seconds between saves at least; longer when encoding takes long (encoding blocks the worker,
 // so it is held under a tenth of the time).
@@ -41,6 +42,8 @@ export class Autosave {
     this.encodeMs = 0;
     this.inflight = Promise.resolve();
     this.again = false;
+    this.keep = null; // the save this lab was restored from, kept as the previous by the next save
+    this.fallback = null; // {refused, savedAt}: the newest save was refused, the previous one restored
     if (key) {
       const old = active.get(key);
       old?.stop();
@@ -56,10 +59,32 @@ export class Autosave {
     clearTimeout(this.soonTimer);
   }
 
-  /** The saved value for `key` (null if none or unreadable), for a task to restore from. */
+  /** The saves kept for `key`, newest first (`[{record, savedAt, value}]`), for `restore`. */
   static async load(key) {
-    if (!key) return null;
-    return (await loadSaved(key).catch(() => null))?.value ?? null;
+    if (!key) return [];
+    return loadSaves(key).catch(() => []);
+  }
+
+  /**
+   * The lab `restore(value)` builds from the newest of `saves` (what `load` gave) that task
+   * `task` saved and that it does not refuse (it throws: damaged, another version), with that
+   * value: `{lab, value, error}`. Past a refused newest save it takes the previous one, which
+   * the status then reports (`fallback`) and the next save keeps. `lab` null: nothing to
+   * restore, and `error` says why the saves could not be continued (null: none of this task).
+   */
+  restore(saves, task, restore) {
+    let refused = null;
+    for (const { record, savedAt, value } of saves ?? []) {
+      if (value?.task !== task) continue;
+      try {
+        const lab = restore(value);
+        if (refused !== null) [this.keep, this.fallback] = [record, { refused, savedAt }];
+        return { lab, value, error: null };
+      } catch (err) {
+        refused ??= err?.message ?? String(err);
+      }
+    }
+    return { lab: null, value: null, error: refused };
   }
 
   /** Whether a save is due now. */
@@ -89,9 +114,9 @@ export class Autosave {
     this.last = performance.now();
     this.writing = true;
     const bytes = value.snapshot?.byteLength ?? 0;
-    this.inflight = saveAtomic(this.key, value, bytes).then(
+    this.inflight = saveAtomic(this.key, value, bytes, this.keep).then(
       (pointer) => {
-        Object.assign(this, { savedAt: pointer.savedAt, bytes, totalSteps, error: null });
+        Object.assign(this, { savedAt: pointer.savedAt, bytes, totalSteps, error: null, keep: null });
       },
       (err) => { this.error = saveFailure(err); },
     ).finally(() => {
@@ -126,22 +151,26 @@ export class Autosave {
     await forgetSaved(key).catch(() => {});
   }
 
-  /** For the frame: `{enabled, savedAt (ms since the epoch), bytes, totalSteps, error, forgotten}`. */
+  /**
+   * For the frame: `{enabled, savedAt (ms since the epoch), bytes, totalSteps, error, forgotten,
+   * fallback}`.
+   */
   status() {
-    const { savedAt, bytes, totalSteps, error, forgotten } = this;
-    return { enabled: Boolean(this.key), savedAt, bytes, totalSteps, error, forgotten };
+    const { savedAt, bytes, totalSteps, error, forgotten, fallback } = this;
+    return { enabled: Boolean(this.key), savedAt, bytes, totalSteps, error, forgotten, fallback };
   }
 }
 
 /**
- * A task's `create` with saving: reads `store` and `restore` off the config, loads the saved
- * value if asked to, builds the task with `build(config, store, saved)` and, when the task runs
+ * A task's `create` with saving: reads `store` and `restore` off the config, loads the saves if
+ * asked to (for the task's `autosave.restore`), builds the task with `build(config, store,
+ * saves)` and, when the task runs
  * a new lab (`task.restored` false), forgets the old save, only once the new lab exists (a bad
  * config keeps both).
  */
 export async function createSaved({ store = null, restore = false, ...config } = {}, build) {
-  const saved = restore ? await Autosave.load(store) : null;
-  const task = build(config, store, saved);
+  const saves = restore ? await Autosave.load(store) : [];
+  const task = build(config, store, saves);
   if (!task.restored) await Autosave.clear(store);
   return task;
 }
@@ -149,20 +178,6 @@ export async function createSaved({ store = null, restore = false, ...config } =
 /** The config without the fields only createSaved reads (`store`, `restore`). */
 export function withoutSave({ store: _store, restore: _restore, ...config } = {}) {
   return config;
-}
-
-/**
- * The lab `restore(saved)` builds from a saved value of task `task`, or null (nothing saved, or
- * saved by another task); `error` says why a save could not be continued (another version), so
- * the task starts afresh rather than refuse to open the page.
- */
-export function restoreSaved(saved, task, restore) {
-  if (saved?.task !== task) return { lab: null, error: null };
-  try {
-    return { lab: restore(saved), error: null };
-  } catch (err) {
-    return { lab: null, error: err?.message ?? String(err) };
-  }
 }
 
 /**

@@ -1,9 +1,10 @@
 // A tiny key-value store over IndexedDB (available in workers, unlike localStorage, and without
 // its few-MB limit): a lab's saved state survives a page reload. Co-design keeps its run under
-// one key (load/save/forget); the other labs save atomically (loadSaved/saveAtomic/forgetSaved):
+// one key (load/save/forget); the other labs save atomically (loadSaves/saveAtomic/forgetSaved):
 // the snapshot goes to a record of its own first, then one transaction points the lab's key at
-// it and deletes the record it replaces, so a tab killed mid-write (or a write refused for
-// quota) leaves the previous save whole and loadable.
+// it, keeps the save it replaces as the previous one and deletes the one before, so a tab killed
+// mid-write (or a write refused for quota) leaves the previous save whole and loadable, and a
+// newest save refused on restore still has one to fall back to.
 
 const DB = 'snakelab';
 const STORE = 'saved';
@@ -46,39 +47,54 @@ export const load = (key) => transact('readonly', (s) => s.get(key));
 export const save = (key, value) => transact('readwrite', (s) => s.put(value, key));
 export const forget = (key) => transact('readwrite', (s) => s.delete(key));
 
+// A saved lab's pointer: `{record, generation, savedAt, bytes, previous}`, where `previous` is
+// the save before the newest (`{record, savedAt, bytes}`, or null), kept whole beside it: if the
+// newest is refused when restored (damaged, or from another version), the lab continues from
+// the previous one instead of starting afresh.
+
 /**
- * The value last saved under `key` by saveAtomic, with its pointer `{record, generation, savedAt,
- * bytes}`; null when nothing is saved.
+ * The saves kept under `key` by saveAtomic, newest first: `[{record, savedAt, value}]` (one or
+ * two; empty when nothing is saved). A record that cannot be read is left out.
  */
-export async function loadSaved(key) {
+export async function loadSaves(key) {
   const pointer = await load(key);
-  if (!pointer?.record) return null;
-  const value = await load(pointer.record);
-  return value === undefined ? null : { pointer, value };
+  const saves = [];
+  for (const save of [pointer, pointer?.previous]) {
+    if (!save?.record) continue;
+    const value = await load(save.record).catch(() => undefined);
+    if (value !== undefined) saves.push({ record: save.record, savedAt: save.savedAt ?? null, value });
+  }
+  return saves;
 }
 
 /**
  * Saves `value` under `key` atomically (see the top of the file); `bytes` is its size, kept in
- * the pointer. Resolves with the new pointer.
+ * the pointer. The save it replaces is kept as the previous one, or, with `keep` (a record
+ * loadSaves gave), that one is (a lab restored from its previous save keeps that, not the newest
+ * it refused); any other is deleted. Resolves with the new pointer.
  */
-export async function saveAtomic(key, value, bytes = 0) {
+export async function saveAtomic(key, value, bytes = 0, keep = null) {
   const old = await load(key);
   const generation = (old?.generation ?? 0) + 1;
   const record = `${key}#${generation}`;
   await transact('readwrite', (s) => s.put(value, record));
-  const pointer = { record, generation, savedAt: Date.now(), bytes };
+  const kept = [old, old?.previous].find((save) => save?.record && save.record === (keep ?? old?.record));
+  const previous = kept ? { record: kept.record, savedAt: kept.savedAt ?? null, bytes: kept.bytes ?? 0 } : null;
+  const pointer = { record, generation, savedAt: Date.now(), bytes, previous };
   await transact('readwrite', (s) => {
     s.put(pointer, key);
-    if (old?.record && old.record !== record) s.delete(old.record);
+    for (const save of [old, old?.previous]) {
+      if (save?.record && save.record !== record && save.record !== previous?.record) s.delete(save.record);
+    }
   });
   return pointer;
 }
 
-/** Forgets what saveAtomic saved under `key`: the pointer and its record, in one transaction. */
+/** Forgets what saveAtomic saved under `key`: the pointer and its records, in one transaction. */
 export async function forgetSaved(key) {
   const old = await load(key);
   await transact('readwrite', (s) => {
     s.delete(key);
-    if (old?.record) s.delete(old.record);
+    for (const save of [old, old?.previous]) if (save?.record) s.delete(save.record);
   });
 }

@@ -11,7 +11,7 @@
 // snapshot is exact; `restore: true` continues the saved lab instead of starting one, so a
 // reload loses at most the episode that was running, and the resumed run is the uninterrupted one.
 
-import { Autosave, createSaved, newEvents, restoreSaved, withoutSave } from '../autosave.js';
+import { Autosave, createSaved, newEvents, withoutSave } from '../autosave.js';
 import { advanceWithin } from '../budget.js';
 import { recordsToCsv } from '../csv.js';
 import { readRecord, readRecords } from '../layout.js';
@@ -33,14 +33,14 @@ export function checkBudget(value) {
 export function create(wasm, config) {
   // A student's agent is not saved: its state lives in its own module.
   if (config?.agent) return createStudentTask(wasm, { ...withoutSave(config), budget: checkBudget(config.budget ?? 20000) });
-  return createSaved(config, (rest, store, saved) => new CrawlerTask(wasm, rest, store, saved));
+  return createSaved(config, (rest, store, saves) => new CrawlerTask(wasm, rest, store, saves));
 }
 
 class CrawlerTask {
-  constructor(wasm, { budget = 20000, ...config } = {}, store = null, saved = null) {
+  constructor(wasm, { budget = 20000, ...config } = {}, store = null, saves = []) {
     this.wasm = wasm;
     this.autosave = new Autosave(store, () => this.snapshot());
-    const { lab, error } = restoreSaved(saved, 'crawler', (s) => [wasm.DeepLab.restore(s.snapshot), checkBudget(s.budget)]);
+    const { lab, error } = this.autosave.restore(saves, 'crawler', (s) => [wasm.DeepLab.restore(s.snapshot), checkBudget(s.budget)]);
     [this.restored, this.restoreError] = [lab !== null, error];
     [this.lab, this.budget] = lab ?? [new wasm.DeepLab({ ...config, task: 'crawler' }), checkBudget(budget)];
     // The flat arrays' record layouts, from the lab's class (the one source of their fields).

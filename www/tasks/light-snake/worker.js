@@ -10,7 +10,7 @@
 // and arena in use) is saved into IndexedDB every few seconds, between trials, where a snapshot
 // is exact; `restore: true` continues the saved lab instead of starting one.
 
-import { Autosave, createSaved, newEvents, restoreSaved, withoutSave } from '../autosave.js';
+import { Autosave, createSaved, newEvents, withoutSave } from '../autosave.js';
 import { advanceWithin } from '../budget.js';
 import { withDefaults } from '../config.js';
 import { recordsToCsv } from '../csv.js';
@@ -30,23 +30,23 @@ export function trialEvent(t) {
 // is not saved (its state lives in its own module).
 export function create(wasm, config) {
   if (config?.agent) return createStudentTask(wasm, withoutSave(config));
-  return createSaved(config, (rest, store, saved) => new LightSnakeTask(wasm, rest, store, saved));
+  return createSaved(config, (rest, store, saves) => new LightSnakeTask(wasm, rest, store, saves));
 }
 
 const sum = (values) => values.reduce((a, b) => a + b, 0);
 
 class LightSnakeTask {
-  constructor(wasm, config, store = null, saved = null) {
+  constructor(wasm, config, store = null, saves = []) {
     this.wasm = wasm;
     this.defaults = wasm.LightSnakeLab.defaultConfig();
     // After "apply in the peg arena" the table is frozen: every trial runs greedy and learns
     // nothing, whatever the page's "watch greedy" box says, as in the paper's transfer.
     this.frozen = false;
     this.autosave = new Autosave(store, () => ({ value: { task: 'light-snake', frozen: this.frozen, snapshot: this.lab.snapshot() }, totalSteps: null }));
-    const { lab, error } = restoreSaved(saved, 'light-snake', (s) => wasm.LightSnakeLab.restore(s.snapshot));
+    const { lab, value, error } = this.autosave.restore(saves, 'light-snake', (s) => wasm.LightSnakeLab.restore(s.snapshot));
     [this.restored, this.restoreError] = [lab !== null, error];
     this.lab = lab ?? new wasm.LightSnakeLab(withDefaults(this.defaults, config));
-    if (lab) this.frozen = Boolean(saved.frozen);
+    if (lab) this.frozen = Boolean(value.frozen);
     this.stepsPerDecision = Math.round(this.lab.config().env.decision_seconds / STEP_SECONDS);
     this.sentTrials = 0;
     // The saved trials reach the charts but are not announced again as events.

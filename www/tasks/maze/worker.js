@@ -4,7 +4,7 @@
 // is saved into IndexedDB every few seconds while it trains and after an edit or import;
 // `restore: true` continues the saved lab instead of starting one.
 
-import { Autosave, createSaved, newEvents, restoreSaved, withoutSave } from '../autosave.js';
+import { Autosave, createSaved, newEvents, withoutSave } from '../autosave.js';
 import { advanceWithin } from '../budget.js';
 import { withDefaults } from '../config.js';
 import { recordsToCsv } from '../csv.js';
@@ -21,15 +21,15 @@ export function episodeEvents({ episode, steps, reward, reached_goal: reached, e
 export function create(wasm, config) {
   // A student's agent is not saved: its state lives in its own module.
   if (config?.agent) return createStudentTask(wasm, withoutSave(config));
-  return createSaved(config, (rest, store, saved) => new MazeTask(wasm, rest, store, saved));
+  return createSaved(config, (rest, store, saves) => new MazeTask(wasm, rest, store, saves));
 }
 
 class MazeTask {
-  constructor(wasm, config, store = null, saved = null) {
+  constructor(wasm, config, store = null, saves = []) {
     this.wasm = wasm;
     this.defaults = wasm.MazeLab.defaultConfig();
     this.autosave = new Autosave(store, () => ({ value: { task: 'maze', snapshot: this.lab.snapshot() }, totalSteps: null }));
-    const { lab, error } = restoreSaved(saved, 'maze', (s) => wasm.MazeLab.restore(s.snapshot));
+    const { lab, error } = this.autosave.restore(saves, 'maze', (s) => wasm.MazeLab.restore(s.snapshot));
     [this.restored, this.restoreError] = [lab !== null, error];
     this.lab = lab ?? new wasm.MazeLab(withDefaults(this.defaults, config));
     // The pose's and history's record layouts, from the lab's class (the one source of their fields).

@@ -7,7 +7,7 @@
 // seconds, when every learner is between training episodes, where a snapshot is exact;
 // `restore: true` continues the saved lab instead of starting one (its race round starts over).
 
-import { Autosave, createSaved, newEvents, restoreSaved, withoutSave } from '../autosave.js';
+import { Autosave, createSaved, newEvents, withoutSave } from '../autosave.js';
 import { advanceWithin } from '../budget.js';
 import { withDefaults } from '../config.js';
 import { recordsToCsv } from '../csv.js';
@@ -21,14 +21,14 @@ let created = 0; // labs made by this worker: tells the view a reset took effect
 export function create(wasm, config) {
   // A student's agent is not saved: its state lives in its own module.
   if (config?.agent) return createStudentTask(wasm, withoutSave(config), ++created);
-  return createSaved(config, (rest, store, saved) => new SnakeGameTask(wasm, rest, store, saved));
+  return createSaved(config, (rest, store, saves) => new SnakeGameTask(wasm, rest, store, saves));
 }
 
 class SnakeGameTask {
-  constructor(wasm, config, store = null, saved = null) {
+  constructor(wasm, config, store = null, saves = []) {
     this.wasm = wasm;
     this.autosave = new Autosave(store, () => ({ value: { task: 'snake-game', snapshot: this.lab.snapshot() }, totalSteps: null }));
-    const { lab, error } = restoreSaved(saved, 'snake-game', (s) => wasm.SnakeGameLab.restore(s.snapshot));
+    const { lab, error } = this.autosave.restore(saves, 'snake-game', (s) => wasm.SnakeGameLab.restore(s.snapshot));
     [this.restored, this.restoreError] = [lab !== null, error];
     // The page sends what its form and attributes set; every other field keeps Rust's default.
     this.lab = lab ?? new wasm.SnakeGameLab(withDefaults(wasm.SnakeGameLab.defaultConfig(), config));
