@@ -162,6 +162,13 @@ fn configs_give_a_lab_or_a_typed_error() {
     harness.finish("configs");
 }
 
+/// A mutated snapshot (or saved run) with its checksum made to match its content, so the cases
+/// reach the checks behind the checksum, which refuses every mutation (`snapshot::reseal`);
+/// text that is no snapshot envelope as it is.
+fn resealed(text: &str) -> Vec<u8> {
+    snakelab::snapshot::reseal(text.as_bytes()).unwrap_or_else(|_| text.as_bytes().to_vec())
+}
+
 /// Lab snapshots (the deep lab's SAC and DQN sessions, the maze): a mutated snapshot restores
 /// to a lab that runs on, or is a typed error.
 #[test]
@@ -177,7 +184,7 @@ fn snapshots_restore_or_give_a_typed_error() {
         let snapshot =
             parsed(std::str::from_utf8(&lab.snapshot().expect("between episodes")).expect("UTF-8"));
         fuzz(&mut harness, &format!("{what} snapshot"), &snapshot, CASES / 3, |text| {
-            DeepLab::restore(text.as_bytes())
+            DeepLab::restore(&resealed(text))
                 .is_ok_and(|mut lab| lab.advance(3, Mode::Train).is_ok())
         });
     }
@@ -185,7 +192,7 @@ fn snapshots_restore_or_give_a_typed_error() {
     maze.advance(300, Mode::Train).expect("training");
     let snapshot = parsed(std::str::from_utf8(&maze.snapshot()).expect("UTF-8"));
     fuzz(&mut harness, "maze snapshot", &snapshot, CASES, |text| {
-        MazeLab::restore(text.as_bytes()).is_ok_and(|mut lab| lab.advance(20, Mode::Train).is_ok())
+        MazeLab::restore(&resealed(text)).is_ok_and(|mut lab| lab.advance(20, Mode::Train).is_ok())
     });
     let mut snake = SnakeGameLab::new(SnakeGameLabConfig {
         racers: vec![
@@ -202,7 +209,7 @@ fn snapshots_restore_or_give_a_typed_error() {
     let snapshot =
         parsed(std::str::from_utf8(&snake.snapshot().expect("between episodes")).expect("UTF-8"));
     fuzz(&mut harness, "snake game snapshot", &snapshot, CASES / 3, |text| {
-        SnakeGameLab::restore(text.as_bytes()).is_ok_and(|mut lab| {
+        SnakeGameLab::restore(&resealed(text)).is_ok_and(|mut lab| {
             lab.learner_mut(LearnerKind::TabularQ).is_ok_and(|l| l.train(20).is_ok())
         })
     });
@@ -266,8 +273,9 @@ fn files_load_or_give_a_typed_error() {
     let result = DesignJob::new(&specs[0]).and_then(DesignJob::run).expect("the first job");
     let saved = run.save_state();
     fuzz(&mut harness, "codesign save", &parsed(&saved), CASES / 2, |text| {
-        let resumed = CodesignRun::resume(text).and_then(|mut run| run.next_jobs());
-        let sliced = CodesignRun::resume_sliced(text).and_then(|mut run| run.next_jobs());
+        let text = String::from_utf8(resealed(text)).expect("UTF-8");
+        let resumed = CodesignRun::resume(&text).and_then(|mut run| run.next_jobs());
+        let sliced = CodesignRun::resume_sliced(&text).and_then(|mut run| run.next_jobs());
         resumed.is_ok() || sliced.is_ok()
     });
     fuzz(&mut harness, "job result", &value_of(&result), CASES / 2, |text| {
