@@ -166,8 +166,8 @@ impl fmt::Display for Error {
             Error::TooLarge { what, bytes, budget } => write!(
                 f,
                 "{what} needs {}, over the {} budget",
-                crate::budget::human(*bytes),
-                crate::budget::human(*budget)
+                crate::size::human(*bytes),
+                crate::size::human(*budget)
             ),
         }
     }

@@ -39,6 +39,7 @@ pub mod physics;
 pub mod planner;
 pub mod rng;
 pub mod sensors;
+pub mod size;
 pub mod snapshot;
 pub mod space;
 

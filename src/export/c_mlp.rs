@@ -10,7 +10,8 @@ use crate::export::c_header::c_float;
 use crate::export::footprint::Footprint;
 use crate::export::int8::{Int8Error, Int8Net};
 use crate::export::neural::{Head, NeuralPolicy};
-use crate::nn::mlp::{Activation, Mlp};
+use crate::nn::activation::Activation;
+use crate::nn::mlp::Mlp;
 
 /// Where `tanh` comes from.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]

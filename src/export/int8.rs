@@ -5,7 +5,8 @@
 
 use crate::error::{Error, Result};
 use crate::export::neural::{Head, NeuralPolicy};
-use crate::nn::mlp::{Activation, Mlp};
+use crate::nn::activation::Activation;
+use crate::nn::mlp::Mlp;
 
 /// Observations an int8 export is measured on: a learner's newest this many (its replay buffer).
 pub const MEASURED_OBSERVATIONS: usize = 1000;

@@ -6,7 +6,8 @@
 use crate::agent::sac::Sac;
 use crate::error::{Error, Result};
 use crate::nn::dist::Gsde;
-use crate::nn::mlp::{Activation, Mlp};
+use crate::nn::activation::Activation;
+use crate::nn::mlp::Mlp;
 use crate::nn::nets::{Actor, QNet, argmax};
 
 /// How the last layer's outputs become the action.

@@ -11,7 +11,7 @@
 use prost::Message;
 
 use crate::export::neural::{Head, NeuralPolicy};
-use crate::nn::mlp::Activation;
+use crate::nn::activation::Activation;
 
 /// The operator set the graph uses (`Clip` with tensor bounds needs 11, `ArgMax`'s
 /// `select_last_index` 12; 17 is what onnxruntime of the last years all load).

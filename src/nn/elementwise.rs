@@ -5,7 +5,7 @@
 //! the same operations in the same order whatever the lanes (an add, a select, a sum over the
 //! rows in order), so the bits are those of the plain loops.
 
-use crate::nn::mlp::Activation;
+use crate::nn::activation::Activation;
 
 /// Defines `fn $name` whose body runs compiled with AVX-512F, else AVX, when this x86-64
 /// machine has them, and as plain code elsewhere (wasm's simd128 is a build setting). For loops

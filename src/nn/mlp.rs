@@ -4,6 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
+use crate::nn::activation::Activation;
 use crate::nn::elementwise;
 use crate::nn::gemm::gemm;
 use crate::rng::Rng;
@@ -11,54 +12,6 @@ use crate::rng::Rng;
 /// Largest layer width accepted; far above what trains in a browser, it only stops a typo from
 /// allocating gigabytes.
 pub const MAX_WIDTH: usize = 4096;
-
-/// The hidden layers' nonlinearity. The output layer is always linear.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Activation {
-    /// `max(x, 0)`, the default.
-    #[default]
-    Relu,
-    /// `tanh(x)`.
-    Tanh,
-}
-
-impl Activation {
-    /// The nonlinearity of one value.
-    #[inline(always)]
-    pub fn of(self, x: f32) -> f32 {
-        match self {
-            // A comparison, not `f32::max`: in wasm that is a call to `fmaxf` per element.
-            Activation::Relu => {
-                if x > 0.0 {
-                    x
-                } else {
-                    0.0
-                }
-            }
-            Activation::Tanh => libm::tanhf(x),
-        }
-    }
-
-    /// Applies the nonlinearity in place.
-    #[inline(always)]
-    pub fn apply(self, x: &mut [f32]) {
-        x.iter_mut().for_each(|v| *v = self.of(*v))
-    }
-
-    /// Turns `d`, the gradient with respect to the outputs `y = f(x)`, into the gradient with
-    /// respect to `x`. ReLU's derivative at 0 is taken as 0, as PyTorch does.
-    #[inline(always)]
-    pub fn backprop(self, y: &[f32], d: &mut [f32]) {
-        match self {
-            // A select rather than a conditional store, so it vectorises.
-            Activation::Relu => {
-                d.iter_mut().zip(y).for_each(|(d, &y)| *d = if y > 0.0 { *d } else { 0.0 })
-            }
-            Activation::Tanh => d.iter_mut().zip(y).for_each(|(d, &y)| *d *= 1.0 - y * y),
-        }
-    }
-}
 
 /// A dense network `sizes[0] → sizes\[1\] → … → sizes[last]`. Layer `l` maps `x` to
 /// `x·W_l + b_l` with `W_l` stored row-major as `[inputs × outputs]`, followed by the activation

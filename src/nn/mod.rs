@@ -2,6 +2,7 @@
 //! (gradient-checked), the same bits on every target, and fast at the sizes RL uses (batches
 //! of 256, layers of 64–256).
 
+pub mod activation;
 pub mod adam;
 pub mod dist;
 mod elementwise;
@@ -10,6 +11,7 @@ pub mod loss;
 pub mod mlp;
 pub mod nets;
 
+pub use activation::Activation;
 pub use adam::{Adam, AdamState};
-pub use mlp::{Activation, Mlp, Tape, polyak};
+pub use mlp::{Mlp, Tape, polyak};
 pub use nets::{Actor, Critic, Exploration, QNet};

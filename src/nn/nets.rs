@@ -4,7 +4,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result, check_range};
 use crate::nn::dist::{Gsde, LOG_STD_MAX, LOG_STD_MIN};
-use crate::nn::mlp::{Activation, Mlp, MlpData, Tape};
+use crate::nn::activation::Activation;
+use crate::nn::mlp::{Mlp, MlpData, Tape};
 use crate::rng::Rng;
 
 /// How the actor explores.

@@ -4,7 +4,7 @@
 
 import { advanceWithin } from '../budget.js';
 import { loadAgent, ownLearnerOnly, StudentRun } from '../student.js';
-import { checkBudget } from './worker.js';
+import { checkBudget } from './settings.js';
 
 export async function createStudentTask(wasm, { agent: url, budget, ...config }) {
   const lab = new wasm.DeepLab({ ...config, task: 'crawler' });

@@ -11,7 +11,7 @@
 // the side view glides from the old pose to the new one over the interval between frames (so
 // real time looks like motion, not jumps); bigger leaps are drawn at once.
 import { LiveChart } from '../../chart.js';
-import { PRESETS, STEP_SECONDS, TRACE_STEPS } from './worker.js';
+import { PRESETS, STEP_SECONDS, TRACE_STEPS } from './settings.js';
 import { SavedRun, storeKey } from '../saved-run.js';
 import { agentUrl } from '../student.js';
 import { AGENT_ATTRIBUTE } from '../../attributes.js';

@@ -1,10 +1,9 @@
 // Worker side of the crawler (after Szklarski, Zawidzka and Zawidzki): wraps the wasm DeepLab built
-// with task "crawler" and shapes its state into frames. Also imported by the view for the pace
-// constant (this module has no side effects).
+// with task "crawler" and shapes its state into frames.
 //
-// One step of the page's clock is one action: STEP_SECONDS of simulated time, so 2 steps/s is
-// real time. Training stops at the chosen budget (in steps): past it, the lab only watches the
-// greedy policy, so a page left alone ends up showing the gait it learned.
+// One step of the page's clock is one action (settings.js). Training stops at the chosen budget
+// (in steps): past it, the lab only watches the greedy policy, so a page left alone ends up
+// showing the gait it learned.
 //
 // With `store` in the config the lab is saved (a DeepLab snapshot: networks, optimisers, replay,
 // generators, history) every few seconds into IndexedDB, between training episodes, where a
@@ -15,19 +14,8 @@ import { Autosave, createSaved, newEvents, restoreSaved, withoutSave } from '../
 import { advanceWithin } from '../budget.js';
 import { recordsToCsv } from '../csv.js';
 import { readRecord, readRecords } from '../layout.js';
+import { checkBudget, PRESETS, STEP_SECONDS, TRACE_STEPS } from './settings.js';
 import { createStudentTask } from './student.js';
-
-export const STEP_SECONDS = 0.5;
-// The preset menu's values and the Rust presets they stand for.
-export const PRESETS = { browser: 'crawler', paper: 'paper' };
-// Fig. 4 shows the first 100 steps.
-export const TRACE_STEPS = 100;
-
-export function checkBudget(value) {
-  const budget = Number(value);
-  if (!Number.isFinite(budget) || budget < 0) throw new Error(`budget must be a number of steps >= 0, got '${value}'`);
-  return budget;
-}
 
 // `config.agent` (a module URL) runs the student's own agent instead of the lab's SAC learner.
 export function create(wasm, config) {

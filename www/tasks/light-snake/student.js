@@ -8,7 +8,8 @@ import { advanceWithin } from '../budget.js';
 import { withDefaults } from '../config.js';
 import { readRecord } from '../layout.js';
 import { loadAgent, ownLearnerOnly, StudentRun } from '../student.js';
-import { STEP_SECONDS, trialEvent } from './worker.js';
+import { STEP_SECONDS } from './settings.js';
+import { trialEvent } from './trial-event.js';
 
 export async function createStudentTask(wasm, { agent: url, ...config }) {
   const defaults = wasm.LightSnakeLab.defaultConfig();

@@ -11,7 +11,7 @@
 // decision. Step moves on by one decision (2.5 s). At finite speeds the simulation runs up to
 // one decision ahead of the shown moment, so the Q-table and graphs lead the picture by ≤ 2.5 s.
 import { LiveChart } from '../../chart.js';
-import { STEP_SECONDS } from './worker.js';
+import { STEP_SECONDS } from './settings.js';
 import { SavedRun, storeKey } from '../saved-run.js';
 import { agentName, agentUrl } from '../student.js';
 import { AGENT_ATTRIBUTE } from '../../attributes.js';

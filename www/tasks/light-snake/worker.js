@@ -1,10 +1,10 @@
 // Worker side of the light-seeking snake: wraps the wasm LightSnakeLab and shapes its state into
-// frames. Also imported by the view for the pace constants (this module has no side effects).
+// frames.
 //
-// One step of the page's clock is STEP_SECONDS of simulated time, so 200 steps/s is real time
-// whatever the physics dt. Finite speeds play the simulation back pose by pose (advanceTime);
-// "as fast as it goes" runs whole decisions without recording poses until the time budget is
-// spent (advanceDecisions), so the canvas then shows the robot at decision instants.
+// One step of the page's clock is STEP_SECONDS of simulated time (settings.js). Finite speeds
+// play the simulation back pose by pose (advanceTime); "as fast as it goes" runs whole decisions
+// without recording poses until the time budget is spent (advanceDecisions), so the canvas then
+// shows the robot at decision instants.
 //
 // With `store` in the config the lab (table, history, graphs, the trial generator, the reward
 // and arena in use) is saved into IndexedDB every few seconds, between trials, where a snapshot
@@ -14,17 +14,9 @@ import { Autosave, createSaved, newEvents, restoreSaved, withoutSave } from '../
 import { advanceWithin } from '../budget.js';
 import { withDefaults } from '../config.js';
 import { recordsToCsv } from '../csv.js';
+import { STEP_SECONDS } from './settings.js';
 import { createStudentTask } from './student.js';
-
-export const STEP_SECONDS = 1 / 200;
-
-// A finished trial's `trial` event (events.js), from its history record.
-export function trialEvent(t) {
-  return {
-    type: 'trial',
-    detail: { trial: t.trial, mode: t.mode, arena: t.arena, decisions: t.decisions, reward: t.total_reward, seconds: t.seconds, end: t.end },
-  };
-}
+import { trialEvent } from './trial-event.js';
 
 // `config.agent` (a module URL) runs the student's own agent instead of the lab's Q-learner; it
 // is not saved (its state lives in its own module).

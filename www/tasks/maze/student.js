@@ -6,7 +6,7 @@ import { advanceWithin } from '../budget.js';
 import { withDefaults } from '../config.js';
 import { readRecords, toRecord } from '../layout.js';
 import { loadAgent, ownLearnerOnly, StudentRun } from '../student.js';
-import { episodeEvents } from './worker.js';
+import { episodeEvents } from './episode-events.js';
 
 export async function createStudentTask(wasm, { agent: url, ...config }) {
   const defaults = wasm.MazeLab.defaultConfig();

@@ -8,14 +8,9 @@ import { Autosave, createSaved, newEvents, restoreSaved, withoutSave } from '../
 import { advanceWithin } from '../budget.js';
 import { withDefaults } from '../config.js';
 import { recordsToCsv } from '../csv.js';
+import { episodeEvents } from './episode-events.js';
 import { createStudentTask } from './student.js';
 import { lastRecord, readRecords } from '../layout.js';
-
-// A finished training episode's events (events.js): `episode`, and `goal` if it reached the exit.
-export function episodeEvents({ episode, steps, reward, reached_goal: reached, epsilon }) {
-  const finished = { type: 'episode', detail: { episode, steps, reward, reachedGoal: reached === 1, epsilon } };
-  return reached === 1 ? [finished, { type: 'goal', detail: { episode, steps } }] : [finished];
-}
 
 // `config.agent` (a module URL) runs the student's own agent instead of the lab's Q-learner.
 export function create(wasm, config) {
