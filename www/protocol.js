@@ -38,7 +38,18 @@
  * @property {object} args
  */
 
-/** @typedef {InitMessage | AdvanceMessage | CommandMessage} Request */
+/**
+ * For tests only (the page never sends it): traps the worker's wasm instance for real (an
+ * `unreachable` instruction, `trapForTests` in src/wasm/mod.rs), so the end-to-end tests take the
+ * path a Rust bug would. Answered with a fatal `error` (unless `uncaught`).
+ * @typedef {object} TrapMessage
+ * @property {'trap'} type
+ * @property {number} id
+ * @property {boolean} [uncaught] trap from a timer instead, outside any request: the browser
+ *   reports it as the worker's `error` event, not a reply
+ */
+
+/** @typedef {InitMessage | AdvanceMessage | CommandMessage | TrapMessage} Request */
 
 // ---- Messages, worker → element -------------------------------------------------------------
 

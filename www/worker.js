@@ -4,6 +4,7 @@
 // in:  {type:'init', id, task, config}             -> {type:'ready', id, info, frame}
 //      {type:'advance', id, steps, greedy, budgetMs} -> {type:'frame', id, frame}
 //      {type:'command', id, name, args}           -> {type:'result', id, result, info, frame}
+//      {type:'trap', id, uncaught} (tests only)    -> traps the wasm instance for real
 // any failure                                     -> {type:'error', id, message, fatal}
 //   (fatal: wasm trapped; the element replaces the worker)
 // Every field is described in protocol.js. A task's create/advance/command may return a
@@ -37,6 +38,15 @@ self.onmessage = async ({ data: msg }) => {
       task = created;
       const frame = task.frame();
       reply({ type: 'ready', id: msg.id, info: task.info(), frame }, transferables(frame));
+      return;
+    }
+    // The end-to-end tests' way to a real trap (wasm `unreachable`) in this instance; the page
+    // never sends it. `uncaught`: from a timer, outside any request, as a bug in a task's own
+    // timer would, so the browser reports it as this worker's `error` event.
+    if (msg.type === 'trap') {
+      await ready;
+      if (msg.uncaught) setTimeout(() => wasm.trapForTests());
+      else wasm.trapForTests();
       return;
     }
     if (!task) throw new Error('the lab is not initialised yet');

@@ -1,5 +1,7 @@
-// The element survives its worker: a worker that dies (here killed by the test, or reporting a
-// wasm trap) shows what happened and a Restart that brings the lab back with its settings; and
+// The element survives its worker: a worker that dies (a real wasm trap in it, through the
+// worker's test-only `trap` request: caught in a request, a fatal reply; or uncaught, the
+// worker's error event) shows what happened and a Restart that brings the lab back with its
+// settings on a fresh worker; and
 // Pause stops a lab running as fast as it goes within four animation frames; Train pressed before a
 // new worker has its lab waits for it.
 import { test } from 'node:test';
@@ -38,6 +40,19 @@ async function trains(page) {
   }
 }
 
+// Sends the worker's test-only `trap` request (a real wasm `unreachable` in its instance) and
+// returns what the request was rejected with; the worker it went to is gone afterwards.
+async function trapsFor(page, { uncaught = false }) {
+  const { message, stopped } = await page.evaluate(async ([sel, uncaught]) => {
+    const lab = document.querySelector(sel);
+    const worker = lab.worker;
+    const message = await lab.request({ type: 'trap', uncaught }).then(() => 'answered', (e) => e.message);
+    return { message, stopped: lab.worker !== worker };
+  }, [LAB, uncaught]);
+  assert.ok(stopped, `the worker that trapped is still the element's (${message})`);
+  return message;
+}
+
 // Presses Restart and waits for the new worker's lab (its info reaches the view), which trains.
 async function restarts(page) {
   assert.ok(await page.evaluate((sel) => !document.querySelector(sel).hasAttribute('running'), LAB), 'still running');
@@ -59,25 +74,21 @@ test('a worker that dies shows why and Restart brings the lab back', async () =>
   assert.equal(await seed(), 7);
   await trains(page);
 
-  await page.evaluate((sel) => {
-    const lab = document.querySelector(sel);
-    lab.worker.terminate();
-    lab.worker.dispatchEvent(new ErrorEvent('error', { message: 'killed by the test' }));
-  }, LAB);
-  assert.equal(await errorLine(page), "The lab's worker stopped: killed by the test. Restart");
+  // A trap outside any request (from a timer in the worker) reaches the page as the worker's
+  // error event.
+  await trapsFor(page, { uncaught: true });
+  assert.equal(await errorLine(page), "The lab's worker stopped: Uncaught RuntimeError: unreachable. Restart");
   await restarts(page);
   assert.equal(await seed(), 7);
 
-  // A wasm trap in the worker comes back as a fatal error reply.
-  await page.evaluate((sel) => document.querySelector(sel).onMessage(
-    { type: 'error', id: 0, message: 'wasm RuntimeError: unreachable', fatal: true }), LAB);
+  // A trap within a request comes back as a fatal error reply.
+  assert.equal(await trapsFor(page, {}), 'wasm RuntimeError: unreachable');
   assert.equal(await errorLine(page), "The lab's worker stopped: wasm RuntimeError: unreachable. Restart");
   await restarts(page);
 
   // Train pressed in the same task as Restart, before the new worker has its lab, trains it.
   await page.evaluate((sel) => { document.querySelector(sel).pause(); }, LAB);
-  await page.evaluate((sel) => document.querySelector(sel).onMessage(
-    { type: 'error', id: 0, message: 'killed again', fatal: true }), LAB);
+  await trapsFor(page, {});
   const before = await stepsDone(page);
   await page.evaluate((sel) => {
     const root = document.querySelector(sel).shadowRoot;
