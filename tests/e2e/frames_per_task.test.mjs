@@ -1,67 +1,65 @@
-// Frame intervals while training, per task, with everything on (share and export controls,
-// canvases' text alternatives, autosave, CSV bookkeeping): each task's embed page trains at its
-// page's speed while the page's animation frames are recorded, and the main thread's work per
-// worker reply (the element's onMessage: the view drawing the frame, the text alternatives, the
-// events) is timed with performance.now(), with the long tasks (> 50 ms) the browser reports.
-// Printed on FRAMES lines with the machine's load average.
-//
-// Asserted: the median interval is at most 17.5 ms (a 60 Hz page keeps most frames on time even
-// on a loaded machine; a page whose main thread falls behind every frame fails), and the main
-// thread's median work per reply stays under 8 ms (half a frame). The p95 is reported, not
-// asserted: on a shared 2-core machine it measures the neighbours' load too.
+// While training with everything on (share and export controls, canvases' text alternatives,
+// autosave, CSV bookkeeping), per task: the element keeps at most one advance request in flight
+// (the clock asks again only once the worker has answered, so a slow worker slows the steps,
+// never the page), and every reply with a frame is handed to the view exactly once, with no
+// error on the page. None of it depends on how loaded the machine is: the frame intervals and
+// the main thread's time per reply, which do, are reported by bench/frames.mjs instead.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { loadavg } from 'node:os';
-import { openPage } from './browser.mjs';
+import { openPage, waitUntil } from './browser.mjs';
 import { EMBEDS } from './pages.mjs';
-import { frameStats, recordFrames } from './frames.mjs';
 
-
-// Times every call of the element's onMessage (a worker reply handled on the main thread).
-function timeReplies() {
-  window.replyMs = [];
-  window.longTasks = 0;
-  new PerformanceObserver((list) => { window.longTasks += list.getEntries().length; }).observe({ type: 'longtask' });
+// Wraps the element's `send` (advance requests in flight) and `onMessage` (how many times each
+// reply reaches the view's onFrame).
+function watchReplies() {
+  window.watch = { inFlight: 0, maxInFlight: 0, answered: 0, withFrame: 0, notDrawnOnce: 0 };
   customElements.whenDefined('snake-lab').then(() => {
     const proto = customElements.get('snake-lab').prototype;
+    const send = proto.send;
+    proto.send = function watched(message) {
+      const w = window.watch;
+      if (message.type !== 'advance') return send.call(this, message);
+      w.inFlight++;
+      w.maxInFlight = Math.max(w.maxInFlight, w.inFlight);
+      return send.call(this, message).finally(() => { w.inFlight--; w.answered++; });
+    };
     const handle = proto.onMessage;
-    proto.onMessage = function timed(data) {
-      const start = performance.now();
+    proto.onMessage = function counted(data) {
+      const view = this.view;
+      const onFrame = view.onFrame;
+      let drawn = 0;
+      view.onFrame = function once(frame) { drawn++; return onFrame.call(this, frame); };
       try {
         return handle.call(this, data);
       } finally {
-        window.replyMs.push(performance.now() - start);
+        delete view.onFrame;
+        if (data.frame) window.watch.withFrame++;
+        if (data.frame && drawn !== 1) window.watch.notDrawnOnce++;
       }
     };
   });
 }
 
-const quantile = (values, q) => {
-  const t = [...values].sort((a, b) => a - b);
-  return t.length ? Number(t[Math.min(t.length - 1, Math.floor(q * t.length))].toFixed(2)) : null;
-};
+const ANSWERED = 30;
 
 for (const [task, path] of Object.entries(EMBEDS)) {
-  test(`${task}: frames while training stay on time, and the main thread's work per reply is small`, { timeout: 180000 }, async () => {
-    const { page, problems } = await openPage(path, { initScript: [timeReplies] });
+  test(`${task}: while training, one advance request in flight and every reply drawn once`, { timeout: 180000 }, async () => {
+    const { page, problems } = await openPage(path, { initScript: [watchReplies] });
     const sel = `snake-lab[task=${task}]`;
     await page.evaluate((sel) => document.querySelector(sel).start(), sel);
     await page.waitForFunction((sel) => document.querySelector(sel)?.view?.frame, sel, { timeout: 90000 });
-    // Training (the embeds autoplay; co-design's schedule starts with its Run button).
+    // Training (the embeds autoplay; play() also starts co-design's schedule).
     await page.evaluate((sel) => document.querySelector(sel).play(), sel);
-    if (task === 'codesign') await page.locator(sel).getByRole('button', { name: /^Run/ }).first().click().catch(() => {});
-    await page.waitForTimeout(2000);
-    await page.evaluate(() => { window.replyMs = []; window.longTasks = 0; });
-    await recordFrames(page);
-    await page.waitForTimeout(8000);
-    const frames = await frameStats(page);
-    const { replyMs, longTasks } = await page.evaluate(() => ({ replyMs: window.replyMs, longTasks: window.longTasks }));
-    const work = { replies: replyMs.length, median: quantile(replyMs, 0.5), p95: quantile(replyMs, 0.95), max: quantile(replyMs, 1) };
-    console.log(`FRAMES ${task} (${path}, training, load ${loadavg().map((l) => l.toFixed(2)).join(' ')}): intervals median ${frames.median} ms, p95 ${frames.p95} ms, max ${frames.max} ms over ${frames.frames} frames; main thread per reply median ${work.median} ms, p95 ${work.p95} ms, max ${work.max} ms over ${work.replies} replies; ${longTasks} long tasks`);
-    assert.ok(frames.frames > 100, `only ${frames.frames} frames in 8 s`);
-    assert.ok(frames.median <= 17.5, `median frame interval ${frames.median} ms`);
-    assert.ok(work.replies > 10, `only ${work.replies} replies in 8 s: is it training?`);
-    assert.ok(work.median < 8, `the main thread spends ${work.median} ms per reply`);
+    const watch = await waitUntil(`${ANSWERED} advance requests answered`, async () => {
+      const w = await page.evaluate(() => window.watch);
+      return w.answered >= ANSWERED ? w : null;
+    }, { timeout: 120000, interval: 100 });
+    const steps = await page.evaluate((sel) => document.querySelector(sel).stepsDone, sel);
+    console.log(`REPLIES ${task}: ${JSON.stringify(watch)}, ${steps} steps`);
+    assert.equal(watch.maxInFlight, 1, 'advance requests in flight at once');
+    assert.ok(watch.withFrame >= ANSWERED, `${watch.withFrame} replies with a frame`);
+    assert.equal(watch.notDrawnOnce, 0, 'replies whose frame the view did not draw exactly once');
+    assert.ok(steps > 0, 'no steps after the answered requests');
     assert.deepEqual(problems, []);
     await page.close();
   });
