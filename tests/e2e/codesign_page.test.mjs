@@ -1,6 +1,6 @@
 // The co-design page works as a user sees it, in Debian's headless Chromium: a tiny schedule runs
-// to completion on a pool of 2 job workers while the page keeps drawing (its frame intervals are
-// printed on a line starting FRAMES, not gated on); the gallery and the three Fig. 2 panels show
+// to completion on a pool of 2 job workers (the page's frame intervals meanwhile are
+// bench/chromium_codesign.mjs's to report, not gated on here); the gallery and the three Fig. 2 panels show
 // every design; the CSV and JSON downloads contain every
 // design; Pause keeps the finished designs and Train resumes, and so does a reload; and the run
 // is the same design for design, return for return, with 1 worker, with 2, and with a pause or a
@@ -9,7 +9,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFile } from 'node:fs/promises';
 import { openPage, robotScreenshot } from './browser.mjs';
-import { frameStats, recordFrames } from './frames.mjs';
+import { animationFrames } from './frames.mjs';
 
 // 2 random designs, then 4 proposed ones, 2 per round; 4 episodes of 60 steps each (past SAC's
 // 200 warm-up steps, so every design also trains).
@@ -30,7 +30,6 @@ const view = (page) => page.evaluate(() => {
     rho: root.querySelector('.cd-rho').textContent,
     returnPoints: v.returnChart.plot.data.slice(1).flat().filter((y) => y != null).length,
     spreadPoints: v.spreadChart.plot.data[1].filter((y) => y != null).length,
-    frames: lab.frameStats(),
     arenas: [...root.querySelectorAll('canvas.cd-arena')].map((c) => c.toDataURL()),
     top: root.querySelector('canvas.cd-top').toDataURL(),
   };
@@ -72,7 +71,7 @@ async function downloadText(page, lab, name) {
 
 let twoWorkerDesigns;
 
-test('a tiny schedule runs to completion on 2 workers, draws Fig. 2 and exports every design, at the page frame rate', async () => {
+test('a tiny schedule runs to completion on 2 workers, draws Fig. 2 and exports every design', async () => {
   const { page, problems, lab } = await openWith(TINY, 2);
   const before = await view(page);
   await train(lab);
@@ -85,9 +84,6 @@ test('a tiny schedule runs to completion on 2 workers, draws Fig. 2 and exports 
     if (/2 of 2 workers busy/.test(lab.shadowRoot.querySelector('.cd-progress-text').textContent)) seen.add('both');
     return seen.size === 3;
   }, null, { polling: 'raf', timeout: 60000 });
-  // Frame intervals from here on, with the pool warmed up (compiling wasm in every worker at
-  // the start competes with the page for the cores).
-  await recordFrames(page);
   await untilDone(page);
   const done = await view(page);
   assert.equal(done.error, null);
@@ -100,17 +96,6 @@ test('a tiny schedule runs to completion on 2 workers, draws Fig. 2 and exports 
   assert.match(done.rho, /Pearson ρ = −?\d\.\d{3} over the top 6/);
   assert.ok(done.top !== before.top, 'Fig. 2c did not draw');
   assert.match(done.text, /6 \/ 6 designs · .*finished in/);
-  const frames = await frameStats(page);
-  // Reported, not gated on: two job workers take both cores of the test machine and the page
-  // shares them with whatever else runs there, so the intervals measure the machine's load as
-  // much as the page (p95 17-83 ms seen here with other builds running). A coordinator or a job
-  // on the page's thread would stall it for whole rounds.
-  console.log(`FRAMES codesign page while the pool ran (from both workers busy to done, ms): median ${frames.median}, p95 ${frames.p95}, max ${frames.max} over ${frames.frames} frames; from Train: ${JSON.stringify(done.frames)}`);
-  // Gated only on the page drawing through the run, at least 10 frames a second on average: a
-  // page whose thread ran a round would draw one frame for the whole stretch. (Not a frame
-  // count: on a fast machine the tiny schedule is done within half a second of both workers
-  // being busy.)
-  assert.ok(frames.frames >= frames.spanMs / 100, `only ${frames.frames} animation frames in ${frames.spanMs} ms`);
   await page.screenshot({ path: 'test-results/codesign-page.png', fullPage: true });
   await robotScreenshot(page.locator('snake-lab'), 'codesign');
 
@@ -148,7 +133,8 @@ test('Pause keeps the finished designs, Train resumes (here on 1 worker), and th
   const paused = await view(page);
   assert.ok(paused.designs.length >= 2 && paused.designs.length < TOTAL, `designs at pause: ${paused.designs.length}`);
   assert.match(paused.text, /paused — Train resumes/);
-  await page.waitForTimeout(1000);
+  // A second of the page's own frames (60 at 60 Hz) in which nothing may change.
+  await animationFrames(page, 60);
   const still = await view(page);
   assert.deepEqual(still.designs, paused.designs, 'designs changed while paused');
   assert.equal(still.progress.designs_done, paused.designs.length);

@@ -1,13 +1,13 @@
 // The crawler lab works as a user sees it, in Debian's headless Chromium: the embed trains at
 // full speed on its own, moving the chain in the side view and filling the learning curves,
-// the Fig. 4 plots and the progress line, while the page keeps drawing (frame intervals are
-// printed on a line starting FRAMES, not gated on); the preset menu's labels come from Rust's
+// the Fig. 4 plots and the progress line (its frame intervals are bench/frames.mjs's to report,
+// not gated on here); the preset menu's labels come from Rust's
 // presets; the policy saves, loads back after a reset (also by dropping the file on the lab)
 // and drives the same greedy run; a bad budget is named.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
-import { openPage, robotScreenshot } from './browser.mjs';
+import { openPage, robotScreenshot, waitUntil } from './browser.mjs';
 
 const LAB = 'snake-lab[task=crawler]';
 
@@ -25,23 +25,22 @@ const labState = (page) => page.evaluate((sel) => {
     progress: root.querySelector('span.progress').textContent,
     stats: root.querySelector('.stats').textContent,
     error: error.hidden ? null : error.textContent,
-    frames: lab.frameStats(),
     running: lab.hasAttribute('running'),
   };
 }, LAB);
 
-test('the embed trains at full speed, draws the chain, the curves and Fig. 4, and keeps the page drawing', { timeout: 120000 }, async () => {
+test('the embed trains at full speed, draws the chain, the curves and Fig. 4', { timeout: 120000 }, async () => {
   const { page, problems } = await openPage('/www/embed-crawler.html', { acceptDownloads: true });
   await page.waitForFunction((sel) => document.querySelector(sel)?.view?.frame, LAB);
   const first = await labState(page);
   // Two finished episodes (400 steps) and a trace drawn since.
   await page.waitForFunction((sel) => document.querySelector(sel).view.returnChart.length >= 2, LAB, { timeout: 60000 });
   await page.waitForFunction((sel) => document.querySelector(sel).view.rewardChart.length === 100, LAB, { timeout: 20000 });
-  // Frame intervals over 4 s of training at full speed, after start-up (wasm compile, first
-  // episodes) is over.
-  await page.evaluate((sel) => { document.querySelector(sel).frameTimes.length = 0; }, LAB);
-  await page.waitForTimeout(4000);
-  const state = await labState(page);
+  // The side view redraws as it trains (its frame rate is bench/frames.mjs's to report).
+  const state = await waitUntil('the side view redraws', async () => {
+    const now = await labState(page);
+    return now.canvas !== first.canvas && now.steps >= 400 ? now : null;
+  }, { timeout: 60000 });
   assert.equal(state.running, true, 'autoplay did not start training');
   assert.ok(state.steps >= 400, `steps ${state.steps}`);
   assert.notEqual(state.canvas, first.canvas, 'the side view did not redraw');
@@ -55,10 +54,6 @@ test('the embed trains at full speed, draws the chain, the curves and Fig. 4, an
     'browser default (lr 1e-3, (64, 64), 4-step returns, 1 update every step)',
     'paper (lr 7.3e-4, (256, 256), gSDE, 8 updates every 8 steps)',
   ]);
-  const f = state.frames;
-  // Reported, not gated on: on a shared machine the interval measures the neighbours' load too.
-  console.log(`FRAMES crawler page while training at full speed (ms): median ${f.median.toFixed(1)}, p95 ${f.p95.toFixed(1)}, max ${f.max.toFixed(1)} over ${f.frames} frames; ${state.steps} steps`);
-  assert.ok(f.frames > 30, `only ${f.frames} animation frames in 4 s: the page stalls while training`);
   await page.locator(LAB).screenshot({ path: 'test-results/crawler-training.png' });
   await robotScreenshot(page.locator(LAB), 'crawler');
 
