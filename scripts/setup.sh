@@ -1,11 +1,21 @@
 #!/usr/bin/env bash
 # Installs what building and testing need on a fresh machine of this kind; each step is skipped
 # when its tool is already there, so running it again costs seconds.
-#   scripts/setup.sh          wasm target, wasm-bindgen CLI, npm packages, onnxruntime venv
+#   scripts/setup.sh          C/C++ compilers, wasm target, wasm-bindgen CLI, npm packages,
+#                             onnxruntime venv
 #   scripts/setup.sh browser  ...and Debian's chromium + chromium-driver for the browser tests
 #   scripts/setup.sh python   ...and .venv-py, the Python package's venv (python/requirements.txt)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+
+# A C and a C++ compiler: rustc links with `cc` (the cargo install below too), and the C export
+# tests (tests/export_c.rs, tests/maze_export.rs) compile the headers with `cc` and `c++` (they
+# fail without them; SNAKELAB_SKIP_CC=1 skips them on purpose).
+if ! command -v cc >/dev/null || ! command -v c++ >/dev/null; then
+  echo "setup: installing Debian build-essential and g++"
+  apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq build-essential g++ >/dev/null
+fi
 
 # The CLI must be the exact version of the wasm-bindgen crate (Cargo.toml pins it with `=`).
 WASM_BINDGEN_VERSION=$(sed -n 's/^wasm-bindgen = "=\(.*\)"/\1/p' Cargo.toml)

@@ -1,9 +1,11 @@
 //! Every generated C header compiles as strict C99 (`cc -std=c99 -Wall -Wextra -Werror
 //! -pedantic`) and as C++11 (what an Arduino sketch is), and a harness compiled from it runs
 //! 1,000 recorded observations: the float networks give Rust's actions within 1e-5, the int8
-//! ones stay within their stated error, the tables act exactly as Rust does. Skipped, saying
-//! so, only where the machine has no `cc`.
+//! ones stay within their stated error, the tables act exactly as Rust does. A machine without
+//! `cc` and `c++` fails them; `SNAKELAB_SKIP_CC=1` skips them on purpose (`tests/c_compilers`).
 
+#[path = "c_compilers/mod.rs"]
+mod c_compilers;
 mod export_policies;
 
 use std::io::Write;
@@ -21,14 +23,6 @@ use snakelab::lab::snake_learner::{LearnerOps, TabularLearner, snake_learning};
 use snakelab::rng::Rng;
 
 const TOLERANCE: f32 = 1e-5;
-
-fn have_cc() -> bool {
-    let ok = Command::new("cc").arg("--version").output().is_ok_and(|o| o.status.success());
-    if !ok {
-        eprintln!("SKIPPED: no `cc` on this machine, the C exports are not compiled");
-    }
-    ok
-}
 
 fn work_dir(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("snakelab-export-{}-{name}", std::process::id()));
@@ -138,7 +132,7 @@ fn near_tie(q: &[f32]) -> bool {
 
 #[test]
 fn network_headers_compile_and_act_as_rust_does() {
-    if !have_cc() {
+    if !c_compilers::available("the C export") {
         return;
     }
     println!(
@@ -248,7 +242,7 @@ fn network_headers_compile_and_act_as_rust_does() {
 
 #[test]
 fn light_snake_header_bins_raw_readings_as_the_paper_does() {
-    if !have_cc() {
+    if !c_compilers::available("the C export") {
         return;
     }
     let mut lab = LightSnakeLab::new(LightSnakeLabConfig::default()).unwrap();
@@ -298,7 +292,7 @@ fn light_snake_header_bins_raw_readings_as_the_paper_does() {
 
 #[test]
 fn snake_game_header_computes_the_state_from_the_board() {
-    if !have_cc() {
+    if !c_compilers::available("the C export") {
         return;
     }
     let map = MapConfig::default();

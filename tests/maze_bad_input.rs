@@ -1,5 +1,8 @@
 //! Bad maze and learner input is refused with a message that says what is wrong.
 
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
 use snakelab::agent::q_table::QLearningConfig;
 use snakelab::env::maze::{Maze, MazeSpec};
 use snakelab::grid::Heading;
@@ -129,12 +132,70 @@ fn episode_lengths_past_the_bound_are_refused() {
         let err = snakelab::lab::deep::DeepLab::new(deep).unwrap_err().to_string();
         assert!(err.contains("`max_steps`: must be at most 1000000"), "{err}");
     }
-    let lab = MazeLab::new(MazeLabConfig {
-        max_steps: snakelab::env::MAX_EPISODE_STEPS,
-        ..Default::default()
-    })
-    .unwrap();
-    // The longest allowed rollout runs to its end (arriving or not) in bounded memory.
-    let steps = lab.greedy_steps_to_goal().unwrap();
-    assert!(steps.is_none_or(|s| s <= snakelab::env::MAX_EPISODE_STEPS));
+    let max_steps = snakelab::env::MAX_EPISODE_STEPS;
+    let mut lab = MazeLab::new(MazeLabConfig { max_steps, ..Default::default() }).unwrap();
+    // A table whose greedy action is always "turn left" (action 0) spins on the spot for ever.
+    let mut file: serde_json::Value = serde_json::from_str(&lab.export_json()).unwrap();
+    for (i, value) in file["data"]["values"].as_array_mut().unwrap().iter_mut().enumerate() {
+        *value = serde_json::json!(if i % 3 == 0 { 1.0 } else { 0.0 });
+    }
+    lab.import_json(&file.to_string()).unwrap();
+    // The longest allowed rollout then runs all its steps holding one episode's trail: max_steps
+    // + 1 poses of 4 bytes, at most twice that with Vec's doubling.
+    let (steps, peak) = peak_bytes_during(|| lab.greedy_steps_to_goal().unwrap());
+    assert_eq!(steps, None, "the spinning policy arrived, so the rollout was not the longest");
+    let bound = 2 * 4 * (max_steps + 1);
+    println!("greedy rollout of {max_steps} steps: peak {peak} bytes allocated (bound {bound})");
+    assert!(peak <= bound, "the rollout of {max_steps} steps peaked at {peak} bytes, over {bound}");
+}
+
+/// Counts the bytes each thread holds, so that a test measures what one call allocates at its
+/// peak (each test runs on a thread of its own).
+struct Counting;
+
+#[global_allocator]
+static COUNTING: Counting = Counting;
+
+thread_local! {
+    static LIVE: Cell<isize> = const { Cell::new(0) };
+    static PEAK: Cell<isize> = const { Cell::new(0) };
+}
+
+fn count(bytes: isize) {
+    let _ = LIVE.try_with(|live| {
+        live.set(live.get() + bytes);
+        let _ = PEAK.try_with(|peak| peak.set(peak.get().max(live.get())));
+    });
+}
+
+// SAFETY: every call is System's, with the caller's arguments; counting allocates nothing.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        let ptr = unsafe { System.alloc(layout) };
+        if !ptr.is_null() {
+            count(layout.size() as isize);
+        }
+        ptr
+    }
+
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) };
+        count(-(layout.size() as isize));
+    }
+
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        let new = unsafe { System.realloc(ptr, layout, new_size) };
+        if !new.is_null() {
+            count(new_size as isize - layout.size() as isize);
+        }
+        new
+    }
+}
+
+/// `f()` and the most bytes this thread held during it beyond what it held before.
+fn peak_bytes_during<T>(f: impl FnOnce() -> T) -> (T, usize) {
+    let start = LIVE.with(Cell::get);
+    PEAK.with(|peak| peak.set(start));
+    let result = f();
+    (result, (PEAK.with(Cell::get) - start) as usize)
 }

@@ -1,6 +1,10 @@
 //! A learned maze table survives export: the JSON loads back into the same table, a file for
 //! another task or shape is refused without touching the current table, and the Arduino C header
-//! compiles (as C and as C++, which is what an .ino sketch is) and picks the same actions.
+//! compiles (as C and as C++, which is what an .ino sketch is) and picks the same actions (a
+//! machine without `cc` and `c++` fails it; `SNAKELAB_SKIP_CC=1` skips it: `tests/c_compilers`).
+
+#[path = "c_compilers/mod.rs"]
+mod c_compilers;
 
 use std::process::Command;
 
@@ -82,7 +86,7 @@ fn corrupt_policy_files_are_refused_with_a_reason() {
 
 /// Compiles the header with a small driver that prints `act(s)` for every state, runs it, and
 /// returns the actions it printed.
-fn c_actions(header: &str, compiler: &str, extra: &[&str], states: usize) -> Option<Vec<usize>> {
+fn c_actions(header: &str, compiler: &str, extra: &[&str], states: usize) -> Vec<usize> {
     let dir = std::env::temp_dir().join(format!("snakelab-c-{}-{compiler}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     std::fs::write(dir.join("qtable.h"), header).unwrap();
@@ -99,26 +103,25 @@ fn c_actions(header: &str, compiler: &str, extra: &[&str], states: usize) -> Opt
         .arg(&exe)
         .arg(&src)
         .status()
-        .ok()?;
+        .unwrap_or_else(|e| panic!("{compiler}: {e}"));
     assert!(status.success(), "{compiler} failed on the exported header:\n{header}");
     let out = Command::new(&exe).output().unwrap();
     let printed: Vec<i64> =
         String::from_utf8(out.stdout).unwrap().lines().map(|l| l.parse().unwrap()).collect();
     assert_eq!(printed.first(), Some(&-1), "state -1 must be refused");
     assert_eq!(printed.last(), Some(&-1), "state {states} must be refused");
-    Some(printed[1..printed.len() - 1].iter().map(|&a| a as usize).collect())
+    printed[1..printed.len() - 1].iter().map(|&a| a as usize).collect()
 }
 
 #[test]
 fn arduino_header_compiles_and_acts_like_the_table() {
+    if !c_compilers::available("the maze's Arduino header") {
+        return;
+    }
     let lab = trained(MazeLabConfig { seed: 2, ..MazeLabConfig::default() });
     let header = lab.export_c();
     assert!(header.contains("static const float Q_TABLE[8][3]"), "{header}");
     let expected: Vec<usize> = (0..8).map(|s| lab.table().argmax(s)).collect();
-    let c =
-        c_actions(&header, "cc", &["-std=c99", "-pedantic"], 8).expect("the machine's cc must run");
-    assert_eq!(c, expected);
-    if let Some(cpp) = c_actions(&header, "c++", &["-std=c++11"], 8) {
-        assert_eq!(cpp, expected);
-    }
+    assert_eq!(c_actions(&header, "cc", &["-std=c99", "-pedantic"], 8), expected);
+    assert_eq!(c_actions(&header, "c++", &["-std=c++11"], 8), expected);
 }
