@@ -2,7 +2,9 @@
 //! its job specs, the leaderboard, and every loader (each lab's `import_json`, co-design resume,
 //! job results, lab snapshots). Each case is an arbitrary value or a mutation of a real config or file; it must
 //! come back `Ok` or a typed `Err`, never a panic (in wasm a panic aborts the lab), and an `Ok`
-//! lab must survive a few steps. A failure names the seed and the input; rerun with
+//! lab must survive a few steps: an error from a lab that built or loaded fails the case like a
+//! panic (`runs`), it is not a refusal. Each base's cases must be neither all accepted nor all
+//! refused (else its mutations reach one side only). A failure names the seed and the input; rerun with
 //! `FUZZ_TRACE=1` to print every input as it is tried (an abort leaves the last one on screen).
 
 mod fuzz;
@@ -39,14 +41,25 @@ fn fuzz(
     mut case: impl FnMut(&str) -> bool,
 ) {
     let salt = what.bytes().fold(0u64, |h, b| h.wrapping_mul(31).wrapping_add(u64::from(b)));
-    for i in 0..cases {
-        let seed = salt ^ (i as u64) << 32;
-        let mut generator = Gen::new(seed);
-        let input =
-            if generator.below(5) == 0 { generator.value(3) } else { generator.mutate(base) };
-        let text = to_text(&input);
-        harness.run(what, seed, &text, || case(&text));
+    harness.base(what, |harness| {
+        for i in 0..cases {
+            let seed = salt ^ (i as u64) << 32;
+            let mut generator = Gen::new(seed);
+            let input =
+                if generator.below(5) == 0 { generator.value(3) } else { generator.mutate(base) };
+            let text = to_text(&input);
+            harness.run(what, seed, &text, || case(&text));
+        }
+    });
+}
+
+/// What a lab that built (or loaded) does next must work: an error there fails the case (a
+/// panic the harness records with the seed and input) instead of counting as a refusal.
+fn runs<T>(what: &str, result: Result<T, snakelab::Error>) -> bool {
+    if let Err(e) = result {
+        panic!("accepted, then {what} failed: {e}");
     }
+    true
 }
 
 /// A co-design schedule small enough for the dev profile: 2 + 2 designs of 2 episodes of 10
@@ -87,48 +100,54 @@ fn deep_bases() -> Vec<(&'static str, Value)> {
 fn deep_case(text: &str) -> bool {
     let Ok(config) = DeepLabConfig::from_json(text) else { return false };
     let Ok(mut lab) = DeepLab::new(config) else { return false };
-    lab.advance(12, Mode::Train).is_ok() && lab.advance(3, Mode::Greedy).is_ok()
+    runs("training", lab.advance(12, Mode::Train)) && runs("greedy", lab.advance(3, Mode::Greedy))
 }
 
 fn maze_case(text: &str) -> bool {
     let Ok(config) = MazeLabConfig::from_json(text) else { return false };
     let Ok(mut lab) = MazeLab::new(config) else { return false };
-    lab.advance(40, Mode::Train).is_ok() && lab.advance(10, Mode::Greedy).is_ok()
+    runs("training", lab.advance(40, Mode::Train)) && runs("greedy", lab.advance(10, Mode::Greedy))
 }
 
 fn light_snake_case(text: &str) -> bool {
     let Ok(config) = LightSnakeLabConfig::from_json(text) else { return false };
     let Ok(mut lab) = LightSnakeLab::new(config) else { return false };
-    lab.advance_decisions(2, Mode::Train).is_ok() && lab.advance_time(0.5, Mode::Greedy).is_ok()
+    runs("training", lab.advance_decisions(2, Mode::Train))
+        && runs("greedy", lab.advance_time(0.5, Mode::Greedy))
 }
 
 fn snake_game_case(text: &str) -> bool {
     let Ok(config) = serde_json::from_str::<SnakeGameLabConfig>(text) else { return false };
     let Ok(mut lab) = SnakeGameLab::new(config) else { return false };
     for kind in [LearnerKind::TabularQ, LearnerKind::Dqn] {
+        // Only the learners that race are there to train.
         if let Ok(learner) = lab.learner_mut(kind) {
-            let _ = learner.train(30);
+            runs("training", learner.train(30));
         }
     }
-    lab.race_step(5).is_ok()
+    runs("the race", lab.race_step(5))
 }
 
 fn leaderboard_case(text: &str) -> bool {
     let Ok(config) = serde_json::from_str::<LeaderboardConfig>(text) else { return false };
     let mut lab = SnakeGameLab::new(SnakeGameLabConfig::default()).expect("the default lab");
-    lab.leaderboard_start(config).is_ok() && lab.leaderboard_play(2).is_ok()
+    lab.leaderboard_start(config).is_ok() && runs("the games", lab.leaderboard_play(2))
 }
 
 fn codesign_case(text: &str) -> bool {
     let Ok(config) = CodesignConfig::from_json(text) else { return false };
     let Ok(mut run) = CodesignRun::new(config) else { return false };
-    let Ok(jobs) = run.next_jobs() else { return false };
-    jobs.first().is_none_or(job_case)
+    let mut first = None;
+    runs("the first round", run.next_jobs().map(|jobs| first = jobs.into_iter().next()));
+    // A job spec the run made must build and run.
+    first.is_none_or(|spec| {
+        runs("the first job", DesignJob::new(&spec).and_then(|mut job| job.advance(5)))
+    })
 }
 
 fn job_case(spec: &JobSpec) -> bool {
     let Ok(mut job) = DesignJob::new(spec) else { return false };
-    job.advance(5).is_ok()
+    runs("the job", job.advance(5))
 }
 
 #[test]
@@ -178,14 +197,15 @@ fn snapshots_restore_or_give_a_typed_error() {
             parsed(std::str::from_utf8(&lab.snapshot().expect("between episodes")).expect("UTF-8"));
         fuzz(&mut harness, &format!("{what} snapshot"), &snapshot, CASES / 3, |text| {
             DeepLab::restore(text.as_bytes())
-                .is_ok_and(|mut lab| lab.advance(3, Mode::Train).is_ok())
+                .is_ok_and(|mut lab| runs("training", lab.advance(3, Mode::Train)))
         });
     }
     let mut maze = MazeLab::new(MazeLabConfig::default()).expect("the default maze lab");
     maze.advance(300, Mode::Train).expect("training");
     let snapshot = parsed(std::str::from_utf8(&maze.snapshot()).expect("UTF-8"));
     fuzz(&mut harness, "maze snapshot", &snapshot, CASES, |text| {
-        MazeLab::restore(text.as_bytes()).is_ok_and(|mut lab| lab.advance(20, Mode::Train).is_ok())
+        MazeLab::restore(text.as_bytes())
+            .is_ok_and(|mut lab| runs("training", lab.advance(20, Mode::Train)))
     });
     let mut snake = SnakeGameLab::new(SnakeGameLabConfig {
         racers: vec![
@@ -203,7 +223,7 @@ fn snapshots_restore_or_give_a_typed_error() {
         parsed(std::str::from_utf8(&snake.snapshot().expect("between episodes")).expect("UTF-8"));
     fuzz(&mut harness, "snake game snapshot", &snapshot, CASES / 3, |text| {
         SnakeGameLab::restore(text.as_bytes()).is_ok_and(|mut lab| {
-            lab.learner_mut(LearnerKind::TabularQ).is_ok_and(|l| l.train(20).is_ok())
+            runs("training", lab.learner_mut(LearnerKind::TabularQ).and_then(|l| l.train(20)))
         })
     });
     harness.finish("snapshots");
@@ -221,14 +241,14 @@ fn files_load_or_give_a_typed_error() {
     let mut maze = MazeLab::new(MazeLabConfig::default()).expect("the default maze lab");
     maze.advance(300, Mode::Train).expect("training");
     fuzz(&mut harness, "maze policy file", &parsed(&maze.export_json()), CASES, |text| {
-        maze.import_json(text).is_ok() && maze.advance(20, Mode::Greedy).is_ok()
+        maze.import_json(text).is_ok() && runs("greedy", maze.advance(20, Mode::Greedy))
     });
 
     let mut light =
         LightSnakeLab::new(LightSnakeLabConfig::default()).expect("the light snake lab");
     light.advance_decisions(3, Mode::Train).expect("training");
     fuzz(&mut harness, "light snake policy file", &parsed(&light.export_json()), CASES, |text| {
-        light.import_json(text).is_ok() && light.advance_decisions(1, Mode::Greedy).is_ok()
+        light.import_json(text).is_ok() && runs("greedy", light.advance_decisions(1, Mode::Greedy))
     });
 
     for (what, base) in deep_bases() {
@@ -238,7 +258,7 @@ fn files_load_or_give_a_typed_error() {
         };
         lab.advance(10, Mode::Train).expect("training");
         fuzz(&mut harness, what, &parsed(&lab.export_json()), CASES / 3, |text| {
-            lab.import_json(text).is_ok() && lab.advance(3, Mode::Train).is_ok()
+            lab.import_json(text).is_ok() && runs("training", lab.advance(3, Mode::Train))
         });
     }
 
@@ -257,7 +277,7 @@ fn files_load_or_give_a_typed_error() {
         let base = parsed(&learner.export_json());
         fuzz(&mut harness, kind.name(), &base, CASES / 2, |text| {
             let learner = snake.learner_mut(kind).expect("both race");
-            learner.import_json(text).is_ok() && learner.train(10).is_ok()
+            learner.import_json(text).is_ok() && runs("training", learner.train(10))
         });
     }
 
@@ -266,14 +286,16 @@ fn files_load_or_give_a_typed_error() {
     let result = DesignJob::new(&specs[0]).and_then(DesignJob::run).expect("the first job");
     let saved = run.save_state();
     fuzz(&mut harness, "codesign save", &parsed(&saved), CASES / 2, |text| {
-        let resumed = CodesignRun::resume(text).and_then(|mut run| run.next_jobs());
-        let sliced = CodesignRun::resume_sliced(text).and_then(|mut run| run.next_jobs());
-        resumed.is_ok() || sliced.is_ok()
+        let next = |mut run: CodesignRun| runs("the next round", run.next_jobs());
+        let resumed = CodesignRun::resume(text).is_ok_and(next);
+        CodesignRun::resume_sliced(text).is_ok_and(next) || resumed
     });
     fuzz(&mut harness, "job result", &value_of(&result), CASES / 2, |text| {
         let Ok(result) = serde_json::from_str::<JobResult>(text) else { return false };
         let mut run = CodesignRun::resume(&saved).expect("the saved run resumes");
-        run.submit(result).is_ok() && run.next_jobs().is_ok()
+        // A resumed run takes results only for the round it has issued again.
+        run.next_jobs().expect("the resumed run issues its round");
+        run.submit(result).is_ok() && runs("the next round", run.next_jobs())
     });
     harness.finish("files");
 }

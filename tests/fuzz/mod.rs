@@ -254,6 +254,9 @@ pub struct Harness {
     pub panics: Vec<String>,
     /// Panics at a [`KNOWN`] place, by entry.
     pub known: [usize; KNOWN.len()],
+    /// One line per base input whose cases were all accepted or all refused: its mutations then
+    /// reached only one side of the code under test.
+    pub one_sided: Vec<String>,
 }
 
 impl Harness {
@@ -285,7 +288,19 @@ impl Harness {
         }
     }
 
-    /// Prints the counts and fails with every panic found.
+    /// Runs the cases made from one base input (`cases` calls [`Harness::run`]); the base is
+    /// recorded as one-sided unless some of them were accepted and some refused.
+    pub fn base(&mut self, what: &str, cases: impl FnOnce(&mut Harness)) {
+        let (before, accepted_before) = (self.cases, self.accepted);
+        cases(self);
+        let (cases, accepted) = (self.cases - before, self.accepted - accepted_before);
+        println!("fuzz: {what}: {accepted} of {cases} accepted");
+        if accepted == 0 || accepted == cases {
+            self.one_sided.push(format!("{what}: {accepted} of {cases} accepted"));
+        }
+    }
+
+    /// Prints the counts and fails with every panic found and every one-sided base.
     pub fn finish(&self, what: &str) {
         println!(
             "fuzz: {} {what}, {} accepted, {} panics",
@@ -301,6 +316,11 @@ impl Harness {
             "{} panics:\n{}",
             self.panics.len(),
             self.panics.join("\n")
+        );
+        assert!(
+            self.one_sided.is_empty(),
+            "bases whose cases were not both accepted and refused (0 < accepted < cases fails):\n{}",
+            self.one_sided.join("\n")
         );
     }
 }
