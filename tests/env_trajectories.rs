@@ -1,8 +1,11 @@
 //! One golden trajectory per environment of `lab::envs`: seeded random actions, every reset and
 //! step written to `tests/fixtures/env_trajectories/<case>.json`. The JS package test
 //! (`tests/node/env_trajectories.test.mjs`) replays the same files through the wasm `Env` and
-//! must give the same numbers bit for bit. `SNAKELAB_BLESS=1` (exactly `1`) rewrites the files;
-//! any other run compares with them.
+//! must give the same numbers bit for bit. `SNAKELAB_BLESS=1` (exactly `1`) rewrites the files
+//! and fails, naming them (`tests/bless`); any other run compares with them.
+
+#[path = "bless/mod.rs"]
+mod bless;
 
 use serde_json::{Value as Json, json};
 use snakelab::Space;
@@ -109,13 +112,13 @@ impl ContainsValue for Space {
 fn every_env_replays_its_golden_trajectory() {
     let dir =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/env_trajectories");
-    let bless = std::env::var("SNAKELAB_BLESS").is_ok_and(|v| v == "1");
     let mut names = Vec::new();
+    let mut blessed = Vec::new();
     for (file, name, config, seed, steps) in cases() {
         let actual = trajectory(name, &config, seed, steps);
         let path = dir.join(format!("{file}.json"));
-        if bless {
-            std::fs::write(&path, serde_json::to_string(&actual).unwrap() + "\n").unwrap();
+        if bless::blessing() {
+            blessed.push((path, serde_json::to_string(&actual).unwrap() + "\n"));
         } else {
             let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{file}: {e}"));
             let golden: Json = serde_json::from_str(&text).unwrap();
@@ -125,6 +128,9 @@ fn every_env_replays_its_golden_trajectory() {
             );
         }
         names.push(name);
+    }
+    if !blessed.is_empty() {
+        bless::write_and_fail(&blessed);
     }
     // Every environment has at least one golden.
     for name in envs::ENV_NAMES {

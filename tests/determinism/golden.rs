@@ -1,15 +1,14 @@
 //! Golden-file comparison shared by the determinism tests.
 
 /// Compares `actual` with the golden text `expected` (embedded with `include_str!`). Natively,
-/// with `SNAKELAB_BLESS=1` (exactly `1`), rewrites `tests/fixtures/<name>` instead; any other
-/// value compares, so a stray `SNAKELAB_BLESS=0` cannot re-bless a changed run.
+/// with `SNAKELAB_BLESS=1` (exactly `1`), rewrites `tests/fixtures/<name>` instead and fails,
+/// naming it (`tests/bless`).
 pub fn check(name: &str, expected: &str, actual: &str) {
     #[cfg(not(target_arch = "wasm32"))]
-    if std::env::var("SNAKELAB_BLESS").is_ok_and(|v| v == "1") {
+    if super::bless::blessing() {
         let path =
             std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures").join(name);
-        std::fs::write(&path, actual).expect("write golden file");
-        return;
+        super::bless::write_and_fail(&[(path, actual.to_string())]);
     }
     assert!(
         expected.trim() == actual.trim(),

@@ -5,8 +5,11 @@
 //! Which types: every name the facades give wasm-bindgen in `unchecked_*_type = "..."` and in
 //! their `typescript_custom_section`s, and what those reach. Each config field's doc is its Rust
 //! doc comment, and its `@default` the value `Default` gives it. The test fails when the file is
-//! stale; `SNAKELAB_BLESS=1 cargo test --test typescript` rewrites it.
+//! stale; `SNAKELAB_BLESS=1 cargo test --test typescript` rewrites it (and fails, naming it:
+//! `tests/bless`).
 
+#[path = "../bless/mod.rs"]
+mod bless;
 mod emit;
 mod rust_items;
 
@@ -211,9 +214,8 @@ fn generate() -> String {
 fn generated_declarations_are_up_to_date() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(OUTPUT);
     let fresh = generate();
-    if std::env::var("SNAKELAB_BLESS").is_ok_and(|v| v == "1") {
-        std::fs::write(&path, &fresh).expect("write the declarations");
-        return;
+    if bless::blessing() {
+        bless::write_and_fail(&[(path, fresh)]);
     }
     let stored = std::fs::read_to_string(&path).unwrap_or_default();
     assert!(
