@@ -1,6 +1,7 @@
 // A JS version of Gymnasium's environment checker (gymnasium.utils.env_checker.check_env) for
 // the package's `Env`: spaces well formed, reset and step return what the spaces and the
-// contract say, the same seed gives the same trajectory, reset without a seed works, and an
+// contract say, the same seed gives the same trajectory and another seed another one, reset
+// without a seed works, and an
 // ended episode (or one never started) refuses `step` until `reset`. `checkEnv` throws an Error
 // naming the env and the check that failed.
 
@@ -143,5 +144,7 @@ export function checkEnv(make, { seed = 0, steps = 50 } = {}) {
   const a = rollout(make(), seed, steps);
   const b = rollout(make(), seed, steps);
   if (a.length !== b.length || !a.every((x, i) => same(x, b[i]))) throw new Error(`${what}: the same seed gave two different trajectories`);
+  const c = rollout(make(), seed + 1, steps);
+  if (a.length === c.length && a.every((x, i) => same(x, c[i]))) throw new Error(`${what}: another seed gave the same trajectory`);
   return { ended };
 }

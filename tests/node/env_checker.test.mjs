@@ -33,7 +33,7 @@ for (const [name, config] of CASES) {
   });
 }
 
-test('the checker fails an env whose observation leaves its space, or whose seed does not fix it', () => {
+test('the checker fails an env whose observation leaves its space, or whose seed does not fix it or change it', () => {
   const wrap = (env, overrides) => ({
     name: env.name, observationSpace: env.observationSpace, actionSpace: env.actionSpace,
     reset: (o) => env.reset(o), step: (a) => env.step(a), render: () => env.render(), renderLayout: () => env.renderLayout(),
@@ -50,6 +50,12 @@ test('the checker fails an env whose observation leaves its space, or whose seed
   let draws = 0;
   const unseeded = () => { const env = honest(); return wrap(env, { reset: () => env.reset({ seed: draws++ }) }); };
   assert.throws(() => checkEnv(unseeded), /same seed gave two different trajectories/);
+  // Ignores the seed and every valid action: every seed gives the one trajectory.
+  const fixed = () => {
+    const env = honest();
+    return wrap(env, { reset: () => env.reset({ seed: 0 }), step: (a) => env.step(contains(env.actionSpace, a) ? 0 : a) });
+  };
+  assert.throws(() => checkEnv(fixed), /another seed gave the same trajectory/);
   assert.doesNotThrow(() => checkEnv(() => wrap(honest(), {})));
 });
 

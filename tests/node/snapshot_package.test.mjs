@@ -49,8 +49,11 @@ test('a maze and a light snake restored from their snapshots run on bit for bit'
   const snakeBytes = snake.snapshot();
   const snakeTrials = snake.historySince(0).length;
   const snakeBack = LightSnakeLab.restore(snakeBytes);
+  // Seeded: the two trials after the snapshot end 20 and 25 decisions after it (the time limit,
+  // then out of view), so 30 decisions end mid-trial, where a snapshot is refused.
   for (const l of [snake, snakeBack]) l.advanceDecisions(30, 'train');
   assert.deepEqual(snakeBack.historySince(0), snake.historySince(0));
-  if (!snake.atTrialBoundary()) assert.throws(() => snake.snapshot(), /between trials/);
+  assert.equal(snake.atTrialBoundary(), false, 'the lab should be mid-trial 30 decisions after the snapshot');
+  assert.throws(() => snake.snapshot(), /between trials/);
   console.log(`SNAPSHOT maze (paper maze, ${mazeEpisodes} episodes): ${mazeBytes.length} bytes; light snake (${snakeTrials} trials): ${snakeBytes.length} bytes`);
 });
