@@ -44,11 +44,12 @@ export async function blankPage(options = {}) {
   return { page, problems, url: (path) => new URL(path, base).href };
 }
 
-// The README's picture of one robot: its lab as a user sees it, into docs/screenshots/<task>.png
-// (committed; every run of the browser tests writes it afresh).
+// The README's picture of one robot: its lab as a user sees it, into target/screenshots/<task>.png
+// (ignored, so a test run leaves the tree clean); scripts/publish-screenshots.sh copies them to
+// the committed docs/screenshots/.
 export async function robotScreenshot(locator, task) {
-  mkdirSync('docs/screenshots', { recursive: true });
-  await locator.screenshot({ path: `docs/screenshots/${task}.png` });
+  mkdirSync('target/screenshots', { recursive: true });
+  await locator.screenshot({ path: `target/screenshots/${task}.png` });
 }
 
 // Polls `check` (an async function run in Node, e.g. one that asks the page something) until it

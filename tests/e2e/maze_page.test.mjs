@@ -5,6 +5,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { openPage, robotScreenshot } from './browser.mjs';
 import { animationFrames } from './frames.mjs';
+import { MazeLab } from '../../pkg/node.js';
 
 // State of the first lab on the page, read through its shadow root.
 const labState = (page, selector = 'snake-lab') => page.evaluate((sel) => {
@@ -54,10 +55,21 @@ test('Train changes the plots, the Q-table and the canvas, with no console error
   await animationFrames(page, 60);
   assert.deepEqual(await page.evaluate(pose), paused, 'still training after Pause');
 
-  // The learned table drives the rapier2d robot; the page plays its trajectory back.
+  // The learned table drives the rapier2d robot; the page plays its trajectory back. Where it
+  // gets depends on the table the page learned (how far it trained is the clock's): the same
+  // table deployed by the package in Node says which verdict, in how many actions.
+  const { config, table } = await page.evaluate(async () => {
+    const lab = document.querySelector('snake-lab');
+    return { config: lab.view.info.config, table: await lab.command('exportJson') };
+  });
+  const replica = new MazeLab(config);
+  replica.importJson(table);
+  const run = replica.deployPhysics(300);
+  const verdict = `${run.reached_goal ? 'reached' : 'did not reach'} the goal in ${run.actions.length} actions, ${run.simulated_seconds.toFixed(1)} simulated s`;
   await page.locator('snake-lab[task=maze]').getByRole('button', { name: 'Deploy on the physics robot' }).click();
-  await page.waitForFunction(() => /physics robot .*: (reached|did not reach) the goal in \d+ actions/.test(
-    document.querySelector('snake-lab').shadowRoot.querySelector('.deploy').textContent));
+  await page.waitForFunction(() => document.querySelector('snake-lab').shadowRoot.querySelector('.deploy').textContent !== '');
+  const deployText = await page.evaluate(() => document.querySelector('snake-lab').shadowRoot.querySelector('.deploy').textContent);
+  assert.equal(deployText, `physics robot (rapier2d, ray-cast sensors at 30 cm): ${verdict}`);
   assert.deepEqual(problems, []);
   await page.close();
 });

@@ -6,6 +6,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { openPage, waitUntil } from './browser.mjs';
 import { EVENT_NAMES } from '../../www/events.js';
+import { LightSnakeLab, MazeLab } from '../../pkg/node.js';
 
 const record = (names) => {
   window.labEvents = [];
@@ -19,6 +20,27 @@ const state = (page, sel) => page.evaluate((sel) => {
     restored: lab?.view?.info?.restored ?? null,
     text: lab?.shadowRoot.querySelector('.saved-run')?.textContent ?? '',
   };
+}, sel);
+
+// The lab the save in this browser holds, restored by the package in Node from the stored bytes:
+// its table, history and pose (the step and episode counters), as the page's frame carries them;
+// and, to tell the two apart, the fresh lab its config would start instead.
+const labState = (lab) => ({ qTable: Array.from(lab.qTable()), history: Array.from(lab.historySince(0)), pose: Array.from(lab.pose()) });
+const savedLab = async (page, sel, task) => {
+  const { bytes, config } = await page.evaluate(async ([sel, task]) => {
+    const { storeKey } = await import('/www/tasks/saved-run.js');
+    const { loadSaved } = await import('/www/tasks/store.js');
+    const lab = document.querySelector(sel);
+    return { bytes: Array.from((await loadSaved(storeKey(lab, task))).value.snapshot), config: lab.view.info.config };
+  }, [sel, task]);
+  const Lab = task === 'maze' ? MazeLab : LightSnakeLab;
+  return { saved: labState(Lab.restore(Uint8Array.from(bytes))), fresh: labState(new Lab(config)) };
+};
+
+// What the page shows of its lab: the first frame of a lab that has not run since it was built.
+const shownLab = (page, sel) => page.evaluate((sel) => {
+  const { frame } = document.querySelector(sel).view;
+  return { qTable: Array.from(frame.qTable), history: Array.from(frame.history), pose: Array.from(frame.pose) };
 }, sel);
 
 for (const [task, embed] of [['maze', '/www/embed-example.html'], ['light-snake', '/www/embed-light-snake.html']]) {
@@ -35,9 +57,22 @@ for (const [task, embed] of [['maze', '/www/embed-example.html'], ['light-snake'
       return (await state(page, sel)).saved.savedAt === savedAt;
     });
     assert.match((await state(page, sel)).text, /Saved in this browser \d+ s ago/);
+    const { saved, fresh } = await savedLab(page, sel, task);
+    assert.notDeepEqual(saved, fresh, 'the save holds a fresh lab: the check below could not tell them apart');
+    // The reload without `autoplay`, so that the restored lab shows the saved state before it
+    // trains on (Train then resumes it).
+    await page.route(`**${embed}`, async (route) => {
+      const response = await route.fetch();
+      await route.fulfill({ response, body: (await response.text()).replace(' autoplay', '') });
+    });
     await page.reload();
-    await page.waitForFunction((sel) => document.querySelector(sel)?.view?.info, sel);
+    await page.waitForFunction((sel) => document.querySelector(sel)?.view?.frame, sel);
     assert.equal((await state(page, sel)).restored, true, 'the saved lab did not come back');
+    const shown = await shownLab(page, sel);
+    assert.deepEqual(shown.qTable, saved.qTable, 'the restored table is not the saved one');
+    assert.deepEqual(shown.history, saved.history, 'the restored history is not the saved one');
+    assert.deepEqual(shown.pose, saved.pose, 'the restored pose and step count are not the saved ones');
+    await page.locator(sel).getByRole('button', { name: 'Train', exact: true }).click();
 
     // Forget is offered once the resumed lab reports a save (it goes on training meanwhile).
     await page.waitForFunction((sel) => {
