@@ -4,7 +4,16 @@
 // 0 turn left, 1 turn right, 2 forward.
 // Three sensors alone look the same in many places, and a greedy policy on them can go round in
 // a loop for ever; adding the robot's previous action to its state tells most of them apart.
+// Exploration draws from a seeded generator (mulberry32) rather than Math.random, so that the
+// same run of the lab trains the same table every time.
 const SENSED = 8, ACTIONS = 3, STATES = SENSED * ACTIONS;
+let seed = 1;
+function random() {
+  seed = (seed + 0x6d2b79f5) >>> 0;
+  let t = Math.imul(seed ^ (seed >>> 15), seed | 1);
+  t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
+  return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
+}
 const alpha = 0.1, gamma = 0.95;
 const q = new Float64Array(STATES * ACTIONS);
 export let epsilon = 1.0;
@@ -19,8 +28,8 @@ function greedy(s) {
 
 export function act(obs, info) {
   state = obs * ACTIONS + previous;
-  const explore = !info.greedy && Math.random() < epsilon;
-  previous = explore ? Math.floor(Math.random() * ACTIONS) : greedy(state);
+  const explore = !info.greedy && random() < epsilon;
+  previous = explore ? Math.floor(random() * ACTIONS) : greedy(state);
   return previous;
 }
 
