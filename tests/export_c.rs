@@ -2,9 +2,11 @@
 //! -pedantic`) and as C++11 (what an Arduino sketch is), and a harness compiled from it runs
 //! 1,000 recorded observations: the float networks give Rust's actions within 1e-5, the int8
 //! ones stay within their stated error, the tables act exactly as Rust does; and a file that
-//! includes a header without calling it compiles too. Skipped, saying so, only where the machine
-//! has no `cc`.
+//! includes a header without calling it compiles too. A machine without `cc` and `c++` fails
+//! them; `SNAKELAB_SKIP_CC=1` skips them on purpose (`tests/c_compilers`).
 
+#[path = "c_compilers/mod.rs"]
+mod c_compilers;
 mod export_policies;
 
 use std::io::Write;
@@ -24,14 +26,6 @@ use snakelab::lab::snake_learner::{LearnerOps, TabularLearner, snake_learning};
 use snakelab::rng::Rng;
 
 const TOLERANCE: f32 = 1e-5;
-
-fn have_cc() -> bool {
-    let ok = Command::new("cc").arg("--version").output().is_ok_and(|o| o.status.success());
-    if !ok {
-        eprintln!("SKIPPED: no `cc` on this machine, the C exports are not compiled");
-    }
-    ok
-}
 
 fn work_dir(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("snakelab-export-{}-{name}", std::process::id()));
@@ -141,7 +135,7 @@ fn near_tie(q: &[f32]) -> bool {
 
 #[test]
 fn network_headers_compile_and_act_as_rust_does() {
-    if !have_cc() {
+    if !c_compilers::available("the C export") {
         return;
     }
     println!(
@@ -251,7 +245,7 @@ fn network_headers_compile_and_act_as_rust_does() {
 
 #[test]
 fn light_snake_header_bins_raw_readings_as_the_paper_does() {
-    if !have_cc() {
+    if !c_compilers::available("the C export") {
         return;
     }
     let mut lab = LightSnakeLab::new(LightSnakeLabConfig::default()).unwrap();
@@ -301,7 +295,7 @@ fn light_snake_header_bins_raw_readings_as_the_paper_does() {
 
 #[test]
 fn snake_game_header_computes_the_state_from_the_board() {
-    if !have_cc() {
+    if !c_compilers::available("the C export") {
         return;
     }
     let map = MapConfig::default();
@@ -385,7 +379,7 @@ fn every_header() -> Vec<(String, String)> {
 /// one is an unused-function error there).
 #[test]
 fn every_header_included_but_never_called_compiles_without_warnings() {
-    if !have_cc() {
+    if !c_compilers::available("the C export") {
         return;
     }
     for (name, header) in every_header() {
