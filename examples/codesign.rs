@@ -57,7 +57,10 @@ fn main() -> snakelab::Result<()> {
             .split(',')
             .map(|p| {
                 serde_json::from_value(serde_json::Value::String(p.to_string())).map_err(|e| {
-                    snakelab::Error::InvalidConfig { field: "proposers", reason: e.to_string() }
+                    snakelab::Error::InvalidConfig {
+                        field: "proposers".into(),
+                        reason: e.to_string(),
+                    }
                 })
             })
             .collect::<Result<_, _>>()?,

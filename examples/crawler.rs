@@ -13,7 +13,7 @@ use snakelab::lab::deep::{DeepLab, DeepLabConfig, DeepTask};
 
 fn main() -> snakelab::Result<()> {
     let bad_json = |e: serde_json::Error| snakelab::Error::InvalidConfig {
-        field: "sac-json",
+        field: "sac-json".into(),
         reason: e.to_string(),
     };
     let args: Vec<String> = std::env::args().skip(1).collect();

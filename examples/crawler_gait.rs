@@ -25,7 +25,7 @@ const TRACE_STEPS: usize = 100;
 const STREAK: usize = 3;
 
 fn bad(field: &'static str, reason: impl ToString) -> snakelab::Error {
-    snakelab::Error::InvalidConfig { field, reason: reason.to_string() }
+    snakelab::Error::InvalidConfig { field: field.into(), reason: reason.to_string() }
 }
 
 /// `0-9` or `0,3,5`.

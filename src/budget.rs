@@ -61,9 +61,11 @@ mod tests {
         assert_eq!(product("x", &[3, 4]), Ok(12));
         assert!(matches!(
             product("x", &[u64::MAX, 2]),
-            Err(Error::InvalidConfig { field: "x", .. })
+            Err(Error::InvalidConfig { field, .. }) if field == "x"
         ));
-        assert!(matches!(sum("y", &[u64::MAX, 1]), Err(Error::InvalidConfig { field: "y", .. })));
+        assert!(
+            matches!(sum("y", &[u64::MAX, 1]), Err(Error::InvalidConfig { field, .. }) if field == "y")
+        );
     }
 
     #[test]

@@ -10,8 +10,9 @@ use crate::grid::Cell;
 pub enum Error {
     /// A configuration value is out of its range (or NaN).
     InvalidConfig {
-        /// The field, as configs spell it (e.g. `rewards.goal`).
-        field: &'static str,
+        /// The field, as configs spell it, with the path of the configs that hold it (e.g.
+        /// `rewards.goal`, or `sac.batch_size` for the `batch_size` of a lab's `sac` settings).
+        field: String,
         /// What is wrong with its value.
         reason: String,
     },
@@ -86,17 +87,18 @@ pub enum Error {
 pub type Result<T> = std::result::Result<T, Error>;
 
 impl Error {
-    pub(crate) fn config(field: &'static str, reason: impl Into<String>) -> Self {
-        Error::InvalidConfig { field, reason: reason.into() }
+    pub(crate) fn config(field: &str, reason: impl Into<String>) -> Self {
+        Error::InvalidConfig { field: field.to_string(), reason: reason.into() }
     }
 
     /// The same error seen from the config that holds the checked one under `parent`: a bad
-    /// `batch_size` of the `sac` settings is reported as `sac.batch_size`. Errors that are not
-    /// about a config field pass unchanged.
+    /// `batch_size` of the `sac` settings is reported as `sac.batch_size`, still an
+    /// [`Error::InvalidConfig`] (a range error stays one however deep it sits). Errors that are
+    /// not about a config field pass unchanged.
     pub(crate) fn within(self, parent: &str) -> Self {
         match self {
             Error::InvalidConfig { field, reason } => {
-                Error::ConfigFormat { path: format!("{parent}.{field}"), reason }
+                Error::InvalidConfig { field: format!("{parent}.{field}"), reason }
             }
             Error::ConfigFormat { path, reason } if path.is_empty() || path == "." => {
                 Error::ConfigFormat { path: parent.to_string(), reason }
@@ -107,7 +109,57 @@ impl Error {
             other => other,
         }
     }
+
+    /// The error's family, as the JS errors' and the Python exceptions' `kind` name it: one of
+    /// [`ERROR_KINDS`].
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Error::InvalidConfig { .. } => "config",
+            Error::ConfigFormat { .. } => "config-format",
+            Error::TooLarge { .. } => "too-large",
+            Error::InvalidMaze(_) | Error::UnreachableGoal { .. } => "maze",
+            Error::InvalidAction(_) => "action",
+            Error::NotFinite { .. } => "not-finite",
+            Error::ShapeMismatch { .. } => "shape",
+            Error::EpisodeOver => "episode-over",
+            Error::PolicyFile(_) => "policy-file",
+            Error::InvalidDesign(_) => "design",
+            Error::Codesign(_) => "codesign",
+            Error::Snapshot(_) => "snapshot",
+        }
+    }
+
+    /// The config field the error is about, as its path (`sac.batch_size`, `racers[1]`): the
+    /// JS errors' and the Python exceptions' `field`. `None` for an error about no one field
+    /// (a whole config that does not read, a maze, a snapshot, ...).
+    pub fn field(&self) -> Option<&str> {
+        match self {
+            Error::InvalidConfig { field, .. } => Some(field),
+            Error::ConfigFormat { path, .. } if !path.is_empty() && path != "." => Some(path),
+            _ => None,
+        }
+    }
 }
+
+/// Every `kind` an error of the package carries: those of [`Error::kind`], then the facades'
+/// own, `argument` (an argument of a JS or Python call that is not what it must be; its `field`
+/// is the argument's name) and `internal` (a bug: a result the facade could not hand over).
+pub const ERROR_KINDS: [&str; 14] = [
+    "config",
+    "config-format",
+    "too-large",
+    "maze",
+    "action",
+    "not-finite",
+    "shape",
+    "episode-over",
+    "policy-file",
+    "design",
+    "codesign",
+    "snapshot",
+    "argument",
+    "internal",
+];
 
 fn cells(list: &[Cell]) -> String {
     list.iter().map(|(r, c)| format!("({r},{c})")).collect::<Vec<_>>().join(", ")
@@ -206,7 +258,7 @@ pub(crate) fn json_from_str<T: serde::de::DeserializeOwned>(json: &str) -> serde
 }
 
 /// Checks a rate-like value: finite and inside `[lo, hi]`.
-pub(crate) fn check_range(field: &'static str, value: f64, lo: f64, hi: f64) -> Result<()> {
+pub(crate) fn check_range(field: &str, value: f64, lo: f64, hi: f64) -> Result<()> {
     if !value.is_finite() {
         return Err(Error::config(field, format!("must be a finite number, got {value}")));
     }
@@ -214,4 +266,50 @@ pub(crate) fn check_range(field: &'static str, value: f64, lo: f64, hi: f64) -> 
         return Err(Error::config(field, format!("must be in [{lo}, {hi}], got {value}")));
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_nested_range_error_keeps_its_kind_with_the_full_path() {
+        let err = Error::config("batch_size", "must be at least 1, got 0").within("sac");
+        assert_eq!(
+            err,
+            Error::InvalidConfig {
+                field: "sac.batch_size".into(),
+                reason: "must be at least 1, got 0".into()
+            }
+        );
+        assert_eq!((err.kind(), err.field()), ("config", Some("sac.batch_size")));
+        assert_eq!(err.to_string(), "invalid config `sac.batch_size`: must be at least 1, got 0");
+        let deeper = Error::config("decay", "x").within("epsilon").within("learning");
+        assert_eq!(deeper.field(), Some("learning.epsilon.decay"));
+        let format = Error::ConfigFormat { path: String::new(), reason: "x".into() }.within("sac");
+        assert_eq!((format.kind(), format.field()), ("config-format", Some("sac")));
+    }
+
+    #[test]
+    fn every_kind_is_listed_and_only_config_errors_name_a_field() {
+        let errors = [
+            Error::config("a", "x"),
+            Error::ConfigFormat { path: ".".into(), reason: "x".into() },
+            Error::TooLarge { what: "x".into(), bytes: 2, budget: 1 },
+            Error::InvalidMaze("x".into()),
+            Error::InvalidAction("x".into()),
+            Error::NotFinite { what: "reward", index: None, value: f64::NAN },
+            Error::ShapeMismatch { what: "x", expected: "1".into(), got: "2".into() },
+            Error::EpisodeOver,
+            Error::PolicyFile("x".into()),
+            Error::InvalidDesign("x".into()),
+            Error::Codesign("x".into()),
+            Error::Snapshot("x".into()),
+        ];
+        let kinds: Vec<&str> = errors.iter().map(Error::kind).collect();
+        assert_eq!(kinds, ERROR_KINDS[..ERROR_KINDS.len() - 2]);
+        let fields: Vec<Option<&str>> = errors.iter().map(Error::field).collect();
+        assert_eq!(fields[0], Some("a"));
+        assert!(fields[1..].iter().all(Option::is_none), "{fields:?}");
+    }
 }

@@ -148,8 +148,8 @@ fn cmaes_converges_on_a_sphere_and_a_rotated_ill_conditioned_ellipsoid() {
     assert!(-ellipsoid(&mean) < 1e-8, "ellipsoid: f = {} at {mean:?}", -ellipsoid(&mean));
     let bad = CmaesConfig { sigma: 0.0, ..CmaesConfig::default() };
     let err = Cmaes::new(&bad, &[0.5; 8]).expect_err("a zero step size is refused");
-    assert!(matches!(err, Error::InvalidConfig { field: "cmaes.sigma", .. }), "{err}");
+    assert!(matches!(&err, Error::InvalidConfig { field, .. } if field == "cmaes.sigma"), "{err}");
     let err = Cmaes::new(&CmaesConfig::default(), &[1.5; 8])
         .expect_err("a mean outside the box is refused");
-    assert!(matches!(err, Error::InvalidConfig { field: "cmaes mean", .. }), "{err}");
+    assert!(matches!(&err, Error::InvalidConfig { field, .. } if field == "cmaes mean"), "{err}");
 }

@@ -138,7 +138,12 @@ fn bad_and_foreign_snapshots_are_typed_errors() {
     assert!(matches!(refused(&wider), Error::ShapeMismatch { .. }), "{}", refused(&wider));
     // A replay count that does not fit its rows.
     let short = text.replacen("\"len\":", "\"len\":1", 1);
-    assert!(DeepLab::restore(short.as_bytes()).is_err());
+    let err = refused(&short);
+    assert!(
+        matches!(&err, Error::Snapshot(why) if why.starts_with("replay holds 1") && why.contains("does not fit a buffer")),
+        "{err}"
+    );
+    assert_eq!((err.kind(), err.field()), ("snapshot", None));
     // CartPole's episodes start from a generator the snapshot must carry.
     let no_rng = with_null(&text, "\"env_rng\":");
     assert!(refused(&no_rng).to_string().contains("env_rng"), "{}", refused(&no_rng));

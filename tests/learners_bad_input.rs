@@ -98,7 +98,7 @@ fn learners_refuse_the_wrong_kind_of_action_space() {
         let err =
             DeepLab::new(DeepLabConfig { task, algo: Some(algo), ..DeepLabConfig::default() })
                 .unwrap_err();
-        assert!(matches!(err, Error::InvalidConfig { field: "algo", .. }), "{err}");
+        assert!(matches!(&err, Error::InvalidConfig { field, .. } if field == "algo"), "{err}");
     }
 }
 

@@ -112,5 +112,8 @@ fn same_seed_same_trials() {
     let err = LightSnakeLabConfig::from_json(r#"{"trial_seconds": 0}"#)
         .and_then(|c| LightSnakeLab::new(c).map(|_| ()))
         .unwrap_err();
-    assert!(matches!(err, Error::InvalidConfig { field: "trial_seconds", .. }), "{err}");
+    assert!(
+        matches!(&err, Error::InvalidConfig { field, .. } if field == "trial_seconds"),
+        "{err}"
+    );
 }

@@ -68,14 +68,17 @@ fn bad_actions_and_configs_are_errors() {
     let mut env = LightSnakeEnv::new(LightSnakeConfig::default(), 3).unwrap();
     assert!(matches!(env.step(&3), Err(Error::InvalidAction(_))));
     let err = env.kick(6, 0.0, 0.0).unwrap_err();
-    assert!(matches!(err, Error::InvalidConfig { field: "link", .. }), "{err}");
+    assert!(matches!(&err, Error::InvalidConfig { field, .. } if field == "link"), "{err}");
     let stiff = LightSnakeConfig::from_json(r#"{"wires": {"stiffness": 1e6}}"#).unwrap();
     let err = LightSnakeEnv::new(stiff, 0).err().expect("too stiff a wire must be refused");
-    assert!(matches!(err, Error::InvalidConfig { field: "wires", .. }), "{err}");
+    assert!(matches!(&err, Error::InvalidConfig { field, .. } if field == "wires"), "{err}");
     assert!(err.to_string().contains("too stiff"), "{err}");
     let err =
         LightSnakeConfig::from_json(r#"{"decision_seconds": -1}"#).unwrap().validate().unwrap_err();
-    assert!(matches!(err, Error::InvalidConfig { field: "decision_seconds", .. }), "{err}");
+    assert!(
+        matches!(&err, Error::InvalidConfig { field, .. } if field == "decision_seconds"),
+        "{err}"
+    );
     let err = LightSnakeConfig::from_json(r#"{"no_such_field": 1}"#).unwrap_err();
     assert!(err.to_string().contains("unknown field `no_such_field`"), "{err}");
 }

@@ -54,15 +54,15 @@ fn nan_or_negative_rates_are_refused() {
     let cases = [
         (
             QLearningConfig { learning_rate: f64::NAN, ..Default::default() },
-            "invalid config at `learning.learning_rate`: must be a finite number, got NaN",
+            "invalid config `learning.learning_rate`: must be a finite number, got NaN",
         ),
         (
             QLearningConfig { learning_rate: -0.1, ..Default::default() },
-            "invalid config at `learning.learning_rate`: must be in [0, 1], got -0.1",
+            "invalid config `learning.learning_rate`: must be in [0, 1], got -0.1",
         ),
         (
             QLearningConfig { discount: 1.5, ..Default::default() },
-            "invalid config at `learning.discount`: must be in [0, 1], got 1.5",
+            "invalid config `learning.discount`: must be in [0, 1], got 1.5",
         ),
     ];
     for (learning, expected) in cases {
@@ -75,7 +75,7 @@ fn nan_or_negative_rates_are_refused() {
     let err = MazeLab::new(MazeLabConfig { learning: eps, ..Default::default() })
         .unwrap_err()
         .to_string();
-    assert_eq!(err, "invalid config at `learning.epsilon.decay`: must be in [0, 1], got -1");
+    assert_eq!(err, "invalid config `learning.epsilon.decay`: must be in [0, 1], got -1");
 }
 
 #[test]

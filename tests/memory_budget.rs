@@ -56,7 +56,10 @@ fn replay_sizes_that_wrap_a_32_bit_usize_are_refused() {
     let huge = SacConfig { buffer_size: usize::MAX, ..SacConfig::default() };
     // The lab names the field by its path in the lab's config.
     let err = pendulum(huge).expect_err("refused");
-    assert!(matches!(&err, Error::ConfigFormat { path, .. } if path == "sac.buffer_size"), "{err}");
+    assert!(
+        matches!(&err, Error::InvalidConfig { field, .. } if field == "sac.buffer_size"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -101,7 +104,9 @@ fn a_design_job_of_six_million_episodes_is_refused() {
     spec.episodes = 6_135_668;
     too_large(DesignJob::new(&spec));
     spec.episodes = usize::MAX;
-    assert!(matches!(DesignJob::new(&spec), Err(Error::InvalidConfig { field: "episodes", .. })));
+    assert!(
+        matches!(DesignJob::new(&spec), Err(Error::InvalidConfig { field, .. }) if field == "episodes")
+    );
 }
 
 #[test]

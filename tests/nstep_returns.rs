@@ -117,7 +117,7 @@ fn waiting_rows_restore_and_a_bad_snapshot_is_refused() {
     let nan = NStepState { rewards: vec![f32::NAN, 0.0], ..saved };
     assert!(matches!(other.restore(nan), Err(Error::NotFinite { .. })));
     let err = NStep::new(0, 0.9, OBS, ACT).unwrap_err();
-    assert!(matches!(err, Error::InvalidConfig { field: "n_step", .. }), "{err}");
+    assert!(matches!(&err, Error::InvalidConfig { field, .. } if field == "n_step"), "{err}");
 }
 
 #[test]
@@ -125,12 +125,12 @@ fn a_horizon_outside_one_to_the_limit_is_refused() {
     let mut buffer = ReplayBuffer::new(10, OBS, ACT).unwrap();
     for horizon in [0, snakelab::agent::replay::MAX_HORIZON + 1] {
         let err = buffer.push_n(&[0.0], &[0.0], 0.0, &[0.0], false, horizon).unwrap_err();
-        assert!(matches!(err, Error::InvalidConfig { field: "horizon", .. }), "{err}");
+        assert!(matches!(&err, Error::InvalidConfig { field, .. } if field == "horizon"), "{err}");
     }
     let mut row = vec![0.0; buffer.row_len()];
     *row.last_mut().unwrap() = 1.5;
     let err = buffer.extend_flat(&row).unwrap_err();
-    assert!(matches!(err, Error::InvalidConfig { field: "transitions", .. }), "{err}");
+    assert!(matches!(&err, Error::InvalidConfig { field, .. } if field == "transitions"), "{err}");
     assert!(buffer.is_empty());
 }
 

@@ -49,11 +49,11 @@ fn a_full_buffer_overwrites_its_oldest_transitions_and_does_not_grow() {
 #[test]
 fn wrong_sizes_and_an_empty_buffer_are_errors() {
     let err = ReplayBuffer::new(0, 3, 1).expect_err("an empty capacity is refused");
-    assert!(matches!(err, Error::InvalidConfig { field: "buffer_size", .. }), "{err}");
+    assert!(matches!(&err, Error::InvalidConfig { field, .. } if field == "buffer_size"), "{err}");
     let mut buffer = ReplayBuffer::new(10, 3, 1).unwrap();
     let mut batch = Batch::default();
     let err = buffer.sample(4, &mut Rng::seed(0), &mut batch).unwrap_err();
-    assert!(matches!(err, Error::InvalidConfig { field: "replay", .. }), "{err}");
+    assert!(matches!(&err, Error::InvalidConfig { field, .. } if field == "replay"), "{err}");
     let err = buffer.push(&[0.0; 2], &[0.0], 0.0, &[0.0; 3], false).unwrap_err();
     assert_eq!(
         err,

@@ -120,9 +120,11 @@ fn endless_race_shows_obstacles_and_the_window() {
     let err =
         SnakeGameLab::new(config(MapConfig::Endless(EndlessConfig::default()), &["hamiltonian"]))
             .err();
+    // The racer that asked for the planner: `hamiltonian` is `racers[0]`.
     assert!(
-        matches!(err, Some(Error::InvalidConfig { .. })),
-        "no Hamiltonian cycle on an 11x11 window"
+        matches!(&err, Some(Error::InvalidConfig { field, reason })
+            if field == "racers[0]" && reason.contains("even side; 11x11")),
+        "no Hamiltonian cycle on an 11x11 window: {err:?}"
     );
 }
 
@@ -163,7 +165,7 @@ fn q_values_are_those_of_the_tabular_boards_state() {
         SnakeGameLab::new(config(MapConfig::Board(SnakeConfig::square(8)), &["bfs"])).unwrap();
     assert!(no_learner.q_view(LearnerKind::TabularQ).unwrap().is_none());
     let err = no_learner.learner(LearnerKind::Dqn).err().expect("no DQN unless it races");
-    assert!(matches!(err, Error::InvalidConfig { field: "racers", .. }), "{err}");
+    assert!(matches!(&err, Error::InvalidConfig { field, .. } if field == "racers"), "{err}");
 }
 
 #[test]
@@ -274,7 +276,7 @@ fn leaderboard_plays_in_slices_with_the_learners_budget_noted() {
     .unwrap();
     lab.learner_mut(LearnerKind::TabularQ).unwrap().train_episodes(30).unwrap();
     let err = lab.leaderboard_play(1).unwrap_err();
-    assert!(matches!(err, Error::InvalidConfig { field: "leaderboard", .. }), "{err}");
+    assert!(matches!(&err, Error::InvalidConfig { field, .. } if field == "leaderboard"), "{err}");
     lab.leaderboard_start(LeaderboardConfig { games: 12, ..LeaderboardConfig::default() }).unwrap();
     let mut slices = 0;
     while !lab.leaderboard_play(5).unwrap() {
@@ -296,20 +298,23 @@ fn bad_lab_configs_are_refused_with_a_message() {
         map: board.clone(),
         ..SnakeGameLabConfig::default()
     });
+    // The default racers: tabular-q, hamiltonian, ...
     assert!(
-        matches!(odd, Err(Error::InvalidConfig { .. })),
-        "default racers include the Hamiltonian planner"
+        matches!(&odd, Err(Error::InvalidConfig { field, reason })
+            if field == "racers[1]" && reason.contains("even side; 7x7")),
+        "default racers include the Hamiltonian planner: {:?}",
+        odd.as_ref().err()
     );
     let none =
         SnakeGameLab::new(SnakeGameLabConfig { racers: vec![], ..SnakeGameLabConfig::default() });
-    assert!(matches!(none, Err(Error::InvalidConfig { field: "racers", .. })));
+    assert!(matches!(none, Err(Error::InvalidConfig { field, .. }) if field == "racers"));
     let no_eval = SnakeGameLab::new(SnakeGameLabConfig {
         eval_every: 10,
         eval_games: 0,
         ..SnakeGameLabConfig::default()
     });
     let err = no_eval.err().expect("evaluations of no games are refused");
-    assert!(matches!(err, Error::InvalidConfig { field: "eval_games", .. }), "{err}");
+    assert!(matches!(&err, Error::InvalidConfig { field, .. } if field == "eval_games"), "{err}");
     let err =
         serde_json::from_str::<SnakeGameLabConfig>(r#"{"racers": ["teleporter"]}"#).unwrap_err();
     assert!(err.to_string().contains("unknown agent 'teleporter'"), "{err}");

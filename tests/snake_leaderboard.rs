@@ -64,5 +64,5 @@ fn spread_is_mean_std_min_max() {
     assert_eq!((empty.mean, empty.min, empty.max), (0.0, 0.0, 0.0));
     let err =
         LeaderboardConfig { games: 0, ..LeaderboardConfig::default() }.validate().unwrap_err();
-    assert!(matches!(err, Error::InvalidConfig { field: "games", .. }), "{err}");
+    assert!(matches!(&err, Error::InvalidConfig { field, .. } if field == "games"), "{err}");
 }

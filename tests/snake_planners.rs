@@ -155,7 +155,7 @@ fn hamiltonian_cycle_visits_every_cell_once_through_neighbours() {
     }
     let err = Hamiltonian::new(7, 9).expect_err("odd by odd has no Hamiltonian cycle");
     assert!(
-        matches!(&err, Error::InvalidConfig { field: "planner", reason } if reason.contains("even side")),
+        matches!(&err, Error::InvalidConfig { field, reason } if field == "planner" && reason.contains("even side")),
         "{err}"
     );
 }

@@ -184,19 +184,25 @@ fn bad_positions_and_configs_are_refused_with_a_reason() {
         }
     }
     let err = Game::new(8, 8, 8, 0).expect_err("a start length that leaves no cell ahead");
-    assert!(matches!(err, Error::InvalidConfig { field: "initial_length", .. }), "{err}");
+    assert!(
+        matches!(&err, Error::InvalidConfig { field, .. } if field == "initial_length"),
+        "{err}"
+    );
     let err = Game::new(65, 8, 2, 0).expect_err("a side over 64");
-    assert!(matches!(err, Error::InvalidConfig { field: "rows/cols", .. }), "{err}");
+    assert!(matches!(&err, Error::InvalidConfig { field, .. } if field == "rows/cols"), "{err}");
     let zero_hunger = SnakeConfig { max_steps_per_food: Some(0), ..SnakeConfig::default() };
     let err =
         SnakeEnv::<snakelab::env::snake::StateBits>::new(zero_hunger, 0).expect_err("refused");
-    assert!(matches!(err, Error::InvalidConfig { field: "max_steps_per_food", .. }), "{err}");
+    assert!(
+        matches!(&err, Error::InvalidConfig { field, .. } if field == "max_steps_per_food"),
+        "{err}"
+    );
     let nan_reward = SnakeConfig {
         rewards: snakelab::env::snake::SnakeRewards { food: f64::NAN, ..Default::default() },
         ..SnakeConfig::default()
     };
     let err = nan_reward.validate().unwrap_err();
-    assert!(matches!(err, Error::InvalidConfig { field: "rewards.food", .. }), "{err}");
+    assert!(matches!(&err, Error::InvalidConfig { field, .. } if field == "rewards.food"), "{err}");
     let mut g = Game::new(5, 5, 2, 0).unwrap();
     assert!(matches!(g.step(3), Err(Error::InvalidAction(_))));
 }

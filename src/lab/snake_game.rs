@@ -269,9 +269,16 @@ impl SnakeGameLab {
         let mut boards = Vec::with_capacity(config.racers.len());
         for (i, &kind) in config.racers.iter().enumerate() {
             let racer = match kind {
-                AgentKind::Planner(p) => {
-                    Racer::Planner(p.build(&view, seed.wrapping_add(i as u64))?)
-                }
+                // A planner this map cannot have (the Hamiltonian one on an odd board) is
+                // refused as the racer entry that asked for it.
+                AgentKind::Planner(p) => Racer::Planner(
+                    p.build(&view, seed.wrapping_add(i as u64)).map_err(|e| match e {
+                        Error::InvalidConfig { reason, .. } => {
+                            Error::InvalidConfig { field: format!("racers[{i}]"), reason }
+                        }
+                        other => other,
+                    })?,
+                ),
                 AgentKind::Learner(l) => Racer::Learner(l),
             };
             boards.push(Board {
