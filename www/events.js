@@ -82,6 +82,10 @@
  * @property {string} task
  * @property {string} message what the lab shows on its error line
  * @property {boolean} fatal the worker stopped (Restart starts a new one)
+ * @property {string | null} kind the failed call's error `kind` (the package's
+ *   `SnakelabErrorKind`: `"config"`, `"policy-file"`, ...), null when the failure is not one
+ * @property {string | null} field that error's `field` (a config field's path or an argument's
+ *   name), null when it names none
  */
 
 /**

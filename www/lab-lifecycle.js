@@ -113,7 +113,7 @@ export const lifecycleMethods = {
     restart.onclick = () => this.restart();
     this.errorEl.replaceChildren(`The lab's worker stopped: ${reason}. `, restart);
     this.errorEl.hidden = false;
-    dispatch(this, 'error', { task: this.task, message: `The lab's worker stopped: ${reason}.`, fatal: true });
+    dispatch(this, 'error', { task: this.task, message: `The lab's worker stopped: ${reason}.`, fatal: true, kind: null, field: null });
   },
 
   // A new worker with the config the lab last ran (its settings; the training is lost).

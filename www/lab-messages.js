@@ -3,6 +3,9 @@
 // Mixed into SnakeLab's prototype by snake-lab.js (`this` is the element).
 import { dispatch } from './events.js';
 
+// A worker's error reply as the Error a request rejects with, its `kind` and `field` kept.
+const failure = (data) => Object.assign(new Error(data.message), { kind: data.kind ?? null, field: data.field ?? null });
+
 export const messageMethods = {
   // Every request but `init` waits for the lab being built (at load, Restart or Reset), so a
   // Train pressed meanwhile runs on the new lab instead of reaching a worker without one.
@@ -28,13 +31,13 @@ export const messageMethods = {
     const waiter = this.pending.get(data.id);
     this.pending.delete(data.id);
     if (data.type === 'error' && data.fatal) {
-      waiter?.reject(new Error(data.message));
+      waiter?.reject(failure(data));
       this.workerStopped(data.message);
       return;
     }
     if (data.type === 'error') {
-      if (waiter) waiter.reject(new Error(data.message));
-      else this.showError(data.message);
+      if (waiter) waiter.reject(failure(data));
+      else this.showError(data.message, data);
       return;
     }
     if (data.info) {
@@ -58,7 +61,7 @@ export const messageMethods = {
       if (!keepError) this.clearError();
       return reply.result;
     } catch (err) {
-      this.showError(err.message);
+      this.showError(err.message, err);
       throw err;
     }
   },

@@ -75,6 +75,9 @@
  * @property {boolean} [fatal] set when wasm trapped (a `WebAssembly.RuntimeError`, e.g. a Rust
  *   panic's `unreachable`): the instance is unusable, so the element stops the worker and offers
  *   Restart
+ * @property {string | null} kind the thrown error's `kind` (`SnakelabErrorKind` in the package's
+ *   `.d.ts`: `"config"`, `"policy-file"`, ...), null for an error that is not the package's
+ * @property {string | null} field its `field`: the config field's path or the argument's name
  */
 
 /** @typedef {ReadyMessage | FrameMessage | ResultMessage | ErrorMessage} Reply */

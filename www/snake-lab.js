@@ -215,11 +215,12 @@ export class SnakeLab extends HTMLElement {
   }
 
   // A stopped worker's message and Restart button stay until Restart.
-  showError(message) {
+  // `kind` and `field`: those of the package's error behind the message, if one is.
+  showError(message, { kind = null, field = null } = {}) {
     if (this.stopped) return;
     this.errorEl.textContent = message;
     this.errorEl.hidden = false;
-    dispatch(this, 'error', { task: this.task, message, fatal: false });
+    dispatch(this, 'error', { task: this.task, message, fatal: false, kind, field });
   }
 
   clearError() {

@@ -4,8 +4,8 @@
 // in:  {type:'init', id, task, config}             -> {type:'ready', id, info, frame}
 //      {type:'advance', id, steps, greedy, budgetMs} -> {type:'frame', id, frame}
 //      {type:'command', id, name, args}           -> {type:'result', id, result, info, frame}
-// any failure                                     -> {type:'error', id, message, fatal}
-//   (fatal: wasm trapped; the element replaces the worker)
+// any failure                                     -> {type:'error', id, message, fatal, kind, field}
+//   (fatal: wasm trapped; the element replaces the worker. kind, field: the package's error's)
 // Every field is described in protocol.js. A task's create/advance/command may return a
 // promise; the reply waits for it.
 import init from './wasm.js';
@@ -54,6 +54,6 @@ self.onmessage = async ({ data: msg }) => {
     // A trap leaves the wasm instance in an unknown state: the element replaces this worker.
     const fatal = err instanceof WebAssembly.RuntimeError;
     const message = fatal ? `wasm ${err}` : err?.message ?? String(err);
-    reply({ type: 'error', id: msg.id, message, fatal });
+    reply({ type: 'error', id: msg.id, message, fatal, kind: err?.kind ?? null, field: err?.field ?? null });
   }
 };

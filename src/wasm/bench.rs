@@ -3,6 +3,7 @@
 //! `bench/crawler.mjs`. The workloads themselves are `snakelab::lab::bench`'s, shared with the
 //! native benchmarks; JS times the calls.
 
+use crate::wasm::error::ThrownError;
 use wasm_bindgen::prelude::*;
 
 use crate::agent::dqn::Dqn;
@@ -35,7 +36,7 @@ impl LearnerBench {
         act_dim: u32,
         h1: u32,
         h2: u32,
-    ) -> Result<(), JsError> {
+    ) -> Result<(), ThrownError> {
         self.sac =
             Some(bench::sac(obs_dim as usize, act_dim as usize, &[h1 as usize, h2 as usize], 2)?);
         Ok(())
@@ -43,16 +44,16 @@ impl LearnerBench {
 
     /// `n` SAC gradient steps on the filled replay buffer.
     #[wasm_bindgen(js_name = sacUpdates)]
-    pub fn sac_updates(&mut self, n: u32) -> Result<(), JsError> {
-        let sac = self.sac.as_mut().ok_or_else(|| JsError::new("call setupSac first"))?;
+    pub fn sac_updates(&mut self, n: u32) -> Result<(), ThrownError> {
+        let sac = self.sac.as_mut().ok_or_else(|| ThrownError::internal("call setupSac first"))?;
         (0..n).try_for_each(|_| sac.update())?;
         Ok(())
     }
 
     /// `n` batch-1 greedy actions of the SAC actor on a fixed observation.
     #[wasm_bindgen(js_name = sacInference)]
-    pub fn sac_inference(&mut self, n: u32) -> Result<f32, JsError> {
-        let sac = self.sac.as_mut().ok_or_else(|| JsError::new("call setupSac first"))?;
+    pub fn sac_inference(&mut self, n: u32) -> Result<f32, ThrownError> {
+        let sac = self.sac.as_mut().ok_or_else(|| ThrownError::internal("call setupSac first"))?;
         let obs = vec![0.1; sac.obs_dim()];
         let mut last = 0.0;
         for _ in 0..n {
@@ -64,22 +65,22 @@ impl LearnerBench {
     /// DQN on `obs_dim` observations and `actions` actions, its replay buffer filled with random
     /// transitions.
     #[wasm_bindgen(js_name = setupDqn)]
-    pub fn setup_dqn(&mut self, obs_dim: u32, actions: u32) -> Result<(), JsError> {
+    pub fn setup_dqn(&mut self, obs_dim: u32, actions: u32) -> Result<(), ThrownError> {
         self.dqn = Some(bench::dqn(obs_dim as usize, actions as usize, 3)?);
         Ok(())
     }
 
     /// `n` DQN gradient steps on the filled replay buffer.
     #[wasm_bindgen(js_name = dqnUpdates)]
-    pub fn dqn_updates(&mut self, n: u32) -> Result<(), JsError> {
-        let dqn = self.dqn.as_mut().ok_or_else(|| JsError::new("call setupDqn first"))?;
+    pub fn dqn_updates(&mut self, n: u32) -> Result<(), ThrownError> {
+        let dqn = self.dqn.as_mut().ok_or_else(|| ThrownError::internal("call setupDqn first"))?;
         (0..n).try_for_each(|_| dqn.update())?;
         Ok(())
     }
 
     /// `n` forward, backward and Adam steps of the 10-64-64-1 MLP on a batch of 256.
     #[wasm_bindgen(js_name = mlpSteps)]
-    pub fn mlp_steps(&mut self, n: u32) -> Result<(), JsError> {
+    pub fn mlp_steps(&mut self, n: u32) -> Result<(), ThrownError> {
         if self.mlp.is_none() {
             self.mlp = Some(MlpStep::new(4)?);
         }
@@ -122,27 +123,28 @@ pub struct CrawlerBench {
 impl CrawlerBench {
     /// The random-rates workload with this seed (the training lab comes with `setupTraining`).
     #[wasm_bindgen(constructor)]
-    pub fn new(seed: u32) -> Result<CrawlerBench, JsError> {
+    pub fn new(seed: u32) -> Result<CrawlerBench, ThrownError> {
         Ok(CrawlerBench { random: CrawlerRandom::new(seed as u64)?, lab: None })
     }
 
     /// `n` environment steps with random joint rates; returns the last reward.
     #[wasm_bindgen(js_name = envSteps)]
-    pub fn env_steps(&mut self, n: u32) -> Result<f64, JsError> {
+    pub fn env_steps(&mut self, n: u32) -> Result<f64, ThrownError> {
         Ok(self.random.run(n as usize)?)
     }
 
     /// A crawler lab with SAC's `preset`, past its warm-up.
     #[wasm_bindgen(js_name = setupTraining)]
-    pub fn setup_training(&mut self, preset: &str) -> Result<(), JsError> {
+    pub fn setup_training(&mut self, preset: &str) -> Result<(), ThrownError> {
         self.lab = Some(bench::crawler_lab(preset, 1)?);
         Ok(())
     }
 
     /// `n` training steps (environment step plus learning).
     #[wasm_bindgen(js_name = trainSteps)]
-    pub fn train_steps(&mut self, n: u32) -> Result<(), JsError> {
-        let lab = self.lab.as_mut().ok_or_else(|| JsError::new("call setupTraining first"))?;
+    pub fn train_steps(&mut self, n: u32) -> Result<(), ThrownError> {
+        let lab =
+            self.lab.as_mut().ok_or_else(|| ThrownError::internal("call setupTraining first"))?;
         lab.advance(n as usize, crate::agent::Mode::Train)?;
         Ok(())
     }

@@ -8,6 +8,7 @@
 //! `{id, returns: number[], transitions: Float32Array}`. Both are plain objects, so they cross
 //! `postMessage` as they are (a transferable buffer for the transitions).
 
+use crate::wasm::error::ThrownError;
 use js_sys::{Array, Float32Array, Object, Reflect};
 use wasm_bindgen::prelude::*;
 
@@ -21,50 +22,57 @@ use crate::wasm::{
     config_from_js, count, is_plain_object, numbers, optional_string, record_layout, string, to_js,
 };
 
-fn get(obj: &JsValue, key: &str) -> Result<JsValue, JsError> {
+fn get(obj: &JsValue, key: &str) -> Result<JsValue, ThrownError> {
     let v = Reflect::get(obj, &JsValue::from_str(key))
-        .map_err(|_| JsError::new(&format!("expected an object with `{key}`")))?;
+        .map_err(|_| ThrownError::argument(key, format!("expected an object with `{key}`")))?;
     if v.is_undefined() {
-        return Err(JsError::new(&format!("the object has no `{key}`")));
+        return Err(ThrownError::argument(key, format!("the object has no `{key}`")));
     }
     Ok(v)
 }
 
-fn get_number(obj: &JsValue, key: &str) -> Result<f64, JsError> {
-    get(obj, key)?.as_f64().ok_or_else(|| JsError::new(&format!("`{key}` must be a number")))
+fn get_number(obj: &JsValue, key: &str) -> Result<f64, ThrownError> {
+    get(obj, key)?
+        .as_f64()
+        .ok_or_else(|| ThrownError::argument(key, format!("`{key}` must be a number")))
 }
 
-fn get_index(obj: &JsValue, key: &str) -> Result<usize, JsError> {
+fn get_index(obj: &JsValue, key: &str) -> Result<usize, ThrownError> {
     let x = get_number(obj, key)?;
     if x.is_finite() && x >= 0.0 && x.fract() == 0.0 && x <= 9_007_199_254_740_991.0 {
         Ok(x as usize)
     } else {
-        Err(JsError::new(&format!("`{key}` must be a whole number ≥ 0, got {x}")))
+        Err(ThrownError::argument(key, format!("`{key}` must be a whole number ≥ 0, got {x}")))
     }
 }
 
-fn get_numbers(obj: &JsValue, key: &str) -> Result<Vec<f64>, JsError> {
+fn get_numbers(obj: &JsValue, key: &str) -> Result<Vec<f64>, ThrownError> {
     let v = get(obj, key)?;
     if !Array::is_array(&v) {
-        return Err(JsError::new(&format!("`{key}` must be an array of numbers")));
+        return Err(ThrownError::argument(key, format!("`{key}` must be an array of numbers")));
     }
     Array::from(&v)
         .iter()
-        .map(|x| x.as_f64().ok_or_else(|| JsError::new(&format!("`{key}` must hold numbers only"))))
+        .map(|x| {
+            x.as_f64().ok_or_else(|| {
+                ThrownError::argument(key, format!("`{key}` must hold numbers only"))
+            })
+        })
         .collect()
 }
 
-fn set(obj: &Object, key: &str, value: &JsValue) -> Result<(), JsError> {
+fn set(obj: &Object, key: &str, value: &JsValue) -> Result<(), ThrownError> {
     Reflect::set(obj, &JsValue::from_str(key), value)
         .map(|_| ())
-        .map_err(|_| JsError::new("internal: cannot build the object"))
+        .map_err(|_| ThrownError::internal("internal: cannot build the object"))
 }
 
-fn kind_from(name: &str) -> Result<DesignKind, JsError> {
+fn kind_from(name: &str) -> Result<DesignKind, ThrownError> {
     crate::error::json_from_str(&format!("\"{name}\"")).map_err(|_| {
-        JsError::new(&format!(
-            "unknown design kind '{name}' (known: initial, optimised, random, cmaes)"
-        ))
+        ThrownError::argument(
+            "kind",
+            format!("unknown design kind '{name}' (known: initial, optimised, random, cmaes)"),
+        )
     })
 }
 
@@ -114,7 +122,7 @@ impl CodesignRun {
     #[wasm_bindgen(constructor)]
     pub fn new(
         #[wasm_bindgen(unchecked_param_type = "CodesignConfig | CodesignPreset")] config: JsValue,
-    ) -> Result<CodesignRun, JsError> {
+    ) -> Result<CodesignRun, ThrownError> {
         let preset = if is_plain_object(&config) {
             Reflect::get(&config, &JsValue::from_str("preset")).unwrap_or(JsValue::UNDEFINED)
         } else {
@@ -141,7 +149,7 @@ impl CodesignRun {
     /// empty when every design is done. Calling it again before submitting returns the same
     /// jobs, so after `resume` it re-issues the jobs that were in flight.
     #[wasm_bindgen(js_name = nextJobs, unchecked_return_type = "JobSpec[]")]
-    pub fn next_jobs(&mut self) -> Result<Array, JsError> {
+    pub fn next_jobs(&mut self) -> Result<Array, ThrownError> {
         let out = Array::new();
         for spec in self.0.next_jobs()? {
             let population = JsValue::from_str(&spec.population);
@@ -158,16 +166,20 @@ impl CodesignRun {
     pub fn submit(
         &mut self,
         #[wasm_bindgen(unchecked_param_type = "DesignJobResult")] result: JsValue,
-    ) -> Result<(), JsError> {
+    ) -> Result<(), ThrownError> {
         let transitions = get(&result, "transitions")?
             .dyn_into::<Float32Array>()
-            .map_err(|_| JsError::new("`transitions` must be a Float32Array"))?
+            .map_err(|_| {
+                ThrownError::argument("transitions", "`transitions` must be a Float32Array".into())
+            })?
             .to_vec();
         let id = get_index(&result, "id")?;
         let returns = get_numbers(&result, "returns")?;
         let run = Reflect::get(&result, &JsValue::from_str("run")).ok().and_then(|v| v.as_string());
         let run = run.ok_or_else(|| {
-            JsError::new(&format!(
+            ThrownError::argument(
+                "run",
+                format!(
                 "result for job {id} has no `run` fingerprint, so it may come from another run: \
                  `run` must be the string its job carried"
             ))
@@ -180,7 +192,7 @@ impl CodesignRun {
     /// about a millisecond; `max` an integer in [0, 1000000]), replaying saved rounds after
     /// `resumeSliced` as their turn comes; returns how many steps are left. Optional:
     /// `nextJobs()` does the rest.
-    pub fn train(&mut self, max: f64) -> Result<u32, JsError> {
+    pub fn train(&mut self, max: f64) -> Result<u32, ThrownError> {
         let max = count("CodesignRun.train", "max", max, MAX_STEPS_PER_CALL)?;
         Ok(self.0.train(max)? as u32)
     }
@@ -188,13 +200,13 @@ impl CodesignRun {
     /// Every finished design: `[{index, kind, design, lengths_mm, total_length, max_return,
     /// returns}]`, in design order.
     #[wasm_bindgen(unchecked_return_type = "DesignRecord[]")]
-    pub fn designs(&self) -> Result<JsValue, JsError> {
+    pub fn designs(&self) -> Result<JsValue, ThrownError> {
         to_js(&self.0.designs())
     }
 
     /// `{designs_done, designs_total, round, running: [{id, kind, design}], pending_updates}`.
     #[wasm_bindgen(unchecked_return_type = "Progress")]
-    pub fn progress(&self) -> Result<JsValue, JsError> {
+    pub fn progress(&self) -> Result<JsValue, ThrownError> {
         to_js(&self.0.progress())
     }
 
@@ -203,7 +215,7 @@ impl CodesignRun {
     /// length spreads, mm, in the same order) and `rho` (Pearson's ρ between total length and
     /// that spread among them; `null` when undefined).
     #[wasm_bindgen(unchecked_return_type = "CodesignFigure")]
-    pub fn summary(&self) -> Result<JsValue, JsError> {
+    pub fn summary(&self) -> Result<JsValue, ThrownError> {
         #[derive(serde::Serialize)]
         struct Figure<'a> {
             #[serde(flatten)]
@@ -221,7 +233,7 @@ impl CodesignRun {
     /// is in `[0, max_variable_length]` m) and `segment_pose` (`{fields: {name: offset}, length}`
     /// of one segment in `DesignJob.pose()`).
     #[wasm_bindgen(unchecked_return_type = "CodesignRunLayout")]
-    pub fn layout() -> Result<JsValue, JsError> {
+    pub fn layout() -> Result<JsValue, ThrownError> {
         to_js(&serde_json::json!({
             "segments": SEGMENTS,
             "max_variable_length": MAX_VARIABLE_LENGTH,
@@ -240,14 +252,14 @@ impl CodesignRun {
     pub fn surrogate(
         &mut self,
         #[wasm_bindgen(unchecked_param_type = "number[] | Float64Array")] design: JsValue,
-    ) -> Result<f64, JsError> {
+    ) -> Result<f64, ThrownError> {
         let design = numbers("CodesignRun.surrogate", "design", &design, MAX_VECTOR_LEN)?;
         Ok(self.0.surrogate(&design)?)
     }
 
     /// The run's effective config (every field, defaults filled in).
     #[wasm_bindgen(unchecked_return_type = "CodesignConfig")]
-    pub fn config(&self) -> Result<JsValue, JsError> {
+    pub fn config(&self) -> Result<JsValue, ThrownError> {
         to_js(self.0.config())
     }
 
@@ -275,7 +287,7 @@ impl CodesignRun {
     /// Throws on a file of another kind or version.
     pub fn resume(
         #[wasm_bindgen(unchecked_param_type = "string")] json: JsValue,
-    ) -> Result<CodesignRun, JsError> {
+    ) -> Result<CodesignRun, ThrownError> {
         let json = string("CodesignRun.resume", "json", &json, MAX_JSON_CHARS)?;
         Ok(CodesignRun(run::CodesignRun::resume(&json)?))
     }
@@ -285,7 +297,7 @@ impl CodesignRun {
     #[wasm_bindgen(js_name = resumeSliced)]
     pub fn resume_sliced(
         #[wasm_bindgen(unchecked_param_type = "string")] json: JsValue,
-    ) -> Result<CodesignRun, JsError> {
+    ) -> Result<CodesignRun, ThrownError> {
         let json = string("CodesignRun.resumeSliced", "json", &json, MAX_JSON_CHARS)?;
         Ok(CodesignRun(run::CodesignRun::resume_sliced(&json)?))
     }
@@ -306,16 +318,22 @@ impl DesignJob {
     #[wasm_bindgen(constructor)]
     pub fn new(
         #[wasm_bindgen(unchecked_param_type = "JobSpec")] job: JsValue,
-    ) -> Result<DesignJob, JsError> {
+    ) -> Result<DesignJob, ThrownError> {
         let kind = get(&job, "kind")?
             .as_string()
-            .ok_or_else(|| JsError::new("`kind` must be a string"))?;
-        let population = get(&job, "population")?
-            .as_string()
-            .ok_or_else(|| JsError::new("`population` must be the string nextJobs() gave"))?;
-        let run = get(&job, "run")?
-            .as_string()
-            .ok_or_else(|| JsError::new("`run` must be the fingerprint string nextJobs() gave"))?;
+            .ok_or_else(|| ThrownError::argument("kind", "`kind` must be a string".into()))?;
+        let population = get(&job, "population")?.as_string().ok_or_else(|| {
+            ThrownError::argument(
+                "population",
+                "`population` must be the string nextJobs() gave".into(),
+            )
+        })?;
+        let run = get(&job, "run")?.as_string().ok_or_else(|| {
+            ThrownError::argument(
+                "run",
+                "`run` must be the fingerprint string nextJobs() gave".into(),
+            )
+        })?;
         let spec = JobSpec {
             run,
             id: get_index(&job, "id")?,
@@ -336,7 +354,7 @@ impl DesignJob {
     /// Trains up to `steps` environment steps (0.05 s each; an integer in [0, 10000]). Returns
     /// `{steps_done, episodes_done, episode_return, last_return, done}`.
     #[wasm_bindgen(unchecked_return_type = "JobProgress")]
-    pub fn advance(&mut self, steps: f64) -> Result<JsValue, JsError> {
+    pub fn advance(&mut self, steps: f64) -> Result<JsValue, ThrownError> {
         let steps = count("DesignJob.advance", "steps", steps, MAX_DEEP_STEPS_PER_CALL)?;
         to_js(&self.0.advance(steps)?)
     }
@@ -369,7 +387,7 @@ impl DesignJob {
 
     /// `{run, id, returns, transitions: Float32Array}` once every episode has run; throws before.
     #[wasm_bindgen(unchecked_return_type = "DesignJobResult")]
-    pub fn result(&self) -> Result<Object, JsError> {
+    pub fn result(&self) -> Result<Object, ThrownError> {
         let r = self.0.result()?;
         let obj = Object::new();
         set(&obj, "run", &JsValue::from_str(&r.run))?;

@@ -1,6 +1,7 @@
 //! `DeepLab` for JS: SAC on Pendulum or the crawler (its extras in `wasm::crawler`), or DQN on
 //! CartPole, trained step by step in a worker.
 
+use crate::wasm::error::ThrownError;
 use wasm_bindgen::prelude::*;
 
 use crate::agent::Mode;
@@ -48,7 +49,7 @@ impl DeepLab {
     #[wasm_bindgen(constructor)]
     pub fn new(
         #[wasm_bindgen(unchecked_param_type = "DeepLabConfig")] config: JsValue,
-    ) -> Result<DeepLab, JsError> {
+    ) -> Result<DeepLab, ThrownError> {
         let config: DeepLabConfig = config_from_js(&config)?;
         Ok(DeepLab(lab::DeepLab::new(config)?))
     }
@@ -58,7 +59,7 @@ impl DeepLab {
     /// episodes_finished, total_steps, episode_steps, episode_return, last_return, recent_mean,
     /// greedy_episode, learner: {updates, loss, actor_loss, alpha, entropy, epsilon, mean_q}}`.
     #[wasm_bindgen(unchecked_return_type = "DeepAdvance")]
-    pub fn advance(&mut self, steps: f64, greedy: bool) -> Result<JsValue, JsError> {
+    pub fn advance(&mut self, steps: f64, greedy: bool) -> Result<JsValue, ThrownError> {
         let steps = count("DeepLab.advance", "steps", steps, MAX_DEEP_STEPS_PER_CALL)?;
         let mode = if greedy { Mode::Greedy } else { Mode::Train };
         to_js(&self.0.advance(steps, mode)?)
@@ -67,7 +68,7 @@ impl DeepLab {
     /// `n` gradient steps (an integer in [0, 10000]) on the replay buffer without stepping the
     /// environment.
     #[wasm_bindgen(js_name = trainUpdates)]
-    pub fn train_updates(&mut self, n: f64) -> Result<(), JsError> {
+    pub fn train_updates(&mut self, n: f64) -> Result<(), ThrownError> {
         let n = count("DeepLab.trainUpdates", "n", n, MAX_DEEP_STEPS_PER_CALL)?;
         Ok(self.0.train_updates(n)?)
     }
@@ -75,7 +76,7 @@ impl DeepLab {
     /// Returns of `episodes` (an integer in [0, 1000]) greedy episodes on a separate environment
     /// seeded `seed, seed + 1, …` (`seed` an integer in [0, 2^53 - 1]; training is not
     /// disturbed).
-    pub fn evaluate(&mut self, episodes: f64, seed: f64) -> Result<Vec<f64>, JsError> {
+    pub fn evaluate(&mut self, episodes: f64, seed: f64) -> Result<Vec<f64>, ThrownError> {
         let episodes = count("DeepLab.evaluate", "episodes", episodes, MAX_EVALUATE_EPISODES)?;
         let seed = self::seed("DeepLab.evaluate", "seed", seed)?;
         Ok(self.0.evaluate(episodes, seed)?)
@@ -84,7 +85,7 @@ impl DeepLab {
     /// Training episodes from index `from` (an integer in [0, 2^32 - 1]) on, flat: `[episode,
     /// steps, total_reward, terminated (0/1), end_step]` per episode.
     #[wasm_bindgen(js_name = historySince)]
-    pub fn history_since(&self, from: f64) -> Result<Vec<f64>, JsError> {
+    pub fn history_since(&self, from: f64) -> Result<Vec<f64>, ThrownError> {
         let from = count("DeepLab.historySince", "from", from, MAX_INDEX)?;
         let history = self.0.history();
         let from = from.min(history.len());
@@ -120,7 +121,7 @@ impl DeepLab {
     /// `{history, episode, crawler_module}`, each `{fields: {name: offset}, length}`: one episode
     /// of `historySince()`, `episode()`, and one module of `crawlerPose()`.
     #[wasm_bindgen(unchecked_return_type = "DeepLabLayout")]
-    pub fn layout() -> Result<JsValue, JsError> {
+    pub fn layout() -> Result<JsValue, ThrownError> {
         to_js(&serde_json::json!({
             "history": record_layout(&HISTORY_FIELDS),
             "episode": record_layout(&EPISODE_FIELDS),
@@ -134,7 +135,7 @@ impl DeepLab {
     pub fn policy_action(
         &mut self,
         #[wasm_bindgen(unchecked_param_type = "Float32Array | number[]")] obs: JsValue,
-    ) -> Result<Vec<f32>, JsError> {
+    ) -> Result<Vec<f32>, ThrownError> {
         let obs = numbers("DeepLab.policyAction", "obs", &obs, MAX_VECTOR_LEN)?;
         let obs: Vec<f32> = obs.into_iter().map(|x| x as f32).collect();
         Ok(self.0.policy_action(&obs)?)
@@ -143,7 +144,7 @@ impl DeepLab {
     /// The learner's latest figures: `{updates, loss, actor_loss, alpha, entropy, epsilon,
     /// mean_q}` (fields that do not apply are `null`).
     #[wasm_bindgen(unchecked_return_type = "LearnerStats")]
-    pub fn stats(&self) -> Result<JsValue, JsError> {
+    pub fn stats(&self) -> Result<JsValue, ThrownError> {
         to_js(&self.0.learner_stats())
     }
 
@@ -173,13 +174,13 @@ impl DeepLab {
     /// `sac` config: `{...DeepLab.sacPreset("crawler"), hidden: [32, 32]}`. Throws on an
     /// unknown name.
     #[wasm_bindgen(js_name = sacPreset, unchecked_return_type = "SacConfig")]
-    pub fn sac_preset(name: &str) -> Result<JsValue, JsError> {
+    pub fn sac_preset(name: &str) -> Result<JsValue, ThrownError> {
         to_js(&crate::agent::sac::SacConfig::preset(name)?)
     }
 
     /// The lab's effective config (every field, defaults filled in).
     #[wasm_bindgen(unchecked_return_type = "DeepLabConfig")]
-    pub fn config(&self) -> Result<JsValue, JsError> {
+    pub fn config(&self) -> Result<JsValue, ThrownError> {
         to_js(self.0.config())
     }
 
@@ -195,7 +196,7 @@ impl DeepLab {
     pub fn import_json(
         &mut self,
         #[wasm_bindgen(unchecked_param_type = "string")] json: JsValue,
-    ) -> Result<(), JsError> {
+    ) -> Result<(), ThrownError> {
         let json = string("DeepLab.importJson", "json", &json, MAX_JSON_CHARS)?;
         Ok(self.0.import_json(&json)?)
     }

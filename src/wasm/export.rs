@@ -2,6 +2,7 @@
 //! model as bytes (a `Uint8Array`). `exportC`'s optional choice is `{own_tanh, int8}` (booleans,
 //! both false by default), read with `config_from_js` like every config.
 
+use crate::wasm::error::ThrownError;
 use wasm_bindgen::prelude::*;
 
 use crate::export::c_mlp::{self, CChoice};
@@ -12,7 +13,7 @@ use crate::wasm::deep::DeepLab;
 use crate::wasm::light_snake::LightSnakeLab;
 use crate::wasm::snake_game::{SnakeGameLab, kind};
 
-fn read_choice(value: Option<JsValue>) -> Result<CChoice, JsError> {
+fn read_choice(value: Option<JsValue>) -> Result<CChoice, ThrownError> {
     config_from_js(&value.unwrap_or(JsValue::UNDEFINED))
 }
 
@@ -25,14 +26,14 @@ impl DeepLab {
     pub fn export_c(
         &self,
         #[wasm_bindgen(unchecked_optional_param_type = "CChoice")] choice: Option<JsValue>,
-    ) -> Result<String, JsError> {
+    ) -> Result<String, ThrownError> {
         Ok(self.0.export_c(read_choice(choice)?)?)
     }
 
     /// The policy as an ONNX model (opset 17): input `observation`, output `action` (and DQN's
     /// `q_values`).
     #[wasm_bindgen(js_name = exportOnnx)]
-    pub fn export_onnx(&self) -> Result<Vec<u8>, JsError> {
+    pub fn export_onnx(&self) -> Result<Vec<u8>, ThrownError> {
         Ok(self.0.export_onnx()?)
     }
 }
@@ -56,7 +57,7 @@ impl SnakeGameLab {
         &self,
         #[wasm_bindgen(unchecked_optional_param_type = "LearnerKind")] learner: Option<JsValue>,
         #[wasm_bindgen(unchecked_optional_param_type = "CChoice")] choice: Option<JsValue>,
-    ) -> Result<String, JsError> {
+    ) -> Result<String, ThrownError> {
         let kind = kind("SnakeGameLab.exportC", learner)?;
         Ok(self.0.learner(kind)?.export_c(read_choice(choice)?)?)
     }
@@ -66,7 +67,7 @@ impl SnakeGameLab {
     pub fn export_onnx(
         &self,
         #[wasm_bindgen(unchecked_optional_param_type = "LearnerKind")] learner: Option<JsValue>,
-    ) -> Result<Vec<u8>, JsError> {
+    ) -> Result<Vec<u8>, ThrownError> {
         Ok(self.0.learner(kind("SnakeGameLab.exportOnnx", learner)?)?.export_onnx()?)
     }
 }
@@ -79,14 +80,14 @@ impl DesignJob {
     pub fn export_c(
         &self,
         #[wasm_bindgen(unchecked_optional_param_type = "CChoice")] choice: Option<JsValue>,
-    ) -> Result<String, JsError> {
+    ) -> Result<String, ThrownError> {
         let observations = self.0.recorded_observations();
         Ok(c_mlp::export(&self.0.neural_policy()?, read_choice(choice)?, &observations)?)
     }
 
     /// This design's individual actor as an ONNX model.
     #[wasm_bindgen(js_name = exportOnnx)]
-    pub fn export_onnx(&self) -> Result<Vec<u8>, JsError> {
+    pub fn export_onnx(&self) -> Result<Vec<u8>, ThrownError> {
         Ok(onnx::model(&self.0.neural_policy()?))
     }
 }

@@ -10,6 +10,7 @@
 //!
 //! Units are metres and radians; y points up (flip it when drawing on a canvas).
 
+use crate::wasm::error::ThrownError;
 use wasm_bindgen::prelude::*;
 
 use crate::agent::Mode;
@@ -34,23 +35,27 @@ const MAX_TRIALS_PER_CALL: u32 = 1_000;
 const MAX_KICK_SPEED: f64 = 10.0;
 
 /// `name` (a string argument of `method`) as a mode.
-fn mode(method: &str, name: &JsValue) -> Result<Mode, JsError> {
+fn mode(method: &str, name: &JsValue) -> Result<Mode, ThrownError> {
     match string(method, "mode", name, MAX_NAME_CHARS)?.as_str() {
         "train" => Ok(Mode::Train),
         "greedy" => Ok(Mode::Greedy),
         "behave" => Ok(Mode::Behave),
-        other => {
-            Err(JsError::new(&format!("unknown mode '{other}' (known: train, greedy, behave)")))
-        }
+        other => Err(ThrownError::argument(
+            "mode",
+            format!("unknown mode '{other}' (known: train, greedy, behave)"),
+        )),
     }
 }
 
 /// `name` (a string argument of `method`) as an arena.
-fn arena(method: &str, name: &JsValue) -> Result<ArenaKind, JsError> {
+fn arena(method: &str, name: &JsValue) -> Result<ArenaKind, ThrownError> {
     match string(method, "arena", name, MAX_NAME_CHARS)?.as_str() {
         "empty" => Ok(ArenaKind::Empty),
         "pegs" => Ok(ArenaKind::Pegs),
-        other => Err(JsError::new(&format!("unknown arena '{other}' (known: empty, pegs)"))),
+        other => Err(ThrownError::argument(
+            "arena",
+            format!("unknown arena '{other}' (known: empty, pegs)"),
+        )),
     }
 }
 
@@ -86,7 +91,7 @@ impl LightSnakeLab {
     #[wasm_bindgen(constructor)]
     pub fn new(
         #[wasm_bindgen(unchecked_param_type = "LightSnakeLabConfig")] config: JsValue,
-    ) -> Result<LightSnakeLab, JsError> {
+    ) -> Result<LightSnakeLab, ThrownError> {
         let config: LightSnakeLabConfig = config_from_js(&config)?;
         Ok(LightSnakeLab(lab::LightSnakeLab::new(config)?))
     }
@@ -98,7 +103,7 @@ impl LightSnakeLab {
         &mut self,
         decisions: f64,
         #[wasm_bindgen(unchecked_param_type = "Mode")] mode: JsValue,
-    ) -> Result<JsValue, JsError> {
+    ) -> Result<JsValue, ThrownError> {
         let method = "LightSnakeLab.advanceDecisions";
         let decisions = count(method, "decisions", decisions, MAX_DECISIONS_PER_CALL)?;
         to_js(&self.0.advance_decisions(decisions, self::mode(method, &mode)?)?)
@@ -112,7 +117,7 @@ impl LightSnakeLab {
         &mut self,
         seconds: f64,
         #[wasm_bindgen(unchecked_param_type = "Mode")] mode: JsValue,
-    ) -> Result<JsValue, JsError> {
+    ) -> Result<JsValue, ThrownError> {
         // The lab checks `seconds` itself (native callers need the bound too).
         to_js(&self.0.advance_time(seconds, self::mode("LightSnakeLab.advanceTime", &mode)?)?)
     }
@@ -120,7 +125,7 @@ impl LightSnakeLab {
     /// Trains until `trials` (an integer in [0, 1000]) more trials have finished. Returns their
     /// records.
     #[wasm_bindgen(js_name = trainTrials, unchecked_return_type = "TrialRecord[]")]
-    pub fn train_trials(&mut self, trials: f64) -> Result<JsValue, JsError> {
+    pub fn train_trials(&mut self, trials: f64) -> Result<JsValue, ThrownError> {
         let trials = count("LightSnakeLab.trainTrials", "trials", trials, MAX_TRIALS_PER_CALL)?;
         let records = self.0.train_trials(trials)?.to_vec();
         to_js(&records)
@@ -131,7 +136,7 @@ impl LightSnakeLab {
     /// bins), `tail_angles_deg` (one per tail bin; state = light bin × tail bins + tail bin) and
     /// `out_of_view` (the graph node of "light out of view").
     #[wasm_bindgen(unchecked_return_type = "LightSnakeLabLayout")]
-    pub fn layout() -> Result<JsValue, JsError> {
+    pub fn layout() -> Result<JsValue, ThrownError> {
         // A struct, not `json!`: serialized directly, the f32 thresholds keep their shortest
         // decimals (1.19, not 1.190000057220459), which the page prints as labels.
         #[derive(serde::Serialize)]
@@ -176,7 +181,7 @@ impl LightSnakeLab {
     /// Trial records from index `from` (an integer in [0, 2^32 - 1]) on: `[{trial, mode, arena,
     /// reward_preset, decisions, total_reward, seconds, end, epsilon}]`.
     #[wasm_bindgen(js_name = historySince, unchecked_return_type = "TrialRecord[]")]
-    pub fn history_since(&self, from: f64) -> Result<JsValue, JsError> {
+    pub fn history_since(&self, from: f64) -> Result<JsValue, ThrownError> {
         let from = count("LightSnakeLab.historySince", "from", from, MAX_INDEX)?;
         let history = self.0.history();
         let from = from.min(history.len());
@@ -200,7 +205,7 @@ impl LightSnakeLab {
     pub fn visits(
         &self,
         #[wasm_bindgen(unchecked_param_type = "ArenaKind")] arena: JsValue,
-    ) -> Result<Vec<f64>, JsError> {
+    ) -> Result<Vec<f64>, ThrownError> {
         Ok(self
             .0
             .graph(self::arena("LightSnakeLab.visits", &arena)?)
@@ -214,7 +219,7 @@ impl LightSnakeLab {
     pub fn transitions(
         &self,
         #[wasm_bindgen(unchecked_param_type = "ArenaKind")] arena: JsValue,
-    ) -> Result<Vec<f64>, JsError> {
+    ) -> Result<Vec<f64>, ThrownError> {
         Ok(self
             .0
             .graph(self::arena("LightSnakeLab.transitions", &arena)?)
@@ -247,7 +252,7 @@ impl LightSnakeLab {
     pub fn set_reward(
         &mut self,
         #[wasm_bindgen(unchecked_param_type = "RewardPreset")] preset: JsValue,
-    ) -> Result<(), JsError> {
+    ) -> Result<(), ThrownError> {
         let preset = string("LightSnakeLab.setReward", "preset", &preset, MAX_NAME_CHARS)?;
         self.0.set_reward(RewardPreset::from_name(&preset)?);
         Ok(())
@@ -264,7 +269,7 @@ impl LightSnakeLab {
     pub fn set_arena(
         &mut self,
         #[wasm_bindgen(unchecked_param_type = "ArenaKind")] arena: JsValue,
-    ) -> Result<(), JsError> {
+    ) -> Result<(), ThrownError> {
         self.0.set_arena(self::arena("LightSnakeLab.setArena", &arena)?);
         Ok(())
     }
@@ -286,12 +291,12 @@ impl LightSnakeLab {
 
     /// A fresh table, history and graphs.
     #[wasm_bindgen(js_name = resetLearning)]
-    pub fn reset_learning(&mut self) -> Result<(), JsError> {
+    pub fn reset_learning(&mut self) -> Result<(), ThrownError> {
         Ok(self.0.reset_learning()?)
     }
 
     /// Changes link `link`'s velocity by `(dvx, dvy)` m/s (each a number in [-10, 10]): a poke.
-    pub fn kick(&mut self, link: f64, dvx: f64, dvy: f64) -> Result<(), JsError> {
+    pub fn kick(&mut self, link: f64, dvx: f64, dvy: f64) -> Result<(), ThrownError> {
         let method = "LightSnakeLab.kick";
         let link = count(method, "link", link, MAX_INDEX)?;
         let dvx = number(method, "dvx", dvx, -MAX_KICK_SPEED, MAX_KICK_SPEED)?;
@@ -311,20 +316,20 @@ impl LightSnakeLab {
     pub fn import_json(
         &mut self,
         #[wasm_bindgen(unchecked_param_type = "string")] json: JsValue,
-    ) -> Result<(), JsError> {
+    ) -> Result<(), ThrownError> {
         let json = string("LightSnakeLab.importJson", "json", &json, MAX_JSON_CHARS)?;
         Ok(self.0.import_json(&json)?)
     }
 
     /// The config a lab gets when given none: the page fills its form from it.
     #[wasm_bindgen(js_name = defaultConfig, unchecked_return_type = "LightSnakeLabConfig")]
-    pub fn default_config() -> Result<JsValue, JsError> {
+    pub fn default_config() -> Result<JsValue, ThrownError> {
         to_js(&LightSnakeLabConfig::default())
     }
 
     /// The current config.
     #[wasm_bindgen(unchecked_return_type = "LightSnakeLabConfig")]
-    pub fn config(&self) -> Result<JsValue, JsError> {
+    pub fn config(&self) -> Result<JsValue, ThrownError> {
         to_js(self.0.config())
     }
 

@@ -4,6 +4,7 @@
 //! `[row, col, heading (0 up, 1 right, 2 down, 3 left), steps in the running episode, its reward
 //! so far, ε, watching (1 = greedy episode), training episodes done]`.
 
+use crate::wasm::error::ThrownError;
 use wasm_bindgen::prelude::*;
 
 use crate::agent::Mode;
@@ -43,7 +44,7 @@ impl MazeLab {
     #[wasm_bindgen(constructor)]
     pub fn new(
         #[wasm_bindgen(unchecked_param_type = "MazeLabConfig")] config: JsValue,
-    ) -> Result<MazeLab, JsError> {
+    ) -> Result<MazeLab, ThrownError> {
         let config: MazeLabConfig = config_from_js(&config)?;
         Ok(MazeLab(lab::MazeLab::new(config)?))
     }
@@ -51,7 +52,7 @@ impl MazeLab {
     /// Runs up to `steps` steps (an integer in [0, 1000000]), learning, or with `greedy`
     /// watching the greedy policy. Returns `{steps, episodes_finished, greedy_episode}`.
     #[wasm_bindgen(unchecked_return_type = "MazeAdvance")]
-    pub fn advance(&mut self, steps: f64, greedy: bool) -> Result<JsValue, JsError> {
+    pub fn advance(&mut self, steps: f64, greedy: bool) -> Result<JsValue, ThrownError> {
         let steps = count("MazeLab.advance", "steps", steps, MAX_STEPS_PER_CALL)?;
         let mode = if greedy { Mode::Greedy } else { Mode::Train };
         to_js(&self.0.advance(steps, mode)?)
@@ -60,7 +61,7 @@ impl MazeLab {
     /// `{pose, history}`: each `{fields: {name: offset}, length}` for `pose()` and one episode
     /// of `historySince()`.
     #[wasm_bindgen(unchecked_return_type = "MazeLabLayout")]
-    pub fn layout() -> Result<JsValue, JsError> {
+    pub fn layout() -> Result<JsValue, ThrownError> {
         to_js(&serde_json::json!({
             "pose": record_layout(&POSE_FIELDS),
             "history": record_layout(&HISTORY_FIELDS),
@@ -105,7 +106,7 @@ impl MazeLab {
     /// total_reward, reached_goal (0/1), epsilon]` per episode. Only the newest 100,000 are kept.
     /// `from` is an integer in [0, 2^32 - 1].
     #[wasm_bindgen(js_name = historySince)]
-    pub fn history_since(&self, from: f64) -> Result<Vec<f64>, JsError> {
+    pub fn history_since(&self, from: f64) -> Result<Vec<f64>, ThrownError> {
         let from = count("MazeLab.historySince", "from", from, MAX_INDEX)?;
         Ok(self
             .0
@@ -126,26 +127,26 @@ impl MazeLab {
 
     /// `{grid, start, heading, goal}` with `grid[row][col]` 0 = open, 1 = wall.
     #[wasm_bindgen(unchecked_return_type = "MazeSpec")]
-    pub fn maze(&self) -> Result<JsValue, JsError> {
+    pub fn maze(&self) -> Result<JsValue, ThrownError> {
         to_js(&self.0.env().maze().to_spec())
     }
 
     /// The config a lab gets when given none: the page fills its form from it.
     #[wasm_bindgen(js_name = defaultConfig, unchecked_return_type = "MazeLabConfig")]
-    pub fn default_config() -> Result<JsValue, JsError> {
+    pub fn default_config() -> Result<JsValue, ThrownError> {
         to_js(&MazeLabConfig::default())
     }
 
     /// The current config (with the maze as edited).
     #[wasm_bindgen(unchecked_return_type = "MazeLabConfig")]
-    pub fn config(&self) -> Result<JsValue, JsError> {
+    pub fn config(&self) -> Result<JsValue, ThrownError> {
         to_js(self.0.config())
     }
 
     /// Toggles a wall (`row`, `col` integers inside the grid); throws (and changes nothing) if
     /// that would cut off the goal.
     #[wasm_bindgen(js_name = toggleWall)]
-    pub fn toggle_wall(&mut self, row: f64, col: f64) -> Result<(), JsError> {
+    pub fn toggle_wall(&mut self, row: f64, col: f64) -> Result<(), ThrownError> {
         let row = count("MazeLab.toggleWall", "row", row, MAX_INDEX)?;
         let col = count("MazeLab.toggleWall", "col", col, MAX_INDEX)?;
         Ok(self.0.toggle_wall((row, col))?)
@@ -157,23 +158,24 @@ impl MazeLab {
     pub fn set_maze(
         &mut self,
         #[wasm_bindgen(unchecked_param_type = "MazeChoice")] choice: JsValue,
-    ) -> Result<(), JsError> {
-        let json = js_sys::JSON::stringify(&choice)
-            .map_err(|_| JsError::new("maze choice must be a string or an object"))?;
+    ) -> Result<(), ThrownError> {
+        let json = js_sys::JSON::stringify(&choice).map_err(|_| {
+            ThrownError::argument("choice", "maze choice must be a string or an object".into())
+        })?;
         let choice: MazeChoice = crate::error::json_from_str(&json.as_string().unwrap_or_default())
-            .map_err(|e| JsError::new(&format!("invalid maze choice: {e}")))?;
+            .map_err(|e| ThrownError::argument("choice", format!("invalid maze choice: {e}")))?;
         Ok(self.0.set_maze(choice)?)
     }
 
     /// `{cell_moves, actions}` of the shortest route.
     #[wasm_bindgen(unchecked_return_type = "Shortest")]
-    pub fn shortest(&self) -> Result<JsValue, JsError> {
+    pub fn shortest(&self) -> Result<JsValue, ThrownError> {
         to_js(&self.0.shortest()?)
     }
 
     /// Steps the greedy policy needs from the start, or `undefined` if it never arrives.
     #[wasm_bindgen(js_name = greedyStepsToGoal)]
-    pub fn greedy_steps_to_goal(&self) -> Result<Option<u32>, JsError> {
+    pub fn greedy_steps_to_goal(&self) -> Result<Option<u32>, ThrownError> {
         Ok(self.0.greedy_steps_to_goal()?.map(|s| s as u32))
     }
 
@@ -195,7 +197,7 @@ impl MazeLab {
     pub fn import_json(
         &mut self,
         #[wasm_bindgen(unchecked_param_type = "string")] json: JsValue,
-    ) -> Result<(), JsError> {
+    ) -> Result<(), ThrownError> {
         let json = string("MazeLab.importJson", "json", &json, MAX_JSON_CHARS)?;
         Ok(self.0.import_json(&json)?)
     }
@@ -205,7 +207,7 @@ impl MazeLab {
     /// reached_goal, simulated_seconds, trajectory}`, the trajectory as `[x, y, angle]` every 5
     /// physics steps (20 per simulated second; metres, y up, cell size 0.5 m).
     #[wasm_bindgen(js_name = deployPhysics, unchecked_return_type = "Deployment")]
-    pub fn deploy_physics(&self, max_actions: f64) -> Result<JsValue, JsError> {
+    pub fn deploy_physics(&self, max_actions: f64) -> Result<JsValue, ThrownError> {
         let max_actions =
             count("MazeLab.deployPhysics", "max_actions", max_actions, MAX_DEPLOY_ACTIONS)?;
         to_js(&self.0.deploy_physics(max_actions)?)

@@ -1,5 +1,5 @@
 //! Thin `#[wasm_bindgen]` facades over the core. They convert types and errors and hold large
-//! state behind opaque handles; no logic lives here. Every fallible call returns `JsError` (wasm-bindgen converts
+//! state behind opaque handles; no logic lives here. Every fallible call returns `ThrownError` (wasm-bindgen converts
 //! our `Error` through its `std::error::Error` impl with `?`), so a bad input throws a readable JS `Error` and never panics the instance.
 //!
 //! Every argument is checked here before it is used, with the helpers below: numbers cross as
@@ -14,6 +14,7 @@ pub mod codesign;
 pub mod crawler;
 pub mod deep;
 pub mod envs;
+pub mod error;
 pub mod export;
 pub mod light_snake;
 pub mod maze;
@@ -24,6 +25,7 @@ pub mod types;
 use js_sys::{Array, Float32Array, Float64Array, JsString, Object, Reflect, Uint8Array};
 
 use crate::error::read_config;
+use crate::wasm::error::ThrownError;
 use wasm_bindgen::JsCast;
 use wasm_bindgen::prelude::*;
 
@@ -60,24 +62,30 @@ fn shown(value: f64) -> String {
 
 /// An integer in `[0, max]` (`bound` is `max` as the message shows it), refused (NaN,
 /// fractions, negatives, above `max`) with a message that names `method`, `name` and the bound.
-fn integer(method: &str, name: &str, value: f64, max: f64, bound: &str) -> Result<f64, JsError> {
+fn integer(
+    method: &str,
+    name: &str,
+    value: f64,
+    max: f64,
+    bound: &str,
+) -> Result<f64, ThrownError> {
     if value.is_finite() && value >= 0.0 && value.fract() == 0.0 && value <= max {
         Ok(value)
     } else {
-        Err(JsError::new(&format!(
-            "{method}: `{name}` must be an integer in [0, {bound}], got {}",
-            shown(value)
-        )))
+        Err(ThrownError::argument(
+            name,
+            format!("{method}: `{name}` must be an integer in [0, {bound}], got {}", shown(value)),
+        ))
     }
 }
 
 /// A count or index: an integer in `[0, max]`.
-pub(crate) fn count(method: &str, name: &str, value: f64, max: u32) -> Result<usize, JsError> {
+pub(crate) fn count(method: &str, name: &str, value: f64, max: u32) -> Result<usize, ThrownError> {
     integer(method, name, value, max as f64, &max.to_string()).map(|v| v as usize)
 }
 
 /// A seed: an integer in `[0, 2^53 - 1]`.
-pub(crate) fn seed(method: &str, name: &str, value: f64) -> Result<u64, JsError> {
+pub(crate) fn seed(method: &str, name: &str, value: f64) -> Result<u64, ThrownError> {
     integer(method, name, value, MAX_SEED, "2^53 - 1").map(|v| v as u64)
 }
 
@@ -88,14 +96,14 @@ pub(crate) fn number(
     value: f64,
     lo: f64,
     hi: f64,
-) -> Result<f64, JsError> {
+) -> Result<f64, ThrownError> {
     if value.is_finite() && value >= lo && value <= hi {
         Ok(value)
     } else {
-        Err(JsError::new(&format!(
-            "{method}: `{name}` must be a number in [{lo}, {hi}], got {}",
-            shown(value)
-        )))
+        Err(ThrownError::argument(
+            name,
+            format!("{method}: `{name}` must be a number in [{lo}, {hi}], got {}", shown(value)),
+        ))
     }
 }
 
@@ -116,15 +124,21 @@ pub(crate) fn string(
     name: &str,
     value: &JsValue,
     max_chars: u32,
-) -> Result<String, JsError> {
+) -> Result<String, ThrownError> {
     let text = value.dyn_ref::<JsString>().ok_or_else(|| {
-        JsError::new(&format!("{method}: `{name}` must be a string, got {}", type_name(value)))
+        ThrownError::argument(
+            name,
+            format!("{method}: `{name}` must be a string, got {}", type_name(value)),
+        )
     })?;
     if text.length() > max_chars {
-        return Err(JsError::new(&format!(
-            "{method}: `{name}` must be at most {max_chars} characters long, got {}",
-            text.length()
-        )));
+        return Err(ThrownError::argument(
+            name,
+            format!(
+                "{method}: `{name}` must be at most {max_chars} characters long, got {}",
+                text.length()
+            ),
+        ));
     }
     Ok(String::from(text))
 }
@@ -135,7 +149,7 @@ pub(crate) fn optional_string(
     name: &str,
     value: &JsValue,
     max_chars: u32,
-) -> Result<Option<String>, JsError> {
+) -> Result<Option<String>, ThrownError> {
     if value.is_undefined() || value.is_null() {
         return Ok(None);
     }
@@ -148,16 +162,22 @@ pub(crate) fn numbers(
     name: &str,
     value: &JsValue,
     max_len: u32,
-) -> Result<Vec<f64>, JsError> {
+) -> Result<Vec<f64>, ThrownError> {
     let wrong = || {
-        JsError::new(&format!(
-            "{method}: `{name}` must be a Float32Array, a Float64Array or an array of numbers, \
+        ThrownError::argument(
+            name,
+            format!(
+                "{method}: `{name}` must be a Float32Array, a Float64Array or an array of numbers, \
              got {}",
-            type_name(value)
-        ))
+                type_name(value)
+            ),
+        )
     };
     let too_long = |len: u32| {
-        JsError::new(&format!("{method}: `{name}` must hold at most {max_len} numbers, got {len}"))
+        ThrownError::argument(
+            name,
+            format!("{method}: `{name}` must hold at most {max_len} numbers, got {len}"),
+        )
     };
     if let Some(array) = value.dyn_ref::<Float32Array>() {
         if array.length() > max_len {
@@ -182,10 +202,10 @@ pub(crate) fn numbers(
         .iter()
         .map(|x| {
             x.as_f64().ok_or_else(|| {
-                JsError::new(&format!(
-                    "{method}: `{name}` must hold numbers only, got {}",
-                    type_name(&x)
-                ))
+                ThrownError::argument(
+                    name,
+                    format!("{method}: `{name}` must hold numbers only, got {}", type_name(&x)),
+                )
             })
         })
         .collect()
@@ -197,15 +217,18 @@ pub(crate) fn bytes(
     name: &str,
     value: &JsValue,
     max_len: u32,
-) -> Result<Vec<u8>, JsError> {
+) -> Result<Vec<u8>, ThrownError> {
     let array = value.dyn_ref::<Uint8Array>().ok_or_else(|| {
-        JsError::new(&format!("{method}: `{name}` must be a Uint8Array, got {}", kind_name(value)))
+        ThrownError::argument(
+            name,
+            format!("{method}: `{name}` must be a Uint8Array, got {}", kind_name(value)),
+        )
     })?;
     if array.length() > max_len {
-        return Err(JsError::new(&format!(
-            "{method}: `{name}` must hold at most {max_len} bytes, got {}",
-            array.length()
-        )));
+        return Err(ThrownError::argument(
+            name,
+            format!("{method}: `{name}` must hold at most {max_len} bytes, got {}", array.length()),
+        ));
     }
     Ok(array.to_vec())
 }
@@ -239,9 +262,15 @@ pub(crate) fn is_plain_object(value: &JsValue) -> bool {
 /// position), every number finite (NaN and Infinity are never a setting; JSON text turned them
 /// into `null`, which meant "the default"), and `undefined` fields are absent. `path` is where
 /// `value` sits (empty for the whole config), for the message.
-fn config_value(value: &JsValue, path: &str, depth: usize) -> Result<serde_json::Value, JsError> {
+fn config_value(
+    value: &JsValue,
+    path: &str,
+    depth: usize,
+) -> Result<serde_json::Value, ThrownError> {
     use serde_json::Value;
-    let at = |what: String| JsError::new(&format!("invalid config at `{path}`: {what}"));
+    let at = |what: String| {
+        ThrownError::config_format(path, format!("invalid config at `{path}`: {what}"))
+    };
     if depth > MAX_CONFIG_DEPTH {
         return Err(at(format!("nested deeper than {MAX_CONFIG_DEPTH} levels")));
     }
@@ -300,23 +329,23 @@ fn config_value(value: &JsValue, path: &str, depth: usize) -> Result<serde_json:
 /// so `deny_unknown_fields` never fires and a `Map` or an array reads as all defaults.
 pub(crate) fn config_from_js<T: serde::de::DeserializeOwned + Default>(
     value: &JsValue,
-) -> Result<T, JsError> {
+) -> Result<T, ThrownError> {
     if value.is_undefined() || value.is_null() {
         return Ok(T::default());
     }
     if !is_plain_object(value) {
-        return Err(JsError::new(&format!(
-            "invalid config: config must be a plain object, got {}",
-            kind_name(value)
-        )));
+        return Err(ThrownError::config_format(
+            "",
+            format!("invalid config: config must be a plain object, got {}", kind_name(value)),
+        ));
     }
     Ok(read_config(config_value(value, "", 0)?)?)
 }
 
 /// Hands a serde value to JS as a plain object.
-pub(crate) fn to_js<T: serde::Serialize>(value: &T) -> Result<JsValue, JsError> {
-    let json = serde_json::to_string(value).map_err(|e| JsError::new(&e.to_string()))?;
-    js_sys::JSON::parse(&json).map_err(|_| JsError::new("internal: produced invalid JSON"))
+pub(crate) fn to_js<T: serde::Serialize>(value: &T) -> Result<JsValue, ThrownError> {
+    let json = serde_json::to_string(value).map_err(|e| ThrownError::internal(&e.to_string()))?;
+    js_sys::JSON::parse(&json).map_err(|_| ThrownError::internal("internal: produced invalid JSON"))
 }
 
 /// A flat record's layout for JS: `{fields: {name: offset, ...}, length}`, so the page reads

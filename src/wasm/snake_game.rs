@@ -6,6 +6,7 @@
 //! steps since food`, then the cells row-major: 0 empty, 1 food (the charger, in the endless
 //! map's window), 2 obstacle, `3 + i` the i-th body cell from the head.
 
+use crate::wasm::error::ThrownError;
 use wasm_bindgen::prelude::*;
 
 use crate::lab::envs::render::SNAKE_GAME_BOARD_HEADER_FIELDS;
@@ -58,7 +59,7 @@ export interface LeaderboardView {
 pub struct SnakeGameLab(pub(crate) lab::SnakeGameLab);
 
 /// `learner` (an argument of `method`) is `"tabular-q"` (the default when absent) or `"dqn"`.
-pub(crate) fn kind(method: &str, learner: Option<JsValue>) -> Result<LearnerKind, JsError> {
+pub(crate) fn kind(method: &str, learner: Option<JsValue>) -> Result<LearnerKind, ThrownError> {
     let learner = learner.unwrap_or(JsValue::UNDEFINED);
     let name = optional_string(method, "learner", &learner, MAX_NAME_CHARS)?;
     Ok(name.as_deref().map(LearnerKind::parse).transpose()?.unwrap_or(LearnerKind::TabularQ))
@@ -69,7 +70,7 @@ impl SnakeGameLab {
     /// The config a lab gets when given none: the page fills its form from it and lays what the
     /// user changed over it.
     #[wasm_bindgen(js_name = defaultConfig, unchecked_return_type = "SnakeGameLabConfig")]
-    pub fn default_config() -> Result<JsValue, JsError> {
+    pub fn default_config() -> Result<JsValue, ThrownError> {
         to_js(&SnakeGameLabConfig::default())
     }
 
@@ -83,14 +84,14 @@ impl SnakeGameLab {
     #[wasm_bindgen(constructor)]
     pub fn new(
         #[wasm_bindgen(unchecked_param_type = "SnakeGameLabConfig")] config: JsValue,
-    ) -> Result<SnakeGameLab, JsError> {
+    ) -> Result<SnakeGameLab, ThrownError> {
         let config: SnakeGameLabConfig = config_from_js(&config)?;
         Ok(SnakeGameLab(lab::SnakeGameLab::new(config)?))
     }
 
     /// The config in effect, defaults filled in.
     #[wasm_bindgen(unchecked_return_type = "SnakeGameLabConfig")]
-    pub fn config(&self) -> Result<JsValue, JsError> {
+    pub fn config(&self) -> Result<JsValue, ThrownError> {
         to_js(self.0.config())
     }
 
@@ -101,7 +102,7 @@ impl SnakeGameLab {
         &mut self,
         steps: f64,
         #[wasm_bindgen(unchecked_optional_param_type = "LearnerKind")] learner: Option<JsValue>,
-    ) -> Result<JsValue, JsError> {
+    ) -> Result<JsValue, ThrownError> {
         let steps = count("SnakeGameLab.train", "steps", steps, MAX_STEPS_PER_CALL)?;
         to_js(&self.0.learner_mut(kind("SnakeGameLab.train", learner)?)?.train(steps)?)
     }
@@ -115,7 +116,7 @@ impl SnakeGameLab {
         &self,
         from: f64,
         #[wasm_bindgen(unchecked_optional_param_type = "LearnerKind")] learner: Option<JsValue>,
-    ) -> Result<Vec<f64>, JsError> {
+    ) -> Result<Vec<f64>, ThrownError> {
         let method = "SnakeGameLab.historySince";
         let from = count(method, "from", from, MAX_INDEX)?;
         let history = self.0.learner(kind(method, learner)?)?.history();
@@ -140,7 +141,7 @@ impl SnakeGameLab {
     pub fn episodes(
         &self,
         #[wasm_bindgen(unchecked_optional_param_type = "LearnerKind")] learner: Option<JsValue>,
-    ) -> Result<u32, JsError> {
+    ) -> Result<u32, ThrownError> {
         Ok(self.0.learner(kind("SnakeGameLab.episodes", learner)?)?.history().total() as u32)
     }
 
@@ -148,7 +149,7 @@ impl SnakeGameLab {
     pub fn epsilon(
         &self,
         #[wasm_bindgen(unchecked_optional_param_type = "LearnerKind")] learner: Option<JsValue>,
-    ) -> Result<f64, JsError> {
+    ) -> Result<f64, ThrownError> {
         Ok(self.0.learner(kind("SnakeGameLab.epsilon", learner)?)?.epsilon())
     }
 
@@ -160,7 +161,7 @@ impl SnakeGameLab {
         &self,
         from: f64,
         #[wasm_bindgen(unchecked_optional_param_type = "LearnerKind")] learner: Option<JsValue>,
-    ) -> Result<Vec<f64>, JsError> {
+    ) -> Result<Vec<f64>, ThrownError> {
         let method = "SnakeGameLab.evaluationsSince";
         let from = count(method, "from", from, MAX_INDEX)?;
         Ok(self
@@ -189,14 +190,14 @@ impl SnakeGameLab {
     pub fn evaluate(
         &mut self,
         #[wasm_bindgen(unchecked_optional_param_type = "LearnerKind")] learner: Option<JsValue>,
-    ) -> Result<JsValue, JsError> {
+    ) -> Result<JsValue, ThrownError> {
         to_js(self.0.learner_mut(kind("SnakeGameLab.evaluate", learner)?)?.evaluate()?)
     }
 
     /// Restarts the race on `seed` (an integer in [0, 2^53 - 1]; absent: the running round's
     /// seed).
     #[wasm_bindgen(js_name = raceReset)]
-    pub fn race_reset(&mut self, seed: Option<f64>) -> Result<(), JsError> {
+    pub fn race_reset(&mut self, seed: Option<f64>) -> Result<(), ThrownError> {
         let seed = seed.map(|s| self::seed("SnakeGameLab.raceReset", "seed", s)).transpose()?;
         self.0.race_reset(seed);
         Ok(())
@@ -205,7 +206,7 @@ impl SnakeGameLab {
     /// Advances every live race board by up to `ticks` steps (an integer in [0, 1000000]):
     /// `{ticks, rounds_finished}`.
     #[wasm_bindgen(js_name = raceStep, unchecked_return_type = "RaceAdvance")]
-    pub fn race_step(&mut self, ticks: f64) -> Result<JsValue, JsError> {
+    pub fn race_step(&mut self, ticks: f64) -> Result<JsValue, ThrownError> {
         let ticks = count("SnakeGameLab.raceStep", "ticks", ticks, MAX_STEPS_PER_CALL)?;
         to_js(&self.0.race_step(ticks)?)
     }
@@ -230,7 +231,7 @@ impl SnakeGameLab {
     /// The race over finished rounds: `[{name, games, length: {mean, std, min, max}, steps,
     /// won, died_wall, died_obstacle, died_body, starved}]`, best first.
     #[wasm_bindgen(js_name = raceStandings, unchecked_return_type = "Standing[]")]
-    pub fn race_standings(&self) -> Result<JsValue, JsError> {
+    pub fn race_standings(&self) -> Result<JsValue, ThrownError> {
         to_js(&self.0.race_standings())
     }
 
@@ -240,7 +241,7 @@ impl SnakeGameLab {
     pub fn q_values(
         &mut self,
         #[wasm_bindgen(unchecked_optional_param_type = "LearnerKind")] learner: Option<JsValue>,
-    ) -> Result<Vec<f64>, JsError> {
+    ) -> Result<Vec<f64>, ThrownError> {
         let view = self.0.q_view(kind("SnakeGameLab.qValues", learner)?)?;
         Ok(view.map_or_else(Vec::new, |q| {
             let values: [f64; Q_VIEW_FIELDS.len()] =
@@ -255,7 +256,7 @@ impl SnakeGameLab {
     pub fn leaderboard_start(
         &mut self,
         #[wasm_bindgen(unchecked_param_type = "LeaderboardConfig")] config: JsValue,
-    ) -> Result<(), JsError> {
+    ) -> Result<(), ThrownError> {
         let config: LeaderboardConfig = config_from_js(&config)?;
         Ok(self.0.leaderboard_start(config)?)
     }
@@ -263,14 +264,14 @@ impl SnakeGameLab {
     /// Plays up to `games` more games per entrant (an integer in [0, 1000000]); true once
     /// complete.
     #[wasm_bindgen(js_name = leaderboardPlay)]
-    pub fn leaderboard_play(&mut self, games: f64) -> Result<bool, JsError> {
+    pub fn leaderboard_play(&mut self, games: f64) -> Result<bool, ThrownError> {
         let games = count("SnakeGameLab.leaderboardPlay", "games", games, MAX_STEPS_PER_CALL)?;
         Ok(self.0.leaderboard_play(games)?)
     }
 
     /// `{games_played, standings: [...]}` (rows as in `raceStandings`, plus `note`), or null.
     #[wasm_bindgen(unchecked_return_type = "LeaderboardView | null")]
-    pub fn leaderboard(&self) -> Result<JsValue, JsError> {
+    pub fn leaderboard(&self) -> Result<JsValue, ThrownError> {
         match self.0.leaderboard() {
             None => Ok(JsValue::NULL),
             Some(board) => {
@@ -301,7 +302,7 @@ impl SnakeGameLab {
     pub fn export_json(
         &self,
         #[wasm_bindgen(unchecked_optional_param_type = "LearnerKind")] learner: Option<JsValue>,
-    ) -> Result<String, JsError> {
+    ) -> Result<String, ThrownError> {
         Ok(self.0.learner(kind("SnakeGameLab.exportJson", learner)?)?.export_json())
     }
 
@@ -312,7 +313,7 @@ impl SnakeGameLab {
         &mut self,
         #[wasm_bindgen(unchecked_param_type = "string")] json: JsValue,
         #[wasm_bindgen(unchecked_optional_param_type = "LearnerKind")] learner: Option<JsValue>,
-    ) -> Result<(), JsError> {
+    ) -> Result<(), ThrownError> {
         let method = "SnakeGameLab.importJson";
         let json = string(method, "json", &json, MAX_JSON_CHARS)?;
         Ok(self.0.learner_mut(kind(method, learner)?)?.import_json(&json)?)
@@ -325,7 +326,7 @@ impl SnakeGameLab {
     pub fn budget_note(
         &self,
         #[wasm_bindgen(unchecked_optional_param_type = "LearnerKind")] learner: Option<JsValue>,
-    ) -> Result<String, JsError> {
+    ) -> Result<String, ThrownError> {
         Ok(self.0.learner(kind("SnakeGameLab.budgetNote", learner)?)?.budget_note())
     }
 
@@ -346,7 +347,7 @@ impl SnakeGameLab {
     /// board's header in `boards()` (its cells follow), one episode of `historySince()`, one
     /// evaluation of `evaluationsSince()` and `qValues()`.
     #[wasm_bindgen(unchecked_return_type = "SnakeGameLabLayout")]
-    pub fn layout() -> Result<JsValue, JsError> {
+    pub fn layout() -> Result<JsValue, ThrownError> {
         to_js(&serde_json::json!({
             "board": record_layout(&SNAKE_GAME_BOARD_HEADER_FIELDS),
             "history": record_layout(&HISTORY_FIELDS),

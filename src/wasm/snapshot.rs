@@ -2,6 +2,7 @@
 //! `Uint8Array` a page keeps in IndexedDB, and the class's static `restore(bytes)` builds the lab
 //! again, refusing a foreign or corrupt snapshot with the reason.
 
+use crate::wasm::error::ThrownError;
 use wasm_bindgen::prelude::*;
 
 use crate::lab::{deep, light_snake, maze, snake_game};
@@ -19,7 +20,7 @@ impl DeepLab {
     /// stops right after a training episode ends, so `snapshot()` can be taken. Returns what
     /// `advance` returns.
     #[wasm_bindgen(js_name = advanceToEpisodeEnd, unchecked_return_type = "DeepAdvance")]
-    pub fn advance_to_episode_end(&mut self, steps: f64) -> Result<JsValue, JsError> {
+    pub fn advance_to_episode_end(&mut self, steps: f64) -> Result<JsValue, ThrownError> {
         let steps = count("DeepLab.advanceToEpisodeEnd", "steps", steps, MAX_DEEP_STEPS_PER_CALL)?;
         to_js(&self.0.advance_to_episode_end(steps)?)
     }
@@ -32,7 +33,7 @@ impl DeepLab {
 
     /// The lab (config, networks with their optimiser state, replay, generators, history) as
     /// bytes `DeepLab.restore` reads; throws while a training or watch episode runs.
-    pub fn snapshot(&self) -> Result<Vec<u8>, JsError> {
+    pub fn snapshot(&self) -> Result<Vec<u8>, ThrownError> {
         Ok(self.0.snapshot()?)
     }
 
@@ -41,7 +42,7 @@ impl DeepLab {
     /// snapshot.
     pub fn restore(
         #[wasm_bindgen(unchecked_param_type = "Uint8Array")] bytes: JsValue,
-    ) -> Result<DeepLab, JsError> {
+    ) -> Result<DeepLab, ThrownError> {
         let bytes = self::bytes("DeepLab.restore", "bytes", &bytes, MAX_SNAPSHOT_BYTES)?;
         Ok(DeepLab(deep::DeepLab::restore(&bytes)?))
     }
@@ -59,7 +60,7 @@ impl MazeLab {
     /// exactly as the saved one would have. Throws, saying why, on a foreign or corrupt snapshot.
     pub fn restore(
         #[wasm_bindgen(unchecked_param_type = "Uint8Array")] bytes: JsValue,
-    ) -> Result<MazeLab, JsError> {
+    ) -> Result<MazeLab, ThrownError> {
         let bytes = self::bytes("MazeLab.restore", "bytes", &bytes, MAX_SNAPSHOT_BYTES)?;
         Ok(MazeLab(maze::MazeLab::restore(&bytes)?))
     }
@@ -75,7 +76,7 @@ impl LightSnakeLab {
 
     /// The lab (config with the reward and arena in use, table, trial generator, history, state
     /// graphs) as bytes `LightSnakeLab.restore` reads; throws while a trial runs.
-    pub fn snapshot(&self) -> Result<Vec<u8>, JsError> {
+    pub fn snapshot(&self) -> Result<Vec<u8>, ThrownError> {
         Ok(self.0.snapshot()?)
     }
 
@@ -83,7 +84,7 @@ impl LightSnakeLab {
     /// exactly as the saved one would have. Throws, saying why, on a foreign or corrupt snapshot.
     pub fn restore(
         #[wasm_bindgen(unchecked_param_type = "Uint8Array")] bytes: JsValue,
-    ) -> Result<LightSnakeLab, JsError> {
+    ) -> Result<LightSnakeLab, ThrownError> {
         let bytes = self::bytes("LightSnakeLab.restore", "bytes", &bytes, MAX_SNAPSHOT_BYTES)?;
         Ok(LightSnakeLab(light_snake::LightSnakeLab::restore(&bytes)?))
     }
@@ -99,7 +100,7 @@ impl SnakeGameLab {
         &mut self,
         steps: f64,
         #[wasm_bindgen(unchecked_optional_param_type = "string")] learner: Option<JsValue>,
-    ) -> Result<JsValue, JsError> {
+    ) -> Result<JsValue, ThrownError> {
         let method = "SnakeGameLab.trainToEpisodeEnd";
         let steps = count(method, "steps", steps, MAX_STEPS_PER_CALL)?;
         to_js(&self.0.train_to_episode_end(kind(method, learner)?, steps)?)
@@ -114,7 +115,7 @@ impl SnakeGameLab {
     /// The lab (config, each learner's table or networks with optimiser and replay, training
     /// generators, histories, evaluations; the race's seed and results) as bytes
     /// `SnakeGameLab.restore` reads; throws while a learner's training episode runs.
-    pub fn snapshot(&self) -> Result<Vec<u8>, JsError> {
+    pub fn snapshot(&self) -> Result<Vec<u8>, ThrownError> {
         Ok(self.0.snapshot()?)
     }
 
@@ -124,7 +125,7 @@ impl SnakeGameLab {
     /// snapshot.
     pub fn restore(
         #[wasm_bindgen(unchecked_param_type = "Uint8Array")] bytes: JsValue,
-    ) -> Result<SnakeGameLab, JsError> {
+    ) -> Result<SnakeGameLab, ThrownError> {
         let bytes = self::bytes("SnakeGameLab.restore", "bytes", &bytes, MAX_SNAPSHOT_BYTES)?;
         Ok(SnakeGameLab(snake_game::SnakeGameLab::restore(&bytes)?))
     }

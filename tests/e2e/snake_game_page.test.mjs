@@ -125,8 +125,14 @@ test('a bad board is named and the lab kept; DQN gets its own curve; the table e
   await lab.locator('input[type=file]').setInputFiles(path);
   await waitUntil('the imported table is the exported one', async () => (await exportedTable(page)) === saved);
   assert.equal((await labState(page)).error, null);
+  // A policy file for another task: refused as a policy-file error (no field), on the error line.
+  const refusal = page.evaluate((sel) => new Promise((resolve) => {
+    document.querySelector(sel).addEventListener('error', (e) => resolve(e.detail), { once: true });
+  }), SELECTOR);
   await lab.locator('input[type=file]').setInputFiles({ name: 'bad.json', mimeType: 'application/json', buffer: Buffer.from('{"task":"maze"}') });
-  await page.waitForFunction((sel) => !document.querySelector(sel).shadowRoot.querySelector('.error').hidden, SELECTOR);
+  const detail = await refusal;
+  assert.deepEqual([detail.kind, detail.field, detail.fatal], ['policy-file', null, false], detail.message);
+  assert.equal((await labState(page)).error, detail.message);
   assert.deepEqual(problems, []);
   await page.close();
 });

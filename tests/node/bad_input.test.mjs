@@ -1,5 +1,6 @@
 // Bad input through the npm package (issue 12): every case in bad_input_cases.mjs must throw an
-// Error whose message names the argument, and the same instance must still work afterwards.
+// Error whose message names the argument (and, where a case says, has its `kind` and `field`),
+// and the same instance must still work afterwards.
 // Each group runs in a worker thread, so a case that hangs (a wrapped count) or traps (the wasm
 // instance dies) fails on its own: the worker is terminated or replaced and the group goes on
 // with its next case. BAD_INPUT_TIMEOUT_MS (default 20000) is how long a case may take.
@@ -10,12 +11,16 @@ import { groups } from './bad_input_cases.mjs';
 
 const TIMEOUT_MS = Number(process.env.BAD_INPUT_TIMEOUT_MS ?? 20_000);
 
-// What one case did: 'ok', or the way it failed.
-function outcome(error, arg) {
+// What one case did: 'ok', or the way it failed ('mistyped': the Error's `kind` and `field` are
+// not the case's `expect`).
+function outcome(error, { arg, expect }) {
   if (error === undefined) return { outcome: 'silent', message: 'the call returned without an error' };
   if (error instanceof WebAssembly.RuntimeError) return { outcome: 'trap', message: String(error) };
   const message = error instanceof Error ? error.message : `threw a non-Error: ${String(error)}`;
   if (!(error instanceof Error) || !message.includes(arg)) return { outcome: 'unnamed', message };
+  if (expect && (error.kind !== expect.kind || error.field !== expect.field)) {
+    return { outcome: 'mistyped', message: `kind ${error.kind}, field ${error.field}, not ${expect.kind}, ${expect.field}: ${message}` };
+  }
   return { outcome: 'ok', message };
 }
 
@@ -35,7 +40,7 @@ async function runWorker() {
     } catch (e) {
       error = e;
     }
-    const result = outcome(error, c.arg);
+    const result = outcome(error, c);
     if (result.outcome !== 'trap') {
       try {
         group.sane(target);
@@ -126,6 +131,7 @@ if (isMainThread) {
     const n = (k) => tally[k] ?? 0;
     console.log(`bad input: ${tally.cases} cases, ${n('ok')} ok, ${n('trap')} traps, ${n('hang')} hangs, `
       + `${n('silent')} silent acceptances, ${n('unnamed')} errors not naming the argument, `
+      + `${n('mistyped')} errors of another kind or field, `
       + `${n('broken')} broken instances, ${n('missing')} not run`);
     assert.ok(tally.cases >= 150, `only ${tally.cases} cases`);
     assert.deepEqual(failed, []);

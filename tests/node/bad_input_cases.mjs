@@ -58,21 +58,27 @@ const NOT_BYTES = [
   ['a Float32Array', new Float32Array(2)],
 ];
 
-// One case per bad value of argument `arg`: `call(target, value, pkg)` must throw naming `arg`.
-function each(category, label, arg, values, call, extra = []) {
-  return [...values, ...extra].map(([shown, value]) => ({
+// One case per bad value of argument `arg`: `call(target, value, pkg)` must throw naming `arg`;
+// with `expect` ({kind, field}, for all values or per value as `[shown, value, expect]`) the
+// Error's `kind` and `field` must be those too.
+function each(category, label, arg, values, call, extra = [], expect = undefined) {
+  return [...values, ...extra].map(([shown, value, own]) => ({
     name: `${label} with ${arg} = ${shown}`,
     category,
     arg,
+    expect: own ?? expect,
     call: (target, pkg) => call(target, value, pkg),
   }));
 }
 
+// What the facade's own argument checks throw.
+const argument = (name) => ({ kind: 'argument', field: name });
+
 // The category a bad count falls in before the fix: negatives hung, the rest were accepted.
 function counts(label, arg, call, bound) {
   const over = bound === undefined ? [] : [[`${bound} + 1`, bound + 1]];
-  return each('hangs', label, arg, BAD_INTEGERS.slice(0, 2), call).concat(
-    each('silent acceptances', label, arg, BAD_INTEGERS.slice(2), call, over),
+  return each('hangs', label, arg, BAD_INTEGERS.slice(0, 2), call, [], argument(arg)).concat(
+    each('silent acceptances', label, arg, BAD_INTEGERS.slice(2), call, over, argument(arg)),
   );
 }
 
@@ -80,7 +86,7 @@ function counts(label, arg, call, bound) {
 function strings(label, arg, call, { maxChars, optional = false, category = 'wrong types' } = {}) {
   const long = maxChars === undefined ? [] : [[`'x' × ${maxChars + 1}`, 'x'.repeat(maxChars + 1)]];
   const values = NOT_STRINGS.filter(([shown]) => !optional || shown !== 'null');
-  return each(category, label, arg, values, call, long);
+  return each(category, label, arg, values, call, long, argument(arg));
 }
 
 const JSON_CHARS = 64 * 1024 * 1024;
@@ -93,12 +99,14 @@ function assertSane(condition, what) {
   if (!condition) throw new Error(`instance not sane: ${what}`);
 }
 
-// A constructor config that must be refused, naming `config` or the field.
+// A constructor config that must be refused, naming `config` or the field (and, given as
+// `[shown, value, {kind, field}]`, with that kind and field).
 function configs(label, arg, make, values, category = 'silent acceptances') {
-  return values.map(([shown, value]) => ({
+  return values.map(([shown, value, expect]) => ({
     name: `${label} with ${shown}`,
     category,
     arg,
+    expect,
     call: (_, pkg) => make(pkg, value),
   }));
 }
@@ -157,10 +165,10 @@ export const groups = {
         ['max_steps: 0', { max_steps: 0 }],
       ]),
       ...configs('new MazeLab', 'config', (pkg, v) => new pkg.MazeLab(v), [
-        ['max_steps: -1', { max_steps: -1 }],
-        ["seed: 'abc'", { seed: 'abc' }],
-        ['an unknown field', { nope: 1 }],
-        ['42', 42],
+        ['max_steps: -1', { max_steps: -1 }, { kind: 'config-format', field: 'max_steps' }],
+        ["seed: 'abc'", { seed: 'abc' }, { kind: 'config-format', field: 'seed' }],
+        ['an unknown field', { nope: 1 }, { kind: 'config-format', field: 'nope' }],
+        ['42', 42, { kind: 'config-format', field: null }],
       ]),
       ...configs('new MazeLab', 'config', (pkg, v) => new pkg.MazeLab(v), NOT_PLAIN),
       ...nonFinite('new MazeLab', (pkg, v) => new pkg.MazeLab(v), ['max_steps', 'seed', 'learning.learning_rate', 'learning.discount', 'learning.epsilon.start', 'env.rewards.goal']),

@@ -38,8 +38,9 @@ for (const [name, config] of [['cartpole', {}], ['pendulum', { max_steps: 7 }], 
 }
 
 test('EnvBatch refuses bad sizes and actions, naming them', () => {
-  assert.throws(() => new EnvBatch('cartpole', {}, 0), /`n` must be an integer in \[0, 4096\]|n.*must be in \[1, 4096\]/);
-  assert.throws(() => new EnvBatch('cartpole', {}, 1.5), /`n`/);
+  // 0 passes the facade's integer check and is refused by the batch itself, as a config value.
+  assert.throws(() => new EnvBatch('cartpole', {}, 0), { kind: 'config', field: 'n', message: 'invalid config `n`: must be in [1, 4096], got 0' });
+  assert.throws(() => new EnvBatch('cartpole', {}, 1.5), { kind: 'argument', field: 'n', message: 'new EnvBatch: `n` must be an integer in [0, 4096], got 1.5' });
   const batch = new EnvBatch('cartpole', {}, 2);
   batch.reset(0);
   assert.throws(() => batch.step([1]), /batch actions/);

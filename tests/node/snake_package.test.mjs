@@ -79,7 +79,7 @@ test('tables and networks round-trip; bad input throws and keeps what was learne
   assert.throws(() => copy.importJson('{', 'dqn'), /policy/);
   assert.deepEqual(Array.from(copy.qTable()), Array.from(lab.qTable()), 'a refused file changes nothing');
   assert.throws(() => copy.train(10, 'sarsa'), /unknown learner/);
-  assert.throws(() => new SnakeGameLab({ racers: ['teleporter'] }), /invalid config/);
+  assert.throws(() => new SnakeGameLab({ racers: ['teleporter'] }), { kind: 'config-format', field: 'racers[0]', message: /^invalid config at `racers\[0\]`: .*unknown agent 'teleporter'/ });
   assert.throws(() => new SnakeGameLab({ map: { board: { rows: 7, cols: 7 } } }), /Hamiltonian/);
   assert.throws(() => new SnakeGameLab({ racers: ['bfs'] }).train(10, 'dqn'), /no DQN/);
   lab.free();

@@ -31,6 +31,8 @@ import type {
   MazeLabConfig,
   RecordLayout,
   SnakeGameLabConfig,
+  SnakelabError,
+  SnakelabErrorKind,
 } from '../../pkg/snakelab.js';
 import type { SnakeLab } from '../../pkg/element.js';
 import { EVENT_NAMES, on } from '../../www/events.js';
@@ -39,6 +41,19 @@ import type { SnakeLabEventMap } from '../../www/events.js';
 /** One named number of record `index` of a flat array, by its layout. */
 function field<F extends string>(values: ArrayLike<number>, layout: RecordLayout<F>, name: F, index = 0): number {
   return values[index * layout.length + layout.fields[name]];
+}
+
+/** What a refused call says: its kind and field, typed (`kind` is the union, `field` nullable). */
+export function refusal(call: () => void): [SnakelabErrorKind, string] | undefined {
+  try {
+    call();
+  } catch (e) {
+    const error = e as SnakelabError;
+    const kind: SnakelabErrorKind = error.kind;
+    const field: string = error.field ?? '(none)';
+    return [kind, `${error.message} (${field})`];
+  }
+  return undefined;
 }
 
 export async function maze(): Promise<string> {

@@ -18,7 +18,8 @@ use serde_json::Value;
 const OUTPUT: &str = "src/wasm/generated.d.ts";
 
 /// TypeScript's own names, never generated.
-const BUILTINS: [&str; 10] = [
+const BUILTINS: [&str; 11] = [
+    "Error",
     "Float32Array",
     "Uint8Array",
     "Float64Array",
@@ -229,4 +230,17 @@ fn every_config_field_has_its_default() {
     let body = &text[..text.find("\n}").expect("its end")];
     assert!(body.contains("@default 1000\n   */\n  max_steps?: number;"), "{body}");
     assert!(body.contains("seed?: number;"), "{body}");
+}
+
+#[test]
+fn the_declared_error_kinds_are_the_crates() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("src/wasm/error.rs");
+    let text = std::fs::read_to_string(&path).expect("src/wasm/error.rs");
+    let declared = text
+        .split("export type SnakelabErrorKind = ")
+        .nth(1)
+        .and_then(|rest| rest.split(';').next())
+        .expect("the SnakelabErrorKind union");
+    let kinds: Vec<&str> = declared.split('|').map(|k| k.trim().trim_matches('"')).collect();
+    assert_eq!(kinds, snakelab::error::ERROR_KINDS);
 }

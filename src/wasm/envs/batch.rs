@@ -1,6 +1,7 @@
 //! `EnvBatch` for JS: N copies of one environment stepped in one call, observations in one
 //! Float32Array (Gymnasium's vector environments, same-step autoreset).
 
+use crate::wasm::error::ThrownError;
 use js_sys::{Float32Array, Float64Array, Uint8Array};
 use wasm_bindgen::prelude::*;
 
@@ -23,7 +24,7 @@ impl JsEnvBatch {
         #[wasm_bindgen(unchecked_param_type = "EnvName")] name: JsValue,
         #[wasm_bindgen(unchecked_param_type = "EnvConfig")] config: Option<JsValue>,
         n: f64,
-    ) -> Result<JsEnvBatch, JsError> {
+    ) -> Result<JsEnvBatch, ThrownError> {
         let name = env_name("new EnvBatch", &name)?;
         let n = count("new EnvBatch", "n", n, envs::batch::MAX_BATCH as u32)?;
         let config = env_config(&config.unwrap_or(JsValue::UNDEFINED))?;
@@ -50,19 +51,19 @@ impl JsEnvBatch {
 
     /// One environment's observation space.
     #[wasm_bindgen(getter, js_name = observationSpace, unchecked_return_type = "EnvSpace")]
-    pub fn observation_space(&self) -> Result<JsValue, JsError> {
+    pub fn observation_space(&self) -> Result<JsValue, ThrownError> {
         space_js(&self.0.first().observation_space())
     }
 
     /// One environment's action space.
     #[wasm_bindgen(getter, js_name = actionSpace, unchecked_return_type = "EnvSpace")]
-    pub fn action_space(&self) -> Result<JsValue, JsError> {
+    pub fn action_space(&self) -> Result<JsValue, ThrownError> {
         space_js(&self.0.first().action_space())
     }
 
     /// Resets environment `i` with `seed + i` (`seed` an integer in [0, 2^53 - 1]); the first
     /// observations, `numEnvs × obsLength` floats.
-    pub fn reset(&mut self, seed_value: f64) -> Result<Vec<f32>, JsError> {
+    pub fn reset(&mut self, seed_value: f64) -> Result<Vec<f32>, ThrownError> {
         Ok(self.0.reset_flat(seed("EnvBatch.reset", "seed", seed_value)?))
     }
 
@@ -74,7 +75,7 @@ impl JsEnvBatch {
         &mut self,
         #[wasm_bindgen(unchecked_param_type = "Float32Array | Float64Array | number[]")]
         actions: JsValue,
-    ) -> Result<JsValue, JsError> {
+    ) -> Result<JsValue, ThrownError> {
         let actions = numbers("EnvBatch.step", "actions", &actions, MAX_BATCH_ACTIONS)?;
         let step = self.0.step_flat(&actions)?;
         object(&[
@@ -86,14 +87,14 @@ impl JsEnvBatch {
     }
 
     /// Environment `index`'s `render()` (an integer below `numEnvs`).
-    pub fn render(&self, index: f64) -> Result<Vec<f32>, JsError> {
+    pub fn render(&self, index: f64) -> Result<Vec<f32>, ThrownError> {
         let last = self.0.len().saturating_sub(1) as u32;
         Ok(self.0.render(count("EnvBatch.render", "index", index, last)?))
     }
 
     /// As `Env.renderLayout()`.
     #[wasm_bindgen(js_name = renderLayout, unchecked_return_type = "Record<string, EnvRecordLayout>")]
-    pub fn render_layout(&self) -> Result<JsValue, JsError> {
+    pub fn render_layout(&self) -> Result<JsValue, ThrownError> {
         render_layout(self.0.first().name())
     }
 }

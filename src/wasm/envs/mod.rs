@@ -9,6 +9,7 @@
 
 pub mod batch;
 
+use crate::wasm::error::ThrownError;
 use js_sys::{Array, Float32Array, Object, Reflect};
 use wasm_bindgen::prelude::*;
 
@@ -23,17 +24,17 @@ use crate::wasm::{
 const ENV_TYPES: &str = include_str!("envs.d.ts");
 
 /// A plain object with these fields.
-pub(crate) fn object(fields: &[(&str, JsValue)]) -> Result<JsValue, JsError> {
+pub(crate) fn object(fields: &[(&str, JsValue)]) -> Result<JsValue, ThrownError> {
     let out = Object::new();
     for (key, value) in fields {
         Reflect::set(&out, &JsValue::from_str(key), value)
-            .map_err(|_| JsError::new("internal: could not build a result object"))?;
+            .map_err(|_| ThrownError::internal("internal: could not build a result object"))?;
     }
     Ok(out.into())
 }
 
 /// A space as JS sees it (see the module doc).
-pub(crate) fn space_js(space: &Space) -> Result<JsValue, JsError> {
+pub(crate) fn space_js(space: &Space) -> Result<JsValue, ThrownError> {
     match space {
         Space::Discrete { n } => object(&[
             ("type", "Discrete".into()),
@@ -59,37 +60,40 @@ fn value_js(value: &Value) -> JsValue {
 }
 
 /// Reads `config` as JSON (plain objects, finite numbers), naming `method` in a refusal.
-pub(crate) fn env_config(config: &JsValue) -> Result<serde_json::Value, JsError> {
+pub(crate) fn env_config(config: &JsValue) -> Result<serde_json::Value, ThrownError> {
     config_from_js::<serde_json::Value>(config)
 }
 
 /// The env name argument, checked.
-pub(crate) fn env_name(method: &str, name: &JsValue) -> Result<String, JsError> {
+pub(crate) fn env_name(method: &str, name: &JsValue) -> Result<String, ThrownError> {
     string(method, "name", name, MAX_NAME_CHARS)
 }
 
 /// `step`'s action for `space`: an integer below `n`, or `dim` finite numbers.
-fn action(method: &str, space: &Space, value: &JsValue) -> Result<Value, JsError> {
+fn action(method: &str, space: &Space, value: &JsValue) -> Result<Value, ThrownError> {
     match space {
         Space::Discrete { n } => {
             let x = value.as_f64().ok_or_else(|| {
-                JsError::new(&format!("{method}: `action` must be an integer in [0, {}]", n - 1))
+                ThrownError::argument(
+                    "action",
+                    format!("{method}: `action` must be an integer in [0, {}]", n - 1),
+                )
             })?;
             Ok(Value::Index(count(method, "action", x, n.saturating_sub(1) as u32)?))
         }
         Space::Box { low, .. } => {
             let x = numbers(method, "action", value, MAX_VECTOR_LEN)?;
             if x.len() != low.len() {
-                return Err(JsError::new(&format!(
-                    "{method}: `action` must hold {} numbers, got {}",
-                    low.len(),
-                    x.len()
-                )));
+                return Err(ThrownError::argument(
+                    "action",
+                    format!("{method}: `action` must hold {} numbers, got {}", low.len(), x.len()),
+                ));
             }
             if let Some(bad) = x.iter().find(|v| !v.is_finite()) {
-                return Err(JsError::new(&format!(
-                    "{method}: `action` must hold finite numbers, got {bad}"
-                )));
+                return Err(ThrownError::argument(
+                    "action",
+                    format!("{method}: `action` must hold finite numbers, got {bad}"),
+                ));
             }
             Ok(Value::Vector(x.into_iter().map(|v| v as f32).collect()))
         }
@@ -97,7 +101,7 @@ fn action(method: &str, space: &Space, value: &JsValue) -> Result<Value, JsError
 }
 
 /// What `renderLayout()` returns for the env called `name`: its render records' layouts.
-pub(crate) fn render_layout(name: &str) -> Result<JsValue, JsError> {
+pub(crate) fn render_layout(name: &str) -> Result<JsValue, ThrownError> {
     to_js(&envs::render::render_layout_json(name))
 }
 
@@ -113,7 +117,7 @@ impl JsEnv {
     pub fn new(
         #[wasm_bindgen(unchecked_param_type = "EnvName")] name: JsValue,
         #[wasm_bindgen(unchecked_param_type = "EnvConfig")] config: Option<JsValue>,
-    ) -> Result<JsEnv, JsError> {
+    ) -> Result<JsEnv, ThrownError> {
         let name = env_name("new Env", &name)?;
         Ok(JsEnv(envs::make(&name, env_config(&config.unwrap_or(JsValue::UNDEFINED))?, 0)?))
     }
@@ -132,13 +136,13 @@ impl JsEnv {
 
     /// The set observations come from.
     #[wasm_bindgen(getter, js_name = observationSpace, unchecked_return_type = "EnvSpace")]
-    pub fn observation_space(&self) -> Result<JsValue, JsError> {
+    pub fn observation_space(&self) -> Result<JsValue, ThrownError> {
         space_js(&self.0.observation_space())
     }
 
     /// The set actions must come from.
     #[wasm_bindgen(getter, js_name = actionSpace, unchecked_return_type = "EnvSpace")]
-    pub fn action_space(&self) -> Result<JsValue, JsError> {
+    pub fn action_space(&self) -> Result<JsValue, ThrownError> {
         space_js(&self.0.action_space())
     }
 
@@ -154,21 +158,24 @@ impl JsEnv {
     pub fn reset(
         &mut self,
         #[wasm_bindgen(unchecked_param_type = "EnvResetOptions")] options: Option<JsValue>,
-    ) -> Result<JsValue, JsError> {
+    ) -> Result<JsValue, ThrownError> {
         let options = options.unwrap_or(JsValue::UNDEFINED);
         let seed_value = if options.is_object() {
             Reflect::get(&options, &JsValue::from_str("seed")).unwrap_or(JsValue::UNDEFINED)
         } else if options.is_undefined() || options.is_null() {
             JsValue::UNDEFINED
         } else {
-            return Err(JsError::new("Env.reset: `options` must be an object like {seed: 1}"));
+            return Err(ThrownError::argument(
+                "options",
+                "Env.reset: `options` must be an object like {seed: 1}".into(),
+            ));
         };
         let chosen = if seed_value.is_undefined() || seed_value.is_null() {
             None
         } else {
-            let x = seed_value
-                .as_f64()
-                .ok_or_else(|| JsError::new("Env.reset: `seed` must be an integer"))?;
+            let x = seed_value.as_f64().ok_or_else(|| {
+                ThrownError::argument("seed", "Env.reset: `seed` must be an integer".into())
+            })?;
             Some(seed("Env.reset", "seed", x)?)
         };
         let obs = self.0.reset(chosen);
@@ -182,7 +189,7 @@ impl JsEnv {
     pub fn step(
         &mut self,
         #[wasm_bindgen(unchecked_param_type = "EnvAction")] action_value: JsValue,
-    ) -> Result<JsValue, JsError> {
+    ) -> Result<JsValue, ThrownError> {
         let action = action("Env.step", &self.0.action_space(), &action_value)?;
         let Step { obs, reward, terminated, truncated } = self.0.step(&action)?;
         object(&[
@@ -201,11 +208,11 @@ impl JsEnv {
 
     /// The record layouts of `render()`'s array (`{fields: {name: offset}, length}` each).
     #[wasm_bindgen(js_name = renderLayout, unchecked_return_type = "Record<string, EnvRecordLayout>")]
-    pub fn render_layout(&self) -> Result<JsValue, JsError> {
+    pub fn render_layout(&self) -> Result<JsValue, ThrownError> {
         render_layout(self.0.name())
     }
 
-    fn info(&self) -> Result<JsValue, JsError> {
+    fn info(&self) -> Result<JsValue, ThrownError> {
         object(&[("elapsed", (self.0.elapsed() as f64).into())])
     }
 }
