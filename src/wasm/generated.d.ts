@@ -136,9 +136,10 @@ export interface CmaesConfig {
  * A co-design run's settings; `Default` is the browser schedule (see the module docs).
  *
  * The facade also takes `{preset: "paper"}` or `{preset: "paper-schedule"}`: a preset is a
- * whole config and is refused beside any other field ([`CodesignConfig::preset`]). A proposer's own settings are refused, unless
- * default, beside another proposer (`pso` and `trust_region` are FEAR's, `cmaes` is CMA-ES's),
- * as every lab refuses a sub-config it would not use.
+ * whole config and is refused beside any other field ([`CodesignConfig::preset`]). A
+ * proposer's own settings are refused, unless default, beside another proposer (`pso` and
+ * `trust_region` are FEAR's, `cmaes` is CMA-ES's), as every lab refuses a sub-config it would
+ * not use.
  */
 export interface CodesignConfig {
   /**
