@@ -10,14 +10,30 @@ Importing the package registers every environment with Gymnasium::
 """
 
 from ._core import CodesignRun, Learner, env_ids, run_job
+from .errors import (
+    ArgumentError,
+    CodesignError,
+    ConfigError,
+    InputError,
+    MazeError,
+    PolicyFileError,
+    SnakelabError,
+)
 from .envs import SnakelabEnv, SnakelabVecEnv, register_envs
 
 register_envs()
 
 __all__ = [
+    "ArgumentError",
+    "CodesignError",
     "CodesignRun",
+    "ConfigError",
+    "InputError",
     "Learner",
+    "MazeError",
+    "PolicyFileError",
     "SnakelabEnv",
+    "SnakelabError",
     "SnakelabVecEnv",
     "env_ids",
     "register_envs",

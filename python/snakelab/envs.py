@@ -13,6 +13,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from ._core import RustEnv, RustVecEnv, env_ids
+from .errors import ArgumentError
 from .render import Renderer
 
 #: Frames per second a recording plays at: about one robot decision a frame.
@@ -68,8 +69,10 @@ class SnakelabEnv(gym.Env):
 
     def __init__(self, env_id, config=None, design=None, max_steps=None, seed=0, render_mode=None):
         if render_mode not in (None, *self.metadata["render_modes"]):
-            raise ValueError(
-                f"render_mode: must be one of {self.metadata['render_modes']}, got {render_mode!r}"
+            raise ArgumentError(
+                f"render_mode: must be one of {self.metadata['render_modes']}, got {render_mode!r}",
+                "argument",
+                "render_mode",
             )
         self.env_id = env_id
         self.render_mode = render_mode

@@ -3,14 +3,13 @@
 //! Observations go out as little-endian bytes (f32 for a box, i64 for a discrete index) that
 //! the Python side views as numpy arrays without a copy per element.
 
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyByteArray;
 use snakelab::Space;
 use snakelab::lab::envs::batch::MAX_BATCH;
 use snakelab::lab::envs::{self, AnyEnv, Autoreset, EnvBatch, GYM_IDS, Value};
 
-use crate::py_err;
+use crate::{arg_err, py_err};
 
 /// The registered environment ids.
 #[pyfunction]
@@ -63,18 +62,21 @@ fn action_at(
     };
     let expected = width.saturating_mul(count);
     if data.len() != expected {
-        return Err(PyValueError::new_err(format!(
-            "{what}: expected {expected} bytes ({count} × {dim} {}), got {}",
-            if dim == 1 && width == 8 { "int64" } else { "float32" },
-            data.len()
-        )));
+        return Err(arg_err(
+            what,
+            format!(
+                "{what}: expected {expected} bytes ({count} × {dim} {}), got {}",
+                if dim == 1 && width == 8 { "int64" } else { "float32" },
+                data.len()
+            ),
+        ));
     }
     let chunk = &data[index * width..(index + 1) * width];
     Ok(match space {
         Space::Discrete { .. } => {
             let raw = i64::from_le_bytes(chunk.try_into().unwrap_or_default());
             let index = usize::try_from(raw)
-                .map_err(|_| PyValueError::new_err(format!("{what}: negative action {raw}")))?;
+                .map_err(|_| arg_err(what, format!("{what}: negative action {raw}")))?;
             Value::Index(index)
         }
         Space::Box { .. } => Value::Vector(
@@ -178,9 +180,10 @@ impl RustVecEnv {
     #[pyo3(signature = (id, num_envs, config = "{}", seed = 0))]
     fn new(id: &str, num_envs: usize, config: &str, seed: u64) -> PyResult<Self> {
         if num_envs == 0 || num_envs > MAX_BATCH {
-            return Err(PyValueError::new_err(format!(
-                "num_envs: must be in 1..={MAX_BATCH}, got {num_envs}"
-            )));
+            return Err(arg_err(
+                "num_envs",
+                format!("num_envs: must be in 1..={MAX_BATCH}, got {num_envs}"),
+            ));
         }
         let (name, config) = name_and_config(id, config)?;
         let batch =

@@ -17,7 +17,7 @@ use snakelab::lab::snake_learner::LearnerOps;
 use snakelab::lab::snake_rollout::play_games;
 use snakelab::{DeepLab, LightSnakeLab, MazeLab, SnakeGameLab};
 
-use crate::py_err;
+use crate::{arg_err, py_err};
 
 enum Lab {
     Maze(Box<MazeLab>),
@@ -42,9 +42,10 @@ impl Learner {
     #[pyo3(signature = (lab, config = "{}", learner = None))]
     fn new(lab: &str, config: &str, learner: Option<&str>) -> PyResult<Self> {
         if learner.is_some() && lab != "snake_game" {
-            return Err(PyValueError::new_err(format!(
-                "learner: only the snake_game lab has several learners, not '{lab}'"
-            )));
+            return Err(arg_err(
+                "learner",
+                format!("learner: only the snake_game lab has several learners, not '{lab}'"),
+            ));
         }
         let lab = match lab {
             "maze" => Lab::Maze(Box::new(
@@ -67,9 +68,12 @@ impl Learner {
                 Lab::SnakeGame(Box::new(lab), kind)
             }
             other => {
-                return Err(PyValueError::new_err(format!(
-                    "lab: unknown lab '{other}' (known: maze, light_snake, deep, snake_game)"
-                )));
+                return Err(arg_err(
+                    "lab",
+                    format!(
+                        "lab: unknown lab '{other}' (known: maze, light_snake, deep, snake_game)"
+                    ),
+                ));
             }
         };
         Ok(Learner { lab })
@@ -109,7 +113,7 @@ impl Learner {
     /// deep lab (SAC, DQN), the mean final length for the Snake game (the leaderboard's figure).
     fn evaluate(&mut self, py: Python<'_>, episodes: usize, seed: u64) -> PyResult<f64> {
         if episodes == 0 {
-            return Err(PyValueError::new_err("episodes: must be at least 1"));
+            return Err(arg_err("episodes", "episodes: must be at least 1".into()));
         }
         let scores = match &mut self.lab {
             Lab::Deep(lab) => py.detach(|| lab.evaluate(episodes, seed)),

@@ -9,9 +9,31 @@ mod learners;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
-/// A crate error as Python's `ValueError`, with the crate's message (which names the field).
+/// A crate error as the `snakelab` exception of its family (`snakelab.errors`: `ConfigError`,
+/// `MazeError`, ..., each a `ValueError`), with the crate's message, `kind` and `field`.
 pub(crate) fn py_err(e: snakelab::Error) -> PyErr {
-    PyValueError::new_err(e.to_string())
+    exception(&e.to_string(), e.kind(), e.field())
+}
+
+/// A refused argument of a facade call: `snakelab.ArgumentError`, `kind` `"argument"`, `field`
+/// the argument's name.
+pub(crate) fn arg_err(name: &str, message: String) -> PyErr {
+    exception(&message, "argument", Some(name))
+}
+
+/// The exception `snakelab.errors.from_kind` builds. Only a broken install (no
+/// `snakelab.errors`) falls back to a plain `ValueError`, the message kept.
+fn exception(message: &str, kind: &str, field: Option<&str>) -> PyErr {
+    Python::attach(|py| {
+        let made = py
+            .import("snakelab.errors")
+            .and_then(|errors| errors.getattr("from_kind"))
+            .and_then(|from_kind| from_kind.call1((message, kind, field)));
+        match made {
+            Ok(error) => PyErr::from_value(error),
+            Err(_) => PyValueError::new_err(message.to_string()),
+        }
+    })
 }
 
 #[pymodule]
