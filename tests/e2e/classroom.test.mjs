@@ -8,9 +8,9 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFile } from 'node:fs/promises';
 import { createRequire } from 'node:module';
-import { openPage } from './browser.mjs';
+import { openPage, waitUntil } from './browser.mjs';
 import { EMBEDS } from './pages.mjs';
-import { frameStats, recordFrames } from './frames.mjs';
+import { animationFrames } from './frames.mjs';
 
 const AXE = createRequire(import.meta.url).resolve('axe-core/axe.min.js');
 const PAGES = ['/', '/www/embed-example.html', '/www/embed-crawler.html', '/www/embed-light-snake.html',
@@ -219,7 +219,9 @@ test('every page fits a phone (390 × 844) without sideways scrolling', async ()
   for (const path of PAGES) {
     const { page, problems } = await openPage(path, { viewport: { width: 390, height: 844 }, isMobile: true, hasTouch: true });
     await allReady(page);
-    await page.waitForTimeout(500);
+    // The first frames drawn and laid out (charts size themselves in a ResizeObserver, which
+    // runs after the next animation frame's callbacks).
+    await animationFrames(page, 2);
     const width = await page.evaluate(() => document.documentElement.scrollWidth);
     const name = path === '/' ? 'index' : path.replace(/.*\/|\.html$/g, '');
     await page.screenshot({ path: `test-results/phone-${name}.png`, fullPage: true });
@@ -293,7 +295,7 @@ test('the maze is edited from the keyboard alone: arrow keys move the cursor, sp
   await page.close();
 });
 
-test('while training with everything on, the live region speaks at most every 5 s and the page keeps its frame rate', async () => {
+test('while training with everything on, the live region speaks at most every 5 s while the status line follows every frame', async () => {
   const { page, problems } = await openPage('/');
   await allReady(page);
   const lab = page.locator('snake-lab[task=maze]');
@@ -306,19 +308,17 @@ test('while training with everything on, the live region speaks at most every 5 
     new MutationObserver(() => { window.statusChanges.spoken.push(performance.now()); }).observe(root.querySelector('.announce'), { childList: true, characterData: true, subtree: true });
   });
   await lab.getByRole('button', { name: 'Train', exact: true }).click();
-  await page.waitForTimeout(1000);
-  await recordFrames(page);
-  await page.waitForTimeout(11000);
-  const frames = await frameStats(page);
-  const { visible, spoken } = await page.evaluate(() => window.statusChanges);
+  // Until the live region has spoken three times: two gaps between announcements, however long
+  // a loaded machine takes to get there (the frame rate meanwhile is bench/frames.mjs's).
+  const { visible, spoken } = await waitUntil('the live region spoke three times', async () => {
+    const changes = await page.evaluate(() => window.statusChanges);
+    return changes.spoken.length >= 3 ? changes : null;
+  }, { timeout: 60000, interval: 100 });
   const gaps = spoken.slice(1).map((t, i) => t - spoken[i]);
-  console.log(`FRAMES index page, maze training at 1k steps/s with share/export/a11y on (ms): median ${frames.median}, p95 ${frames.p95}, max ${frames.max} over ${frames.frames} frames; status line changed ${visible} times, live region ${spoken.length} times`);
-  assert.ok(visible > 30, `the visible status changed only ${visible} times`);
-  assert.ok(spoken.length >= 1 && spoken.length <= 3, `the live region changed ${spoken.length} times in 12 s`);
+  console.log(`index page, maze training at 1k steps/s with share/export/a11y on: status line changed ${visible} times, live region ${spoken.length} times, gaps ${gaps.map(Math.round).join(', ')} ms`);
   for (const gap of gaps) assert.ok(gap >= 4900, `the live region spoke again after ${gap} ms`);
-  // Reported, not gated on, as in the other page tests: on a shared machine the intervals
-  // measure the neighbours' load too. A page stalled by the new work would draw far fewer.
-  assert.ok(frames.frames > 30, `only ${frames.frames} animation frames in 11 s: the page stalls while training`);
+  // The status line changes with the frames, many times per announcement.
+  assert.ok(visible > 5 * spoken.length, `the visible status changed ${visible} times, the live region ${spoken.length}`);
   assert.deepEqual(problems, []);
   await page.close();
 });
