@@ -5,6 +5,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { openPage } from './browser.mjs';
+import { animationFrames } from './frames.mjs';
 import { EMBEDS } from './pages.mjs';
 
 
@@ -44,7 +45,9 @@ const backgrounds = (page, task) => page.evaluate((task) => {
 async function drawn(page, task) {
   await page.evaluate((task) => document.querySelector(`snake-lab[task=${task}]`).start(), task);
   await page.waitForFunction((task) => document.querySelector(`snake-lab[task=${task}]`)?.view?.frame, task, { timeout: 90000 });
-  await page.waitForTimeout(1500);
+  // The first frame is drawn in onFrame or at the next animation frame; ten of the page's own
+  // frames leave the views (and a style the test added) time for more draws.
+  await animationFrames(page, 10);
 }
 
 for (const [task, path] of Object.entries(EMBEDS)) {

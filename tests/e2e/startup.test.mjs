@@ -4,6 +4,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { openPage, waitUntil } from './browser.mjs';
+import { animationFrames } from './frames.mjs';
 
 // The labs on the index page whose box meets the viewport.
 const labsOnScreen = (page) => page.evaluate(() => [...document.querySelectorAll('snake-lab')]
@@ -16,10 +17,14 @@ const started = (page) => page.evaluate(() => [...document.querySelectorAll('sna
 test('the index page starts a worker only for the labs on screen, and one more for Train', async () => {
   const { page, problems } = await openPage('/');
   await page.waitForFunction(() => document.querySelector('snake-lab').view?.info);
-  // Give an eager lab the time to show itself.
-  await page.waitForTimeout(1500);
-  const onScreen = await labsOnScreen(page);
-  assert.ok(onScreen.length >= 1 && onScreen.length < 5, `labs on screen: ${onScreen}`);
+  // Until every lab on screen has started its worker (the IntersectionObserver's doing), then
+  // 90 of the page's own frames (1.5 s at 60 Hz) in which an eager lab off screen would start.
+  const onScreen = await waitUntil('the labs on screen start', async () => {
+    const [on, now] = [await labsOnScreen(page), await started(page)];
+    return on.length >= 1 && on.every((t) => now.includes(t)) ? on : null;
+  });
+  await animationFrames(page, 90);
+  assert.ok(onScreen.length < 5, `labs on screen: ${onScreen}`);
   // Every lab on screen started, and not all five: a lab the page showed for 200 ms while it was
   // still laying out (a loaded machine draws it slowly) may have started too.
   const early = await started(page);
@@ -73,7 +78,8 @@ async function withoutFeature(override) {
       trainDisabled: root.querySelector('[data-act=train]').disabled,
     };
   });
-  await opened.page.waitForTimeout(500);
+  // Thirty of the page's own frames (half a second at 60 Hz) in which no worker may start.
+  await animationFrames(opened.page, 30);
   assert.equal(opened.page.workers().length, 0, 'a worker started');
   assert.equal(lab.worker, false);
   assert.equal(lab.trainDisabled, true);
