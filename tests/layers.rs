@@ -287,7 +287,8 @@ fn violations(relative: &str, source: &str) -> Vec<String> {
     let code = code_only(source);
     let line_of = |pos: usize| code[..pos].matches('\n').count() + 1;
     let mut out = Vec::new();
-    let absolute = reached_paths(&code, &here).into_iter().filter(|(_, a, _)| *a == Anchor::Absolute);
+    let absolute =
+        reached_paths(&code, &here).into_iter().filter(|(_, a, _)| *a == Anchor::Absolute);
     for (pos, _, path) in absolute {
         let line = line_of(pos);
         let top = path.first().cloned().unwrap_or_default();
@@ -510,7 +511,10 @@ fn comments_strings_and_lower_layers_do_not_count() {
 #[test]
 fn the_checker_names_a_cycle_of_files_with_the_lines() {
     let files = [
-        ("budget.rs", "use crate::error::Error;\n#[cfg(test)]\nmod tests {\n    use super::*;\n}\n"),
+        (
+            "budget.rs",
+            "use crate::error::Error;\n#[cfg(test)]\nmod tests {\n    use super::*;\n}\n",
+        ),
         ("error.rs", "use crate::grid::Cell;\n\nfn f() { crate::budget::human(1); }\n"),
         ("grid.rs", "use crate::rng::Rng;\n"),
         ("nn/mod.rs", "pub mod mlp;\npub use mlp::{Activation, Mlp};\nuse crate::error::Error;\n"),

@@ -5,8 +5,8 @@
 
 use crate::agent::sac::Sac;
 use crate::error::{Error, Result};
-use crate::nn::dist::Gsde;
 use crate::nn::activation::Activation;
+use crate::nn::dist::Gsde;
 use crate::nn::mlp::Mlp;
 use crate::nn::nets::{Actor, QNet, argmax};
 

@@ -3,8 +3,8 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result, check_range};
-use crate::nn::dist::{Gsde, LOG_STD_MAX, LOG_STD_MIN};
 use crate::nn::activation::Activation;
+use crate::nn::dist::{Gsde, LOG_STD_MAX, LOG_STD_MIN};
 use crate::nn::mlp::{Mlp, MlpData, Tape};
 use crate::rng::Rng;
 
