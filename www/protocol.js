@@ -39,9 +39,9 @@
  */
 
 /**
- * For tests only (the page never sends it): traps the worker's wasm instance for real (an
- * `unreachable` instruction, `trapForTests` in src/wasm/mod.rs), so the end-to-end tests take the
- * path a Rust bug would. Answered with a fatal `error` (unless `uncaught`).
+ * For tests only (the page never sends it): the worker traps for real (a wasm `unreachable`
+ * in a one-function module it compiles for the purpose: the same `WebAssembly.RuntimeError` a
+ * trap of the lab's instance throws), so the end-to-end tests take the path a Rust bug would. Answered with a fatal `error` (unless `uncaught`).
  * @typedef {object} TrapMessage
  * @property {'trap'} type
  * @property {number} id

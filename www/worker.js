@@ -4,7 +4,7 @@
 // in:  {type:'init', id, task, config}             -> {type:'ready', id, info, frame}
 //      {type:'advance', id, steps, greedy, budgetMs} -> {type:'frame', id, frame}
 //      {type:'command', id, name, args}           -> {type:'result', id, result, info, frame}
-//      {type:'trap', id, uncaught} (tests only)    -> traps the wasm instance for real
+//      {type:'trap', id, uncaught} (tests only)    -> a real wasm trap in this worker
 // any failure                                     -> {type:'error', id, message, fatal, kind, field}
 //   (fatal: wasm trapped; the element replaces the worker. kind, field: the package's error's)
 // Every field is described in protocol.js. A task's create/advance/command may return a
@@ -12,6 +12,14 @@
 import init from './wasm.js';
 import * as wasm from './wasm.js';
 import { taskModules } from './tasks/registry.js';
+
+// A WebAssembly module of one exported function, `t`, whose body is `unreachable`: calling it
+// traps for real, with the same `WebAssembly.RuntimeError` a trap of the lab's instance throws,
+// while the package itself exports nothing that traps (no call a page can make kills its
+// instance on purpose).
+const TRAP_MODULE = new Uint8Array([0, 0x61, 0x73, 0x6d, 1, 0, 0, 0, 1, 4, 1, 0x60, 0, 0, 3, 2, 1, 0,
+  7, 5, 1, 1, 0x74, 0, 0, 0x0a, 5, 1, 3, 0, 0, 0x0b]);
+const trap = () => new WebAssembly.Instance(new WebAssembly.Module(TRAP_MODULE)).exports.t();
 
 const ready = init();
 let task = null;
@@ -40,13 +48,13 @@ self.onmessage = async ({ data: msg }) => {
       reply({ type: 'ready', id: msg.id, info: task.info(), frame }, transferables(frame));
       return;
     }
-    // The end-to-end tests' way to a real trap (wasm `unreachable`) in this instance; the page
-    // never sends it. `uncaught`: from a timer, outside any request, as a bug in a task's own
-    // timer would, so the browser reports it as this worker's `error` event.
+    // The end-to-end tests' way to a real trap; the page never sends it. `uncaught`: from a
+    // timer, outside any request, as a bug in a task's own timer would, so the browser reports
+    // it as this worker's `error` event.
     if (msg.type === 'trap') {
       await ready;
-      if (msg.uncaught) setTimeout(() => wasm.trapForTests());
-      else wasm.trapForTests();
+      if (msg.uncaught) setTimeout(trap);
+      else trap();
       return;
     }
     if (!task) throw new Error('the lab is not initialised yet');

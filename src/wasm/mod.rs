@@ -359,13 +359,3 @@ pub(crate) fn record_layout(names: &[&str]) -> serde_json::Value {
 pub fn version() -> String {
     env!("CARGO_PKG_VERSION").to_string()
 }
-
-/// Traps this wasm instance on purpose: one WebAssembly `unreachable` instruction, no panic and
-/// no message. For tests only: the page's worker runs it for its test-only `trap` request
-/// (www/protocol.js), so the end-to-end tests send a real trap down the path a Rust bug would
-/// take (a `WebAssembly.RuntimeError`, a fatal reply, Restart with a fresh instance). No other
-/// call reaches it; an instance that ran it is dead, as after any trap.
-#[wasm_bindgen(js_name = trapForTests)]
-pub fn trap_for_tests() {
-    core::arch::wasm32::unreachable()
-}
