@@ -24,6 +24,13 @@ fn scale(lo: f64, hi: f64, a: f64, b: f64) -> impl Fn(f64) -> f64 {
     move |v| a + (v - lo) / (hi - lo) * (b - a)
 }
 
+/// A tick spacing of 1, 2 or 5 times a power of ten giving about five ticks over `range`.
+fn tick_step(range: f64) -> f64 {
+    let raw = range.max(1.0) / 5.0;
+    let magnitude = 10f64.powf(raw.log10().floor());
+    [1.0, 2.0, 5.0, 10.0].into_iter().map(|m| m * magnitude).find(|s| *s >= raw).unwrap_or(raw)
+}
+
 /// Round `lo`/`hi` out to multiples of `step`.
 fn padded(lo: f64, hi: f64, step: f64) -> (f64, f64) {
     ((lo / step).floor() * step, (hi / step).ceil() * step)
@@ -60,7 +67,7 @@ pub fn fig2a(reps: &[Repetition]) -> String {
         .collect();
     let lo = values.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let step = 10f64.powf(((hi - lo).max(1.0) / 5.0).log10().ceil());
+    let step = tick_step(hi - lo);
     let (lo, hi) = padded(lo, hi, step);
     let y = scale(lo, hi, bottom, top);
     let mut out = open(w, h, "Fig. 2a: max return of optimised and random designs");
@@ -112,7 +119,7 @@ pub fn fig2a(reps: &[Repetition]) -> String {
 
 /// (b) total length against within-design sd among the top 10, with ρ.
 pub fn fig2b(top10: &[Top], rho: f64) -> String {
-    let (w, h, left, right, top, bottom) = (420.0, 340.0, 60.0, 400.0, 40.0, 290.0);
+    let (w, h, left, right, top, bottom) = (420.0, 360.0, 60.0, 400.0, 40.0, 290.0);
     let xs: Vec<f64> = top10.iter().map(|t| t.spread_mm).collect();
     let ys: Vec<f64> = top10.iter().map(|t| t.design.total_length_m * 1000.0).collect();
     let (xlo, xhi) = padded(
@@ -149,6 +156,13 @@ pub fn fig2b(top10: &[Top], rho: f64) -> String {
     }
     let _ = writeln!(
         out,
+        "<text x=\"{left}\" y=\"{}\" fill=\"{OPTIMISED}\">● optimised</text><text x=\"{}\" y=\"{}\" fill=\"{RANDOM}\">● random or initial</text>",
+        h - 6.0,
+        left + 100.0,
+        h - 6.0
+    );
+    let _ = writeln!(
+        out,
         "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">within-design sd of the lengths (mm)</text><text x=\"14\" y=\"{}\" transform=\"rotate(-90 14 {})\" text-anchor=\"middle\">sum of the variable lengths (mm)</text>",
         (left + right) / 2.0,
         bottom + 36.0,
@@ -164,7 +178,7 @@ pub fn fig2c(top10: &[Top]) -> String {
         .iter()
         .map(|t| t.design.lengths_mm.iter().map(|l| l + CONNECTOR_MM).sum::<f64>())
         .fold(0.0, f64::max);
-    let (w, row, left) = (640.0, 34.0, 150.0);
+    let (w, row, left) = (680.0, 34.0, 190.0);
     let h = 50.0 + row * top10.len() as f64;
     let px_per_mm = (w - left - 20.0) / longest.max(1.0);
     let mut out = open(w, h, "Fig. 2c: the top 10 designs to scale (head purple)");
@@ -176,7 +190,7 @@ pub fn fig2c(top10: &[Top]) -> String {
             cy + 4.0,
             k + 1,
             t.seed,
-            if t.design.kind == "optimised" { "opt" } else { &t.design.kind[..3] },
+            t.design.kind,
             t.design.max_return
         );
         let mut x = left;
