@@ -3,9 +3,17 @@ and policies round-trip through the page's versioned policy files."""
 
 import json
 
+import gymnasium as gym
+import numpy as np
 import pytest
 
 from snakelab import Learner
+
+# What the trained greedy return must beat the untrained one's by. Measured: the maze's untrained
+# table spins until the 1000-step limit (-1000), the trained one arrives in 30 actions (71), so
+# 900 means it arrives; the light snake's untrained mean is -100, the trained one's 900.
+MAZE_MARGIN = 900
+LIGHT_SNAKE_MARGIN = 500
 
 
 def test_dqn_cartpole_beats_untrained_on_the_same_seed():
@@ -16,16 +24,43 @@ def test_dqn_cartpole_beats_untrained_on_the_same_seed():
     assert trained.evaluate(5, 100) > untrained.evaluate(5, 100) + 50
 
 
-def test_q_learning_maze_learns_and_its_policy_file_round_trips():
-    learner = Learner("maze", json.dumps({"seed": 3}))
-    learner.train(20_000)
-    returns = learner.episode_returns()
-    assert len(returns) > 20
-    assert sum(returns[-10:]) / 10 > sum(returns[:10]) / 10
+def greedy_returns(policy, env_id, seeds, config=None):
+    """The return of the greedy policy of a policy file's Q-table (ties to the first action) on
+    the Gymnasium env `env_id`, one episode per seed: the same episodes for any table."""
+    table = json.loads(policy)["data"]
+    values = np.array(table["values"]).reshape(table["states"], table["actions"])
+    env = gym.make(env_id, config=config)
+    returns = []
+    for seed in seeds:
+        obs, _ = env.reset(seed=seed)
+        total, done = 0.0, False
+        while not done:
+            obs, reward, terminated, truncated, _ = env.step(int(np.argmax(values[obs])))
+            total += reward
+            done = terminated or truncated
+        returns.append(total)
+    return returns
+
+
+def test_q_learning_maze_beats_untrained_on_the_same_seed_and_its_policy_file_round_trips():
+    # Position states, as tests/maze_learning.rs's shortest-route test (on the paper's 8 aliased
+    # sensor states a greedy policy loops on many seeds).
+    env = {"encoding": "position"}
+    config = json.dumps({"seed": 3, "env": env, "learning": {
+        "learning_rate": 0.2, "epsilon": {"start": 1.0, "decay": 0.9, "min": 0.0}}})
+    untrained = Learner("maze", config)
+    learner = Learner("maze", config)
+    learner.train(50_000)
+    assert len(learner.episode_returns()) > 20
+    # The maze has one start: one greedy episode says it all.
+    (before,) = greedy_returns(untrained.export_policy(), "snakelab/Maze-v0", [0], {"env": env})
+    (after,) = greedy_returns(learner.export_policy(), "snakelab/Maze-v0", [0], {"env": env})
+    print(f"maze greedy return: untrained {before}, trained {after}")
+    assert after > before + MAZE_MARGIN, f"trained {after} vs untrained {before}"
     policy = learner.export_policy()
     header = json.loads(policy)
     assert (header["format"], header["version"], header["kind"]) == ("snakelab-policy", 1, "q-table")
-    fresh = Learner("maze", json.dumps({"seed": 3}))
+    fresh = Learner("maze", config)
     assert fresh.export_policy() != policy
     fresh.import_policy(policy)
     assert fresh.export_policy() == policy
@@ -43,10 +78,17 @@ def test_sac_crawler_policy_file_round_trips_and_refuses_another_task():
         pendulum.import_policy(policy)
 
 
-def test_light_snake_q_learning_trains():
-    learner = Learner("light_snake", json.dumps({"seed": 5}))
-    assert learner.train(400) > 0
-    assert len(learner.episode_returns()) > 0
+def test_light_snake_q_learning_beats_untrained_on_the_same_seeds():
+    config = json.dumps({"seed": 1})
+    untrained = Learner("light_snake", config)
+    learner = Learner("light_snake", config)
+    trials = learner.train(1_000)  # decisions: at least 50 trials (of at most 20 decisions)
+    assert trials >= 50
+    seeds = range(100, 105)
+    before = greedy_returns(untrained.export_policy(), "snakelab/LightSnake-v0", seeds)
+    after = greedy_returns(learner.export_policy(), "snakelab/LightSnake-v0", seeds)
+    print(f"light snake, {trials} trials: greedy returns untrained {before}, trained {after}")
+    assert sum(after) / 5 > sum(before) / 5 + LIGHT_SNAKE_MARGIN, f"trained {after} vs untrained {before}"
 
 
 def test_bad_config_names_the_field():
