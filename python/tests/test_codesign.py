@@ -1,6 +1,8 @@
 """Co-design on a local Ray cluster gives exactly the native run: the small schedule of
 tests/determinism/codesign.rs equals its golden, resumed from saved results too, and a run
-whose worker process is killed mid-job (Ray runs the task again) equals `run_to_end`."""
+whose worker process is killed mid-job (Ray runs the task again) equals `run_to_end`. Ray is
+pinned in python/requirements.txt, so a missing Ray fails; `SNAKELAB_SKIP_RAY=1` skips these
+tests on purpose."""
 
 import json
 import os
@@ -12,10 +14,15 @@ import time
 
 import pytest
 
-ray = pytest.importorskip("ray")
+if os.environ.get("SNAKELAB_SKIP_RAY") == "1":
+    pytest.skip("SNAKELAB_SKIP_RAY=1: co-design on Ray is not tested", allow_module_level=True)
 
+import ray  # noqa: E402
+
+import snakelab.codesign  # noqa: E402
 from snakelab import CodesignRun  # noqa: E402
-from snakelab.codesign import TEST_CONFIG, main, run_on_ray  # noqa: E402
+from snakelab._core import run_job  # noqa: E402
+from snakelab.codesign import JOB_RETRIES, TEST_CONFIG, main, run_on_ray  # noqa: E402
 
 GOLDEN = pathlib.Path(__file__).resolve().parents[2] / "tests" / "fixtures" / "codesign_fear_seed4.txt"
 
@@ -102,24 +109,34 @@ def design_job_pids():
     return pids
 
 
-def test_killed_worker_is_retried_and_the_run_is_unchanged():
-    # Jobs long enough (about a second each) to be caught running.
-    config = dict(TEST_CONFIG, episodes=6, env={"episode_steps": 100})
-    native = CodesignRun(json.dumps(config))
-    native.run_to_end(2)
+def gated_job(gate):
+    """A remote job like snakelab.codesign's (same name, so `ray::run_design_job`) that waits
+    until the file `gate` exists before it runs: a job the test can catch running, for sure."""
 
+    @ray.remote(max_retries=JOB_RETRIES)
+    def run_design_job(spec):
+        while not gate.exists():
+            time.sleep(0.01)
+        return run_job(spec)
+
+    return lambda: run_design_job
+
+
+def test_killed_worker_is_retried_and_the_run_is_unchanged(tmp_path, monkeypatch):
+    gate = tmp_path / "go"
+    monkeypatch.setattr(snakelab.codesign, "_remote_job", gated_job(gate))
     outcome = {}
-    worker = threading.Thread(target=lambda: outcome.update(run=run_on_ray(config)))
+    worker = threading.Thread(target=lambda: outcome.update(run=run_on_ray(TEST_CONFIG)))
     worker.start()
-    killed = None
+    # Every job waits at the gate, so the first one seen is running its job: kill it, then open
+    # the gate (its retry and the others then run).
     deadline = time.time() + 120
-    while killed is None and time.time() < deadline and worker.is_alive():
-        pids = design_job_pids()
-        if pids:
-            killed = pids[0]
-            os.kill(killed, signal.SIGKILL)
+    while not design_job_pids() and time.time() < deadline and worker.is_alive():
         time.sleep(0.05)
+    pids = design_job_pids()
+    assert pids, "no design job started"
+    os.kill(pids[0], signal.SIGKILL)
+    gate.touch()
     worker.join(timeout=600)
-    assert killed is not None, "no design job was caught running"
     assert "run" in outcome, "the Ray run did not finish"
-    assert golden_text(outcome["run"]) == golden_text(native)
+    assert golden_text(outcome["run"]) == GOLDEN.read_text()
