@@ -4,8 +4,9 @@
 //! come back `Ok` or a typed `Err`, never a panic (in wasm a panic aborts the lab), and an `Ok`
 //! lab must survive a few steps: an error from a lab that built or loaded fails the case like a
 //! panic (`runs`), it is not a refusal. Each base's cases must be neither all accepted nor all
-//! refused (else its mutations reach one side only). A failure names the seed and the input; rerun with
-//! `FUZZ_TRACE=1` to print every input as it is tried (an abort leaves the last one on screen).
+//! refused (else its mutations reach one side only). A failure names the seed and the input;
+//! rerun with `FUZZ_TRACE=1` to print every input as it is tried (an abort leaves the last one on
+//! screen).
 
 mod fuzz;
 

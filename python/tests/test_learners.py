@@ -88,7 +88,9 @@ def test_light_snake_q_learning_beats_untrained_on_the_same_seeds():
     before = greedy_returns(untrained.export_policy(), "snakelab/LightSnake-v0", seeds)
     after = greedy_returns(learner.export_policy(), "snakelab/LightSnake-v0", seeds)
     print(f"light snake, {trials} trials: greedy returns untrained {before}, trained {after}")
-    assert sum(after) / 5 > sum(before) / 5 + LIGHT_SNAKE_MARGIN, f"trained {after} vs untrained {before}"
+    assert sum(after) / 5 > sum(before) / 5 + LIGHT_SNAKE_MARGIN, (
+        f"trained {after} vs untrained {before}"
+    )
 
 
 def test_bad_config_names_the_field():
