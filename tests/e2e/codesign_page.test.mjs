@@ -40,7 +40,7 @@ async function openWith(schedule, workers) {
   const { page, problems } = await openPage('/www/embed-codesign.html');
   await page.waitForFunction(() => document.querySelector('snake-lab[task=codesign]')?.view?.info);
   const lab = page.locator('snake-lab[task=codesign]');
-  await lab.locator('summary').click();
+  await lab.locator('summary', { hasText: 'Settings' }).click();
   for (const [name, value] of Object.entries(schedule)) await lab.locator(`input[name=${name}]`).fill(String(value));
   await lab.locator('input[name=workers]').fill(String(workers));
   await lab.getByRole('button', { name: 'Apply (starts a new run)' }).click();
@@ -48,7 +48,7 @@ async function openWith(schedule, workers) {
     const info = document.querySelector('snake-lab[task=codesign]').view.info;
     return info.workers === w && info.config.designs === n;
   }, [workers, schedule.designs]);
-  await lab.locator('summary').click();
+  await lab.locator('summary', { hasText: 'Settings' }).click();
   return { page, problems, lab };
 }
 
@@ -139,7 +139,7 @@ test('Pause keeps the finished designs, Train resumes (here on 1 worker), and th
   assert.deepEqual(still.designs, paused.designs, 'designs changed while paused');
   assert.equal(still.progress.designs_done, paused.designs.length);
   // The rest of the run on one worker: the pool size changes the pace, not the run.
-  await lab.locator('summary').click();
+  await lab.locator('summary', { hasText: 'Settings' }).click();
   await lab.locator('input[name=workers]').fill('1');
   await lab.locator('input[name=workers]').press('Tab');
   await page.waitForFunction(() => document.querySelector('snake-lab[task=codesign]').shadowRoot.querySelectorAll('canvas.cd-arena').length === 1);
@@ -174,7 +174,7 @@ test('a reload keeps the finished designs (saved in IndexedDB) and Train continu
 
 test('a bad setting names the field and keeps the run', async () => {
   const { page, problems, lab } = await openWith(TINY, 2);
-  await lab.locator('summary').click();
+  await lab.locator('summary', { hasText: 'Settings' }).click();
   await lab.locator('input[name=batch]').fill('1000');
   await lab.getByRole('button', { name: 'Apply (starts a new run)' }).click();
   await page.waitForFunction(() => !document.querySelector('snake-lab[task=codesign]').shadowRoot.querySelector('.error').hidden);

@@ -45,9 +45,9 @@ function comparisonRow(label, c, minutes) {
 
 function render(body, figures, layout) {
   const reps = figures.repetitions;
+  const caption = el('p', { class: 'hint' }, `(a) max return of the surrogate-optimised vs the random designs after the 5 initial ones, mean ± sd (n), `
+      + 'the difference with its 95 % stratified bootstrap interval, and a permutation test’s p (labels shuffled within each repetition)');
   const table = el('table', { class: 'cd-paper-table' },
-    el('caption', {}, `(a) max return of the surrogate-optimised vs the random designs after the 5 initial ones, mean ± sd (n), `
-      + 'the difference with its 95 % stratified bootstrap interval, and a permutation test’s p (labels shuffled within each repetition)'),
     el('thead', {}, el('tr', {}, ...['repetition', 'optimised', 'random', 'difference [95 % CI]', 'p', 'minutes'].map((h) => el('th', { scope: 'col' }, h)))),
     el('tbody', {},
       ...reps.map((r) => comparisonRow(`seed ${r.seed}`, r.comparison, fmt(r.minutes, 0))),
@@ -59,7 +59,8 @@ function render(body, figures, layout) {
   body.replaceChildren(
     el('p', {}, `${reps.length} repetition${reps.length === 1 ? '' : 's'} of the paper’s schedule with this page’s (64, 64) SAC; the paper ran five. `
       + 'The summaries, figures and the command that made them are in the repository under docs/results/codesign-paper-schedule/.'),
-    table,
+    caption,
+    el('div', { class: 'cd-paper-scroll', tabindex: '0', role: 'region', 'aria-label': 'Fig. 2a in numbers' }, table),
     el('div', { class: 'cd-figs' }, figB,
       el('figure', { class: 'cd-fig' }, el('div', { class: 'cd-fig-title' }, `(c) the best ${TOP} designs over all repetitions, lengths in mm`), topCanvas)),
     el('p', {}, `${proposals.join('; ')}. Pearson ρ between the surrogate’s value of a design when it was proposed and the return it then reached, per repetition: `

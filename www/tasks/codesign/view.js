@@ -116,8 +116,8 @@ export class View {
         figB,
         el('figure', { class: 'cd-fig' }, el('div', { class: 'cd-fig-title' }, `(c) the best ${TOP} designs, lengths in mm`), this.topCanvas,
           el('figcaption', {}, 'best to the left; segments head (purple, top) to tail (red), variable length in mm; the design number and its best return underneath'))),
-      paperResults(() => this.info?.layout),
-      el('details', { class: 'settings-box' }, el('summary', {}, 'Settings'), this.form));
+      el('details', { class: 'settings-box' }, el('summary', {}, 'Settings'), this.form),
+      paperResults(() => this.info?.layout));
     this.figA = figA;
     figA.append(this.figAStats);
     this.spreadChart = new ScatterChart(figB, {
