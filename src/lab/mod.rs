@@ -3,8 +3,10 @@
 
 #[cfg(feature = "bench")]
 pub mod bench;
+pub mod contract;
 pub mod deep;
 pub mod envs;
+pub mod experiment;
 pub mod light_snake;
 pub mod maze;
 pub mod snake_game;
@@ -15,6 +17,8 @@ pub mod snake_rollout;
 use std::collections::VecDeque;
 
 use serde::{Deserialize, Serialize};
+
+pub use contract::{Clock, Lab, LabInfo, LabKind, Records};
 
 use crate::error::{Error, Result};
 
@@ -50,6 +54,11 @@ impl<T> History<T> {
     /// Episodes recorded since the start, dropped ones included.
     pub fn total(&self) -> usize {
         self.dropped + self.records.len()
+    }
+
+    /// Records dropped so far (the oldest kept is numbered `dropped() + 1`).
+    pub fn dropped(&self) -> usize {
+        self.dropped
     }
 
     /// Adds a record, dropping the oldest when full.
