@@ -209,18 +209,18 @@ fn the_same_experiment_gives_the_same_summary_on_any_number_of_threads() {
 
 #[test]
 fn an_eight_seed_maze_experiment_runs_the_labs_built_on_their_own() {
-    let mut experiment = Experiment::new(maze(0..8)).unwrap();
-    experiment.advance(1_500).unwrap();
-    experiment.advance(2_500).unwrap();
+    let config = learning_maze(0..8);
+    let mut experiment = Experiment::new(config.clone()).unwrap();
+    experiment.advance(5_000).unwrap();
+    experiment.advance(15_000).unwrap();
+    let lab_config: MazeLabConfig = serde_json::from_value(config.config).unwrap();
     assert_eq!(experiment.run_count(), 8);
     for run in 0..8 {
         let (setting, seed) = experiment.run_id(run).unwrap();
         assert_eq!((setting, seed), (0, run as u64));
-        let mut lab =
-            MazeLab::new(MazeLabConfig { seed, max_steps: 400, ..MazeLabConfig::default() })
-                .unwrap();
-        lab.advance(1_500, Mode::Train).unwrap();
-        lab.advance(2_500, Mode::Train).unwrap();
+        let mut lab = MazeLab::new(MazeLabConfig { seed, ..lab_config.clone() }).unwrap();
+        lab.advance(5_000, Mode::Train).unwrap();
+        lab.advance(15_000, Mode::Train).unwrap();
         let expected: Vec<u64> = lab
             .history()
             .since(0)
@@ -232,6 +232,8 @@ fn an_eight_seed_maze_experiment_runs_the_labs_built_on_their_own() {
         assert_eq!(got, expected, "seed {seed}");
         assert_eq!(records.first, 1);
     }
+    let runs: Vec<Vec<f64>> = (0..8).map(|r| experiment.records(r).unwrap().values).collect();
+    assert!(runs.iter().skip(1).all(|r| *r != runs[0]), "the seeds give different runs");
     let csv = experiment.history_csv();
     let rows: usize = (0..8).map(|r| experiment.records(r).unwrap().len()).sum();
     assert_eq!(csv.lines().count(), rows + 1);

@@ -29,10 +29,13 @@ fn rows(values: impl Iterator<Item = Vec<f64>>) -> Vec<u64> {
 
 #[test]
 fn the_maze_trains_through_the_contract_as_through_its_own_advance() {
-    let mut contract = LabKind::Maze.build(r#"{"max_steps": 200}"#, 5).unwrap();
+    // Position states and ε from 1: runs that reach the goal, differently for each seed.
+    let json = r#"{"max_steps": 200, "env": {"encoding": "position"},
+        "learning": {"learning_rate": 0.2, "epsilon": {"start": 1.0, "decay": 0.9, "min": 0.0}}}"#;
+    let mut contract = LabKind::Maze.build(json, 5).unwrap();
     let mut own =
-        MazeLab::new(MazeLabConfig { max_steps: 200, seed: 5, ..Default::default() }).unwrap();
-    for steps in [1, 333, 2_000] {
+        MazeLab::new(MazeLabConfig { seed: 5, ..MazeLabConfig::from_json(json).unwrap() }).unwrap();
+    for steps in [1, 333, 20_000] {
         assert_eq!(contract.advance(steps).unwrap(), steps);
         own.advance(steps, Mode::Train).unwrap();
     }
@@ -43,7 +46,10 @@ fn the_maze_trains_through_the_contract_as_through_its_own_advance() {
         .since(0)
         .map(|e| vec![e.steps as f64, e.total_reward, e.reached_goal as u8 as f64, e.epsilon]);
     assert_eq!(bits(&records), rows(expected));
-    assert_eq!(contract.snapshot().unwrap(), own.snapshot());
+    assert!(contract.snapshot().unwrap() == own.snapshot(), "the same lab, byte for byte");
+    let mut other = LabKind::Maze.build(json, 6).unwrap();
+    other.advance(20_334).unwrap();
+    assert_ne!(bits(&other.records_since(0)), bits(&records), "another seed, another run");
 }
 
 #[test]

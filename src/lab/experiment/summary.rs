@@ -150,7 +150,7 @@ pub fn summarise(
             .iter()
             .map(|r| RunSummary {
                 seed: r.seed,
-                records: r.first - 1 + r.metric.len(),
+                records: r.first.saturating_sub(1) + r.metric.len(),
                 initial: initial_value(&r.metric, c.final_records),
                 final_value: final_value(&r.metric, c.final_records),
                 reached: c.threshold.as_ref().and_then(|t| {
