@@ -89,10 +89,7 @@ pub fn stratified_bootstrap(
     }
     values.sort_by(f64::total_cmp);
     let tail = (1.0 - confidence) / 2.0;
-    Interval {
-        low: quantile_of_sorted(&values, tail),
-        high: quantile_of_sorted(&values, 1.0 - tail),
-    }
+    Interval { low: quantile_of_sorted(&values, tail), high: quantile_of_sorted(&values, 1.0 - tail) }
 }
 
 /// The pooled difference of means, `mean(all a) − mean(all b)`, over strata of `(a, b)` pairs.

@@ -8,9 +8,9 @@
 //! It can fail: a summary edited by hand (another max return, design or fingerprint), or a
 //! change to the serpent, SAC or the run's seeding that changes what the schedule trains.
 
-use snakelab::codesign::CodesignConfig;
 use snakelab::codesign::job::DesignJob;
 use snakelab::codesign::run::CodesignRun;
+use snakelab::codesign::CodesignConfig;
 
 const SUMMARY: &str = "docs/results/codesign-paper-schedule/seed-0.json";
 
@@ -44,8 +44,5 @@ fn the_first_initial_design_of_repetition_0_trains_to_its_committed_max_return()
     let max_return = result.returns.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let committed_max = committed["max_return"].as_f64().expect("a max return");
     assert_eq!(max_return.to_bits(), committed_max.to_bits(), "{max_return} vs {committed_max}");
-    assert_eq!(
-        committed["steps"].as_u64(),
-        Some(result.transitions.len() as u64 / run.population().buffer().row_len() as u64)
-    );
+    assert_eq!(committed["steps"].as_u64(), Some(result.transitions.len() as u64 / run.population().buffer().row_len() as u64));
 }

@@ -38,8 +38,9 @@ fn the_interquartile_mean_cuts_a_quarter_from_each_end() {
 #[test]
 fn the_bootstrap_is_seeded_and_degenerate_data_give_a_point() {
     let data = [1.0, 5.0, 2.0, 8.0, 3.0, 3.5];
-    let ci =
-        |seed| stratified_bootstrap(&[&data], |s| mean(&s[0]), 2000, 0.95, &mut Rng::seed(seed));
+    let ci = |seed| {
+        stratified_bootstrap(&[&data], |s| mean(&s[0]), 2000, 0.95, &mut Rng::seed(seed))
+    };
     assert_eq!(ci(7), ci(7));
     assert_ne!(ci(7), ci(8));
     let (low, high) = (ci(7).low, ci(7).high);
@@ -54,8 +55,13 @@ fn the_bootstrap_keeps_each_stratum_to_its_own_values() {
     // Two strata of constant values: any resample of each keeps its constant, so the
     // difference of their means has no spread at all.
     let (a, b) = ([10.0; 3], [1.0; 7]);
-    let ci =
-        stratified_bootstrap(&[&a, &b], |s| mean(&s[0]) - mean(&s[1]), 200, 0.9, &mut Rng::seed(3));
+    let ci = stratified_bootstrap(
+        &[&a, &b],
+        |s| mean(&s[0]) - mean(&s[1]),
+        200,
+        0.9,
+        &mut Rng::seed(3),
+    );
     assert_eq!((ci.low, ci.high), (9.0, 9.0));
 }
 

@@ -171,8 +171,7 @@ fn investigate(reps: &[Repetition]) -> Investigation {
     let mut proposals = Vec::new();
     let mut optimised_pairs = (Vec::new(), Vec::new());
     for kind in ["optimised", "random"] {
-        let (mut nearest, mut bounds, mut lengths, mut surrogate) =
-            (Vec::new(), 0usize, 0, Vec::new());
+        let (mut nearest, mut bounds, mut lengths, mut surrogate) = (Vec::new(), 0usize, 0, Vec::new());
         for rep in reps {
             for (i, d) in rep.designs.iter().enumerate().filter(|(_, d)| d.kind == kind) {
                 let near = rep.designs[..i]

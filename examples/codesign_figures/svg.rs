@@ -29,15 +29,7 @@ fn padded(lo: f64, hi: f64, step: f64) -> (f64, f64) {
     ((lo / step).floor() * step, (hi / step).ceil() * step)
 }
 
-fn y_axis(
-    out: &mut String,
-    lo: f64,
-    hi: f64,
-    step: f64,
-    y: &impl Fn(f64) -> f64,
-    x0: f64,
-    x1: f64,
-) {
+fn y_axis(out: &mut String, lo: f64, hi: f64, step: f64, y: &impl Fn(f64) -> f64, x0: f64, x1: f64) {
     let mut v = lo;
     while v <= hi + 1e-9 {
         let py = y(v);

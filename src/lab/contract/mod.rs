@@ -105,7 +105,7 @@ impl Records {
         items: impl Iterator<Item = &'a T>,
         row: impl Fn(&T) -> [f64; N],
     ) -> Records {
-        Records { fields, first, values: items.flat_map(|t| row(t)).collect() }
+        Records { fields, first, values: items.flat_map(row).collect() }
     }
 }
 

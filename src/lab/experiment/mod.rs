@@ -127,7 +127,7 @@ impl ExperimentConfig {
             }
             None => 1,
         };
-        let runs = self.seeds.len().checked_mul(settings).unwrap_or(usize::MAX);
+        let runs = self.seeds.len().saturating_mul(settings);
         if runs > MAX_RUNS {
             return Err(Error::config(
                 "seeds",
