@@ -38,7 +38,7 @@ pub use aggregate::{
     initial_value, reached, stream,
 };
 pub use summary::{
-    Curve, RunHistory, RunSummary, SettingSummary, Summary, SweepComparison, summarise,
+    Curve, ExperimentSummary, RunHistory, RunSummary, SettingSummary, SweepComparison, summarise,
 };
 pub use sweep::{MAX_SWEEP_VALUES, Sweep};
 

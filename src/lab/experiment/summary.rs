@@ -82,7 +82,7 @@ pub struct SweepComparison {
 
 /// An experiment's statistics (see [`Experiment::summary`]).
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Summary {
+pub struct ExperimentSummary {
     /// The lab.
     pub lab: &'static str,
     /// Its task.
@@ -130,7 +130,7 @@ pub fn summarise(
     settings: &[Setting],
     runs: &[RunHistory],
     steps: u64,
-) -> Summary {
+) -> ExperimentSummary {
     let c = config;
     let (seed, resamples, permutations) = (c.seed, c.resamples, c.permutations);
     let mut out = Vec::with_capacity(settings.len());
@@ -197,7 +197,7 @@ pub fn summarise(
             });
         }
     }
-    Summary {
+    ExperimentSummary {
         lab: info.lab,
         task: info.task,
         metric: c.metric.clone(),
@@ -222,7 +222,7 @@ struct Column {
 impl Experiment {
     /// The statistics of the runs as they stand ([`summarise`] over their records): the same
     /// experiment gives the same summary.
-    pub fn summary(&self) -> Summary {
+    pub fn summary(&self) -> ExperimentSummary {
         let runs: Vec<RunHistory> = self
             .runs
             .iter()
