@@ -345,6 +345,8 @@ fn each_run<T: Send>(runs: &mut [Run], threads: usize, f: impl Fn(&mut Run) -> T
                 .collect()
         });
     }
+    // No threads in wasm: the runs go one after the other.
+    #[cfg(target_arch = "wasm32")]
     let _ = threads;
     runs.iter_mut().map(f).collect()
 }
