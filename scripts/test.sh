@@ -16,8 +16,10 @@ RUSTDOCFLAGS="-D warnings" cargo doc --quiet --no-deps --features bench
 RUSTDOCFLAGS="-D warnings" cargo doc --quiet --no-deps --target wasm32-unknown-unknown --features bench
 
 section "native: cargo test (the layering check is tests/layers.rs)"
-# The fuzz tests run on their own below, uncaptured, so their case counts show.
-cargo test --quiet -- --skip configs_give_a_lab_or_a_typed_error --skip files_load_or_give_a_typed_error
+# The fuzz tests run on their own below, uncaptured, so their case counts show; the ONNX check
+# runs on its own too, with its onnxruntime venv.
+cargo test --quiet -- --skip configs_give_a_lab_or_a_typed_error --skip files_load_or_give_a_typed_error \
+  --skip onnx_models_run_in_onnxruntime_as_in_rust
 
 section "native: fuzz configs and saved files (seeded; every case Ok or a typed error, never a panic)"
 cargo test --quiet --test fuzz_inputs -- --nocapture

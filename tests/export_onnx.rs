@@ -1,7 +1,8 @@
 //! The ONNX exports load in onnxruntime and give Rust's outputs within 1e-5 on the 1,000
 //! observations each policy saw last. onnxruntime is Python's (PyPI): scripts/test.sh installs
-//! it into a cached venv and points `SNAKELAB_ONNX_PYTHON` at its interpreter; without that
-//! variable the test is skipped, saying so (plain `cargo test` then spends no time training).
+//! it into a cached venv and points `SNAKELAB_ONNX_PYTHON` at its interpreter (and runs this test
+//! on its own, so its plain `cargo test` leaves it out by name). Without that variable the test
+//! fails rather than passing unrun; `SNAKELAB_SKIP_ONNX=1` skips it on purpose, saying so.
 
 mod export_policies;
 
@@ -16,13 +17,15 @@ fn floats(values: impl Iterator<Item = f32>) -> Vec<u8> {
 
 #[test]
 fn onnx_models_run_in_onnxruntime_as_in_rust() {
-    let Ok(python) = std::env::var("SNAKELAB_ONNX_PYTHON") else {
-        eprintln!(
-            "SKIPPED: SNAKELAB_ONNX_PYTHON is not set (scripts/test.sh sets it to the python of \
-             a venv with onnxruntime, scripts/onnx-venv.sh)"
-        );
+    if std::env::var("SNAKELAB_SKIP_ONNX").is_ok_and(|v| v == "1") {
+        eprintln!("SKIPPED by SNAKELAB_SKIP_ONNX=1: the ONNX exports are not run in onnxruntime");
         return;
-    };
+    }
+    let python = std::env::var("SNAKELAB_ONNX_PYTHON").expect(
+        "SNAKELAB_ONNX_PYTHON is not set: point it at a python with onnxruntime \
+         (scripts/onnx-venv.sh makes one; scripts/test.sh does both), or set SNAKELAB_SKIP_ONNX=1 \
+         to skip this test on purpose",
+    );
     let dir = std::env::temp_dir().join(format!("snakelab-onnx-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let mut manifest = Vec::new();

@@ -166,7 +166,9 @@ fn a_lab_saved_and_restored_through_the_contract_trains_on_bit_for_bit() {
 
 #[test]
 fn a_bad_lab_name_or_config_is_a_typed_error() {
-    assert!(matches!(LabKind::parse("mace"), Err(Error::InvalidConfig { field: "lab", .. })));
+    assert!(
+        matches!(LabKind::parse("mace"), Err(Error::InvalidConfig { field, .. }) if field == "lab")
+    );
     assert_eq!(LabKind::parse("light-snake").unwrap(), LabKind::LightSnake);
     let unknown = LabKind::Maze.build(r#"{"learning": {"rate": 1}}"#, 0).err().unwrap();
     assert!(

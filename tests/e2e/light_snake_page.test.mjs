@@ -127,7 +127,7 @@ test('50 trials at full speed change the curve, the table and the view; the peg 
   await page.waitForFunction(([sel, q]) => Array.from(document.querySelector(sel).view.frame.qTable).join(',') === q, [LAB, applied.q]);
   // The table on screen is redrawn at the next animation frame.
   await page.waitForFunction(([sel, shown]) => [...document.querySelector(sel).shadowRoot.querySelectorAll('table.qtable td')].map((td) => td.textContent).join('|') === shown,
-    [LAB, transfer.table], { timeout: 10000 }).catch(() => {});
+    [LAB, transfer.table], { timeout: 10000 });
   assert.equal((await labState(page)).table, transfer.table, 'the imported table is not the one shown before');
   assert.deepEqual(problems, []);
   await page.close();
