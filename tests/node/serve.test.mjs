@@ -15,20 +15,27 @@ test('startServer listens on 127.0.0.1 by default', async () => {
   }
 });
 
-test('HOST=0.0.0.0 listens on every interface and prints where', async () => {
+test('HOST=0.0.0.0 listens on every interface and prints where', { timeout: 30000 }, async (t) => {
+  const lan = Object.values(networkInterfaces()).flat().filter((a) => a.family === 'IPv4' && !a.internal);
+  const urlsIn = (text) => [...text.matchAll(/http:\/\/(\S+)\//g)].map((m) => m[0]);
   const child = spawn(process.execPath, ['scripts/serve.mjs', '0'], { env: { ...process.env, HOST: '0.0.0.0' } });
   try {
     child.stdout.setEncoding('utf8');
-    // What it prints in the moment after its first line (one line per address).
-    const out = await new Promise((resolve) => {
+    // Its output once it holds as many addresses as it should print (localhost and each LAN
+    // address, one line each); a server that exits first fails with what it printed, one that
+    // prints fewer at the test's timeout (which then kills it).
+    const out = await new Promise((resolve, reject) => {
       let text = '';
-      child.stdout.on('data', (chunk) => { text += chunk; });
-      child.stdout.once('data', () => setTimeout(() => resolve(text), 300));
+      child.stdout.on('data', (chunk) => {
+        text += chunk;
+        if (urlsIn(text).length >= 1 + lan.length) resolve(text);
+      });
+      child.once('exit', (code) => reject(new Error(`the server exited (${code}) after printing: ${text}`)));
+      t.signal.addEventListener('abort', () => reject(new Error(`too few addresses printed by the timeout: ${text}`)));
     });
-    const urls = [...out.matchAll(/http:\/\/(\S+)\//g)].map((m) => m[0]);
-    assert.ok(urls[0].startsWith('http://localhost:'), out);
-    const lan = Object.values(networkInterfaces()).flat().filter((a) => a.family === 'IPv4' && !a.internal);
-    assert.equal(urls.length, 1 + lan.length, out);
+    const urls = urlsIn(out);
+    const { port } = new URL(urls[0]);
+    assert.deepEqual(urls, ['localhost', ...lan.map((a) => a.address)].map((host) => `http://${host}:${port}/`), out);
     // Every printed address serves the index page (a LAN address, where the machine has one).
     for (const url of urls) {
       const page = await fetch(url);
