@@ -2,8 +2,8 @@
 // worker's test-only `trap` request: caught in a request, a fatal reply; or uncaught, the
 // worker's error event) shows what happened and a Restart that brings the lab back with its
 // settings on a fresh worker; and
-// Pause stops a lab running as fast as it goes within four animation frames; Train pressed before a
-// new worker has its lab waits for it.
+// Pause stops a lab running as fast as it goes after the reply already in flight (counted, not
+// timed); Train pressed before a new worker has its lab waits for it.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { openPage, waitUntil } from './browser.mjs';
@@ -100,28 +100,49 @@ test('a worker that dies shows why and Restart brings the lab back', async () =>
   assert.deepEqual(problems, []);
 });
 
-test('Pause at the fastest speed stops the step counter within four frames', async () => {
+test('Pause at the fastest speed applies only the reply in flight, then the step counter stays put', async () => {
   const { page, problems } = await openLab();
   await trains(page);
-  // Pause sends no new request; the one in flight (at most 20 ms of work, the worker's budget)
-  // lands within four frames (67 ms, below what a person notices as lag) unless the shared machine
-  // stalled the worker, which its reply's elapsedMs shows. Two frames held on a quiet machine but
-  // not on CI's 2 loaded cores, where posting the reply back took a third frame.
-  const { seen, sentAfter, lastMs } = await page.evaluate(async (sel) => {
+  // At the fastest speed the element keeps one advance request in flight (`inFlight`) and sends
+  // the next as its reply lands. Pause sends no new request: the steps after it are exactly those
+  // of the reply already in flight, and the counter then stays put for 30 animation frames. What
+  // it checks is counted, not timed (how long the reply takes depends on the shared machine).
+  const seen = await page.evaluate(async (sel) => {
     const lab = document.querySelector(sel);
-    let sent = 0;
+    const inFlight = new Set();
+    let sentAfter = 0;
+    let paused = false;
     const request = lab.request.bind(lab);
-    lab.request = (message) => { sent += message.type === 'advance' ? 1 : 0; return request(message); };
+    lab.request = (message) => {
+      if (message.type !== 'advance') return request(message);
+      sentAfter += paused ? 1 : 0;
+      const reply = request(message);
+      const entry = reply.then(({ frame }) => frame.stepsDone);
+      inFlight.add(entry);
+      entry.finally(() => inFlight.delete(entry));
+      return reply;
+    };
+    // The wrapper sees requests from the next one on: wait for one it sent to be in flight.
+    while (inFlight.size === 0) await new Promise(requestAnimationFrame);
     lab.shadowRoot.querySelector('[data-act=pause]').click();
-    const counts = [lab.stepsDone];
+    paused = true;
+    const atPause = lab.stepsDone;
+    const pending = [...inFlight];
+    const owed = (await Promise.all(pending)).reduce((sum, n) => sum + n, 0);
+    const afterReplies = lab.stepsDone;
+    const counts = [];
     for (let i = 0; i < 30; i++) {
       await new Promise(requestAnimationFrame);
       counts.push(lab.stepsDone);
     }
-    return { seen: counts, sentAfter: sent, lastMs: lab.view.frame.elapsedMs };
+    return { inFlightAtPause: pending.length, owed, atPause, afterReplies, counts, sentAfter, stillInFlight: lab.inFlight };
   }, LAB);
-  console.log(`steps after Pause, frame by frame: ${seen.slice(0, 4).join(', ')} ... ${seen.at(-1)}; last request ${lastMs.toFixed(1)} ms in the worker`);
-  assert.equal(sentAfter, 0, 'an advance request was sent after Pause');
-  if (lastMs < 25) assert.equal(seen[4], seen.at(-1), `still stepping after 4 frames: ${seen.join(', ')}`);
+  console.log(`Pause with ${seen.inFlightAtPause} request in flight owing ${seen.owed} steps: ${seen.atPause} -> ${seen.afterReplies}, then ${seen.counts.at(-1)} after 30 frames`);
+  assert.equal(seen.inFlightAtPause, 1, 'the fastest speed keeps exactly one advance request in flight');
+  assert.equal(seen.sentAfter, 0, 'an advance request was sent after Pause');
+  assert.equal(seen.afterReplies - seen.atPause, seen.owed, 'the steps after Pause are not those of the reply in flight');
+  assert.ok(seen.owed > 0, 'the reply in flight ran no steps: the check above could not tell');
+  assert.deepEqual(seen.counts, Array(30).fill(seen.afterReplies), 'the step counter moved after the reply in flight');
+  assert.equal(seen.stillInFlight, false);
   assert.deepEqual(problems, []);
 });
