@@ -124,7 +124,9 @@
  *   request's budget (tasks/budget.js) and returns the frame after them
  * @property {(name: string, args: object) => *} command a named command; throws on an unknown one.
  *   Every task has `historyCsv`, answering `[{file, csv}]`: each history it keeps (episodes,
- *   trials, evaluations) as CSV (tasks/csv.js), for the element's Download CSV button
+ *   trials, evaluations) as CSV (tasks/csv.js), for the element's Download CSV button. Every
+ *   task that saves its lab (tasks/autosave.js) has `forgetSaved` and `savedStatus`, answering
+ *   the frame's `saved` status once the save being written (if any) has landed
  * @property {() => void} [dispose] frees what the task owns beyond its wasm objects (workers)
  */
 

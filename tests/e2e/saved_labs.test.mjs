@@ -22,19 +22,29 @@ const state = (page, sel) => page.evaluate((sel) => {
   };
 }, sel);
 
+// Paused, with no advance in flight (so no save starts), waits for the save being written if any
+// (the task's `savedStatus` command answers once it has landed) and returns its status: the store
+// then holds the newest save and nothing overwrites it before the reload.
+const saveLanded = async (page, sel) => {
+  const status = await page.evaluate((sel) => document.querySelector(sel).command('savedStatus', {}), sel);
+  assert.ok(status.savedAt && !status.error, `no save landed: ${JSON.stringify(status)}`);
+  return status;
+};
+
 // The lab the save in this browser holds, restored by the package in Node from the stored bytes:
-// its table, history and pose (the step and episode counters), as the page's frame carries them;
-// and, to tell the two apart, the fresh lab its config would start instead.
+// its table, history and pose (the step and episode counters), as the page's frame carries them,
+// and when it was saved; and, to tell the two apart, the fresh lab its config would start instead.
 const labState = (lab) => ({ qTable: Array.from(lab.qTable()), history: Array.from(lab.historySince(0)), pose: Array.from(lab.pose()) });
 const savedLab = async (page, sel, task) => {
-  const { bytes, config } = await page.evaluate(async ([sel, task]) => {
+  const { bytes, savedAt, config } = await page.evaluate(async ([sel, task]) => {
     const { storeKey } = await import('/www/tasks/saved-run.js');
-    const { loadSaved } = await import('/www/tasks/store.js');
+    const { loadSaves } = await import('/www/tasks/store.js');
     const lab = document.querySelector(sel);
-    return { bytes: Array.from((await loadSaved(storeKey(lab, task))).value.snapshot), config: lab.view.info.config };
+    const [newest] = await loadSaves(storeKey(lab, task));
+    return { bytes: Array.from(newest.value.snapshot), savedAt: newest.savedAt, config: lab.view.info.config };
   }, [sel, task]);
   const Lab = task === 'maze' ? MazeLab : LightSnakeLab;
-  return { saved: labState(Lab.restore(Uint8Array.from(bytes))), fresh: labState(new Lab(config)) };
+  return { savedAt, saved: labState(Lab.restore(Uint8Array.from(bytes))), fresh: labState(new Lab(config)) };
 };
 
 // What the page shows of its lab: the first frame of a lab that has not run since it was built.
@@ -51,13 +61,10 @@ for (const [task, embed] of [['maze', '/www/embed-example.html'], ['light-snake'
     // Paused once a save has landed: the table then is the saved one (no training since).
     await page.locator(sel).getByRole('button', { name: 'Pause' }).click();
     await page.waitForFunction((sel) => { const l = document.querySelector(sel); return !l.hasAttribute('running') && !l.inFlight; }, sel);
-    const savedAt = (await state(page, sel)).saved.savedAt;
-    await waitUntil('no save pending', async () => {
-      await page.waitForTimeout(300);
-      return (await state(page, sel)).saved.savedAt === savedAt;
-    });
+    const landed = await saveLanded(page, sel);
     assert.match((await state(page, sel)).text, /Saved in this browser \d+ s ago/);
-    const { saved, fresh } = await savedLab(page, sel, task);
+    const { savedAt, saved, fresh } = await savedLab(page, sel, task);
+    assert.equal(savedAt, landed.savedAt, 'the newest save in the store is not the one that landed');
     assert.notDeepEqual(saved, fresh, 'the save holds a fresh lab: the check below could not tell them apart');
     // The reload without `autoplay`, so that the restored lab shows the saved state before it
     // trains on (Train then resumes it).
@@ -128,11 +135,7 @@ test('a maze whose newest save was damaged continues from the save before it, an
   await waitUntil('a second save', async () => ((await state(page, sel)).saved?.savedAt ?? first) > first, { timeout: 120000, interval: 100 });
   await page.locator(sel).getByRole('button', { name: 'Pause' }).click();
   await page.waitForFunction((sel) => { const l = document.querySelector(sel); return !l.hasAttribute('running') && !l.inFlight; }, sel);
-  await waitUntil('no save pending', async () => {
-    const savedAt = (await state(page, sel)).saved.savedAt;
-    await page.waitForTimeout(300);
-    return (await state(page, sel)).saved.savedAt === savedAt;
-  });
+  await saveLanded(page, sel);
   const pointer = await idb(page, key);
   assert.ok(pointer.previous?.record, `no previous save kept beside the newest: ${JSON.stringify(pointer)}`);
   assert.ok(await idb(page, pointer.previous.record), 'the previous save is not in the store');

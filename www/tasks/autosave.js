@@ -136,6 +136,19 @@ export class Autosave {
     this.soonTimer = setTimeout(() => this.save(), 0);
   }
 
+  /**
+   * The status once no write is in flight (the one running, and one asked for during it, have
+   * landed or failed): what a task's `savedStatus` command answers, so that a page (or test)
+   * paused after a frame can wait for the save that frame started instead of for time. A save
+   * `soon()` has not started yet is not waited for.
+   */
+  async settled() {
+    do {
+      await this.inflight;
+    } while (this.writing);
+    return this.status();
+  }
+
   /** Deletes the saved run and stops saving this lab (a new lab saves again). */
   async forget() {
     this.stop();

@@ -142,6 +142,8 @@ class CrawlerTask {
         return null;
       case 'forgetSaved':
         return this.autosave.forget().then(() => null);
+      case 'savedStatus':
+        return this.autosave.settled();
       default:
         throw new Error(`unknown crawler command '${name}'`);
     }

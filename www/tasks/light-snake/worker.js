@@ -141,6 +141,8 @@ class LightSnakeTask {
         return null;
       case 'forgetSaved':
         return this.autosave.forget().then(() => null);
+      case 'savedStatus':
+        return this.autosave.settled();
       default:
         throw new Error(`unknown light-snake command '${name}'`);
     }

@@ -95,6 +95,8 @@ class MazeTask {
         return null;
       case 'forgetSaved':
         return this.autosave.forget().then(() => null);
+      case 'savedStatus':
+        return this.autosave.settled();
       case 'deployPhysics':
         return lab.deployPhysics(args.maxActions ?? 300);
       case 'historyCsv':

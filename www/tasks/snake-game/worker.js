@@ -139,6 +139,8 @@ class SnakeGameTask {
         return null;
       case 'forgetSaved':
         return this.autosave.forget().then(() => null);
+      case 'savedStatus':
+        return this.autosave.settled();
       default:
         throw new Error(`unknown snake-game command '${name}'`);
     }
