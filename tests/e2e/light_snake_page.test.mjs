@@ -7,6 +7,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import { openPage, robotScreenshot } from './browser.mjs';
+import { assertDrawsWhileTraining, drawsWhileTraining } from './frames.mjs';
 
 const LAB = 'snake-lab[task=light-snake]';
 
@@ -75,17 +76,18 @@ test('50 trials at full speed change the curve, the table and the view; the peg 
   }), LAB);
   const trained = await labState(page);
   console.log(`50-trial learning run at full speed in Chromium: ${(run.ms / 1000).toFixed(2)} s wall, worker busy ${(run.busy / 1000).toFixed(2)} s`);
-  console.log(`frame intervals while training (ms): ${JSON.stringify(trained.frames)}`);
+  console.log(`frame intervals while training (ms; reported, not gated): ${JSON.stringify(trained.frames)}`);
   assert.ok(trained.plotted >= 50, `trials plotted: ${trained.plotted}`);
   assert.notEqual(trained.table, before.table, 'Q-table did not change');
   assert.notEqual(trained.canvas, before.canvas, 'top view did not redraw');
   assert.ok(trained.visits.empty > 0 && trained.visits.pegs === 0, JSON.stringify(trained.visits));
-  assert.ok(trained.frames && trained.frames.frames > 30, 'no animation frames recorded');
   assert.equal(trained.error, null);
 
-  // Watch it in real time for the screenshot: the poses are played back between decisions.
+  // Watch it in real time for the screenshot: the poses are played back between decisions, in
+  // 40 frames drawn with their steps and paced by the page's animation frames (it keeps drawing
+  // while it trains).
   await lab.locator('select[data-act=speed]').selectOption({ label: 'real time' });
-  await page.waitForTimeout(1500);
+  assertDrawsWhileTraining(await drawsWhileTraining(page, LAB, 40), 'the light snake in real time');
   await lab.screenshot({ path: 'test-results/light-snake-trained.png' });
   await robotScreenshot(lab, 'light-snake');
 
@@ -96,7 +98,7 @@ test('50 trials at full speed change the curve, the table and the view; the peg 
   const applied = await labState(page);
   await page.waitForFunction((sel) => (document.querySelector(sel).view.graphs?.pegs.visits.reduce((a, b) => a + b, 0) ?? 0) >= 100, LAB, { timeout: 30000 });
   await lab.locator('select[data-act=speed]').selectOption({ label: 'real time' });
-  await page.waitForTimeout(1500);
+  assertDrawsWhileTraining(await drawsWhileTraining(page, LAB, 40), 'the light snake among pegs in real time');
   const transfer = await labState(page);
   assert.equal(transfer.running, true, 'Apply in the peg arena did not start the lab');
   assert.equal(transfer.arena, 'pegs');

@@ -4,7 +4,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { openPage, robotScreenshot } from './browser.mjs';
-import { animationFrames } from './frames.mjs';
+import { animationFrames, assertDrawsWhileTraining, drawsWhileTraining } from './frames.mjs';
 import { MazeLab } from '../../pkg/node.js';
 
 // State of the first lab on the page, read through its shadow root.
@@ -34,16 +34,17 @@ test('Train changes the plots, the Q-table and the canvas, with no console error
   await page.locator('snake-lab[task=maze]').locator('select[data-act=speed]').selectOption({ label: 'as fast as it goes' });
   await page.locator('snake-lab[task=maze]').getByRole('button', { name: 'Train', exact: true }).click();
   await page.waitForFunction(() => document.querySelector("snake-lab").view.lengthChart.length >= 20, null, { timeout: 60000 });
-  // Slow down so the trail is visible in the screenshot.
+  // Slow down so the trail is visible in the screenshot: 40 frames drawn at 30 steps/s, each with
+  // its steps and paced by the page's animation frames (it keeps drawing while it trains).
   await page.locator('snake-lab[task=maze]').locator('select[data-act=speed]').selectOption({ label: '30 steps/s' });
-  await page.waitForTimeout(1500);
+  const drawing = await drawsWhileTraining(page, 'snake-lab[task=maze]', 40);
+  assertDrawsWhileTraining(drawing, 'the maze at 30 steps/s');
   const afterTrain = await labState(page);
   assert.ok(afterTrain.episodes >= 20, `episodes plotted: ${afterTrain.episodes}`);
   assert.notEqual(afterTrain.table, before.table, 'Q-table did not change');
   assert.notEqual(afterTrain.canvas, before.canvas, 'canvas did not redraw');
   assert.equal(afterTrain.error, null);
-  assert.ok(afterTrain.frames && afterTrain.frames.frames > 30, 'no animation frames recorded');
-  console.log(`frame intervals while training: ${JSON.stringify(afterTrain.frames)}`);
+  console.log(`frame intervals while training (reported, not gated): ${JSON.stringify(afterTrain.frames)}; the last ${drawing.steps.length} frames drawn over ${drawing.at.at(-1) - drawing.at[0]} animation frames`);
   await page.screenshot({ path: 'test-results/maze-page.png', fullPage: true });
   await robotScreenshot(page.locator('snake-lab[task=maze]'), 'maze');
 
