@@ -84,7 +84,9 @@ test('screenshots of the index in dark, desktop and phone', { timeout: 240000 },
     await page.waitForFunction(() => [...document.querySelectorAll('snake-lab')].every((l) => l.view));
     await page.evaluate(() => { for (const l of document.querySelectorAll('snake-lab')) l.start(); });
     await page.waitForFunction(() => [...document.querySelectorAll('snake-lab')].every((l) => l.view?.frame), null, { timeout: 120000 });
-    await page.waitForTimeout(3000);
+    // Every lab has drawn its first frame; a few animation frames more let the charts and
+    // canvases paint it before the screenshot (no sleep: the page's own frames).
+    await animationFrames(page, 10);
     await page.screenshot({ path: `test-results/dark-${name}.png`, fullPage: true });
     console.log(`SCREENSHOT test-results/dark-${name}.png`);
     assert.deepEqual(problems, []);
