@@ -6,16 +6,17 @@
 //!   per repetition, with their means;
 //! - `fig2b.svg`: total length against within-design length sd among the top 10 designs;
 //! - `fig2c.svg`: the top 10 designs drawn to scale, head purple;
-//! - `figures.json`: the numbers: per repetition and pooled, the optimised − random difference of
-//!   mean max returns with its 95 % stratified bootstrap interval and a permutation test's p
-//!   (labels shuffled within each repetition); ρ of Fig. 2b with its permutation p; the top 10;
-//!   and the investigation's figures (how far each proposal lies from the designs trained before
-//!   it, how many of its lengths sit on the box's bounds, and how the surrogate's value of a
-//!   design at its proposal ranks against the return it then reached).
 //!
-//! The same file is copied to `www/tasks/codesign/paper-schedule-results.json`, which the
-//! co-design lab's "paper schedule results" view loads (no retraining). Every random draw is
-//! seeded, so the same summaries give the same figures.
+//! and `www/tasks/codesign/paper-schedule-results.json`, which the co-design lab's "paper
+//! schedule results" view loads (no retraining), with the numbers: per repetition and pooled,
+//! the optimised − random difference of mean max returns with its 95 % stratified bootstrap
+//! interval and a permutation test's p (labels shuffled within each repetition); ρ of Fig. 2b
+//! with its permutation p; the top 10; and the investigation's figures (how far each proposal
+//! lies from the designs trained before it, how many of its lengths sit on the box's bounds, and
+//! how the surrogate's value of a design at its proposal ranks against the return it then
+//! reached).
+//!
+//! Every random draw is seeded, so the same summaries give the same figures.
 
 mod svg;
 
@@ -31,7 +32,7 @@ use snakelab::stats::{
 };
 
 const DIR: &str = "docs/results/codesign-paper-schedule";
-const PAGE_COPY: &str = "www/tasks/codesign/paper-schedule-results.json";
+const FIGURES: &str = "www/tasks/codesign/paper-schedule-results.json";
 const RESAMPLES: usize = 10_000;
 const PERMUTATIONS: usize = 10_000;
 /// The box's upper bound, mm (`MAX_VARIABLE_LENGTH`).
@@ -278,9 +279,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     fs::write(dir.join("fig2a.svg"), svg::fig2a(&figures.repetitions))?;
     fs::write(dir.join("fig2b.svg"), svg::fig2b(&figures.top10, figures.rho_top10))?;
     fs::write(dir.join("fig2c.svg"), svg::fig2c(&figures.top10))?;
-    let json = serde_json::to_string_pretty(&figures)?;
-    fs::write(dir.join("figures.json"), &json)?;
-    fs::write(PAGE_COPY, &json)?;
+    fs::write(FIGURES, serde_json::to_string(&figures)?)?;
     print_report(&figures);
     Ok(())
 }
