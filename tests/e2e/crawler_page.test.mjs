@@ -36,11 +36,14 @@ test('the embed trains at full speed, draws the chain, the curves and Fig. 4', {
   // Two finished episodes (400 steps) and a trace drawn since.
   await page.waitForFunction((sel) => document.querySelector(sel).view.returnChart.length >= 2, LAB, { timeout: 60000 });
   await page.waitForFunction((sel) => document.querySelector(sel).view.rewardChart.length === 100, LAB, { timeout: 20000 });
-  // The side view redraws as it trains (its frame rate is bench/frames.mjs's to report).
-  const state = await waitUntil('the side view redraws', async () => {
+  // The side view redraws as it trains (its frame rate is bench/frames.mjs's to report), and the
+  // policy has taken gradient steps past SAC's warm-up, so the policy saved below differs from
+  // the fresh one a Reset builds on the same seed.
+  const updates = (stats) => Number(/SAC: ([\d,]+) updates/.exec(stats)?.[1].replaceAll(',', '') ?? 0);
+  const state = await waitUntil('the side view redraws and SAC updates', async () => {
     const now = await labState(page);
-    return now.canvas !== first.canvas && now.steps >= 400 ? now : null;
-  }, { timeout: 60000 });
+    return now.canvas !== first.canvas && now.steps >= 400 && updates(now.stats) > 0 ? now : null;
+  }, { timeout: 90000 });
   assert.equal(state.running, true, 'autoplay did not start training');
   assert.ok(state.steps >= 400, `steps ${state.steps}`);
   assert.notEqual(state.canvas, first.canvas, 'the side view did not redraw');
