@@ -59,34 +59,29 @@ fn the_bootstrap_keeps_each_stratum_to_its_own_values() {
     assert_eq!((ci.low, ci.high), (9.0, 9.0));
 }
 
-#[test]
-fn the_bootstrap_interval_covers_the_true_mean_at_about_its_nominal_rate() {
-    // 400 samples of 30 uniform values (true mean 0.5); the 95 % percentile interval of the mean
-    // should contain 0.5 in about 95 % of them (the percentile bootstrap runs a little short at
-    // small n). 400 draws: the count's own sd is about 1.1 points.
-    let mut data_rng = Rng::seed(2024);
-    let mut boot_rng = Rng::seed(99);
-    let trials = 400;
+/// The share of `trials` samples of 30 uniform values (true mean 0.5) whose `level` percentile
+/// interval of the mean contains 0.5.
+fn coverage(level: f64, trials: usize, data_rng: &mut Rng, boot_rng: &mut Rng) -> f64 {
     let mut covered = 0;
     for _ in 0..trials {
         let sample: Vec<f64> = (0..30).map(|_| data_rng.unit_f64()).collect();
-        let ci = stratified_bootstrap(&[&sample], |s| mean(&s[0]), 1000, 0.95, &mut boot_rng);
+        let ci = stratified_bootstrap(&[&sample], |s| mean(&s[0]), 1000, level, boot_rng);
         if ci.low <= 0.5 && 0.5 <= ci.high {
             covered += 1;
         }
     }
-    let rate = covered as f64 / trials as f64;
-    assert!((0.91..=0.98).contains(&rate), "coverage {rate}");
-    // An 80 % interval covers less often: the rate follows the nominal level.
-    let mut covered80 = 0;
-    for _ in 0..trials {
-        let sample: Vec<f64> = (0..30).map(|_| data_rng.unit_f64()).collect();
-        let ci = stratified_bootstrap(&[&sample], |s| mean(&s[0]), 1000, 0.8, &mut boot_rng);
-        if ci.low <= 0.5 && 0.5 <= ci.high {
-            covered80 += 1;
-        }
-    }
-    let rate80 = covered80 as f64 / trials as f64;
+    covered as f64 / trials as f64
+}
+
+#[test]
+fn the_bootstrap_interval_covers_the_true_mean_at_about_its_nominal_rate() {
+    // 400 samples each; the 95 % interval should contain the mean in about 95 % of them (the
+    // percentile bootstrap runs a little short at small n; 400 draws: the rate's own sd is about
+    // 1.1 points), and an 80 % interval less often: the rate follows the nominal level.
+    let (mut data_rng, mut boot_rng) = (Rng::seed(2024), Rng::seed(99));
+    let rate95 = coverage(0.95, 400, &mut data_rng, &mut boot_rng);
+    assert!((0.91..=0.98).contains(&rate95), "coverage at 95 %: {rate95}");
+    let rate80 = coverage(0.8, 400, &mut data_rng, &mut boot_rng);
     assert!((0.73..=0.86).contains(&rate80), "coverage at 80 %: {rate80}");
 }
 
