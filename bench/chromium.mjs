@@ -3,7 +3,7 @@
 // evaluations included), and the maze Q-learning rate, both in a module Web Worker as the page
 // trains. Prints JSON lines for bench/report.mjs with target "wasm-chromium".
 // node bench/chromium.mjs   (after scripts/build-pkg.sh and scripts/setup.sh browser)
-import { chromium } from 'playwright-core';
+import { launchChromium } from '../scripts/chromium.mjs';
 import { startServer } from '../scripts/serve.mjs';
 
 const workerSource = `
@@ -37,10 +37,7 @@ postMessage([
 
 const server = await startServer(0);
 const base = `http://127.0.0.1:${server.address().port}`;
-const browser = await chromium.launch({
-  executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium', headless: true,
-  args: ['--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update', '--no-first-run'],
-});
+const browser = await launchChromium();
 try {
   const page = await browser.newPage();
   await page.goto(`${base}/www/embed-example.html`);

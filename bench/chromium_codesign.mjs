@@ -11,7 +11,7 @@
 // pkg/), e.g. main's, to measure before and after with the same script.
 //   node bench/chromium_codesign.mjs [--full | --full-only] [--tree DIR]
 //   (after scripts/build-pkg.sh and scripts/setup.sh browser)
-import { chromium } from 'playwright-core';
+import { launchChromium } from '../scripts/chromium.mjs';
 import { startServer } from '../scripts/serve.mjs';
 import { frameStats, recordFrames } from '../tests/e2e/frames.mjs';
 
@@ -22,10 +22,7 @@ const BATCH = 2;
 const treeAt = process.argv.indexOf('--tree');
 const server = await startServer(0, treeAt > 0 ? { root: process.argv[treeAt + 1] } : {});
 const base = `http://127.0.0.1:${server.address().port}`;
-const browser = await chromium.launch({
-  executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium', headless: true,
-  args: ['--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update', '--no-first-run'],
-});
+const browser = await launchChromium();
 
 // Runs one schedule to the end on a fresh element; returns the run's own wall time (the
 // coordinator's clock from Train to done), its designs and the page's frame intervals.

@@ -8,13 +8,12 @@
 // `preset` is one of the crawler page's SAC preset options). examples/crawler_gait.rs counts the
 // same gait natively (steps, checked every third episode).
 import { existsSync } from 'node:fs';
-import { chromium } from 'playwright-core';
+import { CHROMIUM_PATH, launchChromium } from '../scripts/chromium.mjs';
 import { startServer } from '../scripts/serve.mjs';
 
-const executablePath = process.env.CHROMIUM ?? '/usr/bin/chromium';
-if (!existsSync(executablePath)) {
+if (!existsSync(CHROMIUM_PATH)) {
   // scripts/setup.sh browser installs it; scripts/bench.sh runs every bench/*.mjs.
-  console.error(`skipped: no Chromium at ${executablePath}`);
+  console.error(`skipped: no Chromium at ${CHROMIUM_PATH}`);
   process.exit(0);
 }
 
@@ -26,10 +25,7 @@ const median = (v) => [...v].sort((a, b) => a - b)[v.length >> 1];
 
 const server = await startServer(0);
 const base = `http://127.0.0.1:${server.address().port}`;
-const browser = await chromium.launch({
-  executablePath, headless: true,
-  args: ['--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update', '--no-first-run'],
-});
+const browser = await launchChromium();
 const runs = [];
 try {
   for (const seed of seeds) {

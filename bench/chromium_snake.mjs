@@ -18,12 +18,11 @@
 //   node bench/chromium_snake.mjs [--steps N (100000)] [--seed S (the lab's default)] [--features F (safe-moves)]
 //   (after scripts/build-pkg.sh and scripts/setup.sh browser)
 import { existsSync } from 'node:fs';
-import { chromium } from 'playwright-core';
+import { CHROMIUM_PATH, launchChromium } from '../scripts/chromium.mjs';
 import { startServer } from '../scripts/serve.mjs';
 
-const executablePath = process.env.CHROMIUM ?? '/usr/bin/chromium';
-if (!existsSync(executablePath)) {
-  console.error(`skipped: no Chromium at ${executablePath}`);
+if (!existsSync(CHROMIUM_PATH)) {
+  console.error(`skipped: no Chromium at ${CHROMIUM_PATH}`);
   process.exit(0);
 }
 
@@ -45,10 +44,7 @@ const HTML = `<!doctype html><html lang="en"><head><meta charset="utf-8"><link r
 
 const server = await startServer(0);
 const base = `http://127.0.0.1:${server.address().port}`;
-const browser = await chromium.launch({
-  executablePath, headless: true,
-  args: ['--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update', '--no-first-run'],
-});
+const browser = await launchChromium();
 const line = (bench, value, extra = {}) => console.log(JSON.stringify({ bench, target: 'wasm-chromium', value, ...extra }));
 
 try {

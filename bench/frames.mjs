@@ -11,7 +11,7 @@
 // reply work a few ms.
 //   node bench/frames.mjs [--seconds 8] [task ... | index]   (after scripts/build-pkg.sh and scripts/setup.sh browser)
 import { loadavg } from 'node:os';
-import { chromium } from 'playwright-core';
+import { launchChromium } from '../scripts/chromium.mjs';
 import { startServer } from '../scripts/serve.mjs';
 import { frameStats, recordFrames } from '../tests/e2e/frames.mjs';
 import { EMBEDS } from '../tests/e2e/pages.mjs';
@@ -54,10 +54,7 @@ const quantile = (values, q) => {
 
 const server = await startServer(0);
 const base = `http://127.0.0.1:${server.address().port}`;
-const browser = await chromium.launch({
-  executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium', headless: true,
-  args: ['--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update', '--no-first-run'],
-});
+const browser = await launchChromium();
 try {
   for (const run of runs) {
     if (!PAGES[run]) throw new Error(`unknown page '${run}': one of ${Object.keys(PAGES).join(', ')}`);

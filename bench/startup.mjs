@@ -8,7 +8,7 @@
 // Bytes are counted on the server's sockets (headers included, no compression: a plain static
 // server), up to the first lab's readiness and again once the page has settled (`--settle`, 5 s).
 import { resolve } from 'node:path';
-import { chromium } from 'playwright-core';
+import { launchChromium } from '../scripts/chromium.mjs';
 import { startServer } from '../scripts/serve.mjs';
 
 const args = process.argv.slice(2);
@@ -56,10 +56,7 @@ async function measure(browser, tree) {
 
 const median = (values) => [...values].sort((a, b) => a - b)[values.length >> 1];
 
-const browser = await chromium.launch({
-  executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium', headless: true,
-  args: ['--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update', '--no-first-run'],
-});
+const browser = await launchChromium();
 const servers = await Promise.all(trees.map(async (tree) => ({ ...tree, ...(await countingServer(tree.root)), runs: [] })));
 try {
   for (let round = 0; round < rounds; round++) {

@@ -3,11 +3,9 @@
 // would see go wrong (console errors, page errors, failed requests).
 import { before, after } from 'node:test';
 import { mkdirSync } from 'node:fs';
-import { chromium } from 'playwright-core';
+import { launchChromium } from '../../scripts/chromium.mjs';
 import { startServer } from '../../scripts/serve.mjs';
 
-const ARGS = ['--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update',
-  '--no-first-run', '--disable-sync', '--disable-quic'];
 let server;
 let browser;
 let base;
@@ -15,7 +13,7 @@ let base;
 before(async () => {
   server = await startServer(0);
   base = `http://127.0.0.1:${server.address().port}`;
-  browser = await chromium.launch({ executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium', args: ARGS, headless: true });
+  browser = await launchChromium();
   mkdirSync('test-results', { recursive: true });
 });
 
