@@ -10,9 +10,12 @@ pub mod experiment;
 pub mod light_snake;
 pub mod maze;
 pub mod snake_game;
-pub mod snake_leaderboard;
-pub mod snake_learner;
-pub mod snake_rollout;
+
+// The Snake lab's parts were `lab::snake_*` before they moved under `snake_game/`; the old paths
+// stay for the crates and scripts that name them.
+pub use snake_game::{
+    leaderboard as snake_leaderboard, learners as snake_learner, rollout as snake_rollout,
+};
 
 use std::collections::VecDeque;
 

@@ -10,8 +10,8 @@ use crate::wasm::error::ThrownError;
 use wasm_bindgen::prelude::*;
 
 use crate::lab::envs::render::SNAKE_GAME_BOARD_HEADER_FIELDS;
+use crate::lab::snake_game::leaderboard::LeaderboardConfig;
 use crate::lab::snake_game::{self as lab, LearnerKind, SnakeGameLabConfig};
-use crate::lab::snake_leaderboard::LeaderboardConfig;
 use crate::wasm::{
     MAX_INDEX, MAX_JSON_CHARS, MAX_NAME_CHARS, MAX_STEPS_PER_CALL, config_from_js, count,
     optional_string, record_layout, seed, string, to_js,
@@ -278,7 +278,7 @@ impl SnakeGameLab {
                 #[derive(serde::Serialize)]
                 struct View {
                     games_played: usize,
-                    standings: Vec<crate::lab::snake_leaderboard::Standing>,
+                    standings: Vec<crate::lab::snake_game::leaderboard::Standing>,
                 }
                 to_js(&View { games_played: board.games_played(), standings: board.standings() })
             }

@@ -75,6 +75,11 @@ fn jsdoc(docs: &[String], default: Option<&Value>, indent: &str) -> String {
     format!("{indent}/**\n{body}{indent} */\n")
 }
 
+/// Items whose module moved after the package published their TypeScript name (module, Rust
+/// name, published name): the name stays, so the package's users keep compiling.
+const PUBLISHED_NAMES: &[(&str, &str, &str)] =
+    &[("lab::snake_game::learners", "Evaluation", "SnakeLearnerEvaluation")];
+
 /// The declarations of the asked-for types.
 pub struct Emitter<'a> {
     items: &'a [Item],
@@ -92,7 +97,12 @@ impl<'a> Emitter<'a> {
             .iter()
             .map(|item| {
                 let twins = items.iter().filter(|other| other.name == item.name).count();
-                if twins == 1 {
+                let published = PUBLISHED_NAMES
+                    .iter()
+                    .find(|(module, name, _)| *module == item.module && *name == item.name);
+                if let Some((.., ts)) = published {
+                    ts.to_string()
+                } else if twins == 1 {
                     item.name.clone()
                 } else {
                     let last = item.module.rsplit("::").next().unwrap_or_default();

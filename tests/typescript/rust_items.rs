@@ -9,7 +9,7 @@ use std::path::Path;
 #[derive(Debug)]
 pub struct Item {
     pub name: String,
-    /// `lab::maze` for `src/lab/maze.rs`, `lab::light_snake` for `src/lab/light_snake/mod.rs`.
+    /// `lab::maze` for `src/lab/maze/mod.rs`, `lab::maze::x` for `src/lab/maze/x.rs`.
     pub module: String,
     pub file: String,
     pub docs: Vec<String>,

@@ -11,7 +11,7 @@ use crate::agent::dqn::DqnState;
 use crate::agent::q_table::QLearningState;
 use crate::env::snake::GameResult;
 use crate::error::{Error, Result};
-use crate::lab::snake_learner::{LearnerState, TrainAdvance};
+use crate::lab::snake_game::learners::{LearnerState, TrainAdvance};
 use crate::snapshot::{self, check_count};
 
 use super::LearnerKind;
@@ -38,7 +38,7 @@ impl SnakeGameLab {
             && self.dqn.as_ref().is_none_or(|d| d.at_episode_boundary())
     }
 
-    /// Trains learner `kind` up to `steps` steps like [`crate::lab::snake_learner::LearnerOps::train`],
+    /// Trains learner `kind` up to `steps` steps like [`crate::lab::snake_game::learners::LearnerOps::train`],
     /// but stops right after one of its training episodes ends.
     pub fn train_to_episode_end(
         &mut self,

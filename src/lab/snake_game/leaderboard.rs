@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 use crate::env::snake::{Arena, End, GameResult, MapConfig};
 use crate::env::snake::{Death, SnakeConfig};
 use crate::error::{Error, Result};
-use crate::lab::snake_rollout as rollout;
+use crate::lab::snake_game::rollout;
 use crate::planner::snake::SnakePolicy;
 
 /// What the leaderboard plays: the map, the number of games and the seed of the first.

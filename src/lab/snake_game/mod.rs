@@ -16,15 +16,18 @@ use crate::env::Env;
 use crate::env::snake::state_bits;
 use crate::env::snake::{Arena, End, Features, GameResult, MapConfig};
 use crate::error::{Error, Result};
-use crate::lab::snake_leaderboard::{Leaderboard, LeaderboardConfig, Standing};
-use crate::lab::snake_learner::{
+use crate::lab::snake_game::leaderboard::{Leaderboard, LeaderboardConfig, Standing};
+use crate::lab::snake_game::learners::{
     DqnLearner, LearnerOps, TabularLearner, snake_dqn, snake_learning,
 };
 use crate::planner::snake::{PlannerKind, SnakePolicy};
 
+pub mod leaderboard;
+pub mod learners;
+pub mod rollout;
 mod snapshot;
 
-pub use crate::lab::snake_learner::{
+pub use crate::lab::snake_game::learners::{
     EVAL_SEED, EpisodeRecord, Evaluation, TABLE_TASK, TrainAdvance,
 };
 
