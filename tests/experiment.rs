@@ -20,10 +20,10 @@ fn close(a: f64, b: f64) -> bool {
 
 const FIELDS: &[&str] = &["steps", "total_reward"];
 
-/// A run of `steps` records numbered from `first` (total_reward = −steps).
+/// A run of `steps` records numbered from `first` (total_reward = −steps), after 99 steps.
 fn run(setting: usize, seed: u64, first: usize, steps: &[f64]) -> RunHistory {
     let values = steps.iter().flat_map(|&s| [s, -s]).collect();
-    RunHistory { setting, seed, records: Records { fields: FIELDS, first, values } }
+    RunHistory { setting, seed, steps: 99, records: Records { fields: FIELDS, first, values } }
 }
 
 fn synthetic_info() -> LabInfo {
@@ -116,7 +116,7 @@ fn a_summary_of_synthetic_histories_equals_hand_computed_values() {
         run(0, 2, 1, &[12.0, 9.0, 5.0, 3.0, 2.0]),
         run(0, 3, 1, &[20.0, 10.0, 7.0, 7.0]),
     ];
-    let summary = summarise(&config, &synthetic_info(), &one_setting(), &runs, 99);
+    let summary = summarise(&config, &synthetic_info(), &one_setting(), &runs);
     assert_eq!((summary.x, summary.steps, summary.metric.as_str()), ("episode", 99, "steps"));
     let s = &summary.settings[0];
     // Every run has episodes 1..=4; every 2nd from the first, and the last.
@@ -167,7 +167,7 @@ fn a_synthetic_sweep_compares_its_settings_finals() {
         run(1, 1, 1, &[30.0, 10.0]),
         run(1, 2, 1, &[30.0, 12.0]),
     ];
-    let summary = summarise(&config, &synthetic_info(), &settings, &runs, 0);
+    let summary = summarise(&config, &synthetic_info(), &settings, &runs);
     assert_eq!(summary.sweep.as_deref(), Some("learning.learning_rate"));
     let [c] = summary.comparisons.as_slice() else { panic!("one pair: {:?}", summary.comparisons) };
     assert_eq!((c.a, c.b, &c.a_value, &c.b_value), (0, 1, &json!(0.1), &json!(0.5)));

@@ -9,6 +9,8 @@
 //!
 //! Runs are independent and each is deterministic, so they may run on any number of threads
 //! (natively, [`Experiment::set_threads`]; one in wasm) with the same results bit for bit.
+//! Runs trained elsewhere (one per worker or Ray task) are summarised from their records by
+//! [`ExperimentPlan::summarise`], the same function of the same numbers.
 //!
 //! ```
 //! use snakelab::lab::experiment::{Experiment, ExperimentConfig};
@@ -27,6 +29,7 @@
 //! ```
 
 mod aggregate;
+mod plan;
 mod summary;
 mod sweep;
 
@@ -37,6 +40,7 @@ pub use aggregate::{
     Aggregate, CONFIDENCE, Comparison, Goal, Reached, Threshold, aggregate, compare, final_value,
     initial_value, reached, stream,
 };
+pub use plan::{ExperimentPlan, RecordedRun};
 pub use summary::{
     Curve, ExperimentSummary, RunHistory, RunSummary, SettingSummary, SweepComparison, summarise,
 };
@@ -204,20 +208,7 @@ impl Experiment {
     /// Builds every run; refuses a bad config with the field it is about (`seeds`,
     /// `sweep.path`, `metric`, `config.…` for the lab's own settings, …).
     pub fn new(config: ExperimentConfig) -> Result<Experiment> {
-        config.validate()?;
-        let settings = match &config.sweep {
-            None => vec![Setting { value: None, config: config.config.clone() }],
-            Some(sweep) => {
-                let full = config.lab.full_config(&config.config.to_string());
-                let full = full.map_err(|e| e.within("config"))?;
-                let mut settings = Vec::with_capacity(sweep.values.len());
-                for value in &sweep.values {
-                    let swept = sweep::set(&config.config, &full, &sweep.path, value)?;
-                    settings.push(Setting { value: Some(value.clone()), config: swept });
-                }
-                settings
-            }
-        };
+        let (config, settings, info) = ExperimentPlan::new(config)?.into_parts();
         let mut runs = Vec::with_capacity(settings.len() * config.seeds.len());
         for (index, setting) in settings.iter().enumerate() {
             let json = setting.config.to_string();
@@ -225,30 +216,6 @@ impl Experiment {
                 let lab = config.lab.build(&json, seed).map_err(|e| e.within("config"))?;
                 runs.push(Run { setting: index, seed, lab });
             }
-        }
-        let info = runs[0].lab.info();
-        // A sweep may change the task (the deep lab's `task`), and with it the records.
-        if let Some(other) = runs.iter().map(|r| r.lab.info()).find(|i| i.fields != info.fields) {
-            return Err(Error::config(
-                "sweep.path",
-                format!(
-                    "the settings give records of different fields ({} and {}): sweep a setting \
-                     of one task",
-                    info.fields.join(", "),
-                    other.fields.join(", ")
-                ),
-            ));
-        }
-        if !info.fields.contains(&config.metric.as_str()) {
-            return Err(Error::config(
-                "metric",
-                format!(
-                    "`{}` is not a field of the {} lab's records (they have: {})",
-                    config.metric,
-                    info.lab,
-                    info.fields.join(", ")
-                ),
-            ));
         }
         Ok(Experiment { config, info, settings, runs, steps: 0, threads: default_threads() })
     }
@@ -296,6 +263,15 @@ impl Experiment {
     /// Run `run`'s records kept so far.
     pub fn records(&self, run: usize) -> Option<Records> {
         self.lab(run).map(|lab| lab.records_since(0))
+    }
+
+    /// Every run's records as [`ExperimentPlan::summarise`] reads them, runs in order.
+    pub fn recorded(&self) -> Vec<RecordedRun> {
+        let steps = self.steps;
+        self.runs
+            .iter()
+            .map(|r| RecordedRun::new(r.setting, r.seed, steps, &r.lab.records_since(0)))
+            .collect()
     }
 
     /// Threads [`Experiment::advance`] spreads the runs over natively (default: the machine's

@@ -113,6 +113,8 @@ pub struct RunHistory {
     pub setting: usize,
     /// Its seed.
     pub seed: u64,
+    /// Learner steps it has taken.
+    pub steps: u64,
     /// Its records (kept so far).
     pub records: Records,
 }
@@ -122,16 +124,17 @@ pub struct RunHistory {
 /// their 95 % intervals at each record number every run of the setting has reached, each run's
 /// initial and final value and threshold crossing, the initials and finals aggregated, and what
 /// training changed; for a sweep, every two settings' finals compared. `info` gives the record
-/// layout and clock, `steps` the learner steps each run has taken; every draw comes from
-/// `config.seed`.
+/// layout and clock; the summary's `steps` are the fewest any run has taken; every draw comes
+/// from `config.seed`. The runs are trusted to be the settings' (see
+/// [`ExperimentPlan::summarise`](super::ExperimentPlan::summarise) for runs that are checked).
 pub fn summarise(
     config: &ExperimentConfig,
     info: &LabInfo,
     settings: &[Setting],
     runs: &[RunHistory],
-    steps: u64,
 ) -> ExperimentSummary {
     let c = config;
+    let steps = runs.iter().map(|r| r.steps).min().unwrap_or(0);
     let (seed, resamples, permutations) = (c.seed, c.resamples, c.permutations);
     let mut out = Vec::with_capacity(settings.len());
     for (index, setting) in settings.iter().enumerate() {
@@ -229,10 +232,11 @@ impl Experiment {
             .map(|r| RunHistory {
                 setting: r.setting,
                 seed: r.seed,
+                steps: self.steps,
                 records: r.lab.records_since(0),
             })
             .collect();
-        summarise(&self.config, &self.info, &self.settings, &runs, self.steps)
+        summarise(&self.config, &self.info, &self.settings, &runs)
     }
 
     /// Every kept record of every run, one row per run per record, runs in order: the setting's
