@@ -22,6 +22,37 @@ export type SnakeGameEvaluationField = "episode" | "steps_trained" | "length_mea
 export type AgentKind = string;
 
 /**
+ * The aggregates of one value per run.
+ */
+export interface Aggregate {
+  /**
+   * Runs aggregated.
+   */
+  runs: number;
+  /**
+   * The mean.
+   */
+  mean: number;
+  /**
+   * The median.
+   */
+  median: number;
+  /**
+   * The interquartile mean ([`stats::interquartile_mean`]: rliable's IQM).
+   */
+  iqm: number;
+  /**
+   * The mean's 95 % bootstrap percentile interval (the runs resampled with replacement).
+   */
+  mean_interval: Interval;
+  /**
+   * The IQM's 95 % bootstrap percentile interval (as rliable's `get_interval_estimates`
+   * with one task).
+   */
+  iqm_interval: Interval;
+}
+
+/**
  * Which learner.
  * - `sac`: Soft Actor-Critic (continuous actions).
  * - `dqn`: Deep Q-network (discrete actions).
@@ -209,6 +240,34 @@ export interface CodesignConfig {
 }
 
 /**
+ * Two groups of runs' values compared.
+ */
+export interface Comparison {
+  /**
+   * Runs in group A.
+   */
+  runs_a: number;
+  /**
+   * Runs in group B.
+   */
+  runs_b: number;
+  /**
+   * `mean(A) − mean(B)`.
+   */
+  difference: number;
+  /**
+   * The difference's 95 % bootstrap percentile interval: A and B each resampled with
+   * replacement to their own size (stratified by group), as independent samples.
+   */
+  interval: Interval;
+  /**
+   * A two-sided permutation test's p that the groups share one distribution: the labels
+   * shuffled over A ∪ B ([`stats::permutation_p`]); never 0.
+   */
+  p: number;
+}
+
+/**
  * The crawler: its modules, joints, ground, rewards and limits.
  */
 export interface CrawlerConfig {
@@ -325,6 +384,21 @@ export interface CrawlerTrace {
    * Reward summed over the run.
    */
   total_reward: number;
+}
+
+/**
+ * The aggregates over runs at a series of record numbers.
+ */
+export interface Curve {
+  /**
+   * Record numbers (episodes or trials, from 1) that every run of the setting has reached,
+   * every `curve_every`-th from the first and the last.
+   */
+  x: number[];
+  /**
+   * The metric's aggregates over the runs at each `x`.
+   */
+  points: Aggregate[];
 }
 
 /**
@@ -690,6 +764,117 @@ export interface EpsilonSchedule {
 }
 
 /**
+ * The task, its seeds, the optional sweep and how to summarise.
+ */
+export interface ExperimentConfig {
+  /**
+   * The lab. Default [`LabKind::Maze`].
+   * @default "maze"
+   */
+  lab?: LabKind;
+  /**
+   * The lab's config as JSON (an object; missing fields take the lab's defaults), without
+   * `seed`: each run's seed is one of `seeds`. Default `{}`.
+   * @default {}
+   */
+  config?: unknown;
+  /**
+   * One run per seed (per sweep value): 1 or more, distinct, at most [`MAX_RUNS`] runs in
+   * all. Default none (refused: give the seeds).
+   * @default []
+   */
+  seeds?: number[];
+  /**
+   * One setting tried at a few values. Default none.
+   * @default null
+   */
+  sweep?: Sweep | null;
+  /**
+   * The record field summarised (see [`LabInfo::fields`]). Default `total_reward`.
+   * @default "total_reward"
+   */
+  metric?: string;
+  /**
+   * A run's initial (final) value is the mean of the metric over its first (last) this many
+   * records, 1 ..= [`MAX_FINAL_RECORDS`]. Default 10.
+   * @default 10
+   */
+  final_records?: number;
+  /**
+   * The level whose first crossing each run reports. Default none.
+   * @default null
+   */
+  threshold?: Threshold | null;
+  /**
+   * Bootstrap resamples per interval, 1 ..= [`MAX_DRAWS`]. Default 2000.
+   * @default 2000
+   */
+  resamples?: number;
+  /**
+   * Permutations per test, 1 ..= [`MAX_DRAWS`]. Default 2000.
+   * @default 2000
+   */
+  permutations?: number;
+  /**
+   * The curve aggregates every this many records (the last one always), ≥ 1. Default 1.
+   * @default 1
+   */
+  curve_every?: number;
+  /**
+   * Seeds the bootstrap and permutation draws. Default 0.
+   * @default 0
+   */
+  seed?: number;
+}
+
+/**
+ * An experiment's statistics (see [`Experiment::summary`]).
+ */
+export interface ExperimentSummary {
+  /**
+   * The lab.
+   */
+  lab: string;
+  /**
+   * Its task.
+   */
+  task: string;
+  /**
+   * The record field summarised.
+   */
+  metric: string;
+  /**
+   * What the curves' x counts: the record number, `episode` or `trial`.
+   */
+  x: string;
+  /**
+   * Learner steps every run has taken.
+   */
+  steps: number;
+  /**
+   * Records a run's initial and final values average.
+   */
+  final_records: number;
+  /**
+   * The threshold the runs' `reached` is about.
+   */
+  threshold?: Threshold | null;
+  /**
+   * The swept setting's path (`None` without a sweep).
+   */
+  sweep?: string | null;
+  /**
+   * The settings, in the sweep's order.
+   */
+  settings: SettingSummary[];
+  /**
+   * Every pair of settings (A before B in the sweep's order), by final values; empty
+   * without a sweep.
+   */
+  comparisons: SweepComparison[];
+}
+
+/**
  * Float observations for networks, from the view agents see.
  * - `state-features`: The 11-bit state as 11 floats ([`StateFeatures`]). The default.
  * - `grid`: The whole board (or window) as planes ([`GridPlanes`]).
@@ -732,6 +917,15 @@ export type FrictionModel =
   };
 
 /**
+ * Which side of a threshold counts as reaching it.
+ * - `at-most`: The metric is at most the threshold (steps to the goal, a loss).
+ * - `at-least`: The metric is at least the threshold (a return, a length).
+ */
+export type Goal =
+  | "at-most"
+  | "at-least";
+
+/**
  * The ground under every link of a chain (or any list of bodies).
  */
 export interface GroundConfig {
@@ -761,6 +955,20 @@ export type Heading =
   | "right"
   | "down"
   | "left";
+
+/**
+ * A two-sided interval estimate.
+ */
+export interface Interval {
+  /**
+   * The lower bound.
+   */
+  low: number;
+  /**
+   * The upper bound.
+   */
+  high: number;
+}
 
 /**
  * Where a job stands, after [`DesignJob::advance`].
@@ -839,6 +1047,19 @@ export interface JointSpec {
    */
   motor?: MotorSpec | null;
 }
+
+/**
+ * Every lab behind the contract, by name.
+ * - `maze`: [`crate::lab::maze::MazeLab`]. The default.
+ * - `light-snake`: [`crate::lab::light_snake::LightSnakeLab`].
+ * - `deep`: [`crate::lab::deep::DeepLab`]: Pendulum, CartPole or the crawler, by its `task`.
+ * - `snake-game`: [`crate::lab::snake_game::SnakeGameLab`], through its learners.
+ */
+export type LabKind =
+  | "maze"
+  | "light-snake"
+  | "deep"
+  | "snake-game";
 
 /**
  * What the leaderboard plays: the map, the number of games and the seed of the first.
@@ -1438,6 +1659,25 @@ export interface RaceAdvance {
 }
 
 /**
+ * Where a run first reached a threshold.
+ */
+export interface Reached {
+  /**
+   * The number of the first record (episode or trial, from 1) whose metric reached it.
+   */
+  record: number;
+  /**
+   * Learner steps trained up to that record's end: the lab's steps field summed over the
+   * records up to it (`None` when older records were dropped, so the sum is unknown).
+   */
+  steps?: number | null;
+  /**
+   * `steps` in simulated seconds (`None` without simulated time).
+   */
+  seconds?: number | null;
+}
+
+/**
  * Which task the reward sets (the same robot and states; only the reward changes).
  * - `circle-the-light`: The paper's task. The default.
  * - `approach-the-light`: Head for the light (\[1\]'s earlier task).
@@ -1445,6 +1685,32 @@ export interface RaceAdvance {
 export type RewardPreset =
   | "circle-the-light"
   | "approach-the-light";
+
+/**
+ * One run, summarised.
+ */
+export interface RunSummary {
+  /**
+   * Its seed.
+   */
+  seed: number;
+  /**
+   * Records it has finished.
+   */
+  records: number;
+  /**
+   * The metric's mean over its first `final_records` records (`None` before the first).
+   */
+  initial?: number | null;
+  /**
+   * The metric's mean over its last `final_records` records (`None` before the first).
+   */
+  final_value?: number | null;
+  /**
+   * Where it first reached the threshold (`None` if never, or without a threshold).
+   */
+  reached?: Reached | null;
+}
 
 /**
  * A running job, as [`CodesignRun::progress`] lists it.
@@ -1685,6 +1951,40 @@ export interface SerpentConfig {
    * @default 200.0
    */
   max_spin?: number;
+}
+
+/**
+ * One setting (the only one without a sweep), summarised over its runs.
+ */
+export interface SettingSummary {
+  /**
+   * The sweep's value for it (`None` without a sweep).
+   */
+  value?: unknown | null;
+  /**
+   * The lab config its runs were built from (without their seeds).
+   */
+  config: unknown;
+  /**
+   * Its runs, in seed order.
+   */
+  runs: RunSummary[];
+  /**
+   * The metric over the runs, record by record.
+   */
+  curve: Curve;
+  /**
+   * The runs' initial values aggregated (over the runs that have one).
+   */
+  initials: Aggregate;
+  /**
+   * The runs' final values aggregated (over the runs that have one).
+   */
+  finals: Aggregate;
+  /**
+   * Final against initial values (A = finals, B = initials): what training changed.
+   */
+  learned: Comparison;
 }
 
 /**
@@ -1944,6 +2244,47 @@ export interface Summary {
 }
 
 /**
+ * One setting tried at a few values, every value on every seed.
+ */
+export interface Sweep {
+  /**
+   * The setting, as fields of the lab's config joined by `.` (e.g. `learning.learning_rate`).
+   * Not `seed`: the experiment's `seeds` set it.
+   */
+  path: string;
+  /**
+   * The values, 2 ..= [`MAX_SWEEP_VALUES`], distinct; each must be one the setting takes.
+   */
+  values: unknown[];
+}
+
+/**
+ * Two settings of a sweep compared by their runs' final values.
+ */
+export interface SweepComparison {
+  /**
+   * Setting A's index.
+   */
+  a: number;
+  /**
+   * Setting B's index.
+   */
+  b: number;
+  /**
+   * Setting A's sweep value.
+   */
+  a_value: unknown;
+  /**
+   * Setting B's sweep value.
+   */
+  b_value: unknown;
+  /**
+   * A's finals against B's.
+   */
+  finals: Comparison;
+}
+
+/**
  * The tail pulley and its two wires (see the module docs).
  */
 export interface TailPulleyConfig {
@@ -1984,6 +2325,20 @@ export interface TailPulleyConfig {
    * @default 6.0
    */
   max_tension?: number;
+}
+
+/**
+ * A level the metric should reach.
+ */
+export interface Threshold {
+  /**
+   * The level; finite.
+   */
+  value: number;
+  /**
+   * Which side of it counts.
+   */
+  goal: Goal;
 }
 
 /**

@@ -15,6 +15,7 @@ pub mod crawler;
 pub mod deep;
 pub mod envs;
 pub mod error;
+pub mod experiment;
 pub mod export;
 pub mod light_snake;
 pub mod maze;
@@ -238,7 +239,7 @@ pub(crate) fn bytes(
 const MAX_CONFIG_DEPTH: usize = 16;
 
 /// What a non-plain value is, for messages: `array`, the class name (`Map`, `Date`) or `typeof`.
-fn kind_name(value: &JsValue) -> String {
+pub(crate) fn kind_name(value: &JsValue) -> String {
     if Array::is_array(value) || !value.is_object() {
         return type_name(value);
     }

@@ -153,6 +153,7 @@ export const groups = {
     cases: [
       ...counts('advance', 'steps', (lab, v) => lab.advance(v, false), 1_000_000),
       ...counts('historySince', 'from', (lab, v) => lab.historySince(v)),
+      ...counts('recordsSince', 'from', (lab, v) => lab.recordsSince(v)),
       ...counts('toggleWall', 'row', (lab, v) => lab.toggleWall(v, 1)),
       ...counts('toggleWall', 'col', (lab, v) => lab.toggleWall(1, v)),
       ...counts('deployPhysics', 'max_actions', (lab, v) => lab.deployPhysics(v), 100_000),
@@ -201,6 +202,7 @@ export const groups = {
       ...counts('evaluate', 'episodes', (lab, v) => lab.evaluate(v, 0), 1_000),
       ...each('silent acceptances', 'evaluate', 'seed', [['-1', -1], ['NaN', NaN], ["'abc'", 'abc'], ['0.5', 0.5], ['2^53', 2 ** 53]], (lab, v) => lab.evaluate(1, v)),
       ...counts('historySince', 'from', (lab, v) => lab.historySince(v)),
+      ...counts('recordsSince', 'from', (lab, v) => lab.recordsSince(v)),
       ...counts('distancesSince', 'from', (lab, v) => lab.distancesSince(v)),
       ...each('wrong types', 'policyAction', 'obs', NOT_ARRAYS, (lab, v) => lab.policyAction(v), [['5000 numbers', new Float32Array(5000)]]),
       ...strings('importJson', 'json', (lab, v) => lab.importJson(v), JSON_ARG),
@@ -292,6 +294,7 @@ export const groups = {
       ...strings('advanceTime', 'mode', (lab, v) => lab.advanceTime(0.1, v)),
       ...counts('trainTrials', 'trials', (lab, v) => lab.trainTrials(v), 1_000),
       ...counts('historySince', 'from', (lab, v) => lab.historySince(v)),
+      ...counts('recordsSince', 'from', (lab, v) => lab.recordsSince(v)),
       ...strings('visits', 'arena', (lab, v) => lab.visits(v), NAME_ARG),
       ...strings('transitions', 'arena', (lab, v) => lab.transitions(v)),
       ...strings('setArena', 'arena', (lab, v) => lab.setArena(v)),
@@ -328,6 +331,7 @@ export const groups = {
       ...each('wrong types', 'SnakeGameLab.restore', 'bytes', NOT_BYTES, (_lab, v, pkg) => pkg.SnakeGameLab.restore(v)),
       ...each('silent acceptances', 'raceReset', 'seed', [['NaN', NaN], ['-5', -5], ["'abc'", 'abc'], ['0.5', 0.5], ['2^53', 2 ** 53], ['Infinity', Infinity]], (lab, v) => lab.raceReset(v)),
       ...counts('historySince', 'from', (lab, v) => lab.historySince(v)),
+      ...counts('recordsSince', 'from', (lab, v) => lab.recordsSince(v)),
       ...counts('evaluationsSince', 'from', (lab, v) => lab.evaluationsSince(v)),
       ...counts('leaderboardPlay', 'games', (lab, v) => lab.leaderboardPlay(v), 1_000_000),
       ...configs('new SnakeGameLab', 'replay buffer of', (pkg, v) => new (snakeClass(pkg))(v), [
@@ -451,6 +455,23 @@ export const groups = {
       ...each('wrong types', 'EnvBatch.step', 'actions', NOT_ARRAYS, (batch, v) => batch.step(v), [['[1]', [1]], ['[1, 2]', [1, 2]], ['[1, NaN]', [1, NaN]]]),
       ...each('wrong types', 'EnvBatch.reset', 'seed', BAD_SEEDS, (batch, v) => batch.reset(v)),
       ...counts('EnvBatch.render', 'index', (batch, v) => batch.render(v), 1),
+    ],
+  },
+
+  Experiment: {
+    make: (pkg) => new pkg.Experiment({ seeds: [1, 2], metric: 'steps', resamples: 20, permutations: 20 }),
+    sane: (experiment) => {
+      const before = experiment.steps();
+      experiment.advance(10);
+      assertSane(experiment.steps() === before + 10, 'advance(10)');
+      assertSane(experiment.summary().settings[0].runs.length === 2, 'summary()');
+    },
+    cases: [
+      ...counts('Experiment.advance', 'steps', (experiment, v) => experiment.advance(v), 1_000_000),
+      ...each('wrong types', 'Experiment.summarizeRuns', 'runs', [...NOT_ARRAYS.slice(0, 4), ['[42]', [42]], ['null', null]],
+        (_, v, pkg) => pkg.Experiment.summarizeRuns({ seeds: [1] }, v)),
+      ...configs('new Experiment', 'config', (pkg, v) => new pkg.Experiment(v), NOT_PLAIN),
+      ...nonFinite('new Experiment', (pkg, v) => new pkg.Experiment({ seeds: [1], ...v }), ['resamples', 'seed', 'threshold.value']),
     ],
   },
 };

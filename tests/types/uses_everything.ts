@@ -8,6 +8,7 @@ import init, {
   DesignJob,
   Env,
   EnvBatch,
+  Experiment,
   LightSnakeLab,
   MazeLab,
   SnakeGameLab,
@@ -23,6 +24,10 @@ import type {
   EnvResetResult,
   EnvSpace,
   EnvStepResult,
+  ExperimentConfig,
+  ExperimentSummary,
+  LabRecords,
+  RecordedRun,
   DeepLabConfig,
   DesignJobResult,
   JobSpec,
@@ -195,4 +200,27 @@ export function envs(): number {
   batch.reset(0);
   const result: EnvBatchStepResult = batch.step(new Float32Array(batch.numEnvs * batch.actionLength));
   return total + result.obs.length + result.rewards[0] + result.terminated[0] + result.truncated[0];
+}
+
+// Experiments (issue 25): a sweep on a few seeds, its summary's comparison, and the same summary
+// of runs recorded in their own labs.
+export function experiment(): string {
+  const config: ExperimentConfig = {
+    lab: 'maze',
+    config: { max_steps: 200 },
+    seeds: [1, 2],
+    metric: 'steps',
+    sweep: { path: 'learning.learning_rate', values: [0.1, 0.5] },
+    threshold: { value: 100, goal: 'at-most' },
+  };
+  const experiment = new Experiment(config);
+  experiment.advance(1000);
+  const summary: ExperimentSummary = experiment.summary();
+  const [comparison] = summary.comparisons;
+  const iqm: number = summary.settings[0].curve.points[0].iqm;
+  const records: LabRecords = new MazeLab({ seed: 1 }).recordsSince(0);
+  const runs: RecordedRun[] = experiment.recorded();
+  const again: ExperimentSummary = Experiment.summarizeRuns(config, runs);
+  return `${comparison.finals.p} ${comparison.finals.interval.low} ${iqm} ${records.fields.length} `
+    + `${again.steps} ${experiment.historyCsv().length} ${experiment.runCount()} ${experiment.steps()}`;
 }

@@ -78,6 +78,7 @@ fn defaults() -> BTreeMap<&'static str, Value> {
         "PsoConfig" => codesign::pso::PsoConfig,
         "CodesignConfig" => codesign::CodesignConfig,
         "CChoice" => export::c_mlp::CChoice,
+        "ExperimentConfig" => lab::experiment::ExperimentConfig,
     }
 }
 
