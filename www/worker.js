@@ -39,7 +39,7 @@ self.onmessage = async ({ data: msg }) => {
     if (msg.type === 'init') {
       await ready;
       const { create } = await taskModules(msg.task).worker();
-      const created = await create(wasm, msg.config);
+      const created = await create(wasm, msg.config, msg.task);
       // A task may own resources beyond its wasm objects (the co-design task's job workers);
       // a bad config throws above and keeps the old task.
       task?.dispose?.();

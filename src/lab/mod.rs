@@ -18,7 +18,7 @@ use std::collections::VecDeque;
 
 use serde::{Deserialize, Serialize};
 
-pub use contract::{Clock, Lab, LabInfo, LabKind, Records};
+pub use contract::{Clock, Lab, LabInfo, LabKind, Records, page};
 
 use crate::error::{Error, Result};
 

@@ -14,17 +14,11 @@ use crate::wasm::error::ThrownError;
 use wasm_bindgen::prelude::*;
 
 use crate::agent::Mode;
-use crate::env::light_snake::{
-    ACTION_LABELS, ArenaKind, BODY_STATES, GRAPH_NODES, LIGHT_BINS, OUT_OF_VIEW_NODE, Payoff,
-    RewardPreset, TAIL_ANGLES_DEG,
-};
-use crate::lab::envs::render::{
-    LIGHT_SNAKE_HEADER_FIELDS, LIGHT_SNAKE_LINK_FIELDS, LIGHT_SNAKE_PEG_FIELDS,
-};
+use crate::env::light_snake::{ACTION_LABELS, ArenaKind, GRAPH_NODES, RewardPreset};
 use crate::lab::light_snake::{self as lab, LightSnakeLabConfig};
+use crate::lab::page::{LightSnakeLayout, arena_name};
 use crate::wasm::{
-    MAX_INDEX, MAX_JSON_CHARS, MAX_NAME_CHARS, config_from_js, count, number, record_layout,
-    string, to_js,
+    MAX_INDEX, MAX_JSON_CHARS, MAX_NAME_CHARS, config_from_js, count, number, string, to_js,
 };
 
 /// Most decisions (2.5 simulated seconds of rapier2d physics each) one call runs.
@@ -137,40 +131,7 @@ impl LightSnakeLab {
     /// `out_of_view` (the graph node of "light out of view").
     #[wasm_bindgen(unchecked_return_type = "LightSnakeLabLayout")]
     pub fn layout() -> Result<JsValue, ThrownError> {
-        // A struct, not `json!`: serialized directly, the f32 thresholds keep their shortest
-        // decimals (1.19, not 1.190000057220459), which the page prints as labels.
-        #[derive(serde::Serialize)]
-        struct Layout {
-            header: serde_json::Value,
-            link: serde_json::Value,
-            peg: serde_json::Value,
-            light_bins: [f32; LIGHT_BINS.len()],
-            tail_angles_deg: [f32; TAIL_ANGLES_DEG.len()],
-            out_of_view: usize,
-            /// Per reward preset, what ending a decision in each graph node pays.
-            state_payoffs: std::collections::BTreeMap<&'static str, Vec<Payoff>>,
-        }
-        let payoffs = |preset: RewardPreset| -> Vec<Payoff> {
-            (0..GRAPH_NODES)
-                .map(|node| {
-                    let light = (node != OUT_OF_VIEW_NODE).then_some(node / BODY_STATES);
-                    preset.payoff(light, node % BODY_STATES)
-                })
-                .collect()
-        };
-        let state_payoffs = [RewardPreset::CircleTheLight, RewardPreset::ApproachTheLight]
-            .into_iter()
-            .map(|preset| (preset.name(), payoffs(preset)))
-            .collect();
-        to_js(&Layout {
-            header: record_layout(&LIGHT_SNAKE_HEADER_FIELDS),
-            link: record_layout(&LIGHT_SNAKE_LINK_FIELDS),
-            peg: record_layout(&LIGHT_SNAKE_PEG_FIELDS),
-            light_bins: LIGHT_BINS,
-            tail_angles_deg: TAIL_ANGLES_DEG,
-            out_of_view: OUT_OF_VIEW_NODE,
-            state_payoffs,
-        })
+        to_js(&LightSnakeLayout::new())
     }
 
     /// The shown scene (layout in the module doc).
@@ -277,10 +238,7 @@ impl LightSnakeLab {
     /// Where trials run: `empty` or `pegs`.
     #[wasm_bindgen(unchecked_return_type = "ArenaKind")]
     pub fn arena(&self) -> String {
-        match self.0.arena() {
-            ArenaKind::Empty => "empty".into(),
-            ArenaKind::Pegs => "pegs".into(),
-        }
+        arena_name(self.0.arena()).into()
     }
 
     /// The paper's transfer: next trials among pegs, table unchanged (advance with `"greedy"`).

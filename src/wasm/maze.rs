@@ -1,6 +1,6 @@
 //! `MazeLab` for JS: the maze robot's lab behind an opaque handle.
 //!
-//! `pose()` layout (Float32Array, 8 numbers, named by `POSE_FIELDS` and `MazeLab.layout()`):
+//! `pose()` layout (Float32Array, 8 numbers, named by `MAZE_POSE_FIELDS` and `MazeLab.layout()`):
 //! `[row, col, heading (0 up, 1 right, 2 down, 3 left), steps in the running episode, its reward
 //! so far, ε, watching (1 = greedy episode), training episodes done]`.
 
@@ -9,20 +9,10 @@ use wasm_bindgen::prelude::*;
 
 use crate::agent::Mode;
 use crate::lab::maze::{self as lab, MazeChoice, MazeLabConfig};
+use crate::lab::page::{MAX_DEPLOY_ACTIONS, maze_history, maze_layout, maze_pose};
 use crate::wasm::{
-    MAX_INDEX, MAX_JSON_CHARS, MAX_STEPS_PER_CALL, config_from_js, count, record_layout, string,
-    to_js,
+    MAX_INDEX, MAX_JSON_CHARS, MAX_STEPS_PER_CALL, config_from_js, count, string, to_js,
 };
-
-/// Most actions `deployPhysics` drives: each simulates about a second of rapier2d physics.
-const MAX_DEPLOY_ACTIONS: u32 = 100_000;
-
-/// Names of `pose()`'s numbers, in order.
-const POSE_FIELDS: [&str; 8] =
-    ["row", "col", "heading", "steps", "reward", "epsilon", "watching", "episodes"];
-
-/// Names of one episode's numbers in `historySince()`, in order.
-const HISTORY_FIELDS: [&str; 5] = ["episode", "steps", "reward", "reached_goal", "epsilon"];
 
 #[wasm_bindgen(typescript_custom_section)]
 const LAYOUT_TS: &str = r#"
@@ -62,27 +52,12 @@ impl MazeLab {
     /// of `historySince()`.
     #[wasm_bindgen(unchecked_return_type = "MazeLabLayout")]
     pub fn layout() -> Result<JsValue, ThrownError> {
-        to_js(&serde_json::json!({
-            "pose": record_layout(&POSE_FIELDS),
-            "history": record_layout(&HISTORY_FIELDS),
-        }))
+        to_js(&maze_layout())
     }
 
     /// The robot and its running episode (layout in the module doc).
     pub fn pose(&self) -> Vec<f32> {
-        let pose = self.0.pose();
-        let current = self.0.current_episode();
-        let values: [f32; POSE_FIELDS.len()] = [
-            pose.cell.0 as f32,
-            pose.cell.1 as f32,
-            pose.heading.index() as f32,
-            current.steps as f32,
-            current.total_reward as f32,
-            self.0.agent().epsilon() as f32,
-            self.0.watching() as u8 as f32,
-            self.0.history().total() as f32,
-        ];
-        values.to_vec()
+        maze_pose(&self.0)
     }
 
     /// Cells of the running episode, as `row * cols + col`, start first.
@@ -108,21 +83,7 @@ impl MazeLab {
     #[wasm_bindgen(js_name = historySince)]
     pub fn history_since(&self, from: f64) -> Result<Vec<f64>, ThrownError> {
         let from = count("MazeLab.historySince", "from", from, MAX_INDEX)?;
-        Ok(self
-            .0
-            .history()
-            .since(from)
-            .flat_map(|r| {
-                let values: [f64; HISTORY_FIELDS.len()] = [
-                    r.episode as f64,
-                    r.steps as f64,
-                    r.total_reward,
-                    r.reached_goal as u8 as f64,
-                    r.epsilon,
-                ];
-                values
-            })
-            .collect())
+        Ok(maze_history(&self.0, from))
     }
 
     /// `{grid, start, heading, goal}` with `grid[row][col]` 0 = open, 1 = wall.

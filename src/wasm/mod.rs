@@ -20,6 +20,7 @@ pub mod light_snake;
 pub mod maze;
 pub mod snake_game;
 pub mod snapshot;
+pub mod task;
 pub mod types;
 
 use js_sys::{Array, Float32Array, Float64Array, JsString, Object, Reflect, Uint8Array};
@@ -37,17 +38,17 @@ pub(crate) const MAX_STEPS_PER_CALL: u32 = 1_000_000;
 pub(crate) const MAX_DEEP_STEPS_PER_CALL: u32 = 10_000;
 /// Largest index (history offsets, cells, links) a call accepts; larger ones are out of range
 /// of anything the labs hold.
-pub(crate) const MAX_INDEX: u32 = u32::MAX;
+pub(crate) const MAX_INDEX: u32 = crate::lab::page::MAX_INDEX;
 /// Seeds are integers JS numbers represent exactly: 0 ..= 2^53 - 1 (`Number.MAX_SAFE_INTEGER`).
 pub(crate) const MAX_SEED: f64 = 9_007_199_254_740_991.0;
 /// Longest JSON text (UTF-16 code units, as `String.length` counts) an import or resume reads:
 /// 64 Mi, well above the largest saved policy or co-design state.
-pub(crate) const MAX_JSON_CHARS: u32 = 64 << 20;
+pub(crate) const MAX_JSON_CHARS: u32 = crate::lab::page::MAX_TEXT_CHARS;
 /// Largest lab snapshot a restore reads: half the wasm memory budget, far above the largest
 /// lab (the crawler's full 100,000-transition replay is about 30 MB).
 pub(crate) const MAX_SNAPSHOT_BYTES: u32 = 512 << 20;
 /// Longest name (mode, arena, reward, learner) a call reads.
-pub(crate) const MAX_NAME_CHARS: u32 = 64;
+pub(crate) const MAX_NAME_CHARS: u32 = crate::lab::page::MAX_NAME_CHARS;
 /// Longest observation or design array a call reads.
 pub(crate) const MAX_VECTOR_LEN: u32 = 4096;
 
@@ -108,7 +109,7 @@ pub(crate) fn number(
 }
 
 /// What `value` is, for messages: `typeof`, with `null` and arrays told apart.
-fn type_name(value: &JsValue) -> String {
+pub(crate) fn type_name(value: &JsValue) -> String {
     if value.is_null() {
         "null".into()
     } else if Array::is_array(value) {
@@ -333,13 +334,22 @@ pub(crate) fn config_from_js<T: serde::de::DeserializeOwned + Default>(
     if value.is_undefined() || value.is_null() {
         return Ok(T::default());
     }
+    Ok(read_config(config_json(value)?)?)
+}
+
+/// A config (or any plain data a facade reads the same way: a command's state) as a JSON value,
+/// checked as [`config_from_js`] checks it; `undefined` and `null` are `null`.
+pub(crate) fn config_json(value: &JsValue) -> Result<serde_json::Value, ThrownError> {
+    if value.is_undefined() || value.is_null() {
+        return Ok(serde_json::Value::Null);
+    }
     if !is_plain_object(value) {
         return Err(ThrownError::config_format(
             "",
             format!("invalid config: config must be a plain object, got {}", kind_name(value)),
         ));
     }
-    Ok(read_config(config_value(value, "", 0)?)?)
+    config_value(value, "", 0)
 }
 
 /// Hands a serde value to JS as a plain object.

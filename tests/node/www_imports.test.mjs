@@ -91,7 +91,7 @@ test('no modules under www/ import each other in a cycle', () => {
 test('a task\'s worker module and view are loaded by the registry alone', () => {
   const graph = importGraph(REPO, 'www');
   const entries = graph.get('www/tasks/registry.js').map(({ to }) => to);
-  assert.ok(entries.includes('www/tasks/maze/worker.js') && entries.includes('www/tasks/maze/view.js'), entries.join(' '));
+  assert.ok(entries.includes('www/tasks/lab-task.js') && entries.includes('www/tasks/maze/view.js'), entries.join(' '));
   assert.deepEqual(entriesImportedElsewhere(graph, 'www/tasks/registry.js'), []);
 });
 

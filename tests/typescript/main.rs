@@ -142,9 +142,9 @@ fn pascal(snake: &str) -> String {
     snake.split('_').filter(|w| !w.is_empty()).map(|w| w[..1].to_uppercase() + &w[1..]).collect()
 }
 
-/// The core file whose `*_FIELDS` consts name the render records the facades share (their
-/// unions are named by the const alone, e.g. `LightSnakeHeaderField`).
-const SHARED_FIELDS: &str = "src/lab/envs/render.rs";
+/// The core files whose `*_FIELDS` consts name the records the facades share (their unions are
+/// named by the const alone, e.g. `LightSnakeHeaderField`, `MazePoseField`).
+const SHARED_FIELDS: [&str; 2] = ["src/lab/envs/render.rs", "src/lab/contract/page/maze.rs"];
 
 fn generate() -> String {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -154,10 +154,12 @@ fn generate() -> String {
     let mut declared: Vec<String> = BUILTINS.iter().map(|s| s.to_string()).collect();
     let mut wanted = Vec::new();
     let mut unions = Vec::new();
-    let shared = std::fs::read_to_string(root.join(SHARED_FIELDS)).expect(SHARED_FIELDS);
-    for (name, declaration) in field_unions("", &shared) {
-        declared.push(name);
-        unions.push(declaration);
+    for file in SHARED_FIELDS {
+        let shared = std::fs::read_to_string(root.join(file)).expect(file);
+        for (name, declaration) in field_unions("", &shared) {
+            declared.push(name);
+            unions.push(declaration);
+        }
     }
     let mut facades: Vec<_> = std::fs::read_dir(root.join("src/wasm"))
         .expect("src/wasm")

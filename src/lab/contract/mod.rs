@@ -23,6 +23,7 @@
 //! ```
 
 mod labs;
+pub mod page;
 
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};

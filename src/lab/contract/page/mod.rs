@@ -1,0 +1,389 @@
+//! The page's side of a lab, beside the training contract ([`super::Lab`]): what the page's
+//! worker needs to run a lab in its own time and draw it, owned by Rust so the worker stays one
+//! generic adapter (`www/tasks/lab-task.js`) and the per-lab code is here.
+//!
+//! A [`PageLab`] says what does not change between frames ([`PageLab::info`]: static task data,
+//! the config, defaults and layouts) and its clock in page units ([`PageClock`]: what one step of
+//! the page's clock is in simulated seconds and learner steps, and the chunk the worker advances
+//! by); it advances for the page ([`PageLab::advance`], training or greedy, at a finite speed or
+//! as fast as it goes), hands out frames ([`Frame`]: typed arrays stay typed, with the history
+//! since the last frame and the events the page announces, [`Event`]), runs named commands
+//! ([`CommandSpec`] says whether a command changes saved state, so autosave saves soon), and says
+//! when a snapshot can be taken. Plain data crosses: numbers, typed vectors and JSON text.
+//!
+//! ```
+//! use snakelab::lab::page::{Args, FrameValue, Pace, PageTask};
+//!
+//! let mut lab = PageTask::Maze.build(serde_json::json!({"seed": 3}))?;
+//! assert_eq!(lab.clock().chunk, 256);
+//! let steps = lab.advance(300, Pace::Train)?;
+//! assert_eq!(steps, 300);
+//! let frame = lab.frame();
+//! assert!(matches!(frame.get("pose"), Some(FrameValue::F32(pose)) if pose.len() == 8));
+//! let exported = lab.command("exportJson", &Args::default())?;
+//! assert!(exported.starts_with('"'));
+//! # Ok::<(), snakelab::Error>(())
+//! ```
+
+mod light_snake;
+mod maze;
+
+pub use light_snake::{LightSnakeLayout, LightSnakePage, STEP_SECONDS, arena_name};
+pub use maze::{
+    MAX_DEPLOY_ACTIONS, MAZE_HISTORY_FIELDS, MAZE_POSE_FIELDS, MazePage, maze_history, maze_layout,
+    maze_pose,
+};
+
+use serde::Serialize;
+use serde_json::Value;
+
+use crate::error::{Error, Result};
+
+/// Longest text argument (an imported policy file) a command reads: 64 Mi characters, well
+/// above the largest saved policy.
+pub const MAX_TEXT_CHARS: u32 = 64 << 20;
+/// Largest index argument (a cell's row or column) a command reads.
+pub const MAX_INDEX: u32 = u32::MAX;
+/// Longest name argument (a reward preset) a command reads.
+pub const MAX_NAME_CHARS: u32 = 64;
+
+/// What one step of the page's clock is, and how the worker slices a request.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct PageClock {
+    /// Simulated seconds one page step stands for; `None` where the task has no simulated time
+    /// (the maze: one page step is one move).
+    pub step_seconds: Option<f64>,
+    /// Learner steps one page step stands for (the light snake: 1 / page steps per decision).
+    pub learner_steps: f64,
+    /// Page steps the worker advances by at most between its looks at the time budget.
+    pub chunk: usize,
+}
+
+/// How the page advances a lab.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Pace {
+    /// Learning, at a finite speed.
+    Train,
+    /// Watching the greedy policy, at a finite speed.
+    Greedy,
+    /// Learning "as fast as it goes": a lab with a playback (the light snake) runs whole
+    /// decisions without recording poses.
+    TrainFast,
+    /// Watching the greedy policy as fast as it goes.
+    GreedyFast,
+}
+
+impl Pace {
+    /// The pace for the page's request: `greedy` (the "watch greedy" box) and `fast` (as fast as
+    /// it goes).
+    pub fn of(greedy: bool, fast: bool) -> Pace {
+        match (greedy, fast) {
+            (false, false) => Pace::Train,
+            (true, false) => Pace::Greedy,
+            (false, true) => Pace::TrainFast,
+            (true, true) => Pace::GreedyFast,
+        }
+    }
+
+    /// Whether it watches the greedy policy.
+    pub fn greedy(self) -> bool {
+        matches!(self, Pace::Greedy | Pace::GreedyFast)
+    }
+
+    /// Whether it runs as fast as it goes.
+    pub fn fast(self) -> bool {
+        matches!(self, Pace::TrainFast | Pace::GreedyFast)
+    }
+}
+
+/// One value of a frame: typed vectors cross as typed arrays, the rest as JSON text.
+#[derive(Clone, Debug, PartialEq)]
+pub enum FrameValue {
+    /// A `Float32Array`.
+    F32(Vec<f32>),
+    /// A `Float64Array`.
+    F64(Vec<f64>),
+    /// A `Uint16Array`.
+    U16(Vec<u16>),
+    /// Any other value, as JSON text.
+    Json(String),
+    /// A nested object of named values.
+    Record(Frame),
+}
+
+/// What the page draws now: named values, in order.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Frame {
+    /// The values by name, in the order they were added.
+    pub fields: Vec<(&'static str, FrameValue)>,
+}
+
+impl Frame {
+    /// The frame with `value` added under `name`.
+    pub fn with(mut self, name: &'static str, value: FrameValue) -> Frame {
+        self.fields.push((name, value));
+        self
+    }
+
+    /// The frame with `value` added under `name` as JSON text.
+    pub fn with_json(self, name: &'static str, value: &impl Serialize) -> Frame {
+        self.with(name, FrameValue::Json(json(value)))
+    }
+
+    /// The value named `name`.
+    pub fn get(&self, name: &str) -> Option<&FrameValue> {
+        self.fields.iter().find(|(n, _)| *n == name).map(|(_, v)| v)
+    }
+}
+
+/// An event the page announces after drawing a frame (`www/events.js`: its names and details).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Event {
+    /// The event's name: `episode`, `goal`, `trial`.
+    #[serde(rename = "type")]
+    pub kind: &'static str,
+    /// Its detail, as JSON.
+    pub detail: Value,
+}
+
+/// The events of the records numbered above `through` (a restored lab's saved records are not
+/// news: `www/events.js`, "After a restore"); `None` keeps them all.
+pub(crate) fn fresh(events: Vec<(usize, Event)>, through: Option<usize>) -> Vec<Event> {
+    events.into_iter().filter(|(n, _)| through.is_none_or(|t| *n > t)).map(|(_, e)| e).collect()
+}
+
+/// What a command's argument must be.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "camelCase")]
+pub enum ArgKind {
+    /// An integer in `[0, max]`; `default` when absent (`None`: required).
+    Count {
+        /// The largest value.
+        max: u32,
+        /// The value when the argument is absent.
+        default: Option<u32>,
+    },
+    /// A string of at most `max_chars` characters.
+    Text {
+        /// The longest string.
+        max_chars: u32,
+    },
+}
+
+/// One named argument of a command.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct ArgSpec {
+    /// The argument's name in the command's `args` object.
+    pub name: &'static str,
+    /// What it must be.
+    pub kind: ArgKind,
+}
+
+/// A command a lab runs by name, and what it takes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct CommandSpec {
+    /// The command's name, as the view sends it.
+    pub name: &'static str,
+    /// Whether it changes what a snapshot saves, so the worker saves soon after it.
+    pub saves: bool,
+    /// Its arguments.
+    pub args: &'static [ArgSpec],
+}
+
+/// A command's argument, checked against its [`ArgSpec`].
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Arg {
+    /// An [`ArgKind::Count`].
+    Count(usize),
+    /// An [`ArgKind::Text`].
+    Text(String),
+}
+
+/// A command's arguments by name.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Args(pub Vec<(&'static str, Arg)>);
+
+impl Args {
+    fn get(&self, name: &str) -> Result<&Arg> {
+        self.0
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, a)| a)
+            .ok_or_else(|| Error::config(name, "missing command argument"))
+    }
+
+    /// The count argument `name`.
+    pub fn count(&self, name: &str) -> Result<usize> {
+        match self.get(name)? {
+            Arg::Count(n) => Ok(*n),
+            Arg::Text(_) => Err(Error::config(name, "must be an integer")),
+        }
+    }
+
+    /// The text argument `name`.
+    pub fn text(&self, name: &str) -> Result<&str> {
+        match self.get(name)? {
+            Arg::Text(s) => Ok(s),
+            Arg::Count(_) => Err(Error::config(name, "must be a string")),
+        }
+    }
+}
+
+/// The error of a command a lab does not know.
+pub(crate) fn unknown_command(task: &str, name: &str, commands: &[CommandSpec]) -> Error {
+    let known: Vec<&str> = commands.iter().map(|c| c.name).collect();
+    Error::config(
+        "command",
+        format!("unknown {task} command '{name}' (known: {})", known.join(", ")),
+    )
+}
+
+/// A lab as the page runs it. Its frames, events and cursors (what was sent) are per page
+/// session; [`PageLab::saved_state`] is what the page saves beside the snapshot.
+pub trait PageLab: Send {
+    /// The task's name, as the page's registry spells it.
+    fn task(&self) -> &'static str;
+
+    /// What one step of the page's clock is.
+    fn clock(&self) -> PageClock;
+
+    /// What does not change between frames, as a JSON object's text: the effective `config`,
+    /// the `defaults`, the `layout` and the task's own static data (the maze and its shortest
+    /// route, action labels, the table's shape, …).
+    fn info(&self) -> Result<String>;
+
+    /// Runs up to `steps` page steps at `pace`; returns the page steps done.
+    fn advance(&mut self, steps: usize, pace: Pace) -> Result<usize>;
+
+    /// What to draw now; the history and events since the last frame.
+    fn frame(&mut self) -> Frame;
+
+    /// The commands it runs.
+    fn commands(&self) -> &'static [CommandSpec];
+
+    /// Runs command `name`; its result as JSON text (`null` for none).
+    fn command(&mut self, name: &str, args: &Args) -> Result<String>;
+
+    /// Whether a snapshot can be taken now (the light snake: between trials; the maze: not
+    /// while it watches the greedy policy).
+    fn can_snapshot(&self) -> bool;
+
+    /// The lab's snapshot (see [`super::Lab::snapshot`]).
+    fn snapshot(&self) -> Result<Vec<u8>>;
+
+    /// Page state saved beside the snapshot, as a JSON object's text (the light snake's frozen
+    /// table); [`PageTask::restore`] gets it back.
+    fn saved_state(&self) -> String;
+
+    /// Every kept record of the learning curve, as JSON objects (for the CSV download).
+    fn history(&self) -> String;
+
+    /// The CSV file's name.
+    fn history_file(&self) -> &'static str;
+}
+
+/// Every lab the page runs through [`PageLab`], by the page's task name.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PageTask {
+    /// `maze`: [`MazePage`].
+    Maze,
+    /// `light-snake`: [`LightSnakePage`].
+    LightSnake,
+}
+
+impl PageTask {
+    /// Every task, in this order.
+    pub const ALL: [PageTask; 2] = [PageTask::Maze, PageTask::LightSnake];
+
+    /// Its name on the page.
+    pub fn name(self) -> &'static str {
+        match self {
+            PageTask::Maze => "maze",
+            PageTask::LightSnake => "light-snake",
+        }
+    }
+
+    /// The task called `name`, if there is one.
+    pub fn from_name(name: &str) -> Option<PageTask> {
+        PageTask::ALL.into_iter().find(|t| t.name() == name)
+    }
+
+    /// The task called `name`; the error lists the known names.
+    pub fn parse(name: &str) -> Result<PageTask> {
+        PageTask::from_name(name).ok_or_else(|| Error::config("task", PageTask::unknown(name)))
+    }
+
+    /// What an unknown task name is told.
+    pub fn unknown(name: &str) -> String {
+        let known: Vec<&str> = PageTask::ALL.iter().map(|t| t.name()).collect();
+        format!("unknown task '{name}' (known: {})", known.join(", "))
+    }
+
+    /// The config a lab gets when given none, as JSON.
+    pub fn default_config(self) -> Value {
+        match self {
+            PageTask::Maze => to_value(&crate::lab::maze::MazeLabConfig::default()),
+            PageTask::LightSnake => {
+                to_value(&crate::lab::light_snake::LightSnakeLabConfig::default())
+            }
+        }
+    }
+
+    /// The lab built from `config` laid over the defaults ([`over_defaults`]; `null`: the
+    /// defaults).
+    pub fn build(self, config: Value) -> Result<Box<dyn PageLab>> {
+        let config = match config {
+            Value::Null => self.default_config(),
+            given => over_defaults(self.default_config(), given),
+        };
+        Ok(match self {
+            PageTask::Maze => Box::new(MazePage::new(crate::error::read_config(config)?)?),
+            PageTask::LightSnake => {
+                Box::new(LightSnakePage::new(crate::error::read_config(config)?)?)
+            }
+        })
+    }
+
+    /// The lab a snapshot was taken of, with the page state saved beside it (`state`: a JSON
+    /// object; fields it lacks take their new-lab values).
+    pub fn restore(self, bytes: &[u8], state: &Value) -> Result<Box<dyn PageLab>> {
+        Ok(match self {
+            PageTask::Maze => Box::new(MazePage::restore(bytes)?),
+            PageTask::LightSnake => Box::new(LightSnakePage::restore(bytes, state)?),
+        })
+    }
+}
+
+/// `given` with its missing fields, at any depth, taken from `defaults` (as the page's
+/// `www/tasks/config.js` `withDefaults` lays a form over a lab's defaults): a value that is not
+/// an object on either side replaces the default whole, and so does an object that shares no
+/// field with the default (another variant of a Rust enum, which must not get both keys).
+pub fn over_defaults(defaults: Value, given: Value) -> Value {
+    match (defaults, given) {
+        (Value::Object(mut defaults), Value::Object(given)) => {
+            if !given.is_empty() && !given.keys().any(|k| defaults.contains_key(k)) {
+                return Value::Object(given);
+            }
+            for (key, value) in given {
+                let merged = match defaults.remove(&key) {
+                    Some(default) => over_defaults(default, value),
+                    None => value,
+                };
+                defaults.insert(key, merged);
+            }
+            Value::Object(defaults)
+        }
+        (_, given) => given,
+    }
+}
+
+/// A value as JSON text; the page's values are plain data, so this cannot fail.
+pub(crate) fn json(value: &impl Serialize) -> String {
+    serde_json::to_string(value).unwrap_or_else(|_| "null".into())
+}
+
+/// A value as a JSON value (plain data: cannot fail).
+fn to_value(value: &impl Serialize) -> Value {
+    serde_json::to_value(value).unwrap_or(Value::Null)
+}

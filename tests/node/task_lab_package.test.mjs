@@ -1,0 +1,111 @@
+// The generic `TaskLab` through the npm package: built from a task name and config, it gives the
+// same frames (field names and typed arrays) and the same run as the task's own class, runs
+// named commands and saves and restores; bad arguments throw an Error naming the argument, with
+// its `kind` and `field`, and the instance works on.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { LightSnakeLab, MazeLab, TaskLab } from '../../pkg/node.js';
+import { STEP_SECONDS } from '../../www/tasks/light-snake/settings.js';
+
+const CONFIG = { seed: 5, max_steps: 200, env: { encoding: 'position' } };
+
+test('a maze TaskLab runs as a MazeLab of the same config, frame by frame', () => {
+  const task = new TaskLab('maze', CONFIG);
+  const own = new MazeLab({ ...MazeLab.defaultConfig(), ...CONFIG });
+  assert.deepEqual(TaskLab.tasks(), ['maze', 'light-snake']);
+  const info = task.info();
+  assert.equal(info.task, 'maze');
+  assert.deepEqual(info.clock, { stepSeconds: null, learnerSteps: 1, chunk: 256 });
+  assert.deepEqual(info.layout, MazeLab.layout());
+  assert.deepEqual(info.maze, own.maze());
+  assert.deepEqual(info.actionLabels, own.actionLabels());
+  assert.equal(info.historyFile, 'maze-episodes.csv');
+  assert.equal(task.advance(3000, false, false), 3000);
+  own.advance(3000, false);
+  const frame = task.frame();
+  assert.ok(frame.pose instanceof Float32Array && frame.trail instanceof Uint16Array);
+  assert.ok(frame.qTable instanceof Float64Array && frame.history instanceof Float64Array);
+  assert.deepEqual(frame.pose, own.pose());
+  assert.deepEqual(frame.trail, Uint16Array.from(own.trail()));
+  assert.deepEqual(frame.history, Float64Array.from(own.historySince(0)));
+  assert.equal(frame.events.filter((e) => e.type === 'episode').length, frame.history.length / 5);
+  assert.deepEqual(task.frame().history, new Float64Array(0), 'each episode is sent once');
+  assert.deepEqual(task.snapshot(), own.snapshot(), 'the same lab, byte for byte');
+  const records = task.historyRecords();
+  assert.equal(records.length, frame.history.length / 5);
+  assert.equal(records[0].episode, 1);
+});
+
+test('commands run by name with their metadata; a snapshot restores', () => {
+  const task = new TaskLab('maze', {});
+  const commands = Object.fromEntries(task.info().commands.map((c) => [c.name, c.saves]));
+  assert.equal(commands.toggleWall, true);
+  assert.equal(commands.exportC, false);
+  const json = task.command('exportJson', {});
+  assert.equal(typeof json, 'string');
+  assert.equal(task.command('importJson', { json }), null);
+  assert.match(task.command('exportC'), /act\(/);
+  assert.equal(task.command('greedyStepsToGoal', {}), null);
+  task.advance(500, false, false);
+  const restored = TaskLab.restore('maze', task.snapshot(), {});
+  assert.deepEqual(restored.snapshot(), task.snapshot());
+  assert.deepEqual(restored.frame().events, [], 'the saved episodes are not announced again');
+});
+
+test('a light-snake TaskLab plays back in the clock unit the view paces by', () => {
+  const task = new TaskLab('light-snake', { seed: 2, trial_seconds: 10 });
+  const own = new LightSnakeLab({ ...LightSnakeLab.defaultConfig(), seed: 2, trial_seconds: 10 });
+  const info = task.info();
+  // The view's clock (settings.js, needed before the worker starts) is Rust's page step.
+  assert.deepEqual(info.clock, { stepSeconds: STEP_SECONDS, learnerSteps: 1 / 500, chunk: 500 });
+  assert.equal(info.stepsPerDecision, 500);
+  assert.deepEqual(info.layout, LightSnakeLab.layout());
+  assert.equal(task.advance(700, false, false), 700);
+  own.advanceTime(700 * STEP_SECONDS, 'train');
+  assert.equal(task.advance(1, false, true), 500, 'as fast as it goes: a whole decision');
+  own.advanceDecisions(1, 'train');
+  const frame = task.frame();
+  assert.deepEqual(frame.pose, own.pose());
+  assert.deepEqual(frame.qTable, own.qTable());
+  assert.ok(frame.graphs.empty.visits instanceof Float64Array);
+  assert.deepEqual(frame.graphs.empty.visits, Float64Array.from(own.visits('empty')));
+  assert.equal(frame.mode, 'train');
+  assert.equal(task.frame().graphs, undefined, 'the graphs only when a count changed');
+  assert.equal(task.command('setReward', { preset: 'approach-the-light' }), 'approach-the-light');
+  assert.throws(() => task.command('setReward', { preset: 3 }), (e) => e.kind === 'argument' && e.field === 'preset');
+});
+
+// [call, the argument the message names, kind, field]
+const BAD = [
+  [() => new TaskLab('gecko', {}), 'task', 'argument', 'task'],
+  [() => new TaskLab(7, {}), 'task', 'argument', 'task'],
+  [() => new TaskLab('maze', { max_steps: -1 }), 'max_steps', 'config-format', 'max_steps'],
+  [() => new TaskLab('maze', new Map()), 'config', 'config-format', null],
+  [(t) => t.advance(-1, false, false), 'steps', 'argument', 'steps'],
+  [(t) => t.advance(NaN, false, false), 'steps', 'argument', 'steps'],
+  [(t) => t.command('reticulate', {}), 'reticulate', 'argument', 'name'],
+  [(t) => t.command(42, {}), 'name', 'argument', 'name'],
+  [(t) => t.command('toggleWall', { row: -1, col: 0 }), 'row', 'argument', 'row'],
+  [(t) => t.command('toggleWall', { row: 1.5, col: 0 }), 'row', 'argument', 'row'],
+  [(t) => t.command('toggleWall', { row: 1 }), 'col', 'argument', 'col'],
+  [(t) => t.command('toggleWall', [1, 2]), 'args', 'argument', 'args'],
+  [(t) => t.command('importJson', { json: 12 }), 'json', 'argument', 'json'],
+  [(t) => t.command('importJson', { json: '{}' }), 'policy', 'policy-file', null],
+  [(t) => t.command('deployPhysics', { maxActions: 1e9 }), 'maxActions', 'argument', 'maxActions'],
+  [() => TaskLab.restore('maze', new Uint8Array([1, 2, 3]), {}), 'snapshot', 'snapshot', null],
+  [() => TaskLab.restore('maze', 'bytes', {}), 'bytes', 'argument', 'bytes'],
+];
+
+test('bad arguments throw naming the argument, with kind and field; the lab works on', () => {
+  const task = new TaskLab('maze', { seed: 1 });
+  for (const [call, named, kind, field] of BAD) {
+    assert.throws(() => call(task), (e) => {
+      assert.ok(e instanceof Error, String(e));
+      assert.ok(e.message.includes(named), `${e.message} names ${named}`);
+      assert.equal(e.kind, kind, e.message);
+      assert.equal(e.field, field, e.message);
+      return true;
+    }, String(call));
+    assert.equal(task.advance(10, false, false), 10, `the lab works on after ${call}`);
+  }
+});

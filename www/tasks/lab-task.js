@@ -1,0 +1,79 @@
+// The one task adapter for every lab Rust runs for the page (the wasm `TaskLab`): the worker's
+// Task contract (protocol.js) over it. What a lab does, its clock, chunk, frames, events and
+// commands, is Rust's; this module only paces requests within the time budget, saves and
+// restores, and answers the commands every lab has (`historyCsv`, `forgetSaved`,
+// `savedStatus`).
+//
+// With `store` in the config the lab is saved into IndexedDB every few seconds while it trains,
+// where Rust says a snapshot can be taken, and soon after a command that changes saved state;
+// `restore: true` continues the saved lab instead of starting one.
+
+import { Autosave, createSaved, withoutSave } from './autosave.js';
+import { advanceWithin } from './budget.js';
+import { recordsToCsv } from './csv.js';
+
+// `config.agent` (a module URL) runs the student's own agent instead of the lab's learner; it is
+// not saved (its state lives in its own module). The one place a student run branches off.
+const STUDENTS = {
+  maze: () => import('./maze/student.js'),
+  'light-snake': () => import('./light-snake/student.js'),
+};
+
+export async function create(wasm, config, task) {
+  if (config?.agent && STUDENTS[task]) {
+    const { createStudentTask } = await STUDENTS[task]();
+    return createStudentTask(wasm, withoutSave(config));
+  }
+  return createSaved(config, (rest, store, saves) => new LabTask(wasm, task, rest, store, saves));
+}
+
+class LabTask {
+  constructor(wasm, task, config, store = null, saves = []) {
+    this.wasm = wasm;
+    // The saved value is the snapshot with the lab's page state beside it (`savedState`).
+    this.autosave = new Autosave(store, () => ({ value: { task, ...this.lab.savedState(), snapshot: this.lab.snapshot() }, totalSteps: null }));
+    const { lab, error } = this.autosave.restore(saves, task, ({ task: _task, snapshot, ...state }) => wasm.TaskLab.restore(task, snapshot, state));
+    [this.restored, this.restoreError] = [lab !== null, error];
+    this.lab = lab ?? new wasm.TaskLab(task, config);
+    // What does not change while the lab lives (info() itself is rebuilt for every reply).
+    const { clock, commands, historyFile } = this.lab.info();
+    [this.chunk, this.historyFile] = [clock.chunk, historyFile];
+    this.commands = new Map(commands.map((c) => [c.name, c]));
+  }
+
+  info() {
+    return { ...this.lab.info(), version: this.wasm.version(), restored: this.restored, restoreError: this.restoreError };
+  }
+
+  // Runs `steps` page steps (Infinity = as fast as it goes) within the time budget, saving
+  // between chunks where the lab can be saved.
+  advance(request) {
+    const [greedy, fast] = [!!request.greedy, request.steps === Infinity];
+    const run = (n) => {
+      const steps = this.lab.advance(n, greedy, fast);
+      if (this.autosave.due() && this.lab.canSnapshot()) this.autosave.save();
+      return steps;
+    };
+    return advanceWithin(request, this.chunk, run, () => this.frame());
+  }
+
+  frame() {
+    return { ...this.lab.frame(), saved: this.autosave.status() };
+  }
+
+  command(name, args) {
+    switch (name) {
+      case 'historyCsv':
+        return [{ file: this.historyFile, csv: recordsToCsv(this.lab.historyRecords()) }];
+      case 'forgetSaved':
+        return this.autosave.forget().then(() => null);
+      case 'savedStatus':
+        return this.autosave.settled();
+      default: {
+        const result = this.lab.command(name, args);
+        if (this.commands.get(name)?.saves) this.autosave.soon();
+        return result;
+      }
+    }
+  }
+}
