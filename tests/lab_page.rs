@@ -8,8 +8,7 @@ use serde_json::{Value, json};
 use snakelab::agent::Mode;
 use snakelab::lab::maze::{MazeLab, MazeLabConfig};
 use snakelab::lab::page::{
-    Arg, Args, FrameValue, MAZE_HISTORY_FIELDS, Pace, PageLab, PageTask, STEP_SECONDS,
-    over_defaults,
+    Arg, Args, FrameValue, MAZE_HISTORY_FIELDS, Pace, PageTask, STEP_SECONDS, over_defaults,
 };
 
 /// Position states and ε from 1: runs that reach the goal within a few thousand steps.
@@ -57,7 +56,7 @@ fn the_maze_advances_for_the_page_as_through_its_own_advance() {
 #[test]
 fn a_maze_frame_sends_each_episode_once_with_its_events() {
     let mut page = PageTask::Maze.build(maze_config()).unwrap();
-    page.advance(5_000, Pace::Train).unwrap();
+    page.advance(20_000, Pace::Train).unwrap();
     let frame = page.frame();
     let info: Value = serde_json::from_str(&page.info().unwrap()).unwrap();
     let [states, actions] =
