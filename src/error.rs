@@ -81,6 +81,9 @@ pub enum Error {
     /// A lab snapshot that cannot be restored (not a snapshot, another lab or version, corrupt,
     /// or taken where a snapshot cannot be: see [`crate::snapshot`]).
     Snapshot(String),
+    /// A student's own agent failed: one of its functions threw, or returned what the task
+    /// cannot use (the message names the function, and where the page can, the file's line).
+    Agent(String),
 }
 
 /// The crate's result type.
@@ -126,6 +129,7 @@ impl Error {
             Error::InvalidDesign(_) => "design",
             Error::Codesign(_) => "codesign",
             Error::Snapshot(_) => "snapshot",
+            Error::Agent(_) => "agent",
         }
     }
 
@@ -144,7 +148,7 @@ impl Error {
 /// Every `kind` an error of the package carries: those of [`Error::kind`], then the facades'
 /// own, `argument` (an argument of a JS or Python call that is not what it must be; its `field`
 /// is the argument's name) and `internal` (a bug: a result the facade could not hand over).
-pub const ERROR_KINDS: [&str; 14] = [
+pub const ERROR_KINDS: [&str; 15] = [
     "config",
     "config-format",
     "too-large",
@@ -157,6 +161,7 @@ pub const ERROR_KINDS: [&str; 14] = [
     "design",
     "codesign",
     "snapshot",
+    "agent",
     "argument",
     "internal",
 ];
@@ -215,6 +220,7 @@ impl fmt::Display for Error {
             Error::InvalidDesign(why) => write!(f, "invalid design: {why}"),
             Error::Codesign(why) => write!(f, "co-design: {why}"),
             Error::Snapshot(why) => write!(f, "snapshot: {why}"),
+            Error::Agent(why) => write!(f, "{why}"),
             Error::TooLarge { what, bytes, budget } => write!(
                 f,
                 "{what} needs {}, over the {} budget",
@@ -305,6 +311,7 @@ mod tests {
             Error::InvalidDesign("x".into()),
             Error::Codesign("x".into()),
             Error::Snapshot("x".into()),
+            Error::Agent("x".into()),
         ];
         let kinds: Vec<&str> = errors.iter().map(Error::kind).collect();
         assert_eq!(kinds, ERROR_KINDS[..ERROR_KINDS.len() - 2]);

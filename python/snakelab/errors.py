@@ -5,8 +5,8 @@ message the JS package throws and two attributes:
 - ``kind``: what went wrong, the same word as the JS errors' ``kind`` (``"config"``,
   ``"config-format"``, ``"too-large"``, ``"maze"``, ``"action"``, ``"not-finite"``, ``"shape"``,
   ``"episode-over"``, ``"policy-file"``, ``"design"``, ``"codesign"``, ``"argument"``,
-  ``"internal"``: ``snakelab::error::ERROR_KINDS`` in Rust, where ``"snapshot"``, which no
-  Python call meets, is one more);
+  ``"internal"``: ``snakelab::error::ERROR_KINDS`` in Rust, where ``"snapshot"`` and
+  ``"agent"`` (a page's own JS agent), which no Python call meets, are two more);
 - ``field``: the config field's path (``"sac.batch_size"``) or the argument's name, or ``None``
   when the error is not about one field.
 

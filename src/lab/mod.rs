@@ -13,6 +13,7 @@ pub mod snake_game;
 pub mod snake_leaderboard;
 pub mod snake_learner;
 pub mod snake_rollout;
+pub mod student;
 
 use std::collections::VecDeque;
 

@@ -13,9 +13,10 @@ const ERROR_KIND: &str = r#"
  * `"config"` (a config value out of its range), `"config-format"` (a config that does not
  * read: wrong type, unknown field, NaN), `"too-large"` (a config needing more memory than a lab
  * may have), `"maze"`, `"action"`, `"not-finite"`, `"shape"`, `"episode-over"`,
- * `"policy-file"`, `"design"`, `"codesign"`, `"snapshot"`, or `"internal"` (a bug).
+ * `"policy-file"`, `"design"`, `"codesign"`, `"snapshot"`, `"agent"` (a student's agent threw
+ * or returned what the task cannot use), or `"internal"` (a bug).
  */
-export type SnakelabErrorKind = "config" | "config-format" | "too-large" | "maze" | "action" | "not-finite" | "shape" | "episode-over" | "policy-file" | "design" | "codesign" | "snapshot" | "argument" | "internal";
+export type SnakelabErrorKind = "config" | "config-format" | "too-large" | "maze" | "action" | "not-finite" | "shape" | "episode-over" | "policy-file" | "design" | "codesign" | "snapshot" | "agent" | "argument" | "internal";
 
 /**
  * The `Error` every call of the package throws for bad input: `message` says what is wrong,

@@ -23,7 +23,7 @@ function refusal(call) {
 
 test('the declared kinds are a small fixed set', () => {
   assert.deepEqual(KINDS, ['config', 'config-format', 'too-large', 'maze', 'action', 'not-finite', 'shape',
-    'episode-over', 'policy-file', 'design', 'codesign', 'snapshot', 'argument', 'internal']);
+    'episode-over', 'policy-file', 'design', 'codesign', 'snapshot', 'agent', 'argument', 'internal']);
 });
 
 test('an argument of a facade call is an "argument" error naming it', () => {

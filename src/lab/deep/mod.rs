@@ -270,6 +270,39 @@ pub struct CrawlerTrace {
     pub total_reward: f64,
 }
 
+/// Runs `act` (a greedy policy) for `steps` steps (at most one episode) on `env` from
+/// `reset(None)` and records the paper's Fig. 4: the lab's own SAC and a student's agent
+/// trace alike.
+pub fn trace_crawler(
+    env: &mut TimeLimit<Crawler>,
+    steps: usize,
+    mut act: impl FnMut(&[f32]) -> Result<Vec<f32>>,
+) -> Result<CrawlerTrace> {
+    let joints = env.inner.config().joints();
+    let last = env.inner.config().modules - 1;
+    let mut obs = env.reset(None);
+    let mut trace = CrawlerTrace::default();
+    trace.path.extend(env.inner.module_centre(last));
+    trace.poses.extend(env.inner.pose());
+    for _ in 0..steps.min(env.max_steps()) {
+        let action = act(&obs)?;
+        let step = env.step(&action)?;
+        trace.rewards.push(step.reward);
+        trace.total_reward += step.reward;
+        trace.actions.extend(&action[..joints]);
+        trace.angles.extend(env.inner.joint_angles());
+        trace.path.extend(env.inner.module_centre(last));
+        trace.poses.extend(env.inner.pose());
+        trace.steps += 1;
+        obs = step.obs;
+        if step.terminated || step.truncated {
+            break;
+        }
+    }
+    trace.distance = env.inner.distance() as f64;
+    Ok(trace)
+}
+
 /// The deep learners' session: SAC or DQN on one task, its history and its greedy runs.
 #[derive(Debug)]
 pub struct DeepLab {
@@ -479,30 +512,8 @@ impl DeepLab {
     /// evaluation environment and records the paper's Fig. 4 (training is not disturbed).
     pub fn crawler_trace(&mut self, steps: usize) -> Result<CrawlerTrace> {
         let t = self.crawler_trainer_mut()?;
-        let env = &mut t.eval_env;
-        let joints = env.inner.config().joints();
-        let last = env.inner.config().modules - 1;
-        let mut obs = env.reset(None);
-        let mut trace = CrawlerTrace::default();
-        trace.path.extend(env.inner.module_centre(last));
-        trace.poses.extend(env.inner.pose());
-        for _ in 0..steps.min(env.max_steps()) {
-            let action = t.agent.greedy_action(&obs)?;
-            let step = env.step(&action)?;
-            trace.rewards.push(step.reward);
-            trace.total_reward += step.reward;
-            trace.actions.extend(&action[..joints]);
-            trace.angles.extend(env.inner.joint_angles());
-            trace.path.extend(env.inner.module_centre(last));
-            trace.poses.extend(env.inner.pose());
-            trace.steps += 1;
-            obs = step.obs;
-            if step.terminated || step.truncated {
-                break;
-            }
-        }
-        trace.distance = env.inner.distance() as f64;
-        Ok(trace)
+        let agent = &mut t.agent;
+        trace_crawler(&mut t.eval_env, steps, |obs| agent.greedy_action(obs))
     }
 
     /// The greedy action for an observation: Pendulum's torque, or CartPole's action index.

@@ -121,7 +121,7 @@ pub struct Advance {
     pub trials_finished: usize,
 }
 
-fn mode_name(mode: Mode) -> &'static str {
+pub(crate) fn mode_name(mode: Mode) -> &'static str {
     match mode {
         Mode::Train => "train",
         Mode::Greedy => "greedy",
@@ -129,7 +129,7 @@ fn mode_name(mode: Mode) -> &'static str {
     }
 }
 
-pub(super) fn end_name(end: Option<&TrialEnd>) -> String {
+pub(crate) fn end_name(end: Option<&TrialEnd>) -> String {
     match end {
         None => "time-limit".into(),
         Some(TrialEnd::Penalty) => "penalty".into(),
