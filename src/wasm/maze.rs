@@ -7,7 +7,8 @@
 use crate::wasm::error::ThrownError;
 use wasm_bindgen::prelude::*;
 
-use crate::agent::Mode;
+use crate::agent::{EpisodeStats, Mode};
+use crate::env::maze::Pose;
 use crate::lab::maze::{self as lab, MazeChoice, MazeLabConfig};
 use crate::wasm::{
     MAX_INDEX, MAX_JSON_CHARS, MAX_STEPS_PER_CALL, config_from_js, count, record_layout, string,
@@ -23,6 +24,33 @@ const POSE_FIELDS: [&str; 8] =
 
 /// Names of one episode's numbers in `historySince()`, in order.
 const HISTORY_FIELDS: [&str; 5] = ["episode", "steps", "reward", "reached_goal", "epsilon"];
+
+/// `pose()`'s numbers for a robot at `pose` in the running episode `current` (the student lab's
+/// pose too).
+pub(crate) fn pose_row(
+    pose: Pose,
+    current: &EpisodeStats,
+    epsilon: f64,
+    watching: bool,
+    episodes: usize,
+) -> Vec<f32> {
+    let values: [f32; POSE_FIELDS.len()] = [
+        pose.cell.0 as f32,
+        pose.cell.1 as f32,
+        pose.heading.index() as f32,
+        current.steps as f32,
+        current.total_reward as f32,
+        epsilon as f32,
+        watching as u8 as f32,
+        episodes as f32,
+    ];
+    values.to_vec()
+}
+
+/// One episode's numbers in `historySince()` (the student lab's history too).
+pub(crate) fn history_row(r: &lab::EpisodeRecord) -> [f64; HISTORY_FIELDS.len()] {
+    [r.episode as f64, r.steps as f64, r.total_reward, r.reached_goal as u8 as f64, r.epsilon]
+}
 
 #[wasm_bindgen(typescript_custom_section)]
 const LAYOUT_TS: &str = r#"
@@ -70,19 +98,9 @@ impl MazeLab {
 
     /// The robot and its running episode (layout in the module doc).
     pub fn pose(&self) -> Vec<f32> {
-        let pose = self.0.pose();
-        let current = self.0.current_episode();
-        let values: [f32; POSE_FIELDS.len()] = [
-            pose.cell.0 as f32,
-            pose.cell.1 as f32,
-            pose.heading.index() as f32,
-            current.steps as f32,
-            current.total_reward as f32,
-            self.0.agent().epsilon() as f32,
-            self.0.watching() as u8 as f32,
-            self.0.history().total() as f32,
-        ];
-        values.to_vec()
+        let lab = &self.0;
+        let (episodes, watching) = (lab.history().total(), lab.watching());
+        pose_row(lab.pose(), &lab.current_episode(), lab.agent().epsilon(), watching, episodes)
     }
 
     /// Cells of the running episode, as `row * cols + col`, start first.
@@ -112,16 +130,7 @@ impl MazeLab {
             .0
             .history()
             .since(from)
-            .flat_map(|r| {
-                let values: [f64; HISTORY_FIELDS.len()] = [
-                    r.episode as f64,
-                    r.steps as f64,
-                    r.total_reward,
-                    r.reached_goal as u8 as f64,
-                    r.epsilon,
-                ];
-                values
-            })
+            .flat_map(history_row)
             .collect())
     }
 

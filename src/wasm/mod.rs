@@ -20,6 +20,7 @@ pub mod light_snake;
 pub mod maze;
 pub mod snake_game;
 pub mod snapshot;
+pub mod student;
 pub mod types;
 
 use js_sys::{Array, Float32Array, Float64Array, JsString, Object, Reflect, Uint8Array};

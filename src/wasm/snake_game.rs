@@ -9,9 +9,11 @@
 use crate::wasm::error::ThrownError;
 use wasm_bindgen::prelude::*;
 
+use crate::env::snake::End;
 use crate::lab::envs::render::SNAKE_GAME_BOARD_HEADER_FIELDS;
 use crate::lab::snake_game::{self as lab, LearnerKind, SnakeGameLabConfig};
 use crate::lab::snake_leaderboard::LeaderboardConfig;
+use crate::lab::snake_learner::{EpisodeRecord, Evaluation};
 use crate::wasm::{
     MAX_INDEX, MAX_JSON_CHARS, MAX_NAME_CHARS, MAX_STEPS_PER_CALL, config_from_js, count,
     optional_string, record_layout, seed, string, to_js,
@@ -33,6 +35,31 @@ const EVALUATION_FIELDS: [&str; 7] = [
     "length_max",
     "steps_mean",
 ];
+
+/// One training episode's numbers in `historySince()` (the student lab's history too).
+pub(crate) fn history_row(r: &EpisodeRecord) -> [f64; HISTORY_FIELDS.len()] {
+    let end = End::code(Some(r.end)) as f64;
+    [r.episode as f64, r.length as f64, r.steps as f64, r.total_reward, r.epsilon, end]
+}
+
+/// One evaluation's numbers in `evaluationsSince()` (the student lab's evaluations too).
+pub(crate) fn evaluation_row(e: &Evaluation) -> [f64; EVALUATION_FIELDS.len()] {
+    [
+        e.episode as f64,
+        e.steps_trained as f64,
+        e.length.mean,
+        e.length.std,
+        e.length.min,
+        e.length.max,
+        e.steps.mean,
+    ]
+}
+
+/// `qValues()`'s numbers: the 11-bit `state`, its three values and the greedy action.
+pub(crate) fn q_view_row(state: usize, q: [f64; 3], greedy: usize) -> Vec<f64> {
+    let values: [f64; Q_VIEW_FIELDS.len()] = [state as f64, q[0], q[1], q[2], greedy as f64];
+    values.to_vec()
+}
 
 #[wasm_bindgen(typescript_custom_section)]
 const TS: &str = r#"
@@ -122,18 +149,7 @@ impl SnakeGameLab {
         let history = self.0.learner(kind(method, learner)?)?.history();
         Ok(history
             .since(from)
-            .flat_map(|r| {
-                let end = crate::env::snake::End::code(Some(r.end)) as f64;
-                let values: [f64; HISTORY_FIELDS.len()] = [
-                    r.episode as f64,
-                    r.length as f64,
-                    r.steps as f64,
-                    r.total_reward,
-                    r.epsilon,
-                    end,
-                ];
-                values
-            })
+            .flat_map(history_row)
             .collect())
     }
 
@@ -170,18 +186,7 @@ impl SnakeGameLab {
             .evaluations()
             .iter()
             .skip(from)
-            .flat_map(|e| {
-                let values: [f64; EVALUATION_FIELDS.len()] = [
-                    e.episode as f64,
-                    e.steps_trained as f64,
-                    e.length.mean,
-                    e.length.std,
-                    e.length.min,
-                    e.length.max,
-                    e.steps.mean,
-                ];
-                values
-            })
+            .flat_map(evaluation_row)
             .collect())
     }
 
@@ -243,11 +248,7 @@ impl SnakeGameLab {
         #[wasm_bindgen(unchecked_optional_param_type = "LearnerKind")] learner: Option<JsValue>,
     ) -> Result<Vec<f64>, ThrownError> {
         let view = self.0.q_view(kind("SnakeGameLab.qValues", learner)?)?;
-        Ok(view.map_or_else(Vec::new, |q| {
-            let values: [f64; Q_VIEW_FIELDS.len()] =
-                [q.state as f64, q.values[0], q.values[1], q.values[2], q.greedy as f64];
-            values.to_vec()
-        }))
+        Ok(view.map_or_else(Vec::new, |q| q_view_row(q.state, q.values, q.greedy)))
     }
 
     /// Starts a leaderboard: `config` has any of `map` (default an 8×8 board), `games` (1000),

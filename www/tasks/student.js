@@ -1,12 +1,20 @@
 // A student's own agent, loaded in the lab's worker: a module exporting `act(obs, info)` and
-// optionally `learn(transition)` and `reset({greedy})` (called when each episode starts). Every
-// call into it is guarded: a throw becomes an Error that names the function, the message and the
-// line in the student's file, so the lab shows it and lives on. The views import `agentUrl`
-// from here too (this module has no side effects).
+// optionally `learn(transition)`, `reset({greedy})` (called when each episode starts),
+// `values()` and `epsilon` (a number, or a function returning one). Rust runs it (the package's
+// `StudentLab`: the lab's runner, records, evaluation seeds and spread); this module loads it
+// and guards every call into it: a throw becomes an Error that names the function, the message
+// and the line in the student's file, so the lab shows it and lives on. The views import
+// `agentUrl` and `agentName` from here too (this module has no side effects).
 
 import { AGENT_ATTRIBUTE } from '../attributes.js';
+import { advanceWithin } from './budget.js';
+import { withDefaults } from './config.js';
+import { readRecords } from './layout.js';
+import { episodeEvents } from './maze/episode-events.js';
+import { trialEvent } from './light-snake/trial-event.js';
 
 let loads = 0;
+let created = 0; // student labs made by this worker: tells a view a reset took effect
 
 /**
  * The element's `agent` attribute as an absolute URL, resolved against the page (the worker
@@ -17,20 +25,16 @@ export function agentUrl(host) {
   return host.hasAttribute(AGENT_ATTRIBUTE) ? new URL(host.getAttribute(AGENT_ATTRIBUTE), document.baseURI).href : undefined;
 }
 
-/** The error for a lab command (export, import, …) that only the lab's own learner can do. */
-export function ownLearnerOnly(name, url) {
-  return new Error(`'${name}' works on the lab's own learner, not on your agent (${fileName(url)})`);
-}
-
 /** The last part of an agent's URL, `my-agent.js`: how the labs name it. */
 export function agentName(url) {
-  return fileName(url);
+  return url.split('?')[0].split('/').pop();
 }
 
 /**
  * Imports the module at `url` (absolute; the element resolves it against the page). Each load
  * is a fresh instance (a query string keeps the browser from reusing the last one), so a lab's
- * Reset starts an untrained agent.
+ * Reset starts an untrained agent. Returns the agent `StudentLab` calls: `name` and the
+ * module's functions, each guarded.
  * @param {string} url
  */
 export async function loadAgent(url) {
@@ -39,14 +43,23 @@ export async function loadAgent(url) {
   try {
     module = await import(fresh);
   } catch (err) {
-    throw new Error(`your agent ${fileName(url)} did not load: ${err?.message ?? err}${where(err, fresh, url)}`);
+    throw new Error(`your agent ${agentName(url)} did not load: ${err?.message ?? err}${where(err, fresh, url)}`);
   }
-  if (typeof module.act !== 'function') throw new Error(`your agent ${fileName(url)} must export a function act(obs, info)`);
-  return new StudentAgent(module, url, fresh);
-}
-
-function fileName(url) {
-  return url.split('?')[0].split('/').pop();
+  if (typeof module.act !== 'function') throw new Error(`your agent ${agentName(url)} must export a function act(obs, info)`);
+  const guarded = (name, fn) => (...args) => {
+    try {
+      return fn(...args);
+    } catch (err) {
+      throw new Error(`your agent's ${name}() threw: ${err?.message ?? err}${where(err, fresh, url)}`);
+    }
+  };
+  const agent = { name: agentName(url) };
+  for (const name of ['act', 'learn', 'reset', 'values']) {
+    if (typeof module[name] === 'function') agent[name] = guarded(name, module[name]);
+  }
+  // `epsilon` is read live (an exported `let` changes as the agent learns).
+  agent.epsilon = typeof module.epsilon === 'function' ? guarded('epsilon', module.epsilon) : () => module.epsilon;
+  return agent;
 }
 
 // " (my-agent.js line 12, column 5)" from the first stack frame in the student's file.
@@ -57,97 +70,44 @@ function where(err, loadedUrl, url) {
     const at = line.indexOf(base);
     if (at < 0) continue;
     const match = /:(\d+):(\d+)\)?\s*$/.exec(line.slice(at));
-    if (match) return ` (${fileName(url)} line ${match[1]}, column ${match[2]})`;
+    if (match) return ` (${agentName(url)} line ${match[1]}, column ${match[2]})`;
   }
   return '';
 }
 
-class StudentAgent {
-  constructor(module, url, loadedUrl) {
-    this.module = module;
-    this.url = url;
-    this.loadedUrl = loadedUrl;
-  }
-
-  /** Calls export `name` (if the module has it) with `args`; a throw names it and its line. */
-  call(name, ...args) {
-    const fn = this.module[name];
-    if (typeof fn !== 'function') return undefined;
-    try {
-      return fn(...args);
-    } catch (err) {
-      throw new Error(`your agent's ${name}() threw: ${err?.message ?? err}${where(err, this.loadedUrl, this.url)}`);
-    }
-  }
-
-  /** The optional `values()` export: the agent's Q-table, row-major, for the view to draw. */
-  values() {
-    return this.call('values');
-  }
-
-  /** The optional `epsilon` export (a number, or a function returning one), for the stats line. */
-  epsilon() {
-    const e = typeof this.module.epsilon === 'function' ? this.call('epsilon') : this.module.epsilon;
-    return Number.isFinite(e) ? e : 0;
-  }
-}
+// Each task's events (events.js) from a frame's new records, as its own learner's worker
+// announces them.
+const EVENTS = {
+  maze: (frame, layout) => readRecords(frame.history, layout.history).flatMap(episodeEvents),
+  'light-snake': (frame) => frame.history.map(trialEvent),
+  crawler: (frame) => frame.history.map(({ episode, steps, reward, distance }) => ({ type: 'episode', detail: { episode, steps, reward, distance } })),
+  'snake-game': (frame, layout) => Object.entries(frame.learners).flatMap(([learner, { history }]) =>
+    readRecords(history, layout.history).map(({ episode, length, steps, reward, epsilon }) =>
+      ({ type: 'episode', detail: { learner, episode, length, steps, reward, epsilon } }))),
+};
 
 /**
- * Runs the student's agent against `env` (a wasm `Env`) one step at a time, as the labs' own
- * learners run: `reset()` and a reset env at each episode start, `act`, `env.step`, then
- * `learn({obs, action, reward, nextObs, terminated, truncated, info})` unless watching greedily.
- * `onEpisode({steps, reward, terminated, truncated, greedy})` hears each finished episode.
+ * The Task (the worker-side contract, ARCHITECTURE.md) of `task` run by the student's agent
+ * at `config.agent`: the package's `StudentLab` over the task's config (laid over the lab's
+ * defaults as the lab's own learner's is), with the same `info` and frames.
+ * @param {object} wasm the package
+ * @param {string} task
+ * @param {{agent: string}} config
  */
-export class StudentRun {
-  constructor(agent, env, seed, onEpisode) {
-    this.agent = agent;
-    this.env = env;
-    this.seed = seed;
-    this.onEpisode = onEpisode;
-    this.obs = null;
-    this.steps = 0;
-    this.reward = 0;
-    this.greedy = false;
-    this.lastAction = null;
-  }
-
-  startEpisode(greedy) {
-    const options = this.seed === undefined ? undefined : { seed: this.seed };
-    this.seed = undefined; // the first reset is seeded, the rest go on from it
-    this.obs = this.env.reset(options).obs;
-    this.steps = 0;
-    this.reward = 0;
-    this.greedy = greedy;
-    this.agent.call('reset', { greedy });
-  }
-
-  /** Runs up to `n` steps (a new episode starts when the mode changes); returns how many ran. */
-  run(n, greedy) {
-    for (let i = 0; i < n; i++) {
-      if (this.obs === null || this.greedy !== greedy) this.startEpisode(greedy);
-      const info = { step: this.steps, greedy };
-      const action = this.agent.call('act', this.obs, info);
-      this.lastAction = action;
-      let step;
-      try {
-        step = this.env.step(action);
-      } catch (err) {
-        throw new Error(`your agent's act() returned ${JSON.stringify(action)}, which the env refused: ${err.message}`);
-      }
-      this.steps++;
-      this.reward += step.reward;
-      if (!greedy) {
-        this.agent.call('learn', {
-          obs: this.obs, action, reward: step.reward, nextObs: step.obs,
-          terminated: step.terminated, truncated: step.truncated, info: step.info,
-        });
-      }
-      this.obs = step.obs;
-      if (step.terminated || step.truncated) {
-        this.onEpisode({ steps: this.steps, reward: this.reward, terminated: step.terminated, truncated: step.truncated, greedy });
-        this.obs = null;
-      }
-    }
-    return n;
-  }
+export async function createStudentTask(wasm, task, { agent: url, ...config }) {
+  const agent = await loadAgent(url);
+  const lab = new wasm.StudentLab(task, withDefaults(wasm.StudentLab.defaultConfig(task) ?? undefined, config), agent);
+  const info = lab.info();
+  const id = `student-${++created}`;
+  const frame = () => {
+    const f = lab.frame();
+    f.events = EVENTS[task](f, info.layout);
+    return f;
+  };
+  return {
+    info: () => ({ ...info, id, config: { ...info.config, agent: url }, agent: url, version: wasm.version() }),
+    frame,
+    advance: (request) => advanceWithin(request, lab.chunk, (n) => lab.advance(n, !!request.greedy), frame),
+    command: (name, args = {}) => lab.command(name, args),
+  };
 }

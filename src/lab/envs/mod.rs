@@ -24,7 +24,7 @@ mod named;
 pub mod render;
 
 pub use batch::{Autoreset, EnvBatch};
-pub use named::{DEFAULT_DESIGN, ENV_NAMES, GYM_IDS, make, name_of_id};
+pub use named::{DEFAULT_DESIGN, ENV_NAMES, GYM_IDS, board, make, name_of_id};
 
 use crate::env::Step;
 use crate::error::{Error, Result};

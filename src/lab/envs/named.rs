@@ -197,7 +197,7 @@ pub fn make(name: &str, config: serde_json::Value, seed: u64) -> Result<Box<dyn 
 }
 
 /// A Snake board as the race view draws it: the layout `SnakeGameLab.boards()` hands out.
-fn board(arena: &Arena) -> Vec<f32> {
+pub fn board(arena: &Arena) -> Vec<f32> {
     let mut out = Vec::with_capacity(arena.layout_len());
     arena.write_layout(arena.end(false), &mut out);
     out.into_iter().map(f32::from).collect()

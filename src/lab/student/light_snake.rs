@@ -58,6 +58,7 @@ impl<A: StudentAgent<Obs = usize, Action = usize>> StudentLightSnake<A> {
 
     /// One decision through the runner, with the lab's bookkeeping.
     fn decide(&mut self, mode: Mode) -> Result<()> {
+        self.episodes.start(&mut self.agent, mode)?;
         let epsilon = if mode == Mode::Greedy { 0.0 } else { self.agent.epsilon()? };
         let ended = self.episodes.step(&mut self.env, &mut self.agent, mode, None)?;
         let env = &self.env.inner;

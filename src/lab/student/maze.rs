@@ -47,7 +47,7 @@ impl<A: StudentAgent<Obs = usize, Action = usize>> StudentMaze<A> {
     pub fn advance(&mut self, steps: usize, greedy: bool) -> Result<usize> {
         let mode = if greedy { Mode::Greedy } else { Mode::Train };
         for _ in 0..steps {
-            if !self.episodes.in_episode() || self.episodes.mode() != mode {
+            if self.episodes.start(&mut self.agent, mode)? {
                 self.trail.clear();
                 if mode == Mode::Train {
                     self.episode_epsilon = self.agent.epsilon()?;

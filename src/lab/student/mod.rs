@@ -51,17 +51,36 @@ impl StudentAgent for QLearning {
 pub struct Episodes<O> {
     runner: Runner<O>,
     mode: Mode,
+    /// The agent has been told of the episode the next step starts.
+    begun: bool,
 }
 
 impl<O: Clone> Default for Episodes<O> {
     fn default() -> Self {
-        Episodes { runner: Runner::default(), mode: Mode::Train }
+        Episodes { runner: Runner::default(), mode: Mode::Train, begun: false }
     }
 }
 
 impl<O: Clone> Episodes<O> {
-    /// One step in `mode` (a new episode starts from `reset(seed)` when none is running).
-    /// Returns the episode's stats when this step ended it.
+    /// Makes sure an episode in `mode` is running or announced: drops the running one when the
+    /// mode changes, and tells the agent of a new one. True when it announced one (so a lab
+    /// reads what the agent starts the episode with, ε, after the agent's own `reset`).
+    pub fn start<A: StudentAgent>(&mut self, agent: &mut A, mode: Mode) -> Result<bool> {
+        if mode != self.mode {
+            self.runner.abandon();
+            self.mode = mode;
+            self.begun = false;
+        }
+        if self.runner.in_episode() || self.begun {
+            return Ok(false);
+        }
+        agent.begin_episode(mode == Mode::Greedy)?;
+        self.begun = true;
+        Ok(true)
+    }
+
+    /// One step in `mode` (a new episode, announced first, starts from `reset(seed)` when none
+    /// is running). Returns the episode's stats when this step ended it.
     pub fn step<E, A>(
         &mut self,
         env: &mut E,
@@ -73,13 +92,10 @@ impl<O: Clone> Episodes<O> {
         E: Env<Obs = O>,
         A: StudentAgent<Obs = O, Action = E::Action>,
     {
-        if mode != self.mode {
-            self.runner.abandon();
-            self.mode = mode;
-        }
-        if !self.runner.in_episode() {
-            agent.begin_episode(mode == Mode::Greedy)?;
-        }
+        self.start(agent, mode)?;
+        // Whatever the step does, the announced episode is now running, over, or (when the
+        // agent failed) to be started and announced again.
+        self.begun = false;
         self.runner.step(env, agent, mode, seed)
     }
 

@@ -102,7 +102,7 @@ impl<A: StudentAgent<Obs = usize, Action = usize>> StudentSnakeGame<A> {
     }
 
     fn train_step(&mut self) -> Result<()> {
-        if !self.training.in_episode() {
+        if self.training.start(&mut self.agent, Mode::Train)? {
             self.episode_epsilon = self.agent.epsilon()?;
         }
         let ended =

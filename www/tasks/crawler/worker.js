@@ -15,12 +15,12 @@ import { advanceWithin } from '../budget.js';
 import { recordsToCsv } from '../csv.js';
 import { readRecord, readRecords } from '../layout.js';
 import { checkBudget, PRESETS, STEP_SECONDS, TRACE_STEPS } from './settings.js';
-import { createStudentTask } from './student.js';
+import { createStudentTask } from '../student.js';
 
 // `config.agent` (a module URL) runs the student's own agent instead of the lab's SAC learner.
 export function create(wasm, config) {
   // A student's agent is not saved: its state lives in its own module.
-  if (config?.agent) return createStudentTask(wasm, { ...withoutSave(config), budget: checkBudget(config.budget ?? 20000) });
+  if (config?.agent) return createStudentTask(wasm, 'crawler', { ...withoutSave(config), budget: checkBudget(config.budget ?? 20000) });
   return createSaved(config, (rest, store, saves) => new CrawlerTask(wasm, rest, store, saves));
 }
 

@@ -15,13 +15,13 @@ import { advanceWithin } from '../budget.js';
 import { withDefaults } from '../config.js';
 import { recordsToCsv } from '../csv.js';
 import { STEP_SECONDS } from './settings.js';
-import { createStudentTask } from './student.js';
+import { createStudentTask } from '../student.js';
 import { trialEvent } from './trial-event.js';
 
 // `config.agent` (a module URL) runs the student's own agent instead of the lab's Q-learner; it
 // is not saved (its state lives in its own module).
 export function create(wasm, config) {
-  if (config?.agent) return createStudentTask(wasm, withoutSave(config));
+  if (config?.agent) return createStudentTask(wasm, 'light-snake', withoutSave(config));
   return createSaved(config, (rest, store, saves) => new LightSnakeTask(wasm, rest, store, saves));
 }
 

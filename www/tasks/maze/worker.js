@@ -9,13 +9,13 @@ import { advanceWithin } from '../budget.js';
 import { withDefaults } from '../config.js';
 import { recordsToCsv } from '../csv.js';
 import { episodeEvents } from './episode-events.js';
-import { createStudentTask } from './student.js';
+import { createStudentTask } from '../student.js';
 import { lastRecord, readRecords } from '../layout.js';
 
 // `config.agent` (a module URL) runs the student's own agent instead of the lab's Q-learner.
 export function create(wasm, config) {
   // A student's agent is not saved: its state lives in its own module.
-  if (config?.agent) return createStudentTask(wasm, withoutSave(config));
+  if (config?.agent) return createStudentTask(wasm, 'maze', withoutSave(config));
   return createSaved(config, (rest, store, saves) => new MazeTask(wasm, rest, store, saves));
 }
 

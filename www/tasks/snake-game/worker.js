@@ -12,7 +12,7 @@ import { advanceWithin } from '../budget.js';
 import { withDefaults } from '../config.js';
 import { recordsToCsv } from '../csv.js';
 import { lastRecord, readRecords } from '../layout.js';
-import { createStudentTask } from './student.js';
+import { createStudentTask } from '../student.js';
 
 const LEARNERS = ['tabular-q', 'dqn'];
 let created = 0; // labs made by this worker: tells the view a reset took effect
@@ -20,7 +20,7 @@ let created = 0; // labs made by this worker: tells the view a reset took effect
 // `config.agent` (a module URL) runs the student's own agent instead of the lab's learners.
 export function create(wasm, config) {
   // A student's agent is not saved: its state lives in its own module.
-  if (config?.agent) return createStudentTask(wasm, withoutSave(config), ++created);
+  if (config?.agent) return createStudentTask(wasm, 'snake-game', withoutSave(config));
   return createSaved(config, (rest, store, saves) => new SnakeGameTask(wasm, rest, store, saves));
 }
 
