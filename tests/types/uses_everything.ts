@@ -11,6 +11,7 @@ import init, {
   LightSnakeLab,
   MazeLab,
   SnakeGameLab,
+  StudentLab,
   version,
 } from '../../pkg/snakelab.js';
 import type {
@@ -33,6 +34,9 @@ import type {
   SnakeGameLabConfig,
   SnakelabError,
   SnakelabErrorKind,
+  StudentAgentObject,
+  StudentLabInfo,
+  MazeStudentFrame,
 } from '../../pkg/snakelab.js';
 import type { SnakeLab } from '../../pkg/element.js';
 import { EVENT_NAMES, on } from '../../www/events.js';
@@ -195,4 +199,20 @@ export function envs(): number {
   batch.reset(0);
   const result: EnvBatchStepResult = batch.step(new Float32Array(batch.numEnvs * batch.actionLength));
   return total + result.obs.length + result.rewards[0] + result.terminated[0] + result.truncated[0];
+}
+
+// A student's own agent in a lab (issue 24): the agent object, the lab, its info and a frame.
+export function student(): number {
+  const agent: StudentAgentObject = {
+    name: 'always-left.js',
+    act: (_obs, info) => (info.greedy ? 0 : 1),
+    reset: ({ greedy }) => greedy,
+    values: () => new Float64Array(24),
+  };
+  const lab = new StudentLab('maze', { seed: 2, max_steps: 50 }, agent);
+  const info: StudentLabInfo = lab.info();
+  const done: number = lab.advance(lab.chunk, false);
+  const frame = lab.frame() as MazeStudentFrame;
+  const defaults = StudentLab.defaultConfig('snake-game');
+  return done + frame.pose.length + frame.trail.length + Object.keys(info).length + (defaults ? 1 : 0);
 }

@@ -24,6 +24,101 @@ use crate::wasm::{MAX_NAME_CHARS, MAX_STEPS_PER_CALL, config_from_js, count, str
 use agent::JsAgent;
 pub(crate) use agent::fields;
 
+#[wasm_bindgen(typescript_custom_section)]
+const TS: &str = r#"
+/** The tasks a student's agent runs in (`new StudentLab(task, …)`). */
+export type StudentTask = "maze" | "light-snake" | "crawler" | "snake-game";
+
+/** A student's observation or action: an index (maze, light snake, Snake) or joint rates. */
+export type StudentValue = number | Float32Array;
+
+/** What `learn` is handed after each training step. */
+export interface StudentTransition {
+  obs: StudentValue;
+  action: StudentValue;
+  reward: number;
+  nextObs: StudentValue;
+  terminated: boolean;
+  truncated: boolean;
+  info: { elapsed: number };
+}
+
+/**
+ * The agent a `StudentLab` calls (what `loadAgent` in `www/tasks/student.js` makes of a
+ * student's module): `act` returns an action of the task's action space; a throw from any of
+ * them is an Error of kind `"agent"` with its message.
+ */
+export interface StudentAgentObject {
+  /** The agent's file name, as messages and the Snake race name it. */
+  name?: string;
+  act(obs: StudentValue, info: { step: number; greedy: boolean }): number | ArrayLike<number>;
+  learn?(transition: StudentTransition): unknown;
+  /** Called as each episode starts; `greedy` for a watched or an evaluation episode. */
+  reset?(options: { greedy: boolean }): unknown;
+  /** The agent's values, row-major `[state * actions + action]`, for the Q-table views. */
+  values?(): ArrayLike<number> | undefined;
+  epsilon?(): number | undefined;
+}
+
+/** The config of a student lab's task: the task's lab config (the crawler's with `budget`). */
+export type StudentLabConfig =
+  | Partial<MazeLabConfig>
+  | Partial<LightSnakeLabConfig>
+  | (Partial<DeepLabConfig> & { budget?: number })
+  | Partial<SnakeGameLabConfig>;
+
+/** `StudentLab.info()` for the maze. */
+export interface MazeStudentInfo {
+  maze: MazeSpec; config: MazeLabConfig; defaults: MazeLabConfig; layout: MazeLabLayout;
+  shape: number[]; actionLabels: string[]; shortest: Shortest;
+}
+/** `StudentLab.info()` for the light snake. */
+export interface LightSnakeStudentInfo {
+  defaults: LightSnakeLabConfig; shape: number[]; actionLabels: string[]; graphNodes: number;
+  config: LightSnakeLabConfig; layout: LightSnakeLabLayout; stepsPerDecision: number;
+}
+/** `StudentLab.info()` for the crawler. */
+export interface CrawlerStudentInfo {
+  config: DeepLabConfig; layout: DeepLabLayout; budget: number; modules: number; joints: number;
+  stepSeconds: number;
+}
+/** `StudentLab.info()` for the Snake game. */
+export interface SnakeGameStudentInfo {
+  config: Omit<SnakeGameLabConfig, "racers">; layout: SnakeGameLabLayout; racers: string[];
+  learners: string[]; actionLabels: string[]; dqnFeatures: string[];
+}
+export type StudentLabInfo = MazeStudentInfo | LightSnakeStudentInfo | CrawlerStudentInfo | SnakeGameStudentInfo;
+
+/** One state graph's counts (`visits[node]`, `transitions[from * nodes + to]`). */
+export interface StudentStateGraph { visits: number[]; transitions: number[] }
+
+/** `StudentLab.frame()` for the maze (records in `MazeLab.layout()`'s layouts). */
+export interface MazeStudentFrame {
+  pose: Float32Array; trail: Uint16Array; qTable: Float64Array; history: Float64Array;
+  lastGreedy: EpisodeStats | null;
+}
+/** `StudentLab.frame()` for the light snake; `graphs` when the counts changed. */
+export interface LightSnakeStudentFrame {
+  pose: Float32Array; qTable: Float64Array; history: TrialRecord[]; arena: ArenaKind;
+  reward: RewardPreset; frozen: boolean; mode: "train" | "greedy";
+  graphs?: { nodes: number; empty: StudentStateGraph; pegs: StudentStateGraph; distance: number };
+}
+/** `StudentLab.frame()` for the crawler. */
+export interface CrawlerStudentFrame {
+  pose: Float32Array; action: Float32Array; distance: number; episodeSteps: number;
+  episodeReturn: number; watching: boolean; totalSteps: number; budget: number;
+  mode: "train" | "greedy"; learner: null;
+  history: { episode: number; steps: number; reward: number; terminated: number; end_step: number; distance: number }[];
+}
+/** `StudentLab.frame()` for the Snake game: the race board and the agent as its one learner. */
+export interface SnakeGameStudentFrame {
+  boards: Float32Array; raceSeed: number;
+  standings: { name: string; games: number; length: Spread; steps: Spread; won: number }[];
+  learners: Record<string, { history: Float64Array; evals: Float64Array; episodes: number; epsilon: number; q: Float64Array }>;
+}
+export type StudentLabFrame = MazeStudentFrame | LightSnakeStudentFrame | CrawlerStudentFrame | SnakeGameStudentFrame;
+"#;
+
 /// The tasks a student's agent can run in.
 const TASKS: [&str; 4] = ["maze", "light-snake", "crawler", "snake-game"];
 
@@ -71,7 +166,11 @@ impl StudentLab {
     /// 20,000), run by `agent`: the object `loadAgent` makes of the student's module (`name`,
     /// `act`, optional `learn`, `reset`, `values`, `epsilon`).
     #[wasm_bindgen(constructor)]
-    pub fn new(task: JsValue, config: JsValue, agent: JsValue) -> Result<StudentLab, ThrownError> {
+    pub fn new(
+        #[wasm_bindgen(unchecked_param_type = "StudentTask")] task: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "StudentLabConfig | undefined")] config: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "StudentAgentObject")] agent: JsValue,
+    ) -> Result<StudentLab, ThrownError> {
         let method = "new StudentLab";
         let task = task_name(method, &task)?;
         if !agent.is_object() {
@@ -116,8 +215,13 @@ impl StudentLab {
 
     /// The default config of `task`'s lab, which the page's config is laid over (`null` for the
     /// crawler, whose deep lab fills its own).
-    #[wasm_bindgen(js_name = defaultConfig)]
-    pub fn default_config(task: JsValue) -> Result<JsValue, ThrownError> {
+    #[wasm_bindgen(
+        js_name = defaultConfig,
+        unchecked_return_type = "MazeLabConfig | LightSnakeLabConfig | SnakeGameLabConfig | null"
+    )]
+    pub fn default_config(
+        #[wasm_bindgen(unchecked_param_type = "StudentTask")] task: JsValue,
+    ) -> Result<JsValue, ThrownError> {
         match task_name("StudentLab.defaultConfig", &task)?.as_str() {
             "maze" => to_js(&MazeLabConfig::default()),
             "light-snake" => to_js(&LightSnakeLabConfig::default()),
@@ -128,6 +232,7 @@ impl StudentLab {
 
     /// What the task's view needs that does not change: the lab's effective config, layouts,
     /// labels and shapes, as the lab's own learner's `info` has them.
+    #[wasm_bindgen(unchecked_return_type = "StudentLabInfo")]
     pub fn info(&self) -> JsValue {
         self.info.clone()
     }
@@ -160,6 +265,7 @@ impl StudentLab {
 
     /// What the task's view draws now, as the lab's own worker frames it; records finished
     /// since the last frame are in it once.
+    #[wasm_bindgen(unchecked_return_type = "StudentLabFrame")]
     pub fn frame(&mut self) -> Result<JsValue, ThrownError> {
         Ok(match &mut self.run {
             Run::Maze(lab) => frames::maze_frame(lab, &mut self.sent)?,
@@ -179,7 +285,13 @@ impl StudentLab {
     /// A task's command: `clearGraphs` (light snake), `trace {steps}` and `setBudget {budget}`
     /// (crawler), `raceStep {ticks}` and `raceReset {seed}` (Snake game). The lab's other
     /// commands work on its own learner only, and are refused naming the agent.
-    pub fn command(&mut self, name: JsValue, args: JsValue) -> Result<JsValue, ThrownError> {
+    #[wasm_bindgen(unchecked_return_type = "CrawlerTrace | number | null")]
+    pub fn command(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "string")] name: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "{ steps?: number; budget?: number; ticks?: number; seed?: number }")]
+        args: JsValue,
+    ) -> Result<JsValue, ThrownError> {
         let name = string("StudentLab.command", "name", &name, MAX_NAME_CHARS)?;
         let done = match &mut self.run {
             Run::LightSnake(lab) => frames::light_snake_command(lab, &name, &mut self.sent_graph_total),
