@@ -126,12 +126,7 @@ impl MazeLab {
     #[wasm_bindgen(js_name = historySince)]
     pub fn history_since(&self, from: f64) -> Result<Vec<f64>, ThrownError> {
         let from = count("MazeLab.historySince", "from", from, MAX_INDEX)?;
-        Ok(self
-            .0
-            .history()
-            .since(from)
-            .flat_map(history_row)
-            .collect())
+        Ok(self.0.history().since(from).flat_map(history_row).collect())
     }
 
     /// `{grid, start, heading, goal}` with `grid[row][col]` 0 = open, 1 = wall.

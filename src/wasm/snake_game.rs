@@ -147,10 +147,7 @@ impl SnakeGameLab {
         let method = "SnakeGameLab.historySince";
         let from = count(method, "from", from, MAX_INDEX)?;
         let history = self.0.learner(kind(method, learner)?)?.history();
-        Ok(history
-            .since(from)
-            .flat_map(history_row)
-            .collect())
+        Ok(history.since(from).flat_map(history_row).collect())
     }
 
     /// A learner's training episodes so far.

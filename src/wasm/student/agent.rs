@@ -56,7 +56,8 @@ impl JsSide for Vec<f32> {
             Space::Box { low, .. } => low.len(),
             Space::Discrete { .. } => return Err("this task's actions are integers".into()),
         };
-        let wrong = || format!("an action must be {dim} finite numbers (an array or a typed array)");
+        let wrong =
+            || format!("an action must be {dim} finite numbers (an array or a typed array)");
         let x = numbers("act", "action", value, MAX_VECTOR_LEN).map_err(|_| wrong())?;
         if x.len() != dim || x.iter().any(|v| !v.is_finite()) {
             return Err(wrong());
@@ -104,8 +105,9 @@ impl<O, A> JsAgent<O, A> {
     /// The agent object `loadAgent` made, for an env whose actions come from `space`. One
     /// without a function `act` is refused, naming it.
     pub(crate) fn new(agent: JsValue, space: Space) -> Result<Self> {
-        let act = method(&agent, "act")
-            .ok_or_else(|| Error::Agent("your agent must export a function act(obs, info)".into()))?;
+        let act = method(&agent, "act").ok_or_else(|| {
+            Error::Agent("your agent must export a function act(obs, info)".into())
+        })?;
         Ok(JsAgent { agent, act, space, steps: 0, types: PhantomData })
     }
 
@@ -136,7 +138,10 @@ impl<O: JsSide, A: JsSide> Agent for JsAgent<O, A> {
         let value = call(&self.agent, &self.act, &[obs.to_js(), info])?;
         self.steps += 1;
         A::from_act(&value, &self.space).map_err(|why| {
-            Error::Agent(format!("your agent's act() returned {}, which is refused: {why}", shown(&value)))
+            Error::Agent(format!(
+                "your agent's act() returned {}, which is refused: {why}",
+                shown(&value)
+            ))
         })
     }
 

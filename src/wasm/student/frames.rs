@@ -63,7 +63,10 @@ pub(super) fn maze_info(config: &MazeLabConfig) -> Result<JsValue, ThrownError> 
     ]))
 }
 
-pub(super) fn maze_frame(lab: &mut StudentMaze<Tabular>, sent: &mut usize) -> Result<JsValue, ThrownError> {
+pub(super) fn maze_frame(
+    lab: &mut StudentMaze<Tabular>,
+    sent: &mut usize,
+) -> Result<JsValue, ThrownError> {
     let epsilon = lab.agent_mut().epsilon()?;
     let episodes = lab.history().total();
     let pose = maze::pose_row(lab.pose(), lab.current(), epsilon, lab.watching(), episodes);
@@ -101,7 +104,10 @@ pub(super) fn light_snake_frame(
     sent: &mut usize,
     sent_graphs: &mut Option<u64>,
 ) -> Result<JsValue, ThrownError> {
-    let q = q_table(lab.agent_mut(), crate::env::light_snake::STATES * crate::env::light_snake::ACTIONS)?;
+    let q = q_table(
+        lab.agent_mut(),
+        crate::env::light_snake::STATES * crate::env::light_snake::ACTIONS,
+    )?;
     let history = to_js(&&lab.history()[(*sent).min(lab.history().len())..])?;
     *sent = lab.history().len();
     let env = lab.env().config();
@@ -215,11 +221,15 @@ pub(super) fn crawler_command(
     }
 }
 
-pub(super) fn snake_game_info(config: &SnakeGameLabConfig, name: &str) -> Result<JsValue, ThrownError> {
+pub(super) fn snake_game_info(
+    config: &SnakeGameLabConfig,
+    name: &str,
+) -> Result<JsValue, ThrownError> {
     use crate::wasm::snake_game::SnakeGameLab as Facade;
     let shown = to_js(config)?;
     // The lab's racers never play here (the agent does).
-    let _ = js_sys::Reflect::delete_property(shown.unchecked_ref::<js_sys::Object>(), &"racers".into());
+    let _ =
+        js_sys::Reflect::delete_property(shown.unchecked_ref::<js_sys::Object>(), &"racers".into());
     Ok(fields(&[
         ("config", shown),
         ("layout", Facade::layout()?),
@@ -290,12 +300,18 @@ pub(super) fn snake_game_command(
     let arg = |key: &str| js_sys::Reflect::get(args, &key.into()).ok().and_then(|v| v.as_f64());
     match name {
         "raceStep" => Some((|| {
-            let ticks = count("raceStep", "ticks", arg("ticks").unwrap_or(1.0), crate::wasm::MAX_STEPS_PER_CALL)?;
+            let ticks = count(
+                "raceStep",
+                "ticks",
+                arg("ticks").unwrap_or(1.0),
+                crate::wasm::MAX_STEPS_PER_CALL,
+            )?;
             lab.race_step(ticks)?;
             Ok(JsValue::NULL)
         })()),
         "raceReset" => Some((|| {
-            let seed = arg("seed").map(|s| crate::wasm::seed("raceReset", "seed", s)).transpose()?;
+            let seed =
+                arg("seed").map(|s| crate::wasm::seed("raceReset", "seed", s)).transpose()?;
             lab.race_reset(seed);
             Ok(JsValue::NULL)
         })()),

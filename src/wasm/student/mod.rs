@@ -154,7 +154,10 @@ fn task_name(method: &str, task: &JsValue) -> Result<String, ThrownError> {
         true => Ok(task),
         false => Err(ThrownError::argument(
             "task",
-            format!("{method}: no student agent runs in task '{task}' (tasks: {})", TASKS.join(", ")),
+            format!(
+                "{method}: no student agent runs in task '{task}' (tasks: {})",
+                TASKS.join(", ")
+            ),
         )),
     }
 }
@@ -174,7 +177,10 @@ impl StudentLab {
         let method = "new StudentLab";
         let task = task_name(method, &task)?;
         if !agent.is_object() {
-            return Err(ThrownError::argument("agent", format!("{method}: `agent` must be an object")));
+            return Err(ThrownError::argument(
+                "agent",
+                format!("{method}: `agent` must be an object"),
+            ));
         }
         let name = Reflect::get(&agent, &"name".into()).ok().and_then(|n| n.as_string());
         let name = name.unwrap_or_else(|| "your agent".into());
@@ -182,7 +188,8 @@ impl StudentLab {
             "maze" => {
                 let config: MazeLabConfig = config_from_js(&config)?;
                 let info = frames::maze_info(&config)?;
-                let probe = crate::env::maze::MazeEnv::new(config.maze.build()?, config.env.clone())?;
+                let probe =
+                    crate::env::maze::MazeEnv::new(config.maze.build()?, config.env.clone())?;
                 let agent = JsAgent::new(agent, probe.action_space())?;
                 (Run::Maze(Box::new(StudentMaze::new(config, agent)?)), info)
             }
@@ -289,12 +296,16 @@ impl StudentLab {
     pub fn command(
         &mut self,
         #[wasm_bindgen(unchecked_param_type = "string")] name: JsValue,
-        #[wasm_bindgen(unchecked_param_type = "{ steps?: number; budget?: number; ticks?: number; seed?: number }")]
+        #[wasm_bindgen(
+            unchecked_param_type = "{ steps?: number; budget?: number; ticks?: number; seed?: number }"
+        )]
         args: JsValue,
     ) -> Result<JsValue, ThrownError> {
         let name = string("StudentLab.command", "name", &name, MAX_NAME_CHARS)?;
         let done = match &mut self.run {
-            Run::LightSnake(lab) => frames::light_snake_command(lab, &name, &mut self.sent_graph_total),
+            Run::LightSnake(lab) => {
+                frames::light_snake_command(lab, &name, &mut self.sent_graph_total)
+            }
             Run::Crawler(lab) => frames::crawler_command(lab, &name, &args),
             Run::SnakeGame(lab) => frames::snake_game_command(lab, &name, &args),
             Run::Maze(_) => None,
@@ -302,7 +313,10 @@ impl StudentLab {
         done.unwrap_or_else(|| {
             Err(ThrownError::argument(
                 "name",
-                format!("'{name}' works on the lab's own learner, not on your agent ({})", self.name),
+                format!(
+                    "'{name}' works on the lab's own learner, not on your agent ({})",
+                    self.name
+                ),
             ))
         })
     }
@@ -310,7 +324,8 @@ impl StudentLab {
 
 /// The crawler's deep-lab config and training budget from the page's config.
 fn crawler_config(config: &JsValue) -> Result<(DeepLabConfig, u64), ThrownError> {
-    let copy = js_sys::Object::assign(&js_sys::Object::new(), &js_sys::Object::from(config.clone()));
+    let copy =
+        js_sys::Object::assign(&js_sys::Object::new(), &js_sys::Object::from(config.clone()));
     let budget = Reflect::get(&copy, &"budget".into()).unwrap_or(JsValue::UNDEFINED);
     let _ = Reflect::delete_property(&copy, &"budget".into());
     let _ = Reflect::set(&copy, &"task".into(), &"crawler".into());
