@@ -1,4 +1,4 @@
-//! The maze with a student's agent: the maze lab's maze and task, stepped as an [`Env`] (the lab
+//! The maze with a student's agent: the maze lab's maze and task, stepped as an [`Env`](crate::env::Env) (the lab
 //! itself steps a compiled model of the same maze), with the lab's episode records.
 
 use crate::agent::{EpisodeStats, Mode};

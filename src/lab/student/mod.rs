@@ -1,5 +1,5 @@
 //! A student's own agent in a task's lab: the task's environment run through the one
-//! [`Runner`](crate::agent::Runner) the lab's own learners use, with their history records,
+//! [`Runner`] the lab's own learners use, with their history records,
 //! their evaluation seeds and spread, and the numbers the task's view draws. Each lab here is
 //! generic over any [`StudentAgent`] of its environment's types: the page's agent calls a
 //! student's JS module (the wasm layer), the tests wrap a Rust learner.
