@@ -81,7 +81,7 @@ impl<A: StudentAgent<Obs = Vec<f32>, Action = Vec<f32>>> StudentCrawler<A> {
     /// own (training is not disturbed): the paper's Fig. 4.
     pub fn trace(&mut self, steps: usize) -> Result<CrawlerTrace> {
         let mut env = Self::make_env(&self.config)?;
-        self.agent.begin_episode(true)?;
+        // No `begin_episode`: the training episode the agent is in goes on after the trace.
         let agent = &mut self.agent;
         trace_crawler(&mut env, steps, |obs| agent.act(&obs.to_vec(), false))
     }
