@@ -34,7 +34,10 @@ pub(super) fn budget(method: &str, value: Option<f64>) -> Result<u64, ThrownErro
         Some(b) if b.is_finite() && b >= 0.0 => Ok(b.min(u64::MAX as f64) as u64),
         _ => Err(ThrownError::argument(
             "budget",
-            format!("{method}: budget must be a number of steps >= 0, got {value:?}"),
+            format!(
+                "{method}: `budget` must be a number of steps >= 0, got {}",
+                value.map_or_else(|| "no number".to_string(), |b| b.to_string())
+            ),
         )),
     }
 }
