@@ -95,3 +95,31 @@ test("a bug in the agent is an Error of kind 'agent' naming the function, and th
   assert.equal(refusal(() => new wasm.StudentLab('pendulum', {}, { act() {} })).kind, 'argument');
   assert.match(refusal(() => bad.command('exportJson', {})).message, /'exportJson' works on the lab's own learner, not on your agent \(bad\.js\)/);
 });
+
+test("the light-snake, crawler and Snake-game student frames keep the fields their views read", async () => {
+  const keys = (o) => Object.keys(o).sort();
+  const light = await createStudentTask(wasm, 'light-snake', { agent: agentUrl('light-follower.js'), trial_seconds: 5 });
+  const lightInfo = light.info();
+  const lf = light.advance({ steps: 5 * lightInfo.stepsPerDecision, budgetMs: 60000 });
+  assert.deepEqual(keys(lf), ['arena', 'elapsedMs', 'events', 'frozen', 'graphs', 'history', 'mode', 'pose', 'qTable', 'reward', 'stepsDone']);
+  assert.equal(lf.history.length, 2, 'two 2-decision trials');
+  assert.deepEqual(keys(lf.history[0]), ['arena', 'decisions', 'end', 'epsilon', 'mode', 'reward_preset', 'seconds', 'total_reward', 'trial']);
+  assert.equal(lf.graphs.empty.visits.reduce((a, b) => a + b, 0), 5, 'one graph count per decision');
+  assert.equal(light.frame().graphs, undefined, 'unchanged graphs are not sent again');
+
+  const crawler = await createStudentTask(wasm, 'crawler', { agent: agentUrl('crawler-gait.js'), budget: 12, max_steps: 5 });
+  assert.equal(crawler.info().stepSeconds, 0.5);
+  const cf = crawler.advance({ steps: 20, budgetMs: 60000 });
+  assert.deepEqual(keys(cf), ['action', 'budget', 'distance', 'elapsedMs', 'episodeReturn', 'episodeSteps', 'events', 'history', 'learner', 'mode', 'pose', 'stepsDone', 'totalSteps', 'watching']);
+  assert.deepEqual([cf.totalSteps, cf.mode, cf.history.map((e) => e.end_step)], [12, 'greedy', [5, 10]]);
+  assert.deepEqual(keys(cf.history[0]), ['distance', 'end_step', 'episode', 'reward', 'steps', 'terminated']);
+  assert.equal(crawler.command('trace', { steps: 3 }).steps, 3);
+
+  const snake = await createStudentTask(wasm, 'snake-game', { agent: agentUrl('snake-q-learning.js'), eval_every: 0 });
+  const sf = snake.advance({ steps: 300, budgetMs: 60000 });
+  snake.command('raceStep', { ticks: 3 });
+  const race = snake.frame();
+  assert.deepEqual(keys(sf), ['boards', 'elapsedMs', 'events', 'learners', 'raceSeed', 'standings', 'stepsDone']);
+  assert.deepEqual(keys(sf.learners['snake-q-learning.js']), ['episodes', 'epsilon', 'evals', 'history', 'q']);
+  assert.equal(race.learners['snake-q-learning.js'].q.length, snake.info().layout.q_view.length, 'the race state and its values');
+});
