@@ -10,6 +10,7 @@ pub mod experiment;
 pub mod light_snake;
 pub mod maze;
 pub mod snake_game;
+pub mod student;
 
 // The Snake lab's parts were `lab::snake_*` before they moved under `snake_game/`; the old paths
 // stay for the crates and scripts that name them.

@@ -21,6 +21,7 @@ pub mod light_snake;
 pub mod maze;
 pub mod snake_game;
 pub mod snapshot;
+pub mod student;
 pub mod task;
 pub mod types;
 

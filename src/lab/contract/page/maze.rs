@@ -10,6 +10,7 @@ use super::{
     PageClock, PageLab, fresh, json, unknown_command,
 };
 use crate::agent::{EpisodeStats, Mode};
+use crate::env::maze::Pose;
 use crate::error::Result;
 use crate::lab::envs::render::record_json;
 use crate::lab::maze::{EpisodeRecord, MazeLab, MazeLabConfig};
@@ -40,30 +41,41 @@ pub fn maze_layout() -> Value {
 /// steps in the running episode, its reward so far, ε, watching (1 = greedy episode), training
 /// episodes done]`.
 pub fn maze_pose(lab: &MazeLab) -> Vec<f32> {
-    let pose = lab.pose();
-    let current = lab.current_episode();
+    let (episodes, watching) = (lab.history().total(), lab.watching());
+    maze_pose_row(lab.pose(), &lab.current_episode(), lab.agent().epsilon(), watching, episodes)
+}
+
+/// [`maze_pose`]'s numbers for a robot at `pose` in the running episode `current`, from any
+/// learner (the student lab's too).
+pub fn maze_pose_row(
+    pose: Pose,
+    current: &EpisodeStats,
+    epsilon: f64,
+    watching: bool,
+    episodes: usize,
+) -> Vec<f32> {
     let values: [f32; MAZE_POSE_FIELDS.len()] = [
         pose.cell.0 as f32,
         pose.cell.1 as f32,
         pose.heading.index() as f32,
         current.steps as f32,
         current.total_reward as f32,
-        lab.agent().epsilon() as f32,
-        lab.watching() as u8 as f32,
-        lab.history().total() as f32,
+        epsilon as f32,
+        watching as u8 as f32,
+        episodes as f32,
     ];
     values.to_vec()
 }
 
-/// One episode's numbers, in [`MAZE_HISTORY_FIELDS`] order.
-fn history_row(r: &EpisodeRecord) -> [f64; MAZE_HISTORY_FIELDS.len()] {
+/// One episode's numbers, in [`MAZE_HISTORY_FIELDS`] order (the student lab's history too).
+pub fn maze_history_row(r: &EpisodeRecord) -> [f64; MAZE_HISTORY_FIELDS.len()] {
     [r.episode as f64, r.steps as f64, r.total_reward, r.reached_goal as u8 as f64, r.epsilon]
 }
 
 /// Training episodes numbered `from` (0-based) and later that are kept, flat, by
 /// [`MAZE_HISTORY_FIELDS`].
 pub fn maze_history(lab: &MazeLab, from: usize) -> Vec<f64> {
-    lab.history().since(from).flat_map(history_row).collect()
+    lab.history().since(from).flat_map(maze_history_row).collect()
 }
 
 /// A finished training episode's events: `episode`, and `goal` if it reached the exit.
@@ -247,7 +259,7 @@ impl PageLab for MazePage {
             .history()
             .since(0)
             .map(|r| {
-                let row = history_row(r);
+                let row = maze_history_row(r);
                 let fields = MAZE_HISTORY_FIELDS.iter().zip(row).map(|(n, v)| (n.to_string(), v));
                 Value::Object(fields.map(|(n, v)| (n, Value::from(v))).collect())
             })
