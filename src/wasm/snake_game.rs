@@ -12,8 +12,8 @@ use wasm_bindgen::prelude::*;
 use crate::env::snake::End;
 use crate::lab::envs::render::SNAKE_GAME_BOARD_HEADER_FIELDS;
 use crate::lab::snake_game::leaderboard::LeaderboardConfig;
-use crate::lab::snake_game::{self as lab, LearnerKind, SnakeGameLabConfig};
 use crate::lab::snake_game::learners::{EpisodeRecord, Evaluation};
+use crate::lab::snake_game::{self as lab, LearnerKind, SnakeGameLabConfig};
 use crate::wasm::{
     MAX_INDEX, MAX_JSON_CHARS, MAX_NAME_CHARS, MAX_STEPS_PER_CALL, config_from_js, count,
     optional_string, record_layout, seed, string, to_js,

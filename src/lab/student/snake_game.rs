@@ -8,9 +8,9 @@ use crate::agent::Mode;
 use crate::env::snake::{Arena, End, GameResult, state_bits};
 use crate::error::Result;
 use crate::lab::History;
-use crate::lab::snake_game::{AgentKind, SnakeGameLabConfig};
 use crate::lab::snake_game::leaderboard::Spread;
 use crate::lab::snake_game::learners::{EVAL_SEED, EpisodeRecord, Evaluation};
+use crate::lab::snake_game::{AgentKind, SnakeGameLabConfig};
 use crate::planner::snake::PlannerKind;
 
 use super::{Episodes, StudentAgent};
