@@ -117,7 +117,9 @@ test("the light-snake, crawler and Snake-game student frames keep the fields the
 
   const snake = await createStudentTask(wasm, 'snake-game', { agent: agentUrl('snake-q-learning.js'), eval_every: 0 });
   const sf = snake.advance({ steps: 300, budgetMs: 60000 });
-  snake.command('raceStep', { ticks: 3 });
+  // One tick: a snake that starts mid-board is still racing after it (the agent explores with
+  // Math.random, so a longer race may have ended, leaving no race state to show values for).
+  snake.command('raceStep', { ticks: 1 });
   const race = snake.frame();
   assert.deepEqual(keys(sf), ['boards', 'elapsedMs', 'events', 'learners', 'raceSeed', 'standings', 'stepsDone']);
   assert.deepEqual(keys(sf.learners['snake-q-learning.js']), ['episodes', 'epsilon', 'evals', 'history', 'q']);
