@@ -1,5 +1,5 @@
-"""snakelab from Python: the robots as Gymnasium environments, the learners at native speed and
-co-design sweeps on Ray.
+"""snakelab from Python: the robots as Gymnasium environments, the learners at native speed,
+experiments over many seeds (natively or on Ray) and co-design sweeps on Ray.
 
 Importing the package registers every environment with Gymnasium::
 
@@ -20,6 +20,7 @@ from .errors import (
     SnakelabError,
 )
 from .envs import SnakelabEnv, SnakelabVecEnv, register_envs
+from .experiment import Experiment, summarize_runs
 
 register_envs()
 
@@ -28,6 +29,7 @@ __all__ = [
     "CodesignError",
     "CodesignRun",
     "ConfigError",
+    "Experiment",
     "InputError",
     "Learner",
     "MazeError",
@@ -38,4 +40,5 @@ __all__ = [
     "env_ids",
     "register_envs",
     "run_job",
+    "summarize_runs",
 ]

@@ -1,9 +1,10 @@
 //! `snakelab._core`: the Python facade of the snakelab crate. It only converts types and
 //! errors: environments come from `snakelab::lab::envs` (the JS `Env`'s, by Gymnasium id), co-design runs and jobs from
-//! `snakelab::codesign`, learners from the labs. Long loops run with the GIL released.
+//! `snakelab::codesign`, learners from the labs, experiments from `snakelab::lab::experiment`. Long loops run with the GIL released.
 
 mod codesign;
 mod envs;
+mod experiment;
 mod learners;
 
 use pyo3::exceptions::PyValueError;
@@ -42,6 +43,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<envs::RustVecEnv>()?;
     m.add_class::<codesign::CodesignRun>()?;
     m.add_class::<learners::Learner>()?;
+    m.add_class::<experiment::Experiment>()?;
+    m.add_class::<experiment::ExperimentPlan>()?;
     m.add_function(wrap_pyfunction!(codesign::run_job, m)?)?;
     m.add_function(wrap_pyfunction!(envs::env_ids, m)?)?;
     Ok(())
