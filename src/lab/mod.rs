@@ -10,15 +10,19 @@ pub mod experiment;
 pub mod light_snake;
 pub mod maze;
 pub mod snake_game;
-pub mod snake_leaderboard;
-pub mod snake_learner;
-pub mod snake_rollout;
+pub mod student;
+
+// The Snake lab's parts were `lab::snake_*` before they moved under `snake_game/`; the old paths
+// stay for the crates and scripts that name them.
+pub use snake_game::{
+    leaderboard as snake_leaderboard, learners as snake_learner, rollout as snake_rollout,
+};
 
 use std::collections::VecDeque;
 
 use serde::{Deserialize, Serialize};
 
-pub use contract::{Clock, Lab, LabInfo, LabKind, Records};
+pub use contract::{Clock, Lab, LabInfo, LabKind, Records, page};
 
 use crate::error::{Error, Result};
 

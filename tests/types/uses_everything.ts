@@ -12,6 +12,7 @@ import init, {
   LightSnakeLab,
   MazeLab,
   SnakeGameLab,
+  StudentLab,
   version,
 } from '../../pkg/snakelab.js';
 import type {
@@ -38,6 +39,9 @@ import type {
   SnakeGameLabConfig,
   SnakelabError,
   SnakelabErrorKind,
+  StudentAgentObject,
+  StudentLabInfo,
+  MazeStudentFrame,
 } from '../../pkg/snakelab.js';
 import type { SnakeLab } from '../../pkg/element.js';
 import { EVENT_NAMES, on } from '../../www/events.js';
@@ -223,4 +227,20 @@ export function experiment(): string {
   const again: ExperimentSummary = Experiment.summarizeRuns(config, runs);
   return `${comparison.finals.p} ${comparison.finals.interval.low} ${iqm} ${records.fields.length} `
     + `${again.steps} ${experiment.historyCsv().length} ${experiment.runCount()} ${experiment.steps()}`;
+}
+
+// A student's own agent in a lab (issue 24): the agent object, the lab, its info and a frame.
+export function student(): number {
+  const agent: StudentAgentObject = {
+    name: 'always-left.js',
+    act: (_obs, info) => (info.greedy ? 0 : 1),
+    reset: ({ greedy }) => greedy,
+    values: () => new Float64Array(24),
+  };
+  const lab = new StudentLab('maze', { seed: 2, max_steps: 50 }, agent);
+  const info: StudentLabInfo = lab.info();
+  const done: number = lab.advance(lab.chunk, false);
+  const frame = lab.frame() as MazeStudentFrame;
+  const defaults = StudentLab.defaultConfig('snake-game');
+  return done + frame.pose.length + frame.trail.length + Object.keys(info).length + (defaults ? 1 : 0);
 }
