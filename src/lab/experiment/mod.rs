@@ -4,8 +4,9 @@
 //! number the mean, median and interquartile mean over runs with 95 % stratified bootstrap
 //! intervals, each run's initial and final value and where it first reaches a threshold, and a
 //! sweep's settings compared by the bootstrap interval of their difference and a permutation
-//! test's p ([`Experiment::summary`]). Every interval and p is drawn from the experiment's own
-//! `seed`, so the same experiment gives the same summary.
+//! test's p ([`Experiment::summary`]); a run's learned policy evaluated at checkpoints goes
+//! through the same statistics ([`checkpoint_records`]). Every interval and p is drawn from the
+//! experiment's own `seed`, so the same experiment gives the same summary.
 //!
 //! Runs are independent and each is deterministic, so they may run on any number of threads
 //! (natively, [`Experiment::set_threads`]; one in wasm) with the same results bit for bit.
@@ -27,6 +28,7 @@
 //! ```
 
 mod aggregate;
+mod checkpoints;
 mod summary;
 mod sweep;
 
@@ -37,6 +39,7 @@ pub use aggregate::{
     Aggregate, CONFIDENCE, Comparison, Goal, Reached, Threshold, aggregate, compare, final_value,
     initial_value, reached, stream,
 };
+pub use checkpoints::{CHECKPOINT_FIELDS, Checkpoint, checkpoint_info, checkpoint_records};
 pub use summary::{
     Curve, ExperimentSummary, RunHistory, RunSummary, SettingSummary, SweepComparison, summarise,
 };

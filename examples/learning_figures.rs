@@ -1,0 +1,499 @@
+//! The README's and BENCHMARKS.md's learning figures as n-run figures with 95 % intervals: each
+//! figure's single-run protocol (config, budget, greedy evaluation) run on several seeds, every
+//! run's learned policy evaluated at checkpoints as the single run was, and the checkpoints
+//! summarised by the experiment core (`summarise` over `checkpoint_records`: IQM and seeded
+//! stratified bootstrap intervals, first and last evaluations, the first checkpoint reaching
+//! the figure's threshold).
+//!
+//! `cargo run --profile learning --example learning_figures -- FIGURE [SEEDS] [THREADS]`, with
+//! FIGURE one of `maze`, `light-snake`, `pendulum`, `snake-dqn`, `crawler`, SEEDS as `0-9` or
+//! `0,3,5` (default 0-9) and THREADS runs at a time (default 1).
+//!
+//! Each run builds its lab as the experiment core does (`Lab::from_config_json`, the figure's
+//! config with the run's seed) and trains it through the same `Lab::advance` (the crawler: to
+//! each episode's end, as its bench does). Runs are independent, so they go in any order on
+//! any number of threads with the same numbers. A finished run is kept under
+//! `target/learning-figures/FIGURE/seed-S.json` and a restart skips it; when every seed has
+//! finished, the summary goes to `docs/results/learning-figures/FIGURE.json` and the figure is
+//! printed as "median X, IQM Y [95 % CI a, b] over n runs".
+
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::Instant;
+
+use serde::{Deserialize, Serialize};
+use serde_json::{Value, json};
+use snakelab::env::snake::{Arena, Features, MapConfig, SnakeConfig};
+use snakelab::lab::deep::DeepLab;
+use snakelab::lab::experiment::{
+    Aggregate, Checkpoint, ExperimentConfig, ExperimentSummary, Goal, RunHistory, Setting,
+    Threshold, aggregate, checkpoint_info, checkpoint_records, stream, summarise,
+};
+use snakelab::lab::light_snake::{Evaluation, LightSnakeLab, evaluate};
+use snakelab::lab::maze::MazeLab;
+use snakelab::lab::snake_game::{AgentKind, LearnerKind, SnakeGameLab, SnakeGameLabConfig};
+use snakelab::lab::snake_rollout::play_games;
+use snakelab::lab::{Lab, LabKind};
+use snakelab::{Error, Result};
+
+/// Bootstrap resamples per interval, and the seed of every draw.
+const RESAMPLES: usize = 2000;
+const DRAWS_SEED: u64 = 0;
+
+fn bad(field: &str, reason: impl ToString) -> Error {
+    Error::InvalidConfig { field: field.into(), reason: reason.to_string() }
+}
+
+/// A figure: its lab and config, what a checkpoint evaluates, the level it should reach, and
+/// the protocol that trains one run and evaluates it.
+struct Figure {
+    name: &'static str,
+    lab: LabKind,
+    /// The lab's config as the runs are built from it (without the seed).
+    config: Value,
+    /// What a checkpoint's value is, and when checkpoints are taken.
+    evaluation: &'static str,
+    threshold: Threshold,
+    /// What reaching the threshold means.
+    goal: &'static str,
+    /// The training budget, as the single-run figure had it.
+    budget: &'static str,
+    /// The single-run figure this replaces.
+    single_run: &'static str,
+    run: fn(&Value, u64) -> Result<Vec<Checkpoint>>,
+}
+
+fn figure(name: &str) -> Result<Figure> {
+    Ok(match name {
+        "maze" => Figure {
+            name: "maze",
+            lab: LabKind::Maze,
+            config: json!({
+                "env": {"encoding": "position"},
+                "learning": {"learning_rate": 0.2, "epsilon": {"start": 1.0, "decay": 0.9, "min": 0.0}},
+            }),
+            evaluation: "greedy actions to the goal (the time limit when it does not arrive), after every training episode",
+            threshold: Threshold { value: 30.0, goal: Goal::AtMost },
+            goal: "episodes until the greedy policy takes a shortest route (30 actions, 25 cell moves)",
+            budget: "200 training episodes",
+            single_run: "README: \"with it [position states] Q-learning finds a shortest route\" (tests/maze_learning.rs, seeds 0-2, 200 episodes)",
+            run: maze_run,
+        },
+        "light-snake" => Figure {
+            name: "light-snake",
+            lab: LabKind::LightSnake,
+            config: json!({}),
+            evaluation: "starts (of 5, seeds 100-104) from which the greedy table circles the light for 120 s (tip 0.15-1.0 m from it, light on the right >= 95 % of decisions), after every 5 trials",
+            threshold: Threshold { value: 4.0, goal: Goal::AtLeast },
+            goal: "trials until the greedy table circles from at least 4 of the 5 starts",
+            budget: "50 trials of \"circle the light\" (alpha 0.2, gamma 0.5, epsilon 0.1, 50 s trials)",
+            single_run: "tests/light_snake_learning.rs: seed 1's table circles from 4 of 5 starts after 50 trials",
+            run: light_snake_run,
+        },
+        "pendulum" => Figure {
+            name: "pendulum",
+            lab: LabKind::Deep,
+            config: json!({"task": "pendulum", "preset": "browser"}),
+            evaluation: "mean return of 10 greedy episodes (seeds 1,000,000 on), every 1,000 steps",
+            threshold: Threshold { value: -250.0, goal: Goal::AtLeast },
+            goal: "steps until the greedy mean return is at least -250",
+            budget: "15,000 steps, SAC (64, 64) (the lab's default, `browser`)",
+            single_run: "BENCHMARKS.md Learning runs: `sac_pendulum -- browser 15000 0`: -141.5, >= -250 from 3,000 steps",
+            run: pendulum_run,
+        },
+        "snake-dqn" => Figure {
+            name: "snake-dqn",
+            lab: LabKind::SnakeGame,
+            config: serde_json::to_value(snake_config()).map_err(|e| bad("config", e))?,
+            evaluation: "greedy mean length over the leaderboard's 1000 games (8x8, game seeds 0-999), every 20,000 steps",
+            threshold: Threshold { value: 24.44, goal: Goal::AtLeast },
+            goal: "steps until the greedy mean length passes chuyangliu's DQN record (24.44)",
+            budget: "100,000 DQN training steps on `safe-moves`, 8x8, the lab's DQN defaults",
+            single_run: "README/BENCHMARKS.md: mean length 47-49 after 100,000 steps (seeds 0 and 1: 47.08, 47.50)",
+            run: snake_dqn_run,
+        },
+        "crawler" => Figure {
+            name: "crawler",
+            lab: LabKind::Deep,
+            config: json!({"task": "crawler", "crawler": {"reward": "forward"}}),
+            evaluation: "the shortest of the last three greedy 100-step traces (0 before the third), after every third finished training episode; the run stops when it reaches 15 m",
+            threshold: Threshold { value: 15.0, goal: Goal::AtLeast },
+            goal: "steps to a stable forward gait (three traces in a row >= 15 m)",
+            budget: "15,000 steps, SAC preset `crawler` (the page's `browser`, 4-step returns), forward reward",
+            single_run: "BENCHMARKS.md: `crawler_gait -- 0-9 15000 crawler`: median 10,200 steps, one seed without a gait; README: a gait after about 15 s in the page",
+            run: crawler_run,
+        },
+        other => {
+            return Err(bad(
+                "FIGURE",
+                format!(
+                    "unknown figure {other}: maze, light-snake, pendulum, snake-dqn or crawler"
+                ),
+            ));
+        }
+    })
+}
+
+/// The lab for one run, built as the experiment core builds its runs.
+fn build<L: Lab>(config: &Value, seed: u64) -> Result<L> {
+    L::from_config_json(&config.to_string(), seed)
+}
+
+/// Trains `lab` until it has finished `records` records, one learner step at a time so that no
+/// step of the next record is taken.
+fn train_to_record(lab: &mut dyn Lab, records: usize) -> Result<u64> {
+    let mut steps = 0;
+    while lab.record_count() < records {
+        steps += lab.advance(1)? as u64;
+    }
+    Ok(steps)
+}
+
+fn maze_run(config: &Value, seed: u64) -> Result<Vec<Checkpoint>> {
+    let mut lab: MazeLab = build(config, seed)?;
+    let limit = lab.config().max_steps as f64;
+    let greedy = |lab: &MazeLab| -> Result<f64> {
+        Ok(lab.greedy_steps_to_goal()?.map_or(limit, |s| s as f64))
+    };
+    let mut out = vec![Checkpoint { steps: 0, records: 0, value: greedy(&lab)? }];
+    let mut steps = 0;
+    for episode in 1..=200 {
+        steps += train_to_record(&mut lab, episode)?;
+        out.push(Checkpoint { steps, records: episode, value: greedy(&lab)? });
+    }
+    Ok(out)
+}
+
+/// tests/light_snake_learning.rs's test of circling: the whole 120 s, the head's tip in the
+/// band, the light on the right.
+fn circles(e: &Evaluation) -> bool {
+    e.end == "time-limit"
+        && e.min_distance >= 0.15
+        && e.max_distance <= 1.0
+        && e.light_right_fraction >= 0.95
+}
+
+fn light_snake_run(config: &Value, seed: u64) -> Result<Vec<Checkpoint>> {
+    let mut lab: LightSnakeLab = build(config, seed)?;
+    let circling = |lab: &LightSnakeLab| -> Result<f64> {
+        let env = lab.env().config();
+        let mut n = 0;
+        for start in 100..105 {
+            n += circles(&evaluate(env, lab.agent(), 120.0, start)?) as usize;
+        }
+        Ok(n as f64)
+    };
+    let mut out = vec![Checkpoint { steps: 0, records: 0, value: circling(&lab)? }];
+    let mut steps = 0;
+    for trials in (5..=50).step_by(5) {
+        steps += train_to_record(&mut lab, trials)?;
+        out.push(Checkpoint { steps, records: trials, value: circling(&lab)? });
+    }
+    Ok(out)
+}
+
+fn pendulum_run(config: &Value, seed: u64) -> Result<Vec<Checkpoint>> {
+    let mut lab: DeepLab = build(config, seed)?;
+    let greedy = |lab: &mut DeepLab| -> Result<f64> {
+        let returns = lab.evaluate(10, 1_000_000)?;
+        Ok(returns.iter().sum::<f64>() / returns.len() as f64)
+    };
+    let mut out = vec![Checkpoint { steps: 0, records: 0, value: greedy(&mut lab)? }];
+    while lab.total_steps() < 15_000 {
+        Lab::advance(&mut lab, 1_000)?;
+        let value = greedy(&mut lab)?;
+        out.push(Checkpoint { steps: lab.total_steps(), records: lab.history().len(), value });
+    }
+    Ok(out)
+}
+
+/// The Snake lab as `snake_dqn_curve` trains it: DQN alone on 8×8, each move's outlook, no
+/// in-lab evaluations.
+fn snake_config() -> SnakeGameLabConfig {
+    SnakeGameLabConfig {
+        map: MapConfig::Board(SnakeConfig::square(8)),
+        racers: vec![AgentKind::Learner(LearnerKind::Dqn)],
+        dqn_features: Features::SafeMoves,
+        eval_every: 0,
+        ..SnakeGameLabConfig::default()
+    }
+}
+
+fn snake_dqn_run(config: &Value, seed: u64) -> Result<Vec<Checkpoint>> {
+    let mut lab: SnakeGameLab = build(config, seed)?;
+    let mut arena = Arena::new(&lab.config().map, 0)?;
+    let mut greedy = |lab: &SnakeGameLab| -> Result<f64> {
+        let mut policy = lab.learner(LearnerKind::Dqn)?.greedy_policy();
+        let games = play_games(&mut arena, policy.as_mut(), 1000, 0)?;
+        Ok(games.iter().map(|g| g.length as f64).sum::<f64>() / games.len() as f64)
+    };
+    let mut out = vec![Checkpoint { steps: 0, records: 0, value: greedy(&lab)? }];
+    let mut steps = 0;
+    while steps < 100_000 {
+        steps += Lab::advance(&mut lab, 20_000)? as u64;
+        let value = greedy(&lab)?;
+        out.push(Checkpoint { steps, records: Lab::record_count(&lab), value });
+    }
+    Ok(out)
+}
+
+fn crawler_run(config: &Value, seed: u64) -> Result<Vec<Checkpoint>> {
+    let mut lab: DeepLab = build(config, seed)?;
+    let (mut out, mut traces) = (Vec::new(), Vec::new());
+    while lab.total_steps() < 15_000 {
+        let room = (15_000 - lab.total_steps()) as usize;
+        lab.advance_to_episode_end(room)?;
+        if !lab.at_episode_boundary() || lab.history().len() % 3 != 0 {
+            continue;
+        }
+        traces.push(lab.crawler_trace(100)?.distance);
+        let last3 = &traces[traces.len().saturating_sub(3)..];
+        let value = if last3.len() == 3 {
+            last3.iter().copied().fold(f64::INFINITY, f64::min)
+        } else {
+            0.0
+        };
+        out.push(Checkpoint { steps: lab.total_steps(), records: lab.history().len(), value });
+        if value >= 15.0 {
+            break;
+        }
+    }
+    Ok(out)
+}
+
+/// One finished run, as kept under `target/`.
+#[derive(Serialize, Deserialize)]
+struct RunResult {
+    seed: u64,
+    checkpoints: Vec<Checkpoint>,
+    /// Wall-clock seconds natively (on a shared machine: compare steps, not seconds).
+    wall_s: f64,
+}
+
+/// `0-9` or `0,3,5`.
+fn parse_seeds(text: &str) -> Result<Vec<u64>> {
+    let num = |s: &str| s.trim().parse::<u64>().map_err(|e| bad("SEEDS", e));
+    match text.split_once('-') {
+        Some((a, b)) => Ok((num(a)?..=num(b)?).collect()),
+        None => text.split(',').map(num).collect(),
+    }
+}
+
+fn read_run(path: &Path) -> Option<RunResult> {
+    serde_json::from_str(&std::fs::read_to_string(path).ok()?).ok()
+}
+
+fn write_json(path: &Path, value: &impl Serialize) -> Result<()> {
+    let io = |e: std::io::Error| bad("output", format!("{}: {e}", path.display()));
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir).map_err(io)?;
+    }
+    let text = serde_json::to_string_pretty(value).map_err(|e| bad("output", e))?;
+    std::fs::write(path, text + "\n").map_err(io)
+}
+
+/// Runs every seed without a kept result, up to `threads` at a time, keeping each as it ends.
+fn run_missing(figure: &Figure, seeds: &[u64], threads: usize, dir: &Path) -> Result<()> {
+    let path = |seed: u64| dir.join(format!("seed-{seed}.json"));
+    let todo: Vec<u64> = seeds.iter().copied().filter(|&s| read_run(&path(s)).is_none()).collect();
+    println!(
+        "{}: {} of {} runs kept, {} to run",
+        figure.name,
+        seeds.len() - todo.len(),
+        seeds.len(),
+        todo.len()
+    );
+    let (next, failure) = (AtomicUsize::new(0), Mutex::new(None));
+    std::thread::scope(|scope| {
+        for _ in 0..threads.clamp(1, todo.len().max(1)) {
+            scope.spawn(|| {
+                while let Some(&seed) = todo.get(next.fetch_add(1, Ordering::Relaxed)) {
+                    let start = Instant::now();
+                    let done = (figure.run)(&figure.config, seed).and_then(|checkpoints| {
+                        let wall_s = start.elapsed().as_secs_f64();
+                        let last = checkpoints.last().map_or(f64::NAN, |c| c.value);
+                        println!(
+                            "{} seed {seed}: {} checkpoints, last {last}, {wall_s:.1} s",
+                            figure.name,
+                            checkpoints.len()
+                        );
+                        write_json(&path(seed), &RunResult { seed, checkpoints, wall_s })
+                    });
+                    if let Err(e) = done {
+                        failure.lock().unwrap_or_else(|p| p.into_inner()).get_or_insert(e);
+                    }
+                }
+            });
+        }
+    });
+    failure.into_inner().unwrap_or_else(|p| p.into_inner()).map_or(Ok(()), Err)
+}
+
+/// The summary file: the figure, how it was measured, and the core's statistics.
+#[derive(Serialize)]
+struct FigureSummary<'a> {
+    figure: &'a str,
+    command: String,
+    single_run: &'a str,
+    budget: &'a str,
+    evaluation: &'a str,
+    goal: &'a str,
+    /// Runs whose evaluation reached the threshold within the budget.
+    reached: usize,
+    /// Over the runs that reached it: records (episodes, trials) and learner steps by then.
+    records_to_threshold: Aggregate,
+    steps_to_threshold: Aggregate,
+    /// Native wall-clock seconds per run (shared machine).
+    wall_s: Vec<f64>,
+    /// The figure as printed.
+    lines: Vec<String>,
+    summary: ExperimentSummary,
+}
+
+/// "median X, IQM Y [95 % CI a, b] over n runs (mean Z)"; the interval is the IQM's.
+fn describe(a: &Aggregate) -> String {
+    format!(
+        "median {}, IQM {} [95 % CI {}, {}] over {} runs (mean {})",
+        round(a.median),
+        round(a.iqm),
+        round(a.iqm_interval.low),
+        round(a.iqm_interval.high),
+        a.runs,
+        round(a.mean)
+    )
+}
+
+/// Three significant digits or whole numbers, whichever is longer.
+fn round(x: f64) -> String {
+    if x.abs() >= 100.0 {
+        format!("{x:.0}")
+    } else {
+        format!("{x:.3}").trim_end_matches('0').trim_end_matches('.').to_string()
+    }
+}
+
+fn summarise_figure(
+    figure: &Figure,
+    seeds: &[u64],
+    command: String,
+    dir: &Path,
+) -> Result<FigureSummary<'static>> {
+    let runs: Vec<RunResult> = seeds
+        .iter()
+        .map(|&s| {
+            read_run(&dir.join(format!("seed-{s}.json")))
+                .ok_or_else(|| bad("SEEDS", format!("seed {s} has no kept result")))
+        })
+        .collect::<Result<_>>()?;
+    let info = checkpoint_info(&figure.lab.build(&figure.config.to_string(), seeds[0])?.info());
+    let config = ExperimentConfig {
+        lab: figure.lab,
+        config: figure.config.clone(),
+        seeds: seeds.to_vec(),
+        metric: "value".into(),
+        final_records: 1,
+        threshold: Some(figure.threshold),
+        resamples: RESAMPLES,
+        // About 20 points on the curve: the summary stays small.
+        curve_every: (runs.iter().map(|r| r.checkpoints.len()).min().unwrap_or(1) / 20).max(1),
+        seed: DRAWS_SEED,
+        ..ExperimentConfig::default()
+    };
+    let histories = runs
+        .iter()
+        .map(|r| {
+            Ok(RunHistory {
+                setting: 0,
+                seed: r.seed,
+                records: checkpoint_records(&r.checkpoints)?,
+            })
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let steps =
+        runs.iter().filter_map(|r| r.checkpoints.last()).map(|c| c.steps).max().unwrap_or(0);
+    let settings = [Setting { value: None, config: figure.config.clone() }];
+    let summary = summarise(&config, &info, &settings, &histories, steps);
+    let s = &summary.settings[0];
+    // The records and steps at each run's first checkpoint reaching the threshold.
+    let at: Vec<(f64, f64)> = s
+        .runs
+        .iter()
+        .zip(&runs)
+        .filter_map(|(summary, run)| {
+            let reached = summary.reached?;
+            Some((run.checkpoints[reached.record - 1].records as f64, reached.steps? as f64))
+        })
+        .collect();
+    let records: Vec<f64> = at.iter().map(|a| a.0).collect();
+    let steps_at: Vec<f64> = at.iter().map(|a| a.1).collect();
+    let records_to_threshold = aggregate(&records, RESAMPLES, stream(DRAWS_SEED, &[6, 0]));
+    let steps_to_threshold = aggregate(&steps_at, RESAMPLES, stream(DRAWS_SEED, &[6, 1]));
+    let n = runs.len();
+    let mut lines = vec![
+        format!("{}: {} ({}; {})", figure.name, figure.goal, figure.budget, figure.evaluation),
+        format!("  reached by {} of {n} runs", at.len()),
+    ];
+    if !at.is_empty() {
+        lines.push(format!(
+            "  records (episodes/trials) to it: {}",
+            describe(&records_to_threshold)
+        ));
+        lines.push(format!("  learner steps to it: {}", describe(&steps_to_threshold)));
+    }
+    lines.push(format!("  first evaluation: {}", describe(&s.initials)));
+    lines.push(format!("  last evaluation: {}", describe(&s.finals)));
+    lines.push(format!(
+        "  last - first: {} [95 % CI {}, {}], permutation p {}",
+        round(s.learned.difference),
+        round(s.learned.interval.low),
+        round(s.learned.interval.high),
+        round(s.learned.p)
+    ));
+    Ok(FigureSummary {
+        figure: figure.name,
+        command,
+        single_run: figure.single_run,
+        budget: figure.budget,
+        evaluation: figure.evaluation,
+        goal: figure.goal,
+        reached: at.len(),
+        records_to_threshold,
+        steps_to_threshold,
+        wall_s: runs.iter().map(|r| (r.wall_s * 10.0).round() / 10.0).collect(),
+        lines,
+        summary,
+    })
+}
+
+fn main() -> Result<()> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let Some(name) = args.first() else {
+        return Err(bad(
+            "FIGURE",
+            "give a figure: maze, light-snake, pendulum, snake-dqn or crawler",
+        ));
+    };
+    let figure = figure(name)?;
+    let seeds_text = args.get(1).map_or("0-9", String::as_str);
+    let seeds = parse_seeds(seeds_text)?;
+    let threads: usize = args.get(2).map_or(Ok(1), |t| t.parse()).map_err(|e| bad("THREADS", e))?;
+    if seeds.is_empty() {
+        return Err(bad("SEEDS", "give at least one seed"));
+    }
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let dir = root.join("target/learning-figures").join(figure.name);
+    run_missing(&figure, &seeds, threads, &dir)?;
+    let command = format!(
+        "cargo run --profile learning --example learning_figures -- {} {seeds_text}",
+        figure.name
+    );
+    let out = summarise_figure(&figure, &seeds, command, &dir)?;
+    for line in &out.lines {
+        println!("{line}");
+    }
+    let path = root.join("docs/results/learning-figures").join(format!("{}.json", figure.name));
+    write_json(&path, &out)?;
+    println!("summary: {}", path.display());
+    Ok(())
+}
