@@ -364,13 +364,14 @@ fn describe(a: &Aggregate) -> String {
     )
 }
 
-/// Three significant digits or whole numbers, whichever is longer.
+/// Three significant digits, or the whole number when it has more.
 fn round(x: f64) -> String {
-    if x.abs() >= 100.0 {
-        format!("{x:.0}")
-    } else {
-        format!("{x:.3}").trim_end_matches('0').trim_end_matches('.').to_string()
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
     }
+    let decimals = (2 - x.abs().log10().floor() as i32).max(0) as usize;
+    let text = format!("{x:.decimals$}");
+    if decimals == 0 { text } else { text.trim_end_matches('0').trim_end_matches('.').to_string() }
 }
 
 fn summarise_figure(
