@@ -364,12 +364,12 @@ fn describe(a: &Aggregate) -> String {
     )
 }
 
-/// Three significant digits, or the whole number when it has more.
+/// Four significant digits, or the whole number when it has more.
 fn round(x: f64) -> String {
     if x == 0.0 || !x.is_finite() {
         return format!("{x}");
     }
-    let decimals = (2 - x.abs().log10().floor() as i32).max(0) as usize;
+    let decimals = (3 - x.abs().log10().floor() as i32).max(0) as usize;
     let text = format!("{x:.decimals$}");
     if decimals == 0 { text } else { text.trim_end_matches('0').trim_end_matches('.').to_string() }
 }
@@ -441,6 +441,11 @@ fn summarise_figure(
             describe(&records_to_threshold)
         ));
         lines.push(format!("  learner steps to it: {}", describe(&steps_to_threshold)));
+        if let Some(dt) = info.clock.seconds_per_step {
+            let seconds: Vec<f64> = steps_at.iter().map(|s| s * dt).collect();
+            let seconds = aggregate(&seconds, RESAMPLES, stream(DRAWS_SEED, &[6, 2]));
+            lines.push(format!("  simulated seconds to it: {}", describe(&seconds)));
+        }
     }
     lines.push(format!("  first evaluation: {}", describe(&s.initials)));
     lines.push(format!("  last evaluation: {}", describe(&s.finals)));
