@@ -244,7 +244,7 @@ fn crawler_run(config: &Value, seed: u64) -> Result<Vec<Checkpoint>> {
     while lab.total_steps() < 15_000 {
         let room = (15_000 - lab.total_steps()) as usize;
         lab.advance_to_episode_end(room)?;
-        if !lab.at_episode_boundary() || lab.history().len() % 3 != 0 {
+        if !lab.at_episode_boundary() || !lab.history().len().is_multiple_of(3) {
             continue;
         }
         traces.push(lab.crawler_trace(100)?.distance);
