@@ -3,7 +3,7 @@
 // instead of being silently ignored.
 
 /** The element's own attributes; each task's view adds its own (`static attributes`). */
-export const ELEMENT_ATTRIBUTES = Object.freeze(['task', 'speed', 'autoplay', 'config']);
+export const ELEMENT_ATTRIBUTES = Object.freeze(['task', 'speed', 'autoplay', 'config', 'runs']);
 
 /**
  * `agent="my-agent.js"`: a student's own agent (a module exporting `act(obs, info)` and

@@ -31,7 +31,14 @@ function fittedPlot(options, data, container) {
     const width = room > 0 ? Math.min(options.width, Math.floor(room)) : options.width;
     if (width !== plot.width) plot.setSize({ width, height: options.height });
   };
-  new ResizeObserver(fit).observe(container);
+  const observer = new ResizeObserver(fit);
+  observer.observe(container);
+  // A chart replaced by another (an experiment's band chart) stops following its container.
+  const destroy = plot.destroy.bind(plot);
+  plot.destroy = () => {
+    observer.disconnect();
+    destroy();
+  };
   return plot;
 }
 
@@ -133,5 +140,55 @@ export class ScatterChart {
 
   setData(x, ys) {
     this.plot.setData([x, ...ys]);
+  }
+}
+
+// An experiment's chart (www/runs/): at each x the centre of the runs (their mean or IQM) with
+// its 95 % band, both as the package's summary gives them, and optionally each run's own value
+// as a thin line (the shown run's thicker). Built for a number of runs; `setData` replaces
+// everything.
+export class BandChart {
+  constructor(container, { title, xLabel = 'episode', seeds, shown = 0, width = 380, height = 170 }) {
+    this.seeds = seeds;
+    const band = 'rgba(47, 111, 223, 0.22)';
+    const seedLine = (seed, i) => ({ label: `seed ${seed}`, stroke: i === shown ? 'rgba(217, 83, 79, 0.9)' : 'rgba(128, 128, 128, 0.45)', width: i === shown ? 1.5 : 0.75, points: { show: false }, show: false });
+    this.plot = fittedPlot(
+      {
+        ...baseOptions({
+          title,
+          width,
+          height,
+          axes: [{ label: xLabel, size: 36 }, { size: 60 }],
+          series: [
+            { label: xLabel },
+            { label: 'centre', stroke: COLORS[0], width: 2, points: { show: false } },
+            { label: '95 % low', stroke: band, width: 0.5, points: { show: false } },
+            { label: '95 % high', stroke: band, width: 0.5, points: { show: false } },
+            ...seeds.map(seedLine),
+          ],
+        }),
+        legend: { show: false },
+        bands: [{ series: [3, 2], fill: band }],
+      },
+      [[], [], [], [], ...seeds.map(() => [])],
+      container,
+    );
+    this.plot.root.classList.add('band-chart');
+  }
+
+  // `x`, the centre and its interval (`low`, `high`) at each x, and each run's values at the same
+  // x (`lines`, one array per run); `label` names the centre (`mean` or `IQM`).
+  setData({ x, centre, low, high, lines, label }) {
+    this.plot.series[1].label = label;
+    this.data = { x, centre, low, high, lines, label };
+    this.plot.setData([x, centre, low, high, ...lines]);
+  }
+
+  showSeedLines(show) {
+    this.seeds.forEach((_, i) => this.plot.setSeries(4 + i, { show }));
+  }
+
+  destroy() {
+    this.plot.destroy();
   }
 }

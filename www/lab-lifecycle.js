@@ -5,6 +5,7 @@ import { dispatch } from './events.js';
 import { missingFeatures, unsupportedMessage } from './features.js';
 import { startModuleWorker } from './module-worker.js';
 import { configFromAttribute, configFromHash } from './share.js';
+import { splitExperiment } from './runs/plan.js';
 
 // How long a lab must stay on screen before its worker starts.
 const ON_SCREEN_MS = 200;
@@ -87,9 +88,11 @@ export const lifecycleMethods = {
 
   // A worker that dies (it fails to load, wasm traps, a message cannot be read) takes its lab
   // with it: the element says so and offers Restart instead of waiting on it.
+  // With several runs asked for, the "worker" is the experiment's RunSet (runs/run-set.js), which
+  // answers as one worker for all of them.
   startWorker() {
     this.stopped = null;
-    this.worker = startModuleWorker(this.asset('./worker.js'));
+    this.worker = this.runsPanel.startWorkers(this.runsPanel.wanted, () => startModuleWorker(this.asset('./worker.js')));
     this.worker.onmessage = ({ data }) => this.onMessage(data);
     this.worker.onerror = (e) => {
       e.preventDefault?.();
@@ -129,17 +132,37 @@ export const lifecycleMethods = {
     }
   },
 
+  // `config` may carry an experiment (`experiment: {seeds}`, from a shared link or embed code):
+  // that many runs on those seeds; else the runs control's count, from the config's seed on.
   async init(config) {
-    const built = this.request({ type: 'init', task: this.task, config });
+    const { task, seeds } = splitExperiment(config);
+    const runs = this.runsPanel.want(seeds?.length ?? this.runsPanel.wanted);
+    if (runs !== (this.worker?.runs ?? 1)) this.replaceWorker();
+    this.runsPanel.beforeBuild();
+    const message = runs > 1 ? { config: task, seeds } : { config: seeds ? { ...task, seed: seeds[0] } : task };
+    const built = this.request({ type: 'init', task: this.task, ...message });
     const building = built.then(() => {}, () => {});
     this.building = building;
     try {
       await built;
+    } catch (err) {
+      this.runsPanel.buildFailed();
+      throw err;
     } finally {
       if (this.building === building) this.building = null;
     }
     this.config = config;
     this.clearError();
+    this.runsPanel.afterBuild();
+  },
+
+  // A new worker (or runs) for a new count of runs: requests in flight on the old one fail.
+  replaceWorker() {
+    this.worker?.terminate();
+    const pending = [...this.pending.values()];
+    this.pending.clear();
+    for (const { reject } of pending) reject(new Error('the lab was rebuilt with another number of runs'));
+    this.startWorker();
   },
 
   // Rebuilds the lab from the view's form. A bad config is reported and the old lab is kept.

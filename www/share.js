@@ -36,9 +36,12 @@ function parseConfig(text, what) {
 // ran (its default when none was given), so a link always names it; a view may add what changed
 // since (`view.sharedConfig(config)`: the maze's edited walls).
 export function sharedConfig(lab) {
-  const config = { ...lab.config };
+  const { experiment: _, ...config } = lab.config ?? {};
   const seed = config.seed ?? lab.effectiveConfig?.seed;
   if (seed !== undefined) config.seed = seed;
+  // Several runs: their seeds, so the link builds the same experiment (runs/plan.js).
+  const experiment = lab.runsPanel?.shared();
+  if (experiment) config.experiment = experiment;
   return lab.view.sharedConfig?.(config) ?? config;
 }
 

@@ -26,6 +26,7 @@ import { messageMethods } from './lab-messages.js';
 import { toolMethods } from './lab-tools.js';
 import { configFromAttribute } from './share.js';
 import { plotOf } from './chart.js';
+import { RunsPanel } from './runs/panel.js';
 import { onSchemeChange } from './theme.js';
 import { taskModules } from './tasks/registry.js';
 
@@ -120,7 +121,12 @@ export class SnakeLab extends HTMLElement {
     this.watchAttributes();
     this.hideUnusedControls(View.controls ?? CONTROLS);
     this.speeds().forEach(([label], i) => speedSelect.add(new Option(label, String(i))));
-    const badSpeed = this.setSpeed(this.getAttribute('speed'));
+    // Several seeds at once (runs/panel.js), for a view that names its learning charts.
+    this.runsPanel = new RunsPanel(this, here);
+    this.runsPanel.control.hidden = !View.prototype.runCurves;
+    $('.controls').insertBefore(this.runsPanel.control, this.rateEl);
+    $('.view').after(this.runsPanel.element);
+    const badSpeed = this.setSpeed(this.getAttribute('speed')) || this.wantRuns();
     $('.title').textContent = View.title;
     this.view = new View($('.view'), {
       command: (name, args, options) => this.command(name, args, options),
@@ -162,7 +168,18 @@ export class SnakeLab extends HTMLElement {
     this.view?.redraw?.();
   }
 
+  // The runs the `runs` attribute asks for; returns the error to show for a bad one.
+  wantRuns() {
+    try {
+      this.runsPanel.want(this.getAttribute('runs'));
+      return null;
+    } catch (err) {
+      return err.message;
+    }
+  }
+
   disconnectedCallback() {
+    this.runsPanel?.dispose();
     this.stopSchemeWatch?.();
     this.visibility?.disconnect();
     clearTimeout(this.dwell);
@@ -206,12 +223,14 @@ export class SnakeLab extends HTMLElement {
     }
     const badSpeed = names.includes('speed') && this.setSpeed(this.getAttribute('speed'));
     if (badSpeed) this.showError(badSpeed);
+    const badRuns = names.includes('runs') && this.wantRuns();
+    if (badRuns) this.showError(badRuns);
     if (names.includes('autoplay')) {
       if (this.hasAttribute('autoplay')) this.play();
       else this.pause();
     }
     if (names.includes('config')) this.rebuild(() => configFromAttribute(this) ?? this.view.configFromAttributes(this));
-    else if (names.some((n) => this.viewAttributes.includes(n))) this.rebuild(() => this.view.configFromAttributes(this));
+    else if (names.some((n) => this.viewAttributes.includes(n)) || (names.includes('runs') && !badRuns)) this.rebuild(() => this.view.configFromAttributes(this));
   }
 
   // A stopped worker's message and Restart button stay until Restart.

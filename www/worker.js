@@ -8,7 +8,9 @@
 // any failure                                     -> {type:'error', id, message, fatal, kind, field}
 //   (fatal: wasm trapped; the element replaces the worker. kind, field: the package's error's)
 // Every field is described in protocol.js. A task's create/advance/command may return a
-// promise; the reply waits for it.
+// promise; the reply waits for it. A request's optional `run` names one of several labs this
+// worker holds (an experiment's runs, www/runs/run-set.js, when there are more runs than
+// workers); without it, run 0, the element's one lab.
 import init from './wasm.js';
 import * as wasm from './wasm.js';
 import { taskModules } from './tasks/registry.js';
@@ -22,7 +24,8 @@ const TRAP_MODULE = new Uint8Array([0, 0x61, 0x73, 0x6d, 1, 0, 0, 0, 1, 4, 1, 0x
 const trap = () => new WebAssembly.Instance(new WebAssembly.Module(TRAP_MODULE)).exports.t();
 
 const ready = init();
-let task = null;
+// The labs this worker holds, by run.
+const tasks = new Map();
 
 /** @param {import('./protocol.js').Reply} message */
 function reply(message, transfer = []) {
@@ -35,6 +38,7 @@ function transferables(frame) {
 
 /** @param {{data: import('./protocol.js').Request}} event */
 self.onmessage = async ({ data: msg }) => {
+  const run = msg.run ?? 0;
   try {
     if (msg.type === 'init') {
       await ready;
@@ -42,8 +46,9 @@ self.onmessage = async ({ data: msg }) => {
       const created = await create(wasm, msg.config);
       // A task may own resources beyond its wasm objects (the co-design task's job workers);
       // a bad config throws above and keeps the old task.
-      task?.dispose?.();
-      task = created;
+      tasks.get(run)?.dispose?.();
+      tasks.set(run, created);
+      const task = created;
       const frame = task.frame();
       reply({ type: 'ready', id: msg.id, info: task.info(), frame }, transferables(frame));
       return;
@@ -57,6 +62,7 @@ self.onmessage = async ({ data: msg }) => {
       else trap();
       return;
     }
+    const task = tasks.get(run);
     if (!task) throw new Error('the lab is not initialised yet');
     if (msg.type === 'advance') {
       const frame = await task.advance(msg);

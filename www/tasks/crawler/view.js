@@ -164,6 +164,20 @@ export class View {
     }
   }
 
+  // The learning charts an experiment of several runs draws as bands (runs/panel.js): each
+  // chart, its x and field in the frames' records, and the field's name in the Rust lab's records.
+  runCurves() {
+    return [
+      { chart: this.returnChart, x: 'episode', field: 'reward', metric: 'total_reward' },
+      { chart: this.distanceChart, x: 'episode', field: 'distance', metric: 'distance' },
+    ];
+  }
+
+  // The episodes a frame of any run brings (already records, by field).
+  records(frame) {
+    return frame.history;
+  }
+
   beforeReset() {
     for (const chart of [this.returnChart, this.distanceChart, this.rewardChart, this.actionChart, this.angleChart]) chart.clear();
     this.episodes = 0;

@@ -176,6 +176,20 @@ export class View {
     return this.info ? { ...config, maze: this.info.config.maze } : config;
   }
 
+  // The learning charts an experiment of several runs draws as bands (runs/panel.js): each
+  // chart, its x and field in the frames' records, and the field's name in the Rust lab's records.
+  runCurves() {
+    return [
+      { chart: this.lengthChart, x: 'episode', field: 'steps', metric: 'steps' },
+      { chart: this.rewardChart, x: 'episode', field: 'reward', metric: 'total_reward' },
+    ];
+  }
+
+  // The episodes a frame of any run brings, by field.
+  records(frame, info) {
+    return readRecords(frame.history, info.layout.history);
+  }
+
   beforeReset() {
     this.lengthChart.clear();
     this.rewardChart.clear();

@@ -1,0 +1,96 @@
+// The pure parts of a lab's experiment (several seeds of one config, www/runs/): how many runs,
+// which seeds, which worker holds which run, how a link carries them, how the runs' CSV files
+// become one, and the records every run has sent, by field. No statistics here: the band, the
+// finals and their intervals come from the package's Rust summary (summary.js).
+
+/** Runs one experiment may hold, at most (the Rust experiment's `MAX_RUNS`). */
+export const MAX_RUNS = 64;
+
+// The experiment a config carries (a shared link's or the embed code's `experiment` entry):
+// `{seeds}`; the task's own config without it goes to every run.
+export function splitExperiment(config) {
+  const { experiment, ...task } = config ?? {};
+  if (experiment === undefined) return { task, seeds: null };
+  const seeds = experiment?.seeds;
+  if (!Array.isArray(seeds) || seeds.length < 1 || seeds.length > MAX_RUNS
+    || !seeds.every((s) => Number.isSafeInteger(s) && s >= 0) || new Set(seeds).size !== seeds.length) {
+    throw new Error(`experiment.seeds must be 1 to ${MAX_RUNS} distinct whole numbers >= 0, got ${JSON.stringify(seeds)}`);
+  }
+  return { task, seeds };
+}
+
+// The number of runs a `runs` attribute or control asks for: a whole number 1 ..= MAX_RUNS; an
+// Error naming `runs` otherwise.
+export function parseRuns(value) {
+  const text = String(value ?? '').trim();
+  const runs = text === '' ? 1 : Number(text);
+  if (!Number.isInteger(runs) || runs < 1 || runs > MAX_RUNS) throw new Error(`runs must be a whole number from 1 to ${MAX_RUNS}, got '${value}'`);
+  return runs;
+}
+
+// The seeds of `runs` runs from the first run's seed: consecutive, so the link of a lab with
+// seed 3 and 4 runs names seeds 3, 4, 5, 6.
+export function runSeeds(first, runs) {
+  return Array.from({ length: runs }, (_, i) => first + i);
+}
+
+// Which worker holds each run: at most `cores` workers (navigator.hardwareConcurrency), runs dealt
+// out in turn (run i to worker i mod workers), so the workers hold as even a share as can be.
+export function assignRuns(runs, cores) {
+  const workers = Math.max(1, Math.min(runs, Math.floor(cores) || 1));
+  return { workers, workerOf: Array.from({ length: runs }, (_, run) => run % workers) };
+}
+
+// The store key of a run's autosave: run 0 keeps the lab's own (the one-run lab's save), the
+// others get their own beside it.
+export function runStore(store, run) {
+  return store == null || run === 0 ? store : `${store}/run${run}`;
+}
+
+// The runs' `historyCsv` answers (one `[{file, csv}]` per run, in run order) as one list of
+// files: each file's rows of every run, with `run` and `seed` columns first.
+export function mergeRunCsv(answers, seeds) {
+  const files = new Map();
+  answers.forEach((answer, run) => {
+    for (const { file, csv } of answer) {
+      const [header, ...rows] = csv.split('\n').filter((line) => line !== '');
+      const merged = files.get(file) ?? { header: `run,seed,${header}`, rows: [] };
+      for (const row of rows) merged.rows.push(`${run},${seeds[run]},${row}`);
+      files.set(file, merged);
+    }
+  });
+  return [...files].map(([file, { header, rows }]) => ({ file, csv: `${[header, ...rows].join('\n')}\n` }));
+}
+
+// Each run's records as a view reads them from its frames (objects keyed by field), kept in
+// arrival order, so the summary can be asked for any field of them.
+export class RunRecords {
+  constructor(runs) {
+    this.records = Array.from({ length: runs }, () => []);
+  }
+
+  add(run, records) {
+    for (const record of records) this.records[run].push(record);
+  }
+
+  // The runs' `field` as the summary reads a history: per run its seed (of `seeds`), the number
+  // of its first record (its `x`, from 1) and the values in order.
+  column(x, field, seeds) {
+    return this.records.map((records, run) => ({
+      seed: seeds[run],
+      first: records.length ? records[0][x] : 1,
+      values: records.map((r) => r[field]),
+    }));
+  }
+
+  // The fewest records any run has sent.
+  get shortest() {
+    return Math.min(...this.records.map((r) => r.length));
+  }
+}
+
+// A summary curve's record numbers are every `every`-th; this keeps a chart at about `points`
+// points however long the runs train.
+export function curveEvery(records, points = 200) {
+  return Math.max(1, Math.ceil(records / points));
+}
