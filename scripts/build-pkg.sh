@@ -33,7 +33,7 @@ fi
 copy_element() {
   local dest=$1/www
   mkdir -p "$dest"
-  cp -r www/*.js www/style.css www/tasks www/vendor "$dest"/
+  cp -r www/*.js www/style.css www/tasks www/runs www/vendor "$dest"/
   sed -i "s#'\.\./pkg/#'../#g" "$dest"/wasm.js
   if grep -q "'\.\./pkg/" "$dest"/wasm.js || ! grep -q "from '\.\./snakelab\.js'" "$dest"/wasm.js; then
     echo "build-pkg: could not point $dest/wasm.js at the package's snakelab.js" >&2

@@ -14,7 +14,7 @@ rm -rf site site.zip
 mkdir -p site/www site/pkg
 cp index.html site/
 cp www/*.html www/*.js www/style.css site/www/
-cp -r www/tasks www/vendor www/agents site/www/
+cp -r www/tasks www/runs www/vendor www/agents site/www/
 cp pkg/snakelab.js pkg/snakelab_bg.wasm site/pkg/
 cp LICENSE-MIT LICENSE-APACHE site/
 # GitHub Pages serves the folder as it is (no Jekyll pass over it).

@@ -43,12 +43,17 @@ test("the runs' CSV files as one, rows of every run with run and seed first", ()
   assert.deepEqual(mergeRunCsv(answers, [5, 6]), [{ file: 'maze-episodes.csv', csv: 'run,seed,episode,steps\n0,5,1,40\n0,5,2,30\n1,6,1,50\n' }]);
 });
 
-test("a summary's column: each run's seed, first record and values in order", () => {
-  const records = new RunRecords(2);
-  records.add(0, [{ episode: 1, steps: 40 }, { episode: 2, steps: 30 }]);
-  records.add(1, [{ episode: 4, steps: 9 }]);
-  records.add(0, [{ episode: 3, steps: 20 }]);
-  assert.deepEqual(records.column('episode', 'steps', [5, 6]), [{ seed: 5, first: 1, values: [40, 30, 20] }, { seed: 6, first: 4, values: [9] }]);
+test("a run's history: its seed, steps, first record and every field's values in order", () => {
+  const records = new RunRecords(2, 'episode');
+  records.add(0, [{ episode: 1, steps: 40, total_reward: -3 }, { episode: 2, steps: 30, total_reward: -2 }]);
+  records.add(1, [{ episode: 4, steps: 9, total_reward: 1 }]);
+  records.add(0, [{ episode: 3, steps: 20, total_reward: -1 }]);
+  assert.deepEqual(records.histories([5, 6], [90, 12]), [
+    { seed: 5, steps: 90, first: 1, fields: { steps: [40, 30, 20], total_reward: [-3, -2, -1] } },
+    { seed: 6, steps: 12, first: 4, fields: { steps: [9], total_reward: [1] } },
+  ]);
+  assert.deepEqual(records.at(0, 'steps', [2, 3, 4]), [30, 20, null]);
+  assert.deepEqual(records.at(1, 'steps', [3, 4]), [null, 9]);
   assert.equal(records.shortest, 1);
   assert.deepEqual([1, 200, 201, 5000].map((n) => curveEvery(n)), [1, 1, 2, 25]);
 });

@@ -2,8 +2,9 @@
 // than one run, the panel under the view: mean or IQM, the seeds' lines, the seed the canvas
 // shows, and a table of every seed's final values. It keeps every run's records as their frames
 // arrive (the view's `records(frame, info)`), asks the package's Rust summary (summary.js) for
-// each learning chart the view names (`runCurves()`) every so often while they train, and draws
-// its band in place of the view's own chart. Mixed into nothing: the element owns one.
+// each learning chart the view names (`runCurves()`: the Rust lab, the record number's name and
+// each chart's record field) every so often while they train, and draws its band in place of the
+// view's own chart. The element owns one.
 import { BandChart } from '../chart.js';
 import { el } from '../tasks/ui.js';
 import { MAX_RUNS, RunRecords, curveEvery, parseRuns } from './plan.js';
@@ -78,10 +79,11 @@ export class RunsPanel {
     }
     const cores = navigator.hardwareConcurrency || 1;
     this.runSet = new RunSet(this.url('./worker.js'), { runs, cores, onRunFrame: (run, frame, info) => this.onRunFrame(run, frame, info) });
-    this.records = new RunRecords(runs);
+    this.records = new RunRecords(runs, this.curves().x);
     this.element.hidden = false;
     const { workerCount } = this.runSet;
-    const share = runs === workerCount ? 'one run each' : `runs dealt out in turn (run i to worker i mod ${workerCount}), each worker stepping its ${Math.ceil(runs / workerCount)} runs one after another within every frame's budget`;
+    const [least, most] = [Math.floor(runs / workerCount), Math.ceil(runs / workerCount)];
+    const share = runs === workerCount ? 'one run each' : `runs dealt out in turn (run i to worker i mod ${workerCount}), each worker stepping its ${least === most ? most : `${least} or ${most}`} runs one after another within every frame's budget`;
     this.note.textContent = `${runs} runs in ${workerCount} worker${workerCount === 1 ? '' : 's'} (this browser reports ${cores} logical cores): ${share}. `
       + 'Every run is saved in this browser; on reload every run continues. The band and the finals are the package\'s Rust experiment summary of the runs\' recorded histories.';
     return this.runSet;
@@ -92,7 +94,12 @@ export class RunsPanel {
   beforeBuild() {
     this.failed = null;
     this.previous = this.records;
-    if (this.runSet) this.records = new RunRecords(this.runSet.runs);
+    if (this.runSet) this.records = new RunRecords(this.runSet.runs, this.curves().x);
+  }
+
+  // What the view says its learning charts are (none: no band).
+  curves() {
+    return this.lab.view.runCurves?.() ?? { lab: null, x: 'episode', charts: [] };
   }
 
   // The config was refused: the old lab trains on, with its records.
@@ -118,15 +125,14 @@ export class RunsPanel {
 
   // Each of the view's learning charts gets a band chart in its place.
   buildBands() {
-    const curves = this.lab.view.runCurves?.() ?? [];
-    this.bands = curves.map((curve) => {
-      const live = curve.chart;
+    const { x, charts } = this.curves();
+    this.bands = charts.map(({ chart: live, metric }) => {
       const container = live.plot.root.parentElement;
-      const chart = new BandChart(container, { title: live.plot.root.querySelector('.u-title')?.textContent ?? curve.field, xLabel: curve.x, seeds: this.runSet.seeds, shown: this.runSet.shown });
+      const chart = new BandChart(container, { title: live.plot.root.querySelector('.u-title')?.textContent ?? metric, xLabel: x, seeds: this.runSet.seeds, shown: this.runSet.shown });
       live.plot.root.after(chart.plot.root);
       live.plot.root.style.display = 'none';
       chart.showSeedLines(this.seedLines.checked);
-      return { ...curve, live, chart };
+      return { metric, live, chart };
     });
   }
 
@@ -148,23 +154,33 @@ export class RunsPanel {
     }, wait);
   }
 
-  // Asks the Rust summary for each learning chart's field over the runs as they stand.
+  // The Rust summary of the runs as they stand, for each learning chart's field: an
+  // experiment of the first run's effective config (less its seed) on the runs' seeds.
+  request() {
+    const { lab, x } = this.curves();
+    const { seed: _, ...config } = this.runSet.infos[0]?.config ?? {};
+    const { seeds, steps } = this.runSet;
+    return {
+      lab, x, config, seeds, metrics: this.bands.map((b) => b.metric),
+      curveEvery: curveEvery(this.records.shortest), resamples: RESAMPLES, seed: 0, finalRecords: FINAL_RECORDS,
+      runs: this.records.histories(seeds, steps),
+    };
+  }
+
   async refresh() {
     if (this.inFlight) {
       this.again = true;
       return;
     }
+    if (this.bands.length === 0 || this.records.shortest === 0) return;
     this.inFlight = true;
     this.refreshedAt = performance.now();
     const records = this.records;
-    const seeds = this.runSet.seeds;
     try {
-      const every = curveEvery(records.shortest);
-      const summaries = await Promise.all(this.bands.map(({ x, field, metric }) => this.summaries.summarize({
-        lab: this.lab.task, metric, x, runs: records.column(x, field, seeds), curveEvery: every, resamples: RESAMPLES, seed: 0, finalRecords: FINAL_RECORDS,
-      })));
+      const request = this.request();
+      const summaries = await this.summaries.summarize(request);
       if (records !== this.records) return;
-      this.drawn = { summaries, records };
+      this.drawn = { summaries, records, request };
       this.draw();
     } catch (err) {
       // Once per experiment and reason, not at every refresh.
@@ -185,26 +201,23 @@ export class RunsPanel {
     const { summaries, records } = this.drawn;
     const centre = this.centre.value;
     this.bands.forEach((band, i) => {
-      const setting = summaries[i].settings[0];
-      const { x, points } = setting.curve;
+      const { x, points } = summaries[i].settings[0].curve;
       const interval = (p) => p[`${centre}_interval`];
-      const column = records.column(band.x, band.field, this.runSet.seeds);
       band.chart.setData({
         x,
         centre: points.map((p) => p[centre]),
         low: points.map((p) => interval(p).low),
         high: points.map((p) => interval(p).high),
-        lines: column.map(({ first, values }) => x.map((n) => values[n - first] ?? null)),
+        lines: this.runSet.seeds.map((_, run) => records.at(run, band.metric, x)),
         label: centre === 'iqm' ? 'IQM' : 'mean',
       });
-      band.summary = summaries[i];
     });
     this.drawFinals(summaries);
   }
 
   drawFinals(summaries) {
     const settings = summaries.map((s) => s.settings[0]);
-    const head = el('tr', {}, el('th', {}, 'seed'), el('th', {}, 'records'), ...this.bands.map((b) => el('th', {}, b.field)));
+    const head = el('tr', {}, el('th', {}, 'seed'), el('th', {}, 'records'), ...this.bands.map((b) => el('th', {}, b.metric)));
     const rows = settings[0].runs.map((run, r) => el('tr', { class: r === this.runSet.shown ? 'current' : '' },
       el('td', {}, String(run.seed)), el('td', {}, String(run.records)),
       ...settings.map((s) => el('td', {}, fixed(s.runs[r].final_value)))));

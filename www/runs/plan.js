@@ -62,30 +62,41 @@ export function mergeRunCsv(answers, seeds) {
   return [...files].map(([file, { header, rows }]) => ({ file, csv: `${[header, ...rows].join('\n')}\n` }));
 }
 
-// Each run's records as a view reads them from its frames (objects keyed by field), kept in
-// arrival order, so the summary can be asked for any field of them.
+// Each run's records as the view names them from its frames (`records(frame, info)`: objects
+// keyed by the Rust lab's record fields, with the record number under `x`), kept by field in
+// arrival order, as the summary reads a run's history.
 export class RunRecords {
-  constructor(runs) {
-    this.records = Array.from({ length: runs }, () => []);
+  constructor(runs, x) {
+    this.x = x;
+    this.runs = Array.from({ length: runs }, () => ({ first: null, count: 0, fields: {} }));
   }
 
   add(run, records) {
-    for (const record of records) this.records[run].push(record);
+    const kept = this.runs[run];
+    for (const record of records) {
+      kept.first ??= record[this.x];
+      kept.count++;
+      for (const [field, value] of Object.entries(record)) {
+        if (field !== this.x) (kept.fields[field] ??= []).push(value);
+      }
+    }
   }
 
-  // The runs' `field` as the summary reads a history: per run its seed (of `seeds`), the number
-  // of its first record (its `x`, from 1) and the values in order.
-  column(x, field, seeds) {
-    return this.records.map((records, run) => ({
-      seed: seeds[run],
-      first: records.length ? records[0][x] : 1,
-      values: records.map((r) => r[field]),
-    }));
+  // Every run's history: its seed and steps (of `seeds`, `steps`), the number of its first
+  // record (from 1) and each field's values in order.
+  histories(seeds, steps) {
+    return this.runs.map(({ first, fields }, run) => ({ seed: seeds[run], steps: steps[run], first: first ?? 1, fields }));
+  }
+
+  // Run `run`'s `field` at each record number of `x` (null where it has none).
+  at(run, field, x) {
+    const { first, fields } = this.runs[run];
+    return x.map((n) => fields[field]?.[n - first] ?? null);
   }
 
   // The fewest records any run has sent.
   get shortest() {
-    return Math.min(...this.records.map((r) => r.length));
+    return Math.min(...this.runs.map((r) => r.count));
   }
 }
 

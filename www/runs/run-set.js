@@ -27,6 +27,8 @@ export class RunSet {
     this.shown = 0;
     this.onRunFrame = onRunFrame;
     this.infos = new Array(runs).fill(null);
+    // Learner steps each run has taken since this page built its lab (a summary's `steps`).
+    this.steps = new Array(runs).fill(0);
     const { workers, workerOf } = assignRuns(runs, cores);
     this.workerOf = workerOf;
     this.perWorker = Array.from({ length: workers }, (_, w) => workerOf.filter((x) => x === w).length);
@@ -63,6 +65,7 @@ export class RunSet {
   // each restoring its own save when the lab continues one.
   async init({ seeds: given = null, ...message }) {
     this.generation++;
+    this.steps.fill(0);
     const { config } = message;
     const seeded = (run, seed) => ({ ...config, ...(seed === undefined ? {} : { seed }), store: runStore(config.store ?? null, run) });
     const first = await this.toRun(0, { ...message, config: seeded(0, given?.[0]) });
@@ -103,7 +106,10 @@ export class RunSet {
     if (!waiter) return;
     this.pending.delete(data.id);
     if (data.info) this.infos[waiter.run] = data.info;
-    if (data.frame && waiter.generation === this.generation) this.onRunFrame?.(waiter.run, data.frame, this.infos[waiter.run]);
+    if (data.frame && waiter.generation === this.generation) {
+      this.steps[waiter.run] += data.frame.stepsDone ?? 0;
+      this.onRunFrame?.(waiter.run, data.frame, this.infos[waiter.run]);
+    }
     waiter.resolve(data);
   }
 

@@ -164,18 +164,22 @@ export class View {
     }
   }
 
-  // The learning charts an experiment of several runs draws as bands (runs/panel.js): each
-  // chart, its x and field in the frames' records, and the field's name in the Rust lab's records.
+  // What an experiment of several runs draws as bands (runs/panel.js): the Rust lab, its record
+  // number's name, and each learning chart with its field in the lab's records.
   runCurves() {
-    return [
-      { chart: this.returnChart, x: 'episode', field: 'reward', metric: 'total_reward' },
-      { chart: this.distanceChart, x: 'episode', field: 'distance', metric: 'distance' },
-    ];
+    return {
+      lab: 'deep',
+      x: 'episode',
+      charts: [
+        { chart: this.returnChart, metric: 'total_reward' },
+        { chart: this.distanceChart, metric: 'distance' },
+      ],
+    };
   }
 
-  // The episodes a frame of any run brings (already records, by field).
+  // The episodes a frame of any run brings, named as the Rust lab's records are.
   records(frame) {
-    return frame.history;
+    return frame.history.map(({ reward, ...rest }) => ({ ...rest, total_reward: reward }));
   }
 
   beforeReset() {

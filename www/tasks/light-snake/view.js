@@ -191,6 +191,25 @@ export class View {
     };
   }
 
+  // What an experiment of several runs draws as bands (runs/panel.js): the Rust lab, its record
+  // number's name, and each learning chart with its field in the lab's records (every trial,
+  // training and greedy, as the lab records them).
+  runCurves() {
+    return {
+      lab: 'light-snake',
+      x: 'trial',
+      charts: [
+        { chart: this.rewardChart, metric: 'total_reward' },
+        { chart: this.lengthChart, metric: 'seconds' },
+      ],
+    };
+  }
+
+  // The trials a frame of any run brings, with the Rust lab's record fields.
+  records(frame) {
+    return frame.history.map(({ trial, decisions, total_reward, seconds, epsilon }) => ({ trial, decisions, total_reward, seconds, epsilon }));
+  }
+
   beforeReset() {
     this.rewardChart.clear();
     this.lengthChart.clear();

@@ -176,18 +176,22 @@ export class View {
     return this.info ? { ...config, maze: this.info.config.maze } : config;
   }
 
-  // The learning charts an experiment of several runs draws as bands (runs/panel.js): each
-  // chart, its x and field in the frames' records, and the field's name in the Rust lab's records.
+  // What an experiment of several runs draws as bands (runs/panel.js): the Rust lab, its record
+  // number's name, and each learning chart with its field in the lab's records.
   runCurves() {
-    return [
-      { chart: this.lengthChart, x: 'episode', field: 'steps', metric: 'steps' },
-      { chart: this.rewardChart, x: 'episode', field: 'reward', metric: 'total_reward' },
-    ];
+    return {
+      lab: 'maze',
+      x: 'episode',
+      charts: [
+        { chart: this.lengthChart, metric: 'steps' },
+        { chart: this.rewardChart, metric: 'total_reward' },
+      ],
+    };
   }
 
-  // The episodes a frame of any run brings, by field.
+  // The episodes a frame of any run brings, named as the Rust lab's records are.
   records(frame, info) {
-    return readRecords(frame.history, info.layout.history);
+    return readRecords(frame.history, info.layout.history).map(({ reward, ...rest }) => ({ ...rest, total_reward: reward }));
   }
 
   beforeReset() {

@@ -247,6 +247,20 @@ export class View {
 
   // Every command's reply carries the info too; a new lab id means a reset took effect (a
   // rejected setting keeps the old lab, its boards, curves and leaderboard).
+  // What an experiment of several runs draws as a band (runs/panel.js): the Rust lab's records
+  // are its curve learner's (the tabular Q-learner, this chart's), and the chart is its final
+  // length per training game.
+  runCurves() {
+    return { lab: 'snake-game', x: 'episode', charts: [{ chart: this.lengthChart, metric: 'length' }] };
+  }
+
+  // The tabular learner's games a frame of any run brings, with the Rust lab's record fields.
+  records(frame, info) {
+    const games = frame.learners?.[this.qLearner(info)]?.history;
+    if (!games) return [];
+    return readRecords(games, info.layout.history).map(({ episode, length, steps, reward, epsilon }) => ({ episode, length, steps, total_reward: reward, epsilon }));
+  }
+
   onInfo(info) {
     const fresh = info.id !== this.info?.id;
     this.info = info;
@@ -360,8 +374,8 @@ export class View {
   }
 
   // The learner whose Q-values the table shows: the tabular one, or the student's agent.
-  qLearner() {
-    return this.info.agent ? agentName(this.info.agent) : 'tabular-q';
+  qLearner(info = this.info) {
+    return info.agent ? agentName(info.agent) : 'tabular-q';
   }
 
   drawQ() {
