@@ -1,0 +1,129 @@
+// A lab's "runs" control, in Debian's headless Chromium: `runs="3"` on the maze trains three
+// seeds (three different histories, every one in the CSV with its run and seed), Pause stops
+// every run (the labs' own histories stop growing), and the band drawn on each learning chart is
+// the package's Rust summary of exactly those histories, computed again here in Node from the
+// CSV. Then the maze and crawler with `runs="8"` at desktop and phone width, for the README's
+// pictures; the frame intervals and the 8-run maze's wall-clock are reported, not gated.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { blankPage, robotScreenshot, waitUntil } from './browser.mjs';
+import { animationFrames } from './frames.mjs';
+import * as wasm from '../../pkg/node.js';
+import { summarize } from '../../www/runs/summarize.js';
+
+const PAGE = '/runs-test.html';
+const html = (task, runs, extra = '') => `<!doctype html><meta charset="utf-8"><meta name="viewport" content="width=device-width">
+<script type="module" src="/www/snake-lab.js"></script><snake-lab task="${task}" runs="${runs}" ${extra}></snake-lab>`;
+
+async function labPage(task, runs, extra = '', viewport = null) {
+  const { page, problems, url } = await blankPage(viewport ? { viewport } : {});
+  await page.route(`**${PAGE}`, (route) => route.fulfill({ contentType: 'text/html', body: html(task, runs, extra) }));
+  await page.goto(url(PAGE));
+  await page.waitForFunction(() => document.querySelector('snake-lab')?.runsPanel?.runSet?.seeds);
+  return { page, problems };
+}
+
+// Each run's records kept by the page, and the steps the runs have taken.
+const runCounts = (page) => page.evaluate(() => {
+  const { records, runSet } = document.querySelector('snake-lab').runsPanel;
+  return { records: records.runs.map((r) => r.count), steps: [...runSet.steps] };
+});
+
+// The CSV the Download CSV button gets: every run's episodes, run and seed first.
+const csvFiles = (page) => page.evaluate(() => document.querySelector('snake-lab').command('historyCsv'));
+
+// The merged maze CSV as the summary's histories (the maze view names `reward` `total_reward`,
+// as the Rust lab's records do), by run.
+function historiesFromCsv(csv, runs) {
+  const [header, ...rows] = csv.trim().split('\n');
+  const names = header.split(',');
+  assert.deepEqual(names.slice(0, 3), ['run', 'seed', 'episode']);
+  const out = Array.from({ length: runs }, () => ({ seed: null, first: null, fields: {} }));
+  for (const row of rows) {
+    const values = row.split(',').map(Number);
+    const run = out[values[0]];
+    run.seed = values[1];
+    run.first ??= values[2];
+    names.slice(3).forEach((name, i) => {
+      const field = name === 'reward' ? 'total_reward' : name;
+      (run.fields[field] ??= []).push(values[3 + i]);
+    });
+  }
+  return out;
+}
+
+test('runs="3" on the maze: three seeds, every run in the CSV, Pause stops all, the band is the package summary of their histories', { timeout: 180000 }, async () => {
+  const { page, problems } = await labPage('maze', 3, 'speed="max"');
+  const lab = page.locator('snake-lab');
+  const seeds = await page.evaluate(() => document.querySelector('snake-lab').runsPanel.runSet.seeds);
+  assert.equal(seeds.length, 3);
+  assert.deepEqual(seeds, [seeds[0], seeds[0] + 1, seeds[0] + 2]);
+  await lab.getByRole('button', { name: 'Train', exact: true }).click();
+  await waitUntil('every run has 40 episodes', async () => (await runCounts(page)).records.every((n) => n >= 40), { timeout: 60000 });
+
+  // Pause stops every run: once no request is in flight, no run's lab (asked for its own
+  // history) nor the page's records move over the next 60 animation frames.
+  await lab.getByRole('button', { name: 'Pause' }).click();
+  await page.waitForFunction(() => { const l = document.querySelector('snake-lab'); return !l.hasAttribute('running') && !l.inFlight; });
+  const paused = await runCounts(page);
+  const [before] = await csvFiles(page);
+  await animationFrames(page, 60);
+  assert.deepEqual(await runCounts(page), paused, 'a run trained on after Pause');
+  const [file] = await csvFiles(page);
+  assert.equal(file.csv, before.csv, "a run's lab trained on after Pause");
+
+  // The CSV holds every run, each its own history under its own seed.
+  assert.equal(file.file, 'maze-episodes.csv');
+  const histories = historiesFromCsv(file.csv, 3);
+  assert.deepEqual(histories.map((h) => h.seed), seeds);
+  assert.deepEqual(histories.map((h) => h.fields.steps.length), paused.records);
+  const starts = histories.map((h) => JSON.stringify(h.fields.steps.slice(0, 40)));
+  assert.equal(new Set(starts).size, 3, 'two runs have the same first 40 episodes');
+
+  // The band drawn is the package's summary of exactly those histories.
+  await page.waitForFunction(() => {
+    const panel = document.querySelector('snake-lab').runsPanel;
+    return panel.drawn?.records === panel.records && !panel.inFlight && !panel.timer;
+  }, null, { timeout: 20000 });
+  const drawn = await page.evaluate(() => {
+    const panel = document.querySelector('snake-lab').runsPanel;
+    return { request: panel.drawn.request, bands: panel.bands.map((b) => ({ metric: b.metric, ...b.chart.data })), finals: panel.finals.textContent };
+  });
+  assert.deepEqual(drawn.request.runs.map(({ seed, first, fields }) => ({ seed, first, fields })), histories, 'the summarised histories are not the CSV');
+  const expected = summarize(wasm, drawn.request);
+  assert.deepEqual(drawn.bands.map((b) => b.metric), ['steps', 'total_reward']);
+  drawn.bands.forEach((band, i) => {
+    const { x, points } = expected[i].settings[0].curve;
+    assert.ok(x.length >= 2, `${band.metric}: a curve of ${x.length} points`);
+    assert.deepEqual(band.x, x, `${band.metric}: x`);
+    assert.deepEqual(band.centre, points.map((p) => p.iqm), `${band.metric}: the IQM drawn`);
+    assert.deepEqual(band.low, points.map((p) => p.iqm_interval.low), `${band.metric}: the band's low edge`);
+    assert.deepEqual(band.high, points.map((p) => p.iqm_interval.high), `${band.metric}: the band's high edge`);
+    assert.ok(points.some((p) => p.iqm_interval.high > p.iqm_interval.low), `${band.metric}: a band of no width`);
+  });
+  for (const run of expected[0].settings[0].runs) assert.ok(drawn.finals.includes(String(run.seed)), `finals table lacks seed ${run.seed}`);
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+// The pictures of the maze and the crawler with 8 runs (band, seed lines, finals), desktop and
+// 390 px wide, into target/screenshots/; with the frame intervals while the 8 runs train.
+for (const task of ['maze', 'crawler']) {
+  test(`runs="8" on the ${task}: band, seed lines and finals, desktop and 390 px wide`, { timeout: 300000 }, async () => {
+    for (const [name, viewport] of [['', { width: 1150, height: 1000 }], ['-390px', { width: 390, height: 900 }]]) {
+      const { page, problems } = await labPage(task, 8, `speed="max"${task === 'crawler' ? ' budget="2000"' : ''}`, viewport);
+      const t0 = Date.now();
+      await page.locator('snake-lab').getByRole('button', { name: 'Train', exact: true }).click();
+      await page.locator('snake-lab').locator('[data-act=seed-lines]').check();
+      await page.waitForFunction(() => document.querySelector('snake-lab').frameTimes.length > 0);
+      const enough = task === 'maze' ? 40 : 3;
+      await waitUntil(`every run has ${enough} episodes`, async () => (await runCounts(page)).records.every((n) => n >= enough), { timeout: 240000, interval: 250 });
+      const frames = await page.evaluate(() => document.querySelector('snake-lab').frameStats());
+      await page.waitForFunction(() => document.querySelector('snake-lab').runsPanel.drawn, null, { timeout: 20000 });
+      console.log(`${task}, 8 runs${name}: ${enough} episodes in every run after ${Date.now() - t0} ms; frame intervals while training (reported, not gated): ${JSON.stringify(frames)}`);
+      await robotScreenshot(page.locator('snake-lab'), `${task}-runs8${name}`);
+      assert.deepEqual(problems, []);
+      await page.close();
+    }
+  });
+}
