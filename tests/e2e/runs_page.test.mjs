@@ -87,10 +87,16 @@ test('runs="3" on the maze: three seeds, every run in the CSV, Pause stops all, 
   }, null, { timeout: 20000 });
   const drawn = await page.evaluate(() => {
     const panel = document.querySelector('snake-lab').runsPanel;
-    return { request: panel.drawn.request, bands: panel.bands.map((b) => ({ metric: b.metric, ...b.chart.data })), finals: panel.finals.textContent };
+    const { news: _, ...request } = panel.drawn.request;
+    return {
+      request,
+      runs: panel.drawn.records.histories(request.seeds, request.steps),
+      bands: panel.bands.map((b) => ({ metric: b.metric, ...b.chart.data })),
+      finals: panel.finals.textContent,
+    };
   });
-  assert.deepEqual(drawn.request.runs.map(({ seed, first, fields }) => ({ seed, first, fields })), histories, 'the summarised histories are not the CSV');
-  const expected = summarize(wasm, drawn.request);
+  assert.deepEqual(drawn.runs.map(({ seed, first, fields }) => ({ seed, first, fields })), histories, 'the summarised histories are not the CSV');
+  const expected = summarize(wasm, { ...drawn.request, runs: histories.map((h, run) => ({ ...h, steps: drawn.request.steps[run] })) });
   assert.deepEqual(drawn.bands.map((b) => b.metric), ['steps', 'total_reward']);
   drawn.bands.forEach((band, i) => {
     const { x, points } = expected[i].settings[0].curve;

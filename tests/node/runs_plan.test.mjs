@@ -55,5 +55,14 @@ test("a run's history: its seed, steps, first record and every field's values in
   assert.deepEqual(records.at(0, 'steps', [2, 3, 4]), [30, 20, null]);
   assert.deepEqual(records.at(1, 'steps', [3, 4]), [null, 9]);
   assert.equal(records.shortest, 1);
+
+  // Handed on in pieces, the copy has the same histories.
+  const copy = new RunRecords(2, 'episode');
+  copy.append(records.news());
+  records.add(1, [{ episode: 5, steps: 8, total_reward: 2 }]);
+  copy.append(records.news());
+  assert.deepEqual(copy.histories([5, 6], [90, 12]), records.histories([5, 6], [90, 12]));
+  assert.deepEqual(records.news().map((n) => n.count), [0, 0]);
+  assert.throws(() => copy.append([{ first: 1, from: 0, count: 0, fields: {} }, { first: 4, from: 0, count: 0, fields: {} }]), /^Error: run 0: records from 0 after 3$/);
   assert.deepEqual([1, 200, 201, 5000].map((n) => curveEvery(n)), [1, 1, 2, 25]);
 });

@@ -18,6 +18,9 @@ const RESAMPLES = 2000;
 // Records a run's final value averages, the Rust experiment's default.
 const FINAL_RECORDS = 10;
 
+// Names each experiment's records for the summary worker's copy.
+let nextRecordsId = 1;
+
 const fixed = (v) => (v == null || Number.isNaN(v) ? '–' : Math.abs(v) >= 100 ? v.toFixed(0) : v.toFixed(2));
 
 export class RunsPanel {
@@ -77,14 +80,16 @@ export class RunsPanel {
       this.element.hidden = true;
       return startOne();
     }
+    // One core is left to the page (its clock, drawing and the summary): on two cores, two busy
+    // run workers made its frames 180 ms apart where one kept them at 16.7 ms (8 maze runs).
     const cores = navigator.hardwareConcurrency || 1;
-    this.runSet = new RunSet(this.url('./worker.js'), { runs, cores, onRunFrame: (run, frame, info) => this.onRunFrame(run, frame, info) });
+    this.runSet = new RunSet(this.url('./worker.js'), { runs, cores: Math.max(1, cores - 1), onRunFrame: (run, frame, info) => this.onRunFrame(run, frame, info) });
     this.records = new RunRecords(runs, this.curves().x);
     this.element.hidden = false;
     const { workerCount } = this.runSet;
     const [least, most] = [Math.floor(runs / workerCount), Math.ceil(runs / workerCount)];
     const share = runs === workerCount ? 'one run each' : `runs dealt out in turn (run i to worker i mod ${workerCount}), each worker stepping its ${least === most ? most : `${least} or ${most}`} runs one after another within every frame's budget`;
-    this.note.textContent = `${runs} runs in ${workerCount} worker${workerCount === 1 ? '' : 's'} (this browser reports ${cores} logical cores): ${share}. `
+    this.note.textContent = `${runs} runs in ${workerCount} worker${workerCount === 1 ? '' : 's'} (this browser reports ${cores} logical cores; one is left to the page): ${share}. `
       + 'Every run is saved in this browser; on reload every run continues. The band and the finals are the package\'s Rust experiment summary of the runs\' recorded histories.';
     return this.runSet;
   }
@@ -159,11 +164,19 @@ export class RunsPanel {
   request() {
     const { lab, x } = this.curves();
     const { seed: _, ...config } = this.runSet.infos[0]?.config ?? {};
-    const { seeds, steps } = this.runSet;
+    const { seeds } = this.runSet;
+    const steps = [...this.runSet.steps];
+    // The summary worker keeps its own copy of the records: it is handed what is new, or all
+    // of them when it is a new worker (the last one stopped).
+    const worker = this.summaries.ensure();
+    if (this.records.worker !== worker) {
+      this.records.resend();
+      Object.assign(this.records, { id: nextRecordsId++, worker });
+    }
     return {
-      lab, x, config, seeds, metrics: this.bands.map((b) => b.metric),
+      lab, x, config, seeds, steps, metrics: this.bands.map((b) => b.metric),
       curveEvery: curveEvery(this.records.shortest), resamples: RESAMPLES, seed: 0, finalRecords: FINAL_RECORDS,
-      runs: this.records.histories(seeds, steps),
+      records: this.records.id, news: this.records.news(),
     };
   }
 

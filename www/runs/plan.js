@@ -64,11 +64,13 @@ export function mergeRunCsv(answers, seeds) {
 
 // Each run's records as the view names them from its frames (`records(frame, info)`: objects
 // keyed by the Rust lab's record fields, with the record number under `x`), kept by field in
-// arrival order, as the summary reads a run's history.
+// arrival order, as the summary reads a run's history. The page keeps one (for the seed lines
+// and the test) and hands the summary worker, which keeps another, only what is new since its
+// last request (`news()`, `append`), so a long experiment is not copied to it again and again.
 export class RunRecords {
   constructor(runs, x) {
     this.x = x;
-    this.runs = Array.from({ length: runs }, () => ({ first: null, count: 0, fields: {} }));
+    this.runs = Array.from({ length: runs }, () => ({ first: null, count: 0, fields: {}, sent: 0 }));
   }
 
   add(run, records) {
@@ -80,6 +82,36 @@ export class RunRecords {
         if (field !== this.x) (kept.fields[field] ??= []).push(value);
       }
     }
+  }
+
+  // Every run's records not yet handed on, as `{first, count, fields}` (first: the first
+  // record's number), marked handed on.
+  news() {
+    return this.runs.map((kept) => {
+      const from = kept.sent;
+      kept.sent = kept.count;
+      const fields = Object.fromEntries(Object.entries(kept.fields).map(([name, values]) => [name, values.slice(from)]));
+      return { first: kept.first ?? 1, from, count: kept.count - from, fields };
+    });
+  }
+
+  // Appends what another RunRecords' `news()` gave, in order.
+  append(news) {
+    news.forEach(({ first, from, count, fields }, run) => {
+      const kept = this.runs[run];
+      if (from !== kept.count) throw new Error(`run ${run}: records from ${from} after ${kept.count}`);
+      kept.first ??= first;
+      kept.count += count;
+      for (const [name, values] of Object.entries(fields)) {
+        const column = (kept.fields[name] ??= []);
+        for (const v of values) column.push(v);
+      }
+    });
+  }
+
+  // Hands everything on again with the next `news()` (the copy was lost: its worker stopped).
+  resend() {
+    for (const kept of this.runs) kept.sent = 0;
   }
 
   // Every run's history: its seed and steps (of `seeds`, `steps`), the number of its first

@@ -1,7 +1,7 @@
 // The page's way to the Rust experiment summary (summary-worker.js): `summarize(request)`
 // resolves to what the package's summary of those recorded runs is, or rejects with why not.
-// One request at a time; a newer one replaces a waiting one (the panel asks again as runs
-// train, and only the latest answer is drawn).
+// The panel sends one request at a time, in order (each hands on the records new since the
+// last).
 import { startModuleWorker } from '../module-worker.js';
 
 export class Summaries {
@@ -10,24 +10,35 @@ export class Summaries {
     this.worker = null;
     this.nextId = 1;
     this.pending = new Map();
+    // Counts the workers started: a new one holds no records yet.
+    this.started = 0;
+  }
+
+  // Starts the worker if it is not running; returns which worker (by `started`) will answer.
+  ensure() {
+    if (!this.worker) this.start();
+    return this.started;
+  }
+
+  start() {
+    this.started++;
+    this.worker = startModuleWorker(this.url);
+    this.worker.onmessage = ({ data }) => {
+      const waiter = this.pending.get(data.id);
+      this.pending.delete(data.id);
+      if (data.error) waiter?.reject(new Error(data.error));
+      else waiter?.resolve(data.summary);
+    };
+    this.worker.onerror = (e) => {
+      e.preventDefault?.();
+      for (const { reject } of this.pending.values()) reject(new Error(`the summary worker stopped: ${e.message || 'it could not load'}`));
+      this.pending.clear();
+      this.worker = null;
+    };
   }
 
   summarize(request) {
-    if (!this.worker) {
-      this.worker = startModuleWorker(this.url);
-      this.worker.onmessage = ({ data }) => {
-        const waiter = this.pending.get(data.id);
-        this.pending.delete(data.id);
-        if (data.error) waiter?.reject(new Error(data.error));
-        else waiter?.resolve(data.summary);
-      };
-      this.worker.onerror = (e) => {
-        e.preventDefault?.();
-        for (const { reject } of this.pending.values()) reject(new Error(`the summary worker stopped: ${e.message || 'it could not load'}`));
-        this.pending.clear();
-        this.worker = null;
-      };
-    }
+    this.ensure();
     const id = this.nextId++;
     return new Promise((resolve, reject) => {
       this.pending.set(id, { resolve, reject });
@@ -38,6 +49,7 @@ export class Summaries {
   terminate() {
     this.worker?.terminate();
     this.worker = null;
+    this.started++;
     for (const { reject } of this.pending.values()) reject(new Error('the experiment was replaced'));
     this.pending.clear();
   }
