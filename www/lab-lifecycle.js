@@ -136,7 +136,7 @@ export const lifecycleMethods = {
   // that many runs on those seeds; else the runs control's count, from the config's seed on.
   async init(config) {
     const { task, seeds } = splitExperiment(config);
-    const runs = this.runsPanel.want(seeds?.length ?? this.runsPanel.wanted);
+    const runs = this.runsPanel.runsFor(task, seeds);
     if (runs !== (this.worker?.runs ?? 1)) this.replaceWorker();
     this.runsPanel.beforeBuild();
     const message = runs > 1 ? { config: task, seeds } : { config: seeds ? { ...task, seed: seeds[0] } : task };
@@ -153,6 +153,7 @@ export const lifecycleMethods = {
     }
     this.config = config;
     this.clearError();
+    this.runsPanel.remember(task);
     this.runsPanel.afterBuild();
   },
 

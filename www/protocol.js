@@ -17,6 +17,8 @@
  * @property {number} id request id, echoed in the reply
  * @property {string} task a name in tasks/registry.js
  * @property {object} config the task's own config object, passed to its `create`
+ * @property {number} [run] which of the labs this worker holds (an experiment's run,
+ *   runs/run-set.js); default 0. Every request may carry it.
  */
 
 /**
@@ -183,7 +185,14 @@
  *   for the canvas's text alternative (a11y.js); '' to fall back to the canvas's figure caption
  *   or the status line;
  * - `redraw()` (optional): draws its canvases again after a colour-scheme change (theme.js), for
- *   a paused lab; a view without it is redrawn in the new palette by its next frame.
+ *   a paused lab; a view without it is redrawn in the new palette by its next frame;
+ * - `runCurves()` and `records(frame, info)` (optional, together): what an experiment of several
+ *   runs (runs/panel.js) draws as bands. `runCurves()` gives `{lab, x, charts}`: the Rust lab's
+ *   name (`maze`, `deep`, `light-snake`, `snake-game`), the record number's field (`episode`,
+ *   `trial`) and each learning chart as `{chart, metric}` (its LiveChart and the field of the
+ *   lab's records it plots); `records(frame, info)` gives the records a frame of any run brings,
+ *   as objects keyed by the Rust lab's record fields and `x`. A view without them has no runs
+ *   control.
  *
  * The element reads the first config from the page's hash (a shared link, share.js), else from
  * its `config` attribute (embed code, JSON), and only else calls `configFromAttributes`.

@@ -108,6 +108,25 @@ test('runs="3" on the maze: three seeds, every run in the CSV, Pause stops all, 
     assert.ok(points.some((p) => p.iqm_interval.high > p.iqm_interval.low), `${band.metric}: a band of no width`);
   });
   for (const run of expected[0].settings[0].runs) assert.ok(drawn.finals.includes(String(run.seed)), `finals table lacks seed ${run.seed}`);
+
+  // The canvas shows the seed chosen in the menu: the view gets that run's lab.
+  await lab.locator('[data-act=shown-seed]').selectOption({ label: `seed ${seeds[2]}` });
+  await page.waitForFunction((seed) => document.querySelector('snake-lab').view.info.config.seed === seed, seeds[2]);
+
+  // Copy link carries the runs' seeds; a page opened at it (whose own `runs` says 1) builds
+  // the same three runs.
+  await lab.getByRole('button', { name: 'Copy link' }).click();
+  const link = await lab.locator('textarea.shared').inputValue();
+  const shared = JSON.parse(new URLSearchParams(new URL(link).hash.slice(1)).get('maze'));
+  assert.deepEqual(shared.experiment, { seeds });
+  assert.equal(shared.seed, seeds[0]);
+  const other = await blankPage();
+  await other.page.route(`**${PAGE}`, (route) => route.fulfill({ contentType: 'text/html', body: html('maze', 1) }));
+  await other.page.goto(link);
+  await other.page.waitForFunction(() => document.querySelector('snake-lab')?.runsPanel?.runSet?.seeds);
+  assert.deepEqual(await other.page.evaluate(() => document.querySelector('snake-lab').runsPanel.runSet.seeds), seeds);
+  assert.deepEqual(other.problems, []);
+  await other.page.close();
   assert.deepEqual(problems, []);
   await page.close();
 });

@@ -61,6 +61,33 @@ export class RunsPanel {
     return this.wanted;
   }
 
+  // The runs a build of `config` has: a link's seeds, else (a page opening on a saved lab,
+  // without a `runs` attribute) as many as were saved, else the control's.
+  runsFor(config, seeds) {
+    if (seeds) return this.want(seeds.length);
+    if (config.restore && config.store && !this.lab.hasAttribute('runs')) {
+      let saved = null;
+      try {
+        saved = Number(localStorage.getItem(`snakelab-runs:${config.store}`));
+      } catch {
+        // No local storage: one run continues.
+      }
+      if (Number.isInteger(saved) && saved > 1 && saved <= MAX_RUNS) return this.want(saved);
+    }
+    return this.wanted;
+  }
+
+  // A saved lab continues with the runs it had: its count is kept beside its saves.
+  remember(config) {
+    if (!config.store) return;
+    try {
+      if (this.wanted > 1) localStorage.setItem(`snakelab-runs:${config.store}`, String(this.wanted));
+      else localStorage.removeItem(`snakelab-runs:${config.store}`);
+    } catch {
+      // A browser that keeps no local storage continues one run, as the note does not promise.
+    }
+  }
+
   // The control changed: the lab is rebuilt with that many runs.
   setRuns(value) {
     try {
