@@ -109,6 +109,22 @@ test('runs="3" on the maze: three seeds, every run in the CSV, Pause stops all, 
   });
   for (const run of expected[0].settings[0].runs) assert.ok(drawn.finals.includes(String(run.seed)), `finals table lacks seed ${run.seed}`);
 
+  // And it is what the package's own Experiment of those seeds reports, trained here in Node as
+  // far as the page's furthest run (a curve's point at a record number is the same however far
+  // the runs went: each is drawn from its own stream).
+  const { config, resamples, finalRecords, seed, steps } = drawn.request;
+  const experiment = new wasm.Experiment({ lab: 'maze', config, seeds, metric: 'steps', curve_every: 1, resamples, permutations: resamples, final_records: finalRecords, seed });
+  for (let left = Math.max(...steps); left > 0; left -= 1_000_000) experiment.advance(Math.min(left, 1_000_000));
+  const own = experiment.summary().settings[0].curve;
+  experiment.free();
+  const ownAt = new Map(own.x.map((n, i) => [n, own.points[i]]));
+  const band = drawn.bands[0];
+  band.x.forEach((n, i) => {
+    const point = ownAt.get(n);
+    assert.ok(point, `the Experiment has no point at episode ${n}`);
+    assert.deepEqual([band.centre[i], band.low[i], band.high[i]], [point.iqm, point.iqm_interval.low, point.iqm_interval.high], `episode ${n}`);
+  });
+
   // The canvas shows the seed chosen in the menu: the view gets that run's lab.
   await lab.locator('[data-act=shown-seed]').selectOption({ label: `seed ${seeds[2]}` });
   await page.waitForFunction((seed) => document.querySelector('snake-lab').view.info.config.seed === seed, seeds[2]);

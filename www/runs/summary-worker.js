@@ -6,18 +6,24 @@
 // saying so: the page then draws no band rather than one of its own.
 import init, * as wasm from '../wasm.js';
 import { RunRecords } from './plan.js';
-import { summarize } from './summarize.js';
+import { recordFields, summarize } from './summarize.js';
 
 const ready = init();
 let kept = null;
+// The lab's record fields in its order, per experiment (a lab is built once to read them).
+let fields = null;
 
 self.onmessage = async ({ data: { id, request } }) => {
   try {
     const { records, news, x, seeds, steps, ...rest } = request;
-    if (kept?.id !== records) kept = Object.assign(new RunRecords(seeds.length, x), { id: records });
+    if (kept?.id !== records) {
+      kept = Object.assign(new RunRecords(seeds.length, x), { id: records });
+      fields = null;
+    }
     kept.append(news);
     await ready;
-    self.postMessage({ id, summary: summarize(wasm, { ...rest, seeds, runs: kept.histories(seeds, steps) }) });
+    fields ??= recordFields(wasm, rest.lab, rest.config, seeds[0]);
+    self.postMessage({ id, summary: summarize(wasm, { ...rest, seeds, runs: kept.histories(seeds, steps) }, fields) });
   } catch (err) {
     self.postMessage({ id, error: err?.message ?? String(err) });
   }
