@@ -147,6 +147,19 @@ test('runs="3" on the maze: three seeds, every run in the CSV, Pause stops all, 
   await page.close();
 });
 
+test('a bad runs attribute is named in the lab, which builds one run', async () => {
+  const { page, url } = await blankPage();
+  await page.route(`**${PAGE}`, (route) => route.fulfill({ contentType: 'text/html', body: html('maze', 'eight') }));
+  await page.goto(url(PAGE));
+  await page.waitForFunction(() => document.querySelector('snake-lab')?.view?.frame);
+  const state = await page.evaluate(() => {
+    const lab = document.querySelector('snake-lab');
+    return { error: lab.shadowRoot.querySelector('.error').textContent, runSet: Boolean(lab.runsPanel.runSet), panel: lab.runsPanel.element.hidden };
+  });
+  assert.deepEqual(state, { error: "runs must be a whole number from 1 to 64, got 'eight'", runSet: false, panel: true });
+  await page.close();
+});
+
 // The pictures of the maze and the crawler with 8 runs (band, seed lines, finals), desktop and
 // 390 px wide, into target/screenshots/; with the frame intervals while the 8 runs train.
 for (const task of ['maze', 'crawler']) {
