@@ -39,9 +39,10 @@ export function sharedConfig(lab) {
   const { experiment: _, ...config } = lab.config ?? {};
   const seed = config.seed ?? lab.effectiveConfig?.seed;
   if (seed !== undefined) config.seed = seed;
-  // Several runs: their seeds, so the link builds the same experiment (runs/plan.js).
+  // Several runs: their seeds, so the link builds the same experiment (runs/plan.js), and the
+  // first run's as the config's (the shown run may be another).
   const experiment = lab.runsPanel?.shared();
-  if (experiment) config.experiment = experiment;
+  if (experiment) Object.assign(config, { seed: experiment.seeds[0], experiment });
   return lab.view.sharedConfig?.(config) ?? config;
 }
 
