@@ -176,6 +176,14 @@ for (const task of ['maze', 'crawler']) {
       await page.waitForFunction(() => document.querySelector('snake-lab').runsPanel.drawn, null, { timeout: 20000 });
       console.log(`${task}, 8 runs${name}: ${enough} episodes in every run after ${Date.now() - t0} ms; frame intervals while training (reported, not gated): ${JSON.stringify(frames)}`);
       await robotScreenshot(page.locator('snake-lab'), `${task}-runs8${name}`);
+      // The experiment's wall-clock (desktop only): every run at a number of steps (the crawler
+      // at its budget).
+      if (name === '') {
+        const steps = task === 'maze' ? 200000 : 2000;
+        await waitUntil(`every run has taken ${steps} steps`, async () => (await runCounts(page)).steps.every((n) => n >= steps), { timeout: 240000, interval: 250 });
+        const at = await runCounts(page);
+        console.log(`${task}, 8 runs: ${steps} steps in every run after ${Date.now() - t0} ms (reported, not gated); episodes per run ${JSON.stringify(at.records)}`);
+      }
       assert.deepEqual(problems, []);
       await page.close();
     }

@@ -115,7 +115,9 @@ export class RunsPanel {
     this.element.hidden = false;
     const { workerCount } = this.runSet;
     const [least, most] = [Math.floor(runs / workerCount), Math.ceil(runs / workerCount)];
-    const share = runs === workerCount ? 'one run each' : `runs dealt out in turn (run i to worker i mod ${workerCount}), each worker stepping its ${least === most ? most : `${least} or ${most}`} runs one after another within every frame's budget`;
+    const share = runs === workerCount ? 'one run each'
+      : workerCount === 1 ? `it steps the ${runs} runs one after another within every frame's budget`
+        : `runs dealt out in turn (run i to worker i mod ${workerCount}), each worker stepping its ${least === most ? most : `${least} or ${most}`} runs one after another within every frame's budget`;
     this.note.textContent = `${runs} runs in ${workerCount} worker${workerCount === 1 ? '' : 's'} (this browser reports ${cores} logical cores; one is left to the page): ${share}. `
       + 'Every run is saved in this browser; on reload every run continues. The band and the finals are the package\'s Rust experiment summary of the runs\' recorded histories.';
     return this.runSet;
