@@ -7,7 +7,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { blankPage, robotScreenshot, waitUntil } from './browser.mjs';
-import { animationFrames } from './frames.mjs';
+import { animationFrames, frameStats, recordFrames } from './frames.mjs';
 import * as wasm from '../../pkg/node.js';
 import { summarize } from '../../www/runs/summarize.js';
 
@@ -172,9 +172,12 @@ for (const task of ['maze', 'crawler']) {
       await page.waitForFunction(() => document.querySelector('snake-lab').frameTimes.length > 0);
       const enough = task === 'maze' ? 40 : 3;
       await waitUntil(`every run has ${enough} episodes`, async () => (await runCounts(page)).records.every((n) => n >= enough), { timeout: 240000, interval: 250 });
-      const frames = await page.evaluate(() => document.querySelector('snake-lab').frameStats());
       await page.waitForFunction(() => document.querySelector('snake-lab').runsPanel.drawn, null, { timeout: 20000 });
-      console.log(`${task}, 8 runs${name}: ${enough} episodes in every run after ${Date.now() - t0} ms; frame intervals while training (reported, not gated): ${JSON.stringify(frames)}`);
+      // Every animation frame's interval over 5 s while the 8 runs train and the band refreshes.
+      await recordFrames(page);
+      await page.waitForTimeout(5000);
+      const frames = await frameStats(page);
+      console.log(`${task}, 8 runs${name}: ${enough} episodes in every run after ${Date.now() - t0} ms; frame intervals over 5 s of training (reported, not gated): ${JSON.stringify(frames)}`);
       await robotScreenshot(page.locator('snake-lab'), `${task}-runs8${name}`);
       // The experiment's wall-clock (desktop only): every run at a number of steps (the crawler
       // at its budget).

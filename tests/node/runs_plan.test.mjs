@@ -64,5 +64,5 @@ test("a run's history: its seed, steps, first record and every field's values in
   assert.deepEqual(copy.histories([5, 6], [90, 12]), records.histories([5, 6], [90, 12]));
   assert.deepEqual(records.news().map((n) => n.count), [0, 0]);
   assert.throws(() => copy.append([{ first: 1, from: 0, count: 0, fields: {} }, { first: 4, from: 0, count: 0, fields: {} }]), /^Error: run 0: records from 0 after 3$/);
-  assert.deepEqual([1, 200, 201, 5000].map((n) => curveEvery(n)), [1, 1, 2, 25]);
+  assert.deepEqual([1, 120, 121, 5000].map((n) => curveEvery(n)), [1, 1, 2, 42]);
 });

@@ -12,7 +12,7 @@ import { RunSet } from './run-set.js';
 import { Summaries } from './summary.js';
 
 // How often the band is recomputed while the runs train.
-const REFRESH_MS = 500;
+const REFRESH_MS = 1000;
 // Bootstrap resamples per interval, the Rust experiment's default.
 const RESAMPLES = 2000;
 // Records a run's final value averages, the Rust experiment's default.

@@ -74,13 +74,15 @@ export class RunRecords {
   }
 
   add(run, records) {
+    if (records.length === 0) return;
     const kept = this.runs[run];
-    for (const record of records) {
-      kept.first ??= record[this.x];
-      kept.count++;
-      for (const [field, value] of Object.entries(record)) {
-        if (field !== this.x) (kept.fields[field] ??= []).push(value);
-      }
+    kept.first ??= records[0][this.x];
+    kept.count += records.length;
+    // Records of one frame have the same fields: a column at a time.
+    for (const field of Object.keys(records[0])) {
+      if (field === this.x) continue;
+      const column = (kept.fields[field] ??= []);
+      for (const record of records) column.push(record[field]);
     }
   }
 
@@ -134,6 +136,6 @@ export class RunRecords {
 
 // A summary curve's record numbers are every `every`-th; this keeps a chart at about `points`
 // points however long the runs train.
-export function curveEvery(records, points = 200) {
+export function curveEvery(records, points = 120) {
   return Math.max(1, Math.ceil(records / points));
 }
