@@ -1,7 +1,8 @@
 // An experiment's runs behind the one-worker interface the element talks to (postMessage,
 // onmessage, onerror, onmessageerror, terminate), so the element's clock, requests, Pause and
 // Reset work on every run at once. Each run is the task's lab on its own seed, in one of at most
-// `navigator.hardwareConcurrency` module workers (www/worker.js, one wasm instance each); with
+// `cores` module workers (www/worker.js, one wasm instance each; the panel gives
+// `navigator.hardwareConcurrency - 1`, at least 1, leaving a core to the page); with
 // more runs than workers a worker holds several (run i in worker i mod workers, plan.js) and
 // steps them in turn, each with its share of the frame's budget.
 //
