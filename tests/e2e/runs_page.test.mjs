@@ -147,6 +147,30 @@ test('runs="3" on the maze: three seeds, every run in the CSV, Pause stops all, 
   await page.close();
 });
 
+test('every run of an experiment is saved, and a reload continues every one', { timeout: 120000 }, async () => {
+  const { page, problems } = await labPage('maze', 3, 'speed="max"');
+  await page.locator('snake-lab').getByRole('button', { name: 'Train', exact: true }).click();
+  // Saves come every few seconds while a lab trains: train until every run has saved.
+  await waitUntil('every run has saved', () => page.evaluate(async () => {
+    const lab = document.querySelector('snake-lab');
+    return lab.runsPanel.runSet.infos.length === 3 && (await Promise.all([0, 1, 2].map((run) => lab.runsPanel.runSet.toRun(run, { type: 'command', name: 'savedStatus', args: {} }))))
+      .every((reply) => reply.result?.savedAt);
+  }), { timeout: 60000, interval: 500 });
+  await page.locator('snake-lab').getByRole('button', { name: 'Pause' }).click();
+  const seeds = await page.evaluate(() => document.querySelector('snake-lab').runsPanel.runSet.seeds);
+  await page.reload();
+  await page.waitForFunction(() => document.querySelector('snake-lab')?.runsPanel?.runSet?.infos.every((info) => info));
+  const after = await page.evaluate(() => {
+    const { runSet, records } = document.querySelector('snake-lab').runsPanel;
+    return { seeds: runSet.seeds, restored: runSet.infos.map((info) => info.restored), records: records.runs.map((r) => r.count) };
+  });
+  assert.deepEqual(after.seeds, seeds);
+  assert.deepEqual(after.restored, [true, true, true], 'a run started over instead of continuing its save');
+  assert.ok(after.records.every((n) => n > 0), `restored runs' episodes: ${after.records}`);
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
 test('a bad runs attribute is named in the lab, which builds one run', async () => {
   const { page, url } = await blankPage();
   await page.route(`**${PAGE}`, (route) => route.fulfill({ contentType: 'text/html', body: html('maze', 'eight') }));
