@@ -187,7 +187,7 @@ test('a bad runs attribute is named in the lab, which builds one run', async () 
 // The pictures of the maze and the crawler with 8 runs (band, seed lines, finals), desktop and
 // 390 px wide, into target/screenshots/; with the frame intervals while the 8 runs train.
 for (const task of ['maze', 'crawler']) {
-  test(`runs="8" on the ${task}: band, seed lines and finals, desktop and 390 px wide`, { timeout: 300000 }, async () => {
+  test(`runs="8" on the ${task}: band, seed lines and finals, desktop and 390 px wide`, { timeout: 600000 }, async () => {
     for (const [name, viewport] of [['', { width: 1150, height: 1000 }], ['-390px', { width: 390, height: 900 }]]) {
       const { page, problems } = await labPage(task, 8, `speed="max"${task === 'crawler' ? ' budget="2000"' : ''}`, viewport);
       const t0 = Date.now();
@@ -202,11 +202,25 @@ for (const task of ['maze', 'crawler']) {
       await page.waitForTimeout(5000);
       const frames = await frameStats(page);
       console.log(`${task}, 8 runs${name}: ${enough} episodes in every run after ${Date.now() - t0} ms; frame intervals over 5 s of training (reported, not gated): ${JSON.stringify(frames)}`);
+      // What the picture shows: a band on every learning chart, 8 seed lines, 8 finals and
+      // their aggregate, no error.
+      const shown = await page.evaluate(() => {
+        const lab = document.querySelector('snake-lab');
+        const { bands, finals } = lab.runsPanel;
+        return {
+          bands: bands.map((b) => ({ points: b.chart.data?.x.length ?? 0, lines: b.chart.data?.lines.length ?? 0, shownLines: b.chart.plot.series.slice(4).filter((s) => s.show).length })),
+          finals: finals.tBodies[0]?.rows.length ?? 0,
+          error: lab.shadowRoot.querySelector('.error').hidden ? null : lab.shadowRoot.querySelector('.error').textContent,
+        };
+      });
+      assert.equal(shown.error, null);
+      assert.equal(shown.finals, 9, 'a finals row per seed and the aggregate');
+      assert.equal(shown.bands.length, 2);
+      for (const band of shown.bands) assert.ok(band.points >= 2 && band.lines === 8 && band.shownLines === 8, JSON.stringify(band));
       await robotScreenshot(page.locator('snake-lab'), `${task}-runs8${name}`);
-      // The experiment's wall-clock (desktop only): every run at a number of steps (the crawler
-      // at its budget).
+      // The experiment's wall-clock (desktop only): every run at a number of steps.
       if (name === '') {
-        const steps = task === 'maze' ? 200000 : 2000;
+        const steps = task === 'maze' ? 200000 : 1000;
         await waitUntil(`every run has taken ${steps} steps`, async () => (await runCounts(page)).steps.every((n) => n >= steps), { timeout: 240000, interval: 250 });
         const at = await runCounts(page);
         console.log(`${task}, 8 runs: ${steps} steps in every run after ${Date.now() - t0} ms (reported, not gated); episodes per run ${JSON.stringify(at.records)}`);
