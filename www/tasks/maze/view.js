@@ -176,6 +176,24 @@ export class View {
     return this.info ? { ...config, maze: this.info.config.maze } : config;
   }
 
+  // What an experiment of several runs draws as bands (runs/panel.js): the Rust lab, its record
+  // number's name, and each learning chart with its field in the lab's records.
+  runCurves() {
+    return {
+      lab: 'maze',
+      x: 'episode',
+      charts: [
+        { chart: this.lengthChart, metric: 'steps' },
+        { chart: this.rewardChart, metric: 'total_reward' },
+      ],
+    };
+  }
+
+  // The episodes a frame of any run brings, named as the Rust lab's records are.
+  records(frame, info) {
+    return readRecords(frame.history, info.layout.history).map(({ reward, ...rest }) => ({ ...rest, total_reward: reward }));
+  }
+
   beforeReset() {
     this.lengthChart.clear();
     this.rewardChart.clear();
