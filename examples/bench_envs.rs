@@ -1,4 +1,4 @@
-//! Every robot's environment through `lab::envs`, natively: env steps per second with seeded
+//! Every robot's environment through `env::registry`, natively: env steps per second with seeded
 //! random actions (resetting when an episode ends), the same workloads `bench/envs.mjs` runs
 //! through the wasm `Env` (one step per call) and `EnvBatch` (16 environments per call). Prints
 //! one JSON line per figure.
@@ -9,7 +9,7 @@ use std::time::Instant;
 
 use serde_json::json;
 use snakelab::Space;
-use snakelab::lab::envs::{self, Value};
+use snakelab::env::registry::{self, Value};
 use snakelab::rng::Rng;
 
 /// The benchmark's cases: label, env name, config; the same list as `bench/envs.mjs`.
@@ -38,11 +38,11 @@ fn sample(space: &Space, rng: &mut Rng) -> Value {
 
 fn main() -> snakelab::Result<()> {
     for (label, name, config) in cases() {
-        let mut env = envs::make(name, config, 0)?;
+        let mut env = registry::make(name, config, 0)?;
         let space = env.action_space();
         let mut rng = Rng::seed(1);
         env.reset(Some(1));
-        let mut step = |env: &mut Box<dyn envs::AnyEnv>| -> snakelab::Result<()> {
+        let mut step = |env: &mut Box<dyn registry::AnyEnv>| -> snakelab::Result<()> {
             let s = env.step(&sample(&space, &mut rng))?;
             if s.terminated || s.truncated {
                 env.reset(None);

@@ -1,6 +1,6 @@
 """Gymnasium wrappers of the Rust environments (`snakelab._core.RustEnv` / `RustVecEnv`).
 
-The Rust side owns every environment, its defaults and its time limit (`snakelab::lab::envs`,
+The Rust side owns every environment, its defaults and its time limit (`snakelab::env::registry`,
 the same named environments as the JS `Env`); these classes only turn its spaces into Gymnasium
 spaces, its bytes into numpy arrays and its render data into pictures (`render.py`).
 """

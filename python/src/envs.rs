@@ -1,13 +1,13 @@
 //! Environments for Gymnasium: one (`RustEnv`) or many stepped together (`RustVecEnv`), over
-//! the same named environments as the JS `Env` (`snakelab::lab::envs`, by Gymnasium id).
+//! the same named environments as the JS `Env` (`snakelab::env::registry`, by Gymnasium id).
 //! Observations go out as little-endian bytes (f32 for a box, i64 for a discrete index) that
 //! the Python side views as numpy arrays without a copy per element.
 
 use pyo3::prelude::*;
 use pyo3::types::PyByteArray;
 use snakelab::Space;
-use snakelab::lab::envs::batch::MAX_BATCH;
-use snakelab::lab::envs::{self, AnyEnv, Autoreset, EnvBatch, GYM_IDS, Value};
+use snakelab::env::registry::batch::MAX_BATCH;
+use snakelab::env::registry::{self, AnyEnv, Autoreset, EnvBatch, GYM_IDS, Value};
 
 use crate::{arg_err, py_err};
 
@@ -30,7 +30,7 @@ fn space_py(space: &Space) -> PySpace {
 
 /// The env name `id` stands for and its config read from JSON (`{}` or empty for defaults).
 fn name_and_config(id: &str, config: &str) -> PyResult<(&'static str, serde_json::Value)> {
-    let name = envs::name_of_id(id).map_err(py_err)?;
+    let name = registry::name_of_id(id).map_err(py_err)?;
     let config = if config.trim().is_empty() {
         serde_json::Value::Null
     } else {
@@ -101,7 +101,7 @@ impl RustEnv {
     #[pyo3(signature = (id, config = "{}", seed = 0))]
     fn new(id: &str, config: &str, seed: u64) -> PyResult<Self> {
         let (name, config) = name_and_config(id, config)?;
-        let env = envs::make(name, config, seed).map_err(py_err)?;
+        let env = registry::make(name, config, seed).map_err(py_err)?;
         let action_space = env.action_space();
         Ok(RustEnv { env, action_space })
     }
@@ -156,7 +156,7 @@ impl RustEnv {
     /// The records of `render()`'s array as JSON, `{record: {fields: {name: offset}, length}}`
     /// (the JS `Env.renderLayout()`).
     fn render_layout(&self) -> String {
-        envs::render::render_layout_json(self.env.name()).to_string()
+        registry::render::render_layout_json(self.env.name()).to_string()
     }
 
     /// The env name the id stands for (`maze`, `light-snake`, ...).

@@ -1,5 +1,5 @@
 //! `snakelab._core`: the Python facade of the snakelab crate. It only converts types and
-//! errors: environments come from `snakelab::lab::envs` (the JS `Env`'s, by Gymnasium id), co-design runs and jobs from
+//! errors: environments come from `snakelab::env::registry` (the JS `Env`'s, by Gymnasium id), co-design runs and jobs from
 //! `snakelab::codesign`, learners from the labs. Long loops run with the GIL released.
 
 mod codesign;

@@ -6,6 +6,7 @@ pub mod crawler;
 pub mod light_snake;
 pub mod maze;
 pub mod pendulum;
+pub mod registry;
 pub mod serpent;
 pub mod snake;
 pub mod tabular;

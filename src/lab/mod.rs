@@ -5,7 +5,6 @@
 pub mod bench;
 pub mod contract;
 pub mod deep;
-pub mod envs;
 pub mod experiment;
 pub mod light_snake;
 pub mod maze;
@@ -21,6 +20,8 @@ use std::collections::VecDeque;
 
 use serde::{Deserialize, Serialize};
 
+/// The env registry was `lab::envs` before it moved down to the env layer; the old path stays.
+pub use crate::env::registry as envs;
 pub use contract::{Clock, Lab, LabInfo, LabKind, Records};
 
 use crate::error::{Error, Result};

@@ -15,8 +15,8 @@ use wasm_bindgen::prelude::*;
 use crate::codesign::job::{self, JobResult, JobSpec};
 use crate::codesign::run;
 use crate::codesign::{CodesignConfig, DesignKind, length_spread};
+use crate::env::registry::render::BODY_POSE_FIELDS;
 use crate::env::serpent::{MAX_VARIABLE_LENGTH, SEGMENTS};
-use crate::lab::envs::render::BODY_POSE_FIELDS;
 use crate::wasm::{
     MAX_DEEP_STEPS_PER_CALL, MAX_JSON_CHARS, MAX_NAME_CHARS, MAX_STEPS_PER_CALL, MAX_VECTOR_LEN,
     config_from_js, count, is_plain_object, numbers, optional_string, record_layout, string, to_js,

@@ -5,8 +5,8 @@ use crate::wasm::error::ThrownError;
 use wasm_bindgen::prelude::*;
 
 use crate::agent::Mode;
+use crate::env::registry::render::BODY_POSE_FIELDS;
 use crate::lab::deep::{self as lab, Algo, DeepLabConfig};
-use crate::lab::envs::render::BODY_POSE_FIELDS;
 use crate::wasm::{
     MAX_DEEP_STEPS_PER_CALL, MAX_INDEX, MAX_JSON_CHARS, MAX_VECTOR_LEN, config_from_js, count,
     numbers, record_layout, seed, string, to_js,

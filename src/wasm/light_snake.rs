@@ -18,7 +18,7 @@ use crate::env::light_snake::{
     ACTION_LABELS, ArenaKind, BODY_STATES, GRAPH_NODES, LIGHT_BINS, OUT_OF_VIEW_NODE, Payoff,
     RewardPreset, TAIL_ANGLES_DEG,
 };
-use crate::lab::envs::render::{
+use crate::env::registry::render::{
     LIGHT_SNAKE_HEADER_FIELDS, LIGHT_SNAKE_LINK_FIELDS, LIGHT_SNAKE_PEG_FIELDS,
 };
 use crate::lab::light_snake::{self as lab, LightSnakeLabConfig};

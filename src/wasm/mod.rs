@@ -351,7 +351,7 @@ pub(crate) fn to_js<T: serde::Serialize>(value: &T) -> Result<JsValue, ThrownErr
 /// A flat record's layout for JS: `{fields: {name: offset, ...}, length}`, so the page reads
 /// named fields instead of magic indices and never keeps its own copy of a field count.
 pub(crate) fn record_layout(names: &[&str]) -> serde_json::Value {
-    crate::lab::envs::render::record_json(names)
+    crate::env::registry::render::record_json(names)
 }
 
 /// The crate version, for the page's footer and for bug reports.

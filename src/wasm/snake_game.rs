@@ -9,7 +9,7 @@
 use crate::wasm::error::ThrownError;
 use wasm_bindgen::prelude::*;
 
-use crate::lab::envs::render::SNAKE_GAME_BOARD_HEADER_FIELDS;
+use crate::env::registry::render::SNAKE_GAME_BOARD_HEADER_FIELDS;
 use crate::lab::snake_game::leaderboard::LeaderboardConfig;
 use crate::lab::snake_game::{self as lab, LearnerKind, SnakeGameLabConfig};
 use crate::wasm::{

@@ -144,7 +144,7 @@ fn pascal(snake: &str) -> String {
 
 /// The core file whose `*_FIELDS` consts name the render records the facades share (their
 /// unions are named by the const alone, e.g. `LightSnakeHeaderField`).
-const SHARED_FIELDS: &str = "src/lab/envs/render.rs";
+const SHARED_FIELDS: &str = "src/env/registry/render.rs";
 
 fn generate() -> String {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));

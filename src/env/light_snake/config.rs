@@ -219,6 +219,11 @@ impl LightSnakeConfig {
         libm::round(self.decision_seconds / self.world.dt).max(1.0) as usize
     }
 
+    /// Decisions in `seconds` of simulated time, rounded (at least 1).
+    pub fn decisions_in(&self, seconds: f64) -> usize {
+        libm::round(seconds / self.decision_seconds).max(1.0) as usize
+    }
+
     /// Checks every field, and that the ground friction is stable at this step size.
     pub fn validate(&self) -> Result<()> {
         self.world.validate()?;

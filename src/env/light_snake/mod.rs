@@ -48,6 +48,8 @@ pub const ACTIONS: usize = 3;
 pub const ACTION_LABELS: [&str; ACTIONS] = ["tail -25 deg", "hold", "tail +25 deg"];
 /// The task name in policy files.
 pub const TASK: &str = "light-snake";
+/// Simulated seconds per trial unless a config says otherwise: the paper's 20 decisions of 2.5 s.
+pub const TRIAL_SECONDS: f64 = 50.0;
 
 /// Table I's bin of a direction x.
 pub fn light_bin(x: f32) -> usize {

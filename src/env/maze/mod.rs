@@ -5,6 +5,7 @@
 //! [`MazeRewards`]). The goal is reaching the goal cell. Bumping into a wall leaves the robot where
 //! it is. Cells outside the grid count as walls for the sensors.
 
+mod choice;
 mod reach;
 mod robot;
 mod task;
@@ -15,10 +16,14 @@ use crate::error::{Error, Result, check_range};
 use crate::grid::{Cell, Heading, neighbour};
 use crate::rng::Rng;
 
+pub use choice::MazeChoice;
 pub use robot::{Deployment, MazeRobot, MazeRobotConfig};
 pub use task::{
     Encoding, MazeConfig, MazeEnv, MazeRewards, Moves, Pose, pose_at, pose_index, transition,
 };
+
+/// Steps before a maze episode is truncated, unless a config says otherwise.
+pub const EPISODE_STEPS: usize = 1000;
 
 /// The maze as printed in the paper (Figure 4.8): 0 = path, 1 = wall. Its goal (14,11) is walled
 /// off from the start: see [`Maze::paper_printed`].

@@ -15,7 +15,8 @@ use crate::agent::q_table::{EpsilonSchedule, QLearning, QLearningConfig, QTable}
 use crate::agent::{Mode, Runner};
 use crate::env::TimeLimit;
 use crate::env::light_snake::{
-    ACTIONS, ArenaKind, LightSnakeConfig, LightSnakeEnv, RewardPreset, STATES, TASK, TrialEnd,
+    ACTIONS, ArenaKind, LightSnakeConfig, LightSnakeEnv, RewardPreset, STATES, TASK, TRIAL_SECONDS,
+    TrialEnd,
 };
 use crate::error::{Result, check_range};
 use crate::export::c_table;
@@ -60,7 +61,7 @@ impl Default for LightSnakeLabConfig {
         LightSnakeLabConfig {
             env: LightSnakeConfig::default(),
             learning: paper_learning(),
-            trial_seconds: 50.0,
+            trial_seconds: TRIAL_SECONDS,
             seed: 0,
             frame_every: 4,
         }
@@ -75,7 +76,7 @@ impl LightSnakeLabConfig {
 
     /// Decisions per trial: `trial_seconds / decision_seconds`, rounded.
     pub fn trial_decisions(&self) -> usize {
-        libm::round(self.trial_seconds / self.env.decision_seconds).max(1.0) as usize
+        self.env.decisions_in(self.trial_seconds)
     }
 
     /// Checks the environment and the learning settings.

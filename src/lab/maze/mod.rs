@@ -6,8 +6,8 @@ use serde::{Deserialize, Serialize};
 use crate::agent::q_table::{ModelRun, QLearning, QLearningConfig, QLearningState, QTable};
 use crate::agent::{EpisodeStats, Mode};
 use crate::env::maze::{
-    Deployment, Encoding, Maze, MazeConfig, MazeEnv, MazeRobot, MazeRobotConfig, MazeSpec, Moves,
-    Pose, pose_at,
+    Deployment, EPISODE_STEPS, Encoding, Maze, MazeConfig, MazeEnv, MazeRobot, MazeRobotConfig,
+    Moves, Pose, pose_at,
 };
 use crate::env::tabular::{ModelCursor, TabularModel};
 use crate::error::{Error, Result};
@@ -18,43 +18,7 @@ use crate::lab::{History, HistoryState};
 use crate::planner::maze as search;
 use crate::snapshot;
 
-/// Which maze to load.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum MazeChoice {
-    /// The paper's maze with (13,11) opened. The default.
-    #[default]
-    PaperRepaired,
-    /// The paper's maze as printed; refused, since its goal is unreachable.
-    PaperPrinted,
-    /// A seeded random maze (see [`Maze::generate`]).
-    Generated {
-        /// Rows, 3..=64.
-        rows: usize,
-        /// Columns, 3..=64.
-        cols: usize,
-        /// Share (0..=1) of the inner walls between corridors knocked out.
-        loops: f64,
-        /// Seeds the generator.
-        seed: u64,
-    },
-    /// A maze given cell by cell.
-    Custom(MazeSpec),
-}
-
-impl MazeChoice {
-    /// The maze this choice names.
-    pub fn build(&self) -> Result<Maze> {
-        match self {
-            MazeChoice::PaperRepaired => Ok(Maze::paper_repaired()),
-            MazeChoice::PaperPrinted => Ok(Maze::paper_printed()),
-            MazeChoice::Generated { rows, cols, loops, seed } => {
-                Maze::generate(*rows, *cols, *loops, *seed)
-            }
-            MazeChoice::Custom(spec) => Maze::new(spec),
-        }
-    }
-}
+pub use crate::env::maze::MazeChoice;
 
 /// The maze, the task, the learning settings and the seed.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -79,7 +43,7 @@ impl Default for MazeLabConfig {
             maze: MazeChoice::default(),
             env: MazeConfig::default(),
             learning: QLearningConfig::default(),
-            max_steps: 1000,
+            max_steps: EPISODE_STEPS,
             seed: 0,
         }
     }

@@ -6,7 +6,7 @@ use js_sys::{Float32Array, Float64Array, Uint8Array};
 use wasm_bindgen::prelude::*;
 
 use super::{env_config, env_name, object, render_layout, space_js};
-use crate::lab::envs::{self, Autoreset, EnvBatch};
+use crate::env::registry::{self, Autoreset, EnvBatch};
 use crate::wasm::{count, numbers, seed};
 
 /// Most numbers one `step` reads: every environment's action at the largest batch and action.
@@ -26,7 +26,7 @@ impl JsEnvBatch {
         n: f64,
     ) -> Result<JsEnvBatch, ThrownError> {
         let name = env_name("new EnvBatch", &name)?;
-        let n = count("new EnvBatch", "n", n, envs::batch::MAX_BATCH as u32)?;
+        let n = count("new EnvBatch", "n", n, registry::batch::MAX_BATCH as u32)?;
         let config = env_config(&config.unwrap_or(JsValue::UNDEFINED))?;
         Ok(JsEnvBatch(EnvBatch::new(&name, config, n, 0, Autoreset::SameStep)?))
     }

@@ -1,5 +1,5 @@
 //! `Env` and `EnvBatch` for JS: every robot's environment on its own, with Gymnasium's contract,
-//! so a page can bring its own agent. They convert over [`crate::lab::envs`] and nothing more.
+//! so a page can bring its own agent. They convert over [`crate::env::registry`] and nothing more.
 //! The TypeScript types are hand-written in `envs.d.ts` (included into the package's `.d.ts`).
 //!
 //! Spaces are `{type: "Discrete", n, dtype: "int64"}` or `{type: "Box", shape: [d], low, high,
@@ -14,7 +14,7 @@ use js_sys::{Array, Float32Array, Object, Reflect};
 use wasm_bindgen::prelude::*;
 
 use crate::env::Step;
-use crate::lab::envs::{self, AnyEnv, Value};
+use crate::env::registry::{self, AnyEnv, Value};
 use crate::space::Space;
 use crate::wasm::{
     MAX_NAME_CHARS, MAX_VECTOR_LEN, config_from_js, count, numbers, seed, string, to_js,
@@ -102,7 +102,7 @@ fn action(method: &str, space: &Space, value: &JsValue) -> Result<Value, ThrownE
 
 /// What `renderLayout()` returns for the env called `name`: its render records' layouts.
 pub(crate) fn render_layout(name: &str) -> Result<JsValue, ThrownError> {
-    to_js(&envs::render::render_layout_json(name))
+    to_js(&registry::render::render_layout_json(name))
 }
 
 /// One environment with Gymnasium's contract: `reset({seed})`, `step(action)`, spaces, `render()`.
@@ -119,13 +119,13 @@ impl JsEnv {
         #[wasm_bindgen(unchecked_param_type = "EnvConfig")] config: Option<JsValue>,
     ) -> Result<JsEnv, ThrownError> {
         let name = env_name("new Env", &name)?;
-        Ok(JsEnv(envs::make(&name, env_config(&config.unwrap_or(JsValue::UNDEFINED))?, 0)?))
+        Ok(JsEnv(registry::make(&name, env_config(&config.unwrap_or(JsValue::UNDEFINED))?, 0)?))
     }
 
     /// The environment names, in the docs' order.
     #[wasm_bindgen(unchecked_return_type = "EnvName[]")]
     pub fn names() -> Vec<String> {
-        envs::ENV_NAMES.iter().map(|s| s.to_string()).collect()
+        registry::ENV_NAMES.iter().map(|s| s.to_string()).collect()
     }
 
     /// The name it was made with.

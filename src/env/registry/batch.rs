@@ -53,7 +53,7 @@ impl BatchStep {
 /// `seed + i`.
 ///
 /// ```
-/// use snakelab::lab::envs::{Autoreset, EnvBatch};
+/// use snakelab::env::registry::{Autoreset, EnvBatch};
 ///
 /// let mut batch = EnvBatch::new("pendulum", serde_json::Value::Null, 4, 0, Autoreset::SameStep)?;
 /// assert_eq!(batch.reset_flat(9).len(), 4 * 3);

@@ -6,15 +6,13 @@ use serde::{Deserialize, Serialize};
 use super::{AnyEnv, Convert, Value};
 use crate::env::cartpole::{self, CartPole};
 use crate::env::crawler::{self, Crawler, CrawlerConfig};
-use crate::env::light_snake::{LightSnakeConfig, LightSnakeEnv};
-use crate::env::maze::{MazeConfig, MazeEnv};
+use crate::env::light_snake::{self, LightSnakeConfig, LightSnakeEnv};
+use crate::env::maze::{self, MazeChoice, MazeConfig, MazeEnv};
 use crate::env::pendulum::{self, Pendulum};
 use crate::env::serpent::{MAX_VARIABLE_LENGTH, SEGMENTS, SerpentConfig, SerpentEnv};
 use crate::env::snake::{Arena, Featured, Features, MapConfig};
 use crate::env::{Env, MAX_EPISODE_STEPS, Step, TimeLimit};
 use crate::error::{Error, Result, read_config};
-use crate::lab::light_snake::LightSnakeLabConfig;
-use crate::lab::maze::{MazeChoice, MazeLabConfig};
 use crate::space::Space;
 
 /// The names [`make`] knows, in the order the docs list them.
@@ -58,8 +56,11 @@ pub struct MazeEnvConfig {
 
 impl Default for MazeEnvConfig {
     fn default() -> Self {
-        let lab = MazeLabConfig::default();
-        MazeEnvConfig { maze: lab.maze, env: lab.env, max_steps: lab.max_steps }
+        MazeEnvConfig {
+            maze: MazeChoice::default(),
+            env: MazeConfig::default(),
+            max_steps: maze::EPISODE_STEPS,
+        }
     }
 }
 
@@ -148,9 +149,8 @@ pub fn make(name: &str, config: serde_json::Value, seed: u64) -> Result<Box<dyn 
         "light-snake" => {
             let c: LightSnakeEnvConfig = read_config(config)?;
             c.env.validate()?;
-            let steps = c.max_steps.unwrap_or_else(|| {
-                LightSnakeLabConfig { env: c.env.clone(), ..Default::default() }.trial_decisions()
-            });
+            let steps =
+                c.max_steps.unwrap_or_else(|| c.env.decisions_in(light_snake::TRIAL_SECONDS));
             named("light-snake", LightSnakeEnv::new(c.env, seed)?, steps, LightSnakeEnv::pose)?
         }
         "snake" => {

@@ -8,7 +8,7 @@
 //! [`render::render_records`] says.
 //!
 //! ```
-//! use snakelab::lab::envs::{self, Value};
+//! use snakelab::env::registry::{self, Value};
 //!
 //! let mut env = envs::make("cartpole", serde_json::json!({ "max_steps": 3 }), 0)?;
 //! let first = env.reset(Some(7));
