@@ -1,0 +1,113 @@
+//! What only the crawler task has: its pose, travel and commanded rates while it runs, its
+//! reward switched live, and the paper's Fig. 4 trace. On another task these are refused with
+//! an error naming the task the lab runs.
+
+use serde::{Deserialize, Serialize};
+
+use super::trainer::Trainer;
+use super::{DeepLab, Session};
+use crate::agent::sac::Sac;
+use crate::env::crawler::{Crawler, CrawlerReward};
+use crate::env::{Env, TimeLimit};
+use crate::error::{Error, Result};
+
+/// The paper's Fig. 4: the greedy policy run from the start pose, step by step.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct CrawlerTrace {
+    /// Steps run.
+    pub steps: usize,
+    /// Reward of each step.
+    pub rewards: Vec<f64>,
+    /// Commanded joint rates, rad/s, `steps × joints` row by row.
+    pub actions: Vec<f32>,
+    /// Joint angles after each step, rad, `steps × joints`.
+    pub angles: Vec<f32>,
+    /// Centre of the last module (the paper's module 6), `[x, y]` in m, at the start and after
+    /// each step: `(steps + 1) × 2`.
+    pub path: Vec<f32>,
+    /// Poses ([`Crawler::pose`]) at the start and after each step: `(steps + 1) × modules × 3`.
+    pub poses: Vec<f32>,
+    /// Forward travel of the centre of mass at the end, m.
+    pub distance: f64,
+    /// Reward summed over the run.
+    pub total_reward: f64,
+}
+
+impl DeepLab {
+    fn crawler_trainer(&self) -> Result<&Trainer<TimeLimit<Crawler>, Sac>> {
+        match &self.session {
+            Session::SacCrawler(t) => Ok(t),
+            _ => Err(Error::config(
+                "task",
+                format!("only the crawler has this; the lab runs {}", self.task().name()),
+            )),
+        }
+    }
+
+    fn crawler_trainer_mut(&mut self) -> Result<&mut Trainer<TimeLimit<Crawler>, Sac>> {
+        let task = self.task().name();
+        match &mut self.session {
+            Session::SacCrawler(t) => Ok(t),
+            _ => Err(Error::config(
+                "task",
+                format!("only the crawler has this; the lab runs {task}"),
+            )),
+        }
+    }
+
+    /// The running episode's crawler pose ([`Crawler::pose`]: `[x, y, angle]` per module, front
+    /// first).
+    pub fn crawler_pose(&self) -> Result<Vec<f32>> {
+        Ok(self.crawler_trainer()?.env.inner.pose())
+    }
+
+    /// The running episode's forward travel so far, m.
+    pub fn crawler_distance(&self) -> Result<f64> {
+        Ok(self.crawler_trainer()?.env.inner.distance() as f64)
+    }
+
+    /// The commanded joint rates of the running step.
+    pub fn crawler_action(&self) -> Result<Vec<f32>> {
+        Ok(self.crawler_trainer()?.env.inner.last_action().to_vec())
+    }
+
+    /// Switches the crawler's reward (training and evaluation) from the next step on; the
+    /// running episode goes on, the replay buffer keeps the old rewards.
+    pub fn set_crawler_reward(&mut self, reward: CrawlerReward) -> Result<()> {
+        let t = self.crawler_trainer_mut()?;
+        t.env.inner.set_reward(reward);
+        t.eval_env.inner.set_reward(reward);
+        self.config.crawler.reward = reward;
+        Ok(())
+    }
+
+    /// Runs the greedy policy for `steps` steps (at most one episode) from the start pose on the
+    /// evaluation environment and records the paper's Fig. 4 (training is not disturbed).
+    pub fn crawler_trace(&mut self, steps: usize) -> Result<CrawlerTrace> {
+        let t = self.crawler_trainer_mut()?;
+        let env = &mut t.eval_env;
+        let joints = env.inner.config().joints();
+        let last = env.inner.config().modules - 1;
+        let mut obs = env.reset(None);
+        let mut trace = CrawlerTrace::default();
+        trace.path.extend(env.inner.module_centre(last));
+        trace.poses.extend(env.inner.pose());
+        for _ in 0..steps.min(env.max_steps()) {
+            let action = t.agent.greedy_action(&obs)?;
+            let step = env.step(&action)?;
+            trace.rewards.push(step.reward);
+            trace.total_reward += step.reward;
+            trace.actions.extend(&action[..joints]);
+            trace.angles.extend(env.inner.joint_angles());
+            trace.path.extend(env.inner.module_centre(last));
+            trace.poses.extend(env.inner.pose());
+            trace.steps += 1;
+            obs = step.obs;
+            if step.terminated || step.truncated {
+                break;
+            }
+        }
+        trace.distance = env.inner.distance() as f64;
+        Ok(trace)
+    }
+}
