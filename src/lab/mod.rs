@@ -8,6 +8,7 @@ pub mod deep;
 pub mod experiment;
 pub mod light_snake;
 pub mod maze;
+pub mod policy;
 pub mod snake_game;
 
 // The Snake lab's parts were `lab::snake_*` before they moved under `snake_game/`; the old paths

@@ -15,6 +15,7 @@ use crate::env::crawler::{self, Crawler, CrawlerConfig};
 use crate::env::pendulum::{self, Pendulum};
 use crate::env::{Env, TimeLimit};
 use crate::error::{Error, Result};
+use crate::lab::policy::PolicyFile;
 use trainer::{Learner, Trainer};
 
 /// Which environment the lab trains on.
@@ -421,7 +422,7 @@ impl DeepLab {
     /// The policy (SAC's actor, DQN's Q-network) as versioned JSON.
     pub fn export_json(&self) -> String {
         let task = self.task().name();
-        with_trainer!(&self.session, t => t.agent.export(task))
+        with_trainer!(&self.session, t => t.agent.export_policy(task))
     }
 
     /// Loads a policy saved by [`DeepLab::export_json`]. A file for another task, learner or
@@ -430,7 +431,7 @@ impl DeepLab {
     pub fn import_json(&mut self, json: &str) -> Result<()> {
         let task = self.task().name();
         with_trainer!(&mut self.session, t => {
-            t.agent.import(task, json)?;
+            t.agent.import_policy(task, json)?;
             t.runner.abandon();
             Ok(())
         })

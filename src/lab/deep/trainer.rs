@@ -1,5 +1,5 @@
 //! The machinery behind [`DeepLab`](super::DeepLab): what SAC and DQN share in the lab (stats,
-//! policy files, updates), and the trainer that steps one environment with one learner and keeps
+//! snapshots, updates; policy files are [`PolicyFile`]), and the trainer that steps one environment with one learner and keeps
 //! the episode history.
 
 use super::{DeepAdvance, DeepEpisode, LearnerStats};
@@ -11,20 +11,16 @@ use crate::env::crawler::Crawler;
 use crate::env::pendulum::Pendulum;
 use crate::env::{Env, TimeLimit};
 use crate::error::Result;
-use crate::export::policy_file::{self, Expect};
-use crate::nn::mlp::MlpData;
-use crate::nn::nets::ActorData;
+use crate::lab::policy::PolicyFile;
 use crate::rng::Rng;
 
 /// The parts every learner shares in the lab.
-pub(super) trait Learner: Agent<Obs = Vec<f32>> {
+pub(super) trait Learner: Agent<Obs = Vec<f32>> + PolicyFile {
     /// The learning state a snapshot stores.
     type State: serde::Serialize + serde::de::DeserializeOwned;
     fn state(&self) -> Self::State;
     fn restore(&mut self, state: Self::State) -> Result<()>;
     fn learner_stats(&self) -> LearnerStats;
-    fn export(&self, task: &str) -> String;
-    fn import(&mut self, task: &str, json: &str) -> Result<()>;
     fn train_updates(&mut self, n: usize) -> Result<()>;
 }
 
@@ -50,17 +46,6 @@ impl Learner for Sac {
             epsilon: None,
             mean_q: s.mean_q,
         }
-    }
-
-    fn export(&self, task: &str) -> String {
-        policy_file::to_json(task, "sac-actor", &self.actor().shape(), &self.actor().to_data())
-    }
-
-    fn import(&mut self, task: &str, json: &str) -> Result<()> {
-        let shape = self.actor().shape();
-        let data: ActorData =
-            policy_file::from_json(json, &Expect { task, kind: "sac-actor", shape: &shape })?;
-        self.set_actor(&data)
     }
 
     fn train_updates(&mut self, n: usize) -> Result<()> {
@@ -90,22 +75,6 @@ impl Learner for Dqn {
             epsilon: Some(self.epsilon()),
             mean_q: s.mean_q,
         }
-    }
-
-    fn export(&self, task: &str) -> String {
-        policy_file::to_json(
-            task,
-            "dqn-qnet",
-            self.q_net().net().sizes(),
-            &self.q_net().net().to_data(),
-        )
-    }
-
-    fn import(&mut self, task: &str, json: &str) -> Result<()> {
-        let shape = self.q_net().net().sizes().to_vec();
-        let data: MlpData =
-            policy_file::from_json(json, &Expect { task, kind: "dqn-qnet", shape: &shape })?;
-        self.set_q_net(&data)
     }
 
     fn train_updates(&mut self, n: usize) -> Result<()> {

@@ -16,7 +16,7 @@ use crate::export::int8::MEASURED_OBSERVATIONS;
 use crate::export::neural::NeuralPolicy;
 use crate::export::policy_file::{self, Expect};
 use crate::export::{c_table, onnx};
-use crate::nn::mlp::MlpData;
+use crate::lab::policy::PolicyFile;
 use crate::nn::{QNet, Tape};
 use crate::planner::snake::SnakePolicy;
 
@@ -166,17 +166,12 @@ impl SnakeAgent for SnakeDqn {
     }
 
     fn export_json(&self) -> String {
-        let net = self.dqn.q_net().net();
-        policy_file::to_json(&self.task(), "dqn-qnet", net.sizes(), &net.to_data())
+        self.dqn.export_policy(&self.task())
     }
 
     fn import_json(&mut self, json: &str) -> Result<()> {
-        let shape = self.dqn.q_net().net().sizes().to_vec();
-        let data: MlpData = policy_file::from_json(
-            json,
-            &Expect { task: &self.task(), kind: "dqn-qnet", shape: &shape },
-        )?;
-        self.dqn.set_q_net(&data)
+        let task = self.task();
+        self.dqn.import_policy(&task, json)
     }
 
     fn export_c(&self, choice: CChoice) -> Result<String> {
