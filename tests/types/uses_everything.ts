@@ -8,9 +8,11 @@ import init, {
   DesignJob,
   Env,
   EnvBatch,
+  Experiment,
   LightSnakeLab,
   MazeLab,
   SnakeGameLab,
+  StudentLab,
   version,
 } from '../../pkg/snakelab.js';
 import type {
@@ -23,6 +25,10 @@ import type {
   EnvResetResult,
   EnvSpace,
   EnvStepResult,
+  ExperimentConfig,
+  ExperimentSummary,
+  LabRecords,
+  RecordedRun,
   DeepLabConfig,
   DesignJobResult,
   JobSpec,
@@ -33,6 +39,9 @@ import type {
   SnakeGameLabConfig,
   SnakelabError,
   SnakelabErrorKind,
+  StudentAgentObject,
+  StudentLabInfo,
+  MazeStudentFrame,
 } from '../../pkg/snakelab.js';
 import type { SnakeLab } from '../../pkg/element.js';
 import { EVENT_NAMES, on } from '../../www/events.js';
@@ -195,4 +204,43 @@ export function envs(): number {
   batch.reset(0);
   const result: EnvBatchStepResult = batch.step(new Float32Array(batch.numEnvs * batch.actionLength));
   return total + result.obs.length + result.rewards[0] + result.terminated[0] + result.truncated[0];
+}
+
+// Experiments (issue 25): a sweep on a few seeds, its summary's comparison, and the same summary
+// of runs recorded in their own labs.
+export function experiment(): string {
+  const config: ExperimentConfig = {
+    lab: 'maze',
+    config: { max_steps: 200 },
+    seeds: [1, 2],
+    metric: 'steps',
+    sweep: { path: 'learning.learning_rate', values: [0.1, 0.5] },
+    threshold: { value: 100, goal: 'at-most' },
+  };
+  const experiment = new Experiment(config);
+  experiment.advance(1000);
+  const summary: ExperimentSummary = experiment.summary();
+  const [comparison] = summary.comparisons;
+  const iqm: number = summary.settings[0].curve.points[0].iqm;
+  const records: LabRecords = new MazeLab({ seed: 1 }).recordsSince(0);
+  const runs: RecordedRun[] = experiment.recorded();
+  const again: ExperimentSummary = Experiment.summarizeRuns(config, runs);
+  return `${comparison.finals.p} ${comparison.finals.interval.low} ${iqm} ${records.fields.length} `
+    + `${again.steps} ${experiment.historyCsv().length} ${experiment.runCount()} ${experiment.steps()}`;
+}
+
+// A student's own agent in a lab (issue 24): the agent object, the lab, its info and a frame.
+export function student(): number {
+  const agent: StudentAgentObject = {
+    name: 'always-left.js',
+    act: (_obs, info) => (info.greedy ? 0 : 1),
+    reset: ({ greedy }) => greedy,
+    values: () => new Float64Array(24),
+  };
+  const lab = new StudentLab('maze', { seed: 2, max_steps: 50 }, agent);
+  const info: StudentLabInfo = lab.info();
+  const done: number = lab.advance(lab.chunk, false);
+  const frame = lab.frame() as MazeStudentFrame;
+  const defaults = StudentLab.defaultConfig('snake-game');
+  return done + frame.pose.length + frame.trail.length + Object.keys(info).length + (defaults ? 1 : 0);
 }

@@ -250,7 +250,7 @@ mod crawler_task;
 mod deploy;
 mod snapshot;
 
-pub use crawler_task::CrawlerTrace;
+pub use crawler_task::{CrawlerTrace, trace_crawler};
 
 /// The deep learners' session: SAC or DQN on one task, its history and its greedy runs.
 #[derive(Debug)]
