@@ -5,10 +5,10 @@
 pub mod bench;
 pub mod contract;
 pub mod deep;
-pub mod envs;
 pub mod experiment;
 pub mod light_snake;
 pub mod maze;
+pub mod policy;
 pub mod snake_game;
 pub mod student;
 
@@ -22,6 +22,8 @@ use std::collections::VecDeque;
 
 use serde::{Deserialize, Serialize};
 
+/// The env registry was `lab::envs` before it moved down to the env layer; the old path stays.
+pub use crate::env::registry as envs;
 pub use contract::{Clock, Lab, LabInfo, LabKind, Records, page};
 
 use crate::error::{Error, Result};

@@ -9,8 +9,8 @@
 use crate::wasm::error::ThrownError;
 use wasm_bindgen::prelude::*;
 
+use crate::env::registry::render::SNAKE_GAME_BOARD_HEADER_FIELDS;
 use crate::env::snake::End;
-use crate::lab::envs::render::SNAKE_GAME_BOARD_HEADER_FIELDS;
 use crate::lab::snake_game::leaderboard::LeaderboardConfig;
 use crate::lab::snake_game::learners::{EpisodeRecord, Evaluation};
 use crate::lab::snake_game::{self as lab, LearnerKind, SnakeGameLabConfig};

@@ -11,8 +11,8 @@ use super::{
 };
 use crate::agent::{EpisodeStats, Mode};
 use crate::env::maze::Pose;
+use crate::env::registry::render::record_json;
 use crate::error::Result;
-use crate::lab::envs::render::record_json;
 use crate::lab::maze::{EpisodeRecord, MazeLab, MazeLabConfig};
 
 /// Most actions `deployPhysics` drives: each simulates about a second of rapier2d physics.
