@@ -16,7 +16,7 @@ use snakelab::error::{Error, Result};
 use snakelab::export::c_mlp::CChoice;
 use snakelab::lab::deep::{DeepLab, DeepLabConfig};
 use snakelab::lab::light_snake::{LightSnakeLab, LightSnakeLabConfig};
-use snakelab::lab::snake_learner::{LearnerOps, TabularLearner, snake_learning};
+use snakelab::lab::snake_game::learners::{LearnerOps, TabularLearner, snake_learning};
 
 fn write(dir: &Path, name: &str, bytes: &[u8]) -> Result<()> {
     let path = dir.join(name);

@@ -15,10 +15,10 @@ use std::time::Instant;
 use snakelab::agent::dqn::DqnConfig;
 use snakelab::env::snake::Arena;
 use snakelab::env::snake::{Features, MapConfig, SnakeConfig};
+use snakelab::lab::snake_game::leaderboard::Spread;
+use snakelab::lab::snake_game::learners::snake_dqn;
+use snakelab::lab::snake_game::rollout::play_games;
 use snakelab::lab::snake_game::{AgentKind, LearnerKind, SnakeGameLab, SnakeGameLabConfig};
-use snakelab::lab::snake_leaderboard::Spread;
-use snakelab::lab::snake_learner::snake_dqn;
-use snakelab::lab::snake_rollout::play_games;
 
 fn value<'a>(args: &'a [String], name: &str) -> Option<&'a str> {
     let i = args.iter().position(|a| a == name)?;

@@ -15,8 +15,8 @@ use std::time::Instant;
 use snakelab::env::snake::EndlessConfig;
 use snakelab::env::snake::SnakeConfig;
 use snakelab::env::snake::{Features, MapConfig};
+use snakelab::lab::snake_game::leaderboard::LeaderboardConfig;
 use snakelab::lab::snake_game::{AgentKind, LearnerKind, SnakeGameLab, SnakeGameLabConfig};
-use snakelab::lab::snake_leaderboard::LeaderboardConfig;
 
 fn arg(args: &[String], name: &str, default: usize) -> Result<usize, String> {
     match args.iter().position(|a| a == name) {

@@ -133,7 +133,7 @@ fn a_deep_lab_refuses_a_preset_beside_its_settings_and_unknown_presets() {
 #[test]
 fn a_snake_game_lab_refuses_dqn_settings_when_dqn_does_not_race() {
     let not_racing = SnakeGameLabConfig {
-        dqn: DqnConfig { batch_size: 0, ..snakelab::lab::snake_learner::snake_dqn() },
+        dqn: DqnConfig { batch_size: 0, ..snakelab::lab::snake_game::learners::snake_dqn() },
         ..SnakeGameLabConfig::default()
     };
     refused(SnakeGameLab::new(not_racing).map(|_| ()), "`dqn` is given but \"dqn\" does not race");

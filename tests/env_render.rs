@@ -1,9 +1,9 @@
-//! Every environment's render array is exactly what its layout (`lab::envs::render`) describes,
+//! Every environment's render array is exactly what its layout (`env::registry::render`) describes,
 //! and the maze's scene holds its cells: the JS `renderLayout()` and the Python pictures read
 //! nothing else.
 
 use serde_json::Value as Json;
-use snakelab::lab::envs::{self, ENV_NAMES, render};
+use snakelab::env::registry::{self as envs, ENV_NAMES, render};
 
 /// Numbers in one `record` of `name`'s layout.
 fn length(layout: &Json, record: &str) -> usize {

@@ -1,4 +1,4 @@
-//! One golden trajectory per environment of `lab::envs`: seeded random actions, every reset and
+//! One golden trajectory per environment of `env::registry`: seeded random actions, every reset and
 //! step written to `tests/fixtures/env_trajectories/<case>.json`. The JS package test
 //! (`tests/node/env_trajectories.test.mjs`) replays the same files through the wasm `Env` and
 //! must give the same numbers bit for bit. `SNAKELAB_BLESS=1` (exactly `1`) rewrites the files
@@ -9,7 +9,7 @@ mod bless;
 
 use serde_json::{Value as Json, json};
 use snakelab::Space;
-use snakelab::lab::envs::{self, Value};
+use snakelab::env::registry::{self as envs, Value};
 use snakelab::rng::Rng;
 
 /// Each case: file name, env name, config, reset seed, steps to take.

@@ -22,7 +22,7 @@ use snakelab::export::neural::Head;
 use snakelab::lab::deep::{DeepLab, DeepLabConfig, DeepTask};
 use snakelab::lab::light_snake::{LightSnakeLab, LightSnakeLabConfig};
 use snakelab::lab::maze::{MazeLab, MazeLabConfig};
-use snakelab::lab::snake_learner::{LearnerOps, TabularLearner, snake_learning};
+use snakelab::lab::snake_game::learners::{LearnerOps, TabularLearner, snake_learning};
 use snakelab::rng::Rng;
 
 const TOLERANCE: f32 = 1e-5;

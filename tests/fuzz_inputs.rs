@@ -19,8 +19,8 @@ use snakelab::codesign::{CodesignConfig, PsoConfig};
 use snakelab::env::serpent::SerpentConfig;
 use snakelab::lab::deep::DeepLabConfig;
 use snakelab::lab::maze::MazeChoice;
+use snakelab::lab::snake_game::leaderboard::LeaderboardConfig;
 use snakelab::lab::snake_game::{AgentKind, LearnerKind};
-use snakelab::lab::snake_leaderboard::LeaderboardConfig;
 use snakelab::{
     DeepLab, LightSnakeLab, LightSnakeLabConfig, MazeLab, MazeLabConfig, Mode, SnakeGameLab,
     SnakeGameLabConfig,

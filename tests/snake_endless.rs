@@ -7,7 +7,7 @@ use snakelab::Error;
 use snakelab::env::Env;
 use snakelab::env::snake::{Death, STRAIGHT};
 use snakelab::env::snake::{EndlessConfig, EndlessEnv};
-use snakelab::lab::snake_rollout::play;
+use snakelab::lab::snake_game::rollout::play;
 use snakelab::planner::snake::PlannerKind;
 use snakelab::rng::Rng;
 

@@ -7,8 +7,8 @@ use snakelab::Error;
 use snakelab::env::snake::EndlessConfig;
 use snakelab::env::snake::{Features, LAYOUT_HEADER, MapConfig};
 use snakelab::env::snake::{SnakeConfig, state_bits};
+use snakelab::lab::snake_game::leaderboard::LeaderboardConfig;
 use snakelab::lab::snake_game::{AgentKind, LearnerKind, SnakeGameLab, SnakeGameLabConfig};
-use snakelab::lab::snake_leaderboard::LeaderboardConfig;
 use snakelab::planner::snake::PlannerKind;
 
 fn config(map: MapConfig, racers: &[&str]) -> SnakeGameLabConfig {

@@ -5,8 +5,8 @@
 use snakelab::Error;
 use snakelab::env::snake::SnakeConfig;
 use snakelab::env::snake::{Arena, MapConfig};
-use snakelab::lab::snake_leaderboard::{Leaderboard, LeaderboardConfig, Spread};
-use snakelab::lab::snake_rollout::play;
+use snakelab::lab::snake_game::leaderboard::{Leaderboard, LeaderboardConfig, Spread};
+use snakelab::lab::snake_game::rollout::play;
 use snakelab::planner::snake::PlannerKind;
 
 fn board(games: usize, kinds: &[PlannerKind]) -> Leaderboard {

@@ -6,11 +6,11 @@
 use snakelab::env::snake::EndlessConfig;
 use snakelab::env::snake::SnakeConfig;
 use snakelab::env::snake::{Arena, Features, MapConfig};
+use snakelab::lab::snake_game::leaderboard::Spread;
+use snakelab::lab::snake_game::rollout::play_games;
 use snakelab::lab::snake_game::{
     AgentKind, EVAL_SEED, LearnerKind, SnakeGameLab, SnakeGameLabConfig,
 };
-use snakelab::lab::snake_leaderboard::Spread;
-use snakelab::lab::snake_rollout::play_games;
 use snakelab::planner::snake::PlannerKind;
 
 /// Mean final length of the random (untrained) policy on the lab's evaluation seeds.

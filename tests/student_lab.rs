@@ -9,7 +9,7 @@ use snakelab::lab::deep::{DeepLabConfig, DeepTask};
 use snakelab::lab::light_snake::{LightSnakeLab, LightSnakeLabConfig};
 use snakelab::lab::maze::{MazeLab, MazeLabConfig};
 use snakelab::lab::snake_game::SnakeGameLabConfig;
-use snakelab::lab::snake_learner::{LearnerOps, TabularLearner};
+use snakelab::lab::snake_game::learners::{LearnerOps, TabularLearner};
 use snakelab::lab::student::StudentAgent;
 use snakelab::lab::student::crawler::StudentCrawler;
 use snakelab::lab::student::light_snake::StudentLightSnake;

@@ -8,8 +8,8 @@ use snakelab::lab::deep::DeepLab;
 use snakelab::lab::experiment::{Checkpoint, Goal, Threshold};
 use snakelab::lab::light_snake::{Evaluation, LightSnakeLab, evaluate};
 use snakelab::lab::maze::MazeLab;
+use snakelab::lab::snake_game::rollout::play_games;
 use snakelab::lab::snake_game::{AgentKind, LearnerKind, SnakeGameLab, SnakeGameLabConfig};
-use snakelab::lab::snake_rollout::play_games;
 use snakelab::lab::{Lab, LabKind};
 
 use crate::bad;

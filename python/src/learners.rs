@@ -12,9 +12,9 @@ use snakelab::error::config_from_json;
 use snakelab::lab::deep::DeepLabConfig;
 use snakelab::lab::light_snake::LightSnakeLabConfig;
 use snakelab::lab::maze::MazeLabConfig;
+use snakelab::lab::snake_game::learners::LearnerOps;
+use snakelab::lab::snake_game::rollout::play_games;
 use snakelab::lab::snake_game::{LearnerKind, SnakeGameLabConfig};
-use snakelab::lab::snake_learner::LearnerOps;
-use snakelab::lab::snake_rollout::play_games;
 use snakelab::{DeepLab, LightSnakeLab, MazeLab, SnakeGameLab};
 
 use crate::{arg_err, py_err};

@@ -12,18 +12,10 @@ pub mod policy;
 pub mod snake_game;
 pub mod student;
 
-// The Snake lab's parts were `lab::snake_*` before they moved under `snake_game/`; the old paths
-// stay for the crates and scripts that name them.
-pub use snake_game::{
-    leaderboard as snake_leaderboard, learners as snake_learner, rollout as snake_rollout,
-};
-
 use std::collections::VecDeque;
 
 use serde::{Deserialize, Serialize};
 
-/// The env registry was `lab::envs` before it moved down to the env layer; the old path stays.
-pub use crate::env::registry as envs;
 pub use contract::{Clock, Lab, LabInfo, LabKind, Records, page};
 
 use crate::error::{Error, Result};

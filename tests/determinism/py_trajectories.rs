@@ -1,10 +1,10 @@
-//! Each environment of the Python package's registry (`snakelab::lab::envs` by Gymnasium id), seeded and driven
+//! Each environment of the Python package's registry (`snakelab::env::registry` by Gymnasium id), seeded and driven
 //! by seeded random actions, gives the same trajectory natively and in wasm; the Python tests
 //! (`python/tests/test_envs.py`) replay the same actions through Gymnasium and compare every
 //! observation and reward bit for bit with these files.
 
 use snakelab::Space;
-use snakelab::lab::envs::{Value, make, name_of_id};
+use snakelab::env::registry::{Value, make, name_of_id};
 use snakelab::rng::Rng;
 
 /// Steps recorded per environment (episodes restart with `reset(None)` when one ends).

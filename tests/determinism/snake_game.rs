@@ -7,8 +7,8 @@ use snakelab::env::snake::EndlessConfig;
 use snakelab::env::snake::Features;
 use snakelab::env::snake::MapConfig;
 use snakelab::env::snake::SnakeConfig;
+use snakelab::lab::snake_game::leaderboard::LeaderboardConfig;
 use snakelab::lab::snake_game::{LearnerKind, SnakeGameLab, SnakeGameLabConfig};
-use snakelab::lab::snake_leaderboard::LeaderboardConfig;
 
 /// FNV-1a: a difference anywhere changes it.
 fn fnv(bytes: &[u8]) -> u64 {

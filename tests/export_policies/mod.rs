@@ -12,7 +12,7 @@ use snakelab::env::snake::{Features, MapConfig};
 use snakelab::export::int8::MEASURED_OBSERVATIONS;
 use snakelab::export::neural::NeuralPolicy;
 use snakelab::lab::deep::{DeepLab, DeepLabConfig, DeepTask};
-use snakelab::lab::snake_learner::{DqnLearner, LearnerOps, snake_dqn};
+use snakelab::lab::snake_game::learners::{DqnLearner, LearnerOps, snake_dqn};
 
 /// A policy and the observations it is checked on.
 pub struct Case {

@@ -50,7 +50,7 @@ fn defaults() -> BTreeMap<&'static str, Value> {
         "DqnConfig" => agent::dqn::DqnConfig,
         "SacConfig" => agent::sac::SacConfig,
         "MazeLabConfig" => lab::maze::MazeLabConfig,
-        "LeaderboardConfig" => lab::snake_leaderboard::LeaderboardConfig,
+        "LeaderboardConfig" => lab::snake_game::leaderboard::LeaderboardConfig,
         "LightSnakeLabConfig" => lab::light_snake::LightSnakeLabConfig,
         "SnakeGameLabConfig" => lab::snake_game::SnakeGameLabConfig,
         "DeepLabConfig" => lab::deep::DeepLabConfig,
