@@ -1,5 +1,6 @@
-// A finished trial's `trial` event (events.js), from its history record: the same event whether
-// the lab's Q-learner (worker.js) or a student's agent (student.js) ran the trial.
+// A finished trial's `trial` event (events.js) for a student's agent (student.js), from its
+// history record: the same event Rust sends for the lab's Q-learner
+// (src/lab/contract/page/light_snake.rs).
 export function trialEvent(t) {
   return {
     type: 'trial',
