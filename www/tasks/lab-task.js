@@ -11,19 +11,12 @@
 import { Autosave, createSaved, withoutSave } from './autosave.js';
 import { advanceWithin } from './budget.js';
 import { recordsToCsv } from './csv.js';
+import { createStudentTask } from './student.js';
 
 // `config.agent` (a module URL) runs the student's own agent instead of the lab's learner; it is
 // not saved (its state lives in its own module). The one place a student run branches off.
-const STUDENTS = {
-  maze: () => import('./maze/student.js'),
-  'light-snake': () => import('./light-snake/student.js'),
-};
-
-export async function create(wasm, config, task) {
-  if (config?.agent && STUDENTS[task]) {
-    const { createStudentTask } = await STUDENTS[task]();
-    return createStudentTask(wasm, withoutSave(config));
-  }
+export function create(wasm, config, task) {
+  if (config?.agent) return createStudentTask(wasm, task, withoutSave(config));
   return createSaved(config, (rest, store, saves) => new LabTask(wasm, task, rest, store, saves));
 }
 

@@ -30,8 +30,8 @@ mod maze;
 
 pub use light_snake::{LightSnakeLayout, LightSnakePage, STEP_SECONDS, arena_name};
 pub use maze::{
-    MAX_DEPLOY_ACTIONS, MAZE_HISTORY_FIELDS, MAZE_POSE_FIELDS, MazePage, maze_history, maze_layout,
-    maze_pose,
+    MAX_DEPLOY_ACTIONS, MAZE_HISTORY_FIELDS, MAZE_POSE_FIELDS, MazePage, maze_history,
+    maze_history_row, maze_layout, maze_pose, maze_pose_row,
 };
 
 use serde::Serialize;
