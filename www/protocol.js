@@ -107,11 +107,11 @@
 
 /**
  * A task's worker module exports `create(wasm, config, task)`, returning a Task or a promise of
- * one; it throws (with Rust's message) on a bad config. A lab Rust runs for the page (the wasm
- * `TaskLab`: the maze) needs no module of its own: tasks/lab-task.js is its worker module, one
- * adapter for all of them, which builds `new TaskLab(task, config)` and takes the clock's chunk,
- * the frames with their events, the commands (and which of them change saved state) and when a
- * snapshot can be taken from it. The other tasks keep a `tasks/<task>/worker.js`.
+ * one; it throws (with Rust's message) on a bad config. A lab Rust runs for the page (the
+ * wasm `TaskLab`: the maze, the light snake) needs no module of its own: tasks/lab-task.js is
+ * its worker module, one adapter for all of them, which builds `new TaskLab(task, config)` and
+ * takes the clock's chunk, the frames with their events, the commands (and which of them change
+ * saved state) and when a snapshot can be taken from it. The other tasks keep a `tasks/<task>/worker.js`.
  * @callback CreateTask
  * @param {object} wasm the wasm package's exports (the lab classes, `version()`)
  * @param {object} config

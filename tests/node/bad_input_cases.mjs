@@ -313,6 +313,36 @@ export const groups = {
     ],
   },
 
+  TaskLab: {
+    make: (pkg) => new pkg.TaskLab('maze', { seed: 1 }),
+    sane: (lab) => {
+      assertSane(lab.advance(10, false, false) === 10, 'advance(10)');
+      assertSane(lab.frame().pose.length === 8, 'frame()');
+    },
+    cases: [
+      ...counts('advance', 'steps', (lab, v) => lab.advance(v, false, false), 1_000_000),
+      ...counts('command toggleWall', 'row', (lab, v) => lab.command('toggleWall', { row: v, col: 1 })),
+      ...counts('command toggleWall', 'col', (lab, v) => lab.command('toggleWall', { row: 1, col: v })),
+      // Absent, `maxActions` takes its default (300).
+      ...each('silent acceptances', 'command deployPhysics', 'maxActions', BAD_INTEGERS.filter(([shown]) => shown !== 'undefined'),
+        (lab, v) => lab.command('deployPhysics', { maxActions: v }), [['100000 + 1', 100_001]], argument('maxActions')),
+      ...strings('command importJson', 'json', (lab, v) => lab.command('importJson', { json: v }), JSON_ARG),
+      ...strings('command', 'name', (lab, v) => lab.command(v, {}), NAME_ARG),
+      ...each('wrong types', 'command', 'args', [['42', 42], ["'row=1'", 'row=1'], ['[1, 2]', [1, 2]], ['a Map', new Map()]],
+        (lab, v) => lab.command('toggleWall', v), [], argument('args')),
+      ...each('wrong types', 'command', 'reticulate', [["'reticulate'", 'reticulate']], (lab, v) => lab.command(v, {}), [], argument('name')),
+      ...strings('new TaskLab', 'task', (_lab, v, pkg) => new pkg.TaskLab(v, {}), NAME_ARG),
+      ...each('wrong types', 'new TaskLab', 'gecko', [["'gecko'", 'gecko']], (_lab, v, pkg) => new pkg.TaskLab(v, {}), [], argument('task')),
+      ...each('wrong types', 'TaskLab.restore', 'bytes', NOT_BYTES, (_lab, v, pkg) => pkg.TaskLab.restore('maze', v, {})),
+      ...configs('new TaskLab', 'config', (pkg, v) => new pkg.TaskLab('maze', v), NOT_PLAIN),
+      ...nonFinite('new TaskLab', (pkg, v) => new pkg.TaskLab('maze', v), ['max_steps', 'seed', 'learning.learning_rate', 'env.rewards.goal']),
+      ...configs('new TaskLab', 'config', (pkg, v) => new pkg.TaskLab('maze', v), [
+        ['max_steps: -1', { max_steps: -1 }, { kind: 'config-format', field: 'max_steps' }],
+        ['an unknown field', { nope: 1 }, { kind: 'config-format', field: 'nope' }],
+      ]),
+    ],
+  },
+
   SnakeGameLab: {
     make: (pkg) => new (snakeClass(pkg))({ map: { board: { rows: 8, cols: 8 } }, racers: ['tabular-q', 'bfs'] }),
     sane: (lab) => {

@@ -10,8 +10,6 @@ import { AGENT_ATTRIBUTE } from '../attributes.js';
 import { advanceWithin } from './budget.js';
 import { withDefaults } from './config.js';
 import { readRecords } from './layout.js';
-import { episodeEvents } from './maze/episode-events.js';
-import { trialEvent } from './light-snake/trial-event.js';
 
 let loads = 0;
 let created = 0; // student labs made by this worker: tells a view a reset took effect
@@ -75,11 +73,10 @@ function where(err, loadedUrl, url) {
   return '';
 }
 
-// Each task's events (events.js) from a frame's new records, as its own learner's worker
-// announces them.
+// The events (events.js) of a frame's new records, as the task's own learner's worker announces
+// them, for the tasks whose student frames do not carry them from Rust yet (the maze's and the
+// light snake's do: src/lab/contract/page).
 const EVENTS = {
-  maze: (frame, layout) => readRecords(frame.history, layout.history).flatMap(episodeEvents),
-  'light-snake': (frame) => frame.history.map(trialEvent),
   crawler: (frame) => frame.history.map(({ episode, steps, reward, distance }) => ({ type: 'episode', detail: { episode, steps, reward, distance } })),
   'snake-game': (frame, layout) => Object.entries(frame.learners).flatMap(([learner, { history }]) =>
     readRecords(history, layout.history).map(({ episode, length, steps, reward, epsilon }) =>
@@ -101,7 +98,7 @@ export async function createStudentTask(wasm, task, { agent: url, ...config }) {
   const id = `student-${++created}`;
   const frame = () => {
     const f = lab.frame();
-    f.events = EVENTS[task](f, info.layout);
+    if (EVENTS[task]) f.events = EVENTS[task](f, info.layout);
     return f;
   };
   return {

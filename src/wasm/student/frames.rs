@@ -9,7 +9,9 @@ use super::JsAgent;
 use super::fields;
 use crate::env::light_snake::ArenaKind;
 use crate::env::snake::{End, STATE_COUNT};
-use crate::lab::contract::page::{maze_history_row, maze_pose_row};
+use crate::lab::contract::page::{
+    Event, episode_events, maze_history_row, maze_pose_row, trial_event,
+};
 use crate::lab::deep::{DeepLab, DeepLabConfig};
 use crate::lab::envs::board;
 use crate::lab::light_snake::{LightSnakeLab, LightSnakeLabConfig};
@@ -77,6 +79,8 @@ pub(super) fn maze_frame(
     let cells = lab.env().state_count() * lab.config().env.moves.count();
     let q = q_table(lab.agent_mut(), cells)?;
     let history: Vec<f64> = lab.history().since(*sent).flat_map(maze_history_row).collect();
+    let events: Vec<Event> =
+        lab.history().since(*sent).flat_map(episode_events).map(|(_, e)| e).collect();
     *sent = episodes;
     let trail: Vec<u16> = lab.trail_cells().map(|c| c as u16).collect();
     Ok(fields(&[
@@ -85,6 +89,7 @@ pub(super) fn maze_frame(
         ("qTable", q.into()),
         ("history", Float64Array::from(history.as_slice()).into()),
         ("lastGreedy", to_js(&lab.last_greedy())?),
+        ("events", to_js(&events)?),
     ]))
 }
 
@@ -112,7 +117,9 @@ pub(super) fn light_snake_frame(
         lab.agent_mut(),
         crate::env::light_snake::STATES * crate::env::light_snake::ACTIONS,
     )?;
-    let history = to_js(&&lab.history()[(*sent).min(lab.history().len())..])?;
+    let new = &lab.history()[(*sent).min(lab.history().len())..];
+    let (history, events) =
+        (to_js(&new)?, to_js(&new.iter().map(|t| trial_event(t).1).collect::<Vec<_>>())?);
     *sent = lab.history().len();
     let env = lab.env().config();
     let frame = fields(&[
@@ -123,6 +130,7 @@ pub(super) fn light_snake_frame(
         ("reward", to_js(&env.reward)?),
         ("frozen", false.into()),
         ("mode", if lab.watching() { "greedy" } else { "train" }.into()),
+        ("events", events),
     ]);
     let graphs = [ArenaKind::Empty, ArenaKind::Pegs].map(|a| lab.graph(a).clone());
     let total = graphs.iter().map(|g| g.total()).sum();

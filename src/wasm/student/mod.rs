@@ -92,15 +92,18 @@ export type StudentLabInfo = MazeStudentInfo | LightSnakeStudentInfo | CrawlerSt
 /** One state graph's counts (`visits[node]`, `transitions[from * nodes + to]`). */
 export interface StudentStateGraph { visits: number[]; transitions: number[] }
 
+/** An event of a frame's new records (the page's `events.js`): `episode`, `goal`, `trial`. */
+export interface StudentEvent { type: string; detail: Record<string, unknown> }
+
 /** `StudentLab.frame()` for the maze (records in `MazeLab.layout()`'s layouts). */
 export interface MazeStudentFrame {
   pose: Float32Array; trail: Uint16Array; qTable: Float64Array; history: Float64Array;
-  lastGreedy: EpisodeStats | null;
+  lastGreedy: EpisodeStats | null; events: StudentEvent[];
 }
 /** `StudentLab.frame()` for the light snake; `graphs` when the counts changed. */
 export interface LightSnakeStudentFrame {
   pose: Float32Array; qTable: Float64Array; history: TrialRecord[]; arena: ArenaKind;
-  reward: RewardPreset; frozen: boolean; mode: "train" | "greedy";
+  reward: RewardPreset; frozen: boolean; mode: "train" | "greedy"; events: StudentEvent[];
   graphs?: { nodes: number; empty: StudentStateGraph; pegs: StudentStateGraph; distance: number };
 }
 /** `StudentLab.frame()` for the crawler. */

@@ -82,8 +82,9 @@ pub fn arena_name(arena: ArenaKind) -> &'static str {
     }
 }
 
-/// A finished trial's `trial` event.
-fn trial_event(t: &TrialRecord) -> (usize, Event) {
+/// A finished trial's `trial` event, with the trial's number (a student's run announces the
+/// same).
+pub fn trial_event(t: &TrialRecord) -> (usize, Event) {
     let detail = serde_json::json!({
         "trial": t.trial, "mode": t.mode, "arena": t.arena, "decisions": t.decisions,
         "reward": t.total_reward, "seconds": t.seconds, "end": t.end,

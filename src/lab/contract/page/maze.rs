@@ -78,8 +78,9 @@ pub fn maze_history(lab: &MazeLab, from: usize) -> Vec<f64> {
     lab.history().since(from).flat_map(maze_history_row).collect()
 }
 
-/// A finished training episode's events: `episode`, and `goal` if it reached the exit.
-fn episode_events(r: &EpisodeRecord) -> Vec<(usize, Event)> {
+/// A finished training episode's events, with the episode's number: `episode`, and `goal` if it
+/// reached the exit (a student's run announces the same).
+pub fn episode_events(r: &EpisodeRecord) -> Vec<(usize, Event)> {
     let finished = Event {
         kind: "episode",
         detail: serde_json::json!({

@@ -28,10 +28,10 @@
 mod light_snake;
 mod maze;
 
-pub use light_snake::{LightSnakeLayout, LightSnakePage, STEP_SECONDS, arena_name};
+pub use light_snake::{LightSnakeLayout, LightSnakePage, STEP_SECONDS, arena_name, trial_event};
 pub use maze::{
-    MAX_DEPLOY_ACTIONS, MAZE_HISTORY_FIELDS, MAZE_POSE_FIELDS, MazePage, maze_history,
-    maze_history_row, maze_layout, maze_pose, maze_pose_row,
+    MAX_DEPLOY_ACTIONS, MAZE_HISTORY_FIELDS, MAZE_POSE_FIELDS, MazePage, episode_events,
+    maze_history, maze_history_row, maze_layout, maze_pose, maze_pose_row,
 };
 
 use serde::Serialize;
