@@ -21,8 +21,8 @@ pub struct ExperimentPlan {
 
 impl ExperimentPlan {
     /// Checks `config` and builds one lab per setting (on the first seed) to read the records'
-    /// layout; refuses a bad config with the field it is about, as [`Experiment::new`]
-    /// (super::Experiment::new) does.
+    /// layout; refuses a bad config with the field it is about, as
+    /// [`Experiment::new`](super::Experiment::new) does.
     pub fn new(config: ExperimentConfig) -> Result<ExperimentPlan> {
         config.validate()?;
         let settings = settings(&config)?;
