@@ -17,6 +17,10 @@ rm -rf "$pkg"
 # size") and the producers section; a trap still names its kind ("unreachable").
 wasm-bindgen --target web --remove-name-section --remove-producers-section \
   --out-dir "$pkg" --out-name snakelab target/wasm32-unknown-unknown/release/snakelab.wasm
+# The TypeScript of every type crossing the boundary, from the Rust types themselves (specta,
+# behind the `ts` feature so neither the wasm build nor the tests compile it): the classes'
+# `unchecked_*_type` names and the facades' declarations refer to these.
+cargo run --quiet --features ts --example typescript >> "$pkg"/snakelab.d.ts
 wasm_opt=node_modules/.bin/wasm-opt
 if [ "${SNAKELAB_WASM_OPT:-0}" = 1 ] && [ -x "$wasm_opt" ]; then
   # Optional: npm's binaryen (a devDependency; Debian's 108 does not know the features rustc now

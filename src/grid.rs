@@ -8,6 +8,7 @@ pub type Cell = (usize, usize);
 
 /// One of the four compass directions, numbered clockwise from up (the order of
 /// [`Heading::ALL`], of [`Heading::index`] and of every layout and observation that encodes one).
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Heading {

@@ -22,6 +22,7 @@ use crate::snapshot::{self, check_finite, copy_into};
 use crate::space::Space;
 
 /// Every DQN hyperparameter. `Default` is CleanRL's `dqn.py`; the presets change a few.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct DqnConfig {

@@ -47,6 +47,7 @@ pub trait Agent {
 }
 
 /// What an episode amounted to.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct EpisodeStats {
     /// Number of steps taken (the paper's "path length").
@@ -60,6 +61,7 @@ pub struct EpisodeStats {
 }
 
 /// How an episode is run.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Mode {

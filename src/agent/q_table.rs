@@ -9,6 +9,7 @@ use crate::error::{Error, Result, check_range};
 use crate::rng::Rng;
 
 /// ε after `k` finished episodes is `max(min, start · decay^k)`.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct EpsilonSchedule {
@@ -42,6 +43,7 @@ impl EpsilonSchedule {
 }
 
 /// Q-learning's settings; `Default` is the paper's.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct QLearningConfig {

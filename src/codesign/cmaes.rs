@@ -10,6 +10,7 @@ use crate::error::{Error, Result, check_range};
 use crate::rng::Rng;
 
 /// CMA-ES's settings (the rest are Hansen's defaults for the dimension).
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct CmaesConfig {

@@ -28,6 +28,7 @@ pub struct PopulationSnapshot {
 }
 
 /// One job as the coordinator issues it.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct JobSpec {
@@ -66,6 +67,7 @@ pub struct JobResult {
 }
 
 /// Where a job stands, after [`DesignJob::advance`].
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct JobProgress {
     /// Environment steps taken.

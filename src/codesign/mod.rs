@@ -49,6 +49,7 @@ pub use cmaes::{Cmaes, CmaesConfig};
 pub use pso::PsoConfig;
 
 /// How designs after the initial ones are chosen.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum ProposerKind {
@@ -73,6 +74,7 @@ impl ProposerKind {
 }
 
 /// Where a design came from.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum DesignKind {
@@ -93,6 +95,7 @@ pub enum DesignKind {
 /// proposer's own settings are refused, unless default, beside another proposer (`pso` and
 /// `trust_region` are FEAR's, `cmaes` is CMA-ES's), as every lab refuses a sub-config it would
 /// not use.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct CodesignConfig {
@@ -113,6 +116,7 @@ pub struct CodesignConfig {
     /// Individual and population networks. Default [`CodesignConfig::default_sac`]; fields left
     /// out of a partial `sac` object keep those values (not SB3's).
     #[serde(deserialize_with = "sac_over_codesign_defaults")]
+    #[cfg_attr(feature = "ts", specta(type = SacConfig))]
     pub sac: SacConfig,
     /// Population gradient steps per environment step of a round. Default 0.25 (FEAR's code
     /// takes a quarter as many population as individual steps).

@@ -9,6 +9,7 @@ use crate::error::{Error, Result, check_range};
 use crate::rng::Rng;
 
 /// Particle swarm's settings; the defaults are Clerc's constriction coefficients.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct PsoConfig {

@@ -33,6 +33,7 @@ use propose::CmaesState;
 pub use report::{DesignRecord, Summary};
 
 /// A running job, as [`CodesignRun::progress`] lists it.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RunningJob {
     /// The job's id, which is its design's index.
@@ -44,6 +45,7 @@ pub struct RunningJob {
 }
 
 /// Where a run stands, for a progress display.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Progress {
     /// Designs finished.

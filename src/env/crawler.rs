@@ -68,6 +68,7 @@ pub const EPISODE_STEPS: usize = 200;
 pub const POSE_STRIDE: usize = 3;
 
 /// What the crawler is paid for.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum CrawlerReward {
@@ -102,6 +103,7 @@ impl CrawlerReward {
 }
 
 /// The crawler: its modules, joints, ground, rewards and limits.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct CrawlerConfig {

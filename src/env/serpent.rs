@@ -95,6 +95,7 @@ pub fn normalised(design: &Design) -> [f32; SEGMENTS] {
 }
 
 /// The serpent's world, ground, goal, rewards and limits (the body comes from the design).
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SerpentConfig {

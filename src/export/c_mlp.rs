@@ -45,6 +45,7 @@ pub struct COptions {
 
 /// What a caller (the page, the CLI) chooses about a C export; the default is float weights
 /// with `<math.h>`.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct CChoice {

@@ -19,6 +19,7 @@ use crate::planner::maze as search;
 use crate::snapshot;
 
 /// Which maze to load.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum MazeChoice {
@@ -57,6 +58,7 @@ impl MazeChoice {
 }
 
 /// The maze, the task, the learning settings and the seed.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct MazeLabConfig {
@@ -108,7 +110,10 @@ pub struct EpisodeRecord {
 }
 
 /// What one `advance` call did.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+// Its TypeScript name (the light-snake lab has an `Advance` too); JSON never shows it.
+#[serde(rename = "MazeAdvance")]
 pub struct Advance {
     /// Steps taken in the call.
     pub steps: usize,
@@ -133,6 +138,7 @@ struct MazeState {
 }
 
 /// The shortest routes search finds, to compare learned paths with.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Shortest {
     /// Cells moved through, start excluded (4-connected moves).

@@ -7,6 +7,7 @@ pub mod contract;
 pub mod deep;
 pub mod envs;
 pub mod experiment;
+pub mod layouts;
 pub mod light_snake;
 pub mod maze;
 pub mod snake_game;

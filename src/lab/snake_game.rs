@@ -29,6 +29,7 @@ pub use crate::lab::snake_learner::{
 };
 
 /// Learning agents.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum LearnerKind {
@@ -62,6 +63,7 @@ impl LearnerKind {
 /// Any agent: a learner or a planner, named as in the configs (`"tabular-q"`, `"dqn"`,
 /// `"hamiltonian"`, `"flood-fill"`, `"bfs"`, `"a-star"`, `"dfs"`, `"wall-follower"`,
 /// `"random"`).
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(try_from = "String", into = "String")]
 pub enum AgentKind {
@@ -107,6 +109,7 @@ impl AgentKind {
 /// Only the settings the run uses may be given: `dqn` and `dqn_features` are refused (unless
 /// they are the defaults) when `"dqn"` does not race. The tabular learner always exists (it
 /// trains whether or not it races), so `learning` is always used.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SnakeGameLabConfig {
@@ -185,6 +188,7 @@ impl SnakeGameLabConfig {
 }
 
 /// What one [`SnakeGameLab::race_step`] call did.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct RaceAdvance {
     /// Moves made on every board in the call.

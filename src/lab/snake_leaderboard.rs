@@ -11,6 +11,7 @@ use crate::lab::snake_rollout as rollout;
 use crate::planner::snake::SnakePolicy;
 
 /// What the leaderboard plays: the map, the number of games and the seed of the first.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct LeaderboardConfig {
@@ -44,6 +45,7 @@ impl LeaderboardConfig {
 }
 
 /// Mean, population standard deviation, min and max (all 0 for no values).
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Spread {
     /// Mean.
@@ -72,6 +74,7 @@ impl Spread {
 }
 
 /// One row of the table.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Standing {
     /// The entrant's name.

@@ -84,7 +84,10 @@ pub struct EpisodeRecord {
 }
 
 /// A greedy evaluation (the learning curve without exploration).
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+// Its TypeScript name (the light-snake lab has an `Evaluation` too); JSON never shows it.
+#[serde(rename = "SnakeLearnerEvaluation")]
 pub struct Evaluation {
     /// Training episodes done when it ran.
     pub episode: usize,
@@ -97,6 +100,7 @@ pub struct Evaluation {
 }
 
 /// What one training call did.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct TrainAdvance {
     /// Environment steps taken in the call.

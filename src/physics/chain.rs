@@ -12,6 +12,7 @@ use super::{Vec2, World, cos_sin, robot_groups, self_colliding_groups, wrap_angl
 use crate::error::{Error, Result, check_range};
 
 /// The outline of one link.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum LinkShape {
@@ -27,6 +28,7 @@ pub enum LinkShape {
 }
 
 /// One link's body: its size, mass, shape and friction.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct LinkSpec {
@@ -90,6 +92,7 @@ impl LinkSpec {
 }
 
 /// A joint motor in physical units.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct MotorSpec {
@@ -120,6 +123,7 @@ impl MotorSpec {
 }
 
 /// The joints between neighbouring links: their limit and spring.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct JointSpec {
@@ -150,6 +154,7 @@ impl JointSpec {
 }
 
 /// What to build: links front to back, and one joint spec for every joint.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ChainSpec {

@@ -19,6 +19,7 @@ use super::{Vec2, World};
 use crate::error::{Error, Result, check_range};
 
 /// How the ground resists a link's motion, along (`_t`) and across (`_n`) it.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
 pub enum FrictionModel {
@@ -66,6 +67,7 @@ impl FrictionModel {
 }
 
 /// One link's contact with the ground.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct LinkGround {
@@ -82,6 +84,7 @@ impl Default for LinkGround {
 }
 
 /// The ground under every link of a chain (or any list of bodies).
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct GroundConfig {

@@ -33,6 +33,7 @@ pub(crate) const ROBOT_GROUP: Group = Group::GROUP_1;
 pub(crate) const OBSTACLE_GROUP: Group = Group::GROUP_2;
 
 /// Stepping parameters.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct WorldConfig {

@@ -27,6 +27,7 @@ pub struct Peg {
 }
 
 /// How movable pegs behave.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct PegPhysics {
@@ -59,6 +60,7 @@ impl PegPhysics {
 }
 
 /// Random pegs in a ring around a centre, no closer to each other than `gap` (surface to surface).
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ScatterConfig {

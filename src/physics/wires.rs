@@ -21,6 +21,7 @@ use super::chain::Chain;
 use crate::error::{Error, Result, check_range};
 
 /// The tail pulley and its two wires (see the module docs).
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct TailPulleyConfig {

@@ -21,6 +21,7 @@ use crate::error::{Error, Result, check_range};
 use crate::physics::{Vec2, wrap_angle};
 
 /// The cells' layout and response (see the module docs); `Default` is seed 000's.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct CdsConfig {

@@ -7,6 +7,9 @@ use wasm_bindgen::prelude::*;
 use crate::agent::Mode;
 use crate::lab::deep::{self as lab, Algo, DeepLabConfig};
 use crate::lab::envs::render::BODY_POSE_FIELDS;
+use crate::lab::layouts::{
+    DEEP_EPISODE_FIELDS as EPISODE_FIELDS, DEEP_HISTORY_FIELDS as HISTORY_FIELDS,
+};
 use crate::wasm::{
     MAX_DEEP_STEPS_PER_CALL, MAX_INDEX, MAX_JSON_CHARS, MAX_VECTOR_LEN, config_from_js, count,
     numbers, record_layout, seed, string, to_js,
@@ -14,12 +17,6 @@ use crate::wasm::{
 
 /// Most greedy episodes one `evaluate` call runs.
 const MAX_EVALUATE_EPISODES: u32 = 1_000;
-
-/// Names of one episode's numbers in `historySince()`, in order.
-const HISTORY_FIELDS: [&str; 5] = ["episode", "steps", "reward", "terminated", "end_step"];
-
-/// Names of `episode()`'s numbers, in order.
-const EPISODE_FIELDS: [&str; 3] = ["steps", "reward", "watching"];
 
 #[wasm_bindgen(typescript_custom_section)]
 const LAYOUT_TS: &str = r#"

@@ -8,19 +8,16 @@ use wasm_bindgen::prelude::*;
 #[wasm_bindgen(typescript_custom_section)]
 const ERROR_KIND: &str = r#"
 /**
- * What went wrong, as every `Error` the package throws names it in `kind` (the crate's
- * `ERROR_KINDS`): `"argument"` (an argument of a call that is not what it must be),
- * `"config"` (a config value out of its range), `"config-format"` (a config that does not
- * read: wrong type, unknown field, NaN), `"too-large"` (a config needing more memory than a lab
- * may have), `"maze"`, `"action"`, `"not-finite"`, `"shape"`, `"episode-over"`,
- * `"policy-file"`, `"design"`, `"codesign"`, `"snapshot"`, or `"internal"` (a bug).
- */
-export type SnakelabErrorKind = "config" | "config-format" | "too-large" | "maze" | "action" | "not-finite" | "shape" | "episode-over" | "policy-file" | "design" | "codesign" | "snapshot" | "argument" | "internal";
-
-/**
  * The `Error` every call of the package throws for bad input: `message` says what is wrong,
  * `kind` what family of refusal it is, `field` the config field's path (`"sac.batch_size"`) or
  * the argument's name (`"steps"`), or `null` when it is about no one field.
+ *
+ * `kind` (`SnakelabErrorKind`, generated from the crate's `ERROR_KINDS`): `"argument"` (an
+ * argument of a call that is not what it must be), `"config"` (a config value out of its
+ * range), `"config-format"` (a config that does not read: wrong type, unknown field, NaN),
+ * `"too-large"` (a config needing more memory than a lab may have), `"maze"`, `"action"`,
+ * `"not-finite"`, `"shape"`, `"episode-over"`, `"policy-file"`, `"design"`, `"codesign"`,
+ * `"snapshot"`, or `"internal"` (a bug).
  */
 export interface SnakelabError extends Error {
   kind: SnakelabErrorKind;

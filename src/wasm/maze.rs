@@ -8,6 +8,7 @@ use crate::wasm::error::ThrownError;
 use wasm_bindgen::prelude::*;
 
 use crate::agent::Mode;
+use crate::lab::layouts::{MAZE_HISTORY_FIELDS as HISTORY_FIELDS, MAZE_POSE_FIELDS as POSE_FIELDS};
 use crate::lab::maze::{self as lab, MazeChoice, MazeLabConfig};
 use crate::wasm::{
     MAX_INDEX, MAX_JSON_CHARS, MAX_STEPS_PER_CALL, config_from_js, count, record_layout, string,
@@ -16,13 +17,6 @@ use crate::wasm::{
 
 /// Most actions `deployPhysics` drives: each simulates about a second of rapier2d physics.
 const MAX_DEPLOY_ACTIONS: u32 = 100_000;
-
-/// Names of `pose()`'s numbers, in order.
-const POSE_FIELDS: [&str; 8] =
-    ["row", "col", "heading", "steps", "reward", "epsilon", "watching", "episodes"];
-
-/// Names of one episode's numbers in `historySince()`, in order.
-const HISTORY_FIELDS: [&str; 5] = ["episode", "steps", "reward", "reached_goal", "epsilon"];
 
 #[wasm_bindgen(typescript_custom_section)]
 const LAYOUT_TS: &str = r#"

@@ -10,29 +10,16 @@ use crate::wasm::error::ThrownError;
 use wasm_bindgen::prelude::*;
 
 use crate::lab::envs::render::SNAKE_GAME_BOARD_HEADER_FIELDS;
+use crate::lab::layouts::{
+    SNAKE_GAME_EVALUATION_FIELDS as EVALUATION_FIELDS, SNAKE_GAME_HISTORY_FIELDS as HISTORY_FIELDS,
+    SNAKE_GAME_Q_VIEW_FIELDS as Q_VIEW_FIELDS,
+};
 use crate::lab::snake_game::{self as lab, LearnerKind, SnakeGameLabConfig};
 use crate::lab::snake_leaderboard::LeaderboardConfig;
 use crate::wasm::{
     MAX_INDEX, MAX_JSON_CHARS, MAX_NAME_CHARS, MAX_STEPS_PER_CALL, config_from_js, count,
     optional_string, record_layout, seed, string, to_js,
 };
-
-/// Names of one episode's numbers in `historySince()`, in order.
-const HISTORY_FIELDS: [&str; 6] = ["episode", "length", "steps", "reward", "epsilon", "end"];
-
-/// Names of `qValues()`'s numbers, in order.
-const Q_VIEW_FIELDS: [&str; 5] = ["state", "q_straight", "q_left", "q_right", "greedy"];
-
-/// Names of one evaluation's numbers in `evaluationsSince()`, in order.
-const EVALUATION_FIELDS: [&str; 7] = [
-    "episode",
-    "steps_trained",
-    "length_mean",
-    "length_std",
-    "length_min",
-    "length_max",
-    "steps_mean",
-];
 
 #[wasm_bindgen(typescript_custom_section)]
 const TS: &str = r#"

@@ -1,7 +1,8 @@
-//! The TypeScript the package's `snakelab.d.ts` needs beyond what wasm-bindgen writes for the
-//! classes: the declarations generated from the crate's serde types (`generated.d.ts`, written
-//! by `tests/typescript`: every config with each field's doc and default, every result object)
-//! and the shape of a flat record's layout, which every facade's static `layout()` hands out.
+//! The shape of a flat record's layout, which every facade's static `layout()` hands out: the
+//! TypeScript the package's `snakelab.d.ts` needs beside what wasm-bindgen writes for the
+//! classes and what `examples/typescript.rs` generates from the crate's types (every config with
+//! each field's doc and default, every result object, the records' field names), which
+//! `scripts/build-pkg.sh` appends.
 
 use wasm_bindgen::prelude::*;
 
@@ -16,6 +17,3 @@ export interface RecordLayout<F extends string> {
   length: number;
 }
 "#;
-
-#[wasm_bindgen(typescript_custom_section)]
-const GENERATED: &str = include_str!("generated.d.ts");

@@ -1,8 +1,8 @@
 // Must NOT compile (tests/types/tsc.test.mjs checks tsc's exit code and these errors): a
-// misspelled config field, a result field that does not exist, a wrong field name for a layout,
-// a wrong event detail field (through `on` and through the element's own listener) and a
-// misspelled mode (a Rust enum, so a string-literal union).
-import { LightSnakeLab, MazeLab } from '../../pkg/snakelab.js';
+// misspelled config field, a missing result field, a wrong layout field name, a wrong event
+// detail field (through `on` and the element's own listener), a misspelled mode (a Rust enum: a
+// string union), a config field of the wrong type, a misspelled env config field.
+import { LightSnakeLab, MazeLab, type EnvConfigs } from '../../pkg/snakelab.js';
 import { on } from '../../www/events.js';
 import '../../pkg/element.js';
 
@@ -15,3 +15,5 @@ export function listen(element: HTMLElement): void {
   document.createElement('snake-lab').addEventListener('episode', (e) => console.log(e.detail.stepz));
 }
 export const greedy = new LightSnakeLab({}).advanceDecisions(1, 'greedyy');
+export const steps = new MazeLab({ max_steps: '1000' });
+export const crawler: EnvConfigs['crawler'] = { crawler: { rewrad: 'forward' } };

@@ -7,6 +7,7 @@ use crate::agent::nstep::check_n_step;
 use crate::error::{Error, Result, check_range};
 
 /// Every SAC hyperparameter. `Default` is SB3's `SAC` defaults; the presets change a few.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SacConfig {

@@ -9,6 +9,7 @@ use crate::codesign::{CodesignConfig, DesignKind, length_spread, pearson};
 use crate::env::serpent::SEGMENTS;
 
 /// A finished design.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct DesignRecord {
     /// The design's place in the run (its job's id).
@@ -28,6 +29,7 @@ pub struct DesignRecord {
 }
 
 /// The paper's Fig. 2 in numbers.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
     /// Max returns by kind, in design order.

@@ -12,6 +12,7 @@ use crate::physics::wires::TailPulleyConfig;
 use crate::sensors::light::CdsConfig;
 
 /// Which task the reward sets (the same robot and states; only the reward changes).
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum RewardPreset {
@@ -23,6 +24,7 @@ pub enum RewardPreset {
 }
 
 /// What a reward preset pays for ending a decision in a state.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Payoff {
@@ -82,6 +84,7 @@ impl RewardPreset {
 }
 
 /// Where trials run.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum ArenaKind {
@@ -100,6 +103,7 @@ impl ArenaKind {
 }
 
 /// A uniformly drawn start: tip-to-light distance in `distance`, bearing in `bearing_deg`.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct StartConfig {
@@ -140,6 +144,7 @@ pub enum TrialEnd {
 }
 
 /// The light-seeking snake: body, wires, ground, sensors, light, reward, arena and limits.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct LightSnakeConfig {

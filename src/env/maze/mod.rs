@@ -60,6 +60,7 @@ pub struct Maze {
 }
 
 /// A maze as plain data, the way JSON and JS hand it over: `grid[row][col]`, 0 = open, 1 = wall.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MazeSpec {

@@ -87,6 +87,7 @@ pub struct MazeRobot {
 }
 
 /// One deployment run.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Deployment {
     /// Cell after each action, start first.

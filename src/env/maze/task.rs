@@ -11,6 +11,7 @@ use crate::grid::{Cell, Heading};
 use crate::space::Space;
 
 /// Which moves the robot has.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Moves {
@@ -40,6 +41,7 @@ impl Moves {
 }
 
 /// How observations are encoded as a discrete state.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Encoding {
@@ -61,6 +63,7 @@ impl Encoding {
 }
 
 /// Rewards (the paper does not give them).
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct MazeRewards {
@@ -79,6 +82,7 @@ impl Default for MazeRewards {
 }
 
 /// The task on a maze: state encoding, moves and rewards.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct MazeConfig {

@@ -30,6 +30,7 @@ use crate::space::Space;
 pub const LAYOUT_HEADER: usize = 8;
 
 /// Which map, with its settings.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase", deny_unknown_fields)]
 pub enum MapConfig {
@@ -265,6 +266,7 @@ impl Env for Arena {
 }
 
 /// Float observations for networks, from the view agents see.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Features {

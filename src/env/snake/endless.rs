@@ -31,6 +31,7 @@ use crate::space::Space;
 pub type WorldCell = (i64, i64);
 
 /// The endless map: window, obstacles, chargers, limits and rewards.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct EndlessConfig {

@@ -13,6 +13,7 @@ use crate::rng::Rng;
 use crate::space::Space;
 
 /// Rewards (the usual ones of the Pygame versions).
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SnakeRewards {
@@ -45,6 +46,7 @@ impl SnakeRewards {
 }
 
 /// The board and the rules of one Snake environment.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SnakeConfig {

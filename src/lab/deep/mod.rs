@@ -18,6 +18,7 @@ use crate::error::{Error, Result};
 use trainer::{Learner, Trainer};
 
 /// Which environment the lab trains on.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum DeepTask {
@@ -42,6 +43,7 @@ impl DeepTask {
 }
 
 /// Which learner.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Algo {
@@ -56,6 +58,7 @@ pub enum Algo {
 /// Only the settings the run uses may be given: `dqn` with SAC, `sac` with DQN or `crawler` on
 /// another task is refused. A `preset` stands for the learner's settings in full, so `preset`
 /// and `sac` (or `dqn`) together are refused too, never merged: give a preset, or the settings.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct DeepLabConfig {
@@ -185,6 +188,7 @@ pub struct DeepEpisode {
 }
 
 /// The learner's latest training figures, for plots.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct LearnerStats {
     /// Gradient steps so far.
@@ -204,6 +208,7 @@ pub struct LearnerStats {
 }
 
 /// What one `advance` call did, and where training stands.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct DeepAdvance {
     /// Environment steps taken in the call.
@@ -249,6 +254,7 @@ mod deploy;
 mod snapshot;
 
 /// The paper's Fig. 4: the greedy policy run from the start pose, step by step.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct CrawlerTrace {
     /// Steps run.

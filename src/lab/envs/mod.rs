@@ -24,7 +24,10 @@ mod named;
 pub mod render;
 
 pub use batch::{Autoreset, EnvBatch};
-pub use named::{DEFAULT_DESIGN, ENV_NAMES, GYM_IDS, make, name_of_id};
+pub use named::{
+    ClassicEnvConfig, CrawlerEnvConfig, DEFAULT_DESIGN, ENV_NAMES, GYM_IDS, LightSnakeEnvConfig,
+    MazeEnvConfig, SerpentEnvConfig, SnakeEnvConfig, make, name_of_id,
+};
 
 use crate::env::Step;
 use crate::error::{Error, Result};

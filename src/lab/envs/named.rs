@@ -45,6 +45,7 @@ pub fn name_of_id(id: &str) -> Result<&'static str> {
 }
 
 /// `"maze"`: the grid maze with the paper's sensor robot.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct MazeEnvConfig {
@@ -64,6 +65,7 @@ impl Default for MazeEnvConfig {
 }
 
 /// `"light-snake"`: the wire-driven snake and its light, in the arena `env.arena` names.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct LightSnakeEnvConfig {
@@ -74,6 +76,7 @@ pub struct LightSnakeEnvConfig {
 }
 
 /// `"snake"`: the Snake game, on a board or the endless map.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SnakeEnvConfig {
@@ -92,6 +95,7 @@ impl Default for SnakeEnvConfig {
 }
 
 /// `"crawler"`: the modular crawler.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct CrawlerEnvConfig {
@@ -108,6 +112,7 @@ impl Default for CrawlerEnvConfig {
 }
 
 /// `"serpent"`: the co-design serpent with one body.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SerpentEnvConfig {
@@ -121,6 +126,7 @@ pub struct SerpentEnvConfig {
 }
 
 /// `"cartpole"` and `"pendulum"`: Gymnasium's classic tasks.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ClassicEnvConfig {

@@ -39,6 +39,7 @@ pub fn paper_learning() -> QLearningConfig {
 }
 
 /// The light snake's environment, learning settings and seed.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct LightSnakeLabConfig {
@@ -88,6 +89,7 @@ impl LightSnakeLabConfig {
 }
 
 /// One finished trial.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TrialRecord {
     /// 1-based, over all trials of the lab.
@@ -111,7 +113,10 @@ pub struct TrialRecord {
 }
 
 /// What one `advance` call did.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+// Its TypeScript name (the maze lab has an `Advance` too); JSON never shows it.
+#[serde(rename = "LightSnakeAdvance")]
 pub struct Advance {
     /// Decisions taken in the call.
     pub decisions: usize,

@@ -29,6 +29,7 @@ pub trait SnakePolicy: Send + Sync {
 }
 
 /// The planners by name, as configs and the page choose them.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum PlannerKind {

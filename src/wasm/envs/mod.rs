@@ -1,6 +1,7 @@
 //! `Env` and `EnvBatch` for JS: every robot's environment on its own, with Gymnasium's contract,
 //! so a page can bring its own agent. They convert over [`crate::lab::envs`] and nothing more.
-//! The TypeScript types are hand-written in `envs.d.ts` (included into the package's `.d.ts`).
+//! Each env's config and `EnvName` are generated from the Rust types (`examples/typescript.rs`);
+//! the objects this file builds by hand (spaces, `reset` and `step` results) are declared here.
 //!
 //! Spaces are `{type: "Discrete", n, dtype: "int64"}` or `{type: "Box", shape: [d], low, high,
 //! dtype: "float32"}` (`low`/`high` Float32Arrays, ±Infinity where unbounded). A Discrete
@@ -21,7 +22,58 @@ use crate::wasm::{
 };
 
 #[wasm_bindgen(typescript_custom_section)]
-const ENV_TYPES: &str = include_str!("envs.d.ts");
+const ENV_TYPES: &str = r#"
+/** The integers `0..n`. */
+export interface EnvDiscreteSpace { type: 'Discrete'; n: number; dtype: 'int64' }
+/** A box of floats; ±Infinity where unbounded. */
+export interface EnvBoxSpace { type: 'Box'; shape: [number]; low: Float32Array; high: Float32Array; dtype: 'float32' }
+/** An observation or action space. */
+export type EnvSpace = EnvDiscreteSpace | EnvBoxSpace;
+
+/** A Discrete observation is an integer, a Box one a Float32Array. */
+export type EnvObservation = number | Float32Array;
+/** A Discrete action is an integer, a Box one numbers. */
+export type EnvAction = number | Float32Array | Float64Array | number[];
+
+/** What every reset and step reports besides the observation. */
+export interface EnvInfo {
+  /** Steps taken in the running episode. */
+  elapsed: number;
+}
+
+/** `reset`'s options. */
+export interface EnvResetOptions { seed?: number }
+/** What `reset` returns. */
+export interface EnvResetResult { obs: EnvObservation; info: EnvInfo }
+/** What `step` returns. */
+export interface EnvStepResult {
+  obs: EnvObservation;
+  reward: number;
+  /** The task ended (goal reached, robot died): do not bootstrap. */
+  terminated: boolean;
+  /** The time limit (or a divergence) cut the episode. */
+  truncated: boolean;
+  info: EnvInfo;
+}
+
+/** What `EnvBatch.step` returns, environment `i` at `i * obsLength`. */
+export interface EnvBatchStepResult {
+  obs: Float32Array;
+  rewards: Float64Array;
+  /** 1 where the episode ended inside the task. */
+  terminated: Uint8Array;
+  /** 1 where the time limit cut the episode. */
+  truncated: Uint8Array;
+}
+
+/** A flat record's fields: name → offset, and the record's length. */
+export interface EnvRecordLayout { fields: { [name: string]: number }; length: number }
+
+/** `reset()` without options: the env's generator goes on (merged into the class above). */
+export interface Env {
+  reset(): EnvResetResult;
+}
+"#;
 
 /// A plain object with these fields.
 pub(crate) fn object(fields: &[(&str, JsValue)]) -> Result<JsValue, ThrownError> {
