@@ -11,6 +11,7 @@
 //! consts.
 
 use std::borrow::Cow;
+use std::collections::hash_map::Entry;
 use std::collections::{HashMap, HashSet, VecDeque};
 use std::process::ExitCode;
 
@@ -285,10 +286,10 @@ fn omitted_values(
         if path.len() > MAX_DEPTH || !visited.insert((id.clone(), root, path.clone())) {
             continue;
         }
-        if !found.contains_key(&id) {
+        if let Entry::Vacant(slot) = found.entry(id) {
             let value = (roots[root].1.probe)(&omitting_all(&path));
             if let Some(Value::Object(fields)) = value.as_ref().and_then(|v| at(v, &path)) {
-                found.insert(id, fields.clone());
+                slot.insert(fields.clone());
             }
         }
         let mut next = Vec::new();
