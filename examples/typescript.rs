@@ -72,6 +72,7 @@ fn roots() -> Vec<Root> {
         input::<snake_leaderboard::LeaderboardConfig>(),
         input::<deep::DeepLabConfig>(),
         input::<codesign::CodesignConfig>(),
+        input::<lab::experiment::ExperimentConfig>(),
         input::<export::c_mlp::CChoice>(),
         input::<MazeEnvConfig>(),
         input::<LightSnakeEnvConfig>(),
@@ -106,6 +107,7 @@ fn roots() -> Vec<Root> {
         output::<run::DesignRecord>(),
         output::<run::Summary>(),
         output::<job::JobProgress>(),
+        output::<lab::experiment::ExperimentSummary>(),
     ]
 }
 
@@ -368,6 +370,11 @@ fn generate() -> Result<String, String> {
     let number = specta_typescript::Number::<()>::definition(&mut types);
     types.iter_mut(|ndt| {
         let id = key(&ndt.module_path, &ndt.name);
+        // serde_json's `Value` (any JSON: a swept setting, a lab's whole config) by a name that
+        // says so beside the package's own types.
+        if ndt.module_path.starts_with("serde_json") && ndt.name == "Value" {
+            ndt.name = "JsonValue".into();
+        }
         ndt.docs = tidy(&ndt.docs).into();
         let Some(ty) = ndt.ty.as_mut() else { return };
         as_numbers(ty, &number);

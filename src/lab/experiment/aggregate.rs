@@ -20,6 +20,7 @@ pub fn stream(seed: u64, parts: &[u64]) -> u64 {
 }
 
 /// The aggregates of one value per run.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Aggregate {
     /// Runs aggregated.
@@ -72,6 +73,7 @@ pub fn final_value(values: &[f64], k: usize) -> Option<f64> {
 }
 
 /// Which side of a threshold counts as reaching it.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Goal {
@@ -82,6 +84,7 @@ pub enum Goal {
 }
 
 /// A level the metric should reach.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Threshold {
@@ -102,6 +105,7 @@ impl Threshold {
 }
 
 /// Where a run first reached a threshold.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Reached {
     /// The number of the first record (episode or trial, from 1) whose metric reached it.
@@ -133,6 +137,7 @@ pub fn reached(
 }
 
 /// Two groups of runs' values compared.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Comparison {
     /// Runs in group A.
