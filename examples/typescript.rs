@@ -205,7 +205,8 @@ enum Step {
     Element,
 }
 
-/// The named types `dt` refers to (through `| null`, `&`, lists, inlined types and variants), each with the steps that lead from `dt`'s value to it.
+/// The named types `dt` refers to (through `| null`, `&`, lists, inlined types and variants),
+/// each with the steps that lead from `dt`'s value to it.
 fn children(dt: &DataType, via: &[Step], out: &mut Vec<(Vec<Step>, NamedReference)>) {
     let key = |name: &str| [via, &[Step::Key(name.to_string())]].concat();
     match dt {
@@ -350,6 +351,7 @@ fn tidy(docs: &str) -> String {
     docs.lines().map(|l| l.strip_prefix(' ').unwrap_or(l)).collect::<Vec<_>>().join("\n")
 }
 
+/// `docs` and the `@default` line for `value`.
 fn with_default(docs: &str, value: &Value) -> String {
     let shown = value.to_string();
     let line = if shown.len() <= MAX_DEFAULT_CHARS {
