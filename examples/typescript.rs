@@ -133,11 +133,11 @@ fn string_unions() -> Vec<(&'static str, &'static str, &'static [&'static str])>
             &render::SNAKE_GAME_BOARD_HEADER_FIELDS,
         ),
         ("BodyPoseField", "One body's pose.", &render::BODY_POSE_FIELDS),
-        ("MazePoseField", "`MazeLab.pose()`.", &layouts::MAZE_POSE_FIELDS),
+        ("MazePoseField", "`MazeLab.pose()`.", &lab::page::MAZE_POSE_FIELDS),
         (
             "MazeHistoryField",
             "One episode of `MazeLab.historySince()`.",
-            &layouts::MAZE_HISTORY_FIELDS,
+            &lab::page::MAZE_HISTORY_FIELDS,
         ),
         (
             "DeepHistoryField",

@@ -1,15 +1,8 @@
 //! The names of the numbers in each flat record the lab facades hand out (`pose()`,
 //! `historySince()`, `qValues()`, ...), in their order: the facades' `layout()` says where
-//! each sits, and the package's TypeScript names them as string unions (`MazePoseField`, ...).
-//! The records the env scenes share are in [`super::envs::render`].
-
-/// `MazeLab.pose()`.
-pub const MAZE_POSE_FIELDS: [&str; 8] =
-    ["row", "col", "heading", "steps", "reward", "epsilon", "watching", "episodes"];
-
-/// One episode of `MazeLab.historySince()`.
-pub const MAZE_HISTORY_FIELDS: [&str; 5] =
-    ["episode", "steps", "reward", "reached_goal", "epsilon"];
+//! each sits, and the package's TypeScript names them as string unions (`DeepHistoryField`, ...).
+//! The records the env scenes share are in [`super::envs::render`], the maze's in
+//! [`super::page`].
 
 /// One episode of `DeepLab.historySince()`.
 pub const DEEP_HISTORY_FIELDS: [&str; 5] = ["episode", "steps", "reward", "terminated", "end_step"];
