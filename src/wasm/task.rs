@@ -195,6 +195,7 @@ impl TaskLab {
     /// Runs the command `name` with `args` (a plain object; see `info().commands`); returns its
     /// result (`null` for none). Throws, naming the argument, on an unknown command or a bad
     /// argument.
+    #[wasm_bindgen(unchecked_return_type = "unknown")]
     pub fn command(
         &mut self,
         #[wasm_bindgen(unchecked_param_type = "string")] name: JsValue,
