@@ -1,8 +1,9 @@
 //! What an experiment is before any run trains: its checked config, its settings and the
 //! record layout every run shares. An [`Experiment`](super::Experiment) builds its runs from a
 //! plan; runs trained elsewhere (the page's workers, Ray tasks) are summarised against one
-//! ([`ExperimentPlan::summarise`]), by the same [`summarise`] as [`Experiment::summary`]
-//! (super::Experiment::summary), so the same records give the same summary bit for bit.
+//! ([`ExperimentPlan::summarise`]), by the same [`summarise`] as
+//! [`Experiment::summary`](super::Experiment::summary), so the same records give the same
+//! summary bit for bit.
 
 use serde::{Deserialize, Serialize};
 
@@ -21,8 +22,8 @@ pub struct ExperimentPlan {
 
 impl ExperimentPlan {
     /// Checks `config` and builds one lab per setting (on the first seed) to read the records'
-    /// layout; refuses a bad config with the field it is about, as [`Experiment::new`]
-    /// (super::Experiment::new) does.
+    /// layout; refuses a bad config with the field it is about, as
+    /// [`Experiment::new`](super::Experiment::new) does.
     pub fn new(config: ExperimentConfig) -> Result<ExperimentPlan> {
         config.validate()?;
         let settings = settings(&config)?;
