@@ -59,6 +59,7 @@ pub fn interquartile_mean(xs: &[f64]) -> f64 {
 }
 
 /// A two-sided interval estimate.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Interval {
     /// The lower bound.

@@ -6,6 +6,7 @@ pub mod bench;
 pub mod contract;
 pub mod deep;
 pub mod experiment;
+pub mod layouts;
 pub mod light_snake;
 pub mod maze;
 pub mod policy;

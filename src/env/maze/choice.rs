@@ -7,6 +7,7 @@ use super::{Maze, MazeSpec};
 use crate::error::Result;
 
 /// Which maze to load.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum MazeChoice {

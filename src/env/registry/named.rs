@@ -43,6 +43,7 @@ pub fn name_of_id(id: &str) -> Result<&'static str> {
 }
 
 /// `"maze"`: the grid maze with the paper's sensor robot.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct MazeEnvConfig {
@@ -65,6 +66,7 @@ impl Default for MazeEnvConfig {
 }
 
 /// `"light-snake"`: the wire-driven snake and its light, in the arena `env.arena` names.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct LightSnakeEnvConfig {
@@ -75,6 +77,7 @@ pub struct LightSnakeEnvConfig {
 }
 
 /// `"snake"`: the Snake game, on a board or the endless map.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SnakeEnvConfig {
@@ -93,6 +96,7 @@ impl Default for SnakeEnvConfig {
 }
 
 /// `"crawler"`: the modular crawler.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct CrawlerEnvConfig {
@@ -109,6 +113,7 @@ impl Default for CrawlerEnvConfig {
 }
 
 /// `"serpent"`: the co-design serpent with one body.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SerpentEnvConfig {
@@ -122,6 +127,7 @@ pub struct SerpentEnvConfig {
 }
 
 /// `"cartpole"` and `"pendulum"`: Gymnasium's classic tasks.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ClassicEnvConfig {

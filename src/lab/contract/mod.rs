@@ -147,6 +147,7 @@ pub trait Lab: Send {
 }
 
 /// Every lab behind the contract, by name.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum LabKind {

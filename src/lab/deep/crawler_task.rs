@@ -12,6 +12,7 @@ use crate::env::{Env, TimeLimit};
 use crate::error::{Error, Result};
 
 /// The paper's Fig. 4: the greedy policy run from the start pose, step by step.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct CrawlerTrace {
     /// Steps run.

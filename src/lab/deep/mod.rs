@@ -19,6 +19,7 @@ use crate::lab::policy::PolicyFile;
 use trainer::{Learner, Trainer};
 
 /// Which environment the lab trains on.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum DeepTask {
@@ -43,6 +44,7 @@ impl DeepTask {
 }
 
 /// Which learner.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Algo {
@@ -57,6 +59,7 @@ pub enum Algo {
 /// Only the settings the run uses may be given: `dqn` with SAC, `sac` with DQN or `crawler` on
 /// another task is refused. A `preset` stands for the learner's settings in full, so `preset`
 /// and `sac` (or `dqn`) together are refused too, never merged: give a preset, or the settings.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct DeepLabConfig {
@@ -186,6 +189,7 @@ pub struct DeepEpisode {
 }
 
 /// The learner's latest training figures, for plots.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct LearnerStats {
     /// Gradient steps so far.
@@ -205,6 +209,7 @@ pub struct LearnerStats {
 }
 
 /// What one `advance` call did, and where training stands.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct DeepAdvance {
     /// Environment steps taken in the call.

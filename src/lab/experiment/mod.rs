@@ -60,6 +60,7 @@ pub const MAX_DRAWS: usize = 100_000;
 pub const MAX_FINAL_RECORDS: usize = 100_000;
 
 /// The task, its seeds, the optional sweep and how to summarise.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ExperimentConfig {

@@ -22,6 +22,7 @@ const LEARNED: u64 = 4;
 const COMPARISON: u64 = 5;
 
 /// The aggregates over runs at a series of record numbers.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Curve {
     /// Record numbers (episodes or trials, from 1) that every run of the setting has reached,
@@ -32,6 +33,7 @@ pub struct Curve {
 }
 
 /// One run, summarised.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct RunSummary {
     /// Its seed.
@@ -47,6 +49,7 @@ pub struct RunSummary {
 }
 
 /// One setting (the only one without a sweep), summarised over its runs.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct SettingSummary {
     /// The sweep's value for it (`None` without a sweep).
@@ -66,6 +69,7 @@ pub struct SettingSummary {
 }
 
 /// Two settings of a sweep compared by their runs' final values.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct SweepComparison {
     /// Setting A's index.
@@ -81,6 +85,7 @@ pub struct SweepComparison {
 }
 
 /// An experiment's statistics (see [`Experiment::summary`]).
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ExperimentSummary {
     /// The lab.

@@ -11,6 +11,7 @@ use crate::error::{Error, Result};
 pub const MAX_SWEEP_VALUES: usize = 8;
 
 /// One setting tried at a few values, every value on every seed.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Sweep {

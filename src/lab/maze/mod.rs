@@ -21,6 +21,7 @@ use crate::snapshot;
 pub use crate::env::maze::MazeChoice;
 
 /// The maze, the task, the learning settings and the seed.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct MazeLabConfig {
@@ -72,7 +73,10 @@ pub struct EpisodeRecord {
 }
 
 /// What one `advance` call did.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+// Its TypeScript name (the light-snake lab has an `Advance` too); JSON never shows it.
+#[serde(rename = "MazeAdvance")]
 pub struct Advance {
     /// Steps taken in the call.
     pub steps: usize,
@@ -97,6 +101,7 @@ struct MazeState {
 }
 
 /// The shortest routes search finds, to compare learned paths with.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Shortest {
     /// Cells moved through, start excluded (4-connected moves).
