@@ -16,7 +16,7 @@ rm -rf "$pkg"
 # Without the name section (function names for stack traces: 0.2-0.4 MB, BENCHMARKS.md "Package
 # size") and the producers section; a trap still names its kind ("unreachable").
 wasm-bindgen --target web --remove-name-section --remove-producers-section \
-  --out-dir "$pkg" --out-name snakelab target/wasm32-unknown-unknown/release/snakelab.wasm
+  --out-dir "$pkg" --out-name snakelab "${CARGO_TARGET_DIR:-target}"/wasm32-unknown-unknown/release/snakelab.wasm
 wasm_opt=node_modules/.bin/wasm-opt
 if [ "${SNAKELAB_WASM_OPT:-0}" = 1 ] && [ -x "$wasm_opt" ]; then
   # Optional: npm's binaryen (a devDependency; Debian's 108 does not know the features rustc now

@@ -5,11 +5,9 @@ use crate::wasm::error::ThrownError;
 use wasm_bindgen::prelude::*;
 
 use crate::env::crawler::CrawlerReward;
+use crate::lab::page::MAX_TRACE_STEPS;
 use crate::wasm::deep::DeepLab;
 use crate::wasm::{MAX_INDEX, MAX_NAME_CHARS, count, string, to_js};
-
-/// Most steps one `crawlerTrace` records (its poses take `modules × 3` numbers a step).
-const MAX_TRACE_STEPS: u32 = 10_000;
 
 #[wasm_bindgen]
 impl DeepLab {

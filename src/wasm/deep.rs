@@ -6,20 +6,14 @@ use wasm_bindgen::prelude::*;
 
 use crate::agent::Mode;
 use crate::lab::deep::{self as lab, Algo, DeepLabConfig};
-use crate::lab::envs::render::BODY_POSE_FIELDS;
+use crate::lab::page::{deep_episode, deep_history, deep_layout};
 use crate::wasm::{
     MAX_DEEP_STEPS_PER_CALL, MAX_INDEX, MAX_JSON_CHARS, MAX_VECTOR_LEN, config_from_js, count,
-    numbers, record_layout, seed, string, to_js,
+    numbers, seed, string, to_js,
 };
 
 /// Most greedy episodes one `evaluate` call runs.
 const MAX_EVALUATE_EPISODES: u32 = 1_000;
-
-/// Names of one episode's numbers in `historySince()`, in order.
-const HISTORY_FIELDS: [&str; 5] = ["episode", "steps", "reward", "terminated", "end_step"];
-
-/// Names of `episode()`'s numbers, in order.
-const EPISODE_FIELDS: [&str; 3] = ["steps", "reward", "watching"];
 
 #[wasm_bindgen(typescript_custom_section)]
 const LAYOUT_TS: &str = r#"
@@ -87,21 +81,7 @@ impl DeepLab {
     #[wasm_bindgen(js_name = historySince)]
     pub fn history_since(&self, from: f64) -> Result<Vec<f64>, ThrownError> {
         let from = count("DeepLab.historySince", "from", from, MAX_INDEX)?;
-        let history = self.0.history();
-        let from = from.min(history.len());
-        Ok(history[from..]
-            .iter()
-            .flat_map(|e| {
-                let values: [f64; HISTORY_FIELDS.len()] = [
-                    e.episode as f64,
-                    e.steps as f64,
-                    e.total_reward,
-                    e.terminated as u8 as f64,
-                    e.end_step as f64,
-                ];
-                values
-            })
-            .collect())
+        Ok(deep_history(&self.0, from))
     }
 
     /// For drawing: Pendulum `[θ, θ̇, torque]` (θ in `[-π, π)` radians, 0 upright),
@@ -112,21 +92,14 @@ impl DeepLab {
 
     /// `[steps, return]` of the running episode and 1 if it is a greedy (watch) one.
     pub fn episode(&self) -> Vec<f64> {
-        let e = self.0.current_episode();
-        let values: [f64; EPISODE_FIELDS.len()] =
-            [e.steps as f64, e.total_reward, self.0.watching() as u8 as f64];
-        values.to_vec()
+        deep_episode(&self.0).to_vec()
     }
 
     /// `{history, episode, crawler_module}`, each `{fields: {name: offset}, length}`: one episode
     /// of `historySince()`, `episode()`, and one module of `crawlerPose()`.
     #[wasm_bindgen(unchecked_return_type = "DeepLabLayout")]
     pub fn layout() -> Result<JsValue, ThrownError> {
-        to_js(&serde_json::json!({
-            "history": record_layout(&HISTORY_FIELDS),
-            "episode": record_layout(&EPISODE_FIELDS),
-            "crawler_module": record_layout(&BODY_POSE_FIELDS),
-        }))
+        to_js(&deep_layout())
     }
 
     /// The greedy action for one observation (a Float32Array, Float64Array or array of at most

@@ -3,7 +3,7 @@
 //! (`www/tasks/lab-task.js`); the per-task classes (`MazeLab`, `LightSnakeLab`) stay for the
 //! package's users. Frames keep their typed arrays; the rest crosses as plain data.
 
-use js_sys::{Array, Float32Array, Float64Array, Object, Reflect, Uint16Array};
+use js_sys::{Array, Float32Array, Float64Array, Object, Reflect, Uint8Array, Uint16Array};
 use wasm_bindgen::prelude::*;
 
 use crate::lab::page::{
@@ -60,17 +60,23 @@ fn parsed(text: &str) -> Result<JsValue, ThrownError> {
     js_sys::JSON::parse(text).map_err(|_| ThrownError::internal("internal: produced invalid JSON"))
 }
 
+/// A frame's value for JS: vectors as typed arrays, records as plain objects.
+fn frame_value(value: &FrameValue) -> Result<JsValue, ThrownError> {
+    Ok(match value {
+        FrameValue::F32(v) => Float32Array::from(&v[..]).into(),
+        FrameValue::F64(v) => Float64Array::from(&v[..]).into(),
+        FrameValue::U16(v) => Uint16Array::from(&v[..]).into(),
+        FrameValue::U8(v) => Uint8Array::from(&v[..]).into(),
+        FrameValue::Json(text) => parsed(text)?,
+        FrameValue::Record(inner) => frame_object(inner)?,
+    })
+}
+
 /// A frame as a plain object, its vectors as typed arrays.
 fn frame_object(frame: &Frame) -> Result<JsValue, ThrownError> {
     let object = Object::new();
     for (name, value) in &frame.fields {
-        let value = match value {
-            FrameValue::F32(v) => Float32Array::from(&v[..]).into(),
-            FrameValue::F64(v) => Float64Array::from(&v[..]).into(),
-            FrameValue::U16(v) => Uint16Array::from(&v[..]).into(),
-            FrameValue::Json(text) => parsed(text)?,
-            FrameValue::Record(inner) => frame_object(inner)?,
-        };
+        let value = frame_value(value)?;
         // Setting a property of a fresh plain object cannot fail.
         let _ = Reflect::set(&object, &JsValue::from_str(name), &value);
     }
@@ -110,13 +116,23 @@ fn command_args(method: &str, spec: &CommandSpec, args: &JsValue) -> Result<Args
                 }
             },
             ArgKind::Text { max_chars } => Arg::Text(string(method, arg.name, &value, max_chars)?),
+            ArgKind::Object => Arg::Object(config_json(&value).map_err(|_| {
+                ThrownError::argument(
+                    arg.name,
+                    format!(
+                        "{method}: `{}` must be a plain object of plain data, got {}",
+                        arg.name,
+                        type_name(&value)
+                    ),
+                )
+            })?),
         };
         out.push((arg.name, read));
     }
     Ok(Args(out))
 }
 
-/// Any lab the page runs, by task name (`"maze"`, `"light-snake"`): info, advance in page
+/// Any lab the page runs, by task name (`"maze"`, `"light-snake"`, `"crawler"`): info, advance in page
 /// steps, frames, named commands, snapshot and restore.
 #[wasm_bindgen]
 pub struct TaskLab(Box<dyn PageLab>);
@@ -186,6 +202,19 @@ impl TaskLab {
         Ok(self.0.advance(steps, Pace::of(greedy, fast))? as f64)
     }
 
+    /// Runs like `advance` (the same steps) when a save is due, but stops early where
+    /// `canSnapshot()` becomes true, so the worker can save there.
+    #[wasm_bindgen(js_name = advanceToSave)]
+    pub fn advance_to_save(
+        &mut self,
+        steps: f64,
+        greedy: bool,
+        fast: bool,
+    ) -> Result<f64, ThrownError> {
+        let steps = count("TaskLab.advanceToSave", "steps", steps, MAX_STEPS_PER_CALL)?;
+        Ok(self.0.advance_to_save(steps, Pace::of(greedy, fast))? as f64)
+    }
+
     /// What to draw now, with the history and `events` since the last frame.
     #[wasm_bindgen(unchecked_return_type = "TaskFrame")]
     pub fn frame(&mut self) -> Result<JsValue, ThrownError> {
@@ -215,7 +244,7 @@ impl TaskLab {
         };
         let method = format!("{}.{}", self.0.task(), spec.name);
         let args = command_args(&method, spec, &args)?;
-        parsed(&self.0.command(spec.name, &args)?)
+        frame_value(&self.0.command_value(spec.name, &args)?)
     }
 
     /// Whether `snapshot()` can be taken now.

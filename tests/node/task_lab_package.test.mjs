@@ -4,7 +4,8 @@
 // its `kind` and `field`, and the instance works on.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { LightSnakeLab, MazeLab, TaskLab } from '../../pkg/node.js';
+import { DeepLab, LightSnakeLab, MazeLab, TaskLab } from '../../pkg/node.js';
+import { STEP_SECONDS as CRAWLER_STEP_SECONDS } from '../../www/tasks/crawler/settings.js';
 import { STEP_SECONDS } from '../../www/tasks/light-snake/settings.js';
 
 const CONFIG = { seed: 5, max_steps: 200, env: { encoding: 'position' } };
@@ -12,7 +13,7 @@ const CONFIG = { seed: 5, max_steps: 200, env: { encoding: 'position' } };
 test('a maze TaskLab runs as a MazeLab of the same config, frame by frame', () => {
   const task = new TaskLab('maze', CONFIG);
   const own = new MazeLab({ ...MazeLab.defaultConfig(), ...CONFIG });
-  assert.deepEqual(TaskLab.tasks(), ['maze', 'light-snake']);
+  assert.deepEqual(TaskLab.tasks(), ['maze', 'light-snake', 'crawler']);
   const info = task.info();
   assert.equal(info.task, 'maze');
   assert.deepEqual(info.clock, { stepSeconds: null, learnerSteps: 1, chunk: 256 });
@@ -73,6 +74,45 @@ test('a light-snake TaskLab plays back in the clock unit the view paces by', () 
   assert.equal(task.frame().graphs, undefined, 'the graphs only when a count changed');
   assert.equal(task.command('setReward', { preset: 'approach-the-light' }), 'approach-the-light');
   assert.throws(() => task.command('setReward', { preset: 3 }), (e) => e.kind === 'argument' && e.field === 'preset');
+});
+
+test('a crawler TaskLab trains as a DeepLab to its budget, with the frames the crawler view reads', () => {
+  const config = { seed: 4, max_steps: 20, sac: { hidden: [16, 16], batch_size: 16, learning_starts: 32 } };
+  const task = new TaskLab('crawler', { ...config, budget: 100 });
+  const own = new DeepLab({ ...config, task: 'crawler' });
+  const info = task.info();
+  // The speed menu (settings.js, needed before the worker starts) is the default action's time.
+  assert.deepEqual(info.clock, { stepSeconds: CRAWLER_STEP_SECONDS, learnerSteps: 1, chunk: 4 });
+  assert.equal(info.stepSeconds, CRAWLER_STEP_SECONDS);
+  assert.deepEqual(info.layout, DeepLab.layout());
+  assert.deepEqual(info.config, own.config());
+  assert.deepEqual(info.presets.paper, DeepLab.sacPreset('paper'));
+  assert.deepEqual([info.budget, info.modules, info.joints, info.maxSteps], [100, 6, 5, 20]);
+  assert.equal(task.advance(30, false, false), 30);
+  assert.equal(task.advanceToSave(30, false, false), 10, 'a due save stops at the episode end');
+  assert.ok(task.canSnapshot());
+  assert.equal(task.advance(500, false, false), 60, 'never past the budget');
+  own.advance(100, false);
+  const frame = task.frame();
+  assert.ok(frame.pose instanceof Float32Array && frame.action instanceof Float32Array);
+  assert.deepEqual(frame.pose, own.crawlerPose());
+  assert.deepEqual(frame.action, own.crawlerAction());
+  assert.deepEqual([frame.totalSteps, frame.budget, frame.mode, frame.watching], [100, 100, 'train', false]);
+  assert.deepEqual(frame.learner, own.stats());
+  assert.deepEqual(frame.history.map((e) => e.reward), Array.from(own.historySince(0)).filter((_, i) => i % 5 === 2));
+  assert.deepEqual(frame.history.map((e) => e.distance), Array.from(own.distancesSince(0)));
+  assert.deepEqual(frame.events.map((e) => e.type), ['episode', 'episode', 'episode', 'episode', 'episode', 'budgetdone']);
+  assert.deepEqual(task.snapshot(), own.snapshot(), 'the same lab, byte for byte');
+  assert.deepEqual(task.savedState(), { budget: 100, totalSteps: 100 });
+  const onnx = task.command('exportOnnx', {});
+  assert.ok(onnx instanceof Uint8Array && onnx.length > 1000);
+  assert.match(task.command('exportC', { choice: { own_tanh: true } }), /tanh/);
+  assert.throws(() => task.command('exportC', { choice: 'int8' }), (e) => e.kind === 'argument' && e.field === 'choice');
+  assert.throws(() => task.command('setBudget', { budget: -5 }), (e) => e.kind === 'argument' && e.field === 'budget');
+  assert.equal(task.command('setBudget', { budget: 120 }), 120);
+  const restored = TaskLab.restore('crawler', task.snapshot(), task.savedState());
+  assert.deepEqual(restored.frame().events, [], 'saved episodes are not news');
+  assert.equal(restored.info().budget, 120);
 });
 
 // [call, the argument the message names, kind, field]

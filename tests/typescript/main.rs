@@ -145,7 +145,8 @@ fn pascal(snake: &str) -> String {
 
 /// The core files whose `*_FIELDS` consts name the records the facades share (their unions are
 /// named by the const alone, e.g. `LightSnakeHeaderField`, `MazePoseField`).
-const SHARED_FIELDS: [&str; 2] = ["src/lab/envs/render.rs", "src/lab/contract/page/maze.rs"];
+const SHARED_FIELDS: [&str; 3] =
+    ["src/lab/envs/render.rs", "src/lab/contract/page/maze.rs", "src/lab/contract/page/crawler.rs"];
 
 fn generate() -> String {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));

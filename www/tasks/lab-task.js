@@ -17,6 +17,7 @@ import { recordsToCsv } from './csv.js';
 const STUDENTS = {
   maze: () => import('./maze/student.js'),
   'light-snake': () => import('./light-snake/student.js'),
+  crawler: () => import('./crawler/student.js'),
 };
 
 export async function create(wasm, config, task) {
@@ -30,8 +31,12 @@ export async function create(wasm, config, task) {
 class LabTask {
   constructor(wasm, task, config, store = null, saves = []) {
     this.wasm = wasm;
-    // The saved value is the snapshot with the lab's page state beside it (`savedState`).
-    this.autosave = new Autosave(store, () => ({ value: { task, ...this.lab.savedState(), snapshot: this.lab.snapshot() }, totalSteps: null }));
+    // The saved value is the snapshot with the lab's page state beside it (`savedState`; its
+    // `totalSteps`, where the lab counts them, names the save in its status).
+    this.autosave = new Autosave(store, () => {
+      const state = this.lab.savedState();
+      return { value: { task, ...state, snapshot: this.lab.snapshot() }, totalSteps: state.totalSteps ?? null };
+    });
     const { lab, error } = this.autosave.restore(saves, task, ({ task: _task, snapshot, ...state }) => wasm.TaskLab.restore(task, snapshot, state));
     [this.restored, this.restoreError] = [lab !== null, error];
     this.lab = lab ?? new wasm.TaskLab(task, config);
@@ -46,12 +51,14 @@ class LabTask {
   }
 
   // Runs `steps` page steps (Infinity = as fast as it goes) within the time budget, saving
-  // between chunks where the lab can be saved.
+  // between chunks where the lab can be saved. When a save is due the lab runs the same steps
+  // but stops where it can be saved (`advanceToSave`); the write goes on while it runs on.
   advance(request) {
     const [greedy, fast] = [!!request.greedy, request.steps === Infinity];
     const run = (n) => {
-      const steps = this.lab.advance(n, greedy, fast);
-      if (this.autosave.due() && this.lab.canSnapshot()) this.autosave.save();
+      const due = this.autosave.due();
+      const steps = due ? this.lab.advanceToSave(n, greedy, fast) : this.lab.advance(n, greedy, fast);
+      if (due && this.lab.canSnapshot()) this.autosave.save();
       return steps;
     };
     return advanceWithin(request, this.chunk, run, () => this.frame());

@@ -1,9 +1,10 @@
-// What both sides of the crawler use: the worker's task modules (worker.js, student.js) and the
-// view, which reads them before the worker has started (its clock and menus). No side effects,
-// nothing of the worker's, so importing it pulls no worker code into the page.
+// What both sides of the crawler use: the student's task module and the view, which reads them
+// before the worker has started (its speed menu and preset menu). No side effects, nothing of the
+// worker's, so importing it pulls no worker code into the page.
 
-// One step of the page's clock is one action: STEP_SECONDS of simulated time, so 2 steps/s is
-// real time.
+// One step of the page's clock is one action: the default `CrawlerConfig.action_seconds` of
+// simulated time, so 2 steps/s is real time. Only the speed menu, built before the lab exists,
+// reads it; the lab's own clock is `info.stepSeconds` (`info.clock.stepSeconds`), from Rust.
 export const STEP_SECONDS = 0.5;
 // The preset menu's values and the Rust presets they stand for.
 export const PRESETS = { browser: 'crawler', paper: 'paper' };

@@ -1,48 +1,54 @@
 // The crawler task with the student's own agent (<snake-lab task="crawler" agent="./gait.js">):
-// the same crawler, from the same effective config as the lab's (a DeepLab, never stepped,
-// resolves it), stepped through the wasm `Env`, in frames the crawler view draws.
+// the same crawler, from the same effective config, budget and clock as the lab's (the page's
+// crawler lab, never stepped, resolves them), stepped through the wasm `Env`, in frames the
+// crawler view draws.
 
 import { advanceWithin } from '../budget.js';
 import { loadAgent, ownLearnerOnly, StudentRun } from '../student.js';
 import { checkBudget } from './settings.js';
 
-export async function createStudentTask(wasm, { agent: url, budget, ...config }) {
-  const lab = new wasm.DeepLab({ ...config, task: 'crawler' });
-  const effective = lab.config();
+export async function createStudentTask(wasm, { agent: url, ...config }) {
+  const probe = new wasm.TaskLab('crawler', config);
+  const labInfo = probe.info();
+  probe.free();
+  const effective = labInfo.config;
   const envConfig = { crawler: effective.crawler, max_steps: effective.max_steps ?? undefined };
   const agent = await loadAgent(url);
-  return new StudentCrawlerTask(wasm, effective, envConfig, budget, url, agent);
+  return new StudentCrawlerTask(wasm, labInfo, envConfig, url, agent);
 }
 
 class StudentCrawlerTask {
-  constructor(wasm, config, envConfig, budget, url, agent) {
+  constructor(wasm, labInfo, envConfig, url, agent) {
     this.wasm = wasm;
-    this.config = config;
+    this.labInfo = labInfo;
+    this.config = labInfo.config;
     this.envConfig = envConfig;
-    this.budget = budget;
+    this.budget = labInfo.budget;
     this.url = url;
     this.agent = agent;
     this.env = new wasm.Env('crawler', envConfig);
-    // The DeepLab's layouts name the pose's fields, as for the lab's own learner.
-    this.layout = wasm.DeepLab.layout();
-    this.module = this.layout.crawler_module;
+    // The lab's layouts name the pose's fields, as for the lab's own learner.
+    this.module = labInfo.layout.crawler_module;
     this.history = [];
     this.trained = 0;
     this.totalSteps = 0;
     this.mode = 'train';
-    this.action = new Float32Array(config.crawler.modules - 1);
-    this.run = new StudentRun(agent, this.env, config.seed, (e) => this.finished(e));
+    this.action = new Float32Array(labInfo.joints);
+    this.run = new StudentRun(agent, this.env, this.config.seed, (e) => this.finished(e));
     this.startX = null;
   }
 
+  // The lab's info (layout, modules, joints, clock, …) for the student's agent.
   info() {
+    const { layout, modules, joints, stepSeconds, maxSteps } = this.labInfo;
     return {
       config: { ...this.config, agent: this.url },
-      layout: this.layout,
+      layout,
       budget: this.budget,
-      modules: this.config.crawler.modules,
-      joints: this.config.crawler.modules - 1,
-      stepSeconds: 0.5,
+      modules,
+      joints,
+      stepSeconds,
+      maxSteps,
       agent: this.url,
       version: this.wasm.version(),
     };

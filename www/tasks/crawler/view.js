@@ -179,7 +179,8 @@ export class View {
     this.info = info;
     if (!first) return;
     for (const option of this.presetSelect.options) {
-      if (info.presets?.[option.value]) option.text = presetLabel(option.value, info.presets[option.value]);
+      const sac = info.presets?.[PRESETS[option.value]];
+      if (sac) option.text = presetLabel(option.value, sac);
     }
     if (info.restored) this.showRestoredSettings(info);
     if (info.restoreError) this.lab.error(`The lab saved in this browser could not be continued, so a new one starts: ${info.restoreError}`);
@@ -417,7 +418,8 @@ export class View {
     }
     ctx.fillStyle = canvasTheme(ctx.canvas).ink ?? '#1d2127';
     ctx.font = '13px system-ui, sans-serif';
-    ctx.fillText(`distance travelled ${f.distance >= 0 ? '+' : '−'}${Math.abs(f.distance).toFixed(2)} m   step ${f.episodeSteps} / 200 (${(f.episodeSteps * STEP_SECONDS).toFixed(1)} s)`, 10, 18);
+    const { maxSteps, stepSeconds } = this.info;
+    ctx.fillText(`distance travelled ${f.distance >= 0 ? '+' : '−'}${Math.abs(f.distance).toFixed(2)} m   step ${f.episodeSteps} / ${maxSteps} (${(f.episodeSteps * stepSeconds).toFixed(1)} s)`, 10, 18);
     ctx.fillStyle = canvasTheme(ctx.canvas).muted ?? '#666';
     ctx.font = '11px system-ui, sans-serif';
     ctx.fillText(f.mode === 'train' ? 'training (exploring)' : 'greedy policy', 10, 34);

@@ -25,9 +25,14 @@
 //! # Ok::<(), snakelab::Error>(())
 //! ```
 
+mod crawler;
 mod light_snake;
 mod maze;
 
+pub use crawler::{
+    CrawlerPage, DEEP_EPISODE_FIELDS, DEEP_HISTORY_FIELDS, DEFAULT_BUDGET, MAX_TRACE_STEPS,
+    deep_episode, deep_history, deep_layout,
+};
 pub use light_snake::{LightSnakeLayout, LightSnakePage, STEP_SECONDS, arena_name};
 pub use maze::{
     MAX_DEPLOY_ACTIONS, MAZE_HISTORY_FIELDS, MAZE_POSE_FIELDS, MazePage, maze_history, maze_layout,
@@ -106,6 +111,8 @@ pub enum FrameValue {
     F64(Vec<f64>),
     /// A `Uint16Array`.
     U16(Vec<u16>),
+    /// A `Uint8Array` (a command's file, e.g. an ONNX model).
+    U8(Vec<u8>),
     /// Any other value, as JSON text.
     Json(String),
     /// A nested object of named values.
@@ -169,6 +176,8 @@ pub enum ArgKind {
         /// The longest string.
         max_chars: u32,
     },
+    /// A plain object of settings (read as JSON), or absent (`null`).
+    Object,
 }
 
 /// One named argument of a command.
@@ -198,6 +207,8 @@ pub enum Arg {
     Count(usize),
     /// An [`ArgKind::Text`].
     Text(String),
+    /// An [`ArgKind::Object`]: the object as JSON, `null` when absent.
+    Object(Value),
 }
 
 /// A command's arguments by name.
@@ -217,7 +228,7 @@ impl Args {
     pub fn count(&self, name: &str) -> Result<usize> {
         match self.get(name)? {
             Arg::Count(n) => Ok(*n),
-            Arg::Text(_) => Err(Error::config(name, "must be an integer")),
+            _ => Err(Error::config(name, "must be an integer")),
         }
     }
 
@@ -225,7 +236,15 @@ impl Args {
     pub fn text(&self, name: &str) -> Result<&str> {
         match self.get(name)? {
             Arg::Text(s) => Ok(s),
-            Arg::Count(_) => Err(Error::config(name, "must be a string")),
+            _ => Err(Error::config(name, "must be a string")),
+        }
+    }
+
+    /// The object argument `name` (`null` when absent).
+    pub fn object(&self, name: &str) -> Result<&Value> {
+        match self.get(name)? {
+            Arg::Object(value) => Ok(value),
+            _ => Err(Error::config(name, "must be an object")),
         }
     }
 }
@@ -256,6 +275,13 @@ pub trait PageLab: Send {
     /// Runs up to `steps` page steps at `pace`; returns the page steps done.
     fn advance(&mut self, steps: usize, pace: Pace) -> Result<usize>;
 
+    /// Runs like [`PageLab::advance`] (the same steps) when a save is due, but stops early where
+    /// [`PageLab::can_snapshot`] becomes true, so the worker can save there (the crawler: at the
+    /// end of a training episode). By default, [`PageLab::advance`].
+    fn advance_to_save(&mut self, steps: usize, pace: Pace) -> Result<usize> {
+        self.advance(steps, pace)
+    }
+
     /// What to draw now; the history and events since the last frame.
     fn frame(&mut self) -> Frame;
 
@@ -264,6 +290,13 @@ pub trait PageLab: Send {
 
     /// Runs command `name`; its result as JSON text (`null` for none).
     fn command(&mut self, name: &str, args: &Args) -> Result<String>;
+
+    /// Runs command `name` as the page calls it: its result as a value, so a command whose
+    /// result is a file of bytes (the crawler's `exportOnnx`) can answer a `Uint8Array`. By
+    /// default, [`PageLab::command`]'s JSON.
+    fn command_value(&mut self, name: &str, args: &Args) -> Result<FrameValue> {
+        Ok(FrameValue::Json(self.command(name, args)?))
+    }
 
     /// Whether a snapshot can be taken now (the light snake: between trials; the maze: not
     /// while it watches the greedy policy).
@@ -290,17 +323,20 @@ pub enum PageTask {
     Maze,
     /// `light-snake`: [`LightSnakePage`].
     LightSnake,
+    /// `crawler`: [`CrawlerPage`].
+    Crawler,
 }
 
 impl PageTask {
     /// Every task, in this order.
-    pub const ALL: [PageTask; 2] = [PageTask::Maze, PageTask::LightSnake];
+    pub const ALL: [PageTask; 3] = [PageTask::Maze, PageTask::LightSnake, PageTask::Crawler];
 
     /// Its name on the page.
     pub fn name(self) -> &'static str {
         match self {
             PageTask::Maze => "maze",
             PageTask::LightSnake => "light-snake",
+            PageTask::Crawler => "crawler",
         }
     }
 
@@ -327,6 +363,7 @@ impl PageTask {
             PageTask::LightSnake => {
                 to_value(&crate::lab::light_snake::LightSnakeLabConfig::default())
             }
+            PageTask::Crawler => CrawlerPage::default_config(),
         }
     }
 
@@ -342,6 +379,7 @@ impl PageTask {
             PageTask::LightSnake => {
                 Box::new(LightSnakePage::new(crate::error::read_config(config)?)?)
             }
+            PageTask::Crawler => Box::new(CrawlerPage::new(config)?),
         })
     }
 
@@ -351,6 +389,7 @@ impl PageTask {
         Ok(match self {
             PageTask::Maze => Box::new(MazePage::restore(bytes)?),
             PageTask::LightSnake => Box::new(LightSnakePage::restore(bytes, state)?),
+            PageTask::Crawler => Box::new(CrawlerPage::restore(bytes, state)?),
         })
     }
 }

@@ -1,0 +1,406 @@
+//! The crawler (the deep lab's `crawler` task, after Szklarski, Zawidzka and Zawidzki) as the
+//! page runs it: one page step is one action, `CrawlerConfig::action_seconds` of simulated time.
+//! Training stops at the budget (in steps): past it the lab only watches the greedy policy, so a
+//! page left alone ends up showing the gait it learned. Frames carry the pose, the joint rates,
+//! the distance travelled, the episodes since the last frame and the learner's figures; they
+//! announce each finished episode (`episode`) and, once per budget, `budgetdone`.
+
+use serde::Serialize;
+use serde_json::Value;
+
+use super::{
+    ArgKind, ArgSpec, Args, CommandSpec, Event, Frame, FrameValue, MAX_TEXT_CHARS, Pace, PageClock,
+    PageLab, fresh, json, to_value, unknown_command,
+};
+use crate::agent::Mode;
+use crate::agent::sac::SacConfig;
+use crate::error::{Error, Result, read_config};
+use crate::export::c_mlp::CChoice;
+use crate::lab::deep::{DeepEpisode, DeepLab, DeepLabConfig, DeepTask};
+use crate::lab::envs::render::{BODY_POSE_FIELDS, record_json};
+
+/// Names of one episode's numbers in [`deep_history`], in order.
+pub const DEEP_HISTORY_FIELDS: [&str; 5] = ["episode", "steps", "reward", "terminated", "end_step"];
+
+/// Names of [`deep_episode`]'s numbers, in order.
+pub const DEEP_EPISODE_FIELDS: [&str; 3] = ["steps", "reward", "watching"];
+
+/// The training budget, in steps, when the config names none.
+pub const DEFAULT_BUDGET: u64 = 20_000;
+
+/// Most steps one trace (the paper's Fig. 4) records: its poses take `modules × 3` numbers a
+/// step.
+pub const MAX_TRACE_STEPS: u32 = 10_000;
+
+/// Steps a trace records when the command names none: Fig. 4 shows the first 100.
+const TRACE_STEPS: u32 = 100;
+
+/// Actions the page's worker runs between its looks at the time budget: one is 50 physics steps
+/// plus a gradient step (~3 ms).
+const CHUNK: usize = 4;
+
+/// The SAC presets the page's menu offers, by their Rust names.
+const PRESETS: [&str; 2] = ["crawler", "paper"];
+
+/// `{history, episode, crawler_module}`: the record layouts of one episode of [`deep_history`],
+/// of [`deep_episode`] and of one module of the crawler's pose.
+pub fn deep_layout() -> Value {
+    serde_json::json!({
+        "history": record_json(&DEEP_HISTORY_FIELDS),
+        "episode": record_json(&DEEP_EPISODE_FIELDS),
+        "crawler_module": record_json(&BODY_POSE_FIELDS),
+    })
+}
+
+/// One episode's numbers, in [`DEEP_HISTORY_FIELDS`] order.
+fn history_row(e: &DeepEpisode) -> [f64; DEEP_HISTORY_FIELDS.len()] {
+    [e.episode as f64, e.steps as f64, e.total_reward, e.terminated as u8 as f64, e.end_step as f64]
+}
+
+/// Training episodes from index `from` on, flat, by [`DEEP_HISTORY_FIELDS`].
+pub fn deep_history(lab: &DeepLab, from: usize) -> Vec<f64> {
+    let history = lab.history();
+    history[from.min(history.len())..].iter().flat_map(history_row).collect()
+}
+
+/// The running episode: `[steps, return, watching (1 = greedy episode)]`.
+pub fn deep_episode(lab: &DeepLab) -> [f64; DEEP_EPISODE_FIELDS.len()] {
+    let e = lab.current_episode();
+    [e.steps as f64, e.total_reward, lab.watching() as u8 as f64]
+}
+
+/// A finished episode as the page reads it: the history's fields by name, and the distance.
+#[derive(Serialize)]
+struct Episode {
+    episode: usize,
+    steps: usize,
+    reward: f64,
+    terminated: u8,
+    end_step: u64,
+    /// Forward travel over the episode, m.
+    distance: f64,
+}
+
+impl Episode {
+    fn of(e: &DeepEpisode) -> Episode {
+        Episode {
+            episode: e.episode,
+            steps: e.steps,
+            reward: e.total_reward,
+            terminated: e.terminated as u8,
+            end_step: e.end_step,
+            distance: e.distance.unwrap_or(f64::NAN),
+        }
+    }
+
+    fn event(&self) -> (usize, Event) {
+        let detail = serde_json::json!({
+            "episode": self.episode, "steps": self.steps, "reward": self.reward,
+            "distance": self.distance,
+        });
+        (self.episode, Event { kind: "episode", detail })
+    }
+}
+
+/// A budget read from a config, a saved lab or the `setBudget` command.
+fn read_budget(value: &Value) -> Result<u64> {
+    value.as_u64().ok_or_else(|| {
+        Error::config("budget", format!("budget must be a number of steps >= 0, got '{value}'"))
+    })
+}
+
+const COMMANDS: &[CommandSpec] = &[
+    CommandSpec {
+        name: "trace",
+        saves: false,
+        args: &[ArgSpec {
+            name: "steps",
+            kind: ArgKind::Count { max: MAX_TRACE_STEPS, default: Some(TRACE_STEPS) },
+        }],
+    },
+    // The budget, the policy and the lab are saved with the next snapshot, taken between
+    // episodes only: a save soon after a command could land inside one.
+    CommandSpec {
+        name: "setBudget",
+        saves: false,
+        args: &[ArgSpec { name: "budget", kind: ArgKind::Count { max: u32::MAX, default: None } }],
+    },
+    CommandSpec { name: "exportJson", saves: false, args: &[] },
+    CommandSpec {
+        name: "exportC",
+        saves: false,
+        args: &[ArgSpec { name: "choice", kind: ArgKind::Object }],
+    },
+    CommandSpec { name: "exportOnnx", saves: false, args: &[] },
+    CommandSpec {
+        name: "importJson",
+        saves: false,
+        args: &[ArgSpec { name: "json", kind: ArgKind::Text { max_chars: MAX_TEXT_CHARS } }],
+    },
+];
+
+/// What the crawler's `info` holds.
+#[derive(Serialize)]
+#[serde(rename_all = "camelCase")]
+struct Info<'a> {
+    config: &'a DeepLabConfig,
+    defaults: Value,
+    layout: Value,
+    budget: u64,
+    modules: usize,
+    joints: usize,
+    /// Simulated seconds of one action (one page step).
+    step_seconds: f64,
+    /// Steps of an episode, at most.
+    max_steps: usize,
+    /// The menu's presets as Rust defines them, by name, so its labels describe what runs.
+    presets: serde_json::Map<String, Value>,
+}
+
+/// What the page saves beside the snapshot.
+#[derive(Serialize)]
+#[serde(rename_all = "camelCase")]
+struct Saved {
+    budget: u64,
+    /// For the saved run's status ("saved at step N").
+    total_steps: u64,
+}
+
+/// The crawler's deep lab with its budget and what the page has been sent.
+pub struct CrawlerPage {
+    lab: DeepLab,
+    /// Training steps the lab takes at most; past them it watches the greedy policy.
+    budget: u64,
+    /// Training episodes sent in frames.
+    sent: usize,
+    /// Whether the last advance watched the greedy policy.
+    greedy: bool,
+    /// Whether `budgetdone` was sent for the current budget (raising it arms it again).
+    budget_reported: bool,
+    /// The newest episode a restored lab had saved: not announced again.
+    restored_through: Option<usize>,
+}
+
+impl CrawlerPage {
+    /// The config a new page lab gets when given none: the deep lab's on the crawler task, and
+    /// the default budget.
+    pub fn default_config() -> Value {
+        let mut config =
+            to_value(&DeepLabConfig { task: DeepTask::Crawler, ..DeepLabConfig::default() });
+        if let Value::Object(fields) = &mut config {
+            fields.insert("budget".into(), DEFAULT_BUDGET.into());
+        }
+        config
+    }
+
+    /// A new crawler lab from `config`: a [`DeepLabConfig`] (its `task` is the crawler
+    /// whatever it says) with the training `budget` in steps beside it.
+    pub fn new(config: Value) -> Result<CrawlerPage> {
+        let Value::Object(mut fields) = config else {
+            return Err(Error::config("config", "must be an object"));
+        };
+        let budget = match fields.remove("budget") {
+            None | Some(Value::Null) => DEFAULT_BUDGET,
+            Some(value) => read_budget(&value)?,
+        };
+        fields.insert("task".into(), DeepTask::Crawler.name().into());
+        let lab = DeepLab::new(read_config(Value::Object(fields))?)?;
+        Ok(CrawlerPage::wrap(lab, budget, None))
+    }
+
+    /// The crawler lab a snapshot was taken of, with the budget saved beside it (`state`; the
+    /// default budget where it has none).
+    pub fn restore(bytes: &[u8], state: &Value) -> Result<CrawlerPage> {
+        let lab = DeepLab::restore(bytes)?;
+        if lab.task() != DeepTask::Crawler {
+            return Err(Error::Snapshot(format!("a {} lab, not the crawler's", lab.task().name())));
+        }
+        let budget = match state.get("budget") {
+            None | Some(Value::Null) => DEFAULT_BUDGET,
+            Some(value) => read_budget(value)?,
+        };
+        let through = lab.history().last().map(|e| e.episode);
+        let mut page = CrawlerPage::wrap(lab, budget, through);
+        // A restored lab's spent budget is not news either.
+        page.budget_reported = page.spent();
+        Ok(page)
+    }
+
+    fn wrap(lab: DeepLab, budget: u64, restored_through: Option<usize>) -> CrawlerPage {
+        CrawlerPage {
+            lab,
+            budget,
+            sent: 0,
+            greedy: false,
+            budget_reported: false,
+            restored_through,
+        }
+    }
+
+    /// The lab itself.
+    pub fn lab(&self) -> &DeepLab {
+        &self.lab
+    }
+
+    /// Whether training has used its budget.
+    fn spent(&self) -> bool {
+        self.lab.total_steps() >= self.budget
+    }
+
+    /// The steps of a request of `steps` that this advance runs, and in which mode: never
+    /// training past the budget.
+    fn room(&mut self, steps: usize, pace: Pace) -> (usize, Mode) {
+        self.greedy = pace.greedy() || self.spent();
+        if self.greedy {
+            return (steps, Mode::Greedy);
+        }
+        let left = self.budget.saturating_sub(self.lab.total_steps());
+        (steps.min(usize::try_from(left).unwrap_or(usize::MAX)), Mode::Train)
+    }
+
+    fn episodes_since(&self, from: usize) -> Vec<Episode> {
+        let history = self.lab.history();
+        history[from.min(history.len())..].iter().map(Episode::of).collect()
+    }
+}
+
+impl PageLab for CrawlerPage {
+    fn task(&self) -> &'static str {
+        crate::env::crawler::TASK
+    }
+
+    fn clock(&self) -> PageClock {
+        PageClock {
+            step_seconds: Some(self.lab.config().crawler.action_seconds),
+            learner_steps: 1.0,
+            chunk: CHUNK,
+        }
+    }
+
+    fn info(&self) -> Result<String> {
+        let config = self.lab.config();
+        let modules = config.crawler.modules;
+        let mut presets = serde_json::Map::new();
+        for name in PRESETS {
+            presets.insert(name.into(), to_value(&SacConfig::preset(name)?));
+        }
+        Ok(json(&Info {
+            config,
+            defaults: CrawlerPage::default_config(),
+            layout: deep_layout(),
+            budget: self.budget,
+            modules,
+            joints: modules.saturating_sub(1),
+            step_seconds: config.crawler.action_seconds,
+            max_steps: config.max_steps.unwrap_or(crate::env::crawler::EPISODE_STEPS),
+            presets,
+        }))
+    }
+
+    fn advance(&mut self, steps: usize, pace: Pace) -> Result<usize> {
+        let (room, mode) = self.room(steps, pace);
+        if room == 0 {
+            return Ok(0);
+        }
+        Ok(self.lab.advance(room, mode)?.steps)
+    }
+
+    fn advance_to_save(&mut self, steps: usize, pace: Pace) -> Result<usize> {
+        let (room, mode) = self.room(steps, pace);
+        if room == 0 || mode != Mode::Train {
+            return self.advance(steps, pace);
+        }
+        // Trains the same steps, but stops after an episode that ends among them.
+        Ok(self.lab.advance_to_episode_end(room)?.steps)
+    }
+
+    fn frame(&mut self) -> Frame {
+        let history = self.episodes_since(self.sent);
+        self.sent += history.len();
+        let mut events = fresh(history.iter().map(Episode::event).collect(), self.restored_through);
+        let total_steps = self.lab.total_steps();
+        if !self.budget_reported && self.spent() {
+            self.budget_reported = true;
+            let detail = serde_json::json!({"steps": total_steps});
+            events.push(Event { kind: "budgetdone", detail });
+        }
+        let [episode_steps, episode_return, watching] = deep_episode(&self.lab);
+        // The lab runs the crawler task, whose pose, action and distance always exist.
+        Frame::default()
+            .with("pose", FrameValue::F32(self.lab.crawler_pose().unwrap_or_default()))
+            .with("action", FrameValue::F32(self.lab.crawler_action().unwrap_or_default()))
+            .with_json("distance", &self.lab.crawler_distance().unwrap_or(0.0))
+            .with_json("episodeSteps", &episode_steps)
+            .with_json("episodeReturn", &episode_return)
+            .with_json("watching", &(watching == 1.0))
+            .with_json("totalSteps", &total_steps)
+            .with_json("budget", &self.budget)
+            .with_json("mode", &if self.greedy { "greedy" } else { "train" })
+            .with_json("history", &history)
+            .with_json("learner", &self.lab.learner_stats())
+            .with_json("events", &events)
+    }
+
+    fn commands(&self) -> &'static [CommandSpec] {
+        COMMANDS
+    }
+
+    fn command(&mut self, name: &str, args: &Args) -> Result<String> {
+        Ok(match name {
+            "trace" => json(&self.lab.crawler_trace(args.count("steps")?)?),
+            "setBudget" => {
+                self.budget = args.count("budget")? as u64;
+                self.budget_reported &= self.spent();
+                json(&self.budget)
+            }
+            "exportJson" => json(&self.lab.export_json()),
+            "exportC" => {
+                let choice = match args.object("choice")? {
+                    Value::Null => CChoice::default(),
+                    given => read_config(given.clone()).map_err(|e| e.within("choice"))?,
+                };
+                json(&self.lab.export_c(choice)?)
+            }
+            "importJson" => {
+                self.lab.import_json(args.text("json")?)?;
+                json(&())
+            }
+            "exportOnnx" => {
+                return Err(Error::config(
+                    "command",
+                    "'exportOnnx' answers bytes: run it through `command_value`",
+                ));
+            }
+            _ => return Err(unknown_command("crawler", name, COMMANDS)),
+        })
+    }
+
+    fn command_value(&mut self, name: &str, args: &Args) -> Result<FrameValue> {
+        match name {
+            // An ONNX model is bytes, not JSON.
+            "exportOnnx" => Ok(FrameValue::U8(self.lab.export_onnx()?)),
+            _ => Ok(FrameValue::Json(self.command(name, args)?)),
+        }
+    }
+
+    fn can_snapshot(&self) -> bool {
+        // Between training episodes, where a snapshot is exact.
+        !self.greedy && self.lab.at_episode_boundary()
+    }
+
+    fn snapshot(&self) -> Result<Vec<u8>> {
+        self.lab.snapshot()
+    }
+
+    fn saved_state(&self) -> String {
+        json(&Saved { budget: self.budget, total_steps: self.lab.total_steps() })
+    }
+
+    fn history(&self) -> String {
+        json(&self.episodes_since(0))
+    }
+
+    fn history_file(&self) -> &'static str {
+        "crawler-episodes.csv"
+    }
+}
