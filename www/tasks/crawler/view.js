@@ -164,6 +164,24 @@ export class View {
     }
   }
 
+  // What an experiment of several runs draws as bands (runs/panel.js): the Rust lab, its record
+  // number's name, and each learning chart with its field in the lab's records.
+  runCurves() {
+    return {
+      lab: 'deep',
+      x: 'episode',
+      charts: [
+        { chart: this.returnChart, metric: 'total_reward' },
+        { chart: this.distanceChart, metric: 'distance' },
+      ],
+    };
+  }
+
+  // The episodes a frame of any run brings, named as the Rust lab's records are.
+  records(frame) {
+    return frame.history.map(({ reward, ...rest }) => ({ ...rest, total_reward: reward }));
+  }
+
   beforeReset() {
     for (const chart of [this.returnChart, this.distanceChart, this.rewardChart, this.actionChart, this.angleChart]) chart.clear();
     this.episodes = 0;

@@ -14,10 +14,10 @@ use super::{
 };
 use crate::agent::Mode;
 use crate::agent::sac::SacConfig;
+use crate::env::registry::render::{BODY_POSE_FIELDS, record_json};
 use crate::error::{Error, Result, read_config};
 use crate::export::c_mlp::CChoice;
 use crate::lab::deep::{DeepEpisode, DeepLab, DeepLabConfig, DeepTask};
-use crate::lab::envs::render::{BODY_POSE_FIELDS, record_json};
 
 /// Names of one episode's numbers in [`deep_history`], in order.
 pub const DEEP_HISTORY_FIELDS: [&str; 5] = ["episode", "steps", "reward", "terminated", "end_step"];

@@ -17,10 +17,10 @@ use crate::env::light_snake::{
     ACTION_LABELS, ArenaKind, BODY_STATES, GRAPH_NODES, LIGHT_BINS, OUT_OF_VIEW_NODE, Payoff,
     RewardPreset, TAIL_ANGLES_DEG,
 };
-use crate::error::Result;
-use crate::lab::envs::render::{
+use crate::env::registry::render::{
     LIGHT_SNAKE_HEADER_FIELDS, LIGHT_SNAKE_LINK_FIELDS, LIGHT_SNAKE_PEG_FIELDS, record_json,
 };
+use crate::error::Result;
 use crate::lab::light_snake::{LightSnakeLab, LightSnakeLabConfig, TrialRecord};
 
 /// Simulated seconds one step of the page's clock stands for.
