@@ -16,7 +16,7 @@ rm -rf "$pkg"
 # Without the name section (function names for stack traces: 0.2-0.4 MB, BENCHMARKS.md "Package
 # size") and the producers section; a trap still names its kind ("unreachable").
 wasm-bindgen --target web --remove-name-section --remove-producers-section \
-  --out-dir "$pkg" --out-name snakelab target/wasm32-unknown-unknown/release/snakelab.wasm
+  --out-dir "$pkg" --out-name snakelab "${CARGO_TARGET_DIR:-target}"/wasm32-unknown-unknown/release/snakelab.wasm
 # The TypeScript of every type crossing the boundary, from the Rust types themselves (specta,
 # behind the `ts` feature so neither the wasm build nor the tests compile it): the classes'
 # `unchecked_*_type` names and the facades' declarations refer to these.

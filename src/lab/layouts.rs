@@ -1,7 +1,7 @@
 //! The names of the numbers in each flat record the lab facades hand out (`pose()`,
 //! `historySince()`, `qValues()`, ...), in their order: the facades' `layout()` says where
 //! each sits, and the package's TypeScript names them as string unions (`DeepHistoryField`, ...).
-//! The records the env scenes share are in [`super::envs::render`], the maze's in
+//! The records the env scenes share are in [`crate::env::registry::render`], the maze's in
 //! [`super::page`].
 
 /// One episode of `DeepLab.historySince()`.

@@ -172,6 +172,10 @@ pub(super) fn crawler_info(config: &DeepLabConfig, budget: u64) -> Result<JsValu
         ("modules", (modules as f64).into()),
         ("joints", (modules.saturating_sub(1) as f64).into()),
         ("stepSeconds", config.crawler.action_seconds.into()),
+        (
+            "maxSteps",
+            (config.max_steps.unwrap_or(crate::env::crawler::EPISODE_STEPS) as f64).into(),
+        ),
     ]))
 }
 
