@@ -150,12 +150,16 @@ test('runs="3" on the maze: three seeds, every run in the CSV, Pause stops all, 
 test('every run of an experiment is saved, and a reload continues every one', { timeout: 120000 }, async () => {
   const { page, problems } = await labPage('maze', 3, 'speed="max"');
   await page.locator('snake-lab').getByRole('button', { name: 'Train', exact: true }).click();
-  // Saves come every few seconds while a lab trains: train until every run has saved.
-  await waitUntil('every run has saved', () => page.evaluate(async () => {
+  // Saves come every few seconds while a lab trains (the first at its first chunk, before any
+  // episode ends): train until every run has finished episodes, then until every run has saved
+  // since, so the saves hold episodes to continue.
+  await waitUntil('every run has finished episodes', async () => (await runCounts(page)).records.every((n) => n > 0), { timeout: 60000, interval: 200 });
+  const since = await page.evaluate(() => Date.now());
+  await waitUntil('every run has saved since', () => page.evaluate(async (since) => {
     const lab = document.querySelector('snake-lab');
     return lab.runsPanel.runSet.infos.length === 3 && (await Promise.all([0, 1, 2].map((run) => lab.runsPanel.runSet.toRun(run, { type: 'command', name: 'savedStatus', args: {} }))))
-      .every((reply) => reply.result?.savedAt);
-  }), { timeout: 60000, interval: 500 });
+      .every((reply) => reply.result?.savedAt > since);
+  }, since), { timeout: 60000, interval: 500 });
   await page.locator('snake-lab').getByRole('button', { name: 'Pause' }).click();
   const seeds = await page.evaluate(() => document.querySelector('snake-lab').runsPanel.runSet.seeds);
   await page.reload();
