@@ -1,5 +1,5 @@
 // A co-design job worker (one per pool slot, its own wasm instance): trains one design at a time
-// for the coordinator (codesign.worker.js). It never waits for the coordinator mid-job — stopping
+// for the coordinator (coordinator.js). It never waits for the coordinator mid-job — stopping
 // means terminating it — so it just runs the job in short calls and posts the pose between them.
 //
 // in:  {type:'init', module}  (the compiled WebAssembly.Module, compiled once for the pool)

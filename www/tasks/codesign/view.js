@@ -2,7 +2,7 @@
 // trained, drawn to scale and moving; the gallery of finished designs; the paper's Fig. 2 (a)
 // return per design, optimised vs random, (b) total length vs within-design variation with Pearson
 // ρ, (c) the top-10 designs as coloured segment bars; progress with the time left; CSV/JSON export;
-// the settings. It only draws what the coordinator (worker.js) sends.
+// the settings. It only draws what the coordinator (coordinator.js) sends.
 //
 // Train starts or resumes the run, Pause stops it: the job workers are terminated, finished
 // designs stay, and the designs that were in flight are trained again on resume.
