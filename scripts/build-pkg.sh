@@ -103,4 +103,14 @@ copy_element "$pkg"
 node_modules/.bin/tsc --allowJs --declaration --emitDeclarationOnly --skipLibCheck --lib ESNext,DOM \
   --target ES2022 --module ES2022 --moduleResolution bundler --outDir "$pkg"/www www/events.js
 wasm_bytes=$(wc -c < "$pkg"/snakelab_bg.wasm)
-echo "built $pkg/ (wasm $wasm_bytes bytes, $(gzip -9 < "$pkg"/snakelab_bg.wasm | wc -c) gzipped) and www/vendor/"
+gzipped=$(gzip -9 < "$pkg"/snakelab_bg.wasm | wc -c)
+echo "built $pkg/ (wasm $wasm_bytes bytes, $gzipped gzipped) and www/vendor/"
+# The default package's size limit, decided: built for speed (opt-level 3), at most 1.3 MB
+# gzipped (BENCHMARKS.md "Package size"). Fails the build, so every test path (scripts/test.sh
+# runs this first) stops when a change crosses it. The benchmark package carries extra handles
+# and is not shipped, so it is not held to it.
+max_gzipped=1300000
+if [ -z "$features" ] && [ "$gzipped" -gt "$max_gzipped" ]; then
+  echo "build-pkg: $pkg/snakelab_bg.wasm is $gzipped bytes gzipped (gzip -9), over the limit of $max_gzipped" >&2
+  exit 1
+fi
