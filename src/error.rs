@@ -256,6 +256,31 @@ pub fn config_from_json<T: serde::de::DeserializeOwned>(json: &str) -> Result<T>
     Ok(config)
 }
 
+/// Reads a config given as a JSON value (a JS config, a page's config laid over its defaults),
+/// naming the field path as [`read_config`] does. It is read as its JSON text, through the one
+/// reader config files and snapshots use, so the wasm holds one reader per config type instead
+/// of a second one for `serde_json::Value` (BENCHMARKS.md "Package size"); numbers read as they
+/// would from that text in a file. The text is ours, not the caller's, so its errors carry no
+/// line and column.
+pub fn config_from_value<T: serde::de::DeserializeOwned>(value: &serde_json::Value) -> Result<T> {
+    let text = value.to_string();
+    let mut deserializer = serde_json::Deserializer::from_slice(text.as_bytes());
+    serde_path_to_error::deserialize(&mut deserializer).map_err(|e| Error::ConfigFormat {
+        path: e.path().to_string(),
+        reason: without_position(e.inner()),
+    })
+}
+
+/// A JSON error's message without the " at line L column C" serde_json appends.
+fn without_position(error: &serde_json::Error) -> String {
+    let message = error.to_string();
+    let position = format!(" at line {} column {}", error.line(), error.column());
+    match message.strip_suffix(&position) {
+        Some(bare) if error.line() != 0 => bare.to_string(),
+        _ => message,
+    }
+}
+
 /// `serde_json::from_str`, read as bytes: the same values and errors, but through the one reader
 /// type (`SliceRead`) that snapshots use too, so the wasm holds one copy of serde_json's parser
 /// and of each type's reader instead of one per reader type (BENCHMARKS.md "Package size").

@@ -27,7 +27,6 @@ pub mod types;
 
 use js_sys::{Array, Float32Array, Float64Array, JsString, Object, Reflect, Uint8Array};
 
-use crate::error::read_config;
 use crate::wasm::error::ThrownError;
 use wasm_bindgen::JsCast;
 use wasm_bindgen::prelude::*;
@@ -324,9 +323,9 @@ fn config_value(
 }
 
 /// Reads a config from the JS value itself: a plain object (or `undefined`/`null` for all
-/// defaults), converted by [`config_value`] and then read field by field, so an error names the
-/// field path ("invalid config at `learning.epsilon`: invalid type: integer `1`, expected struct
-/// EpsilonSchedule"). `undefined` and `null` optional fields are absent.
+/// defaults), converted by [`config_value`] and then read field by field (as its JSON text:
+/// [`crate::error::config_from_value`]), so an error names the field path ("invalid config at
+/// `learning.epsilon`: invalid type: integer `1`, expected struct EpsilonSchedule"). `undefined` and `null` optional fields are absent.
 ///
 /// Not `serde-wasm-bindgen`: its 0.6 struct reader looks up only the struct's own field names,
 /// so `deny_unknown_fields` never fires and a `Map` or an array reads as all defaults.
@@ -336,7 +335,7 @@ pub(crate) fn config_from_js<T: serde::de::DeserializeOwned + Default>(
     if value.is_undefined() || value.is_null() {
         return Ok(T::default());
     }
-    Ok(read_config(config_json(value)?)?)
+    Ok(crate::error::config_from_value(&config_json(value)?)?)
 }
 
 /// A config (or any plain data a facade reads the same way: a command's state) as a JSON value,

@@ -43,6 +43,9 @@ test('a config that does not read is a "config-format" error, naming the field w
   const unknown = refusal(() => new DeepLab({ sac: { hidden: [8], nope: 1 } }));
   assert.deepEqual([unknown.kind, unknown.field], ['config-format', 'sac.nope']);
   assert.match(unknown.message, /^invalid config at `sac.nope`: unknown field `nope`/);
+  // The JS config is read as JSON text we wrote, so no line and column of it are shown.
+  assert.deepEqual(refusal(() => new MazeLab({ max_steps: 2.5 })),
+    { kind: 'config-format', field: 'max_steps', message: 'invalid config at `max_steps`: invalid type: floating point `2.5`, expected usize' });
   assert.deepEqual(refusal(() => new MazeLab({ max_steps: NaN })),
     { kind: 'config-format', field: 'max_steps', message: 'invalid config at `max_steps`: must be a finite number, got NaN' });
   assert.deepEqual(refusal(() => new MazeLab(new Map())),

@@ -12,7 +12,7 @@ use crate::env::pendulum::{self, Pendulum};
 use crate::env::serpent::{MAX_VARIABLE_LENGTH, SEGMENTS, SerpentConfig, SerpentEnv};
 use crate::env::snake::{Arena, Featured, Features, MapConfig};
 use crate::env::{Env, MAX_EPISODE_STEPS, Step, TimeLimit};
-use crate::error::{Error, Result, read_config};
+use crate::error::{Error, Result, config_from_value};
 use crate::lab::light_snake::LightSnakeLabConfig;
 use crate::lab::maze::{MazeChoice, MazeLabConfig};
 use crate::space::Space;
@@ -136,7 +136,7 @@ pub fn make(name: &str, config: serde_json::Value, seed: u64) -> Result<Box<dyn 
     let config = if config.is_null() { serde_json::json!({}) } else { config };
     Ok(match name {
         "maze" => {
-            let c: MazeEnvConfig = read_config(config)?;
+            let c: MazeEnvConfig = config_from_value(&config)?;
             let env = MazeEnv::new(c.maze.build()?, c.env)?;
             let mut maze = Named::new("maze", env, c.max_steps, |e| {
                 let pose = e.pose();
@@ -146,7 +146,7 @@ pub fn make(name: &str, config: serde_json::Value, seed: u64) -> Result<Box<dyn 
             Box::new(maze)
         }
         "light-snake" => {
-            let c: LightSnakeEnvConfig = read_config(config)?;
+            let c: LightSnakeEnvConfig = config_from_value(&config)?;
             c.env.validate()?;
             let steps = c.max_steps.unwrap_or_else(|| {
                 LightSnakeLabConfig { env: c.env.clone(), ..Default::default() }.trial_decisions()
@@ -154,7 +154,7 @@ pub fn make(name: &str, config: serde_json::Value, seed: u64) -> Result<Box<dyn 
             named("light-snake", LightSnakeEnv::new(c.env, seed)?, steps, LightSnakeEnv::pose)?
         }
         "snake" => {
-            let c: SnakeEnvConfig = read_config(config)?;
+            let c: SnakeEnvConfig = config_from_value(&config)?;
             let arena = Arena::new(&c.map, seed)?;
             match c.features {
                 None => named("snake", arena, c.max_steps, board)?,
@@ -164,23 +164,23 @@ pub fn make(name: &str, config: serde_json::Value, seed: u64) -> Result<Box<dyn 
             }
         }
         "crawler" => {
-            let c: CrawlerEnvConfig = read_config(config)?;
+            let c: CrawlerEnvConfig = config_from_value(&config)?;
             named("crawler", Crawler::new(c.crawler)?, c.max_steps, Crawler::pose)?
         }
         "serpent" => {
-            let c: SerpentEnvConfig = read_config(config)?;
+            let c: SerpentEnvConfig = config_from_value(&config)?;
             c.env.validate()?;
             let steps = c.max_steps.unwrap_or(c.env.episode_steps);
             let design = c.design.as_deref().unwrap_or(&DEFAULT_DESIGN);
             named("serpent", SerpentEnv::new(c.env, design)?, steps, SerpentEnv::pose)?
         }
         "cartpole" => {
-            let c: ClassicEnvConfig = read_config(config)?;
+            let c: ClassicEnvConfig = config_from_value(&config)?;
             let steps = c.max_steps.unwrap_or(cartpole::EPISODE_STEPS);
             named("cartpole", CartPole::new(seed), steps, |e| e.state().map(|x| x as f32).to_vec())?
         }
         "pendulum" => {
-            let c: ClassicEnvConfig = read_config(config)?;
+            let c: ClassicEnvConfig = config_from_value(&config)?;
             let steps = c.max_steps.unwrap_or(pendulum::EPISODE_STEPS);
             named("pendulum", Pendulum::new(seed), steps, |e| {
                 let (theta, theta_dot) = e.state();

@@ -338,9 +338,9 @@ impl PageTask {
             given => over_defaults(self.default_config(), given),
         };
         Ok(match self {
-            PageTask::Maze => Box::new(MazePage::new(crate::error::read_config(config)?)?),
+            PageTask::Maze => Box::new(MazePage::new(crate::error::config_from_value(&config)?)?),
             PageTask::LightSnake => {
-                Box::new(LightSnakePage::new(crate::error::read_config(config)?)?)
+                Box::new(LightSnakePage::new(crate::error::config_from_value(&config)?)?)
             }
         })
     }
