@@ -15,7 +15,7 @@ use super::{
 use crate::agent::Mode;
 use crate::agent::sac::SacConfig;
 use crate::env::registry::render::{BODY_POSE_FIELDS, record_json};
-use crate::error::{Error, Result, read_config};
+use crate::error::{Error, Result, config_from_value};
 use crate::export::c_mlp::CChoice;
 use crate::lab::deep::{DeepEpisode, DeepLab, DeepLabConfig, DeepTask};
 use crate::lab::layouts::{DEEP_EPISODE_FIELDS, DEEP_HISTORY_FIELDS};
@@ -199,7 +199,7 @@ impl CrawlerPage {
             Some(value) => read_budget(&value)?,
         };
         fields.insert("task".into(), DeepTask::Crawler.name().into());
-        let lab = DeepLab::new(read_config(Value::Object(fields))?)?;
+        let lab = DeepLab::new(config_from_value(&Value::Object(fields))?)?;
         Ok(CrawlerPage::wrap(lab, budget, None))
     }
 
@@ -352,7 +352,7 @@ impl PageLab for CrawlerPage {
             "exportC" => {
                 let choice = match args.object("choice")? {
                     Value::Null => CChoice::default(),
-                    given => read_config(given.clone()).map_err(|e| e.within("choice"))?,
+                    given => config_from_value(given).map_err(|e| e.within("choice"))?,
                 };
                 json(&self.lab.export_c(choice)?)
             }
