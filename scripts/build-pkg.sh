@@ -22,14 +22,18 @@ wasm-bindgen --target web --remove-name-section --remove-producers-section \
 # `unchecked_*_type` names and the facades' declarations refer to these.
 cargo run --quiet --features ts --example typescript >> "$pkg"/snakelab.d.ts
 wasm_opt=node_modules/.bin/wasm-opt
-if [ "${SNAKELAB_WASM_OPT:-0}" = 1 ] && [ -x "$wasm_opt" ]; then
-  # Optional: npm's binaryen (a devDependency; Debian's 108 does not know the features rustc now
-  # emits and breaks the module) takes 3-15 minutes here and saves about 2% gzipped. No
-  # --fast-math: the floats must keep their bits.
-  "$wasm_opt" -Oz --enable-simd --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext \
-    --enable-mutable-globals --enable-reference-types --enable-multivalue \
-    -o "$pkg/snakelab_bg.wasm" "$pkg/snakelab_bg.wasm"
+if [ ! -x "$wasm_opt" ]; then
+  echo "build-pkg: no $wasm_opt: run scripts/setup.sh (npm ci installs binaryen)" >&2
+  exit 1
 fi
+# npm's binaryen (a devDependency; Debian's 108 does not know the features rustc now emits and
+# breaks the module) at -O3, for speed as the crate is built: it takes the package under its
+# 1.3 MB gzipped limit below (-O3 1,286,183 vs 1,307,207 bytes without it, measured 2026-12-24;
+# -Oz gains only 1.4 KB more) in about 2 minutes here. No --fast-math: the floats must keep
+# their bits (the wasm goldens in tests/node run on this output).
+"$wasm_opt" -O3 --enable-simd --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext \
+  --enable-mutable-globals --enable-reference-types --enable-multivalue \
+  -o "$pkg/snakelab_bg.wasm" "$pkg/snakelab_bg.wasm"
 
 # The <snake-lab> element's files (not the demo pages) into the package's www/. There the wasm
 # glue is one folder up, not in ../pkg/: www/wasm.js, the one module that says where it is, is

@@ -37,7 +37,7 @@ if [ "$(wasm-bindgen --version 2>/dev/null | awk '{print $2}')" != "$WASM_BINDGE
   cargo install wasm-bindgen-cli --version "$WASM_BINDGEN_VERSION"
 fi
 
-# Every devDependency (binaryen is npm's wasm-opt, for SNAKELAB_WASM_OPT=1 scripts/build-pkg.sh):
+# Every devDependency (binaryen is npm's wasm-opt, which scripts/build-pkg.sh runs on every package):
 # npm ci again whenever package-lock.json is newer than the install it made.
 if [ ! -f node_modules/.package-lock.json ] || [ package-lock.json -nt node_modules/.package-lock.json ]; then
   npm ci --no-audit --no-fund

@@ -140,8 +140,17 @@ pub fn decode<C: DeserializeOwned, S: DeserializeOwned>(lab: &str, bytes: &[u8])
     }
     Ok((
         read("config", sealed.config.get().as_bytes())?,
-        read("state", sealed.state.get().as_bytes())?,
+        read_state(sealed.state.get().as_bytes())?,
     ))
+}
+
+/// Reads a snapshot's `state` as an `S`, naming the position in it (not the field path) of a
+/// value that does not read. The state passed its checksum, so a bad value means another
+/// build's layout, not a damaged file; the path `read` names would cost the package a second,
+/// path-tracking reader of every state type (about 25 KB gzipped, BENCHMARKS.md "Package
+/// size"), and the config, which a person may have written, keeps its path.
+fn read_state<S: DeserializeOwned>(bytes: &[u8]) -> Result<S> {
+    serde_json::from_slice(bytes).map_err(|e| Error::Snapshot(format!("in `state`: {e}")))
 }
 
 /// The snapshot `bytes` with its checksum recomputed from its content, for a snapshot edited on
@@ -377,9 +386,17 @@ mod tests {
         let wrong = br#"{"name":"n","steps":"x","values":"","scale":1}"#;
         let err = read::<Weights>("config", wrong).unwrap_err().to_string();
         assert!(err.contains("at `config.steps`"), "{err}");
-        let err = read::<Vec<Weights>>("state", &[b"[", &wrong[..], b"]"].concat()).unwrap_err();
-        assert!(err.to_string().contains("at `state[0].steps`"), "{err}");
-        let err = read::<Weights>("state", b"7").unwrap_err().to_string();
-        assert!(err.contains("at `state`"), "{err}");
+        let err = read::<Weights>("", b"7").unwrap_err().to_string();
+        assert!(err.contains("at `.`"), "{err}");
+    }
+
+    #[test]
+    fn a_state_value_of_the_wrong_type_is_named_by_its_position() {
+        let wrong = br#"[{"name":"n","steps":"x","values":"","scale":1}]"#;
+        let err = read_state::<Vec<Weights>>(wrong).unwrap_err().to_string();
+        assert!(
+            err.contains("in `state`: invalid type: string \"x\"") && err.contains("column 24"),
+            "{err}"
+        );
     }
 }
