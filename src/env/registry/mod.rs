@@ -10,7 +10,7 @@
 //! ```
 //! use snakelab::env::registry::{self, Value};
 //!
-//! let mut env = envs::make("cartpole", serde_json::json!({ "max_steps": 3 }), 0)?;
+//! let mut env = registry::make("cartpole", serde_json::json!({ "max_steps": 3 }), 0)?;
 //! let first = env.reset(Some(7));
 //! assert!(env.observation_space().contains_vec(first.as_vector().unwrap()));
 //! let last = (0..3).map(|_| env.step(&Value::Index(1))).last().unwrap()?;
