@@ -9,44 +9,15 @@
 use crate::wasm::error::ThrownError;
 use wasm_bindgen::prelude::*;
 
-use crate::env::registry::render::SNAKE_GAME_BOARD_HEADER_FIELDS;
-use crate::env::snake::End;
-use crate::lab::layouts::{
-    SNAKE_GAME_EVALUATION_FIELDS as EVALUATION_FIELDS, SNAKE_GAME_HISTORY_FIELDS as HISTORY_FIELDS,
-    SNAKE_GAME_Q_VIEW_FIELDS as Q_VIEW_FIELDS,
+use crate::lab::page::{
+    snake_evaluation_row, snake_game_layout, snake_history_row, snake_q_view_row,
 };
 use crate::lab::snake_game::leaderboard::LeaderboardConfig;
-use crate::lab::snake_game::learners::{EpisodeRecord, Evaluation};
 use crate::lab::snake_game::{self as lab, LearnerKind, SnakeGameLabConfig};
 use crate::wasm::{
     MAX_INDEX, MAX_JSON_CHARS, MAX_NAME_CHARS, MAX_STEPS_PER_CALL, config_from_js, count,
-    optional_string, record_layout, seed, string, to_js,
+    optional_string, seed, string, to_js,
 };
-
-/// One training episode's numbers in `historySince()` (the student lab's history too).
-pub(crate) fn history_row(r: &EpisodeRecord) -> [f64; HISTORY_FIELDS.len()] {
-    let end = End::code(Some(r.end)) as f64;
-    [r.episode as f64, r.length as f64, r.steps as f64, r.total_reward, r.epsilon, end]
-}
-
-/// One evaluation's numbers in `evaluationsSince()` (the student lab's evaluations too).
-pub(crate) fn evaluation_row(e: &Evaluation) -> [f64; EVALUATION_FIELDS.len()] {
-    [
-        e.episode as f64,
-        e.steps_trained as f64,
-        e.length.mean,
-        e.length.std,
-        e.length.min,
-        e.length.max,
-        e.steps.mean,
-    ]
-}
-
-/// `qValues()`'s numbers: the 11-bit `state`, its three values and the greedy action.
-pub(crate) fn q_view_row(state: usize, q: [f64; 3], greedy: usize) -> Vec<f64> {
-    let values: [f64; Q_VIEW_FIELDS.len()] = [state as f64, q[0], q[1], q[2], greedy as f64];
-    values.to_vec()
-}
 
 #[wasm_bindgen(typescript_custom_section)]
 const TS: &str = r#"
@@ -134,7 +105,7 @@ impl SnakeGameLab {
         let method = "SnakeGameLab.historySince";
         let from = count(method, "from", from, MAX_INDEX)?;
         let history = self.0.learner(kind(method, learner)?)?.history();
-        Ok(history.since(from).flat_map(history_row).collect())
+        Ok(history.since(from).flat_map(snake_history_row).collect())
     }
 
     /// A learner's training episodes so far.
@@ -170,7 +141,7 @@ impl SnakeGameLab {
             .evaluations()
             .iter()
             .skip(from)
-            .flat_map(evaluation_row)
+            .flat_map(snake_evaluation_row)
             .collect())
     }
 
@@ -232,7 +203,7 @@ impl SnakeGameLab {
         #[wasm_bindgen(unchecked_optional_param_type = "LearnerKind")] learner: Option<JsValue>,
     ) -> Result<Vec<f64>, ThrownError> {
         let view = self.0.q_view(kind("SnakeGameLab.qValues", learner)?)?;
-        Ok(view.map_or_else(Vec::new, |q| q_view_row(q.state, q.values, q.greedy)))
+        Ok(view.map_or_else(Vec::new, |q| snake_q_view_row(q.state, q.values, q.greedy)))
     }
 
     /// Starts a leaderboard: `config` has any of `map` (default an 8×8 board), `games` (1000),
@@ -333,11 +304,6 @@ impl SnakeGameLab {
     /// evaluation of `evaluationsSince()` and `qValues()`.
     #[wasm_bindgen(unchecked_return_type = "SnakeGameLabLayout")]
     pub fn layout() -> Result<JsValue, ThrownError> {
-        to_js(&serde_json::json!({
-            "board": record_layout(&SNAKE_GAME_BOARD_HEADER_FIELDS),
-            "history": record_layout(&HISTORY_FIELDS),
-            "evaluation": record_layout(&EVALUATION_FIELDS),
-            "q_view": record_layout(&Q_VIEW_FIELDS),
-        }))
+        to_js(&snake_game_layout())
     }
 }

@@ -27,10 +27,14 @@ export interface TaskClock {
   chunk: number;
 }
 
-/** A `TaskLab` command: its name, whether it changes saved state, its arguments. */
+/**
+ * A `TaskLab` command: its name, whether it changes saved state, whether the worker repeats it
+ * within its time budget until the result's `done`, its arguments.
+ */
 export interface TaskCommand {
   name: string;
   saves: boolean;
+  budgeted: boolean;
   args: { name: string; kind: unknown }[];
 }
 
@@ -39,8 +43,13 @@ export interface TaskLabInfo {
   task: string;
   clock: TaskClock;
   commands: TaskCommand[];
-  historyFile: string;
   [field: string]: unknown;
+}
+
+/** One of `TaskLab.historyFiles()`: a CSV file's name and its records, fields in column order. */
+export interface TaskHistoryFile {
+  file: string;
+  records: Record<string, unknown>[];
 }
 
 /** `TaskLab.frame()`: what to draw now, typed arrays kept typed. */
@@ -116,6 +125,10 @@ fn command_args(method: &str, spec: &CommandSpec, args: &JsValue) -> Result<Args
                 }
             },
             ArgKind::Text { max_chars } => Arg::Text(string(method, arg.name, &value, max_chars)?),
+            ArgKind::OptionalText { .. } if absent => Arg::OptionalText(None),
+            ArgKind::OptionalText { max_chars } => {
+                Arg::OptionalText(Some(string(method, arg.name, &value, max_chars)?))
+            }
             ArgKind::Object => Arg::Object(config_json(&value).map_err(|_| {
                 ThrownError::argument(
                     arg.name,
@@ -132,7 +145,7 @@ fn command_args(method: &str, spec: &CommandSpec, args: &JsValue) -> Result<Args
     Ok(Args(out))
 }
 
-/// Any lab the page runs, by task name (`"maze"`, `"light-snake"`, `"crawler"`): info, advance in page
+/// Any lab the page runs, by task name (`"maze"`, `"light-snake"`, `"crawler"`, `"snake-game"`): info, advance in page
 /// steps, frames, named commands, snapshot and restore.
 #[wasm_bindgen]
 pub struct TaskLab(Box<dyn PageLab>);
@@ -179,7 +192,7 @@ impl TaskLab {
     }
 
     /// What does not change between frames: the task's data (`config`, `defaults`, `layout`,
-    /// …), `task`, `clock` (`{stepSeconds, learnerSteps, chunk}`), `commands` and `historyFile`.
+    /// …), `task`, `clock` (`{stepSeconds, learnerSteps, chunk}`) and `commands`.
     #[wasm_bindgen(unchecked_return_type = "TaskLabInfo")]
     pub fn info(&self) -> Result<JsValue, ThrownError> {
         let info = parsed(&self.0.info()?)?;
@@ -190,7 +203,6 @@ impl TaskLab {
         set("task", JsValue::from_str(self.0.task()));
         set("clock", to_js(&self.0.clock())?);
         set("commands", to_js(&self.0.commands())?);
-        set("historyFile", JsValue::from_str(self.0.history_file()));
         Ok(info)
     }
 
@@ -265,10 +277,19 @@ impl TaskLab {
         parsed(&self.0.saved_state())
     }
 
-    /// Every kept record of the learning curve, as objects by field name (for a CSV file named
-    /// `info().historyFile`).
-    #[wasm_bindgen(js_name = historyRecords, unchecked_return_type = "Record<string, unknown>[]")]
-    pub fn history_records(&self) -> Result<Array, ThrownError> {
-        Ok(Array::from(&parsed(&self.0.history())?))
+    /// Every kept record of each history, one `{file, records}` per CSV file: records as
+    /// objects by field name, in column order.
+    #[wasm_bindgen(js_name = historyFiles, unchecked_return_type = "TaskHistoryFile[]")]
+    pub fn history_files(&self) -> Result<Array, ThrownError> {
+        let files = Array::new();
+        for file in self.0.history_files() {
+            let object = Object::new();
+            // Setting a property of a fresh plain object cannot fail.
+            let _ = Reflect::set(&object, &"file".into(), &JsValue::from_str(&file.file));
+            let _ = Reflect::set(&object, &"records".into(), &parsed(&file.records)?);
+            files.push(&object);
+        }
+        Ok(files)
     }
+}
 }

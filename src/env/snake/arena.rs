@@ -88,6 +88,17 @@ pub enum End {
 }
 
 impl End {
+    /// What each [`End::code`] means, by code, as the page says it.
+    pub const LABELS: [&'static str; 7] = [
+        "alive",
+        "won — board full",
+        "dead: wall",
+        "dead: obstacle",
+        "dead: own body",
+        "starved",
+        "out of time",
+    ];
+
     /// In the board layout: 0 still playing, 1 won, 2 hit a wall, 3 hit an obstacle, 4 hit the
     /// body, 5 starved, 6 out of time.
     pub fn code(end: Option<End>) -> u16 {
@@ -282,6 +293,15 @@ pub enum Features {
 impl Features {
     /// Every feature set, the default first: what a page offers.
     pub const ALL: [Features; 3] = [Features::StateFeatures, Features::Grid, Features::SafeMoves];
+
+    /// What the page calls it, in its menu of what DQN observes.
+    pub fn label(self) -> &'static str {
+        match self {
+            Features::StateFeatures => "11 state features",
+            Features::Grid => "the full grid",
+            Features::SafeMoves => "each move’s outlook (safe moves)",
+        }
+    }
 
     /// The name saved policies carry.
     pub fn name(self) -> &'static str {

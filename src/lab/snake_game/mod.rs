@@ -54,6 +54,14 @@ impl LearnerKind {
         }
     }
 
+    /// What the page calls it: in its list of agents (`label`) and over its charts (`title`).
+    pub fn label(self) -> (&'static str, &'static str) {
+        match self {
+            LearnerKind::TabularQ => ("tabular Q-learning", "Tabular Q (11-bit state)"),
+            LearnerKind::Dqn => ("DQN", "DQN"),
+        }
+    }
+
     /// The name configs and the page use.
     pub fn name(self) -> &'static str {
         match self {

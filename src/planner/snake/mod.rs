@@ -62,6 +62,19 @@ impl PlannerKind {
         PlannerKind::Random,
     ];
 
+    /// What the page calls it, in its list of agents.
+    pub fn label(self) -> &'static str {
+        match self {
+            PlannerKind::Bfs => "greedy BFS",
+            PlannerKind::AStar => "greedy A*",
+            PlannerKind::Dfs => "DFS",
+            PlannerKind::FloodFill => "safe BFS (eat only if the tail stays reachable, else follow it)",
+            PlannerKind::Hamiltonian => "Hamiltonian cycle + shortcuts",
+            PlannerKind::WallFollower => "wall follower (greedy, else obstacle on the right)",
+            PlannerKind::Random => "random (the floor)",
+        }
+    }
+
     /// The name configs and the page use.
     pub fn name(self) -> &'static str {
         match self {

@@ -11,7 +11,8 @@ use crate::env::light_snake::ArenaKind;
 use crate::env::registry::board;
 use crate::env::snake::{End, STATE_COUNT};
 use crate::lab::contract::page::{
-    Event, episode_events, maze_history_row, maze_pose_row, trial_event,
+    Event, episode_events, maze_history_row, maze_pose_row, snake_evaluation_row,
+    snake_game_layout, snake_game_names, snake_history_row, snake_q_view_row, trial_event,
 };
 use crate::lab::deep::{DeepLab, DeepLabConfig};
 use crate::lab::light_snake::{LightSnakeLab, LightSnakeLabConfig};
@@ -24,7 +25,7 @@ use crate::lab::student::light_snake::StudentLightSnake;
 use crate::lab::student::maze::StudentMaze;
 use crate::lab::student::snake_game::StudentSnakeGame;
 use crate::wasm::error::ThrownError;
-use crate::wasm::{count, maze, snake_game, to_js};
+use crate::wasm::{count, maze, to_js};
 
 type Tabular = JsAgent<usize, usize>;
 
@@ -241,19 +242,21 @@ pub(super) fn snake_game_info(
     config: &SnakeGameLabConfig,
     name: &str,
 ) -> Result<JsValue, ThrownError> {
-    use crate::wasm::snake_game::SnakeGameLab as Facade;
     let shown = to_js(config)?;
     // The lab's racers never play here (the agent does).
     let _ =
         js_sys::Reflect::delete_property(shown.unchecked_ref::<js_sys::Object>(), &"racers".into());
-    Ok(fields(&[
+    let info = fields(&[
         ("config", shown),
-        ("layout", Facade::layout()?),
+        ("defaults", to_js(&SnakeGameLabConfig::default())?),
+        ("layout", to_js(&snake_game_layout())?),
         ("racers", array([name])),
         ("learners", array([name])),
-        ("actionLabels", array(crate::env::snake::ACTION_LABELS)),
-        ("dqnFeatures", array(Facade::dqn_features())),
-    ]))
+    ]);
+    // The names the view shows (agents, ends, what DQN observes, actions), as the lab's info.
+    let names = to_js(&snake_game_names())?;
+    js_sys::Object::assign(info.unchecked_ref(), names.unchecked_ref());
+    Ok(info)
 }
 
 pub(super) fn snake_game_frame(
@@ -262,12 +265,12 @@ pub(super) fn snake_game_frame(
     sent: &mut usize,
     sent_evaluations: &mut usize,
 ) -> Result<JsValue, ThrownError> {
-    let history: Vec<f64> = lab.history().since(*sent).flat_map(snake_game::history_row).collect();
+    let history: Vec<f64> = lab.history().since(*sent).flat_map(snake_history_row).collect();
     *sent = lab.history().total();
     let evaluations = lab.evaluations();
     let evals: Vec<f64> = evaluations[(*sent_evaluations).min(evaluations.len())..]
         .iter()
-        .flat_map(snake_game::evaluation_row)
+        .flat_map(snake_evaluation_row)
         .collect();
     *sent_evaluations = evaluations.len();
     let games = lab.race_games();
@@ -304,7 +307,7 @@ fn q_view(lab: &mut StudentSnakeGame<Tabular>) -> Result<Vec<f64>, ThrownError> 
     Ok(values.map_or_else(Vec::new, |v| {
         let q = [v[state * 3], v[state * 3 + 1], v[state * 3 + 2]];
         let greedy = (0..3).fold(0, |best, a| if q[a] > q[best] { a } else { best });
-        snake_game::q_view_row(state, q, greedy)
+        snake_q_view_row(state, q, greedy)
     }))
 }
 

@@ -10,7 +10,7 @@ use serde_json::Value;
 
 use super::{
     ArgKind, ArgSpec, Args, CommandSpec, Event, Frame, FrameValue, MAX_NAME_CHARS, MAX_TEXT_CHARS,
-    Pace, PageClock, PageLab, fresh, json, unknown_command,
+    Pace, PageClock, PageLab, HistoryFile, fresh, json, unknown_command,
 };
 use crate::agent::Mode;
 use crate::env::light_snake::{
@@ -95,17 +95,17 @@ pub fn trial_event(t: &TrialRecord) -> (usize, Event) {
 const COMMANDS: &[CommandSpec] = &[
     CommandSpec {
         name: "setReward",
-        saves: false,
+        saves: false, budgeted: false,
         args: &[ArgSpec { name: "preset", kind: ArgKind::Text { max_chars: MAX_NAME_CHARS } }],
     },
-    CommandSpec { name: "applyInPegs", saves: false, args: &[] },
-    CommandSpec { name: "learnHere", saves: false, args: &[] },
-    CommandSpec { name: "clearGraphs", saves: false, args: &[] },
-    CommandSpec { name: "exportJson", saves: false, args: &[] },
-    CommandSpec { name: "exportC", saves: false, args: &[] },
+    CommandSpec { name: "applyInPegs", saves: false, budgeted: false, args: &[] },
+    CommandSpec { name: "learnHere", saves: false, budgeted: false, args: &[] },
+    CommandSpec { name: "clearGraphs", saves: false, budgeted: false, args: &[] },
+    CommandSpec { name: "exportJson", saves: false, budgeted: false, args: &[] },
+    CommandSpec { name: "exportC", saves: false, budgeted: false, args: &[] },
     CommandSpec {
         name: "importJson",
-        saves: false,
+        saves: false, budgeted: false,
         args: &[ArgSpec { name: "json", kind: ArgKind::Text { max_chars: MAX_TEXT_CHARS } }],
     },
 ];
@@ -307,11 +307,7 @@ impl PageLab for LightSnakePage {
         json(&Saved { frozen: self.frozen })
     }
 
-    fn history(&self) -> String {
-        json(&self.lab.history())
-    }
-
-    fn history_file(&self) -> &'static str {
-        "light-snake-trials.csv"
+    fn history_files(&self) -> Vec<HistoryFile> {
+        vec![HistoryFile { file: "light-snake-trials.csv".into(), records: json(&self.lab.history()) }]
     }
 }

@@ -7,7 +7,7 @@ use serde_json::Value;
 
 use super::{
     ArgKind, ArgSpec, Args, CommandSpec, Event, Frame, FrameValue, MAX_INDEX, MAX_TEXT_CHARS, Pace,
-    PageClock, PageLab, fresh, json, unknown_command,
+    PageClock, PageLab, HistoryFile, fresh, json, records_json, unknown_command,
 };
 use crate::agent::{EpisodeStats, Mode};
 use crate::env::maze::Pose;
@@ -99,7 +99,7 @@ pub fn episode_events(r: &EpisodeRecord) -> Vec<(usize, Event)> {
 const COMMANDS: &[CommandSpec] = &[
     CommandSpec {
         name: "toggleWall",
-        saves: true,
+        saves: true, budgeted: false,
         args: &[
             ArgSpec { name: "row", kind: ArgKind::Count { max: MAX_INDEX, default: None } },
             ArgSpec { name: "col", kind: ArgKind::Count { max: MAX_INDEX, default: None } },
@@ -107,20 +107,20 @@ const COMMANDS: &[CommandSpec] = &[
     },
     CommandSpec {
         name: "importJson",
-        saves: true,
+        saves: true, budgeted: false,
         args: &[ArgSpec { name: "json", kind: ArgKind::Text { max_chars: MAX_TEXT_CHARS } }],
     },
-    CommandSpec { name: "exportJson", saves: false, args: &[] },
-    CommandSpec { name: "exportC", saves: false, args: &[] },
+    CommandSpec { name: "exportJson", saves: false, budgeted: false, args: &[] },
+    CommandSpec { name: "exportC", saves: false, budgeted: false, args: &[] },
     CommandSpec {
         name: "deployPhysics",
-        saves: false,
+        saves: false, budgeted: false,
         args: &[ArgSpec {
             name: "maxActions",
             kind: ArgKind::Count { max: MAX_DEPLOY_ACTIONS, default: Some(300) },
         }],
     },
-    CommandSpec { name: "greedyStepsToGoal", saves: false, args: &[] },
+    CommandSpec { name: "greedyStepsToGoal", saves: false, budgeted: false, args: &[] },
 ];
 
 /// What the maze's `info` holds beside the layout.
@@ -253,22 +253,11 @@ impl PageLab for MazePage {
         "{}".into()
     }
 
-    fn history(&self) -> String {
-        // Fields by name in a JSON object, as the page reads a flat record by its layout.
-        let records: Vec<Value> = self
-            .lab
-            .history()
-            .since(0)
-            .map(|r| {
-                let row = maze_history_row(r);
-                let fields = MAZE_HISTORY_FIELDS.iter().zip(row).map(|(n, v)| (n.to_string(), v));
-                Value::Object(fields.map(|(n, v)| (n, Value::from(v))).collect())
-            })
-            .collect();
-        json(&records)
-    }
-
-    fn history_file(&self) -> &'static str {
-        "maze-episodes.csv"
+    fn history_files(&self) -> Vec<HistoryFile> {
+        let records = self.lab.history().since(0).map(maze_history_row);
+        vec![HistoryFile {
+            file: "maze-episodes.csv".into(),
+            records: records_json(&MAZE_HISTORY_FIELDS, records),
+        }]
     }
 }

@@ -28,11 +28,16 @@
 mod crawler;
 mod light_snake;
 mod maze;
+mod snake_game;
 
 pub use crawler::{
     CrawlerPage, DEFAULT_BUDGET, MAX_TRACE_STEPS, deep_episode, deep_history, deep_layout,
 };
 pub use light_snake::{LightSnakeLayout, LightSnakePage, STEP_SECONDS, arena_name, trial_event};
+pub use snake_game::{
+    MAX_TICKS, SnakeGameNames, SnakeGamePage, episode_event, snake_evaluation_row,
+    snake_game_layout, snake_game_names, snake_history_row, snake_q_view_row,
+};
 pub use maze::{
     MAX_DEPLOY_ACTIONS, MAZE_HISTORY_FIELDS, MAZE_POSE_FIELDS, MazePage, episode_events,
     maze_history, maze_history_row, maze_layout, maze_pose, maze_pose_row,
@@ -175,6 +180,11 @@ pub enum ArgKind {
         /// The longest string.
         max_chars: u32,
     },
+    /// A string of at most `max_chars` characters, or absent (the command's default).
+    OptionalText {
+        /// The longest string.
+        max_chars: u32,
+    },
     /// A plain object of settings (read as JSON), or absent (`null`).
     Object,
 }
@@ -195,6 +205,10 @@ pub struct CommandSpec {
     pub name: &'static str,
     /// Whether it changes what a snapshot saves, so the worker saves soon after it.
     pub saves: bool,
+    /// Whether the worker runs it again and again within the request's `budgetMs` until its
+    /// result's `done` (the leaderboard: a game per entrant at a time), so a long command keeps
+    /// the page's replies coming.
+    pub budgeted: bool,
     /// Its arguments.
     pub args: &'static [ArgSpec],
 }
@@ -206,6 +220,8 @@ pub enum Arg {
     Count(usize),
     /// An [`ArgKind::Text`].
     Text(String),
+    /// An [`ArgKind::OptionalText`].
+    OptionalText(Option<String>),
     /// An [`ArgKind::Object`]: the object as JSON, `null` when absent.
     Object(Value),
 }
@@ -236,6 +252,14 @@ impl Args {
         match self.get(name)? {
             Arg::Text(s) => Ok(s),
             _ => Err(Error::config(name, "must be a string")),
+        }
+    }
+
+    /// The optional text argument `name` (`None` when absent).
+    pub fn optional_text(&self, name: &str) -> Result<Option<&str>> {
+        match self.get(name)? {
+            Arg::OptionalText(s) => Ok(s.as_deref()),
+            _ => Err(Error::config(name, "must be a string or absent")),
         }
     }
 
@@ -308,11 +332,34 @@ pub trait PageLab: Send {
     /// table); [`PageTask::restore`] gets it back.
     fn saved_state(&self) -> String;
 
-    /// Every kept record of the learning curve, as JSON objects (for the CSV download).
-    fn history(&self) -> String;
+    /// Every kept record of each history (the learning curve; the Snake game: each learner's
+    /// episodes and evaluations), one CSV file each.
+    fn history_files(&self) -> Vec<HistoryFile>;
+}
 
-    /// The CSV file's name.
-    fn history_file(&self) -> &'static str;
+/// One history's records for a CSV file.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct HistoryFile {
+    /// The file's name.
+    pub file: String,
+    /// Its records as a JSON array of objects, fields in column order.
+    pub records: String,
+}
+
+/// Flat records as a JSON array of objects, their fields in `names` order: written out here
+/// because a `serde_json` map would sort the fields, and the CSV's columns follow them.
+pub(crate) fn records_json<const N: usize>(
+    names: &[&str; N],
+    rows: impl Iterator<Item = [f64; N]>,
+) -> String {
+    let objects: Vec<String> = rows
+        .map(|row| {
+            let fields: Vec<String> =
+                names.iter().zip(row).map(|(n, v)| format!("{}:{}", json(n), json(&v))).collect();
+            format!("{{{}}}", fields.join(","))
+        })
+        .collect();
+    format!("[{}]", objects.join(","))
 }
 
 /// Every lab the page runs through [`PageLab`], by the page's task name.
@@ -324,11 +371,14 @@ pub enum PageTask {
     LightSnake,
     /// `crawler`: [`CrawlerPage`].
     Crawler,
+    /// `snake-game`: [`SnakeGamePage`].
+    SnakeGame,
 }
 
 impl PageTask {
     /// Every task, in this order.
-    pub const ALL: [PageTask; 3] = [PageTask::Maze, PageTask::LightSnake, PageTask::Crawler];
+    pub const ALL: [PageTask; 4] =
+        [PageTask::Maze, PageTask::LightSnake, PageTask::Crawler, PageTask::SnakeGame];
 
     /// Its name on the page.
     pub fn name(self) -> &'static str {
@@ -336,6 +386,7 @@ impl PageTask {
             PageTask::Maze => "maze",
             PageTask::LightSnake => "light-snake",
             PageTask::Crawler => "crawler",
+            PageTask::SnakeGame => "snake-game",
         }
     }
 
@@ -363,6 +414,9 @@ impl PageTask {
                 to_value(&crate::lab::light_snake::LightSnakeLabConfig::default())
             }
             PageTask::Crawler => CrawlerPage::default_config(),
+            PageTask::SnakeGame => {
+                to_value(&crate::lab::snake_game::SnakeGameLabConfig::default())
+            }
         }
     }
 
@@ -379,6 +433,9 @@ impl PageTask {
                 Box::new(LightSnakePage::new(crate::error::config_from_value(&config)?)?)
             }
             PageTask::Crawler => Box::new(CrawlerPage::new(config)?),
+            PageTask::SnakeGame => {
+                Box::new(SnakeGamePage::new(crate::error::config_from_value(&config)?)?)
+            }
         })
     }
 
@@ -389,6 +446,7 @@ impl PageTask {
             PageTask::Maze => Box::new(MazePage::restore(bytes)?),
             PageTask::LightSnake => Box::new(LightSnakePage::restore(bytes, state)?),
             PageTask::Crawler => Box::new(CrawlerPage::restore(bytes, state)?),
+            PageTask::SnakeGame => Box::new(SnakeGamePage::restore(bytes)?),
         })
     }
 }

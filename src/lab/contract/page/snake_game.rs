@@ -1,0 +1,436 @@
+//! The Snake game as the page runs it: one page step is one training step of every learner (the
+//! tabular learner always, DQN when it races). Frames carry the race boards and standings and,
+//! per learner, the episodes and evaluations since the last frame, its ε, its Q-values on its
+//! race board and its budget note; they announce each finished training episode (`episode`,
+//! with the learner). The race and the leaderboard run by commands, on the view's own clock.
+
+use serde::Serialize;
+use serde_json::Value;
+
+use super::{
+    ArgKind, ArgSpec, Args, CommandSpec, Event, Frame, FrameValue, HistoryFile, MAX_NAME_CHARS,
+    MAX_TEXT_CHARS, Pace, PageClock, PageLab, fresh, json, records_json, unknown_command,
+};
+use crate::env::registry::render::{SNAKE_GAME_BOARD_HEADER_FIELDS, record_json};
+use crate::env::snake::{ACTION_LABELS, End, Features};
+use crate::error::{Error, Result, config_from_value};
+use crate::export::c_mlp::CChoice;
+use crate::lab::layouts::{
+    SNAKE_GAME_EVALUATION_FIELDS as EVALUATION_FIELDS, SNAKE_GAME_HISTORY_FIELDS as HISTORY_FIELDS,
+    SNAKE_GAME_Q_VIEW_FIELDS as Q_VIEW_FIELDS,
+};
+use crate::lab::snake_game::leaderboard::{LeaderboardConfig, Standing};
+use crate::lab::snake_game::{
+    AgentKind, EpisodeRecord, Evaluation, LearnerKind, SnakeGameLab, SnakeGameLabConfig,
+};
+
+/// Most race ticks or leaderboard games one command runs.
+pub const MAX_TICKS: u32 = 1_000_000;
+
+/// `{board, history, evaluation, q_view}`: the record layouts of a board's header in the boards
+/// (its cells follow), one episode of the history, one evaluation and the Q-values.
+pub fn snake_game_layout() -> Value {
+    serde_json::json!({
+        "board": record_json(&SNAKE_GAME_BOARD_HEADER_FIELDS),
+        "history": record_json(&HISTORY_FIELDS),
+        "evaluation": record_json(&EVALUATION_FIELDS),
+        "q_view": record_json(&Q_VIEW_FIELDS),
+    })
+}
+
+/// One training episode's numbers, in [`HISTORY_FIELDS`] order (the student lab's too).
+pub fn snake_history_row(r: &EpisodeRecord) -> [f64; HISTORY_FIELDS.len()] {
+    let end = End::code(Some(r.end)) as f64;
+    [r.episode as f64, r.length as f64, r.steps as f64, r.total_reward, r.epsilon, end]
+}
+
+/// One evaluation's numbers, in [`EVALUATION_FIELDS`] order (the student lab's too).
+pub fn snake_evaluation_row(e: &Evaluation) -> [f64; EVALUATION_FIELDS.len()] {
+    [
+        e.episode as f64,
+        e.steps_trained as f64,
+        e.length.mean,
+        e.length.std,
+        e.length.min,
+        e.length.max,
+        e.steps.mean,
+    ]
+}
+
+/// The Q-values' numbers: the 11-bit `state`, its three values and the greedy action.
+pub fn snake_q_view_row(state: usize, q: [f64; 3], greedy: usize) -> Vec<f64> {
+    let values: [f64; Q_VIEW_FIELDS.len()] = [state as f64, q[0], q[1], q[2], greedy as f64];
+    values.to_vec()
+}
+
+/// One agent in the page's list: its config name, what the page calls it, whether it learns.
+#[derive(Serialize)]
+struct AgentEntry {
+    name: &'static str,
+    label: &'static str,
+    learns: bool,
+}
+
+/// One choice of what DQN observes: the `dqn_features` name and the menu's label.
+#[derive(Serialize)]
+pub struct FeatureEntry {
+    name: &'static str,
+    label: &'static str,
+}
+
+/// What the Snake game's page names, from the types that own the names: every agent, the
+/// learners' chart titles, what DQN may observe, the end codes of the boards, the actions.
+#[derive(Serialize)]
+#[serde(rename_all = "camelCase")]
+pub struct SnakeGameNames {
+    agents: Vec<AgentEntry>,
+    learner_titles: serde_json::Map<String, Value>,
+    dqn_features: Vec<FeatureEntry>,
+    ends: [&'static str; 7],
+    action_labels: [&'static str; 3],
+}
+
+/// The names the Snake game's page shows (the student lab's info carries them too).
+pub fn snake_game_names() -> SnakeGameNames {
+    let agents = AgentKind::ALL.iter().map(|&kind| match kind {
+        AgentKind::Learner(l) => AgentEntry { name: l.name(), label: l.label().0, learns: true },
+        AgentKind::Planner(p) => AgentEntry { name: p.name(), label: p.label(), learns: false },
+    });
+    let learners = [LearnerKind::TabularQ, LearnerKind::Dqn];
+    SnakeGameNames {
+        agents: agents.collect(),
+        learner_titles: learners.iter().map(|l| (l.name().into(), l.label().1.into())).collect(),
+        dqn_features: Features::ALL
+            .iter()
+            .map(|f| FeatureEntry { name: f.name(), label: f.label() })
+            .collect(),
+        ends: End::LABELS,
+        action_labels: ACTION_LABELS,
+    }
+}
+
+/// The learner argument of the commands that take one: `tabular-q` when absent.
+const LEARNER: ArgSpec = ArgSpec { name: "learner", kind: ArgKind::OptionalText { max_chars: MAX_NAME_CHARS } };
+
+const COMMANDS: &[CommandSpec] = &[
+    CommandSpec {
+        name: "raceStep",
+        saves: false, budgeted: false,
+        args: &[ArgSpec { name: "ticks", kind: ArgKind::Count { max: MAX_TICKS, default: Some(1) } }],
+    },
+    CommandSpec { name: "raceReset", saves: false, budgeted: false, args: &[] },
+    CommandSpec {
+        name: "leaderboardStart",
+        saves: false, budgeted: false,
+        args: &[ArgSpec { name: "config", kind: ArgKind::Object }],
+    },
+    CommandSpec {
+        name: "leaderboardPlay",
+        saves: false,
+        budgeted: true,
+        args: &[ArgSpec { name: "games", kind: ArgKind::Count { max: MAX_TICKS, default: Some(1) } }],
+    },
+    CommandSpec { name: "exportJson", saves: false, budgeted: false, args: &[LEARNER] },
+    CommandSpec {
+        name: "exportC",
+        saves: false, budgeted: false,
+        args: &[LEARNER, ArgSpec { name: "choice", kind: ArgKind::Object }],
+    },
+    CommandSpec { name: "exportOnnx", saves: false, budgeted: false, args: &[LEARNER] },
+    CommandSpec {
+        name: "importJson",
+        saves: true, budgeted: false,
+        args: &[LEARNER, ArgSpec { name: "json", kind: ArgKind::Text { max_chars: MAX_TEXT_CHARS } }],
+    },
+];
+
+/// Training steps the page's worker runs between its looks at the time budget: DQN takes a
+/// gradient step per environment step, so smaller chunks keep it within the budget.
+fn chunk(learners: &[LearnerKind]) -> usize {
+    if learners.contains(&LearnerKind::Dqn) { 16 } else { 512 }
+}
+
+/// What the Snake game's `info` holds.
+#[derive(Serialize)]
+#[serde(rename_all = "camelCase")]
+struct Info<'a> {
+    config: &'a SnakeGameLabConfig,
+    defaults: SnakeGameLabConfig,
+    layout: Value,
+    racers: Vec<&'static str>,
+    learners: Vec<&'static str>,
+    #[serde(flatten)]
+    names: SnakeGameNames,
+}
+
+/// What the page has been sent of one learner.
+#[derive(Clone, Copy, Default)]
+struct Sent {
+    /// Training episodes sent in frames.
+    episodes: usize,
+    /// Evaluations sent in frames.
+    evaluations: usize,
+    /// The newest episode a restored lab had saved: not announced again.
+    restored_through: Option<usize>,
+}
+
+/// The Snake game's lab with what the page has been sent of each learner.
+pub struct SnakeGamePage {
+    lab: SnakeGameLab,
+    /// The tabular learner always (it owns the exported table); DQN only when it races.
+    learners: Vec<LearnerKind>,
+    sent: Vec<Sent>,
+}
+
+impl SnakeGamePage {
+    /// A new Snake game lab.
+    pub fn new(config: SnakeGameLabConfig) -> Result<SnakeGamePage> {
+        Ok(SnakeGamePage::wrap(SnakeGameLab::new(config)?, false))
+    }
+
+    /// The Snake game lab a snapshot was taken of (its race round starts over).
+    pub fn restore(bytes: &[u8]) -> Result<SnakeGamePage> {
+        Ok(SnakeGamePage::wrap(SnakeGameLab::restore(bytes)?, true))
+    }
+
+    fn wrap(lab: SnakeGameLab, restored: bool) -> SnakeGamePage {
+        let racers = &lab.config().racers;
+        let learners: Vec<LearnerKind> = [LearnerKind::TabularQ, LearnerKind::Dqn]
+            .into_iter()
+            .filter(|&l| l == LearnerKind::TabularQ || racers.contains(&AgentKind::Learner(l)))
+            .collect();
+        let sent = learners
+            .iter()
+            .map(|&l| Sent {
+                restored_through: restored.then(|| total_episodes(&lab, l)),
+                ..Sent::default()
+            })
+            .collect();
+        SnakeGamePage { lab, learners, sent }
+    }
+
+    /// The lab itself.
+    pub fn lab(&self) -> &SnakeGameLab {
+        &self.lab
+    }
+
+    /// The learner the command's `learner` argument names (`tabular-q` when absent).
+    fn learner(&self, args: &Args) -> Result<LearnerKind> {
+        match args.optional_text("learner")? {
+            None => Ok(LearnerKind::TabularQ),
+            Some(name) => LearnerKind::parse(name),
+        }
+    }
+
+    /// The leaderboard's games and standings, its markdown table once `done`.
+    fn leaderboard_view(&self, done: bool) -> String {
+        #[derive(Serialize)]
+        struct View {
+            done: bool,
+            games_played: usize,
+            standings: Vec<Standing>,
+            markdown: String,
+        }
+        let board = self.lab.leaderboard();
+        json(&View {
+            done,
+            games_played: board.map_or(0, |b| b.games_played()),
+            standings: board.map(|b| b.standings()).unwrap_or_default(),
+            markdown: if done { board.map(|b| b.markdown()).unwrap_or_default() } else { String::new() },
+        })
+    }
+
+    /// One learner's part of the frame, and its episode events.
+    fn learner_frame(&mut self, i: usize) -> Result<(Frame, Vec<Event>)> {
+        let (kind, sent) = (self.learners[i], self.sent[i]);
+        let q = self.lab.q_view(kind)?;
+        let learner = self.lab.learner(kind)?;
+        let (history, evaluations) = (learner.history(), learner.evaluations());
+        let rows: Vec<f64> = history.since(sent.episodes).flat_map(snake_history_row).collect();
+        let events: Vec<(usize, Event)> =
+            history.since(sent.episodes).map(|r| (r.episode, episode_event(kind, r))).collect();
+        let evals: Vec<f64> = evaluations[sent.evaluations.min(evaluations.len())..]
+            .iter()
+            .flat_map(snake_evaluation_row)
+            .collect();
+        let frame = Frame::default()
+            .with("history", FrameValue::F64(rows))
+            .with("evals", FrameValue::F64(evals))
+            .with_json("episodes", &history.total())
+            .with_json("epsilon", &learner.epsilon())
+            .with(
+                "q",
+                FrameValue::F64(
+                    q.map_or_else(Vec::new, |q| snake_q_view_row(q.state, q.values, q.greedy)),
+                ),
+            )
+            // How long it has trained and on what, as the leaderboard's note says it.
+            .with_json("note", &learner.budget_note());
+        self.sent[i] = Sent {
+            episodes: history.total(),
+            evaluations: evaluations.len(),
+            restored_through: sent.restored_through,
+        };
+        Ok((frame, fresh(events, sent.restored_through)))
+    }
+}
+
+/// A learner's training episodes so far.
+fn total_episodes(lab: &SnakeGameLab, kind: LearnerKind) -> usize {
+    lab.learner(kind).map_or(0, |l| l.history().total())
+}
+
+/// A finished training episode's event (a student's run announces the same).
+pub fn episode_event(learner: LearnerKind, r: &EpisodeRecord) -> Event {
+    Event {
+        kind: "episode",
+        detail: serde_json::json!({
+            "learner": learner.name(), "episode": r.episode, "length": r.length,
+            "steps": r.steps, "reward": r.total_reward, "epsilon": r.epsilon,
+        }),
+    }
+}
+
+impl PageLab for SnakeGamePage {
+    fn task(&self) -> &'static str {
+        "snake-game"
+    }
+
+    fn clock(&self) -> PageClock {
+        PageClock { step_seconds: None, learner_steps: 1.0, chunk: chunk(&self.learners) }
+    }
+
+    fn info(&self) -> Result<String> {
+        Ok(json(&Info {
+            config: self.lab.config(),
+            defaults: SnakeGameLabConfig::default(),
+            layout: snake_game_layout(),
+            racers: self.lab.racer_names(),
+            learners: self.learners.iter().map(|l| l.name()).collect(),
+            names: snake_game_names(),
+        }))
+    }
+
+    fn advance(&mut self, steps: usize, _pace: Pace) -> Result<usize> {
+        // The Snake game has no greedy watch: its learners race greedily on the race boards.
+        for &learner in &self.learners {
+            self.lab.learner_mut(learner)?.train(steps)?;
+        }
+        Ok(steps)
+    }
+
+    fn advance_to_save(&mut self, steps: usize, _pace: Pace) -> Result<usize> {
+        // Each learner trains on to the end of its running episode (at most the same steps); its
+        // run depends only on its own steps, so this changes no result.
+        let mut done = 0;
+        for &learner in &self.learners {
+            done = done.max(self.lab.train_to_episode_end(learner, steps)?.steps);
+        }
+        Ok(done)
+    }
+
+    fn frame(&mut self) -> Frame {
+        let mut learners = Frame::default();
+        let mut events = Vec::new();
+        for i in 0..self.learners.len() {
+            // A learner the lab was built with always exists: its frame cannot fail.
+            if let Ok((frame, news)) = self.learner_frame(i) {
+                learners = learners.with(self.learners[i].name(), FrameValue::Record(frame));
+                events.extend(news);
+            }
+        }
+        Frame::default()
+            .with("boards", FrameValue::U16(self.lab.boards_layout()))
+            .with_json("raceSeed", &self.lab.race_seed())
+            .with_json("standings", &self.lab.race_standings())
+            .with("learners", FrameValue::Record(learners))
+            .with_json("events", &events)
+    }
+
+    fn commands(&self) -> &'static [CommandSpec] {
+        COMMANDS
+    }
+
+    fn command(&mut self, name: &str, args: &Args) -> Result<String> {
+        Ok(match name {
+            "raceStep" => json(&self.lab.race_step(args.count("ticks")?)?),
+            "raceReset" => {
+                self.lab.race_reset(None);
+                json(&())
+            }
+            "leaderboardStart" => {
+                let config: LeaderboardConfig = match args.object("config")? {
+                    Value::Null => LeaderboardConfig::default(),
+                    given => config_from_value(given).map_err(|e| e.within("config"))?,
+                };
+                self.lab.leaderboard_start(config)?;
+                self.leaderboard_view(false)
+            }
+            "leaderboardPlay" => {
+                let done = self.lab.leaderboard_play(args.count("games")?)?;
+                self.leaderboard_view(done)
+            }
+            "exportJson" => json(&self.lab.learner(self.learner(args)?)?.export_json()),
+            "exportC" => {
+                let choice = match args.object("choice")? {
+                    Value::Null => CChoice::default(),
+                    given => config_from_value(given).map_err(|e| e.within("choice"))?,
+                };
+                json(&self.lab.learner(self.learner(args)?)?.export_c(choice)?)
+            }
+            "importJson" => {
+                let learner = self.learner(args)?;
+                self.lab.learner_mut(learner)?.import_json(args.text("json")?)?;
+                json(&())
+            }
+            "exportOnnx" => {
+                return Err(Error::config(
+                    "command",
+                    "'exportOnnx' answers bytes: run it through `command_value`",
+                ));
+            }
+            _ => return Err(unknown_command("snake-game", name, COMMANDS)),
+        })
+    }
+
+    fn command_value(&mut self, name: &str, args: &Args) -> Result<FrameValue> {
+        match name {
+            // An ONNX model is bytes, not JSON.
+            "exportOnnx" => Ok(FrameValue::U8(self.lab.learner(self.learner(args)?)?.export_onnx()?)),
+            _ => Ok(FrameValue::Json(self.command(name, args)?)),
+        }
+    }
+
+    fn can_snapshot(&self) -> bool {
+        self.lab.at_episode_boundary()
+    }
+
+    fn snapshot(&self) -> Result<Vec<u8>> {
+        self.lab.snapshot()
+    }
+
+    fn saved_state(&self) -> String {
+        "{}".into()
+    }
+
+    fn history_files(&self) -> Vec<HistoryFile> {
+        // Each learner's kept episodes (the newest 100,000) and its greedy evaluations.
+        let mut files = Vec::new();
+        for &kind in &self.learners {
+            let Ok(learner) = self.lab.learner(kind) else { continue };
+            let name = kind.name();
+            files.push(HistoryFile {
+                file: format!("snake-{name}-episodes.csv"),
+                records: records_json(&HISTORY_FIELDS, learner.history().since(0).map(snake_history_row)),
+            });
+            files.push(HistoryFile {
+                file: format!("snake-{name}-evaluations.csv"),
+                records: records_json(
+                    &EVALUATION_FIELDS,
+                    learner.evaluations().iter().map(snake_evaluation_row),
+                ),
+            });
+        }
+        files
+    }
+}
