@@ -1,7 +1,9 @@
 // The contracts between the page's three parts, written down once: the messages between a
 // <snake-lab> element (snake-lab.js) and its worker (worker.js), the Task each task's worker
-// module makes (tasks/lab-task.js for every lab Rust runs for the page, else
-// tasks/snake-game/task.js, tasks/codesign/coordinator.js) and the View each task's page module exports (tasks/<task>/view.js). Types only: importing this module does nothing at run time.
+// module makes (tasks/lab-task.js for every lab Rust runs for the page, and
+// tasks/codesign/coordinator.js for co-design's pool of workers) and the View each task's page
+// module exports (tasks/<task>/view.js). Types only: importing this module does nothing at run
+// time.
 //
 // Who owns what: the worker owns the lab (the wasm object) and answers with plain data; the
 // element owns the clock (requestAnimationFrame), the host controls and the error line; the view
@@ -105,15 +107,17 @@
  * @typedef {object & {stepsDone?: number, elapsedMs?: number, events?: import('./events.js').LabEvent[]}} Frame
  */
 
-// ---- The worker side of a task (tasks/lab-task.js, snake-game/task.js, codesign/coordinator.js) ---------------
+// ---- The worker side of a task (tasks/lab-task.js, codesign/coordinator.js) ---------------
 
 /**
  * A task's worker module exports `create(wasm, config, task)`, returning a Task or a promise of
  * one; it throws (with Rust's message) on a bad config. A lab Rust runs for the page (the
- * wasm `TaskLab`: the maze, the light snake) needs no module of its own: tasks/lab-task.js is
+ * wasm `TaskLab`: the maze, the light snake, the crawler, the Snake game) needs no module of its own: tasks/lab-task.js is
  * its worker module, one adapter for all of them, which builds `new TaskLab(task, config)` and
  * takes the clock's chunk, the frames with their events, the commands (and which of them change
- * saved state) and when a snapshot can be taken from it. The Snake game and co-design keep their own task modules (`snake-game/task.js`, `codesign/coordinator.js`).
+ * saved state, and which run in pieces within a time budget) and when a snapshot can be taken
+ * from it. Co-design keeps its own module (`codesign/coordinator.js`): it runs a pool of
+ * workers, one lab each.
  * @callback CreateTask
  * @param {object} wasm the wasm package's exports (the lab classes, `version()`)
  * @param {object} config

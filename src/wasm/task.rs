@@ -292,4 +292,3 @@ impl TaskLab {
         Ok(files)
     }
 }
-}

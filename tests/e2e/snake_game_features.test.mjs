@@ -1,6 +1,6 @@
 // What DQN observes on the Snake game's page comes from Rust: the settings' "observes" menu offers
-// every name `SnakeGameLab.dqnFeatures()` gives (the package's own list, read here in Node), the
-// known ones by their human labels; choosing "each move's outlook" (safe-moves) and training a
+// every name `SnakeGameLab.dqnFeatures()` gives (the package's own list, read here in Node), each
+// by the label Rust gives it; choosing "each move's outlook" (safe-moves) and training a
 // small budget puts DQN in the race with its budget note (episodes, steps, what it observes)
 // under its board, and a short leaderboard's DQN row carries the same note.
 import { test } from 'node:test';
@@ -40,7 +40,7 @@ test('the DQN menu offers every dqnFeatures() name; safe-moves trains and races 
   const lab = page.locator(LAB);
   await page.waitForFunction((sel) => document.querySelector(sel)?.view?.frame, LAB);
 
-  // Every name, in Rust's order (the default first, and chosen), the known ones labelled.
+  // Every name, in Rust's order (the default first, and chosen), each labelled.
   const options = await menu(page);
   assert.deepEqual(options.map(([value]) => value), features);
   const labels = Object.fromEntries(options);

@@ -4,7 +4,7 @@
 // its `kind` and `field`, and the instance works on.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { DeepLab, LightSnakeLab, MazeLab, TaskLab } from '../../pkg/node.js';
+import { DeepLab, LightSnakeLab, MazeLab, SnakeGameLab, TaskLab } from '../../pkg/node.js';
 import { STEP_SECONDS as CRAWLER_STEP_SECONDS } from '../../www/tasks/crawler/settings.js';
 import { STEP_SECONDS } from '../../www/tasks/light-snake/settings.js';
 
@@ -13,14 +13,13 @@ const CONFIG = { seed: 5, max_steps: 200, env: { encoding: 'position' } };
 test('a maze TaskLab runs as a MazeLab of the same config, frame by frame', () => {
   const task = new TaskLab('maze', CONFIG);
   const own = new MazeLab({ ...MazeLab.defaultConfig(), ...CONFIG });
-  assert.deepEqual(TaskLab.tasks(), ['maze', 'light-snake', 'crawler']);
+  assert.deepEqual(TaskLab.tasks(), ['maze', 'light-snake', 'crawler', 'snake-game']);
   const info = task.info();
   assert.equal(info.task, 'maze');
   assert.deepEqual(info.clock, { stepSeconds: null, learnerSteps: 1, chunk: 256 });
   assert.deepEqual(info.layout, MazeLab.layout());
   assert.deepEqual(info.maze, own.maze());
   assert.deepEqual(info.actionLabels, own.actionLabels());
-  assert.equal(info.historyFile, 'maze-episodes.csv');
   assert.equal(task.advance(3000, false, false), 3000);
   own.advance(3000, false);
   const frame = task.frame();
@@ -32,9 +31,11 @@ test('a maze TaskLab runs as a MazeLab of the same config, frame by frame', () =
   assert.equal(frame.events.filter((e) => e.type === 'episode').length, frame.history.length / 5);
   assert.deepEqual(task.frame().history, new Float64Array(0), 'each episode is sent once');
   assert.deepEqual(task.snapshot(), own.snapshot(), 'the same lab, byte for byte');
-  const records = task.historyRecords();
-  assert.equal(records.length, frame.history.length / 5);
-  assert.equal(records[0].episode, 1);
+  const [file, ...others] = task.historyFiles();
+  assert.deepEqual([file.file, others], ['maze-episodes.csv', []]);
+  assert.equal(file.records.length, frame.history.length / 5);
+  assert.equal(file.records[0].episode, 1);
+  assert.deepEqual(Object.keys(file.records[0]), MazeLab.layout().history, 'the CSV columns in the layout order');
 });
 
 test('commands run by name with their metadata; a snapshot restores', () => {
@@ -113,6 +114,47 @@ test('a crawler TaskLab trains as a DeepLab to its budget, with the frames the c
   const restored = TaskLab.restore('crawler', task.snapshot(), task.savedState());
   assert.deepEqual(restored.frame().events, [], 'saved episodes are not news');
   assert.equal(restored.info().budget, 120);
+});
+
+test('a Snake game TaskLab trains its learners as a SnakeGameLab, and plays the leaderboard in pieces', () => {
+  const config = { seed: 3, map: { board: { rows: 6, cols: 6 } }, racers: ['tabular-q', 'dqn', 'hamiltonian'], dqn: { hidden: [8], batch_size: 8, learning_starts: 16 } };
+  const task = new TaskLab('snake-game', config);
+  const own = new SnakeGameLab(config);
+  const info = task.info();
+  assert.deepEqual(info.clock, { stepSeconds: null, learnerSteps: 1, chunk: 16 });
+  assert.deepEqual([info.racers, info.learners], [['tabular-q', 'dqn', 'hamiltonian'], ['tabular-q', 'dqn']]);
+  assert.deepEqual(info.layout, SnakeGameLab.layout());
+  assert.deepEqual(info.config, own.config());
+  assert.deepEqual(info.defaults.racers, new SnakeGameLab({}).racerNames(), "the default racers are Rust's");
+  assert.deepEqual(info.agents.map((a) => a.name).slice(0, 2), ['tabular-q', 'dqn']);
+  assert.deepEqual(info.dqnFeatures.map((f) => f.name), SnakeGameLab.dqnFeatures());
+  assert.equal(info.ends.length, 7);
+  assert.equal(task.advance(300, false, false), 300);
+  own.train(300, 'tabular-q');
+  own.train(300, 'dqn');
+  const frame = task.frame();
+  assert.ok(frame.boards instanceof Uint16Array);
+  assert.deepEqual(frame.boards, Uint16Array.from(own.boards()));
+  assert.deepEqual(frame.learners['tabular-q'].history, Float64Array.from(own.historySince(0, 'tabular-q')));
+  assert.deepEqual(frame.learners.dqn.history, Float64Array.from(own.historySince(0, 'dqn')));
+  const episodes = frame.events.filter((e) => e.type === 'episode' && e.detail.learner === 'dqn');
+  assert.equal(episodes.length, frame.learners.dqn.history.length / SnakeGameLab.layout().history.length);
+  assert.deepEqual(task.frame().learners.dqn.history, new Float64Array(0), 'each episode is sent once');
+  assert.deepEqual(task.snapshot(), own.snapshot(), 'the same lab, byte for byte');
+  assert.deepEqual(task.historyFiles().map((f) => f.file),
+    ['snake-tabular-q-episodes.csv', 'snake-tabular-q-evaluations.csv', 'snake-dqn-episodes.csv', 'snake-dqn-evaluations.csv']);
+  const budgeted = info.commands.filter((c) => c.budgeted).map((c) => c.name);
+  assert.deepEqual(budgeted, ['leaderboardPlay'], 'the one command run in pieces');
+  assert.equal(task.command('leaderboardStart', { config: { games: 3, map: { board: { rows: 6, cols: 6 } } } }).done, false);
+  let view;
+  do view = task.command('leaderboardPlay', {});
+  while (!view.done);
+  own.leaderboardStart({ games: 3, map: { board: { rows: 6, cols: 6 } } });
+  while (!own.leaderboardPlay(1));
+  assert.equal(view.markdown, own.leaderboardMarkdown(), 'the same leaderboard');
+  assert.throws(() => task.command('exportJson', { learner: 'sarsa' }), /sarsa/);
+  const restored = TaskLab.restore('snake-game', task.snapshot(), {});
+  assert.deepEqual(restored.frame().events, [], 'saved episodes are not news');
 });
 
 // [call, the argument the message names, kind, field]

@@ -192,16 +192,3 @@ export async function createSaved({ store = null, restore = false, ...config } =
 export function withoutSave({ store: _store, restore: _restore, ...config } = {}) {
   return config;
 }
-
-/**
- * A restored lab's events are news only for episodes (trials) finished after the restore
- * (events.js, "After a restore"): drops those numbered `through` or lower (null: nothing was
- * restored); an event of no episode (`budgetdone`) is the task's to hold back.
- */
-export function newEvents(events, through) {
-  if (through === null) return events;
-  return events.filter(({ detail }) => {
-    const number = detail.episode ?? detail.trial;
-    return number === undefined || number > through;
-  });
-}

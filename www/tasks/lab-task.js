@@ -1,7 +1,8 @@
 // The one task adapter for every lab Rust runs for the page (the wasm `TaskLab`): the worker's
 // Task contract (protocol.js) over it. What a lab does, its clock, chunk, frames, events and
 // commands, is Rust's; this module only paces requests within the time budget, saves and
-// restores, and answers the commands every lab has (`historyCsv`, `forgetSaved`,
+// restores, runs a budgeted command (the Snake game's leaderboard) in pieces until its time
+// budget is spent, and answers the commands every lab has (`historyCsv`, `forgetSaved`,
 // `savedStatus`).
 //
 // With `store` in the config the lab is saved into IndexedDB every few seconds while it trains,
@@ -12,6 +13,8 @@ import { Autosave, createSaved, withoutSave } from './autosave.js';
 import { advanceWithin } from './budget.js';
 import { recordsToCsv } from './csv.js';
 import { createStudentTask } from './student.js';
+
+let created = 0; // labs made by this worker: tells the view a reset took effect (`info.id`)
 
 // `config.agent` (a module URL) runs the student's own agent instead of the lab's learner; it is
 // not saved (its state lives in its own module). The one place a student run branches off.
@@ -33,13 +36,14 @@ class LabTask {
     [this.restored, this.restoreError] = [lab !== null, error];
     this.lab = lab ?? new wasm.TaskLab(task, config);
     // What does not change while the lab lives (info() itself is rebuilt for every reply).
-    const { clock, commands, historyFile } = this.lab.info();
-    [this.chunk, this.historyFile] = [clock.chunk, historyFile];
+    const { clock, commands } = this.lab.info();
+    this.chunk = clock.chunk;
     this.commands = new Map(commands.map((c) => [c.name, c]));
+    this.id = ++created;
   }
 
   info() {
-    return { ...this.lab.info(), version: this.wasm.version(), restored: this.restored, restoreError: this.restoreError };
+    return { ...this.lab.info(), id: this.id, version: this.wasm.version(), restored: this.restored, restoreError: this.restoreError };
   }
 
   // Runs `steps` page steps (Infinity = as fast as it goes) within the time budget, saving
@@ -63,16 +67,27 @@ class LabTask {
   command(name, args) {
     switch (name) {
       case 'historyCsv':
-        return [{ file: this.historyFile, csv: recordsToCsv(this.lab.historyRecords()) }];
+        return this.lab.historyFiles().map(({ file, records }) => ({ file, csv: recordsToCsv(records) }));
       case 'forgetSaved':
         return this.autosave.forget().then(() => null);
       case 'savedStatus':
         return this.autosave.settled();
       default: {
-        const result = this.lab.command(name, args);
-        if (this.commands.get(name)?.saves) this.autosave.soon();
+        const spec = this.commands.get(name);
+        const result = spec?.budgeted ? this.budgeted(name, args) : this.lab.command(name, args);
+        if (spec?.saves) this.autosave.soon();
         return result;
       }
     }
+  }
+
+  // A budgeted command does a piece of its work per call and says when it is `done`: it runs
+  // again until it is, or until `budgetMs` (default 50) is spent, so the page stays responsive.
+  budgeted(name, { budgetMs = 50, ...args } = {}) {
+    const t0 = performance.now();
+    let result;
+    do result = this.lab.command(name, args);
+    while (!result.done && performance.now() - t0 < budgetMs);
+    return result;
   }
 }

@@ -7,7 +7,7 @@
 export const TASKS = {
   maze: { worker: () => import('./lab-task.js'), view: () => import('./maze/view.js') },
   'light-snake': { worker: () => import('./lab-task.js'), view: () => import('./light-snake/view.js') },
-  'snake-game': { worker: () => import('./snake-game/task.js'), view: () => import('./snake-game/view.js') },
+  'snake-game': { worker: () => import('./lab-task.js'), view: () => import('./snake-game/view.js') },
   crawler: { worker: () => import('./lab-task.js'), view: () => import('./crawler/view.js') },
   codesign: { worker: () => import('./codesign/coordinator.js'), view: () => import('./codesign/view.js') },
 };

@@ -68,7 +68,9 @@ impl PlannerKind {
             PlannerKind::Bfs => "greedy BFS",
             PlannerKind::AStar => "greedy A*",
             PlannerKind::Dfs => "DFS",
-            PlannerKind::FloodFill => "safe BFS (eat only if the tail stays reachable, else follow it)",
+            PlannerKind::FloodFill => {
+                "safe BFS (eat only if the tail stays reachable, else follow it)"
+            }
             PlannerKind::Hamiltonian => "Hamiltonian cycle + shortcuts",
             PlannerKind::WallFollower => "wall follower (greedy, else obstacle on the right)",
             PlannerKind::Random => "random (the floor)",

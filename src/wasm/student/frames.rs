@@ -255,7 +255,7 @@ pub(super) fn snake_game_info(
     ]);
     // The names the view shows (agents, ends, what DQN observes, actions), as the lab's info.
     let names = to_js(&snake_game_names())?;
-    js_sys::Object::assign(info.unchecked_ref(), names.unchecked_ref());
+    js_sys::Object::assign(info.unchecked_ref::<js_sys::Object>(), names.unchecked_ref());
     Ok(info)
 }
 

@@ -13,28 +13,12 @@ import { agentName, agentUrl } from '../student.js';
 import { AGENT_ATTRIBUTE } from '../../attributes.js';
 import { drawBoard, readBoards } from './board.js';
 
-const AGENTS = [
-  ['tabular-q', 'tabular Q-learning', 'learns'],
-  ['dqn', 'DQN', 'learns'],
-  ['hamiltonian', 'Hamiltonian cycle + shortcuts', 'plans'],
-  ['flood-fill', 'safe BFS (eat only if the tail stays reachable, else follow it)', 'plans'],
-  ['bfs', 'greedy BFS', 'plans'],
-  ['a-star', 'greedy A*', 'plans'],
-  ['dfs', 'DFS', 'plans'],
-  ['wall-follower', 'wall follower (greedy, else obstacle on the right)', 'plans'],
-  ['random', 'random (the floor)', 'plans'],
-];
-const DEFAULT_AGENTS = ['tabular-q', 'hamiltonian', 'flood-fill', 'a-star'];
-const LEARNER_TITLES = { 'tabular-q': 'Tabular Q (11-bit state)', dqn: 'DQN' };
+// The agents, the learners' titles, the end codes and what DQN may observe come from Rust, with
+// the lab's info (`agents`, `learnerTitles`, `ends`, `dqnFeatures`).
 // A learner's title: the lab's own, or the student's agent by its file name.
-const learnerTitle = (learner) => LEARNER_TITLES[learner] ?? `your agent ${learner}`;
-const ENDS = ['alive', 'won — board full', 'dead: wall', 'dead: obstacle', 'dead: own body', 'starved', 'out of time'];
+const learnerTitle = (info, learner) => info.learnerTitles[learner] ?? `your agent ${learner}`;
 const RACE_SPEEDS = [['2 ticks/s', 2], ['5 ticks/s', 5], ['10 ticks/s', 10], ['30 ticks/s', 30], ['100 ticks/s', 100], ['1k ticks/s', 1000]];
 const HEADING_ARROWS = ['↑', '→', '↓', '←'];
-// What DQN may observe comes from Rust (`SnakeGameLab.dqnFeatures()`, in the worker's info); these
-// are the labels of the names known here, and a name not in it is shown as it is.
-const FEATURE_LABELS = { 'state-features': '11 state features', grid: 'the full grid', 'safe-moves': 'each move’s outlook (safe moves)' };
-const featureLabel = (name) => FEATURE_LABELS[name] ?? name;
 
 const fmt = (v, d = 1) => (Number.isFinite(v) ? v.toFixed(d) : '–');
 const signed = (v) => `${v < 0 ? '−' : ''}${Math.abs(v).toFixed(2)}`;
@@ -64,15 +48,17 @@ export class View {
 
     const field = (label, name, value, extra = {}) =>
       el('label', {}, label, el('input', { name, value: String(value), size: '6', ...extra }));
-    this.agentBoxes = AGENTS.map(([name, label, kind]) =>
-      el('label', { title: kind === 'learns' ? 'learns by trial and error (Train)' : 'a fixed planner' },
-        el('input', { type: 'checkbox', name: `agent-${name}`, value: name }), ` ${label}`));
+    // The agents' boxes arrive with the lab's info (setAgentBoxes); until then the racers are
+    // the `agents` attribute's, or Rust's default.
+    this.agentBoxes = [];
+    this.agentOrder = null;
+    this.agentsEl = el('div', { class: 'agents' });
     this.form = el('form', { class: 'settings', onsubmit: (e) => { e.preventDefault(); lab.reset(); } },
       el('fieldset', {}, el('legend', {}, 'Board and race'),
         field('board side', 'side', '', { type: 'number', min: '4', max: '32', title: 'Hamiltonian needs an even side' }),
         field('seed', 'seed', '', { type: 'number', min: '0' }),
         field('steps per food (blank: 4 × cells)', 'max_steps_per_food', '', { type: 'number', min: '1' }),
-        el('div', { class: 'agents' }, el('span', {}, 'agents: '), ...this.agentBoxes)),
+        this.agentsEl),
       el('fieldset', {}, el('legend', {}, 'Tabular Q-learning'),
         field('α', 'learning_rate', ''),
         field('γ', 'discount', ''),
@@ -90,7 +76,6 @@ export class View {
         // and the lab takes Rust's default.
         el('label', {}, 'observes ', el('select', { name: 'dqn_features' }))),
       el('button', { type: 'submit', class: 'primary' }, 'Apply (restarts everything)'));
-    this.setAgents(DEFAULT_AGENTS);
 
     // The race.
     this.raceButton = el('button', { type: 'button', class: 'primary', onclick: () => (this.raceRunning ? this.pauseRace() : this.playRace()) }, 'Pause race');
@@ -146,6 +131,15 @@ export class View {
     onFileDrop(root, (file) => this.importFile(file));
   }
 
+  // One box per agent Rust knows (`agents`: [{name, label, learns}]), made once.
+  setAgentBoxes(agents) {
+    if (this.agentBoxes.length) return;
+    this.agentBoxes = agents.map(({ name, label, learns }) =>
+      el('label', { title: learns ? 'learns by trial and error (Train)' : 'a fixed planner' },
+        el('input', { type: 'checkbox', name: `agent-${name}`, value: name }), ` ${label}`));
+    this.agentsEl.replaceChildren(el('span', {}, 'agents: '), ...this.agentBoxes);
+  }
+
   // Boards follow `names`' order; agents ticked later go after them.
   setAgents(names) {
     this.agentOrder = names;
@@ -192,16 +186,19 @@ export class View {
     const num = (name) => Number(f[name].value);
     // `{key: value}` for each form field that holds something.
     const pick = (pairs) => Object.fromEntries(pairs.filter(([, name]) => given(name)).map(([key, name]) => [key, num(name)]));
-    const rank = (name) => (this.agentOrder.includes(name) ? this.agentOrder.indexOf(name) : this.agentOrder.length);
-    const racers = this.agentBoxes.map((b) => b.querySelector('input')).filter((i) => i.checked).map((i) => i.value)
-      .sort((a, b) => rank(a) - rank(b));
+    const order = this.agentOrder ?? [];
+    const rank = (name) => (order.includes(name) ? order.indexOf(name) : order.length);
+    // Before the lab's info there are no boxes: the attribute's agents, else Rust's default.
+    const racers = this.agentBoxes.length
+      ? this.agentBoxes.map((b) => b.querySelector('input')).filter((i) => i.checked).map((i) => i.value).sort((a, b) => rank(a) - rank(b))
+      : this.agentOrder ?? undefined;
     const board = pick([['rows', 'side'], ['cols', 'side'], ['max_steps_per_food', 'max_steps_per_food']]);
     const epsilon = pick([['start', 'eps_start'], ['decay', 'eps_decay'], ['min', 'eps_min']]);
     const learning = pick([['learning_rate', 'learning_rate'], ['discount', 'discount']]);
     if (Object.keys(epsilon).length) learning.epsilon = epsilon;
     const map = this.endless ? { endless: {} } : { board };
     const config = { map, racers, learning, ...pick([['seed', 'seed'], ['eval_every', 'eval_every'], ['eval_games', 'eval_games']]), agent: this.agent, store: this.store ?? null };
-    if (racers.includes('dqn')) {
+    if (racers?.includes('dqn')) {
       config.dqn = pick([['learning_rate', 'dqn_lr'], ['gamma', 'dqn_gamma'], ['batch_size', 'dqn_batch']]);
       if (given('dqn_hidden')) config.dqn.hidden = f.dqn_hidden.value.split(',').map((s) => Number(s.trim()));
       if (given('dqn_features')) config.dqn_features = f.dqn_features.value;
@@ -233,16 +230,15 @@ export class View {
     set('dqn_features', config.dqn_features);
   }
 
-  // The DQN "observes" menu: one option per name Rust accepts (`names`, the default first), and
-  // the running lab's own if it is not among them; the choice is kept when the list is the same.
-  setFeatureOptions(names, current) {
+  // The DQN "observes" menu: one option per choice Rust accepts (`features`: [{name, label}],
+  // the default first); the choice is kept when the list is the same.
+  setFeatureOptions(features) {
     const select = this.form.elements.dqn_features;
-    const wanted = [...names, ...(current && !names.includes(current) ? [current] : [])];
     const have = [...select.options].map((o) => o.value);
-    if (have.join('\n') === wanted.join('\n')) return;
+    if (have.join('\n') === features.map((f) => f.name).join('\n')) return;
     const chosen = select.value;
-    select.replaceChildren(...wanted.map((name) => new Option(featureLabel(name), name)));
-    if (wanted.includes(chosen)) select.value = chosen;
+    select.replaceChildren(...features.map(({ name, label }) => new Option(label, name)));
+    if (features.some((f) => f.name === chosen)) select.value = chosen;
   }
 
   // Every command's reply carries the info too; a new lab id means a reset took effect (a
@@ -273,7 +269,9 @@ export class View {
     this.lbStatus.textContent = '';
     this.lbCopy.hidden = true;
     this.lbButton.disabled = false;
-    this.setFeatureOptions(info.dqnFeatures ?? [], info.config.dqn_features);
+    this.setAgentBoxes(info.agents);
+    this.setAgents(info.racers);
+    this.setFeatureOptions(info.dqnFeatures);
     this.fillForm(info.config);
     const board = info.config.map.board;
     if (board) this.lbSide.value = String(board.rows);
@@ -314,7 +312,7 @@ export class View {
       const box = el('div', {});
       this.chartsEl.append(box);
       this.charts[learner] = new LiveChart(box, {
-        title: `${learnerTitle(learner)}: final length per training game`,
+        title: `${learnerTitle(this.info, learner)}: final length per training game`,
         series: ['training (ε-greedy)', 'greedy evaluation mean'],
         width: 560,
         height: 200,
@@ -360,7 +358,7 @@ export class View {
       const view = this.boardViews[i];
       if (!view) return;
       drawBoard(view.canvas, board, this.boardPx);
-      const end = ENDS[board.end] ?? `end ${board.end}`;
+      const end = this.info.ends[board.end] ?? `end ${board.end}`;
       view.badge.textContent = end;
       view.badge.className = `badge ${board.end === 0 ? 'alive' : board.end === 1 ? 'won' : 'dead'}`;
       view.length.textContent = `length ${board.length} · ${board.steps} steps`;
@@ -413,7 +411,7 @@ export class View {
     const lines = [];
     for (const [learner, data] of Object.entries(this.frame.learners)) {
       const ev = this.lastEval?.[learner];
-      lines.push(`${learnerTitle(learner)}: ${data.episodes.toLocaleString()} training games, ε ${fmt(data.epsilon, 3)}`
+      lines.push(`${learnerTitle(this.info, learner)}: ${data.episodes.toLocaleString()} training games, ε ${fmt(data.epsilon, 3)}`
         + (ev ? ` · last greedy evaluation after ${ev.steps_trained.toLocaleString()} steps: length ${fmt(ev.length_mean)} ± ${fmt(ev.length_std)} (min ${ev.length_min}, max ${ev.length_max})` : ''));
     }
     if (this.stats) this.stats.textContent = lines.join('\n');

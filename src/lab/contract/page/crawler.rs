@@ -9,8 +9,8 @@ use serde::Serialize;
 use serde_json::Value;
 
 use super::{
-    ArgKind, ArgSpec, Args, CommandSpec, Event, Frame, FrameValue, MAX_TEXT_CHARS, Pace, PageClock,
-    PageLab, HistoryFile, fresh, json, to_value, unknown_command,
+    ArgKind, ArgSpec, Args, CommandSpec, Event, Frame, FrameValue, HistoryFile, MAX_TEXT_CHARS,
+    Pace, PageClock, PageLab, fresh, json, to_value, unknown_command,
 };
 use crate::agent::Mode;
 use crate::agent::sac::SacConfig;
@@ -107,7 +107,8 @@ fn read_budget(value: &Value) -> Result<u64> {
 const COMMANDS: &[CommandSpec] = &[
     CommandSpec {
         name: "trace",
-        saves: false, budgeted: false,
+        saves: false,
+        budgeted: false,
         args: &[ArgSpec {
             name: "steps",
             kind: ArgKind::Count { max: MAX_TRACE_STEPS, default: Some(TRACE_STEPS) },
@@ -117,19 +118,22 @@ const COMMANDS: &[CommandSpec] = &[
     // episodes only: a save soon after a command could land inside one.
     CommandSpec {
         name: "setBudget",
-        saves: false, budgeted: false,
+        saves: false,
+        budgeted: false,
         args: &[ArgSpec { name: "budget", kind: ArgKind::Count { max: u32::MAX, default: None } }],
     },
     CommandSpec { name: "exportJson", saves: false, budgeted: false, args: &[] },
     CommandSpec {
         name: "exportC",
-        saves: false, budgeted: false,
+        saves: false,
+        budgeted: false,
         args: &[ArgSpec { name: "choice", kind: ArgKind::Object }],
     },
     CommandSpec { name: "exportOnnx", saves: false, budgeted: false, args: &[] },
     CommandSpec {
         name: "importJson",
-        saves: false, budgeted: false,
+        saves: false,
+        budgeted: false,
         args: &[ArgSpec { name: "json", kind: ArgKind::Text { max_chars: MAX_TEXT_CHARS } }],
     },
 ];
@@ -392,6 +396,9 @@ impl PageLab for CrawlerPage {
     }
 
     fn history_files(&self) -> Vec<HistoryFile> {
-        vec![HistoryFile { file: "crawler-episodes.csv".into(), records: json(&self.episodes_since(0)) }]
+        vec![HistoryFile {
+            file: "crawler-episodes.csv".into(),
+            records: json(&self.episodes_since(0)),
+        }]
     }
 }

@@ -9,8 +9,8 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 use super::{
-    ArgKind, ArgSpec, Args, CommandSpec, Event, Frame, FrameValue, MAX_NAME_CHARS, MAX_TEXT_CHARS,
-    Pace, PageClock, PageLab, HistoryFile, fresh, json, unknown_command,
+    ArgKind, ArgSpec, Args, CommandSpec, Event, Frame, FrameValue, HistoryFile, MAX_NAME_CHARS,
+    MAX_TEXT_CHARS, Pace, PageClock, PageLab, fresh, json, unknown_command,
 };
 use crate::agent::Mode;
 use crate::env::light_snake::{
@@ -95,7 +95,8 @@ pub fn trial_event(t: &TrialRecord) -> (usize, Event) {
 const COMMANDS: &[CommandSpec] = &[
     CommandSpec {
         name: "setReward",
-        saves: false, budgeted: false,
+        saves: false,
+        budgeted: false,
         args: &[ArgSpec { name: "preset", kind: ArgKind::Text { max_chars: MAX_NAME_CHARS } }],
     },
     CommandSpec { name: "applyInPegs", saves: false, budgeted: false, args: &[] },
@@ -105,7 +106,8 @@ const COMMANDS: &[CommandSpec] = &[
     CommandSpec { name: "exportC", saves: false, budgeted: false, args: &[] },
     CommandSpec {
         name: "importJson",
-        saves: false, budgeted: false,
+        saves: false,
+        budgeted: false,
         args: &[ArgSpec { name: "json", kind: ArgKind::Text { max_chars: MAX_TEXT_CHARS } }],
     },
 ];
@@ -308,6 +310,9 @@ impl PageLab for LightSnakePage {
     }
 
     fn history_files(&self) -> Vec<HistoryFile> {
-        vec![HistoryFile { file: "light-snake-trials.csv".into(), records: json(&self.lab.history()) }]
+        vec![HistoryFile {
+            file: "light-snake-trials.csv".into(),
+            records: json(&self.lab.history()),
+        }]
     }
 }

@@ -6,8 +6,8 @@ use serde::Serialize;
 use serde_json::Value;
 
 use super::{
-    ArgKind, ArgSpec, Args, CommandSpec, Event, Frame, FrameValue, MAX_INDEX, MAX_TEXT_CHARS, Pace,
-    PageClock, PageLab, HistoryFile, fresh, json, records_json, unknown_command,
+    ArgKind, ArgSpec, Args, CommandSpec, Event, Frame, FrameValue, HistoryFile, MAX_INDEX,
+    MAX_TEXT_CHARS, Pace, PageClock, PageLab, fresh, json, records_json, unknown_command,
 };
 use crate::agent::{EpisodeStats, Mode};
 use crate::env::maze::Pose;
@@ -99,7 +99,8 @@ pub fn episode_events(r: &EpisodeRecord) -> Vec<(usize, Event)> {
 const COMMANDS: &[CommandSpec] = &[
     CommandSpec {
         name: "toggleWall",
-        saves: true, budgeted: false,
+        saves: true,
+        budgeted: false,
         args: &[
             ArgSpec { name: "row", kind: ArgKind::Count { max: MAX_INDEX, default: None } },
             ArgSpec { name: "col", kind: ArgKind::Count { max: MAX_INDEX, default: None } },
@@ -107,14 +108,16 @@ const COMMANDS: &[CommandSpec] = &[
     },
     CommandSpec {
         name: "importJson",
-        saves: true, budgeted: false,
+        saves: true,
+        budgeted: false,
         args: &[ArgSpec { name: "json", kind: ArgKind::Text { max_chars: MAX_TEXT_CHARS } }],
     },
     CommandSpec { name: "exportJson", saves: false, budgeted: false, args: &[] },
     CommandSpec { name: "exportC", saves: false, budgeted: false, args: &[] },
     CommandSpec {
         name: "deployPhysics",
-        saves: false, budgeted: false,
+        saves: false,
+        budgeted: false,
         args: &[ArgSpec {
             name: "maxActions",
             kind: ArgKind::Count { max: MAX_DEPLOY_ACTIONS, default: Some(300) },

@@ -34,13 +34,13 @@ pub use crawler::{
     CrawlerPage, DEFAULT_BUDGET, MAX_TRACE_STEPS, deep_episode, deep_history, deep_layout,
 };
 pub use light_snake::{LightSnakeLayout, LightSnakePage, STEP_SECONDS, arena_name, trial_event};
-pub use snake_game::{
-    MAX_TICKS, SnakeGameNames, SnakeGamePage, episode_event, snake_evaluation_row,
-    snake_game_layout, snake_game_names, snake_history_row, snake_q_view_row,
-};
 pub use maze::{
     MAX_DEPLOY_ACTIONS, MAZE_HISTORY_FIELDS, MAZE_POSE_FIELDS, MazePage, episode_events,
     maze_history, maze_history_row, maze_layout, maze_pose, maze_pose_row,
+};
+pub use snake_game::{
+    MAX_TICKS, SnakeGameNames, SnakeGamePage, episode_event, snake_evaluation_row,
+    snake_game_layout, snake_game_names, snake_history_row, snake_q_view_row,
 };
 
 use serde::Serialize;
@@ -414,9 +414,7 @@ impl PageTask {
                 to_value(&crate::lab::light_snake::LightSnakeLabConfig::default())
             }
             PageTask::Crawler => CrawlerPage::default_config(),
-            PageTask::SnakeGame => {
-                to_value(&crate::lab::snake_game::SnakeGameLabConfig::default())
-            }
+            PageTask::SnakeGame => to_value(&crate::lab::snake_game::SnakeGameLabConfig::default()),
         }
     }
 

@@ -110,37 +110,51 @@ pub fn snake_game_names() -> SnakeGameNames {
 }
 
 /// The learner argument of the commands that take one: `tabular-q` when absent.
-const LEARNER: ArgSpec = ArgSpec { name: "learner", kind: ArgKind::OptionalText { max_chars: MAX_NAME_CHARS } };
+const LEARNER: ArgSpec =
+    ArgSpec { name: "learner", kind: ArgKind::OptionalText { max_chars: MAX_NAME_CHARS } };
 
 const COMMANDS: &[CommandSpec] = &[
     CommandSpec {
         name: "raceStep",
-        saves: false, budgeted: false,
-        args: &[ArgSpec { name: "ticks", kind: ArgKind::Count { max: MAX_TICKS, default: Some(1) } }],
+        saves: false,
+        budgeted: false,
+        args: &[ArgSpec {
+            name: "ticks",
+            kind: ArgKind::Count { max: MAX_TICKS, default: Some(1) },
+        }],
     },
     CommandSpec { name: "raceReset", saves: false, budgeted: false, args: &[] },
     CommandSpec {
         name: "leaderboardStart",
-        saves: false, budgeted: false,
+        saves: false,
+        budgeted: false,
         args: &[ArgSpec { name: "config", kind: ArgKind::Object }],
     },
     CommandSpec {
         name: "leaderboardPlay",
         saves: false,
         budgeted: true,
-        args: &[ArgSpec { name: "games", kind: ArgKind::Count { max: MAX_TICKS, default: Some(1) } }],
+        args: &[ArgSpec {
+            name: "games",
+            kind: ArgKind::Count { max: MAX_TICKS, default: Some(1) },
+        }],
     },
     CommandSpec { name: "exportJson", saves: false, budgeted: false, args: &[LEARNER] },
     CommandSpec {
         name: "exportC",
-        saves: false, budgeted: false,
+        saves: false,
+        budgeted: false,
         args: &[LEARNER, ArgSpec { name: "choice", kind: ArgKind::Object }],
     },
     CommandSpec { name: "exportOnnx", saves: false, budgeted: false, args: &[LEARNER] },
     CommandSpec {
         name: "importJson",
-        saves: true, budgeted: false,
-        args: &[LEARNER, ArgSpec { name: "json", kind: ArgKind::Text { max_chars: MAX_TEXT_CHARS } }],
+        saves: true,
+        budgeted: false,
+        args: &[
+            LEARNER,
+            ArgSpec { name: "json", kind: ArgKind::Text { max_chars: MAX_TEXT_CHARS } },
+        ],
     },
 ];
 
@@ -236,7 +250,11 @@ impl SnakeGamePage {
             done,
             games_played: board.map_or(0, |b| b.games_played()),
             standings: board.map(|b| b.standings()).unwrap_or_default(),
-            markdown: if done { board.map(|b| b.markdown()).unwrap_or_default() } else { String::new() },
+            markdown: if done {
+                board.map(|b| b.markdown()).unwrap_or_default()
+            } else {
+                String::new()
+            },
         })
     }
 
@@ -396,7 +414,9 @@ impl PageLab for SnakeGamePage {
     fn command_value(&mut self, name: &str, args: &Args) -> Result<FrameValue> {
         match name {
             // An ONNX model is bytes, not JSON.
-            "exportOnnx" => Ok(FrameValue::U8(self.lab.learner(self.learner(args)?)?.export_onnx()?)),
+            "exportOnnx" => {
+                Ok(FrameValue::U8(self.lab.learner(self.learner(args)?)?.export_onnx()?))
+            }
             _ => Ok(FrameValue::Json(self.command(name, args)?)),
         }
     }
@@ -421,7 +441,10 @@ impl PageLab for SnakeGamePage {
             let name = kind.name();
             files.push(HistoryFile {
                 file: format!("snake-{name}-episodes.csv"),
-                records: records_json(&HISTORY_FIELDS, learner.history().since(0).map(snake_history_row)),
+                records: records_json(
+                    &HISTORY_FIELDS,
+                    learner.history().since(0).map(snake_history_row),
+                ),
             });
             files.push(HistoryFile {
                 file: format!("snake-{name}-evaluations.csv"),
