@@ -63,6 +63,11 @@ fn a_page_step_trains_every_racing_learner_one_step() {
             own.learner_mut(kind).unwrap().train(steps).unwrap();
         }
     }
+    // Saved where the page saves: each learner at the end of its running episode.
+    page.advance_to_save(10_000, Pace::Train).unwrap();
+    for kind in [LearnerKind::TabularQ, LearnerKind::Dqn] {
+        own.train_to_episode_end(kind, 10_000).unwrap();
+    }
     assert!(page.snapshot().unwrap() == own.snapshot().unwrap(), "the same lab, byte for byte");
     let tabular_only = PageTask::SnakeGame.build(json!({"racers": ["tabular-q", "bfs"]})).unwrap();
     assert_eq!(
@@ -150,7 +155,7 @@ fn a_learner_argument_defaults_to_the_table_and_an_unknown_one_is_named() {
     let mut page = build();
     let none = Args(vec![("learner", Arg::OptionalText(None))]);
     let table: Value = serde_json::from_str(&page.command("exportJson", &none).unwrap()).unwrap();
-    assert!(table.as_str().unwrap().contains("tabular"), "the tabular learner's file");
+    assert!(table.as_str().unwrap().contains("q-table"), "the tabular learner's file");
     let dqn = Args(vec![("learner", Arg::OptionalText(Some("dqn".into())))]);
     assert!(
         page.command_value("exportOnnx", &dqn)
@@ -203,5 +208,5 @@ fn the_page_names_and_history_files_come_from_the_lab() {
         .collect();
     assert!(at.windows(2).all(|w| w[0] < w[1]), "{text:.120}");
     let episodes: Value = serde_json::from_str(text).unwrap();
-    assert_eq!(episodes[0]["episode"], 1);
+    assert_eq!(episodes[0]["episode"].as_f64(), Some(1.0));
 }
