@@ -35,7 +35,8 @@ test('a maze TaskLab runs as a MazeLab of the same config, frame by frame', () =
   assert.deepEqual([file.file, others], ['maze-episodes.csv', []]);
   assert.equal(file.records.length, frame.history.length / 5);
   assert.equal(file.records[0].episode, 1);
-  assert.deepEqual(Object.keys(file.records[0]), MazeLab.layout().history, 'the CSV columns in the layout order');
+  const columns = Object.entries(MazeLab.layout().history.fields).sort((a, b) => a[1] - b[1]).map(([name]) => name);
+  assert.deepEqual(Object.keys(file.records[0]), columns, 'the CSV columns in the layout order');
 });
 
 test('commands run by name with their metadata; a snapshot restores', () => {
@@ -119,12 +120,14 @@ test('a crawler TaskLab trains as a DeepLab to its budget, with the frames the c
 test('a Snake game TaskLab trains its learners as a SnakeGameLab, and plays the leaderboard in pieces', () => {
   const config = { seed: 3, map: { board: { rows: 6, cols: 6 } }, racers: ['tabular-q', 'dqn', 'hamiltonian'], dqn: { hidden: [8], batch_size: 8, learning_starts: 16 } };
   const task = new TaskLab('snake-game', config);
-  const own = new SnakeGameLab(config);
   const info = task.info();
+  // The page lays a config over the lab's defaults (as its form always did); the same lab from
+  // the config that gives.
+  const own = new SnakeGameLab(info.config);
   assert.deepEqual(info.clock, { stepSeconds: null, learnerSteps: 1, chunk: 16 });
   assert.deepEqual([info.racers, info.learners], [['tabular-q', 'dqn', 'hamiltonian'], ['tabular-q', 'dqn']]);
   assert.deepEqual(info.layout, SnakeGameLab.layout());
-  assert.deepEqual(info.config, own.config());
+  assert.equal(info.config.dqn.batch_size, 8);
   assert.deepEqual(info.defaults.racers, new SnakeGameLab({}).racerNames(), "the default racers are Rust's");
   assert.deepEqual(info.agents.map((a) => a.name).slice(0, 2), ['tabular-q', 'dqn']);
   assert.deepEqual(info.dqnFeatures.map((f) => f.name), SnakeGameLab.dqnFeatures());
@@ -140,6 +143,11 @@ test('a Snake game TaskLab trains its learners as a SnakeGameLab, and plays the 
   const episodes = frame.events.filter((e) => e.type === 'episode' && e.detail.learner === 'dqn');
   assert.equal(episodes.length, frame.learners.dqn.history.length / SnakeGameLab.layout().history.length);
   assert.deepEqual(task.frame().learners.dqn.history, new Float64Array(0), 'each episode is sent once');
+  // Saved where the worker saves: each learner at its running episode's end.
+  task.advanceToSave(10000, false, false);
+  own.trainToEpisodeEnd(10000, 'tabular-q');
+  own.trainToEpisodeEnd(10000, 'dqn');
+  assert.ok(task.canSnapshot());
   assert.deepEqual(task.snapshot(), own.snapshot(), 'the same lab, byte for byte');
   assert.deepEqual(task.historyFiles().map((f) => f.file),
     ['snake-tabular-q-episodes.csv', 'snake-tabular-q-evaluations.csv', 'snake-dqn-episodes.csv', 'snake-dqn-evaluations.csv']);

@@ -13,6 +13,7 @@ import init, {
   MazeLab,
   SnakeGameLab,
   StudentLab,
+  TaskLab,
   version,
 } from '../../pkg/snakelab.js';
 import type {
@@ -42,6 +43,8 @@ import type {
   StudentAgentObject,
   StudentLabInfo,
   MazeStudentFrame,
+  TaskHistoryFile,
+  TaskLabInfo,
 } from '../../pkg/snakelab.js';
 import type { SnakeLab } from '../../pkg/element.js';
 import { EVENT_NAMES, on } from '../../www/events.js';
@@ -243,4 +246,15 @@ export function student(): number {
   const frame = lab.frame() as MazeStudentFrame;
   const defaults = StudentLab.defaultConfig('snake-game');
   return done + frame.pose.length + frame.trail.length + Object.keys(info).length + (defaults ? 1 : 0);
+}
+
+// Any page lab by task name (the page's worker runs every lab this way): its clock, commands
+// (which of them run in pieces), frames and history files.
+export function taskLab(): number {
+  const lab = new TaskLab('snake-game', { racers: ['tabular-q', 'bfs'] });
+  const info: TaskLabInfo = lab.info();
+  const budgeted: string[] = info.commands.filter((c) => c.budgeted).map((c) => c.name);
+  const steps: number = lab.advance(info.clock.chunk, false, false);
+  const files: TaskHistoryFile[] = lab.historyFiles();
+  return steps + budgeted.length + files[0].records.length + files[0].file.length + Object.keys(lab.frame()).length;
 }

@@ -270,7 +270,8 @@ export class View {
     this.lbCopy.hidden = true;
     this.lbButton.disabled = false;
     this.setAgentBoxes(info.agents);
-    this.setAgents(info.racers);
+    // A student's agent races alone: the boxes keep the lab's racers for when it goes.
+    this.setAgents(info.agent ? (this.agentOrder ?? info.defaults.racers) : info.racers);
     this.setFeatureOptions(info.dqnFeatures);
     this.fillForm(info.config);
     const board = info.config.map.board;
