@@ -117,7 +117,9 @@ fn a_crawler_frame_sends_each_episode_once_and_the_budget_once() {
     let frame = page.frame();
     assert_eq!(parsed(frame.get("history"), "history")[0]["episode"], 6, "numbered on");
     assert_eq!(events_of(&frame, "budgetdone")[0]["detail"]["steps"], 120);
-    let records: Value = serde_json::from_str(&page.history()).unwrap();
+    let files = page.history_files();
+    assert_eq!(files.len(), 1, "one CSV file");
+    let records: Value = serde_json::from_str(&files[0].records).unwrap();
     assert_eq!(records.as_array().unwrap().len(), 6, "the CSV has every episode");
 }
 
