@@ -109,6 +109,7 @@ fn roots() -> Vec<Root> {
         output::<run::Summary>(),
         output::<job::JobProgress>(),
         output::<lab::experiment::ExperimentSummary>(),
+        output::<lab::experiment::PlannedRun>(),
     ]
 }
 

@@ -2,8 +2,14 @@
 // misspelled attribute is named in the console with the closest known one (by edit distance),
 // instead of being silently ignored.
 
-/** The element's own attributes; each task's view adds its own (`static attributes`). */
-export const ELEMENT_ATTRIBUTES = Object.freeze(['task', 'speed', 'autoplay', 'config', 'runs']);
+/**
+ * The element's own attributes; each task's view adds its own (`static attributes`). `runs="8"`
+ * trains that many seeds at once (www/runs/); `compare="learning.learning_rate:0.5"` trains each
+ * of them twice, A at the lab's own value of that setting (a path into the lab's config) and B at
+ * the value after the colon (JSON, or an enum's name), and shows "A vs B": the difference of
+ * their final values with its 95 % interval and a permutation test's p, from the Rust summary.
+ */
+export const ELEMENT_ATTRIBUTES = Object.freeze(['task', 'speed', 'autoplay', 'config', 'runs', 'compare']);
 
 /**
  * `agent="my-agent.js"`: a student's own agent (a module exporting `act(obs, info)` and

@@ -5,6 +5,8 @@ import uPlot from './vendor/uPlot.esm.js';
 import { canvasTheme } from './theme.js';
 
 const COLORS = ['#2f6fdf', '#d9534f', '#3a9b5c', '#a05fd0', '#e0902b', '#3bb3c4'];
+// The first colours as RGB, for a band chart's groups (a centre, its band at low alpha).
+const GROUP_RGB = [[47, 111, 223], [217, 83, 79], [58, 155, 92], [160, 95, 208]];
 
 // Each chart's uPlot instance by its root element, for the canvases' text alternatives (a11y.js).
 const PLOTS = new WeakMap();
@@ -143,15 +145,31 @@ export class ScatterChart {
   }
 }
 
-// An experiment's chart (www/runs/): at each x the centre of the runs (their mean or IQM) with
-// its 95 % band, both as the package's summary gives them, and optionally each run's own value
-// as a thin line (the shown run's thicker). Built for a number of runs; `setData` replaces
-// everything.
+// An experiment's chart (www/runs/): at each x the centre of each group of runs (one, or a
+// comparison's two settings: their mean or IQM) with its 95 % band, both as the package's
+// summary gives them, each group in its own colour with a legend naming it when there are
+// several, and optionally each run's own value as a thin line (in its group's colour; the shown
+// run's thicker). Built for a number of runs; `setData` replaces everything.
 export class BandChart {
-  constructor(container, { title, xLabel = 'episode', seeds, shown = 0, width = 380, height = 170 }) {
+  // `seeds`: each run's seed; `groups`: each group's label (one null group: no legend);
+  // `groupOf`: each run's group (all 0 by default); `shown`: the run drawn thicker.
+  constructor(container, { title, xLabel = 'episode', seeds, groups = [null], groupOf = null, shown = 0, width = 380, height = 170 }) {
     this.seeds = seeds;
-    const band = 'rgba(47, 111, 223, 0.22)';
-    const seedLine = (seed, i) => ({ label: `seed ${seed}`, stroke: i === shown ? 'rgba(217, 83, 79, 0.9)' : 'rgba(128, 128, 128, 0.45)', width: i === shown ? 1.5 : 0.75, points: { show: false }, show: false });
+    this.groups = groups;
+    const compared = groups.length > 1;
+    const rgba = (g, alpha) => `rgba(${GROUP_RGB[g % GROUP_RGB.length].join(', ')}, ${alpha})`;
+    const seedLine = (seed, i) => {
+      const g = groupOf?.[i] ?? 0;
+      const stroke = compared
+        ? rgba(g, i === shown ? 0.95 : 0.4)
+        : (i === shown ? 'rgba(217, 83, 79, 0.9)' : 'rgba(128, 128, 128, 0.45)');
+      return { label: `${compared ? `${groups[g]} ` : ''}seed ${seed}`, stroke, width: i === shown ? 1.5 : 0.75, points: { show: false }, show: false };
+    };
+    const groupSeries = (label, g) => [
+      { label: label ?? 'centre', stroke: rgba(g, 1), width: 2, points: { show: false } },
+      { label: '95 % low', stroke: rgba(g, 0.22), width: 0.5, points: { show: false } },
+      { label: '95 % high', stroke: rgba(g, 0.22), width: 0.5, points: { show: false } },
+    ];
     this.plot = fittedPlot(
       {
         ...baseOptions({
@@ -159,33 +177,43 @@ export class BandChart {
           width,
           height,
           axes: [{ label: xLabel, size: 36 }, { size: 60 }],
-          series: [
-            { label: xLabel },
-            { label: 'centre', stroke: COLORS[0], width: 2, points: { show: false } },
-            { label: '95 % low', stroke: band, width: 0.5, points: { show: false } },
-            { label: '95 % high', stroke: band, width: 0.5, points: { show: false } },
-            ...seeds.map(seedLine),
-          ],
+          series: [{ label: xLabel }, ...groups.flatMap(groupSeries), ...seeds.map(seedLine)],
         }),
         legend: { show: false },
-        bands: [{ series: [3, 2], fill: band }],
+        bands: groups.map((_, g) => ({ series: [3 + 3 * g, 2 + 3 * g], fill: rgba(g, compared ? 0.18 : 0.22) })),
       },
-      [[], [], [], [], ...seeds.map(() => [])],
+      [[], ...groups.flatMap(() => [[], [], []]), ...seeds.map(() => [])],
       container,
     );
     this.plot.root.classList.add('band-chart');
+    if (compared) {
+      this.legend = document.createElement('div');
+      this.legend.className = 'band-legend';
+      for (const [g, label] of groups.entries()) {
+        const item = document.createElement('span');
+        const swatch = document.createElement('span');
+        swatch.className = 'swatch';
+        swatch.style.background = rgba(g, 1);
+        item.append(swatch, label);
+        this.legend.append(item);
+      }
+      this.plot.root.append(this.legend);
+    }
   }
 
-  // `x`, the centre and its interval (`low`, `high`) at each x, and each run's values at the same
-  // x (`lines`, one array per run); `label` names the centre (`mean` or `IQM`).
-  setData({ x, centre, low, high, lines, label }) {
-    this.plot.series[1].label = label;
-    this.data = { x, centre, low, high, lines, label };
-    this.plot.setData([x, centre, low, high, ...lines]);
+  // `x`, each group's centre and its interval (`groups[g]`: `{centre, low, high}` at each x,
+  // null where the group has no point), and each run's values at the same x (`lines`, one array
+  // per run); `label` names the centre (`mean` or `IQM`).
+  setData({ x, groups, lines, label }) {
+    groups.forEach((_, g) => {
+      this.plot.series[1 + 3 * g].label = this.groups.length > 1 ? `${this.groups[g]} ${label}` : label;
+    });
+    this.data = { x, groups, lines, label };
+    this.plot.setData([x, ...groups.flatMap((g) => [g.centre, g.low, g.high]), ...lines]);
   }
 
   showSeedLines(show) {
-    this.seeds.forEach((_, i) => this.plot.setSeries(4 + i, { show }));
+    this.seeds.forEach((_, i) => this.plot.setSeries(1 + 3 * this.groups.length + i, { show }));
   }
 
   destroy() {

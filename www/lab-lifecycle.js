@@ -92,7 +92,7 @@ export const lifecycleMethods = {
   // answers as one worker for all of them.
   startWorker() {
     this.stopped = null;
-    this.worker = this.runsPanel.startWorkers(this.runsPanel.wanted, () => startModuleWorker(this.asset('./worker.js')));
+    this.worker = this.runsPanel.startWorkers(this.runsPanel.total, () => startModuleWorker(this.asset('./worker.js')));
     this.worker.onmessage = ({ data }) => this.onMessage(data);
     this.worker.onerror = (e) => {
       e.preventDefault?.();
@@ -132,14 +132,18 @@ export const lifecycleMethods = {
     }
   },
 
-  // `config` may carry an experiment (`experiment: {seeds}`, from a shared link or embed code):
-  // that many runs on those seeds; else the runs control's count, from the config's seed on.
+  // `config` may carry an experiment (`experiment: {seeds, sweep}`, from a shared link or embed
+  // code): that many runs on those seeds, each on both values of the sweep's setting if it has
+  // one; else the runs control's count, from the config's seed on, and the compare control's
+  // (or attribute's) comparison.
   async init(config) {
-    const { task, seeds } = splitExperiment(config);
-    const runs = this.runsPanel.runsFor(task, seeds);
+    const { task, seeds, compare: given } = splitExperiment(config);
+    this.runsPanel.runsFor(task, seeds);
+    const compare = this.runsPanel.compareFor(given);
+    const runs = this.runsPanel.total;
     if (runs !== (this.worker?.runs ?? 1)) this.replaceWorker();
     this.runsPanel.beforeBuild();
-    const message = runs > 1 ? { config: task, seeds } : { config: seeds ? { ...task, seed: seeds[0] } : task };
+    const message = runs > 1 ? { config: task, seeds, compare } : { config: seeds ? { ...task, seed: seeds[0] } : task };
     const built = this.request({ type: 'init', task: this.task, ...message });
     const building = built.then(() => {}, () => {});
     this.building = building;

@@ -168,10 +168,12 @@ export class SnakeLab extends HTMLElement {
     this.view?.redraw?.();
   }
 
-  // The runs the `runs` attribute asks for; returns the error to show for a bad one.
+  // The runs the `runs` attribute asks for, and the comparison the `compare` attribute asks for;
+  // returns the error to show for a bad one.
   wantRuns() {
     try {
       this.runsPanel.want(this.getAttribute('runs'));
+      this.runsPanel.wantCompare(this.getAttribute('compare'));
       return null;
     } catch (err) {
       return err.message;
@@ -223,14 +225,15 @@ export class SnakeLab extends HTMLElement {
     }
     const badSpeed = names.includes('speed') && this.setSpeed(this.getAttribute('speed'));
     if (badSpeed) this.showError(badSpeed);
-    const badRuns = names.includes('runs') && this.wantRuns();
+    const runsChanged = names.includes('runs') || names.includes('compare');
+    const badRuns = runsChanged && this.wantRuns();
     if (badRuns) this.showError(badRuns);
     if (names.includes('autoplay')) {
       if (this.hasAttribute('autoplay')) this.play();
       else this.pause();
     }
     if (names.includes('config')) this.rebuild(() => configFromAttribute(this) ?? this.view.configFromAttributes(this));
-    else if (names.some((n) => this.viewAttributes.includes(n)) || (names.includes('runs') && !badRuns)) this.rebuild(() => this.view.configFromAttributes(this));
+    else if (names.some((n) => this.viewAttributes.includes(n)) || (runsChanged && !badRuns)) this.rebuild(() => this.view.configFromAttributes(this));
   }
 
   // A stopped worker's message and Restart button stay until Restart.

@@ -162,6 +162,20 @@ impl Experiment {
             .collect()
     }
 
+    /// Each run of `config` as a process that trains it elsewhere builds it (one worker each),
+    /// in the order `summarizeRuns` numbers settings and an `Experiment` holds its runs (setting
+    /// by setting, the seeds in order within each): `{setting, value, seed, config}`, `config`
+    /// the lab's config with the sweep's setting set to `value` (by the crate, so a partial
+    /// config keeps everything else as written) and `seed` set. Throws on a bad config as the
+    /// constructor does (`sweep.path` not a setting, `sweep.values` repeated, …).
+    #[wasm_bindgen(js_name = runConfigs, unchecked_return_type = "PlannedRun[]")]
+    pub fn run_configs(
+        #[wasm_bindgen(unchecked_param_type = "ExperimentConfig")] config: JsValue,
+    ) -> Result<JsValue, ThrownError> {
+        let plan = ExperimentPlan::new(config_from_js(&config)?)?;
+        to_js(&plan.runs())
+    }
+
     /// What `summary()` returns for runs of `config` trained elsewhere (one worker each):
     /// `runs` holds one `{setting, seed, steps, fields, first, values}` per seed per setting, in
     /// any order, each with its lab's `recordsSince(0)`. The same records give the same summary

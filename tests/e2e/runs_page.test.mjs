@@ -102,9 +102,11 @@ test('runs="3" on the maze: three seeds, every run in the CSV, Pause stops all, 
     const { x, points } = expected[i].settings[0].curve;
     assert.ok(x.length >= 2, `${band.metric}: a curve of ${x.length} points`);
     assert.deepEqual(band.x, x, `${band.metric}: x`);
-    assert.deepEqual(band.centre, points.map((p) => p.iqm), `${band.metric}: the IQM drawn`);
-    assert.deepEqual(band.low, points.map((p) => p.iqm_interval.low), `${band.metric}: the band's low edge`);
-    assert.deepEqual(band.high, points.map((p) => p.iqm_interval.high), `${band.metric}: the band's high edge`);
+    assert.equal(band.groups.length, 1, `${band.metric}: one band without a comparison`);
+    const [{ centre, low, high }] = band.groups;
+    assert.deepEqual(centre, points.map((p) => p.iqm), `${band.metric}: the IQM drawn`);
+    assert.deepEqual(low, points.map((p) => p.iqm_interval.low), `${band.metric}: the band's low edge`);
+    assert.deepEqual(high, points.map((p) => p.iqm_interval.high), `${band.metric}: the band's high edge`);
     assert.ok(points.some((p) => p.iqm_interval.high > p.iqm_interval.low), `${band.metric}: a band of no width`);
   });
   for (const run of expected[0].settings[0].runs) assert.ok(drawn.finals.includes(String(run.seed)), `finals table lacks seed ${run.seed}`);
@@ -122,7 +124,8 @@ test('runs="3" on the maze: three seeds, every run in the CSV, Pause stops all, 
   band.x.forEach((n, i) => {
     const point = ownAt.get(n);
     assert.ok(point, `the Experiment has no point at episode ${n}`);
-    assert.deepEqual([band.centre[i], band.low[i], band.high[i]], [point.iqm, point.iqm_interval.low, point.iqm_interval.high], `episode ${n}`);
+    const [{ centre, low, high }] = band.groups;
+    assert.deepEqual([centre[i], low[i], high[i]], [point.iqm, point.iqm_interval.low, point.iqm_interval.high], `episode ${n}`);
   });
 
   // The canvas shows the seed chosen in the menu: the view gets that run's lab.

@@ -1,7 +1,9 @@
 // Experiments through the npm package: the shared experiment (tests/fixtures/experiment) gives,
 // in wasm, the summary and history the native run wrote, number for number; runs trained in
 // separate labs (as the page's workers train them) and summarised with Experiment.summarizeRuns
-// give that same summary; the sweep's comparison is in it; bad input throws kind and field.
+// give that same summary, also when each lab is built from the package's plan of its run
+// (`Experiment.runConfigs`, as the page builds a comparison's runs); the sweep's comparison is
+// in it; bad input throws kind and field.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
@@ -45,6 +47,27 @@ test('runs trained in their own labs, summarised by summarizeRuns, give the same
   runs.reverse();
   assert.deepStrictEqual(Experiment.summarizeRuns(config, runs), golden);
   assert.equal(Experiment.summarizeRuns(config, runs.map((r, i) => (i === 2 ? { ...r, steps: 10 } : r))).steps, 10);
+});
+
+test('labs built from runConfigs alone, trained on their own, give the golden summary', () => {
+  // The page's way: it names no setting's value itself; the plan gives each run's config.
+  const planned = Experiment.runConfigs(config);
+  assert.deepEqual(planned.map((r) => [r.setting, r.seed]), config.sweep.values.flatMap((_, s) => config.seeds.map((seed) => [s, seed])));
+  const runs = planned.map(({ setting, value, seed, config: labConfig }) => {
+    assert.equal(labConfig.learning.learning_rate, value);
+    assert.equal(labConfig.seed, seed);
+    assert.deepEqual(value, config.sweep.values[setting]);
+    const lab = new MazeLab(labConfig);
+    for (const steps of advance) lab.advance(steps, false);
+    return { setting, seed, steps: 8000, ...lab.recordsSince(0) };
+  });
+  assert.deepStrictEqual(Experiment.summarizeRuns(config, runs), golden);
+  // A partial config keeps what the caller wrote; the plan fills only the swept setting's level.
+  const [run] = Experiment.runConfigs({ lab: 'maze', config: { max_steps: 9 }, seeds: [4], sweep: { path: 'learning.discount', values: [0.5, 0.8] } });
+  assert.deepEqual(run.config, { max_steps: 9, seed: 4, learning: { ...MazeLab.defaultConfig().learning, discount: 0.5 } });
+  assert.deepEqual(refusal(() => Experiment.runConfigs({ ...config, sweep: { path: 'learning.rate', values: [1, 2] } })), { kind: 'config', field: 'sweep.path' });
+  assert.deepEqual(refusal(() => Experiment.runConfigs({ ...config, sweep: { ...config.sweep, values: [0.1, 0.1] } })), { kind: 'config', field: 'sweep.values' });
+  assert.deepEqual(refusal(() => Experiment.runConfigs({ ...config, sweep: { path: 'learning.discount', values: [0.5, 3] } })), { kind: 'config', field: 'config.learning.discount' });
 });
 
 test('summarizeRuns of an experiment\'s own records equals its summary()', () => {

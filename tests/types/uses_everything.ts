@@ -28,6 +28,7 @@ import type {
   ExperimentConfig,
   ExperimentSummary,
   LabRecords,
+  PlannedRun,
   RecordedRun,
   DeepLabConfig,
   DesignJobResult,
@@ -225,7 +226,9 @@ export function experiment(): string {
   const records: LabRecords = new MazeLab({ seed: 1 }).recordsSince(0);
   const runs: RecordedRun[] = experiment.recorded();
   const again: ExperimentSummary = Experiment.summarizeRuns(config, runs);
-  return `${comparison.finals.p} ${comparison.finals.interval.low} ${iqm} ${records.fields.length} `
+  const planned: PlannedRun[] = Experiment.runConfigs(config);
+  const value: string = JSON.stringify([planned[0].value, planned[0].config]);
+  return `${planned[0].setting} ${planned[0].seed} ${value} ${comparison.finals.p} ${comparison.finals.interval.low} ${iqm} ${records.fields.length} `
     + `${again.steps} ${experiment.historyCsv().length} ${experiment.runCount()} ${experiment.steps()}`;
 }
 

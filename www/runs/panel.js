@@ -1,15 +1,17 @@
 // A lab's experiment on the page: the "runs" control beside the host controls and, with more
 // than one run, the panel under the view: mean or IQM, the seeds' lines, the seed the canvas
-// shows, and a table of every seed's final values. It keeps every run's records as their frames
-// arrive (the view's `records(frame, info)`), asks the package's Rust summary (summary.js) for
-// each learning chart the view names (`runCurves()`: the Rust lab, the record number's name and
-// each chart's record field) every so often while they train, and draws its band in place of the
-// view's own chart. The element owns one.
+// shows, a comparison of two values of one setting ("compare", or the `compare` attribute), a
+// table of every run's final values and, comparing, "A vs B". It keeps every run's records as
+// their frames arrive (the view's `records(frame, info)`), asks the package's Rust summary
+// (summary.js) for each learning chart the view names (`runCurves()`: the Rust lab, the record
+// number's name and each chart's record field) every so often while they train, and draws its
+// band (one per setting when comparing) in place of the view's own chart. The element owns one.
 import { BandChart } from '../chart.js';
 import { el } from '../tasks/ui.js';
-import { MAX_RUNS, RunRecords, curveEvery, parseRuns } from './plan.js';
+import { MAX_RUNS, RunRecords, comparableSettings, curveEvery, parseCompare, parseRuns, parseValue, valueAt } from './plan.js';
 import { RunSet } from './run-set.js';
 import { Summaries } from './summary.js';
+import { comparisonTable, finalsTable, valueText } from './tables.js';
 
 // How often the band is recomputed while the runs train.
 const REFRESH_MS = 1000;
@@ -21,7 +23,8 @@ const FINAL_RECORDS = 10;
 // Names each experiment's records for the summary worker's copy.
 let nextRecordsId = 1;
 
-const fixed = (v) => (v == null || Number.isNaN(v) ? '–' : Math.abs(v) >= 100 ? v.toFixed(0) : v.toFixed(2));
+// A comparison's settings, by index.
+const LETTERS = ['A', 'B'];
 
 export class RunsPanel {
   // `lab`: the element; `url(path)`: one of its own files.
@@ -43,14 +46,92 @@ export class RunsPanel {
     this.shownSeed.onchange = () => this.runSet?.show(Number(this.shownSeed.value));
     this.note = el('p', { class: 'runs-note' });
     this.finals = el('table', { class: 'finals' });
+    // The comparison: a setting of the lab's config (Rust's, from the first run's info) and B's
+    // value; A is the lab's own.
+    this.compareSetting = el('select', { 'data-act': 'compare-setting' }, new Option('nothing', ''));
+    this.compareSetting.onchange = () => this.pickSetting();
+    this.compareA = el('span', { class: 'compare-a' });
+    this.compareB = el('input', { type: 'text', size: '8', 'data-act': 'compare-value', 'aria-label': "B's value" });
+    this.compareB.onchange = () => this.setCompare();
+    this.compareRow = el('div', { class: 'row compare' },
+      el('label', {}, 'compare ', this.compareSetting), this.compareA,
+      el('label', { title: "the compared setting's value B (JSON, or an enum's name)" }, 'B = ', this.compareB));
+    this.versus = el('table', { class: 'finals versus' });
+    this.versusNote = el('p', { class: 'runs-note' });
+    this.versusBlock = el('div', { class: 'versus-block', hidden: '' },
+      el('h3', {}, 'A vs B ', el('small', {}, "the difference of the runs' final values")), this.versusNote, this.versus);
     this.element = el('div', { class: 'runs', part: 'runs', hidden: '' },
       el('div', { class: 'row' },
         el('label', {}, 'charts show ', this.centre, ' with its 95 % interval'),
         el('label', {}, this.seedLines, ' seed lines'),
         el('label', {}, 'canvas shows ', this.shownSeed)),
+      this.compareRow,
       this.note,
-      el('h3', {}, 'Finals per seed ', el('small', {}, `mean of each run's last ${FINAL_RECORDS} records`)), this.finals);
+      this.versusBlock,
+      el('h3', {}, 'Finals per run ', el('small', {}, `mean of each run's last ${FINAL_RECORDS} records`)), this.finals);
     this.wanted = 1;
+    // The comparison the next lab is built with: `{path, a, b}` (a: undefined for the lab's
+    // own value), or null.
+    this.compare = null;
+  }
+
+  // The runs the experiment has: a run per seed, twice when comparing.
+  get total() {
+    return this.wanted * (this.compare ? 2 : 1);
+  }
+
+  // The comparison a `compare` attribute asks for (plan.js `parseCompare`; an Error naming
+  // `compare` otherwise, the comparison kept).
+  wantCompare(text) {
+    this.compare = parseCompare(text);
+    this.showCompare();
+    return this.compare;
+  }
+
+  // The comparison a build has: a link's, else the attribute's or control's.
+  compareFor(given) {
+    if (given) {
+      this.compare = given;
+      this.showCompare();
+    }
+    return this.compare;
+  }
+
+  // The compare control as `this.compare` says (the setting's option is added when the menu
+  // does not list it yet: a build reads the menu's settings from its lab).
+  showCompare() {
+    const path = this.compare?.path ?? '';
+    if (path && ![...this.compareSetting.options].some((o) => o.value === path)) this.compareSetting.add(new Option(path, path));
+    this.compareSetting.value = path;
+    this.compareB.value = this.compare ? valueText(this.compare.b) : '';
+    this.compareB.disabled = !this.compare && this.compareSetting.value === '';
+  }
+
+  // A setting was picked: B starts as the other truth value of a true/false one, blank (to be
+  // typed) otherwise; the lab is rebuilt once B is there ("nothing" rebuilds without one).
+  pickSetting() {
+    const path = this.compareSetting.value;
+    const a = valueAt(this.runSet?.infos[0]?.config, path);
+    this.compareA.textContent = path ? `A = ${valueText(a)} (the lab's)` : '';
+    this.compareB.disabled = path === '';
+    this.compareB.value = typeof a === 'boolean' ? String(!a) : '';
+    if (path === '' || this.compareB.value !== '') this.setCompare();
+    else this.compareB.focus();
+  }
+
+  // The compare control changed: the lab is rebuilt comparing its setting at B (or not at all).
+  setCompare() {
+    const path = this.compareSetting.value;
+    const text = this.compareB.value.trim();
+    if (path !== '' && text === '') return;
+    this.compare = path === '' ? null : { path, a: undefined, b: parseValue(text) };
+    if (this.total > MAX_RUNS) {
+      this.lab.showError(`compare: ${this.wanted} runs × 2 settings are over the ${MAX_RUNS} runs an experiment may hold`);
+      this.compare = null;
+      this.showCompare();
+      return;
+    }
+    this.lab.reset();
   }
 
   // The runs the next lab is built with: a whole number 1 ..= MAX_RUNS (an Error naming `runs`
@@ -77,7 +158,9 @@ export class RunsPanel {
     return this.wanted;
   }
 
-  // A saved lab continues with the runs it had: its count is kept beside its saves.
+  // A saved lab continues with the runs it had: its count is kept beside its saves. (A
+  // comparison continues on reload from its `compare` attribute, whose B runs save under keys
+  // naming it; one set with the control starts A's runs only.)
   remember(config) {
     if (!config.store) return;
     try {
@@ -110,7 +193,12 @@ export class RunsPanel {
     // One core is left to the page (its clock, drawing and the summary): on two cores, two busy
     // run workers made its frames 180 ms apart where one kept them at 16.7 ms (8 maze runs).
     const cores = navigator.hardwareConcurrency || 1;
-    this.runSet = new RunSet(this.url('./worker.js'), { runs, cores: Math.max(1, cores - 1), onRunFrame: (run, frame, info) => this.onRunFrame(run, frame, info) });
+    this.runSet = new RunSet(this.url('./worker.js'), {
+      runs,
+      cores: Math.max(1, cores - 1),
+      onRunFrame: (run, frame, info) => this.onRunFrame(run, frame, info),
+      plan: (plan) => this.summaries.runConfigs({ lab: this.curves().lab, ...plan }),
+    });
     this.records = new RunRecords(runs, this.curves().x);
     this.element.hidden = false;
     const { workerCount } = this.runSet;
@@ -118,8 +206,9 @@ export class RunsPanel {
     const share = runs === workerCount ? 'one run each'
       : workerCount === 1 ? `it steps the ${runs} runs one after another within every frame's budget`
         : `runs dealt out in turn (run i to worker i mod ${workerCount}), each worker stepping its ${least === most ? most : `${least} or ${most}`} runs one after another within every frame's budget`;
-    this.note.textContent = `${runs} runs in ${workerCount} worker${workerCount === 1 ? '' : 's'} (this browser reports ${cores} logical cores; one is left to the page): ${share}. `
-      + 'Every run is saved in this browser; on reload every run continues. The band and the finals are the package\'s Rust experiment summary of the runs\' recorded histories.';
+    const compared = this.compare ? ` (${runs / 2} seeds × 2 values of ${this.compare.path}, each run's config from the package's Rust plan)` : '';
+    this.note.textContent = `${runs} runs${compared} in ${workerCount} worker${workerCount === 1 ? '' : 's'} (this browser reports ${cores} logical cores; one is left to the page): ${share}. `
+      + 'Every run is saved in this browser; on reload every run continues. The bands, the finals and A vs B are the package\'s Rust experiment summary of the runs\' recorded histories.';
     return this.runSet;
   }
 
@@ -150,19 +239,45 @@ export class RunsPanel {
     this.bands = [];
     this.drawn = null;
     this.finals.replaceChildren();
+    this.versus.replaceChildren();
     if (!this.runSet) return;
-    this.shownSeed.replaceChildren(...this.runSet.seeds.map((seed, run) => new Option(`seed ${seed}${run === 0 ? ' (first run)' : ''}`, String(run))));
+    const letters = this.letters();
+    this.shownSeed.replaceChildren(...this.runSet.seeds.map((seed, run) => new Option(`${letters ? `${letters[this.runSet.settings[run].setting]} ` : ''}seed ${seed}${run === 0 ? ' (first run)' : ''}`, String(run))));
     this.shownSeed.value = String(this.runSet.shown);
+    this.listSettings();
+    const { sweep } = this.runSet;
+    this.versusBlock.hidden = !sweep;
+    this.versusNote.textContent = sweep ? `${sweep.path}: A = ${valueText(sweep.values[0])}, B = ${valueText(sweep.values[1])}; A − B of the runs' means with its 95 % bootstrap interval, and a permutation test's p that the two share one distribution (the package's Rust summary).` : '';
     this.buildBands();
     this.refreshSoon();
   }
 
-  // Each of the view's learning charts gets a band chart in its place.
+  // The settings the compare menu offers: those of the first run's effective config (Rust's),
+  // each with its value (A's).
+  listSettings() {
+    const config = this.runSet.infos[0]?.config;
+    const settings = comparableSettings(config);
+    const chosen = this.compare?.path ?? '';
+    this.compareSetting.replaceChildren(new Option('nothing', ''), ...settings.map(({ path, value }) => new Option(`${path} (${valueText(value)})`, path)));
+    this.showCompare();
+    const a = this.runSet.sweep?.values[0] ?? valueAt(config, chosen);
+    this.compareA.textContent = chosen ? `A = ${valueText(a)}${this.compare?.a === undefined ? " (the lab's)" : ''}` : '';
+  }
+
+  // The settings' names ('A', 'B') when comparing, else null.
+  letters() {
+    return this.runSet?.sweep ? LETTERS : null;
+  }
+
+  // Each of the view's learning charts gets a band chart in its place (a band per setting).
   buildBands() {
     const { x, charts } = this.curves();
+    const { sweep, settings } = this.runSet;
+    const groups = sweep ? sweep.values.map((v, s) => `${LETTERS[s]} (${valueText(v)})`) : [null];
+    const groupOf = settings?.map((s) => s.setting) ?? null;
     this.bands = charts.map(({ chart: live, metric }) => {
       const container = live.plot.root.parentElement;
-      const chart = new BandChart(container, { title: live.plot.root.querySelector('.u-title')?.textContent ?? metric, xLabel: x, seeds: this.runSet.seeds, shown: this.runSet.shown });
+      const chart = new BandChart(container, { title: live.plot.root.querySelector('.u-title')?.textContent ?? metric, xLabel: x, seeds: this.runSet.seeds, groups, groupOf, shown: this.runSet.shown });
       live.plot.root.after(chart.plot.root);
       live.plot.root.style.display = 'none';
       chart.showSeedLines(this.seedLines.checked);
@@ -189,11 +304,15 @@ export class RunsPanel {
   }
 
   // The Rust summary of the runs as they stand, for each learning chart's field: an
-  // experiment of the first run's effective config (less its seed) on the runs' seeds.
+  // experiment of the first run's effective config (less its seed) on the runs' seeds, with a
+  // comparison's sweep of its two values.
   request() {
     const { lab, x } = this.curves();
     const { seed: _, ...config } = this.runSet.infos[0]?.config ?? {};
-    const { seeds } = this.runSet;
+    const { sweep, settings } = this.runSet;
+    const runSeeds = [...this.runSet.seeds];
+    const runSettings = settings?.map((s) => s.setting) ?? runSeeds.map(() => 0);
+    const seeds = this.experimentSeeds();
     const steps = [...this.runSet.steps];
     // The summary worker keeps its own copy of the records: it is handed what is new, or all
     // of them when it is a new worker (the last one stopped).
@@ -203,7 +322,7 @@ export class RunsPanel {
       Object.assign(this.records, { id: nextRecordsId++, worker });
     }
     return {
-      lab, x, config, seeds, steps, metrics: this.bands.map((b) => b.metric),
+      lab, x, config, seeds, ...(sweep ? { sweep } : {}), runSeeds, runSettings, steps, metrics: this.bands.map((b) => b.metric),
       curveEvery: curveEvery(this.records.shortest), resamples: RESAMPLES, seed: 0, finalRecords: FINAL_RECORDS,
       records: this.records.id, news: this.records.news(),
     };
@@ -237,41 +356,40 @@ export class RunsPanel {
     }
   }
 
-  // The last summaries on the band charts and in the finals table.
+  // The last summaries on the band charts and in the tables. Each setting's curve has the
+  // record numbers its own runs have all reached; the chart's x is every setting's, in order,
+  // and a setting has no point where its curve has none.
   draw() {
     if (!this.drawn) return;
     const { summaries, records } = this.drawn;
     const centre = this.centre.value;
     this.bands.forEach((band, i) => {
-      const { x, points } = summaries[i].settings[0].curve;
+      const curves = summaries[i].settings.map((s) => s.curve);
+      const x = [...new Set(curves.flatMap((c) => c.x))].sort((a, b) => a - b);
       const interval = (p) => p[`${centre}_interval`];
-      band.chart.setData({
-        x,
-        centre: points.map((p) => p[centre]),
-        low: points.map((p) => interval(p).low),
-        high: points.map((p) => interval(p).high),
-        lines: this.runSet.seeds.map((_, run) => records.at(run, band.metric, x)),
-        label: centre === 'iqm' ? 'IQM' : 'mean',
+      const groups = curves.map(({ x: at, points }) => {
+        const byX = new Map(at.map((n, j) => [n, points[j]]));
+        const pick = (f) => x.map((n) => (byX.has(n) ? f(byX.get(n)) : null));
+        return { centre: pick((p) => p[centre]), low: pick((p) => interval(p).low), high: pick((p) => interval(p).high) };
       });
+      band.chart.setData({ x, groups, lines: this.runSet.seeds.map((_, run) => records.at(run, band.metric, x)), label: centre === 'iqm' ? 'IQM' : 'mean' });
     });
-    this.drawFinals(summaries);
+    const metrics = this.bands.map((b) => b.metric);
+    this.finals.replaceChildren(...finalsTable(summaries, metrics, { centre, shown: this.runSet.shown, letters: this.letters() }));
+    if (this.runSet.sweep) this.versus.replaceChildren(...comparisonTable(summaries, metrics));
   }
 
-  drawFinals(summaries) {
-    const settings = summaries.map((s) => s.settings[0]);
-    const head = el('tr', {}, el('th', {}, 'seed'), el('th', {}, 'records'), ...this.bands.map((b) => el('th', {}, b.metric)));
-    const rows = settings[0].runs.map((run, r) => el('tr', { class: r === this.runSet.shown ? 'current' : '' },
-      el('td', {}, String(run.seed)), el('td', {}, String(run.records)),
-      ...settings.map((s) => el('td', {}, fixed(s.runs[r].final_value)))));
-    const centre = this.centre.value;
-    const all = el('tr', { class: 'aggregate' }, el('th', {}, centre === 'iqm' ? 'IQM' : 'mean'), el('td', {}, ''),
-      ...settings.map(({ finals }) => el('td', {}, `${fixed(finals[centre])} [${fixed(finals[`${centre}_interval`].low)}, ${fixed(finals[`${centre}_interval`].high)}]`)));
-    this.finals.replaceChildren(el('thead', {}, head), el('tbody', {}, ...rows, all));
+  // The experiment's seeds, each once (a comparison runs each on both settings).
+  experimentSeeds() {
+    const { seeds, sweep } = this.runSet;
+    return sweep ? seeds.slice(0, seeds.length / 2) : [...seeds];
   }
 
-  // The experiment a shared link carries: its seeds.
+  // The experiment a shared link carries: its seeds, and a comparison's sweep of its two values.
   shared() {
-    return this.runSet ? { seeds: [...this.runSet.seeds] } : undefined;
+    if (!this.runSet) return undefined;
+    const { sweep } = this.runSet;
+    return { seeds: this.experimentSeeds(), ...(sweep ? { sweep: { path: sweep.path, values: [...sweep.values] } } : {}) };
   }
 
   stop() {

@@ -1,27 +1,38 @@
 // An experiment's runs behind the one-worker interface the element talks to (postMessage,
 // onmessage, onerror, onmessageerror, terminate), so the element's clock, requests, Pause and
-// Reset work on every run at once. Each run is the task's lab on its own seed, in one of at most
-// `cores` module workers (www/worker.js, one wasm instance each; the panel gives
-// `navigator.hardwareConcurrency - 1`, at least 1, leaving a core to the page); with
-// more runs than workers a worker holds several (run i in worker i mod workers, plan.js) and
-// steps them in turn, each with its share of the frame's budget.
+// Reset work on every run at once. Each run is the task's lab on its own seed (and, with a
+// comparison, its own value of the compared setting), in one of at most `cores` module workers
+// (www/worker.js, one wasm instance each; the panel gives `navigator.hardwareConcurrency - 1`,
+// at least 1, leaving a core to the page); with more runs than workers a worker holds several
+// (run i in worker i mod workers, plan.js) and steps them in turn, each with its share of the
+// frame's budget.
 //
 // Every request goes to every run: `init` builds run i on seed i of the experiment (the first
 // run's seed, then the next ones: plan.js `runSeeds`), `advance` runs each, a `command` runs on
 // each (so a maze edit or an import applies to the whole experiment) and is answered with the
 // shown run's result, except `historyCsv`, answered with every run's rows (run and seed columns
-// first). The reply the element gets is the shown run's; every run's frames go to `onRunFrame`
-// first, where the experiment panel keeps their records. A failure of any run fails the request,
-// naming the run and its seed; a worker that dies takes the experiment with it.
+// first). With a comparison (`init`'s `compare`: a setting's path and B's value) there are two
+// runs per seed, A's (the lab's own value) then B's, and each run's config is the Rust plan's
+// (`plan`, the package's `Experiment.runConfigs` over the first run's effective config). The
+// reply the element gets is the shown run's; every run's frames go to `onRunFrame` first, where
+// the experiment panel keeps their records. A failure of any run fails the request, naming the
+// run and its seed; a worker that dies takes the experiment with it.
 import { startModuleWorker } from '../module-worker.js';
-import { assignRuns, mergeRunCsv, runSeeds, runStore } from './plan.js';
+import { assignRuns, mergeRunCsv, runSeeds, runStore, valueAt } from './plan.js';
 
 export class RunSet {
-  // `url`: the lab worker's module; `runs`: how many; `cores`: how many workers at most;
-  // `onRunFrame(run, frame, info)`: every frame of every run, before the shown one is answered.
-  constructor(url, { runs, cores, onRunFrame }) {
+  // `url`: the lab worker's module; `runs`: how many (seeds × settings); `cores`: how many
+  // workers at most; `onRunFrame(run, frame, info)`: every frame of every run, before the shown
+  // one is answered; `plan({config, seeds, sweep})`: resolves to each run's `{setting, value,
+  // seed, config}` as the Rust plan builds them (needed for a comparison).
+  constructor(url, { runs, cores, onRunFrame, plan = null }) {
     this.runs = runs;
     this.seeds = null;
+    // With a comparison: its setting's path and both values, and each run's setting (index and
+    // value); null without.
+    this.sweep = null;
+    this.settings = null;
+    this.plan = plan;
     // Counts the labs built: a reply of an earlier lab's request (an advance still in flight at
     // a Reset) does not reach the new lab's records.
     this.generation = 0;
@@ -63,23 +74,63 @@ export class RunSet {
   }
 
   // The first run, then the others on the seeds after its (or on `message.seeds`, a link's),
-  // each restoring its own save when the lab continues one.
-  async init({ seeds: given = null, ...message }) {
+  // each restoring its own save when the lab continues one. With `compare`, the first run only
+  // says what the lab's effective config and seed are; then every run (the first again) is
+  // built from the Rust plan's config for it.
+  async init({ seeds: given = null, compare = null, ...message }) {
     this.generation++;
     this.steps.fill(0);
+    this.sweep = null;
+    this.settings = null;
     const { config } = message;
-    const seeded = (run, seed) => ({ ...config, ...(seed === undefined ? {} : { seed }), store: runStore(config.store ?? null, run) });
-    const first = await this.toRun(0, { ...message, config: seeded(0, given?.[0]) });
+    const store = config.store ?? null;
+    const seeded = (run, seed) => ({ ...config, ...(seed === undefined ? {} : { seed }), store: runStore(store, run) });
+    const first = await this.toRun(0, { ...message, config: seeded(0, given?.[0]) }, { probe: Boolean(compare) });
     if (first.type === 'error') {
       this.answer(message.id, this.named(0, first));
       return;
     }
-    const seeds = given ?? runSeeds(first.info.config.seed, this.runs);
-    const rest = await Promise.all(seeds.slice(1).map((seed, i) => this.toRun(i + 1, { ...message, config: seeded(i + 1, seed) })));
-    const replies = [first, ...rest];
+    const perSetting = compare ? this.runs / 2 : this.runs;
+    const seeds = given ?? runSeeds(first.info.config.seed, perSetting);
+    let replies;
+    if (compare) {
+      replies = await this.initCompared(message, compare, first.info.config, seeds, store);
+      if (!replies) return;
+    } else {
+      const rest = await Promise.all(seeds.slice(1).map((seed, i) => this.toRun(i + 1, { ...message, config: seeded(i + 1, seed) })));
+      replies = [first, ...rest];
+    }
     // A restored run carries the seed it was saved with.
-    this.seeds = replies.map((r, run) => r.info?.config?.seed ?? seeds[run]);
+    const planned = this.settings ? this.settings.map((s) => s.seed) : seeds;
+    this.seeds = replies.map((r, run) => r.info?.config?.seed ?? planned[run]);
     this.answer(message.id, this.combine(message, replies));
+  }
+
+  // Every run of a comparison of `compare.path` at A (the lab's own value in `effective`, or a
+  // link's) and B, from the Rust plan's configs: each run's lab config (the sweep's value set by
+  // Rust) over the page's own entries (`store`, `restore`, the crawler's `budget`), which the
+  // Rust lab config does not hold. Resolves to the replies, or null after answering an error.
+  async initCompared(message, { path, a, b }, effective, seeds, store) {
+    const { seed: _, ...config } = effective;
+    const values = [a === undefined ? valueAt(effective, path) : a, b];
+    let planned;
+    try {
+      planned = await this.plan({ config, seeds, sweep: { path, values } });
+    } catch (err) {
+      this.answer(message.id, { type: 'error', message: `compare: ${err.message}`, fatal: false, kind: 'config', field: 'compare' });
+      return null;
+    }
+    if (planned.length !== this.runs) {
+      this.answer(message.id, { type: 'error', message: `compare: the plan has ${planned.length} runs, not the ${this.runs} asked for`, fatal: false, kind: 'config', field: 'compare' });
+      return null;
+    }
+    this.sweep = { path, values };
+    this.settings = planned.map(({ setting, value, seed }) => ({ setting, value, seed }));
+    const runStoreOf = (run, setting, value) => runStore(store, run, setting === 0 ? null : { path, value });
+    return Promise.all(planned.map((run, i) => this.toRun(i, {
+      ...message,
+      config: { ...message.config, ...run.config, store: runStoreOf(i, run.setting, run.value) },
+    })));
   }
 
   // The build was refused (the first run's error): the runs keep their labs, and the replies
@@ -94,10 +145,11 @@ export class RunSet {
 
   // Sends `message` to one run; resolves to its reply (an error reply too), after its frame has
   // gone to `onRunFrame`.
-  toRun(run, message) {
+  // `probe`: a reply only read for its info (a comparison's first build), kept from the records.
+  toRun(run, message, { probe = false } = {}) {
     const id = this.nextId++;
     return new Promise((resolve) => {
-      this.pending.set(id, { run, resolve, generation: this.generation });
+      this.pending.set(id, { run, resolve, generation: probe ? null : this.generation });
       this.workers[this.workerOf[run]].postMessage({ ...message, id, run });
     });
   }
@@ -121,7 +173,7 @@ export class RunSet {
     const failure = failed >= 0 ? failed : replies.findIndex((r) => r.type === 'error');
     if (failure >= 0) return this.named(failure, replies[failure]);
     const shown = replies[this.shown];
-    if (message.type === 'command' && message.name === 'historyCsv') return { ...shown, result: mergeRunCsv(replies.map((r) => r.result), this.seeds) };
+    if (message.type === 'command' && message.name === 'historyCsv') return { ...shown, result: mergeRunCsv(replies.map((r) => r.result), this.seeds, this.settings) };
     return shown;
   }
 

@@ -32,21 +32,32 @@ function flatRecords(columns, fields, count) {
 }
 
 // `wasm`: the package's exports; `request`: the panel's (runs/panel.js `request()`): `lab`, the
-// first run's lab `config` less its seed, `seeds`, `metrics`, `curveEvery`, `resamples`,
-// `finalRecords`, `seed`, and `runs` (each `{seed, steps, first, fields: {name: values}}`);
-// `fields`: the lab's record fields (recordFields, which it calls without them).
+// first run's lab `config` less its seed, `seeds` (the experiment's, each once), `sweep` (a
+// comparison's `{path, values}`, or none), `metrics`, `curveEvery`, `resamples`,
+// `finalRecords`, `seed`, and `runs` (each `{setting, seed, steps, first, fields: {name:
+// values}}`); `fields`: the lab's record fields (recordFields, which it calls without them).
 export function summarize(wasm, request, fields = null) {
   if (typeof wasm.Experiment?.summarizeRuns !== 'function') {
     throw new Error('this build of the package has no Experiment.summarizeRuns (the Rust experiment summary over recorded runs), so no band is drawn');
   }
-  const { lab, config, seeds, metrics, curveEvery, resamples, finalRecords, seed, runs } = request;
+  const { lab, config, seeds, sweep, metrics, curveEvery, resamples, finalRecords, seed, runs } = request;
   const order = fields ?? recordFields(wasm, lab, config, seeds[0]);
-  const recorded = runs.map(({ seed: runSeed, steps, first, fields: columns }) => {
+  const recorded = runs.map(({ setting = 0, seed: runSeed, steps, first, fields: columns }) => {
     const count = Math.min(...order.map((f) => columns[f]?.length ?? 0));
-    return { setting: 0, seed: runSeed, steps, first, fields: order, values: flatRecords(columns, order, count) };
+    return { setting, seed: runSeed, steps, first, fields: order, values: flatRecords(columns, order, count) };
   });
   return metrics.map((metric) => wasm.Experiment.summarizeRuns(
-    { lab, config, seeds, metric, curve_every: curveEvery, resamples, permutations: resamples, final_records: finalRecords, seed },
+    { lab, config, seeds, ...(sweep ? { sweep } : {}), metric, curve_every: curveEvery, resamples, permutations: resamples, final_records: finalRecords, seed },
     recorded,
   ));
+}
+
+// Each run of a comparison as the package's Rust plan builds it (`Experiment.runConfigs`):
+// `{setting, value, seed, config}`, setting by setting, seeds in order. `plan`: `lab`, the lab
+// `config` less its seed, `seeds` and `sweep` (`{path, values}`).
+export function runConfigs(wasm, { lab, config, seeds, sweep }) {
+  if (typeof wasm.Experiment?.runConfigs !== 'function') {
+    throw new Error('this build of the package has no Experiment.runConfigs (the Rust plan of a sweep\'s runs), so no comparison is run');
+  }
+  return wasm.Experiment.runConfigs({ lab, config, seeds, sweep });
 }

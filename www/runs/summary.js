@@ -1,7 +1,7 @@
 // The page's way to the Rust experiment summary (summary-worker.js): `summarize(request)`
-// resolves to what the package's summary of those recorded runs is, or rejects with why not.
-// The panel sends one request at a time, in order (each hands on the records new since the
-// last).
+// resolves to what the package's summary of those recorded runs is, or rejects with why not;
+// `runConfigs(plan)` to each run's config as the package's plan builds it. The panel sends one
+// summary request at a time, in order (each hands on the records new since the last).
 import { startModuleWorker } from '../module-worker.js';
 
 export class Summaries {
@@ -27,7 +27,7 @@ export class Summaries {
       const waiter = this.pending.get(data.id);
       this.pending.delete(data.id);
       if (data.error) waiter?.reject(new Error(data.error));
-      else waiter?.resolve(data.summary);
+      else waiter?.resolve(data.result);
     };
     this.worker.onerror = (e) => {
       e.preventDefault?.();
@@ -38,11 +38,20 @@ export class Summaries {
   }
 
   summarize(request) {
+    return this.ask({ request });
+  }
+
+  // `plan`: `{lab, config, seeds, sweep}` (summarize.js `runConfigs`).
+  runConfigs(plan) {
+    return this.ask({ plan });
+  }
+
+  ask(message) {
     this.ensure();
     const id = this.nextId++;
     return new Promise((resolve, reject) => {
       this.pending.set(id, { resolve, reject });
-      this.worker.postMessage({ id, request });
+      this.worker.postMessage({ id, ...message });
     });
   }
 

@@ -4,7 +4,7 @@
 
 // One CSV cell: numbers as JavaScript prints them (shortest round-trip form, so a value reads
 // back bit for bit), booleans as 1/0, text quoted when it holds a comma, quote or line break.
-function cell(value) {
+export function cell(value) {
   if (value === null || value === undefined) return '';
   if (typeof value === 'boolean') return value ? '1' : '0';
   const text = String(value);

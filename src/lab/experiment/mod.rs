@@ -43,7 +43,7 @@ pub use aggregate::{
     initial_value, reached, stream,
 };
 pub use checkpoints::{CHECKPOINT_FIELDS, Checkpoint, checkpoint_info, checkpoint_records};
-pub use plan::{ExperimentPlan, RecordedRun};
+pub use plan::{ExperimentPlan, PlannedRun, RecordedRun};
 pub use summary::{
     Curve, ExperimentSummary, RunHistory, RunSummary, SettingSummary, SweepComparison, summarise,
 };

@@ -6,6 +6,7 @@
 //! summary bit for bit.
 
 use serde::{Deserialize, Serialize};
+use serde_json::Value;
 
 use super::summary::{ExperimentSummary, RunHistory, summarise};
 use super::{ExperimentConfig, MAX_RUNS, Setting, sweep};
@@ -49,6 +50,24 @@ impl ExperimentPlan {
     /// The first setting's lab info (every run's clock and record layout are alike).
     pub fn info(&self) -> &LabInfo {
         &self.info
+    }
+
+    /// Every run as a process that trains it elsewhere builds it (the page's workers), in the
+    /// order an [`Experiment`](super::Experiment) holds them: setting by setting, the seeds in
+    /// the config's order within each.
+    pub fn runs(&self) -> Vec<PlannedRun> {
+        let mut runs = Vec::with_capacity(self.settings.len() * self.config.seeds.len());
+        for (setting, s) in self.settings.iter().enumerate() {
+            for &seed in &self.config.seeds {
+                let mut config = s.config.clone();
+                // `validate` has checked that the config is an object without a seed.
+                if let Value::Object(fields) = &mut config {
+                    fields.insert("seed".into(), seed.into());
+                }
+                runs.push(PlannedRun { setting, value: s.value.clone(), seed, config });
+            }
+        }
+        runs
     }
 
     /// The config and its parts, for the experiment built from it.
@@ -134,6 +153,21 @@ impl ExperimentPlan {
         }
         Ok(summarise(&self.config, &self.info, &self.settings, &ordered))
     }
+}
+
+/// One run of a plan, as a process that trains it elsewhere builds it ([`ExperimentPlan::runs`]):
+/// the lab config with the sweep's setting set by the experiment, not by the caller.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PlannedRun {
+    /// Its setting's index (0 without a sweep; the sweep value's index with one).
+    pub setting: usize,
+    /// The sweep's value for it (`None` without a sweep).
+    pub value: Option<Value>,
+    /// Its seed: one of the experiment's.
+    pub seed: u64,
+    /// The lab config to build it from: its setting's config with `seed` set to its seed.
+    pub config: Value,
 }
 
 /// One run's records as a process that trained it elsewhere hands them over: what a lab's
