@@ -9,7 +9,7 @@ mod bless;
 
 use serde_json::json;
 use snakelab::error::Error;
-use snakelab::lab::Lab;
+use snakelab::lab::LabKind;
 use snakelab::lab::experiment::{
     Experiment, ExperimentConfig, ExperimentPlan, Goal, RecordedRun, Sweep, Threshold,
 };
@@ -63,12 +63,17 @@ fn recorded_runs_in_any_order_give_the_experiments_summary_bit_for_bit() {
 }
 
 /// The page's way: each run built from its planned config (the sweep's value set by the crate,
-/// the seed in the config), trained on its own, then summarised: the experiment's summary.
+/// the seed in the config), trained on its own, then summarised: the experiment's summary. The
+/// shared experiment, whose two learning rates end apart (`max_steps` 400 is not reached by
+/// every run), so the comparison is about something.
 #[test]
 fn runs_built_from_the_planned_configs_give_the_experiments_summary() {
-    let mut experiment = Experiment::new(swept()).unwrap();
-    experiment.advance(2_000).unwrap();
-    let plan = ExperimentPlan::new(swept()).unwrap();
+    let (config, advance) = shared();
+    let mut experiment = Experiment::new(config.clone()).unwrap();
+    for &steps in &advance {
+        experiment.advance(steps).unwrap();
+    }
+    let plan = ExperimentPlan::new(config.clone()).unwrap();
     let planned = plan.runs();
     let order: Vec<(usize, u64)> = planned.iter().map(|r| (r.setting, r.seed)).collect();
     let ids: Vec<_> = (0..experiment.run_count()).map(|i| experiment.run_id(i).unwrap()).collect();
@@ -76,25 +81,30 @@ fn runs_built_from_the_planned_configs_give_the_experiments_summary() {
     let mut recorded = Vec::new();
     for run in &planned {
         assert_eq!(run.config["learning"]["learning_rate"], *run.value.as_ref().unwrap());
-        assert_eq!(run.config["max_steps"], json!(200), "the caller's config is kept");
+        assert_eq!(run.config["max_steps"], json!(400), "the caller's config is kept");
+        assert_eq!(run.config["env"]["encoding"], json!("position"), "the caller's config is kept");
         assert_eq!(run.config["seed"], json!(run.seed));
         // Built as the page builds a run: from the config alone, its seed in it.
-        let mut lab = snakelab::lab::LabKind::Maze.build(&run.config.to_string(), run.seed).unwrap();
-        lab.advance(2_000).unwrap();
-        recorded.push(RecordedRun::new(run.setting, run.seed, 2_000, &lab.records_since(0)));
+        let mut lab = LabKind::Maze.build(&run.config.to_string(), run.seed).unwrap();
+        for &steps in &advance {
+            lab.advance(steps).unwrap();
+        }
+        let steps = u64::try_from(advance.iter().sum::<usize>()).unwrap();
+        recorded.push(RecordedRun::new(run.setting, run.seed, steps, &lab.records_since(0)));
     }
-    let got = serde_json::to_string(&plan.summarise(&recorded).unwrap()).unwrap();
+    let summary = plan.summarise(&recorded).unwrap();
+    let got = serde_json::to_string(&summary).unwrap();
     assert_eq!(got, serde_json::to_string(&experiment.summary()).unwrap());
     // Settings swapped, the comparison's sign flips: the values are where the runs say.
-    let comparison = &plan.summarise(&recorded).unwrap().comparisons[0];
+    let comparison = &summary.comparisons[0];
+    assert_ne!(comparison.finals.difference, 0.0, "two learning rates, one final value");
     let swapped: Vec<RecordedRun> =
         recorded.iter().cloned().map(|r| RecordedRun { setting: 1 - r.setting, ..r }).collect();
     let flipped = &plan.summarise(&swapped).unwrap().comparisons[0];
     assert_eq!(flipped.finals.difference, -comparison.finals.difference);
-    assert_ne!(comparison.finals.difference, 0.0, "two learning rates, one final value");
     // A path that is no setting is refused by the plan, naming it.
     let bad = Sweep { path: "learning.rate".into(), values: vec![json!(0.1), json!(0.2)] };
-    let bad = ExperimentConfig { sweep: Some(bad), ..swept() };
+    let bad = ExperimentConfig { sweep: Some(bad), ..config };
     assert_eq!(field(ExperimentPlan::new(bad).err().unwrap()), "sweep.path");
 }
 
