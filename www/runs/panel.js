@@ -227,7 +227,7 @@ export class RunsPanel {
 
   // The config was refused: the old lab trains on, with its records.
   buildFailed() {
-    if (this.runSet && this.previous?.records.length === this.runSet.runs) this.records = this.previous;
+    if (this.runSet && this.previous?.runs.length === this.runSet.runs) this.records = this.previous;
     this.runSet?.keepLab();
   }
 
