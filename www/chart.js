@@ -201,9 +201,9 @@ export class BandChart {
     }
   }
 
-  // `x`, each group's centre and its interval (`groups[g]`: `{centre, low, high}` at each x,
-  // null where the group has no point), and each run's values at the same x (`lines`, one array
-  // per run); `label` names the centre (`mean` or `IQM`).
+  // `x`, each group's centre and its interval (`groups[g]`: `{centre, low, high}` at each x),
+  // and each run's values at the same x (`lines`, one array per run, null where the run has
+  // none); `label` names the centre (`mean` or `IQM`).
   setData({ x, groups, lines, label }) {
     groups.forEach((_, g) => {
       this.plot.series[1 + 3 * g].label = this.groups.length > 1 ? `${this.groups[g]} ${label}` : label;

@@ -122,19 +122,21 @@ test(`compare="${COMPARE}" on the maze: A and B runs from the Rust plan, A vs B 
     assert.equal(summary.sweep, 'learning.learning_rate');
     const { finals } = summary.comparisons[0];
     assert.deepEqual([summary.comparisons[0].a_value, summary.comparisons[0].b_value], [a, 0.5]);
-    assert.deepEqual(drawn.versus[i], [drawn.bands[i].metric, fixed(finals.difference), `[${fixed(finals.interval.low)}, ${fixed(finals.interval.high)}]`, finals.p < 0.001 ? finals.p.toExponential(1) : finals.p.toPrecision(3), '3 vs 3'],
+    assert.deepEqual(drawn.versus[i], [drawn.bands[i].metric, fixed(finals.difference), `[${fixed(finals.interval.low)}, ${fixed(finals.interval.high)}]`, finals.p < 0.001 ? finals.p.toExponential(1) : finals.p.toPrecision(3), '3\u00a0vs\u00a03'],
       `${drawn.bands[i].metric}: A vs B`);
     assert.ok(finals.interval.low <= finals.difference && finals.difference <= finals.interval.high, JSON.stringify(finals));
     assert.ok(finals.p > 0 && finals.p <= 1, `p ${finals.p}`);
-    // Each setting's band in its own colour is that setting's curve.
+    // Each setting's band in its own colour is that setting's curve, over the record numbers
+    // both settings' curves have (what every run has reached).
     const band = drawn.bands[i];
     assert.equal(band.groups.length, 2);
     assert.equal(band.legend, `A (${a})B (0.5)`);
+    const [shorter] = summary.settings.map((s) => s.curve.x).sort((p, q) => p.length - q.length);
+    assert.ok(shorter.length >= 2, `${band.metric}: ${shorter.length} points`);
+    assert.deepEqual(band.x, shorter, `${band.metric}: the x both settings' curves have`);
     summary.settings.forEach(({ curve }, s) => {
-      assert.ok(curve.x.length >= 2, `${band.metric} ${s}: ${curve.x.length} points`);
-      curve.x.forEach((n, j) => {
-        const at = band.x.indexOf(n);
-        assert.ok(at >= 0, `${band.metric}: no x ${n}`);
+      band.x.forEach((n, at) => {
+        const j = curve.x.indexOf(n);
         assert.deepEqual([band.groups[s].centre[at], band.groups[s].low[at], band.groups[s].high[at]],
           [curve.points[j].iqm, curve.points[j].iqm_interval.low, curve.points[j].iqm_interval.high], `${band.metric} setting ${s} at ${n}`);
       });

@@ -357,19 +357,21 @@ export class RunsPanel {
   }
 
   // The last summaries on the band charts and in the tables. Each setting's curve has the
-  // record numbers its own runs have all reached; the chart's x is every setting's, in order,
-  // and a setting has no point where its curve has none.
+  // record numbers its own runs have all reached; the chart's x is those every setting's curve
+  // has, so a comparison's bands span what every run has reached, as one setting's band does
+  // (a setting far ahead would otherwise squeeze the other's learning into the chart's left
+  // edge).
   draw() {
     if (!this.drawn) return;
     const { summaries, records } = this.drawn;
     const centre = this.centre.value;
     this.bands.forEach((band, i) => {
       const curves = summaries[i].settings.map((s) => s.curve);
-      const x = [...new Set(curves.flatMap((c) => c.x))].sort((a, b) => a - b);
+      const x = curves[0].x.filter((n) => curves.every((c) => c.x.includes(n)));
       const interval = (p) => p[`${centre}_interval`];
       const groups = curves.map(({ x: at, points }) => {
         const byX = new Map(at.map((n, j) => [n, points[j]]));
-        const pick = (f) => x.map((n) => (byX.has(n) ? f(byX.get(n)) : null));
+        const pick = (f) => x.map((n) => f(byX.get(n)));
         return { centre: pick((p) => p[centre]), low: pick((p) => interval(p).low), high: pick((p) => interval(p).high) };
       });
       band.chart.setData({ x, groups, lines: this.runSet.seeds.map((_, run) => records.at(run, band.metric, x)), label: centre === 'iqm' ? 'IQM' : 'mean' });

@@ -41,13 +41,14 @@ export function finalsTable(summaries, metrics, { centre, shown, letters }) {
 // The "A vs B" table: per metric, A's final values against B's (the summary's first
 // comparison: A − B of the runs' means, its 95 % bootstrap interval, the permutation p).
 export function comparisonTable(summaries, metrics) {
-  const head = el('tr', {}, el('th', {}, 'metric'), el('th', {}, 'A − B'), el('th', {}, '95 % interval'), el('th', {}, 'p'), el('th', {}, 'runs'));
+  // No-break spaces: a narrow lab wraps the table's other cells, not these short phrases.
+  const head = el('tr', {}, el('th', {}, 'metric'), el('th', {}, 'A\u00a0−\u00a0B'), el('th', {}, '95\u00a0% interval'), el('th', {}, 'p'), el('th', {}, 'runs'));
   const rows = summaries.map((summary, i) => {
     const { finals } = summary.comparisons[0];
     return el('tr', {},
       el('th', {}, metrics[i]), el('td', {}, fixed(finals.difference)),
       el('td', {}, `[${fixed(finals.interval.low)}, ${fixed(finals.interval.high)}]`),
-      el('td', {}, pValue(finals.p)), el('td', {}, `${finals.runs_a} vs ${finals.runs_b}`));
+      el('td', {}, pValue(finals.p)), el('td', {}, `${finals.runs_a}\u00a0vs\u00a0${finals.runs_b}`));
   });
   return [el('thead', {}, head), el('tbody', {}, ...rows)];
 }
