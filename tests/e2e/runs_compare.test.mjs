@@ -131,9 +131,12 @@ test(`compare="${COMPARE}" on the maze: A and B runs from the Rust plan, A vs B 
     const band = drawn.bands[i];
     assert.equal(band.groups.length, 2);
     assert.equal(band.legend, `A (${a})B (0.5)`);
-    const [shorter] = summary.settings.map((s) => s.curve.x).sort((p, q) => p.length - q.length);
-    assert.ok(shorter.length >= 2, `${band.metric}: ${shorter.length} points`);
-    assert.deepEqual(band.x, shorter, `${band.metric}: the x both settings' curves have`);
+    // (A curve is every k-th record number and its last, so the shorter one's last may be
+    // missing from the other.)
+    const [shorter, longer] = summary.settings.map((s) => s.curve.x).sort((p, q) => p.length - q.length);
+    assert.ok(shorter.length >= 3, `${band.metric}: ${shorter.length} points`);
+    assert.deepEqual(band.x, shorter.filter((n) => longer.includes(n)), `${band.metric}: the x both settings' curves have`);
+    assert.deepEqual(band.x.slice(0, shorter.length - 1), shorter.slice(0, -1), `${band.metric}: the shorter curve's x but its last`);
     summary.settings.forEach(({ curve }, s) => {
       band.x.forEach((n, at) => {
         const j = curve.x.indexOf(n);
