@@ -4,7 +4,8 @@
 // "A vs B" table are the package's summary of exactly the runs' histories (computed again here
 // in Node from the CSV, which has a setting column); the B runs learn as the package's own
 // Experiment of that sweep does; Pause stops every run, Reset starts them over, a link carries
-// the sweep; a bad comparison is named. Then the pictures, desktop and 390 px wide, and axe-core.
+// the sweep; a bad comparison is named. Stepped alike, the page's summaries are the package's
+// Experiment's summary() whole. Then the pictures, desktop and 390 px wide, and axe-core.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { createRequire } from 'node:module';
@@ -185,6 +186,40 @@ test(`compare="${COMPARE}" on the maze: A and B runs from the Rust plan, A vs B 
   await lab.getByRole('button', { name: 'Reset', exact: true }).click();
   await page.waitForFunction(() => document.querySelector('snake-lab').runsPanel.records?.runs.every((r) => r.count === 0) && !document.querySelector('snake-lab').building);
   assert.deepEqual(await page.evaluate(() => document.querySelector('snake-lab').runsPanel.runSet.sweep), set.sweep);
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+// The same experiment trained twice: in the page (each run a lab of its own, from the Rust plan's
+// config for it, in the page's workers) and in Node by the package's own Experiment, every run
+// the same steps in the same advances. The page's summaries (bands, finals, A vs B) are then the
+// Experiment's summary() whole, number for number.
+test('stepped alike, the page\'s summaries and A vs B equal the package Experiment\'s summary()', { timeout: 240000 }, async () => {
+  const { page, problems } = await labPage(`runs="3" compare="${COMPARE}"`);
+  await built(page);
+  const advances = Array(10).fill(1000);
+  for (const steps of advances) {
+    await page.evaluate((n) => document.querySelector('snake-lab').request({ type: 'advance', steps: n, greedy: false, budgetMs: 600000 }), steps);
+  }
+  await drawnNow(page);
+  const drawn = await page.evaluate(() => {
+    const panel = document.querySelector('snake-lab').runsPanel;
+    const { news: _, ...request } = panel.drawn.request;
+    return { request, summaries: panel.drawn.summaries, versus: [...panel.versus.tBodies[0].rows].map((r) => [...r.cells].map((c) => c.textContent)) };
+  });
+  const { lab, config, seeds, sweep, metrics, curveEvery, resamples, finalRecords, seed, steps } = drawn.request;
+  assert.deepEqual(steps, Array(6).fill(10000), 'every run took the steps asked for');
+  assert.deepEqual(sweep.values[1], 0.5);
+  const own = metrics.map((metric) => {
+    const experiment = new wasm.Experiment({ lab, config, seeds, sweep, metric, curve_every: curveEvery, resamples, permutations: resamples, final_records: finalRecords, seed });
+    for (const n of advances) experiment.advance(n);
+    const summary = experiment.summary();
+    experiment.free();
+    return summary;
+  });
+  assert.deepStrictEqual(drawn.summaries, own, "the page's summaries are not the Experiment's");
+  own.forEach((summary, i) => assert.equal(drawn.versus[i][1], fixed(summary.comparisons[0].finals.difference), `${metrics[i]}: A − B`));
+  assert.ok(own.some((s) => s.comparisons[0].finals.difference !== 0), 'the two learning rates end alike: a comparison of nothing');
   assert.deepEqual(problems, []);
   await page.close();
 });
