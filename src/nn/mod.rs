@@ -4,14 +4,18 @@
 
 pub mod activation;
 pub mod adam;
+pub mod batch_renorm;
 pub mod dist;
 mod elementwise;
 pub mod gemm;
 pub mod loss;
 pub mod mlp;
 pub mod nets;
+pub mod renorm_critic;
 
 pub use activation::Activation;
 pub use adam::{Adam, AdamState};
 pub use mlp::{Mlp, Tape, polyak};
+pub use batch_renorm::{BatchRenorm, NormMode, RenormSettings};
 pub use nets::{Actor, Critic, Exploration, QNet};
+pub use renorm_critic::RenormCritic;
