@@ -105,7 +105,8 @@ fn renormalised_training_gradients_hold_r_and_d_constant_clipped_or_not() {
     layer.restore(&state).unwrap();
     assert!(!layer.warming_up());
     let tape = check_layer(&layer, NormMode::Train, 9, 2);
-    let clipped = |v: f32, bound: f32| (v.abs() - bound).abs() < 1e-6 || (v - 1.0 / bound).abs() < 1e-6;
+    let clipped =
+        |v: f32, bound: f32| (v.abs() - bound).abs() < 1e-6 || (v - 1.0 / bound).abs() < 1e-6;
     let r_clipped = tape.r().iter().filter(|&&r| clipped(r, SETTINGS.r_max)).count();
     let d_clipped = tape.d().iter().filter(|&&d| clipped(d, SETTINGS.d_max)).count();
     assert!(r_clipped > 0 && r_clipped < 6, "r {:?}", tape.r());
@@ -145,13 +146,21 @@ fn a_training_pass_moves_the_running_statistics_only_when_committed() {
 /// The critic's function in f64, read from its parameter vector (layout in its docs), with
 /// every normalisation in training with `r = 1, d = 0` (the warm-up) or in evaluation with the
 /// critic's running statistics.
-fn critic_ref(critic: &RenormCritic, hidden: &[usize], train: bool, p: &[f64], x: &[f64]) -> Vec<f64> {
-    let widths: Vec<usize> = std::iter::once(critic.inputs()).chain(hidden.iter().copied()).collect();
+fn critic_ref(
+    critic: &RenormCritic,
+    hidden: &[usize],
+    train: bool,
+    p: &[f64],
+    x: &[f64],
+) -> Vec<f64> {
+    let widths: Vec<usize> =
+        std::iter::once(critic.inputs()).chain(hidden.iter().copied()).collect();
     let batch = x.len() / widths[0];
     let eps = SETTINGS.eps as f64;
     let norm = |l: usize, x: &[f64], at: usize| {
         let n = widths[l];
-        let (rm, rv) = (f64s(critic.norms()[l].running_mean()), f64s(critic.norms()[l].running_var()));
+        let (rm, rv) =
+            (f64s(critic.norms()[l].running_mean()), f64s(critic.norms()[l].running_var()));
         let (ones, zeros) = (vec![1.0; n], vec![0.0; n]);
         let reference = NormRef {
             n,
@@ -176,7 +185,9 @@ fn critic_ref(critic: &RenormCritic, hidden: &[usize], train: bool, p: &[f64], x
         at += 2 * o;
     }
     let last = widths[widths.len() - 1];
-    (0..batch).map(|r| (0..last).map(|k| cur[r * last + k] * p[at + k]).sum::<f64>() + p[at + last]).collect()
+    (0..batch)
+        .map(|r| (0..last).map(|k| cur[r * last + k] * p[at + k]).sum::<f64>() + p[at + last])
+        .collect()
 }
 
 fn check_critic(mode: NormMode, seed: u64) {
@@ -216,7 +227,8 @@ fn check_critic(mode: NormMode, seed: u64) {
     critic.backward(&mut tape, &upstream, Some(&mut grads), Some(&mut d_act));
     assert_close("critic parameter gradient", &grads, &finite_diff(&p0, |p| loss(p, &x)));
     let fd_x = finite_diff(&x, |x| loss(&p0, x));
-    let fd_act: Vec<f64> = fd_x.chunks(obs_dim + act_dim).flat_map(|r| r[obs_dim..].to_vec()).collect();
+    let fd_act: Vec<f64> =
+        fd_x.chunks(obs_dim + act_dim).flat_map(|r| r[obs_dim..].to_vec()).collect();
     assert_close("critic action gradient", &d_act, &fd_act);
     // Without parameter gradients the action gradient is the same.
     let mut alone = vec![0.0; d_act.len()];

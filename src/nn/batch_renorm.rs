@@ -189,7 +189,8 @@ impl BatchRenorm {
                     } else {
                         let running_std = (self.var[j] + s.eps).sqrt();
                         tape.r[j] = (std / running_std).clamp(1.0 / s.r_max, s.r_max);
-                        tape.d[j] = ((mean[j] - self.mean[j]) / running_std).clamp(-s.d_max, s.d_max);
+                        tape.d[j] =
+                            ((mean[j] - self.mean[j]) / running_std).clamp(-s.d_max, s.d_max);
                     }
                 }
             }

@@ -15,7 +15,7 @@ pub mod renorm_critic;
 
 pub use activation::Activation;
 pub use adam::{Adam, AdamState};
-pub use mlp::{Mlp, Tape, polyak};
 pub use batch_renorm::{BatchRenorm, NormMode, RenormSettings};
+pub use mlp::{Mlp, Tape, polyak};
 pub use nets::{Actor, Critic, Exploration, QNet};
 pub use renorm_critic::RenormCritic;

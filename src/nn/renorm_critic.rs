@@ -6,7 +6,7 @@
 //! observation's and action's scales need no tuning. A hidden linear layer has no bias: the
 //! renormalisation after it removes any constant and adds its own learned shift.
 
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::nn::batch_renorm::{BatchRenorm, NormMode, RenormSettings, RenormState, RenormTape};
 use crate::nn::gemm::gemm;
 use crate::nn::mlp::check_sizes;
@@ -79,10 +79,13 @@ impl RenormCritic {
         settings: RenormSettings,
         rng: &mut Rng,
     ) -> Result<RenormCritic> {
-        let widths: Vec<usize> = std::iter::once(obs_dim + act_dim).chain(hidden.iter().copied()).collect();
+        let inputs = obs_dim
+            .checked_add(act_dim)
+            .ok_or_else(|| Error::config("critic_hidden", "the input width overflows"))?;
+        let widths: Vec<usize> = std::iter::once(inputs).chain(hidden.iter().copied()).collect();
         check_sizes("critic_hidden", &[widths.as_slice(), &[1]].concat())?;
         if hidden.is_empty() {
-            return Err(crate::error::Error::config("critic_hidden", "needs at least one hidden layer"));
+            return Err(Error::config("critic_hidden", "needs at least one hidden layer"));
         }
         let mut params = Vec::new();
         let affine = |params: &mut Vec<f32>, n: usize| {
@@ -136,7 +139,7 @@ impl RenormCritic {
     /// width).
     pub fn restore_norms(&mut self, states: &[RenormState]) -> Result<()> {
         if states.len() != self.norms.len() {
-            return Err(crate::error::Error::ShapeMismatch {
+            return Err(Error::ShapeMismatch {
                 what: "batch renorm layers",
                 expected: self.norms.len().to_string(),
                 got: states.len().to_string(),
@@ -152,7 +155,13 @@ impl RenormCritic {
         }
         let (inputs, outputs) = (self.widths[l], self.widths[l + 1]);
         let w = at;
-        Hidden { w, scale: w + inputs * outputs, shift: w + inputs * outputs + outputs, inputs, outputs }
+        Hidden {
+            w,
+            scale: w + inputs * outputs,
+            shift: w + inputs * outputs + outputs,
+            inputs,
+            outputs,
+        }
     }
 
     /// Offset of the output layer's weights (its bias follows them).
@@ -206,7 +215,8 @@ impl RenormCritic {
         let a = n_in - o;
         tape.batch = batch;
         tape.input.resize(batch * n_in, 0.0);
-        let rows = tape.input.chunks_exact_mut(n_in).zip(obs.chunks_exact(o)).zip(act.chunks_exact(a));
+        let rows =
+            tape.input.chunks_exact_mut(n_in).zip(obs.chunks_exact(o)).zip(act.chunks_exact(a));
         for ((row, ob), ac) in rows.take(batch) {
             row[..o].copy_from_slice(ob);
             row[o..].copy_from_slice(ac);
@@ -229,7 +239,17 @@ impl RenormCritic {
         for l in 0..self.layers() {
             let h = self.hidden(l);
             tape.pre.resize(batch * h.outputs, 0.0);
-            gemm(batch, h.outputs, h.inputs, &tape.outs[l], false, &p[h.w..h.scale], false, &mut tape.pre, false);
+            gemm(
+                batch,
+                h.outputs,
+                h.inputs,
+                &tape.outs[l],
+                false,
+                &p[h.w..h.scale],
+                false,
+                &mut tape.pre,
+                false,
+            );
             let out = &mut tape.outs[l + 1];
             self.norms[l + 1].forward(
                 &tape.pre,
@@ -244,7 +264,17 @@ impl RenormCritic {
         }
         let (head, last) = (self.head(), self.widths[self.widths.len() - 1]);
         tape.q.resize(batch, 0.0);
-        gemm(batch, 1, last, &tape.outs[self.layers()], false, &p[head..head + last], false, &mut tape.q, false);
+        gemm(
+            batch,
+            1,
+            last,
+            &tape.outs[self.layers()],
+            false,
+            &p[head..head + last],
+            false,
+            &mut tape.q,
+            false,
+        );
         let bias = p[head + last];
         tape.q.iter_mut().for_each(|q| *q += bias);
     }
@@ -289,7 +319,14 @@ impl RenormCritic {
             let (gw, gn) = g[h.w..h.shift + h.outputs].split_at_mut(h.scale - h.w);
             let (g_scale, g_shift) = gn.split_at_mut(h.outputs);
             let scale = &p[h.scale..h.shift];
-            self.norms[l + 1].backward(&mut norms[l + 1], scale, delta, g_scale, g_shift, delta_pre);
+            self.norms[l + 1].backward(
+                &mut norms[l + 1],
+                scale,
+                delta,
+                g_scale,
+                g_shift,
+                delta_pre,
+            );
             if want_params {
                 gemm(h.inputs, h.outputs, batch, &outs[l], true, delta_pre, false, gw, true);
             }
