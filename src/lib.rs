@@ -47,6 +47,7 @@ pub mod stats;
 #[cfg(target_arch = "wasm32")]
 pub mod wasm;
 
+pub use agent::crossq::{CrossQ, CrossQConfig};
 pub use agent::dqn::{Dqn, DqnConfig};
 pub use agent::q_table::{QLearning, QLearningConfig, QTable};
 pub use agent::sac::{Sac, SacConfig};

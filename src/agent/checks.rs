@@ -1,4 +1,4 @@
-//! Checks shared by the replay learners (SAC, DQN): their common config fields and the
+//! Checks shared by the replay learners (SAC, CrossQ, DQN): their common config fields and the
 //! observations they are handed.
 
 use crate::budget::{self, FLOAT_BYTES};
@@ -31,10 +31,26 @@ pub(crate) fn check_common(
     gamma: f64,
     tau: f64,
 ) -> Result<()> {
+    check_hidden("hidden", hidden)?;
+    check_replay(learning_rate, buffer_size, batch_size, gamma)?;
+    check_range("tau", tau, 0.0, 1.0)
+}
+
+/// Hidden layer sizes: at least one layer, each a width a network may have.
+pub(crate) fn check_hidden(field: &'static str, hidden: &[usize]) -> Result<()> {
     if hidden.is_empty() {
-        return Err(Error::config("hidden", "needs at least one hidden layer"));
+        return Err(Error::config(field, "needs at least one hidden layer"));
     }
-    crate::nn::mlp::check_sizes("hidden", &[1].iter().chain(hidden).copied().collect::<Vec<_>>())?;
+    crate::nn::mlp::check_sizes(field, &[1].iter().chain(hidden).copied().collect::<Vec<_>>())
+}
+
+/// Step size, replay capacity, batch size and discount, as every replay learner has them.
+pub(crate) fn check_replay(
+    learning_rate: f64,
+    buffer_size: usize,
+    batch_size: usize,
+    gamma: f64,
+) -> Result<()> {
     check_range("learning_rate", learning_rate, 0.0, 1.0)?;
     if learning_rate == 0.0 {
         return Err(Error::config("learning_rate", "must be positive"));
@@ -47,8 +63,7 @@ pub(crate) fn check_common(
             format!("{batch_size} is larger than the replay capacity buffer_size = {buffer_size}"),
         ));
     }
-    check_range("gamma", gamma, 0.0, 1.0)?;
-    check_range("tau", tau, 0.0, 1.0)
+    check_range("gamma", gamma, 0.0, 1.0)
 }
 
 /// Checks one observation-like vector: its length and that every entry is finite.

@@ -1,7 +1,9 @@
 //! Learners behind one interface, and the one training loop they all run:
 //! act → step → store → update.
 
+mod action_box;
 pub(crate) mod checks;
+pub mod crossq;
 pub mod dqn;
 pub mod nstep;
 pub mod q_table;

@@ -20,6 +20,7 @@ mod update;
 
 use serde::{Deserialize, Serialize};
 
+use crate::agent::action_box::{action_box, from_unit, to_unit};
 use crate::agent::checks::{check_obs, check_reward, observation_box_dim};
 use crate::agent::nstep::NStep;
 use crate::agent::replay::ReplayBuffer;
@@ -128,26 +129,6 @@ pub struct Sac {
     ws: Workspace,
 }
 
-/// The box an action space must be for SAC: finite, with `low < high` everywhere.
-fn action_box(space: &Space) -> Result<(Vec<f32>, Vec<f32>)> {
-    match space {
-        Space::Box { low, high }
-            if !low.is_empty()
-                && low.iter().zip(high).all(|(l, h)| l.is_finite() && h.is_finite() && l < h) =>
-        {
-            Ok((low.clone(), high.clone()))
-        }
-        Space::Box { .. } => Err(Error::config(
-            "action_space",
-            "SAC needs a non-empty action box with finite bounds, low < high",
-        )),
-        Space::Discrete { n } => Err(Error::config(
-            "action_space",
-            format!("SAC needs continuous actions, this space is discrete ({n} actions): use DQN"),
-        )),
-    }
-}
-
 impl Sac {
     /// A fresh agent for these spaces: observations a non-empty box, actions a finite box.
     /// Every random draw (initial weights, replay indices, noise) follows from `seed`.
@@ -159,7 +140,7 @@ impl Sac {
     ) -> Result<Sac> {
         config.validate()?;
         let obs_dim = observation_box_dim(observation_space, "SAC")?;
-        let (low, high) = action_box(action_space)?;
+        let (low, high) = action_box(action_space, "SAC")?;
         let act_dim = low.len();
         config.check_memory(obs_dim, act_dim)?;
         let mut rng = Rng::seed(seed);
@@ -373,21 +354,12 @@ impl Sac {
 
     /// An action from `[-1, 1]` into the action space's box.
     fn scale(&self, unit: &[f32]) -> Vec<f32> {
-        unit.iter()
-            .zip(self.low.iter().zip(&self.high))
-            .map(|(&a, (&lo, &hi))| lo + 0.5 * (a + 1.0) * (hi - lo))
-            .collect()
+        from_unit(&self.low, &self.high, unit)
     }
 
-    /// An action back in `[-1, 1]`, for storage (SB3's `scale_action`).
+    /// An action back in `[-1, 1]`, for storage.
     fn unscale(&self, action: &[f32], out: &mut Vec<f32>) {
-        out.clear();
-        out.extend(
-            action
-                .iter()
-                .zip(self.low.iter().zip(&self.high))
-                .map(|(&a, (&lo, &hi))| (2.0 * (a - lo) / (hi - lo) - 1.0).clamp(-1.0, 1.0)),
-        );
+        to_unit(&self.low, &self.high, action, out);
     }
 
     /// The deterministic policy `tanh(mean)`, in the action space's units.
