@@ -2,8 +2,9 @@
 //! `steps` environment steps (one update per step), then its greedy policy runs 10 held-out
 //! episodes; prints one JSON line per learner and seed (mean return, updates per second of the
 //! whole run) and the medians. `cargo run --profile learning --example crossq_pendulum --
-//! [steps] [seeds] [critic widths] [actor widths]`, e.g. `-- 5000 0,1,2,3,4 256,256 64,64`;
-//! SAC runs its browser preset with the actor's widths for both networks.
+//! [steps] [seeds] [critic widths] [actor widths] [SAC widths]`, e.g. `-- 5000 0,1,2,3,4 256,256
+//! 64,64 64,64`; SAC runs its browser preset with its widths (default the actor's) for both
+//! its networks.
 
 use std::time::Instant;
 
@@ -56,6 +57,7 @@ fn main() -> snakelab::Result<()> {
         .collect();
     let critic = widths(args.get(2), &[256, 256]);
     let actor = widths(args.get(3), &[64, 64]);
+    let sac_hidden = widths(args.get(4), &actor);
     let space = Pendulum::new(0);
     let (obs, act) = (space.observation_space(), space.action_space());
     let mut results = [("crossq", Vec::new(), Vec::new()), ("sac", Vec::new(), Vec::new())];
@@ -68,7 +70,7 @@ fn main() -> snakelab::Result<()> {
         let mut crossq = CrossQ::new(&obs, &act, config, seed)?;
         let (untrained, _) = run(&mut crossq, 0, seed)?;
         let crossq_run = run(&mut crossq, steps, seed)?;
-        let sac_config = SacConfig { hidden: actor.clone(), ..SacConfig::browser() };
+        let sac_config = SacConfig { hidden: sac_hidden.clone(), ..SacConfig::browser() };
         let mut sac = Sac::new(&obs, &act, sac_config, seed)?;
         let sac_run = run(&mut sac, steps, seed)?;
         let updates = [crossq.updates(), sac.updates()];
@@ -84,8 +86,13 @@ fn main() -> snakelab::Result<()> {
         }
     }
     for (name, returns, rates) in results {
+        let sizes = if name == "sac" {
+            format!("\"hidden\":{sac_hidden:?}")
+        } else {
+            format!("\"critic\":{critic:?},\"actor\":{actor:?}")
+        };
         println!(
-            "{{\"learner\":\"{name}\",\"critic\":{critic:?},\"actor\":{actor:?},\"seeds\":{},\"median_eval_mean\":{:.1},\"median_updates_per_s\":{:.0}}}",
+            "{{\"learner\":\"{name}\",{sizes},\"seeds\":{},\"median_eval_mean\":{:.1},\"median_updates_per_s\":{:.0}}}",
             seeds.len(),
             median(returns),
             median(rates)
