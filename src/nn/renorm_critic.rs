@@ -4,7 +4,10 @@
 //!
 //! The input is renormalised too (as both the paper's code and sb3-contrib's do), so the
 //! observation's and action's scales need no tuning. A hidden linear layer has no bias: the
-//! renormalisation after it removes any constant and adds its own learned shift.
+//! renormalisation after it removes any constant and adds its own learned shift. The paper's
+//! code and sb3-contrib's normalise after the activation instead (`Dense → ReLU →
+//! BatchRenorm`, with a bias); here the normalisation comes before the ReLU, where Ioffe's
+//! batch norm puts it.
 
 use crate::error::{Error, Result};
 use crate::nn::batch_renorm::{BatchRenorm, NormMode, RenormSettings, RenormState, RenormTape};
