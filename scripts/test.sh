@@ -24,10 +24,10 @@ cargo test --quiet -- --skip configs_give_a_lab_or_a_typed_error --skip files_lo
 section "native: fuzz configs and saved files (seeded; every case Ok or a typed error, never a panic)"
 cargo test --quiet --test fuzz_inputs -- --nocapture
 
-section "native, optimised: the co-design learning test and the paper-schedule summary check (profile learning: release without LTO)"
+section "native, optimised: the co-design and CrossQ learning tests and the paper-schedule summary check (profile learning: release without LTO)"
 # In the dev profile their training runs take many minutes, so they are ignored there; optimised,
 # about a minute each.
-cargo test --quiet --profile learning --test codesign_learning --test codesign_paper_schedule
+cargo test --quiet --profile learning --test codesign_learning --test codesign_paper_schedule --test crossq_learning
 
 section "export: the ONNX policies in onnxruntime (PyPI, cached venv .venv-onnx) match Rust within 1e-5"
 SNAKELAB_ONNX_PYTHON="$(scripts/onnx-venv.sh)" cargo test --quiet --test export_onnx -- --nocapture
