@@ -85,13 +85,13 @@ impl Case {
 fn maze() -> Result<Case> {
     let mut lab = MazeLab::new(MazeLabConfig { seed: 2, ..MazeLabConfig::default() })?;
     lab.train_episodes(30)?;
-    let (mut input, mut expected) = (Vec::new(), Vec::new());
+    let mut input = Vec::new();
     while input.len() < RECORDED {
-        let state = lab.env().observation_at(lab.pose());
-        input.push(state as u8);
-        expected.push(format!("{}", lab.table().argmax(state)));
+        input.push(lab.env().observation_at(lab.pose()) as u8);
         lab.advance(1, Mode::Train)?;
     }
+    // The rollout trained on: the answers are the final table's, the one exported.
+    let expected = input.iter().map(|&s| format!("{}", lab.table().argmax(s.into()))).collect();
     Ok(Case {
         name: "maze".into(),
         kind: "maze",
@@ -109,10 +109,15 @@ fn maze() -> Result<Case> {
 fn light_snake() -> Result<Case> {
     let mut lab = LightSnakeLab::new(LightSnakeLabConfig::default())?;
     lab.train_trials(5)?;
-    let (mut input, mut expected) = (Vec::new(), Vec::new());
-    while expected.len() < RECORDED {
-        let x = lab.env().reading().x.unwrap_or(-1.0);
-        let tail_bin = lab.env().tail_bin();
+    let mut readings = Vec::new();
+    while readings.len() < RECORDED {
+        readings.push((lab.env().reading().x.unwrap_or(-1.0), lab.env().tail_bin()));
+        lab.advance_decisions(1, Mode::Train)?;
+    }
+    // The rollout trained on: the answers are the final table's, the one exported.
+    let mut input = Vec::new();
+    let mut expected = Vec::new();
+    for &(x, tail_bin) in &readings {
         let tail = TAIL_ANGLES_DEG[tail_bin];
         input.extend(x.to_le_bytes());
         input.extend(tail.to_le_bytes());
@@ -125,7 +130,6 @@ fn light_snake() -> Result<Case> {
             let next = (tail_bin + action).saturating_sub(1).min(BODY_STATES - 1);
             format!("{state} {action} {:e}", TAIL_ANGLES_DEG[next])
         });
-        lab.advance_decisions(1, Mode::Train)?;
     }
     Ok(Case {
         name: "light_snake".into(),
@@ -209,9 +213,8 @@ fn parse_f32s(text: &str) -> Result<Vec<f32>> {
 /// What the chip answered to one observation, as text in the `.expected` line's format (tables)
 /// or as floats (networks).
 fn decode(kind: &str, record: &[u8]) -> String {
-    let f32_at = |i: usize| {
-        f32::from_le_bytes([record[i], record[i + 1], record[i + 2], record[i + 3]])
-    };
+    let f32_at =
+        |i: usize| f32::from_le_bytes([record[i], record[i + 1], record[i + 2], record[i + 3]]);
     match kind {
         "maze" => format!("{}", record[0] as i8),
         "light_snake" => format!("{} {} {:e}", record[0] as i8, record[1] as i8, f32_at(2)),
@@ -284,7 +287,9 @@ fn check(dir: &Path, names: &[String]) -> Result<()> {
             .and_then(|v| v.parse().ok())
             .ok_or_else(|| Error::PolicyFile(format!("{name}: bad cases.tsv row")))?;
         let worst = check_case(dir, name, row[1], out_bytes)?;
-        println!("{name}: all {RECORDED} answers equal Rust's (largest float difference {worst:.1e})");
+        println!(
+            "{name}: all {RECORDED} answers equal Rust's (largest float difference {worst:.1e})"
+        );
     }
     Ok(())
 }

@@ -18,9 +18,12 @@
 #     per second at 16 MHz and the stack's peak.
 #
 #   scripts/avr.sh                 everything above
-#   SNAKELAB_AVR_PERTURB=crawler scripts/avr.sh
-#                                  sends the crawler harness a perturbed header (its first
-#                                  weight changed), to see the simavr check fail
+#   SNAKELAB_AVR_PERTURB=weight scripts/avr.sh
+#                                  the crawler harness gets a header whose first weight is
+#                                  changed: the simavr check must fail
+#   SNAKELAB_AVR_PERTURB=estimate scripts/avr.sh
+#                                  the crawler sketch gets a header stating 1 KB less flash
+#                                  than its arrays take: the size check must fail
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -164,9 +167,14 @@ report() { # name board elf header symbol-pattern stack-or-dash
   fi
 }
 
-# The policy's own arrays in avr-nm: a network's `prefix_*`, a table's Q_TABLE and state tables.
+# The policy's own arrays in avr-nm: a network's `prefix_*`, a table's Q_TABLE and state tables
+# (in a sketch, C++ names them `_ZL<length><name>`, being `static`).
 pattern_for() { # prefix-or-dash
-  if [ "$1" = - ]; then echo '^(Q_TABLE|LIGHT_BINS|TAIL_ANGLES_DEG)'; else echo "^$1_"; fi
+  if [ "$1" = - ]; then
+    echo '^(_ZL[0-9]+)?(Q_TABLE|LIGHT_BINS|TAIL_ANGLES_DEG)$'
+  else
+    echo "^(_ZL[0-9]+)?$1_"
+  fi
 }
 
 # A sketch of examples/arduino/ with `header` copied in as `as`, linked with the core and the
@@ -177,6 +185,13 @@ sketch() { # name board sketch-dir header as prefix-or-dash
   rm -rf "$dir"
   mkdir -p "$dir"
   cp "$header" "$dir/$as"
+  if [ "${SNAKELAB_AVR_PERTURB:-}" = estimate ] && [ "$name" = crawler ]; then
+    # The header understating its flash by 1 KB: the size check must then fail.
+    local stated_flash
+    stated_flash=$(stated "$header" | cut -d' ' -f1)
+    sed -i "s/Memory: $stated_flash B/Memory: $((stated_flash - 1024)) B/" "$dir/$as"
+    header=$dir/$as
+  fi
   local ino
   ino=$(basename "$src").ino
   # What the IDE does to an .ino: Arduino.h first (these sketches declare before use).
@@ -208,9 +223,11 @@ harness() { # name board kind prefix-or-dash in-bytes out-bytes
   rm -rf "$dir"
   mkdir -p "$dir"
   cp "$POLICIES/$case.h" "$dir/policy.h"
-  if [ "${SNAKELAB_AVR_PERTURB:-}" = "$case" ]; then
-    # The first weight of the first layer, one digit changed: the answers must then differ.
-    sed -i '0,/^static const float .*_w0\[/{n;s/^  \(-\?\)[0-9]/  \19/}' "$dir/policy.h"
+  if [ "${SNAKELAB_AVR_PERTURB:-}" = weight ] && [ "$case" = crawler ]; then
+    # The first weight of the first layer made 1: the answers must then differ from Rust's.
+    local line
+    line=$(grep -n '^static const float crawler_w0\[' "$dir/policy.h" | cut -d: -f1)
+    sed -i "$((line + 1))s/^  [^,]*,/  1.0e+00f,/" "$dir/policy.h"
   fi
   local defines="-DHARNESS_$(echo "$kind" | tr a-z A-Z)"
   [ "$prefix" = - ] || defines="$defines -DPOLICY=$prefix -DPOLICY_UP=$(echo "$prefix" | tr a-z A-Z)"
@@ -221,7 +238,7 @@ harness() { # name board kind prefix-or-dash in-bytes out-bytes
   nice avr-gcc $LINK_FLAGS "-mmcu=${MCU[$board]}" -o "$dir/harness.elf" "$dir/harness.o" -lm
   local figures
   figures=$(nice "$HOST" "$dir/harness.elf" "${MCU[$board]}" "$in_bytes" "$out_bytes" \
-    "$POLICIES/$case.in" "$dir/$case.out")
+    "$POLICIES/$case.in" "$dir/$case.out" | grep '^decisions ')
   local median stack
   median=$(echo "$figures" | awk '{print $6}')
   stack=$(echo "$figures" | awk '{print $10}')

@@ -6,7 +6,7 @@
  *
  *   simavr_host FIRMWARE.elf MCU IN_BYTES OUT_BYTES OBSERVATIONS.in ANSWERS.out
  *
- * Prints `decisions N cycles_min A cycles_median B cycles_max C stack_bytes S`. Exits non-zero
+ * Prints (after simavr's own "Loaded ..." lines) `decisions N cycles_min A cycles_median B cycles_max C stack_bytes S`. Exits non-zero
  * when the firmware stops, crashes or runs past a cycle budget before answering every one. */
 #include <stdint.h>
 #include <stdio.h>
@@ -31,7 +31,7 @@ struct run {
   const uint8_t *input;
   uint8_t *answers;
   size_t sent, answered, answer_bytes;
-  int awaiting_ready, send_pending;
+  int awaiting_ready, send_pending, deciding;
   avr_cycle_count_t started;
   avr_cycle_count_t *cycles;
   size_t timed;
@@ -60,10 +60,13 @@ static void on_uart_byte(struct avr_irq_t *irq, uint32_t value, void *param) {
 static void on_deciding_pin(struct avr_irq_t *irq, uint32_t value, void *param) {
   struct run *r = param;
   (void)irq;
+  /* simavr also reports the pin low at start-up: only a fall after a rise ends a decision. */
   if (value) {
     r->started = r->avr->cycle;
-  } else if (r->timed < r->decisions) {
+    r->deciding = 1;
+  } else if (r->deciding && r->timed < r->decisions) {
     r->cycles[r->timed++] = r->avr->cycle - r->started;
+    r->deciding = 0;
   }
 }
 
