@@ -59,32 +59,41 @@ for board in mega uno; do
   BOARD[$board]=$(board_value "$board" build.board)
 done
 
-# platform.txt's flags, as the IDE passes them.
-common_flags() { # board
-  echo "-mmcu=${MCU[$1]} -DF_CPU=16000000L -DARDUINO=$ARDUINO_VERSION -DARDUINO_${BOARD[$1]}" \
-    "-DARDUINO_ARCH_AVR -I$ARDUINO/cores/arduino -I$ARDUINO/variants/${VARIANT[$1]}"
+# platform.txt's flags, as the IDE passes them; board_flags BOARD sets BOARD_FLAGS.
+board_flags() { # board
+  BOARD_FLAGS=("-mmcu=${MCU[$1]}" -DF_CPU=16000000L "-DARDUINO=$ARDUINO_VERSION"
+    "-DARDUINO_${BOARD[$1]}" -DARDUINO_ARCH_AVR "-I$ARDUINO/cores/arduino"
+    "-I$ARDUINO/variants/${VARIANT[$1]}")
 }
-C_FLAGS="-c -g -Os -w -std=gnu11 -ffunction-sections -fdata-sections -flto -fno-fat-lto-objects"
+C_FLAGS=(-c -g -Os -std=gnu11 -ffunction-sections -fdata-sections -flto -fno-fat-lto-objects)
 # The core's WString.cpp wants <float.h>'s DECIMAL_DIG, which gcc-avr 5.4 defines for C++17
 # only: give it the compiler's own value (the core expects the IDE's newer avr-gcc).
-CPP_FLAGS="-c -g -Os -w -std=gnu++11 -fpermissive -fno-exceptions -ffunction-sections \
--fdata-sections -fno-threadsafe-statics -Wno-error=narrowing -flto -DDECIMAL_DIG=__DECIMAL_DIG__"
-S_FLAGS="-c -g -x assembler-with-cpp -flto"
-LINK_FLAGS="-w -Os -g -flto -fuse-linker-plugin -Wl,--gc-sections"
+CPP_FLAGS=(-c -g -Os -std=gnu++11 -fpermissive -fno-exceptions -ffunction-sections
+  -fdata-sections -fno-threadsafe-statics -Wno-error=narrowing -flto -DDECIMAL_DIG=__DECIMAL_DIG__)
+S_FLAGS=(-c -g -x assembler-with-cpp -flto)
+# shellcheck disable=SC2054 # the comma belongs to -Wl
+LINK_FLAGS=(-w -Os -g -flto -fuse-linker-plugin -Wl,--gc-sections)
 
+# Warnings off (the IDE's default, -w) unless WARNINGS names others.
 compile() { # board source object [extra flags...]
   local board=$1 source=$2 object=$3
   shift 3
+  board_flags "$board"
+  local warnings
+  read -ra warnings <<<"${WARNINGS:--w}"
   case $source in
-    *.c) nice avr-gcc $C_FLAGS $(common_flags "$board") "$@" "$source" -o "$object" ;;
-    *.cpp) nice avr-g++ $CPP_FLAGS $(common_flags "$board") "$@" "$source" -o "$object" ;;
-    *.S) nice avr-gcc $S_FLAGS $(common_flags "$board") "$@" "$source" -o "$object" ;;
+    *.c) nice avr-gcc "${C_FLAGS[@]}" "${warnings[@]}" "${BOARD_FLAGS[@]}" "$@" "$source" -o "$object" ;;
+    *.cpp) nice avr-g++ "${CPP_FLAGS[@]}" "${warnings[@]}" "${BOARD_FLAGS[@]}" "$@" "$source" -o "$object" ;;
+    *.S) nice avr-gcc "${S_FLAGS[@]}" "${warnings[@]}" "${BOARD_FLAGS[@]}" "$@" "$source" -o "$object" ;;
   esac
 }
 
-# The Arduino core as the IDE archives it, once per board (the package does not change).
+# The Arduino core as the IDE archives it, once per board and set of flags.
 core() { # board -> path of core.a
-  local dir=$OUT/core-$1
+  board_flags "$1"
+  local dir
+  dir=$OUT/core-$1-$(echo "${C_FLAGS[*]} ${CPP_FLAGS[*]} ${S_FLAGS[*]} ${BOARD_FLAGS[*]}" |
+    md5sum | cut -c1-8)
   if [ ! -f "$dir/core.a" ]; then
     mkdir -p "$dir"
     for source in "$ARDUINO"/cores/arduino/*.{c,cpp,S}; do
@@ -198,7 +207,7 @@ sketch() { # name board sketch-dir header as prefix-or-dash
   { echo '#include <Arduino.h>'; echo "#line 1 \"$ino\""; cat "$src/$ino"; } >"$dir/sketch.cpp"
   compile "$board" "$dir/sketch.cpp" "$dir/sketch.o" "-I$dir" -Itests/avr/servo
   compile "$board" tests/avr/servo/Servo.cpp "$dir/servo.o" -Itests/avr/servo
-  nice avr-gcc $LINK_FLAGS "-mmcu=${MCU[$board]}" -o "$dir/sketch.elf" "$dir/sketch.o" \
+  nice avr-gcc "${LINK_FLAGS[@]}" "-mmcu=${MCU[$board]}" -o "$dir/sketch.elf" "$dir/sketch.o" \
     "$dir/servo.o" "$(core "$board")" -lm
   report "sketch $name" "$board" "$dir/sketch.elf" "$header" "$(pattern_for "$prefix")" -
 }
@@ -229,18 +238,16 @@ harness() { # name board kind prefix-or-dash in-bytes out-bytes
     line=$(grep -n '^static const float crawler_w0\[' "$dir/policy.h" | cut -d: -f1)
     sed -i "$((line + 1))s/^  [^,]*,/  1.0e+00f,/" "$dir/policy.h"
   fi
-  local defines="-DHARNESS_$(echo "$kind" | tr a-z A-Z)"
-  [ "$prefix" = - ] || defines="$defines -DPOLICY=$prefix -DPOLICY_UP=$(echo "$prefix" | tr a-z A-Z)"
-  # The harness is plain avr-libc C (no core), built with the core's C flags and warnings on.
-  # shellcheck disable=SC2086
-  nice avr-gcc ${C_FLAGS/-w /-Wall -Wextra -Werror } $(common_flags "$board") $defines "-I$dir" \
-    tests/avr/uart_policy.c -o "$dir/harness.o"
-  nice avr-gcc $LINK_FLAGS "-mmcu=${MCU[$board]}" -o "$dir/harness.elf" "$dir/harness.o" -lm
+  local defines=("-DHARNESS_${kind^^}")
+  [ "$prefix" = - ] || defines+=("-DPOLICY=$prefix" "-DPOLICY_UP=${prefix^^}")
+  # The harness is plain avr-libc C (no core): the core's C flags, with warnings as errors.
+  WARNINGS="-Wall -Wextra -Werror" compile "$board" tests/avr/uart_policy.c "$dir/harness.o" \
+    "${defines[@]}" "-I$dir"
+  nice avr-gcc "${LINK_FLAGS[@]}" "-mmcu=${MCU[$board]}" -o "$dir/harness.elf" "$dir/harness.o" -lm
   local figures
   figures=$(nice "$HOST" "$dir/harness.elf" "${MCU[$board]}" "$in_bytes" "$out_bytes" \
     "$POLICIES/$case.in" "$dir/$case.out" | grep '^decisions ')
-  local median stack
-  median=$(echo "$figures" | awk '{print $6}')
+  local stack
   stack=$(echo "$figures" | awk '{print $10}')
   report "harness $name" "$board" "$dir/harness.elf" "$dir/policy.h" "$(pattern_for "$prefix")" "$stack"
   SIMAVR_ROWS+=("$(echo "$figures" | awk -v n="$name" -v m="${MCU[$board]}" '{

@@ -22,7 +22,7 @@
 
 /* simavr's UART input FIFO holds 64 bytes; an observation must fit at once. */
 #define MOST_IN_BYTES 60
-/* Far beyond any policy here: 200 decisions of a (64, 64) network take ~0.2 G cycles. */
+/* Far beyond any policy here: 200 decisions of a (64, 64) network take ~0.3 G cycles. */
 #define CYCLE_BUDGET 4000000000ULL
 
 struct run {
