@@ -6,7 +6,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
-use crate::export::c_header::c_float;
+use crate::export::c_header::{ROM_MACROS, c_float};
 use crate::export::footprint::Footprint;
 use crate::export::int8::{Int8Error, Int8Net};
 use crate::export::neural::{Head, NeuralPolicy};
@@ -163,23 +163,6 @@ pub fn header(policy: &NeuralPolicy, options: &COptions) -> String {
     out.push_str("\n#endif\n");
     out
 }
-
-/// `PROGMEM` and its reads on AVR, plain reads elsewhere; shared by every snakelab header.
-const ROM_MACROS: &str = "\
-#ifndef SNAKELAB_ROM
-#if defined(__AVR__)
-#include <avr/pgmspace.h>
-#define SNAKELAB_ROM PROGMEM
-#define SNAKELAB_FLOAT(p) pgm_read_float(p)
-#define SNAKELAB_INT8(p) ((signed char)pgm_read_byte(p))
-#else
-#define SNAKELAB_ROM
-#define SNAKELAB_FLOAT(p) (*(p))
-#define SNAKELAB_INT8(p) (*(p))
-#endif
-#endif
-
-";
 
 /// `exp` by range reduction and a degree-7 polynomial, then `tanh(x) = 1 − 2 / (e^{2|x|} + 1)`
 /// with the sign put back; within about 1e-7 of `tanhf`. `PFX` is replaced by the prefix.

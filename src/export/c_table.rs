@@ -20,21 +20,22 @@ pub fn light_snake_header(table: &QTable) -> String {
                and the tail angle in degrees; tail_command_deg(tail_deg, action) is the next command";
     let code = format!(
         "/* Table I: upper bounds of light states 0..5 (state 6 is above the last). */\n\
-         static const float LIGHT_BINS[{lights}] = {{{bins}}};\n\
+         static const float LIGHT_BINS[{lights}] SNAKELAB_ROM = {{{bins}}};\n\
          /* Table II: the tail angle of each body state, degrees. */\n\
-         static const float TAIL_ANGLES_DEG[{tails}] = {{{angles}}};\n\n\
+         static const float TAIL_ANGLES_DEG[{tails}] SNAKELAB_ROM = {{{angles}}};\n\n\
          /* Table I's light state of a direction reading x, or -1 when x < 0 (out of view). */\n\
          static inline int light_state(float x) {{\n\
          \x20 int s = 0, i;\n\
          \x20 if (x < 0.0f) return -1;\n\
-         \x20 for (i = 0; i < {lights}; ++i) if (x > LIGHT_BINS[i]) ++s;\n\
+         \x20 for (i = 0; i < {lights}; ++i) if (x > SNAKELAB_FLOAT(&LIGHT_BINS[i])) ++s;\n\
          \x20 return s;\n\
          }}\n\n\
          /* Table II's body state: the tail angle nearest tail_deg. */\n\
          static inline int tail_state(float tail_deg) {{\n\
          \x20 int best = 0, i;\n\
          \x20 for (i = 1; i < {tails}; ++i) {{\n\
-         \x20   float d = tail_deg - TAIL_ANGLES_DEG[i], e = tail_deg - TAIL_ANGLES_DEG[best];\n\
+         \x20   float d = tail_deg - SNAKELAB_FLOAT(&TAIL_ANGLES_DEG[i]);\n\
+         \x20   float e = tail_deg - SNAKELAB_FLOAT(&TAIL_ANGLES_DEG[best]);\n\
          \x20   if (d * d < e * e) best = i;\n\
          \x20 }}\n\
          \x20 return best;\n\
@@ -50,7 +51,7 @@ pub fn light_snake_header(table: &QTable) -> String {
          \x20 int s = tail_state(tail_deg) + action - 1;\n\
          \x20 if (s < 0) s = 0;\n\
          \x20 if (s > {last}) s = {last};\n\
-         \x20 return TAIL_ANGLES_DEG[s];\n\
+         \x20 return SNAKELAB_FLOAT(&TAIL_ANGLES_DEG[s]);\n\
          }}\n\n",
         lights = LIGHT_BINS.len(),
         bins = floats(&LIGHT_BINS),
@@ -58,7 +59,8 @@ pub fn light_snake_header(table: &QTable) -> String {
         angles = floats(&TAIL_ANGLES_DEG),
         last = BODY_STATES - 1,
     );
-    arduino_header(table, light_snake::TASK, doc, &light_snake::ACTION_LABELS, &code)
+    let constants = 4 * (LIGHT_BINS.len() + TAIL_ANGLES_DEG.len());
+    arduino_header(table, light_snake::TASK, doc, &light_snake::ACTION_LABELS, &code, constants)
 }
 
 /// The snake game's 2048×3 table with the 11-bit state computed from the board.
@@ -76,12 +78,13 @@ static inline int snake_blocked(const unsigned char *board, int rows, int cols, 
 /* The 11-bit state. heading: 0 up (towards row 0), 1 right, 2 down, 3 left. */
 static inline int snake_state(const unsigned char *board, int rows, int cols, int head_row,
                               int head_col, int heading, int food_row, int food_col) {
-  static const int DR[4] = {-1, 0, 1, 0}, DC[4] = {0, 1, 0, -1};
+  static const signed char DR[4] SNAKELAB_ROM = {-1, 0, 1, 0}, DC[4] SNAKELAB_ROM = {0, 1, 0, -1};
   const int turn[3] = {0, 3, 1}; /* straight, left (anticlockwise), right */
   int s = 0, bit;
   for (bit = 0; bit < 3; ++bit) {
     int h = (heading + turn[bit]) % 4;
-    if (snake_blocked(board, rows, cols, head_row + DR[h], head_col + DC[h])) s |= 1 << bit;
+    int r = head_row + SNAKELAB_INT8(&DR[h]), c = head_col + SNAKELAB_INT8(&DC[h]);
+    if (snake_blocked(board, rows, cols, r, c)) s |= 1 << bit;
   }
   s |= 1 << (3 + heading);
   if (food_row >= 0) {
@@ -92,5 +95,6 @@ static inline int snake_state(const unsigned char *board, int rows, int cols, in
 }
 
 ";
-    arduino_header(table, task, doc, &SNAKE_ACTIONS, code)
+    // DR and DC: 8 bytes of flash.
+    arduino_header(table, task, doc, &SNAKE_ACTIONS, code, 8)
 }

@@ -425,6 +425,7 @@ impl MazeLab {
             doc,
             self.config.env.moves.labels(),
             "",
+            0,
         )
     }
 
