@@ -17,7 +17,10 @@ pub fn arduino_header(
     state_code: &str,
     state_constants: usize,
 ) -> String {
-    let footprint = Footprint { flash: 4 * table.states * table.actions + state_constants, ram: 0 };
+    // states × actions is the length of a table in memory; four bytes each can still overflow
+    // a 32-bit usize in principle, so saturate (the verdict is then "does not fit").
+    let flash = (table.states * table.actions).saturating_mul(4).saturating_add(state_constants);
+    let footprint = Footprint { flash, ram: 0 };
     let mut out = String::new();
     out.push_str(&format!(
         "/* Q-table learned by snakelab for task {task}: {} states x {} actions.\n",
