@@ -32,6 +32,9 @@ cargo test --quiet --profile learning --test codesign_learning --test codesign_p
 section "export: the ONNX policies in onnxruntime (PyPI, cached venv .venv-onnx) match Rust within 1e-5"
 SNAKELAB_ONNX_PYTHON="$(scripts/onnx-venv.sh)" cargo test --quiet --test export_onnx -- --nocapture
 
+section "avr: the exported policies built for ATmega2560/328P with Debian's Arduino core (avr-size vs each header's statement) and run in simavr against Rust (scripts/avr.sh)"
+scripts/avr.sh
+
 section "wasm: determinism and gemm kernel tests under wasm-bindgen-test-runner (node)"
 # (no --quiet here: cargo passes it on to wasm-bindgen-test-runner, which refuses it)
 WASM_BINDGEN_TEST_TIMEOUT=300 cargo test --target wasm32-unknown-unknown --test determinism --test gemm_kernels
