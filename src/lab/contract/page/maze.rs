@@ -257,10 +257,10 @@ impl PageLab for MazePage {
     }
 
     fn history_files(&self) -> Vec<HistoryFile> {
-        let records = self.lab.history().since(0).map(maze_history_row);
+        let values: Vec<f64> = self.lab.history().since(0).flat_map(maze_history_row).collect();
         vec![HistoryFile {
             file: "maze-episodes.csv".into(),
-            records: records_json(&MAZE_HISTORY_FIELDS, records),
+            records: records_json(&MAZE_HISTORY_FIELDS, &values),
         }]
     }
 }

@@ -346,20 +346,25 @@ pub struct HistoryFile {
     pub records: String,
 }
 
-/// Flat records as a JSON array of objects, their fields in `names` order: written out here
-/// because a `serde_json` map would sort the fields, and the CSV's columns follow them.
-pub(crate) fn records_json<const N: usize>(
-    names: &[&str; N],
-    rows: impl Iterator<Item = [f64; N]>,
-) -> String {
-    let objects: Vec<String> = rows
-        .map(|row| {
-            let fields: Vec<String> =
-                names.iter().zip(row).map(|(n, v)| format!("{}:{}", json(n), json(&v))).collect();
-            format!("{{{}}}", fields.join(","))
-        })
-        .collect();
-    format!("[{}]", objects.join(","))
+/// Flat records (`values`, `names.len()` to a record) as a JSON array of objects, their fields
+/// in `names` order: written out here because a `serde_json` map would sort the fields, and the
+/// CSV's columns follow them. Not generic, so one copy serves every lab's history files.
+pub(crate) fn records_json(names: &[&str], values: &[f64]) -> String {
+    let mut out = String::from("[");
+    for (i, record) in values.chunks(names.len().max(1)).enumerate() {
+        out.push_str(if i == 0 { "{" } else { ",{" });
+        for (j, (name, value)) in names.iter().zip(record).enumerate() {
+            if j > 0 {
+                out.push(',');
+            }
+            out.push_str(&json(name));
+            out.push(':');
+            out.push_str(&json(value));
+        }
+        out.push('}');
+    }
+    out.push(']');
+    out
 }
 
 /// Every lab the page runs through [`PageLab`], by the page's task name.

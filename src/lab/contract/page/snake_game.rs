@@ -439,19 +439,17 @@ impl PageLab for SnakeGamePage {
         for &kind in &self.learners {
             let Ok(learner) = self.lab.learner(kind) else { continue };
             let name = kind.name();
+            let episodes: Vec<f64> =
+                learner.history().since(0).flat_map(snake_history_row).collect();
+            let evaluations: Vec<f64> =
+                learner.evaluations().iter().flat_map(snake_evaluation_row).collect();
             files.push(HistoryFile {
                 file: format!("snake-{name}-episodes.csv"),
-                records: records_json(
-                    &HISTORY_FIELDS,
-                    learner.history().since(0).map(snake_history_row),
-                ),
+                records: records_json(&HISTORY_FIELDS, &episodes),
             });
             files.push(HistoryFile {
                 file: format!("snake-{name}-evaluations.csv"),
-                records: records_json(
-                    &EVALUATION_FIELDS,
-                    learner.evaluations().iter().map(snake_evaluation_row),
-                ),
+                records: records_json(&EVALUATION_FIELDS, &evaluations),
             });
         }
         files
