@@ -136,10 +136,7 @@ impl DeepLab {
     /// The learner's name: `sac` or `dqn`.
     #[wasm_bindgen(unchecked_return_type = "Algo")]
     pub fn algo(&self) -> String {
-        match self.0.algo() {
-            Algo::Sac => "sac".into(),
-            Algo::Dqn => "dqn".into(),
-        }
+        self.0.algo().name().into()
     }
 
     /// A SAC preset's settings (`"sb3"`, `"paper"`, `"pendulum"`, `"browser"` or
