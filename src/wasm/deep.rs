@@ -5,7 +5,7 @@ use crate::wasm::error::ThrownError;
 use wasm_bindgen::prelude::*;
 
 use crate::agent::Mode;
-use crate::lab::deep::{self as lab, Algo, DeepLabConfig};
+use crate::lab::deep::{self as lab, DeepLabConfig};
 use crate::lab::page::{deep_episode, deep_history, deep_layout};
 use crate::wasm::{
     MAX_DEEP_STEPS_PER_CALL, MAX_INDEX, MAX_JSON_CHARS, MAX_VECTOR_LEN, config_from_js, count,

@@ -3,8 +3,8 @@
 //! the episode history.
 
 use super::{DeepAdvance, DeepEpisode, LearnerStats};
-use crate::agent::dqn::{Dqn, DqnState};
 use crate::agent::crossq::{CrossQ, CrossQState};
+use crate::agent::dqn::{Dqn, DqnState};
 use crate::agent::sac::{Sac, SacState, SacStats};
 use crate::agent::{Agent, Mode, Runner, run_episode};
 use crate::env::cartpole::CartPole;
