@@ -10,7 +10,7 @@ use serde_json::Value;
 
 use super::{
     ArgKind, ArgSpec, Args, CommandSpec, Event, Frame, FrameValue, HistoryFile, MAX_TEXT_CHARS,
-    Pace, PageClock, PageLab, fresh, json, to_value, unknown_command,
+    Pace, PageClock, PageLab, bytes_command, fresh, json, to_value, unknown_command,
 };
 use crate::agent::Mode;
 use crate::agent::sac::SacConfig;
@@ -364,12 +364,7 @@ impl PageLab for CrawlerPage {
                 self.lab.import_json(args.text("json")?)?;
                 json(&())
             }
-            "exportOnnx" => {
-                return Err(Error::config(
-                    "command",
-                    "'exportOnnx' answers bytes: run it through `command_value`",
-                ));
-            }
+            "exportOnnx" => return Err(bytes_command(name)),
             _ => return Err(unknown_command("crawler", name, COMMANDS)),
         })
     }

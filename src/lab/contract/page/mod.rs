@@ -281,6 +281,12 @@ pub(crate) fn unknown_command(task: &str, name: &str, commands: &[CommandSpec]) 
     )
 }
 
+/// The error of a command that answers bytes (an ONNX model) when it is run for JSON: such a
+/// command runs through [`PageLab::command_value`].
+pub(crate) fn bytes_command(name: &str) -> Error {
+    Error::config("command", format!("'{name}' answers bytes: run it through `command_value`"))
+}
+
 /// A lab as the page runs it. Its frames, events and cursors (what was sent) are per page
 /// session; [`PageLab::saved_state`] is what the page saves beside the snapshot.
 pub trait PageLab: Send {

@@ -9,11 +9,12 @@ use serde_json::Value;
 
 use super::{
     ArgKind, ArgSpec, Args, CommandSpec, Event, Frame, FrameValue, HistoryFile, MAX_NAME_CHARS,
-    MAX_TEXT_CHARS, Pace, PageClock, PageLab, fresh, json, records_json, unknown_command,
+    MAX_TEXT_CHARS, Pace, PageClock, PageLab, bytes_command, fresh, json, records_json,
+    unknown_command,
 };
 use crate::env::registry::render::{SNAKE_GAME_BOARD_HEADER_FIELDS, record_json};
 use crate::env::snake::{ACTION_LABELS, End, Features};
-use crate::error::{Error, Result, config_from_value};
+use crate::error::{Result, config_from_value};
 use crate::export::c_mlp::CChoice;
 use crate::lab::layouts::{
     SNAKE_GAME_EVALUATION_FIELDS as EVALUATION_FIELDS, SNAKE_GAME_HISTORY_FIELDS as HISTORY_FIELDS,
@@ -401,12 +402,7 @@ impl PageLab for SnakeGamePage {
                 self.lab.learner_mut(learner)?.import_json(args.text("json")?)?;
                 json(&())
             }
-            "exportOnnx" => {
-                return Err(Error::config(
-                    "command",
-                    "'exportOnnx' answers bytes: run it through `command_value`",
-                ));
-            }
+            "exportOnnx" => return Err(bytes_command(name)),
             _ => return Err(unknown_command("snake-game", name, COMMANDS)),
         })
     }
