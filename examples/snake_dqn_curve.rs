@@ -13,7 +13,7 @@
 use std::time::Instant;
 
 use snakelab::agent::dqn::DqnConfig;
-use snakelab::env::snake::Arena;
+use snakelab::env::snake::MapEnv;
 use snakelab::env::snake::{Features, MapConfig, SnakeConfig};
 use snakelab::lab::snake_game::leaderboard::Spread;
 use snakelab::lab::snake_game::learners::snake_dqn;
@@ -53,7 +53,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         eval_every: 0,
         ..SnakeGameLabConfig::default()
     })?;
-    let mut arena = Arena::new(&map, 0)?;
+    let mut map_env = MapEnv::new(&map, 0)?;
     let mut train_s = 0.0;
     let mut trained = 0;
     println!("features {}, seed {seed}, {games} games per evaluation", features.name());
@@ -67,7 +67,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         train_s += t.elapsed().as_secs_f64();
         trained += chunk;
         let mut policy = learner.greedy_policy();
-        let results = play_games(&mut arena, policy.as_mut(), games, 0)?;
+        let results = play_games(&mut map_env, policy.as_mut(), games, 0)?;
         let spread = Spread::of(results.iter().map(|r| r.length as f64));
         println!(
             "| {trained} | {:.2} | {} | {} | {:.1} |",

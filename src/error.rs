@@ -69,14 +69,14 @@ pub enum Error {
     /// A co-design call out of turn or with a result that does not fit (unknown job, wrong size).
     Codesign(String),
     /// A config whose buffers, networks or batches need more memory than one lab may have
-    /// (see [`crate::budget::MEMORY_BUDGET`]); refused before anything is allocated.
+    /// (see [`crate::memory::MEMORY_LIMIT`]); refused before anything is allocated.
     TooLarge {
         /// What needs the memory, with the sizes that make it up.
         what: String,
         /// Bytes it needs.
         bytes: u64,
         /// Bytes a lab may have on this target.
-        budget: u64,
+        limit: u64,
     },
     /// A lab snapshot that cannot be restored (not a snapshot, another lab or version, corrupt,
     /// or taken where a snapshot cannot be: see [`crate::snapshot`]).
@@ -221,11 +221,11 @@ impl fmt::Display for Error {
             Error::Codesign(why) => write!(f, "co-design: {why}"),
             Error::Snapshot(why) => write!(f, "snapshot: {why}"),
             Error::Agent(why) => write!(f, "{why}"),
-            Error::TooLarge { what, bytes, budget } => write!(
+            Error::TooLarge { what, bytes, limit } => write!(
                 f,
-                "{what} needs {}, over the {} budget",
+                "{what} needs {}, over the {} limit",
                 crate::size::human(*bytes),
-                crate::size::human(*budget)
+                crate::size::human(*limit)
             ),
         }
     }
@@ -326,7 +326,7 @@ mod tests {
         let errors = [
             Error::config("a", "x"),
             Error::ConfigFormat { path: ".".into(), reason: "x".into() },
-            Error::TooLarge { what: "x".into(), bytes: 2, budget: 1 },
+            Error::TooLarge { what: "x".into(), bytes: 2, limit: 1 },
             Error::InvalidMaze("x".into()),
             Error::InvalidAction("x".into()),
             Error::NotFinite { what: "reward", index: None, value: f64::NAN },

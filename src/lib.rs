@@ -27,13 +27,13 @@
 #![warn(missing_docs)]
 
 pub mod agent;
-pub mod budget;
 pub mod codesign;
 pub mod env;
 pub mod error;
 pub mod export;
 pub mod grid;
 pub mod lab;
+pub mod memory;
 pub mod nn;
 pub mod physics;
 pub mod planner;
@@ -59,7 +59,7 @@ pub use env::light_snake::{LightSnakeConfig, LightSnakeEnv};
 pub use env::maze::{Maze, MazeConfig, MazeEnv, MazeRobot, MazeRobotConfig};
 pub use env::pendulum::Pendulum;
 pub use env::serpent::{SerpentConfig, SerpentEnv};
-pub use env::snake::{Arena, EndlessConfig, EndlessEnv, Game, MapConfig, SnakeConfig, SnakeEnv};
+pub use env::snake::{EndlessConfig, EndlessEnv, Game, MapConfig, MapEnv, SnakeConfig, SnakeEnv};
 pub use env::{Env, Step, TimeLimit};
 pub use error::{Error, Result};
 pub use lab::deep::{DeepLab, DeepLabConfig};

@@ -1,4 +1,4 @@
-//! Sizes in bytes as people write them, for messages such as the memory budget's refusals.
+//! Sizes in bytes as people write them, for messages such as the memory limit's refusals.
 
 /// `bytes` for people: `36.0 GB`, `512.0 MB`, `1 GiB` for whole binary units.
 pub fn human(bytes: u64) -> String {

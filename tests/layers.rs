@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 /// stands above every layer.
 const LAYERS: &[(&str, usize)] = &[
     ("error", 0),
-    ("budget", 0),
+    ("memory", 0),
     ("rng", 0),
     ("space", 0),
     ("grid", 0),
@@ -513,10 +513,10 @@ fn comments_strings_and_lower_layers_do_not_count() {
 fn the_checker_names_a_cycle_of_files_with_the_lines() {
     let files = [
         (
-            "budget.rs",
+            "memory.rs",
             "use crate::error::Error;\n#[cfg(test)]\nmod tests {\n    use super::*;\n}\n",
         ),
-        ("error.rs", "use crate::grid::Cell;\n\nfn f() { crate::budget::human(1); }\n"),
+        ("error.rs", "use crate::grid::Cell;\n\nfn f() { crate::memory::human(1); }\n"),
         ("grid.rs", "use crate::rng::Rng;\n"),
         ("nn/mod.rs", "pub mod mlp;\npub use mlp::{Activation, Mlp};\nuse crate::error::Error;\n"),
         ("nn/mlp.rs", "use crate::nn::{elementwise::{self, bias}, gemm};\n"),
@@ -528,7 +528,7 @@ fn the_checker_names_a_cycle_of_files_with_the_lines() {
     assert_eq!(
         cycles(&use_graph(&sources)),
         [
-            "src/budget.rs:1 uses src/error.rs, src/error.rs:3 uses src/budget.rs",
+            "src/memory.rs:1 uses src/error.rs, src/error.rs:3 uses src/memory.rs",
             "src/nn/elementwise.rs:1 uses src/nn/mlp.rs, src/nn/mlp.rs:1 uses src/nn/elementwise.rs",
         ]
     );
@@ -538,5 +538,5 @@ fn the_checker_names_a_cycle_of_files_with_the_lines() {
     let uses = |file: &str| graph[file].keys().cloned().collect::<Vec<_>>();
     assert_eq!(uses("nn/nets.rs"), ["nn/mlp.rs"]);
     assert_eq!(uses("nn/mod.rs"), ["error.rs"]);
-    assert_eq!(uses("budget.rs"), ["error.rs"]);
+    assert_eq!(uses("memory.rs"), ["error.rs"]);
 }

@@ -233,14 +233,14 @@ fn bad_endless_configs_are_refused() {
 
 #[test]
 fn the_total_step_limit_ends_even_a_good_game() {
-    use snakelab::env::snake::{Arena, End, MapConfig};
+    use snakelab::env::snake::{End, MapConfig, MapEnv};
     let config = EndlessConfig { obstacle_density: 0.0, max_steps: 40, ..EndlessConfig::default() };
-    let mut arena = Arena::new(&MapConfig::Endless(config.clone()), 0).unwrap();
+    let mut map_env = MapEnv::new(&MapConfig::Endless(config.clone()), 0).unwrap();
     let mut planner = PlannerKind::AStar
         .build(&snakelab::env::snake::SnakeConfig::square(config.side()), 0)
         .unwrap();
     for seed in 0..5 {
-        let result = play(&mut arena, planner.as_mut(), seed).unwrap();
+        let result = play(&mut map_env, planner.as_mut(), seed).unwrap();
         assert_eq!(
             (result.steps, result.end),
             (40, End::TimeUp),

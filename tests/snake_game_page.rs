@@ -1,7 +1,7 @@
 //! The Snake game as the page's worker runs it (`PageTask::SnakeGame`): one page step trains
 //! every learner one step, as the lab's own learners train; a due save stops each learner at
 //! its episode's end; frames send each learner's episodes once, and a restored lab's saved
-//! episodes are never announced again; the leaderboard plays in pieces (a `budgeted` command);
+//! episodes are never announced again; the leaderboard plays in pieces (a `sliced` command);
 //! the names the page shows come from Rust.
 
 use serde_json::{Value, json};
@@ -125,8 +125,8 @@ fn frames_send_each_episode_once_and_a_restore_announces_only_new_ones() {
 #[test]
 fn the_leaderboard_is_the_one_budgeted_command_and_plays_to_its_end() {
     let mut page = build();
-    let budgeted: Vec<_> = page.commands().iter().filter(|c| c.budgeted).map(|c| c.name).collect();
-    assert_eq!(budgeted, ["leaderboardPlay"]);
+    let sliced: Vec<_> = page.commands().iter().filter(|c| c.sliced).map(|c| c.name).collect();
+    assert_eq!(sliced, ["leaderboardPlay"]);
     let start = Args(vec![(
         "config",
         Arg::Object(json!({"games": 3, "map": {"board": {"rows": 6, "cols": 6}}})),

@@ -268,7 +268,7 @@ fn dqn_networks_round_trip_and_mismatched_ones_are_refused() {
 }
 
 #[test]
-fn leaderboard_plays_in_slices_with_the_learners_budget_noted() {
+fn leaderboard_plays_in_slices_with_the_learners_training_noted() {
     let mut lab = SnakeGameLab::new(config(
         MapConfig::Board(SnakeConfig::square(8)),
         &["tabular-q", "hamiltonian", "bfs"],

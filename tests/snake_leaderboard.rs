@@ -4,7 +4,7 @@
 
 use snakelab::Error;
 use snakelab::env::snake::SnakeConfig;
-use snakelab::env::snake::{Arena, MapConfig};
+use snakelab::env::snake::{MapConfig, MapEnv};
 use snakelab::lab::snake_game::leaderboard::{Leaderboard, LeaderboardConfig, Spread};
 use snakelab::lab::snake_game::rollout::play;
 use snakelab::planner::snake::PlannerKind;
@@ -44,9 +44,9 @@ fn every_entrant_plays_the_same_seeds_and_resumes_where_it_stopped() {
         assert_eq!(a.results.len(), 30);
     }
     // Game i is seeded seed + i: the same first move-free state for every entrant.
-    let mut arena = Arena::new(&MapConfig::Board(SnakeConfig::square(8)), 0).unwrap();
+    let mut map_env = MapEnv::new(&MapConfig::Board(SnakeConfig::square(8)), 0).unwrap();
     let mut replay = PlannerKind::Bfs.build(&SnakeConfig::square(8), 0).unwrap();
-    let third = play(&mut arena, replay.as_mut(), 2).unwrap();
+    let third = play(&mut map_env, replay.as_mut(), 2).unwrap();
     assert_eq!(third, whole.entrants()[0].results[2]);
     let md = whole.markdown();
     assert!(

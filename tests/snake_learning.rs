@@ -5,7 +5,7 @@
 
 use snakelab::env::snake::EndlessConfig;
 use snakelab::env::snake::SnakeConfig;
-use snakelab::env::snake::{Arena, Features, MapConfig};
+use snakelab::env::snake::{Features, MapConfig, MapEnv};
 use snakelab::lab::snake_game::leaderboard::Spread;
 use snakelab::lab::snake_game::rollout::play_games;
 use snakelab::lab::snake_game::{
@@ -15,10 +15,10 @@ use snakelab::planner::snake::PlannerKind;
 
 /// Mean final length of the random (untrained) policy on the lab's evaluation seeds.
 fn untrained_mean_length(map: &MapConfig, games: usize) -> f64 {
-    let mut arena = Arena::new(map, EVAL_SEED).unwrap();
+    let mut map_env = MapEnv::new(map, EVAL_SEED).unwrap();
     let mut random = PlannerKind::Random.build(&map.view_config(), 9).unwrap();
     // Untrained: uniformly random actions, which is what a fresh table does with random ties.
-    let results = play_games(&mut arena, random.as_mut(), games, EVAL_SEED).unwrap();
+    let results = play_games(&mut map_env, random.as_mut(), games, EVAL_SEED).unwrap();
     Spread::of(results.iter().map(|r| r.length as f64)).mean
 }
 

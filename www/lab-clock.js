@@ -95,7 +95,7 @@ export const clockMethods = {
     if (this.inFlight) return;
     this.inFlight = true;
     try {
-      const { frame } = await this.request({ type: 'advance', steps, greedy: this.greedy, budgetMs: 20 });
+      const { frame } = await this.request({ type: 'advance', steps, greedy: this.greedy, sliceMs: 20 });
       this.stepsDone += frame.stepsDone;
       this.countRate(frame.stepsDone);
     } catch (err) {

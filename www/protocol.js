@@ -24,13 +24,13 @@
  */
 
 /**
- * Runs up to `steps` steps (Infinity = as many as fit in `budgetMs`). Answered with `frame`.
+ * Runs up to `steps` steps (Infinity = as many as fit in `sliceMs`). Answered with `frame`.
  * @typedef {object} AdvanceMessage
  * @property {'advance'} type
  * @property {number} id
  * @property {number} steps
  * @property {boolean} greedy watch the greedy policy instead of learning
- * @property {number} budgetMs wall-clock budget of this request
+ * @property {number} sliceMs wall-clock time slice of this request
  */
 
 /**
@@ -115,7 +115,7 @@
  * wasm `TaskLab`: the maze, the light snake, the crawler, the Snake game) needs no module of its own: tasks/lab-task.js is
  * its worker module, one adapter for all of them, which builds `new TaskLab(task, config)` and
  * takes the clock's chunk, the frames with their events, the commands (and which of them change
- * saved state, and which run in pieces within a time budget) and when a snapshot can be taken
+ * saved state, and which run in pieces within a time slice) and when a snapshot can be taken
  * from it. Co-design keeps its own module (`codesign/coordinator.js`): it runs a pool of
  * workers, one lab each.
  * @callback CreateTask
@@ -132,7 +132,7 @@
  *   labels, shapes, `version`
  * @property {() => Frame} frame the state to draw now
  * @property {(request: AdvanceMessage) => Frame | Promise<Frame>} advance runs steps within the
- *   request's budget (tasks/budget.js) and returns the frame after them
+ *   request's budget (tasks/time-slice.js) and returns the frame after them
  * @property {(name: string, args: object) => *} command a named command; throws on an unknown one.
  *   Every task has `historyCsv`, answering `[{file, csv}]`: each history it keeps (episodes,
  *   trials, evaluations) as CSV (tasks/csv.js), for the element's Download CSV button. Every

@@ -2,7 +2,7 @@
 // the page's messages with plain data; the page owns the clock and only draws.
 //
 // in:  {type:'init', id, task, config}             -> {type:'ready', id, info, frame}
-//      {type:'advance', id, steps, greedy, budgetMs} -> {type:'frame', id, frame}
+//      {type:'advance', id, steps, greedy, sliceMs} -> {type:'frame', id, frame}
 //      {type:'command', id, name, args}           -> {type:'result', id, result, info, frame}
 //      {type:'trap', id, uncaught} (tests only)    -> a real wasm trap in this worker
 // any failure                                     -> {type:'error', id, message, fatal, kind, field}

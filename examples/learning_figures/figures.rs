@@ -3,7 +3,7 @@
 
 use serde_json::{Value, json};
 use snakelab::Result;
-use snakelab::env::snake::{Arena, Features, MapConfig, SnakeConfig};
+use snakelab::env::snake::{Features, MapConfig, MapEnv, SnakeConfig};
 use snakelab::lab::deep::DeepLab;
 use snakelab::lab::experiment::{Checkpoint, Goal, Threshold};
 use snakelab::lab::light_snake::{Evaluation, LightSnakeLab, evaluate};
@@ -191,10 +191,10 @@ fn snake_config() -> SnakeGameLabConfig {
 
 fn snake_dqn_run(config: &Value, seed: u64) -> Result<Vec<Checkpoint>> {
     let mut lab: SnakeGameLab = build(config, seed)?;
-    let mut arena = Arena::new(&lab.config().map, 0)?;
+    let mut map_env = MapEnv::new(&lab.config().map, 0)?;
     let mut greedy = |lab: &SnakeGameLab| -> Result<f64> {
         let mut policy = lab.learner(LearnerKind::Dqn)?.greedy_policy();
-        let games = play_games(&mut arena, policy.as_mut(), 1000, 0)?;
+        let games = play_games(&mut map_env, policy.as_mut(), 1000, 0)?;
         Ok(games.iter().map(|g| g.length as f64).sum::<f64>() / games.len() as f64)
     };
     let mut out = vec![Checkpoint { steps: 0, records: 0, value: greedy(&lab)? }];

@@ -7,7 +7,7 @@
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use snakelab::agent::Mode;
-use snakelab::env::snake::Arena;
+use snakelab::env::snake::MapEnv;
 use snakelab::error::config_from_json;
 use snakelab::lab::deep::DeepLabConfig;
 use snakelab::lab::light_snake::LightSnakeLabConfig;
@@ -168,7 +168,7 @@ fn snake_lengths(
     seed: u64,
 ) -> snakelab::error::Result<Vec<f64>> {
     let mut policy = lab.learner(kind)?.greedy_policy();
-    let mut arena = Arena::new(&lab.config().map, seed)?;
-    let results = play_games(&mut arena, policy.as_mut(), games, seed)?;
+    let mut map_env = MapEnv::new(&lab.config().map, seed)?;
+    let results = play_games(&mut map_env, policy.as_mut(), games, seed)?;
     Ok(results.iter().map(|r| r.length as f64).collect())
 }

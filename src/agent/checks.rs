@@ -1,8 +1,8 @@
 //! Checks shared by the replay learners (SAC, CrossQ, DQN): their common config fields and the
 //! observations they are handed.
 
-use crate::budget::{self, FLOAT_BYTES};
 use crate::error::{Error, Result, check_range};
+use crate::memory::{self, FLOAT_BYTES};
 use crate::space::Space;
 
 /// The dimension of a replay learner's observation space, which must be a non-empty box;
@@ -90,7 +90,7 @@ pub(crate) fn check_reward(reward: f64) -> Result<()> {
     }
 }
 
-/// What a replay learner will hold at its largest, checked against the memory budget from its
+/// What a replay learner will hold at its largest, checked against the memory limit from its
 /// config before anything is allocated (so a wasm instance never traps halfway through a step).
 pub(crate) struct Footprint<'a> {
     /// The learner, for the message (`SAC`, `DQN`).
@@ -116,13 +116,13 @@ const ACTIVATION_COPIES: u64 = 2;
 
 impl Footprint<'_> {
     /// Refuses, with `Error::TooLarge` (or `InvalidConfig` for a size that overflows), a learner
-    /// whose replay, networks or batch alone, or all three together, exceed the budget.
+    /// whose replay, networks or batch alone, or all three together, exceed the limit.
     pub(crate) fn check(&self) -> Result<()> {
         let n = |v: usize| v as u64;
         let row =
-            budget::sum("buffer_size", &[n(self.obs_dim), n(self.obs_dim), n(self.act_dim), 2])?;
-        let replay = budget::product("buffer_size", &[n(self.capacity), row, FLOAT_BYTES])?;
-        budget::check(
+            memory::sum("buffer_size", &[n(self.obs_dim), n(self.obs_dim), n(self.act_dim), 2])?;
+        let replay = memory::product("buffer_size", &[n(self.capacity), row, FLOAT_BYTES])?;
+        memory::check(
             || format!("replay buffer of {} × {} observations", self.capacity, self.obs_dim),
             replay,
         )?;
@@ -130,16 +130,16 @@ impl Footprint<'_> {
         let mut widths = 0u64;
         for sizes in self.nets {
             for pair in sizes.windows(2) {
-                let layer = budget::sum(
+                let layer = memory::sum(
                     "hidden",
-                    &[budget::product("hidden", &[n(pair[0]), n(pair[1])])?, n(pair[1])],
+                    &[memory::product("hidden", &[n(pair[0]), n(pair[1])])?, n(pair[1])],
                 )?;
-                params = budget::sum("hidden", &[params, layer])?;
+                params = memory::sum("hidden", &[params, layer])?;
             }
-            widths = budget::sum("hidden", &[widths, sizes.iter().map(|&s| n(s)).sum()])?;
+            widths = memory::sum("hidden", &[widths, sizes.iter().map(|&s| n(s)).sum()])?;
         }
-        let nets = budget::product("hidden", &[params, PARAM_COPIES, FLOAT_BYTES])?;
-        budget::check(
+        let nets = memory::product("hidden", &[params, PARAM_COPIES, FLOAT_BYTES])?;
+        memory::check(
             || {
                 format!(
                     "{} {} networks with hidden layers {:?} ({params} parameters each with its gradient and Adam moments)",
@@ -150,18 +150,18 @@ impl Footprint<'_> {
             },
             nets,
         )?;
-        let batch = budget::product(
+        let batch = memory::product(
             "batch_size",
             &[
                 n(self.batch),
-                budget::sum(
+                memory::sum(
                     "batch_size",
-                    &[row, budget::product("hidden", &[widths, ACTIVATION_COPIES])?],
+                    &[row, memory::product("hidden", &[widths, ACTIVATION_COPIES])?],
                 )?,
                 FLOAT_BYTES,
             ],
         )?;
-        budget::check(
+        memory::check(
             || {
                 format!(
                     "a batch of {} transitions through hidden layers {:?}",
@@ -170,7 +170,7 @@ impl Footprint<'_> {
             },
             batch,
         )?;
-        let total = budget::sum("buffer_size", &[replay, nets, batch])?;
-        budget::check(|| format!("{} (replay, networks and batch together)", self.algo), total)
+        let total = memory::sum("buffer_size", &[replay, nets, batch])?;
+        memory::check(|| format!("{} (replay, networks and batch together)", self.algo), total)
     }
 }

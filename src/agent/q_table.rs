@@ -3,9 +3,9 @@
 use serde::{Deserialize, Serialize};
 
 use crate::agent::{Agent, EpisodeStats, Transition};
-use crate::budget;
 use crate::env::tabular::{ModelCursor, TabularModel};
 use crate::error::{Error, Result, check_range};
+use crate::memory;
 use crate::rng::Rng;
 
 /// ε after `k` finished episodes is `max(min, start · decay^k)`.
@@ -129,7 +129,7 @@ pub struct QTable {
 
 impl QTable {
     /// A `states × actions` table with every entry `initial`; refuses an empty shape or one over
-    /// the memory budget.
+    /// the memory limit.
     pub fn new(states: usize, actions: usize, initial: f64) -> Result<QTable> {
         if states == 0 || actions == 0 {
             return Err(Error::config(
@@ -137,11 +137,11 @@ impl QTable {
                 format!("needs at least one state and one action, got {states}x{actions}"),
             ));
         }
-        let bytes = budget::product(
+        let bytes = memory::product(
             "q_table",
             &[states as u64, actions as u64, std::mem::size_of::<f64>() as u64],
         )?;
-        budget::check(|| format!("a Q-table of {states} states × {actions} actions"), bytes)?;
+        memory::check(|| format!("a Q-table of {states} states × {actions} actions"), bytes)?;
         Ok(QTable { states, actions, values: vec![initial; states * actions] })
     }
 

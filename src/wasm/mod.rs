@@ -45,7 +45,7 @@ pub(crate) const MAX_SEED: f64 = 9_007_199_254_740_991.0;
 /// Longest JSON text (UTF-16 code units, as `String.length` counts) an import or resume reads:
 /// 64 Mi, well above the largest saved policy or co-design state.
 pub(crate) const MAX_JSON_CHARS: u32 = crate::lab::page::MAX_TEXT_CHARS;
-/// Largest lab snapshot a restore reads: half the wasm memory budget, far above the largest
+/// Largest lab snapshot a restore reads: half the wasm memory limit, far above the largest
 /// lab (the crawler's full 100,000-transition replay is about 30 MB).
 pub(crate) const MAX_SNAPSHOT_BYTES: u32 = 512 << 20;
 /// Longest name (mode, arena, reward, learner) a call reads.

@@ -278,12 +278,12 @@ impl SnakeGameLab {
     /// How long a learner has trained and on what, as the leaderboard's note gives it
     /// (`"2295 training episodes, 100030 steps, observes safe-moves"`): the page shows it under
     /// the learner's race board.
-    #[wasm_bindgen(js_name = budgetNote)]
-    pub fn budget_note(
+    #[wasm_bindgen(js_name = trainingNote)]
+    pub fn training_note(
         &self,
         #[wasm_bindgen(unchecked_optional_param_type = "LearnerKind")] learner: Option<JsValue>,
     ) -> Result<String, ThrownError> {
-        Ok(self.0.learner(kind("SnakeGameLab.budgetNote", learner)?)?.budget_note())
+        Ok(self.0.learner(kind("SnakeGameLab.trainingNote", learner)?)?.training_note())
     }
 
     /// The names `dqn_features` accepts, the default first (`"state-features"`, `"grid"`,

@@ -23,18 +23,18 @@ export interface TaskClock {
   stepSeconds: number | null;
   /** Learner steps per page step. */
   learnerSteps: number;
-  /** Page steps advanced at most between looks at the time budget. */
+  /** Page steps advanced at most between looks at the time slice. */
   chunk: number;
 }
 
 /**
  * A `TaskLab` command: its name, whether it changes saved state, whether the worker repeats it
- * within its time budget until the result's `done`, its arguments.
+ * within its time slice until the result's `done`, its arguments.
  */
 export interface TaskCommand {
   name: string;
   saves: boolean;
-  budgeted: boolean;
+  sliced: boolean;
   args: { name: string; kind: unknown }[];
 }
 

@@ -30,7 +30,7 @@ const view = (page) => page.evaluate(() => {
     rho: root.querySelector('.cd-rho').textContent,
     returnPoints: v.returnChart.plot.data.slice(1).flat().filter((y) => y != null).length,
     spreadPoints: v.spreadChart.plot.data[1].filter((y) => y != null).length,
-    arenas: [...root.querySelectorAll('canvas.cd-arena')].map((c) => c.toDataURL()),
+    worlds: [...root.querySelectorAll('canvas.cd-world')].map((c) => c.toDataURL()),
     top: root.querySelector('canvas.cd-top').toDataURL(),
   };
 });
@@ -75,7 +75,7 @@ test('a tiny schedule runs to completion on 2 workers, draws Fig. 2 and exports 
   const { page, problems, lab } = await openWith(TINY, 2);
   const before = await view(page);
   await train(lab);
-  // Both workers train a design at once, and both arenas draw it (polled every animation frame:
+  // Both workers train a design at once, and both worlds draw it (polled every animation frame:
   // tiny jobs come and go quickly).
   await page.waitForFunction(() => {
     const lab = document.querySelector('snake-lab[task=codesign]');
@@ -142,7 +142,7 @@ test('Pause keeps the finished designs, Train resumes (here on 1 worker), and th
   await lab.locator('summary', { hasText: 'Settings' }).click();
   await lab.locator('input[name=workers]').fill('1');
   await lab.locator('input[name=workers]').press('Tab');
-  await page.waitForFunction(() => document.querySelector('snake-lab[task=codesign]').shadowRoot.querySelectorAll('canvas.cd-arena').length === 1);
+  await page.waitForFunction(() => document.querySelector('snake-lab[task=codesign]').shadowRoot.querySelectorAll('canvas.cd-world').length === 1);
   await train(lab);
   await untilDone(page);
   const done = await view(page);

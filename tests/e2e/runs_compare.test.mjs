@@ -199,7 +199,7 @@ test('stepped alike, the page\'s summaries and A vs B equal the package Experime
   await built(page);
   const advances = Array(10).fill(1000);
   for (const steps of advances) {
-    await page.evaluate((n) => document.querySelector('snake-lab').request({ type: 'advance', steps: n, greedy: false, budgetMs: 600000 }), steps);
+    await page.evaluate((n) => document.querySelector('snake-lab').request({ type: 'advance', steps: n, greedy: false, sliceMs: 600000 }), steps);
   }
   await drawnNow(page);
   const drawn = await page.evaluate(() => {

@@ -1,7 +1,7 @@
 // What DQN observes on the Snake game's page comes from Rust: the settings' "observes" menu offers
 // every name `SnakeGameLab.dqnFeatures()` gives (the package's own list, read here in Node), each
 // by the label Rust gives it; choosing "each move's outlook" (safe-moves) and training a
-// small budget puts DQN in the race with its budget note (episodes, steps, what it observes)
+// small budget puts DQN in the race with its training note (episodes, steps, what it observes)
 // under its board, and a short leaderboard's DQN row carries the same note.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
@@ -26,12 +26,12 @@ const dqnCard = (page) => page.evaluate((sel) => {
   const error = root.querySelector('.error');
   return {
     names: [...root.querySelectorAll('.board-card .name')].map((n) => n.textContent),
-    budget: card?.querySelector('.budget')?.textContent ?? null,
+    trained: card?.querySelector('.trained')?.textContent ?? null,
     error: error.hidden ? null : error.textContent,
   };
 }, LAB);
 
-test('the DQN menu offers every dqnFeatures() name; safe-moves trains and races with its budget note', async () => {
+test('the DQN menu offers every dqnFeatures() name; safe-moves trains and races with its training note', async () => {
   const features = SnakeGameLab.dqnFeatures();
   assert.ok(features.includes('safe-moves'), features.join(', '));
   const { page, problems, url } = await blankPage();
@@ -72,20 +72,20 @@ test('the DQN menu offers every dqnFeatures() name; safe-moves trains and races 
   const card = await dqnCard(page);
   assert.equal(card.error, null);
   assert.deepEqual(card.names, ['tabular-q', 'bfs', 'dqn']);
-  const note = card.budget.match(/^trained: (\d+) training episodes, (\d+) steps, observes safe-moves$/);
-  assert.ok(note, `DQN's race card: ${card.budget}`);
+  const note = card.trained.match(/^trained: (\d+) training episodes, (\d+) steps, observes safe-moves$/);
+  assert.ok(note, `DQN's race card: ${card.trained}`);
   const steps = Number(note[2]);
   assert.ok(steps >= STEPS && steps < STEPS + 5000, `steps ${steps}`);
   assert.ok(Number(note[1]) > 0);
 
-  // A short leaderboard: DQN's row names the same budget.
+  // A short leaderboard: DQN's row names the same training.
   await lab.locator('input[name=games]').fill('20');
   await lab.getByRole('button', { name: 'Run leaderboard' }).click();
   await page.waitForFunction((sel) => /^done: 20 games/.test(document.querySelector(sel).shadowRoot.querySelector('.lb-status').textContent), LAB, { timeout: 20000 });
   const row = await page.evaluate((sel) => [...document.querySelector(sel).shadowRoot.querySelectorAll('table.leaderboard tbody tr')]
     .map((tr) => [...tr.cells].map((td) => td.textContent)).find((r) => r[1] === 'dqn'), LAB);
-  assert.equal(`trained: ${row.at(-1)}`, card.budget);
-  console.log(`DQN (safe-moves) after ${steps} steps: race card "${card.budget}"; 20-game leaderboard row ${row.join(' | ')}`);
+  assert.equal(`trained: ${row.at(-1)}`, card.trained);
+  console.log(`DQN (safe-moves) after ${steps} steps: race card "${card.trained}"; 20-game leaderboard row ${row.join(' | ')}`);
   assert.deepEqual(problems, []);
   await page.close();
 });

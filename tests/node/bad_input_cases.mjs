@@ -369,7 +369,7 @@ export const groups = {
       ], 'traps'),
       ...strings('episodes', 'learner', (lab, v) => lab.episodes(v), LEARNER_ARG),
       ...strings('epsilon', 'learner', (lab, v) => lab.epsilon(v), LEARNER_ARG),
-      ...strings('budgetNote', 'learner', (lab, v) => lab.budgetNote(v), LEARNER_ARG),
+      ...strings('trainingNote', 'learner', (lab, v) => lab.trainingNote(v), LEARNER_ARG),
       ...strings('evaluate', 'learner', (lab, v) => lab.evaluate(v), LEARNER_ARG),
       ...strings('qValues', 'learner', (lab, v) => lab.qValues(v), LEARNER_ARG),
       ...strings('exportJson', 'learner', (lab, v) => lab.exportJson(v), LEARNER_ARG),

@@ -38,7 +38,7 @@ test("a JS agent's Snake evaluations play the Rust learners' evaluation seeds", 
   const info = task.info();
   const evals = [];
   while (evals.length < 2) {
-    const frame = task.advance({ steps: 50, budgetMs: 60000 });
+    const frame = task.advance({ steps: 50, sliceMs: 60000 });
     evals.push(...readRecords(frame.learners['snake-greedy.js'].evals, info.layout.evaluation));
   }
   const seeds = Array.from({ length: games }, (_, i) => EVAL_SEED + i);
@@ -59,7 +59,7 @@ test("a student maze lab's info and frames keep the shapes the maze view draws",
   const info = task.info();
   assert.deepEqual(Object.keys(info).sort(), ['actionLabels', 'agent', 'config', 'defaults', 'id', 'layout', 'maze', 'shape', 'shortest', 'version']);
   assert.equal(info.config.agent, agentUrl('maze-q-learning.js'));
-  const frame = task.advance({ steps: 5000, budgetMs: 60000 });
+  const frame = task.advance({ steps: 5000, sliceMs: 60000 });
   assert.equal(frame.stepsDone, 5000);
   assert.ok(frame.pose instanceof Float32Array && frame.pose.length === info.layout.pose.length);
   assert.ok(frame.trail instanceof Uint16Array);
@@ -100,7 +100,7 @@ test("the light-snake, crawler and Snake-game student frames keep the fields the
   const keys = (o) => Object.keys(o).sort();
   const light = await createStudentTask(wasm, 'light-snake', { agent: agentUrl('light-follower.js'), trial_seconds: 5 });
   const lightInfo = light.info();
-  const lf = light.advance({ steps: 5 * lightInfo.stepsPerDecision, budgetMs: 60000 });
+  const lf = light.advance({ steps: 5 * lightInfo.stepsPerDecision, sliceMs: 60000 });
   assert.deepEqual(keys(lf), ['arena', 'elapsedMs', 'events', 'frozen', 'graphs', 'history', 'mode', 'pose', 'qTable', 'reward', 'stepsDone']);
   assert.equal(lf.history.length, 2, 'two 2-decision trials');
   assert.deepEqual(keys(lf.history[0]), ['arena', 'decisions', 'end', 'epsilon', 'mode', 'reward_preset', 'seconds', 'total_reward', 'trial']);
@@ -109,14 +109,14 @@ test("the light-snake, crawler and Snake-game student frames keep the fields the
 
   const crawler = await createStudentTask(wasm, 'crawler', { agent: agentUrl('crawler-gait.js'), budget: 12, max_steps: 5 });
   assert.equal(crawler.info().stepSeconds, 0.5);
-  const cf = crawler.advance({ steps: 20, budgetMs: 60000 });
+  const cf = crawler.advance({ steps: 20, sliceMs: 60000 });
   assert.deepEqual(keys(cf), ['action', 'budget', 'distance', 'elapsedMs', 'episodeReturn', 'episodeSteps', 'events', 'history', 'learner', 'mode', 'pose', 'stepsDone', 'totalSteps', 'watching']);
   assert.deepEqual([cf.totalSteps, cf.mode, cf.history.map((e) => e.end_step)], [12, 'greedy', [5, 10]]);
   assert.deepEqual(keys(cf.history[0]), ['distance', 'end_step', 'episode', 'reward', 'steps', 'terminated']);
   assert.equal(crawler.command('trace', { steps: 3 }).steps, 3);
 
   const snake = await createStudentTask(wasm, 'snake-game', { agent: agentUrl('snake-q-learning.js'), eval_every: 0 });
-  const sf = snake.advance({ steps: 300, budgetMs: 60000 });
+  const sf = snake.advance({ steps: 300, sliceMs: 60000 });
   // One tick: a snake that starts mid-board is still racing after it (the agent explores with
   // Math.random, so a longer race may have ended, leaving no race state to show values for).
   snake.command('raceStep', { ticks: 1 });

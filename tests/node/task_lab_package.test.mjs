@@ -151,8 +151,8 @@ test('a Snake game TaskLab trains its learners as a SnakeGameLab, and plays the 
   assert.deepEqual(task.snapshot(), own.snapshot(), 'the same lab, byte for byte');
   assert.deepEqual(task.historyFiles().map((f) => f.file),
     ['snake-tabular-q-episodes.csv', 'snake-tabular-q-evaluations.csv', 'snake-dqn-episodes.csv', 'snake-dqn-evaluations.csv']);
-  const budgeted = info.commands.filter((c) => c.budgeted).map((c) => c.name);
-  assert.deepEqual(budgeted, ['leaderboardPlay'], 'the one command run in pieces');
+  const sliced = info.commands.filter((c) => c.sliced).map((c) => c.name);
+  assert.deepEqual(sliced, ['leaderboardPlay'], 'the one command run in pieces');
   assert.equal(task.command('leaderboardStart', { config: { games: 3, map: { board: { rows: 6, cols: 6 } } } }).done, false);
   let view;
   do view = task.command('leaderboardPlay', {});

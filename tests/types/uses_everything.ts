@@ -115,7 +115,7 @@ export function snakeGame(): number {
   const board = lab.leaderboard();
   const layout = SnakeGameLab.layout();
   const length = field(lab.boards(), layout.board, 'length');
-  const note: string = lab.budgetNote('tabular-q');
+  const note: string = lab.trainingNote('tabular-q');
   // Every name dqnFeatures() gives is a `dqn_features` the config type accepts.
   const features: string[] = SnakeGameLab.dqnFeatures();
   const dqn = new SnakeGameLab({ map: { board: { rows: 8, cols: 8 } }, racers: ['dqn'], dqn_features: 'safe-moves' });
@@ -256,8 +256,8 @@ export function student(): number {
 export function taskLab(): number {
   const lab = new TaskLab('snake-game', { racers: ['tabular-q', 'bfs'] });
   const info: TaskLabInfo = lab.info();
-  const budgeted: string[] = info.commands.filter((c) => c.budgeted).map((c) => c.name);
+  const sliced: string[] = info.commands.filter((c) => c.sliced).map((c) => c.name);
   const steps: number = lab.advance(info.clock.chunk, false, false);
   const files: TaskHistoryFile[] = lab.historyFiles();
-  return steps + budgeted.length + files[0].records.length + files[0].file.length + Object.keys(lab.frame()).length;
+  return steps + sliced.length + files[0].records.length + files[0].file.length + Object.keys(lab.frame()).length;
 }

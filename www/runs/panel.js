@@ -204,8 +204,8 @@ export class RunsPanel {
     const { workerCount } = this.runSet;
     const [least, most] = [Math.floor(runs / workerCount), Math.ceil(runs / workerCount)];
     const share = runs === workerCount ? 'one run each'
-      : workerCount === 1 ? `it steps the ${runs} runs one after another within every frame's budget`
-        : `runs dealt out in turn (run i to worker i mod ${workerCount}), each worker stepping its ${least === most ? most : `${least} or ${most}`} runs one after another within every frame's budget`;
+      : workerCount === 1 ? `it steps the ${runs} runs one after another within every frame's time slice`
+        : `runs dealt out in turn (run i to worker i mod ${workerCount}), each worker stepping its ${least === most ? most : `${least} or ${most}`} runs one after another within every frame's time slice`;
     const compared = this.compare ? ` (${runs / 2} seeds × 2 values of ${this.compare.path}, each run's config from the package's Rust plan)` : '';
     this.note.textContent = `${runs} runs${compared} in ${workerCount} worker${workerCount === 1 ? '' : 's'} (this browser reports ${cores} logical cores; one is left to the page): ${share}. `
       + 'Every run is saved in this browser; on reload every run continues. The bands, the finals and A vs B are the package\'s Rust experiment summary of the runs\' recorded histories.';

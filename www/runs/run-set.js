@@ -5,7 +5,7 @@
 // (www/worker.js, one wasm instance each; the panel gives `navigator.hardwareConcurrency - 1`,
 // at least 1, leaving a core to the page); with more runs than workers a worker holds several
 // (run i in worker i mod workers, plan.js) and steps them in turn, each with its share of the
-// frame's budget.
+// frame's time slice.
 //
 // Every request goes to every run: `init` builds run i on seed i of the experiment (the first
 // run's seed, then the next ones: plan.js `runSeeds`), `advance` runs each, a `command` runs on
@@ -69,7 +69,7 @@ export class RunSet {
   postMessage(message) {
     if (message.type === 'init') this.init(message);
     else if (message.type === 'trap') this.toRun(this.shown, message).then((reply) => this.answer(message.id, reply));
-    else this.toAll(message, message.type === 'advance' ? (run) => ({ budgetMs: message.budgetMs / this.perWorker[this.workerOf[run]] }) : () => ({}))
+    else this.toAll(message, message.type === 'advance' ? (run) => ({ sliceMs: message.sliceMs / this.perWorker[this.workerOf[run]] }) : () => ({}))
       .then((replies) => this.answer(message.id, this.combine(message, replies)));
   }
 
@@ -190,7 +190,7 @@ export class RunSet {
   // handed to the element as a reply nobody waits for.
   async show(run) {
     this.shown = run;
-    const reply = await this.toRun(run, { type: 'advance', steps: 0, greedy: false, budgetMs: 20 });
+    const reply = await this.toRun(run, { type: 'advance', steps: 0, greedy: false, sliceMs: 20 });
     if (reply.type === 'error') this.answer(0, this.named(run, reply));
     else this.answer(0, { type: 'result', result: null, info: this.infos[run], frame: reply.frame });
   }

@@ -1,7 +1,7 @@
 // The one task adapter for every lab Rust runs for the page (the wasm `TaskLab`): the worker's
 // Task contract (protocol.js) over it. What a lab does, its clock, chunk, frames, events and
-// commands, is Rust's; this module only paces requests within the time budget, saves and
-// restores, runs a budgeted command (the Snake game's leaderboard) in pieces until its time
+// commands, is Rust's; this module only paces requests within the time slice, saves and
+// restores, runs a sliced command (the Snake game's leaderboard) in pieces until its time
 // budget is spent, and answers the commands every lab has (`historyCsv`, `forgetSaved`,
 // `savedStatus`).
 //
@@ -10,7 +10,7 @@
 // `restore: true` continues the saved lab instead of starting one.
 
 import { Autosave, createSaved, withoutSave } from './autosave.js';
-import { advanceWithin } from './budget.js';
+import { advanceWithin } from './time-slice.js';
 import { recordsToCsv } from './csv.js';
 import { createStudentTask } from './student.js';
 
@@ -46,7 +46,7 @@ class LabTask {
     return { ...this.lab.info(), id: this.id, version: this.wasm.version(), restored: this.restored, restoreError: this.restoreError };
   }
 
-  // Runs `steps` page steps (Infinity = as fast as it goes) within the time budget, saving
+  // Runs `steps` page steps (Infinity = as fast as it goes) within the time slice, saving
   // between chunks where the lab can be saved. When a save is due the lab runs the same steps
   // but stops where it can be saved (`advanceToSave`); the write goes on while it runs on.
   advance(request) {
@@ -74,20 +74,20 @@ class LabTask {
         return this.autosave.settled();
       default: {
         const spec = this.commands.get(name);
-        const result = spec?.budgeted ? this.budgeted(name, args) : this.lab.command(name, args);
+        const result = spec?.sliced ? this.sliced(name, args) : this.lab.command(name, args);
         if (spec?.saves) this.autosave.soon();
         return result;
       }
     }
   }
 
-  // A budgeted command does a piece of its work per call and says when it is `done`: it runs
-  // again until it is, or until `budgetMs` (default 50) is spent, so the page stays responsive.
-  budgeted(name, { budgetMs = 50, ...args } = {}) {
+  // A sliced command does a piece of its work per call and says when it is `done`: it runs
+  // again until it is, or until `sliceMs` (default 50) is spent, so the page stays responsive.
+  sliced(name, { sliceMs = 50, ...args } = {}) {
     const t0 = performance.now();
     let result;
     do result = this.lab.command(name, args);
-    while (!result.done && performance.now() - t0 < budgetMs);
+    while (!result.done && performance.now() - t0 < sliceMs);
     return result;
   }
 }

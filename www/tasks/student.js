@@ -7,7 +7,7 @@
 // `agentUrl` and `agentName` from here too (this module has no side effects).
 
 import { AGENT_ATTRIBUTE } from '../attributes.js';
-import { advanceWithin } from './budget.js';
+import { advanceWithin } from './time-slice.js';
 import { withDefaults } from './config.js';
 import { readRecords } from './layout.js';
 

@@ -128,7 +128,7 @@ impl CrossQConfig {
 
     /// Refuses, before anything is allocated, a learner of these sizes whose replay, networks
     /// or joint batch (twice `batch_size` rows through the critics) would not fit the memory
-    /// budget ([`crate::budget::MEMORY_BUDGET`]).
+    /// limit ([`crate::memory::MEMORY_LIMIT`]).
     pub fn check_memory(&self, obs_dim: usize, act_dim: usize) -> Result<()> {
         let net = |input: usize, hidden: &[usize], output: usize| -> Vec<usize> {
             std::iter::once(input).chain(hidden.iter().copied()).chain([output]).collect()

@@ -170,7 +170,7 @@ impl SacConfig {
     }
 
     /// Refuses, before anything is allocated, a learner of these sizes whose replay, networks
-    /// or batch would not fit the memory budget ([`crate::budget::MEMORY_BUDGET`]). `Sac::new`
+    /// or batch would not fit the memory limit ([`crate::memory::MEMORY_LIMIT`]). `Sac::new`
     /// calls it; a co-design run calls it for the jobs it will issue.
     pub fn check_memory(&self, obs_dim: usize, act_dim: usize) -> Result<()> {
         let actor_out = if self.use_sde { act_dim } else { 2 * act_dim };

@@ -178,14 +178,14 @@ impl CodesignRun {
     /// [`CodesignRun::resume_sliced`], replays the saved rounds as their turn comes — and returns
     /// how many steps are left (0 when there is nothing left to do before the next round).
     pub fn train(&mut self, max: usize) -> Result<usize> {
-        let mut budget = max;
+        let mut allowed = max;
         loop {
-            let n = budget.min(self.pending_updates);
+            let n = allowed.min(self.pending_updates);
             for _ in 0..n {
                 self.population.update()?;
                 self.pending_updates -= 1;
             }
-            budget -= n;
+            allowed -= n;
             if self.pending_updates > 0 || self.replay.is_empty() {
                 break;
             }

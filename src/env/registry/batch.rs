@@ -3,9 +3,9 @@
 //! package's `SnakelabVecEnv` (stepped with the GIL released).
 
 use super::{AnyEnv, Value, make};
-use crate::budget;
 use crate::env::Step;
 use crate::error::{Error, Result};
+use crate::memory;
 use crate::space::Space;
 
 /// Most environments one batch holds.
@@ -88,8 +88,8 @@ impl EnvBatch {
             Space::Discrete { .. } => (value_len(&first.observation_space()), 1, true),
             space => (value_len(&first.observation_space()), space.size(), false),
         };
-        let bytes = budget::product("n", &[n as u64, obs_len as u64, budget::FLOAT_BYTES])?;
-        budget::check(|| format!("{n} environments' observations"), bytes)?;
+        let bytes = memory::product("n", &[n as u64, obs_len as u64, memory::FLOAT_BYTES])?;
+        memory::check(|| format!("{n} environments' observations"), bytes)?;
         let mut envs = vec![first];
         for i in 1..n {
             envs.push(make(name, config.clone(), seed.wrapping_add(i as u64))?);

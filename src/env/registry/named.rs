@@ -10,7 +10,7 @@ use crate::env::light_snake::{self, LightSnakeConfig, LightSnakeEnv};
 use crate::env::maze::{self, MazeChoice, MazeConfig, MazeEnv};
 use crate::env::pendulum::{self, Pendulum};
 use crate::env::serpent::{MAX_VARIABLE_LENGTH, SEGMENTS, SerpentConfig, SerpentEnv};
-use crate::env::snake::{Arena, Featured, Features, MapConfig};
+use crate::env::snake::{Featured, Features, MapConfig, MapEnv};
 use crate::env::{Env, MAX_EPISODE_STEPS, Step, TimeLimit};
 use crate::error::{Error, Result, config_from_value};
 use crate::space::Space;
@@ -161,11 +161,13 @@ pub fn make(name: &str, config: serde_json::Value, seed: u64) -> Result<Box<dyn 
         }
         "snake" => {
             let c: SnakeEnvConfig = config_from_value(&config)?;
-            let arena = Arena::new(&c.map, seed)?;
+            let map_env = MapEnv::new(&c.map, seed)?;
             match c.features {
-                None => named("snake", arena, c.max_steps, board)?,
+                None => named("snake", map_env, c.max_steps, board)?,
                 Some(features) => {
-                    named("snake", Featured { arena, features }, c.max_steps, |f| board(&f.arena))?
+                    named("snake", Featured { map_env, features }, c.max_steps, |f| {
+                        board(&f.map_env)
+                    })?
                 }
             }
         }
@@ -203,9 +205,9 @@ pub fn make(name: &str, config: serde_json::Value, seed: u64) -> Result<Box<dyn 
 }
 
 /// A Snake board as the race view draws it: the layout `SnakeGameLab.boards()` hands out.
-pub fn board(arena: &Arena) -> Vec<f32> {
-    let mut out = Vec::with_capacity(arena.layout_len());
-    arena.write_layout(arena.end(false), &mut out);
+pub fn board(map_env: &MapEnv) -> Vec<f32> {
+    let mut out = Vec::with_capacity(map_env.layout_len());
+    map_env.write_layout(map_env.end(false), &mut out);
     out.into_iter().map(f32::from).collect()
 }
 

@@ -7,7 +7,7 @@
 //! - `maze`: one `pose`;
 //! - `light-snake`: a `header`, then `header.links` `link`s and `header.pegs` `peg`s;
 //! - `snake`: a `board` header, then `rows × cols` cells (the codes of
-//!   [`Arena::write_layout`](crate::env::snake::Arena::write_layout));
+//!   [`MapEnv::write_layout`](crate::env::snake::MapEnv::write_layout));
 //! - `crawler`: one `module` per module, front first;
 //! - `serpent`: one `segment` per segment, head first;
 //! - `cartpole` and `pendulum`: one `state`.

@@ -18,20 +18,20 @@
 //! reverse (it would always run into the neck).
 //!
 //! [`SnakeEnv`] wraps a [`Game`] in the Gymnasium contract. Dying terminates; going
-//! `max_steps_per_food` steps without eating truncates (the snake is not dead, it only wasted its
+//! `max_steps_per_food` steps without eating truncates (the snake is not dead, it only used up its
 //! budget, so learners bootstrap from there).
 
-mod arena;
 mod endless;
 mod env;
 mod lookahead;
+mod map;
 mod observe;
 mod rules;
 
-pub use arena::{Arena, End, Featured, Features, GameResult, LAYOUT_HEADER, MapConfig};
 pub use endless::{EndlessConfig, EndlessEnv, WorldCell};
 pub use env::{SnakeConfig, SnakeEnv, SnakeRewards};
 pub use lookahead::{MoveOutlook, outlooks};
+pub use map::{End, Featured, Features, GameResult, LAYOUT_HEADER, MapConfig, MapEnv};
 pub use observe::{
     GridPlanes, Observe, STATE_COUNT, SafeMoves, StateBits, StateFeatures, state_bits,
 };

@@ -4,8 +4,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::env::snake::{Arena, End, GameResult, MapConfig};
 use crate::env::snake::{Death, SnakeConfig};
+use crate::env::snake::{End, GameResult, MapConfig, MapEnv};
 use crate::error::{Error, Result};
 use crate::lab::snake_game::rollout;
 use crate::planner::snake::SnakePolicy;
@@ -143,7 +143,7 @@ pub struct Entrant {
 /// Every entrant playing the same seeded games, and their standings.
 pub struct Leaderboard {
     config: LeaderboardConfig,
-    arena: Arena,
+    map_env: MapEnv,
     entrants: Vec<Entrant>,
 }
 
@@ -151,8 +151,8 @@ impl Leaderboard {
     /// An empty leaderboard.
     pub fn new(config: LeaderboardConfig) -> Result<Leaderboard> {
         config.validate()?;
-        let arena = Arena::new(&config.map, config.seed)?;
-        Ok(Leaderboard { config, arena, entrants: Vec::new() })
+        let map_env = MapEnv::new(&config.map, config.seed)?;
+        Ok(Leaderboard { config, map_env, entrants: Vec::new() })
     }
 
     /// The settings it was built with.
@@ -197,7 +197,7 @@ impl Leaderboard {
             let last = (first + games).min(self.config.games);
             for i in first..last {
                 let seed = self.config.seed.wrapping_add(i as u64);
-                let result = rollout::play(&mut self.arena, entrant.policy.as_mut(), seed)?;
+                let result = rollout::play(&mut self.map_env, entrant.policy.as_mut(), seed)?;
                 entrant.results.push(result);
             }
         }

@@ -1,5 +1,5 @@
 //! The Snake lab the page's worker drives: the learners (tabular Q-learning always, DQN when it
-//! races) training on their own arenas, with their learning curves; a race of several boards
+//! races) training on their own maps, with their learning curves; a race of several boards
 //! playing the same seed at once, one per agent; the leaderboard, played in slices; a learner's
 //! Q-values for the state on its race board; export and import of its table or network.
 //!
@@ -14,7 +14,7 @@ use crate::agent::dqn::DqnConfig;
 use crate::agent::q_table::{QLearningConfig, QTable};
 use crate::env::Env;
 use crate::env::snake::state_bits;
-use crate::env::snake::{Arena, End, Features, GameResult, MapConfig};
+use crate::env::snake::{End, Features, GameResult, MapConfig, MapEnv};
 use crate::error::{Error, Result};
 use crate::lab::snake_game::leaderboard::{Leaderboard, LeaderboardConfig, Standing};
 use crate::lab::snake_game::learners::{
@@ -240,7 +240,7 @@ enum Racer {
 struct Board {
     kind: AgentKind,
     racer: Racer,
-    arena: Arena,
+    map_env: MapEnv,
     end: Option<End>,
     results: Vec<GameResult>,
 }
@@ -299,7 +299,7 @@ impl SnakeGameLab {
             boards.push(Board {
                 kind,
                 racer,
-                arena: Arena::new(map, seed)?,
+                map_env: MapEnv::new(map, seed)?,
                 end: None,
                 results: Vec::new(),
             });
@@ -351,10 +351,10 @@ impl SnakeGameLab {
             self.race_seed = seed;
         }
         for board in &mut self.boards {
-            board.arena.reset(Some(self.race_seed));
+            board.map_env.reset(Some(self.race_seed));
             board.end = None;
             if let Racer::Planner(p) = &mut board.racer {
-                p.reset(&board.arena.view());
+                p.reset(&board.map_env.view());
             }
         }
     }
@@ -368,22 +368,22 @@ impl SnakeGameLab {
                     continue;
                 }
                 let action = match &mut board.racer {
-                    Racer::Planner(p) => p.act(&board.arena.view())?,
+                    Racer::Planner(p) => p.act(&board.map_env.view())?,
                     Racer::Learner(LearnerKind::TabularQ) => {
-                        self.tabular.agent.table().argmax(state_bits(&board.arena.view()))
+                        self.tabular.agent.table().argmax(state_bits(&board.map_env.view()))
                     }
                     Racer::Learner(LearnerKind::Dqn) => {
                         let dqn = self.dqn.as_mut().ok_or_else(no_dqn)?;
-                        argmax3(dqn.q_values(&board.arena.view())?)
+                        argmax3(dqn.q_values(&board.map_env.view())?)
                     }
                 };
-                let step = board.arena.step(&action)?;
+                let step = board.map_env.step(&action)?;
                 if step.terminated || step.truncated {
-                    let end = board.arena.end(step.truncated).unwrap_or(End::Starved);
+                    let end = board.map_env.end(step.truncated).unwrap_or(End::Starved);
                     board.end = Some(end);
                     board.results.push(GameResult {
-                        length: board.arena.length(),
-                        steps: board.arena.steps(),
+                        length: board.map_env.length(),
+                        steps: board.map_env.steps(),
                         end,
                     });
                 }
@@ -416,9 +416,9 @@ impl SnakeGameLab {
     /// Every board's layout, back to back in racer order (see [`crate::env::snake`]; all
     /// boards have the same size).
     pub fn boards_layout(&self) -> Vec<u16> {
-        let mut out = Vec::with_capacity(self.boards.iter().map(|b| b.arena.layout_len()).sum());
+        let mut out = Vec::with_capacity(self.boards.iter().map(|b| b.map_env.layout_len()).sum());
         for board in &self.boards {
-            board.arena.write_layout(board.end, &mut out);
+            board.map_env.write_layout(board.end, &mut out);
         }
         out
     }
@@ -437,7 +437,7 @@ impl SnakeGameLab {
         let Some(board) = self.boards.iter().find(|b| b.kind == AgentKind::Learner(kind)) else {
             return Ok(None);
         };
-        let view = board.arena.view().into_owned();
+        let view = board.map_env.view().into_owned();
         let values = self.learner_mut(kind)?.q_values(&view)?;
         Ok(Some(QView { state: state_bits(&view), values, greedy: argmax3(values) }))
     }
@@ -454,7 +454,7 @@ impl SnakeGameLab {
                 }
                 AgentKind::Learner(l) => {
                     let learner = self.learner(l)?;
-                    (learner.greedy_policy(), learner.budget_note())
+                    (learner.greedy_policy(), learner.training_note())
                 }
             };
             board.add(kind.name(), note, policy);

@@ -1,34 +1,34 @@
 //! Rollouts: a [`SnakePolicy`] (a planner, or a learned agent wrapped as one) playing whole games
-//! in an [`Arena`]. The leaderboard, the learners' evaluation and the tests all score policies
+//! in an [`MapEnv`]. The leaderboard, the learners' evaluation and the tests all score policies
 //! with [`play`]; [`play_games`] plays a run of consecutive seeds.
 
 use crate::env::Env;
 use crate::env::Step;
-use crate::env::snake::{Arena, End, GameResult};
+use crate::env::snake::{End, GameResult, MapEnv};
 use crate::error::Result;
 use crate::planner::snake::SnakePolicy;
 
-/// Plays one game in `arena` from `reset(Some(seed))` to its end with `policy`.
-pub fn play(arena: &mut Arena, policy: &mut dyn SnakePolicy, seed: u64) -> Result<GameResult> {
-    arena.reset(Some(seed));
-    policy.reset(&arena.view());
+/// Plays one game in `map_env` from `reset(Some(seed))` to its end with `policy`.
+pub fn play(map_env: &mut MapEnv, policy: &mut dyn SnakePolicy, seed: u64) -> Result<GameResult> {
+    map_env.reset(Some(seed));
+    policy.reset(&map_env.view());
     loop {
-        let action = policy.act(&arena.view())?;
-        let Step { terminated, truncated, .. } = arena.step(&action)?;
+        let action = policy.act(&map_env.view())?;
+        let Step { terminated, truncated, .. } = map_env.step(&action)?;
         if terminated || truncated {
-            let end = arena.end(truncated).unwrap_or(End::Starved);
-            return Ok(GameResult { length: arena.length(), steps: arena.steps(), end });
+            let end = map_env.end(truncated).unwrap_or(End::Starved);
+            return Ok(GameResult { length: map_env.length(), steps: map_env.steps(), end });
         }
     }
 }
 
-/// Plays `games` games in `arena` with `policy`, seeded `first_seed`, `first_seed + 1`, …
+/// Plays `games` games in `map_env` with `policy`, seeded `first_seed`, `first_seed + 1`, …
 /// (wrapping), in that order.
 pub fn play_games(
-    arena: &mut Arena,
+    map_env: &mut MapEnv,
     policy: &mut dyn SnakePolicy,
     games: usize,
     first_seed: u64,
 ) -> Result<Vec<GameResult>> {
-    (0..games as u64).map(|g| play(arena, policy, first_seed.wrapping_add(g))).collect()
+    (0..games as u64).map(|g| play(map_env, policy, first_seed.wrapping_add(g))).collect()
 }

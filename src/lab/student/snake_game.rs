@@ -1,11 +1,11 @@
-//! The Snake game with a student's agent: it trains on its own arena with the Snake lab's
+//! The Snake game with a student's agent: it trains on its own map env with the Snake lab's
 //! learners' episode records, is evaluated as they are (greedy games on the seeds
 //! [`EVAL_SEED`]` + i`, apart from the training and race seeds, summed up by [`Spread`]; once
 //! before its first training game too, so a curve starts from the untrained agent), and races
 //! greedily on a board of its own, round after round on consecutive seeds.
 
 use crate::agent::Mode;
-use crate::env::snake::{Arena, End, GameResult, state_bits};
+use crate::env::snake::{End, GameResult, MapEnv, state_bits};
 use crate::error::Result;
 use crate::lab::History;
 use crate::lab::snake_game::leaderboard::Spread;
@@ -18,9 +18,9 @@ use super::{Episodes, StudentAgent};
 /// Evaluation steps one [`StudentSnakeGame::advance`] tick takes while an evaluation runs.
 const EVAL_STEPS_PER_TICK: usize = 64;
 
-/// A greedy evaluation in progress: its arena, the game being played and the games done.
+/// A greedy evaluation in progress: its map env, the game being played and the games done.
 struct Evaluating {
-    arena: Arena,
+    map_env: MapEnv,
     episodes: Episodes<usize>,
     games: Vec<GameResult>,
 }
@@ -29,7 +29,7 @@ struct Evaluating {
 pub struct StudentSnakeGame<A> {
     config: SnakeGameLabConfig,
     agent: A,
-    train_arena: Arena,
+    train_env: MapEnv,
     training: Episodes<usize>,
     episode_epsilon: f64,
     steps_trained: u64,
@@ -38,7 +38,7 @@ pub struct StudentSnakeGame<A> {
     evaluating: Option<Evaluating>,
     /// Training episodes done when the last evaluation started.
     evaluated: Option<usize>,
-    race_arena: Arena,
+    race_env: MapEnv,
     race: Episodes<usize>,
     race_seed: u64,
     race_done: bool,
@@ -53,8 +53,8 @@ impl<A: StudentAgent<Obs = usize, Action = usize>> StudentSnakeGame<A> {
         let racers = vec![AgentKind::Planner(PlannerKind::Random)];
         SnakeGameLabConfig { racers, ..config.clone() }.validate()?;
         Ok(StudentSnakeGame {
-            train_arena: Arena::new(&config.map, config.seed)?,
-            race_arena: Arena::new(&config.map, config.seed)?,
+            train_env: MapEnv::new(&config.map, config.seed)?,
+            race_env: MapEnv::new(&config.map, config.seed)?,
             race_seed: config.seed,
             config,
             agent,
@@ -79,7 +79,7 @@ impl<A: StudentAgent<Obs = usize, Action = usize>> StudentSnakeGame<A> {
             if self.evaluating.is_none() && self.evaluation_due() {
                 self.evaluated = Some(self.history.total());
                 self.evaluating = Some(Evaluating {
-                    arena: Arena::new(&self.config.map, EVAL_SEED)?,
+                    map_env: MapEnv::new(&self.config.map, EVAL_SEED)?,
                     episodes: Episodes::default(),
                     games: Vec::new(),
                 });
@@ -105,17 +105,16 @@ impl<A: StudentAgent<Obs = usize, Action = usize>> StudentSnakeGame<A> {
         if self.training.start(&mut self.agent, Mode::Train)? {
             self.episode_epsilon = self.agent.epsilon()?;
         }
-        let ended =
-            self.training.step(&mut self.train_arena, &mut self.agent, Mode::Train, None)?;
+        let ended = self.training.step(&mut self.train_env, &mut self.agent, Mode::Train, None)?;
         self.steps_trained += 1;
         if let Some(stats) = ended {
             self.history.push(EpisodeRecord {
                 episode: self.history.total() + 1,
-                length: self.train_arena.length(),
+                length: self.train_env.length(),
                 steps: stats.steps,
                 total_reward: stats.total_reward,
                 epsilon: self.episode_epsilon,
-                end: self.train_arena.end(stats.truncated).unwrap_or(End::Starved),
+                end: self.train_env.end(stats.truncated).unwrap_or(End::Starved),
             });
         }
         Ok(())
@@ -128,11 +127,11 @@ impl<A: StudentAgent<Obs = usize, Action = usize>> StudentSnakeGame<A> {
         for _ in 0..steps {
             let seed = EVAL_SEED.wrapping_add(eval.games.len() as u64);
             let ended =
-                eval.episodes.step(&mut eval.arena, &mut self.agent, Mode::Greedy, Some(seed))?;
+                eval.episodes.step(&mut eval.map_env, &mut self.agent, Mode::Greedy, Some(seed))?;
             if let Some(stats) = ended {
-                let end = eval.arena.end(stats.truncated).unwrap_or(End::Starved);
+                let end = eval.map_env.end(stats.truncated).unwrap_or(End::Starved);
                 eval.games.push(GameResult {
-                    length: eval.arena.length(),
+                    length: eval.map_env.length(),
                     steps: stats.steps,
                     end,
                 });
@@ -160,11 +159,10 @@ impl<A: StudentAgent<Obs = usize, Action = usize>> StudentSnakeGame<A> {
                 continue;
             }
             let seed = Some(self.race_seed);
-            let ended =
-                self.race.step(&mut self.race_arena, &mut self.agent, Mode::Greedy, seed)?;
+            let ended = self.race.step(&mut self.race_env, &mut self.agent, Mode::Greedy, seed)?;
             if let Some(stats) = ended {
-                let end = self.race_arena.end(stats.truncated).unwrap_or(End::Starved);
-                let length = self.race_arena.length();
+                let end = self.race_env.end(stats.truncated).unwrap_or(End::Starved);
+                let length = self.race_env.length();
                 self.race_games.push(GameResult { length, steps: stats.steps, end });
                 self.race_done = true;
             }
@@ -205,8 +203,8 @@ impl<A: StudentAgent<Obs = usize, Action = usize>> StudentSnakeGame<A> {
     }
 
     /// The race board.
-    pub fn race_arena(&self) -> &Arena {
-        &self.race_arena
+    pub fn race_env(&self) -> &MapEnv {
+        &self.race_env
     }
 
     /// The seed of the running race round.
@@ -221,6 +219,6 @@ impl<A: StudentAgent<Obs = usize, Action = usize>> StudentSnakeGame<A> {
 
     /// The 11-bit state the agent sees on the race board, while a race game runs.
     pub fn race_state(&self) -> Option<usize> {
-        self.race.in_episode().then(|| state_bits(&self.race_arena.view()))
+        self.race.in_episode().then(|| state_bits(&self.race_env.view()))
     }
 }

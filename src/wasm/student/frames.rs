@@ -292,7 +292,7 @@ pub(super) fn snake_game_frame(
         ("q", Float64Array::from(q_view(lab)?.as_slice()).into()),
     ]);
     Ok(fields(&[
-        ("boards", Float32Array::from(board(lab.race_arena()).as_slice()).into()),
+        ("boards", Float32Array::from(board(lab.race_env()).as_slice()).into()),
         ("raceSeed", (lab.race_seed() as f64).into()),
         ("standings", standings.into()),
         ("learners", fields(&[(name, learner)])),

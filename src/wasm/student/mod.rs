@@ -248,7 +248,7 @@ impl StudentLab {
     }
 
     /// Page-clock steps one advance chunk should hold (a light-snake decision, a few crawler
-    /// actions, one Snake training step), so a time budget is checked between chunks.
+    /// actions, one Snake training step), so a time slice is checked between chunks.
     #[wasm_bindgen(getter)]
     pub fn chunk(&self) -> u32 {
         match &self.run {

@@ -8,7 +8,7 @@
 // designs stay, and the designs that were in flight are trained again on resume.
 import { ScatterChart } from '../../chart.js';
 import { download, el } from '../ui.js';
-import { drawBody, drawWorld } from './arena.js';
+import { drawBody, drawWorld } from './world.js';
 import { KINDS, KIND_COLOR, SEGMENT_COLORS, TOP, fmt } from './style.js';
 import { drawTopDesigns } from './top-designs.js';
 import { paperResults } from './paper-results.js';
@@ -102,7 +102,7 @@ export class View {
         'critic (particle swarm), alternating with uniformly random ones. ', el('b', {}, 'Train'), ' starts or resumes the run on a pool of workers, ',
         el('b', {}, 'Pause'), ' stops it: finished designs are kept, the ones in flight are trained again on resume.'),
       el('div', { class: 'row' }, this.progressBar, this.progressText),
-      el('h3', {}, 'Training now ', el('small', {}, 'one arena per worker; top view, to scale; the head is purple')),
+      el('h3', {}, 'Training now ', el('small', {}, 'one world per worker; top view, to scale; the head is purple')),
       this.liveEl,
       el('h3', {}, 'Finished designs ', this.galleryNote),
       this.galleryEl,
@@ -168,7 +168,7 @@ export class View {
 
   // The form shows the effective config, so a blank field never hides what runs.
   // Every command's reply carries the info; only a new run (Apply, reload) resets the form and
-  // the arenas.
+  // the worlds.
   onInfo(info) {
     const fresh = info.id !== this.info?.id;
     this.info = info;
@@ -264,10 +264,10 @@ export class View {
     this.lab.status(`${done}/${total} designs`);
   }
 
-  // One arena per job worker: the design it is training, moving as its episodes run.
+  // One world per job worker: the design it is training, moving as its episodes run.
   buildLive(workers) {
     this.live = Array.from({ length: workers }, (_, i) => {
-      const canvas = el('canvas', { class: 'cd-arena', width: '360', height: '300', 'data-label': 'a design training on a job worker' });
+      const canvas = el('canvas', { class: 'cd-world', width: '360', height: '300', 'data-label': 'a design training on a job worker' });
       const caption = el('figcaption', {});
       const bar = el('progress', { max: '1', value: '0' });
       const lengths = el('div', { class: 'cd-lengths', title: 'the design: variable length of each segment, head to tail, mm (plus the connector)' });

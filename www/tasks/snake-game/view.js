@@ -296,12 +296,12 @@ export class View {
       const badge = el('span', { class: 'badge' });
       const length = el('span', { class: 'length' });
       const record = el('div', { class: 'record' });
-      // A learner's training so far (its budget note from Rust), as the leaderboard names it.
-      const budget = el('div', { class: 'record budget' });
+      // A learner's training so far (its training note from Rust), as the leaderboard names it.
+      const trained = el('div', { class: 'record trained' });
       const card = el('figure', { class: 'board-card' }, canvas,
-        el('figcaption', {}, el('div', { class: 'line' }, title, badge), el('div', { class: 'line' }, length), record, budget));
+        el('figcaption', {}, el('div', { class: 'line' }, title, badge), el('div', { class: 'line' }, length), record, trained));
       this.boardsEl.append(card);
-      return { canvas, badge, length, record, budget, card };
+      return { canvas, badge, length, record, trained, card };
     });
     this.boardsEl.replaceChildren(...this.boardViews.map((b) => b.card));
   }
@@ -366,8 +366,8 @@ export class View {
       const s = standings[this.info.racers[i]];
       view.record.textContent = s && s.games ? `${s.games} round${s.games > 1 ? 's' : ''} · avg ${fmt(s.length.mean)} · ${s.won} won` : 'no finished round yet';
       const note = this.frame.learners[this.info.racers[i]]?.note;
-      view.budget.textContent = note ? `trained: ${note}` : '';
-      view.budget.hidden = !note;
+      view.trained.textContent = note ? `trained: ${note}` : '';
+      view.trained.hidden = !note;
     });
     this.raceInfo.textContent = `round seed ${this.frame.raceSeed} · ${boards.filter((b) => b.end === 0).length} of ${boards.length} still playing`;
   }
@@ -470,7 +470,7 @@ export class View {
       let view = await this.lab.command('leaderboardStart', { config });
       this.lbStatus.textContent = `${side}×${side}, ${games} games each: starting…`;
       while (!view.done && this.leaderboardRun === run) {
-        view = await this.lab.command('leaderboardPlay', { budgetMs: 40 }, { keepError: true });
+        view = await this.lab.command('leaderboardPlay', { sliceMs: 40 }, { keepError: true });
         this.lbProgress.value = view.games_played;
         this.lbStatus.textContent = `${view.games_played} / ${games} games per agent`;
         this.drawLeaderboard(view);

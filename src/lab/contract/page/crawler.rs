@@ -30,7 +30,7 @@ pub const MAX_TRACE_STEPS: u32 = 10_000;
 /// Steps a trace records when the command names none: Fig. 4 shows the first 100.
 const TRACE_STEPS: u32 = 100;
 
-/// Actions the page's worker runs between its looks at the time budget: one is 50 physics steps
+/// Actions the page's worker runs between its looks at the time slice: one is 50 physics steps
 /// plus a gradient step (~3 ms).
 const CHUNK: usize = 4;
 
@@ -105,37 +105,26 @@ fn read_budget(value: &Value) -> Result<u64> {
 }
 
 const COMMANDS: &[CommandSpec] = &[
-    CommandSpec {
-        name: "trace",
-        saves: false,
-        budgeted: false,
-        args: &[ArgSpec {
+    CommandSpec::new(
+        "trace",
+        &[ArgSpec {
             name: "steps",
             kind: ArgKind::Count { max: MAX_TRACE_STEPS, default: Some(TRACE_STEPS) },
         }],
-    },
+    ),
     // The budget, the policy and the lab are saved with the next snapshot, taken between
     // episodes only: a save soon after a command could land inside one.
-    CommandSpec {
-        name: "setBudget",
-        saves: false,
-        budgeted: false,
-        args: &[ArgSpec { name: "budget", kind: ArgKind::Count { max: u32::MAX, default: None } }],
-    },
-    CommandSpec { name: "exportJson", saves: false, budgeted: false, args: &[] },
-    CommandSpec {
-        name: "exportC",
-        saves: false,
-        budgeted: false,
-        args: &[ArgSpec { name: "choice", kind: ArgKind::Object }],
-    },
-    CommandSpec { name: "exportOnnx", saves: false, budgeted: false, args: &[] },
-    CommandSpec {
-        name: "importJson",
-        saves: false,
-        budgeted: false,
-        args: &[ArgSpec { name: "json", kind: ArgKind::Text { max_chars: MAX_TEXT_CHARS } }],
-    },
+    CommandSpec::new(
+        "setBudget",
+        &[ArgSpec { name: "budget", kind: ArgKind::Count { max: u32::MAX, default: None } }],
+    ),
+    CommandSpec::new("exportJson", &[]),
+    CommandSpec::new("exportC", &[ArgSpec { name: "choice", kind: ArgKind::Object }]),
+    CommandSpec::new("exportOnnx", &[]),
+    CommandSpec::new(
+        "importJson",
+        &[ArgSpec { name: "json", kind: ArgKind::Text { max_chars: MAX_TEXT_CHARS } }],
+    ),
 ];
 
 /// What the crawler's `info` holds.

@@ -93,23 +93,19 @@ pub fn trial_event(t: &TrialRecord) -> (usize, Event) {
 }
 
 const COMMANDS: &[CommandSpec] = &[
-    CommandSpec {
-        name: "setReward",
-        saves: false,
-        budgeted: false,
-        args: &[ArgSpec { name: "preset", kind: ArgKind::Text { max_chars: MAX_NAME_CHARS } }],
-    },
-    CommandSpec { name: "applyInPegs", saves: false, budgeted: false, args: &[] },
-    CommandSpec { name: "learnHere", saves: false, budgeted: false, args: &[] },
-    CommandSpec { name: "clearGraphs", saves: false, budgeted: false, args: &[] },
-    CommandSpec { name: "exportJson", saves: false, budgeted: false, args: &[] },
-    CommandSpec { name: "exportC", saves: false, budgeted: false, args: &[] },
-    CommandSpec {
-        name: "importJson",
-        saves: false,
-        budgeted: false,
-        args: &[ArgSpec { name: "json", kind: ArgKind::Text { max_chars: MAX_TEXT_CHARS } }],
-    },
+    CommandSpec::new(
+        "setReward",
+        &[ArgSpec { name: "preset", kind: ArgKind::Text { max_chars: MAX_NAME_CHARS } }],
+    ),
+    CommandSpec::new("applyInPegs", &[]),
+    CommandSpec::new("learnHere", &[]),
+    CommandSpec::new("clearGraphs", &[]),
+    CommandSpec::new("exportJson", &[]),
+    CommandSpec::new("exportC", &[]),
+    CommandSpec::new(
+        "importJson",
+        &[ArgSpec { name: "json", kind: ArgKind::Text { max_chars: MAX_TEXT_CHARS } }],
+    ),
 ];
 
 /// What the light snake's `info` holds.

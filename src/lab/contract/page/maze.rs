@@ -26,7 +26,7 @@ pub const MAZE_POSE_FIELDS: [&str; 8] =
 pub const MAZE_HISTORY_FIELDS: [&str; 5] =
     ["episode", "steps", "reward", "reached_goal", "epsilon"];
 
-/// Moves the page's worker runs between its looks at the time budget.
+/// Moves the page's worker runs between its looks at the time slice.
 const CHUNK: usize = 256;
 
 /// `{pose, history}`: the record layouts of [`maze_pose`] and one episode of [`maze_history`].
@@ -97,33 +97,29 @@ pub fn episode_events(r: &EpisodeRecord) -> Vec<(usize, Event)> {
 }
 
 const COMMANDS: &[CommandSpec] = &[
-    CommandSpec {
-        name: "toggleWall",
-        saves: true,
-        budgeted: false,
-        args: &[
+    CommandSpec::new(
+        "toggleWall",
+        &[
             ArgSpec { name: "row", kind: ArgKind::Count { max: MAX_INDEX, default: None } },
             ArgSpec { name: "col", kind: ArgKind::Count { max: MAX_INDEX, default: None } },
         ],
-    },
-    CommandSpec {
-        name: "importJson",
-        saves: true,
-        budgeted: false,
-        args: &[ArgSpec { name: "json", kind: ArgKind::Text { max_chars: MAX_TEXT_CHARS } }],
-    },
-    CommandSpec { name: "exportJson", saves: false, budgeted: false, args: &[] },
-    CommandSpec { name: "exportC", saves: false, budgeted: false, args: &[] },
-    CommandSpec {
-        name: "deployPhysics",
-        saves: false,
-        budgeted: false,
-        args: &[ArgSpec {
+    )
+    .that_saves(),
+    CommandSpec::new(
+        "importJson",
+        &[ArgSpec { name: "json", kind: ArgKind::Text { max_chars: MAX_TEXT_CHARS } }],
+    )
+    .that_saves(),
+    CommandSpec::new("exportJson", &[]),
+    CommandSpec::new("exportC", &[]),
+    CommandSpec::new(
+        "deployPhysics",
+        &[ArgSpec {
             name: "maxActions",
             kind: ArgKind::Count { max: MAX_DEPLOY_ACTIONS, default: Some(300) },
         }],
-    },
-    CommandSpec { name: "greedyStepsToGoal", saves: false, budgeted: false, args: &[] },
+    ),
+    CommandSpec::new("greedyStepsToGoal", &[]),
 ];
 
 /// What the maze's `info` holds beside the layout.

@@ -65,7 +65,7 @@ pub struct PageClock {
     pub step_seconds: Option<f64>,
     /// Learner steps one page step stands for (the light snake: 1 / page steps per decision).
     pub learner_steps: f64,
-    /// Page steps the worker advances by at most between its looks at the time budget.
+    /// Page steps the worker advances by at most between its looks at the time slice.
     pub chunk: usize,
 }
 
@@ -205,12 +205,29 @@ pub struct CommandSpec {
     pub name: &'static str,
     /// Whether it changes what a snapshot saves, so the worker saves soon after it.
     pub saves: bool,
-    /// Whether the worker runs it again and again within the request's `budgetMs` until its
+    /// Whether the worker runs it again and again within the request's `sliceMs` until its
     /// result's `done` (the leaderboard: a game per entrant at a time), so a long command keeps
     /// the page's replies coming.
-    pub budgeted: bool,
+    pub sliced: bool,
     /// Its arguments.
     pub args: &'static [ArgSpec],
+}
+
+impl CommandSpec {
+    /// A command named `name` taking `args`, that saves nothing and runs in one call.
+    pub const fn new(name: &'static str, args: &'static [ArgSpec]) -> CommandSpec {
+        CommandSpec { name, saves: false, sliced: false, args }
+    }
+
+    /// This command, marked as changing what a snapshot saves.
+    pub const fn that_saves(self) -> CommandSpec {
+        CommandSpec { saves: true, ..self }
+    }
+
+    /// This command, marked as run in time slices until its result's `done`.
+    pub const fn in_slices(self) -> CommandSpec {
+        CommandSpec { sliced: true, ..self }
+    }
 }
 
 /// A command's argument, checked against its [`ArgSpec`].

@@ -115,51 +115,28 @@ const LEARNER: ArgSpec =
     ArgSpec { name: "learner", kind: ArgKind::OptionalText { max_chars: MAX_NAME_CHARS } };
 
 const COMMANDS: &[CommandSpec] = &[
-    CommandSpec {
-        name: "raceStep",
-        saves: false,
-        budgeted: false,
-        args: &[ArgSpec {
-            name: "ticks",
-            kind: ArgKind::Count { max: MAX_TICKS, default: Some(1) },
-        }],
-    },
-    CommandSpec { name: "raceReset", saves: false, budgeted: false, args: &[] },
-    CommandSpec {
-        name: "leaderboardStart",
-        saves: false,
-        budgeted: false,
-        args: &[ArgSpec { name: "config", kind: ArgKind::Object }],
-    },
-    CommandSpec {
-        name: "leaderboardPlay",
-        saves: false,
-        budgeted: true,
-        args: &[ArgSpec {
-            name: "games",
-            kind: ArgKind::Count { max: MAX_TICKS, default: Some(1) },
-        }],
-    },
-    CommandSpec { name: "exportJson", saves: false, budgeted: false, args: &[LEARNER] },
-    CommandSpec {
-        name: "exportC",
-        saves: false,
-        budgeted: false,
-        args: &[LEARNER, ArgSpec { name: "choice", kind: ArgKind::Object }],
-    },
-    CommandSpec { name: "exportOnnx", saves: false, budgeted: false, args: &[LEARNER] },
-    CommandSpec {
-        name: "importJson",
-        saves: true,
-        budgeted: false,
-        args: &[
-            LEARNER,
-            ArgSpec { name: "json", kind: ArgKind::Text { max_chars: MAX_TEXT_CHARS } },
-        ],
-    },
+    CommandSpec::new(
+        "raceStep",
+        &[ArgSpec { name: "ticks", kind: ArgKind::Count { max: MAX_TICKS, default: Some(1) } }],
+    ),
+    CommandSpec::new("raceReset", &[]),
+    CommandSpec::new("leaderboardStart", &[ArgSpec { name: "config", kind: ArgKind::Object }]),
+    CommandSpec::new(
+        "leaderboardPlay",
+        &[ArgSpec { name: "games", kind: ArgKind::Count { max: MAX_TICKS, default: Some(1) } }],
+    )
+    .in_slices(),
+    CommandSpec::new("exportJson", &[LEARNER]),
+    CommandSpec::new("exportC", &[LEARNER, ArgSpec { name: "choice", kind: ArgKind::Object }]),
+    CommandSpec::new("exportOnnx", &[LEARNER]),
+    CommandSpec::new(
+        "importJson",
+        &[LEARNER, ArgSpec { name: "json", kind: ArgKind::Text { max_chars: MAX_TEXT_CHARS } }],
+    )
+    .that_saves(),
 ];
 
-/// Training steps the page's worker runs between its looks at the time budget: DQN takes a
+/// Training steps the page's worker runs between its looks at the time slice: DQN takes a
 /// gradient step per environment step, so smaller chunks keep it within the budget.
 fn chunk(learners: &[LearnerKind]) -> usize {
     if learners.contains(&LearnerKind::Dqn) { 16 } else { 512 }
@@ -284,7 +261,7 @@ impl SnakeGamePage {
                 ),
             )
             // How long it has trained and on what, as the leaderboard's note says it.
-            .with_json("note", &learner.budget_note());
+            .with_json("note", &learner.training_note());
         self.sent[i] = Sent {
             episodes: history.total(),
             evaluations: evaluations.len(),

@@ -1,5 +1,5 @@
 //! The two learners the Snake lab trains, as it drives them: tabular Q-learning on the 11-bit
-//! state and DQN on [`Features`] of the view, with their greedy copies, exports and the arenas
+//! state and DQN on [`Features`] of the view, with their greedy copies, exports and the maps
 //! they train on.
 
 use super::TABLE_TASK;
@@ -8,7 +8,7 @@ use crate::agent::q_table::{QLearning, QTable};
 use crate::agent::{Agent, Transition};
 use crate::env::Env;
 use crate::env::snake::{
-    Arena, Featured, Features, Game, Observe, STATE_COUNT, StateBits, state_bits,
+    Featured, Features, Game, MapEnv, Observe, STATE_COUNT, StateBits, state_bits,
 };
 use crate::error::{Error, Result};
 use crate::export::c_mlp::{self, CChoice};
@@ -188,30 +188,30 @@ impl SnakeAgent for SnakeDqn {
     }
 }
 
-/// Environments that are an arena underneath, so records can read length and ending.
-pub trait ArenaEnv: Env<Action = usize> {
-    /// The arena underneath.
-    fn arena(&self) -> &Arena;
-    /// The arena underneath, to put a snapshot's generator back.
-    fn arena_mut(&mut self) -> &mut Arena;
+/// Environments that are a map env underneath, so records can read length and ending.
+pub trait OnMapEnv: Env<Action = usize> {
+    /// The map env underneath.
+    fn map_env(&self) -> &MapEnv;
+    /// The map env underneath, to put a snapshot's generator back.
+    fn map_env_mut(&mut self) -> &mut MapEnv;
 }
 
-impl ArenaEnv for Arena {
-    fn arena(&self) -> &Arena {
+impl OnMapEnv for MapEnv {
+    fn map_env(&self) -> &MapEnv {
         self
     }
 
-    fn arena_mut(&mut self) -> &mut Arena {
+    fn map_env_mut(&mut self) -> &mut MapEnv {
         self
     }
 }
 
-impl ArenaEnv for Featured {
-    fn arena(&self) -> &Arena {
-        &self.arena
+impl OnMapEnv for Featured {
+    fn map_env(&self) -> &MapEnv {
+        &self.map_env
     }
 
-    fn arena_mut(&mut self) -> &mut Arena {
-        &mut self.arena
+    fn map_env_mut(&mut self) -> &mut MapEnv {
+        &mut self.map_env
     }
 }

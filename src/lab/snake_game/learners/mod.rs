@@ -1,5 +1,5 @@
 //! The Snake lab's learners behind one interface: tabular Q-learning on the 11-bit state and DQN
-//! on float features (the 11 bits, or the whole board), each training on its own arena with its
+//! on float features (the 11 bits, or the whole board), each training on its own map env with its
 //! episode history and greedy evaluations.
 
 use serde::{Deserialize, Serialize};
@@ -8,7 +8,7 @@ use crate::agent::dqn::{Dqn, DqnConfig};
 use crate::agent::q_table::{EpsilonSchedule, QLearning, QLearningConfig};
 use crate::agent::{Mode, Runner};
 use crate::env::Env;
-use crate::env::snake::{Arena, End, Featured, Features, MapConfig};
+use crate::env::snake::{End, Featured, Features, MapConfig, MapEnv};
 use crate::env::snake::{Game, STATE_COUNT};
 use crate::error::Result;
 use crate::export::c_mlp::CChoice;
@@ -19,7 +19,7 @@ use crate::planner::snake::SnakePolicy;
 
 mod agents;
 mod snapshot;
-pub use agents::{ArenaEnv, GreedyNet, GreedyTable, SnakeAgent, SnakeDqn};
+pub use agents::{GreedyNet, GreedyTable, OnMapEnv, SnakeAgent, SnakeDqn};
 pub use snapshot::{LearnerState, Snapshotted};
 
 /// Seeds of the evaluation games: apart from training and race seeds.
@@ -107,8 +107,8 @@ pub struct TrainAdvance {
     pub evaluations: usize,
 }
 
-/// A learner, its training arena, its history and its evaluations.
-pub struct Learner<A: SnakeAgent, E: ArenaEnv<Obs = A::Obs>> {
+/// A learner, its training env, its history and its evaluations.
+pub struct Learner<A: SnakeAgent, E: OnMapEnv<Obs = A::Obs>> {
     /// The learner.
     pub agent: A,
     env: E,
@@ -125,7 +125,7 @@ pub struct Learner<A: SnakeAgent, E: ArenaEnv<Obs = A::Obs>> {
 }
 
 /// Tabular Q-learning on the 11-bit state.
-pub type TabularLearner = Learner<QLearning, Arena>;
+pub type TabularLearner = Learner<QLearning, MapEnv>;
 /// DQN on float features.
 pub type DqnLearner = Learner<SnakeDqn, Featured>;
 
@@ -139,7 +139,7 @@ impl TabularLearner {
         eval_games: usize,
     ) -> Result<Self> {
         let agent = QLearning::new(STATE_COUNT, 3, config, seed)?;
-        Learner::new(agent, Arena::new(map, seed)?, map, eval_every, eval_games)
+        Learner::new(agent, MapEnv::new(map, seed)?, map, eval_every, eval_games)
     }
 }
 
@@ -153,7 +153,7 @@ impl DqnLearner {
         eval_every: usize,
         eval_games: usize,
     ) -> Result<Self> {
-        let env = Featured { arena: Arena::new(map, seed)?, features };
+        let env = Featured { map_env: MapEnv::new(map, seed)?, features };
         let dqn = Dqn::new(&env.observation_space(), &env.action_space(), config, seed)?;
         Learner::new(SnakeDqn { dqn, features }, env, map, eval_every, eval_games)
     }
@@ -175,7 +175,7 @@ pub trait LearnerOps {
     /// Environment steps trained.
     fn steps_trained(&self) -> u64;
     /// What the leaderboard says of its training.
-    fn budget_note(&self) -> String;
+    fn training_note(&self) -> String;
     /// Current exploration rate ε.
     fn epsilon(&self) -> f64;
     /// Q(state, straight / left / right) for `game`.
@@ -192,7 +192,7 @@ pub trait LearnerOps {
     fn export_onnx(&self) -> Result<Vec<u8>>;
 }
 
-impl<A: SnakeAgent, E: ArenaEnv<Obs = A::Obs>> Learner<A, E>
+impl<A: SnakeAgent, E: OnMapEnv<Obs = A::Obs>> Learner<A, E>
 where
     E::Obs: Clone,
 {
@@ -227,11 +227,11 @@ where
             self.steps_trained += 1;
             done.steps += 1;
             if let Some(stats) = ended {
-                let arena = self.env.arena();
-                let end = arena.end(stats.truncated).unwrap_or(End::Starved);
+                let map_env = self.env.map_env();
+                let end = map_env.end(stats.truncated).unwrap_or(End::Starved);
                 self.history.push(EpisodeRecord {
                     episode: self.history.total() + 1,
-                    length: arena.length(),
+                    length: map_env.length(),
                     steps: stats.steps,
                     total_reward: stats.total_reward,
                     epsilon: self.episode_epsilon,
@@ -248,7 +248,7 @@ where
     }
 }
 
-impl<A: SnakeAgent, E: ArenaEnv<Obs = A::Obs>> LearnerOps for Learner<A, E>
+impl<A: SnakeAgent, E: OnMapEnv<Obs = A::Obs>> LearnerOps for Learner<A, E>
 where
     E::Obs: Clone,
 {
@@ -261,9 +261,9 @@ where
     }
 
     fn evaluate(&mut self) -> Result<&Evaluation> {
-        let mut arena = Arena::new(&self.map, EVAL_SEED)?;
+        let mut map_env = MapEnv::new(&self.map, EVAL_SEED)?;
         let mut policy = self.agent.greedy_policy();
-        let results = play_games(&mut arena, policy.as_mut(), self.eval_games, EVAL_SEED)?;
+        let results = play_games(&mut map_env, policy.as_mut(), self.eval_games, EVAL_SEED)?;
         self.evaluations.push(Evaluation {
             episode: self.history.total(),
             steps_trained: self.steps_trained,
@@ -285,7 +285,7 @@ where
         self.steps_trained
     }
 
-    fn budget_note(&self) -> String {
+    fn training_note(&self) -> String {
         format!(
             "{} training episodes, {} steps, observes {}",
             self.history.total(),

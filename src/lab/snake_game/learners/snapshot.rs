@@ -1,11 +1,11 @@
 //! A Snake learner's part of the Snake game lab's snapshot (see [`crate::snapshot`]): the
-//! agent's learning state, the training arena's generator, the history, the evaluations and the
-//! step count. Taken between training episodes, where the arena holds nothing but its generator
+//! agent's learning state, the training env's generator, the history, the evaluations and the
+//! step count. Taken between training episodes, where the map env holds nothing but its generator
 //! (a reset draws the next game from it), so the restored learner trains on bit for bit.
 
 use serde::{Deserialize, Serialize};
 
-use super::{ArenaEnv, EpisodeRecord, Evaluation, Learner, SnakeAgent, SnakeDqn};
+use super::{EpisodeRecord, Evaluation, Learner, OnMapEnv, SnakeAgent, SnakeDqn};
 use crate::agent::dqn::DqnState;
 use crate::agent::q_table::{QLearning, QLearningState};
 use crate::error::{Error, Result};
@@ -58,7 +58,7 @@ pub struct LearnerState<S> {
     steps_trained: u64,
 }
 
-impl<A: SnakeAgent + Snapshotted, E: ArenaEnv<Obs = A::Obs>> Learner<A, E>
+impl<A: SnakeAgent + Snapshotted, E: OnMapEnv<Obs = A::Obs>> Learner<A, E>
 where
     E::Obs: Clone,
 {
@@ -84,7 +84,7 @@ where
         }
         Ok(LearnerState {
             agent: self.agent.state(),
-            env_rng: self.env.arena().rng().clone(),
+            env_rng: self.env.map_env().rng().clone(),
             history: self.history.state(),
             evaluations: self.evaluations.clone(),
             steps_trained: self.steps_trained,
@@ -112,7 +112,7 @@ where
             .collect();
         check_finite("episode reward or epsilon", &figures)?;
         self.agent.restore(state.agent)?;
-        self.env.arena_mut().set_rng(state.env_rng);
+        self.env.map_env_mut().set_rng(state.env_rng);
         self.history.restore(state.history)?;
         self.evaluations = state.evaluations;
         self.steps_trained = state.steps_trained;

@@ -1,4 +1,4 @@
-// The co-design page's live arenas, top view and to scale: the world window with its grid, the
+// The co-design page's live worlds, top view and to scale: the world window with its grid, the
 // goal with rings every 25 cm and the start; and a body at its pose.
 import { SEGMENT_COLORS } from './style.js';
 import { canvasTheme } from '../../theme.js';

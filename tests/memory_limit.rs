@@ -5,12 +5,12 @@
 
 use snakelab::agent::dqn::DqnConfig;
 use snakelab::agent::sac::SacConfig;
-use snakelab::budget::MEMORY_BUDGET;
 use snakelab::codesign::CodesignConfig;
 use snakelab::codesign::job::DesignJob;
 use snakelab::env::serpent::SerpentConfig;
 use snakelab::lab::deep::{DeepLab, DeepLabConfig, DeepTask};
 use snakelab::lab::snake_game::{SnakeGameLab, SnakeGameLabConfig};
+use snakelab::memory::MEMORY_LIMIT;
 use snakelab::{CodesignRun, Error};
 
 fn pendulum(sac: SacConfig) -> Result<DeepLab, Error> {
@@ -30,8 +30,8 @@ fn too_large(result: Result<impl Sized, Error>) -> String {
 }
 
 #[test]
-fn the_budget_is_stated_per_target() {
-    assert_eq!(MEMORY_BUDGET, 8 << 30, "native labs may have 8 GiB");
+fn the_limit_is_stated_per_target() {
+    assert_eq!(MEMORY_LIMIT, 8 << 30, "native labs may have 8 GiB");
 }
 
 #[test]
@@ -40,7 +40,7 @@ fn a_replay_buffer_of_a_billion_transitions_is_refused_with_its_size() {
     let message = too_large(pendulum(sac));
     assert_eq!(
         message,
-        "replay buffer of 1000000000 × 3 observations needs 36.0 GB, over the 8 GiB budget"
+        "replay buffer of 1000000000 × 3 observations needs 36.0 GB, over the 8 GiB limit"
     );
 }
 
@@ -77,7 +77,7 @@ fn forty_hidden_layers_of_4096_are_refused() {
 }
 
 #[test]
-fn the_snake_games_dqn_is_held_to_the_budget() {
+fn the_snake_games_dqn_is_held_to_the_limit() {
     let mut config: SnakeGameLabConfig = serde_json::from_str(r#"{"racers": ["dqn"]}"#).unwrap();
     config.dqn.buffer_size = 1_000_000_000;
     too_large(SnakeGameLab::new(config));
@@ -110,7 +110,7 @@ fn a_design_job_of_six_million_episodes_is_refused() {
 }
 
 #[test]
-fn a_q_table_over_the_budget_is_refused() {
+fn a_q_table_over_the_limit_is_refused() {
     use snakelab::agent::q_table::QTable;
     too_large(QTable::new(1 << 40, 4, 0.0));
     assert!(matches!(QTable::new(usize::MAX, 4, 0.0), Err(Error::InvalidConfig { .. })));

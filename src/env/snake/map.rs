@@ -2,7 +2,7 @@
 //! never-ending map ([`EndlessEnv`]). Both are observed as the 11-bit state and both show agents a
 //! [`Game`], so learners, planners, the leaderboard and the race run the same code on either.
 //!
-//! Board layout ([`Arena::write_layout`]), `u16`s, for renderers:
+//! Board layout ([`MapEnv::write_layout`]), `u16`s, for renderers:
 //! - header, [`LAYOUT_HEADER`] = 8 values: `rows, cols, length, heading (0 up, 1 right, 2 down,
 //!   3 left), end (0 playing, 1 full board, 2 wall, 3 obstacle, 4 body, 5 starved, 6 out of time;
 //!   see [`End::code`]), steps % 65536, steps / 65536, steps since food (capped at 65535)`;
@@ -127,81 +127,83 @@ pub struct GameResult {
 
 /// A Snake map observed as the 11-bit state: the board or the endless map.
 #[derive(Clone, Debug)]
-pub enum Arena {
+pub enum MapEnv {
     /// A bounded board.
     Board(SnakeEnv<StateBits>),
     /// The never-ending map.
     Endless(EndlessEnv),
 }
 
-impl Arena {
-    /// The arena for `map`, its generator seeded with `seed`.
-    pub fn new(map: &MapConfig, seed: u64) -> Result<Arena> {
+impl MapEnv {
+    /// The map env for `map`, its generator seeded with `seed`.
+    pub fn new(map: &MapConfig, seed: u64) -> Result<MapEnv> {
         Ok(match map {
-            MapConfig::Board(c) => Arena::Board(SnakeEnv::new(c.clone(), seed)?),
-            MapConfig::Endless(c) => Arena::Endless(EndlessEnv::new(c.clone(), seed)?),
+            MapConfig::Board(c) => MapEnv::Board(SnakeEnv::new(c.clone(), seed)?),
+            MapConfig::Endless(c) => MapEnv::Endless(EndlessEnv::new(c.clone(), seed)?),
         })
     }
 
     /// The generator the next game starts from, for a lab snapshot between episodes.
     pub fn rng(&self) -> &Rng {
         match self {
-            Arena::Board(env) => env.rng(),
-            Arena::Endless(env) => env.rng(),
+            MapEnv::Board(env) => env.rng(),
+            MapEnv::Endless(env) => env.rng(),
         }
     }
 
-    /// Puts back a generator [`Arena::rng`] gave.
+    /// Puts back a generator [`MapEnv::rng`] gave.
     pub fn set_rng(&mut self, rng: Rng) {
         match self {
-            Arena::Board(env) => env.set_rng(rng),
-            Arena::Endless(env) => env.set_rng(rng),
+            MapEnv::Board(env) => env.set_rng(rng),
+            MapEnv::Endless(env) => env.set_rng(rng),
         }
     }
 
     /// What agents see.
     pub fn view(&self) -> Cow<'_, Game> {
         match self {
-            Arena::Board(env) => Cow::Borrowed(env.game()),
-            Arena::Endless(env) => Cow::Owned(env.view()),
+            MapEnv::Board(env) => Cow::Borrowed(env.game()),
+            MapEnv::Endless(env) => Cow::Owned(env.view()),
         }
     }
 
     /// Body length.
     pub fn length(&self) -> usize {
         match self {
-            Arena::Board(env) => env.game().len(),
-            Arena::Endless(env) => env.body().len(),
+            MapEnv::Board(env) => env.game().len(),
+            MapEnv::Endless(env) => env.body().len(),
         }
     }
 
     /// Moves made in the running game.
     pub fn steps(&self) -> usize {
         match self {
-            Arena::Board(env) => env.game().steps(),
-            Arena::Endless(env) => env.steps(),
+            MapEnv::Board(env) => env.game().steps(),
+            MapEnv::Endless(env) => env.steps(),
         }
     }
 
     fn steps_since_food(&self) -> usize {
         match self {
-            Arena::Board(env) => env.game().steps_since_food(),
-            Arena::Endless(env) => env.steps_since_charge(),
+            MapEnv::Board(env) => env.game().steps_since_food(),
+            MapEnv::Endless(env) => env.steps_since_charge(),
         }
     }
 
     /// How the running game ended, if it has; `truncated` is what its last step said.
     pub fn end(&self, truncated: bool) -> Option<End> {
         let death = match self {
-            Arena::Board(env) => match env.game().status() {
+            MapEnv::Board(env) => match env.game().status() {
                 Status::Won => return Some(End::Won),
                 Status::Dead(death) => Some(death),
                 Status::Playing => None,
             },
-            Arena::Endless(env) => env.death(),
+            MapEnv::Endless(env) => env.death(),
         };
         let cut = match self {
-            Arena::Endless(env) if env.steps_since_charge() < env.config().max_steps_per_charge => {
+            MapEnv::Endless(env)
+                if env.steps_since_charge() < env.config().max_steps_per_charge =>
+            {
                 End::TimeUp
             }
             _ => End::Starved,
@@ -215,7 +217,7 @@ impl Arena {
         LAYOUT_HEADER + view.cells()
     }
 
-    /// Appends this board's layout (see the module docs); `end` as from [`Arena::end`].
+    /// Appends this board's layout (see the module docs); `end` as from [`MapEnv::end`].
     pub fn write_layout(&self, end: Option<End>, out: &mut Vec<u16>) {
         let view = self.view();
         let steps = self.steps();
@@ -246,14 +248,14 @@ impl Arena {
     }
 }
 
-impl Env for Arena {
+impl Env for MapEnv {
     type Obs = usize;
     type Action = usize;
 
     fn observation_space(&self) -> Space {
         match self {
-            Arena::Board(env) => env.observation_space(),
-            Arena::Endless(env) => env.observation_space(),
+            MapEnv::Board(env) => env.observation_space(),
+            MapEnv::Endless(env) => env.observation_space(),
         }
     }
 
@@ -263,15 +265,15 @@ impl Env for Arena {
 
     fn reset(&mut self, seed: Option<u64>) -> usize {
         match self {
-            Arena::Board(env) => env.reset(seed),
-            Arena::Endless(env) => env.reset(seed),
+            MapEnv::Board(env) => env.reset(seed),
+            MapEnv::Endless(env) => env.reset(seed),
         }
     }
 
     fn step(&mut self, action: &usize) -> Result<Step<usize>> {
         match self {
-            Arena::Board(env) => env.step(action),
-            Arena::Endless(env) => env.step(action),
+            MapEnv::Board(env) => env.step(action),
+            MapEnv::Endless(env) => env.step(action),
         }
     }
 }
@@ -331,11 +333,11 @@ impl Features {
     }
 }
 
-/// An arena observed as [`Features`].
+/// A map env observed as [`Features`].
 #[derive(Clone, Debug)]
 pub struct Featured {
     /// The map underneath.
-    pub arena: Arena,
+    pub map_env: MapEnv,
     /// How its view is encoded.
     pub features: Features,
 }
@@ -345,7 +347,7 @@ impl Env for Featured {
     type Action = usize;
 
     fn observation_space(&self) -> Space {
-        let view = self.arena.view();
+        let view = self.map_env.view();
         self.features.space(view.rows(), view.cols())
     }
 
@@ -354,14 +356,14 @@ impl Env for Featured {
     }
 
     fn reset(&mut self, seed: Option<u64>) -> Vec<f32> {
-        self.arena.reset(seed);
-        self.features.encode(&self.arena.view())
+        self.map_env.reset(seed);
+        self.features.encode(&self.map_env.view())
     }
 
     fn step(&mut self, action: &usize) -> Result<Step<Vec<f32>>> {
-        let step = self.arena.step(action)?;
+        let step = self.map_env.step(action)?;
         Ok(Step {
-            obs: self.features.encode(&self.arena.view()),
+            obs: self.features.encode(&self.map_env.view()),
             reward: step.reward,
             terminated: step.terminated,
             truncated: step.truncated,

@@ -2,14 +2,14 @@
 //!
 //! A wasm instance that runs out of memory (or whose 32-bit `usize` wraps while a size is
 //! multiplied) traps and loses everything the page has learned, so sizes that scale with a
-//! config are multiplied here in `u64`, with checked arithmetic, and compared to a budget the
-//! target can really give. Under the wasm budget every count also fits a 32-bit `usize`.
+//! config are multiplied here in `u64`, with checked arithmetic, and compared to a limit the
+//! target can really give. Under the wasm limit every count also fits a 32-bit `usize`.
 
 use crate::error::{Error, Result};
 
 /// Bytes one lab may reserve: 1 GiB in wasm (a 32-bit address space of 4 GiB shared with the
 /// page's other labs and the allocator's slack), 8 GiB natively.
-pub const MEMORY_BUDGET: u64 = if cfg!(target_arch = "wasm32") { 1 << 30 } else { 8 << 30 };
+pub const MEMORY_LIMIT: u64 = if cfg!(target_arch = "wasm32") { 1 << 30 } else { 8 << 30 };
 
 /// Bytes per stored number (`f32`).
 pub const FLOAT_BYTES: u64 = 4;
@@ -28,10 +28,10 @@ pub fn sum(field: &'static str, terms: &[u64]) -> Result<u64> {
     })
 }
 
-/// Refuses `bytes` over [`MEMORY_BUDGET`] with `Error::TooLarge`; `what` says what needs them.
+/// Refuses `bytes` over [`MEMORY_LIMIT`] with `Error::TooLarge`; `what` says what needs them.
 pub fn check(what: impl FnOnce() -> String, bytes: u64) -> Result<()> {
-    if bytes > MEMORY_BUDGET {
-        Err(Error::TooLarge { what: what(), bytes, budget: MEMORY_BUDGET })
+    if bytes > MEMORY_LIMIT {
+        Err(Error::TooLarge { what: what(), bytes, limit: MEMORY_LIMIT })
     } else {
         Ok(())
     }
