@@ -528,7 +528,7 @@ fn the_checker_names_a_cycle_of_files_with_the_lines() {
     assert_eq!(
         cycles(&use_graph(&sources)),
         [
-            "src/memory.rs:1 uses src/error.rs, src/error.rs:3 uses src/memory.rs",
+            "src/error.rs:3 uses src/memory.rs, src/memory.rs:1 uses src/error.rs",
             "src/nn/elementwise.rs:1 uses src/nn/mlp.rs, src/nn/mlp.rs:1 uses src/nn/elementwise.rs",
         ]
     );
