@@ -49,7 +49,8 @@ copy_element() {
   fi
 }
 
-VERSION=$(sed -n 's/^version = "\(.*\)"/\1/p' Cargo.toml | head -1)
+# The one version (Cargo.toml's [workspace.package], as cargo reads it).
+VERSION=$(scripts/version.sh)
 REPO=$(sed -n 's/^repository = "\(.*\)"/\1/p' Cargo.toml | head -1)
 cat > "$pkg"/package.json <<JSON
 {

@@ -7,6 +7,9 @@ cd "$(dirname "$0")/.."
 scripts/setup.sh browser
 section() { echo "== [${SECONDS}s] $*"; }
 
+section "version: Cargo.toml's, and package.json, package-lock.json, Cargo.lock, python/ and CHANGELOG.md agreeing with it"
+scripts/version.sh check
+
 section "habits: rustfmt, clippy and rustdoc, native and wasm, with the bench feature (its handles are code too); warnings are errors"
 # missing_docs is on in src/lib.rs, so an undocumented public item fails clippy and rustdoc here.
 cargo fmt --check
