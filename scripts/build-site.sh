@@ -8,7 +8,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-[ -f pkg/snakelab_bg.wasm ] && [ -f www/vendor/uPlot.esm.js ] || scripts/build-pkg.sh
+if [ ! -f pkg/snakelab_bg.wasm ] || [ ! -f www/vendor/uPlot.esm.js ]; then scripts/build-pkg.sh; fi
 
 rm -rf site site.zip
 mkdir -p site/www site/pkg

@@ -3,7 +3,8 @@
 # when its tool is already there, so running it again costs seconds.
 #   scripts/setup.sh          C/C++ compilers, wasm target, wasm-bindgen CLI, npm packages,
 #                             onnxruntime venv
-#   scripts/setup.sh browser  ...and Debian's chromium + chromium-driver for the browser tests
+#   scripts/setup.sh browser  ...and Debian's chromium + chromium-driver for the browser tests,
+#                             and shellcheck (what scripts/test.sh needs beyond building)
 #   scripts/setup.sh python   ...and .venv-py, the Python package's venv (python/requirements.txt)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -51,6 +52,12 @@ if [ "${1:-}" = browser ]; then
     echo "setup: installing Debian chromium and chromium-driver"
     apt-get update -qq
     DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium chromium-driver >/dev/null
+  fi
+  # Debian's shellcheck, which the test command runs on every shell script (actionlint is npm's).
+  if ! command -v shellcheck >/dev/null; then
+    echo "setup: installing Debian shellcheck"
+    apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq shellcheck >/dev/null
   fi
 fi
 

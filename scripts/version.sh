@@ -5,6 +5,7 @@
 #   scripts/version.sh          prints it, as cargo reads it (cargo metadata, no network)
 #   scripts/version.sh check    fails, naming each file, when package.json, package-lock.json,
 #                               Cargo.lock, python/ or CHANGELOG.md say another (scripts/test.sh)
+#   scripts/version.sh notes    prints this version's CHANGELOG.md section (the release's notes)
 # To release another version: set it in Cargo.toml, `npm version --no-git-tag-version X.Y.Z`
 # (package.json and package-lock.json), any cargo command (Cargo.lock), a CHANGELOG.md section.
 set -euo pipefail
@@ -13,10 +14,17 @@ cd "$(dirname "$0")/.."
 # Every workspace member's version, resolved by cargo (so an inherited one reads as inherited).
 members=$(cargo metadata --no-deps --offline --format-version 1)
 
-if [ "${1:-}" != check ]; then
-  python3 -c 'import json, sys; print(next(p["version"] for p in json.load(sys.stdin)["packages"] if p["name"] == "snakelab"))' <<<"$members"
-  exit
-fi
+version=$(python3 -c 'import json, sys; print(next(p["version"] for p in json.load(sys.stdin)["packages"] if p["name"] == "snakelab"))' <<<"$members")
+
+case "${1:-}" in
+  "") echo "$version"; exit ;;
+  notes)
+    # From this version's heading to the next heading of the same level (or the link list).
+    awk -v heading="## [$version]" 'index($0, heading) == 1 { on = 1; next } /^## |^\[/ { on = 0 } on' CHANGELOG.md
+    exit ;;
+  check) ;;
+  *) echo "usage: scripts/version.sh [check|notes]" >&2; exit 2 ;;
+esac
 
 python3 - "$members" <<'PY'
 import json, pathlib, re, sys, tomllib
