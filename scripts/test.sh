@@ -74,4 +74,8 @@ section "python: the snakelab package (check_env, golden trajectories, learners,
 scripts/setup.sh python
 (cd python && VIRTUAL_ENV="$PWD/../.venv-py" ../.venv-py/bin/maturin develop --quiet --profile learning)
 .venv-py/bin/python -m pytest -q python/tests
+
+section "python wheel: the abi3 wheel in a fresh venv with no Rust on PATH (check_env on every id, a learner run, the co-design golden); the sdist builds a wheel"
+# The learning profile, so the wheel reuses the build just made for maturin develop.
+scripts/wheel-check.sh
 section "all tests passed"
