@@ -9,8 +9,18 @@ cd "$(dirname "$0")/.."
 features=${SNAKELAB_FEATURES:-}
 pkg=pkg${features:+-${features//,/-}}
 # `cargo rustc --crate-type cdylib` so LTO applies: cargo ignores `lto` for a crate that is
-# both cdylib and rlib (cargo issue 9672). simd128 comes from .cargo/config.toml.
-cargo rustc --quiet --lib --release --target wasm32-unknown-unknown --crate-type cdylib \
+# both cdylib and rlib (cargo issue 9672). The flags are .cargo/config.toml's (simd128) and two
+# path remappings: the source paths panic locations carry become `crates/...` and `snakelab/...`
+# instead of this machine's (/root/.cargo/registry/src/index.crates.io-<hash>/...), so the
+# package's bits do not depend on where it was built, and it is smaller by those strings.
+simd=$(sed -n 's/^rustflags = \["-C", "target-feature=\(.*\)"\]$/\1/p' .cargo/config.toml)
+if [ "$simd" != "+simd128" ]; then
+  echo "build-pkg: could not read the wasm target-feature from .cargo/config.toml" >&2
+  exit 1
+fi
+CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUSTFLAGS="-C target-feature=$simd \
+--remap-path-prefix=${CARGO_HOME:-$HOME/.cargo}/registry/src=crates --remap-path-prefix=$PWD=snakelab" \
+  cargo rustc --quiet --lib --release --target wasm32-unknown-unknown --crate-type cdylib \
   ${features:+--features "$features"}
 rm -rf "$pkg"
 # Without the name section (function names for stack traces: 0.2-0.4 MB, BENCHMARKS.md "Package
