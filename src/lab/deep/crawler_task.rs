@@ -4,9 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::trainer::Trainer;
 use super::{DeepLab, Session};
-use crate::agent::sac::Sac;
 use crate::env::crawler::{Crawler, CrawlerReward};
 use crate::env::{Env, TimeLimit};
 use crate::error::{Error, Result};
@@ -68,49 +66,52 @@ pub fn trace_crawler(
 }
 
 impl DeepLab {
-    fn crawler_trainer(&self) -> Result<&Trainer<TimeLimit<Crawler>, Sac>> {
-        match &self.session {
-            Session::SacCrawler(t) => Ok(t),
-            _ => Err(Error::config(
-                "task",
-                format!("only the crawler has this; the lab runs {}", self.task().name()),
-            )),
-        }
+    /// The error for a crawler-only call on another task.
+    fn not_the_crawler(&self) -> Error {
+        Error::config(
+            "task",
+            format!("only the crawler has this; the lab runs {}", self.task().name()),
+        )
     }
 
-    fn crawler_trainer_mut(&mut self) -> Result<&mut Trainer<TimeLimit<Crawler>, Sac>> {
-        let task = self.task().name();
-        match &mut self.session {
-            Session::SacCrawler(t) => Ok(t),
-            _ => Err(Error::config(
-                "task",
-                format!("only the crawler has this; the lab runs {task}"),
-            )),
-        }
+    /// The training environment's crawler.
+    fn crawler_env(&self) -> Result<&Crawler> {
+        let env = match &self.session {
+            Session::Sac(t) => t.env.crawler(),
+            Session::Dqn(_) => None,
+        };
+        env.ok_or_else(|| self.not_the_crawler())
     }
 
     /// The running episode's crawler pose ([`Crawler::pose`]: `[x, y, angle]` per module, front
     /// first).
     pub fn crawler_pose(&self) -> Result<Vec<f32>> {
-        Ok(self.crawler_trainer()?.env.inner.pose())
+        Ok(self.crawler_env()?.pose())
     }
 
     /// The running episode's forward travel so far, m.
     pub fn crawler_distance(&self) -> Result<f64> {
-        Ok(self.crawler_trainer()?.env.inner.distance() as f64)
+        Ok(self.crawler_env()?.distance() as f64)
     }
 
     /// The commanded joint rates of the running step.
     pub fn crawler_action(&self) -> Result<Vec<f32>> {
-        Ok(self.crawler_trainer()?.env.inner.last_action().to_vec())
+        Ok(self.crawler_env()?.last_action().to_vec())
     }
 
     /// Switches the crawler's reward (training and evaluation) from the next step on; the
     /// running episode goes on, the replay buffer keeps the old rewards.
     pub fn set_crawler_reward(&mut self, reward: CrawlerReward) -> Result<()> {
-        let t = self.crawler_trainer_mut()?;
-        t.env.inner.set_reward(reward);
-        t.eval_env.inner.set_reward(reward);
+        let Session::Sac(t) = &mut self.session else {
+            return Err(self.not_the_crawler());
+        };
+        match (t.env.crawler_mut(), t.eval_env.crawler_mut()) {
+            (Some(env), Some(eval_env)) => {
+                env.inner.set_reward(reward);
+                eval_env.inner.set_reward(reward);
+            }
+            _ => return Err(self.not_the_crawler()),
+        }
         self.config.crawler.reward = reward;
         Ok(())
     }
@@ -118,8 +119,13 @@ impl DeepLab {
     /// Runs the greedy policy for `steps` steps (at most one episode) from the start pose on the
     /// evaluation environment and records the paper's Fig. 4 (training is not disturbed).
     pub fn crawler_trace(&mut self, steps: usize) -> Result<CrawlerTrace> {
-        let t = self.crawler_trainer_mut()?;
+        let Session::Sac(t) = &mut self.session else {
+            return Err(self.not_the_crawler());
+        };
         let agent = &mut t.agent;
-        trace_crawler(&mut t.eval_env, steps, |obs| agent.greedy_action(obs))
+        match t.eval_env.crawler_mut() {
+            Some(eval_env) => trace_crawler(eval_env, steps, |obs| agent.greedy_action(obs)),
+            None => Err(self.not_the_crawler()),
+        }
     }
 }

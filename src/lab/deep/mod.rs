@@ -16,6 +16,7 @@ use crate::env::pendulum::{self, Pendulum};
 use crate::env::{Env, TimeLimit};
 use crate::error::{Error, Result};
 use crate::lab::policy::PolicyFile;
+use continuous::ContinuousEnv;
 use trainer::{Learner, Trainer};
 
 /// Which environment the lab trains on.
@@ -232,25 +233,26 @@ pub struct DeepAdvance {
     pub learner: LearnerStats,
 }
 
+/// One trainer per learner; SAC's holds either continuous task ([`ContinuousEnv`]), so its
+/// code is compiled once.
 #[derive(Debug)]
 enum Session {
-    SacPendulum(Box<Trainer<TimeLimit<Pendulum>, Sac>>),
-    DqnCartPole(Box<Trainer<TimeLimit<CartPole>, Dqn>>),
-    SacCrawler(Box<Trainer<TimeLimit<Crawler>, Sac>>),
+    Sac(Box<Trainer<ContinuousEnv, Sac>>),
+    Dqn(Box<Trainer<TimeLimit<CartPole>, Dqn>>),
 }
 
 /// Runs `$body` with `$t` bound to whichever trainer the session holds.
 macro_rules! with_trainer {
     ($session:expr, $t:ident => $body:expr) => {
         match $session {
-            Session::SacPendulum($t) => $body,
-            Session::DqnCartPole($t) => $body,
-            Session::SacCrawler($t) => $body,
+            Session::Sac($t) => $body,
+            Session::Dqn($t) => $body,
         }
     };
 }
 
 // After the macro, which it uses.
+mod continuous;
 mod crawler_task;
 mod deploy;
 mod snapshot;
@@ -275,10 +277,10 @@ impl DeepLab {
         let (env_seed, agent_seed) = (seeds.next_seed(), seeds.next_seed());
         let session = match (task, algo) {
             (DeepTask::Pendulum, Algo::Sac) => {
-                let env = TimeLimit::new(
-                    Pendulum::new(env_seed),
-                    config.max_steps.unwrap_or(pendulum::EPISODE_STEPS),
-                )?;
+                let steps = config.max_steps.unwrap_or(pendulum::EPISODE_STEPS);
+                let pendulum = || TimeLimit::new(Pendulum::new(env_seed), steps);
+                let env = ContinuousEnv::Pendulum(pendulum()?);
+                let eval_env = ContinuousEnv::Pendulum(pendulum()?);
                 let agent = Sac::new(
                     &env.observation_space(),
                     &env.action_space(),
@@ -286,7 +288,7 @@ impl DeepLab {
                     agent_seed,
                 )
                 .map_err(|e| e.within("sac"))?;
-                Session::SacPendulum(Box::new(Trainer::new(env.clone(), env, agent)))
+                Session::Sac(Box::new(Trainer::new(env, eval_env, agent)))
             }
             (DeepTask::Cartpole, Algo::Dqn) => {
                 let env = TimeLimit::new(
@@ -300,14 +302,15 @@ impl DeepLab {
                     agent_seed,
                 )
                 .map_err(|e| e.within("dqn"))?;
-                Session::DqnCartPole(Box::new(Trainer::new(env.clone(), env, agent)))
+                Session::Dqn(Box::new(Trainer::new(env.clone(), env, agent)))
             }
             (DeepTask::Crawler, Algo::Sac) => {
                 let max_steps = config.max_steps.unwrap_or(crawler::EPISODE_STEPS);
                 let crawler =
                     || Crawler::new(config.crawler.clone()).map_err(|e| e.within("crawler"));
-                let env = TimeLimit::new(crawler()?, max_steps)?;
-                let eval_env = TimeLimit::new(crawler()?, max_steps)?;
+                let env = ContinuousEnv::Crawler(Box::new(TimeLimit::new(crawler()?, max_steps)?));
+                let eval_env =
+                    ContinuousEnv::Crawler(Box::new(TimeLimit::new(crawler()?, max_steps)?));
                 let agent = Sac::new(
                     &env.observation_space(),
                     &env.action_space(),
@@ -315,7 +318,7 @@ impl DeepLab {
                     agent_seed,
                 )
                 .map_err(|e| e.within("sac"))?;
-                Session::SacCrawler(Box::new(Trainer::new(env, eval_env, agent)))
+                Session::Sac(Box::new(Trainer::new(env, eval_env, agent)))
             }
             (DeepTask::Crawler, Algo::Dqn) => {
                 return Err(Error::config(
@@ -353,8 +356,8 @@ impl DeepLab {
     /// The learner it trains.
     pub fn algo(&self) -> Algo {
         match self.session {
-            Session::SacPendulum(_) | Session::SacCrawler(_) => Algo::Sac,
-            Session::DqnCartPole(_) => Algo::Dqn,
+            Session::Sac(_) => Algo::Sac,
+            Session::Dqn(_) => Algo::Dqn,
         }
     }
 
@@ -404,23 +407,16 @@ impl DeepLab {
     /// `[-π, π)`, 0 upright), CartPole `[x, ẋ, θ, θ̇]`, the crawler's joint angles.
     pub fn state(&self) -> Vec<f64> {
         match &self.session {
-            Session::SacPendulum(t) => {
-                let (th, thdot) = t.env.inner.state();
-                vec![pendulum::angle_normalize(th), thdot, t.env.inner.last_torque()]
-            }
-            Session::DqnCartPole(t) => t.env.inner.state().to_vec(),
-            Session::SacCrawler(t) => {
-                t.env.inner.joint_angles().iter().map(|&a| a as f64).collect()
-            }
+            Session::Sac(t) => t.env.state(),
+            Session::Dqn(t) => t.env.inner.state().to_vec(),
         }
     }
 
     /// The greedy action for an observation: Pendulum's torque, or CartPole's action index.
     pub fn policy_action(&mut self, obs: &[f32]) -> Result<Vec<f32>> {
         match &mut self.session {
-            Session::SacPendulum(t) => t.agent.greedy_action(obs),
-            Session::SacCrawler(t) => t.agent.greedy_action(obs),
-            Session::DqnCartPole(t) => Ok(vec![t.agent.act(&obs.to_vec(), false)? as f32]),
+            Session::Sac(t) => t.agent.greedy_action(obs),
+            Session::Dqn(t) => Ok(vec![t.agent.act(&obs.to_vec(), false)? as f32]),
         }
     }
 
