@@ -217,11 +217,20 @@ sketch light_snake_uno uno examples/arduino/light_snake "$POLICIES/light_snake.h
 sketch maze mega examples/arduino/maze "$POLICIES/maze.h" maze_q_table.h -
 sketch crawler mega examples/arduino/crawler "$POLICIES/crawler.h" crawler.h crawler
 sketch crawler_int8 mega examples/arduino/crawler "$POLICIES/crawler_int8.h" crawler.h crawler
+# The live link's firmware, for each lab (tests/avr/link*.test.mjs run it in simavr_link).
+sketch link_light_snake mega examples/arduino/link "$POLICIES/light_snake.h" light_snake.h -
+sketch link_maze mega examples/arduino/link "$POLICIES/maze.h" maze_q_table.h -
 
 # The simavr host, against the package's libsimavr.
 HOST=$OUT/simavr_host
-if [ ! -x "$HOST" ] || [ tests/avr/simavr_host.c -nt "$HOST" ]; then
+if [ ! -x "$HOST" ] || [ tests/avr/simavr_host.c -nt "$HOST" ] || [ tests/avr/simavr_load.h -nt "$HOST" ]; then
   cc -std=c99 -O2 -Wall -Wextra -Werror -I/usr/include/simavr -o "$HOST" tests/avr/simavr_host.c -lsimavr
+fi
+# The link tests' simulated robot, on its UART's pseudo-terminal (libsimavrparts' uart_pty).
+LINK_HOST=$OUT/simavr_link
+if [ ! -x "$LINK_HOST" ] || [ tests/avr/simavr_link.c -nt "$LINK_HOST" ] || [ tests/avr/simavr_load.h -nt "$LINK_HOST" ]; then
+  cc -std=gnu99 -O2 -Wall -Wextra -Werror -I/usr/include/simavr -I/usr/include/simavr/parts \
+    -o "$LINK_HOST" tests/avr/simavr_link.c -lsimavrparts -lsimavr -lutil -lpthread
 fi
 
 # Builds the UART harness for one policy, runs it in simavr, checks the answers.

@@ -19,6 +19,7 @@
 #include "sim_core.h"
 #include "sim_elf.h"
 #include "sim_irq.h"
+#include "simavr_load.h"
 
 /* simavr's UART input FIFO holds 64 bytes; an observation must fit at once. */
 #define MOST_IN_BYTES 60
@@ -94,10 +95,8 @@ static uint8_t *read_all(const char *path, size_t *len) {
 }
 
 int main(int argc, char **argv) {
-  elf_firmware_t firmware;
   struct run r;
   size_t input_len;
-  uint32_t flags = 0;
   uint16_t lowest_sp;
   avr_irq_t *uart_in;
   FILE *out;
@@ -119,25 +118,7 @@ int main(int argc, char **argv) {
   r.cycles = calloc(r.decisions, sizeof *r.cycles);
   r.awaiting_ready = 1;
 
-  memset(&firmware, 0, sizeof firmware);
-  if (elf_read_firmware(argv[1], &firmware)) {
-    fprintf(stderr, "simavr_host: cannot read %s\n", argv[1]);
-    return 2;
-  }
-  snprintf(firmware.mmcu, sizeof firmware.mmcu, "%s", argv[2]);
-  firmware.frequency = 16000000;
-  r.avr = avr_make_mcu_by_name(firmware.mmcu);
-  if (!r.avr) {
-    fprintf(stderr, "simavr_host: simavr has no model of %s\n", argv[2]);
-    return 2;
-  }
-  avr_init(r.avr);
-  r.avr->log = LOG_ERROR;
-  avr_load_firmware(r.avr, &firmware);
-  /* Answers are binary: keep simavr from echoing UART output to stdout. */
-  avr_ioctl(r.avr, AVR_IOCTL_UART_GET_FLAGS('0'), &flags);
-  flags &= ~AVR_UART_FLAG_STDIO;
-  avr_ioctl(r.avr, AVR_IOCTL_UART_SET_FLAGS('0'), &flags);
+  r.avr = load_firmware(argv[1], argv[2]);
   avr_irq_register_notify(avr_io_getirq(r.avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUTPUT),
                           on_uart_byte, &r);
   avr_irq_register_notify(avr_io_getirq(r.avr, AVR_IOCTL_IOPORT_GETIRQ('B'), IOPORT_IRQ_PIN0),

@@ -60,3 +60,12 @@ pub fn light_bin(x: f32) -> usize {
 pub fn state_index(light: usize, tail: usize) -> usize {
     light * BODY_STATES + tail
 }
+
+/// Table II's body state of a tail angle in degrees: the nearest of [`TAIL_ANGLES_DEG`], the
+/// first on a tie (as the exported header's `tail_state` decides a robot's reading).
+pub fn tail_state(tail_deg: f32) -> usize {
+    (1..BODY_STATES).fold(0, |best, i| {
+        let (d, e) = (tail_deg - TAIL_ANGLES_DEG[i], tail_deg - TAIL_ANGLES_DEG[best]);
+        if d * d < e * e { i } else { best }
+    })
+}

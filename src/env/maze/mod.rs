@@ -296,10 +296,12 @@ impl Maze {
     /// The paper's 3-bit sensor state: bit 2 = obstacle left, bit 1 = right, bit 0 = ahead,
     /// so state 0b101 is "obstacle left, path right, obstacle ahead".
     pub fn sensor_state(&self, cell: Cell, heading: Heading) -> usize {
-        let blocked = |h: Heading| self.open_neighbour(cell, h).is_none() as usize;
-        (blocked(heading.turned_left()) << 2)
-            | (blocked(heading.turned_right()) << 1)
-            | blocked(heading)
+        let blocked = |h: Heading| self.open_neighbour(cell, h).is_none();
+        sensor_bits(
+            blocked(heading.turned_left()),
+            blocked(heading.turned_right()),
+            blocked(heading),
+        )
     }
 
     /// The maze as plain data.
@@ -309,4 +311,10 @@ impl Maze {
             .collect();
         MazeSpec { grid, start: self.start, heading: self.start_heading, goal: self.goal }
     }
+}
+
+/// The paper's 3-bit sensor state of three obstacle readings: bit 2 = left, bit 1 = right,
+/// bit 0 = ahead (the grid's, the physics robot's and a real robot's readings alike).
+pub fn sensor_bits(left: bool, right: bool, ahead: bool) -> usize {
+    ((left as usize) << 2) | ((right as usize) << 1) | ahead as usize
 }

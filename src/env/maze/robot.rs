@@ -207,7 +207,7 @@ impl MazeRobot {
     pub fn sensor_state(&self) -> usize {
         let [left, right, ahead] = self.ranges();
         let t = self.config.sensor_threshold;
-        (((left < t) as usize) << 2) | (((right < t) as usize) << 1) | (ahead < t) as usize
+        super::sensor_bits(left < t, right < t, ahead < t)
     }
 
     fn drive(&mut self, forward: f32, spin: f32) {

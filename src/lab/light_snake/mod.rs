@@ -16,7 +16,7 @@ use crate::agent::{Mode, Runner};
 use crate::env::TimeLimit;
 use crate::env::light_snake::{
     ACTIONS, ArenaKind, LightSnakeConfig, LightSnakeEnv, RewardPreset, STATES, TASK, TRIAL_SECONDS,
-    TrialEnd,
+    TrialEnd, light_bin, state_index, tail_state,
 };
 use crate::error::{Result, check_range};
 use crate::export::c_table;
@@ -378,6 +378,16 @@ impl LightSnakeLab {
     /// The table as versioned JSON, named for this task and shape.
     pub fn export_json(&self) -> String {
         policy_file::to_json(TASK, "q-table", &Self::shape(), self.agent.table())
+    }
+
+    /// A robot's reading as Table I and II's state and the table's greedy action for it (first
+    /// best on ties, as the exported `act()`): `x` the CdS direction in [0, 5] (`None` out of
+    /// view: no state, the tail held), `tail_deg` the tail angle in degrees. What the page
+    /// answers a robot over its serial link.
+    pub fn reading_action(&self, x: Option<f32>, tail_deg: f32) -> Option<(usize, usize)> {
+        let x = x?;
+        let state = state_index(light_bin(x), tail_state(tail_deg));
+        Some((state, self.agent.table().argmax(state)))
     }
 
     /// The table as the robot's Arduino header, with Table I and II's state function from the

@@ -433,15 +433,31 @@ impl MazeLab {
     /// [`MazeRobot`]) through this maze with the table's greedy actions. Needs the
     /// paper's sensor states and turn/forward moves, as the real robot has.
     pub fn deploy_physics(&self, max_actions: usize) -> Result<Deployment> {
+        self.check_robot_task("deploying on the physics robot")?;
+        let mut robot = MazeRobot::new(self.env.maze(), MazeRobotConfig::default())?;
+        deploy_table(&mut robot, self.agent.table(), max_actions)
+    }
+
+    /// A robot's three obstacle readings (left, right, ahead) as the paper's sensor state, and
+    /// the table's greedy action for it (first best on ties, as the exported `act()`): what
+    /// the page answers a robot over its serial link. Needs the paper's sensor states and
+    /// turn/forward moves, as the real robot has.
+    pub fn sensor_action(&self, left: bool, right: bool, ahead: bool) -> Result<(usize, usize)> {
+        self.check_robot_task("a robot's reading")?;
+        let state = crate::env::maze::sensor_bits(left, right, ahead);
+        Ok((state, self.agent.table().argmax(state)))
+    }
+
+    /// An error unless the lab has a real robot's states and moves: the sensors and turns.
+    fn check_robot_task(&self, what: &str) -> Result<()> {
         if self.config.env.encoding != Encoding::Sensors || self.config.env.moves != Moves::Relative
         {
             return Err(Error::config(
                 "env",
-                "deploying on the physics robot needs the paper's sensor states and turn/forward moves",
+                format!("{what} needs the paper's sensor states and turn/forward moves"),
             ));
         }
-        let mut robot = MazeRobot::new(self.env.maze(), MazeRobotConfig::default())?;
-        deploy_table(&mut robot, self.agent.table(), max_actions)
+        Ok(())
     }
 
     /// The action set in use.

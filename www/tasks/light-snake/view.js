@@ -20,6 +20,7 @@ import { ArenaView } from './arena.js';
 import { readPose, StateSpace } from './scene.js';
 import { deg, signed } from './canvas.js';
 import { StateGraphs } from './state-graph.js';
+import { robotPanel } from '../robot-link/panel.js';
 
 const REAL_TIME = 1 / STEP_SECONDS; // clock steps per second
 const REWARDS = { circle: 'circle-the-light', approach: 'approach-the-light' };
@@ -87,6 +88,7 @@ export class View {
     const distanceEl = el('p', { class: 'distance' });
     this.stateGraphs = new StateGraphs(this.graphCanvases, graphCaptions, distanceEl);
     const charts = el('div', { class: 'charts' });
+    this.robot = robotPanel(this, 'light-snake');
 
     root.append(
       el('div', { class: 'columns' },
@@ -113,6 +115,7 @@ export class View {
         + 'For the paper\'s comparison of acquired behaviours: clear the graphs, tick "watch greedy policy" for a few trials, '
         + 'then press "Apply in the peg arena".'),
       el('div', { class: 'row' }, el('button', { type: 'button', onclick: () => lab.command('clearGraphs').catch(() => {}) }, 'Clear graphs')),
+      this.robot.element,
       el('details', { class: 'settings-box' }, el('summary', {}, 'Settings'), this.form));
     this.rewardChart = new LiveChart(charts, {
       title: 'Reward per trial (learning curve)', xLabel: 'trial', width: 330, height: 200,

@@ -7,6 +7,7 @@ import { agentUrl } from '../student.js';
 import { AGENT_ATTRIBUTE } from '../../attributes.js';
 import { download, el, heat, onFileDrop } from '../ui.js';
 import { canvasTheme } from '../../theme.js';
+import { robotPanel } from '../robot-link/panel.js';
 
 const HEADING_ARROWS = ['↑', '→', '↓', '←'];
 const HEADING_NAMES = ['up', 'right', 'down', 'left'];
@@ -78,6 +79,7 @@ export class View {
     this.fileInput = el('input', { type: 'file', accept: '.json,application/json', hidden: '' });
     this.fileInput.onchange = () => this.fileInput.files[0] && this.importFile(this.fileInput.files[0]);
     const charts = el('div', { class: 'charts' });
+    this.robot = robotPanel(this, 'maze');
     root.append(
       el('div', { class: 'columns' },
         el('div', { class: 'col' }, this.canvas, this.cursorLive,
@@ -91,6 +93,7 @@ export class View {
             el('button', { type: 'button', onclick: () => this.exportC() }, 'Export C header (Arduino)'),
             el('button', { type: 'button', onclick: () => this.fileInput.click() }, 'Import JSON…'),
             this.fileInput))),
+      this.robot.element,
       el('details', { class: 'settings-box' }, el('summary', {}, 'Settings'), this.form));
     this.lengthChart = new LiveChart(charts, { title: 'Path length per episode (paper Fig. 5.2)', series: ['steps'] });
     this.rewardChart = new LiveChart(charts, { title: 'Cumulative reward per episode (paper Fig. 5.3)', series: ['reward'] });

@@ -2,7 +2,7 @@
 //! the running episode's trail, the Q-table and the episodes since the last frame, and announce
 //! each finished episode (`episode`, and `goal` when it reached the exit).
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 use super::{
@@ -12,7 +12,7 @@ use super::{
 use crate::agent::{EpisodeStats, Mode};
 use crate::env::maze::Pose;
 use crate::env::registry::render::record_json;
-use crate::error::Result;
+use crate::error::{Error, Result, config_from_value};
 use crate::lab::maze::{EpisodeRecord, MazeLab, MazeLabConfig};
 
 /// Most actions `deployPhysics` drives: each simulates about a second of rapier2d physics.
@@ -120,7 +120,38 @@ const COMMANDS: &[CommandSpec] = &[
         }],
     ),
     CommandSpec::new("greedyStepsToGoal", &[]),
+    CommandSpec::new("robotDecide", &[ArgSpec { name: "reading", kind: ArgKind::Object }]),
 ];
+
+/// A maze robot's reading over the serial link (examples/arduino/link/README.md): each of its
+/// three sensors 1 when an obstacle is nearer than its threshold, else 0.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RobotReading {
+    left: u8,
+    right: u8,
+    ahead: u8,
+}
+
+/// `robotDecide`'s answer: the paper's sensor state and the greedy action.
+#[derive(Serialize)]
+struct RobotDecision {
+    state: usize,
+    action: usize,
+}
+
+/// The greedy decision for a robot's reading; a sensor that is not 0 or 1 is a typed error
+/// naming it.
+fn robot_decide(lab: &MazeLab, reading: &Value) -> Result<String> {
+    let r: RobotReading = config_from_value(reading)?;
+    let bit = |field: &str, v: u8| match v {
+        0 | 1 => Ok(v == 1),
+        _ => Err(Error::config(&format!("reading.{field}"), format!("must be 0 or 1, got {v}"))),
+    };
+    let (state, action) =
+        lab.sensor_action(bit("left", r.left)?, bit("right", r.right)?, bit("ahead", r.ahead)?)?;
+    Ok(json(&RobotDecision { state, action }))
+}
 
 /// What the maze's `info` holds beside the layout.
 #[derive(Serialize)]
@@ -235,6 +266,7 @@ impl PageLab for MazePage {
             "exportC" => json(&lab.export_c()),
             "deployPhysics" => json(&lab.deploy_physics(args.count("maxActions")?)?),
             "greedyStepsToGoal" => json(&lab.greedy_steps_to_goal()?),
+            "robotDecide" => robot_decide(lab, args.object("reading")?)?,
             _ => return Err(unknown_command("maze", name, COMMANDS)),
         })
     }
