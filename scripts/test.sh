@@ -70,6 +70,8 @@ node --test tests/types/
 
 section "browser: the page and the embed example in headless Chromium"
 node --test --test-concurrency=1 tests/e2e/
+section "avr link: the link firmware (built by scripts/avr.sh) in simavr on a pseudo-terminal, spoken to with serialport and by the labs in Chromium through a navigator.serial stand-in"
+node --test --test-concurrency=1 tests/avr/
 section "python: the snakelab package (check_env, golden trajectories, learners, co-design on local Ray)"
 scripts/setup.sh python
 (cd python && VIRTUAL_ENV="$PWD/../.venv-py" ../.venv-py/bin/maturin develop --quiet --profile learning)

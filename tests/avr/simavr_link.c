@@ -8,8 +8,10 @@
  *
  *   simavr_link FIRMWARE.elf MCU SEED
  *
- * Prints `pty /dev/pts/N` once the terminal is there, then runs until it is killed; exits
- * non-zero if the firmware stops or crashes. */
+ * Prints `pty /dev/pts/N` once the terminal is there, then runs until SIGTERM or SIGINT, when
+ * it says on stderr how much simulated time it ran in how much wall time; exits non-zero if the
+ * firmware stops or crashes. */
+#include <signal.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <time.h>
@@ -39,10 +41,16 @@ static uint32_t next_random(struct world *w) {
   return w->rng;
 }
 
+/* A light somewhere along the six cells (its centre anywhere in [0, 5], its spread 0.6 to 3
+ * cells) over a little noise, so the light snake's x visits every light state; one reading in
+ * seven is dark. The maze robot's sensors (A0..A2) read obstacles as the voltages fall. */
 static void new_voltages(struct world *w) {
   int dark = next_random(w) % 7 == 0, i;
+  double centre = (double)(next_random(w) % 5001) / 1000.0;
+  double spread = 0.6 + (double)(next_random(w) % 2401) / 1000.0;
   for (i = 0; i < INPUTS; ++i) {
-    uint32_t mv = next_random(w) % (dark ? 100 : 5001);
+    double near = 1.0 - (i > centre ? i - centre : centre - i) / spread;
+    uint32_t mv = (dark ? 0 : near > 0.0 ? (uint32_t)(4800.0 * near) : 0) + next_random(w) % 100;
     avr_raise_irq(avr_io_getirq(w->avr, AVR_IOCTL_ADC_GETIRQ, ADC_IRQ_ADC0 + i), mv);
   }
 }
@@ -53,6 +61,13 @@ static void on_uart_byte(struct avr_irq_t *irq, uint32_t value, void *param) {
   if (w->line_start) w->reading_line = value == 'r';
   w->line_start = value == '\n';
   if (w->line_start && w->reading_line) new_voltages(w);
+}
+
+static volatile sig_atomic_t stopping;
+
+static void on_signal(int signal) {
+  (void)signal;
+  stopping = 1;
 }
 
 static double wall_seconds(void) {
@@ -81,8 +96,10 @@ int main(int argc, char **argv) {
                           on_uart_byte, &w);
   printf("pty %s\n", pty.pty.slavename);
   fflush(stdout);
+  signal(SIGTERM, on_signal);
+  signal(SIGINT, on_signal);
   started = wall_seconds();
-  for (;;) {
+  while (!stopping) {
     int state = avr_run(w.avr);
     if (state == cpu_Done || state == cpu_Crashed) {
       fprintf(stderr, "simavr_link: the firmware stopped at cycle %llu\n",
@@ -99,4 +116,8 @@ int main(int argc, char **argv) {
       }
     }
   }
+  /* How closely the simulation kept to real time (behind it, the robot's figures are slow). */
+  fprintf(stderr, "simavr_link: simulated %.3f s in %.3f s\n", (double)w.avr->cycle / (double)HZ,
+          wall_seconds() - started);
+  return 0;
 }

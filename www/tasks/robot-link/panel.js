@@ -211,7 +211,6 @@ export class RobotPanel {
     this.connectButton.disabled = Boolean(this.connecting);
     this.pageButton.disabled = !connected || this.uploading || this.who === 'page';
     this.uploadButton.disabled = !connected || this.uploading;
-    this.period.disabled = !connected;
     this.csvButton.disabled = this.records.length === 0;
     const agree = this.records.filter((r) => r.agrees).length;
     const who = this.who === 'robot' ? `robot decides (its uploaded ${this.uploaded}-state table)` : 'page decides (the lab\'s greedy action)';
