@@ -5,7 +5,6 @@
 
 use serde_json::{Value, json};
 use snakelab::env::light_snake::{LIGHT_BINS, TAIL_ANGLES_DEG};
-use snakelab::error::Error;
 use snakelab::grid::Heading;
 use snakelab::lab::light_snake::LightSnakeLabConfig;
 use snakelab::lab::page::{Arg, Args, LightSnakePage, MazePage, Pace, PageLab, PageTask};
@@ -73,11 +72,13 @@ fn a_bad_light_snake_reading_is_a_typed_error_naming_its_field() {
     assert_eq!(field(json!({"xMilli": 5001, "tailDeg": 0}), page.as_mut()), "reading.xMilli");
     assert_eq!(field(json!({"xMilli": -2, "tailDeg": 0}), page.as_mut()), "reading.xMilli");
     assert_eq!(field(json!({"xMilli": 10, "tailDeg": 91}), page.as_mut()), "reading.tailDeg");
-    assert_eq!(field(json!({"xMilli": 1.5, "tailDeg": 0}), page.as_mut()), "xMilli");
-    assert!(matches!(
-        decide(page.as_mut(), json!({"xMilli": 10, "tailDeg": 0, "extra": 1})),
-        Err(Error::ConfigFormat { .. })
-    ));
+    assert_eq!(field(json!({"xMilli": 1.5, "tailDeg": 0}), page.as_mut()), "reading.xMilli");
+    assert_eq!(field(json!({"tailDeg": 0}), page.as_mut()), "reading.xMilli");
+    assert_eq!(
+        field(json!({"xMilli": 10, "tailDeg": 0, "extra": 1}), page.as_mut()),
+        "reading.extra"
+    );
+    assert_eq!(field(json!([10, 0]), page.as_mut()), "reading");
 }
 
 #[test]

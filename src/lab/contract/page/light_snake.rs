@@ -10,7 +10,7 @@ use serde_json::Value;
 
 use super::{
     ArgKind, ArgSpec, Args, CommandSpec, Event, Frame, FrameValue, HistoryFile, MAX_NAME_CHARS,
-    MAX_TEXT_CHARS, Pace, PageClock, PageLab, fresh, json, unknown_command,
+    MAX_TEXT_CHARS, Pace, PageClock, PageLab, fresh, json, reading_fields, unknown_command,
 };
 use crate::agent::Mode;
 use crate::env::light_snake::{
@@ -20,7 +20,7 @@ use crate::env::light_snake::{
 use crate::env::registry::render::{
     LIGHT_SNAKE_HEADER_FIELDS, LIGHT_SNAKE_LINK_FIELDS, LIGHT_SNAKE_PEG_FIELDS, record_json,
 };
-use crate::error::{Error, Result, config_from_value};
+use crate::error::{Error, Result};
 use crate::lab::light_snake::{LightSnakeLab, LightSnakeLabConfig, TrialRecord};
 
 /// Simulated seconds one step of the page's clock stands for.
@@ -109,42 +109,29 @@ const COMMANDS: &[CommandSpec] = &[
     CommandSpec::new("robotDecide", &[ArgSpec { name: "reading", kind: ArgKind::Object }]),
 ];
 
-/// A light-snake robot's reading over the serial link (examples/arduino/link/README.md): the
-/// CdS direction x in thousandths (−1: the light out of view), the tail angle in degrees.
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields, rename_all = "camelCase")]
-struct RobotReading {
-    x_milli: i32,
-    tail_deg: i32,
-}
-
-/// `robotDecide`'s answer: the state (−1 out of view) and the greedy action (−1: hold), as the
-/// exported header's `light_snake_state` and `act` number them.
-#[derive(Serialize)]
-struct RobotDecision {
-    state: i64,
-    action: i64,
-}
-
 /// The greedy decision for a robot's reading; a reading out of its ranges is a typed error
 /// naming the field. x is the robot's own single-precision `x_milli / 1000`, so both sides bin
 /// the same number.
 fn robot_decide(lab: &LightSnakeLab, reading: &Value) -> Result<String> {
-    let r: RobotReading = config_from_value(reading)?;
-    if !(-1..=5000).contains(&r.x_milli) {
-        let why = format!("must be -1 (light out of view) or in [0, 5000], got {}", r.x_milli);
+    // A light-snake robot's reading over the serial link (examples/arduino/link/README.md):
+    // the CdS direction x in thousandths (-1: the light out of view), the tail angle in degrees.
+    let [x_milli, tail_deg] = reading_fields(reading, ["xMilli", "tailDeg"])?;
+    if !(-1..=5000).contains(&x_milli) {
+        let why = format!("must be -1 (light out of view) or in [0, 5000], got {x_milli}");
         return Err(Error::config("reading.xMilli", why));
     }
-    if !(-90..=90).contains(&r.tail_deg) {
-        let why = format!("must be in [-90, 90] degrees, got {}", r.tail_deg);
+    if !(-90..=90).contains(&tail_deg) {
+        let why = format!("must be in [-90, 90] degrees, got {tail_deg}");
         return Err(Error::config("reading.tailDeg", why));
     }
-    let x = (r.x_milli >= 0).then(|| r.x_milli as f32 / 1000.0);
-    let decision = match lab.reading_action(x, r.tail_deg as f32) {
-        Some((state, action)) => RobotDecision { state: state as i64, action: action as i64 },
-        None => RobotDecision { state: -1, action: -1 },
+    let x = (x_milli >= 0).then(|| x_milli as f32 / 1000.0);
+    // `{state, action}` as the exported header's `light_snake_state` and `act` number them
+    // (-1, -1 out of view: the tail held), through serde_json's Value: no serializer of its own.
+    let (state, action) = match lab.reading_action(x, tail_deg as f32) {
+        Some((state, action)) => (state as i64, action as i64),
+        None => (-1, -1),
     };
-    Ok(json(&decision))
+    Ok(serde_json::json!({"state": state, "action": action}).to_string())
 }
 
 /// What the light snake's `info` holds.

@@ -2,17 +2,18 @@
 //! the running episode's trail, the Q-table and the episodes since the last frame, and announce
 //! each finished episode (`episode`, and `goal` when it reached the exit).
 
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 use serde_json::Value;
 
 use super::{
     ArgKind, ArgSpec, Args, CommandSpec, Event, Frame, FrameValue, HistoryFile, MAX_INDEX,
-    MAX_TEXT_CHARS, Pace, PageClock, PageLab, fresh, json, records_json, unknown_command,
+    MAX_TEXT_CHARS, Pace, PageClock, PageLab, fresh, json, reading_fields, records_json,
+    unknown_command,
 };
 use crate::agent::{EpisodeStats, Mode};
 use crate::env::maze::Pose;
 use crate::env::registry::render::record_json;
-use crate::error::{Error, Result, config_from_value};
+use crate::error::{Error, Result};
 use crate::lab::maze::{EpisodeRecord, MazeLab, MazeLabConfig};
 
 /// Most actions `deployPhysics` drives: each simulates about a second of rapier2d physics.
@@ -123,34 +124,20 @@ const COMMANDS: &[CommandSpec] = &[
     CommandSpec::new("robotDecide", &[ArgSpec { name: "reading", kind: ArgKind::Object }]),
 ];
 
-/// A maze robot's reading over the serial link (examples/arduino/link/README.md): each of its
-/// three sensors 1 when an obstacle is nearer than its threshold, else 0.
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RobotReading {
-    left: u8,
-    right: u8,
-    ahead: u8,
-}
-
-/// `robotDecide`'s answer: the paper's sensor state and the greedy action.
-#[derive(Serialize)]
-struct RobotDecision {
-    state: usize,
-    action: usize,
-}
-
 /// The greedy decision for a robot's reading; a sensor that is not 0 or 1 is a typed error
 /// naming it.
 fn robot_decide(lab: &MazeLab, reading: &Value) -> Result<String> {
-    let r: RobotReading = config_from_value(reading)?;
-    let bit = |field: &str, v: u8| match v {
+    // A maze robot's reading over the serial link (examples/arduino/link/README.md): each of
+    // its three sensors 1 when an obstacle is nearer than its threshold, else 0.
+    let [left, right, ahead] = reading_fields(reading, ["left", "right", "ahead"])?;
+    let bit = |field: &str, v: i64| match v {
         0 | 1 => Ok(v == 1),
         _ => Err(Error::config(&format!("reading.{field}"), format!("must be 0 or 1, got {v}"))),
     };
     let (state, action) =
-        lab.sensor_action(bit("left", r.left)?, bit("right", r.right)?, bit("ahead", r.ahead)?)?;
-    Ok(json(&RobotDecision { state, action }))
+        lab.sensor_action(bit("left", left)?, bit("right", right)?, bit("ahead", ahead)?)?;
+    // `{state, action}`, through serde_json's Value: no serializer of its own in the package.
+    Ok(serde_json::json!({"state": state, "action": action}).to_string())
 }
 
 /// What the maze's `info` holds beside the layout.
