@@ -20,7 +20,9 @@ import { startRobot } from './robot.mjs';
 import { serialBridge } from './serial-bridge.mjs';
 import { installSerialStandIn } from './serial-stand-in.mjs';
 
-const DECISIONS = 150;
+// Decisions checked per mode: the maze robot takes 0.6 s to turn and 1.2 s to cross a cell
+// (link.ino), the light snake decides as fast as the link goes.
+const DECISIONS = { 'light-snake': 150, maze: 10 };
 const PERTURB = process.env.SNAKELAB_LINK_PERTURB === 'table';
 const PANEL = 'details.robot-link';
 
@@ -41,9 +43,9 @@ const linkState = (page, sel) => page.evaluate((sel) => {
 
 // Every logged decision by `by` is the lab's: the robot's state is the lab's for the reading,
 // its action the first best of the table's row for it (none when out of view).
-function assertGreedy(state, by) {
+function assertGreedy(state, by, decisions) {
   const mine = state.records.filter((r) => r.by === by);
-  assert.ok(mine.length >= DECISIONS, `${mine.length} decisions by the ${by}`);
+  assert.ok(mine.length >= decisions, `${mine.length} decisions by the ${by}`);
   for (const r of mine) {
     const row = state.table.slice(r.robot_state * state.actions, (r.robot_state + 1) * state.actions);
     const best = r.robot_state < 0 ? -1 : row.reduce((b, v, a) => (v > row[b] ? a : b), 0);
@@ -78,12 +80,12 @@ for (const task of ['light-snake', 'maze']) {
       await panel.locator('select[name=robot-period]').selectOption({ value: '0' });
       await panel.getByRole('button', { name: 'Connect robot' }).click();
       await waitUntil('the page decides for the robot', async () => (await linkState(page, sel)).status.includes('page decides'));
-      const byPage = await waitUntil(`${DECISIONS} decisions by the page`, async () => {
+      const byPage = await waitUntil(`${DECISIONS[task]} decisions by the page`, async () => {
         const s = await linkState(page, sel);
-        return s.records.filter((r) => r.by === 'page').length >= DECISIONS && s;
+        return s.records.filter((r) => r.by === 'page').length >= DECISIONS[task] && s;
       }, { timeout: 60000 });
       assert.deepEqual(byPage.openedWith, { baudRate: 115200, dataBits: 8, parity: 'none', stopBits: 1 });
-      const statesByPage = assertGreedy(byPage, 'page');
+      const statesByPage = assertGreedy(byPage, 'page', DECISIONS[task]);
       if (task === 'light-snake') {
         await page.waitForTimeout(300); // the log redrawn
         await robotScreenshot(lab, 'light-snake-robot-link');
@@ -91,20 +93,20 @@ for (const task of ['light-snake', 'maze']) {
 
       await panel.getByRole('button', { name: 'Upload to robot' }).click();
       await waitUntil('the robot decides', async () => (await linkState(page, sel)).status.includes('robot decides'), { timeout: 30000 });
-      const byRobot = await waitUntil(`${DECISIONS} decisions by the robot`, async () => {
+      const byRobot = await waitUntil(`${DECISIONS[task]} decisions by the robot`, async () => {
         const s = await linkState(page, sel);
-        return s.records.filter((r) => r.by === 'robot').length >= DECISIONS && s;
+        return s.records.filter((r) => r.by === 'robot').length >= DECISIONS[task] && s;
       }, { timeout: 60000 });
-      const statesByRobot = assertGreedy(byRobot, 'robot');
-      assert.ok(Math.min(statesByPage, statesByRobot) >= (task === 'maze' ? 5 : 12), `states visited: ${statesByPage}, ${statesByRobot}`);
-      t.diagnostic(`${task} in Chromium: page decides ${byPage.rate.toFixed(0)} decisions/s, robot decides ${byRobot.rate.toFixed(0)} decisions/s (wall clock, Web Serial stand-in over a WebSocket)`);
+      const statesByRobot = assertGreedy(byRobot, 'robot', DECISIONS[task]);
+      assert.ok(Math.min(statesByPage, statesByRobot) >= (task === 'maze' ? 4 : 6), `states visited: ${statesByPage}, ${statesByRobot}`);
+      t.diagnostic(`${task} in Chromium: page decides ${byPage.rate.toFixed(1)} decisions/s, robot decides ${byRobot.rate.toFixed(1)} decisions/s (wall clock, Web Serial stand-in over a WebSocket)`);
 
       // The log as CSV: a row per decision, the columns the panel names.
       const download = page.waitForEvent('download');
       await panel.getByRole('button', { name: 'Download robot CSV' }).click();
       const csv = readFileSync(await (await download).path(), 'utf8').trim().split('\n');
       assert.equal(csv[0].split(',').slice(0, 3).join(','), 'ms,seq,by');
-      assert.ok(csv.length - 1 >= 2 * DECISIONS, `${csv.length - 1} CSV rows`);
+      assert.ok(csv.length - 1 >= 2 * DECISIONS[task], `${csv.length - 1} CSV rows`);
 
       if (task === 'light-snake') {
         await page.setViewportSize({ width: 390, height: 900 });

@@ -14,14 +14,16 @@ import { TaskLab } from '../../pkg/node.js';
 import { format, parseRobotLine, SERIAL_OPTIONS } from '../../www/tasks/robot-link/protocol.js';
 import { Lines, startRobot } from './robot.mjs';
 
-const DECISIONS = 200;
+// Decisions checked per mode: the maze robot takes 0.6 s to turn and 1.2 s to cross a cell
+// (link.ino), the light snake decides as fast as the link goes.
+const DECISIONS = { 'light-snake': 200, maze: 12 };
 const PERTURB = process.env.SNAKELAB_LINK_PERTURB === 'table';
 
 // A lab of `task` trained a little, so its table has preferences.
 function trainedLab(task) {
   const lab = new TaskLab(task, { seed: 3 });
   if (task === 'maze') lab.advance(3000, false, false);
-  else for (let i = 0; i < 60; i++) lab.advance(500, false, true);
+  else for (let i = 0; i < 300; i++) lab.advance(500, false, true);
   return lab;
 }
 
@@ -35,7 +37,7 @@ async function open(path) {
 }
 
 for (const task of ['light-snake', 'maze']) {
-  test(`the ${task} robot in simavr decides as the lab's greedy policy, uploaded or answered by the page`, { timeout: 120000 }, async (t) => {
+  test(`the ${task} robot in simavr decides as the lab's greedy policy, uploaded or answered by the page`, { timeout: 180000 }, async (t) => {
     const robot = await startRobot(task, task === 'maze' ? 11 : 5);
     const link = await open(robot.path);
     const lab = trainedLab(task);
@@ -64,7 +66,7 @@ for (const task of ['light-snake', 'maze']) {
       }
       await link.send(format.mode('robot'));
       await link.lines.next((l) => l === 'ok mode robot');
-      const robotRate = await run(link, message, DECISIONS, async (reading, decision) => {
+      const robotRate = await run(link, message, DECISIONS[task], async (reading, decision) => {
         assert.equal(decision.by, 'robot');
         const expected = decide(reading);
         assert.deepEqual([decision.state, decision.action], [expected.state, expected.action],
@@ -75,16 +77,16 @@ for (const task of ['light-snake', 'maze']) {
       await link.send(format.mode('page'));
       await link.lines.next((l) => l === 'ok mode page');
       const visited = new Set();
-      const pageRate = await run(link, message, DECISIONS, async (reading, decision, seq) => {
+      const pageRate = await run(link, message, DECISIONS[task], async (reading, decision, seq) => {
         assert.equal(decision.by, 'page', `decision ${seq}: no answer in time?`);
         const expected = decide(reading);
         assert.deepEqual([decision.state, decision.action], [expected.state, expected.action]);
         visited.add(decision.state);
       }, (seq, reading) => link.send(format.answer(seq, decide(reading).action)));
-      assert.ok(visited.size >= (task === 'maze' ? 6 : 15), `the readings visited only states ${[...visited]}`);
+      assert.ok(visited.size >= (task === 'maze' ? 4 : 15), `the readings visited only states ${[...visited]}`);
       const ran = await robot.stop();
       const speed = ran.simulated / ran.wall;
-      t.diagnostic(`${task}: robot decides ${robotRate.toFixed(0)} decisions/s, page decides (over serialport) ${pageRate.toFixed(0)} decisions/s (wall clock); simavr ran at ${(100 * speed).toFixed(0)} % of real time`);
+      t.diagnostic(`${task}: robot decides ${robotRate.toFixed(1)} decisions/s, page decides (over serialport) ${pageRate.toFixed(1)} decisions/s (wall clock); simavr ran at ${(100 * speed).toFixed(0)} % of real time`);
     } finally {
       await link.close();
       await robot.stop().catch(() => {});

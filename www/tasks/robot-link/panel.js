@@ -136,10 +136,10 @@ export class RobotPanel {
     }
   }
 
+  // `this.who` follows the robot's "ok mode" (onMessage), so the readings right after it are
+  // taken as that mode's.
   async setWho(who) {
     await this.link.setMode(who);
-    this.who = who;
-    this.times = [];
     this.update();
   }
 
@@ -166,6 +166,13 @@ export class RobotPanel {
   }
 
   onMessage(m) {
+    if (m.type === 'ok' && m.what === 'mode') {
+      this.who = m.value;
+      this.times = [];
+      this.pending.clear(); // readings of the other mode are not this one's
+    }
+    // Until the page has said who decides (while connecting), the robot runs on its own.
+    if (!this.who) return;
     if (m.type === 'reading') {
       // The lab's decision for this reading: the answer when the page decides, the check of
       // the robot's own when it decides.
