@@ -149,7 +149,7 @@ test('the embed attributes set seed, reward, arena, speed and autoplay; a bad se
   await page.screenshot({ path: 'test-results/light-snake-embed.png', fullPage: true });
 
   const lab = page.locator(LAB);
-  await lab.locator('summary').click();
+  await lab.locator('summary', { hasText: 'Settings' }).click(); // beside the robot link's
   await lab.locator('input[name=learning_rate]').fill('-1');
   await lab.getByRole('button', { name: 'Apply (restarts learning)' }).click();
   await page.waitForFunction((sel) => !document.querySelector(sel).shadowRoot.querySelector('.error').hidden, LAB);

@@ -82,7 +82,7 @@ test('a bad setting shows its message and the lab keeps what it learned', async 
   await lab.getByRole('button', { name: 'Step' }).click();
   await lab.getByRole('button', { name: 'Step' }).click();
   await page.waitForFunction(() => document.querySelector('snake-lab').shadowRoot.querySelector('.stats').textContent.includes('step 2'));
-  await lab.locator('summary').click();
+  await lab.locator('summary', { hasText: 'Settings' }).click(); // beside the robot link's
   await lab.locator('input[name=learning_rate]').fill('-1');
   await lab.getByRole('button', { name: 'Apply (restarts learning)' }).click();
   await page.waitForFunction(() => !document.querySelector('snake-lab').shadowRoot.querySelector('.error').hidden);
