@@ -7,12 +7,13 @@ use serde_json::Value;
 
 use super::{
     ArgKind, ArgSpec, Args, CommandSpec, Event, Frame, FrameValue, HistoryFile, MAX_INDEX,
-    MAX_TEXT_CHARS, Pace, PageClock, PageLab, fresh, json, records_json, unknown_command,
+    MAX_TEXT_CHARS, Pace, PageClock, PageLab, fresh, json, reading_fields, records_json,
+    unknown_command,
 };
 use crate::agent::{EpisodeStats, Mode};
 use crate::env::maze::Pose;
 use crate::env::registry::render::record_json;
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::lab::maze::{EpisodeRecord, MazeLab, MazeLabConfig};
 
 /// Most actions `deployPhysics` drives: each simulates about a second of rapier2d physics.
@@ -120,7 +121,24 @@ const COMMANDS: &[CommandSpec] = &[
         }],
     ),
     CommandSpec::new("greedyStepsToGoal", &[]),
+    CommandSpec::new("robotDecide", &[ArgSpec { name: "reading", kind: ArgKind::Object }]),
 ];
+
+/// The greedy decision for a robot's reading; a sensor that is not 0 or 1 is a typed error
+/// naming it.
+fn robot_decide(lab: &MazeLab, reading: &Value) -> Result<String> {
+    // A maze robot's reading over the serial link (examples/arduino/link/README.md): each of
+    // its three sensors 1 when an obstacle is nearer than its threshold, else 0.
+    let [left, right, ahead] = reading_fields(reading, ["left", "right", "ahead"])?;
+    let bit = |field: &str, v: i64| match v {
+        0 | 1 => Ok(v == 1),
+        _ => Err(Error::config(&format!("reading.{field}"), format!("must be 0 or 1, got {v}"))),
+    };
+    let (state, action) =
+        lab.sensor_action(bit("left", left)?, bit("right", right)?, bit("ahead", ahead)?)?;
+    // `{state, action}`, through serde_json's Value: no serializer of its own in the package.
+    Ok(serde_json::json!({"state": state, "action": action}).to_string())
+}
 
 /// What the maze's `info` holds beside the layout.
 #[derive(Serialize)]
@@ -235,6 +253,7 @@ impl PageLab for MazePage {
             "exportC" => json(&lab.export_c()),
             "deployPhysics" => json(&lab.deploy_physics(args.count("maxActions")?)?),
             "greedyStepsToGoal" => json(&lab.greedy_steps_to_goal()?),
+            "robotDecide" => robot_decide(lab, args.object("reading")?)?,
             _ => return Err(unknown_command("maze", name, COMMANDS)),
         })
     }
