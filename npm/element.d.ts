@@ -1,3 +1,8 @@
+/**
+ * `snakelab/element`: the `<snake-lab>` custom element ({@link SnakeLab}) and the events it
+ * dispatches, each with the shape of its `detail` ({@link SnakeLabEventMap}).
+ * @module
+ */
 import type { SnakeLabEventMap } from './www/events.js';
 
 export type * from './www/events.js';

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Builds the static site into site/ and site.zip: the demo page, every embed page, the element
-# (www/ with its vendored chart library) and the wasm package's JS and wasm. Every URL in it is
+# (www/ with its vendored chart library), the wasm package's JS and wasm, and under docs/ the API
+# references for JS/TS, Rust and Python (scripts/build-docs.sh, which needs .venv-py: run
+# scripts/setup.sh python once). Every URL in it is
 # relative, so the folder works as it is from any path of any static server with no special
 # headers (a course's file area, `python3 -m http.server`, GitHub Pages). Builds pkg/ first when
 # it is missing (scripts/build-pkg.sh; run that yourself after changing Rust).
@@ -8,7 +10,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-if [ ! -f pkg/snakelab_bg.wasm ] || [ ! -f www/vendor/uPlot.esm.js ]; then scripts/build-pkg.sh; fi
+if [ ! -f pkg/snakelab_bg.wasm ] || [ ! -f pkg/element.d.ts ] || [ ! -f www/vendor/uPlot.esm.js ]; then scripts/build-pkg.sh; fi
 
 rm -rf site site.zip
 mkdir -p site/www site/pkg
@@ -19,6 +21,7 @@ cp pkg/snakelab.js pkg/snakelab_bg.wasm site/pkg/
 cp LICENSE-MIT LICENSE-APACHE site/
 # GitHub Pages serves the folder as it is (no Jekyll pass over it).
 touch site/.nojekyll
+scripts/build-docs.sh site/docs
 
 # Nothing may point outside the folder or at the site's root: no absolute paths in src/href,
 # no import from a path starting with '/'.

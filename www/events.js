@@ -102,11 +102,17 @@
 
 /** An event a task's frame carries: what the element dispatches. @typedef {{type: string, detail: object}} LabEvent */
 
-/** The events' names, in the order of the typedefs above. */
+/**
+ * The events' names, in the order of the typedefs above. A value, so a page imports it from the
+ * element's folder (`import { EVENT_NAMES, on } from './www/events.js'`): `snakelab/element`
+ * re-exports only the types.
+ */
 export const EVENT_NAMES = Object.freeze(['ready', 'episode', 'trial', 'goal', 'budgetdone', 'design', 'error']);
 
 /**
- * Dispatches `type` with `detail` from `element`: bubbling, composed, not cancelable.
+ * Dispatches `type` with `detail` from `element`: bubbling, composed, not cancelable. The
+ * element's own (its API reference leaves it out).
+ * @internal
  * @param {EventTarget} element
  * @param {string} type one of {@link EVENT_NAMES}
  * @param {object} detail
@@ -118,7 +124,8 @@ export function dispatch(element, type, detail) {
 
 /**
  * `element.addEventListener(type, listener)` with the listener's event typed by name, for
- * TypeScript and editors; returns a function that removes it.
+ * TypeScript and editors; returns a function that removes it. Imported from the element's
+ * folder, as {@link EVENT_NAMES} is.
  * @template {keyof SnakeLabEventMap} K
  * @param {EventTarget} element
  * @param {K} type
