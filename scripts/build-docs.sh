@@ -60,6 +60,10 @@ section "pdoc: the Python package into $out/python"
 # pdoc imports the package, so the extension module must be built from this source first (a
 # no-op build when the test command's Python section or an earlier run made it).
 (cd python && VIRTUAL_ENV="$PWD/../.venv-py" ../.venv-py/bin/maturin develop --quiet --profile learning)
+# The package and each public module (the package's __all__ keeps pdoc from walking them itself;
+# snakelab.experiment and snakelab.codesign hold the Ray drivers).
+modules=(snakelab)
+for file in python/snakelab/[!_]*.py; do modules+=("snakelab.$(basename "$file" .py)"); done
 .venv-py/bin/pdoc --docformat restructuredtext --footer-text "snakelab $(scripts/version.sh)" \
-  --output-directory "$out"/python snakelab
+  --output-directory "$out"/python "${modules[@]}"
 section "built $out/ ($(du -sk "$out" | cut -f1) KiB, $(find "$out" -name '*.html' | wc -l) pages)"

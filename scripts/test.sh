@@ -4,7 +4,8 @@
 # it needs first (scripts/setup.sh), so it works on a fresh machine and again in seconds.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/setup.sh browser
+# python too: the site the browser tests build has the Python package's reference (pdoc, .venv-py).
+scripts/setup.sh browser python
 section() { echo "== [${SECONDS}s] $*"; }
 
 section "version: Cargo.toml's, and package.json, package-lock.json, Cargo.lock, python/ and CHANGELOG.md agreeing with it"
@@ -68,10 +69,9 @@ section "types: tsc --strict --noEmit on a program using every class and event; 
 node_modules/.bin/tsc --strict --noEmit -p tests/types
 node --test tests/types/
 
-section "browser: the page and the embed example in headless Chromium"
+section "browser: the page and the embed example in headless Chromium; the site (built from pkg/ above, with the API references) and its link check"
 node --test --test-concurrency=1 tests/e2e/
 section "python: the snakelab package (check_env, golden trajectories, learners, co-design on local Ray)"
-scripts/setup.sh python
 (cd python && VIRTUAL_ENV="$PWD/../.venv-py" ../.venv-py/bin/maturin develop --quiet --profile learning)
 .venv-py/bin/python -m pytest -q python/tests
 

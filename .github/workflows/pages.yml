@@ -27,8 +27,8 @@ jobs:
           node-version: 20
       - name: Rust (stable, at least the crate's rust-version)
         run: rustup update stable && rustup default stable
-      - name: wasm target, wasm-bindgen CLI, npm packages
-        run: scripts/setup.sh
+      - name: wasm target, wasm-bindgen CLI, npm packages, .venv-py (pdoc reads the Python package for the site's reference)
+        run: scripts/setup.sh python
       - name: Build the npm package and the site
         run: scripts/build-pkg.sh && scripts/build-site.sh
       - uses: actions/configure-pages@v5

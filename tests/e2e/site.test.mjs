@@ -2,15 +2,17 @@
 // site.zip; the zip is unpacked under a sub-path (/sub/site/) of a folder that Python's plain
 // `http.server` serves (not our dev server: its own MIME types, no special headers), and in
 // Chromium every page of it, the index and each embed page, loads with no console error and
-// every lab on it trains: its step counter goes up after Train.
+// every lab on it trains: its step counter goes up after Train. Every relative link in it (the
+// API references under docs/ too) names a file and an anchor that are there.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync, spawn } from 'node:child_process';
-import { mkdtempSync, readdirSync, rmSync } from 'node:fs';
+import { existsSync, mkdtempSync, readdirSync, readFileSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { openPage, waitUntil } from './browser.mjs';
+import { checkLinks } from '../../scripts/check-links.mjs';
 
 const repo = fileURLToPath(new URL('../../', import.meta.url));
 const EMBEDS = readdirSync(join(repo, 'www')).filter((f) => /^embed-.*\.html$/.test(f));
@@ -80,3 +82,33 @@ for (const embed of EMBEDS) {
     await trainsEveryLab(`www/${embed}`);
   });
 }
+
+test('every relative href and src in the site, the API references included, resolves', () => {
+  const { broken, pages, links } = checkLinks(join(dir, 'sub', 'site'));
+  console.log(`site.zip: ${links} relative links in ${pages} pages checked`);
+  assert.deepEqual(broken.map(({ page, url, problem }) => `${page}: ${url}: ${problem}`), []);
+  // The references are there (not just links that happen to resolve): a few pages each must hold.
+  assert.ok(pages > 500, `only ${pages} pages: a reference is missing`);
+});
+
+test('the index page links the three API references, which document what the issue asks', () => {
+  const root = join(dir, 'sub', 'site');
+  const read = (path) => readFileSync(join(root, path), 'utf8');
+  const index = read('index.html');
+  for (const href of ['docs/js/index.html', 'docs/rust/snakelab/index.html', 'docs/python/snakelab.html']) {
+    assert.ok(index.includes(`href="${href}"`), `index.html does not link ${href}`);
+  }
+  // JS: every class, a config's field with its default, every event with its detail's shape.
+  const declarations = readFileSync(join(repo, 'pkg/snakelab.d.ts'), 'utf8');
+  for (const [, name] of declarations.matchAll(/^export class (\w+)/gm)) {
+    assert.ok(existsSync(join(root, `docs/js/classes/snakelab.${name}.html`)), `no TypeDoc page for class ${name}`);
+  }
+  assert.match(read('docs/js/types/snakelab.MazeLabConfig.html'), /max_steps[\s\S]*Default[\s\S]*1000/);
+  const events = read('docs/js/types/element.SnakeLabEventMap.html');
+  for (const name of ['ready', 'episode', 'trial', 'goal', 'budgetdone', 'design', 'error']) assert.match(events, new RegExp(`id="${name}"`));
+  assert.match(read('docs/js/types/element.GoalDetail.html'), /episode[\s\S]*steps/);
+  // Rust and Python.
+  assert.match(read('docs/rust/snakelab/index.html'), /struct\.MazeLab\.html|MazeLab/);
+  const python = read('docs/python/snakelab.html');
+  for (const name of ['Learner', 'Experiment', 'SnakelabEnv', 'ConfigError']) assert.match(python, new RegExp(`id="${name}"`));
+});
