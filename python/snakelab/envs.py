@@ -82,10 +82,14 @@ class SnakelabEnv(gym.Env):
         self.action_space = _space(self._env.action_space())
 
     def reset(self, *, seed=None, options=None):
+        """Starts an episode; returns `(obs, {})`. `seed` seeds the Rust environment's
+        generator (None goes on from it); `options` is not read."""
         super().reset(seed=seed)
         return _obs(self._env.reset(seed), self.observation_space), {}
 
     def step(self, action):
+        """One step: `(obs, reward, terminated, truncated, {})`. Before the first `reset`, or
+        after an episode ended, it raises `InputError` until the next `reset`."""
         raw, reward, terminated, truncated = self._env.step(
             _action_bytes(action, self.action_space)
         )
@@ -122,9 +126,13 @@ class SnakelabVecEnv(VectorEnv):
         return np.frombuffer(raw, dtype=np.float32).reshape(self.num_envs, -1)
 
     def reset(self, *, seed=None, options=None):
+        """Starts every copy's episode (copy i seeded with `seed + i` when `seed` is given);
+        returns `(obs, {})` with one row per copy. `options` is not read."""
         return self._batch(self._env.reset(seed)), {}
 
     def step(self, actions):
+        """Steps every copy: `(obs, rewards, terminated, truncated, {})`, one row or entry per
+        copy; a copy that ended on the previous step resets on this one (`NEXT_STEP`)."""
         obs, rewards, terminated, truncated = self._env.step(
             _action_bytes(actions, self.single_action_space)
         )
