@@ -1,7 +1,8 @@
 """Our crawler from Python beside MuJoCo's Swimmer-v5, in one process, interleaved (three
 repetitions each, random actions drawn beforehand), and what `gymnasium.vector` makes of our
 envs: `SyncVectorEnv` over `gymnasium.make`, the package's own vector entry point, the autoreset
-mode each declares and whether the step after an episode's end behaves as that mode says.
+mode each declares and whether the step after an episode's end behaves as that mode says
+(exits non-zero if not; a SAME_STEP `SyncVectorEnv` is run as the check's control, which fails it).
 Prints one JSON line. Part of `bench/sb3_side_by_side.py all`; alone:
 
     nice -n 19 .venv-sb3/bin/python bench/sb3_envs.py [STEPS]
@@ -48,7 +49,8 @@ def next_step_autoreset(envs):
     """Steps every copy past its first episode's end (the crawler's 200-step limit): under
     NEXT_STEP the step after the end returns the reset observation, reward 0, no flags."""
     first, _ = envs.reset(seed=0)
-    action = np.zeros(envs.action_space.shape, dtype=envs.action_space.dtype)
+    # A moving action, so that a real step after the end (SAME_STEP's) earns a reward and moves.
+    action = (0.8 * envs.action_space.high).astype(envs.action_space.dtype)
     ended_at = None
     for t in range(1, 1000):
         obs, reward, terminated, truncated, _ = envs.step(action)
@@ -57,10 +59,10 @@ def next_step_autoreset(envs):
         elif ended_at is not None:
             return dict(episode_end_step=ended_at, next_reward=float(np.abs(reward).max()),
                         next_flags=bool((terminated | truncated).any()),
-                        next_obs_is_reset=bool(np.allclose(obs, first)),
+                        next_obs_is_reset=bool(np.array_equal(obs, first)),
                         behaves_as_next_step=bool(np.abs(reward).max() == 0.0
                                                   and not (terminated | truncated).any()
-                                                  and np.allclose(obs, first)))
+                                                  and np.array_equal(obs, first)))
     return dict(episode_end_step=None)
 
 
@@ -89,10 +91,19 @@ def main():
         vector_entry_point_class=type(ours.unwrapped if hasattr(ours, "unwrapped") else ours).__name__,
         vector_entry_point_autoreset=str(ours.metadata.get("autoreset_mode")),
         sync_autoreset_check=next_step_autoreset(sync),
+        # The check's control: a SAME_STEP vector env must fail it, or the check cannot fail.
+        same_step_control=next_step_autoreset(gym.vector.SyncVectorEnv(
+            [lambda: gym.make(CRAWLER) for _ in range(2)],
+            autoreset_mode=gym.vector.AutoresetMode.SAME_STEP)),
         vector_entry_point_autoreset_check=next_step_autoreset(ours),
         versions=dict(gymnasium=gym.__version__, mujoco=__import__("mujoco").__version__),
     )
     print(json.dumps(row), flush=True)
+    for check in ("sync_autoreset_check", "vector_entry_point_autoreset_check"):
+        if not row[check].get("behaves_as_next_step"):
+            raise SystemExit(f"{check}: the step after an episode's end is not NEXT_STEP's")
+    if row["same_step_control"].get("behaves_as_next_step"):
+        raise SystemExit("same_step_control: a SAME_STEP env passed the NEXT_STEP check")
 
 
 if __name__ == "__main__":
