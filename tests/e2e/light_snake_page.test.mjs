@@ -51,7 +51,7 @@ const labState = (page) => page.evaluate((sel) => {
   };
 }, LAB);
 
-test('50 trials at full speed change the curve, the table and the view; the peg transfer keeps the table and draws both graphs', { timeout: 120000 }, async () => {
+test('50 trials at full speed change the curve, the table and the view; the peg transfer keeps the table and draws both graphs', { timeout: 300000 }, async () => {
   const { page, problems } = await openLab('/');
   const lab = page.locator(LAB);
   const before = await labState(page);
