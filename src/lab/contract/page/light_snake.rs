@@ -10,7 +10,8 @@ use serde_json::Value;
 
 use super::{
     ArgKind, ArgSpec, Args, CommandSpec, Event, Frame, FrameValue, HistoryFile, MAX_NAME_CHARS,
-    MAX_TEXT_CHARS, Pace, PageClock, PageLab, fresh, json, reading_fields, unknown_command,
+    MAX_TEXT_CHARS, Pace, PageClock, PageLab, decision_json, fresh, json, reading_fields,
+    unknown_command,
 };
 use crate::agent::Mode;
 use crate::env::light_snake::{
@@ -115,7 +116,9 @@ const COMMANDS: &[CommandSpec] = &[
 fn robot_decide(lab: &LightSnakeLab, reading: &Value) -> Result<String> {
     // A light-snake robot's reading over the serial link (examples/arduino/link/README.md):
     // the CdS direction x in thousandths (-1: the light out of view), the tail angle in degrees.
-    let [x_milli, tail_deg] = reading_fields(reading, ["xMilli", "tailDeg"])?;
+    let [x_milli, tail_deg] = reading_fields(reading, &["xMilli", "tailDeg"])?[..] else {
+        return Err(Error::config("reading", "one value per field"));
+    };
     if !(-1..=5000).contains(&x_milli) {
         let why = format!("must be -1 (light out of view) or in [0, 5000], got {x_milli}");
         return Err(Error::config("reading.xMilli", why));
@@ -126,12 +129,11 @@ fn robot_decide(lab: &LightSnakeLab, reading: &Value) -> Result<String> {
     }
     let x = (x_milli >= 0).then(|| x_milli as f32 / 1000.0);
     // `{state, action}` as the exported header's `light_snake_state` and `act` number them
-    // (-1, -1 out of view: the tail held), through serde_json's Value: no serializer of its own.
-    let (state, action) = match lab.reading_action(x, tail_deg as f32) {
-        Some((state, action)) => (state as i64, action as i64),
-        None => (-1, -1),
-    };
-    Ok(serde_json::json!({"state": state, "action": action}).to_string())
+    // (-1, -1 out of view: the tail held).
+    Ok(match lab.reading_action(x, tail_deg as f32) {
+        Some((state, action)) => decision_json(state as i64, action as i64),
+        None => decision_json(-1, -1),
+    })
 }
 
 /// What the light snake's `info` holds.

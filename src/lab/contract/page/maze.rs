@@ -7,8 +7,8 @@ use serde_json::Value;
 
 use super::{
     ArgKind, ArgSpec, Args, CommandSpec, Event, Frame, FrameValue, HistoryFile, MAX_INDEX,
-    MAX_TEXT_CHARS, Pace, PageClock, PageLab, fresh, json, reading_fields, records_json,
-    unknown_command,
+    MAX_TEXT_CHARS, Pace, PageClock, PageLab, decision_json, fresh, json, reading_fields,
+    records_json, unknown_command,
 };
 use crate::agent::{EpisodeStats, Mode};
 use crate::env::maze::Pose;
@@ -129,15 +129,16 @@ const COMMANDS: &[CommandSpec] = &[
 fn robot_decide(lab: &MazeLab, reading: &Value) -> Result<String> {
     // A maze robot's reading over the serial link (examples/arduino/link/README.md): each of
     // its three sensors 1 when an obstacle is nearer than its threshold, else 0.
-    let [left, right, ahead] = reading_fields(reading, ["left", "right", "ahead"])?;
+    let [left, right, ahead] = reading_fields(reading, &["left", "right", "ahead"])?[..] else {
+        return Err(Error::config("reading", "one value per field"));
+    };
     let bit = |field: &str, v: i64| match v {
         0 | 1 => Ok(v == 1),
         _ => Err(Error::config(&format!("reading.{field}"), format!("must be 0 or 1, got {v}"))),
     };
     let (state, action) =
         lab.sensor_action(bit("left", left)?, bit("right", right)?, bit("ahead", ahead)?)?;
-    // `{state, action}`, through serde_json's Value: no serializer of its own in the package.
-    Ok(serde_json::json!({"state": state, "action": action}).to_string())
+    Ok(decision_json(state as i64, action as i64))
 }
 
 /// What the maze's `info` holds beside the layout.

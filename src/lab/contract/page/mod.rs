@@ -166,30 +166,32 @@ pub(crate) fn fresh(events: Vec<(usize, Event)>, through: Option<usize>) -> Vec<
 
 /// The integer fields of a robot's reading (an [`ArgKind::Object`] of `robotDecide`), in the
 /// order `fields` names them; a missing, unknown or non-integer field is an error naming it
-/// (`reading.<field>`). Read from the JSON value by hand, not by a serde derive: the package
-/// would carry a deserializer per reading type (BENCHMARKS.md "Package size").
-pub(crate) fn reading_fields<const N: usize>(
-    reading: &Value,
-    fields: [&'static str; N],
-) -> Result<[i64; N]> {
-    let named = fields.join(", ");
+/// (`reading.<field>`). Read from the JSON value by hand, not by a serde derive, and for any
+/// number of fields by one function: the package would otherwise carry a reader per robot
+/// (BENCHMARKS.md "Package size").
+pub(crate) fn reading_fields(reading: &Value, fields: &[&'static str]) -> Result<Vec<i64>> {
+    let named = || fields.join(", ");
     let object = reading.as_object().ok_or_else(|| {
-        Error::config("reading", format!("must be an object of the fields {named}"))
+        Error::config("reading", format!("must be an object of the fields {}", named()))
     })?;
     if let Some(other) = object.keys().find(|k| !fields.contains(&k.as_str())) {
-        let why = format!("is not a field of this robot's reading ({named})");
+        let why = format!("is not a field of this robot's reading ({})", named());
         return Err(Error::config(&format!("reading.{other}"), why));
     }
-    let mut values = [0; N];
-    for (value, field) in values.iter_mut().zip(fields) {
-        *value = match object.get(field) {
+    fields
+        .iter()
+        .map(|field| match object.get(*field) {
             Some(v) => v.as_i64().ok_or_else(|| {
                 Error::config(&format!("reading.{field}"), format!("must be an integer, got {v}"))
-            })?,
-            None => return Err(Error::config(&format!("reading.{field}"), "is missing")),
-        };
-    }
-    Ok(values)
+            }),
+            None => Err(Error::config(&format!("reading.{field}"), "is missing")),
+        })
+        .collect()
+}
+
+/// A robot's decision as the page answers it: `{"state": …, "action": …}` (-1 for none).
+pub(crate) fn decision_json(state: i64, action: i64) -> String {
+    format!("{{\"state\":{state},\"action\":{action}}}")
 }
 
 /// What a command's argument must be.
