@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use super::trainer::Trainer;
 use super::{DeepLab, Session};
-use crate::agent::sac::Sac;
+use crate::agent::Agent;
 use crate::env::crawler::{Crawler, CrawlerReward};
 use crate::env::{Env, TimeLimit};
 use crate::error::{Error, Result};
@@ -35,8 +35,8 @@ pub struct CrawlerTrace {
 }
 
 /// Runs `act` (a greedy policy) for `steps` steps (at most one episode) on `env` from
-/// `reset(None)` and records the paper's Fig. 4: the lab's own SAC and a student's agent
-/// trace alike.
+/// `reset(None)` and records the paper's Fig. 4: the lab's own SAC or CrossQ and a student's
+/// agent trace alike.
 pub fn trace_crawler(
     env: &mut TimeLimit<Crawler>,
     steps: usize,
@@ -68,49 +68,47 @@ pub fn trace_crawler(
 }
 
 impl DeepLab {
-    fn crawler_trainer(&self) -> Result<&Trainer<TimeLimit<Crawler>, Sac>> {
-        match &self.session {
-            Session::SacCrawler(t) => Ok(t),
-            _ => Err(Error::config(
-                "task",
-                format!("only the crawler has this; the lab runs {}", self.task().name()),
-            )),
-        }
+    /// The error for a crawler-only call on another task.
+    fn not_the_crawler(&self) -> Error {
+        Error::config(
+            "task",
+            format!("only the crawler has this; the lab runs {}", self.task().name()),
+        )
     }
 
-    fn crawler_trainer_mut(&mut self) -> Result<&mut Trainer<TimeLimit<Crawler>, Sac>> {
-        let task = self.task().name();
-        match &mut self.session {
-            Session::SacCrawler(t) => Ok(t),
-            _ => Err(Error::config(
-                "task",
-                format!("only the crawler has this; the lab runs {task}"),
-            )),
+    /// The training environment's crawler, whichever learner trains it.
+    fn crawler_env(&self) -> Result<&Crawler> {
+        match &self.session {
+            Session::SacCrawler(t) => Ok(&t.env.inner),
+            Session::CrossQCrawler(t) => Ok(&t.env.inner),
+            _ => Err(self.not_the_crawler()),
         }
     }
 
     /// The running episode's crawler pose ([`Crawler::pose`]: `[x, y, angle]` per module, front
     /// first).
     pub fn crawler_pose(&self) -> Result<Vec<f32>> {
-        Ok(self.crawler_trainer()?.env.inner.pose())
+        Ok(self.crawler_env()?.pose())
     }
 
     /// The running episode's forward travel so far, m.
     pub fn crawler_distance(&self) -> Result<f64> {
-        Ok(self.crawler_trainer()?.env.inner.distance() as f64)
+        Ok(self.crawler_env()?.distance() as f64)
     }
 
     /// The commanded joint rates of the running step.
     pub fn crawler_action(&self) -> Result<Vec<f32>> {
-        Ok(self.crawler_trainer()?.env.inner.last_action().to_vec())
+        Ok(self.crawler_env()?.last_action().to_vec())
     }
 
     /// Switches the crawler's reward (training and evaluation) from the next step on; the
     /// running episode goes on, the replay buffer keeps the old rewards.
     pub fn set_crawler_reward(&mut self, reward: CrawlerReward) -> Result<()> {
-        let t = self.crawler_trainer_mut()?;
-        t.env.inner.set_reward(reward);
-        t.eval_env.inner.set_reward(reward);
+        match &mut self.session {
+            Session::SacCrawler(t) => set_reward(t, reward),
+            Session::CrossQCrawler(t) => set_reward(t, reward),
+            _ => return Err(self.not_the_crawler()),
+        }
         self.config.crawler.reward = reward;
         Ok(())
     }
@@ -118,8 +116,25 @@ impl DeepLab {
     /// Runs the greedy policy for `steps` steps (at most one episode) from the start pose on the
     /// evaluation environment and records the paper's Fig. 4 (training is not disturbed).
     pub fn crawler_trace(&mut self, steps: usize) -> Result<CrawlerTrace> {
-        let t = self.crawler_trainer_mut()?;
-        let agent = &mut t.agent;
-        trace_crawler(&mut t.eval_env, steps, |obs| agent.greedy_action(obs))
+        match &mut self.session {
+            Session::SacCrawler(t) => trace_greedy(t, steps),
+            Session::CrossQCrawler(t) => trace_greedy(t, steps),
+            _ => Err(self.not_the_crawler()),
+        }
     }
+}
+
+/// Switches the reward of a crawler trainer's training and evaluation environments.
+fn set_reward<A>(t: &mut Trainer<TimeLimit<Crawler>, A>, reward: CrawlerReward) {
+    t.env.inner.set_reward(reward);
+    t.eval_env.inner.set_reward(reward);
+}
+
+/// The Fig. 4 trace of a crawler trainer's greedy policy, on its evaluation environment.
+fn trace_greedy<A>(t: &mut Trainer<TimeLimit<Crawler>, A>, steps: usize) -> Result<CrawlerTrace>
+where
+    A: Agent<Obs = Vec<f32>, Action = Vec<f32>>,
+{
+    let agent = &mut t.agent;
+    trace_crawler(&mut t.eval_env, steps, |obs| agent.act(&obs.to_vec(), false))
 }

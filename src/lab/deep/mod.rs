@@ -1,5 +1,5 @@
-//! The deep learners' lab: a SAC agent on Pendulum or on the crawler of \[2\], or a DQN
-//! agent on CartPole, trained step by step (so a page can draw between calls), with its episode
+//! The deep learners' lab: a SAC or CrossQ agent on Pendulum or on the crawler of \[2\], or a
+//! DQN agent on CartPole, trained step by step (so a page can draw between calls), with its episode
 //! history, greedy evaluation and policy export/import. The crawler adds its pose, the distance
 //! travelled and the paper's Fig. 4 trace of the greedy policy ([`DeepLab::crawler_trace`]).
 
@@ -7,6 +7,7 @@ mod trainer;
 
 use serde::{Deserialize, Serialize};
 
+use crate::agent::crossq::{CrossQ, CrossQConfig};
 use crate::agent::dqn::{Dqn, DqnConfig};
 use crate::agent::sac::{Sac, SacConfig};
 use crate::agent::{Agent, EpisodeStats, Mode};
@@ -16,6 +17,7 @@ use crate::env::pendulum::{self, Pendulum};
 use crate::env::{Env, TimeLimit};
 use crate::error::{Error, Result};
 use crate::lab::policy::PolicyFile;
+use crate::space::Space;
 use trainer::{Learner, Trainer};
 
 /// Which environment the lab trains on.
@@ -28,7 +30,7 @@ pub enum DeepTask {
     Pendulum,
     /// Gymnasium's `CartPole-v1` (push left or right).
     Cartpole,
-    /// The six-module crawler of \[2\] ([`crate::env::crawler`]), with SAC.
+    /// The six-module crawler of \[2\] ([`crate::env::crawler`]), with SAC or CrossQ.
     Crawler,
 }
 
@@ -52,13 +54,36 @@ pub enum Algo {
     Sac,
     /// Deep Q-network (discrete actions).
     Dqn,
+    /// CrossQ (continuous actions): SAC without target networks, batch-renormalised critics.
+    CrossQ,
+}
+
+impl Algo {
+    /// The name configs and the page use.
+    pub fn name(self) -> &'static str {
+        match self {
+            Algo::Sac => "sac",
+            Algo::Dqn => "dqn",
+            Algo::CrossQ => "crossq",
+        }
+    }
+
+    /// The name messages use.
+    fn label(self) -> &'static str {
+        match self {
+            Algo::Sac => "SAC",
+            Algo::Dqn => "DQN",
+            Algo::CrossQ => "CrossQ",
+        }
+    }
 }
 
 /// The task, the learners' settings and the seed.
 ///
-/// Only the settings the run uses may be given: `dqn` with SAC, `sac` with DQN or `crawler` on
-/// another task is refused. A `preset` stands for the learner's settings in full, so `preset`
-/// and `sac` (or `dqn`) together are refused too, never merged: give a preset, or the settings.
+/// Only the settings the run uses may be given: a learner's settings (`sac`, `crossq`, `dqn`)
+/// beside another learner, or `crawler` on another task, is refused. A `preset` stands for the
+/// learner's settings in full, so `preset` and the learner's settings together are refused too,
+/// never merged: give a preset, or the settings.
 #[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -69,14 +94,19 @@ pub struct DeepLabConfig {
     /// for CartPole). Default `None`.
     pub algo: Option<Algo>,
     /// A named preset for the learner (SAC: `sb3`, `paper`, `pendulum`, `browser`, `crawler`;
-    /// DQN: `cleanrl`, `cartpole`, `browser`), used when `sac`/`dqn` is absent. Default: `crawler`
-    /// for the crawler, `browser` otherwise.
+    /// CrossQ: `browser`, `crawler`; DQN: `cleanrl`, `cartpole`, `browser`), used when the
+    /// learner's settings are absent. Default: `crawler` for the crawler, `browser` otherwise.
     pub preset: Option<String>,
     /// SAC's settings in full (missing fields take SB3's defaults); refused beside `preset`.
     pub sac: Option<SacConfig>,
     /// DQN's settings in full (missing fields take CleanRL's defaults); refused beside
     /// `preset`.
     pub dqn: Option<DqnConfig>,
+    /// CrossQ's settings in full (missing fields take [`CrossQConfig::default`]); refused
+    /// beside `preset`. Left out of the JSON when absent, so the configs (and snapshots) of
+    /// labs without it read as they did before CrossQ.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub crossq: Option<CrossQConfig>,
     /// The crawler's environment (the crawler task only; refused, unless default, on another
     /// task). Default
     /// [`CrawlerConfig::default`].
@@ -116,26 +146,34 @@ impl DeepLabConfig {
     /// preset nor the learner's settings are given, the preset it runs. Builds the same lab.
     pub fn explicit(mut self) -> Self {
         let algo = self.learner();
-        let settings = match algo {
-            Algo::Sac => self.sac.is_some(),
-            Algo::Dqn => self.dqn.is_some(),
-        };
-        if !settings {
+        if !self.has_settings(algo) {
             self.preset = Some(self.preset_or_default().to_string());
         }
         self.algo = Some(algo);
         self
     }
 
+    /// Whether `algo`'s own settings (`sac`, `crossq` or `dqn`) are given.
+    fn has_settings(&self, algo: Algo) -> bool {
+        match algo {
+            Algo::Sac => self.sac.is_some(),
+            Algo::Dqn => self.dqn.is_some(),
+            Algo::CrossQ => self.crossq.is_some(),
+        }
+    }
+
     /// Refuses settings the chosen task and learner would not use (see the type's docs), so a
     /// misplaced sub-config is never silently ignored.
     pub fn validate(&self) -> Result<()> {
         let algo = self.learner();
-        if algo == Algo::Sac && self.dqn.is_some() {
-            return Err(Error::config("dqn", "`dqn` is given but the learner is SAC"));
-        }
-        if algo == Algo::Dqn && self.sac.is_some() {
-            return Err(Error::config("sac", "`sac` is given but the learner is DQN"));
+        for other in [Algo::Sac, Algo::CrossQ, Algo::Dqn] {
+            if other != algo && self.has_settings(other) {
+                let field = other.name();
+                return Err(Error::config(
+                    field,
+                    format!("`{field}` is given but the learner is {}", algo.label()),
+                ));
+            }
         }
         if self.task != DeepTask::Crawler && self.crawler != CrawlerConfig::default() {
             return Err(Error::config(
@@ -143,8 +181,8 @@ impl DeepLabConfig {
                 format!("`crawler` is given but the task is {}", self.task.name()),
             ));
         }
-        if self.preset.is_some() && (self.sac.is_some() || self.dqn.is_some()) {
-            let settings = if algo == Algo::Sac { "sac" } else { "dqn" };
+        if self.preset.is_some() && self.has_settings(algo) {
+            let settings = algo.name();
             return Err(Error::config(
                 "preset",
                 format!(
@@ -161,6 +199,18 @@ fn sac_config(config: &DeepLabConfig) -> Result<SacConfig> {
     match &config.sac {
         Some(sac) => Ok(sac.clone()),
         None => SacConfig::preset(config.preset_or_default()),
+    }
+}
+
+/// An environment's observation and action spaces, which a learner is built for.
+fn spaces<E: Env>(env: &E) -> (Space, Space) {
+    (env.observation_space(), env.action_space())
+}
+
+fn crossq_config(config: &DeepLabConfig) -> Result<CrossQConfig> {
+    match &config.crossq {
+        Some(crossq) => Ok(crossq.clone()),
+        None => CrossQConfig::preset(config.preset_or_default()),
     }
 }
 
@@ -237,6 +287,8 @@ enum Session {
     SacPendulum(Box<Trainer<TimeLimit<Pendulum>, Sac>>),
     DqnCartPole(Box<Trainer<TimeLimit<CartPole>, Dqn>>),
     SacCrawler(Box<Trainer<TimeLimit<Crawler>, Sac>>),
+    CrossQPendulum(Box<Trainer<TimeLimit<Pendulum>, CrossQ>>),
+    CrossQCrawler(Box<Trainer<TimeLimit<Crawler>, CrossQ>>),
 }
 
 /// Runs `$body` with `$t` bound to whichever trainer the session holds.
@@ -246,6 +298,8 @@ macro_rules! with_trainer {
             Session::SacPendulum($t) => $body,
             Session::DqnCartPole($t) => $body,
             Session::SacCrawler($t) => $body,
+            Session::CrossQPendulum($t) => $body,
+            Session::CrossQCrawler($t) => $body,
         }
     };
 }
@@ -257,7 +311,7 @@ mod snapshot;
 
 pub use crawler_task::{CrawlerTrace, trace_crawler};
 
-/// The deep learners' session: SAC or DQN on one task, its history and its greedy runs.
+/// The deep learners' session: SAC, CrossQ or DQN on one task, its history and its greedy runs.
 #[derive(Debug)]
 pub struct DeepLab {
     config: DeepLabConfig,
@@ -273,20 +327,31 @@ impl DeepLab {
         let (task, algo) = (config.task, config.learner());
         let mut seeds = crate::rng::Rng::seed(config.seed);
         let (env_seed, agent_seed) = (seeds.next_seed(), seeds.next_seed());
+        let pendulum = || {
+            let steps = config.max_steps.unwrap_or(pendulum::EPISODE_STEPS);
+            TimeLimit::new(Pendulum::new(env_seed), steps)
+        };
+        let crawler = || {
+            let env = Crawler::new(config.crawler.clone()).map_err(|e| e.within("crawler"))?;
+            TimeLimit::new(env, config.max_steps.unwrap_or(crawler::EPISODE_STEPS))
+        };
+        let sac = |(obs, act): (Space, Space)| {
+            Sac::new(&obs, &act, sac_config(&config)?, agent_seed).map_err(|e| e.within("sac"))
+        };
+        let crossq = |(obs, act): (Space, Space)| {
+            CrossQ::new(&obs, &act, crossq_config(&config)?, agent_seed)
+                .map_err(|e| e.within("crossq"))
+        };
         let session = match (task, algo) {
             (DeepTask::Pendulum, Algo::Sac) => {
-                let env = TimeLimit::new(
-                    Pendulum::new(env_seed),
-                    config.max_steps.unwrap_or(pendulum::EPISODE_STEPS),
-                )?;
-                let agent = Sac::new(
-                    &env.observation_space(),
-                    &env.action_space(),
-                    sac_config(&config)?,
-                    agent_seed,
-                )
-                .map_err(|e| e.within("sac"))?;
+                let env = pendulum()?;
+                let agent = sac(spaces(&env))?;
                 Session::SacPendulum(Box::new(Trainer::new(env.clone(), env, agent)))
+            }
+            (DeepTask::Pendulum, Algo::CrossQ) => {
+                let env = pendulum()?;
+                let agent = crossq(spaces(&env))?;
+                Session::CrossQPendulum(Box::new(Trainer::new(env.clone(), env, agent)))
             }
             (DeepTask::Cartpole, Algo::Dqn) => {
                 let env = TimeLimit::new(
@@ -303,19 +368,14 @@ impl DeepLab {
                 Session::DqnCartPole(Box::new(Trainer::new(env.clone(), env, agent)))
             }
             (DeepTask::Crawler, Algo::Sac) => {
-                let max_steps = config.max_steps.unwrap_or(crawler::EPISODE_STEPS);
-                let crawler =
-                    || Crawler::new(config.crawler.clone()).map_err(|e| e.within("crawler"));
-                let env = TimeLimit::new(crawler()?, max_steps)?;
-                let eval_env = TimeLimit::new(crawler()?, max_steps)?;
-                let agent = Sac::new(
-                    &env.observation_space(),
-                    &env.action_space(),
-                    sac_config(&config)?,
-                    agent_seed,
-                )
-                .map_err(|e| e.within("sac"))?;
+                let (env, eval_env) = (crawler()?, crawler()?);
+                let agent = sac(spaces(&env))?;
                 Session::SacCrawler(Box::new(Trainer::new(env, eval_env, agent)))
+            }
+            (DeepTask::Crawler, Algo::CrossQ) => {
+                let (env, eval_env) = (crawler()?, crawler()?);
+                let agent = crossq(spaces(&env))?;
+                Session::CrossQCrawler(Box::new(Trainer::new(env, eval_env, agent)))
             }
             (DeepTask::Crawler, Algo::Dqn) => {
                 return Err(Error::config(
@@ -329,10 +389,13 @@ impl DeepLab {
                     "DQN needs discrete actions; Pendulum's torque is continuous: use SAC",
                 ));
             }
-            (DeepTask::Cartpole, Algo::Sac) => {
+            (DeepTask::Cartpole, Algo::Sac | Algo::CrossQ) => {
                 return Err(Error::config(
                     "algo",
-                    "SAC needs continuous actions; CartPole's are discrete: use DQN",
+                    format!(
+                        "{} needs continuous actions; CartPole's are discrete: use DQN",
+                        algo.label()
+                    ),
                 ));
             }
         };
@@ -352,10 +415,7 @@ impl DeepLab {
 
     /// The learner it trains.
     pub fn algo(&self) -> Algo {
-        match self.session {
-            Session::SacPendulum(_) | Session::SacCrawler(_) => Algo::Sac,
-            Session::DqnCartPole(_) => Algo::Dqn,
-        }
+        self.config.learner()
     }
 
     /// Runs up to `steps` environment steps: training (`Mode::Train`), or watching the greedy
@@ -403,15 +463,17 @@ impl DeepLab {
     /// The environment's physical state, for drawing: Pendulum `[θ, θ̇, torque]` (θ in
     /// `[-π, π)`, 0 upright), CartPole `[x, ẋ, θ, θ̇]`, the crawler's joint angles.
     pub fn state(&self) -> Vec<f64> {
+        let pendulum = |env: &Pendulum| {
+            let (th, thdot) = env.state();
+            vec![pendulum::angle_normalize(th), thdot, env.last_torque()]
+        };
+        let crawler = |env: &Crawler| env.joint_angles().iter().map(|&a| a as f64).collect();
         match &self.session {
-            Session::SacPendulum(t) => {
-                let (th, thdot) = t.env.inner.state();
-                vec![pendulum::angle_normalize(th), thdot, t.env.inner.last_torque()]
-            }
+            Session::SacPendulum(t) => pendulum(&t.env.inner),
+            Session::CrossQPendulum(t) => pendulum(&t.env.inner),
             Session::DqnCartPole(t) => t.env.inner.state().to_vec(),
-            Session::SacCrawler(t) => {
-                t.env.inner.joint_angles().iter().map(|&a| a as f64).collect()
-            }
+            Session::SacCrawler(t) => crawler(&t.env.inner),
+            Session::CrossQCrawler(t) => crawler(&t.env.inner),
         }
     }
 
@@ -420,18 +482,20 @@ impl DeepLab {
         match &mut self.session {
             Session::SacPendulum(t) => t.agent.greedy_action(obs),
             Session::SacCrawler(t) => t.agent.greedy_action(obs),
+            Session::CrossQPendulum(t) => t.agent.greedy_action(obs),
+            Session::CrossQCrawler(t) => t.agent.greedy_action(obs),
             Session::DqnCartPole(t) => Ok(vec![t.agent.act(&obs.to_vec(), false)? as f32]),
         }
     }
 
-    /// The policy (SAC's actor, DQN's Q-network) as versioned JSON.
+    /// The policy (SAC's or CrossQ's actor, DQN's Q-network) as versioned JSON.
     pub fn export_json(&self) -> String {
         let task = self.task().name();
         with_trainer!(&self.session, t => t.agent.export_policy(task))
     }
 
     /// Loads a policy saved by [`DeepLab::export_json`]. A file for another task, learner or
-    /// shape is refused and the current policy kept. SAC's critics and the replay buffer are
+    /// shape is refused and the current policy kept. The critics and the replay buffer are
     /// kept; the running episode restarts.
     pub fn import_json(&mut self, json: &str) -> Result<()> {
         let task = self.task().name();

@@ -140,6 +140,8 @@ impl DeepLab {
             Session::SacPendulum(t) => t.restore(bytes)?,
             Session::DqnCartPole(t) => t.restore(bytes)?,
             Session::SacCrawler(t) => t.restore(bytes)?,
+            Session::CrossQPendulum(t) => t.restore(bytes)?,
+            Session::CrossQCrawler(t) => t.restore(bytes)?,
         }
         Ok(lab)
     }
