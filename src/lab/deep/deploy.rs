@@ -15,11 +15,9 @@ impl DeepLab {
     pub fn neural_policy(&self) -> Result<NeuralPolicy> {
         let task = self.task().name();
         match &self.session {
-            Session::SacPendulum(t) => NeuralPolicy::from_sac(task, &t.agent),
-            Session::SacCrawler(t) => NeuralPolicy::from_sac(task, &t.agent),
-            Session::CrossQPendulum(t) => NeuralPolicy::from_crossq(task, &t.agent),
-            Session::CrossQCrawler(t) => NeuralPolicy::from_crossq(task, &t.agent),
-            Session::DqnCartPole(t) => Ok(NeuralPolicy::from_q_net(task, t.agent.q_net())),
+            Session::Sac(t) => NeuralPolicy::from_sac(task, &t.agent),
+            Session::CrossQ(t) => NeuralPolicy::from_crossq(task, &t.agent),
+            Session::Dqn(t) => Ok(NeuralPolicy::from_q_net(task, t.agent.q_net())),
         }
     }
 

@@ -18,6 +18,7 @@ use crate::env::{Env, TimeLimit};
 use crate::error::{Error, Result};
 use crate::lab::policy::PolicyFile;
 use crate::space::Space;
+use continuous::ContinuousEnv;
 use trainer::{Learner, Trainer};
 
 /// Which environment the lab trains on.
@@ -282,29 +283,28 @@ pub struct DeepAdvance {
     pub learner: LearnerStats,
 }
 
+/// One trainer per learner; the continuous learners' trainers hold either continuous task
+/// ([`ContinuousEnv`]), so each learner's code is compiled once.
 #[derive(Debug)]
 enum Session {
-    SacPendulum(Box<Trainer<TimeLimit<Pendulum>, Sac>>),
-    DqnCartPole(Box<Trainer<TimeLimit<CartPole>, Dqn>>),
-    SacCrawler(Box<Trainer<TimeLimit<Crawler>, Sac>>),
-    CrossQPendulum(Box<Trainer<TimeLimit<Pendulum>, CrossQ>>),
-    CrossQCrawler(Box<Trainer<TimeLimit<Crawler>, CrossQ>>),
+    Sac(Box<Trainer<ContinuousEnv, Sac>>),
+    CrossQ(Box<Trainer<ContinuousEnv, CrossQ>>),
+    Dqn(Box<Trainer<TimeLimit<CartPole>, Dqn>>),
 }
 
 /// Runs `$body` with `$t` bound to whichever trainer the session holds.
 macro_rules! with_trainer {
     ($session:expr, $t:ident => $body:expr) => {
         match $session {
-            Session::SacPendulum($t) => $body,
-            Session::DqnCartPole($t) => $body,
-            Session::SacCrawler($t) => $body,
-            Session::CrossQPendulum($t) => $body,
-            Session::CrossQCrawler($t) => $body,
+            Session::Sac($t) => $body,
+            Session::CrossQ($t) => $body,
+            Session::Dqn($t) => $body,
         }
     };
 }
 
 // After the macro, which it uses.
+mod continuous;
 mod crawler_task;
 mod deploy;
 mod snapshot;
@@ -327,13 +327,14 @@ impl DeepLab {
         let (task, algo) = (config.task, config.learner());
         let mut seeds = crate::rng::Rng::seed(config.seed);
         let (env_seed, agent_seed) = (seeds.next_seed(), seeds.next_seed());
-        let pendulum = || {
+        let pendulum = || -> Result<ContinuousEnv> {
             let steps = config.max_steps.unwrap_or(pendulum::EPISODE_STEPS);
-            TimeLimit::new(Pendulum::new(env_seed), steps)
+            Ok(ContinuousEnv::Pendulum(TimeLimit::new(Pendulum::new(env_seed), steps)?))
         };
-        let crawler = || {
+        let crawler = || -> Result<ContinuousEnv> {
             let env = Crawler::new(config.crawler.clone()).map_err(|e| e.within("crawler"))?;
-            TimeLimit::new(env, config.max_steps.unwrap_or(crawler::EPISODE_STEPS))
+            let steps = config.max_steps.unwrap_or(crawler::EPISODE_STEPS);
+            Ok(ContinuousEnv::Crawler(Box::new(TimeLimit::new(env, steps)?)))
         };
         let sac = |(obs, act): (Space, Space)| {
             Sac::new(&obs, &act, sac_config(&config)?, agent_seed).map_err(|e| e.within("sac"))
@@ -344,14 +345,14 @@ impl DeepLab {
         };
         let session = match (task, algo) {
             (DeepTask::Pendulum, Algo::Sac) => {
-                let env = pendulum()?;
+                let (env, eval_env) = (pendulum()?, pendulum()?);
                 let agent = sac(spaces(&env))?;
-                Session::SacPendulum(Box::new(Trainer::new(env.clone(), env, agent)))
+                Session::Sac(Box::new(Trainer::new(env, eval_env, agent)))
             }
             (DeepTask::Pendulum, Algo::CrossQ) => {
-                let env = pendulum()?;
+                let (env, eval_env) = (pendulum()?, pendulum()?);
                 let agent = crossq(spaces(&env))?;
-                Session::CrossQPendulum(Box::new(Trainer::new(env.clone(), env, agent)))
+                Session::CrossQ(Box::new(Trainer::new(env, eval_env, agent)))
             }
             (DeepTask::Cartpole, Algo::Dqn) => {
                 let env = TimeLimit::new(
@@ -365,17 +366,17 @@ impl DeepLab {
                     agent_seed,
                 )
                 .map_err(|e| e.within("dqn"))?;
-                Session::DqnCartPole(Box::new(Trainer::new(env.clone(), env, agent)))
+                Session::Dqn(Box::new(Trainer::new(env.clone(), env, agent)))
             }
             (DeepTask::Crawler, Algo::Sac) => {
                 let (env, eval_env) = (crawler()?, crawler()?);
                 let agent = sac(spaces(&env))?;
-                Session::SacCrawler(Box::new(Trainer::new(env, eval_env, agent)))
+                Session::Sac(Box::new(Trainer::new(env, eval_env, agent)))
             }
             (DeepTask::Crawler, Algo::CrossQ) => {
                 let (env, eval_env) = (crawler()?, crawler()?);
                 let agent = crossq(spaces(&env))?;
-                Session::CrossQCrawler(Box::new(Trainer::new(env, eval_env, agent)))
+                Session::CrossQ(Box::new(Trainer::new(env, eval_env, agent)))
             }
             (DeepTask::Crawler, Algo::Dqn) => {
                 return Err(Error::config(
@@ -463,28 +464,19 @@ impl DeepLab {
     /// The environment's physical state, for drawing: Pendulum `[θ, θ̇, torque]` (θ in
     /// `[-π, π)`, 0 upright), CartPole `[x, ẋ, θ, θ̇]`, the crawler's joint angles.
     pub fn state(&self) -> Vec<f64> {
-        let pendulum = |env: &Pendulum| {
-            let (th, thdot) = env.state();
-            vec![pendulum::angle_normalize(th), thdot, env.last_torque()]
-        };
-        let crawler = |env: &Crawler| env.joint_angles().iter().map(|&a| a as f64).collect();
         match &self.session {
-            Session::SacPendulum(t) => pendulum(&t.env.inner),
-            Session::CrossQPendulum(t) => pendulum(&t.env.inner),
-            Session::DqnCartPole(t) => t.env.inner.state().to_vec(),
-            Session::SacCrawler(t) => crawler(&t.env.inner),
-            Session::CrossQCrawler(t) => crawler(&t.env.inner),
+            Session::Sac(t) => t.env.state(),
+            Session::CrossQ(t) => t.env.state(),
+            Session::Dqn(t) => t.env.inner.state().to_vec(),
         }
     }
 
     /// The greedy action for an observation: Pendulum's torque, or CartPole's action index.
     pub fn policy_action(&mut self, obs: &[f32]) -> Result<Vec<f32>> {
         match &mut self.session {
-            Session::SacPendulum(t) => t.agent.greedy_action(obs),
-            Session::SacCrawler(t) => t.agent.greedy_action(obs),
-            Session::CrossQPendulum(t) => t.agent.greedy_action(obs),
-            Session::CrossQCrawler(t) => t.agent.greedy_action(obs),
-            Session::DqnCartPole(t) => Ok(vec![t.agent.act(&obs.to_vec(), false)? as f32]),
+            Session::Sac(t) => t.agent.greedy_action(obs),
+            Session::CrossQ(t) => t.agent.greedy_action(obs),
+            Session::Dqn(t) => Ok(vec![t.agent.act(&obs.to_vec(), false)? as f32]),
         }
     }
 

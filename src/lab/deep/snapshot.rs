@@ -136,13 +136,7 @@ impl DeepLab {
     pub fn restore(bytes: &[u8]) -> Result<DeepLab> {
         let (config, _): (DeepLabConfig, IgnoredAny) = snapshot::decode(LAB, bytes)?;
         let mut lab = DeepLab::new(config)?;
-        match &mut lab.session {
-            Session::SacPendulum(t) => t.restore(bytes)?,
-            Session::DqnCartPole(t) => t.restore(bytes)?,
-            Session::SacCrawler(t) => t.restore(bytes)?,
-            Session::CrossQPendulum(t) => t.restore(bytes)?,
-            Session::CrossQCrawler(t) => t.restore(bytes)?,
-        }
+        with_trainer!(&mut lab.session, t => t.restore(bytes)?);
         Ok(lab)
     }
 }
