@@ -55,6 +55,28 @@ fn cpu_seconds() -> f64 {
 }
 
 /// Times `steps` training steps after `warm`; (updates in the window, wall and CPU seconds).
+/// [`rate`] of `learner` (`crossq`, else SAC) built for `env` with `env_name`'s settings.
+fn learner_rate<E>(
+    mut env: E,
+    env_name: &str,
+    learner: &str,
+    seed: u64,
+    warm: usize,
+    steps: usize,
+) -> snakelab::Result<(u64, f64, f64)>
+where
+    E: Env<Obs = Vec<f32>, Action = Vec<f32>>,
+{
+    let (obs, act) = (env.observation_space(), env.action_space());
+    if learner == "crossq" {
+        let mut a = CrossQ::new(&obs, &act, crossq_config(env_name), seed)?;
+        rate(&mut env, &mut a, seed, warm, steps, CrossQ::updates)
+    } else {
+        let mut a = Sac::new(&obs, &act, sac_config(env_name), seed)?;
+        rate(&mut env, &mut a, seed, warm, steps, Sac::updates)
+    }
+}
+
 fn rate<E, A>(
     env: &mut E,
     agent: &mut A,
@@ -123,27 +145,9 @@ fn main() -> snakelab::Result<()> {
                 (arg(1), arg(2), num(3) as u64, num(4), num(5));
             let (updates, secs, cpu) = match (env_name, learner) {
                 ("crawler", _) => {
-                    let mut env = crawler_env()?;
-                    let (obs, act) = (env.observation_space(), env.action_space());
-                    if learner == "crossq" {
-                        let mut a = CrossQ::new(&obs, &act, crossq_config(env_name), seed)?;
-                        rate(&mut env, &mut a, seed, warm, steps, CrossQ::updates)?
-                    } else {
-                        let mut a = Sac::new(&obs, &act, sac_config(env_name), seed)?;
-                        rate(&mut env, &mut a, seed, warm, steps, Sac::updates)?
-                    }
+                    learner_rate(crawler_env()?, env_name, learner, seed, warm, steps)?
                 }
-                _ => {
-                    let mut env = Pendulum::v1(seed);
-                    let (obs, act) = (env.observation_space(), env.action_space());
-                    if learner == "crossq" {
-                        let mut a = CrossQ::new(&obs, &act, crossq_config(env_name), seed)?;
-                        rate(&mut env, &mut a, seed, warm, steps, CrossQ::updates)?
-                    } else {
-                        let mut a = Sac::new(&obs, &act, sac_config(env_name), seed)?;
-                        rate(&mut env, &mut a, seed, warm, steps, Sac::updates)?
-                    }
-                }
+                _ => learner_rate(Pendulum::v1(seed), env_name, learner, seed, warm, steps)?,
             };
             println!(
                 "{{\"impl\":\"snakelab-native\",\"learner\":\"{learner}\",\"env\":\"{env_name}\",\"seed\":{seed},\"updates\":{updates},\"seconds\":{secs:.3},\"cpu_seconds\":{cpu:.3},\"updates_per_s\":{:.1},\"updates_per_cpu_s\":{:.1}}}",
