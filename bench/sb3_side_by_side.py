@@ -240,7 +240,7 @@ def run_all(args):  # noqa: C901  (one loop per part, in the order they run)
     if "curve" in args.parts:
         rows = []
         for seed in args.seeds:
-            for impl, learner in CURVE_RUNS:
+            for impl, learner in args.curve_runs:
                 row = measure(impl, learner, "curve", "pendulum", seed, args.budget)
                 row.update(date=stamp, load=round(os.getloadavg()[0], 1))
                 rows.append(row)
@@ -315,6 +315,8 @@ def main():
     p.add_argument("--budget", type=int, default=10_000, help="Pendulum curve step budget")
     p.add_argument("--env-steps", type=int, default=20_000)
     p.add_argument("--rate-envs", type=lambda s: s.split(","), default=["crawler", "pendulum"])
+    p.add_argument("--curve-runs", type=lambda s: [tuple(r.split(":")) for r in s.split(",")],
+                   default=CURVE_RUNS, help="implementation:learner pairs, e.g. sb3:crossq")
     args = parser.parse_args()
     if args.cmd == "one":
         one(args)
