@@ -3,6 +3,7 @@
 //! settings it stands for. The rules live in the core (these tests); the wasm facade only reads
 //! the JS value (tests/node/bad_input_cases.mjs).
 
+use snakelab::agent::crossq::CrossQConfig;
 use snakelab::codesign::CodesignConfig;
 use snakelab::error::config_from_json;
 use snakelab::lab::deep::{Algo, DeepTask};
@@ -128,6 +129,48 @@ fn a_deep_lab_refuses_a_preset_beside_its_settings_and_unknown_presets() {
     refused(DeepLab::new(wrong_learner), "unknown SAC preset 'cleanrl'");
     let alone = DeepLabConfig { preset: Some("pendulum".into()), ..DeepLabConfig::default() };
     DeepLab::new(alone).expect("a preset alone");
+}
+
+#[test]
+fn a_deep_lab_with_crossq_refuses_what_it_would_not_use_naming_the_field() {
+    let field = |config: DeepLabConfig| {
+        let err = DeepLab::new(config).expect_err("refused");
+        (err.kind(), err.field().map(str::to_string), err.to_string())
+    };
+    let crossq = |task| DeepLabConfig { task, algo: Some(Algo::CrossQ), ..Default::default() };
+    let (kind, name, why) = field(crossq(DeepTask::Cartpole));
+    assert_eq!((kind, name.as_deref()), ("config", Some("algo")), "{why}");
+    assert!(why.contains("CrossQ needs continuous actions"), "{why}");
+    let beside_sac =
+        DeepLabConfig { sac: Some(SacConfig::browser()), ..crossq(DeepTask::Pendulum) };
+    let (_, name, why) = field(beside_sac);
+    assert_eq!(name.as_deref(), Some("sac"), "{why}");
+    assert!(why.contains("the learner is CrossQ"), "{why}");
+    let under_sac = DeepLabConfig { crossq: Some(CrossQConfig::default()), ..Default::default() };
+    let (_, name, why) = field(under_sac);
+    assert_eq!(name.as_deref(), Some("crossq"), "{why}");
+    let both = DeepLabConfig {
+        preset: Some("crawler".into()),
+        crossq: Some(CrossQConfig::crawler()),
+        ..crossq(DeepTask::Crawler)
+    };
+    refused(both.validate(), "`preset` and `crossq` are both given");
+    let unknown = DeepLabConfig { preset: Some("sb3".into()), ..crossq(DeepTask::Pendulum) };
+    refused(DeepLab::new(unknown), "unknown CrossQ preset 'sb3'");
+    let bad = DeepLabConfig {
+        crossq: Some(CrossQConfig { r_max: 0.5, ..CrossQConfig::default() }),
+        ..crossq(DeepTask::Pendulum)
+    };
+    let (_, name, why) = field(bad);
+    assert!(name.as_deref().is_some_and(|f| f.ends_with("r_max")), "{why}");
+    let from_json = DeepLabConfig::from_json(
+        r#"{"task": "crawler", "algo": "crossq", "crossq": {"policy_delay": 2}}"#,
+    )
+    .expect("reads");
+    let lab = DeepLab::new(from_json).expect("CrossQ on the crawler");
+    assert_eq!((lab.algo(), lab.algo().name()), (Algo::CrossQ, "crossq"));
+    let default = DeepLab::new(crossq(DeepTask::Crawler)).expect("the crawler preset");
+    assert_eq!(default.config().preset.as_deref(), Some("crawler"));
 }
 
 #[test]

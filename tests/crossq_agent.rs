@@ -1,8 +1,9 @@
 //! CrossQ's contract beside its learning: bad settings are typed errors naming the field, the
-//! same seed gives the same bits, and a step trains what it should (the critics' running
-//! statistics move every step, the actor only every `policy_delay`-th).
+//! same seed gives the same bits, a step trains what it should (the critics' running
+//! statistics move every step, the actor only every `policy_delay`-th), and a snapshot taken
+//! mid-training resumes bit for bit.
 
-use snakelab::agent::crossq::{CrossQ, CrossQConfig};
+use snakelab::agent::crossq::{CrossQ, CrossQConfig, CrossQState};
 use snakelab::agent::{Mode, Runner};
 use snakelab::env::Env;
 use snakelab::env::pendulum::Pendulum;
@@ -105,4 +106,46 @@ fn every_step_moves_the_critics_and_their_statistics_the_actor_every_policy_dela
     train(&mut agent, 1, 3);
     assert_eq!(agent.updates(), 3);
     assert_ne!(agent.actor().net().params(), &actor[..], "the third update left the actor");
+}
+
+/// Train `n` steps, snapshot (through its JSON), restore into a fresh agent, train `m` more on
+/// the same episode: the same bits as `n + m` steps without the break, past the
+/// renormalisation's warm-up (40 updates) and with 3-step returns waiting at the break. The
+/// test fails when the snapshot leaves out the running statistics (their steps decide when
+/// `r` and `d` apply) or the waiting n-step transitions.
+#[test]
+fn train_n_snapshot_restore_train_m_is_train_n_plus_m_bit_for_bit() {
+    let config = CrossQConfig { n_step: 3, ..small() };
+    let (n, m, seed) = (70, 50, 4);
+    let mut whole = pendulum_agent(config.clone(), 9);
+    train(&mut whole, n + m, seed);
+
+    let mut env = Pendulum::v1(seed);
+    let mut runner = Runner::default();
+    let mut first = pendulum_agent(config.clone(), 9);
+    for step in 0..n {
+        runner.step(&mut env, &mut first, Mode::Train, (step == 0).then_some(seed)).unwrap();
+    }
+    let json = serde_json::to_string(&first.state()).unwrap();
+    drop(first);
+    let state: CrossQState = serde_json::from_str(&json).unwrap();
+    let mut resumed = pendulum_agent(config, 123);
+    resumed.restore(state).unwrap();
+    for _ in 0..m {
+        runner.step(&mut env, &mut resumed, Mode::Train, None).unwrap();
+    }
+    assert!(whole.updates() > 40, "the run stayed inside the warm-up");
+    let (a, b) = (fingerprint(&resumed), fingerprint(&whole));
+    let differ = a.iter().zip(&b).filter(|(x, y)| x != y).count();
+    assert!(a.len() == b.len() && differ == 0, "{differ} of {} numbers differ", b.len());
+    assert_eq!(resumed.state(), whole.state(), "optimisers, replay, generators or counters differ");
+}
+
+/// A state for other sizes is a typed error, not a panic.
+#[test]
+fn a_state_of_other_sizes_is_refused() {
+    let wide = pendulum_agent(CrossQConfig { critic_hidden: vec![16, 17], ..small() }, 1);
+    let mut agent = pendulum_agent(small(), 1);
+    let err = agent.restore(wide.state()).unwrap_err();
+    assert!(matches!(err, Error::ShapeMismatch { .. }), "{err}");
 }

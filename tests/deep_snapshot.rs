@@ -1,13 +1,14 @@
-//! A deep lab (SAC on Pendulum and on the crawler, DQN on CartPole) snapshotted between
+//! A deep lab (SAC and CrossQ on Pendulum and on the crawler, DQN on CartPole) snapshotted between
 //! episodes and restored trains on bit for bit as the uninterrupted lab: train n, snapshot,
 //! restore, train m ends where training n + m does. A bad or foreign snapshot is a typed error.
 
 use snakelab::agent::Mode;
+use snakelab::agent::crossq::CrossQConfig;
 use snakelab::agent::dqn::DqnConfig;
 use snakelab::agent::sac::SacConfig;
 use snakelab::env::crawler::CrawlerConfig;
 use snakelab::error::Error;
-use snakelab::lab::deep::{DeepLab, DeepLabConfig, DeepTask};
+use snakelab::lab::deep::{Algo, DeepLab, DeepLabConfig, DeepTask};
 use snakelab::snapshot;
 
 fn pendulum(use_sde: bool) -> DeepLabConfig {
@@ -56,6 +57,39 @@ fn crawler() -> DeepLabConfig {
         max_steps: Some(25),
         seed: 7,
         ..Default::default()
+    }
+}
+
+/// CrossQ with small networks and a short renormalisation warm-up, so the runs below cross it
+/// (its `r` and `d` read the running statistics the snapshot carries).
+fn small_crossq(base: CrossQConfig) -> CrossQConfig {
+    CrossQConfig {
+        actor_hidden: vec![8, 8],
+        critic_hidden: vec![16, 16],
+        batch_size: 16,
+        learning_starts: 30,
+        buffer_size: 150,
+        renorm_warmup: 20,
+        ..base
+    }
+}
+
+fn crossq_pendulum() -> DeepLabConfig {
+    DeepLabConfig {
+        algo: Some(Algo::CrossQ),
+        sac: None,
+        crossq: Some(small_crossq(CrossQConfig::default())),
+        ..pendulum(false)
+    }
+}
+
+/// The crawler preset's 4-step returns leave transitions waiting at a snapshot.
+fn crossq_crawler() -> DeepLabConfig {
+    DeepLabConfig {
+        algo: Some(Algo::CrossQ),
+        sac: None,
+        crossq: Some(CrossQConfig { learning_starts: 20, ..small_crossq(CrossQConfig::crawler()) }),
+        ..crawler()
     }
 }
 
@@ -108,6 +142,42 @@ fn dqn_cartpole_resumes_bit_for_bit() {
 #[test]
 fn sac_crawler_resumes_bit_for_bit() {
     resumes_bit_for_bit(crawler(), 30, 60);
+}
+
+#[test]
+fn crossq_pendulum_resumes_bit_for_bit() {
+    resumes_bit_for_bit(crossq_pendulum(), 100, 200);
+}
+
+#[test]
+fn crossq_crawler_resumes_bit_for_bit() {
+    resumes_bit_for_bit(crossq_crawler(), 30, 60);
+}
+
+/// A CrossQ snapshot's running statistics are checked like its weights: a negative variance is
+/// refused, and so is a critic without its normalisations.
+#[test]
+fn a_crossq_snapshot_with_bad_running_statistics_is_refused() {
+    let mut lab = DeepLab::new(crossq_pendulum()).unwrap();
+    lab.advance(80, Mode::Train).unwrap();
+    lab.advance_to_episode_end(1_000).unwrap();
+    let text = String::from_utf8(lab.snapshot().unwrap()).unwrap();
+    let refused =
+        |text: &str| DeepLab::restore(&snapshot::reseal(text.as_bytes()).unwrap()).unwrap_err();
+    let key = "\"var\":\"";
+    let start = text.find(key).unwrap() + key.len();
+    let end = start + text[start..].find('"').unwrap();
+    let mut var = snapshot::decode_floats(&text[start..end]).unwrap();
+    assert!(var[0] >= 0.0);
+    var[0] = -1.0;
+    let negative = format!("{}{}{}", &text[..start], snapshot::encode_floats(&var), &text[end..]);
+    let err = refused(&negative);
+    assert!(matches!(&err, Error::Snapshot(why) if why.contains("negative")), "{err}");
+    let key = "\"norms\":[";
+    let start = text.find(key).unwrap() + key.len() - 1;
+    let end = start + text[start..].find("]").unwrap() + 1;
+    let none = format!("{}[]{}", &text[..start], &text[end..]);
+    assert!(matches!(refused(&none), Error::ShapeMismatch { .. }), "{}", refused(&none));
 }
 
 #[test]

@@ -17,6 +17,12 @@ const CARTPOLE: &str = r#"{"task": "cartpole",
     "dqn": {"hidden": [16], "batch_size": 16, "learning_starts": 30, "buffer_size": 200}}"#;
 const CRAWLER: &str = r#"{"task": "crawler", "max_steps": 20,
     "sac": {"hidden": [16, 16], "batch_size": 16, "learning_starts": 10}}"#;
+const CROSSQ_PENDULUM: &str = r#"{"task": "pendulum", "max_steps": 50, "algo": "crossq",
+    "crossq": {"actor_hidden": [8, 8], "critic_hidden": [16, 16], "batch_size": 16,
+    "learning_starts": 30, "renorm_warmup": 40}}"#;
+const CROSSQ_CRAWLER: &str = r#"{"task": "crawler", "max_steps": 20, "algo": "crossq",
+    "crossq": {"actor_hidden": [8, 8], "critic_hidden": [16, 16], "batch_size": 16,
+    "learning_starts": 10}}"#;
 
 /// The records' values as bits, so equal means equal bit for bit (NaN included).
 fn bits(records: &Records) -> Vec<u64> {
@@ -73,7 +79,14 @@ fn the_light_snake_trains_through_the_contract_as_through_its_own_decisions() {
 
 #[test]
 fn the_deep_lab_trains_through_the_contract_as_through_its_own_advance() {
-    for (json, steps) in [(PENDULUM, 130), (CARTPOLE, 200), (CRAWLER, 45)] {
+    let cases = [
+        (PENDULUM, 130),
+        (CARTPOLE, 200),
+        (CRAWLER, 45),
+        (CROSSQ_PENDULUM, 130),
+        (CROSSQ_CRAWLER, 45),
+    ];
+    for (json, steps) in cases {
         let mut contract = LabKind::Deep.build(json, 3).unwrap();
         let mut own =
             DeepLab::new(DeepLabConfig { seed: 3, ..DeepLabConfig::from_json(json).unwrap() })
@@ -162,6 +175,16 @@ fn a_lab_saved_and_restored_through_the_contract_trains_on_bit_for_bit() {
     deep.advance(7).unwrap();
     assert!(matches!(deep.snapshot(), Err(Error::Snapshot(_))));
     assert!(matches!(LabKind::Deep.restore(&bytes), Err(Error::Snapshot(_))), "a maze's bytes");
+    // A CrossQ lab saves and restores through the contract too, at an episode's end.
+    let mut original = LabKind::Deep.build(CROSSQ_PENDULUM, 2).unwrap();
+    original.advance(100).unwrap();
+    let bytes = original.snapshot().unwrap();
+    let mut restored = LabKind::Deep.restore(&bytes).unwrap();
+    for lab in [&mut original, &mut restored] {
+        lab.advance(150).unwrap();
+    }
+    assert_eq!(bits(&restored.records_since(0)), bits(&original.records_since(0)));
+    assert_eq!(restored.snapshot().unwrap(), original.snapshot().unwrap());
 }
 
 #[test]

@@ -4,7 +4,7 @@
 
 use serde_json::Value;
 use snakelab::agent::Mode;
-use snakelab::lab::deep::{DeepLab, DeepLabConfig, DeepTask};
+use snakelab::lab::deep::{Algo, DeepLab, DeepLabConfig, DeepTask};
 use snakelab::{Error, LightSnakeLab, LightSnakeLabConfig, MazeLab, MazeLabConfig};
 
 /// The file with the value at `pointer` (a JSON pointer) replaced by `with`.
@@ -133,4 +133,28 @@ fn a_huge_layer_of_the_wrong_shape_is_refused_before_it_is_read() {
     assert!(err.contains("data.net.layers[0].weight["), "{err}");
     // A file of the right shape still loads.
     lab.import_json(&good).unwrap();
+}
+
+#[test]
+fn a_crossq_actor_file_loads_into_a_crossq_lab_and_not_into_a_sac_lab() {
+    let crossq = || {
+        let config =
+            DeepLabConfig { algo: Some(Algo::CrossQ), seed: 1, ..DeepLabConfig::default() };
+        let mut lab = DeepLab::new(config).unwrap();
+        lab.advance(5, Mode::Train).unwrap();
+        lab
+    };
+    let (saved, mut other) = (crossq(), deep(DeepTask::Pendulum));
+    let mut fresh = DeepLab::new(DeepLabConfig { seed: 2, ..saved.config().clone() }).unwrap();
+    let file = saved.export_json();
+    assert_ne!(fresh.export_json(), file);
+    fresh.import_json(&file).unwrap();
+    assert_eq!(fresh.export_json(), file, "a CrossQ lab loads its learner's file");
+    // Actors of the same shape, but each lab loads only its own learner's files.
+    let sac_file = other.export_json();
+    let own = fresh.export_json();
+    refused(|| own.clone(), |json| fresh.import_json(json), &sac_file, "sac-actor");
+    assert_eq!(fresh.export_json(), own);
+    refused(|| sac_file.clone(), |json| other.import_json(json), &file, "crossq-actor");
+    assert_eq!(other.export_json(), sac_file);
 }

@@ -83,25 +83,41 @@ pub fn figure(name: &str) -> Result<Figure> {
             run: snake_dqn_run,
         },
         "crawler" => Figure {
-            name: "crawler",
-            lab: LabKind::Deep,
             config: json!({"task": "crawler", "crawler": {"reward": "forward"}}),
-            evaluation: "the shortest of the last three greedy 100-step traces (0 before the third), after every third finished training episode; the run stops when it reaches 15 m",
-            threshold: Threshold { value: 15.0, goal: Goal::AtLeast },
-            goal: "steps to a stable forward gait (three traces in a row >= 15 m)",
             budget: "15,000 steps, SAC preset `crawler` (the page's `browser`, 4-step returns), forward reward",
             single_run: "BENCHMARKS.md: `crawler_gait -- 0-9 15000 crawler`: median 10,200 steps, one seed without a gait; README: a gait after about 15 s in the page",
-            run: crawler_run,
+            ..crawler_figure("crawler")
+        },
+        "crawler-crossq" => Figure {
+            config: json!({"task": "crawler", "algo": "crossq", "crawler": {"reward": "forward"}}),
+            budget: "15,000 steps, CrossQ preset `crawler` (actor (64, 64), critics (256, 256) with batch renormalisation, policy delay 3; SAC's `crawler` replay, warm-up, discount and 4-step returns), forward reward",
+            single_run: "none: the `crawler` figure's protocol and seeds with CrossQ for SAC (issue 27 item 3)",
+            ..crawler_figure("crawler-crossq")
         },
         other => {
             return Err(bad(
                 "FIGURE",
                 format!(
-                    "unknown figure {other}: maze, light-snake, pendulum, snake-dqn or crawler"
+                    "unknown figure {other}: maze, light-snake, pendulum, snake-dqn, crawler or crawler-crossq"
                 ),
             ));
         }
     })
+}
+
+/// The crawler figures' protocol (the learner and its budget are the figure's own).
+fn crawler_figure(name: &'static str) -> Figure {
+    Figure {
+        name,
+        lab: LabKind::Deep,
+        config: Value::Null,
+        evaluation: "the shortest of the last three greedy 100-step traces (0 before the third), after every third finished training episode; the run stops when it reaches 15 m",
+        threshold: Threshold { value: 15.0, goal: Goal::AtLeast },
+        goal: "steps to a stable forward gait (three traces in a row >= 15 m)",
+        budget: "",
+        single_run: "",
+        run: crawler_run,
+    }
 }
 
 /// The lab for one run, built as the experiment core builds its runs.

@@ -6,7 +6,8 @@
 //! the figure's threshold).
 //!
 //! `cargo run --profile learning --example learning_figures -- FIGURE [SEEDS] [THREADS]`, with
-//! FIGURE one of `maze`, `light-snake`, `pendulum`, `snake-dqn`, `crawler`, SEEDS as `0-9` or
+//! FIGURE one of `maze`, `light-snake`, `pendulum`, `snake-dqn`, `crawler`, `crawler-crossq`
+//! (the crawler's protocol with CrossQ for SAC), SEEDS as `0-9` or
 //! `0,3,5` (default 0-9) and THREADS runs at a time (default 1).
 //!
 //! Each run builds its lab as the experiment core does (`Lab::from_config_json`, the figure's
@@ -255,7 +256,7 @@ fn main() -> Result<()> {
     let Some(name) = args.first() else {
         return Err(bad(
             "FIGURE",
-            "give a figure: maze, light-snake, pendulum, snake-dqn or crawler",
+            "give a figure: maze, light-snake, pendulum, snake-dqn, crawler or crawler-crossq",
         ));
     };
     let figure = figure(name)?;

@@ -3,6 +3,7 @@
 //! ([`super::onnx`]) writers both read this one description, and [`NeuralPolicy::act`] is the
 //! reference they are tested against.
 
+use crate::agent::crossq::CrossQ;
 use crate::agent::sac::Sac;
 use crate::error::{Error, Result};
 use crate::nn::activation::Activation;
@@ -43,6 +44,12 @@ impl NeuralPolicy {
     pub fn from_sac(task: &str, sac: &Sac) -> Result<NeuralPolicy> {
         let (low, high) = sac.action_bounds();
         Self::from_actor(task, sac.actor(), low, high)
+    }
+
+    /// CrossQ's actor (SAC's Gaussian MLP) with the action bounds of the agent's action space.
+    pub fn from_crossq(task: &str, crossq: &CrossQ) -> Result<NeuralPolicy> {
+        let (low, high) = crossq.action_bounds();
+        Self::from_actor(task, crossq.actor(), low, high)
     }
 
     /// An actor acting in the box `low..high`. The log σ half of a Gaussian head is dropped: the

@@ -1,13 +1,14 @@
 //! A deep learner's policy as a versioned policy file ([`crate::export::policy_file`]): SAC's
-//! actor, DQN's Q-network. One implementation per learner, shared by every lab that saves it
+//! actor, CrossQ's, DQN's Q-network. One implementation per learner, shared by every lab that saves it
 //! (the deep lab's tasks and the Snake game's DQN), each lab naming its own task.
 
+use crate::agent::crossq::CrossQ;
 use crate::agent::dqn::Dqn;
 use crate::agent::sac::Sac;
 use crate::error::Result;
 use crate::export::policy_file::{self, Expect};
 use crate::nn::mlp::MlpData;
-use crate::nn::nets::ActorData;
+use crate::nn::nets::{Actor, ActorData};
 
 /// A learner whose policy a policy file carries.
 pub trait PolicyFile {
@@ -20,15 +21,34 @@ pub trait PolicyFile {
 
 impl PolicyFile for Sac {
     fn export_policy(&self, task: &str) -> String {
-        policy_file::to_json(task, "sac-actor", &self.actor().shape(), &self.actor().to_data())
+        actor_file(task, "sac-actor", self.actor())
     }
 
     fn import_policy(&mut self, task: &str, json: &str) -> Result<()> {
-        let shape = self.actor().shape();
-        let data: ActorData =
-            policy_file::from_json(json, &Expect { task, kind: "sac-actor", shape: &shape })?;
-        self.set_actor(&data)
+        self.set_actor(&read_actor(task, "sac-actor", json, self.actor())?)
     }
+}
+
+/// CrossQ's actor is SAC's Gaussian MLP; its file names its learner, so each lab loads only
+/// what its own learner wrote.
+impl PolicyFile for CrossQ {
+    fn export_policy(&self, task: &str) -> String {
+        actor_file(task, "crossq-actor", self.actor())
+    }
+
+    fn import_policy(&mut self, task: &str, json: &str) -> Result<()> {
+        self.set_actor(&read_actor(task, "crossq-actor", json, self.actor())?)
+    }
+}
+
+/// An actor as a policy file of `kind`.
+fn actor_file(task: &str, kind: &str, actor: &Actor) -> String {
+    policy_file::to_json(task, kind, &actor.shape(), &actor.to_data())
+}
+
+/// The actor a policy file of `kind` holds, refused unless it is for `task` with `own`'s shape.
+fn read_actor(task: &str, kind: &str, json: &str, own: &Actor) -> Result<ActorData> {
+    policy_file::from_json(json, &Expect { task, kind, shape: &own.shape() })
 }
 
 impl PolicyFile for Dqn {

@@ -5,7 +5,7 @@ use crate::wasm::error::ThrownError;
 use wasm_bindgen::prelude::*;
 
 use crate::agent::Mode;
-use crate::lab::deep::{self as lab, Algo, DeepLabConfig};
+use crate::lab::deep::{self as lab, DeepLabConfig};
 use crate::lab::page::{deep_episode, deep_history, deep_layout};
 use crate::wasm::{
     MAX_DEEP_STEPS_PER_CALL, MAX_INDEX, MAX_JSON_CHARS, MAX_VECTOR_LEN, config_from_js, count,
@@ -136,10 +136,7 @@ impl DeepLab {
     /// The learner's name: `sac` or `dqn`.
     #[wasm_bindgen(unchecked_return_type = "Algo")]
     pub fn algo(&self) -> String {
-        match self.0.algo() {
-            Algo::Sac => "sac".into(),
-            Algo::Dqn => "dqn".into(),
-        }
+        self.0.algo().name().into()
     }
 
     /// A SAC preset's settings (`"sb3"`, `"paper"`, `"pendulum"`, `"browser"` or

@@ -1,11 +1,12 @@
-//! Seeded SAC (plain Gaussian and gSDE) on Pendulum and DQN on CartPole give the same episode
+//! Seeded SAC (plain Gaussian and gSDE) and CrossQ on Pendulum and DQN on CartPole give the same episode
 //! returns, losses and final networks, bit for bit, natively and in wasm (whose matrix kernels
 //! differ: AVX-512 or AVX natively, simd128 in wasm).
 
 use snakelab::agent::Mode;
+use snakelab::agent::crossq::CrossQConfig;
 use snakelab::agent::dqn::DqnConfig;
 use snakelab::agent::sac::SacConfig;
-use snakelab::lab::deep::{DeepLab, DeepLabConfig, DeepTask};
+use snakelab::lab::deep::{Algo, DeepLab, DeepLabConfig, DeepTask};
 
 /// FNV-1a, to fold a whole exported network into one line of the golden file.
 fn fnv(text: &str) -> u64 {
@@ -95,6 +96,36 @@ fn sac_n_step_pendulum_run_matches_golden() {
         "sac_n_step_pendulum_seed3.txt",
         include_str!("../fixtures/sac_n_step_pendulum_seed3.txt"),
         &sac_run(false, 4, 800),
+    );
+}
+
+/// CrossQ past its renormalisation warm-up (300 updates of 700), so the run covers both the
+/// plain batch norm and the corrected one, the joint forward pass and the delayed actor.
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn crossq_pendulum_run_matches_golden() {
+    let crossq = CrossQConfig {
+        actor_hidden: vec![64, 64],
+        critic_hidden: vec![128, 128],
+        batch_size: 64,
+        renorm_warmup: 300,
+        ..CrossQConfig::default()
+    };
+    let mut lab = DeepLab::new(DeepLabConfig {
+        task: DeepTask::Pendulum,
+        algo: Some(Algo::CrossQ),
+        crossq: Some(crossq),
+        seed: 3,
+        ..DeepLabConfig::default()
+    })
+    .expect("lab");
+    lab.advance(800, Mode::Train).expect("train");
+    let actual =
+        summarize(&mut lab, &[vec![1.0, 0.0, 0.0], vec![-1.0, 0.0, 1.5], vec![0.6, 0.8, -4.0]]);
+    super::golden::check(
+        "crossq_pendulum_seed3.txt",
+        include_str!("../fixtures/crossq_pendulum_seed3.txt"),
+        &actual,
     );
 }
 

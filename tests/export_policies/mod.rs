@@ -2,6 +2,7 @@
 //! learner's, not an initialisation's) and with the 1,000 observations it saw last.
 
 use snakelab::agent::Mode;
+use snakelab::agent::crossq::CrossQConfig;
 use snakelab::agent::dqn::DqnConfig;
 use snakelab::agent::sac::SacConfig;
 use snakelab::codesign::CodesignConfig;
@@ -11,7 +12,7 @@ use snakelab::env::serpent::SerpentConfig;
 use snakelab::env::snake::{Features, MapConfig};
 use snakelab::export::int8::MEASURED_OBSERVATIONS;
 use snakelab::export::neural::NeuralPolicy;
-use snakelab::lab::deep::{DeepLab, DeepLabConfig, DeepTask};
+use snakelab::lab::deep::{Algo, DeepLab, DeepLabConfig, DeepTask};
 use snakelab::lab::snake_game::learners::{DqnLearner, LearnerOps, snake_dqn};
 
 /// A policy and the observations it is checked on.
@@ -89,6 +90,19 @@ pub fn all() -> Vec<Case> {
         sac: Some(sac(hidden, SacConfig::crawler())),
         ..DeepLabConfig::default()
     };
+    // CrossQ's actor is SAC's Gaussian MLP and is exported through the same path.
+    let crossq = CrossQConfig {
+        critic_hidden: vec![64, 64],
+        learning_starts: 1000,
+        batch_size: 32,
+        ..CrossQConfig::crawler()
+    };
+    let crawler_crossq = DeepLabConfig {
+        task: DeepTask::Crawler,
+        algo: Some(Algo::CrossQ),
+        crossq: Some(crossq),
+        ..DeepLabConfig::default()
+    };
     let cartpole = DeepLabConfig {
         task: DeepTask::Cartpole,
         dqn: Some(DqnConfig { learning_starts: 1000, batch_size: 32, ..DqnConfig::browser() }),
@@ -98,6 +112,7 @@ pub fn all() -> Vec<Case> {
         deep("pendulum", pendulum),
         deep("crawler_browser", crawler(&[64, 64])),
         deep("crawler_paper", crawler(&[256, 256])),
+        deep("crawler_crossq", crawler_crossq),
         serpent(),
         deep("cartpole", cartpole),
         snake("snake_features", Features::StateFeatures),

@@ -89,6 +89,31 @@ impl Default for CrossQConfig {
 }
 
 impl CrossQConfig {
+    /// The crawler's settings: the defaults with the environment-side settings of SAC's
+    /// crawler preset ([`crate::agent::sac::SacConfig::crawler`]: replay, warm-up, discount,
+    /// 4-step returns), so the two learners differ only in what CrossQ changes.
+    pub fn crawler() -> Self {
+        CrossQConfig {
+            buffer_size: 100_000,
+            learning_starts: 1000,
+            gamma: 0.98,
+            n_step: 4,
+            ..Self::default()
+        }
+    }
+
+    /// `browser` (the defaults) or `crawler`.
+    pub fn preset(name: &str) -> Result<Self> {
+        match name {
+            "browser" => Ok(Self::default()),
+            "crawler" => Ok(Self::crawler()),
+            other => Err(Error::config(
+                "preset",
+                format!("unknown CrossQ preset '{other}' (known: browser, crawler)"),
+            )),
+        }
+    }
+
     /// Refuses settings out of range, naming the field.
     pub fn validate(&self) -> Result<()> {
         check_hidden("actor_hidden", &self.actor_hidden)?;

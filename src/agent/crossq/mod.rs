@@ -21,6 +21,7 @@
 //! finite; the replay buffer stores them in `[-1, 1]`.
 
 mod config;
+mod snapshot;
 mod update;
 
 use crate::agent::action_box::{action_box, from_unit, to_unit};
@@ -29,13 +30,15 @@ use crate::agent::nstep::NStep;
 use crate::agent::replay::ReplayBuffer;
 use crate::agent::sac::SacStats;
 use crate::agent::{Agent, Transition};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::nn::dist::Squashed;
+use crate::nn::nets::ActorData;
 use crate::nn::{Actor, Adam, Exploration, RenormCritic};
 use crate::rng::Rng;
 use crate::space::Space;
 
 pub use config::CrossQConfig;
+pub use snapshot::CrossQState;
 use update::Workspace;
 
 /// A CrossQ learner with its replay buffer (see the module docs). Its last gradient step's
@@ -93,12 +96,7 @@ impl CrossQ {
             RenormCritic::new(obs_dim, act_dim, hidden, renorm, &mut init)?,
             RenormCritic::new(obs_dim, act_dim, hidden, renorm, &mut init)?,
         ];
-        let lr = config.learning_rate as f32;
-        let adam = |params: usize| {
-            let mut adam = Adam::new(params, lr);
-            adam.beta1 = config.adam_beta1 as f32;
-            adam
-        };
+        let adam = |params: usize| adam(&config, params);
         Ok(CrossQ {
             obs_dim,
             act_dim,
@@ -107,7 +105,7 @@ impl CrossQ {
             opt_actor: adam(actor.net().params().len()),
             opt_critics: [adam(critics[0].params().len()), adam(critics[1].params().len())],
             // The temperature keeps Adam's usual β₁, as sb3-contrib's does.
-            opt_alpha: Adam::new(1, lr),
+            opt_alpha: Adam::new(1, config.learning_rate as f32),
             critics,
             actor,
             log_alpha: libm::log(config.ent_coef) as f32,
@@ -125,14 +123,49 @@ impl CrossQ {
         })
     }
 
+    /// An optimiser for `params` actor or critic parameters.
+    fn adam(&self, params: usize) -> Adam {
+        adam(&self.config, params)
+    }
+
     /// The settings it was made with.
     pub fn config(&self) -> &CrossQConfig {
         &self.config
     }
 
+    /// The action space's box `(low, high)`, which the greedy action is scaled into.
+    pub fn action_bounds(&self) -> (&[f32], &[f32]) {
+        (&self.low, &self.high)
+    }
+
     /// The policy network.
     pub fn actor(&self) -> &Actor {
         &self.actor
+    }
+
+    /// Replaces the actor (after loading a policy file); its sizes must be this agent's and it
+    /// must be a plain Gaussian actor (CrossQ has no gSDE). Its optimiser state restarts.
+    pub fn set_actor(&mut self, data: &ActorData) -> Result<()> {
+        let actor = Actor::from_data(data)?;
+        if actor.net().sizes() != self.actor.net().sizes() || actor.log_std().is_some() {
+            return Err(Error::ShapeMismatch {
+                what: "actor",
+                expected: format!("{:?}", self.actor.shape()),
+                got: format!(
+                    "{:?}{}",
+                    actor.shape(),
+                    if actor.log_std().is_some() { " with gSDE" } else { "" }
+                ),
+            });
+        }
+        self.opt_actor = self.adam(actor.net().params().len());
+        self.actor = actor;
+        Ok(())
+    }
+
+    /// The replay buffer (actions stored in `[-1, 1]`).
+    pub fn buffer(&self) -> &ReplayBuffer {
+        &self.buffer
     }
 
     /// The twin critics.
@@ -185,6 +218,13 @@ impl CrossQ {
         }
         from_unit(&self.low, &self.high, &ws.one)
     }
+}
+
+/// Adam for `params` actor or critic parameters, with the paper's β₁.
+fn adam(config: &CrossQConfig, params: usize) -> Adam {
+    let mut adam = Adam::new(params, config.learning_rate as f32);
+    adam.beta1 = config.adam_beta1 as f32;
+    adam
 }
 
 impl Agent for CrossQ {

@@ -1,7 +1,8 @@
-//! The continuous-action tasks' environments (Pendulum, the crawler) behind one type, so SAC's
-//! trainer, and every `DeepLab` method that matches on the session, is compiled once for both
-//! tasks rather than once per task (the wasm package's size: BENCHMARKS.md "Package size"). The
-//! environment's own step stays out of line (`#[inline(never)]`), so it too exists once.
+//! The continuous-action tasks' environments (Pendulum, the crawler) behind one type, so each
+//! continuous learner's trainer is compiled once for both tasks rather than once per task and
+//! learner: every `DeepLab` method is instantiated per session variant, and with SAC and CrossQ
+//! on two tasks that doubling cost the wasm package about 40 KB gzipped. The environment's own
+//! step stays out of line (`#[inline(never)]`), so it too exists once, whichever learner calls it.
 
 use super::trainer::Measured;
 use crate::env::crawler::Crawler;

@@ -4,9 +4,12 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::continuous::ContinuousEnv;
+use super::trainer::Trainer;
 use super::{DeepLab, Session};
-use crate::env::crawler::{Crawler, CrawlerReward};
+use crate::agent::Agent;
 use crate::env::{Env, TimeLimit};
+use crate::env::crawler::{Crawler, CrawlerReward};
 use crate::error::{Error, Result};
 
 /// The paper's Fig. 4: the greedy policy run from the start pose, step by step.
@@ -33,8 +36,8 @@ pub struct CrawlerTrace {
 }
 
 /// Runs `act` (a greedy policy) for `steps` steps (at most one episode) on `env` from
-/// `reset(None)` and records the paper's Fig. 4: the lab's own SAC and a student's agent
-/// trace alike.
+/// `reset(None)` and records the paper's Fig. 4: the lab's own SAC or CrossQ and a student's
+/// agent trace alike.
 pub fn trace_crawler(
     env: &mut TimeLimit<Crawler>,
     steps: usize,
@@ -74,10 +77,11 @@ impl DeepLab {
         )
     }
 
-    /// The training environment's crawler.
+    /// The training environment's crawler, whichever learner trains it.
     fn crawler_env(&self) -> Result<&Crawler> {
         let env = match &self.session {
             Session::Sac(t) => t.env.crawler(),
+            Session::CrossQ(t) => t.env.crawler(),
             Session::Dqn(_) => None,
         };
         env.ok_or_else(|| self.not_the_crawler())
@@ -102,15 +106,13 @@ impl DeepLab {
     /// Switches the crawler's reward (training and evaluation) from the next step on; the
     /// running episode goes on, the replay buffer keeps the old rewards.
     pub fn set_crawler_reward(&mut self, reward: CrawlerReward) -> Result<()> {
-        let Session::Sac(t) = &mut self.session else {
-            return Err(self.not_the_crawler());
+        let set = match &mut self.session {
+            Session::Sac(t) => set_reward(t, reward),
+            Session::CrossQ(t) => set_reward(t, reward),
+            Session::Dqn(_) => false,
         };
-        match (t.env.crawler_mut(), t.eval_env.crawler_mut()) {
-            (Some(env), Some(eval_env)) => {
-                env.inner.set_reward(reward);
-                eval_env.inner.set_reward(reward);
-            }
-            _ => return Err(self.not_the_crawler()),
+        if !set {
+            return Err(self.not_the_crawler());
         }
         self.config.crawler.reward = reward;
         Ok(())
@@ -119,13 +121,35 @@ impl DeepLab {
     /// Runs the greedy policy for `steps` steps (at most one episode) from the start pose on the
     /// evaluation environment and records the paper's Fig. 4 (training is not disturbed).
     pub fn crawler_trace(&mut self, steps: usize) -> Result<CrawlerTrace> {
-        let Session::Sac(t) = &mut self.session else {
-            return Err(self.not_the_crawler());
+        let trace = match &mut self.session {
+            Session::Sac(t) => trace_greedy(t, steps),
+            Session::CrossQ(t) => trace_greedy(t, steps),
+            Session::Dqn(_) => None,
         };
-        let agent = &mut t.agent;
-        match t.eval_env.crawler_mut() {
-            Some(eval_env) => trace_crawler(eval_env, steps, |obs| agent.greedy_action(obs)),
-            None => Err(self.not_the_crawler()),
-        }
+        trace.unwrap_or_else(|| Err(self.not_the_crawler()))
     }
+}
+
+/// Switches the reward of a crawler trainer's training and evaluation environments; false when
+/// the trainer runs another task.
+fn set_reward<A>(t: &mut Trainer<ContinuousEnv, A>, reward: CrawlerReward) -> bool {
+    match (t.env.crawler_mut(), t.eval_env.crawler_mut()) {
+        (Some(env), Some(eval_env)) => {
+            env.inner.set_reward(reward);
+            eval_env.inner.set_reward(reward);
+            true
+        }
+        _ => false,
+    }
+}
+
+/// The Fig. 4 trace of a crawler trainer's greedy policy, on its evaluation environment; `None`
+/// when the trainer runs another task.
+fn trace_greedy<A>(t: &mut Trainer<ContinuousEnv, A>, steps: usize) -> Option<Result<CrawlerTrace>>
+where
+    A: Agent<Obs = Vec<f32>, Action = Vec<f32>>,
+{
+    let agent = &mut t.agent;
+    let eval_env = t.eval_env.crawler_mut()?;
+    Some(trace_crawler(eval_env, steps, |obs| agent.act(&obs.to_vec(), false)))
 }

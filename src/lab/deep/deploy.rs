@@ -9,12 +9,14 @@ use crate::export::neural::NeuralPolicy;
 use crate::export::onnx;
 
 impl DeepLab {
-    /// The policy reduced to what the greedy action needs: SAC's actor with its action bounds,
+    /// The policy reduced to what the greedy action needs: SAC's or CrossQ's actor with its
+    /// action bounds,
     /// or DQN's Q-network.
     pub fn neural_policy(&self) -> Result<NeuralPolicy> {
         let task = self.task().name();
         match &self.session {
             Session::Sac(t) => NeuralPolicy::from_sac(task, &t.agent),
+            Session::CrossQ(t) => NeuralPolicy::from_crossq(task, &t.agent),
             Session::Dqn(t) => Ok(NeuralPolicy::from_q_net(task, t.agent.q_net())),
         }
     }

@@ -1,5 +1,5 @@
-//! The deep learners' lab: a SAC agent on Pendulum or on the crawler of \[2\], or a DQN
-//! agent on CartPole, trained step by step (so a page can draw between calls), with its episode
+//! The deep learners' lab: a SAC or CrossQ agent on Pendulum or on the crawler of \[2\], or a
+//! DQN agent on CartPole, trained step by step (so a page can draw between calls), with its episode
 //! history, greedy evaluation and policy export/import. The crawler adds its pose, the distance
 //! travelled and the paper's Fig. 4 trace of the greedy policy ([`DeepLab::crawler_trace`]).
 
@@ -7,6 +7,7 @@ mod trainer;
 
 use serde::{Deserialize, Serialize};
 
+use crate::agent::crossq::{CrossQ, CrossQConfig};
 use crate::agent::dqn::{Dqn, DqnConfig};
 use crate::agent::sac::{Sac, SacConfig};
 use crate::agent::{Agent, EpisodeStats, Mode};
@@ -16,6 +17,7 @@ use crate::env::pendulum::{self, Pendulum};
 use crate::env::{Env, TimeLimit};
 use crate::error::{Error, Result};
 use crate::lab::policy::PolicyFile;
+use crate::space::Space;
 use continuous::ContinuousEnv;
 use trainer::{Learner, Trainer};
 
@@ -29,7 +31,7 @@ pub enum DeepTask {
     Pendulum,
     /// Gymnasium's `CartPole-v1` (push left or right).
     Cartpole,
-    /// The six-module crawler of \[2\] ([`crate::env::crawler`]), with SAC.
+    /// The six-module crawler of \[2\] ([`crate::env::crawler`]), with SAC or CrossQ.
     Crawler,
 }
 
@@ -53,13 +55,36 @@ pub enum Algo {
     Sac,
     /// Deep Q-network (discrete actions).
     Dqn,
+    /// CrossQ (continuous actions): SAC without target networks, batch-renormalised critics.
+    CrossQ,
+}
+
+impl Algo {
+    /// The name configs and the page use.
+    pub fn name(self) -> &'static str {
+        match self {
+            Algo::Sac => "sac",
+            Algo::Dqn => "dqn",
+            Algo::CrossQ => "crossq",
+        }
+    }
+
+    /// The name messages use.
+    fn label(self) -> &'static str {
+        match self {
+            Algo::Sac => "SAC",
+            Algo::Dqn => "DQN",
+            Algo::CrossQ => "CrossQ",
+        }
+    }
 }
 
 /// The task, the learners' settings and the seed.
 ///
-/// Only the settings the run uses may be given: `dqn` with SAC, `sac` with DQN or `crawler` on
-/// another task is refused. A `preset` stands for the learner's settings in full, so `preset`
-/// and `sac` (or `dqn`) together are refused too, never merged: give a preset, or the settings.
+/// Only the settings the run uses may be given: a learner's settings (`sac`, `crossq`, `dqn`)
+/// beside another learner, or `crawler` on another task, is refused. A `preset` stands for the
+/// learner's settings in full, so `preset` and the learner's settings together are refused too,
+/// never merged: give a preset, or the settings.
 #[cfg_attr(feature = "ts", derive(specta::Type))]
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -70,14 +95,19 @@ pub struct DeepLabConfig {
     /// for CartPole). Default `None`.
     pub algo: Option<Algo>,
     /// A named preset for the learner (SAC: `sb3`, `paper`, `pendulum`, `browser`, `crawler`;
-    /// DQN: `cleanrl`, `cartpole`, `browser`), used when `sac`/`dqn` is absent. Default: `crawler`
-    /// for the crawler, `browser` otherwise.
+    /// CrossQ: `browser`, `crawler`; DQN: `cleanrl`, `cartpole`, `browser`), used when the
+    /// learner's settings are absent. Default: `crawler` for the crawler, `browser` otherwise.
     pub preset: Option<String>,
     /// SAC's settings in full (missing fields take SB3's defaults); refused beside `preset`.
     pub sac: Option<SacConfig>,
     /// DQN's settings in full (missing fields take CleanRL's defaults); refused beside
     /// `preset`.
     pub dqn: Option<DqnConfig>,
+    /// CrossQ's settings in full (missing fields take [`CrossQConfig::default`]); refused
+    /// beside `preset`. Left out of the JSON when absent, so the configs (and snapshots) of
+    /// labs without it read as they did before CrossQ.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub crossq: Option<CrossQConfig>,
     /// The crawler's environment (the crawler task only; refused, unless default, on another
     /// task). Default
     /// [`CrawlerConfig::default`].
@@ -117,26 +147,34 @@ impl DeepLabConfig {
     /// preset nor the learner's settings are given, the preset it runs. Builds the same lab.
     pub fn explicit(mut self) -> Self {
         let algo = self.learner();
-        let settings = match algo {
-            Algo::Sac => self.sac.is_some(),
-            Algo::Dqn => self.dqn.is_some(),
-        };
-        if !settings {
+        if !self.has_settings(algo) {
             self.preset = Some(self.preset_or_default().to_string());
         }
         self.algo = Some(algo);
         self
     }
 
+    /// Whether `algo`'s own settings (`sac`, `crossq` or `dqn`) are given.
+    fn has_settings(&self, algo: Algo) -> bool {
+        match algo {
+            Algo::Sac => self.sac.is_some(),
+            Algo::Dqn => self.dqn.is_some(),
+            Algo::CrossQ => self.crossq.is_some(),
+        }
+    }
+
     /// Refuses settings the chosen task and learner would not use (see the type's docs), so a
     /// misplaced sub-config is never silently ignored.
     pub fn validate(&self) -> Result<()> {
         let algo = self.learner();
-        if algo == Algo::Sac && self.dqn.is_some() {
-            return Err(Error::config("dqn", "`dqn` is given but the learner is SAC"));
-        }
-        if algo == Algo::Dqn && self.sac.is_some() {
-            return Err(Error::config("sac", "`sac` is given but the learner is DQN"));
+        for other in [Algo::Sac, Algo::CrossQ, Algo::Dqn] {
+            if other != algo && self.has_settings(other) {
+                let field = other.name();
+                return Err(Error::config(
+                    field,
+                    format!("`{field}` is given but the learner is {}", algo.label()),
+                ));
+            }
         }
         if self.task != DeepTask::Crawler && self.crawler != CrawlerConfig::default() {
             return Err(Error::config(
@@ -144,8 +182,8 @@ impl DeepLabConfig {
                 format!("`crawler` is given but the task is {}", self.task.name()),
             ));
         }
-        if self.preset.is_some() && (self.sac.is_some() || self.dqn.is_some()) {
-            let settings = if algo == Algo::Sac { "sac" } else { "dqn" };
+        if self.preset.is_some() && self.has_settings(algo) {
+            let settings = algo.name();
             return Err(Error::config(
                 "preset",
                 format!(
@@ -162,6 +200,18 @@ fn sac_config(config: &DeepLabConfig) -> Result<SacConfig> {
     match &config.sac {
         Some(sac) => Ok(sac.clone()),
         None => SacConfig::preset(config.preset_or_default()),
+    }
+}
+
+/// An environment's observation and action spaces, which a learner is built for.
+fn spaces<E: Env>(env: &E) -> (Space, Space) {
+    (env.observation_space(), env.action_space())
+}
+
+fn crossq_config(config: &DeepLabConfig) -> Result<CrossQConfig> {
+    match &config.crossq {
+        Some(crossq) => Ok(crossq.clone()),
+        None => CrossQConfig::preset(config.preset_or_default()),
     }
 }
 
@@ -233,11 +283,12 @@ pub struct DeepAdvance {
     pub learner: LearnerStats,
 }
 
-/// One trainer per learner; SAC's holds either continuous task ([`ContinuousEnv`]), so its
-/// code is compiled once.
+/// One trainer per learner; the continuous learners' trainers hold either continuous task
+/// ([`ContinuousEnv`]), so each learner's code is compiled once.
 #[derive(Debug)]
 enum Session {
     Sac(Box<Trainer<ContinuousEnv, Sac>>),
+    CrossQ(Box<Trainer<ContinuousEnv, CrossQ>>),
     Dqn(Box<Trainer<TimeLimit<CartPole>, Dqn>>),
 }
 
@@ -246,6 +297,7 @@ macro_rules! with_trainer {
     ($session:expr, $t:ident => $body:expr) => {
         match $session {
             Session::Sac($t) => $body,
+            Session::CrossQ($t) => $body,
             Session::Dqn($t) => $body,
         }
     };
@@ -259,7 +311,7 @@ mod snapshot;
 
 pub use crawler_task::{CrawlerTrace, trace_crawler};
 
-/// The deep learners' session: SAC or DQN on one task, its history and its greedy runs.
+/// The deep learners' session: SAC, CrossQ or DQN on one task, its history and its greedy runs.
 #[derive(Debug)]
 pub struct DeepLab {
     config: DeepLabConfig,
@@ -275,20 +327,32 @@ impl DeepLab {
         let (task, algo) = (config.task, config.learner());
         let mut seeds = crate::rng::Rng::seed(config.seed);
         let (env_seed, agent_seed) = (seeds.next_seed(), seeds.next_seed());
+        let pendulum = || -> Result<ContinuousEnv> {
+            let steps = config.max_steps.unwrap_or(pendulum::EPISODE_STEPS);
+            Ok(ContinuousEnv::Pendulum(TimeLimit::new(Pendulum::new(env_seed), steps)?))
+        };
+        let crawler = || -> Result<ContinuousEnv> {
+            let env = Crawler::new(config.crawler.clone()).map_err(|e| e.within("crawler"))?;
+            let steps = config.max_steps.unwrap_or(crawler::EPISODE_STEPS);
+            Ok(ContinuousEnv::Crawler(Box::new(TimeLimit::new(env, steps)?)))
+        };
+        let sac = |(obs, act): (Space, Space)| {
+            Sac::new(&obs, &act, sac_config(&config)?, agent_seed).map_err(|e| e.within("sac"))
+        };
+        let crossq = |(obs, act): (Space, Space)| {
+            CrossQ::new(&obs, &act, crossq_config(&config)?, agent_seed)
+                .map_err(|e| e.within("crossq"))
+        };
         let session = match (task, algo) {
             (DeepTask::Pendulum, Algo::Sac) => {
-                let steps = config.max_steps.unwrap_or(pendulum::EPISODE_STEPS);
-                let pendulum = || TimeLimit::new(Pendulum::new(env_seed), steps);
-                let env = ContinuousEnv::Pendulum(pendulum()?);
-                let eval_env = ContinuousEnv::Pendulum(pendulum()?);
-                let agent = Sac::new(
-                    &env.observation_space(),
-                    &env.action_space(),
-                    sac_config(&config)?,
-                    agent_seed,
-                )
-                .map_err(|e| e.within("sac"))?;
+                let (env, eval_env) = (pendulum()?, pendulum()?);
+                let agent = sac(spaces(&env))?;
                 Session::Sac(Box::new(Trainer::new(env, eval_env, agent)))
+            }
+            (DeepTask::Pendulum, Algo::CrossQ) => {
+                let (env, eval_env) = (pendulum()?, pendulum()?);
+                let agent = crossq(spaces(&env))?;
+                Session::CrossQ(Box::new(Trainer::new(env, eval_env, agent)))
             }
             (DeepTask::Cartpole, Algo::Dqn) => {
                 let env = TimeLimit::new(
@@ -305,20 +369,14 @@ impl DeepLab {
                 Session::Dqn(Box::new(Trainer::new(env.clone(), env, agent)))
             }
             (DeepTask::Crawler, Algo::Sac) => {
-                let max_steps = config.max_steps.unwrap_or(crawler::EPISODE_STEPS);
-                let crawler =
-                    || Crawler::new(config.crawler.clone()).map_err(|e| e.within("crawler"));
-                let env = ContinuousEnv::Crawler(Box::new(TimeLimit::new(crawler()?, max_steps)?));
-                let eval_env =
-                    ContinuousEnv::Crawler(Box::new(TimeLimit::new(crawler()?, max_steps)?));
-                let agent = Sac::new(
-                    &env.observation_space(),
-                    &env.action_space(),
-                    sac_config(&config)?,
-                    agent_seed,
-                )
-                .map_err(|e| e.within("sac"))?;
+                let (env, eval_env) = (crawler()?, crawler()?);
+                let agent = sac(spaces(&env))?;
                 Session::Sac(Box::new(Trainer::new(env, eval_env, agent)))
+            }
+            (DeepTask::Crawler, Algo::CrossQ) => {
+                let (env, eval_env) = (crawler()?, crawler()?);
+                let agent = crossq(spaces(&env))?;
+                Session::CrossQ(Box::new(Trainer::new(env, eval_env, agent)))
             }
             (DeepTask::Crawler, Algo::Dqn) => {
                 return Err(Error::config(
@@ -332,10 +390,13 @@ impl DeepLab {
                     "DQN needs discrete actions; Pendulum's torque is continuous: use SAC",
                 ));
             }
-            (DeepTask::Cartpole, Algo::Sac) => {
+            (DeepTask::Cartpole, Algo::Sac | Algo::CrossQ) => {
                 return Err(Error::config(
                     "algo",
-                    "SAC needs continuous actions; CartPole's are discrete: use DQN",
+                    format!(
+                        "{} needs continuous actions; CartPole's are discrete: use DQN",
+                        algo.label()
+                    ),
                 ));
             }
         };
@@ -355,10 +416,7 @@ impl DeepLab {
 
     /// The learner it trains.
     pub fn algo(&self) -> Algo {
-        match self.session {
-            Session::Sac(_) => Algo::Sac,
-            Session::Dqn(_) => Algo::Dqn,
-        }
+        self.config.learner()
     }
 
     /// Runs up to `steps` environment steps: training (`Mode::Train`), or watching the greedy
@@ -408,6 +466,7 @@ impl DeepLab {
     pub fn state(&self) -> Vec<f64> {
         match &self.session {
             Session::Sac(t) => t.env.state(),
+            Session::CrossQ(t) => t.env.state(),
             Session::Dqn(t) => t.env.inner.state().to_vec(),
         }
     }
@@ -416,18 +475,19 @@ impl DeepLab {
     pub fn policy_action(&mut self, obs: &[f32]) -> Result<Vec<f32>> {
         match &mut self.session {
             Session::Sac(t) => t.agent.greedy_action(obs),
+            Session::CrossQ(t) => t.agent.greedy_action(obs),
             Session::Dqn(t) => Ok(vec![t.agent.act(&obs.to_vec(), false)? as f32]),
         }
     }
 
-    /// The policy (SAC's actor, DQN's Q-network) as versioned JSON.
+    /// The policy (SAC's or CrossQ's actor, DQN's Q-network) as versioned JSON.
     pub fn export_json(&self) -> String {
         let task = self.task().name();
         with_trainer!(&self.session, t => t.agent.export_policy(task))
     }
 
     /// Loads a policy saved by [`DeepLab::export_json`]. A file for another task, learner or
-    /// shape is refused and the current policy kept. SAC's critics and the replay buffer are
+    /// shape is refused and the current policy kept. The critics and the replay buffer are
     /// kept; the running episode restarts.
     pub fn import_json(&mut self, json: &str) -> Result<()> {
         let task = self.task().name();

@@ -1,10 +1,11 @@
-//! The machinery behind [`DeepLab`](super::DeepLab): what SAC and DQN share in the lab (stats,
+//! The machinery behind [`DeepLab`](super::DeepLab): what SAC, CrossQ and DQN share in the lab (stats,
 //! snapshots, updates; policy files are [`PolicyFile`]), and the trainer that steps one environment with one learner and keeps
 //! the episode history.
 
 use super::{DeepAdvance, DeepEpisode, LearnerStats};
+use crate::agent::crossq::{CrossQ, CrossQState};
 use crate::agent::dqn::{Dqn, DqnState};
-use crate::agent::sac::{Sac, SacState};
+use crate::agent::sac::{Sac, SacState, SacStats};
 use crate::agent::{Agent, Mode, Runner, run_episode};
 use crate::env::cartpole::CartPole;
 use crate::env::crawler::Crawler;
@@ -36,20 +37,44 @@ impl Learner for Sac {
     }
 
     fn learner_stats(&self) -> LearnerStats {
-        let s = self.stats();
-        LearnerStats {
-            updates: self.updates(),
-            loss: s.critic_loss,
-            actor_loss: Some(s.actor_loss),
-            alpha: Some(self.alpha()),
-            entropy: Some(s.entropy),
-            epsilon: None,
-            mean_q: s.mean_q,
-        }
+        sac_stats(self.stats(), self.updates(), self.alpha())
     }
 
     fn train_updates(&mut self, n: usize) -> Result<()> {
         (0..n).try_for_each(|_| self.update())
+    }
+}
+
+impl Learner for CrossQ {
+    type State = CrossQState;
+
+    fn state(&self) -> CrossQState {
+        CrossQ::state(self)
+    }
+
+    fn restore(&mut self, state: CrossQState) -> Result<()> {
+        CrossQ::restore(self, state)
+    }
+
+    fn learner_stats(&self) -> LearnerStats {
+        sac_stats(self.stats(), self.updates(), self.alpha())
+    }
+
+    fn train_updates(&mut self, n: usize) -> Result<()> {
+        (0..n).try_for_each(|_| self.update())
+    }
+}
+
+/// The figures SAC and CrossQ (which reports SAC's) both show.
+fn sac_stats(s: &SacStats, updates: u64, alpha: f32) -> LearnerStats {
+    LearnerStats {
+        updates,
+        loss: s.critic_loss,
+        actor_loss: Some(s.actor_loss),
+        alpha: Some(alpha),
+        entropy: Some(s.entropy),
+        epsilon: None,
+        mean_q: s.mean_q,
     }
 }
 
