@@ -8,8 +8,8 @@ use super::continuous::ContinuousEnv;
 use super::trainer::Trainer;
 use super::{DeepLab, Session};
 use crate::agent::Agent;
-use crate::env::{Env, TimeLimit};
 use crate::env::crawler::{Crawler, CrawlerReward};
+use crate::env::{Env, TimeLimit};
 use crate::error::{Error, Result};
 
 /// The paper's Fig. 4: the greedy policy run from the start pose, step by step.
