@@ -5,7 +5,7 @@
 // travelling at least GAIT_METRES. Prints JSON lines for bench/report.mjs (target
 // "wasm-chromium") and a summary line with the seeds' runs.
 // node bench/chromium_crawler.mjs [seeds=0,1] [budget=30000] [preset=browser]   (after scripts/build-pkg.sh;
-// `preset` is one of the crawler page's SAC preset options). examples/crawler_gait.rs counts the
+// `preset` is one of the crawler page's learner menu entries: browser, crossq, paper). examples/crawler_gait.rs counts the
 // same gait natively (steps, checked every third episode).
 import { existsSync } from 'node:fs';
 import { CHROMIUM_PATH, launchChromium } from '../scripts/chromium.mjs';
@@ -57,7 +57,7 @@ try {
         }
       }
       lab.pause();
-      return { seed, preset: lab.view.config().preset, found, frames: lab.frameStats(), traces: traces.slice(-5) };
+      return { seed, preset: lab.view.config().learner, found, frames: lab.frameStats(), traces: traces.slice(-5) };
     }, [seed, budget, GAIT_METRES, preset]);
     runs.push(run);
     console.error(JSON.stringify(run));

@@ -46,7 +46,8 @@ fn the_crawler_trains_as_its_deep_lab_until_the_budget_then_watches() {
     assert_eq!((info["stepSeconds"].as_f64(), info["maxSteps"].as_u64()), (Some(0.25), Some(20)));
     assert_eq!((info["budget"].as_u64(), info["modules"].as_u64()), (Some(160), Some(6)));
     assert_eq!(info["joints"], 5);
-    assert_eq!(info["presets"]["paper"]["hidden"], json!([256, 256]));
+    assert_eq!(info["learnerName"], "SAC");
+    assert_eq!(info["learner"], Value::Null, "its own SAC settings are no menu entry");
     assert_eq!(info["defaults"]["budget"], 20_000);
 
     let mut own = own_lab();
@@ -200,4 +201,41 @@ fn crawler_commands_trace_export_and_refuse_bad_settings() {
     assert_eq!(error.field(), Some("budget"));
     let error = PageTask::Crawler.build(json!({"crawler": {"action_seconds": 0.0}})).err().unwrap();
     assert!(error.field().is_some_and(|f| f.contains("action_seconds")), "{error}");
+}
+
+#[test]
+fn the_learner_menu_names_what_each_entry_runs_and_builds_it() {
+    let info = |page: &dyn snakelab::lab::page::PageLab| -> Value {
+        serde_json::from_str(&page.info().unwrap()).unwrap()
+    };
+    let page = PageTask::Crawler.build(json!({"learner": "crossq", "max_steps": 20})).unwrap();
+    let shown = info(page.as_ref());
+    assert_eq!(shown["config"]["algo"], "crossq");
+    assert_eq!(shown["config"]["preset"], "crawler");
+    assert_eq!((&shown["learner"], &shown["learnerName"]), (&json!("crossq"), &json!("CrossQ")));
+    let labels: Vec<&str> = shown["learners"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|l| l["label"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        labels,
+        [
+            "SAC, browser default (lr 1e-3, (64, 64), 4-step returns, 1 update every step)",
+            "CrossQ (lr 1e-3, actor (64, 64), critics (256, 256), 4-step returns, 1 update every step)",
+            "SAC, paper (lr 7.3e-4, (256, 256), gSDE, 8 updates every 8 steps)",
+        ]
+    );
+    // With no learner named, the lab's default is the menu's first entry.
+    let page = PageTask::Crawler.build(json!({})).unwrap();
+    assert_eq!(info(page.as_ref())["learner"], "browser");
+    let page = PageTask::Crawler.build(json!({"learner": "paper"})).unwrap();
+    assert_eq!(info(page.as_ref())["config"]["preset"], "paper");
+
+    let error = PageTask::Crawler.build(json!({"learner": "ppo"})).err().unwrap();
+    assert_eq!(error.field(), Some("learner"));
+    assert!(error.to_string().contains("browser, crossq, paper"), "{error}");
+    let both = json!({"learner": "crossq", "algo": "sac"});
+    assert_eq!(PageTask::Crawler.build(both).err().unwrap().field(), Some("learner"));
 }

@@ -1,8 +1,8 @@
 // The crawler lab works as a user sees it, in Debian's headless Chromium: the embed trains at
 // full speed on its own, moving the chain in the side view and filling the learning curves,
 // the Fig. 4 plots and the progress line (its frame intervals are bench/frames.mjs's to report,
-// not gated on here); the preset menu's labels come from Rust's
-// presets; the policy saves, loads back after a reset (also by dropping the file on the lab)
+// not gated on here); the learner menu's entries and labels come from Rust's
+// menu; the policy saves, loads back after a reset (also by dropping the file on the lab)
 // and drives the same greedy run; a bad budget is named.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
@@ -51,11 +51,12 @@ test('the embed trains at full speed, draws the chain, the curves and Fig. 4', {
   assert.match(state.progress, /\/ 20,000 steps · (\d[\d,]* steps\/s · .* left|measuring)/);
   assert.match(state.stats, /SAC: [\d,]+ updates/);
   assert.equal(state.error, null);
-  // The preset menu describes Rust's presets, not a hand copy of them.
+  // The learner menu is Rust's (its entries and their labels), not a hand copy of it.
   const presets = await page.evaluate((sel) => [...document.querySelector(sel).shadowRoot.querySelectorAll('select[name=preset] option')].map((o) => o.text), LAB);
   assert.deepEqual(presets, [
-    'browser default (lr 1e-3, (64, 64), 4-step returns, 1 update every step)',
-    'paper (lr 7.3e-4, (256, 256), gSDE, 8 updates every 8 steps)',
+    'SAC, browser default (lr 1e-3, (64, 64), 4-step returns, 1 update every step)',
+    'CrossQ (lr 1e-3, actor (64, 64), critics (256, 256), 4-step returns, 1 update every step)',
+    'SAC, paper (lr 7.3e-4, (256, 256), gSDE, 8 updates every 8 steps)',
   ]);
   await page.locator(LAB).screenshot({ path: 'test-results/crawler-training.png' });
   await robotScreenshot(page.locator(LAB), 'crawler');

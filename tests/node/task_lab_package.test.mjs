@@ -88,7 +88,8 @@ test('a crawler TaskLab trains as a DeepLab to its budget, with the frames the c
   assert.equal(info.stepSeconds, CRAWLER_STEP_SECONDS);
   assert.deepEqual(info.layout, DeepLab.layout());
   assert.deepEqual(info.config, own.config());
-  assert.deepEqual(info.presets.paper, DeepLab.sacPreset('paper'));
+  assert.deepEqual(info.learners.map((l) => l.value), ['browser', 'crossq', 'paper']);
+  assert.equal(info.learnerName, 'SAC');
   assert.deepEqual([info.budget, info.modules, info.joints, info.maxSteps], [100, 6, 5, 20]);
   assert.equal(task.advance(30, false, false), 30);
   assert.equal(task.advanceToSave(30, false, false), 10, 'a due save stops at the episode end');

@@ -69,8 +69,8 @@ impl Algo {
         }
     }
 
-    /// The name messages use.
-    fn label(self) -> &'static str {
+    /// The name messages and the page use.
+    pub fn label(self) -> &'static str {
         match self {
             Algo::Sac => "SAC",
             Algo::Dqn => "DQN",

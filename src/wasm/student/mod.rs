@@ -10,9 +10,10 @@ use js_sys::Reflect;
 use wasm_bindgen::prelude::*;
 
 use crate::env::Env;
-use crate::lab::deep::{DeepLabConfig, DeepTask};
+use crate::lab::deep::DeepLabConfig;
 use crate::lab::light_snake::LightSnakeLabConfig;
 use crate::lab::maze::MazeLabConfig;
+use crate::lab::page::read_page_config;
 use crate::lab::snake_game::SnakeGameLabConfig;
 use crate::lab::student::crawler::StudentCrawler;
 use crate::lab::student::light_snake::StudentLightSnake;
@@ -20,7 +21,9 @@ use crate::lab::student::maze::StudentMaze;
 use crate::lab::student::snake_game::StudentSnakeGame;
 use crate::space::Space;
 use crate::wasm::error::ThrownError;
-use crate::wasm::{MAX_NAME_CHARS, MAX_STEPS_PER_CALL, config_from_js, count, string, to_js};
+use crate::wasm::{
+    MAX_NAME_CHARS, MAX_STEPS_PER_CALL, config_from_js, config_json, count, string, to_js,
+};
 use agent::JsAgent;
 pub(crate) use agent::fields;
 
@@ -325,18 +328,8 @@ impl StudentLab {
     }
 }
 
-/// The crawler's deep-lab config and training budget from the page's config.
+/// The crawler's deep-lab config and training budget from the page's config, read as the
+/// page's own crawler lab reads it.
 fn crawler_config(config: &JsValue) -> Result<(DeepLabConfig, u64), ThrownError> {
-    let copy =
-        js_sys::Object::assign(&js_sys::Object::new(), &js_sys::Object::from(config.clone()));
-    let budget = Reflect::get(&copy, &"budget".into()).unwrap_or(JsValue::UNDEFINED);
-    let _ = Reflect::delete_property(&copy, &"budget".into());
-    let _ = Reflect::set(&copy, &"task".into(), &"crawler".into());
-    let mut config: DeepLabConfig = config_from_js(&copy.into())?;
-    config.task = DeepTask::Crawler;
-    let budget = match budget.as_f64() {
-        None if budget.is_undefined() || budget.is_null() => 20_000,
-        value => frames::budget("new StudentLab", value)?,
-    };
-    Ok((config, budget))
+    Ok(read_page_config(config_json(config)?)?)
 }

@@ -11,7 +11,7 @@
 // the side view glides from the old pose to the new one over the interval between frames (so
 // real time looks like motion, not jumps); bigger leaps are drawn at once.
 import { LiveChart } from '../../chart.js';
-import { PRESETS, STEP_SECONDS, TRACE_STEPS } from './settings.js';
+import { STEP_SECONDS, TRACE_STEPS } from './settings.js';
 import { SavedRun, storeKey } from '../saved-run.js';
 import { agentUrl } from '../student.js';
 import { AGENT_ATTRIBUTE } from '../../attributes.js';
@@ -28,18 +28,9 @@ const TRACE_EVERY_MS = 1500;
 
 const fmt = (n) => Math.round(n).toLocaleString('en-US');
 
-const PRESET_NAMES = { browser: 'browser default', paper: 'paper' };
-
-const plural = (n, one) => `${n} ${one}${n === 1 ? '' : 's'}`;
-
-// A preset's menu label from its settings (a SacConfig from Rust): what differs between them.
-function presetLabel(value, sac) {
-  const parts = [`lr ${sac.learning_rate.toExponential()}`, `(${sac.hidden.join(', ')})`];
-  if ((sac.n_step ?? 1) > 1) parts.push(`${sac.n_step}-step returns`);
-  if (sac.use_sde) parts.push('gSDE');
-  parts.push(`${plural(sac.gradient_steps, 'update')} every ${sac.train_freq === 1 ? 'step' : plural(sac.train_freq, 'step')}`);
-  return `${PRESET_NAMES[value]} (${parts.join(', ')})`;
-}
+// The learner menu's entry until the lab's info lists them all (Rust's `LEARNERS`, labelled by
+// what each runs): the `preset` attribute's, or the first.
+const FIRST_LEARNER = 'browser';
 
 function duration(seconds) {
   if (!Number.isFinite(seconds)) return '–';
@@ -79,7 +70,7 @@ export class View {
     this.rate = { t: 0, steps: 0, value: 0 };
 
     const select = (name, options, onchange) => el('select', { name, onchange }, ...options.map(([label, value]) => new Option(label, value)));
-    this.presetSelect = select('preset', Object.keys(PRESETS).map((value) => [PRESET_NAMES[value], value]), () => lab.reset());
+    this.presetSelect = select('preset', [[FIRST_LEARNER, FIRST_LEARNER]], () => lab.reset());
     this.rewardSelect = select('reward', [['forward progress of the centre of mass', 'forward'], ['paper: summed distance of module centres', 'paper']], () => lab.reset());
     this.budgetInput = el('input', { name: 'budget', type: 'number', min: '0', step: '1000', value: '20000', size: '7', onchange: () => this.setBudget() });
     this.seedInput = el('input', { name: 'seed', type: 'number', min: '0', value: '0', size: '4', onchange: () => lab.reset() });
@@ -96,7 +87,7 @@ export class View {
     const fig4 = el('div', { class: 'charts' });
     root.append(
       el('div', { class: 'row crawler-settings' },
-        el('label', {}, 'SAC preset ', this.presetSelect),
+        el('label', {}, 'learner ', this.presetSelect),
         el('label', {}, 'reward ', this.rewardSelect),
         el('label', {}, 'budget ', this.budgetInput, ' steps'),
         el('label', {}, 'seed ', this.seedInput)),
@@ -133,7 +124,7 @@ export class View {
     // One saved lab per crawler of a page, kept in this browser; opening the page continues it.
     this.store = storeKey(host, 'crawler');
     const preset = host.getAttribute('preset');
-    if (preset) this.presetSelect.value = preset;
+    if (preset) this.chooseLearner(preset);
     const reward = host.getAttribute('reward');
     if (reward) this.rewardSelect.value = reward;
     for (const name of NUMBER_ATTRIBUTES) {
@@ -146,8 +137,7 @@ export class View {
   // Non-numbers are passed through, so Rust names the bad field.
   config() {
     const num = (input) => (input.value.trim() === '' ? NaN : Number(input.value));
-    const preset = PRESETS[this.presetSelect.value] ?? this.presetSelect.value;
-    return { seed: num(this.seedInput), preset, crawler: { reward: this.rewardSelect.value }, budget: this.budget(), store: this.store ?? null, agent: this.agent };
+    return { seed: num(this.seedInput), learner: this.presetSelect.value, crawler: { reward: this.rewardSelect.value }, budget: this.budget(), store: this.store ?? null, agent: this.agent };
   }
 
   budget() {
@@ -196,18 +186,23 @@ export class View {
     const first = !this.info;
     this.info = info;
     if (!first) return;
-    for (const option of this.presetSelect.options) {
-      const sac = info.presets?.[PRESETS[option.value]];
-      if (sac) option.text = presetLabel(option.value, sac);
-    }
+    const chosen = this.presetSelect.value;
+    this.presetSelect.replaceChildren(...info.learners.map(({ label, value }) => new Option(label, value)));
+    this.chooseLearner(info.learner ?? chosen);
     if (info.restored) this.showRestoredSettings(info);
     if (info.restoreError) this.lab.error(`The lab saved in this browser could not be continued, so a new one starts: ${info.restoreError}`);
   }
 
-  // A restored lab runs the settings it was saved with: the form shows them.
+  // Selects the learner menu's entry `value`, adding it if the menu does not list it yet (an
+  // attribute read before the info came: Rust names a value it does not know).
+  chooseLearner(value) {
+    if (![...this.presetSelect.options].some((o) => o.value === value)) this.presetSelect.add(new Option(value, value));
+    this.presetSelect.value = value;
+  }
+
+  // A restored lab runs the settings it was saved with: the form shows them (its learner entry
+  // is set from `info.learner` in `onInfo`).
   showRestoredSettings({ config, budget }) {
-    const preset = Object.keys(PRESETS).find((k) => PRESETS[k] === config.preset) ?? config.preset;
-    if ([...this.presetSelect.options].some((o) => o.value === preset)) this.presetSelect.value = preset;
     this.rewardSelect.value = config.crawler.reward;
     this.seedInput.value = String(config.seed);
     this.budgetInput.value = String(budget);
@@ -462,7 +457,7 @@ export class View {
       this.lastEpisode(last),
       `actions ω = [${Array.from(f.action, (v) => v.toFixed(2)).join(', ')}] rad/s`,
       this.info?.agent ? `your agent: ${this.info.agent.split('/').pop()}`
-        : `SAC: ${fmt(l.updates)} updates, α ${l.alpha?.toFixed(4) ?? '–'}, critic loss ${l.loss.toFixed(3)}, mean Q ${l.mean_q.toFixed(2)}`,
+        : `${this.info?.learnerName ?? 'learner'}: ${fmt(l.updates)} updates, α ${l.alpha?.toFixed(4) ?? '–'}, critic loss ${l.loss.toFixed(3)}, mean Q ${l.mean_q.toFixed(2)}`,
     ].join('\n');
   }
 

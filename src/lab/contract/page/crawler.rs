@@ -13,11 +13,12 @@ use super::{
     Pace, PageClock, PageLab, bytes_command, fresh, json, to_value, unknown_command,
 };
 use crate::agent::Mode;
+use crate::agent::crossq::CrossQConfig;
 use crate::agent::sac::SacConfig;
 use crate::env::registry::render::{BODY_POSE_FIELDS, record_json};
 use crate::error::{Error, Result, config_from_value};
 use crate::export::c_mlp::CChoice;
-use crate::lab::deep::{DeepEpisode, DeepLab, DeepLabConfig, DeepTask};
+use crate::lab::deep::{Algo, DeepEpisode, DeepLab, DeepLabConfig, DeepTask};
 use crate::lab::layouts::{DEEP_EPISODE_FIELDS, DEEP_HISTORY_FIELDS};
 
 /// The training budget, in steps, when the config names none.
@@ -34,8 +35,65 @@ const TRACE_STEPS: u32 = 100;
 /// plus a gradient step (~3 ms).
 const CHUNK: usize = 4;
 
-/// The SAC presets the page's menu offers, by their Rust names.
-const PRESETS: [&str; 2] = ["crawler", "paper"];
+/// The page's learner menu: each entry's value (what the `preset` attribute and the page
+/// config's `learner` name), its label, and the learner and preset it runs.
+const LEARNERS: [(&str, &str, Algo, &str); 3] = [
+    ("browser", "SAC, browser default", Algo::Sac, "crawler"),
+    ("crossq", "CrossQ", Algo::CrossQ, "crawler"),
+    ("paper", "SAC, paper", Algo::Sac, "paper"),
+];
+
+/// One entry of the learner menu, labelled by what it runs.
+#[derive(Serialize)]
+struct LearnerChoice {
+    value: &'static str,
+    label: String,
+}
+
+/// The menu's entries, each label naming what differs between them, from the presets
+/// themselves: "SAC, browser default (lr 1e-3, (64, 64), 4-step returns, 1 update every step)".
+fn learner_choices() -> Result<Vec<LearnerChoice>> {
+    let plural = |n: usize, one: &str| format!("{n} {one}{}", if n == 1 { "" } else { "s" });
+    let sizes = |hidden: &[usize]| {
+        let sizes: Vec<String> = hidden.iter().map(usize::to_string).collect();
+        format!("({})", sizes.join(", "))
+    };
+    let mut choices = Vec::with_capacity(LEARNERS.len());
+    for (value, name, algo, preset) in LEARNERS {
+        let mut parts = Vec::new();
+        let (rate, n_step, every, updates) = if algo == Algo::CrossQ {
+            let c = CrossQConfig::preset(preset)?;
+            let (actor, critics) = (sizes(&c.actor_hidden), sizes(&c.critic_hidden));
+            parts.push(format!("actor {actor}, critics {critics}"));
+            (c.learning_rate, c.n_step, c.train_freq, c.gradient_steps)
+        } else {
+            let c = SacConfig::preset(preset)?;
+            parts.push(sizes(&c.hidden));
+            if c.use_sde {
+                parts.push("gSDE".into());
+            }
+            (c.learning_rate, c.n_step, c.train_freq, c.gradient_steps)
+        };
+        parts.insert(0, format!("lr {rate:e}"));
+        if n_step > 1 {
+            parts.push(format!("{n_step}-step returns"));
+        }
+        let every = if every == 1 { "step".into() } else { plural(every, "step") };
+        parts.push(format!("{} every {every}", plural(updates, "update")));
+        let label = format!("{name} ({})", parts.join(", "));
+        choices.push(LearnerChoice { value, label });
+    }
+    Ok(choices)
+}
+
+/// The menu entry a config runs: its learner at a menu preset, with no settings of its own.
+fn learner_choice(config: &DeepLabConfig) -> Option<&'static str> {
+    let preset = config.preset.as_deref().unwrap_or("crawler");
+    if config.sac.is_some() || config.crossq.is_some() {
+        return None;
+    }
+    LEARNERS.iter().find(|(_, _, algo, p)| *algo == config.learner() && *p == preset).map(|l| l.0)
+}
 
 /// `{history, episode, crawler_module}`: the record layouts of one episode of [`deep_history`],
 /// of [`deep_episode`] and of one module of the crawler's pose.
@@ -141,8 +199,12 @@ struct Info<'a> {
     step_seconds: f64,
     /// Steps of an episode, at most.
     max_steps: usize,
-    /// The menu's presets as Rust defines them, by name, so its labels describe what runs.
-    presets: serde_json::Map<String, Value>,
+    /// The learner menu as Rust defines it, so its labels describe what runs.
+    learners: Vec<LearnerChoice>,
+    /// The menu entry the lab runs, if it runs one.
+    learner: Option<&'static str>,
+    /// The learner's name ("SAC", "CrossQ"), for the page's figures.
+    learner_name: &'static str,
 }
 
 /// What the page saves beside the snapshot.
@@ -181,19 +243,10 @@ impl CrawlerPage {
         config
     }
 
-    /// A new crawler lab from `config`: a [`DeepLabConfig`] (its `task` is the crawler
-    /// whatever it says) with the training `budget` in steps beside it.
+    /// A new crawler lab from `config` (see [`read_page_config`]).
     pub fn new(config: Value) -> Result<CrawlerPage> {
-        let Value::Object(mut fields) = config else {
-            return Err(Error::config("config", "must be an object"));
-        };
-        let budget = match fields.remove("budget") {
-            None | Some(Value::Null) => DEFAULT_BUDGET,
-            Some(value) => read_budget(&value)?,
-        };
-        fields.insert("task".into(), DeepTask::Crawler.name().into());
-        let lab = DeepLab::new(config_from_value(&Value::Object(fields))?)?;
-        Ok(CrawlerPage::wrap(lab, budget, None))
+        let (config, budget) = read_page_config(config)?;
+        Ok(CrawlerPage::wrap(DeepLab::new(config)?, budget, None))
     }
 
     /// The crawler lab a snapshot was taken of, with the budget saved beside it (`state`; the
@@ -252,6 +305,45 @@ impl CrawlerPage {
     }
 }
 
+/// Reads the crawler page's config: a [`DeepLabConfig`] (its `task` is the crawler whatever it
+/// says) with the training `budget` in steps beside it (default [`DEFAULT_BUDGET`]), and
+/// optionally the learner menu's `learner` (`browser`, `crossq` or `paper`) in place of `algo`
+/// and `preset`. A student's agent on the page's crawler reads its config here too.
+pub fn read_page_config(config: Value) -> Result<(DeepLabConfig, u64)> {
+    let mut fields = match config {
+        Value::Object(fields) => fields,
+        Value::Null => serde_json::Map::new(),
+        _ => return Err(Error::config("config", "must be an object")),
+    };
+    let budget = match fields.remove("budget") {
+        None | Some(Value::Null) => DEFAULT_BUDGET,
+        Some(value) => read_budget(&value)?,
+    };
+    if let Some(value) = fields.remove("learner") {
+        let (algo, preset) = menu_entry(&value)?;
+        let given = |name: &str| fields.get(name).is_some_and(|v| !v.is_null());
+        if given("algo") || given("preset") {
+            return Err(Error::config(
+                "learner",
+                "give `learner` or `algo` and `preset`, not both",
+            ));
+        }
+        fields.insert("algo".into(), algo.name().into());
+        fields.insert("preset".into(), preset.into());
+    }
+    fields.insert("task".into(), DeepTask::Crawler.name().into());
+    Ok((config_from_value(&Value::Object(fields))?, budget))
+}
+
+/// The learner and preset of the learner menu's entry `value`.
+fn menu_entry(value: &Value) -> Result<(Algo, &'static str)> {
+    let found = value.as_str().and_then(|v| LEARNERS.iter().find(|l| l.0 == v));
+    found.map(|l| (l.2, l.3)).ok_or_else(|| {
+        let known: Vec<&str> = LEARNERS.iter().map(|l| l.0).collect();
+        Error::config("learner", format!("must be one of {}, got {value}", known.join(", ")))
+    })
+}
+
 impl PageLab for CrawlerPage {
     fn task(&self) -> &'static str {
         crate::env::crawler::TASK
@@ -268,10 +360,6 @@ impl PageLab for CrawlerPage {
     fn info(&self) -> Result<String> {
         let config = self.lab.config();
         let modules = config.crawler.modules;
-        let mut presets = serde_json::Map::new();
-        for name in PRESETS {
-            presets.insert(name.into(), to_value(&SacConfig::preset(name)?));
-        }
         Ok(json(&Info {
             config,
             defaults: CrawlerPage::default_config(),
@@ -281,7 +369,9 @@ impl PageLab for CrawlerPage {
             joints: modules.saturating_sub(1),
             step_seconds: config.crawler.action_seconds,
             max_steps: config.max_steps.unwrap_or(crate::env::crawler::EPISODE_STEPS),
-            presets,
+            learners: learner_choices()?,
+            learner: learner_choice(config),
+            learner_name: config.learner().label(),
         }))
     }
 

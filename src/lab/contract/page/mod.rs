@@ -32,6 +32,7 @@ mod snake_game;
 
 pub use crawler::{
     CrawlerPage, DEFAULT_BUDGET, MAX_TRACE_STEPS, deep_episode, deep_history, deep_layout,
+    read_page_config,
 };
 pub use light_snake::{LightSnakeLayout, LightSnakePage, STEP_SECONDS, arena_name, trial_event};
 pub use maze::{
