@@ -12,7 +12,8 @@ pkg=pkg${features:+-${features//,/-}}
 # both cdylib and rlib (cargo issue 9672). The flags are .cargo/config.toml's (simd128) and two
 # path remappings: the source paths panic locations carry become `crates/...` and `snakelab/...`
 # instead of this machine's (/root/.cargo/registry/src/index.crates.io-<hash>/...), so the
-# package's bits do not depend on where it was built, and it is smaller by those strings.
+# package's bits do not depend on where it was built, and it is smaller by those strings. The
+# `wasm` profile is release with the physics crates optimised for size (Cargo.toml says why).
 simd=$(sed -n 's/^rustflags = \["-C", "target-feature=\(.*\)"\]$/\1/p' .cargo/config.toml)
 if [ "$simd" != "+simd128" ]; then
   echo "build-pkg: could not read the wasm target-feature from .cargo/config.toml" >&2
@@ -20,13 +21,13 @@ if [ "$simd" != "+simd128" ]; then
 fi
 CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUSTFLAGS="-C target-feature=$simd \
 --remap-path-prefix=${CARGO_HOME:-$HOME/.cargo}/registry/src=crates --remap-path-prefix=$PWD=snakelab" \
-  cargo rustc --quiet --lib --release --target wasm32-unknown-unknown --crate-type cdylib \
+  cargo rustc --quiet --lib --profile wasm --target wasm32-unknown-unknown --crate-type cdylib \
   ${features:+--features "$features"}
 rm -rf "$pkg"
 # Without the name section (function names for stack traces: 0.2-0.4 MB, BENCHMARKS.md "Package
 # size") and the producers section; a trap still names its kind ("unreachable").
 wasm-bindgen --target web --remove-name-section --remove-producers-section \
-  --out-dir "$pkg" --out-name snakelab "${CARGO_TARGET_DIR:-target}"/wasm32-unknown-unknown/release/snakelab.wasm
+  --out-dir "$pkg" --out-name snakelab "${CARGO_TARGET_DIR:-target}"/wasm32-unknown-unknown/wasm/snakelab.wasm
 # The TypeScript of every type crossing the boundary, from the Rust types themselves (specta,
 # behind the `ts` feature so neither the wasm build nor the tests compile it): the classes'
 # `unchecked_*_type` names and the facades' declarations refer to these.

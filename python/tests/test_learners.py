@@ -2,6 +2,8 @@
 and policies round-trip through the page's versioned policy files."""
 
 import json
+import pathlib
+import struct
 
 import gymnasium as gym
 import numpy as np
@@ -122,3 +124,21 @@ def test_snake_game_dqn_trains_and_its_policy_file_round_trips():
         Learner("snake_game", "{}", learner="dqn")  # DQN is built only when it races
     with pytest.raises(ValueError, match="learner"):
         Learner("maze", "{}", learner="dqn")
+
+
+CROSSQ_GOLDEN = (pathlib.Path(__file__).resolve().parents[2] / "tests" / "fixtures"
+                 / "crossq_pendulum_seed3.txt")
+
+
+def test_crossq_from_python_trains_the_native_golden_run_bit_for_bit():
+    # tests/determinism/learners.rs's CrossQ run (past the renormalisation warm-up): its episode
+    # returns, as the golden file writes them (an f64's bits in hex), from the Python Learner.
+    crossq = {"actor_hidden": [64, 64], "critic_hidden": [128, 128], "batch_size": 64,
+              "renorm_warmup": 300}
+    learner = Learner("deep", json.dumps({"task": "pendulum", "algo": "crossq", "crossq": crossq,
+                                          "seed": 3}))
+    learner.train(800)
+    got = [f"episode {i + 1} 200 {struct.pack('>d', r).hex()}"
+           for i, r in enumerate(learner.episode_returns())]
+    want = [line for line in CROSSQ_GOLDEN.read_text().splitlines() if line.startswith("episode")]
+    assert got == want
