@@ -210,3 +210,36 @@ fn the_page_names_and_history_files_come_from_the_lab() {
     let episodes: Value = serde_json::from_str(text).unwrap();
     assert_eq!(episodes[0]["episode"].as_f64(), Some(1.0));
 }
+
+#[test]
+fn a_game_played_by_hand_enters_the_leaderboard_by_its_moves_and_bad_moves_are_named() {
+    let mut page = build();
+    let moves = |text: &str| Args(vec![("moves", Arg::Text(text.into()))]);
+    let field = |page: &mut Box<dyn PageLab>, text: &str| match page
+        .command("leaderboardPlayer", &moves(text))
+    {
+        Err(snakelab::Error::InvalidConfig { field, .. }) => field,
+        other => panic!("{text:?}: {other:?}"),
+    };
+    assert_eq!(field(&mut page, "000"), "leaderboard", "no table to enter yet");
+    let start = Args(vec![(
+        "config",
+        Arg::Object(json!({"games": 2, "map": {"board": {"rows": 6, "cols": 6}}})),
+    )]);
+    page.command("leaderboardStart", &start).unwrap();
+    assert_eq!(field(&mut page, "01x"), "moves", "only the digits 0, 1 and 2");
+    assert_eq!(field(&mut page, "0"), "moves", "one move does not end a game on 6×6");
+    // Straight on from the start runs into a wall: the game of that many moves, and no more.
+    let mut straight = String::new();
+    let view: Value = loop {
+        straight.push('0');
+        if let Ok(view) = page.command("leaderboardPlayer", &moves(&straight)) {
+            break serde_json::from_str(&view).unwrap();
+        }
+    };
+    assert_eq!(field(&mut page, &format!("{straight}0")), "moves", "a move past the end");
+    let you = view["standings"].as_array().unwrap().iter().find(|r| r["name"] == "you").unwrap();
+    assert_eq!(you["games"], 1);
+    assert_eq!(you["steps"]["mean"], straight.len() as f64);
+    assert_eq!(you["died_wall"], 1);
+}

@@ -4,10 +4,10 @@
 
 use snakelab::Error;
 use snakelab::env::snake::SnakeConfig;
-use snakelab::env::snake::{MapConfig, MapEnv};
+use snakelab::env::snake::{Game, MapConfig, MapEnv};
 use snakelab::lab::snake_game::leaderboard::{Leaderboard, LeaderboardConfig, Spread};
 use snakelab::lab::snake_game::rollout::play;
-use snakelab::planner::snake::PlannerKind;
+use snakelab::planner::snake::{PlannerKind, SnakePolicy};
 
 fn board(games: usize, kinds: &[PlannerKind]) -> Leaderboard {
     let config = LeaderboardConfig { games, ..LeaderboardConfig::default() };
@@ -65,4 +65,50 @@ fn spread_is_mean_std_min_max() {
     let err =
         LeaderboardConfig { games: 0, ..LeaderboardConfig::default() }.validate().unwrap_err();
     assert!(matches!(&err, Error::InvalidConfig { field, .. } if field == "games"), "{err}");
+}
+
+/// A planner whose moves are written down, as a person's keys would be.
+struct Recorded(Box<dyn SnakePolicy>, Vec<usize>);
+
+impl SnakePolicy for Recorded {
+    fn act(&mut self, game: &Game) -> snakelab::Result<usize> {
+        let action = self.0.act(game)?;
+        self.1.push(action);
+        Ok(action)
+    }
+}
+
+#[test]
+fn a_game_played_by_hand_is_replayed_on_game_one_and_ranked_beside_the_entrants() {
+    let mut board = board(5, &[PlannerKind::Bfs, PlannerKind::Random]);
+    // BFS's moves on game 0 (seed 0), played through the same rollout: the hand's moves.
+    let mut map_env = MapEnv::new(&MapConfig::Board(SnakeConfig::square(8)), 0).unwrap();
+    let mut hand = Recorded(PlannerKind::Bfs.build(&SnakeConfig::square(8), 0).unwrap(), vec![]);
+    let bfs_first = play(&mut map_env, &mut hand, 0).unwrap();
+    let moves = hand.1;
+    assert!(bfs_first.length > 3, "BFS eats on game 0: {bfs_first:?}");
+
+    // One move short leaves the game running; one move more goes past its end.
+    for wrong in [&moves[..moves.len() - 1], &[moves.as_slice(), &[0]].concat()[..]] {
+        match board.add_played("you", wrong) {
+            Err(Error::InvalidConfig { field, .. }) => assert_eq!(field, "moves"),
+            other => panic!("{} moves: {other:?}", wrong.len()),
+        }
+    }
+    assert_eq!(board.standings().len(), 2, "a refused game adds no row");
+
+    assert_eq!(board.add_played("you", &moves).unwrap(), bfs_first);
+    board.add_played("you", &moves).unwrap();
+    board.play_all().unwrap();
+    let rows = board.standings();
+    assert_eq!(rows.len(), 3, "playing again replaces the row");
+    let you = rows.iter().find(|r| r.name == "you").unwrap();
+    let bfs = &board.entrants()[0].results[0];
+    assert_eq!(
+        (you.games, you.length.mean, you.steps.mean),
+        (1, bfs.length as f64, bfs.steps as f64)
+    );
+    assert!(you.note.contains("seed 0"), "{}", you.note);
+    assert!(board.markdown().contains("| you |"), "the table names the player");
+    assert!(board.done(), "a player's one game does not hold the entrants back");
 }

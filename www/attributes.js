@@ -9,7 +9,7 @@
  * the value after the colon (JSON, or an enum's name), and shows "A vs B": the difference of
  * their final values with its 95 % interval and a permutation test's p, from the Rust summary.
  */
-export const ELEMENT_ATTRIBUTES = Object.freeze(['task', 'speed', 'autoplay', 'config', 'runs', 'compare']);
+export const ELEMENT_ATTRIBUTES = Object.freeze(['task', 'speed', 'autoplay', 'config', 'runs', 'compare', 'activity']);
 
 /**
  * `agent="my-agent.js"`: a student's own agent (a module exporting `act(obs, info)` and

@@ -6,6 +6,7 @@ import { missingFeatures, unsupportedMessage } from './features.js';
 import { startModuleWorker } from './module-worker.js';
 import { configFromAttribute, configFromHash } from './share.js';
 import { splitExperiment } from './runs/plan.js';
+import { openedActivity } from './tasks/try-this.js';
 
 // How long a lab must stay on screen before its worker starts.
 const ON_SCREEN_MS = 200;
@@ -66,14 +67,26 @@ export const lifecycleMethods = {
   },
 
   // The config a shared link carries for this task (in the page's hash), else the embed code's
-  // `config` attribute, else the view's reading of the task's own attributes.
+  // `config` attribute, else the `activity` attribute's activity's, else the view's reading of
+  // the task's own attributes. The "Try this" panel shows the activity a link or the attribute
+  // names (tasks/try-this.js).
   initialConfig() {
     const shared = configFromHash(this.task);
+    const activity = openedActivity(this);
+    this.tryThis.show(activity);
     if (shared) {
       this.scrollIntoView?.({ block: 'start' });
       return shared;
     }
-    return configFromAttribute(this) ?? this.view.configFromAttributes(this, { opening: true });
+    return configFromAttribute(this) ?? activity?.config ?? this.view.configFromAttributes(this, { opening: true });
+  },
+
+  // After the `activity` attribute changed: that activity's config (unless a `config` attribute
+  // says otherwise), shown in the "Try this" panel.
+  activityConfig() {
+    const activity = openedActivity(this);
+    this.tryThis.show(activity);
+    return configFromAttribute(this) ?? activity?.config ?? this.view.configFromAttributes(this);
   },
 
   // Whether the page's hash carries a shared config for this task (a bad one is reported by the

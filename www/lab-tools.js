@@ -4,6 +4,7 @@
 import { describeCanvases } from './a11y.js';
 import { mountExportControls, namedCanvases } from './export.js';
 import { configFromHash, mountShareControls } from './share.js';
+import { openedActivity } from './tasks/try-this.js';
 
 // How often the canvases' text alternatives are brought up to date while frames arrive.
 const DESCRIBE_MS = 1000;
@@ -23,6 +24,8 @@ export const toolMethods = {
     let shared;
     try {
       shared = configFromHash(this.task);
+      // An activity's link (the "Try this" panel's) names the activity beside its config.
+      this.tryThis.show(openedActivity(this));
     } catch (err) {
       this.showError(err.message);
       return;

@@ -29,6 +29,7 @@ import { plotOf } from './chart.js';
 import { RunsPanel } from './runs/panel.js';
 import { onSchemeChange } from './theme.js';
 import { taskModules } from './tasks/registry.js';
+import { TryThis } from './tasks/try-this.js';
 
 // The host controls, by `data-act`; a view's `static controls` names the ones it uses.
 const CONTROLS = ['train', 'pause', 'step', 'reset', 'greedy', 'speed'];
@@ -141,6 +142,8 @@ export class SnakeLab extends HTMLElement {
     if (badSpeed) this.showError(badSpeed);
     this.viewRoot = $('.view');
     this.mountTools($('.share'));
+    this.tryThis = new TryThis(this);
+    $('.view').before(this.tryThis.element);
     this.stopSchemeWatch = onSchemeChange(this, () => this.redrawInTheme());
     this.idle = true;
     this.started = new Promise((resolve) => { this.onStarted = resolve; });
@@ -233,6 +236,7 @@ export class SnakeLab extends HTMLElement {
       else this.pause();
     }
     if (names.includes('config')) this.rebuild(() => configFromAttribute(this) ?? this.view.configFromAttributes(this));
+    else if (names.includes('activity')) this.rebuild(() => this.activityConfig());
     else if (names.some((n) => this.viewAttributes.includes(n)) || (runsChanged && !badRuns)) this.rebuild(() => this.view.configFromAttributes(this));
   }
 

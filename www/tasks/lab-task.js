@@ -3,7 +3,8 @@
 // commands, is Rust's; this module only paces requests within the time slice, saves and
 // restores, runs a sliced command (the Snake game's leaderboard) in pieces until its time
 // budget is spent, and answers the commands every lab has (`historyCsv`, `forgetSaved`,
-// `savedStatus`).
+// `savedStatus`), and keeps a game played by hand beside the lab (`playStart`, `playMove`:
+// play-env.js, the package's Env).
 //
 // With `store` in the config the lab is saved into IndexedDB every few seconds while it trains,
 // where Rust says a snapshot can be taken, and soon after a command that changes saved state;
@@ -13,6 +14,7 @@ import { Autosave, createSaved, withoutSave } from './autosave.js';
 import { advanceWithin } from './time-slice.js';
 import { recordsToCsv } from './csv.js';
 import { createStudentTask } from './student.js';
+import { HandGame } from './play-env.js';
 
 let created = 0; // labs made by this worker: tells the view a reset took effect (`info.id`)
 
@@ -72,6 +74,12 @@ class LabTask {
         return this.autosave.forget().then(() => null);
       case 'savedStatus':
         return this.autosave.settled();
+      // A game played by hand beside the lab (tasks/play.js), in the package's Env.
+      case 'playStart':
+        return (this.hand ??= new HandGame(this.wasm)).start(args);
+      case 'playMove':
+        if (!this.hand) throw new Error('playMove: no game: run playStart first');
+        return this.hand.move(args);
       default: {
         const spec = this.commands.get(name);
         const result = spec?.sliced ? this.sliced(name, args) : this.lab.command(name, args);

@@ -5,7 +5,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::env::snake::{Death, SnakeConfig};
-use crate::env::snake::{End, GameResult, MapConfig, MapEnv};
+use crate::env::snake::{End, Game, GameResult, MapConfig, MapEnv};
 use crate::error::{Error, Result};
 use crate::lab::snake_game::rollout;
 use crate::planner::snake::SnakePolicy;
@@ -145,6 +145,8 @@ pub struct Leaderboard {
     config: LeaderboardConfig,
     map_env: MapEnv,
     entrants: Vec<Entrant>,
+    /// Rows of games played by hand (a person at the page), one game each.
+    players: Vec<Standing>,
 }
 
 impl Leaderboard {
@@ -152,7 +154,7 @@ impl Leaderboard {
     pub fn new(config: LeaderboardConfig) -> Result<Leaderboard> {
         config.validate()?;
         let map_env = MapEnv::new(&config.map, config.seed)?;
-        Ok(Leaderboard { config, map_env, entrants: Vec::new() })
+        Ok(Leaderboard { config, map_env, entrants: Vec::new(), players: Vec::new() })
     }
 
     /// The settings it was built with.
@@ -204,6 +206,24 @@ impl Leaderboard {
         Ok(())
     }
 
+    /// Enters `name`'s game played by hand: its relative `moves` (0 straight, 1 left, 2 right)
+    /// replayed on game 0's seed, the game every entrant plays first, as one more row (in place
+    /// of an earlier row of that name). A game the moves do not end, or moves past its end, are
+    /// an error naming `moves`; the leaderboard is then unchanged.
+    pub fn add_played(&mut self, name: &str, moves: &[usize]) -> Result<GameResult> {
+        let mut hand = Moves(moves.iter());
+        let result = rollout::play(&mut self.map_env, &mut hand, self.config.seed)?;
+        if hand.0.len() > 0 {
+            let why = format!("the game ended after {} of {} moves", result.steps, moves.len());
+            return Err(Error::config("moves", why));
+        }
+        let note =
+            format!("played by hand: game 1 of {} (seed {})", self.config.games, self.config.seed);
+        self.players.retain(|row| row.name != name);
+        self.players.push(Standing::of(name, &note, &[result]));
+        Ok(result)
+    }
+
     /// Plays until every entrant has played all its games.
     pub fn play_all(&mut self) -> Result<()> {
         self.play(self.config.games)
@@ -213,6 +233,7 @@ impl Leaderboard {
     pub fn standings(&self) -> Vec<Standing> {
         let mut rows: Vec<Standing> =
             self.entrants.iter().map(|e| Standing::of(&e.name, &e.note, &e.results)).collect();
+        rows.extend(self.players.iter().cloned());
         Standing::sort(&mut rows);
         rows
     }
@@ -266,4 +287,14 @@ pub fn markdown(rows: &[Standing], config: &LeaderboardConfig) -> String {
         ));
     }
     out
+}
+
+/// Moves made by hand, as a policy: the next one each turn.
+struct Moves<'a>(std::slice::Iter<'a, usize>);
+
+impl SnakePolicy for Moves<'_> {
+    fn act(&mut self, _game: &Game) -> Result<usize> {
+        let why = "the game is not over when the moves run out";
+        self.0.next().copied().ok_or_else(|| Error::config("moves", why))
+    }
 }

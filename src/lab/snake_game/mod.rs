@@ -473,6 +473,15 @@ impl SnakeGameLab {
         Ok(board.done())
     }
 
+    /// Enters a game played by hand on the running leaderboard (see [`Leaderboard::add_played`]).
+    pub fn leaderboard_add_played(&mut self, name: &str, moves: &[usize]) -> Result<GameResult> {
+        let board = self
+            .leaderboard
+            .as_mut()
+            .ok_or_else(|| Error::config("leaderboard", "call leaderboard_start first"))?;
+        board.add_played(name, moves)
+    }
+
     /// The leaderboard, once one has been started.
     pub fn leaderboard(&self) -> Option<&Leaderboard> {
         self.leaderboard.as_ref()

@@ -8,6 +8,7 @@ import { AGENT_ATTRIBUTE } from '../../attributes.js';
 import { download, el, heat, onFileDrop } from '../ui.js';
 import { canvasTheme } from '../../theme.js';
 import { robotPanel } from '../robot-link/panel.js';
+import { mazePlay } from '../play.js';
 
 const HEADING_ARROWS = ['↑', '→', '↓', '←'];
 const HEADING_NAMES = ['up', 'right', 'down', 'left'];
@@ -94,6 +95,7 @@ export class View {
             el('button', { type: 'button', onclick: () => this.fileInput.click() }, 'Import JSON…'),
             this.fileInput))),
       this.robot.element,
+      (this.play = mazePlay(this)).element,
       el('details', { class: 'settings-box' }, el('summary', {}, 'Settings'), this.form));
     this.lengthChart = new LiveChart(charts, { title: 'Path length per episode (paper Fig. 5.2)', series: ['steps'] });
     this.rewardChart = new LiveChart(charts, { title: 'Cumulative reward per episode (paper Fig. 5.3)', series: ['reward'] });
@@ -207,6 +209,7 @@ export class View {
     const resized = !this.info || info.maze.grid.length !== this.info.maze.grid.length || info.maze.grid[0].length !== this.info.maze.grid[0].length;
     this.info = info;
     this.fillForm(info.config);
+    this.play.setActions(info.actionLabels);
     if (resized) this.sizeCanvas();
     this.buildTable();
   }

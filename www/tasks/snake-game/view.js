@@ -12,6 +12,7 @@ import { download, el, heat, onFileDrop } from '../ui.js';
 import { agentName, agentUrl } from '../student.js';
 import { AGENT_ATTRIBUTE } from '../../attributes.js';
 import { drawBoard, readBoards } from './board.js';
+import { snakePlay } from '../play.js';
 
 // The agents, the learners' titles, the end codes and what DQN may observe come from Rust, with
 // the lab's info (`agents`, `learnerTitles`, `ends`, `dqnFeatures`).
@@ -124,6 +125,7 @@ export class View {
       el('div', { class: 'row' }, el('label', {}, 'games per agent ', this.gamesInput),
         el('label', {}, 'on a ', this.lbSide, ' board (the public records are on 8×8)'), this.lbButton, this.lbProgress, this.lbStatus, this.lbCopy),
       this.lbTable,
+      (this.play = snakePlay(this)).element,
       el('details', { class: 'settings-box' }, el('summary', {}, 'Settings'), this.form));
     // The race boards already play the learners' greedy policies: the element's "watch greedy
     // policy" box has nothing to add here.
@@ -264,6 +266,7 @@ export class View {
     if (info.restoreError) this.lab.error(`The lab saved in this browser could not be continued, so a new one starts: ${info.restoreError}`);
     this.lastEval = null;
     this.leaderboardRun = null;
+    this.lbConfig = null; // a new lab has no table yet
     this.lbTable.replaceChildren();
     this.lbProgress.value = 0;
     this.lbStatus.textContent = '';
@@ -273,6 +276,7 @@ export class View {
     // A student's agent races alone: the boxes keep the lab's racers for when it goes.
     this.setAgents(info.agent ? (this.agentOrder ?? info.defaults.racers) : info.racers);
     this.setFeatureOptions(info.dqnFeatures);
+    this.play.setActions(info.actionLabels);
     this.fillForm(info.config);
     const board = info.config.map.board;
     if (board) this.lbSide.value = String(board.rows);
@@ -465,9 +469,11 @@ export class View {
     const t0 = performance.now();
     const side = Number(this.lbSide.value);
     try {
-      const { map } = this.config();
-      const config = { games, seed: 0, map: { board: { ...map.board, rows: side, cols: side } } };
+      const config = this.leaderboardConfig();
       let view = await this.lab.command('leaderboardStart', { config });
+      this.lbConfig = JSON.stringify(config);
+      // A game played by hand on these settings enters the new table too.
+      if (this.player?.config === this.lbConfig) view = await this.lab.command('leaderboardPlayer', { moves: this.player.moves });
       this.lbStatus.textContent = `${side}×${side}, ${games} games each: starting…`;
       while (!view.done && this.leaderboardRun === run) {
         view = await this.lab.command('leaderboardPlay', { sliceMs: 40 }, { keepError: true });
@@ -488,6 +494,23 @@ export class View {
         this.leaderboardRun = null;
       }
     }
+  }
+
+  // What the leaderboard plays: the games and board side of its controls, seeds from 0.
+  leaderboardConfig() {
+    const side = Number(this.lbSide.value);
+    const { map } = this.config();
+    return { games: Number(this.gamesInput.value), seed: 0, map: { board: { ...map.board, rows: side, cols: side } } };
+  }
+
+  // A game played by hand (play.js) on the leaderboard `config`: Rust replays its `moves` on the
+  // leaderboard's first game and ranks it as "you"; with no table on those settings yet, one is
+  // run (the row is entered as it starts).
+  async enterPlayer(config, moves) {
+    this.player = { config: JSON.stringify(config), moves };
+    if (this.lbConfig !== this.player.config) return this.runLeaderboard();
+    const view = await this.lab.command('leaderboardPlayer', { moves }).catch(() => null);
+    if (view) this.drawLeaderboard(view);
   }
 
   drawLeaderboard(view) {

@@ -14,7 +14,7 @@ use super::{
 };
 use crate::env::registry::render::{SNAKE_GAME_BOARD_HEADER_FIELDS, record_json};
 use crate::env::snake::{ACTION_LABELS, End, Features};
-use crate::error::{Result, config_from_value};
+use crate::error::{Error, Result, config_from_value};
 use crate::export::c_mlp::CChoice;
 use crate::lab::layouts::{
     SNAKE_GAME_EVALUATION_FIELDS as EVALUATION_FIELDS, SNAKE_GAME_HISTORY_FIELDS as HISTORY_FIELDS,
@@ -126,6 +126,11 @@ const COMMANDS: &[CommandSpec] = &[
         &[ArgSpec { name: "games", kind: ArgKind::Count { max: MAX_TICKS, default: Some(1) } }],
     )
     .in_slices(),
+    // A game played by hand, its moves as digits (0 straight, 1 left, 2 right).
+    CommandSpec::new(
+        "leaderboardPlayer",
+        &[ArgSpec { name: "moves", kind: ArgKind::Text { max_chars: MAX_TICKS } }],
+    ),
     CommandSpec::new("exportJson", &[LEARNER]),
     CommandSpec::new("exportC", &[LEARNER, ArgSpec { name: "choice", kind: ArgKind::Object }]),
     CommandSpec::new("exportOnnx", &[LEARNER]),
@@ -364,6 +369,14 @@ impl PageLab for SnakeGamePage {
             }
             "leaderboardPlay" => {
                 let done = self.lab.leaderboard_play(args.count("games")?)?;
+                self.leaderboard_view(done)
+            }
+            "leaderboardPlayer" => {
+                let digit = |c: char| c.to_digit(3).map(|d| d as usize);
+                let moves: Option<Vec<usize>> = args.text("moves")?.chars().map(digit).collect();
+                let moves = moves.ok_or_else(|| Error::config("moves", "must be digits 0-2"))?;
+                self.lab.leaderboard_add_played("you", &moves)?;
+                let done = self.lab.leaderboard().is_some_and(|b| b.done());
                 self.leaderboard_view(done)
             }
             "exportJson" => json(&self.lab.learner(self.learner(args)?)?.export_json()),
