@@ -37,6 +37,8 @@ const labState = (page) => page.evaluate(() => {
 
 const builtWith = (page, want) => waitUntil('the lab is built with the activity', async () => {
   const s = await labState(page);
+  // A refused config is shown on the lab's error line: fail at once, with it.
+  if (s.error) throw new Error(`the lab shows an error: ${s.error}`);
   return s.config && sets(s.config, want) && s;
 }, { timeout: 60000 });
 

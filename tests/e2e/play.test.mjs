@@ -120,7 +120,8 @@ test('a keyboard drive to the maze goal shows its steps beside the learner\'s ro
   let moves = 0;
   for (const [r, c] of route.slice(1)) {
     const want = DELTAS.findIndex(([dr, dc]) => p.row + dr === r && p.col + dc === c);
-    while (p.heading !== want) {
+    for (let turns = 0; p.heading !== want; turns++) {
+      assert.ok(turns < 2, `the arrow keys turn the robot the wrong way (heading ${p.heading}, want ${want})`);
       await press(page, (want - p.heading + 4) % 4 === 3 ? 'ArrowLeft' : 'ArrowRight');
       moves++;
       p = await pose();

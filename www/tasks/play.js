@@ -97,7 +97,7 @@ export function mazePlay(view) {
       trail.push([pose.row, pose.col]);
       drawMaze(view, canvas, trail, pose);
     },
-    progress: (state) => `${state.steps} steps`,
+    progress: (state) => `${state.steps} step${state.steps === 1 ? '' : 's'}`,
     async ended(state, moves, line) {
       const shortest = view.info.shortest;
       const greedy = view.frame?.lastGreedy;
