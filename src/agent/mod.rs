@@ -7,6 +7,7 @@ pub mod crossq;
 pub mod dqn;
 pub mod nstep;
 pub mod q_table;
+pub mod q_update;
 pub mod replay;
 pub mod sac;
 

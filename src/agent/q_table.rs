@@ -2,6 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::agent::q_update::{LastStep, QUpdate};
 use crate::agent::{Agent, EpisodeStats, Transition};
 use crate::env::tabular::{ModelCursor, TabularModel};
 use crate::error::{Error, Result, check_range};
@@ -241,6 +242,11 @@ pub struct QLearning {
     /// ε for the running episode, cached: `act` runs every step and `pow` is not cheap.
     epsilon: f64,
     updates: u64,
+    /// The newest choice's ε (0 when it could not explore) and whether it explored, for the
+    /// update that follows it.
+    chose: (f64, bool),
+    /// The newest update's figures (not saved: a restored learner has none until it learns).
+    last: Option<LastStep>,
 }
 
 impl QLearning {
@@ -255,7 +261,23 @@ impl QLearning {
         config.validate()?;
         let table = QTable::new(states, actions, config.initial_value)?;
         let epsilon = config.epsilon.at(0);
-        Ok(QLearning { config, table, rng: Rng::seed(seed), episodes_done: 0, epsilon, updates: 0 })
+        Ok(QLearning {
+            config,
+            table,
+            rng: Rng::seed(seed),
+            episodes_done: 0,
+            epsilon,
+            updates: 0,
+            chose: (0.0, false),
+            last: None,
+        })
+    }
+
+    /// What the newest update did, with its numbers (`None` before the first, and after a
+    /// table is loaded or restored).
+    pub fn last_update(&self) -> Option<QUpdate> {
+        let (alpha, gamma) = (self.config.learning_rate, self.config.discount);
+        self.last.map(|step| step.explain(&self.table, alpha, gamma))
     }
 
     /// The learned table.
@@ -323,6 +345,7 @@ impl QLearning {
             });
         }
         self.table = table;
+        self.last = None;
         Ok(())
     }
 
@@ -344,7 +367,9 @@ impl QLearning {
     #[inline(always)]
     fn choose<const A: usize>(&mut self, state: usize, explore: bool) -> usize {
         let actions = if A == 0 { self.table.actions } else { A };
-        if explore && self.rng.chance(self.epsilon) {
+        let explored = explore && self.rng.chance(self.epsilon);
+        self.chose = (if explore { self.epsilon } else { 0.0 }, explored);
+        if explored {
             return self.rng.below(actions);
         }
         let row = &self.table.values[state * actions..(state + 1) * actions];
@@ -378,15 +403,31 @@ impl QLearning {
         terminated: bool,
     ) {
         let actions = if A == 0 { self.table.actions } else { A };
-        let target = if terminated {
-            reward
+        let (target, max_next) = if terminated {
+            (reward, 0.0)
         } else {
             let row = &self.table.values[next_state * actions..(next_state + 1) * actions];
-            reward + self.config.discount * row_max(row)
+            let max_next = row_max(row);
+            (reward + self.config.discount * max_next, max_next)
         };
         let q = &mut self.table.values[state * actions + action];
-        *q += self.config.learning_rate * (target - *q);
+        let old = *q;
+        *q += self.config.learning_rate * (target - old);
         self.updates += 1;
+        let (epsilon, explored) = self.chose;
+        self.last = Some(LastStep {
+            state,
+            action,
+            reward,
+            next_state,
+            terminated,
+            old,
+            max_next,
+            target,
+            epsilon,
+            explored,
+            update: self.updates,
+        });
     }
 
     /// Runs up to `run.steps` steps on a compiled model from `cursor`, in the same act → step →

@@ -431,6 +431,11 @@ impl SnakeGameLab {
         rows
     }
 
+    /// What the tabular learner's newest update did, with its numbers (`None` before its first).
+    pub fn tabular_last_update(&self) -> Option<crate::agent::q_update::QUpdate> {
+        self.tabular.agent.last_update()
+    }
+
     /// The learner's Q-values for the state on its (first) race board; `None` when it does not
     /// race.
     pub fn q_view(&mut self, kind: LearnerKind) -> Result<Option<QView>> {

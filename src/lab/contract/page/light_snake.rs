@@ -273,6 +273,8 @@ impl PageLab for LightSnakePage {
             .with_json("reward", &self.lab.reward_preset().name())
             .with_json("frozen", &self.frozen)
             .with_json("mode", &mode)
+            // The newest update with its numbers, for the page's explanation of a decision.
+            .with_json("explain", &self.lab.agent().last_update())
             .with_json("events", &events);
         self.sent = self.lab.history().len();
         // The graphs (two 36×36 count matrices) only when a count changed.

@@ -232,6 +232,8 @@ impl PageLab for MazePage {
             .with("qTable", FrameValue::F64(self.lab.table().values.clone()))
             .with("history", FrameValue::F64(history))
             .with_json("lastGreedy", &self.last_greedy)
+            // The newest update with its numbers, for the page's explanation of a step.
+            .with_json("explain", &self.lab.agent().last_update())
             .with_json("events", &fresh(events, self.restored_through))
     }
 

@@ -254,7 +254,7 @@ impl SnakeGamePage {
             .iter()
             .flat_map(snake_evaluation_row)
             .collect();
-        let frame = Frame::default()
+        let mut frame = Frame::default()
             .with("history", FrameValue::F64(rows))
             .with("evals", FrameValue::F64(evals))
             .with_json("episodes", &history.total())
@@ -267,6 +267,10 @@ impl SnakeGamePage {
             )
             // How long it has trained and on what, as the leaderboard's note says it.
             .with_json("note", &learner.training_note());
+        if kind == LearnerKind::TabularQ {
+            // The table's newest update with its numbers, for the page's explanation.
+            frame = frame.with_json("explain", &self.lab.tabular_last_update());
+        }
         self.sent[i] = Sent {
             episodes: history.total(),
             evaluations: evaluations.len(),
