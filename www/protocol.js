@@ -170,6 +170,8 @@
  * @property {() => void} pause stops it
  * @property {(message: string) => void} error shows a message on the error line
  * @property {(text: string) => void} status sets the header's status text
+ * @property {(text: string) => void} announce says a sentence through the element's live region
+ *   (a11y.js's Announcer: at most one every few seconds), without showing it in the status line
  */
 
 /**

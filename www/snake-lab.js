@@ -136,6 +136,7 @@ export class SnakeLab extends HTMLElement {
       pause: () => this.pause(),
       error: (message) => this.showError(message),
       status: (text) => this.status(text),
+      announce: (text) => this.announcer.say(text),
     });
     // A bad `speed` is shown now and again once the lab is built (a build clears the line).
     this.badSpeed = badSpeed;

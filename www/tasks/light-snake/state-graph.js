@@ -127,12 +127,18 @@ export class StateGraphs {
     // Label the heaviest edges only, so the counts stay readable.
     const labelled = new Set(edges.slice().sort((x, y) => y[2] - x[2]).slice(0, 24));
     const labels = [];
+    // The explained update's transition (tasks/explain.js), in the running arena's graph.
+    const lit = current >= 0 ? this.view.explain?.transition : null;
     for (const edge of edges) {
       const [a, b, c] = edge;
       const t = Math.sqrt(c / maxCount);
       ctx.strokeStyle = `rgba(47, 111, 223, ${0.25 + 0.65 * t})`;
       ctx.fillStyle = ctx.strokeStyle;
       ctx.lineWidth = 0.8 + 3.5 * t;
+      if (lit && a === lit[0] && b === lit[1]) {
+        ctx.strokeStyle = ctx.fillStyle = '#e0902b';
+        ctx.lineWidth = 5;
+      }
       const [ax, ay] = pos(a);
       if (a === b) {
         const r = radius(a);

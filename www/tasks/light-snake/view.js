@@ -21,6 +21,7 @@ import { readPose, StateSpace } from './scene.js';
 import { deg, signed } from './canvas.js';
 import { StateGraphs } from './state-graph.js';
 import { robotPanel } from '../robot-link/panel.js';
+import { EXPLAIN_ATTRIBUTE, ExplainPanel } from '../explain.js';
 
 const REAL_TIME = 1 / STEP_SECONDS; // clock steps per second
 const REWARDS = { circle: 'circle-the-light', approach: 'approach-the-light' };
@@ -29,7 +30,7 @@ const REWARDS = { circle: 'circle-the-light', approach: 'approach-the-light' };
 const FORM_ATTRIBUTES = { seed: 'seed', alpha: 'learning_rate', gamma: 'discount', epsilon: 'epsilon', 'trial-seconds': 'trial_seconds', arena: 'arena' };
 
 export class View {
-  static attributes = [...Object.keys(FORM_ATTRIBUTES), 'reward', AGENT_ATTRIBUTE];
+  static attributes = [...Object.keys(FORM_ATTRIBUTES), 'reward', AGENT_ATTRIBUTE, EXPLAIN_ATTRIBUTE];
   static title = 'Light-seeking passive snake — six links, two wires, Q-learning, after the paper on a light-seeking snake robot with abstracted state-action spaces';
 
   static clock = {
@@ -89,6 +90,18 @@ export class View {
     this.stateGraphs = new StateGraphs(this.graphCanvases, graphCaptions, distanceEl);
     const charts = el('div', { class: 'charts' });
     this.robot = robotPanel(this, 'light-snake');
+    // The newest decision's update with its numbers, while paused: its table cell outlined and
+    // its transition drawn in the state graph.
+    this.explain = new ExplainPanel({
+      labels: { state: (s) => this.states?.name(s) ?? String(s), action: (a) => this.info?.actionLabels[a] ?? String(a) },
+      announce: (text) => lab.announce?.(text),
+      onChange: () => {
+        if (!this.frame || !this.info) return;
+        this.tableKey = null;
+        this.updateTable();
+        if (this.graphs) this.stateGraphs.draw(this);
+      },
+    });
 
     root.append(
       el('div', { class: 'columns' },
@@ -105,7 +118,7 @@ export class View {
           el('h3', {}, 'Q-table ', el('small', {}, '★ greedy · red high, blue low')),
           el('p', { class: 'legend' }, el('span', { class: 'swatch reward' }), 'rewarded state ',
             el('span', { class: 'swatch penalty' }), 'penalty, trial ends'),
-          this.tableEl)),
+          this.explain.element, this.tableEl)),
       el('h3', {}, 'State-transition graphs ',
         el('small', {}, 'nodes: visited states (area ∝ visits) · arrows: transitions, labelled with counts (paper Figs. 11–12)')),
       el('div', { class: 'graphs' },
@@ -172,7 +185,12 @@ export class View {
       this.setRewardInput(REWARDS[wanted] ?? wanted);
       if (this.reward() !== (REWARDS[wanted] ?? wanted)) throw new Error(`unknown reward '${wanted}' (known: circle, approach)`);
     }
+    if (opening || host.hasAttribute(EXPLAIN_ATTRIBUTE)) this.explain.enabled = host.hasAttribute(EXPLAIN_ATTRIBUTE);
     return { ...this.config(), restore: opening };
+  }
+
+  onRunning(running) {
+    this.explain.setRunning(running);
   }
 
   // The form as a LightSnakeLabConfig: a blank field is left out (the lab's default), a
@@ -287,6 +305,8 @@ export class View {
     this.arena.draw({ frame, info: this.info, states: this.states, scene: this.scene, trials: this.trials });
     this.updateTable();
     this.updateStats();
+    // After the status line, so the live region says the explanation rather than the count.
+    this.explain.show(frame.explain);
     if (this.graphsChanged) {
       this.graphsChanged = false;
       this.stateGraphs.draw(this);
@@ -322,7 +342,8 @@ export class View {
     const preset = this.frame.reward;
     const actions = this.info.shape[1];
     const kind = (s) => this.states.kind(preset, s);
-    const key = `${preset}|${current}|${q.join(',')}`;
+    const explained = this.explain.cell;
+    const key = `${preset}|${current}|${explained?.state},${explained?.action}|${q.join(',')}`;
     if (key === this.tableKey) return;
     this.tableKey = key;
     let scale = 0;
@@ -341,6 +362,7 @@ export class View {
         td.textContent = `${v.toFixed(1)}${isBest ? ' ★' : ''}`;
         td.style.background = heat(v, scale);
         td.classList.toggle('best', isBest);
+        td.classList.toggle('explained', explained?.state === s && explained?.action === a);
       });
     });
   }

@@ -9,6 +9,7 @@ import { download, el, heat, onFileDrop } from '../ui.js';
 import { canvasTheme } from '../../theme.js';
 import { robotPanel } from '../robot-link/panel.js';
 import { mazePlay } from '../play.js';
+import { EXPLAIN_ATTRIBUTE, ExplainPanel } from '../explain.js';
 
 const HEADING_ARROWS = ['↑', '→', '↓', '←'];
 const HEADING_NAMES = ['up', 'right', 'down', 'left'];
@@ -23,7 +24,7 @@ const FORM_ATTRIBUTES = {
 
 export class View {
   // `max_steps`: the deprecated spelling of `max-steps`, known so that it warns only as deprecated.
-  static attributes = [...Object.keys(FORM_ATTRIBUTES), 'max_steps', 'preset', AGENT_ATTRIBUTE];
+  static attributes = [...Object.keys(FORM_ATTRIBUTES), 'max_steps', 'preset', AGENT_ATTRIBUTE, EXPLAIN_ATTRIBUTE];
   static title = 'Maze robot — three distance sensors, tabular Q-learning, from the maze-robot project report (Giri, Manandhar, Pokhrel, Nepal)';
 
   constructor(root, lab) {
@@ -81,6 +82,12 @@ export class View {
     this.fileInput.onchange = () => this.fileInput.files[0] && this.importFile(this.fileInput.files[0]);
     const charts = el('div', { class: 'charts' });
     this.robot = robotPanel(this, 'maze');
+    // The newest update with its numbers, while paused (the table's cell it changed outlined).
+    this.explain = new ExplainPanel({
+      labels: { state: (s) => this.stateLabel(s), action: (a) => this.info?.actionLabels[a] ?? String(a) },
+      announce: (text) => lab.announce?.(text),
+      onChange: () => this.frame && this.info && this.updateTable(),
+    });
     root.append(
       el('div', { class: 'columns' },
         el('div', { class: 'col' }, this.canvas, this.cursorLive,
@@ -88,7 +95,7 @@ export class View {
             el('button', { type: 'button', title: 'the greedy table drives a rapier2d robot with three ray-cast range sensors (30 cm)', onclick: () => this.deploy() }, 'Deploy on the physics robot')),
           this.stats, this.savedRun.element, this.deployStats),
         el('div', { class: 'col' }, charts,
-          el('h3', {}, 'Q-table ', el('small', {}, '★ = greedy action; red high, blue low')), this.tableEl,
+          el('h3', {}, 'Q-table ', el('small', {}, '★ = greedy action; red high, blue low')), this.tableEl, this.explain.element,
           el('div', { class: 'row' },
             el('button', { type: 'button', onclick: () => this.exportJson() }, 'Export JSON'),
             el('button', { type: 'button', onclick: () => this.exportC() }, 'Export C header (Arduino)'),
@@ -147,6 +154,7 @@ export class View {
       if (host.hasAttribute(attr)) f[name].value = host.getAttribute(attr);
     }
     if (host.getAttribute('preset') === 'paper-explore-first') this.preset(1.0);
+    if (opening || host.hasAttribute(EXPLAIN_ATTRIBUTE)) this.explain.enabled = host.hasAttribute(EXPLAIN_ATTRIBUTE);
     this.agent = agentUrl(host); // the student's own agent, if any
     return { ...this.config(), restore: opening };
   }
@@ -235,12 +243,26 @@ export class View {
     this.drawMaze();
     this.updateTable();
     this.updateStats();
+    // After the status line, so the live region says the explanation rather than the episode.
+    this.explain.show(frame.explain);
+  }
+
+  onRunning(running) {
+    this.explain.setRunning(running);
+  }
+
+  // A state as the table's rows name it: the sensor bits (left, right, front), or cell and heading.
+  stateLabel(state) {
+    if (this.info.config.env.encoding === 'sensors') return state.toString(2).padStart(3, '0');
+    const cols = this.info.maze.grid[0].length;
+    const cell = Math.floor(state / 4);
+    return `(${Math.floor(cell / cols)},${cell % cols}) ${HEADING_ARROWS[state % 4]}`;
   }
 
   stateLabels() {
     const [states] = this.info.shape;
     if (this.info.config.env.encoding === 'sensors') {
-      return Array.from({ length: states }, (_, s) => ({ state: s, label: `${s.toString(2).padStart(3, '0')}` }));
+      return Array.from({ length: states }, (_, s) => ({ state: s, label: this.stateLabel(s) }));
     }
     // Position states: show the four headings of the robot's current cell.
     const [row, col] = this.pose ? [this.pose.row, this.pose.col] : this.info.maze.start;
@@ -270,6 +292,7 @@ export class View {
     let scale = 0;
     for (const v of q) scale = Math.max(scale, Math.abs(v));
     const current = this.currentState();
+    const explained = this.explain.cell;
     rows.forEach(({ state, label }, i) => {
       const tr = body.rows[i];
       tr.classList.toggle('current', state === current);
@@ -285,6 +308,7 @@ export class View {
         td.textContent = `${v.toFixed(2)}${a === best ? ' ★' : ''}`;
         td.style.background = heat(v, scale);
         td.classList.toggle('best', a === best);
+        td.classList.toggle('explained', explained?.state === state && explained?.action === a);
       }
     });
   }

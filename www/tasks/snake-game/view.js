@@ -13,6 +13,7 @@ import { agentName, agentUrl } from '../student.js';
 import { AGENT_ATTRIBUTE } from '../../attributes.js';
 import { drawBoard, readBoards } from './board.js';
 import { snakePlay } from '../play.js';
+import { EXPLAIN_ATTRIBUTE, ExplainPanel } from '../explain.js';
 
 // The agents, the learners' titles, the end codes and what DQN may observe come from Rust, with
 // the lab's info (`agents`, `learnerTitles`, `ends`, `dqnFeatures`).
@@ -28,7 +29,7 @@ const signed = (v) => `${v < 0 ? '−' : ''}${Math.abs(v).toFixed(2)}`;
 const LEARNING_ATTRIBUTES = { alpha: 'learning_rate', gamma: 'discount', epsilon: 'eps_start', 'epsilon-decay': 'eps_decay' };
 
 export class View {
-  static attributes = ['board-size', 'seed', 'agents', 'games', 'race-speed', 'map', AGENT_ATTRIBUTE, ...Object.keys(LEARNING_ATTRIBUTES)];
+  static attributes = ['board-size', 'seed', 'agents', 'games', 'race-speed', 'map', AGENT_ATTRIBUTE, EXPLAIN_ATTRIBUTE, ...Object.keys(LEARNING_ATTRIBUTES)];
   static title = 'Snake game — Q-learning, DQN and path-finding planners racing, from the project report “Autonomous Agent Using Reinforcement Learning” (Giri et al.)';
 
   // Training pace, in learner steps.
@@ -102,6 +103,13 @@ export class View {
     this.lbTable = el('table', { class: 'leaderboard' });
     this.lbCopy = el('button', { type: 'button', hidden: '', onclick: () => navigator.clipboard?.writeText(this.lbMarkdown ?? '') }, 'Copy as markdown');
 
+    // The tabular learner's newest training update with its numbers, while paused (its cell
+    // outlined when the race board shows the same state).
+    this.explain = new ExplainPanel({
+      labels: { state: (s) => s.toString(2).padStart(11, '0'), action: (a) => this.info?.actionLabels[a] ?? String(a) },
+      announce: (text) => lab.announce?.(text),
+      onChange: () => this.frame && this.info && this.drawQ(),
+    });
     root.append(
       el('h3', {}, 'Race ', el('small', {}, 'every agent plays the same seed at once; a new round (seed + 1) starts when all have ended')),
       el('div', { class: 'row' }, this.raceButton, el('label', {}, 'race speed ', this.raceSpeed),
@@ -113,7 +121,7 @@ export class View {
           this.chartsEl, this.savedRun.element),
         el('div', { class: 'col q-col' },
           el('h3', {}, 'Tabular Q-values now ', el('small', {}, 'on its race board; ★ greedy')),
-          this.qEl,
+          this.qEl, this.explain.element,
           el('div', { class: 'row' },
             el('button', { type: 'button', onclick: () => this.exportJson() }, 'Export table JSON'),
             el('button', { type: 'button', onclick: () => this.exportPolicy('exportC', 'tabular-q', 'snake_q_table.h') }, 'Export table C'),
@@ -174,6 +182,7 @@ export class View {
       const i = RACE_SPEEDS.findIndex(([, v]) => v >= wanted);
       this.raceSpeed.value = String(i < 0 ? RACE_SPEEDS.length - 1 : i);
     }
+    if (opening || host.hasAttribute(EXPLAIN_ATTRIBUTE)) this.explain.enabled = host.hasAttribute(EXPLAIN_ATTRIBUTE);
     // The race plays from the start unless race-speed="0".
     this.raceAutoplay = attr('race-speed') !== '0';
     return { ...this.config(), restore: opening };
@@ -349,6 +358,12 @@ export class View {
     this.drawBoards();
     this.drawQ();
     this.updateStats();
+    // After the status line, so the live region says the explanation rather than the count.
+    this.explain.show(frame.learners['tabular-q']?.explain);
+  }
+
+  onRunning(running) {
+    this.explain.setRunning(running);
   }
 
   // The boards again, in the palette of a new colour scheme (the element's redrawInTheme).
@@ -397,12 +412,14 @@ export class View {
     const food = ['left', 'right', 'up', 'down'].filter((_, i) => bit(7 + i));
     const labels = this.info.actionLabels;
     const scale = Math.max(...values.map(Math.abs), 1e-9);
+    const explained = this.explain.cell;
     const table = el('table', { class: 'qtable snake-q' },
       el('thead', {}, el('tr', {}, ...labels.map((l) => el('th', {}, l)))),
       el('tbody', {}, el('tr', {}, ...values.map((v, a) => {
         const td = el('td', {}, `${signed(v)}${a === greedy ? ' ★' : ''}`);
         td.style.background = heat(v, scale);
         if (a === greedy) td.className = 'best';
+        if (!this.info.agent && explained?.state === state && explained.action === a) td.classList.add('explained');
         return td;
       }))));
     const bits = state.toString(2).padStart(11, '0');
