@@ -6,7 +6,7 @@ use serde_json::Value;
 use snakelab::agent::q_table::{QLearning, QLearningConfig};
 use snakelab::agent::q_update::QUpdate;
 use snakelab::agent::{Agent, Transition};
-use snakelab::lab::page::{FrameValue, Pace, PageTask};
+use snakelab::lab::page::{Arg, Args, FrameValue, Pace, PageTask};
 
 /// Checks `u` against the table before (`before`) and after (`after`) the update it explains.
 fn check_update(u: &QUpdate, before: &[f64], after: &[f64], actions: usize, cfg: &QLearningConfig) {
@@ -151,19 +151,31 @@ fn the_light_snake_page_explains_each_decision_by_its_table() {
     check_page(PageTask::LightSnake, serde_json::json!({"seed": 2}), 3, 6_000);
 }
 
+/// The Snake game's tabular table, through the page's `exportJson` (its policy file).
+fn snake_table(page: &mut Box<dyn snakelab::lab::page::PageLab>) -> Vec<f64> {
+    let args = Args(vec![("learner", Arg::OptionalText(Some("tabular-q".into())))]);
+    let text: String = serde_json::from_str(&page.command("exportJson", &args).unwrap()).unwrap();
+    let file: Value = serde_json::from_str(&text).unwrap();
+    file["data"]["values"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect()
+}
+
 #[test]
 fn the_snake_games_tabular_learner_explains_its_update() {
     let mut page = PageTask::SnakeGame.build(serde_json::json!({"seed": 1})).unwrap();
-    page.advance(50, Pace::Train).unwrap();
-    let frame = page.frame();
-    let Some(FrameValue::Record(learners)) = frame.get("learners") else { panic!("no learners") };
-    let Some(FrameValue::Record(tabular)) = learners.get("tabular-q") else { panic!("no table") };
-    let u = explain_of(&frame_json(tabular.get("explain")));
-    assert!(u.update > 0);
-    assert_eq!(u.new, u.old + u.alpha * (u.target - u.old));
-    assert_eq!(u.td_error, u.target - u.old);
-    match u.max_next {
-        Some(m) => assert_eq!(u.target, u.reward + u.gamma * m),
-        None => assert!(u.terminated && u.target == u.reward),
+    let (mut before, mut last, mut moved) = (snake_table(&mut page), 0, 0);
+    for _ in 0..3_000 {
+        page.advance(1, Pace::Train).unwrap();
+        let frame = page.frame();
+        let Some(FrameValue::Record(learners)) = frame.get("learners") else { panic!("no learners") };
+        let Some(FrameValue::Record(tabular)) = learners.get("tabular-q") else { panic!("no table") };
+        let after = snake_table(&mut page);
+        let u = explain_of(&frame_json(tabular.get("explain")));
+        if u.update == last + 1 {
+            let cfg = QLearningConfig { learning_rate: u.alpha, discount: u.gamma, ..Default::default() };
+            check_update(&u, &before, &after, 3, &cfg);
+            moved += (u.new != u.old) as usize;
+        }
+        (before, last) = (after, u.update);
     }
+    assert!(moved > 10, "updates that moved a value: {moved}");
 }
