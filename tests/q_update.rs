@@ -49,10 +49,20 @@ fn every_update_explains_itself_with_the_tables_numbers() {
         let terminated = next == 4;
         let reward = if terminated { 10.0 } else { -1.0 };
         let before = q.table().values.clone();
-        let t = Transition { obs: &state, action: &action, reward, next_obs: &next, terminated, truncated: false };
+        let t = Transition {
+            obs: &state,
+            action: &action,
+            reward,
+            next_obs: &next,
+            terminated,
+            truncated: false,
+        };
         q.observe(&t).unwrap();
         let u = q.last_update().expect("an update was made");
-        assert_eq!((u.update, u.state, u.action, u.next_state, u.reward), (n, state, action, next, reward));
+        assert_eq!(
+            (u.update, u.state, u.action, u.next_state, u.reward),
+            (n, state, action, next, reward)
+        );
         assert_eq!(u.epsilon, q.epsilon(), "the episode's ε");
         check_update(&u, &before, &q.table().values, 2, &cfg);
         explored += u.explored as usize;
@@ -64,7 +74,10 @@ fn every_update_explains_itself_with_the_tables_numbers() {
             state = next;
         }
     }
-    assert!(explored > 0 && terminals > 10, "both kinds seen: {explored} explored, {terminals} ends");
+    assert!(
+        explored > 0 && terminals > 10,
+        "both kinds seen: {explored} explored, {terminals} ends"
+    );
     // A loaded table has no update of its own to explain.
     q.set_table(q.table().clone()).unwrap();
     assert_eq!(q.last_update(), None);
@@ -166,12 +179,17 @@ fn the_snake_games_tabular_learner_explains_its_update() {
     for _ in 0..3_000 {
         page.advance(1, Pace::Train).unwrap();
         let frame = page.frame();
-        let Some(FrameValue::Record(learners)) = frame.get("learners") else { panic!("no learners") };
-        let Some(FrameValue::Record(tabular)) = learners.get("tabular-q") else { panic!("no table") };
+        let Some(FrameValue::Record(learners)) = frame.get("learners") else {
+            panic!("no learners")
+        };
+        let Some(FrameValue::Record(tabular)) = learners.get("tabular-q") else {
+            panic!("no table")
+        };
         let after = snake_table(&mut page);
         let u = explain_of(&frame_json(tabular.get("explain")));
         if u.update == last + 1 {
-            let cfg = QLearningConfig { learning_rate: u.alpha, discount: u.gamma, ..Default::default() };
+            let cfg =
+                QLearningConfig { learning_rate: u.alpha, discount: u.gamma, ..Default::default() };
             check_update(&u, &before, &after, 3, &cfg);
             moved += (u.new != u.old) as usize;
         }
