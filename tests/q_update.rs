@@ -64,6 +64,8 @@ fn every_update_explains_itself_with_the_tables_numbers() {
             (n, state, action, next, reward)
         );
         assert_eq!(u.epsilon, q.epsilon(), "the episode's ε");
+        let sent: Value = serde_json::from_str(&q.last_update_json()).unwrap();
+        assert_eq!(explain_of(&sent), u, "the page's JSON reads back to the same numbers");
         check_update(&u, &before, &q.table().values, 2, &cfg);
         explored += u.explored as usize;
         if terminated {

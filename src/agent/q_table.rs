@@ -280,6 +280,11 @@ impl QLearning {
         self.last.map(|step| step.explain(&self.table, alpha, gamma))
     }
 
+    /// [`QLearning::last_update`] as the page's frames carry it ([`QUpdate::json`]).
+    pub fn last_update_json(&self) -> String {
+        QUpdate::json(self.last_update().as_ref())
+    }
+
     /// The learned table.
     pub fn table(&self) -> &QTable {
         &self.table

@@ -2,8 +2,6 @@
 //! (`Q(s, a) ← Q + α (r + γ max Q(s′, ·) − Q)`) from the learner's own figures rather than
 //! computing them again.
 
-use serde::Serialize;
-
 use super::q_table::QTable;
 
 /// The raw figures [`super::q_table::QLearning`] keeps of its newest update: a few stores per
@@ -31,9 +29,8 @@ pub(crate) struct LastStep {
 
 /// One Q-learning update with its numbers: `new = old + alpha · (target − old)`, where `target`
 /// is `reward` at a terminal state and `reward + gamma · max_next` otherwise, and how the action
-/// was chosen (ε-greedy).
-#[derive(Clone, Debug, PartialEq, Serialize)]
-#[serde(rename_all = "camelCase")]
+/// was chosen (ε-greedy). [`QUpdate::json`] writes it for the page.
+#[derive(Clone, Debug, PartialEq)]
 pub struct QUpdate {
     /// The update's number: 1 for the learner's first.
     pub update: u64,
@@ -72,17 +69,52 @@ pub struct QUpdate {
     pub probability: f64,
 }
 
+impl QUpdate {
+    /// The update as a JSON object, its fields in camelCase (`nextState`, `maxNext`: `null` at a
+    /// terminal `s′`, `tdError`); `null` for none. Written by `format!` rather than a serde
+    /// derive: the wasm package is held to a size limit (BENCHMARKS.md "Package size") and this
+    /// is a fifth of the code. The numbers are finite (the table's are), and `{}` writes each
+    /// in the shortest form that reads back to the same `f64`, which is valid JSON.
+    pub fn json(update: Option<&QUpdate>) -> String {
+        let Some(u) = update else { return "null".into() };
+        let max_next = u.max_next.map_or_else(|| "null".into(), |m| m.to_string());
+        format!(
+            "{{\"update\":{},\"state\":{},\"action\":{},\"reward\":{},\"nextState\":{},\
+             \"terminated\":{},\"old\":{},\"maxNext\":{max_next},\"alpha\":{},\"gamma\":{},\
+             \"target\":{},\"tdError\":{},\"new\":{},\"epsilon\":{},\"explored\":{},\
+             \"greedy\":{},\"probability\":{}}}",
+            u.update,
+            u.state,
+            u.action,
+            u.reward,
+            u.next_state,
+            u.terminated,
+            u.old,
+            u.alpha,
+            u.gamma,
+            u.target,
+            u.td_error,
+            u.new,
+            u.epsilon,
+            u.explored,
+            u.greedy,
+            u.probability
+        )
+    }
+}
+
 impl LastStep {
     /// The update explained against `table`, the learner's table right after it (the row of `s`
     /// differs from what the choice saw only in `a`, which held `old`).
     pub(crate) fn explain(&self, table: &QTable, alpha: f64, gamma: f64) -> QUpdate {
-        let mut row = table.row(self.state).to_vec();
-        let new = row[self.action];
-        row[self.action] = self.old;
-        let best = row.iter().copied().fold(f64::NEG_INFINITY, |m, v| if v > m { v } else { m });
-        let ties = row.iter().filter(|&&v| v == best).count() as f64;
-        let greedy = row[self.action] == best;
-        let uniform = self.epsilon / row.len() as f64;
+        let now = table.row(self.state);
+        let new = now[self.action];
+        // The row as the choice saw it.
+        let row = now.iter().enumerate().map(|(a, &v)| if a == self.action { self.old } else { v });
+        let best = row.clone().fold(f64::NEG_INFINITY, |m, v| if v > m { v } else { m });
+        let ties = row.filter(|&v| v == best).count() as f64;
+        let greedy = self.old == best;
+        let uniform = self.epsilon / now.len() as f64;
         let probability = uniform + if greedy { (1.0 - self.epsilon) / ties } else { 0.0 };
         QUpdate {
             update: self.update,

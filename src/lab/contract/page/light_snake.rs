@@ -274,7 +274,7 @@ impl PageLab for LightSnakePage {
             .with_json("frozen", &self.frozen)
             .with_json("mode", &mode)
             // The newest update with its numbers, for the page's explanation of a decision.
-            .with_json("explain", &self.lab.agent().last_update())
+            .with("explain", FrameValue::Json(self.lab.agent().last_update_json()))
             .with_json("events", &events);
         self.sent = self.lab.history().len();
         // The graphs (two 36×36 count matrices) only when a count changed.

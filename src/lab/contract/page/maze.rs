@@ -233,7 +233,7 @@ impl PageLab for MazePage {
             .with("history", FrameValue::F64(history))
             .with_json("lastGreedy", &self.last_greedy)
             // The newest update with its numbers, for the page's explanation of a step.
-            .with_json("explain", &self.lab.agent().last_update())
+            .with("explain", FrameValue::Json(self.lab.agent().last_update_json()))
             .with_json("events", &fresh(events, self.restored_through))
     }
 

@@ -269,7 +269,9 @@ impl SnakeGamePage {
             .with_json("note", &learner.training_note());
         if kind == LearnerKind::TabularQ {
             // The table's newest update with its numbers, for the page's explanation.
-            frame = frame.with_json("explain", &self.lab.tabular_last_update());
+            let update = self.lab.tabular_last_update();
+            let explain = crate::agent::q_update::QUpdate::json(update.as_ref());
+            frame = frame.with("explain", FrameValue::Json(explain));
         }
         self.sent[i] = Sent {
             episodes: history.total(),
