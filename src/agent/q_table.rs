@@ -277,7 +277,7 @@ impl QLearning {
     /// table is loaded or restored).
     pub fn last_update(&self) -> Option<QUpdate> {
         let (alpha, gamma) = (self.config.learning_rate, self.config.discount);
-        self.last.map(|step| step.explain(&self.table, alpha, gamma))
+        self.last.map(|step| step.explain(self.table.row(step.state), alpha, gamma))
     }
 
     /// [`QLearning::last_update`] as the page's frames carry it ([`QUpdate::json`]).

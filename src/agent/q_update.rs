@@ -2,8 +2,6 @@
 //! (`Q(s, a) ← Q + α (r + γ max Q(s′, ·) − Q)`) from the learner's own figures rather than
 //! computing them again.
 
-use super::q_table::QTable;
-
 /// The raw figures [`super::q_table::QLearning`] keeps of its newest update: a few stores per
 /// step in its hot loop, the rest ([`QUpdate`]) worked out only when asked.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -104,10 +102,10 @@ impl QUpdate {
 }
 
 impl LastStep {
-    /// The update explained against `table`, the learner's table right after it (the row of `s`
-    /// differs from what the choice saw only in `a`, which held `old`).
-    pub(crate) fn explain(&self, table: &QTable, alpha: f64, gamma: f64) -> QUpdate {
-        let now = table.row(self.state);
+    /// The update explained against `now`, the row of `s` right after it (it differs from what
+    /// the choice saw only in `a`, which held `old`). A row, not the table, so this file and
+    /// `q_table.rs` do not use each other.
+    pub(crate) fn explain(&self, now: &[f64], alpha: f64, gamma: f64) -> QUpdate {
         let new = now[self.action];
         // The row as the choice saw it.
         let row = now.iter().enumerate().map(|(a, &v)| if a == self.action { self.old } else { v });
