@@ -277,7 +277,8 @@ impl QLearning {
     /// table is loaded or restored).
     pub fn last_update(&self) -> Option<QUpdate> {
         let (alpha, gamma) = (self.config.learning_rate, self.config.discount);
-        self.last.map(|step| step.explain(self.table.row(step.state), alpha, gamma))
+        let (values, actions) = (&self.table.values, self.table.actions);
+        self.last.map(|step| step.explain(values, actions, self.updates, alpha, gamma))
     }
 
     /// [`QLearning::last_update`] as the page's frames carry it ([`QUpdate::json`]).
@@ -408,12 +409,11 @@ impl QLearning {
         terminated: bool,
     ) {
         let actions = if A == 0 { self.table.actions } else { A };
-        let (target, max_next) = if terminated {
-            (reward, 0.0)
+        let target = if terminated {
+            reward
         } else {
             let row = &self.table.values[next_state * actions..(next_state + 1) * actions];
-            let max_next = row_max(row);
-            (reward + self.config.discount * max_next, max_next)
+            reward + self.config.discount * row_max(row)
         };
         let q = &mut self.table.values[state * actions + action];
         let old = *q;
@@ -427,11 +427,8 @@ impl QLearning {
             next_state,
             terminated,
             old,
-            max_next,
-            target,
             epsilon,
             explored,
-            update: self.updates,
         });
     }
 

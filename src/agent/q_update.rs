@@ -3,7 +3,8 @@
 //! computing them again.
 
 /// The raw figures [`super::q_table::QLearning`] keeps of its newest update: a few stores per
-/// step in its hot loop, the rest ([`QUpdate`]) worked out only when asked.
+/// step in its hot loop (held to the wasm package's size limit), the rest ([`QUpdate`]: `max
+/// Q(s′, ·)`, the target, the update's number) worked out from the table only when asked.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct LastStep {
     pub(crate) state: usize,
@@ -13,16 +14,10 @@ pub(crate) struct LastStep {
     pub(crate) terminated: bool,
     /// `Q(s, a)` before the update.
     pub(crate) old: f64,
-    /// `max Q(s′, ·)` as the update read it (unused when `terminated`).
-    pub(crate) max_next: f64,
-    /// `r`, or `r + γ max Q(s′, ·)`, as the update computed it.
-    pub(crate) target: f64,
     /// ε of the choice: the episode's ε when it explored, 0 for a greedy-only choice.
     pub(crate) epsilon: f64,
     /// Whether the action came from ε's uniform draw rather than the greedy rule.
     pub(crate) explored: bool,
-    /// The update's number (the learner's update count after it).
-    pub(crate) update: u64,
 }
 
 /// One Q-learning update with its numbers: `new = old + alpha · (target − old)`, where `target`
@@ -102,32 +97,57 @@ impl QUpdate {
 }
 
 impl LastStep {
-    /// The update explained against `now`, the row of `s` right after it (it differs from what
-    /// the choice saw only in `a`, which held `old`). A row, not the table, so this file and
-    /// `q_table.rs` do not use each other.
-    pub(crate) fn explain(&self, now: &[f64], alpha: f64, gamma: f64) -> QUpdate {
-        let new = now[self.action];
-        // The row as the choice saw it.
-        let row = now.iter().enumerate().map(|(a, &v)| if a == self.action { self.old } else { v });
-        let best = row.clone().fold(f64::NEG_INFINITY, |m, v| if v > m { v } else { m });
-        let ties = row.filter(|&v| v == best).count() as f64;
+    /// The highest value of `state`'s row as the table held it before the update (only
+    /// `(s, a)` has changed since: it held `old`), and how many actions share it.
+    fn best_before(&self, values: &[f64], actions: usize, state: usize) -> (f64, usize) {
+        let (mut best, mut ties) = (f64::NEG_INFINITY, 0);
+        for a in 0..actions {
+            let v = if (state, a) == (self.state, self.action) {
+                self.old
+            } else {
+                values[state * actions + a]
+            };
+            if v > best {
+                (best, ties) = (v, 1);
+            } else if v == best {
+                ties += 1;
+            }
+        }
+        (best, ties)
+    }
+
+    /// The update explained against `values`, the learner's table (`actions` columns) right
+    /// after it; `update` is its number. The target is the update's own expression on the same
+    /// numbers, so the same bits. A slice, not the table, so this file and `q_table.rs` do not
+    /// use each other.
+    pub(crate) fn explain(
+        &self,
+        values: &[f64],
+        actions: usize,
+        update: u64,
+        alpha: f64,
+        gamma: f64,
+    ) -> QUpdate {
+        let (best, ties) = self.best_before(values, actions, self.state);
+        let (max_next, _) = self.best_before(values, actions, self.next_state);
+        let target = if self.terminated { self.reward } else { self.reward + gamma * max_next };
         let greedy = self.old == best;
-        let uniform = self.epsilon / now.len() as f64;
-        let probability = uniform + if greedy { (1.0 - self.epsilon) / ties } else { 0.0 };
+        let uniform = self.epsilon / actions as f64;
+        let probability = uniform + if greedy { (1.0 - self.epsilon) / ties as f64 } else { 0.0 };
         QUpdate {
-            update: self.update,
+            update,
             state: self.state,
             action: self.action,
             reward: self.reward,
             next_state: self.next_state,
             terminated: self.terminated,
             old: self.old,
-            max_next: (!self.terminated).then_some(self.max_next),
+            max_next: (!self.terminated).then_some(max_next),
             alpha,
             gamma,
-            target: self.target,
-            td_error: self.target - self.old,
-            new,
+            target,
+            td_error: target - self.old,
+            new: values[self.state * actions + self.action],
             epsilon: self.epsilon,
             explored: self.explored,
             greedy,
