@@ -3,7 +3,8 @@
 // frame's `explain`), the table cell it names changed by exactly new − old (and no other), the
 // same table as the package's MazeLab gets in Node after as many steps, the sentence reaches the
 // element's live region, the panel hides while training; axe-core finds nothing serious with it
-// open; and a 390 px picture of it (target/screenshots/maze-explain-390.png).
+// open; and a 390 px picture of it (target/screenshots/maze-explain-390.png). The light snake's
+// decisions are explained the same way, their cell outlined.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { createRequire } from 'node:module';
@@ -134,6 +135,34 @@ test('the explanation panel is axe-clean and reads at 390 px', async () => {
   const box = await panel.boundingBox();
   assert.ok(box.width <= 390 && box.x >= 0, `the panel fits: ${JSON.stringify(box)}`);
   await robotScreenshot(page.locator('snake-lab'), 'maze-explain-390');
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('the light snake explains each decision\'s update and outlines its cell', async () => {
+  const { page, problems, url } = await blankPage({ viewport: { width: 1150, height: 1000 } });
+  const address = url('/www/explain-light-snake.html');
+  await page.route(address, (route) => route.fulfill({ contentType: 'text/html', body: PAGE.replace('task="maze" seed="3"', 'task="light-snake" seed="2"') }));
+  await page.goto(address);
+  await page.waitForFunction(() => document.querySelector('snake-lab')?.view?.frame
+    && document.querySelector('snake-lab').shadowRoot.querySelectorAll('table.qtable td').length === 105, null, { timeout: 60000 });
+  let before = await page.evaluate(() => Array.from(document.querySelector('snake-lab').view.frame.qTable));
+  for (let n = 0; n < 3; n++) {
+    await step(page, n);
+    // The view draws at its next animation frame.
+    await page.waitForFunction((k) => document.querySelector('snake-lab').shadowRoot.querySelector('.explain-body').textContent.startsWith(`Update ${k}:`), n + 1);
+    const now = await page.evaluate(() => {
+      const lab = document.querySelector('snake-lab');
+      const rows = [...lab.shadowRoot.querySelectorAll('table.qtable tbody tr')];
+      const marked = rows.flatMap((tr, s) => [...tr.querySelectorAll('td')].map((td, a) => (td.classList.contains('explained') ? [s, a] : null)).filter(Boolean));
+      return { u: lab.view.frame.explain, table: Array.from(lab.view.frame.qTable), marked };
+    });
+    const cell = now.u.state * 3 + now.u.action;
+    assert.equal(before[cell], now.u.old);
+    assert.equal(now.table[cell], now.u.new);
+    assert.deepEqual(now.marked, [[now.u.state, now.u.action]]);
+    before = now.table;
+  }
   assert.deepEqual(problems, []);
   await page.close();
 });
