@@ -55,8 +55,12 @@ export class ExplainPanel {
     this.render();
   }
 
-  /** The newest update as the frame carries it (`null` before the first). */
+  /**
+   * The newest update as the frame carries it (`null` before the first); a frame without the
+   * field (a student's own agent, which is not Rust's learner) has nothing to explain: hidden.
+   */
   show(update) {
+    this.element.hidden = update === undefined;
     const same = update?.update === this.update?.update;
     this.update = update ?? null;
     if (!same) this.render();
