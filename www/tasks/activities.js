@@ -105,7 +105,7 @@ export const ACTIVITIES = Object.freeze([
   {
     id: 'crawler-crossq', task: 'crawler', title: 'CrossQ: SAC without target networks',
     predict: 'CrossQ drops the target critics and batch-renormalises the critics instead; its paper says it needs fewer steps. Will it find a gait sooner than the browser default on the same seed?',
-    config: { learner: 'crossq' },
+    config: { algo: 'crossq', preset: 'crawler' },
     action: 'Train for the budget; then pick the browser default in the learner menu (same seed) and train again.',
     look: 'The distance per episode, and the step count at which the greedy run (Fig. 4) starts to travel.',
     why: 'Here it usually does not: within this budget the critics\' renormalisation never leaves its warm-up (it runs as plain batch norm), and natively 4 of 10 seeds reach the gait against SAC\'s 9 of 10.',

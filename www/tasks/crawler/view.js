@@ -186,9 +186,12 @@ export class View {
     const first = !this.info;
     this.info = info;
     if (!first) return;
-    const chosen = this.presetSelect.value;
-    this.presetSelect.replaceChildren(...info.learners.map(({ label, value }) => new Option(label, value)));
-    this.chooseLearner(info.learner ?? chosen);
+    // A student's own agent learns by itself: its info lists no learners, the menu stays.
+    if (info.learners) {
+      const chosen = this.presetSelect.value;
+      this.presetSelect.replaceChildren(...info.learners.map(({ label, value }) => new Option(label, value)));
+      this.chooseLearner(info.learner ?? chosen);
+    }
     if (info.restored) this.showRestoredSettings(info);
     if (info.restoreError) this.lab.error(`The lab saved in this browser could not be continued, so a new one starts: ${info.restoreError}`);
   }
