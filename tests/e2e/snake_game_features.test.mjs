@@ -50,7 +50,7 @@ test('the DQN menu offers every dqnFeatures() name; safe-moves trains and races 
   assert.equal(await lab.locator('select[name=dqn_features]').inputValue(), features[0]);
 
   // As a user: tick DQN, choose what it observes, apply; train a small budget, pause.
-  await lab.locator('summary').click();
+  await lab.locator('summary', { hasText: 'Settings' }).click(); // beside Try this and You play
   await lab.locator('input[name=agent-dqn]').check();
   await lab.locator('select[name=dqn_features]').selectOption('safe-moves');
   await lab.getByRole('button', { name: 'Apply (restarts everything)' }).click();

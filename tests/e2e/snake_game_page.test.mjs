@@ -95,7 +95,7 @@ test('a bad board is named and the lab kept; DQN gets its own curve; the table e
   await lab.scrollIntoViewIfNeeded();
   await page.waitForFunction((sel) => document.querySelector(sel)?.shadowRoot?.querySelectorAll('canvas.board').length === 5, SELECTOR);
   await page.evaluate((sel) => { document.querySelector(sel).view.lengthChart.marked = true; }, SELECTOR);
-  await lab.locator('summary').click();
+  await lab.locator('summary', { hasText: 'Settings' }).click(); // beside Try this and You play
   await lab.locator('input[name=side]').fill('7');
   await lab.getByRole('button', { name: 'Apply (restarts everything)' }).click();
   await page.waitForFunction((sel) => !document.querySelector(sel).shadowRoot.querySelector('.error').hidden, SELECTOR);

@@ -22,7 +22,9 @@ class PlayPanel {
     this.game = game;
     this.state = null;
     this.moves = [];
-    this.canvas = el('canvas', { class: 'play-board', width: '240', height: '240', tabindex: '0', 'data-label': 'your game' });
+    // Empty (0 × 0) until a game starts: the game's first draw sizes it, in the lab's colours
+    // as read then, so no blank canvas of the page's light background sits in a themed lab.
+    this.canvas = el('canvas', { class: 'play-board', width: '0', height: '0', tabindex: '0', 'data-label': 'your game' });
     this.canvas.addEventListener('keydown', (e) => this.onKey(e));
     this.buttons = el('div', { class: 'row play-actions' });
     this.result = el('p', { class: 'play-result', role: 'status' });
