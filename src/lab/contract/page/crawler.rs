@@ -88,10 +88,10 @@ fn learner_choices() -> Result<Vec<LearnerChoice>> {
 
 /// The menu entry a config runs: its learner at a menu preset, with no settings of its own.
 fn learner_choice(config: &DeepLabConfig) -> Option<&'static str> {
-    let preset = config.preset.as_deref().unwrap_or("crawler");
     if config.sac.is_some() || config.crossq.is_some() {
         return None;
     }
+    let preset = config.preset_or_default();
     LEARNERS.iter().find(|(_, _, algo, p)| *algo == config.learner() && *p == preset).map(|l| l.0)
 }
 
