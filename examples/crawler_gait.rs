@@ -1,5 +1,5 @@
 //! Steps to a stable forward gait, natively, per seed: the crawler lab (forward reward) trains
-//! with a SAC preset (optionally patched), and after every `every`-th finished training episode
+//! with a SAC or CrossQ preset (optionally patched), and after every `every`-th finished training episode
 //! the greedy policy's first 100 steps from the start pose are run, as the page's Fig. 4 trace
 //! is (`bench/chromium_crawler.mjs`: refreshed after a finished episode, at most every 1.5 s,
 //! which at the page's ~310 steps/s is every third 200-step episode). "Stable" = three checks in
@@ -10,14 +10,18 @@
 //! never).
 //!
 //! `cargo run --profile learning --example crawler_gait -- [seeds=0-9] [budget=15000]
-//! [preset=crawler] [sac-json] [every=3]`; `sac-json` overrides preset fields, e.g.
-//! `'{"learning_starts":300}'`.
+//! [preset=crawler] [json] [every=3]`; `preset` is a SAC preset (`crawler`, `browser`, `paper`)
+//! or a CrossQ one after `crossq:` (`crossq:crawler`); `json` overrides that learner's preset
+//! fields, e.g. `'{"learning_starts":300}'`.
 
 use std::time::Instant;
 
+use serde::Serialize;
+use serde::de::DeserializeOwned;
+use snakelab::agent::crossq::CrossQConfig;
 use snakelab::agent::sac::SacConfig;
 use snakelab::env::crawler::{CrawlerConfig, CrawlerReward};
-use snakelab::lab::deep::{DeepLab, DeepLabConfig, DeepTask};
+use snakelab::lab::deep::{Algo, DeepLab, DeepLabConfig, DeepTask};
 
 /// The bench's gait: metres the greedy trace must travel, its length, and the checks in a row.
 const GAIT_METRES: f64 = 15.0;
@@ -37,18 +41,31 @@ fn parse_seeds(text: &str) -> snakelab::Result<Vec<u64>> {
     }
 }
 
-/// The preset's settings with the JSON patch laid over them.
-fn sac_config(preset: &str, patch: Option<&str>) -> snakelab::Result<SacConfig> {
-    let mut sac = serde_json::to_value(SacConfig::preset(preset)?).map_err(|e| bad("preset", e))?;
+/// A preset's settings with the JSON patch laid over them.
+fn patched<C: Serialize + DeserializeOwned>(preset: C, patch: Option<&str>) -> snakelab::Result<C> {
+    let mut config = serde_json::to_value(preset).map_err(|e| bad("preset", e))?;
     if let Some(json) = patch {
-        let patch: serde_json::Value =
-            serde_json::from_str(json).map_err(|e| bad("sac-json", e))?;
-        let (Some(base), Some(patch)) = (sac.as_object_mut(), patch.as_object()) else {
-            return Err(bad("sac-json", "must be a JSON object"));
+        let patch: serde_json::Value = serde_json::from_str(json).map_err(|e| bad("json", e))?;
+        let (Some(base), Some(patch)) = (config.as_object_mut(), patch.as_object()) else {
+            return Err(bad("json", "must be a JSON object"));
         };
         base.extend(patch.clone());
     }
-    serde_json::from_value(sac).map_err(|e| bad("sac-json", e))
+    serde_json::from_value(config).map_err(|e| bad("json", e))
+}
+
+/// The lab a preset names (`crossq:NAME` for CrossQ's, else SAC's), patched, on `seed`.
+fn lab_config(preset: &str, patch: Option<&str>, seed: u64) -> snakelab::Result<DeepLabConfig> {
+    let crawler = CrawlerConfig { reward: CrawlerReward::Forward, ..CrawlerConfig::default() };
+    let base = DeepLabConfig { task: DeepTask::Crawler, crawler, seed, ..DeepLabConfig::default() };
+    Ok(match preset.strip_prefix("crossq:") {
+        Some(name) => DeepLabConfig {
+            algo: Some(Algo::CrossQ),
+            crossq: Some(patched(CrossQConfig::preset(name)?, patch)?),
+            ..base
+        },
+        None => DeepLabConfig { sac: Some(patched(SacConfig::preset(preset)?, patch)?), ..base },
+    })
 }
 
 /// What one seed's run found.
@@ -58,15 +75,7 @@ struct Run {
     steps: u64,
 }
 
-fn run(sac: &SacConfig, seed: u64, budget: u64, every: usize) -> snakelab::Result<Run> {
-    let crawler = CrawlerConfig { reward: CrawlerReward::Forward, ..CrawlerConfig::default() };
-    let config = DeepLabConfig {
-        task: DeepTask::Crawler,
-        sac: Some(sac.clone()),
-        crawler,
-        seed,
-        ..DeepLabConfig::default()
-    };
+fn run(config: DeepLabConfig, budget: u64, every: usize) -> snakelab::Result<Run> {
     let mut lab = DeepLab::new(config)?;
     let start = Instant::now();
     let (mut episodes, mut streak) = (0, 0);
@@ -104,14 +113,14 @@ fn main() -> snakelab::Result<()> {
     let budget: u64 =
         args.get(1).map_or(Ok(15_000), |s| s.parse()).map_err(|e| bad("budget", e))?;
     let preset = args.get(2).map_or("crawler", String::as_str);
-    let sac = sac_config(preset, args.get(3).map(String::as_str).filter(|s| !s.is_empty()))?;
+    let patch = args.get(3).map(String::as_str).filter(|s| !s.is_empty());
     let every: usize = args.get(4).map_or(Ok(3), |s| s.parse()).map_err(|e| bad("every", e))?;
     if seeds.is_empty() || every == 0 {
         return Err(bad("seeds", "give at least one seed and every >= 1"));
     }
     let (mut at, mut secs) = (Vec::new(), Vec::new());
     for &seed in &seeds {
-        let r = run(&sac, seed, budget, every)?;
+        let r = run(lab_config(preset, patch, seed)?, budget, every)?;
         let rate = r.steps as f64 / r.wall_s;
         let found = r.gait_at.map_or("null".to_string(), |s| s.to_string());
         println!(
