@@ -1,10 +1,11 @@
 //! Batch renormalisation and CrossQ's critic: the analytic gradients (in f32) match central
 //! finite differences of an independent f64 reference (the bound of `gradcheck`), in training
 //! (where every row's input reaches every row's output through the batch statistics, and `r`
-//! and `d` are constants) and in evaluation; and the running statistics move as documented.
+//! and `d` are constants) and in evaluation, for both places a critic's hidden layer can
+//! renormalise (before or after its ReLU); and the running statistics move as documented.
 
 use snakelab::nn::batch_renorm::{BatchRenorm, NormMode, RenormSettings, RenormState, RenormTape};
-use snakelab::nn::renorm_critic::{RenormCritic, RenormCriticTape};
+use snakelab::nn::renorm_critic::{RenormCritic, RenormCriticTape, RenormLayout};
 use snakelab::rng::Rng;
 
 mod gradcheck;
@@ -145,7 +146,7 @@ fn a_training_pass_moves_the_running_statistics_only_when_committed() {
 
 /// The critic's function in f64, read from its parameter vector (layout in its docs), with
 /// every normalisation in training with `r = 1, d = 0` (the warm-up) or in evaluation with the
-/// critic's running statistics.
+/// critic's running statistics, each hidden layer as the critic's [`RenormLayout`] orders it.
 fn critic_ref(
     critic: &RenormCritic,
     hidden: &[usize],
@@ -181,7 +182,15 @@ fn critic_ref(
             }
         }
         at += i * o;
-        cur = norm(l + 1, &pre, at).iter().map(|v| v.max(0.0)).collect();
+        cur = match critic.layout() {
+            RenormLayout::BeforeRelu => norm(l + 1, &pre, at).iter().map(|v| v.max(0.0)).collect(),
+            RenormLayout::AfterRelu => {
+                let relu: Vec<f64> =
+                    pre.iter().enumerate().map(|(k, v)| (v + p[at + k % o]).max(0.0)).collect();
+                at += o;
+                norm(l + 1, &relu, at)
+            }
+        };
         at += 2 * o;
     }
     let last = widths[widths.len() - 1];
@@ -190,11 +199,12 @@ fn critic_ref(
         .collect()
 }
 
-fn check_critic(mode: NormMode, seed: u64) {
+fn check_critic(layout: RenormLayout, mode: NormMode, seed: u64) {
     let (obs_dim, act_dim, hidden, batch) = (3, 2, [6, 5], 8);
     let mut rng = Rng::seed(seed);
     let settings = RenormSettings { warmup: 1_000, ..SETTINGS };
-    let mut critic = RenormCritic::new(obs_dim, act_dim, &hidden, settings, &mut rng).unwrap();
+    let mut critic =
+        RenormCritic::new(obs_dim, act_dim, &hidden, layout, settings, &mut rng).unwrap();
     let obs = randn(&mut rng, batch * obs_dim, 1.5);
     let act = randn(&mut rng, batch * act_dim, 0.5);
     // Some training passes first, so the running statistics and the affine parts are not
@@ -238,10 +248,29 @@ fn check_critic(mode: NormMode, seed: u64) {
 
 #[test]
 fn critic_gradients_in_training_match_finite_differences() {
-    check_critic(NormMode::Train, 4);
+    check_critic(RenormLayout::BeforeRelu, NormMode::Train, 4);
 }
 
 #[test]
 fn critic_gradients_in_evaluation_match_finite_differences() {
-    check_critic(NormMode::Eval, 5);
+    check_critic(RenormLayout::BeforeRelu, NormMode::Eval, 5);
+}
+
+#[test]
+fn critic_renormalising_after_relu_gradients_in_training_match_finite_differences() {
+    check_critic(RenormLayout::AfterRelu, NormMode::Train, 6);
+}
+
+#[test]
+fn critic_renormalising_after_relu_gradients_in_evaluation_match_finite_differences() {
+    check_critic(RenormLayout::AfterRelu, NormMode::Eval, 7);
+}
+
+#[test]
+fn a_critic_renormalising_after_relu_has_a_bias_per_hidden_unit() {
+    let mut rng = Rng::seed(0);
+    let mut count = |layout| {
+        RenormCritic::new(3, 2, &[6, 5], layout, SETTINGS, &mut rng).unwrap().params().len()
+    };
+    assert_eq!(count(RenormLayout::AfterRelu), count(RenormLayout::BeforeRelu) + 6 + 5);
 }

@@ -18,4 +18,4 @@ pub use adam::{Adam, AdamState};
 pub use batch_renorm::{BatchRenorm, NormMode, RenormSettings};
 pub use mlp::{Mlp, Tape, polyak};
 pub use nets::{Actor, Critic, Exploration, QNet};
-pub use renorm_critic::RenormCritic;
+pub use renorm_critic::{RenormCritic, RenormLayout};

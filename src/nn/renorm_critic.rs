@@ -1,13 +1,13 @@
 //! CrossQ's Q-function: `[observation | action]` through batch renormalisation, then hidden
-//! layers of `Linear → BatchRenorm → ReLU`, then a linear output, with its forward and backward
-//! passes through [`gemm`].
+//! layers, then a linear output, with its forward and backward passes through [`gemm`].
 //!
 //! The input is renormalised too (as both the paper's code and sb3-contrib's do), so the
-//! observation's and action's scales need no tuning. A hidden linear layer has no bias: the
-//! renormalisation after it removes any constant and adds its own learned shift. The paper's
-//! code and sb3-contrib's normalise after the activation instead (`Dense → ReLU →
-//! BatchRenorm`, with a bias); here the normalisation comes before the ReLU, where Ioffe's
-//! batch norm puts it.
+//! observation's and action's scales need no tuning. Where a hidden layer normalises is a
+//! choice ([`RenormLayout`]): before its ReLU (`Linear → BatchRenorm → ReLU`, where Ioffe's
+//! batch norm puts it; the linear layer has no bias, as the renormalisation after it removes
+//! any constant and adds its own learned shift), or after it (`Linear + bias → ReLU →
+//! BatchRenorm`, the order of the paper's code and of sb3-contrib, so every linear layer,
+//! the output's too, reads normalised inputs).
 
 use crate::error::{Error, Result};
 use crate::nn::batch_renorm::{BatchRenorm, NormMode, RenormSettings, RenormState, RenormTape};
@@ -15,15 +15,29 @@ use crate::nn::gemm::gemm;
 use crate::nn::mlp::check_sizes;
 use crate::rng::Rng;
 
+/// Where each hidden layer of a [`RenormCritic`] renormalises.
+#[cfg_attr(feature = "ts", derive(specta::Type))]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RenormLayout {
+    /// `Linear → BatchRenorm → ReLU`, the linear layer without a bias. The default.
+    #[default]
+    BeforeRelu,
+    /// `Linear + bias → ReLU → BatchRenorm`: the paper's code's and sb3-contrib's order.
+    AfterRelu,
+}
+
 /// A critic of batch-renormalised layers: one flat parameter vector (per layer its weights,
 /// then its normalisation's scale and shift) and one [`BatchRenorm`] per normalised width.
 ///
 /// Parameters, in order: the input's scale and shift (`inputs` each); for each hidden layer
-/// `l` its weights `W_l` (row-major `[in × out]`), then its scale and shift (`out` each); the
-/// output's weights (`[last hidden × 1]`) and bias.
+/// `l` its weights `W_l` (row-major `[in × out]`), its bias (`out`, [`RenormLayout::AfterRelu`]
+/// only), then its scale and shift (`out` each); the output's weights (`[last hidden × 1]`)
+/// and bias.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RenormCritic {
     obs_dim: usize,
+    layout: RenormLayout,
     /// `[inputs, hidden…]`: the widths each [`BatchRenorm`] normalises.
     widths: Vec<usize>,
     params: Vec<f32>,
@@ -36,8 +50,12 @@ pub struct RenormCriticTape {
     batch: usize,
     /// The raw `[observation | action]` rows.
     input: Vec<f32>,
-    /// `outs[0]`: the renormalised input; `outs[l + 1]`: hidden layer `l` after its ReLU.
+    /// `outs[0]`: the renormalised input; `outs[l + 1]`: hidden layer `l`'s output (after its
+    /// ReLU, or after its renormalisation when that follows the ReLU).
     outs: Vec<Vec<f32>>,
+    /// [`RenormLayout::AfterRelu`]: hidden layer `l` after its ReLU, before its
+    /// renormalisation (what the backward pass masks by).
+    relus: Vec<Vec<f32>>,
     /// Each normalisation's record.
     norms: Vec<RenormTape>,
     /// A hidden layer's linear output before its normalisation (scratch).
@@ -66,6 +84,8 @@ impl RenormCriticTape {
 /// Offsets of one hidden layer's parts in the parameter vector.
 struct Hidden {
     w: usize,
+    /// The bias's offset ([`RenormLayout::AfterRelu`] only; `scale` follows it).
+    bias: Option<usize>,
     scale: usize,
     shift: usize,
     inputs: usize,
@@ -73,12 +93,14 @@ struct Hidden {
 }
 
 impl RenormCritic {
-    /// A fresh critic on `[observation | action]` rows with `hidden` widths (at least one).
-    /// Weights uniform in `±1/√fan_in` (PyTorch's `nn.Linear`), scales 1, shifts 0.
+    /// A fresh critic on `[observation | action]` rows with `hidden` widths (at least one),
+    /// normalising as `layout` says. Weights and biases uniform in `±1/√fan_in` (PyTorch's
+    /// `nn.Linear`), scales 1, shifts 0.
     pub fn new(
         obs_dim: usize,
         act_dim: usize,
         hidden: &[usize],
+        layout: RenormLayout,
         settings: RenormSettings,
         rng: &mut Rng,
     ) -> Result<RenormCritic> {
@@ -99,13 +121,16 @@ impl RenormCritic {
         for pair in widths.windows(2) {
             let bound = 1.0 / (pair[0] as f32).sqrt();
             params.extend((0..pair[0] * pair[1]).map(|_| rng.uniform_f32(-bound, bound)));
+            if layout == RenormLayout::AfterRelu {
+                params.extend((0..pair[1]).map(|_| rng.uniform_f32(-bound, bound)));
+            }
             affine(&mut params, pair[1]);
         }
         let last = widths[widths.len() - 1];
         let bound = 1.0 / (last as f32).sqrt();
         params.extend((0..last + 1).map(|_| rng.uniform_f32(-bound, bound)));
         let norms = widths.iter().map(|&n| BatchRenorm::new(n, settings)).collect();
-        Ok(RenormCritic { obs_dim, widths, params, norms })
+        Ok(RenormCritic { obs_dim, layout, widths, params, norms })
     }
 
     /// Numbers per observation (the first part of each input row).
@@ -151,20 +176,22 @@ impl RenormCritic {
         self.norms.iter_mut().zip(states).try_for_each(|(n, s)| n.restore(s))
     }
 
+    /// Where each hidden layer renormalises.
+    pub fn layout(&self) -> RenormLayout {
+        self.layout
+    }
+
     fn hidden(&self, l: usize) -> Hidden {
+        let biases = usize::from(self.layout == RenormLayout::AfterRelu);
         let mut at = 2 * self.widths[0];
         for pair in self.widths[..=l].windows(2) {
-            at += pair[0] * pair[1] + 2 * pair[1];
+            at += pair[0] * pair[1] + (2 + biases) * pair[1];
         }
         let (inputs, outputs) = (self.widths[l], self.widths[l + 1]);
         let w = at;
-        Hidden {
-            w,
-            scale: w + inputs * outputs,
-            shift: w + inputs * outputs + outputs,
-            inputs,
-            outputs,
-        }
+        let scale = w + inputs * outputs + biases * outputs;
+        let bias = (biases == 1).then_some(w + inputs * outputs);
+        Hidden { w, bias, scale, shift: scale + outputs, inputs, outputs }
     }
 
     /// Offset of the output layer's weights (its bias follows them).
@@ -225,6 +252,7 @@ impl RenormCritic {
             row[o..].copy_from_slice(ac);
         }
         tape.outs.resize_with(self.widths.len(), Vec::new);
+        tape.relus.resize_with(self.layers(), Vec::new);
         tape.norms.resize_with(self.widths.len(), RenormTape::default);
         for (out, &n) in tape.outs.iter_mut().zip(&self.widths) {
             out.resize(batch * n, 0.0);
@@ -253,17 +281,25 @@ impl RenormCritic {
                 &mut tape.pre,
                 false,
             );
+            let relu = |v: &mut f32| *v = if *v > 0.0 { *v } else { 0.0 };
+            let (scale, shift) = (&p[h.scale..h.shift], &p[h.shift..h.shift + h.outputs]);
+            let (norm, record) = (&self.norms[l + 1], &mut tape.norms[l + 1]);
             let out = &mut tape.outs[l + 1];
-            self.norms[l + 1].forward(
-                &tape.pre,
-                batch,
-                &p[h.scale..h.shift],
-                &p[h.shift..h.shift + h.outputs],
-                mode,
-                &mut tape.norms[l + 1],
-                out,
-            );
-            out.iter_mut().for_each(|v| *v = if *v > 0.0 { *v } else { 0.0 });
+            match h.bias {
+                None => {
+                    norm.forward(&tape.pre, batch, scale, shift, mode, record, out);
+                    out.iter_mut().for_each(relu);
+                }
+                Some(b) => {
+                    let act = &mut tape.relus[l];
+                    act.clear();
+                    act.extend(tape.pre.chunks_exact(h.outputs).flat_map(|row| {
+                        row.iter().zip(&p[b..b + h.outputs]).map(|(v, bias)| v + bias)
+                    }));
+                    act.iter_mut().for_each(relu);
+                    norm.forward(act, batch, scale, shift, mode, record, out);
+                }
+            }
         }
         let (head, last) = (self.head(), self.widths[self.widths.len() - 1]);
         tape.q.resize(batch, 0.0);
@@ -294,7 +330,7 @@ impl RenormCritic {
     ) {
         let batch = tape.batch;
         let p = &self.params;
-        let RenormCriticTape { outs, norms, delta, delta_pre, affine, .. } = tape;
+        let RenormCriticTape { outs, relus, norms, delta, delta_pre, affine, .. } = tape;
         let want_params = grads.is_some();
         // Without `grads` the scale and shift gradients land in scratch (the normalisation's
         // backward writes them alongside the input gradient).
@@ -314,27 +350,42 @@ impl RenormCritic {
         }
         delta.resize(batch * last, 0.0);
         gemm(batch, last, 1, d_q, false, &p[head..head + last], true, delta, false);
+        // `∂L/∂y` zeroed where the ReLU's output `y` was.
+        let mask = |d: &mut [f32], y: &[f32]| {
+            d.iter_mut().zip(y).for_each(|(d, &y)| *d = if y > 0.0 { *d } else { 0.0 })
+        };
         for l in (0..self.layers()).rev() {
             let h = self.hidden(l);
-            let y = &outs[l + 1];
-            delta.iter_mut().zip(y).for_each(|(d, &y)| *d = if y > 0.0 { *d } else { 0.0 });
             delta_pre.resize(batch * h.outputs, 0.0);
             let (gw, gn) = g[h.w..h.shift + h.outputs].split_at_mut(h.scale - h.w);
             let (g_scale, g_shift) = gn.split_at_mut(h.outputs);
-            let scale = &p[h.scale..h.shift];
-            self.norms[l + 1].backward(
-                &mut norms[l + 1],
-                scale,
-                delta,
-                g_scale,
-                g_shift,
-                delta_pre,
-            );
+            let (scale, norm, record) =
+                (&p[h.scale..h.shift], &self.norms[l + 1], &mut norms[l + 1]);
+            // `delta_pre` ends as the gradient at the linear layer's output.
+            if h.bias.is_none() {
+                mask(delta, &outs[l + 1]);
+                norm.backward(record, scale, delta, g_scale, g_shift, delta_pre);
+            } else {
+                norm.backward(record, scale, delta, g_scale, g_shift, delta_pre);
+                mask(delta_pre, &relus[l]);
+            }
+            let gw = match h.bias {
+                Some(_) => {
+                    let (gw, g_bias) = gw.split_at_mut(h.inputs * h.outputs);
+                    if want_params {
+                        for row in delta_pre.chunks_exact(h.outputs) {
+                            g_bias.iter_mut().zip(row).for_each(|(g, d)| *g += d);
+                        }
+                    }
+                    gw
+                }
+                None => gw,
+            };
             if want_params {
                 gemm(h.inputs, h.outputs, batch, &outs[l], true, delta_pre, false, gw, true);
             }
             delta.resize(batch * h.inputs, 0.0);
-            let w = &p[h.w..h.scale];
+            let w = &p[h.w..h.w + h.inputs * h.outputs];
             gemm(batch, h.inputs, h.outputs, delta_pre, false, w, true, delta, false);
         }
         let n_in = self.inputs();

@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 use crate::agent::checks::{Footprint, check_hidden, check_replay, check_size};
 use crate::agent::nstep::check_n_step;
 use crate::error::{Error, Result, check_range};
-use crate::nn::RenormSettings;
+use crate::nn::{RenormLayout, RenormSettings};
 
 /// Every CrossQ hyperparameter. `Default` is sb3-contrib's `CrossQ` defaults (which are the
 /// paper's) except the network sizes, which are ours: the paper's critics of 2048 (sb3-contrib:
@@ -56,6 +56,9 @@ pub struct CrossQConfig {
     pub r_max: f64,
     /// Bound on the renormalisation's shift correction `d`, at least 0. Default 5.
     pub d_max: f64,
+    /// Where the critics' hidden layers renormalise: before their ReLU or, as the paper's code
+    /// and sb3-contrib do, after it. Default [`RenormLayout::BeforeRelu`].
+    pub renorm_layout: RenormLayout,
     /// Rewards summed before the critic targets bootstrap (n-step returns, see
     /// [`crate::agent::nstep`]); 1 is the paper's one-step target. Default 1.
     pub n_step: usize,
@@ -83,6 +86,7 @@ impl Default for CrossQConfig {
             renorm_warmup: 100_000,
             r_max: 3.0,
             d_max: 5.0,
+            renorm_layout: RenormLayout::BeforeRelu,
             n_step: 1,
         }
     }

@@ -91,10 +91,11 @@ impl CrossQ {
         let mut init = Rng::seed(rng.next_seed());
         let actor =
             Actor::new(obs_dim, act_dim, &config.actor_hidden, Exploration::Gaussian, &mut init)?;
-        let (hidden, renorm) = (&config.critic_hidden, config.renorm());
+        let (hidden, layout, renorm) =
+            (&config.critic_hidden, config.renorm_layout, config.renorm());
         let critics = [
-            RenormCritic::new(obs_dim, act_dim, hidden, renorm, &mut init)?,
-            RenormCritic::new(obs_dim, act_dim, hidden, renorm, &mut init)?,
+            RenormCritic::new(obs_dim, act_dim, hidden, layout, renorm, &mut init)?,
+            RenormCritic::new(obs_dim, act_dim, hidden, layout, renorm, &mut init)?,
         ];
         let adam = |params: usize| adam(&config, params);
         Ok(CrossQ {
