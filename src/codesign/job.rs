@@ -1,12 +1,12 @@
-//! One design's training: individual SAC networks, copied from the population's snapshot, learn
-//! on the design for its episodes. A job is a pure function of its [`JobSpec`], so it can run on
+//! One design's training: individual networks (SAC's or CrossQ's), copied from the population's
+//! snapshot, learn on the design for its episodes. A job is a pure function of its [`JobSpec`], so it can run on
 //! any thread or in any worker and give the same result.
 
 use serde::{Deserialize, Serialize};
 
-use crate::agent::sac::{Sac, SacConfig, SacNets};
 use crate::agent::{Mode, Runner};
 use crate::codesign::DesignKind;
+use crate::codesign::learner::{DesignLearner, LearnerConfig, LearnerNets};
 use crate::env::serpent::{SerpentConfig, SerpentEnv};
 use crate::env::{Env, TimeLimit};
 use crate::error::{Error, Result};
@@ -22,9 +22,9 @@ pub struct PopulationSnapshot {
     /// The serpent environment's settings.
     pub env: SerpentConfig,
     /// The learner's settings.
-    pub sac: SacConfig,
+    pub learner: LearnerConfig,
     /// The population's networks, which the job's individual networks start from.
-    pub nets: SacNets,
+    pub nets: LearnerNets,
 }
 
 /// One job as the coordinator issues it.
@@ -82,30 +82,18 @@ pub struct JobProgress {
     pub done: bool,
 }
 
-/// One design's training: individual SAC networks, started from the population's, on the
-/// serpent with that design, for the spec's episodes.
+/// One design's training: individual networks, started from the population's, on the serpent
+/// with that design, for the spec's episodes.
 pub struct DesignJob {
     run: String,
     id: usize,
     seed: u64,
     episodes: usize,
     env: TimeLimit<SerpentEnv>,
-    agent: Sac,
+    agent: DesignLearner,
     runner: Runner<Vec<f32>>,
     returns: Vec<f64>,
     steps: u64,
-}
-
-/// A job's learner: the population's settings with a replay that holds the whole job, never
-/// overwriting (it is handed back whole); refuses `episodes × steps` that overflow.
-pub(crate) fn job_sac(sac: &SacConfig, episodes: usize, steps: usize) -> Result<SacConfig> {
-    let capacity = episodes.checked_mul(steps).ok_or_else(|| {
-        Error::config(
-            "episodes",
-            format!("{episodes} episodes of {steps} steps overflow a replay size"),
-        )
-    })?;
-    Ok(SacConfig { buffer_size: capacity.max(sac.batch_size), ..sac.clone() })
 }
 
 impl DesignJob {
@@ -120,8 +108,9 @@ impl DesignJob {
         }
         let env = SerpentEnv::new(snapshot.env.clone(), &spec.design)?;
         let steps = snapshot.env.episode_steps;
-        let sac = job_sac(&snapshot.sac, spec.episodes, steps)?;
-        let mut agent = Sac::new(&env.observation_space(), &env.action_space(), sac, spec.seed)?;
+        let learner = snapshot.learner.for_job(spec.episodes, steps)?;
+        let (observations, actions) = (env.observation_space(), env.action_space());
+        let mut agent = DesignLearner::new(&observations, &actions, &learner, spec.seed)?;
         agent.load_nets(&snapshot.nets)?;
         Ok(DesignJob {
             run: spec.run.clone(),
@@ -153,7 +142,7 @@ impl DesignJob {
 
     /// The design's individual actor as the C and ONNX writers read it.
     pub fn neural_policy(&self) -> Result<NeuralPolicy> {
-        NeuralPolicy::from_sac(crate::env::serpent::TASK, &self.agent)
+        self.agent.neural_policy(crate::env::serpent::TASK)
     }
 
     /// The newest observations of the job's replay (what an int8 export is measured on).

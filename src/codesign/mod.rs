@@ -32,6 +32,7 @@
 pub mod cmaes;
 mod fingerprint;
 pub mod job;
+pub mod learner;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod pool;
 pub mod pso;
@@ -40,12 +41,15 @@ mod save;
 
 use serde::{Deserialize, Serialize};
 
+use crate::agent::crossq::CrossQConfig;
 use crate::agent::sac::SacConfig;
 use crate::env::serpent::{MAX_VARIABLE_LENGTH, SEGMENTS, SerpentConfig};
 use crate::error::{Error, Result, check_range};
 use crate::rng::Rng;
 
 pub use cmaes::{Cmaes, CmaesConfig};
+pub use learner::CodesignLearner;
+use learner::LearnerConfig;
 pub use pso::PsoConfig;
 
 /// How designs after the initial ones are chosen.
@@ -118,6 +122,18 @@ pub struct CodesignConfig {
     #[serde(deserialize_with = "sac_over_codesign_defaults")]
     #[cfg_attr(feature = "ts", specta(type = SacConfig))]
     pub sac: SacConfig,
+    /// The learner of the designs and the population: `sac` or `crossq`. Default
+    /// [`CodesignLearner::Sac`], the paper's (left out of the config's JSON then, so a SAC
+    /// run's fingerprint is what it was before there was a choice).
+    #[serde(skip_serializing_if = "CodesignLearner::is_sac")]
+    pub learner: CodesignLearner,
+    /// CrossQ's settings, with `learner: "crossq"` only; fields left out of a partial object
+    /// keep [`CodesignConfig::default_crossq`]'s values. Default `None`: those values.
+    #[serde(
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "crossq_over_codesign_defaults"
+    )]
+    pub crossq: Option<CrossQConfig>,
     /// Population gradient steps per environment step of a round. Default 0.25 (FEAR's code
     /// takes a quarter as many population as individual steps).
     pub population_updates: f64,
@@ -142,6 +158,8 @@ impl Default for CodesignConfig {
             batch: 2,
             env: SerpentConfig::default(),
             sac: Self::default_sac(),
+            learner: CodesignLearner::Sac,
+            crossq: None,
             population_updates: 0.25,
             pso: PsoConfig::default(),
             cmaes: CmaesConfig::default(),
@@ -165,6 +183,35 @@ impl CodesignConfig {
             buffer_size: 500_000,
             reward_scale: 0.1,
             ..SacConfig::default()
+        }
+    }
+
+    /// CrossQ at the co-design SAC's cost: [`CodesignConfig::default_sac`]'s step size, batch,
+    /// warm-up, replay and reward scale, with (64, 64) actor and critics — the paper's wider
+    /// critics cost several times as much per update, and a design's 12,000 steps at (64, 64)
+    /// already take about as long as SAC's.
+    pub fn default_crossq() -> CrossQConfig {
+        let sac = Self::default_sac();
+        CrossQConfig {
+            actor_hidden: sac.hidden.clone(),
+            critic_hidden: sac.hidden,
+            learning_rate: sac.learning_rate,
+            batch_size: sac.batch_size,
+            learning_starts: sac.learning_starts,
+            buffer_size: sac.buffer_size,
+            reward_scale: sac.reward_scale,
+            ..CrossQConfig::default()
+        }
+    }
+
+    /// The settings of the learner the run uses (`sac`, or `crossq` over its co-design
+    /// defaults).
+    pub fn learner_config(&self) -> LearnerConfig {
+        match self.learner {
+            CodesignLearner::Sac => LearnerConfig::Sac(self.sac.clone()),
+            CodesignLearner::CrossQ => {
+                LearnerConfig::CrossQ(self.crossq.clone().unwrap_or_else(Self::default_crossq))
+            }
         }
     }
 
@@ -240,12 +287,29 @@ impl CodesignConfig {
         check_range("population_updates", self.population_updates, 0.0, 100.0)?;
         self.env.validate().map_err(|e| e.within("env"))?;
         self.sac.validate().map_err(|e| e.within("sac"))?;
+        if let Some(crossq) = &self.crossq {
+            crossq.validate().map_err(|e| e.within("crossq"))?;
+        }
+        self.refuse_other_learners_settings()?;
         self.pso.validate()?;
         if let Some(r) = self.trust_region {
             check_range("trust_region", r, 1e-3, MAX_VARIABLE_LENGTH)?;
         }
         self.cmaes.validate()?;
         self.refuse_other_proposers_settings()
+    }
+
+    /// One learner's settings given beside the other would be ignored: refused instead.
+    fn refuse_other_learners_settings(&self) -> Result<()> {
+        let unused = |field: &'static str| {
+            let learner = if self.learner.is_sac() { "sac" } else { "crossq" };
+            Err(Error::config(field, format!("`{field}` is given but the learner is {learner}")))
+        };
+        match self.learner {
+            CodesignLearner::Sac if self.crossq.is_some() => unused("crossq"),
+            CodesignLearner::CrossQ if self.sac != Self::default_sac() => unused("sac"),
+            _ => Ok(()),
+        }
     }
 
     /// A proposer's settings given beside another proposer would be ignored: refused instead.
@@ -273,17 +337,32 @@ impl CodesignConfig {
 fn sac_over_codesign_defaults<'de, D: serde::Deserializer<'de>>(
     d: D,
 ) -> std::result::Result<SacConfig, D::Error> {
+    over_defaults(d, "sac", CodesignConfig::default_sac())
+}
+
+/// Reads a partial object of a learner's settings (`field`) over `defaults`.
+fn over_defaults<'de, D: serde::Deserializer<'de>, C: Serialize + serde::de::DeserializeOwned>(
+    d: D,
+    field: &str,
+    defaults: C,
+) -> std::result::Result<C, D::Error> {
     use serde::de::Error as _;
     let given = serde_json::Value::deserialize(d)?;
     let Some(fields) = given.as_object() else {
-        return Err(D::Error::custom("`sac` must be an object of SAC settings"));
+        return Err(D::Error::custom(format!("`{field}` must be an object of its settings")));
     };
-    let mut merged =
-        serde_json::to_value(CodesignConfig::default_sac()).map_err(D::Error::custom)?;
+    let mut merged = serde_json::to_value(defaults).map_err(D::Error::custom)?;
     if let Some(base) = merged.as_object_mut() {
         base.extend(fields.iter().map(|(k, v)| (k.clone(), v.clone())));
     }
     serde_json::from_value(merged).map_err(D::Error::custom)
+}
+
+/// Reads a partial `crossq` object over [`CodesignConfig::default_crossq`].
+fn crossq_over_codesign_defaults<'de, D: serde::Deserializer<'de>>(
+    d: D,
+) -> std::result::Result<Option<CrossQConfig>, D::Error> {
+    over_defaults(d, "crossq", CodesignConfig::default_crossq()).map(Some)
 }
 
 /// Streams of the run's seeded choices: every choice takes its generator from `(seed, index,

@@ -59,6 +59,9 @@ pub struct CrossQConfig {
     /// Where the critics' hidden layers renormalise: before their ReLU or, as the paper's code
     /// and sb3-contrib do, after it. Default [`RenormLayout::BeforeRelu`].
     pub renorm_layout: RenormLayout,
+    /// Rewards are multiplied by this before they are stored (co-design scales its returns of
+    /// about −800 down). Default 1.
+    pub reward_scale: f64,
     /// Rewards summed before the critic targets bootstrap (n-step returns, see
     /// [`crate::agent::nstep`]); 1 is the paper's one-step target. Default 1.
     pub n_step: usize,
@@ -87,6 +90,7 @@ impl Default for CrossQConfig {
             r_max: 3.0,
             d_max: 5.0,
             renorm_layout: RenormLayout::BeforeRelu,
+            reward_scale: 1.0,
             n_step: 1,
         }
     }
@@ -141,6 +145,7 @@ impl CrossQConfig {
         check_range("renorm_eps", self.renorm_eps, 1e-8, 1.0)?;
         check_range("r_max", self.r_max, 1.0, 1e6)?;
         check_range("d_max", self.d_max, 0.0, 1e6)?;
+        check_range("reward_scale", self.reward_scale, 1e-6, 1e6)?;
         check_n_step(self.n_step)
     }
 

@@ -21,6 +21,7 @@
 //! finite; the replay buffer stores them in `[-1, 1]`.
 
 mod config;
+mod nets;
 mod snapshot;
 mod update;
 
@@ -38,6 +39,7 @@ use crate::rng::Rng;
 use crate::space::Space;
 
 pub use config::CrossQConfig;
+pub use nets::{CrossQNets, RenormCriticData};
 pub use snapshot::CrossQState;
 use update::Workspace;
 
@@ -247,7 +249,8 @@ impl Agent for CrossQ {
         check_reward(t.reward)?;
         let ws = &mut self.ws;
         to_unit(&self.low, &self.high, t.action, &mut ws.one);
-        let (obs, next_obs, reward) = (t.obs, t.next_obs, t.reward as f32);
+        let (obs, next_obs) = (t.obs, t.next_obs);
+        let reward = (t.reward * self.config.reward_scale) as f32;
         let buffer = &mut self.buffer;
         self.nstep.push(buffer, obs, &ws.one, reward, next_obs, t.terminated, t.truncated)?;
         self.steps += 1;

@@ -6,12 +6,12 @@
 use serde::{Deserialize, Serialize};
 
 use super::CrossQ;
+use super::nets::RenormCriticData;
 use crate::agent::nstep::NStepState;
 use crate::agent::replay::ReplayState;
 use crate::agent::sac::SacStats;
 use crate::error::{Error, Result};
 use crate::nn::AdamState;
-use crate::nn::batch_renorm::RenormState;
 use crate::rng::Rng;
 use crate::snapshot::{self, check_finite, copy_into};
 
@@ -23,7 +23,7 @@ pub struct CrossQState {
     #[serde(with = "snapshot::floats")]
     actor: Vec<f32>,
     /// Each critic's parameters and running statistics.
-    critics: [CriticState; 2],
+    critics: [RenormCriticData; 2],
     log_alpha: f32,
     opt_actor: AdamState,
     opt_critics: [AdamState; 2],
@@ -40,27 +40,15 @@ pub struct CrossQState {
     stats: SacStats,
 }
 
-/// One critic: its parameters, and each normalisation's running statistics (the input's first).
-/// The statistics are learning state like the weights: the targets of the next step and the
-/// actor's step read them.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct CriticState {
-    #[serde(with = "snapshot::floats")]
-    params: Vec<f32>,
-    norms: Vec<RenormState>,
-}
-
 impl CrossQ {
     /// The learning state, for a snapshot.
     pub fn state(&self) -> CrossQState {
-        let critic = |c: &crate::nn::RenormCritic| CriticState {
-            params: c.params().to_vec(),
-            norms: c.norm_states(),
-        };
         CrossQState {
             actor: self.actor.net().params().to_vec(),
-            critics: [critic(&self.critics[0]), critic(&self.critics[1])],
+            critics: [
+                RenormCriticData::of(&self.critics[0]),
+                RenormCriticData::of(&self.critics[1]),
+            ],
             log_alpha: self.log_alpha,
             opt_actor: self.opt_actor.state(),
             opt_critics: [self.opt_critics[0].state(), self.opt_critics[1].state()],
@@ -93,9 +81,7 @@ impl CrossQ {
         }
         copy_into("actor", self.actor.net_mut().params_mut(), &actor)?;
         for (own, saved) in self.critics.iter_mut().zip(&critics) {
-            check_finite("critic", &saved.params)?;
-            copy_into("critic", own.params_mut(), &saved.params)?;
-            own.restore_norms(&saved.norms)?;
+            saved.load_into(own)?;
         }
         self.opt_actor.restore(&state.opt_actor)?;
         for (opt, saved) in self.opt_critics.iter_mut().zip(&state.opt_critics) {

@@ -1,4 +1,4 @@
-//! The co-design coordinator: the round protocol, the population SAC, saving and resuming. The
+//! The co-design coordinator: the round protocol, the population learner, saving and resuming. The
 //! proposers that choose each design are in `run/propose.rs`, the finished designs and their
 //! exports in `run/report.rs`. See the module docs of [`crate::codesign`] for the algorithm.
 //!
@@ -20,8 +20,8 @@ use std::collections::{BTreeMap, VecDeque};
 
 use serde::{Deserialize, Serialize};
 
-use crate::agent::sac::Sac;
-use crate::codesign::job::{JobResult, JobSpec, PopulationSnapshot, job_sac};
+use crate::codesign::job::{JobResult, JobSpec, PopulationSnapshot};
+use crate::codesign::learner::DesignLearner;
 #[cfg(not(target_arch = "wasm32"))]
 pub use crate::codesign::pool::run_jobs;
 use crate::codesign::save::{SavedResult, SavedRun};
@@ -95,7 +95,7 @@ pub struct Progress {
 /// ```
 pub struct CodesignRun {
     config: CodesignConfig,
-    population: Sac,
+    population: DesignLearner,
     records: Vec<DesignRecord>,
     round: usize,
     /// The current round's jobs (their population snapshots dropped once issued).
@@ -121,10 +121,12 @@ impl CodesignRun {
         config.validate()?;
         let probe = SerpentEnv::new(config.env.clone(), &[0.0; SEGMENTS])?;
         let seed = rng_for(config.seed, 0, Stream::Population).next_seed();
-        let population =
-            Sac::new(&probe.observation_space(), &probe.action_space(), config.sac.clone(), seed)?;
+        let learner = config.learner_config();
+        let (observations, actions) = (probe.observation_space(), probe.action_space());
+        let population = DesignLearner::new(&observations, &actions, &learner, seed)?;
         // Every job this run issues must fit too: refuse it now, not at its first job.
-        job_sac(&config.sac, config.episodes, config.env.episode_steps)?
+        learner
+            .for_job(config.episodes, config.env.episode_steps)?
             .check_memory(population.obs_dim(), population.act_dim())?;
         let transition_width = population.buffer().row_len();
         Ok(CodesignRun {
@@ -159,8 +161,8 @@ impl CodesignRun {
         &self.records
     }
 
-    /// The population SAC, trained on every design's transitions.
-    pub fn population(&self) -> &Sac {
+    /// The population learner, trained on every design's transitions.
+    pub fn population(&self) -> &DesignLearner {
         &self.population
     }
 
@@ -281,7 +283,7 @@ impl CodesignRun {
     fn snapshot(&self) -> Result<String> {
         let snapshot = PopulationSnapshot {
             env: self.config.env.clone(),
-            sac: self.config.sac.clone(),
+            learner: self.config.learner_config(),
             nets: self.population.nets(),
         };
         serde_json::to_string(&snapshot)

@@ -22,6 +22,12 @@ const PROPOSERS = [
 // The kinds of design each proposer makes (every run starts with uniformly random ones).
 const PROPOSER_KINDS = { fear: ['optimised', 'random', 'initial'], random: ['random', 'initial'], cmaes: ['cmaes', 'initial'] };
 const SCHEDULE = ['initial_designs', 'designs', 'batch', 'seed', 'episodes'];
+// The learners of the designs and the population (CodesignConfig::learner; its settings are
+// Rust's defaults for co-design, CodesignConfig::default_sac / default_crossq).
+const LEARNERS = [
+  ['sac', 'SAC (the paper’s)'],
+  ['crossq', 'CrossQ (no target networks, batch-renormalised critics)'],
+];
 
 function mean(values) {
   return values.reduce((a, b) => a + b, 0) / values.length;
@@ -41,7 +47,7 @@ function duration(ms) {
 }
 
 // The embed attributes that set a form field: attribute → field.
-const FORM_ATTRIBUTES = { proposer: 'proposer', designs: 'designs', 'initial-designs': 'initial_designs', batch: 'batch', seed: 'seed',
+const FORM_ATTRIBUTES = { proposer: 'proposer', learner: 'learner', designs: 'designs', 'initial-designs': 'initial_designs', batch: 'batch', seed: 'seed',
   episodes: 'episodes', 'episode-steps': 'episode_steps', workers: 'workers' };
 
 export class View {
@@ -77,7 +83,8 @@ export class View {
         field('then designs', 'designs', { type: 'number', min: '0' }),
         field('designs per round (batch)', 'batch', { type: 'number', min: '1' }),
         field('seed', 'seed', { type: 'number', min: '0' })),
-      el('fieldset', {}, el('legend', {}, 'Inner loop: SAC on each design'),
+      el('fieldset', {}, el('legend', {}, 'Inner loop: the learner on each design'),
+        el('label', {}, 'learner ', el('select', { name: 'learner' }, ...LEARNERS.map(([v, label]) => new Option(label, v)))),
         field('episodes per design', 'episodes', { type: 'number', min: '1' }),
         field('steps per episode', 'episode_steps', { type: 'number', min: '1' })),
       el('fieldset', {}, el('legend', {}, 'This browser'),
@@ -98,7 +105,7 @@ export class View {
     this.figAStats = el('figcaption', {});
     root.append(
       el('p', { class: 'hint' }, 'Each design ξ is the 8 segment lengths (0–149 mm each, plus a fixed connector). ',
-        'SAC learns to reach the goal at (2, 2) m on each design; FEAR proposes the next designs from the population ',
+        'SAC (or CrossQ, a setting) learns to reach the goal at (2, 2) m on each design; FEAR proposes the next designs from the population ',
         'critic (particle swarm), alternating with uniformly random ones. ', el('b', {}, 'Train'), ' starts or resumes the run on a pool of workers, ',
         el('b', {}, 'Pause'), ' stops it: finished designs are kept, the ones in flight are trained again on resume.'),
       el('div', { class: 'row' }, this.progressBar, this.progressText),
@@ -149,7 +156,7 @@ export class View {
   config() {
     const f = this.form.elements;
     const number = (name) => (f[name].value.trim() === '' ? undefined : Number(f[name].value));
-    const run = { proposer: f.proposer.value };
+    const run = { proposer: f.proposer.value, learner: f.learner.value };
     for (const name of SCHEDULE) {
       const v = number(name);
       if (v !== undefined) run[name] = v;
@@ -179,6 +186,8 @@ export class View {
     const f = this.form.elements;
     const c = info.config;
     f.proposer.value = c.proposer;
+    // A SAC run's config leaves `learner` out (so its fingerprint is the one it always had).
+    f.learner.value = c.learner ?? 'sac';
     for (const name of SCHEDULE) f[name].value = String(c[name]);
     f.episode_steps.value = String(c.env.episode_steps);
     this.workersInput.value = String(info.workers);
