@@ -103,7 +103,9 @@ fn a_partial_crossq_object_keeps_the_codesign_defaults() {
     assert_eq!(defaults.reward_scale, CodesignConfig::default_sac().reward_scale);
     // Without a `crossq` object, the co-design defaults.
     let bare = CodesignConfig::from_json(r#"{"learner": "crossq"}"#).expect("config");
-    assert_eq!(bare.learner_config(), LearnerConfig::CrossQ(defaults));
+    assert_eq!(bare.learner_config(), LearnerConfig::CrossQ(defaults.clone()));
+    let null = CodesignConfig::from_json(r#"{"learner": "crossq", "crossq": null}"#).expect("null");
+    assert_eq!(null.learner_config(), LearnerConfig::CrossQ(defaults));
 }
 
 #[test]

@@ -133,6 +133,7 @@ pub struct CodesignConfig {
         skip_serializing_if = "Option::is_none",
         deserialize_with = "crossq_over_codesign_defaults"
     )]
+    #[cfg_attr(feature = "ts", specta(type = Option<CrossQConfig>))]
     pub crossq: Option<CrossQConfig>,
     /// Population gradient steps per environment step of a round. Default 0.25 (FEAR's code
     /// takes a quarter as many population as individual steps).
@@ -337,32 +338,37 @@ impl CodesignConfig {
 fn sac_over_codesign_defaults<'de, D: serde::Deserializer<'de>>(
     d: D,
 ) -> std::result::Result<SacConfig, D::Error> {
-    over_defaults(d, "sac", CodesignConfig::default_sac())
-}
-
-/// Reads a partial object of a learner's settings (`field`) over `defaults`.
-fn over_defaults<'de, D: serde::Deserializer<'de>, C: Serialize + serde::de::DeserializeOwned>(
-    d: D,
-    field: &str,
-    defaults: C,
-) -> std::result::Result<C, D::Error> {
     use serde::de::Error as _;
     let given = serde_json::Value::deserialize(d)?;
-    let Some(fields) = given.as_object() else {
-        return Err(D::Error::custom(format!("`{field}` must be an object of its settings")));
-    };
-    let mut merged = serde_json::to_value(defaults).map_err(D::Error::custom)?;
-    if let Some(base) = merged.as_object_mut() {
-        base.extend(fields.iter().map(|(k, v)| (k.clone(), v.clone())));
-    }
-    serde_json::from_value(merged).map_err(D::Error::custom)
+    over_defaults(given, "sac", CodesignConfig::default_sac()).map_err(D::Error::custom)
 }
 
-/// Reads a partial `crossq` object over [`CodesignConfig::default_crossq`].
+/// Reads a partial `crossq` object over [`CodesignConfig::default_crossq`] (`null`: none).
 fn crossq_over_codesign_defaults<'de, D: serde::Deserializer<'de>>(
     d: D,
 ) -> std::result::Result<Option<CrossQConfig>, D::Error> {
-    over_defaults(d, "crossq", CodesignConfig::default_crossq()).map(Some)
+    use serde::de::Error as _;
+    let given = Option::<serde_json::Value>::deserialize(d)?;
+    given
+        .map(|v| over_defaults(v, "crossq", CodesignConfig::default_crossq()))
+        .transpose()
+        .map_err(D::Error::custom)
+}
+
+/// A partial object of a learner's settings (`field`) laid over `defaults`.
+fn over_defaults<C: Serialize + serde::de::DeserializeOwned>(
+    given: serde_json::Value,
+    field: &str,
+    defaults: C,
+) -> std::result::Result<C, String> {
+    let Some(fields) = given.as_object() else {
+        return Err(format!("`{field}` must be an object of its settings"));
+    };
+    let mut merged = serde_json::to_value(defaults).map_err(|e| e.to_string())?;
+    if let Some(base) = merged.as_object_mut() {
+        base.extend(fields.iter().map(|(k, v)| (k.clone(), v.clone())));
+    }
+    serde_json::from_value(merged).map_err(|e| e.to_string())
 }
 
 /// Streams of the run's seeded choices: every choice takes its generator from `(seed, index,
