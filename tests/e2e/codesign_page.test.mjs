@@ -125,6 +125,29 @@ test('1 worker gives the same designs and returns as 2', async () => {
   await page.close();
 });
 
+test('the learner menu runs CrossQ: the run says so and its designs train apart from SAC\'s', async () => {
+  assert.ok(twoWorkerDesigns, 'needs the 2-worker run above');
+  const { page, problems } = await openPage('/www/embed-codesign.html');
+  await page.waitForFunction(() => document.querySelector('snake-lab[task=codesign]')?.view?.info);
+  const lab = page.locator('snake-lab[task=codesign]');
+  await lab.locator('summary', { hasText: 'Settings' }).click();
+  for (const [name, value] of Object.entries(TINY)) await lab.locator(`input[name=${name}]`).fill(String(value));
+  await lab.locator('select[name=learner]').selectOption('crossq');
+  await lab.getByRole('button', { name: 'Apply (starts a new run)' }).click();
+  await page.waitForFunction(() => document.querySelector('snake-lab[task=codesign]').view.info.config.learner === 'crossq');
+  await train(lab);
+  await untilDone(page);
+  const done = await view(page);
+  assert.equal(done.error, null);
+  assert.equal(done.designs.length, TOTAL);
+  // The same seed and schedule: the initial designs are the same bodies, trained by another learner.
+  assert.deepEqual(done.designs[0].design, twoWorkerDesigns[0].design);
+  assert.notDeepEqual(done.designs.map((d) => d.returns), twoWorkerDesigns.map((d) => d.returns));
+  assert.equal(await lab.locator('select[name=learner]').inputValue(), 'crossq');
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
 test('Pause keeps the finished designs, Train resumes (here on 1 worker), and the run ends as if never paused', async () => {
   assert.ok(twoWorkerDesigns, 'needs the 2-worker run above');
   const { page, problems, lab } = await twoDesignsIn();

@@ -26,7 +26,7 @@ const SCHEDULE = ['initial_designs', 'designs', 'batch', 'seed', 'episodes'];
 // Rust's defaults for co-design, CodesignConfig::default_sac / default_crossq).
 const LEARNERS = [
   ['sac', 'SAC (the paper’s)'],
-  ['crossq', 'CrossQ (no target networks, batch-renormalised critics)'],
+  ['crossq', 'CrossQ (no target networks)'],
 ];
 
 function mean(values) {
