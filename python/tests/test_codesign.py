@@ -69,6 +69,20 @@ def test_native_run_to_end_equals_golden_too():
     assert golden_text(run) == GOLDEN.read_text()
 
 
+def test_crossq_on_ray_equals_the_native_crossq_run():
+    config = {k: v for k, v in TEST_CONFIG.items() if k != "sac"}
+    config.update(learner="crossq", crossq={"actor_hidden": [16, 16], "critic_hidden": [16, 16],
+                                             "batch_size": 16, "learning_starts": 10})
+    native = CodesignRun(json.dumps(config))
+    native.run_to_end(2)
+    on_ray = run_on_ray(config)
+    assert golden_text(on_ray) == golden_text(native)
+    # CrossQ's population networks (no target networks), not SAC's.
+    nets = json.loads(native.population_nets())
+    assert "targets" not in nets and len(nets["critics"]) == 2
+    assert golden_text(native) != GOLDEN.read_text()
+
+
 def test_resumes_from_saved_results(tmp_path):
     first = run_on_ray(TEST_CONFIG, tmp_path)
     saved = sorted((tmp_path / "results").glob("job-*.json.gz"))
