@@ -66,6 +66,19 @@ pub(crate) fn check_replay(
     check_range("gamma", gamma, 0.0, 1.0)
 }
 
+/// Refuses `obs` unless it is one or more finite rows of `dim` numbers; returns the rows.
+pub(crate) fn check_obs_rows(obs: &[f32], dim: usize) -> Result<usize> {
+    if obs.is_empty() || !obs.len().is_multiple_of(dim) {
+        return Err(Error::ShapeMismatch {
+            what: "observations",
+            expected: format!("a positive multiple of {dim} numbers"),
+            got: obs.len().to_string(),
+        });
+    }
+    check_obs("observations", obs, obs.len())?;
+    Ok(obs.len() / dim)
+}
+
 /// Checks one observation-like vector: its length and that every entry is finite.
 pub(crate) fn check_obs(what: &'static str, obs: &[f32], dim: usize) -> Result<()> {
     if obs.len() != dim {

@@ -5,7 +5,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::CrossQ;
-use crate::agent::checks::check_obs;
+use crate::agent::checks::check_obs_rows;
 use crate::error::{Error, Result};
 use crate::nn::RenormCritic;
 use crate::nn::Tape;
@@ -112,16 +112,7 @@ impl CrossQ {
     /// mode (their running statistics, which this leaves as they are): what the critics expect
     /// of the deterministic policy from those states.
     pub fn greedy_values(&self, obs: &[f32]) -> Result<Vec<f32>> {
-        let o = self.obs_dim;
-        if obs.is_empty() || !obs.len().is_multiple_of(o) {
-            return Err(Error::ShapeMismatch {
-                what: "observations",
-                expected: format!("a positive multiple of {o} numbers"),
-                got: obs.len().to_string(),
-            });
-        }
-        check_obs("observations", obs, obs.len())?;
-        let b = obs.len() / o;
+        let b = check_obs_rows(obs, self.obs_dim)?;
         let mut actions = vec![0.0; b * self.act_dim];
         self.actor.deterministic(obs, b, &mut Tape::default(), &mut actions);
         let (mut t0, mut t1) = (RenormCriticTape::default(), RenormCriticTape::default());

@@ -21,7 +21,7 @@ mod update;
 use serde::{Deserialize, Serialize};
 
 use crate::agent::action_box::{action_box, from_unit, to_unit};
-use crate::agent::checks::{check_obs, check_reward, observation_box_dim};
+use crate::agent::checks::{check_obs, check_obs_rows, check_reward, observation_box_dim};
 use crate::agent::nstep::NStep;
 use crate::agent::replay::ReplayBuffer;
 use crate::agent::{Agent, Transition};
@@ -333,16 +333,7 @@ impl Sac {
     /// `min(Q₁, Q₂)(s, tanh(mean(s)))` for each of the rows of `obs`: what the critics expect of
     /// the deterministic policy from those states.
     pub fn greedy_values(&mut self, obs: &[f32]) -> Result<Vec<f32>> {
-        let o = self.obs_dim;
-        if obs.is_empty() || !obs.len().is_multiple_of(o) {
-            return Err(Error::ShapeMismatch {
-                what: "observations",
-                expected: format!("a positive multiple of {o} numbers"),
-                got: obs.len().to_string(),
-            });
-        }
-        check_obs("observations", obs, obs.len())?;
-        let b = obs.len() / o;
+        let b = check_obs_rows(obs, self.obs_dim)?;
         let ws = &mut self.ws;
         ws.a_pi.resize(b * self.act_dim, 0.0);
         self.actor.deterministic(obs, b, &mut ws.tape_act, &mut ws.a_pi);
