@@ -11,6 +11,7 @@ use serde::{Deserialize, Serialize};
 use crate::agent::checks::{
     Footprint, check_common, check_obs, check_reward, check_size, observation_box_dim,
 };
+use crate::agent::dqn_update::{DqnGreedy, DqnUpdate, LastUpdate};
 use crate::agent::replay::{Batch, ReplayBuffer, ReplayState};
 use crate::agent::{Agent, Transition};
 use crate::error::{Error, Result, check_range};
@@ -168,6 +169,9 @@ struct Workspace {
     y: Vec<f32>,
     dq: Vec<f32>,
     grads: Vec<f32>,
+    /// The newest step's figures besides the batch and `y` above (`None` before it, and in a
+    /// restored learner until it steps: a workspace is not saved).
+    last: Option<LastUpdate>,
 }
 
 /// A deep Q-network learner with its target network and replay buffer.
@@ -205,6 +209,8 @@ pub struct Dqn {
     updates: u64,
     stats: DqnStats,
     ws: Workspace,
+    /// The newest action's ε (0 when it could not explore) and whether it explored.
+    chose: (f64, bool),
 }
 
 impl Dqn {
@@ -255,6 +261,7 @@ impl Dqn {
             updates: 0,
             stats: DqnStats::default(),
             ws: Workspace::default(),
+            chose: (0.0, false),
             config,
         })
     }
@@ -267,6 +274,11 @@ impl Dqn {
     /// The online Q-network.
     pub fn q_net(&self) -> &QNet {
         &self.q
+    }
+
+    /// The target network the TD targets are computed with.
+    pub fn target_net(&self) -> &QNet {
+        &self.target
     }
 
     /// The replay buffer (the action index stored as one number).
@@ -331,7 +343,15 @@ impl Dqn {
             let best = row[argmax(row)];
             ws.batch.rewards[i] + gamma * best * (1.0 - ws.batch.terminated[i])
         }));
+        // Row 0's target-network values, kept for the explanation (the target may be refreshed
+        // before anyone asks).
+        let last = ws.last.get_or_insert_with(LastUpdate::default);
+        last.next_q.clear();
+        last.next_q.extend_from_slice(&next[..n]);
         let q = self.q.net().forward(&ws.batch.obs, b, &mut ws.tape);
+        last.q_before.clear();
+        last.q_before.extend_from_slice(&q[..n]);
+        last.step = self.steps;
         ws.dq.resize(q.len(), 0.0);
         self.stats.mean_q =
             ws.actions.iter().enumerate().map(|(i, &a)| q[i * n + a]).sum::<f32>() / b as f32;
@@ -342,6 +362,52 @@ impl Dqn {
         self.opt.step(self.q.net_mut().params_mut(), &ws.grads);
         self.updates += 1;
         Ok(())
+    }
+
+    /// The newest gradient step explained on its minibatch's first transition, with the
+    /// newest action's ε and the greedy action at `current` (the observation the learner acts
+    /// on next; `None` between games). `None` before the first step and in a restored learner
+    /// until it steps. Every figure is the update's own or worked out with its expressions.
+    pub fn last_update(&mut self, current: Option<&[f32]>) -> Option<DqnUpdate> {
+        let ws = &mut self.ws;
+        let last = ws.last.as_ref()?;
+        let (o, n) = (self.obs_dim, self.q.actions());
+        let action = *ws.actions.first()?;
+        let obs = ws.batch.obs.get(..o)?.to_vec();
+        let next_action = argmax(&last.next_q);
+        let (q_old, target) = (last.q_before[action], ws.y[0]);
+        // `loss::gathered_mse`'s term for this row.
+        let error = q_old - target;
+        let q_new = self.q.net().forward(&obs, 1, &mut ws.tape_act)[action];
+        let greedy = current.filter(|s| s.len() == o).map(|s| {
+            let values = self.q.net().forward(s, 1, &mut ws.tape_act).to_vec();
+            let action = argmax(&values);
+            DqnGreedy { q: values[action], values, action }
+        });
+        Some(DqnUpdate {
+            update: self.updates,
+            step: last.step,
+            batch: ws.batch.size,
+            action,
+            reward: ws.batch.rewards[0],
+            terminated: ws.batch.terminated[0] != 0.0,
+            next_obs: ws.batch.next_obs[..o].to_vec(),
+            obs,
+            gamma: self.config.gamma as f32,
+            next_action,
+            max_next: last.next_q[next_action],
+            next_q: last.next_q.clone(),
+            target,
+            q_before: last.q_before[..n].to_vec(),
+            q_old,
+            q_new,
+            error,
+            loss: error * error,
+            batch_loss: self.stats.loss,
+            epsilon: self.chose.0,
+            explored: self.chose.1,
+            greedy,
+        })
     }
 }
 
@@ -411,9 +477,12 @@ impl Agent for Dqn {
 
     fn act(&mut self, obs: &Vec<f32>, explore: bool) -> Result<usize> {
         check_obs("observation", obs, self.obs_dim)?;
-        if explore && self.rng_explore.unit_f64() < self.epsilon() {
+        let epsilon = if explore { self.epsilon() } else { 0.0 };
+        if explore && self.rng_explore.unit_f64() < epsilon {
+            self.chose = (epsilon, true);
             return Ok(self.rng_explore.below(self.q.actions()));
         }
+        self.chose = (epsilon, false);
         Ok(self.q.greedy(obs, &mut self.ws.tape_act))
     }
 

@@ -5,6 +5,7 @@ mod action_box;
 pub(crate) mod checks;
 pub mod crossq;
 pub mod dqn;
+pub mod dqn_update;
 pub mod nstep;
 pub mod q_table;
 pub mod q_update;
@@ -146,6 +147,11 @@ impl<O: Clone> Runner<O> {
     /// The running episode so far (zero before its first step).
     pub fn current(&self) -> &EpisodeStats {
         &self.stats
+    }
+
+    /// The observation the next step acts on; `None` between episodes (the next step resets).
+    pub fn obs(&self) -> Option<&O> {
+        self.obs.as_ref()
     }
 
     /// True while an episode is running.

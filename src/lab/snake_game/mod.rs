@@ -436,6 +436,12 @@ impl SnakeGameLab {
         self.tabular.agent.last_update()
     }
 
+    /// What DQN's newest gradient step did, with its numbers (`None` before its first, or when
+    /// DQN does not race).
+    pub fn dqn_last_update(&mut self) -> Option<crate::agent::dqn_update::DqnUpdate> {
+        self.dqn.as_mut().and_then(|d| d.last_update())
+    }
+
     /// The learner's Q-values for the state on its (first) race board; `None` when it does not
     /// race.
     pub fn q_view(&mut self, kind: LearnerKind) -> Result<Option<QView>> {

@@ -12,6 +12,8 @@ use super::{
     MAX_TEXT_CHARS, Pace, PageClock, PageLab, bytes_command, fresh, json, records_json,
     unknown_command,
 };
+use crate::agent::dqn_update::DqnUpdate;
+use crate::agent::q_update::QUpdate;
 use crate::env::registry::render::{SNAKE_GAME_BOARD_HEADER_FIELDS, record_json};
 use crate::env::snake::{ACTION_LABELS, End, Features};
 use crate::error::{Error, Result, config_from_value};
@@ -245,6 +247,11 @@ impl SnakeGamePage {
     fn learner_frame(&mut self, i: usize) -> Result<(Frame, Vec<Event>)> {
         let (kind, sent) = (self.learners[i], self.sent[i]);
         let q = self.lab.q_view(kind)?;
+        let explain = match kind {
+            LearnerKind::TabularQ => QUpdate::json(self.lab.tabular_last_update().as_ref()),
+            // DQN's newest gradient step, on its minibatch's first transition.
+            LearnerKind::Dqn => DqnUpdate::json(self.lab.dqn_last_update().as_ref()),
+        };
         let learner = self.lab.learner(kind)?;
         let (history, evaluations) = (learner.history(), learner.evaluations());
         let rows: Vec<f64> = history.since(sent.episodes).flat_map(snake_history_row).collect();
@@ -254,7 +261,7 @@ impl SnakeGamePage {
             .iter()
             .flat_map(snake_evaluation_row)
             .collect();
-        let mut frame = Frame::default()
+        let frame = Frame::default()
             .with("history", FrameValue::F64(rows))
             .with("evals", FrameValue::F64(evals))
             .with_json("episodes", &history.total())
@@ -266,13 +273,9 @@ impl SnakeGamePage {
                 ),
             )
             // How long it has trained and on what, as the leaderboard's note says it.
-            .with_json("note", &learner.training_note());
-        if kind == LearnerKind::TabularQ {
-            // The table's newest update with its numbers, for the page's explanation.
-            let update = self.lab.tabular_last_update();
-            let explain = crate::agent::q_update::QUpdate::json(update.as_ref());
-            frame = frame.with("explain", FrameValue::Json(explain));
-        }
+            .with_json("note", &learner.training_note())
+            // The learner's newest update with its numbers, for the page's explanation.
+            .with("explain", FrameValue::Json(explain));
         self.sent[i] = Sent {
             episodes: history.total(),
             evaluations: evaluations.len(),

@@ -5,6 +5,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::agent::dqn::{Dqn, DqnConfig};
+use crate::agent::dqn_update::DqnUpdate;
 use crate::agent::q_table::{EpsilonSchedule, QLearning, QLearningConfig};
 use crate::agent::{Mode, Runner};
 use crate::env::Env;
@@ -156,6 +157,15 @@ impl DqnLearner {
         let env = Featured { map_env: MapEnv::new(map, seed)?, features };
         let dqn = Dqn::new(&env.observation_space(), &env.action_space(), config, seed)?;
         Learner::new(SnakeDqn { dqn, features }, env, map, eval_every, eval_games)
+    }
+}
+
+impl DqnLearner {
+    /// What DQN's newest gradient step did (see [`Dqn::last_update`]), with the greedy action
+    /// at the observation its next training step acts on.
+    pub fn last_update(&mut self) -> Option<DqnUpdate> {
+        let current = self.runner.obs().cloned();
+        self.agent.dqn.last_update(current.as_deref())
     }
 }
 
