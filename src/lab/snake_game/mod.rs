@@ -20,6 +20,7 @@ use crate::lab::snake_game::leaderboard::{Leaderboard, LeaderboardConfig, Standi
 use crate::lab::snake_game::learners::{
     DqnLearner, LearnerOps, TabularLearner, snake_dqn, snake_learning,
 };
+use crate::planner::snake::trace::SearchTrace;
 use crate::planner::snake::{PlannerKind, SnakePolicy};
 
 pub mod leaderboard;
@@ -286,14 +287,19 @@ impl SnakeGameLab {
             let racer = match kind {
                 // A planner this map cannot have (the Hamiltonian one on an odd board) is
                 // refused as the racer entry that asked for it.
-                AgentKind::Planner(p) => Racer::Planner(
-                    p.build(&view, seed.wrapping_add(i as u64)).map_err(|e| match e {
-                        Error::InvalidConfig { reason, .. } => {
-                            Error::InvalidConfig { field: format!("racers[{i}]"), reason }
-                        }
-                        other => other,
-                    })?,
-                ),
+                AgentKind::Planner(p) => {
+                    let mut planner =
+                        p.build(&view, seed.wrapping_add(i as u64)).map_err(|e| match e {
+                            Error::InvalidConfig { reason, .. } => {
+                                Error::InvalidConfig { field: format!("racers[{i}]"), reason }
+                            }
+                            other => other,
+                        })?;
+                    // A race board's planner notes what each decision searched, for the page to
+                    // draw (the leaderboard's and evaluations' planners do not).
+                    planner.set_tracing(true);
+                    Racer::Planner(planner)
+                }
                 AgentKind::Learner(l) => Racer::Learner(l),
             };
             boards.push(Board {
@@ -421,6 +427,20 @@ impl SnakeGameLab {
             board.map_env.write_layout(board.end, &mut out);
         }
         out
+    }
+
+    /// What each race board's planner searched for its newest move, in board order: `None` on a
+    /// learner's board, for a planner that does not search (wall follower, random) and before
+    /// a board's first move of the round.
+    pub fn race_traces(&self) -> Vec<Option<&SearchTrace>> {
+        let mut traces = Vec::with_capacity(self.boards.len());
+        for board in &self.boards {
+            traces.push(match &board.racer {
+                Racer::Planner(p) => p.trace(),
+                Racer::Learner(_) => None,
+            });
+        }
+        traces
     }
 
     /// The race so far, one row per racer (over finished rounds), best first.

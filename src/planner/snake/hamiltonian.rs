@@ -15,6 +15,7 @@ use crate::env::snake::Game;
 use crate::error::{Error, Result};
 use crate::grid::Cell;
 use crate::planner::snake::search::{self, Obstacles};
+use crate::planner::snake::trace::SearchTrace;
 use crate::planner::snake::{SnakePolicy, action_to, flood_fill_action};
 
 /// Free cycle cells that must stay ahead of the head once the food a shortcut heads for is
@@ -35,6 +36,9 @@ pub struct Hamiltonian {
     /// Runs the cycle backwards (chosen per game, so that the starting body lies along it).
     reversed: bool,
     shortcut_below: f64,
+    /// The newest decision's trace, when tracing.
+    trace: Option<SearchTrace>,
+    tracing: bool,
 }
 
 impl Hamiltonian {
@@ -67,7 +71,16 @@ impl Hamiltonian {
         for (k, &cell) in order.iter().enumerate() {
             position[cell] = k;
         }
-        Ok(Hamiltonian { rows, cols, order, position, reversed: false, shortcut_below: 0.5 })
+        Ok(Hamiltonian {
+            rows,
+            cols,
+            order,
+            position,
+            reversed: false,
+            shortcut_below: 0.5,
+            trace: None,
+            tracing: false,
+        })
     }
 
     /// Takes shortcuts only while `length < fraction × cells`; 0 turns them off.
@@ -136,29 +149,64 @@ impl SnakePolicy for Hamiltonian {
     }
 
     fn act(&mut self, game: &Game) -> Result<usize> {
+        let mut trace =
+            self.tracing.then(|| SearchTrace { cycle: self.cycle(), ..SearchTrace::default() });
+        let action = self.decide(game, trace.as_mut());
+        self.trace = trace;
+        Ok(action)
+    }
+
+    fn set_tracing(&mut self, on: bool) {
+        self.tracing = on;
+        self.trace = None;
+    }
+
+    fn trace(&self) -> Option<&SearchTrace> {
+        self.trace.as_ref()
+    }
+}
+
+impl Hamiltonian {
+    /// One decision, noting its search and rule in `trace` when one is given.
+    fn decide(&self, game: &Game, mut trace: Option<&mut SearchTrace>) -> usize {
         // Off the cycle (another board, obstacles, a start that does not lie along it, or a
         // full cycle ahead): the flood-fill planner keeps it alive.
         if !self.fits(game) || !self.aligned(game) {
-            return Ok(flood_fill_action(game));
+            return flood_fill_action(game, trace);
         }
         let (head, tail) = (game.head(), game.tail());
         let next = self.successor(head);
         if game.is_blocked(next) {
-            return Ok(flood_fill_action(game));
+            return flood_fill_action(game, trace);
         }
         if let Some(food) =
             game.food().filter(|_| (game.len() as f64) < self.shortcut_below * game.cells() as f64)
-            && let Some(path) = search::bfs(&Obstacles::timed(game), (head, game.heading()), food)
         {
-            let jump = path[0];
-            let (h, j, f) = (self.rel(tail, head), self.rel(tail, jump), self.rel(tail, food));
-            // A food close behind the tail would leave too few free cells ahead once eaten,
-            // with skipped cells still behind: new food there and the next cycle move
-            // enters the tail.
-            if j > h && j <= f && f + SHORTCUT_ROOM < self.order.len() {
-                return Ok(action_to(game, jump));
+            if let Some(t) = trace.as_deref_mut() {
+                (t.search, t.fresh, t.goal) = ("bfs", true, Some(food));
+            }
+            let expansion = trace.as_deref_mut().map(|t| &mut t.expansion);
+            let start = (head, game.heading());
+            if let Some(path) = search::bfs_traced(&Obstacles::timed(game), start, food, expansion)
+            {
+                let jump = path[0];
+                let (h, j, f) = (self.rel(tail, head), self.rel(tail, jump), self.rel(tail, food));
+                // A food close behind the tail would leave too few free cells ahead once eaten,
+                // with skipped cells still behind: new food there and the next cycle move
+                // enters the tail.
+                if j > h && j <= f && f + SHORTCUT_ROOM < self.order.len() {
+                    let action = action_to(game, jump);
+                    if let Some(t) = trace {
+                        (t.path, t.rule, t.action) = (path, "shortcut", action);
+                    }
+                    return action;
+                }
             }
         }
-        Ok(action_to(game, next))
+        let action = action_to(game, next);
+        if let Some(t) = trace {
+            (t.path, t.rule, t.action) = (vec![next], "cycle", action);
+        }
+        action
     }
 }

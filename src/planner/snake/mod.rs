@@ -7,6 +7,7 @@
 
 mod hamiltonian;
 mod search;
+pub mod trace;
 
 use serde::{Deserialize, Serialize};
 
@@ -17,6 +18,7 @@ use crate::rng::Rng;
 
 pub use hamiltonian::Hamiltonian;
 use search::Obstacles;
+use trace::{Expansion, SafetyCheck, SearchTrace};
 
 /// A policy over the full game state. Planners implement it; learned agents are wrapped into it
 /// for the leaderboard and the race (see `lab::snake_game`). `Send + Sync` so that a lab holding
@@ -26,6 +28,14 @@ pub trait SnakePolicy: Send + Sync {
     fn reset(&mut self, _game: &Game) {}
     /// The relative action for the current state.
     fn act(&mut self, game: &Game) -> Result<usize>;
+    /// Turns on (or off) recording what each decision searched ([`SnakePolicy::trace`]); a
+    /// policy that does not search ignores it. Off unless asked: the race boards ask.
+    fn set_tracing(&mut self, _on: bool) {}
+    /// What the newest decision searched, while tracing is on (`None` before a decision of this
+    /// game, and for a policy that does not search).
+    fn trace(&self) -> Option<&SearchTrace> {
+        None
+    }
 }
 
 /// The planners by name, as configs and the page choose them.
@@ -94,10 +104,10 @@ impl PlannerKind {
     /// planner needs an even side.
     pub fn build(self, config: &SnakeConfig, seed: u64) -> Result<Box<dyn SnakePolicy>> {
         Ok(match self {
-            PlannerKind::Bfs => Box::new(PathToFood::new(search::bfs)),
-            PlannerKind::AStar => Box::new(PathToFood::new(search::astar)),
-            PlannerKind::Dfs => Box::new(PathToFood::new(search::dfs)),
-            PlannerKind::FloodFill => Box::new(FloodFill),
+            PlannerKind::Bfs => Box::new(PathToFood::new(search::bfs_traced, "bfs")),
+            PlannerKind::AStar => Box::new(PathToFood::new(search::astar_traced, "a-star")),
+            PlannerKind::Dfs => Box::new(PathToFood::new(search::dfs_traced, "dfs")),
+            PlannerKind::FloodFill => Box::new(FloodFill::default()),
             PlannerKind::Hamiltonian => Box::new(Hamiltonian::new(config.rows, config.cols)?),
             PlannerKind::WallFollower => Box::new(WallFollower),
             PlannerKind::Random => Box::new(RandomPolicy(Rng::seed(seed))),
@@ -137,26 +147,33 @@ pub fn roomiest(game: &Game) -> usize {
     best.0
 }
 
-type PathSearch = fn(&Obstacles, (Cell, Heading), Cell) -> Option<Vec<Cell>>;
+type PathSearch =
+    fn(&Obstacles, (Cell, Heading), Cell, Option<&mut Expansion>) -> Option<Vec<Cell>>;
 
 /// Follows a path to the food, planned when there is none to follow (the food moved, or the
 /// next cell is blocked); with no path, the roomiest move. Keeping the plan matters for DFS,
 /// whose re-planned paths would wander in circles; for BFS and A* a kept path stays shortest.
 struct PathToFood {
     search: PathSearch,
+    /// The search's name, as traces give it.
+    name: &'static str,
     plan: Vec<Cell>,
     target: Option<Cell>,
+    /// The newest decision's trace, when tracing (a kept plan keeps the search that made it).
+    trace: Option<SearchTrace>,
+    tracing: bool,
 }
 
 impl PathToFood {
-    fn new(search: PathSearch) -> Self {
-        PathToFood { search, plan: Vec::new(), target: None }
+    fn new(search: PathSearch, name: &'static str) -> Self {
+        PathToFood { search, name, plan: Vec::new(), target: None, trace: None, tracing: false }
     }
 }
 
 impl SnakePolicy for PathToFood {
     fn reset(&mut self, _game: &Game) {
         self.plan.clear();
+        self.trace = None;
     }
 
     fn act(&mut self, game: &Game) -> Result<usize> {
@@ -164,20 +181,45 @@ impl SnakePolicy for PathToFood {
             || self.plan.last().is_none_or(|&next| {
                 heading_between(game.head(), next).is_none() || game.is_blocked(next)
             });
+        // A kept plan keeps the trace of the search that made it.
+        let mut trace = self.tracing.then(|| self.trace.take().unwrap_or_default());
+        if let Some(t) = trace.as_mut() {
+            t.fresh = false;
+        }
         if stale {
             self.target = game.food();
+            if let Some(t) = trace.as_mut() {
+                let (search, goal) = (self.name, game.food());
+                *t = SearchTrace { search, fresh: true, goal, ..SearchTrace::default() };
+            }
+            let expansion = trace.as_mut().map(|t| &mut t.expansion);
+            let start = (game.head(), game.heading());
             self.plan = game
                 .food()
-                .and_then(|food| {
-                    (self.search)(&Obstacles::timed(game), (game.head(), game.heading()), food)
-                })
+                .and_then(|food| (self.search)(&Obstacles::timed(game), start, food, expansion))
                 .unwrap_or_default();
             self.plan.reverse();
         }
-        Ok(match self.plan.pop() {
-            Some(next) => action_to(game, next),
-            None => roomiest(game),
-        })
+        let (action, rule) = match self.plan.last() {
+            Some(&next) => (action_to(game, next), "path"),
+            None => (roomiest(game), "roomiest"),
+        };
+        if let Some(mut t) = trace {
+            t.path = self.plan.iter().rev().copied().collect();
+            (t.rule, t.action) = (rule, action);
+            self.trace = Some(t);
+        }
+        self.plan.pop();
+        Ok(action)
+    }
+
+    fn set_tracing(&mut self, on: bool) {
+        self.tracing = on;
+        self.trace = None;
+    }
+
+    fn trace(&self) -> Option<&SearchTrace> {
+        self.trace.as_ref()
     }
 }
 
@@ -187,13 +229,15 @@ impl SnakePolicy for PathToFood {
 const TAIL_SLACK: u32 = 3;
 
 /// Whether the snake in `game` has a way to where its tail is now, with [`TAIL_SLACK`] to spare
-/// (the timed obstacles already keep the head out of the tail's cell on the first move).
-fn can_reach_tail(game: &Game) -> bool {
+/// (the timed obstacles already keep the head out of the tail's cell on the first move); the
+/// search's expansion goes to `trace` when one is given.
+fn can_reach_tail(game: &Game, trace: Option<&mut Expansion>) -> bool {
     game.len() > 1
-        && search::bfs(
+        && search::bfs_traced(
             &Obstacles::delayed(game, TAIL_SLACK),
             (game.head(), game.heading()),
             game.tail(),
+            trace,
         )
         .is_some()
 }
@@ -202,6 +246,11 @@ fn can_reach_tail(game: &Game) -> bool {
 /// that path is longer than one step (a one-step path runs into the tail before it moves);
 /// else along the shortest path through cells the body will have left in time.
 pub fn follow_tail(game: &Game) -> Option<usize> {
+    tail_path(game).map(|path| action_to(game, path[0]))
+}
+
+/// The path [`follow_tail`] takes its first step along.
+fn tail_path(game: &Game) -> Option<Vec<Cell>> {
     if game.len() < 2 {
         return None;
     }
@@ -209,23 +258,49 @@ pub fn follow_tail(game: &Game) -> Option<usize> {
     let mut fixed = Obstacles::fixed(game);
     fixed.clear(game.tail());
     let long = search::longest(&fixed, start, game.tail()).filter(|p| p.len() > 1);
-    let path = long.or_else(|| search::bfs(&Obstacles::timed(game), start, game.tail()))?;
-    Some(action_to(game, path[0]))
+    long.or_else(|| search::bfs(&Obstacles::timed(game), start, game.tail()))
 }
 
-struct FloodFill;
+/// The flood-fill planner, tracing its decisions when asked.
+#[derive(Default)]
+struct FloodFill {
+    trace: Option<SearchTrace>,
+    tracing: bool,
+}
 
 impl SnakePolicy for FloodFill {
+    fn reset(&mut self, _game: &Game) {
+        self.trace = None;
+    }
+
     fn act(&mut self, game: &Game) -> Result<usize> {
-        Ok(flood_fill_action(game))
+        let mut trace = self.tracing.then(SearchTrace::default);
+        let action = flood_fill_action(game, trace.as_mut());
+        self.trace = trace;
+        Ok(action)
+    }
+
+    fn set_tracing(&mut self, on: bool) {
+        self.tracing = on;
+        self.trace = None;
+    }
+
+    fn trace(&self) -> Option<&SearchTrace> {
+        self.trace.as_ref()
     }
 }
 
-/// The flood-fill planner's decision (the Hamiltonian planner falls back on it too).
-pub(crate) fn flood_fill_action(game: &Game) -> usize {
+/// The flood-fill planner's decision (the Hamiltonian planner falls back on it too), noting its
+/// searches, safety check and rule in `trace` when one is given.
+pub(crate) fn flood_fill_action(game: &Game, mut trace: Option<&mut SearchTrace>) -> usize {
+    let start = (game.head(), game.heading());
+    if let Some(t) = trace.as_deref_mut() {
+        (t.search, t.fresh, t.goal) = ("bfs", true, game.food());
+    }
+    let expansion = trace.as_deref_mut().map(|t| &mut t.expansion);
     if let Some(path) = game
         .food()
-        .and_then(|food| search::bfs(&Obstacles::timed(game), (game.head(), game.heading()), food))
+        .and_then(|food| search::bfs_traced(&Obstacles::timed(game), start, food, expansion))
     {
         let mut ahead = game.clone();
         let mut alive = true;
@@ -236,11 +311,34 @@ pub(crate) fn flood_fill_action(game: &Game) -> usize {
                 break;
             }
         }
-        if alive && (ahead.is_over() || can_reach_tail(&ahead)) {
-            return action_to(game, path[0]);
+        let mut reach = trace.is_some().then(Expansion::default);
+        let safe = alive && (ahead.is_over() || can_reach_tail(&ahead, reach.as_mut()));
+        if let Some(t) = trace.as_deref_mut() {
+            let reach = reach.unwrap_or_default();
+            t.check = Some(SafetyCheck {
+                survived: alive,
+                reached: reach.expanded.into_iter().chain(reach.frontier).collect(),
+                free: ahead.capacity().saturating_sub(ahead.len()),
+                safe,
+            });
+        }
+        if safe {
+            let action = action_to(game, path[0]);
+            if let Some(t) = trace {
+                (t.path, t.rule, t.action) = (path, "path", action);
+            }
+            return action;
         }
     }
-    follow_tail(game).unwrap_or_else(|| roomiest(game))
+    let tail = tail_path(game);
+    let (action, rule) = match &tail {
+        Some(path) => (action_to(game, path[0]), "tail"),
+        None => (roomiest(game), "roomiest"),
+    };
+    if let Some(t) = trace {
+        (t.path, t.rule, t.action) = (tail.unwrap_or_default(), rule, action);
+    }
+    action
 }
 
 struct WallFollower;

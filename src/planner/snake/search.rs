@@ -10,6 +10,7 @@ use std::collections::{BinaryHeap, VecDeque};
 
 use crate::env::snake::Game;
 use crate::grid::{Cell, Heading, heading_between, neighbour};
+use crate::planner::snake::trace::Expansion;
 
 /// For every cell, the first move (1-based, counted from now) at which the head may enter it.
 #[derive(Clone, Debug)]
@@ -99,13 +100,24 @@ impl Obstacles {
 type Start = (Cell, Heading);
 
 /// A shortest path (cells after `start`, `goal` last) by breadth-first search.
-pub fn bfs(obs: &Obstacles, (start, heading): Start, goal: Cell) -> Option<Vec<Cell>> {
+pub fn bfs(obs: &Obstacles, start: Start, goal: Cell) -> Option<Vec<Cell>> {
+    bfs_traced(obs, start, goal, None)
+}
+
+/// [`bfs`], noting what it expanded in `trace` when one is given.
+pub fn bfs_traced(
+    obs: &Obstacles,
+    (start, heading): Start,
+    goal: Cell,
+    mut trace: Option<&mut Expansion>,
+) -> Option<Vec<Cell>> {
     let n = obs.rows * obs.cols;
     let mut parent = vec![usize::MAX; n];
     let mut depth = vec![0usize; n];
     parent[obs.index(start)] = obs.index(start);
     let mut queue = VecDeque::from([(start, heading)]);
     while let Some((cell, h)) = queue.pop_front() {
+        Expansion::expand(&mut trace, cell);
         let d = depth[obs.index(cell)];
         for (next, nh) in obs.forward(cell, h) {
             let i = obs.index(next);
@@ -115,6 +127,7 @@ pub fn bfs(obs: &Obstacles, (start, heading): Start, goal: Cell) -> Option<Vec<C
             parent[i] = obs.index(cell);
             depth[i] = d + 1;
             if next == goal {
+                Expansion::stop(&mut trace, queue.iter().map(|&(c, _)| c));
                 return Some(obs.walk_back(&parent, start, goal));
             }
             queue.push_back((next, nh));
@@ -130,7 +143,13 @@ fn manhattan(a: Cell, b: Cell) -> usize {
 /// A shortest path by A* with the Manhattan heuristic (consistent, so the first time a cell is
 /// expanded it is at its earliest arrival, which the timed obstacles need). Ties go to the
 /// deeper node, then to the earlier push.
-pub fn astar(obs: &Obstacles, (start, heading): Start, goal: Cell) -> Option<Vec<Cell>> {
+/// It notes what it expanded in `trace` when one is given.
+pub fn astar_traced(
+    obs: &Obstacles,
+    (start, heading): Start,
+    goal: Cell,
+    mut trace: Option<&mut Expansion>,
+) -> Option<Vec<Cell>> {
     let n = obs.rows * obs.cols;
     let mut parent = vec![usize::MAX; n];
     let mut best = vec![usize::MAX; n];
@@ -140,11 +159,13 @@ pub fn astar(obs: &Obstacles, (start, heading): Start, goal: Cell) -> Option<Vec
     heap.push(Reverse((manhattan(start, goal), Reverse(0usize), pushed, start, heading.index())));
     while let Some(Reverse((_, Reverse(g), _, cell, h))) = heap.pop() {
         if cell == goal {
+            Expansion::stop(&mut trace, heap.iter().map(|Reverse(e)| e.3));
             return Some(obs.walk_back(&parent, start, goal));
         }
         if g > best[obs.index(cell)] {
             continue;
         }
+        Expansion::expand(&mut trace, cell);
         for (next, nh) in obs.forward(cell, Heading::from_index(h)) {
             let i = obs.index(next);
             if g + 1 >= best[i] || !obs.free(next, g + 1) {
@@ -167,7 +188,13 @@ pub fn astar(obs: &Obstacles, (start, heading): Start, goal: Cell) -> Option<Vec
 
 /// Some path by depth-first search: it runs as far as it can, straight first, before it backs
 /// up, so its paths wind (the seed lists it; it shows why breadth matters).
-pub fn dfs(obs: &Obstacles, (start, heading): Start, goal: Cell) -> Option<Vec<Cell>> {
+/// It notes what it expanded in `trace` when one is given.
+pub fn dfs_traced(
+    obs: &Obstacles,
+    (start, heading): Start,
+    goal: Cell,
+    mut trace: Option<&mut Expansion>,
+) -> Option<Vec<Cell>> {
     let n = obs.rows * obs.cols;
     let mut parent = vec![usize::MAX; n];
     let mut depth = vec![0usize; n];
@@ -175,8 +202,10 @@ pub fn dfs(obs: &Obstacles, (start, heading): Start, goal: Cell) -> Option<Vec<C
     let mut stack = vec![(start, heading)];
     while let Some((cell, h)) = stack.pop() {
         if cell == goal {
+            Expansion::stop(&mut trace, stack.iter().map(|&(c, _)| c));
             return Some(obs.walk_back(&parent, start, goal));
         }
+        Expansion::expand(&mut trace, cell);
         let d = depth[obs.index(cell)];
         let next: Vec<(Cell, Heading)> = obs.forward(cell, h).collect();
         // Pushed in reverse so that straight is popped first.

@@ -3,6 +3,14 @@
 //! per learner, the episodes and evaluations since the last frame, its ε, its Q-values on its
 //! race board and its budget note; they announce each finished training episode (`episode`,
 //! with the learner). The race and the leaderboard run by commands, on the view's own clock.
+//!
+//! What the page explains: each learner's `explain` (`learners.tabular-q.explain`, a
+//! [`crate::agent::q_update::QUpdate`]; `learners.dqn.explain`, a
+//! [`crate::agent::dqn_update::DqnUpdate`]; `null` before the first update) and `searches`,
+//! one entry per race board in racer order: `null` for a learner's board, a planner that does
+//! not search, or before the round's first move; else what the planner's newest decision
+//! searched ([`SearchTrace::json`]): `{search, goal, expanded, frontier, path, cycle, check:
+//! {survived, reached, free, safe} | null, rule, action}`, every cell as `row * cols + col`.
 
 use serde::Serialize;
 use serde_json::Value;
@@ -26,6 +34,7 @@ use crate::lab::snake_game::leaderboard::{LeaderboardConfig, Standing};
 use crate::lab::snake_game::{
     AgentKind, EpisodeRecord, Evaluation, LearnerKind, SnakeGameLab, SnakeGameLabConfig,
 };
+use crate::planner::snake::trace::SearchTrace;
 
 /// Most race ticks or leaderboard games one command runs.
 pub const MAX_TICKS: u32 = 1_000_000;
@@ -243,6 +252,15 @@ impl SnakeGamePage {
         })
     }
 
+    /// `searches`: per race board, what its planner searched for its newest move
+    /// ([`SearchTrace::json`], cells as `row * cols + col`), or `null`.
+    fn searches_json(&self) -> String {
+        let cols = self.lab.config().map.view_config().cols;
+        let traces: Vec<String> =
+            self.lab.race_traces().into_iter().map(|t| SearchTrace::json(t, cols)).collect();
+        format!("[{}]", traces.join(","))
+    }
+
     /// One learner's part of the frame, and its episode events.
     fn learner_frame(&mut self, i: usize) -> Result<(Frame, Vec<Event>)> {
         let (kind, sent) = (self.learners[i], self.sent[i]);
@@ -353,6 +371,7 @@ impl PageLab for SnakeGamePage {
             .with("boards", FrameValue::U16(self.lab.boards_layout()))
             .with_json("raceSeed", &self.lab.race_seed())
             .with_json("standings", &self.lab.race_standings())
+            .with("searches", FrameValue::Json(self.searches_json()))
             .with("learners", FrameValue::Record(learners))
             .with_json("events", &events)
     }
