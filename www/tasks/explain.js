@@ -15,11 +15,11 @@ export function fmt(v) {
 }
 
 // A number placed after an operator: negative ones in parentheses, as `0.9 × (−4.62)`.
-const term = (v) => (v < 0 ? `(${fmt(v)})` : fmt(v));
+export const term = (v) => (v < 0 ? `(${fmt(v)})` : fmt(v));
 
 // One of Rust's figures in the panel: its rounded text, the exact value in `data-value` (what the
 // e2e test compares with the learner's report).
-function figure(name, v, text = fmt(v)) {
+export function figure(name, v, text = fmt(v)) {
   return el('span', { class: 'figure', 'data-field': name, 'data-value': String(v) }, text);
 }
 

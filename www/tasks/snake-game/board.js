@@ -80,3 +80,64 @@ export function drawBoard(canvas, { rows, cols, cells, heading, end, length }, s
   }
 }
 
+
+// Colours of a drawn search (tasks/snake-game/search.js names them in its legend).
+export const SEARCH_COLOURS = {
+  expanded: 'rgba(66, 133, 244, 0.30)', frontier: '#e0902b', path: '#7b2cbf', cycle: 'rgba(90, 90, 90, 0.45)', reached: '#138a72',
+};
+
+// Draws over `board` (already drawn on `canvas` by drawBoard) what its planner's newest decision
+// searched, as the frame's `searches` entry `search` gives it (Rust's cells, `row * cols + col`):
+// the expanded cells shaded, the frontier outlined, the Hamiltonian cycle as a thin loop, the
+// flood-fill check's reach as dots, the path as a line from the head. Returns the cells it drew
+// of each kind, which the view writes on the canvas (`data-expanded`, …) for the tests.
+export function drawSearch(canvas, { rows, cols }, search) {
+  const drawn = { expanded: [], frontier: [], path: [], cycle: [], reached: [] };
+  if (!search) return drawn;
+  const s = canvas.width / cols;
+  const ctx = canvas.getContext('2d');
+  const centre = (i) => [((i % cols) + 0.5) * s, (Math.floor(i / cols) + 0.5) * s];
+  const onBoard = (i) => Number.isInteger(i) && i >= 0 && i < rows * cols;
+  ctx.save();
+  ctx.fillStyle = SEARCH_COLOURS.expanded;
+  for (const i of search.expanded.filter(onBoard)) {
+    ctx.fillRect((i % cols) * s, Math.floor(i / cols) * s, s, s);
+    drawn.expanded.push(i);
+  }
+  ctx.strokeStyle = SEARCH_COLOURS.frontier;
+  ctx.lineWidth = Math.max(1, s * 0.08);
+  for (const i of search.frontier.filter(onBoard)) {
+    ctx.strokeRect((i % cols) * s + 1.5, Math.floor(i / cols) * s + 1.5, s - 3, s - 3);
+    drawn.frontier.push(i);
+  }
+  const line = (cells, colour, width, close) => {
+    const ok = cells.filter(onBoard);
+    if (!ok.length) return ok;
+    ctx.strokeStyle = colour;
+    ctx.lineWidth = width;
+    ctx.beginPath();
+    ok.forEach((i, k) => { const [x, y] = centre(i); if (k) ctx.lineTo(x, y); else ctx.moveTo(x, y); });
+    if (close) ctx.closePath();
+    ctx.stroke();
+    return ok;
+  };
+  drawn.cycle = line(search.cycle, SEARCH_COLOURS.cycle, 1, true);
+  ctx.fillStyle = SEARCH_COLOURS.reached;
+  for (const i of (search.check?.reached ?? []).filter(onBoard)) {
+    const [x, y] = centre(i);
+    ctx.beginPath();
+    ctx.arc(x, y, Math.max(1.5, s * 0.12), 0, 2 * Math.PI);
+    ctx.fill();
+    drawn.reached.push(i);
+  }
+  drawn.path = line(search.path, SEARCH_COLOURS.path, Math.max(2, s * 0.16), false);
+  for (const i of drawn.path.slice(-1)) {
+    const [x, y] = centre(i);
+    ctx.fillStyle = SEARCH_COLOURS.path;
+    ctx.beginPath();
+    ctx.arc(x, y, Math.max(2, s * 0.18), 0, 2 * Math.PI);
+    ctx.fill();
+  }
+  ctx.restore();
+  return drawn;
+}

@@ -14,6 +14,8 @@ import { AGENT_ATTRIBUTE } from '../../attributes.js';
 import { drawBoard, readBoards } from './board.js';
 import { snakePlay } from '../play.js';
 import { EXPLAIN_ATTRIBUTE, ExplainPanel } from '../explain.js';
+import { DqnExplainPanel } from './explain-dqn.js';
+import { SearchView } from './search.js';
 
 // The agents, the learners' titles, the end codes and what DQN may observe come from Rust, with
 // the lab's info (`agents`, `learnerTitles`, `ends`, `dqnFeatures`).
@@ -108,20 +110,25 @@ export class View {
     this.explain = new ExplainPanel({
       labels: { state: (s) => s.toString(2).padStart(11, '0'), action: (a) => this.info?.actionLabels[a] ?? String(a) },
       announce: (text) => lab.announce?.(text),
-      onChange: () => this.frame && this.info && this.drawQ(),
+      onChange: () => this.explainChanged(),
     });
+    // DQN's newest gradient step (the same checkbox), and the planners' searches drawn on their
+    // race boards while the race is paused.
+    this.dqnExplain = new DqnExplainPanel({ enabled: () => this.explain.enabled, announce: (text) => lab.announce?.(text) });
+    this.searches = new SearchView({ announce: (text) => lab.announce?.(text) });
     root.append(
       el('h3', {}, 'Race ', el('small', {}, 'every agent plays the same seed at once; a new round (seed + 1) starts when all have ended')),
       el('div', { class: 'row' }, this.raceButton, el('label', {}, 'race speed ', this.raceSpeed),
+        el('button', { type: 'button', onclick: () => this.stepRace() }, 'Step race'),
         el('button', { type: 'button', onclick: () => this.restartRace() }, 'Restart round'), this.raceInfo),
-      this.boardsEl,
+      this.boardsEl, this.searches.legend,
       el('div', { class: 'columns' },
         el('div', { class: 'col learn-col' },
           el('h3', {}, 'Learning ', el('small', {}, 'Train / Pause / Step above train the learners; their race boards play the greedy policy')),
           this.chartsEl, this.savedRun.element),
         el('div', { class: 'col q-col' },
           el('h3', {}, 'Tabular Q-values now ', el('small', {}, 'on its race board; ★ greedy')),
-          this.qEl, this.explain.element,
+          this.qEl, this.explain.element, this.dqnExplain.element,
           el('div', { class: 'row' },
             el('button', { type: 'button', onclick: () => this.exportJson() }, 'Export table JSON'),
             el('button', { type: 'button', onclick: () => this.exportPolicy('exportC', 'tabular-q', 'snake_q_table.h') }, 'Export table C'),
@@ -311,10 +318,12 @@ export class View {
       const record = el('div', { class: 'record' });
       // A learner's training so far (its training note from Rust), as the leaderboard names it.
       const trained = el('div', { class: 'record trained' });
+      // What its planner searched for the last move, while the search is drawn (search.js).
+      const search = el('div', { class: 'record search-text', hidden: '' });
       const card = el('figure', { class: 'board-card' }, canvas,
-        el('figcaption', {}, el('div', { class: 'line' }, title, badge), el('div', { class: 'line' }, length), record, trained));
+        el('figcaption', {}, el('div', { class: 'line' }, title, badge), el('div', { class: 'line' }, length), record, trained, search));
       this.boardsEl.append(card);
-      return { canvas, badge, length, record, trained, card };
+      return { canvas, badge, length, record, trained, search, card };
     });
     this.boardsEl.replaceChildren(...this.boardViews.map((b) => b.card));
   }
@@ -360,10 +369,27 @@ export class View {
     this.updateStats();
     // After the status line, so the live region says the explanation rather than the count.
     this.explain.show(frame.learners['tabular-q']?.explain);
+    this.dqnExplain.setLabels(this.info.actionLabels);
+    this.dqnExplain.show(frame.learners.dqn?.explain);
   }
 
   onRunning(running) {
     this.explain.setRunning(running);
+    this.dqnExplain.setRunning(running);
+  }
+
+  // The explanation turned on or off: the panels, the outlined cell and the boards' searches.
+  explainChanged() {
+    this.dqnExplain?.render();
+    if (this.frame && this.info) {
+      this.drawQ();
+      this.drawBoards();
+    }
+  }
+
+  // A race board's canvas in words: what its planner searched, while that is drawn.
+  describe(canvas) {
+    return SearchView.describe(this.boardViews?.find((v) => v.canvas === canvas));
   }
 
   // The boards again, in the palette of a new colour scheme (the element's redrawInTheme).
@@ -388,6 +414,8 @@ export class View {
       view.trained.textContent = note ? `trained: ${note}` : '';
       view.trained.hidden = !note;
     });
+    // The planners' searches, while the explanation is on and the race paused (Step race).
+    this.searches.draw(this.boardViews, boards, this.frame.searches, this.info.racers, this.explain.enabled && !this.raceRunning);
     this.raceInfo.textContent = `round seed ${this.frame.raceSeed} · ${boards.filter((b) => b.end === 0).length} of ${boards.length} still playing`;
   }
 
@@ -469,6 +497,14 @@ export class View {
   pauseRace() {
     this.raceRunning = false;
     this.raceButton.textContent = 'Play race';
+    if (this.frame && this.info) this.drawBoards();
+  }
+
+  // One move of every live board, the race paused: the planners' searches are drawn after it.
+  async stepRace() {
+    this.pauseRace();
+    while (this.raceInFlight) await new Promise((resolve) => setTimeout(resolve, 10));
+    await this.lab.command('raceStep', { ticks: 1 }).catch(() => {});
   }
 
   async restartRace() {
