@@ -132,6 +132,7 @@ impl Hamiltonian {
 impl SnakePolicy for Hamiltonian {
     /// Picks the direction along which the starting body lies, with the head nearest the tail.
     fn reset(&mut self, game: &Game) {
+        self.trace = None;
         if !self.fits(game) {
             return;
         }

@@ -91,7 +91,7 @@ export const SEARCH_COLOURS = {
 // the expanded cells shaded, the frontier outlined, the Hamiltonian cycle as a thin loop, the
 // flood-fill check's reach as dots, the path as a line from the head. Returns the cells it drew
 // of each kind, which the view writes on the canvas (`data-expanded`, …) for the tests.
-export function drawSearch(canvas, { rows, cols }, search) {
+export function drawSearch(canvas, { rows, cols, cells }, search) {
   const drawn = { expanded: [], frontier: [], path: [], cycle: [], reached: [] };
   if (!search) return drawn;
   const s = canvas.width / cols;
@@ -110,13 +110,14 @@ export function drawSearch(canvas, { rows, cols }, search) {
     ctx.strokeRect((i % cols) * s + 1.5, Math.floor(i / cols) * s + 1.5, s - 3, s - 3);
     drawn.frontier.push(i);
   }
-  const line = (cells, colour, width, close) => {
+  // `from`: a cell the line starts at without counting as drawn (the head, for the path).
+  const line = (cells, colour, width, close, from = -1) => {
     const ok = cells.filter(onBoard);
     if (!ok.length) return ok;
     ctx.strokeStyle = colour;
     ctx.lineWidth = width;
     ctx.beginPath();
-    ok.forEach((i, k) => { const [x, y] = centre(i); if (k) ctx.lineTo(x, y); else ctx.moveTo(x, y); });
+    (onBoard(from) ? [from, ...ok] : ok).forEach((i, k) => { const [x, y] = centre(i); if (k) ctx.lineTo(x, y); else ctx.moveTo(x, y); });
     if (close) ctx.closePath();
     ctx.stroke();
     return ok;
@@ -130,7 +131,8 @@ export function drawSearch(canvas, { rows, cols }, search) {
     ctx.fill();
     drawn.reached.push(i);
   }
-  drawn.path = line(search.path, SEARCH_COLOURS.path, Math.max(2, s * 0.16), false);
+  // The path from the head (body cell 0 is coded 3 in the board's cells).
+  drawn.path = line(search.path, SEARCH_COLOURS.path, Math.max(2, s * 0.16), false, cells.indexOf(3));
   for (const i of drawn.path.slice(-1)) {
     const [x, y] = centre(i);
     ctx.fillStyle = SEARCH_COLOURS.path;

@@ -15,10 +15,12 @@ export function searchSentence(name, t) {
   if (t.cycle.length) parts.push(`follows a Hamiltonian cycle of ${t.cycle.length} cells`);
   if (t.search) {
     const search = SEARCH_NAMES[t.search] ?? t.search;
+    // Whether that search reached the food: its path is followed, or checked (flood fill), or
+    // the Hamiltonian planner looked for a shortcut.
     const found = t.rule === 'path' || t.rule === 'shortcut' || t.check;
+    const outcome = found ? '' : t.cycle.length ? ': no safe shortcut' : ': no path to the food';
     parts.push(`${t.fresh ? '' : 'kept the plan from its last '}${search} ${t.fresh ? 'expanded' : 'search, which expanded'} ${plural(t.expanded.length, 'cell')}`
-      + (t.frontier.length ? ` (${t.frontier.length} waiting)` : '')
-      + (found ? '' : ': no path to the food'));
+      + (t.frontier.length ? ` (${t.frontier.length} waiting)` : '') + outcome);
   }
   if (t.check) {
     const c = t.check;
@@ -50,13 +52,14 @@ export function searchLegend() {
 // The race boards' searches while they are shown (the explanation on and the race paused): each
 // drawn over its board (board.js drawSearch) with its sentence under it, the cells drawn written
 // on the canvas (`data-expanded`, `data-frontier`, `data-path`, `data-cycle`, `data-reached`:
-// cell indices), and the sentences said through the live region when a move changed them.
+// cell indices), and the sentences said through the live region (`say`) when a move changed them.
 export class SearchView {
   constructor({ announce }) {
     this.announce = announce;
     this.legend = searchLegend();
     this.legend.hidden = true;
     this.said = null;
+    this.pending = null;
   }
 
   // `views[i]`: a board's `{canvas, search}` (its caption line); `boards`: as readBoards gives
@@ -78,9 +81,14 @@ export class SearchView {
       view.search.hidden = !text;
       if (text) sentences.push(text);
     });
-    const key = shown ? JSON.stringify(searches) : null;
-    if (key && key !== this.said && sentences.length) this.announce(sentences.join(' '));
-    this.said = key;
+    this.pending = shown && sentences.length ? { key: JSON.stringify(searches), text: sentences.join(' ') } : null;
+  }
+
+  // Says the drawn searches through the live region once per move (the view calls it after its
+  // status line, which the live region would otherwise say instead).
+  say() {
+    if (this.pending && this.pending.key !== this.said) this.announce(this.pending.text);
+    this.said = this.pending?.key ?? null;
   }
 
   // A board's sentence for its canvas's text alternative, or '' when none is shown.

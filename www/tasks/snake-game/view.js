@@ -371,6 +371,7 @@ export class View {
     this.explain.show(frame.learners['tabular-q']?.explain);
     this.dqnExplain.setLabels(this.info.actionLabels);
     this.dqnExplain.show(frame.learners.dqn?.explain);
+    this.searches.say();
   }
 
   onRunning(running) {
