@@ -3,6 +3,14 @@
 //! per learner, the episodes and evaluations since the last frame, its ε, its Q-values on its
 //! race board and its budget note; they announce each finished training episode (`episode`,
 //! with the learner). The race and the leaderboard run by commands, on the view's own clock.
+//!
+//! What the page explains: each learner's `explain` (`learners.tabular-q.explain`, a
+//! [`crate::agent::q_update::QUpdate`]; `learners.dqn.explain`, a
+//! [`crate::agent::dqn_update::DqnUpdate`]; `null` before the first update) and `searches`,
+//! one entry per race board in racer order: `null` for a learner's board, a planner that does
+//! not search, or before the round's first move; else what the planner's newest decision
+//! searched ([`SearchTrace::json`]): `{search, goal, expanded, frontier, path, cycle, check:
+//! {survived, reached, free, safe} | null, rule, action}`, every cell as `row * cols + col`.
 
 use serde::Serialize;
 use serde_json::Value;
@@ -12,6 +20,8 @@ use super::{
     MAX_TEXT_CHARS, Pace, PageClock, PageLab, bytes_command, fresh, json, records_json,
     unknown_command,
 };
+use crate::agent::dqn_update::DqnUpdate;
+use crate::agent::q_update::QUpdate;
 use crate::env::registry::render::{SNAKE_GAME_BOARD_HEADER_FIELDS, record_json};
 use crate::env::snake::{ACTION_LABELS, End, Features};
 use crate::error::{Error, Result, config_from_value};
@@ -24,6 +34,7 @@ use crate::lab::snake_game::leaderboard::{LeaderboardConfig, Standing};
 use crate::lab::snake_game::{
     AgentKind, EpisodeRecord, Evaluation, LearnerKind, SnakeGameLab, SnakeGameLabConfig,
 };
+use crate::planner::snake::trace::SearchTrace;
 
 /// Most race ticks or leaderboard games one command runs.
 pub const MAX_TICKS: u32 = 1_000_000;
@@ -241,10 +252,24 @@ impl SnakeGamePage {
         })
     }
 
+    /// `searches`: per race board, what its planner searched for its newest move
+    /// ([`SearchTrace::json`], cells as `row * cols + col`), or `null`.
+    fn searches_json(&self) -> String {
+        let cols = self.lab.config().map.view_config().cols;
+        let traces: Vec<String> =
+            self.lab.race_traces().into_iter().map(|t| SearchTrace::json(t, cols)).collect();
+        format!("[{}]", traces.join(","))
+    }
+
     /// One learner's part of the frame, and its episode events.
     fn learner_frame(&mut self, i: usize) -> Result<(Frame, Vec<Event>)> {
         let (kind, sent) = (self.learners[i], self.sent[i]);
         let q = self.lab.q_view(kind)?;
+        let explain = match kind {
+            LearnerKind::TabularQ => QUpdate::json(self.lab.tabular_last_update().as_ref()),
+            // DQN's newest gradient step, on its minibatch's first transition.
+            LearnerKind::Dqn => DqnUpdate::json(self.lab.dqn_last_update().as_ref()),
+        };
         let learner = self.lab.learner(kind)?;
         let (history, evaluations) = (learner.history(), learner.evaluations());
         let rows: Vec<f64> = history.since(sent.episodes).flat_map(snake_history_row).collect();
@@ -254,7 +279,7 @@ impl SnakeGamePage {
             .iter()
             .flat_map(snake_evaluation_row)
             .collect();
-        let mut frame = Frame::default()
+        let frame = Frame::default()
             .with("history", FrameValue::F64(rows))
             .with("evals", FrameValue::F64(evals))
             .with_json("episodes", &history.total())
@@ -266,13 +291,9 @@ impl SnakeGamePage {
                 ),
             )
             // How long it has trained and on what, as the leaderboard's note says it.
-            .with_json("note", &learner.training_note());
-        if kind == LearnerKind::TabularQ {
-            // The table's newest update with its numbers, for the page's explanation.
-            let update = self.lab.tabular_last_update();
-            let explain = crate::agent::q_update::QUpdate::json(update.as_ref());
-            frame = frame.with("explain", FrameValue::Json(explain));
-        }
+            .with_json("note", &learner.training_note())
+            // The learner's newest update with its numbers, for the page's explanation.
+            .with("explain", FrameValue::Json(explain));
         self.sent[i] = Sent {
             episodes: history.total(),
             evaluations: evaluations.len(),
@@ -350,6 +371,7 @@ impl PageLab for SnakeGamePage {
             .with("boards", FrameValue::U16(self.lab.boards_layout()))
             .with_json("raceSeed", &self.lab.race_seed())
             .with_json("standings", &self.lab.race_standings())
+            .with("searches", FrameValue::Json(self.searches_json()))
             .with("learners", FrameValue::Record(learners))
             .with_json("events", &events)
     }
