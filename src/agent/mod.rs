@@ -11,6 +11,7 @@ pub mod q_table;
 pub mod q_update;
 pub mod replay;
 pub mod sac;
+pub mod sac_explain;
 
 use serde::{Deserialize, Serialize};
 
@@ -128,12 +129,15 @@ pub enum Mode {
 #[derive(Clone, Debug)]
 pub struct Runner<O> {
     obs: Option<O>,
+    /// The observation the last step acted on, kept (moved, never copied) so a page can explain
+    /// that step's decision.
+    last_obs: Option<O>,
     stats: EpisodeStats,
 }
 
 impl<O: Clone> Default for Runner<O> {
     fn default() -> Self {
-        Runner { obs: None, stats: EpisodeStats::empty() }
+        Runner { obs: None, last_obs: None, stats: EpisodeStats::empty() }
     }
 }
 
@@ -152,6 +156,11 @@ impl<O: Clone> Runner<O> {
     /// The observation the next step acts on; `None` between episodes (the next step resets).
     pub fn obs(&self) -> Option<&O> {
         self.obs.as_ref()
+    }
+
+    /// The observation the last step acted on (`None` before the first step).
+    pub fn last_obs(&self) -> Option<&O> {
+        self.last_obs.as_ref()
     }
 
     /// True while an episode is running.
@@ -197,6 +206,7 @@ impl<O: Clone> Runner<O> {
                 truncated: step.truncated,
             })?;
         }
+        self.last_obs = Some(obs);
         self.stats.steps += 1;
         self.stats.total_reward += step.reward;
         if step.terminated || step.truncated {

@@ -125,6 +125,17 @@ impl Gsde {
         if clip_mean > 0.0 { x.clamp(-clip_mean, clip_mean) } else { x }
     }
 
+    /// The noise's σ per action for one row of latent features: `√(latent²·σ² + ε)`, the
+    /// variance summed in [`Gsde::forward`]'s order (the same GEMM), so the same bits.
+    pub fn std(latent: &[f32], log_std: &[f32]) -> Vec<f32> {
+        let act_dim = log_std.len() / latent.len().max(1);
+        let latent_sq: Vec<f32> = latent.iter().map(|x| x * x).collect();
+        let var_mat: Vec<f32> = log_std.iter().map(|&ls| libm::expf(2.0 * ls)).collect();
+        let mut var = vec![0.0; act_dim];
+        gemm(1, act_dim, latent.len(), &latent_sq, false, &var_mat, false, &mut var, false);
+        var.iter().map(|&v| libm::sqrtf(v + GSDE_EPS)).collect()
+    }
+
     /// Samples `actions = tanh(clip(mean_raw) + latent·E)` for the `batch` rows of `latent`
     /// (`batch × latent_dim`; `log_std` and `eps_mat` are `latent_dim × actions`) and their
     /// log-probabilities under `N(mean, latent²·σ² + ε)` with the tanh correction.

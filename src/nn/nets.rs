@@ -144,6 +144,25 @@ impl Actor {
         }
     }
 
+    /// The policy's Gaussian before the tanh at one observation: per action its mean (gSDE's
+    /// clipped, as acting uses it) and σ (`exp` of the clamped log σ head; gSDE's
+    /// `√(latent²·σ² + ε)`), as the sampling in [`crate::nn::dist`] defines them. Evaluation
+    /// only: `&self` and a tape of its own, so it changes nothing a learner keeps.
+    pub fn gaussian(&self, obs: &[f32]) -> (Vec<f32>, Vec<f32>) {
+        let mut tape = Tape::default();
+        let a = self.act_dim;
+        let head = self.net.forward(obs, 1, &mut tape);
+        let mean: Vec<f32> = head[..a].iter().map(|&m| Gsde::clip(m, self.clip_mean)).collect();
+        let std = match &self.log_std {
+            None => head[a..2 * a]
+                .iter()
+                .map(|&ls| libm::expf(ls.clamp(LOG_STD_MIN, LOG_STD_MAX)))
+                .collect(),
+            Some(log_std) => Gsde::std(tape.layer_input(self.net.layers() - 1), log_std),
+        };
+        (mean, std)
+    }
+
     /// The actor as a policy file stores it.
     pub fn to_data(&self) -> ActorData {
         ActorData {

@@ -30,10 +30,12 @@ use crate::agent::checks::{check_obs, check_reward, observation_box_dim};
 use crate::agent::nstep::NStep;
 use crate::agent::replay::ReplayBuffer;
 use crate::agent::sac::SacStats;
+use crate::agent::sac_explain::{Figures, SacExplain};
 use crate::agent::{Agent, Transition};
 use crate::error::{Error, Result};
 use crate::nn::dist::Squashed;
 use crate::nn::nets::ActorData;
+use crate::nn::renorm_critic::RenormCriticTape;
 use crate::nn::{Actor, Adam, Exploration, RenormCritic};
 use crate::rng::Rng;
 use crate::space::Space;
@@ -194,6 +196,28 @@ impl CrossQ {
     /// What the last gradient step measured.
     pub fn stats(&self) -> &SacStats {
         &self.stats
+    }
+
+    /// The decision to take `action` (the action space's units) at `obs` as this learner sees
+    /// it now: both critics' Q of it in evaluation mode (their running statistics, which stay
+    /// as they are), α, the policy's Gaussian at `obs` and the last steps' losses
+    /// ([`SacExplain`]). Evaluation only (`&self`, tapes of its own): training goes on with the
+    /// same bits whether or not it was asked.
+    pub fn explain(&self, obs: &[f32], action: &[f32]) -> Result<SacExplain> {
+        let figures = Figures {
+            update: self.updates,
+            steps: self.steps,
+            learning_starts: self.config.learning_starts,
+            alpha: self.alpha(),
+            critic_loss: self.stats.critic_loss,
+            actor_loss: self.stats.actor_loss,
+            low: &self.low,
+            high: &self.high,
+        };
+        SacExplain::new(figures, &self.actor, obs, action, |unit| {
+            let mut tape = RenormCriticTape::default();
+            self.critics.each_ref().map(|c| c.forward_eval(obs, unit, 1, &mut tape)[0])
+        })
     }
 
     /// The deterministic policy `tanh(mean)`, in the action space's units.

@@ -8,6 +8,7 @@ use super::continuous::ContinuousEnv;
 use super::trainer::Trainer;
 use super::{DeepLab, Session};
 use crate::agent::Agent;
+use crate::agent::sac_explain::SacExplain;
 use crate::env::crawler::{Crawler, CrawlerReward};
 use crate::env::{Env, TimeLimit};
 use crate::error::{Error, Result};
@@ -101,6 +102,20 @@ impl DeepLab {
     /// The commanded joint rates of the running step.
     pub fn crawler_action(&self) -> Result<Vec<f32>> {
         Ok(self.crawler_env()?.last_action().to_vec())
+    }
+
+    /// The last step's decision as its learner explains it ([`SacExplain`]: the critics' Q of
+    /// the rates it commanded at the observation it acted on, which the runner keeps; α; the
+    /// policy there; the last update's losses), or `None` before the first step. Evaluation
+    /// only: the training goes on with the same bits.
+    pub fn crawler_explain(&self) -> Result<Option<SacExplain>> {
+        let action = self.crawler_env()?.last_action();
+        match &self.session {
+            Session::Sac(t) => t.runner.last_obs().map(|obs| t.agent.explain(obs, action)),
+            Session::CrossQ(t) => t.runner.last_obs().map(|obs| t.agent.explain(obs, action)),
+            Session::Dqn(_) => return Err(self.not_the_crawler()),
+        }
+        .transpose()
     }
 
     /// Switches the crawler's reward (training and evaluation) from the next step on; the

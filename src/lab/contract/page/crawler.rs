@@ -15,6 +15,7 @@ use super::{
 use crate::agent::Mode;
 use crate::agent::crossq::CrossQConfig;
 use crate::agent::sac::SacConfig;
+use crate::agent::sac_explain::SacExplain;
 use crate::env::registry::render::{BODY_POSE_FIELDS, record_json};
 use crate::error::{Error, Result, config_from_value};
 use crate::export::c_mlp::CChoice;
@@ -299,6 +300,14 @@ impl CrawlerPage {
         (steps.min(usize::try_from(left).unwrap_or(usize::MAX)), Mode::Train)
     }
 
+    /// The last step's decision explained ([`DeepLab::crawler_explain`]) as JSON, `null`
+    /// before the first step; an observation the learner refuses (never one the crawler
+    /// returned) explains nothing rather than failing the frame.
+    fn explain_json(&self) -> String {
+        let explain = self.lab.crawler_explain().ok().flatten();
+        SacExplain::json(explain.as_ref())
+    }
+
     fn episodes_since(&self, from: usize) -> Vec<Episode> {
         let history = self.lab.history();
         history[from.min(history.len())..].iter().map(Episode::of).collect()
@@ -416,6 +425,9 @@ impl PageLab for CrawlerPage {
             .with_json("mode", &if self.greedy { "greedy" } else { "train" })
             .with_json("history", &history)
             .with_json("learner", &self.lab.learner_stats())
+            // Every frame: three one-row forward passes, a few µs beside the 50 physics steps
+            // and the gradient step of each action the frame follows.
+            .with("explain", FrameValue::Json(self.explain_json()))
             .with_json("events", &events)
     }
 
