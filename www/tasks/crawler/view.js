@@ -17,6 +17,8 @@ import { agentUrl } from '../student.js';
 import { AGENT_ATTRIBUTE } from '../../attributes.js';
 import { download, el, onFileDrop } from '../ui.js';
 import { canvasTheme, fillThemeBackground } from '../../theme.js';
+import { EXPLAIN_ATTRIBUTE } from '../explain.js';
+import { ContinuousExplainPanel } from '../explain-continuous.js';
 
 const REAL_TIME = 1 / STEP_SECONDS;
 const MODULE_COLORS = ['#e0902b', '#3b6fb6'];
@@ -32,17 +34,14 @@ const fmt = (n) => Math.round(n).toLocaleString('en-US');
 // what each runs): the `preset` attribute's, or the first.
 const FIRST_LEARNER = 'browser';
 
-function duration(seconds) {
-  if (!Number.isFinite(seconds)) return '–';
-  if (seconds < 90) return `${Math.round(seconds)} s`;
-  return `${Math.floor(seconds / 60)} min ${Math.round(seconds % 60)} s`;
-}
+const duration = (seconds) => (!Number.isFinite(seconds) ? '–'
+  : seconds < 90 ? `${Math.round(seconds)} s` : `${Math.floor(seconds / 60)} min ${Math.round(seconds % 60)} s`);
 
 // The embed attributes that set a number input (`<name>Input`).
 const NUMBER_ATTRIBUTES = ['budget', 'seed'];
 
 export class View {
-  static attributes = ['preset', 'reward', AGENT_ATTRIBUTE, ...NUMBER_ATTRIBUTES];
+  static attributes = ['preset', 'reward', AGENT_ATTRIBUTE, EXPLAIN_ATTRIBUTE, ...NUMBER_ATTRIBUTES];
   static title = 'Modular crawler — six Arm-Z-like modules on a floor, SAC, after Szklarski, Zawidzka and Zawidzki';
 
   static clock = {
@@ -83,6 +82,8 @@ export class View {
     this.stats = el('div', { class: 'stats' });
     this.savedRun = new SavedRun(lab);
     this.pathCanvas = el('canvas', { class: 'path', width: '380', height: '170', 'data-label': 'path of the last module in the greedy run' });
+    // The last step's decision as the learner sees it, beside the robot while paused.
+    this.explain = new ContinuousExplainPanel({ announce: (text) => lab.announce?.(text), unit: 'rad/s' });
     const curves = el('div', { class: 'charts' });
     const fig4 = el('div', { class: 'charts' });
     root.append(
@@ -91,7 +92,7 @@ export class View {
         el('label', {}, 'reward ', this.rewardSelect),
         el('label', {}, 'budget ', this.budgetInput, ' steps'),
         el('label', {}, 'seed ', this.seedInput)),
-      this.canvas,
+      el('div', { class: 'crawler-stage' }, this.canvas, this.explain.element),
       el('div', { class: 'row' }, this.progressBar, this.progressText),
       this.stats,
       this.savedRun.element,
@@ -130,6 +131,7 @@ export class View {
     for (const name of NUMBER_ATTRIBUTES) {
       if (host.hasAttribute(name)) this[`${name}Input`].value = host.getAttribute(name);
     }
+    if (opening || host.hasAttribute(EXPLAIN_ATTRIBUTE)) this.explain.enabled = host.hasAttribute(EXPLAIN_ATTRIBUTE);
     this.agent = agentUrl(host); // the student's own agent, if any
     return { ...this.config(), restore: opening };
   }
@@ -228,7 +230,11 @@ export class View {
     this.countRate(frame);
     this.startGlide(frame);
     this.updateStats();
+    // After the status line, so the live region says the explanation rather than the episode.
+    this.explain.show(frame.explain);
   }
+
+  onRunning(running) { this.explain.setRunning(running); }
 
   // The side view's text alternative: the stats' first lines (episode, step, distance).
   describe(canvas) {
