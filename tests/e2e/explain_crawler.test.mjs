@@ -3,7 +3,8 @@
 // decision (the frame's `explain`: both critics' Q of the action taken, α, the policy's mean and
 // σ per joint, the last batch's losses), each exactly in `data-value`; one bar per joint with its
 // ±σ band, greedy and taken marks; the sentence reaches the live region; training hides it and
-// pausing shows it again; the `explain` attribute opens it for an embed (CrossQ here); axe-core
+// pausing shows it again (SAC and CrossQ, small networks learning after 4 steps); the `explain`
+// attribute opens it for an embed (CrossQ's crawler preset, still warming up); axe-core
 // finds nothing serious with it open; pictures at a desktop width and at 390 px
 // (target/screenshots/crawler-explain-*.png).
 import { test } from 'node:test';
@@ -14,6 +15,7 @@ import { blankPage, robotScreenshot } from './browser.mjs';
 const AXE = createRequire(import.meta.url).resolve('axe-core/axe.min.js');
 // Small networks that learn after 4 steps, so a few Steps reach gradient steps.
 const SMALL_SAC = JSON.stringify({ algo: 'sac', sac: { hidden: [16, 16], batch_size: 4, learning_starts: 4 }, seed: 1 });
+const SMALL_CROSSQ = JSON.stringify({ algo: 'crossq', crossq: { actor_hidden: [16, 16], critic_hidden: [32, 32], batch_size: 4, learning_starts: 4 }, seed: 1 });
 const page = (lab) => `<!doctype html><html lang="en"><head><meta charset="utf-8">
 <meta name="viewport" content="width=device-width, initial-scale=1"><title>explain a crawler step</title></head>
 <body><main><h1>Explain a crawler step</h1><script type="module" src="./snake-lab.js"></script>
@@ -85,8 +87,9 @@ function checkPanel(now) {
   assert.equal(e.alpha, now.learner.alpha);
 }
 
-test('Step in the crawler lab explains the decision with the learner\'s numbers, one bar per joint', { timeout: 120000 }, async () => {
-  const { page: p, problems } = await openLab({ width: 1280, height: 1000 }, `<snake-lab task="crawler" config='${SMALL_SAC}'></snake-lab>`);
+for (const [learner, config] of [['SAC', SMALL_SAC], ['CrossQ', SMALL_CROSSQ]]) test(`Step in the crawler lab explains ${learner}'s decision with its numbers, one bar per joint`, { timeout: 120000 }, async () => {
+  const { page: p, problems } = await openLab({ width: 1280, height: 1000 }, `<snake-lab task="crawler" config='${config}'></snake-lab>`);
+  await p.waitForFunction((name) => document.querySelector('snake-lab').view.info?.learnerName === name, learner);
   // No `explain` attribute here (a config attribute stands for the form): the user ticks it.
   await p.locator('snake-lab').getByLabel('explain each step').check();
   const start = await seen(p);
@@ -106,7 +109,7 @@ test('Step in the crawler lab explains the decision with the learner\'s numbers,
   assert.notEqual(last.explain.q[0], last.explain.q[1], 'two critics');
   await p.waitForFunction((n) => document.querySelector('snake-lab').shadowRoot.querySelector('.announce').textContent.startsWith(`Update ${n}:`), last.explain.update, { timeout: 8000 });
   assert.match((await seen(p)).announced, /critics value the taken action at .* and .*; α = .*; critic loss .*; joint 1 mean .* ± .*, took /);
-  await robotScreenshot(p.locator('snake-lab'), 'crawler-explain-desktop');
+  if (learner === 'SAC') await robotScreenshot(p.locator('snake-lab'), 'crawler-explain-desktop');
   // Training hides it; pausing shows the newest decision again.
   await p.locator('snake-lab').getByRole('button', { name: 'Train', exact: true }).click();
   await p.waitForFunction(() => document.querySelector('snake-lab').shadowRoot.querySelector('.explain-continuous .explain-body').hidden);
