@@ -88,6 +88,7 @@ fn a_crawler_frame_sends_each_episode_once_and_the_budget_once() {
             "mode",
             "history",
             "learner",
+            "explain",
             "events"
         ]
     );
