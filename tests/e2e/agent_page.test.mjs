@@ -99,7 +99,7 @@ test("a bug in the student's agent shows in the lab with its message and line, a
   const steps = await page.evaluate(() => document.querySelector('snake-lab#broken').view.pose.steps);
   assert.ok(steps <= 4, `the robot went past the bug: ${steps} steps`);
   await page.evaluate(() => { document.querySelector('snake-lab#broken').shadowRoot.querySelector('.error').hidden = true; });
-  await broken.getByRole('button', { name: 'Step' }).click();
+  await broken.getByRole('button', { name: 'Step', exact: true }).click();
   await page.waitForFunction(() => !document.querySelector('snake-lab#broken').shadowRoot.querySelector('.error').hidden);
   assert.match(await errorText(page, 'broken'), /broken-agent\.js line 5/);
   await broken.getByRole('button', { name: 'Reset' }).click();

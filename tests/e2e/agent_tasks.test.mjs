@@ -103,7 +103,7 @@ test("a bug in the student's agent shows in the light-snake and Snake-game labs,
     assert.doesNotMatch(message, /worker stopped/);
     // Step runs into the same bug again rather than a dead lab.
     await page.evaluate((sel) => { document.querySelector(sel).shadowRoot.querySelector('.error').hidden = true; }, `snake-lab#${id}`);
-    await lab(page, id).getByRole('button', { name: 'Step' }).click();
+    await lab(page, id).getByRole('button', { name: 'Step', exact: true }).click();
     await page.waitForFunction((sel) => !document.querySelector(sel).shadowRoot.querySelector('.error').hidden, `snake-lab#${id}`);
     assert.match(await errorText(page, id), /broken-agent\.js line 5/);
   }

@@ -79,8 +79,8 @@ test('a bad setting shows its message and the lab keeps what it learned', async 
   const { page, problems } = await openPage('/');
   await page.waitForFunction(() => document.querySelector('snake-lab')?.shadowRoot?.querySelectorAll('table.qtable td').length === 32);
   const lab = page.locator('snake-lab[task=maze]');
-  await lab.getByRole('button', { name: 'Step' }).click();
-  await lab.getByRole('button', { name: 'Step' }).click();
+  await lab.getByRole('button', { name: 'Step', exact: true }).click();
+  await lab.getByRole('button', { name: 'Step', exact: true }).click();
   await page.waitForFunction(() => document.querySelector('snake-lab').shadowRoot.querySelector('.stats').textContent.includes('step 2'));
   await lab.locator('summary', { hasText: 'Settings' }).click(); // beside the robot link's
   await lab.locator('input[name=learning_rate]').fill('-1');
