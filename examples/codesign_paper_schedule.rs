@@ -1,10 +1,13 @@
 //! One repetition of the co-design paper's schedule ([3], Fig. 2) natively, to the end, with its
 //! summary written for the figures (`examples/codesign_figures.rs`):
-//! `cargo run --release --example codesign_paper_schedule -- SEED [THREADS]`.
+//! `cargo run --release --example codesign_paper_schedule -- SEED [THREADS] [LEARNER]`.
 //!
 //! The run is [`CodesignConfig::paper_schedule`] with `seed` SEED: 5 initial random designs, then
 //! 55 alternating surrogate-optimised and random ones, 300 episodes of 200 steps each, the page's
-//! (64, 64) SAC. It writes `docs/results/codesign-paper-schedule/seed-SEED.json`: per design its
+//! (64, 64) SAC, or with LEARNER `crossq` the co-design CrossQ
+//! ([`CodesignConfig::default_crossq`]). It writes
+//! `docs/results/codesign-paper-schedule/seed-SEED.json` (CrossQ's runs into
+//! `docs/results/codesign-paper-schedule-crossq/`): per design its
 //! index, kind, lengths (mm), max return (the paper's score), the mean of its last 10 episodes,
 //! its steps, and the surrogate's value of it when it was proposed (the population critics' view
 //! before the design trained: what item 4 of the investigation compares with the outcome); with
@@ -22,7 +25,7 @@ use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 use snakelab::codesign::run::{CodesignRun, run_jobs};
-use snakelab::codesign::{CodesignConfig, DesignKind};
+use snakelab::codesign::{CodesignConfig, CodesignLearner, DesignKind};
 
 /// What the figures read of one design.
 #[derive(Serialize)]
@@ -85,12 +88,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
     let seed: u64 = args.get(1).ok_or("usage: codesign_paper_schedule SEED [THREADS]")?.parse()?;
     let threads: usize = args.get(2).map_or(Ok(2), |t| t.parse())?;
-    let config = CodesignConfig { seed, ..CodesignConfig::paper_schedule() };
-    let work = PathBuf::from("target/codesign-paper-schedule");
+    let (learner, preset) = match args.get(3).map(String::as_str) {
+        None | Some("sac") => (CodesignLearner::Sac, "paper-schedule"),
+        Some("crossq") => (CodesignLearner::CrossQ, "paper-schedule-crossq"),
+        Some(other) => return Err(format!("LEARNER is sac or crossq, not {other:?}").into()),
+    };
+    let config = CodesignConfig { seed, learner, ..CodesignConfig::paper_schedule() };
+    let work = PathBuf::from("target").join(format!("codesign-{preset}"));
     fs::create_dir_all(&work)?;
     let state_path = work.join(format!("seed-{seed}.state.json"));
     let extra_path = work.join(format!("seed-{seed}.extra.json"));
-    let out_dir = PathBuf::from("docs/results/codesign-paper-schedule");
+    let out_dir = PathBuf::from("docs/results").join(format!("codesign-{preset}"));
     fs::create_dir_all(&out_dir)?;
 
     let (mut run, mut extra) = match fs::read_to_string(&state_path) {
@@ -163,7 +171,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let summary = RepetitionSummary {
         task: "serpent-codesign-summary",
         version: 1,
-        preset: "paper-schedule",
+        preset,
         seed,
         fingerprint: run.fingerprint(),
         commit: commit(),
