@@ -113,6 +113,22 @@ for (const task of ['light-snake', 'maze']) {
         await page.waitForTimeout(300);
         const width = await page.evaluate(() => document.documentElement.scrollWidth);
         assert.ok(width <= 390, `the page scrolls sideways at 390 px: ${width} px wide`);
+        // The log is redrawn every decision; it scrolls in its own box, so the panel keeps its
+        // size (a line more of status text now and then, as a count gains a digit).
+        const sizes = await panel.evaluate((box) => new Promise((resolve) => {
+          const seen = new Set();
+          const sample = (frames) => {
+            const r = box.getBoundingClientRect();
+            seen.add(`${r.width}x${r.height}`);
+            if (frames > 1) requestAnimationFrame(() => sample(frames - 1)); else resolve([...seen]);
+          };
+          sample(120);
+        }));
+        assert.ok(sizes.length <= 2, `the panel changes size while the robot decides: ${sizes.join(', ')} px`);
+        // At hundreds of redraws a second a loaded machine may never give the frame an element
+        // screenshot waits for: the picture is taken at the paper's pace.
+        await panel.locator('select[name=robot-period]').selectOption({ value: '2500' });
+        await page.waitForTimeout(500);
         await panel.screenshot({ path: 'test-results/light-snake-robot-link-390.png' });
       }
       await panel.getByRole('button', { name: 'Disconnect' }).click();

@@ -67,9 +67,12 @@ export class RobotPanel {
       ...PERIODS[task].map(([label, ms]) => new Option(label, String(ms))));
     const fields = READING_FIELDS[task];
     this.rows = el('tbody');
-    this.log = el('table', { class: 'robot-log' },
+    const log = el('table', { class: 'robot-log' },
       el('thead', {}, el('tr', {}, ...['#', `reading (${fields.join(', ')})`, 'state', 'robot did', 'by', 'lab\'s greedy'].map((h) => el('th', {}, h)))),
       this.rows);
+    // The log scrolls sideways in a box of its own: rows redrawn every decision then never move
+    // the panel (on a phone, or in a screenshot).
+    this.logBox = el('div', { class: 'robot-log-box' }, log);
     const unsupported = serialSupport();
     const sketch = `examples/arduino/${SKETCHES[task]}/`;
     this.element = el('details', { class: 'robot-link settings-box' },
@@ -81,7 +84,7 @@ export class RobotPanel {
             + '"Page decides" answers every reading with this lab\'s greedy action; "Upload to robot" puts the table into the robot\'s RAM and lets it decide.'),
           el('div', { class: 'row' }, this.connectButton, this.pageButton, this.uploadButton),
           el('div', { class: 'row' }, el('label', {}, 'pause between decisions ', this.period), this.csvButton),
-          this.status, this.problem, this.log));
+          this.status, this.problem, this.logBox));
     this.update();
   }
 
