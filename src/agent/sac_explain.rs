@@ -50,6 +50,7 @@ pub struct SacExplain {
 }
 
 /// What a learner hands [`SacExplain::new`]: its figures and its box; the rest it works out.
+/// Filled from a learner's fields by [`explain_sac_family`].
 pub(crate) struct Figures<'a> {
     pub(crate) update: u64,
     pub(crate) steps: u64,
@@ -60,6 +61,31 @@ pub(crate) struct Figures<'a> {
     pub(crate) low: &'a [f32],
     pub(crate) high: &'a [f32],
 }
+
+/// `SacExplain::new` for the SAC-family learner `$learner` (a `&Sac` or a `&CrossQ`) at
+/// `($obs, $action)`, its critics evaluated by `$q` (as [`SacExplain::new`] takes it): the one
+/// place that reads a learner's [`Figures`]. A macro rather than a function because what the
+/// two learners share is their fields' names and meanings (`updates`, `steps`,
+/// `config.learning_starts`, `stats`, `actor`, `low`, `high`), not a type; a trait would have
+/// each write the same accessors out again. It expands inside the learner's own module, whose
+/// private fields it reads.
+macro_rules! explain_sac_family {
+    ($learner:expr, $obs:expr, $action:expr, $q:expr) => {{
+        let learner = $learner;
+        let figures = $crate::agent::sac_explain::Figures {
+            update: learner.updates,
+            steps: learner.steps,
+            learning_starts: learner.config.learning_starts,
+            alpha: learner.alpha(),
+            critic_loss: learner.stats.critic_loss,
+            actor_loss: learner.stats.actor_loss,
+            low: &learner.low,
+            high: &learner.high,
+        };
+        $crate::agent::sac_explain::SacExplain::new(figures, &learner.actor, $obs, $action, $q)
+    }};
+}
+pub(crate) use explain_sac_family;
 
 impl SacExplain {
     /// The decision `(obs, action)` explained by `actor` and `q`, which evaluates both critics

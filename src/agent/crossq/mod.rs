@@ -30,7 +30,7 @@ use crate::agent::checks::{check_obs, check_reward, observation_box_dim};
 use crate::agent::nstep::NStep;
 use crate::agent::replay::ReplayBuffer;
 use crate::agent::sac::SacStats;
-use crate::agent::sac_explain::{Figures, SacExplain};
+use crate::agent::sac_explain::{SacExplain, explain_sac_family};
 use crate::agent::{Agent, Transition};
 use crate::error::{Error, Result};
 use crate::nn::dist::Squashed;
@@ -204,17 +204,7 @@ impl CrossQ {
     /// ([`SacExplain`]). Evaluation only (`&self`, tapes of its own): training goes on with the
     /// same bits whether or not it was asked.
     pub fn explain(&self, obs: &[f32], action: &[f32]) -> Result<SacExplain> {
-        let figures = Figures {
-            update: self.updates,
-            steps: self.steps,
-            learning_starts: self.config.learning_starts,
-            alpha: self.alpha(),
-            critic_loss: self.stats.critic_loss,
-            actor_loss: self.stats.actor_loss,
-            low: &self.low,
-            high: &self.high,
-        };
-        SacExplain::new(figures, &self.actor, obs, action, |unit| {
+        explain_sac_family!(self, obs, action, |unit| {
             let mut tape = RenormCriticTape::default();
             self.critics.each_ref().map(|c| c.forward_eval(obs, unit, 1, &mut tape)[0])
         })

@@ -24,7 +24,7 @@ use crate::agent::action_box::{action_box, from_unit, to_unit};
 use crate::agent::checks::{check_obs, check_obs_rows, check_reward, observation_box_dim};
 use crate::agent::nstep::NStep;
 use crate::agent::replay::ReplayBuffer;
-use crate::agent::sac_explain::{Figures, SacExplain};
+use crate::agent::sac_explain::{SacExplain, explain_sac_family};
 use crate::agent::{Agent, Transition};
 use crate::error::{Error, Result};
 use crate::nn::dist::{Gsde, Squashed};
@@ -349,17 +349,7 @@ impl Sac {
     /// losses ([`SacExplain`]). Evaluation only (`&self`, tapes of its own): training goes on
     /// with the same bits whether or not it was asked.
     pub fn explain(&self, obs: &[f32], action: &[f32]) -> Result<SacExplain> {
-        let figures = Figures {
-            update: self.updates,
-            steps: self.steps,
-            learning_starts: self.config.learning_starts,
-            alpha: self.alpha(),
-            critic_loss: self.stats.critic_loss,
-            actor_loss: self.stats.actor_loss,
-            low: &self.low,
-            high: &self.high,
-        };
-        SacExplain::new(figures, &self.actor, obs, action, |unit| {
+        explain_sac_family!(self, obs, action, |unit| {
             let mut tape = crate::nn::Tape::default();
             self.critics.each_ref().map(|c| c.forward(obs, unit, 1, &mut tape)[0])
         })
