@@ -15,7 +15,7 @@ use crate::env::snake::Game;
 use crate::error::{Error, Result};
 use crate::grid::Cell;
 use crate::planner::snake::search::{self, Obstacles};
-use crate::planner::snake::trace::SearchTrace;
+use crate::planner::snake::trace::{SearchTrace, Tracer};
 use crate::planner::snake::{SnakePolicy, action_to, flood_fill_action};
 
 /// Free cycle cells that must stay ahead of the head once the food a shortcut heads for is
@@ -37,8 +37,7 @@ pub struct Hamiltonian {
     reversed: bool,
     shortcut_below: f64,
     /// The newest decision's trace, when tracing.
-    trace: Option<SearchTrace>,
-    tracing: bool,
+    tracer: Tracer,
 }
 
 impl Hamiltonian {
@@ -78,8 +77,7 @@ impl Hamiltonian {
             position,
             reversed: false,
             shortcut_below: 0.5,
-            trace: None,
-            tracing: false,
+            tracer: Tracer::default(),
         })
     }
 
@@ -132,7 +130,7 @@ impl Hamiltonian {
 impl SnakePolicy for Hamiltonian {
     /// Picks the direction along which the starting body lies, with the head nearest the tail.
     fn reset(&mut self, game: &Game) {
-        self.trace = None;
+        self.tracer.clear();
         if !self.fits(game) {
             return;
         }
@@ -150,20 +148,21 @@ impl SnakePolicy for Hamiltonian {
     }
 
     fn act(&mut self, game: &Game) -> Result<usize> {
-        let mut trace =
-            self.tracing.then(|| SearchTrace { cycle: self.cycle(), ..SearchTrace::default() });
+        let mut trace = self.tracer.start();
+        if let Some(t) = trace.as_mut() {
+            t.cycle = self.cycle();
+        }
         let action = self.decide(game, trace.as_mut());
-        self.trace = trace;
+        self.tracer.finish(trace);
         Ok(action)
     }
 
     fn set_tracing(&mut self, on: bool) {
-        self.tracing = on;
-        self.trace = None;
+        self.tracer.set(on);
     }
 
     fn trace(&self) -> Option<&SearchTrace> {
-        self.trace.as_ref()
+        self.tracer.get()
     }
 }
 

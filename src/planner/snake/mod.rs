@@ -18,7 +18,7 @@ use crate::rng::Rng;
 
 pub use hamiltonian::Hamiltonian;
 use search::Obstacles;
-use trace::{Expansion, SafetyCheck, SearchTrace};
+use trace::{Expansion, SafetyCheck, SearchTrace, Tracer};
 
 /// A policy over the full game state. Planners implement it; learned agents are wrapped into it
 /// for the leaderboard and the race (see `lab::snake_game`). `Send + Sync` so that a lab holding
@@ -160,20 +160,19 @@ struct PathToFood {
     plan: Vec<Cell>,
     target: Option<Cell>,
     /// The newest decision's trace, when tracing (a kept plan keeps the search that made it).
-    trace: Option<SearchTrace>,
-    tracing: bool,
+    tracer: Tracer,
 }
 
 impl PathToFood {
     fn new(search: PathSearch, name: &'static str) -> Self {
-        PathToFood { search, name, plan: Vec::new(), target: None, trace: None, tracing: false }
+        PathToFood { search, name, plan: Vec::new(), target: None, tracer: Tracer::default() }
     }
 }
 
 impl SnakePolicy for PathToFood {
     fn reset(&mut self, _game: &Game) {
         self.plan.clear();
-        self.trace = None;
+        self.tracer.clear();
     }
 
     fn act(&mut self, game: &Game) -> Result<usize> {
@@ -182,7 +181,7 @@ impl SnakePolicy for PathToFood {
                 heading_between(game.head(), next).is_none() || game.is_blocked(next)
             });
         // A kept plan keeps the trace of the search that made it.
-        let mut trace = self.tracing.then(|| self.trace.take().unwrap_or_default());
+        let mut trace = self.tracer.resume();
         if let Some(t) = trace.as_mut() {
             t.fresh = false;
         }
@@ -204,22 +203,21 @@ impl SnakePolicy for PathToFood {
             Some(&next) => (action_to(game, next), "path"),
             None => (roomiest(game), "roomiest"),
         };
-        if let Some(mut t) = trace {
+        if let Some(t) = trace.as_mut() {
             t.path = self.plan.iter().rev().copied().collect();
             (t.rule, t.action) = (rule, action);
-            self.trace = Some(t);
         }
+        self.tracer.finish(trace);
         self.plan.pop();
         Ok(action)
     }
 
     fn set_tracing(&mut self, on: bool) {
-        self.tracing = on;
-        self.trace = None;
+        self.tracer.set(on);
     }
 
     fn trace(&self) -> Option<&SearchTrace> {
-        self.trace.as_ref()
+        self.tracer.get()
     }
 }
 
@@ -264,29 +262,24 @@ fn tail_path(game: &Game) -> Option<Vec<Cell>> {
 /// The flood-fill planner, tracing its decisions when asked.
 #[derive(Default)]
 struct FloodFill {
-    trace: Option<SearchTrace>,
-    tracing: bool,
+    tracer: Tracer,
 }
 
 impl SnakePolicy for FloodFill {
     fn reset(&mut self, _game: &Game) {
-        self.trace = None;
+        self.tracer.clear();
     }
 
     fn act(&mut self, game: &Game) -> Result<usize> {
-        let mut trace = self.tracing.then(SearchTrace::default);
-        let action = flood_fill_action(game, trace.as_mut());
-        self.trace = trace;
-        Ok(action)
+        Ok(self.tracer.record(|trace| flood_fill_action(game, trace)))
     }
 
     fn set_tracing(&mut self, on: bool) {
-        self.tracing = on;
-        self.trace = None;
+        self.tracer.set(on);
     }
 
     fn trace(&self) -> Option<&SearchTrace> {
-        self.trace.as_ref()
+        self.tracer.get()
     }
 }
 

@@ -78,6 +78,65 @@ pub struct SearchTrace {
     pub action: usize,
 }
 
+/// A planner's tracing: whether it is on and the newest decision's trace, the state behind
+/// [`super::SnakePolicy::set_tracing`] and [`super::SnakePolicy::trace`] that every searching
+/// planner keeps alike. A decision takes a trace to fill from [`Tracer::start`] (or
+/// [`Tracer::resume`]) and hands it back by [`Tracer::finish`]; while tracing is off both give
+/// `None`, so the searches record nothing.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Tracer {
+    on: bool,
+    last: Option<SearchTrace>,
+}
+
+impl Tracer {
+    /// Turns tracing on or off, forgetting the last trace either way.
+    pub(crate) fn set(&mut self, on: bool) {
+        self.on = on;
+        self.last = None;
+    }
+
+    /// Forgets the last trace (a new game has no decision yet).
+    pub(crate) fn clear(&mut self) {
+        self.last = None;
+    }
+
+    /// A blank trace for the coming decision, while tracing is on.
+    pub(crate) fn start(&self) -> Option<SearchTrace> {
+        self.on.then(SearchTrace::default)
+    }
+
+    /// The last decision's trace taken out to carry on (blank if there is none), while tracing is
+    /// on: for a planner whose kept plan keeps the trace of the search that made it.
+    pub(crate) fn resume(&mut self) -> Option<SearchTrace> {
+        self.on.then(|| self.last.take().unwrap_or_default())
+    }
+
+    /// Keeps `trace` as the newest decision's (what [`Tracer::start`] or [`Tracer::resume`]
+    /// gave, filled in).
+    pub(crate) fn finish(&mut self, trace: Option<SearchTrace>) {
+        self.last = trace;
+    }
+
+    /// `decide` given a blank trace to fill while tracing is on ([`Tracer::start`]), its trace
+    /// kept ([`Tracer::finish`]); its action returned. For a planner whose decision needs
+    /// nothing else of it (one that does would borrow itself twice: it calls the two itself).
+    pub(crate) fn record(
+        &mut self,
+        decide: impl FnOnce(Option<&mut SearchTrace>) -> usize,
+    ) -> usize {
+        let mut trace = self.start();
+        let action = decide(trace.as_mut());
+        self.finish(trace);
+        action
+    }
+
+    /// The newest decision's trace, if tracing was on for it.
+    pub(crate) fn get(&self) -> Option<&SearchTrace> {
+        self.last.as_ref()
+    }
+}
+
 /// `cells` as JSON: each `row * cols + col`.
 fn cells_json(cells: &[Cell], cols: usize) -> String {
     let items: Vec<String> = cells.iter().map(|&(r, c)| (r * cols + c).to_string()).collect();
