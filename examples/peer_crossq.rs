@@ -1,6 +1,8 @@
-//! Our CrossQ (and, to cross-check the Python path, our SAC) measured the way
-//! `bench/sb3_side_by_side.py` measures Stable-Baselines3 and sb3-contrib, one process per
-//! measurement: CrossQ is not in the Python package yet, so the side-by-side drives it here.
+//! Our CrossQ and SAC, native, measured the way `bench/sb3_side_by_side.py` measures
+//! Stable-Baselines3 and sb3-contrib, one process per measurement. The side-by-side runs our
+//! CrossQ through this example (written before CrossQ reached the Python package, whose deep
+//! `Learner` now takes `algo: "crossq"`), and our SAC here too, beside its Python path, to show
+//! what that path costs.
 //!
 //! ```text
 //! cargo run --profile learning --example peer_crossq -- rate ENV LEARNER SEED WARM STEPS
@@ -8,12 +10,14 @@
 //! ```
 //!
 //! `rate`: trains `WARM` steps (past `learning_starts`), then times `STEPS` more; prints the
-//! updates per second of that window (acting included, as SB3's `learn` loop has it). `ENV` is
+//! updates per wall second and per CPU second (this thread's, as the Python side's
+//! `time.process_time`) of that window, acting included, as SB3's `learn` loop has it. `ENV` is
 //! `pendulum` or `crawler` (the crawler at the lab's defaults, 200-step episodes).
 //! `curve`: Pendulum-v1, greedy evaluation (10 episodes on a held-out copy) every 500 steps
-//! until the mean return reaches −200 or `BUDGET` steps pass; prints the steps it took.
-//! `LEARNER` is `crossq` (its `browser` sizes: critics (256, 256), actor (64, 64); on the
-//! crawler its `crawler` preset's other settings) or `sac` (its `browser` / `crawler` preset).
+//! until the mean return reaches −200 or `BUDGET` steps pass; prints the steps it took and the
+//! evaluations. `LEARNER` is `crossq` (its `browser` preset, the defaults: critics (256, 256),
+//! actor (64, 64); on the crawler its `crawler` preset) or `sac` (its `browser` / `crawler`
+//! preset).
 
 use std::time::Instant;
 
@@ -29,15 +33,10 @@ use snakelab::env::pendulum::Pendulum;
 const LEVEL: f64 = -200.0;
 const EVAL_EVERY: usize = 500;
 
-/// CrossQ's crawler settings as branch `crossq2`'s `crawler` preset has them (not yet in main):
-/// the defaults' sizes with the SAC crawler preset's replay, start, discount and 4-step returns.
+/// CrossQ's `crawler` preset on the crawler (the defaults' sizes with the SAC crawler preset's
+/// replay, start, discount and 4-step returns), its `browser` preset (the defaults) elsewhere.
 fn crossq_config(env: &str) -> CrossQConfig {
-    let base = CrossQConfig::default();
-    if env == "crawler" {
-        CrossQConfig { buffer_size: 100_000, learning_starts: 1000, gamma: 0.98, n_step: 4, ..base }
-    } else {
-        base
-    }
+    if env == "crawler" { CrossQConfig::crawler() } else { CrossQConfig::default() }
 }
 
 fn sac_config(env: &str) -> SacConfig {
