@@ -1,27 +1,26 @@
-// Page side of the Snake game (from the project report of Giri et al.): the race (one board per
-// agent, all on the same seed, at its own speed), the learners' curves, the tabular agent's
-// Q-values in its race board's current state, the leaderboard (played in the worker in chunks, with
-// progress), settings and export/import of the tabular table. It only draws what the worker sends.
+// Page side of the Snake game (from the project report of Giri et al.): the lab's wiring of the
+// race (race.js: one board per agent, all on the same seed, at its own speed), the learners'
+// curves, the tabular agent's Q-values in its race board's current state, the leaderboard (played
+// in the worker in chunks, with progress), settings and export/import of the tabular table. It
+// only draws what the worker sends.
 //
 // Two clocks: the element's Train/Pause/Step/speed train the learners; the race has its own
-// play/pause and speed (ticks per second; one tick = one move on every live board).
+// play/pause and speed (race.js).
 import { LiveChart } from '../../chart.js';
 import { lastRecord, readRecord, readRecords } from '../layout.js';
 import { SavedRun, storeKey } from '../saved-run.js';
 import { download, el, heat, onFileDrop } from '../ui.js';
 import { agentName, agentUrl } from '../student.js';
 import { AGENT_ATTRIBUTE } from '../../attributes.js';
-import { drawBoard, readBoards } from './board.js';
 import { snakePlay } from '../play.js';
 import { EXPLAIN_ATTRIBUTE, ExplainPanel } from '../explain.js';
 import { DqnExplainPanel } from './explain-dqn.js';
-import { SearchView } from './search.js';
+import { Race } from './race.js';
 
 // The agents, the learners' titles, the end codes and what DQN may observe come from Rust, with
 // the lab's info (`agents`, `learnerTitles`, `ends`, `dqnFeatures`).
 // A learner's title: the lab's own, or the student's agent by its file name.
 const learnerTitle = (info, learner) => info.learnerTitles[learner] ?? `your agent ${learner}`;
-const RACE_SPEEDS = [['2 ticks/s', 2], ['5 ticks/s', 5], ['10 ticks/s', 10], ['30 ticks/s', 30], ['100 ticks/s', 100], ['1k ticks/s', 1000]];
 const HEADING_ARROWS = ['↑', '→', '↓', '←'];
 
 const fmt = (v, d = 1) => (Number.isFinite(v) ? v.toFixed(d) : '–');
@@ -45,9 +44,6 @@ export class View {
     this.lab = lab;
     this.info = null;
     this.frame = null;
-    this.raceRunning = false;
-    this.raceInFlight = false;
-    this.raceCredit = 0;
     this.leaderboardRun = null;
 
     const field = (label, name, value, extra = {}) =>
@@ -81,14 +77,6 @@ export class View {
         el('label', {}, 'observes ', el('select', { name: 'dqn_features' }))),
       el('button', { type: 'submit', class: 'primary' }, 'Apply (restarts everything)'));
 
-    // The race.
-    this.raceButton = el('button', { type: 'button', class: 'primary', onclick: () => (this.raceRunning ? this.pauseRace() : this.playRace()) }, 'Pause race');
-    this.raceSpeed = el('select', { 'aria-label': 'race speed' });
-    RACE_SPEEDS.forEach(([label], i) => this.raceSpeed.add(new Option(label, String(i))));
-    this.raceSpeed.value = '2';
-    this.raceInfo = el('span', { class: 'race-info' });
-    this.boardsEl = el('div', { class: 'boards' });
-
     // Learning.
     this.chartsEl = el('div', { class: 'charts snake-charts' });
     this.savedRun = new SavedRun(lab);
@@ -112,16 +100,12 @@ export class View {
       announce: (text) => lab.announce?.(text),
       onChange: () => this.explainChanged(),
     });
-    // DQN's newest gradient step (the same checkbox), and the planners' searches drawn on their
-    // race boards while the race is paused.
+    // DQN's newest gradient step (the same checkbox); the race draws the planners' searches on
+    // their boards while it is paused.
     this.dqnExplain = new DqnExplainPanel({ enabled: () => this.explain.enabled, announce: (text) => lab.announce?.(text) });
-    this.searches = new SearchView({ announce: (text) => lab.announce?.(text) });
+    this.race = new Race(lab, { explaining: () => this.explain.enabled });
     root.append(
-      el('h3', {}, 'Race ', el('small', {}, 'every agent plays the same seed at once; a new round (seed + 1) starts when all have ended')),
-      el('div', { class: 'row' }, this.raceButton, el('label', {}, 'race speed ', this.raceSpeed),
-        el('button', { type: 'button', onclick: () => this.stepRace() }, 'Step race'),
-        el('button', { type: 'button', onclick: () => this.restartRace() }, 'Restart round'), this.raceInfo),
-      this.boardsEl, this.searches.legend,
+      this.race.element,
       el('div', { class: 'columns' },
         el('div', { class: 'col learn-col' },
           el('h3', {}, 'Learning ', el('small', {}, 'Train / Pause / Step above train the learners; their race boards play the greedy policy')),
@@ -184,11 +168,7 @@ export class View {
     if (host.hasAttribute('agents')) this.setAgents(attr('agents').split(',').map((s) => s.trim()).filter(Boolean));
     if (host.hasAttribute('games')) this.gamesInput.value = attr('games');
     for (const [a, name] of Object.entries(LEARNING_ATTRIBUTES)) if (host.hasAttribute(a)) f[name].value = attr(a);
-    if (host.hasAttribute('race-speed')) {
-      const wanted = Number(attr('race-speed'));
-      const i = RACE_SPEEDS.findIndex(([, v]) => v >= wanted);
-      this.raceSpeed.value = String(i < 0 ? RACE_SPEEDS.length - 1 : i);
-    }
+    if (host.hasAttribute('race-speed')) this.race.setSpeed(Number(attr('race-speed')));
     if (opening || host.hasAttribute(EXPLAIN_ATTRIBUTE)) this.explain.enabled = host.hasAttribute(EXPLAIN_ATTRIBUTE);
     // The race plays from the start unless race-speed="0".
     this.raceAutoplay = attr('race-speed') !== '0';
@@ -296,36 +276,12 @@ export class View {
     this.fillForm(info.config);
     const board = info.config.map.board;
     if (board) this.lbSide.value = String(board.rows);
-    this.buildBoards();
+    this.race.build(info);
     this.buildCharts();
     if (this.raceAutoplay !== false && !this.raceStarted) {
       this.raceStarted = true;
-      this.playRace();
+      this.race.play();
     }
-  }
-
-  buildBoards() {
-    // As many boards on one row as fit (card chrome 16 px, gap 12 px), 110 to 200 px each.
-    const n = this.info.racers.length;
-    const width = this.boardsEl.clientWidth || 1000;
-    this.boardPx = Math.max(110, Math.min(200, Math.floor((width - 12 * (n - 1)) / n) - 16));
-    this.boardsEl.style.setProperty('--board', `${this.boardPx}px`);
-    this.boardViews = this.info.racers.map((name) => {
-      const canvas = el('canvas', { class: 'board', width: '200', height: '200', 'data-label': `board of ${name}` });
-      const title = el('span', { class: 'name' }, name);
-      const badge = el('span', { class: 'badge' });
-      const length = el('span', { class: 'length' });
-      const record = el('div', { class: 'record' });
-      // A learner's training so far (its training note from Rust), as the leaderboard names it.
-      const trained = el('div', { class: 'record trained' });
-      // What its planner searched for the last move, while the search is drawn (search.js).
-      const search = el('div', { class: 'record search-text', hidden: '' });
-      const card = el('figure', { class: 'board-card' }, canvas,
-        el('figcaption', {}, el('div', { class: 'line' }, title, badge), el('div', { class: 'line' }, length), record, trained, search));
-      this.boardsEl.append(card);
-      return { canvas, badge, length, record, trained, search, card };
-    });
-    this.boardsEl.replaceChildren(...this.boardViews.map((b) => b.card));
   }
 
   buildCharts() {
@@ -364,14 +320,14 @@ export class View {
       chart.append(rows);
       if (evals.length) this.lastEval = { ...this.lastEval, [learner]: lastRecord(evals, evaluation) };
     }
-    this.drawBoards();
+    this.race.draw(frame, this.info);
     this.drawQ();
     this.updateStats();
     // After the status line, so the live region says the explanation rather than the count.
     this.explain.show(frame.learners['tabular-q']?.explain);
     this.dqnExplain.setLabels(this.info.actionLabels);
     this.dqnExplain.show(frame.learners.dqn?.explain);
-    this.searches.say();
+    this.race.say();
   }
 
   onRunning(running) {
@@ -382,42 +338,18 @@ export class View {
   // The explanation turned on or off: the panels, the outlined cell and the boards' searches.
   explainChanged() {
     this.dqnExplain?.render();
-    if (this.frame && this.info) {
-      this.drawQ();
-      this.drawBoards();
-    }
+    if (this.frame && this.info) this.drawQ();
+    this.race?.redraw();
   }
 
   // A race board's canvas in words: what its planner searched, while that is drawn.
   describe(canvas) {
-    return SearchView.describe(this.boardViews?.find((v) => v.canvas === canvas));
+    return this.race.describe(canvas);
   }
 
   // The boards again, in the palette of a new colour scheme (the element's redrawInTheme).
   redraw() {
-    if (this.frame && this.info) this.drawBoards();
-  }
-
-  drawBoards() {
-    const boards = readBoards(this.frame.boards, this.info.layout.board);
-    const standings = Object.fromEntries((this.frame.standings ?? []).map((s) => [s.name, s]));
-    boards.forEach((board, i) => {
-      const view = this.boardViews[i];
-      if (!view) return;
-      drawBoard(view.canvas, board, this.boardPx);
-      const end = this.info.ends[board.end] ?? `end ${board.end}`;
-      view.badge.textContent = end;
-      view.badge.className = `badge ${board.end === 0 ? 'alive' : board.end === 1 ? 'won' : 'dead'}`;
-      view.length.textContent = `length ${board.length} · ${board.steps} steps`;
-      const s = standings[this.info.racers[i]];
-      view.record.textContent = s && s.games ? `${s.games} round${s.games > 1 ? 's' : ''} · avg ${fmt(s.length.mean)} · ${s.won} won` : 'no finished round yet';
-      const note = this.frame.learners[this.info.racers[i]]?.note;
-      view.trained.textContent = note ? `trained: ${note}` : '';
-      view.trained.hidden = !note;
-    });
-    // The planners' searches, while the explanation is on and the race paused (Step race).
-    this.searches.draw(this.boardViews, boards, this.frame.searches, this.info.racers, this.explain.enabled && !this.raceRunning);
-    this.raceInfo.textContent = `round seed ${this.frame.raceSeed} · ${boards.filter((b) => b.end === 0).length} of ${boards.length} still playing`;
+    this.race.redraw();
   }
 
   // The learner whose Q-values the table shows: the tabular one, or the student's agent.
@@ -469,47 +401,6 @@ export class View {
     const t = this.frame.learners[this.qLearner()];
     const who = this.info.agent ? `your agent ${this.qLearner()}` : 'tabular Q';
     this.lab.status(t ? `${who}: ${t.episodes.toLocaleString()} games` : '');
-  }
-
-  // The race's own clock: ticks per second from its menu, at most a quarter second of backlog.
-  playRace() {
-    if (this.raceRunning) return;
-    this.raceRunning = true;
-    this.raceButton.textContent = 'Pause race';
-    let last = performance.now();
-    const tick = (now) => {
-      if (!this.raceRunning) return;
-      const speed = RACE_SPEEDS[Number(this.raceSpeed.value)][1];
-      this.raceCredit = Math.min(this.raceCredit + (speed * Math.max(0, now - last)) / 1000, Math.max(1, speed / 4));
-      last = now;
-      if (!this.raceInFlight && this.raceCredit >= 1) {
-        const ticks = Math.floor(this.raceCredit);
-        this.raceCredit -= ticks;
-        this.raceInFlight = true;
-        this.lab.command('raceStep', { ticks }, { keepError: true })
-          .catch(() => this.pauseRace())
-          .finally(() => { this.raceInFlight = false; });
-      }
-      requestAnimationFrame(tick);
-    };
-    requestAnimationFrame(tick);
-  }
-
-  pauseRace() {
-    this.raceRunning = false;
-    this.raceButton.textContent = 'Play race';
-    if (this.frame && this.info) this.drawBoards();
-  }
-
-  // One move of every live board, the race paused: the planners' searches are drawn after it.
-  async stepRace() {
-    this.pauseRace();
-    while (this.raceInFlight) await new Promise((resolve) => setTimeout(resolve, 10));
-    await this.lab.command('raceStep', { ticks: 1 }).catch(() => {});
-  }
-
-  async restartRace() {
-    await this.lab.command('raceReset', {}).catch(() => {});
   }
 
   async runLeaderboard() {
