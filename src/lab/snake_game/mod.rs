@@ -6,31 +6,34 @@
 //! The race: every board is reset with the same seed and steps once per tick; a board whose
 //! game has ended waits, and when all have ended the round is scored and the next round starts
 //! on the next seed. Learners race with their current greedy policy (first best action on
-//! ties, as a deployed table acts); they keep training meanwhile if the page asks.
+//! ties, as a deployed table acts); they keep training meanwhile if the page asks. A person may
+//! join the race on a board of their own (`you`, [`player`]); the race then waits for their
+//! moves.
 
 use serde::{Deserialize, Serialize};
 
 use crate::agent::dqn::DqnConfig;
 use crate::agent::q_table::{QLearningConfig, QTable};
-use crate::env::Env;
 use crate::env::snake::state_bits;
 use crate::env::snake::{End, Features, GameResult, MapConfig, MapEnv};
 use crate::error::{Error, Result};
-use crate::lab::snake_game::leaderboard::{Leaderboard, LeaderboardConfig, Standing};
+use crate::lab::snake_game::leaderboard::{Leaderboard, LeaderboardConfig};
 use crate::lab::snake_game::learners::{
     DqnLearner, LearnerOps, TabularLearner, snake_dqn, snake_learning,
 };
-use crate::planner::snake::trace::SearchTrace;
 use crate::planner::snake::{PlannerKind, SnakePolicy};
 
 pub mod leaderboard;
 pub mod learners;
+pub mod player;
+mod race;
 pub mod rollout;
 mod snapshot;
 
 pub use crate::lab::snake_game::learners::{
     EVAL_SEED, EpisodeRecord, Evaluation, TABLE_TASK, TrainAdvance,
 };
+pub use race::{RaceAdvance, RacerResult, RoundResults};
 
 /// Learning agents.
 #[cfg_attr(feature = "ts", derive(specta::Type))]
@@ -199,16 +202,6 @@ impl SnakeGameLabConfig {
     }
 }
 
-/// What one [`SnakeGameLab::race_step`] call did.
-#[cfg_attr(feature = "ts", derive(specta::Type))]
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct RaceAdvance {
-    /// Moves made on every board in the call.
-    pub ticks: usize,
-    /// Rounds (every board's game over) finished in the call.
-    pub rounds_finished: usize,
-}
-
 impl TryFrom<String> for AgentKind {
     type Error = Error;
     fn try_from(name: String) -> Result<AgentKind> {
@@ -236,10 +229,13 @@ pub struct QView {
 enum Racer {
     Planner(Box<dyn SnakePolicy>),
     Learner(LearnerKind),
+    /// A person ([`player`]): their next move, once given; the race waits for it.
+    Person(Option<usize>),
 }
 
 struct Board {
-    kind: AgentKind,
+    /// The racer's name: the agent's, or [`player::PLAYER`].
+    name: &'static str,
     racer: Racer,
     map_env: MapEnv,
     end: Option<End>,
@@ -255,6 +251,8 @@ pub struct SnakeGameLab {
     boards: Vec<Board>,
     race_seed: u64,
     rounds: usize,
+    /// The newest finished round's results, best first.
+    last_round: Option<RoundResults>,
     leaderboard: Option<Leaderboard>,
 }
 
@@ -303,7 +301,7 @@ impl SnakeGameLab {
                 AgentKind::Learner(l) => Racer::Learner(l),
             };
             boards.push(Board {
-                kind,
+                name: kind.name(),
                 racer,
                 map_env: MapEnv::new(map, seed)?,
                 end: None,
@@ -316,6 +314,7 @@ impl SnakeGameLab {
             dqn,
             boards,
             rounds: 0,
+            last_round: None,
             leaderboard: None,
             config,
         };
@@ -351,106 +350,6 @@ impl SnakeGameLab {
         }
     }
 
-    /// Restarts the race: every board on `seed` (default: the current round's seed).
-    pub fn race_reset(&mut self, seed: Option<u64>) {
-        if let Some(seed) = seed {
-            self.race_seed = seed;
-        }
-        for board in &mut self.boards {
-            board.map_env.reset(Some(self.race_seed));
-            board.end = None;
-            if let Racer::Planner(p) = &mut board.racer {
-                p.reset(&board.map_env.view());
-            }
-        }
-    }
-
-    /// Advances the race by up to `ticks` ticks (one step of every live board each).
-    pub fn race_step(&mut self, ticks: usize) -> Result<RaceAdvance> {
-        let mut done = RaceAdvance::default();
-        for _ in 0..ticks {
-            for board in &mut self.boards {
-                if board.end.is_some() {
-                    continue;
-                }
-                let action = match &mut board.racer {
-                    Racer::Planner(p) => p.act(&board.map_env.view())?,
-                    Racer::Learner(LearnerKind::TabularQ) => {
-                        self.tabular.agent.table().argmax(state_bits(&board.map_env.view()))
-                    }
-                    Racer::Learner(LearnerKind::Dqn) => {
-                        let dqn = self.dqn.as_mut().ok_or_else(no_dqn)?;
-                        argmax3(dqn.q_values(&board.map_env.view())?)
-                    }
-                };
-                let step = board.map_env.step(&action)?;
-                if step.terminated || step.truncated {
-                    let end = board.map_env.end(step.truncated).unwrap_or(End::Starved);
-                    board.end = Some(end);
-                    board.results.push(GameResult {
-                        length: board.map_env.length(),
-                        steps: board.map_env.steps(),
-                        end,
-                    });
-                }
-            }
-            done.ticks += 1;
-            if self.boards.iter().all(|b| b.end.is_some()) {
-                self.rounds += 1;
-                done.rounds_finished += 1;
-                self.race_reset(Some(self.race_seed.wrapping_add(1)));
-            }
-        }
-        Ok(done)
-    }
-
-    /// The seed the running round plays.
-    pub fn race_seed(&self) -> u64 {
-        self.race_seed
-    }
-
-    /// Race rounds finished.
-    pub fn rounds(&self) -> usize {
-        self.rounds
-    }
-
-    /// The racers' names, in board order.
-    pub fn racer_names(&self) -> Vec<&'static str> {
-        self.boards.iter().map(|b| b.kind.name()).collect()
-    }
-
-    /// Every board's layout, back to back in racer order (see [`crate::env::snake`]; all
-    /// boards have the same size).
-    pub fn boards_layout(&self) -> Vec<u16> {
-        let mut out = Vec::with_capacity(self.boards.iter().map(|b| b.map_env.layout_len()).sum());
-        for board in &self.boards {
-            board.map_env.write_layout(board.end, &mut out);
-        }
-        out
-    }
-
-    /// What each race board's planner searched for its newest move, in board order: `None` on a
-    /// learner's board, for a planner that does not search (wall follower, random) and before
-    /// a board's first move of the round.
-    pub fn race_traces(&self) -> Vec<Option<&SearchTrace>> {
-        let mut traces = Vec::with_capacity(self.boards.len());
-        for board in &self.boards {
-            traces.push(match &board.racer {
-                Racer::Planner(p) => p.trace(),
-                Racer::Learner(_) => None,
-            });
-        }
-        traces
-    }
-
-    /// The race so far, one row per racer (over finished rounds), best first.
-    pub fn race_standings(&self) -> Vec<Standing> {
-        let mut rows: Vec<Standing> =
-            self.boards.iter().map(|b| Standing::of(b.kind.name(), "", &b.results)).collect();
-        Standing::sort(&mut rows);
-        rows
-    }
-
     /// What the tabular learner's newest update did, with its numbers (`None` before its first).
     pub fn tabular_last_update(&self) -> Option<crate::agent::q_update::QUpdate> {
         self.tabular.agent.last_update()
@@ -465,7 +364,8 @@ impl SnakeGameLab {
     /// The learner's Q-values for the state on its (first) race board; `None` when it does not
     /// race.
     pub fn q_view(&mut self, kind: LearnerKind) -> Result<Option<QView>> {
-        let Some(board) = self.boards.iter().find(|b| b.kind == AgentKind::Learner(kind)) else {
+        let races = |b: &&Board| matches!(b.racer, Racer::Learner(l) if l == kind);
+        let Some(board) = self.boards.iter().find(races) else {
             return Ok(None);
         };
         let view = board.map_env.view().into_owned();

@@ -2,7 +2,8 @@
 //! agent, training generator, history, evaluations) and the race's seed, round count and
 //! results. Taken when every learner is between training episodes, so the restored lab trains
 //! on bit for bit. The race is a demonstration, not learning: its running round starts over on
-//! its seed, and a started leaderboard is not kept (start it again).
+//! its seed, a person's board (`you`) is not kept, and a started leaderboard is not kept (start
+//! it again).
 
 use serde::{Deserialize, Serialize};
 
@@ -61,7 +62,14 @@ impl SnakeGameLab {
             dqn: self.dqn.as_ref().map(|d| d.state()).transpose()?,
             race_seed: self.race_seed,
             rounds: self.rounds as u64,
-            results: self.boards.iter().map(|b| b.results.clone()).collect(),
+            // The agents' boards: a person's board is not kept (the restored lab races without
+            // them, as the page that saved it is gone).
+            results: self
+                .boards
+                .iter()
+                .filter(|b| !matches!(b.racer, super::Racer::Person(_)))
+                .map(|b| b.results.clone())
+                .collect(),
         };
         Ok(snapshot::encode(LAB, &self.config, &state))
     }

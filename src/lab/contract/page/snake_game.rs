@@ -4,6 +4,13 @@
 //! race board and its budget note; they announce each finished training episode (`episode`,
 //! with the learner). The race and the leaderboard run by commands, on the view's own clock.
 //!
+//! A person races too, on a board of their own (`you`, first; [`crate::lab::snake_game::player`]):
+//! `raceJoin`, `raceLeave`, and their moves `raceMove {action}` (the env's action) and
+//! `raceMoveTo {heading}` (an arrow key's direction), each one tick of the race, which waits for
+//! them meanwhile (the frame's `raceWaits`). The frame's `lastRound` is the newest finished
+//! round: `{seed, results: [{name, length, steps, end}]}`, best first, `end` a board end code
+//! (`info.ends`); `null` before the first.
+//!
 //! What the page explains: each learner's `explain` (`learners.tabular-q.explain`, a
 //! [`crate::agent::q_update::QUpdate`]; `learners.dqn.explain`, a
 //! [`crate::agent::dqn_update::DqnUpdate`]; `null` before the first update) and `searches`,
@@ -31,6 +38,7 @@ use crate::lab::layouts::{
     SNAKE_GAME_Q_VIEW_FIELDS as Q_VIEW_FIELDS,
 };
 use crate::lab::snake_game::leaderboard::{LeaderboardConfig, Standing};
+use crate::lab::snake_game::player::PLAYER;
 use crate::lab::snake_game::{
     AgentKind, EpisodeRecord, Evaluation, LearnerKind, SnakeGameLab, SnakeGameLabConfig,
 };
@@ -131,6 +139,16 @@ const COMMANDS: &[CommandSpec] = &[
         &[ArgSpec { name: "ticks", kind: ArgKind::Count { max: MAX_TICKS, default: Some(1) } }],
     ),
     CommandSpec::new("raceReset", &[]),
+    CommandSpec::new("raceJoin", &[]),
+    CommandSpec::new("raceLeave", &[]),
+    CommandSpec::new(
+        "raceMove",
+        &[ArgSpec { name: "action", kind: ArgKind::Count { max: 2, default: None } }],
+    ),
+    CommandSpec::new(
+        "raceMoveTo",
+        &[ArgSpec { name: "heading", kind: ArgKind::Count { max: 3, default: None } }],
+    ),
     CommandSpec::new("leaderboardStart", &[ArgSpec { name: "config", kind: ArgKind::Object }]),
     CommandSpec::new(
         "leaderboardPlay",
@@ -166,6 +184,8 @@ struct Info<'a> {
     defaults: SnakeGameLabConfig,
     layout: Value,
     racers: Vec<&'static str>,
+    /// The name of a person's race board among `racers` (`you`).
+    player: &'static str,
     learners: Vec<&'static str>,
     #[serde(flatten)]
     names: SnakeGameNames,
@@ -261,6 +281,22 @@ impl SnakeGamePage {
         format!("[{}]", traces.join(","))
     }
 
+    /// `lastRound`: the newest finished round, each racer's end as its board end code.
+    fn last_round_json(&self) -> String {
+        let Some(round) = self.lab.last_round() else { return "null".into() };
+        let results: Vec<Value> = round
+            .results
+            .iter()
+            .map(|r| {
+                serde_json::json!({
+                    "name": r.name, "length": r.length, "steps": r.steps,
+                    "end": End::code(Some(r.end)),
+                })
+            })
+            .collect();
+        json(&serde_json::json!({ "seed": round.seed, "results": results }))
+    }
+
     /// One learner's part of the frame, and its episode events.
     fn learner_frame(&mut self, i: usize) -> Result<(Frame, Vec<Event>)> {
         let (kind, sent) = (self.learners[i], self.sent[i]);
@@ -334,6 +370,7 @@ impl PageLab for SnakeGamePage {
             defaults: SnakeGameLabConfig::default(),
             layout: snake_game_layout(),
             racers: self.lab.racer_names(),
+            player: PLAYER,
             learners: self.learners.iter().map(|l| l.name()).collect(),
             names: snake_game_names(),
         }))
@@ -371,6 +408,8 @@ impl PageLab for SnakeGamePage {
             .with("boards", FrameValue::U16(self.lab.boards_layout()))
             .with_json("raceSeed", &self.lab.race_seed())
             .with_json("standings", &self.lab.race_standings())
+            .with_json("raceWaits", &self.lab.race_waits())
+            .with("lastRound", FrameValue::Json(self.last_round_json()))
             .with("searches", FrameValue::Json(self.searches_json()))
             .with("learners", FrameValue::Record(learners))
             .with_json("events", &events)
@@ -387,6 +426,13 @@ impl PageLab for SnakeGamePage {
                 self.lab.race_reset(None);
                 json(&())
             }
+            "raceJoin" => {
+                self.lab.race_join()?;
+                json(&())
+            }
+            "raceLeave" => json(&self.lab.race_leave()),
+            "raceMove" => json(&self.lab.race_move(args.count("action")?)?),
+            "raceMoveTo" => json(&self.lab.race_move_to(args.count("heading")?)?),
             "leaderboardStart" => {
                 let config: LeaderboardConfig = match args.object("config")? {
                     Value::Null => LeaderboardConfig::default(),
