@@ -10,8 +10,9 @@ import { readRecord } from './layout.js';
 import { canvasTheme } from '../theme.js';
 import { drawBoard, readBoards } from './snake-game/board.js';
 
-// A key's compass direction (0 up, 1 right, 2 down, 3 left: the envs' heading order).
-const KEY_DIRECTIONS = { ArrowUp: 0, w: 0, W: 0, ArrowRight: 1, d: 1, D: 1, ArrowDown: 2, s: 2, S: 2, ArrowLeft: 3, a: 3, A: 3 };
+// A key's compass direction (0 up, 1 right, 2 down, 3 left: the envs' heading order); the
+// race's board of yours reads the same keys (snake-game/race-player.js).
+export const KEY_DIRECTIONS = { ArrowUp: 0, w: 0, W: 0, ArrowRight: 1, d: 1, D: 1, ArrowDown: 2, s: 2, S: 2, ArrowLeft: 3, a: 3, A: 3 };
 
 // The panel both tasks share: a canvas that takes the keys, a button per action, Start, a line
 // of text. `game` says what differs: `setup()` → {env, config, seed}; `action(dir, state)` → the

@@ -258,7 +258,10 @@ export class View {
   onInfo(info) {
     const fresh = info.id !== this.info?.id;
     this.info = info;
-    if (!fresh) return;
+    if (!fresh) {
+      this.race.sync(info);
+      return;
+    }
     if (info.restoreError) this.lab.error(`The lab saved in this browser could not be continued, so a new one starts: ${info.restoreError}`);
     this.lastEval = null;
     this.leaderboardRun = null;

@@ -29,6 +29,7 @@ mod crawler;
 mod light_snake;
 mod maze;
 mod snake_game;
+mod snake_game_shared;
 
 pub use crawler::{
     CrawlerPage, DEFAULT_BUDGET, MAX_TRACE_STEPS, deep_episode, deep_history, deep_layout,
@@ -39,9 +40,10 @@ pub use maze::{
     MAX_DEPLOY_ACTIONS, MAZE_HISTORY_FIELDS, MAZE_POSE_FIELDS, MazePage, episode_events,
     maze_history, maze_history_row, maze_layout, maze_pose, maze_pose_row,
 };
-pub use snake_game::{
-    MAX_TICKS, SnakeGameNames, SnakeGamePage, episode_event, snake_evaluation_row,
-    snake_game_layout, snake_game_names, snake_history_row, snake_q_view_row,
+pub use snake_game::{MAX_TICKS, SnakeGamePage};
+pub use snake_game_shared::{
+    SnakeGameNames, episode_event, snake_evaluation_row, snake_game_layout, snake_game_names,
+    snake_history_row, snake_q_view_row,
 };
 
 use serde::Serialize;
